@@ -1,1 +1,12 @@
-fn main(){}
+//! The integration tests: one binary, real rustc, real wasmtime, real HTTP on loopback.
+//!
+//! `support` holds what every test shares: a data folder per test process (with the guest SDK's
+//! wasm build shared across runs, so only the first run pays for it) and the programs.
+
+mod architecture;
+mod cli;
+mod data;
+mod hostile;
+mod http;
+mod sandbox;
+mod support;

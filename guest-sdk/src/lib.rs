@@ -1,1 +1,31 @@
+//! The guest SDK: everything a POMDP model program links against.
+//!
+//! A model program is Rust written against a domain's API types (`State`, `Action`,
+//! `Observation`) that defines one or more of the four model functions. It draws all of its
+//! randomness from [`Rng`], whose every discrete draw is a *choice point* reported to the host,
+//! so that the host can sample the program or enumerate its choices exactly.
+//!
+//! - [`rng`]: the `Rng` model programs draw from.
+//! - [`abi`]: the host/guest contract: import names, operation codes, status codes, size bounds
+//!   (shared by the server, which imports these constants instead of copying them).
+//! - [`wire`]: the canonical byte encoding of values (equal values give equal bytes).
+//! - [`kind`]: the four model kinds and what each one conditions on.
+//! - [`glue`]: the macros the generated crate roots use to export a domain's codecs and a
+//!   program's model functions.
+//!
+//! The crate builds for `wasm32-unknown-unknown` (the sandboxed guest) and natively (so that a
+//! benchmark can run the same program source without the sandbox). Only the parts of [`abi`] that
+//! touch wasm imports and exports are target-specific.
 
+pub mod abi;
+pub mod glue;
+pub mod kind;
+pub mod rng;
+pub mod wire;
+
+pub use kind::ModelKind;
+pub use rng::{ChoiceSource, Rng};
+
+// The glue macros expand in other crates; they name these through `$crate`.
+#[doc(hidden)]
+pub use serde_json as __serde_json;

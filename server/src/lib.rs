@@ -1,1 +1,23 @@
+//! POMDP Coder: learns POMDP models as LLM-written probabilistic programs, runs them in a
+//! wasmtime sandbox, scores them by coverage, and (in later parts) plans with them.
+//!
+//! Layers, with dependencies pointing down only:
+//! - `cli`, `http`: the edges (command line, REST);
+//! - `evaluate`, `demos`, `world`, `programs`: use cases over programs and datasets;
+//! - `compile`, `sandbox`, `dataset`, `domain`: adapters (rustc, wasmtime, files);
+//! - `coverage`: pure logic (no IO, no async, randomness as a parameter).
+//! See `ARCHITECTURE.md` at the repository root for the map and the invariants.
 
+pub mod cli;
+pub mod compile;
+pub mod config;
+pub mod coverage;
+pub mod dataset;
+pub mod demos;
+pub mod domain;
+pub mod evaluate;
+pub mod http;
+pub mod native;
+pub mod programs;
+pub mod sandbox;
+pub mod world;

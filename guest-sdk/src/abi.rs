@@ -1,0 +1,141 @@
+//! The host/guest ABI, shared by both sides (the server imports these constants).
+//!
+//! A guest module exports `memory` and three functions:
+//! - `pc_input(len: u32) -> u32`: makes room for `len` input bytes and returns where to write them;
+//! - `pc_run(op: u32) -> u32`: runs operation `op` on the input and returns a status;
+//! - `pc_output() -> u64`: where the result (or, on a bad status, an error message) lies, packed
+//!   as `ptr << 32 | len`.
+//!
+//! It may import only these functions of module [`IMPORT_MODULE`], which answer its draws:
+//! - `choose(weights_ptr: u32, n: u32) -> u32` (weights are `n` little-endian `f64`s),
+//! - `choose_uniform(n: u32) -> u32`,
+//! - `uniform01() -> f64`,
+//! - `panic(msg_ptr: u32, msg_len: u32)` (the panic hook's message, just before the trap).
+//!
+//! Inputs and outputs are bounded by [`MAX_IO_BYTES`]; the host checks every pointer and length.
+
+/// The import module name.
+pub const IMPORT_MODULE: &str = "pomdp";
+/// The imports a guest may have, with their parameter and result types (`i32`, `i64`, `f64`).
+pub const IMPORTS: [(&str, &[&str], &[&str]); 4] = [
+    ("choose", &["i32", "i32"], &["i32"]),
+    ("choose_uniform", &["i32"], &["i32"]),
+    ("uniform01", &[], &["f64"]),
+    ("panic", &["i32", "i32"], &[]),
+];
+/// The exports a guest must have.
+pub const EXPORT_INPUT: &str = "pc_input";
+pub const EXPORT_RUN: &str = "pc_run";
+pub const EXPORT_OUTPUT: &str = "pc_output";
+pub const EXPORT_MEMORY: &str = "memory";
+
+/// Operations 0..=3 run a model kind (see [`crate::ModelKind::op`]) on a condition.
+/// `OP_JSON_TO_WIRE + t` converts JSON text to wire bytes of type `t`.
+pub const OP_JSON_TO_WIRE: u32 = 16;
+/// `OP_WIRE_TO_JSON + t` converts wire bytes of type `t` to JSON text.
+pub const OP_WIRE_TO_JSON: u32 = 32;
+/// The domain's empty state, encoded (no input).
+pub const OP_EMPTY_STATE: u32 = 48;
+
+/// Value types for the conversion operations.
+pub const TYPE_STATE: u32 = 0;
+pub const TYPE_ACTION: u32 = 1;
+pub const TYPE_OBSERVATION: u32 = 2;
+/// `(f64, bool)`: a reward and whether the episode is done.
+pub const TYPE_REWARD: u32 = 3;
+
+/// `pc_run` statuses.
+pub const STATUS_OK: u32 = 0;
+/// The input did not decode (the output holds the reason).
+pub const STATUS_BAD_INPUT: u32 = 1;
+/// The program does not define this operation.
+pub const STATUS_UNSUPPORTED: u32 = 2;
+
+/// The most bytes an input or an output may have.
+pub const MAX_IO_BYTES: u32 = 1 << 20;
+/// The most alternatives one choice point may have.
+pub const MAX_CHOICES: u32 = 1 << 16;
+
+/// The guest side of the ABI: buffers, the export bodies, and the imports behind `Rng`.
+#[cfg(target_arch = "wasm32")]
+#[doc(hidden)]
+pub mod guest {
+    use std::cell::RefCell;
+
+    #[link(wasm_import_module = "pomdp")]
+    unsafe extern "C" {
+        #[link_name = "choose"]
+        fn host_choose(weights_ptr: *const f64, n: u32) -> u32;
+        #[link_name = "choose_uniform"]
+        fn host_choose_uniform(n: u32) -> u32;
+        #[link_name = "uniform01"]
+        fn host_uniform01() -> f64;
+        #[link_name = "panic"]
+        fn host_panic(ptr: *const u8, len: u32);
+    }
+
+    thread_local! {
+        static INPUT: RefCell<Vec<u8>> = const { RefCell::new(Vec::new()) };
+        static OUTPUT: RefCell<Vec<u8>> = const { RefCell::new(Vec::new()) };
+    }
+
+    pub fn choose(weights: &[f64]) -> usize {
+        // SAFETY: the pointer and length describe a live slice; the host only reads it.
+        unsafe { host_choose(weights.as_ptr(), weights.len() as u32) as usize }
+    }
+
+    pub fn choose_uniform(n: u32) -> u32 {
+        // SAFETY: no memory is shared.
+        unsafe { host_choose_uniform(n) }
+    }
+
+    pub fn uniform01() -> f64 {
+        // SAFETY: no memory is shared.
+        unsafe { host_uniform01() }
+    }
+
+    fn install_panic_hook() {
+        static ONCE: std::sync::Once = std::sync::Once::new();
+        ONCE.call_once(|| {
+            std::panic::set_hook(Box::new(|info| {
+                let message = info.to_string();
+                // SAFETY: the pointer and length describe a live string; the host only reads it.
+                unsafe { host_panic(message.as_ptr(), message.len() as u32) }
+            }));
+        });
+    }
+
+    /// Body of `pc_input`.
+    pub fn input(len: u32) -> u32 {
+        install_panic_hook();
+        let len = len.min(super::MAX_IO_BYTES) as usize;
+        INPUT.with(|buf| {
+            let mut buf = buf.borrow_mut();
+            buf.clear();
+            buf.resize(len, 0);
+            buf.as_mut_ptr() as u32
+        })
+    }
+
+    /// Body of `pc_run`: runs `dispatch` on the input and keeps its result for `pc_output`.
+    pub fn run(op: u32, dispatch: fn(u32, &[u8], &mut crate::Rng) -> Result<Vec<u8>, (u32, String)>) -> u32 {
+        install_panic_hook();
+        let input = INPUT.with(|buf| std::mem::take(&mut *buf.borrow_mut()));
+        let mut rng = crate::Rng::__from_host();
+        let (status, bytes) = match dispatch(op, &input, &mut rng) {
+            Ok(bytes) => (super::STATUS_OK, bytes),
+            Err((status, message)) => (status, message.into_bytes()),
+        };
+        INPUT.with(|buf| *buf.borrow_mut() = input);
+        OUTPUT.with(|out| *out.borrow_mut() = bytes);
+        status
+    }
+
+    /// Body of `pc_output`.
+    pub fn output() -> u64 {
+        OUTPUT.with(|out| {
+            let out = out.borrow();
+            ((out.as_ptr() as u64) << 32) | out.len() as u64
+        })
+    }
+}

@@ -1,0 +1,94 @@
+//! The four model kinds of a POMDP model program and what each one conditions on.
+//!
+//! A *condition* is the input of a model function and an *outcome* its result. Their wire
+//! encodings are the concatenation of the canonical encodings of their parts, in this order:
+//!
+//! | kind        | function           | condition                        | outcome          |
+//! |-------------|--------------------|----------------------------------|------------------|
+//! | initial     | `initial_func`     | nothing (the domain's empty state) | `State`        |
+//! | transition  | `transition_func`  | `State`, `Action`                | `State`          |
+//! | observation | `observation_func` | next `State`, `Action`           | `Observation`    |
+//! | reward      | `reward_func`      | `State`, `Action`, next `State`  | `(f64, bool)`    |
+
+use serde::{Deserialize, Serialize};
+
+/// One of the four model functions a program can define.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum ModelKind {
+    Initial,
+    Transition,
+    Observation,
+    Reward,
+}
+
+impl ModelKind {
+    /// All kinds, in the order of their operation codes.
+    pub const ALL: [ModelKind; 4] = [
+        ModelKind::Initial,
+        ModelKind::Transition,
+        ModelKind::Observation,
+        ModelKind::Reward,
+    ];
+
+    /// The lowercase name used on the command line, in JSON and in the database.
+    pub fn name(self) -> &'static str {
+        match self {
+            ModelKind::Initial => "initial",
+            ModelKind::Transition => "transition",
+            ModelKind::Observation => "observation",
+            ModelKind::Reward => "reward",
+        }
+    }
+
+    /// The name of the function a program defines for this kind.
+    pub fn function_name(self) -> &'static str {
+        match self {
+            ModelKind::Initial => "initial_func",
+            ModelKind::Transition => "transition_func",
+            ModelKind::Observation => "observation_func",
+            ModelKind::Reward => "reward_func",
+        }
+    }
+
+    /// The signature the function must have, as shown to the LLM and in rejections.
+    pub fn signature(self) -> &'static str {
+        match self {
+            ModelKind::Initial => "fn initial_func(empty_state: &State, rng: &mut Rng) -> State",
+            ModelKind::Transition => {
+                "fn transition_func(state: &State, action: Action, rng: &mut Rng) -> State"
+            }
+            ModelKind::Observation => {
+                "fn observation_func(next_state: &State, action: Action, rng: &mut Rng) -> Observation"
+            }
+            ModelKind::Reward => {
+                "fn reward_func(state: &State, action: Action, next_state: &State, rng: &mut Rng) -> (f64, bool)"
+            }
+        }
+    }
+
+    /// How many arguments the function takes, the `Rng` included.
+    pub fn arity(self) -> usize {
+        match self {
+            ModelKind::Initial => 2,
+            ModelKind::Transition | ModelKind::Observation => 3,
+            ModelKind::Reward => 4,
+        }
+    }
+
+    /// The operation code that runs this kind in a guest (see [`crate::abi`]).
+    pub fn op(self) -> u32 {
+        self as u32
+    }
+
+    /// Parses the lowercase name.
+    pub fn parse(name: &str) -> Option<ModelKind> {
+        ModelKind::ALL.into_iter().find(|k| k.name() == name)
+    }
+}
+
+impl std::fmt::Display for ModelKind {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}

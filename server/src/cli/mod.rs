@@ -1,0 +1,418 @@
+//! The command line: `serve`, `coverage`, `sample`, `demos`, `prepare`, `bench sandbox`.
+//!
+//! Every command shares the data folder (`--data DIR`, `POMDP_CODER_DATA`, default `./data`;
+//! on `coverage`, where `--data` names the dataset file, the folder is `--data-dir`). `--json`
+//! prints one JSON object on stdout. Usage errors (an unknown domain or kind, a missing file, an
+//! empty or malformed dataset) print one sentence on stderr and exit with status 1; a candidate
+//! that fails to build or run is a result, printed with its outcome, and exits 0.
+
+mod bench;
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use anyhow::{anyhow, Context};
+use clap::{Args, Parser, Subcommand};
+use guest_sdk::ModelKind;
+
+use crate::config::Config;
+use crate::dataset;
+use crate::domain::Domain;
+use crate::evaluate::{self, Effort};
+use crate::programs::Programs;
+
+#[derive(Parser)]
+#[command(name = "pomdp-coder", version, about = "Learn POMDP models as probabilistic programs, run them sandboxed, plan with them.")]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+/// The data folder, for commands where `--data` means it.
+#[derive(Args, Clone)]
+struct DataDir {
+    /// The data folder (SQLite database and caches).
+    #[arg(long = "data", alias = "data-dir", env = "POMDP_CODER_DATA", default_value = "./data")]
+    data: PathBuf,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Start the HTTP service.
+    Serve {
+        /// Address to listen on.
+        #[arg(long, env = "POMDP_CODER_ADDR", default_value = "127.0.0.1:8080")]
+        addr: String,
+        #[command(flatten)]
+        dir: DataDir,
+    },
+    /// Score a program's coverage of a dataset.
+    Coverage {
+        #[arg(long)]
+        domain: String,
+        /// initial, transition, observation or reward.
+        #[arg(long, value_parser = parse_kind)]
+        kind: ModelKind,
+        /// The program's Rust source file.
+        #[arg(long)]
+        program: PathBuf,
+        /// The dataset (JSON lines of episodes); the domain's demos.jsonl by default.
+        #[arg(long = "data")]
+        dataset: Option<PathBuf>,
+        /// The data folder (caches).
+        #[arg(long = "data-dir", env = "POMDP_CODER_DATA", default_value = "./data")]
+        data_dir: PathBuf,
+        #[arg(long, default_value_t = 0)]
+        seed: u64,
+        #[arg(long)]
+        json: bool,
+    },
+    /// Print a program's outcome distribution for one condition.
+    Sample {
+        #[arg(long)]
+        domain: String,
+        #[arg(long, value_parser = parse_kind)]
+        kind: ModelKind,
+        #[arg(long)]
+        program: PathBuf,
+        /// The condition as JSON: `{}` (initial), `{"state","action"}` (transition),
+        /// `{"next_state","action"}` (observation), `{"state","action","next_state"}` (reward).
+        #[arg(long)]
+        condition: String,
+        /// Samples to draw when the program cannot be enumerated.
+        #[arg(short = 'n', long)]
+        samples: Option<u32>,
+        #[arg(long, default_value_t = 0)]
+        seed: u64,
+        #[arg(long)]
+        json: bool,
+        #[command(flatten)]
+        dir: DataDir,
+    },
+    /// Record demonstrations in the domain's simulated world (prints JSON lines).
+    Demos {
+        #[arg(long)]
+        domain: String,
+        #[arg(long, default_value_t = 0)]
+        seed: u64,
+        #[arg(long, default_value_t = crate::demos::EPISODES)]
+        episodes: usize,
+        /// Write to this file instead of stdout.
+        #[arg(long)]
+        out: Option<PathBuf>,
+        #[command(flatten)]
+        dir: DataDir,
+    },
+    /// Build the guest SDK and the built-in domain libraries now (the first compile does it too).
+    Prepare {
+        #[command(flatten)]
+        dir: DataDir,
+    },
+    /// Benchmarks that print measured figures.
+    Bench {
+        #[command(subcommand)]
+        which: BenchCommand,
+    },
+}
+
+#[derive(Subcommand)]
+enum BenchCommand {
+    /// Sandbox overhead against native, compile and cache times, coverage time, memory.
+    Sandbox {
+        /// Distinct candidates compiled for the memory check.
+        #[arg(long, default_value_t = 20)]
+        candidates: usize,
+        /// Modules loaded, instantiated and run for the memory check.
+        #[arg(long, default_value_t = 1000)]
+        loads: usize,
+        #[arg(long)]
+        json: bool,
+        #[command(flatten)]
+        dir: DataDir,
+    },
+}
+
+fn parse_kind(text: &str) -> Result<ModelKind, String> {
+    ModelKind::parse(text).ok_or_else(|| {
+        format!("unknown model kind `{text}` (one of initial, transition, observation, reward)")
+    })
+}
+
+/// Runs the command line and returns the process status.
+pub fn main() -> ExitCode {
+    let cli = Cli::parse();
+    match run(cli.command) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {e:#}");
+            ExitCode::FAILURE
+        }
+    }
+}
+
+fn runtime() -> anyhow::Result<tokio::runtime::Runtime> {
+    Ok(tokio::runtime::Builder::new_multi_thread()
+        .enable_all()
+        .build()?)
+}
+
+fn init_tracing() {
+    let filter = tracing_subscriber::EnvFilter::try_from_default_env()
+        .unwrap_or_else(|_| tracing_subscriber::EnvFilter::new("info"));
+    let _ = tracing_subscriber::fmt()
+        .with_env_filter(filter)
+        .with_writer(std::io::stderr)
+        .try_init();
+}
+
+fn run(command: Command) -> anyhow::Result<()> {
+    match command {
+        Command::Serve { addr, dir } => {
+            init_tracing();
+            let config = Config::new(dir.data);
+            runtime()?.block_on(async {
+                let app = crate::http::Application::build(config, &addr).await?;
+                tracing::info!(addr = %app.local_addr()?, "pomdp-coder listening");
+                app.run().await
+            })
+        }
+        Command::Coverage {
+            domain,
+            kind,
+            program,
+            dataset,
+            data_dir,
+            seed,
+            json,
+        } => coverage(domain, kind, program, dataset, data_dir, seed, json),
+        Command::Sample {
+            domain,
+            kind,
+            program,
+            condition,
+            samples,
+            seed,
+            json,
+            dir,
+        } => sample(domain, kind, program, condition, samples, seed, json, dir.data),
+        Command::Demos {
+            domain,
+            seed,
+            episodes,
+            out,
+            dir,
+        } => demos(domain, seed, episodes, out, dir.data),
+        Command::Prepare { dir } => {
+            init_tracing();
+            let config = Config::new(dir.data);
+            let programs = Programs::new(&config)?;
+            let rt = runtime()?;
+            for name in crate::domain::list(&config.domains_dir()) {
+                let domain = Domain::find(&config.domains_dir(), &name)?;
+                rt.block_on(programs.codec(&domain))
+                    .with_context(|| format!("domain {name}"))?;
+                println!("prepared {name}");
+            }
+            Ok(())
+        }
+        Command::Bench {
+            which:
+                BenchCommand::Sandbox {
+                    candidates,
+                    loads,
+                    json,
+                    dir,
+                },
+        } => bench::sandbox(Config::new(dir.data), candidates, loads, json),
+    }
+}
+
+/// What every program command needs: the config, the domain and the built programs.
+struct Setup {
+    config: Config,
+    domain: Domain,
+    programs: Programs,
+    rt: tokio::runtime::Runtime,
+}
+
+fn setup(data_dir: PathBuf, domain: &str) -> anyhow::Result<Setup> {
+    let config = Config::new(data_dir);
+    let domain = Domain::find(&config.domains_dir(), domain)?;
+    std::fs::create_dir_all(&config.data_dir)
+        .with_context(|| format!("cannot create the data folder {}", config.data_dir.display()))?;
+    let programs = Programs::new(&config)?;
+    Ok(Setup {
+        config,
+        domain,
+        programs,
+        rt: runtime()?,
+    })
+}
+
+fn read_file(path: &PathBuf, what: &str) -> anyhow::Result<String> {
+    std::fs::read_to_string(path).map_err(|e| anyhow!("cannot read the {what} {}: {e}", path.display()))
+}
+
+fn print_json(value: &serde_json::Value) {
+    println!("{}", serde_json::to_string_pretty(value).expect("JSON prints"));
+}
+
+fn coverage(
+    domain: String,
+    kind: ModelKind,
+    program: PathBuf,
+    dataset_path: Option<PathBuf>,
+    data_dir: PathBuf,
+    seed: u64,
+    json: bool,
+) -> anyhow::Result<()> {
+    let source = read_file(&program, "program")?;
+    let s = setup(data_dir, &domain)?;
+    let dataset_path = dataset_path.unwrap_or_else(|| s.domain.demos_path());
+    let text = read_file(&dataset_path, "dataset")?;
+    let episodes = dataset::parse_jsonl(&text).map_err(|e| anyhow!("{}: {e}", dataset_path.display()))?;
+    let codec = s.rt.block_on(s.programs.codec(&s.domain))?;
+    let mut codec = codec.instantiate(seed).map_err(|e| anyhow!("{e}"))?;
+    let lines = line_numbers(&text);
+    let wire = dataset::encode(&mut codec, &episodes, &lines)
+        .map_err(|e| anyhow!("{}: {e}", dataset_path.display()))?;
+    let built = s.rt.block_on(s.programs.build(&s.domain, &source, &[kind]))?;
+    let effort = Effort {
+        paths: s.config.limits.enumeration_paths,
+        samples: s.domain.samples_for(kind) as u32,
+        seed,
+    };
+    let value = match built.program {
+        Err(failure) => evaluate::failure_json(kind, failure.outcome(), &failure.diagnostics()),
+        Ok(program) => match evaluate::coverage(&program, kind, &wire, effort) {
+            Ok(report) => evaluate::coverage_json(kind, &report, &episodes, &mut codec),
+            Err(failure) => evaluate::failure_json(kind, failure.outcome(), &failure.to_string()),
+        },
+    };
+    if json {
+        print_json(&value);
+    } else {
+        print_coverage(&value);
+    }
+    Ok(())
+}
+
+/// The line number of each non-blank line, in order (episode i is on `lines[i]`).
+fn line_numbers(text: &str) -> Vec<usize> {
+    text.lines()
+        .enumerate()
+        .filter(|(_, l)| !l.trim().is_empty())
+        .map(|(i, _)| i + 1)
+        .collect()
+}
+
+fn print_coverage(value: &serde_json::Value) {
+    let outcome = value["outcome"].as_str().unwrap_or("?");
+    if outcome != "ok" {
+        println!("outcome: {outcome}\n{}", value["diagnostics"].as_str().unwrap_or(""));
+        return;
+    }
+    let pct = |v: &serde_json::Value| {
+        v.as_f64()
+            .map(|c| format!("{:.1}%", 100.0 * c))
+            .unwrap_or_else(|| "-".into())
+    };
+    println!(
+        "coverage {} (train {}, test {}) over {} samples, {} ({} distinct conditions)",
+        pct(&value["coverage"]),
+        pct(&value["train_coverage"]),
+        pct(&value["test_coverage"]),
+        value["samples"],
+        if value["exact"] == true { "exact" } else { "sampled" },
+        value["conditions"],
+    );
+    for u in value["uncovered"].as_array().into_iter().flatten().take(10) {
+        println!(
+            "  uncovered: episode {} step {}: {} -> {} (model: {})",
+            u["episode"], u["step"], u["condition"], u["outcome"], u["model_outcomes"]
+        );
+    }
+}
+
+#[allow(clippy::too_many_arguments)]
+fn sample(
+    domain: String,
+    kind: ModelKind,
+    program: PathBuf,
+    condition: String,
+    samples: Option<u32>,
+    seed: u64,
+    json: bool,
+    data_dir: PathBuf,
+) -> anyhow::Result<()> {
+    let source = read_file(&program, "program")?;
+    let condition: serde_json::Value = serde_json::from_str(&condition)
+        .map_err(|e| anyhow!("the condition is not JSON: {e}"))?;
+    let s = setup(data_dir, &domain)?;
+    let codec = s.rt.block_on(s.programs.codec(&s.domain))?;
+    let mut codec = codec.instantiate(seed).map_err(|e| anyhow!("{e}"))?;
+    let wire = dataset::condition_wire(&mut codec, kind, &condition).map_err(|e| anyhow!("{e}"))?;
+    let built = s.rt.block_on(s.programs.build(&s.domain, &source, &[kind]))?;
+    let effort = Effort {
+        paths: s.config.limits.enumeration_paths,
+        samples: samples.unwrap_or(s.domain.samples_for(kind) as u32),
+        seed,
+    };
+    let value = match built.program {
+        Err(failure) => serde_json::json!({"outcome": failure.outcome(), "diagnostics": failure.diagnostics()}),
+        Ok(program) => {
+            let result = program
+                .instantiate(seed)
+                .and_then(|mut i| evaluate::distribution(&mut i, kind, &wire, effort));
+            match result {
+                Ok(d) => {
+                    let mut v = evaluate::distribution_json(kind, &d, &mut codec);
+                    v["outcome"] = "ok".into();
+                    v
+                }
+                Err(f) => serde_json::json!({"outcome": f.outcome(), "diagnostics": f.to_string()}),
+            }
+        }
+    };
+    if json {
+        print_json(&value);
+    } else if value["outcome"] != "ok" {
+        println!("outcome: {}\n{}", value["outcome"], value["diagnostics"].as_str().unwrap_or(""));
+    } else {
+        println!("{} ({})", if value["exact"] == true { "exact" } else { "sampled" }, value["method"]);
+        for o in value["outcomes"].as_array().into_iter().flatten() {
+            match o.get("probability") {
+                Some(p) => println!("  {:.6}  {}", p.as_f64().unwrap_or(0.0), o["outcome"]),
+                None => println!("  {:>8}  {}", o["count"], o["outcome"]),
+            }
+        }
+    }
+    Ok(())
+}
+
+fn demos(
+    domain: String,
+    seed: u64,
+    episodes: usize,
+    out: Option<PathBuf>,
+    data_dir: PathBuf,
+) -> anyhow::Result<()> {
+    let s = setup(data_dir, &domain)?;
+    let oracle = read_file(&s.domain.oracle_path(), "oracle")?;
+    let built = s.rt.block_on(s.programs.build(&s.domain, &oracle, &ModelKind::ALL))?;
+    let program = built
+        .program
+        .map_err(|f| anyhow!("the oracle does not build ({}):\n{}", f.outcome(), f.diagnostics()))?;
+    let recorded = crate::demos::record(&s.domain, &program, episodes, seed)?;
+    let mut text = String::new();
+    for episode in &recorded {
+        text.push_str(&serde_json::to_string(episode)?);
+        text.push('\n');
+    }
+    match out {
+        Some(path) => std::fs::write(&path, text)
+            .with_context(|| format!("cannot write {}", path.display()))?,
+        None => print!("{text}"),
+    }
+    Ok(())
+}

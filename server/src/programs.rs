@@ -1,0 +1,221 @@
+//! Model programs from source to a loaded sandbox program, through the artifact cache.
+//!
+//! `source + kinds` is validated and compiled by `compile`, loaded by `sandbox`, and its compiled
+//! module serialized into `data/cache/artifacts/<key>.cwasm`, where the key hashes the source,
+//! the kinds, the SDK, the domain API, the toolchain and the engine. Build failures are cached as
+//! `<key>.failure.json` so that a repeated bad candidate costs nothing. Only files written here
+//! are ever deserialized, and they are written atomically (temporary file, then rename).
+
+use std::collections::HashMap;
+use std::path::PathBuf;
+use std::sync::{Arc, Mutex};
+use std::time::{Duration, Instant};
+
+use guest_sdk::ModelKind;
+use serde::Serialize;
+
+use crate::compile::{BuildFailure, CompileError, Compiler};
+use crate::config::Config;
+use crate::domain::Domain;
+use crate::sandbox::{Program, RunFailure, Sandbox};
+
+/// Why a program could not be built: a build failure, or a module the sandbox refused.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+#[serde(untagged)]
+pub enum ProgramFailure {
+    Build(BuildFailure),
+    Load(RunFailure),
+}
+
+impl ProgramFailure {
+    pub fn outcome(&self) -> &'static str {
+        match self {
+            ProgramFailure::Build(b) => b.outcome(),
+            ProgramFailure::Load(r) => r.outcome(),
+        }
+    }
+
+    pub fn diagnostics(&self) -> String {
+        match self {
+            ProgramFailure::Build(b) => b.diagnostics(),
+            ProgramFailure::Load(r) => r.to_string(),
+        }
+    }
+}
+
+/// A built program and how it was obtained.
+pub struct Built {
+    pub program: Result<Arc<Program>, ProgramFailure>,
+    /// Where it came from: `memory`, `disk` or `compiled`.
+    pub source: &'static str,
+    pub elapsed: Duration,
+}
+
+/// Most programs kept loaded in memory (the disk cache keeps the rest).
+const MEMORY_CACHE: usize = 64;
+
+/// The compiler, the sandbox and the artifact cache.
+pub struct Programs {
+    pub compiler: Compiler,
+    pub sandbox: Sandbox,
+    artifacts: PathBuf,
+    loaded: Mutex<HashMap<String, Arc<Program>>>,
+}
+
+impl Programs {
+    pub fn new(config: &Config) -> anyhow::Result<Programs> {
+        let artifacts = config.cache_dir().join("artifacts");
+        std::fs::create_dir_all(&artifacts)?;
+        Ok(Programs {
+            compiler: Compiler::new(config),
+            sandbox: Sandbox::new(&config.limits)?,
+            artifacts,
+            loaded: Mutex::new(HashMap::new()),
+        })
+    }
+
+    /// The cache key of `source` compiled for `kinds` in `domain`.
+    pub async fn key(
+        &self,
+        domain: &Domain,
+        source: &str,
+        kinds: &[ModelKind],
+    ) -> Result<String, CompileError> {
+        let fingerprint = self.compiler.fingerprint(domain).await?;
+        let kinds: Vec<&str> = kinds.iter().map(|k| k.name()).collect();
+        Ok(crate::compile::libs::hash_strings(&[
+            source,
+            &kinds.join(","),
+            &fingerprint,
+            &self.sandbox.fingerprint(),
+        ]))
+    }
+
+    /// Builds `source` for `kinds`, from the cache when it can.
+    pub async fn build(
+        &self,
+        domain: &Domain,
+        source: &str,
+        kinds: &[ModelKind],
+    ) -> Result<Built, CompileError> {
+        let start = Instant::now();
+        let key = self.key(domain, source, kinds).await?;
+        if let Some(program) = self.loaded.lock().expect("cache lock").get(&key) {
+            return Ok(Built {
+                program: Ok(program.clone()),
+                source: "memory",
+                elapsed: start.elapsed(),
+            });
+        }
+        let (module_path, failure_path) = (
+            self.artifacts.join(format!("{key}.cwasm")),
+            self.artifacts.join(format!("{key}.failure.json")),
+        );
+        if let Ok(bytes) = std::fs::read(&module_path) {
+            // SAFETY: only this module writes `.cwasm` files, from `Program::serialize`.
+            if let Ok(program) = unsafe { self.sandbox.deserialize(&bytes) } {
+                return Ok(self.keep(key, program, "disk", start));
+            }
+        }
+        if let Ok(text) = std::fs::read_to_string(&failure_path) {
+            if let Ok(failure) = serde_json::from_str::<CachedFailure>(&text) {
+                return Ok(Built {
+                    program: Err(failure.into()),
+                    source: "disk",
+                    elapsed: start.elapsed(),
+                });
+            }
+        }
+        let wasm = match self.compiler.compile(domain, source, kinds).await? {
+            Ok(wasm) => wasm,
+            Err(failure) => {
+                // Compile errors are deterministic; rejections are cheap and limits may be load.
+                if matches!(failure, BuildFailure::CompileError { .. }) {
+                    write_atomic(&failure_path, &CachedFailure::from(&failure).to_json());
+                }
+                return Ok(Built {
+                    program: Err(ProgramFailure::Build(failure)),
+                    source: "compiled",
+                    elapsed: start.elapsed(),
+                });
+            }
+        };
+        let program = match self.sandbox.load(&wasm) {
+            Ok(program) => program,
+            Err(failure) => {
+                return Ok(Built {
+                    program: Err(ProgramFailure::Load(failure)),
+                    source: "compiled",
+                    elapsed: start.elapsed(),
+                })
+            }
+        };
+        if let Ok(bytes) = program.serialize() {
+            write_atomic(&module_path, &bytes);
+        }
+        Ok(self.keep(key, program, "compiled", start))
+    }
+
+    fn keep(&self, key: String, program: Program, source: &'static str, start: Instant) -> Built {
+        let program = Arc::new(program);
+        let mut loaded = self.loaded.lock().expect("cache lock");
+        if loaded.len() >= MEMORY_CACHE {
+            loaded.clear();
+        }
+        loaded.insert(key, program.clone());
+        Built {
+            program: Ok(program),
+            source,
+            elapsed: start.elapsed(),
+        }
+    }
+
+    /// The domain's codec program: no model functions, only the JSON/wire conversions and the
+    /// empty state. Every program carries these; this one has no candidate code in it.
+    pub async fn codec(&self, domain: &Domain) -> Result<Arc<Program>, CompileError> {
+        let built = self.build(domain, "", &[]).await?;
+        built.program.map_err(|f| {
+            CompileError::DomainApi(format!("the codec program failed: {}", f.diagnostics()))
+        })
+    }
+
+    /// Drops every program kept in memory (the disk cache stays).
+    pub fn forget_loaded(&self) {
+        self.loaded.lock().expect("cache lock").clear();
+    }
+}
+
+/// A build failure as cached on disk.
+#[derive(serde::Serialize, serde::Deserialize)]
+struct CachedFailure {
+    diagnostics: String,
+}
+
+impl CachedFailure {
+    fn to_json(&self) -> Vec<u8> {
+        serde_json::to_vec(self).unwrap_or_default()
+    }
+}
+
+impl From<&BuildFailure> for CachedFailure {
+    fn from(f: &BuildFailure) -> Self {
+        CachedFailure {
+            diagnostics: f.diagnostics(),
+        }
+    }
+}
+
+impl From<CachedFailure> for ProgramFailure {
+    fn from(c: CachedFailure) -> Self {
+        ProgramFailure::Build(BuildFailure::CompileError {
+            diagnostics: c.diagnostics,
+        })
+    }
+}
+
+fn write_atomic(path: &std::path::Path, bytes: &[u8]) {
+    let tmp = path.with_extension(format!("tmp{}", std::process::id()));
+    if std::fs::write(&tmp, bytes).is_ok() && std::fs::rename(&tmp, path).is_err() {
+        let _ = std::fs::remove_file(&tmp);
+    }
+}

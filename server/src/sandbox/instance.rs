@@ -1,0 +1,274 @@
+//! One instance of a program in its own store: calls through the ABI, with every limit applied.
+//!
+//! Each call gets fresh fuel and a fresh epoch deadline; output pointers and lengths are checked
+//! against the guest's memory and [`abi::MAX_IO_BYTES`]. After any failure the instance is
+//! dropped and the next call starts from a fresh one, so a trap mid-call cannot leave state that
+//! a later call sees.
+
+use guest_sdk::abi;
+use wasmtime::{Store, Trap, TypedFunc};
+
+use super::draws::{HostAbort, HostState, Replay};
+use super::{Program, RunFailure, EPOCH_TICK};
+use crate::coverage::{Replayed, Runner};
+
+struct Live {
+    store: Store<HostState>,
+    input: TypedFunc<u32, u32>,
+    run: TypedFunc<u32, u32>,
+    output: TypedFunc<(), u64>,
+}
+
+/// A program instance that calls run in.
+pub struct GuestInstance {
+    program: Program,
+    seed: u64,
+    live: Option<Live>,
+    /// Instances made so far (the seed of each is derived from the job's seed and this count).
+    generation: u64,
+}
+
+/// How one call ended, before it is turned into a result.
+enum CallError {
+    Failure(RunFailure),
+    Abort(HostAbort),
+}
+
+impl GuestInstance {
+    pub(super) fn new(program: Program, seed: u64) -> Result<GuestInstance, RunFailure> {
+        let mut instance = GuestInstance {
+            program,
+            seed,
+            live: None,
+            generation: 0,
+        };
+        instance.live()?;
+        Ok(instance)
+    }
+
+    fn live(&mut self) -> Result<&mut Live, RunFailure> {
+        if self.live.is_none() {
+            let shared = &self.program.shared;
+            let seed = self.seed ^ self.generation.wrapping_mul(0x9E37_79B9_7F4A_7C15);
+            self.generation += 1;
+            let mut store = Store::new(
+                &shared.engine,
+                HostState::new(shared.limits.guest_memory_bytes, seed),
+            );
+            store.limiter(|s| &mut s.cap);
+            store.set_fuel(shared.limits.fuel_per_call).ok();
+            store.set_epoch_deadline(deadline_ticks(&shared.limits.call_timeout));
+            let instance = match self.program.pre.instantiate(&mut store) {
+                Ok(instance) => instance,
+                Err(e) => {
+                    return Err(match store.data().cap.refused {
+                        Some(bytes) => RunFailure::OutOfMemory(format!(
+                            "the program needs {} MiB of memory at start, over the limit of {} MiB",
+                            bytes >> 20,
+                            shared.limits.guest_memory_bytes >> 20
+                        )),
+                        None => RunFailure::Trapped(format!("instantiation failed: {e}")),
+                    })
+                }
+            };
+            let bad = |e: wasmtime::Error| RunFailure::BadModule(e.to_string());
+            let memory = instance
+                .get_memory(&mut store, abi::EXPORT_MEMORY)
+                .ok_or_else(|| RunFailure::BadModule("no memory".into()))?;
+            store.data_mut().memory = Some(memory);
+            let input = instance
+                .get_typed_func(&mut store, abi::EXPORT_INPUT)
+                .map_err(bad)?;
+            let run = instance
+                .get_typed_func(&mut store, abi::EXPORT_RUN)
+                .map_err(bad)?;
+            let output = instance
+                .get_typed_func(&mut store, abi::EXPORT_OUTPUT)
+                .map_err(bad)?;
+            self.live = Some(Live {
+                store,
+                input,
+                run,
+                output,
+            });
+        }
+        Ok(self.live.as_mut().expect("just made"))
+    }
+
+    /// Runs operation `op` on `input` with sampled draws.
+    pub fn call(&mut self, op: u32, input: &[u8]) -> Result<Vec<u8>, RunFailure> {
+        match self.call_inner(op, input, None) {
+            Ok((out, _)) => Ok(out),
+            Err(CallError::Failure(f)) => Err(f),
+            Err(CallError::Abort(a)) => Err(RunFailure::Trapped(a.to_string())),
+        }
+    }
+
+    fn call_inner(
+        &mut self,
+        op: u32,
+        input: &[u8],
+        replay: Option<Replay>,
+    ) -> Result<(Vec<u8>, Option<Replay>), CallError> {
+        if input.len() > abi::MAX_IO_BYTES as usize {
+            return Err(CallError::Failure(RunFailure::BadInput(format!(
+                "the input has {} bytes, over the limit of {}",
+                input.len(),
+                abi::MAX_IO_BYTES
+            ))));
+        }
+        let limits = self.program.shared.limits.clone();
+        let live = self.live().map_err(CallError::Failure)?;
+        let store = &mut live.store;
+        store.set_fuel(limits.fuel_per_call).ok();
+        store.set_epoch_deadline(deadline_ticks(&limits.call_timeout));
+        store.data_mut().replay = replay;
+        store.data_mut().panic_message = None;
+        let result = (|| {
+            let ptr = live
+                .input
+                .call(&mut *store, input.len() as u32)
+                .map_err(|e| classify(store, e))?;
+            let memory = store.data().memory.expect("memory is set at instantiation");
+            memory
+                .write(&mut *store, ptr as usize, input)
+                .map_err(|_| CallError::Failure(bad_output("input buffer out of bounds")))?;
+            let status = live.run.call(&mut *store, op).map_err(|e| classify(store, e))?;
+            let packed = live.output.call(&mut *store, ()).map_err(|e| classify(store, e))?;
+            let (ptr, len) = ((packed >> 32) as usize, (packed & 0xFFFF_FFFF) as usize);
+            if len > abi::MAX_IO_BYTES as usize {
+                return Err(CallError::Failure(bad_output(&format!(
+                    "{len} output bytes, over the limit of {}",
+                    abi::MAX_IO_BYTES
+                ))));
+            }
+            let bytes = memory
+                .data(&*store)
+                .get(ptr..ptr.saturating_add(len))
+                .ok_or_else(|| CallError::Failure(bad_output("output out of bounds")))?
+                .to_vec();
+            match status {
+                abi::STATUS_OK => Ok(bytes),
+                abi::STATUS_BAD_INPUT => Err(CallError::Failure(RunFailure::BadInput(
+                    String::from_utf8_lossy(&bytes).into_owned(),
+                ))),
+                abi::STATUS_UNSUPPORTED => Err(CallError::Failure(RunFailure::Unsupported(
+                    String::from_utf8_lossy(&bytes).into_owned(),
+                ))),
+                other => Err(CallError::Failure(bad_output(&format!("status {other}")))),
+            }
+        })();
+        match result {
+            Ok(bytes) => {
+                let replay = live.store.data_mut().replay.take();
+                Ok((bytes, replay))
+            }
+            Err(e) => {
+                // The instance may be in any state after a failure: start the next call afresh.
+                self.live = None;
+                Err(e)
+            }
+        }
+    }
+
+    /// Runs `op` on `condition` with choices replayed from `prefix` (see `coverage`).
+    pub fn replay(
+        &mut self,
+        op: u32,
+        condition: &[u8],
+        prefix: &[u32],
+        max_alternatives: usize,
+    ) -> Result<Replayed, RunFailure> {
+        let replay = Replay {
+            prefix: prefix.to_vec(),
+            position: 0,
+            new_points: Vec::new(),
+            max_alternatives,
+        };
+        match self.call_inner(op, condition, Some(replay)) {
+            Ok((outcome, replay)) => Ok(Replayed::Done {
+                outcome,
+                new_points: replay.map(|r| r.new_points).unwrap_or_default(),
+            }),
+            Err(CallError::Abort(HostAbort::ContinuousDraw)) => Ok(Replayed::NotEnumerable {
+                reason: "the program makes continuous draws".into(),
+            }),
+            Err(CallError::Abort(HostAbort::TooManyAlternatives(n))) => {
+                Ok(Replayed::NotEnumerable {
+                    reason: format!("a choice point has {n} alternatives"),
+                })
+            }
+            Err(CallError::Abort(other)) => Err(RunFailure::Trapped(other.to_string())),
+            Err(CallError::Failure(f)) => Err(f),
+        }
+    }
+}
+
+fn bad_output(message: &str) -> RunFailure {
+    RunFailure::BadOutput(message.to_string())
+}
+
+fn deadline_ticks(timeout: &std::time::Duration) -> u64 {
+    (timeout.as_millis() / EPOCH_TICK.as_millis()).max(1) as u64 + 1
+}
+
+/// Turns a wasmtime error from a guest call into what happened.
+fn classify(store: &mut Store<HostState>, error: wasmtime::Error) -> CallError {
+    if let Some(abort) = error.downcast_ref::<HostAbort>() {
+        return CallError::Abort(match abort {
+            HostAbort::ContinuousDraw => HostAbort::ContinuousDraw,
+            HostAbort::TooManyAlternatives(n) => HostAbort::TooManyAlternatives(*n),
+            HostAbort::Nondeterministic => HostAbort::Nondeterministic,
+            HostAbort::BadDraw(m) => HostAbort::BadDraw(m.clone()),
+        });
+    }
+    let state = store.data_mut();
+    let limits_note = |what: &str| what.to_string();
+    let failure = match error.downcast_ref::<Trap>() {
+        Some(Trap::OutOfFuel) => {
+            RunFailure::OutOfFuel(limits_note("the call used up its fuel (an endless loop?)"))
+        }
+        Some(Trap::Interrupt) => {
+            RunFailure::TimedOut(limits_note("the call ran past its wall-clock deadline"))
+        }
+        Some(Trap::StackOverflow) => {
+            RunFailure::Trapped("call stack exhausted (unbounded recursion?)".into())
+        }
+        _ if state.cap.refused.is_some() => RunFailure::OutOfMemory(format!(
+            "the program asked for {} MiB of memory, over the limit of {} MiB",
+            state.cap.refused.unwrap_or(0) >> 20,
+            state.cap.max_bytes >> 20
+        )),
+        _ => match state.panic_message.take() {
+            Some(message) => RunFailure::Panicked(message),
+            None => RunFailure::Trapped(
+                error
+                    .downcast_ref::<Trap>()
+                    .map(|t| t.to_string())
+                    .unwrap_or_else(|| format!("{error}")),
+            ),
+        },
+    };
+    CallError::Failure(failure)
+}
+
+/// A program instance bound to one operation and condition, for `coverage::outcome_distribution`.
+pub struct ConditionRunner<'a> {
+    pub instance: &'a mut GuestInstance,
+    pub op: u32,
+    pub condition: &'a [u8],
+    pub max_alternatives: usize,
+}
+
+impl Runner for ConditionRunner<'_> {
+    type Error = RunFailure;
+
+    fn replay(&mut self, prefix: &[u32]) -> Result<Replayed, RunFailure> {
+        self.instance
+            .replay(self.op, self.condition, prefix, self.max_alternatives)
+    }
+
+    fn sample(&mut self) -> Result<Vec<u8>, RunFailure> {
+        self.instance.call(self.op, self.condition)
+    }
+}

@@ -1,0 +1,57 @@
+//! A simulated world: a domain's oracle program run forward from a seed.
+//!
+//! The world samples the initial state, then for each action the next state, the observation
+//! and the reward, exactly as the oracle's four model functions say. It is what demonstrations
+//! are recorded from, and (later) what planning sessions with a simulated world step.
+
+use guest_sdk::{abi, ModelKind};
+use serde_json::Value;
+
+use crate::dataset::{self, Step};
+use crate::sandbox::{GuestInstance, Program, RunFailure};
+
+/// The oracle, instantiated, with the current state.
+pub struct World {
+    instance: GuestInstance,
+    state: Vec<u8>,
+}
+
+impl World {
+    /// Starts a world from `oracle` (a program exporting all four kinds), seeded.
+    pub fn new(oracle: &Program, seed: u64) -> Result<World, RunFailure> {
+        let mut instance = oracle.instantiate(seed)?;
+        let state = instance.call(ModelKind::Initial.op(), &[])?;
+        Ok(World { instance, state })
+    }
+
+    /// The current state as JSON.
+    pub fn state_json(&mut self) -> Result<Value, RunFailure> {
+        dataset::to_json(&mut self.instance, abi::TYPE_STATE, &self.state.clone())
+    }
+
+    /// Takes `action` (JSON) and returns the step it made.
+    pub fn step(&mut self, action: &Value) -> Result<Step, RunFailure> {
+        let action_wire = dataset::to_wire(&mut self.instance, abi::TYPE_ACTION, action)?;
+        let transition = [&self.state[..], &action_wire].concat();
+        let next = self.instance.call(ModelKind::Transition.op(), &transition)?;
+        let observation = self
+            .instance
+            .call(ModelKind::Observation.op(), &[&next[..], &action_wire].concat())?;
+        let reward_wire = self.instance.call(
+            ModelKind::Reward.op(),
+            &[&self.state[..], &action_wire, &next].concat(),
+        )?;
+        let (reward, done): (f64, bool) = guest_sdk::wire::decode(&reward_wire)
+            .map_err(|e| RunFailure::BadOutput(format!("reward: {e}")))?;
+        let step = Step {
+            state: dataset::to_json(&mut self.instance, abi::TYPE_STATE, &self.state.clone())?,
+            action: action.clone(),
+            observation: dataset::to_json(&mut self.instance, abi::TYPE_OBSERVATION, &observation)?,
+            reward,
+            done,
+            next_state: dataset::to_json(&mut self.instance, abi::TYPE_STATE, &next)?,
+        };
+        self.state = next;
+        Ok(step)
+    }
+}

@@ -1,0 +1,111 @@
+//! Shared test setup: configs, the built-in Tiger domain, programs, and helpers to score.
+
+use std::path::PathBuf;
+use std::sync::{Arc, OnceLock};
+
+use guest_sdk::ModelKind;
+use pomdp_coder::config::Config;
+use pomdp_coder::dataset::{self, Episode, WireStep};
+use pomdp_coder::domain::Domain;
+use pomdp_coder::evaluate::{self, Effort};
+use pomdp_coder::programs::{ProgramFailure, Programs};
+use pomdp_coder::coverage::CoverageReport;
+use pomdp_coder::sandbox::RunFailure;
+
+/// A fresh data folder for this test process; the guest SDK's cargo build is shared.
+pub fn config() -> Config {
+    let root = PathBuf::from(env!("CARGO_TARGET_TMPDIR"));
+    let data = tempfile::Builder::new()
+        .prefix("pomdp-coder-test-")
+        .tempdir_in(&root)
+        .expect("temp data folder")
+        .keep();
+    let mut config = Config::new(data);
+    config.guest_target_dir = root.join("guest-target");
+    config
+}
+
+/// The programs every sandbox test shares (one engine, one compiler, one cache).
+pub fn programs() -> &'static Programs {
+    static PROGRAMS: OnceLock<Programs> = OnceLock::new();
+    PROGRAMS.get_or_init(|| Programs::new(&config()).expect("programs"))
+}
+
+pub fn tiger() -> Domain {
+    Domain::find(&config_dirs().domains_dir(), "tiger").expect("tiger domain")
+}
+
+fn config_dirs() -> Config {
+    Config::new(std::env::temp_dir())
+}
+
+pub fn oracle_source(domain: &Domain) -> String {
+    std::fs::read_to_string(domain.oracle_path()).expect("oracle.rs")
+}
+
+/// The domain's demonstrations, parsed and encoded.
+pub async fn demos(domain: &Domain) -> (Vec<Episode>, Vec<Vec<WireStep>>) {
+    let text = std::fs::read_to_string(domain.demos_path()).expect("demos.jsonl");
+    let episodes = dataset::parse_jsonl(&text).expect("demos parse");
+    let codec = programs().codec(domain).await.expect("codec");
+    let mut codec = codec.instantiate(0).expect("codec instance");
+    let wire = dataset::encode(&mut codec, &episodes, &[]).expect("demos encode");
+    (episodes, wire)
+}
+
+/// What scoring a candidate gave.
+#[derive(Debug)]
+pub enum Scored {
+    Built(Result<CoverageReport, RunFailure>),
+    Failed(ProgramFailure),
+}
+
+impl Scored {
+    pub fn report(self) -> CoverageReport {
+        match self {
+            Scored::Built(Ok(r)) => r,
+            other => panic!("expected a coverage report, got {other:?}"),
+        }
+    }
+
+    pub fn run_failure(self) -> RunFailure {
+        match self {
+            Scored::Built(Err(f)) => f,
+            other => panic!("expected a run failure, got {other:?}"),
+        }
+    }
+
+    pub fn build_failure(self) -> ProgramFailure {
+        match self {
+            Scored::Failed(f) => f,
+            other => panic!("expected a build failure, got {other:?}"),
+        }
+    }
+}
+
+/// Builds `source` as a `kind` program of Tiger and scores it on Tiger's demonstrations.
+pub async fn score(programs: &Programs, source: &str, kind: ModelKind) -> Scored {
+    let domain = tiger();
+    let (_, wire) = demos(&domain).await;
+    let built = programs
+        .build(&domain, source, &[kind])
+        .await
+        .expect("the compiler itself works");
+    match built.program {
+        Err(f) => Scored::Failed(f),
+        Ok(program) => {
+            let effort = Effort {
+                paths: 4096,
+                samples: domain.samples_for(kind) as u32,
+                seed: 7,
+            };
+            let wire = Arc::new(wire);
+            let result = tokio::task::spawn_blocking(move || {
+                evaluate::coverage(&program, kind, &wire, effort)
+            })
+            .await
+            .expect("scoring thread");
+            Scored::Built(result)
+        }
+    }
+}
