@@ -27,7 +27,11 @@ fn the_pure_core_names_no_io_crates() {
 #[test]
 fn every_module_has_a_doc_paragraph() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
-    let mut stack = vec![root.join("server/src"), root.join("guest-sdk/src"), root.join("tests")];
+    let mut stack = vec![
+        root.join("server/src"),
+        root.join("guest-sdk/src"),
+        root.join("tests"),
+    ];
     while let Some(dir) = stack.pop() {
         for entry in std::fs::read_dir(&dir).expect("dir") {
             let path = entry.expect("entry").path();

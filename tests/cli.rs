@@ -7,7 +7,10 @@ use crate::support;
 fn pomdp_coder(data: &std::path::Path) -> Command {
     let mut command = Command::new(env!("CARGO_BIN_EXE_pomdp-coder"));
     command.env("POMDP_CODER_DATA", data);
-    command.env("POMDP_CODER_GUEST_TARGET", support::config().guest_target_dir);
+    command.env(
+        "POMDP_CODER_GUEST_TARGET",
+        support::config().guest_target_dir,
+    );
     command
 }
 
@@ -19,11 +22,23 @@ fn tiger_dir() -> std::path::PathBuf {
 fn coverage_json_for_the_oracle() {
     let config = support::config();
     let out = pomdp_coder(&config.data_dir)
-        .args(["coverage", "--domain", "tiger", "--kind", "observation", "--json", "--program"])
+        .args([
+            "coverage",
+            "--domain",
+            "tiger",
+            "--kind",
+            "observation",
+            "--json",
+            "--program",
+        ])
         .arg(tiger_dir().join("oracle.rs"))
         .output()
         .unwrap();
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let value: serde_json::Value = serde_json::from_slice(&out.stdout).expect("one JSON object");
     assert_eq!(value["outcome"], "ok");
     assert_eq!(value["coverage"], 1.0);
@@ -36,29 +51,58 @@ fn coverage_json_for_the_oracle() {
 
     // A failing candidate is a result with its outcome and diagnostics.
     let bad = config.data_dir.join("bad.rs");
-    std::fs::write(&bad, "fn observation_func() { include_str!(\"/etc/passwd\"); }").unwrap();
+    std::fs::write(
+        &bad,
+        "fn observation_func() { include_str!(\"/etc/passwd\"); }",
+    )
+    .unwrap();
     let out = pomdp_coder(&config.data_dir)
-        .args(["coverage", "--domain", "tiger", "--kind", "observation", "--json", "--program"])
+        .args([
+            "coverage",
+            "--domain",
+            "tiger",
+            "--kind",
+            "observation",
+            "--json",
+            "--program",
+        ])
         .arg(&bad)
         .output()
         .unwrap();
     assert!(out.status.success());
     let value: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     assert_eq!(value["outcome"], "rejected");
-    assert!(value["diagnostics"].as_str().unwrap().contains("include_str!"));
+    assert!(value["diagnostics"]
+        .as_str()
+        .unwrap()
+        .contains("include_str!"));
 }
 
 #[test]
 fn sample_json_gives_exact_probabilities() {
     let config = support::config();
     let out = pomdp_coder(&config.data_dir)
-        .args(["sample", "--domain", "tiger", "--kind", "observation", "--json"])
-        .args(["--condition", r#"{"next_state": {"tiger_location": 1}, "action": "LISTEN"}"#])
+        .args([
+            "sample",
+            "--domain",
+            "tiger",
+            "--kind",
+            "observation",
+            "--json",
+        ])
+        .args([
+            "--condition",
+            r#"{"next_state": {"tiger_location": 1}, "action": "LISTEN"}"#,
+        ])
         .arg("--program")
         .arg(tiger_dir().join("oracle.rs"))
         .output()
         .unwrap();
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let value: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     assert_eq!(value["exact"], true);
     assert_eq!(value["outcomes"][0]["outcome"], "HEAR_RIGHT");
@@ -70,27 +114,86 @@ fn fails_with(args: &[&str], mention: &str) {
     let out = pomdp_coder(&config.data_dir).args(args).output().unwrap();
     assert!(!out.status.success(), "{args:?} should fail");
     let stderr = String::from_utf8_lossy(&out.stderr);
-    assert!(stderr.contains(mention), "{args:?}: expected `{mention}` in {stderr}");
+    assert!(
+        stderr.contains(mention),
+        "{args:?}: expected `{mention}` in {stderr}"
+    );
     assert!(!stderr.contains("panicked"), "{stderr}");
     assert!(!stderr.contains("RUST_BACKTRACE"), "{stderr}");
-    assert!(stderr.lines().count() <= 3, "one clear sentence, got: {stderr}");
+    assert!(
+        stderr.lines().count() <= 3,
+        "one clear sentence, got: {stderr}"
+    );
 }
 
 #[test]
 fn bad_usage_gets_one_clear_sentence_and_a_failing_status() {
     let oracle = tiger_dir().join("oracle.rs");
     let oracle = oracle.to_str().unwrap();
-    fails_with(&["coverage", "--domain", "no-such", "--kind", "observation", "--program", oracle], "unknown domain `no-such`");
-    fails_with(&["coverage", "--domain", "tiger", "--kind", "belief", "--program", oracle], "unknown model kind `belief`");
-    fails_with(&["coverage", "--domain", "tiger", "--kind", "reward", "--program", "/no/such/file.rs"], "cannot read the program");
+    fails_with(
+        &[
+            "coverage",
+            "--domain",
+            "no-such",
+            "--kind",
+            "observation",
+            "--program",
+            oracle,
+        ],
+        "unknown domain `no-such`",
+    );
+    fails_with(
+        &[
+            "coverage",
+            "--domain",
+            "tiger",
+            "--kind",
+            "belief",
+            "--program",
+            oracle,
+        ],
+        "unknown model kind `belief`",
+    );
+    fails_with(
+        &[
+            "coverage",
+            "--domain",
+            "tiger",
+            "--kind",
+            "reward",
+            "--program",
+            "/no/such/file.rs",
+        ],
+        "cannot read the program",
+    );
     let empty = support::config().data_dir.join("empty.jsonl");
     std::fs::write(&empty, "\n").unwrap();
     fails_with(
-        &["coverage", "--domain", "tiger", "--kind", "reward", "--program", oracle, "--data", empty.to_str().unwrap()],
+        &[
+            "coverage",
+            "--domain",
+            "tiger",
+            "--kind",
+            "reward",
+            "--program",
+            oracle,
+            "--data",
+            empty.to_str().unwrap(),
+        ],
         "no episodes",
     );
     fails_with(
-        &["sample", "--domain", "tiger", "--kind", "reward", "--program", oracle, "--condition", "{\"state\": 1}"],
+        &[
+            "sample",
+            "--domain",
+            "tiger",
+            "--kind",
+            "reward",
+            "--program",
+            oracle,
+            "--condition",
+            "{\"state\": 1}",
+        ],
         "field",
     );
 }

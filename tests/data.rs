@@ -26,22 +26,34 @@ async fn a_good_line_encodes() {
 
 #[tokio::test]
 async fn a_line_that_is_not_json_names_its_line() {
-    let err = encode(&format!("[{GOOD_STEP}]\n\nthis is not json\n")).await.unwrap_err();
+    let err = encode(&format!("[{GOOD_STEP}]\n\nthis is not json\n"))
+        .await
+        .unwrap_err();
     assert!(matches!(err, DataError::Line { line: 3, .. }), "{err}");
 }
 
 #[tokio::test]
 async fn a_value_of_the_wrong_type_names_its_line_step_and_field() {
     let bad = GOOD_STEP.replace("\"HEAR_LEFT\"", "\"HEAR_UP\"");
-    let err = encode(&format!("[{GOOD_STEP}]\n[{GOOD_STEP}, {bad}]\n")).await.unwrap_err();
+    let err = encode(&format!("[{GOOD_STEP}]\n[{GOOD_STEP}, {bad}]\n"))
+        .await
+        .unwrap_err();
     match &err {
-        DataError::Field { line, step, field, message } => {
+        DataError::Field {
+            line,
+            step,
+            field,
+            message,
+        } => {
             assert_eq!((*line, *step, *field), (2, 1, "observation"));
             assert!(message.contains("HEAR_UP"), "{message}");
         }
         other => panic!("expected a field error, got {other}"),
     }
-    let bad = GOOD_STEP.replace("\"tiger_location\": 0}, \"action\"", "\"tiger_place\": 0}, \"action\"");
+    let bad = GOOD_STEP.replace(
+        "\"tiger_location\": 0}, \"action\"",
+        "\"tiger_place\": 0}, \"action\"",
+    );
     let err = encode(&format!("[{bad}]\n")).await.unwrap_err();
     assert!(err.to_string().contains("field `state`"), "{err}");
     assert!(err.to_string().contains("tiger_location"), "{err}");

@@ -30,7 +30,11 @@ async fn listening_is_right_with_probability_085_exactly() {
     let programs = programs();
     let codec = programs.codec(&domain).await.unwrap();
     let built = programs
-        .build(&domain, &support::oracle_source(&domain), &[ModelKind::Observation])
+        .build(
+            &domain,
+            &support::oracle_source(&domain),
+            &[ModelKind::Observation],
+        )
         .await
         .unwrap();
     let program = built.program.expect("oracle builds");
@@ -43,10 +47,25 @@ async fn listening_is_right_with_probability_085_exactly() {
         )
         .unwrap();
         let mut instance = program.instantiate(3).unwrap();
-        let effort = Effort { paths: 100, samples: 10, seed: 3 };
-        let d = evaluate::distribution(&mut instance, ModelKind::Observation, &condition, effort).unwrap();
-        let hear_left = dataset::to_wire(&mut codec, guest_sdk::abi::TYPE_OBSERVATION, &json!("HEAR_LEFT")).unwrap();
-        let hear_right = dataset::to_wire(&mut codec, guest_sdk::abi::TYPE_OBSERVATION, &json!("HEAR_RIGHT")).unwrap();
+        let effort = Effort {
+            paths: 100,
+            samples: 10,
+            seed: 3,
+        };
+        let d = evaluate::distribution(&mut instance, ModelKind::Observation, &condition, effort)
+            .unwrap();
+        let hear_left = dataset::to_wire(
+            &mut codec,
+            guest_sdk::abi::TYPE_OBSERVATION,
+            &json!("HEAR_LEFT"),
+        )
+        .unwrap();
+        let hear_right = dataset::to_wire(
+            &mut codec,
+            guest_sdk::abi::TYPE_OBSERVATION,
+            &json!("HEAR_RIGHT"),
+        )
+        .unwrap();
         let shown = evaluate::distribution_json(ModelKind::Observation, &d, &mut codec);
         (d, hear_left, hear_right, shown)
     })
@@ -71,7 +90,9 @@ fn observation_func(_next_state: &State, action: Action, _rng: &mut Rng) -> Obse
     }
 }
 "#;
-    let report = score(programs(), source, ModelKind::Observation).await.report();
+    let report = score(programs(), source, ModelKind::Observation)
+        .await
+        .report();
     let coverage = report.coverage.unwrap();
     assert!(coverage < 1.0 && coverage > 0.0, "{coverage}");
     assert!(!report.uncovered.is_empty());
@@ -94,7 +115,9 @@ fn observation_func(next_state: &State, action: Action, rng: &mut Rng) -> Observ
     if (next_state.tiger_location == 0) == correct { Observation::HearLeft } else { Observation::HearRight }
 }
 "#;
-    let report = score(programs(), source, ModelKind::Observation).await.report();
+    let report = score(programs(), source, ModelKind::Observation)
+        .await
+        .report();
     assert!(!report.exact);
     assert_eq!(report.log_likelihood, None);
     assert!(report.coverage.unwrap() > 0.9, "{report:?}");
@@ -105,12 +128,21 @@ async fn a_second_build_of_the_same_source_comes_from_the_cache() {
     let domain = tiger();
     let source = format!("{}\n// cache test\n", support::oracle_source(&domain));
     let programs = programs();
-    let first = programs.build(&domain, &source, &[ModelKind::Reward]).await.unwrap();
+    let first = programs
+        .build(&domain, &source, &[ModelKind::Reward])
+        .await
+        .unwrap();
     assert!(first.program.is_ok());
     assert_eq!(first.source, "compiled");
-    let second = programs.build(&domain, &source, &[ModelKind::Reward]).await.unwrap();
+    let second = programs
+        .build(&domain, &source, &[ModelKind::Reward])
+        .await
+        .unwrap();
     assert_eq!(second.source, "memory");
     // A different kind set is a different artifact.
-    let other = programs.build(&domain, &source, &[ModelKind::Initial]).await.unwrap();
+    let other = programs
+        .build(&domain, &source, &[ModelKind::Initial])
+        .await
+        .unwrap();
     assert_eq!(other.source, "compiled");
 }

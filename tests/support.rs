@@ -5,11 +5,11 @@ use std::sync::{Arc, OnceLock};
 
 use guest_sdk::ModelKind;
 use pomdp_coder::config::Config;
+use pomdp_coder::coverage::CoverageReport;
 use pomdp_coder::dataset::{self, Episode, WireStep};
 use pomdp_coder::domain::Domain;
 use pomdp_coder::evaluate::{self, Effort};
 use pomdp_coder::programs::{ProgramFailure, Programs};
-use pomdp_coder::coverage::CoverageReport;
 use pomdp_coder::sandbox::RunFailure;
 
 /// A fresh data folder for this test process; the guest SDK's cargo build is shared.

@@ -118,7 +118,10 @@ pub mod guest {
     }
 
     /// Body of `pc_run`: runs `dispatch` on the input and keeps its result for `pc_output`.
-    pub fn run(op: u32, dispatch: fn(u32, &[u8], &mut crate::Rng) -> Result<Vec<u8>, (u32, String)>) -> u32 {
+    pub fn run(
+        op: u32,
+        dispatch: fn(u32, &[u8], &mut crate::Rng) -> Result<Vec<u8>, (u32, String)>,
+    ) -> u32 {
         install_panic_hook();
         let input = INPUT.with(|buf| std::mem::take(&mut *buf.borrow_mut()));
         let mut rng = crate::Rng::__from_host();

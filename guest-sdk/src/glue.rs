@@ -37,7 +37,10 @@ fn finish(input: &[u8]) -> Result<(), (u32, String)> {
     if input.is_empty() {
         Ok(())
     } else {
-        Err(bad_input(format!("{} trailing bytes after the condition", input.len())))
+        Err(bad_input(format!(
+            "{} trailing bytes after the condition",
+            input.len()
+        )))
     }
 }
 

@@ -92,10 +92,7 @@ impl Rng {
 
     /// An integer drawn uniformly from `low..=high` (both ends included).
     pub fn uniform_int(&mut self, low: i64, high: i64) -> i64 {
-        assert!(
-            low <= high,
-            "Rng::uniform_int: empty range {low}..={high}"
-        );
+        assert!(low <= high, "Rng::uniform_int: empty range {low}..={high}");
         let span = (high as i128) - (low as i128) + 1;
         assert!(
             span <= crate::abi::MAX_CHOICES as i128,

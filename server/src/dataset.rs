@@ -80,13 +80,21 @@ pub fn parse_jsonl(text: &str) -> Result<Vec<Episode>, DataError> {
 }
 
 /// Converts JSON to wire bytes of value type `ty` in `codec`.
-pub fn to_wire(codec: &mut GuestInstance, ty: u32, value: &serde_json::Value) -> Result<Vec<u8>, RunFailure> {
+pub fn to_wire(
+    codec: &mut GuestInstance,
+    ty: u32,
+    value: &serde_json::Value,
+) -> Result<Vec<u8>, RunFailure> {
     let json = serde_json::to_vec(value).expect("a JSON value serializes");
     codec.call(abi::OP_JSON_TO_WIRE + ty, &json)
 }
 
 /// Converts wire bytes of value type `ty` to JSON in `codec`.
-pub fn to_json(codec: &mut GuestInstance, ty: u32, bytes: &[u8]) -> Result<serde_json::Value, RunFailure> {
+pub fn to_json(
+    codec: &mut GuestInstance,
+    ty: u32,
+    bytes: &[u8],
+) -> Result<serde_json::Value, RunFailure> {
     let json = codec.call(abi::OP_WIRE_TO_JSON + ty, bytes)?;
     serde_json::from_slice(&json).map_err(|e| RunFailure::BadOutput(e.to_string()))
 }
@@ -155,7 +163,9 @@ pub fn samples(kind: ModelKind, episodes: &[Vec<WireStep>]) -> Vec<Sample> {
             _ => {
                 for (s, w) in steps.iter().enumerate() {
                     let (condition, outcome) = match kind {
-                        ModelKind::Transition => ([&w.state[..], &w.action].concat(), &w.next_state),
+                        ModelKind::Transition => {
+                            ([&w.state[..], &w.action].concat(), &w.next_state)
+                        }
                         ModelKind::Observation => {
                             ([&w.next_state[..], &w.action].concat(), &w.observation)
                         }
@@ -170,7 +180,11 @@ pub fn samples(kind: ModelKind, episodes: &[Vec<WireStep>]) -> Vec<Sample> {
 }
 
 /// The JSON of a sample's condition and outcome, read back from the dataset it came from.
-pub fn sample_json(kind: ModelKind, episodes: &[Episode], sample: &Sample) -> (serde_json::Value, serde_json::Value) {
+pub fn sample_json(
+    kind: ModelKind,
+    episodes: &[Episode],
+    sample: &Sample,
+) -> (serde_json::Value, serde_json::Value) {
     let step = &episodes[sample.episode][sample.step];
     match kind {
         ModelKind::Initial => (serde_json::json!({}), step.state.clone()),
@@ -208,7 +222,10 @@ pub fn condition_wire(
     let fields: &[(&str, u32)] = match kind {
         ModelKind::Initial => &[],
         ModelKind::Transition => &[("state", abi::TYPE_STATE), ("action", abi::TYPE_ACTION)],
-        ModelKind::Observation => &[("next_state", abi::TYPE_STATE), ("action", abi::TYPE_ACTION)],
+        ModelKind::Observation => &[
+            ("next_state", abi::TYPE_STATE),
+            ("action", abi::TYPE_ACTION),
+        ],
         ModelKind::Reward => &[
             ("state", abi::TYPE_STATE),
             ("action", abi::TYPE_ACTION),
@@ -221,7 +238,11 @@ pub fn condition_wire(
     if let Some(extra) = object.keys().find(|k| !fields.iter().any(|(f, _)| f == k)) {
         return Err(format!(
             "unexpected field `{extra}` in a {kind} condition (it takes: {})",
-            fields.iter().map(|(f, _)| *f).collect::<Vec<_>>().join(", ")
+            fields
+                .iter()
+                .map(|(f, _)| *f)
+                .collect::<Vec<_>>()
+                .join(", ")
         ));
     }
     let mut bytes = Vec::new();
@@ -229,10 +250,15 @@ pub fn condition_wire(
         let value = object
             .get(*name)
             .ok_or_else(|| format!("the {kind} condition needs the field `{name}`"))?;
-        let wire = to_wire(codec, *ty, value).map_err(|f| format!("field `{name}`: {}", match f {
-            RunFailure::BadInput(m) => m,
-            other => other.to_string(),
-        }))?;
+        let wire = to_wire(codec, *ty, value).map_err(|f| {
+            format!(
+                "field `{name}`: {}",
+                match f {
+                    RunFailure::BadInput(m) => m,
+                    other => other.to_string(),
+                }
+            )
+        })?;
         bytes.extend(wire);
     }
     Ok(bytes)

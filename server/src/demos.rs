@@ -45,7 +45,11 @@ fn tiger_expert(state: &Value, memory: &mut ExpertMemory, rng: &mut ChaCha8Rng) 
         return Some(Value::from("LISTEN"));
     }
     let tiger_left = state["tiger_location"] == 0;
-    Some(Value::from(if tiger_left { "OPEN_RIGHT" } else { "OPEN_LEFT" }))
+    Some(Value::from(if tiger_left {
+        "OPEN_RIGHT"
+    } else {
+        "OPEN_LEFT"
+    }))
 }
 
 fn expert_for(name: &str) -> Option<(Expert, f64)> {

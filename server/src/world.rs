@@ -33,10 +33,13 @@ impl World {
     pub fn step(&mut self, action: &Value) -> Result<Step, RunFailure> {
         let action_wire = dataset::to_wire(&mut self.instance, abi::TYPE_ACTION, action)?;
         let transition = [&self.state[..], &action_wire].concat();
-        let next = self.instance.call(ModelKind::Transition.op(), &transition)?;
-        let observation = self
+        let next = self
             .instance
-            .call(ModelKind::Observation.op(), &[&next[..], &action_wire].concat())?;
+            .call(ModelKind::Transition.op(), &transition)?;
+        let observation = self.instance.call(
+            ModelKind::Observation.op(),
+            &[&next[..], &action_wire].concat(),
+        )?;
         let reward_wire = self.instance.call(
             ModelKind::Reward.op(),
             &[&self.state[..], &action_wire, &next].concat(),

@@ -35,7 +35,12 @@ fn median(mut xs: Vec<f64>) -> f64 {
     xs[xs.len() / 2]
 }
 
-pub fn sandbox(config: Config, candidates: usize, loads: usize, json_out: bool) -> anyhow::Result<()> {
+pub fn sandbox(
+    config: Config,
+    candidates: usize,
+    loads: usize,
+    json_out: bool,
+) -> anyhow::Result<()> {
     let rt = super::runtime()?;
     let domain = Domain::find(&config.domains_dir(), "tiger")?;
     let programs = Programs::new(&config)?;
@@ -48,7 +53,10 @@ pub fn sandbox(config: Config, candidates: usize, loads: usize, json_out: bool) 
 
     let start = Instant::now();
     let codec = rt.block_on(programs.codec(&domain))?;
-    say(format!("setup (SDK and domain libraries, once per data folder): {:.0} ms", ms(start.elapsed())));
+    say(format!(
+        "setup (SDK and domain libraries, once per data folder): {:.0} ms",
+        ms(start.elapsed())
+    ));
 
     // Cold compiles of a typical candidate (the oracle, made distinct so nothing is cached).
     let nonce = std::time::SystemTime::now()
@@ -59,11 +67,15 @@ pub fn sandbox(config: Config, candidates: usize, loads: usize, json_out: bool) 
     for i in 0..3 {
         let source = format!("{oracle}\n// bench {nonce} {i}\n");
         let built = rt.block_on(programs.build(&domain, &source, &ModelKind::ALL))?;
-        built.program.map_err(|f| anyhow!("the oracle failed: {}", f.diagnostics()))?;
+        built
+            .program
+            .map_err(|f| anyhow!("the oracle failed: {}", f.diagnostics()))?;
         cold.push(ms(built.elapsed));
     }
     let cold_ms = median(cold);
-    say(format!("cold compile (rustc + wasmtime, median of 3): {cold_ms:.0} ms"));
+    say(format!(
+        "cold compile (rustc + wasmtime, median of 3): {cold_ms:.0} ms"
+    ));
 
     let source = format!("{oracle}\n// bench {nonce} 0\n");
     programs.forget_loaded();
@@ -94,7 +106,9 @@ pub fn sandbox(config: Config, candidates: usize, loads: usize, json_out: bool) 
         instance.call(op, &condition).map_err(|e| anyhow!("{e}"))?;
     }
     let wasm_ns = t.elapsed().as_nanos() as f64 / calls as f64;
-    let mut rng = Rng::native(Box::new(NativeDraws(rand_chacha::ChaCha8Rng::seed_from_u64(1))));
+    let mut rng = Rng::native(Box::new(NativeDraws(
+        rand_chacha::ChaCha8Rng::seed_from_u64(1),
+    )));
     let t = Instant::now();
     for _ in 0..calls {
         native::tiger::oracle::__dispatch(op, std::hint::black_box(&condition), &mut rng)
@@ -121,7 +135,8 @@ pub fn sandbox(config: Config, candidates: usize, loads: usize, json_out: bool) 
             seed: 0,
         };
         let t = Instant::now();
-        let report = evaluate::coverage(&program, kind, &wire, effort).map_err(|e| anyhow!("{e}"))?;
+        let report =
+            evaluate::coverage(&program, kind, &wire, effort).map_err(|e| anyhow!("{e}"))?;
         let elapsed = ms(t.elapsed());
         say(format!(
             "coverage of the oracle, {kind}: {elapsed:.2} ms ({} samples, {}, coverage {:?})",
@@ -138,7 +153,9 @@ pub fn sandbox(config: Config, candidates: usize, loads: usize, json_out: bool) 
     for i in 0..candidates {
         let source = format!("{oracle}\n// memory {nonce} {i}\n");
         if wasm.is_none() {
-            wasm = rt.block_on(programs.compiler.compile(&domain, &source, &ModelKind::ALL))?.ok();
+            wasm = rt
+                .block_on(programs.compiler.compile(&domain, &source, &ModelKind::ALL))?
+                .ok();
         }
         let built = rt.block_on(programs.build(&domain, &source, &ModelKind::ALL))?;
         if let Ok(p) = built.program {

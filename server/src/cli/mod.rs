@@ -22,7 +22,11 @@ use crate::evaluate::{self, Effort};
 use crate::programs::Programs;
 
 #[derive(Parser)]
-#[command(name = "pomdp-coder", version, about = "Learn POMDP models as probabilistic programs, run them sandboxed, plan with them.")]
+#[command(
+    name = "pomdp-coder",
+    version,
+    about = "Learn POMDP models as probabilistic programs, run them sandboxed, plan with them."
+)]
 struct Cli {
     #[command(subcommand)]
     command: Command,
@@ -32,7 +36,12 @@ struct Cli {
 #[derive(Args, Clone)]
 struct DataDir {
     /// The data folder (SQLite database and caches).
-    #[arg(long = "data", alias = "data-dir", env = "POMDP_CODER_DATA", default_value = "./data")]
+    #[arg(
+        long = "data",
+        alias = "data-dir",
+        env = "POMDP_CODER_DATA",
+        default_value = "./data"
+    )]
     data: PathBuf,
 }
 
@@ -194,7 +203,9 @@ fn run(command: Command) -> anyhow::Result<()> {
             seed,
             json,
             dir,
-        } => sample(domain, kind, program, condition, samples, seed, json, dir.data),
+        } => sample(
+            domain, kind, program, condition, samples, seed, json, dir.data,
+        ),
         Command::Demos {
             domain,
             seed,
@@ -238,8 +249,12 @@ struct Setup {
 fn setup(data_dir: PathBuf, domain: &str) -> anyhow::Result<Setup> {
     let config = Config::new(data_dir);
     let domain = Domain::find(&config.domains_dir(), domain)?;
-    std::fs::create_dir_all(&config.data_dir)
-        .with_context(|| format!("cannot create the data folder {}", config.data_dir.display()))?;
+    std::fs::create_dir_all(&config.data_dir).with_context(|| {
+        format!(
+            "cannot create the data folder {}",
+            config.data_dir.display()
+        )
+    })?;
     let programs = Programs::new(&config)?;
     Ok(Setup {
         config,
@@ -250,11 +265,15 @@ fn setup(data_dir: PathBuf, domain: &str) -> anyhow::Result<Setup> {
 }
 
 fn read_file(path: &PathBuf, what: &str) -> anyhow::Result<String> {
-    std::fs::read_to_string(path).map_err(|e| anyhow!("cannot read the {what} {}: {e}", path.display()))
+    std::fs::read_to_string(path)
+        .map_err(|e| anyhow!("cannot read the {what} {}: {e}", path.display()))
 }
 
 fn print_json(value: &serde_json::Value) {
-    println!("{}", serde_json::to_string_pretty(value).expect("JSON prints"));
+    println!(
+        "{}",
+        serde_json::to_string_pretty(value).expect("JSON prints")
+    );
 }
 
 fn coverage(
@@ -270,13 +289,15 @@ fn coverage(
     let s = setup(data_dir, &domain)?;
     let dataset_path = dataset_path.unwrap_or_else(|| s.domain.demos_path());
     let text = read_file(&dataset_path, "dataset")?;
-    let episodes = dataset::parse_jsonl(&text).map_err(|e| anyhow!("{}: {e}", dataset_path.display()))?;
+    let episodes =
+        dataset::parse_jsonl(&text).map_err(|e| anyhow!("{}: {e}", dataset_path.display()))?;
     let codec = s.rt.block_on(s.programs.codec(&s.domain))?;
     let mut codec = codec.instantiate(seed).map_err(|e| anyhow!("{e}"))?;
     let lines = line_numbers(&text);
     let wire = dataset::encode(&mut codec, &episodes, &lines)
         .map_err(|e| anyhow!("{}: {e}", dataset_path.display()))?;
-    let built = s.rt.block_on(s.programs.build(&s.domain, &source, &[kind]))?;
+    let built =
+        s.rt.block_on(s.programs.build(&s.domain, &source, &[kind]))?;
     let effort = Effort {
         paths: s.config.limits.enumeration_paths,
         samples: s.domain.samples_for(kind) as u32,
@@ -309,7 +330,10 @@ fn line_numbers(text: &str) -> Vec<usize> {
 fn print_coverage(value: &serde_json::Value) {
     let outcome = value["outcome"].as_str().unwrap_or("?");
     if outcome != "ok" {
-        println!("outcome: {outcome}\n{}", value["diagnostics"].as_str().unwrap_or(""));
+        println!(
+            "outcome: {outcome}\n{}",
+            value["diagnostics"].as_str().unwrap_or("")
+        );
         return;
     }
     let pct = |v: &serde_json::Value| {
@@ -323,7 +347,11 @@ fn print_coverage(value: &serde_json::Value) {
         pct(&value["train_coverage"]),
         pct(&value["test_coverage"]),
         value["samples"],
-        if value["exact"] == true { "exact" } else { "sampled" },
+        if value["exact"] == true {
+            "exact"
+        } else {
+            "sampled"
+        },
         value["conditions"],
     );
     for u in value["uncovered"].as_array().into_iter().flatten().take(10) {
@@ -346,20 +374,23 @@ fn sample(
     data_dir: PathBuf,
 ) -> anyhow::Result<()> {
     let source = read_file(&program, "program")?;
-    let condition: serde_json::Value = serde_json::from_str(&condition)
-        .map_err(|e| anyhow!("the condition is not JSON: {e}"))?;
+    let condition: serde_json::Value =
+        serde_json::from_str(&condition).map_err(|e| anyhow!("the condition is not JSON: {e}"))?;
     let s = setup(data_dir, &domain)?;
     let codec = s.rt.block_on(s.programs.codec(&s.domain))?;
     let mut codec = codec.instantiate(seed).map_err(|e| anyhow!("{e}"))?;
     let wire = dataset::condition_wire(&mut codec, kind, &condition).map_err(|e| anyhow!("{e}"))?;
-    let built = s.rt.block_on(s.programs.build(&s.domain, &source, &[kind]))?;
+    let built =
+        s.rt.block_on(s.programs.build(&s.domain, &source, &[kind]))?;
     let effort = Effort {
         paths: s.config.limits.enumeration_paths,
         samples: samples.unwrap_or(s.domain.samples_for(kind) as u32),
         seed,
     };
     let value = match built.program {
-        Err(failure) => serde_json::json!({"outcome": failure.outcome(), "diagnostics": failure.diagnostics()}),
+        Err(failure) => {
+            serde_json::json!({"outcome": failure.outcome(), "diagnostics": failure.diagnostics()})
+        }
         Ok(program) => {
             let result = program
                 .instantiate(seed)
@@ -377,9 +408,21 @@ fn sample(
     if json {
         print_json(&value);
     } else if value["outcome"] != "ok" {
-        println!("outcome: {}\n{}", value["outcome"], value["diagnostics"].as_str().unwrap_or(""));
+        println!(
+            "outcome: {}\n{}",
+            value["outcome"],
+            value["diagnostics"].as_str().unwrap_or("")
+        );
     } else {
-        println!("{} ({})", if value["exact"] == true { "exact" } else { "sampled" }, value["method"]);
+        println!(
+            "{} ({})",
+            if value["exact"] == true {
+                "exact"
+            } else {
+                "sampled"
+            },
+            value["method"]
+        );
         for o in value["outcomes"].as_array().into_iter().flatten() {
             match o.get("probability") {
                 Some(p) => println!("  {:.6}  {}", p.as_f64().unwrap_or(0.0), o["outcome"]),
@@ -399,10 +442,15 @@ fn demos(
 ) -> anyhow::Result<()> {
     let s = setup(data_dir, &domain)?;
     let oracle = read_file(&s.domain.oracle_path(), "oracle")?;
-    let built = s.rt.block_on(s.programs.build(&s.domain, &oracle, &ModelKind::ALL))?;
-    let program = built
-        .program
-        .map_err(|f| anyhow!("the oracle does not build ({}):\n{}", f.outcome(), f.diagnostics()))?;
+    let built =
+        s.rt.block_on(s.programs.build(&s.domain, &oracle, &ModelKind::ALL))?;
+    let program = built.program.map_err(|f| {
+        anyhow!(
+            "the oracle does not build ({}):\n{}",
+            f.outcome(),
+            f.diagnostics()
+        )
+    })?;
     let recorded = crate::demos::record(&s.domain, &program, episodes, seed)?;
     let mut text = String::new();
     for episode in &recorded {

@@ -8,7 +8,12 @@
 use guest_sdk::ModelKind;
 
 /// Renders rustc's `--error-format json` stderr, keeping errors, capped at `max_bytes`.
-pub fn render(stderr: &str, candidate_lines: usize, kinds: &[ModelKind], max_bytes: usize) -> String {
+pub fn render(
+    stderr: &str,
+    candidate_lines: usize,
+    kinds: &[ModelKind],
+    max_bytes: usize,
+) -> String {
     let mut text = String::new();
     let mut glue_errors = false;
     let mut errors = 0;

@@ -91,7 +91,14 @@ impl SdkLibs {
         std::fs::create_dir_all(target_dir).map_err(|e| io_setup(target_dir, e))?;
         let mut command = Command::new(&toolchain.cargo);
         command
-            .args(["build", "--release", "--offline", "--locked", "-p", "guest-sdk"])
+            .args([
+                "build",
+                "--release",
+                "--offline",
+                "--locked",
+                "-p",
+                "guest-sdk",
+            ])
             .args(["--target", TARGET, "--message-format", "json"])
             .arg("--manifest-path")
             .arg(project_dir.join("Cargo.toml"))
@@ -101,7 +108,11 @@ impl SdkLibs {
         // build script goes through the rustup proxy (which, outside this project's folder,
         // would pick another toolchain and might try to update it).
         let bin = toolchain.rustc.parent().unwrap_or(Path::new("/"));
-        let path = format!("{}:{}", bin.display(), std::env::var("PATH").unwrap_or_default());
+        let path = format!(
+            "{}:{}",
+            bin.display(),
+            std::env::var("PATH").unwrap_or_default()
+        );
         let mut keep = vec![
             ("PATH", path),
             ("RUSTC", toolchain.rustc.display().to_string()),
@@ -219,7 +230,14 @@ impl DomainLib {
         write("lib.rs", domain_root())?;
         let mut command = Command::new(&toolchain.rustc);
         command
-            .args(["--edition", "2021", "--crate-type", "rlib", "--crate-name", "domain"])
+            .args([
+                "--edition",
+                "2021",
+                "--crate-type",
+                "rlib",
+                "--crate-name",
+                "domain",
+            ])
             .args(["--target", TARGET, "-C", "opt-level=3", "--color", "never"])
             .arg("-C")
             .arg(format!("metadata={}", &fingerprint[..16]))

@@ -177,8 +177,7 @@ impl Compiler {
         };
         // Validation of hostile input can take a moment: keep it off the async executor.
         let text = source.to_string();
-        let verdict =
-            blocking(move || Ok(validate::validate(&text, &required, &limits))).await?;
+        let verdict = blocking(move || Ok(validate::validate(&text, &required, &limits))).await?;
         if let Err(rejections) = verdict {
             return Ok(Err(BuildFailure::Rejected { rejections }));
         }
@@ -254,7 +253,14 @@ impl CompileJob {
             .map_err(|e| CompileError::Setup(format!("cannot write the candidate: {e}")))?;
         let mut command = Command::new(&self.rustc);
         command
-            .args(["--edition", "2021", "--crate-type", "cdylib", "--crate-name", "program"])
+            .args([
+                "--edition",
+                "2021",
+                "--crate-type",
+                "cdylib",
+                "--crate-name",
+                "program",
+            ])
             .args(["--target", TARGET, "-C", "opt-level=2", "-C", "debuginfo=0"])
             .args(["-C", "strip=debuginfo", "--cap-lints", "allow"])
             .args(["--error-format", "json", "--color", "never"])

@@ -1442,21 +1442,17 @@ mod inner {
         let rejections =
             validate("fn other() {}", &required(), &Limits::default()).expect_err("missing");
         assert_eq!(rejections[0].construct, "missing function");
-        assert!(
-            rejections[0]
-                .message
-                .starts_with("missing function `observation_func` (expected `fn observation_func")
-        );
+        assert!(rejections[0]
+            .message
+            .starts_with("missing function `observation_func` (expected `fn observation_func"));
 
         let source = "\nfn observation_func(a: u8) {}";
         let rejections = validate(source, &required(), &Limits::default()).expect_err("arity");
         assert_eq!(rejections[0].construct, "wrong arity");
         assert_eq!(rejections[0].line, Some(2));
-        assert!(
-            rejections[0]
-                .message
-                .contains("takes 1 parameter but 2 are expected")
-        );
+        assert!(rejections[0]
+            .message
+            .contains("takes 1 parameter but 2 are expected"));
 
         let source = "const fn observation_func<T>(a: T, b: u8) {}";
         let rejections = validate(source, &required(), &Limits::default()).expect_err("shape");

@@ -185,7 +185,9 @@ mod tests {
     #[test]
     fn covering_more_outcomes_never_lowers_coverage() {
         // Coverage is monotone in the outcome set: a broader model covers at least as much.
-        let samples: Vec<Sample> = (0..20).map(|i| sample(i % 4, i as u8 % 3, i as u8 % 5)).collect();
+        let samples: Vec<Sample> = (0..20)
+            .map(|i| sample(i % 4, i as u8 % 3, i as u8 % 5))
+            .collect();
         let narrow = score(&samples, model, 1).unwrap();
         let broad = score(
             &samples,

@@ -104,7 +104,12 @@ impl HostState {
     }
 
     /// Answers a choice point over `n` alternatives with `weight(i)` (unnormalized, total > 0).
-    fn choose(&mut self, n: usize, total: f64, weight: impl Fn(usize) -> f64) -> Result<u32, HostAbort> {
+    fn choose(
+        &mut self,
+        n: usize,
+        total: f64,
+        weight: impl Fn(usize) -> f64,
+    ) -> Result<u32, HostAbort> {
         match &mut self.replay {
             None => {
                 let mut target = self.rng.random::<f64>() * total;

@@ -133,8 +133,14 @@ impl GuestInstance {
             memory
                 .write(&mut *store, ptr as usize, input)
                 .map_err(|_| CallError::Failure(bad_output("input buffer out of bounds")))?;
-            let status = live.run.call(&mut *store, op).map_err(|e| classify(store, e))?;
-            let packed = live.output.call(&mut *store, ()).map_err(|e| classify(store, e))?;
+            let status = live
+                .run
+                .call(&mut *store, op)
+                .map_err(|e| classify(store, e))?;
+            let packed = live
+                .output
+                .call(&mut *store, ())
+                .map_err(|e| classify(store, e))?;
             let (ptr, len) = ((packed >> 32) as usize, (packed & 0xFFFF_FFFF) as usize);
             if len > abi::MAX_IO_BYTES as usize {
                 return Err(CallError::Failure(bad_output(&format!(

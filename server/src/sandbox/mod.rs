@@ -210,7 +210,9 @@ fn check_imports(module: &Module) -> Result<(), RunFailure> {
             return Err(RunFailure::BadModule(format!("unexpected import {name}")));
         };
         let ExternType::Func(ty) = import.ty() else {
-            return Err(RunFailure::BadModule(format!("import {name} is not a function")));
+            return Err(RunFailure::BadModule(format!(
+                "import {name} is not a function"
+            )));
         };
         let got_params: Vec<&str> = ty.params().map(|v| val_name(&v)).collect();
         let got_results: Vec<&str> = ty.results().map(|v| val_name(&v)).collect();
@@ -232,7 +234,9 @@ fn check_exports(module: &Module) -> Result<(), RunFailure> {
                 if p == params && r == results {
                     Ok(())
                 } else {
-                    Err(RunFailure::BadModule(format!("export {name} has the wrong type")))
+                    Err(RunFailure::BadModule(format!(
+                        "export {name} has the wrong type"
+                    )))
                 }
             }
             _ => Err(RunFailure::BadModule(format!("missing export {name}"))),
