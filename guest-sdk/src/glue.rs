@@ -78,12 +78,16 @@ pub fn run_observation<D: Domain>(
     Ok(D::encode_observation(&f(&next_state, action, rng)))
 }
 
+/// The signature of a reward function over `D`'s types.
+pub type RewardFn<D> = fn(
+    &<D as Domain>::State,
+    <D as Domain>::Action,
+    &<D as Domain>::State,
+    &mut Rng,
+) -> (f64, bool);
+
 #[doc(hidden)]
-pub fn run_reward<D: Domain>(
-    f: fn(&D::State, D::Action, &D::State, &mut Rng) -> (f64, bool),
-    mut input: &[u8],
-    rng: &mut Rng,
-) -> RunResult {
+pub fn run_reward<D: Domain>(f: RewardFn<D>, mut input: &[u8], rng: &mut Rng) -> RunResult {
     let state = D::take_state(&mut input).map_err(bad_input)?;
     let action = D::take_action(&mut input).map_err(bad_input)?;
     let next_state = D::take_state(&mut input).map_err(bad_input)?;

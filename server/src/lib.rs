@@ -6,6 +6,7 @@
 //! - `evaluate`, `demos`, `world`, `programs`: use cases over programs and datasets;
 //! - `compile`, `sandbox`, `dataset`, `domain`: adapters (rustc, wasmtime, files);
 //! - `coverage`: pure logic (no IO, no async, randomness as a parameter).
+//!
 //! See `ARCHITECTURE.md` at the repository root for the map and the invariants.
 
 pub mod cli;

@@ -185,8 +185,10 @@ pub fn linker(engine: &Engine) -> wasmtime::Result<Linker<HostState>> {
                     .ok_or_else(|| abort(HostAbort::BadDraw("weights out of bounds".into())))?;
                 weights.extend(
                     bytes
-                        .chunks_exact(8)
-                        .map(|c| f64::from_le_bytes(c.try_into().expect("8 bytes"))),
+                        .as_chunks::<8>()
+                        .0
+                        .iter()
+                        .map(|c| f64::from_le_bytes(*c)),
                 );
             }
             let valid = weights.iter().all(|w| w.is_finite() && *w >= 0.0);
