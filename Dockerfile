@@ -1,0 +1,24 @@
+# POMDP Coder: the server plus the Rust toolchain it compiles model programs with.
+# Not built or run on the development machines (no Docker engine there); see README.
+FROM rust:1.95-bookworm
+
+WORKDIR /app
+COPY . .
+
+# The wasm target for guests, the release binary, then the guest SDK and the built-in domain
+# libraries prebuilt into the image (offline, from Cargo.lock, so the container needs no network).
+RUN rustup target add wasm32-unknown-unknown \
+    && cargo build --release --locked \
+    && cp target/release/pomdp-coder /usr/local/bin/pomdp-coder \
+    && POMDP_CODER_HOME=/app POMDP_CODER_GUEST_TARGET=/opt/guest-target \
+       pomdp-coder prepare --data /tmp/prepare \
+    && rm -rf target /tmp/prepare
+
+ENV POMDP_CODER_HOME=/app \
+    POMDP_CODER_GUEST_TARGET=/opt/guest-target \
+    POMDP_CODER_DATA=/data \
+    POMDP_CODER_ADDR=0.0.0.0:8080
+
+VOLUME /data
+EXPOSE 8080
+CMD ["pomdp-coder", "serve"]
