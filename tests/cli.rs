@@ -18,28 +18,25 @@ fn tiger_dir() -> std::path::PathBuf {
     support::tiger().dir
 }
 
+/// `pomdp-coder coverage --json` of an observation program on Tiger's demos: it exits 0 and
+/// prints one JSON object.
+fn coverage_json(data: &std::path::Path, program: &std::path::Path) -> serde_json::Value {
+    let out = pomdp_coder(data)
+        .args(["coverage", "--domain", "tiger", "--kind", "observation"])
+        .arg("--json")
+        .arg("--program")
+        .arg(program)
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "{stderr}");
+    serde_json::from_slice(&out.stdout).expect("one JSON object")
+}
+
 #[test]
 fn coverage_json_for_the_oracle() {
     let config = support::config();
-    let out = pomdp_coder(&config.data_dir)
-        .args([
-            "coverage",
-            "--domain",
-            "tiger",
-            "--kind",
-            "observation",
-            "--json",
-            "--program",
-        ])
-        .arg(tiger_dir().join("oracle.rs"))
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let value: serde_json::Value = serde_json::from_slice(&out.stdout).expect("one JSON object");
+    let value = coverage_json(&config.data_dir, &tiger_dir().join("oracle.rs"));
     assert_eq!(value["outcome"], "ok");
     assert_eq!(value["coverage"], 1.0);
     assert_eq!(value["train_coverage"], 1.0);
@@ -56,21 +53,7 @@ fn coverage_json_for_the_oracle() {
         "fn observation_func() { include_str!(\"/etc/passwd\"); }",
     )
     .unwrap();
-    let out = pomdp_coder(&config.data_dir)
-        .args([
-            "coverage",
-            "--domain",
-            "tiger",
-            "--kind",
-            "observation",
-            "--json",
-            "--program",
-        ])
-        .arg(&bad)
-        .output()
-        .unwrap();
-    assert!(out.status.success());
-    let value: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let value = coverage_json(&config.data_dir, &bad);
     assert_eq!(value["outcome"], "rejected");
     assert!(value["diagnostics"]
         .as_str()

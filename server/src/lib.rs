@@ -20,5 +20,6 @@ pub mod evaluate;
 pub mod http;
 pub mod native;
 pub mod programs;
+pub mod render;
 pub mod sandbox;
 pub mod world;

@@ -45,6 +45,41 @@ struct DataDir {
     data: PathBuf,
 }
 
+/// Which domain: a built-in one by name, or a user's domain folder.
+#[derive(Args, Clone)]
+#[group(required = true, multiple = false)]
+struct DomainArg {
+    /// A built-in domain, by its folder name under `domains/`.
+    #[arg(long)]
+    domain: Option<String>,
+    /// A domain folder of your own (`domain.toml`, `api.rs`, optional `oracle.rs`).
+    #[arg(long = "domain-dir")]
+    domain_dir: Option<PathBuf>,
+}
+
+impl DomainArg {
+    fn load(&self, config: &Config) -> anyhow::Result<Domain> {
+        match (&self.domain, &self.domain_dir) {
+            (Some(name), _) => Ok(Domain::find(&config.domains_dir(), name)?),
+            (None, Some(dir)) => Ok(Domain::load(dir)?),
+            (None, None) => Err(anyhow!("name a domain with --domain or --domain-dir")),
+        }
+    }
+}
+
+/// The program a command runs: its domain, its model kind and its source file.
+#[derive(Args, Clone)]
+struct ProgramArgs {
+    #[command(flatten)]
+    domain: DomainArg,
+    /// initial, transition, observation or reward.
+    #[arg(long, value_parser = parse_kind)]
+    kind: ModelKind,
+    /// The program's Rust source file.
+    #[arg(long)]
+    program: PathBuf,
+}
+
 #[derive(Subcommand)]
 enum Command {
     /// Start the HTTP service.
@@ -57,14 +92,8 @@ enum Command {
     },
     /// Score a program's coverage of a dataset.
     Coverage {
-        #[arg(long)]
-        domain: String,
-        /// initial, transition, observation or reward.
-        #[arg(long, value_parser = parse_kind)]
-        kind: ModelKind,
-        /// The program's Rust source file.
-        #[arg(long)]
-        program: PathBuf,
+        #[command(flatten)]
+        target: ProgramArgs,
         /// The dataset (JSON lines of episodes); the domain's demos.jsonl by default.
         #[arg(long = "data")]
         dataset: Option<PathBuf>,
@@ -78,12 +107,8 @@ enum Command {
     },
     /// Print a program's outcome distribution for one condition.
     Sample {
-        #[arg(long)]
-        domain: String,
-        #[arg(long, value_parser = parse_kind)]
-        kind: ModelKind,
-        #[arg(long)]
-        program: PathBuf,
+        #[command(flatten)]
+        target: ProgramArgs,
         /// The condition as JSON: `{}` (initial), `{"state","action"}` (transition),
         /// `{"next_state","action"}` (observation), `{"state","action","next_state"}` (reward).
         #[arg(long)]
@@ -100,8 +125,8 @@ enum Command {
     },
     /// Record demonstrations in the domain's simulated world (prints JSON lines).
     Demos {
-        #[arg(long)]
-        domain: String,
+        #[command(flatten)]
+        domain: DomainArg,
         #[arg(long, default_value_t = 0)]
         seed: u64,
         #[arg(long, default_value_t = crate::demos::EPISODES)]
@@ -109,6 +134,21 @@ enum Command {
         /// Write to this file instead of stdout.
         #[arg(long)]
         out: Option<PathBuf>,
+        #[command(flatten)]
+        dir: DataDir,
+    },
+    /// List the domains with their model kinds, actions and hyperparameters.
+    Domains {
+        #[arg(long)]
+        json: bool,
+    },
+    /// Print a text picture of a state (JSON).
+    Render {
+        #[command(flatten)]
+        domain: DomainArg,
+        /// The state as JSON, in the domain's form.
+        #[arg(long)]
+        state: String,
         #[command(flatten)]
         dir: DataDir,
     },
@@ -186,26 +226,20 @@ fn run(command: Command) -> anyhow::Result<()> {
             })
         }
         Command::Coverage {
-            domain,
-            kind,
-            program,
+            target,
             dataset,
             data_dir,
             seed,
             json,
-        } => coverage(domain, kind, program, dataset, data_dir, seed, json),
+        } => coverage(target, dataset, data_dir, seed, json),
         Command::Sample {
-            domain,
-            kind,
-            program,
+            target,
             condition,
             samples,
             seed,
             json,
             dir,
-        } => sample(
-            domain, kind, program, condition, samples, seed, json, dir.data,
-        ),
+        } => sample(target, condition, samples, seed, json, dir.data),
         Command::Demos {
             domain,
             seed,
@@ -213,6 +247,8 @@ fn run(command: Command) -> anyhow::Result<()> {
             out,
             dir,
         } => demos(domain, seed, episodes, out, dir.data),
+        Command::Domains { json } => domains(json),
+        Command::Render { domain, state, dir } => render(domain, state, dir.data),
         Command::Prepare { dir } => {
             init_tracing();
             let config = Config::new(dir.data);
@@ -246,9 +282,9 @@ struct Setup {
     rt: tokio::runtime::Runtime,
 }
 
-fn setup(data_dir: PathBuf, domain: &str) -> anyhow::Result<Setup> {
+fn setup(data_dir: PathBuf, domain: &DomainArg) -> anyhow::Result<Setup> {
     let config = Config::new(data_dir);
-    let domain = Domain::find(&config.domains_dir(), domain)?;
+    let domain = domain.load(&config)?;
     std::fs::create_dir_all(&config.data_dir).with_context(|| {
         format!(
             "cannot create the data folder {}",
@@ -277,9 +313,11 @@ fn print_json(value: &serde_json::Value) {
 }
 
 fn coverage(
-    domain: String,
-    kind: ModelKind,
-    program: PathBuf,
+    ProgramArgs {
+        domain,
+        kind,
+        program,
+    }: ProgramArgs,
     dataset_path: Option<PathBuf>,
     data_dir: PathBuf,
     seed: u64,
@@ -362,11 +400,12 @@ fn print_coverage(value: &serde_json::Value) {
     }
 }
 
-#[allow(clippy::too_many_arguments)]
 fn sample(
-    domain: String,
-    kind: ModelKind,
-    program: PathBuf,
+    ProgramArgs {
+        domain,
+        kind,
+        program,
+    }: ProgramArgs,
     condition: String,
     samples: Option<u32>,
     seed: u64,
@@ -434,7 +473,7 @@ fn sample(
 }
 
 fn demos(
-    domain: String,
+    domain: DomainArg,
     seed: u64,
     episodes: usize,
     out: Option<PathBuf>,
@@ -462,5 +501,55 @@ fn demos(
             .with_context(|| format!("cannot write {}", path.display()))?,
         None => print!("{text}"),
     }
+    Ok(())
+}
+
+fn domains(json: bool) -> anyhow::Result<()> {
+    let config = Config::new(".");
+    let dir = config.domains_dir();
+    let mut listed = Vec::new();
+    for name in crate::domain::list(&dir) {
+        let domain = Domain::find(&dir, &name)?;
+        listed.push(serde_json::to_value(&domain.spec)?);
+    }
+    if json {
+        print_json(&serde_json::json!({ "domains": listed }));
+        return Ok(());
+    }
+    for spec in &listed {
+        let names = |key: &str| -> String {
+            spec[key]
+                .as_array()
+                .into_iter()
+                .flatten()
+                .map(|v| {
+                    v.as_str()
+                        .map(str::to_string)
+                        .unwrap_or_else(|| v.to_string())
+                })
+                .collect::<Vec<_>>()
+                .join(", ")
+        };
+        println!("{}", spec["name"].as_str().unwrap_or("?"));
+        println!("  kinds:   {}", names("kinds"));
+        println!("  actions: {}", names("actions"));
+        println!(
+            "  discount {}, max steps {}, planner {}",
+            spec["discount"], spec["max_steps"], spec["planner"]
+        );
+    }
+    Ok(())
+}
+
+/// Prints a picture of `state` after checking it against the domain's own `State` type.
+fn render(domain: DomainArg, state: String, data_dir: PathBuf) -> anyhow::Result<()> {
+    let state: serde_json::Value =
+        serde_json::from_str(&state).map_err(|e| anyhow!("the state is not JSON: {e}"))?;
+    let s = setup(data_dir, &domain)?;
+    let codec = s.rt.block_on(s.programs.codec(&s.domain))?;
+    let mut codec = codec.instantiate(0).map_err(|e| anyhow!("{e}"))?;
+    dataset::to_wire(&mut codec, guest_sdk::abi::TYPE_STATE, &state)
+        .map_err(|e| anyhow!("the state does not fit {}'s State: {e}", s.domain.name()))?;
+    print!("{}", crate::render::state(&state));
     Ok(())
 }

@@ -133,8 +133,19 @@ impl Compiler {
         let api = domain.api_source.clone();
         let cache = self.config.cache_dir();
         let limits = self.process_limits();
+        let source_limits = validate::Limits {
+            max_bytes: self.limits().max_source_bytes,
+        };
         cell.get_or_try_init(|| async move {
-            blocking(move || DomainLib::build(&toolchain, &sdk, &api, &cache, limits)).await
+            blocking(move || {
+                // A domain's API is untrusted source too (users register their own).
+                if let Err(rejections) = validate::validate_domain_api(&api, &source_limits) {
+                    let messages: Vec<String> = rejections.into_iter().map(|r| r.message).collect();
+                    return Err(CompileError::DomainApi(messages.join("\n")));
+                }
+                DomainLib::build(&toolchain, &sdk, &api, &cache, limits)
+            })
+            .await
         })
         .await
         .cloned()

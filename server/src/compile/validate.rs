@@ -175,22 +175,41 @@ pub fn validate(
     limits: &Limits,
 ) -> Result<(), Vec<Rejection>> {
     if source.len() > limits.max_bytes {
-        return Err(vec![Rejection {
-            line: None,
-            construct: "too large".to_string(),
-            message: format!(
-                "the source is {} bytes, over the limit of {} bytes",
-                source.len(),
-                limits.max_bytes
-            ),
-        }]);
+        return Err(vec![too_large(source, limits)]);
     }
-    let rejections = run_with_large_stack(|| check_source(source, required));
+    let rejections = run_with_large_stack(|| check_source(source, required, false));
     let rejections = tidy(rejections);
     if rejections.is_empty() {
         Ok(())
     } else {
         Err(rejections)
+    }
+}
+
+/// Validates a user domain's untrusted `api.rs`: the same allow-lists as a model program, plus
+/// serde's `Serialize`/`Deserialize` derives and `#[serde(rename | rename_all | alias | default |
+/// transparent)]`, which the API types need for their JSON and wire forms.
+pub fn validate_domain_api(source: &str, limits: &Limits) -> Result<(), Vec<Rejection>> {
+    if source.len() > limits.max_bytes {
+        return Err(vec![too_large(source, limits)]);
+    }
+    let rejections = tidy(run_with_large_stack(|| check_source(source, &[], true)));
+    if rejections.is_empty() {
+        Ok(())
+    } else {
+        Err(rejections)
+    }
+}
+
+fn too_large(source: &str, limits: &Limits) -> Rejection {
+    Rejection {
+        line: None,
+        construct: "too large".to_string(),
+        message: format!(
+            "the source is {} bytes, over the limit of {} bytes",
+            source.len(),
+            limits.max_bytes
+        ),
     }
 }
 
@@ -236,7 +255,7 @@ fn tidy(mut rejections: Vec<Rejection>) -> Vec<Rejection> {
 }
 
 /// Parses and checks the source; returns all rejections, unsorted.
-fn check_source(source: &str, required: &[RequiredFn]) -> Vec<Rejection> {
+fn check_source(source: &str, required: &[RequiredFn], domain_api: bool) -> Vec<Rejection> {
     if let Some(rejection) = check_nesting(source) {
         return vec![rejection];
     }
@@ -244,7 +263,10 @@ fn check_source(source: &str, required: &[RequiredFn]) -> Vec<Rejection> {
         Ok(file) => file,
         Err(error) => return vec![syntax_error(&error)],
     };
-    let mut checker = Checker::default();
+    let mut checker = Checker {
+        domain_api,
+        ..Checker::default()
+    };
     checker.visit_file(&file);
     let mut rejections = checker.rejections;
     rejections.extend(check_required(&file, required));
@@ -448,6 +470,8 @@ fn parse_matches_args(input: ParseStream) -> syn::Result<MacroArgs> {
 #[derive(Default)]
 struct Checker {
     rejections: Vec<Rejection>,
+    /// Checking a domain's `api.rs`: serde's derives and a few `#[serde(...)]` forms are allowed.
+    domain_api: bool,
 }
 
 impl Checker {
@@ -482,7 +506,9 @@ impl Checker {
 
     /// Checks one attribute: style, name and arguments.
     fn check_attribute(&mut self, attr: &Attribute) {
-        if let AttrStyle::Inner(_) = attr.style {
+        // A domain API may open with `//!` docs (inner doc comments); nothing else inner.
+        let inner_doc = self.domain_api && path_to_string(attr.meta.path()) == "doc";
+        if let (AttrStyle::Inner(_), false) = (attr.style, inner_doc) {
             self.reject(
                 attr.pound_token.span,
                 "inner attribute",
@@ -501,7 +527,8 @@ impl Checker {
             .map_or_else(Span::call_site, |s| s.ident.span());
         let name = path_to_string(meta.path());
         let verdict = match name.as_str() {
-            "derive" => check_derive(meta),
+            "derive" => check_derive(meta, self.domain_api),
+            "serde" if self.domain_api => check_serde(meta),
             "allow" => check_allow(meta),
             "inline" => check_inline(meta),
             "doc" => check_string_value(meta, "doc", false),
@@ -695,8 +722,49 @@ fn qualified_path(trees: &[TokenTree], index: usize) -> Option<String> {
     })
 }
 
-/// `derive(...)` with derives from [`ALLOWED_DERIVES`] only.
-fn check_derive(meta: &Meta) -> Result<(), String> {
+/// Derives a domain's `api.rs` may use besides [`ALLOWED_DERIVES`].
+const DOMAIN_API_DERIVES: &[&str] = &["Serialize", "Deserialize"];
+
+/// `#[serde(...)]` keys a domain's `api.rs` may use, each with a string literal or nothing.
+const DOMAIN_API_SERDE_KEYS: &[&str] = &["rename", "rename_all", "alias", "default", "transparent"];
+
+/// `serde(...)` with keys from [`DOMAIN_API_SERDE_KEYS`] only (domain APIs).
+fn check_serde(meta: &Meta) -> Result<(), String> {
+    let Meta::List(list) = meta else {
+        return Err("`#[serde]` needs a list".to_string());
+    };
+    let items = list
+        .parse_args_with(Punctuated::<Meta, Token![,]>::parse_terminated)
+        .map_err(|e| format!("the serde attribute could not be parsed: {e}"))?;
+    for item in &items {
+        let key = path_to_string(item.path());
+        if !DOMAIN_API_SERDE_KEYS.contains(&key.as_str()) {
+            return Err(format!(
+                "`#[serde({key} ...)]` is not allowed (allowed: {})",
+                DOMAIN_API_SERDE_KEYS.join(", ")
+            ));
+        }
+        match item {
+            Meta::Path(_) => {}
+            Meta::NameValue(nv) if is_string_literal(&nv.value) => {}
+            _ => return Err(format!("`#[serde({key} = ...)]` takes a string literal")),
+        }
+    }
+    Ok(())
+}
+
+fn is_string_literal(expr: &Expr) -> bool {
+    matches!(
+        expr,
+        Expr::Lit(syn::ExprLit {
+            lit: Lit::Str(_),
+            ..
+        })
+    )
+}
+
+/// `derive(...)` with derives from [`ALLOWED_DERIVES`] only (and serde's in a domain API).
+fn check_derive(meta: &Meta, domain_api: bool) -> Result<(), String> {
     let Meta::List(list) = meta else {
         return Err("`#[derive]` needs a list of derives".to_string());
     };
@@ -704,7 +772,10 @@ fn check_derive(meta: &Meta) -> Result<(), String> {
         .parse_args_with(Punctuated::<Path, Token![,]>::parse_terminated)
         .map_err(|e| format!("the derive list could not be parsed: {e}"))?;
     for path in &paths {
-        let allowed = single_ident(path).is_some_and(|n| ALLOWED_DERIVES.contains(&n.as_str()));
+        let allowed = single_ident(path).is_some_and(|n| {
+            ALLOWED_DERIVES.contains(&n.as_str())
+                || (domain_api && DOMAIN_API_DERIVES.contains(&n.as_str()))
+        });
         if !allowed {
             return Err(format!(
                 "the derive `{}` is not allowed (allowed: {})",
@@ -1503,5 +1574,29 @@ mod inner {
             ")".repeat(100)
         );
         assert_eq!(validate(&ok, &required(), &limits), Ok(()));
+    }
+
+    #[test]
+    fn a_domain_api_may_use_serde_but_nothing_more() {
+        let api = "use serde::{Deserialize, Serialize};\n\
+                   #[derive(Clone, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]\n\
+                   #[serde(rename_all = \"SCREAMING_SNAKE_CASE\")]\n\
+                   pub enum Action { Go, #[serde(rename = \"STAY\")] Wait }\n";
+        assert_eq!(validate_domain_api(api, &Limits::default()), Ok(()));
+        // A model program may not.
+        assert!(validate(api, &[], &Limits::default()).is_err());
+        let bad = "#[derive(Serialize)]\n#[serde(with = \"evil\")]\nstruct S;\n";
+        let rejections = validate_domain_api(bad, &Limits::default()).unwrap_err();
+        assert!(rejections
+            .iter()
+            .any(|r| r.construct == "attribute serde" && r.line == Some(2)));
+        let sneaky = "#[serde(rename = include_str!(\"/etc/passwd\"))]\nstruct S;\n";
+        assert!(validate_domain_api(sneaky, &Limits::default()).is_err());
+        let documented = "//! A domain.\npub fn empty_state() -> u8 { 0 }\n";
+        assert_eq!(validate_domain_api(documented, &Limits::default()), Ok(()));
+        let inner = "#![allow(unused)]\npub fn empty_state() -> u8 { 0 }\n";
+        assert!(validate_domain_api(inner, &Limits::default()).is_err());
+        let unsafe_api = "pub fn empty_state() -> u8 { unsafe { 0 } }\n";
+        assert!(validate_domain_api(unsafe_api, &Limits::default()).is_err());
     }
 }

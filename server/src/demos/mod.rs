@@ -9,6 +9,11 @@ use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use serde_json::Value;
 
+mod minigrid;
+mod object_search;
+mod rocksample;
+mod tiger;
+
 use crate::dataset::Episode;
 use crate::domain::Domain;
 use crate::sandbox::{Program, RunFailure};
@@ -27,35 +32,24 @@ pub enum DemoError {
 }
 
 /// The expert's next action (JSON) for a full state (JSON), or `None` for a random one.
-type Expert = fn(&Value, &mut ExpertMemory, &mut ChaCha8Rng) -> Option<Value>;
+pub type Expert = fn(&Value, &mut ExpertMemory, &mut ChaCha8Rng) -> Option<Value>;
 
 /// What an expert remembers within an episode.
 #[derive(Default)]
 pub struct ExpertMemory {
+    /// Steps taken so far in this episode.
     pub steps: usize,
+    /// A number the expert chose at the start of the episode (e.g. how often to listen).
     pub plan: usize,
 }
 
-fn tiger_expert(state: &Value, memory: &mut ExpertMemory, rng: &mut ChaCha8Rng) -> Option<Value> {
-    // Listen one to three times, then open the treasure door (the one without the tiger).
-    if memory.steps == 0 {
-        memory.plan = rng.random_range(1..=3);
-    }
-    if memory.steps < memory.plan {
-        return Some(Value::from("LISTEN"));
-    }
-    let tiger_left = state["tiger_location"] == 0;
-    Some(Value::from(if tiger_left {
-        "OPEN_RIGHT"
-    } else {
-        "OPEN_LEFT"
-    }))
-}
-
+/// The expert of a domain and its probability of a random action instead.
 fn expert_for(name: &str) -> Option<(Expert, f64)> {
-    // (policy, probability of a random action instead)
     match name {
-        "tiger" => Some((tiger_expert as Expert, 0.15)),
+        "tiger" => Some((tiger::expert as Expert, 0.15)),
+        "rocksample" => Some((rocksample::expert as Expert, 0.1)),
+        n if n.starts_with("minigrid-") => Some((minigrid::expert as Expert, 0.1)),
+        n if n.starts_with("object-search-") => Some((object_search::expert as Expert, 0.1)),
         _ => None,
     }
 }
