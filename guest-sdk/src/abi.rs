@@ -1,10 +1,12 @@
 //! The host/guest ABI, shared by both sides (the server imports these constants).
 //!
-//! A guest module exports `memory` and three functions:
-//! - `pc_input(len: u32) -> u32`: makes room for `len` input bytes and returns where to write them;
-//! - `pc_run(op: u32) -> u32`: runs operation `op` on the input and returns a status;
-//! - `pc_output() -> u64`: where the result (or, on a bad status, an error message) lies, packed
-//!   as `ptr << 32 | len`.
+//! A guest module exports `memory` and two functions:
+//! - `pc_input(len: u32) -> u32`: makes room for at least `len` input bytes and returns where to
+//!   write them (the buffer stays put until a larger one is asked for, so the host asks only when
+//!   an input is longer than any before);
+//! - `pc_run(op: u32, len: u32) -> u64`: runs operation `op` on the first `len` input bytes and
+//!   returns where the result (or, on a bad status, an error message) lies and the status, packed
+//!   by [`pack`]: one wasm call per model call.
 //!
 //! It may import only these functions of module [`IMPORT_MODULE`], which answer its draws:
 //! - `choose(weights_ptr: u32, n: u32) -> u32` (weights are `n` little-endian `f64`s),
@@ -26,7 +28,6 @@ pub const IMPORTS: [(&str, &[&str], &[&str]); 4] = [
 /// The exports a guest must have.
 pub const EXPORT_INPUT: &str = "pc_input";
 pub const EXPORT_RUN: &str = "pc_run";
-pub const EXPORT_OUTPUT: &str = "pc_output";
 pub const EXPORT_MEMORY: &str = "memory";
 
 /// Operations 0..=3 run a model kind (see [`crate::ModelKind::op`]) on a condition.
@@ -50,6 +51,22 @@ pub const STATUS_OK: u32 = 0;
 pub const STATUS_BAD_INPUT: u32 = 1;
 /// The program does not define this operation.
 pub const STATUS_UNSUPPORTED: u32 = 2;
+/// The output is longer than [`MAX_IO_BYTES`].
+pub const STATUS_TOO_LARGE: u32 = 3;
+
+/// Packs `pc_run`'s result: `ptr << 32 | status << 24 | len` (`len` < 2^24).
+pub fn pack(ptr: u32, status: u32, len: u32) -> u64 {
+    ((ptr as u64) << 32) | (((status & 0xFF) as u64) << 24) | (len & 0xFF_FFFF) as u64
+}
+
+/// Unpacks `pc_run`'s result into `(ptr, status, len)`.
+pub fn unpack(packed: u64) -> (u32, u32, u32) {
+    (
+        (packed >> 32) as u32,
+        ((packed >> 24) & 0xFF) as u32,
+        (packed & 0xFF_FFFF) as u32,
+    )
+}
 
 /// The most bytes an input or an output may have.
 pub const MAX_IO_BYTES: u32 = 1 << 20;
@@ -105,40 +122,43 @@ pub mod guest {
         });
     }
 
-    /// Body of `pc_input`.
+    /// Body of `pc_input`: grows the input buffer to at least `len` bytes, never shrinks it.
     pub fn input(len: u32) -> u32 {
         install_panic_hook();
         let len = len.min(super::MAX_IO_BYTES) as usize;
         INPUT.with(|buf| {
             let mut buf = buf.borrow_mut();
-            buf.clear();
-            buf.resize(len, 0);
+            if buf.len() < len {
+                buf.resize(len, 0);
+            }
             buf.as_mut_ptr() as u32
         })
     }
 
-    /// Body of `pc_run`: runs `dispatch` on the input and keeps its result for `pc_output`.
+    /// Body of `pc_run`: runs `dispatch` on the first `len` input bytes and returns where its
+    /// result lies, with the status, packed.
     pub fn run(
         op: u32,
+        len: u32,
         dispatch: fn(u32, &[u8], &mut crate::Rng) -> Result<Vec<u8>, (u32, String)>,
-    ) -> u32 {
+    ) -> u64 {
         install_panic_hook();
         let input = INPUT.with(|buf| std::mem::take(&mut *buf.borrow_mut()));
         let mut rng = crate::Rng::__from_host();
-        let (status, bytes) = match dispatch(op, &input, &mut rng) {
+        let used = &input[..(len as usize).min(input.len())];
+        let (mut status, bytes) = match dispatch(op, used, &mut rng) {
             Ok(bytes) => (super::STATUS_OK, bytes),
             Err((status, message)) => (status, message.into_bytes()),
         };
         INPUT.with(|buf| *buf.borrow_mut() = input);
-        OUTPUT.with(|out| *out.borrow_mut() = bytes);
-        status
-    }
-
-    /// Body of `pc_output`.
-    pub fn output() -> u64 {
+        if bytes.len() > super::MAX_IO_BYTES as usize {
+            status = super::STATUS_TOO_LARGE;
+        }
         OUTPUT.with(|out| {
-            let out = out.borrow();
-            ((out.as_ptr() as u64) << 32) | out.len() as u64
+            let mut out = out.borrow_mut();
+            *out = bytes;
+            let len = out.len().min(super::MAX_IO_BYTES as usize) as u32;
+            super::pack(out.as_ptr() as u32, status, len)
         })
     }
 }

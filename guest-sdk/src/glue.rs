@@ -4,7 +4,7 @@
 //! [`Domain`] on a unit struct, with every serde instantiation in the (prebuilt, cached) domain
 //! library so that candidates compile fast. A program's root calls [`export_program!`] with the
 //! model functions it defines; that produces `__dispatch` (callable natively) and, on wasm, the
-//! `pc_input`/`pc_run`/`pc_output` exports of [`crate::abi`]. Model sources never write any of
+//! `pc_input`/`pc_run` exports of [`crate::abi`]. Model sources never write any of
 //! this: the server validates them to keep them out of the ABI.
 
 use crate::abi::{STATUS_BAD_INPUT, STATUS_UNSUPPORTED};
@@ -198,14 +198,8 @@ macro_rules! export_program {
 
         #[cfg(target_arch = "wasm32")]
         #[no_mangle]
-        pub extern "C" fn pc_run(op: u32) -> u32 {
-            $crate::abi::guest::run(op, __dispatch)
-        }
-
-        #[cfg(target_arch = "wasm32")]
-        #[no_mangle]
-        pub extern "C" fn pc_output() -> u64 {
-            $crate::abi::guest::output()
+        pub extern "C" fn pc_run(op: u32, len: u32) -> u64 {
+            $crate::abi::guest::run(op, len, __dispatch)
         }
     };
 }

@@ -10,11 +10,36 @@ pub mod tiger {
     guest_sdk::domain_codecs!();
 
     /// The oracle program, exported the way the generated crate root exports a guest's.
+    /// (Model programs are written for the sandbox, not for the server's lints.)
+    #[allow(clippy::all)]
     pub mod oracle {
         #![allow(dead_code)]
         use super::*;
         use guest_sdk::Rng;
         include!("../../domains/tiger/oracle.rs");
+        guest_sdk::export_program!(super::__Domain;
+            initial => initial_func, transition => transition_func,
+            observation => observation_func, reward => reward_func);
+    }
+}
+
+#[path = "../../domains/minigrid-lava/api.rs"]
+#[allow(dead_code)]
+mod minigrid_lava_api;
+
+/// MiniGrid Lava's API and oracle (a grid-sized state), compiled into the server.
+pub mod minigrid_lava {
+    #![allow(dead_code)]
+    pub use super::minigrid_lava_api::*;
+    guest_sdk::domain_codecs!();
+
+    /// The oracle program, exported the way the generated crate root exports a guest's.
+    /// (Model programs are written for the sandbox, not for the server's lints.)
+    #[allow(clippy::all)]
+    pub mod oracle {
+        use super::*;
+        use guest_sdk::Rng;
+        include!("../../domains/minigrid-lava/oracle.rs");
         guest_sdk::export_program!(super::__Domain;
             initial => initial_func, transition => transition_func,
             observation => observation_func, reward => reward_func);

@@ -35,6 +35,58 @@ fn median(mut xs: Vec<f64>) -> f64 {
     xs[xs.len() / 2]
 }
 
+/// Time per model call through the sandbox and natively, on one condition.
+struct CallTimes {
+    wasm_ns: f64,
+    native_ns: f64,
+}
+
+impl CallTimes {
+    fn ratio(&self) -> f64 {
+        self.wasm_ns / self.native_ns
+    }
+}
+
+impl std::fmt::Display for CallTimes {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "sandbox {:.0} ns/call ({:.0}/s), native {:.0} ns/call; ratio {:.2}",
+            self.wasm_ns,
+            1e9 / self.wasm_ns,
+            self.native_ns,
+            self.ratio()
+        )
+    }
+}
+
+type NativeDispatch = fn(u32, &[u8], &mut Rng) -> guest_sdk::glue::RunResult;
+
+/// Runs the observation model on `condition` many times in the sandbox and natively.
+fn calls_per_second(
+    program: &crate::sandbox::Program,
+    native: NativeDispatch,
+    condition: &[u8],
+) -> anyhow::Result<CallTimes> {
+    let calls = 200_000;
+    let op = ModelKind::Observation.op();
+    let mut instance = program.instantiate(1).map_err(|e| anyhow!("{e}"))?;
+    let t = Instant::now();
+    for _ in 0..calls {
+        instance.call(op, condition).map_err(|e| anyhow!("{e}"))?;
+    }
+    let wasm_ns = t.elapsed().as_nanos() as f64 / calls as f64;
+    let mut rng = Rng::native(Box::new(NativeDraws(
+        rand_chacha::ChaCha8Rng::seed_from_u64(1),
+    )));
+    let t = Instant::now();
+    for _ in 0..calls {
+        native(op, std::hint::black_box(condition), &mut rng).map_err(|(_, m)| anyhow!("{m}"))?;
+    }
+    let native_ns = t.elapsed().as_nanos() as f64 / calls as f64;
+    Ok(CallTimes { wasm_ns, native_ns })
+}
+
 pub fn sandbox(
     config: Config,
     candidates: usize,
@@ -98,29 +150,34 @@ pub fn sandbox(
         &json!({"next_state": {"tiger_location": 0}, "action": "LISTEN"}),
     )
     .map_err(|e| anyhow!("{e}"))?;
-    let calls = 200_000;
     let op = ModelKind::Observation.op();
-    let mut instance = program.instantiate(1).map_err(|e| anyhow!("{e}"))?;
-    let t = Instant::now();
-    for _ in 0..calls {
-        instance.call(op, &condition).map_err(|e| anyhow!("{e}"))?;
-    }
-    let wasm_ns = t.elapsed().as_nanos() as f64 / calls as f64;
-    let mut rng = Rng::native(Box::new(NativeDraws(
-        rand_chacha::ChaCha8Rng::seed_from_u64(1),
-    )));
-    let t = Instant::now();
-    for _ in 0..calls {
-        native::tiger::oracle::__dispatch(op, std::hint::black_box(&condition), &mut rng)
-            .map_err(|(_, m)| anyhow!("{m}"))?;
-    }
-    let native_ns = t.elapsed().as_nanos() as f64 / calls as f64;
-    let ratio = wasm_ns / native_ns;
+    let tiger = calls_per_second(&program, native::tiger::oracle::__dispatch, &condition)?;
+    say(format!("tiger observation calls: {tiger}"));
+
+    // The same on a grid-sized state: MiniGrid Lava's observation of a demonstration's state.
+    let lava = Domain::find(&config.domains_dir(), "minigrid-lava")?;
+    let lava_source = std::fs::read_to_string(lava.oracle_path())?;
+    let lava_program = rt
+        .block_on(programs.build(&lava, &lava_source, &ModelKind::ALL))?
+        .program
+        .map_err(|f| anyhow!("the lava oracle failed: {}", f.diagnostics()))?;
+    let lava_codec = rt.block_on(programs.codec(&lava))?;
+    let mut lava_codec = lava_codec.instantiate(0).map_err(|e| anyhow!("{e}"))?;
+    let lava_demos = dataset::parse_jsonl(&std::fs::read_to_string(lava.demos_path())?)?;
+    let step = &lava_demos[0][lava_demos[0].len() / 2];
+    let lava_condition = dataset::condition_wire(
+        &mut lava_codec,
+        ModelKind::Observation,
+        &json!({"next_state": step.next_state, "action": step.action}),
+    )
+    .map_err(|e| anyhow!("{e}"))?;
+    let grid = calls_per_second(
+        &lava_program,
+        native::minigrid_lava::oracle::__dispatch,
+        &lava_condition,
+    )?;
     say(format!(
-        "tiger observation calls: sandbox {:.0} ns/call ({:.0}/s), native {:.0} ns/call; ratio {ratio:.2}",
-        wasm_ns,
-        1e9 / wasm_ns,
-        native_ns
+        "minigrid-lava observation calls (10x10 grid state): {grid}"
     ));
 
     // Coverage of the oracle on the domain's demonstrations, once compiled.
@@ -186,10 +243,15 @@ pub fn sandbox(
     ));
 
     let report = json!({
-        "wasm_native_ratio": ratio,
-        "wasm_ns_per_call": wasm_ns,
-        "native_ns_per_call": native_ns,
-        "calls_per_second": 1e9 / wasm_ns,
+        "wasm_native_ratio": tiger.ratio(),
+        "wasm_ns_per_call": tiger.wasm_ns,
+        "native_ns_per_call": tiger.native_ns,
+        "calls_per_second": 1e9 / tiger.wasm_ns,
+        "grid": {
+            "wasm_native_ratio": grid.ratio(),
+            "wasm_ns_per_call": grid.wasm_ns,
+            "native_ns_per_call": grid.native_ns,
+        },
         "cold_compile_ms": cold_ms,
         "cached_load_disk_ms": ms(disk.elapsed),
         "cached_load_memory_ms": ms(memory.elapsed),

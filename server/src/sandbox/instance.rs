@@ -15,14 +15,19 @@ use crate::coverage::{Replayed, Runner};
 struct Live {
     store: Store<HostState>,
     input: TypedFunc<u32, u32>,
-    run: TypedFunc<u32, u32>,
-    output: TypedFunc<(), u64>,
+    run: TypedFunc<(u32, u32), u64>,
+    /// Where the guest's input buffer is and how long it is (asked for again only when an input
+    /// is longer).
+    input_ptr: usize,
+    input_capacity: usize,
 }
 
 /// A program instance that calls run in.
 pub struct GuestInstance {
     program: Program,
     seed: u64,
+    fuel: u64,
+    deadline_ticks: u64,
     live: Option<Live>,
     /// Instances made so far (the seed of each is derived from the job's seed and this count).
     generation: u64,
@@ -36,9 +41,13 @@ enum CallError {
 
 impl GuestInstance {
     pub(super) fn new(program: Program, seed: u64) -> Result<GuestInstance, RunFailure> {
+        let limits = &program.shared.limits;
+        let (fuel, deadline_ticks) = (limits.fuel_per_call, deadline_ticks(&limits.call_timeout));
         let mut instance = GuestInstance {
             program,
             seed,
+            fuel,
+            deadline_ticks,
             live: None,
             generation: 0,
         };
@@ -82,14 +91,12 @@ impl GuestInstance {
             let run = instance
                 .get_typed_func(&mut store, abi::EXPORT_RUN)
                 .map_err(bad)?;
-            let output = instance
-                .get_typed_func(&mut store, abi::EXPORT_OUTPUT)
-                .map_err(bad)?;
             self.live = Some(Live {
                 store,
                 input,
                 run,
-                output,
+                input_ptr: 0,
+                input_capacity: 0,
             });
         }
         Ok(self.live.as_mut().expect("just made"))
@@ -117,34 +124,36 @@ impl GuestInstance {
                 abi::MAX_IO_BYTES
             ))));
         }
-        let limits = self.program.shared.limits.clone();
+        let (fuel, ticks) = (self.fuel, self.deadline_ticks);
         let live = self.live().map_err(CallError::Failure)?;
         let store = &mut live.store;
-        store.set_fuel(limits.fuel_per_call).ok();
-        store.set_epoch_deadline(deadline_ticks(&limits.call_timeout));
-        store.data_mut().replay = replay;
-        store.data_mut().panic_message = None;
+        store.set_fuel(fuel).ok();
+        store.set_epoch_deadline(ticks);
+        let state = store.data_mut();
+        state.replay = replay;
+        state.panic_message = None;
         let result = (|| {
-            let ptr = live
-                .input
-                .call(&mut *store, input.len() as u32)
-                .map_err(|e| classify(store, e))?;
+            if input.len() > live.input_capacity {
+                let ptr = live
+                    .input
+                    .call(&mut *store, input.len() as u32)
+                    .map_err(|e| classify(store, e))?;
+                live.input_ptr = ptr as usize;
+                live.input_capacity = input.len();
+            }
             let memory = store.data().memory.expect("memory is set at instantiation");
             memory
-                .write(&mut *store, ptr as usize, input)
+                .write(&mut *store, live.input_ptr, input)
                 .map_err(|_| CallError::Failure(bad_output("input buffer out of bounds")))?;
-            let status = live
-                .run
-                .call(&mut *store, op)
-                .map_err(|e| classify(store, e))?;
             let packed = live
-                .output
-                .call(&mut *store, ())
+                .run
+                .call(&mut *store, (op, input.len() as u32))
                 .map_err(|e| classify(store, e))?;
-            let (ptr, len) = ((packed >> 32) as usize, (packed & 0xFFFF_FFFF) as usize);
-            if len > abi::MAX_IO_BYTES as usize {
+            let (ptr, status, len) = abi::unpack(packed);
+            let (ptr, len) = (ptr as usize, len as usize);
+            if len > abi::MAX_IO_BYTES as usize || status == abi::STATUS_TOO_LARGE {
                 return Err(CallError::Failure(bad_output(&format!(
-                    "{len} output bytes, over the limit of {}",
+                    "the output is over the limit of {} bytes",
                     abi::MAX_IO_BYTES
                 ))));
             }
