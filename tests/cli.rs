@@ -1,18 +1,6 @@
 //! The command line, run as a real process: JSON output, and one clear sentence for bad usage.
 
-use std::process::Command;
-
 use crate::support;
-
-fn pomdp_coder(data: &std::path::Path) -> Command {
-    let mut command = Command::new(env!("CARGO_BIN_EXE_pomdp-coder"));
-    command.env("POMDP_CODER_DATA", data);
-    command.env(
-        "POMDP_CODER_GUEST_TARGET",
-        support::config().guest_target_dir,
-    );
-    command
-}
 
 fn tiger_dir() -> std::path::PathBuf {
     support::tiger().dir
@@ -21,7 +9,7 @@ fn tiger_dir() -> std::path::PathBuf {
 /// `pomdp-coder coverage --json` of an observation program on Tiger's demos: it exits 0 and
 /// prints one JSON object.
 fn coverage_json(data: &std::path::Path, program: &std::path::Path) -> serde_json::Value {
-    let out = pomdp_coder(data)
+    let out = support::cli(data)
         .args(["coverage", "--domain", "tiger", "--kind", "observation"])
         .arg("--json")
         .arg("--program")
@@ -64,7 +52,7 @@ fn coverage_json_for_the_oracle() {
 #[test]
 fn sample_json_gives_exact_probabilities() {
     let config = support::config();
-    let out = pomdp_coder(&config.data_dir)
+    let out = support::cli(&config.data_dir)
         .args([
             "sample",
             "--domain",
@@ -94,7 +82,7 @@ fn sample_json_gives_exact_probabilities() {
 
 fn fails_with(args: &[&str], mention: &str) {
     let config = support::config();
-    let out = pomdp_coder(&config.data_dir).args(args).output().unwrap();
+    let out = support::cli(&config.data_dir).args(args).output().unwrap();
     assert!(!out.status.success(), "{args:?} should fail");
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert!(

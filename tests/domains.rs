@@ -2,8 +2,7 @@
 //! the rules of DOMAINS.md hold exactly, a user's domain folder works like a built-in one, and
 //! the command line lists, renders and scores domains.
 
-use std::path::{Path, PathBuf};
-use std::process::Command;
+use std::path::PathBuf;
 use std::sync::Arc;
 
 use guest_sdk::abi::{TYPE_ACTION, TYPE_OBSERVATION, TYPE_REWARD, TYPE_STATE};
@@ -158,11 +157,18 @@ async fn demo_coverage(
 
 fn assert_full_exact_coverage(name: &str, kind: ModelKind, report: &CoverageReport) {
     assert_eq!(report.coverage, Some(1.0), "{name} {kind}: {report:?}");
-    assert_eq!(report.train_coverage, Some(1.0), "{name} {kind}: {report:?}");
+    assert_eq!(
+        report.train_coverage,
+        Some(1.0),
+        "{name} {kind}: {report:?}"
+    );
     assert_eq!(report.test_coverage, Some(1.0), "{name} {kind}: {report:?}");
     assert!(report.exact, "{name} {kind} should be enumerated exactly");
     assert!(report.uncovered.is_empty(), "{name} {kind}");
-    assert!(report.train_samples > 0 && report.test_samples > 0, "{name} {kind}");
+    assert!(
+        report.train_samples > 0 && report.test_samples > 0,
+        "{name} {kind}"
+    );
 }
 
 #[tokio::test]
@@ -415,9 +421,9 @@ async fn minigrid_forward_is_blocked_by_walls_and_ends_on_lava_or_the_goal() {
     // Onto lava (Lava, 10×10): reward 0, done.
     let mut grid = walled(10, 10);
     grid[8][8] = GOAL;
-    for y in 1..=8 {
-        if y != 5 {
-            grid[2][y] = LAVA;
+    for (y, cell) in grid[2].iter_mut().enumerate() {
+        if (1..=8).contains(&y) && y != 5 {
+            *cell = LAVA;
         }
     }
     let state = agent(&grid, (1, 1), 0, None);
@@ -539,7 +545,10 @@ async fn minigrid_corners_puts_the_goal_in_each_corner_with_probability_one_quar
         assert_eq!(goals.len(), 1, "one goal per state: {state}");
         *by_goal.entry(goals[0]).or_default() += p;
         let pos: (usize, usize) = serde_json::from_value(state["agent_pos"].clone()).unwrap();
-        assert_eq!(grid[pos.0][pos.1], EMPTY, "the agent on an empty cell: {state}");
+        assert_eq!(
+            grid[pos.0][pos.1], EMPTY,
+            "the agent on an empty cell: {state}"
+        );
     }
     let corners: Vec<(usize, usize)> = by_goal.keys().copied().collect();
     assert_eq!(corners, vec![(1, 1), (1, 8), (8, 1), (8, 8)]);
@@ -643,7 +652,10 @@ async fn a_user_domain_folder_builds_and_scores_like_a_built_in_one() {
         let mut codec = codec.instantiate(0).unwrap();
         let state = json!({"tiger_location": 1, "loudness": 0});
         let wire = dataset::to_wire(&mut codec, TYPE_STATE, &state).unwrap();
-        assert_eq!(dataset::to_json(&mut codec, TYPE_STATE, &wire).unwrap(), state);
+        assert_eq!(
+            dataset::to_json(&mut codec, TYPE_STATE, &wire).unwrap(),
+            state
+        );
         assert!(dataset::to_wire(&mut codec, TYPE_ACTION, &json!("LISTEN")).is_ok());
         let condition = dataset::condition_wire(
             &mut codec,
@@ -707,19 +719,9 @@ async fn a_user_api_that_reads_files_or_uses_unsafe_is_refused_naming_the_line()
 
 // The command line.
 
-fn pomdp_coder(data: &Path) -> Command {
-    let mut command = Command::new(env!("CARGO_BIN_EXE_pomdp-coder"));
-    command.env("POMDP_CODER_DATA", data);
-    command.env(
-        "POMDP_CODER_GUEST_TARGET",
-        support::config().guest_target_dir,
-    );
-    command
-}
-
 fn run(args: &[&str]) -> std::process::Output {
     let config = support::config();
-    pomdp_coder(&config.data_dir).args(args).output().unwrap()
+    support::cli(&config.data_dir).args(args).output().unwrap()
 }
 
 #[test]
@@ -784,7 +786,11 @@ fn cli_render_draws_a_minigrid_state_and_refuses_a_state_of_the_wrong_shape() {
     ]);
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert!(!out.status.success(), "a Tiger state rendered as MiniGrid");
-    assert!(out.stdout.is_empty(), "{}", String::from_utf8_lossy(&out.stdout));
+    assert!(
+        out.stdout.is_empty(),
+        "{}",
+        String::from_utf8_lossy(&out.stdout)
+    );
     assert!(stderr.contains("State"), "{stderr}");
     assert!(stderr.contains("grid"), "names the missing field: {stderr}");
     assert!(!stderr.contains("panicked"), "{stderr}");

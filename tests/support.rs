@@ -12,17 +12,29 @@ use pomdp_coder::evaluate::{self, Effort};
 use pomdp_coder::programs::{ProgramFailure, Programs};
 use pomdp_coder::sandbox::RunFailure;
 
+/// Where every test (and every test run) shares the guest SDK's cargo build.
+pub fn guest_target_dir() -> PathBuf {
+    PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("guest-target")
+}
+
 /// A fresh data folder for this test process; the guest SDK's cargo build is shared.
 pub fn config() -> Config {
-    let root = PathBuf::from(env!("CARGO_TARGET_TMPDIR"));
     let data = tempfile::Builder::new()
         .prefix("pomdp-coder-test-")
-        .tempdir_in(&root)
+        .tempdir_in(env!("CARGO_TARGET_TMPDIR"))
         .expect("temp data folder")
         .keep();
     let mut config = Config::new(data);
-    config.guest_target_dir = root.join("guest-target");
+    config.guest_target_dir = guest_target_dir();
     config
+}
+
+/// The `pomdp-coder` binary as a command, with `data` as its data folder.
+pub fn cli(data: &std::path::Path) -> std::process::Command {
+    let mut command = std::process::Command::new(env!("CARGO_BIN_EXE_pomdp-coder"));
+    command.env("POMDP_CODER_DATA", data);
+    command.env("POMDP_CODER_GUEST_TARGET", guest_target_dir());
+    command
 }
 
 /// The programs every sandbox test shares (one engine, one compiler, one cache).

@@ -123,7 +123,8 @@ fn rocksample(state: &Value) -> String {
     out
 }
 
-/// An object-search room; with `counts`, each cell shows how many particles put the apple there.
+/// An object-search room: `@` the robot, `a` the apple, furniture by the first letter of its class
+/// (upper case); with `counts`, each cell shows how much weight puts the apple there.
 fn room(state: &Value, counts: Option<&BTreeMap<(i64, i64), f64>>) -> String {
     let width = state["width"].as_i64().unwrap_or(0);
     let height = state["height"].as_i64().unwrap_or(0);
@@ -145,8 +146,8 @@ fn room(state: &Value, counts: Option<&BTreeMap<(i64, i64), f64>>) -> String {
             let p = (x, y);
             let c = match counts {
                 Some(counts) if counts.contains_key(&p) => digit(counts[&p]),
-                _ if Some(p) == robot => 'R',
-                _ if counts.is_none() && Some(p) == apple => '@',
+                _ if Some(p) == robot => '@',
+                _ if counts.is_none() && Some(p) == apple => 'a',
                 _ => furniture.get(&p).copied().unwrap_or('.'),
             };
             out.push(c);
@@ -254,7 +255,7 @@ mod tests {
                    "furniture": [{"class": "table", "cells": [[1, 0], [2, 0]]}]})
         };
         let picture = belief(&[(room([1, 0]), 0.5), (room([2, 0]), 0.5)]);
-        assert_eq!(picture, "R55\n");
+        assert_eq!(picture, "@55\n");
         let tiger = belief(&[
             (json!({"tiger_location": 0}), 3.0),
             (json!({"tiger_location": 1}), 1.0),
