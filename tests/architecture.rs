@@ -5,10 +5,16 @@ use std::path::Path;
 /// The pure core does no IO: no web, database, sandbox, HTTP client or async runtime crates.
 #[test]
 fn the_pure_core_names_no_io_crates() {
-    let core = Path::new(env!("CARGO_MANIFEST_DIR")).join("src/coverage");
+    for folder in ["src/coverage", "src/plan"] {
+        check_names_no_io_crates(folder);
+    }
+}
+
+fn check_names_no_io_crates(folder: &str) {
+    let core = Path::new(env!("CARGO_MANIFEST_DIR")).join(folder);
     let forbidden = ["axum", "sqlx", "wasmtime", "reqwest", "tokio"];
     let mut checked = 0;
-    for entry in std::fs::read_dir(&core).expect("src/coverage exists") {
+    for entry in std::fs::read_dir(&core).expect("the pure core's folder exists") {
         let path = entry.expect("entry").path();
         let text = std::fs::read_to_string(&path).expect("readable");
         for word in forbidden {
@@ -20,7 +26,7 @@ fn the_pure_core_names_no_io_crates() {
         }
         checked += 1;
     }
-    assert!(checked >= 2, "expected the coverage module's files");
+    assert!(checked >= 2, "expected the files of {folder}");
 }
 
 /// Every module starts with a `//!` paragraph saying what lives there.

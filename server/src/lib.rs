@@ -19,6 +19,7 @@ pub mod domain;
 pub mod evaluate;
 pub mod http;
 pub mod native;
+pub mod plan;
 pub mod programs;
 pub mod render;
 pub mod sandbox;

@@ -4,7 +4,8 @@
 //! path); when the goal cannot be reached (Unlock's door is locked and the key is on the floor) it
 //! first goes to face the key and picks it up. It sees the full state, as the paper's human
 //! demonstrators saw the whole map. Like a person at a keyboard it sometimes bumps into what it
-//! faces (a wall, the key, a locked door), so that the data shows blocked moves too.
+//! faces (a wall, the key, a locked door), so that the data shows blocked moves too, and now and
+//! then slips into lava it faces, so that the data shows lava ending an episode.
 
 use std::collections::VecDeque;
 
@@ -22,8 +23,13 @@ const KEY: u8 = 7;
 const GOAL: u8 = 10;
 const WALL: u8 = 2;
 
-/// The probability of a deliberate bump (forward into a blocking cell in front, never lava).
+/// The probability of a deliberate bump (forward into a blocking cell in front).
 const BUMP: f64 = 0.2;
+
+/// The probability of a slip forward into lava when facing it, so that the data shows what
+/// lava does (the episode ends with no reward), as a human demonstrator's mistakes would.
+const LAVA_SLIP: f64 = 0.3;
+const LAVA: u8 = 11;
 
 /// The (dx, dy) step of each direction: 0 faces +x, 1 +y, 2 −x, 3 −y.
 const DIR_TO_VEC: [(i64, i64); 4] = [(1, 0), (0, 1), (-1, 0), (0, -1)];
@@ -169,6 +175,9 @@ impl Scene {
 pub fn expert(state: &Value, _memory: &mut ExpertMemory, rng: &mut ChaCha8Rng) -> Option<Value> {
     let scene = Scene::parse(state)?;
     if matches!(scene.cell(scene.front()), WALL | KEY | LOCKED_DOOR) && rng.random_bool(BUMP) {
+        return Some(Value::from("FORWARD"));
+    }
+    if scene.cell(scene.front()) == LAVA && rng.random_bool(LAVA_SLIP) {
         return Some(Value::from("FORWARD"));
     }
     if let Some(goal) = scene.find(GOAL) {

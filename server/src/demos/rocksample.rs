@@ -13,6 +13,9 @@ const ROCKS: [(i64, i64); 2] = [(1, 1), (1, 4)];
 /// The east column, from which EXIT ends the episode.
 const EAST: i64 = 4;
 
+/// The probability of sampling a bad rock the demonstrator stands on.
+const BAD_SAMPLE: f64 = 0.15;
+
 pub fn expert(state: &Value, memory: &mut ExpertMemory, rng: &mut ChaCha8Rng) -> Option<Value> {
     if memory.steps == 0 {
         // 0: check rock 0 first, 1: check rock 1 first, 2 or 3: no check.
@@ -24,6 +27,14 @@ pub fn expert(state: &Value, memory: &mut ExpertMemory, rng: &mut ChaCha8Rng) ->
     let x = state["x"].as_i64()?;
     let y = state["y"].as_i64()?;
     let rocks = state["rocks"].as_array()?;
+    // A demonstrator's mistake, now and then: sampling a bad rock it stands on (−10).
+    let on_bad_rock = ROCKS
+        .iter()
+        .zip(rocks)
+        .any(|(&cell, good)| cell == (x, y) && good.as_bool() == Some(false));
+    if on_bad_rock && rng.random_bool(BAD_SAMPLE) {
+        return Some(Value::from("SAMPLE"));
+    }
     let target = ROCKS
         .iter()
         .zip(rocks)
