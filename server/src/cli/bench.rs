@@ -204,6 +204,28 @@ pub fn sandbox(
         coverage_ms.insert(kind.name().into(), elapsed.into());
     }
 
+    // The same on a grid domain's demonstrations (larger states, more distinct conditions).
+    let lava_wire = dataset::encode(&mut lava_codec, &lava_demos, &[])?;
+    let mut lava_coverage_ms = serde_json::Map::new();
+    for kind in ModelKind::ALL {
+        let effort = Effort {
+            paths: config.limits.enumeration_paths,
+            samples: lava.samples_for(kind) as u32,
+            seed: 0,
+        };
+        let t = Instant::now();
+        let report =
+            evaluate::coverage(&lava_program, kind, &lava_wire, effort).map_err(|e| anyhow!("{e}"))?;
+        let elapsed = ms(t.elapsed());
+        say(format!(
+            "coverage of the oracle on minigrid-lava, {kind}: {elapsed:.2} ms ({} samples, {} conditions, {})",
+            report.samples,
+            report.conditions,
+            if report.exact { "exact" } else { "sampled" },
+        ));
+        lava_coverage_ms.insert(kind.name().into(), elapsed.into());
+    }
+
     // Memory across many candidates: distinct compiles, then many loads, instantiations and runs.
     let rss_start = rss_mib();
     let mut wasm = None;
@@ -256,6 +278,7 @@ pub fn sandbox(
         "cached_load_disk_ms": ms(disk.elapsed),
         "cached_load_memory_ms": ms(memory.elapsed),
         "coverage_ms": coverage_ms,
+        "minigrid_lava_coverage_ms": lava_coverage_ms,
         "rss_mib": {
             "start": rss_start,
             "after_compiles": rss_after_compiles,

@@ -26,30 +26,35 @@ pub struct Toolchain {
 
 impl Toolchain {
     /// Finds the toolchain that `project_dir`'s `rust-toolchain.toml` selects and makes sure it
-    /// has the wasm target (`rustup target add` is instant when it is already there).
+    /// has the wasm target (asking rustup to add it only when it is missing).
     pub fn locate(project_dir: &Path) -> Result<Toolchain, CompileError> {
-        let _ = Command::new("rustup")
-            .args(["target", "add", TARGET])
-            .current_dir(project_dir)
-            .output();
-        let sysroot = command_output(
-            Command::new("rustc")
-                .args(["--print", "sysroot"])
-                .current_dir(project_dir),
-        )?;
-        let bin = Path::new(sysroot.trim()).join("bin");
-        let rustc = bin.join("rustc");
-        let version = command_output(Command::new(&rustc).arg("-vV"))?;
-        if !Path::new(sysroot.trim())
-            .join("lib/rustlib")
-            .join(TARGET)
-            .is_dir()
-        {
+        let sysroot = || -> Result<PathBuf, CompileError> {
+            let out = command_output(
+                Command::new("rustc")
+                    .args(["--print", "sysroot"])
+                    .current_dir(project_dir),
+            )?;
+            Ok(PathBuf::from(out.trim()))
+        };
+        let has_target = |root: &Path| root.join("lib/rustlib").join(TARGET).is_dir();
+        let mut root = sysroot()?;
+        if !has_target(&root) {
+            // Only when the target is missing: rustup does not add it by itself.
+            let _ = Command::new("rustup")
+                .args(["target", "add", TARGET])
+                .current_dir(project_dir)
+                .output();
+            root = sysroot()?;
+        }
+        if !has_target(&root) {
             return Err(CompileError::Setup(format!(
                 "the Rust toolchain at {} has no {TARGET} target; run `rustup target add {TARGET}`",
-                sysroot.trim()
+                root.display()
             )));
         }
+        let bin = root.join("bin");
+        let rustc = bin.join("rustc");
+        let version = command_output(Command::new(&rustc).arg("-vV"))?;
         Ok(Toolchain {
             rustc,
             cargo: bin.join("cargo"),
