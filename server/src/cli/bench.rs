@@ -214,8 +214,8 @@ pub fn sandbox(
             seed: 0,
         };
         let t = Instant::now();
-        let report =
-            evaluate::coverage(&lava_program, kind, &lava_wire, effort).map_err(|e| anyhow!("{e}"))?;
+        let report = evaluate::coverage(&lava_program, kind, &lava_wire, effort)
+            .map_err(|e| anyhow!("{e}"))?;
         let elapsed = ms(t.elapsed());
         say(format!(
             "coverage of the oracle on minigrid-lava, {kind}: {elapsed:.2} ms ({} samples, {} conditions, {})",
