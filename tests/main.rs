@@ -7,6 +7,7 @@ mod architecture;
 mod cli;
 mod data;
 mod domains;
+mod episodes;
 mod hostile;
 mod http;
 mod sandbox;

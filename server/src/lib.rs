@@ -23,4 +23,5 @@ pub mod plan;
 pub mod programs;
 pub mod render;
 pub mod sandbox;
+pub mod session;
 pub mod world;

@@ -1,4 +1,4 @@
-//! The command line: `serve`, `coverage`, `sample`, `demos`, `prepare`, `bench sandbox`.
+//! The command line: `serve`, `coverage`, `sample`, `demos`, `episode`, `prepare`, `bench sandbox`.
 //!
 //! Every command shares the data folder (`--data DIR`, `POMDP_CODER_DATA`, default `./data`;
 //! on `coverage`, where `--data` names the dataset file, the folder is `--data-dir`). `--json`
@@ -137,6 +137,35 @@ enum Command {
         #[command(flatten)]
         dir: DataDir,
     },
+    /// Run planning episodes in the domain's simulated world (the oracle run as the world).
+    Episode {
+        #[command(flatten)]
+        domain: DomainArg,
+        /// The model set to plan with: `oracle` (the domain's own oracle).
+        #[arg(long, default_value = "oracle")]
+        models: String,
+        /// The planner: `astar` (the paper's belief-space best-first planner).
+        #[arg(long, default_value = "astar")]
+        planner: String,
+        #[arg(long, default_value_t = 10)]
+        episodes: usize,
+        /// Episode i is seeded with seed + i.
+        #[arg(long, default_value_t = 0)]
+        seed: u64,
+        /// Particles for the belief and each planner expansion (the domain's by default).
+        #[arg(long)]
+        particles: Option<usize>,
+        /// The planner's budget of expansions (the domain's by default).
+        #[arg(long)]
+        expansions: Option<usize>,
+        /// Print each state on stderr as the episode goes.
+        #[arg(long)]
+        render: bool,
+        #[arg(long)]
+        json: bool,
+        #[command(flatten)]
+        dir: DataDir,
+    },
     /// List the domains with their model kinds, actions and hyperparameters.
     Domains {
         #[arg(long)]
@@ -247,6 +276,31 @@ fn run(command: Command) -> anyhow::Result<()> {
             out,
             dir,
         } => demos(domain, seed, episodes, out, dir.data),
+        Command::Episode {
+            domain,
+            models,
+            planner,
+            episodes,
+            seed,
+            particles,
+            expansions,
+            render,
+            json,
+            dir,
+        } => episode(
+            domain,
+            EpisodeOptions {
+                models,
+                planner,
+                episodes,
+                seed,
+                particles,
+                expansions,
+                render,
+                json,
+            },
+            dir.data,
+        ),
         Command::Domains { json } => domains(json),
         Command::Render { domain, state, dir } => render(domain, state, dir.data),
         Command::Prepare { dir } => {
@@ -500,6 +554,103 @@ fn demos(
         Some(path) => std::fs::write(&path, text)
             .with_context(|| format!("cannot write {}", path.display()))?,
         None => print!("{text}"),
+    }
+    Ok(())
+}
+
+/// What `episode` was asked for, besides the domain and the data folder.
+struct EpisodeOptions {
+    models: String,
+    planner: String,
+    episodes: usize,
+    seed: u64,
+    particles: Option<usize>,
+    expansions: Option<usize>,
+    render: bool,
+    json: bool,
+}
+
+fn episode(domain: DomainArg, o: EpisodeOptions, data_dir: PathBuf) -> anyhow::Result<()> {
+    use crate::session::{self, EpisodeMeans, EpisodeSettings};
+    if o.models != "oracle" {
+        return Err(anyhow!(
+            "unknown model set `{}`: only `oracle` exists for now",
+            o.models
+        ));
+    }
+    if o.planner != "astar" {
+        return Err(anyhow!(
+            "unknown planner `{}`: only `astar` exists for now",
+            o.planner
+        ));
+    }
+    if o.episodes == 0 || o.particles == Some(0) || o.expansions == Some(0) {
+        return Err(anyhow!(
+            "--episodes, --particles and --expansions must be at least 1"
+        ));
+    }
+    let s = setup(data_dir, &domain)?;
+    let oracle = read_file(&s.domain.oracle_path(), "oracle")?;
+    let built =
+        s.rt.block_on(s.programs.build(&s.domain, &oracle, &ModelKind::ALL))?;
+    let program = built.program.map_err(|f| {
+        anyhow!(
+            "the oracle does not build ({}):\n{}",
+            f.outcome(),
+            f.diagnostics()
+        )
+    })?;
+    let mut settings = EpisodeSettings::of_domain(&s.domain);
+    if let Some(n) = o.particles {
+        settings = settings.with_particles(n);
+    }
+    if let Some(h) = o.expansions {
+        settings = settings.with_expansions(h);
+    }
+    let mut results = Vec::with_capacity(o.episodes);
+    for e in 0..o.episodes {
+        let seed = o.seed.wrapping_add(e as u64);
+        let render = |step: &dataset::Step| {
+            if o.render {
+                eprintln!("episode {e}, action {}:", step.action);
+                eprint!("{}", crate::render::state(&step.state));
+                eprintln!(
+                    "observation {}, reward {}{}",
+                    step.observation,
+                    step.reward,
+                    if step.done { ", done" } else { "" }
+                );
+            }
+        };
+        let result =
+            session::run_episode_with(&s.domain, &program, &program, &settings, seed, render)
+                .map_err(|f| anyhow!("episode {e}: the oracle failed while running: {f}"))?;
+        if o.render {
+            if let Some(last) = result.trajectory.last() {
+                eprint!("{}", crate::render::state(&last.next_state));
+            }
+        }
+        if !o.json {
+            println!(
+                "episode {e} (seed {seed}): {} in {} steps, return {}, discounted return {:.4}",
+                if result.success { "success" } else { "failure" },
+                result.steps,
+                result.total_return,
+                result.discounted_return
+            );
+        }
+        results.push(result);
+    }
+    let means = EpisodeMeans::of(&results);
+    if o.json {
+        let mut value = serde_json::to_value(means)?;
+        value["episodes"] = results.iter().map(|r| r.summary_json()).collect();
+        print_json(&value);
+    } else {
+        println!(
+            "mean return {:.4}, mean discounted return {:.4}, success rate {:.2}, mean steps {:.1}",
+            means.mean_return, means.mean_discounted_return, means.success_rate, means.mean_steps
+        );
     }
     Ok(())
 }

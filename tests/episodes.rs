@@ -1,0 +1,318 @@
+//! Planning episodes through the real sandbox: the oracle as the model set behind the planning
+//! core's `Model` trait, exact belief updates on Tiger, an impossible observation emptying the
+//! belief, and seeded episodes that succeed within the domain's max steps.
+
+use std::sync::Arc;
+use std::time::Instant;
+
+use guest_sdk::abi::{TYPE_ACTION, TYPE_OBSERVATION, TYPE_STATE};
+use guest_sdk::ModelKind;
+use pomdp_coder::config::Config;
+use pomdp_coder::coverage::Distribution;
+use pomdp_coder::dataset;
+use pomdp_coder::domain::Domain;
+use pomdp_coder::evaluate::{self, Effort};
+use pomdp_coder::plan::{self, Belief, FilterSettings, Method, UpdateOutcome};
+use pomdp_coder::sandbox::{GuestInstance, Program};
+use pomdp_coder::session::{self, EpisodeMeans, EpisodeResult, EpisodeSettings, SandboxModel};
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+use serde_json::{json, Value};
+
+use crate::support::{self, programs};
+
+fn builtin(name: &str) -> Domain {
+    Domain::find(&Config::new(std::env::temp_dir()).domains_dir(), name)
+        .unwrap_or_else(|e| panic!("{name}: {e}"))
+}
+
+/// The domain's oracle built with all four kinds.
+async fn oracle(domain: &Domain) -> Arc<Program> {
+    let source = support::oracle_source(domain);
+    let built = programs()
+        .build(domain, &source, &ModelKind::ALL)
+        .await
+        .expect("the compiler itself works");
+    built.program.unwrap_or_else(|f| {
+        panic!(
+            "{}: the oracle does not build ({}):\n{}",
+            domain.name(),
+            f.outcome(),
+            f.diagnostics()
+        )
+    })
+}
+
+fn wire(codec: &mut GuestInstance, ty: u32, value: Value) -> Vec<u8> {
+    dataset::to_wire(codec, ty, &value).unwrap_or_else(|e| panic!("{value}: {e}"))
+}
+
+/// `episodes` seeded episodes (seeds 0..episodes) run in parallel, with how long they took.
+async fn episodes(
+    domain: &Domain,
+    settings: EpisodeSettings,
+    count: u64,
+) -> (Vec<EpisodeResult>, f64) {
+    let program = oracle(domain).await;
+    let start = Instant::now();
+    let runs: Vec<_> = (0..count)
+        .map(|seed| {
+            let (domain, program) = (domain.clone(), program.clone());
+            tokio::task::spawn_blocking(move || {
+                session::run_episode(&domain, &program, &settings, seed)
+                    .unwrap_or_else(|e| panic!("{} seed {seed}: {e}", domain.name()))
+            })
+        })
+        .collect();
+    let mut results = Vec::new();
+    for run in runs {
+        results.push(run.await.expect("episode thread"));
+    }
+    (results, start.elapsed().as_secs_f64())
+}
+
+fn report(name: &str, results: &[EpisodeResult], seconds: f64) -> EpisodeMeans {
+    let means = EpisodeMeans::of(results);
+    eprintln!(
+        "{name}: success rate {:.2}, mean discounted return {:.4}, mean steps {:.1}, {seconds:.1} s \
+         for {} episodes",
+        means.success_rate,
+        means.mean_discounted_return,
+        means.mean_steps,
+        results.len()
+    );
+    means
+}
+
+#[tokio::test]
+async fn tiger_with_the_oracle_succeeds_in_at_least_9_of_10_episodes() {
+    let domain = builtin("tiger");
+    // The domain's planner settings, with 300 particles instead of 3000 so that the ten episodes
+    // take seconds, not minutes (each planner call runs ~12 model calls per particle, action and
+    // expansion).
+    let settings = EpisodeSettings::of_domain(&domain).with_particles(300);
+    let (results, seconds) = episodes(&domain, settings, 10).await;
+    let means = report("tiger", &results, seconds);
+    for r in &results {
+        assert!(r.steps <= domain.spec.max_steps);
+        assert_eq!(r.trajectory.len(), r.steps);
+        assert_eq!(
+            r.success,
+            r.done && r.trajectory.last().unwrap().reward > 0.0
+        );
+        let discounted: f64 = r
+            .trajectory
+            .iter()
+            .enumerate()
+            .map(|(t, s)| 0.98f64.powi(t as i32) * s.reward)
+            .sum();
+        assert!((r.discounted_return - discounted).abs() < 1e-12);
+        // The oracle's belief never empties on its own world.
+        assert_eq!(r.empty_beliefs, 0);
+    }
+    let successes = results.iter().filter(|r| r.success).count();
+    assert!(successes >= 9, "{successes}/10 successes: {means:?}");
+
+    // Same seed, same episode.
+    let program = oracle(&domain).await;
+    let again = tokio::task::spawn_blocking(move || {
+        session::run_episode(&domain, &program, &settings, 3).expect("episode")
+    })
+    .await
+    .unwrap();
+    assert_eq!(again, results[3]);
+}
+
+/// Tiger's oracle as a `SandboxModel`, with a codec instance and the exact initial belief.
+async fn tiger_model(seed: u64) -> (SandboxModel, GuestInstance, Belief) {
+    let domain = builtin("tiger");
+    let program = oracle(&domain).await;
+    tokio::task::spawn_blocking(move || {
+        let codec = program.instantiate(0).expect("codec instance");
+        let mut instance = program.instantiate(seed).expect("instance");
+        let effort = Effort {
+            paths: 64,
+            samples: 0,
+            seed,
+        };
+        let initial = evaluate::distribution(&mut instance, ModelKind::Initial, &[], effort)
+            .expect("initial distribution");
+        let Distribution::Exact { probabilities, .. } = initial else {
+            panic!("Tiger's initial model enumerates: {initial:?}");
+        };
+        let belief = Belief::from_weighted(probabilities);
+        (SandboxModel::new(instance), codec, belief)
+    })
+    .await
+    .unwrap()
+}
+
+#[tokio::test]
+async fn listen_hear_left_puts_exactly_085_on_tiger_left() {
+    let (mut model, mut codec, initial) = tiger_model(5).await;
+    tokio::task::spawn_blocking(move || {
+        let left = wire(&mut codec, TYPE_STATE, json!({"tiger_location": 0}));
+        let right = wire(&mut codec, TYPE_STATE, json!({"tiger_location": 1}));
+        assert_eq!(initial.probability(&left), 0.5);
+        assert_eq!(initial.probability(&right), 0.5);
+        let listen = wire(&mut codec, TYPE_ACTION, json!("LISTEN"));
+        let hear_left = wire(&mut codec, TYPE_OBSERVATION, json!("HEAR_LEFT"));
+        let settings = FilterSettings {
+            particles: 3000,
+            max_rejuvenations: 250_000,
+        };
+        let mut rng = ChaCha8Rng::seed_from_u64(5);
+        let outcome = plan::update(
+            &initial,
+            &listen,
+            &hear_left,
+            &[],
+            &mut model,
+            &settings,
+            &mut rng,
+        )
+        .expect("update");
+        assert_eq!(outcome.method(), Method::Weighted);
+        assert_eq!(outcome.kept(), 3000);
+        assert_eq!(outcome.rejuvenation_attempts(), 0);
+        let belief = outcome.belief().expect("a belief");
+        assert!(
+            (belief.probability(&left) - 0.85).abs() < 1e-12,
+            "{}",
+            belief.probability(&left)
+        );
+
+        // The sampled initial belief is uniform within sampling error.
+        let sampled = plan::initial_belief(&mut model, 3000).expect("initial belief");
+        assert_eq!(sampled.len(), 2);
+        assert!((sampled.probability(&left) - 0.5).abs() < 0.05);
+    })
+    .await
+    .unwrap();
+}
+
+#[tokio::test]
+async fn an_impossible_observation_empties_the_belief_and_a_rebuilt_one_works() {
+    let (mut model, mut codec, initial) = tiger_model(9).await;
+    tokio::task::spawn_blocking(move || {
+        let right = wire(&mut codec, TYPE_STATE, json!({"tiger_location": 1}));
+        let open_left = wire(&mut codec, TYPE_ACTION, json!("OPEN_LEFT"));
+        let listen = wire(&mut codec, TYPE_ACTION, json!("LISTEN"));
+        let hear_left = wire(&mut codec, TYPE_OBSERVATION, json!("HEAR_LEFT"));
+        let hear_right = wire(&mut codec, TYPE_OBSERVATION, json!("HEAR_RIGHT"));
+        let settings = FilterSettings {
+            particles: 200,
+            max_rejuvenations: 300,
+        };
+        let mut rng = ChaCha8Rng::seed_from_u64(9);
+        // After OPEN_LEFT the oracle only ever observes NONE.
+        let outcome = plan::update(
+            &initial,
+            &open_left,
+            &hear_left,
+            &[],
+            &mut model,
+            &settings,
+            &mut rng,
+        )
+        .expect("update");
+        assert_eq!(
+            outcome,
+            UpdateOutcome::Empty {
+                method: Method::Weighted,
+                attempts: 300
+            }
+        );
+        assert!(outcome.belief().is_none());
+
+        // The session's fallback: a belief rebuilt from the initial model, a fresh history.
+        let rebuilt = plan::initial_belief(&mut model, 200).expect("initial belief");
+        let outcome = plan::update(
+            &rebuilt,
+            &listen,
+            &hear_right,
+            &[],
+            &mut model,
+            &settings,
+            &mut rng,
+        )
+        .expect("update");
+        assert_eq!(outcome.method(), Method::Weighted);
+        let belief = outcome.belief().expect("a belief after the rebuild");
+        let p = belief.probability(&right);
+        // 0.85 from an exactly uniform prior; the rebuilt prior is sampled from 200 particles.
+        assert!((p - 0.85).abs() < 0.05, "{p}");
+    })
+    .await
+    .unwrap();
+}
+
+#[tokio::test]
+async fn minigrid_empty_with_the_oracle_succeeds_in_every_episode() {
+    let domain = builtin("minigrid-empty");
+    // The domain's planner settings (10 particles, 1000 expansions, 1 rollout, λ = α = 1).
+    let settings = EpisodeSettings::of_domain(&domain);
+    let (results, seconds) = episodes(&domain, settings, 10).await;
+    let means = report("minigrid-empty", &results, seconds);
+    for r in &results {
+        assert!(
+            r.success,
+            "an episode failed: {} steps, {means:?}, trajectory {:?}",
+            r.steps,
+            r.trajectory
+                .iter()
+                .map(|s| s.action.clone())
+                .collect::<Vec<_>>()
+        );
+    }
+}
+
+#[test]
+fn the_episode_command_prints_json_and_refuses_what_does_not_exist_yet() {
+    let config = support::config();
+    let out = support::cli(&config.data_dir)
+        .args([
+            "episode",
+            "--domain",
+            "tiger",
+            "--episodes",
+            "2",
+            "--seed",
+            "4",
+        ])
+        .args(["--particles", "100", "--json"])
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "{stderr}");
+    let value: Value = serde_json::from_slice(&out.stdout).expect("one JSON object");
+    let listed = value["episodes"].as_array().expect("episodes");
+    assert_eq!(listed.len(), 2);
+    for e in listed {
+        for key in ["return", "discounted_return", "success", "steps"] {
+            assert!(!e[key].is_null(), "{key} missing in {e}");
+        }
+    }
+    for key in [
+        "mean_return",
+        "mean_discounted_return",
+        "success_rate",
+        "mean_steps",
+    ] {
+        assert!(value[key].is_number(), "{key} missing in {value}");
+    }
+
+    for (flag, value, mention) in [
+        ("--models", "m-123", "unknown model set `m-123`"),
+        ("--planner", "pomcp", "unknown planner `pomcp`"),
+    ] {
+        let out = support::cli(&config.data_dir)
+            .args(["episode", "--domain", "tiger", flag, value])
+            .output()
+            .unwrap();
+        assert!(!out.status.success());
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert!(stderr.contains(mention), "{stderr}");
+        assert_eq!(stderr.lines().count(), 1, "{stderr}");
+    }
+}
