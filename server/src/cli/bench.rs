@@ -87,6 +87,37 @@ fn calls_per_second(
     Ok(CallTimes { wasm_ns, native_ns })
 }
 
+/// Times the coverage of `program` (exporting all kinds) on encoded demonstrations, per kind.
+fn time_coverage(
+    program: &crate::sandbox::Program,
+    domain: &Domain,
+    wire: &[Vec<dataset::WireStep>],
+    paths: usize,
+    say: &dyn Fn(String),
+) -> anyhow::Result<serde_json::Map<String, serde_json::Value>> {
+    let mut times = serde_json::Map::new();
+    for kind in ModelKind::ALL {
+        let effort = Effort {
+            paths,
+            samples: domain.samples_for(kind) as u32,
+            seed: 0,
+        };
+        let t = Instant::now();
+        let report = evaluate::coverage(program, kind, wire, effort).map_err(|e| anyhow!("{e}"))?;
+        let elapsed = ms(t.elapsed());
+        say(format!(
+            "coverage of the oracle on {}, {kind}: {elapsed:.2} ms ({} samples, {} conditions, {}, coverage {:?})",
+            domain.name(),
+            report.samples,
+            report.conditions,
+            if report.exact { "exact" } else { "sampled" },
+            report.coverage
+        ));
+        times.insert(kind.name().into(), elapsed.into());
+    }
+    Ok(times)
+}
+
 pub fn sandbox(
     config: Config,
     candidates: usize,
@@ -184,47 +215,23 @@ pub fn sandbox(
     let text = std::fs::read_to_string(domain.demos_path())?;
     let episodes = dataset::parse_jsonl(&text)?;
     let wire = dataset::encode(&mut codec_instance, &episodes, &[])?;
-    let mut coverage_ms = serde_json::Map::new();
-    for kind in ModelKind::ALL {
-        let effort = Effort {
-            paths: config.limits.enumeration_paths,
-            samples: domain.samples_for(kind) as u32,
-            seed: 0,
-        };
-        let t = Instant::now();
-        let report =
-            evaluate::coverage(&program, kind, &wire, effort).map_err(|e| anyhow!("{e}"))?;
-        let elapsed = ms(t.elapsed());
-        say(format!(
-            "coverage of the oracle, {kind}: {elapsed:.2} ms ({} samples, {}, coverage {:?})",
-            report.samples,
-            if report.exact { "exact" } else { "sampled" },
-            report.coverage
-        ));
-        coverage_ms.insert(kind.name().into(), elapsed.into());
-    }
+    let coverage_ms = time_coverage(
+        &program,
+        &domain,
+        &wire,
+        config.limits.enumeration_paths,
+        &say,
+    )?;
 
     // The same on a grid domain's demonstrations (larger states, more distinct conditions).
     let lava_wire = dataset::encode(&mut lava_codec, &lava_demos, &[])?;
-    let mut lava_coverage_ms = serde_json::Map::new();
-    for kind in ModelKind::ALL {
-        let effort = Effort {
-            paths: config.limits.enumeration_paths,
-            samples: lava.samples_for(kind) as u32,
-            seed: 0,
-        };
-        let t = Instant::now();
-        let report = evaluate::coverage(&lava_program, kind, &lava_wire, effort)
-            .map_err(|e| anyhow!("{e}"))?;
-        let elapsed = ms(t.elapsed());
-        say(format!(
-            "coverage of the oracle on minigrid-lava, {kind}: {elapsed:.2} ms ({} samples, {} conditions, {})",
-            report.samples,
-            report.conditions,
-            if report.exact { "exact" } else { "sampled" },
-        ));
-        lava_coverage_ms.insert(kind.name().into(), elapsed.into());
-    }
+    let lava_coverage_ms = time_coverage(
+        &lava_program,
+        &lava,
+        &lava_wire,
+        config.limits.enumeration_paths,
+        &say,
+    )?;
 
     // Memory across many candidates: distinct compiles, then many loads, instantiations and runs.
     let rss_start = rss_mib();

@@ -336,6 +336,23 @@ struct Setup {
     rt: tokio::runtime::Runtime,
 }
 
+impl Setup {
+    /// The domain's oracle, built with all four kinds.
+    fn oracle(&self) -> anyhow::Result<std::sync::Arc<crate::sandbox::Program>> {
+        let source = read_file(&self.domain.oracle_path(), "oracle")?;
+        let built =
+            self.rt
+                .block_on(self.programs.build(&self.domain, &source, &ModelKind::ALL))?;
+        built.program.map_err(|f| {
+            anyhow!(
+                "the oracle does not build ({}):\n{}",
+                f.outcome(),
+                f.diagnostics()
+            )
+        })
+    }
+}
+
 fn setup(data_dir: PathBuf, domain: &DomainArg) -> anyhow::Result<Setup> {
     let config = Config::new(data_dir);
     let domain = domain.load(&config)?;
@@ -534,16 +551,7 @@ fn demos(
     data_dir: PathBuf,
 ) -> anyhow::Result<()> {
     let s = setup(data_dir, &domain)?;
-    let oracle = read_file(&s.domain.oracle_path(), "oracle")?;
-    let built =
-        s.rt.block_on(s.programs.build(&s.domain, &oracle, &ModelKind::ALL))?;
-    let program = built.program.map_err(|f| {
-        anyhow!(
-            "the oracle does not build ({}):\n{}",
-            f.outcome(),
-            f.diagnostics()
-        )
-    })?;
+    let program = s.oracle()?;
     let recorded = crate::demos::record(&s.domain, &program, episodes, seed)?;
     let mut text = String::new();
     for episode in &recorded {
@@ -590,16 +598,7 @@ fn episode(domain: DomainArg, o: EpisodeOptions, data_dir: PathBuf) -> anyhow::R
         ));
     }
     let s = setup(data_dir, &domain)?;
-    let oracle = read_file(&s.domain.oracle_path(), "oracle")?;
-    let built =
-        s.rt.block_on(s.programs.build(&s.domain, &oracle, &ModelKind::ALL))?;
-    let program = built.program.map_err(|f| {
-        anyhow!(
-            "the oracle does not build ({}):\n{}",
-            f.outcome(),
-            f.diagnostics()
-        )
-    })?;
+    let program = s.oracle()?;
     let mut settings = EpisodeSettings::of_domain(&s.domain);
     if let Some(n) = o.particles {
         settings = settings.with_particles(n);
