@@ -256,7 +256,14 @@ impl DomainLib {
         let result = run_bounded(command, work.path(), &[], limits)
             .map_err(|e| CompileError::Setup(format!("cannot run rustc: {e}")))?;
         if !result.success() {
-            return Err(CompileError::DomainApi(result.stderr));
+            let reason = if result.timed_out {
+                format!("rustc was stopped after {:?}", limits.timeout)
+            } else if let Some(signal) = result.signal {
+                format!("rustc was killed by signal {signal}")
+            } else {
+                result.stderr
+            };
+            return Err(CompileError::DomainApi(reason));
         }
         std::fs::create_dir_all(&dir).map_err(|e| io_setup(&dir, e))?;
         let tmp = dir.join(format!("libdomain.rlib.{}", std::process::id()));

@@ -26,6 +26,9 @@ use tokio::sync::{OnceCell, Semaphore};
 use crate::config::{Config, SandboxLimits};
 use crate::domain::Domain;
 use libs::{DomainLib, SdkLibs, Toolchain, TARGET};
+
+/// The least time a domain library's one-time build is given, whatever the candidate timeout.
+const DOMAIN_LIB_MIN_TIMEOUT: std::time::Duration = std::time::Duration::from_secs(120);
 use rustc::{run_bounded, ProcessLimits};
 use validate::{Rejection, RequiredFn};
 
@@ -132,7 +135,10 @@ impl Compiler {
         };
         let api = domain.api_source.clone();
         let cache = self.config.cache_dir();
-        let limits = self.process_limits();
+        // A domain library is built once and then shared, so a short per-candidate
+        // timeout (a setting meant for LLM code) must not fail it.
+        let mut limits = self.process_limits();
+        limits.timeout = limits.timeout.max(DOMAIN_LIB_MIN_TIMEOUT);
         let source_limits = validate::Limits {
             max_bytes: self.limits().max_source_bytes,
         };
