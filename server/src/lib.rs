@@ -24,4 +24,5 @@ pub mod programs;
 pub mod render;
 pub mod sandbox;
 pub mod session;
+pub mod store;
 pub mod world;

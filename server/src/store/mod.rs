@@ -1,0 +1,73 @@
+//! The SQLite store (sqlx): one database file in the data folder, opened in WAL mode with foreign
+//! keys on, migrated at open from `migrations/`.
+//!
+//! Each submodule owns the queries of one group of tables and returns typed [`StoreError`]s;
+//! nothing above this layer writes SQL. Writes that must land together (a session's belief and
+//! its new step, a node and its exchange) go in one transaction, so a crash leaves either both
+//! or neither.
+
+pub mod datasets;
+pub mod sessions;
+pub mod users;
+
+use std::path::Path;
+use std::str::FromStr;
+use std::time::Duration;
+
+use sqlx::sqlite::{SqliteConnectOptions, SqliteJournalMode, SqlitePoolOptions, SqliteSynchronous};
+use sqlx::SqlitePool;
+
+/// Why the store failed.
+#[derive(Debug, thiserror::Error)]
+pub enum StoreError {
+    #[error("database: {0}")]
+    Database(#[from] sqlx::Error),
+    #[error("migrations: {0}")]
+    Migrate(#[from] sqlx::migrate::MigrateError),
+    #[error("stored data is corrupt: {0}")]
+    Corrupt(String),
+    #[error("{0}")]
+    Conflict(String),
+}
+
+/// The database: a pool of connections to one SQLite file.
+#[derive(Clone, Debug)]
+pub struct Store {
+    pub pool: SqlitePool,
+}
+
+/// The database file inside a data folder.
+pub const DATABASE_FILE: &str = "pomdp-coder.sqlite";
+
+impl Store {
+    /// Opens (creating if missing) `data_dir/pomdp-coder.sqlite` and applies the migrations.
+    pub async fn open(data_dir: &Path) -> Result<Store, StoreError> {
+        std::fs::create_dir_all(data_dir)
+            .map_err(|e| StoreError::Corrupt(format!("{}: {e}", data_dir.display())))?;
+        Store::open_file(&data_dir.join(DATABASE_FILE)).await
+    }
+
+    /// Opens (creating if missing) the database at `path` and applies the migrations.
+    pub async fn open_file(path: &Path) -> Result<Store, StoreError> {
+        let options = SqliteConnectOptions::from_str("sqlite:")?
+            .filename(path)
+            .create_if_missing(true)
+            .journal_mode(SqliteJournalMode::Wal)
+            // With WAL, NORMAL keeps the database consistent across a crash; a power cut may
+            // lose the last transactions, a killed process loses nothing committed.
+            .synchronous(SqliteSynchronous::Normal)
+            .foreign_keys(true)
+            .busy_timeout(Duration::from_secs(10));
+        let pool = SqlitePoolOptions::new()
+            .max_connections(8)
+            .connect_with(options)
+            .await?;
+        sqlx::migrate!("../migrations").run(&pool).await?;
+        Ok(Store { pool })
+    }
+}
+
+/// A fresh resource id.
+pub fn new_id() -> String {
+    uuid::Uuid::new_v4().to_string()
+}
