@@ -1,1 +1,122 @@
-//! (being written)
+//! Datasets and their episodes. Episodes are stored as the demos format's JSON steps, in order;
+//! appending is one transaction, so a dataset never holds half a batch.
+
+use serde::Serialize;
+
+use super::{new_id, Store, StoreError};
+use crate::dataset::{Episode, Step};
+
+/// A dataset's row, with its episode count.
+#[derive(Clone, Debug, PartialEq, Serialize, sqlx::FromRow)]
+pub struct DatasetRow {
+    pub id: String,
+    pub user_id: String,
+    pub domain: String,
+    pub name: String,
+    pub created_at: String,
+    pub episodes: i64,
+    pub steps: i64,
+}
+
+const DATASET_COLUMNS: &str = "d.id, d.user_id, d.domain, d.name, d.created_at, \
+     (SELECT COUNT(*) FROM episodes e WHERE e.dataset_id = d.id) AS episodes, \
+     (SELECT COALESCE(SUM(json_array_length(e.steps)), 0) FROM episodes e WHERE e.dataset_id = d.id) AS steps";
+
+impl Store {
+    /// A new, empty dataset of `user_id` for `domain`.
+    pub async fn create_dataset(
+        &self,
+        user_id: &str,
+        domain: &str,
+        name: &str,
+    ) -> Result<DatasetRow, StoreError> {
+        let id = new_id();
+        sqlx::query("INSERT INTO datasets (id, user_id, domain, name) VALUES (?, ?, ?, ?)")
+            .bind(&id)
+            .bind(user_id)
+            .bind(domain)
+            .bind(name)
+            .execute(&self.pool)
+            .await?;
+        self.dataset(user_id, &id)
+            .await?
+            .ok_or_else(|| StoreError::Corrupt("dataset vanished".into()))
+    }
+
+    /// The dataset `id` if it belongs to `user_id`.
+    pub async fn dataset(&self, user_id: &str, id: &str) -> Result<Option<DatasetRow>, StoreError> {
+        Ok(sqlx::query_as::<_, DatasetRow>(&format!(
+            "SELECT {DATASET_COLUMNS} FROM datasets d WHERE d.id = ? AND d.user_id = ?"
+        ))
+        .bind(id)
+        .bind(user_id)
+        .fetch_optional(&self.pool)
+        .await?)
+    }
+
+    /// The datasets of `user_id`, newest first.
+    pub async fn datasets(&self, user_id: &str) -> Result<Vec<DatasetRow>, StoreError> {
+        Ok(sqlx::query_as::<_, DatasetRow>(&format!(
+            "SELECT {DATASET_COLUMNS} FROM datasets d WHERE d.user_id = ? ORDER BY d.created_at DESC, d.id"
+        ))
+        .bind(user_id)
+        .fetch_all(&self.pool)
+        .await?)
+    }
+
+    /// Appends `episodes` (in order) to dataset `id`, all or nothing; returns the new count.
+    pub async fn add_episodes(
+        &self,
+        id: &str,
+        episodes: &[Episode],
+        source: &str,
+    ) -> Result<i64, StoreError> {
+        let mut tx = self.pool.begin().await?;
+        let (next,): (i64,) = sqlx::query_as(
+            "SELECT COALESCE(MAX(position) + 1, 0) FROM episodes WHERE dataset_id = ?",
+        )
+        .bind(id)
+        .fetch_one(&mut *tx)
+        .await?;
+        for (i, episode) in episodes.iter().enumerate() {
+            let steps =
+                serde_json::to_string(episode).map_err(|e| StoreError::Corrupt(e.to_string()))?;
+            sqlx::query(
+                "INSERT INTO episodes (dataset_id, position, steps, source) VALUES (?, ?, ?, ?)",
+            )
+            .bind(id)
+            .bind(next + i as i64)
+            .bind(steps)
+            .bind(source)
+            .execute(&mut *tx)
+            .await?;
+        }
+        tx.commit().await?;
+        Ok(next + episodes.len() as i64)
+    }
+
+    /// The episodes of dataset `id`, in order.
+    pub async fn episodes(&self, id: &str) -> Result<Vec<Episode>, StoreError> {
+        let rows: Vec<(String,)> =
+            sqlx::query_as("SELECT steps FROM episodes WHERE dataset_id = ? ORDER BY position")
+                .bind(id)
+                .fetch_all(&self.pool)
+                .await?;
+        rows.into_iter()
+            .map(|(steps,)| {
+                serde_json::from_str::<Vec<Step>>(&steps)
+                    .map_err(|e| StoreError::Corrupt(format!("episode of {id}: {e}")))
+            })
+            .collect()
+    }
+
+    /// Deletes dataset `id` of `user_id` with its episodes; false when there was none.
+    pub async fn delete_dataset(&self, user_id: &str, id: &str) -> Result<bool, StoreError> {
+        let done = sqlx::query("DELETE FROM datasets WHERE id = ? AND user_id = ?")
+            .bind(id)
+            .bind(user_id)
+            .execute(&self.pool)
+            .await?;
+        Ok(done.rows_affected() > 0)
+    }
+}

@@ -7,6 +7,9 @@ use sha2::{Digest, Sha256};
 
 use super::{new_id, Store, StoreError};
 
+/// The user owning what command-line runs store (and the single user of `serve --local`).
+pub const LOCAL_USER: &str = "local";
+
 /// A user, as the service sees the caller.
 #[derive(Clone, Debug, PartialEq, Eq, Serialize, sqlx::FromRow)]
 pub struct User {
@@ -62,6 +65,19 @@ impl Store {
             .await?
             .ok_or_else(|| StoreError::Corrupt("user vanished".into()))?;
         Ok((user, token))
+    }
+
+    /// The user named `name`, created (without a token) if missing: the owner of what the
+    /// command line stores outside the service (`LOCAL_USER`).
+    pub async fn ensure_user(&self, name: &str) -> Result<User, StoreError> {
+        sqlx::query("INSERT INTO users (id, name) VALUES (?, ?) ON CONFLICT(name) DO NOTHING")
+            .bind(new_id())
+            .bind(name)
+            .execute(&self.pool)
+            .await?;
+        self.user_by_name(name)
+            .await?
+            .ok_or_else(|| StoreError::Corrupt("user vanished".into()))
     }
 
     /// A new token for an existing user (by name).
