@@ -23,6 +23,8 @@ pub mod plan;
 pub mod programs;
 pub mod render;
 pub mod sandbox;
+pub mod registry;
 pub mod session;
+pub mod sessions;
 pub mod store;
 pub mod world;

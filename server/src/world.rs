@@ -24,6 +24,25 @@ impl World {
         Ok(World { instance, state })
     }
 
+    /// A world from `oracle` already in `state` (canonical bytes), as a restored session
+    /// resumes it; the state is checked by converting it to JSON.
+    pub fn resume(oracle: &Program, seed: u64, state: Vec<u8>) -> Result<World, RunFailure> {
+        let instance = oracle.instantiate(seed)?;
+        let mut world = World { instance, state };
+        world.state_json()?;
+        Ok(world)
+    }
+
+    /// The current state's canonical bytes.
+    pub fn state_wire(&self) -> &[u8] {
+        &self.state
+    }
+
+    /// Restarts the world's random draws from `seed`.
+    pub fn reseed(&mut self, seed: u64) {
+        self.instance.reseed(seed);
+    }
+
     /// The current state as JSON.
     pub fn state_json(&mut self) -> Result<Value, RunFailure> {
         dataset::to_json(&mut self.instance, abi::TYPE_STATE, &self.state.clone())

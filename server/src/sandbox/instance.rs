@@ -7,6 +7,7 @@
 
 use guest_sdk::abi;
 use wasmtime::{Store, Trap, TypedFunc};
+use rand::SeedableRng;
 
 use super::draws::{HostAbort, HostState, Replay};
 use super::{Program, RunFailure, EPOCH_TICK};
@@ -100,6 +101,18 @@ impl GuestInstance {
             });
         }
         Ok(self.live.as_mut().expect("just made"))
+    }
+
+    /// Restarts the instance's random draws from `seed`, as if it had just been made with it
+    /// (sessions reseed before each step so that a restored session draws the same).
+    pub fn reseed(&mut self, seed: u64) {
+        self.seed = seed;
+        self.generation = 1;
+        if let Some(live) = self.live.as_mut() {
+            live.store.data_mut().rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+        } else {
+            self.generation = 0;
+        }
     }
 
     /// Runs operation `op` on `input` with sampled draws.

@@ -1,1 +1,149 @@
-//! (being written)
+//! Planning sessions and their steps. A step is one transaction: the session row (belief, world
+//! state, counters) and the new step record land together or not at all, and a step position
+//! already stored is refused, so a retried write can never duplicate a step.
+
+use serde_json::Value;
+
+use super::{Store, StoreError};
+
+/// A session's row.
+#[derive(Clone, Debug, PartialEq, sqlx::FromRow)]
+pub struct SessionRow {
+    pub id: String,
+    pub user_id: String,
+    pub domain: String,
+    pub models: String,
+    /// JSON of the resolved settings.
+    pub settings: String,
+    pub seed: i64,
+    pub world_seed: Option<i64>,
+    pub world_state: Option<Vec<u8>>,
+    pub belief: Vec<u8>,
+    pub steps: i64,
+    pub done: bool,
+    pub rejuvenations_left: i64,
+    pub closed_at: Option<String>,
+    pub created_at: String,
+    pub updated_at: String,
+}
+
+const COLUMNS: &str = "id, user_id, domain, models, settings, seed, world_seed, world_state, belief, \
+     steps, done, rejuvenations_left, closed_at, created_at, updated_at";
+
+impl Store {
+    /// Stores a new session; returns it as stored (with its timestamps).
+    pub async fn insert_session(&self, row: &SessionRow) -> Result<SessionRow, StoreError> {
+        sqlx::query(
+            "INSERT INTO sessions (id, user_id, domain, models, settings, seed, world_seed, world_state, \
+             belief, steps, done, rejuvenations_left) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)",
+        )
+        .bind(&row.id)
+        .bind(&row.user_id)
+        .bind(&row.domain)
+        .bind(&row.models)
+        .bind(&row.settings)
+        .bind(row.seed)
+        .bind(row.world_seed)
+        .bind(&row.world_state)
+        .bind(&row.belief)
+        .bind(row.steps)
+        .bind(row.done)
+        .bind(row.rejuvenations_left)
+        .execute(&self.pool)
+        .await?;
+        self.session(&row.user_id, &row.id)
+            .await?
+            .ok_or_else(|| StoreError::Corrupt("session vanished".into()))
+    }
+
+    /// Session `id` if it belongs to `user_id` (closed ones included).
+    pub async fn session(&self, user_id: &str, id: &str) -> Result<Option<SessionRow>, StoreError> {
+        Ok(
+            sqlx::query_as::<_, SessionRow>(&format!("SELECT {COLUMNS} FROM sessions WHERE id = ? AND user_id = ?"))
+                .bind(id)
+                .bind(user_id)
+                .fetch_optional(&self.pool)
+                .await?,
+        )
+    }
+
+    /// The open sessions of `user_id`, newest first.
+    pub async fn sessions(&self, user_id: &str) -> Result<Vec<SessionRow>, StoreError> {
+        Ok(sqlx::query_as::<_, SessionRow>(&format!(
+            "SELECT {COLUMNS} FROM sessions WHERE user_id = ? AND closed_at IS NULL ORDER BY created_at DESC, id"
+        ))
+        .bind(user_id)
+        .fetch_all(&self.pool)
+        .await?)
+    }
+
+    /// How many open sessions `user_id` has.
+    pub async fn open_sessions(&self, user_id: &str) -> Result<i64, StoreError> {
+        let (n,): (i64,) = sqlx::query_as("SELECT COUNT(*) FROM sessions WHERE user_id = ? AND closed_at IS NULL")
+            .bind(user_id)
+            .fetch_one(&self.pool)
+            .await?;
+        Ok(n)
+    }
+
+    /// Stores step `position` of a session with the session's new row, in one transaction.
+    pub async fn record_session_step(&self, row: &SessionRow, position: i64, record: &Value) -> Result<(), StoreError> {
+        let mut tx = self.pool.begin().await?;
+        let updated = sqlx::query(
+            "UPDATE sessions SET belief = ?, world_state = ?, steps = ?, done = ?, rejuvenations_left = ?, \
+             updated_at = strftime('%Y-%m-%dT%H:%M:%fZ', 'now') WHERE id = ? AND steps = ? AND closed_at IS NULL",
+        )
+        .bind(&row.belief)
+        .bind(&row.world_state)
+        .bind(row.steps)
+        .bind(row.done)
+        .bind(row.rejuvenations_left)
+        .bind(&row.id)
+        .bind(position)
+        .execute(&mut *tx)
+        .await?;
+        if updated.rows_affected() != 1 {
+            return Err(StoreError::Conflict(format!(
+                "session {} is not at step {position} (closed, or changed elsewhere)",
+                row.id
+            )));
+        }
+        sqlx::query("INSERT INTO session_steps (session_id, position, record) VALUES (?, ?, ?)")
+            .bind(&row.id)
+            .bind(position)
+            .bind(record.to_string())
+            .execute(&mut *tx)
+            .await?;
+        tx.commit().await?;
+        Ok(())
+    }
+
+    /// The steps of session `id`, in order.
+    pub async fn session_steps(&self, id: &str) -> Result<Vec<(i64, Value)>, StoreError> {
+        let rows: Vec<(i64, String)> =
+            sqlx::query_as("SELECT position, record FROM session_steps WHERE session_id = ? ORDER BY position")
+                .bind(id)
+                .fetch_all(&self.pool)
+                .await?;
+        rows.into_iter()
+            .map(|(p, r)| {
+                serde_json::from_str(&r)
+                    .map(|v| (p, v))
+                    .map_err(|e| StoreError::Corrupt(format!("step {p} of session {id}: {e}")))
+            })
+            .collect()
+    }
+
+    /// Closes session `id` of `user_id`; false when there is no such open session.
+    pub async fn close_session(&self, user_id: &str, id: &str) -> Result<bool, StoreError> {
+        let done = sqlx::query(
+            "UPDATE sessions SET closed_at = strftime('%Y-%m-%dT%H:%M:%fZ', 'now') \
+             WHERE id = ? AND user_id = ? AND closed_at IS NULL",
+        )
+        .bind(id)
+        .bind(user_id)
+        .execute(&self.pool)
+        .await?;
+        Ok(done.rows_affected() > 0)
+    }
+}

@@ -1,0 +1,79 @@
+//! The domains a user can reach: the built-in ones (`domains/` of the project) and the user's
+//! own, registered through the API and kept under `DATA/domains/<user id>/<name>/` in the same
+//! folder layout. Loaded domains are cached; a user's domain is visible to that user only, and
+//! cannot shadow a built-in name.
+
+use std::collections::HashMap;
+use std::path::PathBuf;
+use std::sync::{Arc, Mutex};
+
+use crate::domain::{self, Domain, DomainError};
+
+/// Finds domains by name for a user.
+pub struct Registry {
+    builtin_dir: PathBuf,
+    user_root: PathBuf,
+    cache: Mutex<HashMap<PathBuf, Arc<Domain>>>,
+}
+
+/// Whether `name` may name a domain (it becomes a folder name).
+pub fn valid_name(name: &str) -> bool {
+    !name.is_empty()
+        && name.len() <= 64
+        && name
+            .chars()
+            .all(|c| c.is_ascii_lowercase() || c.is_ascii_digit() || c == '-' || c == '_')
+        && !name.starts_with(['-', '_'])
+}
+
+impl Registry {
+    pub fn new(builtin_dir: PathBuf, user_root: PathBuf) -> Registry {
+        Registry {
+            builtin_dir,
+            user_root,
+            cache: Mutex::new(HashMap::new()),
+        }
+    }
+
+    /// The folder of `user_id`'s own domains.
+    pub fn user_dir(&self, user_id: &str) -> PathBuf {
+        self.user_root.join(user_id)
+    }
+
+    /// The names of the built-in domains and of `user_id`'s own.
+    pub fn names(&self, user_id: &str) -> (Vec<String>, Vec<String>) {
+        (domain::list(&self.builtin_dir), domain::list(&self.user_dir(user_id)))
+    }
+
+    /// Whether `name` is built in.
+    pub fn is_builtin(&self, name: &str) -> bool {
+        valid_name(name) && self.builtin_dir.join(name).join("domain.toml").is_file()
+    }
+
+    /// The domain `name` as `user_id` sees it: a built-in one, else the user's own.
+    pub fn find(&self, user_id: &str, name: &str) -> Result<Arc<Domain>, DomainError> {
+        let unknown = || {
+            let (builtin, own) = self.names(user_id);
+            DomainError::Unknown {
+                name: name.to_string(),
+                known: builtin.into_iter().chain(own).collect::<Vec<_>>().join(", "),
+            }
+        };
+        if !valid_name(name) {
+            return Err(unknown());
+        }
+        let dir = [self.builtin_dir.join(name), self.user_dir(user_id).join(name)]
+            .into_iter()
+            .find(|d| d.join("domain.toml").is_file())
+            .ok_or_else(unknown)?;
+        if let Some(found) = self.cache.lock().expect("domain cache").get(&dir) {
+            return Ok(found.clone());
+        }
+        let loaded = Arc::new(Domain::load(&dir)?);
+        self.cache
+            .lock()
+            .expect("domain cache")
+            .insert(dir, loaded.clone());
+        Ok(loaded)
+    }
+}

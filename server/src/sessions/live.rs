@@ -1,0 +1,522 @@
+//! One live session: the instantiated model set and world, the belief, and the step and plan
+//! operations. Blocking (guest calls); the caller runs it on the blocking pool.
+
+use std::sync::Arc;
+
+use guest_sdk::abi;
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use serde::{Deserialize, Serialize};
+use serde_json::{json, Value};
+use utoipa::ToSchema;
+
+use super::spec::SessionSpec;
+use super::SessionError;
+use crate::dataset;
+use crate::domain::Domain;
+use crate::plan::{self, Belief, FilterSettings, UpdateOutcome};
+use crate::render;
+use crate::sandbox::Program;
+use crate::session::SandboxModel;
+use crate::store::sessions::SessionRow;
+use crate::world::World;
+
+/// What each seeded draw of a step is for (mixed into the seed).
+const INIT: u64 = 1;
+const FILTER: u64 = 2;
+const PLAN: u64 = 3;
+const WORLD: u64 = 4;
+
+/// A seed for purpose `purpose` at step `k` of a session seeded `seed` (splitmix64 finalizer).
+fn mix(seed: u64, k: usize, purpose: u64) -> u64 {
+    let mut z = seed
+        ^ (k as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15)
+        ^ purpose.wrapping_mul(0xD1B5_4A32_D192_ED03);
+    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+    z ^ (z >> 31)
+}
+
+/// `POST /v1/sessions/{id}/step`.
+#[derive(Clone, Debug, Deserialize, ToSchema)]
+#[serde(deny_unknown_fields)]
+pub struct StepInput {
+    /// The action taken, in the JSON form `plan` answers.
+    pub action: Value,
+    /// The observation the caller saw (required without a world, refused with one).
+    #[serde(default)]
+    pub observation: Option<Value>,
+    /// The reward the caller received (without a world; recorded only).
+    #[serde(default)]
+    pub reward: Option<f64>,
+    /// Whether the caller's episode ended (without a world).
+    #[serde(default)]
+    pub done: Option<bool>,
+}
+
+/// What a step answers.
+#[derive(Clone, Debug, Serialize, ToSchema)]
+pub struct StepAnswer {
+    /// The step's number (0 for the first).
+    pub step: usize,
+    pub observation: Value,
+    /// The world's reward (null without a world unless the caller sent one).
+    pub reward: Option<f64>,
+    pub done: bool,
+    /// Whether the session takes no more steps (done, or its step limit reached).
+    pub ended: bool,
+    pub belief: BeliefSummary,
+    pub filter: FilterReport,
+}
+
+/// How the filter handled a step.
+#[derive(Clone, Debug, Serialize, Deserialize, ToSchema)]
+pub struct FilterReport {
+    /// `weighted` (exact observation probabilities) or `rejection`.
+    pub method: String,
+    pub kept: usize,
+    pub rejuvenated: usize,
+    pub rejuvenation_attempts: usize,
+    /// No particle fitted the history: the belief was rebuilt from the initial model and the
+    /// next plan is a random action (the paper's released code does the same).
+    pub belief_lost: bool,
+    pub rejuvenations_left: usize,
+}
+
+/// What plan answers.
+#[derive(Clone, Debug, Serialize, ToSchema)]
+pub struct PlanAnswer {
+    /// The action, in the JSON form step takes.
+    pub action: Value,
+    /// Its index in the domain's action list.
+    pub index: usize,
+    pub step: usize,
+    /// `null` when the planner chose; `"random"` when it could not (the belief was lost).
+    pub fallback: Option<String>,
+    pub cost: Option<f64>,
+    pub depth: Option<usize>,
+    pub expansions: Option<usize>,
+}
+
+/// A belief, summarized.
+#[derive(Clone, Debug, Serialize, ToSchema)]
+pub struct BeliefSummary {
+    /// Particles the filter keeps.
+    pub particles: usize,
+    /// Distinct states among them.
+    pub distinct: usize,
+    pub entropy: f64,
+    pub effective_sample_size: f64,
+    /// The most likely states with their probabilities.
+    pub top: Vec<WeightedState>,
+    /// A text picture of the belief.
+    pub picture: String,
+}
+
+#[derive(Clone, Debug, Serialize, ToSchema)]
+pub struct WeightedState {
+    pub state: Value,
+    pub probability: f64,
+}
+
+/// What must be stored after a step, in one transaction.
+pub struct Persist {
+    pub row: SessionRow,
+    pub step_position: i64,
+    pub record: Value,
+}
+
+/// A session, instantiated.
+pub struct Live {
+    pub id: String,
+    row: SessionRow,
+    domain: Arc<Domain>,
+    spec: SessionSpec,
+    seed: u64,
+    model: SandboxModel,
+    world: Option<World>,
+    actions: Vec<Vec<u8>>,
+    belief: Belief,
+    /// (action, observation) since the belief was last rebuilt, for rejuvenation.
+    history: Vec<(Vec<u8>, Vec<u8>)>,
+    lost: bool,
+    steps: usize,
+    done: bool,
+    rejuvenations_left: usize,
+}
+
+fn encode_belief(belief: &Belief) -> Vec<u8> {
+    let entries: Vec<(&[u8], f64)> = belief.iter().collect();
+    postcard::to_allocvec(&entries).expect("a belief encodes")
+}
+
+fn decode_belief(bytes: &[u8]) -> Result<Belief, SessionError> {
+    let entries: Vec<(Vec<u8>, f64)> =
+        postcard::from_bytes(bytes).map_err(|e| SessionError::Internal(format!("stored belief: {e}")))?;
+    Ok(Belief::from_weighted(entries))
+}
+
+fn action_wires(model: &mut SandboxModel, domain: &Domain) -> Result<Vec<Vec<u8>>, SessionError> {
+    domain
+        .spec
+        .actions
+        .iter()
+        .map(|a| {
+            dataset::to_wire(model.instance(), abi::TYPE_ACTION, a)
+                .map_err(|e| SessionError::Model(format!("the domain's action {a} does not encode: {e}")))
+        })
+        .collect()
+}
+
+impl Live {
+    /// A new session: the initial belief drawn, the world (if any) started.
+    #[allow(clippy::too_many_arguments)]
+    pub fn create(
+        id: String,
+        user_id: String,
+        domain: Arc<Domain>,
+        spec: SessionSpec,
+        seed: u64,
+        world_seed: Option<u64>,
+        models: &Program,
+        world: Option<&Program>,
+    ) -> Result<(Live, SessionRow), SessionError> {
+        let mut model = SandboxModel::instantiate(models, mix(seed, 0, INIT))?;
+        let actions = action_wires(&mut model, &domain)?;
+        let belief = plan::initial_belief(&mut model, spec.particles)?;
+        let world = match (world, world_seed) {
+            (Some(program), Some(s)) => Some(World::new(program, mix(s, 0, INIT))?),
+            _ => None,
+        };
+        let row = SessionRow {
+            id: id.clone(),
+            user_id,
+            domain: domain.name().to_string(),
+            models: "oracle".into(),
+            settings: serde_json::to_string(&spec).expect("settings serialize"),
+            seed: seed as i64,
+            world_seed: world_seed.map(|s| s as i64),
+            world_state: world.as_ref().map(|w| w.state_wire().to_vec()),
+            belief: encode_belief(&belief),
+            steps: 0,
+            done: false,
+            rejuvenations_left: spec.rejuvenations as i64,
+            closed_at: None,
+            created_at: String::new(),
+            updated_at: String::new(),
+        };
+        let live = Live {
+            id,
+            row: row.clone(),
+            domain,
+            rejuvenations_left: spec.rejuvenations,
+            spec,
+            seed,
+            model,
+            world,
+            actions,
+            belief,
+            history: Vec::new(),
+            lost: false,
+            steps: 0,
+            done: false,
+        };
+        Ok((live, row))
+    }
+
+    /// A stored session rebuilt: the belief and world state as stored, the history replayed
+    /// from the stored steps.
+    pub fn restore(
+        row: SessionRow,
+        spec: SessionSpec,
+        steps: Vec<(i64, Value)>,
+        domain: Arc<Domain>,
+        models: &Program,
+        world: Option<&Program>,
+    ) -> Result<Live, SessionError> {
+        let seed = row.seed as u64;
+        let mut model = SandboxModel::instantiate(models, mix(seed, 0, INIT))?;
+        let actions = action_wires(&mut model, &domain)?;
+        let belief = decode_belief(&row.belief)?;
+        let world = match (world, &row.world_state) {
+            (Some(program), Some(state)) => Some(World::resume(program, 0, state.clone())?),
+            _ => None,
+        };
+        let mut history = Vec::new();
+        let mut lost = false;
+        for (_, record) in &steps {
+            let wire = |field: &str| -> Result<Vec<u8>, SessionError> {
+                let text = record["wire"][field].as_str().unwrap_or_default();
+                hex::decode(text).map_err(|e| SessionError::Internal(format!("stored step: {e}")))
+            };
+            lost = record["filter"]["belief_lost"].as_bool().unwrap_or(false);
+            if lost {
+                history.clear();
+            } else if record["filter"].is_object() {
+                history.push((wire("action")?, wire("observation")?));
+            }
+        }
+        Ok(Live {
+            id: row.id.clone(),
+            domain,
+            seed,
+            model,
+            world,
+            actions,
+            belief,
+            history,
+            lost,
+            steps: row.steps as usize,
+            done: row.done,
+            rejuvenations_left: row.rejuvenations_left as usize,
+            spec,
+            row,
+        })
+    }
+
+    /// Replaces the cached row with the stored one (timestamps filled in).
+    pub fn set_row(&mut self, row: SessionRow) {
+        self.row = row;
+    }
+
+    fn ended(&self) -> bool {
+        self.done || self.steps >= self.spec.max_steps
+    }
+
+    fn refuse_if_ended(&self) -> Result<(), SessionError> {
+        if self.ended() {
+            return Err(SessionError::Conflict(format!(
+                "the session has ended after {} steps ({}); create a new one",
+                self.steps,
+                if self.done { "done" } else { "its step limit" }
+            )));
+        }
+        Ok(())
+    }
+
+    /// The next action: the planner's, or a random one when the belief was lost.
+    pub fn plan(&mut self) -> Result<PlanAnswer, SessionError> {
+        self.refuse_if_ended()?;
+        let seed = mix(self.seed, self.steps, PLAN);
+        self.model.instance().reseed(seed);
+        let mut rng = ChaCha8Rng::seed_from_u64(seed);
+        let planned = if self.lost {
+            None
+        } else {
+            plan::plan(&self.belief, &self.actions, &mut self.model, &self.spec.planner.settings(), &mut rng)?
+        };
+        Ok(match planned {
+            Some(p) => PlanAnswer {
+                action: self.domain.spec.actions[p.index].clone(),
+                index: p.index,
+                step: self.steps,
+                fallback: None,
+                cost: Some(p.cost),
+                depth: Some(p.depth),
+                expansions: Some(p.expansions),
+            },
+            None => {
+                let index = rng.random_range(0..self.actions.len());
+                PlanAnswer {
+                    action: self.domain.spec.actions[index].clone(),
+                    index,
+                    step: self.steps,
+                    fallback: Some("random".into()),
+                    cost: None,
+                    depth: None,
+                    expansions: None,
+                }
+            }
+        })
+    }
+
+    fn action_wire(&mut self, action: &Value) -> Result<Vec<u8>, SessionError> {
+        let names = || serde_json::to_string(&self.domain.spec.actions).unwrap_or_default();
+        let wire = dataset::to_wire(self.model.instance(), abi::TYPE_ACTION, action)
+            .map_err(|e| SessionError::Invalid("action", format!("not an action of `{}` ({e}); the actions are {}", self.domain.name(), names())))?;
+        if !self.actions.contains(&wire) {
+            return Err(SessionError::Invalid(
+                "action",
+                format!("{action} is not one of the actions of `{}`: {}", self.domain.name(), names()),
+            ));
+        }
+        Ok(wire)
+    }
+
+    /// Takes one step: the world's answer (or the caller's observation), then the filter.
+    pub fn step(&mut self, input: StepInput) -> Result<(StepAnswer, Persist), SessionError> {
+        self.refuse_if_ended()?;
+        let action = self.action_wire(&input.action)?;
+        let k = self.steps;
+        let (observation_json, reward, done) = match self.world.as_mut() {
+            Some(world) => {
+                if input.observation.is_some() || input.reward.is_some() || input.done.is_some() {
+                    return Err(SessionError::Invalid(
+                        "observation",
+                        "this session's simulated world answers the observation, reward and done; send only the action".into(),
+                    ));
+                }
+                world.reseed(mix(self.row.world_seed.unwrap_or(0) as u64, k, WORLD));
+                let step = world.step(&input.action)?;
+                (step.observation, Some(step.reward), step.done)
+            }
+            None => {
+                let observation = input.observation.clone().ok_or_else(|| {
+                    SessionError::Invalid("observation", "required: this session has no simulated world, so send the observation you saw".into())
+                })?;
+                if let Some(r) = input.reward {
+                    if !r.is_finite() {
+                        return Err(SessionError::Invalid("reward", "must be a finite number".into()));
+                    }
+                }
+                (observation, input.reward, input.done.unwrap_or(false))
+            }
+        };
+        let observation = dataset::to_wire(self.model.instance(), abi::TYPE_OBSERVATION, &observation_json)
+            .map_err(|e| SessionError::Invalid("observation", format!("not an observation of `{}`: {e}", self.domain.name())))?;
+
+        let filter = if done {
+            // The episode is over: there is no next belief to track.
+            None
+        } else {
+            Some(self.filter(&action, &observation, k)?)
+        };
+        self.steps += 1;
+        self.done = done;
+
+        let record = json!({
+            "step": k,
+            "action": input.action,
+            "observation": observation_json,
+            "reward": reward,
+            "done": done,
+            "filter": filter,
+            "wire": {"action": hex::encode(&action), "observation": hex::encode(&observation)},
+        });
+        self.row.belief = encode_belief(&self.belief);
+        self.row.steps = self.steps as i64;
+        self.row.done = self.done;
+        self.row.rejuvenations_left = self.rejuvenations_left as i64;
+        self.row.world_state = self.world.as_ref().map(|w| w.state_wire().to_vec());
+        let answer = StepAnswer {
+            step: k,
+            observation: observation_json,
+            reward,
+            done,
+            ended: self.ended(),
+            belief: self.belief_summary(5)?,
+            filter: filter.unwrap_or(FilterReport {
+                method: "none".into(),
+                kept: 0,
+                rejuvenated: 0,
+                rejuvenation_attempts: 0,
+                belief_lost: false,
+                rejuvenations_left: self.rejuvenations_left,
+            }),
+        };
+        let persist = Persist {
+            row: self.row.clone(),
+            step_position: k as i64,
+            record,
+        };
+        Ok((answer, persist))
+    }
+
+    fn filter(&mut self, action: &[u8], observation: &[u8], k: usize) -> Result<FilterReport, SessionError> {
+        let seed = mix(self.seed, k, FILTER);
+        self.model.instance().reseed(seed);
+        let mut rng = ChaCha8Rng::seed_from_u64(seed);
+        let settings = FilterSettings {
+            particles: self.spec.particles,
+            max_rejuvenations: self.rejuvenations_left,
+        };
+        let outcome = plan::update(&self.belief, action, observation, &self.history, &mut self.model, &settings, &mut rng)?;
+        self.rejuvenations_left = self.rejuvenations_left.saturating_sub(outcome.rejuvenation_attempts());
+        let method = match outcome.method() {
+            plan::Method::Weighted => "weighted",
+            plan::Method::Rejection => "rejection",
+        };
+        let mut report = FilterReport {
+            method: method.into(),
+            kept: outcome.kept(),
+            rejuvenated: 0,
+            rejuvenation_attempts: outcome.rejuvenation_attempts(),
+            belief_lost: false,
+            rejuvenations_left: 0,
+        };
+        match outcome {
+            UpdateOutcome::Updated { belief, rejuvenated, .. } => {
+                report.rejuvenated = rejuvenated;
+                self.belief = belief;
+                self.history.push((action.to_vec(), observation.to_vec()));
+                self.lost = false;
+            }
+            UpdateOutcome::Empty { .. } => {
+                report.belief_lost = true;
+                self.lost = true;
+                self.history.clear();
+                self.belief = plan::initial_belief(&mut self.model, self.spec.particles)?;
+            }
+        }
+        report.rejuvenations_left = self.rejuvenations_left;
+        Ok(report)
+    }
+
+    /// The belief's summary: `top` most likely states and a picture of (up to 1000 of) them.
+    pub fn belief_summary(&mut self, top: usize) -> Result<BeliefSummary, SessionError> {
+        let mut shown = Vec::new();
+        for (state, p) in self.belief.top(1000) {
+            let json = dataset::to_json(self.model.instance(), abi::TYPE_STATE, &state)?;
+            shown.push((json, p));
+        }
+        Ok(BeliefSummary {
+            particles: self.spec.particles,
+            distinct: self.belief.len(),
+            entropy: self.belief.entropy(),
+            effective_sample_size: self.belief.effective_sample_size(),
+            picture: render::belief(&shown),
+            top: shown
+                .into_iter()
+                .take(top)
+                .map(|(state, probability)| WeightedState { state, probability })
+                .collect(),
+        })
+    }
+
+    /// The session as JSON, without its history (the caller adds it from the store).
+    pub fn view_without_history(&mut self) -> Value {
+        let belief = self.belief_summary(5).map(|b| json!(b)).unwrap_or(Value::Null);
+        let mut view = row_summary(&self.row);
+        view["steps"] = json!(self.steps);
+        view["done"] = json!(self.done);
+        view["ended"] = json!(self.ended());
+        view["rejuvenations_left"] = json!(self.rejuvenations_left);
+        view["belief"] = belief;
+        view
+    }
+}
+
+/// A stored session's summary.
+pub fn row_summary(row: &SessionRow) -> Value {
+    let settings: Value = serde_json::from_str(&row.settings).unwrap_or(Value::Null);
+    json!({
+        "id": row.id,
+        "domain": row.domain,
+        "models": row.models,
+        "seed": row.seed as u64,
+        "world": row.world_seed.map(|s| json!({"seed": s as u64})),
+        "settings": settings,
+        "steps": row.steps,
+        "done": row.done,
+        "created_at": row.created_at,
+        "updated_at": row.updated_at,
+    })
+}
+
+/// A stored step as the API shows it (without the internal wire bytes).
+pub fn public_record(mut record: Value) -> Value {
+    if let Some(map) = record.as_object_mut() {
+        map.remove("wire");
+    }
+    record
+}

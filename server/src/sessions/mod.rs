@@ -1,0 +1,292 @@
+//! Planning sessions, stored: a domain, a model set, a particle-filter belief, a planner and its
+//! settings, the history, and optionally a simulated world (the domain's oracle run from a seed).
+//!
+//! A use case over the store, the sandbox and the planning core. Everything random in step k is
+//! seeded from (the session's seed, k), so the stored row (belief, world state, counters) plus the
+//! stored steps is the whole session: after a restart it is rebuilt and behaves exactly as it
+//! would have. A step is acknowledged only after its transaction commits.
+//!
+//! Live sessions (instantiated guests) are cached in memory, each behind its own async mutex so
+//! that steps of one session run one at a time while different sessions run in parallel on the
+//! blocking pool.
+
+mod live;
+pub mod spec;
+
+use std::collections::HashMap;
+use std::sync::{Arc, Mutex};
+
+use guest_sdk::ModelKind;
+use serde_json::Value;
+
+use crate::domain::Domain;
+use crate::programs::Programs;
+use crate::registry::Registry;
+use crate::sandbox::{Program, RunFailure};
+use crate::store::sessions::SessionRow;
+use crate::store::{Store, StoreError};
+
+pub use live::{BeliefSummary, PlanAnswer, StepAnswer, StepInput};
+use live::Live;
+pub use spec::{CreateSession, PlannerRequest, SessionSpec};
+
+/// Live sessions kept in memory before the least recently used are dropped (they reload from
+/// the store on their next request).
+const LIVE_CACHE: usize = 512;
+
+/// Why a session operation did not happen.
+#[derive(Debug, thiserror::Error)]
+pub enum SessionError {
+    #[error("no session `{0}`")]
+    NotFound(String),
+    /// A request that cannot apply (the field, then the message).
+    #[error("{1}")]
+    Invalid(&'static str, String),
+    #[error("{0}")]
+    Conflict(String),
+    /// The model set failed to build or run: the session cannot go on with it.
+    #[error("the model set failed: {0}")]
+    Model(String),
+    #[error(transparent)]
+    Store(#[from] StoreError),
+    #[error("the session's worker failed: {0}")]
+    Internal(String),
+}
+
+impl From<RunFailure> for SessionError {
+    fn from(f: RunFailure) -> SessionError {
+        match f {
+            RunFailure::BadInput(m) => SessionError::Invalid("body", m),
+            other => SessionError::Model(format!("{}: {}", other.outcome(), other)),
+        }
+    }
+}
+
+type Slot = Arc<tokio::sync::Mutex<Option<Live>>>;
+
+/// The sessions of every user.
+pub struct Sessions {
+    store: Store,
+    programs: Arc<Programs>,
+    registry: Arc<Registry>,
+    live: Mutex<HashMap<String, (Slot, u64)>>,
+    clock: std::sync::atomic::AtomicU64,
+}
+
+impl Sessions {
+    pub fn new(store: Store, programs: Arc<Programs>, registry: Arc<Registry>) -> Sessions {
+        Sessions {
+            store,
+            programs,
+            registry,
+            live: Mutex::new(HashMap::new()),
+            clock: Default::default(),
+        }
+    }
+
+    /// The model set program named by `models` ("oracle" for now).
+    async fn models(&self, domain: &Domain, models: &str) -> Result<Arc<Program>, SessionError> {
+        if models != "oracle" {
+            return Err(SessionError::Invalid(
+                "models",
+                format!("unknown model set `{models}` (only \"oracle\" is available yet)"),
+            ));
+        }
+        self.oracle(domain).await
+    }
+
+    async fn oracle(&self, domain: &Domain) -> Result<Arc<Program>, SessionError> {
+        let path = domain.oracle_path();
+        let source = tokio::fs::read_to_string(&path).await.map_err(|e| {
+            SessionError::Invalid("domain", format!("the domain `{}` has no oracle ({e})", domain.name()))
+        })?;
+        let built = self
+            .programs
+            .build(domain, &source, &ModelKind::ALL)
+            .await
+            .map_err(|e| SessionError::Model(e.to_string()))?;
+        built
+            .program
+            .map_err(|f| SessionError::Model(format!("the oracle does not build ({}): {}", f.outcome(), f.diagnostics())))
+    }
+
+    /// Creates a session of `user_id`; it is stored before this returns.
+    pub async fn create(&self, user_id: &str, domain: Arc<Domain>, request: CreateSession) -> Result<Value, SessionError> {
+        let spec = SessionSpec::resolve(&domain, &request)?;
+        let models = self.models(&domain, &request.models).await?;
+        let world = match &request.world {
+            Some(_) => Some(self.oracle(&domain).await?),
+            None => None,
+        };
+        let id = crate::store::new_id();
+        let seed = request.seed.unwrap_or_else(rand::random::<u32>) as u64;
+        let world_seed = request.world.as_ref().map(|w| w.seed);
+        let owner = user_id.to_string();
+        let (live, row) = run_blocking(move || {
+            Live::create(id, owner, domain, spec, seed, world_seed, &models, world.as_deref())
+        })
+        .await??;
+        let stored = self.store.insert_session(&row).await?;
+        let mut live = live;
+        live.set_row(stored);
+        let view = run_blocking(move || {
+            let view = live.view_without_history();
+            (live, view)
+        })
+        .await?;
+        let (live, view) = view;
+        self.insert_live(live);
+        Ok(view)
+    }
+
+    fn insert_live(&self, live: Live) {
+        let id = live.id.clone();
+        let tick = self.tick();
+        let mut map = self.live.lock().expect("session cache");
+        if map.len() >= LIVE_CACHE {
+            if let Some(oldest) = map.iter().min_by_key(|(_, (_, t))| *t).map(|(k, _)| k.clone()) {
+                map.remove(&oldest);
+            }
+        }
+        map.insert(id, (Arc::new(tokio::sync::Mutex::new(Some(live))), tick));
+    }
+
+    fn tick(&self) -> u64 {
+        self.clock.fetch_add(1, std::sync::atomic::Ordering::Relaxed)
+    }
+
+    /// The slot of session `id` if it belongs to `user_id` (loading it from the store if needed).
+    async fn slot(&self, user_id: &str, id: &str) -> Result<(Slot, Arc<Domain>), SessionError> {
+        let row = self
+            .store
+            .session(user_id, id)
+            .await?
+            .ok_or_else(|| SessionError::NotFound(id.to_string()))?;
+        if row.closed_at.is_some() {
+            return Err(SessionError::NotFound(id.to_string()));
+        }
+        let tick = self.tick();
+        let slot = {
+            let mut map = self.live.lock().expect("session cache");
+            let entry = map
+                .entry(id.to_string())
+                .or_insert_with(|| (Arc::new(tokio::sync::Mutex::new(None)), tick));
+            entry.1 = tick;
+            entry.0.clone()
+        };
+        let domain = self.domain_of(&row).await?;
+        Ok((slot, domain))
+    }
+
+    async fn domain_of(&self, row: &SessionRow) -> Result<Arc<Domain>, SessionError> {
+        self.registry
+            .find(&row.user_id, &row.domain)
+            .map_err(|e| SessionError::Model(format!("the session's domain: {e}")))
+    }
+
+    /// Runs `f` on the live session `id` (restoring it first if needed), then persists what it
+    /// returns to store, all under the session's lock.
+    async fn with_live<T: Send + 'static>(
+        &self,
+        user_id: &str,
+        id: &str,
+        f: impl FnOnce(&mut Live) -> Result<(T, Option<live::Persist>), SessionError> + Send + 'static,
+    ) -> Result<T, SessionError> {
+        let (slot, domain) = self.slot(user_id, id).await?;
+        let mut guard = slot.lock().await;
+        let live = match guard.take() {
+            Some(live) => live,
+            None => self.restore(user_id, id, domain).await?,
+        };
+        let (live, result) = run_blocking(move || {
+            let mut live = live;
+            let result = f(&mut live);
+            (live, result)
+        })
+        .await?;
+        // On failure the live session is dropped: the next request restores it from the store.
+        let (value, persist) = match result {
+            Ok(ok) => ok,
+            Err(e) => {
+                if !matches!(e, SessionError::Model(_) | SessionError::Internal(_)) {
+                    *guard = Some(live);
+                }
+                return Err(e);
+            }
+        };
+        if let Some(persist) = persist {
+            self.store
+                .record_session_step(&persist.row, persist.step_position, &persist.record)
+                .await?;
+        }
+        *guard = Some(live);
+        Ok(value)
+    }
+
+    async fn restore(&self, user_id: &str, id: &str, domain: Arc<Domain>) -> Result<Live, SessionError> {
+        let row = self
+            .store
+            .session(user_id, id)
+            .await?
+            .ok_or_else(|| SessionError::NotFound(id.to_string()))?;
+        let steps = self.store.session_steps(id).await?;
+        let spec: SessionSpec = serde_json::from_str(&row.settings)
+            .map_err(|e| SessionError::Internal(format!("stored settings of {id}: {e}")))?;
+        let models = self.models(&domain, &row.models).await?;
+        let world = match row.world_seed {
+            Some(_) => Some(self.oracle(&domain).await?),
+            None => None,
+        };
+        run_blocking(move || Live::restore(row, spec, steps, domain, &models, world.as_deref())).await?
+    }
+
+    /// The next action the planner proposes (nothing is stored).
+    pub async fn plan(&self, user_id: &str, id: &str) -> Result<PlanAnswer, SessionError> {
+        self.with_live(user_id, id, |live| Ok((live.plan()?, None))).await
+    }
+
+    /// Takes one step and stores it.
+    pub async fn step(&self, user_id: &str, id: &str, input: StepInput) -> Result<StepAnswer, SessionError> {
+        self.with_live(user_id, id, move |live| {
+            let (answer, persist) = live.step(input)?;
+            Ok((answer, Some(persist)))
+        })
+        .await
+    }
+
+    /// The session with its belief and history.
+    pub async fn show(&self, user_id: &str, id: &str) -> Result<Value, SessionError> {
+        let history = self.store.session_steps(id).await?;
+        let mut view = self.with_live(user_id, id, |live| Ok((live.view_without_history(), None))).await?;
+        view["history"] = Value::Array(history.into_iter().map(|(_, record)| live::public_record(record)).collect());
+        Ok(view)
+    }
+
+    /// The belief summary with its picture.
+    pub async fn belief(&self, user_id: &str, id: &str, top: usize) -> Result<BeliefSummary, SessionError> {
+        self.with_live(user_id, id, move |live| Ok((live.belief_summary(top)?, None))).await
+    }
+
+    /// Closes session `id`: it answers 404 from then on; its record stays in the store.
+    pub async fn close(&self, user_id: &str, id: &str) -> Result<(), SessionError> {
+        if !self.store.close_session(user_id, id).await? {
+            return Err(SessionError::NotFound(id.to_string()));
+        }
+        self.live.lock().expect("session cache").remove(id);
+        Ok(())
+    }
+
+    /// The sessions of `user_id` (open ones), newest first.
+    pub async fn list(&self, user_id: &str) -> Result<Vec<Value>, SessionError> {
+        let rows = self.store.sessions(user_id).await?;
+        Ok(rows.iter().map(live::row_summary).collect())
+    }
+}
+
+/// Runs blocking work (guest calls) on tokio's blocking pool, carrying the current span.
+pub async fn run_blocking<T: Send + 'static>(f: impl FnOnce() -> T + Send + 'static) -> Result<T, SessionError> {
+    let span = tracing::Span::current();
+    tokio::task::spawn_blocking(move || span.in_scope(f))
+        .await
+        .map_err(|e| SessionError::Internal(e.to_string()))
+}

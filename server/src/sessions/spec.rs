@@ -1,0 +1,185 @@
+//! What a session is asked to be ([`CreateSession`], the request) and what it then is
+//! ([`SessionSpec`], stored as the session's settings): the planner and its parameters, the
+//! particle count, the rejuvenation budget and the step limit, each checked against bounds with
+//! the offending field named.
+
+use serde::{Deserialize, Serialize};
+use utoipa::ToSchema;
+
+use super::SessionError;
+use crate::domain::Domain;
+use crate::plan::PlannerSettings;
+
+/// Upper bounds on what one session may ask for (a shared server's protection).
+pub const MAX_PARTICLES: usize = 100_000;
+pub const MAX_EXPANSIONS: usize = 100_000;
+pub const MAX_ROLLOUTS: usize = 100;
+pub const MAX_REJUVENATIONS: usize = 10_000_000;
+pub const MAX_STEPS: usize = 10_000;
+
+/// `POST /v1/sessions`.
+#[derive(Clone, Debug, Deserialize, ToSchema)]
+#[serde(deny_unknown_fields)]
+pub struct CreateSession {
+    /// A built-in domain or one of the caller's own.
+    pub domain: String,
+    /// The model set: `"oracle"` (the domain's ground truth).
+    #[serde(default = "oracle")]
+    pub models: String,
+    /// A simulated world (the oracle run from `seed`) that answers each step.
+    #[serde(default)]
+    pub world: Option<WorldRequest>,
+    /// The seed of the filter and the planner (random when absent).
+    #[serde(default)]
+    pub seed: Option<u32>,
+    /// Belief particles (default: the domain's).
+    #[serde(default)]
+    pub particles: Option<usize>,
+    /// Rejuvenation attempts for the whole session (default: the domain's).
+    #[serde(default)]
+    pub rejuvenations: Option<usize>,
+    /// Steps before the session ends (default: the domain's max steps).
+    #[serde(default)]
+    pub max_steps: Option<usize>,
+    #[serde(default)]
+    pub planner: Option<PlannerRequest>,
+}
+
+fn oracle() -> String {
+    "oracle".to_string()
+}
+
+/// The simulated world of a session.
+#[derive(Clone, Debug, Deserialize, ToSchema)]
+#[serde(deny_unknown_fields)]
+pub struct WorldRequest {
+    pub seed: u64,
+}
+
+/// Planner overrides; absent fields keep the preset's values.
+#[derive(Clone, Debug, Default, Deserialize, ToSchema)]
+#[serde(deny_unknown_fields)]
+pub struct PlannerRequest {
+    /// `belief_search` (the paper's best-first belief planner).
+    #[serde(default)]
+    pub kind: Option<String>,
+    /// `domain` (the domain's `[planner]`, default) or `paper` (the paper's appendix table).
+    #[serde(default)]
+    pub preset: Option<String>,
+    pub expansions: Option<usize>,
+    pub rollouts: Option<usize>,
+    pub lambda: Option<f64>,
+    pub alpha: Option<f64>,
+    pub action_cost: Option<f64>,
+    /// States drawn per expansion (default: the belief's particle count).
+    pub particles: Option<usize>,
+}
+
+/// A session's resolved settings, stored with it.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, ToSchema)]
+pub struct SessionSpec {
+    pub planner: PlannerSpec,
+    pub particles: usize,
+    pub rejuvenations: usize,
+    pub max_steps: usize,
+    pub discount: f64,
+}
+
+/// The planner a session uses.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, ToSchema)]
+pub struct PlannerSpec {
+    pub kind: String,
+    pub expansions: usize,
+    pub rollouts: usize,
+    pub lambda: f64,
+    pub alpha: f64,
+    pub action_cost: f64,
+    pub particles: usize,
+}
+
+impl PlannerSpec {
+    pub fn settings(&self) -> PlannerSettings {
+        PlannerSettings {
+            expansions: self.expansions,
+            rollouts: self.rollouts,
+            lambda: self.lambda,
+            alpha: self.alpha,
+            action_cost: self.action_cost,
+            particles: self.particles,
+        }
+    }
+}
+
+fn bounded(field: &'static str, value: usize, max: usize) -> Result<usize, SessionError> {
+    if value == 0 || value > max {
+        return Err(SessionError::Invalid(
+            field,
+            format!("`{field}` must be between 1 and {max}, not {value}"),
+        ));
+    }
+    Ok(value)
+}
+
+fn weight(field: &'static str, value: f64) -> Result<f64, SessionError> {
+    if !value.is_finite() || !(0.0..=1e6).contains(&value) {
+        return Err(SessionError::Invalid(
+            field,
+            format!("`{field}` must be a number between 0 and 1e6, not {value}"),
+        ));
+    }
+    Ok(value)
+}
+
+impl SessionSpec {
+    /// The domain's defaults with the request's overrides, checked.
+    pub fn resolve(domain: &Domain, request: &CreateSession) -> Result<SessionSpec, SessionError> {
+        let over = request.planner.clone().unwrap_or_default();
+        let preset = match over.preset.as_deref() {
+            None | Some("domain") => &domain.spec.planner,
+            Some("paper") => domain.spec.planner_paper.as_ref().ok_or_else(|| {
+                SessionError::Invalid("planner.preset", format!("the domain `{}` has no paper preset", domain.name()))
+            })?,
+            Some(other) => {
+                return Err(SessionError::Invalid(
+                    "planner.preset",
+                    format!("unknown planner preset `{other}` (use \"domain\" or \"paper\")"),
+                ))
+            }
+        };
+        match over.kind.as_deref() {
+            None | Some("belief_search") => {}
+            Some(other) => {
+                return Err(SessionError::Invalid(
+                    "planner.kind",
+                    format!("unknown planner `{other}` (use \"belief_search\")"),
+                ))
+            }
+        }
+        let particles = bounded("particles", request.particles.unwrap_or(preset.particles), MAX_PARTICLES)?;
+        let planner = PlannerSpec {
+            kind: "belief_search".into(),
+            expansions: bounded("planner.expansions", over.expansions.unwrap_or(preset.expansions), MAX_EXPANSIONS)?,
+            rollouts: bounded("planner.rollouts", over.rollouts.unwrap_or(preset.rollouts), MAX_ROLLOUTS)?,
+            lambda: weight("planner.lambda", over.lambda.unwrap_or(preset.lambda))?,
+            alpha: weight("planner.alpha", over.alpha.unwrap_or(preset.alpha))?,
+            action_cost: weight("planner.action_cost", over.action_cost.unwrap_or(preset.action_cost))?,
+            particles: bounded("planner.particles", over.particles.unwrap_or(particles), MAX_PARTICLES)?,
+        };
+        Ok(SessionSpec {
+            planner,
+            particles,
+            rejuvenations: match request.rejuvenations {
+                Some(r) if r > MAX_REJUVENATIONS => {
+                    return Err(SessionError::Invalid(
+                        "rejuvenations",
+                        format!("`rejuvenations` must be at most {MAX_REJUVENATIONS}, not {r}"),
+                    ))
+                }
+                Some(r) => r,
+                None => preset.rejuvenation_attempts.min(MAX_REJUVENATIONS),
+            },
+            max_steps: bounded("max_steps", request.max_steps.unwrap_or(domain.spec.max_steps), MAX_STEPS)?,
+            discount: domain.spec.discount,
+        })
+    }
+}
