@@ -62,6 +62,31 @@ pub struct Config {
     /// `POMDP_CODER_GUEST_TARGET` overrides it, e.g. to share one build between data folders).
     pub guest_target_dir: PathBuf,
     pub limits: SandboxLimits,
+    pub service: ServiceLimits,
+}
+
+/// What the HTTP service allows each request and each user.
+#[derive(Clone, Debug)]
+pub struct ServiceLimits {
+    /// Largest request body (bytes); larger answers 413.
+    pub max_body_bytes: usize,
+    /// Open sessions per user; more answers 429.
+    pub max_sessions_per_user: usize,
+    /// Requests per second per user, sustained; more answers 429.
+    pub rate_per_second: u32,
+    /// Requests per user allowed in a burst above the sustained rate.
+    pub rate_burst: u32,
+}
+
+impl Default for ServiceLimits {
+    fn default() -> ServiceLimits {
+        ServiceLimits {
+            max_body_bytes: 16 << 20,
+            max_sessions_per_user: 200,
+            rate_per_second: 2000,
+            rate_burst: 4000,
+        }
+    }
 }
 
 impl Config {
@@ -77,6 +102,7 @@ impl Config {
             data_dir,
             project_dir: default_project_dir(),
             limits: SandboxLimits::default(),
+            service: ServiceLimits::default(),
         }
     }
 

@@ -98,6 +98,35 @@ impl Programs {
         source: &str,
         kinds: &[ModelKind],
     ) -> Result<Built, CompileError> {
+        let result = self.build_uncounted(domain, source, kinds).await;
+        let outcome = match &result {
+            Ok(Built {
+                program: Ok(_),
+                source,
+                ..
+            }) => format!("ok_{source}"),
+            Ok(Built {
+                program: Err(f), ..
+            }) => f.outcome().to_string(),
+            Err(_) => "service_error".to_string(),
+        };
+        let metrics = crate::telemetry::metrics();
+        metrics
+            .compiles
+            .get_or_create(&crate::telemetry::OutcomeLabels { outcome })
+            .inc();
+        if let Ok(built) = &result {
+            metrics.compile_seconds.observe(built.elapsed.as_secs_f64());
+        }
+        result
+    }
+
+    async fn build_uncounted(
+        &self,
+        domain: &Domain,
+        source: &str,
+        kinds: &[ModelKind],
+    ) -> Result<Built, CompileError> {
         let start = Instant::now();
         let key = self.key(domain, source, kinds).await?;
         if let Some(program) = self.loaded.lock().expect("cache lock").get(&key) {

@@ -42,7 +42,10 @@ impl Registry {
 
     /// The names of the built-in domains and of `user_id`'s own.
     pub fn names(&self, user_id: &str) -> (Vec<String>, Vec<String>) {
-        (domain::list(&self.builtin_dir), domain::list(&self.user_dir(user_id)))
+        (
+            domain::list(&self.builtin_dir),
+            domain::list(&self.user_dir(user_id)),
+        )
     }
 
     /// Whether `name` is built in.
@@ -56,16 +59,23 @@ impl Registry {
             let (builtin, own) = self.names(user_id);
             DomainError::Unknown {
                 name: name.to_string(),
-                known: builtin.into_iter().chain(own).collect::<Vec<_>>().join(", "),
+                known: builtin
+                    .into_iter()
+                    .chain(own)
+                    .collect::<Vec<_>>()
+                    .join(", "),
             }
         };
         if !valid_name(name) {
             return Err(unknown());
         }
-        let dir = [self.builtin_dir.join(name), self.user_dir(user_id).join(name)]
-            .into_iter()
-            .find(|d| d.join("domain.toml").is_file())
-            .ok_or_else(unknown)?;
+        let dir = [
+            self.builtin_dir.join(name),
+            self.user_dir(user_id).join(name),
+        ]
+        .into_iter()
+        .find(|d| d.join("domain.toml").is_file())
+        .ok_or_else(unknown)?;
         if let Some(found) = self.cache.lock().expect("domain cache").get(&dir) {
             return Ok(found.clone());
         }

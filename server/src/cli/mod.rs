@@ -15,7 +15,7 @@ use anyhow::{anyhow, Context};
 use clap::{Args, Parser, Subcommand};
 use guest_sdk::ModelKind;
 
-use crate::config::Config;
+use crate::config::{Config, ServiceLimits};
 use crate::dataset;
 use crate::domain::Domain;
 use crate::evaluate::{self, Effort};
@@ -87,6 +87,29 @@ enum Command {
         /// Address to listen on.
         #[arg(long, env = "POMDP_CODER_ADDR", default_value = "127.0.0.1:8080")]
         addr: String,
+        #[command(flatten)]
+        dir: DataDir,
+        /// Single-user mode for a laptop: requests without a token act as the user `local`
+        /// (refused unless the address is loopback).
+        #[arg(long, env = "POMDP_CODER_LOCAL")]
+        local: bool,
+        /// Largest request body, in bytes.
+        #[arg(long, env = "POMDP_CODER_MAX_BODY_BYTES", default_value_t = ServiceLimits::default().max_body_bytes)]
+        max_body_bytes: usize,
+        /// Open sessions allowed per user.
+        #[arg(long, env = "POMDP_CODER_MAX_SESSIONS", default_value_t = ServiceLimits::default().max_sessions_per_user)]
+        max_sessions: usize,
+        /// Requests per second per user (sustained).
+        #[arg(long, env = "POMDP_CODER_RATE", default_value_t = ServiceLimits::default().rate_per_second)]
+        rate: u32,
+        /// Requests per user allowed in a burst.
+        #[arg(long, env = "POMDP_CODER_RATE_BURST", default_value_t = ServiceLimits::default().rate_burst)]
+        rate_burst: u32,
+    },
+    /// Users and tokens (run on the server's machine, against its data folder).
+    Admin {
+        #[command(subcommand)]
+        command: AdminCommand,
         #[command(flatten)]
         dir: DataDir,
     },
@@ -234,26 +257,107 @@ fn runtime() -> anyhow::Result<tokio::runtime::Runtime> {
         .build()?)
 }
 
-fn init_tracing() {
-    let filter = tracing_subscriber::EnvFilter::try_from_default_env()
-        .unwrap_or_else(|_| tracing_subscriber::EnvFilter::new("info"));
-    let _ = tracing_subscriber::fmt()
-        .with_env_filter(filter)
-        .with_writer(std::io::stderr)
-        .try_init();
+use crate::telemetry::init_tracing;
+
+/// `pomdp-coder admin ...`.
+#[derive(Subcommand)]
+enum AdminCommand {
+    /// Create a user and print its bearer token (shown once; only its hash is stored).
+    CreateUser {
+        name: String,
+        /// The user may list users and revoke tokens.
+        #[arg(long)]
+        admin: bool,
+    },
+    /// Print a new token for an existing user.
+    Token { name: String },
+    /// Revoke every token of a user.
+    Revoke { name: String },
+    /// List the users.
+    Users,
+}
+
+fn admin(command: AdminCommand, data_dir: PathBuf) -> anyhow::Result<()> {
+    runtime()?.block_on(async {
+        let store = crate::store::Store::open(&data_dir).await?;
+        match command {
+            AdminCommand::CreateUser { name, admin } => {
+                anyhow::ensure!(
+                    !name.trim().is_empty() && name.len() <= 100,
+                    "a user name is 1 to 100 characters"
+                );
+                let (user, token) = store.create_user(&name, admin).await?;
+                eprintln!(
+                    "created user `{}` ({}){}; its token (shown once):",
+                    user.name,
+                    user.id,
+                    if admin { ", admin" } else { "" }
+                );
+                println!("{token}");
+            }
+            AdminCommand::Token { name } => {
+                let token = store
+                    .issue_token(&name)
+                    .await?
+                    .ok_or_else(|| anyhow!("no user `{name}`"))?;
+                println!("{token}");
+            }
+            AdminCommand::Revoke { name } => {
+                let n = store
+                    .revoke_tokens(&name)
+                    .await?
+                    .ok_or_else(|| anyhow!("no user `{name}`"))?;
+                println!("revoked {n} token(s) of `{name}`");
+            }
+            AdminCommand::Users => {
+                for user in store.users().await? {
+                    println!(
+                        "{}\t{}\t{}\t{}",
+                        user.name,
+                        user.id,
+                        if user.is_admin { "admin" } else { "user" },
+                        user.created_at
+                    );
+                }
+            }
+        }
+        Ok(())
+    })
 }
 
 fn run(command: Command) -> anyhow::Result<()> {
     match command {
-        Command::Serve { addr, dir } => {
+        Command::Serve {
+            addr,
+            dir,
+            local,
+            max_body_bytes,
+            max_sessions,
+            rate,
+            rate_burst,
+        } => {
             init_tracing();
-            let config = Config::new(dir.data);
+            let mut config = Config::new(dir.data);
+            config.service = ServiceLimits {
+                max_body_bytes,
+                max_sessions_per_user: max_sessions,
+                rate_per_second: rate,
+                rate_burst,
+            };
             runtime()?.block_on(async {
-                let app = crate::http::Application::build(config, &addr).await?;
-                tracing::info!(addr = %app.local_addr()?, "pomdp-coder listening");
+                let options = crate::http::Options { local };
+                let app = crate::http::Application::build(config, &addr, options).await?;
+                let bound = app.local_addr()?;
+                if app.is_local() {
+                    tracing::warn!(addr = %bound, "local mode: requests without a token act as the user `local`");
+                }
+                tracing::info!(addr = %bound, "pomdp-coder listening");
+                // The tests and scripts read this line to find the port.
+                println!("listening on http://{bound}");
                 app.run().await
             })
         }
+        Command::Admin { command, dir } => admin(command, dir.data),
         Command::Coverage {
             target,
             dataset,

@@ -6,8 +6,8 @@
 //! a later call sees.
 
 use guest_sdk::abi;
-use wasmtime::{Store, Trap, TypedFunc};
 use rand::SeedableRng;
+use wasmtime::{Store, Trap, TypedFunc};
 
 use super::draws::{HostAbort, HostState, Replay};
 use super::{Program, RunFailure, EPOCH_TICK};

@@ -151,8 +151,8 @@ fn encode_belief(belief: &Belief) -> Vec<u8> {
 }
 
 fn decode_belief(bytes: &[u8]) -> Result<Belief, SessionError> {
-    let entries: Vec<(Vec<u8>, f64)> =
-        postcard::from_bytes(bytes).map_err(|e| SessionError::Internal(format!("stored belief: {e}")))?;
+    let entries: Vec<(Vec<u8>, f64)> = postcard::from_bytes(bytes)
+        .map_err(|e| SessionError::Internal(format!("stored belief: {e}")))?;
     Ok(Belief::from_weighted(entries))
 }
 
@@ -162,8 +162,9 @@ fn action_wires(model: &mut SandboxModel, domain: &Domain) -> Result<Vec<Vec<u8>
         .actions
         .iter()
         .map(|a| {
-            dataset::to_wire(model.instance(), abi::TYPE_ACTION, a)
-                .map_err(|e| SessionError::Model(format!("the domain's action {a} does not encode: {e}")))
+            dataset::to_wire(model.instance(), abi::TYPE_ACTION, a).map_err(|e| {
+                SessionError::Model(format!("the domain's action {a} does not encode: {e}"))
+            })
         })
         .collect()
 }
@@ -303,7 +304,13 @@ impl Live {
         let planned = if self.lost {
             None
         } else {
-            plan::plan(&self.belief, &self.actions, &mut self.model, &self.spec.planner.settings(), &mut rng)?
+            plan::plan(
+                &self.belief,
+                &self.actions,
+                &mut self.model,
+                &self.spec.planner.settings(),
+                &mut rng,
+            )?
         };
         Ok(match planned {
             Some(p) => PlanAnswer {
@@ -332,12 +339,25 @@ impl Live {
 
     fn action_wire(&mut self, action: &Value) -> Result<Vec<u8>, SessionError> {
         let names = || serde_json::to_string(&self.domain.spec.actions).unwrap_or_default();
-        let wire = dataset::to_wire(self.model.instance(), abi::TYPE_ACTION, action)
-            .map_err(|e| SessionError::Invalid("action", format!("not an action of `{}` ({e}); the actions are {}", self.domain.name(), names())))?;
+        let wire =
+            dataset::to_wire(self.model.instance(), abi::TYPE_ACTION, action).map_err(|e| {
+                SessionError::Invalid(
+                    "action",
+                    format!(
+                        "not an action of `{}` ({e}); the actions are {}",
+                        self.domain.name(),
+                        names()
+                    ),
+                )
+            })?;
         if !self.actions.contains(&wire) {
             return Err(SessionError::Invalid(
                 "action",
-                format!("{action} is not one of the actions of `{}`: {}", self.domain.name(), names()),
+                format!(
+                    "{action} is not one of the actions of `{}`: {}",
+                    self.domain.name(),
+                    names()
+                ),
             ));
         }
         Ok(wire)
@@ -366,14 +386,26 @@ impl Live {
                 })?;
                 if let Some(r) = input.reward {
                     if !r.is_finite() {
-                        return Err(SessionError::Invalid("reward", "must be a finite number".into()));
+                        return Err(SessionError::Invalid(
+                            "reward",
+                            "must be a finite number".into(),
+                        ));
                     }
                 }
                 (observation, input.reward, input.done.unwrap_or(false))
             }
         };
-        let observation = dataset::to_wire(self.model.instance(), abi::TYPE_OBSERVATION, &observation_json)
-            .map_err(|e| SessionError::Invalid("observation", format!("not an observation of `{}`: {e}", self.domain.name())))?;
+        let observation = dataset::to_wire(
+            self.model.instance(),
+            abi::TYPE_OBSERVATION,
+            &observation_json,
+        )
+        .map_err(|e| {
+            SessionError::Invalid(
+                "observation",
+                format!("not an observation of `{}`: {e}", self.domain.name()),
+            )
+        })?;
 
         let filter = if done {
             // The episode is over: there is no next belief to track.
@@ -422,7 +454,12 @@ impl Live {
         Ok((answer, persist))
     }
 
-    fn filter(&mut self, action: &[u8], observation: &[u8], k: usize) -> Result<FilterReport, SessionError> {
+    fn filter(
+        &mut self,
+        action: &[u8],
+        observation: &[u8],
+        k: usize,
+    ) -> Result<FilterReport, SessionError> {
         let seed = mix(self.seed, k, FILTER);
         self.model.instance().reseed(seed);
         let mut rng = ChaCha8Rng::seed_from_u64(seed);
@@ -430,8 +467,18 @@ impl Live {
             particles: self.spec.particles,
             max_rejuvenations: self.rejuvenations_left,
         };
-        let outcome = plan::update(&self.belief, action, observation, &self.history, &mut self.model, &settings, &mut rng)?;
-        self.rejuvenations_left = self.rejuvenations_left.saturating_sub(outcome.rejuvenation_attempts());
+        let outcome = plan::update(
+            &self.belief,
+            action,
+            observation,
+            &self.history,
+            &mut self.model,
+            &settings,
+            &mut rng,
+        )?;
+        self.rejuvenations_left = self
+            .rejuvenations_left
+            .saturating_sub(outcome.rejuvenation_attempts());
         let method = match outcome.method() {
             plan::Method::Weighted => "weighted",
             plan::Method::Rejection => "rejection",
@@ -445,7 +492,11 @@ impl Live {
             rejuvenations_left: 0,
         };
         match outcome {
-            UpdateOutcome::Updated { belief, rejuvenated, .. } => {
+            UpdateOutcome::Updated {
+                belief,
+                rejuvenated,
+                ..
+            } => {
                 report.rejuvenated = rejuvenated;
                 self.belief = belief;
                 self.history.push((action.to_vec(), observation.to_vec()));
@@ -485,7 +536,10 @@ impl Live {
 
     /// The session as JSON, without its history (the caller adds it from the store).
     pub fn view_without_history(&mut self) -> Value {
-        let belief = self.belief_summary(5).map(|b| json!(b)).unwrap_or(Value::Null);
+        let belief = self
+            .belief_summary(5)
+            .map(|b| json!(b))
+            .unwrap_or(Value::Null);
         let mut view = row_summary(&self.row);
         view["steps"] = json!(self.steps);
         view["done"] = json!(self.done);

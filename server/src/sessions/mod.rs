@@ -26,8 +26,8 @@ use crate::sandbox::{Program, RunFailure};
 use crate::store::sessions::SessionRow;
 use crate::store::{Store, StoreError};
 
-pub use live::{BeliefSummary, PlanAnswer, StepAnswer, StepInput};
 use live::Live;
+pub use live::{BeliefSummary, PlanAnswer, StepAnswer, StepInput};
 pub use spec::{CreateSession, PlannerRequest, SessionSpec};
 
 /// Live sessions kept in memory before the least recently used are dropped (they reload from
@@ -98,20 +98,32 @@ impl Sessions {
     async fn oracle(&self, domain: &Domain) -> Result<Arc<Program>, SessionError> {
         let path = domain.oracle_path();
         let source = tokio::fs::read_to_string(&path).await.map_err(|e| {
-            SessionError::Invalid("domain", format!("the domain `{}` has no oracle ({e})", domain.name()))
+            SessionError::Invalid(
+                "domain",
+                format!("the domain `{}` has no oracle ({e})", domain.name()),
+            )
         })?;
         let built = self
             .programs
             .build(domain, &source, &ModelKind::ALL)
             .await
             .map_err(|e| SessionError::Model(e.to_string()))?;
-        built
-            .program
-            .map_err(|f| SessionError::Model(format!("the oracle does not build ({}): {}", f.outcome(), f.diagnostics())))
+        built.program.map_err(|f| {
+            SessionError::Model(format!(
+                "the oracle does not build ({}): {}",
+                f.outcome(),
+                f.diagnostics()
+            ))
+        })
     }
 
     /// Creates a session of `user_id`; it is stored before this returns.
-    pub async fn create(&self, user_id: &str, domain: Arc<Domain>, request: CreateSession) -> Result<Value, SessionError> {
+    pub async fn create(
+        &self,
+        user_id: &str,
+        domain: Arc<Domain>,
+        request: CreateSession,
+    ) -> Result<Value, SessionError> {
         let spec = SessionSpec::resolve(&domain, &request)?;
         let models = self.models(&domain, &request.models).await?;
         let world = match &request.world {
@@ -123,7 +135,16 @@ impl Sessions {
         let world_seed = request.world.as_ref().map(|w| w.seed);
         let owner = user_id.to_string();
         let (live, row) = run_blocking(move || {
-            Live::create(id, owner, domain, spec, seed, world_seed, &models, world.as_deref())
+            Live::create(
+                id,
+                owner,
+                domain,
+                spec,
+                seed,
+                world_seed,
+                &models,
+                world.as_deref(),
+            )
         })
         .await??;
         let stored = self.store.insert_session(&row).await?;
@@ -144,7 +165,11 @@ impl Sessions {
         let tick = self.tick();
         let mut map = self.live.lock().expect("session cache");
         if map.len() >= LIVE_CACHE {
-            if let Some(oldest) = map.iter().min_by_key(|(_, (_, t))| *t).map(|(k, _)| k.clone()) {
+            if let Some(oldest) = map
+                .iter()
+                .min_by_key(|(_, (_, t))| *t)
+                .map(|(k, _)| k.clone())
+            {
                 map.remove(&oldest);
             }
         }
@@ -152,7 +177,8 @@ impl Sessions {
     }
 
     fn tick(&self) -> u64 {
-        self.clock.fetch_add(1, std::sync::atomic::Ordering::Relaxed)
+        self.clock
+            .fetch_add(1, std::sync::atomic::Ordering::Relaxed)
     }
 
     /// The slot of session `id` if it belongs to `user_id` (loading it from the store if needed).
@@ -223,7 +249,12 @@ impl Sessions {
         Ok(value)
     }
 
-    async fn restore(&self, user_id: &str, id: &str, domain: Arc<Domain>) -> Result<Live, SessionError> {
+    async fn restore(
+        &self,
+        user_id: &str,
+        id: &str,
+        domain: Arc<Domain>,
+    ) -> Result<Live, SessionError> {
         let row = self
             .store
             .session(user_id, id)
@@ -237,16 +268,23 @@ impl Sessions {
             Some(_) => Some(self.oracle(&domain).await?),
             None => None,
         };
-        run_blocking(move || Live::restore(row, spec, steps, domain, &models, world.as_deref())).await?
+        run_blocking(move || Live::restore(row, spec, steps, domain, &models, world.as_deref()))
+            .await?
     }
 
     /// The next action the planner proposes (nothing is stored).
     pub async fn plan(&self, user_id: &str, id: &str) -> Result<PlanAnswer, SessionError> {
-        self.with_live(user_id, id, |live| Ok((live.plan()?, None))).await
+        self.with_live(user_id, id, |live| Ok((live.plan()?, None)))
+            .await
     }
 
     /// Takes one step and stores it.
-    pub async fn step(&self, user_id: &str, id: &str, input: StepInput) -> Result<StepAnswer, SessionError> {
+    pub async fn step(
+        &self,
+        user_id: &str,
+        id: &str,
+        input: StepInput,
+    ) -> Result<StepAnswer, SessionError> {
         self.with_live(user_id, id, move |live| {
             let (answer, persist) = live.step(input)?;
             Ok((answer, Some(persist)))
@@ -257,14 +295,29 @@ impl Sessions {
     /// The session with its belief and history.
     pub async fn show(&self, user_id: &str, id: &str) -> Result<Value, SessionError> {
         let history = self.store.session_steps(id).await?;
-        let mut view = self.with_live(user_id, id, |live| Ok((live.view_without_history(), None))).await?;
-        view["history"] = Value::Array(history.into_iter().map(|(_, record)| live::public_record(record)).collect());
+        let mut view = self
+            .with_live(user_id, id, |live| Ok((live.view_without_history(), None)))
+            .await?;
+        view["history"] = Value::Array(
+            history
+                .into_iter()
+                .map(|(_, record)| live::public_record(record))
+                .collect(),
+        );
         Ok(view)
     }
 
     /// The belief summary with its picture.
-    pub async fn belief(&self, user_id: &str, id: &str, top: usize) -> Result<BeliefSummary, SessionError> {
-        self.with_live(user_id, id, move |live| Ok((live.belief_summary(top)?, None))).await
+    pub async fn belief(
+        &self,
+        user_id: &str,
+        id: &str,
+        top: usize,
+    ) -> Result<BeliefSummary, SessionError> {
+        self.with_live(user_id, id, move |live| {
+            Ok((live.belief_summary(top)?, None))
+        })
+        .await
     }
 
     /// Closes session `id`: it answers 404 from then on; its record stays in the store.
@@ -284,7 +337,9 @@ impl Sessions {
 }
 
 /// Runs blocking work (guest calls) on tokio's blocking pool, carrying the current span.
-pub async fn run_blocking<T: Send + 'static>(f: impl FnOnce() -> T + Send + 'static) -> Result<T, SessionError> {
+pub async fn run_blocking<T: Send + 'static>(
+    f: impl FnOnce() -> T + Send + 'static,
+) -> Result<T, SessionError> {
     let span = tracing::Span::current();
     tokio::task::spawn_blocking(move || span.in_scope(f))
         .await

@@ -137,7 +137,10 @@ impl SessionSpec {
         let preset = match over.preset.as_deref() {
             None | Some("domain") => &domain.spec.planner,
             Some("paper") => domain.spec.planner_paper.as_ref().ok_or_else(|| {
-                SessionError::Invalid("planner.preset", format!("the domain `{}` has no paper preset", domain.name()))
+                SessionError::Invalid(
+                    "planner.preset",
+                    format!("the domain `{}` has no paper preset", domain.name()),
+                )
             })?,
             Some(other) => {
                 return Err(SessionError::Invalid(
@@ -155,15 +158,34 @@ impl SessionSpec {
                 ))
             }
         }
-        let particles = bounded("particles", request.particles.unwrap_or(preset.particles), MAX_PARTICLES)?;
+        let particles = bounded(
+            "particles",
+            request.particles.unwrap_or(preset.particles),
+            MAX_PARTICLES,
+        )?;
         let planner = PlannerSpec {
             kind: "belief_search".into(),
-            expansions: bounded("planner.expansions", over.expansions.unwrap_or(preset.expansions), MAX_EXPANSIONS)?,
-            rollouts: bounded("planner.rollouts", over.rollouts.unwrap_or(preset.rollouts), MAX_ROLLOUTS)?,
+            expansions: bounded(
+                "planner.expansions",
+                over.expansions.unwrap_or(preset.expansions),
+                MAX_EXPANSIONS,
+            )?,
+            rollouts: bounded(
+                "planner.rollouts",
+                over.rollouts.unwrap_or(preset.rollouts),
+                MAX_ROLLOUTS,
+            )?,
             lambda: weight("planner.lambda", over.lambda.unwrap_or(preset.lambda))?,
             alpha: weight("planner.alpha", over.alpha.unwrap_or(preset.alpha))?,
-            action_cost: weight("planner.action_cost", over.action_cost.unwrap_or(preset.action_cost))?,
-            particles: bounded("planner.particles", over.particles.unwrap_or(particles), MAX_PARTICLES)?,
+            action_cost: weight(
+                "planner.action_cost",
+                over.action_cost.unwrap_or(preset.action_cost),
+            )?,
+            particles: bounded(
+                "planner.particles",
+                over.particles.unwrap_or(particles),
+                MAX_PARTICLES,
+            )?,
         };
         Ok(SessionSpec {
             planner,
@@ -178,7 +200,11 @@ impl SessionSpec {
                 Some(r) => r,
                 None => preset.rejuvenation_attempts.min(MAX_REJUVENATIONS),
             },
-            max_steps: bounded("max_steps", request.max_steps.unwrap_or(domain.spec.max_steps), MAX_STEPS)?,
+            max_steps: bounded(
+                "max_steps",
+                request.max_steps.unwrap_or(domain.spec.max_steps),
+                MAX_STEPS,
+            )?,
             discount: domain.spec.discount,
         })
     }

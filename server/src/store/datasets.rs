@@ -23,21 +23,26 @@ const DATASET_COLUMNS: &str = "d.id, d.user_id, d.domain, d.name, d.created_at, 
      (SELECT COALESCE(SUM(json_array_length(e.steps)), 0) FROM episodes e WHERE e.dataset_id = d.id) AS steps";
 
 impl Store {
-    /// A new, empty dataset of `user_id` for `domain`.
+    /// A new dataset of `user_id` for `domain` holding `episodes`, in one transaction.
     pub async fn create_dataset(
         &self,
         user_id: &str,
         domain: &str,
         name: &str,
+        episodes: &[Episode],
+        source: &str,
     ) -> Result<DatasetRow, StoreError> {
         let id = new_id();
+        let mut tx = self.pool.begin().await?;
         sqlx::query("INSERT INTO datasets (id, user_id, domain, name) VALUES (?, ?, ?, ?)")
             .bind(&id)
             .bind(user_id)
             .bind(domain)
             .bind(name)
-            .execute(&self.pool)
+            .execute(&mut *tx)
             .await?;
+        insert_episodes(&mut tx, &id, 0, episodes, source).await?;
+        tx.commit().await?;
         self.dataset(user_id, &id)
             .await?
             .ok_or_else(|| StoreError::Corrupt("dataset vanished".into()))
@@ -78,19 +83,7 @@ impl Store {
         .bind(id)
         .fetch_one(&mut *tx)
         .await?;
-        for (i, episode) in episodes.iter().enumerate() {
-            let steps =
-                serde_json::to_string(episode).map_err(|e| StoreError::Corrupt(e.to_string()))?;
-            sqlx::query(
-                "INSERT INTO episodes (dataset_id, position, steps, source) VALUES (?, ?, ?, ?)",
-            )
-            .bind(id)
-            .bind(next + i as i64)
-            .bind(steps)
-            .bind(source)
-            .execute(&mut *tx)
-            .await?;
-        }
+        insert_episodes(&mut tx, id, next, episodes, source).await?;
         tx.commit().await?;
         Ok(next + episodes.len() as i64)
     }
@@ -119,4 +112,27 @@ impl Store {
             .await?;
         Ok(done.rows_affected() > 0)
     }
+}
+
+async fn insert_episodes(
+    tx: &mut sqlx::Transaction<'_, sqlx::Sqlite>,
+    id: &str,
+    first: i64,
+    episodes: &[Episode],
+    source: &str,
+) -> Result<(), StoreError> {
+    for (i, episode) in episodes.iter().enumerate() {
+        let steps =
+            serde_json::to_string(episode).map_err(|e| StoreError::Corrupt(e.to_string()))?;
+        sqlx::query(
+            "INSERT INTO episodes (dataset_id, position, steps, source) VALUES (?, ?, ?, ?)",
+        )
+        .bind(id)
+        .bind(first + i as i64)
+        .bind(steps)
+        .bind(source)
+        .execute(&mut **tx)
+        .await?;
+    }
+    Ok(())
 }

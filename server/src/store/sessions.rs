@@ -27,7 +27,8 @@ pub struct SessionRow {
     pub updated_at: String,
 }
 
-const COLUMNS: &str = "id, user_id, domain, models, settings, seed, world_seed, world_state, belief, \
+const COLUMNS: &str =
+    "id, user_id, domain, models, settings, seed, world_seed, world_state, belief, \
      steps, done, rejuvenations_left, closed_at, created_at, updated_at";
 
 impl Store {
@@ -58,13 +59,13 @@ impl Store {
 
     /// Session `id` if it belongs to `user_id` (closed ones included).
     pub async fn session(&self, user_id: &str, id: &str) -> Result<Option<SessionRow>, StoreError> {
-        Ok(
-            sqlx::query_as::<_, SessionRow>(&format!("SELECT {COLUMNS} FROM sessions WHERE id = ? AND user_id = ?"))
-                .bind(id)
-                .bind(user_id)
-                .fetch_optional(&self.pool)
-                .await?,
-        )
+        Ok(sqlx::query_as::<_, SessionRow>(&format!(
+            "SELECT {COLUMNS} FROM sessions WHERE id = ? AND user_id = ?"
+        ))
+        .bind(id)
+        .bind(user_id)
+        .fetch_optional(&self.pool)
+        .await?)
     }
 
     /// The open sessions of `user_id`, newest first.
@@ -79,15 +80,21 @@ impl Store {
 
     /// How many open sessions `user_id` has.
     pub async fn open_sessions(&self, user_id: &str) -> Result<i64, StoreError> {
-        let (n,): (i64,) = sqlx::query_as("SELECT COUNT(*) FROM sessions WHERE user_id = ? AND closed_at IS NULL")
-            .bind(user_id)
-            .fetch_one(&self.pool)
-            .await?;
+        let (n,): (i64,) =
+            sqlx::query_as("SELECT COUNT(*) FROM sessions WHERE user_id = ? AND closed_at IS NULL")
+                .bind(user_id)
+                .fetch_one(&self.pool)
+                .await?;
         Ok(n)
     }
 
     /// Stores step `position` of a session with the session's new row, in one transaction.
-    pub async fn record_session_step(&self, row: &SessionRow, position: i64, record: &Value) -> Result<(), StoreError> {
+    pub async fn record_session_step(
+        &self,
+        row: &SessionRow,
+        position: i64,
+        record: &Value,
+    ) -> Result<(), StoreError> {
         let mut tx = self.pool.begin().await?;
         let updated = sqlx::query(
             "UPDATE sessions SET belief = ?, world_state = ?, steps = ?, done = ?, rejuvenations_left = ?, \
@@ -120,11 +127,12 @@ impl Store {
 
     /// The steps of session `id`, in order.
     pub async fn session_steps(&self, id: &str) -> Result<Vec<(i64, Value)>, StoreError> {
-        let rows: Vec<(i64, String)> =
-            sqlx::query_as("SELECT position, record FROM session_steps WHERE session_id = ? ORDER BY position")
-                .bind(id)
-                .fetch_all(&self.pool)
-                .await?;
+        let rows: Vec<(i64, String)> = sqlx::query_as(
+            "SELECT position, record FROM session_steps WHERE session_id = ? ORDER BY position",
+        )
+        .bind(id)
+        .fetch_all(&self.pool)
+        .await?;
         rows.into_iter()
             .map(|(p, r)| {
                 serde_json::from_str(&r)

@@ -1,0 +1,209 @@
+//! `/v1/datasets`: datasets of episodes for a domain (the demos format), checked against the
+//! domain's own types before anything is stored.
+
+use axum::extract::{Path, State};
+use axum::http::StatusCode;
+use axum::Json;
+use serde::Deserialize;
+use serde_json::{json, Value};
+use utoipa::ToSchema;
+
+use super::auth::Caller;
+use super::error::{ApiError, ApiJson, ErrorBody};
+use super::AppState;
+use crate::coverage::Split;
+use crate::dataset::{self, DataError, Episode};
+use crate::domain::Domain;
+use crate::sessions::run_blocking;
+use crate::store::datasets::DatasetRow;
+
+/// `POST /v1/datasets`.
+#[derive(Deserialize, ToSchema)]
+#[serde(deny_unknown_fields)]
+pub struct CreateDataset {
+    pub domain: String,
+    #[serde(default)]
+    pub name: Option<String>,
+    /// Episodes, each a list of steps `{state, action, observation, reward, done, next_state}`.
+    #[serde(default)]
+    #[schema(value_type = Vec<Vec<Object>>)]
+    pub episodes: Vec<Episode>,
+    /// Start from the domain's ten demonstrations.
+    #[serde(default)]
+    pub demos: bool,
+}
+
+/// `POST /v1/datasets/{id}/episodes`.
+#[derive(Deserialize, ToSchema)]
+#[serde(deny_unknown_fields)]
+pub struct AddEpisodes {
+    #[schema(value_type = Vec<Vec<Object>>)]
+    pub episodes: Vec<Episode>,
+}
+
+/// Most episodes one request may carry.
+const MAX_EPISODES_PER_REQUEST: usize = 10_000;
+
+/// Checks every value of `episodes` against `domain`'s types (in the domain's codec program).
+async fn check(
+    state: &AppState,
+    domain: &Domain,
+    episodes: Vec<Episode>,
+) -> Result<Vec<Episode>, ApiError> {
+    if episodes.len() > MAX_EPISODES_PER_REQUEST {
+        return Err(ApiError::invalid(
+            "episodes",
+            format!("at most {MAX_EPISODES_PER_REQUEST} episodes per request"),
+        ));
+    }
+    if let Some(i) = episodes.iter().position(|e| e.is_empty()) {
+        return Err(ApiError::invalid(
+            &format!("episodes[{i}]"),
+            "an episode needs at least one step",
+        ));
+    }
+    let codec = state
+        .programs
+        .codec(domain)
+        .await
+        .map_err(ApiError::internal)?;
+    let result = run_blocking(move || {
+        let mut instance = codec.instantiate(0)?;
+        let lines: Vec<usize> = (0..episodes.len()).collect();
+        let checked = dataset::encode(&mut instance, &episodes, &lines).map(|_| ());
+        Ok::<_, crate::sandbox::RunFailure>((episodes, checked))
+    })
+    .await?
+    .map_err(ApiError::internal)?;
+    let (episodes, checked) = result;
+    match checked {
+        Ok(()) => Ok(episodes),
+        Err(DataError::Field {
+            line,
+            step,
+            field,
+            message,
+        }) => {
+            let path = format!("episodes[{line}][{step}].{field}");
+            Err(ApiError::invalid(&path, format!("{path}: {message}")))
+        }
+        Err(DataError::Sandbox(f)) => Err(ApiError::internal(f)),
+        Err(other) => Err(ApiError::invalid("episodes", other.to_string())),
+    }
+}
+
+fn view(row: &DatasetRow) -> Value {
+    let n = row.episodes as usize;
+    let test = (0..n)
+        .filter(|&i| Split::of_episode(i, n) == Split::Test)
+        .count();
+    json!({
+        "id": row.id,
+        "domain": row.domain,
+        "name": row.name,
+        "created_at": row.created_at,
+        "episodes": row.episodes,
+        "steps": row.steps,
+        "split": {"test_episodes": test, "train_episodes": n - test, "rule": "the first half of the episodes is the test split"},
+    })
+}
+
+/// Create a dataset for a domain (optionally from its demonstrations, and with episodes).
+#[utoipa::path(post, path = "/v1/datasets", tag = "datasets", request_body = CreateDataset,
+    responses((status = 201, description = "The dataset"), (status = 404, body = ErrorBody), (status = 422, body = ErrorBody)))]
+pub async fn create(
+    State(state): State<AppState>,
+    caller: Caller,
+    ApiJson(request): ApiJson<CreateDataset>,
+) -> Result<(StatusCode, Json<Value>), ApiError> {
+    let domain = state.registry.find(&caller.0.id, &request.domain)?;
+    let mut episodes = Vec::new();
+    if request.demos {
+        let text = tokio::fs::read_to_string(domain.demos_path())
+            .await
+            .map_err(|_| {
+                ApiError::invalid(
+                    "demos",
+                    format!("the domain `{}` has no demonstrations", domain.name()),
+                )
+            })?;
+        episodes = dataset::parse_jsonl(&text).map_err(ApiError::internal)?;
+    }
+    episodes.extend(check(&state, &domain, request.episodes).await?);
+    let name = request
+        .name
+        .unwrap_or_else(|| format!("{} dataset", domain.name()));
+    if name.len() > 200 {
+        return Err(ApiError::invalid("name", "at most 200 bytes"));
+    }
+    let source = if request.demos { "demos" } else { "upload" };
+    let row = state
+        .store
+        .create_dataset(&caller.0.id, domain.name(), &name, &episodes, source)
+        .await?;
+    Ok((StatusCode::CREATED, Json(view(&row))))
+}
+
+/// The caller's datasets.
+#[utoipa::path(get, path = "/v1/datasets", tag = "datasets", responses((status = 200, description = "`{datasets: [...]}`")))]
+pub async fn list(State(state): State<AppState>, caller: Caller) -> Result<Json<Value>, ApiError> {
+    let rows = state.store.datasets(&caller.0.id).await?;
+    Ok(Json(
+        json!({ "datasets": rows.iter().map(view).collect::<Vec<_>>() }),
+    ))
+}
+
+/// A dataset: counts and split.
+#[utoipa::path(get, path = "/v1/datasets/{id}", tag = "datasets", params(("id" = String, Path)),
+    responses((status = 200, description = "The dataset"), (status = 404, body = ErrorBody)))]
+pub async fn show(
+    State(state): State<AppState>,
+    caller: Caller,
+    Path(id): Path<String>,
+) -> Result<Json<Value>, ApiError> {
+    let row = state
+        .store
+        .dataset(&caller.0.id, &id)
+        .await?
+        .ok_or_else(|| ApiError::not_found("dataset", &id))?;
+    Ok(Json(view(&row)))
+}
+
+/// Append episodes (all or none).
+#[utoipa::path(post, path = "/v1/datasets/{id}/episodes", tag = "datasets", params(("id" = String, Path)), request_body = AddEpisodes,
+    responses((status = 200, description = "The dataset"), (status = 404, body = ErrorBody), (status = 422, body = ErrorBody)))]
+pub async fn add_episodes(
+    State(state): State<AppState>,
+    caller: Caller,
+    Path(id): Path<String>,
+    ApiJson(request): ApiJson<AddEpisodes>,
+) -> Result<Json<Value>, ApiError> {
+    let row = state
+        .store
+        .dataset(&caller.0.id, &id)
+        .await?
+        .ok_or_else(|| ApiError::not_found("dataset", &id))?;
+    let domain = state.registry.find(&caller.0.id, &row.domain)?;
+    let episodes = check(&state, &domain, request.episodes).await?;
+    state.store.add_episodes(&id, &episodes, "upload").await?;
+    let row = state
+        .store
+        .dataset(&caller.0.id, &id)
+        .await?
+        .ok_or_else(|| ApiError::not_found("dataset", &id))?;
+    Ok(Json(view(&row)))
+}
+
+/// Delete a dataset and its episodes.
+#[utoipa::path(delete, path = "/v1/datasets/{id}", tag = "datasets", params(("id" = String, Path)),
+    responses((status = 204), (status = 404, body = ErrorBody)))]
+pub async fn delete(
+    State(state): State<AppState>,
+    caller: Caller,
+    Path(id): Path<String>,
+) -> Result<StatusCode, ApiError> {
+    if !state.store.delete_dataset(&caller.0.id, &id).await? {
+        return Err(ApiError::not_found("dataset", &id));
+    }
+    Ok(StatusCode::NO_CONTENT)
+}

@@ -1,0 +1,107 @@
+//! `/v1/sessions`: planning sessions (create, list, show, plan, step, belief, close).
+
+use axum::extract::{Path, Query, State};
+use axum::http::StatusCode;
+use axum::Json;
+use serde::Deserialize;
+use serde_json::Value;
+use utoipa::IntoParams;
+
+use super::auth::Caller;
+use super::error::{ApiError, ApiJson, ErrorBody};
+use super::AppState;
+use crate::sessions::{BeliefSummary, CreateSession, PlanAnswer, StepAnswer, StepInput};
+
+/// Create a session: a domain, a model set (`"oracle"`), optionally a simulated world.
+#[utoipa::path(post, path = "/v1/sessions", tag = "sessions", request_body = CreateSession,
+    responses((status = 201, description = "The session, with `id` and its initial belief"),
+              (status = 404, body = ErrorBody), (status = 422, body = ErrorBody), (status = 429, body = ErrorBody)))]
+pub async fn create(
+    State(state): State<AppState>,
+    caller: Caller,
+    ApiJson(request): ApiJson<CreateSession>,
+) -> Result<(StatusCode, Json<Value>), ApiError> {
+    let user = &caller.0;
+    let domain = state.registry.find(&user.id, &request.domain)?;
+    let open = state.store.open_sessions(&user.id).await?;
+    if open >= state.limits.max_sessions_per_user as i64 {
+        return Err(ApiError::too_many(
+            "too_many_sessions",
+            format!("{open} sessions are open, the limit per user; close one (DELETE /v1/sessions/ID) first"),
+        ));
+    }
+    let view = state.sessions.create(&user.id, domain, request).await?;
+    Ok((StatusCode::CREATED, Json(view)))
+}
+
+/// The caller's open sessions, newest first.
+#[utoipa::path(get, path = "/v1/sessions", tag = "sessions", responses((status = 200, description = "`{sessions: [...]}`")))]
+pub async fn list(State(state): State<AppState>, caller: Caller) -> Result<Json<Value>, ApiError> {
+    let sessions = state.sessions.list(&caller.0.id).await?;
+    Ok(Json(serde_json::json!({ "sessions": sessions })))
+}
+
+/// A session with its belief and history.
+#[utoipa::path(get, path = "/v1/sessions/{id}", tag = "sessions", params(("id" = String, Path)),
+    responses((status = 200, description = "The session with `belief` and `history`"), (status = 404, body = ErrorBody)))]
+pub async fn show(
+    State(state): State<AppState>,
+    caller: Caller,
+    Path(id): Path<String>,
+) -> Result<Json<Value>, ApiError> {
+    Ok(Json(state.sessions.show(&caller.0.id, &id).await?))
+}
+
+/// The planner's next action (nothing is stored).
+#[utoipa::path(post, path = "/v1/sessions/{id}/plan", tag = "sessions", params(("id" = String, Path)),
+    responses((status = 200, body = PlanAnswer), (status = 404, body = ErrorBody), (status = 409, body = ErrorBody)))]
+pub async fn plan(
+    State(state): State<AppState>,
+    caller: Caller,
+    Path(id): Path<String>,
+) -> Result<Json<PlanAnswer>, ApiError> {
+    Ok(Json(state.sessions.plan(&caller.0.id, &id).await?))
+}
+
+/// Take a step: the action, and the observation when the session has no world.
+#[utoipa::path(post, path = "/v1/sessions/{id}/step", tag = "sessions", params(("id" = String, Path)), request_body = StepInput,
+    responses((status = 200, body = StepAnswer), (status = 404, body = ErrorBody), (status = 409, body = ErrorBody), (status = 422, body = ErrorBody)))]
+pub async fn step(
+    State(state): State<AppState>,
+    caller: Caller,
+    Path(id): Path<String>,
+    ApiJson(input): ApiJson<StepInput>,
+) -> Result<Json<StepAnswer>, ApiError> {
+    Ok(Json(state.sessions.step(&caller.0.id, &id, input).await?))
+}
+
+#[derive(Deserialize, IntoParams)]
+pub struct BeliefQuery {
+    /// How many of the most likely states to list (default 10, at most 1000).
+    top: Option<usize>,
+}
+
+/// The belief: entropy, effective sample size, the most likely states, and a text picture.
+#[utoipa::path(get, path = "/v1/sessions/{id}/belief", tag = "sessions", params(("id" = String, Path), BeliefQuery),
+    responses((status = 200, body = BeliefSummary), (status = 404, body = ErrorBody)))]
+pub async fn belief(
+    State(state): State<AppState>,
+    caller: Caller,
+    Path(id): Path<String>,
+    Query(query): Query<BeliefQuery>,
+) -> Result<Json<BeliefSummary>, ApiError> {
+    let top = query.top.unwrap_or(10).min(1000);
+    Ok(Json(state.sessions.belief(&caller.0.id, &id, top).await?))
+}
+
+/// Close a session (it answers 404 afterwards).
+#[utoipa::path(delete, path = "/v1/sessions/{id}", tag = "sessions", params(("id" = String, Path)),
+    responses((status = 204), (status = 404, body = ErrorBody)))]
+pub async fn close(
+    State(state): State<AppState>,
+    caller: Caller,
+    Path(id): Path<String>,
+) -> Result<StatusCode, ApiError> {
+    state.sessions.close(&caller.0.id, &id).await?;
+    Ok(StatusCode::NO_CONTENT)
+}
