@@ -1,21 +1,870 @@
-//! The real server on a random port.
+//! The REST service: the real server on a random port against a real SQLite file, spoken to over
+//! HTTP. `TestApp` starts it in this process; `ChildServer` runs the real binary (for SIGKILL).
 
-use pomdp_coder::http::Application;
+use std::path::PathBuf;
+use std::time::Duration;
+
+use pomdp_coder::config::Config;
+use pomdp_coder::http::{Application, Options};
+use pomdp_coder::store::Store;
+use reqwest::StatusCode;
+use serde_json::{json, Value};
+use sha2::{Digest, Sha256};
 
 use crate::support;
 
+/// The service, started in this process.
+pub struct TestApp {
+    pub base: String,
+    pub config: Config,
+    pub store: Store,
+    pub client: reqwest::Client,
+    server: tokio::task::JoinHandle<anyhow::Result<()>>,
+}
+
+impl TestApp {
+    pub async fn start() -> TestApp {
+        TestApp::start_with(support::config()).await
+    }
+
+    pub async fn start_with(config: Config) -> TestApp {
+        let app = Application::build(config.clone(), "127.0.0.1:0", Options::default())
+            .await
+            .expect("the application builds");
+        let base = format!("http://{}", app.local_addr().unwrap());
+        let server = tokio::spawn(app.run());
+        let store = Store::open(&config.data_dir).await.unwrap();
+        TestApp {
+            base,
+            config,
+            store,
+            client: reqwest::Client::new(),
+            server,
+        }
+    }
+
+    /// Stops this server and starts another on the same data folder.
+    pub async fn restart(self) -> TestApp {
+        self.server.abort();
+        let _ = self.server.await;
+        TestApp::start_with(self.config).await
+    }
+
+    /// A new user's token.
+    pub async fn user(&self, name: &str) -> String {
+        self.store.create_user(name, false).await.unwrap().1
+    }
+
+    pub async fn call(
+        &self,
+        method: &str,
+        token: &str,
+        path: &str,
+        body: Option<Value>,
+    ) -> (StatusCode, Value) {
+        let mut request = self
+            .client
+            .request(method.parse().unwrap(), format!("{}{path}", self.base))
+            .bearer_auth(token);
+        if let Some(body) = body {
+            request = request.json(&body);
+        }
+        let response = request.send().await.expect("the server answers");
+        let status = response.status();
+        let text = response.text().await.unwrap();
+        let value = if text.is_empty() {
+            Value::Null
+        } else {
+            serde_json::from_str(&text)
+                .unwrap_or_else(|_| panic!("a JSON answer to {method} {path}, got {text:?}"))
+        };
+        (status, value)
+    }
+
+    pub async fn post(&self, token: &str, path: &str, body: Value) -> (StatusCode, Value) {
+        self.call("POST", token, path, Some(body)).await
+    }
+
+    pub async fn get(&self, token: &str, path: &str) -> (StatusCode, Value) {
+        self.call("GET", token, path, None).await
+    }
+
+    /// A raw request with `body` bytes and a JSON content type.
+    pub async fn raw(&self, token: &str, path: &str, body: Vec<u8>) -> (StatusCode, Value) {
+        let response = self
+            .client
+            .post(format!("{}{path}", self.base))
+            .bearer_auth(token)
+            .header("content-type", "application/json")
+            .body(body)
+            .send()
+            .await
+            .unwrap();
+        let status = response.status();
+        (status, response.json().await.unwrap_or(Value::Null))
+    }
+
+    /// A hash of every row of every table: equal before and after means nothing was written.
+    pub async fn checksum(&self) -> String {
+        let tables: Vec<(String,)> =
+            sqlx::query_as("SELECT name FROM sqlite_master WHERE type = 'table' AND name NOT LIKE '\\_sqlx%' ESCAPE '\\' ORDER BY name")
+                .fetch_all(&self.store.pool)
+                .await
+                .unwrap();
+        let mut hasher = Sha256::new();
+        for (table,) in tables {
+            let columns: Vec<(String,)> =
+                sqlx::query_as(&format!("SELECT name FROM pragma_table_info('{table}')"))
+                    .fetch_all(&self.store.pool)
+                    .await
+                    .unwrap();
+            let row = columns
+                .iter()
+                .map(|(c,)| format!("quote(\"{c}\")"))
+                .collect::<Vec<_>>()
+                .join(" || ',' || ");
+            let rows: Vec<(String,)> =
+                sqlx::query_as(&format!("SELECT {row} FROM \"{table}\" ORDER BY rowid"))
+                    .fetch_all(&self.store.pool)
+                    .await
+                    .unwrap();
+            hasher.update(table.as_bytes());
+            for (r,) in rows {
+                hasher.update(r.as_bytes());
+            }
+        }
+        hex::encode(hasher.finalize())
+    }
+}
+
+/// Plays a Tiger session to its end the way the README's curl walkthrough does: plan, step the
+/// planned action, until done. Returns the steps' answers.
+pub async fn play(app: &TestApp, token: &str, id: &str) -> Vec<Value> {
+    let mut steps = Vec::new();
+    for _ in 0..40 {
+        let (status, plan) = app
+            .post(token, &format!("/v1/sessions/{id}/plan"), json!({}))
+            .await;
+        assert_eq!(status, 200, "{plan}");
+        let (status, step) = app
+            .post(
+                token,
+                &format!("/v1/sessions/{id}/step"),
+                json!({"action": plan["action"]}),
+            )
+            .await;
+        assert_eq!(status, 200, "{step}");
+        let ended = step["ended"] == true;
+        steps.push(step);
+        if ended {
+            return steps;
+        }
+    }
+    panic!("the session did not end in 40 steps");
+}
+
 #[tokio::test]
-async fn the_server_answers_its_health_check() {
-    let app = Application::build(support::config(), "127.0.0.1:0")
-        .await
-        .unwrap();
-    let addr = app.local_addr().unwrap();
-    let server = tokio::spawn(app.run());
-    let response = reqwest::get(format!("http://{addr}/healthz"))
-        .await
-        .unwrap();
-    assert_eq!(response.status(), 200);
-    let body: serde_json::Value = response.json().await.unwrap();
+async fn the_server_answers_its_health_check_and_names_routes_in_its_openapi_document() {
+    let app = TestApp::start().await;
+    let (status, body) = app.get("", "/healthz").await;
+    assert_eq!(status, 200);
     assert_eq!(body["status"], "ok");
-    server.abort();
+    let (status, doc) = app.get("", "/v1/openapi.json").await;
+    assert_eq!(status, 200);
+    for path in [
+        "/v1/sessions",
+        "/v1/sessions/{id}/plan",
+        "/v1/sessions/{id}/step",
+        "/v1/datasets",
+        "/v1/domains/{name}",
+    ] {
+        assert!(
+            doc["paths"][path].is_object(),
+            "{path} missing from the OpenAPI document"
+        );
+    }
+    // Unknown routes answer in the error shape too.
+    let (status, body) = app.get("", "/v1/nothing-here").await;
+    assert_eq!(status, 404);
+    assert_eq!(body["code"], "not_found");
+}
+
+#[tokio::test]
+async fn the_readme_walkthrough_plays_a_tiger_episode_to_done_with_a_reward() {
+    let app = TestApp::start().await;
+    // As the README does it: the token comes from the command line.
+    let out = support::cli(&app.config.data_dir)
+        .args(["admin", "create-user", "alice"])
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let token = String::from_utf8(out.stdout).unwrap().trim().to_string();
+    assert!(token.starts_with("pc_"));
+
+    let (status, session) = app
+        .post(
+            &token,
+            "/v1/sessions",
+            json!({"domain": "tiger", "models": "oracle", "world": {"seed": 1}}),
+        )
+        .await;
+    assert_eq!(status, 201, "{session}");
+    let id = session["id"].as_str().unwrap().to_string();
+    let steps = play(&app, &token, &id).await;
+    let last = steps.last().unwrap();
+    assert_eq!(last["done"], true, "{last}");
+    assert!(last["reward"].is_number(), "{last}");
+    // Every step before the last was a LISTEN with an observation and an updated belief.
+    for step in &steps[..steps.len() - 1] {
+        assert!(
+            step["observation"] == "HEAR_LEFT" || step["observation"] == "HEAR_RIGHT",
+            "{step}"
+        );
+        assert_eq!(step["filter"]["method"], "weighted");
+    }
+    let (status, shown) = app.get(&token, &format!("/v1/sessions/{id}")).await;
+    assert_eq!(status, 200);
+    assert_eq!(shown["history"].as_array().unwrap().len(), steps.len());
+    assert!(shown["belief"]["picture"]
+        .as_str()
+        .unwrap()
+        .contains("tiger"));
+    // An ended session takes no more steps.
+    let (status, body) = app
+        .post(
+            &token,
+            &format!("/v1/sessions/{id}/step"),
+            json!({"action": "LISTEN"}),
+        )
+        .await;
+    assert_eq!(status, 409, "{body}");
+}
+
+#[tokio::test]
+async fn a_listen_that_hears_left_puts_085_on_tiger_left_exactly() {
+    let app = TestApp::start().await;
+    let token = app.user("bob").await;
+    // No world: the caller says what it heard.
+    let (status, session) = app
+        .post(
+            &token,
+            "/v1/sessions",
+            json!({"domain": "tiger", "seed": 5}),
+        )
+        .await;
+    assert_eq!(status, 201, "{session}");
+    let id = session["id"].as_str().unwrap();
+    let (status, step) = app
+        .post(
+            &token,
+            &format!("/v1/sessions/{id}/step"),
+            json!({"action": "LISTEN", "observation": "HEAR_LEFT"}),
+        )
+        .await;
+    assert_eq!(status, 200, "{step}");
+    let top = &step["belief"]["top"];
+    let left = top
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|t| t["state"]["tiger_location"] == 0)
+        .expect("tiger-left in the belief");
+    // The prior is 3000 particles from the initial model; the update weights them exactly.
+    let (_, prior) = (0, session["belief"]["top"].clone());
+    let prior_left = prior
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|t| t["state"]["tiger_location"] == 0)
+        .unwrap()["probability"]
+        .as_f64()
+        .unwrap();
+    let expected = 0.85 * prior_left / (0.85 * prior_left + 0.15 * (1.0 - prior_left));
+    let got = left["probability"].as_f64().unwrap();
+    assert!(
+        (got - expected).abs() < 0.03,
+        "P(left) = {got}, expected {expected} (prior {prior_left})"
+    );
+    assert_eq!(step["filter"]["method"], "weighted");
+}
+
+#[tokio::test]
+async fn users_cannot_see_or_touch_each_others_resources_and_strangers_get_401() {
+    let app = TestApp::start().await;
+    let alice = app.user("alice").await;
+    let bob = app.user("bob").await;
+    let (status, session) = app
+        .post(
+            &alice,
+            "/v1/sessions",
+            json!({"domain": "tiger", "world": {"seed": 2}}),
+        )
+        .await;
+    assert_eq!(status, 201);
+    let sid = session["id"].as_str().unwrap().to_string();
+    let (status, dataset) = app
+        .post(
+            &alice,
+            "/v1/datasets",
+            json!({"domain": "tiger", "demos": true}),
+        )
+        .await;
+    assert_eq!(status, 201, "{dataset}");
+    assert_eq!(dataset["episodes"], 10);
+    let did = dataset["id"].as_str().unwrap().to_string();
+
+    let before = app.checksum().await;
+    for (method, path, body) in [
+        ("GET", format!("/v1/sessions/{sid}"), None),
+        ("POST", format!("/v1/sessions/{sid}/plan"), Some(json!({}))),
+        (
+            "POST",
+            format!("/v1/sessions/{sid}/step"),
+            Some(json!({"action": "LISTEN"})),
+        ),
+        ("GET", format!("/v1/sessions/{sid}/belief"), None),
+        ("DELETE", format!("/v1/sessions/{sid}"), None),
+        ("GET", format!("/v1/datasets/{did}"), None),
+        (
+            "POST",
+            format!("/v1/datasets/{did}/episodes"),
+            Some(json!({"episodes": []})),
+        ),
+        ("DELETE", format!("/v1/datasets/{did}"), None),
+    ] {
+        let (status, body) = app.call(method, &bob, &path, body).await;
+        assert_eq!(status, 404, "{method} {path}: {body}");
+        assert_eq!(body["code"], "not_found");
+    }
+    let (_, listed) = app.get(&bob, "/v1/sessions").await;
+    assert_eq!(listed["sessions"].as_array().unwrap().len(), 0);
+    let (_, listed) = app.get(&bob, "/v1/datasets").await;
+    assert_eq!(listed["datasets"].as_array().unwrap().len(), 0);
+
+    for token in ["", "pc_not-a-token"] {
+        let (status, body) = app.get(token, "/v1/sessions").await;
+        assert_eq!(status, 401, "{body}");
+        assert_eq!(body["code"], "unauthorized");
+    }
+    let response = app
+        .client
+        .get(format!("{}/v1/domains", app.base))
+        .send()
+        .await
+        .unwrap();
+    assert_eq!(response.status(), 401);
+    // Non-admins cannot list users.
+    let (status, _) = app.get(&bob, "/v1/admin/users").await;
+    assert_eq!(status, 403);
+    assert_eq!(
+        app.checksum().await,
+        before,
+        "a refused request changed stored data"
+    );
+    // Alice still has all of hers.
+    let (status, _) = app.get(&alice, &format!("/v1/sessions/{sid}")).await;
+    assert_eq!(status, 200);
+}
+
+#[tokio::test]
+async fn bad_requests_get_the_right_4xx_and_change_nothing() {
+    let mut config = support::config();
+    config.service.max_body_bytes = 64 << 10;
+    let app = TestApp::start_with(config).await;
+    let token = app.user("carol").await;
+    let (status, session) = app
+        .post(
+            &token,
+            "/v1/sessions",
+            json!({"domain": "tiger", "world": {"seed": 3}}),
+        )
+        .await;
+    assert_eq!(status, 201);
+    let sid = session["id"].as_str().unwrap().to_string();
+    let (_, free) = app
+        .post(&token, "/v1/sessions", json!({"domain": "tiger"}))
+        .await;
+    let free = free["id"].as_str().unwrap().to_string();
+    let (status, dataset) = app
+        .post(&token, "/v1/datasets", json!({"domain": "tiger"}))
+        .await;
+    assert_eq!(status, 201);
+    let did = dataset["id"].as_str().unwrap().to_string();
+    let demo_step = json!({"state": {"tiger_location": 0}, "action": "LISTEN", "observation": "HEAR_LEFT", "reward": 0.0, "done": false, "next_state": {"tiger_location": 0}});
+
+    let before = app.checksum().await;
+    let cases: Vec<(&str, String, Value, u16, &str)> = vec![
+        (
+            "sessions",
+            "/v1/sessions".into(),
+            json!({"domain": 5}),
+            422,
+            "invalid_body",
+        ),
+        (
+            "sessions",
+            "/v1/sessions".into(),
+            json!({"domain": "no-such-domain"}),
+            404,
+            "unknown_domain",
+        ),
+        (
+            "sessions",
+            "/v1/sessions".into(),
+            json!({"domain": "../../etc"}),
+            404,
+            "unknown_domain",
+        ),
+        (
+            "sessions",
+            "/v1/sessions".into(),
+            json!({"domain": "tiger", "particles": -5}),
+            422,
+            "invalid_body",
+        ),
+        (
+            "sessions",
+            "/v1/sessions".into(),
+            json!({"domain": "tiger", "particles": 0}),
+            422,
+            "invalid_field",
+        ),
+        (
+            "sessions",
+            "/v1/sessions".into(),
+            json!({"domain": "tiger", "particles": 1_000_000_000u64}),
+            422,
+            "invalid_field",
+        ),
+        (
+            "sessions",
+            "/v1/sessions".into(),
+            json!({"domain": "tiger", "planner": {"expansions": 10_000_000}}),
+            422,
+            "invalid_field",
+        ),
+        (
+            "sessions",
+            "/v1/sessions".into(),
+            json!({"domain": "tiger", "planner": {"lambda": -1.0}}),
+            422,
+            "invalid_field",
+        ),
+        (
+            "sessions",
+            "/v1/sessions".into(),
+            json!({"domain": "tiger", "planner": {"kind": "magic"}}),
+            422,
+            "invalid_field",
+        ),
+        (
+            "sessions",
+            "/v1/sessions".into(),
+            json!({"domain": "tiger", "models": "nope"}),
+            422,
+            "invalid_field",
+        ),
+        (
+            "sessions",
+            "/v1/sessions".into(),
+            json!({"domain": "tiger", "unknown_field": 1}),
+            422,
+            "invalid_body",
+        ),
+        (
+            "sessions",
+            "/v1/sessions".into(),
+            json!({"domain": "tiger", "world": {"seed": -1}}),
+            422,
+            "invalid_body",
+        ),
+        (
+            "step",
+            format!("/v1/sessions/{sid}/step"),
+            json!({"action": "DANCE"}),
+            422,
+            "invalid_field",
+        ),
+        (
+            "step",
+            format!("/v1/sessions/{sid}/step"),
+            json!({"action": 7}),
+            422,
+            "invalid_field",
+        ),
+        (
+            "step",
+            format!("/v1/sessions/{sid}/step"),
+            json!({}),
+            422,
+            "invalid_body",
+        ),
+        (
+            "step",
+            format!("/v1/sessions/{sid}/step"),
+            json!({"action": "LISTEN", "observation": "HEAR_LEFT"}),
+            422,
+            "invalid_field",
+        ),
+        (
+            "step",
+            format!("/v1/sessions/{free}/step"),
+            json!({"action": "LISTEN"}),
+            422,
+            "invalid_field",
+        ),
+        (
+            "step",
+            format!("/v1/sessions/{free}/step"),
+            json!({"action": "LISTEN", "observation": {"x": 1}}),
+            422,
+            "invalid_field",
+        ),
+        (
+            "step",
+            format!("/v1/sessions/{free}/step"),
+            json!({"action": "LISTEN", "observation": "SEE_TIGER"}),
+            422,
+            "invalid_field",
+        ),
+        (
+            "step",
+            "/v1/sessions/00000000-0000-0000-0000-000000000000/step".into(),
+            json!({"action": "LISTEN"}),
+            404,
+            "not_found",
+        ),
+        (
+            "plan",
+            "/v1/sessions/not-an-id/plan".into(),
+            json!({}),
+            404,
+            "not_found",
+        ),
+        (
+            "datasets",
+            "/v1/datasets".into(),
+            json!({"domain": "tiger", "episodes": [[{"state": 1}]]}),
+            422,
+            "invalid_body",
+        ),
+        (
+            "datasets",
+            "/v1/datasets".into(),
+            json!({"domain": "tiger", "episodes": [[{"state": {"tiger_location": "left"}, "action": "LISTEN", "observation": "HEAR_LEFT", "reward": 0.0, "done": false, "next_state": {"tiger_location": 0}}]]}),
+            422,
+            "invalid_field",
+        ),
+        (
+            "episodes",
+            format!("/v1/datasets/{did}/episodes"),
+            json!({"episodes": [[demo_step.clone()], [{"state": {"tiger_location": 0}, "action": "JUMP", "observation": "HEAR_LEFT", "reward": 0.0, "done": false, "next_state": {"tiger_location": 0}}]]}),
+            422,
+            "invalid_field",
+        ),
+        (
+            "episodes",
+            format!("/v1/datasets/{did}/episodes"),
+            json!({"episodes": [[]]}),
+            422,
+            "invalid_field",
+        ),
+    ];
+    for (what, path, body, status, code) in cases {
+        let (got, answer) = app.post(&token, &path, body.clone()).await;
+        assert_eq!(got.as_u16(), status, "{what} {path} {body}: {answer}");
+        assert_eq!(answer["code"], code, "{what} {path} {body}: {answer}");
+        assert!(
+            answer["message"].as_str().is_some_and(|m| !m.is_empty()),
+            "{answer}"
+        );
+    }
+    // Malformed JSON, a missing content type, a huge body.
+    let (status, answer) = app
+        .raw(&token, "/v1/sessions", b"{\"domain\": ".to_vec())
+        .await;
+    assert_eq!(
+        (status.as_u16(), answer["code"].as_str()),
+        (400, Some("malformed_json")),
+        "{answer}"
+    );
+    let response = app
+        .client
+        .post(format!("{}/v1/sessions", app.base))
+        .bearer_auth(&token)
+        .body("{}")
+        .send()
+        .await
+        .unwrap();
+    assert_eq!(response.status(), 415);
+    let huge =
+        serde_json::to_vec(&json!({"episodes": vec![vec![demo_step.clone(); 200]; 10]})).unwrap();
+    assert!(huge.len() > 64 << 10);
+    let (status, answer) = app
+        .raw(&token, &format!("/v1/datasets/{did}/episodes"), huge)
+        .await;
+    assert_eq!(
+        (status.as_u16(), answer["code"].as_str()),
+        (413, Some("body_too_large")),
+        "{answer}"
+    );
+    // The field at fault is named.
+    let (_, answer) = app
+        .post(
+            &token,
+            "/v1/sessions",
+            json!({"domain": "tiger", "particles": 0}),
+        )
+        .await;
+    assert_eq!(answer["field"], "particles");
+    assert_eq!(
+        app.checksum().await,
+        before,
+        "a bad request changed stored data"
+    );
+    // And the good ones still work.
+    let (status, _) = app
+        .post(
+            &token,
+            &format!("/v1/sessions/{sid}/step"),
+            json!({"action": "LISTEN"}),
+        )
+        .await;
+    assert_eq!(status, 200);
+}
+
+#[tokio::test]
+async fn limits_answer_429_with_the_error_body() {
+    let mut config = support::config();
+    config.service.max_sessions_per_user = 2;
+    config.service.rate_per_second = 1;
+    config.service.rate_burst = 8;
+    let app = TestApp::start_with(config).await;
+    let token = app.user("dave").await;
+    for _ in 0..2 {
+        let (status, body) = app
+            .post(
+                &token,
+                "/v1/sessions",
+                json!({"domain": "tiger", "particles": 100}),
+            )
+            .await;
+        assert_eq!(status, 201, "{body}");
+    }
+    let (status, body) = app
+        .post(
+            &token,
+            "/v1/sessions",
+            json!({"domain": "tiger", "particles": 100}),
+        )
+        .await;
+    assert_eq!(
+        (status.as_u16(), body["code"].as_str()),
+        (429, Some("too_many_sessions")),
+        "{body}"
+    );
+    let mut limited = None;
+    for _ in 0..20 {
+        let (status, body) = app.get(&token, "/v1/sessions").await;
+        if status == 429 {
+            limited = Some(body);
+            break;
+        }
+    }
+    let body = limited.expect("the rate limit answered 429 within 20 quick requests");
+    assert_eq!(body["code"], "rate_limited");
+    // Another user is not limited by this one.
+    let other = app.user("erin").await;
+    let (status, _) = app.get(&other, "/v1/sessions").await;
+    assert_eq!(status, 200);
+}
+
+#[tokio::test]
+async fn a_session_survives_a_restart_and_the_same_seeds_give_the_same_episode() {
+    let app = TestApp::start().await;
+    let token = app.user("frank").await;
+    let create = json!({"domain": "tiger", "world": {"seed": 11}, "seed": 4});
+    let (_, first) = app.post(&token, "/v1/sessions", create.clone()).await;
+    let first = first["id"].as_str().unwrap().to_string();
+    // Two steps, then a restart in the middle of the episode.
+    for _ in 0..2 {
+        let (status, body) = app
+            .post(
+                &token,
+                &format!("/v1/sessions/{first}/step"),
+                json!({"action": "LISTEN"}),
+            )
+            .await;
+        assert_eq!(status, 200, "{body}");
+    }
+    let (_, before) = app.get(&token, &format!("/v1/sessions/{first}")).await;
+    let app = app.restart().await;
+    let (status, after) = app.get(&token, &format!("/v1/sessions/{first}")).await;
+    assert_eq!(status, 200, "{after}");
+    assert_eq!(after["belief"], before["belief"]);
+    assert_eq!(after["history"], before["history"]);
+    let rest = play(&app, &token, &first).await;
+
+    // A second session with the same seeds, never restarted, plays the same episode.
+    let (_, second) = app.post(&token, "/v1/sessions", create).await;
+    let second = second["id"].as_str().unwrap().to_string();
+    for _ in 0..2 {
+        app.post(
+            &token,
+            &format!("/v1/sessions/{second}/step"),
+            json!({"action": "LISTEN"}),
+        )
+        .await;
+    }
+    let again = play(&app, &token, &second).await;
+    assert_eq!(rest.len(), again.len());
+    for (a, b) in rest.iter().zip(&again) {
+        assert_eq!(a["observation"], b["observation"]);
+        assert_eq!(a["reward"], b["reward"]);
+        assert_eq!(a["belief"], b["belief"]);
+    }
+}
+
+/// The real binary, serving on a random port.
+struct ChildServer {
+    child: std::process::Child,
+    base: String,
+}
+
+impl ChildServer {
+    fn start(data: &std::path::Path) -> ChildServer {
+        use std::io::BufRead;
+        let mut child = support::cli(data)
+            .args(["serve", "--addr", "127.0.0.1:0"])
+            .stdout(std::process::Stdio::piped())
+            .stderr(std::process::Stdio::null())
+            .spawn()
+            .unwrap();
+        let stdout = child.stdout.take().unwrap();
+        let mut line = String::new();
+        std::io::BufReader::new(stdout)
+            .read_line(&mut line)
+            .unwrap();
+        let base = line
+            .trim()
+            .strip_prefix("listening on ")
+            .unwrap_or_else(|| panic!("the server printed {line:?}"))
+            .to_string();
+        ChildServer { child, base }
+    }
+
+    fn kill(mut self) {
+        // SIGKILL: no shutdown handler runs.
+        self.child.kill().unwrap();
+        self.child.wait().unwrap();
+    }
+}
+
+#[tokio::test]
+async fn a_session_survives_sigkill_of_the_server_with_every_acknowledged_step() {
+    let config = support::config();
+    let data: PathBuf = config.data_dir.clone();
+    let server = ChildServer::start(&data);
+    let store = Store::open(&data).await.unwrap();
+    let token = store.create_user("gina", false).await.unwrap().1;
+    let client = reqwest::Client::new();
+    let post = |base: &str, path: &str, body: Value| {
+        client
+            .post(format!("{base}{path}"))
+            .bearer_auth(&token)
+            .json(&body)
+            .timeout(Duration::from_secs(120))
+            .send()
+    };
+    let session: Value = post(
+        &server.base,
+        "/v1/sessions",
+        json!({"domain": "tiger", "world": {"seed": 8}, "seed": 1}),
+    )
+    .await
+    .unwrap()
+    .json()
+    .await
+    .unwrap();
+    let id = session["id"].as_str().unwrap().to_string();
+    let mut acknowledged = Vec::new();
+    for _ in 0..3 {
+        let step: Value = post(
+            &server.base,
+            &format!("/v1/sessions/{id}/step"),
+            json!({"action": "LISTEN"}),
+        )
+        .await
+        .unwrap()
+        .json()
+        .await
+        .unwrap();
+        acknowledged.push(step["observation"].clone());
+    }
+    server.kill();
+
+    let server = ChildServer::start(&data);
+    let shown: Value = client
+        .get(format!("{}/v1/sessions/{id}", server.base))
+        .bearer_auth(&token)
+        .send()
+        .await
+        .unwrap()
+        .json()
+        .await
+        .unwrap();
+    let history: Vec<Value> = shown["history"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|s| s["observation"].clone())
+        .collect();
+    assert_eq!(history, acknowledged);
+    let step = post(
+        &server.base,
+        &format!("/v1/sessions/{id}/step"),
+        json!({"action": "LISTEN"}),
+    )
+    .await
+    .unwrap();
+    assert_eq!(step.status(), 200);
+    let step: Value = step.json().await.unwrap();
+    assert_eq!(step["step"], 3);
+    server.kill();
+}
+
+#[tokio::test]
+async fn metrics_count_requests_by_route_and_status() {
+    let app = TestApp::start().await;
+    let token = app.user("hal").await;
+    app.get(&token, "/v1/domains").await;
+    app.get("", "/v1/domains").await;
+    let text = app
+        .client
+        .get(format!("{}/metrics", app.base))
+        .send()
+        .await
+        .unwrap()
+        .text()
+        .await
+        .unwrap();
+    assert!(
+        text.contains(
+            "pomdp_coder_http_requests_total{route=\"/v1/domains\",method=\"GET\",status=\"200\"}"
+        ),
+        "{text}"
+    );
+    assert!(text.contains("status=\"401\""), "{text}");
+    assert!(!text.contains(&token), "a token leaked into the metrics");
+    let response = app
+        .client
+        .get(format!("{}/healthz", app.base))
+        .send()
+        .await
+        .unwrap();
+    assert!(response.headers().contains_key("x-request-id"));
 }

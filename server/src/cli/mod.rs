@@ -40,7 +40,8 @@ struct DataDir {
         long = "data",
         alias = "data-dir",
         env = "POMDP_CODER_DATA",
-        default_value = "./data"
+        default_value = "./data",
+        global = true
     )]
     data: PathBuf,
 }
