@@ -687,7 +687,7 @@ async fn limits_answer_429_with_the_error_body() {
 async fn a_session_survives_a_restart_and_the_same_seeds_give_the_same_episode() {
     let app = TestApp::start().await;
     let token = app.user("frank").await;
-    let create = json!({"domain": "tiger", "world": {"seed": 11}, "seed": 4});
+    let create = json!({"domain": "tiger", "world": {"seed": 11}, "seed": 4, "particles": 500});
     let (_, first) = app.post(&token, "/v1/sessions", create.clone()).await;
     let first = first["id"].as_str().unwrap().to_string();
     // Two steps, then a restart in the middle of the episode.
