@@ -12,6 +12,7 @@ pub mod auth;
 pub mod datasets;
 pub mod domains;
 pub mod error;
+pub mod programs;
 pub mod sessions;
 
 use std::net::SocketAddr;
@@ -58,7 +59,7 @@ pub struct AppState {
 #[openapi(
     info(title = "POMDP Coder", description = "Learns POMDP models as LLM-written probabilistic programs, runs them sandboxed, and plans with them. Every /v1 route takes `Authorization: Bearer <token>`; errors are `{code, message, field?}`."),
     tags(
-        (name = "domains"), (name = "datasets"), (name = "sessions"), (name = "admin")
+        (name = "domains"), (name = "datasets"), (name = "programs"), (name = "sessions"), (name = "admin")
     ),
     modifiers(&BearerAuth),
     security(("bearer" = []))
@@ -86,6 +87,9 @@ fn api() -> (Router<AppState>, utoipa::openapi::OpenApi) {
         .routes(routes!(datasets::create, datasets::list))
         .routes(routes!(datasets::show, datasets::delete))
         .routes(routes!(datasets::add_episodes))
+        .routes(routes!(programs::submit, programs::list))
+        .routes(routes!(programs::show))
+        .routes(routes!(programs::distribution))
         .routes(routes!(sessions::create, sessions::list))
         .routes(routes!(sessions::show, sessions::close))
         .routes(routes!(sessions::plan))

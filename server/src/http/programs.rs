@@ -1,0 +1,324 @@
+//! `/v1/programs`: submit model source for one kind of a domain and get its validation and
+//! compile outcome and its coverage of a dataset (the caller's, or the domain's demonstrations);
+//! show it; ask for its outcome distribution under one condition.
+//!
+//! A program that is rejected, does not compile or fails while running is a *result* (stored,
+//! answered 201 with its `outcome` and `diagnostics`); a request that cannot be a program of that
+//! kind at all (unknown domain or dataset, a kind the domain does not learn, source that does not
+//! define the kind's function) is refused with a 4xx and stores nothing.
+
+use axum::extract::{Path, State};
+use axum::http::StatusCode;
+use axum::Json;
+use guest_sdk::ModelKind;
+use serde::Deserialize;
+use serde_json::{json, Value};
+use utoipa::ToSchema;
+
+use super::auth::Caller;
+use super::error::{ApiError, ApiJson, ErrorBody};
+use super::AppState;
+use crate::dataset::{self, Episode};
+use crate::domain::Domain;
+use crate::evaluate::{self, Effort};
+use crate::sessions::run_blocking;
+use crate::store::programs::{NewProgram, ProgramRow};
+
+/// `POST /v1/programs`.
+#[derive(Deserialize, ToSchema)]
+#[serde(deny_unknown_fields)]
+pub struct SubmitProgram {
+    pub domain: String,
+    /// `initial`, `transition`, `observation` or `reward`.
+    #[schema(value_type = String)]
+    pub kind: ModelKind,
+    /// Rust source defining the kind's function (and any helpers).
+    pub source: String,
+    /// A dataset of the caller's for this domain (default: the domain's demonstrations).
+    #[serde(default)]
+    pub dataset: Option<String>,
+    /// The seed of sampled coverage (default 0).
+    #[serde(default)]
+    pub seed: Option<u64>,
+}
+
+/// `POST /v1/programs/{id}/distribution`.
+#[derive(Deserialize, ToSchema)]
+#[serde(deny_unknown_fields)]
+pub struct DistributionRequest {
+    /// `{}` for initial; `{state, action}`, `{next_state, action}` or `{state, action, next_state}`.
+    #[schema(value_type = Object)]
+    pub condition: Value,
+    /// Samples when the program cannot be enumerated (default: the domain's, at most 100000).
+    #[serde(default)]
+    pub samples: Option<u32>,
+    #[serde(default)]
+    pub seed: Option<u64>,
+}
+
+/// Whether `source` defines `fn name` at its top level (None when it does not parse: the
+/// validator then rejects it with the line, as a result).
+fn defines(source: &str, name: &str) -> Option<bool> {
+    let file = syn::parse_file(source).ok()?;
+    Some(
+        file.items
+            .iter()
+            .any(|item| matches!(item, syn::Item::Fn(f) if f.sig.ident == name)),
+    )
+}
+
+fn check_kind(domain: &Domain, kind: ModelKind, source: &str) -> Result<(), ApiError> {
+    if !domain.spec.kinds.contains(&kind) {
+        return Err(ApiError::invalid(
+            "kind",
+            format!(
+                "the domain `{}` learns {:?}, not {kind}",
+                domain.name(),
+                domain.spec.kinds
+            ),
+        ));
+    }
+    if source.trim().is_empty() {
+        return Err(ApiError::invalid("source", "the source is empty"));
+    }
+    if defines(source, kind.function_name()) == Some(false) {
+        return Err(ApiError::invalid(
+            "source",
+            format!(
+                "the source does not define `{}`, the function of a {kind} program: `{}`",
+                kind.function_name(),
+                kind.signature()
+            ),
+        ));
+    }
+    Ok(())
+}
+
+async fn dataset_episodes(
+    state: &AppState,
+    user_id: &str,
+    domain: &Domain,
+    id: Option<&str>,
+) -> Result<Vec<Episode>, ApiError> {
+    match id {
+        Some(id) => {
+            let row = state
+                .store
+                .dataset(user_id, id)
+                .await?
+                .ok_or_else(|| ApiError::not_found("dataset", id))?;
+            if row.domain != domain.name() {
+                return Err(ApiError::invalid(
+                    "dataset",
+                    format!(
+                        "the dataset is of `{}`, not `{}`",
+                        row.domain,
+                        domain.name()
+                    ),
+                ));
+            }
+            let episodes = state.store.episodes(id).await?;
+            if episodes.is_empty() {
+                return Err(ApiError::invalid(
+                    "dataset",
+                    "the dataset has no episodes yet",
+                ));
+            }
+            Ok(episodes)
+        }
+        None => {
+            let text = tokio::fs::read_to_string(domain.demos_path())
+                .await
+                .map_err(|_| {
+                    ApiError::invalid(
+                        "dataset",
+                        format!(
+                            "the domain `{}` has no demonstrations; name a dataset",
+                            domain.name()
+                        ),
+                    )
+                })?;
+            dataset::parse_jsonl(&text).map_err(ApiError::internal)
+        }
+    }
+}
+
+fn view(row: &ProgramRow, with_source: bool) -> Value {
+    let report: Value = serde_json::from_str(&row.report).unwrap_or(Value::Null);
+    let mut v = json!({
+        "id": row.id,
+        "domain": row.domain,
+        "kind": row.kind,
+        "dataset": row.dataset_id,
+        "outcome": row.outcome,
+        "created_at": row.created_at,
+        "report": report,
+    });
+    if with_source {
+        v["source"] = json!(row.source);
+    }
+    v
+}
+
+/// Submit source for one model kind: validated, compiled, sandboxed and scored.
+#[utoipa::path(post, path = "/v1/programs", tag = "programs", request_body = SubmitProgram,
+    responses((status = 201, description = "The program with its `outcome` and coverage `report`"),
+              (status = 404, body = ErrorBody), (status = 422, body = ErrorBody)))]
+pub async fn submit(
+    State(state): State<AppState>,
+    caller: Caller,
+    ApiJson(request): ApiJson<SubmitProgram>,
+) -> Result<(StatusCode, Json<Value>), ApiError> {
+    let user = &caller.0;
+    let domain = state.registry.find(&user.id, &request.domain)?;
+    let kind = request.kind;
+    check_kind(&domain, kind, &request.source)?;
+    let episodes = dataset_episodes(&state, &user.id, &domain, request.dataset.as_deref()).await?;
+    let codec = state
+        .programs
+        .codec(&domain)
+        .await
+        .map_err(ApiError::internal)?;
+    let built = state
+        .programs
+        .build(&domain, &request.source, &[kind])
+        .await
+        .map_err(ApiError::internal)?;
+    let effort = Effort {
+        paths: state.config.limits.enumeration_paths,
+        samples: domain.samples_for(kind) as u32,
+        seed: request.seed.unwrap_or(0),
+    };
+    let report = run_blocking(move || -> Result<Value, String> {
+        let mut codec = codec.instantiate(effort.seed).map_err(|e| e.to_string())?;
+        let lines: Vec<usize> = (1..=episodes.len()).collect();
+        let wire = dataset::encode(&mut codec, &episodes, &lines).map_err(|e| e.to_string())?;
+        Ok(match built.program {
+            Err(failure) => evaluate::failure_json(kind, failure.outcome(), &failure.diagnostics()),
+            Ok(program) => match evaluate::coverage(&program, kind, &wire, effort) {
+                Ok(report) => evaluate::coverage_json(kind, &report, &episodes, &mut codec),
+                Err(failure) => {
+                    evaluate::failure_json(kind, failure.outcome(), &failure.to_string())
+                }
+            },
+        })
+    })
+    .await?
+    .map_err(ApiError::internal)?;
+    let outcome = report["outcome"].as_str().unwrap_or("unknown").to_string();
+    let row = state
+        .store
+        .insert_program(NewProgram {
+            user_id: &user.id,
+            domain: domain.name(),
+            kind: kind.name(),
+            source: &request.source,
+            dataset_id: request.dataset.as_deref(),
+            outcome: &outcome,
+            report: &report,
+        })
+        .await?;
+    Ok((StatusCode::CREATED, Json(view(&row, false))))
+}
+
+/// The caller's programs, newest first (without their source).
+#[utoipa::path(get, path = "/v1/programs", tag = "programs", responses((status = 200, description = "`{programs: [...]}`")))]
+pub async fn list(State(state): State<AppState>, caller: Caller) -> Result<Json<Value>, ApiError> {
+    let rows = state.store.programs(&caller.0.id).await?;
+    Ok(Json(
+        json!({ "programs": rows.iter().map(|r| view(r, false)).collect::<Vec<_>>() }),
+    ))
+}
+
+/// A program with its source and report.
+#[utoipa::path(get, path = "/v1/programs/{id}", tag = "programs", params(("id" = String, Path)),
+    responses((status = 200, description = "The program"), (status = 404, body = ErrorBody)))]
+pub async fn show(
+    State(state): State<AppState>,
+    caller: Caller,
+    Path(id): Path<String>,
+) -> Result<Json<Value>, ApiError> {
+    let row = state
+        .store
+        .program(&caller.0.id, &id)
+        .await?
+        .ok_or_else(|| ApiError::not_found("program", &id))?;
+    Ok(Json(view(&row, true)))
+}
+
+/// The program's outcome distribution for one condition: exact by enumeration, else sampled.
+#[utoipa::path(post, path = "/v1/programs/{id}/distribution", tag = "programs", params(("id" = String, Path)),
+    request_body = DistributionRequest,
+    responses((status = 200, description = "`{exact, method, outcomes}`"), (status = 404, body = ErrorBody), (status = 422, body = ErrorBody)))]
+pub async fn distribution(
+    State(state): State<AppState>,
+    caller: Caller,
+    Path(id): Path<String>,
+    ApiJson(request): ApiJson<DistributionRequest>,
+) -> Result<Json<Value>, ApiError> {
+    let row = state
+        .store
+        .program(&caller.0.id, &id)
+        .await?
+        .ok_or_else(|| ApiError::not_found("program", &id))?;
+    if row.outcome != "ok" {
+        return Err(ApiError::conflict(format!(
+            "the program did not run ({}); it has no distribution",
+            row.outcome
+        )));
+    }
+    let samples = request.samples.unwrap_or(0);
+    if samples > 100_000 {
+        return Err(ApiError::invalid("samples", "at most 100000"));
+    }
+    let domain = state.registry.find(&caller.0.id, &row.domain)?;
+    let kind = ModelKind::parse(&row.kind)
+        .ok_or_else(|| ApiError::internal("a stored kind does not parse"))?;
+    let codec = state
+        .programs
+        .codec(&domain)
+        .await
+        .map_err(ApiError::internal)?;
+    let built = state
+        .programs
+        .build(&domain, &row.source, &[kind])
+        .await
+        .map_err(ApiError::internal)?;
+    let program = built.program.map_err(|f| {
+        ApiError::conflict(format!("the program no longer builds ({})", f.outcome()))
+    })?;
+    let effort = Effort {
+        paths: state.config.limits.enumeration_paths,
+        samples: if samples == 0 {
+            domain.samples_for(kind) as u32
+        } else {
+            samples
+        },
+        seed: request.seed.unwrap_or(0),
+    };
+    let condition = request.condition;
+    let answer = run_blocking(move || -> Result<Result<Value, String>, String> {
+        let mut codec = codec.instantiate(effort.seed).map_err(|e| e.to_string())?;
+        let wire = match dataset::condition_wire(&mut codec, kind, &condition) {
+            Ok(wire) => wire,
+            Err(message) => return Ok(Err(message)),
+        };
+        let mut instance = program
+            .instantiate(effort.seed)
+            .map_err(|e| e.to_string())?;
+        Ok(Ok(
+            match evaluate::distribution(&mut instance, kind, &wire, effort) {
+                Ok(d) => {
+                    let mut v = evaluate::distribution_json(kind, &d, &mut codec);
+                    v["outcome"] = "ok".into();
+                    v
+                }
+                Err(f) => json!({"outcome": f.outcome(), "diagnostics": f.to_string()}),
+            },
+        ))
+    })
+    .await?
+    .map_err(ApiError::internal)?
+    .map_err(|m| ApiError::invalid("condition", m))?;
+    Ok(Json(answer))
+}
