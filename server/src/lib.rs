@@ -3,9 +3,10 @@
 //!
 //! Layers, with dependencies pointing down only:
 //! - `cli`, `http`: the edges (command line, REST);
-//! - `evaluate`, `demos`, `world`, `programs`: use cases over programs and datasets;
-//! - `compile`, `sandbox`, `dataset`, `domain`: adapters (rustc, wasmtime, files);
-//! - `coverage`: pure logic (no IO, no async, randomness as a parameter).
+//! - `learn`, `evaluate`, `demos`, `world`, `programs`: use cases over programs and datasets;
+//! - `compile`, `sandbox`, `dataset`, `domain`, `store`, `llm`: adapters (rustc, wasmtime,
+//!   files, SQLite, the LLM);
+//! - `coverage`, `plan`, `learn::tree`: pure logic (no IO, no async, randomness as a parameter).
 //!
 //! See `ARCHITECTURE.md` at the repository root for the map and the invariants.
 
@@ -18,6 +19,8 @@ pub mod demos;
 pub mod domain;
 pub mod evaluate;
 pub mod http;
+pub mod learn;
+pub mod llm;
 pub mod native;
 pub mod plan;
 pub mod programs;

@@ -7,6 +7,7 @@
 //! or neither.
 
 pub mod datasets;
+pub mod learning;
 pub mod sessions;
 pub mod users;
 

@@ -1,0 +1,495 @@
+//! Learning runs: the paper's LearnModel per model kind, stored and resumable.
+//!
+//! - `tree/`: the pure candidate tree and Thompson sampling (no IO, no async);
+//! - `prompts.rs`: the templates of `prompts/` rendered for a domain and kind;
+//! - `score.rs`: coverage, held-out log-likelihood and counterexamples of a candidate;
+//! - `run.rs`: the async loop of one kind (ask, build, fix, score, insert), every exchange
+//!   stored before it is used and every node stored with its parent's Beta update;
+//! - this file: [`Learner`], the use case the command line and the HTTP layer call.
+//!
+//! Depends on `store`, `programs`, `llm`, `dataset`, `domain`; nothing here writes SQL.
+
+pub mod prompts;
+mod run;
+pub mod score;
+pub mod tree;
+
+use std::collections::{BTreeMap, HashMap};
+use std::sync::{Arc, Mutex};
+
+use guest_sdk::ModelKind;
+use serde::{Deserialize, Serialize};
+use tokio::sync::broadcast;
+use tokio_util::sync::CancellationToken;
+
+use crate::config::Config;
+use crate::domain::Domain;
+use crate::llm::{ChatClient, Script};
+use crate::programs::Programs;
+use crate::store::learning::{ExchangeRow, NewRun, NodeRow, RunRow};
+use crate::store::{Store, StoreError};
+
+/// Who proposes the programs of a run, as a request names it.
+/// JSON: `"openai"`, `"tabular"`, `{"scripted": "<script text>"}`, `{"replay": "<run id>"}`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum ProposerSpec {
+    Openai,
+    Tabular,
+    /// The script's text (see `llm::Script::parse`), stored with the run.
+    Scripted(String),
+    /// The id of a finished run of the same user to reproduce.
+    Replay(String),
+}
+
+impl ProposerSpec {
+    pub fn name(&self) -> &'static str {
+        match self {
+            ProposerSpec::Openai => "openai",
+            ProposerSpec::Tabular => "tabular",
+            ProposerSpec::Scripted(_) => "scripted",
+            ProposerSpec::Replay(_) => "replay",
+        }
+    }
+}
+
+/// What starts a run. JSON:
+/// `{"dataset_id": "…", "kinds": ["observation"], "proposer": "openai", "budget": 25,
+///   "smoothing": 25.0, "seed": 0}`; everything but `dataset_id` is optional (a replay needs
+/// no dataset: it takes the replayed run's data, kinds, budget, smoothing and seed).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RunRequest {
+    #[serde(default)]
+    pub dataset_id: Option<String>,
+    /// The kinds to learn; the domain's own list when absent.
+    #[serde(default)]
+    pub kinds: Option<Vec<ModelKind>>,
+    #[serde(default = "default_proposer")]
+    pub proposer: ProposerSpec,
+    /// M, the most refinements per kind (default 25).
+    #[serde(default)]
+    pub budget: Option<usize>,
+    /// C, the Thompson smoothing constant (default 25).
+    #[serde(default)]
+    pub smoothing: Option<f64>,
+    #[serde(default)]
+    pub seed: Option<u64>,
+}
+
+fn default_proposer() -> ProposerSpec {
+    ProposerSpec::Openai
+}
+
+/// A run's settings as stored (`learning_runs.settings`).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct RunSettings {
+    pub budget: usize,
+    pub smoothing: f64,
+    pub seed: u64,
+    pub proposer: ProposerSpec,
+}
+
+/// Something that happened in a run, for progress lines and server-sent events.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "event", rename_all = "snake_case")]
+pub enum LearnEvent {
+    /// The run's state changed (`running`, `succeeded`, `failed`, `cancelled`).
+    Run {
+        run_id: String,
+        state: String,
+        error: Option<String>,
+    },
+    /// A proposer answered (or failed); `reused` when the answer came from the store.
+    Exchange {
+        run_id: String,
+        kind: ModelKind,
+        sequence: usize,
+        attempt: usize,
+        purpose: String,
+        tokens: Option<i64>,
+        latency_ms: i64,
+        reused: bool,
+        error: Option<String>,
+    },
+    /// A node was inserted into a kind's tree.
+    Node {
+        run_id: String,
+        kind: ModelKind,
+        sequence: usize,
+        parent: Option<usize>,
+        outcome: String,
+        coverage: Option<f64>,
+        train_coverage: Option<f64>,
+        test_coverage: Option<f64>,
+        /// The best node's so far.
+        best_train_coverage: Option<f64>,
+        best_test_coverage: Option<f64>,
+        iteration: usize,
+        budget: usize,
+        /// Tokens spent by this kind so far.
+        tokens: i64,
+    },
+    /// A kind's loop ended.
+    Kind {
+        run_id: String,
+        kind: ModelKind,
+        state: String,
+        best_node: Option<usize>,
+        error: Option<String>,
+    },
+}
+
+/// One kind of a run, summarized.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct KindSummary {
+    pub state: String,
+    pub best_node: Option<usize>,
+    pub coverage: Option<f64>,
+    pub train_coverage: Option<f64>,
+    pub test_coverage: Option<f64>,
+    pub nodes: usize,
+    pub llm_calls: usize,
+    pub tokens: i64,
+    pub error: Option<String>,
+}
+
+/// A run, summarized: what `drive` returns and `status` answers.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct RunSummary {
+    pub run_id: String,
+    pub domain: String,
+    pub dataset_id: String,
+    pub proposer: String,
+    pub proposer_label: String,
+    pub state: String,
+    pub error: Option<String>,
+    pub model_set_id: Option<String>,
+    pub settings: RunSettings,
+    pub kinds: BTreeMap<ModelKind, KindSummary>,
+    pub created_at: String,
+    pub updated_at: String,
+}
+
+/// Why a learning request failed (candidates failing is data, never this).
+#[derive(Debug, thiserror::Error)]
+pub enum LearnError {
+    #[error("{0}")]
+    NotFound(String),
+    #[error("{0}")]
+    BadRequest(String),
+    #[error("run {0} is already being driven by this process")]
+    Busy(String),
+    #[error(transparent)]
+    Store(#[from] StoreError),
+    #[error("{0}")]
+    Service(String),
+}
+
+/// The learning use case: create, drive, inspect and cancel runs.
+#[derive(Clone)]
+pub struct Learner {
+    pub(crate) inner: Arc<Inner>,
+}
+
+pub(crate) struct Inner {
+    pub store: Store,
+    pub programs: Arc<Programs>,
+    pub config: Config,
+    pub llm: Option<Arc<ChatClient>>,
+    pub events: broadcast::Sender<LearnEvent>,
+    /// Runs being driven in this process, with their cancellation tokens.
+    pub running: Mutex<HashMap<String, CancellationToken>>,
+}
+
+impl std::fmt::Debug for Learner {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Learner")
+            .field("llm", &self.inner.llm.as_ref().map(|c| c.model().to_string()))
+            .finish_non_exhaustive()
+    }
+}
+
+impl Learner {
+    /// A learner over the store and programs; `llm` is the chat client for `openai` runs
+    /// (`None`: such runs are refused).
+    pub fn new(
+        store: Store,
+        programs: Arc<Programs>,
+        config: Config,
+        llm: Option<Arc<ChatClient>>,
+    ) -> Learner {
+        let (events, _) = broadcast::channel(1024);
+        Learner {
+            inner: Arc::new(Inner {
+                store,
+                programs,
+                config,
+                llm,
+                events,
+                running: Mutex::new(HashMap::new()),
+            }),
+        }
+    }
+
+    pub fn store(&self) -> &Store {
+        &self.inner.store
+    }
+
+    /// Progress events of every run driven by this process (filter by `run_id`).
+    pub fn subscribe(&self) -> broadcast::Receiver<LearnEvent> {
+        self.inner.events.subscribe()
+    }
+
+    /// Checks and stores a new run of `user_id`, state `queued`; nothing is asked yet.
+    pub async fn create_run(
+        &self,
+        user_id: &str,
+        request: RunRequest,
+    ) -> Result<RunRow, LearnError> {
+        let store = &self.inner.store;
+        let (dataset_id, episodes, domain_name, kinds, settings) = match &request.proposer {
+            ProposerSpec::Replay(source_id) => {
+                let source = store.run(user_id, source_id).await?.ok_or_else(|| {
+                    LearnError::NotFound(format!("no learning run {source_id} to replay"))
+                })?;
+                if source.state != "succeeded" {
+                    return Err(LearnError::BadRequest(format!(
+                        "run {source_id} is {}; only a finished run can be replayed",
+                        source.state
+                    )));
+                }
+                let s = parse_settings(&source)?;
+                let kinds: Vec<ModelKind> = parse_kinds(&source)?;
+                let settings = RunSettings {
+                    proposer: request.proposer.clone(),
+                    ..s
+                };
+                (
+                    source.dataset_id,
+                    source.episodes,
+                    source.domain,
+                    kinds,
+                    settings,
+                )
+            }
+            spec => {
+                let dataset_id = request.dataset_id.clone().ok_or_else(|| {
+                    LearnError::BadRequest("a run needs a `dataset_id`".into())
+                })?;
+                let dataset = store.dataset(user_id, &dataset_id).await?.ok_or_else(|| {
+                    LearnError::NotFound(format!("no dataset {dataset_id}"))
+                })?;
+                if dataset.episodes == 0 {
+                    return Err(LearnError::BadRequest(format!(
+                        "dataset {dataset_id} has no episodes"
+                    )));
+                }
+                let domain = self.domain(&dataset.domain)?;
+                let kinds = match &request.kinds {
+                    Some(k) if k.is_empty() => {
+                        return Err(LearnError::BadRequest("`kinds` is empty".into()))
+                    }
+                    Some(k) => {
+                        let mut k = k.clone();
+                        k.sort();
+                        k.dedup();
+                        k
+                    }
+                    None => domain.spec.kinds.clone(),
+                };
+                match spec {
+                    ProposerSpec::Openai if self.inner.llm.is_none() => {
+                        return Err(LearnError::BadRequest(
+                            "no LLM is configured: set LLM_BASE_URL and LLM_MODEL (and LLM_API_KEY if the endpoint needs one)".into(),
+                        ))
+                    }
+                    ProposerSpec::Scripted(text) => {
+                        Script::parse(text).map_err(|e| {
+                            LearnError::BadRequest(format!("the script does not parse: {e}"))
+                        })?;
+                    }
+                    _ => {}
+                }
+                let smoothing = request.smoothing.unwrap_or(tree::DEFAULT_SMOOTHING);
+                if !(smoothing.is_finite() && smoothing > 0.0) {
+                    return Err(LearnError::BadRequest(
+                        "`smoothing` must be a positive number".into(),
+                    ));
+                }
+                let settings = RunSettings {
+                    budget: request.budget.unwrap_or(tree::DEFAULT_BUDGET),
+                    smoothing,
+                    seed: request.seed.unwrap_or(0),
+                    proposer: spec.clone(),
+                };
+                (
+                    dataset_id,
+                    dataset.episodes,
+                    dataset.domain,
+                    kinds,
+                    settings,
+                )
+            }
+        };
+        let label = match &settings.proposer {
+            ProposerSpec::Openai => format!(
+                "LLM ({})",
+                self.inner.llm.as_ref().map(|c| c.model()).unwrap_or("?")
+            ),
+            ProposerSpec::Tabular => "tabular (training counts)".into(),
+            ProposerSpec::Scripted(_) => crate::llm::SCRIPTED_LABEL.into(),
+            ProposerSpec::Replay(id) => format!("replay of run {id}"),
+        };
+        let kind_names: Vec<String> = kinds.iter().map(|k| k.name().to_string()).collect();
+        let settings_json = serde_json::to_string(&settings).expect("settings serialize");
+        Ok(store
+            .create_run(NewRun {
+                user_id,
+                dataset_id: &dataset_id,
+                episodes,
+                domain: &domain_name,
+                kinds: &kind_names,
+                proposer: settings.proposer.name(),
+                proposer_label: &label,
+                settings: &settings_json,
+            })
+            .await?)
+    }
+
+    pub(crate) fn domain(&self, name: &str) -> Result<Domain, LearnError> {
+        Domain::find(&self.inner.config.domains_dir(), name)
+            .map_err(|e| LearnError::BadRequest(e.to_string()))
+    }
+
+    /// Runs (or resumes) run `run_id` to its end: every kind's loop, then the model set.
+    /// Idempotent: driving a finished run returns its summary; a failed one is retried from
+    /// where it stopped. Returns when the run ends, is cancelled, or fails.
+    pub async fn drive(&self, run_id: &str) -> Result<RunSummary, LearnError> {
+        run::drive(self, run_id).await
+    }
+
+    /// The summary of run `run_id` of `user_id`.
+    pub async fn status(
+        &self,
+        user_id: &str,
+        run_id: &str,
+    ) -> Result<Option<RunSummary>, LearnError> {
+        match self.inner.store.run(user_id, run_id).await? {
+            Some(run) => Ok(Some(self.summary(&run).await?)),
+            None => Ok(None),
+        }
+    }
+
+    /// The nodes of run `run_id` of `user_id`, by kind and sequence.
+    pub async fn nodes(
+        &self,
+        user_id: &str,
+        run_id: &str,
+    ) -> Result<Option<Vec<NodeRow>>, LearnError> {
+        if self.inner.store.run(user_id, run_id).await?.is_none() {
+            return Ok(None);
+        }
+        Ok(Some(self.inner.store.nodes(run_id, None).await?))
+    }
+
+    /// The exchanges of run `run_id` of `user_id`, by kind, node and attempt.
+    pub async fn exchanges(
+        &self,
+        user_id: &str,
+        run_id: &str,
+    ) -> Result<Option<Vec<ExchangeRow>>, LearnError> {
+        if self.inner.store.run(user_id, run_id).await?.is_none() {
+            return Ok(None);
+        }
+        Ok(Some(self.inner.store.exchanges(run_id, None).await?))
+    }
+
+    /// Cancels run `run_id` of `user_id`: marks it cancelled and stops its loops here (a
+    /// process driving it elsewhere stops at its next node). `None`: no such run; `Some(false)`:
+    /// it had already finished.
+    pub async fn cancel(&self, user_id: &str, run_id: &str) -> Result<Option<bool>, LearnError> {
+        if self.inner.store.run(user_id, run_id).await?.is_none() {
+            return Ok(None);
+        }
+        let cancelled = self.inner.store.cancel_run(user_id, run_id).await?;
+        if let Some(token) = self.inner.running.lock().expect("lock").get(run_id) {
+            token.cancel();
+        }
+        Ok(Some(cancelled))
+    }
+
+    /// Runs left queued or running by a process that stopped: drive each after a restart.
+    pub async fn resumable_runs(&self) -> Result<Vec<RunRow>, LearnError> {
+        let running = self.inner.running.lock().expect("lock").clone();
+        Ok(self
+            .inner
+            .store
+            .unfinished_runs()
+            .await?
+            .into_iter()
+            .filter(|r| !running.contains_key(&r.id))
+            .collect())
+    }
+
+    pub(crate) async fn summary(&self, run: &RunRow) -> Result<RunSummary, LearnError> {
+        let store = &self.inner.store;
+        let settings = parse_settings(run)?;
+        let nodes = store.nodes(&run.id, None).await?;
+        let exchanges = store.exchanges(&run.id, None).await?;
+        let mut kinds = BTreeMap::new();
+        for k in store.run_kinds(&run.id).await? {
+            let kind = ModelKind::parse(&k.kind)
+                .ok_or_else(|| StoreError::Corrupt(format!("kind `{}`", k.kind)))?;
+            let kind_nodes: Vec<&NodeRow> = nodes.iter().filter(|n| n.kind == k.kind).collect();
+            let best = match k.best_sequence {
+                Some(s) => kind_nodes.iter().find(|n| n.sequence == s).copied(),
+                None => run::best_row(&kind_nodes),
+            };
+            let kind_exchanges = exchanges.iter().filter(|e| e.kind == k.kind);
+            let (mut calls, mut tokens) = (0, 0);
+            for e in kind_exchanges {
+                calls += 1;
+                tokens += e.prompt_tokens.unwrap_or(0) + e.completion_tokens.unwrap_or(0);
+            }
+            kinds.insert(
+                kind,
+                KindSummary {
+                    state: k.state,
+                    best_node: best.map(|n| n.sequence as usize),
+                    coverage: best.and_then(|n| n.coverage),
+                    train_coverage: best.and_then(|n| n.train_coverage),
+                    test_coverage: best.and_then(|n| n.test_coverage),
+                    nodes: kind_nodes.len(),
+                    llm_calls: calls,
+                    tokens,
+                    error: k.error,
+                },
+            );
+        }
+        Ok(RunSummary {
+            run_id: run.id.clone(),
+            domain: run.domain.clone(),
+            dataset_id: run.dataset_id.clone(),
+            proposer: run.proposer.clone(),
+            proposer_label: run.proposer_label.clone(),
+            state: run.state.clone(),
+            error: run.error.clone(),
+            model_set_id: run.model_set_id.clone(),
+            settings,
+            kinds,
+            created_at: run.created_at.clone(),
+            updated_at: run.updated_at.clone(),
+        })
+    }
+}
+
+pub(crate) fn parse_settings(run: &RunRow) -> Result<RunSettings, StoreError> {
+    serde_json::from_str(&run.settings)
+        .map_err(|e| StoreError::Corrupt(format!("settings of run {}: {e}", run.id)))
+}
+
+pub(crate) fn parse_kinds(run: &RunRow) -> Result<Vec<ModelKind>, StoreError> {
+    serde_json::from_str(&run.kinds)
+        .map_err(|e| StoreError::Corrupt(format!("kinds of run {}: {e}", run.id)))
+}

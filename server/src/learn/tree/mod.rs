@@ -1,0 +1,288 @@
+//! The candidate tree of one model kind: the paper's LearnModel bookkeeping, pure.
+//!
+//! A [`Tree`] holds the scores of every candidate (node) and their Beta distributions; it picks
+//! the node to refine by Thompson sampling ([`thompson`]), inserts children with the paper's
+//! Beta update, says when to stop and which node is best. It knows nothing of programs, prompts
+//! or storage: the runner in `learn::run` feeds it scores and persists what it decides. No IO, no
+//! async; randomness is the caller's (a test in `tests/architecture.rs` keeps this folder free of
+//! IO crates).
+
+pub mod thompson;
+
+use serde::{Deserialize, Serialize};
+
+/// The paper's defaults (appendix, hyperparameters): C = 25, M = 25.
+pub const DEFAULT_SMOOTHING: f64 = 25.0;
+pub const DEFAULT_BUDGET: usize = 25;
+
+/// What the tree needs to know of a scored (or failed) candidate.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Score {
+    /// Coverage of all samples (both halves); `None` when the candidate failed to build or run.
+    pub coverage: Option<f64>,
+    pub train_coverage: Option<f64>,
+    pub test_coverage: Option<f64>,
+    /// Log-likelihood of the covered held-out (test) samples, when every condition was exact.
+    pub test_log_likelihood: Option<f64>,
+}
+
+impl Score {
+    /// A candidate that never produced a working program.
+    pub fn failed() -> Score {
+        Score {
+            coverage: None,
+            train_coverage: None,
+            test_coverage: None,
+            test_log_likelihood: None,
+        }
+    }
+
+    /// The coverage the Beta distributions and the ranking use (a failure counts as 0).
+    pub fn value(&self) -> f64 {
+        self.coverage.unwrap_or(0.0)
+    }
+
+    /// Coverage 1.0 on both halves (a half with no samples does not hold the run back).
+    pub fn is_complete(&self) -> bool {
+        self.coverage == Some(1.0)
+            && self.train_coverage.is_none_or(|c| c == 1.0)
+            && self.test_coverage.is_none_or(|c| c == 1.0)
+    }
+}
+
+/// One node: its parent (by sequence), its score and its Beta(alpha, beta).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Node {
+    /// Position in insertion order, 0 for the first root; the storage key with run and kind.
+    pub sequence: usize,
+    pub parent: Option<usize>,
+    pub score: Score,
+    pub alpha: f64,
+    pub beta: f64,
+}
+
+impl Node {
+    /// Whether Thompson sampling may pick this node: it has a program with a coverage.
+    pub fn refinable(&self) -> bool {
+        self.score.coverage.is_some()
+    }
+}
+
+/// The Beta parameters of a fresh node of coverage `cov`: Beta(1 + C·cov, 1 + C·(1 − cov)).
+pub fn fresh_beta(cov: f64, smoothing: f64) -> (f64, f64) {
+    (1.0 + smoothing * cov, 1.0 + smoothing * (1.0 - cov))
+}
+
+/// What to do next in a kind's loop.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Next {
+    /// Ask for a fresh proposal (a new root): there is no refinable node yet.
+    Propose,
+    /// Refine the node with this sequence.
+    Refine(usize),
+    /// Stop: complete coverage, or the budget is spent.
+    Stop,
+}
+
+/// The tree of one kind.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct Tree {
+    pub nodes: Vec<Node>,
+    /// C, the smoothing constant.
+    pub smoothing: f64,
+    /// M, the most refinements (proposals after the first node).
+    pub budget: usize,
+}
+
+impl Tree {
+    pub fn new(smoothing: f64, budget: usize) -> Tree {
+        Tree {
+            nodes: Vec::new(),
+            smoothing,
+            budget,
+        }
+    }
+
+    /// The next node's sequence.
+    pub fn next_sequence(&self) -> usize {
+        self.nodes.len()
+    }
+
+    /// Refinements made so far (every node after the first).
+    pub fn iterations(&self) -> usize {
+        self.nodes.len().saturating_sub(1)
+    }
+
+    /// Inserts a scored node under `parent` and returns it; the parent's Beta takes the child's
+    /// coverage, as the paper's update says: Beta(α + C·cov′, β + C·(1 − cov′)).
+    /// The child starts from its own fresh Beta.
+    pub fn insert(&mut self, parent: Option<usize>, score: Score) -> &Node {
+        let cov = score.value();
+        if let Some(p) = parent {
+            if let Some(parent) = self.nodes.get_mut(p) {
+                parent.alpha += self.smoothing * cov;
+                parent.beta += self.smoothing * (1.0 - cov);
+            }
+        }
+        let (alpha, beta) = fresh_beta(cov, self.smoothing);
+        let sequence = self.nodes.len();
+        self.nodes.push(Node {
+            sequence,
+            parent,
+            score,
+            alpha,
+            beta,
+        });
+        &self.nodes[sequence]
+    }
+
+    /// Rebuilds a tree from stored nodes (in sequence order), trusting their stored Betas.
+    pub fn from_nodes(nodes: Vec<Node>, smoothing: f64, budget: usize) -> Tree {
+        Tree {
+            nodes,
+            smoothing,
+            budget,
+        }
+    }
+
+    /// Whether the loop is over: a complete node exists, or the budget is spent.
+    pub fn finished(&self) -> bool {
+        self.nodes.iter().any(|n| n.score.is_complete())
+            || (!self.nodes.is_empty() && self.iterations() >= self.budget)
+    }
+
+    /// The next step, with Thompson sampling over the refinable nodes drawing from `rng`.
+    pub fn next<R: rand::Rng + ?Sized>(&self, rng: &mut R) -> Next {
+        if self.finished() {
+            return Next::Stop;
+        }
+        let refinable: Vec<&Node> = self.nodes.iter().filter(|n| n.refinable()).collect();
+        if refinable.is_empty() {
+            return Next::Propose;
+        }
+        let params: Vec<(f64, f64)> = refinable.iter().map(|n| (n.alpha, n.beta)).collect();
+        let chosen = thompson::select(&params, rng);
+        Next::Refine(refinable[chosen].sequence)
+    }
+
+    /// The best node: highest coverage; among equal coverages the higher held-out
+    /// log-likelihood where both are exact (a tighter model explains the data better); then
+    /// the earlier node.
+    pub fn best(&self) -> Option<&Node> {
+        let mut best: Option<&Node> = None;
+        for node in &self.nodes {
+            let better = match best {
+                None => true,
+                Some(b) => {
+                    let (c, bc) = (node.score.value(), b.score.value());
+                    if c != bc {
+                        c > bc
+                    } else {
+                        match (node.score.test_log_likelihood, b.score.test_log_likelihood) {
+                            (Some(l), Some(bl)) => l > bl,
+                            _ => false,
+                        }
+                    }
+                }
+            };
+            if better {
+                best = Some(node);
+            }
+        }
+        best
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::SeedableRng;
+    use rand_chacha::ChaCha8Rng;
+
+    fn score(cov: f64) -> Score {
+        Score {
+            coverage: Some(cov),
+            train_coverage: Some(cov),
+            test_coverage: Some(cov),
+            test_log_likelihood: None,
+        }
+    }
+
+    #[test]
+    fn the_paper_beta_update_goes_to_the_parent() {
+        let mut tree = Tree::new(25.0, 25);
+        tree.insert(None, score(0.5));
+        assert_eq!((tree.nodes[0].alpha, tree.nodes[0].beta), (13.5, 13.5));
+        let child = tree.insert(Some(0), score(0.8)).clone();
+        assert_eq!(child.parent, Some(0));
+        assert!((child.alpha - 21.0).abs() < 1e-12 && (child.beta - 6.0).abs() < 1e-12);
+        assert!((tree.nodes[0].alpha - 33.5).abs() < 1e-12);
+        assert!((tree.nodes[0].beta - 18.5).abs() < 1e-12);
+    }
+
+    #[test]
+    fn propose_until_something_runs_then_refine_then_stop() {
+        let mut rng = ChaCha8Rng::seed_from_u64(1);
+        let mut tree = Tree::new(25.0, 3);
+        assert_eq!(tree.next(&mut rng), Next::Propose);
+        tree.insert(None, Score::failed());
+        assert_eq!(tree.next(&mut rng), Next::Propose);
+        tree.insert(None, score(0.4));
+        assert_eq!(tree.next(&mut rng), Next::Refine(1));
+        tree.insert(Some(1), score(0.6));
+        // Budget 3: three nodes after the first; one more allowed.
+        assert!(matches!(tree.next(&mut rng), Next::Refine(_)));
+        tree.insert(Some(2), score(0.7));
+        assert_eq!(tree.next(&mut rng), Next::Stop);
+        assert_eq!(tree.best().unwrap().sequence, 3);
+    }
+
+    #[test]
+    fn complete_coverage_stops_at_once() {
+        let mut rng = ChaCha8Rng::seed_from_u64(1);
+        let mut tree = Tree::new(25.0, 25);
+        tree.insert(None, score(1.0));
+        assert_eq!(tree.next(&mut rng), Next::Stop);
+        // Full train coverage alone is not enough.
+        let mut tree = Tree::new(25.0, 25);
+        tree.insert(
+            None,
+            Score {
+                coverage: Some(0.9),
+                train_coverage: Some(1.0),
+                test_coverage: Some(0.8),
+                test_log_likelihood: None,
+            },
+        );
+        assert!(matches!(tree.next(&mut rng), Next::Refine(0)));
+    }
+
+    #[test]
+    fn ties_are_broken_by_held_out_log_likelihood() {
+        let mut tree = Tree::new(25.0, 25);
+        let with_ll = |ll| Score {
+            test_log_likelihood: Some(ll),
+            ..score(0.9)
+        };
+        tree.insert(None, with_ll(-10.0));
+        tree.insert(Some(0), with_ll(-4.0));
+        tree.insert(Some(0), score(0.9));
+        tree.insert(Some(0), score(0.5));
+        assert_eq!(tree.best().unwrap().sequence, 1);
+    }
+
+    #[test]
+    fn thompson_sampling_prefers_high_coverage_nodes() {
+        let mut rng = ChaCha8Rng::seed_from_u64(7);
+        let mut tree = Tree::new(25.0, 1000);
+        tree.insert(None, score(0.1));
+        tree.insert(Some(0), score(0.9));
+        let mut picks = [0usize; 2];
+        for _ in 0..500 {
+            if let Next::Refine(s) = tree.next(&mut rng) {
+                picks[s] += 1;
+            }
+        }
+        assert!(picks[1] > 450, "{picks:?}");
+    }
+}

@@ -1,0 +1,169 @@
+//! Reading an LLM's reply: the fenced code block that defines the asked-for function, and the
+//! explanation around it. A reply with no code block, with code for another function only, or
+//! a refusal is a [`ReplyProblem`], whose message is what the re-ask prompt tells the LLM.
+
+use guest_sdk::ModelKind;
+
+/// A usable reply: the program source and the prose explanation outside the code.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Proposal {
+    pub source: String,
+    pub explanation: String,
+}
+
+/// Why a reply cannot be used.
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+pub enum ReplyProblem {
+    #[error("the reply has no fenced code block (```rust ... ```)")]
+    NoCode,
+    #[error("the reply's code does not define `fn {0}`")]
+    WrongFunction(&'static str),
+    #[error("the reply declines the task instead of writing `fn {0}`")]
+    Refusal(&'static str),
+}
+
+impl ReplyProblem {
+    /// The stable outcome name of a node that ends on this problem.
+    pub fn outcome(&self) -> &'static str {
+        match self {
+            ReplyProblem::NoCode => "no_code",
+            ReplyProblem::WrongFunction(_) => "wrong_function",
+            ReplyProblem::Refusal(_) => "refusal",
+        }
+    }
+}
+
+/// Phrases that open a refusal.
+const REFUSALS: &[&str] = &[
+    "i can't",
+    "i cannot",
+    "i can not",
+    "i'm sorry",
+    "i am sorry",
+    "i won't",
+    "i will not",
+    "i'm unable",
+    "i am unable",
+];
+
+/// Lines an LLM likes to add that the generated crate root already provides (and whose
+/// repetition would not compile).
+const PROVIDED_IMPORTS: &[&str] = &[
+    "use guest_sdk::Rng;",
+    "use guest_sdk::*;",
+    "use domain::*;",
+    "use crate::*;",
+    "use super::*;",
+];
+
+/// The code block of `reply` that defines `kind`'s function (the last such block), with the
+/// provided imports dropped, and the text outside code blocks.
+pub fn extract(reply: &str, kind: ModelKind) -> Result<Proposal, ReplyProblem> {
+    let function = kind.function_name();
+    let (blocks, prose) = split_fences(reply);
+    let defines = |code: &str| defines_fn(code, function);
+    match blocks.iter().rev().find(|b| defines(b)) {
+        Some(code) => {
+            let source: Vec<&str> = code
+                .lines()
+                .filter(|l| !PROVIDED_IMPORTS.contains(&l.trim()))
+                .collect();
+            Ok(Proposal {
+                source: source.join("\n").trim_matches('\n').to_string() + "\n",
+                explanation: prose.trim().to_string(),
+            })
+        }
+        None if !blocks.is_empty() => Err(ReplyProblem::WrongFunction(function)),
+        None if defines(reply) => {
+            // Unfenced code that does define the function: take the whole reply.
+            Ok(Proposal {
+                source: reply.trim().to_string() + "\n",
+                explanation: String::new(),
+            })
+        }
+        None => {
+            let lower = reply.trim_start().to_lowercase();
+            if REFUSALS.iter().any(|r| lower.starts_with(r)) {
+                Err(ReplyProblem::Refusal(function))
+            } else {
+                Err(ReplyProblem::NoCode)
+            }
+        }
+    }
+}
+
+/// Whether `code` has `fn name(` (with any spacing before the parenthesis or generics).
+fn defines_fn(code: &str, name: &str) -> bool {
+    let needle = format!("fn {name}");
+    code.match_indices(&needle).any(|(i, _)| {
+        let before_ok = i == 0 || !code[..i].ends_with(|c: char| c.is_alphanumeric() || c == '_');
+        let rest = code[i + needle.len()..].trim_start();
+        before_ok && (rest.starts_with('(') || rest.starts_with('<'))
+    })
+}
+
+/// The fenced code blocks of `text` and the text outside them.
+fn split_fences(text: &str) -> (Vec<String>, String) {
+    let mut blocks = Vec::new();
+    let mut prose = String::new();
+    let mut current: Option<String> = None;
+    for line in text.lines() {
+        let fence = line.trim_start().starts_with("```");
+        match (&mut current, fence) {
+            (None, true) => current = Some(String::new()),
+            (Some(block), true) => {
+                blocks.push(std::mem::take(block));
+                current = None;
+            }
+            (Some(block), false) => {
+                block.push_str(line);
+                block.push('\n');
+            }
+            (None, false) => {
+                prose.push_str(line);
+                prose.push('\n');
+            }
+        }
+    }
+    if let Some(block) = current {
+        // An unclosed fence (a truncated reply): keep what there is.
+        blocks.push(block);
+    }
+    (blocks, prose)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_block_defining_the_function_is_taken() {
+        let reply = "The tiger is heard correctly 85% of the time.\n\n```rust\nuse guest_sdk::Rng;\nfn observation_func(next_state: &State, action: Action, rng: &mut Rng) -> Observation {\n    Observation::None\n}\n```\nDone.";
+        let p = extract(reply, ModelKind::Observation).unwrap();
+        assert!(p.source.starts_with("fn observation_func("));
+        assert!(!p.source.contains("use guest_sdk"));
+        assert!(p.explanation.starts_with("The tiger is heard"));
+        assert!(p.explanation.ends_with("Done."));
+    }
+
+    #[test]
+    fn problems_are_named() {
+        assert_eq!(
+            extract("Here is my idea, no code.", ModelKind::Reward),
+            Err(ReplyProblem::NoCode)
+        );
+        assert_eq!(
+            extract("```rust\nfn transition_func() {}\n```", ModelKind::Reward),
+            Err(ReplyProblem::WrongFunction("reward_func"))
+        );
+        assert_eq!(
+            extract("I'm sorry, but I can't help with that.", ModelKind::Reward),
+            Err(ReplyProblem::Refusal("reward_func"))
+        );
+        // `fn reward_func_helper` is not `fn reward_func`.
+        assert_eq!(
+            extract("```\nfn reward_func_helper() {}\n```", ModelKind::Reward),
+            Err(ReplyProblem::WrongFunction("reward_func"))
+        );
+    }
+}

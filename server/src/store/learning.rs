@@ -1,0 +1,422 @@
+//! Learning runs, their kinds, candidate nodes, LLM exchanges and model sets (migration 0002).
+//!
+//! Every query that answers a person takes the `user_id` and answers `None` for another user's
+//! run. Writes are idempotent by their keys: a node is `(run, kind, sequence)` and an exchange
+//! `(run, kind, sequence, attempt)`, so a resumed run never duplicates either; a node and its
+//! parent's Beta update land in one transaction.
+
+use serde::Serialize;
+
+use super::{new_id, Store, StoreError};
+
+/// A run's row.
+#[derive(Clone, Debug, PartialEq, Serialize, sqlx::FromRow)]
+pub struct RunRow {
+    pub id: String,
+    pub user_id: String,
+    pub dataset_id: String,
+    pub episodes: i64,
+    pub domain: String,
+    /// JSON array of kind names.
+    pub kinds: String,
+    pub proposer: String,
+    pub proposer_label: String,
+    /// JSON settings (see `learn::RunSettings`).
+    pub settings: String,
+    pub state: String,
+    pub error: Option<String>,
+    pub model_set_id: Option<String>,
+    pub created_at: String,
+    pub updated_at: String,
+}
+
+/// One kind's loop state.
+#[derive(Clone, Debug, PartialEq, Serialize, sqlx::FromRow)]
+pub struct KindRow {
+    pub run_id: String,
+    pub kind: String,
+    pub state: String,
+    pub best_sequence: Option<i64>,
+    pub error: Option<String>,
+}
+
+/// A stored node.
+#[derive(Clone, Debug, PartialEq, Serialize, sqlx::FromRow)]
+pub struct NodeRow {
+    pub run_id: String,
+    pub kind: String,
+    pub sequence: i64,
+    pub parent: Option<i64>,
+    pub source: Option<String>,
+    pub explanation: String,
+    pub outcome: String,
+    pub diagnostics: String,
+    pub coverage: Option<f64>,
+    pub train_coverage: Option<f64>,
+    pub test_coverage: Option<f64>,
+    pub test_log_likelihood: Option<f64>,
+    pub exact: bool,
+    pub alpha: f64,
+    pub beta: f64,
+    /// JSON array of counterexamples.
+    pub counterexamples: String,
+    pub attempts: i64,
+    pub created_at: String,
+}
+
+/// A stored exchange.
+#[derive(Clone, Debug, PartialEq, Serialize, sqlx::FromRow)]
+pub struct ExchangeRow {
+    pub run_id: String,
+    pub kind: String,
+    pub sequence: i64,
+    pub attempt: i64,
+    pub purpose: String,
+    /// JSON array of messages.
+    pub prompt: String,
+    pub response: Option<String>,
+    pub error: Option<String>,
+    pub proposer: String,
+    pub model: String,
+    pub prompt_tokens: Option<i64>,
+    pub completion_tokens: Option<i64>,
+    pub latency_ms: i64,
+    pub created_at: String,
+}
+
+/// A model set's row.
+#[derive(Clone, Debug, PartialEq, Serialize, sqlx::FromRow)]
+pub struct ModelSetRow {
+    pub id: String,
+    pub user_id: String,
+    pub run_id: String,
+    pub domain: String,
+    /// JSON object: kind -> {sequence, source, coverage, train_coverage, test_coverage}.
+    pub programs: String,
+    pub created_at: String,
+}
+
+/// What a new run stores.
+#[derive(Clone, Debug)]
+pub struct NewRun<'a> {
+    pub user_id: &'a str,
+    pub dataset_id: &'a str,
+    pub episodes: i64,
+    pub domain: &'a str,
+    pub kinds: &'a [String],
+    pub proposer: &'a str,
+    pub proposer_label: &'a str,
+    pub settings: &'a str,
+}
+
+const NOW: &str = "strftime('%Y-%m-%dT%H:%M:%fZ', 'now')";
+
+impl Store {
+    /// Stores a queued run with one queued row per kind; returns it.
+    pub async fn create_run(&self, run: NewRun<'_>) -> Result<RunRow, StoreError> {
+        let id = new_id();
+        let kinds = serde_json::to_string(run.kinds).expect("strings serialize");
+        let mut tx = self.pool.begin().await?;
+        sqlx::query(
+            "INSERT INTO learning_runs (id, user_id, dataset_id, episodes, domain, kinds, proposer, \
+             proposer_label, settings) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?)",
+        )
+        .bind(&id)
+        .bind(run.user_id)
+        .bind(run.dataset_id)
+        .bind(run.episodes)
+        .bind(run.domain)
+        .bind(&kinds)
+        .bind(run.proposer)
+        .bind(run.proposer_label)
+        .bind(run.settings)
+        .execute(&mut *tx)
+        .await?;
+        for kind in run.kinds {
+            sqlx::query("INSERT INTO learning_kinds (run_id, kind) VALUES (?, ?)")
+                .bind(&id)
+                .bind(kind)
+                .execute(&mut *tx)
+                .await?;
+        }
+        tx.commit().await?;
+        self.run_any(&id)
+            .await?
+            .ok_or_else(|| StoreError::Corrupt("run vanished".into()))
+    }
+
+    /// The run `id` of `user_id`.
+    pub async fn run(&self, user_id: &str, id: &str) -> Result<Option<RunRow>, StoreError> {
+        Ok(
+            sqlx::query_as::<_, RunRow>("SELECT * FROM learning_runs WHERE id = ? AND user_id = ?")
+                .bind(id)
+                .bind(user_id)
+                .fetch_optional(&self.pool)
+                .await?,
+        )
+    }
+
+    /// The run `id` whoever owns it (for the runner, which is given run ids it created).
+    pub async fn run_any(&self, id: &str) -> Result<Option<RunRow>, StoreError> {
+        Ok(
+            sqlx::query_as::<_, RunRow>("SELECT * FROM learning_runs WHERE id = ?")
+                .bind(id)
+                .fetch_optional(&self.pool)
+                .await?,
+        )
+    }
+
+    /// The runs of `user_id`, newest first.
+    pub async fn runs(&self, user_id: &str) -> Result<Vec<RunRow>, StoreError> {
+        Ok(sqlx::query_as::<_, RunRow>(
+            "SELECT * FROM learning_runs WHERE user_id = ? ORDER BY created_at DESC, id",
+        )
+        .bind(user_id)
+        .fetch_all(&self.pool)
+        .await?)
+    }
+
+    /// Runs left queued or running (by a process that stopped), oldest first.
+    pub async fn unfinished_runs(&self) -> Result<Vec<RunRow>, StoreError> {
+        Ok(sqlx::query_as::<_, RunRow>(
+            "SELECT * FROM learning_runs WHERE state IN ('queued', 'running') ORDER BY created_at, id",
+        )
+        .fetch_all(&self.pool)
+        .await?)
+    }
+
+    /// Sets a run's state and error.
+    pub async fn set_run_state(
+        &self,
+        id: &str,
+        state: &str,
+        error: Option<&str>,
+    ) -> Result<(), StoreError> {
+        sqlx::query(&format!(
+            "UPDATE learning_runs SET state = ?, error = ?, updated_at = {NOW} WHERE id = ?"
+        ))
+        .bind(state)
+        .bind(error)
+        .bind(id)
+        .execute(&self.pool)
+        .await?;
+        Ok(())
+    }
+
+    /// Marks a run of `user_id` cancelled unless it already finished; false when there is no
+    /// such run or it had finished.
+    pub async fn cancel_run(&self, user_id: &str, id: &str) -> Result<bool, StoreError> {
+        let done = sqlx::query(&format!(
+            "UPDATE learning_runs SET state = 'cancelled', error = 'cancelled by its owner', \
+             updated_at = {NOW} WHERE id = ? AND user_id = ? AND state IN ('queued', 'running')"
+        ))
+        .bind(id)
+        .bind(user_id)
+        .execute(&self.pool)
+        .await?;
+        Ok(done.rows_affected() > 0)
+    }
+
+    /// The kinds of run `id`.
+    pub async fn run_kinds(&self, id: &str) -> Result<Vec<KindRow>, StoreError> {
+        Ok(sqlx::query_as::<_, KindRow>(
+            "SELECT * FROM learning_kinds WHERE run_id = ? ORDER BY kind",
+        )
+        .bind(id)
+        .fetch_all(&self.pool)
+        .await?)
+    }
+
+    pub async fn set_kind_state(
+        &self,
+        run_id: &str,
+        kind: &str,
+        state: &str,
+        best_sequence: Option<i64>,
+        error: Option<&str>,
+    ) -> Result<(), StoreError> {
+        sqlx::query(
+            "UPDATE learning_kinds SET state = ?, best_sequence = ?, error = ? \
+             WHERE run_id = ? AND kind = ?",
+        )
+        .bind(state)
+        .bind(best_sequence)
+        .bind(error)
+        .bind(run_id)
+        .bind(kind)
+        .execute(&self.pool)
+        .await?;
+        Ok(())
+    }
+
+    /// Inserts `node` and, in the same transaction, sets its parent's Beta to `parent_beta`.
+    /// A node already stored under its key is left as it is (and the parent is not touched):
+    /// inserting twice is inserting once.
+    pub async fn insert_node(
+        &self,
+        node: &NodeRow,
+        parent_beta: Option<(f64, f64)>,
+    ) -> Result<bool, StoreError> {
+        let mut tx = self.pool.begin().await?;
+        let done = sqlx::query(
+            "INSERT INTO learning_nodes (run_id, kind, sequence, parent, source, explanation, \
+             outcome, diagnostics, coverage, train_coverage, test_coverage, test_log_likelihood, \
+             exact, alpha, beta, counterexamples, attempts) \
+             VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?) \
+             ON CONFLICT (run_id, kind, sequence) DO NOTHING",
+        )
+        .bind(&node.run_id)
+        .bind(&node.kind)
+        .bind(node.sequence)
+        .bind(node.parent)
+        .bind(&node.source)
+        .bind(&node.explanation)
+        .bind(&node.outcome)
+        .bind(&node.diagnostics)
+        .bind(node.coverage)
+        .bind(node.train_coverage)
+        .bind(node.test_coverage)
+        .bind(node.test_log_likelihood)
+        .bind(node.exact)
+        .bind(node.alpha)
+        .bind(node.beta)
+        .bind(&node.counterexamples)
+        .bind(node.attempts)
+        .execute(&mut *tx)
+        .await?;
+        let inserted = done.rows_affected() > 0;
+        if let (true, Some(parent), Some((alpha, beta))) = (inserted, node.parent, parent_beta) {
+            sqlx::query(
+                "UPDATE learning_nodes SET alpha = ?, beta = ? \
+                 WHERE run_id = ? AND kind = ? AND sequence = ?",
+            )
+            .bind(alpha)
+            .bind(beta)
+            .bind(&node.run_id)
+            .bind(&node.kind)
+            .bind(parent)
+            .execute(&mut *tx)
+            .await?;
+        }
+        sqlx::query(&format!(
+            "UPDATE learning_runs SET updated_at = {NOW} WHERE id = ?"
+        ))
+        .bind(&node.run_id)
+        .execute(&mut *tx)
+        .await?;
+        tx.commit().await?;
+        Ok(inserted)
+    }
+
+    /// The nodes of run `run_id` (all kinds, or one), in (kind, sequence) order.
+    pub async fn nodes(&self, run_id: &str, kind: Option<&str>) -> Result<Vec<NodeRow>, StoreError> {
+        Ok(sqlx::query_as::<_, NodeRow>(
+            "SELECT * FROM learning_nodes WHERE run_id = ? AND (? IS NULL OR kind = ?) \
+             ORDER BY kind, sequence",
+        )
+        .bind(run_id)
+        .bind(kind)
+        .bind(kind)
+        .fetch_all(&self.pool)
+        .await?)
+    }
+
+    /// Stores an exchange. An answered exchange is never replaced; a failed one is replaced by
+    /// the next try of the same key.
+    pub async fn put_exchange(&self, e: &ExchangeRow) -> Result<(), StoreError> {
+        sqlx::query(
+            "INSERT INTO learning_exchanges (run_id, kind, sequence, attempt, purpose, prompt, \
+             response, error, proposer, model, prompt_tokens, completion_tokens, latency_ms) \
+             VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?) \
+             ON CONFLICT (run_id, kind, sequence, attempt) DO UPDATE SET \
+             purpose = excluded.purpose, prompt = excluded.prompt, response = excluded.response, \
+             error = excluded.error, proposer = excluded.proposer, model = excluded.model, \
+             prompt_tokens = excluded.prompt_tokens, completion_tokens = excluded.completion_tokens, \
+             latency_ms = excluded.latency_ms, created_at = excluded.created_at \
+             WHERE learning_exchanges.response IS NULL",
+        )
+        .bind(&e.run_id)
+        .bind(&e.kind)
+        .bind(e.sequence)
+        .bind(e.attempt)
+        .bind(&e.purpose)
+        .bind(&e.prompt)
+        .bind(&e.response)
+        .bind(&e.error)
+        .bind(&e.proposer)
+        .bind(&e.model)
+        .bind(e.prompt_tokens)
+        .bind(e.completion_tokens)
+        .bind(e.latency_ms)
+        .execute(&self.pool)
+        .await?;
+        Ok(())
+    }
+
+    /// The exchanges of run `run_id` (all kinds, or one), in key order.
+    pub async fn exchanges(
+        &self,
+        run_id: &str,
+        kind: Option<&str>,
+    ) -> Result<Vec<ExchangeRow>, StoreError> {
+        Ok(sqlx::query_as::<_, ExchangeRow>(
+            "SELECT * FROM learning_exchanges WHERE run_id = ? AND (? IS NULL OR kind = ?) \
+             ORDER BY kind, sequence, attempt",
+        )
+        .bind(run_id)
+        .bind(kind)
+        .bind(kind)
+        .fetch_all(&self.pool)
+        .await?)
+    }
+
+    /// Stores the model set of a finished run (once: a second call returns the first one) and
+    /// marks the run succeeded, in one transaction.
+    pub async fn finish_run(
+        &self,
+        run: &RunRow,
+        programs: &serde_json::Value,
+    ) -> Result<ModelSetRow, StoreError> {
+        let mut tx = self.pool.begin().await?;
+        sqlx::query(
+            "INSERT INTO model_sets (id, user_id, run_id, domain, programs) VALUES (?, ?, ?, ?, ?) \
+             ON CONFLICT (run_id) DO NOTHING",
+        )
+        .bind(new_id())
+        .bind(&run.user_id)
+        .bind(&run.id)
+        .bind(&run.domain)
+        .bind(programs.to_string())
+        .execute(&mut *tx)
+        .await?;
+        let set: ModelSetRow = sqlx::query_as("SELECT * FROM model_sets WHERE run_id = ?")
+            .bind(&run.id)
+            .fetch_one(&mut *tx)
+            .await?;
+        sqlx::query(&format!(
+            "UPDATE learning_runs SET state = 'succeeded', error = NULL, model_set_id = ?, \
+             updated_at = {NOW} WHERE id = ?"
+        ))
+        .bind(&set.id)
+        .bind(&run.id)
+        .execute(&mut *tx)
+        .await?;
+        tx.commit().await?;
+        Ok(set)
+    }
+
+    /// The model set `id` of `user_id`.
+    pub async fn model_set(
+        &self,
+        user_id: &str,
+        id: &str,
+    ) -> Result<Option<ModelSetRow>, StoreError> {
+        Ok(sqlx::query_as::<_, ModelSetRow>(
+            "SELECT * FROM model_sets WHERE id = ? AND user_id = ?",
+        )
+        .bind(id)
+        .bind(user_id)
+        .fetch_optional(&self.pool)
+        .await?)
+    }
+}
