@@ -1,4 +1,5 @@
-//! The command line: `serve`, `coverage`, `sample`, `demos`, `episode`, `prepare`, `bench sandbox`.
+//! The command line: `serve`, `coverage`, `sample`, `demos`, `episode`, `learn`, `tree`, `prepare`,
+//! `bench sandbox`, `bench learning`.
 //!
 //! Every command shares the data folder (`--data DIR`, `POMDP_CODER_DATA`, default `./data`;
 //! on `coverage`, where `--data` names the dataset file, the folder is `--data-dir`). `--json`
@@ -7,6 +8,7 @@
 //! that fails to build or run is a result, printed with its outcome, and exits 0.
 
 mod bench;
+mod learn;
 
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -181,6 +183,10 @@ enum Command {
         #[command(flatten)]
         dir: DataDir,
     },
+    /// Learn model programs for a domain from a dataset (a stored, resumable learning run).
+    Learn(learn::LearnArgs),
+    /// Print a learning run's candidate trees.
+    Tree(learn::TreeArgs),
     /// Build the guest SDK and the built-in domain libraries now (the first compile does it too).
     Prepare {
         #[command(flatten)]
@@ -195,6 +201,16 @@ enum Command {
 
 #[derive(Subcommand)]
 enum BenchCommand {
+    /// One refinement step without the LLM's latency (prompt, reply, cold compile, score, store).
+    Learning {
+        /// Refinement steps measured (distinct candidates, each compiled cold).
+        #[arg(long, default_value_t = 5)]
+        steps: usize,
+        #[arg(long)]
+        json: bool,
+        #[command(flatten)]
+        dir: DataDir,
+    },
     /// Sandbox overhead against native, compile and cache times, coverage time, memory.
     Sandbox {
         /// Distinct candidates compiled for the memory check.
@@ -316,6 +332,11 @@ fn run(command: Command) -> anyhow::Result<()> {
             }
             Ok(())
         }
+        Command::Learn(args) => learn::learn(args),
+        Command::Tree(args) => learn::tree(args),
+        Command::Bench {
+            which: BenchCommand::Learning { steps, json, dir },
+        } => learn::bench_learning(dir.data, steps.max(1), json),
         Command::Bench {
             which:
                 BenchCommand::Sandbox {

@@ -88,6 +88,14 @@ pub struct RunSettings {
     pub smoothing: f64,
     pub seed: u64,
     pub proposer: ProposerSpec,
+    /// Whether nodes are refined after the first working one (not for the tabular baseline,
+    /// nor for a replay of it).
+    #[serde(default = "refines_by_default")]
+    pub refines: bool,
+}
+
+fn refines_by_default() -> bool {
+    true
 }
 
 /// Something that happened in a run, for progress lines and server-sent events.
@@ -322,6 +330,7 @@ impl Learner {
                     smoothing,
                     seed: request.seed.unwrap_or(0),
                     proposer: spec.clone(),
+                    refines: *spec != ProposerSpec::Tabular,
                 };
                 (
                     dataset_id,

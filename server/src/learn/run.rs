@@ -446,7 +446,8 @@ async fn learn_kind_inner(ctx: &KindCtx) -> Result<End, Stop> {
         }
         let sequence = tree.next_sequence();
         let mut rng = ChaCha8Rng::seed_from_u64(mix(ctx.settings.seed, kind, sequence, 1));
-        let next = if !ctx.proposer.refines() && tree.nodes.iter().any(Node::refinable) {
+        let refines = ctx.settings.refines && ctx.proposer.refines();
+        let next = if !refines && tree.nodes.iter().any(Node::refinable) {
             Next::Stop
         } else {
             tree.next(&mut rng)
