@@ -5,7 +5,7 @@ use std::path::Path;
 /// The pure core does no IO: no web, database, sandbox, HTTP client or async runtime crates.
 #[test]
 fn the_pure_core_names_no_io_crates() {
-    for folder in ["src/coverage", "src/plan"] {
+    for folder in ["src/coverage", "src/plan", "src/learn/tree"] {
         check_names_no_io_crates(folder);
     }
 }

@@ -15,7 +15,7 @@ use guest_sdk::ModelKind;
 use super::{print_json, read_file, DomainArg};
 use crate::config::Config;
 use crate::dataset;
-use crate::learn::{Learner, LearnEvent, ProposerSpec, RunRequest, RunSummary};
+use crate::learn::{LearnEvent, Learner, ProposerSpec, RunRequest, RunSummary};
 use crate::llm::{ChatClient, LlmConfig};
 use crate::programs::Programs;
 use crate::store::learning::NodeRow;
@@ -71,7 +71,12 @@ pub struct TreeArgs {
     #[arg(long)]
     json: bool,
     /// The data folder.
-    #[arg(long = "data", alias = "data-dir", env = "POMDP_CODER_DATA", default_value = "./data")]
+    #[arg(
+        long = "data",
+        alias = "data-dir",
+        env = "POMDP_CODER_DATA",
+        default_value = "./data"
+    )]
     data: PathBuf,
 }
 
@@ -123,10 +128,9 @@ pub fn learn(args: LearnArgs) -> anyhow::Result<()> {
         let learner = learner(&config, store.clone())?;
         let run_id = match &args.resume {
             Some(id) => {
-                store
-                    .run(&user.id, id)
-                    .await?
-                    .ok_or_else(|| anyhow!("no learning run {id} in {}", config.data_dir.display()))?;
+                store.run(&user.id, id).await?.ok_or_else(|| {
+                    anyhow!("no learning run {id} in {}", config.data_dir.display())
+                })?;
                 id.clone()
             }
             None => {
@@ -150,9 +154,7 @@ pub fn learn(args: LearnArgs) -> anyhow::Result<()> {
                         let row = store
                             .create_dataset(&user.id, domain.name(), &path.display().to_string())
                             .await?;
-                        store
-                            .add_episodes(&row.id, &episodes, "upload")
-                            .await?;
+                        store.add_episodes(&row.id, &episodes, "upload").await?;
                         Some(row.id)
                     }
                 };

@@ -213,7 +213,10 @@ pub(crate) struct Inner {
 impl std::fmt::Debug for Learner {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         f.debug_struct("Learner")
-            .field("llm", &self.inner.llm.as_ref().map(|c| c.model().to_string()))
+            .field(
+                "llm",
+                &self.inner.llm.as_ref().map(|c| c.model().to_string()),
+            )
             .finish_non_exhaustive()
     }
 }
@@ -282,12 +285,14 @@ impl Learner {
                 )
             }
             spec => {
-                let dataset_id = request.dataset_id.clone().ok_or_else(|| {
-                    LearnError::BadRequest("a run needs a `dataset_id`".into())
-                })?;
-                let dataset = store.dataset(user_id, &dataset_id).await?.ok_or_else(|| {
-                    LearnError::NotFound(format!("no dataset {dataset_id}"))
-                })?;
+                let dataset_id = request
+                    .dataset_id
+                    .clone()
+                    .ok_or_else(|| LearnError::BadRequest("a run needs a `dataset_id`".into()))?;
+                let dataset = store
+                    .dataset(user_id, &dataset_id)
+                    .await?
+                    .ok_or_else(|| LearnError::NotFound(format!("no dataset {dataset_id}")))?;
                 if dataset.episodes == 0 {
                     return Err(LearnError::BadRequest(format!(
                         "dataset {dataset_id} has no episodes"

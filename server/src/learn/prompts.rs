@@ -202,7 +202,12 @@ mod tests {
         )]);
         assert_eq!(initial.len(), 2);
         let text = &initial[1].content;
-        assert!(text.contains(r#"{"action":"LISTEN","next_state":{"tiger_location":0}} -> "HEAR_LEFT""#), "{text}");
+        assert!(
+            text.contains(
+                r#"{"action":"LISTEN","next_state":{"tiger_location":0}} -> "HEAR_LEFT""#
+            ),
+            "{text}"
+        );
         assert!(text.contains("pub struct State"));
         assert!(text.contains("fn observation_func(next_state: &State"));
         assert!(text.contains("two closed doors"));
@@ -219,18 +224,33 @@ mod tests {
             }],
         );
         let text = &refine[1].content;
-        assert!(text.contains(r#"{"action":"LISTEN"} -> "HEAR_RIGHT""#), "{text}");
+        assert!(
+            text.contains(r#"{"action":"LISTEN"} -> "HEAR_RIGHT""#),
+            "{text}"
+        );
         assert!(text.contains(r#"{"action":"LISTEN"} -> "HEAR_LEFT"   (probability 1.0000)"#));
         assert!(text.contains("impossible under your model"));
 
-        let fix = p.fix("fn observation_func() {}", "compile", "error[E0308]: mismatched types\n --> candidate.rs:3:5");
+        let fix = p.fix(
+            "fn observation_func() {}",
+            "compile",
+            "error[E0308]: mismatched types\n --> candidate.rs:3:5",
+        );
         assert!(fix[1].content.contains("does not compile"));
         assert!(fix[1].content.contains("candidate.rs:3:5"));
-        let fix = p.fix("fn observation_func() {}", "run", "the program panicked: boom");
+        let fix = p.fix(
+            "fn observation_func() {}",
+            "run",
+            "the program panicked: boom",
+        );
         assert!(fix[1].content.contains("failed while running"));
         assert!(fix[1].content.contains("boom"));
 
-        let reask = p.reask(&initial, "no code here", "the reply has no fenced code block");
+        let reask = p.reask(
+            &initial,
+            "no code here",
+            "the reply has no fenced code block",
+        );
         assert_eq!(reask.len(), 4);
         assert_eq!(reask[2].role, "assistant");
         assert!(reask[3].content.contains("no fenced code block"));

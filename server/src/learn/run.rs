@@ -19,8 +19,10 @@ use tracing::Instrument;
 use super::prompts::{Counterexample, Prompts};
 use super::score::{self, KindData};
 use super::tree::{Next, Node, Score, Tree};
-use super::{parse_kinds, parse_settings, LearnError, LearnEvent, Learner, RunSettings, RunSummary};
 use super::ProposerSpec;
+use super::{
+    parse_kinds, parse_settings, LearnError, LearnEvent, Learner, RunSettings, RunSummary,
+};
 use crate::dataset;
 use crate::domain::Domain;
 use crate::evaluate::Effort;
@@ -116,10 +118,15 @@ pub(super) async fn drive(learner: &Learner, run_id: &str) -> Result<RunSummary,
         run_id: run_id.to_string(),
     };
     let span = tracing::info_span!("learning_run", run_id = %run_id);
-    match drive_registered(learner, &run, token).instrument(span).await {
+    match drive_registered(learner, &run, token)
+        .instrument(span)
+        .await
+    {
         Ok(()) => {}
         Err(Stop::Failed(message)) => {
-            store.set_run_state(run_id, "failed", Some(&message)).await?;
+            store
+                .set_run_state(run_id, "failed", Some(&message))
+                .await?;
             emit(
                 learner,
                 LearnEvent::Run {
@@ -162,7 +169,9 @@ async fn drive_registered(
     );
     let settings = parse_settings(run)?;
     let kinds = parse_kinds(run)?;
-    let domain = learner.domain(&run.domain).map_err(|e| Stop::Failed(e.to_string()))?;
+    let domain = learner
+        .domain(&run.domain)
+        .map_err(|e| Stop::Failed(e.to_string()))?;
 
     // The run's data: the dataset's first `episodes` episodes, as they were at creation.
     let mut episodes = store.episodes(&run.dataset_id).await?;
@@ -544,10 +553,10 @@ async fn build_node(
     let prompts = Prompts::new(&ctx.domain, kind);
     let (mut messages, mut purpose) = match parent {
         None => (
-            prompts.initial(&ctx.data.shown_samples(
-                SHOWN_INITIAL,
-                mix(ctx.settings.seed, kind, sequence, 2),
-            )),
+            prompts.initial(
+                &ctx.data
+                    .shown_samples(SHOWN_INITIAL, mix(ctx.settings.seed, kind, sequence, 2)),
+            ),
             Purpose::Initial,
         ),
         Some(p) => (
@@ -566,8 +575,10 @@ async fn build_node(
     let (mut reasks, mut fixes) = (0, 0);
     loop {
         let attempt = built.attempts;
-        let text = exchange(ctx, sequence, attempt, purpose, &messages, answered, *ordinal, tokens)
-            .await?;
+        let text = exchange(
+            ctx, sequence, attempt, purpose, &messages, answered, *ordinal, tokens,
+        )
+        .await?;
         built.attempts += 1;
         *ordinal += 1;
         let proposal = match reply::extract(&text, kind) {

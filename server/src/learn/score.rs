@@ -99,7 +99,11 @@ pub fn score(
     // The training conditions with an uncovered sample, grouped, in a seeded order.
     let mut order: Vec<Vec<u8>> = Vec::new();
     let mut by_condition: HashMap<Vec<u8>, Vec<&coverage::Uncovered>> = HashMap::new();
-    for u in all.uncovered.iter().filter(|u| u.sample.split == Split::Train) {
+    for u in all
+        .uncovered
+        .iter()
+        .filter(|u| u.sample.split == Split::Train)
+    {
         let group = by_condition.entry(u.sample.condition.clone()).or_default();
         if group.is_empty() {
             order.push(u.sample.condition.clone());

@@ -267,7 +267,11 @@ impl ChatClient {
                 .saturating_mul(1 << (attempts - 1).min(16))
                 .min(self.config.max_backoff);
             let delay = wait.unwrap_or(backoff).min(self.config.max_backoff);
-            tracing::info!(attempt = attempts, delay_ms = delay.as_millis() as u64, "LLM request retried");
+            tracing::info!(
+                attempt = attempts,
+                delay_ms = delay.as_millis() as u64,
+                "LLM request retried"
+            );
             tokio::time::sleep(delay).await;
         }
     }

@@ -80,7 +80,9 @@ pub fn program(kind: ModelKind, train: &[Sample]) -> String {
         .max_by(|a, b| a.1.cmp(b.1).then_with(|| b.0.cmp(a.0)))
         .map(|(o, _)| *o);
     let mut out = String::new();
-    out.push_str("// The tabular baseline: the training counts, condition -> [(outcome, count)],\n");
+    out.push_str(
+        "// The tabular baseline: the training counts, condition -> [(outcome, count)],\n",
+    );
     out.push_str("// in canonical wire bytes.\n");
     out.push_str("const TABLE: &[(&[u8], &[(&[u8], f64)])] = &[\n");
     for (condition, outcomes) in &table {
@@ -88,7 +90,12 @@ pub fn program(kind: ModelKind, train: &[Sample]) -> String {
             .iter()
             .map(|(o, c)| format!("({}, {}.0)", bytes(o), c))
             .collect();
-        let _ = writeln!(out, "    ({}, &[{}]),", bytes(condition), entries.join(", "));
+        let _ = writeln!(
+            out,
+            "    ({}, &[{}]),",
+            bytes(condition),
+            entries.join(", ")
+        );
     }
     out.push_str("];\n\n");
     match fallback {
@@ -155,8 +162,14 @@ mod tests {
             condition: vec![c],
             outcome: vec![o],
         };
-        let text = program(ModelKind::Observation, &[s(1, 2), s(1, 2), s(1, 3), s(4, 2)]);
-        assert!(text.contains("(&[1], &[(&[2], 2.0), (&[3], 1.0)]),"), "{text}");
+        let text = program(
+            ModelKind::Observation,
+            &[s(1, 2), s(1, 2), s(1, 3), s(4, 2)],
+        );
+        assert!(
+            text.contains("(&[1], &[(&[2], 2.0), (&[3], 1.0)]),"),
+            "{text}"
+        );
         assert!(text.contains("(&[4], &[(&[2], 1.0)]),"));
         assert!(text.contains("const FALLBACK: Option<&[u8]> = Some(&[2]);"));
         assert!(text.contains("fn observation_func("));

@@ -309,7 +309,11 @@ impl Store {
     }
 
     /// The nodes of run `run_id` (all kinds, or one), in (kind, sequence) order.
-    pub async fn nodes(&self, run_id: &str, kind: Option<&str>) -> Result<Vec<NodeRow>, StoreError> {
+    pub async fn nodes(
+        &self,
+        run_id: &str,
+        kind: Option<&str>,
+    ) -> Result<Vec<NodeRow>, StoreError> {
         Ok(sqlx::query_as::<_, NodeRow>(
             "SELECT * FROM learning_nodes WHERE run_id = ? AND (? IS NULL OR kind = ?) \
              ORDER BY kind, sequence",

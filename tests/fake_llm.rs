@@ -1,0 +1,165 @@
+//! A fake LLM: a real HTTP server on loopback speaking the chat-completions protocol
+//! (`POST /v1/chat/completions`), serving scripted behaviours in order, recording every
+//! request. It runs on its own thread and runtime, so it keeps answering while a test blocks
+//! on a child process.
+
+use std::sync::{Arc, Mutex};
+use std::time::Duration;
+
+use axum::extract::State;
+use axum::http::{HeaderMap, StatusCode};
+use axum::response::{IntoResponse, Response};
+use axum::routing::post;
+use axum::{Json, Router};
+
+/// What the fake does for one request.
+#[derive(Clone, Debug)]
+pub enum Behaviour {
+    /// Answer with this content (after an optional delay).
+    Reply { text: String, delay: Duration },
+    /// Answer with an HTTP error status and optional `Retry-After` seconds.
+    Status {
+        status: u16,
+        retry_after: Option<u64>,
+    },
+    /// Never answer (hold the connection open).
+    Hang,
+}
+
+impl Behaviour {
+    pub fn reply(text: impl Into<String>) -> Behaviour {
+        Behaviour::Reply {
+            text: text.into(),
+            delay: Duration::ZERO,
+        }
+    }
+}
+
+/// One request as the fake saw it.
+#[derive(Clone, Debug)]
+pub struct Seen {
+    pub body: serde_json::Value,
+    pub authorization: Option<String>,
+}
+
+impl Seen {
+    /// The content of the last message (the user's prompt).
+    pub fn last_message(&self) -> String {
+        self.body["messages"]
+            .as_array()
+            .and_then(|m| m.last())
+            .and_then(|m| m["content"].as_str())
+            .unwrap_or_default()
+            .to_string()
+    }
+
+    pub fn messages(&self) -> usize {
+        self.body["messages"].as_array().map_or(0, Vec::len)
+    }
+}
+
+#[derive(Default)]
+struct Shared {
+    script: Vec<Behaviour>,
+    then: Option<Behaviour>,
+    seen: Vec<Seen>,
+}
+
+/// The running fake.
+pub struct FakeLlm {
+    /// What `LLM_BASE_URL` should be: `http://127.0.0.1:PORT/v1`.
+    pub base_url: String,
+    shared: Arc<Mutex<Shared>>,
+}
+
+impl FakeLlm {
+    /// Serves `script` in order, then `then` for every later request (500 when `None`).
+    pub fn start(script: Vec<Behaviour>, then: Option<Behaviour>) -> FakeLlm {
+        let shared = Arc::new(Mutex::new(Shared {
+            script: script.into_iter().rev().collect(),
+            then,
+            seen: Vec::new(),
+        }));
+        let app = Router::new()
+            .route("/v1/chat/completions", post(answer))
+            .with_state(shared.clone());
+        let listener = std::net::TcpListener::bind("127.0.0.1:0").expect("bind loopback");
+        listener.set_nonblocking(true).expect("nonblocking");
+        let port = listener.local_addr().expect("addr").port();
+        std::thread::spawn(move || {
+            let rt = tokio::runtime::Builder::new_current_thread()
+                .enable_all()
+                .build()
+                .expect("runtime");
+            rt.block_on(async move {
+                let listener = tokio::net::TcpListener::from_std(listener).expect("listener");
+                axum::serve(listener, app).await.expect("fake LLM serves");
+            });
+        });
+        FakeLlm {
+            base_url: format!("http://127.0.0.1:{port}/v1"),
+            shared,
+        }
+    }
+
+    /// The requests seen so far.
+    pub fn seen(&self) -> Vec<Seen> {
+        self.shared.lock().unwrap().seen.clone()
+    }
+}
+
+async fn answer(
+    State(shared): State<Arc<Mutex<Shared>>>,
+    headers: HeaderMap,
+    Json(body): Json<serde_json::Value>,
+) -> Response {
+    let behaviour = {
+        let mut s = shared.lock().unwrap();
+        s.seen.push(Seen {
+            body: body.clone(),
+            authorization: headers
+                .get("authorization")
+                .and_then(|v| v.to_str().ok())
+                .map(str::to_string),
+        });
+        s.script.pop().or_else(|| s.then.clone())
+    };
+    match behaviour {
+        Some(Behaviour::Reply { text, delay }) => {
+            tokio::time::sleep(delay).await;
+            Json(serde_json::json!({
+                "id": "chatcmpl-fake",
+                "object": "chat.completion",
+                "model": "fake-model",
+                "choices": [{"index": 0, "message": {"role": "assistant", "content": text}, "finish_reason": "stop"}],
+                "usage": {"prompt_tokens": 100, "completion_tokens": 50, "total_tokens": 150},
+            }))
+            .into_response()
+        }
+        Some(Behaviour::Status {
+            status,
+            retry_after,
+        }) => {
+            let mut response = (
+                StatusCode::from_u16(status).unwrap(),
+                Json(serde_json::json!({"error": {"message": "fake status"}})),
+            )
+                .into_response();
+            if let Some(secs) = retry_after {
+                response
+                    .headers_mut()
+                    .insert("retry-after", secs.to_string().parse().unwrap());
+            }
+            response
+        }
+        Some(Behaviour::Hang) => {
+            tokio::time::sleep(Duration::from_secs(3600)).await;
+            StatusCode::GATEWAY_TIMEOUT.into_response()
+        }
+        None => (
+            StatusCode::INTERNAL_SERVER_ERROR,
+            "the fake's script is exhausted",
+        )
+            .into_response(),
+    }
+}
