@@ -553,3 +553,40 @@ fn a_run_killed_with_sigkill_resumes_without_losing_or_duplicating_nodes() {
     }
     assert!(text.contains("Listening reveals the tiger."));
 }
+
+#[tokio::test]
+async fn cancelling_a_run_stops_it_while_it_waits_for_the_llm() {
+    let fake = FakeLlm::start(vec![], Some(Behaviour::Hang));
+    let (learner, user, dataset) =
+        learner("tiger", Some(client(&fake, Duration::from_secs(60)))).await;
+    let run = learner
+        .create_run(
+            &user,
+            request(&dataset, ModelKind::Initial, ProposerSpec::Openai, 2),
+        )
+        .await
+        .unwrap();
+    assert_eq!(learner.resumable_runs().await.unwrap().len(), 1);
+    let driver = {
+        let learner = learner.clone();
+        let id = run.id.clone();
+        tokio::spawn(async move { learner.drive(&id).await })
+    };
+    while fake.seen().is_empty() {
+        tokio::time::sleep(Duration::from_millis(20)).await;
+    }
+    assert!(matches!(
+        learner.drive(&run.id).await,
+        Err(pomdp_coder::learn::LearnError::Busy(_))
+    ));
+    assert_eq!(learner.cancel(&user, &run.id).await.unwrap(), Some(true));
+    let summary = tokio::time::timeout(Duration::from_secs(10), driver)
+        .await
+        .expect("the driver stops promptly")
+        .unwrap()
+        .unwrap();
+    assert_eq!(summary.state, "cancelled");
+    assert_eq!(summary.kinds[&ModelKind::Initial].state, "cancelled");
+    assert!(learner.resumable_runs().await.unwrap().is_empty());
+    assert_eq!(learner.cancel(&user, &run.id).await.unwrap(), Some(false));
+}
