@@ -7,6 +7,8 @@
 -- again; a node and its parent's Beta update are written in one transaction.
 
 -- A learning run: which dataset, which kinds, which proposer, its settings and its state.
+-- A run may continue an earlier one (online learning: more episodes, the same trees); its
+-- settings name that run, and its trees start from the earlier nodes, re-scored.
 CREATE TABLE learning_runs (
     id          TEXT PRIMARY KEY,               -- uuid
     user_id     TEXT NOT NULL REFERENCES users(id) ON DELETE CASCADE,
@@ -55,6 +57,7 @@ CREATE TABLE learning_nodes (
     beta        REAL NOT NULL,
     counterexamples TEXT NOT NULL DEFAULT '[]', -- JSON: the training conditions it fails, for its refinement prompt
     attempts    INTEGER NOT NULL,               -- exchanges it took (re-asks and bug fixes included)
+    carried     INTEGER NOT NULL DEFAULT 0,     -- copied from the run this one continues, re-scored on its data
     created_at  TEXT NOT NULL DEFAULT (strftime('%Y-%m-%dT%H:%M:%fZ', 'now')),
     PRIMARY KEY (run_id, kind, sequence)
 );

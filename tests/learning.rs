@@ -103,6 +103,7 @@ fn request(dataset: &str, kind: ModelKind, proposer: ProposerSpec, budget: usize
         budget: Some(budget),
         smoothing: None,
         seed: Some(3),
+        continue_from: None,
     }
 }
 
@@ -223,6 +224,7 @@ async fn a_wrong_model_refined_with_its_counterexamples_reaches_full_coverage_an
                 budget: None,
                 smoothing: None,
                 seed: None,
+                continue_from: None,
             },
         )
         .await
@@ -589,4 +591,93 @@ async fn cancelling_a_run_stops_it_while_it_waits_for_the_llm() {
     assert_eq!(summary.kinds[&ModelKind::Initial].state, "cancelled");
     assert!(learner.resumable_runs().await.unwrap().is_empty());
     assert_eq!(learner.cancel(&user, &run.id).await.unwrap(), Some(false));
+}
+
+#[tokio::test]
+async fn relearning_with_more_episodes_reuses_the_tree_and_refines_only_when_coverage_drops() {
+    let (learner, user, _) = learner("tiger", None).await;
+    let domain = support::tiger();
+    let episodes =
+        dataset::parse_jsonl(&std::fs::read_to_string(domain.demos_path()).unwrap()).unwrap();
+    // The demos in which listening never misled: the wrong model covers all of them.
+    let truthful = |e: &dataset::Episode| {
+        e.iter().all(|s| {
+            s.action != "LISTEN"
+                || (s.observation == "HEAR_LEFT") == (s.next_state["tiger_location"] == 0)
+        })
+    };
+    let (good, bad): (Vec<_>, Vec<_>) = episodes.into_iter().partition(truthful);
+    assert!(good.len() >= 2 && !bad.is_empty());
+    let store = learner.store().clone();
+    let ds = store
+        .create_dataset(&user, "tiger", "online")
+        .await
+        .unwrap();
+    store.add_episodes(&ds.id, &good, "demos").await.unwrap();
+    let script = |replies: &[&str]| {
+        let mut text = String::new();
+        for r in replies {
+            text.push_str("=== observation\n");
+            text.push_str(r);
+        }
+        ProposerSpec::Scripted(text)
+    };
+    let wrong = reply("Listening reveals the tiger.", WRONG_OBSERVATION);
+    let right = reply("Listening is right 85% of the time.", RIGHT_OBSERVATION);
+    let first = learner
+        .create_run(
+            &user,
+            request(&ds.id, ModelKind::Observation, script(&[&wrong]), 5),
+        )
+        .await
+        .unwrap();
+    let summary = learner.drive(&first.id).await.unwrap();
+    assert_eq!(summary.kinds[&ModelKind::Observation].coverage, Some(1.0));
+    assert_eq!(summary.proposer_label, "hand-written (scripted)");
+
+    let continuing = |proposer: ProposerSpec| RunRequest {
+        dataset_id: None,
+        kinds: None,
+        proposer,
+        budget: Some(5),
+        smoothing: None,
+        seed: Some(3),
+        continue_from: Some(first.id.clone()),
+    };
+    // The same data: the carried tree still covers everything, so nothing is asked.
+    let same = learner
+        .create_run(
+            &user,
+            continuing(ProposerSpec::Scripted("=== reward\nnot used\n".into())),
+        )
+        .await
+        .unwrap();
+    let summary = learner.drive(&same.id).await.unwrap();
+    assert_eq!(summary.state, "succeeded", "{summary:?}");
+    let nodes = learner.nodes(&user, &same.id).await.unwrap().unwrap();
+    assert_eq!(nodes.len(), 1);
+    assert!(nodes[0].carried && nodes[0].coverage == Some(1.0));
+    assert!(learner
+        .exchanges(&user, &same.id)
+        .await
+        .unwrap()
+        .unwrap()
+        .is_empty());
+
+    // More episodes: the carried root no longer covers them and is refined.
+    store.add_episodes(&ds.id, &bad, "demos").await.unwrap();
+    let more = learner
+        .create_run(&user, continuing(script(&[&right])))
+        .await
+        .unwrap();
+    let summary = learner.drive(&more.id).await.unwrap();
+    assert_eq!(summary.state, "succeeded", "{summary:?}");
+    let nodes = learner.nodes(&user, &more.id).await.unwrap().unwrap();
+    assert_eq!(nodes.len(), 2);
+    assert!(nodes[0].carried && nodes[0].coverage.unwrap() < 1.0);
+    assert_eq!((nodes[1].parent, nodes[1].coverage), (Some(0), Some(1.0)));
+    assert!(!nodes[1].carried);
+    let exchanges = learner.exchanges(&user, &more.id).await.unwrap().unwrap();
+    assert_eq!(exchanges.len(), 1);
+    assert_eq!(exchanges[0].purpose, "refine");
 }

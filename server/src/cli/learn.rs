@@ -47,6 +47,10 @@ pub struct LearnArgs {
     smoothing: Option<f64>,
     #[arg(long)]
     seed: Option<u64>,
+    /// Online learning: start from this earlier run's trees, re-scored; `--data FILE` then adds
+    /// its episodes to that run's dataset (without it, the dataset as it is now is used).
+    #[arg(long = "continue", value_name = "RUN_ID", conflicts_with = "resume")]
+    continue_from: Option<String>,
     /// Resume (or re-drive) a stored run instead of starting one.
     #[arg(long, conflicts_with_all = ["dataset", "kinds", "budget", "smoothing", "seed"])]
     resume: Option<String>,
@@ -135,8 +139,33 @@ pub fn learn(args: LearnArgs) -> anyhow::Result<()> {
             }
             None => {
                 let proposer = parse_proposer(&args.proposer)?;
-                let dataset_id = match &proposer {
-                    ProposerSpec::Replay(_) => None,
+                let continued = match &args.continue_from {
+                    Some(id) => Some(store.run(&user.id, id).await?.ok_or_else(|| {
+                        anyhow!("no learning run {id} in {}", config.data_dir.display())
+                    })?),
+                    None => None,
+                };
+                let dataset_id = match (&proposer, &continued) {
+                    (ProposerSpec::Replay(_), _) => None,
+                    (_, Some(c)) => {
+                        if let Some(path) = &args.dataset {
+                            let text = read_file(path, "dataset")?;
+                            let episodes = dataset::parse_jsonl(&text)
+                                .map_err(|e| anyhow!("{}: {e}", path.display()))?;
+                            let total = store
+                                .add_episodes(&c.dataset_id, &episodes, "upload")
+                                .await?;
+                            progress(
+                                args.json,
+                                &format!(
+                                    "added {} episodes to dataset {} ({total} now)",
+                                    episodes.len(),
+                                    c.dataset_id
+                                ),
+                            );
+                        }
+                        Some(c.dataset_id.clone())
+                    }
                     _ => {
                         let name = args
                             .domain
@@ -165,6 +194,7 @@ pub fn learn(args: LearnArgs) -> anyhow::Result<()> {
                     budget: args.budget,
                     smoothing: args.smoothing,
                     seed: args.seed,
+                    continue_from: args.continue_from.clone(),
                 };
                 learner.create_run(&user.id, request).await?.id
             }
@@ -508,6 +538,7 @@ pub fn bench_learning(data_dir: PathBuf, steps: usize, json: bool) -> anyhow::Re
                         beta: 1.0,
                         counterexamples: serde_json::to_string(&scored.counterexamples)?,
                         attempts: 1,
+                        carried: false,
                         created_at: String::new(),
                     },
                     None,

@@ -55,8 +55,9 @@ impl ProposerSpec {
 
 /// What starts a run. JSON:
 /// `{"dataset_id": "…", "kinds": ["observation"], "proposer": "openai", "budget": 25,
-///   "smoothing": 25.0, "seed": 0}`; everything but `dataset_id` is optional (a replay needs
-/// no dataset: it takes the replayed run's data, kinds, budget, smoothing and seed).
+///   "smoothing": 25.0, "seed": 0, "continue_from": null}`; everything but `dataset_id` is
+/// optional (a replay needs no dataset: it takes the replayed run's data, kinds, budget,
+/// smoothing and seed; a continuation defaults to the continued run's dataset and kinds).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct RunRequest {
@@ -75,6 +76,11 @@ pub struct RunRequest {
     pub smoothing: Option<f64>,
     #[serde(default)]
     pub seed: Option<u64>,
+    /// Online learning: an earlier run of the same user and domain whose trees this run starts
+    /// from, every node re-scored on this run's data (typically the same dataset with more
+    /// episodes). A kind whose best carried node still covers everything is not refined.
+    #[serde(default)]
+    pub continue_from: Option<String>,
 }
 
 fn default_proposer() -> ProposerSpec {
@@ -92,6 +98,9 @@ pub struct RunSettings {
     /// nor for a replay of it).
     #[serde(default = "refines_by_default")]
     pub refines: bool,
+    /// The run whose trees this one starts from.
+    #[serde(default)]
+    pub continue_from: Option<String>,
 }
 
 fn refines_by_default() -> bool {
@@ -285,9 +294,16 @@ impl Learner {
                 )
             }
             spec => {
+                let continued = match &request.continue_from {
+                    Some(id) => Some(store.run(user_id, id).await?.ok_or_else(|| {
+                        LearnError::NotFound(format!("no learning run {id} to continue"))
+                    })?),
+                    None => None,
+                };
                 let dataset_id = request
                     .dataset_id
                     .clone()
+                    .or_else(|| continued.as_ref().map(|r| r.dataset_id.clone()))
                     .ok_or_else(|| LearnError::BadRequest("a run needs a `dataset_id`".into()))?;
                 let dataset = store
                     .dataset(user_id, &dataset_id)
@@ -299,6 +315,14 @@ impl Learner {
                     )));
                 }
                 let domain = self.domain(&dataset.domain)?;
+                if let Some(c) = &continued {
+                    if c.domain != dataset.domain {
+                        return Err(LearnError::BadRequest(format!(
+                            "run {} learned {}, not {}",
+                            c.id, c.domain, dataset.domain
+                        )));
+                    }
+                }
                 let kinds = match &request.kinds {
                     Some(k) if k.is_empty() => {
                         return Err(LearnError::BadRequest("`kinds` is empty".into()))
@@ -309,7 +333,10 @@ impl Learner {
                         k.dedup();
                         k
                     }
-                    None => domain.spec.kinds.clone(),
+                    None => match &continued {
+                        Some(c) => parse_kinds(c)?,
+                        None => domain.spec.kinds.clone(),
+                    },
                 };
                 match spec {
                     ProposerSpec::Openai if self.inner.llm.is_none() => {
@@ -336,6 +363,7 @@ impl Learner {
                     seed: request.seed.unwrap_or(0),
                     proposer: spec.clone(),
                     refines: *spec != ProposerSpec::Tabular,
+                    continue_from: continued.map(|c| c.id),
                 };
                 (
                     dataset_id,

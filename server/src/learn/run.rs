@@ -414,28 +414,67 @@ async fn learn_kind_inner(ctx: &KindCtx) -> Result<End, Stop> {
         .set_kind_state(run_id, kind.name(), "running", None, None)
         .await?;
     let rows = store.nodes(run_id, Some(kind.name())).await?;
-    let mut parents: Vec<Option<Parent>> = rows
-        .iter()
-        .map(|r| {
-            let counterexamples = serde_json::from_str(&r.counterexamples).unwrap_or_default();
-            r.source.clone().map(|source| Parent {
-                source,
-                counterexamples,
+    let mut k = KindState {
+        parents: rows
+            .iter()
+            .map(|r| {
+                let counterexamples = serde_json::from_str(&r.counterexamples).unwrap_or_default();
+                r.source.clone().map(|source| Parent {
+                    source,
+                    counterexamples,
+                })
             })
-        })
-        .collect();
-    let mut tree = Tree::from_nodes(
-        rows.iter().map(node_of_row).collect(),
-        ctx.settings.smoothing,
-        ctx.settings.budget,
-    );
+            .collect(),
+        tree: Tree::from_nodes(
+            rows.iter().map(node_of_row).collect(),
+            ctx.settings.smoothing,
+            ctx.settings.budget,
+        ),
+        tokens: 0,
+    };
+    k.tree.carried = rows.iter().filter(|r| r.carried).count();
+
+    // Online learning: the continued run's tree, re-scored on this run's data, node by node
+    // (a kill while carrying goes on with the next one).
+    if let Some(previous) = &ctx.settings.continue_from {
+        if rows.iter().all(|r| r.carried) {
+            let earlier = store.nodes(previous, Some(kind.name())).await?;
+            for p in earlier.iter().skip(rows.len()) {
+                let mut built = Built {
+                    source: p.source.clone(),
+                    explanation: p.explanation.clone(),
+                    outcome: p.outcome.clone(),
+                    diagnostics: p.diagnostics.clone(),
+                    scored: None,
+                    attempts: 0,
+                };
+                if let Some(source) = &p.source {
+                    let sequence = k.tree.next_sequence();
+                    match build_and_score(ctx, source, sequence).await? {
+                        Ok(scored) => {
+                            built.outcome = "ok".into();
+                            built.diagnostics = String::new();
+                            built.scored = Some(scored);
+                        }
+                        Err((_, outcome, diagnostics)) => {
+                            built.outcome = outcome.into();
+                            built.diagnostics = diagnostics;
+                        }
+                    }
+                }
+                insert_built(ctx, &mut k, p.parent.map(|x| x as usize), built, true).await?;
+                k.tree.carried += 1;
+            }
+        }
+    }
+
     let exchanges = store.exchanges(run_id, Some(kind.name())).await?;
-    let next = tree.next_sequence() as i64;
+    let next = k.tree.next_sequence() as i64;
     let mut ordinal = exchanges
         .iter()
         .filter(|e| e.response.is_some() && e.sequence < next)
         .count();
-    let mut tokens: i64 = exchanges
+    k.tokens = exchanges
         .iter()
         .map(|e| e.prompt_tokens.unwrap_or(0) + e.completion_tokens.unwrap_or(0))
         .sum();
@@ -453,13 +492,13 @@ async fn learn_kind_inner(ctx: &KindCtx) -> Result<End, Stop> {
                 return Ok(End::Cancelled);
             }
         }
-        let sequence = tree.next_sequence();
+        let sequence = k.tree.next_sequence();
         let mut rng = ChaCha8Rng::seed_from_u64(mix(ctx.settings.seed, kind, sequence, 1));
         let refines = ctx.settings.refines && ctx.proposer.refines();
-        let next = if !refines && tree.nodes.iter().any(Node::refinable) {
+        let next = if !refines && k.tree.nodes.iter().any(Node::refinable) {
             Next::Stop
         } else {
-            tree.next(&mut rng)
+            k.tree.next(&mut rng)
         };
         let parent = match next {
             Next::Stop => break,
@@ -469,74 +508,135 @@ async fn learn_kind_inner(ctx: &KindCtx) -> Result<End, Stop> {
         let built = build_node(
             ctx,
             sequence,
-            parent.and_then(|p| parents[p].as_ref()),
+            parent.and_then(|p| k.parents[p].as_ref()),
             &answered,
             &mut ordinal,
-            &mut tokens,
+            &mut k.tokens,
         )
         .await?;
-        let score = built
-            .scored
-            .as_ref()
-            .map(|s| s.score.clone())
-            .unwrap_or_else(Score::failed);
-        let node = tree.insert(parent, score).clone();
-        let parent_beta = parent.map(|p| (tree.nodes[p].alpha, tree.nodes[p].beta));
-        let counterexamples = built
-            .scored
-            .as_ref()
-            .map(|s| s.counterexamples.clone())
-            .unwrap_or_default();
-        let row = NodeRow {
-            run_id: run_id.clone(),
-            kind: kind.name().into(),
-            sequence: sequence as i64,
-            parent: parent.map(|p| p as i64),
-            source: built.source.clone(),
-            explanation: built.explanation.clone(),
-            outcome: built.outcome.clone(),
-            diagnostics: built.diagnostics.clone(),
-            coverage: node.score.coverage,
-            train_coverage: node.score.train_coverage,
-            test_coverage: node.score.test_coverage,
-            test_log_likelihood: node.score.test_log_likelihood,
-            exact: built.scored.as_ref().is_some_and(|s| s.exact),
-            alpha: node.alpha,
-            beta: node.beta,
-            counterexamples: serde_json::to_string(&counterexamples).expect("serializes"),
-            attempts: built.attempts as i64,
-            created_at: String::new(),
-        };
-        store.insert_node(&row, parent_beta).await?;
-        parents.push(built.source.map(|source| Parent {
-            source,
-            counterexamples,
-        }));
-        let best = tree.best().map(|b| b.score.clone());
-        tracing::info!(run_id = %run_id, %kind, sequence, outcome = %built.outcome, coverage = ?node.score.coverage, "node inserted");
-        emit(
-            &ctx.learner,
-            LearnEvent::Node {
-                run_id: run_id.clone(),
-                kind,
-                sequence,
-                parent,
-                outcome: built.outcome,
-                coverage: node.score.coverage,
-                train_coverage: node.score.train_coverage,
-                test_coverage: node.score.test_coverage,
-                best_train_coverage: best.as_ref().and_then(|b| b.train_coverage),
-                best_test_coverage: best.as_ref().and_then(|b| b.test_coverage),
-                iteration: tree.iterations(),
-                budget: tree.budget,
-                tokens,
-            },
-        );
+        insert_built(ctx, &mut k, parent, built, false).await?;
     }
-    match tree.best() {
+    match k.tree.best() {
         Some(best) => Ok(End::Succeeded(best.sequence)),
         None => Ok(End::Failed("no node was built".into())),
     }
+}
+
+/// A kind's tree with what its nodes' refinements need, and the tokens spent.
+struct KindState {
+    tree: Tree,
+    parents: Vec<Option<Parent>>,
+    tokens: i64,
+}
+
+/// Inserts `built` under `parent` into the tree and the store (with the parent's new Beta),
+/// and tells the subscribers.
+async fn insert_built(
+    ctx: &KindCtx,
+    k: &mut KindState,
+    parent: Option<usize>,
+    built: Built,
+    carried: bool,
+) -> Result<(), Stop> {
+    let kind = ctx.data.kind;
+    let run_id = &ctx.run.id;
+    let sequence = k.tree.next_sequence();
+    let score = built
+        .scored
+        .as_ref()
+        .map(|s| s.score.clone())
+        .unwrap_or_else(Score::failed);
+    let node = k.tree.insert(parent, score).clone();
+    let parent_beta = parent.map(|p| (k.tree.nodes[p].alpha, k.tree.nodes[p].beta));
+    let counterexamples = built
+        .scored
+        .as_ref()
+        .map(|s| s.counterexamples.clone())
+        .unwrap_or_default();
+    let row = NodeRow {
+        run_id: run_id.clone(),
+        kind: kind.name().into(),
+        sequence: sequence as i64,
+        parent: parent.map(|p| p as i64),
+        source: built.source.clone(),
+        explanation: built.explanation.clone(),
+        outcome: built.outcome.clone(),
+        diagnostics: built.diagnostics.clone(),
+        coverage: node.score.coverage,
+        train_coverage: node.score.train_coverage,
+        test_coverage: node.score.test_coverage,
+        test_log_likelihood: node.score.test_log_likelihood,
+        exact: built.scored.as_ref().is_some_and(|s| s.exact),
+        alpha: node.alpha,
+        beta: node.beta,
+        counterexamples: serde_json::to_string(&counterexamples).expect("serializes"),
+        attempts: built.attempts as i64,
+        carried,
+        created_at: String::new(),
+    };
+    ctx.learner
+        .inner
+        .store
+        .insert_node(&row, parent_beta)
+        .await?;
+    k.parents.push(built.source.map(|source| Parent {
+        source,
+        counterexamples,
+    }));
+    let best = k.tree.best().map(|b| b.score.clone());
+    tracing::info!(run_id = %run_id, %kind, sequence, outcome = %built.outcome, coverage = ?node.score.coverage, carried, "node inserted");
+    emit(
+        &ctx.learner,
+        LearnEvent::Node {
+            run_id: run_id.clone(),
+            kind,
+            sequence,
+            parent,
+            outcome: built.outcome,
+            coverage: node.score.coverage,
+            train_coverage: node.score.train_coverage,
+            test_coverage: node.score.test_coverage,
+            best_train_coverage: best.as_ref().and_then(|b| b.train_coverage),
+            best_test_coverage: best.as_ref().and_then(|b| b.test_coverage),
+            iteration: k.tree.iterations(),
+            budget: k.tree.budget,
+            tokens: k.tokens,
+        },
+    );
+    Ok(())
+}
+
+/// Builds `source` and scores it on the kind's data: the score, or the failure's stage
+/// (`compile` or `run`), outcome and diagnostics.
+async fn build_and_score(
+    ctx: &KindCtx,
+    source: &str,
+    sequence: usize,
+) -> Result<Result<score::Scored, (&'static str, &'static str, String)>, Stop> {
+    let kind = ctx.data.kind;
+    let program = ctx
+        .learner
+        .inner
+        .programs
+        .build(&ctx.domain, source, &[kind])
+        .await
+        .map_err(|e| Stop::Service(LearnError::Service(e.to_string())))?;
+    let program = match program.program {
+        Err(failure) => return Ok(Err(("compile", failure.outcome(), failure.diagnostics()))),
+        Ok(program) => program,
+    };
+    let (codec, data) = (ctx.codec.clone(), ctx.data.clone());
+    let effort = Effort {
+        paths: ctx.learner.inner.config.limits.enumeration_paths,
+        samples: ctx.domain.samples_for(kind) as u32,
+        seed: ctx.settings.seed,
+    };
+    let seed = mix(ctx.settings.seed, kind, sequence, 3);
+    let scored =
+        tokio::task::spawn_blocking(move || score::score(&program, &codec, &data, effort, seed))
+            .await
+            .map_err(|e| Stop::Service(LearnError::Service(format!("scoring task: {e}"))))?;
+    Ok(scored.map_err(|failure| ("run", failure.outcome(), failure.to_string())))
 }
 
 /// Builds node `sequence`: the first prompt (initial or refinement), then re-asks and bug
@@ -597,39 +697,16 @@ async fn build_node(
         };
         built.source = Some(proposal.source.clone());
         built.explanation = proposal.explanation;
-        let program = ctx
-            .learner
-            .inner
-            .programs
-            .build(&ctx.domain, &proposal.source, &[kind])
-            .await
-            .map_err(|e| Stop::Service(LearnError::Service(e.to_string())))?;
-        let (stage, outcome, diagnostics) = match program.program {
-            Err(failure) => ("compile", failure.outcome(), failure.diagnostics()),
-            Ok(program) => {
-                let (codec, data) = (ctx.codec.clone(), ctx.data.clone());
-                let effort = Effort {
-                    paths: ctx.learner.inner.config.limits.enumeration_paths,
-                    samples: ctx.domain.samples_for(kind) as u32,
-                    seed: ctx.settings.seed,
-                };
-                let seed = mix(ctx.settings.seed, kind, sequence, 3);
-                let scored = tokio::task::spawn_blocking(move || {
-                    score::score(&program, &codec, &data, effort, seed)
-                })
-                .await
-                .map_err(|e| Stop::Service(LearnError::Service(format!("scoring task: {e}"))))?;
-                match scored {
-                    Ok(scored) => {
-                        built.outcome = "ok".into();
-                        built.diagnostics = String::new();
-                        built.scored = Some(scored);
-                        return Ok(built);
-                    }
-                    Err(failure) => ("run", failure.outcome(), failure.to_string()),
+        let (stage, outcome, diagnostics) =
+            match build_and_score(ctx, &proposal.source, sequence).await? {
+                Ok(scored) => {
+                    built.outcome = "ok".into();
+                    built.diagnostics = String::new();
+                    built.scored = Some(scored);
+                    return Ok(built);
                 }
-            }
-        };
+                Err(failure) => failure,
+            };
         built.outcome = outcome.into();
         built.diagnostics = diagnostics.clone();
         if fixes == MAX_FIXES {

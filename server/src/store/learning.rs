@@ -61,6 +61,8 @@ pub struct NodeRow {
     /// JSON array of counterexamples.
     pub counterexamples: String,
     pub attempts: i64,
+    /// Copied from the run this one continues (and re-scored on this run's data).
+    pub carried: bool,
     pub created_at: String,
 }
 
@@ -261,8 +263,8 @@ impl Store {
         let done = sqlx::query(
             "INSERT INTO learning_nodes (run_id, kind, sequence, parent, source, explanation, \
              outcome, diagnostics, coverage, train_coverage, test_coverage, test_log_likelihood, \
-             exact, alpha, beta, counterexamples, attempts) \
-             VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?) \
+             exact, alpha, beta, counterexamples, attempts, carried) \
+             VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?) \
              ON CONFLICT (run_id, kind, sequence) DO NOTHING",
         )
         .bind(&node.run_id)
@@ -282,6 +284,7 @@ impl Store {
         .bind(node.beta)
         .bind(&node.counterexamples)
         .bind(node.attempts)
+        .bind(node.carried)
         .execute(&mut *tx)
         .await?;
         let inserted = done.rows_affected() > 0;

@@ -92,6 +92,10 @@ pub struct Tree {
     pub smoothing: f64,
     /// M, the most refinements (proposals after the first node).
     pub budget: usize,
+    /// Nodes carried over from an earlier run's tree (re-scored on the new data): they are not
+    /// refinements of this run, and the first of them stands for the first proposal.
+    #[serde(default)]
+    pub carried: usize,
 }
 
 impl Tree {
@@ -100,6 +104,7 @@ impl Tree {
             nodes: Vec::new(),
             smoothing,
             budget,
+            carried: 0,
         }
     }
 
@@ -110,7 +115,8 @@ impl Tree {
 
     /// Refinements made so far (every node after the first).
     pub fn iterations(&self) -> usize {
-        self.nodes.len().saturating_sub(1)
+        let first = usize::from(self.carried == 0);
+        self.nodes.len().saturating_sub(self.carried + first)
     }
 
     /// Inserts a scored node under `parent` and returns it; the parent's Beta takes the child's
@@ -142,6 +148,7 @@ impl Tree {
             nodes,
             smoothing,
             budget,
+            carried: 0,
         }
     }
 
@@ -255,6 +262,19 @@ mod tests {
             },
         );
         assert!(matches!(tree.next(&mut rng), Next::Refine(0)));
+    }
+
+    #[test]
+    fn carried_nodes_do_not_spend_the_budget() {
+        let mut rng = ChaCha8Rng::seed_from_u64(1);
+        let mut tree = Tree::new(25.0, 1);
+        tree.insert(None, score(0.5));
+        tree.insert(Some(0), score(0.6));
+        tree.carried = 2;
+        assert_eq!(tree.iterations(), 0);
+        assert!(matches!(tree.next(&mut rng), Next::Refine(_)));
+        tree.insert(Some(1), score(0.7));
+        assert_eq!(tree.next(&mut rng), Next::Stop);
     }
 
     #[test]
