@@ -423,6 +423,21 @@ impl Learner {
         }
     }
 
+    /// The runs of `user_id`, newest first.
+    pub async fn runs(&self, user_id: &str) -> Result<Vec<RunRow>, LearnError> {
+        Ok(self.inner.store.runs(user_id).await?)
+    }
+
+    /// The model set `id` of `user_id`: `programs` is a JSON object, kind ->
+    /// `{sequence, source, outcome, coverage, train_coverage, test_coverage}`.
+    pub async fn model_set(
+        &self,
+        user_id: &str,
+        id: &str,
+    ) -> Result<Option<crate::store::learning::ModelSetRow>, LearnError> {
+        Ok(self.inner.store.model_set(user_id, id).await?)
+    }
+
     /// The nodes of run `run_id` of `user_id`, by kind and sequence.
     pub async fn nodes(
         &self,

@@ -230,6 +230,9 @@ mod tests {
         );
         assert!(text.contains(r#"{"action":"LISTEN"} -> "HEAR_LEFT"   (probability 1.0000)"#));
         assert!(text.contains("impossible under your model"));
+        let none = p.refine("fn observation_func() {}", &[]);
+        assert!(none[1].content.contains("fails on held-out samples"));
+        assert!(!none[1].content.contains("impossible under your model"));
 
         let fix = p.fix(
             "fn observation_func() {}",
