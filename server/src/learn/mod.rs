@@ -550,3 +550,39 @@ pub(crate) fn parse_kinds(run: &RunRow) -> Result<Vec<ModelKind>, StoreError> {
     serde_json::from_str(&run.kinds)
         .map_err(|e| StoreError::Corrupt(format!("kinds of run {}: {e}", run.id)))
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn run_requests_read_from_json() {
+        let r: RunRequest = serde_json::from_str(
+            r#"{"dataset_id": "d1", "kinds": ["observation", "reward"], "proposer": {"scripted": "=== reward\nx"}, "budget": 3, "seed": 7}"#,
+        )
+        .unwrap();
+        assert_eq!(
+            r.kinds,
+            Some(vec![ModelKind::Observation, ModelKind::Reward])
+        );
+        assert_eq!(r.proposer, ProposerSpec::Scripted("=== reward\nx".into()));
+        assert_eq!((r.budget, r.seed, r.smoothing), (Some(3), Some(7), None));
+        let r: RunRequest = serde_json::from_str(r#"{"dataset_id": "d1"}"#).unwrap();
+        assert_eq!(r.proposer, ProposerSpec::Openai);
+        let r: RunRequest = serde_json::from_str(r#"{"proposer": {"replay": "r1"}}"#).unwrap();
+        assert_eq!(r.proposer, ProposerSpec::Replay("r1".into()));
+        let r: RunRequest =
+            serde_json::from_str(r#"{"dataset_id": "d", "proposer": "tabular"}"#).unwrap();
+        assert_eq!(r.proposer, ProposerSpec::Tabular);
+        assert!(serde_json::from_str::<RunRequest>(r#"{"dataset": "d"}"#).is_err());
+        let event = LearnEvent::Run {
+            run_id: "r".into(),
+            state: "running".into(),
+            error: None,
+        };
+        assert_eq!(
+            serde_json::to_value(&event).unwrap(),
+            serde_json::json!({"event": "run", "run_id": "r", "state": "running", "error": null})
+        );
+    }
+}
