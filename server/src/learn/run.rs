@@ -495,7 +495,8 @@ async fn learn_kind_inner(ctx: &KindCtx) -> Result<End, Stop> {
         let sequence = k.tree.next_sequence();
         let mut rng = ChaCha8Rng::seed_from_u64(mix(ctx.settings.seed, kind, sequence, 1));
         let refines = ctx.settings.refines && ctx.proposer.refines();
-        let next = if !refines && k.tree.nodes.iter().any(Node::refinable) {
+        // A proposer that cannot refine (the tabular table) answers the same again: one node.
+        let next = if !refines && !k.tree.nodes.is_empty() {
             Next::Stop
         } else {
             k.tree.next(&mut rng)
