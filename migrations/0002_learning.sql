@@ -81,11 +81,13 @@ CREATE TABLE learning_exchanges (
     PRIMARY KEY (run_id, kind, sequence, attempt)
 );
 
--- The result of a successful run: one program per kind, ready for planning sessions.
+-- One program per kind, ready for planning sessions: the result of a successful run, or
+-- assembled through the API from submitted programs (then run_id is NULL). A kind it lacks is
+-- taken from the domain's oracle when a session uses the set.
 CREATE TABLE model_sets (
     id          TEXT PRIMARY KEY,               -- uuid
     user_id     TEXT NOT NULL REFERENCES users(id) ON DELETE CASCADE,
-    run_id      TEXT NOT NULL UNIQUE REFERENCES learning_runs(id) ON DELETE CASCADE,
+    run_id      TEXT UNIQUE REFERENCES learning_runs(id) ON DELETE CASCADE,
     domain      TEXT NOT NULL,
     programs    TEXT NOT NULL,                  -- JSON object: kind -> {sequence, source, coverage, train_coverage, test_coverage}
     created_at  TEXT NOT NULL DEFAULT (strftime('%Y-%m-%dT%H:%M:%fZ', 'now'))

@@ -72,6 +72,8 @@ pub struct ServiceLimits {
     pub max_body_bytes: usize,
     /// Open sessions per user; more answers 429.
     pub max_sessions_per_user: usize,
+    /// Learning runs queued or running per user; more answers 429.
+    pub max_runs_per_user: usize,
     /// Requests per second per user, sustained; more answers 429.
     pub rate_per_second: u32,
     /// Requests per user allowed in a burst above the sustained rate.
@@ -83,6 +85,7 @@ impl Default for ServiceLimits {
         ServiceLimits {
             max_body_bytes: 16 << 20,
             max_sessions_per_user: 200,
+            max_runs_per_user: 2,
             rate_per_second: 2000,
             rate_burst: 4000,
         }
@@ -93,7 +96,9 @@ impl Config {
     /// The defaults for a data folder: the project folder is the one this binary was built from
     /// (overridable with `POMDP_CODER_HOME`, as the container image does).
     pub fn new(data_dir: impl Into<PathBuf>) -> Config {
+        // Absolute, because rustc and cargo run in other folders and are given paths inside it.
         let data_dir = data_dir.into();
+        let data_dir = std::path::absolute(&data_dir).unwrap_or(data_dir);
         let guest_target_dir = std::env::var_os("POMDP_CODER_GUEST_TARGET")
             .map(PathBuf::from)
             .unwrap_or_else(|| data_dir.join("cache").join("guest-target"));

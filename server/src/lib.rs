@@ -21,6 +21,7 @@ pub mod evaluate;
 pub mod http;
 pub mod learn;
 pub mod llm;
+pub mod modelset;
 pub mod native;
 pub mod plan;
 pub mod programs;

@@ -102,6 +102,9 @@ enum Command {
         /// Open sessions allowed per user.
         #[arg(long, env = "POMDP_CODER_MAX_SESSIONS", default_value_t = ServiceLimits::default().max_sessions_per_user)]
         max_sessions: usize,
+        /// Learning runs queued or running per user.
+        #[arg(long, env = "POMDP_CODER_MAX_RUNS", default_value_t = ServiceLimits::default().max_runs_per_user)]
+        max_runs: usize,
         /// Requests per second per user (sustained).
         #[arg(long, env = "POMDP_CODER_RATE", default_value_t = ServiceLimits::default().rate_per_second)]
         rate: u32,
@@ -350,6 +353,7 @@ fn run(command: Command) -> anyhow::Result<()> {
             local,
             max_body_bytes,
             max_sessions,
+            max_runs,
             rate,
             rate_burst,
         } => {
@@ -358,6 +362,7 @@ fn run(command: Command) -> anyhow::Result<()> {
             config.service = ServiceLimits {
                 max_body_bytes,
                 max_sessions_per_user: max_sessions,
+                max_runs_per_user: max_runs,
                 rate_per_second: rate,
                 rate_burst,
             };

@@ -12,6 +12,7 @@ pub mod auth;
 pub mod datasets;
 pub mod domains;
 pub mod error;
+pub mod learning;
 pub mod programs;
 pub mod sessions;
 
@@ -33,6 +34,8 @@ use utoipa_axum::router::OpenApiRouter;
 use utoipa_axum::routes;
 
 use crate::config::{Config, ServiceLimits};
+use crate::learn::Learner;
+use crate::llm::client::{ChatClient, LlmConfig};
 use crate::programs::Programs;
 use crate::registry::Registry;
 use crate::sessions::Sessions;
@@ -49,6 +52,7 @@ pub struct AppState {
     pub programs: Arc<Programs>,
     pub registry: Arc<Registry>,
     pub sessions: Arc<Sessions>,
+    pub learner: Learner,
     pub limits: ServiceLimits,
     pub rate_limits: Arc<auth::RateLimits>,
     /// In local mode, the user of requests that carry no token.
@@ -59,7 +63,7 @@ pub struct AppState {
 #[openapi(
     info(title = "POMDP Coder", description = "Learns POMDP models as LLM-written probabilistic programs, runs them sandboxed, and plans with them. Every /v1 route takes `Authorization: Bearer <token>`; errors are `{code, message, field?}`."),
     tags(
-        (name = "domains"), (name = "datasets"), (name = "programs"), (name = "sessions"), (name = "admin")
+        (name = "domains"), (name = "datasets"), (name = "programs"), (name = "learning"), (name = "sessions"), (name = "admin")
     ),
     modifiers(&BearerAuth),
     security(("bearer" = []))
@@ -90,6 +94,14 @@ fn api() -> (Router<AppState>, utoipa::openapi::OpenApi) {
         .routes(routes!(programs::submit, programs::list))
         .routes(routes!(programs::show))
         .routes(routes!(programs::distribution))
+        .routes(routes!(learning::create, learning::list))
+        .routes(routes!(learning::show))
+        .routes(routes!(learning::nodes))
+        .routes(routes!(learning::exchanges))
+        .routes(routes!(learning::cancel))
+        .routes(routes!(learning::events))
+        .routes(routes!(learning::assemble, learning::model_sets))
+        .routes(routes!(learning::model_set))
         .routes(routes!(sessions::create, sessions::list))
         .routes(routes!(sessions::show, sessions::close))
         .routes(routes!(sessions::plan))
@@ -238,6 +250,11 @@ impl Application {
             programs.clone(),
             registry.clone(),
         ));
+        let llm = match LlmConfig::from_env() {
+            Some(c) => Some(Arc::new(ChatClient::new(c)?)),
+            None => None,
+        };
+        let learner = Learner::new(store.clone(), programs.clone(), config.clone(), llm);
         let listener = tokio::net::TcpListener::bind(addr).await?;
         let local_user = if options.local {
             let bound = listener.local_addr()?;
@@ -263,6 +280,7 @@ impl Application {
                 programs,
                 registry,
                 sessions,
+                learner,
                 local_user,
             },
         })
@@ -277,8 +295,14 @@ impl Application {
         self.state.local_user.is_some()
     }
 
-    /// Serves until ctrl-c or SIGTERM, letting in-flight requests finish.
+    /// Serves until ctrl-c or SIGTERM, letting in-flight requests finish. Learning runs left
+    /// unfinished by an earlier process are resumed first; on shutdown, running ones simply stop
+    /// (every node is stored as it is made) and resume at the next start.
     pub async fn run(self) -> anyhow::Result<()> {
+        for run in self.state.learner.resumable_runs().await? {
+            tracing::info!(run_id = %run.id, state = %run.state, "resuming learning run");
+            learning::spawn_drive(self.state.learner.clone(), run.id);
+        }
         let app = router(self.state);
         axum::serve(self.listener, app)
             .with_graceful_shutdown(shutdown_signal())

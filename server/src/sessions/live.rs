@@ -179,6 +179,7 @@ impl Live {
         spec: SessionSpec,
         seed: u64,
         world_seed: Option<u64>,
+        models_name: String,
         models: &Program,
         world: Option<&Program>,
     ) -> Result<(Live, SessionRow), SessionError> {
@@ -193,7 +194,7 @@ impl Live {
             id: id.clone(),
             user_id,
             domain: domain.name().to_string(),
-            models: "oracle".into(),
+            models: models_name,
             settings: serde_json::to_string(&spec).expect("settings serialize"),
             seed: seed as i64,
             world_seed: world_seed.map(|s| s as i64),

@@ -84,15 +84,62 @@ impl Sessions {
         }
     }
 
-    /// The model set program named by `models` ("oracle" for now).
-    async fn models(&self, domain: &Domain, models: &str) -> Result<Arc<Program>, SessionError> {
-        if models != "oracle" {
+    /// The model set program named by `models`: `"oracle"`, or one of `user_id`'s model sets
+    /// (learned, or assembled from programs), a kind it lacks taken from the domain's oracle.
+    async fn models(
+        &self,
+        user_id: &str,
+        domain: &Domain,
+        models: &str,
+    ) -> Result<Arc<Program>, SessionError> {
+        if models == "oracle" {
+            return self.oracle(domain).await;
+        }
+        let set = self.store.model_set(user_id, models).await?.ok_or_else(|| {
+            SessionError::Invalid("models", format!("no model set `{models}` (use \"oracle\" or the id of one of your model sets)"))
+        })?;
+        if set.domain != domain.name() {
             return Err(SessionError::Invalid(
                 "models",
-                format!("unknown model set `{models}` (only \"oracle\" is available yet)"),
+                format!(
+                    "the model set `{models}` is for `{}`, not `{}`",
+                    set.domain,
+                    domain.name()
+                ),
             ));
         }
-        self.oracle(domain).await
+        let programs: Value = serde_json::from_str(&set.programs)
+            .map_err(|e| SessionError::Internal(format!("stored model set {models}: {e}")))?;
+        let oracle = tokio::fs::read_to_string(domain.oracle_path()).await.ok();
+        let mut sources = Vec::new();
+        for kind in ModelKind::ALL {
+            match programs[kind.name()]["source"].as_str() {
+                Some(source) => sources.push((kind, source.to_string())),
+                None => match &oracle {
+                    Some(o) => sources.push((kind, o.clone())),
+                    None => return Err(SessionError::Invalid(
+                        "models",
+                        format!(
+                            "the model set has no {kind} model and the domain no oracle to fill in"
+                        ),
+                    )),
+                },
+            }
+        }
+        let parts: Vec<(ModelKind, &str)> = sources.iter().map(|(k, s)| (*k, s.as_str())).collect();
+        let combined = crate::modelset::combine(&parts).map_err(|e| SessionError::Model(e))?;
+        let built = self
+            .programs
+            .build(domain, &combined, &ModelKind::ALL)
+            .await
+            .map_err(|e| SessionError::Model(e.to_string()))?;
+        built.program.map_err(|f| {
+            SessionError::Model(format!(
+                "the model set does not build ({}): {}",
+                f.outcome(),
+                f.diagnostics()
+            ))
+        })
     }
 
     async fn oracle(&self, domain: &Domain) -> Result<Arc<Program>, SessionError> {
@@ -125,7 +172,7 @@ impl Sessions {
         request: CreateSession,
     ) -> Result<Value, SessionError> {
         let spec = SessionSpec::resolve(&domain, &request)?;
-        let models = self.models(&domain, &request.models).await?;
+        let models = self.models(user_id, &domain, &request.models).await?;
         let world = match &request.world {
             Some(_) => Some(self.oracle(&domain).await?),
             None => None,
@@ -134,6 +181,7 @@ impl Sessions {
         let seed = request.seed.unwrap_or_else(rand::random::<u32>) as u64;
         let world_seed = request.world.as_ref().map(|w| w.seed);
         let owner = user_id.to_string();
+        let models_name = request.models.clone();
         let (live, row) = run_blocking(move || {
             Live::create(
                 id,
@@ -142,6 +190,7 @@ impl Sessions {
                 spec,
                 seed,
                 world_seed,
+                models_name,
                 &models,
                 world.as_deref(),
             )
@@ -263,7 +312,7 @@ impl Sessions {
         let steps = self.store.session_steps(id).await?;
         let spec: SessionSpec = serde_json::from_str(&row.settings)
             .map_err(|e| SessionError::Internal(format!("stored settings of {id}: {e}")))?;
-        let models = self.models(&domain, &row.models).await?;
+        let models = self.models(user_id, &domain, &row.models).await?;
         let world = match row.world_seed {
             Some(_) => Some(self.oracle(&domain).await?),
             None => None,

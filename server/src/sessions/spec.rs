@@ -23,7 +23,7 @@ pub const MAX_STEPS: usize = 10_000;
 pub struct CreateSession {
     /// A built-in domain or one of the caller's own.
     pub domain: String,
-    /// The model set: `"oracle"` (the domain's ground truth).
+    /// The model set: `"oracle"` (the domain's ground truth) or the id of a model set.
     #[serde(default = "oracle")]
     pub models: String,
     /// A simulated world (the oracle run from `seed`) that answers each step.

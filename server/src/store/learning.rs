@@ -91,7 +91,8 @@ pub struct ExchangeRow {
 pub struct ModelSetRow {
     pub id: String,
     pub user_id: String,
-    pub run_id: String,
+    /// The run that learned it; None when assembled from submitted programs.
+    pub run_id: Option<String>,
     pub domain: String,
     /// JSON object: kind -> {sequence, source, coverage, train_coverage, test_coverage}.
     pub programs: String,
@@ -425,5 +426,35 @@ impl Store {
         .bind(user_id)
         .fetch_optional(&self.pool)
         .await?)
+    }
+
+    /// The model sets of `user_id`, newest first.
+    pub async fn model_sets(&self, user_id: &str) -> Result<Vec<ModelSetRow>, StoreError> {
+        Ok(sqlx::query_as::<_, ModelSetRow>(
+            "SELECT * FROM model_sets WHERE user_id = ? ORDER BY created_at DESC, id",
+        )
+        .bind(user_id)
+        .fetch_all(&self.pool)
+        .await?)
+    }
+
+    /// A model set assembled from submitted programs (no run).
+    pub async fn insert_model_set(
+        &self,
+        user_id: &str,
+        domain: &str,
+        programs: &serde_json::Value,
+    ) -> Result<ModelSetRow, StoreError> {
+        let id = new_id();
+        sqlx::query("INSERT INTO model_sets (id, user_id, domain, programs) VALUES (?, ?, ?, ?)")
+            .bind(&id)
+            .bind(user_id)
+            .bind(domain)
+            .bind(programs.to_string())
+            .execute(&self.pool)
+            .await?;
+        self.model_set(user_id, &id)
+            .await?
+            .ok_or_else(|| StoreError::Corrupt("model set vanished".into()))
     }
 }

@@ -1,0 +1,70 @@
+//! A model set as one program: the four model functions, each from its own source (a learned
+//! node, a submitted program, or the domain's oracle), combined so that one sandboxed instance
+//! exports all four kinds, as planning sessions need.
+//!
+//! Each source goes into its own inline module (`use super::*;` gives it the domain's types and
+//! the `Rng`), so helpers of different sources cannot clash; its model function is made visible
+//! to the root, where a wrapper with the kind's exact signature calls it. The combined source is
+//! validated and compiled like any other candidate.
+
+use guest_sdk::ModelKind;
+use quote::ToTokens;
+
+/// The argument names of each kind's function, in order.
+fn arguments(kind: ModelKind) -> &'static str {
+    match kind {
+        ModelKind::Initial => "empty_state, rng",
+        ModelKind::Transition => "state, action, rng",
+        ModelKind::Observation => "next_state, action, rng",
+        ModelKind::Reward => "state, action, next_state, rng",
+    }
+}
+
+/// One program exporting every kind in `parts` (kind, the source that defines its function).
+pub fn combine(parts: &[(ModelKind, &str)]) -> Result<String, String> {
+    let mut out = String::new();
+    for (kind, source) in parts {
+        let mut file = syn::parse_file(source)
+            .map_err(|e| format!("the {kind} source does not parse: {e}"))?;
+        let name = kind.function_name();
+        let function = file
+            .items
+            .iter_mut()
+            .find_map(|item| match item {
+                syn::Item::Fn(f) if f.sig.ident == name => Some(f),
+                _ => None,
+            })
+            .ok_or_else(|| format!("the {kind} source does not define `{name}`"))?;
+        function.vis = syn::parse_quote!(pub(super));
+        let module = format!("{}_model", kind.name());
+        out.push_str(&format!(
+            "mod {module} {{\nuse super::*;\n{}\n}}\n{} {{ {module}::{name}({}) }}\n",
+            file.to_token_stream(),
+            kind.signature(),
+            arguments(*kind)
+        ));
+    }
+    Ok(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn each_source_gets_its_module_and_the_root_a_wrapper() {
+        let combined = combine(&[
+            (ModelKind::Observation, "fn helper() -> u8 { 1 }\nfn observation_func(next_state: &State, action: Action, rng: &mut Rng) -> Observation { todo!() }"),
+            (ModelKind::Reward, "fn helper() -> u8 { 2 }\nfn reward_func(state: &State, action: Action, next_state: &State, rng: &mut Rng) -> (f64, bool) { (0.0, false) }"),
+        ])
+        .unwrap();
+        assert!(combined.contains("mod observation_model"));
+        assert!(combined.contains("mod reward_model"));
+        assert!(combined.contains("observation_model::observation_func(next_state, action, rng)"));
+        assert!(
+            combined.contains("pub (super) fn reward_func")
+                || combined.contains("pub(super) fn reward_func")
+        );
+        assert!(combine(&[(ModelKind::Initial, "fn nothing() {}")]).is_err());
+    }
+}
