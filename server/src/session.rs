@@ -1,12 +1,14 @@
 //! The adapter between the pure planning core (`plan`) and the sandbox: [`SandboxModel`] runs a
 //! model program's four kinds in a [`GuestInstance`] behind the [`Model`] trait, and
 //! [`run_episode`] plays one episode in a domain's simulated world, planning with the paper's
-//! belief-space planner and filtering the belief with its particle filter.
+//! belief-space planner (or POMCP) and filtering the belief with its particle filter.
+//!
+//! `SandboxModel` enumerates each condition's outcome distribution once (deterministic
+//! conditions are one guest call) and keeps it for the model's lifetime, so the planners and the
+//! filter ask the guest again only where a model is stochastic and not enumerable.
 //!
 //! Blocking (it runs guests); async callers wrap it in `spawn_blocking`. Everything is seeded:
 //! the same domain, program, settings and seed give the same episode.
-
-use std::collections::{BTreeMap, HashMap};
 
 use guest_sdk::{abi, ModelKind};
 use rand::{Rng, SeedableRng};
@@ -17,7 +19,10 @@ use crate::coverage::Distribution;
 use crate::dataset::{self, Step};
 use crate::domain::Domain;
 use crate::evaluate::{self, Effort};
-use crate::plan::{self, FilterSettings, Model, PlannerSettings, UpdateOutcome};
+use crate::plan::{
+    self, FilterSettings, FxHashMap, Model, Outcomes, PlannerChoice, PlannerSettings,
+    PomcpSettings, UpdateOutcome,
+};
 use crate::sandbox::{GuestInstance, Program, RunFailure};
 use crate::world::World;
 
@@ -25,8 +30,8 @@ use crate::world::World;
 /// there (observation models are small; a larger one falls back to rejection).
 pub const OBSERVATION_PATHS: usize = 64;
 
-/// Cached observation distributions kept before the cache is cleared (a bound on memory).
-const OBSERVATION_CACHE: usize = 200_000;
+/// Cached distributions kept per model kind before that cache is cleared (a bound on memory).
+const DISTRIBUTION_CACHE: usize = 200_000;
 
 /// Mixed into an episode's seed for the model set's instance and for the planner and filter.
 const MODEL_SEED: u64 = 0xA076_1D64_78BD_642F;
@@ -34,14 +39,16 @@ const PLANNER_SEED: u64 = 0xD1B5_4A32_D192_ED03;
 
 /// A model program (exporting all four kinds) as the planning core's [`Model`].
 ///
-/// Samples come from the instance's own seeded random number generator; exact observation
-/// probabilities come from enumerating the observation model, cached per condition.
+/// Samples come from the instance's own seeded random number generator; exact distributions
+/// come from enumerating the model's choice paths, cached per condition.
 pub struct SandboxModel {
     instance: GuestInstance,
     paths: usize,
-    /// Per observation condition (next state ++ action): the exact distribution, or None when
-    /// the model could not be enumerated there.
-    observations: HashMap<Vec<u8>, Option<BTreeMap<Vec<u8>, f64>>>,
+    /// Per condition (its canonical bytes): the exact distribution, or None when the model could
+    /// not be enumerated there. Outcomes are sorted by bytes.
+    transitions: FxHashMap<Vec<u8>, Option<Outcomes<Vec<u8>>>>,
+    observations: FxHashMap<Vec<u8>, Option<Outcomes<Vec<u8>>>>,
+    rewards: FxHashMap<Vec<u8>, Option<Outcomes<(f64, bool)>>>,
 }
 
 impl SandboxModel {
@@ -50,8 +57,49 @@ impl SandboxModel {
         SandboxModel {
             instance,
             paths: OBSERVATION_PATHS,
-            observations: HashMap::new(),
+            transitions: FxHashMap::default(),
+            observations: FxHashMap::default(),
+            rewards: FxHashMap::default(),
         }
+    }
+
+    /// The exact distribution of `kind` on `condition`, or None when it cannot be enumerated
+    /// within the path budget.
+    fn enumerate(
+        &mut self,
+        kind: ModelKind,
+        condition: &[u8],
+    ) -> Result<Option<Outcomes<Vec<u8>>>, RunFailure> {
+        let effort = Effort {
+            paths: self.paths,
+            samples: 0,
+            seed: 0,
+        };
+        Ok(
+            match evaluate::distribution(&mut self.instance, kind, condition, effort)? {
+                Distribution::Exact { probabilities, .. } => {
+                    Some(probabilities.into_iter().collect())
+                }
+                Distribution::Sampled { .. } => None,
+            },
+        )
+    }
+
+    /// The cached observation distribution of (next state, action), enumerated on first use.
+    fn observations_of(
+        &mut self,
+        next_state: &[u8],
+        action: &[u8],
+    ) -> Result<&Option<Outcomes<Vec<u8>>>, RunFailure> {
+        let condition = [next_state, action].concat();
+        if !self.observations.contains_key(&condition) {
+            let exact = self.enumerate(ModelKind::Observation, &condition)?;
+            if self.observations.len() >= DISTRIBUTION_CACHE {
+                self.observations.clear();
+            }
+            self.observations.insert(condition.clone(), exact);
+        }
+        Ok(&self.observations[&condition])
     }
 
     /// An instance of `program` seeded with `seed`, wrapped.
@@ -92,34 +140,10 @@ impl Model for SandboxModel {
         action: &[u8],
         observation: &[u8],
     ) -> Result<Option<f64>, RunFailure> {
-        let condition = [next_state, action].concat();
-        if let Some(known) = self.observations.get(&condition) {
-            return Ok(known
-                .as_ref()
-                .map(|d| d.get(observation).copied().unwrap_or(0.0)));
-        }
-        let effort = Effort {
-            paths: self.paths,
-            samples: 0,
-            seed: 0,
-        };
-        let exact = match evaluate::distribution(
-            &mut self.instance,
-            ModelKind::Observation,
-            &condition,
-            effort,
-        )? {
-            Distribution::Exact { probabilities, .. } => Some(probabilities),
-            Distribution::Sampled { .. } => None,
-        };
-        let p = exact
-            .as_ref()
-            .map(|d| d.get(observation).copied().unwrap_or(0.0));
-        if self.observations.len() >= OBSERVATION_CACHE {
-            self.observations.clear();
-        }
-        self.observations.insert(condition, exact);
-        Ok(p)
+        Ok(self.observations_of(next_state, action)?.as_ref().map(|d| {
+            d.binary_search_by(|(o, _)| o.as_slice().cmp(observation))
+                .map_or(0.0, |i| d[i].1)
+        }))
     }
 
     fn sample_reward(
@@ -134,12 +158,67 @@ impl Model for SandboxModel {
         )?;
         guest_sdk::wire::decode(&wire).map_err(|e| RunFailure::BadOutput(format!("reward: {e}")))
     }
+
+    fn transition_distribution(
+        &mut self,
+        state: &[u8],
+        action: &[u8],
+    ) -> Result<Option<Outcomes<Vec<u8>>>, RunFailure> {
+        let condition = [state, action].concat();
+        if let Some(known) = self.transitions.get(&condition) {
+            return Ok(known.clone());
+        }
+        let exact = self.enumerate(ModelKind::Transition, &condition)?;
+        if self.transitions.len() >= DISTRIBUTION_CACHE {
+            self.transitions.clear();
+        }
+        self.transitions.insert(condition, exact.clone());
+        Ok(exact)
+    }
+
+    fn observation_distribution(
+        &mut self,
+        next_state: &[u8],
+        action: &[u8],
+    ) -> Result<Option<Outcomes<Vec<u8>>>, RunFailure> {
+        Ok(self.observations_of(next_state, action)?.clone())
+    }
+
+    fn reward_distribution(
+        &mut self,
+        state: &[u8],
+        action: &[u8],
+        next_state: &[u8],
+    ) -> Result<Option<Outcomes<(f64, bool)>>, RunFailure> {
+        let condition = [state, action, next_state].concat();
+        if let Some(known) = self.rewards.get(&condition) {
+            return Ok(known.clone());
+        }
+        let exact = match self.enumerate(ModelKind::Reward, &condition)? {
+            Some(outcomes) => {
+                let mut decoded = Vec::with_capacity(outcomes.len());
+                for (wire, p) in outcomes {
+                    let value: (f64, bool) = guest_sdk::wire::decode(&wire)
+                        .map_err(|e| RunFailure::BadOutput(format!("reward: {e}")))?;
+                    decoded.push((value, p));
+                }
+                Some(decoded)
+            }
+            None => None,
+        };
+        if self.rewards.len() >= DISTRIBUTION_CACHE {
+            self.rewards.clear();
+        }
+        self.rewards.insert(condition, exact.clone());
+        Ok(exact)
+    }
 }
 
 /// How an episode is planned and filtered.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct EpisodeSettings {
-    pub planner: PlannerSettings,
+    /// The planner and its settings.
+    pub planner: PlannerChoice,
     /// `max_rejuvenations` is the budget for the whole episode (each update gets what is left).
     pub filter: FilterSettings,
     /// Steps before the episode is cut off.
@@ -150,38 +229,60 @@ pub struct EpisodeSettings {
 
 impl EpisodeSettings {
     /// The domain's own settings (`[planner]` in `domain.toml`, its max steps and discount):
-    /// the same particle count for the belief and for each planner expansion.
+    /// the belief-space planner, the same particle count for the belief and for each planner
+    /// expansion.
     pub fn of_domain(domain: &Domain) -> EpisodeSettings {
-        let p = &domain.spec.planner;
         EpisodeSettings {
-            planner: PlannerSettings {
-                expansions: p.expansions,
-                rollouts: p.rollouts,
-                lambda: p.lambda,
-                alpha: p.alpha,
-                action_cost: p.action_cost,
-                particles: p.particles,
-            },
+            planner: PlannerChoice::BeliefSearch(belief_search_of(domain)),
             filter: FilterSettings {
-                particles: p.particles,
-                max_rejuvenations: p.rejuvenation_attempts,
+                particles: domain.spec.planner.particles,
+                max_rejuvenations: domain.spec.planner.rejuvenation_attempts,
             },
             max_steps: domain.spec.max_steps,
             discount: domain.spec.discount,
         }
     }
 
-    /// The same settings with `n` particles for the belief and the planner.
+    /// The same settings with POMCP as the planner: its defaults, the domain's discount, a depth
+    /// of the domain's max steps.
+    pub fn with_pomcp(mut self) -> EpisodeSettings {
+        self.planner = PlannerChoice::Pomcp(PomcpSettings {
+            depth: self.max_steps,
+            discount: self.discount,
+            ..PomcpSettings::default()
+        });
+        self
+    }
+
+    /// The same settings with `n` particles for the belief and the belief-space planner.
     pub fn with_particles(mut self, n: usize) -> EpisodeSettings {
-        self.planner.particles = n;
+        if let PlannerChoice::BeliefSearch(p) = &mut self.planner {
+            p.particles = n;
+        }
         self.filter.particles = n;
         self
     }
 
-    /// The same settings with a budget of `h` planner expansions.
+    /// The same settings with a budget of `h` planner expansions (POMCP: simulations).
     pub fn with_expansions(mut self, h: usize) -> EpisodeSettings {
-        self.planner.expansions = h;
+        match &mut self.planner {
+            PlannerChoice::BeliefSearch(p) => p.expansions = h,
+            PlannerChoice::Pomcp(p) => p.simulations = h,
+        }
         self
+    }
+}
+
+/// The belief-space planner's settings in the domain's `[planner]` table.
+pub fn belief_search_of(domain: &Domain) -> PlannerSettings {
+    let p = &domain.spec.planner;
+    PlannerSettings {
+        expansions: p.expansions,
+        rollouts: p.rollouts,
+        lambda: p.lambda,
+        alpha: p.alpha,
+        action_cost: p.action_cost,
+        particles: p.particles,
     }
 }
 
@@ -241,20 +342,48 @@ pub fn run_episode_with(
     models: &Program,
     settings: &EpisodeSettings,
     seed: u64,
+    observe: impl FnMut(&Step),
+) -> Result<EpisodeResult, RunFailure> {
+    let mut model = SandboxModel::instantiate(models, seed ^ MODEL_SEED)?;
+    let mut codec = models.instantiate(0)?;
+    run_episode_on(
+        domain,
+        world,
+        &mut model,
+        &mut codec,
+        settings,
+        seed,
+        observe,
+        |_| {},
+    )
+}
+
+/// The seed [`run_episode_with`] gives the model set's instance for an episode seeded `seed`.
+pub fn model_seed(seed: u64) -> u64 {
+    seed ^ MODEL_SEED
+}
+
+/// One episode in the world run by `world`, planning and filtering with any `model`, `codec`
+/// (an instance of a program of the domain) converting actions and observations to wire bytes;
+/// `observe` sees each step, `timed` the duration of each planner call.
+#[allow(clippy::too_many_arguments)]
+pub fn run_episode_on<M: Model<Error = RunFailure>>(
+    domain: &Domain,
+    world: &Program,
+    model: &mut M,
+    codec: &mut GuestInstance,
+    settings: &EpisodeSettings,
+    seed: u64,
     mut observe: impl FnMut(&Step),
+    mut timed: impl FnMut(std::time::Duration),
 ) -> Result<EpisodeResult, RunFailure> {
     let mut world = World::new(world, seed)?;
-    let mut model = SandboxModel::instantiate(models, seed ^ MODEL_SEED)?;
     let mut rng = ChaCha8Rng::seed_from_u64(seed ^ PLANNER_SEED);
 
     let actions_json = &domain.spec.actions;
     let mut actions = Vec::with_capacity(actions_json.len());
     for action in actions_json {
-        actions.push(dataset::to_wire(
-            model.instance(),
-            abi::TYPE_ACTION,
-            action,
-        )?);
+        actions.push(dataset::to_wire(codec, abi::TYPE_ACTION, action)?);
     }
     if actions.is_empty() {
         return Err(RunFailure::BadInput(format!(
@@ -263,7 +392,7 @@ pub fn run_episode_with(
         )));
     }
 
-    let mut belief = plan::initial_belief(&mut model, settings.filter.particles)?;
+    let mut belief = plan::initial_belief(model, settings.filter.particles)?;
     let mut history: Vec<(Vec<u8>, Vec<u8>)> = Vec::new();
     let mut rejuvenations_left = settings.filter.max_rejuvenations;
     let mut lost = false;
@@ -283,7 +412,15 @@ pub fn run_episode_with(
         let planned = if lost {
             None
         } else {
-            plan::plan(&belief, &actions, &mut model, &settings.planner, &mut rng)?
+            // POMCP looks no further than the steps left.
+            let mut planner = settings.planner;
+            if let PlannerChoice::Pomcp(p) = &mut planner {
+                p.depth = p.depth.min(settings.max_steps - result.steps);
+            }
+            let start = std::time::Instant::now();
+            let planned = plan::choose_action(&planner, &belief, &actions, model, &mut rng)?;
+            timed(start.elapsed());
+            planned
         };
         let index = match planned {
             Some(p) => p.index,
@@ -303,8 +440,7 @@ pub fn run_episode_with(
         discount *= settings.discount;
         let done = step.done;
         let last_reward = step.reward;
-        let observation =
-            dataset::to_wire(model.instance(), abi::TYPE_OBSERVATION, &step.observation)?;
+        let observation = dataset::to_wire(codec, abi::TYPE_OBSERVATION, &step.observation)?;
         result.trajectory.push(step);
         if done {
             result.done = true;
@@ -321,7 +457,7 @@ pub fn run_episode_with(
             &actions[index],
             &observation,
             &history,
-            &mut model,
+            model,
             &filter,
             &mut rng,
         )?;
@@ -336,7 +472,7 @@ pub fn run_episode_with(
                 // initial model with a fresh history.
                 result.empty_beliefs += 1;
                 lost = true;
-                belief = plan::initial_belief(&mut model, settings.filter.particles)?;
+                belief = plan::initial_belief(model, settings.filter.particles)?;
                 history.clear();
             }
         }

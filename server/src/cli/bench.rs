@@ -300,3 +300,7 @@ pub fn sandbox(
     }
     Ok(())
 }
+
+pub fn planning(_config: Config, _episodes: usize, _json_out: bool) -> anyhow::Result<()> {
+    Err(anyhow!("not yet"))
+}

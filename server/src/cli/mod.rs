@@ -144,9 +144,14 @@ enum Command {
         /// The model set to plan with: `oracle` (the domain's own oracle).
         #[arg(long, default_value = "oracle")]
         models: String,
-        /// The planner: `astar` (the paper's belief-space best-first planner).
-        #[arg(long, default_value = "astar")]
+        /// The planner: `belief-search` (or `astar`: the paper's belief-space best-first
+        /// planner) or `pomcp`.
+        #[arg(long, default_value = "belief-search")]
         planner: String,
+        /// Planner settings overriding the domain's, as a JSON object (e.g. `{"lambda": 0.1}`;
+        /// POMCP: `simulations`, `exploration`, `depth`, `discount`, `rollout`).
+        #[arg(long)]
+        planner_settings: Option<String>,
         #[arg(long, default_value_t = 10)]
         episodes: usize,
         /// Episode i is seeded with seed + i.
@@ -155,7 +160,7 @@ enum Command {
         /// Particles for the belief and each planner expansion (the domain's by default).
         #[arg(long)]
         particles: Option<usize>,
-        /// The planner's budget of expansions (the domain's by default).
+        /// The planner's budget of expansions (POMCP: simulations; the domain's by default).
         #[arg(long)]
         expansions: Option<usize>,
         /// Print each state on stderr as the episode goes.
@@ -195,6 +200,17 @@ enum Command {
 
 #[derive(Subcommand)]
 enum BenchCommand {
+    /// Planner calls on Lava, Corners and Empty, belief updates on Tiger and MiniGrid, each with
+    /// a reference measured in the same run.
+    Planning {
+        /// Episodes whose planner calls are timed, per domain.
+        #[arg(long, default_value_t = 2)]
+        episodes: usize,
+        #[arg(long)]
+        json: bool,
+        #[command(flatten)]
+        dir: DataDir,
+    },
     /// Sandbox overhead against native, compile and cache times, coverage time, memory.
     Sandbox {
         /// Distinct candidates compiled for the memory check.
@@ -280,6 +296,7 @@ fn run(command: Command) -> anyhow::Result<()> {
             domain,
             models,
             planner,
+            planner_settings,
             episodes,
             seed,
             particles,
@@ -292,6 +309,7 @@ fn run(command: Command) -> anyhow::Result<()> {
             EpisodeOptions {
                 models,
                 planner,
+                planner_settings,
                 episodes,
                 seed,
                 particles,
@@ -325,6 +343,14 @@ fn run(command: Command) -> anyhow::Result<()> {
                     dir,
                 },
         } => bench::sandbox(Config::new(dir.data), candidates, loads, json),
+        Command::Bench {
+            which:
+                BenchCommand::Planning {
+                    episodes,
+                    json,
+                    dir,
+                },
+        } => bench::planning(Config::new(dir.data), episodes, json),
     }
 }
 
@@ -570,6 +596,7 @@ fn demos(
 struct EpisodeOptions {
     models: String,
     planner: String,
+    planner_settings: Option<String>,
     episodes: usize,
     seed: u64,
     particles: Option<usize>,
@@ -586,9 +613,9 @@ fn episode(domain: DomainArg, o: EpisodeOptions, data_dir: PathBuf) -> anyhow::R
             o.models
         ));
     }
-    if o.planner != "astar" {
+    if !["astar", "belief-search", "pomcp"].contains(&o.planner.as_str()) {
         return Err(anyhow!(
-            "unknown planner `{}`: only `astar` exists for now",
+            "unknown planner `{}`: `belief-search` (or `astar`) or `pomcp`",
             o.planner
         ));
     }
@@ -600,6 +627,12 @@ fn episode(domain: DomainArg, o: EpisodeOptions, data_dir: PathBuf) -> anyhow::R
     let s = setup(data_dir, &domain)?;
     let program = s.oracle()?;
     let mut settings = EpisodeSettings::of_domain(&s.domain);
+    if o.planner == "pomcp" {
+        settings = settings.with_pomcp();
+    }
+    if let Some(text) = &o.planner_settings {
+        settings.planner = override_planner(&settings.planner, text)?;
+    }
     if let Some(n) = o.particles {
         settings = settings.with_particles(n);
     }
@@ -652,6 +685,29 @@ fn episode(domain: DomainArg, o: EpisodeOptions, data_dir: PathBuf) -> anyhow::R
         );
     }
     Ok(())
+}
+
+/// `planner` with the fields of the JSON object `text` replaced.
+fn override_planner(
+    planner: &crate::plan::PlannerChoice,
+    text: &str,
+) -> anyhow::Result<crate::plan::PlannerChoice> {
+    let changes: serde_json::Value =
+        serde_json::from_str(text).map_err(|e| anyhow!("--planner-settings is not JSON: {e}"))?;
+    let serde_json::Value::Object(changes) = changes else {
+        return Err(anyhow!("--planner-settings must be a JSON object"));
+    };
+    let mut value = serde_json::to_value(planner)?;
+    for (key, v) in changes {
+        if key == "kind" || value.get(&key).is_none() {
+            return Err(anyhow!(
+                "--planner-settings: `{key}` is not a setting of the {} planner",
+                planner.name()
+            ));
+        }
+        value[key] = v;
+    }
+    serde_json::from_value(value).map_err(|e| anyhow!("--planner-settings: {e}"))
 }
 
 fn domains(json: bool) -> anyhow::Result<()> {

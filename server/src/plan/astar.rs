@@ -1,66 +1,100 @@
 //! The paper's belief-space planner (its appendix, Algorithm "BeliefPlanner"): a best-first graph
 //! search over beliefs with determinized observation branches, which returns the first action on
-//! the path to the node of least accumulated cost.
+//! the path to the discovered node of least cost.
 //!
-//! Pure logic over [`Model`]; the resampling offsets come from the caller's random number
-//! generator, everything else from the model's own samplers.
+//! Pure logic over [`Model`]; the only randomness of its own (resampling a belief down to
+//! `particles` states) comes from the caller's random number generator, everything else from
+//! the model's own samplers.
 //!
-//! How the paper's lines are read here (interpretations are marked so in the code too):
-//! - Expanding belief b under action a draws `particles` states s ~ b (systematic resampling),
-//!   one s' ~ T(s, a) and one (r, done) ~ R(s, a, s') per state, and `rollouts` observations
-//!   o ~ O(s', a) per next state ("rollouts per stochastic model query").
-//! - The distinct (o, done) pairs sampled are the branches. The branch's weight on each next
-//!   state is the exact Pr[o | s', a] when the observation model can be enumerated, otherwise
-//!   the fraction of that state's sampled observations equal to o; states whose `done` differs
-//!   from the branch's get none. p̂ is the mean weight over the drawn states, so Σ p̂ ≤ 1 over the
-//!   branches; b' = Branch(b, a, o) is the weighted next states; r̂ is the reward averaged with the
-//!   same weights (the reward expected on that branch). A branch with done is terminal: a leaf.
-//! - g' = g − r̂ − λ·ln p̂ + α·H(b') + cost(a), exactly as the paper's line: the entropy term is
-//!   part of the accumulated cost, not a separate A* heuristic, and the queue pops least g.
-//! - The closed set and the cost table are keyed by (belief identity, done).
-//! - The budget H counts expansions; popping a terminal or closed node does not count.
-//! - The answer is the least-g node among every node the search discovered (the cost table:
-//!   expanded, still open, and terminal leaves already popped), excluding the root; ties go to
-//!   the earlier discovered node.
+//! The appendix leaves details open; they are read the way the paper's released code
+//! (`PO_DAStar`) runs them, since its experiment settings (DOMAINS.md) were tuned for that code:
+//! - A node's belief is categorical: its distinct states with their probabilities (beliefs are
+//!   merged particle sets). Expanding it under action a takes every state s (when there are more
+//!   than `particles`, a systematic resample of `particles` of them, merged), its next states s',
+//!   the (reward, done) of (s, a, s') and the observations o of (s', a). Each of those three is the
+//!   model's exact distribution where it can enumerate it (a deterministic condition is one
+//!   outcome), otherwise `rollouts` samples ("rollouts per stochastic model query"; the reward is
+//!   drawn once, as the released code does).
+//! - A branch is one (o, done) outcome: b' = Branch(b, a, o) weighs each s' by
+//!   Pr[s] · Pr[s' | s, a] · Pr[done | s, a, s'] · Pr[o | s', a]; p̂ = Pr[o, done | b, a] is its
+//!   total mass and r̂ the reward expected on it. A done branch is terminal: a leaf. (The released
+//!   code branches on o alone and calls a branch terminal when all its particles are; splitting by
+//!   done keeps particles that ended the episode out of beliefs that go on.)
+//! - g' = g − r̂ − λ·ln p̂ + cost(a) accumulates along the path; the entropy term is the
+//!   heuristic: nodes are ordered, and the answer chosen, by f = g' + α·H(b'). (The appendix's
+//!   line adds α·ĥ into g' itself; the released code adds it only to the priority. Accumulated,
+//!   the entropy of every belief on the way outweighs the reward: with λ = α = 1 on MiniGrid the
+//!   agent wanders. With it as the heuristic, −ln p̂ and H(b') nearly cancel over a split, and
+//!   the search is a shortest path to reward through the most favourable observations.)
+//! - Cost table and closed set are keyed by (belief identity, done); a child enters the open
+//!   queue when its key is new or its g is lower than the key's. Ties in the queue go first in,
+//!   first out.
+//! - The budget H counts nodes taken from the queue that were not closed yet, terminal leaves
+//!   included (as the released code counts them).
+//! - The answer is the least-f node among every node discovered (expanded, still open, and
+//!   terminal leaves), the root excepted unless a path came back to it; ties go to the key
+//!   discovered first.
 
 use std::cmp::Ordering;
-use std::collections::{BTreeMap, BTreeSet, BinaryHeap, HashSet};
+use std::collections::{BinaryHeap, HashSet};
+use std::hash::BuildHasherDefault;
 
 use rand::Rng;
+use serde::{Deserialize, Serialize};
 
-use super::{Belief, BeliefId, Model};
+use super::intern::{belief_key, entropy, FxHashMap, FxHasher};
+use super::queries::Queries;
+use super::{Belief, Model};
 
-/// The planner's settings (the paper's appendix table; DOMAINS.md gives them per domain).
-#[derive(Clone, Copy, Debug, PartialEq)]
+/// The planner's settings (the paper's appendix table; DOMAINS.md gives them per domain). A
+/// missing field takes the default, the released code's MiniGrid settings.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
 pub struct PlannerSettings {
     /// H: the budget of node expansions.
     pub expansions: usize,
-    /// Samples per stochastic model query (observations drawn per next state).
+    /// Samples per stochastic model query (where a distribution cannot be enumerated).
     pub rollouts: usize,
     /// λ: weight of the negative log-probability of an observation branch.
     pub lambda: f64,
-    /// α: weight of the child belief's entropy.
+    /// α: weight of the child belief's entropy (the heuristic).
     pub alpha: f64,
     /// cost(a), the same for every action.
     pub action_cost: f64,
-    /// States drawn from a belief to expand it.
+    /// Most distinct states a belief is expanded with (a larger one is resampled down).
     pub particles: usize,
 }
 
-/// The planner's answer.
+impl Default for PlannerSettings {
+    /// The released code's MiniGrid settings: 1000 expansions, 1 rollout, λ = α = 1, action
+    /// cost 0.01, 10 particles.
+    fn default() -> PlannerSettings {
+        PlannerSettings {
+            expansions: 1000,
+            rollouts: 1,
+            lambda: 1.0,
+            alpha: 1.0,
+            action_cost: 0.01,
+            particles: 10,
+        }
+    }
+}
+
+/// A planner's answer.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Plan {
     /// The index of the first action in the list the planner was given.
     pub index: usize,
     /// That action's canonical bytes.
     pub action: Vec<u8>,
-    /// The accumulated cost g of the best node.
+    /// The belief search: f = g + α·H of the best node. POMCP: minus the root's best value.
     pub cost: f64,
-    /// The best node's depth (1 for a child of the root).
+    /// The belief search: the best node's depth (1 for a child of the root). POMCP: the
+    /// deepest tree node.
     pub depth: usize,
-    /// Expansions done.
+    /// The belief search: expansions done. POMCP: simulations run.
     pub expansions: usize,
-    /// Nodes discovered (cost-table entries, the root included).
+    /// The belief search: distinct nodes discovered, the root included. POMCP: tree nodes.
     pub discovered: usize,
 }
 
@@ -76,107 +110,45 @@ pub fn plan<M: Model>(
     if actions.is_empty() || belief.is_empty() {
         return Ok(None);
     }
-    let root_key = (belief.identity(), false);
-    let mut nodes = vec![Node {
-        belief: belief.clone(),
-        g: 0.0,
-        first_action: None,
-        depth: 0,
-        key: root_key,
-    }];
-    let mut cost: BTreeMap<(BeliefId, bool), usize> = BTreeMap::from([(root_key, 0)]);
-    let mut closed: HashSet<(BeliefId, bool)> = HashSet::new();
-    let mut open = BinaryHeap::from([Entry { g: 0.0, node: 0 }]);
-    let mut expansions = 0;
-
-    while expansions < settings.expansions {
-        let Some(Entry { node: index, .. }) = open.pop() else {
-            break;
-        };
-        let key = nodes[index].key;
-        if key.1 || closed.contains(&key) {
-            continue;
-        }
-        closed.insert(key);
-        expansions += 1;
-        // A closed node is never expanded again: its particles can go.
-        let parent = std::mem::take(&mut nodes[index].belief);
-        let (g, depth, first_action) = {
-            let node = &nodes[index];
-            (node.g, node.depth, node.first_action)
-        };
-        for (action_index, action) in actions.iter().enumerate() {
-            for branch in branches(&parent, action, model, settings, rng)? {
-                let child_g = g - branch.reward - settings.lambda * branch.probability.ln()
-                    + settings.alpha * branch.belief.entropy()
-                    + settings.action_cost;
-                let child_key = (branch.belief.identity(), branch.done);
-                let better = match cost.get(&child_key) {
-                    Some(&known) => child_g < nodes[known].g,
-                    None => true,
-                };
-                if better {
-                    let child = nodes.len();
-                    nodes.push(Node {
-                        belief: branch.belief,
-                        g: child_g,
-                        first_action: Some(first_action.unwrap_or(action_index)),
-                        depth: depth + 1,
-                        key: child_key,
-                    });
-                    cost.insert(child_key, child);
-                    open.push(Entry {
-                        g: child_g,
-                        node: child,
-                    });
-                }
-            }
-        }
-    }
-
-    let best = cost
-        .values()
-        .copied()
-        .filter(|&index| index != 0)
-        .min_by(|&a, &b| nodes[a].g.total_cmp(&nodes[b].g).then(a.cmp(&b)));
-    Ok(best.map(|index| {
-        let node = &nodes[index];
-        let first = node
-            .first_action
-            .expect("only the root has no first action");
-        Plan {
-            index: first,
-            action: actions[first].clone(),
-            cost: node.g,
-            depth: node.depth,
-            expansions,
-            discovered: cost.len(),
-        }
-    }))
+    let mut search = Search {
+        q: Queries::new(model, actions, settings.rollouts),
+        settings,
+    };
+    let mut root: Vec<(u32, f64)> = belief
+        .iter()
+        .map(|(state, p)| (search.q.states.id(state), p))
+        .collect();
+    root.sort_by_key(|e| e.0);
+    search.run(root, rng)
 }
+
+type Key = (u64, bool);
 
 /// A search node. Replaced nodes stay in the arena (their queue entries go stale harmlessly:
 /// the better copy pops first and closes the key).
 struct Node {
-    belief: Belief,
+    /// The belief over interned states, sorted by id, normalized; taken when expanded.
+    belief: Vec<(u32, f64)>,
     g: f64,
+    f: f64,
     first_action: Option<usize>,
     depth: usize,
-    key: (BeliefId, bool),
+    key: Key,
 }
 
-/// A queue entry; the heap pops the least g, then the earliest node.
+/// A queue entry; the heap pops the least f, then the earliest pushed.
 struct Entry {
-    g: f64,
+    f: f64,
+    seq: usize,
     node: usize,
 }
 
 impl Ord for Entry {
     fn cmp(&self, other: &Self) -> Ordering {
         other
-            .g
-            .total_cmp(&self.g)
-            .then_with(|| other.node.cmp(&self.node))
+            .f
+            .total_cmp(&self.f)
+            .then_with(|| other.seq.cmp(&self.seq))
     }
 }
 
@@ -198,101 +170,237 @@ impl Eq for Entry {}
 #[derive(Debug)]
 struct Branch {
     done: bool,
-    /// p̂: the estimated probability of this (observation, done) outcome.
+    /// p̂: the probability of this (observation, done) outcome.
     probability: f64,
     /// r̂: the reward expected on this branch.
     reward: f64,
-    /// b' = Branch(b, a, o).
-    belief: Belief,
+    /// b' = Branch(b, a, o), sorted by state id, normalized.
+    belief: Vec<(u32, f64)>,
 }
 
-/// The branches of `action` from `belief` (see the module's notes), in (observation, done)
-/// order.
-fn branches<M: Model>(
-    belief: &Belief,
-    action: &[u8],
-    model: &mut M,
-    settings: &PlannerSettings,
-    rng: &mut impl Rng,
-) -> Result<Vec<Branch>, M::Error> {
-    let states = belief.resample(settings.particles.max(1), rng);
-    let n = states.len();
-    let rollouts = settings.rollouts.max(1);
-    let mut next_states = Vec::with_capacity(n);
-    let mut rewards = Vec::with_capacity(n);
-    let mut dones = Vec::with_capacity(n);
-    let mut sampled: Vec<BTreeMap<Vec<u8>, usize>> = Vec::with_capacity(n);
-    let mut outcomes: BTreeSet<(Vec<u8>, bool)> = BTreeSet::new();
-    for state in &states {
-        let next_state = model.sample_transition(state, action)?;
-        let (reward, done) = model.sample_reward(state, action, &next_state)?;
-        let mut counts = BTreeMap::new();
-        for _ in 0..rollouts {
-            let observation = model.sample_observation(&next_state, action)?;
-            outcomes.insert((observation.clone(), done));
-            *counts.entry(observation).or_insert(0) += 1;
-        }
-        next_states.push(next_state);
-        rewards.push(reward);
-        dones.push(done);
-        sampled.push(counts);
-    }
+/// One planner call's working state: the model's answers and the settings.
+struct Search<'a, M: Model> {
+    q: Queries<'a, M>,
+    settings: &'a PlannerSettings,
+}
 
-    // Once the model says it cannot enumerate, stop asking for this action.
-    let mut enumerable = true;
-    let mut out = Vec::with_capacity(outcomes.len());
-    for (observation, done) in outcomes {
-        let mut child = Belief::new();
-        let mut mass = 0.0;
-        let mut reward = 0.0;
-        for j in (0..n).filter(|&j| dones[j] == done) {
-            let exact = if enumerable {
-                model.observation_probability(&next_states[j], action, &observation)?
-            } else {
-                None
+impl<M: Model> Search<'_, M> {
+    fn run(&mut self, root: Vec<(u32, f64)>, rng: &mut impl Rng) -> Result<Option<Plan>, M::Error> {
+        let root_key = (belief_key(&root), false);
+        let mut nodes = vec![Node {
+            belief: root,
+            g: 0.0,
+            f: 0.0,
+            first_action: None,
+            depth: 0,
+            key: root_key,
+        }];
+        let mut table: FxHashMap<Key, usize> = FxHashMap::default();
+        table.insert(root_key, 0);
+        let mut order: Vec<Key> = vec![root_key];
+        let mut closed: HashSet<Key, BuildHasherDefault<FxHasher>> = HashSet::default();
+        let mut open = BinaryHeap::from([Entry {
+            f: 0.0,
+            seq: 0,
+            node: 0,
+        }]);
+        let mut seq = 1;
+        let mut expansions = 0;
+
+        while expansions < self.settings.expansions {
+            let Some(Entry { node: index, .. }) = open.pop() else {
+                break;
             };
-            let weight = match exact {
-                Some(p) if p.is_finite() && p > 0.0 => p,
-                Some(_) => 0.0,
-                None => {
-                    enumerable = false;
-                    sampled[j].get(&observation).copied().unwrap_or(0) as f64 / rollouts as f64
+            let key = nodes[index].key;
+            if !closed.insert(key) {
+                continue;
+            }
+            expansions += 1;
+            if key.1 {
+                continue;
+            }
+            // A closed node is never expanded again: its belief can go.
+            let parent = std::mem::take(&mut nodes[index].belief);
+            let parent = self.capped(parent, rng);
+            let (g, depth, first_action) = {
+                let node = &nodes[index];
+                (node.g, node.depth, node.first_action)
+            };
+            for action_index in 0..self.q.actions.len() {
+                for branch in self.branches(&parent, action_index)? {
+                    let child_g =
+                        g - branch.reward - self.settings.lambda * branch.probability.ln()
+                            + self.settings.action_cost;
+                    let child_key = (belief_key(&branch.belief), branch.done);
+                    let known = table.get(&child_key).copied();
+                    if known.is_some_and(|k| child_g >= nodes[k].g) {
+                        continue;
+                    }
+                    let child_f = child_g + self.settings.alpha * entropy(&branch.belief);
+                    let child = nodes.len();
+                    nodes.push(Node {
+                        belief: branch.belief,
+                        g: child_g,
+                        f: child_f,
+                        first_action: Some(first_action.unwrap_or(action_index)),
+                        depth: depth + 1,
+                        key: child_key,
+                    });
+                    if known.is_none() {
+                        order.push(child_key);
+                    }
+                    table.insert(child_key, child);
+                    open.push(Entry {
+                        f: child_f,
+                        seq,
+                        node: child,
+                    });
+                    seq += 1;
                 }
-            };
-            if weight > 0.0 {
-                child.add(next_states[j].clone(), weight);
-                mass += weight;
-                reward += weight * rewards[j];
             }
         }
-        if mass > 0.0 {
-            child.normalize();
+
+        let mut best: Option<usize> = None;
+        for key in &order {
+            let index = table[key];
+            if nodes[index].first_action.is_none() {
+                continue;
+            }
+            if best.is_none_or(|b| nodes[index].f < nodes[b].f) {
+                best = Some(index);
+            }
+        }
+        Ok(best.map(|index| {
+            let node = &nodes[index];
+            let first = node
+                .first_action
+                .expect("only the root has no first action");
+            Plan {
+                index: first,
+                action: self.q.actions[first].clone(),
+                cost: node.f,
+                depth: node.depth,
+                expansions,
+                discovered: table.len(),
+            }
+        }))
+    }
+
+    /// `belief` itself, or when it has more than `particles` states, a systematic resample of
+    /// `particles` of them, merged.
+    fn capped(&self, belief: Vec<(u32, f64)>, rng: &mut impl Rng) -> Vec<(u32, f64)> {
+        let n = self.settings.particles.max(1);
+        if belief.len() <= n {
+            return belief;
+        }
+        let step = 1.0 / n as f64;
+        let mut pointer = rng.random::<f64>() * step;
+        let mut cumulative = 0.0;
+        let mut out: Vec<(u32, f64)> = Vec::new();
+        let mut drawn = 0;
+        for &(state, p) in &belief {
+            cumulative += p;
+            let mut count = 0;
+            while drawn < n && pointer < cumulative {
+                count += 1;
+                drawn += 1;
+                pointer += step;
+            }
+            if count > 0 {
+                out.push((state, count as f64));
+            }
+        }
+        if drawn < n {
+            // Rounding left pointers past the end: the last state takes them.
+            let last = belief.last().expect("non-empty").0;
+            match out.last_mut() {
+                Some(e) if e.0 == last => e.1 += (n - drawn) as f64,
+                _ => out.push((last, (n - drawn) as f64)),
+            }
+        }
+        for e in &mut out {
+            e.1 /= n as f64;
+        }
+        out
+    }
+
+    /// The branches of action `a` from `belief` (see the module's notes), in (observation id,
+    /// done) order.
+    fn branches(&mut self, belief: &[(u32, f64)], a: usize) -> Result<Vec<Branch>, M::Error> {
+        let a = a as u32;
+        // (observation, done) → (weighted next states, reward mass).
+        let mut acc: Vec<((u32, bool), Vec<(u32, f64)>, f64)> = Vec::new();
+        for &(s, p) in belief {
+            for (s2, q) in self.q.next_states(s, a)? {
+                let split = self.q.reward_of(s, a, s2)?;
+                let observations = self.q.observations_of(s2, a)?;
+                for done in [false, true] {
+                    let m = split.mass[usize::from(done)];
+                    if m <= 0.0 {
+                        continue;
+                    }
+                    let r = split.reward[usize::from(done)];
+                    for &(o, po) in &observations {
+                        let w = p * q * m * po;
+                        if w <= 0.0 {
+                            continue;
+                        }
+                        let reward_mass = p * q * r * po;
+                        match acc.iter_mut().find(|e| e.0 == (o, done)) {
+                            Some(e) => {
+                                e.1.push((s2, w));
+                                e.2 += reward_mass;
+                            }
+                            None => acc.push(((o, done), vec![(s2, w)], reward_mass)),
+                        }
+                    }
+                }
+            }
+        }
+        acc.sort_by_key(|e| e.0);
+        let mut out = Vec::with_capacity(acc.len());
+        for ((_, done), mut states, reward_mass) in acc {
+            states.sort_by_key(|e| e.0);
+            let mut merged: Vec<(u32, f64)> = Vec::with_capacity(states.len());
+            for (s2, w) in states {
+                match merged.last_mut() {
+                    Some(last) if last.0 == s2 => last.1 += w,
+                    _ => merged.push((s2, w)),
+                }
+            }
+            let mass: f64 = merged.iter().map(|e| e.1).sum();
+            if !(mass > 0.0 && mass.is_finite()) {
+                continue;
+            }
+            for e in &mut merged {
+                e.1 /= mass;
+            }
             out.push(Branch {
                 done,
-                probability: mass / n as f64,
-                reward: reward / mass,
-                belief: child,
+                probability: mass,
+                reward: reward_mass / mass,
+                belief: merged,
             });
         }
+        Ok(out)
     }
-    Ok(out)
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::plan::toy::{actions, Tiger, LEFT, LISTEN, OPEN_RIGHT, RIGHT};
+    use crate::plan::toy::{actions, Tiger, LEFT, LISTEN, OPEN_LEFT, OPEN_RIGHT, RIGHT};
     use rand::SeedableRng;
     use rand_chacha::ChaCha8Rng;
 
-    /// DOMAINS.md's Tiger settings; the planner's particle count is this test's choice.
+    /// DOMAINS.md's Tiger settings.
     const TIGER: PlannerSettings = PlannerSettings {
         expansions: 50,
         rollouts: 10,
         lambda: 0.01,
         alpha: 0.0,
         action_cost: 0.01,
-        particles: 300,
+        particles: 3000,
     };
 
     fn belief_left(p: f64) -> Belief {
@@ -307,6 +415,14 @@ mod tests {
             .expect("a plan")
     }
 
+    fn search(model: &mut Tiger) -> Search<'_, Tiger> {
+        static ACTIONS: std::sync::OnceLock<Vec<Vec<u8>>> = std::sync::OnceLock::new();
+        Search {
+            q: Queries::new(model, ACTIONS.get_or_init(actions), TIGER.rollouts),
+            settings: &TIGER,
+        }
+    }
+
     #[test]
     fn listens_from_the_uniform_belief() {
         for seed in 0..5 {
@@ -314,17 +430,20 @@ mod tests {
                 let plan = plan_tiger(&belief_left(0.5), enumerable, seed);
                 assert_eq!(plan.action, vec![LISTEN], "seed {seed}: {plan:?}");
                 assert!(plan.depth >= 2, "the best path ends by opening a door");
-                assert_eq!(plan.expansions, 50);
+                // The listening chain runs out where beliefs equal to 2⁻³² share an identity.
+                assert!((10..=50).contains(&plan.expansions), "{plan:?}");
             }
         }
     }
 
     /// With these costs one more LISTEN pays while the posterior gain of hearing the likely side
-    /// exceeds cost(a) + λ·(−ln p̂) ≈ 0.012: from 0.97 (→ 0.9945) and 0.98 (→ 0.9964) it still
-    /// listens; from about 0.985 on it opens. Hence 0.995 here.
+    /// exceeds cost(a) + λ·(−ln p̂) ≈ 0.012: from 0.97 (→ 0.9945) it still listens; from 0.9945
+    /// (→ 0.999) it opens.
     #[test]
     fn opens_the_right_door_when_the_tiger_is_surely_left() {
         for seed in 0..5 {
+            let plan = plan_tiger(&belief_left(0.97), true, seed);
+            assert_eq!(plan.action, vec![LISTEN], "seed {seed}: {plan:?}");
             for enumerable in [true, false] {
                 let plan = plan_tiger(&belief_left(0.995), enumerable, seed);
                 assert_eq!(plan.action, vec![OPEN_RIGHT], "seed {seed}: {plan:?}");
@@ -336,27 +455,81 @@ mod tests {
     #[test]
     fn listen_branches_are_the_exact_posteriors() {
         let mut model = Tiger::new(1, true);
-        let mut rng = ChaCha8Rng::seed_from_u64(1);
-        let out = branches(&belief_left(0.5), &[LISTEN], &mut model, &TIGER, &mut rng).unwrap();
+        let mut search = search(&mut model);
+        let root: Vec<(u32, f64)> = vec![
+            (search.q.states.id(&[LEFT]), 0.5),
+            (search.q.states.id(&[RIGHT]), 0.5),
+        ];
+        let out = search.branches(&root, usize::from(LISTEN)).unwrap();
         assert_eq!(out.len(), 2);
         for branch in &out {
             assert!(!branch.done);
             assert!((branch.probability - 0.5).abs() < 1e-12);
             assert_eq!(branch.reward, 0.0);
-            assert!((branch.belief.top(1)[0].1 - 0.85).abs() < 1e-12);
+            let top = branch.belief.iter().map(|e| e.1).fold(0.0, f64::max);
+            assert!((top - 0.85).abs() < 1e-12);
         }
-        let open = branches(
-            &belief_left(0.5),
-            &[OPEN_RIGHT],
-            &mut model,
-            &TIGER,
-            &mut rng,
-        )
-        .unwrap();
+        let open = search.branches(&root, usize::from(OPEN_RIGHT)).unwrap();
         assert_eq!(open.len(), 1);
         assert!(open[0].done);
         assert!((open[0].probability - 1.0).abs() < 1e-12);
         assert!((open[0].reward - 0.5).abs() < 1e-12);
+        let open = search.branches(&root, usize::from(OPEN_LEFT)).unwrap();
+        assert_eq!(open.len(), 1);
+    }
+
+    #[test]
+    fn a_deterministic_model_is_asked_once_per_condition() {
+        let mut model = Tiger::new(2, true);
+        plan(
+            &belief_left(0.5),
+            &actions(),
+            &mut model,
+            &TIGER,
+            &mut ChaCha8Rng::seed_from_u64(2),
+        )
+        .unwrap()
+        .expect("a plan");
+        // 2 states × 3 actions: one transition, reward and observation query each.
+        assert_eq!(model.calls, 3 * 6);
+    }
+
+    #[test]
+    fn same_seed_same_plan() {
+        for enumerable in [true, false] {
+            let a = plan_tiger(&belief_left(0.7), enumerable, 9);
+            let b = plan_tiger(&belief_left(0.7), enumerable, 9);
+            assert_eq!(a, b);
+        }
+    }
+
+    #[test]
+    fn a_large_belief_is_resampled_down() {
+        let mut model = Tiger::new(3, true);
+        let settings = PlannerSettings {
+            particles: 4,
+            ..TIGER
+        };
+        let search = Search {
+            settings: &settings,
+            ..search(&mut model)
+        };
+        let belief: Vec<(u32, f64)> = (0..10).map(|i| (i, 0.1)).collect();
+        let capped = search.capped(belief, &mut ChaCha8Rng::seed_from_u64(3));
+        assert_eq!(capped.len(), 4);
+        assert!((capped.iter().map(|e| e.1).sum::<f64>() - 1.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn settings_take_defaults_for_missing_fields() {
+        let s: PlannerSettings = serde_json::from_str(r#"{"expansions": 7}"#).unwrap();
+        assert_eq!(
+            s,
+            PlannerSettings {
+                expansions: 7,
+                ..PlannerSettings::default()
+            }
+        );
     }
 
     #[test]

@@ -59,6 +59,15 @@ impl Belief {
         self.particles += 1;
     }
 
+    /// Adds `count` identical particles of `weight` each (as `count` calls of [`Belief::add`]).
+    pub fn add_many(&mut self, state: Vec<u8>, weight: f64, count: usize) {
+        if count == 0 || !(weight.is_finite() && weight > 0.0) {
+            return;
+        }
+        *self.weights.entry(state).or_insert(0.0) += weight * count as f64;
+        self.particles += count;
+    }
+
     /// Rescales the weights to sum to one and returns the total before; a belief of total zero is
     /// left empty.
     pub fn normalize(&mut self) -> f64 {

@@ -133,10 +133,39 @@ pub fn update<M: Model>(
     let n = settings.particles;
     let mut tester = Tester { method: None };
     let mut next = Belief::new();
-    for state in belief.resample(n, rng) {
-        let next_state = model.sample_transition(&state, action)?;
-        let weight = tester.likelihood(model, &next_state, action, observation)?;
-        next.add(next_state, weight);
+    let drawn = belief.resample(n, rng);
+    // Resampled copies of one state are adjacent; where the transition is deterministic (the
+    // model's exact distribution has one outcome) they share one next state, and under weighting
+    // one likelihood.
+    let mut i = 0;
+    while i < drawn.len() {
+        let state = &drawn[i];
+        let count = drawn[i..].iter().take_while(|s| *s == state).count();
+        i += count;
+        let mut copies = count;
+        if let Some(mut outcomes) = model.transition_distribution(state, action)? {
+            if outcomes.len() == 1 {
+                let next_state = outcomes.pop().expect("one outcome").0;
+                let weight = tester.likelihood(model, &next_state, action, observation)?;
+                if tester.method == Some(Method::Weighted) {
+                    next.add_many(next_state, weight, count);
+                    continue;
+                }
+                // Rejection: every copy draws its own observation.
+                next.add(next_state.clone(), weight);
+                for _ in 1..count {
+                    let weight = tester.likelihood(model, &next_state, action, observation)?;
+                    next.add(next_state.clone(), weight);
+                }
+                continue;
+            }
+        }
+        while copies > 0 {
+            copies -= 1;
+            let next_state = model.sample_transition(state, action)?;
+            let weight = tester.likelihood(model, &next_state, action, observation)?;
+            next.add(next_state, weight);
+        }
     }
     let kept = next.particles();
 

@@ -1,15 +1,18 @@
 //! Planning with a learned model set: the particle-filter belief ([`belief`]), its update from
-//! an action and an observation ([`filter`]) and the paper's belief-space best-first planner
-//! ([`astar`]).
+//! an action and an observation ([`filter`]), the paper's belief-space best-first planner
+//! ([`astar`]) and POMCP beside it ([`pomcp`]), both behind one entry point ([`choose_action`]).
 //!
 //! Pure logic, no IO, not async: the model set is reached through the [`Model`] trait (the
-//! sandboxed implementation lives elsewhere), randomness of the filter and planner themselves is
+//! sandboxed implementation lives elsewhere), randomness of the filter and planners themselves is
 //! the caller's (`&mut impl rand::Rng`). States, actions and observations are opaque canonical
 //! bytes: equal bytes are equal values.
 
 pub mod astar;
 pub mod belief;
 pub mod filter;
+mod intern;
+pub mod pomcp;
+mod queries;
 
 #[cfg(test)]
 pub(crate) mod toy;
@@ -17,12 +20,22 @@ pub(crate) mod toy;
 pub use astar::{plan, Plan, PlannerSettings};
 pub use belief::{Belief, BeliefId};
 pub use filter::{initial_belief, update, FilterSettings, Method, UpdateOutcome};
+pub(crate) use intern::FxHashMap;
+pub use pomcp::{PomcpSettings, RolloutPolicy};
 
-/// A model set (initial, transition, observation, reward) as the filter and the planner see it.
+/// An exact outcome distribution: each outcome once, with its probability (they sum to one).
+pub type Outcomes<T> = Vec<(T, f64)>;
+
+/// A model set (initial, transition, observation, reward) as the filter and the planners see it.
 ///
 /// The samplers carry their own seeded randomness, so the methods take none. Every value is a
 /// canonical encoding; `Err` means the model could not be run at all (the caller decides whether
 /// that ends the session).
+///
+/// The `*_distribution` methods are optional: a model that can enumerate a condition's outcomes
+/// exactly (and cheaply, e.g. because it makes no draw there) answers `Some`, and the planners and
+/// the filter then use the exact distribution instead of samples (a deterministic condition costs
+/// one model call instead of one per particle and rollout). The default answers `None`.
 pub trait Model {
     /// Why a model call failed.
     type Error;
@@ -56,4 +69,70 @@ pub trait Model {
         action: &[u8],
         next_state: &[u8],
     ) -> Result<(f64, bool), Self::Error>;
+
+    /// The exact next-state distribution, when the transition model can be enumerated there.
+    fn transition_distribution(
+        &mut self,
+        _state: &[u8],
+        _action: &[u8],
+    ) -> Result<Option<Outcomes<Vec<u8>>>, Self::Error> {
+        Ok(None)
+    }
+
+    /// The exact observation distribution, when the observation model can be enumerated there.
+    fn observation_distribution(
+        &mut self,
+        _next_state: &[u8],
+        _action: &[u8],
+    ) -> Result<Option<Outcomes<Vec<u8>>>, Self::Error> {
+        Ok(None)
+    }
+
+    /// The exact (reward, done) distribution, when the reward model can be enumerated there.
+    fn reward_distribution(
+        &mut self,
+        _state: &[u8],
+        _action: &[u8],
+        _next_state: &[u8],
+    ) -> Result<Option<Outcomes<(f64, bool)>>, Self::Error> {
+        Ok(None)
+    }
+}
+
+/// Which planner proposes the next action, with its settings (serialized as
+/// `{"kind": "belief_search", ...settings}` or `{"kind": "pomcp", ...settings}`; a missing
+/// setting takes its default).
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(tag = "kind", rename_all = "snake_case")]
+pub enum PlannerChoice {
+    /// The paper's belief-space best-first planner ([`astar`]).
+    BeliefSearch(PlannerSettings),
+    /// POMCP ([`pomcp`]).
+    Pomcp(PomcpSettings),
+}
+
+impl PlannerChoice {
+    /// The planner's name as the command line spells it (`belief-search`, `pomcp`).
+    pub fn name(&self) -> &'static str {
+        match self {
+            PlannerChoice::BeliefSearch(_) => "belief-search",
+            PlannerChoice::Pomcp(_) => "pomcp",
+        }
+    }
+}
+
+/// The next action from `belief` by the chosen planner; None when there are no actions, the
+/// belief is empty or the planner found nothing (the caller then acts at random, as the released
+/// code does).
+pub fn choose_action<M: Model, R: rand::Rng>(
+    planner: &PlannerChoice,
+    belief: &Belief,
+    actions: &[Vec<u8>],
+    model: &mut M,
+    rng: &mut R,
+) -> Result<Option<Plan>, M::Error> {
+    match planner {
+        PlannerChoice::BeliefSearch(settings) => plan(belief, actions, model, settings, rng),
+        PlannerChoice::Pomcp(settings) => pomcp::plan(belief, actions, model, settings, rng),
+    }
 }
