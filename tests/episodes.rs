@@ -87,10 +87,9 @@ fn report(name: &str, results: &[EpisodeResult], seconds: f64) -> EpisodeMeans {
 #[tokio::test]
 async fn tiger_with_the_oracle_succeeds_in_at_least_9_of_10_episodes() {
     let domain = builtin("tiger");
-    // The domain's planner settings, with 300 particles instead of 3000 so that the ten episodes
-    // take seconds, not minutes (each planner call runs ~12 model calls per particle, action and
-    // expansion).
-    let settings = EpisodeSettings::of_domain(&domain).with_particles(300);
+    // The domain's own settings (3000 particles): the planner expands the belief's two distinct
+    // states and the filter propagates each distinct state once, so this takes seconds.
+    let settings = EpisodeSettings::of_domain(&domain);
     let (results, seconds) = episodes(&domain, settings, 10).await;
     let means = report("tiger", &results, seconds);
     for r in &results {
@@ -267,6 +266,54 @@ async fn minigrid_empty_with_the_oracle_succeeds_in_every_episode() {
     }
 }
 
+/// MiniGrid Lava with the released code's settings: at least 9 of 10 episodes reach the goal,
+/// and none ends in lava (an episode that ends without success stepped into lava).
+#[tokio::test]
+async fn minigrid_lava_with_the_oracle_succeeds_and_never_walks_into_lava() {
+    let domain = builtin("minigrid-lava");
+    let settings = EpisodeSettings::of_domain(&domain);
+    let (results, seconds) = episodes(&domain, settings, 10).await;
+    let means = report("minigrid-lava", &results, seconds);
+    for r in &results {
+        assert!(!(r.done && !r.success), "walked into lava: {means:?}");
+        assert!(r.steps <= domain.spec.max_steps);
+    }
+    let successes = results.iter().filter(|r| r.success).count();
+    assert!(successes >= 9, "{successes}/10 successes: {means:?}");
+}
+
+/// MiniGrid Corners: the goal in an unknown corner; at least 9 of 10 episodes find it.
+#[tokio::test]
+async fn minigrid_corners_with_the_oracle_finds_the_goal() {
+    let domain = builtin("minigrid-corners");
+    let settings = EpisodeSettings::of_domain(&domain);
+    let (results, seconds) = episodes(&domain, settings, 10).await;
+    let means = report("minigrid-corners", &results, seconds);
+    let successes = results.iter().filter(|r| r.success).count();
+    assert!(successes >= 9, "{successes}/10 successes: {means:?}");
+}
+
+/// POMCP through the same episode runner: Tiger succeeds, and the same seed gives the same
+/// episode.
+#[tokio::test]
+async fn pomcp_plays_tiger_deterministically() {
+    let domain = builtin("tiger");
+    let settings = EpisodeSettings::of_domain(&domain)
+        .with_pomcp()
+        .with_expansions(500);
+    let (results, seconds) = episodes(&domain, settings, 10).await;
+    let means = report("tiger (pomcp)", &results, seconds);
+    let successes = results.iter().filter(|r| r.success).count();
+    assert!(successes >= 8, "{successes}/10 successes: {means:?}");
+    let program = oracle(&domain).await;
+    let again = tokio::task::spawn_blocking(move || {
+        session::run_episode(&domain, &program, &settings, 2).expect("episode")
+    })
+    .await
+    .unwrap();
+    assert_eq!(again, results[2]);
+}
+
 #[test]
 fn the_episode_command_prints_json_and_refuses_what_does_not_exist_yet() {
     let config = support::config();
@@ -304,7 +351,7 @@ fn the_episode_command_prints_json_and_refuses_what_does_not_exist_yet() {
 
     for (flag, value, mention) in [
         ("--models", "m-123", "unknown model set `m-123`"),
-        ("--planner", "pomcp", "unknown planner `pomcp`"),
+        ("--planner", "dfs", "unknown planner `dfs`"),
     ] {
         let out = support::cli(&config.data_dir)
             .args(["episode", "--domain", "tiger", flag, value])

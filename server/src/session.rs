@@ -283,6 +283,8 @@ pub fn belief_search_of(domain: &Domain) -> PlannerSettings {
         alpha: p.alpha,
         action_cost: p.action_cost,
         particles: p.particles,
+        // Not a `domain.toml` setting: the planner's default.
+        risk: PlannerSettings::default().risk,
     }
 }
 
@@ -420,6 +422,13 @@ pub fn run_episode_on<M: Model<Error = RunFailure>>(
             let start = std::time::Instant::now();
             let planned = plan::choose_action(&planner, &belief, &actions, model, &mut rng)?;
             timed(start.elapsed());
+            if std::env::var_os("PLAN_DEBUG").is_some() {
+                eprintln!(
+                    "step {}: {planned:?} belief {} states",
+                    result.steps,
+                    belief.len()
+                );
+            }
             planned
         };
         let index = match planned {

@@ -1,19 +1,27 @@
-//! `pomdp-coder bench sandbox`: figures measured in one run, as ratios against a reference
-//! measured in the same run where there is one (the same program compiled natively).
+//! `pomdp-coder bench sandbox` and `bench planning`: figures measured in one run, as ratios
+//! against a reference measured in the same run where there is one (the same program compiled
+//! natively, behind the same planning code).
 
+use std::cell::RefCell;
+use std::rc::Rc;
 use std::time::{Duration, Instant};
 
 use anyhow::anyhow;
-use guest_sdk::{ModelKind, Rng};
+use guest_sdk::{abi, ModelKind, Rng};
 use rand::SeedableRng;
 use serde_json::json;
 
 use crate::config::Config;
+use crate::coverage::{ChoicePoint, Distribution, Replayed, Runner};
 use crate::dataset;
 use crate::domain::Domain;
 use crate::evaluate::{self, Effort};
 use crate::native::{self, NativeDraws};
+use crate::plan::{self, Belief, FilterSettings, FxHashMap, Model, Outcomes};
 use crate::programs::Programs;
+use crate::sandbox::RunFailure;
+use crate::session::{self, EpisodeMeans, EpisodeSettings, SandboxModel};
+use crate::world::World;
 
 /// Resident memory of this process, in MiB.
 fn rss_mib() -> f64 {
@@ -301,6 +309,504 @@ pub fn sandbox(
     Ok(())
 }
 
-pub fn planning(_config: Config, _episodes: usize, _json_out: bool) -> anyhow::Result<()> {
-    Err(anyhow!("not yet"))
+/// A natively compiled oracle behind [`Model`], with the same exact-distribution caching as
+/// [`SandboxModel`] (enumeration by replaying choices natively), as the planning benchmark's
+/// reference.
+struct NativeModel {
+    dispatch: NativeDispatch,
+    rng: Rng,
+    transitions: FxHashMap<Vec<u8>, Option<Outcomes<Vec<u8>>>>,
+    observations: FxHashMap<Vec<u8>, Option<Outcomes<Vec<u8>>>>,
+    rewards: FxHashMap<Vec<u8>, Option<Outcomes<(f64, bool)>>>,
+}
+
+/// Answers choices from a prefix, then the first alternative, recording the new points.
+#[derive(Default)]
+struct Replay {
+    prefix: Vec<u32>,
+    position: usize,
+    points: Vec<ChoicePoint>,
+    continuous: bool,
+}
+
+struct ReplaySource(Rc<RefCell<Replay>>);
+
+impl guest_sdk::ChoiceSource for ReplaySource {
+    fn choose(&mut self, weights: &[f64]) -> usize {
+        let total: f64 = weights.iter().sum();
+        let alternatives = weights
+            .iter()
+            .enumerate()
+            .filter(|(_, w)| **w > 0.0)
+            .map(|(i, w)| (i as u32, w / total))
+            .collect();
+        self.answer(alternatives) as usize
+    }
+
+    fn choose_uniform(&mut self, n: u32) -> u32 {
+        self.answer((0..n).map(|i| (i, 1.0 / f64::from(n))).collect())
+    }
+
+    fn uniform01(&mut self) -> f64 {
+        self.0.borrow_mut().continuous = true;
+        0.5
+    }
+}
+
+impl ReplaySource {
+    fn answer(&mut self, alternatives: Vec<(u32, f64)>) -> u32 {
+        let mut r = self.0.borrow_mut();
+        if r.position < r.prefix.len() {
+            r.position += 1;
+            return r.prefix[r.position - 1];
+        }
+        r.position += 1;
+        let first = alternatives[0].0;
+        r.points.push(ChoicePoint { alternatives });
+        first
+    }
+}
+
+struct NativeRunner<'a> {
+    dispatch: NativeDispatch,
+    op: u32,
+    condition: &'a [u8],
+    rng: &'a mut Rng,
+}
+
+impl Runner for NativeRunner<'_> {
+    type Error = RunFailure;
+
+    fn replay(&mut self, prefix: &[u32]) -> Result<Replayed, RunFailure> {
+        let shared = Rc::new(RefCell::new(Replay {
+            prefix: prefix.to_vec(),
+            ..Replay::default()
+        }));
+        let mut rng = Rng::native(Box::new(ReplaySource(shared.clone())));
+        let outcome = (self.dispatch)(self.op, self.condition, &mut rng)
+            .map_err(|(_, m)| RunFailure::BadOutput(m))?;
+        let mut r = shared.borrow_mut();
+        if r.continuous {
+            return Ok(Replayed::NotEnumerable {
+                reason: "a continuous draw".into(),
+            });
+        }
+        Ok(Replayed::Done {
+            outcome,
+            new_points: std::mem::take(&mut r.points),
+        })
+    }
+
+    fn sample(&mut self) -> Result<Vec<u8>, RunFailure> {
+        (self.dispatch)(self.op, self.condition, self.rng)
+            .map_err(|(_, m)| RunFailure::BadOutput(m))
+    }
+}
+
+impl NativeModel {
+    fn new(dispatch: NativeDispatch, seed: u64) -> NativeModel {
+        NativeModel {
+            dispatch,
+            rng: Rng::native(Box::new(NativeDraws(
+                rand_chacha::ChaCha8Rng::seed_from_u64(seed),
+            ))),
+            transitions: FxHashMap::default(),
+            observations: FxHashMap::default(),
+            rewards: FxHashMap::default(),
+        }
+    }
+
+    fn call(&mut self, kind: ModelKind, input: &[u8]) -> Result<Vec<u8>, RunFailure> {
+        (self.dispatch)(kind.op(), input, &mut self.rng).map_err(|(_, m)| RunFailure::BadOutput(m))
+    }
+
+    fn enumerate(
+        &mut self,
+        kind: ModelKind,
+        condition: &[u8],
+    ) -> Result<Option<Outcomes<Vec<u8>>>, RunFailure> {
+        let mut runner = NativeRunner {
+            dispatch: self.dispatch,
+            op: kind.op(),
+            condition,
+            rng: &mut self.rng,
+        };
+        Ok(
+            match crate::coverage::distribution::enumerate(&mut runner, session::OBSERVATION_PATHS)?
+            {
+                Ok(Distribution::Exact { probabilities, .. }) => {
+                    Some(probabilities.into_iter().collect())
+                }
+                _ => None,
+            },
+        )
+    }
+
+    fn observations_of(
+        &mut self,
+        next_state: &[u8],
+        action: &[u8],
+    ) -> Result<Option<Outcomes<Vec<u8>>>, RunFailure> {
+        let condition = [next_state, action].concat();
+        if let Some(known) = self.observations.get(&condition) {
+            return Ok(known.clone());
+        }
+        let exact = self.enumerate(ModelKind::Observation, &condition)?;
+        self.observations.insert(condition, exact.clone());
+        Ok(exact)
+    }
+}
+
+impl Model for NativeModel {
+    type Error = RunFailure;
+
+    fn sample_initial(&mut self) -> Result<Vec<u8>, RunFailure> {
+        self.call(ModelKind::Initial, &[])
+    }
+
+    fn sample_transition(&mut self, state: &[u8], action: &[u8]) -> Result<Vec<u8>, RunFailure> {
+        self.call(ModelKind::Transition, &[state, action].concat())
+    }
+
+    fn sample_observation(
+        &mut self,
+        next_state: &[u8],
+        action: &[u8],
+    ) -> Result<Vec<u8>, RunFailure> {
+        self.call(ModelKind::Observation, &[next_state, action].concat())
+    }
+
+    fn observation_probability(
+        &mut self,
+        next_state: &[u8],
+        action: &[u8],
+        observation: &[u8],
+    ) -> Result<Option<f64>, RunFailure> {
+        Ok(self.observations_of(next_state, action)?.map(|d| {
+            d.iter()
+                .find(|(o, _)| o.as_slice() == observation)
+                .map_or(0.0, |(_, p)| *p)
+        }))
+    }
+
+    fn sample_reward(
+        &mut self,
+        state: &[u8],
+        action: &[u8],
+        next_state: &[u8],
+    ) -> Result<(f64, bool), RunFailure> {
+        let wire = self.call(ModelKind::Reward, &[state, action, next_state].concat())?;
+        guest_sdk::wire::decode(&wire).map_err(|e| RunFailure::BadOutput(format!("reward: {e}")))
+    }
+
+    fn transition_distribution(
+        &mut self,
+        state: &[u8],
+        action: &[u8],
+    ) -> Result<Option<Outcomes<Vec<u8>>>, RunFailure> {
+        let condition = [state, action].concat();
+        if let Some(known) = self.transitions.get(&condition) {
+            return Ok(known.clone());
+        }
+        let exact = self.enumerate(ModelKind::Transition, &condition)?;
+        self.transitions.insert(condition, exact.clone());
+        Ok(exact)
+    }
+
+    fn observation_distribution(
+        &mut self,
+        next_state: &[u8],
+        action: &[u8],
+    ) -> Result<Option<Outcomes<Vec<u8>>>, RunFailure> {
+        self.observations_of(next_state, action)
+    }
+
+    fn reward_distribution(
+        &mut self,
+        state: &[u8],
+        action: &[u8],
+        next_state: &[u8],
+    ) -> Result<Option<Outcomes<(f64, bool)>>, RunFailure> {
+        let condition = [state, action, next_state].concat();
+        if let Some(known) = self.rewards.get(&condition) {
+            return Ok(known.clone());
+        }
+        let exact = match self.enumerate(ModelKind::Reward, &condition)? {
+            Some(outcomes) => Some(
+                outcomes
+                    .into_iter()
+                    .map(|(wire, p)| {
+                        guest_sdk::wire::decode(&wire)
+                            .map(|v| (v, p))
+                            .map_err(|e| RunFailure::BadOutput(format!("reward: {e}")))
+                    })
+                    .collect::<Result<Vec<_>, _>>()?,
+            ),
+            None => None,
+        };
+        self.rewards.insert(condition, exact.clone());
+        Ok(exact)
+    }
+}
+
+/// Median, 90th percentile and mean of `xs` (ms).
+fn spread(xs: &[f64]) -> (f64, f64, f64) {
+    let mut sorted = xs.to_vec();
+    sorted.sort_by(f64::total_cmp);
+    let at = |q: f64| sorted[((sorted.len() - 1) as f64 * q).round() as usize];
+    let mean = xs.iter().sum::<f64>() / xs.len().max(1) as f64;
+    (at(0.5), at(0.9), mean)
+}
+
+/// The released Python code's figures on this machine (issue 5), for the speed-up column.
+const RELEASED_MS: [(&str, f64); 4] = [
+    ("minigrid-lava", 2300.0),
+    ("minigrid-corners", 2900.0),
+    ("minigrid-empty", 86.0),
+    ("tiger-update", 330.0),
+];
+
+fn released_ms(name: &str) -> f64 {
+    RELEASED_MS
+        .iter()
+        .find(|(n, _)| *n == name)
+        .map_or(f64::NAN, |(_, ms)| *ms)
+}
+
+/// Planner-call times over `episodes` seeded episodes with the domain's own settings.
+fn planner_calls<M: Model<Error = RunFailure>>(
+    domain: &Domain,
+    world: &crate::sandbox::Program,
+    codec: &mut crate::sandbox::GuestInstance,
+    episodes: usize,
+    mut model_for: impl FnMut(u64) -> anyhow::Result<M>,
+) -> anyhow::Result<(Vec<f64>, EpisodeMeans)> {
+    let settings = EpisodeSettings::of_domain(domain);
+    let mut times = Vec::new();
+    let mut results = Vec::new();
+    for seed in 0..episodes as u64 {
+        let mut model = model_for(seed)?;
+        let result = session::run_episode_on(
+            domain,
+            world,
+            &mut model,
+            codec,
+            &settings,
+            seed,
+            |_| {},
+            |d| times.push(ms(d)),
+        )
+        .map_err(|e| anyhow!("{}: {e}", domain.name()))?;
+        results.push(result);
+    }
+    Ok((times, EpisodeMeans::of(&results)))
+}
+
+/// Times `update` `reps` times (ms each) after one warm-up call.
+fn time_updates(
+    reps: usize,
+    mut update: impl FnMut(u64) -> anyhow::Result<()>,
+) -> anyhow::Result<(f64, Vec<f64>)> {
+    let t = Instant::now();
+    update(0)?;
+    let cold = ms(t.elapsed());
+    let mut times = Vec::with_capacity(reps);
+    for rep in 1..=reps as u64 {
+        let t = Instant::now();
+        update(rep)?;
+        times.push(ms(t.elapsed()));
+    }
+    Ok((cold, times))
+}
+
+pub fn planning(config: Config, episodes: usize, json_out: bool) -> anyhow::Result<()> {
+    let episodes = episodes.max(1);
+    let rt = super::runtime()?;
+    let programs = Programs::new(&config)?;
+    let say = |line: String| {
+        if !json_out {
+            eprintln!("{line}");
+        }
+    };
+    let oracle = |domain: &Domain| -> anyhow::Result<std::sync::Arc<crate::sandbox::Program>> {
+        let source = std::fs::read_to_string(domain.oracle_path())?;
+        rt.block_on(programs.build(domain, &source, &ModelKind::ALL))?
+            .program
+            .map_err(|f| anyhow!("the {} oracle failed: {}", domain.name(), f.diagnostics()))
+    };
+    let mut report = serde_json::Map::new();
+
+    // Planner calls, with the domain's settings (the released code's MiniGrid settings).
+    for name in ["minigrid-lava", "minigrid-corners", "minigrid-empty"] {
+        let domain = Domain::find(&config.domains_dir(), name)?;
+        let program = oracle(&domain)?;
+        let mut codec = program.instantiate(0).map_err(|e| anyhow!("{e}"))?;
+        let (times, means) = planner_calls(&domain, &program, &mut codec, episodes, |seed| {
+            SandboxModel::instantiate(&program, session::model_seed(seed))
+                .map_err(|e| anyhow!("{e}"))
+        })?;
+        let (median, p90, mean) = spread(&times);
+        let released = released_ms(name);
+        let mut entry = json!({
+            "calls": times.len(),
+            "median_ms": median,
+            "p90_ms": p90,
+            "mean_ms": mean,
+            "max_ms": times.iter().copied().fold(0.0, f64::max),
+            "success_rate": means.success_rate,
+            "mean_discounted_return": means.mean_discounted_return,
+            "released_code_mean_ms": released,
+            "speedup_vs_released_mean": released / mean,
+        });
+        let mut line = format!(
+            "{name} planner call ({} calls over {episodes} episodes): median {median:.2} ms, p90 {p90:.2} ms, \
+             mean {mean:.2} ms; released code {released:.0} ms mean: {:.0}x",
+            times.len(),
+            released / mean
+        );
+        if name == "minigrid-lava" {
+            let (native, _) = planner_calls(&domain, &program, &mut codec, episodes, |seed| {
+                Ok(NativeModel::new(
+                    native::minigrid_lava::oracle::__dispatch,
+                    session::model_seed(seed),
+                ))
+            })?;
+            let (n_median, n_p90, n_mean) = spread(&native);
+            entry["native_median_ms"] = n_median.into();
+            entry["native_p90_ms"] = n_p90.into();
+            entry["sandbox_native_ratio_median"] = (median / n_median).into();
+            line.push_str(&format!(
+                "; native oracle: median {n_median:.2} ms, p90 {n_p90:.2} ms, mean {n_mean:.2} ms, ratio {:.2}",
+                median / n_median
+            ));
+        }
+        say(line);
+        report.insert(name.into(), entry);
+    }
+
+    // A Tiger belief update with 3000 particles: LISTEN, HEAR_LEFT from the uniform belief.
+    let tiger = Domain::find(&config.domains_dir(), "tiger")?;
+    let tiger_program = oracle(&tiger)?;
+    let mut codec = tiger_program.instantiate(0).map_err(|e| anyhow!("{e}"))?;
+    let listen = dataset::to_wire(&mut codec, abi::TYPE_ACTION, &json!("LISTEN"))?;
+    let hear_left = dataset::to_wire(&mut codec, abi::TYPE_OBSERVATION, &json!("HEAR_LEFT"))?;
+    let filter = FilterSettings {
+        particles: 3000,
+        max_rejuvenations: 250_000,
+    };
+    let figures =
+        |model: &mut dyn FnMut(&Belief, u64) -> anyhow::Result<()>,
+         belief: &Belief|
+         -> anyhow::Result<(f64, Vec<f64>)> { time_updates(200, |rep| model(belief, rep)) };
+    let mut sandbox_tiger =
+        SandboxModel::instantiate(&tiger_program, 1).map_err(|e| anyhow!("{e}"))?;
+    let uniform = plan::initial_belief(&mut sandbox_tiger, 3000).map_err(|e| anyhow!("{e}"))?;
+    let step = |model: &mut dyn ModelRef, belief: &Belief, rep: u64| -> anyhow::Result<()> {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(rep);
+        model.update(belief, &listen, &hear_left, &filter, &mut rng)
+    };
+    let (cold, sandbox_times) = figures(&mut |b, rep| step(&mut sandbox_tiger, b, rep), &uniform)?;
+    let mut native_tiger = NativeModel::new(native::tiger::oracle::__dispatch, 1);
+    let (native_cold, native_times) =
+        figures(&mut |b, rep| step(&mut native_tiger, b, rep), &uniform)?;
+    let (median, p90, _) = spread(&sandbox_times);
+    let (n_median, _, _) = spread(&native_times);
+    let released = released_ms("tiger-update");
+    say(format!(
+        "tiger belief update, 3000 particles: median {median:.3} ms, p90 {p90:.3} ms (first call {cold:.3} ms); \
+         native oracle median {n_median:.3} ms (first {native_cold:.3} ms), ratio {:.2}; released code {released:.0} ms: {:.0}x",
+        median / n_median,
+        released / median
+    ));
+    report.insert(
+        "tiger_update_3000".into(),
+        json!({
+            "median_ms": median, "p90_ms": p90, "first_ms": cold,
+            "native_median_ms": n_median, "native_first_ms": native_cold,
+            "sandbox_native_ratio": median / n_median,
+            "released_code_ms": released,
+        }),
+    );
+
+    // A MiniGrid filter step with 1000 particles: Lava's first real step (turn right) from
+    // 1000 particles of the initial model.
+    let lava = Domain::find(&config.domains_dir(), "minigrid-lava")?;
+    let lava_program = oracle(&lava)?;
+    let mut world = World::new(&lava_program, 3).map_err(|e| anyhow!("{e}"))?;
+    let action_json = lava.spec.actions[1].clone();
+    let taken = world.step(&action_json).map_err(|e| anyhow!("{e}"))?;
+    let mut codec = lava_program.instantiate(0).map_err(|e| anyhow!("{e}"))?;
+    let action = dataset::to_wire(&mut codec, abi::TYPE_ACTION, &action_json)?;
+    let observation = dataset::to_wire(&mut codec, abi::TYPE_OBSERVATION, &taken.observation)?;
+    let filter = FilterSettings {
+        particles: 1000,
+        max_rejuvenations: 250_000,
+    };
+    let mut sandbox_lava =
+        SandboxModel::instantiate(&lava_program, 1).map_err(|e| anyhow!("{e}"))?;
+    let initial = plan::initial_belief(&mut sandbox_lava, 1000).map_err(|e| anyhow!("{e}"))?;
+    let step = |model: &mut dyn ModelRef, belief: &Belief, rep: u64| -> anyhow::Result<()> {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(rep);
+        model.update(belief, &action, &observation, &filter, &mut rng)
+    };
+    let figures =
+        |model: &mut dyn FnMut(&Belief, u64) -> anyhow::Result<()>,
+         belief: &Belief|
+         -> anyhow::Result<(f64, Vec<f64>)> { time_updates(200, |rep| model(belief, rep)) };
+    let (cold, sandbox_times) = figures(&mut |b, rep| step(&mut sandbox_lava, b, rep), &initial)?;
+    let mut native_lava = NativeModel::new(native::minigrid_lava::oracle::__dispatch, 1);
+    let (native_cold, native_times) =
+        figures(&mut |b, rep| step(&mut native_lava, b, rep), &initial)?;
+    let (median, p90, _) = spread(&sandbox_times);
+    let (n_median, _, _) = spread(&native_times);
+    say(format!(
+        "minigrid-lava filter step, 1000 particles ({} distinct states): median {median:.3} ms, p90 {p90:.3} ms \
+         (first call {cold:.3} ms); native oracle median {n_median:.3} ms (first {native_cold:.3} ms), ratio {:.2}",
+        initial.len(),
+        median / n_median
+    ));
+    report.insert(
+        "minigrid_filter_1000".into(),
+        json!({
+            "distinct_states": initial.len(),
+            "median_ms": median, "p90_ms": p90, "first_ms": cold,
+            "native_median_ms": n_median, "native_first_ms": native_cold,
+            "sandbox_native_ratio": median / n_median,
+        }),
+    );
+
+    if json_out {
+        println!("{}", serde_json::to_string_pretty(&report)?);
+    }
+    Ok(())
+}
+
+/// A model the benchmark's belief updates run on, as a trait object.
+trait ModelRef {
+    fn update(
+        &mut self,
+        belief: &Belief,
+        action: &[u8],
+        observation: &[u8],
+        filter: &FilterSettings,
+        rng: &mut rand_chacha::ChaCha8Rng,
+    ) -> anyhow::Result<()>;
+}
+
+impl<M: Model<Error = RunFailure>> ModelRef for M {
+    fn update(
+        &mut self,
+        belief: &Belief,
+        action: &[u8],
+        observation: &[u8],
+        filter: &FilterSettings,
+        rng: &mut rand_chacha::ChaCha8Rng,
+    ) -> anyhow::Result<()> {
+        let outcome = plan::update(belief, action, observation, &[], self, filter, rng)
+            .map_err(|e| anyhow!("{e}"))?;
+        if outcome.is_empty() {
+            return Err(anyhow!("the benchmark's belief update emptied the belief"));
+        }
+        Ok(())
+    }
 }

@@ -33,7 +33,16 @@
 //!   included (as the released code counts them).
 //! - The answer is the least-f node among every node discovered (expanded, still open, and
 //!   terminal leaves), the root excepted unless a path came back to it; ties go to the key
-//!   discovered first.
+//!   discovered first. A failure leaf (done without positive reward) is the answer only when
+//!   nothing else was discovered.
+//!
+//! One addition of ours, the risk premium (`risk`, μ; 0 turns it off): determinized branches are
+//! optimistic, so a path that ends at the goal assumes the world where every step on it was safe,
+//! and a step that ends the episode in failure with probability p_fail (MiniGrid Lava's first
+//! step, taken before anything was seen) costs it nothing more than −λ·ln(1 − p_fail), which the
+//! branch's own probability pays anyway wherever on the path the risk is taken. The premium
+//! −μ·ln(1 − p_fail) on the branches that go on charges the risk when it is taken, so a path
+//! that first looks (turns, or moves where it has seen) beats one that steps blindly.
 
 use std::cmp::Ordering;
 use std::collections::{BinaryHeap, HashSet};
@@ -63,11 +72,16 @@ pub struct PlannerSettings {
     pub action_cost: f64,
     /// Most distinct states a belief is expanded with (a larger one is resampled down).
     pub particles: usize,
+    /// μ: weight of the risk premium −μ·ln(1 − p_fail) on the branches that go on after an
+    /// action that ends the episode without reward with probability p_fail (0: none, as the
+    /// released code).
+    pub risk: f64,
 }
 
 impl Default for PlannerSettings {
     /// The released code's MiniGrid settings: 1000 expansions, 1 rollout, λ = α = 1, action
-    /// cost 0.01, 10 particles.
+    /// cost 0.01, 10 particles; a risk premium of weight 3 (which makes the Lava agent look
+    /// before its first, blind step; 1 does not suffice there).
     fn default() -> PlannerSettings {
         PlannerSettings {
             expansions: 1000,
@@ -76,6 +90,7 @@ impl Default for PlannerSettings {
             alpha: 1.0,
             action_cost: 0.01,
             particles: 10,
+            risk: 3.0,
         }
     }
 }
@@ -134,6 +149,8 @@ struct Node {
     first_action: Option<usize>,
     depth: usize,
     key: Key,
+    /// A terminal leaf without positive reward (the episode failed there).
+    failure: bool,
 }
 
 /// A queue entry; the heap pops the least f, then the earliest pushed.
@@ -194,6 +211,7 @@ impl<M: Model> Search<'_, M> {
             first_action: None,
             depth: 0,
             key: root_key,
+            failure: false,
         }];
         let mut table: FxHashMap<Key, usize> = FxHashMap::default();
         table.insert(root_key, 0);
@@ -227,10 +245,23 @@ impl<M: Model> Search<'_, M> {
                 (node.g, node.depth, node.first_action)
             };
             for action_index in 0..self.q.actions.len() {
-                for branch in self.branches(&parent, action_index)? {
+                let branches = self.branches(&parent, action_index)?;
+                let p_fail: f64 = branches
+                    .iter()
+                    .filter(|b| b.done && b.reward <= 0.0)
+                    .map(|b| b.probability)
+                    .sum();
+                let premium = if p_fail > 0.0 && p_fail < 1.0 {
+                    -self.settings.risk * (1.0 - p_fail).ln()
+                } else {
+                    0.0
+                };
+                for branch in branches {
+                    let failure = branch.done && branch.reward <= 0.0;
                     let child_g =
                         g - branch.reward - self.settings.lambda * branch.probability.ln()
-                            + self.settings.action_cost;
+                            + self.settings.action_cost
+                            + if branch.done { 0.0 } else { premium };
                     let child_key = (belief_key(&branch.belief), branch.done);
                     let known = table.get(&child_key).copied();
                     if known.is_some_and(|k| child_g >= nodes[k].g) {
@@ -245,6 +276,7 @@ impl<M: Model> Search<'_, M> {
                         first_action: Some(first_action.unwrap_or(action_index)),
                         depth: depth + 1,
                         key: child_key,
+                        failure,
                     });
                     if known.is_none() {
                         order.push(child_key);
@@ -266,7 +298,11 @@ impl<M: Model> Search<'_, M> {
             if nodes[index].first_action.is_none() {
                 continue;
             }
-            if best.is_none_or(|b| nodes[index].f < nodes[b].f) {
+            let rank = |n: &Node| (n.failure, n.f);
+            if best.is_none_or(|b| {
+                let (a, b) = (rank(&nodes[index]), rank(&nodes[b]));
+                a.0 < b.0 || (a.0 == b.0 && a.1 < b.1)
+            }) {
                 best = Some(index);
             }
         }
@@ -401,6 +437,7 @@ mod tests {
         alpha: 0.0,
         action_cost: 0.01,
         particles: 3000,
+        risk: 1.0,
     };
 
     fn belief_left(p: f64) -> Belief {
