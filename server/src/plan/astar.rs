@@ -569,6 +569,80 @@ mod tests {
         );
     }
 
+    /// A cliff: in world 1 (probability 0.2) the first STEP falls (done, reward 0); in world 0
+    /// two STEPs reach the goal (reward 1). LOOK shows the world and changes nothing.
+    struct Cliff;
+
+    const STEP: u8 = 0;
+    const LOOK: u8 = 1;
+
+    impl Model for Cliff {
+        type Error = std::convert::Infallible;
+        fn sample_initial(&mut self) -> Result<Vec<u8>, Self::Error> {
+            Ok(vec![0, 0])
+        }
+        fn sample_transition(&mut self, s: &[u8], a: &[u8]) -> Result<Vec<u8>, Self::Error> {
+            Ok(match (a[0], s[0], s[1]) {
+                (STEP, 1, 0) => vec![1, 3],
+                (STEP, w, p) if p < 2 => vec![w, p + 1],
+                _ => s.to_vec(),
+            })
+        }
+        fn sample_observation(&mut self, s2: &[u8], a: &[u8]) -> Result<Vec<u8>, Self::Error> {
+            Ok(if a[0] == LOOK {
+                vec![9, s2[0]]
+            } else {
+                vec![s2[1]]
+            })
+        }
+        fn observation_probability(
+            &mut self,
+            _: &[u8],
+            _: &[u8],
+            _: &[u8],
+        ) -> Result<Option<f64>, Self::Error> {
+            Ok(None)
+        }
+        fn sample_reward(
+            &mut self,
+            s: &[u8],
+            a: &[u8],
+            s2: &[u8],
+        ) -> Result<(f64, bool), Self::Error> {
+            Ok(match (a[0], s[1], s2[1]) {
+                (STEP, 1, 2) => (1.0, true),
+                (STEP, 0, 3) => (0.0, true),
+                _ => (0.0, false),
+            })
+        }
+    }
+
+    #[test]
+    fn the_risk_premium_looks_before_a_blind_step() {
+        let belief = Belief::from_weighted(vec![(vec![0, 0], 0.8), (vec![1, 0], 0.2)]);
+        let actions = vec![vec![STEP], vec![LOOK]];
+        let first = |risk: f64| {
+            let settings = PlannerSettings {
+                expansions: 100,
+                rollouts: 1,
+                lambda: 1.0,
+                alpha: 1.0,
+                action_cost: 0.01,
+                particles: 10,
+                risk,
+            };
+            let mut rng = ChaCha8Rng::seed_from_u64(0);
+            plan(&belief, &actions, &mut Cliff, &settings, &mut rng)
+                .unwrap()
+                .expect("a plan")
+        };
+        // Determinized, the best branch (world 0) steps at once: −ln 0.8 is paid either way.
+        assert_eq!(first(0.0).action, vec![STEP]);
+        let cautious = first(3.0);
+        assert_eq!(cautious.action, vec![LOOK], "{cautious:?}");
+        assert_eq!(cautious.depth, 3);
+    }
+
     #[test]
     fn nothing_to_plan_is_none() {
         let mut model = Tiger::new(0, true);

@@ -136,3 +136,54 @@ pub fn choose_action<M: Model, R: rand::Rng>(
         PlannerChoice::Pomcp(settings) => pomcp::plan(belief, actions, model, settings, rng),
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::plan::toy::{actions, Tiger, LEFT, LISTEN, RIGHT};
+    use rand::SeedableRng;
+    use rand_chacha::ChaCha8Rng;
+
+    #[test]
+    fn planner_choice_is_tagged_json_with_defaults() {
+        let choice: PlannerChoice =
+            serde_json::from_str(r#"{"kind": "pomcp", "simulations": 10}"#).unwrap();
+        assert_eq!(
+            choice,
+            PlannerChoice::Pomcp(PomcpSettings {
+                simulations: 10,
+                ..PomcpSettings::default()
+            })
+        );
+        let search = PlannerChoice::BeliefSearch(PlannerSettings::default());
+        let json = serde_json::to_value(search).unwrap();
+        assert_eq!(json["kind"], "belief_search");
+        assert_eq!(json["expansions"], 1000);
+        assert_eq!(serde_json::from_value::<PlannerChoice>(json).unwrap(), search);
+    }
+
+    #[test]
+    fn choose_action_dispatches_to_either_planner() {
+        let belief = Belief::from_particles(vec![vec![LEFT], vec![RIGHT]]);
+        for choice in [
+            PlannerChoice::BeliefSearch(PlannerSettings {
+                expansions: 50,
+                lambda: 0.01,
+                alpha: 0.0,
+                ..PlannerSettings::default()
+            }),
+            PlannerChoice::Pomcp(PomcpSettings {
+                simulations: 2000,
+                depth: 10,
+                ..PomcpSettings::default()
+            }),
+        ] {
+            let mut model = Tiger::new(1, true);
+            let mut rng = ChaCha8Rng::seed_from_u64(1);
+            let plan = choose_action(&choice, &belief, &actions(), &mut model, &mut rng)
+                .unwrap()
+                .expect("a plan");
+            assert_eq!(plan.action, vec![LISTEN], "{}", choice.name());
+        }
+    }
+}
