@@ -159,7 +159,10 @@ mod tests {
         let json = serde_json::to_value(search).unwrap();
         assert_eq!(json["kind"], "belief_search");
         assert_eq!(json["expansions"], 1000);
-        assert_eq!(serde_json::from_value::<PlannerChoice>(json).unwrap(), search);
+        assert_eq!(
+            serde_json::from_value::<PlannerChoice>(json).unwrap(),
+            search
+        );
     }
 
     #[test]
