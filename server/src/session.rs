@@ -422,13 +422,6 @@ pub fn run_episode_on<M: Model<Error = RunFailure>>(
             let start = std::time::Instant::now();
             let planned = plan::choose_action(&planner, &belief, &actions, model, &mut rng)?;
             timed(start.elapsed());
-            if std::env::var_os("PLAN_DEBUG").is_some() {
-                eprintln!(
-                    "step {}: {planned:?} belief {} states",
-                    result.steps,
-                    belief.len()
-                );
-            }
             planned
         };
         let index = match planned {

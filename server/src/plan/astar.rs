@@ -183,6 +183,9 @@ impl PartialEq for Entry {
 
 impl Eq for Entry {}
 
+/// A branch being gathered: its (observation id, done), weighted next states and reward mass.
+type Accumulated = ((u32, bool), Vec<(u32, f64)>, f64);
+
 /// One determinized outcome of an action.
 #[derive(Debug)]
 struct Branch {
@@ -301,7 +304,7 @@ impl<M: Model> Search<'_, M> {
             let rank = |n: &Node| (n.failure, n.f);
             if best.is_none_or(|b| {
                 let (a, b) = (rank(&nodes[index]), rank(&nodes[b]));
-                a.0 < b.0 || (a.0 == b.0 && a.1 < b.1)
+                (!a.0 && b.0) || (a.0 == b.0 && a.1 < b.1)
             }) {
                 best = Some(index);
             }
@@ -365,7 +368,7 @@ impl<M: Model> Search<'_, M> {
     fn branches(&mut self, belief: &[(u32, f64)], a: usize) -> Result<Vec<Branch>, M::Error> {
         let a = a as u32;
         // (observation, done) → (weighted next states, reward mass).
-        let mut acc: Vec<((u32, bool), Vec<(u32, f64)>, f64)> = Vec::new();
+        let mut acc: Vec<Accumulated> = Vec::new();
         for &(s, p) in belief {
             for (s2, q) in self.q.next_states(s, a)? {
                 let split = self.q.reward_of(s, a, s2)?;

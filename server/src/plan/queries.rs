@@ -38,6 +38,9 @@ impl RewardSplit {
     }
 }
 
+/// Per (state, action): the outcome ids with their probabilities.
+type Table = FxHashMap<(u32, u32), Known<Vec<(u32, f64)>>>;
+
 /// One planner call's view of the model.
 pub struct Queries<'a, M: Model> {
     pub model: &'a mut M,
@@ -45,8 +48,8 @@ pub struct Queries<'a, M: Model> {
     pub rollouts: usize,
     pub states: Interner,
     pub observations: Interner,
-    transitions: FxHashMap<(u32, u32), Known<Vec<(u32, f64)>>>,
-    observe: FxHashMap<(u32, u32), Known<Vec<(u32, f64)>>>,
+    transitions: Table,
+    observe: Table,
     rewards: FxHashMap<(u32, u32, u32), Known<RewardSplit>>,
 }
 
