@@ -349,9 +349,33 @@ fn the_episode_command_prints_json_and_refuses_what_does_not_exist_yet() {
         assert!(value[key].is_number(), "{key} missing in {value}");
     }
 
+    // POMCP with one setting overridden by JSON.
+    let out = support::cli(&config.data_dir)
+        .args(["episode", "--domain", "tiger", "--episodes", "1", "--json"])
+        .args([
+            "--planner",
+            "pomcp",
+            "--planner-settings",
+            r#"{"simulations": 200}"#,
+        ])
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let value: Value = serde_json::from_slice(&out.stdout).expect("one JSON object");
+    assert_eq!(value["episodes"].as_array().map(Vec::len), Some(1));
+
     for (flag, value, mention) in [
         ("--models", "m-123", "unknown model set `m-123`"),
         ("--planner", "dfs", "unknown planner `dfs`"),
+        (
+            "--planner-settings",
+            r#"{"simulations": 5}"#,
+            "`simulations` is not a setting of the belief-search planner",
+        ),
     ] {
         let out = support::cli(&config.data_dir)
             .args(["episode", "--domain", "tiger", flag, value])
