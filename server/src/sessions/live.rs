@@ -305,11 +305,11 @@ impl Live {
         let planned = if self.lost {
             None
         } else {
-            plan::plan(
+            plan::choose_action(
+                &self.spec.planner,
                 &self.belief,
                 &self.actions,
                 &mut self.model,
-                &self.spec.planner.settings(),
                 &mut rng,
             )?
         };

@@ -117,12 +117,14 @@ impl Sessions {
                 Some(source) => sources.push((kind, source.to_string())),
                 None => match &oracle {
                     Some(o) => sources.push((kind, o.clone())),
-                    None => return Err(SessionError::Invalid(
-                        "models",
-                        format!(
+                    None => {
+                        return Err(SessionError::Invalid(
+                            "models",
+                            format!(
                             "the model set has no {kind} model and the domain no oracle to fill in"
                         ),
-                    )),
+                        ))
+                    }
                 },
             }
         }

@@ -8,7 +8,7 @@ use utoipa::ToSchema;
 
 use super::SessionError;
 use crate::domain::Domain;
-use crate::plan::PlannerSettings;
+use crate::plan::{PlannerChoice, PlannerSettings, PomcpSettings};
 
 /// Upper bounds on what one session may ask for (a shared server's protection).
 pub const MAX_PARTICLES: usize = 100_000;
@@ -60,9 +60,18 @@ pub struct WorldRequest {
 #[derive(Clone, Debug, Default, Deserialize, ToSchema)]
 #[serde(deny_unknown_fields)]
 pub struct PlannerRequest {
-    /// `belief_search` (the paper's best-first belief planner).
+    /// `belief_search` (the paper's best-first belief planner, default) or `pomcp`.
     #[serde(default)]
     pub kind: Option<String>,
+    /// Belief search: weight of the premium on actions that may end the episode unrewarded
+    /// (0 is the released code's planner; default 3).
+    pub risk: Option<f64>,
+    /// POMCP: simulations per call (default 1000).
+    pub simulations: Option<usize>,
+    /// POMCP: UCB1's exploration constant (default 1).
+    pub exploration: Option<f64>,
+    /// POMCP: steps simulated from the root (default 50).
+    pub depth: Option<usize>,
     /// `domain` (the domain's `[planner]`, default) or `paper` (the paper's appendix table).
     #[serde(default)]
     pub preset: Option<String>,
@@ -78,37 +87,19 @@ pub struct PlannerRequest {
 /// A session's resolved settings, stored with it.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize, ToSchema)]
 pub struct SessionSpec {
-    pub planner: PlannerSpec,
+    /// `{"kind": "belief_search", expansions, rollouts, lambda, alpha, action_cost, particles,
+    /// risk}` or `{"kind": "pomcp", simulations, exploration, depth, discount, rollout}`.
+    #[schema(value_type = Object)]
+    pub planner: PlannerChoice,
     pub particles: usize,
     pub rejuvenations: usize,
     pub max_steps: usize,
     pub discount: f64,
 }
 
-/// The planner a session uses.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, ToSchema)]
-pub struct PlannerSpec {
-    pub kind: String,
-    pub expansions: usize,
-    pub rollouts: usize,
-    pub lambda: f64,
-    pub alpha: f64,
-    pub action_cost: f64,
-    pub particles: usize,
-}
-
-impl PlannerSpec {
-    pub fn settings(&self) -> PlannerSettings {
-        PlannerSettings {
-            expansions: self.expansions,
-            rollouts: self.rollouts,
-            lambda: self.lambda,
-            alpha: self.alpha,
-            action_cost: self.action_cost,
-            particles: self.particles,
-        }
-    }
-}
+/// Most POMCP simulations and depth one call may ask for.
+pub const MAX_SIMULATIONS: usize = 1_000_000;
+pub const MAX_DEPTH: usize = 1_000;
 
 fn bounded(field: &'static str, value: usize, max: usize) -> Result<usize, SessionError> {
     if value == 0 || value > max {
@@ -149,43 +140,66 @@ impl SessionSpec {
                 ))
             }
         };
-        match over.kind.as_deref() {
-            None | Some("belief_search") => {}
-            Some(other) => {
-                return Err(SessionError::Invalid(
-                    "planner.kind",
-                    format!("unknown planner `{other}` (use \"belief_search\")"),
-                ))
-            }
-        }
         let particles = bounded(
             "particles",
             request.particles.unwrap_or(preset.particles),
             MAX_PARTICLES,
         )?;
-        let planner = PlannerSpec {
-            kind: "belief_search".into(),
-            expansions: bounded(
-                "planner.expansions",
-                over.expansions.unwrap_or(preset.expansions),
-                MAX_EXPANSIONS,
-            )?,
-            rollouts: bounded(
-                "planner.rollouts",
-                over.rollouts.unwrap_or(preset.rollouts),
-                MAX_ROLLOUTS,
-            )?,
-            lambda: weight("planner.lambda", over.lambda.unwrap_or(preset.lambda))?,
-            alpha: weight("planner.alpha", over.alpha.unwrap_or(preset.alpha))?,
-            action_cost: weight(
-                "planner.action_cost",
-                over.action_cost.unwrap_or(preset.action_cost),
-            )?,
-            particles: bounded(
-                "planner.particles",
-                over.particles.unwrap_or(particles),
-                MAX_PARTICLES,
-            )?,
+        let planner = match over.kind.as_deref() {
+            None | Some("belief_search") => PlannerChoice::BeliefSearch(PlannerSettings {
+                expansions: bounded(
+                    "planner.expansions",
+                    over.expansions.unwrap_or(preset.expansions),
+                    MAX_EXPANSIONS,
+                )?,
+                rollouts: bounded(
+                    "planner.rollouts",
+                    over.rollouts.unwrap_or(preset.rollouts),
+                    MAX_ROLLOUTS,
+                )?,
+                lambda: weight("planner.lambda", over.lambda.unwrap_or(preset.lambda))?,
+                alpha: weight("planner.alpha", over.alpha.unwrap_or(preset.alpha))?,
+                action_cost: weight(
+                    "planner.action_cost",
+                    over.action_cost.unwrap_or(preset.action_cost),
+                )?,
+                particles: bounded(
+                    "planner.particles",
+                    over.particles.unwrap_or(particles),
+                    MAX_PARTICLES,
+                )?,
+                risk: weight(
+                    "planner.risk",
+                    over.risk.unwrap_or(PlannerSettings::default().risk),
+                )?,
+            }),
+            Some("pomcp") => {
+                let defaults = PomcpSettings::default();
+                PlannerChoice::Pomcp(PomcpSettings {
+                    simulations: bounded(
+                        "planner.simulations",
+                        over.simulations.unwrap_or(defaults.simulations),
+                        MAX_SIMULATIONS,
+                    )?,
+                    exploration: weight(
+                        "planner.exploration",
+                        over.exploration.unwrap_or(defaults.exploration),
+                    )?,
+                    depth: bounded(
+                        "planner.depth",
+                        over.depth.unwrap_or(defaults.depth),
+                        MAX_DEPTH,
+                    )?,
+                    discount: domain.spec.discount,
+                    ..defaults
+                })
+            }
+            Some(other) => {
+                return Err(SessionError::Invalid(
+                    "planner.kind",
+                    format!("unknown planner `{other}` (use \"belief_search\" or \"pomcp\")"),
+                ))
+            }
         };
         Ok(SessionSpec {
             planner,
