@@ -868,3 +868,29 @@ async fn metrics_count_requests_by_route_and_status() {
         .unwrap();
     assert!(response.headers().contains_key("x-request-id"));
 }
+
+#[tokio::test]
+async fn twenty_clients_stepping_tiger_sessions_for_30_seconds_see_no_errors() {
+    let mut config = support::config();
+    config.service.max_sessions_per_user = 1000;
+    let app = TestApp::start_with(config).await;
+    let token = app.user("load").await;
+    // Compile the oracle once before the clock starts.
+    let (status, _) = app
+        .post(
+            &token,
+            "/v1/sessions",
+            json!({"domain": "tiger", "world": {"seed": 0}}),
+        )
+        .await;
+    assert_eq!(status, 201);
+    let report =
+        pomdp_coder::cli::bench_service::load(&app.base, &token, 20, Duration::from_secs(30), 3000)
+            .await;
+    println!(
+        "load (debug build, loopback): {} steps in {:.1} s = {:.0} steps/s, p50 {:.2} ms, p99 {:.2} ms, max {:.2} ms, {} sessions",
+        report.steps, report.seconds, report.steps_per_second, report.p50_ms, report.p99_ms, report.max_ms, report.sessions
+    );
+    assert_eq!(report.errors, 0, "{:?}", report.error_samples);
+    assert!(report.steps > 100, "{report:?}");
+}

@@ -3,6 +3,7 @@
 //! `support` holds what every test shares: a data folder per test process (with the guest SDK's
 //! wasm build shared across runs, so only the first run pays for it) and the programs.
 
+mod api_models;
 mod architecture;
 mod cli;
 mod data;

@@ -43,6 +43,11 @@ pub fn programs() -> &'static Programs {
     PROGRAMS.get_or_init(|| Programs::new(&config()).expect("programs"))
 }
 
+/// The repository's root (prompts/, domains/).
+pub fn project_dir() -> PathBuf {
+    config_dirs().project_dir
+}
+
 pub fn tiger() -> Domain {
     Domain::find(&config_dirs().domains_dir(), "tiger").expect("tiger domain")
 }

@@ -8,6 +8,7 @@
 //! that fails to build or run is a result, printed with its outcome, and exits 0.
 
 mod bench;
+pub mod bench_service;
 mod learn;
 
 use std::path::PathBuf;
@@ -233,6 +234,22 @@ enum Command {
 
 #[derive(Subcommand)]
 enum BenchCommand {
+    /// The REST service under load (Tiger steps per second, latency percentiles, memory).
+    Service {
+        /// Concurrent clients.
+        #[arg(long, default_value_t = 20)]
+        clients: usize,
+        /// How long the clients step.
+        #[arg(long, default_value_t = 30)]
+        seconds: u64,
+        /// Sessions left open for the memory figure.
+        #[arg(long, default_value_t = 100)]
+        open: usize,
+        #[arg(long)]
+        json: bool,
+        #[command(flatten)]
+        dir: DataDir,
+    },
     /// One refinement step without the LLM's latency (prompt, reply, cold compile, score, store).
     Learning {
         /// Refinement steps measured (distinct candidates, each compiled cold).
@@ -465,6 +482,16 @@ fn run(command: Command) -> anyhow::Result<()> {
         Command::Bench {
             which: BenchCommand::Learning { steps, json, dir },
         } => learn::bench_learning(dir.data, steps.max(1), json),
+        Command::Bench {
+            which:
+                BenchCommand::Service {
+                    clients,
+                    seconds,
+                    open,
+                    json,
+                    dir,
+                },
+        } => bench_service::run(&dir.data, clients.max(1), seconds.max(1), open, json),
         Command::Bench {
             which:
                 BenchCommand::Sandbox {
