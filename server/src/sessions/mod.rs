@@ -129,7 +129,7 @@ impl Sessions {
             }
         }
         let parts: Vec<(ModelKind, &str)> = sources.iter().map(|(k, s)| (*k, s.as_str())).collect();
-        let combined = crate::modelset::combine(&parts).map_err(|e| SessionError::Model(e))?;
+        let combined = crate::modelset::combine(&parts).map_err(SessionError::Model)?;
         let built = self
             .programs
             .build(domain, &combined, &ModelKind::ALL)
