@@ -11,7 +11,10 @@ services:
       POMDP_CODER_ADDR: "0.0.0.0:8080"
       POMDP_CODER_DATA: /data
       RUST_LOG: "${RUST_LOG:-info}"
-      # Used by the learning issue's OpenAI-compatible proposer.
+      POMDP_CODER_LOG_FORMAT: "${POMDP_CODER_LOG_FORMAT:-json}"
+      # The `openai` proposer of learning runs: the Ollama service below (profile `llm`), or any
+      # OpenAI-compatible endpoint. Users and tokens: `docker compose exec server pomdp-coder
+      # admin create-user NAME`.
       LLM_BASE_URL: "${LLM_BASE_URL:-http://llm:11434/v1}"
       LLM_MODEL: "${LLM_MODEL:-qwen2.5-coder:7b}"
       LLM_API_KEY: "${LLM_API_KEY:-}"
