@@ -36,6 +36,10 @@ pub enum StoreError {
 #[derive(Clone, Debug)]
 pub struct Store {
     pub pool: SqlitePool,
+    /// Held by the hot write paths (session steps) for their transaction: SQLite takes one
+    /// writer at a time, and a writer that finds the database busy sleeps in SQLite's backoff
+    /// (up to 100 ms a try), so queueing writers here, in order, keeps tail latency down.
+    writer: std::sync::Arc<tokio::sync::Mutex<()>>,
 }
 
 /// The database file inside a data folder.
@@ -65,7 +69,17 @@ impl Store {
             .connect_with(options)
             .await?;
         sqlx::migrate!("../migrations").run(&pool).await?;
-        Ok(Store { pool })
+        Ok(Store {
+            pool,
+            writer: Default::default(),
+        })
+    }
+}
+
+impl Store {
+    /// Waits for this process's turn to write (see `writer`).
+    pub async fn write_turn(&self) -> tokio::sync::MutexGuard<'_, ()> {
+        self.writer.lock().await
     }
 }
 

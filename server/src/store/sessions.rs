@@ -34,6 +34,7 @@ const COLUMNS: &str =
 impl Store {
     /// Stores a new session; returns it as stored (with its timestamps).
     pub async fn insert_session(&self, row: &SessionRow) -> Result<SessionRow, StoreError> {
+        let turn = self.write_turn().await;
         sqlx::query(
             "INSERT INTO sessions (id, user_id, domain, models, settings, seed, world_seed, world_state, \
              belief, steps, done, rejuvenations_left) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)",
@@ -52,6 +53,7 @@ impl Store {
         .bind(row.rejuvenations_left)
         .execute(&self.pool)
         .await?;
+        drop(turn);
         self.session(&row.user_id, &row.id)
             .await?
             .ok_or_else(|| StoreError::Corrupt("session vanished".into()))
@@ -95,6 +97,7 @@ impl Store {
         position: i64,
         record: &Value,
     ) -> Result<(), StoreError> {
+        let _turn = self.write_turn().await;
         let mut tx = self.pool.begin().await?;
         let updated = sqlx::query(
             "UPDATE sessions SET belief = ?, world_state = ?, steps = ?, done = ?, rejuvenations_left = ?, \
@@ -144,6 +147,7 @@ impl Store {
 
     /// Closes session `id` of `user_id`; false when there is no such open session.
     pub async fn close_session(&self, user_id: &str, id: &str) -> Result<bool, StoreError> {
+        let _turn = self.write_turn().await;
         let done = sqlx::query(
             "UPDATE sessions SET closed_at = strftime('%Y-%m-%dT%H:%M:%fZ', 'now') \
              WHERE id = ? AND user_id = ? AND closed_at IS NULL",
