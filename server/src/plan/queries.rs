@@ -54,6 +54,21 @@ pub struct Queries<'a, M: Model> {
 }
 
 /// Counts of sampled ids as probabilities.
+/// An exact distribution's positive outcomes as ids of `ids`; `Sampled` when the model could
+/// not enumerate the condition or gave no outcome positive mass.
+fn interned(exact: Option<Vec<(Vec<u8>, f64)>>, ids: &mut Interner) -> Known<Vec<(u32, f64)>> {
+    match exact {
+        Some(outcomes) if outcomes.iter().any(|(_, p)| p.is_finite() && *p > 0.0) => Known::Exact(
+            outcomes
+                .into_iter()
+                .filter(|(_, p)| p.is_finite() && *p > 0.0)
+                .map(|(value, p)| (ids.id_owned(value), p))
+                .collect(),
+        ),
+        _ => Known::Sampled,
+    }
+}
+
 fn frequencies(draws: impl Iterator<Item = u32>) -> Vec<(u32, f64)> {
     let mut counts: Vec<(u32, f64)> = Vec::new();
     let mut n = 0usize;
@@ -105,18 +120,7 @@ impl<'a, M: Model> Queries<'a, M> {
         let exact = self
             .model
             .transition_distribution(self.states.get(s), &self.actions[a as usize])?;
-        let known = match exact {
-            Some(outcomes) if outcomes.iter().any(|(_, p)| p.is_finite() && *p > 0.0) => {
-                Known::Exact(
-                    outcomes
-                        .into_iter()
-                        .filter(|(_, p)| p.is_finite() && *p > 0.0)
-                        .map(|(next, p)| (self.states.id_owned(next), p))
-                        .collect(),
-                )
-            }
-            _ => Known::Sampled,
-        };
+        let known = interned(exact, &mut self.states);
         self.transitions.insert((s, a), known);
         Ok(())
     }
@@ -157,18 +161,7 @@ impl<'a, M: Model> Queries<'a, M> {
         let exact = self
             .model
             .observation_distribution(self.states.get(s2), &self.actions[a as usize])?;
-        let known = match exact {
-            Some(outcomes) if outcomes.iter().any(|(_, p)| p.is_finite() && *p > 0.0) => {
-                Known::Exact(
-                    outcomes
-                        .into_iter()
-                        .filter(|(_, p)| p.is_finite() && *p > 0.0)
-                        .map(|(o, p)| (self.observations.id_owned(o), p))
-                        .collect(),
-                )
-            }
-            _ => Known::Sampled,
-        };
+        let known = interned(exact, &mut self.observations);
         self.observe.insert((s2, a), known);
         Ok(())
     }
