@@ -274,8 +274,7 @@ async fn a_listen_that_hears_left_puts_085_on_tiger_left_exactly() {
         .find(|t| t["state"]["tiger_location"] == 0)
         .expect("tiger-left in the belief");
     // The prior is 3000 particles from the initial model; the update weights them exactly.
-    let (_, prior) = (0, session["belief"]["top"].clone());
-    let prior_left = prior
+    let prior_left = session["belief"]["top"]
         .as_array()
         .unwrap()
         .iter()

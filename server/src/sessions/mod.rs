@@ -233,7 +233,7 @@ impl Sessions {
     }
 
     /// The slot of session `id` if it belongs to `user_id` (loading it from the store if needed).
-    async fn slot(&self, user_id: &str, id: &str) -> Result<(Slot, Arc<Domain>), SessionError> {
+    async fn slot(&self, user_id: &str, id: &str) -> Result<Slot, SessionError> {
         let row = self
             .store
             .session(user_id, id)
@@ -251,8 +251,7 @@ impl Sessions {
             entry.1 = tick;
             entry.0.clone()
         };
-        let domain = self.domain_of(&row).await?;
-        Ok((slot, domain))
+        Ok(slot)
     }
 
     async fn domain_of(&self, row: &SessionRow) -> Result<Arc<Domain>, SessionError> {
@@ -269,11 +268,11 @@ impl Sessions {
         id: &str,
         f: impl FnOnce(&mut Live) -> Result<(T, Option<live::Persist>), SessionError> + Send + 'static,
     ) -> Result<T, SessionError> {
-        let (slot, domain) = self.slot(user_id, id).await?;
+        let slot = self.slot(user_id, id).await?;
         let mut guard = slot.lock().await;
         let live = match guard.take() {
             Some(live) => live,
-            None => self.restore(user_id, id, domain).await?,
+            None => self.restore(user_id, id).await?,
         };
         let (live, result) = run_blocking(move || {
             let mut live = live;
@@ -300,17 +299,15 @@ impl Sessions {
         Ok(value)
     }
 
-    async fn restore(
-        &self,
-        user_id: &str,
-        id: &str,
-        domain: Arc<Domain>,
-    ) -> Result<Live, SessionError> {
+    /// Rebuilds session `id` from the store (read again under the session's lock, so it is the
+    /// latest committed state).
+    async fn restore(&self, user_id: &str, id: &str) -> Result<Live, SessionError> {
         let row = self
             .store
             .session(user_id, id)
             .await?
             .ok_or_else(|| SessionError::NotFound(id.to_string()))?;
+        let domain = self.domain_of(&row).await?;
         let steps = self.store.session_steps(id).await?;
         let spec: SessionSpec = serde_json::from_str(&row.settings)
             .map_err(|e| SessionError::Internal(format!("stored settings of {id}: {e}")))?;
@@ -345,10 +342,12 @@ impl Sessions {
 
     /// The session with its belief and history.
     pub async fn show(&self, user_id: &str, id: &str) -> Result<Value, SessionError> {
-        let history = self.store.session_steps(id).await?;
         let mut view = self
             .with_live(user_id, id, |live| Ok((live.view_without_history(), None)))
             .await?;
+        // Read after `with_live` checked the session is the caller's. A step committed in
+        // between would show in the history but not in the view.
+        let history = self.store.session_steps(id).await?;
         view["history"] = Value::Array(
             history
                 .into_iter()
