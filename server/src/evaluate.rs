@@ -8,6 +8,7 @@ use serde_json::{json, Value};
 
 use crate::coverage::{self, CoverageReport, Distribution};
 use crate::dataset::{self, Episode, WireStep};
+use crate::programs::ProgramFailure;
 use crate::sandbox::{ConditionRunner, GuestInstance, Program, RunFailure};
 
 /// How hard to look at each condition.
@@ -99,6 +100,26 @@ pub fn coverage_json(
         "uncovered": uncovered,
         "diagnostics": "",
     })
+}
+
+/// The coverage report of a build's result on encoded episodes, as JSON: the coverage with its
+/// counterexamples (in the dataset's JSON, decoded by `codec`), or the failure (at build time or
+/// while running) with its diagnostics.
+pub fn report_json(
+    built: &Result<std::sync::Arc<Program>, ProgramFailure>,
+    kind: ModelKind,
+    wire: &[Vec<WireStep>],
+    episodes: &[Episode],
+    codec: &mut GuestInstance,
+    effort: Effort,
+) -> Value {
+    match built {
+        Err(failure) => failure_json(kind, failure.outcome(), &failure.diagnostics()),
+        Ok(program) => match coverage(program, kind, wire, effort) {
+            Ok(report) => coverage_json(kind, &report, episodes, codec),
+            Err(failure) => failure_json(kind, failure.outcome(), &failure.to_string()),
+        },
+    }
 }
 
 /// The JSON of a failed program (rejected, not compiled, or failed while running).

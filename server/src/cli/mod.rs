@@ -596,13 +596,7 @@ fn coverage(
         samples: s.domain.samples_for(kind) as u32,
         seed,
     };
-    let value = match built.program {
-        Err(failure) => evaluate::failure_json(kind, failure.outcome(), &failure.diagnostics()),
-        Ok(program) => match evaluate::coverage(&program, kind, &wire, effort) {
-            Ok(report) => evaluate::coverage_json(kind, &report, &episodes, &mut codec),
-            Err(failure) => evaluate::failure_json(kind, failure.outcome(), &failure.to_string()),
-        },
-    };
+    let value = evaluate::report_json(&built.program, kind, &wire, &episodes, &mut codec, effort);
     if json {
         print_json(&value);
     } else {

@@ -193,15 +193,14 @@ pub async fn submit(
         let mut codec = codec.instantiate(effort.seed).map_err(|e| e.to_string())?;
         let lines: Vec<usize> = (1..=episodes.len()).collect();
         let wire = dataset::encode(&mut codec, &episodes, &lines).map_err(|e| e.to_string())?;
-        Ok(match built.program {
-            Err(failure) => evaluate::failure_json(kind, failure.outcome(), &failure.diagnostics()),
-            Ok(program) => match evaluate::coverage(&program, kind, &wire, effort) {
-                Ok(report) => evaluate::coverage_json(kind, &report, &episodes, &mut codec),
-                Err(failure) => {
-                    evaluate::failure_json(kind, failure.outcome(), &failure.to_string())
-                }
-            },
-        })
+        Ok(evaluate::report_json(
+            &built.program,
+            kind,
+            &wire,
+            &episodes,
+            &mut codec,
+            effort,
+        ))
     })
     .await?
     .map_err(ApiError::internal)?;
