@@ -33,6 +33,10 @@ pub struct PlannerSettings {
     pub lambda: f64,
     pub alpha: f64,
     pub action_cost: f64,
+    /// μ, the weight of the belief search's risk premium (ours, not the paper's; 0, the
+    /// default, is the paper's planner).
+    #[serde(default)]
+    pub risk: f64,
 }
 
 /// `domain.toml`, as written.

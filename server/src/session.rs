@@ -283,8 +283,7 @@ pub fn belief_search_of(domain: &Domain) -> PlannerSettings {
         alpha: p.alpha,
         action_cost: p.action_cost,
         particles: p.particles,
-        // Not a `domain.toml` setting: the planner's default.
-        risk: PlannerSettings::default().risk,
+        risk: p.risk,
     }
 }
 
@@ -312,13 +311,16 @@ pub struct EpisodeResult {
 }
 
 impl EpisodeResult {
-    /// The summary the command line prints: `return`, `discounted_return`, `success`, `steps`.
+    /// The summary the command line prints: `return`, `discounted_return`, `success`, `steps`,
+    /// and how often the belief was lost (`empty_beliefs`, `random_actions`).
     pub fn summary_json(&self) -> serde_json::Value {
         serde_json::json!({
             "return": self.total_return,
             "discounted_return": self.discounted_return,
             "success": self.success,
             "steps": self.steps,
+            "empty_beliefs": self.empty_beliefs,
+            "random_actions": self.random_actions,
         })
     }
 }
@@ -464,6 +466,7 @@ pub fn run_episode_on<M: Model<Error = RunFailure>>(
             &mut rng,
         )?;
         rejuvenations_left = rejuvenations_left.saturating_sub(outcome.rejuvenation_attempts());
+
         match outcome {
             UpdateOutcome::Updated { belief: next, .. } => {
                 belief = next;

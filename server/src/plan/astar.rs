@@ -36,7 +36,8 @@
 //!   discovered first. A failure leaf (done without positive reward) is the answer only when
 //!   nothing else was discovered.
 //!
-//! One addition of ours, the risk premium (`risk`, μ; 0 turns it off): determinized branches are
+//! One addition of ours, off by default, the risk premium (`risk`, μ, a `domain.toml` planner
+//! setting; MiniGrid Lava's is 3, every other domain's 0): determinized branches are
 //! optimistic, so a path that ends at the goal assumes the world where every step on it was safe,
 //! and a step that ends the episode in failure with probability p_fail (MiniGrid Lava's first
 //! step, taken before anything was seen) costs it nothing more than −λ·ln(1 − p_fail), which the
@@ -73,15 +74,14 @@ pub struct PlannerSettings {
     /// Most distinct states a belief is expanded with (a larger one is resampled down).
     pub particles: usize,
     /// μ: weight of the risk premium −μ·ln(1 − p_fail) on the branches that go on after an
-    /// action that ends the episode without reward with probability p_fail (0: none, as the
-    /// released code).
+    /// action that ends the episode without reward with probability p_fail (0, the default:
+    /// none, the paper's planner).
     pub risk: f64,
 }
 
 impl Default for PlannerSettings {
     /// The released code's MiniGrid settings: 1000 expansions, 1 rollout, λ = α = 1, action
-    /// cost 0.01, 10 particles; a risk premium of weight 3 (which makes the Lava agent look
-    /// before its first, blind step; 1 does not suffice there).
+    /// cost 0.01, 10 particles; no risk premium (MiniGrid Lava's `domain.toml` sets one).
     fn default() -> PlannerSettings {
         PlannerSettings {
             expansions: 1000,
@@ -90,7 +90,7 @@ impl Default for PlannerSettings {
             alpha: 1.0,
             action_cost: 0.01,
             particles: 10,
-            risk: 3.0,
+            risk: 0.0,
         }
     }
 }

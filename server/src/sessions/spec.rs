@@ -64,7 +64,8 @@ pub struct PlannerRequest {
     #[serde(default)]
     pub kind: Option<String>,
     /// Belief search: weight of the premium on actions that may end the episode unrewarded
-    /// (0 is the released code's planner; default 3).
+    /// (0 is the paper's planner; default the domain's `risk`, 0 unless its `domain.toml` sets
+    /// it).
     pub risk: Option<f64>,
     /// POMCP: simulations per call (default 1000).
     pub simulations: Option<usize>,
@@ -101,7 +102,11 @@ pub struct SessionSpec {
 pub const MAX_SIMULATIONS: usize = 1_000_000;
 pub const MAX_DEPTH: usize = 1_000;
 
-fn bounded(field: &'static str, value: usize, max: usize) -> Result<usize, SessionError> {
+pub(crate) fn bounded(
+    field: &'static str,
+    value: usize,
+    max: usize,
+) -> Result<usize, SessionError> {
     if value == 0 || value > max {
         return Err(SessionError::Invalid(
             field,
@@ -111,7 +116,7 @@ fn bounded(field: &'static str, value: usize, max: usize) -> Result<usize, Sessi
     Ok(value)
 }
 
-fn weight(field: &'static str, value: f64) -> Result<f64, SessionError> {
+pub(crate) fn weight(field: &'static str, value: f64) -> Result<f64, SessionError> {
     if !value.is_finite() || !(0.0..=1e6).contains(&value) {
         return Err(SessionError::Invalid(
             field,
@@ -168,10 +173,7 @@ impl SessionSpec {
                     over.particles.unwrap_or(particles),
                     MAX_PARTICLES,
                 )?,
-                risk: weight(
-                    "planner.risk",
-                    over.risk.unwrap_or(PlannerSettings::default().risk),
-                )?,
+                risk: weight("planner.risk", over.risk.unwrap_or(preset.risk))?,
             }),
             Some("pomcp") => {
                 let defaults = PomcpSettings::default();
