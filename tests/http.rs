@@ -893,3 +893,111 @@ async fn twenty_clients_stepping_tiger_sessions_for_30_seconds_see_no_errors() {
     assert_eq!(report.errors, 0, "{:?}", report.error_samples);
     assert!(report.steps > 100, "{report:?}");
 }
+
+/// A copy of Tiger under another name, as a user would register it.
+fn tiger_registration(name: &str) -> Value {
+    let dir = support::project_dir().join("domains/tiger");
+    let read = |file: &str| std::fs::read_to_string(dir.join(file)).unwrap();
+    let toml = read("domain.toml").replace("name = \"tiger\"", &format!("name = \"{name}\""));
+    assert!(toml.contains(&format!("name = \"{name}\"")));
+    json!({"domain_toml": toml, "api": read("api.rs"), "oracle": read("oracle.rs")})
+}
+
+#[tokio::test]
+async fn a_registered_domain_is_its_owners_only_plans_sessions_and_bad_ones_leave_nothing() {
+    let app = TestApp::start().await;
+    let (alice, bob) = (app.user("alice").await, app.user("bob").await);
+    let user_root = app.config.data_dir.join("domains");
+
+    let (status, body) = app
+        .post(&alice, "/v1/domains", tiger_registration("my-tiger"))
+        .await;
+    assert_eq!(status, 201, "{body}");
+    assert_eq!(body["name"], "my-tiger");
+    assert_eq!(body["builtin"], false);
+
+    // Alice sees it beside the built-in ones; Bob does not see it at all.
+    let (_, list) = app.get(&alice, "/v1/domains").await;
+    let names: Vec<&str> = list["domains"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|d| d["name"].as_str().unwrap())
+        .collect();
+    assert!(
+        names.contains(&"my-tiger") && names.contains(&"tiger"),
+        "{names:?}"
+    );
+    let (status, _) = app.get(&bob, "/v1/domains/my-tiger").await;
+    assert_eq!(status, 404);
+    let (status, body) = app
+        .post(
+            &bob,
+            "/v1/sessions",
+            json!({"domain": "my-tiger", "models": "oracle", "world": {"seed": 1}}),
+        )
+        .await;
+    assert_eq!(
+        (status.as_u16(), body["code"].as_str()),
+        (404, Some("unknown_domain"))
+    );
+
+    // Its oracle runs the world and plans: an episode to done.
+    let (status, session) = app
+        .post(
+            &alice,
+            "/v1/sessions",
+            json!({"domain": "my-tiger", "models": "oracle", "world": {"seed": 1}}),
+        )
+        .await;
+    assert_eq!(status, 201, "{session}");
+    let steps = play(&app, &alice, session["id"].as_str().unwrap()).await;
+    assert_eq!(steps.last().unwrap()["done"], true);
+
+    // Names are unique per user and cannot shadow a built-in domain.
+    for name in ["my-tiger", "tiger"] {
+        let (status, body) = app
+            .post(&alice, "/v1/domains", tiger_registration(name))
+            .await;
+        assert_eq!(
+            (status.as_u16(), body["code"].as_str()),
+            (409, Some("conflict")),
+            "{body}"
+        );
+    }
+
+    // Bad registrations: each a 422 naming its field, and no folder is left behind.
+    let mut reading_host_files = tiger_registration("sneaky");
+    reading_host_files["api"] = json!(format!(
+        "{}\nconst SECRET: &str = include_str!(\"/etc/passwd\");\n",
+        reading_host_files["api"].as_str().unwrap()
+    ));
+    let mut no_model = tiger_registration("no-model");
+    no_model["oracle"] = json!("pub fn helper() -> u8 { 0 }\n");
+    let mut bad_discount = tiger_registration("bad-discount");
+    bad_discount["domain_toml"] = json!(bad_discount["domain_toml"]
+        .as_str()
+        .unwrap()
+        .replace("discount = 0.98", "discount = 2.0"));
+    let bad_name = tiger_registration("Bad Name");
+    let cases = [
+        (reading_host_files, "api"),
+        (no_model, "oracle"),
+        (bad_discount, "domain_toml"),
+        (bad_name, "domain_toml"),
+        (json!({"domain_toml": "name = ", "api": ""}), "domain_toml"),
+    ];
+    for (request, field) in cases {
+        let (status, body) = app.post(&alice, "/v1/domains", request).await;
+        assert_eq!(status, 422, "{body}");
+        assert_eq!(body["field"], field, "{body}");
+    }
+    let mut left: Vec<String> = std::fs::read_dir(&user_root)
+        .unwrap()
+        .flatten()
+        .flat_map(|user| std::fs::read_dir(user.path()).unwrap().flatten())
+        .map(|e| e.file_name().to_string_lossy().into_owned())
+        .collect();
+    left.sort();
+    assert_eq!(left, ["my-tiger"], "only the registered domain is kept");
+}

@@ -4,7 +4,7 @@
 //! cannot shadow a built-in name.
 
 use std::collections::HashMap;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::sync::{Arc, Mutex};
 
 use crate::domain::{self, Domain, DomainError};
@@ -14,6 +14,17 @@ pub struct Registry {
     builtin_dir: PathBuf,
     user_root: PathBuf,
     cache: Mutex<HashMap<PathBuf, Arc<Domain>>>,
+    /// Held while a registration checks for its name and moves its folder into place.
+    publishing: Mutex<()>,
+}
+
+/// Why a staged domain could not be published.
+#[derive(Debug, thiserror::Error)]
+pub enum PublishError {
+    #[error("a domain named `{0}` already exists")]
+    Exists(String),
+    #[error("cannot move the domain into place: {0}")]
+    Io(#[from] std::io::Error),
 }
 
 /// Whether `name` may name a domain (it becomes a folder name).
@@ -32,7 +43,34 @@ impl Registry {
             builtin_dir,
             user_root,
             cache: Mutex::new(HashMap::new()),
+            publishing: Mutex::new(()),
         }
+    }
+
+    /// Whether `name` is taken for `user_id`: built in, or already one of the user's.
+    pub fn taken(&self, user_id: &str, name: &str) -> bool {
+        self.is_builtin(name) || self.user_dir(user_id).join(name).exists()
+    }
+
+    /// A fresh folder to stage a registration in: beside the users' folders (so that moving it
+    /// into place is a rename on the same file system), where no listing looks.
+    pub fn staging_dir(&self) -> PathBuf {
+        self.user_root
+            .join(".staging")
+            .join(uuid::Uuid::new_v4().simple().to_string())
+    }
+
+    /// Moves a staged, checked domain folder to `name` among the user's domains, unless the name
+    /// was taken meanwhile (the staged folder is then left for the caller to remove).
+    pub fn publish(&self, user_id: &str, name: &str, staged: &Path) -> Result<(), PublishError> {
+        let _turn = self.publishing.lock().expect("publish lock");
+        if self.taken(user_id, name) {
+            return Err(PublishError::Exists(name.to_string()));
+        }
+        let dir = self.user_dir(user_id);
+        std::fs::create_dir_all(&dir)?;
+        std::fs::rename(staged, dir.join(name))?;
+        Ok(())
     }
 
     /// The folder of `user_id`'s own domains.

@@ -1,13 +1,22 @@
-//! `/v1/domains`: the built-in domains and the caller's own.
+//! `/v1/domains`: the built-in domains and the caller's own, and registering one's own (kept
+//! under `DATA/domains/<user id>/<name>/` once its sources validate and build).
 
 use axum::extract::{Path, State};
+use axum::http::StatusCode;
 use axum::Json;
+use guest_sdk::ModelKind;
+use serde::Deserialize;
 use serde_json::{json, Value};
+use utoipa::ToSchema;
 
 use super::auth::Caller;
-use super::error::{ApiError, ErrorBody};
+use super::error::{ApiError, ApiJson, ErrorBody};
 use super::AppState;
-use crate::domain::Domain;
+use crate::compile::CompileError;
+use crate::domain::{Domain, DomainSpec};
+use crate::registry::{self, PublishError};
+use crate::sessions::spec;
+use crate::sessions::SessionError;
 
 fn summary(domain: &Domain, builtin: bool) -> Value {
     let s = &domain.spec;
@@ -52,4 +61,191 @@ pub async fn show(
     view["planner_paper"] = json!(domain.spec.planner_paper);
     view["samples_per_condition"] = json!(domain.spec.samples_per_condition);
     Ok(Json(view))
+}
+
+/// `POST /v1/domains`: a domain of the caller's own, in the built-in domains' folder layout.
+#[derive(Deserialize, ToSchema)]
+#[serde(deny_unknown_fields)]
+pub struct RegisterDomain {
+    /// The text of `domain.toml`; its `name` names the domain.
+    pub domain_toml: String,
+    /// `api.rs`: the `State`, `Action` and `Observation` types and `empty_state()`.
+    pub api: String,
+    /// `oracle.rs` (optional): a program defining all four model functions, the ground truth
+    /// that simulated worlds and the `oracle` model set run.
+    #[serde(default)]
+    pub oracle: Option<String>,
+}
+
+/// The most bytes of `domain.toml` a registration takes (`api.rs` and `oracle.rs` have the
+/// sandbox's source limit).
+const MAX_TOML_BYTES: usize = 64 << 10;
+/// The most domains one user may register.
+const MAX_DOMAINS_PER_USER: usize = 100;
+/// The most samples per condition a domain may ask for.
+const MAX_SAMPLES_PER_CONDITION: usize = 1_000_000;
+
+/// The settings a session would start from must be ones a session accepts.
+fn check_spec(spec: &DomainSpec) -> Result<(), SessionError> {
+    let invalid = |message: String| SessionError::Invalid("domain_toml", message);
+    if !registry::valid_name(&spec.name) {
+        return Err(invalid(format!(
+            "`name` must be 1 to 64 lowercase letters, digits, `-` or `_` (not first), not `{}`",
+            spec.name
+        )));
+    }
+    if spec.actions.is_empty() || spec.actions.len() > 1024 {
+        return Err(invalid("`actions` must list 1 to 1024 actions".into()));
+    }
+    if !(spec.discount > 0.0 && spec.discount <= 1.0) {
+        return Err(invalid(format!(
+            "`discount` must be in (0, 1], not {}",
+            spec.discount
+        )));
+    }
+    if spec.kinds.is_empty() {
+        return Err(invalid("`kinds` must name at least one model kind".into()));
+    }
+    spec::bounded("max_steps", spec.max_steps, spec::MAX_STEPS)?;
+    for samples in spec.samples_per_condition.values() {
+        spec::bounded("samples_per_condition", *samples, MAX_SAMPLES_PER_CONDITION)?;
+    }
+    for planner in std::iter::once(&spec.planner).chain(&spec.planner_paper) {
+        spec::bounded("planner.particles", planner.particles, spec::MAX_PARTICLES)?;
+        spec::bounded(
+            "planner.expansions",
+            planner.expansions,
+            spec::MAX_EXPANSIONS,
+        )?;
+        spec::bounded("planner.rollouts", planner.rollouts, spec::MAX_ROLLOUTS)?;
+        spec::bounded(
+            "planner.rejuvenation_attempts",
+            planner.rejuvenation_attempts,
+            spec::MAX_REJUVENATIONS,
+        )?;
+        for (field, value) in [
+            ("planner.lambda", planner.lambda),
+            ("planner.alpha", planner.alpha),
+            ("planner.action_cost", planner.action_cost),
+            ("planner.risk", planner.risk),
+        ] {
+            spec::weight(field, value)?;
+        }
+    }
+    Ok(())
+}
+
+/// A settings error of `domain.toml` names the field `domain_toml`.
+fn toml_error(e: SessionError) -> ApiError {
+    match e {
+        SessionError::Invalid(_, message) => ApiError::invalid("domain_toml", message),
+        other => other.into(),
+    }
+}
+
+/// Builds the staged domain's codec program (proving `api.rs` compiles against the SDK) and its
+/// oracle, if any.
+async fn check_builds(state: &AppState, domain: &Domain, oracle: bool) -> Result<(), ApiError> {
+    match state.programs.codec(domain).await {
+        Ok(_) => {}
+        Err(CompileError::DomainApi(message)) => {
+            return Err(ApiError::invalid(
+                "api",
+                format!("api.rs does not build: {message}"),
+            ))
+        }
+        Err(e) => return Err(ApiError::internal(e)),
+    }
+    if oracle {
+        let source = tokio::fs::read_to_string(domain.oracle_path())
+            .await
+            .map_err(ApiError::internal)?;
+        let built = state
+            .programs
+            .build(domain, &source, &ModelKind::ALL)
+            .await
+            .map_err(ApiError::internal)?;
+        if let Err(failure) = built.program {
+            return Err(ApiError::invalid(
+                "oracle",
+                format!(
+                    "oracle.rs does not build ({}): {}",
+                    failure.outcome(),
+                    failure.diagnostics()
+                ),
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// Register a domain of your own: `domain.toml`, `api.rs` and optionally `oracle.rs`, as the
+/// built-in domains have them. Both sources are untrusted code: they are validated and compiled
+/// like any model program before the domain is kept. Visible to you only.
+#[utoipa::path(post, path = "/v1/domains", tag = "domains", request_body = RegisterDomain,
+    responses((status = 201, description = "The domain"), (status = 409, body = ErrorBody),
+              (status = 422, body = ErrorBody), (status = 429, body = ErrorBody)))]
+pub async fn register(
+    State(state): State<AppState>,
+    caller: Caller,
+    ApiJson(request): ApiJson<RegisterDomain>,
+) -> Result<(StatusCode, Json<Value>), ApiError> {
+    let user = &caller.0;
+    if request.domain_toml.len() > MAX_TOML_BYTES {
+        return Err(ApiError::invalid(
+            "domain_toml",
+            format!("domain.toml is longer than {MAX_TOML_BYTES} bytes"),
+        ));
+    }
+    let spec: DomainSpec = toml::from_str(&request.domain_toml)
+        .map_err(|e| ApiError::invalid("domain_toml", format!("not a valid domain.toml: {e}")))?;
+    check_spec(&spec).map_err(toml_error)?;
+    let name = spec.name.clone();
+    if state.registry.taken(&user.id, &name) {
+        return Err(ApiError::conflict(format!(
+            "a domain named `{name}` already exists"
+        )));
+    }
+    if state.registry.names(&user.id).1.len() >= MAX_DOMAINS_PER_USER {
+        return Err(ApiError::too_many(
+            "domain_limit",
+            format!("you have {MAX_DOMAINS_PER_USER} domains, the most one user may register"),
+        ));
+    }
+
+    // Stage the folder, check that it builds, then move it into place in one rename.
+    let staged = state.registry.staging_dir();
+    let files = [
+        ("domain.toml", Some(&request.domain_toml)),
+        ("api.rs", Some(&request.api)),
+        ("oracle.rs", request.oracle.as_ref()),
+    ];
+    let outcome = async {
+        tokio::fs::create_dir_all(&staged)
+            .await
+            .map_err(ApiError::internal)?;
+        for (file, text) in files {
+            if let Some(text) = text {
+                tokio::fs::write(staged.join(file), text)
+                    .await
+                    .map_err(ApiError::internal)?;
+            }
+        }
+        let domain = Domain::load(&staged).map_err(ApiError::internal)?;
+        check_builds(&state, &domain, request.oracle.is_some()).await?;
+        state
+            .registry
+            .publish(&user.id, &name, &staged)
+            .map_err(|e| match e {
+                PublishError::Exists(_) => ApiError::conflict(e.to_string()),
+                PublishError::Io(e) => ApiError::internal(e),
+            })
+    }
+    .await;
+    if outcome.is_err() {
+        let _ = tokio::fs::remove_dir_all(&staged).await;
+    }
+    outcome?;
+    let domain = state.registry.find(&user.id, &name)?;
+    Ok((StatusCode::CREATED, Json(summary(&domain, false))))
 }

@@ -86,7 +86,7 @@ impl utoipa::Modify for BearerAuth {
 /// The `/v1` routes with their OpenAPI document.
 fn api() -> (Router<AppState>, utoipa::openapi::OpenApi) {
     OpenApiRouter::with_openapi(ApiDoc::openapi())
-        .routes(routes!(domains::list))
+        .routes(routes!(domains::list, domains::register))
         .routes(routes!(domains::show))
         .routes(routes!(datasets::create, datasets::list))
         .routes(routes!(datasets::show, datasets::delete))
