@@ -1000,4 +1000,32 @@ async fn a_registered_domain_is_its_owners_only_plans_sessions_and_bad_ones_leav
         .collect();
     left.sort();
     assert_eq!(left, ["my-tiger"], "only the registered domain is kept");
+
+    // Deleting: not while a session is open on it, never a built-in one, only one's own.
+    let session_path = format!("/v1/sessions/{}", session["id"].as_str().unwrap());
+    let (status, body) = app
+        .call("DELETE", &alice, "/v1/domains/my-tiger", None)
+        .await;
+    assert_eq!(status, 409, "{body}");
+    assert!(
+        body["message"].as_str().unwrap().contains("open session"),
+        "{body}"
+    );
+    let (status, _) = app.call("DELETE", &alice, &session_path, None).await;
+    assert!(status.is_success());
+    let (status, _) = app.call("DELETE", &bob, "/v1/domains/my-tiger", None).await;
+    assert_eq!(status, 404);
+    let (status, _) = app.call("DELETE", &alice, "/v1/domains/tiger", None).await;
+    assert_eq!(status, 403);
+    let (status, body) = app
+        .call("DELETE", &alice, "/v1/domains/my-tiger", None)
+        .await;
+    assert_eq!(status, 204, "{body}");
+    let (status, _) = app.get(&alice, "/v1/domains/my-tiger").await;
+    assert_eq!(status, 404);
+    // The name is free again: registering it anew replaces the domain.
+    let (status, body) = app
+        .post(&alice, "/v1/domains", tiger_registration("my-tiger"))
+        .await;
+    assert_eq!(status, 201, "{body}");
 }

@@ -73,6 +73,22 @@ impl Registry {
         Ok(())
     }
 
+    /// Takes `user_id`'s domain `name` out of view in one rename (into a staging folder, whose
+    /// path it returns for the caller to remove) and forgets its cached copy. None when the user
+    /// has no such domain.
+    pub fn withdraw(&self, user_id: &str, name: &str) -> std::io::Result<Option<PathBuf>> {
+        let _turn = self.publishing.lock().expect("publish lock");
+        let dir = self.user_dir(user_id).join(name);
+        if !valid_name(name) || !dir.join("domain.toml").is_file() {
+            return Ok(None);
+        }
+        let staged = self.staging_dir();
+        std::fs::create_dir_all(staged.parent().expect("a staging folder has a parent"))?;
+        std::fs::rename(&dir, &staged)?;
+        self.cache.lock().expect("domain cache").remove(&dir);
+        Ok(Some(staged))
+    }
+
     /// The folder of `user_id`'s own domains.
     pub fn user_dir(&self, user_id: &str) -> PathBuf {
         self.user_root.join(user_id)

@@ -249,3 +249,44 @@ pub async fn register(
     let domain = state.registry.find(&user.id, &name)?;
     Ok((StatusCode::CREATED, Json(summary(&domain, false))))
 }
+
+/// Delete a domain of your own, unless an open session or an unfinished learning run uses it
+/// (409). Datasets, programs and model sets of it stay; they answer `unknown_domain` where they
+/// need the domain until a domain of that name is registered again. Built-in domains cannot be
+/// deleted (403).
+#[utoipa::path(delete, path = "/v1/domains/{name}", tag = "domains", params(("name" = String, Path)),
+    responses((status = 204, description = "Deleted"), (status = 403, body = ErrorBody),
+              (status = 404, body = ErrorBody), (status = 409, body = ErrorBody)))]
+pub async fn delete(
+    State(state): State<AppState>,
+    caller: Caller,
+    Path(name): Path<String>,
+) -> Result<StatusCode, ApiError> {
+    let user = &caller.0;
+    if state.registry.is_builtin(&name) {
+        return Err(ApiError::forbidden(format!(
+            "`{name}` is a built-in domain; only your own can be deleted"
+        )));
+    }
+    // Answers 404 for a domain the caller does not have.
+    state.registry.find(&user.id, &name)?;
+    let uses = state.store.domain_live_uses(&user.id, &name).await?;
+    if !uses.is_empty() {
+        return Err(ApiError::conflict(format!(
+            "the domain `{name}` is still used by {}",
+            uses.join(", ")
+        )));
+    }
+    let withdrawn = state
+        .registry
+        .withdraw(&user.id, &name)
+        .map_err(ApiError::internal)?
+        .ok_or_else(|| {
+            ApiError::from(crate::domain::DomainError::Unknown {
+                name: name.clone(),
+                known: String::new(),
+            })
+        })?;
+    let _ = tokio::fs::remove_dir_all(withdrawn).await;
+    Ok(StatusCode::NO_CONTENT)
+}

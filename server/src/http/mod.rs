@@ -87,7 +87,7 @@ impl utoipa::Modify for BearerAuth {
 fn api() -> (Router<AppState>, utoipa::openapi::OpenApi) {
     OpenApiRouter::with_openapi(ApiDoc::openapi())
         .routes(routes!(domains::list, domains::register))
-        .routes(routes!(domains::show))
+        .routes(routes!(domains::show, domains::delete))
         .routes(routes!(datasets::create, datasets::list))
         .routes(routes!(datasets::show, datasets::delete))
         .routes(routes!(datasets::add_episodes))

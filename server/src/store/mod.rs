@@ -81,6 +81,37 @@ impl Store {
     pub async fn write_turn(&self) -> tokio::sync::MutexGuard<'_, ()> {
         self.writer.lock().await
     }
+
+    /// What of `user_id`'s is live on `domain` (open sessions, queued or running learning runs),
+    /// for refusing to delete a domain in use.
+    pub async fn domain_live_uses(
+        &self,
+        user_id: &str,
+        domain: &str,
+    ) -> Result<Vec<String>, StoreError> {
+        let mut uses = Vec::new();
+        for (what, query) in [
+            (
+                "open sessions",
+                "SELECT COUNT(*) FROM sessions WHERE user_id = ? AND domain = ? AND closed_at IS NULL",
+            ),
+            (
+                "unfinished learning runs",
+                "SELECT COUNT(*) FROM learning_runs WHERE user_id = ? AND domain = ? \
+                 AND state IN ('queued', 'running')",
+            ),
+        ] {
+            let (n,): (i64,) = sqlx::query_as(query)
+                .bind(user_id)
+                .bind(domain)
+                .fetch_one(&self.pool)
+                .await?;
+            if n > 0 {
+                uses.push(format!("{n} {what}"));
+            }
+        }
+        Ok(uses)
+    }
 }
 
 /// A fresh resource id.
