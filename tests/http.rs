@@ -736,9 +736,14 @@ struct ChildServer {
 
 impl ChildServer {
     fn start(data: &std::path::Path) -> ChildServer {
+        ChildServer::start_with_env(data, &[])
+    }
+
+    fn start_with_env(data: &std::path::Path, env: &[(&str, &str)]) -> ChildServer {
         use std::io::BufRead;
         let mut child = support::cli(data)
             .args(["serve", "--addr", "127.0.0.1:0"])
+            .envs(env.iter().copied())
             .stdout(std::process::Stdio::piped())
             .stderr(std::process::Stdio::null())
             .spawn()
@@ -833,6 +838,117 @@ async fn a_session_survives_sigkill_of_the_server_with_every_acknowledged_step()
     assert_eq!(step.status(), 200);
     let step: Value = step.json().await.unwrap();
     assert_eq!(step["step"], 3);
+    server.kill();
+}
+
+/// A `pomdp-coder serve` killed with SIGKILL in the middle of a learning run (the LLM on loopback
+/// answering each request after 300 ms) resumes the run when it starts again, and finishes it
+/// with every node once.
+#[tokio::test]
+async fn a_learning_run_survives_sigkill_of_the_server_and_finishes_after_the_restart() {
+    use crate::fake_llm::{Behaviour, FakeLlm};
+    use crate::learning::{reply, WRONG_OBSERVATION};
+    let fake = FakeLlm::start(
+        vec![],
+        Some(Behaviour::Reply {
+            text: reply("Listening reveals the tiger.", WRONG_OBSERVATION),
+            delay: Duration::from_millis(300),
+        }),
+    );
+    let env = [
+        ("LLM_BASE_URL", fake.base_url.as_str()),
+        ("LLM_MODEL", "fake-model"),
+    ];
+    let data: PathBuf = support::config().data_dir;
+    let server = ChildServer::start_with_env(&data, &env);
+    let store = Store::open(&data).await.unwrap();
+    let token = store.create_user("hana", false).await.unwrap().1;
+    let client = reqwest::Client::new();
+    let get = |base: &str, path: &str| {
+        client
+            .get(format!("{base}{path}"))
+            .bearer_auth(&token)
+            .timeout(Duration::from_secs(60))
+            .send()
+    };
+    let post = |base: &str, path: &str, body: Value| {
+        client
+            .post(format!("{base}{path}"))
+            .bearer_auth(&token)
+            .json(&body)
+            .timeout(Duration::from_secs(60))
+            .send()
+    };
+    let dataset: Value = post(
+        &server.base,
+        "/v1/datasets",
+        json!({"domain": "tiger", "demos": true}),
+    )
+    .await
+    .unwrap()
+    .json()
+    .await
+    .unwrap();
+    let run: Value = post(
+        &server.base,
+        "/v1/learning-runs",
+        json!({"dataset_id": dataset["id"], "kinds": ["observation"], "proposer": "openai", "budget": 5}),
+    )
+    .await
+    .unwrap()
+    .json()
+    .await
+    .unwrap();
+    let id = run["run_id"].as_str().expect("a run id").to_string();
+    let nodes_path = format!("/v1/learning-runs/{id}/nodes");
+    let count = |nodes: &Value| nodes["nodes"].as_array().map_or(0, Vec::len);
+    let mut stored = 0;
+    for _ in 0..600 {
+        let nodes: Value = get(&server.base, &nodes_path)
+            .await
+            .unwrap()
+            .json()
+            .await
+            .unwrap();
+        stored = count(&nodes);
+        if stored >= 2 {
+            break;
+        }
+        tokio::time::sleep(Duration::from_millis(50)).await;
+    }
+    server.kill();
+    assert!((2..6).contains(&stored), "{stored} nodes before the kill");
+
+    // The restarted server resumes the run by itself.
+    let server = ChildServer::start_with_env(&data, &env);
+    let mut summary = Value::Null;
+    for _ in 0..1200 {
+        summary = get(&server.base, &format!("/v1/learning-runs/{id}"))
+            .await
+            .unwrap()
+            .json()
+            .await
+            .unwrap();
+        if summary["state"] != "queued" && summary["state"] != "running" {
+            break;
+        }
+        tokio::time::sleep(Duration::from_millis(100)).await;
+    }
+    assert_eq!(summary["state"], "succeeded", "{summary}");
+    let nodes: Value = get(&server.base, &nodes_path)
+        .await
+        .unwrap()
+        .json()
+        .await
+        .unwrap();
+    let mut sequences: Vec<i64> = nodes["nodes"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|n| n["sequence"].as_i64().expect("a sequence"))
+        .collect();
+    sequences.sort();
+    assert_eq!(sequences, [0, 1, 2, 3, 4, 5], "{nodes}");
     server.kill();
 }
 

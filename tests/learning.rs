@@ -28,7 +28,7 @@ fn shared() -> &'static (Config, Arc<Programs>) {
     })
 }
 
-const WRONG_OBSERVATION: &str = "\
+pub(crate) const WRONG_OBSERVATION: &str = "\
 fn observation_func(next_state: &State, action: Action, _rng: &mut Rng) -> Observation {
     // Listening always hears the tiger's true side.
     match action {
@@ -60,7 +60,7 @@ fn observation_func(next_state: &State, action: Action, rng: &mut Rng) -> Observ
 }
 ";
 
-fn reply(explanation: &str, code: &str) -> String {
+pub(crate) fn reply(explanation: &str, code: &str) -> String {
     format!("{explanation}\n\n```rust\n{code}```\n")
 }
 
