@@ -369,7 +369,7 @@ fn the_episode_command_prints_json_and_refuses_what_does_not_exist_yet() {
     assert_eq!(value["episodes"].as_array().map(Vec::len), Some(1));
 
     for (flag, value, mention) in [
-        ("--models", "m-123", "unknown model set `m-123`"),
+        ("--models", "m-123", "no model set `m-123`"),
         ("--planner", "dfs", "unknown planner `dfs`"),
         (
             "--planner-settings",
@@ -386,4 +386,72 @@ fn the_episode_command_prints_json_and_refuses_what_does_not_exist_yet() {
         assert!(stderr.contains(mention), "{stderr}");
         assert_eq!(stderr.lines().count(), 1, "{stderr}");
     }
+}
+
+/// `episode --models ID` plans with a model set that `learn` made: here one whose observation
+/// model (hand-written, wrongly) says listening always hears the tiger's true side, so the agent
+/// opens a door after a single LISTEN in every episode (the oracle listens at least twice).
+#[test]
+fn the_episode_command_plans_with_a_model_set_that_learn_made() {
+    let config = support::config();
+    let data = &config.data_dir;
+    let reply = crate::learning::reply(
+        "Listening always hears the tiger's true side.",
+        crate::learning::WRONG_OBSERVATION,
+    );
+    let script = data.join("always-right.txt");
+    std::fs::create_dir_all(data).unwrap();
+    std::fs::write(
+        &script,
+        format!("=== observation\n{reply}=== observation\n{reply}"),
+    )
+    .unwrap();
+    let out = support::cli(data)
+        .args([
+            "learn",
+            "--domain",
+            "tiger",
+            "--kind",
+            "observation",
+            "--budget",
+            "1",
+        ])
+        .arg(format!("--proposer=scripted:{}", script.display()))
+        .args(["--json", "--data-dir"])
+        .arg(data)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let summary: Value = serde_json::from_slice(&out.stdout).expect("the run's summary");
+    let set = summary["model_set_id"]
+        .as_str()
+        .expect("a model set")
+        .to_string();
+
+    let episodes = |models: &str| -> Vec<Value> {
+        let out = support::cli(data)
+            .args(["episode", "--domain", "tiger", "--models", models])
+            .args(["--episodes", "4", "--particles", "300", "--json"])
+            .output()
+            .unwrap();
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let value: Value = serde_json::from_slice(&out.stdout).unwrap();
+        value["episodes"].as_array().unwrap().clone()
+    };
+    let steps = |episodes: &[Value]| -> Vec<u64> {
+        episodes
+            .iter()
+            .map(|e| e["steps"].as_u64().unwrap())
+            .collect()
+    };
+    assert_eq!(steps(&episodes(&set)), [2, 2, 2, 2]);
+    assert!(steps(&episodes("oracle")).iter().all(|&s| s >= 3));
 }

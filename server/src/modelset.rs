@@ -7,8 +7,94 @@
 //! to the root, where a wrapper with the kind's exact signature calls it. The combined source is
 //! validated and compiled like any other candidate.
 
+use std::sync::Arc;
+
 use guest_sdk::ModelKind;
 use quote::ToTokens;
+use serde_json::Value;
+
+use crate::domain::Domain;
+use crate::programs::Programs;
+use crate::sandbox::Program;
+use crate::store::learning::ModelSetRow;
+
+/// Why a model set has no program.
+#[derive(Debug, thiserror::Error)]
+pub enum ModelSetError {
+    /// The set cannot serve this domain (another domain's, or a kind missing with no oracle).
+    #[error("{0}")]
+    Unusable(String),
+    /// Its sources do not combine, validate, build or compile.
+    #[error("{0}")]
+    Build(String),
+}
+
+/// The domain's oracle built with all four kinds.
+pub async fn oracle(programs: &Programs, domain: &Domain) -> Result<Arc<Program>, ModelSetError> {
+    let source = tokio::fs::read_to_string(domain.oracle_path())
+        .await
+        .map_err(|e| {
+            ModelSetError::Unusable(format!(
+                "the domain `{}` has no oracle ({e})",
+                domain.name()
+            ))
+        })?;
+    build_all(programs, domain, &source, "the oracle").await
+}
+
+/// The program of a stored model set: its per-kind sources, a kind it lacks taken from the
+/// domain's oracle, combined into one program exporting all four kinds.
+pub async fn program(
+    programs: &Programs,
+    domain: &Domain,
+    set: &ModelSetRow,
+) -> Result<Arc<Program>, ModelSetError> {
+    if set.domain != domain.name() {
+        return Err(ModelSetError::Unusable(format!(
+            "the model set `{}` is for `{}`, not `{}`",
+            set.id,
+            set.domain,
+            domain.name()
+        )));
+    }
+    let stored: Value = serde_json::from_str(&set.programs)
+        .map_err(|e| ModelSetError::Build(format!("stored model set {}: {e}", set.id)))?;
+    let oracle = tokio::fs::read_to_string(domain.oracle_path()).await.ok();
+    let mut sources = Vec::new();
+    for kind in ModelKind::ALL {
+        match (stored[kind.name()]["source"].as_str(), &oracle) {
+            (Some(source), _) => sources.push((kind, source.to_string())),
+            (None, Some(o)) => sources.push((kind, o.clone())),
+            (None, None) => {
+                return Err(ModelSetError::Unusable(format!(
+                    "the model set has no {kind} model and the domain no oracle to fill in"
+                )))
+            }
+        }
+    }
+    let parts: Vec<(ModelKind, &str)> = sources.iter().map(|(k, s)| (*k, s.as_str())).collect();
+    let combined = combine(&parts).map_err(ModelSetError::Build)?;
+    build_all(programs, domain, &combined, "the model set").await
+}
+
+async fn build_all(
+    programs: &Programs,
+    domain: &Domain,
+    source: &str,
+    what: &str,
+) -> Result<Arc<Program>, ModelSetError> {
+    let built = programs
+        .build(domain, source, &ModelKind::ALL)
+        .await
+        .map_err(|e| ModelSetError::Build(e.to_string()))?;
+    built.program.map_err(|f| {
+        ModelSetError::Build(format!(
+            "{what} does not build ({}): {}",
+            f.outcome(),
+            f.diagnostics()
+        ))
+    })
+}
 
 /// The argument names of each kind's function, in order.
 fn arguments(kind: ModelKind) -> &'static str {

@@ -171,7 +171,8 @@ enum Command {
     Episode {
         #[command(flatten)]
         domain: DomainArg,
-        /// The model set to plan with: `oracle` (the domain's own oracle).
+        /// The model set to plan with: `oracle` (the domain's own oracle) or the id of a model
+        /// set that `learn` made (a kind it lacks is taken from the oracle).
         #[arg(long, default_value = "oracle")]
         models: String,
         /// The planner: `belief-search` (or `astar`: the paper's belief-space best-first
@@ -523,16 +524,23 @@ struct Setup {
 impl Setup {
     /// The domain's oracle, built with all four kinds.
     fn oracle(&self) -> anyhow::Result<std::sync::Arc<crate::sandbox::Program>> {
-        let source = read_file(&self.domain.oracle_path(), "oracle")?;
-        let built =
-            self.rt
-                .block_on(self.programs.build(&self.domain, &source, &ModelKind::ALL))?;
-        built.program.map_err(|f| {
-            anyhow!(
-                "the oracle does not build ({}):\n{}",
-                f.outcome(),
-                f.diagnostics()
-            )
+        Ok(self
+            .rt
+            .block_on(crate::modelset::oracle(&self.programs, &self.domain))?)
+    }
+
+    /// The program of model set `id` of the local user (the sets `learn` makes).
+    fn model_set(&self, id: &str) -> anyhow::Result<std::sync::Arc<crate::sandbox::Program>> {
+        self.rt.block_on(async {
+            let store = crate::store::Store::open(&self.config.data_dir).await?;
+            let user = store.ensure_user(crate::store::users::LOCAL_USER).await?;
+            let set = store.model_set(&user.id, id).await?.ok_or_else(|| {
+                anyhow!(
+                    "no model set `{id}` in {} (`learn` prints the ids of those it makes)",
+                    self.config.data_dir.display()
+                )
+            })?;
+            Ok(crate::modelset::program(&self.programs, &self.domain, &set).await?)
         })
     }
 }
@@ -759,12 +767,6 @@ struct EpisodeOptions {
 
 fn episode(domain: DomainArg, o: EpisodeOptions, data_dir: PathBuf) -> anyhow::Result<()> {
     use crate::session::{self, EpisodeMeans, EpisodeSettings};
-    if o.models != "oracle" {
-        return Err(anyhow!(
-            "unknown model set `{}`: only `oracle` exists for now",
-            o.models
-        ));
-    }
     if !["astar", "belief-search", "pomcp"].contains(&o.planner.as_str()) {
         return Err(anyhow!(
             "unknown planner `{}`: `belief-search` (or `astar`) or `pomcp`",
@@ -777,7 +779,11 @@ fn episode(domain: DomainArg, o: EpisodeOptions, data_dir: PathBuf) -> anyhow::R
         ));
     }
     let s = setup(data_dir, &domain)?;
-    let program = s.oracle()?;
+    let world = s.oracle()?;
+    let models = match o.models.as_str() {
+        "oracle" => world.clone(),
+        id => s.model_set(id)?,
+    };
     let mut settings = EpisodeSettings::of_domain(&s.domain);
     if o.planner == "pomcp" {
         settings = settings.with_pomcp();
@@ -806,9 +812,8 @@ fn episode(domain: DomainArg, o: EpisodeOptions, data_dir: PathBuf) -> anyhow::R
                 );
             }
         };
-        let result =
-            session::run_episode_with(&s.domain, &program, &program, &settings, seed, render)
-                .map_err(|f| anyhow!("episode {e}: the oracle failed while running: {f}"))?;
+        let result = session::run_episode_with(&s.domain, &world, &models, &settings, seed, render)
+            .map_err(|f| anyhow!("episode {e}: a model failed while running: {f}"))?;
         if o.render {
             if let Some(last) = result.trajectory.last() {
                 eprint!("{}", crate::render::state(&last.next_state));

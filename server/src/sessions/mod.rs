@@ -16,10 +16,10 @@ pub mod spec;
 use std::collections::HashMap;
 use std::sync::{Arc, Mutex};
 
-use guest_sdk::ModelKind;
 use serde_json::Value;
 
 use crate::domain::Domain;
+use crate::modelset::{self, ModelSetError};
 use crate::programs::Programs;
 use crate::registry::Registry;
 use crate::sandbox::{Program, RunFailure};
@@ -92,77 +92,21 @@ impl Sessions {
         domain: &Domain,
         models: &str,
     ) -> Result<Arc<Program>, SessionError> {
-        if models == "oracle" {
-            return self.oracle(domain).await;
-        }
-        let set = self.store.model_set(user_id, models).await?.ok_or_else(|| {
-            SessionError::Invalid("models", format!("no model set `{models}` (use \"oracle\" or the id of one of your model sets)"))
-        })?;
-        if set.domain != domain.name() {
-            return Err(SessionError::Invalid(
-                "models",
-                format!(
-                    "the model set `{models}` is for `{}`, not `{}`",
-                    set.domain,
-                    domain.name()
-                ),
-            ));
-        }
-        let programs: Value = serde_json::from_str(&set.programs)
-            .map_err(|e| SessionError::Internal(format!("stored model set {models}: {e}")))?;
-        let oracle = tokio::fs::read_to_string(domain.oracle_path()).await.ok();
-        let mut sources = Vec::new();
-        for kind in ModelKind::ALL {
-            match programs[kind.name()]["source"].as_str() {
-                Some(source) => sources.push((kind, source.to_string())),
-                None => match &oracle {
-                    Some(o) => sources.push((kind, o.clone())),
-                    None => {
-                        return Err(SessionError::Invalid(
-                            "models",
-                            format!(
-                            "the model set has no {kind} model and the domain no oracle to fill in"
-                        ),
-                        ))
-                    }
-                },
-            }
-        }
-        let parts: Vec<(ModelKind, &str)> = sources.iter().map(|(k, s)| (*k, s.as_str())).collect();
-        let combined = crate::modelset::combine(&parts).map_err(SessionError::Model)?;
-        let built = self
-            .programs
-            .build(domain, &combined, &ModelKind::ALL)
-            .await
-            .map_err(|e| SessionError::Model(e.to_string()))?;
-        built.program.map_err(|f| {
-            SessionError::Model(format!(
-                "the model set does not build ({}): {}",
-                f.outcome(),
-                f.diagnostics()
-            ))
-        })
-    }
-
-    async fn oracle(&self, domain: &Domain) -> Result<Arc<Program>, SessionError> {
-        let path = domain.oracle_path();
-        let source = tokio::fs::read_to_string(&path).await.map_err(|e| {
-            SessionError::Invalid(
-                "domain",
-                format!("the domain `{}` has no oracle ({e})", domain.name()),
-            )
-        })?;
-        let built = self
-            .programs
-            .build(domain, &source, &ModelKind::ALL)
-            .await
-            .map_err(|e| SessionError::Model(e.to_string()))?;
-        built.program.map_err(|f| {
-            SessionError::Model(format!(
-                "the oracle does not build ({}): {}",
-                f.outcome(),
-                f.diagnostics()
-            ))
+        let set = if models == "oracle" {
+            None
+        } else {
+            Some(self.store.model_set(user_id, models).await?.ok_or_else(|| {
+                SessionError::Invalid("models", format!("no model set `{models}` (use \"oracle\" or the id of one of your model sets)"))
+            })?)
+        };
+        let built = match &set {
+            None => modelset::oracle(&self.programs, domain).await,
+            Some(set) => modelset::program(&self.programs, domain, set).await,
+        };
+        built.map_err(|e| match e {
+            ModelSetError::Unusable(m) if set.is_none() => SessionError::Invalid("domain", m),
+            ModelSetError::Unusable(m) => SessionError::Invalid("models", m),
+            ModelSetError::Build(m) => SessionError::Model(m),
         })
     }
 
@@ -176,7 +120,7 @@ impl Sessions {
         let spec = SessionSpec::resolve(&domain, &request)?;
         let models = self.models(user_id, &domain, &request.models).await?;
         let world = match &request.world {
-            Some(_) => Some(self.oracle(&domain).await?),
+            Some(_) => Some(self.models(user_id, &domain, "oracle").await?),
             None => None,
         };
         let id = crate::store::new_id();
@@ -313,7 +257,7 @@ impl Sessions {
             .map_err(|e| SessionError::Internal(format!("stored settings of {id}: {e}")))?;
         let models = self.models(user_id, &domain, &row.models).await?;
         let world = match row.world_seed {
-            Some(_) => Some(self.oracle(&domain).await?),
+            Some(_) => Some(self.models(user_id, &domain, "oracle").await?),
             None => None,
         };
         run_blocking(move || Live::restore(row, spec, steps, domain, &models, world.as_deref()))
