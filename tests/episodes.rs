@@ -455,3 +455,92 @@ fn the_episode_command_plans_with_a_model_set_that_learn_made() {
     assert_eq!(steps(&episodes(&set)), [2, 2, 2, 2]);
     assert!(steps(&episodes("oracle")).iter().all(|&s| s >= 3));
 }
+
+/// The paper's outer loop from the command line: `episode --models SET --relearn` plays an
+/// episode with a model set learned by the scripted proposer (a wrong observation model, which
+/// opens a door after one LISTEN), adds the trajectory to the run's dataset, learns again from
+/// the run's trees (the script's next reply is the right model), and plays the next episode with
+/// the new model set, which listens more than once.
+#[test]
+fn episode_relearn_adds_each_trajectory_and_plans_the_next_episode_with_the_relearned_models() {
+    use crate::learning::{reply, RIGHT_OBSERVATION, WRONG_OBSERVATION};
+    let config = support::config();
+    let data = &config.data_dir;
+    let wrong = reply("Listening always hears the true side.", WRONG_OBSERVATION);
+    let right = reply("Listening is right 85% of the time.", RIGHT_OBSERVATION);
+    let script = data.join("wrong-then-right.txt");
+    std::fs::create_dir_all(data).unwrap();
+    std::fs::write(
+        &script,
+        format!("=== observation\n{wrong}=== observation\n{wrong}=== observation\n{right}"),
+    )
+    .unwrap();
+    let out = support::cli(data)
+        .args([
+            "learn",
+            "--domain",
+            "tiger",
+            "--kind",
+            "observation",
+            "--budget",
+            "1",
+        ])
+        .arg(format!("--proposer=scripted:{}", script.display()))
+        .args(["--json", "--data-dir"])
+        .arg(data)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let first: Value = serde_json::from_slice(&out.stdout).unwrap();
+    let set = first["model_set_id"].as_str().unwrap().to_string();
+
+    let out = support::cli(data)
+        .args([
+            "episode",
+            "--domain",
+            "tiger",
+            "--models",
+            &set,
+            "--relearn",
+        ])
+        .args(["--episodes", "2", "--particles", "300", "--json"])
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let value: Value = serde_json::from_slice(&out.stdout).unwrap();
+    let episodes = value["episodes"].as_array().unwrap();
+    assert_eq!(episodes[0]["models"], set.as_str());
+    assert_eq!(
+        episodes[0]["steps"], 2,
+        "the wrong model opens after one LISTEN"
+    );
+    let relearned = &episodes[0]["relearned"];
+    assert_eq!(episodes[1]["models"], relearned["model_set_id"]);
+    assert_ne!(episodes[1]["models"], set.as_str());
+    assert!(episodes[1]["steps"].as_u64().unwrap() >= 3, "{value}");
+    assert!(
+        episodes[1]["relearned"].is_null(),
+        "no relearning after the last episode"
+    );
+
+    // The continuation run learned from the demonstrations plus the first episode.
+    let rt = tokio::runtime::Runtime::new().unwrap();
+    rt.block_on(async {
+        let store = pomdp_coder::store::Store::open(data).await.unwrap();
+        let run = store
+            .run_any(relearned["run_id"].as_str().unwrap())
+            .await
+            .unwrap()
+            .expect("the continuation run");
+        assert_eq!(run.episodes, 11, "ten demonstrations and the first episode");
+        assert_eq!(run.state, "succeeded");
+    });
+}

@@ -44,7 +44,7 @@ fn observation_func(next_state: &State, action: Action, _rng: &mut Rng) -> Obser
 }
 ";
 
-const RIGHT_OBSERVATION: &str = "\
+pub(crate) const RIGHT_OBSERVATION: &str = "\
 fn observation_func(next_state: &State, action: Action, rng: &mut Rng) -> Observation {
     match action {
         Action::Listen => {

@@ -15,7 +15,7 @@ use guest_sdk::ModelKind;
 use super::{print_json, read_file, DomainArg};
 use crate::config::Config;
 use crate::dataset;
-use crate::learn::{LearnEvent, Learner, ProposerSpec, RunRequest, RunSummary};
+use crate::learn::{LearnEvent, Learner, ProposerSpec, RunRequest, RunSettings, RunSummary};
 use crate::llm::{ChatClient, LlmConfig};
 use crate::programs::Programs;
 use crate::store::learning::NodeRow;
@@ -246,6 +246,62 @@ pub fn learn(args: LearnArgs) -> anyhow::Result<()> {
             )),
         }
     })
+}
+
+/// One turn of the paper's outer loop: adds `episode` to the dataset of the local user's run
+/// `run_id` and learns again from that run's trees, with its proposer, kinds and settings (as
+/// `learn --continue` does). The new run's summary, once it succeeded.
+pub(crate) async fn relearn(
+    config: &Config,
+    run_id: &str,
+    episode: &dataset::Episode,
+    json: bool,
+) -> anyhow::Result<RunSummary> {
+    let store = Store::open(&config.data_dir).await?;
+    let user = store.ensure_user(LOCAL_USER).await?;
+    let run = store
+        .run(&user.id, run_id)
+        .await?
+        .ok_or_else(|| anyhow!("no learning run {run_id} in {}", config.data_dir.display()))?;
+    let settings: RunSettings = serde_json::from_str(&run.settings)
+        .map_err(|e| anyhow!("run {run_id}'s stored settings: {e}"))?;
+    if let ProposerSpec::Replay(_) = settings.proposer {
+        return Err(anyhow!(
+            "run {run_id} replays another run: it cannot learn from new episodes"
+        ));
+    }
+    let kinds: Vec<ModelKind> = serde_json::from_str(&run.kinds)
+        .map_err(|e| anyhow!("run {run_id}'s stored kinds: {e}"))?;
+    let total = store
+        .add_episodes(&run.dataset_id, std::slice::from_ref(episode), "online")
+        .await?;
+    progress(
+        json,
+        &format!(
+            "added the episode to dataset {} ({total} now)",
+            run.dataset_id
+        ),
+    );
+    let learner = learner(config, store)?;
+    let request = RunRequest {
+        dataset_id: Some(run.dataset_id.clone()),
+        kinds: Some(kinds),
+        proposer: settings.proposer.clone(),
+        budget: Some(settings.budget),
+        smoothing: Some(settings.smoothing),
+        seed: Some(settings.seed),
+        continue_from: Some(run.id.clone()),
+    };
+    let id = learner.create_run(&user.id, request).await?.id;
+    progress(json, &format!("run {id}: learning again from run {run_id}"));
+    let summary = learner.drive(&id).await?;
+    match summary.state.as_str() {
+        "succeeded" => Ok(summary),
+        state => Err(anyhow!(
+            "run {id} {state}: {}",
+            summary.error.clone().unwrap_or_default()
+        )),
+    }
 }
 
 /// A progress line: on stdout, or on stderr when stdout carries the JSON (a closed pipe is

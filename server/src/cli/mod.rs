@@ -197,6 +197,12 @@ enum Command {
         /// Print each state on stderr as the episode goes.
         #[arg(long)]
         render: bool,
+        /// The paper's outer loop (Algorithm 1): after each episode but the last, add its
+        /// trajectory to the dataset of the run that learned `--models` and learn again from
+        /// that run's trees (as `learn --continue` does); the next episode plans with the new
+        /// model set.
+        #[arg(long, requires = "models")]
+        relearn: bool,
         #[arg(long)]
         json: bool,
         #[command(flatten)]
@@ -446,6 +452,7 @@ fn run(command: Command) -> anyhow::Result<()> {
             particles,
             expansions,
             render,
+            relearn,
             json,
             dir,
         } => episode(
@@ -459,6 +466,7 @@ fn run(command: Command) -> anyhow::Result<()> {
                 particles,
                 expansions,
                 render,
+                relearn,
                 json,
             },
             dir.data,
@@ -529,8 +537,14 @@ impl Setup {
             .block_on(crate::modelset::oracle(&self.programs, &self.domain))?)
     }
 
-    /// The program of model set `id` of the local user (the sets `learn` makes).
-    fn model_set(&self, id: &str) -> anyhow::Result<std::sync::Arc<crate::sandbox::Program>> {
+    /// The program of model set `id` of the local user (the sets `learn` makes), with its row.
+    fn model_set(
+        &self,
+        id: &str,
+    ) -> anyhow::Result<(
+        std::sync::Arc<crate::sandbox::Program>,
+        crate::store::learning::ModelSetRow,
+    )> {
         self.rt.block_on(async {
             let store = crate::store::Store::open(&self.config.data_dir).await?;
             let user = store.ensure_user(crate::store::users::LOCAL_USER).await?;
@@ -540,7 +554,8 @@ impl Setup {
                     self.config.data_dir.display()
                 )
             })?;
-            Ok(crate::modelset::program(&self.programs, &self.domain, &set).await?)
+            let program = crate::modelset::program(&self.programs, &self.domain, &set).await?;
+            Ok((program, set))
         })
     }
 }
@@ -762,6 +777,7 @@ struct EpisodeOptions {
     particles: Option<usize>,
     expansions: Option<usize>,
     render: bool,
+    relearn: bool,
     json: bool,
 }
 
@@ -780,9 +796,24 @@ fn episode(domain: DomainArg, o: EpisodeOptions, data_dir: PathBuf) -> anyhow::R
     }
     let s = setup(data_dir, &domain)?;
     let world = s.oracle()?;
-    let models = match o.models.as_str() {
+    let mut models_id = o.models.clone();
+    let mut models = match models_id.as_str() {
         "oracle" => world.clone(),
-        id => s.model_set(id)?,
+        id => s.model_set(id)?.0,
+    };
+    // The run that learned the model set, which --relearn continues after each episode.
+    let mut run_id = match (o.relearn, models_id.as_str()) {
+        (false, _) => None,
+        (true, "oracle") => {
+            return Err(anyhow!(
+                "--relearn needs --models: a model set `learn` made"
+            ))
+        }
+        (true, id) => Some(s.model_set(id)?.1.run_id.ok_or_else(|| {
+            anyhow!(
+                "the model set `{id}` was assembled from programs, not learned: nothing to relearn"
+            )
+        })?),
     };
     let mut settings = EpisodeSettings::of_domain(&s.domain);
     if o.planner == "pomcp" {
@@ -798,6 +829,7 @@ fn episode(domain: DomainArg, o: EpisodeOptions, data_dir: PathBuf) -> anyhow::R
         settings = settings.with_expansions(h);
     }
     let mut results = Vec::with_capacity(o.episodes);
+    let mut summaries = Vec::with_capacity(o.episodes);
     for e in 0..o.episodes {
         let seed = o.seed.wrapping_add(e as u64);
         let render = |step: &dataset::Step| {
@@ -828,12 +860,31 @@ fn episode(domain: DomainArg, o: EpisodeOptions, data_dir: PathBuf) -> anyhow::R
                 result.discounted_return
             );
         }
+        let mut summary = result.summary_json();
+        summary["models"] = serde_json::json!(models_id);
+        if let (Some(run), true) = (&run_id, e + 1 < o.episodes) {
+            let learned =
+                s.rt.block_on(learn::relearn(&s.config, run, &result.trajectory, o.json))?;
+            let set = learned
+                .model_set_id
+                .clone()
+                .ok_or_else(|| anyhow!("run {} succeeded without a model set", learned.run_id))?;
+            if !o.json {
+                println!("relearned: run {}, model set {set}", learned.run_id);
+            }
+            summary["relearned"] =
+                serde_json::json!({"run_id": learned.run_id, "model_set_id": set});
+            models = s.model_set(&set)?.0;
+            models_id = set;
+            run_id = Some(learned.run_id);
+        }
+        summaries.push(summary);
         results.push(result);
     }
     let means = EpisodeMeans::of(&results);
     if o.json {
         let mut value = serde_json::to_value(means)?;
-        value["episodes"] = results.iter().map(|r| r.summary_json()).collect();
+        value["episodes"] = serde_json::Value::Array(summaries);
         print_json(&value);
     } else {
         println!(
