@@ -457,25 +457,31 @@ fn the_episode_command_plans_with_a_model_set_that_learn_made() {
 }
 
 /// The paper's outer loop from the command line: `episode --models SET --relearn` plays an
-/// episode with a model set learned by the scripted proposer (a wrong observation model, which
-/// opens a door after one LISTEN), adds the trajectory to the run's dataset, learns again from
-/// the run's trees (the script's next reply is the right model), and plays the next episode with
-/// the new model set, which listens more than once.
+/// episode with a learned model set (the LLM on loopback first answers with a wrong observation
+/// model, which opens a door after one LISTEN), adds the trajectory to the run's dataset, learns
+/// again from the run's trees (the LLM now answers with the right model), and plays the next
+/// episode with the new model set, which listens more than once.
 #[test]
 fn episode_relearn_adds_each_trajectory_and_plans_the_next_episode_with_the_relearned_models() {
+    use crate::fake_llm::{Behaviour, FakeLlm};
     use crate::learning::{reply, RIGHT_OBSERVATION, WRONG_OBSERVATION};
-    let config = support::config();
-    let data = &config.data_dir;
     let wrong = reply("Listening always hears the true side.", WRONG_OBSERVATION);
     let right = reply("Listening is right 85% of the time.", RIGHT_OBSERVATION);
-    let script = data.join("wrong-then-right.txt");
-    std::fs::create_dir_all(data).unwrap();
-    std::fs::write(
-        &script,
-        format!("=== observation\n{wrong}=== observation\n{wrong}=== observation\n{right}"),
-    )
-    .unwrap();
-    let out = support::cli(data)
+    // The first run (budget 1) asks twice; the relearning run's first question gets the fix.
+    let fake = FakeLlm::start(
+        vec![Behaviour::reply(wrong.clone()), Behaviour::reply(wrong)],
+        Some(Behaviour::reply(right)),
+    );
+    let config = support::config();
+    let data = &config.data_dir;
+    let cli = || {
+        let mut command = support::cli(data);
+        command
+            .env("LLM_BASE_URL", &fake.base_url)
+            .env("LLM_MODEL", "fake-model");
+        command
+    };
+    let out = cli()
         .args([
             "learn",
             "--domain",
@@ -485,7 +491,6 @@ fn episode_relearn_adds_each_trajectory_and_plans_the_next_episode_with_the_rele
             "--budget",
             "1",
         ])
-        .arg(format!("--proposer=scripted:{}", script.display()))
         .args(["--json", "--data-dir"])
         .arg(data)
         .output()
@@ -498,7 +503,7 @@ fn episode_relearn_adds_each_trajectory_and_plans_the_next_episode_with_the_rele
     let first: Value = serde_json::from_slice(&out.stdout).unwrap();
     let set = first["model_set_id"].as_str().unwrap().to_string();
 
-    let out = support::cli(data)
+    let out = cli()
         .args([
             "episode",
             "--domain",
@@ -520,7 +525,7 @@ fn episode_relearn_adds_each_trajectory_and_plans_the_next_episode_with_the_rele
     assert_eq!(episodes[0]["models"], set.as_str());
     assert_eq!(
         episodes[0]["steps"], 2,
-        "the wrong model opens after one LISTEN"
+        "the wrong model opens after one LISTEN: {value}"
     );
     let relearned = &episodes[0]["relearned"];
     assert_eq!(episodes[1]["models"], relearned["model_set_id"]);
@@ -530,8 +535,13 @@ fn episode_relearn_adds_each_trajectory_and_plans_the_next_episode_with_the_rele
         episodes[1]["relearned"].is_null(),
         "no relearning after the last episode"
     );
+    assert_eq!(
+        fake.seen().len(),
+        3,
+        "two questions, then one for the relearning"
+    );
 
-    // The continuation run learned from the demonstrations plus the first episode.
+    // The relearning run learned from the demonstrations and the first episode.
     let rt = tokio::runtime::Runtime::new().unwrap();
     rt.block_on(async {
         let store = pomdp_coder::store::Store::open(data).await.unwrap();
@@ -539,7 +549,7 @@ fn episode_relearn_adds_each_trajectory_and_plans_the_next_episode_with_the_rele
             .run_any(relearned["run_id"].as_str().unwrap())
             .await
             .unwrap()
-            .expect("the continuation run");
+            .expect("the relearning run");
         assert_eq!(run.episodes, 11, "ten demonstrations and the first episode");
         assert_eq!(run.state, "succeeded");
     });
