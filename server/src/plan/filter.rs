@@ -124,9 +124,8 @@ pub fn initial_belief<M: Model>(model: &mut M, n: usize) -> Result<Belief, M::Er
 ///
 /// (Topping a weighted belief up to N as well was tried and measured: MiniGrid Corners did not
 /// change, 0.764 against 0.767 over 50 episodes, and Lava (without the risk premium) got much
-/// worse, 40 of 50 successes
-/// against 46: with ten distinct worlds kept, the planner's 1000 expansions no longer reach the
-/// goal, and the answer is a tie of depth-1 nodes.)
+/// worse, 40 of 50 successes against 46: with ten distinct worlds kept, the planner's 1000
+/// expansions no longer reach the goal, and the answer is a tie of depth-1 nodes.)
 pub fn update<M: Model>(
     belief: &Belief,
     action: &[u8],
