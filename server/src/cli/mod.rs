@@ -797,21 +797,24 @@ fn episode(domain: DomainArg, o: EpisodeOptions, data_dir: PathBuf) -> anyhow::R
     let s = setup(data_dir, &domain)?;
     let world = s.oracle()?;
     let mut models_id = o.models.clone();
-    let mut models = match models_id.as_str() {
-        "oracle" => world.clone(),
-        id => s.model_set(id)?.0,
+    let (mut models, set) = match models_id.as_str() {
+        "oracle" => (world.clone(), None),
+        id => {
+            let (program, row) = s.model_set(id)?;
+            (program, Some(row))
+        }
     };
     // The run that learned the model set, which --relearn continues after each episode.
-    let mut run_id = match (o.relearn, models_id.as_str()) {
+    let mut run_id = match (o.relearn, set) {
         (false, _) => None,
-        (true, "oracle") => {
+        (true, None) => {
             return Err(anyhow!(
                 "--relearn needs --models: a model set `learn` made"
             ))
         }
-        (true, id) => Some(s.model_set(id)?.1.run_id.ok_or_else(|| {
+        (true, Some(set)) => Some(set.run_id.ok_or_else(|| {
             anyhow!(
-                "the model set `{id}` was assembled from programs, not learned: nothing to relearn"
+                "the model set `{models_id}` was assembled from programs, not learned: nothing to relearn"
             )
         })?),
     };
