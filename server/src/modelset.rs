@@ -27,6 +27,9 @@ pub enum ModelSetError {
     /// Its sources do not combine, validate, build or compile.
     #[error("{0}")]
     Build(String),
+    /// The service could not try (the toolchain or the artifact cache failed).
+    #[error(transparent)]
+    Service(#[from] crate::compile::CompileError),
 }
 
 /// The domain's oracle built with all four kinds.
@@ -83,10 +86,7 @@ async fn build_all(
     source: &str,
     what: &str,
 ) -> Result<Arc<Program>, ModelSetError> {
-    let built = programs
-        .build(domain, source, &ModelKind::ALL)
-        .await
-        .map_err(|e| ModelSetError::Build(e.to_string()))?;
+    let built = programs.build(domain, source, &ModelKind::ALL).await?;
     built.program.map_err(|f| {
         ModelSetError::Build(format!(
             "{what} does not build ({}): {}",

@@ -4,7 +4,6 @@
 use axum::extract::{Path, State};
 use axum::http::StatusCode;
 use axum::Json;
-use guest_sdk::ModelKind;
 use serde::Deserialize;
 use serde_json::{json, Value};
 use utoipa::ToSchema;
@@ -14,6 +13,7 @@ use super::error::{ApiError, ApiJson, ErrorBody};
 use super::AppState;
 use crate::compile::CompileError;
 use crate::domain::{Domain, DomainSpec};
+use crate::modelset::{self, ModelSetError};
 use crate::registry::{self, PublishError};
 use crate::sessions::spec;
 use crate::sessions::SessionError;
@@ -157,23 +157,10 @@ async fn check_builds(state: &AppState, domain: &Domain, oracle: bool) -> Result
         Err(e) => return Err(ApiError::internal(e)),
     }
     if oracle {
-        let source = tokio::fs::read_to_string(domain.oracle_path())
-            .await
-            .map_err(ApiError::internal)?;
-        let built = state
-            .programs
-            .build(domain, &source, &ModelKind::ALL)
-            .await
-            .map_err(ApiError::internal)?;
-        if let Err(failure) = built.program {
-            return Err(ApiError::invalid(
-                "oracle",
-                format!(
-                    "oracle.rs does not build ({}): {}",
-                    failure.outcome(),
-                    failure.diagnostics()
-                ),
-            ));
+        match modelset::oracle(&state.programs, domain).await {
+            Ok(_) => {}
+            Err(ModelSetError::Build(message)) => return Err(ApiError::invalid("oracle", message)),
+            Err(e) => return Err(ApiError::internal(e)),
         }
     }
     Ok(())

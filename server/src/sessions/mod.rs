@@ -107,6 +107,7 @@ impl Sessions {
             ModelSetError::Unusable(m) if set.is_none() => SessionError::Invalid("domain", m),
             ModelSetError::Unusable(m) => SessionError::Invalid("models", m),
             ModelSetError::Build(m) => SessionError::Model(m),
+            ModelSetError::Service(e) => SessionError::Model(e.to_string()),
         })
     }
 
