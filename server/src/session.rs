@@ -44,11 +44,112 @@ const PLANNER_SEED: u64 = 0xD1B5_4A32_D192_ED03;
 pub struct SandboxModel {
     instance: GuestInstance,
     paths: usize,
-    /// Per condition (its canonical bytes): the exact distribution, or None when the model could
-    /// not be enumerated there. Outcomes are sorted by bytes.
+    enumerations: Enumerations,
+}
+
+/// A model's exact distributions per condition (its canonical bytes), each enumerated once: the
+/// outcomes sorted by bytes, or None where the model could not be enumerated. Each kind's map is
+/// cleared when it holds [`DISTRIBUTION_CACHE`] conditions (a bound on memory).
+///
+/// `enumerate(kind, condition)` is the model's own enumeration, asked only on a miss.
+#[derive(Default)]
+pub struct Enumerations {
     transitions: FxHashMap<Vec<u8>, Option<Outcomes<Vec<u8>>>>,
     observations: FxHashMap<Vec<u8>, Option<Outcomes<Vec<u8>>>>,
     rewards: FxHashMap<Vec<u8>, Option<Outcomes<(f64, bool)>>>,
+}
+
+/// A condition's exact outcomes, None where it cannot be enumerated.
+pub type Enumerated = Result<Option<Outcomes<Vec<u8>>>, RunFailure>;
+
+/// What a model enumerates a condition with: `(kind, condition)` to its exact outcomes.
+pub type Enumerate<'a> = dyn FnMut(ModelKind, &[u8]) -> Enumerated + 'a;
+
+impl Enumerations {
+    /// The transition distribution of (state, action).
+    pub fn transition(
+        &mut self,
+        state: &[u8],
+        action: &[u8],
+        enumerate: &mut Enumerate<'_>,
+    ) -> Result<&Option<Outcomes<Vec<u8>>>, RunFailure> {
+        cached(&mut self.transitions, [state, action].concat(), |c| {
+            enumerate(ModelKind::Transition, c)
+        })
+    }
+
+    /// The observation distribution of (next state, action).
+    pub fn observation(
+        &mut self,
+        next_state: &[u8],
+        action: &[u8],
+        enumerate: &mut Enumerate<'_>,
+    ) -> Result<&Option<Outcomes<Vec<u8>>>, RunFailure> {
+        cached(&mut self.observations, [next_state, action].concat(), |c| {
+            enumerate(ModelKind::Observation, c)
+        })
+    }
+
+    /// The probability of `observation` on (next state, action), where it can be enumerated.
+    pub fn observation_probability(
+        &mut self,
+        next_state: &[u8],
+        action: &[u8],
+        observation: &[u8],
+        enumerate: &mut Enumerate<'_>,
+    ) -> Result<Option<f64>, RunFailure> {
+        Ok(self
+            .observation(next_state, action, enumerate)?
+            .as_ref()
+            .map(|d| {
+                d.binary_search_by(|(o, _)| o.as_slice().cmp(observation))
+                    .map_or(0.0, |i| d[i].1)
+            }))
+    }
+
+    /// The (reward, done) distribution of (state, action, next state), decoded.
+    pub fn reward(
+        &mut self,
+        state: &[u8],
+        action: &[u8],
+        next_state: &[u8],
+        enumerate: &mut Enumerate<'_>,
+    ) -> Result<&Option<Outcomes<(f64, bool)>>, RunFailure> {
+        cached(
+            &mut self.rewards,
+            [state, action, next_state].concat(),
+            |c| match enumerate(ModelKind::Reward, c)? {
+                Some(outcomes) => outcomes
+                    .into_iter()
+                    .map(|(wire, p)| {
+                        guest_sdk::wire::decode(&wire)
+                            .map(|value| (value, p))
+                            .map_err(|e| RunFailure::BadOutput(format!("reward: {e}")))
+                    })
+                    .collect::<Result<Vec<_>, _>>()
+                    .map(Some),
+                None => Ok(None),
+            },
+        )
+    }
+}
+
+/// `cache[condition]`, computed on a miss (the map cleared first when it is full).
+fn cached<T>(
+    cache: &mut FxHashMap<Vec<u8>, T>,
+    condition: Vec<u8>,
+    compute: impl FnOnce(&[u8]) -> Result<T, RunFailure>,
+) -> Result<&T, RunFailure> {
+    if cache.len() >= DISTRIBUTION_CACHE && !cache.contains_key(&condition) {
+        cache.clear();
+    }
+    Ok(match cache.entry(condition) {
+        std::collections::hash_map::Entry::Occupied(known) => known.into_mut(),
+        std::collections::hash_map::Entry::Vacant(slot) => {
+            let value = compute(slot.key())?;
+            slot.insert(value)
+        }
+    })
 }
 
 impl SandboxModel {
@@ -57,49 +158,34 @@ impl SandboxModel {
         SandboxModel {
             instance,
             paths: OBSERVATION_PATHS,
-            transitions: FxHashMap::default(),
-            observations: FxHashMap::default(),
-            rewards: FxHashMap::default(),
+            enumerations: Enumerations::default(),
         }
     }
 
-    /// The exact distribution of `kind` on `condition`, or None when it cannot be enumerated
-    /// within the path budget.
-    fn enumerate(
+    /// The caches, and the instance's enumeration within the path budget for them to ask.
+    fn parts(
         &mut self,
-        kind: ModelKind,
-        condition: &[u8],
-    ) -> Result<Option<Outcomes<Vec<u8>>>, RunFailure> {
-        let effort = Effort {
-            paths: self.paths,
-            samples: 0,
-            seed: 0,
+    ) -> (
+        &mut Enumerations,
+        impl FnMut(ModelKind, &[u8]) -> Enumerated + '_,
+    ) {
+        let (instance, paths) = (&mut self.instance, self.paths);
+        let enumerate = move |kind: ModelKind, condition: &[u8]| {
+            let effort = Effort {
+                paths,
+                samples: 0,
+                seed: 0,
+            };
+            Ok(
+                match evaluate::distribution(instance, kind, condition, effort)? {
+                    Distribution::Exact { probabilities, .. } => {
+                        Some(probabilities.into_iter().collect())
+                    }
+                    Distribution::Sampled { .. } => None,
+                },
+            )
         };
-        Ok(
-            match evaluate::distribution(&mut self.instance, kind, condition, effort)? {
-                Distribution::Exact { probabilities, .. } => {
-                    Some(probabilities.into_iter().collect())
-                }
-                Distribution::Sampled { .. } => None,
-            },
-        )
-    }
-
-    /// The cached observation distribution of (next state, action), enumerated on first use.
-    fn observations_of(
-        &mut self,
-        next_state: &[u8],
-        action: &[u8],
-    ) -> Result<&Option<Outcomes<Vec<u8>>>, RunFailure> {
-        let condition = [next_state, action].concat();
-        if !self.observations.contains_key(&condition) {
-            let exact = self.enumerate(ModelKind::Observation, &condition)?;
-            if self.observations.len() >= DISTRIBUTION_CACHE {
-                self.observations.clear();
-            }
-            self.observations.insert(condition.clone(), exact);
-        }
-        Ok(&self.observations[&condition])
+        (&mut self.enumerations, enumerate)
     }
 
     /// An instance of `program` seeded with `seed`, wrapped.
@@ -140,10 +226,8 @@ impl Model for SandboxModel {
         action: &[u8],
         observation: &[u8],
     ) -> Result<Option<f64>, RunFailure> {
-        Ok(self.observations_of(next_state, action)?.as_ref().map(|d| {
-            d.binary_search_by(|(o, _)| o.as_slice().cmp(observation))
-                .map_or(0.0, |i| d[i].1)
-        }))
+        let (enumerations, mut enumerate) = self.parts();
+        enumerations.observation_probability(next_state, action, observation, &mut enumerate)
     }
 
     fn sample_reward(
@@ -164,16 +248,10 @@ impl Model for SandboxModel {
         state: &[u8],
         action: &[u8],
     ) -> Result<Option<Outcomes<Vec<u8>>>, RunFailure> {
-        let condition = [state, action].concat();
-        if let Some(known) = self.transitions.get(&condition) {
-            return Ok(known.clone());
-        }
-        let exact = self.enumerate(ModelKind::Transition, &condition)?;
-        if self.transitions.len() >= DISTRIBUTION_CACHE {
-            self.transitions.clear();
-        }
-        self.transitions.insert(condition, exact.clone());
-        Ok(exact)
+        let (enumerations, mut enumerate) = self.parts();
+        Ok(enumerations
+            .transition(state, action, &mut enumerate)?
+            .clone())
     }
 
     fn observation_distribution(
@@ -181,7 +259,10 @@ impl Model for SandboxModel {
         next_state: &[u8],
         action: &[u8],
     ) -> Result<Option<Outcomes<Vec<u8>>>, RunFailure> {
-        Ok(self.observations_of(next_state, action)?.clone())
+        let (enumerations, mut enumerate) = self.parts();
+        Ok(enumerations
+            .observation(next_state, action, &mut enumerate)?
+            .clone())
     }
 
     fn reward_distribution(
@@ -190,27 +271,10 @@ impl Model for SandboxModel {
         action: &[u8],
         next_state: &[u8],
     ) -> Result<Option<Outcomes<(f64, bool)>>, RunFailure> {
-        let condition = [state, action, next_state].concat();
-        if let Some(known) = self.rewards.get(&condition) {
-            return Ok(known.clone());
-        }
-        let exact = match self.enumerate(ModelKind::Reward, &condition)? {
-            Some(outcomes) => {
-                let mut decoded = Vec::with_capacity(outcomes.len());
-                for (wire, p) in outcomes {
-                    let value: (f64, bool) = guest_sdk::wire::decode(&wire)
-                        .map_err(|e| RunFailure::BadOutput(format!("reward: {e}")))?;
-                    decoded.push((value, p));
-                }
-                Some(decoded)
-            }
-            None => None,
-        };
-        if self.rewards.len() >= DISTRIBUTION_CACHE {
-            self.rewards.clear();
-        }
-        self.rewards.insert(condition, exact.clone());
-        Ok(exact)
+        let (enumerations, mut enumerate) = self.parts();
+        Ok(enumerations
+            .reward(state, action, next_state, &mut enumerate)?
+            .clone())
     }
 }
 

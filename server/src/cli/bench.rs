@@ -17,10 +17,10 @@ use crate::dataset;
 use crate::domain::Domain;
 use crate::evaluate::{self, Effort};
 use crate::native::{self, NativeDraws};
-use crate::plan::{self, Belief, FilterSettings, FxHashMap, Model, Outcomes};
+use crate::plan::{self, Belief, FilterSettings, Model, Outcomes};
 use crate::programs::Programs;
 use crate::sandbox::RunFailure;
-use crate::session::{self, EpisodeMeans, EpisodeSettings, SandboxModel};
+use crate::session::{self, Enumerated, Enumerations, EpisodeMeans, EpisodeSettings, SandboxModel};
 use crate::world::World;
 
 /// Resident memory of this process, in MiB.
@@ -315,9 +315,7 @@ pub fn sandbox(
 struct NativeModel {
     dispatch: NativeDispatch,
     rng: Rng,
-    transitions: FxHashMap<Vec<u8>, Option<Outcomes<Vec<u8>>>>,
-    observations: FxHashMap<Vec<u8>, Option<Outcomes<Vec<u8>>>>,
-    rewards: FxHashMap<Vec<u8>, Option<Outcomes<(f64, bool)>>>,
+    enumerations: Enumerations,
 }
 
 /// Answers choices from a prefix, then the first alternative, recording the new points.
@@ -410,9 +408,7 @@ impl NativeModel {
             rng: Rng::native(Box::new(NativeDraws(
                 rand_chacha::ChaCha8Rng::seed_from_u64(seed),
             ))),
-            transitions: FxHashMap::default(),
-            observations: FxHashMap::default(),
-            rewards: FxHashMap::default(),
+            enumerations: Enumerations::default(),
         }
     }
 
@@ -420,40 +416,34 @@ impl NativeModel {
         (self.dispatch)(kind.op(), input, &mut self.rng).map_err(|(_, m)| RunFailure::BadOutput(m))
     }
 
-    fn enumerate(
+    /// The caches, and the native enumeration (the sandbox's path budget) for them to ask.
+    fn parts(
         &mut self,
-        kind: ModelKind,
-        condition: &[u8],
-    ) -> Result<Option<Outcomes<Vec<u8>>>, RunFailure> {
-        let mut runner = NativeRunner {
-            dispatch: self.dispatch,
-            op: kind.op(),
-            condition,
-            rng: &mut self.rng,
+    ) -> (
+        &mut Enumerations,
+        impl FnMut(ModelKind, &[u8]) -> Enumerated + '_,
+    ) {
+        let (dispatch, rng) = (self.dispatch, &mut self.rng);
+        let enumerate = move |kind: ModelKind, condition: &[u8]| {
+            let mut runner = NativeRunner {
+                dispatch,
+                op: kind.op(),
+                condition,
+                rng: &mut *rng,
+            };
+            Ok(
+                match crate::coverage::distribution::enumerate(
+                    &mut runner,
+                    session::OBSERVATION_PATHS,
+                )? {
+                    Ok(Distribution::Exact { probabilities, .. }) => {
+                        Some(probabilities.into_iter().collect())
+                    }
+                    _ => None,
+                },
+            )
         };
-        Ok(
-            match crate::coverage::distribution::enumerate(&mut runner, session::OBSERVATION_PATHS)?
-            {
-                Ok(Distribution::Exact { probabilities, .. }) => {
-                    Some(probabilities.into_iter().collect())
-                }
-                _ => None,
-            },
-        )
-    }
-
-    fn observations_of(
-        &mut self,
-        next_state: &[u8],
-        action: &[u8],
-    ) -> Result<Option<Outcomes<Vec<u8>>>, RunFailure> {
-        let condition = [next_state, action].concat();
-        if let Some(known) = self.observations.get(&condition) {
-            return Ok(known.clone());
-        }
-        let exact = self.enumerate(ModelKind::Observation, &condition)?;
-        self.observations.insert(condition, exact.clone());
-        Ok(exact)
+        (&mut self.enumerations, enumerate)
     }
 }
 
@@ -482,11 +472,8 @@ impl Model for NativeModel {
         action: &[u8],
         observation: &[u8],
     ) -> Result<Option<f64>, RunFailure> {
-        Ok(self.observations_of(next_state, action)?.map(|d| {
-            d.iter()
-                .find(|(o, _)| o.as_slice() == observation)
-                .map_or(0.0, |(_, p)| *p)
-        }))
+        let (enumerations, mut enumerate) = self.parts();
+        enumerations.observation_probability(next_state, action, observation, &mut enumerate)
     }
 
     fn sample_reward(
@@ -504,13 +491,10 @@ impl Model for NativeModel {
         state: &[u8],
         action: &[u8],
     ) -> Result<Option<Outcomes<Vec<u8>>>, RunFailure> {
-        let condition = [state, action].concat();
-        if let Some(known) = self.transitions.get(&condition) {
-            return Ok(known.clone());
-        }
-        let exact = self.enumerate(ModelKind::Transition, &condition)?;
-        self.transitions.insert(condition, exact.clone());
-        Ok(exact)
+        let (enumerations, mut enumerate) = self.parts();
+        Ok(enumerations
+            .transition(state, action, &mut enumerate)?
+            .clone())
     }
 
     fn observation_distribution(
@@ -518,7 +502,10 @@ impl Model for NativeModel {
         next_state: &[u8],
         action: &[u8],
     ) -> Result<Option<Outcomes<Vec<u8>>>, RunFailure> {
-        self.observations_of(next_state, action)
+        let (enumerations, mut enumerate) = self.parts();
+        Ok(enumerations
+            .observation(next_state, action, &mut enumerate)?
+            .clone())
     }
 
     fn reward_distribution(
@@ -527,25 +514,10 @@ impl Model for NativeModel {
         action: &[u8],
         next_state: &[u8],
     ) -> Result<Option<Outcomes<(f64, bool)>>, RunFailure> {
-        let condition = [state, action, next_state].concat();
-        if let Some(known) = self.rewards.get(&condition) {
-            return Ok(known.clone());
-        }
-        let exact = match self.enumerate(ModelKind::Reward, &condition)? {
-            Some(outcomes) => Some(
-                outcomes
-                    .into_iter()
-                    .map(|(wire, p)| {
-                        guest_sdk::wire::decode(&wire)
-                            .map(|v| (v, p))
-                            .map_err(|e| RunFailure::BadOutput(format!("reward: {e}")))
-                    })
-                    .collect::<Result<Vec<_>, _>>()?,
-            ),
-            None => None,
-        };
-        self.rewards.insert(condition, exact.clone());
-        Ok(exact)
+        let (enumerations, mut enumerate) = self.parts();
+        Ok(enumerations
+            .reward(state, action, next_state, &mut enumerate)?
+            .clone())
     }
 }
 
