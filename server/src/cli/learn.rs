@@ -238,14 +238,20 @@ pub fn learn(args: LearnArgs) -> anyhow::Result<()> {
         } else {
             print_summary(&summary);
         }
-        match summary.state.as_str() {
-            "succeeded" => Ok(()),
-            state => Err(anyhow!(
-                "run {run_id} {state}: {}",
-                summary.error.clone().unwrap_or_default()
-            )),
-        }
+        succeeded(summary).map(|_| ())
     })
+}
+
+/// `summary`, if its run succeeded; else why it did not, as an error.
+fn succeeded(summary: RunSummary) -> anyhow::Result<RunSummary> {
+    match summary.state.as_str() {
+        "succeeded" => Ok(summary),
+        state => Err(anyhow!(
+            "run {} {state}: {}",
+            summary.run_id,
+            summary.error.clone().unwrap_or_default()
+        )),
+    }
 }
 
 /// One turn of the paper's outer loop: adds `episode` to the dataset of the local user's run
@@ -294,14 +300,7 @@ pub(crate) async fn relearn(
     };
     let id = learner.create_run(&user.id, request).await?.id;
     progress(json, &format!("run {id}: learning again from run {run_id}"));
-    let summary = learner.drive(&id).await?;
-    match summary.state.as_str() {
-        "succeeded" => Ok(summary),
-        state => Err(anyhow!(
-            "run {id} {state}: {}",
-            summary.error.clone().unwrap_or_default()
-        )),
-    }
+    succeeded(learner.drive(&id).await?)
 }
 
 /// A progress line: on stdout, or on stderr when stdout carries the JSON (a closed pipe is
