@@ -3,7 +3,8 @@
 //!
 //! Layers, with dependencies pointing down only:
 //! - `cli`, `http`: the edges (command line, REST);
-//! - `learn`, `evaluate`, `demos`, `world`, `programs`: use cases over programs and datasets;
+//! - `learn`, `experiments`, `evaluate`, `demos`, `world`, `programs`: use cases over programs
+//!   and datasets;
 //! - `compile`, `sandbox`, `dataset`, `domain`, `store`, `llm`: adapters (rustc, wasmtime,
 //!   files, SQLite, the LLM);
 //! - `coverage`, `plan`, `learn::tree`: pure logic (no IO, no async, randomness as a parameter).
@@ -18,6 +19,7 @@ pub mod dataset;
 pub mod demos;
 pub mod domain;
 pub mod evaluate;
+pub mod experiments;
 pub mod http;
 pub mod learn;
 pub mod llm;

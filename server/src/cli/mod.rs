@@ -1,5 +1,5 @@
-//! The command line: `serve`, `coverage`, `sample`, `demos`, `episode`, `learn`, `tree`, `prepare`,
-//! `bench sandbox`, `bench learning`.
+//! The command line: `serve`, `coverage`, `sample`, `demos`, `episode`, `learn`, `tree`,
+//! `experiment`, `prepare`, `bench sandbox`, `bench learning`.
 //!
 //! Every command shares the data folder (`--data DIR`, `POMDP_CODER_DATA`, default `./data`;
 //! on `coverage`, where `--data` names the dataset file, the folder is `--data-dir`). `--json`
@@ -9,6 +9,7 @@
 
 mod bench;
 pub mod bench_service;
+mod experiment;
 mod learn;
 
 use std::path::PathBuf;
@@ -227,6 +228,9 @@ enum Command {
     Learn(learn::LearnArgs),
     /// Print a learning run's candidate trees.
     Tree(learn::TreeArgs),
+    /// The paper's experiments: domains × methods × learning seeds × episodes, with every
+    /// baseline, normalized returns, the figure and the tables (stored, resumable).
+    Experiment(experiment::ExperimentArgs),
     /// Build the guest SDK and the built-in domain libraries now (the first compile does it too).
     Prepare {
         #[command(flatten)]
@@ -488,6 +492,7 @@ fn run(command: Command) -> anyhow::Result<()> {
         }
         Command::Learn(args) => learn::learn(args),
         Command::Tree(args) => learn::tree(args),
+        Command::Experiment(args) => experiment::experiment(args),
         Command::Bench {
             which: BenchCommand::Learning { steps, json, dir },
         } => learn::bench_learning(dir.data, steps.max(1), json),

@@ -7,6 +7,7 @@
 //! or neither.
 
 pub mod datasets;
+pub mod experiments;
 pub mod learning;
 pub mod programs;
 pub mod sessions;
