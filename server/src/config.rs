@@ -74,6 +74,8 @@ pub struct ServiceLimits {
     pub max_sessions_per_user: usize,
     /// Learning runs queued or running per user; more answers 429.
     pub max_runs_per_user: usize,
+    /// Experiments queued or running per user; more answers 429.
+    pub max_experiments_per_user: usize,
     /// Requests per second per user, sustained; more answers 429.
     pub rate_per_second: u32,
     /// Requests per user allowed in a burst above the sustained rate.
@@ -86,6 +88,7 @@ impl Default for ServiceLimits {
             max_body_bytes: 16 << 20,
             max_sessions_per_user: 200,
             max_runs_per_user: 2,
+            max_experiments_per_user: 2,
             rate_per_second: 2000,
             rate_burst: 4000,
         }

@@ -107,6 +107,9 @@ enum Command {
         /// Learning runs queued or running per user.
         #[arg(long, env = "POMDP_CODER_MAX_RUNS", default_value_t = ServiceLimits::default().max_runs_per_user)]
         max_runs: usize,
+        /// Experiments queued or running per user.
+        #[arg(long, env = "POMDP_CODER_MAX_EXPERIMENTS", default_value_t = ServiceLimits::default().max_experiments_per_user)]
+        max_experiments: usize,
         /// Requests per second per user (sustained).
         #[arg(long, env = "POMDP_CODER_RATE", default_value_t = ServiceLimits::default().rate_per_second)]
         rate: u32,
@@ -398,6 +401,7 @@ fn run(command: Command) -> anyhow::Result<()> {
             max_body_bytes,
             max_sessions,
             max_runs,
+            max_experiments,
             rate,
             rate_burst,
         } => {
@@ -407,6 +411,7 @@ fn run(command: Command) -> anyhow::Result<()> {
                 max_body_bytes,
                 max_sessions_per_user: max_sessions,
                 max_runs_per_user: max_runs,
+                max_experiments_per_user: max_experiments,
                 rate_per_second: rate,
                 rate_burst,
             };

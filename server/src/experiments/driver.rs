@@ -30,6 +30,7 @@ use super::{parse_spec, ExperimentError, ExperimentEvent, ExperimentStatus, Expe
 use crate::dataset::{self, Episode};
 use crate::domain::Domain;
 use crate::learn::{LearnError, ProposerSpec, RunRequest, RunSettings, RunSummary};
+use crate::modelset::ModelSetError;
 use crate::sandbox::{Program, RunFailure};
 use crate::session::{self, EpisodeResult, EpisodeSettings};
 use crate::store::experiments::{EpisodeRow, ExperimentRow, ExperimentRunRow};
@@ -81,7 +82,9 @@ impl Role {
 struct Learned {
     run_id: String,
     model_set_id: String,
-    program: Arc<Program>,
+    /// `Err`: the model set does not build (e.g. a tabular table past the source limit): each
+    /// episode that would plan with it counts as failed, with the reason.
+    program: Result<Arc<Program>, String>,
     /// Names the model set by its programs, the same in a replay.
     digest: String,
     llm_calls: i64,
@@ -572,10 +575,13 @@ impl<'a> Drive<'a> {
         counted: bool,
         asks: bool,
     ) -> Result<Played, Stop> {
-        let result = self
-            .plan(dc, learned.program.clone(), ws)
-            .await?
-            .map_err(|f| format!("the learned models failed while running: {f}"));
+        let result = match &learned.program {
+            Ok(program) => self
+                .plan(dc, program.clone(), ws)
+                .await?
+                .map_err(|f| format!("the learned models failed while running: {f}")),
+            Err(e) => Err(e.clone()),
+        };
         let (llm_calls, tokens) = if counted && asks {
             (learned.llm_calls, learned.tokens)
         } else {
@@ -1088,9 +1094,12 @@ impl<'a> Drive<'a> {
             .await?
             .ok_or_else(|| StoreError::Corrupt(format!("model set {set_id} is gone")))?;
         let dc = &self.domains[domain];
-        let program = crate::modelset::program(&self.x.inner.programs, &dc.domain, &set)
-            .await
-            .map_err(|e| Stop::Failed(format!("model set {set_id}: {e}")))?;
+        let program = match crate::modelset::program(&self.x.inner.programs, &dc.domain, &set).await
+        {
+            Ok(program) => Ok(program),
+            Err(ModelSetError::Build(e)) => Err(format!("model set {set_id}: {e}")),
+            Err(e) => return Err(Stop::Failed(format!("model set {set_id}: {e}"))),
+        };
         let programs: serde_json::Value = serde_json::from_str(&set.programs)
             .map_err(|e| StoreError::Corrupt(format!("model set {set_id}: {e}")))?;
         Ok(Learned {

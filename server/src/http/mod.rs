@@ -2,7 +2,7 @@
 //! start-up and graceful shutdown.
 //!
 //! Handlers are thin: they authenticate the caller ([`auth::Caller`]), parse the body
-//! ([`error::ApiJson`]), call a use case (sessions, datasets, programs, learning) and map its
+//! ([`error::ApiJson`]), call a use case (sessions, datasets, programs, learning, experiments) and map its
 //! typed errors to `{code, message}` answers ([`error::ApiError`]). Every route is declared with
 //! its OpenAPI description next to it (utoipa), so `/v1/openapi.json` lists exactly the routes
 //! the router serves.
@@ -12,6 +12,7 @@ pub mod auth;
 pub mod datasets;
 pub mod domains;
 pub mod error;
+pub mod experiments;
 pub mod learning;
 pub mod programs;
 pub mod sessions;
@@ -34,6 +35,7 @@ use utoipa_axum::router::OpenApiRouter;
 use utoipa_axum::routes;
 
 use crate::config::{Config, ServiceLimits};
+use crate::experiments::Experiments;
 use crate::learn::Learner;
 use crate::llm::client::{ChatClient, LlmConfig};
 use crate::programs::Programs;
@@ -53,6 +55,7 @@ pub struct AppState {
     pub registry: Arc<Registry>,
     pub sessions: Arc<Sessions>,
     pub learner: Learner,
+    pub experiments: Experiments,
     pub limits: ServiceLimits,
     pub rate_limits: Arc<auth::RateLimits>,
     /// In local mode, the user of requests that carry no token.
@@ -63,7 +66,7 @@ pub struct AppState {
 #[openapi(
     info(title = "POMDP Coder", description = "Learns POMDP models as LLM-written probabilistic programs, runs them sandboxed, and plans with them. Every /v1 route takes `Authorization: Bearer <token>`; errors are `{code, message, field?}`."),
     tags(
-        (name = "domains"), (name = "datasets"), (name = "programs"), (name = "learning"), (name = "sessions"), (name = "admin")
+        (name = "domains"), (name = "datasets"), (name = "programs"), (name = "learning"), (name = "experiments"), (name = "sessions"), (name = "admin")
     ),
     modifiers(&BearerAuth),
     security(("bearer" = []))
@@ -102,6 +105,14 @@ fn api() -> (Router<AppState>, utoipa::openapi::OpenApi) {
         .routes(routes!(learning::events))
         .routes(routes!(learning::assemble, learning::model_sets))
         .routes(routes!(learning::model_set))
+        .routes(routes!(experiments::create, experiments::list))
+        .routes(routes!(experiments::show))
+        .routes(routes!(experiments::events))
+        .routes(routes!(experiments::results))
+        .routes(routes!(experiments::summary_csv))
+        .routes(routes!(experiments::figure_svg))
+        .routes(routes!(experiments::report_md))
+        .routes(routes!(experiments::cancel))
         .routes(routes!(sessions::create, sessions::list))
         .routes(routes!(sessions::show, sessions::close))
         .routes(routes!(sessions::plan))
@@ -254,7 +265,15 @@ impl Application {
             Some(c) => Some(Arc::new(ChatClient::new(c)?)),
             None => None,
         };
-        let learner = Learner::new(store.clone(), programs.clone(), config.clone(), llm);
+        let learner = Learner::new(store.clone(), programs.clone(), config.clone(), llm.clone());
+        let experiments = Experiments::new(
+            store.clone(),
+            programs.clone(),
+            learner.clone(),
+            registry.clone(),
+            llm,
+            config.clone(),
+        );
         let listener = tokio::net::TcpListener::bind(addr).await?;
         let local_user = if options.local {
             let bound = listener.local_addr()?;
@@ -281,6 +300,7 @@ impl Application {
                 registry,
                 sessions,
                 learner,
+                experiments,
                 local_user,
             },
         })
@@ -295,13 +315,17 @@ impl Application {
         self.state.local_user.is_some()
     }
 
-    /// Serves until ctrl-c or SIGTERM, letting in-flight requests finish. Learning runs left
-    /// unfinished by an earlier process are resumed first; on shutdown, running ones simply stop
+    /// Serves until ctrl-c or SIGTERM, letting in-flight requests finish. Learning runs and
+    /// experiments left unfinished by an earlier process are resumed first; on shutdown, running ones simply stop
     /// (every node is stored as it is made) and resume at the next start.
     pub async fn run(self) -> anyhow::Result<()> {
         for run in self.state.learner.resumable_runs().await? {
             tracing::info!(run_id = %run.id, state = %run.state, "resuming learning run");
             learning::spawn_drive(self.state.learner.clone(), run.id);
+        }
+        for experiment in self.state.experiments.resumable().await? {
+            tracing::info!(experiment_id = %experiment.id, state = %experiment.state, "resuming experiment");
+            experiments::spawn_drive(self.state.experiments.clone(), experiment.id);
         }
         let app = router(self.state);
         axum::serve(self.listener, app)
