@@ -1,7 +1,7 @@
 //! A fake LLM: a real HTTP server on loopback speaking the chat-completions protocol
-//! (`POST /v1/chat/completions`), serving scripted behaviours in order, recording every
-//! request. It runs on its own thread and runtime, so it keeps answering while a test blocks
-//! on a child process.
+//! (`POST /v1/chat/completions`), serving scripted behaviours in order (or computing each answer
+//! from the request, `Behaviour::Respond`), recording every request. It runs on its own thread
+//! and runtime, so it keeps answering while a test blocks on a child process.
 
 use std::sync::{Arc, Mutex};
 use std::time::Duration;
@@ -24,6 +24,25 @@ pub enum Behaviour {
     },
     /// Never answer (hold the connection open).
     Hang,
+    /// Decide from the request itself (e.g. answer learning prompts with programs and
+    /// direct-LLM prompts with actions).
+    Respond(Responder),
+}
+
+/// A behaviour computed from each request the fake sees.
+#[derive(Clone)]
+pub struct Responder(pub Arc<dyn Fn(&Seen) -> Behaviour + Send + Sync>);
+
+impl Responder {
+    pub fn new(f: impl Fn(&Seen) -> Behaviour + Send + Sync + 'static) -> Responder {
+        Responder(Arc::new(f))
+    }
+}
+
+impl std::fmt::Debug for Responder {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str("Responder(..)")
+    }
 }
 
 impl Behaviour {
@@ -115,14 +134,18 @@ async fn answer(
 ) -> Response {
     let behaviour = {
         let mut s = shared.lock().unwrap();
-        s.seen.push(Seen {
+        let seen = Seen {
             body: body.clone(),
             authorization: headers
                 .get("authorization")
                 .and_then(|v| v.to_str().ok())
                 .map(str::to_string),
-        });
-        s.script.pop().or_else(|| s.then.clone())
+        };
+        s.seen.push(seen.clone());
+        match s.script.pop().or_else(|| s.then.clone()) {
+            Some(Behaviour::Respond(Responder(f))) => Some(f(&seen)),
+            other => other,
+        }
     };
     match behaviour {
         Some(Behaviour::Reply { text, delay }) => {
@@ -152,6 +175,11 @@ async fn answer(
             }
             response
         }
+        Some(Behaviour::Respond(_)) => (
+            StatusCode::INTERNAL_SERVER_ERROR,
+            "a responder answered with another responder",
+        )
+            .into_response(),
         Some(Behaviour::Hang) => {
             tokio::time::sleep(Duration::from_secs(3600)).await;
             StatusCode::GATEWAY_TIMEOUT.into_response()

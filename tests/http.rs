@@ -729,13 +729,13 @@ async fn a_session_survives_a_restart_and_the_same_seeds_give_the_same_episode()
 }
 
 /// The real binary, serving on a random port.
-struct ChildServer {
+pub(crate) struct ChildServer {
     child: std::process::Child,
-    base: String,
+    pub(crate) base: String,
 }
 
 impl ChildServer {
-    fn start(data: &std::path::Path) -> ChildServer {
+    pub(crate) fn start(data: &std::path::Path) -> ChildServer {
         ChildServer::start_with_env(data, &[])
     }
 
@@ -761,7 +761,7 @@ impl ChildServer {
         ChildServer { child, base }
     }
 
-    fn kill(mut self) {
+    pub(crate) fn kill(mut self) {
         // SIGKILL: no shutdown handler runs.
         self.child.kill().unwrap();
         self.child.wait().unwrap();

@@ -9,6 +9,7 @@ mod cli;
 mod data;
 mod domains;
 mod episodes;
+mod experiments;
 mod fake_llm;
 mod hostile;
 mod http;

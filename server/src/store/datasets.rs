@@ -77,6 +77,13 @@ impl Store {
         source: &str,
     ) -> Result<i64, StoreError> {
         let mut tx = self.pool.begin().await?;
+        // Write first: a transaction that reads first cannot become a writer once another
+        // connection has written meanwhile (SQLite answers "database is locked" at once, without
+        // waiting), so the dataset's row is touched before its episodes are counted.
+        sqlx::query("UPDATE datasets SET name = name WHERE id = ?")
+            .bind(id)
+            .execute(&mut *tx)
+            .await?;
         let (next,): (i64,) = sqlx::query_as(
             "SELECT COALESCE(MAX(position) + 1, 0) FROM episodes WHERE dataset_id = ?",
         )
