@@ -45,7 +45,8 @@ CREATE TABLE experiment_episodes (
     failure     TEXT,                           -- a learned model that failed while running ends the episode with return 0
     initial_state TEXT NOT NULL,                -- JSON: the world's first state
     trajectory  TEXT,                           -- JSON steps, kept where later learning reads them (ours, ours-online)
-    wall_ms     INTEGER NOT NULL DEFAULT 0,
+    wall_ms     INTEGER NOT NULL DEFAULT 0,     -- the episode's wall time
+    planner_ms  INTEGER NOT NULL DEFAULT 0,     -- of which in planner calls
     created_at  TEXT NOT NULL DEFAULT (strftime('%Y-%m-%dT%H:%M:%fZ', 'now')),
     PRIMARY KEY (experiment_id, domain, method, seed, episode)
 );
@@ -70,6 +71,7 @@ CREATE TABLE experiment_runs (
     role        TEXT NOT NULL,                  -- 'offline', 'tabular', 'ours', 'ours-online'
     after       INTEGER NOT NULL,               -- -1 for a run made before the first episode
     run_id      TEXT NOT NULL REFERENCES learning_runs(id) ON DELETE CASCADE,
+    wall_ms     INTEGER NOT NULL DEFAULT 0,     -- wall time spent learning it, building included
     PRIMARY KEY (experiment_id, domain, seed, role, after)
 );
 

@@ -32,7 +32,7 @@ use crate::domain::Domain;
 use crate::learn::{LearnError, ProposerSpec, RunRequest, RunSettings, RunSummary};
 use crate::modelset::ModelSetError;
 use crate::sandbox::{Program, RunFailure};
-use crate::session::{self, EpisodeResult, EpisodeSettings};
+use crate::session::{self, EpisodeResult, EpisodeSettings, SandboxModel};
 use crate::store::experiments::{EpisodeRow, ExperimentRow, ExperimentRunRow};
 use crate::store::StoreError;
 use crate::world::World;
@@ -121,6 +121,16 @@ struct Played {
     model_set_id: Option<String>,
     llm_calls: i64,
     tokens: i64,
+    /// The episode's own wall time (models ready), and its share in planner calls.
+    wall: Duration,
+    planner: Duration,
+}
+
+/// An episode that ran, with its wall time and its time in planner calls.
+struct Timed {
+    result: EpisodeResult,
+    wall: Duration,
+    planner: Duration,
 }
 
 type Once<T> = Arc<OnceCell<T>>;
@@ -422,7 +432,6 @@ impl<'a> Drive<'a> {
             if self.token.is_cancelled() {
                 return Err(Stop::Cancelled);
             }
-            let start = Instant::now();
             let ws = world_seed(cell.seed, k);
             let played = self.play(cell, dc, k, ws).await?;
             let keeps_trajectory = matches!(cell.method, Method::Ours | Method::OursOnline);
@@ -466,7 +475,8 @@ impl<'a> Drive<'a> {
                 initial_state: initial_state.to_string(),
                 trajectory: (keeps_trajectory && !result.trajectory.is_empty())
                     .then(|| serde_json::to_string(&result.trajectory).expect("steps serialize")),
-                wall_ms: start.elapsed().as_millis() as i64,
+                wall_ms: played.wall.as_millis() as i64,
+                planner_ms: played.planner.as_millis() as i64,
                 created_at: String::new(),
             };
             store.insert_experiment_episode(&row).await?;
@@ -497,12 +507,14 @@ impl<'a> Drive<'a> {
     }
 
     async fn play(&self, cell: &Cell, dc: &DomainCtx, k: usize, ws: u64) -> Result<Played, Stop> {
-        let named = |result: EpisodeResult, models: &str| Played {
-            result: Ok(result),
+        let named = |ran: Timed, models: &str| Played {
+            result: Ok(ran.result),
             models: models.to_string(),
             model_set_id: None,
             llm_calls: 0,
             tokens: 0,
+            wall: ran.wall,
+            planner: ran.planner,
         };
         Ok(match cell.method {
             Method::Oracle => {
@@ -530,13 +542,11 @@ impl<'a> Drive<'a> {
                 named(self.act(dc, ws, table).await?.0, "behavior-cloning")
             }
             Method::DirectLlm => {
-                let (result, calls, tokens) = self.direct(cell, dc, k, ws).await?;
+                let (ran, calls, tokens) = self.direct(cell, dc, k, ws).await?;
                 Played {
-                    result: Ok(result),
-                    models: "direct-llm".into(),
-                    model_set_id: None,
                     llm_calls: calls,
                     tokens,
+                    ..named(ran, "direct-llm")
                 }
             }
             Method::Tabular => {
@@ -575,12 +585,17 @@ impl<'a> Drive<'a> {
         counted: bool,
         asks: bool,
     ) -> Result<Played, Stop> {
-        let result = match &learned.program {
-            Ok(program) => self
-                .plan(dc, program.clone(), ws)
-                .await?
-                .map_err(|f| format!("the learned models failed while running: {f}")),
-            Err(e) => Err(e.clone()),
+        let start = Instant::now();
+        let (result, wall, planner) = match &learned.program {
+            Ok(program) => match self.plan(dc, program.clone(), ws).await? {
+                Ok(ran) => (Ok(ran.result), ran.wall, ran.planner),
+                Err(f) => (
+                    Err(format!("the learned models failed while running: {f}")),
+                    start.elapsed(),
+                    Duration::ZERO,
+                ),
+            },
+            Err(e) => (Err(e.clone()), Duration::ZERO, Duration::ZERO),
         };
         let (llm_calls, tokens) = if counted && asks {
             (learned.llm_calls, learned.tokens)
@@ -593,19 +608,40 @@ impl<'a> Drive<'a> {
             model_set_id: Some(learned.model_set_id.clone()),
             llm_calls,
             tokens,
+            wall,
+            planner,
         })
     }
 
-    /// One episode planned with `models` in the domain's world (`session::run_episode_with`).
+    /// One episode planned with `models` in the domain's world, and its time in planner calls
+    /// (`session::run_episode_on`, seeded as `session::run_episode_with` seeds it).
     async fn plan(
         &self,
         dc: &DomainCtx,
         models: Arc<Program>,
         ws: u64,
-    ) -> Result<Result<EpisodeResult, RunFailure>, Stop> {
+    ) -> Result<Result<Timed, RunFailure>, Stop> {
         let (domain, world, settings) = (dc.domain.clone(), dc.oracle.clone(), dc.settings);
         tokio::task::spawn_blocking(move || {
-            session::run_episode_with(&domain, &world, &models, &settings, ws, |_| {})
+            let start = Instant::now();
+            let mut model = SandboxModel::instantiate(&models, session::model_seed(ws))?;
+            let mut codec = models.instantiate(0)?;
+            let mut planner = Duration::ZERO;
+            let result = session::run_episode_on(
+                &domain,
+                &world,
+                &mut model,
+                &mut codec,
+                &settings,
+                ws,
+                |_| {},
+                |d| planner += d,
+            )?;
+            Ok(Timed {
+                result,
+                wall: start.elapsed(),
+                planner,
+            })
         })
         .await
         .map_err(|e| Stop::Service(ExperimentError::Service(e.to_string())))
@@ -617,17 +653,25 @@ impl<'a> Drive<'a> {
         dc: &DomainCtx,
         ws: u64,
         mut policy: P,
-    ) -> Result<(EpisodeResult, P), Stop> {
+    ) -> Result<(Timed, P), Stop> {
         let (domain, world) = (dc.domain.clone(), dc.oracle.clone());
         let max_steps = dc.settings.max_steps;
-        let (result, policy) = tokio::task::spawn_blocking(move || {
+        let (result, wall, policy) = tokio::task::spawn_blocking(move || {
+            let start = Instant::now();
             let result = run_policy_episode(&domain, &world, ws, max_steps, &mut policy);
-            (result, policy)
+            (result, start.elapsed(), policy)
         })
         .await
         .map_err(|e| Stop::Service(ExperimentError::Service(e.to_string())))?;
         match result {
-            Ok(r) => Ok((r, policy)),
+            Ok(result) => Ok((
+                Timed {
+                    result,
+                    wall,
+                    planner: Duration::ZERO,
+                },
+                policy,
+            )),
             Err(PolicyEpisodeError::Policy(PolicyError::Cancelled)) => Err(Stop::Cancelled),
             Err(e) => Err(Stop::Failed(e.to_string())),
         }
@@ -639,7 +683,7 @@ impl<'a> Drive<'a> {
         dc: &DomainCtx,
         k: usize,
         ws: u64,
-    ) -> Result<(EpisodeResult, i64, i64), Stop> {
+    ) -> Result<(Timed, i64, i64), Stop> {
         let store = &self.x.inner.store;
         let method = cell.method.name();
         let seed = cell.seed as i64;
@@ -938,6 +982,7 @@ impl<'a> Drive<'a> {
     ) -> Result<Arc<Learned>, Stop> {
         let cell = once(&self.learned, &(domain.to_string(), seed, role, after));
         cell.get_or_try_init(|| async {
+            let start = Instant::now();
             let store = &self.x.inner.store;
             let run_id = match store
                 .experiment_run(self.id(), domain, seed as i64, role.name(), after)
@@ -957,6 +1002,7 @@ impl<'a> Drive<'a> {
                             role: role.name().to_string(),
                             after,
                             run_id: id.clone(),
+                            wall_ms: 0,
                         })
                         .await?;
                     id
@@ -980,7 +1026,18 @@ impl<'a> Drive<'a> {
                     summary.error.clone().unwrap_or_default()
                 )));
             }
-            self.build(domain, &summary).await.map(Arc::new)
+            let built = self.build(domain, &summary).await.map(Arc::new);
+            store
+                .add_experiment_run_wall(
+                    self.id(),
+                    domain,
+                    seed as i64,
+                    role.name(),
+                    after,
+                    start.elapsed().as_millis() as i64,
+                )
+                .await?;
+            built
         })
         .await
         .cloned()

@@ -316,6 +316,8 @@ mod tests {
             ],
             nodes: vec![],
             coverage: vec![],
+            episode_time: vec![],
+            learning_time: vec![],
         };
         let svg = render(&doc);
         assert_eq!(svg.matches(r#"class="bar""#).count(), 5);

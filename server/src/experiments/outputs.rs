@@ -429,6 +429,44 @@ pub fn report_md(doc: &ResultsDocument, ctx: &ReportContext<'_>) -> String {
             .replace("\n## tabular", "\n### tabular"),
     );
 
+    t.push_str("\n## Where the time goes\n\nEpisodes (wall time of each, from its first step to being stored; the planner's share is its calls; the rest is the belief filter, the simulated world, the model's guest calls outside the planner and the store):\n\n| domain | method | episodes | steps | seconds | per episode | planner per step | rest per step |\n|---|---|---|---|---|---|---|---|\n");
+    for e in &doc.episode_time {
+        let per_step = |s: f64| {
+            if e.steps == 0 {
+                "–".to_string()
+            } else {
+                format!("{:.1} ms", 1000.0 * s / e.steps as f64)
+            }
+        };
+        t.push_str(&format!(
+            "| {} | {} | {} | {} | {:.1} | {:.2} s | {} | {} |\n",
+            e.domain,
+            e.method,
+            e.episodes,
+            e.steps,
+            e.seconds,
+            e.seconds / e.episodes.max(1) as f64,
+            per_step(e.planner_seconds),
+            per_step(e.seconds - e.planner_seconds),
+        ));
+    }
+    if !doc.learning_time.is_empty() {
+        t.push_str("\nLearning (driving each run to its end and building its model set, compiles and LLM latency included):\n\n| domain | run | runs | seconds |\n|---|---|---|---|\n");
+        for l in &doc.learning_time {
+            t.push_str(&format!(
+                "| {} | {} | {} | {:.1} |\n",
+                l.domain, l.role, l.runs, l.seconds
+            ));
+        }
+    }
+    let episodes: f64 = doc.episode_time.iter().map(|e| e.seconds).sum();
+    let planner: f64 = doc.episode_time.iter().map(|e| e.planner_seconds).sum();
+    let learning: f64 = doc.learning_time.iter().map(|l| l.seconds).sum();
+    t.push_str(&format!(
+        "\nIn all: {:.1} s in episodes ({:.1} s of it planning), {:.1} s learning; cells run {} at once, so these add up to more than the wall time.\n",
+        episodes, planner, learning, status.jobs
+    ));
+
     t.push_str("\n## Methods\n\n");
     for method in spec.methods() {
         t.push_str(&format!("- `{method}`: {}.\n", method.description()));

@@ -103,6 +103,30 @@ pub struct CoverageStat {
     pub runs: usize,
 }
 
+/// Where one (domain, method)'s episode time went.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, ToSchema)]
+pub struct EpisodeTime {
+    pub domain: String,
+    pub method: Method,
+    pub episodes: usize,
+    pub steps: usize,
+    /// Wall time of the episodes (each from its first step to being stored).
+    pub seconds: f64,
+    /// Of which in planner calls; the rest is the belief filter, the world and the store.
+    pub planner_seconds: f64,
+}
+
+/// Where one (domain, role)'s learning time went.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, ToSchema)]
+pub struct LearningTime {
+    pub domain: String,
+    /// `offline` (shared by ours and ours-offline), `tabular`, `ours`, `ours-online`.
+    pub role: String,
+    pub runs: usize,
+    /// Wall time driving the runs and building their model sets (LLM latency included).
+    pub seconds: f64,
+}
+
 /// Everything an experiment produced, as data.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize, ToSchema)]
 pub struct ResultsDocument {
@@ -123,6 +147,8 @@ pub struct ResultsDocument {
     pub summary: Vec<SummaryRow>,
     pub nodes: Vec<NodeStat>,
     pub coverage: Vec<CoverageStat>,
+    pub episode_time: Vec<EpisodeTime>,
+    pub learning_time: Vec<LearningTime>,
 }
 
 /// The mean and sample standard deviation of `values` (0 for one value; zeros for none).
@@ -267,11 +293,55 @@ impl Experiments {
             }
         }
 
+        let mut episode_time: Vec<EpisodeTime> = Vec::new();
+        for e in &episodes {
+            let method = Method::parse(&e.method)
+                .ok_or_else(|| StoreError::Corrupt(format!("method `{}`", e.method)))?;
+            let i = match episode_time
+                .iter()
+                .position(|t| t.domain == e.domain && t.method == method)
+            {
+                Some(i) => i,
+                None => {
+                    episode_time.push(EpisodeTime {
+                        domain: e.domain.clone(),
+                        method,
+                        episodes: 0,
+                        steps: 0,
+                        seconds: 0.0,
+                        planner_seconds: 0.0,
+                    });
+                    episode_time.len() - 1
+                }
+            };
+            let t = &mut episode_time[i];
+            t.episodes += 1;
+            t.steps += e.steps as usize;
+            t.seconds += e.wall_ms as f64 / 1000.0;
+            t.planner_seconds += e.planner_ms as f64 / 1000.0;
+        }
+        let mut learning_time: Vec<LearningTime> = Vec::new();
+
         // The appendix tables, from the runs the experiment made.
         let mut offline_nodes: BTreeMap<(String, String), Vec<f64>> = BTreeMap::new();
         let mut online_nodes: BTreeMap<(String, String), Vec<f64>> = BTreeMap::new();
         let mut coverage: BTreeMap<(String, String, String, String), Vec<f64>> = BTreeMap::new();
         for run in store.experiment_runs(id).await? {
+            match learning_time
+                .iter_mut()
+                .find(|t| t.domain == run.domain && t.role == run.role)
+            {
+                Some(t) => {
+                    t.runs += 1;
+                    t.seconds += run.wall_ms as f64 / 1000.0;
+                }
+                None => learning_time.push(LearningTime {
+                    domain: run.domain.clone(),
+                    role: run.role.clone(),
+                    runs: 1,
+                    seconds: run.wall_ms as f64 / 1000.0,
+                }),
+            }
             let table = match run.role.as_str() {
                 "offline" => Some(&mut offline_nodes),
                 "ours" => Some(&mut online_nodes),
@@ -357,6 +427,8 @@ impl Experiments {
             summary,
             nodes,
             coverage,
+            episode_time,
+            learning_time,
         }))
     }
 }
@@ -386,6 +458,7 @@ mod tests {
             initial_state: "{}".into(),
             trajectory: None,
             wall_ms: 0,
+            planner_ms: 0,
             created_at: String::new(),
         }
     }

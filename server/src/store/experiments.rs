@@ -53,6 +53,8 @@ pub struct EpisodeRow {
     /// JSON steps, where later learning reads them.
     pub trajectory: Option<String>,
     pub wall_ms: i64,
+    /// Of the wall time, in planner calls.
+    pub planner_ms: i64,
     pub created_at: String,
 }
 
@@ -65,6 +67,8 @@ pub struct ExperimentRunRow {
     pub role: String,
     pub after: i64,
     pub run_id: String,
+    /// Wall time spent learning it (and building its model set), over every drive.
+    pub wall_ms: i64,
 }
 
 /// A direct-LLM exchange.
@@ -216,8 +220,8 @@ impl Store {
         let done = sqlx::query(
             "INSERT INTO experiment_episodes (experiment_id, domain, method, seed, episode, \
              world_seed, total_return, discounted_return, steps, success, random_actions, models, \
-             model_set_id, llm_calls, tokens, failure, initial_state, trajectory, wall_ms) \
-             VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?) \
+             model_set_id, llm_calls, tokens, failure, initial_state, trajectory, wall_ms, \
+             planner_ms) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?) \
              ON CONFLICT DO NOTHING",
         )
         .bind(&e.experiment_id)
@@ -239,6 +243,7 @@ impl Store {
         .bind(&e.initial_state)
         .bind(&e.trajectory)
         .bind(e.wall_ms)
+        .bind(e.planner_ms)
         .execute(&self.pool)
         .await?;
         if done.rows_affected() == 0 {
@@ -271,7 +276,7 @@ impl Store {
         Ok(sqlx::query_as::<_, EpisodeRow>(&format!(
             "SELECT experiment_id, domain, method, seed, episode, world_seed, total_return, \
              discounted_return, steps, success, random_actions, models, model_set_id, llm_calls, \
-             tokens, failure, initial_state, {trajectory}, wall_ms, created_at \
+             tokens, failure, initial_state, {trajectory}, wall_ms, planner_ms, created_at \
              FROM experiment_episodes WHERE experiment_id = ? \
              ORDER BY domain, method, seed, episode"
         ))
@@ -390,6 +395,31 @@ impl Store {
         .bind(&r.role)
         .bind(r.after)
         .bind(&r.run_id)
+        .execute(&self.pool)
+        .await?;
+        Ok(())
+    }
+
+    /// Adds `ms` to the learning time of the run recorded under (domain, seed, role, after).
+    pub async fn add_experiment_run_wall(
+        &self,
+        id: &str,
+        domain: &str,
+        seed: i64,
+        role: &str,
+        after: i64,
+        ms: i64,
+    ) -> Result<(), StoreError> {
+        sqlx::query(
+            "UPDATE experiment_runs SET wall_ms = wall_ms + ? WHERE experiment_id = ? \
+             AND domain = ? AND seed = ? AND role = ? AND after = ?",
+        )
+        .bind(ms)
+        .bind(id)
+        .bind(domain)
+        .bind(seed)
+        .bind(role)
+        .bind(after)
         .execute(&self.pool)
         .await?;
         Ok(())
