@@ -66,11 +66,15 @@ pub fn render(doc: &ResultsDocument) -> String {
         .filter(|d| !domains.contains(d))
         .collect();
 
-    let (bar_w, gap) = (14.0, 22.0);
-    let group_w = (methods.len().max(1) as f64 * bar_w + gap).max(70.0);
+    let gap = 22.0;
+    let groups = domains.len().max(1) as f64;
+    let per_group = methods.len().max(1) as f64;
+    // Wide enough for the title even with one or two domains; bars widen to fill it.
+    let plot_w = ((per_group * 14.0 + gap) * groups).max(480.0);
+    let group_w = plot_w / groups;
+    let bar_w = ((group_w - gap) / per_group).min(26.0);
     let (left, top, plot_h, bottom) = (78.0, 64.0, 300.0, 110.0);
     let legend_w = 230.0;
-    let plot_w = group_w * domains.len().max(1) as f64;
     let width = left + plot_w + 24.0 + legend_w;
     let height = top + plot_h + bottom;
 
@@ -93,8 +97,11 @@ pub fn render(doc: &ResultsDocument) -> String {
         r#"<svg xmlns="http://www.w3.org/2000/svg" width="{width:.0}" height="{height:.0}" viewBox="0 0 {width:.0} {height:.0}" font-family="Helvetica, Arial, sans-serif" font-size="12">"#
     );
     let title = format!(
-        "Discounted return normalized by the oracle's, {} learning seeds × {} episodes",
-        doc.seeds, doc.episodes_per_seed
+        "Discounted return normalized by the oracle's, {} learning seed{} × {} episode{}",
+        doc.seeds,
+        if doc.seeds == 1 { "" } else { "s" },
+        doc.episodes_per_seed,
+        if doc.episodes_per_seed == 1 { "" } else { "s" },
     );
     let _ = writeln!(
         svg,
@@ -173,7 +180,7 @@ pub fn render(doc: &ResultsDocument) -> String {
                 method.name(),
                 y0.min(y1),
                 bar_w - 2.0,
-                (y0 - y1).abs().max(0.5),
+                (y0 - y1).abs().max(1.5),
                 colour(*method),
                 escape(domain),
                 method.name(),
