@@ -1151,14 +1151,27 @@ impl<'a> Drive<'a> {
             .await?
             .ok_or_else(|| StoreError::Corrupt(format!("model set {set_id} is gone")))?;
         let dc = &self.domains[domain];
-        let program = match crate::modelset::program(&self.x.inner.programs, &dc.domain, &set).await
-        {
-            Ok(program) => Ok(program),
-            Err(ModelSetError::Build(e)) => Err(format!("model set {set_id}: {e}")),
-            Err(e) => return Err(Stop::Failed(format!("model set {set_id}: {e}"))),
-        };
         let programs: serde_json::Value = serde_json::from_str(&set.programs)
             .map_err(|e| StoreError::Corrupt(format!("model set {set_id}: {e}")))?;
+        // A learned kind without a program would be filled in from the oracle: not this method.
+        let missing: Vec<&str> = summary
+            .kinds
+            .keys()
+            .map(|k| k.name())
+            .filter(|k| programs[*k]["source"].as_str().is_none())
+            .collect();
+        let program = if !missing.is_empty() {
+            Err(format!(
+                "model set {set_id} has no learned program for {}",
+                missing.join(", ")
+            ))
+        } else {
+            match crate::modelset::program(&self.x.inner.programs, &dc.domain, &set).await {
+                Ok(program) => Ok(program),
+                Err(ModelSetError::Build(e)) => Err(format!("model set {set_id}: {e}")),
+                Err(e) => return Err(Stop::Failed(format!("model set {set_id}: {e}"))),
+            }
+        };
         Ok(Learned {
             run_id: summary.run_id.clone(),
             model_set_id: set_id,
