@@ -104,18 +104,22 @@ pub fn program(kind: ModelKind, train: &[Sample]) -> String {
         }
         None => out.push_str("const FALLBACK: Option<&[u8]> = None;\n\n"),
     }
+    // TABLE is written in the BTreeMap's order, sorted by condition bytes, so a lookup is a
+    // binary search (a linear scan made planning with large tables slow: every belief update
+    // looks up thousands of conditions).
     out.push_str(
         "fn table_outcome(key: &[u8], rng: &mut Rng) -> &'static [u8] {\n\
-         \x20   for (condition, outcomes) in TABLE {\n\
-         \x20       if *condition == key {\n\
+         \x20   match TABLE.binary_search_by(|(condition, _)| (*condition).cmp(key)) {\n\
+         \x20       Ok(i) => {\n\
+         \x20           let outcomes = TABLE[i].1;\n\
          \x20           if outcomes.len() == 1 {\n\
          \x20               return outcomes[0].0;\n\
          \x20           }\n\
          \x20           let weights: Vec<f64> = outcomes.iter().map(|o| o.1).collect();\n\
-         \x20           return outcomes[rng.categorical(&weights)].0;\n\
+         \x20           outcomes[rng.categorical(&weights)].0\n\
          \x20       }\n\
+         \x20       Err(_) => FALLBACK.expect(\"the table is empty\"),\n\
          \x20   }\n\
-         \x20   FALLBACK.expect(\"the table is empty\")\n\
          }\n\n",
     );
     let (signature, key, outcome) = match kind {
