@@ -395,6 +395,12 @@ impl Experiments {
                 ));
             }
         }
+        if request.jobs.is_some_and(|j| j > spec::MAX_JOBS) {
+            return Err(ExperimentError::bad(
+                "jobs",
+                format!("at most {} cells at once", spec::MAX_JOBS),
+            ));
+        }
         if request.budget.is_some_and(|b| b > 1000) {
             return Err(ExperimentError::bad(
                 "budget",

@@ -129,6 +129,7 @@ pub const DEFAULT_EPISODES: usize = 10;
 pub const MAX_SEEDS: usize = 100;
 pub const MAX_EPISODES: usize = 1000;
 pub const MAX_DOMAINS: usize = 32;
+pub const MAX_JOBS: usize = 64;
 
 /// Episode `k` of learning seed `s` plays the world seeded `s · WORLD_STRIDE + k`, whatever the
 /// method: so every method meets the same worlds, seed 0's worlds are those of
