@@ -8,6 +8,9 @@ use std::fmt::Write;
 use super::results::{ResultsDocument, SummaryRow};
 use super::spec::Method;
 
+/// The lowest normalized return the axis shows.
+const FLOOR: f64 = -1.0;
+
 /// A colour per method (the Okabe–Ito palette, with greys for the oracle and random).
 fn colour(method: Method) -> &'static str {
     match method {
@@ -78,10 +81,13 @@ pub fn render(doc: &ResultsDocument) -> String {
     let width = left + plot_w + 24.0 + legend_w;
     let height = top + plot_h + bottom;
 
+    // Below the floor (a return far worse than nothing, as RockSample's penalties give) a bar is
+    // cut at the axis and its value written beside it, so one domain does not flatten the rest.
     let lo = bars
         .iter()
         .map(|b| b.mean_normalized_return.unwrap_or(0.0) - b.standard_error.unwrap_or(0.0))
-        .fold(0.0_f64, f64::min);
+        .fold(0.0_f64, f64::min)
+        .max(FLOOR);
     let hi = bars
         .iter()
         .map(|b| b.mean_normalized_return.unwrap_or(0.0) + b.standard_error.unwrap_or(0.0))
@@ -89,7 +95,7 @@ pub fn render(doc: &ResultsDocument) -> String {
     let step = tick_step(hi - lo);
     let lo = (lo / step).floor() * step;
     let hi = ((hi * 1.02) / step).ceil() * step;
-    let y = |v: f64| top + plot_h * (hi - v) / (hi - lo);
+    let y = |v: f64| top + plot_h * (hi - v.max(lo)) / (hi - lo);
 
     let mut svg = String::new();
     let _ = writeln!(
@@ -191,6 +197,14 @@ pub fn render(doc: &ResultsDocument) -> String {
                 bar.episodes,
                 100.0 * bar.success_rate
             );
+            if mean < lo {
+                let _ = writeln!(
+                    svg,
+                    r#"<text class="cut" transform="translate({:.1} {:.1}) rotate(-90)" font-size="9" text-anchor="start">{mean:.2}</text>"#,
+                    x + bar_w / 2.0 + 2.0,
+                    y(lo) - 3.0,
+                );
+            }
             if let Some(se) = bar.standard_error.filter(|s| *s > 0.0) {
                 let cx = x + (bar_w - 2.0) / 2.0;
                 let (ya, yb) = (y(mean - se), y(mean + se));
