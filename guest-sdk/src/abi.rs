@@ -31,10 +31,14 @@ pub const EXPORT_RUN: &str = "pc_run";
 pub const EXPORT_MEMORY: &str = "memory";
 
 /// Operations 0..=3 run a model kind (see [`crate::ModelKind::op`]) on a condition.
+/// [`OP_EXPERT`] runs a domain's demonstrator on a state and a step number.
 /// `OP_JSON_TO_WIRE + t` converts JSON text to wire bytes of type `t`.
 pub const OP_JSON_TO_WIRE: u32 = 16;
 /// `OP_WIRE_TO_JSON + t` converts wire bytes of type `t` to JSON text.
 pub const OP_WIRE_TO_JSON: u32 = 32;
+/// A domain's demonstrator (`expert_func`, see [`crate::Export::Expert`]): a `State` and a
+/// `usize` step number in, an `Action` out.
+pub const OP_EXPERT: u32 = 8;
 /// The domain's empty state, encoded (no input).
 pub const OP_EMPTY_STATE: u32 = 48;
 

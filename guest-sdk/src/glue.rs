@@ -21,6 +21,7 @@ pub trait Domain {
     fn take_action(input: &mut &[u8]) -> Result<Self::Action, String>;
     fn encode_state(value: &Self::State) -> Vec<u8>;
     fn encode_observation(value: &Self::Observation) -> Vec<u8>;
+    fn encode_action(value: &Self::Action) -> Vec<u8>;
     fn encode_reward(value: &(f64, bool)) -> Vec<u8>;
     /// The JSON/wire conversion operations, or `None` for any other operation.
     fn convert(op: u32, input: &[u8]) -> Option<Result<Vec<u8>, String>>;
@@ -95,6 +96,17 @@ pub fn run_reward<D: Domain>(f: RewardFn<D>, mut input: &[u8], rng: &mut Rng) ->
     Ok(D::encode_reward(&f(&state, action, &next_state, rng)))
 }
 
+/// The signature of a domain's demonstrator over `D`'s types.
+pub type ExpertFn<D> = fn(&<D as Domain>::State, usize, &mut Rng) -> <D as Domain>::Action;
+
+#[doc(hidden)]
+pub fn run_expert<D: Domain>(f: ExpertFn<D>, mut input: &[u8], rng: &mut Rng) -> RunResult {
+    let state = D::take_state(&mut input).map_err(bad_input)?;
+    let step: usize = crate::wire::take(&mut input).map_err(bad_input)?;
+    finish(input)?;
+    Ok(D::encode_action(&f(&state, step, rng)))
+}
+
 /// The operations every program answers whatever model functions it defines: the empty state
 /// and the JSON/wire conversions of the domain.
 #[doc(hidden)]
@@ -165,6 +177,9 @@ macro_rules! domain_codecs {
             fn encode_observation(value: &Observation) -> Vec<u8> {
                 $crate::wire::encode(value)
             }
+            fn encode_action(value: &Action) -> Vec<u8> {
+                $crate::wire::encode(value)
+            }
             fn encode_reward(value: &(f64, bool)) -> Vec<u8> {
                 $crate::wire::encode(value)
             }
@@ -175,15 +190,16 @@ macro_rules! domain_codecs {
     };
 }
 
-/// Exports a program's model functions: `export_program!(Domain; initial => f, reward => g)`.
-/// Produces `__dispatch(op, input, rng)` and, on wasm, the ABI's exports.
+/// Exports a program's functions: `export_program!(Domain; initial => f, reward => g)` (the
+/// model kinds by name, and `expert` for a demonstrator). Produces `__dispatch(op, input, rng)`
+/// and, on wasm, the ABI's exports.
 #[macro_export]
 macro_rules! export_program {
     ($domain:ty; $($kind:ident => $func:path),* $(,)?) => {
         #[doc(hidden)]
         pub fn __dispatch(op: u32, input: &[u8], rng: &mut $crate::Rng) -> $crate::glue::RunResult {
             $(
-                if op == $crate::__kind!($kind).op() {
+                if op == $crate::__op!($kind) {
                     return $crate::__run_kind!($kind, $domain, $func, input, rng);
                 }
             )*
@@ -206,18 +222,21 @@ macro_rules! export_program {
 
 #[doc(hidden)]
 #[macro_export]
-macro_rules! __kind {
+macro_rules! __op {
     (initial) => {
-        $crate::ModelKind::Initial
+        $crate::ModelKind::Initial.op()
     };
     (transition) => {
-        $crate::ModelKind::Transition
+        $crate::ModelKind::Transition.op()
     };
     (observation) => {
-        $crate::ModelKind::Observation
+        $crate::ModelKind::Observation.op()
     };
     (reward) => {
-        $crate::ModelKind::Reward
+        $crate::ModelKind::Reward.op()
+    };
+    (expert) => {
+        $crate::abi::OP_EXPERT
     };
 }
 
@@ -235,5 +254,8 @@ macro_rules! __run_kind {
     };
     (reward, $d:ty, $f:path, $input:expr, $rng:expr) => {
         $crate::glue::run_reward::<$d>($f, $input, $rng)
+    };
+    (expert, $d:ty, $f:path, $input:expr, $rng:expr) => {
+        $crate::glue::run_expert::<$d>($f, $input, $rng)
     };
 }

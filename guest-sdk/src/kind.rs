@@ -87,6 +87,66 @@ impl ModelKind {
     }
 }
 
+/// A function a program exports to the host: one of the four model kinds, or a domain's
+/// demonstrator (`expert.rs`: a policy that sees the full state, as the paper's demonstrators
+/// did, and is run in the sandbox to record demonstrations).
+///
+/// The demonstrator's condition is the `State` followed by the step number (a `usize`, from 0
+/// at the start of the episode); its outcome is the `Action` to take.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum Export {
+    Model(ModelKind),
+    Expert,
+}
+
+impl Export {
+    /// The name used in cache keys and messages (`initial`, ..., `expert`).
+    pub fn name(self) -> &'static str {
+        match self {
+            Export::Model(kind) => kind.name(),
+            Export::Expert => "expert",
+        }
+    }
+
+    /// The name of the function the source defines.
+    pub fn function_name(self) -> &'static str {
+        match self {
+            Export::Model(kind) => kind.function_name(),
+            Export::Expert => "expert_func",
+        }
+    }
+
+    /// The signature the function must have, as shown in rejections.
+    pub fn signature(self) -> &'static str {
+        match self {
+            Export::Model(kind) => kind.signature(),
+            Export::Expert => "fn expert_func(state: &State, step: usize, rng: &mut Rng) -> Action",
+        }
+    }
+
+    /// How many arguments the function takes, the `Rng` included.
+    pub fn arity(self) -> usize {
+        match self {
+            Export::Model(kind) => kind.arity(),
+            Export::Expert => 3,
+        }
+    }
+
+    /// The operation code that runs it in a guest (see [`crate::abi`]).
+    pub fn op(self) -> u32 {
+        match self {
+            Export::Model(kind) => kind.op(),
+            Export::Expert => crate::abi::OP_EXPERT,
+        }
+    }
+}
+
+impl From<ModelKind> for Export {
+    fn from(kind: ModelKind) -> Export {
+        Export::Model(kind)
+    }
+}
+
 impl std::fmt::Display for ModelKind {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         f.write_str(self.name())

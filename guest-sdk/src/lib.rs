@@ -9,7 +9,8 @@
 //! - [`abi`]: the host/guest contract: import names, operation codes, status codes, size bounds
 //!   (shared by the server, which imports these constants instead of copying them).
 //! - [`wire`]: the canonical byte encoding of values (equal values give equal bytes).
-//! - [`kind`]: the four model kinds and what each one conditions on.
+//! - [`kind`]: the four model kinds and what each one conditions on, and the demonstrator a
+//!   domain may ship ([`Export`]).
 //! - [`glue`]: the macros the generated crate roots use to export a domain's codecs and a
 //!   program's model functions.
 //!
@@ -23,7 +24,7 @@ pub mod kind;
 pub mod rng;
 pub mod wire;
 
-pub use kind::ModelKind;
+pub use kind::{Export, ModelKind};
 pub use rng::{ChoiceSource, Rng};
 
 // The glue macros expand in other crates; they name these through `$crate`.

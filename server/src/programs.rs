@@ -11,7 +11,7 @@ use std::path::PathBuf;
 use std::sync::{Arc, Mutex};
 use std::time::{Duration, Instant};
 
-use guest_sdk::ModelKind;
+use guest_sdk::{Export, ModelKind};
 use serde::Serialize;
 
 use crate::compile::{BuildFailure, CompileError, Compiler};
@@ -74,15 +74,15 @@ impl Programs {
         })
     }
 
-    /// The cache key of `source` compiled for `kinds` in `domain`.
+    /// The cache key of `source` compiled for `exports` in `domain`.
     pub async fn key(
         &self,
         domain: &Domain,
         source: &str,
-        kinds: &[ModelKind],
+        exports: &[Export],
     ) -> Result<String, CompileError> {
         let fingerprint = self.compiler.fingerprint(domain).await?;
-        let kinds: Vec<&str> = kinds.iter().map(|k| k.name()).collect();
+        let kinds: Vec<&str> = exports.iter().map(|k| k.name()).collect();
         Ok(crate::compile::libs::hash_strings(&[
             source,
             &kinds.join(","),
@@ -98,7 +98,23 @@ impl Programs {
         source: &str,
         kinds: &[ModelKind],
     ) -> Result<Built, CompileError> {
-        let result = self.build_uncounted(domain, source, kinds).await;
+        let exports: Vec<Export> = kinds.iter().map(|&k| Export::Model(k)).collect();
+        self.build_exports(domain, source, &exports).await
+    }
+
+    /// Builds a domain's demonstrator (`expert.rs`, exporting `expert_func`), as any program.
+    pub async fn build_expert(&self, domain: &Domain, source: &str) -> Result<Built, CompileError> {
+        self.build_exports(domain, source, &[Export::Expert]).await
+    }
+
+    /// Builds `source` exporting `exports`, from the cache when it can.
+    pub async fn build_exports(
+        &self,
+        domain: &Domain,
+        source: &str,
+        exports: &[Export],
+    ) -> Result<Built, CompileError> {
+        let result = self.build_uncounted(domain, source, exports).await;
         let outcome = match &result {
             Ok(Built {
                 program: Ok(_),
@@ -125,10 +141,10 @@ impl Programs {
         &self,
         domain: &Domain,
         source: &str,
-        kinds: &[ModelKind],
+        exports: &[Export],
     ) -> Result<Built, CompileError> {
         let start = Instant::now();
-        let key = self.key(domain, source, kinds).await?;
+        let key = self.key(domain, source, exports).await?;
         if let Some(program) = self.loaded.lock().expect("cache lock").get(&key) {
             return Ok(Built {
                 program: Ok(program.clone()),
@@ -155,7 +171,7 @@ impl Programs {
                 });
             }
         }
-        let wasm = match self.compiler.compile(domain, source, kinds).await? {
+        let wasm = match self.compiler.compile(domain, source, exports).await? {
             Ok(wasm) => wasm,
             Err(failure) => {
                 // Compile errors are deterministic; rejections are cheap and limits may be load.

@@ -19,6 +19,7 @@ use crate::evaluate::{self, Effort};
 use crate::native::{self, NativeDraws};
 use crate::plan::{self, Belief, FilterSettings, Model, Outcomes};
 use crate::programs::Programs;
+use crate::registry::Registry;
 use crate::sandbox::RunFailure;
 use crate::session::{self, Enumerated, Enumerations, EpisodeMeans, EpisodeSettings, SandboxModel};
 use crate::world::World;
@@ -133,7 +134,7 @@ pub fn sandbox(
     json_out: bool,
 ) -> anyhow::Result<()> {
     let rt = super::runtime()?;
-    let domain = Domain::find(&config.domains_dir(), "tiger")?;
+    let domain = Registry::of(&config).builtin("tiger")?;
     let programs = Programs::new(&config)?;
     let oracle = std::fs::read_to_string(domain.oracle_path())?;
     let say = |line: String| {
@@ -194,7 +195,7 @@ pub fn sandbox(
     say(format!("tiger observation calls: {tiger}"));
 
     // The same on a grid-sized state: MiniGrid Lava's observation of a demonstration's state.
-    let lava = Domain::find(&config.domains_dir(), "minigrid-lava")?;
+    let lava = Registry::of(&config).builtin("minigrid-lava")?;
     let lava_source = std::fs::read_to_string(lava.oracle_path())?;
     let lava_program = rt
         .block_on(programs.build(&lava, &lava_source, &ModelKind::ALL))?
@@ -248,7 +249,11 @@ pub fn sandbox(
         let source = format!("{oracle}\n// memory {nonce} {i}\n");
         if wasm.is_none() {
             wasm = rt
-                .block_on(programs.compiler.compile(&domain, &source, &ModelKind::ALL))?
+                .block_on(programs.compiler.compile(
+                    &domain,
+                    &source,
+                    &ModelKind::ALL.map(guest_sdk::Export::Model),
+                ))?
                 .ok();
         }
         let built = rt.block_on(programs.build(&domain, &source, &ModelKind::ALL))?;
@@ -591,10 +596,16 @@ fn time_updates(
     Ok((cold, times))
 }
 
-pub fn planning(config: Config, episodes: usize, json_out: bool) -> anyhow::Result<()> {
+pub fn planning(
+    config: Config,
+    domain: &super::DomainArg,
+    episodes: usize,
+    json_out: bool,
+) -> anyhow::Result<()> {
     let episodes = episodes.max(1);
     let rt = super::runtime()?;
     let programs = Programs::new(&config)?;
+    let registry = Registry::of(&config);
     let say = |line: String| {
         if !json_out {
             eprintln!("{line}");
@@ -608,9 +619,36 @@ pub fn planning(config: Config, episodes: usize, json_out: bool) -> anyhow::Resu
     };
     let mut report = serde_json::Map::new();
 
+    // A domain named on the command line: its planner calls, with its own settings.
+    if domain.given() {
+        let domain = domain.resolve(&registry, &config, &rt)?;
+        let program = oracle(&domain)?;
+        let mut codec = program.instantiate(0).map_err(|e| anyhow!("{e}"))?;
+        let (times, means) = planner_calls(&domain, &program, &mut codec, episodes, |seed| {
+            SandboxModel::instantiate(&program, session::model_seed(seed))
+                .map_err(|e| anyhow!("{e}"))
+        })?;
+        let (median, p90, mean) = spread(&times);
+        say(format!(
+            "{} planner call ({} calls over {episodes} episodes): median {median:.2} ms, p90 {p90:.2} ms, mean {mean:.2} ms; success rate {:.2}",
+            domain.name(),
+            times.len(),
+            means.success_rate
+        ));
+        report.insert(
+            domain.name().into(),
+            json!({"calls": times.len(), "median_ms": median, "p90_ms": p90, "mean_ms": mean,
+                   "success_rate": means.success_rate, "mean_discounted_return": means.mean_discounted_return}),
+        );
+        if json_out {
+            println!("{}", serde_json::to_string_pretty(&report)?);
+        }
+        return Ok(());
+    }
+
     // Planner calls, with the domain's settings (the released code's MiniGrid settings).
     for name in ["minigrid-lava", "minigrid-corners", "minigrid-empty"] {
-        let domain = Domain::find(&config.domains_dir(), name)?;
+        let domain = registry.builtin(name)?;
         let program = oracle(&domain)?;
         let mut codec = program.instantiate(0).map_err(|e| anyhow!("{e}"))?;
         let (times, means) = planner_calls(&domain, &program, &mut codec, episodes, |seed| {
@@ -657,7 +695,7 @@ pub fn planning(config: Config, episodes: usize, json_out: bool) -> anyhow::Resu
     }
 
     // A Tiger belief update with 3000 particles: LISTEN, HEAR_LEFT from the uniform belief.
-    let tiger = Domain::find(&config.domains_dir(), "tiger")?;
+    let tiger = registry.builtin("tiger")?;
     let tiger_program = oracle(&tiger)?;
     let mut codec = tiger_program.instantiate(0).map_err(|e| anyhow!("{e}"))?;
     let listen = dataset::to_wire(&mut codec, abi::TYPE_ACTION, &json!("LISTEN"))?;
@@ -702,7 +740,7 @@ pub fn planning(config: Config, episodes: usize, json_out: bool) -> anyhow::Resu
 
     // A MiniGrid filter step with 1000 particles: Lava's first real step (turn right) from
     // 1000 particles of the initial model.
-    let lava = Domain::find(&config.domains_dir(), "minigrid-lava")?;
+    let lava = registry.builtin("minigrid-lava")?;
     let lava_program = oracle(&lava)?;
     let mut world = World::new(&lava_program, 3).map_err(|e| anyhow!("{e}"))?;
     let action_json = lava.spec.actions[1].clone();

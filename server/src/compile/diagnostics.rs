@@ -5,13 +5,13 @@
 //! after the candidate's last line are about the model functions' signatures: they get a note that
 //! gives the signatures expected, since the glue's lines mean nothing to the author.
 
-use guest_sdk::ModelKind;
+use guest_sdk::Export;
 
 /// Renders rustc's `--error-format json` stderr, keeping errors, capped at `max_bytes`.
 pub fn render(
     stderr: &str,
     candidate_lines: usize,
-    kinds: &[ModelKind],
+    exports: &[Export],
     max_bytes: usize,
 ) -> String {
     let mut text = String::new();
@@ -51,8 +51,8 @@ pub fn render(
             "note: lines after {candidate_lines} are the generated glue that exports the model \
              functions; the program must define them with exactly these signatures:\n"
         ));
-        for kind in kinds {
-            text.push_str(&format!("    {}\n", kind.signature()));
+        for export in exports {
+            text.push_str(&format!("    {}\n", export.signature()));
         }
     }
     if errors == 0 && text.trim().is_empty() {
@@ -78,6 +78,7 @@ pub fn cap(mut text: String, max_bytes: usize) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use guest_sdk::ModelKind;
 
     #[test]
     fn keeps_errors_and_notes_glue_signatures() {
@@ -88,7 +89,12 @@ mod tests {
             r#"{"level":"error","message":"aborting due to 2 previous errors","spans":[],"rendered":"error: aborting\n"}"#,
         ]
         .join("\n");
-        let text = render(&stderr, 10, &[ModelKind::Observation], 10_000);
+        let text = render(
+            &stderr,
+            10,
+            &[Export::Model(ModelKind::Observation)],
+            10_000,
+        );
         assert!(text.contains("error: in candidate"));
         assert!(text.contains("error: in glue"));
         assert!(!text.contains("warning"));

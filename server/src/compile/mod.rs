@@ -19,7 +19,7 @@ use std::path::PathBuf;
 use std::process::Command;
 use std::sync::{Arc, Mutex};
 
-use guest_sdk::ModelKind;
+use guest_sdk::Export;
 use serde::Serialize;
 use tokio::sync::{OnceCell, Semaphore};
 
@@ -174,14 +174,15 @@ impl Compiler {
         Ok(libs::hash_strings(&[&toolchain.version, &lib.fingerprint]))
     }
 
-    /// Validates `source` and compiles it, exporting `kinds`, into wasm bytes.
+    /// Validates `source` and compiles it, exporting `exports` (model kinds or the domain's
+    /// demonstrator), into wasm bytes.
     pub async fn compile(
         &self,
         domain: &Domain,
         source: &str,
-        kinds: &[ModelKind],
+        exports: &[Export],
     ) -> Result<Result<Vec<u8>, BuildFailure>, CompileError> {
-        let required: Vec<RequiredFn> = kinds
+        let required: Vec<RequiredFn> = exports
             .iter()
             .map(|k| RequiredFn {
                 name: k.function_name().to_string(),
@@ -204,7 +205,7 @@ impl Compiler {
         let _permit = self.permits.acquire().await.expect("compile semaphore");
         let job = CompileJob {
             source: source.to_string(),
-            kinds: kinds.to_vec(),
+            exports: exports.to_vec(),
             rustc: toolchain.rustc.clone(),
             sdk,
             lib,
@@ -228,7 +229,7 @@ async fn blocking<T: Send + 'static>(
 /// One rustc run of one candidate.
 struct CompileJob {
     source: String,
-    kinds: Vec<ModelKind>,
+    exports: Vec<Export>,
     rustc: PathBuf,
     sdk: SdkLibs,
     lib: DomainLib,
@@ -245,7 +246,7 @@ impl CompileJob {
     /// that rustc's line numbers are the candidate's own.
     fn crate_root(&self) -> String {
         let exports: Vec<String> = self
-            .kinds
+            .exports
             .iter()
             .map(|k| format!("{} => {}", k.name(), k.function_name()))
             .collect();
@@ -298,7 +299,7 @@ impl CompileJob {
             let diagnostics = diagnostics::render(
                 &result.stderr,
                 candidate_lines,
-                &self.kinds,
+                &self.exports,
                 self.max_diagnostics,
             );
             return Ok(Err(BuildFailure::CompileError { diagnostics }));
