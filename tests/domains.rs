@@ -54,7 +54,7 @@ fn domains_dir() -> PathBuf {
 }
 
 fn builtin(name: &str) -> Domain {
-    Domain::find(&domains_dir(), name).unwrap_or_else(|e| panic!("{name}: {e}"))
+    support::builtin(name)
 }
 
 /// The domain's oracle built with all four kinds.
@@ -189,6 +189,39 @@ async fn every_oracle_covers_its_own_ten_demos_exactly_for_every_kind() {
     }
     while let Some(done) = jobs.join_next().await {
         done.expect("a domain's check panicked");
+    }
+}
+
+/// Every checked-in `demos.jsonl` is exactly what `pomdp-coder demos --domain D --seed 0`
+/// records with the domain's default demonstrator (its `expert.rs` run in the sandbox, or its
+/// planner on the true state), so the files are reproducible by the documented command.
+#[tokio::test]
+async fn every_checked_in_demos_file_is_what_the_demos_command_records() {
+    use pomdp_coder::demos::{self, Policy, Recording};
+    let mut jobs = tokio::task::JoinSet::new();
+    for name in DOMAINS {
+        jobs.spawn(async move {
+            let domain = Arc::new(builtin(name));
+            let recording = Recording::resolve(&domain, None, None, 10, 0).unwrap();
+            let expected = if domain.expert_path().is_file() {
+                Policy::Expert
+            } else {
+                Policy::Planner
+            };
+            assert_eq!(recording.policy, expected, "{name}");
+            let recorded = demos::record(programs(), domain.clone(), recording)
+                .await
+                .unwrap_or_else(|e| panic!("{name}: {e}"));
+            let text = std::fs::read_to_string(domain.demos_path()).unwrap();
+            let checked_in = dataset::parse_jsonl(&text).unwrap();
+            assert!(
+                recorded == checked_in,
+                "{name}: demos.jsonl differs from what `demos --seed 0` records"
+            );
+        });
+    }
+    while let Some(done) = jobs.join_next().await {
+        done.expect("a domain's recording panicked");
     }
 }
 

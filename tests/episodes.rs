@@ -7,7 +7,6 @@ use std::time::Instant;
 
 use guest_sdk::abi::{TYPE_ACTION, TYPE_OBSERVATION, TYPE_STATE};
 use guest_sdk::ModelKind;
-use pomdp_coder::config::Config;
 use pomdp_coder::coverage::Distribution;
 use pomdp_coder::dataset;
 use pomdp_coder::domain::Domain;
@@ -22,8 +21,7 @@ use serde_json::{json, Value};
 use crate::support::{self, programs};
 
 fn builtin(name: &str) -> Domain {
-    Domain::find(&Config::new(std::env::temp_dir()).domains_dir(), name)
-        .unwrap_or_else(|e| panic!("{name}: {e}"))
+    support::builtin(name)
 }
 
 /// The domain's oracle built with all four kinds.
@@ -275,7 +273,7 @@ async fn minigrid_lava_with_the_oracle_succeeds_and_never_walks_into_lava() {
     let (results, seconds) = episodes(&domain, settings, 10).await;
     let means = report("minigrid-lava", &results, seconds);
     for r in &results {
-        assert!(!(r.done && !r.success), "walked into lava: {means:?}");
+        assert!(!r.done || r.success, "walked into lava: {means:?}");
         assert!(r.steps <= domain.spec.max_steps);
     }
     let successes = results.iter().filter(|r| r.success).count();

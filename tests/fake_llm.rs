@@ -24,6 +24,9 @@ pub enum Behaviour {
     },
     /// Never answer (hold the connection open).
     Hang,
+    /// Answer with the reply of the first `(needle, reply)` whose needle the last message
+    /// contains (500 when none does): one script for questions asked concurrently.
+    ByPrompt(Vec<(String, String)>),
 }
 
 impl Behaviour {
@@ -124,6 +127,20 @@ async fn answer(
         });
         s.script.pop().or_else(|| s.then.clone())
     };
+    let behaviour = match behaviour {
+        Some(Behaviour::ByPrompt(routes)) => {
+            let prompt = body["messages"]
+                .as_array()
+                .and_then(|m| m.last())
+                .and_then(|m| m["content"].as_str())
+                .unwrap_or_default();
+            routes
+                .into_iter()
+                .find(|(needle, _)| prompt.contains(needle.as_str()))
+                .map(|(_, text)| Behaviour::reply(text))
+        }
+        other => other,
+    };
     match behaviour {
         Some(Behaviour::Reply { text, delay }) => {
             tokio::time::sleep(delay).await;
@@ -156,7 +173,7 @@ async fn answer(
             tokio::time::sleep(Duration::from_secs(3600)).await;
             StatusCode::GATEWAY_TIMEOUT.into_response()
         }
-        None => (
+        Some(Behaviour::ByPrompt(_)) | None => (
             StatusCode::INTERNAL_SERVER_ERROR,
             "the fake's script is exhausted",
         )

@@ -28,7 +28,11 @@ impl TestApp {
     }
 
     pub async fn start_with(config: Config) -> TestApp {
-        let app = Application::build(config.clone(), "127.0.0.1:0", Options::default())
+        TestApp::start_with_options(config, Options::default()).await
+    }
+
+    pub async fn start_with_options(config: Config, options: Options) -> TestApp {
+        let app = Application::build(config.clone(), "127.0.0.1:0", options)
             .await
             .expect("the application builds");
         let base = format!("http://{}", app.local_addr().unwrap());

@@ -80,14 +80,15 @@ async fn learner(domain: &str, llm: Option<Arc<ChatClient>>) -> (Learner, String
         .join(format!("learning-{}.sqlite", uuid::Uuid::new_v4()));
     let store = Store::open_file(&file).await.unwrap();
     let user = store.ensure_user("alice").await.unwrap();
-    let domain = pomdp_coder::domain::Domain::find(&config.domains_dir(), domain).unwrap();
+    let domain = crate::support::builtin(domain);
     let text = std::fs::read_to_string(domain.demos_path()).unwrap();
     let episodes = dataset::parse_jsonl(&text).unwrap();
     let ds = store
         .create_dataset(&user.id, domain.name(), "demos", &episodes, "demos")
         .await
         .unwrap();
-    let learner = Learner::new(store, programs.clone(), config.clone(), llm);
+    let registry = Arc::new(pomdp_coder::registry::Registry::of(config));
+    let learner = Learner::new(store, programs.clone(), registry, config.clone(), llm);
     (learner, user.id, ds.id)
 }
 

@@ -49,7 +49,20 @@ pub fn project_dir() -> PathBuf {
 }
 
 pub fn tiger() -> Domain {
-    Domain::find(&config_dirs().domains_dir(), "tiger").expect("tiger domain")
+    builtin("tiger")
+}
+
+/// A built-in domain, found through the registry as every command and route finds it.
+pub fn builtin(name: &str) -> Domain {
+    let config = config_dirs();
+    let registry = pomdp_coder::registry::Registry::new(
+        config.domains_dir(),
+        config.data_dir.join("no-user-domains"),
+    );
+    (*registry
+        .builtin(name)
+        .unwrap_or_else(|e| panic!("{name}: {e}")))
+    .clone()
 }
 
 fn config_dirs() -> Config {

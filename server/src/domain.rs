@@ -1,7 +1,11 @@
-//! Domains: a folder with `domain.toml`, `api.rs`, `oracle.rs` and `demos.jsonl` (contract 2).
+//! Domains: a folder with `domain.toml`, `api.rs`, and optionally `oracle.rs`, `expert.rs` and
+//! `demos.jsonl` (contract 2).
 //!
 //! This module reads a domain folder into a [`Domain`]: its descriptions, actions, discount, and
-//! per-domain hyperparameters. It does no compiling; `compile` builds the domain library.
+//! per-domain hyperparameters, checked against one set of rules (the name rule of
+//! [`valid_name`], the bounds of [`DomainSpec::check`]) wherever the folder comes from. It does
+//! no compiling (`compile` builds the domain library) and no lookup by name (`registry` finds
+//! domains).
 
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -21,7 +25,24 @@ pub enum DomainError {
     },
     #[error("{path} is not a valid domain.toml: {message}")]
     BadToml { path: PathBuf, message: String },
+    #[error("the domain folder {path} is named `{name}`, which is a built-in domain's name: give it another `name` in its domain.toml")]
+    ShadowsBuiltin { path: PathBuf, name: String },
 }
+
+/// Whether `name` may name a domain: 1 to 64 lowercase letters, digits, `-` or `_`, not
+/// starting with `-` or `_` (it becomes a folder name). The one rule for every domain.
+pub fn valid_name(name: &str) -> bool {
+    !name.is_empty()
+        && name.len() <= 64
+        && name
+            .chars()
+            .all(|c| c.is_ascii_lowercase() || c.is_ascii_digit() || c == '-' || c == '_')
+        && !name.starts_with(['-', '_'])
+}
+
+/// The name rule, as a sentence.
+pub const NAME_RULE: &str =
+    "1 to 64 lowercase letters, digits, `-` or `_`, not starting with `-` or `_`";
 
 /// Planner settings (the paper's appendix; used by planning sessions).
 #[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
@@ -58,6 +79,113 @@ pub struct DomainSpec {
     pub planner: PlannerSettings,
     #[serde(default)]
     pub planner_paper: Option<PlannerSettings>,
+    /// How demonstrations are recorded (`[demos]`, optional).
+    #[serde(default)]
+    pub demos: DemoSpec,
+}
+
+/// `[demos]` in `domain.toml`: how `pomdp-coder demos` records this domain by default.
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct DemoSpec {
+    /// The share of steps on which the demonstrator takes a uniformly random action instead of
+    /// its own, so that the data shows mistakes and their consequences (default 0.1).
+    #[serde(default = "default_epsilon")]
+    pub epsilon: f64,
+}
+
+impl Default for DemoSpec {
+    fn default() -> DemoSpec {
+        DemoSpec {
+            epsilon: default_epsilon(),
+        }
+    }
+}
+
+fn default_epsilon() -> f64 {
+    0.1
+}
+
+/// The most samples per condition a domain may ask for.
+const MAX_SAMPLES_PER_CONDITION: usize = 1_000_000;
+/// The most actions a domain may list.
+const MAX_ACTIONS: usize = 1024;
+
+impl DomainSpec {
+    /// Checks the settings against the rules every domain follows (a session must accept the
+    /// settings it would start from); the message names the offending field.
+    pub fn check(&self) -> Result<(), String> {
+        use crate::sessions::spec::{
+            MAX_EXPANSIONS, MAX_PARTICLES, MAX_REJUVENATIONS, MAX_ROLLOUTS, MAX_STEPS,
+        };
+        if !valid_name(&self.name) {
+            return Err(format!("`name` must be {NAME_RULE}, not `{}`", self.name));
+        }
+        if self.actions.is_empty() || self.actions.len() > MAX_ACTIONS {
+            return Err(format!("`actions` must list 1 to {MAX_ACTIONS} actions"));
+        }
+        if !(self.discount > 0.0 && self.discount <= 1.0) {
+            return Err(format!(
+                "`discount` must be in (0, 1], not {}",
+                self.discount
+            ));
+        }
+        if self.kinds.is_empty() {
+            return Err("`kinds` must name at least one model kind".into());
+        }
+        let bounded = |field: &str, value: usize, max: usize| {
+            if value == 0 || value > max {
+                Err(format!(
+                    "`{field}` must be between 1 and {max}, not {value}"
+                ))
+            } else {
+                Ok(())
+            }
+        };
+        let weight = |field: &str, value: f64, max: f64| {
+            if !value.is_finite() || !(0.0..=max).contains(&value) {
+                Err(format!(
+                    "`{field}` must be a number between 0 and {max}, not {value}"
+                ))
+            } else {
+                Ok(())
+            }
+        };
+        bounded("max_steps", self.max_steps, MAX_STEPS)?;
+        for samples in self.samples_per_condition.values() {
+            bounded("samples_per_condition", *samples, MAX_SAMPLES_PER_CONDITION)?;
+        }
+        for (table, planner) in std::iter::once(("planner", &self.planner))
+            .chain(self.planner_paper.iter().map(|p| ("planner_paper", p)))
+        {
+            bounded(
+                &format!("{table}.particles"),
+                planner.particles,
+                MAX_PARTICLES,
+            )?;
+            bounded(
+                &format!("{table}.expansions"),
+                planner.expansions,
+                MAX_EXPANSIONS,
+            )?;
+            bounded(&format!("{table}.rollouts"), planner.rollouts, MAX_ROLLOUTS)?;
+            bounded(
+                &format!("{table}.rejuvenation_attempts"),
+                planner.rejuvenation_attempts,
+                MAX_REJUVENATIONS,
+            )?;
+            for (field, value) in [
+                ("lambda", planner.lambda),
+                ("alpha", planner.alpha),
+                ("action_cost", planner.action_cost),
+                ("risk", planner.risk),
+            ] {
+                weight(&format!("{table}.{field}"), value, 1e6)?;
+            }
+        }
+        weight("demos.epsilon", self.demos.epsilon, 1.0)?;
+        Ok(())
+    }
 }
 
 /// A domain found on disk.
@@ -70,36 +198,23 @@ pub struct Domain {
 }
 
 impl Domain {
-    /// Reads a domain folder.
+    /// Reads a domain folder and checks its `domain.toml` (the name rule and the bounds of
+    /// [`DomainSpec::check`]). It does not look the name up: see `registry`.
     pub fn load(dir: &Path) -> Result<Domain, DomainError> {
         let toml_path = dir.join("domain.toml");
         let text = read(&toml_path)?;
-        let spec: DomainSpec = toml::from_str(&text).map_err(|e| DomainError::BadToml {
+        let bad = |message: String| DomainError::BadToml {
             path: toml_path.clone(),
-            message: e.to_string(),
-        })?;
+            message,
+        };
+        let spec: DomainSpec = toml::from_str(&text).map_err(|e| bad(e.to_string()))?;
+        spec.check().map_err(bad)?;
         let api_source = read(&dir.join("api.rs"))?;
         Ok(Domain {
             spec,
             dir: dir.to_path_buf(),
             api_source,
         })
-    }
-
-    /// Finds a built-in domain by folder name under `domains_dir`.
-    pub fn find(domains_dir: &Path, name: &str) -> Result<Domain, DomainError> {
-        let valid = !name.is_empty()
-            && name
-                .chars()
-                .all(|c| c.is_ascii_alphanumeric() || c == '-' || c == '_');
-        let dir = domains_dir.join(name);
-        if !valid || !dir.join("domain.toml").is_file() {
-            return Err(DomainError::Unknown {
-                name: name.to_string(),
-                known: list(domains_dir).join(", "),
-            });
-        }
-        Domain::load(&dir)
     }
 
     pub fn name(&self) -> &str {
@@ -112,6 +227,11 @@ impl Domain {
 
     pub fn demos_path(&self) -> PathBuf {
         self.dir.join("demos.jsonl")
+    }
+
+    /// `expert.rs`: the domain's own demonstrator, where it ships one.
+    pub fn expert_path(&self) -> PathBuf {
+        self.dir.join("expert.rs")
     }
 
     /// Samples per condition for `kind` when sampling (25 when the domain does not say).

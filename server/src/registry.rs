@@ -1,18 +1,23 @@
-//! The domains a user can reach: the built-in ones (`domains/` of the project) and the user's
-//! own, registered through the API and kept under `DATA/domains/<user id>/<name>/` in the same
-//! folder layout. Loaded domains are cached; a user's domain is visible to that user only, and
-//! cannot shadow a built-in name.
+//! The one place every command and route finds a domain: the built-in ones (`domains/` of the
+//! project), the user's own, registered through the API and kept under
+//! `DATA/domains/<user id>/<name>/` in the same folder layout, and folders named on the command
+//! line (`--domain-dir`, attached for the process). Loaded domains are cached; a user's domain is
+//! visible to that user only, and neither a user's domain nor an attached folder can shadow a
+//! built-in name. An unknown name is the same [`DomainError::Unknown`] everywhere.
 
-use std::collections::HashMap;
+use std::collections::{BTreeMap, HashMap};
 use std::path::{Path, PathBuf};
 use std::sync::{Arc, Mutex};
 
+use crate::config::Config;
 use crate::domain::{self, Domain, DomainError};
 
 /// Finds domains by name for a user.
 pub struct Registry {
     builtin_dir: PathBuf,
     user_root: PathBuf,
+    /// Folders named on the command line, by their domain's name.
+    attached: Mutex<BTreeMap<String, Arc<Domain>>>,
     cache: Mutex<HashMap<PathBuf, Arc<Domain>>>,
     /// Held while a registration checks for its name and moves its folder into place.
     publishing: Mutex<()>,
@@ -27,24 +32,53 @@ pub enum PublishError {
     Io(#[from] std::io::Error),
 }
 
-/// Whether `name` may name a domain (it becomes a folder name).
-pub fn valid_name(name: &str) -> bool {
-    !name.is_empty()
-        && name.len() <= 64
-        && name
-            .chars()
-            .all(|c| c.is_ascii_lowercase() || c.is_ascii_digit() || c == '-' || c == '_')
-        && !name.starts_with(['-', '_'])
-}
+use domain::valid_name;
 
 impl Registry {
     pub fn new(builtin_dir: PathBuf, user_root: PathBuf) -> Registry {
         Registry {
             builtin_dir,
             user_root,
+            attached: Mutex::new(BTreeMap::new()),
             cache: Mutex::new(HashMap::new()),
             publishing: Mutex::new(()),
         }
+    }
+
+    /// The registry of a data folder: the project's built-in domains and the users' own under
+    /// `DATA/domains/`.
+    pub fn of(config: &Config) -> Registry {
+        Registry::new(config.domains_dir(), config.data_dir.join("domains"))
+    }
+
+    /// Makes the domain folder `dir` (named on the command line) findable by its name for the
+    /// rest of the process, and returns it. Its `domain.toml` is checked like any domain's; a
+    /// built-in name is refused.
+    pub fn attach(&self, dir: &Path) -> Result<Arc<Domain>, DomainError> {
+        let dir = std::path::absolute(dir).unwrap_or_else(|_| dir.to_path_buf());
+        let loaded = Arc::new(Domain::load(&dir)?);
+        if self.is_builtin(loaded.name()) {
+            return Err(DomainError::ShadowsBuiltin {
+                path: dir,
+                name: loaded.name().to_string(),
+            });
+        }
+        self.attached
+            .lock()
+            .expect("attached domains")
+            .insert(loaded.name().to_string(), loaded.clone());
+        Ok(loaded)
+    }
+
+    /// A built-in domain (benchmarks that compare against code compiled into the server).
+    pub fn builtin(&self, name: &str) -> Result<Arc<Domain>, DomainError> {
+        if !self.is_builtin(name) {
+            return Err(DomainError::Unknown {
+                name: name.to_string(),
+                known: domain::list(&self.builtin_dir).join(", "),
+            });
+        }
+        self.load_cached(self.builtin_dir.join(name))
     }
 
     /// Whether `name` is taken for `user_id`: built in, or already one of the user's.
@@ -94,12 +128,20 @@ impl Registry {
         self.user_root.join(user_id)
     }
 
-    /// The names of the built-in domains and of `user_id`'s own.
+    /// The names of the built-in domains and of `user_id`'s own (registered, and the folders
+    /// attached in this process).
     pub fn names(&self, user_id: &str) -> (Vec<String>, Vec<String>) {
-        (
-            domain::list(&self.builtin_dir),
-            domain::list(&self.user_dir(user_id)),
-        )
+        let mut own = domain::list(&self.user_dir(user_id));
+        own.extend(
+            self.attached
+                .lock()
+                .expect("attached domains")
+                .keys()
+                .cloned(),
+        );
+        own.sort();
+        own.dedup();
+        (domain::list(&self.builtin_dir), own)
     }
 
     /// Whether `name` is built in.
@@ -107,7 +149,8 @@ impl Registry {
         valid_name(name) && self.builtin_dir.join(name).join("domain.toml").is_file()
     }
 
-    /// The domain `name` as `user_id` sees it: a built-in one, else the user's own.
+    /// The domain `name` as `user_id` sees it: a built-in one, else a folder attached in this
+    /// process, else the user's own.
     pub fn find(&self, user_id: &str, name: &str) -> Result<Arc<Domain>, DomainError> {
         let unknown = || {
             let (builtin, own) = self.names(user_id);
@@ -123,6 +166,11 @@ impl Registry {
         if !valid_name(name) {
             return Err(unknown());
         }
+        if !self.is_builtin(name) {
+            if let Some(found) = self.attached.lock().expect("attached domains").get(name) {
+                return Ok(found.clone());
+            }
+        }
         let dir = [
             self.builtin_dir.join(name),
             self.user_dir(user_id).join(name),
@@ -130,6 +178,10 @@ impl Registry {
         .into_iter()
         .find(|d| d.join("domain.toml").is_file())
         .ok_or_else(unknown)?;
+        self.load_cached(dir)
+    }
+
+    fn load_cached(&self, dir: PathBuf) -> Result<Arc<Domain>, DomainError> {
         if let Some(found) = self.cache.lock().expect("domain cache").get(&dir) {
             return Ok(found.clone());
         }

@@ -52,6 +52,42 @@ pub fn state(state: &Value) -> String {
     }
 }
 
+/// A picture of one observation: an egocentric MiniGrid view (`image`, the agent drawn as `^`
+/// looking up) with the other fields below it; anything else prints as JSON.
+pub fn observation(observation: &Value) -> String {
+    let Some(image) = observation.get("image").and_then(Value::as_array) else {
+        return serde_json::to_string_pretty(observation).unwrap_or_default() + "\n";
+    };
+    let columns: Vec<Vec<u64>> = image
+        .iter()
+        .map(|c| {
+            c.as_array()
+                .into_iter()
+                .flatten()
+                .filter_map(Value::as_u64)
+                .collect()
+        })
+        .collect();
+    let height = columns.iter().map(Vec::len).max().unwrap_or(0);
+    let mut out = String::new();
+    for y in 0..height {
+        for column in &columns {
+            out.push(match column.get(y).copied() {
+                Some(12) => '^',
+                Some(code) => cell_char(code),
+                None => ' ',
+            });
+        }
+        out.push('\n');
+    }
+    if let Value::Object(fields) = observation {
+        for (key, value) in fields.iter().filter(|(k, _)| k.as_str() != "image") {
+            out.push_str(&format!("{key}: {value}\n"));
+        }
+    }
+    out
+}
+
 fn minigrid(state: &Value) -> String {
     let grid: Vec<Vec<u64>> = state["grid"]
         .as_array()

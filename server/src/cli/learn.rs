@@ -18,6 +18,7 @@ use crate::dataset;
 use crate::learn::{LearnEvent, Learner, ProposerSpec, RunRequest, RunSettings, RunSummary};
 use crate::llm::{ChatClient, LlmConfig};
 use crate::programs::Programs;
+use crate::registry::Registry;
 use crate::store::learning::NodeRow;
 use crate::store::users::LOCAL_USER;
 use crate::store::Store;
@@ -25,10 +26,10 @@ use crate::store::Store;
 /// `pomdp-coder learn`.
 #[derive(Args)]
 pub struct LearnArgs {
-    /// A built-in domain, by its folder name under `domains/` (not needed with `--resume` or
-    /// `--proposer replay:RUN_ID`).
-    #[arg(long)]
-    domain: Option<String>,
+    /// The domain (not needed with `--resume`, `--continue` or `--proposer replay:RUN_ID`,
+    /// unless it is a folder: then name it again with `--domain-dir`).
+    #[command(flatten)]
+    domain: DomainArg,
     /// The dataset (JSON lines of episodes); the domain's demos.jsonl by default.
     #[arg(long = "data")]
     dataset: Option<PathBuf>,
@@ -113,23 +114,42 @@ fn parse_kinds(names: &[String]) -> anyhow::Result<Option<Vec<ModelKind>>> {
         .map(Some)
 }
 
-fn learner(config: &Config, store: Store) -> anyhow::Result<Learner> {
-    let programs = Arc::new(Programs::new(config)?);
+/// A learner over the local store, finding domains in `registry` (where the command's
+/// `--domain-dir` folder is attached).
+fn learner(
+    config: &Config,
+    store: Store,
+    registry: &Arc<Registry>,
+    programs: &Arc<Programs>,
+) -> anyhow::Result<Learner> {
     let llm = match LlmConfig::from_env() {
         Some(c) => Some(Arc::new(ChatClient::new(c).map_err(|e| anyhow!("{e}"))?)),
         None => None,
     };
-    Ok(Learner::new(store, programs, config.clone(), llm))
+    Ok(Learner::new(
+        store,
+        programs.clone(),
+        registry.clone(),
+        config.clone(),
+        llm,
+    ))
 }
 
 /// Runs `learn`.
 pub fn learn(args: LearnArgs) -> anyhow::Result<()> {
     let config = Config::new(args.data_dir.clone());
     let rt = super::runtime()?;
+    let registry = Arc::new(Registry::of(&config));
+    let programs = Arc::new(Programs::new(&config)?);
+    // A folder is attached first, so that the run finds it by name while it learns.
+    let named = match args.domain.given() {
+        true => Some(args.domain.resolve(&registry, &config, &rt)?),
+        false => None,
+    };
     rt.block_on(async {
         let store = Store::open(&config.data_dir).await?;
         let user = store.ensure_user(LOCAL_USER).await?;
-        let learner = learner(&config, store.clone())?;
+        let learner = learner(&config, store.clone(), &registry, &programs)?;
         let run_id = match &args.resume {
             Some(id) => {
                 store.run(&user.id, id).await?.ok_or_else(|| {
@@ -167,15 +187,9 @@ pub fn learn(args: LearnArgs) -> anyhow::Result<()> {
                         Some(c.dataset_id.clone())
                     }
                     _ => {
-                        let name = args
-                            .domain
-                            .clone()
-                            .ok_or_else(|| anyhow!("name a domain with --domain"))?;
-                        let domain = DomainArg {
-                            domain: Some(name),
-                            domain_dir: None,
-                        }
-                        .load(&config)?;
+                        let domain = named.clone().ok_or_else(|| {
+                            anyhow!("name a domain with --domain NAME or --domain-dir PATH")
+                        })?;
                         let path = args.dataset.clone().unwrap_or_else(|| domain.demos_path());
                         let text = read_file(&path, "dataset")?;
                         let episodes = dataset::parse_jsonl(&text)
@@ -259,6 +273,8 @@ fn succeeded(summary: RunSummary) -> anyhow::Result<RunSummary> {
 /// `learn --continue` does). The new run's summary, once it succeeded.
 pub(crate) async fn relearn(
     config: &Config,
+    registry: &Arc<Registry>,
+    programs: &Arc<Programs>,
     run_id: &str,
     episode: &dataset::Episode,
     json: bool,
@@ -288,7 +304,7 @@ pub(crate) async fn relearn(
             run.dataset_id
         ),
     );
-    let learner = learner(config, store)?;
+    let learner = learner(config, store, registry, programs)?;
     let request = RunRequest {
         dataset_id: Some(run.dataset_id.clone()),
         kinds: Some(kinds),
@@ -422,7 +438,9 @@ pub fn tree(args: TreeArgs) -> anyhow::Result<()> {
         let store = Store::open(&args.data).await?;
         let user = store.ensure_user(LOCAL_USER).await?;
         let config = Config::new(args.data.clone());
-        let learner = learner(&config, store.clone())?;
+        let registry = Arc::new(Registry::of(&config));
+        let programs = Arc::new(Programs::new(&config)?);
+        let learner = learner(&config, store.clone(), &registry, &programs)?;
         let summary = learner
             .status(&user.id, &run_id)
             .await?
@@ -483,26 +501,42 @@ fn print_subtree(nodes: &[&NodeRow], parent: Option<i64>, depth: usize, best: Op
     }
 }
 
-/// `pomdp-coder bench learning`: the steps of one refinement on Tiger's observation model,
-/// the LLM's answer given (render the prompt, parse the reply, validate and compile cold, score
-/// on the demos, store the exchange and the node), `steps` times with distinct candidates.
-pub fn bench_learning(data_dir: PathBuf, steps: usize, json: bool) -> anyhow::Result<()> {
+/// `pomdp-coder bench learning`: the steps of one refinement of a domain's model (Tiger's
+/// observation model by default), the LLM's answer given (render the prompt, parse the reply,
+/// validate and compile cold, score on the demos, store the exchange and the node), `steps`
+/// times with distinct candidates. The parent and the candidates are the domain's oracle (the
+/// candidates each with a distinct comment, so that each compiles cold).
+pub fn bench_learning(
+    data_dir: PathBuf,
+    domain: &DomainArg,
+    kind: Option<ModelKind>,
+    steps: usize,
+    json: bool,
+) -> anyhow::Result<()> {
     use crate::learn::prompts::Prompts;
     use crate::learn::score::{self, KindData};
     use crate::store::learning::{ExchangeRow, NewRun};
 
     let config = Config::new(data_dir);
     let rt = super::runtime()?;
-    let domain = crate::domain::Domain::find(&config.domains_dir(), "tiger")?;
+    let registry = Registry::of(&config);
+    let domain = match domain.given() {
+        true => domain.resolve(&registry, &config, &rt)?,
+        false => registry.builtin("tiger")?,
+    };
     let programs = Programs::new(&config)?;
-    let kind = ModelKind::Observation;
+    let kind = kind.unwrap_or(if domain.spec.kinds.contains(&ModelKind::Observation) {
+        ModelKind::Observation
+    } else {
+        domain.spec.kinds[0]
+    });
     let oracle = read_file(&domain.oracle_path(), "oracle")?;
     let episodes = dataset::parse_jsonl(&read_file(&domain.demos_path(), "demos")?)?;
     rt.block_on(async {
         let store = Store::open(&config.data_dir.join("bench-learning")).await?;
         let user = store.ensure_user(LOCAL_USER).await?;
         let ds = store
-            .create_dataset(&user.id, "tiger", "bench", &episodes, "demos")
+            .create_dataset(&user.id, domain.name(), "bench", &episodes, "demos")
             .await?;
         let settings = serde_json::json!({"budget": steps, "smoothing": 25.0, "seed": 0, "proposer": "tabular", "refines": true}).to_string();
         let run = store
@@ -510,8 +544,8 @@ pub fn bench_learning(data_dir: PathBuf, steps: usize, json: bool) -> anyhow::Re
                 user_id: &user.id,
                 dataset_id: &ds.id,
                 episodes: episodes.len() as i64,
-                domain: "tiger",
-                kinds: &["observation".to_string()],
+                domain: domain.name(),
+                kinds: &[kind.name().to_string()],
                 proposer: "bench",
                 proposer_label: "bench",
                 settings: &settings,
@@ -528,8 +562,7 @@ pub fn bench_learning(data_dir: PathBuf, steps: usize, json: bool) -> anyhow::Re
             samples: domain.samples_for(kind) as u32,
             seed: 0,
         };
-        // A parent with counterexamples: the oracle's listening made always right.
-        let parent = oracle.replace("rng.bernoulli(0.85)", "rng.bernoulli(1.0)");
+        let parent = oracle.clone();
         let built = programs.build(&domain, &parent, &[kind]).await?;
         let parent_program = built.program.map_err(|f| anyhow!("{}", f.diagnostics()))?;
         let parent_scored = score::score(&parent_program, &codec, &data, effort, 0)?;
@@ -545,7 +578,7 @@ pub fn bench_learning(data_dir: PathBuf, steps: usize, json: bool) -> anyhow::Re
             let messages = prompts.refine(&parent, &parent_scored.counterexamples);
             let t_render = start.elapsed();
             let reply = format!(
-                "Listening is right 85% of the time.\n\n```rust\n// candidate {nonce}-{i}\n{oracle}```\n"
+                "The model, as the data shows it.\n\n```rust\n// candidate {nonce}-{i}\n{oracle}```\n"
             );
             let t0 = Instant::now();
             let proposal = crate::llm::reply::extract(&reply, kind).map_err(|e| anyhow!("{e}"))?;
@@ -636,7 +669,8 @@ pub fn bench_learning(data_dir: PathBuf, steps: usize, json: bool) -> anyhow::Re
             print_json(&value);
         } else {
             println!(
-                "one refinement step (Tiger observation, cold compile, LLM latency excluded): median {:.0} ms, max {:.0} ms over {steps} steps (target < 2000 ms)",
+                "one refinement step ({} {kind}, cold compile, LLM latency excluded): median {:.0} ms, max {:.0} ms over {steps} steps (target < 2000 ms)",
+                domain.name(),
                 ms(median(&totals)),
                 ms(totals.iter().copied().max().unwrap_or_default())
             );

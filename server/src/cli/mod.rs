@@ -1,18 +1,23 @@
-//! The command line: `serve`, `coverage`, `sample`, `demos`, `episode`, `learn`, `tree`, `prepare`,
-//! `bench sandbox`, `bench learning`.
+//! The command line: `serve`, `coverage`, `sample`, `demos`, `play`, `episode`, `learn`, `tree`,
+//! `prepare`, `bench sandbox`, `bench learning`, `bench planning`, `bench service`.
 //!
 //! Every command shares the data folder (`--data DIR`, `POMDP_CODER_DATA`, default `./data`;
 //! on `coverage`, where `--data` names the dataset file, the folder is `--data-dir`). `--json`
 //! prints one JSON object on stdout. Usage errors (an unknown domain or kind, a missing file, an
 //! empty or malformed dataset) print one sentence on stderr and exit with status 1; a candidate
 //! that fails to build or run is a result, printed with its outcome, and exits 0.
+//!
+//! Every command finds its domain through the data folder's [`Registry`]: `--domain NAME` names a
+//! built-in domain or one the local user registered, `--domain-dir PATH` attaches a folder.
 
 mod bench;
 pub mod bench_service;
 mod learn;
+mod play;
 
 use std::path::PathBuf;
 use std::process::ExitCode;
+use std::sync::Arc;
 
 use anyhow::{anyhow, Context};
 use clap::{Args, Parser, Subcommand};
@@ -23,6 +28,7 @@ use crate::dataset;
 use crate::domain::Domain;
 use crate::evaluate::{self, Effort};
 use crate::programs::Programs;
+use crate::registry::Registry;
 
 #[derive(Parser)]
 #[command(
@@ -49,26 +55,64 @@ struct DataDir {
     data: PathBuf,
 }
 
-/// Which domain: a built-in one by name, or a user's domain folder.
-#[derive(Args, Clone)]
-#[group(required = true, multiple = false)]
+/// Which domain: a built-in one or one the local user registered, by name, or a domain folder.
+#[derive(Args, Clone, Default)]
+#[group(multiple = false)]
 struct DomainArg {
-    /// A built-in domain, by its folder name under `domains/`.
+    /// A domain by name: a built-in one (a folder under `domains/`) or one registered over HTTP
+    /// by the local user.
     #[arg(long)]
     domain: Option<String>,
-    /// A domain folder of your own (`domain.toml`, `api.rs`, optional `oracle.rs`).
+    /// A domain folder of your own (`domain.toml`, `api.rs`, optional `oracle.rs` and
+    /// `expert.rs`).
     #[arg(long = "domain-dir")]
     domain_dir: Option<PathBuf>,
 }
 
 impl DomainArg {
-    fn load(&self, config: &Config) -> anyhow::Result<Domain> {
+    /// Whether a domain was named at all.
+    fn given(&self) -> bool {
+        self.domain.is_some() || self.domain_dir.is_some()
+    }
+
+    /// The domain, through `registry` (a folder is attached to it, so that later lookups by
+    /// name, e.g. a learning run's, find it too).
+    fn resolve(
+        &self,
+        registry: &Registry,
+        config: &Config,
+        rt: &tokio::runtime::Runtime,
+    ) -> anyhow::Result<Arc<Domain>> {
         match (&self.domain, &self.domain_dir) {
-            (Some(name), _) => Ok(Domain::find(&config.domains_dir(), name)?),
-            (None, Some(dir)) => Ok(Domain::load(dir)?),
-            (None, None) => Err(anyhow!("name a domain with --domain or --domain-dir")),
+            (_, Some(dir)) => Ok(registry.attach(dir)?),
+            (Some(name), None) => {
+                let user = if registry.is_builtin(name) {
+                    None
+                } else {
+                    local_user_id(config, rt)?
+                };
+                Ok(registry.find(user.as_deref().unwrap_or(""), name)?)
+            }
+            (None, None) => Err(anyhow!(
+                "name a domain with --domain NAME or --domain-dir PATH"
+            )),
         }
     }
+}
+
+/// The local user's id in the data folder's store, where there is a store (the command line
+/// acts as that user; `serve --local` serves it).
+fn local_user_id(config: &Config, rt: &tokio::runtime::Runtime) -> anyhow::Result<Option<String>> {
+    if !config.data_dir.join(crate::store::DATABASE_FILE).is_file() {
+        return Ok(None);
+    }
+    rt.block_on(async {
+        let store = crate::store::Store::open(&config.data_dir).await?;
+        Ok(store
+            .user_by_name(crate::store::users::LOCAL_USER)
+            .await?
+            .map(|u| u.id))
+    })
 }
 
 /// The program a command runs: its domain, its model kind and its source file.
@@ -161,12 +205,24 @@ enum Command {
         seed: u64,
         #[arg(long, default_value_t = crate::demos::EPISODES)]
         episodes: usize,
+        /// Who demonstrates: `expert` (the domain's `expert.rs`; the default where it ships
+        /// one), `planner` (the domain's planner acting on the true state; the default
+        /// otherwise) or `random`.
+        #[arg(long)]
+        policy: Option<String>,
+        /// The share of steps on which a random action replaces the demonstrator's (default:
+        /// the domain's `[demos] epsilon`, else 0.1).
+        #[arg(long)]
+        epsilon: Option<f64>,
         /// Write to this file instead of stdout.
         #[arg(long)]
         out: Option<PathBuf>,
         #[command(flatten)]
         dir: DataDir,
     },
+    /// Play the domain's simulated world in the terminal and record the episodes (the demos
+    /// format, appended to --out), as the paper's demonstrations were recorded by hand.
+    Play(play::PlayArgs),
     /// Run planning episodes in the domain's simulated world (the oracle run as the world).
     Episode {
         #[command(flatten)]
@@ -208,10 +264,13 @@ enum Command {
         #[command(flatten)]
         dir: DataDir,
     },
-    /// List the domains with their model kinds, actions and hyperparameters.
+    /// List the domains (built in, and those the local user registered) with their model
+    /// kinds, actions and hyperparameters.
     Domains {
         #[arg(long)]
         json: bool,
+        #[command(flatten)]
+        dir: DataDir,
     },
     /// Print a text picture of a state (JSON).
     Render {
@@ -262,6 +321,13 @@ enum BenchCommand {
         /// Refinement steps measured (distinct candidates, each compiled cold).
         #[arg(long, default_value_t = 5)]
         steps: usize,
+        /// The domain (Tiger by default); its oracle's source is the candidate.
+        #[command(flatten)]
+        domain: DomainArg,
+        /// The kind refined (the domain's observation model where it learns one, else its
+        /// first kind).
+        #[arg(long, value_parser = parse_kind)]
+        kind: Option<ModelKind>,
         #[arg(long)]
         json: bool,
         #[command(flatten)]
@@ -273,6 +339,10 @@ enum BenchCommand {
         /// Episodes whose planner calls are timed, per domain.
         #[arg(long, default_value_t = 2)]
         episodes: usize,
+        /// Time this domain's planner calls instead (no native reference; the Tiger and
+        /// MiniGrid figures are left out).
+        #[command(flatten)]
+        domain: DomainArg,
         #[arg(long)]
         json: bool,
         #[command(flatten)]
@@ -407,7 +477,10 @@ fn run(command: Command) -> anyhow::Result<()> {
                 rate_burst,
             };
             runtime()?.block_on(async {
-                let options = crate::http::Options { local };
+                let options = crate::http::Options {
+                    local,
+                    ..Default::default()
+                };
                 let app = crate::http::Application::build(config, &addr, options).await?;
                 let bound = app.local_addr()?;
                 if app.is_local() {
@@ -439,9 +512,12 @@ fn run(command: Command) -> anyhow::Result<()> {
             domain,
             seed,
             episodes,
+            policy,
+            epsilon,
             out,
             dir,
-        } => demos(domain, seed, episodes, out, dir.data),
+        } => demos(domain, seed, episodes, policy, epsilon, out, dir.data),
+        Command::Play(args) => play::play(args),
         Command::Episode {
             domain,
             models,
@@ -471,15 +547,16 @@ fn run(command: Command) -> anyhow::Result<()> {
             },
             dir.data,
         ),
-        Command::Domains { json } => domains(json),
+        Command::Domains { json, dir } => domains(json, dir.data),
         Command::Render { domain, state, dir } => render(domain, state, dir.data),
         Command::Prepare { dir } => {
             init_tracing();
             let config = Config::new(dir.data);
             let programs = Programs::new(&config)?;
+            let registry = Registry::of(&config);
             let rt = runtime()?;
             for name in crate::domain::list(&config.domains_dir()) {
-                let domain = Domain::find(&config.domains_dir(), &name)?;
+                let domain = registry.builtin(&name)?;
                 rt.block_on(programs.codec(&domain))
                     .with_context(|| format!("domain {name}"))?;
                 println!("prepared {name}");
@@ -489,8 +566,15 @@ fn run(command: Command) -> anyhow::Result<()> {
         Command::Learn(args) => learn::learn(args),
         Command::Tree(args) => learn::tree(args),
         Command::Bench {
-            which: BenchCommand::Learning { steps, json, dir },
-        } => learn::bench_learning(dir.data, steps.max(1), json),
+            which:
+                BenchCommand::Learning {
+                    steps,
+                    domain,
+                    kind,
+                    json,
+                    dir,
+                },
+        } => learn::bench_learning(dir.data, &domain, kind, steps.max(1), json),
         Command::Bench {
             which:
                 BenchCommand::Service {
@@ -514,18 +598,21 @@ fn run(command: Command) -> anyhow::Result<()> {
             which:
                 BenchCommand::Planning {
                     episodes,
+                    domain,
                     json,
                     dir,
                 },
-        } => bench::planning(Config::new(dir.data), episodes, json),
+        } => bench::planning(Config::new(dir.data), &domain, episodes, json),
     }
 }
 
-/// What every program command needs: the config, the domain and the built programs.
+/// What every program command needs: the config, the registry, the domain and the built
+/// programs.
 struct Setup {
     config: Config,
-    domain: Domain,
-    programs: Programs,
+    registry: Arc<Registry>,
+    domain: Arc<Domain>,
+    programs: Arc<Programs>,
     rt: tokio::runtime::Runtime,
 }
 
@@ -562,19 +649,22 @@ impl Setup {
 
 fn setup(data_dir: PathBuf, domain: &DomainArg) -> anyhow::Result<Setup> {
     let config = Config::new(data_dir);
-    let domain = domain.load(&config)?;
+    let rt = runtime()?;
+    let registry = Arc::new(Registry::of(&config));
+    let domain = domain.resolve(&registry, &config, &rt)?;
     std::fs::create_dir_all(&config.data_dir).with_context(|| {
         format!(
             "cannot create the data folder {}",
             config.data_dir.display()
         )
     })?;
-    let programs = Programs::new(&config)?;
+    let programs = Arc::new(Programs::new(&config)?);
     Ok(Setup {
         config,
+        registry,
         domain,
         programs,
-        rt: runtime()?,
+        rt,
     })
 }
 
@@ -748,12 +838,26 @@ fn demos(
     domain: DomainArg,
     seed: u64,
     episodes: usize,
+    policy: Option<String>,
+    epsilon: Option<f64>,
     out: Option<PathBuf>,
     data_dir: PathBuf,
 ) -> anyhow::Result<()> {
+    use crate::demos::{Policy, Recording};
+    let policy = match policy.as_deref() {
+        None => None,
+        Some(name) => Some(
+            Policy::parse(name)
+                .ok_or_else(|| anyhow!("unknown policy `{name}` (planner, expert or random)"))?,
+        ),
+    };
     let s = setup(data_dir, &domain)?;
-    let program = s.oracle()?;
-    let recorded = crate::demos::record(&s.domain, &program, episodes, seed)?;
+    let recording = Recording::resolve(&s.domain, policy, epsilon, episodes, seed)?;
+    let recorded = s.rt.block_on(crate::demos::record(
+        &s.programs,
+        s.domain.clone(),
+        recording,
+    ))?;
     let mut text = String::new();
     for episode in &recorded {
         text.push_str(&serde_json::to_string(episode)?);
@@ -866,8 +970,14 @@ fn episode(domain: DomainArg, o: EpisodeOptions, data_dir: PathBuf) -> anyhow::R
         let mut summary = result.summary_json();
         summary["models"] = serde_json::json!(models_id);
         if let (Some(run), true) = (&run_id, e + 1 < o.episodes) {
-            let learned =
-                s.rt.block_on(learn::relearn(&s.config, run, &result.trajectory, o.json))?;
+            let learned = s.rt.block_on(learn::relearn(
+                &s.config,
+                &s.registry,
+                &s.programs,
+                run,
+                &result.trajectory,
+                o.json,
+            ))?;
             let set = learned
                 .model_set_id
                 .clone()
@@ -921,12 +1031,15 @@ fn override_planner(
     serde_json::from_value(value).map_err(|e| anyhow!("--planner-settings: {e}"))
 }
 
-fn domains(json: bool) -> anyhow::Result<()> {
-    let config = Config::new(".");
-    let dir = config.domains_dir();
+fn domains(json: bool, data_dir: PathBuf) -> anyhow::Result<()> {
+    let config = Config::new(data_dir);
+    let rt = runtime()?;
+    let registry = Registry::of(&config);
+    let user = local_user_id(&config, &rt)?.unwrap_or_default();
+    let (builtin, own) = registry.names(&user);
     let mut listed = Vec::new();
-    for name in crate::domain::list(&dir) {
-        let domain = Domain::find(&dir, &name)?;
+    for name in builtin.iter().chain(&own) {
+        let domain = registry.find(&user, name)?;
         listed.push(serde_json::to_value(&domain.spec)?);
     }
     if json {

@@ -13,6 +13,7 @@ use super::error::{ApiError, ApiJson, ErrorBody};
 use super::AppState;
 use crate::coverage::Split;
 use crate::dataset::{self, DataError, Episode};
+use crate::demos::{self, DemoError, Policy, Recording};
 use crate::domain::Domain;
 use crate::sessions::run_blocking;
 use crate::store::datasets::DatasetRow;
@@ -31,6 +32,48 @@ pub struct CreateDataset {
     /// Start from the domain's ten demonstrations.
     #[serde(default)]
     pub demos: bool,
+    /// Record demonstrations in the domain's simulated world (after the demos, before the
+    /// uploaded episodes).
+    #[serde(default)]
+    pub record: Option<RecordRequest>,
+}
+
+/// Demonstrations recorded in the domain's simulated world (its oracle run as the world).
+#[derive(Deserialize, ToSchema)]
+#[serde(deny_unknown_fields)]
+pub struct RecordRequest {
+    /// Who demonstrates: `expert` (the domain's `expert.rs`, the default where it ships one),
+    /// `planner` (the domain's planner acting on the true state, the default otherwise) or
+    /// `random`.
+    #[serde(default)]
+    pub policy: Option<Policy>,
+    /// Episodes to record (default 10, at most 1000).
+    #[serde(default)]
+    pub episodes: Option<usize>,
+    /// The seed of the worlds and of the demonstrator (default 0).
+    #[serde(default)]
+    pub seed: Option<u64>,
+    /// The share of steps on which a random action replaces the demonstrator's (default: the
+    /// domain's `[demos] epsilon`, else 0.1).
+    #[serde(default)]
+    pub epsilon: Option<f64>,
+}
+
+impl From<DemoError> for ApiError {
+    fn from(e: DemoError) -> ApiError {
+        match e {
+            DemoError::Invalid(field, message) => {
+                ApiError::invalid(&format!("record.{field}"), message)
+            }
+            DemoError::Unusable(message) => ApiError::invalid("record.policy", message),
+            DemoError::Failed(..) => ApiError::new(
+                StatusCode::UNPROCESSABLE_ENTITY,
+                "model_failed",
+                e.to_string(),
+            ),
+            DemoError::Service(message) => ApiError::internal(message),
+        }
+    }
 }
 
 /// `POST /v1/datasets/{id}/episodes`.
@@ -129,6 +172,16 @@ pub async fn create(
             })?;
         episodes = dataset::parse_jsonl(&text).map_err(ApiError::internal)?;
     }
+    if let Some(record) = &request.record {
+        let recording = Recording::resolve(
+            &domain,
+            record.policy,
+            record.epsilon,
+            record.episodes.unwrap_or(demos::EPISODES),
+            record.seed.unwrap_or(0),
+        )?;
+        episodes.extend(demos::record(&state.programs, domain.clone(), recording).await?);
+    }
     episodes.extend(check(&state, &domain, request.episodes).await?);
     let name = request
         .name
@@ -136,7 +189,11 @@ pub async fn create(
     if name.len() > 200 {
         return Err(ApiError::invalid("name", "at most 200 bytes"));
     }
-    let source = if request.demos { "demos" } else { "upload" };
+    let source = match (request.demos, &request.record) {
+        (_, Some(_)) => "record",
+        (true, None) => "demos",
+        (false, None) => "upload",
+    };
     let row = state
         .store
         .create_dataset(&caller.0.id, domain.name(), &name, &episodes, source)

@@ -14,9 +14,7 @@ use super::AppState;
 use crate::compile::CompileError;
 use crate::domain::{Domain, DomainSpec};
 use crate::modelset::{self, ModelSetError};
-use crate::registry::{self, PublishError};
-use crate::sessions::spec;
-use crate::sessions::SessionError;
+use crate::registry::PublishError;
 
 fn summary(domain: &Domain, builtin: bool) -> Value {
     let s = &domain.spec;
@@ -30,6 +28,9 @@ fn summary(domain: &Domain, builtin: bool) -> Value {
         "discount": s.discount,
         "max_steps": s.max_steps,
         "planner": s.planner,
+        "has_oracle": domain.oracle_path().is_file(),
+        "has_expert": domain.expert_path().is_file(),
+        "demos": s.demos,
     })
 }
 
@@ -75,6 +76,11 @@ pub struct RegisterDomain {
     /// that simulated worlds and the `oracle` model set run.
     #[serde(default)]
     pub oracle: Option<String>,
+    /// `expert.rs` (optional): the domain's own demonstrator,
+    /// `fn expert_func(state: &State, step: usize, rng: &mut Rng) -> Action`; without it,
+    /// demonstrations are recorded by the domain's planner acting on the true state.
+    #[serde(default)]
+    pub expert: Option<String>,
 }
 
 /// The most bytes of `domain.toml` a registration takes (`api.rs` and `oracle.rs` have the
@@ -82,70 +88,19 @@ pub struct RegisterDomain {
 const MAX_TOML_BYTES: usize = 64 << 10;
 /// The most domains one user may register.
 const MAX_DOMAINS_PER_USER: usize = 100;
-/// The most samples per condition a domain may ask for.
-const MAX_SAMPLES_PER_CONDITION: usize = 1_000_000;
-
-/// The settings a session would start from must be ones a session accepts.
-fn check_spec(spec: &DomainSpec) -> Result<(), SessionError> {
-    let invalid = |message: String| SessionError::Invalid("domain_toml", message);
-    if !registry::valid_name(&spec.name) {
-        return Err(invalid(format!(
-            "`name` must be 1 to 64 lowercase letters, digits, `-` or `_` (not first), not `{}`",
-            spec.name
-        )));
-    }
-    if spec.actions.is_empty() || spec.actions.len() > 1024 {
-        return Err(invalid("`actions` must list 1 to 1024 actions".into()));
-    }
-    if !(spec.discount > 0.0 && spec.discount <= 1.0) {
-        return Err(invalid(format!(
-            "`discount` must be in (0, 1], not {}",
-            spec.discount
-        )));
-    }
-    if spec.kinds.is_empty() {
-        return Err(invalid("`kinds` must name at least one model kind".into()));
-    }
-    spec::bounded("max_steps", spec.max_steps, spec::MAX_STEPS)?;
-    for samples in spec.samples_per_condition.values() {
-        spec::bounded("samples_per_condition", *samples, MAX_SAMPLES_PER_CONDITION)?;
-    }
-    for planner in std::iter::once(&spec.planner).chain(&spec.planner_paper) {
-        spec::bounded("planner.particles", planner.particles, spec::MAX_PARTICLES)?;
-        spec::bounded(
-            "planner.expansions",
-            planner.expansions,
-            spec::MAX_EXPANSIONS,
-        )?;
-        spec::bounded("planner.rollouts", planner.rollouts, spec::MAX_ROLLOUTS)?;
-        spec::bounded(
-            "planner.rejuvenation_attempts",
-            planner.rejuvenation_attempts,
-            spec::MAX_REJUVENATIONS,
-        )?;
-        for (field, value) in [
-            ("planner.lambda", planner.lambda),
-            ("planner.alpha", planner.alpha),
-            ("planner.action_cost", planner.action_cost),
-            ("planner.risk", planner.risk),
-        ] {
-            spec::weight(field, value)?;
-        }
-    }
-    Ok(())
-}
-
 /// A settings error of `domain.toml` names the field `domain_toml`.
-fn toml_error(e: SessionError) -> ApiError {
-    match e {
-        SessionError::Invalid(_, message) => ApiError::invalid("domain_toml", message),
-        other => other.into(),
-    }
+fn toml_error(message: String) -> ApiError {
+    ApiError::invalid("domain_toml", message)
 }
 
-/// Builds the staged domain's codec program (proving `api.rs` compiles against the SDK) and its
-/// oracle, if any.
-async fn check_builds(state: &AppState, domain: &Domain, oracle: bool) -> Result<(), ApiError> {
+/// Builds the staged domain's codec program (proving `api.rs` compiles against the SDK), its
+/// oracle and its demonstrator, where it has them.
+async fn check_builds(
+    state: &AppState,
+    domain: &Domain,
+    oracle: bool,
+    expert: Option<&str>,
+) -> Result<(), ApiError> {
     match state.programs.codec(domain).await {
         Ok(_) => {}
         Err(CompileError::DomainApi(message)) => {
@@ -161,6 +116,23 @@ async fn check_builds(state: &AppState, domain: &Domain, oracle: bool) -> Result
             Ok(_) => {}
             Err(ModelSetError::Build(message)) => return Err(ApiError::invalid("oracle", message)),
             Err(e) => return Err(ApiError::internal(e)),
+        }
+    }
+    if let Some(source) = expert {
+        let built = state
+            .programs
+            .build_expert(domain, source)
+            .await
+            .map_err(ApiError::internal)?;
+        if let Err(f) = built.program {
+            return Err(ApiError::invalid(
+                "expert",
+                format!(
+                    "expert.rs does not build ({}): {}",
+                    f.outcome(),
+                    f.diagnostics()
+                ),
+            ));
         }
     }
     Ok(())
@@ -186,7 +158,7 @@ pub async fn register(
     }
     let spec: DomainSpec = toml::from_str(&request.domain_toml)
         .map_err(|e| ApiError::invalid("domain_toml", format!("not a valid domain.toml: {e}")))?;
-    check_spec(&spec).map_err(toml_error)?;
+    spec.check().map_err(toml_error)?;
     let name = spec.name.clone();
     if state.registry.taken(&user.id, &name) {
         return Err(ApiError::conflict(format!(
@@ -206,6 +178,7 @@ pub async fn register(
         ("domain.toml", Some(&request.domain_toml)),
         ("api.rs", Some(&request.api)),
         ("oracle.rs", request.oracle.as_ref()),
+        ("expert.rs", request.expert.as_ref()),
     ];
     let outcome = async {
         tokio::fs::create_dir_all(&staged)
@@ -219,7 +192,13 @@ pub async fn register(
             }
         }
         let domain = Domain::load(&staged).map_err(ApiError::internal)?;
-        check_builds(&state, &domain, request.oracle.is_some()).await?;
+        check_builds(
+            &state,
+            &domain,
+            request.oracle.is_some(),
+            request.expert.as_deref(),
+        )
+        .await?;
         state
             .registry
             .publish(&user.id, &name, &staged)

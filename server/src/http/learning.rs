@@ -31,6 +31,7 @@ impl From<LearnError> for ApiError {
             LearnError::BadRequest(m) => {
                 ApiError::new(StatusCode::UNPROCESSABLE_ENTITY, "invalid_request", m)
             }
+            LearnError::Domain(d) => d.into(),
             LearnError::Busy(m) => ApiError::conflict(m),
             LearnError::Store(s) => s.into(),
             LearnError::Service(m) => ApiError::internal(m),

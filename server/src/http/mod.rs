@@ -229,6 +229,9 @@ pub struct Application {
 pub struct Options {
     /// Requests without a token are the local user's (only on a loopback address).
     pub local: bool,
+    /// The LLM endpoint of `openai` runs; from the environment (`LLM_BASE_URL`, ...) when
+    /// absent.
+    pub llm: Option<LlmConfig>,
 }
 
 impl Application {
@@ -241,20 +244,23 @@ impl Application {
         std::fs::create_dir_all(&config.data_dir)?;
         let store = Store::open(&config.data_dir).await?;
         let programs = Arc::new(Programs::new(&config)?);
-        let registry = Arc::new(Registry::new(
-            config.domains_dir(),
-            config.data_dir.join("domains"),
-        ));
+        let registry = Arc::new(Registry::of(&config));
         let sessions = Arc::new(Sessions::new(
             store.clone(),
             programs.clone(),
             registry.clone(),
         ));
-        let llm = match LlmConfig::from_env() {
+        let llm = match options.llm.clone().or_else(LlmConfig::from_env) {
             Some(c) => Some(Arc::new(ChatClient::new(c)?)),
             None => None,
         };
-        let learner = Learner::new(store.clone(), programs.clone(), config.clone(), llm);
+        let learner = Learner::new(
+            store.clone(),
+            programs.clone(),
+            registry.clone(),
+            config.clone(),
+            llm,
+        );
         let listener = tokio::net::TcpListener::bind(addr).await?;
         let local_user = if options.local {
             let bound = listener.local_addr()?;

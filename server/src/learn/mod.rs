@@ -23,9 +23,10 @@ use tokio::sync::broadcast;
 use tokio_util::sync::CancellationToken;
 
 use crate::config::Config;
-use crate::domain::Domain;
+use crate::domain::{Domain, DomainError};
 use crate::llm::{ChatClient, Script};
 use crate::programs::Programs;
+use crate::registry::Registry;
 use crate::store::learning::{ExchangeRow, NewRun, NodeRow, RunRow};
 use crate::store::{Store, StoreError};
 
@@ -195,6 +196,9 @@ pub enum LearnError {
     NotFound(String),
     #[error("{0}")]
     BadRequest(String),
+    /// The run's domain is not one the user can reach (404 `unknown_domain` over HTTP).
+    #[error(transparent)]
+    Domain(#[from] DomainError),
     #[error("run {0} is already being driven by this process")]
     Busy(String),
     #[error(transparent)]
@@ -212,6 +216,7 @@ pub struct Learner {
 pub(crate) struct Inner {
     pub store: Store,
     pub programs: Arc<Programs>,
+    pub registry: Arc<Registry>,
     pub config: Config,
     pub llm: Option<Arc<ChatClient>>,
     pub events: broadcast::Sender<LearnEvent>,
@@ -231,11 +236,12 @@ impl std::fmt::Debug for Learner {
 }
 
 impl Learner {
-    /// A learner over the store and programs; `llm` is the chat client for `openai` runs
-    /// (`None`: such runs are refused).
+    /// A learner over the store and programs, finding domains in `registry`; `llm` is the chat
+    /// client for `openai` runs (`None`: such runs are refused).
     pub fn new(
         store: Store,
         programs: Arc<Programs>,
+        registry: Arc<Registry>,
         config: Config,
         llm: Option<Arc<ChatClient>>,
     ) -> Learner {
@@ -244,6 +250,7 @@ impl Learner {
             inner: Arc::new(Inner {
                 store,
                 programs,
+                registry,
                 config,
                 llm,
                 events,
@@ -314,7 +321,7 @@ impl Learner {
                         "dataset {dataset_id} has no episodes"
                     )));
                 }
-                let domain = self.domain(&dataset.domain)?;
+                let domain = self.domain(user_id, &dataset.domain)?;
                 if let Some(c) = &continued {
                     if c.domain != dataset.domain {
                         return Err(LearnError::BadRequest(format!(
@@ -399,9 +406,9 @@ impl Learner {
             .await?)
     }
 
-    pub(crate) fn domain(&self, name: &str) -> Result<Domain, LearnError> {
-        Domain::find(&self.inner.config.domains_dir(), name)
-            .map_err(|e| LearnError::BadRequest(e.to_string()))
+    /// The domain `name` as `user_id` sees it (built in, attached, or the user's own).
+    pub(crate) fn domain(&self, user_id: &str, name: &str) -> Result<Arc<Domain>, LearnError> {
+        Ok(self.inner.registry.find(user_id, name)?)
     }
 
     /// Runs (or resumes) run `run_id` to its end: every kind's loop, then the model set.

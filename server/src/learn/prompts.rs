@@ -189,7 +189,10 @@ mod tests {
 
     fn tiger() -> Domain {
         let config = crate::config::Config::new(std::env::temp_dir());
-        Domain::find(&config.domains_dir(), "tiger").unwrap()
+        (*crate::registry::Registry::of(&config)
+            .builtin("tiger")
+            .unwrap())
+        .clone()
     }
 
     #[test]

@@ -62,7 +62,7 @@ struct KindCtx {
     learner: Learner,
     run: RunRow,
     settings: RunSettings,
-    domain: Domain,
+    domain: Arc<Domain>,
     data: KindData,
     codec: Arc<Program>,
     proposer: Arc<dyn Proposer>,
@@ -170,7 +170,7 @@ async fn drive_registered(
     let settings = parse_settings(run)?;
     let kinds = parse_kinds(run)?;
     let domain = learner
-        .domain(&run.domain)
+        .domain(&run.user_id, &run.domain)
         .map_err(|e| Stop::Failed(e.to_string()))?;
 
     // The run's data: the dataset's first `episodes` episodes, as they were at creation.
