@@ -29,7 +29,8 @@ fn check_names_no_io_crates(folder: &str) {
     assert!(checked >= 2, "expected the files of {folder}");
 }
 
-/// Every module starts with a `//!` paragraph saying what lives there.
+/// Every module starts with a `//!` paragraph saying what lives there. (`tests/domains/` holds
+/// domain folders, data whose programs may not have inner attributes.)
 #[test]
 fn every_module_has_a_doc_paragraph() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
@@ -42,7 +43,9 @@ fn every_module_has_a_doc_paragraph() {
         for entry in std::fs::read_dir(&dir).expect("dir") {
             let path = entry.expect("entry").path();
             if path.is_dir() {
-                stack.push(path);
+                if path != root.join("tests/domains") {
+                    stack.push(path);
+                }
             } else if path.extension().is_some_and(|e| e == "rs") {
                 let text = std::fs::read_to_string(&path).expect("readable");
                 assert!(
