@@ -90,7 +90,8 @@ async fn outcomes(name: &str, kind: ModelKind, condition: Value) -> Vec<(Value, 
         let d = evaluate::distribution(&mut instance, kind, &wire, EFFORT)
             .unwrap_or_else(|e| panic!("{name} {kind} {condition}: {e}"));
         assert!(d.is_exact(), "{name} {kind} {condition}: {d:?}");
-        let shown = evaluate::distribution_json(kind, &d, &mut codec);
+        let shown =
+            serde_json::to_value(evaluate::DistributionAnswer::of(kind, &d, &mut codec)).unwrap();
         assert_eq!(shown["exact"], true);
         let listed: Vec<(Value, f64)> = shown["outcomes"]
             .as_array()

@@ -66,7 +66,12 @@ async fn listening_is_right_with_probability_085_exactly() {
             &json!("HEAR_RIGHT"),
         )
         .unwrap();
-        let shown = evaluate::distribution_json(ModelKind::Observation, &d, &mut codec);
+        let shown = serde_json::to_value(evaluate::DistributionAnswer::of(
+            ModelKind::Observation,
+            &d,
+            &mut codec,
+        ))
+        .unwrap();
         (d, hear_left, hear_right, shown)
     })
     .await

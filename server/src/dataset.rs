@@ -11,15 +11,21 @@ use serde::{Deserialize, Serialize};
 use crate::coverage::{Sample, Split};
 use crate::sandbox::{GuestInstance, RunFailure};
 
-/// One step of an episode, as JSON.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+/// One step of an episode, as JSON (the demos format): the domain's values in their own JSON.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, utoipa::ToSchema)]
 #[serde(deny_unknown_fields)]
 pub struct Step {
+    /// The state before the action.
+    #[schema(value_type = Object)]
     pub state: serde_json::Value,
+    #[schema(value_type = Object)]
     pub action: serde_json::Value,
+    /// What the agent perceived after the action.
+    #[schema(value_type = Object)]
     pub observation: serde_json::Value,
     pub reward: f64,
     pub done: bool,
+    #[schema(value_type = Object)]
     pub next_state: serde_json::Value,
 }
 

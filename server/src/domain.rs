@@ -45,7 +45,7 @@ pub const NAME_RULE: &str =
     "1 to 64 lowercase letters, digits, `-` or `_`, not starting with `-` or `_`";
 
 /// Planner settings (the paper's appendix; used by planning sessions).
-#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq, utoipa::ToSchema)]
 pub struct PlannerSettings {
     pub particles: usize,
     pub rejuvenation_attempts: usize,
@@ -85,7 +85,7 @@ pub struct DomainSpec {
 }
 
 /// `[demos]` in `domain.toml`: how `pomdp-coder demos` records this domain by default.
-#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq, utoipa::ToSchema)]
 #[serde(deny_unknown_fields)]
 pub struct DemoSpec {
     /// The share of steps on which the demonstrator takes a uniformly random action instead of

@@ -28,6 +28,7 @@ pub mod programs;
 pub mod registry;
 pub mod render;
 pub mod sandbox;
+pub mod schema;
 pub mod session;
 pub mod sessions;
 pub mod store;

@@ -26,7 +26,8 @@ use guest_sdk::ModelKind;
 use crate::config::{Config, ServiceLimits};
 use crate::dataset;
 use crate::domain::Domain;
-use crate::evaluate::{self, Effort};
+use crate::evaluate::{CoverageAnswer, DistributionAnswer, Effort};
+use crate::programs::Outcome;
 use crate::programs::Programs;
 use crate::registry::Registry;
 
@@ -709,11 +710,12 @@ fn coverage(
         samples: s.domain.samples_for(kind) as u32,
         seed,
     };
-    let value = evaluate::report_json(&built.program, kind, &wire, &episodes, &mut codec, effort);
+    let answer =
+        CoverageAnswer::of_build(&built.program, kind, &wire, &episodes, &mut codec, effort);
     if json {
-        print_json(&value);
+        print_json(&serde_json::to_value(&answer)?);
     } else {
-        print_coverage(&value);
+        print_coverage(&answer);
     }
     Ok(())
 }
@@ -727,37 +729,37 @@ fn line_numbers(text: &str) -> Vec<usize> {
         .collect()
 }
 
-fn print_coverage(value: &serde_json::Value) {
-    let outcome = value["outcome"].as_str().unwrap_or("?");
-    if outcome != "ok" {
-        println!(
-            "outcome: {outcome}\n{}",
-            value["diagnostics"].as_str().unwrap_or("")
-        );
+fn print_coverage(answer: &CoverageAnswer) {
+    if answer.outcome != Outcome::Ok {
+        println!("outcome: {}\n{}", answer.outcome, answer.diagnostics);
         return;
     }
-    let pct = |v: &serde_json::Value| {
-        v.as_f64()
-            .map(|c| format!("{:.1}%", 100.0 * c))
+    let pct = |v: Option<f64>| {
+        v.map(|c| format!("{:.1}%", 100.0 * c))
             .unwrap_or_else(|| "-".into())
     };
     println!(
         "coverage {} (train {}, test {}) over {} samples, {} ({} distinct conditions)",
-        pct(&value["coverage"]),
-        pct(&value["train_coverage"]),
-        pct(&value["test_coverage"]),
-        value["samples"],
-        if value["exact"] == true {
-            "exact"
-        } else {
-            "sampled"
-        },
-        value["conditions"],
+        pct(answer.coverage),
+        pct(answer.train_coverage),
+        pct(answer.test_coverage),
+        answer.samples,
+        if answer.exact { "exact" } else { "sampled" },
+        answer.conditions,
     );
-    for u in value["uncovered"].as_array().into_iter().flatten().take(10) {
+    for u in answer.uncovered.iter().take(10) {
+        let model: Vec<String> = u
+            .model_outcomes
+            .iter()
+            .map(|o| format!("{} ({:.3})", o.outcome, o.probability))
+            .collect();
         println!(
             "  uncovered: episode {} step {}: {} -> {} (model: {})",
-            u["episode"], u["step"], u["condition"], u["outcome"], u["model_outcomes"]
+            u.episode,
+            u.step,
+            u.condition,
+            u.outcome,
+            model.join(", ")
         );
     }
 }
@@ -788,46 +790,24 @@ fn sample(
         samples: samples.unwrap_or(s.domain.samples_for(kind) as u32),
         seed,
     };
-    let value = match built.program {
-        Err(failure) => {
-            serde_json::json!({"outcome": failure.outcome(), "diagnostics": failure.diagnostics()})
-        }
-        Ok(program) => {
-            let result = program
-                .instantiate(seed)
-                .and_then(|mut i| evaluate::distribution(&mut i, kind, &wire, effort));
-            match result {
-                Ok(d) => {
-                    let mut v = evaluate::distribution_json(kind, &d, &mut codec);
-                    v["outcome"] = "ok".into();
-                    v
-                }
-                Err(f) => serde_json::json!({"outcome": f.outcome(), "diagnostics": f.to_string()}),
-            }
-        }
+    let answer = match &built.program {
+        Err(failure) => DistributionAnswer::failed(failure.kind(), failure.diagnostics()),
+        Ok(program) => DistributionAnswer::of_program(program, kind, &wire, &mut codec, effort),
     };
     if json {
-        print_json(&value);
-    } else if value["outcome"] != "ok" {
-        println!(
-            "outcome: {}\n{}",
-            value["outcome"],
-            value["diagnostics"].as_str().unwrap_or("")
-        );
+        print_json(&serde_json::to_value(&answer)?);
+    } else if answer.outcome != Outcome::Ok {
+        println!("outcome: {}\n{}", answer.outcome, answer.diagnostics);
     } else {
         println!(
             "{} ({})",
-            if value["exact"] == true {
-                "exact"
-            } else {
-                "sampled"
-            },
-            value["method"]
+            if answer.exact { "exact" } else { "sampled" },
+            serde_json::to_value(answer.method)?
         );
-        for o in value["outcomes"].as_array().into_iter().flatten() {
-            match o.get("probability") {
-                Some(p) => println!("  {:.6}  {}", p.as_f64().unwrap_or(0.0), o["outcome"]),
-                None => println!("  {:>8}  {}", o["count"], o["outcome"]),
+        for o in &answer.outcomes {
+            match (o.probability, o.count) {
+                (Some(p), _) => println!("  {p:.6}  {}", o.outcome),
+                (None, count) => println!("  {:>8}  {}", count.unwrap_or(0), o.outcome),
             }
         }
     }

@@ -8,12 +8,12 @@ pub mod distribution;
 
 use std::collections::HashMap;
 
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 pub use distribution::{outcome_distribution, ChoicePoint, Distribution, Replayed, Runner};
 
 /// Which half of the demonstrations a sample belongs to.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Split {
     Train,

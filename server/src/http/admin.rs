@@ -3,33 +3,71 @@
 
 use axum::extract::{Path, State};
 use axum::Json;
-use serde_json::{json, Value};
+use serde::{Deserialize, Serialize};
+use utoipa::ToSchema;
 
 use super::auth::Caller;
 use super::error::{ApiError, ErrorBody};
 use super::AppState;
 
+/// A user, as admins see it (never a token or its hash).
+#[derive(Serialize, Deserialize, ToSchema)]
+pub struct UserView {
+    pub id: String,
+    pub name: String,
+    pub is_admin: bool,
+    pub created_at: String,
+}
+
+/// `GET /v1/admin/users`.
+#[derive(Serialize, Deserialize, ToSchema)]
+pub struct UserList {
+    pub users: Vec<UserView>,
+}
+
+/// `POST /v1/admin/users/{name}/revoke`.
+#[derive(Serialize, Deserialize, ToSchema)]
+pub struct Revoked {
+    /// How many tokens were revoked.
+    pub revoked: u64,
+}
+
 /// Every user (admins only).
 #[utoipa::path(get, path = "/v1/admin/users", tag = "admin",
-    responses((status = 200, description = "`{users: [...]}`"), (status = 403, body = ErrorBody)))]
-pub async fn users(State(state): State<AppState>, caller: Caller) -> Result<Json<Value>, ApiError> {
+    responses((status = 200, description = "Every user", body = UserList), (status = 403, body = ErrorBody)))]
+pub async fn users(
+    State(state): State<AppState>,
+    caller: Caller,
+) -> Result<Json<UserList>, ApiError> {
     caller.require_admin()?;
-    Ok(Json(json!({ "users": state.store.users().await? })))
+    let users = state
+        .store
+        .users()
+        .await?
+        .into_iter()
+        .map(|u| UserView {
+            id: u.id,
+            name: u.name,
+            is_admin: u.is_admin,
+            created_at: u.created_at,
+        })
+        .collect();
+    Ok(Json(UserList { users }))
 }
 
 /// Revoke every token of a user (admins only).
 #[utoipa::path(post, path = "/v1/admin/users/{name}/revoke", tag = "admin", params(("name" = String, Path)),
-    responses((status = 200, description = "`{revoked: n}`"), (status = 403, body = ErrorBody), (status = 404, body = ErrorBody)))]
+    responses((status = 200, description = "The tokens revoked", body = Revoked), (status = 403, body = ErrorBody), (status = 404, body = ErrorBody)))]
 pub async fn revoke(
     State(state): State<AppState>,
     caller: Caller,
     Path(name): Path<String>,
-) -> Result<Json<Value>, ApiError> {
+) -> Result<Json<Revoked>, ApiError> {
     caller.require_admin()?;
     let revoked = state
         .store
         .revoke_tokens(&name)
         .await?
         .ok_or_else(|| ApiError::not_found("user", &name))?;
-    Ok(Json(json!({ "revoked": revoked })))
+    Ok(Json(Revoked { revoked }))
 }

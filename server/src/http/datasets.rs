@@ -4,15 +4,14 @@
 use axum::extract::{Path, State};
 use axum::http::StatusCode;
 use axum::Json;
-use serde::Deserialize;
-use serde_json::{json, Value};
+use serde::{Deserialize, Serialize};
 use utoipa::ToSchema;
 
 use super::auth::Caller;
 use super::error::{ApiError, ApiJson, ErrorBody};
 use super::AppState;
 use crate::coverage::Split;
-use crate::dataset::{self, DataError, Episode};
+use crate::dataset::{self, DataError, Episode, Step};
 use crate::demos::{self, DemoError, Policy, Recording};
 use crate::domain::Domain;
 use crate::sessions::run_blocking;
@@ -27,7 +26,7 @@ pub struct CreateDataset {
     pub name: Option<String>,
     /// Episodes, each a list of steps `{state, action, observation, reward, done, next_state}`.
     #[serde(default)]
-    #[schema(value_type = Vec<Vec<Object>>)]
+    #[schema(value_type = Vec<Vec<Step>>)]
     pub episodes: Vec<Episode>,
     /// Start from the domain's ten demonstrations.
     #[serde(default)]
@@ -80,7 +79,7 @@ impl From<DemoError> for ApiError {
 #[derive(Deserialize, ToSchema)]
 #[serde(deny_unknown_fields)]
 pub struct AddEpisodes {
-    #[schema(value_type = Vec<Vec<Object>>)]
+    #[schema(value_type = Vec<Vec<Step>>)]
     pub episodes: Vec<Episode>,
 }
 
@@ -135,31 +134,71 @@ async fn check(
     }
 }
 
-fn view(row: &DatasetRow) -> Value {
-    let n = row.episodes as usize;
-    let test = (0..n)
-        .filter(|&i| Split::of_episode(i, n) == Split::Test)
-        .count();
-    json!({
-        "id": row.id,
-        "domain": row.domain,
-        "name": row.name,
-        "created_at": row.created_at,
-        "episodes": row.episodes,
-        "steps": row.steps,
-        "split": {"test_episodes": test, "train_episodes": n - test, "rule": "the first half of the episodes is the test split"},
-    })
+/// A dataset: its counts and the paper's train/test split.
+#[derive(Serialize, Deserialize, ToSchema)]
+pub struct DatasetView {
+    pub id: String,
+    pub domain: String,
+    pub name: String,
+    pub created_at: String,
+    pub episodes: usize,
+    pub steps: usize,
+    pub split: SplitView,
+}
+
+/// How a dataset's episodes are split (the paper's rule).
+#[derive(Serialize, Deserialize, ToSchema)]
+pub struct SplitView {
+    pub test_episodes: usize,
+    pub train_episodes: usize,
+    /// The rule, in words.
+    pub rule: String,
+}
+
+/// `GET /v1/datasets`.
+#[derive(Serialize, Deserialize, ToSchema)]
+pub struct DatasetList {
+    pub datasets: Vec<DatasetView>,
+}
+
+impl DatasetView {
+    fn of(row: &DatasetRow) -> DatasetView {
+        let n = row.episodes.max(0) as usize;
+        let test = (0..n)
+            .filter(|&i| Split::of_episode(i, n) == Split::Test)
+            .count();
+        DatasetView {
+            id: row.id.clone(),
+            domain: row.domain.clone(),
+            name: row.name.clone(),
+            created_at: row.created_at.clone(),
+            episodes: n,
+            steps: row.steps.max(0) as usize,
+            split: SplitView {
+                test_episodes: test,
+                train_episodes: n - test,
+                rule: "the first half of the episodes is the test split".into(),
+            },
+        }
+    }
 }
 
 /// Create a dataset for a domain (optionally from its demonstrations, and with episodes).
 #[utoipa::path(post, path = "/v1/datasets", tag = "datasets", request_body = CreateDataset,
-    responses((status = 201, description = "The dataset"), (status = 404, body = ErrorBody), (status = 422, body = ErrorBody)))]
+    responses((status = 201, description = "The dataset", body = DatasetView), (status = 404, body = ErrorBody), (status = 422, body = ErrorBody)))]
 pub async fn create(
     State(state): State<AppState>,
     caller: Caller,
     ApiJson(request): ApiJson<CreateDataset>,
-) -> Result<(StatusCode, Json<Value>), ApiError> {
+) -> Result<(StatusCode, Json<DatasetView>), ApiError> {
     let domain = state.registry.find(&caller.0.id, &request.domain)?;
+    let name = request
+        .name
+        .clone()
+        .unwrap_or_else(|| format!("{} dataset", domain.name()));
+    if name.len() > 200 {
+        return Err(ApiError::invalid("name", "at most 200 bytes"));
+    }
     let mut episodes = Vec::new();
     if request.demos {
         let text = tokio::fs::read_to_string(domain.demos_path())
@@ -183,12 +222,6 @@ pub async fn create(
         episodes.extend(demos::record(&state.programs, domain.clone(), recording).await?);
     }
     episodes.extend(check(&state, &domain, request.episodes).await?);
-    let name = request
-        .name
-        .unwrap_or_else(|| format!("{} dataset", domain.name()));
-    if name.len() > 200 {
-        return Err(ApiError::invalid("name", "at most 200 bytes"));
-    }
     let source = match (request.demos, &request.record) {
         (_, Some(_)) => "record",
         (true, None) => "demos",
@@ -198,43 +231,46 @@ pub async fn create(
         .store
         .create_dataset(&caller.0.id, domain.name(), &name, &episodes, source)
         .await?;
-    Ok((StatusCode::CREATED, Json(view(&row))))
+    Ok((StatusCode::CREATED, Json(DatasetView::of(&row))))
 }
 
 /// The caller's datasets.
-#[utoipa::path(get, path = "/v1/datasets", tag = "datasets", responses((status = 200, description = "`{datasets: [...]}`")))]
-pub async fn list(State(state): State<AppState>, caller: Caller) -> Result<Json<Value>, ApiError> {
+#[utoipa::path(get, path = "/v1/datasets", tag = "datasets", responses((status = 200, description = "The caller's datasets", body = DatasetList)))]
+pub async fn list(
+    State(state): State<AppState>,
+    caller: Caller,
+) -> Result<Json<DatasetList>, ApiError> {
     let rows = state.store.datasets(&caller.0.id).await?;
-    Ok(Json(
-        json!({ "datasets": rows.iter().map(view).collect::<Vec<_>>() }),
-    ))
+    Ok(Json(DatasetList {
+        datasets: rows.iter().map(DatasetView::of).collect(),
+    }))
 }
 
 /// A dataset: counts and split.
 #[utoipa::path(get, path = "/v1/datasets/{id}", tag = "datasets", params(("id" = String, Path)),
-    responses((status = 200, description = "The dataset"), (status = 404, body = ErrorBody)))]
+    responses((status = 200, description = "The dataset", body = DatasetView), (status = 404, body = ErrorBody)))]
 pub async fn show(
     State(state): State<AppState>,
     caller: Caller,
     Path(id): Path<String>,
-) -> Result<Json<Value>, ApiError> {
+) -> Result<Json<DatasetView>, ApiError> {
     let row = state
         .store
         .dataset(&caller.0.id, &id)
         .await?
         .ok_or_else(|| ApiError::not_found("dataset", &id))?;
-    Ok(Json(view(&row)))
+    Ok(Json(DatasetView::of(&row)))
 }
 
 /// Append episodes (all or none).
 #[utoipa::path(post, path = "/v1/datasets/{id}/episodes", tag = "datasets", params(("id" = String, Path)), request_body = AddEpisodes,
-    responses((status = 200, description = "The dataset"), (status = 404, body = ErrorBody), (status = 422, body = ErrorBody)))]
+    responses((status = 200, description = "The dataset", body = DatasetView), (status = 404, body = ErrorBody), (status = 422, body = ErrorBody)))]
 pub async fn add_episodes(
     State(state): State<AppState>,
     caller: Caller,
     Path(id): Path<String>,
     ApiJson(request): ApiJson<AddEpisodes>,
-) -> Result<Json<Value>, ApiError> {
+) -> Result<Json<DatasetView>, ApiError> {
     let row = state
         .store
         .dataset(&caller.0.id, &id)
@@ -248,12 +284,12 @@ pub async fn add_episodes(
         .dataset(&caller.0.id, &id)
         .await?
         .ok_or_else(|| ApiError::not_found("dataset", &id))?;
-    Ok(Json(view(&row)))
+    Ok(Json(DatasetView::of(&row)))
 }
 
 /// Delete a dataset and its episodes.
 #[utoipa::path(delete, path = "/v1/datasets/{id}", tag = "datasets", params(("id" = String, Path)),
-    responses((status = 204), (status = 404, body = ErrorBody)))]
+    responses((status = 204, description = "Deleted"), (status = 404, body = ErrorBody)))]
 pub async fn delete(
     State(state): State<AppState>,
     caller: Caller,

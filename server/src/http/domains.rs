@@ -4,64 +4,130 @@
 use axum::extract::{Path, State};
 use axum::http::StatusCode;
 use axum::Json;
-use serde::Deserialize;
-use serde_json::{json, Value};
+use std::collections::BTreeMap;
+
+use guest_sdk::ModelKind;
+use serde::{Deserialize, Serialize};
+use serde_json::Value;
 use utoipa::ToSchema;
 
 use super::auth::Caller;
 use super::error::{ApiError, ApiJson, ErrorBody};
 use super::AppState;
 use crate::compile::CompileError;
-use crate::domain::{Domain, DomainSpec};
+use crate::domain::{DemoSpec, Domain, DomainSpec, PlannerSettings};
 use crate::modelset::{self, ModelSetError};
 use crate::registry::PublishError;
+use crate::schema::ModelKindSchema;
 
-fn summary(domain: &Domain, builtin: bool) -> Value {
-    let s = &domain.spec;
-    json!({
-        "name": s.name,
-        "builtin": builtin,
-        "description": s.description,
-        "goal": s.goal,
-        "actions": s.actions,
-        "kinds": s.kinds,
-        "discount": s.discount,
-        "max_steps": s.max_steps,
-        "planner": s.planner,
-        "has_oracle": domain.oracle_path().is_file(),
-        "has_expert": domain.expert_path().is_file(),
-        "demos": s.demos,
-    })
+/// A domain as the API shows it. The list leaves out `api`, `planner_paper` and
+/// `samples_per_condition` (show the domain for them).
+#[derive(Serialize, Deserialize, ToSchema)]
+pub struct DomainView {
+    pub name: String,
+    /// One of the project's own domains (else the caller's).
+    pub builtin: bool,
+    /// The environment description the prompts show.
+    pub description: String,
+    /// The goal description the prompts show.
+    pub goal: String,
+    /// The actions in their JSON form, in action-number order.
+    #[schema(value_type = Vec<Object>)]
+    pub actions: Vec<Value>,
+    /// The model kinds learned.
+    #[schema(value_type = Vec<ModelKindSchema>)]
+    pub kinds: Vec<ModelKind>,
+    pub discount: f64,
+    pub max_steps: usize,
+    /// The planner settings sessions start from.
+    pub planner: PlannerSettings,
+    /// Whether it has an `oracle.rs` (a simulated world, the oracle model set).
+    pub has_oracle: bool,
+    /// Whether it has its own demonstrator (`expert.rs`).
+    pub has_expert: bool,
+    /// How demonstrations are recorded.
+    pub demos: DemoSpec,
+    /// `api.rs`, as the LLM sees it (not in the list).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub api: Option<String>,
+    /// The paper's appendix settings, selectable per session (not in the list).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub planner_paper: Option<PlannerSettings>,
+    /// Samples drawn per condition when coverage is sampled, by kind (not in the list).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub samples_per_condition: Option<BTreeMap<String, usize>>,
+}
+
+/// `GET /v1/domains`.
+#[derive(Serialize, Deserialize, ToSchema)]
+pub struct DomainList {
+    /// The built-in domains, then the caller's own.
+    pub domains: Vec<DomainView>,
+}
+
+impl DomainView {
+    fn of(domain: &Domain, builtin: bool, details: bool) -> DomainView {
+        let s = &domain.spec;
+        DomainView {
+            name: s.name.clone(),
+            builtin,
+            description: s.description.clone(),
+            goal: s.goal.clone(),
+            actions: s.actions.clone(),
+            kinds: s.kinds.clone(),
+            discount: s.discount,
+            max_steps: s.max_steps,
+            planner: s.planner.clone(),
+            has_oracle: domain.oracle_path().is_file(),
+            has_expert: domain.expert_path().is_file(),
+            demos: s.demos.clone(),
+            api: details.then(|| domain.api_source.clone()),
+            planner_paper: if details {
+                s.planner_paper.clone()
+            } else {
+                None
+            },
+            samples_per_condition: details.then(|| {
+                s.samples_per_condition
+                    .iter()
+                    .map(|(k, n)| (k.name().to_string(), *n))
+                    .collect()
+            }),
+        }
+    }
 }
 
 /// The domains the caller can use.
-#[utoipa::path(get, path = "/v1/domains", tag = "domains", responses((status = 200, description = "`{domains: [...]}`")))]
-pub async fn list(State(state): State<AppState>, caller: Caller) -> Result<Json<Value>, ApiError> {
+#[utoipa::path(get, path = "/v1/domains", tag = "domains", responses((status = 200, description = "The domains", body = DomainList)))]
+pub async fn list(
+    State(state): State<AppState>,
+    caller: Caller,
+) -> Result<Json<DomainList>, ApiError> {
     let (builtin, own) = state.registry.names(&caller.0.id);
     let mut domains = Vec::new();
     for (names, is_builtin) in [(builtin, true), (own, false)] {
         for name in names {
             let domain = state.registry.find(&caller.0.id, &name)?;
-            domains.push(summary(&domain, is_builtin));
+            domains.push(DomainView::of(&domain, is_builtin, false));
         }
     }
-    Ok(Json(json!({ "domains": domains })))
+    Ok(Json(DomainList { domains }))
 }
 
 /// One domain: descriptions, `api.rs`, hyperparameters.
 #[utoipa::path(get, path = "/v1/domains/{name}", tag = "domains", params(("name" = String, Path)),
-    responses((status = 200, description = "The domain"), (status = 404, body = ErrorBody)))]
+    responses((status = 200, description = "The domain, with `api.rs`", body = DomainView), (status = 404, body = ErrorBody)))]
 pub async fn show(
     State(state): State<AppState>,
     caller: Caller,
     Path(name): Path<String>,
-) -> Result<Json<Value>, ApiError> {
+) -> Result<Json<DomainView>, ApiError> {
     let domain = state.registry.find(&caller.0.id, &name)?;
-    let mut view = summary(&domain, state.registry.is_builtin(&name));
-    view["api"] = json!(domain.api_source);
-    view["planner_paper"] = json!(domain.spec.planner_paper);
-    view["samples_per_condition"] = json!(domain.spec.samples_per_condition);
-    Ok(Json(view))
+    Ok(Json(DomainView::of(
+        &domain,
+        state.registry.is_builtin(&name),
+        true,
+    )))
 }
 
 /// `POST /v1/domains`: a domain of the caller's own, in the built-in domains' folder layout.
@@ -142,13 +208,13 @@ async fn check_builds(
 /// built-in domains have them. Both sources are untrusted code: they are validated and compiled
 /// like any model program before the domain is kept. Visible to you only.
 #[utoipa::path(post, path = "/v1/domains", tag = "domains", request_body = RegisterDomain,
-    responses((status = 201, description = "The domain"), (status = 409, body = ErrorBody),
+    responses((status = 201, description = "The domain", body = DomainView), (status = 409, body = ErrorBody),
               (status = 422, body = ErrorBody), (status = 429, body = ErrorBody)))]
 pub async fn register(
     State(state): State<AppState>,
     caller: Caller,
     ApiJson(request): ApiJson<RegisterDomain>,
-) -> Result<(StatusCode, Json<Value>), ApiError> {
+) -> Result<(StatusCode, Json<DomainView>), ApiError> {
     let user = &caller.0;
     if request.domain_toml.len() > MAX_TOML_BYTES {
         return Err(ApiError::invalid(
@@ -213,7 +279,10 @@ pub async fn register(
     }
     outcome?;
     let domain = state.registry.find(&user.id, &name)?;
-    Ok((StatusCode::CREATED, Json(summary(&domain, false))))
+    Ok((
+        StatusCode::CREATED,
+        Json(DomainView::of(&domain, false, true)),
+    ))
 }
 
 /// Delete a domain of your own, unless an open session or an unfinished learning run uses it

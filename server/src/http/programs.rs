@@ -11,8 +11,8 @@ use axum::extract::{Path, State};
 use axum::http::StatusCode;
 use axum::Json;
 use guest_sdk::ModelKind;
-use serde::Deserialize;
-use serde_json::{json, Value};
+use serde::{Deserialize, Serialize};
+use serde_json::Value;
 use utoipa::ToSchema;
 
 use super::auth::Caller;
@@ -20,17 +20,19 @@ use super::error::{ApiError, ApiJson, ErrorBody};
 use super::AppState;
 use crate::dataset::{self, Episode};
 use crate::domain::Domain;
-use crate::evaluate::{self, Effort};
+use crate::evaluate::{CoverageAnswer, DistributionAnswer, Effort};
+use crate::programs::Outcome;
+use crate::schema::ModelKindSchema;
 use crate::sessions::run_blocking;
 use crate::store::programs::{NewProgram, ProgramRow};
+use crate::store::{json_column, StoreError};
 
 /// `POST /v1/programs`.
 #[derive(Deserialize, ToSchema)]
 #[serde(deny_unknown_fields)]
 pub struct SubmitProgram {
     pub domain: String,
-    /// `initial`, `transition`, `observation` or `reward`.
-    #[schema(value_type = String)]
+    #[schema(value_type = ModelKindSchema)]
     pub kind: ModelKind,
     /// Rust source defining the kind's function (and any helpers).
     pub source: String,
@@ -143,32 +145,59 @@ async fn dataset_episodes(
     }
 }
 
-fn view(row: &ProgramRow, with_source: bool) -> Value {
-    let report: Value = serde_json::from_str(&row.report).unwrap_or(Value::Null);
-    let mut v = json!({
-        "id": row.id,
-        "domain": row.domain,
-        "kind": row.kind,
-        "dataset": row.dataset_id,
-        "outcome": row.outcome,
-        "created_at": row.created_at,
-        "report": report,
-    });
-    if with_source {
-        v["source"] = json!(row.source);
+/// A submitted program: its build outcome and its coverage report. The list leaves out
+/// `source` (show the program for it).
+#[derive(Serialize, Deserialize, ToSchema)]
+pub struct ProgramView {
+    pub id: String,
+    pub domain: String,
+    #[schema(value_type = ModelKindSchema)]
+    pub kind: ModelKind,
+    /// The dataset it was scored on (null: the domain's demonstrations).
+    pub dataset_id: Option<String>,
+    pub outcome: Outcome,
+    pub report: CoverageAnswer,
+    pub created_at: String,
+    /// The source (not in the list).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub source: Option<String>,
+}
+
+/// `GET /v1/programs`.
+#[derive(Serialize, Deserialize, ToSchema)]
+pub struct ProgramList {
+    /// Newest first, without their source.
+    pub programs: Vec<ProgramView>,
+}
+
+impl ProgramView {
+    fn of(row: &ProgramRow, with_source: bool) -> Result<ProgramView, StoreError> {
+        let corrupt = |column: &str, what: &str| {
+            StoreError::Corrupt(format!("programs row {}: `{column}` {what}", row.id))
+        };
+        Ok(ProgramView {
+            id: row.id.clone(),
+            domain: row.domain.clone(),
+            kind: ModelKind::parse(&row.kind).ok_or_else(|| corrupt("kind", "is no model kind"))?,
+            dataset_id: row.dataset_id.clone(),
+            outcome: Outcome::parse(&row.outcome)
+                .ok_or_else(|| corrupt("outcome", "is no outcome"))?,
+            report: json_column("programs", &row.id, "report", &row.report)?,
+            created_at: row.created_at.clone(),
+            source: with_source.then(|| row.source.clone()),
+        })
     }
-    v
 }
 
 /// Submit source for one model kind: validated, compiled, sandboxed and scored.
 #[utoipa::path(post, path = "/v1/programs", tag = "programs", request_body = SubmitProgram,
-    responses((status = 201, description = "The program with its `outcome` and coverage `report`"),
+    responses((status = 201, description = "The program with its `outcome` and coverage `report`", body = ProgramView),
               (status = 404, body = ErrorBody), (status = 422, body = ErrorBody)))]
 pub async fn submit(
     State(state): State<AppState>,
     caller: Caller,
     ApiJson(request): ApiJson<SubmitProgram>,
-) -> Result<(StatusCode, Json<Value>), ApiError> {
+) -> Result<(StatusCode, Json<ProgramView>), ApiError> {
     let user = &caller.0;
     let domain = state.registry.find(&user.id, &request.domain)?;
     let kind = request.kind;
@@ -189,11 +218,11 @@ pub async fn submit(
         samples: domain.samples_for(kind) as u32,
         seed: request.seed.unwrap_or(0),
     };
-    let report = run_blocking(move || -> Result<Value, String> {
+    let report = run_blocking(move || -> Result<CoverageAnswer, String> {
         let mut codec = codec.instantiate(effort.seed).map_err(|e| e.to_string())?;
         let lines: Vec<usize> = (1..=episodes.len()).collect();
         let wire = dataset::encode(&mut codec, &episodes, &lines).map_err(|e| e.to_string())?;
-        Ok(evaluate::report_json(
+        Ok(CoverageAnswer::of_build(
             &built.program,
             kind,
             &wire,
@@ -204,7 +233,7 @@ pub async fn submit(
     })
     .await?
     .map_err(ApiError::internal)?;
-    let outcome = report["outcome"].as_str().unwrap_or("unknown").to_string();
+    let outcome = report.outcome.name();
     let row = state
         .store
         .insert_program(NewProgram {
@@ -213,48 +242,53 @@ pub async fn submit(
             kind: kind.name(),
             source: &request.source,
             dataset_id: request.dataset.as_deref(),
-            outcome: &outcome,
-            report: &report,
+            outcome,
+            report: &serde_json::to_value(&report).map_err(ApiError::internal)?,
         })
         .await?;
-    Ok((StatusCode::CREATED, Json(view(&row, false))))
+    Ok((StatusCode::CREATED, Json(ProgramView::of(&row, false)?)))
 }
 
 /// The caller's programs, newest first (without their source).
-#[utoipa::path(get, path = "/v1/programs", tag = "programs", responses((status = 200, description = "`{programs: [...]}`")))]
-pub async fn list(State(state): State<AppState>, caller: Caller) -> Result<Json<Value>, ApiError> {
+#[utoipa::path(get, path = "/v1/programs", tag = "programs", responses((status = 200, description = "The caller's programs", body = ProgramList)))]
+pub async fn list(
+    State(state): State<AppState>,
+    caller: Caller,
+) -> Result<Json<ProgramList>, ApiError> {
     let rows = state.store.programs(&caller.0.id).await?;
-    Ok(Json(
-        json!({ "programs": rows.iter().map(|r| view(r, false)).collect::<Vec<_>>() }),
-    ))
+    let programs = rows
+        .iter()
+        .map(|r| ProgramView::of(r, false))
+        .collect::<Result<_, _>>()?;
+    Ok(Json(ProgramList { programs }))
 }
 
 /// A program with its source and report.
 #[utoipa::path(get, path = "/v1/programs/{id}", tag = "programs", params(("id" = String, Path)),
-    responses((status = 200, description = "The program"), (status = 404, body = ErrorBody)))]
+    responses((status = 200, description = "The program, with its source", body = ProgramView), (status = 404, body = ErrorBody)))]
 pub async fn show(
     State(state): State<AppState>,
     caller: Caller,
     Path(id): Path<String>,
-) -> Result<Json<Value>, ApiError> {
+) -> Result<Json<ProgramView>, ApiError> {
     let row = state
         .store
         .program(&caller.0.id, &id)
         .await?
         .ok_or_else(|| ApiError::not_found("program", &id))?;
-    Ok(Json(view(&row, true)))
+    Ok(Json(ProgramView::of(&row, true)?))
 }
 
 /// The program's outcome distribution for one condition: exact by enumeration, else sampled.
 #[utoipa::path(post, path = "/v1/programs/{id}/distribution", tag = "programs", params(("id" = String, Path)),
     request_body = DistributionRequest,
-    responses((status = 200, description = "`{exact, method, outcomes}`"), (status = 404, body = ErrorBody), (status = 422, body = ErrorBody)))]
+    responses((status = 200, description = "The distribution, exact or sampled", body = DistributionAnswer), (status = 404, body = ErrorBody), (status = 409, body = ErrorBody), (status = 422, body = ErrorBody)))]
 pub async fn distribution(
     State(state): State<AppState>,
     caller: Caller,
     Path(id): Path<String>,
     ApiJson(request): ApiJson<DistributionRequest>,
-) -> Result<Json<Value>, ApiError> {
+) -> Result<Json<DistributionAnswer>, ApiError> {
     let row = state
         .store
         .program(&caller.0.id, &id)
@@ -271,8 +305,7 @@ pub async fn distribution(
         return Err(ApiError::invalid("samples", "at most 100000"));
     }
     let domain = state.registry.find(&caller.0.id, &row.domain)?;
-    let kind = ModelKind::parse(&row.kind)
-        .ok_or_else(|| ApiError::internal("a stored kind does not parse"))?;
+    let kind = ProgramView::of(&row, false)?.kind;
     let codec = state
         .programs
         .codec(&domain)
@@ -296,26 +329,18 @@ pub async fn distribution(
         seed: request.seed.unwrap_or(0),
     };
     let condition = request.condition;
-    let answer = run_blocking(move || -> Result<Result<Value, String>, String> {
-        let mut codec = codec.instantiate(effort.seed).map_err(|e| e.to_string())?;
-        let wire = match dataset::condition_wire(&mut codec, kind, &condition) {
-            Ok(wire) => wire,
-            Err(message) => return Ok(Err(message)),
-        };
-        let mut instance = program
-            .instantiate(effort.seed)
-            .map_err(|e| e.to_string())?;
-        Ok(Ok(
-            match evaluate::distribution(&mut instance, kind, &wire, effort) {
-                Ok(d) => {
-                    let mut v = evaluate::distribution_json(kind, &d, &mut codec);
-                    v["outcome"] = "ok".into();
-                    v
-                }
-                Err(f) => json!({"outcome": f.outcome(), "diagnostics": f.to_string()}),
-            },
-        ))
-    })
+    let answer = run_blocking(
+        move || -> Result<Result<DistributionAnswer, String>, String> {
+            let mut codec = codec.instantiate(effort.seed).map_err(|e| e.to_string())?;
+            let wire = match dataset::condition_wire(&mut codec, kind, &condition) {
+                Ok(wire) => wire,
+                Err(message) => return Ok(Err(message)),
+            };
+            Ok(Ok(DistributionAnswer::of_program(
+                &program, kind, &wire, &mut codec, effort,
+            )))
+        },
+    )
     .await?
     .map_err(ApiError::internal)?
     .map_err(|m| ApiError::invalid("condition", m))?;

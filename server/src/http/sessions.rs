@@ -96,7 +96,7 @@ pub async fn belief(
 
 /// Close a session (it answers 404 afterwards).
 #[utoipa::path(delete, path = "/v1/sessions/{id}", tag = "sessions", params(("id" = String, Path)),
-    responses((status = 204), (status = 404, body = ErrorBody)))]
+    responses((status = 204, description = "Closed"), (status = 404, body = ErrorBody)))]
 pub async fn close(
     State(state): State<AppState>,
     caller: Caller,

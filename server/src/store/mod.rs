@@ -45,6 +45,21 @@ pub struct Store {
 /// The database file inside a data folder.
 pub const DATABASE_FILE: &str = "pomdp-coder.sqlite";
 
+/// A JSON column of a stored row, read back: an error naming the row and the column when it does
+/// not parse as `T` (never a silent default).
+pub fn json_column<T: serde::de::DeserializeOwned>(
+    table: &str,
+    id: &str,
+    column: &str,
+    text: &str,
+) -> Result<T, StoreError> {
+    serde_json::from_str(text).map_err(|e| {
+        StoreError::Corrupt(format!(
+            "{table} row {id}: `{column}` does not read back: {e}"
+        ))
+    })
+}
+
 impl Store {
     /// Opens (creating if missing) `data_dir/pomdp-coder.sqlite` and applies the migrations.
     pub async fn open(data_dir: &Path) -> Result<Store, StoreError> {
