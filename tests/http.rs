@@ -462,7 +462,8 @@ async fn bad_requests_get_the_right_4xx_and_change_nothing() {
             "/v1/sessions".into(),
             json!({"domain": "tiger", "planner": {"kind": "magic"}}),
             422,
-            "invalid_field",
+            // Not one of the enum's values: the body does not fit the schema.
+            "invalid_body",
         ),
         (
             "sessions",

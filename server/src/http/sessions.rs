@@ -3,24 +3,25 @@
 use axum::extract::{Path, Query, State};
 use axum::http::StatusCode;
 use axum::Json;
-use serde::Deserialize;
-use serde_json::Value;
-use utoipa::IntoParams;
+use serde::{Deserialize, Serialize};
+use utoipa::{IntoParams, ToSchema};
 
 use super::auth::Caller;
 use super::error::{ApiError, ApiJson, ErrorBody};
 use super::AppState;
-use crate::sessions::{BeliefSummary, CreateSession, PlanAnswer, StepAnswer, StepInput};
+use crate::sessions::{
+    BeliefSummary, CreateSession, PlanAnswer, SessionView, StepAnswer, StepInput,
+};
 
 /// Create a session: a domain, a model set (`"oracle"`), optionally a simulated world.
 #[utoipa::path(post, path = "/v1/sessions", tag = "sessions", request_body = CreateSession,
-    responses((status = 201, description = "The session, with `id` and its initial belief"),
+    responses((status = 201, description = "The session, with `id` and its initial belief", body = SessionView),
               (status = 404, body = ErrorBody), (status = 422, body = ErrorBody), (status = 429, body = ErrorBody)))]
 pub async fn create(
     State(state): State<AppState>,
     caller: Caller,
     ApiJson(request): ApiJson<CreateSession>,
-) -> Result<(StatusCode, Json<Value>), ApiError> {
+) -> Result<(StatusCode, Json<SessionView>), ApiError> {
     let user = &caller.0;
     let domain = state.registry.find(&user.id, &request.domain)?;
     let open = state.store.open_sessions(&user.id).await?;
@@ -34,21 +35,31 @@ pub async fn create(
     Ok((StatusCode::CREATED, Json(view)))
 }
 
+/// `GET /v1/sessions`.
+#[derive(Serialize, Deserialize, ToSchema)]
+pub struct SessionList {
+    /// Newest first, without `belief` and `history`.
+    pub sessions: Vec<SessionView>,
+}
+
 /// The caller's open sessions, newest first.
-#[utoipa::path(get, path = "/v1/sessions", tag = "sessions", responses((status = 200, description = "`{sessions: [...]}`")))]
-pub async fn list(State(state): State<AppState>, caller: Caller) -> Result<Json<Value>, ApiError> {
+#[utoipa::path(get, path = "/v1/sessions", tag = "sessions", responses((status = 200, description = "The caller's open sessions", body = SessionList)))]
+pub async fn list(
+    State(state): State<AppState>,
+    caller: Caller,
+) -> Result<Json<SessionList>, ApiError> {
     let sessions = state.sessions.list(&caller.0.id).await?;
-    Ok(Json(serde_json::json!({ "sessions": sessions })))
+    Ok(Json(SessionList { sessions }))
 }
 
 /// A session with its belief and history.
 #[utoipa::path(get, path = "/v1/sessions/{id}", tag = "sessions", params(("id" = String, Path)),
-    responses((status = 200, description = "The session with `belief` and `history`"), (status = 404, body = ErrorBody)))]
+    responses((status = 200, description = "The session with `belief` and `history`", body = SessionView), (status = 404, body = ErrorBody)))]
 pub async fn show(
     State(state): State<AppState>,
     caller: Caller,
     Path(id): Path<String>,
-) -> Result<Json<Value>, ApiError> {
+) -> Result<Json<SessionView>, ApiError> {
     Ok(Json(state.sessions.show(&caller.0.id, &id).await?))
 }
 

@@ -58,8 +58,9 @@ use super::{Belief, Model};
 
 /// The planner's settings (the paper's appendix table; DOMAINS.md gives them per domain). A
 /// missing field takes the default, the released code's MiniGrid settings.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize, utoipa::ToSchema)]
 #[serde(default)]
+#[schema(as = BeliefSearchSettings)]
 pub struct PlannerSettings {
     /// H: the budget of node expansions.
     pub expansions: usize,

@@ -22,7 +22,7 @@ use super::queries::Queries;
 use super::{Belief, Model};
 
 /// How actions are chosen below the tree.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize, utoipa::ToSchema)]
 #[serde(rename_all = "snake_case")]
 pub enum RolloutPolicy {
     /// Each action with equal probability.
@@ -31,7 +31,7 @@ pub enum RolloutPolicy {
 }
 
 /// POMCP's settings. A missing field takes the default.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize, utoipa::ToSchema)]
 #[serde(default)]
 pub struct PomcpSettings {
     /// Simulations per call.

@@ -7,10 +7,10 @@ use guest_sdk::abi;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
-use serde_json::{json, Value};
+use serde_json::Value;
 use utoipa::ToSchema;
 
-use super::spec::SessionSpec;
+use super::spec::{SessionSpec, WorldRequest};
 use super::SessionError;
 use crate::dataset;
 use crate::domain::Domain;
@@ -55,10 +55,11 @@ pub struct StepInput {
 }
 
 /// What a step answers.
-#[derive(Clone, Debug, Serialize, ToSchema)]
+#[derive(Clone, Debug, Serialize, Deserialize, ToSchema)]
 pub struct StepAnswer {
     /// The step's number (0 for the first).
     pub step: usize,
+    #[schema(value_type = Object)]
     pub observation: Value,
     /// The world's reward (null without a world unless the caller sent one).
     pub reward: Option<f64>,
@@ -69,11 +70,30 @@ pub struct StepAnswer {
     pub filter: FilterReport,
 }
 
+/// Why a plan is not the planner's.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, ToSchema)]
+#[serde(rename_all = "snake_case")]
+pub enum Fallback {
+    /// A uniformly random action (the belief was lost, as the paper's released code does).
+    Random,
+}
+
+/// How the filter updated the belief.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, ToSchema)]
+#[serde(rename_all = "snake_case")]
+pub enum FilterMethod {
+    /// Likelihood weighting with the observation model's exact probabilities.
+    Weighted,
+    /// The paper's rejection filter.
+    Rejection,
+    /// No update: the step ended the episode.
+    None,
+}
+
 /// How the filter handled a step.
 #[derive(Clone, Debug, Serialize, Deserialize, ToSchema)]
 pub struct FilterReport {
-    /// `weighted` (exact observation probabilities) or `rejection`.
-    pub method: String,
+    pub method: FilterMethod,
     pub kept: usize,
     pub rejuvenated: usize,
     pub rejuvenation_attempts: usize,
@@ -84,22 +104,23 @@ pub struct FilterReport {
 }
 
 /// What plan answers.
-#[derive(Clone, Debug, Serialize, ToSchema)]
+#[derive(Clone, Debug, Serialize, Deserialize, ToSchema)]
 pub struct PlanAnswer {
     /// The action, in the JSON form step takes.
+    #[schema(value_type = Object)]
     pub action: Value,
     /// Its index in the domain's action list.
     pub index: usize,
     pub step: usize,
-    /// `null` when the planner chose; `"random"` when it could not (the belief was lost).
-    pub fallback: Option<String>,
+    /// Null when the planner chose; `random` when it could not (the belief was lost).
+    pub fallback: Option<Fallback>,
     pub cost: Option<f64>,
     pub depth: Option<usize>,
     pub expansions: Option<usize>,
 }
 
 /// A belief, summarized.
-#[derive(Clone, Debug, Serialize, ToSchema)]
+#[derive(Clone, Debug, Serialize, Deserialize, ToSchema)]
 pub struct BeliefSummary {
     /// Particles the filter keeps.
     pub particles: usize,
@@ -113,17 +134,116 @@ pub struct BeliefSummary {
     pub picture: String,
 }
 
-#[derive(Clone, Debug, Serialize, ToSchema)]
+/// A state with its probability.
+#[derive(Clone, Debug, Serialize, Deserialize, ToSchema)]
 pub struct WeightedState {
+    #[schema(value_type = Object)]
     pub state: Value,
     pub probability: f64,
+}
+
+/// A step of a session's history, as the API shows it.
+#[derive(Clone, Debug, Serialize, Deserialize, ToSchema)]
+pub struct StepRecord {
+    /// The step's number (0 for the first).
+    pub step: usize,
+    #[schema(value_type = Object)]
+    pub action: Value,
+    #[schema(value_type = Object)]
+    pub observation: Value,
+    /// The reward (null without a world unless the caller sent one).
+    pub reward: Option<f64>,
+    pub done: bool,
+    /// How the filter handled it (null on the step that ended the episode).
+    pub filter: Option<FilterReport>,
+}
+
+/// A step as stored: the record and the canonical bytes the history replays from.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct StoredStep {
+    #[serde(flatten)]
+    pub record: StepRecord,
+    pub wire: StepWire,
+}
+
+/// A step's action and observation in canonical bytes (hex), for rebuilding the history.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct StepWire {
+    pub action: String,
+    pub observation: String,
+}
+
+impl StoredStep {
+    /// A stored step read back; an error naming the session and the step when it does not.
+    pub fn read(session: &str, position: i64, record: Value) -> Result<StoredStep, SessionError> {
+        serde_json::from_value(record).map_err(|e| {
+            SessionError::Internal(format!(
+                "session {session}: stored step {position} does not read back: {e}"
+            ))
+        })
+    }
+}
+
+/// A session as the API shows it. The list leaves out `belief` and `history`.
+#[derive(Clone, Debug, Serialize, Deserialize, ToSchema)]
+pub struct SessionView {
+    pub id: String,
+    pub domain: String,
+    /// `oracle` or the id of a model set.
+    pub models: String,
+    /// The seed of the filter and the planner.
+    pub seed: u64,
+    /// The simulated world, when the session has one.
+    pub world: Option<WorldRequest>,
+    /// The settings the session resolved at creation.
+    pub settings: SessionSpec,
+    /// Steps taken.
+    pub steps: usize,
+    /// Whether the world (or the caller) said the episode is done.
+    pub done: bool,
+    /// Whether the session takes no more steps (done, or its step limit reached).
+    pub ended: bool,
+    pub rejuvenations_left: usize,
+    pub created_at: String,
+    pub updated_at: String,
+    /// The current belief (not in the list).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub belief: Option<BeliefSummary>,
+    /// Every step taken (not in the list).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub history: Option<Vec<StepRecord>>,
+}
+
+impl SessionView {
+    /// A stored session's view, without belief and history.
+    pub fn of_row(row: &SessionRow) -> Result<SessionView, SessionError> {
+        let settings: SessionSpec =
+            crate::store::json_column("sessions", &row.id, "settings", &row.settings)?;
+        let steps = row.steps.max(0) as usize;
+        Ok(SessionView {
+            id: row.id.clone(),
+            domain: row.domain.clone(),
+            models: row.models.clone(),
+            seed: row.seed as u64,
+            world: row.world_seed.map(|s| WorldRequest { seed: s as u64 }),
+            ended: row.done || steps >= settings.max_steps,
+            settings,
+            steps,
+            done: row.done,
+            rejuvenations_left: row.rejuvenations_left.max(0) as usize,
+            created_at: row.created_at.clone(),
+            updated_at: row.updated_at.clone(),
+            belief: None,
+            history: None,
+        })
+    }
 }
 
 /// What must be stored after a step, in one transaction.
 pub struct Persist {
     pub row: SessionRow,
     pub step_position: i64,
-    pub record: Value,
+    pub record: StoredStep,
 }
 
 /// A session, instantiated.
@@ -246,16 +366,21 @@ impl Live {
         };
         let mut history = Vec::new();
         let mut lost = false;
-        for (_, record) in &steps {
-            let wire = |field: &str| -> Result<Vec<u8>, SessionError> {
-                let text = record["wire"][field].as_str().unwrap_or_default();
-                hex::decode(text).map_err(|e| SessionError::Internal(format!("stored step: {e}")))
+        for (position, record) in steps {
+            let stored = StoredStep::read(&row.id, position, record)?;
+            let wire = |text: &str| -> Result<Vec<u8>, SessionError> {
+                hex::decode(text).map_err(|e| {
+                    SessionError::Internal(format!(
+                        "session {}: stored step {position}: {e}",
+                        row.id
+                    ))
+                })
             };
-            lost = record["filter"]["belief_lost"].as_bool().unwrap_or(false);
+            lost = stored.record.filter.as_ref().is_some_and(|f| f.belief_lost);
             if lost {
                 history.clear();
-            } else if record["filter"].is_object() {
-                history.push((wire("action")?, wire("observation")?));
+            } else if stored.record.filter.is_some() {
+                history.push((wire(&stored.wire.action)?, wire(&stored.wire.observation)?));
             }
         }
         Ok(Live {
@@ -329,7 +454,7 @@ impl Live {
                     action: self.domain.spec.actions[index].clone(),
                     index,
                     step: self.steps,
-                    fallback: Some("random".into()),
+                    fallback: Some(Fallback::Random),
                     cost: None,
                     depth: None,
                     expansions: None,
@@ -417,15 +542,20 @@ impl Live {
         self.steps += 1;
         self.done = done;
 
-        let record = json!({
-            "step": k,
-            "action": input.action,
-            "observation": observation_json,
-            "reward": reward,
-            "done": done,
-            "filter": filter,
-            "wire": {"action": hex::encode(&action), "observation": hex::encode(&observation)},
-        });
+        let record = StoredStep {
+            record: StepRecord {
+                step: k,
+                action: input.action.clone(),
+                observation: observation_json.clone(),
+                reward,
+                done,
+                filter: filter.clone(),
+            },
+            wire: StepWire {
+                action: hex::encode(&action),
+                observation: hex::encode(&observation),
+            },
+        };
         self.row.belief = encode_belief(&self.belief);
         self.row.steps = self.steps as i64;
         self.row.done = self.done;
@@ -439,7 +569,7 @@ impl Live {
             ended: self.ended(),
             belief: self.belief_summary(5)?,
             filter: filter.unwrap_or(FilterReport {
-                method: "none".into(),
+                method: FilterMethod::None,
                 kept: 0,
                 rejuvenated: 0,
                 rejuvenation_attempts: 0,
@@ -481,11 +611,11 @@ impl Live {
             .rejuvenations_left
             .saturating_sub(outcome.rejuvenation_attempts());
         let method = match outcome.method() {
-            plan::Method::Weighted => "weighted",
-            plan::Method::Rejection => "rejection",
+            plan::Method::Weighted => FilterMethod::Weighted,
+            plan::Method::Rejection => FilterMethod::Rejection,
         };
         let mut report = FilterReport {
-            method: method.into(),
+            method,
             kept: outcome.kept(),
             rejuvenated: 0,
             rejuvenation_attempts: outcome.rejuvenation_attempts(),
@@ -535,43 +665,15 @@ impl Live {
         })
     }
 
-    /// The session as JSON, without its history (the caller adds it from the store).
-    pub fn view_without_history(&mut self) -> Value {
-        let belief = self
-            .belief_summary(5)
-            .map(|b| json!(b))
-            .unwrap_or(Value::Null);
-        let mut view = row_summary(&self.row);
-        view["steps"] = json!(self.steps);
-        view["done"] = json!(self.done);
-        view["ended"] = json!(self.ended());
-        view["rejuvenations_left"] = json!(self.rejuvenations_left);
-        view["belief"] = belief;
-        view
+    /// The session's view with its belief, without its history (the caller adds it from the
+    /// store).
+    pub fn view_without_history(&mut self) -> Result<SessionView, SessionError> {
+        let mut view = SessionView::of_row(&self.row)?;
+        view.steps = self.steps;
+        view.done = self.done;
+        view.ended = self.ended();
+        view.rejuvenations_left = self.rejuvenations_left;
+        view.belief = Some(self.belief_summary(5)?);
+        Ok(view)
     }
-}
-
-/// A stored session's summary.
-pub fn row_summary(row: &SessionRow) -> Value {
-    let settings: Value = serde_json::from_str(&row.settings).unwrap_or(Value::Null);
-    json!({
-        "id": row.id,
-        "domain": row.domain,
-        "models": row.models,
-        "seed": row.seed as u64,
-        "world": row.world_seed.map(|s| json!({"seed": s as u64})),
-        "settings": settings,
-        "steps": row.steps,
-        "done": row.done,
-        "created_at": row.created_at,
-        "updated_at": row.updated_at,
-    })
-}
-
-/// A stored step as the API shows it (without the internal wire bytes).
-pub fn public_record(mut record: Value) -> Value {
-    if let Some(map) = record.as_object_mut() {
-        map.remove("wire");
-    }
-    record
 }

@@ -16,8 +16,6 @@ pub mod spec;
 use std::collections::HashMap;
 use std::sync::{Arc, Mutex};
 
-use serde_json::Value;
-
 use crate::domain::Domain;
 use crate::modelset::{self, ModelSetError};
 use crate::programs::Programs;
@@ -26,8 +24,10 @@ use crate::sandbox::{Program, RunFailure};
 use crate::store::sessions::SessionRow;
 use crate::store::{Store, StoreError};
 
-use live::Live;
-pub use live::{BeliefSummary, PlanAnswer, StepAnswer, StepInput};
+pub use live::{
+    BeliefSummary, FilterReport, PlanAnswer, SessionView, StepAnswer, StepInput, StepRecord,
+};
+use live::{Live, StoredStep};
 pub use spec::{CreateSession, PlannerRequest, SessionSpec};
 
 /// Live sessions kept in memory before the least recently used are dropped (they reload from
@@ -117,7 +117,7 @@ impl Sessions {
         user_id: &str,
         domain: Arc<Domain>,
         request: CreateSession,
-    ) -> Result<Value, SessionError> {
+    ) -> Result<SessionView, SessionError> {
         let spec = SessionSpec::resolve(&domain, &request)?;
         let models = self.models(user_id, &domain, &request.models).await?;
         let world = match &request.world {
@@ -153,7 +153,7 @@ impl Sessions {
         .await?;
         let (live, view) = view;
         self.insert_live(live);
-        Ok(view)
+        view
     }
 
     fn insert_live(&self, live: Live) {
@@ -236,8 +236,10 @@ impl Sessions {
             }
         };
         if let Some(persist) = persist {
+            let record = serde_json::to_value(&persist.record)
+                .map_err(|e| SessionError::Internal(format!("a step record: {e}")))?;
             self.store
-                .record_session_step(&persist.row, persist.step_position, &persist.record)
+                .record_session_step(&persist.row, persist.step_position, &record)
                 .await?;
         }
         *guard = Some(live);
@@ -286,18 +288,20 @@ impl Sessions {
     }
 
     /// The session with its belief and history.
-    pub async fn show(&self, user_id: &str, id: &str) -> Result<Value, SessionError> {
+    pub async fn show(&self, user_id: &str, id: &str) -> Result<SessionView, SessionError> {
         let mut view = self
-            .with_live(user_id, id, |live| Ok((live.view_without_history(), None)))
+            .with_live(user_id, id, |live| Ok((live.view_without_history()?, None)))
             .await?;
         // Read after `with_live` checked the session is the caller's. A step committed in
         // between would show in the history but not in the view.
         let history = self.store.session_steps(id).await?;
-        view["history"] = Value::Array(
+        view.history = Some(
             history
                 .into_iter()
-                .map(|(_, record)| live::public_record(record))
-                .collect(),
+                .map(|(position, record)| {
+                    StoredStep::read(id, position, record).map(|stored| stored.record)
+                })
+                .collect::<Result<_, _>>()?,
         );
         Ok(view)
     }
@@ -324,10 +328,10 @@ impl Sessions {
         Ok(())
     }
 
-    /// The sessions of `user_id` (open ones), newest first.
-    pub async fn list(&self, user_id: &str) -> Result<Vec<Value>, SessionError> {
+    /// The sessions of `user_id` (open ones), newest first, without belief and history.
+    pub async fn list(&self, user_id: &str) -> Result<Vec<SessionView>, SessionError> {
         let rows = self.store.sessions(user_id).await?;
-        Ok(rows.iter().map(live::row_summary).collect())
+        rows.iter().map(SessionView::of_row).collect()
     }
 }
 

@@ -50,19 +50,39 @@ fn oracle() -> String {
 }
 
 /// The simulated world of a session.
-#[derive(Clone, Debug, Deserialize, ToSchema)]
+#[derive(Clone, Debug, Serialize, Deserialize, ToSchema)]
 #[serde(deny_unknown_fields)]
 pub struct WorldRequest {
     pub seed: u64,
+}
+
+/// Which planner a session plans with.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, ToSchema)]
+#[serde(rename_all = "snake_case")]
+pub enum PlannerKind {
+    /// The paper's best-first belief-space planner (the default).
+    BeliefSearch,
+    /// POMCP.
+    Pomcp,
+}
+
+/// Where a session's planner settings start from.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, ToSchema)]
+#[serde(rename_all = "snake_case")]
+pub enum PlannerPreset {
+    /// The domain's `[planner]` table (the default).
+    Domain,
+    /// The paper's appendix table (`[planner_paper]`).
+    Paper,
 }
 
 /// Planner overrides; absent fields keep the preset's values.
 #[derive(Clone, Debug, Default, Deserialize, ToSchema)]
 #[serde(deny_unknown_fields)]
 pub struct PlannerRequest {
-    /// `belief_search` (the paper's best-first belief planner, default) or `pomcp`.
+    /// The planner (default `belief_search`).
     #[serde(default)]
-    pub kind: Option<String>,
+    pub kind: Option<PlannerKind>,
     /// Belief search: weight of the premium on actions that may end the episode unrewarded
     /// (0 is the paper's planner; default the domain's `risk`, 0 unless its `domain.toml` sets
     /// it).
@@ -73,9 +93,9 @@ pub struct PlannerRequest {
     pub exploration: Option<f64>,
     /// POMCP: steps simulated from the root (default 50).
     pub depth: Option<usize>,
-    /// `domain` (the domain's `[planner]`, default) or `paper` (the paper's appendix table).
+    /// The settings to start from (default `domain`).
     #[serde(default)]
-    pub preset: Option<String>,
+    pub preset: Option<PlannerPreset>,
     pub expansions: Option<usize>,
     pub rollouts: Option<usize>,
     pub lambda: Option<f64>,
@@ -90,7 +110,6 @@ pub struct PlannerRequest {
 pub struct SessionSpec {
     /// `{"kind": "belief_search", expansions, rollouts, lambda, alpha, action_cost, particles,
     /// risk}` or `{"kind": "pomcp", simulations, exploration, depth, discount, rollout}`.
-    #[schema(value_type = Object)]
     pub planner: PlannerChoice,
     pub particles: usize,
     pub rejuvenations: usize,
@@ -130,52 +149,48 @@ impl SessionSpec {
     /// The domain's defaults with the request's overrides, checked.
     pub fn resolve(domain: &Domain, request: &CreateSession) -> Result<SessionSpec, SessionError> {
         let over = request.planner.clone().unwrap_or_default();
-        let preset = match over.preset.as_deref() {
-            None | Some("domain") => &domain.spec.planner,
-            Some("paper") => domain.spec.planner_paper.as_ref().ok_or_else(|| {
+        let preset = match over.preset {
+            None | Some(PlannerPreset::Domain) => &domain.spec.planner,
+            Some(PlannerPreset::Paper) => domain.spec.planner_paper.as_ref().ok_or_else(|| {
                 SessionError::Invalid(
                     "planner.preset",
                     format!("the domain `{}` has no paper preset", domain.name()),
                 )
             })?,
-            Some(other) => {
-                return Err(SessionError::Invalid(
-                    "planner.preset",
-                    format!("unknown planner preset `{other}` (use \"domain\" or \"paper\")"),
-                ))
-            }
         };
         let particles = bounded(
             "particles",
             request.particles.unwrap_or(preset.particles),
             MAX_PARTICLES,
         )?;
-        let planner = match over.kind.as_deref() {
-            None | Some("belief_search") => PlannerChoice::BeliefSearch(PlannerSettings {
-                expansions: bounded(
-                    "planner.expansions",
-                    over.expansions.unwrap_or(preset.expansions),
-                    MAX_EXPANSIONS,
-                )?,
-                rollouts: bounded(
-                    "planner.rollouts",
-                    over.rollouts.unwrap_or(preset.rollouts),
-                    MAX_ROLLOUTS,
-                )?,
-                lambda: weight("planner.lambda", over.lambda.unwrap_or(preset.lambda))?,
-                alpha: weight("planner.alpha", over.alpha.unwrap_or(preset.alpha))?,
-                action_cost: weight(
-                    "planner.action_cost",
-                    over.action_cost.unwrap_or(preset.action_cost),
-                )?,
-                particles: bounded(
-                    "planner.particles",
-                    over.particles.unwrap_or(particles),
-                    MAX_PARTICLES,
-                )?,
-                risk: weight("planner.risk", over.risk.unwrap_or(preset.risk))?,
-            }),
-            Some("pomcp") => {
+        let planner = match over.kind {
+            None | Some(PlannerKind::BeliefSearch) => {
+                PlannerChoice::BeliefSearch(PlannerSettings {
+                    expansions: bounded(
+                        "planner.expansions",
+                        over.expansions.unwrap_or(preset.expansions),
+                        MAX_EXPANSIONS,
+                    )?,
+                    rollouts: bounded(
+                        "planner.rollouts",
+                        over.rollouts.unwrap_or(preset.rollouts),
+                        MAX_ROLLOUTS,
+                    )?,
+                    lambda: weight("planner.lambda", over.lambda.unwrap_or(preset.lambda))?,
+                    alpha: weight("planner.alpha", over.alpha.unwrap_or(preset.alpha))?,
+                    action_cost: weight(
+                        "planner.action_cost",
+                        over.action_cost.unwrap_or(preset.action_cost),
+                    )?,
+                    particles: bounded(
+                        "planner.particles",
+                        over.particles.unwrap_or(particles),
+                        MAX_PARTICLES,
+                    )?,
+                    risk: weight("planner.risk", over.risk.unwrap_or(preset.risk))?,
+                })
+            }
+            Some(PlannerKind::Pomcp) => {
                 let defaults = PomcpSettings::default();
                 PlannerChoice::Pomcp(PomcpSettings {
                     simulations: bounded(
@@ -195,12 +210,6 @@ impl SessionSpec {
                     discount: domain.spec.discount,
                     ..defaults
                 })
-            }
-            Some(other) => {
-                return Err(SessionError::Invalid(
-                    "planner.kind",
-                    format!("unknown planner `{other}` (use \"belief_search\" or \"pomcp\")"),
-                ))
             }
         };
         Ok(SessionSpec {
