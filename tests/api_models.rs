@@ -162,7 +162,7 @@ async fn a_learning_run_started_over_http_finishes_with_a_model_set_a_session_ca
         )
         .await;
     assert_eq!(status, 201, "{run}");
-    let id = run["run_id"].as_str().unwrap().to_string();
+    let id = run["id"].as_str().unwrap().to_string();
     assert_eq!(run["proposer_label"], "hand-written (scripted)");
 
     // Progress as server-sent events: the first is the run's status.

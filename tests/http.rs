@@ -74,15 +74,8 @@ impl TestApp {
             request = request.json(&body);
         }
         let response = request.send().await.expect("the server answers");
-        let status = response.status();
-        let text = response.text().await.unwrap();
-        let value = if text.is_empty() {
-            Value::Null
-        } else {
-            serde_json::from_str(&text)
-                .unwrap_or_else(|_| panic!("a JSON answer to {method} {path}, got {text:?}"))
-        };
-        (status, value)
+        let (status, value) = crate::contract::checked(method, path, response).await;
+        (StatusCode::from_u16(status).unwrap(), value)
     }
 
     pub async fn post(&self, token: &str, path: &str, body: Value) -> (StatusCode, Value) {
@@ -104,8 +97,8 @@ impl TestApp {
             .send()
             .await
             .unwrap();
-        let status = response.status();
-        (status, response.json().await.unwrap_or(Value::Null))
+        let (status, value) = crate::contract::checked("POST", path, response).await;
+        (StatusCode::from_u16(status).unwrap(), value)
     }
 
     /// A hash of every row of every table: equal before and after means nothing was written.
@@ -904,7 +897,7 @@ async fn a_learning_run_survives_sigkill_of_the_server_and_finishes_after_the_re
     .json()
     .await
     .unwrap();
-    let id = run["run_id"].as_str().expect("a run id").to_string();
+    let id = run["id"].as_str().expect("a run id").to_string();
     let nodes_path = format!("/v1/learning-runs/{id}/nodes");
     let count = |nodes: &Value| nodes["nodes"].as_array().map_or(0, Vec::len);
     let mut stored = 0;

@@ -9,7 +9,8 @@ use std::time::{Duration, Instant};
 use guest_sdk::ModelKind;
 use pomdp_coder::config::Config;
 use pomdp_coder::dataset;
-use pomdp_coder::learn::{Learner, ProposerSpec, RunRequest};
+use pomdp_coder::learn::views::ExchangePurpose;
+use pomdp_coder::learn::{Learner, ProposerSpec, RunRequest, RunState};
 use pomdp_coder::llm::{ApiKey, ChatClient, LlmConfig, LlmError, Message};
 use pomdp_coder::programs::Programs;
 use pomdp_coder::store::Store;
@@ -128,7 +129,7 @@ async fn a_wrong_model_refined_with_its_counterexamples_reaches_full_coverage_an
     assert_eq!(run.state, "queued");
     let mut events = learner.subscribe();
     let summary = learner.drive(&run.id).await.unwrap();
-    assert_eq!(summary.state, "succeeded", "{summary:?}");
+    assert_eq!(summary.state, RunState::Succeeded, "{summary:?}");
     let kind = &summary.kinds[&ModelKind::Observation];
     assert_eq!(kind.best_node, Some(1));
     assert_eq!(kind.coverage, Some(1.0));
@@ -153,8 +154,8 @@ async fn a_wrong_model_refined_with_its_counterexamples_reaches_full_coverage_an
     let exchanges = learner.exchanges(&user, &run.id).await.unwrap().unwrap();
     assert_eq!(exchanges.len(), 2);
     assert_eq!(
-        (exchanges[0].purpose.as_str(), exchanges[1].purpose.as_str()),
-        ("initial", "refine")
+        (exchanges[0].purpose, exchanges[1].purpose),
+        (ExchangePurpose::Initial, ExchangePurpose::Refine)
     );
     assert_eq!(exchanges[1].model, "fake-model");
     assert_eq!(exchanges[1].prompt_tokens, Some(100));
@@ -164,11 +165,10 @@ async fn a_wrong_model_refined_with_its_counterexamples_reaches_full_coverage_an
     let seen = fake.seen();
     assert_eq!(seen.len(), 2);
     let second = seen[1].last_message();
-    let counterexamples: Vec<serde_json::Value> =
-        serde_json::from_str(&nodes[0].counterexamples).unwrap();
+    let counterexamples = &nodes[0].counterexamples;
     assert!(!counterexamples.is_empty());
-    for c in &counterexamples {
-        let line = format!("{} -> {}", c["condition"], c["real"][0]);
+    for c in counterexamples {
+        let line = format!("{} -> {}", c.condition, c.real[0]);
         assert!(second.contains(&line), "missing `{line}` in:\n{second}");
     }
     assert!(second.contains("impossible under your model"));
@@ -227,10 +227,10 @@ async fn a_wrong_model_refined_with_its_counterexamples_reaches_full_coverage_an
         .await
         .unwrap();
     let replayed = learner.drive(&replay.id).await.unwrap();
-    assert_eq!(replayed.state, "succeeded", "{replayed:?}");
+    assert_eq!(replayed.state, RunState::Succeeded, "{replayed:?}");
     assert_eq!(fake.seen().len(), 2);
     let replay_nodes = learner.nodes(&user, &replay.id).await.unwrap().unwrap();
-    let shape = |n: &pomdp_coder::store::learning::NodeRow| {
+    let shape = |n: &pomdp_coder::learn::views::NodeView| {
         (
             n.sequence,
             n.parent,
@@ -289,7 +289,7 @@ async fn unusable_replies_are_reasked_and_failures_get_the_bug_fix_prompt() {
         .await
         .unwrap();
     let summary = learner.drive(&run.id).await.unwrap();
-    assert_eq!(summary.state, "succeeded", "{summary:?}");
+    assert_eq!(summary.state, RunState::Succeeded, "{summary:?}");
     let seen = fake.seen();
     assert_eq!(seen.len(), 4);
 
@@ -310,8 +310,16 @@ async fn unusable_replies_are_reasked_and_failures_get_the_bug_fix_prompt() {
     assert_eq!(nodes.len(), 1);
     assert_eq!((nodes[0].attempts, nodes[0].coverage), (4, Some(1.0)));
     let exchanges = learner.exchanges(&user, &run.id).await.unwrap().unwrap();
-    let purposes: Vec<&str> = exchanges.iter().map(|e| e.purpose.as_str()).collect();
-    assert_eq!(purposes, ["initial", "reask", "fix", "fix"]);
+    let purposes: Vec<ExchangePurpose> = exchanges.iter().map(|e| e.purpose).collect();
+    assert_eq!(
+        purposes,
+        [
+            ExchangePurpose::Initial,
+            ExchangePurpose::Reask,
+            ExchangePurpose::Fix,
+            ExchangePurpose::Fix
+        ]
+    );
 }
 
 #[tokio::test]
@@ -391,10 +399,10 @@ async fn an_llm_that_never_answers_times_out_and_the_run_records_it() {
     let start = Instant::now();
     let summary = learner.drive(&run.id).await.unwrap();
     assert!(start.elapsed() < Duration::from_secs(20));
-    assert_eq!(summary.state, "failed");
+    assert_eq!(summary.state, RunState::Failed);
     let error = summary.error.unwrap();
     assert!(error.contains("did not answer"), "{error}");
-    assert_eq!(summary.kinds[&ModelKind::Reward].state, "failed");
+    assert_eq!(summary.kinds[&ModelKind::Reward].state, RunState::Failed);
     let exchanges = learner.exchanges(&user, &run.id).await.unwrap().unwrap();
     assert_eq!(exchanges.len(), 1);
     assert!(exchanges[0].response.is_none());
@@ -406,7 +414,7 @@ async fn an_llm_that_never_answers_times_out_and_the_run_records_it() {
     // Not resumable on its own (it failed), and driving it again fails the same clean way.
     assert!(learner.resumable_runs().await.unwrap().is_empty());
     let again = learner.drive(&run.id).await.unwrap();
-    assert_eq!(again.state, "failed");
+    assert_eq!(again.state, RunState::Failed);
     assert_eq!(
         learner
             .exchanges(&user, &run.id)
@@ -429,7 +437,7 @@ async fn the_tabular_baseline_covers_its_training_data_only() {
         .await
         .unwrap();
     let summary = learner.drive(&run.id).await.unwrap();
-    assert_eq!(summary.state, "succeeded", "{summary:?}");
+    assert_eq!(summary.state, RunState::Succeeded, "{summary:?}");
     assert_eq!(summary.proposer_label, "tabular (training counts)");
     let kind = &summary.kinds[&ModelKind::Transition];
     assert_eq!(kind.nodes, 1, "the table is not refined");
@@ -584,8 +592,8 @@ async fn cancelling_a_run_stops_it_while_it_waits_for_the_llm() {
         .expect("the driver stops promptly")
         .unwrap()
         .unwrap();
-    assert_eq!(summary.state, "cancelled");
-    assert_eq!(summary.kinds[&ModelKind::Initial].state, "cancelled");
+    assert_eq!(summary.state, RunState::Cancelled);
+    assert_eq!(summary.kinds[&ModelKind::Initial].state, RunState::Cancelled);
     assert!(learner.resumable_runs().await.unwrap().is_empty());
     assert_eq!(learner.cancel(&user, &run.id).await.unwrap(), Some(false));
 }
@@ -649,7 +657,7 @@ async fn relearning_with_more_episodes_reuses_the_tree_and_refines_only_when_cov
         .await
         .unwrap();
     let summary = learner.drive(&same.id).await.unwrap();
-    assert_eq!(summary.state, "succeeded", "{summary:?}");
+    assert_eq!(summary.state, RunState::Succeeded, "{summary:?}");
     let nodes = learner.nodes(&user, &same.id).await.unwrap().unwrap();
     assert_eq!(nodes.len(), 1);
     assert!(nodes[0].carried && nodes[0].coverage == Some(1.0));
@@ -667,7 +675,7 @@ async fn relearning_with_more_episodes_reuses_the_tree_and_refines_only_when_cov
         .await
         .unwrap();
     let summary = learner.drive(&more.id).await.unwrap();
-    assert_eq!(summary.state, "succeeded", "{summary:?}");
+    assert_eq!(summary.state, RunState::Succeeded, "{summary:?}");
     let nodes = learner.nodes(&user, &more.id).await.unwrap().unwrap();
     assert_eq!(nodes.len(), 2);
     assert!(nodes[0].carried && nodes[0].coverage.unwrap() < 1.0);
@@ -675,5 +683,5 @@ async fn relearning_with_more_episodes_reuses_the_tree_and_refines_only_when_cov
     assert!(!nodes[1].carried);
     let exchanges = learner.exchanges(&user, &more.id).await.unwrap().unwrap();
     assert_eq!(exchanges.len(), 1);
-    assert_eq!(exchanges[0].purpose, "refine");
+    assert_eq!(exchanges[0].purpose, ExchangePurpose::Refine);
 }

@@ -209,7 +209,7 @@ async fn a_registered_domain_records_learns_plans_and_is_deleted_over_http() {
             )
             .await;
         assert_eq!(status, StatusCode::CREATED, "{run}");
-        let id = run["run_id"].as_str().unwrap().to_string();
+        let id = run["id"].as_str().unwrap().to_string();
         let run = finished(&app, &alice, &id).await;
         assert_eq!(run["state"], "succeeded", "{run}");
         for kind in ["initial", "transition", "observation", "reward"] {
@@ -445,7 +445,7 @@ fn a_domain_folder_works_through_the_command_line_like_a_built_in_domain() {
     let summary: Value = serde_json::from_str(&out).unwrap();
     assert_eq!(summary["state"], "succeeded", "{summary}");
     assert_eq!(summary["domain"], "rover");
-    let run = summary["run_id"].as_str().unwrap().to_string();
+    let run = summary["id"].as_str().unwrap().to_string();
     let set = summary["model_set_id"].as_str().unwrap().to_string();
     let tree: Value =
         serde_json::from_str(&cli_ok(&data, &fake, &["tree", &run, "--json"])).unwrap();

@@ -139,3 +139,38 @@ pub async fn score(programs: &Programs, source: &str, kind: ModelKind) -> Scored
         }
     }
 }
+
+/// The Python of the tests' virtual environment (`openapi-spec-validator` and the generated
+/// client's dependencies, from `clients/python/test-requirements.txt`): `POMDP_CODER_TEST_VENV`,
+/// else `target/tmp/python-venv`, created on first use (`.ci/run` makes it before the tests).
+pub fn python() -> PathBuf {
+    static VENV: OnceLock<PathBuf> = OnceLock::new();
+    VENV.get_or_init(|| {
+        let dir = std::env::var_os("POMDP_CODER_TEST_VENV")
+            .map(PathBuf::from)
+            .unwrap_or_else(|| PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("python-venv"));
+        let python = dir.join("bin/python");
+        let requirements = project_dir().join("clients/python/test-requirements.txt");
+        let ready = dir.join(".requirements");
+        let wanted = std::fs::read_to_string(&requirements).expect("test-requirements.txt");
+        if std::fs::read_to_string(&ready).ok().as_deref() != Some(wanted.as_str()) {
+            let run = |command: &mut std::process::Command| {
+                let out = command.output().expect("python3 runs");
+                assert!(
+                    out.status.success(),
+                    "{command:?}: {}",
+                    String::from_utf8_lossy(&out.stderr)
+                );
+            };
+            run(std::process::Command::new("python3")
+                .args(["-m", "venv"])
+                .arg(&dir));
+            run(std::process::Command::new(&python)
+                .args(["-m", "pip", "install", "-q", "-r"])
+                .arg(&requirements));
+            std::fs::write(&ready, wanted).expect("mark the venv ready");
+        }
+        python
+    })
+    .clone()
+}

@@ -15,11 +15,12 @@ use guest_sdk::ModelKind;
 use super::{print_json, read_file, DomainArg};
 use crate::config::Config;
 use crate::dataset;
+use crate::learn::views::NodeView;
+use crate::learn::RunState;
 use crate::learn::{LearnEvent, Learner, ProposerSpec, RunRequest, RunSettings, RunSummary};
 use crate::llm::{ChatClient, LlmConfig};
 use crate::programs::Programs;
 use crate::registry::Registry;
-use crate::store::learning::NodeRow;
 use crate::store::users::LOCAL_USER;
 use crate::store::Store;
 
@@ -258,11 +259,12 @@ pub fn learn(args: LearnArgs) -> anyhow::Result<()> {
 
 /// `summary`, if its run succeeded; else why it did not, as an error.
 fn succeeded(summary: RunSummary) -> anyhow::Result<RunSummary> {
-    match summary.state.as_str() {
-        "succeeded" => Ok(summary),
+    match summary.state {
+        RunState::Succeeded => Ok(summary),
         state => Err(anyhow!(
-            "run {} {state}: {}",
-            summary.run_id,
+            "run {} {}: {}",
+            summary.id,
+            serde_json::to_value(state)?.as_str().unwrap_or("?"),
             summary.error.clone().unwrap_or_default()
         )),
     }
@@ -404,8 +406,8 @@ fn event_line(event: &LearnEvent) -> Option<String> {
 fn print_summary(s: &RunSummary) {
     println!(
         "run {} {} ({}){}",
-        s.run_id,
-        s.state,
+        s.id,
+        state_name(s.state),
         s.proposer_label,
         s.model_set_id
             .as_ref()
@@ -415,7 +417,7 @@ fn print_summary(s: &RunSummary) {
     for (kind, k) in &s.kinds {
         println!(
             "  {kind}: {}, best node {}, coverage {} (train {}, test {}), {} nodes, {} exchanges, {} tokens",
-            k.state,
+            state_name(k.state),
             k.best_node.map(|b| b.to_string()).unwrap_or_else(|| "-".into()),
             pct(k.coverage),
             pct(k.train_coverage),
@@ -452,17 +454,20 @@ pub fn tree(args: TreeArgs) -> anyhow::Result<()> {
         }
         println!(
             "run {} {} ({}), domain {}",
-            summary.run_id, summary.state, summary.proposer_label, summary.domain
+            summary.id,
+            state_name(summary.state),
+            summary.proposer_label,
+            summary.domain
         );
         for (kind, k) in &summary.kinds {
             println!(
                 "{kind}: {}{}",
-                k.state,
+                state_name(k.state),
                 k.best_node
                     .map(|b| format!(", best node {b}"))
                     .unwrap_or_default()
             );
-            let kind_nodes: Vec<&NodeRow> =
+            let kind_nodes: Vec<&NodeView> =
                 nodes.iter().filter(|n| n.kind == kind.name()).collect();
             print_subtree(&kind_nodes, None, 1, k.best_node);
         }
@@ -470,7 +475,15 @@ pub fn tree(args: TreeArgs) -> anyhow::Result<()> {
     })
 }
 
-fn print_subtree(nodes: &[&NodeRow], parent: Option<i64>, depth: usize, best: Option<usize>) {
+/// A state's name, as the API spells it.
+fn state_name(state: RunState) -> String {
+    serde_json::to_value(state)
+        .ok()
+        .and_then(|v| v.as_str().map(str::to_string))
+        .unwrap_or_default()
+}
+
+fn print_subtree(nodes: &[&NodeView], parent: Option<i64>, depth: usize, best: Option<usize>) {
     for n in nodes.iter().filter(|n| n.parent == parent) {
         let explanation = n
             .explanation
@@ -479,7 +492,7 @@ fn print_subtree(nodes: &[&NodeRow], parent: Option<i64>, depth: usize, best: Op
             .unwrap_or("")
             .trim();
         let mut explanation: String = explanation.chars().take(80).collect();
-        if explanation.is_empty() && n.outcome != "ok" {
+        if explanation.is_empty() && n.outcome != crate::programs::Outcome::Ok {
             explanation = n.diagnostics.lines().next().unwrap_or("").to_string();
         }
         println!(
@@ -515,7 +528,7 @@ pub fn bench_learning(
 ) -> anyhow::Result<()> {
     use crate::learn::prompts::Prompts;
     use crate::learn::score::{self, KindData};
-    use crate::store::learning::{ExchangeRow, NewRun};
+    use crate::store::learning::{ExchangeRow, NewRun, NodeRow};
 
     let config = Config::new(data_dir);
     let rt = super::runtime()?;

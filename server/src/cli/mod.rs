@@ -273,6 +273,9 @@ enum Command {
         #[command(flatten)]
         dir: DataDir,
     },
+    /// Print the REST API's OpenAPI document (what `/v1/openapi.json` serves; the Python client
+    /// in `clients/python/` is generated from it).
+    Openapi,
     /// Print a text picture of a state (JSON).
     Render {
         #[command(flatten)]
@@ -549,6 +552,10 @@ fn run(command: Command) -> anyhow::Result<()> {
             dir.data,
         ),
         Command::Domains { json, dir } => domains(json, dir.data),
+        Command::Openapi => {
+            print_json(&serde_json::to_value(crate::http::openapi())?);
+            Ok(())
+        }
         Command::Render { domain, state, dir } => render(domain, state, dir.data),
         Command::Prepare { dir } => {
             init_tracing();
@@ -961,15 +968,14 @@ fn episode(domain: DomainArg, o: EpisodeOptions, data_dir: PathBuf) -> anyhow::R
             let set = learned
                 .model_set_id
                 .clone()
-                .ok_or_else(|| anyhow!("run {} succeeded without a model set", learned.run_id))?;
+                .ok_or_else(|| anyhow!("run {} succeeded without a model set", learned.id))?;
             if !o.json {
-                println!("relearned: run {}, model set {set}", learned.run_id);
+                println!("relearned: run {}, model set {set}", learned.id);
             }
-            summary["relearned"] =
-                serde_json::json!({"run_id": learned.run_id, "model_set_id": set});
+            summary["relearned"] = serde_json::json!({"run_id": learned.id, "model_set_id": set});
             models = s.model_set(&set)?.0;
             models_id = set;
-            run_id = Some(learned.run_id);
+            run_id = Some(learned.id);
         }
         summaries.push(summary);
         results.push(result);

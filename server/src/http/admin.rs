@@ -34,7 +34,7 @@ pub struct Revoked {
 
 /// Every user (admins only).
 #[utoipa::path(get, path = "/v1/admin/users", tag = "admin",
-    responses((status = 200, description = "Every user", body = UserList), (status = 403, body = ErrorBody)))]
+    responses((status = 200, description = "Every user", body = UserList), (status = 403, description = "Not allowed", body = ErrorBody)))]
 pub async fn users(
     State(state): State<AppState>,
     caller: Caller,
@@ -57,7 +57,7 @@ pub async fn users(
 
 /// Revoke every token of a user (admins only).
 #[utoipa::path(post, path = "/v1/admin/users/{name}/revoke", tag = "admin", params(("name" = String, Path)),
-    responses((status = 200, description = "The tokens revoked", body = Revoked), (status = 403, body = ErrorBody), (status = 404, body = ErrorBody)))]
+    responses((status = 200, description = "The tokens revoked", body = Revoked), (status = 403, description = "Not allowed", body = ErrorBody), (status = 404, description = "Not found (or not yours)", body = ErrorBody)))]
 pub async fn revoke(
     State(state): State<AppState>,
     caller: Caller,

@@ -185,7 +185,7 @@ impl DatasetView {
 
 /// Create a dataset for a domain (optionally from its demonstrations, and with episodes).
 #[utoipa::path(post, path = "/v1/datasets", tag = "datasets", request_body = CreateDataset,
-    responses((status = 201, description = "The dataset", body = DatasetView), (status = 404, body = ErrorBody), (status = 422, body = ErrorBody)))]
+    responses((status = 201, description = "The dataset", body = DatasetView), (status = 404, description = "Not found (or not yours)", body = ErrorBody), (status = 422, description = "A well-formed request that cannot apply", body = ErrorBody)))]
 pub async fn create(
     State(state): State<AppState>,
     caller: Caller,
@@ -248,7 +248,7 @@ pub async fn list(
 
 /// A dataset: counts and split.
 #[utoipa::path(get, path = "/v1/datasets/{id}", tag = "datasets", params(("id" = String, Path)),
-    responses((status = 200, description = "The dataset", body = DatasetView), (status = 404, body = ErrorBody)))]
+    responses((status = 200, description = "The dataset", body = DatasetView), (status = 404, description = "Not found (or not yours)", body = ErrorBody)))]
 pub async fn show(
     State(state): State<AppState>,
     caller: Caller,
@@ -264,7 +264,7 @@ pub async fn show(
 
 /// Append episodes (all or none).
 #[utoipa::path(post, path = "/v1/datasets/{id}/episodes", tag = "datasets", params(("id" = String, Path)), request_body = AddEpisodes,
-    responses((status = 200, description = "The dataset", body = DatasetView), (status = 404, body = ErrorBody), (status = 422, body = ErrorBody)))]
+    responses((status = 200, description = "The dataset", body = DatasetView), (status = 404, description = "Not found (or not yours)", body = ErrorBody), (status = 422, description = "A well-formed request that cannot apply", body = ErrorBody)))]
 pub async fn add_episodes(
     State(state): State<AppState>,
     caller: Caller,
@@ -289,7 +289,7 @@ pub async fn add_episodes(
 
 /// Delete a dataset and its episodes.
 #[utoipa::path(delete, path = "/v1/datasets/{id}", tag = "datasets", params(("id" = String, Path)),
-    responses((status = 204, description = "Deleted"), (status = 404, body = ErrorBody)))]
+    responses((status = 204, description = "Deleted"), (status = 404, description = "Not found (or not yours)", body = ErrorBody)))]
 pub async fn delete(
     State(state): State<AppState>,
     caller: Caller,

@@ -116,7 +116,7 @@ pub async fn list(
 
 /// One domain: descriptions, `api.rs`, hyperparameters.
 #[utoipa::path(get, path = "/v1/domains/{name}", tag = "domains", params(("name" = String, Path)),
-    responses((status = 200, description = "The domain, with `api.rs`", body = DomainView), (status = 404, body = ErrorBody)))]
+    responses((status = 200, description = "The domain, with `api.rs`", body = DomainView), (status = 404, description = "Not found (or not yours)", body = ErrorBody)))]
 pub async fn show(
     State(state): State<AppState>,
     caller: Caller,
@@ -208,8 +208,8 @@ async fn check_builds(
 /// built-in domains have them. Both sources are untrusted code: they are validated and compiled
 /// like any model program before the domain is kept. Visible to you only.
 #[utoipa::path(post, path = "/v1/domains", tag = "domains", request_body = RegisterDomain,
-    responses((status = 201, description = "The domain", body = DomainView), (status = 409, body = ErrorBody),
-              (status = 422, body = ErrorBody), (status = 429, body = ErrorBody)))]
+    responses((status = 201, description = "The domain", body = DomainView), (status = 409, description = "Conflicts with the resource's state", body = ErrorBody),
+              (status = 422, description = "A well-formed request that cannot apply", body = ErrorBody), (status = 429, description = "A rate or a cap exceeded", body = ErrorBody)))]
 pub async fn register(
     State(state): State<AppState>,
     caller: Caller,
@@ -290,8 +290,8 @@ pub async fn register(
 /// need the domain until a domain of that name is registered again. Built-in domains cannot be
 /// deleted (403).
 #[utoipa::path(delete, path = "/v1/domains/{name}", tag = "domains", params(("name" = String, Path)),
-    responses((status = 204, description = "Deleted"), (status = 403, body = ErrorBody),
-              (status = 404, body = ErrorBody), (status = 409, body = ErrorBody)))]
+    responses((status = 204, description = "Deleted"), (status = 403, description = "Not allowed", body = ErrorBody),
+              (status = 404, description = "Not found (or not yours)", body = ErrorBody), (status = 409, description = "Conflicts with the resource's state", body = ErrorBody)))]
 pub async fn delete(
     State(state): State<AppState>,
     caller: Caller,

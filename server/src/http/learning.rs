@@ -13,16 +13,16 @@ use axum::response::sse::{Event, KeepAlive, Sse};
 use axum::Json;
 use futures_util::stream::{self, Stream, StreamExt};
 use guest_sdk::ModelKind;
-use serde::Deserialize;
-use serde_json::{json, Value};
+use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 use utoipa::ToSchema;
 
 use super::auth::Caller;
 use super::error::{ApiError, ApiJson, ErrorBody};
 use super::AppState;
-use crate::learn::{LearnError, LearnEvent, Learner, RunRequest};
-use crate::store::learning::ModelSetRow;
+use crate::evaluate::CoverageAnswer;
+use crate::learn::views::{ExchangeList, ModelSetList, ModelSetProgram, ModelSetView, NodeList};
+use crate::learn::{LearnError, LearnEvent, Learner, RunRequest, RunState, RunSummary};
 
 impl From<LearnError> for ApiError {
     fn from(e: LearnError) -> ApiError {
@@ -49,14 +49,14 @@ pub fn spawn_drive(learner: Learner, id: String) {
 }
 
 /// Start a learning run: `{"dataset_id", "kinds", "proposer": "openai" | "tabular" | {"scripted": TEXT} | {"replay": RUN}, "budget", "smoothing", "seed", "continue_from"}`.
-#[utoipa::path(post, path = "/v1/learning-runs", tag = "learning",
-    responses((status = 201, description = "The run's summary (state `queued`)"), (status = 404, body = ErrorBody),
-              (status = 422, body = ErrorBody), (status = 429, body = ErrorBody)))]
+#[utoipa::path(post, path = "/v1/learning-runs", tag = "learning", request_body = RunRequest,
+    responses((status = 201, description = "The run (state `queued`)", body = RunSummary), (status = 404, description = "Not found (or not yours)", body = ErrorBody),
+              (status = 422, description = "A well-formed request that cannot apply", body = ErrorBody), (status = 429, description = "A rate or a cap exceeded", body = ErrorBody)))]
 pub async fn create(
     State(state): State<AppState>,
     caller: Caller,
     ApiJson(request): ApiJson<RunRequest>,
-) -> Result<(StatusCode, Json<Value>), ApiError> {
+) -> Result<(StatusCode, Json<RunSummary>), ApiError> {
     let user = &caller.0;
     if let Some(budget) = request.budget {
         if budget > 1000 {
@@ -75,7 +75,7 @@ pub async fn create(
         }
     }
     let active = state
-        .learner
+        .store
         .runs(&user.id)
         .await?
         .iter()
@@ -91,92 +91,108 @@ pub async fn create(
     }
     let run = state.learner.create_run(&user.id, request).await?;
     spawn_drive(state.learner.clone(), run.id.clone());
-    let summary = state.learner.status(&user.id, &run.id).await?;
-    Ok((StatusCode::CREATED, Json(json!(summary))))
+    let summary = state
+        .learner
+        .status(&user.id, &run.id)
+        .await?
+        .ok_or_else(|| ApiError::internal("the new run vanished"))?;
+    Ok((StatusCode::CREATED, Json(summary)))
+}
+
+/// `GET /v1/learning-runs`.
+#[derive(Serialize, Deserialize, ToSchema)]
+pub struct RunList {
+    /// Newest first.
+    pub runs: Vec<RunSummary>,
 }
 
 /// The caller's learning runs, newest first.
-#[utoipa::path(get, path = "/v1/learning-runs", tag = "learning", responses((status = 200, description = "`{runs: [...]}`")))]
-pub async fn list(State(state): State<AppState>, caller: Caller) -> Result<Json<Value>, ApiError> {
-    Ok(Json(
-        json!({ "runs": state.learner.runs(&caller.0.id).await? }),
-    ))
+#[utoipa::path(get, path = "/v1/learning-runs", tag = "learning", responses((status = 200, description = "The caller's runs", body = RunList)))]
+pub async fn list(
+    State(state): State<AppState>,
+    caller: Caller,
+) -> Result<Json<RunList>, ApiError> {
+    Ok(Json(RunList {
+        runs: state.learner.runs(&caller.0.id).await?,
+    }))
 }
 
 /// A run's status and progress per kind.
 #[utoipa::path(get, path = "/v1/learning-runs/{id}", tag = "learning", params(("id" = String, Path)),
-    responses((status = 200, description = "The run's summary"), (status = 404, body = ErrorBody)))]
+    responses((status = 200, description = "The run", body = RunSummary), (status = 404, description = "Not found (or not yours)", body = ErrorBody)))]
 pub async fn show(
     State(state): State<AppState>,
     caller: Caller,
     Path(id): Path<String>,
-) -> Result<Json<Value>, ApiError> {
+) -> Result<Json<RunSummary>, ApiError> {
     let summary = state
         .learner
         .status(&caller.0.id, &id)
         .await?
         .ok_or_else(|| ApiError::not_found("learning run", &id))?;
-    Ok(Json(json!(summary)))
+    Ok(Json(summary))
 }
 
 /// The run's tree: every node with its source, outcome, coverages and Beta parameters.
 #[utoipa::path(get, path = "/v1/learning-runs/{id}/nodes", tag = "learning", params(("id" = String, Path)),
-    responses((status = 200, description = "`{nodes: [...]}`"), (status = 404, body = ErrorBody)))]
+    responses((status = 200, description = "The run's nodes", body = NodeList), (status = 404, description = "Not found (or not yours)", body = ErrorBody)))]
 pub async fn nodes(
     State(state): State<AppState>,
     caller: Caller,
     Path(id): Path<String>,
-) -> Result<Json<Value>, ApiError> {
+) -> Result<Json<NodeList>, ApiError> {
     let nodes = state
         .learner
         .nodes(&caller.0.id, &id)
         .await?
         .ok_or_else(|| ApiError::not_found("learning run", &id))?;
-    Ok(Json(json!({ "nodes": nodes })))
+    Ok(Json(NodeList { nodes }))
 }
 
 /// Every LLM exchange of the run: prompt, response, model, tokens, latency.
 #[utoipa::path(get, path = "/v1/learning-runs/{id}/exchanges", tag = "learning", params(("id" = String, Path)),
-    responses((status = 200, description = "`{exchanges: [...]}`"), (status = 404, body = ErrorBody)))]
+    responses((status = 200, description = "The run's exchanges", body = ExchangeList), (status = 404, description = "Not found (or not yours)", body = ErrorBody)))]
 pub async fn exchanges(
     State(state): State<AppState>,
     caller: Caller,
     Path(id): Path<String>,
-) -> Result<Json<Value>, ApiError> {
+) -> Result<Json<ExchangeList>, ApiError> {
     let exchanges = state
         .learner
         .exchanges(&caller.0.id, &id)
         .await?
         .ok_or_else(|| ApiError::not_found("learning run", &id))?;
-    Ok(Json(json!({ "exchanges": exchanges })))
+    Ok(Json(ExchangeList { exchanges }))
 }
 
 /// Cancel a run (a finished run stays as it is: 409).
 #[utoipa::path(post, path = "/v1/learning-runs/{id}/cancel", tag = "learning", params(("id" = String, Path)),
-    responses((status = 200, description = "The run's summary"), (status = 404, body = ErrorBody), (status = 409, body = ErrorBody)))]
+    responses((status = 200, description = "The run", body = RunSummary), (status = 404, description = "Not found (or not yours)", body = ErrorBody), (status = 409, description = "Conflicts with the resource's state", body = ErrorBody)))]
 pub async fn cancel(
     State(state): State<AppState>,
     caller: Caller,
     Path(id): Path<String>,
-) -> Result<Json<Value>, ApiError> {
+) -> Result<Json<RunSummary>, ApiError> {
     match state.learner.cancel(&caller.0.id, &id).await? {
         None => Err(ApiError::not_found("learning run", &id)),
         Some(false) => Err(ApiError::conflict("the run has already finished")),
-        Some(true) => {
-            let summary = state.learner.status(&caller.0.id, &id).await?;
-            Ok(Json(json!(summary)))
-        }
+        Some(true) => state
+            .learner
+            .status(&caller.0.id, &id)
+            .await?
+            .map(Json)
+            .ok_or_else(|| ApiError::not_found("learning run", &id)),
     }
 }
 
 fn terminal(state: &str) -> bool {
-    matches!(state, "succeeded" | "failed" | "cancelled")
+    RunState::parse(state).is_some_and(RunState::is_terminal)
 }
 
 /// Progress as server-sent events: first the run's summary (`status`), then each exchange, node,
 /// kind and run event as it happens; the stream ends when the run does.
 #[utoipa::path(get, path = "/v1/learning-runs/{id}/events", tag = "learning", params(("id" = String, Path)),
-    responses((status = 200, description = "text/event-stream"), (status = 404, body = ErrorBody)))]
+    responses((status = 200, description = "Server-sent events: `status` (the run), then `exchange`, `node`, `kind` and `run` events", content_type = "text/event-stream", body = String), (status = 404, description = "Not found (or not yours)", body = ErrorBody)))]
 pub async fn events(
     State(state): State<AppState>,
     caller: Caller,
@@ -189,7 +205,7 @@ pub async fn events(
         .status(&caller.0.id, &id)
         .await?
         .ok_or_else(|| ApiError::not_found("learning run", &id))?;
-    let done = terminal(&summary.state);
+    let done = summary.state.is_terminal();
     let first = Event::default()
         .event("status")
         .json_data(&summary)
@@ -247,38 +263,20 @@ pub struct AssembleModelSet {
     pub programs: BTreeMap<String, String>,
 }
 
-fn model_set_view(row: &ModelSetRow) -> Value {
-    let mut programs: Value = serde_json::from_str(&row.programs).unwrap_or(Value::Null);
-    if let Some(map) = programs.as_object_mut() {
-        for entry in map.values_mut() {
-            if let Some(e) = entry.as_object_mut() {
-                e.remove("source");
-            }
-        }
-    }
-    json!({
-        "id": row.id,
-        "domain": row.domain,
-        "run_id": row.run_id,
-        "programs": programs,
-        "created_at": row.created_at,
-    })
-}
-
 /// Assemble a model set from programs.
 #[utoipa::path(post, path = "/v1/model-sets", tag = "learning", request_body = AssembleModelSet,
-    responses((status = 201, description = "The model set"), (status = 404, body = ErrorBody), (status = 422, body = ErrorBody)))]
+    responses((status = 201, description = "The model set", body = ModelSetView), (status = 404, description = "Not found (or not yours)", body = ErrorBody), (status = 422, description = "A well-formed request that cannot apply", body = ErrorBody)))]
 pub async fn assemble(
     State(state): State<AppState>,
     caller: Caller,
     ApiJson(request): ApiJson<AssembleModelSet>,
-) -> Result<(StatusCode, Json<Value>), ApiError> {
+) -> Result<(StatusCode, Json<ModelSetView>), ApiError> {
     let user = &caller.0;
     let domain = state.registry.find(&user.id, &request.domain)?;
     if request.programs.is_empty() {
         return Err(ApiError::invalid("programs", "name at least one program"));
     }
-    let mut programs = serde_json::Map::new();
+    let mut programs = BTreeMap::new();
     for (kind_name, id) in &request.programs {
         let field = format!("programs.{kind_name}");
         let kind = ModelKind::parse(kind_name).ok_or_else(|| {
@@ -304,51 +302,55 @@ pub async fn assemble(
                 format!("program `{id}` did not run ({})", row.outcome),
             ));
         }
-        let report: Value = serde_json::from_str(&row.report).unwrap_or(Value::Null);
+        let report: CoverageAnswer =
+            crate::store::json_column("programs", &row.id, "report", &row.report)?;
         programs.insert(
             kind.name().to_string(),
-            json!({
-                "program_id": id,
-                "source": row.source,
-                "coverage": report["coverage"],
-                "train_coverage": report["train_coverage"],
-                "test_coverage": report["test_coverage"],
-            }),
+            ModelSetProgram {
+                sequence: None,
+                program_id: Some(id.clone()),
+                source: Some(row.source),
+                coverage: report.coverage,
+                train_coverage: report.train_coverage,
+                test_coverage: report.test_coverage,
+            },
         );
     }
+    let programs = serde_json::to_value(&programs).map_err(ApiError::internal)?;
     let row = state
         .store
-        .insert_model_set(&user.id, domain.name(), &Value::Object(programs))
+        .insert_model_set(&user.id, domain.name(), &programs)
         .await?;
-    Ok((StatusCode::CREATED, Json(model_set_view(&row))))
+    Ok((StatusCode::CREATED, Json(ModelSetView::of(&row, false)?)))
 }
 
 /// The caller's model sets.
-#[utoipa::path(get, path = "/v1/model-sets", tag = "learning", responses((status = 200, description = "`{model_sets: [...]}`")))]
+#[utoipa::path(get, path = "/v1/model-sets", tag = "learning", responses((status = 200, description = "The caller's model sets", body = ModelSetList)))]
 pub async fn model_sets(
     State(state): State<AppState>,
     caller: Caller,
-) -> Result<Json<Value>, ApiError> {
+) -> Result<Json<ModelSetList>, ApiError> {
     let rows = state.store.model_sets(&caller.0.id).await?;
-    Ok(Json(
-        json!({ "model_sets": rows.iter().map(model_set_view).collect::<Vec<_>>() }),
-    ))
+    Ok(Json(ModelSetList {
+        model_sets: rows
+            .iter()
+            .map(|r| ModelSetView::of(r, false))
+            .collect::<Result<_, _>>()?,
+    }))
 }
 
 /// A model set, with its programs' sources.
 #[utoipa::path(get, path = "/v1/model-sets/{id}", tag = "learning", params(("id" = String, Path)),
-    responses((status = 200, description = "The model set"), (status = 404, body = ErrorBody)))]
+    responses((status = 200, description = "The model set, with its programs' sources", body = ModelSetView), (status = 404, description = "Not found (or not yours)", body = ErrorBody)))]
 pub async fn model_set(
     State(state): State<AppState>,
     caller: Caller,
     Path(id): Path<String>,
-) -> Result<Json<Value>, ApiError> {
+) -> Result<Json<ModelSetView>, ApiError> {
     let row = state
         .store
         .model_set(&caller.0.id, &id)
         .await?
         .ok_or_else(|| ApiError::not_found("model set", &id))?;
-    let mut view = model_set_view(&row);
-    view["programs"] = serde_json::from_str(&row.programs).unwrap_or(Value::Null);
-    Ok(Json(view))
+    Ok(Json(ModelSetView::of(&row, true)?))
 }

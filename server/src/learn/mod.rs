@@ -5,6 +5,8 @@
 //! - `score.rs`: coverage, held-out log-likelihood and counterexamples of a candidate;
 //! - `run.rs`: the async loop of one kind (ask, build, fix, score, insert), every exchange
 //!   stored before it is used and every node stored with its parent's Beta update;
+//! - `views.rs`: runs, nodes, exchanges and model sets as the API and the command line show
+//!   them, each stored JSON column read back into its type;
 //! - this file: [`Learner`], the use case the command line and the HTTP layer call.
 //!
 //! Depends on `store`, `programs`, `llm`, `dataset`, `domain`; nothing here writes SQL.
@@ -13,6 +15,7 @@ pub mod prompts;
 mod run;
 pub mod score;
 pub mod tree;
+pub mod views;
 
 use std::collections::{BTreeMap, HashMap};
 use std::sync::{Arc, Mutex};
@@ -21,18 +24,21 @@ use guest_sdk::ModelKind;
 use serde::{Deserialize, Serialize};
 use tokio::sync::broadcast;
 use tokio_util::sync::CancellationToken;
+use utoipa::ToSchema;
 
 use crate::config::Config;
 use crate::domain::{Domain, DomainError};
 use crate::llm::{ChatClient, Script};
 use crate::programs::Programs;
 use crate::registry::Registry;
-use crate::store::learning::{ExchangeRow, NewRun, NodeRow, RunRow};
+use crate::schema::ModelKindSchema;
+use crate::store::learning::{NewRun, NodeRow, RunRow};
 use crate::store::{Store, StoreError};
+pub use views::RunState;
 
 /// Who proposes the programs of a run, as a request names it.
 /// JSON: `"openai"`, `"tabular"`, `{"scripted": "<script text>"}`, `{"replay": "<run id>"}`.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, ToSchema)]
 #[serde(rename_all = "lowercase")]
 pub enum ProposerSpec {
     Openai,
@@ -59,13 +65,14 @@ impl ProposerSpec {
 ///   "smoothing": 25.0, "seed": 0, "continue_from": null}`; everything but `dataset_id` is
 /// optional (a replay needs no dataset: it takes the replayed run's data, kinds, budget,
 /// smoothing and seed; a continuation defaults to the continued run's dataset and kinds).
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, ToSchema)]
 #[serde(deny_unknown_fields)]
 pub struct RunRequest {
     #[serde(default)]
     pub dataset_id: Option<String>,
     /// The kinds to learn; the domain's own list when absent.
     #[serde(default)]
+    #[schema(value_type = Option<Vec<ModelKindSchema>>)]
     pub kinds: Option<Vec<ModelKind>>,
     #[serde(default = "default_proposer")]
     pub proposer: ProposerSpec,
@@ -89,7 +96,7 @@ fn default_proposer() -> ProposerSpec {
 }
 
 /// A run's settings as stored (`learning_runs.settings`).
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, ToSchema)]
 pub struct RunSettings {
     pub budget: usize,
     pub smoothing: f64,
@@ -159,9 +166,9 @@ pub enum LearnEvent {
 }
 
 /// One kind of a run, summarized.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, ToSchema)]
 pub struct KindSummary {
-    pub state: String,
+    pub state: RunState,
     pub best_node: Option<usize>,
     pub coverage: Option<f64>,
     pub train_coverage: Option<f64>,
@@ -172,18 +179,26 @@ pub struct KindSummary {
     pub error: Option<String>,
 }
 
-/// A run, summarized: what `drive` returns and `status` answers.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+/// A learning run as the API and the command line show it (the list and the show alike): what
+/// `drive` returns and `status` answers.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, ToSchema)]
 pub struct RunSummary {
-    pub run_id: String,
+    pub id: String,
     pub domain: String,
     pub dataset_id: String,
+    /// The dataset's first `episodes` episodes, fixed when the run was created.
+    pub episodes: i64,
+    /// `openai`, `tabular`, `scripted` or `replay`.
     pub proposer: String,
+    /// Who proposed, in words (a scripted proposer says "hand-written (scripted)").
     pub proposer_label: String,
-    pub state: String,
+    pub state: RunState,
     pub error: Option<String>,
+    /// Each kind's best program, once the run succeeded.
     pub model_set_id: Option<String>,
     pub settings: RunSettings,
+    /// Kind → its loop's progress.
+    #[schema(value_type = BTreeMap<String, KindSummary>)]
     pub kinds: BTreeMap<ModelKind, KindSummary>,
     pub created_at: String,
     pub updated_at: String,
@@ -431,8 +446,12 @@ impl Learner {
     }
 
     /// The runs of `user_id`, newest first.
-    pub async fn runs(&self, user_id: &str) -> Result<Vec<RunRow>, LearnError> {
-        Ok(self.inner.store.runs(user_id).await?)
+    pub async fn runs(&self, user_id: &str) -> Result<Vec<RunSummary>, LearnError> {
+        let mut summaries = Vec::new();
+        for run in self.inner.store.runs(user_id).await? {
+            summaries.push(self.summary(&run).await?);
+        }
+        Ok(summaries)
     }
 
     /// The model set `id` of `user_id`: `programs` is a JSON object, kind ->
@@ -450,11 +469,16 @@ impl Learner {
         &self,
         user_id: &str,
         run_id: &str,
-    ) -> Result<Option<Vec<NodeRow>>, LearnError> {
+    ) -> Result<Option<Vec<views::NodeView>>, LearnError> {
         if self.inner.store.run(user_id, run_id).await?.is_none() {
             return Ok(None);
         }
-        Ok(Some(self.inner.store.nodes(run_id, None).await?))
+        let rows = self.inner.store.nodes(run_id, None).await?;
+        Ok(Some(
+            rows.iter()
+                .map(views::NodeView::of)
+                .collect::<Result<_, _>>()?,
+        ))
     }
 
     /// The exchanges of run `run_id` of `user_id`, by kind, node and attempt.
@@ -462,11 +486,16 @@ impl Learner {
         &self,
         user_id: &str,
         run_id: &str,
-    ) -> Result<Option<Vec<ExchangeRow>>, LearnError> {
+    ) -> Result<Option<Vec<views::ExchangeView>>, LearnError> {
         if self.inner.store.run(user_id, run_id).await?.is_none() {
             return Ok(None);
         }
-        Ok(Some(self.inner.store.exchanges(run_id, None).await?))
+        let rows = self.inner.store.exchanges(run_id, None).await?;
+        Ok(Some(
+            rows.iter()
+                .map(views::ExchangeView::of)
+                .collect::<Result<_, _>>()?,
+        ))
     }
 
     /// Cancels run `run_id` of `user_id`: marks it cancelled and stops its loops here (a
@@ -519,7 +548,11 @@ impl Learner {
             kinds.insert(
                 kind,
                 KindSummary {
-                    state: k.state,
+                    state: views::state_of(
+                        "learning_kinds",
+                        &format!("{} {}", run.id, k.kind),
+                        &k.state,
+                    )?,
                     best_node: best.map(|n| n.sequence as usize),
                     coverage: best.and_then(|n| n.coverage),
                     train_coverage: best.and_then(|n| n.train_coverage),
@@ -532,12 +565,13 @@ impl Learner {
             );
         }
         Ok(RunSummary {
-            run_id: run.id.clone(),
+            id: run.id.clone(),
             domain: run.domain.clone(),
             dataset_id: run.dataset_id.clone(),
+            episodes: run.episodes,
             proposer: run.proposer.clone(),
             proposer_label: run.proposer_label.clone(),
-            state: run.state.clone(),
+            state: views::state_of("learning_runs", &run.id, &run.state)?,
             error: run.error.clone(),
             model_set_id: run.model_set_id.clone(),
             settings,

@@ -31,19 +31,22 @@ pub fn function_template(kind: ModelKind) -> &'static str {
 }
 
 /// A condition the model fails on, as the refinement prompt shows it (and a node stores it).
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, utoipa::ToSchema)]
 pub struct Counterexample {
     /// The condition in the dataset's JSON (`{}` for the initial model).
+    #[schema(value_type = Object)]
     pub condition: serde_json::Value,
     /// Outcomes the world produced that the model gives no support, distinct, at most 5.
+    #[schema(value_type = Vec<Object>)]
     pub real: Vec<serde_json::Value>,
     /// The model's own most likely outcomes for the condition, at most 5.
     pub model: Vec<ModelOutcome>,
 }
 
 /// One of the model's outcomes with its probability (exact) or frequency (sampled).
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, utoipa::ToSchema)]
 pub struct ModelOutcome {
+    #[schema(value_type = Object)]
     pub outcome: serde_json::Value,
     pub probability: f64,
 }

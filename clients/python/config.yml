@@ -1,0 +1,4 @@
+# openapi-python-client's settings for the generated client (see regenerate.sh).
+project_name_override: pomdp-coder-client
+package_name_override: pomdp_coder_client
+post_hooks: []
