@@ -537,6 +537,7 @@ pub fn bench_learning(data_dir: PathBuf, steps: usize, json: bool) -> anyhow::Re
             .duration_since(std::time::UNIX_EPOCH)
             .map(|d| d.as_nanos())
             .unwrap_or(0);
+        let api = crate::llm::reply::Api::of(&domain.api_source);
         let mut totals = Vec::new();
         let mut stages: [Vec<Duration>; 5] = Default::default();
         for i in 0..steps {
@@ -548,7 +549,9 @@ pub fn bench_learning(data_dir: PathBuf, steps: usize, json: bool) -> anyhow::Re
                 "Listening is right 85% of the time.\n\n```rust\n// candidate {nonce}-{i}\n{oracle}```\n"
             );
             let t0 = Instant::now();
-            let proposal = crate::llm::reply::extract(&reply, kind).map_err(|e| anyhow!("{e}"))?;
+            let proposal = crate::llm::reply::read(&reply, kind, &api)
+                .proposal
+                .map_err(|e| anyhow!("{e}"))?;
             let t_parse = t0.elapsed();
             let t0 = Instant::now();
             let built = programs.build(&domain, &proposal.source, &[kind]).await?;
@@ -577,6 +580,7 @@ pub fn bench_learning(data_dir: PathBuf, steps: usize, json: bool) -> anyhow::Re
                     completion_tokens: None,
                     latency_ms: 0,
                     created_at: String::new(),
+                    reading: Default::default(),
                 })
                 .await?;
             store
@@ -601,6 +605,7 @@ pub fn bench_learning(data_dir: PathBuf, steps: usize, json: bool) -> anyhow::Re
                         attempts: 1,
                         carried: false,
                         created_at: String::new(),
+                        reading: Default::default(),
                     },
                     None,
                 )

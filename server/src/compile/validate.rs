@@ -222,25 +222,31 @@ fn run_with_large_stack<F>(check: F) -> Vec<Rejection>
 where
     F: FnOnce() -> Vec<Rejection> + Send,
 {
+    on_large_stack(check).unwrap_or_else(|| {
+        vec![Rejection {
+            line: None,
+            construct: "internal error".to_string(),
+            message: "the validator failed on this source".to_string(),
+        }]
+    })
+}
+
+/// Runs `work` (which parses untrusted source) on a fresh thread with a
+/// large stack, for the reasons [`run_with_large_stack`] gives; `None` when it
+/// panicked or no thread could be started.
+pub(crate) fn on_large_stack<T, F>(work: F) -> Option<T>
+where
+    T: Send,
+    F: FnOnce() -> T + Send,
+{
     std::thread::scope(|scope| {
-        let handle = std::thread::Builder::new()
+        std::thread::Builder::new()
             .name("validate".to_string())
             .stack_size(VALIDATION_STACK_BYTES)
-            .spawn_scoped(scope, check);
-        match handle {
-            Ok(handle) => handle.join().unwrap_or_else(|_| {
-                vec![Rejection {
-                    line: None,
-                    construct: "internal error".to_string(),
-                    message: "the validator failed on this source".to_string(),
-                }]
-            }),
-            Err(_) => vec![Rejection {
-                line: None,
-                construct: "internal error".to_string(),
-                message: "the validator could not start".to_string(),
-            }],
-        }
+            .spawn_scoped(scope, work)
+            .ok()?
+            .join()
+            .ok()
     })
 }
 
@@ -282,7 +288,7 @@ fn check_source(source: &str, required: &[RequiredFn], domain_api: bool) -> Vec<
 /// an explicit stack and bounds both the bracket depth and the number of
 /// "nesting" tokens along any path (counted per `,`/`;` separated segment,
 /// plus those inherited from enclosing segments).
-fn check_nesting(source: &str) -> Option<Rejection> {
+pub(crate) fn check_nesting(source: &str) -> Option<Rejection> {
     let tokens: TokenStream = source.parse().ok()?;
     // Each entry: remaining tokens, count inherited at entry, current count.
     let mut stack = vec![(tokens.into_iter(), 0usize, 0usize)];

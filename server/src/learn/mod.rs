@@ -101,6 +101,10 @@ pub struct RunSettings {
     /// The run whose trees this one starts from.
     #[serde(default)]
     pub continue_from: Option<String>,
+    /// How replies are read; only `bench replies` sets the baseline (and it is left out of
+    /// what is stored when it is the current reading).
+    #[serde(default, skip_serializing_if = "crate::llm::reply::Reader::is_current")]
+    pub reading: crate::llm::reply::Reader,
 }
 
 fn refines_by_default() -> bool {
@@ -364,6 +368,7 @@ impl Learner {
                     proposer: spec.clone(),
                     refines: *spec != ProposerSpec::Tabular,
                     continue_from: continued.map(|c| c.id),
+                    reading: Default::default(),
                 };
                 (
                     dataset_id,

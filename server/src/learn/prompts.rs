@@ -163,11 +163,18 @@ impl<'a> Prompts<'a> {
         ))
     }
 
-    /// The bug-fix prompt: `stage` is `compile` (rustc's diagnostics) or `run` (the failure).
-    pub fn fix(&self, code: &str, stage: &str, diagnostics: &str) -> Vec<Message> {
+    /// The bug-fix prompt: `stage` is `compile` (rustc's diagnostics) or `run` (the failure);
+    /// `reading` says what reading the reply changed to make `code`, one line each.
+    pub fn fix(
+        &self,
+        code: &str,
+        stage: &str,
+        diagnostics: &str,
+        reading: &[String],
+    ) -> Vec<Message> {
         self.messages(self.render(
             "fix.j2",
-            context! { code => code.trim_end(), stage, diagnostics => diagnostics.trim() },
+            context! { code => code.trim_end(), stage, diagnostics => diagnostics.trim(), reading },
         ))
     }
 
@@ -238,16 +245,22 @@ mod tests {
             "fn observation_func() {}",
             "compile",
             "error[E0308]: mismatched types\n --> candidate.rs:3:5",
+            &["dropped `struct State` (line 2): the API defines it".to_string()],
         );
         assert!(fix[1].content.contains("does not compile"));
         assert!(fix[1].content.contains("candidate.rs:3:5"));
+        assert!(fix[1].content.contains(
+            "as follows (line numbers of your reply):\n- dropped `struct State` (line 2)"
+        ));
         let fix = p.fix(
             "fn observation_func() {}",
             "run",
             "the program panicked: boom",
+            &[],
         );
         assert!(fix[1].content.contains("failed while running"));
         assert!(fix[1].content.contains("boom"));
+        assert!(!fix[1].content.contains("was read into"));
 
         let reask = p.reask(
             &initial,

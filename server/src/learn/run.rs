@@ -28,7 +28,7 @@ use crate::domain::Domain;
 use crate::evaluate::Effort;
 use crate::llm::{self, reply, Ask, Message, Proposer, Purpose, Recorded, Script};
 use crate::sandbox::Program;
-use crate::store::learning::{ExchangeRow, NodeRow, RunRow};
+use crate::store::learning::{ExchangeRow, NodeRow, ReadingChanges, RunRow};
 
 /// Re-asks allowed per node after replies with no usable code (the released code's 5).
 pub const MAX_REASKS: usize = 5;
@@ -67,6 +67,8 @@ struct KindCtx {
     codec: Arc<Program>,
     proposer: Arc<dyn Proposer>,
     token: CancellationToken,
+    /// The names the domain's API defines, which replies must not restate.
+    api: reply::Api,
 }
 
 /// Unregisters a run from the running map when its driver ends, however it ends.
@@ -201,6 +203,12 @@ async fn drive_registered(
         .map_err(|e| Stop::Failed(format!("the dataset does not fit the domain: {e}")))?
     };
     let proposer = proposer(learner, run, &settings).await?;
+    let api = {
+        let source = domain.api_source.clone();
+        tokio::task::spawn_blocking(move || reply::Api::of(&source))
+            .await
+            .map_err(|e| Stop::Service(LearnError::Service(format!("reading the API: {e}"))))?
+    };
 
     let done: HashMap<String, String> = store
         .run_kinds(&run.id)
@@ -222,6 +230,7 @@ async fn drive_registered(
             codec: codec.clone(),
             proposer: proposer.clone(),
             token: token.clone(),
+            api: api.clone(),
         });
         tasks.spawn(async move {
             let end = learn_kind(&ctx).await;
@@ -395,6 +404,8 @@ struct Built {
     diagnostics: String,
     scored: Option<score::Scored>,
     attempts: usize,
+    /// What reading the reply that gave `source` changed.
+    reading: Vec<reply::Change>,
 }
 
 async fn learn_kind(ctx: &KindCtx) -> Result<End, LearnError> {
@@ -447,6 +458,7 @@ async fn learn_kind_inner(ctx: &KindCtx) -> Result<End, Stop> {
                     diagnostics: p.diagnostics.clone(),
                     scored: None,
                     attempts: 0,
+                    reading: p.reading.0.clone(),
                 };
                 if let Some(source) = &p.source {
                     let sequence = k.tree.next_sequence();
@@ -574,6 +586,7 @@ async fn insert_built(
         attempts: built.attempts as i64,
         carried,
         created_at: String::new(),
+        reading: ReadingChanges(built.reading.clone()),
     };
     ctx.learner
         .inner
@@ -672,6 +685,7 @@ async fn build_node(
         diagnostics: String::new(),
         scored: None,
         attempts: 0,
+        reading: Vec::new(),
     };
     let (mut reasks, mut fixes) = (0, 0);
     loop {
@@ -682,7 +696,8 @@ async fn build_node(
         .await?;
         built.attempts += 1;
         *ordinal += 1;
-        let proposal = match reply::extract(&text, kind) {
+        let reading = read_reply(ctx, text.clone(), sequence, attempt).await?;
+        let proposal = match reading.proposal {
             Ok(p) => p,
             Err(problem) => {
                 built.outcome = problem.outcome().into();
@@ -691,13 +706,20 @@ async fn build_node(
                     return Ok(built);
                 }
                 reasks += 1;
-                messages = prompts.reask(&messages, &text, &problem.to_string());
+                let mut said = problem.to_string();
+                if !reading.changes.is_empty() {
+                    let notes: Vec<String> =
+                        reading.changes.iter().map(|c| c.to_string()).collect();
+                    said = format!("{said} (reading it: {})", notes.join("; "));
+                }
+                messages = prompts.reask(&messages, &text, &said);
                 purpose = Purpose::Reask;
                 continue;
             }
         };
         built.source = Some(proposal.source.clone());
         built.explanation = proposal.explanation;
+        built.reading = reading.changes;
         let (stage, outcome, diagnostics) =
             match build_and_score(ctx, &proposal.source, sequence).await? {
                 Ok(scored) => {
@@ -714,9 +736,34 @@ async fn build_node(
             return Ok(built);
         }
         fixes += 1;
-        messages = prompts.fix(&proposal.source, stage, &diagnostics);
+        let notes: Vec<String> = built.reading.iter().map(|c| c.to_string()).collect();
+        messages = prompts.fix(&proposal.source, stage, &diagnostics, &notes);
         purpose = Purpose::Fix;
     }
+}
+
+/// Reads exchange (sequence, attempt)'s reply with the run's reading and records what the
+/// reading changed on the exchange (off the async executor: it parses untrusted text).
+async fn read_reply(
+    ctx: &KindCtx,
+    text: String,
+    sequence: usize,
+    attempt: usize,
+) -> Result<reply::Reading, Stop> {
+    let kind = ctx.data.kind;
+    let (reader, api) = (ctx.settings.reading, ctx.api.clone());
+    let reading = tokio::task::spawn_blocking(move || reader.read(&text, kind, &api))
+        .await
+        .map_err(|e| Stop::Service(LearnError::Service(format!("reading a reply: {e}"))))?;
+    ctx.learner
+        .inner
+        .store
+        .set_exchange_reading(
+            (&ctx.run.id, kind.name(), sequence as i64, attempt as i64),
+            &ReadingChanges(reading.changes.clone()),
+        )
+        .await?;
+    Ok(reading)
 }
 
 /// One exchange: the stored answer under (sequence, attempt) if there is one, else the
@@ -780,6 +827,7 @@ async fn exchange(
         completion_tokens: None,
         latency_ms: 0,
         created_at: String::new(),
+        reading: ReadingChanges::default(),
     };
     match result {
         Ok(answer) => {

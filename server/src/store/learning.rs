@@ -3,11 +3,40 @@
 //! Every query that answers a person takes the `user_id` and answers `None` for another user's
 //! run. Writes are idempotent by their keys: a node is `(run, kind, sequence)` and an exchange
 //! `(run, kind, sequence, attempt)`, so a resumed run never duplicates either; a node and its
-//! parent's Beta update land in one transaction.
+//! parent's Beta update land in one transaction. What reading a reply changed (migration 0004)
+//! is stored on its exchange and on the node its source became, as [`ReadingChanges`].
 
 use serde::Serialize;
+use sqlx::error::BoxDynError;
+use sqlx::sqlite::{Sqlite, SqliteTypeInfo, SqliteValueRef};
 
 use super::{new_id, Store, StoreError};
+use crate::llm::reply::Change;
+
+/// What reading a reply changed, stored as a JSON array of [`Change`]s and served as one. A
+/// stored value that does not read back is an error naming the column, never a default.
+#[derive(Clone, Debug, Default, PartialEq, Serialize)]
+#[serde(transparent)]
+pub struct ReadingChanges(pub Vec<Change>);
+
+impl ReadingChanges {
+    fn to_json(&self) -> String {
+        serde_json::to_string(&self.0).expect("changes serialize")
+    }
+}
+
+impl sqlx::Type<Sqlite> for ReadingChanges {
+    fn type_info() -> SqliteTypeInfo {
+        <String as sqlx::Type<Sqlite>>::type_info()
+    }
+}
+
+impl<'r> sqlx::Decode<'r, Sqlite> for ReadingChanges {
+    fn decode(value: SqliteValueRef<'r>) -> Result<Self, BoxDynError> {
+        let text = <&str as sqlx::Decode<Sqlite>>::decode(value)?;
+        Ok(ReadingChanges(serde_json::from_str(text)?))
+    }
+}
 
 /// A run's row.
 #[derive(Clone, Debug, PartialEq, Serialize, sqlx::FromRow)]
@@ -64,6 +93,8 @@ pub struct NodeRow {
     /// Copied from the run this one continues (and re-scored on this run's data).
     pub carried: bool,
     pub created_at: String,
+    /// What reading the reply that gave its source changed.
+    pub reading: ReadingChanges,
 }
 
 /// A stored exchange.
@@ -84,6 +115,8 @@ pub struct ExchangeRow {
     pub completion_tokens: Option<i64>,
     pub latency_ms: i64,
     pub created_at: String,
+    /// What reading the reply changed (empty until it is read, and for failures).
+    pub reading: ReadingChanges,
 }
 
 /// A model set's row.
@@ -264,8 +297,8 @@ impl Store {
         let done = sqlx::query(
             "INSERT INTO learning_nodes (run_id, kind, sequence, parent, source, explanation, \
              outcome, diagnostics, coverage, train_coverage, test_coverage, test_log_likelihood, \
-             exact, alpha, beta, counterexamples, attempts, carried) \
-             VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?) \
+             exact, alpha, beta, counterexamples, attempts, carried, reading) \
+             VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?) \
              ON CONFLICT (run_id, kind, sequence) DO NOTHING",
         )
         .bind(&node.run_id)
@@ -286,6 +319,7 @@ impl Store {
         .bind(&node.counterexamples)
         .bind(node.attempts)
         .bind(node.carried)
+        .bind(node.reading.to_json())
         .execute(&mut *tx)
         .await?;
         let inserted = done.rows_affected() > 0;
@@ -356,6 +390,27 @@ impl Store {
         .bind(e.prompt_tokens)
         .bind(e.completion_tokens)
         .bind(e.latency_ms)
+        .execute(&self.pool)
+        .await?;
+        Ok(())
+    }
+
+    /// Records what reading exchange (run, kind, sequence, attempt)'s reply changed (the same
+    /// reply always reads the same, so a resumed run writes the same value again).
+    pub async fn set_exchange_reading(
+        &self,
+        (run_id, kind, sequence, attempt): (&str, &str, i64, i64),
+        reading: &ReadingChanges,
+    ) -> Result<(), StoreError> {
+        sqlx::query(
+            "UPDATE learning_exchanges SET reading = ? \
+             WHERE run_id = ? AND kind = ? AND sequence = ? AND attempt = ?",
+        )
+        .bind(reading.to_json())
+        .bind(run_id)
+        .bind(kind)
+        .bind(sequence)
+        .bind(attempt)
         .execute(&self.pool)
         .await?;
         Ok(())
