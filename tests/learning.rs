@@ -64,7 +64,7 @@ pub(crate) fn reply(explanation: &str, code: &str) -> String {
     format!("{explanation}\n\n```rust\n{code}```\n")
 }
 
-fn client(fake: &FakeLlm, timeout: Duration) -> Arc<ChatClient> {
+pub(crate) fn client(fake: &FakeLlm, timeout: Duration) -> Arc<ChatClient> {
     let mut c = LlmConfig::new(&fake.base_url, "fake-model");
     c.api_key = Some(ApiKey::new("sk-test-secret-key"));
     c.timeout = timeout;
@@ -73,7 +73,10 @@ fn client(fake: &FakeLlm, timeout: Duration) -> Arc<ChatClient> {
 }
 
 /// A learner on a fresh database with a user and a dataset of `domain`'s demos.
-async fn learner(domain: &str, llm: Option<Arc<ChatClient>>) -> (Learner, String, String) {
+pub(crate) async fn learner(
+    domain: &str,
+    llm: Option<Arc<ChatClient>>,
+) -> (Learner, String, String) {
     let (config, programs) = shared();
     let file = config
         .data_dir
@@ -91,7 +94,12 @@ async fn learner(domain: &str, llm: Option<Arc<ChatClient>>) -> (Learner, String
     (learner, user.id, ds.id)
 }
 
-fn request(dataset: &str, kind: ModelKind, proposer: ProposerSpec, budget: usize) -> RunRequest {
+pub(crate) fn request(
+    dataset: &str,
+    kind: ModelKind,
+    proposer: ProposerSpec,
+    budget: usize,
+) -> RunRequest {
     RunRequest {
         dataset_id: Some(dataset.to_string()),
         kinds: Some(vec![kind]),

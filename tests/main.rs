@@ -13,5 +13,6 @@ mod fake_llm;
 mod hostile;
 mod http;
 mod learning;
+mod reply_corpus;
 mod sandbox;
 mod support;

@@ -479,6 +479,9 @@ fn print_subtree(nodes: &[&NodeRow], parent: Option<i64>, depth: usize, best: Op
             n.attempts,
             explanation
         );
+        for change in &n.reading.0 {
+            println!("{}    read: {change}", "  ".repeat(depth));
+        }
         print_subtree(nodes, Some(n.sequence), depth + 1, best);
     }
 }

@@ -8,10 +8,12 @@
 //! - `tabular` ([`tabular::Tabular`]): writes a lookup-table program from the training counts
 //!   (the paper's tabular baseline), no LLM at all.
 //!
-//! [`reply`] reads a reply's code block. This is an adapter layer: it may do IO (HTTP), and it
+//! [`reply`] reads a reply's code blocks; [`corpus`] reads the corpus of replies under
+//! `tests/replies/` that the tests and `bench replies` run. This is an adapter layer: it may do IO (HTTP), and it
 //! knows nothing of the tree or the store.
 
 pub mod client;
+pub mod corpus;
 pub mod reply;
 pub mod tabular;
 

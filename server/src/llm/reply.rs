@@ -607,6 +607,23 @@ fn combine(
             p.dropped = Some("every item in it is defined again later".into());
         }
     }
+    // An import from a crate the program cannot link (all but std, core and alloc) that nothing
+    // kept uses came with the items dropped (`use serde::...` for restated types' derives).
+    let mut used = BTreeSet::new();
+    for p in pieces.iter().filter(|p| p.dropped.is_none()) {
+        if !matches!(p.item, syn::Item::Use(_)) {
+            collect_idents(quote::ToTokens::to_token_stream(p.item), &mut used);
+        }
+    }
+    for p in pieces.iter_mut().filter(|p| p.dropped.is_none()) {
+        if let syn::Item::Use(u) = p.item {
+            if let Some(root) = unused_foreign_import(&u.tree, &used) {
+                p.dropped = Some(format!(
+                    "the crate `{root}` cannot be linked here, and nothing kept uses it"
+                ));
+            }
+        }
+    }
     // Names taken, for the extension traits' names.
     let mut taken: BTreeSet<String> = api.types.union(&api.values).cloned().collect();
     for p in &pieces {
@@ -760,6 +777,8 @@ fn tokens(t: &impl quote::ToTokens) -> String {
         .replace("< ", "<")
         .replace(" >", ">")
         .replace(" <", "<")
+        .replace("{ ", "{")
+        .replace(" }", "}")
 }
 
 fn key_of(item: &syn::Item) -> Option<String> {
@@ -885,6 +904,36 @@ fn provided_import(tree: &syn::UseTree, api: &Api) -> bool {
                 || (matches!(root, "crate" | "self" | "super")
                     && (leaf.is_none() || path.len() == 1))
         })
+}
+
+/// The crate a `use` imports from, when it is neither std, core nor alloc nor this crate, and
+/// none of its names is in `used`.
+fn unused_foreign_import(tree: &syn::UseTree, used: &BTreeSet<String>) -> Option<String> {
+    let mut leaves = Vec::new();
+    collect_leaves(tree, Vec::new(), &mut leaves);
+    let root = leaves.first()?.0.first()?.clone();
+    let foreign = !matches!(
+        root.as_str(),
+        "std" | "core" | "alloc" | "crate" | "self" | "super"
+    );
+    let renamed = tokens(tree).contains(" as ");
+    let unused = !renamed
+        && leaves.iter().all(|(path, leaf)| {
+            path.first() == Some(&root) && leaf.as_ref().is_some_and(|l| !used.contains(l))
+        });
+    (foreign && unused).then_some(root)
+}
+
+fn collect_idents(stream: proc_macro2::TokenStream, out: &mut BTreeSet<String>) {
+    for tree in stream {
+        match tree {
+            proc_macro2::TokenTree::Ident(i) => {
+                out.insert(i.to_string());
+            }
+            proc_macro2::TokenTree::Group(g) => collect_idents(g.stream(), out),
+            _ => {}
+        }
+    }
 }
 
 /// The paths of a use tree's leaves, with the leaf's name (`None` for a glob).
