@@ -19,7 +19,7 @@ use crate::support;
 
 /// One config and one set of programs for every learning test of this process (the domain
 /// libraries and the artifact cache are built once).
-fn shared() -> &'static (Config, Arc<Programs>) {
+pub(crate) fn shared() -> &'static (Config, Arc<Programs>) {
     static SHARED: OnceLock<(Config, Arc<Programs>)> = OnceLock::new();
     SHARED.get_or_init(|| {
         let config = support::config();

@@ -12,6 +12,7 @@ use pomdp_coder::domain::Domain;
 use pomdp_coder::http::{Application, Options};
 use pomdp_coder::learn::ProposerSpec;
 use pomdp_coder::llm::corpus::{self, CorpusReply, Expect};
+use pomdp_coder::llm::reply::ChangeAction;
 
 use crate::fake_llm::{Behaviour, FakeLlm};
 use crate::{learning, support};
@@ -114,6 +115,24 @@ async fn check(reply: CorpusReply) -> Result<(), String> {
             // The node shows the reading of the reply its source came from.
             if node.reading != first.reading {
                 return Err(format!("the node's reading {:?}", node.reading));
+            }
+            // A rewritten impl also builds inside a model set (each kind in its own module).
+            if first
+                .reading
+                .0
+                .iter()
+                .any(|c| c.action == ChangeAction::Rewrote)
+            {
+                let id = summary.model_set_id.as_deref().ok_or("no model set")?;
+                let set = learner.model_set(&user, id).await.unwrap().unwrap();
+                let domain = Domain::find(
+                    &Config::new(std::env::temp_dir()).domains_dir(),
+                    &reply.domain,
+                )
+                .unwrap();
+                pomdp_coder::modelset::program(&learning::shared().1, &domain, &set)
+                    .await
+                    .map_err(|e| format!("the model set does not build: {e}"))?;
             }
         }
         Expect::Fix { names } | Expect::Reask { names } => {
@@ -218,7 +237,7 @@ async fn what_reading_changed_is_shown_with_the_node_by_tree_and_the_api() {
     let reading = &nodes["nodes"][0]["reading"];
     assert_eq!(
         reading[0],
-        serde_json::json!({"action": "dropped", "item": "use serde::{Deserialize, Serialize}", "line": 4, "reason": "the crate `serde` cannot be linked here, and nothing kept uses it"}),
+        serde_json::json!({"action": "dropped", "item": "use serde::{Deserialize, Serialize}", "line": 4, "reason": "the crate `serde` cannot be linked here, and only dropped items use it"}),
         "{nodes}"
     );
     assert_eq!(reading[1]["item"], "struct State", "{nodes}");

@@ -1,5 +1,5 @@
 //! The command line: `serve`, `coverage`, `sample`, `demos`, `episode`, `learn`, `tree`, `prepare`,
-//! `bench sandbox`, `bench learning`.
+//! `bench sandbox`, `bench learning`, `bench replies`.
 //!
 //! Every command shares the data folder (`--data DIR`, `POMDP_CODER_DATA`, default `./data`;
 //! on `coverage`, where `--data` names the dataset file, the folder is `--data-dir`). `--json`
@@ -8,6 +8,7 @@
 //! that fails to build or run is a result, printed with its outcome, and exits 0.
 
 mod bench;
+mod bench_replies;
 pub mod bench_service;
 mod learn;
 
@@ -267,6 +268,20 @@ enum BenchCommand {
         #[command(flatten)]
         dir: DataDir,
     },
+    /// LLM round trips per usable candidate over the corpus of replies, with the baseline and
+    /// the current reading; compile time of a candidate whose impl on an API type was rewritten.
+    Replies {
+        /// The corpus folder (`tests/replies/` of the project by default).
+        #[arg(long)]
+        corpus: Option<PathBuf>,
+        /// Cold compiles timed per candidate for the impl rewrite's cost.
+        #[arg(long, default_value_t = 5)]
+        compiles: usize,
+        #[arg(long)]
+        json: bool,
+        #[command(flatten)]
+        dir: DataDir,
+    },
     /// Planner calls on Lava, Corners and Empty, belief updates on Tiger and MiniGrid, each with
     /// a reference measured in the same run.
     Planning {
@@ -510,6 +525,15 @@ fn run(command: Command) -> anyhow::Result<()> {
                     dir,
                 },
         } => bench::sandbox(Config::new(dir.data), candidates, loads, json),
+        Command::Bench {
+            which:
+                BenchCommand::Replies {
+                    corpus,
+                    compiles,
+                    json,
+                    dir,
+                },
+        } => bench_replies::run(Config::new(dir.data), corpus, compiles, json),
         Command::Bench {
             which:
                 BenchCommand::Planning {

@@ -11,6 +11,7 @@
 
 pub mod prompts;
 mod run;
+pub use run::{MAX_FIXES, MAX_REASKS};
 pub mod score;
 pub mod tree;
 

@@ -607,19 +607,23 @@ fn combine(
             p.dropped = Some("every item in it is defined again later".into());
         }
     }
-    // An import from a crate the program cannot link (all but std, core and alloc) that nothing
-    // kept uses came with the items dropped (`use serde::...` for restated types' derives).
-    let mut used = BTreeSet::new();
-    for p in pieces.iter().filter(|p| p.dropped.is_none()) {
+    // An import from a crate the program cannot link (all but std, core and alloc) that only
+    // dropped items use came with them (`use serde::...` for restated types' derives).
+    let (mut used, mut used_by_dropped) = (BTreeSet::new(), BTreeSet::new());
+    for p in pieces.iter() {
         if !matches!(p.item, syn::Item::Use(_)) {
-            collect_idents(quote::ToTokens::to_token_stream(p.item), &mut used);
+            let into = match p.dropped {
+                None => &mut used,
+                Some(_) => &mut used_by_dropped,
+            };
+            collect_idents(quote::ToTokens::to_token_stream(p.item), into);
         }
     }
     for p in pieces.iter_mut().filter(|p| p.dropped.is_none()) {
         if let syn::Item::Use(u) = p.item {
-            if let Some(root) = unused_foreign_import(&u.tree, &used) {
+            if let Some(root) = import_of_dropped(&u.tree, &used, &used_by_dropped) {
                 p.dropped = Some(format!(
-                    "the crate `{root}` cannot be linked here, and nothing kept uses it"
+                    "the crate `{root}` cannot be linked here, and only dropped items use it"
                 ));
             }
         }
@@ -906,9 +910,13 @@ fn provided_import(tree: &syn::UseTree, api: &Api) -> bool {
         })
 }
 
-/// The crate a `use` imports from, when it is neither std, core nor alloc nor this crate, and
-/// none of its names is in `used`.
-fn unused_foreign_import(tree: &syn::UseTree, used: &BTreeSet<String>) -> Option<String> {
+/// The crate a `use` imports from, when it is neither std, core nor alloc nor this crate, none
+/// of its names is `used` and some are `used_by_dropped`.
+fn import_of_dropped(
+    tree: &syn::UseTree,
+    used: &BTreeSet<String>,
+    used_by_dropped: &BTreeSet<String>,
+) -> Option<String> {
     let mut leaves = Vec::new();
     collect_leaves(tree, Vec::new(), &mut leaves);
     let root = leaves.first()?.0.first()?.clone();
@@ -921,7 +929,10 @@ fn unused_foreign_import(tree: &syn::UseTree, used: &BTreeSet<String>) -> Option
         && leaves.iter().all(|(path, leaf)| {
             path.first() == Some(&root) && leaf.as_ref().is_some_and(|l| !used.contains(l))
         });
-    (foreign && unused).then_some(root)
+    let by_dropped = leaves
+        .iter()
+        .any(|(_, leaf)| leaf.as_ref().is_some_and(|l| used_by_dropped.contains(l)));
+    (foreign && unused && by_dropped).then_some(root)
 }
 
 fn collect_idents(stream: proc_macro2::TokenStream, out: &mut BTreeSet<String>) {
@@ -1181,6 +1192,25 @@ pub fn empty_state() -> State { State { tiger_location: 0 } }
         let s = source(&r);
         assert!(s.starts_with("use std::collections::HashMap;\nuse rand::distributions::Uniform;\nfn observation_func"), "{s}");
         assert_eq!(r.changes.len(), 4, "{:?}", said(&r));
+    }
+
+    #[test]
+    fn an_import_only_dropped_items_use_goes_with_them() {
+        let reply = "```rust\nuse serde::{Deserialize, Serialize};\nuse itertools::Itertools;\n#[derive(Serialize, Deserialize)]\npub struct State { pub tiger_location: u8 }\nfn observation_func(s: &State, a: Action, rng: &mut Rng) -> Observation { Observation::None }\n```";
+        let r = read_obs(reply);
+        // `itertools` stays, for rustc to say that it is not there.
+        assert!(
+            source(&r).starts_with("use itertools::Itertools;\nfn observation_func"),
+            "{}",
+            source(&r)
+        );
+        assert_eq!(
+            said(&r),
+            [
+                "dropped `use serde::{Deserialize, Serialize}` (line 2): the crate `serde` cannot be linked here, and only dropped items use it",
+                "dropped `struct State` (line 5): the API defines it",
+            ]
+        );
     }
 
     #[test]
