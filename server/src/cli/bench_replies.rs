@@ -9,7 +9,9 @@
 //!   allows. The figure is LLM round trips per usable candidate (a node that scored).
 //! - Compile time: a candidate whose inherent `impl` on an API type the reading rewrote into a
 //!   local trait, against the same model written with free functions (what a rule forbidding
-//!   such impls would ask for), each compiled cold (rustc and wasmtime) in turns.
+//!   such impls would ask for), each compiled cold (rustc and wasmtime) in turns; and rustc alone
+//!   on both and on the alternative to the rewrite, the domain's API compiled into every
+//!   candidate (where such an impl is local and compiles as written).
 
 use std::path::PathBuf;
 use std::sync::Arc;
@@ -120,6 +122,7 @@ pub fn run(
         let current = totals(|r| &r.current);
         let correct = per_reply.iter().filter(|r| r.correct).count();
         let compile = compile_times(&config, &programs, compiles.max(1)).await?;
+        let rustc = rustc_times(&config, &programs, compiles.max(1)).await?;
         if json {
             print_json(&serde_json::json!({
                 "corpus": dir.display().to_string(),
@@ -129,6 +132,7 @@ pub fn run(
                 "current_reading": current,
                 "per_reply": per_reply,
                 "impl_rewrite_compile": compile,
+                "impl_rustc_only": rustc,
             }));
             return Ok(());
         }
@@ -156,8 +160,18 @@ pub fn run(
         }
         for c in &compile {
             println!(
-                "cold compile (rustc + wasmtime), {}: free functions {:.0} ms, impl rewritten into a trait {:.0} ms (median of {}; {:+.1} %); reading the reply {:.0} µs",
+                "cold compile (rustc + wasmtime), {}: free functions {:.0} ms, impl rewritten into a trait {:.0} ms (median of {}; {:+.1} %); reading the reply {:.0} µs (median of 21)",
                 c.model, c.free_functions_ms, c.rewritten_ms, c.compiles, c.change_percent, c.reading_us
+            );
+        }
+        for r in &rustc {
+            println!(
+                "rustc alone, {}: prebuilt API, free functions {:.0} ms; prebuilt API, impl rewritten {:.0} ms; API compiled into the candidate, impl as written {:.0} ms (median of {})",
+                r.model,
+                r.prebuilt_api_free_functions_ms,
+                r.prebuilt_api_impl_rewritten_ms,
+                r.api_in_candidate_impl_as_written_ms,
+                r.compiles
             );
         }
         Ok(())
@@ -412,15 +426,125 @@ fn transition_func(state: &State, action: Action, _rng: &mut Rng) -> State {
 }
 ";
 
-/// Cold compiles, in turns, of each pair's rewritten reply and its free-function twin.
-async fn compile_times(
+/// rustc alone (no wasmtime) on one model three ways: against the prebuilt domain library as free
+/// functions and with the impl rewritten, and with the domain's API compiled into the candidate
+/// itself, where the impl compiles as written (the alternative to the rewrite).
+#[derive(Debug, Serialize)]
+struct RustcFigures {
+    model: &'static str,
+    compiles: usize,
+    prebuilt_api_free_functions_ms: f64,
+    prebuilt_api_impl_rewritten_ms: f64,
+    api_in_candidate_impl_as_written_ms: f64,
+}
+
+/// The code of `reply`'s one ```rust block.
+fn block_of(reply: &str) -> &str {
+    let start = reply.find("```rust\n").map_or(0, |i| i + "```rust\n".len());
+    let end = reply[start..]
+        .find("```")
+        .map_or(reply.len(), |i| start + i);
+    &reply[start..end]
+}
+
+/// A candidate crate with the domain's API inside it (so that an `impl` on its types is local),
+/// its codecs and the export glue.
+fn api_in_candidate_root(api: &str, source: &str, kind: ModelKind) -> String {
+    format!(
+        "mod api {{\n{api}\n}}\npub use api::*;\nguest_sdk::domain_codecs!();\n{source}\n\
+         #[allow(unused_imports)]\nuse guest_sdk::Rng;\n\
+         guest_sdk::export_program!(crate::__Domain; {} => {});\n",
+        kind.name(),
+        kind.function_name()
+    )
+}
+
+async fn rustc_times(
     config: &Config,
     programs: &Programs,
     compiles: usize,
-) -> anyhow::Result<Vec<CompileFigures>> {
-    let pairs = [
+) -> anyhow::Result<Vec<RustcFigures>> {
+    let compiler = &programs.compiler;
+    let rustc = compiler.toolchain().await?.rustc.clone();
+    let sdk = compiler.sdk().await?.clone();
+    let mut figures = Vec::new();
+    for (model, domain, kind, impl_reply, free) in pairs() {
+        let domain = Domain::find(&config.domains_dir(), domain)?;
+        let lib = compiler.domain_lib(&domain).await?;
+        let api = reply::Api::of(&domain.api_source);
+        let rewritten = reply::read(impl_reply, kind, &api)
+            .proposal
+            .map_err(|e| anyhow!("{model}: {e}"))?
+            .source;
+        let variants = [
+            (
+                crate::compile::crate_root(free, &[kind]),
+                Some(lib.rlib.clone()),
+            ),
+            (
+                crate::compile::crate_root(&rewritten, &[kind]),
+                Some(lib.rlib.clone()),
+            ),
+            (
+                api_in_candidate_root(&domain.api_source, block_of(impl_reply), kind),
+                None,
+            ),
+        ];
+        let mut times: [Vec<Duration>; 3] = Default::default();
+        for i in 0..=compiles {
+            for (which, (root, domain_rlib)) in variants.iter().enumerate() {
+                let work = tempfile::tempdir_in(config.cache_dir())?;
+                std::fs::write(work.path().join(crate::compile::CANDIDATE_FILE), root)?;
+                let externs: Vec<(&str, &std::path::Path)> = match domain_rlib {
+                    Some(rlib) => vec![("domain", rlib.as_path())],
+                    None => vec![("serde", sdk.serde.as_path())],
+                };
+                let mut command = std::process::Command::new(&rustc);
+                command
+                    .args(crate::compile::rustc_args(&sdk, &externs))
+                    .args(["-o", "program.wasm", crate::compile::CANDIDATE_FILE])
+                    .current_dir(work.path());
+                let start = Instant::now();
+                let out = tokio::task::spawn_blocking(move || command.output()).await??;
+                let elapsed = start.elapsed();
+                if !out.status.success() {
+                    return Err(anyhow!(
+                        "{model}, variant {which}: rustc failed: {}",
+                        String::from_utf8_lossy(&out.stderr)
+                    ));
+                }
+                if i > 0 {
+                    times[which].push(elapsed);
+                }
+            }
+        }
+        let median = |v: &mut Vec<Duration>| {
+            v.sort();
+            v[v.len() / 2].as_secs_f64() * 1000.0
+        };
+        figures.push(RustcFigures {
+            model,
+            compiles,
+            prebuilt_api_free_functions_ms: median(&mut times[0]),
+            prebuilt_api_impl_rewritten_ms: median(&mut times[1]),
+            api_in_candidate_impl_as_written_ms: median(&mut times[2]),
+        });
+    }
+    Ok(figures)
+}
+
+/// The models timed: a reply with an inherent impl on an API type, and the same model written
+/// with free functions.
+fn pairs() -> [(
+    &'static str,
+    &'static str,
+    ModelKind,
+    &'static str,
+    &'static str,
+); 2] {
+    [
         (
-            "tiger observation (3 methods on State)",
+            "tiger observation (3 items on State)",
             "tiger",
             ModelKind::Observation,
             TIGER_IMPL_REPLY,
@@ -433,18 +557,32 @@ async fn compile_times(
             MINIGRID_IMPL_REPLY,
             MINIGRID_FREE_FUNCTIONS,
         ),
-    ];
+    ]
+}
+
+/// Cold compiles, in turns, of each pair's rewritten reply and its free-function twin.
+async fn compile_times(
+    config: &Config,
+    programs: &Programs,
+    compiles: usize,
+) -> anyhow::Result<Vec<CompileFigures>> {
     let nonce = std::time::SystemTime::now()
         .duration_since(std::time::UNIX_EPOCH)
         .map(|d| d.as_nanos())
         .unwrap_or(0);
     let mut figures = Vec::new();
-    for (model, domain, kind, impl_reply, free) in pairs {
+    for (model, domain, kind, impl_reply, free) in pairs() {
         let domain = Domain::find(&config.domains_dir(), domain)?;
         let api = reply::Api::of(&domain.api_source);
-        let start = Instant::now();
+        let mut reading_times = Vec::new();
+        for _ in 0..21 {
+            let start = Instant::now();
+            std::hint::black_box(reply::read(impl_reply, kind, &api));
+            reading_times.push(start.elapsed());
+        }
+        reading_times.sort();
+        let reading_time = reading_times[reading_times.len() / 2];
         let reading = reply::read(impl_reply, kind, &api);
-        let reading_time = start.elapsed();
         let rewritten = reading
             .proposal
             .map_err(|e| anyhow!("{model}: {e}"))?

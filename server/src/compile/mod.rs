@@ -240,25 +240,61 @@ struct CompileJob {
 /// The name rustc sees for the candidate's file (and so the one its diagnostics use).
 pub const CANDIDATE_FILE: &str = "candidate.rs";
 
-impl CompileJob {
-    /// The crate root: the candidate's lines unchanged, then the export glue after them, so
-    /// that rustc's line numbers are the candidate's own.
-    fn crate_root(&self) -> String {
-        let exports: Vec<String> = self
-            .kinds
-            .iter()
-            .map(|k| format!("{} => {}", k.name(), k.function_name()))
-            .collect();
-        format!(
-            "{}\n\n// ---- generated export glue ----\n\
-             #[allow(unused_imports)]\nuse domain::*;\n\
-             #[allow(unused_imports)]\nuse guest_sdk::Rng;\n\
-             guest_sdk::export_program!(domain::__Domain; {});\n",
-            self.source,
-            exports.join(", ")
-        )
-    }
+/// A candidate's crate root: its lines unchanged, then the export glue after them, so that
+/// rustc's line numbers are the candidate's own.
+pub fn crate_root(source: &str, kinds: &[ModelKind]) -> String {
+    let exports: Vec<String> = kinds
+        .iter()
+        .map(|k| format!("{} => {}", k.name(), k.function_name()))
+        .collect();
+    format!(
+        "{}\n\n// ---- generated export glue ----\n\
+         #[allow(unused_imports)]\nuse domain::*;\n\
+         #[allow(unused_imports)]\nuse guest_sdk::Rng;\n\
+         guest_sdk::export_program!(domain::__Domain; {});\n",
+        source,
+        exports.join(", ")
+    )
+}
 
+/// rustc's arguments for a candidate crate: `candidate.rs` in the current folder compiled to
+/// `program.wasm` against the prebuilt SDK, with `externs` (name, rlib) for its other crates.
+pub fn rustc_args(sdk: &SdkLibs, externs: &[(&str, &std::path::Path)]) -> Vec<String> {
+    let mut args: Vec<String> = [
+        "--edition",
+        "2021",
+        "--crate-type",
+        "cdylib",
+        "--crate-name",
+        "program",
+        "--target",
+        TARGET,
+        "-C",
+        "opt-level=2",
+        "-C",
+        "debuginfo=0",
+        "-C",
+        "strip=debuginfo",
+        "--cap-lints",
+        "allow",
+        "--error-format",
+        "json",
+        "--color",
+        "never",
+    ]
+    .map(String::from)
+    .to_vec();
+    args.extend(sdk.search_flags());
+    args.push("--extern".into());
+    args.push(format!("guest_sdk={}", sdk.guest_sdk.display()));
+    for (name, rlib) in externs {
+        args.push("--extern".into());
+        args.push(format!("{name}={}", rlib.display()));
+    }
+    args
+}
+
+impl CompileJob {
     fn run(self) -> Result<Result<Vec<u8>, BuildFailure>, CompileError> {
         std::fs::create_dir_all(&self.work_root)
             .map_err(|e| CompileError::Setup(format!("{}: {e}", self.work_root.display())))?;
@@ -266,26 +302,14 @@ impl CompileJob {
             .prefix("candidate-")
             .tempdir_in(&self.work_root)
             .map_err(|e| CompileError::Setup(format!("cannot make a compile folder: {e}")))?;
-        std::fs::write(work.path().join(CANDIDATE_FILE), self.crate_root())
-            .map_err(|e| CompileError::Setup(format!("cannot write the candidate: {e}")))?;
+        std::fs::write(
+            work.path().join(CANDIDATE_FILE),
+            crate_root(&self.source, &self.kinds),
+        )
+        .map_err(|e| CompileError::Setup(format!("cannot write the candidate: {e}")))?;
         let mut command = Command::new(&self.rustc);
         command
-            .args([
-                "--edition",
-                "2021",
-                "--crate-type",
-                "cdylib",
-                "--crate-name",
-                "program",
-            ])
-            .args(["--target", TARGET, "-C", "opt-level=2", "-C", "debuginfo=0"])
-            .args(["-C", "strip=debuginfo", "--cap-lints", "allow"])
-            .args(["--error-format", "json", "--color", "never"])
-            .args(self.sdk.search_flags())
-            .arg("--extern")
-            .arg(format!("guest_sdk={}", self.sdk.guest_sdk.display()))
-            .arg("--extern")
-            .arg(format!("domain={}", self.lib.rlib.display()))
+            .args(rustc_args(&self.sdk, &[("domain", &self.lib.rlib)]))
             .arg(format!("--remap-path-prefix={}=", work.path().display()))
             .args(["-o", "program.wasm", CANDIDATE_FILE]);
         let result = run_bounded(command, work.path(), &[], self.limits)

@@ -118,9 +118,10 @@ pub async fn show(
     Ok(Json(json!(summary)))
 }
 
-/// The run's tree: every node with its source, outcome, coverages and Beta parameters.
+/// The run's tree: every node with its source, outcome, coverages, Beta parameters and what
+/// reading its reply changed (`reading`: `[{action, item, line, reason}]`).
 #[utoipa::path(get, path = "/v1/learning-runs/{id}/nodes", tag = "learning", params(("id" = String, Path)),
-    responses((status = 200, description = "`{nodes: [...]}`"), (status = 404, body = ErrorBody)))]
+    responses((status = 200, description = "`{nodes: [...]}`, each with `reading`"), (status = 404, body = ErrorBody)))]
 pub async fn nodes(
     State(state): State<AppState>,
     caller: Caller,
@@ -134,9 +135,10 @@ pub async fn nodes(
     Ok(Json(json!({ "nodes": nodes })))
 }
 
-/// Every LLM exchange of the run: prompt, response, model, tokens, latency.
+/// Every LLM exchange of the run: prompt, response, model, tokens, latency, and what reading the
+/// response changed (`reading`: `[{action, item, line, reason}]`).
 #[utoipa::path(get, path = "/v1/learning-runs/{id}/exchanges", tag = "learning", params(("id" = String, Path)),
-    responses((status = 200, description = "`{exchanges: [...]}`"), (status = 404, body = ErrorBody)))]
+    responses((status = 200, description = "`{exchanges: [...]}`, each with `reading`"), (status = 404, body = ErrorBody)))]
 pub async fn exchanges(
     State(state): State<AppState>,
     caller: Caller,

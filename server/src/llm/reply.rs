@@ -548,7 +548,7 @@ fn combine(
             let end = if index + 1 == count {
                 block.code.len()
             } else {
-                lines.offset(&block.code, item.span().end())
+                through_comment(&block.code, lines.offset(&block.code, item.span().end()))
             };
             let name_line = name_span(item).start().line;
             let mut piece = Piece {
@@ -703,6 +703,18 @@ fn combine(
         source.push_str(&declarations);
     }
     source
+}
+
+/// `end`, moved past the rest of its line when that is only a comment (which goes with the
+/// item before it).
+fn through_comment(code: &str, end: usize) -> usize {
+    let line = code[end..].split('\n').next().unwrap_or("");
+    let rest = line.trim();
+    if rest.is_empty() || rest.starts_with("//") {
+        end + line.len()
+    } else {
+        end
+    }
 }
 
 /// Replacements of byte ranges of a block's code.
@@ -975,7 +987,7 @@ fn methods_of<'a>(imp: &'a syn::ItemImpl, block: &Block, lines: &Lines) -> Vec<M
     imp.items
         .iter()
         .map(|item| {
-            let end = lines.offset(&block.code, item.span().end());
+            let end = through_comment(&block.code, lines.offset(&block.code, item.span().end()));
             let (ident, what) = match item {
                 syn::ImplItem::Fn(f) => (Some(&f.sig.ident), "fn"),
                 syn::ImplItem::Const(c) => (Some(&c.ident), "const"),
@@ -1192,6 +1204,20 @@ pub fn empty_state() -> State { State { tiger_location: 0 } }
         let s = source(&r);
         assert!(s.starts_with("use std::collections::HashMap;\nuse rand::distributions::Uniform;\nfn observation_func"), "{s}");
         assert_eq!(r.changes.len(), 4, "{:?}", said(&r));
+    }
+
+    #[test]
+    fn text_that_is_not_ascii_keeps_items_whole() {
+        let reply = "Voilà: « le tigre » — 85 %.\n\n```rust\n// The 3×3 view, µ-precise: é\nconst NAME: &str = \"écoute → gauche\";\npub struct State { pub tiger_location: u8 } // ← the API's\nfn observation_func(s: &State, a: Action, rng: &mut Rng) -> Observation {\n    let _ = \"ü\"; Observation::None\n}\n```";
+        let r = read_obs(reply);
+        assert_eq!(
+            source(&r),
+            "// The 3×3 view, µ-precise: é\nconst NAME: &str = \"écoute → gauche\";\nfn observation_func(s: &State, a: Action, rng: &mut Rng) -> Observation {\n    let _ = \"ü\"; Observation::None\n}\n"
+        );
+        assert_eq!(
+            said(&r),
+            ["dropped `struct State` (line 6): the API defines it"]
+        );
     }
 
     #[test]
