@@ -504,6 +504,8 @@ impl Lines {
 /// An item of a block, and what becomes of it.
 struct Piece<'a> {
     block: &'a Block,
+    /// Which kept block it is in.
+    block_index: usize,
     /// Its text in the block: from the end of the item before it (so its comments come along)
     /// to its own end (the last piece of a block runs to the block's end).
     range: Range<usize>,
@@ -532,15 +534,23 @@ struct Method<'a> {
 const THE_API_DEFINES_IT: &str = "the API defines it";
 const IN_SCOPE: &str = "the API's items and `Rng` are already in scope";
 
+/// The kept blocks' items as one program; what reading changed goes to `changes`.
 fn combine(
     kept: &[(&Block, &syn::File)],
     kind: ModelKind,
     api: &Api,
     changes: &mut Vec<Change>,
 ) -> String {
-    let function = kind.function_name();
-    let mut pieces: Vec<Piece> = Vec::new();
-    for (block, file) in kept {
+    let mut pieces = pieces_of(kept, kind.function_name(), api);
+    later_definitions_win(&mut pieces);
+    drop_imports_of_dropped(&mut pieces);
+    assemble(&pieces, api, changes)
+}
+
+/// Every item of the kept blocks as a piece, with what reading drops on its own account.
+fn pieces_of<'a>(kept: &[(&'a Block, &'a syn::File)], function: &str, api: &Api) -> Vec<Piece<'a>> {
+    let mut pieces = Vec::new();
+    for (block_index, (block, file)) in kept.iter().enumerate() {
         let lines = Lines::new(&block.code);
         let mut previous_end = 0;
         let count = file.items.len();
@@ -553,6 +563,7 @@ fn combine(
             let name_line = name_span(item).start().line;
             let mut piece = Piece {
                 block,
+                block_index,
                 range: previous_end..end.max(previous_end),
                 item,
                 line: block.first_line + name_line.saturating_sub(1),
@@ -570,36 +581,50 @@ fn combine(
             pieces.push(piece);
         }
     }
-    // The later definition of a name wins.
+    pieces
+}
+
+/// Drops every definition of a name but the last (items by name, inherent impls' items by type
+/// and name); an inherent impl left with nothing goes too.
+fn later_definitions_win(pieces: &mut [Piece]) {
     let mut last: HashMap<String, usize> = HashMap::new();
     for (i, p) in pieces.iter().enumerate() {
         if let (Some(key), None) = (&p.key, &p.dropped) {
             last.insert(key.clone(), i);
         }
     }
-    let lines_of: Vec<usize> = pieces.iter().map(|p| p.line).collect();
+    let lines: Vec<usize> = pieces.iter().map(|p| p.line).collect();
     for (i, p) in pieces.iter_mut().enumerate() {
         if let (Some(key), None) = (&p.key, &p.dropped) {
             let winner = last[key];
             if winner != i {
-                p.dropped = Some(later_wins(p.key.as_deref(), lines_of[winner]));
+                p.dropped = Some(later_wins(key, lines[winner]));
             }
         }
     }
-    let mut last_method: HashMap<String, usize> = HashMap::new();
-    for p in pieces.iter().filter(|p| p.dropped.is_none()) {
-        for m in &p.methods {
+    // Items of inherent impls, by (piece, item) and with the winner's line.
+    let mut last_item: HashMap<String, ((usize, usize), usize)> = HashMap::new();
+    for (i, p) in pieces
+        .iter()
+        .enumerate()
+        .filter(|(_, p)| p.dropped.is_none())
+    {
+        for (j, m) in p.methods.iter().enumerate() {
             if let Some(key) = &m.key {
-                last_method.insert(key.clone(), m.line);
+                last_item.insert(key.clone(), ((i, j), m.line));
             }
         }
     }
-    for p in pieces.iter_mut().filter(|p| p.dropped.is_none()) {
-        for m in &mut p.methods {
+    for (i, p) in pieces
+        .iter_mut()
+        .enumerate()
+        .filter(|(_, p)| p.dropped.is_none())
+    {
+        for (j, m) in p.methods.iter_mut().enumerate() {
             if let Some(key) = &m.key {
-                let winner = last_method[key];
-                if winner != m.line {
-                    m.dropped = Some(later_wins(Some(key), winner));
+                let (winner, line) = last_item[key];
+                if winner != (i, j) {
+                    m.dropped = Some(later_wins(key, line));
                 }
             }
         }
@@ -607,8 +632,11 @@ fn combine(
             p.dropped = Some("every item in it is defined again later".into());
         }
     }
-    // An import from a crate the program cannot link (all but std, core and alloc) that only
-    // dropped items use came with them (`use serde::...` for restated types' derives).
+}
+
+/// Drops an import from a crate the program cannot link (all but std, core and alloc) that only
+/// dropped items use: it came with them (`use serde::...` for restated types' derives).
+fn drop_imports_of_dropped(pieces: &mut [Piece]) {
     let (mut used, mut used_by_dropped) = (BTreeSet::new(), BTreeSet::new());
     for p in pieces.iter() {
         if !matches!(p.item, syn::Item::Use(_)) {
@@ -628,17 +656,18 @@ fn combine(
             }
         }
     }
+}
+
+/// The kept pieces' text, in order, with inherent impls on API types rewritten and their
+/// traits declared after the last line; every drop and rewrite recorded in `changes`.
+fn assemble(pieces: &[Piece], api: &Api, changes: &mut Vec<Change>) -> String {
     // Names taken, for the extension traits' names.
     let mut taken: BTreeSet<String> = api.types.union(&api.values).cloned().collect();
-    for p in &pieces {
-        if let Some(ident) = name_of(p.item) {
-            taken.insert(ident);
-        }
-    }
+    taken.extend(pieces.iter().filter_map(|p| name_of(p.item)));
     let mut source = String::new();
     let mut declarations = String::new();
-    let mut previous_block: Option<*const Block> = None;
-    for p in &pieces {
+    let mut previous_block = None;
+    for p in pieces {
         if let Some(reason) = &p.dropped {
             changes.push(Change {
                 action: ChangeAction::Dropped,
@@ -662,35 +691,29 @@ fn combine(
         }
         if let syn::Item::Impl(imp) = p.item {
             if let Some(ty) = api_type_of_inherent(imp, api) {
-                let name = free_name(&format!("{ty}Ext"), &mut taken);
-                let lines = Lines::new(&p.block.code);
-                match extension(imp, p, &name, &ty, &lines) {
-                    Some((rewrites, declaration)) => {
-                        edits.extend(rewrites);
-                        declarations.push_str(&declaration);
-                        changes.push(Change {
-                            action: ChangeAction::Rewrote,
-                            item: format!("impl {ty}"),
-                            line: p.line,
-                            reason: format!(
-                                "`{ty}` is the API's, defined in another crate, where an inherent impl \
-                                 cannot compile (E0116); it became `impl {name} for {ty}` with the \
-                                 trait `{name}` declared after the program, so its methods, \
-                                 `{ty}::…` paths and constants work unchanged"
-                            ),
-                        });
-                    }
-                    None => {
-                        taken.remove(&name);
-                    }
+                let name = free_name(&format!("{ty}Ext"), &taken);
+                if let Some((rewrites, declaration)) = extension(imp, p, &name, &ty) {
+                    taken.insert(name.clone());
+                    edits.extend(rewrites);
+                    declarations.push_str(&declaration);
+                    changes.push(Change {
+                        action: ChangeAction::Rewrote,
+                        item: format!("impl {ty}"),
+                        line: p.line,
+                        reason: format!(
+                            "`{ty}` is the API's, defined in another crate, where an inherent impl \
+                             cannot compile (E0116); it became `impl {name} for {ty}` with the \
+                             trait `{name}` declared after the program, so its methods, \
+                             `{ty}::…` paths and constants work unchanged"
+                        ),
+                    });
                 }
             }
         }
-        let block: *const Block = p.block;
-        if previous_block.is_some_and(|b| b != block) && !source.ends_with("\n\n") {
+        if previous_block.is_some_and(|b| b != p.block_index) && !source.ends_with("\n\n") {
             source.push('\n');
         }
-        previous_block = Some(block);
+        previous_block = Some(p.block_index);
         source.push_str(&edited(&p.block.code, p.range.clone(), edits));
     }
     let mut source = source.trim_matches('\n').to_string();
@@ -733,21 +756,22 @@ fn edited(code: &str, range: Range<usize>, mut edits: Edits) -> String {
     text
 }
 
-fn later_wins(key: Option<&str>, line: usize) -> String {
-    match key {
-        Some(k) if k.starts_with("use ") => format!("imported again at line {line}"),
-        _ => format!("defined again at line {line}; the later definition is kept"),
+fn later_wins(key: &str, line: usize) -> String {
+    if key.starts_with("use ") {
+        format!("imported again at line {line}")
+    } else {
+        format!("defined again at line {line}; the later definition is kept")
     }
 }
 
-fn free_name(wanted: &str, taken: &mut BTreeSet<String>) -> String {
+/// `wanted`, or `wanted2`, `wanted3`, ... if it is taken.
+fn free_name(wanted: &str, taken: &BTreeSet<String>) -> String {
     let mut name = wanted.to_string();
     let mut n = 2;
     while taken.contains(&name) {
         name = format!("{wanted}{n}");
         n += 1;
     }
-    taken.insert(name.clone());
     name
 }
 
@@ -907,6 +931,10 @@ fn drop_reason(item: &syn::Item, function: &str, api: &Api) -> Option<String> {
 /// Whether a `use` only imports what is in scope already: the API's items, `Rng`, or globs and
 /// items of the crate root, the domain or the SDK.
 fn provided_import(tree: &syn::UseTree, api: &Api) -> bool {
+    if tokens(tree).contains(" as ") {
+        // A rename (`use guest_sdk::Rng as R`) gives a name the program may use.
+        return false;
+    }
     let mut leaves = Vec::new();
     collect_leaves(tree, Vec::new(), &mut leaves);
     !leaves.is_empty()
@@ -1027,14 +1055,9 @@ fn api_type_of_inherent(imp: &syn::ItemImpl, api: &Api) -> Option<String> {
 /// The edits that make `impl Ty { ... }` into `impl Name for Ty { ... }` (the header, the items'
 /// visibility and `const fn`), and the trait's declaration; `None` for an impl with items a
 /// trait cannot declare (associated types, macros).
-fn extension(
-    imp: &syn::ItemImpl,
-    piece: &Piece,
-    name: &str,
-    ty: &str,
-    lines: &Lines,
-) -> Option<(Edits, String)> {
+fn extension(imp: &syn::ItemImpl, piece: &Piece, name: &str, ty: &str) -> Option<(Edits, String)> {
     let code = &piece.block.code;
+    let lines = &Lines::new(code);
     let mut edits = Vec::new();
     let header_start = lines.offset(code, imp.impl_token.span.start());
     let brace = lines.offset(code, imp.brace_token.span.open().start());
@@ -1199,10 +1222,10 @@ pub fn empty_state() -> State { State { tiger_location: 0 } }
 
     #[test]
     fn imports_of_what_is_in_scope_are_dropped_and_others_kept() {
-        let reply = "```rust\nuse super::{State, Action};\nuse crate::*;\nuse rand::Rng;\nuse domain::Observation;\nuse std::collections::HashMap;\nuse rand::distributions::Uniform;\nfn observation_func(s: &State, a: Action, rng: &mut Rng) -> Observation { Observation::None }\n```";
+        let reply = "```rust\nuse super::{State, Action};\nuse crate::*;\nuse rand::Rng;\nuse domain::Observation;\nuse std::collections::HashMap;\nuse rand::distributions::Uniform;\nuse guest_sdk::Rng as R;\nfn observation_func(s: &State, a: Action, rng: &mut Rng) -> Observation { Observation::None }\n```";
         let r = read_obs(reply);
         let s = source(&r);
-        assert!(s.starts_with("use std::collections::HashMap;\nuse rand::distributions::Uniform;\nfn observation_func"), "{s}");
+        assert!(s.starts_with("use std::collections::HashMap;\nuse rand::distributions::Uniform;\nuse guest_sdk::Rng as R;\nfn observation_func"), "{s}");
         assert_eq!(r.changes.len(), 4, "{:?}", said(&r));
     }
 
