@@ -28,7 +28,11 @@ impl TestApp {
     }
 
     pub async fn start_with(config: Config) -> TestApp {
-        let app = Application::build(config.clone(), "127.0.0.1:0", Options::default())
+        TestApp::start_with_options(config, Options::default()).await
+    }
+
+    pub async fn start_with_options(config: Config, options: Options) -> TestApp {
+        let app = Application::build(config.clone(), "127.0.0.1:0", options)
             .await
             .expect("the application builds");
         let base = format!("http://{}", app.local_addr().unwrap());
@@ -458,7 +462,8 @@ async fn bad_requests_get_the_right_4xx_and_change_nothing() {
             "/v1/sessions".into(),
             json!({"domain": "tiger", "planner": {"kind": "magic"}}),
             422,
-            "invalid_field",
+            // Not one of the enum's values: the body does not fit the schema.
+            "invalid_body",
         ),
         (
             "sessions",

@@ -13,6 +13,7 @@ mod fake_llm;
 mod hostile;
 mod http;
 mod learning;
+mod own_domain;
 mod reply_corpus;
 mod sandbox;
 mod support;

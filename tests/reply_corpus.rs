@@ -7,8 +7,6 @@
 
 use std::time::Duration;
 
-use pomdp_coder::config::Config;
-use pomdp_coder::domain::Domain;
 use pomdp_coder::http::{Application, Options};
 use pomdp_coder::learn::ProposerSpec;
 use pomdp_coder::llm::corpus::{self, CorpusReply, Expect};
@@ -51,8 +49,7 @@ async fn every_reply_of_the_corpus_gets_the_outcome_it_is_marked_with() {
 }
 
 fn oracle_reply(domain: &str) -> String {
-    let domain = Domain::find(&Config::new(std::env::temp_dir()).domains_dir(), domain)
-        .expect("the corpus names a built-in domain");
+    let domain = support::builtin(domain);
     format!(
         "The ground truth.\n\n```rust\n{}```\n",
         support::oracle_source(&domain)
@@ -125,11 +122,7 @@ async fn check(reply: CorpusReply) -> Result<(), String> {
             {
                 let id = summary.model_set_id.as_deref().ok_or("no model set")?;
                 let set = learner.model_set(&user, id).await.unwrap().unwrap();
-                let domain = Domain::find(
-                    &Config::new(std::env::temp_dir()).domains_dir(),
-                    &reply.domain,
-                )
-                .unwrap();
+                let domain = support::builtin(&reply.domain);
                 pomdp_coder::modelset::program(&learning::shared().1, &domain, &set)
                     .await
                     .map_err(|e| format!("the model set does not build: {e}"))?;
@@ -217,9 +210,16 @@ async fn what_reading_changed_is_shown_with_the_node_by_tree_and_the_api() {
     );
     assert!(text.contains("read: dropped `enum Action`"), "{text}");
 
-    let app = Application::build(config.clone(), "127.0.0.1:0", Options { local: true })
-        .await
-        .unwrap();
+    let app = Application::build(
+        config.clone(),
+        "127.0.0.1:0",
+        Options {
+            local: true,
+            ..Options::default()
+        },
+    )
+    .await
+    .unwrap();
     let base = format!("http://{}", app.local_addr().unwrap());
     let server = tokio::spawn(app.run());
     let get = |path: String| {

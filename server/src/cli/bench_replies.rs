@@ -18,17 +18,17 @@ use std::sync::Arc;
 use std::time::{Duration, Instant};
 
 use anyhow::{anyhow, Context};
-use guest_sdk::ModelKind;
+use guest_sdk::{Export, ModelKind};
 use serde::Serialize;
 
 use super::print_json;
 use crate::config::Config;
 use crate::dataset;
-use crate::domain::Domain;
 use crate::learn::{Learner, ProposerSpec, RunSettings};
 use crate::llm::corpus::{self, CorpusReply, Expect};
 use crate::llm::reply::{self, Reader};
 use crate::programs::Programs;
+use crate::registry::Registry;
 use crate::store::learning::NewRun;
 use crate::store::users::LOCAL_USER;
 use crate::store::Store;
@@ -76,15 +76,22 @@ pub fn run(
             .context("a folder for the benchmark's store")?;
         let store = Store::open(work.path()).await?;
         let user = store.ensure_user(LOCAL_USER).await?;
-        let learner = Learner::new(store.clone(), programs.clone(), config.clone(), None);
+        let registry = Arc::new(Registry::of(&config));
+        let learner = Learner::new(
+            store.clone(),
+            programs.clone(),
+            registry.clone(),
+            config.clone(),
+            None,
+        );
         let mut tasks = tokio::task::JoinSet::new();
         for (index, reply) in replies.iter().enumerate() {
             for reader in [Reader::BaselineLastBlock, Reader::Current] {
                 let (learner, store, user, reply) =
                     (learner.clone(), store.clone(), user.id.clone(), reply.clone());
-                let config = config.clone();
+                let registry = registry.clone();
                 tasks.spawn(async move {
-                    let trips = trips(&config, &learner, &store, &user, &reply, reader).await;
+                    let trips = trips(&registry, &learner, &store, &user, &reply, reader).await;
                     (index, reader, trips)
                 });
             }
@@ -121,8 +128,8 @@ pub fn run(
         let baseline = totals(|r| &r.baseline);
         let current = totals(|r| &r.current);
         let correct = per_reply.iter().filter(|r| r.correct).count();
-        let compile = compile_times(&config, &programs, compiles.max(1)).await?;
-        let rustc = rustc_times(&config, &programs, compiles.max(1)).await?;
+        let compile = compile_times(&registry, &programs, compiles.max(1)).await?;
+        let rustc = rustc_times(&config, &registry, &programs, compiles.max(1)).await?;
         if json {
             print_json(&serde_json::json!({
                 "corpus": dir.display().to_string(),
@@ -181,14 +188,14 @@ pub fn run(
 /// Round trips until a usable candidate for `reply` under `reader`: a run of budget 0 whose
 /// first answer is the reply and every later one the domain's oracle.
 async fn trips(
-    config: &Config,
+    registry: &Registry,
     learner: &Learner,
     store: &Store,
     user: &str,
     reply: &CorpusReply,
     reader: Reader,
 ) -> anyhow::Result<Trips> {
-    let domain = Domain::find(&config.domains_dir(), &reply.domain)?;
+    let domain = registry.builtin(&reply.domain)?;
     let oracle = std::fs::read_to_string(domain.oracle_path())?;
     let kind = reply.kind.name();
     let mut script = format!("=== {kind}\n{}", reply.text);
@@ -461,6 +468,7 @@ fn api_in_candidate_root(api: &str, source: &str, kind: ModelKind) -> String {
 
 async fn rustc_times(
     config: &Config,
+    registry: &Registry,
     programs: &Programs,
     compiles: usize,
 ) -> anyhow::Result<Vec<RustcFigures>> {
@@ -469,7 +477,7 @@ async fn rustc_times(
     let sdk = compiler.sdk().await?.clone();
     let mut figures = Vec::new();
     for (model, domain, kind, impl_reply, free) in pairs() {
-        let domain = Domain::find(&config.domains_dir(), domain)?;
+        let domain = registry.builtin(domain)?;
         let lib = compiler.domain_lib(&domain).await?;
         let api = reply::Api::of(&domain.api_source);
         let rewritten = reply::read(impl_reply, kind, &api)
@@ -478,11 +486,11 @@ async fn rustc_times(
             .source;
         let variants = [
             (
-                crate::compile::crate_root(free, &[kind]),
+                crate::compile::crate_root(free, &[Export::Model(kind)]),
                 Some(lib.rlib.clone()),
             ),
             (
-                crate::compile::crate_root(&rewritten, &[kind]),
+                crate::compile::crate_root(&rewritten, &[Export::Model(kind)]),
                 Some(lib.rlib.clone()),
             ),
             (
@@ -562,7 +570,7 @@ fn pairs() -> [(
 
 /// Cold compiles, in turns, of each pair's rewritten reply and its free-function twin.
 async fn compile_times(
-    config: &Config,
+    registry: &Registry,
     programs: &Programs,
     compiles: usize,
 ) -> anyhow::Result<Vec<CompileFigures>> {
@@ -572,7 +580,7 @@ async fn compile_times(
         .unwrap_or(0);
     let mut figures = Vec::new();
     for (model, domain, kind, impl_reply, free) in pairs() {
-        let domain = Domain::find(&config.domains_dir(), domain)?;
+        let domain = registry.builtin(domain)?;
         let api = reply::Api::of(&domain.api_source);
         let mut reading_times = Vec::new();
         for _ in 0..21 {

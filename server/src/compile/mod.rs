@@ -19,7 +19,7 @@ use std::path::PathBuf;
 use std::process::Command;
 use std::sync::{Arc, Mutex};
 
-use guest_sdk::ModelKind;
+use guest_sdk::Export;
 use serde::Serialize;
 use tokio::sync::{OnceCell, Semaphore};
 
@@ -174,14 +174,15 @@ impl Compiler {
         Ok(libs::hash_strings(&[&toolchain.version, &lib.fingerprint]))
     }
 
-    /// Validates `source` and compiles it, exporting `kinds`, into wasm bytes.
+    /// Validates `source` and compiles it, exporting `exports` (model kinds or the domain's
+    /// demonstrator), into wasm bytes.
     pub async fn compile(
         &self,
         domain: &Domain,
         source: &str,
-        kinds: &[ModelKind],
+        exports: &[Export],
     ) -> Result<Result<Vec<u8>, BuildFailure>, CompileError> {
-        let required: Vec<RequiredFn> = kinds
+        let required: Vec<RequiredFn> = exports
             .iter()
             .map(|k| RequiredFn {
                 name: k.function_name().to_string(),
@@ -204,7 +205,7 @@ impl Compiler {
         let _permit = self.permits.acquire().await.expect("compile semaphore");
         let job = CompileJob {
             source: source.to_string(),
-            kinds: kinds.to_vec(),
+            exports: exports.to_vec(),
             rustc: toolchain.rustc.clone(),
             sdk,
             lib,
@@ -228,7 +229,7 @@ async fn blocking<T: Send + 'static>(
 /// One rustc run of one candidate.
 struct CompileJob {
     source: String,
-    kinds: Vec<ModelKind>,
+    exports: Vec<Export>,
     rustc: PathBuf,
     sdk: SdkLibs,
     lib: DomainLib,
@@ -242,8 +243,8 @@ pub const CANDIDATE_FILE: &str = "candidate.rs";
 
 /// A candidate's crate root: its lines unchanged, then the export glue after them, so that
 /// rustc's line numbers are the candidate's own.
-pub fn crate_root(source: &str, kinds: &[ModelKind]) -> String {
-    let exports: Vec<String> = kinds
+pub fn crate_root(source: &str, exports: &[Export]) -> String {
+    let exports: Vec<String> = exports
         .iter()
         .map(|k| format!("{} => {}", k.name(), k.function_name()))
         .collect();
@@ -304,7 +305,7 @@ impl CompileJob {
             .map_err(|e| CompileError::Setup(format!("cannot make a compile folder: {e}")))?;
         std::fs::write(
             work.path().join(CANDIDATE_FILE),
-            crate_root(&self.source, &self.kinds),
+            crate_root(&self.source, &self.exports),
         )
         .map_err(|e| CompileError::Setup(format!("cannot write the candidate: {e}")))?;
         let mut command = Command::new(&self.rustc);
@@ -322,7 +323,7 @@ impl CompileJob {
             let diagnostics = diagnostics::render(
                 &result.stderr,
                 candidate_lines,
-                &self.kinds,
+                &self.exports,
                 self.max_diagnostics,
             );
             return Ok(Err(BuildFailure::CompileError { diagnostics }));

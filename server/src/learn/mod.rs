@@ -24,9 +24,10 @@ use tokio::sync::broadcast;
 use tokio_util::sync::CancellationToken;
 
 use crate::config::Config;
-use crate::domain::Domain;
+use crate::domain::{Domain, DomainError};
 use crate::llm::{ChatClient, Script};
 use crate::programs::Programs;
+use crate::registry::Registry;
 use crate::store::learning::{ExchangeRow, NewRun, NodeRow, RunRow};
 use crate::store::{Store, StoreError};
 
@@ -200,6 +201,9 @@ pub enum LearnError {
     NotFound(String),
     #[error("{0}")]
     BadRequest(String),
+    /// The run's domain is not one the user can reach (404 `unknown_domain` over HTTP).
+    #[error(transparent)]
+    Domain(#[from] DomainError),
     #[error("run {0} is already being driven by this process")]
     Busy(String),
     #[error(transparent)]
@@ -217,6 +221,7 @@ pub struct Learner {
 pub(crate) struct Inner {
     pub store: Store,
     pub programs: Arc<Programs>,
+    pub registry: Arc<Registry>,
     pub config: Config,
     pub llm: Option<Arc<ChatClient>>,
     pub events: broadcast::Sender<LearnEvent>,
@@ -236,11 +241,12 @@ impl std::fmt::Debug for Learner {
 }
 
 impl Learner {
-    /// A learner over the store and programs; `llm` is the chat client for `openai` runs
-    /// (`None`: such runs are refused).
+    /// A learner over the store and programs, finding domains in `registry`; `llm` is the chat
+    /// client for `openai` runs (`None`: such runs are refused).
     pub fn new(
         store: Store,
         programs: Arc<Programs>,
+        registry: Arc<Registry>,
         config: Config,
         llm: Option<Arc<ChatClient>>,
     ) -> Learner {
@@ -249,6 +255,7 @@ impl Learner {
             inner: Arc::new(Inner {
                 store,
                 programs,
+                registry,
                 config,
                 llm,
                 events,
@@ -319,7 +326,7 @@ impl Learner {
                         "dataset {dataset_id} has no episodes"
                     )));
                 }
-                let domain = self.domain(&dataset.domain)?;
+                let domain = self.domain(user_id, &dataset.domain)?;
                 if let Some(c) = &continued {
                     if c.domain != dataset.domain {
                         return Err(LearnError::BadRequest(format!(
@@ -405,9 +412,9 @@ impl Learner {
             .await?)
     }
 
-    pub(crate) fn domain(&self, name: &str) -> Result<Domain, LearnError> {
-        Domain::find(&self.inner.config.domains_dir(), name)
-            .map_err(|e| LearnError::BadRequest(e.to_string()))
+    /// The domain `name` as `user_id` sees it (built in, attached, or the user's own).
+    pub(crate) fn domain(&self, user_id: &str, name: &str) -> Result<Arc<Domain>, LearnError> {
+        Ok(self.inner.registry.find(user_id, name)?)
     }
 
     /// Runs (or resumes) run `run_id` to its end: every kind's loop, then the model set.
