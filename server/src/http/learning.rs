@@ -133,7 +133,8 @@ pub async fn show(
     Ok(Json(summary))
 }
 
-/// The run's tree: every node with its source, outcome, coverages and Beta parameters.
+/// The run's tree: every node with its source, outcome, coverages, Beta parameters and what
+/// reading its reply changed (`reading`: `[{action, item, line, reason}]`).
 #[utoipa::path(get, path = "/v1/learning-runs/{id}/nodes", tag = "learning", params(("id" = String, Path)),
     responses((status = 200, description = "The run's nodes", body = NodeList), (status = 404, description = "Not found (or not yours)", body = ErrorBody)))]
 pub async fn nodes(
@@ -149,7 +150,8 @@ pub async fn nodes(
     Ok(Json(NodeList { nodes }))
 }
 
-/// Every LLM exchange of the run: prompt, response, model, tokens, latency.
+/// Every LLM exchange of the run: prompt, response, model, tokens, latency, and what reading the
+/// response changed (`reading`: `[{action, item, line, reason}]`).
 #[utoipa::path(get, path = "/v1/learning-runs/{id}/exchanges", tag = "learning", params(("id" = String, Path)),
     responses((status = 200, description = "The run's exchanges", body = ExchangeList), (status = 404, description = "Not found (or not yours)", body = ErrorBody)))]
 pub async fn exchanges(

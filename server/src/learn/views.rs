@@ -8,6 +8,7 @@ use serde::{Deserialize, Serialize};
 use utoipa::ToSchema;
 
 use super::prompts::Counterexample;
+use crate::llm::reply::Change;
 use crate::llm::Message;
 use crate::programs::Outcome;
 use crate::store::learning::{ExchangeRow, ModelSetRow, NodeRow};
@@ -95,6 +96,9 @@ pub struct NodeView {
     /// Copied from the run this one continues, re-scored on this run's data.
     pub carried: bool,
     pub created_at: String,
+    /// What reading the reply that gave its source changed (dropped restatements, rewritten
+    /// impls, ...).
+    pub reading: Vec<Change>,
 }
 
 impl NodeView {
@@ -129,6 +133,7 @@ impl NodeView {
             attempts: row.attempts,
             carried: row.carried,
             created_at: row.created_at.clone(),
+            reading: row.reading.0.clone(),
         })
     }
 }
@@ -154,6 +159,8 @@ pub struct ExchangeView {
     pub completion_tokens: Option<i64>,
     pub latency_ms: i64,
     pub created_at: String,
+    /// What reading the reply changed (empty until it is read, and for failures).
+    pub reading: Vec<Change>,
 }
 
 impl ExchangeView {
@@ -182,6 +189,7 @@ impl ExchangeView {
             completion_tokens: row.completion_tokens,
             latency_ms: row.latency_ms,
             created_at: row.created_at.clone(),
+            reading: row.reading.0.clone(),
         })
     }
 }
