@@ -212,3 +212,61 @@ fn the_python_client_is_generated_from_the_current_document() {
         "clients/openapi.json is not the server's document: run clients/python/regenerate.sh"
     );
 }
+
+/// The generated Python client, installed in the tests' virtual environment, plays the README's
+/// Tiger walkthrough (`examples/tiger_walkthrough.py`) against a real server: it listens, opens a
+/// door, and the episode ends with the treasure.
+#[tokio::test]
+async fn the_python_client_plays_the_readme_walkthrough() {
+    let python = crate::support::python();
+    let project = crate::support::project_dir();
+    let install = tokio::process::Command::new(&python)
+        .args([
+            "-m",
+            "pip",
+            "install",
+            "-q",
+            "--no-deps",
+            "--no-build-isolation",
+        ])
+        .args(["--force-reinstall"])
+        .arg(project.join("clients/python/pomdp-coder-client"))
+        .output()
+        .await
+        .expect("pip runs");
+    assert!(
+        install.status.success(),
+        "{}",
+        String::from_utf8_lossy(&install.stderr)
+    );
+    let app = crate::http::TestApp::start().await;
+    let token = app.user("python-walker").await;
+    let out = tokio::process::Command::new(&python)
+        .arg(project.join("examples/tiger_walkthrough.py"))
+        .env("POMDP_CODER_URL", &app.base)
+        .env("POMDP_CODER_TOKEN", &token)
+        .output()
+        .await
+        .expect("the walkthrough runs");
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        out.status.success(),
+        "{stdout}{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let last: Value = serde_json::from_str(stdout.lines().last().unwrap()).unwrap();
+    assert_eq!(last["done"], true, "{stdout}");
+    assert_eq!(last["last_reward"], 1.0, "{stdout}");
+    let history = last["history"].as_array().unwrap();
+    assert_eq!(history.len() as u64, last["steps"].as_u64().unwrap());
+    assert_eq!(history[0], "LISTEN", "{stdout}");
+    assert!(
+        history
+            .last()
+            .unwrap()
+            .as_str()
+            .unwrap()
+            .starts_with("OPEN_"),
+        "{stdout}"
+    );
+}

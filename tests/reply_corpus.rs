@@ -92,7 +92,10 @@ async fn check(reply: CorpusReply) -> Result<(), String> {
     let seen = fake.seen();
     match &reply.expect {
         Expect::Scores { coverage } => {
-            if seen.len() != 1 || node.attempts != 1 || node.outcome != pomdp_coder::programs::Outcome::Ok {
+            if seen.len() != 1
+                || node.attempts != 1
+                || node.outcome != pomdp_coder::programs::Outcome::Ok
+            {
                 return Err(format!(
                     "{} requests, {} attempts, outcome {}: {}\nsource:\n{}",
                     seen.len(),

@@ -16,16 +16,16 @@ use crate::sandbox::{GuestInstance, RunFailure};
 #[serde(deny_unknown_fields)]
 pub struct Step {
     /// The state before the action.
-    #[schema(value_type = Object)]
+    #[schema(value_type = Value)]
     pub state: serde_json::Value,
-    #[schema(value_type = Object)]
+    #[schema(value_type = Value)]
     pub action: serde_json::Value,
     /// What the agent perceived after the action.
-    #[schema(value_type = Object)]
+    #[schema(value_type = Value)]
     pub observation: serde_json::Value,
     pub reward: f64,
     pub done: bool,
-    #[schema(value_type = Object)]
+    #[schema(value_type = Value)]
     pub next_state: serde_json::Value,
 }
 

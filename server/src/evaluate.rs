@@ -69,7 +69,7 @@ pub struct UncoveredSample {
     #[schema(value_type = Object)]
     pub condition: Value,
     /// The outcome the dataset has.
-    #[schema(value_type = Object)]
+    #[schema(value_type = Value)]
     pub outcome: Value,
     /// The program's own most likely outcomes for the condition.
     pub model_outcomes: Vec<WeightedOutcome>,
@@ -88,7 +88,7 @@ enum SplitSchema {
 /// An outcome with its probability (exact) or its share of the samples drawn.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize, ToSchema)]
 pub struct WeightedOutcome {
-    #[schema(value_type = Object)]
+    #[schema(value_type = Value)]
     pub outcome: Value,
     pub probability: f64,
 }
@@ -228,7 +228,7 @@ pub enum DistributionMethod {
 /// One outcome of a distribution: its probability (enumeration) or its count (sampling).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize, ToSchema)]
 pub struct OutcomeShare {
-    #[schema(value_type = Object)]
+    #[schema(value_type = Value)]
     pub outcome: Value,
     #[serde(skip_serializing_if = "Option::is_none")]
     pub probability: Option<f64>,

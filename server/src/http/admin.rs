@@ -33,7 +33,7 @@ pub struct Revoked {
 }
 
 /// Every user (admins only).
-#[utoipa::path(get, path = "/v1/admin/users", tag = "admin",
+#[utoipa::path(get, operation_id = "list_users", path = "/v1/admin/users", tag = "admin",
     responses((status = 200, description = "Every user", body = UserList), (status = 403, description = "Not allowed", body = ErrorBody)))]
 pub async fn users(
     State(state): State<AppState>,
@@ -56,7 +56,7 @@ pub async fn users(
 }
 
 /// Revoke every token of a user (admins only).
-#[utoipa::path(post, path = "/v1/admin/users/{name}/revoke", tag = "admin", params(("name" = String, Path)),
+#[utoipa::path(post, operation_id = "revoke_user", path = "/v1/admin/users/{name}/revoke", tag = "admin", params(("name" = String, Path)),
     responses((status = 200, description = "The tokens revoked", body = Revoked), (status = 403, description = "Not allowed", body = ErrorBody), (status = 404, description = "Not found (or not yours)", body = ErrorBody)))]
 pub async fn revoke(
     State(state): State<AppState>,

@@ -184,7 +184,7 @@ impl DatasetView {
 }
 
 /// Create a dataset for a domain (optionally from its demonstrations, and with episodes).
-#[utoipa::path(post, path = "/v1/datasets", tag = "datasets", request_body = CreateDataset,
+#[utoipa::path(post, operation_id = "create_dataset", path = "/v1/datasets", tag = "datasets", request_body = CreateDataset,
     responses((status = 201, description = "The dataset", body = DatasetView), (status = 404, description = "Not found (or not yours)", body = ErrorBody), (status = 422, description = "A well-formed request that cannot apply", body = ErrorBody)))]
 pub async fn create(
     State(state): State<AppState>,
@@ -235,7 +235,7 @@ pub async fn create(
 }
 
 /// The caller's datasets.
-#[utoipa::path(get, path = "/v1/datasets", tag = "datasets", responses((status = 200, description = "The caller's datasets", body = DatasetList)))]
+#[utoipa::path(get, operation_id = "list_datasets", path = "/v1/datasets", tag = "datasets", responses((status = 200, description = "The caller's datasets", body = DatasetList)))]
 pub async fn list(
     State(state): State<AppState>,
     caller: Caller,
@@ -247,7 +247,7 @@ pub async fn list(
 }
 
 /// A dataset: counts and split.
-#[utoipa::path(get, path = "/v1/datasets/{id}", tag = "datasets", params(("id" = String, Path)),
+#[utoipa::path(get, operation_id = "show_dataset", path = "/v1/datasets/{id}", tag = "datasets", params(("id" = String, Path)),
     responses((status = 200, description = "The dataset", body = DatasetView), (status = 404, description = "Not found (or not yours)", body = ErrorBody)))]
 pub async fn show(
     State(state): State<AppState>,
@@ -263,7 +263,7 @@ pub async fn show(
 }
 
 /// Append episodes (all or none).
-#[utoipa::path(post, path = "/v1/datasets/{id}/episodes", tag = "datasets", params(("id" = String, Path)), request_body = AddEpisodes,
+#[utoipa::path(post, operation_id = "add_episodes", path = "/v1/datasets/{id}/episodes", tag = "datasets", params(("id" = String, Path)), request_body = AddEpisodes,
     responses((status = 200, description = "The dataset", body = DatasetView), (status = 404, description = "Not found (or not yours)", body = ErrorBody), (status = 422, description = "A well-formed request that cannot apply", body = ErrorBody)))]
 pub async fn add_episodes(
     State(state): State<AppState>,
@@ -288,7 +288,7 @@ pub async fn add_episodes(
 }
 
 /// Delete a dataset and its episodes.
-#[utoipa::path(delete, path = "/v1/datasets/{id}", tag = "datasets", params(("id" = String, Path)),
+#[utoipa::path(delete, operation_id = "delete_dataset", path = "/v1/datasets/{id}", tag = "datasets", params(("id" = String, Path)),
     responses((status = 204, description = "Deleted"), (status = 404, description = "Not found (or not yours)", body = ErrorBody)))]
 pub async fn delete(
     State(state): State<AppState>,

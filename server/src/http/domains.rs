@@ -32,7 +32,7 @@ pub struct DomainView {
     /// The goal description the prompts show.
     pub goal: String,
     /// The actions in their JSON form, in action-number order.
-    #[schema(value_type = Vec<Object>)]
+    #[schema(value_type = Vec<Value>)]
     pub actions: Vec<Value>,
     /// The model kinds learned.
     #[schema(value_type = Vec<ModelKindSchema>)]
@@ -98,7 +98,7 @@ impl DomainView {
 }
 
 /// The domains the caller can use.
-#[utoipa::path(get, path = "/v1/domains", tag = "domains", responses((status = 200, description = "The domains", body = DomainList)))]
+#[utoipa::path(get, operation_id = "list_domains", path = "/v1/domains", tag = "domains", responses((status = 200, description = "The domains", body = DomainList)))]
 pub async fn list(
     State(state): State<AppState>,
     caller: Caller,
@@ -115,7 +115,7 @@ pub async fn list(
 }
 
 /// One domain: descriptions, `api.rs`, hyperparameters.
-#[utoipa::path(get, path = "/v1/domains/{name}", tag = "domains", params(("name" = String, Path)),
+#[utoipa::path(get, operation_id = "show_domain", path = "/v1/domains/{name}", tag = "domains", params(("name" = String, Path)),
     responses((status = 200, description = "The domain, with `api.rs`", body = DomainView), (status = 404, description = "Not found (or not yours)", body = ErrorBody)))]
 pub async fn show(
     State(state): State<AppState>,
@@ -207,7 +207,7 @@ async fn check_builds(
 /// Register a domain of your own: `domain.toml`, `api.rs` and optionally `oracle.rs`, as the
 /// built-in domains have them. Both sources are untrusted code: they are validated and compiled
 /// like any model program before the domain is kept. Visible to you only.
-#[utoipa::path(post, path = "/v1/domains", tag = "domains", request_body = RegisterDomain,
+#[utoipa::path(post, operation_id = "register_domain", path = "/v1/domains", tag = "domains", request_body = RegisterDomain,
     responses((status = 201, description = "The domain", body = DomainView), (status = 409, description = "Conflicts with the resource's state", body = ErrorBody),
               (status = 422, description = "A well-formed request that cannot apply", body = ErrorBody), (status = 429, description = "A rate or a cap exceeded", body = ErrorBody)))]
 pub async fn register(
@@ -289,7 +289,7 @@ pub async fn register(
 /// (409). Datasets, programs and model sets of it stay; they answer `unknown_domain` where they
 /// need the domain until a domain of that name is registered again. Built-in domains cannot be
 /// deleted (403).
-#[utoipa::path(delete, path = "/v1/domains/{name}", tag = "domains", params(("name" = String, Path)),
+#[utoipa::path(delete, operation_id = "delete_domain", path = "/v1/domains/{name}", tag = "domains", params(("name" = String, Path)),
     responses((status = 204, description = "Deleted"), (status = 403, description = "Not allowed", body = ErrorBody),
               (status = 404, description = "Not found (or not yours)", body = ErrorBody), (status = 409, description = "Conflicts with the resource's state", body = ErrorBody)))]
 pub async fn delete(

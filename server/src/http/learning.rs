@@ -49,7 +49,7 @@ pub fn spawn_drive(learner: Learner, id: String) {
 }
 
 /// Start a learning run: `{"dataset_id", "kinds", "proposer": "openai" | "tabular" | {"scripted": TEXT} | {"replay": RUN}, "budget", "smoothing", "seed", "continue_from"}`.
-#[utoipa::path(post, path = "/v1/learning-runs", tag = "learning", request_body = RunRequest,
+#[utoipa::path(post, operation_id = "create_learning_run", path = "/v1/learning-runs", tag = "learning", request_body = RunRequest,
     responses((status = 201, description = "The run (state `queued`)", body = RunSummary), (status = 404, description = "Not found (or not yours)", body = ErrorBody),
               (status = 422, description = "A well-formed request that cannot apply", body = ErrorBody), (status = 429, description = "A rate or a cap exceeded", body = ErrorBody)))]
 pub async fn create(
@@ -107,7 +107,7 @@ pub struct RunList {
 }
 
 /// The caller's learning runs, newest first.
-#[utoipa::path(get, path = "/v1/learning-runs", tag = "learning", responses((status = 200, description = "The caller's runs", body = RunList)))]
+#[utoipa::path(get, operation_id = "list_learning_runs", path = "/v1/learning-runs", tag = "learning", responses((status = 200, description = "The caller's runs", body = RunList)))]
 pub async fn list(
     State(state): State<AppState>,
     caller: Caller,
@@ -118,7 +118,7 @@ pub async fn list(
 }
 
 /// A run's status and progress per kind.
-#[utoipa::path(get, path = "/v1/learning-runs/{id}", tag = "learning", params(("id" = String, Path)),
+#[utoipa::path(get, operation_id = "show_learning_run", path = "/v1/learning-runs/{id}", tag = "learning", params(("id" = String, Path)),
     responses((status = 200, description = "The run", body = RunSummary), (status = 404, description = "Not found (or not yours)", body = ErrorBody)))]
 pub async fn show(
     State(state): State<AppState>,
@@ -135,7 +135,7 @@ pub async fn show(
 
 /// The run's tree: every node with its source, outcome, coverages, Beta parameters and what
 /// reading its reply changed (`reading`: `[{action, item, line, reason}]`).
-#[utoipa::path(get, path = "/v1/learning-runs/{id}/nodes", tag = "learning", params(("id" = String, Path)),
+#[utoipa::path(get, operation_id = "learning_run_nodes", path = "/v1/learning-runs/{id}/nodes", tag = "learning", params(("id" = String, Path)),
     responses((status = 200, description = "The run's nodes", body = NodeList), (status = 404, description = "Not found (or not yours)", body = ErrorBody)))]
 pub async fn nodes(
     State(state): State<AppState>,
@@ -152,7 +152,7 @@ pub async fn nodes(
 
 /// Every LLM exchange of the run: prompt, response, model, tokens, latency, and what reading the
 /// response changed (`reading`: `[{action, item, line, reason}]`).
-#[utoipa::path(get, path = "/v1/learning-runs/{id}/exchanges", tag = "learning", params(("id" = String, Path)),
+#[utoipa::path(get, operation_id = "learning_run_exchanges", path = "/v1/learning-runs/{id}/exchanges", tag = "learning", params(("id" = String, Path)),
     responses((status = 200, description = "The run's exchanges", body = ExchangeList), (status = 404, description = "Not found (or not yours)", body = ErrorBody)))]
 pub async fn exchanges(
     State(state): State<AppState>,
@@ -168,7 +168,7 @@ pub async fn exchanges(
 }
 
 /// Cancel a run (a finished run stays as it is: 409).
-#[utoipa::path(post, path = "/v1/learning-runs/{id}/cancel", tag = "learning", params(("id" = String, Path)),
+#[utoipa::path(post, operation_id = "cancel_learning_run", path = "/v1/learning-runs/{id}/cancel", tag = "learning", params(("id" = String, Path)),
     responses((status = 200, description = "The run", body = RunSummary), (status = 404, description = "Not found (or not yours)", body = ErrorBody), (status = 409, description = "Conflicts with the resource's state", body = ErrorBody)))]
 pub async fn cancel(
     State(state): State<AppState>,
@@ -193,7 +193,7 @@ fn terminal(state: &str) -> bool {
 
 /// Progress as server-sent events: first the run's summary (`status`), then each exchange, node,
 /// kind and run event as it happens; the stream ends when the run does.
-#[utoipa::path(get, path = "/v1/learning-runs/{id}/events", tag = "learning", params(("id" = String, Path)),
+#[utoipa::path(get, operation_id = "learning_run_events", path = "/v1/learning-runs/{id}/events", tag = "learning", params(("id" = String, Path)),
     responses((status = 200, description = "Server-sent events: `status` (the run), then `exchange`, `node`, `kind` and `run` events", content_type = "text/event-stream", body = String), (status = 404, description = "Not found (or not yours)", body = ErrorBody)))]
 pub async fn events(
     State(state): State<AppState>,
@@ -266,7 +266,7 @@ pub struct AssembleModelSet {
 }
 
 /// Assemble a model set from programs.
-#[utoipa::path(post, path = "/v1/model-sets", tag = "learning", request_body = AssembleModelSet,
+#[utoipa::path(post, operation_id = "assemble_model_set", path = "/v1/model-sets", tag = "learning", request_body = AssembleModelSet,
     responses((status = 201, description = "The model set", body = ModelSetView), (status = 404, description = "Not found (or not yours)", body = ErrorBody), (status = 422, description = "A well-formed request that cannot apply", body = ErrorBody)))]
 pub async fn assemble(
     State(state): State<AppState>,
@@ -327,7 +327,7 @@ pub async fn assemble(
 }
 
 /// The caller's model sets.
-#[utoipa::path(get, path = "/v1/model-sets", tag = "learning", responses((status = 200, description = "The caller's model sets", body = ModelSetList)))]
+#[utoipa::path(get, operation_id = "list_model_sets", path = "/v1/model-sets", tag = "learning", responses((status = 200, description = "The caller's model sets", body = ModelSetList)))]
 pub async fn model_sets(
     State(state): State<AppState>,
     caller: Caller,
@@ -342,7 +342,7 @@ pub async fn model_sets(
 }
 
 /// A model set, with its programs' sources.
-#[utoipa::path(get, path = "/v1/model-sets/{id}", tag = "learning", params(("id" = String, Path)),
+#[utoipa::path(get, operation_id = "show_model_set", path = "/v1/model-sets/{id}", tag = "learning", params(("id" = String, Path)),
     responses((status = 200, description = "The model set, with its programs' sources", body = ModelSetView), (status = 404, description = "Not found (or not yours)", body = ErrorBody)))]
 pub async fn model_set(
     State(state): State<AppState>,

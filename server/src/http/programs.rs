@@ -190,7 +190,7 @@ impl ProgramView {
 }
 
 /// Submit source for one model kind: validated, compiled, sandboxed and scored.
-#[utoipa::path(post, path = "/v1/programs", tag = "programs", request_body = SubmitProgram,
+#[utoipa::path(post, operation_id = "submit_program", path = "/v1/programs", tag = "programs", request_body = SubmitProgram,
     responses((status = 201, description = "The program with its `outcome` and coverage `report`", body = ProgramView),
               (status = 404, description = "Not found (or not yours)", body = ErrorBody), (status = 422, description = "A well-formed request that cannot apply", body = ErrorBody)))]
 pub async fn submit(
@@ -250,7 +250,7 @@ pub async fn submit(
 }
 
 /// The caller's programs, newest first (without their source).
-#[utoipa::path(get, path = "/v1/programs", tag = "programs", responses((status = 200, description = "The caller's programs", body = ProgramList)))]
+#[utoipa::path(get, operation_id = "list_programs", path = "/v1/programs", tag = "programs", responses((status = 200, description = "The caller's programs", body = ProgramList)))]
 pub async fn list(
     State(state): State<AppState>,
     caller: Caller,
@@ -264,7 +264,7 @@ pub async fn list(
 }
 
 /// A program with its source and report.
-#[utoipa::path(get, path = "/v1/programs/{id}", tag = "programs", params(("id" = String, Path)),
+#[utoipa::path(get, operation_id = "show_program", path = "/v1/programs/{id}", tag = "programs", params(("id" = String, Path)),
     responses((status = 200, description = "The program, with its source", body = ProgramView), (status = 404, description = "Not found (or not yours)", body = ErrorBody)))]
 pub async fn show(
     State(state): State<AppState>,
@@ -280,7 +280,7 @@ pub async fn show(
 }
 
 /// The program's outcome distribution for one condition: exact by enumeration, else sampled.
-#[utoipa::path(post, path = "/v1/programs/{id}/distribution", tag = "programs", params(("id" = String, Path)),
+#[utoipa::path(post, operation_id = "program_distribution", path = "/v1/programs/{id}/distribution", tag = "programs", params(("id" = String, Path)),
     request_body = DistributionRequest,
     responses((status = 200, description = "The distribution, exact or sampled", body = DistributionAnswer), (status = 404, description = "Not found (or not yours)", body = ErrorBody), (status = 409, description = "Conflicts with the resource's state", body = ErrorBody), (status = 422, description = "A well-formed request that cannot apply", body = ErrorBody)))]
 pub async fn distribution(

@@ -14,7 +14,7 @@ use crate::sessions::{
 };
 
 /// Create a session: a domain, a model set (`"oracle"`), optionally a simulated world.
-#[utoipa::path(post, path = "/v1/sessions", tag = "sessions", request_body = CreateSession,
+#[utoipa::path(post, operation_id = "create_session", path = "/v1/sessions", tag = "sessions", request_body = CreateSession,
     responses((status = 201, description = "The session, with `id` and its initial belief", body = SessionView),
               (status = 404, description = "Not found (or not yours)", body = ErrorBody), (status = 422, description = "A well-formed request that cannot apply", body = ErrorBody), (status = 429, description = "A rate or a cap exceeded", body = ErrorBody)))]
 pub async fn create(
@@ -43,7 +43,7 @@ pub struct SessionList {
 }
 
 /// The caller's open sessions, newest first.
-#[utoipa::path(get, path = "/v1/sessions", tag = "sessions", responses((status = 200, description = "The caller's open sessions", body = SessionList)))]
+#[utoipa::path(get, operation_id = "list_sessions", path = "/v1/sessions", tag = "sessions", responses((status = 200, description = "The caller's open sessions", body = SessionList)))]
 pub async fn list(
     State(state): State<AppState>,
     caller: Caller,
@@ -53,7 +53,7 @@ pub async fn list(
 }
 
 /// A session with its belief and history.
-#[utoipa::path(get, path = "/v1/sessions/{id}", tag = "sessions", params(("id" = String, Path)),
+#[utoipa::path(get, operation_id = "show_session", path = "/v1/sessions/{id}", tag = "sessions", params(("id" = String, Path)),
     responses((status = 200, description = "The session with `belief` and `history`", body = SessionView), (status = 404, description = "Not found (or not yours)", body = ErrorBody)))]
 pub async fn show(
     State(state): State<AppState>,
@@ -64,7 +64,7 @@ pub async fn show(
 }
 
 /// The planner's next action (nothing is stored).
-#[utoipa::path(post, path = "/v1/sessions/{id}/plan", tag = "sessions", params(("id" = String, Path)),
+#[utoipa::path(post, operation_id = "plan_session", path = "/v1/sessions/{id}/plan", tag = "sessions", params(("id" = String, Path)),
     responses((status = 200, description = "The next action", body = PlanAnswer), (status = 404, description = "Not found (or not yours)", body = ErrorBody), (status = 409, description = "Conflicts with the resource's state", body = ErrorBody)))]
 pub async fn plan(
     State(state): State<AppState>,
@@ -75,7 +75,7 @@ pub async fn plan(
 }
 
 /// Take a step: the action, and the observation when the session has no world.
-#[utoipa::path(post, path = "/v1/sessions/{id}/step", tag = "sessions", params(("id" = String, Path)), request_body = StepInput,
+#[utoipa::path(post, operation_id = "step_session", path = "/v1/sessions/{id}/step", tag = "sessions", params(("id" = String, Path)), request_body = StepInput,
     responses((status = 200, description = "What the step did", body = StepAnswer), (status = 404, description = "Not found (or not yours)", body = ErrorBody), (status = 409, description = "Conflicts with the resource's state", body = ErrorBody), (status = 422, description = "A well-formed request that cannot apply", body = ErrorBody)))]
 pub async fn step(
     State(state): State<AppState>,
@@ -93,7 +93,7 @@ pub struct BeliefQuery {
 }
 
 /// The belief: entropy, effective sample size, the most likely states, and a text picture.
-#[utoipa::path(get, path = "/v1/sessions/{id}/belief", tag = "sessions", params(("id" = String, Path), BeliefQuery),
+#[utoipa::path(get, operation_id = "session_belief", path = "/v1/sessions/{id}/belief", tag = "sessions", params(("id" = String, Path), BeliefQuery),
     responses((status = 200, description = "The belief", body = BeliefSummary), (status = 404, description = "Not found (or not yours)", body = ErrorBody)))]
 pub async fn belief(
     State(state): State<AppState>,
@@ -106,7 +106,7 @@ pub async fn belief(
 }
 
 /// Close a session (it answers 404 afterwards).
-#[utoipa::path(delete, path = "/v1/sessions/{id}", tag = "sessions", params(("id" = String, Path)),
+#[utoipa::path(delete, operation_id = "close_session", path = "/v1/sessions/{id}", tag = "sessions", params(("id" = String, Path)),
     responses((status = 204, description = "Closed"), (status = 404, description = "Not found (or not yours)", body = ErrorBody)))]
 pub async fn close(
     State(state): State<AppState>,

@@ -37,7 +37,7 @@ pub struct Counterexample {
     #[schema(value_type = Object)]
     pub condition: serde_json::Value,
     /// Outcomes the world produced that the model gives no support, distinct, at most 5.
-    #[schema(value_type = Vec<Object>)]
+    #[schema(value_type = Vec<Value>)]
     pub real: Vec<serde_json::Value>,
     /// The model's own most likely outcomes for the condition, at most 5.
     pub model: Vec<ModelOutcome>,
@@ -46,7 +46,7 @@ pub struct Counterexample {
 /// One of the model's outcomes with its probability (exact) or frequency (sampled).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize, utoipa::ToSchema)]
 pub struct ModelOutcome {
-    #[schema(value_type = Object)]
+    #[schema(value_type = Value)]
     pub outcome: serde_json::Value,
     pub probability: f64,
 }

@@ -102,7 +102,7 @@ pub trait Model {
 /// Which planner proposes the next action, with its settings (serialized as
 /// `{"kind": "belief_search", ...settings}` or `{"kind": "pomcp", ...settings}`; a missing
 /// setting takes its default).
-#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize, utoipa::ToSchema)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 #[serde(tag = "kind", rename_all = "snake_case")]
 pub enum PlannerChoice {
     /// The paper's belief-space best-first planner ([`astar`]).

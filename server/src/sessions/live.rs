@@ -59,7 +59,7 @@ pub struct StepInput {
 pub struct StepAnswer {
     /// The step's number (0 for the first).
     pub step: usize,
-    #[schema(value_type = Object)]
+    #[schema(value_type = Value)]
     pub observation: Value,
     /// The world's reward (null without a world unless the caller sent one).
     pub reward: Option<f64>,
@@ -107,7 +107,7 @@ pub struct FilterReport {
 #[derive(Clone, Debug, Serialize, Deserialize, ToSchema)]
 pub struct PlanAnswer {
     /// The action, in the JSON form step takes.
-    #[schema(value_type = Object)]
+    #[schema(value_type = Value)]
     pub action: Value,
     /// Its index in the domain's action list.
     pub index: usize,
@@ -137,7 +137,7 @@ pub struct BeliefSummary {
 /// A state with its probability.
 #[derive(Clone, Debug, Serialize, Deserialize, ToSchema)]
 pub struct WeightedState {
-    #[schema(value_type = Object)]
+    #[schema(value_type = Value)]
     pub state: Value,
     pub probability: f64,
 }
@@ -147,9 +147,9 @@ pub struct WeightedState {
 pub struct StepRecord {
     /// The step's number (0 for the first).
     pub step: usize,
-    #[schema(value_type = Object)]
+    #[schema(value_type = Value)]
     pub action: Value,
-    #[schema(value_type = Object)]
+    #[schema(value_type = Value)]
     pub observation: Value,
     /// The reward (null without a world unless the caller sent one).
     pub reward: Option<f64>,

@@ -1,0 +1,201 @@
+from http import HTTPStatus
+from typing import Any, cast
+from urllib.parse import quote
+
+import httpx
+
+from ...client import AuthenticatedClient, Client
+from ...types import Response, UNSET
+from ... import errors
+
+from ...models.assemble_model_set import AssembleModelSet
+from ...models.error_body import ErrorBody
+from ...models.model_set_view import ModelSetView
+from typing import cast
+
+
+
+def _get_kwargs(
+    *,
+    body: AssembleModelSet,
+
+) -> dict[str, Any]:
+    headers: dict[str, Any] = {}
+
+
+    
+
+    
+
+    _kwargs: dict[str, Any] = {
+        "method": "post",
+        "url": "/v1/model-sets",
+    }
+
+    _kwargs["json"] = body.to_dict()
+
+    headers["Content-Type"] = "application/json"
+
+    _kwargs["headers"] = headers
+    return _kwargs
+
+
+
+def _parse_response(*, client: AuthenticatedClient | Client, response: httpx.Response) -> ErrorBody | ModelSetView | None:
+    if response.status_code == 201:
+        response_201 = ModelSetView.from_dict(response.json())
+
+
+
+        return response_201
+
+    if response.status_code == 404:
+        response_404 = ErrorBody.from_dict(response.json())
+
+
+
+        return response_404
+
+    if response.status_code == 422:
+        response_422 = ErrorBody.from_dict(response.json())
+
+
+
+        return response_422
+
+    if client.raise_on_unexpected_status:
+        raise errors.UnexpectedStatus(response.status_code, response.content)
+    else:
+        return None
+
+
+def _build_response(*, client: AuthenticatedClient | Client, response: httpx.Response) -> Response[ErrorBody | ModelSetView]:
+    return Response(
+        status_code=HTTPStatus(response.status_code),
+        content=response.content,
+        headers=response.headers,
+        parsed=_parse_response(client=client, response=response),
+    )
+
+
+def sync_detailed(
+    *,
+    client: AuthenticatedClient | Client,
+    body: AssembleModelSet,
+
+) -> Response[ErrorBody | ModelSetView]:
+    """ Assemble a model set from programs.
+
+    Args:
+        body (AssembleModelSet): `POST /v1/model-sets`: a model set from submitted programs, one
+            per kind (a kind left out is
+            the domain's oracle's when a session uses the set).
+
+    Raises:
+        errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
+        httpx.TimeoutException: If the request takes longer than Client.timeout.
+
+    Returns:
+        Response[ErrorBody | ModelSetView]
+     """
+
+
+    kwargs = _get_kwargs(
+        body=body,
+
+    )
+
+    response = client.get_httpx_client().request(
+        **kwargs,
+    )
+
+    return _build_response(client=client, response=response)
+
+def sync(
+    *,
+    client: AuthenticatedClient | Client,
+    body: AssembleModelSet,
+
+) -> ErrorBody | ModelSetView | None:
+    """ Assemble a model set from programs.
+
+    Args:
+        body (AssembleModelSet): `POST /v1/model-sets`: a model set from submitted programs, one
+            per kind (a kind left out is
+            the domain's oracle's when a session uses the set).
+
+    Raises:
+        errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
+        httpx.TimeoutException: If the request takes longer than Client.timeout.
+
+    Returns:
+        ErrorBody | ModelSetView
+     """
+
+
+    return sync_detailed(
+        client=client,
+body=body,
+
+    ).parsed
+
+async def asyncio_detailed(
+    *,
+    client: AuthenticatedClient | Client,
+    body: AssembleModelSet,
+
+) -> Response[ErrorBody | ModelSetView]:
+    """ Assemble a model set from programs.
+
+    Args:
+        body (AssembleModelSet): `POST /v1/model-sets`: a model set from submitted programs, one
+            per kind (a kind left out is
+            the domain's oracle's when a session uses the set).
+
+    Raises:
+        errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
+        httpx.TimeoutException: If the request takes longer than Client.timeout.
+
+    Returns:
+        Response[ErrorBody | ModelSetView]
+     """
+
+
+    kwargs = _get_kwargs(
+        body=body,
+
+    )
+
+    response = await client.get_async_httpx_client().request(
+        **kwargs
+    )
+
+    return _build_response(client=client, response=response)
+
+async def asyncio(
+    *,
+    client: AuthenticatedClient | Client,
+    body: AssembleModelSet,
+
+) -> ErrorBody | ModelSetView | None:
+    """ Assemble a model set from programs.
+
+    Args:
+        body (AssembleModelSet): `POST /v1/model-sets`: a model set from submitted programs, one
+            per kind (a kind left out is
+            the domain's oracle's when a session uses the set).
+
+    Raises:
+        errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
+        httpx.TimeoutException: If the request takes longer than Client.timeout.
+
+    Returns:
+        ErrorBody | ModelSetView
+     """
+
+
+    return (await asyncio_detailed(
+        client=client,
+body=body,
+
+    )).parsed

@@ -1,0 +1,177 @@
+""" Contains all the data models used in inputs/outputs """
+
+from .add_episodes import AddEpisodes
+from .assemble_model_set import AssembleModelSet
+from .assemble_model_set_programs import AssembleModelSetPrograms
+from .belief_search_planner import BeliefSearchPlanner
+from .belief_search_planner_kind import BeliefSearchPlannerKind
+from .belief_search_settings import BeliefSearchSettings
+from .belief_summary import BeliefSummary
+from .change import Change
+from .change_action import ChangeAction
+from .counterexample import Counterexample
+from .counterexample_condition import CounterexampleCondition
+from .coverage_answer import CoverageAnswer
+from .create_dataset import CreateDataset
+from .create_session import CreateSession
+from .dataset_list import DatasetList
+from .dataset_view import DatasetView
+from .demo_spec import DemoSpec
+from .distribution_answer import DistributionAnswer
+from .distribution_method import DistributionMethod
+from .distribution_request import DistributionRequest
+from .distribution_request_condition import DistributionRequestCondition
+from .domain_list import DomainList
+from .domain_view import DomainView
+from .domain_view_samples_per_condition_type_0 import DomainViewSamplesPerConditionType0
+from .error_body import ErrorBody
+from .exchange_list import ExchangeList
+from .exchange_purpose import ExchangePurpose
+from .exchange_view import ExchangeView
+from .fallback import Fallback
+from .filter_method import FilterMethod
+from .filter_report import FilterReport
+from .kind_summary import KindSummary
+from .message import Message
+from .model_kind import ModelKind
+from .model_outcome import ModelOutcome
+from .model_set_list import ModelSetList
+from .model_set_program import ModelSetProgram
+from .model_set_view import ModelSetView
+from .model_set_view_programs import ModelSetViewPrograms
+from .node_list import NodeList
+from .node_view import NodeView
+from .outcome import Outcome
+from .outcome_share import OutcomeShare
+from .plan_answer import PlanAnswer
+from .planner_kind import PlannerKind
+from .planner_preset import PlannerPreset
+from .planner_request import PlannerRequest
+from .planner_settings import PlannerSettings
+from .policy import Policy
+from .pomcp_planner import PomcpPlanner
+from .pomcp_planner_kind import PomcpPlannerKind
+from .pomcp_settings import PomcpSettings
+from .program_list import ProgramList
+from .program_view import ProgramView
+from .proposer_spec_type_0 import ProposerSpecType0
+from .proposer_spec_type_1 import ProposerSpecType1
+from .proposer_spec_type_2 import ProposerSpecType2
+from .proposer_spec_type_3 import ProposerSpecType3
+from .reader import Reader
+from .record_request import RecordRequest
+from .register_domain import RegisterDomain
+from .revoked import Revoked
+from .rollout_policy import RolloutPolicy
+from .run_list import RunList
+from .run_request import RunRequest
+from .run_settings import RunSettings
+from .run_state import RunState
+from .run_summary import RunSummary
+from .run_summary_kinds import RunSummaryKinds
+from .session_list import SessionList
+from .session_spec import SessionSpec
+from .session_view import SessionView
+from .split import Split
+from .split_view import SplitView
+from .step import Step
+from .step_answer import StepAnswer
+from .step_input import StepInput
+from .step_record import StepRecord
+from .submit_program import SubmitProgram
+from .uncovered_sample import UncoveredSample
+from .uncovered_sample_condition import UncoveredSampleCondition
+from .user_list import UserList
+from .user_view import UserView
+from .weighted_outcome import WeightedOutcome
+from .weighted_state import WeightedState
+from .world_request import WorldRequest
+
+__all__ = (
+    "AddEpisodes",
+    "AssembleModelSet",
+    "AssembleModelSetPrograms",
+    "BeliefSearchPlanner",
+    "BeliefSearchPlannerKind",
+    "BeliefSearchSettings",
+    "BeliefSummary",
+    "Change",
+    "ChangeAction",
+    "Counterexample",
+    "CounterexampleCondition",
+    "CoverageAnswer",
+    "CreateDataset",
+    "CreateSession",
+    "DatasetList",
+    "DatasetView",
+    "DemoSpec",
+    "DistributionAnswer",
+    "DistributionMethod",
+    "DistributionRequest",
+    "DistributionRequestCondition",
+    "DomainList",
+    "DomainView",
+    "DomainViewSamplesPerConditionType0",
+    "ErrorBody",
+    "ExchangeList",
+    "ExchangePurpose",
+    "ExchangeView",
+    "Fallback",
+    "FilterMethod",
+    "FilterReport",
+    "KindSummary",
+    "Message",
+    "ModelKind",
+    "ModelOutcome",
+    "ModelSetList",
+    "ModelSetProgram",
+    "ModelSetView",
+    "ModelSetViewPrograms",
+    "NodeList",
+    "NodeView",
+    "Outcome",
+    "OutcomeShare",
+    "PlanAnswer",
+    "PlannerKind",
+    "PlannerPreset",
+    "PlannerRequest",
+    "PlannerSettings",
+    "Policy",
+    "PomcpPlanner",
+    "PomcpPlannerKind",
+    "PomcpSettings",
+    "ProgramList",
+    "ProgramView",
+    "ProposerSpecType0",
+    "ProposerSpecType1",
+    "ProposerSpecType2",
+    "ProposerSpecType3",
+    "Reader",
+    "RecordRequest",
+    "RegisterDomain",
+    "Revoked",
+    "RolloutPolicy",
+    "RunList",
+    "RunRequest",
+    "RunSettings",
+    "RunState",
+    "RunSummary",
+    "RunSummaryKinds",
+    "SessionList",
+    "SessionSpec",
+    "SessionView",
+    "Split",
+    "SplitView",
+    "Step",
+    "StepAnswer",
+    "StepInput",
+    "StepRecord",
+    "SubmitProgram",
+    "UncoveredSample",
+    "UncoveredSampleCondition",
+    "UserList",
+    "UserView",
+    "WeightedOutcome",
+    "WeightedState",
+    "WorldRequest",
+)

@@ -1,0 +1,9 @@
+from enum import StrEnum
+
+class ChangeAction(StrEnum):
+    DROPPED = "dropped"
+    IGNORED = "ignored"
+    REWROTE = "rewrote"
+
+    def __str__(self) -> str:
+        return str(self.value)

@@ -1,0 +1,289 @@
+from __future__ import annotations
+
+from collections.abc import Mapping
+from typing import Any, TypeVar, BinaryIO, TextIO, TYPE_CHECKING, Generator
+
+from attrs import define as _attrs_define
+from attrs import field as _attrs_field
+
+from ..types import UNSET, Unset
+
+from ..models.model_kind import ModelKind
+from ..types import UNSET, Unset
+from typing import cast
+
+if TYPE_CHECKING:
+  from ..models.demo_spec import DemoSpec
+  from ..models.domain_view_samples_per_condition_type_0 import DomainViewSamplesPerConditionType0
+  from ..models.planner_settings import PlannerSettings
+
+
+
+
+
+T = TypeVar("T", bound="DomainView")
+
+
+
+@_attrs_define
+class DomainView:
+    """ A domain as the API shows it. The list leaves out `api`, `planner_paper` and
+    `samples_per_condition` (show the domain for them).
+
+        Attributes:
+            actions (list[Any]): The actions in their JSON form, in action-number order.
+            builtin (bool): One of the project's own domains (else the caller's).
+            demos (DemoSpec): `[demos]` in `domain.toml`: how `pomdp-coder demos` records this domain by default.
+            description (str): The environment description the prompts show.
+            discount (float):
+            goal (str): The goal description the prompts show.
+            has_expert (bool): Whether it has its own demonstrator (`expert.rs`).
+            has_oracle (bool): Whether it has an `oracle.rs` (a simulated world, the oracle model set).
+            kinds (list[ModelKind]): The model kinds learned.
+            max_steps (int):
+            name (str):
+            planner (PlannerSettings): Planner settings (the paper's appendix; used by planning sessions).
+            api (None | str | Unset): `api.rs`, as the LLM sees it (not in the list).
+            planner_paper (None | PlannerSettings | Unset):
+            samples_per_condition (DomainViewSamplesPerConditionType0 | None | Unset): Samples drawn per condition when
+                coverage is sampled, by kind (not in the list).
+     """
+
+    actions: list[Any]
+    builtin: bool
+    demos: DemoSpec
+    description: str
+    discount: float
+    goal: str
+    has_expert: bool
+    has_oracle: bool
+    kinds: list[ModelKind]
+    max_steps: int
+    name: str
+    planner: PlannerSettings
+    api: None | str | Unset = UNSET
+    planner_paper: None | PlannerSettings | Unset = UNSET
+    samples_per_condition: DomainViewSamplesPerConditionType0 | None | Unset = UNSET
+    additional_properties: dict[str, Any] = _attrs_field(init=False, factory=dict)
+
+
+
+
+
+    def to_dict(self) -> dict[str, Any]:
+        from ..models.demo_spec import DemoSpec # noqa: PLC0415
+        from ..models.domain_view_samples_per_condition_type_0 import DomainViewSamplesPerConditionType0 # noqa: PLC0415
+        from ..models.planner_settings import PlannerSettings # noqa: PLC0415
+        actions = self.actions
+
+
+
+        builtin = self.builtin
+
+        demos = self.demos.to_dict()
+
+        description = self.description
+
+        discount = self.discount
+
+        goal = self.goal
+
+        has_expert = self.has_expert
+
+        has_oracle = self.has_oracle
+
+        kinds = []
+        for kinds_item_data in self.kinds:
+            kinds_item = kinds_item_data.value
+            kinds.append(kinds_item)
+
+
+
+        max_steps = self.max_steps
+
+        name = self.name
+
+        planner = self.planner.to_dict()
+
+        api: None | str | Unset
+        if isinstance(self.api, Unset):
+            api = UNSET
+        else:
+            api = self.api
+
+        planner_paper: dict[str, Any] | None | Unset
+        if isinstance(self.planner_paper, Unset):
+            planner_paper = UNSET
+        elif isinstance(self.planner_paper, PlannerSettings):
+            planner_paper = self.planner_paper.to_dict()
+        else:
+            planner_paper = self.planner_paper
+
+        samples_per_condition: dict[str, Any] | None | Unset
+        if isinstance(self.samples_per_condition, Unset):
+            samples_per_condition = UNSET
+        elif isinstance(self.samples_per_condition, DomainViewSamplesPerConditionType0):
+            samples_per_condition = self.samples_per_condition.to_dict()
+        else:
+            samples_per_condition = self.samples_per_condition
+
+
+        field_dict: dict[str, Any] = {}
+        field_dict.update(self.additional_properties)
+        field_dict.update({
+            "actions": actions,
+            "builtin": builtin,
+            "demos": demos,
+            "description": description,
+            "discount": discount,
+            "goal": goal,
+            "has_expert": has_expert,
+            "has_oracle": has_oracle,
+            "kinds": kinds,
+            "max_steps": max_steps,
+            "name": name,
+            "planner": planner,
+        })
+        if api is not UNSET:
+            field_dict["api"] = api
+        if planner_paper is not UNSET:
+            field_dict["planner_paper"] = planner_paper
+        if samples_per_condition is not UNSET:
+            field_dict["samples_per_condition"] = samples_per_condition
+
+        return field_dict
+
+
+
+    @classmethod
+    def from_dict(cls: type[T], src_dict: Mapping[str, Any]) -> T:
+        from ..models.demo_spec import DemoSpec # noqa: PLC0415
+        from ..models.domain_view_samples_per_condition_type_0 import DomainViewSamplesPerConditionType0 # noqa: PLC0415
+        from ..models.planner_settings import PlannerSettings # noqa: PLC0415
+        d = dict(src_dict)
+        actions = cast(list[Any], d.pop("actions"))
+
+
+        builtin = d.pop("builtin")
+
+        demos = DemoSpec.from_dict(d.pop("demos"))
+
+
+
+
+        description = d.pop("description")
+
+        discount = d.pop("discount")
+
+        goal = d.pop("goal")
+
+        has_expert = d.pop("has_expert")
+
+        has_oracle = d.pop("has_oracle")
+
+        kinds = []
+        _kinds = d.pop("kinds")
+        for kinds_item_data in (_kinds):
+            kinds_item = ModelKind(kinds_item_data)
+
+
+
+            kinds.append(kinds_item)
+
+
+        max_steps = d.pop("max_steps")
+
+        name = d.pop("name")
+
+        planner = PlannerSettings.from_dict(d.pop("planner"))
+
+
+
+
+        def _parse_api(data: object) -> None | str | Unset:
+            if data is None:
+                return data
+            if isinstance(data, Unset):
+                return data
+            return cast(None | str | Unset, data)
+
+        api = _parse_api(d.pop("api", UNSET))
+
+
+        def _parse_planner_paper(data: object) -> None | PlannerSettings | Unset:
+            if data is None:
+                return data
+            if isinstance(data, Unset):
+                return data
+            try:
+                if not isinstance(data, dict):
+                    raise TypeError()
+                planner_paper_type_0 = PlannerSettings.from_dict(data)
+
+
+
+                return planner_paper_type_0
+            except (TypeError, ValueError, AttributeError, KeyError):
+                pass
+            return cast(None | PlannerSettings | Unset, data)
+
+        planner_paper = _parse_planner_paper(d.pop("planner_paper", UNSET))
+
+
+        def _parse_samples_per_condition(data: object) -> DomainViewSamplesPerConditionType0 | None | Unset:
+            if data is None:
+                return data
+            if isinstance(data, Unset):
+                return data
+            try:
+                if not isinstance(data, dict):
+                    raise TypeError()
+                samples_per_condition_type_0 = DomainViewSamplesPerConditionType0.from_dict(data)
+
+
+
+                return samples_per_condition_type_0
+            except (TypeError, ValueError, AttributeError, KeyError):
+                pass
+            return cast(DomainViewSamplesPerConditionType0 | None | Unset, data)
+
+        samples_per_condition = _parse_samples_per_condition(d.pop("samples_per_condition", UNSET))
+
+
+        domain_view = cls(
+            actions=actions,
+            builtin=builtin,
+            demos=demos,
+            description=description,
+            discount=discount,
+            goal=goal,
+            has_expert=has_expert,
+            has_oracle=has_oracle,
+            kinds=kinds,
+            max_steps=max_steps,
+            name=name,
+            planner=planner,
+            api=api,
+            planner_paper=planner_paper,
+            samples_per_condition=samples_per_condition,
+        )
+
+
+        domain_view.additional_properties = d
+        return domain_view
+
+    @property
+    def additional_keys(self) -> list[str]:
+        return list(self.additional_properties.keys())
+
+    def __getitem__(self, key: str) -> Any:
+        return self.additional_properties[key]
+
+    def __setitem__(self, key: str, value: Any) -> None:
+        self.additional_properties[key] = value
+
+    def __delitem__(self, key: str) -> None:
+        del self.additional_properties[key]
+
+    def __contains__(self, key: str) -> bool:
+        return key in self.additional_properties

@@ -1,0 +1,10 @@
+from enum import StrEnum
+
+class ExchangePurpose(StrEnum):
+    FIX = "fix"
+    INITIAL = "initial"
+    REASK = "reask"
+    REFINE = "refine"
+
+    def __str__(self) -> str:
+        return str(self.value)

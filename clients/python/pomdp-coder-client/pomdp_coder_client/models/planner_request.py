@@ -1,0 +1,333 @@
+from __future__ import annotations
+
+from collections.abc import Mapping
+from typing import Any, TypeVar, BinaryIO, TextIO, TYPE_CHECKING, Generator
+
+from attrs import define as _attrs_define
+from attrs import field as _attrs_field
+
+from ..types import UNSET, Unset
+
+from ..models.planner_kind import PlannerKind
+from ..models.planner_preset import PlannerPreset
+from ..types import UNSET, Unset
+from typing import cast
+
+
+
+
+
+
+T = TypeVar("T", bound="PlannerRequest")
+
+
+
+@_attrs_define
+class PlannerRequest:
+    """ Planner overrides; absent fields keep the preset's values.
+
+        Attributes:
+            action_cost (float | None | Unset):
+            alpha (float | None | Unset):
+            depth (int | None | Unset): POMCP: steps simulated from the root (default 50).
+            expansions (int | None | Unset):
+            exploration (float | None | Unset): POMCP: UCB1's exploration constant (default 1).
+            kind (None | PlannerKind | Unset):
+            lambda_ (float | None | Unset):
+            particles (int | None | Unset): States drawn per expansion (default: the belief's particle count).
+            preset (None | PlannerPreset | Unset):
+            risk (float | None | Unset): Belief search: weight of the premium on actions that may end the episode unrewarded
+                (0 is the paper's planner; default the domain's `risk`, 0 unless its `domain.toml` sets
+                it).
+            rollouts (int | None | Unset):
+            simulations (int | None | Unset): POMCP: simulations per call (default 1000).
+     """
+
+    action_cost: float | None | Unset = UNSET
+    alpha: float | None | Unset = UNSET
+    depth: int | None | Unset = UNSET
+    expansions: int | None | Unset = UNSET
+    exploration: float | None | Unset = UNSET
+    kind: None | PlannerKind | Unset = UNSET
+    lambda_: float | None | Unset = UNSET
+    particles: int | None | Unset = UNSET
+    preset: None | PlannerPreset | Unset = UNSET
+    risk: float | None | Unset = UNSET
+    rollouts: int | None | Unset = UNSET
+    simulations: int | None | Unset = UNSET
+
+
+
+
+
+    def to_dict(self) -> dict[str, Any]:
+        action_cost: float | None | Unset
+        if isinstance(self.action_cost, Unset):
+            action_cost = UNSET
+        else:
+            action_cost = self.action_cost
+
+        alpha: float | None | Unset
+        if isinstance(self.alpha, Unset):
+            alpha = UNSET
+        else:
+            alpha = self.alpha
+
+        depth: int | None | Unset
+        if isinstance(self.depth, Unset):
+            depth = UNSET
+        else:
+            depth = self.depth
+
+        expansions: int | None | Unset
+        if isinstance(self.expansions, Unset):
+            expansions = UNSET
+        else:
+            expansions = self.expansions
+
+        exploration: float | None | Unset
+        if isinstance(self.exploration, Unset):
+            exploration = UNSET
+        else:
+            exploration = self.exploration
+
+        kind: None | str | Unset
+        if isinstance(self.kind, Unset):
+            kind = UNSET
+        elif isinstance(self.kind, PlannerKind):
+            kind = self.kind.value
+        else:
+            kind = self.kind
+
+        lambda_: float | None | Unset
+        if isinstance(self.lambda_, Unset):
+            lambda_ = UNSET
+        else:
+            lambda_ = self.lambda_
+
+        particles: int | None | Unset
+        if isinstance(self.particles, Unset):
+            particles = UNSET
+        else:
+            particles = self.particles
+
+        preset: None | str | Unset
+        if isinstance(self.preset, Unset):
+            preset = UNSET
+        elif isinstance(self.preset, PlannerPreset):
+            preset = self.preset.value
+        else:
+            preset = self.preset
+
+        risk: float | None | Unset
+        if isinstance(self.risk, Unset):
+            risk = UNSET
+        else:
+            risk = self.risk
+
+        rollouts: int | None | Unset
+        if isinstance(self.rollouts, Unset):
+            rollouts = UNSET
+        else:
+            rollouts = self.rollouts
+
+        simulations: int | None | Unset
+        if isinstance(self.simulations, Unset):
+            simulations = UNSET
+        else:
+            simulations = self.simulations
+
+
+        field_dict: dict[str, Any] = {}
+
+        field_dict.update({
+        })
+        if action_cost is not UNSET:
+            field_dict["action_cost"] = action_cost
+        if alpha is not UNSET:
+            field_dict["alpha"] = alpha
+        if depth is not UNSET:
+            field_dict["depth"] = depth
+        if expansions is not UNSET:
+            field_dict["expansions"] = expansions
+        if exploration is not UNSET:
+            field_dict["exploration"] = exploration
+        if kind is not UNSET:
+            field_dict["kind"] = kind
+        if lambda_ is not UNSET:
+            field_dict["lambda"] = lambda_
+        if particles is not UNSET:
+            field_dict["particles"] = particles
+        if preset is not UNSET:
+            field_dict["preset"] = preset
+        if risk is not UNSET:
+            field_dict["risk"] = risk
+        if rollouts is not UNSET:
+            field_dict["rollouts"] = rollouts
+        if simulations is not UNSET:
+            field_dict["simulations"] = simulations
+
+        return field_dict
+
+
+
+    @classmethod
+    def from_dict(cls: type[T], src_dict: Mapping[str, Any]) -> T:
+        d = dict(src_dict)
+        def _parse_action_cost(data: object) -> float | None | Unset:
+            if data is None:
+                return data
+            if isinstance(data, Unset):
+                return data
+            return cast(float | None | Unset, data)
+
+        action_cost = _parse_action_cost(d.pop("action_cost", UNSET))
+
+
+        def _parse_alpha(data: object) -> float | None | Unset:
+            if data is None:
+                return data
+            if isinstance(data, Unset):
+                return data
+            return cast(float | None | Unset, data)
+
+        alpha = _parse_alpha(d.pop("alpha", UNSET))
+
+
+        def _parse_depth(data: object) -> int | None | Unset:
+            if data is None:
+                return data
+            if isinstance(data, Unset):
+                return data
+            return cast(int | None | Unset, data)
+
+        depth = _parse_depth(d.pop("depth", UNSET))
+
+
+        def _parse_expansions(data: object) -> int | None | Unset:
+            if data is None:
+                return data
+            if isinstance(data, Unset):
+                return data
+            return cast(int | None | Unset, data)
+
+        expansions = _parse_expansions(d.pop("expansions", UNSET))
+
+
+        def _parse_exploration(data: object) -> float | None | Unset:
+            if data is None:
+                return data
+            if isinstance(data, Unset):
+                return data
+            return cast(float | None | Unset, data)
+
+        exploration = _parse_exploration(d.pop("exploration", UNSET))
+
+
+        def _parse_kind(data: object) -> None | PlannerKind | Unset:
+            if data is None:
+                return data
+            if isinstance(data, Unset):
+                return data
+            try:
+                if not isinstance(data, str):
+                    raise TypeError()
+                kind_type_0 = PlannerKind(data)
+
+
+
+                return kind_type_0
+            except (TypeError, ValueError, AttributeError, KeyError):
+                pass
+            return cast(None | PlannerKind | Unset, data)
+
+        kind = _parse_kind(d.pop("kind", UNSET))
+
+
+        def _parse_lambda_(data: object) -> float | None | Unset:
+            if data is None:
+                return data
+            if isinstance(data, Unset):
+                return data
+            return cast(float | None | Unset, data)
+
+        lambda_ = _parse_lambda_(d.pop("lambda", UNSET))
+
+
+        def _parse_particles(data: object) -> int | None | Unset:
+            if data is None:
+                return data
+            if isinstance(data, Unset):
+                return data
+            return cast(int | None | Unset, data)
+
+        particles = _parse_particles(d.pop("particles", UNSET))
+
+
+        def _parse_preset(data: object) -> None | PlannerPreset | Unset:
+            if data is None:
+                return data
+            if isinstance(data, Unset):
+                return data
+            try:
+                if not isinstance(data, str):
+                    raise TypeError()
+                preset_type_0 = PlannerPreset(data)
+
+
+
+                return preset_type_0
+            except (TypeError, ValueError, AttributeError, KeyError):
+                pass
+            return cast(None | PlannerPreset | Unset, data)
+
+        preset = _parse_preset(d.pop("preset", UNSET))
+
+
+        def _parse_risk(data: object) -> float | None | Unset:
+            if data is None:
+                return data
+            if isinstance(data, Unset):
+                return data
+            return cast(float | None | Unset, data)
+
+        risk = _parse_risk(d.pop("risk", UNSET))
+
+
+        def _parse_rollouts(data: object) -> int | None | Unset:
+            if data is None:
+                return data
+            if isinstance(data, Unset):
+                return data
+            return cast(int | None | Unset, data)
+
+        rollouts = _parse_rollouts(d.pop("rollouts", UNSET))
+
+
+        def _parse_simulations(data: object) -> int | None | Unset:
+            if data is None:
+                return data
+            if isinstance(data, Unset):
+                return data
+            return cast(int | None | Unset, data)
+
+        simulations = _parse_simulations(d.pop("simulations", UNSET))
+
+
+        planner_request = cls(
+            action_cost=action_cost,
+            alpha=alpha,
+            depth=depth,
+            expansions=expansions,
+            exploration=exploration,
+            kind=kind,
+            lambda_=lambda_,
+            particles=particles,
+            preset=preset,
+            risk=risk,
+            rollouts=rollouts,
+            simulations=simulations,
+        )
+
+        return planner_request
+

@@ -1,0 +1,7 @@
+from enum import StrEnum
+
+class ProposerSpecType0(StrEnum):
+    OPENAI = "openai"
+
+    def __str__(self) -> str:
+        return str(self.value)

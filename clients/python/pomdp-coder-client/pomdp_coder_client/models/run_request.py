@@ -1,0 +1,282 @@
+from __future__ import annotations
+
+from collections.abc import Mapping
+from typing import Any, TypeVar, BinaryIO, TextIO, TYPE_CHECKING, Generator
+
+from attrs import define as _attrs_define
+from attrs import field as _attrs_field
+
+from ..types import UNSET, Unset
+
+from ..models.model_kind import ModelKind
+from ..models.proposer_spec_type_0 import ProposerSpecType0
+from ..models.proposer_spec_type_1 import ProposerSpecType1
+from ..types import UNSET, Unset
+from typing import cast
+
+if TYPE_CHECKING:
+  from ..models.proposer_spec_type_2 import ProposerSpecType2
+  from ..models.proposer_spec_type_3 import ProposerSpecType3
+
+
+
+
+
+T = TypeVar("T", bound="RunRequest")
+
+
+
+@_attrs_define
+class RunRequest:
+    """ What starts a run. JSON:
+    `{"dataset_id": "…", "kinds": ["observation"], "proposer": "openai", "budget": 25,
+      "smoothing": 25.0, "seed": 0, "continue_from": null}`; everything but `dataset_id` is
+    optional (a replay needs no dataset: it takes the replayed run's data, kinds, budget,
+    smoothing and seed; a continuation defaults to the continued run's dataset and kinds).
+
+        Attributes:
+            budget (int | None | Unset): M, the most refinements per kind (default 25).
+            continue_from (None | str | Unset): Online learning: an earlier run of the same user and domain whose trees this
+                run starts
+                from, every node re-scored on this run's data (typically the same dataset with more
+                episodes). A kind whose best carried node still covers everything is not refined.
+            dataset_id (None | str | Unset):
+            kinds (list[ModelKind] | None | Unset): The kinds to learn; the domain's own list when absent.
+            proposer (ProposerSpecType0 | ProposerSpecType1 | ProposerSpecType2 | ProposerSpecType3 | Unset): Who proposes
+                the programs of a run, as a request names it.
+                JSON: `"openai"`, `"tabular"`, `{"scripted": "<script text>"}`, `{"replay": "<run id>"}`.
+            seed (int | None | Unset):
+            smoothing (float | None | Unset): C, the Thompson smoothing constant (default 25).
+     """
+
+    budget: int | None | Unset = UNSET
+    continue_from: None | str | Unset = UNSET
+    dataset_id: None | str | Unset = UNSET
+    kinds: list[ModelKind] | None | Unset = UNSET
+    proposer: ProposerSpecType0 | ProposerSpecType1 | ProposerSpecType2 | ProposerSpecType3 | Unset = UNSET
+    seed: int | None | Unset = UNSET
+    smoothing: float | None | Unset = UNSET
+
+
+
+
+
+    def to_dict(self) -> dict[str, Any]:
+        from ..models.proposer_spec_type_2 import ProposerSpecType2 # noqa: PLC0415
+        from ..models.proposer_spec_type_3 import ProposerSpecType3 # noqa: PLC0415
+        budget: int | None | Unset
+        if isinstance(self.budget, Unset):
+            budget = UNSET
+        else:
+            budget = self.budget
+
+        continue_from: None | str | Unset
+        if isinstance(self.continue_from, Unset):
+            continue_from = UNSET
+        else:
+            continue_from = self.continue_from
+
+        dataset_id: None | str | Unset
+        if isinstance(self.dataset_id, Unset):
+            dataset_id = UNSET
+        else:
+            dataset_id = self.dataset_id
+
+        kinds: list[str] | None | Unset
+        if isinstance(self.kinds, Unset):
+            kinds = UNSET
+        elif isinstance(self.kinds, list):
+            kinds = []
+            for kinds_type_0_item_data in self.kinds:
+                kinds_type_0_item = kinds_type_0_item_data.value
+                kinds.append(kinds_type_0_item)
+
+
+        else:
+            kinds = self.kinds
+
+        proposer: dict[str, Any] | str | Unset
+        if isinstance(self.proposer, Unset):
+            proposer = UNSET
+        elif isinstance(self.proposer, ProposerSpecType0):
+            proposer = self.proposer.value
+        elif isinstance(self.proposer, ProposerSpecType1):
+            proposer = self.proposer.value
+        elif isinstance(self.proposer, ProposerSpecType2):
+            proposer = self.proposer.to_dict()
+        else:
+            proposer = self.proposer.to_dict()
+
+
+        seed: int | None | Unset
+        if isinstance(self.seed, Unset):
+            seed = UNSET
+        else:
+            seed = self.seed
+
+        smoothing: float | None | Unset
+        if isinstance(self.smoothing, Unset):
+            smoothing = UNSET
+        else:
+            smoothing = self.smoothing
+
+
+        field_dict: dict[str, Any] = {}
+
+        field_dict.update({
+        })
+        if budget is not UNSET:
+            field_dict["budget"] = budget
+        if continue_from is not UNSET:
+            field_dict["continue_from"] = continue_from
+        if dataset_id is not UNSET:
+            field_dict["dataset_id"] = dataset_id
+        if kinds is not UNSET:
+            field_dict["kinds"] = kinds
+        if proposer is not UNSET:
+            field_dict["proposer"] = proposer
+        if seed is not UNSET:
+            field_dict["seed"] = seed
+        if smoothing is not UNSET:
+            field_dict["smoothing"] = smoothing
+
+        return field_dict
+
+
+
+    @classmethod
+    def from_dict(cls: type[T], src_dict: Mapping[str, Any]) -> T:
+        from ..models.proposer_spec_type_2 import ProposerSpecType2 # noqa: PLC0415
+        from ..models.proposer_spec_type_3 import ProposerSpecType3 # noqa: PLC0415
+        d = dict(src_dict)
+        def _parse_budget(data: object) -> int | None | Unset:
+            if data is None:
+                return data
+            if isinstance(data, Unset):
+                return data
+            return cast(int | None | Unset, data)
+
+        budget = _parse_budget(d.pop("budget", UNSET))
+
+
+        def _parse_continue_from(data: object) -> None | str | Unset:
+            if data is None:
+                return data
+            if isinstance(data, Unset):
+                return data
+            return cast(None | str | Unset, data)
+
+        continue_from = _parse_continue_from(d.pop("continue_from", UNSET))
+
+
+        def _parse_dataset_id(data: object) -> None | str | Unset:
+            if data is None:
+                return data
+            if isinstance(data, Unset):
+                return data
+            return cast(None | str | Unset, data)
+
+        dataset_id = _parse_dataset_id(d.pop("dataset_id", UNSET))
+
+
+        def _parse_kinds(data: object) -> list[ModelKind] | None | Unset:
+            if data is None:
+                return data
+            if isinstance(data, Unset):
+                return data
+            try:
+                if not isinstance(data, list):
+                    raise TypeError()
+                kinds_type_0 = []
+                _kinds_type_0 = data
+                for kinds_type_0_item_data in (_kinds_type_0):
+                    kinds_type_0_item = ModelKind(kinds_type_0_item_data)
+
+
+
+                    kinds_type_0.append(kinds_type_0_item)
+
+                return kinds_type_0
+            except (TypeError, ValueError, AttributeError, KeyError):
+                pass
+            return cast(list[ModelKind] | None | Unset, data)
+
+        kinds = _parse_kinds(d.pop("kinds", UNSET))
+
+
+        def _parse_proposer(data: object) -> ProposerSpecType0 | ProposerSpecType1 | ProposerSpecType2 | ProposerSpecType3 | Unset:
+            if isinstance(data, Unset):
+                return data
+            try:
+                if not isinstance(data, str):
+                    raise TypeError()
+                componentsschemas_proposer_spec_type_0 = ProposerSpecType0(data)
+
+
+
+                return componentsschemas_proposer_spec_type_0
+            except (TypeError, ValueError, AttributeError, KeyError):
+                pass
+            try:
+                if not isinstance(data, str):
+                    raise TypeError()
+                componentsschemas_proposer_spec_type_1 = ProposerSpecType1(data)
+
+
+
+                return componentsschemas_proposer_spec_type_1
+            except (TypeError, ValueError, AttributeError, KeyError):
+                pass
+            try:
+                if not isinstance(data, dict):
+                    raise TypeError()
+                componentsschemas_proposer_spec_type_2 = ProposerSpecType2.from_dict(data)
+
+
+
+                return componentsschemas_proposer_spec_type_2
+            except (TypeError, ValueError, AttributeError, KeyError):
+                pass
+            if not isinstance(data, dict):
+                raise TypeError()
+            componentsschemas_proposer_spec_type_3 = ProposerSpecType3.from_dict(data)
+
+
+
+            return componentsschemas_proposer_spec_type_3
+
+        proposer = _parse_proposer(d.pop("proposer", UNSET))
+
+
+        def _parse_seed(data: object) -> int | None | Unset:
+            if data is None:
+                return data
+            if isinstance(data, Unset):
+                return data
+            return cast(int | None | Unset, data)
+
+        seed = _parse_seed(d.pop("seed", UNSET))
+
+
+        def _parse_smoothing(data: object) -> float | None | Unset:
+            if data is None:
+                return data
+            if isinstance(data, Unset):
+                return data
+            return cast(float | None | Unset, data)
+
+        smoothing = _parse_smoothing(d.pop("smoothing", UNSET))
+
+
+        run_request = cls(
+            budget=budget,
+            continue_from=continue_from,
+            dataset_id=dataset_id,
+            kinds=kinds,
+            proposer=proposer,
+            seed=seed,
+            smoothing=smoothing,
+        )
+
+        return run_request
+
