@@ -193,7 +193,7 @@ pub fn linker(engine: &Engine) -> wasmtime::Result<Linker<HostState>> {
             }
             let valid = weights.iter().all(|w| w.is_finite() && *w >= 0.0);
             let total: f64 = weights.iter().sum();
-            if !valid || !(total > 0.0 && total.is_finite()) {
+            if !valid || total <= 0.0 || !total.is_finite() {
                 return Err(abort(HostAbort::BadDraw(format!("weights {weights:?}"))));
             }
             let state = caller.data_mut();
