@@ -43,15 +43,33 @@ fn median(mut xs: Vec<f64>) -> f64 {
     xs[xs.len() / 2]
 }
 
-/// Time per model call through the sandbox and natively, on one condition.
+/// Time per model call through the sandbox and natively, on one condition: the fastest round of
+/// each (load from other processes only ever adds time), and the median round beside it.
 struct CallTimes {
     wasm_ns: f64,
     native_ns: f64,
+    wasm_median_ns: f64,
+    native_median_ns: f64,
 }
 
 impl CallTimes {
     fn ratio(&self) -> f64 {
         self.wasm_ns / self.native_ns
+    }
+
+    fn median_ratio(&self) -> f64 {
+        self.wasm_median_ns / self.native_median_ns
+    }
+
+    fn json(&self) -> serde_json::Value {
+        json!({
+            "wasm_native_ratio": self.ratio(),
+            "wasm_ns_per_call": self.wasm_ns,
+            "native_ns_per_call": self.native_ns,
+            "median_wasm_native_ratio": self.median_ratio(),
+            "median_wasm_ns_per_call": self.wasm_median_ns,
+            "median_native_ns_per_call": self.native_median_ns,
+        })
     }
 }
 
@@ -59,40 +77,69 @@ impl std::fmt::Display for CallTimes {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         write!(
             f,
-            "sandbox {:.0} ns/call ({:.0}/s), native {:.0} ns/call; ratio {:.2}",
+            "sandbox {:.0} ns/call ({:.0}/s), native {:.0} ns/call; ratio {:.2} \
+             (median rounds: {:.0} and {:.0} ns, ratio {:.2})",
             self.wasm_ns,
             1e9 / self.wasm_ns,
             self.native_ns,
-            self.ratio()
+            self.ratio(),
+            self.wasm_median_ns,
+            self.native_median_ns,
+            self.median_ratio()
         )
     }
 }
 
 type NativeDispatch = fn(u32, &[u8], &mut Rng) -> guest_sdk::glue::RunResult;
 
-/// Runs the observation model on `condition` many times in the sandbox and natively.
-fn calls_per_second(
+/// Rounds of the call benchmark, and calls per round on each side.
+const CALL_ROUNDS: usize = 40;
+const CALLS_PER_ROUND: usize = 5_000;
+
+/// Runs operation `op` on `condition` in the sandbox and natively, in alternating rounds (so that
+/// both sides see the same machine load), after a round of each to warm up. Every output is an
+/// owned buffer on both sides.
+fn call_times(
     program: &crate::sandbox::Program,
     native: NativeDispatch,
+    op: u32,
     condition: &[u8],
 ) -> anyhow::Result<CallTimes> {
-    let calls = 200_000;
-    let op = ModelKind::Observation.op();
     let mut instance = program.instantiate(1).map_err(|e| anyhow!("{e}"))?;
-    let t = Instant::now();
-    for _ in 0..calls {
-        instance.call(op, condition).map_err(|e| anyhow!("{e}"))?;
-    }
-    let wasm_ns = t.elapsed().as_nanos() as f64 / calls as f64;
     let mut rng = Rng::native(Box::new(NativeDraws(
         rand_chacha::ChaCha8Rng::seed_from_u64(1),
     )));
-    let t = Instant::now();
-    for _ in 0..calls {
-        native(op, std::hint::black_box(condition), &mut rng).map_err(|(_, m)| anyhow!("{m}"))?;
+    let mut sandboxed = || -> anyhow::Result<f64> {
+        let t = Instant::now();
+        for _ in 0..CALLS_PER_ROUND {
+            let out = instance.call(op, condition).map_err(|e| anyhow!("{e}"))?;
+            std::hint::black_box(out);
+        }
+        Ok(t.elapsed().as_nanos() as f64 / CALLS_PER_ROUND as f64)
+    };
+    let mut compiled = || -> anyhow::Result<f64> {
+        let t = Instant::now();
+        for _ in 0..CALLS_PER_ROUND {
+            let out = native(op, std::hint::black_box(condition), &mut rng)
+                .map_err(|(_, m)| anyhow!("{m}"))?;
+            std::hint::black_box(out);
+        }
+        Ok(t.elapsed().as_nanos() as f64 / CALLS_PER_ROUND as f64)
+    };
+    sandboxed()?;
+    compiled()?;
+    let (mut wasm, mut native) = (Vec::new(), Vec::new());
+    for _ in 0..CALL_ROUNDS {
+        wasm.push(sandboxed()?);
+        native.push(compiled()?);
     }
-    let native_ns = t.elapsed().as_nanos() as f64 / calls as f64;
-    Ok(CallTimes { wasm_ns, native_ns })
+    let fastest = |xs: &[f64]| xs.iter().copied().fold(f64::INFINITY, f64::min);
+    Ok(CallTimes {
+        wasm_ns: fastest(&wasm),
+        native_ns: fastest(&native),
+        wasm_median_ns: median(wasm),
+        native_median_ns: median(native),
+    })
 }
 
 /// Times the coverage of `program` (exporting all kinds) on encoded demonstrations, per kind.
@@ -190,8 +237,27 @@ pub fn sandbox(
     )
     .map_err(|e| anyhow!("{e}"))?;
     let op = ModelKind::Observation.op();
-    let tiger = calls_per_second(&program, native::tiger::oracle::__dispatch, &condition)?;
-    say(format!("tiger observation calls: {tiger}"));
+    let tiger_native = native::tiger::oracle::__dispatch;
+    let tiger = call_times(&program, tiger_native, op, &condition)?;
+    say(format!(
+        "tiger observation calls (LISTEN: one draw): {tiger}"
+    ));
+    // Where the fixed cost goes: the same model on a condition that draws nothing, and the
+    // cheapest call there is (the domain's empty state: no decoding, no model function).
+    let no_draw = dataset::condition_wire(
+        &mut codec_instance,
+        ModelKind::Observation,
+        &json!({"next_state": {"tiger_location": 0}, "action": "OPEN_LEFT"}),
+    )
+    .map_err(|e| anyhow!("{e}"))?;
+    let tiger_no_draw = call_times(&program, tiger_native, op, &no_draw)?;
+    say(format!(
+        "tiger observation calls (OPEN_LEFT: no draw): {tiger_no_draw}"
+    ));
+    let empty_state = call_times(&program, tiger_native, abi::OP_EMPTY_STATE, &[])?;
+    say(format!(
+        "empty-state calls (no model function): {empty_state}"
+    ));
 
     // The same on a grid-sized state: MiniGrid Lava's observation of a demonstration's state.
     let lava = Domain::find(&config.domains_dir(), "minigrid-lava")?;
@@ -210,9 +276,10 @@ pub fn sandbox(
         &json!({"next_state": step.next_state, "action": step.action}),
     )
     .map_err(|e| anyhow!("{e}"))?;
-    let grid = calls_per_second(
+    let grid = call_times(
         &lava_program,
         native::minigrid_lava::oracle::__dispatch,
+        op,
         &lava_condition,
     )?;
     say(format!(
@@ -283,12 +350,13 @@ pub fn sandbox(
         "wasm_native_ratio": tiger.ratio(),
         "wasm_ns_per_call": tiger.wasm_ns,
         "native_ns_per_call": tiger.native_ns,
+        "median_wasm_native_ratio": tiger.median_ratio(),
         "calls_per_second": 1e9 / tiger.wasm_ns,
-        "grid": {
-            "wasm_native_ratio": grid.ratio(),
-            "wasm_ns_per_call": grid.wasm_ns,
-            "native_ns_per_call": grid.native_ns,
-        },
+        "rounds": CALL_ROUNDS,
+        "calls_per_round": CALLS_PER_ROUND,
+        "no_draw": tiger_no_draw.json(),
+        "empty_state": empty_state.json(),
+        "grid": grid.json(),
         "cold_compile_ms": cold_ms,
         "cached_load_disk_ms": ms(disk.elapsed),
         "cached_load_memory_ms": ms(memory.elapsed),
