@@ -275,7 +275,7 @@ async fn minigrid_lava_with_the_oracle_succeeds_and_never_walks_into_lava() {
     let (results, seconds) = episodes(&domain, settings, 10).await;
     let means = report("minigrid-lava", &results, seconds);
     for r in &results {
-        assert!(!(r.done && !r.success), "walked into lava: {means:?}");
+        assert!(!r.done || r.success, "walked into lava: {means:?}");
         assert!(r.steps <= domain.spec.max_steps);
     }
     let successes = results.iter().filter(|r| r.success).count();
