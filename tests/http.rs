@@ -984,6 +984,335 @@ async fn metrics_count_requests_by_route_and_status() {
     assert!(response.headers().contains_key("x-request-id"));
 }
 
+/// The value of the sample `series` (a metric name with its labels, as `/metrics` writes it).
+fn metric(text: &str, series: &str) -> Option<f64> {
+    text.lines()
+        .find_map(|line| line.strip_prefix(series)?.strip_prefix(' '))
+        .and_then(|value| value.trim().parse().ok())
+}
+
+/// `GET path` of a child server with a token, as JSON.
+async fn child_get(client: &reqwest::Client, base: &str, token: &str, path: &str) -> Value {
+    client
+        .get(format!("{base}{path}"))
+        .bearer_auth(token)
+        .timeout(Duration::from_secs(60))
+        .send()
+        .await
+        .unwrap()
+        .json()
+        .await
+        .unwrap()
+}
+
+/// `POST path` of a child server with a token and a JSON body: the status and the answer.
+async fn child_post(
+    client: &reqwest::Client,
+    base: &str,
+    token: &str,
+    path: &str,
+    body: Value,
+) -> (StatusCode, Value) {
+    let response = client
+        .post(format!("{base}{path}"))
+        .bearer_auth(token)
+        .json(&body)
+        .timeout(Duration::from_secs(120))
+        .send()
+        .await
+        .unwrap();
+    let status = response.status();
+    (status, response.json().await.unwrap_or(Value::Null))
+}
+
+async fn metrics_of(client: &reqwest::Client, base: &str) -> String {
+    let response = client.get(format!("{base}/metrics")).send().await.unwrap();
+    response.text().await.unwrap()
+}
+
+/// A learning run's id, whichever name the summary gives it.
+fn run_id(run: &Value) -> String {
+    run["id"]
+        .as_str()
+        .or(run["run_id"].as_str())
+        .unwrap_or_else(|| panic!("a run id in {run}"))
+        .to_string()
+}
+
+/// Eight learning runs asked for at once by one user, against a server whose limit is two runs
+/// going per user (the default) and an LLM that never answers (so every accepted run stays
+/// `running`): exactly two are accepted, the six others answer 429 and store nothing.
+#[tokio::test]
+async fn concurrent_learning_run_requests_never_pass_the_per_user_limit() {
+    use crate::fake_llm::{Behaviour, FakeLlm};
+    let fake = FakeLlm::start(vec![], Some(Behaviour::Hang));
+    let env = [
+        ("LLM_BASE_URL", fake.base_url.as_str()),
+        ("LLM_MODEL", "fake-model"),
+    ];
+    let data: PathBuf = support::config().data_dir;
+    let server = ChildServer::start_with_env(&data, &env);
+    let store = Store::open(&data).await.unwrap();
+    let token = store.create_user("ivy", false).await.unwrap().1;
+    let client = reqwest::Client::new();
+    let (status, dataset) = child_post(
+        &client,
+        &server.base,
+        &token,
+        "/v1/datasets",
+        json!({"domain": "tiger", "demos": true}),
+    )
+    .await;
+    assert_eq!(status, 201, "{dataset}");
+    let request =
+        json!({"dataset_id": dataset["id"], "kinds": ["observation"], "proposer": "openai"});
+    let answers = futures_util::future::join_all((0..8).map(|_| {
+        child_post(
+            &client,
+            &server.base,
+            &token,
+            "/v1/learning-runs",
+            request.clone(),
+        )
+    }))
+    .await;
+    let accepted = answers.iter().filter(|(s, _)| *s == 201).count();
+    let refused: Vec<&Value> = answers
+        .iter()
+        .filter(|(s, _)| *s == 429)
+        .map(|(_, body)| body)
+        .collect();
+    assert_eq!((accepted, refused.len()), (2, 6), "{answers:?}");
+    for body in refused {
+        assert_eq!(body["code"], "too_many_runs", "{body}");
+    }
+    let runs = child_get(&client, &server.base, &token, "/v1/learning-runs").await;
+    assert_eq!(runs["runs"].as_array().map(Vec::len), Some(2), "{runs}");
+    let text = metrics_of(&client, &server.base).await;
+    assert_eq!(
+        metric(&text, "pomdp_coder_running_learning_runs"),
+        Some(2.0),
+        "{text}"
+    );
+    server.kill();
+}
+
+/// The store alone: sixteen concurrent creates through two pools on one file (as two processes
+/// would) leave exactly `max_active` runs.
+#[tokio::test]
+async fn the_store_counts_active_runs_and_inserts_in_one_transaction() {
+    use pomdp_coder::store::learning::NewRun;
+    use pomdp_coder::store::StoreError;
+    let data: PathBuf = support::config().data_dir;
+    let (first, second) = (
+        Store::open(&data).await.unwrap(),
+        Store::open(&data).await.unwrap(),
+    );
+    let (user, _) = first.create_user("jo", false).await.unwrap();
+    let dataset = first
+        .create_dataset(&user.id, "tiger", "empty", &[], "test")
+        .await
+        .unwrap();
+    let kinds = ["observation".to_string()];
+    let create = |store: Store| {
+        let (user_id, dataset_id, kinds) = (user.id.clone(), dataset.id.clone(), kinds.clone());
+        async move {
+            store
+                .create_run(NewRun {
+                    user_id: &user_id,
+                    dataset_id: &dataset_id,
+                    episodes: 0,
+                    domain: "tiger",
+                    kinds: &kinds,
+                    proposer: "tabular",
+                    proposer_label: "tabular",
+                    settings: "{}",
+                    max_active: Some(3),
+                })
+                .await
+        }
+    };
+    let results = futures_util::future::join_all((0..16).map(|i| {
+        tokio::spawn(create(if i % 2 == 0 {
+            first.clone()
+        } else {
+            second.clone()
+        }))
+    }))
+    .await;
+    let mut created = 0;
+    for result in results {
+        match result.unwrap() {
+            Ok(_) => created += 1,
+            Err(StoreError::LimitReached(message)) => {
+                assert!(message.contains("3 learning runs are going"), "{message}")
+            }
+            Err(other) => panic!("{other}"),
+        }
+    }
+    assert_eq!(created, 3);
+    assert_eq!(first.runs(&user.id).await.unwrap().len(), 3);
+}
+
+/// Sessions, learning runs and LLM answers are counted in `/metrics` as they happen (a child
+/// server: the registry is its own, so the figures are exact).
+#[tokio::test]
+async fn metrics_count_live_sessions_their_operations_learning_runs_and_llm_tokens() {
+    use crate::fake_llm::{Behaviour, FakeLlm};
+    use crate::learning::{reply, RIGHT_OBSERVATION};
+    // The first answer waits, so that the run is seen going; it covers everything, so the run
+    // ends after it.
+    let answer = reply("Listening is right 85% of the time.", RIGHT_OBSERVATION);
+    let fake = FakeLlm::start(
+        vec![Behaviour::Reply {
+            text: answer.clone(),
+            delay: Duration::from_millis(1500),
+        }],
+        Some(Behaviour::reply(answer)),
+    );
+    let env = [
+        ("LLM_BASE_URL", fake.base_url.as_str()),
+        ("LLM_MODEL", "fake-model"),
+    ];
+    let data: PathBuf = support::config().data_dir;
+    let server = ChildServer::start_with_env(&data, &env);
+    let store = Store::open(&data).await.unwrap();
+    let token = store.create_user("kim", false).await.unwrap().1;
+    let client = reqwest::Client::new();
+    let base = server.base.as_str();
+
+    let text = metrics_of(&client, base).await;
+    assert_eq!(
+        metric(&text, "pomdp_coder_live_sessions"),
+        Some(0.0),
+        "{text}"
+    );
+    assert_eq!(
+        metric(&text, "pomdp_coder_running_learning_runs"),
+        Some(0.0),
+        "{text}"
+    );
+    let (status, session) = child_post(
+        &client,
+        base,
+        &token,
+        "/v1/sessions",
+        json!({"domain": "tiger", "world": {"seed": 3}, "particles": 200}),
+    )
+    .await;
+    assert_eq!(status, 201, "{session}");
+    let id = session["id"].as_str().unwrap().to_string();
+    let (status, plan) = child_post(
+        &client,
+        base,
+        &token,
+        &format!("/v1/sessions/{id}/plan"),
+        json!({}),
+    )
+    .await;
+    assert_eq!(status, 200, "{plan}");
+    for _ in 0..2 {
+        let (status, step) = child_post(
+            &client,
+            base,
+            &token,
+            &format!("/v1/sessions/{id}/step"),
+            json!({"action": "LISTEN"}),
+        )
+        .await;
+        assert_eq!(status, 200, "{step}");
+    }
+    let text = metrics_of(&client, base).await;
+    assert_eq!(
+        metric(&text, "pomdp_coder_live_sessions"),
+        Some(1.0),
+        "{text}"
+    );
+    let count = |text: &str, operation: &str| {
+        metric(
+            text,
+            &format!("pomdp_coder_session_operation_seconds_count{{operation=\"{operation}\"}}"),
+        )
+    };
+    assert_eq!(
+        (
+            count(&text, "create"),
+            count(&text, "plan"),
+            count(&text, "step")
+        ),
+        (Some(1.0), Some(1.0), Some(2.0)),
+        "{text}"
+    );
+    let response = client
+        .delete(format!("{base}/v1/sessions/{id}"))
+        .bearer_auth(&token)
+        .send()
+        .await
+        .unwrap();
+    assert!(response.status().is_success(), "{response:?}");
+    let text = metrics_of(&client, base).await;
+    assert_eq!(
+        metric(&text, "pomdp_coder_live_sessions"),
+        Some(0.0),
+        "{text}"
+    );
+
+    let (_, dataset) = child_post(
+        &client,
+        base,
+        &token,
+        "/v1/datasets",
+        json!({"domain": "tiger", "demos": true}),
+    )
+    .await;
+    let (status, run) = child_post(
+        &client,
+        base,
+        &token,
+        "/v1/learning-runs",
+        json!({"dataset_id": dataset["id"], "kinds": ["observation"], "proposer": "openai", "budget": 2}),
+    )
+    .await;
+    assert_eq!(status, 201, "{run}");
+    let run_path = format!("/v1/learning-runs/{}", run_id(&run));
+    let mut seen_running = false;
+    let mut summary = Value::Null;
+    for _ in 0..1200 {
+        let text = metrics_of(&client, base).await;
+        seen_running |= metric(&text, "pomdp_coder_running_learning_runs") == Some(1.0);
+        summary = child_get(&client, base, &token, &run_path).await;
+        if summary["state"] != "queued" && summary["state"] != "running" {
+            break;
+        }
+        tokio::time::sleep(Duration::from_millis(50)).await;
+    }
+    assert_eq!(summary["state"], "succeeded", "{summary}");
+    assert!(seen_running, "the running run never showed in /metrics");
+    let text = metrics_of(&client, base).await;
+    assert_eq!(
+        metric(&text, "pomdp_coder_running_learning_runs"),
+        Some(0.0),
+        "{text}"
+    );
+    let calls = summary["kinds"]["observation"]["llm_calls"]
+        .as_f64()
+        .unwrap();
+    assert!(calls >= 1.0, "{summary}");
+    // The fake reports 100 prompt and 50 completion tokens per answer.
+    assert_eq!(
+        (
+            metric(&text, "pomdp_coder_llm_tokens_total{direction=\"prompt\"}"),
+            metric(
+                &text,
+                "pomdp_coder_llm_tokens_total{direction=\"completion\"}"
+            ),
+        ),
+        (Some(100.0 * calls), Some(50.0 * calls)),
+        "{text}"
+    );
+    server.kill();
+}
+
 #[tokio::test]
 async fn twenty_clients_stepping_tiger_sessions_for_30_seconds_see_no_errors() {
     let mut config = support::config();

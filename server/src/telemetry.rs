@@ -51,11 +51,6 @@ pub struct OperationLabels {
 }
 
 #[derive(Clone, Debug, Hash, PartialEq, Eq, EncodeLabelSet)]
-pub struct StateLabels {
-    pub state: String,
-}
-
-#[derive(Clone, Debug, Hash, PartialEq, Eq, EncodeLabelSet)]
 pub struct TokenLabels {
     pub direction: String,
 }
@@ -74,8 +69,26 @@ pub struct Metrics {
     pub compile_seconds: Histogram,
     pub session_operations: Family<OperationLabels, Histogram, fn() -> Histogram>,
     pub live_sessions: Gauge,
-    pub learning_runs: Family<StateLabels, Gauge>,
+    pub running_learning_runs: Gauge,
     pub llm_tokens: Family<TokenLabels, Counter>,
+}
+
+/// One of the things a gauge counts: the gauge goes up when this is made and down when it is
+/// dropped, on every path (an error, an eviction, a panic's unwinding).
+#[derive(Debug)]
+pub struct Counted(Gauge);
+
+impl Counted {
+    fn new(gauge: &Gauge) -> Counted {
+        gauge.inc();
+        Counted(gauge.clone())
+    }
+}
+
+impl Drop for Counted {
+    fn drop(&mut self) {
+        self.0.dec();
+    }
 }
 
 impl Metrics {
@@ -110,7 +123,7 @@ impl Metrics {
             Family::<OperationLabels, Histogram, fn() -> Histogram>::new_with_constructor(seconds);
         registry.register(
             "session_operation_seconds",
-            "Sandboxed session work (create, plan, step, belief) by operation",
+            "Sandboxed session work (create, restore, plan, step, show, belief) by operation",
             session_operations.clone(),
         );
         let live_sessions = Gauge::default();
@@ -119,11 +132,11 @@ impl Metrics {
             "Sessions instantiated in memory",
             live_sessions.clone(),
         );
-        let learning_runs = Family::<StateLabels, Gauge>::default();
+        let running_learning_runs = Gauge::default();
         registry.register(
-            "learning_runs",
-            "Learning runs by state",
-            learning_runs.clone(),
+            "running_learning_runs",
+            "Learning runs being driven by this process",
+            running_learning_runs.clone(),
         );
         let llm_tokens = Family::<TokenLabels, Counter>::default();
         registry.register(
@@ -139,7 +152,7 @@ impl Metrics {
             compile_seconds,
             session_operations,
             live_sessions,
-            learning_runs,
+            running_learning_runs,
             llm_tokens,
         }
     }
@@ -150,6 +163,29 @@ impl Metrics {
         prometheus_client::encoding::text::encode(&mut out, &self.registry)
             .expect("metrics encode");
         out
+    }
+
+    /// Counts a live session for as long as the returned value lives.
+    pub fn live_session(&self) -> Counted {
+        Counted::new(&self.live_sessions)
+    }
+
+    /// Counts a learning run being driven for as long as the returned value lives.
+    pub fn running_learning_run(&self) -> Counted {
+        Counted::new(&self.running_learning_runs)
+    }
+
+    /// Counts the tokens an LLM answer reports having used.
+    pub fn llm_tokens(&self, prompt: Option<i64>, completion: Option<i64>) {
+        for (direction, tokens) in [("prompt", prompt), ("completion", completion)] {
+            if let Some(tokens) = tokens.filter(|t| *t > 0) {
+                self.llm_tokens
+                    .get_or_create(&TokenLabels {
+                        direction: direction.to_string(),
+                    })
+                    .inc_by(tokens as u64);
+            }
+        }
     }
 
     /// Records a session operation's duration.

@@ -515,6 +515,7 @@ pub fn bench_learning(data_dir: PathBuf, steps: usize, json: bool) -> anyhow::Re
                 proposer: "bench",
                 proposer_label: "bench",
                 settings: &settings,
+                max_active: None,
             })
             .await?;
         let codec = programs.codec(&domain).await?;

@@ -23,6 +23,7 @@ use super::error::{ApiError, ApiJson, ErrorBody};
 use super::AppState;
 use crate::learn::{LearnError, LearnEvent, Learner, RunRequest};
 use crate::store::learning::ModelSetRow;
+use crate::store::StoreError;
 
 impl From<LearnError> for ApiError {
     fn from(e: LearnError) -> ApiError {
@@ -32,6 +33,9 @@ impl From<LearnError> for ApiError {
                 ApiError::new(StatusCode::UNPROCESSABLE_ENTITY, "invalid_request", m)
             }
             LearnError::Busy(m) => ApiError::conflict(m),
+            LearnError::Store(StoreError::LimitReached(m)) => {
+                ApiError::too_many("too_many_runs", m)
+            }
             LearnError::Store(s) => s.into(),
             LearnError::Service(m) => ApiError::internal(m),
         }
@@ -73,22 +77,11 @@ pub async fn create(
             ));
         }
     }
-    let active = state
+    let limit = Some(state.limits.max_runs_per_user);
+    let run = state
         .learner
-        .runs(&user.id)
-        .await?
-        .iter()
-        .filter(|r| r.state == "queued" || r.state == "running")
-        .count();
-    if active >= state.limits.max_runs_per_user {
-        return Err(ApiError::too_many(
-            "too_many_runs",
-            format!(
-                "{active} learning runs are going, the limit per user; wait for one or cancel it"
-            ),
-        ));
-    }
-    let run = state.learner.create_run(&user.id, request).await?;
+        .create_run_within(&user.id, request, limit)
+        .await?;
     spawn_drive(state.learner.clone(), run.id.clone());
     let summary = state.learner.status(&user.id, &run.id).await?;
     Ok((StatusCode::CREATED, Json(json!(summary))))

@@ -267,6 +267,18 @@ impl Learner {
         user_id: &str,
         request: RunRequest,
     ) -> Result<RunRow, LearnError> {
+        self.create_run_within(user_id, request, None).await
+    }
+
+    /// [`Learner::create_run`], refused with [`StoreError::LimitReached`] when `user_id` already
+    /// has `max_active` runs queued or running (counted in the insert's own transaction, so
+    /// concurrent requests cannot pass the limit together).
+    pub async fn create_run_within(
+        &self,
+        user_id: &str,
+        request: RunRequest,
+        max_active: Option<usize>,
+    ) -> Result<RunRow, LearnError> {
         let store = &self.inner.store;
         let (dataset_id, episodes, domain_name, kinds, settings) = match &request.proposer {
             ProposerSpec::Replay(source_id) => {
@@ -395,6 +407,7 @@ impl Learner {
                 proposer: settings.proposer.name(),
                 proposer_label: &label,
                 settings: &settings_json,
+                max_active,
             })
             .await?)
     }
@@ -408,7 +421,40 @@ impl Learner {
     /// Idempotent: driving a finished run returns its summary; a failed one is retried from
     /// where it stopped. Returns when the run ends, is cancelled, or fails.
     pub async fn drive(&self, run_id: &str) -> Result<RunSummary, LearnError> {
-        run::drive(self, run_id).await
+        let _running = crate::telemetry::metrics().running_learning_run();
+        self.failing_on_panic(run_id, run::drive(self, run_id))
+            .await
+    }
+
+    /// Awaits `drive` (of run `run_id`); a panic inside it marks the run `failed` with the
+    /// panic's message, where it would otherwise stay `running` until a restart resumed it.
+    async fn failing_on_panic(
+        &self,
+        run_id: &str,
+        drive: impl std::future::Future<Output = Result<RunSummary, LearnError>>,
+    ) -> Result<RunSummary, LearnError> {
+        use futures_util::FutureExt;
+        let panic = match std::panic::AssertUnwindSafe(drive).catch_unwind().await {
+            Ok(result) => return result,
+            Err(panic) => panic,
+        };
+        let message = panic
+            .downcast_ref::<&str>()
+            .map(|m| m.to_string())
+            .or_else(|| panic.downcast_ref::<String>().cloned())
+            .unwrap_or_else(|| "a panic without a message".into());
+        let error = format!("the learning task panicked: {message}");
+        tracing::error!(run_id, %error, "learning run failed");
+        self.inner
+            .store
+            .set_run_state(run_id, "failed", Some(&error))
+            .await?;
+        let _ = self.inner.events.send(LearnEvent::Run {
+            run_id: run_id.to_string(),
+            state: "failed".into(),
+            error: Some(error.clone()),
+        });
+        Err(LearnError::Service(error))
     }
 
     /// The summary of run `run_id` of `user_id`.
@@ -584,5 +630,55 @@ mod tests {
             serde_json::to_value(&event).unwrap(),
             serde_json::json!({"event": "run", "run_id": "r", "state": "running", "error": null})
         );
+    }
+
+    #[tokio::test]
+    async fn a_panic_while_driving_marks_the_run_failed_with_its_message() {
+        let dir = tempfile::tempdir().unwrap();
+        let config = Config::new(dir.path());
+        let store = Store::open(dir.path()).await.unwrap();
+        let programs = Arc::new(Programs::new(&config).unwrap());
+        let learner = Learner::new(store.clone(), programs, config, None);
+        let (user, _) = store.create_user("pat", false).await.unwrap();
+        let dataset = store
+            .create_dataset(&user.id, "tiger", "d", &[], "test")
+            .await
+            .unwrap();
+        let run = store
+            .create_run(NewRun {
+                user_id: &user.id,
+                dataset_id: &dataset.id,
+                episodes: 0,
+                domain: "tiger",
+                kinds: &["observation".to_string()],
+                proposer: "tabular",
+                proposer_label: "tabular",
+                settings: "{}",
+                max_active: None,
+            })
+            .await
+            .unwrap();
+        store.set_run_state(&run.id, "running", None).await.unwrap();
+        async fn a_drive_that_panics() -> Result<RunSummary, LearnError> {
+            panic!("the tree lost node {}", 7)
+        }
+        let mut events = learner.subscribe();
+        let result = learner
+            .failing_on_panic(&run.id, a_drive_that_panics())
+            .await;
+        let error = result.expect_err("a panic is an error").to_string();
+        assert!(error.contains("the tree lost node 7"), "{error}");
+        let stored = store.run_any(&run.id).await.unwrap().unwrap();
+        assert_eq!(stored.state, "failed");
+        assert_eq!(
+            stored.error.as_deref(),
+            Some("the learning task panicked: the tree lost node 7")
+        );
+        match events.try_recv().unwrap() {
+            LearnEvent::Run { state, error, .. } => {
+                assert_eq!((state.as_str(), error.is_some()), ("failed", true))
+            }
+            other => panic!("{other:?}"),
+        }
     }
 }

@@ -285,11 +285,14 @@ impl ChatClient {
             .next()
             .and_then(|c| c.message.content)
             .ok_or_else(|| LlmError::BadResponse("no choice with content".into()))?;
+        let prompt_tokens = response.usage.as_ref().and_then(|u| u.prompt_tokens);
+        let completion_tokens = response.usage.as_ref().and_then(|u| u.completion_tokens);
+        crate::telemetry::metrics().llm_tokens(prompt_tokens, completion_tokens);
         Ok(Completion {
             content,
             model: response.model.unwrap_or_else(|| self.config.model.clone()),
-            prompt_tokens: response.usage.as_ref().and_then(|u| u.prompt_tokens),
-            completion_tokens: response.usage.as_ref().and_then(|u| u.completion_tokens),
+            prompt_tokens,
+            completion_tokens,
             latency: start.elapsed(),
             attempts,
         })

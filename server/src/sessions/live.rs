@@ -143,6 +143,8 @@ pub struct Live {
     steps: usize,
     done: bool,
     rejuvenations_left: usize,
+    /// Counts this session in the `live_sessions` gauge while it is in memory.
+    _counted: crate::telemetry::Counted,
 }
 
 fn encode_belief(belief: &Belief) -> Vec<u8> {
@@ -222,6 +224,7 @@ impl Live {
             lost: false,
             steps: 0,
             done: false,
+            _counted: crate::telemetry::metrics().live_session(),
         };
         Ok((live, row))
     }
@@ -273,6 +276,7 @@ impl Live {
             rejuvenations_left: row.rejuvenations_left as usize,
             spec,
             row,
+            _counted: crate::telemetry::metrics().live_session(),
         })
     }
 

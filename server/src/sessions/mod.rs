@@ -130,6 +130,7 @@ impl Sessions {
         let owner = user_id.to_string();
         let models_name = request.models.clone();
         let (live, row) = run_blocking(move || {
+            let _timed = Timed::start("create");
             Live::create(
                 id,
                 owner,
@@ -211,6 +212,7 @@ impl Sessions {
         &self,
         user_id: &str,
         id: &str,
+        operation: &'static str,
         f: impl FnOnce(&mut Live) -> Result<(T, Option<live::Persist>), SessionError> + Send + 'static,
     ) -> Result<T, SessionError> {
         let slot = self.slot(user_id, id).await?;
@@ -220,6 +222,7 @@ impl Sessions {
             None => self.restore(user_id, id).await?,
         };
         let (live, result) = run_blocking(move || {
+            let _timed = Timed::start(operation);
             let mut live = live;
             let result = f(&mut live);
             (live, result)
@@ -261,13 +264,16 @@ impl Sessions {
             Some(_) => Some(self.models(user_id, &domain, "oracle").await?),
             None => None,
         };
-        run_blocking(move || Live::restore(row, spec, steps, domain, &models, world.as_deref()))
-            .await?
+        run_blocking(move || {
+            let _timed = Timed::start("restore");
+            Live::restore(row, spec, steps, domain, &models, world.as_deref())
+        })
+        .await?
     }
 
     /// The next action the planner proposes (nothing is stored).
     pub async fn plan(&self, user_id: &str, id: &str) -> Result<PlanAnswer, SessionError> {
-        self.with_live(user_id, id, |live| Ok((live.plan()?, None)))
+        self.with_live(user_id, id, "plan", |live| Ok((live.plan()?, None)))
             .await
     }
 
@@ -278,7 +284,7 @@ impl Sessions {
         id: &str,
         input: StepInput,
     ) -> Result<StepAnswer, SessionError> {
-        self.with_live(user_id, id, move |live| {
+        self.with_live(user_id, id, "step", move |live| {
             let (answer, persist) = live.step(input)?;
             Ok((answer, Some(persist)))
         })
@@ -288,7 +294,9 @@ impl Sessions {
     /// The session with its belief and history.
     pub async fn show(&self, user_id: &str, id: &str) -> Result<Value, SessionError> {
         let mut view = self
-            .with_live(user_id, id, |live| Ok((live.view_without_history(), None)))
+            .with_live(user_id, id, "show", |live| {
+                Ok((live.view_without_history(), None))
+            })
             .await?;
         // Read after `with_live` checked the session is the caller's. A step committed in
         // between would show in the history but not in the view.
@@ -309,7 +317,7 @@ impl Sessions {
         id: &str,
         top: usize,
     ) -> Result<BeliefSummary, SessionError> {
-        self.with_live(user_id, id, move |live| {
+        self.with_live(user_id, id, "belief", move |live| {
             Ok((live.belief_summary(top)?, None))
         })
         .await
@@ -328,6 +336,28 @@ impl Sessions {
     pub async fn list(&self, user_id: &str) -> Result<Vec<Value>, SessionError> {
         let rows = self.store.sessions(user_id).await?;
         Ok(rows.iter().map(live::row_summary).collect())
+    }
+}
+
+/// Times a session operation's sandboxed work into `session_operation_seconds` when dropped
+/// (so a failed operation is timed too).
+struct Timed {
+    operation: &'static str,
+    start: std::time::Instant,
+}
+
+impl Timed {
+    fn start(operation: &'static str) -> Timed {
+        Timed {
+            operation,
+            start: std::time::Instant::now(),
+        }
+    }
+}
+
+impl Drop for Timed {
+    fn drop(&mut self) {
+        crate::telemetry::metrics().session_operation(self.operation, self.start.elapsed());
     }
 }
 

@@ -110,16 +110,38 @@ pub struct NewRun<'a> {
     pub proposer: &'a str,
     pub proposer_label: &'a str,
     pub settings: &'a str,
+    /// Refuse the run ([`StoreError::LimitReached`]) when the user already has this many runs
+    /// queued or running; `None`: no limit.
+    pub max_active: Option<usize>,
 }
 
 const NOW: &str = "strftime('%Y-%m-%dT%H:%M:%fZ', 'now')";
 
 impl Store {
     /// Stores a queued run with one queued row per kind; returns it.
+    ///
+    /// The count of the user's active runs and the insert share one transaction that takes the
+    /// database's write lock at its start (`BEGIN IMMEDIATE`), so concurrent creates, from this
+    /// process or another on the same file, are counted one after another and never pass the
+    /// limit together.
     pub async fn create_run(&self, run: NewRun<'_>) -> Result<RunRow, StoreError> {
         let id = new_id();
         let kinds = serde_json::to_string(run.kinds).expect("strings serialize");
-        let mut tx = self.pool.begin().await?;
+        let mut tx = self.pool.begin_with("BEGIN IMMEDIATE").await?;
+        if let Some(limit) = run.max_active {
+            let (active,): (i64,) = sqlx::query_as(
+                "SELECT COUNT(*) FROM learning_runs \
+                 WHERE user_id = ? AND state IN ('queued', 'running')",
+            )
+            .bind(run.user_id)
+            .fetch_one(&mut *tx)
+            .await?;
+            if active as usize >= limit {
+                return Err(StoreError::LimitReached(format!(
+                    "{active} learning runs are going, the limit per user; wait for one or cancel it"
+                )));
+            }
+        }
         sqlx::query(
             "INSERT INTO learning_runs (id, user_id, dataset_id, episodes, domain, kinds, proposer, \
              proposer_label, settings) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?)",

@@ -30,6 +30,9 @@ pub enum StoreError {
     Corrupt(String),
     #[error("{0}")]
     Conflict(String),
+    /// A per-user limit checked inside the write's own transaction (the message says which).
+    #[error("{0}")]
+    LimitReached(String),
 }
 
 /// The database: a pool of connections to one SQLite file.
