@@ -146,3 +146,89 @@ async fn a_second_build_of_the_same_source_comes_from_the_cache() {
         .unwrap();
     assert_eq!(other.source, "compiled");
 }
+
+/// A sampled call makes its draws in the guest, from pools of the host's random words (one
+/// import call per pool, not one per draw): the draws are exactly those `rand` makes from the
+/// host's generator with the same seed, across pool refills (a 64-bit word straddles two pools
+/// here) and after a reseed.
+#[tokio::test]
+async fn sampled_draws_are_the_host_generators_across_pools_and_reseeds() {
+    use rand::{Rng as _, SeedableRng};
+    const SOURCE: &str = "
+fn reward_func(_state: &State, _action: Action, _next_state: &State, rng: &mut Rng) -> (f64, bool) {
+    let mut code = 0.0;
+    for _ in 0..3 {
+        let heads = rng.bernoulli(0.3);
+        let face = rng.uniform_int(1, 6);
+        let pick = rng.categorical(&[0.5, 0.0, 2.0, 1.5]);
+        code = code * 2.0 + if heads { 1.0 } else { 0.0 };
+        code = code * 6.0 + (face - 1) as f64;
+        code = code * 4.0 + pick as f64;
+    }
+    (code + rng.uniform(0.0, 1.0), *rng.choice(&[false, true, true]))
+}
+";
+    /// The same draws made by the host with `rand`, as before the guest drew them.
+    fn expected(rng: &mut rand_chacha::ChaCha8Rng) -> (f64, bool) {
+        let mut code = 0.0;
+        for _ in 0..3 {
+            let heads = weighted_choice(rng, &[1.0 - 0.3, 0.3]) == 1;
+            let face = 1 + rng.random_range(0..6u32) as i64;
+            let pick = weighted_choice(rng, &[0.5, 0.0, 2.0, 1.5]);
+            code = code * 2.0 + if heads { 1.0 } else { 0.0 };
+            code = code * 6.0 + (face - 1) as f64;
+            code = code * 4.0 + pick as f64;
+        }
+        let uniform = 0.0 + (1.0 - 0.0) * rng.random::<f64>();
+        (
+            code + uniform,
+            [false, true, true][rng.random_range(0..3u32) as usize],
+        )
+    }
+    fn weighted_choice(rng: &mut rand_chacha::ChaCha8Rng, weights: &[f64]) -> usize {
+        let total: f64 = weights.iter().sum();
+        let mut target = rng.random::<f64>() * total;
+        let mut last = 0;
+        for (i, &w) in weights.iter().enumerate() {
+            if w > 0.0 {
+                last = i;
+                if target < w {
+                    return i;
+                }
+                target -= w;
+            }
+        }
+        last
+    }
+
+    let domain = tiger();
+    let built = programs()
+        .build(&domain, SOURCE, &[ModelKind::Reward])
+        .await
+        .unwrap();
+    let program = built.program.expect("the program builds");
+    tokio::task::spawn_blocking(move || {
+        // State {0}, LISTEN, State {0}.
+        let condition = [0u8, 2, 0];
+        let mut instance = program.instantiate(5).unwrap();
+        let mut reference = rand_chacha::ChaCha8Rng::seed_from_u64(5);
+        for seed in [None, Some(9), Some(5)] {
+            if let Some(seed) = seed {
+                instance.reseed(seed);
+                reference = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+            }
+            for call in 0..20 {
+                let out = instance.call(ModelKind::Reward.op(), &condition).unwrap();
+                let got: (f64, bool) = guest_sdk::wire::decode(&out).unwrap();
+                let want = expected(&mut reference);
+                assert_eq!(
+                    (got.0.to_bits(), got.1),
+                    (want.0.to_bits(), want.1),
+                    "call {call} after reseed {seed:?}: {got:?} vs {want:?}"
+                );
+            }
+        }
+    })
+    .await
+    .unwrap();
+}

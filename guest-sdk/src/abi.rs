@@ -4,14 +4,18 @@
 //! - `pc_input(len: u32) -> u32`: makes room for at least `len` input bytes and returns where to
 //!   write them (the buffer stays put until a larger one is asked for, so the host asks only when
 //!   an input is longer than any before);
-//! - `pc_run(op: u32, len: u32) -> u64`: runs operation `op` on the first `len` input bytes and
-//!   returns where the result (or, on a bad status, an error message) lies and the status, packed
-//!   by [`pack`]: one wasm call per model call.
+//! - `pc_run(op: u32, len: u32, draws: u32) -> u64`: runs operation `op` on the first `len` input
+//!   bytes, its draws answered as `draws` says ([`DRAWS_REPLAYED`], [`DRAWS_SAMPLED`],
+//!   [`DRAWS_SAMPLED_FRESH`]), and returns where the result (or, on a bad status, an error
+//!   message) lies and the status, packed by [`pack`]: one wasm call per model call.
 //!
-//! It may import only these functions of module [`IMPORT_MODULE`], which answer its draws:
+//! It may import only these functions of module [`IMPORT_MODULE`]:
 //! - `choose(weights_ptr: u32, n: u32) -> u32` (weights are `n` little-endian `f64`s),
 //! - `choose_uniform(n: u32) -> u32`,
-//! - `uniform01() -> f64`,
+//! - `uniform01() -> f64`: the three answer one draw each (every draw of a replayed call);
+//! - `random_words(ptr: u32, n: u32)`: writes `n` little-endian 32-bit words of the host's
+//!   generator at `ptr` (a sampled call's draws come from a pool of these, see
+//!   [`crate::sampling`]);
 //! - `panic(msg_ptr: u32, msg_len: u32)` (the panic hook's message, just before the trap).
 //!
 //! Inputs and outputs are bounded by [`MAX_IO_BYTES`]; the host checks every pointer and length.
@@ -19,12 +23,26 @@
 /// The import module name.
 pub const IMPORT_MODULE: &str = "pomdp";
 /// The imports a guest may have, with their parameter and result types (`i32`, `i64`, `f64`).
-pub const IMPORTS: [(&str, &[&str], &[&str]); 4] = [
+pub const IMPORTS: [(&str, &[&str], &[&str]); 5] = [
     ("choose", &["i32", "i32"], &["i32"]),
     ("choose_uniform", &["i32"], &["i32"]),
     ("uniform01", &[], &["f64"]),
+    ("random_words", &["i32", "i32"], &[]),
     ("panic", &["i32", "i32"], &[]),
 ];
+
+/// `pc_run`'s `draws`: every draw is a choice point answered by the host (`choose`,
+/// `choose_uniform`, `uniform01`), which replays or records it.
+pub const DRAWS_REPLAYED: u32 = 0;
+/// `pc_run`'s `draws`: the guest samples each draw from the host's random words, asking for more
+/// (`random_words`) when its pool runs out; words left over serve the next sampled call.
+pub const DRAWS_SAMPLED: u32 = 1;
+/// `pc_run`'s `draws`: as [`DRAWS_SAMPLED`], the words left over from earlier calls dropped
+/// first (the host's generator was reseeded).
+pub const DRAWS_SAMPLED_FRESH: u32 = 2;
+/// The most words one `random_words` call may ask for.
+pub const MAX_RANDOM_WORDS: u32 = 1024;
+
 /// The exports a guest must have.
 pub const EXPORT_INPUT: &str = "pc_input";
 pub const EXPORT_RUN: &str = "pc_run";
@@ -55,6 +73,7 @@ pub const STATUS_UNSUPPORTED: u32 = 2;
 pub const STATUS_TOO_LARGE: u32 = 3;
 
 /// Packs `pc_run`'s result: `ptr << 32 | status << 24 | len` (`len` < 2^24).
+#[inline]
 pub fn pack(ptr: u32, status: u32, len: u32) -> u64 {
     ((ptr as u64) << 32) | (((status & 0xFF) as u64) << 24) | (len & 0xFF_FFFF) as u64
 }
@@ -77,7 +96,7 @@ pub const MAX_CHOICES: u32 = 1 << 16;
 #[cfg(target_arch = "wasm32")]
 #[doc(hidden)]
 pub mod guest {
-    use std::cell::RefCell;
+    use std::cell::{Cell, RefCell};
 
     #[link(wasm_import_module = "pomdp")]
     unsafe extern "C" {
@@ -87,25 +106,70 @@ pub mod guest {
         fn host_choose_uniform(n: u32) -> u32;
         #[link_name = "uniform01"]
         fn host_uniform01() -> f64;
+        #[link_name = "random_words"]
+        fn host_random_words(ptr: *mut u32, n: u32);
         #[link_name = "panic"]
         fn host_panic(ptr: *const u8, len: u32);
+    }
+
+    /// Words in a pool: one `random_words` call per this many words drawn.
+    const POOL_WORDS: usize = 64;
+
+    /// The host's random words not yet drawn from.
+    struct Pool {
+        words: [u32; POOL_WORDS],
+        next: usize,
     }
 
     thread_local! {
         static INPUT: RefCell<Vec<u8>> = const { RefCell::new(Vec::new()) };
         static OUTPUT: RefCell<Vec<u8>> = const { RefCell::new(Vec::new()) };
+        static POOL: RefCell<Pool> = const {
+            RefCell::new(Pool { words: [0; POOL_WORDS], next: POOL_WORDS })
+        };
+        /// Whether this call's draws are sampled here (else each one is asked of the host).
+        static SAMPLED: Cell<bool> = const { Cell::new(false) };
     }
 
+    /// Whether this call's draws are sampled here from the pool.
+    #[inline]
+    pub fn sampled() -> bool {
+        SAMPLED.get()
+    }
+
+    /// The pool's words, refilled by the host as they run out.
+    pub struct PoolWords;
+
+    impl crate::sampling::Words for PoolWords {
+        #[inline]
+        fn next_u32(&mut self) -> u32 {
+            POOL.with(|pool| {
+                let mut pool = pool.borrow_mut();
+                if pool.next == POOL_WORDS {
+                    // SAFETY: the host writes exactly `POOL_WORDS` words into the live array.
+                    unsafe { host_random_words(pool.words.as_mut_ptr(), POOL_WORDS as u32) };
+                    pool.next = 0;
+                }
+                let word = pool.words[pool.next];
+                pool.next += 1;
+                word
+            })
+        }
+    }
+
+    #[inline]
     pub fn choose(weights: &[f64]) -> usize {
         // SAFETY: the pointer and length describe a live slice; the host only reads it.
         unsafe { host_choose(weights.as_ptr(), weights.len() as u32) as usize }
     }
 
+    #[inline]
     pub fn choose_uniform(n: u32) -> u32 {
         // SAFETY: no memory is shared.
         unsafe { host_choose_uniform(n) }
     }
 
+    #[inline]
     pub fn uniform01() -> f64 {
         // SAFETY: no memory is shared.
         unsafe { host_uniform01() }
@@ -135,30 +199,36 @@ pub mod guest {
         })
     }
 
-    /// Body of `pc_run`: runs `dispatch` on the first `len` input bytes and returns where its
-    /// result lies, with the status, packed.
+    /// Body of `pc_run`: runs `dispatch` on the first `len` input bytes, its output appended to
+    /// the output buffer (kept from call to call, so a call allocates nothing once the buffer is
+    /// large enough), and returns where the result lies, with the status, packed.
+    #[inline]
     pub fn run(
         op: u32,
         len: u32,
-        dispatch: fn(u32, &[u8], &mut crate::Rng) -> Result<Vec<u8>, (u32, String)>,
+        draws: u32,
+        dispatch: impl FnOnce(u32, &[u8], &mut crate::Rng, &mut Vec<u8>) -> crate::glue::RunInto,
     ) -> u64 {
         install_panic_hook();
-        let input = INPUT.with(|buf| std::mem::take(&mut *buf.borrow_mut()));
-        let mut rng = crate::Rng::__from_host();
-        let used = &input[..(len as usize).min(input.len())];
-        let (mut status, bytes) = match dispatch(op, used, &mut rng) {
-            Ok(bytes) => (super::STATUS_OK, bytes),
-            Err((status, message)) => (status, message.into_bytes()),
-        };
-        INPUT.with(|buf| *buf.borrow_mut() = input);
-        if bytes.len() > super::MAX_IO_BYTES as usize {
-            status = super::STATUS_TOO_LARGE;
+        SAMPLED.set(draws != super::DRAWS_REPLAYED);
+        if draws == super::DRAWS_SAMPLED_FRESH {
+            POOL.with_borrow_mut(|pool| pool.next = POOL_WORDS);
         }
-        OUTPUT.with(|out| {
-            let mut out = out.borrow_mut();
-            *out = bytes;
-            let len = out.len().min(super::MAX_IO_BYTES as usize) as u32;
-            super::pack(out.as_ptr() as u32, status, len)
+        INPUT.with_borrow(|input| {
+            OUTPUT.with_borrow_mut(|out| {
+                out.clear();
+                let used = &input[..(len as usize).min(input.len())];
+                let mut status = match dispatch(op, used, &mut crate::Rng::__from_host(), out) {
+                    Ok(()) => super::STATUS_OK,
+                    // The failure's message is in `out`.
+                    Err(status) => status,
+                };
+                if out.len() > super::MAX_IO_BYTES as usize {
+                    status = super::STATUS_TOO_LARGE;
+                }
+                let len = out.len().min(super::MAX_IO_BYTES as usize) as u32;
+                super::pack(out.as_ptr() as u32, status, len)
+            })
         })
     }
 }

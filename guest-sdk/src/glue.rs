@@ -3,9 +3,10 @@
 //! A domain library's root calls [`domain_codecs!`] next to its API types; it implements
 //! [`Domain`] on a unit struct, with every serde instantiation in the (prebuilt, cached) domain
 //! library so that candidates compile fast. A program's root calls [`export_program!`] with the
-//! model functions it defines; that produces `__dispatch` (callable natively) and, on wasm, the
-//! `pc_input`/`pc_run` exports of [`crate::abi`]. Model sources never write any of
-//! this: the server validates them to keep them out of the ABI.
+//! model functions it defines; that produces `__dispatch` (callable natively), `__dispatch_into`
+//! (the same, appending to a buffer the caller keeps) and, on wasm, the `pc_input`/`pc_run`
+//! exports of [`crate::abi`]. Model sources never write any of this: the server validates them to
+//! keep them out of the ABI.
 
 use crate::abi::{STATUS_BAD_INPUT, STATUS_UNSUPPORTED};
 use crate::Rng;
@@ -17,11 +18,13 @@ pub trait Domain {
     type Observation;
     /// The state the initial model starts from.
     fn empty_state() -> Self::State;
-    fn take_state(input: &mut &[u8]) -> Result<Self::State, String>;
-    fn take_action(input: &mut &[u8]) -> Result<Self::Action, String>;
-    fn encode_state(value: &Self::State) -> Vec<u8>;
-    fn encode_observation(value: &Self::Observation) -> Vec<u8>;
-    fn encode_reward(value: &(f64, bool)) -> Vec<u8>;
+    /// Decodes a state from the front of `input` and advances it (as does the one below).
+    fn take_state(input: &mut &[u8]) -> Result<Self::State, crate::wire::DecodeError>;
+    fn take_action(input: &mut &[u8]) -> Result<Self::Action, crate::wire::DecodeError>;
+    /// Appends the canonical encoding of `value` to `out` (as do the two below).
+    fn encode_state(value: &Self::State, out: &mut Vec<u8>);
+    fn encode_observation(value: &Self::Observation, out: &mut Vec<u8>);
+    fn encode_reward(value: &(f64, bool), out: &mut Vec<u8>);
     /// The JSON/wire conversion operations, or `None` for any other operation.
     fn convert(op: u32, input: &[u8]) -> Option<Result<Vec<u8>, String>>;
 }
@@ -29,18 +32,31 @@ pub trait Domain {
 /// What a model run returns to the ABI: output bytes, or a status with a message.
 pub type RunResult = Result<Vec<u8>, (u32, String)>;
 
-fn bad_input(message: String) -> (u32, String) {
-    (STATUS_BAD_INPUT, message)
+/// What a model run that appends its output to a buffer returns: done, or the status of its
+/// failure, the failure's message then in the buffer in place of an output (a small value, so
+/// that the guest's calls pass it in registers).
+pub type RunInto = Result<(), u32>;
+
+/// Puts `message` in `out` in place of an output; returns `status`.
+#[cold]
+fn fail(out: &mut Vec<u8>, status: u32, message: impl std::fmt::Display) -> u32 {
+    use std::io::Write;
+    out.clear();
+    let _ = write!(out, "{message}");
+    status
 }
 
-fn finish(input: &[u8]) -> Result<(), (u32, String)> {
+fn bad_input(out: &mut Vec<u8>, message: impl std::fmt::Display) -> u32 {
+    fail(out, STATUS_BAD_INPUT, message)
+}
+
+#[inline]
+fn finish(input: &[u8], out: &mut Vec<u8>) -> RunInto {
     if input.is_empty() {
         Ok(())
     } else {
-        Err(bad_input(format!(
-            "{} trailing bytes after the condition",
-            input.len()
-        )))
+        let message = format!("{} trailing bytes after the condition", input.len());
+        Err(bad_input(out, message))
     }
 }
 
@@ -49,9 +65,11 @@ pub fn run_initial<D: Domain>(
     f: fn(&D::State, &mut Rng) -> D::State,
     input: &[u8],
     rng: &mut Rng,
-) -> RunResult {
-    finish(input)?;
-    Ok(D::encode_state(&f(&D::empty_state(), rng)))
+    out: &mut Vec<u8>,
+) -> RunInto {
+    finish(input, out)?;
+    D::encode_state(&f(&D::empty_state(), rng), out);
+    Ok(())
 }
 
 #[doc(hidden)]
@@ -59,11 +77,13 @@ pub fn run_transition<D: Domain>(
     f: fn(&D::State, D::Action, &mut Rng) -> D::State,
     mut input: &[u8],
     rng: &mut Rng,
-) -> RunResult {
-    let state = D::take_state(&mut input).map_err(bad_input)?;
-    let action = D::take_action(&mut input).map_err(bad_input)?;
-    finish(input)?;
-    Ok(D::encode_state(&f(&state, action, rng)))
+    out: &mut Vec<u8>,
+) -> RunInto {
+    let state = D::take_state(&mut input).map_err(|e| bad_input(out, e))?;
+    let action = D::take_action(&mut input).map_err(|e| bad_input(out, e))?;
+    finish(input, out)?;
+    D::encode_state(&f(&state, action, rng), out);
+    Ok(())
 }
 
 #[doc(hidden)]
@@ -71,11 +91,13 @@ pub fn run_observation<D: Domain>(
     f: fn(&D::State, D::Action, &mut Rng) -> D::Observation,
     mut input: &[u8],
     rng: &mut Rng,
-) -> RunResult {
-    let next_state = D::take_state(&mut input).map_err(bad_input)?;
-    let action = D::take_action(&mut input).map_err(bad_input)?;
-    finish(input)?;
-    Ok(D::encode_observation(&f(&next_state, action, rng)))
+    out: &mut Vec<u8>,
+) -> RunInto {
+    let next_state = D::take_state(&mut input).map_err(|e| bad_input(out, e))?;
+    let action = D::take_action(&mut input).map_err(|e| bad_input(out, e))?;
+    finish(input, out)?;
+    D::encode_observation(&f(&next_state, action, rng), out);
+    Ok(())
 }
 
 /// The signature of a reward function over `D`'s types.
@@ -87,27 +109,50 @@ pub type RewardFn<D> = fn(
 ) -> (f64, bool);
 
 #[doc(hidden)]
-pub fn run_reward<D: Domain>(f: RewardFn<D>, mut input: &[u8], rng: &mut Rng) -> RunResult {
-    let state = D::take_state(&mut input).map_err(bad_input)?;
-    let action = D::take_action(&mut input).map_err(bad_input)?;
-    let next_state = D::take_state(&mut input).map_err(bad_input)?;
-    finish(input)?;
-    Ok(D::encode_reward(&f(&state, action, &next_state, rng)))
+pub fn run_reward<D: Domain>(
+    f: RewardFn<D>,
+    mut input: &[u8],
+    rng: &mut Rng,
+    out: &mut Vec<u8>,
+) -> RunInto {
+    let state = D::take_state(&mut input).map_err(|e| bad_input(out, e))?;
+    let action = D::take_action(&mut input).map_err(|e| bad_input(out, e))?;
+    let next_state = D::take_state(&mut input).map_err(|e| bad_input(out, e))?;
+    finish(input, out)?;
+    D::encode_reward(&f(&state, action, &next_state, rng), out);
+    Ok(())
 }
 
 /// The operations every program answers whatever model functions it defines: the empty state
 /// and the JSON/wire conversions of the domain.
 #[doc(hidden)]
-pub fn run_domain_op<D: Domain>(op: u32, input: &[u8]) -> RunResult {
+pub fn run_domain_op<D: Domain>(op: u32, input: &[u8], out: &mut Vec<u8>) -> RunInto {
     if op == crate::abi::OP_EMPTY_STATE {
-        return Ok(D::encode_state(&D::empty_state()));
+        D::encode_state(&D::empty_state(), out);
+        return Ok(());
     }
     match D::convert(op, input) {
-        Some(result) => result.map_err(bad_input),
-        None => Err((
+        Some(Ok(bytes)) => {
+            out.extend_from_slice(&bytes);
+            Ok(())
+        }
+        Some(Err(message)) => Err(bad_input(out, message)),
+        None => Err(fail(
+            out,
             STATUS_UNSUPPORTED,
-            format!("operation {op} is not defined by this program"),
+            format_args!("operation {op} is not defined by this program"),
         )),
+    }
+}
+
+/// Runs `dispatch_into` into a new buffer (the native callers' form): the output, or the
+/// failure's status and message.
+#[doc(hidden)]
+pub fn run_to_vec(result: impl FnOnce(&mut Vec<u8>) -> RunInto) -> RunResult {
+    let mut out = Vec::new();
+    match result(&mut out) {
+        Ok(()) => Ok(out),
+        Err(status) => Err((status, String::from_utf8_lossy(&out).into_owned())),
     }
 }
 
@@ -153,20 +198,20 @@ macro_rules! domain_codecs {
             fn empty_state() -> State {
                 empty_state()
             }
-            fn take_state(input: &mut &[u8]) -> Result<State, String> {
-                $crate::wire::take(input)
+            fn take_state(input: &mut &[u8]) -> Result<State, $crate::wire::DecodeError> {
+                $crate::wire::take_raw(input)
             }
-            fn take_action(input: &mut &[u8]) -> Result<Action, String> {
-                $crate::wire::take(input)
+            fn take_action(input: &mut &[u8]) -> Result<Action, $crate::wire::DecodeError> {
+                $crate::wire::take_raw(input)
             }
-            fn encode_state(value: &State) -> Vec<u8> {
-                $crate::wire::encode(value)
+            fn encode_state(value: &State, out: &mut Vec<u8>) {
+                $crate::wire::encode_into(value, out)
             }
-            fn encode_observation(value: &Observation) -> Vec<u8> {
-                $crate::wire::encode(value)
+            fn encode_observation(value: &Observation, out: &mut Vec<u8>) {
+                $crate::wire::encode_into(value, out)
             }
-            fn encode_reward(value: &(f64, bool)) -> Vec<u8> {
-                $crate::wire::encode(value)
+            fn encode_reward(value: &(f64, bool), out: &mut Vec<u8>) {
+                $crate::wire::encode_into(value, out)
             }
             fn convert(op: u32, input: &[u8]) -> Option<Result<Vec<u8>, String>> {
                 $crate::glue::convert::<State, Action, Observation>(op, input)
@@ -176,18 +221,31 @@ macro_rules! domain_codecs {
 }
 
 /// Exports a program's model functions: `export_program!(Domain; initial => f, reward => g)`.
-/// Produces `__dispatch(op, input, rng)` and, on wasm, the ABI's exports.
+/// Produces `__dispatch_into(op, input, rng, out)`, `__dispatch(op, input, rng)` and, on wasm,
+/// the ABI's exports.
 #[macro_export]
 macro_rules! export_program {
     ($domain:ty; $($kind:ident => $func:path),* $(,)?) => {
+        /// Runs operation `op` on `input`, appending its output to `out`.
         #[doc(hidden)]
-        pub fn __dispatch(op: u32, input: &[u8], rng: &mut $crate::Rng) -> $crate::glue::RunResult {
+        pub fn __dispatch_into(
+            op: u32,
+            input: &[u8],
+            rng: &mut $crate::Rng,
+            out: &mut Vec<u8>,
+        ) -> $crate::glue::RunInto {
             $(
                 if op == $crate::__kind!($kind).op() {
-                    return $crate::__run_kind!($kind, $domain, $func, input, rng);
+                    return $crate::__run_kind!($kind, $domain, $func, input, rng, out);
                 }
             )*
-            $crate::glue::run_domain_op::<$domain>(op, input)
+            $crate::glue::run_domain_op::<$domain>(op, input, out)
+        }
+
+        /// Runs operation `op` on `input`; its output in a new buffer.
+        #[doc(hidden)]
+        pub fn __dispatch(op: u32, input: &[u8], rng: &mut $crate::Rng) -> $crate::glue::RunResult {
+            $crate::glue::run_to_vec(|out| __dispatch_into(op, input, rng, out))
         }
 
         #[cfg(target_arch = "wasm32")]
@@ -198,8 +256,8 @@ macro_rules! export_program {
 
         #[cfg(target_arch = "wasm32")]
         #[no_mangle]
-        pub extern "C" fn pc_run(op: u32, len: u32) -> u64 {
-            $crate::abi::guest::run(op, len, __dispatch)
+        pub extern "C" fn pc_run(op: u32, len: u32, draws: u32) -> u64 {
+            $crate::abi::guest::run(op, len, draws, __dispatch_into)
         }
     };
 }
@@ -224,16 +282,16 @@ macro_rules! __kind {
 #[doc(hidden)]
 #[macro_export]
 macro_rules! __run_kind {
-    (initial, $d:ty, $f:path, $input:expr, $rng:expr) => {
-        $crate::glue::run_initial::<$d>($f, $input, $rng)
+    (initial, $d:ty, $f:path, $input:expr, $rng:expr, $out:expr) => {
+        $crate::glue::run_initial::<$d>($f, $input, $rng, $out)
     };
-    (transition, $d:ty, $f:path, $input:expr, $rng:expr) => {
-        $crate::glue::run_transition::<$d>($f, $input, $rng)
+    (transition, $d:ty, $f:path, $input:expr, $rng:expr, $out:expr) => {
+        $crate::glue::run_transition::<$d>($f, $input, $rng, $out)
     };
-    (observation, $d:ty, $f:path, $input:expr, $rng:expr) => {
-        $crate::glue::run_observation::<$d>($f, $input, $rng)
+    (observation, $d:ty, $f:path, $input:expr, $rng:expr, $out:expr) => {
+        $crate::glue::run_observation::<$d>($f, $input, $rng, $out)
     };
-    (reward, $d:ty, $f:path, $input:expr, $rng:expr) => {
-        $crate::glue::run_reward::<$d>($f, $input, $rng)
+    (reward, $d:ty, $f:path, $input:expr, $rng:expr, $out:expr) => {
+        $crate::glue::run_reward::<$d>($f, $input, $rng, $out)
     };
 }

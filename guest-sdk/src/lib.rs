@@ -2,10 +2,12 @@
 //!
 //! A model program is Rust written against a domain's API types (`State`, `Action`,
 //! `Observation`) that defines one or more of the four model functions. It draws all of its
-//! randomness from [`Rng`], whose every discrete draw is a *choice point* reported to the host,
-//! so that the host can sample the program or enumerate its choices exactly.
+//! randomness from [`Rng`], whose every discrete draw is a *choice point* with known weights:
+//! the host either replays and records each one, to enumerate the program's choices exactly, or
+//! samples the program, its draws then made in the guest from the host's seeded random words.
 //!
 //! - [`rng`]: the `Rng` model programs draw from.
+//! - [`sampling`]: how a sampled draw turns the host's random words into a value.
 //! - [`abi`]: the host/guest contract: import names, operation codes, status codes, size bounds
 //!   (shared by the server, which imports these constants instead of copying them).
 //! - [`wire`]: the canonical byte encoding of values (equal values give equal bytes).
@@ -21,6 +23,7 @@ pub mod abi;
 pub mod glue;
 pub mod kind;
 pub mod rng;
+pub mod sampling;
 pub mod wire;
 
 pub use kind::ModelKind;

@@ -1,10 +1,11 @@
 //! The `Rng` model programs draw from (the analog of `pyro.sample` in the paper's code).
 //!
 //! Every discrete draw (`bernoulli`, `categorical`, `uniform_int`, `choice`) is one *choice point*
-//! with known weights, answered by whoever runs the program: in the sandbox, the host (which
-//! samples it, or replays a prefix of choices to enumerate the program exactly); natively, a
-//! [`ChoiceSource`]. Continuous draws (`uniform`, `normal`) are reported as such, and a program
-//! that makes one can only be sampled, not enumerated.
+//! with known weights, answered by whoever runs the program: in the sandbox, the host, which
+//! either replays a prefix of choices to enumerate the program exactly (every draw then asks the
+//! host) or samples it (the draw is then made here, from the host's seeded random words: see
+//! [`crate::sampling`]); natively, a [`ChoiceSource`]. Continuous draws (`uniform`, `normal`) are
+//! reported as such, and a program that makes one can only be sampled, not enumerated.
 //!
 //! Bad arguments (a probability outside [0, 1], negative or all-zero weights, an empty slice) are
 //! the program's bug: they panic with a message that says which call and which value.
@@ -29,7 +30,7 @@ pub struct Rng {
 }
 
 impl Rng {
-    /// An `Rng` backed by the host's imports; only the export glue makes one.
+    /// An `Rng` backed by the host; only the export glue makes one.
     #[cfg(target_arch = "wasm32")]
     #[doc(hidden)]
     pub fn __from_host() -> Rng {
@@ -42,10 +43,17 @@ impl Rng {
         Rng { source }
     }
 
+    #[inline]
     fn choose_weighted(&mut self, weights: &[f64]) -> usize {
         #[cfg(target_arch = "wasm32")]
         {
-            crate::abi::guest::choose(weights)
+            if crate::abi::guest::sampled() {
+                let total = weights.iter().fold(0.0, |sum, w| sum + w);
+                let words = &mut crate::abi::guest::PoolWords;
+                crate::sampling::weighted(weights.len(), total, |i| weights[i], words)
+            } else {
+                crate::abi::guest::choose(weights)
+            }
         }
         #[cfg(not(target_arch = "wasm32"))]
         {
@@ -53,10 +61,15 @@ impl Rng {
         }
     }
 
+    #[inline]
     fn choose_uniform(&mut self, n: u32) -> u32 {
         #[cfg(target_arch = "wasm32")]
         {
-            crate::abi::guest::choose_uniform(n)
+            if crate::abi::guest::sampled() {
+                crate::sampling::below(n, &mut crate::abi::guest::PoolWords)
+            } else {
+                crate::abi::guest::choose_uniform(n)
+            }
         }
         #[cfg(not(target_arch = "wasm32"))]
         {
@@ -64,10 +77,15 @@ impl Rng {
         }
     }
 
+    #[inline]
     fn uniform01(&mut self) -> f64 {
         #[cfg(target_arch = "wasm32")]
         {
-            crate::abi::guest::uniform01()
+            if crate::abi::guest::sampled() {
+                crate::sampling::unit(&mut crate::abi::guest::PoolWords)
+            } else {
+                crate::abi::guest::uniform01()
+            }
         }
         #[cfg(not(target_arch = "wasm32"))]
         {
@@ -76,6 +94,7 @@ impl Rng {
     }
 
     /// `true` with probability `p` (a choice point with weights `[1 - p, p]`).
+    #[inline]
     pub fn bernoulli(&mut self, p: f64) -> bool {
         assert!(
             (0.0..=1.0).contains(&p),
@@ -91,6 +110,7 @@ impl Rng {
     }
 
     /// An integer drawn uniformly from `low..=high` (both ends included).
+    #[inline]
     pub fn uniform_int(&mut self, low: i64, high: i64) -> i64 {
         assert!(low <= high, "Rng::uniform_int: empty range {low}..={high}");
         let span = (high as i128) - (low as i128) + 1;
@@ -103,6 +123,7 @@ impl Rng {
     }
 
     /// One of `items`, drawn uniformly.
+    #[inline]
     pub fn choice<'a, T>(&mut self, items: &'a [T]) -> &'a T {
         assert!(!items.is_empty(), "Rng::choice: empty slice");
         assert!(
@@ -115,6 +136,7 @@ impl Rng {
 
     /// A float drawn uniformly from `[low, high)` (a continuous draw: the program can then only
     /// be sampled, not enumerated).
+    #[inline]
     pub fn uniform(&mut self, low: f64, high: f64) -> f64 {
         assert!(
             low.is_finite() && high.is_finite() && low <= high,
@@ -151,4 +173,8 @@ fn check_weights(weights: &[f64]) {
         total += w;
     }
     assert!(total > 0.0, "Rng::categorical: all weights are zero");
+    assert!(
+        total.is_finite(),
+        "Rng::categorical: the weights sum to more than the largest float"
+    );
 }

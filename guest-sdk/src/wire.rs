@@ -16,6 +16,47 @@ pub fn encode<T: Serialize + ?Sized>(value: &T) -> Vec<u8> {
     postcard::to_allocvec(value).expect("postcard encoding of plain data")
 }
 
+/// Appends the canonical encoding of a value to `out` (a buffer kept from call to call, so that
+/// encoding allocates nothing once it is large enough).
+#[inline]
+pub fn encode_into<T: Serialize + ?Sized>(value: &T, out: &mut Vec<u8>) {
+    // Serializing plain data into a growable buffer cannot fail.
+    postcard::serialize_with_flavor::<T, _, _>(value, AppendTo(out))
+        .expect("postcard encoding of plain data")
+}
+
+/// Postcard's output into a borrowed, growable buffer.
+struct AppendTo<'a>(&'a mut Vec<u8>);
+
+impl postcard::ser_flavors::Flavor for AppendTo<'_> {
+    type Output = ();
+
+    #[inline]
+    fn try_push(&mut self, byte: u8) -> postcard::Result<()> {
+        self.0.push(byte);
+        Ok(())
+    }
+
+    #[inline]
+    fn try_extend(&mut self, bytes: &[u8]) -> postcard::Result<()> {
+        // A varint's few bytes one by one: on wasm a copy of unknown length is a call out of the
+        // guest (`memory.copy`), dearer than the bytes it copies.
+        if bytes.len() <= 16 {
+            for &byte in bytes {
+                self.0.push(byte);
+            }
+        } else {
+            self.0.extend_from_slice(bytes);
+        }
+        Ok(())
+    }
+
+    #[inline]
+    fn finalize(self) -> postcard::Result<()> {
+        Ok(())
+    }
+}
+
 /// Decodes a value that must fill the whole buffer.
 pub fn decode<T: DeserializeOwned>(bytes: &[u8]) -> Result<T, String> {
     let mut rest = bytes;
@@ -29,7 +70,17 @@ pub fn decode<T: DeserializeOwned>(bytes: &[u8]) -> Result<T, String> {
 
 /// Decodes one value from the front of `input` and advances it past that value.
 pub fn take<T: DeserializeOwned>(input: &mut &[u8]) -> Result<T, String> {
-    let (value, rest) = postcard::take_from_bytes(input).map_err(|e| e.to_string())?;
+    take_raw(input).map_err(|e| e.to_string())
+}
+
+/// Why bytes did not decode as a value.
+pub type DecodeError = postcard::Error;
+
+/// [`take`], with postcard's error (a small value: the guest's decoding returns it without
+/// building a message).
+#[inline]
+pub fn take_raw<T: DeserializeOwned>(input: &mut &[u8]) -> Result<T, DecodeError> {
+    let (value, rest) = postcard::take_from_bytes(input)?;
     *input = rest;
     Ok(value)
 }

@@ -50,6 +50,7 @@ struct CallTimes {
     native_ns: f64,
     wasm_median_ns: f64,
     native_median_ns: f64,
+    calls_per_round: usize,
 }
 
 impl CallTimes {
@@ -69,6 +70,7 @@ impl CallTimes {
             "median_wasm_native_ratio": self.median_ratio(),
             "median_wasm_ns_per_call": self.wasm_median_ns,
             "median_native_ns_per_call": self.native_median_ns,
+            "calls_per_round": self.calls_per_round,
         })
     }
 }
@@ -92,13 +94,15 @@ impl std::fmt::Display for CallTimes {
 
 type NativeDispatch = fn(u32, &[u8], &mut Rng) -> guest_sdk::glue::RunResult;
 
-/// Rounds of the call benchmark, and calls per round on each side.
+/// Rounds of the call benchmark, and how long a round of sandboxed calls should take: short
+/// enough that most rounds run without being preempted on a shared machine.
 const CALL_ROUNDS: usize = 40;
-const CALLS_PER_ROUND: usize = 5_000;
+const ROUND_NANOS: f64 = 300_000.0;
 
 /// Runs operation `op` on `condition` in the sandbox and natively, in alternating rounds (so that
-/// both sides see the same machine load), after a round of each to warm up. Every output is an
-/// owned buffer on both sides.
+/// both sides see the same machine load) of as many calls as fit in [`ROUND_NANOS`] of sandboxed
+/// calls (measured in a first round of each, which warms both up). Every output is an owned
+/// buffer on both sides.
 fn call_times(
     program: &crate::sandbox::Program,
     native: NativeDispatch,
@@ -109,29 +113,30 @@ fn call_times(
     let mut rng = Rng::native(Box::new(NativeDraws(
         rand_chacha::ChaCha8Rng::seed_from_u64(1),
     )));
-    let mut sandboxed = || -> anyhow::Result<f64> {
+    let mut sandboxed = |calls: usize| -> anyhow::Result<f64> {
         let t = Instant::now();
-        for _ in 0..CALLS_PER_ROUND {
+        for _ in 0..calls {
             let out = instance.call(op, condition).map_err(|e| anyhow!("{e}"))?;
             std::hint::black_box(out);
         }
-        Ok(t.elapsed().as_nanos() as f64 / CALLS_PER_ROUND as f64)
+        Ok(t.elapsed().as_nanos() as f64 / calls as f64)
     };
-    let mut compiled = || -> anyhow::Result<f64> {
+    let mut compiled = |calls: usize| -> anyhow::Result<f64> {
         let t = Instant::now();
-        for _ in 0..CALLS_PER_ROUND {
+        for _ in 0..calls {
             let out = native(op, std::hint::black_box(condition), &mut rng)
                 .map_err(|(_, m)| anyhow!("{m}"))?;
             std::hint::black_box(out);
         }
-        Ok(t.elapsed().as_nanos() as f64 / CALLS_PER_ROUND as f64)
+        Ok(t.elapsed().as_nanos() as f64 / calls as f64)
     };
-    sandboxed()?;
-    compiled()?;
+    let first = sandboxed(2_000)?;
+    compiled(2_000)?;
+    let calls = ((ROUND_NANOS / first) as usize).clamp(100, 20_000);
     let (mut wasm, mut native) = (Vec::new(), Vec::new());
     for _ in 0..CALL_ROUNDS {
-        wasm.push(sandboxed()?);
-        native.push(compiled()?);
+        wasm.push(sandboxed(calls)?);
+        native.push(compiled(calls)?);
     }
     let fastest = |xs: &[f64]| xs.iter().copied().fold(f64::INFINITY, f64::min);
     Ok(CallTimes {
@@ -139,6 +144,7 @@ fn call_times(
         native_ns: fastest(&native),
         wasm_median_ns: median(wasm),
         native_median_ns: median(native),
+        calls_per_round: calls,
     })
 }
 
@@ -353,7 +359,7 @@ pub fn sandbox(
         "median_wasm_native_ratio": tiger.median_ratio(),
         "calls_per_second": 1e9 / tiger.wasm_ns,
         "rounds": CALL_ROUNDS,
-        "calls_per_round": CALLS_PER_ROUND,
+        "calls_per_round": tiger.calls_per_round,
         "no_draw": tiger_no_draw.json(),
         "empty_state": empty_state.json(),
         "grid": grid.json(),

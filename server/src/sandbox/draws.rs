@@ -1,13 +1,17 @@
 //! The host side of a guest's draws: the imports behind the SDK's `Rng`, and the store state.
 //!
-//! A call runs in one of two modes. *Sample* answers each choice point from a seeded RNG.
-//! *Replay* answers the first choices from a forced prefix, then the first alternative of each
-//! new choice point, which it records: that is one path of the enumeration in
+//! A call runs in one of two modes. *Sample* draws from a seeded RNG: the guest asks for its
+//! words in pools (`random_words`) and makes each draw itself with `guest_sdk::sampling`, the
+//! arithmetic the host would have done, so one import call serves many draws. *Replay* answers
+//! every choice point here: the first choices from a forced prefix, then the first alternative of
+//! each new choice point, which it records: that is one path of the enumeration in
 //! `coverage::distribution`. A continuous draw, or a point with more alternatives than the path
-//! budget, makes a replayed run not enumerable. Weights and lengths from the guest are checked.
+//! budget, makes a replayed run not enumerable. Weights, lengths and pointers from the guest are
+//! checked.
 
-use guest_sdk::abi::{self, MAX_CHOICES};
-use rand::{Rng as _, SeedableRng};
+use guest_sdk::abi::{self, MAX_CHOICES, MAX_RANDOM_WORDS};
+use guest_sdk::sampling::{self, Words};
+use rand::{RngCore, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use wasmtime::{Caller, Engine, Linker, Memory, ResourceLimiter};
 
@@ -85,7 +89,17 @@ pub struct HostState {
     /// `Some` while a replayed run is in progress.
     pub replay: Option<Replay>,
     pub panic_message: Option<String>,
-    scratch: Vec<f64>,
+    /// The RNG was reseeded: the guest drops the words it holds at its next sampled call.
+    pub fresh_words: bool,
+}
+
+/// The host RNG's words, in the order the guest's pool takes them.
+struct HostWords<'a>(&'a mut ChaCha8Rng);
+
+impl Words for HostWords<'_> {
+    fn next_u32(&mut self) -> u32 {
+        self.0.next_u32()
+    }
 }
 
 impl HostState {
@@ -99,7 +113,7 @@ impl HostState {
             rng: ChaCha8Rng::seed_from_u64(seed),
             replay: None,
             panic_message: None,
-            scratch: Vec::new(),
+            fresh_words: false,
         }
     }
 
@@ -111,21 +125,7 @@ impl HostState {
         weight: impl Fn(usize) -> f64,
     ) -> Result<u32, HostAbort> {
         match &mut self.replay {
-            None => {
-                let mut target = self.rng.random::<f64>() * total;
-                let mut last = 0;
-                for i in 0..n {
-                    let w = weight(i);
-                    if w > 0.0 {
-                        last = i;
-                        if target < w {
-                            return Ok(i as u32);
-                        }
-                        target -= w;
-                    }
-                }
-                Ok(last as u32)
-            }
+            None => Ok(sampling::weighted(n, total, weight, &mut HostWords(&mut self.rng)) as u32),
             Some(replay) => {
                 if replay.position < replay.prefix.len() {
                     let i = replay.prefix[replay.position];
@@ -176,30 +176,29 @@ pub fn linker(engine: &Engine) -> wasmtime::Result<Linker<HostState>> {
                 return Err(abort(HostAbort::BadDraw(format!("{n} weights"))));
             }
             let (start, len) = (ptr as usize, n as usize * 8);
-            let mut weights = std::mem::take(&mut caller.data_mut().scratch);
-            weights.clear();
-            {
-                let data = mem.data(&caller);
-                let bytes = data
-                    .get(start..start.saturating_add(len))
-                    .ok_or_else(|| abort(HostAbort::BadDraw("weights out of bounds".into())))?;
-                weights.extend(
-                    bytes
-                        .as_chunks::<8>()
-                        .0
-                        .iter()
-                        .map(|c| f64::from_le_bytes(*c)),
-                );
+            // The weights are read in place: no copy, and the memory and the state borrowed
+            // together.
+            let (data, state) = mem.data_and_store_mut(&mut caller);
+            let bytes = data
+                .get(start..start.saturating_add(len))
+                .ok_or_else(|| abort(HostAbort::BadDraw("weights out of bounds".into())))?;
+            let weight = |i: usize| {
+                let mut word = [0; 8];
+                word.copy_from_slice(&bytes[i * 8..i * 8 + 8]);
+                f64::from_le_bytes(word)
+            };
+            let mut total = 0.0;
+            let mut valid = true;
+            for i in 0..n as usize {
+                let w = weight(i);
+                valid &= w.is_finite() && w >= 0.0;
+                total += w;
             }
-            let valid = weights.iter().all(|w| w.is_finite() && *w >= 0.0);
-            let total: f64 = weights.iter().sum();
             if !valid || total <= 0.0 || !total.is_finite() {
+                let weights: Vec<f64> = (0..n as usize).map(weight).collect();
                 return Err(abort(HostAbort::BadDraw(format!("weights {weights:?}"))));
             }
-            let state = caller.data_mut();
-            let result = state.choose(weights.len(), total, |i| weights[i]);
-            state.scratch = weights;
-            result.map_err(abort)
+            state.choose(n as usize, total, weight).map_err(abort)
         },
     )?;
     linker.func_wrap(
@@ -211,7 +210,7 @@ pub fn linker(engine: &Engine) -> wasmtime::Result<Linker<HostState>> {
             }
             let state = caller.data_mut();
             if state.replay.is_none() {
-                return Ok(state.rng.random_range(0..n));
+                return Ok(sampling::below(n, &mut HostWords(&mut state.rng)));
             }
             state.choose(n as usize, n as f64, |_| 1.0).map_err(abort)
         },
@@ -224,7 +223,35 @@ pub fn linker(engine: &Engine) -> wasmtime::Result<Linker<HostState>> {
             if state.replay.is_some() {
                 return Err(abort(HostAbort::ContinuousDraw));
             }
-            Ok(state.rng.random::<f64>())
+            Ok(sampling::unit(&mut HostWords(&mut state.rng)))
+        },
+    )?;
+    linker.func_wrap(
+        abi::IMPORT_MODULE,
+        "random_words",
+        |mut caller: Caller<'_, HostState>, ptr: u32, n: u32| -> wasmtime::Result<()> {
+            let mem = memory(&caller).map_err(abort)?;
+            // The host's work counts against the call's fuel: a word a unit.
+            let fuel = caller.get_fuel()?;
+            caller.set_fuel(fuel.saturating_sub(n as u64))?;
+            let (data, state) = mem.data_and_store_mut(&mut caller);
+            if state.replay.is_some() {
+                // A replayed call's draws must each be answered (and recorded) here.
+                return Err(abort(HostAbort::BadDraw(
+                    "random words asked for while the draws are replayed".into(),
+                )));
+            }
+            if n > MAX_RANDOM_WORDS {
+                return Err(abort(HostAbort::BadDraw(format!("{n} random words"))));
+            }
+            let start = ptr as usize;
+            let bytes = data
+                .get_mut(start..start.saturating_add(n as usize * 4))
+                .ok_or_else(|| abort(HostAbort::BadDraw("random words out of bounds".into())))?;
+            for word in bytes.as_chunks_mut::<4>().0 {
+                *word = state.rng.next_u32().to_le_bytes();
+            }
+            Ok(())
         },
     )?;
     linker.func_wrap(
@@ -241,4 +268,61 @@ pub fn linker(engine: &Engine) -> wasmtime::Result<Linker<HostState>> {
         },
     )?;
     Ok(linker)
+}
+
+#[cfg(test)]
+mod tests {
+    use rand::Rng as _;
+
+    use super::*;
+
+    /// The host's draws as they were made before the guest drew from pools: `rand` 0.9 on the
+    /// same generator.
+    fn rand_weighted(rng: &mut ChaCha8Rng, weights: &[f64]) -> usize {
+        let total: f64 = weights.iter().sum();
+        let mut target = rng.random::<f64>() * total;
+        let mut last = 0;
+        for (i, &w) in weights.iter().enumerate() {
+            if w > 0.0 {
+                last = i;
+                if target < w {
+                    return i;
+                }
+                target -= w;
+            }
+        }
+        last
+    }
+
+    #[test]
+    fn sampling_from_words_draws_what_rand_draws_from_the_same_generator() {
+        // Sizes with the rare second word of `below` (near 2^32) included.
+        let sizes = [1, 2, 3, 6, 7, 100, 65_536, 3_000_000_000, u32::MAX];
+        let weights: [&[f64]; 3] = [&[0.7, 0.3], &[0.5, 0.0, 2.0, 1.5], &[0.0, 1e-300, 1.0]];
+        for seed in 0..200u64 {
+            let mut reference = ChaCha8Rng::seed_from_u64(seed);
+            let mut rng = ChaCha8Rng::seed_from_u64(seed);
+            let mut words = HostWords(&mut rng);
+            for step in 0..300u64 {
+                let pick = (seed + step) as usize;
+                match step % 3 {
+                    0 => assert_eq!(
+                        sampling::unit(&mut words).to_bits(),
+                        reference.random::<f64>().to_bits()
+                    ),
+                    1 => {
+                        let n = sizes[pick % sizes.len()];
+                        assert_eq!(sampling::below(n, &mut words), reference.random_range(0..n));
+                    }
+                    _ => {
+                        let w = weights[pick % weights.len()];
+                        let total = w.iter().fold(0.0, |sum, x| sum + x);
+                        let ours = sampling::weighted(w.len(), total, |i| w[i], &mut words);
+                        assert_eq!(ours, rand_weighted(&mut reference, w), "{w:?}");
+                    }
+                }
+            }
+            assert_eq!(words.next_u32(), reference.next_u32(), "seed {seed}");
+        }
+    }
 }

@@ -7,7 +7,7 @@
 
 use guest_sdk::abi;
 use rand::SeedableRng;
-use wasmtime::{Store, Trap, TypedFunc};
+use wasmtime::{Memory, Store, Trap, TypedFunc};
 
 use super::draws::{HostAbort, HostState, Replay};
 use super::{Program, RunFailure, EPOCH_TICK};
@@ -15,12 +15,70 @@ use crate::coverage::{Replayed, Runner};
 
 struct Live {
     store: Store<HostState>,
+    memory: Memory,
     input: TypedFunc<u32, u32>,
-    run: TypedFunc<(u32, u32), u64>,
+    run: TypedFunc<(u32, u32, u32), u64>,
     /// Where the guest's input buffer is and how long it is (asked for again only when an input
     /// is longer).
     input_ptr: usize,
     input_capacity: usize,
+}
+
+impl Live {
+    fn run(&mut self, op: u32, input: &[u8], fuel: u64, ticks: u64) -> Result<Vec<u8>, CallError> {
+        let store = &mut self.store;
+        store.set_fuel(fuel).ok();
+        store.set_epoch_deadline(ticks);
+        let state = store.data_mut();
+        if state.panic_message.is_some() {
+            state.panic_message = None;
+        }
+        let draws = if state.replay.is_some() {
+            abi::DRAWS_REPLAYED
+        } else if std::mem::take(&mut state.fresh_words) {
+            abi::DRAWS_SAMPLED_FRESH
+        } else {
+            abi::DRAWS_SAMPLED
+        };
+        if input.len() > self.input_capacity {
+            let ptr = self
+                .input
+                .call(&mut *store, input.len() as u32)
+                .map_err(|e| classify(store, e))?;
+            self.input_ptr = ptr as usize;
+            self.input_capacity = input.len();
+        }
+        self.memory
+            .write(&mut *store, self.input_ptr, input)
+            .map_err(|_| CallError::Failure(bad_output("input buffer out of bounds")))?;
+        let packed = self
+            .run
+            .call(&mut *store, (op, input.len() as u32, draws))
+            .map_err(|e| classify(store, e))?;
+        let (ptr, status, len) = abi::unpack(packed);
+        let (ptr, len) = (ptr as usize, len as usize);
+        if len > abi::MAX_IO_BYTES as usize || status == abi::STATUS_TOO_LARGE {
+            return Err(CallError::Failure(bad_output(&format!(
+                "the output is over the limit of {} bytes",
+                abi::MAX_IO_BYTES
+            ))));
+        }
+        let bytes = self
+            .memory
+            .data(&*store)
+            .get(ptr..ptr.saturating_add(len))
+            .ok_or_else(|| CallError::Failure(bad_output("output out of bounds")))?;
+        match status {
+            abi::STATUS_OK => Ok(bytes.to_vec()),
+            abi::STATUS_BAD_INPUT => Err(CallError::Failure(RunFailure::BadInput(
+                String::from_utf8_lossy(bytes).into_owned(),
+            ))),
+            abi::STATUS_UNSUPPORTED => Err(CallError::Failure(RunFailure::Unsupported(
+                String::from_utf8_lossy(bytes).into_owned(),
+            ))),
+            other => Err(CallError::Failure(bad_output(&format!("status {other}")))),
+        }
+    }
 }
 
 /// A program instance that calls run in.
@@ -94,6 +152,7 @@ impl GuestInstance {
                 .map_err(bad)?;
             self.live = Some(Live {
                 store,
+                memory,
                 input,
                 run,
                 input_ptr: 0,
@@ -109,7 +168,9 @@ impl GuestInstance {
         self.seed = seed;
         self.generation = 1;
         if let Some(live) = self.live.as_mut() {
-            live.store.data_mut().rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+            let state = live.store.data_mut();
+            state.rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+            state.fresh_words = true;
         } else {
             self.generation = 0;
         }
@@ -117,19 +178,15 @@ impl GuestInstance {
 
     /// Runs operation `op` on `input` with sampled draws.
     pub fn call(&mut self, op: u32, input: &[u8]) -> Result<Vec<u8>, RunFailure> {
-        match self.call_inner(op, input, None) {
-            Ok((out, _)) => Ok(out),
-            Err(CallError::Failure(f)) => Err(f),
-            Err(CallError::Abort(a)) => Err(RunFailure::Trapped(a.to_string())),
-        }
+        self.run(op, input).map_err(|e| match e {
+            CallError::Failure(f) => f,
+            CallError::Abort(a) => RunFailure::Trapped(a.to_string()),
+        })
     }
 
-    fn call_inner(
-        &mut self,
-        op: u32,
-        input: &[u8],
-        replay: Option<Replay>,
-    ) -> Result<(Vec<u8>, Option<Replay>), CallError> {
+    /// One call of `pc_run` with fresh fuel and deadline: the input written to the guest's
+    /// buffer, the output's pointer and length checked and its bytes copied out.
+    fn run(&mut self, op: u32, input: &[u8]) -> Result<Vec<u8>, CallError> {
         if input.len() > abi::MAX_IO_BYTES as usize {
             return Err(CallError::Failure(RunFailure::BadInput(format!(
                 "the input has {} bytes, over the limit of {}",
@@ -138,65 +195,16 @@ impl GuestInstance {
             ))));
         }
         let (fuel, ticks) = (self.fuel, self.deadline_ticks);
-        let live = self.live().map_err(CallError::Failure)?;
-        let store = &mut live.store;
-        store.set_fuel(fuel).ok();
-        store.set_epoch_deadline(ticks);
-        let state = store.data_mut();
-        state.replay = replay;
-        state.panic_message = None;
-        let result = (|| {
-            if input.len() > live.input_capacity {
-                let ptr = live
-                    .input
-                    .call(&mut *store, input.len() as u32)
-                    .map_err(|e| classify(store, e))?;
-                live.input_ptr = ptr as usize;
-                live.input_capacity = input.len();
-            }
-            let memory = store.data().memory.expect("memory is set at instantiation");
-            memory
-                .write(&mut *store, live.input_ptr, input)
-                .map_err(|_| CallError::Failure(bad_output("input buffer out of bounds")))?;
-            let packed = live
-                .run
-                .call(&mut *store, (op, input.len() as u32))
-                .map_err(|e| classify(store, e))?;
-            let (ptr, status, len) = abi::unpack(packed);
-            let (ptr, len) = (ptr as usize, len as usize);
-            if len > abi::MAX_IO_BYTES as usize || status == abi::STATUS_TOO_LARGE {
-                return Err(CallError::Failure(bad_output(&format!(
-                    "the output is over the limit of {} bytes",
-                    abi::MAX_IO_BYTES
-                ))));
-            }
-            let bytes = memory
-                .data(&*store)
-                .get(ptr..ptr.saturating_add(len))
-                .ok_or_else(|| CallError::Failure(bad_output("output out of bounds")))?
-                .to_vec();
-            match status {
-                abi::STATUS_OK => Ok(bytes),
-                abi::STATUS_BAD_INPUT => Err(CallError::Failure(RunFailure::BadInput(
-                    String::from_utf8_lossy(&bytes).into_owned(),
-                ))),
-                abi::STATUS_UNSUPPORTED => Err(CallError::Failure(RunFailure::Unsupported(
-                    String::from_utf8_lossy(&bytes).into_owned(),
-                ))),
-                other => Err(CallError::Failure(bad_output(&format!("status {other}")))),
-            }
-        })();
-        match result {
-            Ok(bytes) => {
-                let replay = live.store.data_mut().replay.take();
-                Ok((bytes, replay))
-            }
-            Err(e) => {
-                // The instance may be in any state after a failure: start the next call afresh.
-                self.live = None;
-                Err(e)
-            }
+        let live = match self.live {
+            Some(ref mut live) => live,
+            None => self.live().map_err(CallError::Failure)?,
+        };
+        let result = live.run(op, input, fuel, ticks);
+        if result.is_err() {
+            // The instance may be in any state after a failure: start the next call afresh.
+            self.live = None;
         }
+        result
     }
 
     /// Runs `op` on `condition` with choices replayed from `prefix` (see `coverage`).
@@ -213,7 +221,16 @@ impl GuestInstance {
             new_points: Vec::new(),
             max_alternatives,
         };
-        match self.call_inner(op, condition, Some(replay)) {
+        let live = self.live()?;
+        live.store.data_mut().replay = Some(replay);
+        let result = self.run(op, condition).map(|outcome| {
+            let replay = self
+                .live
+                .as_mut()
+                .and_then(|l| l.store.data_mut().replay.take());
+            (outcome, replay)
+        });
+        match result {
             Ok((outcome, replay)) => Ok(Replayed::Done {
                 outcome,
                 new_points: replay.map(|r| r.new_points).unwrap_or_default(),

@@ -243,7 +243,7 @@ fn check_exports(module: &Module) -> Result<(), RunFailure> {
         }
     };
     func(abi::EXPORT_INPUT, &["i32"], &["i32"])?;
-    func(abi::EXPORT_RUN, &["i32", "i32"], &["i64"])?;
+    func(abi::EXPORT_RUN, &["i32", "i32", "i32"], &["i64"])?;
     match module.get_export(abi::EXPORT_MEMORY) {
         Some(ExternType::Memory(_)) => Ok(()),
         _ => Err(RunFailure::BadModule("missing exported memory".into())),
