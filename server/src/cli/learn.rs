@@ -565,6 +565,7 @@ pub fn bench_learning(
                 proposer: "bench",
                 proposer_label: "bench",
                 settings: &settings,
+                max_active: None,
             })
             .await?;
         let codec = programs.codec(&domain).await?;

@@ -33,6 +33,9 @@ impl From<LearnError> for ApiError {
             }
             LearnError::Domain(d) => d.into(),
             LearnError::Busy(m) => ApiError::conflict(m),
+            LearnError::Store(StoreError::LimitReached(m)) => {
+                ApiError::too_many("too_many_runs", m)
+            }
             LearnError::Store(s) => s.into(),
             LearnError::Service(m) => ApiError::internal(m),
         }
@@ -74,22 +77,11 @@ pub async fn create(
             ));
         }
     }
-    let active = state
-        .store
-        .runs(&user.id)
-        .await?
-        .iter()
-        .filter(|r| r.state == "queued" || r.state == "running")
-        .count();
-    if active >= state.limits.max_runs_per_user {
-        return Err(ApiError::too_many(
-            "too_many_runs",
-            format!(
-                "{active} learning runs are going, the limit per user; wait for one or cancel it"
-            ),
-        ));
-    }
-    let run = state.learner.create_run(&user.id, request).await?;
+    let limit = Some(state.limits.max_runs_per_user);
+    let run = state
+        .learner
+        .create_run_within(&user.id, request, limit)
+        .await?;
     spawn_drive(state.learner.clone(), run.id.clone());
     let summary = state
         .learner
