@@ -227,6 +227,7 @@ async fn trips(
             proposer: "scripted",
             proposer_label: crate::llm::SCRIPTED_LABEL,
             settings: &serde_json::to_string(&settings)?,
+            max_active: None,
         })
         .await?;
     let summary = learner.drive(&run.id).await?;

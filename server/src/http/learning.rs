@@ -23,6 +23,7 @@ use super::AppState;
 use crate::evaluate::CoverageAnswer;
 use crate::learn::views::{ExchangeList, ModelSetList, ModelSetProgram, ModelSetView, NodeList};
 use crate::learn::{LearnError, LearnEvent, Learner, RunRequest, RunState, RunSummary};
+use crate::store::StoreError;
 
 impl From<LearnError> for ApiError {
     fn from(e: LearnError) -> ApiError {

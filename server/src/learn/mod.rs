@@ -685,7 +685,8 @@ mod tests {
         let config = Config::new(dir.path());
         let store = Store::open(dir.path()).await.unwrap();
         let programs = Arc::new(Programs::new(&config).unwrap());
-        let learner = Learner::new(store.clone(), programs, config, None);
+        let registry = Arc::new(Registry::of(&config));
+        let learner = Learner::new(store.clone(), programs, registry, config, None);
         let (user, _) = store.create_user("pat", false).await.unwrap();
         let dataset = store
             .create_dataset(&user.id, "tiger", "d", &[], "test")
