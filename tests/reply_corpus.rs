@@ -197,7 +197,7 @@ async fn what_reading_changed_is_shown_with_the_node_by_tree_and_the_api() {
         String::from_utf8_lossy(&out.stderr)
     );
     let summary: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
-    let run_id = summary["run_id"].as_str().unwrap().to_string();
+    let run_id = summary["id"].as_str().unwrap().to_string();
 
     let out = support::cli(&data)
         .args(["tree", &run_id, "--data"])
