@@ -15,5 +15,6 @@ mod hostile;
 mod http;
 mod learning;
 mod own_domain;
+mod planning;
 mod sandbox;
 mod support;

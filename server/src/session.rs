@@ -20,8 +20,8 @@ use crate::dataset::{self, Step};
 use crate::domain::Domain;
 use crate::evaluate::{self, Effort};
 use crate::plan::{
-    self, FilterSettings, FxHashMap, Model, Outcomes, PlannerChoice, PlannerSettings,
-    PomcpSettings, UpdateOutcome,
+    self, FilterSettings, FxHashMap, Model, Outcomes, PlannerChoice, PlannerKind, PomcpSettings,
+    UpdateOutcome,
 };
 use crate::sandbox::{GuestInstance, Program, RunFailure};
 use crate::world::World;
@@ -292,15 +292,28 @@ pub struct EpisodeSettings {
 }
 
 impl EpisodeSettings {
-    /// The domain's own settings (`[planner]` in `domain.toml`, its max steps and discount):
-    /// the belief-space planner, the same particle count for the belief and for each planner
-    /// expansion.
+    /// The domain's own settings (`[planner]` in `domain.toml`, the default planner without
+    /// one; its max steps and discount).
     pub fn of_domain(domain: &Domain) -> EpisodeSettings {
+        EpisodeSettings::of_domain_with(domain, None)
+    }
+
+    /// The domain's settings with `kind`'s planner in place of the domain's (at its defaults
+    /// where the domain's table is another planner's).
+    pub fn of_domain_with(domain: &Domain, kind: Option<PlannerKind>) -> EpisodeSettings {
+        let table = domain
+            .spec
+            .planner_table()
+            .overridden(&crate::domain::PlannerSettings {
+                kind,
+                ..Default::default()
+            });
+        let particles = table.particles();
         EpisodeSettings {
-            planner: PlannerChoice::BeliefSearch(belief_search_of(domain)),
+            planner: table.choice(domain.spec.discount, domain.spec.max_steps, particles),
             filter: FilterSettings {
-                particles: domain.spec.planner.particles,
-                max_rejuvenations: domain.spec.planner.rejuvenation_attempts,
+                particles,
+                max_rejuvenations: table.rejuvenation_attempts(),
             },
             max_steps: domain.spec.max_steps,
             discount: domain.spec.discount,
@@ -332,22 +345,9 @@ impl EpisodeSettings {
         match &mut self.planner {
             PlannerChoice::BeliefSearch(p) => p.expansions = h,
             PlannerChoice::Pomcp(p) => p.simulations = h,
+            PlannerChoice::Lookahead(p) => p.expansions = h,
         }
         self
-    }
-}
-
-/// The belief-space planner's settings in the domain's `[planner]` table.
-pub fn belief_search_of(domain: &Domain) -> PlannerSettings {
-    let p = &domain.spec.planner;
-    PlannerSettings {
-        expansions: p.expansions,
-        rollouts: p.rollouts,
-        lambda: p.lambda,
-        alpha: p.alpha,
-        action_cost: p.action_cost,
-        particles: p.particles,
-        risk: p.risk,
     }
 }
 
@@ -370,13 +370,17 @@ pub struct EpisodeResult {
     pub empty_beliefs: usize,
     /// Actions taken at random because the belief was lost or the planner had no answer.
     pub random_actions: usize,
+    /// Planner answers that saw no reward within reach (every outcome looked at carried the
+    /// same reward): the planner chose blind.
+    pub blind_plans: usize,
     /// Every step, in the dataset's JSON.
     pub trajectory: Vec<Step>,
 }
 
 impl EpisodeResult {
     /// The summary the command line prints: `return`, `discounted_return`, `success`, `steps`,
-    /// and how often the belief was lost (`empty_beliefs`, `random_actions`).
+    /// how often the belief was lost (`empty_beliefs`, `random_actions`) and how often the
+    /// planner saw no reward (`blind_plans`).
     pub fn summary_json(&self) -> serde_json::Value {
         serde_json::json!({
             "return": self.total_return,
@@ -385,6 +389,7 @@ impl EpisodeResult {
             "steps": self.steps,
             "empty_beliefs": self.empty_beliefs,
             "random_actions": self.random_actions,
+            "blind_plans": self.blind_plans,
         })
     }
 }
@@ -472,6 +477,7 @@ pub fn run_episode_on<M: Model<Error = RunFailure>>(
         done: false,
         empty_beliefs: 0,
         random_actions: 0,
+        blind_plans: 0,
         trajectory: Vec::new(),
     };
     let mut discount = 1.0;
@@ -480,14 +486,13 @@ pub fn run_episode_on<M: Model<Error = RunFailure>>(
         let planned = if lost {
             None
         } else {
-            // POMCP looks no further than the steps left.
-            let mut planner = settings.planner;
-            if let PlannerChoice::Pomcp(p) = &mut planner {
-                p.depth = p.depth.min(settings.max_steps - result.steps);
-            }
+            let planner = settings.planner.within(settings.max_steps - result.steps);
             let start = std::time::Instant::now();
             let planned = plan::choose_action(&planner, &belief, &actions, model, &mut rng)?;
             timed(start.elapsed());
+            if planned.as_ref().is_some_and(|p| !p.reward_in_reach()) {
+                result.blind_plans += 1;
+            }
             planned
         };
         let index = match planned {

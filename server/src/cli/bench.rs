@@ -17,7 +17,7 @@ use crate::dataset;
 use crate::domain::Domain;
 use crate::evaluate::{self, Effort};
 use crate::native::{self, NativeDraws};
-use crate::plan::{self, Belief, FilterSettings, Model, Outcomes};
+use crate::plan::{self, Belief, FilterSettings, Model, Outcomes, PlannerKind};
 use crate::programs::Programs;
 use crate::registry::Registry;
 use crate::sandbox::RunFailure;
@@ -553,12 +553,13 @@ fn released_ms(name: &str) -> f64 {
 /// Planner-call times over `episodes` seeded episodes with the domain's own settings.
 fn planner_calls<M: Model<Error = RunFailure>>(
     domain: &Domain,
+    kind: Option<PlannerKind>,
     world: &crate::sandbox::Program,
     codec: &mut crate::sandbox::GuestInstance,
     episodes: usize,
     mut model_for: impl FnMut(u64) -> anyhow::Result<M>,
 ) -> anyhow::Result<(Vec<f64>, EpisodeMeans)> {
-    let settings = EpisodeSettings::of_domain(domain);
+    let settings = EpisodeSettings::of_domain_with(domain, kind);
     let mut times = Vec::new();
     let mut results = Vec::new();
     for seed in 0..episodes as u64 {
@@ -599,6 +600,7 @@ fn time_updates(
 pub fn planning(
     config: Config,
     domain: &super::DomainArg,
+    kind: Option<PlannerKind>,
     episodes: usize,
     json_out: bool,
 ) -> anyhow::Result<()> {
@@ -624,20 +626,25 @@ pub fn planning(
         let domain = domain.resolve(&registry, &config, &rt)?;
         let program = oracle(&domain)?;
         let mut codec = program.instantiate(0).map_err(|e| anyhow!("{e}"))?;
-        let (times, means) = planner_calls(&domain, &program, &mut codec, episodes, |seed| {
-            SandboxModel::instantiate(&program, session::model_seed(seed))
-                .map_err(|e| anyhow!("{e}"))
-        })?;
+        let (times, means) =
+            planner_calls(&domain, kind, &program, &mut codec, episodes, |seed| {
+                SandboxModel::instantiate(&program, session::model_seed(seed))
+                    .map_err(|e| anyhow!("{e}"))
+            })?;
         let (median, p90, mean) = spread(&times);
+        let planner = EpisodeSettings::of_domain_with(&domain, kind)
+            .planner
+            .name();
         say(format!(
-            "{} planner call ({} calls over {episodes} episodes): median {median:.2} ms, p90 {p90:.2} ms, mean {mean:.2} ms; success rate {:.2}",
+            "{} {planner} planner call ({} calls over {episodes} episodes): median {median:.2} ms, p90 {p90:.2} ms, mean {mean:.2} ms; success rate {:.2}, mean discounted return {:.4}",
             domain.name(),
             times.len(),
-            means.success_rate
+            means.success_rate,
+            means.mean_discounted_return
         ));
         report.insert(
             domain.name().into(),
-            json!({"calls": times.len(), "median_ms": median, "p90_ms": p90, "mean_ms": mean,
+            json!({"planner": planner, "calls": times.len(), "median_ms": median, "p90_ms": p90, "mean_ms": mean,
                    "success_rate": means.success_rate, "mean_discounted_return": means.mean_discounted_return}),
         );
         if json_out {
@@ -651,10 +658,11 @@ pub fn planning(
         let domain = registry.builtin(name)?;
         let program = oracle(&domain)?;
         let mut codec = program.instantiate(0).map_err(|e| anyhow!("{e}"))?;
-        let (times, means) = planner_calls(&domain, &program, &mut codec, episodes, |seed| {
-            SandboxModel::instantiate(&program, session::model_seed(seed))
-                .map_err(|e| anyhow!("{e}"))
-        })?;
+        let (times, means) =
+            planner_calls(&domain, kind, &program, &mut codec, episodes, |seed| {
+                SandboxModel::instantiate(&program, session::model_seed(seed))
+                    .map_err(|e| anyhow!("{e}"))
+            })?;
         let (median, p90, mean) = spread(&times);
         let released = released_ms(name);
         let mut entry = json!({
@@ -675,12 +683,13 @@ pub fn planning(
             released / mean
         );
         if name == "minigrid-lava" {
-            let (native, _) = planner_calls(&domain, &program, &mut codec, episodes, |seed| {
-                Ok(NativeModel::new(
-                    native::minigrid_lava::oracle::__dispatch,
-                    session::model_seed(seed),
-                ))
-            })?;
+            let (native, _) =
+                planner_calls(&domain, kind, &program, &mut codec, episodes, |seed| {
+                    Ok(NativeModel::new(
+                        native::minigrid_lava::oracle::__dispatch,
+                        session::model_seed(seed),
+                    ))
+                })?;
             let (n_median, n_p90, n_mean) = spread(&native);
             entry["native_median_ms"] = n_median.into();
             entry["native_p90_ms"] = n_p90.into();

@@ -233,11 +233,13 @@ enum Command {
         #[arg(long, default_value = "oracle")]
         models: String,
         /// The planner: `belief-search` (or `astar`: the paper's belief-space best-first
-        /// planner) or `pomcp`.
-        #[arg(long, default_value = "belief-search")]
-        planner: String,
+        /// planner), `pomcp` or `lookahead` (the default planner); default: the domain's
+        /// (`[planner]` in its `domain.toml`; `lookahead` when it has none).
+        #[arg(long)]
+        planner: Option<String>,
         /// Planner settings overriding the domain's, as a JSON object (e.g. `{"lambda": 0.1}`;
-        /// POMCP: `simulations`, `exploration`, `depth`, `discount`, `rollout`).
+        /// POMCP: `simulations`, `exploration`, `depth`, `discount`, `rollout`; lookahead:
+        /// `expansions`, `max_depth`, `mdp_states`, `rollouts`, `particles`).
         #[arg(long)]
         planner_settings: Option<String>,
         #[arg(long, default_value_t = 10)]
@@ -347,6 +349,10 @@ enum BenchCommand {
         /// MiniGrid figures are left out).
         #[command(flatten)]
         domain: DomainArg,
+        /// The planner timed: `belief-search`, `pomcp` or `lookahead` (default: each
+        /// domain's own).
+        #[arg(long)]
+        planner: Option<String>,
         #[arg(long)]
         json: bool,
         #[command(flatten)]
@@ -607,10 +613,14 @@ fn run(command: Command) -> anyhow::Result<()> {
                 BenchCommand::Planning {
                     episodes,
                     domain,
+                    planner,
                     json,
                     dir,
                 },
-        } => bench::planning(Config::new(dir.data), &domain, episodes, json),
+        } => {
+            let kind = planner.as_deref().map(planner_kind).transpose()?;
+            bench::planning(Config::new(dir.data), &domain, kind, episodes, json)
+        }
     }
 }
 
@@ -861,7 +871,7 @@ fn demos(
 /// What `episode` was asked for, besides the domain and the data folder.
 struct EpisodeOptions {
     models: String,
-    planner: String,
+    planner: Option<String>,
     planner_settings: Option<String>,
     episodes: usize,
     seed: u64,
@@ -874,12 +884,7 @@ struct EpisodeOptions {
 
 fn episode(domain: DomainArg, o: EpisodeOptions, data_dir: PathBuf) -> anyhow::Result<()> {
     use crate::session::{self, EpisodeMeans, EpisodeSettings};
-    if !["astar", "belief-search", "pomcp"].contains(&o.planner.as_str()) {
-        return Err(anyhow!(
-            "unknown planner `{}`: `belief-search` (or `astar`) or `pomcp`",
-            o.planner
-        ));
-    }
+    let kind = o.planner.as_deref().map(planner_kind).transpose()?;
     if o.episodes == 0 || o.particles == Some(0) || o.expansions == Some(0) {
         return Err(anyhow!(
             "--episodes, --particles and --expansions must be at least 1"
@@ -909,10 +914,7 @@ fn episode(domain: DomainArg, o: EpisodeOptions, data_dir: PathBuf) -> anyhow::R
             )
         })?),
     };
-    let mut settings = EpisodeSettings::of_domain(&s.domain);
-    if o.planner == "pomcp" {
-        settings = settings.with_pomcp();
-    }
+    let mut settings = EpisodeSettings::of_domain_with(&s.domain, kind);
     if let Some(text) = &o.planner_settings {
         settings.planner = override_planner(&settings.planner, text)?;
     }
@@ -992,6 +994,13 @@ fn episode(domain: DomainArg, o: EpisodeOptions, data_dir: PathBuf) -> anyhow::R
         );
     }
     Ok(())
+}
+
+/// The planner `--planner` names.
+fn planner_kind(name: &str) -> anyhow::Result<crate::plan::PlannerKind> {
+    crate::plan::PlannerKind::parse(name).ok_or_else(|| {
+        anyhow!("unknown planner `{name}`: `belief-search` (or `astar`), `pomcp` or `lookahead`")
+    })
 }
 
 /// `planner` with the fields of the JSON object `text` replaced.

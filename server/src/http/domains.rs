@@ -17,6 +17,7 @@ use super::AppState;
 use crate::compile::CompileError;
 use crate::domain::{DemoSpec, Domain, DomainSpec, PlannerSettings};
 use crate::modelset::{self, ModelSetError};
+use crate::plan::PlannerChoice;
 use crate::registry::PublishError;
 use crate::schema::ModelKindSchema;
 
@@ -39,8 +40,11 @@ pub struct DomainView {
     pub kinds: Vec<ModelKind>,
     pub discount: f64,
     pub max_steps: usize,
-    /// The planner settings sessions start from.
-    pub planner: PlannerSettings,
+    /// The domain's `[planner]` table, as written (null when it has none).
+    pub planner: Option<PlannerSettings>,
+    /// The planner sessions and episodes use unless told otherwise, with every setting
+    /// resolved (the default planner when the domain names none).
+    pub default_planner: PlannerChoice,
     /// Whether it has an `oracle.rs` (a simulated world, the oracle model set).
     pub has_oracle: bool,
     /// Whether it has its own demonstrator (`expert.rs`).
@@ -78,6 +82,11 @@ impl DomainView {
             discount: s.discount,
             max_steps: s.max_steps,
             planner: s.planner.clone(),
+            default_planner: s.planner_table().choice(
+                s.discount,
+                s.max_steps,
+                s.planner_table().particles(),
+            ),
             has_oracle: domain.oracle_path().is_file(),
             has_expert: domain.expert_path().is_file(),
             demos: s.demos.clone(),

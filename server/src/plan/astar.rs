@@ -53,8 +53,8 @@ use rand::Rng;
 use serde::{Deserialize, Serialize};
 
 use super::intern::{belief_key, entropy, FxHashMap, FxHasher};
-use super::queries::Queries;
-use super::{Belief, Model};
+use super::queries::{resample_down, Queries};
+use super::{Belief, Model, Plan};
 
 /// The planner's settings (the paper's appendix table; DOMAINS.md gives them per domain). A
 /// missing field takes the default, the released code's MiniGrid settings.
@@ -96,24 +96,6 @@ impl Default for PlannerSettings {
     }
 }
 
-/// A planner's answer.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Plan {
-    /// The index of the first action in the list the planner was given.
-    pub index: usize,
-    /// That action's canonical bytes.
-    pub action: Vec<u8>,
-    /// The belief search: f = g + α·H of the best node. POMCP: minus the root's best value.
-    pub cost: f64,
-    /// The belief search: the best node's depth (1 for a child of the root). POMCP: the
-    /// deepest tree node.
-    pub depth: usize,
-    /// The belief search: expansions done. POMCP: simulations run.
-    pub expansions: usize,
-    /// The belief search: distinct nodes discovered, the root included. POMCP: tree nodes.
-    pub discovered: usize,
-}
-
 /// The first action of the least-cost path from `belief`; None when there are no actions, the
 /// belief is empty, or no branch could be formed.
 pub fn plan<M: Model>(
@@ -147,6 +129,8 @@ struct Node {
     belief: Vec<(u32, f64)>,
     g: f64,
     f: f64,
+    /// Σ r̂ along the path from the root (the reward this determinized path expects).
+    reward: f64,
     first_action: Option<usize>,
     depth: usize,
     key: Key,
@@ -184,21 +168,6 @@ impl PartialEq for Entry {
 
 impl Eq for Entry {}
 
-/// A branch being gathered: its (observation id, done), weighted next states and reward mass.
-type Accumulated = ((u32, bool), Vec<(u32, f64)>, f64);
-
-/// One determinized outcome of an action.
-#[derive(Debug)]
-struct Branch {
-    done: bool,
-    /// p̂: the probability of this (observation, done) outcome.
-    probability: f64,
-    /// r̂: the reward expected on this branch.
-    reward: f64,
-    /// b' = Branch(b, a, o), sorted by state id, normalized.
-    belief: Vec<(u32, f64)>,
-}
-
 /// One planner call's working state: the model's answers and the settings.
 struct Search<'a, M: Model> {
     q: Queries<'a, M>,
@@ -212,6 +181,7 @@ impl<M: Model> Search<'_, M> {
             belief: root,
             g: 0.0,
             f: 0.0,
+            reward: 0.0,
             first_action: None,
             depth: 0,
             key: root_key,
@@ -243,13 +213,13 @@ impl<M: Model> Search<'_, M> {
             }
             // A closed node is never expanded again: its belief can go.
             let parent = std::mem::take(&mut nodes[index].belief);
-            let parent = self.capped(parent, rng);
-            let (g, depth, first_action) = {
+            let parent = resample_down(parent, self.settings.particles, rng);
+            let (g, reward, depth, first_action) = {
                 let node = &nodes[index];
-                (node.g, node.depth, node.first_action)
+                (node.g, node.reward, node.depth, node.first_action)
             };
             for action_index in 0..self.q.actions.len() {
-                let branches = self.branches(&parent, action_index)?;
+                let branches = self.q.branches(&parent, action_index)?;
                 let p_fail: f64 = branches
                     .iter()
                     .filter(|b| b.done && b.reward <= 0.0)
@@ -277,6 +247,7 @@ impl<M: Model> Search<'_, M> {
                         belief: branch.belief,
                         g: child_g,
                         f: child_f,
+                        reward: reward + branch.reward,
                         first_action: Some(first_action.unwrap_or(action_index)),
                         depth: depth + 1,
                         key: child_key,
@@ -316,113 +287,17 @@ impl<M: Model> Search<'_, M> {
                 .first_action
                 .expect("only the root has no first action");
             Plan {
+                planner: super::PlannerKind::BeliefSearch,
                 index: first,
                 action: self.q.actions[first].clone(),
                 cost: node.f,
+                value: node.reward,
+                rewards_seen: self.q.rewards_seen(),
                 depth: node.depth,
                 expansions,
                 discovered: table.len(),
             }
         }))
-    }
-
-    /// `belief` itself, or when it has more than `particles` states, a systematic resample of
-    /// `particles` of them, merged.
-    fn capped(&self, belief: Vec<(u32, f64)>, rng: &mut impl Rng) -> Vec<(u32, f64)> {
-        let n = self.settings.particles.max(1);
-        if belief.len() <= n {
-            return belief;
-        }
-        let step = 1.0 / n as f64;
-        let mut pointer = rng.random::<f64>() * step;
-        let mut cumulative = 0.0;
-        let mut out: Vec<(u32, f64)> = Vec::new();
-        let mut drawn = 0;
-        for &(state, p) in &belief {
-            cumulative += p;
-            let mut count = 0;
-            while drawn < n && pointer < cumulative {
-                count += 1;
-                drawn += 1;
-                pointer += step;
-            }
-            if count > 0 {
-                out.push((state, count as f64));
-            }
-        }
-        if drawn < n {
-            // Rounding left pointers past the end: the last state takes them.
-            let last = belief.last().expect("non-empty").0;
-            match out.last_mut() {
-                Some(e) if e.0 == last => e.1 += (n - drawn) as f64,
-                _ => out.push((last, (n - drawn) as f64)),
-            }
-        }
-        for e in &mut out {
-            e.1 /= n as f64;
-        }
-        out
-    }
-
-    /// The branches of action `a` from `belief` (see the module's notes), in (observation id,
-    /// done) order.
-    fn branches(&mut self, belief: &[(u32, f64)], a: usize) -> Result<Vec<Branch>, M::Error> {
-        let a = a as u32;
-        // (observation, done) → (weighted next states, reward mass).
-        let mut acc: Vec<Accumulated> = Vec::new();
-        for &(s, p) in belief {
-            for (s2, q) in self.q.next_states(s, a)? {
-                let split = self.q.reward_of(s, a, s2)?;
-                let observations = self.q.observations_of(s2, a)?;
-                for done in [false, true] {
-                    let m = split.mass[usize::from(done)];
-                    if m <= 0.0 {
-                        continue;
-                    }
-                    let r = split.reward[usize::from(done)];
-                    for &(o, po) in &observations {
-                        let w = p * q * m * po;
-                        if w <= 0.0 {
-                            continue;
-                        }
-                        let reward_mass = p * q * r * po;
-                        match acc.iter_mut().find(|e| e.0 == (o, done)) {
-                            Some(e) => {
-                                e.1.push((s2, w));
-                                e.2 += reward_mass;
-                            }
-                            None => acc.push(((o, done), vec![(s2, w)], reward_mass)),
-                        }
-                    }
-                }
-            }
-        }
-        acc.sort_by_key(|e| e.0);
-        let mut out = Vec::with_capacity(acc.len());
-        for ((_, done), mut states, reward_mass) in acc {
-            states.sort_by_key(|e| e.0);
-            let mut merged: Vec<(u32, f64)> = Vec::with_capacity(states.len());
-            for (s2, w) in states {
-                match merged.last_mut() {
-                    Some(last) if last.0 == s2 => last.1 += w,
-                    _ => merged.push((s2, w)),
-                }
-            }
-            let mass: f64 = merged.iter().map(|e| e.1).sum();
-            if !(mass > 0.0 && mass.is_finite()) {
-                continue;
-            }
-            for e in &mut merged {
-                e.1 /= mass;
-            }
-            out.push(Branch {
-                done,
-                probability: mass,
-                reward: reward_mass / mass,
-                belief: merged,
-            });
-        }
-        Ok(out)
     }
 }
 
@@ -501,7 +376,7 @@ mod tests {
             (search.q.states.id(&[LEFT]), 0.5),
             (search.q.states.id(&[RIGHT]), 0.5),
         ];
-        let out = search.branches(&root, usize::from(LISTEN)).unwrap();
+        let out = search.q.branches(&root, usize::from(LISTEN)).unwrap();
         assert_eq!(out.len(), 2);
         for branch in &out {
             assert!(!branch.done);
@@ -510,12 +385,12 @@ mod tests {
             let top = branch.belief.iter().map(|e| e.1).fold(0.0, f64::max);
             assert!((top - 0.85).abs() < 1e-12);
         }
-        let open = search.branches(&root, usize::from(OPEN_RIGHT)).unwrap();
+        let open = search.q.branches(&root, usize::from(OPEN_RIGHT)).unwrap();
         assert_eq!(open.len(), 1);
         assert!(open[0].done);
         assert!((open[0].probability - 1.0).abs() < 1e-12);
         assert!((open[0].reward - 0.5).abs() < 1e-12);
-        let open = search.branches(&root, usize::from(OPEN_LEFT)).unwrap();
+        let open = search.q.branches(&root, usize::from(OPEN_LEFT)).unwrap();
         assert_eq!(open.len(), 1);
     }
 
@@ -546,17 +421,16 @@ mod tests {
 
     #[test]
     fn a_large_belief_is_resampled_down() {
-        let mut model = Tiger::new(3, true);
         let settings = PlannerSettings {
             particles: 4,
             ..TIGER
         };
-        let search = Search {
-            settings: &settings,
-            ..search(&mut model)
-        };
         let belief: Vec<(u32, f64)> = (0..10).map(|i| (i, 0.1)).collect();
-        let capped = search.capped(belief, &mut ChaCha8Rng::seed_from_u64(3));
+        let capped = resample_down(
+            belief,
+            settings.particles,
+            &mut ChaCha8Rng::seed_from_u64(3),
+        );
         assert_eq!(capped.len(), 4);
         assert!((capped.iter().map(|e| e.1).sum::<f64>() - 1.0).abs() < 1e-12);
     }

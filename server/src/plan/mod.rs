@@ -1,6 +1,9 @@
 //! Planning with a learned model set: the particle-filter belief ([`belief`]), its update from
-//! an action and an observation ([`filter`]), the paper's belief-space best-first planner
-//! ([`astar`]) and POMCP beside it ([`pomcp`]), both behind one entry point ([`choose_action`]).
+//! an action and an observation ([`filter`]), and three planners behind one entry point
+//! ([`choose_action`]): the paper's belief-space best-first planner ([`astar`]), POMCP
+//! ([`pomcp`]), and the default planner for a domain that names none ([`lookahead`]: a
+//! depth-limited expectimax over beliefs, valued at its leaves by the fully observable MDP of
+//! [`mdp`]).
 //!
 //! Pure logic, no IO, not async: the model set is reached through the [`Model`] trait (the
 //! sandboxed implementation lives elsewhere), randomness of the filter and planners themselves is
@@ -11,16 +14,19 @@ pub mod astar;
 pub mod belief;
 pub mod filter;
 mod intern;
+pub mod lookahead;
+mod mdp;
 pub mod pomcp;
 mod queries;
 
 #[cfg(test)]
 pub(crate) mod toy;
 
-pub use astar::{plan, Plan, PlannerSettings};
+pub use astar::{plan, PlannerSettings};
 pub use belief::{Belief, BeliefId};
 pub use filter::{initial_belief, update, FilterSettings, Method, UpdateOutcome};
 pub(crate) use intern::FxHashMap;
+pub use lookahead::LookaheadSettings;
 pub use pomcp::{PomcpSettings, RolloutPolicy};
 
 /// An exact outcome distribution: each outcome once, with its probability (they sum to one).
@@ -99,9 +105,89 @@ pub trait Model {
     }
 }
 
+/// A planner's answer, with what the planner saw on the way.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Plan {
+    /// The planner that chose (the lookahead answers with the belief search's choice when it
+    /// saw no reward and the belief search did).
+    pub planner: PlannerKind,
+    /// The index of the first action in the list the planner was given.
+    pub index: usize,
+    /// That action's canonical bytes.
+    pub action: Vec<u8>,
+    /// The belief search: f = g + α·H of the best node. POMCP and the lookahead: minus
+    /// `value`.
+    pub cost: f64,
+    /// The planner's estimate of what the action is worth. POMCP and the lookahead: the
+    /// expected discounted return from the belief; the belief search: the reward expected along
+    /// its best (determinized) path, undiscounted.
+    pub value: f64,
+    /// The least and greatest reward among the outcomes the planner looked at (None when it
+    /// looked at none). When they are equal, nothing the planner could reach told its actions
+    /// apart by reward: it planned blind.
+    pub rewards_seen: Option<(f64, f64)>,
+    /// The belief search: the best node's depth (1 for a child of the root). POMCP: the
+    /// deepest tree node. The lookahead: the depth it searched to.
+    pub depth: usize,
+    /// The belief search and the lookahead: belief nodes expanded. POMCP: simulations run.
+    pub expansions: usize,
+    /// The belief search: distinct nodes discovered, the root included. POMCP: tree nodes.
+    /// The lookahead: states of the fully observable MDP it valued.
+    pub discovered: usize,
+}
+
+impl Plan {
+    /// Whether some outcome within the planner's reach carried a reward different from the
+    /// others (so that rewards, not only observations, guided the choice).
+    pub fn reward_in_reach(&self) -> bool {
+        self.rewards_seen.is_some_and(|(lo, hi)| hi > lo)
+    }
+}
+
+/// Which planner, without its settings (`belief_search`, `pomcp`, `lookahead` in JSON and TOML).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize, utoipa::ToSchema)]
+#[serde(rename_all = "snake_case")]
+pub enum PlannerKind {
+    /// The paper's belief-space best-first planner ([`astar`]).
+    BeliefSearch,
+    /// POMCP ([`pomcp`]).
+    Pomcp,
+    /// The default planner ([`lookahead`]).
+    Lookahead,
+}
+
+impl PlannerKind {
+    /// Every kind, in the order the command line lists them.
+    pub const ALL: [PlannerKind; 3] = [
+        PlannerKind::BeliefSearch,
+        PlannerKind::Pomcp,
+        PlannerKind::Lookahead,
+    ];
+
+    /// The kind as JSON and TOML spell it.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            PlannerKind::BeliefSearch => "belief_search",
+            PlannerKind::Pomcp => "pomcp",
+            PlannerKind::Lookahead => "lookahead",
+        }
+    }
+
+    /// The kind spelled `name` (JSON's `belief_search` or the command line's `belief-search`;
+    /// `astar` is the belief search too).
+    pub fn parse(name: &str) -> Option<PlannerKind> {
+        match name {
+            "astar" => Some(PlannerKind::BeliefSearch),
+            _ => PlannerKind::ALL
+                .into_iter()
+                .find(|k| k.as_str() == name || k.as_str().replace('_', "-") == name),
+        }
+    }
+}
+
 /// Which planner proposes the next action, with its settings (serialized as
-/// `{"kind": "belief_search", ...settings}` or `{"kind": "pomcp", ...settings}`; a missing
-/// setting takes its default).
+/// `{"kind": "belief_search", ...settings}`, `{"kind": "pomcp", ...settings}` or
+/// `{"kind": "lookahead", ...settings}`; a missing setting takes its default).
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize, utoipa::ToSchema)]
 #[serde(tag = "kind", rename_all = "snake_case")]
 pub enum PlannerChoice {
@@ -109,15 +195,39 @@ pub enum PlannerChoice {
     BeliefSearch(PlannerSettings),
     /// POMCP ([`pomcp`]).
     Pomcp(PomcpSettings),
+    /// The default planner ([`lookahead`]).
+    Lookahead(LookaheadSettings),
 }
 
 impl PlannerChoice {
-    /// The planner's name as the command line spells it (`belief-search`, `pomcp`).
+    /// The planner's name as the command line spells it (`belief-search`, `pomcp`,
+    /// `lookahead`).
     pub fn name(&self) -> &'static str {
         match self {
             PlannerChoice::BeliefSearch(_) => "belief-search",
             PlannerChoice::Pomcp(_) => "pomcp",
+            PlannerChoice::Lookahead(_) => "lookahead",
         }
+    }
+
+    /// Which planner this is.
+    pub fn kind(&self) -> PlannerKind {
+        match self {
+            PlannerChoice::BeliefSearch(_) => PlannerKind::BeliefSearch,
+            PlannerChoice::Pomcp(_) => PlannerKind::Pomcp,
+            PlannerChoice::Lookahead(_) => PlannerKind::Lookahead,
+        }
+    }
+
+    /// The same planner looking no further than the `steps_left` steps the episode has left
+    /// (POMCP's depth, the lookahead's horizon; the belief search has no horizon).
+    pub fn within(mut self, steps_left: usize) -> PlannerChoice {
+        match &mut self {
+            PlannerChoice::BeliefSearch(_) => {}
+            PlannerChoice::Pomcp(p) => p.depth = p.depth.min(steps_left),
+            PlannerChoice::Lookahead(p) => p.horizon = p.horizon.min(steps_left),
+        }
+        self
     }
 }
 
@@ -134,6 +244,9 @@ pub fn choose_action<M: Model, R: rand::Rng>(
     match planner {
         PlannerChoice::BeliefSearch(settings) => plan(belief, actions, model, settings, rng),
         PlannerChoice::Pomcp(settings) => pomcp::plan(belief, actions, model, settings, rng),
+        PlannerChoice::Lookahead(settings) => {
+            lookahead::plan(belief, actions, model, settings, rng)
+        }
     }
 }
 
@@ -180,6 +293,7 @@ mod tests {
                 depth: 10,
                 ..PomcpSettings::default()
             }),
+            PlannerChoice::Lookahead(LookaheadSettings::default()),
         ] {
             let mut model = Tiger::new(1, true);
             let mut rng = ChaCha8Rng::seed_from_u64(1);

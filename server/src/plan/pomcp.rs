@@ -16,10 +16,9 @@ use rand::seq::SliceRandom;
 use rand::Rng;
 use serde::{Deserialize, Serialize};
 
-use super::astar::Plan;
 use super::intern::FxHashMap;
 use super::queries::Queries;
-use super::{Belief, Model};
+use super::{Belief, Model, Plan};
 
 /// How actions are chosen below the tree.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize, utoipa::ToSchema)]
@@ -132,9 +131,12 @@ pub fn plan<M: Model>(
         }
     }
     Ok(best.map(|index| Plan {
+        planner: super::PlannerKind::Pomcp,
         index,
         action: actions[index].clone(),
         cost: -root.actions[index].value,
+        value: root.actions[index].value,
+        rewards_seen: tree.q.rewards_seen(),
         depth: tree.deepest,
         expansions: settings.simulations,
         discovered: tree.nodes.len(),

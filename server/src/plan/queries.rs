@@ -3,6 +3,11 @@
 //! it) fetched once and kept for the call; a condition that cannot be enumerated is sampled at
 //! every use (`rollouts` samples when a distribution is wanted, one when a draw is).
 //!
+//! It also gathers what the planners share on top of those answers: an action's determinized
+//! branches from a categorical belief ([`Queries::branches`]), a belief resampled down to a
+//! number of states ([`resample_down`]), and the range of the rewards the call looked at (what
+//! a plan answer reports as the rewards within the planner's reach).
+//!
 //! Pure logic over [`Model`]; draws from exact distributions use the caller's random number
 //! generator.
 
@@ -51,9 +56,64 @@ pub struct Queries<'a, M: Model> {
     transitions: Table,
     observe: Table,
     rewards: FxHashMap<(u32, u32, u32), Known<RewardSplit>>,
+    /// The least and greatest reward (mean given the done flag) among the outcomes asked for.
+    rewards_seen: Option<(f64, f64)>,
 }
 
-/// Counts of sampled ids as probabilities.
+/// A branch being gathered: its (observation id, done), weighted next states and reward mass.
+type Accumulated = ((u32, bool), Vec<(u32, f64)>, f64);
+
+/// One determinized outcome of an action from a categorical belief: an (observation, done)
+/// pair, with the belief it leads to.
+#[derive(Debug)]
+pub struct Branch {
+    pub done: bool,
+    /// p̂: the probability of this (observation, done) outcome.
+    pub probability: f64,
+    /// r̂: the reward expected on this branch.
+    pub reward: f64,
+    /// b' = Branch(b, a, o), sorted by state id, normalized.
+    pub belief: Vec<(u32, f64)>,
+}
+
+/// `belief` itself, or when it has more than `n` states, a systematic resample of `n` of them,
+/// merged (the offset drawn from `rng`).
+pub fn resample_down(belief: Vec<(u32, f64)>, n: usize, rng: &mut impl Rng) -> Vec<(u32, f64)> {
+    let n = n.max(1);
+    if belief.len() <= n {
+        return belief;
+    }
+    let step = 1.0 / n as f64;
+    let mut pointer = rng.random::<f64>() * step;
+    let mut cumulative = 0.0;
+    let mut out: Vec<(u32, f64)> = Vec::new();
+    let mut drawn = 0;
+    for &(state, p) in &belief {
+        cumulative += p;
+        let mut count = 0;
+        while drawn < n && pointer < cumulative {
+            count += 1;
+            drawn += 1;
+            pointer += step;
+        }
+        if count > 0 {
+            out.push((state, count as f64));
+        }
+    }
+    if drawn < n {
+        // Rounding left pointers past the end: the last state takes them.
+        let last = belief.last().expect("non-empty").0;
+        match out.last_mut() {
+            Some(e) if e.0 == last => e.1 += (n - drawn) as f64,
+            _ => out.push((last, (n - drawn) as f64)),
+        }
+    }
+    for e in &mut out {
+        e.1 /= n as f64;
+    }
+    out
+}
+
 /// An exact distribution's positive outcomes as ids of `ids`; `Sampled` when the model could
 /// not enumerate the condition or gave no outcome positive mass.
 fn interned(exact: Option<Vec<(Vec<u8>, f64)>>, ids: &mut Interner) -> Known<Vec<(u32, f64)>> {
@@ -69,6 +129,7 @@ fn interned(exact: Option<Vec<(Vec<u8>, f64)>>, ids: &mut Interner) -> Known<Vec
     }
 }
 
+/// Counts of sampled ids as probabilities.
 fn frequencies(draws: impl Iterator<Item = u32>) -> Vec<(u32, f64)> {
     let mut counts: Vec<(u32, f64)> = Vec::new();
     let mut n = 0usize;
@@ -109,6 +170,26 @@ impl<'a, M: Model> Queries<'a, M> {
             transitions: FxHashMap::default(),
             observe: FxHashMap::default(),
             rewards: FxHashMap::default(),
+            rewards_seen: None,
+        }
+    }
+
+    /// The least and greatest reward among the outcomes this call asked for (None before any).
+    pub fn rewards_seen(&self) -> Option<(f64, f64)> {
+        self.rewards_seen
+    }
+
+    fn saw(&mut self, split: &RewardSplit) {
+        for flag in 0..2 {
+            if split.mass[flag] > 0.0 {
+                let r = split.reward[flag] / split.mass[flag];
+                if r.is_finite() {
+                    self.rewards_seen = Some(match self.rewards_seen {
+                        None => (r, r),
+                        Some((lo, hi)) => (lo.min(r), hi.max(r)),
+                    });
+                }
+            }
         }
     }
 
@@ -217,15 +298,19 @@ impl<'a, M: Model> Queries<'a, M> {
             };
             self.rewards.insert(key, known);
         }
-        if let Some(Known::Exact(split)) = self.rewards.get(&key) {
-            return Ok(*split);
-        }
-        let (r, done) = self.model.sample_reward(
-            self.states.get(s),
-            &self.actions[a as usize],
-            self.states.get(s2),
-        )?;
-        Ok(RewardSplit::from_outcomes(&[((r, done), 1.0)]))
+        let split = match self.rewards.get(&key) {
+            Some(Known::Exact(split)) => *split,
+            _ => {
+                let (r, done) = self.model.sample_reward(
+                    self.states.get(s),
+                    &self.actions[a as usize],
+                    self.states.get(s2),
+                )?;
+                RewardSplit::from_outcomes(&[((r, done), 1.0)])
+            }
+        };
+        self.saw(&split);
+        Ok(split)
     }
 
     /// One (reward, done) of (s, a, s'): the done flag drawn, the reward its expectation given
@@ -248,5 +333,68 @@ impl<'a, M: Model> Queries<'a, M> {
         };
         let flag = usize::from(done);
         Ok((split.reward[flag] / split.mass[flag], done))
+    }
+
+    /// The branches of action `a` from `belief` (categorical, sorted by state id), in
+    /// (observation id, done) order: every state s, its next states s' (exact, or `rollouts`
+    /// samples), the (reward, done) of (s, a, s') and the observations of (s', a). A branch's
+    /// belief weighs each s' by Pr[s] · Pr[s' | s, a] · Pr[done | s, a, s'] · Pr[o | s', a].
+    pub fn branches(&mut self, belief: &[(u32, f64)], a: usize) -> Result<Vec<Branch>, M::Error> {
+        let a = a as u32;
+        // (observation, done) → (weighted next states, reward mass).
+        let mut acc: Vec<Accumulated> = Vec::new();
+        for &(s, p) in belief {
+            for (s2, q) in self.next_states(s, a)? {
+                let split = self.reward_of(s, a, s2)?;
+                let observations = self.observations_of(s2, a)?;
+                for done in [false, true] {
+                    let m = split.mass[usize::from(done)];
+                    if m <= 0.0 {
+                        continue;
+                    }
+                    let r = split.reward[usize::from(done)];
+                    for &(o, po) in &observations {
+                        let w = p * q * m * po;
+                        if w <= 0.0 {
+                            continue;
+                        }
+                        let reward_mass = p * q * r * po;
+                        match acc.iter_mut().find(|e| e.0 == (o, done)) {
+                            Some(e) => {
+                                e.1.push((s2, w));
+                                e.2 += reward_mass;
+                            }
+                            None => acc.push(((o, done), vec![(s2, w)], reward_mass)),
+                        }
+                    }
+                }
+            }
+        }
+        acc.sort_by_key(|e| e.0);
+        let mut out = Vec::with_capacity(acc.len());
+        for ((_, done), mut states, reward_mass) in acc {
+            states.sort_by_key(|e| e.0);
+            let mut merged: Vec<(u32, f64)> = Vec::with_capacity(states.len());
+            for (s2, w) in states {
+                match merged.last_mut() {
+                    Some(last) if last.0 == s2 => last.1 += w,
+                    _ => merged.push((s2, w)),
+                }
+            }
+            let mass: f64 = merged.iter().map(|e| e.1).sum();
+            if !(mass > 0.0 && mass.is_finite()) {
+                continue;
+            }
+            for e in &mut merged {
+                e.1 /= mass;
+            }
+            out.push(Branch {
+                done,
+                probability: mass,
+                reward: reward_mass / mass,
+                belief: merged,
+            });
+        }
+        Ok(out)
     }
 }

@@ -14,7 +14,7 @@ use super::spec::{SessionSpec, WorldRequest};
 use super::SessionError;
 use crate::dataset;
 use crate::domain::Domain;
-use crate::plan::{self, Belief, FilterSettings, UpdateOutcome};
+use crate::plan::{self, Belief, FilterSettings, PlannerKind, UpdateOutcome};
 use crate::render;
 use crate::sandbox::Program;
 use crate::session::SandboxModel;
@@ -114,9 +114,54 @@ pub struct PlanAnswer {
     pub step: usize,
     /// Null when the planner chose; `random` when it could not (the belief was lost).
     pub fallback: Option<Fallback>,
+    /// The planner that chose (`belief_search` also when the lookahead saw no reward and took
+    /// the belief search's answer, which did); with a `random` fallback, the session's planner.
+    pub planner: PlannerKind,
     pub cost: Option<f64>,
+    /// The planner's value estimate of the action: the expected discounted return (POMCP, the
+    /// lookahead) or the reward expected along its best path (the belief search).
+    pub value: Option<f64>,
+    /// Whether some outcome within the planner's reach carried a reward different from the
+    /// others; false means it chose blind, guided by observations alone.
+    pub reward_in_reach: Option<bool>,
+    /// The least and greatest reward among the outcomes the planner looked at.
+    pub rewards_seen: Option<[f64; 2]>,
+    /// How deep the planner looked (the belief search: its best node's depth; POMCP: its
+    /// deepest tree node; the lookahead: the depth it searched to).
     pub depth: Option<usize>,
     pub expansions: Option<usize>,
+    /// Steps in a row, up to this one, whose plan saw no reward within reach.
+    pub blind_steps: usize,
+    /// Set once `blind_steps` reaches 3: what it means and what to try.
+    pub warning: Option<String>,
+}
+
+/// Steps in a row planned blind before a session warns.
+pub const BLIND_STEPS_WARNING: usize = 3;
+
+/// Whether the session's planner has been choosing blind (in the plan answer and the session).
+#[derive(Clone, Debug, Default, Serialize, Deserialize, ToSchema)]
+pub struct PlanningReport {
+    /// Steps in a row, up to the current one, whose plan saw no reward within reach.
+    pub blind_steps: usize,
+    /// Set once `blind_steps` reaches 3: what it means and what to try.
+    pub warning: Option<String>,
+}
+
+impl PlanningReport {
+    fn of(blind_steps: usize) -> PlanningReport {
+        PlanningReport {
+            blind_steps,
+            warning: (blind_steps >= BLIND_STEPS_WARNING).then(|| {
+                format!(
+                    "the planner has seen no reward within reach for {blind_steps} steps in a row: \
+                     its actions are guided by observations alone. Give it a deeper search \
+                     (planner.expansions, planner.max_depth) or another planner \
+                     (planner.kind \"lookahead\" values states beyond its search)"
+                )
+            }),
+        }
+    }
 }
 
 /// A belief, summarized.
@@ -164,6 +209,10 @@ pub struct StoredStep {
     #[serde(flatten)]
     pub record: StepRecord,
     pub wire: StepWire,
+    /// Whether the plan answered at this step saw no reward within reach (absent when the step
+    /// was not planned), for the session's count of blind steps.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub blind: Option<bool>,
 }
 
 /// A step's action and observation in canonical bytes (hex), for rebuilding the history.
@@ -212,6 +261,9 @@ pub struct SessionView {
     /// Every step taken (not in the list).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub history: Option<Vec<StepRecord>>,
+    /// Whether the planner has been choosing blind (not in the list).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub planning: Option<PlanningReport>,
 }
 
 impl SessionView {
@@ -235,6 +287,7 @@ impl SessionView {
             updated_at: row.updated_at.clone(),
             belief: None,
             history: None,
+            planning: None,
         })
     }
 }
@@ -263,6 +316,10 @@ pub struct Live {
     steps: usize,
     done: bool,
     rejuvenations_left: usize,
+    /// Steps in a row before this one whose plan was blind.
+    blind_before: usize,
+    /// Whether the last plan at the current step was blind (None: no plan this step yet).
+    blind_now: Option<bool>,
 }
 
 fn encode_belief(belief: &Belief) -> Vec<u8> {
@@ -342,6 +399,8 @@ impl Live {
             lost: false,
             steps: 0,
             done: false,
+            blind_before: 0,
+            blind_now: None,
         };
         Ok((live, row))
     }
@@ -366,8 +425,10 @@ impl Live {
         };
         let mut history = Vec::new();
         let mut lost = false;
+        let mut blind_before = 0;
         for (position, record) in steps {
             let stored = StoredStep::read(&row.id, position, record)?;
+            blind_before = next_blind_run(blind_before, stored.blind);
             let wire = |text: &str| -> Result<Vec<u8>, SessionError> {
                 hex::decode(text).map_err(|e| {
                     SessionError::Internal(format!(
@@ -396,6 +457,8 @@ impl Live {
             steps: row.steps as usize,
             done: row.done,
             rejuvenations_left: row.rejuvenations_left as usize,
+            blind_before,
+            blind_now: None,
             spec,
             row,
         })
@@ -427,27 +490,38 @@ impl Live {
         let seed = mix(self.seed, self.steps, PLAN);
         self.model.instance().reseed(seed);
         let mut rng = ChaCha8Rng::seed_from_u64(seed);
+        // The planner looks no further than the steps the session has left.
+        let planner = self.spec.planner.within(self.spec.max_steps - self.steps);
         let planned = if self.lost {
             None
         } else {
             plan::choose_action(
-                &self.spec.planner,
+                &planner,
                 &self.belief,
                 &self.actions,
                 &mut self.model,
                 &mut rng,
             )?
         };
-        Ok(match planned {
-            Some(p) => PlanAnswer {
-                action: self.domain.spec.actions[p.index].clone(),
-                index: p.index,
-                step: self.steps,
-                fallback: None,
-                cost: Some(p.cost),
-                depth: Some(p.depth),
-                expansions: Some(p.expansions),
-            },
+        let mut answer = match planned {
+            Some(p) => {
+                self.blind_now = Some(!p.reward_in_reach());
+                PlanAnswer {
+                    action: self.domain.spec.actions[p.index].clone(),
+                    index: p.index,
+                    step: self.steps,
+                    fallback: None,
+                    planner: p.planner,
+                    cost: Some(p.cost),
+                    value: Some(p.value),
+                    reward_in_reach: Some(p.reward_in_reach()),
+                    rewards_seen: p.rewards_seen.map(|(lo, hi)| [lo, hi]),
+                    depth: Some(p.depth),
+                    expansions: Some(p.expansions),
+                    blind_steps: 0,
+                    warning: None,
+                }
+            }
             None => {
                 let index = rng.random_range(0..self.actions.len());
                 PlanAnswer {
@@ -455,11 +529,30 @@ impl Live {
                     index,
                     step: self.steps,
                     fallback: Some(Fallback::Random),
+                    planner: planner.kind(),
                     cost: None,
+                    value: None,
+                    reward_in_reach: None,
+                    rewards_seen: None,
                     depth: None,
                     expansions: None,
+                    blind_steps: 0,
+                    warning: None,
                 }
             }
+        };
+        let report = self.planning();
+        answer.blind_steps = report.blind_steps;
+        answer.warning = report.warning;
+        Ok(answer)
+    }
+
+    /// Whether planning has run blind, as of the last plan.
+    pub fn planning(&self) -> PlanningReport {
+        PlanningReport::of(match self.blind_now {
+            Some(true) => self.blind_before + 1,
+            Some(false) => 0,
+            None => self.blind_before,
         })
     }
 
@@ -555,7 +648,9 @@ impl Live {
                 action: hex::encode(&action),
                 observation: hex::encode(&observation),
             },
+            blind: self.blind_now,
         };
+        self.blind_before = next_blind_run(self.blind_before, self.blind_now.take());
         self.row.belief = encode_belief(&self.belief);
         self.row.steps = self.steps as i64;
         self.row.done = self.done;
@@ -674,6 +769,17 @@ impl Live {
         view.ended = self.ended();
         view.rejuvenations_left = self.rejuvenations_left;
         view.belief = Some(self.belief_summary(5)?);
+        view.planning = Some(self.planning());
         Ok(view)
+    }
+}
+
+/// The blind run after a step whose plan was `blind` (None: the step was not planned, which
+/// leaves the run as it was).
+fn next_blind_run(run: usize, blind: Option<bool>) -> usize {
+    match blind {
+        Some(true) => run + 1,
+        Some(false) => 0,
+        None => run,
     }
 }

@@ -7,8 +7,9 @@ use serde::{Deserialize, Serialize};
 use utoipa::ToSchema;
 
 use super::SessionError;
-use crate::domain::Domain;
-use crate::plan::{PlannerChoice, PlannerSettings, PomcpSettings};
+use crate::domain::{Domain, PlannerSettings as DomainPlanner};
+use crate::plan::PlannerChoice;
+pub use crate::plan::PlannerKind;
 
 /// Upper bounds on what one session may ask for (a shared server's protection).
 pub const MAX_PARTICLES: usize = 100_000;
@@ -56,16 +57,6 @@ pub struct WorldRequest {
     pub seed: u64,
 }
 
-/// Which planner a session plans with.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, ToSchema)]
-#[serde(rename_all = "snake_case")]
-pub enum PlannerKind {
-    /// The paper's best-first belief-space planner (the default).
-    BeliefSearch,
-    /// POMCP.
-    Pomcp,
-}
-
 /// Where a session's planner settings start from.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, ToSchema)]
 #[serde(rename_all = "snake_case")]
@@ -80,7 +71,9 @@ pub enum PlannerPreset {
 #[derive(Clone, Debug, Default, Deserialize, ToSchema)]
 #[serde(deny_unknown_fields)]
 pub struct PlannerRequest {
-    /// The planner (default `belief_search`).
+    /// The planner: `belief_search` (the paper's best-first belief planner), `pomcp` or
+    /// `lookahead` (the default planner); default: the domain's (`lookahead` for a domain whose
+    /// `domain.toml` names none).
     #[serde(default)]
     pub kind: Option<PlannerKind>,
     /// Belief search: weight of the premium on actions that may end the episode unrewarded
@@ -91,17 +84,26 @@ pub struct PlannerRequest {
     pub simulations: Option<usize>,
     /// POMCP: UCB1's exploration constant (default 1).
     pub exploration: Option<f64>,
-    /// POMCP: steps simulated from the root (default 50).
+    /// POMCP: steps simulated from the root (default: the session's max steps).
     pub depth: Option<usize>,
+    /// Lookahead: its deepest search in steps (default 12).
+    pub max_depth: Option<usize>,
+    /// Lookahead: most states of the fully observable MDP valued for its leaves (default 2000).
+    pub mdp_states: Option<usize>,
+    /// Lookahead: the belief search's expansions when it sees no reward (default 1000; 0 never).
+    pub fallback_expansions: Option<usize>,
     /// The settings to start from (default `domain`).
     #[serde(default)]
     pub preset: Option<PlannerPreset>,
+    /// Belief search and lookahead: belief nodes expanded per call.
     pub expansions: Option<usize>,
+    /// Belief search and lookahead: samples per stochastic model query.
     pub rollouts: Option<usize>,
     pub lambda: Option<f64>,
     pub alpha: Option<f64>,
     pub action_cost: Option<f64>,
-    /// States drawn per expansion (default: the belief's particle count).
+    /// Belief search and lookahead: most states one expansion takes (default: the belief
+    /// search the belief's particle count, the lookahead 64).
     pub particles: Option<usize>,
 }
 
@@ -109,7 +111,9 @@ pub struct PlannerRequest {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize, ToSchema)]
 pub struct SessionSpec {
     /// `{"kind": "belief_search", expansions, rollouts, lambda, alpha, action_cost, particles,
-    /// risk}` or `{"kind": "pomcp", simulations, exploration, depth, discount, rollout}`.
+    /// risk}`, `{"kind": "pomcp", simulations, exploration, depth, discount, rollout}` or
+    /// `{"kind": "lookahead", expansions, max_depth, horizon, discount, mdp_states, rollouts,
+    /// particles, fallback_expansions}`.
     pub planner: PlannerChoice,
     pub particles: usize,
     pub rejuvenations: usize,
@@ -120,6 +124,9 @@ pub struct SessionSpec {
 /// Most POMCP simulations and depth one call may ask for.
 pub const MAX_SIMULATIONS: usize = 1_000_000;
 pub const MAX_DEPTH: usize = 1_000;
+/// Deepest lookahead and most MDP states it may value.
+pub const MAX_LOOKAHEAD_DEPTH: usize = 100;
+pub const MAX_MDP_STATES: usize = 1_000_000;
 
 pub(crate) fn bounded(
     field: &'static str,
@@ -145,73 +152,119 @@ pub(crate) fn weight(field: &'static str, value: f64) -> Result<f64, SessionErro
     Ok(value)
 }
 
+/// Each of `choice`'s settings within its bounds, the offending one named `planner.<field>`.
+pub(crate) fn check_planner(choice: &PlannerChoice) -> Result<(), SessionError> {
+    match choice {
+        PlannerChoice::BeliefSearch(p) => {
+            bounded("planner.expansions", p.expansions, MAX_EXPANSIONS)?;
+            bounded("planner.rollouts", p.rollouts, MAX_ROLLOUTS)?;
+            bounded("planner.particles", p.particles, MAX_PARTICLES)?;
+            weight("planner.lambda", p.lambda)?;
+            weight("planner.alpha", p.alpha)?;
+            weight("planner.action_cost", p.action_cost)?;
+            weight("planner.risk", p.risk)?;
+        }
+        PlannerChoice::Pomcp(p) => {
+            bounded("planner.simulations", p.simulations, MAX_SIMULATIONS)?;
+            weight("planner.exploration", p.exploration)?;
+            bounded("planner.depth", p.depth, MAX_DEPTH)?;
+        }
+        PlannerChoice::Lookahead(p) => {
+            bounded("planner.expansions", p.expansions, MAX_EXPANSIONS)?;
+            bounded("planner.max_depth", p.max_depth, MAX_LOOKAHEAD_DEPTH)?;
+            bounded("planner.mdp_states", p.mdp_states, MAX_MDP_STATES)?;
+            bounded("planner.rollouts", p.rollouts, MAX_ROLLOUTS)?;
+            bounded("planner.particles", p.particles, MAX_PARTICLES)?;
+            if p.fallback_expansions > MAX_EXPANSIONS {
+                return Err(SessionError::Invalid(
+                    "planner.fallback_expansions",
+                    format!(
+                        "`planner.fallback_expansions` must be at most {MAX_EXPANSIONS}, not {}",
+                        p.fallback_expansions
+                    ),
+                ));
+            }
+        }
+    }
+    Ok(())
+}
+
+/// A domain's planner table (`[planner]` or `[planner_paper]`) resolved as a session would
+/// resolve it with no overrides, checked against the same bounds.
+pub(crate) fn check_planner_table(
+    table: &DomainPlanner,
+    discount: f64,
+    max_steps: usize,
+) -> Result<(), SessionError> {
+    let particles = bounded("planner.particles", table.particles(), MAX_PARTICLES)?;
+    if table.rejuvenation_attempts() > MAX_REJUVENATIONS {
+        return Err(SessionError::Invalid(
+            "planner.rejuvenation_attempts",
+            format!(
+                "`planner.rejuvenation_attempts` must be at most {MAX_REJUVENATIONS}, not {}",
+                table.rejuvenation_attempts()
+            ),
+        ));
+    }
+    check_planner(&table.choice(discount, max_steps.min(MAX_DEPTH), particles))
+}
+
+impl PlannerRequest {
+    /// The request as overrides of a domain's planner table (its `particles` is per expansion,
+    /// not the belief's, so it is applied after resolving).
+    fn overrides(&self) -> DomainPlanner {
+        DomainPlanner {
+            kind: self.kind,
+            expansions: self.expansions,
+            rollouts: self.rollouts,
+            lambda: self.lambda,
+            alpha: self.alpha,
+            action_cost: self.action_cost,
+            risk: self.risk,
+            simulations: self.simulations,
+            exploration: self.exploration,
+            depth: self.depth,
+            max_depth: self.max_depth,
+            mdp_states: self.mdp_states,
+            fallback_expansions: self.fallback_expansions,
+            ..DomainPlanner::default()
+        }
+    }
+}
+
 impl SessionSpec {
     /// The domain's defaults with the request's overrides, checked.
     pub fn resolve(domain: &Domain, request: &CreateSession) -> Result<SessionSpec, SessionError> {
         let over = request.planner.clone().unwrap_or_default();
         let preset = match over.preset {
-            None | Some(PlannerPreset::Domain) => &domain.spec.planner,
-            Some(PlannerPreset::Paper) => domain.spec.planner_paper.as_ref().ok_or_else(|| {
+            None | Some(PlannerPreset::Domain) => domain.spec.planner_table(),
+            Some(PlannerPreset::Paper) => domain.spec.planner_paper.clone().ok_or_else(|| {
                 SessionError::Invalid(
                     "planner.preset",
                     format!("the domain `{}` has no paper preset", domain.name()),
                 )
             })?,
         };
+        let table = preset.overridden(&over.overrides());
         let particles = bounded(
             "particles",
-            request.particles.unwrap_or(preset.particles),
+            request.particles.unwrap_or(table.particles()),
             MAX_PARTICLES,
         )?;
-        let planner = match over.kind {
-            None | Some(PlannerKind::BeliefSearch) => {
-                PlannerChoice::BeliefSearch(PlannerSettings {
-                    expansions: bounded(
-                        "planner.expansions",
-                        over.expansions.unwrap_or(preset.expansions),
-                        MAX_EXPANSIONS,
-                    )?,
-                    rollouts: bounded(
-                        "planner.rollouts",
-                        over.rollouts.unwrap_or(preset.rollouts),
-                        MAX_ROLLOUTS,
-                    )?,
-                    lambda: weight("planner.lambda", over.lambda.unwrap_or(preset.lambda))?,
-                    alpha: weight("planner.alpha", over.alpha.unwrap_or(preset.alpha))?,
-                    action_cost: weight(
-                        "planner.action_cost",
-                        over.action_cost.unwrap_or(preset.action_cost),
-                    )?,
-                    particles: bounded(
-                        "planner.particles",
-                        over.particles.unwrap_or(particles),
-                        MAX_PARTICLES,
-                    )?,
-                    risk: weight("planner.risk", over.risk.unwrap_or(preset.risk))?,
-                })
+        let max_steps = bounded(
+            "max_steps",
+            request.max_steps.unwrap_or(domain.spec.max_steps),
+            MAX_STEPS,
+        )?;
+        let mut planner = table.choice(domain.spec.discount, max_steps.min(MAX_DEPTH), particles);
+        if let Some(n) = over.particles {
+            match &mut planner {
+                PlannerChoice::BeliefSearch(p) => p.particles = n,
+                PlannerChoice::Lookahead(p) => p.particles = n,
+                PlannerChoice::Pomcp(_) => {}
             }
-            Some(PlannerKind::Pomcp) => {
-                let defaults = PomcpSettings::default();
-                PlannerChoice::Pomcp(PomcpSettings {
-                    simulations: bounded(
-                        "planner.simulations",
-                        over.simulations.unwrap_or(defaults.simulations),
-                        MAX_SIMULATIONS,
-                    )?,
-                    exploration: weight(
-                        "planner.exploration",
-                        over.exploration.unwrap_or(defaults.exploration),
-                    )?,
-                    depth: bounded(
-                        "planner.depth",
-                        over.depth.unwrap_or(defaults.depth),
-                        MAX_DEPTH,
-                    )?,
-                    discount: domain.spec.discount,
-                    ..defaults
-                })
-            }
-        };
+        }
+        check_planner(&planner)?;
         Ok(SessionSpec {
             planner,
             particles,
@@ -223,14 +276,79 @@ impl SessionSpec {
                     ))
                 }
                 Some(r) => r,
-                None => preset.rejuvenation_attempts.min(MAX_REJUVENATIONS),
+                None => table.rejuvenation_attempts().min(MAX_REJUVENATIONS),
             },
-            max_steps: bounded(
-                "max_steps",
-                request.max_steps.unwrap_or(domain.spec.max_steps),
-                MAX_STEPS,
-            )?,
+            max_steps,
             discount: domain.spec.discount,
         })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::plan::LookaheadSettings;
+
+    fn domain(planner: &str) -> Domain {
+        let text = format!(
+            "name = \"d\"\ndescription = \"d\"\ngoal = \"g\"\nactions = [\"A\", \"B\"]\n\
+             discount = 0.9\nmax_steps = 30\nkinds = [\"reward\"]\n\
+             [samples_per_condition]\nreward = 1\n{planner}"
+        );
+        Domain {
+            spec: toml::from_str(&text).unwrap(),
+            dir: std::path::PathBuf::new(),
+            api_source: String::new(),
+        }
+    }
+
+    fn request(planner: serde_json::Value) -> CreateSession {
+        serde_json::from_value(serde_json::json!({"domain": "d", "planner": planner})).unwrap()
+    }
+
+    #[test]
+    fn a_domain_without_a_planner_table_gets_the_default_planner_and_overrides_apply() {
+        let d = domain("");
+        let spec = SessionSpec::resolve(&d, &request(serde_json::json!({}))).unwrap();
+        assert_eq!(spec.particles, crate::domain::DEFAULT_PARTICLES);
+        assert_eq!(
+            spec.planner,
+            PlannerChoice::Lookahead(LookaheadSettings {
+                horizon: 30,
+                discount: 0.9,
+                ..LookaheadSettings::default()
+            })
+        );
+        let spec = SessionSpec::resolve(
+            &d,
+            &request(serde_json::json!({"expansions": 300, "particles": 8, "max_depth": 4})),
+        )
+        .unwrap();
+        let PlannerChoice::Lookahead(p) = spec.planner else {
+            panic!("{spec:?}");
+        };
+        assert_eq!((p.expansions, p.particles, p.max_depth), (300, 8, 4));
+        // POMCP looks as far as the episode goes.
+        let spec =
+            SessionSpec::resolve(&d, &request(serde_json::json!({"kind": "pomcp"}))).unwrap();
+        assert!(matches!(spec.planner, PlannerChoice::Pomcp(p) if p.depth == 30));
+    }
+
+    #[test]
+    fn a_bad_planner_setting_is_named() {
+        let d = domain("[planner]\nkind = \"lookahead\"\n");
+        for (planner, field) in [
+            (serde_json::json!({"max_depth": 0}), "planner.max_depth"),
+            (serde_json::json!({"mdp_states": 0}), "planner.mdp_states"),
+            (
+                serde_json::json!({"kind": "belief_search", "lambda": -1.0}),
+                "planner.lambda",
+            ),
+        ] {
+            match SessionSpec::resolve(&d, &request(planner.clone())) {
+                Err(SessionError::Invalid(f, _)) => assert_eq!(f, field, "{planner}"),
+                other => panic!("{planner}: {other:?}"),
+            }
+        }
     }
 }
