@@ -40,7 +40,7 @@ use super::{Belief, Model, Plan, PlannerKind};
 
 /// The default planner's settings. A missing field takes its default; none of them depends on
 /// the domain but the discount and the steps the episode has left, which the caller sets.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize, utoipa::ToSchema)]
 #[serde(default)]
 pub struct LookaheadSettings {
     /// Belief nodes expanded per call, over every depth tried.

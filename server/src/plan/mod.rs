@@ -145,7 +145,9 @@ impl Plan {
 }
 
 /// Which planner, without its settings (`belief_search`, `pomcp`, `lookahead` in JSON and TOML).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize, utoipa::ToSchema)]
+#[derive(
+    Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize, utoipa::ToSchema,
+)]
 #[serde(rename_all = "snake_case")]
 pub enum PlannerKind {
     /// The paper's belief-space best-first planner ([`astar`]).
