@@ -239,7 +239,8 @@ enum Command {
         planner: Option<String>,
         /// Planner settings overriding the domain's, as a JSON object (e.g. `{"lambda": 0.1}`;
         /// POMCP: `simulations`, `exploration`, `depth`, `discount`, `rollout`; lookahead:
-        /// `expansions`, `max_depth`, `mdp_states`, `rollouts`, `particles`).
+        /// `expansions`, `max_depth`, `mdp_states`, `rollouts`, `particles`,
+        /// `fallback_expansions`).
         #[arg(long)]
         planner_settings: Option<String>,
         #[arg(long, default_value_t = 10)]
