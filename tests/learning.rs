@@ -20,7 +20,7 @@ use crate::support;
 
 /// One config and one set of programs for every learning test of this process (the domain
 /// libraries and the artifact cache are built once).
-fn shared() -> &'static (Config, Arc<Programs>) {
+pub(crate) fn shared() -> &'static (Config, Arc<Programs>) {
     static SHARED: OnceLock<(Config, Arc<Programs>)> = OnceLock::new();
     SHARED.get_or_init(|| {
         let config = support::config();
@@ -65,7 +65,7 @@ pub(crate) fn reply(explanation: &str, code: &str) -> String {
     format!("{explanation}\n\n```rust\n{code}```\n")
 }
 
-fn client(fake: &FakeLlm, timeout: Duration) -> Arc<ChatClient> {
+pub(crate) fn client(fake: &FakeLlm, timeout: Duration) -> Arc<ChatClient> {
     let mut c = LlmConfig::new(&fake.base_url, "fake-model");
     c.api_key = Some(ApiKey::new("sk-test-secret-key"));
     c.timeout = timeout;
@@ -74,7 +74,10 @@ fn client(fake: &FakeLlm, timeout: Duration) -> Arc<ChatClient> {
 }
 
 /// A learner on a fresh database with a user and a dataset of `domain`'s demos.
-async fn learner(domain: &str, llm: Option<Arc<ChatClient>>) -> (Learner, String, String) {
+pub(crate) async fn learner(
+    domain: &str,
+    llm: Option<Arc<ChatClient>>,
+) -> (Learner, String, String) {
     let (config, programs) = shared();
     let file = config
         .data_dir
@@ -93,7 +96,12 @@ async fn learner(domain: &str, llm: Option<Arc<ChatClient>>) -> (Learner, String
     (learner, user.id, ds.id)
 }
 
-fn request(dataset: &str, kind: ModelKind, proposer: ProposerSpec, budget: usize) -> RunRequest {
+pub(crate) fn request(
+    dataset: &str,
+    kind: ModelKind,
+    proposer: ProposerSpec,
+    budget: usize,
+) -> RunRequest {
     RunRequest {
         dataset_id: Some(dataset.to_string()),
         kinds: Some(vec![kind]),
@@ -593,7 +601,10 @@ async fn cancelling_a_run_stops_it_while_it_waits_for_the_llm() {
         .unwrap()
         .unwrap();
     assert_eq!(summary.state, RunState::Cancelled);
-    assert_eq!(summary.kinds[&ModelKind::Initial].state, RunState::Cancelled);
+    assert_eq!(
+        summary.kinds[&ModelKind::Initial].state,
+        RunState::Cancelled
+    );
     assert!(learner.resumable_runs().await.unwrap().is_empty());
     assert_eq!(learner.cancel(&user, &run.id).await.unwrap(), Some(false));
 }

@@ -16,5 +16,6 @@ mod http;
 mod learning;
 mod own_domain;
 mod planning;
+mod reply_corpus;
 mod sandbox;
 mod support;

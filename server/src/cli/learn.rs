@@ -510,6 +510,9 @@ fn print_subtree(nodes: &[&NodeView], parent: Option<i64>, depth: usize, best: O
             n.attempts,
             explanation
         );
+        for change in &n.reading {
+            println!("{}    read: {change}", "  ".repeat(depth));
+        }
         print_subtree(nodes, Some(n.sequence), depth + 1, best);
     }
 }
@@ -562,6 +565,7 @@ pub fn bench_learning(
                 proposer: "bench",
                 proposer_label: "bench",
                 settings: &settings,
+                max_active: None,
             })
             .await?;
         let codec = programs.codec(&domain).await?;
@@ -583,6 +587,7 @@ pub fn bench_learning(
             .duration_since(std::time::UNIX_EPOCH)
             .map(|d| d.as_nanos())
             .unwrap_or(0);
+        let api = crate::llm::reply::Api::of(&domain.api_source);
         let mut totals = Vec::new();
         let mut stages: [Vec<Duration>; 5] = Default::default();
         for i in 0..steps {
@@ -594,7 +599,9 @@ pub fn bench_learning(
                 "The model, as the data shows it.\n\n```rust\n// candidate {nonce}-{i}\n{oracle}```\n"
             );
             let t0 = Instant::now();
-            let proposal = crate::llm::reply::extract(&reply, kind).map_err(|e| anyhow!("{e}"))?;
+            let proposal = crate::llm::reply::read(&reply, kind, &api)
+                .proposal
+                .map_err(|e| anyhow!("{e}"))?;
             let t_parse = t0.elapsed();
             let t0 = Instant::now();
             let built = programs.build(&domain, &proposal.source, &[kind]).await?;
@@ -623,6 +630,7 @@ pub fn bench_learning(
                     completion_tokens: None,
                     latency_ms: 0,
                     created_at: String::new(),
+                    reading: Default::default(),
                 })
                 .await?;
             store
@@ -647,6 +655,7 @@ pub fn bench_learning(
                         attempts: 1,
                         carried: false,
                         created_at: String::new(),
+                        reading: Default::default(),
                     },
                     None,
                 )

@@ -37,7 +37,7 @@ pub struct Counterexample {
     #[schema(value_type = Object)]
     pub condition: serde_json::Value,
     /// Outcomes the world produced that the model gives no support, distinct, at most 5.
-    #[schema(value_type = Vec<Object>)]
+    #[schema(value_type = Vec<Value>)]
     pub real: Vec<serde_json::Value>,
     /// The model's own most likely outcomes for the condition, at most 5.
     pub model: Vec<ModelOutcome>,
@@ -46,7 +46,7 @@ pub struct Counterexample {
 /// One of the model's outcomes with its probability (exact) or frequency (sampled).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize, utoipa::ToSchema)]
 pub struct ModelOutcome {
-    #[schema(value_type = Object)]
+    #[schema(value_type = Value)]
     pub outcome: serde_json::Value,
     pub probability: f64,
 }
@@ -166,11 +166,18 @@ impl<'a> Prompts<'a> {
         ))
     }
 
-    /// The bug-fix prompt: `stage` is `compile` (rustc's diagnostics) or `run` (the failure).
-    pub fn fix(&self, code: &str, stage: &str, diagnostics: &str) -> Vec<Message> {
+    /// The bug-fix prompt: `stage` is `compile` (rustc's diagnostics) or `run` (the failure);
+    /// `reading` says what reading the reply changed to make `code`, one line each.
+    pub fn fix(
+        &self,
+        code: &str,
+        stage: &str,
+        diagnostics: &str,
+        reading: &[String],
+    ) -> Vec<Message> {
         self.messages(self.render(
             "fix.j2",
-            context! { code => code.trim_end(), stage, diagnostics => diagnostics.trim() },
+            context! { code => code.trim_end(), stage, diagnostics => diagnostics.trim(), reading },
         ))
     }
 
@@ -244,16 +251,22 @@ mod tests {
             "fn observation_func() {}",
             "compile",
             "error[E0308]: mismatched types\n --> candidate.rs:3:5",
+            &["dropped `struct State` (line 2): the API defines it".to_string()],
         );
         assert!(fix[1].content.contains("does not compile"));
         assert!(fix[1].content.contains("candidate.rs:3:5"));
+        assert!(fix[1].content.contains(
+            "as follows (line numbers of your reply):\n- dropped `struct State` (line 2)"
+        ));
         let fix = p.fix(
             "fn observation_func() {}",
             "run",
             "the program panicked: boom",
+            &[],
         );
         assert!(fix[1].content.contains("failed while running"));
         assert!(fix[1].content.contains("boom"));
+        assert!(!fix[1].content.contains("was read into"));
 
         let reask = p.reask(
             &initial,

@@ -190,7 +190,7 @@ impl PlannerKind {
 /// Which planner proposes the next action, with its settings (serialized as
 /// `{"kind": "belief_search", ...settings}`, `{"kind": "pomcp", ...settings}` or
 /// `{"kind": "lookahead", ...settings}`; a missing setting takes its default).
-#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize, utoipa::ToSchema)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 #[serde(tag = "kind", rename_all = "snake_case")]
 pub enum PlannerChoice {
     /// The paper's belief-space best-first planner ([`astar`]).

@@ -59,7 +59,7 @@ pub struct StepInput {
 pub struct StepAnswer {
     /// The step's number (0 for the first).
     pub step: usize,
-    #[schema(value_type = Object)]
+    #[schema(value_type = Value)]
     pub observation: Value,
     /// The world's reward (null without a world unless the caller sent one).
     pub reward: Option<f64>,
@@ -107,7 +107,7 @@ pub struct FilterReport {
 #[derive(Clone, Debug, Serialize, Deserialize, ToSchema)]
 pub struct PlanAnswer {
     /// The action, in the JSON form step takes.
-    #[schema(value_type = Object)]
+    #[schema(value_type = Value)]
     pub action: Value,
     /// Its index in the domain's action list.
     pub index: usize,
@@ -182,7 +182,7 @@ pub struct BeliefSummary {
 /// A state with its probability.
 #[derive(Clone, Debug, Serialize, Deserialize, ToSchema)]
 pub struct WeightedState {
-    #[schema(value_type = Object)]
+    #[schema(value_type = Value)]
     pub state: Value,
     pub probability: f64,
 }
@@ -192,9 +192,9 @@ pub struct WeightedState {
 pub struct StepRecord {
     /// The step's number (0 for the first).
     pub step: usize,
-    #[schema(value_type = Object)]
+    #[schema(value_type = Value)]
     pub action: Value,
-    #[schema(value_type = Object)]
+    #[schema(value_type = Value)]
     pub observation: Value,
     /// The reward (null without a world unless the caller sent one).
     pub reward: Option<f64>,
@@ -320,6 +320,8 @@ pub struct Live {
     blind_before: usize,
     /// Whether the last plan at the current step was blind (None: no plan this step yet).
     blind_now: Option<bool>,
+    /// Counts this session in the `live_sessions` gauge while it is in memory.
+    _counted: crate::telemetry::Counted,
 }
 
 fn encode_belief(belief: &Belief) -> Vec<u8> {
@@ -401,6 +403,7 @@ impl Live {
             done: false,
             blind_before: 0,
             blind_now: None,
+            _counted: crate::telemetry::metrics().live_session(),
         };
         Ok((live, row))
     }
@@ -461,6 +464,7 @@ impl Live {
             blind_now: None,
             spec,
             row,
+            _counted: crate::telemetry::metrics().live_session(),
         })
     }
 
