@@ -15,6 +15,7 @@ mod hostile;
 mod http;
 mod learning;
 mod own_domain;
+mod planning;
 mod reply_corpus;
 mod sandbox;
 mod support;

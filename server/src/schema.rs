@@ -8,7 +8,7 @@ use serde_json::json;
 use utoipa::openapi::{RefOr, Schema};
 use utoipa::{PartialSchema, ToSchema};
 
-use crate::plan::{PlannerChoice, PlannerSettings, PomcpSettings};
+use crate::plan::{LookaheadSettings, PlannerChoice, PlannerSettings, PomcpSettings};
 
 /// A schema written as JSON (utoipa's schema types read it).
 fn from_json(value: serde_json::Value) -> RefOr<Schema> {
@@ -17,20 +17,26 @@ fn from_json(value: serde_json::Value) -> RefOr<Schema> {
 
 /// The planners of [`PlannerChoice`]: the variant's schema name, its settings' schema name and
 /// its `kind`.
-const PLANNERS: [(&str, &str, &str); 2] = [
+const PLANNERS: [(&str, &str, &str); 3] = [
     (
         "BeliefSearchPlanner",
         "BeliefSearchSettings",
         "belief_search",
     ),
     ("PomcpPlanner", "PomcpSettings", "pomcp"),
+    ("LookaheadPlanner", "LookaheadSettings", "lookahead"),
 ];
 
 impl PartialSchema for PlannerChoice {
     fn schema() -> RefOr<Schema> {
         let reference = |name: &str| json!({ "$ref": format!("#/components/schemas/{name}") });
         from_json(json!({
-            "description": "Which planner proposes the next action, with its settings:                 `{\"kind\": \"belief_search\", ...}` (the paper's planner) or                 `{\"kind\": \"pomcp\", ...}`; a missing setting takes its default.",
+            "description": concat!(
+                "Which planner proposes the next action, with its settings: ",
+                "`{\"kind\": \"belief_search\", ...}` (the paper's planner), ",
+                "`{\"kind\": \"pomcp\", ...}` or `{\"kind\": \"lookahead\", ...}` (the default ",
+                "planner); a missing setting takes its default."
+            ),
             "oneOf": PLANNERS.iter().map(|(name, _, _)| reference(name)).collect::<Vec<_>>(),
             "discriminator": {
                 "propertyName": "kind",
@@ -64,6 +70,11 @@ impl ToSchema for PlannerChoice {
         <PlannerSettings as ToSchema>::schemas(schemas);
         schemas.push((PomcpSettings::name().into(), PomcpSettings::schema()));
         <PomcpSettings as ToSchema>::schemas(schemas);
+        schemas.push((
+            LookaheadSettings::name().into(),
+            LookaheadSettings::schema(),
+        ));
+        <LookaheadSettings as ToSchema>::schemas(schemas);
     }
 }
 
@@ -93,6 +104,7 @@ mod tests {
         for choice in [
             PlannerChoice::BeliefSearch(PlannerSettings::default()),
             PlannerChoice::Pomcp(PomcpSettings::default()),
+            PlannerChoice::Lookahead(LookaheadSettings::default()),
         ] {
             let kind = serde_json::to_value(choice).unwrap()["kind"].clone();
             assert!(

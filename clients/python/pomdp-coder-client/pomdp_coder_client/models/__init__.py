@@ -32,6 +32,9 @@ from .fallback import Fallback
 from .filter_method import FilterMethod
 from .filter_report import FilterReport
 from .kind_summary import KindSummary
+from .lookahead_planner import LookaheadPlanner
+from .lookahead_planner_kind import LookaheadPlannerKind
+from .lookahead_settings import LookaheadSettings
 from .message import Message
 from .model_kind import ModelKind
 from .model_outcome import ModelOutcome
@@ -48,6 +51,7 @@ from .planner_kind import PlannerKind
 from .planner_preset import PlannerPreset
 from .planner_request import PlannerRequest
 from .planner_settings import PlannerSettings
+from .planning_report import PlanningReport
 from .policy import Policy
 from .pomcp_planner import PomcpPlanner
 from .pomcp_planner_kind import PomcpPlannerKind
@@ -120,6 +124,9 @@ __all__ = (
     "FilterMethod",
     "FilterReport",
     "KindSummary",
+    "LookaheadPlanner",
+    "LookaheadPlannerKind",
+    "LookaheadSettings",
     "Message",
     "ModelKind",
     "ModelOutcome",
@@ -136,6 +143,7 @@ __all__ = (
     "PlannerPreset",
     "PlannerRequest",
     "PlannerSettings",
+    "PlanningReport",
     "Policy",
     "PomcpPlanner",
     "PomcpPlannerKind",

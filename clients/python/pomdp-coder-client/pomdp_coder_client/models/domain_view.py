@@ -13,9 +13,12 @@ from ..types import UNSET, Unset
 from typing import cast
 
 if TYPE_CHECKING:
+  from ..models.belief_search_planner import BeliefSearchPlanner
   from ..models.demo_spec import DemoSpec
   from ..models.domain_view_samples_per_condition_type_0 import DomainViewSamplesPerConditionType0
+  from ..models.lookahead_planner import LookaheadPlanner
   from ..models.planner_settings import PlannerSettings
+  from ..models.pomcp_planner import PomcpPlanner
 
 
 
@@ -33,6 +36,9 @@ class DomainView:
         Attributes:
             actions (list[Any]): The actions in their JSON form, in action-number order.
             builtin (bool): One of the project's own domains (else the caller's).
+            default_planner (BeliefSearchPlanner | LookaheadPlanner | PomcpPlanner): Which planner proposes the next action,
+                with its settings: `{"kind": "belief_search", ...}` (the paper's planner), `{"kind": "pomcp", ...}` or `{"kind":
+                "lookahead", ...}` (the default planner); a missing setting takes its default.
             demos (DemoSpec): `[demos]` in `domain.toml`: how `pomdp-coder demos` records this domain by default.
             description (str): The environment description the prompts show.
             discount (float):
@@ -42,8 +48,8 @@ class DomainView:
             kinds (list[ModelKind]): The model kinds learned.
             max_steps (int):
             name (str):
-            planner (PlannerSettings): Planner settings (the paper's appendix; used by planning sessions).
             api (None | str | Unset): `api.rs`, as the LLM sees it (not in the list).
+            planner (None | PlannerSettings | Unset):
             planner_paper (None | PlannerSettings | Unset):
             samples_per_condition (DomainViewSamplesPerConditionType0 | None | Unset): Samples drawn per condition when
                 coverage is sampled, by kind (not in the list).
@@ -51,6 +57,7 @@ class DomainView:
 
     actions: list[Any]
     builtin: bool
+    default_planner: BeliefSearchPlanner | LookaheadPlanner | PomcpPlanner
     demos: DemoSpec
     description: str
     discount: float
@@ -60,8 +67,8 @@ class DomainView:
     kinds: list[ModelKind]
     max_steps: int
     name: str
-    planner: PlannerSettings
     api: None | str | Unset = UNSET
+    planner: None | PlannerSettings | Unset = UNSET
     planner_paper: None | PlannerSettings | Unset = UNSET
     samples_per_condition: DomainViewSamplesPerConditionType0 | None | Unset = UNSET
     additional_properties: dict[str, Any] = _attrs_field(init=False, factory=dict)
@@ -71,14 +78,26 @@ class DomainView:
 
 
     def to_dict(self) -> dict[str, Any]:
+        from ..models.belief_search_planner import BeliefSearchPlanner # noqa: PLC0415
         from ..models.demo_spec import DemoSpec # noqa: PLC0415
         from ..models.domain_view_samples_per_condition_type_0 import DomainViewSamplesPerConditionType0 # noqa: PLC0415
+        from ..models.lookahead_planner import LookaheadPlanner # noqa: PLC0415
         from ..models.planner_settings import PlannerSettings # noqa: PLC0415
+        from ..models.pomcp_planner import PomcpPlanner # noqa: PLC0415
         actions = self.actions
 
 
 
         builtin = self.builtin
+
+        default_planner: dict[str, Any]
+        if isinstance(self.default_planner, BeliefSearchPlanner):
+            default_planner = self.default_planner.to_dict()
+        elif isinstance(self.default_planner, PomcpPlanner):
+            default_planner = self.default_planner.to_dict()
+        else:
+            default_planner = self.default_planner.to_dict()
+
 
         demos = self.demos.to_dict()
 
@@ -103,13 +122,19 @@ class DomainView:
 
         name = self.name
 
-        planner = self.planner.to_dict()
-
         api: None | str | Unset
         if isinstance(self.api, Unset):
             api = UNSET
         else:
             api = self.api
+
+        planner: dict[str, Any] | None | Unset
+        if isinstance(self.planner, Unset):
+            planner = UNSET
+        elif isinstance(self.planner, PlannerSettings):
+            planner = self.planner.to_dict()
+        else:
+            planner = self.planner
 
         planner_paper: dict[str, Any] | None | Unset
         if isinstance(self.planner_paper, Unset):
@@ -133,6 +158,7 @@ class DomainView:
         field_dict.update({
             "actions": actions,
             "builtin": builtin,
+            "default_planner": default_planner,
             "demos": demos,
             "description": description,
             "discount": discount,
@@ -142,10 +168,11 @@ class DomainView:
             "kinds": kinds,
             "max_steps": max_steps,
             "name": name,
-            "planner": planner,
         })
         if api is not UNSET:
             field_dict["api"] = api
+        if planner is not UNSET:
+            field_dict["planner"] = planner
         if planner_paper is not UNSET:
             field_dict["planner_paper"] = planner_paper
         if samples_per_condition is not UNSET:
@@ -157,14 +184,49 @@ class DomainView:
 
     @classmethod
     def from_dict(cls: type[T], src_dict: Mapping[str, Any]) -> T:
+        from ..models.belief_search_planner import BeliefSearchPlanner # noqa: PLC0415
         from ..models.demo_spec import DemoSpec # noqa: PLC0415
         from ..models.domain_view_samples_per_condition_type_0 import DomainViewSamplesPerConditionType0 # noqa: PLC0415
+        from ..models.lookahead_planner import LookaheadPlanner # noqa: PLC0415
         from ..models.planner_settings import PlannerSettings # noqa: PLC0415
+        from ..models.pomcp_planner import PomcpPlanner # noqa: PLC0415
         d = dict(src_dict)
         actions = cast(list[Any], d.pop("actions"))
 
 
         builtin = d.pop("builtin")
+
+        def _parse_default_planner(data: object) -> BeliefSearchPlanner | LookaheadPlanner | PomcpPlanner:
+            try:
+                if not isinstance(data, dict):
+                    raise TypeError()
+                componentsschemas_planner_choice_type_0 = BeliefSearchPlanner.from_dict(data)
+
+
+
+                return componentsschemas_planner_choice_type_0
+            except (TypeError, ValueError, AttributeError, KeyError):
+                pass
+            try:
+                if not isinstance(data, dict):
+                    raise TypeError()
+                componentsschemas_planner_choice_type_1 = PomcpPlanner.from_dict(data)
+
+
+
+                return componentsschemas_planner_choice_type_1
+            except (TypeError, ValueError, AttributeError, KeyError):
+                pass
+            if not isinstance(data, dict):
+                raise TypeError()
+            componentsschemas_planner_choice_type_2 = LookaheadPlanner.from_dict(data)
+
+
+
+            return componentsschemas_planner_choice_type_2
+
+        default_planner = _parse_default_planner(d.pop("default_planner"))
+
 
         demos = DemoSpec.from_dict(d.pop("demos"))
 
@@ -195,11 +257,6 @@ class DomainView:
 
         name = d.pop("name")
 
-        planner = PlannerSettings.from_dict(d.pop("planner"))
-
-
-
-
         def _parse_api(data: object) -> None | str | Unset:
             if data is None:
                 return data
@@ -208,6 +265,26 @@ class DomainView:
             return cast(None | str | Unset, data)
 
         api = _parse_api(d.pop("api", UNSET))
+
+
+        def _parse_planner(data: object) -> None | PlannerSettings | Unset:
+            if data is None:
+                return data
+            if isinstance(data, Unset):
+                return data
+            try:
+                if not isinstance(data, dict):
+                    raise TypeError()
+                planner_type_0 = PlannerSettings.from_dict(data)
+
+
+
+                return planner_type_0
+            except (TypeError, ValueError, AttributeError, KeyError):
+                pass
+            return cast(None | PlannerSettings | Unset, data)
+
+        planner = _parse_planner(d.pop("planner", UNSET))
 
 
         def _parse_planner_paper(data: object) -> None | PlannerSettings | Unset:
@@ -253,6 +330,7 @@ class DomainView:
         domain_view = cls(
             actions=actions,
             builtin=builtin,
+            default_planner=default_planner,
             demos=demos,
             description=description,
             discount=discount,
@@ -262,8 +340,8 @@ class DomainView:
             kinds=kinds,
             max_steps=max_steps,
             name=name,
-            planner=planner,
             api=api,
+            planner=planner,
             planner_paper=planner_paper,
             samples_per_condition=samples_per_condition,
         )

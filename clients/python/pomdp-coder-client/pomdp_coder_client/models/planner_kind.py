@@ -2,6 +2,7 @@ from enum import StrEnum
 
 class PlannerKind(StrEnum):
     BELIEF_SEARCH = "belief_search"
+    LOOKAHEAD = "lookahead"
     POMCP = "pomcp"
 
     def __str__(self) -> str:

@@ -29,17 +29,24 @@ class PlannerRequest:
         Attributes:
             action_cost (float | None | Unset):
             alpha (float | None | Unset):
-            depth (int | None | Unset): POMCP: steps simulated from the root (default 50).
-            expansions (int | None | Unset):
+            depth (int | None | Unset): POMCP: steps simulated from the root (default: the session's max steps).
+            expansions (int | None | Unset): Belief search and lookahead: belief nodes expanded per call.
             exploration (float | None | Unset): POMCP: UCB1's exploration constant (default 1).
+            fallback_expansions (int | None | Unset): Lookahead: the belief search's expansions when it sees no reward
+                (default 1000; 0 never).
             kind (None | PlannerKind | Unset):
             lambda_ (float | None | Unset):
-            particles (int | None | Unset): States drawn per expansion (default: the belief's particle count).
+            max_depth (int | None | Unset): Lookahead: its deepest search in steps (default 12).
+            mdp_states (int | None | Unset): Lookahead: most states of the fully observable MDP valued for its leaves
+                (default 2000).
+            particles (int | None | Unset): Belief search and lookahead: most states one expansion takes (default: the
+                belief
+                search the belief's particle count, the lookahead 64).
             preset (None | PlannerPreset | Unset):
             risk (float | None | Unset): Belief search: weight of the premium on actions that may end the episode unrewarded
                 (0 is the paper's planner; default the domain's `risk`, 0 unless its `domain.toml` sets
                 it).
-            rollouts (int | None | Unset):
+            rollouts (int | None | Unset): Belief search and lookahead: samples per stochastic model query.
             simulations (int | None | Unset): POMCP: simulations per call (default 1000).
      """
 
@@ -48,8 +55,11 @@ class PlannerRequest:
     depth: int | None | Unset = UNSET
     expansions: int | None | Unset = UNSET
     exploration: float | None | Unset = UNSET
+    fallback_expansions: int | None | Unset = UNSET
     kind: None | PlannerKind | Unset = UNSET
     lambda_: float | None | Unset = UNSET
+    max_depth: int | None | Unset = UNSET
+    mdp_states: int | None | Unset = UNSET
     particles: int | None | Unset = UNSET
     preset: None | PlannerPreset | Unset = UNSET
     risk: float | None | Unset = UNSET
@@ -91,6 +101,12 @@ class PlannerRequest:
         else:
             exploration = self.exploration
 
+        fallback_expansions: int | None | Unset
+        if isinstance(self.fallback_expansions, Unset):
+            fallback_expansions = UNSET
+        else:
+            fallback_expansions = self.fallback_expansions
+
         kind: None | str | Unset
         if isinstance(self.kind, Unset):
             kind = UNSET
@@ -104,6 +120,18 @@ class PlannerRequest:
             lambda_ = UNSET
         else:
             lambda_ = self.lambda_
+
+        max_depth: int | None | Unset
+        if isinstance(self.max_depth, Unset):
+            max_depth = UNSET
+        else:
+            max_depth = self.max_depth
+
+        mdp_states: int | None | Unset
+        if isinstance(self.mdp_states, Unset):
+            mdp_states = UNSET
+        else:
+            mdp_states = self.mdp_states
 
         particles: int | None | Unset
         if isinstance(self.particles, Unset):
@@ -152,10 +180,16 @@ class PlannerRequest:
             field_dict["expansions"] = expansions
         if exploration is not UNSET:
             field_dict["exploration"] = exploration
+        if fallback_expansions is not UNSET:
+            field_dict["fallback_expansions"] = fallback_expansions
         if kind is not UNSET:
             field_dict["kind"] = kind
         if lambda_ is not UNSET:
             field_dict["lambda"] = lambda_
+        if max_depth is not UNSET:
+            field_dict["max_depth"] = max_depth
+        if mdp_states is not UNSET:
+            field_dict["mdp_states"] = mdp_states
         if particles is not UNSET:
             field_dict["particles"] = particles
         if preset is not UNSET:
@@ -224,6 +258,16 @@ class PlannerRequest:
         exploration = _parse_exploration(d.pop("exploration", UNSET))
 
 
+        def _parse_fallback_expansions(data: object) -> int | None | Unset:
+            if data is None:
+                return data
+            if isinstance(data, Unset):
+                return data
+            return cast(int | None | Unset, data)
+
+        fallback_expansions = _parse_fallback_expansions(d.pop("fallback_expansions", UNSET))
+
+
         def _parse_kind(data: object) -> None | PlannerKind | Unset:
             if data is None:
                 return data
@@ -252,6 +296,26 @@ class PlannerRequest:
             return cast(float | None | Unset, data)
 
         lambda_ = _parse_lambda_(d.pop("lambda", UNSET))
+
+
+        def _parse_max_depth(data: object) -> int | None | Unset:
+            if data is None:
+                return data
+            if isinstance(data, Unset):
+                return data
+            return cast(int | None | Unset, data)
+
+        max_depth = _parse_max_depth(d.pop("max_depth", UNSET))
+
+
+        def _parse_mdp_states(data: object) -> int | None | Unset:
+            if data is None:
+                return data
+            if isinstance(data, Unset):
+                return data
+            return cast(int | None | Unset, data)
+
+        mdp_states = _parse_mdp_states(d.pop("mdp_states", UNSET))
 
 
         def _parse_particles(data: object) -> int | None | Unset:
@@ -320,8 +384,11 @@ class PlannerRequest:
             depth=depth,
             expansions=expansions,
             exploration=exploration,
+            fallback_expansions=fallback_expansions,
             kind=kind,
             lambda_=lambda_,
+            max_depth=max_depth,
+            mdp_states=mdp_states,
             particles=particles,
             preset=preset,
             risk=risk,

@@ -12,6 +12,7 @@ from typing import cast
 
 if TYPE_CHECKING:
   from ..models.belief_search_planner import BeliefSearchPlanner
+  from ..models.lookahead_planner import LookaheadPlanner
   from ..models.pomcp_planner import PomcpPlanner
 
 
@@ -30,16 +31,16 @@ class SessionSpec:
             discount (float):
             max_steps (int):
             particles (int):
-            planner (BeliefSearchPlanner | PomcpPlanner): Which planner proposes the next action, with its settings:
-                `{"kind": "belief_search", ...}` (the paper's planner) or                 `{"kind": "pomcp", ...}`; a missing
-                setting takes its default.
+            planner (BeliefSearchPlanner | LookaheadPlanner | PomcpPlanner): Which planner proposes the next action, with
+                its settings: `{"kind": "belief_search", ...}` (the paper's planner), `{"kind": "pomcp", ...}` or `{"kind":
+                "lookahead", ...}` (the default planner); a missing setting takes its default.
             rejuvenations (int):
      """
 
     discount: float
     max_steps: int
     particles: int
-    planner: BeliefSearchPlanner | PomcpPlanner
+    planner: BeliefSearchPlanner | LookaheadPlanner | PomcpPlanner
     rejuvenations: int
     additional_properties: dict[str, Any] = _attrs_field(init=False, factory=dict)
 
@@ -49,6 +50,7 @@ class SessionSpec:
 
     def to_dict(self) -> dict[str, Any]:
         from ..models.belief_search_planner import BeliefSearchPlanner # noqa: PLC0415
+        from ..models.lookahead_planner import LookaheadPlanner # noqa: PLC0415
         from ..models.pomcp_planner import PomcpPlanner # noqa: PLC0415
         discount = self.discount
 
@@ -58,6 +60,8 @@ class SessionSpec:
 
         planner: dict[str, Any]
         if isinstance(self.planner, BeliefSearchPlanner):
+            planner = self.planner.to_dict()
+        elif isinstance(self.planner, PomcpPlanner):
             planner = self.planner.to_dict()
         else:
             planner = self.planner.to_dict()
@@ -83,6 +87,7 @@ class SessionSpec:
     @classmethod
     def from_dict(cls: type[T], src_dict: Mapping[str, Any]) -> T:
         from ..models.belief_search_planner import BeliefSearchPlanner # noqa: PLC0415
+        from ..models.lookahead_planner import LookaheadPlanner # noqa: PLC0415
         from ..models.pomcp_planner import PomcpPlanner # noqa: PLC0415
         d = dict(src_dict)
         discount = d.pop("discount")
@@ -91,7 +96,7 @@ class SessionSpec:
 
         particles = d.pop("particles")
 
-        def _parse_planner(data: object) -> BeliefSearchPlanner | PomcpPlanner:
+        def _parse_planner(data: object) -> BeliefSearchPlanner | LookaheadPlanner | PomcpPlanner:
             try:
                 if not isinstance(data, dict):
                     raise TypeError()
@@ -102,13 +107,23 @@ class SessionSpec:
                 return componentsschemas_planner_choice_type_0
             except (TypeError, ValueError, AttributeError, KeyError):
                 pass
+            try:
+                if not isinstance(data, dict):
+                    raise TypeError()
+                componentsschemas_planner_choice_type_1 = PomcpPlanner.from_dict(data)
+
+
+
+                return componentsschemas_planner_choice_type_1
+            except (TypeError, ValueError, AttributeError, KeyError):
+                pass
             if not isinstance(data, dict):
                 raise TypeError()
-            componentsschemas_planner_choice_type_1 = PomcpPlanner.from_dict(data)
+            componentsschemas_planner_choice_type_2 = LookaheadPlanner.from_dict(data)
 
 
 
-            return componentsschemas_planner_choice_type_1
+            return componentsschemas_planner_choice_type_2
 
         planner = _parse_planner(d.pop("planner"))
 

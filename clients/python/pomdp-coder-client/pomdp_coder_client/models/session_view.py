@@ -13,6 +13,7 @@ from typing import cast
 
 if TYPE_CHECKING:
   from ..models.belief_summary import BeliefSummary
+  from ..models.planning_report import PlanningReport
   from ..models.session_spec import SessionSpec
   from ..models.step_record import StepRecord
   from ..models.world_request import WorldRequest
@@ -43,6 +44,7 @@ class SessionView:
             updated_at (str):
             belief (BeliefSummary | None | Unset):
             history (list[StepRecord] | None | Unset): Every step taken (not in the list).
+            planning (None | PlanningReport | Unset):
             world (None | Unset | WorldRequest):
      """
 
@@ -59,6 +61,7 @@ class SessionView:
     updated_at: str
     belief: BeliefSummary | None | Unset = UNSET
     history: list[StepRecord] | None | Unset = UNSET
+    planning: None | PlanningReport | Unset = UNSET
     world: None | Unset | WorldRequest = UNSET
     additional_properties: dict[str, Any] = _attrs_field(init=False, factory=dict)
 
@@ -68,6 +71,7 @@ class SessionView:
 
     def to_dict(self) -> dict[str, Any]:
         from ..models.belief_summary import BeliefSummary # noqa: PLC0415
+        from ..models.planning_report import PlanningReport # noqa: PLC0415
         from ..models.session_spec import SessionSpec # noqa: PLC0415
         from ..models.step_record import StepRecord # noqa: PLC0415
         from ..models.world_request import WorldRequest # noqa: PLC0415
@@ -114,6 +118,14 @@ class SessionView:
         else:
             history = self.history
 
+        planning: dict[str, Any] | None | Unset
+        if isinstance(self.planning, Unset):
+            planning = UNSET
+        elif isinstance(self.planning, PlanningReport):
+            planning = self.planning.to_dict()
+        else:
+            planning = self.planning
+
         world: dict[str, Any] | None | Unset
         if isinstance(self.world, Unset):
             world = UNSET
@@ -142,6 +154,8 @@ class SessionView:
             field_dict["belief"] = belief
         if history is not UNSET:
             field_dict["history"] = history
+        if planning is not UNSET:
+            field_dict["planning"] = planning
         if world is not UNSET:
             field_dict["world"] = world
 
@@ -152,6 +166,7 @@ class SessionView:
     @classmethod
     def from_dict(cls: type[T], src_dict: Mapping[str, Any]) -> T:
         from ..models.belief_summary import BeliefSummary # noqa: PLC0415
+        from ..models.planning_report import PlanningReport # noqa: PLC0415
         from ..models.session_spec import SessionSpec # noqa: PLC0415
         from ..models.step_record import StepRecord # noqa: PLC0415
         from ..models.world_request import WorldRequest # noqa: PLC0415
@@ -226,6 +241,26 @@ class SessionView:
         history = _parse_history(d.pop("history", UNSET))
 
 
+        def _parse_planning(data: object) -> None | PlanningReport | Unset:
+            if data is None:
+                return data
+            if isinstance(data, Unset):
+                return data
+            try:
+                if not isinstance(data, dict):
+                    raise TypeError()
+                planning_type_0 = PlanningReport.from_dict(data)
+
+
+
+                return planning_type_0
+            except (TypeError, ValueError, AttributeError, KeyError):
+                pass
+            return cast(None | PlanningReport | Unset, data)
+
+        planning = _parse_planning(d.pop("planning", UNSET))
+
+
         def _parse_world(data: object) -> None | Unset | WorldRequest:
             if data is None:
                 return data
@@ -260,6 +295,7 @@ class SessionView:
             updated_at=updated_at,
             belief=belief,
             history=history,
+            planning=planning,
             world=world,
         )
 
