@@ -12,7 +12,7 @@ use pomdp_coder::domain::Domain;
 use pomdp_coder::experiments::direct_llm::MAX_REASKS;
 use pomdp_coder::experiments::policy::{run_policy_episode, BehaviorCloning};
 use pomdp_coder::experiments::{ExperimentRequest, Experiments, Method, ProposerChoice};
-use pomdp_coder::learn::Learner;
+use pomdp_coder::learn::{Learner, RunState};
 use pomdp_coder::llm::{ChatClient, LlmConfig};
 use pomdp_coder::programs::Programs;
 use pomdp_coder::registry::Registry;
@@ -30,9 +30,11 @@ const SUMMARY_COLUMNS: &str = "domain,method,mean_normalized_return,standard_err
 const NODES_COLUMNS: &str = "domain,kind,phase,mean,std,runs";
 const COVERAGE_COLUMNS: &str = "domain,method,kind,split,mean,std,runs";
 
-fn domain(name: &str) -> Domain {
+fn domain(name: &str) -> Arc<Domain> {
     let config = pomdp_coder::config::Config::new(std::env::temp_dir());
-    Domain::find(&config.domains_dir(), name).expect("a built-in domain")
+    Registry::of(&config)
+        .builtin(name)
+        .expect("a built-in domain")
 }
 
 /// A fake LLM for experiments: learning prompts of `domains` get the domain's whole oracle (full
@@ -266,11 +268,14 @@ fn experiments_with(
     llm: Option<Arc<ChatClient>>,
 ) -> Experiments {
     let programs = Arc::new(Programs::new(config).unwrap());
-    let learner = Learner::new(store.clone(), programs.clone(), config.clone(), llm.clone());
-    let registry = Arc::new(Registry::new(
-        config.domains_dir(),
-        config.data_dir.join("domains"),
-    ));
+    let registry = Arc::new(Registry::of(config));
+    let learner = Learner::new(
+        store.clone(),
+        programs.clone(),
+        registry.clone(),
+        config.clone(),
+        llm.clone(),
+    );
     Experiments::new(store, programs, learner, registry, llm, config.clone())
 }
 
@@ -323,7 +328,7 @@ async fn direct_llm_sends_the_papers_prompt_reasks_and_falls_back_to_a_counted_r
         .await
         .unwrap();
     let status = x.drive(&row.id, None).await.unwrap();
-    assert_eq!(status.state, "succeeded", "{:?}", status.error);
+    assert_eq!(status.state, RunState::Succeeded, "{:?}", status.error);
 
     let seen = fake.seen();
     let first = &seen[0];
@@ -395,7 +400,10 @@ async fn direct_llm_sends_the_papers_prompt_reasks_and_falls_back_to_a_counted_r
         .create(&user.id, replay, Default::default(), "test")
         .await
         .unwrap();
-    assert_eq!(x.drive(&again.id, None).await.unwrap().state, "succeeded");
+    assert_eq!(
+        x.drive(&again.id, None).await.unwrap().state,
+        RunState::Succeeded
+    );
     assert_eq!(fake.seen().len(), seen.len());
     let replayed = x.results(&user.id, &again.id).await.unwrap().unwrap();
     assert_eq!(replayed.episodes, results.episodes);

@@ -6,6 +6,7 @@
 mod api_models;
 mod architecture;
 mod cli;
+mod contract;
 mod data;
 mod domains;
 mod episodes;
@@ -14,5 +15,8 @@ mod fake_llm;
 mod hostile;
 mod http;
 mod learning;
+mod own_domain;
+mod planning;
+mod reply_corpus;
 mod sandbox;
 mod support;

@@ -17,8 +17,9 @@ use crate::dataset;
 use crate::domain::Domain;
 use crate::evaluate::{self, Effort};
 use crate::native::{self, NativeDraws};
-use crate::plan::{self, Belief, FilterSettings, Model, Outcomes};
+use crate::plan::{self, Belief, FilterSettings, Model, Outcomes, PlannerKind};
 use crate::programs::Programs;
+use crate::registry::Registry;
 use crate::sandbox::RunFailure;
 use crate::session::{self, Enumerated, Enumerations, EpisodeMeans, EpisodeSettings, SandboxModel};
 use crate::world::World;
@@ -43,15 +44,35 @@ fn median(mut xs: Vec<f64>) -> f64 {
     xs[xs.len() / 2]
 }
 
-/// Time per model call through the sandbox and natively, on one condition.
+/// Time per model call through the sandbox and natively, on one condition: the fastest round of
+/// each (load from other processes only ever adds time), and the median round beside it.
 struct CallTimes {
     wasm_ns: f64,
     native_ns: f64,
+    wasm_median_ns: f64,
+    native_median_ns: f64,
+    calls_per_round: usize,
 }
 
 impl CallTimes {
     fn ratio(&self) -> f64 {
         self.wasm_ns / self.native_ns
+    }
+
+    fn median_ratio(&self) -> f64 {
+        self.wasm_median_ns / self.native_median_ns
+    }
+
+    fn json(&self) -> serde_json::Value {
+        json!({
+            "wasm_native_ratio": self.ratio(),
+            "wasm_ns_per_call": self.wasm_ns,
+            "native_ns_per_call": self.native_ns,
+            "median_wasm_native_ratio": self.median_ratio(),
+            "median_wasm_ns_per_call": self.wasm_median_ns,
+            "median_native_ns_per_call": self.native_median_ns,
+            "calls_per_round": self.calls_per_round,
+        })
     }
 }
 
@@ -59,40 +80,73 @@ impl std::fmt::Display for CallTimes {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         write!(
             f,
-            "sandbox {:.0} ns/call ({:.0}/s), native {:.0} ns/call; ratio {:.2}",
+            "sandbox {:.0} ns/call ({:.0}/s), native {:.0} ns/call; ratio {:.2} \
+             (median rounds: {:.0} and {:.0} ns, ratio {:.2})",
             self.wasm_ns,
             1e9 / self.wasm_ns,
             self.native_ns,
-            self.ratio()
+            self.ratio(),
+            self.wasm_median_ns,
+            self.native_median_ns,
+            self.median_ratio()
         )
     }
 }
 
 type NativeDispatch = fn(u32, &[u8], &mut Rng) -> guest_sdk::glue::RunResult;
 
-/// Runs the observation model on `condition` many times in the sandbox and natively.
-fn calls_per_second(
+/// Rounds of the call benchmark, and how long a round of sandboxed calls should take: short
+/// enough that most rounds run without being preempted on a shared machine.
+const CALL_ROUNDS: usize = 40;
+const ROUND_NANOS: f64 = 300_000.0;
+
+/// Runs operation `op` on `condition` in the sandbox and natively, in alternating rounds (so that
+/// both sides see the same machine load) of as many calls as fit in [`ROUND_NANOS`] of sandboxed
+/// calls (measured in a first round of each, which warms both up). Every output is an owned
+/// buffer on both sides.
+fn call_times(
     program: &crate::sandbox::Program,
     native: NativeDispatch,
+    op: u32,
     condition: &[u8],
 ) -> anyhow::Result<CallTimes> {
-    let calls = 200_000;
-    let op = ModelKind::Observation.op();
     let mut instance = program.instantiate(1).map_err(|e| anyhow!("{e}"))?;
-    let t = Instant::now();
-    for _ in 0..calls {
-        instance.call(op, condition).map_err(|e| anyhow!("{e}"))?;
-    }
-    let wasm_ns = t.elapsed().as_nanos() as f64 / calls as f64;
     let mut rng = Rng::native(Box::new(NativeDraws(
         rand_chacha::ChaCha8Rng::seed_from_u64(1),
     )));
-    let t = Instant::now();
-    for _ in 0..calls {
-        native(op, std::hint::black_box(condition), &mut rng).map_err(|(_, m)| anyhow!("{m}"))?;
+    let mut sandboxed = |calls: usize| -> anyhow::Result<f64> {
+        let t = Instant::now();
+        for _ in 0..calls {
+            let out = instance.call(op, condition).map_err(|e| anyhow!("{e}"))?;
+            std::hint::black_box(out);
+        }
+        Ok(t.elapsed().as_nanos() as f64 / calls as f64)
+    };
+    let mut compiled = |calls: usize| -> anyhow::Result<f64> {
+        let t = Instant::now();
+        for _ in 0..calls {
+            let out = native(op, std::hint::black_box(condition), &mut rng)
+                .map_err(|(_, m)| anyhow!("{m}"))?;
+            std::hint::black_box(out);
+        }
+        Ok(t.elapsed().as_nanos() as f64 / calls as f64)
+    };
+    let first = sandboxed(2_000)?;
+    compiled(2_000)?;
+    let calls = ((ROUND_NANOS / first) as usize).clamp(100, 20_000);
+    let (mut wasm, mut native) = (Vec::new(), Vec::new());
+    for _ in 0..CALL_ROUNDS {
+        wasm.push(sandboxed(calls)?);
+        native.push(compiled(calls)?);
     }
-    let native_ns = t.elapsed().as_nanos() as f64 / calls as f64;
-    Ok(CallTimes { wasm_ns, native_ns })
+    let fastest = |xs: &[f64]| xs.iter().copied().fold(f64::INFINITY, f64::min);
+    Ok(CallTimes {
+        wasm_ns: fastest(&wasm),
+        native_ns: fastest(&native),
+        wasm_median_ns: median(wasm),
+        native_median_ns: median(native),
+        calls_per_round: calls,
+    })
 }
 
 /// Times the coverage of `program` (exporting all kinds) on encoded demonstrations, per kind.
@@ -133,7 +187,7 @@ pub fn sandbox(
     json_out: bool,
 ) -> anyhow::Result<()> {
     let rt = super::runtime()?;
-    let domain = Domain::find(&config.domains_dir(), "tiger")?;
+    let domain = Registry::of(&config).builtin("tiger")?;
     let programs = Programs::new(&config)?;
     let oracle = std::fs::read_to_string(domain.oracle_path())?;
     let say = |line: String| {
@@ -190,11 +244,30 @@ pub fn sandbox(
     )
     .map_err(|e| anyhow!("{e}"))?;
     let op = ModelKind::Observation.op();
-    let tiger = calls_per_second(&program, native::tiger::oracle::__dispatch, &condition)?;
-    say(format!("tiger observation calls: {tiger}"));
+    let tiger_native = native::tiger::oracle::__dispatch;
+    let tiger = call_times(&program, tiger_native, op, &condition)?;
+    say(format!(
+        "tiger observation calls (LISTEN: one draw): {tiger}"
+    ));
+    // Where the fixed cost goes: the same model on a condition that draws nothing, and the
+    // cheapest call there is (the domain's empty state: no decoding, no model function).
+    let no_draw = dataset::condition_wire(
+        &mut codec_instance,
+        ModelKind::Observation,
+        &json!({"next_state": {"tiger_location": 0}, "action": "OPEN_LEFT"}),
+    )
+    .map_err(|e| anyhow!("{e}"))?;
+    let tiger_no_draw = call_times(&program, tiger_native, op, &no_draw)?;
+    say(format!(
+        "tiger observation calls (OPEN_LEFT: no draw): {tiger_no_draw}"
+    ));
+    let empty_state = call_times(&program, tiger_native, abi::OP_EMPTY_STATE, &[])?;
+    say(format!(
+        "empty-state calls (no model function): {empty_state}"
+    ));
 
     // The same on a grid-sized state: MiniGrid Lava's observation of a demonstration's state.
-    let lava = Domain::find(&config.domains_dir(), "minigrid-lava")?;
+    let lava = Registry::of(&config).builtin("minigrid-lava")?;
     let lava_source = std::fs::read_to_string(lava.oracle_path())?;
     let lava_program = rt
         .block_on(programs.build(&lava, &lava_source, &ModelKind::ALL))?
@@ -210,9 +283,10 @@ pub fn sandbox(
         &json!({"next_state": step.next_state, "action": step.action}),
     )
     .map_err(|e| anyhow!("{e}"))?;
-    let grid = calls_per_second(
+    let grid = call_times(
         &lava_program,
         native::minigrid_lava::oracle::__dispatch,
+        op,
         &lava_condition,
     )?;
     say(format!(
@@ -248,7 +322,11 @@ pub fn sandbox(
         let source = format!("{oracle}\n// memory {nonce} {i}\n");
         if wasm.is_none() {
             wasm = rt
-                .block_on(programs.compiler.compile(&domain, &source, &ModelKind::ALL))?
+                .block_on(programs.compiler.compile(
+                    &domain,
+                    &source,
+                    &ModelKind::ALL.map(guest_sdk::Export::Model),
+                ))?
                 .ok();
         }
         let built = rt.block_on(programs.build(&domain, &source, &ModelKind::ALL))?;
@@ -283,12 +361,13 @@ pub fn sandbox(
         "wasm_native_ratio": tiger.ratio(),
         "wasm_ns_per_call": tiger.wasm_ns,
         "native_ns_per_call": tiger.native_ns,
+        "median_wasm_native_ratio": tiger.median_ratio(),
         "calls_per_second": 1e9 / tiger.wasm_ns,
-        "grid": {
-            "wasm_native_ratio": grid.ratio(),
-            "wasm_ns_per_call": grid.wasm_ns,
-            "native_ns_per_call": grid.native_ns,
-        },
+        "rounds": CALL_ROUNDS,
+        "calls_per_round": tiger.calls_per_round,
+        "no_draw": tiger_no_draw.json(),
+        "empty_state": empty_state.json(),
+        "grid": grid.json(),
         "cold_compile_ms": cold_ms,
         "cached_load_disk_ms": ms(disk.elapsed),
         "cached_load_memory_ms": ms(memory.elapsed),
@@ -548,12 +627,13 @@ fn released_ms(name: &str) -> f64 {
 /// Planner-call times over `episodes` seeded episodes with the domain's own settings.
 fn planner_calls<M: Model<Error = RunFailure>>(
     domain: &Domain,
+    kind: Option<PlannerKind>,
     world: &crate::sandbox::Program,
     codec: &mut crate::sandbox::GuestInstance,
     episodes: usize,
     mut model_for: impl FnMut(u64) -> anyhow::Result<M>,
 ) -> anyhow::Result<(Vec<f64>, EpisodeMeans)> {
-    let settings = EpisodeSettings::of_domain(domain);
+    let settings = EpisodeSettings::of_domain_with(domain, kind);
     let mut times = Vec::new();
     let mut results = Vec::new();
     for seed in 0..episodes as u64 {
@@ -591,10 +671,17 @@ fn time_updates(
     Ok((cold, times))
 }
 
-pub fn planning(config: Config, episodes: usize, json_out: bool) -> anyhow::Result<()> {
+pub fn planning(
+    config: Config,
+    domain: &super::DomainArg,
+    kind: Option<PlannerKind>,
+    episodes: usize,
+    json_out: bool,
+) -> anyhow::Result<()> {
     let episodes = episodes.max(1);
     let rt = super::runtime()?;
     let programs = Programs::new(&config)?;
+    let registry = Registry::of(&config);
     let say = |line: String| {
         if !json_out {
             eprintln!("{line}");
@@ -608,15 +695,48 @@ pub fn planning(config: Config, episodes: usize, json_out: bool) -> anyhow::Resu
     };
     let mut report = serde_json::Map::new();
 
-    // Planner calls, with the domain's settings (the released code's MiniGrid settings).
-    for name in ["minigrid-lava", "minigrid-corners", "minigrid-empty"] {
-        let domain = Domain::find(&config.domains_dir(), name)?;
+    // A domain named on the command line: its planner calls, with its own settings.
+    if domain.given() {
+        let domain = domain.resolve(&registry, &config, &rt)?;
         let program = oracle(&domain)?;
         let mut codec = program.instantiate(0).map_err(|e| anyhow!("{e}"))?;
-        let (times, means) = planner_calls(&domain, &program, &mut codec, episodes, |seed| {
-            SandboxModel::instantiate(&program, session::model_seed(seed))
-                .map_err(|e| anyhow!("{e}"))
-        })?;
+        let (times, means) =
+            planner_calls(&domain, kind, &program, &mut codec, episodes, |seed| {
+                SandboxModel::instantiate(&program, session::model_seed(seed))
+                    .map_err(|e| anyhow!("{e}"))
+            })?;
+        let (median, p90, mean) = spread(&times);
+        let planner = EpisodeSettings::of_domain_with(&domain, kind)
+            .planner
+            .name();
+        say(format!(
+            "{} {planner} planner call ({} calls over {episodes} episodes): median {median:.2} ms, p90 {p90:.2} ms, mean {mean:.2} ms; success rate {:.2}, mean discounted return {:.4}",
+            domain.name(),
+            times.len(),
+            means.success_rate,
+            means.mean_discounted_return
+        ));
+        report.insert(
+            domain.name().into(),
+            json!({"planner": planner, "calls": times.len(), "median_ms": median, "p90_ms": p90, "mean_ms": mean,
+                   "success_rate": means.success_rate, "mean_discounted_return": means.mean_discounted_return}),
+        );
+        if json_out {
+            println!("{}", serde_json::to_string_pretty(&report)?);
+        }
+        return Ok(());
+    }
+
+    // Planner calls, with the domain's settings (the released code's MiniGrid settings).
+    for name in ["minigrid-lava", "minigrid-corners", "minigrid-empty"] {
+        let domain = registry.builtin(name)?;
+        let program = oracle(&domain)?;
+        let mut codec = program.instantiate(0).map_err(|e| anyhow!("{e}"))?;
+        let (times, means) =
+            planner_calls(&domain, kind, &program, &mut codec, episodes, |seed| {
+                SandboxModel::instantiate(&program, session::model_seed(seed))
+                    .map_err(|e| anyhow!("{e}"))
+            })?;
         let (median, p90, mean) = spread(&times);
         let released = released_ms(name);
         let mut entry = json!({
@@ -637,12 +757,13 @@ pub fn planning(config: Config, episodes: usize, json_out: bool) -> anyhow::Resu
             released / mean
         );
         if name == "minigrid-lava" {
-            let (native, _) = planner_calls(&domain, &program, &mut codec, episodes, |seed| {
-                Ok(NativeModel::new(
-                    native::minigrid_lava::oracle::__dispatch,
-                    session::model_seed(seed),
-                ))
-            })?;
+            let (native, _) =
+                planner_calls(&domain, kind, &program, &mut codec, episodes, |seed| {
+                    Ok(NativeModel::new(
+                        native::minigrid_lava::oracle::__dispatch,
+                        session::model_seed(seed),
+                    ))
+                })?;
             let (n_median, n_p90, n_mean) = spread(&native);
             entry["native_median_ms"] = n_median.into();
             entry["native_p90_ms"] = n_p90.into();
@@ -657,7 +778,7 @@ pub fn planning(config: Config, episodes: usize, json_out: bool) -> anyhow::Resu
     }
 
     // A Tiger belief update with 3000 particles: LISTEN, HEAR_LEFT from the uniform belief.
-    let tiger = Domain::find(&config.domains_dir(), "tiger")?;
+    let tiger = registry.builtin("tiger")?;
     let tiger_program = oracle(&tiger)?;
     let mut codec = tiger_program.instantiate(0).map_err(|e| anyhow!("{e}"))?;
     let listen = dataset::to_wire(&mut codec, abi::TYPE_ACTION, &json!("LISTEN"))?;
@@ -702,7 +823,7 @@ pub fn planning(config: Config, episodes: usize, json_out: bool) -> anyhow::Resu
 
     // A MiniGrid filter step with 1000 particles: Lava's first real step (turn right) from
     // 1000 particles of the initial model.
-    let lava = Domain::find(&config.domains_dir(), "minigrid-lava")?;
+    let lava = registry.builtin("minigrid-lava")?;
     let lava_program = oracle(&lava)?;
     let mut world = World::new(&lava_program, 3).map_err(|e| anyhow!("{e}"))?;
     let action_json = lava.spec.actions[1].clone();

@@ -21,10 +21,10 @@ use crate::config::Config;
 use crate::domain::Domain;
 use crate::experiments::results::SummaryRow;
 use crate::experiments::{
-    ExperimentError, ExperimentEvent, ExperimentRequest, ExperimentStatus, Experiments,
+    CellState, ExperimentError, ExperimentEvent, ExperimentRequest, ExperimentStatus, Experiments,
     ProposerChoice,
 };
-use crate::learn::Learner;
+use crate::learn::{Learner, RunState};
 use crate::llm::{ChatClient, LlmConfig};
 use crate::programs::Programs;
 use crate::registry::Registry;
@@ -139,11 +139,14 @@ fn experiments(config: &Config, store: Store) -> anyhow::Result<Experiments> {
         Some(c) => Some(Arc::new(ChatClient::new(c).map_err(|e| anyhow!("{e}"))?)),
         None => None,
     };
-    let learner = Learner::new(store.clone(), programs.clone(), config.clone(), llm.clone());
-    let registry = Arc::new(Registry::new(
-        config.domains_dir(),
-        config.data_dir.join("domains"),
-    ));
+    let registry = Arc::new(Registry::of(config));
+    let learner = Learner::new(
+        store.clone(),
+        programs.clone(),
+        registry.clone(),
+        config.clone(),
+        llm.clone(),
+    );
     Ok(Experiments::new(
         store,
         programs,
@@ -258,12 +261,13 @@ pub fn experiment(args: ExperimentArgs) -> anyhow::Result<()> {
         } else {
             print_summary(&status, &outputs.document.summary, &out);
         }
-        match status.state.as_str() {
-            "succeeded" => Ok(()),
+        match status.state {
+            RunState::Succeeded => Ok(()),
             state => Err(anyhow!(
-                "experiment {id} {state}: {}{}",
+                "experiment {id} {}: {}{}",
+                state.as_str(),
                 status.error.clone().unwrap_or_default(),
-                if state == "failed" {
+                if state == RunState::Failed {
                     format!(" (go on with: pomdp-coder experiment --resume {id})")
                 } else {
                     String::new()
@@ -324,11 +328,12 @@ fn show(bar: &ProgressBar, status: &mut ExperimentStatus, event: &ExperimentEven
             error,
             ..
         } => {
-            if state == "done" {
+            if *state == CellState::Done {
                 status.cells_done += 1;
             }
             format!(
-                "{domain} / {method} / seed {seed}: {state}{}",
+                "{domain} / {method} / seed {seed}: {}{}",
+                state.as_str(),
                 error.as_ref().map(|e| format!(": {e}")).unwrap_or_default()
             )
         }
@@ -341,15 +346,17 @@ fn show(bar: &ProgressBar, status: &mut ExperimentStatus, event: &ExperimentEven
             state,
             ..
         } => format!(
-            "{domain} / seed {seed}: learning run {run_id} ({role}{}) {state}",
+            "{domain} / seed {seed}: learning run {run_id} ({role}{}) {}",
             if *after >= 0 {
                 format!(" after episode {after}")
             } else {
                 String::new()
-            }
+            },
+            state.as_str()
         ),
         ExperimentEvent::State { state, error, .. } => format!(
-            "experiment {state}{}",
+            "experiment {}{}",
+            state.as_str(),
             error.as_ref().map(|e| format!(": {e}")).unwrap_or_default()
         ),
     };

@@ -15,20 +15,22 @@ use guest_sdk::ModelKind;
 use super::{print_json, read_file, DomainArg};
 use crate::config::Config;
 use crate::dataset;
+use crate::learn::views::NodeView;
+use crate::learn::RunState;
 use crate::learn::{LearnEvent, Learner, ProposerSpec, RunRequest, RunSettings, RunSummary};
 use crate::llm::{ChatClient, LlmConfig};
 use crate::programs::Programs;
-use crate::store::learning::NodeRow;
+use crate::registry::Registry;
 use crate::store::users::LOCAL_USER;
 use crate::store::Store;
 
 /// `pomdp-coder learn`.
 #[derive(Args)]
 pub struct LearnArgs {
-    /// A built-in domain, by its folder name under `domains/` (not needed with `--resume` or
-    /// `--proposer replay:RUN_ID`).
-    #[arg(long)]
-    domain: Option<String>,
+    /// The domain (not needed with `--resume`, `--continue` or `--proposer replay:RUN_ID`,
+    /// unless it is a folder: then name it again with `--domain-dir`).
+    #[command(flatten)]
+    domain: DomainArg,
     /// The dataset (JSON lines of episodes); the domain's demos.jsonl by default.
     #[arg(long = "data")]
     dataset: Option<PathBuf>,
@@ -113,23 +115,42 @@ fn parse_kinds(names: &[String]) -> anyhow::Result<Option<Vec<ModelKind>>> {
         .map(Some)
 }
 
-fn learner(config: &Config, store: Store) -> anyhow::Result<Learner> {
-    let programs = Arc::new(Programs::new(config)?);
+/// A learner over the local store, finding domains in `registry` (where the command's
+/// `--domain-dir` folder is attached).
+fn learner(
+    config: &Config,
+    store: Store,
+    registry: &Arc<Registry>,
+    programs: &Arc<Programs>,
+) -> anyhow::Result<Learner> {
     let llm = match LlmConfig::from_env() {
         Some(c) => Some(Arc::new(ChatClient::new(c).map_err(|e| anyhow!("{e}"))?)),
         None => None,
     };
-    Ok(Learner::new(store, programs, config.clone(), llm))
+    Ok(Learner::new(
+        store,
+        programs.clone(),
+        registry.clone(),
+        config.clone(),
+        llm,
+    ))
 }
 
 /// Runs `learn`.
 pub fn learn(args: LearnArgs) -> anyhow::Result<()> {
     let config = Config::new(args.data_dir.clone());
     let rt = super::runtime()?;
+    let registry = Arc::new(Registry::of(&config));
+    let programs = Arc::new(Programs::new(&config)?);
+    // A folder is attached first, so that the run finds it by name while it learns.
+    let named = match args.domain.given() {
+        true => Some(args.domain.resolve(&registry, &config, &rt)?),
+        false => None,
+    };
     rt.block_on(async {
         let store = Store::open(&config.data_dir).await?;
         let user = store.ensure_user(LOCAL_USER).await?;
-        let learner = learner(&config, store.clone())?;
+        let learner = learner(&config, store.clone(), &registry, &programs)?;
         let run_id = match &args.resume {
             Some(id) => {
                 store.run(&user.id, id).await?.ok_or_else(|| {
@@ -167,15 +188,9 @@ pub fn learn(args: LearnArgs) -> anyhow::Result<()> {
                         Some(c.dataset_id.clone())
                     }
                     _ => {
-                        let name = args
-                            .domain
-                            .clone()
-                            .ok_or_else(|| anyhow!("name a domain with --domain"))?;
-                        let domain = DomainArg {
-                            domain: Some(name),
-                            domain_dir: None,
-                        }
-                        .load(&config)?;
+                        let domain = named.clone().ok_or_else(|| {
+                            anyhow!("name a domain with --domain NAME or --domain-dir PATH")
+                        })?;
                         let path = args.dataset.clone().unwrap_or_else(|| domain.demos_path());
                         let text = read_file(&path, "dataset")?;
                         let episodes = dataset::parse_jsonl(&text)
@@ -244,11 +259,12 @@ pub fn learn(args: LearnArgs) -> anyhow::Result<()> {
 
 /// `summary`, if its run succeeded; else why it did not, as an error.
 fn succeeded(summary: RunSummary) -> anyhow::Result<RunSummary> {
-    match summary.state.as_str() {
-        "succeeded" => Ok(summary),
+    match summary.state {
+        RunState::Succeeded => Ok(summary),
         state => Err(anyhow!(
-            "run {} {state}: {}",
-            summary.run_id,
+            "run {} {}: {}",
+            summary.id,
+            serde_json::to_value(state)?.as_str().unwrap_or("?"),
             summary.error.clone().unwrap_or_default()
         )),
     }
@@ -259,6 +275,8 @@ fn succeeded(summary: RunSummary) -> anyhow::Result<RunSummary> {
 /// `learn --continue` does). The new run's summary, once it succeeded.
 pub(crate) async fn relearn(
     config: &Config,
+    registry: &Arc<Registry>,
+    programs: &Arc<Programs>,
     run_id: &str,
     episode: &dataset::Episode,
     json: bool,
@@ -288,7 +306,7 @@ pub(crate) async fn relearn(
             run.dataset_id
         ),
     );
-    let learner = learner(config, store)?;
+    let learner = learner(config, store, registry, programs)?;
     let request = RunRequest {
         dataset_id: Some(run.dataset_id.clone()),
         kinds: Some(kinds),
@@ -388,8 +406,8 @@ fn event_line(event: &LearnEvent) -> Option<String> {
 fn print_summary(s: &RunSummary) {
     println!(
         "run {} {} ({}){}",
-        s.run_id,
-        s.state,
+        s.id,
+        state_name(s.state),
         s.proposer_label,
         s.model_set_id
             .as_ref()
@@ -399,7 +417,7 @@ fn print_summary(s: &RunSummary) {
     for (kind, k) in &s.kinds {
         println!(
             "  {kind}: {}, best node {}, coverage {} (train {}, test {}), {} nodes, {} exchanges, {} tokens",
-            k.state,
+            state_name(k.state),
             k.best_node.map(|b| b.to_string()).unwrap_or_else(|| "-".into()),
             pct(k.coverage),
             pct(k.train_coverage),
@@ -422,7 +440,9 @@ pub fn tree(args: TreeArgs) -> anyhow::Result<()> {
         let store = Store::open(&args.data).await?;
         let user = store.ensure_user(LOCAL_USER).await?;
         let config = Config::new(args.data.clone());
-        let learner = learner(&config, store.clone())?;
+        let registry = Arc::new(Registry::of(&config));
+        let programs = Arc::new(Programs::new(&config)?);
+        let learner = learner(&config, store.clone(), &registry, &programs)?;
         let summary = learner
             .status(&user.id, &run_id)
             .await?
@@ -434,17 +454,20 @@ pub fn tree(args: TreeArgs) -> anyhow::Result<()> {
         }
         println!(
             "run {} {} ({}), domain {}",
-            summary.run_id, summary.state, summary.proposer_label, summary.domain
+            summary.id,
+            state_name(summary.state),
+            summary.proposer_label,
+            summary.domain
         );
         for (kind, k) in &summary.kinds {
             println!(
                 "{kind}: {}{}",
-                k.state,
+                state_name(k.state),
                 k.best_node
                     .map(|b| format!(", best node {b}"))
                     .unwrap_or_default()
             );
-            let kind_nodes: Vec<&NodeRow> =
+            let kind_nodes: Vec<&NodeView> =
                 nodes.iter().filter(|n| n.kind == kind.name()).collect();
             print_subtree(&kind_nodes, None, 1, k.best_node);
         }
@@ -452,7 +475,15 @@ pub fn tree(args: TreeArgs) -> anyhow::Result<()> {
     })
 }
 
-fn print_subtree(nodes: &[&NodeRow], parent: Option<i64>, depth: usize, best: Option<usize>) {
+/// A state's name, as the API spells it.
+fn state_name(state: RunState) -> String {
+    serde_json::to_value(state)
+        .ok()
+        .and_then(|v| v.as_str().map(str::to_string))
+        .unwrap_or_default()
+}
+
+fn print_subtree(nodes: &[&NodeView], parent: Option<i64>, depth: usize, best: Option<usize>) {
     for n in nodes.iter().filter(|n| n.parent == parent) {
         let explanation = n
             .explanation
@@ -461,7 +492,7 @@ fn print_subtree(nodes: &[&NodeRow], parent: Option<i64>, depth: usize, best: Op
             .unwrap_or("")
             .trim();
         let mut explanation: String = explanation.chars().take(80).collect();
-        if explanation.is_empty() && n.outcome != "ok" {
+        if explanation.is_empty() && n.outcome != crate::programs::Outcome::Ok {
             explanation = n.diagnostics.lines().next().unwrap_or("").to_string();
         }
         println!(
@@ -479,30 +510,49 @@ fn print_subtree(nodes: &[&NodeRow], parent: Option<i64>, depth: usize, best: Op
             n.attempts,
             explanation
         );
+        for change in &n.reading {
+            println!("{}    read: {change}", "  ".repeat(depth));
+        }
         print_subtree(nodes, Some(n.sequence), depth + 1, best);
     }
 }
 
-/// `pomdp-coder bench learning`: the steps of one refinement on Tiger's observation model,
-/// the LLM's answer given (render the prompt, parse the reply, validate and compile cold, score
-/// on the demos, store the exchange and the node), `steps` times with distinct candidates.
-pub fn bench_learning(data_dir: PathBuf, steps: usize, json: bool) -> anyhow::Result<()> {
+/// `pomdp-coder bench learning`: the steps of one refinement of a domain's model (Tiger's
+/// observation model by default), the LLM's answer given (render the prompt, parse the reply,
+/// validate and compile cold, score on the demos, store the exchange and the node), `steps`
+/// times with distinct candidates. The parent and the candidates are the domain's oracle (the
+/// candidates each with a distinct comment, so that each compiles cold).
+pub fn bench_learning(
+    data_dir: PathBuf,
+    domain: &DomainArg,
+    kind: Option<ModelKind>,
+    steps: usize,
+    json: bool,
+) -> anyhow::Result<()> {
     use crate::learn::prompts::Prompts;
     use crate::learn::score::{self, KindData};
-    use crate::store::learning::{ExchangeRow, NewRun};
+    use crate::store::learning::{ExchangeRow, NewRun, NodeRow};
 
     let config = Config::new(data_dir);
     let rt = super::runtime()?;
-    let domain = crate::domain::Domain::find(&config.domains_dir(), "tiger")?;
+    let registry = Registry::of(&config);
+    let domain = match domain.given() {
+        true => domain.resolve(&registry, &config, &rt)?,
+        false => registry.builtin("tiger")?,
+    };
     let programs = Programs::new(&config)?;
-    let kind = ModelKind::Observation;
+    let kind = kind.unwrap_or(if domain.spec.kinds.contains(&ModelKind::Observation) {
+        ModelKind::Observation
+    } else {
+        domain.spec.kinds[0]
+    });
     let oracle = read_file(&domain.oracle_path(), "oracle")?;
     let episodes = dataset::parse_jsonl(&read_file(&domain.demos_path(), "demos")?)?;
     rt.block_on(async {
         let store = Store::open(&config.data_dir.join("bench-learning")).await?;
         let user = store.ensure_user(LOCAL_USER).await?;
         let ds = store
-            .create_dataset(&user.id, "tiger", "bench", &episodes, "demos")
+            .create_dataset(&user.id, domain.name(), "bench", &episodes, "demos")
             .await?;
         let settings = serde_json::json!({"budget": steps, "smoothing": 25.0, "seed": 0, "proposer": "tabular", "refines": true}).to_string();
         let run = store
@@ -510,11 +560,12 @@ pub fn bench_learning(data_dir: PathBuf, steps: usize, json: bool) -> anyhow::Re
                 user_id: &user.id,
                 dataset_id: &ds.id,
                 episodes: episodes.len() as i64,
-                domain: "tiger",
-                kinds: &["observation".to_string()],
+                domain: domain.name(),
+                kinds: &[kind.name().to_string()],
                 proposer: "bench",
                 proposer_label: "bench",
                 settings: &settings,
+                max_active: None,
             })
             .await?;
         let codec = programs.codec(&domain).await?;
@@ -528,8 +579,7 @@ pub fn bench_learning(data_dir: PathBuf, steps: usize, json: bool) -> anyhow::Re
             samples: domain.samples_for(kind) as u32,
             seed: 0,
         };
-        // A parent with counterexamples: the oracle's listening made always right.
-        let parent = oracle.replace("rng.bernoulli(0.85)", "rng.bernoulli(1.0)");
+        let parent = oracle.clone();
         let built = programs.build(&domain, &parent, &[kind]).await?;
         let parent_program = built.program.map_err(|f| anyhow!("{}", f.diagnostics()))?;
         let parent_scored = score::score(&parent_program, &codec, &data, effort, 0)?;
@@ -537,6 +587,7 @@ pub fn bench_learning(data_dir: PathBuf, steps: usize, json: bool) -> anyhow::Re
             .duration_since(std::time::UNIX_EPOCH)
             .map(|d| d.as_nanos())
             .unwrap_or(0);
+        let api = crate::llm::reply::Api::of(&domain.api_source);
         let mut totals = Vec::new();
         let mut stages: [Vec<Duration>; 5] = Default::default();
         for i in 0..steps {
@@ -545,10 +596,12 @@ pub fn bench_learning(data_dir: PathBuf, steps: usize, json: bool) -> anyhow::Re
             let messages = prompts.refine(&parent, &parent_scored.counterexamples);
             let t_render = start.elapsed();
             let reply = format!(
-                "Listening is right 85% of the time.\n\n```rust\n// candidate {nonce}-{i}\n{oracle}```\n"
+                "The model, as the data shows it.\n\n```rust\n// candidate {nonce}-{i}\n{oracle}```\n"
             );
             let t0 = Instant::now();
-            let proposal = crate::llm::reply::extract(&reply, kind).map_err(|e| anyhow!("{e}"))?;
+            let proposal = crate::llm::reply::read(&reply, kind, &api)
+                .proposal
+                .map_err(|e| anyhow!("{e}"))?;
             let t_parse = t0.elapsed();
             let t0 = Instant::now();
             let built = programs.build(&domain, &proposal.source, &[kind]).await?;
@@ -577,6 +630,7 @@ pub fn bench_learning(data_dir: PathBuf, steps: usize, json: bool) -> anyhow::Re
                     completion_tokens: None,
                     latency_ms: 0,
                     created_at: String::new(),
+                    reading: Default::default(),
                 })
                 .await?;
             store
@@ -601,6 +655,7 @@ pub fn bench_learning(data_dir: PathBuf, steps: usize, json: bool) -> anyhow::Re
                         attempts: 1,
                         carried: false,
                         created_at: String::new(),
+                        reading: Default::default(),
                     },
                     None,
                 )
@@ -636,7 +691,8 @@ pub fn bench_learning(data_dir: PathBuf, steps: usize, json: bool) -> anyhow::Re
             print_json(&value);
         } else {
             println!(
-                "one refinement step (Tiger observation, cold compile, LLM latency excluded): median {:.0} ms, max {:.0} ms over {steps} steps (target < 2000 ms)",
+                "one refinement step ({} {kind}, cold compile, LLM latency excluded): median {:.0} ms, max {:.0} ms over {steps} steps (target < 2000 ms)",
+                domain.name(),
                 ms(median(&totals)),
                 ms(totals.iter().copied().max().unwrap_or_default())
             );

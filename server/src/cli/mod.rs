@@ -1,19 +1,26 @@
-//! The command line: `serve`, `coverage`, `sample`, `demos`, `episode`, `learn`, `tree`,
-//! `experiment`, `prepare`, `bench sandbox`, `bench learning`.
+//! The command line: `serve`, `coverage`, `sample`, `demos`, `play`, `episode`, `learn`, `tree`,
+//! `experiment`, `prepare`, `bench sandbox`, `bench learning`, `bench planning`, `bench service`,
+//! `bench replies`.
 //!
 //! Every command shares the data folder (`--data DIR`, `POMDP_CODER_DATA`, default `./data`;
 //! on `coverage`, where `--data` names the dataset file, the folder is `--data-dir`). `--json`
 //! prints one JSON object on stdout. Usage errors (an unknown domain or kind, a missing file, an
 //! empty or malformed dataset) print one sentence on stderr and exit with status 1; a candidate
 //! that fails to build or run is a result, printed with its outcome, and exits 0.
+//!
+//! Every command finds its domain through the data folder's [`Registry`]: `--domain NAME` names a
+//! built-in domain or one the local user registered, `--domain-dir PATH` attaches a folder.
 
 mod bench;
+mod bench_replies;
 pub mod bench_service;
 mod experiment;
 mod learn;
+mod play;
 
 use std::path::PathBuf;
 use std::process::ExitCode;
+use std::sync::Arc;
 
 use anyhow::{anyhow, Context};
 use clap::{Args, Parser, Subcommand};
@@ -22,8 +29,10 @@ use guest_sdk::ModelKind;
 use crate::config::{Config, ServiceLimits};
 use crate::dataset;
 use crate::domain::Domain;
-use crate::evaluate::{self, Effort};
+use crate::evaluate::{CoverageAnswer, DistributionAnswer, Effort};
+use crate::programs::Outcome;
 use crate::programs::Programs;
+use crate::registry::Registry;
 
 #[derive(Parser)]
 #[command(
@@ -50,26 +59,64 @@ struct DataDir {
     data: PathBuf,
 }
 
-/// Which domain: a built-in one by name, or a user's domain folder.
-#[derive(Args, Clone)]
-#[group(required = true, multiple = false)]
+/// Which domain: a built-in one or one the local user registered, by name, or a domain folder.
+#[derive(Args, Clone, Default)]
+#[group(multiple = false)]
 struct DomainArg {
-    /// A built-in domain, by its folder name under `domains/`.
+    /// A domain by name: a built-in one (a folder under `domains/`) or one registered over HTTP
+    /// by the local user.
     #[arg(long)]
     domain: Option<String>,
-    /// A domain folder of your own (`domain.toml`, `api.rs`, optional `oracle.rs`).
+    /// A domain folder of your own (`domain.toml`, `api.rs`, optional `oracle.rs` and
+    /// `expert.rs`).
     #[arg(long = "domain-dir")]
     domain_dir: Option<PathBuf>,
 }
 
 impl DomainArg {
-    fn load(&self, config: &Config) -> anyhow::Result<Domain> {
+    /// Whether a domain was named at all.
+    fn given(&self) -> bool {
+        self.domain.is_some() || self.domain_dir.is_some()
+    }
+
+    /// The domain, through `registry` (a folder is attached to it, so that later lookups by
+    /// name, e.g. a learning run's, find it too).
+    fn resolve(
+        &self,
+        registry: &Registry,
+        config: &Config,
+        rt: &tokio::runtime::Runtime,
+    ) -> anyhow::Result<Arc<Domain>> {
         match (&self.domain, &self.domain_dir) {
-            (Some(name), _) => Ok(Domain::find(&config.domains_dir(), name)?),
-            (None, Some(dir)) => Ok(Domain::load(dir)?),
-            (None, None) => Err(anyhow!("name a domain with --domain or --domain-dir")),
+            (_, Some(dir)) => Ok(registry.attach(dir)?),
+            (Some(name), None) => {
+                let user = if registry.is_builtin(name) {
+                    None
+                } else {
+                    local_user_id(config, rt)?
+                };
+                Ok(registry.find(user.as_deref().unwrap_or(""), name)?)
+            }
+            (None, None) => Err(anyhow!(
+                "name a domain with --domain NAME or --domain-dir PATH"
+            )),
         }
     }
+}
+
+/// The local user's id in the data folder's store, where there is a store (the command line
+/// acts as that user; `serve --local` serves it).
+fn local_user_id(config: &Config, rt: &tokio::runtime::Runtime) -> anyhow::Result<Option<String>> {
+    if !config.data_dir.join(crate::store::DATABASE_FILE).is_file() {
+        return Ok(None);
+    }
+    rt.block_on(async {
+        let store = crate::store::Store::open(&config.data_dir).await?;
+        Ok(store
+            .user_by_name(crate::store::users::LOCAL_USER)
+            .await?
+            .map(|u| u.id))
+    })
 }
 
 /// The program a command runs: its domain, its model kind and its source file.
@@ -165,12 +212,24 @@ enum Command {
         seed: u64,
         #[arg(long, default_value_t = crate::demos::EPISODES)]
         episodes: usize,
+        /// Who demonstrates: `expert` (the domain's `expert.rs`; the default where it ships
+        /// one), `planner` (the domain's planner acting on the true state; the default
+        /// otherwise) or `random`.
+        #[arg(long)]
+        policy: Option<String>,
+        /// The share of steps on which a random action replaces the demonstrator's (default:
+        /// the domain's `[demos] epsilon`, else 0.1).
+        #[arg(long)]
+        epsilon: Option<f64>,
         /// Write to this file instead of stdout.
         #[arg(long)]
         out: Option<PathBuf>,
         #[command(flatten)]
         dir: DataDir,
     },
+    /// Play the domain's simulated world in the terminal and record the episodes (the demos
+    /// format, appended to --out), as the paper's demonstrations were recorded by hand.
+    Play(play::PlayArgs),
     /// Run planning episodes in the domain's simulated world (the oracle run as the world).
     Episode {
         #[command(flatten)]
@@ -180,11 +239,14 @@ enum Command {
         #[arg(long, default_value = "oracle")]
         models: String,
         /// The planner: `belief-search` (or `astar`: the paper's belief-space best-first
-        /// planner) or `pomcp`.
-        #[arg(long, default_value = "belief-search")]
-        planner: String,
+        /// planner), `pomcp` or `lookahead` (the default planner); default: the domain's
+        /// (`[planner]` in its `domain.toml`; `lookahead` when it has none).
+        #[arg(long)]
+        planner: Option<String>,
         /// Planner settings overriding the domain's, as a JSON object (e.g. `{"lambda": 0.1}`;
-        /// POMCP: `simulations`, `exploration`, `depth`, `discount`, `rollout`).
+        /// POMCP: `simulations`, `exploration`, `depth`, `discount`, `rollout`; lookahead:
+        /// `expansions`, `max_depth`, `mdp_states`, `rollouts`, `particles`,
+        /// `fallback_expansions`).
         #[arg(long)]
         planner_settings: Option<String>,
         #[arg(long, default_value_t = 10)]
@@ -212,11 +274,17 @@ enum Command {
         #[command(flatten)]
         dir: DataDir,
     },
-    /// List the domains with their model kinds, actions and hyperparameters.
+    /// List the domains (built in, and those the local user registered) with their model
+    /// kinds, actions and hyperparameters.
     Domains {
         #[arg(long)]
         json: bool,
+        #[command(flatten)]
+        dir: DataDir,
     },
+    /// Print the REST API's OpenAPI document (what `/v1/openapi.json` serves; the Python client
+    /// in `clients/python/` is generated from it).
+    Openapi,
     /// Print a text picture of a state (JSON).
     Render {
         #[command(flatten)]
@@ -269,6 +337,27 @@ enum BenchCommand {
         /// Refinement steps measured (distinct candidates, each compiled cold).
         #[arg(long, default_value_t = 5)]
         steps: usize,
+        /// The domain (Tiger by default); its oracle's source is the candidate.
+        #[command(flatten)]
+        domain: DomainArg,
+        /// The kind refined (the domain's observation model where it learns one, else its
+        /// first kind).
+        #[arg(long, value_parser = parse_kind)]
+        kind: Option<ModelKind>,
+        #[arg(long)]
+        json: bool,
+        #[command(flatten)]
+        dir: DataDir,
+    },
+    /// LLM round trips per usable candidate over the corpus of replies, with the baseline and
+    /// the current reading; compile time of a candidate whose impl on an API type was rewritten.
+    Replies {
+        /// The corpus folder (`tests/replies/` of the project by default).
+        #[arg(long)]
+        corpus: Option<PathBuf>,
+        /// Cold compiles timed per candidate for the impl rewrite's cost.
+        #[arg(long, default_value_t = 5)]
+        compiles: usize,
         #[arg(long)]
         json: bool,
         #[command(flatten)]
@@ -280,6 +369,14 @@ enum BenchCommand {
         /// Episodes whose planner calls are timed, per domain.
         #[arg(long, default_value_t = 2)]
         episodes: usize,
+        /// Time this domain's planner calls instead (no native reference; the Tiger and
+        /// MiniGrid figures are left out).
+        #[command(flatten)]
+        domain: DomainArg,
+        /// The planner timed: `belief-search`, `pomcp` or `lookahead` (default: each
+        /// domain's own).
+        #[arg(long)]
+        planner: Option<String>,
         #[arg(long)]
         json: bool,
         #[command(flatten)]
@@ -416,7 +513,10 @@ fn run(command: Command) -> anyhow::Result<()> {
                 rate_burst,
             };
             runtime()?.block_on(async {
-                let options = crate::http::Options { local };
+                let options = crate::http::Options {
+                    local,
+                    ..Default::default()
+                };
                 let app = crate::http::Application::build(config, &addr, options).await?;
                 let bound = app.local_addr()?;
                 if app.is_local() {
@@ -448,9 +548,12 @@ fn run(command: Command) -> anyhow::Result<()> {
             domain,
             seed,
             episodes,
+            policy,
+            epsilon,
             out,
             dir,
-        } => demos(domain, seed, episodes, out, dir.data),
+        } => demos(domain, seed, episodes, policy, epsilon, out, dir.data),
+        Command::Play(args) => play::play(args),
         Command::Episode {
             domain,
             models,
@@ -480,15 +583,20 @@ fn run(command: Command) -> anyhow::Result<()> {
             },
             dir.data,
         ),
-        Command::Domains { json } => domains(json),
+        Command::Domains { json, dir } => domains(json, dir.data),
+        Command::Openapi => {
+            print_json(&serde_json::to_value(crate::http::openapi())?);
+            Ok(())
+        }
         Command::Render { domain, state, dir } => render(domain, state, dir.data),
         Command::Prepare { dir } => {
             init_tracing();
             let config = Config::new(dir.data);
             let programs = Programs::new(&config)?;
+            let registry = Registry::of(&config);
             let rt = runtime()?;
             for name in crate::domain::list(&config.domains_dir()) {
-                let domain = Domain::find(&config.domains_dir(), &name)?;
+                let domain = registry.builtin(&name)?;
                 rt.block_on(programs.codec(&domain))
                     .with_context(|| format!("domain {name}"))?;
                 println!("prepared {name}");
@@ -499,8 +607,15 @@ fn run(command: Command) -> anyhow::Result<()> {
         Command::Tree(args) => learn::tree(args),
         Command::Experiment(args) => experiment::experiment(args),
         Command::Bench {
-            which: BenchCommand::Learning { steps, json, dir },
-        } => learn::bench_learning(dir.data, steps.max(1), json),
+            which:
+                BenchCommand::Learning {
+                    steps,
+                    domain,
+                    kind,
+                    json,
+                    dir,
+                },
+        } => learn::bench_learning(dir.data, &domain, kind, steps.max(1), json),
         Command::Bench {
             which:
                 BenchCommand::Service {
@@ -522,20 +637,36 @@ fn run(command: Command) -> anyhow::Result<()> {
         } => bench::sandbox(Config::new(dir.data), candidates, loads, json),
         Command::Bench {
             which:
-                BenchCommand::Planning {
-                    episodes,
+                BenchCommand::Replies {
+                    corpus,
+                    compiles,
                     json,
                     dir,
                 },
-        } => bench::planning(Config::new(dir.data), episodes, json),
+        } => bench_replies::run(Config::new(dir.data), corpus, compiles, json),
+        Command::Bench {
+            which:
+                BenchCommand::Planning {
+                    episodes,
+                    domain,
+                    planner,
+                    json,
+                    dir,
+                },
+        } => {
+            let kind = planner.as_deref().map(planner_kind).transpose()?;
+            bench::planning(Config::new(dir.data), &domain, kind, episodes, json)
+        }
     }
 }
 
-/// What every program command needs: the config, the domain and the built programs.
+/// What every program command needs: the config, the registry, the domain and the built
+/// programs.
 struct Setup {
     config: Config,
-    domain: Domain,
-    programs: Programs,
+    registry: Arc<Registry>,
+    domain: Arc<Domain>,
+    programs: Arc<Programs>,
     rt: tokio::runtime::Runtime,
 }
 
@@ -572,19 +703,22 @@ impl Setup {
 
 fn setup(data_dir: PathBuf, domain: &DomainArg) -> anyhow::Result<Setup> {
     let config = Config::new(data_dir);
-    let domain = domain.load(&config)?;
+    let rt = runtime()?;
+    let registry = Arc::new(Registry::of(&config));
+    let domain = domain.resolve(&registry, &config, &rt)?;
     std::fs::create_dir_all(&config.data_dir).with_context(|| {
         format!(
             "cannot create the data folder {}",
             config.data_dir.display()
         )
     })?;
-    let programs = Programs::new(&config)?;
+    let programs = Arc::new(Programs::new(&config)?);
     Ok(Setup {
         config,
+        registry,
         domain,
         programs,
-        rt: runtime()?,
+        rt,
     })
 }
 
@@ -629,11 +763,12 @@ fn coverage(
         samples: s.domain.samples_for(kind) as u32,
         seed,
     };
-    let value = evaluate::report_json(&built.program, kind, &wire, &episodes, &mut codec, effort);
+    let answer =
+        CoverageAnswer::of_build(&built.program, kind, &wire, &episodes, &mut codec, effort);
     if json {
-        print_json(&value);
+        print_json(&serde_json::to_value(&answer)?);
     } else {
-        print_coverage(&value);
+        print_coverage(&answer);
     }
     Ok(())
 }
@@ -647,37 +782,37 @@ fn line_numbers(text: &str) -> Vec<usize> {
         .collect()
 }
 
-fn print_coverage(value: &serde_json::Value) {
-    let outcome = value["outcome"].as_str().unwrap_or("?");
-    if outcome != "ok" {
-        println!(
-            "outcome: {outcome}\n{}",
-            value["diagnostics"].as_str().unwrap_or("")
-        );
+fn print_coverage(answer: &CoverageAnswer) {
+    if answer.outcome != Outcome::Ok {
+        println!("outcome: {}\n{}", answer.outcome, answer.diagnostics);
         return;
     }
-    let pct = |v: &serde_json::Value| {
-        v.as_f64()
-            .map(|c| format!("{:.1}%", 100.0 * c))
+    let pct = |v: Option<f64>| {
+        v.map(|c| format!("{:.1}%", 100.0 * c))
             .unwrap_or_else(|| "-".into())
     };
     println!(
         "coverage {} (train {}, test {}) over {} samples, {} ({} distinct conditions)",
-        pct(&value["coverage"]),
-        pct(&value["train_coverage"]),
-        pct(&value["test_coverage"]),
-        value["samples"],
-        if value["exact"] == true {
-            "exact"
-        } else {
-            "sampled"
-        },
-        value["conditions"],
+        pct(answer.coverage),
+        pct(answer.train_coverage),
+        pct(answer.test_coverage),
+        answer.samples,
+        if answer.exact { "exact" } else { "sampled" },
+        answer.conditions,
     );
-    for u in value["uncovered"].as_array().into_iter().flatten().take(10) {
+    for u in answer.uncovered.iter().take(10) {
+        let model: Vec<String> = u
+            .model_outcomes
+            .iter()
+            .map(|o| format!("{} ({:.3})", o.outcome, o.probability))
+            .collect();
         println!(
             "  uncovered: episode {} step {}: {} -> {} (model: {})",
-            u["episode"], u["step"], u["condition"], u["outcome"], u["model_outcomes"]
+            u.episode,
+            u.step,
+            u.condition,
+            u.outcome,
+            model.join(", ")
         );
     }
 }
@@ -708,46 +843,24 @@ fn sample(
         samples: samples.unwrap_or(s.domain.samples_for(kind) as u32),
         seed,
     };
-    let value = match built.program {
-        Err(failure) => {
-            serde_json::json!({"outcome": failure.outcome(), "diagnostics": failure.diagnostics()})
-        }
-        Ok(program) => {
-            let result = program
-                .instantiate(seed)
-                .and_then(|mut i| evaluate::distribution(&mut i, kind, &wire, effort));
-            match result {
-                Ok(d) => {
-                    let mut v = evaluate::distribution_json(kind, &d, &mut codec);
-                    v["outcome"] = "ok".into();
-                    v
-                }
-                Err(f) => serde_json::json!({"outcome": f.outcome(), "diagnostics": f.to_string()}),
-            }
-        }
+    let answer = match &built.program {
+        Err(failure) => DistributionAnswer::failed(failure.kind(), failure.diagnostics()),
+        Ok(program) => DistributionAnswer::of_program(program, kind, &wire, &mut codec, effort),
     };
     if json {
-        print_json(&value);
-    } else if value["outcome"] != "ok" {
-        println!(
-            "outcome: {}\n{}",
-            value["outcome"],
-            value["diagnostics"].as_str().unwrap_or("")
-        );
+        print_json(&serde_json::to_value(&answer)?);
+    } else if answer.outcome != Outcome::Ok {
+        println!("outcome: {}\n{}", answer.outcome, answer.diagnostics);
     } else {
         println!(
             "{} ({})",
-            if value["exact"] == true {
-                "exact"
-            } else {
-                "sampled"
-            },
-            value["method"]
+            if answer.exact { "exact" } else { "sampled" },
+            serde_json::to_value(answer.method)?
         );
-        for o in value["outcomes"].as_array().into_iter().flatten() {
-            match o.get("probability") {
-                Some(p) => println!("  {:.6}  {}", p.as_f64().unwrap_or(0.0), o["outcome"]),
-                None => println!("  {:>8}  {}", o["count"], o["outcome"]),
+        for o in &answer.outcomes {
+            match (o.probability, o.count) {
+                (Some(p), _) => println!("  {p:.6}  {}", o.outcome),
+                (None, count) => println!("  {:>8}  {}", count.unwrap_or(0), o.outcome),
             }
         }
     }
@@ -758,12 +871,26 @@ fn demos(
     domain: DomainArg,
     seed: u64,
     episodes: usize,
+    policy: Option<String>,
+    epsilon: Option<f64>,
     out: Option<PathBuf>,
     data_dir: PathBuf,
 ) -> anyhow::Result<()> {
+    use crate::demos::{Policy, Recording};
+    let policy = match policy.as_deref() {
+        None => None,
+        Some(name) => Some(
+            Policy::parse(name)
+                .ok_or_else(|| anyhow!("unknown policy `{name}` (planner, expert or random)"))?,
+        ),
+    };
     let s = setup(data_dir, &domain)?;
-    let program = s.oracle()?;
-    let recorded = crate::demos::record(&s.domain, &program, episodes, seed)?;
+    let recording = Recording::resolve(&s.domain, policy, epsilon, episodes, seed)?;
+    let recorded = s.rt.block_on(crate::demos::record(
+        &s.programs,
+        s.domain.clone(),
+        recording,
+    ))?;
     let mut text = String::new();
     for episode in &recorded {
         text.push_str(&serde_json::to_string(episode)?);
@@ -780,7 +907,7 @@ fn demos(
 /// What `episode` was asked for, besides the domain and the data folder.
 struct EpisodeOptions {
     models: String,
-    planner: String,
+    planner: Option<String>,
     planner_settings: Option<String>,
     episodes: usize,
     seed: u64,
@@ -793,12 +920,7 @@ struct EpisodeOptions {
 
 fn episode(domain: DomainArg, o: EpisodeOptions, data_dir: PathBuf) -> anyhow::Result<()> {
     use crate::session::{self, EpisodeMeans, EpisodeSettings};
-    if !["astar", "belief-search", "pomcp"].contains(&o.planner.as_str()) {
-        return Err(anyhow!(
-            "unknown planner `{}`: `belief-search` (or `astar`) or `pomcp`",
-            o.planner
-        ));
-    }
+    let kind = o.planner.as_deref().map(planner_kind).transpose()?;
     if o.episodes == 0 || o.particles == Some(0) || o.expansions == Some(0) {
         return Err(anyhow!(
             "--episodes, --particles and --expansions must be at least 1"
@@ -828,10 +950,7 @@ fn episode(domain: DomainArg, o: EpisodeOptions, data_dir: PathBuf) -> anyhow::R
             )
         })?),
     };
-    let mut settings = EpisodeSettings::of_domain(&s.domain);
-    if o.planner == "pomcp" {
-        settings = settings.with_pomcp();
-    }
+    let mut settings = EpisodeSettings::of_domain_with(&s.domain, kind);
     if let Some(text) = &o.planner_settings {
         settings.planner = override_planner(&settings.planner, text)?;
     }
@@ -876,20 +995,25 @@ fn episode(domain: DomainArg, o: EpisodeOptions, data_dir: PathBuf) -> anyhow::R
         let mut summary = result.summary_json();
         summary["models"] = serde_json::json!(models_id);
         if let (Some(run), true) = (&run_id, e + 1 < o.episodes) {
-            let learned =
-                s.rt.block_on(learn::relearn(&s.config, run, &result.trajectory, o.json))?;
+            let learned = s.rt.block_on(learn::relearn(
+                &s.config,
+                &s.registry,
+                &s.programs,
+                run,
+                &result.trajectory,
+                o.json,
+            ))?;
             let set = learned
                 .model_set_id
                 .clone()
-                .ok_or_else(|| anyhow!("run {} succeeded without a model set", learned.run_id))?;
+                .ok_or_else(|| anyhow!("run {} succeeded without a model set", learned.id))?;
             if !o.json {
-                println!("relearned: run {}, model set {set}", learned.run_id);
+                println!("relearned: run {}, model set {set}", learned.id);
             }
-            summary["relearned"] =
-                serde_json::json!({"run_id": learned.run_id, "model_set_id": set});
+            summary["relearned"] = serde_json::json!({"run_id": learned.id, "model_set_id": set});
             models = s.model_set(&set)?.0;
             models_id = set;
-            run_id = Some(learned.run_id);
+            run_id = Some(learned.id);
         }
         summaries.push(summary);
         results.push(result);
@@ -906,6 +1030,13 @@ fn episode(domain: DomainArg, o: EpisodeOptions, data_dir: PathBuf) -> anyhow::R
         );
     }
     Ok(())
+}
+
+/// The planner `--planner` names.
+fn planner_kind(name: &str) -> anyhow::Result<crate::plan::PlannerKind> {
+    crate::plan::PlannerKind::parse(name).ok_or_else(|| {
+        anyhow!("unknown planner `{name}`: `belief-search` (or `astar`), `pomcp` or `lookahead`")
+    })
 }
 
 /// `planner` with the fields of the JSON object `text` replaced.
@@ -931,12 +1062,15 @@ fn override_planner(
     serde_json::from_value(value).map_err(|e| anyhow!("--planner-settings: {e}"))
 }
 
-fn domains(json: bool) -> anyhow::Result<()> {
-    let config = Config::new(".");
-    let dir = config.domains_dir();
+fn domains(json: bool, data_dir: PathBuf) -> anyhow::Result<()> {
+    let config = Config::new(data_dir);
+    let rt = runtime()?;
+    let registry = Registry::of(&config);
+    let user = local_user_id(&config, &rt)?.unwrap_or_default();
+    let (builtin, own) = registry.names(&user);
     let mut listed = Vec::new();
-    for name in crate::domain::list(&dir) {
-        let domain = Domain::find(&dir, &name)?;
+    for name in builtin.iter().chain(&own) {
+        let domain = registry.find(&user, name)?;
         listed.push(serde_json::to_value(&domain.spec)?);
     }
     if json {

@@ -413,7 +413,9 @@ mod tests {
     #[test]
     fn the_prompt_shows_the_domain_the_examples_and_the_history() {
         let config = crate::config::Config::new(std::env::temp_dir());
-        let domain = Domain::find(&config.domains_dir(), "tiger").unwrap();
+        let domain = crate::registry::Registry::of(&config)
+            .builtin("tiger")
+            .unwrap();
         let demos =
             crate::dataset::parse_jsonl(&std::fs::read_to_string(domain.demos_path()).unwrap())
                 .unwrap();

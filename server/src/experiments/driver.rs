@@ -26,10 +26,12 @@ use super::policy::{
 };
 use super::spec::{split_script, world_seed, Cell, ExperimentSpec, Method, ProposerChoice};
 use super::UNIFORM_PRIOR_FILE;
-use super::{parse_spec, ExperimentError, ExperimentEvent, ExperimentStatus, Experiments};
+use super::{
+    parse_spec, CellState, ExperimentError, ExperimentEvent, ExperimentStatus, Experiments,
+};
 use crate::dataset::{self, Episode};
 use crate::domain::Domain;
-use crate::learn::{LearnError, ProposerSpec, RunRequest, RunSettings, RunSummary};
+use crate::learn::{LearnError, ProposerSpec, RunRequest, RunSettings, RunState, RunSummary};
 use crate::modelset::ModelSetError;
 use crate::sandbox::{Program, RunFailure};
 use crate::session::{self, EpisodeResult, EpisodeSettings, SandboxModel};
@@ -208,7 +210,7 @@ pub(super) async fn drive(
     store.set_experiment_state(id, "running", None).await?;
     x.emit(ExperimentEvent::State {
         experiment_id: id.to_string(),
-        state: "running".into(),
+        state: RunState::Running,
         error: None,
     });
     let outcome = match Drive::prepare(x, row, token.clone()).await {
@@ -220,9 +222,9 @@ pub(super) async fn drive(
         .await?;
     let (state, error) = match outcome {
         Ok(()) if token.is_cancelled() => (None, None),
-        Ok(()) => (Some("succeeded"), None),
+        Ok(()) => (Some(RunState::Succeeded), None),
         Err(Stop::Cancelled) => (None, None),
-        Err(Stop::Failed(message)) => (Some("failed"), Some(message)),
+        Err(Stop::Failed(message)) => (Some(RunState::Failed), Some(message)),
         Err(Stop::Service(e)) => {
             let _ = store
                 .set_experiment_state(id, "failed", Some(&format!("service error: {e}")))
@@ -232,11 +234,11 @@ pub(super) async fn drive(
     };
     if let Some(state) = state {
         store
-            .set_experiment_state(id, state, error.as_deref())
+            .set_experiment_state(id, state.as_str(), error.as_deref())
             .await?;
         x.emit(ExperimentEvent::State {
             experiment_id: id.to_string(),
-            state: state.into(),
+            state,
             error,
         });
     }
@@ -380,14 +382,14 @@ impl<'a> Drive<'a> {
         Ok(())
     }
 
-    fn mark(&self, cell: &Cell, state: &str, error: Option<String>) {
+    fn mark(&self, cell: &Cell, state: CellState, error: Option<String>) {
         {
             let mut cells = self.x.inner.cells.lock().expect("cells lock");
             let live = cells.entry(self.id().to_string()).or_default();
-            if state == "done" {
+            if state == CellState::Done {
                 live.remove(cell);
             } else {
-                live.insert(cell.clone(), (state.to_string(), error.clone()));
+                live.insert(cell.clone(), (state, error.clone()));
             }
         }
         self.x.emit(ExperimentEvent::Cell {
@@ -395,7 +397,7 @@ impl<'a> Drive<'a> {
             domain: cell.domain.clone(),
             method: cell.method,
             seed: cell.seed,
-            state: state.into(),
+            state,
             error,
         });
     }
@@ -414,13 +416,13 @@ impl<'a> Drive<'a> {
         if done >= self.spec.episodes {
             return Ok(());
         }
-        self.mark(cell, "running", None);
+        self.mark(cell, CellState::Running, None);
         let result = self.episodes(cell, done).await;
         match &result {
-            Ok(()) => self.mark(cell, "done", None),
-            Err(Stop::Failed(message)) => self.mark(cell, "failed", Some(message.clone())),
-            Err(Stop::Cancelled) => self.mark(cell, "cancelled", None),
-            Err(Stop::Service(e)) => self.mark(cell, "failed", Some(e.to_string())),
+            Ok(()) => self.mark(cell, CellState::Done, None),
+            Err(Stop::Failed(message)) => self.mark(cell, CellState::Failed, Some(message.clone())),
+            Err(Stop::Cancelled) => self.mark(cell, CellState::Cancelled, None),
+            Err(Stop::Service(e)) => self.mark(cell, CellState::Failed, Some(e.to_string())),
         }
         result
     }
@@ -446,6 +448,7 @@ impl<'a> Drive<'a> {
                         done: false,
                         empty_beliefs: 0,
                         random_actions: 0,
+                        blind_plans: 0,
                         trajectory: Vec::new(),
                     },
                     Some(f),
@@ -1016,13 +1019,13 @@ impl<'a> Drive<'a> {
                 role: role.name().to_string(),
                 after,
                 run_id: run_id.clone(),
-                state: summary.state.clone(),
+                state: summary.state,
             });
-            if summary.state != "succeeded" {
+            if summary.state != RunState::Succeeded {
                 return Err(Stop::Failed(format!(
                     "learning run {run_id} ({} of {domain} seed {seed}) {}: {}",
                     role.name(),
-                    summary.state,
+                    summary.state.as_str(),
                     summary.error.clone().unwrap_or_default()
                 )));
             }
@@ -1141,10 +1144,7 @@ impl<'a> Drive<'a> {
     async fn build(&self, domain: &str, summary: &RunSummary) -> Result<Learned, Stop> {
         let store = &self.x.inner.store;
         let set_id = summary.model_set_id.clone().ok_or_else(|| {
-            StoreError::Corrupt(format!(
-                "run {} succeeded without a model set",
-                summary.run_id
-            ))
+            StoreError::Corrupt(format!("run {} succeeded without a model set", summary.id))
         })?;
         let set = store
             .model_set(self.user(), &set_id)
@@ -1173,7 +1173,7 @@ impl<'a> Drive<'a> {
             }
         };
         Ok(Learned {
-            run_id: summary.run_id.clone(),
+            run_id: summary.id.clone(),
             model_set_id: set_id,
             program,
             digest: digest(&programs),

@@ -310,7 +310,7 @@ mod tests {
     fn one_bar_per_domain_and_method_with_a_legend_naming_scripted_replies() {
         let doc = ResultsDocument {
             experiment_id: "e".into(),
-            state: "succeeded".into(),
+            state: crate::learn::RunState::Succeeded,
             proposer: "scripted".into(),
             proposer_label: "hand-written (scripted)".into(),
             grid: vec![

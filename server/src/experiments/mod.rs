@@ -37,7 +37,8 @@ use utoipa::ToSchema;
 
 use crate::config::Config;
 use crate::domain::{Domain, DomainError};
-use crate::learn::{LearnError, Learner};
+use crate::learn::views::state_of;
+use crate::learn::{LearnError, Learner, RunState};
 use crate::llm::{ChatClient, Script, SCRIPTED_LABEL};
 use crate::programs::Programs;
 use crate::registry::Registry;
@@ -93,7 +94,7 @@ pub enum ExperimentEvent {
     /// The experiment's state changed (`running`, `succeeded`, `failed`, `cancelled`).
     State {
         experiment_id: String,
-        state: String,
+        state: RunState,
         error: Option<String>,
     },
     /// A cell started, finished or failed.
@@ -102,7 +103,7 @@ pub enum ExperimentEvent {
         domain: String,
         method: Method,
         seed: usize,
-        state: String,
+        state: CellState,
         error: Option<String>,
     },
     /// A learning run of the experiment ended (`role`: offline, tabular, ours, ours-online).
@@ -113,7 +114,7 @@ pub enum ExperimentEvent {
         role: String,
         after: i64,
         run_id: String,
-        state: String,
+        state: RunState,
     },
     /// An episode finished and was stored.
     Episode {
@@ -152,14 +153,40 @@ impl ExperimentEvent {
     }
 }
 
+/// Where one cell (domain, method, seed) of an experiment is.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, ToSchema)]
+#[serde(rename_all = "snake_case")]
+pub enum CellState {
+    /// Not started in this drive (or not since the last stop).
+    Pending,
+    Running,
+    /// Every episode stored.
+    Done,
+    /// Stopped by a failure (the `error` says which); a resume tries again.
+    Failed,
+    Cancelled,
+}
+
+impl CellState {
+    /// The state as the API spells it.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            CellState::Pending => "pending",
+            CellState::Running => "running",
+            CellState::Done => "done",
+            CellState::Failed => "failed",
+            CellState::Cancelled => "cancelled",
+        }
+    }
+}
+
 /// One cell's progress.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize, ToSchema)]
 pub struct CellStatus {
     pub domain: String,
     pub method: Method,
     pub seed: usize,
-    /// `pending`, `running`, `done` or `failed`.
-    pub state: String,
+    pub state: CellState,
     pub episodes_done: usize,
     pub episodes: usize,
     pub error: Option<String>,
@@ -181,8 +208,7 @@ pub struct RunLink {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize, ToSchema)]
 pub struct ExperimentStatus {
     pub id: String,
-    /// `queued`, `running`, `succeeded`, `failed` or `cancelled`.
-    pub state: String,
+    pub state: RunState,
     pub error: Option<String>,
     /// `openai`, `scripted`, `replay` or `none`.
     pub proposer: String,
@@ -215,7 +241,7 @@ pub struct Experiments {
 }
 
 /// The cells of one experiment running or failed here: state and error.
-pub(crate) type LiveCells = BTreeMap<Cell, (String, Option<String>)>;
+pub(crate) type LiveCells = BTreeMap<Cell, (CellState, Option<String>)>;
 
 pub(crate) struct Inner {
     pub store: Store,
@@ -291,16 +317,10 @@ impl Experiments {
         dirs: &BTreeMap<String, PathBuf>,
     ) -> Result<Arc<Domain>, DomainError> {
         match dirs.get(name) {
-            Some(dir) => Ok(Arc::new(Domain::load(dir)?)),
+            // Attached to the registry the learner shares, so that learning runs find it too.
+            Some(dir) => self.inner.registry.attach(dir),
             None => self.inner.registry.find(user_id, name),
         }
-    }
-
-    /// Whether the learner can learn for `domain` (it finds built-in domains only, for now).
-    fn learnable(&self, domain: &Domain) -> bool {
-        Domain::find(&self.inner.config.domains_dir(), domain.name())
-            .map(|d| d.dir == domain.dir)
-            .unwrap_or(false)
     }
 
     /// Checks and stores a new experiment of `user_id`, state `queued`; nothing runs yet.
@@ -452,25 +472,6 @@ impl Experiments {
                     "methods",
                     format!(
                         "the domain `{name}` has no {UNIFORM_PRIOR_FILE} (the hand-made initial model `uniform-prior` plans with), so it cannot run uniform-prior"
-                    ),
-                ));
-            }
-            let learns: Vec<&str> = methods
-                .iter()
-                .filter(|m| {
-                    matches!(
-                        m,
-                        Method::Tabular | Method::Ours | Method::OursOffline | Method::OursOnline
-                    )
-                })
-                .map(|m| m.name())
-                .collect();
-            if !learns.is_empty() && !self.learnable(&domain) {
-                return Err(ExperimentError::bad(
-                    "methods",
-                    format!(
-                        "learning runs find built-in domains only for now, so `{name}` cannot run {}",
-                        learns.join(", ")
                     ),
                 ));
             }
@@ -654,11 +655,11 @@ impl Experiments {
                 .unwrap_or(0);
             let (state, error) = if n >= spec.episodes {
                 cells_done += 1;
-                ("done".to_string(), None)
+                (CellState::Done, None)
             } else {
                 match live.get(&cell) {
-                    Some((state, error)) => (state.clone(), error.clone()),
-                    None => ("pending".to_string(), None),
+                    Some((state, error)) => (*state, error.clone()),
+                    None => (CellState::Pending, None),
                 }
             };
             if detailed {
@@ -691,7 +692,7 @@ impl Experiments {
         };
         Ok(ExperimentStatus {
             id: row.id.clone(),
-            state: row.state.clone(),
+            state: state_of("experiment", &row.id, &row.state)?,
             error: row.error.clone(),
             proposer: row.proposer.clone(),
             proposer_label: row.proposer_label.clone(),
@@ -732,7 +733,7 @@ impl Experiments {
             }
             self.emit(ExperimentEvent::State {
                 experiment_id: id.to_string(),
-                state: "cancelled".into(),
+                state: RunState::Cancelled,
                 error: Some("cancelled by its owner".into()),
             });
         }

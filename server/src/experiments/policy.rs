@@ -203,6 +203,7 @@ pub fn run_policy_episode(
         done: false,
         empty_beliefs: 0,
         random_actions: 0,
+        blind_plans: 0,
         trajectory: Vec::new(),
     };
     let mut discount = 1.0;

@@ -15,6 +15,8 @@ use utoipa::ToSchema;
 
 use super::spec::{DomainMethods, Method};
 use super::{parse_spec, ExperimentError, Experiments};
+use crate::learn::views::state_of;
+use crate::learn::RunState;
 use crate::store::experiments::EpisodeRow;
 use crate::store::StoreError;
 
@@ -131,7 +133,7 @@ pub struct LearningTime {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize, ToSchema)]
 pub struct ResultsDocument {
     pub experiment_id: String,
-    pub state: String,
+    pub state: RunState,
     /// `openai`, `scripted`, `replay` or `none`.
     pub proposer: String,
     /// Who answered the prompts, e.g. `hand-written (scripted)`.
@@ -415,7 +417,7 @@ impl Experiments {
             .collect();
         Ok(Some(ResultsDocument {
             experiment_id: row.id.clone(),
-            state: row.state.clone(),
+            state: state_of("experiment", &row.id, &row.state)?,
             proposer: row.proposer.clone(),
             proposer_label: row.proposer_label.clone(),
             grid: spec.grid.clone(),

@@ -4,63 +4,139 @@
 use axum::extract::{Path, State};
 use axum::http::StatusCode;
 use axum::Json;
-use serde::Deserialize;
-use serde_json::{json, Value};
+use std::collections::BTreeMap;
+
+use guest_sdk::ModelKind;
+use serde::{Deserialize, Serialize};
+use serde_json::Value;
 use utoipa::ToSchema;
 
 use super::auth::Caller;
 use super::error::{ApiError, ApiJson, ErrorBody};
 use super::AppState;
 use crate::compile::CompileError;
-use crate::domain::{Domain, DomainSpec};
+use crate::domain::{DemoSpec, Domain, DomainSpec, PlannerSettings};
 use crate::modelset::{self, ModelSetError};
-use crate::registry::{self, PublishError};
-use crate::sessions::spec;
-use crate::sessions::SessionError;
+use crate::plan::PlannerChoice;
+use crate::registry::PublishError;
+use crate::schema::ModelKindSchema;
 
-fn summary(domain: &Domain, builtin: bool) -> Value {
-    let s = &domain.spec;
-    json!({
-        "name": s.name,
-        "builtin": builtin,
-        "description": s.description,
-        "goal": s.goal,
-        "actions": s.actions,
-        "kinds": s.kinds,
-        "discount": s.discount,
-        "max_steps": s.max_steps,
-        "planner": s.planner,
-    })
+/// A domain as the API shows it. The list leaves out `api`, `planner_paper` and
+/// `samples_per_condition` (show the domain for them).
+#[derive(Serialize, Deserialize, ToSchema)]
+pub struct DomainView {
+    pub name: String,
+    /// One of the project's own domains (else the caller's).
+    pub builtin: bool,
+    /// The environment description the prompts show.
+    pub description: String,
+    /// The goal description the prompts show.
+    pub goal: String,
+    /// The actions in their JSON form, in action-number order.
+    #[schema(value_type = Vec<Value>)]
+    pub actions: Vec<Value>,
+    /// The model kinds learned.
+    #[schema(value_type = Vec<ModelKindSchema>)]
+    pub kinds: Vec<ModelKind>,
+    pub discount: f64,
+    pub max_steps: usize,
+    /// The domain's `[planner]` table, as written (null when it has none).
+    pub planner: Option<PlannerSettings>,
+    /// The planner sessions and episodes use unless told otherwise, with every setting
+    /// resolved (the default planner when the domain names none).
+    pub default_planner: PlannerChoice,
+    /// Whether it has an `oracle.rs` (a simulated world, the oracle model set).
+    pub has_oracle: bool,
+    /// Whether it has its own demonstrator (`expert.rs`).
+    pub has_expert: bool,
+    /// How demonstrations are recorded.
+    pub demos: DemoSpec,
+    /// `api.rs`, as the LLM sees it (not in the list).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub api: Option<String>,
+    /// The paper's appendix settings, selectable per session (not in the list).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub planner_paper: Option<PlannerSettings>,
+    /// Samples drawn per condition when coverage is sampled, by kind (not in the list).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub samples_per_condition: Option<BTreeMap<String, usize>>,
+}
+
+/// `GET /v1/domains`.
+#[derive(Serialize, Deserialize, ToSchema)]
+pub struct DomainList {
+    /// The built-in domains, then the caller's own.
+    pub domains: Vec<DomainView>,
+}
+
+impl DomainView {
+    fn of(domain: &Domain, builtin: bool, details: bool) -> DomainView {
+        let s = &domain.spec;
+        DomainView {
+            name: s.name.clone(),
+            builtin,
+            description: s.description.clone(),
+            goal: s.goal.clone(),
+            actions: s.actions.clone(),
+            kinds: s.kinds.clone(),
+            discount: s.discount,
+            max_steps: s.max_steps,
+            planner: s.planner.clone(),
+            default_planner: s.planner_table().choice(
+                s.discount,
+                s.max_steps,
+                s.planner_table().particles(),
+            ),
+            has_oracle: domain.oracle_path().is_file(),
+            has_expert: domain.expert_path().is_file(),
+            demos: s.demos.clone(),
+            api: details.then(|| domain.api_source.clone()),
+            planner_paper: if details {
+                s.planner_paper.clone()
+            } else {
+                None
+            },
+            samples_per_condition: details.then(|| {
+                s.samples_per_condition
+                    .iter()
+                    .map(|(k, n)| (k.name().to_string(), *n))
+                    .collect()
+            }),
+        }
+    }
 }
 
 /// The domains the caller can use.
-#[utoipa::path(get, path = "/v1/domains", tag = "domains", responses((status = 200, description = "`{domains: [...]}`")))]
-pub async fn list(State(state): State<AppState>, caller: Caller) -> Result<Json<Value>, ApiError> {
+#[utoipa::path(get, operation_id = "list_domains", path = "/v1/domains", tag = "domains", responses((status = 200, description = "The domains", body = DomainList)))]
+pub async fn list(
+    State(state): State<AppState>,
+    caller: Caller,
+) -> Result<Json<DomainList>, ApiError> {
     let (builtin, own) = state.registry.names(&caller.0.id);
     let mut domains = Vec::new();
     for (names, is_builtin) in [(builtin, true), (own, false)] {
         for name in names {
             let domain = state.registry.find(&caller.0.id, &name)?;
-            domains.push(summary(&domain, is_builtin));
+            domains.push(DomainView::of(&domain, is_builtin, false));
         }
     }
-    Ok(Json(json!({ "domains": domains })))
+    Ok(Json(DomainList { domains }))
 }
 
 /// One domain: descriptions, `api.rs`, hyperparameters.
-#[utoipa::path(get, path = "/v1/domains/{name}", tag = "domains", params(("name" = String, Path)),
-    responses((status = 200, description = "The domain"), (status = 404, body = ErrorBody)))]
+#[utoipa::path(get, operation_id = "show_domain", path = "/v1/domains/{name}", tag = "domains", params(("name" = String, Path)),
+    responses((status = 200, description = "The domain, with `api.rs`", body = DomainView), (status = 404, description = "Not found (or not yours)", body = ErrorBody)))]
 pub async fn show(
     State(state): State<AppState>,
     caller: Caller,
     Path(name): Path<String>,
-) -> Result<Json<Value>, ApiError> {
+) -> Result<Json<DomainView>, ApiError> {
     let domain = state.registry.find(&caller.0.id, &name)?;
-    let mut view = summary(&domain, state.registry.is_builtin(&name));
-    view["api"] = json!(domain.api_source);
-    view["planner_paper"] = json!(domain.spec.planner_paper);
-    view["samples_per_condition"] = json!(domain.spec.samples_per_condition);
-    Ok(Json(view))
+    Ok(Json(DomainView::of(
+        &domain,
+        state.registry.is_builtin(&name),
+        true,
+    )))
 }
 
 /// `POST /v1/domains`: a domain of the caller's own, in the built-in domains' folder layout.
@@ -75,6 +151,11 @@ pub struct RegisterDomain {
     /// that simulated worlds and the `oracle` model set run.
     #[serde(default)]
     pub oracle: Option<String>,
+    /// `expert.rs` (optional): the domain's own demonstrator,
+    /// `fn expert_func(state: &State, step: usize, rng: &mut Rng) -> Action`; without it,
+    /// demonstrations are recorded by the domain's planner acting on the true state.
+    #[serde(default)]
+    pub expert: Option<String>,
 }
 
 /// The most bytes of `domain.toml` a registration takes (`api.rs` and `oracle.rs` have the
@@ -82,70 +163,19 @@ pub struct RegisterDomain {
 const MAX_TOML_BYTES: usize = 64 << 10;
 /// The most domains one user may register.
 const MAX_DOMAINS_PER_USER: usize = 100;
-/// The most samples per condition a domain may ask for.
-const MAX_SAMPLES_PER_CONDITION: usize = 1_000_000;
-
-/// The settings a session would start from must be ones a session accepts.
-fn check_spec(spec: &DomainSpec) -> Result<(), SessionError> {
-    let invalid = |message: String| SessionError::Invalid("domain_toml", message);
-    if !registry::valid_name(&spec.name) {
-        return Err(invalid(format!(
-            "`name` must be 1 to 64 lowercase letters, digits, `-` or `_` (not first), not `{}`",
-            spec.name
-        )));
-    }
-    if spec.actions.is_empty() || spec.actions.len() > 1024 {
-        return Err(invalid("`actions` must list 1 to 1024 actions".into()));
-    }
-    if !(spec.discount > 0.0 && spec.discount <= 1.0) {
-        return Err(invalid(format!(
-            "`discount` must be in (0, 1], not {}",
-            spec.discount
-        )));
-    }
-    if spec.kinds.is_empty() {
-        return Err(invalid("`kinds` must name at least one model kind".into()));
-    }
-    spec::bounded("max_steps", spec.max_steps, spec::MAX_STEPS)?;
-    for samples in spec.samples_per_condition.values() {
-        spec::bounded("samples_per_condition", *samples, MAX_SAMPLES_PER_CONDITION)?;
-    }
-    for planner in std::iter::once(&spec.planner).chain(&spec.planner_paper) {
-        spec::bounded("planner.particles", planner.particles, spec::MAX_PARTICLES)?;
-        spec::bounded(
-            "planner.expansions",
-            planner.expansions,
-            spec::MAX_EXPANSIONS,
-        )?;
-        spec::bounded("planner.rollouts", planner.rollouts, spec::MAX_ROLLOUTS)?;
-        spec::bounded(
-            "planner.rejuvenation_attempts",
-            planner.rejuvenation_attempts,
-            spec::MAX_REJUVENATIONS,
-        )?;
-        for (field, value) in [
-            ("planner.lambda", planner.lambda),
-            ("planner.alpha", planner.alpha),
-            ("planner.action_cost", planner.action_cost),
-            ("planner.risk", planner.risk),
-        ] {
-            spec::weight(field, value)?;
-        }
-    }
-    Ok(())
-}
-
 /// A settings error of `domain.toml` names the field `domain_toml`.
-fn toml_error(e: SessionError) -> ApiError {
-    match e {
-        SessionError::Invalid(_, message) => ApiError::invalid("domain_toml", message),
-        other => other.into(),
-    }
+fn toml_error(message: String) -> ApiError {
+    ApiError::invalid("domain_toml", message)
 }
 
-/// Builds the staged domain's codec program (proving `api.rs` compiles against the SDK) and its
-/// oracle, if any.
-async fn check_builds(state: &AppState, domain: &Domain, oracle: bool) -> Result<(), ApiError> {
+/// Builds the staged domain's codec program (proving `api.rs` compiles against the SDK), its
+/// oracle and its demonstrator, where it has them.
+async fn check_builds(
+    state: &AppState,
+    domain: &Domain,
+    oracle: bool,
+    expert: Option<&str>,
+) -> Result<(), ApiError> {
     match state.programs.codec(domain).await {
         Ok(_) => {}
         Err(CompileError::DomainApi(message)) => {
@@ -163,20 +193,37 @@ async fn check_builds(state: &AppState, domain: &Domain, oracle: bool) -> Result
             Err(e) => return Err(ApiError::internal(e)),
         }
     }
+    if let Some(source) = expert {
+        let built = state
+            .programs
+            .build_expert(domain, source)
+            .await
+            .map_err(ApiError::internal)?;
+        if let Err(f) = built.program {
+            return Err(ApiError::invalid(
+                "expert",
+                format!(
+                    "expert.rs does not build ({}): {}",
+                    f.outcome(),
+                    f.diagnostics()
+                ),
+            ));
+        }
+    }
     Ok(())
 }
 
 /// Register a domain of your own: `domain.toml`, `api.rs` and optionally `oracle.rs`, as the
 /// built-in domains have them. Both sources are untrusted code: they are validated and compiled
 /// like any model program before the domain is kept. Visible to you only.
-#[utoipa::path(post, path = "/v1/domains", tag = "domains", request_body = RegisterDomain,
-    responses((status = 201, description = "The domain"), (status = 409, body = ErrorBody),
-              (status = 422, body = ErrorBody), (status = 429, body = ErrorBody)))]
+#[utoipa::path(post, operation_id = "register_domain", path = "/v1/domains", tag = "domains", request_body = RegisterDomain,
+    responses((status = 201, description = "The domain", body = DomainView), (status = 409, description = "Conflicts with the resource's state", body = ErrorBody),
+              (status = 422, description = "A well-formed request that cannot apply", body = ErrorBody), (status = 429, description = "A rate or a cap exceeded", body = ErrorBody)))]
 pub async fn register(
     State(state): State<AppState>,
     caller: Caller,
     ApiJson(request): ApiJson<RegisterDomain>,
-) -> Result<(StatusCode, Json<Value>), ApiError> {
+) -> Result<(StatusCode, Json<DomainView>), ApiError> {
     let user = &caller.0;
     if request.domain_toml.len() > MAX_TOML_BYTES {
         return Err(ApiError::invalid(
@@ -186,7 +233,7 @@ pub async fn register(
     }
     let spec: DomainSpec = toml::from_str(&request.domain_toml)
         .map_err(|e| ApiError::invalid("domain_toml", format!("not a valid domain.toml: {e}")))?;
-    check_spec(&spec).map_err(toml_error)?;
+    spec.check().map_err(toml_error)?;
     let name = spec.name.clone();
     if state.registry.taken(&user.id, &name) {
         return Err(ApiError::conflict(format!(
@@ -206,6 +253,7 @@ pub async fn register(
         ("domain.toml", Some(&request.domain_toml)),
         ("api.rs", Some(&request.api)),
         ("oracle.rs", request.oracle.as_ref()),
+        ("expert.rs", request.expert.as_ref()),
     ];
     let outcome = async {
         tokio::fs::create_dir_all(&staged)
@@ -219,7 +267,13 @@ pub async fn register(
             }
         }
         let domain = Domain::load(&staged).map_err(ApiError::internal)?;
-        check_builds(&state, &domain, request.oracle.is_some()).await?;
+        check_builds(
+            &state,
+            &domain,
+            request.oracle.is_some(),
+            request.expert.as_deref(),
+        )
+        .await?;
         state
             .registry
             .publish(&user.id, &name, &staged)
@@ -234,16 +288,19 @@ pub async fn register(
     }
     outcome?;
     let domain = state.registry.find(&user.id, &name)?;
-    Ok((StatusCode::CREATED, Json(summary(&domain, false))))
+    Ok((
+        StatusCode::CREATED,
+        Json(DomainView::of(&domain, false, true)),
+    ))
 }
 
 /// Delete a domain of your own, unless an open session or an unfinished learning run uses it
 /// (409). Datasets, programs and model sets of it stay; they answer `unknown_domain` where they
 /// need the domain until a domain of that name is registered again. Built-in domains cannot be
 /// deleted (403).
-#[utoipa::path(delete, path = "/v1/domains/{name}", tag = "domains", params(("name" = String, Path)),
-    responses((status = 204, description = "Deleted"), (status = 403, body = ErrorBody),
-              (status = 404, body = ErrorBody), (status = 409, body = ErrorBody)))]
+#[utoipa::path(delete, operation_id = "delete_domain", path = "/v1/domains/{name}", tag = "domains", params(("name" = String, Path)),
+    responses((status = 204, description = "Deleted"), (status = 403, description = "Not allowed", body = ErrorBody),
+              (status = 404, description = "Not found (or not yours)", body = ErrorBody), (status = 409, description = "Conflicts with the resource's state", body = ErrorBody)))]
 pub async fn delete(
     State(state): State<AppState>,
     caller: Caller,

@@ -57,9 +57,9 @@ pub fn spawn_drive(experiments: Experiments, id: String) {
 /// Start an experiment: `{"domains", "methods", "seeds", "episodes", "proposer": "openai" |
 /// {"scripted": TEXT} | {"replay": EXPERIMENT}, "particles", "expansions", "budget", "smoothing",
 /// "jobs"}`.
-#[utoipa::path(post, path = "/v1/experiments", tag = "experiments", request_body = ExperimentRequest,
+#[utoipa::path(post, operation_id = "create_experiment", path = "/v1/experiments", tag = "experiments", request_body = ExperimentRequest,
     responses((status = 201, body = ExperimentStatus, description = "The experiment (state `queued`)"),
-              (status = 404, body = ErrorBody), (status = 422, body = ErrorBody), (status = 429, body = ErrorBody)))]
+              (status = 404, description = "Not found (or not yours)", body = ErrorBody), (status = 422, description = "A well-formed request that cannot apply", body = ErrorBody), (status = 429, description = "A rate or a cap exceeded", body = ErrorBody)))]
 pub async fn create(
     State(state): State<AppState>,
     caller: Caller,
@@ -98,8 +98,8 @@ pub async fn create(
 }
 
 /// The caller's experiments, newest first.
-#[utoipa::path(get, path = "/v1/experiments", tag = "experiments",
-    responses((status = 200, body = ExperimentList)))]
+#[utoipa::path(get, operation_id = "list_experiments", path = "/v1/experiments", tag = "experiments",
+    responses((status = 200, description = "The caller's experiments", body = ExperimentList)))]
 pub async fn list(
     State(state): State<AppState>,
     caller: Caller,
@@ -110,8 +110,8 @@ pub async fn list(
 }
 
 /// An experiment's state and progress per cell.
-#[utoipa::path(get, path = "/v1/experiments/{id}", tag = "experiments", params(("id" = String, Path)),
-    responses((status = 200, body = ExperimentStatus), (status = 404, body = ErrorBody)))]
+#[utoipa::path(get, operation_id = "show_experiment", path = "/v1/experiments/{id}", tag = "experiments", params(("id" = String, Path)),
+    responses((status = 200, description = "The experiment with its progress per cell", body = ExperimentStatus), (status = 404, description = "Not found (or not yours)", body = ErrorBody)))]
 pub async fn show(
     State(state): State<AppState>,
     caller: Caller,
@@ -127,8 +127,8 @@ pub async fn show(
 
 /// Every finished episode with its normalized return, the summary per (domain, method), the
 /// normalizers and the appendix tables (what `results.json` holds).
-#[utoipa::path(get, path = "/v1/experiments/{id}/results", tag = "experiments", params(("id" = String, Path)),
-    responses((status = 200, body = ResultsDocument), (status = 404, body = ErrorBody)))]
+#[utoipa::path(get, operation_id = "experiment_results", path = "/v1/experiments/{id}/results", tag = "experiments", params(("id" = String, Path)),
+    responses((status = 200, description = "Every episode, the summary and the tables", body = ResultsDocument), (status = 404, description = "Not found (or not yours)", body = ErrorBody)))]
 pub async fn results(
     State(state): State<AppState>,
     caller: Caller,
@@ -156,8 +156,8 @@ fn text(content_type: &'static str, body: String) -> Response {
 
 /// `summary.csv`: per (domain, method) the mean normalized return, its standard error, the
 /// success rate and the episodes.
-#[utoipa::path(get, path = "/v1/experiments/{id}/summary.csv", tag = "experiments", params(("id" = String, Path)),
-    responses((status = 200, body = String, content_type = "text/csv"), (status = 404, body = ErrorBody)))]
+#[utoipa::path(get, operation_id = "experiment_summary_csv", path = "/v1/experiments/{id}/summary.csv", tag = "experiments", params(("id" = String, Path)),
+    responses((status = 200, description = "The summary per domain and method", body = String, content_type = "text/csv"), (status = 404, description = "Not found (or not yours)", body = ErrorBody)))]
 pub async fn summary_csv(
     State(state): State<AppState>,
     caller: Caller,
@@ -168,8 +168,8 @@ pub async fn summary_csv(
 }
 
 /// `figure.svg`: the paper's results figure.
-#[utoipa::path(get, path = "/v1/experiments/{id}/figure.svg", tag = "experiments", params(("id" = String, Path)),
-    responses((status = 200, body = String, content_type = "image/svg+xml"), (status = 404, body = ErrorBody)))]
+#[utoipa::path(get, operation_id = "experiment_figure", path = "/v1/experiments/{id}/figure.svg", tag = "experiments", params(("id" = String, Path)),
+    responses((status = 200, description = "The results figure", body = String, content_type = "image/svg+xml"), (status = 404, description = "Not found (or not yours)", body = ErrorBody)))]
 pub async fn figure_svg(
     State(state): State<AppState>,
     caller: Caller,
@@ -181,8 +181,8 @@ pub async fn figure_svg(
 
 /// `report.md`: the figure and tables with the command, the settings, the proposer, the version
 /// and the wall time.
-#[utoipa::path(get, path = "/v1/experiments/{id}/report.md", tag = "experiments", params(("id" = String, Path)),
-    responses((status = 200, body = String, content_type = "text/markdown"), (status = 404, body = ErrorBody)))]
+#[utoipa::path(get, operation_id = "experiment_report", path = "/v1/experiments/{id}/report.md", tag = "experiments", params(("id" = String, Path)),
+    responses((status = 200, description = "The report: the figure, the tables, the settings", body = String, content_type = "text/markdown"), (status = 404, description = "Not found (or not yours)", body = ErrorBody)))]
 pub async fn report_md(
     State(state): State<AppState>,
     caller: Caller,
@@ -193,8 +193,8 @@ pub async fn report_md(
 }
 
 /// Cancel an experiment and its unfinished learning runs (a finished one stays as it is: 409).
-#[utoipa::path(post, path = "/v1/experiments/{id}/cancel", tag = "experiments", params(("id" = String, Path)),
-    responses((status = 200, body = ExperimentStatus), (status = 404, body = ErrorBody), (status = 409, body = ErrorBody)))]
+#[utoipa::path(post, operation_id = "cancel_experiment", path = "/v1/experiments/{id}/cancel", tag = "experiments", params(("id" = String, Path)),
+    responses((status = 200, description = "The experiment, cancelled", body = ExperimentStatus), (status = 404, description = "Not found (or not yours)", body = ErrorBody), (status = 409, description = "It has already ended", body = ErrorBody)))]
 pub async fn cancel(
     State(state): State<AppState>,
     caller: Caller,
@@ -212,15 +212,11 @@ pub async fn cancel(
     }
 }
 
-fn terminal(state: &str) -> bool {
-    matches!(state, "succeeded" | "failed" | "cancelled")
-}
-
 /// Progress as server-sent events: first the experiment's status (`status`), then each `cell`,
 /// `learning`, `episode` and `state` event as it happens; the stream ends when the experiment
 /// does.
-#[utoipa::path(get, path = "/v1/experiments/{id}/events", tag = "experiments", params(("id" = String, Path)),
-    responses((status = 200, description = "text/event-stream"), (status = 404, body = ErrorBody)))]
+#[utoipa::path(get, operation_id = "experiment_events", path = "/v1/experiments/{id}/events", tag = "experiments", params(("id" = String, Path)),
+    responses((status = 200, description = "Server-sent events: `status` (the experiment), then `state`, `cell`, `learning` and `episode` events", content_type = "text/event-stream", body = String), (status = 404, description = "Not found (or not yours)", body = ErrorBody)))]
 pub async fn events(
     State(state): State<AppState>,
     caller: Caller,
@@ -233,7 +229,7 @@ pub async fn events(
         .status(&caller.0.id, &id)
         .await?
         .ok_or_else(|| ApiError::not_found("experiment", &id))?;
-    let done = terminal(&status.state);
+    let done = status.state.is_terminal();
     let first = Event::default()
         .event("status")
         .json_data(&status)
@@ -247,7 +243,7 @@ pub async fn events(
             loop {
                 match receiver.recv().await {
                     Ok(event) if event.experiment_id() == id => {
-                        let ends = matches!(&event, ExperimentEvent::State { state, .. } if terminal(state));
+                        let ends = matches!(&event, ExperimentEvent::State { state, .. } if state.is_terminal());
                         let sse = Event::default()
                             .event(event.name())
                             .json_data(&event)

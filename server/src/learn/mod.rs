@@ -5,14 +5,18 @@
 //! - `score.rs`: coverage, held-out log-likelihood and counterexamples of a candidate;
 //! - `run.rs`: the async loop of one kind (ask, build, fix, score, insert), every exchange
 //!   stored before it is used and every node stored with its parent's Beta update;
+//! - `views.rs`: runs, nodes, exchanges and model sets as the API and the command line show
+//!   them, each stored JSON column read back into its type;
 //! - this file: [`Learner`], the use case the command line and the HTTP layer call.
 //!
 //! Depends on `store`, `programs`, `llm`, `dataset`, `domain`; nothing here writes SQL.
 
 pub mod prompts;
 mod run;
+pub use run::{MAX_FIXES, MAX_REASKS};
 pub mod score;
 pub mod tree;
+pub mod views;
 
 use std::collections::{BTreeMap, HashMap};
 use std::sync::{Arc, Mutex};
@@ -21,17 +25,21 @@ use guest_sdk::ModelKind;
 use serde::{Deserialize, Serialize};
 use tokio::sync::broadcast;
 use tokio_util::sync::CancellationToken;
+use utoipa::ToSchema;
 
 use crate::config::Config;
-use crate::domain::Domain;
+use crate::domain::{Domain, DomainError};
 use crate::llm::{ChatClient, Script};
 use crate::programs::Programs;
-use crate::store::learning::{ExchangeRow, NewRun, NodeRow, RunRow};
+use crate::registry::Registry;
+use crate::schema::ModelKindSchema;
+use crate::store::learning::{NewRun, NodeRow, RunRow};
 use crate::store::{Store, StoreError};
+pub use views::RunState;
 
 /// Who proposes the programs of a run, as a request names it.
 /// JSON: `"openai"`, `"tabular"`, `{"scripted": "<script text>"}`, `{"replay": "<run id>"}`.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, ToSchema)]
 #[serde(rename_all = "lowercase")]
 pub enum ProposerSpec {
     Openai,
@@ -58,13 +66,14 @@ impl ProposerSpec {
 ///   "smoothing": 25.0, "seed": 0, "continue_from": null}`; everything but `dataset_id` is
 /// optional (a replay needs no dataset: it takes the replayed run's data, kinds, budget,
 /// smoothing and seed; a continuation defaults to the continued run's dataset and kinds).
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, ToSchema)]
 #[serde(deny_unknown_fields)]
 pub struct RunRequest {
     #[serde(default)]
     pub dataset_id: Option<String>,
     /// The kinds to learn; the domain's own list when absent.
     #[serde(default)]
+    #[schema(value_type = Option<Vec<ModelKindSchema>>)]
     pub kinds: Option<Vec<ModelKind>>,
     #[serde(default = "default_proposer")]
     pub proposer: ProposerSpec,
@@ -88,7 +97,7 @@ fn default_proposer() -> ProposerSpec {
 }
 
 /// A run's settings as stored (`learning_runs.settings`).
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, ToSchema)]
 pub struct RunSettings {
     pub budget: usize,
     pub smoothing: f64,
@@ -101,6 +110,10 @@ pub struct RunSettings {
     /// The run whose trees this one starts from.
     #[serde(default)]
     pub continue_from: Option<String>,
+    /// How replies are read; only `bench replies` sets the baseline (and it is left out of
+    /// what is stored when it is the current reading).
+    #[serde(default, skip_serializing_if = "crate::llm::reply::Reader::is_current")]
+    pub reading: crate::llm::reply::Reader,
 }
 
 fn refines_by_default() -> bool {
@@ -158,9 +171,9 @@ pub enum LearnEvent {
 }
 
 /// One kind of a run, summarized.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, ToSchema)]
 pub struct KindSummary {
-    pub state: String,
+    pub state: RunState,
     pub best_node: Option<usize>,
     pub coverage: Option<f64>,
     pub train_coverage: Option<f64>,
@@ -171,18 +184,26 @@ pub struct KindSummary {
     pub error: Option<String>,
 }
 
-/// A run, summarized: what `drive` returns and `status` answers.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+/// A learning run as the API and the command line show it (the list and the show alike): what
+/// `drive` returns and `status` answers.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, ToSchema)]
 pub struct RunSummary {
-    pub run_id: String,
+    pub id: String,
     pub domain: String,
     pub dataset_id: String,
+    /// The dataset's first `episodes` episodes, fixed when the run was created.
+    pub episodes: i64,
+    /// `openai`, `tabular`, `scripted` or `replay`.
     pub proposer: String,
+    /// Who proposed, in words (a scripted proposer says "hand-written (scripted)").
     pub proposer_label: String,
-    pub state: String,
+    pub state: RunState,
     pub error: Option<String>,
+    /// Each kind's best program, once the run succeeded.
     pub model_set_id: Option<String>,
     pub settings: RunSettings,
+    /// Kind → its loop's progress.
+    #[schema(value_type = BTreeMap<String, KindSummary>)]
     pub kinds: BTreeMap<ModelKind, KindSummary>,
     pub created_at: String,
     pub updated_at: String,
@@ -195,6 +216,9 @@ pub enum LearnError {
     NotFound(String),
     #[error("{0}")]
     BadRequest(String),
+    /// The run's domain is not one the user can reach (404 `unknown_domain` over HTTP).
+    #[error(transparent)]
+    Domain(#[from] DomainError),
     #[error("run {0} is already being driven by this process")]
     Busy(String),
     #[error(transparent)]
@@ -212,6 +236,7 @@ pub struct Learner {
 pub(crate) struct Inner {
     pub store: Store,
     pub programs: Arc<Programs>,
+    pub registry: Arc<Registry>,
     pub config: Config,
     pub llm: Option<Arc<ChatClient>>,
     pub events: broadcast::Sender<LearnEvent>,
@@ -231,11 +256,12 @@ impl std::fmt::Debug for Learner {
 }
 
 impl Learner {
-    /// A learner over the store and programs; `llm` is the chat client for `openai` runs
-    /// (`None`: such runs are refused).
+    /// A learner over the store and programs, finding domains in `registry`; `llm` is the chat
+    /// client for `openai` runs (`None`: such runs are refused).
     pub fn new(
         store: Store,
         programs: Arc<Programs>,
+        registry: Arc<Registry>,
         config: Config,
         llm: Option<Arc<ChatClient>>,
     ) -> Learner {
@@ -244,6 +270,7 @@ impl Learner {
             inner: Arc::new(Inner {
                 store,
                 programs,
+                registry,
                 config,
                 llm,
                 events,
@@ -266,6 +293,18 @@ impl Learner {
         &self,
         user_id: &str,
         request: RunRequest,
+    ) -> Result<RunRow, LearnError> {
+        self.create_run_within(user_id, request, None).await
+    }
+
+    /// [`Learner::create_run`], refused with [`StoreError::LimitReached`] when `user_id` already
+    /// has `max_active` runs queued or running (counted in the insert's own transaction, so
+    /// concurrent requests cannot pass the limit together).
+    pub async fn create_run_within(
+        &self,
+        user_id: &str,
+        request: RunRequest,
+        max_active: Option<usize>,
     ) -> Result<RunRow, LearnError> {
         let store = &self.inner.store;
         let (dataset_id, episodes, domain_name, kinds, settings) = match &request.proposer {
@@ -314,7 +353,7 @@ impl Learner {
                         "dataset {dataset_id} has no episodes"
                     )));
                 }
-                let domain = self.domain(&dataset.domain)?;
+                let domain = self.domain(user_id, &dataset.domain)?;
                 if let Some(c) = &continued {
                     if c.domain != dataset.domain {
                         return Err(LearnError::BadRequest(format!(
@@ -364,6 +403,7 @@ impl Learner {
                     proposer: spec.clone(),
                     refines: *spec != ProposerSpec::Tabular,
                     continue_from: continued.map(|c| c.id),
+                    reading: Default::default(),
                 };
                 (
                     dataset_id,
@@ -395,20 +435,54 @@ impl Learner {
                 proposer: settings.proposer.name(),
                 proposer_label: &label,
                 settings: &settings_json,
+                max_active,
             })
             .await?)
     }
 
-    pub(crate) fn domain(&self, name: &str) -> Result<Domain, LearnError> {
-        Domain::find(&self.inner.config.domains_dir(), name)
-            .map_err(|e| LearnError::BadRequest(e.to_string()))
+    /// The domain `name` as `user_id` sees it (built in, attached, or the user's own).
+    pub(crate) fn domain(&self, user_id: &str, name: &str) -> Result<Arc<Domain>, LearnError> {
+        Ok(self.inner.registry.find(user_id, name)?)
     }
 
     /// Runs (or resumes) run `run_id` to its end: every kind's loop, then the model set.
     /// Idempotent: driving a finished run returns its summary; a failed one is retried from
     /// where it stopped. Returns when the run ends, is cancelled, or fails.
     pub async fn drive(&self, run_id: &str) -> Result<RunSummary, LearnError> {
-        run::drive(self, run_id).await
+        let _running = crate::telemetry::metrics().running_learning_run();
+        self.failing_on_panic(run_id, run::drive(self, run_id))
+            .await
+    }
+
+    /// Awaits `drive` (of run `run_id`); a panic inside it marks the run `failed` with the
+    /// panic's message, where it would otherwise stay `running` until a restart resumed it.
+    async fn failing_on_panic(
+        &self,
+        run_id: &str,
+        drive: impl std::future::Future<Output = Result<RunSummary, LearnError>>,
+    ) -> Result<RunSummary, LearnError> {
+        use futures_util::FutureExt;
+        let panic = match std::panic::AssertUnwindSafe(drive).catch_unwind().await {
+            Ok(result) => return result,
+            Err(panic) => panic,
+        };
+        let message = panic
+            .downcast_ref::<&str>()
+            .map(|m| m.to_string())
+            .or_else(|| panic.downcast_ref::<String>().cloned())
+            .unwrap_or_else(|| "a panic without a message".into());
+        let error = format!("the learning task panicked: {message}");
+        tracing::error!(run_id, %error, "learning run failed");
+        self.inner
+            .store
+            .set_run_state(run_id, "failed", Some(&error))
+            .await?;
+        let _ = self.inner.events.send(LearnEvent::Run {
+            run_id: run_id.to_string(),
+            state: "failed".into(),
+            error: Some(error.clone()),
+        });
+        Err(LearnError::Service(error))
     }
 
     /// The summary of run `run_id` of `user_id`.
@@ -424,8 +498,12 @@ impl Learner {
     }
 
     /// The runs of `user_id`, newest first.
-    pub async fn runs(&self, user_id: &str) -> Result<Vec<RunRow>, LearnError> {
-        Ok(self.inner.store.runs(user_id).await?)
+    pub async fn runs(&self, user_id: &str) -> Result<Vec<RunSummary>, LearnError> {
+        let mut summaries = Vec::new();
+        for run in self.inner.store.runs(user_id).await? {
+            summaries.push(self.summary(&run).await?);
+        }
+        Ok(summaries)
     }
 
     /// The model set `id` of `user_id`: `programs` is a JSON object, kind ->
@@ -443,11 +521,16 @@ impl Learner {
         &self,
         user_id: &str,
         run_id: &str,
-    ) -> Result<Option<Vec<NodeRow>>, LearnError> {
+    ) -> Result<Option<Vec<views::NodeView>>, LearnError> {
         if self.inner.store.run(user_id, run_id).await?.is_none() {
             return Ok(None);
         }
-        Ok(Some(self.inner.store.nodes(run_id, None).await?))
+        let rows = self.inner.store.nodes(run_id, None).await?;
+        Ok(Some(
+            rows.iter()
+                .map(views::NodeView::of)
+                .collect::<Result<_, _>>()?,
+        ))
     }
 
     /// The exchanges of run `run_id` of `user_id`, by kind, node and attempt.
@@ -455,11 +538,16 @@ impl Learner {
         &self,
         user_id: &str,
         run_id: &str,
-    ) -> Result<Option<Vec<ExchangeRow>>, LearnError> {
+    ) -> Result<Option<Vec<views::ExchangeView>>, LearnError> {
         if self.inner.store.run(user_id, run_id).await?.is_none() {
             return Ok(None);
         }
-        Ok(Some(self.inner.store.exchanges(run_id, None).await?))
+        let rows = self.inner.store.exchanges(run_id, None).await?;
+        Ok(Some(
+            rows.iter()
+                .map(views::ExchangeView::of)
+                .collect::<Result<_, _>>()?,
+        ))
     }
 
     /// Cancels run `run_id` of `user_id`: marks it cancelled and stops its loops here (a
@@ -512,7 +600,11 @@ impl Learner {
             kinds.insert(
                 kind,
                 KindSummary {
-                    state: k.state,
+                    state: views::state_of(
+                        "learning_kinds",
+                        &format!("{} {}", run.id, k.kind),
+                        &k.state,
+                    )?,
                     best_node: best.map(|n| n.sequence as usize),
                     coverage: best.and_then(|n| n.coverage),
                     train_coverage: best.and_then(|n| n.train_coverage),
@@ -525,12 +617,13 @@ impl Learner {
             );
         }
         Ok(RunSummary {
-            run_id: run.id.clone(),
+            id: run.id.clone(),
             domain: run.domain.clone(),
             dataset_id: run.dataset_id.clone(),
+            episodes: run.episodes,
             proposer: run.proposer.clone(),
             proposer_label: run.proposer_label.clone(),
-            state: run.state.clone(),
+            state: views::state_of("learning_runs", &run.id, &run.state)?,
             error: run.error.clone(),
             model_set_id: run.model_set_id.clone(),
             settings,
@@ -584,5 +677,56 @@ mod tests {
             serde_json::to_value(&event).unwrap(),
             serde_json::json!({"event": "run", "run_id": "r", "state": "running", "error": null})
         );
+    }
+
+    #[tokio::test]
+    async fn a_panic_while_driving_marks_the_run_failed_with_its_message() {
+        let dir = tempfile::tempdir().unwrap();
+        let config = Config::new(dir.path());
+        let store = Store::open(dir.path()).await.unwrap();
+        let programs = Arc::new(Programs::new(&config).unwrap());
+        let registry = Arc::new(Registry::of(&config));
+        let learner = Learner::new(store.clone(), programs, registry, config, None);
+        let (user, _) = store.create_user("pat", false).await.unwrap();
+        let dataset = store
+            .create_dataset(&user.id, "tiger", "d", &[], "test")
+            .await
+            .unwrap();
+        let run = store
+            .create_run(NewRun {
+                user_id: &user.id,
+                dataset_id: &dataset.id,
+                episodes: 0,
+                domain: "tiger",
+                kinds: &["observation".to_string()],
+                proposer: "tabular",
+                proposer_label: "tabular",
+                settings: "{}",
+                max_active: None,
+            })
+            .await
+            .unwrap();
+        store.set_run_state(&run.id, "running", None).await.unwrap();
+        async fn a_drive_that_panics() -> Result<RunSummary, LearnError> {
+            panic!("the tree lost node {}", 7)
+        }
+        let mut events = learner.subscribe();
+        let result = learner
+            .failing_on_panic(&run.id, a_drive_that_panics())
+            .await;
+        let error = result.expect_err("a panic is an error").to_string();
+        assert!(error.contains("the tree lost node 7"), "{error}");
+        let stored = store.run_any(&run.id).await.unwrap().unwrap();
+        assert_eq!(stored.state, "failed");
+        assert_eq!(
+            stored.error.as_deref(),
+            Some("the learning task panicked: the tree lost node 7")
+        );
+        match events.try_recv().unwrap() {
+            LearnEvent::Run { state, error, .. } => {
+                assert_eq!((state.as_str(), error.is_some()), ("failed", true))
+            }
+            other => panic!("{other:?}"),
+        }
     }
 }

@@ -31,19 +31,22 @@ pub fn function_template(kind: ModelKind) -> &'static str {
 }
 
 /// A condition the model fails on, as the refinement prompt shows it (and a node stores it).
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, utoipa::ToSchema)]
 pub struct Counterexample {
     /// The condition in the dataset's JSON (`{}` for the initial model).
+    #[schema(value_type = Object)]
     pub condition: serde_json::Value,
     /// Outcomes the world produced that the model gives no support, distinct, at most 5.
+    #[schema(value_type = Vec<Value>)]
     pub real: Vec<serde_json::Value>,
     /// The model's own most likely outcomes for the condition, at most 5.
     pub model: Vec<ModelOutcome>,
 }
 
 /// One of the model's outcomes with its probability (exact) or frequency (sampled).
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, utoipa::ToSchema)]
 pub struct ModelOutcome {
+    #[schema(value_type = Value)]
     pub outcome: serde_json::Value,
     pub probability: f64,
 }
@@ -163,11 +166,18 @@ impl<'a> Prompts<'a> {
         ))
     }
 
-    /// The bug-fix prompt: `stage` is `compile` (rustc's diagnostics) or `run` (the failure).
-    pub fn fix(&self, code: &str, stage: &str, diagnostics: &str) -> Vec<Message> {
+    /// The bug-fix prompt: `stage` is `compile` (rustc's diagnostics) or `run` (the failure);
+    /// `reading` says what reading the reply changed to make `code`, one line each.
+    pub fn fix(
+        &self,
+        code: &str,
+        stage: &str,
+        diagnostics: &str,
+        reading: &[String],
+    ) -> Vec<Message> {
         self.messages(self.render(
             "fix.j2",
-            context! { code => code.trim_end(), stage, diagnostics => diagnostics.trim() },
+            context! { code => code.trim_end(), stage, diagnostics => diagnostics.trim(), reading },
         ))
     }
 
@@ -189,7 +199,10 @@ mod tests {
 
     fn tiger() -> Domain {
         let config = crate::config::Config::new(std::env::temp_dir());
-        Domain::find(&config.domains_dir(), "tiger").unwrap()
+        (*crate::registry::Registry::of(&config)
+            .builtin("tiger")
+            .unwrap())
+        .clone()
     }
 
     #[test]
@@ -238,16 +251,22 @@ mod tests {
             "fn observation_func() {}",
             "compile",
             "error[E0308]: mismatched types\n --> candidate.rs:3:5",
+            &["dropped `struct State` (line 2): the API defines it".to_string()],
         );
         assert!(fix[1].content.contains("does not compile"));
         assert!(fix[1].content.contains("candidate.rs:3:5"));
+        assert!(fix[1].content.contains(
+            "as follows (line numbers of your reply):\n- dropped `struct State` (line 2)"
+        ));
         let fix = p.fix(
             "fn observation_func() {}",
             "run",
             "the program panicked: boom",
+            &[],
         );
         assert!(fix[1].content.contains("failed while running"));
         assert!(fix[1].content.contains("boom"));
+        assert!(!fix[1].content.contains("was read into"));
 
         let reask = p.reask(
             &initial,

@@ -16,13 +16,12 @@ use rand::seq::SliceRandom;
 use rand::Rng;
 use serde::{Deserialize, Serialize};
 
-use super::astar::Plan;
 use super::intern::FxHashMap;
 use super::queries::Queries;
-use super::{Belief, Model};
+use super::{Belief, Model, Plan};
 
 /// How actions are chosen below the tree.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize, utoipa::ToSchema)]
 #[serde(rename_all = "snake_case")]
 pub enum RolloutPolicy {
     /// Each action with equal probability.
@@ -31,7 +30,7 @@ pub enum RolloutPolicy {
 }
 
 /// POMCP's settings. A missing field takes the default.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize, utoipa::ToSchema)]
 #[serde(default)]
 pub struct PomcpSettings {
     /// Simulations per call.
@@ -132,9 +131,12 @@ pub fn plan<M: Model>(
         }
     }
     Ok(best.map(|index| Plan {
+        planner: super::PlannerKind::Pomcp,
         index,
         action: actions[index].clone(),
         cost: -root.actions[index].value,
+        value: root.actions[index].value,
+        rewards_seen: tree.q.rewards_seen(),
         depth: tree.deepest,
         expansions: settings.simulations,
         discovered: tree.nodes.len(),

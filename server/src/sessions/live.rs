@@ -7,14 +7,14 @@ use guest_sdk::abi;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
-use serde_json::{json, Value};
+use serde_json::Value;
 use utoipa::ToSchema;
 
-use super::spec::SessionSpec;
+use super::spec::{SessionSpec, WorldRequest};
 use super::SessionError;
 use crate::dataset;
 use crate::domain::Domain;
-use crate::plan::{self, Belief, FilterSettings, UpdateOutcome};
+use crate::plan::{self, Belief, FilterSettings, PlannerKind, UpdateOutcome};
 use crate::render;
 use crate::sandbox::Program;
 use crate::session::SandboxModel;
@@ -55,10 +55,11 @@ pub struct StepInput {
 }
 
 /// What a step answers.
-#[derive(Clone, Debug, Serialize, ToSchema)]
+#[derive(Clone, Debug, Serialize, Deserialize, ToSchema)]
 pub struct StepAnswer {
     /// The step's number (0 for the first).
     pub step: usize,
+    #[schema(value_type = Value)]
     pub observation: Value,
     /// The world's reward (null without a world unless the caller sent one).
     pub reward: Option<f64>,
@@ -69,11 +70,30 @@ pub struct StepAnswer {
     pub filter: FilterReport,
 }
 
+/// Why a plan is not the planner's.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, ToSchema)]
+#[serde(rename_all = "snake_case")]
+pub enum Fallback {
+    /// A uniformly random action (the belief was lost, as the paper's released code does).
+    Random,
+}
+
+/// How the filter updated the belief.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, ToSchema)]
+#[serde(rename_all = "snake_case")]
+pub enum FilterMethod {
+    /// Likelihood weighting with the observation model's exact probabilities.
+    Weighted,
+    /// The paper's rejection filter.
+    Rejection,
+    /// No update: the step ended the episode.
+    None,
+}
+
 /// How the filter handled a step.
 #[derive(Clone, Debug, Serialize, Deserialize, ToSchema)]
 pub struct FilterReport {
-    /// `weighted` (exact observation probabilities) or `rejection`.
-    pub method: String,
+    pub method: FilterMethod,
     pub kept: usize,
     pub rejuvenated: usize,
     pub rejuvenation_attempts: usize,
@@ -84,22 +104,68 @@ pub struct FilterReport {
 }
 
 /// What plan answers.
-#[derive(Clone, Debug, Serialize, ToSchema)]
+#[derive(Clone, Debug, Serialize, Deserialize, ToSchema)]
 pub struct PlanAnswer {
     /// The action, in the JSON form step takes.
+    #[schema(value_type = Value)]
     pub action: Value,
     /// Its index in the domain's action list.
     pub index: usize,
     pub step: usize,
-    /// `null` when the planner chose; `"random"` when it could not (the belief was lost).
-    pub fallback: Option<String>,
+    /// Null when the planner chose; `random` when it could not (the belief was lost).
+    pub fallback: Option<Fallback>,
+    /// The planner that chose (`belief_search` also when the lookahead saw no reward and took
+    /// the belief search's answer, which did); with a `random` fallback, the session's planner.
+    pub planner: PlannerKind,
     pub cost: Option<f64>,
+    /// The planner's value estimate of the action: the expected discounted return (POMCP, the
+    /// lookahead) or the reward expected along its best path (the belief search).
+    pub value: Option<f64>,
+    /// Whether some outcome within the planner's reach carried a reward different from the
+    /// others; false means it chose blind, guided by observations alone.
+    pub reward_in_reach: Option<bool>,
+    /// The least and greatest reward among the outcomes the planner looked at.
+    pub rewards_seen: Option<[f64; 2]>,
+    /// How deep the planner looked (the belief search: its best node's depth; POMCP: its
+    /// deepest tree node; the lookahead: the depth it searched to).
     pub depth: Option<usize>,
     pub expansions: Option<usize>,
+    /// Steps in a row, up to this one, whose plan saw no reward within reach.
+    pub blind_steps: usize,
+    /// Set once `blind_steps` reaches 3: what it means and what to try.
+    pub warning: Option<String>,
+}
+
+/// Steps in a row planned blind before a session warns.
+pub const BLIND_STEPS_WARNING: usize = 3;
+
+/// Whether the session's planner has been choosing blind (in the plan answer and the session).
+#[derive(Clone, Debug, Default, Serialize, Deserialize, ToSchema)]
+pub struct PlanningReport {
+    /// Steps in a row, up to the current one, whose plan saw no reward within reach.
+    pub blind_steps: usize,
+    /// Set once `blind_steps` reaches 3: what it means and what to try.
+    pub warning: Option<String>,
+}
+
+impl PlanningReport {
+    fn of(blind_steps: usize) -> PlanningReport {
+        PlanningReport {
+            blind_steps,
+            warning: (blind_steps >= BLIND_STEPS_WARNING).then(|| {
+                format!(
+                    "the planner has seen no reward within reach for {blind_steps} steps in a row: \
+                     its actions are guided by observations alone. Give it a deeper search \
+                     (planner.expansions, planner.max_depth) or another planner \
+                     (planner.kind \"lookahead\" values states beyond its search)"
+                )
+            }),
+        }
+    }
 }
 
 /// A belief, summarized.
-#[derive(Clone, Debug, Serialize, ToSchema)]
+#[derive(Clone, Debug, Serialize, Deserialize, ToSchema)]
 pub struct BeliefSummary {
     /// Particles the filter keeps.
     pub particles: usize,
@@ -113,17 +179,124 @@ pub struct BeliefSummary {
     pub picture: String,
 }
 
-#[derive(Clone, Debug, Serialize, ToSchema)]
+/// A state with its probability.
+#[derive(Clone, Debug, Serialize, Deserialize, ToSchema)]
 pub struct WeightedState {
+    #[schema(value_type = Value)]
     pub state: Value,
     pub probability: f64,
+}
+
+/// A step of a session's history, as the API shows it.
+#[derive(Clone, Debug, Serialize, Deserialize, ToSchema)]
+pub struct StepRecord {
+    /// The step's number (0 for the first).
+    pub step: usize,
+    #[schema(value_type = Value)]
+    pub action: Value,
+    #[schema(value_type = Value)]
+    pub observation: Value,
+    /// The reward (null without a world unless the caller sent one).
+    pub reward: Option<f64>,
+    pub done: bool,
+    /// How the filter handled it (null on the step that ended the episode).
+    pub filter: Option<FilterReport>,
+}
+
+/// A step as stored: the record and the canonical bytes the history replays from.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct StoredStep {
+    #[serde(flatten)]
+    pub record: StepRecord,
+    pub wire: StepWire,
+    /// Whether the plan answered at this step saw no reward within reach (absent when the step
+    /// was not planned), for the session's count of blind steps.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub blind: Option<bool>,
+}
+
+/// A step's action and observation in canonical bytes (hex), for rebuilding the history.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct StepWire {
+    pub action: String,
+    pub observation: String,
+}
+
+impl StoredStep {
+    /// A stored step read back; an error naming the session and the step when it does not.
+    pub fn read(session: &str, position: i64, record: Value) -> Result<StoredStep, SessionError> {
+        serde_json::from_value(record).map_err(|e| {
+            SessionError::Internal(format!(
+                "session {session}: stored step {position} does not read back: {e}"
+            ))
+        })
+    }
+}
+
+/// A session as the API shows it. The list leaves out `belief` and `history`.
+#[derive(Clone, Debug, Serialize, Deserialize, ToSchema)]
+pub struct SessionView {
+    pub id: String,
+    pub domain: String,
+    /// `oracle` or the id of a model set.
+    pub models: String,
+    /// The seed of the filter and the planner.
+    pub seed: u64,
+    /// The simulated world, when the session has one.
+    pub world: Option<WorldRequest>,
+    /// The settings the session resolved at creation.
+    pub settings: SessionSpec,
+    /// Steps taken.
+    pub steps: usize,
+    /// Whether the world (or the caller) said the episode is done.
+    pub done: bool,
+    /// Whether the session takes no more steps (done, or its step limit reached).
+    pub ended: bool,
+    pub rejuvenations_left: usize,
+    pub created_at: String,
+    pub updated_at: String,
+    /// The current belief (not in the list).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub belief: Option<BeliefSummary>,
+    /// Every step taken (not in the list).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub history: Option<Vec<StepRecord>>,
+    /// Whether the planner has been choosing blind (not in the list).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub planning: Option<PlanningReport>,
+}
+
+impl SessionView {
+    /// A stored session's view, without belief and history.
+    pub fn of_row(row: &SessionRow) -> Result<SessionView, SessionError> {
+        let settings: SessionSpec =
+            crate::store::json_column("sessions", &row.id, "settings", &row.settings)?;
+        let steps = row.steps.max(0) as usize;
+        Ok(SessionView {
+            id: row.id.clone(),
+            domain: row.domain.clone(),
+            models: row.models.clone(),
+            seed: row.seed as u64,
+            world: row.world_seed.map(|s| WorldRequest { seed: s as u64 }),
+            ended: row.done || steps >= settings.max_steps,
+            settings,
+            steps,
+            done: row.done,
+            rejuvenations_left: row.rejuvenations_left.max(0) as usize,
+            created_at: row.created_at.clone(),
+            updated_at: row.updated_at.clone(),
+            belief: None,
+            history: None,
+            planning: None,
+        })
+    }
 }
 
 /// What must be stored after a step, in one transaction.
 pub struct Persist {
     pub row: SessionRow,
     pub step_position: i64,
-    pub record: Value,
+    pub record: StoredStep,
 }
 
 /// A session, instantiated.
@@ -143,6 +316,12 @@ pub struct Live {
     steps: usize,
     done: bool,
     rejuvenations_left: usize,
+    /// Steps in a row before this one whose plan was blind.
+    blind_before: usize,
+    /// Whether the last plan at the current step was blind (None: no plan this step yet).
+    blind_now: Option<bool>,
+    /// Counts this session in the `live_sessions` gauge while it is in memory.
+    _counted: crate::telemetry::Counted,
 }
 
 fn encode_belief(belief: &Belief) -> Vec<u8> {
@@ -222,6 +401,9 @@ impl Live {
             lost: false,
             steps: 0,
             done: false,
+            blind_before: 0,
+            blind_now: None,
+            _counted: crate::telemetry::metrics().live_session(),
         };
         Ok((live, row))
     }
@@ -246,16 +428,23 @@ impl Live {
         };
         let mut history = Vec::new();
         let mut lost = false;
-        for (_, record) in &steps {
-            let wire = |field: &str| -> Result<Vec<u8>, SessionError> {
-                let text = record["wire"][field].as_str().unwrap_or_default();
-                hex::decode(text).map_err(|e| SessionError::Internal(format!("stored step: {e}")))
+        let mut blind_before = 0;
+        for (position, record) in steps {
+            let stored = StoredStep::read(&row.id, position, record)?;
+            blind_before = next_blind_run(blind_before, stored.blind);
+            let wire = |text: &str| -> Result<Vec<u8>, SessionError> {
+                hex::decode(text).map_err(|e| {
+                    SessionError::Internal(format!(
+                        "session {}: stored step {position}: {e}",
+                        row.id
+                    ))
+                })
             };
-            lost = record["filter"]["belief_lost"].as_bool().unwrap_or(false);
+            lost = stored.record.filter.as_ref().is_some_and(|f| f.belief_lost);
             if lost {
                 history.clear();
-            } else if record["filter"].is_object() {
-                history.push((wire("action")?, wire("observation")?));
+            } else if stored.record.filter.is_some() {
+                history.push((wire(&stored.wire.action)?, wire(&stored.wire.observation)?));
             }
         }
         Ok(Live {
@@ -271,8 +460,11 @@ impl Live {
             steps: row.steps as usize,
             done: row.done,
             rejuvenations_left: row.rejuvenations_left as usize,
+            blind_before,
+            blind_now: None,
             spec,
             row,
+            _counted: crate::telemetry::metrics().live_session(),
         })
     }
 
@@ -302,39 +494,69 @@ impl Live {
         let seed = mix(self.seed, self.steps, PLAN);
         self.model.instance().reseed(seed);
         let mut rng = ChaCha8Rng::seed_from_u64(seed);
+        // The planner looks no further than the steps the session has left.
+        let planner = self.spec.planner.within(self.spec.max_steps - self.steps);
         let planned = if self.lost {
             None
         } else {
             plan::choose_action(
-                &self.spec.planner,
+                &planner,
                 &self.belief,
                 &self.actions,
                 &mut self.model,
                 &mut rng,
             )?
         };
-        Ok(match planned {
-            Some(p) => PlanAnswer {
-                action: self.domain.spec.actions[p.index].clone(),
-                index: p.index,
-                step: self.steps,
-                fallback: None,
-                cost: Some(p.cost),
-                depth: Some(p.depth),
-                expansions: Some(p.expansions),
-            },
+        let mut answer = match planned {
+            Some(p) => {
+                self.blind_now = Some(!p.reward_in_reach());
+                PlanAnswer {
+                    action: self.domain.spec.actions[p.index].clone(),
+                    index: p.index,
+                    step: self.steps,
+                    fallback: None,
+                    planner: p.planner,
+                    cost: Some(p.cost),
+                    value: Some(p.value),
+                    reward_in_reach: Some(p.reward_in_reach()),
+                    rewards_seen: p.rewards_seen.map(|(lo, hi)| [lo, hi]),
+                    depth: Some(p.depth),
+                    expansions: Some(p.expansions),
+                    blind_steps: 0,
+                    warning: None,
+                }
+            }
             None => {
                 let index = rng.random_range(0..self.actions.len());
                 PlanAnswer {
                     action: self.domain.spec.actions[index].clone(),
                     index,
                     step: self.steps,
-                    fallback: Some("random".into()),
+                    fallback: Some(Fallback::Random),
+                    planner: planner.kind(),
                     cost: None,
+                    value: None,
+                    reward_in_reach: None,
+                    rewards_seen: None,
                     depth: None,
                     expansions: None,
+                    blind_steps: 0,
+                    warning: None,
                 }
             }
+        };
+        let report = self.planning();
+        answer.blind_steps = report.blind_steps;
+        answer.warning = report.warning;
+        Ok(answer)
+    }
+
+    /// Whether planning has run blind, as of the last plan.
+    pub fn planning(&self) -> PlanningReport {
+        PlanningReport::of(match self.blind_now {
+            Some(true) => self.blind_before + 1,
+            Some(false) => 0,
+            None => self.blind_before,
         })
     }
 
@@ -417,15 +639,22 @@ impl Live {
         self.steps += 1;
         self.done = done;
 
-        let record = json!({
-            "step": k,
-            "action": input.action,
-            "observation": observation_json,
-            "reward": reward,
-            "done": done,
-            "filter": filter,
-            "wire": {"action": hex::encode(&action), "observation": hex::encode(&observation)},
-        });
+        let record = StoredStep {
+            record: StepRecord {
+                step: k,
+                action: input.action.clone(),
+                observation: observation_json.clone(),
+                reward,
+                done,
+                filter: filter.clone(),
+            },
+            wire: StepWire {
+                action: hex::encode(&action),
+                observation: hex::encode(&observation),
+            },
+            blind: self.blind_now,
+        };
+        self.blind_before = next_blind_run(self.blind_before, self.blind_now.take());
         self.row.belief = encode_belief(&self.belief);
         self.row.steps = self.steps as i64;
         self.row.done = self.done;
@@ -439,7 +668,7 @@ impl Live {
             ended: self.ended(),
             belief: self.belief_summary(5)?,
             filter: filter.unwrap_or(FilterReport {
-                method: "none".into(),
+                method: FilterMethod::None,
                 kept: 0,
                 rejuvenated: 0,
                 rejuvenation_attempts: 0,
@@ -481,11 +710,11 @@ impl Live {
             .rejuvenations_left
             .saturating_sub(outcome.rejuvenation_attempts());
         let method = match outcome.method() {
-            plan::Method::Weighted => "weighted",
-            plan::Method::Rejection => "rejection",
+            plan::Method::Weighted => FilterMethod::Weighted,
+            plan::Method::Rejection => FilterMethod::Rejection,
         };
         let mut report = FilterReport {
-            method: method.into(),
+            method,
             kept: outcome.kept(),
             rejuvenated: 0,
             rejuvenation_attempts: outcome.rejuvenation_attempts(),
@@ -535,43 +764,26 @@ impl Live {
         })
     }
 
-    /// The session as JSON, without its history (the caller adds it from the store).
-    pub fn view_without_history(&mut self) -> Value {
-        let belief = self
-            .belief_summary(5)
-            .map(|b| json!(b))
-            .unwrap_or(Value::Null);
-        let mut view = row_summary(&self.row);
-        view["steps"] = json!(self.steps);
-        view["done"] = json!(self.done);
-        view["ended"] = json!(self.ended());
-        view["rejuvenations_left"] = json!(self.rejuvenations_left);
-        view["belief"] = belief;
-        view
+    /// The session's view with its belief, without its history (the caller adds it from the
+    /// store).
+    pub fn view_without_history(&mut self) -> Result<SessionView, SessionError> {
+        let mut view = SessionView::of_row(&self.row)?;
+        view.steps = self.steps;
+        view.done = self.done;
+        view.ended = self.ended();
+        view.rejuvenations_left = self.rejuvenations_left;
+        view.belief = Some(self.belief_summary(5)?);
+        view.planning = Some(self.planning());
+        Ok(view)
     }
 }
 
-/// A stored session's summary.
-pub fn row_summary(row: &SessionRow) -> Value {
-    let settings: Value = serde_json::from_str(&row.settings).unwrap_or(Value::Null);
-    json!({
-        "id": row.id,
-        "domain": row.domain,
-        "models": row.models,
-        "seed": row.seed as u64,
-        "world": row.world_seed.map(|s| json!({"seed": s as u64})),
-        "settings": settings,
-        "steps": row.steps,
-        "done": row.done,
-        "created_at": row.created_at,
-        "updated_at": row.updated_at,
-    })
-}
-
-/// A stored step as the API shows it (without the internal wire bytes).
-pub fn public_record(mut record: Value) -> Value {
-    if let Some(map) = record.as_object_mut() {
-        map.remove("wire");
+/// The blind run after a step whose plan was `blind` (None: the step was not planned, which
+/// leaves the run as it was).
+fn next_blind_run(run: usize, blind: Option<bool>) -> usize {
+    match blind {
+        Some(true) => run + 1,
+        Some(false) => 0,
+        None => run,
     }
-    record
 }

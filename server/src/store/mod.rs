@@ -31,6 +31,9 @@ pub enum StoreError {
     Corrupt(String),
     #[error("{0}")]
     Conflict(String),
+    /// A per-user limit checked inside the write's own transaction (the message says which).
+    #[error("{0}")]
+    LimitReached(String),
 }
 
 /// The database: a pool of connections to one SQLite file.
@@ -45,6 +48,21 @@ pub struct Store {
 
 /// The database file inside a data folder.
 pub const DATABASE_FILE: &str = "pomdp-coder.sqlite";
+
+/// A JSON column of a stored row, read back: an error naming the row and the column when it does
+/// not parse as `T` (never a silent default).
+pub fn json_column<T: serde::de::DeserializeOwned>(
+    table: &str,
+    id: &str,
+    column: &str,
+    text: &str,
+) -> Result<T, StoreError> {
+    serde_json::from_str(text).map_err(|e| {
+        StoreError::Corrupt(format!(
+            "{table} row {id}: `{column}` does not read back: {e}"
+        ))
+    })
+}
 
 impl Store {
     /// Opens (creating if missing) `data_dir/pomdp-coder.sqlite` and applies the migrations.

@@ -1,0 +1,224 @@
+from http import HTTPStatus
+from typing import Any, cast
+from urllib.parse import quote
+
+import httpx
+
+from ...client import AuthenticatedClient, Client
+from ...types import Response, UNSET
+from ... import errors
+
+from ...models.error_body import ErrorBody
+from ...models.experiment_request import ExperimentRequest
+from ...models.experiment_status import ExperimentStatus
+from typing import cast
+
+
+
+def _get_kwargs(
+    *,
+    body: ExperimentRequest,
+
+) -> dict[str, Any]:
+    headers: dict[str, Any] = {}
+
+
+    
+
+    
+
+    _kwargs: dict[str, Any] = {
+        "method": "post",
+        "url": "/v1/experiments",
+    }
+
+    _kwargs["json"] = body.to_dict()
+
+    headers["Content-Type"] = "application/json"
+
+    _kwargs["headers"] = headers
+    return _kwargs
+
+
+
+def _parse_response(*, client: AuthenticatedClient | Client, response: httpx.Response) -> ErrorBody | ExperimentStatus | None:
+    if response.status_code == 201:
+        response_201 = ExperimentStatus.from_dict(response.json())
+
+
+
+        return response_201
+
+    if response.status_code == 404:
+        response_404 = ErrorBody.from_dict(response.json())
+
+
+
+        return response_404
+
+    if response.status_code == 422:
+        response_422 = ErrorBody.from_dict(response.json())
+
+
+
+        return response_422
+
+    if response.status_code == 429:
+        response_429 = ErrorBody.from_dict(response.json())
+
+
+
+        return response_429
+
+    if client.raise_on_unexpected_status:
+        raise errors.UnexpectedStatus(response.status_code, response.content)
+    else:
+        return None
+
+
+def _build_response(*, client: AuthenticatedClient | Client, response: httpx.Response) -> Response[ErrorBody | ExperimentStatus]:
+    return Response(
+        status_code=HTTPStatus(response.status_code),
+        content=response.content,
+        headers=response.headers,
+        parsed=_parse_response(client=client, response=response),
+    )
+
+
+def sync_detailed(
+    *,
+    client: AuthenticatedClient | Client,
+    body: ExperimentRequest,
+
+) -> Response[ErrorBody | ExperimentStatus]:
+    """ Start an experiment: `{"domains", "methods", "seeds", "episodes", "proposer": "openai" |
+    {"scripted": TEXT} | {"replay": EXPERIMENT}, "particles", "expansions", "budget", "smoothing",
+    "jobs"}`.
+
+    Args:
+        body (ExperimentRequest): What starts an experiment. JSON: `{"domains": ["tiger"],
+            "methods": ["all"], "seeds": 5,
+            "episodes": 10, "proposer": "openai"}`; everything but `domains` is optional (a replay,
+            `{"proposer": {"replay": ID}}`, needs nothing else: it takes the replayed experiment's
+            grid).
+
+    Raises:
+        errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
+        httpx.TimeoutException: If the request takes longer than Client.timeout.
+
+    Returns:
+        Response[ErrorBody | ExperimentStatus]
+     """
+
+
+    kwargs = _get_kwargs(
+        body=body,
+
+    )
+
+    response = client.get_httpx_client().request(
+        **kwargs,
+    )
+
+    return _build_response(client=client, response=response)
+
+def sync(
+    *,
+    client: AuthenticatedClient | Client,
+    body: ExperimentRequest,
+
+) -> ErrorBody | ExperimentStatus | None:
+    """ Start an experiment: `{"domains", "methods", "seeds", "episodes", "proposer": "openai" |
+    {"scripted": TEXT} | {"replay": EXPERIMENT}, "particles", "expansions", "budget", "smoothing",
+    "jobs"}`.
+
+    Args:
+        body (ExperimentRequest): What starts an experiment. JSON: `{"domains": ["tiger"],
+            "methods": ["all"], "seeds": 5,
+            "episodes": 10, "proposer": "openai"}`; everything but `domains` is optional (a replay,
+            `{"proposer": {"replay": ID}}`, needs nothing else: it takes the replayed experiment's
+            grid).
+
+    Raises:
+        errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
+        httpx.TimeoutException: If the request takes longer than Client.timeout.
+
+    Returns:
+        ErrorBody | ExperimentStatus
+     """
+
+
+    return sync_detailed(
+        client=client,
+body=body,
+
+    ).parsed
+
+async def asyncio_detailed(
+    *,
+    client: AuthenticatedClient | Client,
+    body: ExperimentRequest,
+
+) -> Response[ErrorBody | ExperimentStatus]:
+    """ Start an experiment: `{"domains", "methods", "seeds", "episodes", "proposer": "openai" |
+    {"scripted": TEXT} | {"replay": EXPERIMENT}, "particles", "expansions", "budget", "smoothing",
+    "jobs"}`.
+
+    Args:
+        body (ExperimentRequest): What starts an experiment. JSON: `{"domains": ["tiger"],
+            "methods": ["all"], "seeds": 5,
+            "episodes": 10, "proposer": "openai"}`; everything but `domains` is optional (a replay,
+            `{"proposer": {"replay": ID}}`, needs nothing else: it takes the replayed experiment's
+            grid).
+
+    Raises:
+        errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
+        httpx.TimeoutException: If the request takes longer than Client.timeout.
+
+    Returns:
+        Response[ErrorBody | ExperimentStatus]
+     """
+
+
+    kwargs = _get_kwargs(
+        body=body,
+
+    )
+
+    response = await client.get_async_httpx_client().request(
+        **kwargs
+    )
+
+    return _build_response(client=client, response=response)
+
+async def asyncio(
+    *,
+    client: AuthenticatedClient | Client,
+    body: ExperimentRequest,
+
+) -> ErrorBody | ExperimentStatus | None:
+    """ Start an experiment: `{"domains", "methods", "seeds", "episodes", "proposer": "openai" |
+    {"scripted": TEXT} | {"replay": EXPERIMENT}, "particles", "expansions", "budget", "smoothing",
+    "jobs"}`.
+
+    Args:
+        body (ExperimentRequest): What starts an experiment. JSON: `{"domains": ["tiger"],
+            "methods": ["all"], "seeds": 5,
+            "episodes": 10, "proposer": "openai"}`; everything but `domains` is optional (a replay,
+            `{"proposer": {"replay": ID}}`, needs nothing else: it takes the replayed experiment's
+            grid).
+
+    Raises:
+        errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
+        httpx.TimeoutException: If the request takes longer than Client.timeout.
+
+    Returns:
+        ErrorBody | ExperimentStatus
+     """
+
+
+    return (await asyncio_detailed(
+        client=client,
+body=body,
+
+    )).parsed
