@@ -1001,3 +1001,67 @@ async fn an_experiment_is_a_job_over_http_with_its_outputs_and_a_killed_server_r
     }
     server.kill();
 }
+
+/// A domain folder of the user's own (`--domain-dir`, the rover test domain with demonstrations
+/// recorded by `demos`) runs the learning methods like a built-in domain: the tabular proposer
+/// learns from its demonstrations, and every method plays the same worlds.
+#[test]
+fn a_domain_folder_runs_the_learning_methods_like_a_built_in_domain() {
+    let config = support::config();
+    let data = config.data_dir.clone();
+    let dir = data.join("rover");
+    std::fs::create_dir_all(&dir).unwrap();
+    let rover = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../tests/domains/rover");
+    for file in ["domain.toml", "api.rs", "oracle.rs"] {
+        std::fs::copy(rover.join(file), dir.join(file)).unwrap();
+    }
+    let out = support::cli(&data)
+        .args(["demos", "--domain-dir"])
+        .arg(&dir)
+        .args(["--episodes", "4", "--out"])
+        .arg(dir.join("demos.jsonl"))
+        .arg("--data")
+        .arg(&data)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let results = data.join("out");
+    let summary = run_ok(experiment_cli(
+        &data,
+        None,
+        &[
+            "--domain-dir",
+            dir.to_str().unwrap(),
+            "--methods",
+            "tabular,random,behavior-cloning",
+            "--seeds",
+            "1",
+            "--episodes",
+            "2",
+            "--out",
+            results.to_str().unwrap(),
+            "--json",
+        ],
+    ));
+    assert_eq!(summary["experiment"]["state"], "succeeded", "{summary}");
+    let rows: Vec<&Value> = summary["summary"].as_array().unwrap().iter().collect();
+    for method in ["oracle", "tabular", "random", "behavior-cloning"] {
+        let row = rows
+            .iter()
+            .find(|r| r["method"] == method && r["domain"] == "rover")
+            .unwrap_or_else(|| panic!("no {method} row: {summary}"));
+        assert_eq!(row["episodes"], 2, "{row}");
+    }
+    let results: Value = serde_json::from_str(&read(&results.join("results.json"))).unwrap();
+    let learned = results["episodes"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter(|e| e["method"] == "tabular")
+        .all(|e| e["model_set"].as_str().is_some_and(|m| m.starts_with("sha256:")));
+    assert!(learned, "the tabular episodes plan with a learned set: {results}");
+}
