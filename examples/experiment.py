@@ -61,7 +61,7 @@ def main():
     if not args.token:
         sys.exit("set POMDP_CODER_TOKEN (pomdp-coder admin create-user NAME prints one)")
 
-    with AuthenticatedClient(base_url=args.url, token=args.token, timeout=600) as client:
+    with AuthenticatedClient(base_url=args.url, token=args.token, timeout=600, raise_on_unexpected_status=True) as client:
         # 1. The dataset.
         if args.data:
             with open(args.data) as f:
