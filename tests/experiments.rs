@@ -1062,6 +1062,13 @@ fn a_domain_folder_runs_the_learning_methods_like_a_built_in_domain() {
         .unwrap()
         .iter()
         .filter(|e| e["method"] == "tabular")
-        .all(|e| e["model_set"].as_str().is_some_and(|m| m.starts_with("sha256:")));
-    assert!(learned, "the tabular episodes plan with a learned set: {results}");
+        .all(|e| {
+            e["model_set"]
+                .as_str()
+                .is_some_and(|m| m.starts_with("sha256:"))
+        });
+    assert!(
+        learned,
+        "the tabular episodes plan with a learned set: {results}"
+    );
 }

@@ -11,15 +11,16 @@ use std::convert::Infallible;
 
 use axum::extract::{Path, State};
 use axum::http::{header, StatusCode};
-use axum::response::sse::{Event, KeepAlive, Sse};
+use axum::response::sse::{Event, Sse};
 use axum::response::{IntoResponse, Response};
 use axum::Json;
-use futures_util::stream::{self, Stream, StreamExt};
+use futures_util::stream::Stream;
 use serde::{Deserialize, Serialize};
 use utoipa::ToSchema;
 
 use super::auth::Caller;
 use super::error::{ApiError, ApiJson, ErrorBody};
+use super::events::job_events;
 use super::AppState;
 use crate::experiments::outputs::Outputs;
 use crate::experiments::results::ResultsDocument;
@@ -230,38 +231,17 @@ pub async fn events(
         .await?
         .ok_or_else(|| ApiError::not_found("experiment", &id))?;
     let done = status.state.is_terminal();
-    let first = Event::default()
-        .event("status")
-        .json_data(&status)
-        .expect("a status serializes");
-    let events = stream::unfold(
-        (receiver, id, done),
-        |(mut receiver, id, done)| async move {
-            if done {
-                return None;
-            }
-            loop {
-                match receiver.recv().await {
-                    Ok(event) if event.experiment_id() == id => {
-                        let ends = matches!(&event, ExperimentEvent::State { state, .. } if state.is_terminal());
-                        let sse = Event::default()
-                            .event(event.name())
-                            .json_data(&event)
-                            .expect("an event serializes");
-                        return Some((Ok(sse), (receiver, id, ends)));
-                    }
-                    Ok(_) => continue,
-                    Err(tokio::sync::broadcast::error::RecvError::Lagged(n)) => {
-                        let sse = Event::default().event("lagged").data(format!(
-                            "{n} events were dropped; GET the experiment for its state"
-                        ));
-                        return Some((Ok(sse), (receiver, id, false)));
-                    }
-                    Err(tokio::sync::broadcast::error::RecvError::Closed) => return None,
-                }
-            }
+    Ok(job_events(
+        &status,
+        done,
+        receiver,
+        "experiment",
+        move |event| {
+            (event.experiment_id() == id).then(|| {
+                let ends =
+                    matches!(event, ExperimentEvent::State { state, .. } if state.is_terminal());
+                (event.name(), ends)
+            })
         },
-    );
-    let all = stream::once(async move { Ok(first) }).chain(events);
-    Ok(Sse::new(all).keep_alive(KeepAlive::default()))
+    ))
 }

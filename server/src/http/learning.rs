@@ -9,9 +9,9 @@ use std::convert::Infallible;
 
 use axum::extract::{Path, State};
 use axum::http::StatusCode;
-use axum::response::sse::{Event, KeepAlive, Sse};
+use axum::response::sse::{Event, Sse};
 use axum::Json;
-use futures_util::stream::{self, Stream, StreamExt};
+use futures_util::stream::Stream;
 use guest_sdk::ModelKind;
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
@@ -19,6 +19,7 @@ use utoipa::ToSchema;
 
 use super::auth::Caller;
 use super::error::{ApiError, ApiJson, ErrorBody};
+use super::events::job_events;
 use super::AppState;
 use crate::evaluate::CoverageAnswer;
 use crate::learn::views::{ExchangeList, ModelSetList, ModelSetProgram, ModelSetView, NodeList};
@@ -201,51 +202,15 @@ pub async fn events(
         .await?
         .ok_or_else(|| ApiError::not_found("learning run", &id))?;
     let done = summary.state.is_terminal();
-    let first = Event::default()
-        .event("status")
-        .json_data(&summary)
-        .expect("a summary serializes");
-    let events = stream::unfold(
-        (receiver, id, done),
-        |(mut receiver, id, done)| async move {
-            if done {
-                return None;
-            }
-            loop {
-                match receiver.recv().await {
-                    Ok(event) => {
-                        let (run_id, name, ends) = match &event {
-                            LearnEvent::Run { run_id, state, .. } => {
-                                (run_id.clone(), "run", terminal(state))
-                            }
-                            LearnEvent::Exchange { run_id, .. } => {
-                                (run_id.clone(), "exchange", false)
-                            }
-                            LearnEvent::Node { run_id, .. } => (run_id.clone(), "node", false),
-                            LearnEvent::Kind { run_id, .. } => (run_id.clone(), "kind", false),
-                        };
-                        if run_id != id {
-                            continue;
-                        }
-                        let sse = Event::default()
-                            .event(name)
-                            .json_data(&event)
-                            .expect("an event serializes");
-                        return Some((Ok(sse), (receiver, id, ends)));
-                    }
-                    Err(tokio::sync::broadcast::error::RecvError::Lagged(n)) => {
-                        let sse = Event::default().event("lagged").data(format!(
-                            "{n} events were dropped; GET the run for its state"
-                        ));
-                        return Some((Ok(sse), (receiver, id, false)));
-                    }
-                    Err(tokio::sync::broadcast::error::RecvError::Closed) => return None,
-                }
-            }
-        },
-    );
-    let all = stream::once(async move { Ok(first) }).chain(events);
-    Ok(Sse::new(all).keep_alive(KeepAlive::default()))
+    Ok(job_events(&summary, done, receiver, "run", move |event| {
+        let (run_id, name, ends) = match event {
+            LearnEvent::Run { run_id, state, .. } => (run_id, "run", terminal(state)),
+            LearnEvent::Exchange { run_id, .. } => (run_id, "exchange", false),
+            LearnEvent::Node { run_id, .. } => (run_id, "node", false),
+            LearnEvent::Kind { run_id, .. } => (run_id, "kind", false),
+        };
+        (*run_id == id).then_some((name, ends))
+    }))
 }
 
 /// `POST /v1/model-sets`: a model set from submitted programs, one per kind (a kind left out is

@@ -12,6 +12,7 @@ pub mod auth;
 pub mod datasets;
 pub mod domains;
 pub mod error;
+pub mod events;
 pub mod experiments;
 pub mod learning;
 pub mod programs;
