@@ -572,7 +572,7 @@ fn play_records_what_is_typed_on_a_terminal_and_q_mid_episode_writes_nothing() {
     let screen = Arc::new(Mutex::new(String::new()));
     let mut reader = master.try_clone().unwrap();
     let shown = screen.clone();
-    std::thread::spawn(move || {
+    let drain = std::thread::spawn(move || {
         let mut buf = [0u8; 4096];
         while let Ok(n) = reader.read(&mut buf) {
             if n == 0 {
@@ -608,7 +608,15 @@ fn play_records_what_is_typed_on_a_terminal_and_q_mid_episode_writes_nothing() {
     }
     master.write_all(b"22q").unwrap();
     let status = child.wait().unwrap();
-    assert!(status.success(), "{}", screen.lock().unwrap());
+    // The child's last words reach the screen once the terminal is drained (it reads end of
+    // file when the child has closed its side).
+    for _ in 0..100 {
+        if drain.is_finished() {
+            break;
+        }
+        std::thread::sleep(Duration::from_millis(50));
+    }
+    assert!(status.success(), "{status}: {}", screen.lock().unwrap());
     let text = screen.lock().unwrap().clone();
     assert!(
         text.contains("[1] west") && text.contains("[3] plug"),
