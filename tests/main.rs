@@ -6,6 +6,7 @@
 mod api_models;
 mod architecture;
 mod cli;
+mod console;
 mod contract;
 mod data;
 mod domains;

@@ -300,3 +300,57 @@ pub async fn delete(
     }
     Ok(StatusCode::NO_CONTENT)
 }
+
+/// One episode of a dataset, step by step, each step with the text pictures of its values.
+#[derive(Serialize, ToSchema)]
+pub struct EpisodeView {
+    /// Its position in the dataset (0 for the first).
+    pub index: usize,
+    /// Episodes in the dataset.
+    pub episodes: usize,
+    pub steps: Vec<StepView>,
+}
+
+/// A step of an episode with its pictures (drawn by the shape of the values' JSON).
+#[derive(Serialize, ToSchema)]
+pub struct StepView {
+    pub step: Step,
+    /// The state before the action, as a text picture.
+    pub state_picture: String,
+    /// The observation, as a text picture.
+    pub observation_picture: String,
+}
+
+/// Episode `index` of a dataset, for reading it step by step (the console's dataset page).
+#[utoipa::path(get, operation_id = "show_episode", path = "/v1/datasets/{id}/episodes/{index}", tag = "datasets", params(("id" = String, Path), ("index" = usize, Path)),
+    responses((status = 200, description = "The episode", body = EpisodeView), (status = 404, description = "Not found (or not yours)", body = ErrorBody)))]
+pub async fn episode(
+    State(state): State<AppState>,
+    caller: Caller,
+    Path((id, index)): Path<(String, usize)>,
+) -> Result<Json<EpisodeView>, ApiError> {
+    state
+        .store
+        .dataset(&caller.0.id, &id)
+        .await?
+        .ok_or_else(|| ApiError::not_found("dataset", &id))?;
+    let mut episodes = state.store.episodes(&id).await?;
+    let count = episodes.len();
+    if index >= count {
+        return Err(ApiError::not_found("episode", &format!("{id}/{index}")));
+    }
+    let steps = episodes
+        .swap_remove(index)
+        .into_iter()
+        .map(|step| StepView {
+            state_picture: crate::render::state(&step.state),
+            observation_picture: crate::render::observation(&step.observation),
+            step,
+        })
+        .collect();
+    Ok(Json(EpisodeView {
+        index,
+        episodes: count,
+        steps,
+    }))
+}

@@ -1,5 +1,5 @@
-//! The HTTP edge (axum): the REST API under `/v1`, `/healthz`, `/metrics`, and the service's
-//! start-up and graceful shutdown.
+//! The HTTP edge (axum): the REST API under `/v1`, `/healthz`, `/metrics`, the web console at
+//! `/` ([`console`]), and the service's start-up and graceful shutdown.
 //!
 //! Handlers are thin: they authenticate the caller ([`auth::Caller`]), parse the body
 //! ([`error::ApiJson`]), call a use case (sessions, datasets, programs, learning) and map its
@@ -9,6 +9,7 @@
 
 pub mod admin;
 pub mod auth;
+pub mod console;
 pub mod datasets;
 pub mod domains;
 pub mod error;
@@ -91,6 +92,7 @@ fn api() -> (Router<AppState>, utoipa::openapi::OpenApi) {
         .routes(routes!(datasets::create, datasets::list))
         .routes(routes!(datasets::show, datasets::delete))
         .routes(routes!(datasets::add_episodes))
+        .routes(routes!(datasets::episode))
         .routes(routes!(programs::submit, programs::list))
         .routes(routes!(programs::show))
         .routes(routes!(programs::distribution))
@@ -127,6 +129,7 @@ pub fn router(state: AppState) -> Router {
         get(move || async move { Json(doc.as_ref().clone()) }),
     )
     .route("/healthz", get(healthz))
+    .merge(console::routes())
     .route("/metrics", get(metrics_text))
     .fallback(not_found)
     .method_not_allowed_fallback(method_not_allowed)

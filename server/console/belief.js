@@ -1,0 +1,151 @@
+// Pictures of a belief from `GET /v1/sessions/{id}/belief?top=N`, chosen by the shape of the
+// states' JSON, never by the domain's name: bars over the most likely states for any domain,
+// and a heat map when the states carry a grid (a field that is a rectangular array of arrays
+// of numbers) or cell positions (fields that are `[x, y]` pairs).
+
+import { el, svg, percent, show } from "./dom.js";
+
+const CELL = 26;
+
+/** Keys whose values differ among the states (what tells them apart). */
+function differing(states) {
+  const keys = new Set(states.flatMap((s) => (s && typeof s === "object" && !Array.isArray(s) ? Object.keys(s) : [])));
+  return [...keys].filter((k) => new Set(states.map((s) => JSON.stringify(s?.[k]))).size > 1);
+}
+
+function label(state, keys) {
+  if (!state || typeof state !== "object" || Array.isArray(state) || keys.length === 0) {
+    const text = show(state);
+    return text.length > 120 ? text.slice(0, 117) + "…" : text;
+  }
+  return keys
+    .map((k) => {
+      const v = JSON.stringify(state[k]);
+      return `${k}=${v.length > 40 ? v.slice(0, 37) + "…" : v}`;
+    })
+    .join(", ");
+}
+
+/** Bars over the top states. */
+export function bars(top) {
+  const keys = differing(top.map((t) => t.state));
+  return el(
+    "ol",
+    { class: "bars", "aria-label": "most likely states" },
+    top.map((t) =>
+      el(
+        "li",
+        { title: JSON.stringify(t.state) },
+        el("span", { class: "bar-label" }, label(t.state, keys)),
+        el("span", { class: "bar" }, el("span", { class: "bar-fill", style: `width: ${(t.probability * 100).toFixed(2)}%` })),
+        el("span", { class: "bar-value" }, percent(t.probability)),
+      ),
+    ),
+  );
+}
+
+function isGrid(v) {
+  return (
+    Array.isArray(v) &&
+    v.length > 1 &&
+    v.every((col) => Array.isArray(col) && col.length === v[0].length && col.length > 1 && col.every((x) => typeof x === "number"))
+  );
+}
+
+function isPair(v) {
+  return Array.isArray(v) && v.length === 2 && v.every((x) => Number.isInteger(x));
+}
+
+function codeColour(code) {
+  return `hsl(${(code * 67) % 360}, 55%, ${code === 0 ? 95 : 60}%)`;
+}
+
+/** The grid's shape, or null when the states have neither a grid nor cell positions. */
+function layout(states) {
+  const objects = states.filter((s) => s && typeof s === "object" && !Array.isArray(s));
+  if (objects.length === 0) return null;
+  const first = objects[0];
+  const gridKey = Object.keys(first).find((k) => objects.every((s) => isGrid(s[k]) && s[k].length === first[k].length));
+  const pairKeys = [...new Set(objects.flatMap((s) => Object.keys(s).filter((k) => isPair(s[k]))))];
+  if (!gridKey && pairKeys.length === 0) return null;
+  let width;
+  let height;
+  if (gridKey) {
+    width = first[gridKey].length;
+    height = first[gridKey][0].length;
+  } else {
+    const xs = objects.flatMap((s) => pairKeys.filter((k) => isPair(s[k])).map((k) => s[k][0]));
+    const ys = objects.flatMap((s) => pairKeys.filter((k) => isPair(s[k])).map((k) => s[k][1]));
+    width = Number.isInteger(first.width) ? first.width : Math.max(...xs) + 1;
+    height = Number.isInteger(first.height) ? first.height : Math.max(...ys) + 1;
+  }
+  // A grid is drawn as its arrays run (y down); bare positions with y growing north.
+  return { gridKey, pairKeys, width, height, yUp: !gridKey };
+}
+
+/** A heat map of the belief, or null when the states have no grid shape. */
+export function heatmap(top) {
+  const shape = layout(top.map((t) => t.state));
+  if (!shape || shape.width > 64 || shape.height > 64) return null;
+  const { gridKey, pairKeys, width, height, yUp } = shape;
+  const total = top.reduce((sum, t) => sum + t.probability, 0) || 1;
+  const cells = Array.from({ length: width * height }, () => new Map());
+  const marks = new Map(pairKeys.map((k) => [k, Array(width * height).fill(0)]));
+  const index = (x, y) => x * height + y;
+  for (const { state, probability } of top) {
+    const p = probability / total;
+    if (gridKey && isGrid(state[gridKey])) {
+      state[gridKey].forEach((col, x) => col.forEach((code, y) => cells[index(x, y)].set(code, (cells[index(x, y)].get(code) || 0) + p)));
+    }
+    for (const k of pairKeys) {
+      const v = state[k];
+      if (isPair(v) && v[0] >= 0 && v[0] < width && v[1] >= 0 && v[1] < height) marks.get(k)[index(v[0], v[1])] += p;
+    }
+  }
+  const picture = svg("svg", {
+    class: "heatmap",
+    width: width * CELL,
+    height: height * CELL,
+    viewBox: `0 0 ${width * CELL} ${height * CELL}`,
+    role: "img",
+    "aria-label": `belief heat map, ${width} by ${height} cells`,
+    dataset: { width, height },
+  });
+  const codes = new Set();
+  for (let x = 0; x < width; x++) {
+    for (let y = 0; y < height; y++) {
+      const px = x * CELL;
+      const py = (yUp ? height - 1 - y : y) * CELL;
+      const dist = [...cells[index(x, y)].entries()].sort((a, b) => b[1] - a[1]);
+      dist.forEach(([c]) => codes.add(c));
+      const g = svg("g", { class: "cell", dataset: { x, y } });
+      // The cell is split in vertical stripes, one per content, as wide as its probability.
+      let offset = 0;
+      if (dist.length === 0) g.append(svg("rect", { x: px, y: py, width: CELL, height: CELL, fill: "#f4f4f4" }));
+      for (const [code, p] of dist) {
+        g.append(svg("rect", { x: px + offset, y: py, width: p * CELL, height: CELL, fill: codeColour(code) }));
+        offset += p * CELL;
+      }
+      const uncertain = dist.length > 1;
+      g.append(svg("rect", { class: uncertain ? "cell-border uncertain" : "cell-border", x: px + 0.5, y: py + 0.5, width: CELL - 1, height: CELL - 1 }));
+      const parts = dist.map(([code, p]) => `content ${code}: ${percent(p)}`);
+      for (const k of pairKeys) {
+        const p = marks.get(k)[index(x, y)];
+        if (p > 0) {
+          parts.push(`${k}: ${percent(p)}`);
+          g.append(svg("circle", { class: "mark", cx: px + CELL / 2, cy: py + CELL / 2, r: CELL / 3, "fill-opacity": Math.max(0.15, p).toFixed(3) }));
+          g.append(svg("text", { x: px + CELL / 2, y: py + CELL / 2 + 4, "text-anchor": "middle", class: "mark-label" }, k.slice(0, 1)));
+        }
+      }
+      g.append(svg("title", {}, `(${x}, ${y}) ${parts.join(", ")}`));
+      picture.append(g);
+    }
+  }
+  const legend = el(
+    "p",
+    { class: "legend" },
+    [...codes].sort((a, b) => a - b).map((c) => el("span", { class: "swatch-item" }, el("span", { class: "swatch", style: `background: ${codeColour(c)}` }), `${gridKey} ${c}`)),
+    pairKeys.map((k) => el("span", { class: "swatch-item" }, el("span", { class: "swatch mark-swatch" }), `${k} (opacity: probability)`)),
+  );
+  return el("figure", { class: "heatmap-figure" }, picture, legend, el("figcaption", {}, "Striped cells: the belief is unsure of their content; each stripe is as wide as its probability."));
+}

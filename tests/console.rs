@@ -1,0 +1,746 @@
+//! The web console in a real browser: headless Chromium driven over WebDriver (`chromedriver`,
+//! through the `fantoccini` client), against the real server on loopback with real SQLite, the
+//! LLM a fake on loopback (`fake_llm`). Each test signs in (or uses local mode), works the pages
+//! as a person would (clicks, keys), checks what the page shows against what the API answers,
+//! and ends by checking that the browser logged no console error (a Content-Security-Policy
+//! violation, a failed script, a failed request all log one).
+//!
+//! The tests need Debian's `chromium` and `chromium-driver` packages; without them they fail,
+//! saying what to install (`.ci/run` installs them).
+
+use std::path::PathBuf;
+use std::process::{Child, Command, Stdio};
+use std::time::{Duration, Instant};
+
+use fantoccini::elements::Element;
+use fantoccini::{Client, ClientBuilder, Locator};
+use pomdp_coder::http::Options;
+use pomdp_coder::llm::client::LlmConfig;
+use serde_json::{json, Value};
+
+use crate::fake_llm::{Behaviour, FakeLlm};
+use crate::http::TestApp;
+use crate::learning::{reply, RIGHT_OBSERVATION, WRONG_OBSERVATION};
+use crate::support;
+
+/// One browser at a time: the machine's cores are shared with the rest of the suite.
+static ONE_BROWSER: tokio::sync::Mutex<()> = tokio::sync::Mutex::const_new(());
+
+fn find_program(names: &[&str]) -> Option<PathBuf> {
+    let path = std::env::var_os("PATH")?;
+    std::env::split_paths(&path)
+        .flat_map(|dir| names.iter().map(move |n| dir.join(n)))
+        .find(|p| p.is_file())
+}
+
+/// A chromedriver child process and a headless Chromium session in it.
+struct Browser {
+    client: Client,
+    driver: Child,
+    driver_url: String,
+    _turn: tokio::sync::MutexGuard<'static, ()>,
+}
+
+impl Drop for Browser {
+    fn drop(&mut self) {
+        let _ = self.driver.kill();
+        let _ = self.driver.wait();
+    }
+}
+
+impl Browser {
+    async fn start() -> Browser {
+        let turn = ONE_BROWSER.lock().await;
+        let chromium = find_program(&["chromium", "chromium-browser", "google-chrome"]).expect(
+            "the console tests need a Chromium browser: install Debian's `chromium` and \
+             `chromium-driver` packages (`apt-get install -y chromium chromium-driver`)",
+        );
+        let chromedriver = find_program(&["chromedriver"]).expect(
+            "the console tests need `chromedriver`: install Debian's `chromium-driver` package \
+             (`apt-get install -y chromium chromium-driver`)",
+        );
+        let port = std::net::TcpListener::bind("127.0.0.1:0")
+            .unwrap()
+            .local_addr()
+            .unwrap()
+            .port();
+        let driver = Command::new(&chromedriver)
+            .arg(format!("--port={port}"))
+            .stdout(Stdio::null())
+            .stderr(Stdio::null())
+            .spawn()
+            .unwrap_or_else(|e| panic!("{} does not start: {e}", chromedriver.display()));
+        let driver_url = format!("http://127.0.0.1:{port}");
+        let deadline = Instant::now() + Duration::from_secs(30);
+        while std::net::TcpStream::connect(("127.0.0.1", port)).is_err() {
+            assert!(Instant::now() < deadline, "chromedriver never listened");
+            tokio::time::sleep(Duration::from_millis(50)).await;
+        }
+        let mut capabilities = serde_json::Map::new();
+        capabilities.insert(
+            "goog:chromeOptions".into(),
+            json!({
+                "binary": chromium,
+                "args": ["--headless=new", "--no-sandbox", "--disable-gpu", "--disable-dev-shm-usage",
+                         "--window-size=1400,1100", "--no-first-run", "--disable-extensions"],
+            }),
+        );
+        capabilities.insert("goog:loggingPrefs".into(), json!({"browser": "ALL"}));
+        let client = ClientBuilder::new(hyper_util::client::legacy::connect::HttpConnector::new())
+            .capabilities(capabilities)
+            .connect(&driver_url)
+            .await
+            .expect("a Chromium session over WebDriver");
+        Browser {
+            client,
+            driver,
+            driver_url,
+            _turn: turn,
+        }
+    }
+
+    /// Evaluates `expression` in the page.
+    async fn eval(&self, expression: &str) -> Value {
+        self.client
+            .execute(&format!("return ({expression});"), vec![])
+            .await
+            .unwrap_or_else(|e| panic!("{expression}: {e}"))
+    }
+
+    /// Waits until `expression` is truthy in the page, failing with `what` after 90 s.
+    async fn until(&self, expression: &str, what: &str) {
+        let deadline = Instant::now() + Duration::from_secs(90);
+        loop {
+            let value = self
+                .client
+                .execute(&format!("return Boolean({expression});"), vec![])
+                .await;
+            if matches!(value, Ok(Value::Bool(true))) {
+                return;
+            }
+            if Instant::now() > deadline {
+                let text = self.eval("document.body.innerText").await;
+                panic!("never {what} ({expression}); the page says:\n{text}");
+            }
+            tokio::time::sleep(Duration::from_millis(100)).await;
+        }
+    }
+
+    async fn find(&self, css: &str) -> Element {
+        self.until(
+            &format!("document.querySelector({css:?})"),
+            &format!("found {css}"),
+        )
+        .await;
+        self.client.find(Locator::Css(css)).await.unwrap()
+    }
+
+    async fn text(&self, css: &str) -> String {
+        self.find(css).await.text().await.unwrap()
+    }
+
+    /// The browser's console messages at level SEVERE (errors) since the last call.
+    async fn console_errors(&self) -> Vec<String> {
+        let session = self.client.session_id().await.unwrap().expect("a session");
+        let answer: Value = reqwest::Client::new()
+            .post(format!("{}/session/{session}/se/log", self.driver_url))
+            .json(&json!({"type": "browser"}))
+            .send()
+            .await
+            .expect("chromedriver answers")
+            .json()
+            .await
+            .expect("a JSON answer");
+        answer["value"]
+            .as_array()
+            .unwrap_or_else(|| panic!("chromedriver's log answer: {answer}"))
+            .iter()
+            .filter(|entry| entry["level"] == "SEVERE")
+            .map(|entry| entry["message"].as_str().unwrap_or_default().to_string())
+            .collect()
+    }
+
+    async fn assert_no_console_errors(&self) {
+        let errors = self.console_errors().await;
+        assert!(errors.is_empty(), "the console logged errors: {errors:#?}");
+    }
+
+    async fn screenshot(&self, name: &str) -> PathBuf {
+        let dir = support::project_dir().join("target/console");
+        std::fs::create_dir_all(&dir).unwrap();
+        let path = dir.join(name);
+        std::fs::write(&path, self.client.screenshot().await.unwrap()).unwrap();
+        path
+    }
+}
+
+fn llm(fake: &FakeLlm) -> Options {
+    let mut config = LlmConfig::new(&fake.base_url, "fake-model");
+    config.backoff = Duration::from_millis(50);
+    Options {
+        local: false,
+        llm: Some(config),
+    }
+}
+
+/// Signs in on the console's sign-in form with `token`, by keyboard (Enter submits).
+async fn sign_in(browser: &Browser, app: &TestApp, token: &str) {
+    browser.client.goto(&app.base).await.unwrap();
+    let input = browser.find("#token").await;
+    input.send_keys(&format!("{token}\u{E007}")).await.unwrap();
+    browser
+        .until("document.querySelector('#new-session')", "signed in")
+        .await;
+}
+
+#[tokio::test]
+async fn the_console_is_served_with_a_strict_content_security_policy() {
+    let app = TestApp::start().await;
+    for (path, content_type) in [
+        ("/", "text/html; charset=utf-8"),
+        ("/console/app.js", "text/javascript; charset=utf-8"),
+        ("/console/style.css", "text/css; charset=utf-8"),
+    ] {
+        let response = app
+            .client
+            .get(format!("{}{path}", app.base))
+            .send()
+            .await
+            .unwrap();
+        assert_eq!(response.status(), 200, "{path}");
+        let headers = response.headers();
+        assert_eq!(headers["content-type"], content_type, "{path}");
+        assert_eq!(headers["x-content-type-options"], "nosniff", "{path}");
+        let policy = headers["content-security-policy"].to_str().unwrap();
+        assert!(policy.contains("default-src 'self'"), "{policy}");
+        assert!(policy.contains("script-src 'self'"), "{policy}");
+        assert!(policy.contains("frame-ancestors 'none'"), "{policy}");
+        assert!(!policy.contains("unsafe-inline"), "{policy}");
+    }
+    let page = app
+        .client
+        .get(format!("{}/", app.base))
+        .send()
+        .await
+        .unwrap()
+        .text()
+        .await
+        .unwrap();
+    assert!(
+        page.contains(r#"content="false""#),
+        "not local mode: {page}"
+    );
+    let missing = app
+        .client
+        .get(format!("{}/console/nothing.js", app.base))
+        .send()
+        .await
+        .unwrap();
+    assert_eq!(missing.status(), 404);
+}
+
+/// Sign in with a token made for a user, create a Tiger session, press Plan and Step until the
+/// episode ends: the reward and the history show what the API stored.
+#[tokio::test]
+async fn signing_in_and_pressing_plan_and_step_plays_a_tiger_episode_to_its_end() {
+    let app = TestApp::start().await;
+    let token = app.user("ada").await;
+    let browser = Browser::start().await;
+    sign_in(&browser, &app, &token).await;
+    assert!(
+        !browser
+            .client
+            .current_url()
+            .await
+            .unwrap()
+            .as_str()
+            .contains(&token),
+        "the token is in the URL"
+    );
+    assert_eq!(
+        browser
+            .eval("sessionStorage.getItem('pomdp-coder-token')")
+            .await,
+        json!(token)
+    );
+
+    browser
+        .find("#session-domain")
+        .await
+        .select_by_value("tiger")
+        .await
+        .unwrap();
+    let seed = browser.find("#session-world-seed").await;
+    seed.clear().await.unwrap();
+    seed.send_keys("1").await.unwrap();
+    browser.find("#create-session").await.click().await.unwrap();
+    browser.find("#plan").await;
+    let mut steps = 0;
+    while browser.text("#session-state").await == "open" {
+        assert!(steps < 40, "no end after {steps} steps");
+        browser.find("#plan").await.click().await.unwrap();
+        browser.find("#planned-action").await;
+        browser.find("#step").await.click().await.unwrap();
+        steps += 1;
+        browser
+            .until(
+                &format!("document.querySelectorAll('.timeline li').length === {steps} && !document.querySelector('#planned-action')"),
+                "showed the step",
+            )
+            .await;
+    }
+    assert_eq!(browser.text("#session-state").await, "episode done");
+
+    let hash = browser.eval("location.hash").await;
+    let id = hash.as_str().unwrap().trim_start_matches("#/sessions/");
+    let (_, session) = app.get(&token, &format!("/v1/sessions/{id}")).await;
+    let history = session["history"].as_array().unwrap();
+    assert_eq!(history.len(), steps, "{session}");
+    assert_eq!(session["done"], true);
+    let total: f64 = history.iter().filter_map(|s| s["reward"].as_f64()).sum();
+    assert_eq!(browser.text("#total-reward").await, format!("{total:.2}"));
+    let items = browser
+        .eval("[...document.querySelectorAll('.timeline li')].map(li => li.textContent)")
+        .await;
+    for (item, step) in items.as_array().unwrap().iter().zip(history) {
+        let action = step["action"].as_str().unwrap();
+        assert!(
+            item.as_str().unwrap().contains(action),
+            "{item} shows {action}"
+        );
+    }
+    assert!(
+        browser
+            .eval("document.querySelector('#plan').disabled")
+            .await
+            == json!(true),
+        "Plan is still enabled after the end"
+    );
+    // Tiger's states have no grid shape: bars, no heat map.
+    assert!(browser.eval("document.querySelector('.bars li')").await != Value::Null);
+    assert_eq!(
+        browser.eval("document.querySelector('svg.heatmap')").await,
+        Value::Null
+    );
+    // Scrubbing the history to the first step shows that step.
+    browser
+        .eval("(() => { const s = document.querySelector('#scrub'); s.value = '0'; s.dispatchEvent(new Event('input')); return true; })()")
+        .await;
+    assert!(browser.text("#history-detail").await.contains("Step 0"));
+    browser.screenshot("tiger-session.png").await;
+    browser.assert_no_console_errors().await;
+}
+
+/// A learning run against the fake LLM (a wrong observation model, then the right one): the
+/// runs page follows it live to the end; the run's tree shows every stored node, and choosing
+/// the refined node shows its diff against its parent and the counterexamples it was asked to
+/// fix.
+#[tokio::test]
+async fn a_learning_run_updates_live_and_its_refined_node_shows_the_diff_and_counterexamples() {
+    let fake = FakeLlm::start(
+        vec![
+            Behaviour::Reply {
+                text: reply("Listening reveals the tiger.", WRONG_OBSERVATION),
+                delay: Duration::from_secs(3),
+            },
+            Behaviour::Reply {
+                text: reply("Listening is right 85% of the time.", RIGHT_OBSERVATION),
+                delay: Duration::from_secs(3),
+            },
+        ],
+        None,
+    );
+    let app = TestApp::start_with_options(support::config(), llm(&fake)).await;
+    let token = app.user("grace").await;
+    let (_, dataset) = app
+        .post(
+            &token,
+            "/v1/datasets",
+            json!({"domain": "tiger", "demos": true}),
+        )
+        .await;
+    let browser = Browser::start().await;
+    sign_in(&browser, &app, &token).await;
+    let (status, run) = app
+        .post(
+            &token,
+            "/v1/learning-runs",
+            json!({"dataset_id": dataset["id"], "kinds": ["observation"], "proposer": "openai", "budget": 3}),
+        )
+        .await;
+    assert_eq!(status, 201, "{run}");
+    let id = run["id"].as_str().unwrap().to_string();
+    // Each reply takes 3 s: the list shows the run unfinished, then follows it to its end.
+    browser.eval("(location.hash = '#/runs', true)").await;
+    let row = format!("tr[data-run='{id}']");
+    let first = browser.text(&format!("{row} .run-state")).await;
+    assert!(first == "queued" || first == "running", "{first}");
+    browser.eval("(window.__stayed = true)").await;
+    browser
+        .until(
+            &format!("document.querySelector(\"{row} .run-state\").textContent === 'succeeded'"),
+            "showed the run succeed",
+        )
+        .await;
+    assert_eq!(
+        browser.eval("window.__stayed").await,
+        json!(true),
+        "the page reloaded"
+    );
+    assert!(browser
+        .text(&format!("{row} .kind-coverage"))
+        .await
+        .contains("100.0%"));
+
+    browser
+        .find(&format!("{row} a"))
+        .await
+        .click()
+        .await
+        .unwrap();
+    let (_, nodes) = app
+        .get(&token, &format!("/v1/learning-runs/{id}/nodes"))
+        .await;
+    let nodes = nodes["nodes"].as_array().unwrap();
+    assert_eq!(nodes.len(), 2, "{nodes:?}");
+    browser
+        .until(
+            &format!(
+                "document.querySelectorAll('[data-kind=observation] .node').length === {}",
+                nodes.len()
+            ),
+            "drew every node",
+        )
+        .await;
+    assert_eq!(
+        browser
+            .eval("document.querySelectorAll('[data-kind=observation] .node.best').length")
+            .await,
+        json!(1)
+    );
+    assert_eq!(
+        browser
+            .eval("document.querySelector('.node.best').dataset.sequence")
+            .await,
+        json!("1")
+    );
+    let refined = browser
+        .find("[data-kind=observation] .node[data-sequence='1']")
+        .await;
+    refined.click().await.unwrap();
+    browser.find("#node-detail .diff").await;
+    let added = browser
+        .eval("[...document.querySelectorAll('.diff .diff-add')].map(n => n.textContent).join('')")
+        .await;
+    let removed = browser
+        .eval("[...document.querySelectorAll('.diff .diff-del')].map(n => n.textContent).join('')")
+        .await;
+    assert!(
+        added.as_str().unwrap().contains("rng.bernoulli(0.85)"),
+        "{added}"
+    );
+    assert!(
+        removed
+            .as_str()
+            .unwrap()
+            .contains("Listening always hears the tiger's true side."),
+        "{removed}"
+    );
+    let parent = &nodes[0];
+    let counterexamples = parent["counterexamples"].as_array().unwrap();
+    assert!(!counterexamples.is_empty(), "{parent}");
+    assert_eq!(
+        browser
+            .eval("document.querySelectorAll('#refined-from tbody tr').length")
+            .await,
+        json!(counterexamples.len())
+    );
+    let first = browser.text("#refined-from tbody tr td code").await;
+    assert_eq!(
+        serde_json::from_str::<Value>(&first).unwrap(),
+        counterexamples[0]["condition"]
+    );
+    // The exchange that gave it: the refinement prompt and the reply.
+    let exchange = browser.text("#node-detail details.exchange summary").await;
+    assert!(exchange.contains("refine"), "{exchange}");
+    browser.screenshot("run-tree.png").await;
+    // Keyboard alone: focus the root and press Enter.
+    let root = browser
+        .find("[data-kind=observation] .node[data-sequence='0']")
+        .await;
+    root.send_keys("\u{E007}").await.unwrap();
+    browser
+        .until(
+            "document.querySelector('#node-detail h2').textContent === 'observation node 0'",
+            "chose the root by keyboard",
+        )
+        .await;
+    browser.assert_no_console_errors().await;
+}
+
+/// A MiniGrid Lava session's belief is drawn as a grid heat map, a cell per grid cell, with the
+/// agent's possible positions over it; a screenshot is kept under `target/console/`.
+#[tokio::test]
+async fn a_minigrid_lava_sessions_belief_is_drawn_as_a_heat_map() {
+    let app = TestApp::start().await;
+    let token = app.user("ida").await;
+    let (status, session) = app
+        .post(
+            &token,
+            "/v1/sessions",
+            json!({"domain": "minigrid-lava", "models": "oracle", "world": {"seed": 1}, "seed": 1}),
+        )
+        .await;
+    assert_eq!(status, 201, "{session}");
+    let id = session["id"].as_str().unwrap();
+    let browser = Browser::start().await;
+    sign_in(&browser, &app, &token).await;
+    browser
+        .client
+        .goto(&format!("{}/#/sessions/{id}", app.base))
+        .await
+        .unwrap();
+    browser.find("svg.heatmap").await;
+    let (_, belief) = app
+        .get(&token, &format!("/v1/sessions/{id}/belief?top=50"))
+        .await;
+    let grid = belief["top"][0]["state"]["grid"].as_array().unwrap();
+    let (width, height) = (grid.len(), grid[0].as_array().unwrap().len());
+    assert_eq!(
+        browser
+            .eval("document.querySelectorAll('svg.heatmap g.cell').length")
+            .await,
+        json!(width * height)
+    );
+    assert!(
+        browser
+            .eval("document.querySelectorAll('svg.heatmap .mark').length")
+            .await
+            .as_u64()
+            .unwrap()
+            >= 1,
+        "the agent is not drawn"
+    );
+    // One step later the picture is drawn again from the new belief.
+    browser.find("#plan").await.click().await.unwrap();
+    browser.find("#planned-action").await;
+    browser.find("#step").await.click().await.unwrap();
+    browser
+        .until(
+            "document.querySelectorAll('.timeline li').length === 1 && document.querySelector('svg.heatmap')",
+            "stepped",
+        )
+        .await;
+    let shot = browser.screenshot("minigrid-lava-belief.png").await;
+    assert!(std::fs::metadata(&shot).unwrap().len() > 1000);
+    browser.assert_no_console_errors().await;
+}
+
+const PAYLOADS: &str =
+    "<script>window.__pwned = 1</script> <img src=x onerror=\"window.__pwned = 2\">";
+
+/// A domain whose description and goal, and a program whose source and explanation, carry
+/// `<script>` and `<img onerror=…>` payloads: the console shows them as text and none runs.
+#[tokio::test]
+async fn payloads_in_a_description_and_a_program_show_literally_and_never_run() {
+    let code = format!("// {PAYLOADS}\n{RIGHT_OBSERVATION}");
+    let fake = FakeLlm::start(
+        vec![Behaviour::reply(reply(
+            &format!("Explained: {PAYLOADS}"),
+            &code,
+        ))],
+        None,
+    );
+    let app = TestApp::start_with_options(support::config(), llm(&fake)).await;
+    let token = app.user("mallory").await;
+    let rover = support::project_dir().join("tests/domains/rover");
+    let toml = std::fs::read_to_string(rover.join("domain.toml")).unwrap();
+    let escaped = PAYLOADS.replace('"', "\\\"");
+    let toml = toml
+        .replace("name = \"rover\"", "name = \"rover-payload\"")
+        .replacen(
+            "description = \"\"\"\n",
+            &format!("description = \"\"\"\n{escaped} "),
+            1,
+        )
+        .replace("goal = \"Reach", &format!("goal = \"{escaped} Reach"));
+    let (status, domain) = app
+        .post(
+            &token,
+            "/v1/domains",
+            json!({"domain_toml": toml, "api": std::fs::read_to_string(rover.join("api.rs")).unwrap()}),
+        )
+        .await;
+    assert_eq!(status, 201, "{domain}");
+    assert!(domain["description"].as_str().unwrap().contains(PAYLOADS));
+    let (_, dataset) = app
+        .post(
+            &token,
+            "/v1/datasets",
+            json!({"domain": "tiger", "demos": true}),
+        )
+        .await;
+    let (_, run) = app
+        .post(
+            &token,
+            "/v1/learning-runs",
+            json!({"dataset_id": dataset["id"], "kinds": ["observation"], "proposer": "openai", "budget": 0}),
+        )
+        .await;
+    let run_id = run["id"].as_str().unwrap().to_string();
+
+    let browser = Browser::start().await;
+    sign_in(&browser, &app, &token).await;
+    browser
+        .client
+        .goto(&format!("{}/#/domains/rover-payload", app.base))
+        .await
+        .unwrap();
+    let description = browser.text("#domain-description").await;
+    assert!(description.contains(PAYLOADS), "{description}");
+    assert!(browser.text("#domain-goal").await.contains(PAYLOADS));
+    browser.screenshot("domain.png").await;
+    // The domains list shows the description too.
+    browser.eval("(location.hash = '#/domains', true)").await;
+    browser.find("#domains").await;
+    browser
+        .until(
+            "[...document.querySelectorAll('#domains td.description')].some(td => td.textContent.includes('<script>'))",
+            "listed the payload as text",
+        )
+        .await;
+
+    browser
+        .client
+        .goto(&format!("{}/#/runs/{run_id}", app.base))
+        .await
+        .unwrap();
+    browser
+        .until(
+            "document.querySelector('#run-state') && document.querySelector('#run-state').textContent === 'succeeded'",
+            "showed the run's end",
+        )
+        .await;
+    browser
+        .find("[data-kind=observation] .node[data-sequence='0']")
+        .await
+        .click()
+        .await
+        .unwrap();
+    let source = browser.text("#node-detail pre.source").await;
+    assert!(source.contains(PAYLOADS), "{source}");
+    // Open the exchange so its reply is rendered visibly too.
+    browser
+        .find("#node-detail details.exchange summary")
+        .await
+        .click()
+        .await
+        .unwrap();
+    assert!(browser
+        .text("#node-detail pre.reply")
+        .await
+        .contains(PAYLOADS));
+    assert!(browser
+        .text("#node-detail pre.explanation")
+        .await
+        .contains(PAYLOADS));
+    // Give an image's onerror time to fire, had any image been made.
+    tokio::time::sleep(Duration::from_millis(500)).await;
+    assert_eq!(
+        browser.eval("typeof window.__pwned").await,
+        json!("undefined")
+    );
+    assert_eq!(
+        browser
+            .eval("document.querySelectorAll('main img, main script').length")
+            .await,
+        json!(0)
+    );
+    browser.assert_no_console_errors().await;
+}
+
+/// A dataset's episode read step by step, each state drawn with the domain's text picture.
+#[tokio::test]
+async fn a_datasets_episode_reads_step_by_step_with_its_pictures() {
+    let app = TestApp::start().await;
+    let token = app.user("emmy").await;
+    let browser = Browser::start().await;
+    sign_in(&browser, &app, &token).await;
+    browser
+        .client
+        .goto(&format!("{}/#/datasets", app.base))
+        .await
+        .unwrap();
+    browser
+        .find("#dataset-domain")
+        .await
+        .select_by_value("minigrid-lava")
+        .await
+        .unwrap();
+    browser
+        .find("#new-dataset button")
+        .await
+        .click()
+        .await
+        .unwrap();
+    browser.find("#episode-step pre.picture").await;
+    let hash = browser.eval("location.hash").await;
+    let id = hash
+        .as_str()
+        .unwrap()
+        .trim_start_matches("#/datasets/")
+        .to_string();
+    let (status, episode) = app
+        .get(&token, &format!("/v1/datasets/{id}/episodes/0"))
+        .await;
+    assert_eq!(status, 200, "{episode}");
+    let first = episode["steps"][0]["state_picture"].as_str().unwrap();
+    assert!(first.contains('#') && first.contains('>'), "{first}");
+    assert_eq!(
+        browser
+            .eval("document.querySelector('#episode-step pre.picture').textContent")
+            .await,
+        json!(first)
+    );
+    browser
+        .eval("(() => { const s = document.querySelector('#episode-scrub'); s.value = '1'; s.dispatchEvent(new Event('input')); return true; })()")
+        .await;
+    let second = episode["steps"][1]["state_picture"].as_str().unwrap();
+    browser
+        .until(
+            &format!(
+                "document.querySelector('#episode-step pre.picture').textContent === {}",
+                serde_json::to_string(second).unwrap()
+            ),
+            "showed step 1",
+        )
+        .await;
+    browser.screenshot("dataset-episode.png").await;
+    let (status, _) = app
+        .get(&token, &format!("/v1/datasets/{id}/episodes/99"))
+        .await;
+    assert_eq!(status, 404);
+    browser.assert_no_console_errors().await;
+}
+
+/// Under local mode the console needs no token: it opens on the sessions page.
+#[tokio::test]
+async fn in_local_mode_the_console_opens_without_a_token() {
+    let app = TestApp::start_with_options(
+        support::config(),
+        Options {
+            local: true,
+            llm: None,
+        },
+    )
+    .await;
+    let browser = Browser::start().await;
+    browser.client.goto(&app.base).await.unwrap();
+    browser.find("#new-session").await;
+    assert_eq!(browser.text("#who").await, "local mode");
+    assert_eq!(
+        browser.eval("document.querySelector('#token')").await,
+        Value::Null
+    );
+    browser.assert_no_console_errors().await;
+}
