@@ -135,6 +135,37 @@ impl Browser {
         self.client.find(Locator::Css(css)).await.unwrap()
     }
 
+    /// Clicks the element `css` names, again if the page redrew it in between (live updates
+    /// replace nodes).
+    async fn click(&self, css: &str) {
+        self.act(css, None).await
+    }
+
+    /// Types `keys` into the element `css` names (again if the page redrew it in between).
+    async fn keys(&self, css: &str, keys: &str) {
+        self.act(css, Some(keys)).await
+    }
+
+    async fn act(&self, css: &str, keys: Option<&str>) {
+        for _ in 0..20 {
+            let element = self.find(css).await;
+            let done = match keys {
+                None => element.click().await,
+                Some(keys) => element.send_keys(keys).await,
+            };
+            match done {
+                Ok(()) => return,
+                Err(fantoccini::error::CmdError::Standard(e))
+                    if e.error == fantoccini::error::ErrorStatus::StaleElementReference =>
+                {
+                    tokio::time::sleep(Duration::from_millis(100)).await
+                }
+                Err(e) => panic!("{css}: {e}"),
+            }
+        }
+        panic!("{css} kept being redrawn");
+    }
+
     async fn text(&self, css: &str) -> String {
         self.find(css).await.text().await.unwrap()
     }
@@ -273,14 +304,20 @@ async fn signing_in_and_pressing_plan_and_step_plays_a_tiger_episode_to_its_end(
     let seed = browser.find("#session-world-seed").await;
     seed.clear().await.unwrap();
     seed.send_keys("1").await.unwrap();
-    browser.find("#create-session").await.click().await.unwrap();
+    browser.click("#create-session").await;
     browser.find("#plan").await;
     let mut steps = 0;
     while browser.text("#session-state").await == "open" {
         assert!(steps < 40, "no end after {steps} steps");
-        browser.find("#plan").await.click().await.unwrap();
+        browser
+            .until("!document.querySelector('#plan').disabled", "enabled Plan")
+            .await;
+        browser.click("#plan").await;
         browser.find("#planned-action").await;
-        browser.find("#step").await.click().await.unwrap();
+        browser
+            .until("!document.querySelector('#step').disabled", "enabled Step")
+            .await;
+        browser.click("#step").await;
         steps += 1;
         browser
             .until(
@@ -392,12 +429,7 @@ async fn a_learning_run_updates_live_and_its_refined_node_shows_the_diff_and_cou
         .await
         .contains("100.0%"));
 
-    browser
-        .find(&format!("{row} a"))
-        .await
-        .click()
-        .await
-        .unwrap();
+    browser.click(&format!("{row} a")).await;
     let (_, nodes) = app
         .get(&token, &format!("/v1/learning-runs/{id}/nodes"))
         .await;
@@ -424,10 +456,9 @@ async fn a_learning_run_updates_live_and_its_refined_node_shows_the_diff_and_cou
             .await,
         json!("1")
     );
-    let refined = browser
-        .find("[data-kind=observation] .node[data-sequence='1']")
+    browser
+        .click("[data-kind=observation] .node[data-sequence='1']")
         .await;
-    refined.click().await.unwrap();
     browser.find("#node-detail .diff").await;
     let added = browser
         .eval("[...document.querySelectorAll('.diff .diff-add')].map(n => n.textContent).join('')")
@@ -465,10 +496,12 @@ async fn a_learning_run_updates_live_and_its_refined_node_shows_the_diff_and_cou
     assert!(exchange.contains("refine"), "{exchange}");
     browser.screenshot("run-tree.png").await;
     // Keyboard alone: focus the root and press Enter.
-    let root = browser
-        .find("[data-kind=observation] .node[data-sequence='0']")
+    browser
+        .keys(
+            "[data-kind=observation] .node[data-sequence='0']",
+            "\u{E007}",
+        )
         .await;
-    root.send_keys("\u{E007}").await.unwrap();
     browser
         .until(
             "document.querySelector('#node-detail h2').textContent === 'observation node 0'",
@@ -522,9 +555,15 @@ async fn a_minigrid_lava_sessions_belief_is_drawn_as_a_heat_map() {
         "the agent is not drawn"
     );
     // One step later the picture is drawn again from the new belief.
-    browser.find("#plan").await.click().await.unwrap();
+    browser
+        .until("!document.querySelector('#plan').disabled", "enabled Plan")
+        .await;
+    browser.click("#plan").await;
     browser.find("#planned-action").await;
-    browser.find("#step").await.click().await.unwrap();
+    browser
+        .until("!document.querySelector('#step').disabled", "enabled Step")
+        .await;
+    browser.click("#step").await;
     browser
         .until(
             "document.querySelectorAll('.timeline li').length === 1 && document.querySelector('svg.heatmap')",
@@ -622,20 +661,12 @@ async fn payloads_in_a_description_and_a_program_show_literally_and_never_run() 
         )
         .await;
     browser
-        .find("[data-kind=observation] .node[data-sequence='0']")
-        .await
-        .click()
-        .await
-        .unwrap();
+        .click("[data-kind=observation] .node[data-sequence='0']")
+        .await;
     let source = browser.text("#node-detail pre.source").await;
     assert!(source.contains(PAYLOADS), "{source}");
     // Open the exchange so its reply is rendered visibly too.
-    browser
-        .find("#node-detail details.exchange summary")
-        .await
-        .click()
-        .await
-        .unwrap();
+    browser.click("#node-detail details.exchange summary").await;
     assert!(browser
         .text("#node-detail pre.reply")
         .await
@@ -677,12 +708,7 @@ async fn a_datasets_episode_reads_step_by_step_with_its_pictures() {
         .select_by_value("minigrid-lava")
         .await
         .unwrap();
-    browser
-        .find("#new-dataset button")
-        .await
-        .click()
-        .await
-        .unwrap();
+    browser.click("#new-dataset button").await;
     browser.find("#episode-step pre.picture").await;
     let hash = browser.eval("location.hash").await;
     let id = hash
@@ -737,6 +763,15 @@ async fn in_local_mode_the_console_opens_without_a_token() {
     let browser = Browser::start().await;
     browser.client.goto(&app.base).await.unwrap();
     browser.find("#new-session").await;
+    // The browser's log is read for real: an error logged on purpose shows up, once.
+    browser
+        .eval("(console.error('probe of the log'), true)")
+        .await;
+    let probe = browser.console_errors().await;
+    assert!(
+        probe.iter().any(|m| m.contains("probe of the log")),
+        "{probe:?}"
+    );
     assert_eq!(browser.text("#who").await, "local mode");
     assert_eq!(
         browser.eval("document.querySelector('#token')").await,

@@ -13,7 +13,7 @@ function differing(states) {
   return [...keys].filter((k) => new Set(states.map((s) => JSON.stringify(s?.[k]))).size > 1);
 }
 
-function label(state, keys) {
+function label(state, keys, variants) {
   if (!state || typeof state !== "object" || Array.isArray(state) || keys.length === 0) {
     const text = show(state);
     return text.length > 120 ? text.slice(0, 117) + "…" : text;
@@ -21,7 +21,9 @@ function label(state, keys) {
   return keys
     .map((k) => {
       const v = JSON.stringify(state[k]);
-      return `${k}=${v.length > 40 ? v.slice(0, 37) + "…" : v}`;
+      // A long value (a grid) is named by its variant among the states, not printed.
+      if (v.length > 40) return `${k} #${variants.get(k).indexOf(v) + 1}`;
+      return `${k}=${v}`;
     })
     .join(", ");
 }
@@ -29,6 +31,7 @@ function label(state, keys) {
 /** Bars over the top states. */
 export function bars(top) {
   const keys = differing(top.map((t) => t.state));
+  const variants = new Map(keys.map((k) => [k, [...new Set(top.map((t) => JSON.stringify(t.state?.[k])))]]));
   return el(
     "ol",
     { class: "bars", "aria-label": "most likely states" },
@@ -36,7 +39,7 @@ export function bars(top) {
       el(
         "li",
         { title: JSON.stringify(t.state) },
-        el("span", { class: "bar-label" }, label(t.state, keys)),
+        el("span", { class: "bar-label" }, label(t.state, keys, variants)),
         el("span", { class: "bar" }, el("span", { class: "bar-fill", style: `width: ${(t.probability * 100).toFixed(2)}%` })),
         el("span", { class: "bar-value" }, percent(t.probability)),
       ),
@@ -56,8 +59,12 @@ function isPair(v) {
   return Array.isArray(v) && v.length === 2 && v.every((x) => Number.isInteger(x));
 }
 
+// A fixed palette by content number (the numbers are the domain's; no names are assumed).
+const PALETTE = ["#ffffff", "#efe9dc", "#4a505a", "#8e6cc0", "#2f7fc1", "#c18b2f", "#d1b000", "#3aa35f", "#7a4f2a", "#2bb5a8", "#2e9e44", "#e4572e", "#ffb000"];
+
 function codeColour(code) {
-  return `hsl(${(code * 67) % 360}, 55%, ${code === 0 ? 95 : 60}%)`;
+  if (Number.isInteger(code) && code >= 0 && code < PALETTE.length) return PALETTE[code];
+  return `hsl(${(code * 67) % 360}, 55%, 60%)`;
 }
 
 /** The grid's shape, or null when the states have neither a grid nor cell positions. */

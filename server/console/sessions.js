@@ -175,7 +175,7 @@ function drawHistory(box, history) {
     replace(
       detail,
       el("h3", {}, `Step ${s.step}`),
-      el("dl", {}, el("dt", {}, "action"), el("dd", {}, show(s.action)), el("dt", {}, "observation"), el("dd", {}, el("pre", {}, JSON.stringify(s.observation, null, 1))), el("dt", {}, "reward"), el("dd", {}, s.reward == null ? "–" : s.reward.toFixed(2)), el("dt", {}, "done"), el("dd", {}, String(s.done)), s.filter ? [el("dt", {}, "filter"), el("dd", {}, show(s.filter))] : null),
+      el("dl", {}, el("dt", {}, "action"), el("dd", {}, show(s.action)), el("dt", {}, "observation"), el("dd", {}, el("code", { class: "wrap" }, JSON.stringify(s.observation))), el("dt", {}, "reward"), el("dd", {}, s.reward == null ? "–" : s.reward.toFixed(2)), el("dt", {}, "done"), el("dd", {}, String(s.done)), s.filter ? [el("dt", {}, "filter"), el("dd", {}, show(s.filter))] : null),
     );
   };
   const scrub = el("input", { type: "range", min: 0, max: Math.max(0, history.length - 1), value: Math.max(0, history.length - 1), id: "scrub", "aria-label": "scrub the history", disabled: history.length === 0 });

@@ -24,6 +24,7 @@ from .distribution_request_condition import DistributionRequestCondition
 from .domain_list import DomainList
 from .domain_view import DomainView
 from .domain_view_samples_per_condition_type_0 import DomainViewSamplesPerConditionType0
+from .episode_view import EpisodeView
 from .error_body import ErrorBody
 from .exchange_list import ExchangeList
 from .exchange_purpose import ExchangePurpose
@@ -82,6 +83,7 @@ from .step import Step
 from .step_answer import StepAnswer
 from .step_input import StepInput
 from .step_record import StepRecord
+from .step_view import StepView
 from .submit_program import SubmitProgram
 from .uncovered_sample import UncoveredSample
 from .uncovered_sample_condition import UncoveredSampleCondition
@@ -116,6 +118,7 @@ __all__ = (
     "DomainList",
     "DomainView",
     "DomainViewSamplesPerConditionType0",
+    "EpisodeView",
     "ErrorBody",
     "ExchangeList",
     "ExchangePurpose",
@@ -174,6 +177,7 @@ __all__ = (
     "StepAnswer",
     "StepInput",
     "StepRecord",
+    "StepView",
     "SubmitProgram",
     "UncoveredSample",
     "UncoveredSampleCondition",
