@@ -779,3 +779,82 @@ async fn in_local_mode_the_console_opens_without_a_token() {
     );
     browser.assert_no_console_errors().await;
 }
+
+/// A run with 1000 nodes in one tree (the fake LLM answers every request with the same wrong
+/// model, so every refinement fails alike until the budget of 999 is spent): the tree page draws
+/// every node. It prints the browser's own timing of the page (fetching the run and its nodes,
+/// building the tree, until the frame after it is painted); the README reports the figures. No
+/// time is asserted.
+#[tokio::test]
+async fn a_tree_of_1000_nodes_is_drawn_whole_and_its_drawing_time_is_printed() {
+    let fake = FakeLlm::start(
+        vec![],
+        Some(Behaviour::reply(reply(
+            "Listening reveals the tiger.",
+            WRONG_OBSERVATION,
+        ))),
+    );
+    let app = TestApp::start_with_options(support::config(), llm(&fake)).await;
+    let token = app.user("tess").await;
+    let (_, dataset) = app
+        .post(
+            &token,
+            "/v1/datasets",
+            json!({"domain": "tiger", "demos": true}),
+        )
+        .await;
+    let (status, run) = app
+        .post(
+            &token,
+            "/v1/learning-runs",
+            json!({"dataset_id": dataset["id"], "kinds": ["observation"], "proposer": "openai", "budget": 999}),
+        )
+        .await;
+    assert_eq!(status, 201, "{run}");
+    let id = run["id"].as_str().unwrap().to_string();
+    let deadline = Instant::now() + Duration::from_secs(900);
+    loop {
+        let (_, summary) = app.get(&token, &format!("/v1/learning-runs/{id}")).await;
+        if summary["state"] != "queued" && summary["state"] != "running" {
+            assert_eq!(summary["state"], "succeeded", "{summary}");
+            assert_eq!(summary["kinds"]["observation"]["nodes"], 1000, "{summary}");
+            break;
+        }
+        assert!(
+            Instant::now() < deadline,
+            "the run did not finish: {summary}"
+        );
+        tokio::time::sleep(Duration::from_millis(500)).await;
+    }
+    let browser = Browser::start().await;
+    sign_in(&browser, &app, &token).await;
+    let mut figures = Vec::new();
+    for _ in 0..3 {
+        browser.eval("(location.hash = '#/runs', true)").await;
+        browser.find("#runs").await;
+        browser
+            .eval(&format!("(location.hash = '#/runs/{id}', true)"))
+            .await;
+        browser
+            .until(
+                "performance.getEntriesByName('console:run-paint').length === 1",
+                "drew the tree",
+            )
+            .await;
+        assert_eq!(
+            browser
+                .eval("document.querySelectorAll('[data-kind=observation] .node').length")
+                .await,
+            json!(1000)
+        );
+        let timing = browser
+            .eval("['console:run-fetch', 'console:run-draw', 'console:run-paint'].map(n => performance.getEntriesByName(n)[0].duration)")
+            .await;
+        figures.push(timing);
+    }
+    eprintln!(
+        "the tree page of a run with 1000 nodes, three loads, [fetch, build, until painted] in ms: {figures:?}"
+    );
+    browser.screenshot("tree-1000.png").await;
+    browser.assert_no_console_errors().await;
+}

@@ -102,6 +102,9 @@ export async function render(main, [id], signal) {
 }
 
 async function runPage(main, id, signal) {
+  performance.clearMarks();
+  performance.clearMeasures();
+  performance.mark("console:run-page");
   const path = `/v1/learning-runs/${encodeURIComponent(id)}`;
   const header = el("div", { id: "run-summary" });
   const trees = el("section", { id: "trees" });
@@ -118,8 +121,10 @@ async function runPage(main, id, signal) {
     replace(detail, nodeDetail(node, parent, exchanges));
   };
 
+  let first = true;
   const refresh = async () => {
     [run, { nodes }] = await Promise.all([api.get(path, { signal }), api.get(`${path}/nodes`, { signal })]);
+    if (first) performance.mark("console:run-fetched");
     replace(
       header,
       el("p", {}, `${run.domain} · ${run.proposer_label} · dataset ${run.dataset_id.slice(0, 8)} (${run.episodes} episodes) · `, el("strong", { id: "run-state" }, run.state), run.error ? ` · ${run.error}` : ""),
@@ -139,6 +144,14 @@ async function runPage(main, id, signal) {
       }),
       el("p", { class: "legend" }, "Colour: coverage (red 0% to green 100%). Ring: the best node. Cross: a failed candidate, its outcome below."),
     );
+    if (first) {
+      // The browser's own timing of the first draw (read by the tests, reported in the README).
+      first = false;
+      performance.measure("console:run-fetch", "console:run-page", "console:run-fetched");
+      performance.measure("console:run-draw", "console:run-fetched");
+      // Until the frame after the one that lays the tree out and paints it.
+      requestAnimationFrame(() => setTimeout(() => performance.measure("console:run-paint", "console:run-fetched")));
+    }
     if (selected) {
       const again = nodes.find((n) => n.kind === selected.kind && n.sequence === selected.sequence);
       if (again) for (const g of trees.querySelectorAll(`[data-kind="${CSS.escape(again.kind)}"] .node[data-sequence="${again.sequence}"]`)) g.classList.add("selected");

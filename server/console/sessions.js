@@ -28,6 +28,14 @@ export async function render(main, [id], signal) {
   fillModels();
   const worldSeed = el("input", { type: "number", name: "world", id: "session-world-seed", min: 0, value: 1 });
   const seed = el("input", { type: "number", name: "seed", id: "session-seed", min: 0, placeholder: "random" });
+  const planner = el(
+    "select",
+    { name: "planner", id: "session-planner" },
+    el("option", { value: "" }, "the domain's planner"),
+    el("option", { value: "lookahead" }, "lookahead (the default planner)"),
+    el("option", { value: "belief_search" }, "belief search (the paper's)"),
+    el("option", { value: "pomcp" }, "POMCP"),
+  );
   const status = el("p", { class: "error", role: "alert" });
   const form = el(
     "form",
@@ -37,6 +45,7 @@ export async function render(main, [id], signal) {
     field("Models", models, "models"),
     field("World seed", worldSeed, "world"),
     field("Planner seed", seed, "seed"),
+    field("Planner", planner, "planner"),
     el("button", { type: "submit", id: "create-session" }, "Create"),
     status,
   );
@@ -44,6 +53,7 @@ export async function render(main, [id], signal) {
     event.preventDefault();
     const body = { domain: domain.value, models: models.value, world: { seed: Number(worldSeed.value || 0) } };
     if (seed.value !== "") body.seed = Number(seed.value);
+    if (planner.value) body.planner = { kind: planner.value };
     try {
       const created = await api.post("/v1/sessions", body);
       location.hash = `#/sessions/${encodeURIComponent(created.id)}`;
