@@ -152,7 +152,10 @@ fn the_document_declares_a_named_schema_for_every_body() {
                     continue;
                 }
                 let content = &response["content"];
-                if content.get("text/event-stream").is_some() {
+                // Text bodies (server-sent events, CSV, SVG, Markdown files) are not resources.
+                if content.get("application/json").is_none()
+                    && content.as_object().is_some_and(|c| !c.is_empty())
+                {
                     continue;
                 }
                 let schema = &content["application/json"]["schema"];

@@ -1,5 +1,5 @@
 //! The command line: `serve`, `coverage`, `sample`, `demos`, `play`, `episode`, `learn`, `tree`,
-//! `prepare`, `bench sandbox`, `bench learning`, `bench planning`, `bench service`,
+//! `experiment`, `prepare`, `bench sandbox`, `bench learning`, `bench planning`, `bench service`,
 //! `bench replies`.
 //!
 //! Every command shares the data folder (`--data DIR`, `POMDP_CODER_DATA`, default `./data`;
@@ -14,6 +14,7 @@
 mod bench;
 mod bench_replies;
 pub mod bench_service;
+mod experiment;
 mod learn;
 mod play;
 
@@ -153,6 +154,9 @@ enum Command {
         /// Learning runs queued or running per user.
         #[arg(long, env = "POMDP_CODER_MAX_RUNS", default_value_t = ServiceLimits::default().max_runs_per_user)]
         max_runs: usize,
+        /// Experiments queued or running per user.
+        #[arg(long, env = "POMDP_CODER_MAX_EXPERIMENTS", default_value_t = ServiceLimits::default().max_experiments_per_user)]
+        max_experiments: usize,
         /// Requests per second per user (sustained).
         #[arg(long, env = "POMDP_CODER_RATE", default_value_t = ServiceLimits::default().rate_per_second)]
         rate: u32,
@@ -295,6 +299,9 @@ enum Command {
     Learn(learn::LearnArgs),
     /// Print a learning run's candidate trees.
     Tree(learn::TreeArgs),
+    /// The paper's experiments: domains × methods × learning seeds × episodes, with every
+    /// baseline, normalized returns, the figure and the tables (stored, resumable).
+    Experiment(experiment::ExperimentArgs),
     /// Build the guest SDK and the built-in domain libraries now (the first compile does it too).
     Prepare {
         #[command(flatten)]
@@ -491,6 +498,7 @@ fn run(command: Command) -> anyhow::Result<()> {
             max_body_bytes,
             max_sessions,
             max_runs,
+            max_experiments,
             rate,
             rate_burst,
         } => {
@@ -500,6 +508,7 @@ fn run(command: Command) -> anyhow::Result<()> {
                 max_body_bytes,
                 max_sessions_per_user: max_sessions,
                 max_runs_per_user: max_runs,
+                max_experiments_per_user: max_experiments,
                 rate_per_second: rate,
                 rate_burst,
             };
@@ -596,6 +605,7 @@ fn run(command: Command) -> anyhow::Result<()> {
         }
         Command::Learn(args) => learn::learn(args),
         Command::Tree(args) => learn::tree(args),
+        Command::Experiment(args) => experiment::experiment(args),
         Command::Bench {
             which:
                 BenchCommand::Learning {

@@ -29,6 +29,17 @@ pub enum RunState {
 }
 
 impl RunState {
+    /// The state as stored and as the API spells it.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            RunState::Queued => "queued",
+            RunState::Running => "running",
+            RunState::Succeeded => "succeeded",
+            RunState::Failed => "failed",
+            RunState::Cancelled => "cancelled",
+        }
+    }
+
     /// Parses a stored state.
     pub fn parse(text: &str) -> Option<RunState> {
         serde_json::from_value(serde_json::Value::from(text)).ok()
@@ -40,6 +51,12 @@ impl RunState {
             self,
             RunState::Succeeded | RunState::Failed | RunState::Cancelled
         )
+    }
+}
+
+impl std::fmt::Display for RunState {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.as_str())
     }
 }
 

@@ -7,11 +7,14 @@ from .belief_search_planner import BeliefSearchPlanner
 from .belief_search_planner_kind import BeliefSearchPlannerKind
 from .belief_search_settings import BeliefSearchSettings
 from .belief_summary import BeliefSummary
+from .cell_state import CellState
+from .cell_status import CellStatus
 from .change import Change
 from .change_action import ChangeAction
 from .counterexample import Counterexample
 from .counterexample_condition import CounterexampleCondition
 from .coverage_answer import CoverageAnswer
+from .coverage_stat import CoverageStat
 from .create_dataset import CreateDataset
 from .create_session import CreateSession
 from .dataset_list import DatasetList
@@ -22,21 +25,28 @@ from .distribution_method import DistributionMethod
 from .distribution_request import DistributionRequest
 from .distribution_request_condition import DistributionRequestCondition
 from .domain_list import DomainList
+from .domain_methods import DomainMethods
 from .domain_view import DomainView
 from .domain_view_samples_per_condition_type_0 import DomainViewSamplesPerConditionType0
+from .episode_time import EpisodeTime
 from .episode_view import EpisodeView
 from .error_body import ErrorBody
 from .exchange_list import ExchangeList
 from .exchange_purpose import ExchangePurpose
 from .exchange_view import ExchangeView
+from .experiment_list import ExperimentList
+from .experiment_request import ExperimentRequest
+from .experiment_status import ExperimentStatus
 from .fallback import Fallback
 from .filter_method import FilterMethod
 from .filter_report import FilterReport
 from .kind_summary import KindSummary
+from .learning_time import LearningTime
 from .lookahead_planner import LookaheadPlanner
 from .lookahead_planner_kind import LookaheadPlannerKind
 from .lookahead_settings import LookaheadSettings
 from .message import Message
+from .method import Method
 from .model_kind import ModelKind
 from .model_outcome import ModelOutcome
 from .model_set_list import ModelSetList
@@ -44,7 +54,9 @@ from .model_set_program import ModelSetProgram
 from .model_set_view import ModelSetView
 from .model_set_view_programs import ModelSetViewPrograms
 from .node_list import NodeList
+from .node_stat import NodeStat
 from .node_view import NodeView
+from .normalizer import Normalizer
 from .outcome import Outcome
 from .outcome_share import OutcomeShare
 from .plan_answer import PlanAnswer
@@ -59,6 +71,9 @@ from .pomcp_planner_kind import PomcpPlannerKind
 from .pomcp_settings import PomcpSettings
 from .program_list import ProgramList
 from .program_view import ProgramView
+from .proposer_choice_type_0 import ProposerChoiceType0
+from .proposer_choice_type_1 import ProposerChoiceType1
+from .proposer_choice_type_2 import ProposerChoiceType2
 from .proposer_spec_type_0 import ProposerSpecType0
 from .proposer_spec_type_1 import ProposerSpecType1
 from .proposer_spec_type_2 import ProposerSpecType2
@@ -66,8 +81,13 @@ from .proposer_spec_type_3 import ProposerSpecType3
 from .reader import Reader
 from .record_request import RecordRequest
 from .register_domain import RegisterDomain
+from .result_row import ResultRow
+from .result_row_initial_state import ResultRowInitialState
+from .results_document import ResultsDocument
+from .results_document_model_sets import ResultsDocumentModelSets
 from .revoked import Revoked
 from .rollout_policy import RolloutPolicy
+from .run_link import RunLink
 from .run_list import RunList
 from .run_request import RunRequest
 from .run_settings import RunSettings
@@ -85,6 +105,7 @@ from .step_input import StepInput
 from .step_record import StepRecord
 from .step_view import StepView
 from .submit_program import SubmitProgram
+from .summary_row import SummaryRow
 from .uncovered_sample import UncoveredSample
 from .uncovered_sample_condition import UncoveredSampleCondition
 from .user_list import UserList
@@ -101,11 +122,14 @@ __all__ = (
     "BeliefSearchPlannerKind",
     "BeliefSearchSettings",
     "BeliefSummary",
+    "CellState",
+    "CellStatus",
     "Change",
     "ChangeAction",
     "Counterexample",
     "CounterexampleCondition",
     "CoverageAnswer",
+    "CoverageStat",
     "CreateDataset",
     "CreateSession",
     "DatasetList",
@@ -116,21 +140,28 @@ __all__ = (
     "DistributionRequest",
     "DistributionRequestCondition",
     "DomainList",
+    "DomainMethods",
     "DomainView",
     "DomainViewSamplesPerConditionType0",
+    "EpisodeTime",
     "EpisodeView",
     "ErrorBody",
     "ExchangeList",
     "ExchangePurpose",
     "ExchangeView",
+    "ExperimentList",
+    "ExperimentRequest",
+    "ExperimentStatus",
     "Fallback",
     "FilterMethod",
     "FilterReport",
     "KindSummary",
+    "LearningTime",
     "LookaheadPlanner",
     "LookaheadPlannerKind",
     "LookaheadSettings",
     "Message",
+    "Method",
     "ModelKind",
     "ModelOutcome",
     "ModelSetList",
@@ -138,7 +169,9 @@ __all__ = (
     "ModelSetView",
     "ModelSetViewPrograms",
     "NodeList",
+    "NodeStat",
     "NodeView",
+    "Normalizer",
     "Outcome",
     "OutcomeShare",
     "PlanAnswer",
@@ -153,6 +186,9 @@ __all__ = (
     "PomcpSettings",
     "ProgramList",
     "ProgramView",
+    "ProposerChoiceType0",
+    "ProposerChoiceType1",
+    "ProposerChoiceType2",
     "ProposerSpecType0",
     "ProposerSpecType1",
     "ProposerSpecType2",
@@ -160,8 +196,13 @@ __all__ = (
     "Reader",
     "RecordRequest",
     "RegisterDomain",
+    "ResultRow",
+    "ResultRowInitialState",
+    "ResultsDocument",
+    "ResultsDocumentModelSets",
     "Revoked",
     "RolloutPolicy",
+    "RunLink",
     "RunList",
     "RunRequest",
     "RunSettings",
@@ -179,6 +220,7 @@ __all__ = (
     "StepRecord",
     "StepView",
     "SubmitProgram",
+    "SummaryRow",
     "UncoveredSample",
     "UncoveredSampleCondition",
     "UserList",
