@@ -29,6 +29,7 @@ from .domain_methods import DomainMethods
 from .domain_view import DomainView
 from .domain_view_samples_per_condition_type_0 import DomainViewSamplesPerConditionType0
 from .episode_time import EpisodeTime
+from .episode_view import EpisodeView
 from .error_body import ErrorBody
 from .exchange_list import ExchangeList
 from .exchange_purpose import ExchangePurpose
@@ -102,6 +103,7 @@ from .step import Step
 from .step_answer import StepAnswer
 from .step_input import StepInput
 from .step_record import StepRecord
+from .step_view import StepView
 from .submit_program import SubmitProgram
 from .summary_row import SummaryRow
 from .uncovered_sample import UncoveredSample
@@ -142,6 +144,7 @@ __all__ = (
     "DomainView",
     "DomainViewSamplesPerConditionType0",
     "EpisodeTime",
+    "EpisodeView",
     "ErrorBody",
     "ExchangeList",
     "ExchangePurpose",
@@ -215,6 +218,7 @@ __all__ = (
     "StepAnswer",
     "StepInput",
     "StepRecord",
+    "StepView",
     "SubmitProgram",
     "SummaryRow",
     "UncoveredSample",
