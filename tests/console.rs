@@ -858,3 +858,54 @@ async fn a_tree_of_1000_nodes_is_drawn_whole_and_its_drawing_time_is_printed() {
     browser.screenshot("tree-1000.png").await;
     browser.assert_no_console_errors().await;
 }
+
+/// A small experiment (Tiger, the random and the oracle methods, one seed, two episodes): its
+/// page shows every cell done, the results figure (fetched with the token, shown from a blob)
+/// and the report.
+#[tokio::test]
+async fn an_experiments_page_shows_its_cells_figure_and_report() {
+    let app = TestApp::start().await;
+    let token = app.user("marie").await;
+    let (status, created) = app
+        .post(
+            &token,
+            "/v1/experiments",
+            json!({"domains": ["tiger"], "methods": ["random", "oracle"], "seeds": 1, "episodes": 2}),
+        )
+        .await;
+    assert_eq!(status, 201, "{created}");
+    let id = created["id"].as_str().unwrap().to_string();
+    let browser = Browser::start().await;
+    sign_in(&browser, &app, &token).await;
+    browser
+        .client
+        .goto(&format!("{}/#/experiments", app.base))
+        .await
+        .unwrap();
+    browser
+        .click(&format!("tr[data-experiment='{id}'] a"))
+        .await;
+    browser
+        .until(
+            "document.querySelector('#experiment-figure') && document.querySelector('#experiment-figure').complete && document.querySelector('#experiment-figure').naturalWidth > 0",
+            "showed the figure",
+        )
+        .await;
+    assert_eq!(browser.text("#experiment-state").await, "succeeded");
+    let (_, experiment) = app.get(&token, &format!("/v1/experiments/{id}")).await;
+    let cells = experiment["cells"].as_array().unwrap();
+    assert_eq!(cells.len(), 2, "{experiment}");
+    assert_eq!(
+        browser
+            .eval("document.querySelectorAll('#cells tbody tr.cell-done').length")
+            .await,
+        json!(cells.len())
+    );
+    let report = browser.text("#experiment-report").await;
+    assert!(
+        report.contains("oracle") && report.contains("random"),
+        "{report}"
+    );
+    browser.screenshot("experiment.png").await;
+    browser.assert_no_console_errors().await;
+}

@@ -7,8 +7,9 @@ import * as sessions from "./sessions.js";
 import * as runs from "./runs.js";
 import * as domains from "./domains.js";
 import * as datasets from "./datasets.js";
+import * as experiments from "./experiments.js";
 
-const pages = { sessions, runs, domains, datasets };
+const pages = { sessions, runs, domains, datasets, experiments };
 const main = document.getElementById("main");
 let leave = null;
 

@@ -20,7 +20,7 @@ use super::AppState;
 
 /// The page's policy: everything from this server, nothing inline, never framed.
 const CONTENT_SECURITY_POLICY: &str = "default-src 'self'; script-src 'self'; style-src 'self'; \
-img-src 'self' data:; connect-src 'self'; object-src 'none'; base-uri 'none'; \
+img-src 'self' data: blob:; connect-src 'self'; object-src 'none'; base-uri 'none'; \
 form-action 'self'; frame-ancestors 'none'";
 
 /// Where the page says whether tokens are needed; replaced on every answer.
@@ -50,6 +50,11 @@ const ASSETS: &[(&str, &str, &str)] = &[
     ("runs.js", JS, include_str!("../../console/runs.js")),
     ("domains.js", JS, include_str!("../../console/domains.js")),
     ("datasets.js", JS, include_str!("../../console/datasets.js")),
+    (
+        "experiments.js",
+        JS,
+        include_str!("../../console/experiments.js"),
+    ),
 ];
 
 const JS: &str = "text/javascript; charset=utf-8";
