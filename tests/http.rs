@@ -681,6 +681,85 @@ async fn limits_answer_429_with_the_error_body() {
 }
 
 #[tokio::test]
+async fn an_ended_session_frees_its_slot_and_stays_readable() {
+    let mut config = support::config();
+    config.service.max_sessions_per_user = 2;
+    let app = TestApp::start_with(config).await;
+    let token = app.user("lab").await;
+    let create = |max_steps: usize| json!({"domain": "tiger", "particles": 100, "world": {"seed": 3}, "max_steps": max_steps});
+    // One session played to its step limit, one ended by the world (opening a door is done).
+    let (status, by_limit) = app.post(&token, "/v1/sessions", create(1)).await;
+    assert_eq!(status, 201, "{by_limit}");
+    let by_limit = by_limit["id"].as_str().unwrap().to_string();
+    let (status, step) = app
+        .post(
+            &token,
+            &format!("/v1/sessions/{by_limit}/step"),
+            json!({"action": "LISTEN"}),
+        )
+        .await;
+    assert_eq!(
+        (status.as_u16(), &step["ended"]),
+        (200, &json!(true)),
+        "{step}"
+    );
+    let (status, by_done) = app.post(&token, "/v1/sessions", create(20)).await;
+    assert_eq!(status, 201, "{by_done}");
+    let by_done = by_done["id"].as_str().unwrap().to_string();
+    let (status, step) = app
+        .post(
+            &token,
+            &format!("/v1/sessions/{by_done}/step"),
+            json!({"action": "OPEN_LEFT"}),
+        )
+        .await;
+    assert_eq!(
+        (status.as_u16(), &step["done"]),
+        (200, &json!(true)),
+        "{step}"
+    );
+    // Both ended, so two more fit under the cap of 2; the next is refused.
+    for _ in 0..2 {
+        let (status, body) = app.post(&token, "/v1/sessions", create(20)).await;
+        assert_eq!(status, 201, "an ended session still held its slot: {body}");
+    }
+    let (status, refused) = app.post(&token, "/v1/sessions", create(20)).await;
+    assert_eq!(
+        (status.as_u16(), refused["code"].as_str()),
+        (429, Some("too_many_sessions")),
+        "{refused}"
+    );
+    let message = refused["message"].as_str().unwrap();
+    assert!(
+        message.contains("2 of your sessions are open") && message.contains("limit per user is 2"),
+        "{message}"
+    );
+    assert!(
+        message.contains("DELETE") && message.contains("end"),
+        "{message}"
+    );
+    // The ended sessions are still readable, and listed, until deleted.
+    for id in [&by_limit, &by_done] {
+        let (status, view) = app.get(&token, &format!("/v1/sessions/{id}")).await;
+        assert_eq!(
+            (status.as_u16(), &view["ended"]),
+            (200, &json!(true)),
+            "{view}"
+        );
+    }
+    let (_, list) = app.get(&token, "/v1/sessions").await;
+    assert_eq!(list["sessions"].as_array().unwrap().len(), 4, "{list}");
+    // Deleting an open one frees a slot.
+    let open = list["sessions"][0]["id"].as_str().unwrap().to_string();
+    let (status, _) = app
+        .call("DELETE", &token, &format!("/v1/sessions/{open}"), None)
+        .await;
+    assert_eq!(status, 204);
+    let (status, body) = app.post(&token, "/v1/sessions", create(20)).await;
+    assert_eq!(status, 201, "{body}");
+}
+
+#[tokio::test]
 async fn a_session_survives_a_restart_and_the_same_seeds_give_the_same_episode() {
     let app = TestApp::start().await;
     let token = app.user("frank").await;

@@ -81,6 +81,20 @@ impl Store {
     }
 
     /// How many open sessions `user_id` has.
+    /// How many of `user_id`'s open sessions can still take a step: neither done nor at their
+    /// step limit (the resolved `max_steps` of their settings). Ended ones stay readable until
+    /// closed but do not count toward the open-session cap.
+    pub async fn unended_sessions(&self, user_id: &str) -> Result<i64, StoreError> {
+        let (n,): (i64,) = sqlx::query_as(
+            "SELECT COUNT(*) FROM sessions WHERE user_id = ? AND closed_at IS NULL AND NOT done \
+             AND steps < json_extract(settings, '$.max_steps')",
+        )
+        .bind(user_id)
+        .fetch_one(&self.pool)
+        .await?;
+        Ok(n)
+    }
+
     pub async fn open_sessions(&self, user_id: &str) -> Result<i64, StoreError> {
         let (n,): (i64,) =
             sqlx::query_as("SELECT COUNT(*) FROM sessions WHERE user_id = ? AND closed_at IS NULL")
