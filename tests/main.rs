@@ -13,6 +13,7 @@ mod episodes;
 mod fake_llm;
 mod hostile;
 mod http;
+mod lab_load;
 mod learning;
 mod own_domain;
 mod planning;

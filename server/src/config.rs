@@ -11,7 +11,7 @@ use std::time::Duration;
 pub struct SandboxLimits {
     /// Largest accepted source, in bytes.
     pub max_source_bytes: usize,
-    /// Compiles allowed to run at once (across all users).
+    /// Compiles allowed to run at once (across all users, granted fairly between them).
     pub max_concurrent_compiles: usize,
     /// Wall-clock limit of one rustc run; the whole process group is killed past it.
     pub compile_timeout: Duration,
@@ -78,6 +78,9 @@ pub struct ServiceLimits {
     pub rate_per_second: u32,
     /// Requests per user allowed in a burst above the sustained rate.
     pub rate_burst: u32,
+    /// Bytes the live sessions kept in memory may hold (an estimate); past it the least
+    /// recently used are dropped and restored from the store on their next request.
+    pub session_cache_bytes: usize,
 }
 
 impl Default for ServiceLimits {
@@ -88,6 +91,7 @@ impl Default for ServiceLimits {
             max_runs_per_user: 2,
             rate_per_second: 2000,
             rate_burst: 4000,
+            session_cache_bytes: crate::sessions::DEFAULT_CACHE_BYTES,
         }
     }
 }

@@ -4,11 +4,15 @@
 //! belief-space planner (or POMCP) and filtering the belief with its particle filter.
 //!
 //! `SandboxModel` enumerates each condition's outcome distribution once (deterministic
-//! conditions are one guest call) and keeps it for the model's lifetime, so the planners and the
-//! filter ask the guest again only where a model is stochastic and not enumerable.
+//! conditions are one guest call) and keeps it in a [`SharedDistributions`] (its own, or one
+//! shared by every model of the same program, as planning sessions of one model set do), so the
+//! planners and the filter ask the guest again only where a model is stochastic and not
+//! enumerable.
 //!
 //! Blocking (it runs guests); async callers wrap it in `spawn_blocking`. Everything is seeded:
 //! the same domain, program, settings and seed give the same episode.
+
+use std::sync::{Arc, Mutex};
 
 use guest_sdk::{abi, ModelKind};
 use rand::{Rng, SeedableRng};
@@ -44,7 +48,95 @@ const PLANNER_SEED: u64 = 0xD1B5_4A32_D192_ED03;
 pub struct SandboxModel {
     instance: GuestInstance,
     paths: usize,
-    enumerations: Enumerations,
+    distributions: Arc<SharedDistributions>,
+}
+
+/// Bytes of exact distributions one [`SharedDistributions`] holds before it is cleared.
+pub const SHARED_DISTRIBUTION_BYTES: usize = 64 << 20;
+
+/// The exact distributions of one program's conditions, shared by every [`SandboxModel`] of that
+/// program (planning sessions of one model set): a condition's exact distribution depends only
+/// on the program and the condition, so it is enumerated once for all of them. Bounded by an
+/// estimate of its bytes; when full it is cleared (every entry can be enumerated again).
+///
+/// The lock is held only to look up and to insert, never while the guest enumerates, so
+/// sessions that miss at once may enumerate the same condition twice (the results are equal).
+pub struct SharedDistributions {
+    maps: Mutex<DistributionMaps>,
+    budget_bytes: usize,
+}
+
+/// Conditions (canonical bytes) to their shared exact outcomes, None where not enumerable.
+type SharedMap<T> = FxHashMap<Vec<u8>, Option<Arc<T>>>;
+
+#[derive(Default)]
+struct DistributionMaps {
+    transitions: SharedMap<Outcomes<Vec<u8>>>,
+    observations: SharedMap<Outcomes<Vec<u8>>>,
+    rewards: SharedMap<Outcomes<(f64, bool)>>,
+    bytes: usize,
+}
+
+/// What a map entry costs beyond its bytes (hash table slot, Arc and Vec headers), roughly.
+const ENTRY_OVERHEAD: usize = 96;
+
+fn wire_outcomes_bytes(outcomes: &Option<Arc<Outcomes<Vec<u8>>>>) -> usize {
+    outcomes.as_ref().map_or(0, |o| {
+        o.iter()
+            .map(|(wire, _)| wire.len() + std::mem::size_of::<(Vec<u8>, f64)>())
+            .sum()
+    })
+}
+
+impl SharedDistributions {
+    /// An empty cache holding at most about `budget_bytes`.
+    pub fn new(budget_bytes: usize) -> SharedDistributions {
+        SharedDistributions {
+            maps: Mutex::new(DistributionMaps::default()),
+            budget_bytes,
+        }
+    }
+
+    /// The estimated bytes held now.
+    pub fn bytes(&self) -> usize {
+        self.maps.lock().expect("distribution cache").bytes
+    }
+
+    /// Conditions held now (of every kind).
+    pub fn len(&self) -> usize {
+        let maps = self.maps.lock().expect("distribution cache");
+        maps.transitions.len() + maps.observations.len() + maps.rewards.len()
+    }
+
+    /// Whether nothing is held.
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    /// `pick(maps)[condition]`, computed by `compute` on a miss (without the lock) and kept.
+    fn get_or_compute<T>(
+        &self,
+        pick: fn(&mut DistributionMaps) -> &mut SharedMap<T>,
+        size: fn(&Option<Arc<T>>) -> usize,
+        condition: Vec<u8>,
+        compute: impl FnOnce(&[u8]) -> Result<Option<T>, RunFailure>,
+    ) -> Result<Option<Arc<T>>, RunFailure> {
+        if let Some(known) =
+            pick(&mut self.maps.lock().expect("distribution cache")).get(&condition)
+        {
+            return Ok(known.clone());
+        }
+        let value = compute(&condition)?.map(Arc::new);
+        let cost = condition.len() + size(&value) + ENTRY_OVERHEAD;
+        let mut maps = self.maps.lock().expect("distribution cache");
+        if maps.bytes + cost > self.budget_bytes {
+            *maps = DistributionMaps::default();
+        }
+        if pick(&mut maps).insert(condition, value.clone()).is_none() {
+            maps.bytes += cost;
+        }
+        Ok(value)
+    }
 }
 
 /// A model's exact distributions per condition (its canonical bytes), each enumerated once: the
@@ -153,44 +245,90 @@ fn cached<T>(
 }
 
 impl SandboxModel {
-    /// Wraps an instance of a program exporting all four kinds.
+    /// Wraps an instance of a program exporting all four kinds, with a cache of its own.
     pub fn new(instance: GuestInstance) -> SandboxModel {
+        SandboxModel::sharing(
+            instance,
+            Arc::new(SharedDistributions::new(SHARED_DISTRIBUTION_BYTES)),
+        )
+    }
+
+    /// Wraps an instance that keeps its exact distributions in `distributions`, shared with
+    /// every other model of the same program.
+    pub fn sharing(
+        instance: GuestInstance,
+        distributions: Arc<SharedDistributions>,
+    ) -> SandboxModel {
         SandboxModel {
             instance,
             paths: OBSERVATION_PATHS,
-            enumerations: Enumerations::default(),
+            distributions,
         }
     }
 
-    /// The caches, and the instance's enumeration within the path budget for them to ask.
-    fn parts(
-        &mut self,
-    ) -> (
-        &mut Enumerations,
-        impl FnMut(ModelKind, &[u8]) -> Enumerated + '_,
-    ) {
-        let (instance, paths) = (&mut self.instance, self.paths);
-        let enumerate = move |kind: ModelKind, condition: &[u8]| {
-            let effort = Effort {
-                paths,
-                samples: 0,
-                seed: 0,
-            };
-            Ok(
-                match evaluate::distribution(instance, kind, condition, effort)? {
-                    Distribution::Exact { probabilities, .. } => {
-                        Some(probabilities.into_iter().collect())
-                    }
-                    Distribution::Sampled { .. } => None,
-                },
-            )
+    /// The exact outcomes of `condition` under `kind` within the path budget, None where the
+    /// model cannot be enumerated there.
+    fn enumerate(&mut self, kind: ModelKind, condition: &[u8]) -> Enumerated {
+        let effort = Effort {
+            paths: self.paths,
+            samples: 0,
+            seed: 0,
         };
-        (&mut self.enumerations, enumerate)
+        Ok(
+            match evaluate::distribution(&mut self.instance, kind, condition, effort)? {
+                Distribution::Exact { probabilities, .. } => {
+                    Some(probabilities.into_iter().collect())
+                }
+                Distribution::Sampled { .. } => None,
+            },
+        )
+    }
+
+    fn transition_outcomes(
+        &mut self,
+        state: &[u8],
+        action: &[u8],
+    ) -> Result<Option<Arc<Outcomes<Vec<u8>>>>, RunFailure> {
+        let shared = self.distributions.clone();
+        shared.get_or_compute(
+            |m| &mut m.transitions,
+            wire_outcomes_bytes,
+            [state, action].concat(),
+            |c| self.enumerate(ModelKind::Transition, c),
+        )
+    }
+
+    fn observation_outcomes(
+        &mut self,
+        next_state: &[u8],
+        action: &[u8],
+    ) -> Result<Option<Arc<Outcomes<Vec<u8>>>>, RunFailure> {
+        let shared = self.distributions.clone();
+        shared.get_or_compute(
+            |m| &mut m.observations,
+            wire_outcomes_bytes,
+            [next_state, action].concat(),
+            |c| self.enumerate(ModelKind::Observation, c),
+        )
     }
 
     /// An instance of `program` seeded with `seed`, wrapped.
     pub fn instantiate(program: &Program, seed: u64) -> Result<SandboxModel, RunFailure> {
         Ok(SandboxModel::new(program.instantiate(seed)?))
+    }
+
+    /// An instance of `program` seeded with `seed`, keeping its distributions in `shared`.
+    pub fn instantiate_sharing(
+        program: &Program,
+        seed: u64,
+        shared: Arc<SharedDistributions>,
+    ) -> Result<SandboxModel, RunFailure> {
+        Ok(SandboxModel::sharing(program.instantiate(seed)?, shared))
+    }
+
+    /// The guest's linear memory in bytes (for estimating what a live session holds).
+    pub fn memory_bytes(&self) -> usize {
+        self.instance.memory_bytes()
     }
 
     /// The instance, for codec calls (JSON/wire conversions draw nothing).
@@ -226,8 +364,10 @@ impl Model for SandboxModel {
         action: &[u8],
         observation: &[u8],
     ) -> Result<Option<f64>, RunFailure> {
-        let (enumerations, mut enumerate) = self.parts();
-        enumerations.observation_probability(next_state, action, observation, &mut enumerate)
+        Ok(self.observation_outcomes(next_state, action)?.map(|d| {
+            d.binary_search_by(|(o, _)| o.as_slice().cmp(observation))
+                .map_or(0.0, |i| d[i].1)
+        }))
     }
 
     fn sample_reward(
@@ -248,10 +388,9 @@ impl Model for SandboxModel {
         state: &[u8],
         action: &[u8],
     ) -> Result<Option<Outcomes<Vec<u8>>>, RunFailure> {
-        let (enumerations, mut enumerate) = self.parts();
-        Ok(enumerations
-            .transition(state, action, &mut enumerate)?
-            .clone())
+        Ok(self
+            .transition_outcomes(state, action)?
+            .map(|d| d.as_ref().clone()))
     }
 
     fn observation_distribution(
@@ -259,10 +398,9 @@ impl Model for SandboxModel {
         next_state: &[u8],
         action: &[u8],
     ) -> Result<Option<Outcomes<Vec<u8>>>, RunFailure> {
-        let (enumerations, mut enumerate) = self.parts();
-        Ok(enumerations
-            .observation(next_state, action, &mut enumerate)?
-            .clone())
+        Ok(self
+            .observation_outcomes(next_state, action)?
+            .map(|d| d.as_ref().clone()))
     }
 
     fn reward_distribution(
@@ -271,10 +409,25 @@ impl Model for SandboxModel {
         action: &[u8],
         next_state: &[u8],
     ) -> Result<Option<Outcomes<(f64, bool)>>, RunFailure> {
-        let (enumerations, mut enumerate) = self.parts();
-        Ok(enumerations
-            .reward(state, action, next_state, &mut enumerate)?
-            .clone())
+        let shared = self.distributions.clone();
+        let outcomes = shared.get_or_compute(
+            |m| &mut m.rewards,
+            |o| o.as_ref().map_or(0, |o| o.len() * 24),
+            [state, action, next_state].concat(),
+            |c| match self.enumerate(ModelKind::Reward, c)? {
+                Some(outcomes) => outcomes
+                    .into_iter()
+                    .map(|(wire, p)| {
+                        guest_sdk::wire::decode(&wire)
+                            .map(|value| (value, p))
+                            .map_err(|e| RunFailure::BadOutput(format!("reward: {e}")))
+                    })
+                    .collect::<Result<Vec<_>, _>>()
+                    .map(Some),
+                None => Ok(None),
+            },
+        )?;
+        Ok(outcomes.map(|d| d.as_ref().clone()))
     }
 }
 
@@ -579,5 +732,43 @@ impl EpisodeMeans {
             ),
             mean_steps: mean(results.iter().map(|r| r.steps as f64).collect()),
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_shared_distribution_is_computed_once_and_the_cache_is_cleared_past_its_budget() {
+        let shared = SharedDistributions::new(4 * (ENTRY_OVERHEAD + 64));
+        let mut computed = 0;
+        let mut get = |condition: &[u8]| {
+            shared
+                .get_or_compute(
+                    |m| &mut m.transitions,
+                    wire_outcomes_bytes,
+                    condition.to_vec(),
+                    |c| {
+                        computed += 1;
+                        Ok(Some(vec![(c.to_vec(), 1.0)]))
+                    },
+                )
+                .unwrap()
+        };
+        let first = get(b"one");
+        let again = get(b"one");
+        assert!(Arc::ptr_eq(
+            first.as_ref().unwrap(),
+            again.as_ref().unwrap()
+        ));
+        for c in [b"two", b"thr", b"fou", b"fiv"] {
+            get(c);
+        }
+        drop(get);
+        assert_eq!(computed, 5);
+        // Five entries of about 160 bytes do not fit in 640: the cache was cleared once.
+        assert!(shared.len() < 5 && !shared.is_empty(), "{}", shared.len());
+        assert!(shared.bytes() <= 4 * (ENTRY_OVERHEAD + 64));
     }
 }

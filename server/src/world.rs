@@ -33,6 +33,11 @@ impl World {
         Ok(world)
     }
 
+    /// The bytes of the oracle instance's linear memory.
+    pub fn memory_bytes(&self) -> usize {
+        self.instance.memory_bytes()
+    }
+
     /// The current state's canonical bytes.
     pub fn state_wire(&self) -> &[u8] {
         &self.state

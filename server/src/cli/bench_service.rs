@@ -1,6 +1,7 @@
 //! `pomdp-coder bench service`: the REST service under load, measured from outside. The server
 //! runs as its own process (this binary's `serve`, on a free loopback port), so its resident
-//! memory is its own; clients step Tiger sessions with the oracle model set over HTTP.
+//! memory is its own; clients step Tiger sessions with the oracle model set over HTTP, then, on a
+//! fresh server with the default limits, play MiniGrid Lava episodes as a lab's script would.
 //!
 //! [`load`] is also what the integration test runs against an in-process server.
 
@@ -142,6 +143,273 @@ pub async fn load(
     }
 }
 
+/// One HTTP call's status and JSON body (Null when it has none).
+async fn call(
+    client: &reqwest::Client,
+    method: reqwest::Method,
+    url: String,
+    token: &str,
+    body: Option<&Value>,
+) -> Result<(u16, Value), String> {
+    let mut request = client.request(method, url).bearer_auth(token);
+    if let Some(body) = body {
+        request = request.json(body);
+    }
+    let response = request.send().await.map_err(|e| e.to_string())?;
+    let status = response.status().as_u16();
+    let text = response.text().await.map_err(|e| e.to_string())?;
+    Ok((
+        status,
+        serde_json::from_str(&text).unwrap_or(Value::String(text)),
+    ))
+}
+
+/// `clients` concurrent clients playing MiniGrid Lava episodes the way a lab's script does: each
+/// creates a session (oracle models, simulated world, the domain's planner settings), asks for a
+/// plan and steps the planned action until the episode ends, then starts a new session without
+/// deleting the ended one, for `duration`. The latencies are of plan-and-step pairs.
+pub async fn load_lava(base: &str, token: &str, clients: usize, duration: Duration) -> LoadReport {
+    let client = reqwest::Client::builder()
+        .pool_max_idle_per_host(clients)
+        .timeout(Duration::from_secs(60))
+        .build()
+        .expect("an HTTP client");
+    let started = Instant::now();
+    let deadline = started + duration;
+    let mut tasks = Vec::new();
+    for c in 0..clients {
+        let (client, base, token) = (client.clone(), base.to_string(), token.to_string());
+        tasks.push(tokio::spawn(async move {
+            let (mut latencies, mut errors, mut sessions) = (Vec::new(), Vec::new(), 0usize);
+            let mut seed = c as u64 * 1_000_003;
+            'episodes: while Instant::now() < deadline {
+                seed += 1;
+                let create =
+                    json!({"domain": "minigrid-lava", "world": {"seed": seed}, "seed": seed});
+                let id = match call(
+                    &client,
+                    reqwest::Method::POST,
+                    format!("{base}/v1/sessions"),
+                    &token,
+                    Some(&create),
+                )
+                .await
+                {
+                    Ok((201, v)) => v["id"].as_str().map(String::from),
+                    Ok((status, v)) => {
+                        errors.push(format!("create: {status} {v}"));
+                        None
+                    }
+                    Err(e) => {
+                        errors.push(format!("create: {e}"));
+                        None
+                    }
+                };
+                let Some(id) = id else {
+                    // Do not spin on a refusal.
+                    tokio::time::sleep(Duration::from_millis(50)).await;
+                    continue;
+                };
+                sessions += 1;
+                while Instant::now() < deadline {
+                    let t = Instant::now();
+                    let plan = match call(
+                        &client,
+                        reqwest::Method::POST,
+                        format!("{base}/v1/sessions/{id}/plan"),
+                        &token,
+                        Some(&json!({})),
+                    )
+                    .await
+                    {
+                        Ok((200, plan)) => plan,
+                        other => {
+                            errors.push(format!("plan: {other:?}"));
+                            continue 'episodes;
+                        }
+                    };
+                    let step = json!({"action": plan["action"]});
+                    match call(
+                        &client,
+                        reqwest::Method::POST,
+                        format!("{base}/v1/sessions/{id}/step"),
+                        &token,
+                        Some(&step),
+                    )
+                    .await
+                    {
+                        Ok((200, answer)) => {
+                            latencies.push(t.elapsed().as_secs_f64() * 1000.0);
+                            if answer["ended"] == true {
+                                continue 'episodes;
+                            }
+                        }
+                        other => {
+                            errors.push(format!("step: {other:?}"));
+                            continue 'episodes;
+                        }
+                    }
+                }
+            }
+            (latencies, errors, sessions)
+        }));
+    }
+    let mut latencies = Vec::new();
+    let mut errors = Vec::new();
+    let mut sessions = 0;
+    for task in tasks {
+        let (l, e, s) = task.await.expect("a load client");
+        latencies.extend(l);
+        errors.extend(e);
+        sessions += s;
+    }
+    let seconds = started.elapsed().as_secs_f64();
+    latencies.sort_by(|a, b| a.total_cmp(b));
+    LoadReport {
+        clients,
+        seconds,
+        steps: latencies.len(),
+        errors: errors.len(),
+        error_samples: errors.into_iter().take(5).collect(),
+        steps_per_second: latencies.len() as f64 / seconds,
+        p50_ms: percentile(&latencies, 0.50),
+        p99_ms: percentile(&latencies, 0.99),
+        max_ms: latencies.last().copied().unwrap_or(f64::NAN),
+        sessions,
+    }
+}
+
+/// Memory of the Lava scenario: `live` sessions created and each planned and stepped once, then
+/// every session of the user (these and any others) deleted. Returns the resident MiB of `pid`
+/// with them live.
+async fn lava_sessions(base: &str, token: &str, pid: u32, live: usize) -> anyhow::Result<f64> {
+    let client = reqwest::Client::new();
+    for i in 0..live {
+        let create =
+            json!({"domain": "minigrid-lava", "world": {"seed": 5000 + i}, "seed": 5000 + i});
+        let (status, session) = call(
+            &client,
+            reqwest::Method::POST,
+            format!("{base}/v1/sessions"),
+            token,
+            Some(&create),
+        )
+        .await
+        .map_err(|e| anyhow!(e))?;
+        anyhow::ensure!(status == 201, "a Lava session: {status} {session}");
+        let id = session["id"].as_str().unwrap_or_default();
+        let (_, plan) = call(
+            &client,
+            reqwest::Method::POST,
+            format!("{base}/v1/sessions/{id}/plan"),
+            token,
+            Some(&json!({})),
+        )
+        .await
+        .map_err(|e| anyhow!(e))?;
+        call(
+            &client,
+            reqwest::Method::POST,
+            format!("{base}/v1/sessions/{id}/step"),
+            token,
+            Some(&json!({"action": plan["action"]})),
+        )
+        .await
+        .map_err(|e| anyhow!(e))?;
+    }
+    Ok(rss_of(pid))
+}
+
+/// Deletes every open session of the user.
+async fn delete_all(base: &str, token: &str) -> anyhow::Result<usize> {
+    let client = reqwest::Client::new();
+    let (_, list) = call(
+        &client,
+        reqwest::Method::GET,
+        format!("{base}/v1/sessions"),
+        token,
+        None,
+    )
+    .await
+    .map_err(|e| anyhow!(e))?;
+    let ids: Vec<String> = list["sessions"]
+        .as_array()
+        .map(|s| {
+            s.iter()
+                .filter_map(|v| v["id"].as_str().map(String::from))
+                .collect()
+        })
+        .unwrap_or_default();
+    for id in &ids {
+        call(
+            &client,
+            reqwest::Method::DELETE,
+            format!("{base}/v1/sessions/{id}"),
+            token,
+            None,
+        )
+        .await
+        .map_err(|e| anyhow!(e))?;
+    }
+    Ok(ids.len())
+}
+
+/// What the Lava scenario measured.
+#[derive(Clone, Debug, Serialize)]
+pub struct LavaReport {
+    pub load: LoadReport,
+    pub idle_rss_mib: f64,
+    pub rss_mib_with_live_sessions: f64,
+    pub live_sessions: usize,
+    pub rss_mib_at_the_end: f64,
+    pub rss_mib_after_deleting_all: f64,
+    pub sessions_deleted: usize,
+}
+
+/// The Lava scenario on a fresh server (default limits but the session cap of the bench user).
+fn lava(data: &Path, token: &str, clients: usize, seconds: u64) -> anyhow::Result<LavaReport> {
+    let server = start_server_with(data, &[])?;
+    let pid = server.child.id();
+    let rt = tokio::runtime::Runtime::new()?;
+    let report = rt.block_on(async {
+        let base = &server.base;
+        // Warm up: the oracle is compiled once per data folder.
+        let client = reqwest::Client::new();
+        let (status, warm) = call(
+            &client,
+            reqwest::Method::POST,
+            format!("{base}/v1/sessions"),
+            token,
+            Some(&json!({"domain": "minigrid-lava", "world": {"seed": 0}})),
+        )
+        .await
+        .map_err(|e| anyhow!(e))?;
+        anyhow::ensure!(status == 201, "warm-up Lava session: {warm}");
+        delete_all(base, token).await?;
+        tokio::time::sleep(Duration::from_millis(500)).await;
+        let idle = rss_of(pid);
+        let live = 60;
+        let with_live = lava_sessions(base, token, pid, live).await?;
+        delete_all(base, token).await?;
+        let load = load_lava(base, token, clients, Duration::from_secs(seconds)).await;
+        let at_end = rss_of(pid);
+        let deleted = delete_all(base, token).await?;
+        // Memory is given back after a close at most once a second.
+        tokio::time::sleep(Duration::from_millis(1500)).await;
+        Ok::<_, anyhow::Error>(LavaReport {
+            load,
+            idle_rss_mib: idle,
+            rss_mib_with_live_sessions: with_live,
+            live_sessions: live,
+            rss_mib_at_the_end: at_end,
+            rss_mib_after_deleting_all: rss_of(pid),
+            sessions_deleted: deleted,
+        })
+    })?;
+    drop(server);
+    Ok(report)
+}
+
 /// The resident memory of process `pid`, in MiB.
 fn rss_of(pid: u32) -> f64 {
     let status = std::fs::read_to_string(format!("/proc/{pid}/status")).unwrap_or_default();
@@ -166,9 +434,15 @@ impl Drop for Server {
 }
 
 fn start_server(data: &Path) -> anyhow::Result<Server> {
+    start_server_with(data, &["--max-sessions", "1000"])
+}
+
+/// The server with `args` beyond its address and data folder (the defaults otherwise).
+fn start_server_with(data: &Path, args: &[&str]) -> anyhow::Result<Server> {
     let exe = std::env::current_exe()?;
     let mut child = Command::new(exe)
-        .args(["serve", "--addr", "127.0.0.1:0", "--max-sessions", "1000"])
+        .args(["serve", "--addr", "127.0.0.1:0"])
+        .args(args)
         .arg("--data")
         .arg(data)
         .stdout(Stdio::piped())
@@ -212,7 +486,7 @@ pub fn run(
     let server = start_server(&data)?;
     let pid = server.child.id();
     let rt = tokio::runtime::Runtime::new()?;
-    rt.block_on(async {
+    let tiger = rt.block_on(async {
         let client = reqwest::Client::new();
         let auth = format!("Bearer {token}");
         // Warm up: the oracle is compiled once per data folder.
@@ -258,9 +532,7 @@ pub fn run(
             "open_sessions": open,
             "learning_run_started": learning == 201,
         });
-        if json_out {
-            println!("{}", serde_json::to_string_pretty(&value)?);
-        } else {
+        if !json_out {
             println!("service benchmark: {clients} clients stepping Tiger sessions (3000 particles, oracle models, simulated world) for {seconds} s");
             println!("  steps: {} in {:.1} s = {:.0} steps/s; errors: {}", report.steps, report.seconds, report.steps_per_second, report.errors);
             println!("  step latency: p50 {:.2} ms, p99 {:.2} ms, max {:.2} ms", report.p50_ms, report.p99_ms, report.max_ms);
@@ -270,8 +542,33 @@ pub fn run(
                 println!("  error: {e}");
             }
         }
-        Ok::<_, anyhow::Error>(())
+        Ok::<_, anyhow::Error>(value)
     })?;
     drop(server);
+    let lava = lava(&data, &token, clients, seconds)?;
+    if json_out {
+        println!(
+            "{}",
+            serde_json::to_string_pretty(&json!({"tiger": tiger, "minigrid_lava": lava}))?
+        );
+    } else {
+        let l = &lava.load;
+        println!("MiniGrid Lava: {clients} clients playing episodes (plan, then step the planned action, to the end; a new session per episode, ended ones not deleted; oracle models, simulated world, the domain's planner settings; default server limits) for {seconds} s");
+        println!(
+            "  plan-and-step pairs: {} in {:.1} s = {:.0} pairs/s; errors: {}; sessions played: {}",
+            l.steps, l.seconds, l.steps_per_second, l.errors, l.sessions
+        );
+        println!(
+            "  pair latency: p50 {:.1} ms, p99 {:.1} ms, max {:.1} ms",
+            l.p50_ms, l.p99_ms, l.max_ms
+        );
+        println!(
+            "  server resident memory: idle {:.1} MiB; with {} live sessions (each planned and stepped once) {:.1} MiB; at the end of the run {:.1} MiB; after deleting all {} sessions {:.1} MiB",
+            lava.idle_rss_mib, lava.live_sessions, lava.rss_mib_with_live_sessions, lava.rss_mib_at_the_end, lava.sessions_deleted, lava.rss_mib_after_deleting_all
+        );
+        for e in &l.error_samples {
+            println!("  error: {e}");
+        }
+    }
     Ok(())
 }

@@ -159,6 +159,9 @@ enum Command {
         /// Requests per user allowed in a burst.
         #[arg(long, env = "POMDP_CODER_RATE_BURST", default_value_t = ServiceLimits::default().rate_burst)]
         rate_burst: u32,
+        /// MiB the live sessions kept in memory may hold (least recently used dropped past it).
+        #[arg(long, env = "POMDP_CODER_SESSION_CACHE_MIB", default_value_t = ServiceLimits::default().session_cache_bytes >> 20)]
+        session_cache_mib: usize,
     },
     /// Users and tokens (run on the server's machine, against its data folder).
     Admin {
@@ -493,6 +496,7 @@ fn run(command: Command) -> anyhow::Result<()> {
             max_runs,
             rate,
             rate_burst,
+            session_cache_mib,
         } => {
             init_tracing();
             let mut config = Config::new(dir.data);
@@ -502,6 +506,7 @@ fn run(command: Command) -> anyhow::Result<()> {
                 max_runs_per_user: max_runs,
                 rate_per_second: rate,
                 rate_burst,
+                session_cache_bytes: session_cache_mib << 20,
             };
             runtime()?.block_on(async {
                 let options = crate::http::Options {

@@ -4,12 +4,14 @@
 //! - [`libs`]: the prebuilt SDK and domain libraries, built once and cached.
 //! - [`rustc`]: the bounded child process (cleared environment, limits, process-group kill).
 //! - [`diagnostics`]: rustc's diagnostics, kept to the candidate's own lines for the LLM.
+//! - [`fair`]: the compile slots, shared fairly between users.
 //!
 //! A candidate that is rejected or fails to compile is data ([`BuildFailure`]), returned as an
 //! outcome; [`CompileError`] means the service itself could not compile (a missing toolchain,
 //! a broken cache). This module depends only on the SDK, the domain folder and the filesystem.
 
 pub mod diagnostics;
+pub mod fair;
 pub mod libs;
 pub mod rustc;
 pub mod validate;
@@ -21,7 +23,7 @@ use std::sync::{Arc, Mutex};
 
 use guest_sdk::Export;
 use serde::Serialize;
-use tokio::sync::{OnceCell, Semaphore};
+use tokio::sync::OnceCell;
 
 use crate::config::{Config, SandboxLimits};
 use crate::domain::Domain;
@@ -83,7 +85,7 @@ pub struct Compiler {
     toolchain: OnceCell<Toolchain>,
     sdk: OnceCell<SdkLibs>,
     domains: Mutex<HashMap<String, Arc<OnceCell<DomainLib>>>>,
-    permits: Semaphore,
+    permits: fair::FairSlots,
 }
 
 impl Compiler {
@@ -93,7 +95,7 @@ impl Compiler {
             toolchain: OnceCell::new(),
             sdk: OnceCell::new(),
             domains: Mutex::new(HashMap::new()),
-            permits: Semaphore::new(config.limits.max_concurrent_compiles.max(1)),
+            permits: fair::FairSlots::new(config.limits.max_concurrent_compiles),
         }
     }
 
@@ -202,7 +204,7 @@ impl Compiler {
         let toolchain = self.toolchain().await?.clone();
         let sdk = self.sdk().await?.clone();
         let lib = self.domain_lib(domain).await?;
-        let _permit = self.permits.acquire().await.expect("compile semaphore");
+        let _permit = self.permits.acquire().await;
         let job = CompileJob {
             source: source.to_string(),
             exports: exports.to_vec(),

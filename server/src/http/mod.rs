@@ -245,11 +245,10 @@ impl Application {
         let store = Store::open(&config.data_dir).await?;
         let programs = Arc::new(Programs::new(&config)?);
         let registry = Arc::new(Registry::of(&config));
-        let sessions = Arc::new(Sessions::new(
-            store.clone(),
-            programs.clone(),
-            registry.clone(),
-        ));
+        let sessions = Arc::new(
+            Sessions::new(store.clone(), programs.clone(), registry.clone())
+                .with_cache_bytes(config.service.session_cache_bytes),
+        );
         let llm = match options.llm.clone().or_else(LlmConfig::from_env) {
             Some(c) => Some(Arc::new(ChatClient::new(c)?)),
             None => None,

@@ -18,6 +18,7 @@ use utoipa::ToSchema;
 use super::auth::Caller;
 use super::error::{ApiError, ApiJson, ErrorBody};
 use super::AppState;
+use crate::compile::fair::as_user;
 use crate::dataset::{self, Episode};
 use crate::domain::Domain;
 use crate::evaluate::{CoverageAnswer, DistributionAnswer, Effort};
@@ -203,16 +204,17 @@ pub async fn submit(
     let kind = request.kind;
     check_kind(&domain, kind, &request.source)?;
     let episodes = dataset_episodes(&state, &user.id, &domain, request.dataset.as_deref()).await?;
-    let codec = state
-        .programs
-        .codec(&domain)
-        .await
-        .map_err(ApiError::internal)?;
-    let built = state
-        .programs
-        .build(&domain, &request.source, &[kind])
-        .await
-        .map_err(ApiError::internal)?;
+    // Compiled in the caller's fair share of the compile slots.
+    let (codec, built) = as_user(&user.id, async {
+        let codec = state.programs.codec(&domain).await?;
+        let built = state
+            .programs
+            .build(&domain, &request.source, &[kind])
+            .await?;
+        Ok::<_, crate::compile::CompileError>((codec, built))
+    })
+    .await
+    .map_err(ApiError::internal)?;
     let effort = Effort {
         paths: state.config.limits.enumeration_paths,
         samples: domain.samples_for(kind) as u32,
@@ -306,16 +308,13 @@ pub async fn distribution(
     }
     let domain = state.registry.find(&caller.0.id, &row.domain)?;
     let kind = ProgramView::of(&row, false)?.kind;
-    let codec = state
-        .programs
-        .codec(&domain)
-        .await
-        .map_err(ApiError::internal)?;
-    let built = state
-        .programs
-        .build(&domain, &row.source, &[kind])
-        .await
-        .map_err(ApiError::internal)?;
+    let (codec, built) = as_user(&caller.0.id, async {
+        let codec = state.programs.codec(&domain).await?;
+        let built = state.programs.build(&domain, &row.source, &[kind]).await?;
+        Ok::<_, crate::compile::CompileError>((codec, built))
+    })
+    .await
+    .map_err(ApiError::internal)?;
     let program = built.program.map_err(|f| {
         ApiError::conflict(format!("the program no longer builds ({})", f.outcome()))
     })?;

@@ -176,6 +176,13 @@ impl GuestInstance {
         }
     }
 
+    /// The bytes of the guest's linear memory now (0 between a failure and the next call).
+    pub fn memory_bytes(&self) -> usize {
+        self.live
+            .as_ref()
+            .map_or(0, |live| live.memory.data_size(&live.store))
+    }
+
     /// Runs operation `op` on `input` with sampled draws.
     pub fn call(&mut self, op: u32, input: &[u8]) -> Result<Vec<u8>, RunFailure> {
         self.run(op, input).map_err(|e| match e {

@@ -17,7 +17,7 @@ use crate::domain::Domain;
 use crate::plan::{self, Belief, FilterSettings, PlannerKind, UpdateOutcome};
 use crate::render;
 use crate::sandbox::Program;
-use crate::session::SandboxModel;
+use crate::session::{SandboxModel, SharedDistributions};
 use crate::store::sessions::SessionRow;
 use crate::world::World;
 
@@ -360,9 +360,11 @@ impl Live {
         world_seed: Option<u64>,
         models_name: String,
         models: &Program,
+        distributions: Arc<SharedDistributions>,
         world: Option<&Program>,
     ) -> Result<(Live, SessionRow), SessionError> {
-        let mut model = SandboxModel::instantiate(models, mix(seed, 0, INIT))?;
+        let mut model =
+            SandboxModel::instantiate_sharing(models, mix(seed, 0, INIT), distributions)?;
         let actions = action_wires(&mut model, &domain)?;
         let belief = plan::initial_belief(&mut model, spec.particles)?;
         let world = match (world, world_seed) {
@@ -416,10 +418,12 @@ impl Live {
         steps: Vec<(i64, Value)>,
         domain: Arc<Domain>,
         models: &Program,
+        distributions: Arc<SharedDistributions>,
         world: Option<&Program>,
     ) -> Result<Live, SessionError> {
         let seed = row.seed as u64;
-        let mut model = SandboxModel::instantiate(models, mix(seed, 0, INIT))?;
+        let mut model =
+            SandboxModel::instantiate_sharing(models, mix(seed, 0, INIT), distributions)?;
         let actions = action_wires(&mut model, &domain)?;
         let belief = decode_belief(&row.belief)?;
         let world = match (world, &row.world_state) {
@@ -466,6 +470,21 @@ impl Live {
             row,
             _counted: crate::telemetry::metrics().live_session(),
         })
+    }
+
+    /// An estimate of the bytes this session holds: its guests' linear memories, its belief (in
+    /// memory and encoded in its row) and its history. The distributions it shares are not its
+    /// own and are not counted.
+    pub fn estimated_bytes(&self) -> usize {
+        const FIXED: usize = 16 << 10; // stores, instance handles, the row's strings
+        let guests =
+            self.model.memory_bytes() + self.world.as_ref().map_or(0, |w| w.memory_bytes());
+        let history: usize = self
+            .history
+            .iter()
+            .map(|(a, o)| a.len() + o.len() + 48)
+            .sum();
+        FIXED + guests + 2 * self.row.belief.len() + history
     }
 
     /// Replaces the cached row with the stored one (timestamps filled in).

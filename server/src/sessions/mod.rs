@@ -8,19 +8,24 @@
 //!
 //! Live sessions (instantiated guests) are cached in memory, each behind its own async mutex so
 //! that steps of one session run one at a time while different sessions run in parallel on the
-//! blocking pool.
+//! blocking pool. The cache is bounded by an estimate of the bytes its sessions hold (their
+//! guests' memories, beliefs and histories): past the budget the least recently used are dropped,
+//! and restored from the store on their next request as after a restart. What every session of
+//! one model set computes alike, the exact distributions of its conditions, is held once per
+//! program ([`SharedDistributions`]) while some live session uses it.
 
 mod live;
 pub mod spec;
 
 use std::collections::HashMap;
-use std::sync::{Arc, Mutex};
+use std::sync::{Arc, Mutex, Weak};
 
 use crate::domain::Domain;
 use crate::modelset::{self, ModelSetError};
 use crate::programs::Programs;
 use crate::registry::Registry;
 use crate::sandbox::{Program, RunFailure};
+use crate::session::{SharedDistributions, SHARED_DISTRIBUTION_BYTES};
 use crate::store::sessions::SessionRow;
 use crate::store::{Store, StoreError};
 
@@ -30,9 +35,8 @@ pub use live::{
 use live::{Live, StoredStep};
 pub use spec::{CreateSession, PlannerRequest, SessionSpec};
 
-/// Live sessions kept in memory before the least recently used are dropped (they reload from
-/// the store on their next request).
-const LIVE_CACHE: usize = 512;
+/// What a cache entry of a session not loaded costs in the estimate (its slot, its id).
+const EMPTY_SLOT_BYTES: usize = 256;
 
 /// Why a session operation did not happen.
 #[derive(Debug, thiserror::Error)]
@@ -64,12 +68,68 @@ impl From<RunFailure> for SessionError {
 
 type Slot = Arc<tokio::sync::Mutex<Option<Live>>>;
 
+/// A cached session: its slot, when it was last used, and the bytes it was estimated to hold.
+struct Cached {
+    slot: Slot,
+    used: u64,
+    bytes: usize,
+}
+
+/// The live-session cache: sessions by id, and the sum of their estimated bytes.
+#[derive(Default)]
+struct LiveCache {
+    sessions: HashMap<String, Cached>,
+    bytes: usize,
+}
+
+impl LiveCache {
+    /// Records `bytes` as what session `id` holds now, if it is still cached.
+    fn set_bytes(&mut self, id: &str, bytes: usize) {
+        if let Some(cached) = self.sessions.get_mut(id) {
+            self.bytes = self.bytes - cached.bytes + bytes;
+            cached.bytes = bytes;
+        }
+    }
+
+    fn remove(&mut self, id: &str) -> Option<Cached> {
+        let removed = self.sessions.remove(id)?;
+        self.bytes -= removed.bytes;
+        Some(removed)
+    }
+
+    /// Drops the least recently used sessions, other than `keep`, until the estimate is within
+    /// `budget`; returns how many were dropped.
+    fn evict_to(&mut self, budget: usize, keep: &str) -> usize {
+        let mut evicted = 0;
+        while self.bytes > budget {
+            let oldest = self
+                .sessions
+                .iter()
+                // A session a request holds is not dropped under it.
+                .filter(|(id, c)| id.as_str() != keep && Arc::strong_count(&c.slot) == 1)
+                .min_by_key(|(_, c)| c.used)
+                .map(|(id, _)| id.clone());
+            let Some(oldest) = oldest else { break };
+            self.remove(&oldest);
+            evicted += 1;
+        }
+        evicted
+    }
+}
+
+/// Default budget of the live-session cache, in bytes.
+pub const DEFAULT_CACHE_BYTES: usize = 256 << 20;
+
 /// The sessions of every user.
 pub struct Sessions {
     store: Store,
     programs: Arc<Programs>,
     registry: Arc<Registry>,
-    live: Mutex<HashMap<String, (Slot, u64)>>,
+    live: Mutex<LiveCache>,
+    cache_budget: usize,
+    /// The shared distributions of each model-set program some live session uses. The weak
+    /// program keeps its allocation, so an address is never reused while its entry exists.
+    distributions: Mutex<Vec<(Weak<Program>, Weak<SharedDistributions>)>>,
     clock: std::sync::atomic::AtomicU64,
 }
 
@@ -79,9 +139,43 @@ impl Sessions {
             store,
             programs,
             registry,
-            live: Mutex::new(HashMap::new()),
+            live: Mutex::new(LiveCache::default()),
+            cache_budget: DEFAULT_CACHE_BYTES,
+            distributions: Mutex::new(Vec::new()),
             clock: Default::default(),
         }
+    }
+
+    /// The same, with the live-session cache bounded by `bytes` (an estimate) instead.
+    pub fn with_cache_bytes(mut self, bytes: usize) -> Sessions {
+        self.cache_budget = bytes;
+        self
+    }
+
+    /// Live sessions in memory now, and the bytes they are estimated to hold.
+    pub fn cached(&self) -> (usize, usize) {
+        let cache = self.live.lock().expect("session cache");
+        let loaded = cache
+            .sessions
+            .values()
+            .filter(|c| c.bytes > EMPTY_SLOT_BYTES)
+            .count();
+        (loaded, cache.bytes)
+    }
+
+    /// The distributions shared by every live session of `program` (made on first use).
+    fn distributions_of(&self, program: &Arc<Program>) -> Arc<SharedDistributions> {
+        let mut all = self.distributions.lock().expect("distributions");
+        all.retain(|(p, d)| p.strong_count() > 0 && d.strong_count() > 0);
+        let known = all
+            .iter()
+            .find(|(p, _)| std::ptr::eq(p.as_ptr(), Arc::as_ptr(program)))
+            .and_then(|(_, d)| d.upgrade());
+        known.unwrap_or_else(|| {
+            let shared = Arc::new(SharedDistributions::new(SHARED_DISTRIBUTION_BYTES));
+            all.push((Arc::downgrade(program), Arc::downgrade(&shared)));
+            shared
+        })
     }
 
     /// The model set program named by `models`: `"oracle"`, or one of `user_id`'s model sets
@@ -99,10 +193,14 @@ impl Sessions {
                 SessionError::Invalid("models", format!("no model set `{models}` (use \"oracle\" or the id of one of your model sets)"))
             })?)
         };
-        let built = match &set {
-            None => modelset::oracle(&self.programs, domain).await,
-            Some(set) => modelset::program(&self.programs, domain, set).await,
-        };
+        // Built (when not cached) in the user's fair share of the compile slots.
+        let built = crate::compile::fair::as_user(user_id, async {
+            match &set {
+                None => modelset::oracle(&self.programs, domain).await,
+                Some(set) => modelset::program(&self.programs, domain, set).await,
+            }
+        })
+        .await;
         built.map_err(|e| match e {
             ModelSetError::Unusable(m) if set.is_none() => SessionError::Invalid("domain", m),
             ModelSetError::Unusable(m) => SessionError::Invalid("models", m),
@@ -124,6 +222,7 @@ impl Sessions {
             Some(_) => Some(self.models(user_id, &domain, "oracle").await?),
             None => None,
         };
+        let distributions = self.distributions_of(&models);
         let id = crate::store::new_id();
         let seed = request.seed.unwrap_or_else(rand::random::<u32>) as u64;
         let world_seed = request.world.as_ref().map(|w| w.seed);
@@ -140,6 +239,7 @@ impl Sessions {
                 world_seed,
                 models_name,
                 &models,
+                distributions,
                 world.as_deref(),
             )
         })
@@ -159,18 +259,35 @@ impl Sessions {
 
     fn insert_live(&self, live: Live) {
         let id = live.id.clone();
-        let tick = self.tick();
-        let mut map = self.live.lock().expect("session cache");
-        if map.len() >= LIVE_CACHE {
-            if let Some(oldest) = map
-                .iter()
-                .min_by_key(|(_, (_, t))| *t)
-                .map(|(k, _)| k.clone())
-            {
-                map.remove(&oldest);
+        let bytes = live.estimated_bytes();
+        let cached = Cached {
+            slot: Arc::new(tokio::sync::Mutex::new(Some(live))),
+            used: self.tick(),
+            bytes,
+        };
+        let evicted = {
+            let mut cache = self.live.lock().expect("session cache");
+            cache.bytes += bytes;
+            if let Some(old) = cache.sessions.insert(id.clone(), cached) {
+                cache.bytes -= old.bytes;
             }
+            cache.evict_to(self.cache_budget, &id)
+        };
+        if evicted > 0 {
+            give_back_memory();
         }
-        map.insert(id, (Arc::new(tokio::sync::Mutex::new(Some(live))), tick));
+    }
+
+    /// Records what session `id` holds after an operation, and evicts past the budget.
+    fn account(&self, id: &str, bytes: usize) {
+        let evicted = {
+            let mut cache = self.live.lock().expect("session cache");
+            cache.set_bytes(id, bytes);
+            cache.evict_to(self.cache_budget, id)
+        };
+        if evicted > 0 {
+            give_back_memory();
+        }
     }
 
     fn tick(&self) -> u64 {
@@ -190,12 +307,18 @@ impl Sessions {
         }
         let tick = self.tick();
         let slot = {
-            let mut map = self.live.lock().expect("session cache");
-            let entry = map
-                .entry(id.to_string())
-                .or_insert_with(|| (Arc::new(tokio::sync::Mutex::new(None)), tick));
-            entry.1 = tick;
-            entry.0.clone()
+            let mut cache = self.live.lock().expect("session cache");
+            let cache = &mut *cache;
+            let entry = cache.sessions.entry(id.to_string()).or_insert_with(|| {
+                cache.bytes += EMPTY_SLOT_BYTES;
+                Cached {
+                    slot: Arc::new(tokio::sync::Mutex::new(None)),
+                    used: tick,
+                    bytes: EMPTY_SLOT_BYTES,
+                }
+            });
+            entry.used = tick;
+            entry.slot.clone()
         };
         Ok(slot)
     }
@@ -221,11 +344,12 @@ impl Sessions {
             Some(live) => live,
             None => self.restore(user_id, id).await?,
         };
-        let (live, result) = run_blocking(move || {
+        let (live, result, bytes) = run_blocking(move || {
             let _timed = Timed::start(operation);
             let mut live = live;
             let result = f(&mut live);
-            (live, result)
+            let bytes = live.estimated_bytes();
+            (live, result, bytes)
         })
         .await?;
         // On failure the live session is dropped: the next request restores it from the store.
@@ -234,6 +358,10 @@ impl Sessions {
             Err(e) => {
                 if !matches!(e, SessionError::Model(_) | SessionError::Internal(_)) {
                     *guard = Some(live);
+                    drop(guard);
+                    self.account(id, bytes);
+                } else {
+                    self.account(id, EMPTY_SLOT_BYTES);
                 }
                 return Err(e);
             }
@@ -246,6 +374,8 @@ impl Sessions {
                 .await?;
         }
         *guard = Some(live);
+        drop(guard);
+        self.account(id, bytes);
         Ok(value)
     }
 
@@ -262,13 +392,22 @@ impl Sessions {
         let spec: SessionSpec = serde_json::from_str(&row.settings)
             .map_err(|e| SessionError::Internal(format!("stored settings of {id}: {e}")))?;
         let models = self.models(user_id, &domain, &row.models).await?;
+        let distributions = self.distributions_of(&models);
         let world = match row.world_seed {
             Some(_) => Some(self.models(user_id, &domain, "oracle").await?),
             None => None,
         };
         run_blocking(move || {
             let _timed = Timed::start("restore");
-            Live::restore(row, spec, steps, domain, &models, world.as_deref())
+            Live::restore(
+                row,
+                spec,
+                steps,
+                domain,
+                &models,
+                distributions,
+                world.as_deref(),
+            )
         })
         .await?
     }
@@ -332,7 +471,12 @@ impl Sessions {
         if !self.store.close_session(user_id, id).await? {
             return Err(SessionError::NotFound(id.to_string()));
         }
-        self.live.lock().expect("session cache").remove(id);
+        let removed = self.live.lock().expect("session cache").remove(id);
+        if let Some(cached) = removed {
+            // Dropped here unless a request still holds it (then when that request ends).
+            drop(cached);
+            give_back_memory();
+        }
         Ok(())
     }
 
@@ -340,6 +484,32 @@ impl Sessions {
     pub async fn list(&self, user_id: &str) -> Result<Vec<SessionView>, SessionError> {
         let rows = self.store.sessions(user_id).await?;
         rows.iter().map(SessionView::of_row).collect()
+    }
+}
+
+/// Hands memory freed by dropped sessions back to the system. glibc's allocator keeps freed
+/// chunks in its per-thread arenas, so without a trim the resident size stays at its peak after
+/// sessions close. At most once a second, on the blocking pool (a trim walks every arena).
+fn give_back_memory() {
+    use std::sync::atomic::{AtomicU64, Ordering};
+    static LAST: AtomicU64 = AtomicU64::new(0);
+    let now = std::time::SystemTime::now()
+        .duration_since(std::time::UNIX_EPOCH)
+        .map_or(0, |d| d.as_millis() as u64);
+    let last = LAST.load(Ordering::Relaxed);
+    if now.saturating_sub(last) < 1000
+        || LAST
+            .compare_exchange(last, now, Ordering::Relaxed, Ordering::Relaxed)
+            .is_err()
+    {
+        return;
+    }
+    #[cfg(all(target_os = "linux", target_env = "gnu"))]
+    if let Ok(runtime) = tokio::runtime::Handle::try_current() {
+        runtime.spawn_blocking(|| {
+            // SAFETY: malloc_trim only returns free pages of the allocator's own heaps.
+            unsafe { libc::malloc_trim(0) };
+        });
     }
 }
 
@@ -373,4 +543,53 @@ pub async fn run_blocking<T: Send + 'static>(
     tokio::task::spawn_blocking(move || span.in_scope(f))
         .await
         .map_err(|e| SessionError::Internal(e.to_string()))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn cache_of(sessions: &[(&str, u64, usize)]) -> LiveCache {
+        let mut cache = LiveCache::default();
+        for &(id, used, bytes) in sessions {
+            cache.sessions.insert(
+                id.to_string(),
+                Cached {
+                    slot: Arc::new(tokio::sync::Mutex::new(None)),
+                    used,
+                    bytes,
+                },
+            );
+            cache.bytes += bytes;
+        }
+        cache
+    }
+
+    #[test]
+    fn the_least_recently_used_go_first_until_the_estimate_fits() {
+        let mut cache = cache_of(&[("a", 3, 100), ("b", 1, 100), ("c", 2, 100), ("d", 4, 100)]);
+        assert_eq!(cache.evict_to(250, "d"), 2);
+        let mut left: Vec<&String> = cache.sessions.keys().collect();
+        left.sort();
+        assert_eq!(left, ["a", "d"]);
+        assert_eq!(cache.bytes, 200);
+        // The session being answered stays even alone over the budget.
+        assert_eq!(cache.evict_to(0, "d"), 1);
+        assert_eq!(cache.sessions.len(), 1);
+        assert_eq!(cache.bytes, 100);
+    }
+
+    #[test]
+    fn a_session_a_request_holds_is_not_evicted_and_sizes_are_kept_in_sum() {
+        let mut cache = cache_of(&[("a", 1, 100), ("b", 2, 100), ("c", 3, 100)]);
+        let held = cache.sessions["a"].slot.clone();
+        assert_eq!(cache.evict_to(150, "c"), 1);
+        assert!(cache.sessions.contains_key("a") && !cache.sessions.contains_key("b"));
+        drop(held);
+        cache.set_bytes("c", 40);
+        cache.set_bytes("gone", 1000);
+        assert_eq!(cache.bytes, 140);
+        assert!(cache.remove("a").is_some());
+        assert_eq!(cache.bytes, 40);
+    }
 }
