@@ -71,12 +71,10 @@ async fn one_users_queue_of_compiles_does_not_hold_back_another_users_first() {
     config.limits.max_concurrent_compiles = 1;
     let app = TestApp::start_with(config).await;
     let (busy, other) = (app.user("busy").await, app.user("other").await);
-    let oracle = std::fs::read_to_string(support::project_dir().join("domains/tiger/oracle.rs"))
-        .unwrap();
+    let oracle =
+        std::fs::read_to_string(support::project_dir().join("domains/tiger/oracle.rs")).unwrap();
     // Each variant is a new source, so a real compile (not the artifact cache).
-    let program = |variant: &str| {
-        json!({"domain": "tiger", "kind": "transition", "source": format!("{oracle}\n// {variant}\n")})
-    };
+    let program = |variant: &str| json!({"domain": "tiger", "kind": "transition", "source": format!("{oracle}\n// {variant}\n")});
     // The domain's libraries and codec built first, so the queue below is of candidates only.
     let (status, body) = app.post(&busy, "/v1/programs", program("warm")).await;
     assert_eq!(status, 201, "{body}");
@@ -86,7 +84,11 @@ async fn one_users_queue_of_compiles_does_not_hold_back_another_users_first() {
         let token = token.to_string();
         async move {
             let (status, answer) = app.post(&token, "/v1/programs", body).await;
-            assert_eq!((status.as_u16(), &answer["outcome"]), (201, &json!("ok")), "{answer}");
+            assert_eq!(
+                (status.as_u16(), &answer["outcome"]),
+                (201, &json!("ok")),
+                "{answer}"
+            );
             finished.lock().unwrap().push(who);
         }
     };

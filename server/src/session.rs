@@ -765,7 +765,6 @@ mod tests {
         for c in [b"two", b"thr", b"fou", b"fiv"] {
             get(c);
         }
-        drop(get);
         assert_eq!(computed, 5);
         // Five entries of about 160 bytes do not fit in 640: the cache was cleared once.
         assert!(shared.len() < 5 && !shared.is_empty(), "{}", shared.len());

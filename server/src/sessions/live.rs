@@ -492,7 +492,8 @@ impl Live {
         self.row = row;
     }
 
-    fn ended(&self) -> bool {
+    /// Whether the session takes no more steps (done, or its step limit reached).
+    pub fn ended(&self) -> bool {
         self.done || self.steps >= self.spec.max_steps
     }
 

@@ -373,9 +373,20 @@ impl Sessions {
                 .record_session_step(&persist.row, persist.step_position, &record)
                 .await?;
         }
-        *guard = Some(live);
-        drop(guard);
-        self.account(id, bytes);
+        if live.ended() {
+            // An ended session takes no more steps: it is read back from the store if asked
+            // for, and what it held is given back now, not when it is evicted.
+            drop(live);
+            drop(guard);
+            if let Some(cached) = self.live.lock().expect("session cache").remove(id) {
+                drop(cached);
+            }
+            give_back_memory();
+        } else {
+            *guard = Some(live);
+            drop(guard);
+            self.account(id, bytes);
+        }
         Ok(value)
     }
 
