@@ -500,28 +500,32 @@ impl Sessions {
 
 /// Hands memory freed by dropped sessions back to the system. glibc's allocator keeps freed
 /// chunks in its per-thread arenas, so without a trim the resident size stays at its peak after
-/// sessions close. At most once a second, on the blocking pool (a trim walks every arena).
+/// sessions close. One trim a second at most, on the blocking pool (a trim walks every
+/// arena): the first close trims at once, later ones within the second share one trim at its end.
 fn give_back_memory() {
-    use std::sync::atomic::{AtomicU64, Ordering};
-    static LAST: AtomicU64 = AtomicU64::new(0);
-    let now = std::time::SystemTime::now()
-        .duration_since(std::time::UNIX_EPOCH)
-        .map_or(0, |d| d.as_millis() as u64);
-    let last = LAST.load(Ordering::Relaxed);
-    if now.saturating_sub(last) < 1000
-        || LAST
-            .compare_exchange(last, now, Ordering::Relaxed, Ordering::Relaxed)
-            .is_err()
-    {
+    use std::sync::atomic::{AtomicBool, Ordering};
+    static PENDING: AtomicBool = AtomicBool::new(false);
+    if PENDING.swap(true, Ordering::AcqRel) {
         return;
     }
-    #[cfg(all(target_os = "linux", target_env = "gnu"))]
-    if let Ok(runtime) = tokio::runtime::Handle::try_current() {
-        runtime.spawn_blocking(|| {
+    let Ok(runtime) = tokio::runtime::Handle::try_current() else {
+        PENDING.store(false, Ordering::Release);
+        return;
+    };
+    runtime.spawn(async {
+        let trim = || {
+            #[cfg(all(target_os = "linux", target_env = "gnu"))]
             // SAFETY: malloc_trim only returns free pages of the allocator's own heaps.
-            unsafe { libc::malloc_trim(0) };
-        });
-    }
+            unsafe {
+                libc::malloc_trim(0);
+            }
+        };
+        let _ = tokio::task::spawn_blocking(trim).await;
+        tokio::time::sleep(std::time::Duration::from_secs(1)).await;
+        PENDING.store(false, Ordering::Release);
+        // What closed during the second is given back too.
+        let _ = tokio::task::spawn_blocking(trim).await;
+    });
 }
 
 /// Times a session operation's sandboxed work into `session_operation_seconds` when dropped
