@@ -15,6 +15,7 @@ mod experiments;
 mod fake_llm;
 mod hostile;
 mod http;
+mod lab_load;
 mod learning;
 mod own_domain;
 mod planning;
