@@ -22,6 +22,11 @@ pub async fn as_user<F: Future>(user_id: &str, future: F) -> F::Output {
     COMPILING_FOR.scope(user_id.to_string(), future).await
 }
 
+/// [`as_user`] owning its user id, for futures that must be `'static` (spawned tasks).
+pub async fn as_user_owned<F: Future>(user_id: String, future: F) -> F::Output {
+    COMPILING_FOR.scope(user_id, future).await
+}
+
 /// The user the current task compiles for (empty outside [`as_user`]).
 fn current_user() -> String {
     COMPILING_FOR.try_with(|u| u.clone()).unwrap_or_default()

@@ -267,11 +267,14 @@ pub async fn register(
             }
         }
         let domain = Domain::load(&staged).map_err(ApiError::internal)?;
-        check_builds(
-            &state,
-            &domain,
-            request.oracle.is_some(),
-            request.expert.as_deref(),
+        crate::compile::fair::as_user(
+            &user.id,
+            check_builds(
+                &state,
+                &domain,
+                request.oracle.is_some(),
+                request.expert.as_deref(),
+            ),
         )
         .await?;
         state

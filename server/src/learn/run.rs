@@ -232,10 +232,12 @@ async fn drive_registered(
             token: token.clone(),
             api: api.clone(),
         });
-        tasks.spawn(async move {
+        // The kind's compiles take the run owner's share of the compile slots.
+        let owner = run.user_id.clone();
+        tasks.spawn(crate::compile::fair::as_user_owned(owner, async move {
             let end = learn_kind(&ctx).await;
             (kind, end)
-        });
+        }));
     }
     let mut failures = Vec::new();
     let mut cancelled = false;
