@@ -118,29 +118,7 @@ pub async fn load(
             (latencies, errors, sessions)
         }));
     }
-    let mut latencies = Vec::new();
-    let mut errors = Vec::new();
-    let mut sessions = 0;
-    for task in tasks {
-        let (l, e, s) = task.await.expect("a load client");
-        latencies.extend(l);
-        errors.extend(e);
-        sessions += s;
-    }
-    let seconds = started.elapsed().as_secs_f64();
-    latencies.sort_by(|a, b| a.total_cmp(b));
-    LoadReport {
-        clients,
-        seconds,
-        steps: latencies.len(),
-        errors: errors.len(),
-        error_samples: errors.into_iter().take(5).collect(),
-        steps_per_second: latencies.len() as f64 / seconds,
-        p50_ms: percentile(&latencies, 0.50),
-        p99_ms: percentile(&latencies, 0.99),
-        max_ms: latencies.last().copied().unwrap_or(f64::NAN),
-        sessions,
-    }
+    report(clients, started, tasks).await
 }
 
 /// One HTTP call's status and JSON body (Null when it has none).
@@ -254,6 +232,19 @@ pub async fn load_lava(base: &str, token: &str, clients: usize, duration: Durati
             (latencies, errors, sessions)
         }));
     }
+    report(clients, started, tasks).await
+}
+
+/// What a load client returns: each timed request's latency in ms, its errors, the sessions it
+/// opened.
+type ClientOutcome = (Vec<f64>, Vec<String>, usize);
+
+/// The clients' outcomes gathered into one report, timed from `started`.
+async fn report(
+    clients: usize,
+    started: Instant,
+    tasks: Vec<tokio::task::JoinHandle<ClientOutcome>>,
+) -> LoadReport {
     let mut latencies = Vec::new();
     let mut errors = Vec::new();
     let mut sessions = 0;
