@@ -17,14 +17,10 @@ tokio::task_local! {
     static COMPILING_FOR: String;
 }
 
-/// Runs `future` with its compiles counted as `user_id`'s.
-pub async fn as_user<F: Future>(user_id: &str, future: F) -> F::Output {
-    COMPILING_FOR.scope(user_id.to_string(), future).await
-}
-
-/// [`as_user`] owning its user id, for futures that must be `'static` (spawned tasks).
-pub async fn as_user_owned<F: Future>(user_id: String, future: F) -> F::Output {
-    COMPILING_FOR.scope(user_id, future).await
+/// Runs `future` with its compiles counted as `user_id`'s (an owned id keeps the future
+/// `'static`, for spawned tasks).
+pub async fn as_user<F: Future>(user_id: impl Into<String>, future: F) -> F::Output {
+    COMPILING_FOR.scope(user_id.into(), future).await
 }
 
 /// The user the current task compiles for (empty outside [`as_user`]).

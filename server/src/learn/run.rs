@@ -234,7 +234,7 @@ async fn drive_registered(
         });
         // The kind's compiles take the run owner's share of the compile slots.
         let owner = run.user_id.clone();
-        tasks.spawn(crate::compile::fair::as_user_owned(owner, async move {
+        tasks.spawn(crate::compile::fair::as_user(owner, async move {
             let end = learn_kind(&ctx).await;
             (kind, end)
         }));

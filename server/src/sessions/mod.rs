@@ -152,17 +152,6 @@ impl Sessions {
         self
     }
 
-    /// Live sessions in memory now, and the bytes they are estimated to hold.
-    pub fn cached(&self) -> (usize, usize) {
-        let cache = self.live.lock().expect("session cache");
-        let loaded = cache
-            .sessions
-            .values()
-            .filter(|c| c.bytes > EMPTY_SLOT_BYTES)
-            .count();
-        (loaded, cache.bytes)
-    }
-
     /// The distributions shared by every live session of `program` (made on first use).
     fn distributions_of(&self, program: &Arc<Program>) -> Arc<SharedDistributions> {
         let mut all = self.distributions.lock().expect("distributions");
