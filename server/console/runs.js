@@ -17,12 +17,20 @@ function follow(id, signal, changed) {
     if (timer) return;
     timer = setTimeout(() => {
       timer = null;
-      if (!signal.aborted) changed();
+      if (!signal.aborted) refresh();
     }, 250);
   };
+  // Leaving the page aborts the signal, and with it any refresh in flight: that rejection is
+  // expected, any other is a real error and stays unhandled (so it shows in the console).
+  const refresh = () =>
+    Promise.resolve()
+      .then(changed)
+      .catch((error) => {
+        if (!signal.aborted) throw error;
+      });
   api
     .events(`/v1/learning-runs/${encodeURIComponent(id)}/events`, poke, signal)
-    .then(() => !signal.aborted && changed())
+    .then(() => !signal.aborted && refresh())
     .catch(() => {});
 }
 
