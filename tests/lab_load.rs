@@ -25,12 +25,32 @@ async fn plan_and_step(app: &TestApp, token: &str, id: &str) -> Value {
 
 #[tokio::test]
 async fn sessions_evicted_by_the_memory_budget_come_back_as_they_were() {
+    evicted_sessions_play_as_one_kept(
+        json!({"domain": "tiger", "world": {"seed": 11}, "seed": 4, "particles": 300}),
+    )
+    .await;
+}
+
+/// The planner remembers the model's answers from one call to the next while a session stays in
+/// memory; a session restored for every request starts each plan with nothing remembered, and
+/// must still plan exactly as the one kept.
+#[tokio::test]
+async fn a_minigrid_session_plans_the_same_whether_its_planner_remembered_or_not() {
+    evicted_sessions_play_as_one_kept(
+        json!({"domain": "minigrid-lava", "world": {"seed": 3}, "seed": 8}),
+    )
+    .await;
+}
+
+/// Three sessions made by `create`: the first played alone to its end, the other two in turns
+/// under a cache budget that none fits in (each of their requests restores it from the store);
+/// every answer of the two matches the first's.
+async fn evicted_sessions_play_as_one_kept(create: Value) {
     // A budget no session fits in: every request on one session evicts the others.
     let mut config = support::config();
     config.service.session_cache_bytes = 1;
     let app = TestApp::start_with(config).await;
     let token = app.user("lab").await;
-    let create = json!({"domain": "tiger", "world": {"seed": 11}, "seed": 4, "particles": 300});
     let mut ids = Vec::new();
     for _ in 0..3 {
         let (status, session) = app.post(&token, "/v1/sessions", create.clone()).await;

@@ -24,8 +24,8 @@ use crate::dataset::{self, Step};
 use crate::domain::Domain;
 use crate::evaluate::{self, Effort};
 use crate::plan::{
-    self, FilterSettings, FxHashMap, Model, Outcomes, PlannerChoice, PlannerKind, PomcpSettings,
-    UpdateOutcome,
+    self, FilterSettings, FxHashMap, Model, Outcomes, PlanMemory, PlannerChoice, PlannerKind,
+    PomcpSettings, UpdateOutcome,
 };
 use crate::sandbox::{GuestInstance, Program, RunFailure};
 use crate::world::World;
@@ -49,6 +49,9 @@ pub struct SandboxModel {
     instance: GuestInstance,
     paths: usize,
     distributions: Arc<SharedDistributions>,
+    /// What the planner's earlier calls remembered of this model's answers (its own: it holds
+    /// the planner's ids, unlike the shared distributions).
+    plan_memory: PlanMemory,
 }
 
 /// Bytes of exact distributions one [`SharedDistributions`] holds before it is cleared.
@@ -263,6 +266,7 @@ impl SandboxModel {
             instance,
             paths: OBSERVATION_PATHS,
             distributions,
+            plan_memory: PlanMemory::default(),
         }
     }
 
@@ -326,9 +330,10 @@ impl SandboxModel {
         Ok(SandboxModel::sharing(program.instantiate(seed)?, shared))
     }
 
-    /// The guest's linear memory in bytes (for estimating what a live session holds).
+    /// The bytes this model holds as its own (for estimating what a live session holds): the
+    /// guest's linear memory and the planner's memory of its answers.
     pub fn memory_bytes(&self) -> usize {
-        self.instance.memory_bytes()
+        self.instance.memory_bytes() + self.plan_memory.bytes()
     }
 
     /// The instance, for codec calls (JSON/wire conversions draw nothing).
@@ -339,6 +344,14 @@ impl SandboxModel {
 
 impl Model for SandboxModel {
     type Error = RunFailure;
+
+    fn take_plan_memory(&mut self) -> PlanMemory {
+        std::mem::take(&mut self.plan_memory)
+    }
+
+    fn keep_plan_memory(&mut self, memory: PlanMemory) {
+        self.plan_memory = memory;
+    }
 
     fn sample_initial(&mut self) -> Result<Vec<u8>, RunFailure> {
         self.instance.call(ModelKind::Initial.op(), &[])

@@ -1,7 +1,9 @@
 //! `pomdp-coder bench service`: the REST service under load, measured from outside. The server
 //! runs as its own process (this binary's `serve`, on a free loopback port), so its resident
 //! memory is its own; clients step Tiger sessions with the oracle model set over HTTP, then, on a
-//! fresh server with the default limits, play MiniGrid Lava episodes as a lab's script would.
+//! fresh server with the default limits, play MiniGrid Lava episodes as a lab's script would;
+//! then, on another fresh server, time one user's first program compile behind another user's
+//! forty.
 //!
 //! [`load`] is also what the integration test runs against an in-process server.
 
@@ -401,6 +403,113 @@ fn lava(data: &Path, token: &str, clients: usize, seconds: u64) -> anyhow::Resul
     Ok(report)
 }
 
+/// What the compile-fairness scenario measured: one user's first program compile answered
+/// alone, and again while another user has `heavy` compiles in flight.
+#[derive(Clone, Debug, Serialize)]
+pub struct CompileReport {
+    pub heavy_submissions: usize,
+    /// The other user's single submission on an otherwise idle server (compile and score).
+    pub alone_ms: f64,
+    /// The same kind of submission sent while the heavy user's are queued.
+    pub behind_heavy_ms: f64,
+    /// How long the heavy user's submissions took, all of them.
+    pub heavy_total_ms: f64,
+    pub heavy_errors: usize,
+}
+
+/// A Tiger observation program that no other submission shares (so it misses the artifact
+/// cache and is compiled): the oracle's source with a distinct comment.
+fn distinct_program(oracle: &str, tag: &str) -> Value {
+    json!({"domain": "tiger", "kind": "observation", "source": format!("{oracle}\n// {tag}\n")})
+}
+
+/// The compile-fairness scenario on a fresh server with the default limits (2 compile slots):
+/// `heavy` submissions from one user in flight at once, and a second user's first submission
+/// sent half a second later; that one's answer time against the same submission alone.
+fn compiles(
+    data: &Path,
+    token: &str,
+    other_token: &str,
+    heavy: usize,
+) -> anyhow::Result<CompileReport> {
+    let oracle = std::fs::read_to_string(
+        crate::config::Config::new(data)
+            .project_dir
+            .join("domains/tiger/oracle.rs"),
+    )?;
+    let server = start_server_with(data, &[])?;
+    let rt = tokio::runtime::Runtime::new()?;
+    let report = rt.block_on(async {
+        let base = server.base.clone();
+        let client = reqwest::Client::new();
+        let url = format!("{base}/v1/programs");
+        let submit = |token: String, body: Value| {
+            let (client, url) = (client.clone(), url.clone());
+            async move {
+                let t = Instant::now();
+                let answer = call(&client, reqwest::Method::POST, url, &token, Some(&body)).await;
+                (answer, t.elapsed().as_secs_f64() * 1000.0)
+            }
+        };
+        // Warm up: the SDK and Tiger's library are built once per data folder.
+        let nonce = std::process::id();
+        for (who, t) in [("warm-a", token), ("warm-b", other_token)] {
+            let (answer, _) = submit(
+                t.to_string(),
+                distinct_program(&oracle, &format!("{who} {nonce}")),
+            )
+            .await;
+            match answer {
+                Ok((201, _)) => {}
+                other => anyhow::bail!("warm-up submission: {other:?}"),
+            }
+        }
+        let (answer, alone_ms) = submit(
+            other_token.to_string(),
+            distinct_program(&oracle, &format!("alone {nonce}")),
+        )
+        .await;
+        anyhow::ensure!(
+            matches!(answer, Ok((201, _))),
+            "a submission alone: {answer:?}"
+        );
+        let started = Instant::now();
+        let heavy_tasks: Vec<_> = (0..heavy)
+            .map(|i| {
+                tokio::spawn(submit(
+                    token.to_string(),
+                    distinct_program(&oracle, &format!("heavy {i} {nonce}")),
+                ))
+            })
+            .collect();
+        tokio::time::sleep(Duration::from_millis(500)).await;
+        let (answer, behind_heavy_ms) = submit(
+            other_token.to_string(),
+            distinct_program(&oracle, &format!("behind {nonce}")),
+        )
+        .await;
+        anyhow::ensure!(
+            matches!(answer, Ok((201, _))),
+            "a submission behind the heavy user's: {answer:?}"
+        );
+        let mut heavy_errors = 0;
+        for task in heavy_tasks {
+            if !matches!(task.await?.0, Ok((201, _))) {
+                heavy_errors += 1;
+            }
+        }
+        Ok::<_, anyhow::Error>(CompileReport {
+            heavy_submissions: heavy,
+            alone_ms,
+            behind_heavy_ms,
+            heavy_total_ms: started.elapsed().as_secs_f64() * 1000.0,
+            heavy_errors,
+        })
+    })?;
+    drop(server);
+    Ok(report)
+}
+
 /// The resident memory of process `pid`, in MiB.
 fn rss_of(pid: u32) -> f64 {
     let status = std::fs::read_to_string(format!("/proc/{pid}/status")).unwrap_or_default();
@@ -461,19 +570,7 @@ pub fn run(
 ) -> anyhow::Result<()> {
     std::fs::create_dir_all(data)?;
     let data = std::path::absolute(data)?;
-    let exe = std::env::current_exe()?;
-    let out = Command::new(&exe)
-        .args(["admin", "create-user"])
-        .arg(format!("bench-{}", std::process::id()))
-        .arg("--data")
-        .arg(&data)
-        .output()?;
-    anyhow::ensure!(
-        out.status.success(),
-        "creating the bench user failed: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let token = String::from_utf8(out.stdout)?.trim().to_string();
+    let token = create_user(&data, "bench")?;
     let server = start_server(&data)?;
     let pid = server.child.id();
     let rt = tokio::runtime::Runtime::new()?;
@@ -537,10 +634,14 @@ pub fn run(
     })?;
     drop(server);
     let lava = lava(&data, &token, clients, seconds)?;
+    let other_token = create_user(&data, "bench-other")?;
+    let compiles = compiles(&data, &token, &other_token, HEAVY_COMPILES)?;
     if json_out {
         println!(
             "{}",
-            serde_json::to_string_pretty(&json!({"tiger": tiger, "minigrid_lava": lava}))?
+            serde_json::to_string_pretty(
+                &json!({"tiger": tiger, "minigrid_lava": lava, "compiles": compiles})
+            )?
         );
     } else {
         let l = &lava.load;
@@ -560,6 +661,36 @@ pub fn run(
         for e in &l.error_samples {
             println!("  error: {e}");
         }
+        let c = &compiles;
+        println!("Compiles: one user's {} program submissions in flight at once, another user's first submission sent 0.5 s later (default limits: 2 compile slots)", c.heavy_submissions);
+        println!(
+            "  the other user's submission: {:.0} ms behind them, {:.0} ms alone ({:.2}x); the {} took {:.1} s, {} failed",
+            c.behind_heavy_ms,
+            c.alone_ms,
+            c.behind_heavy_ms / c.alone_ms,
+            c.heavy_submissions,
+            c.heavy_total_ms / 1000.0,
+            c.heavy_errors
+        );
     }
     Ok(())
+}
+
+/// Submissions the heavy user of the compile scenario has in flight at once.
+const HEAVY_COMPILES: usize = 40;
+
+/// A new user `prefix-PID` in the data folder, by the `admin create-user` command; its token.
+fn create_user(data: &Path, prefix: &str) -> anyhow::Result<String> {
+    let out = Command::new(std::env::current_exe()?)
+        .args(["admin", "create-user"])
+        .arg(format!("{prefix}-{}", std::process::id()))
+        .arg("--data")
+        .arg(data)
+        .output()?;
+    anyhow::ensure!(
+        out.status.success(),
+        "creating the bench user failed: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    Ok(String::from_utf8(out.stdout)?.trim().to_string())
 }

@@ -114,7 +114,7 @@ pub fn plan<M: Model>(
     };
     let mut root: Vec<(u32, f64)> = belief
         .iter()
-        .map(|(state, p)| (search.q.states.id(state), p))
+        .map(|(state, p)| (search.q.state_id(state), p))
         .collect();
     root.sort_by_key(|e| e.0);
     search.run(root, rng)
@@ -373,8 +373,8 @@ mod tests {
         let mut model = Tiger::new(1, true);
         let mut search = search(&mut model);
         let root: Vec<(u32, f64)> = vec![
-            (search.q.states.id(&[LEFT]), 0.5),
-            (search.q.states.id(&[RIGHT]), 0.5),
+            (search.q.state_id(&[LEFT]), 0.5),
+            (search.q.state_id(&[RIGHT]), 0.5),
         ];
         let out = search.q.branches(&root, usize::from(LISTEN)).unwrap();
         assert_eq!(out.len(), 2);

@@ -72,20 +72,17 @@ pub struct Interner {
 }
 
 impl Interner {
-    /// The id of `value`, assigning the next one on first sight.
-    pub fn id(&mut self, value: &[u8]) -> u32 {
-        if let Some(&id) = self.ids.get(value) {
-            return id;
+    /// The id of an owned `value`, and whether it was first seen now.
+    pub fn id_owned_new(&mut self, value: Vec<u8>) -> (u32, bool) {
+        if let Some(&id) = self.ids.get(&value) {
+            return (id, false);
         }
-        self.insert(value.to_vec())
+        (self.insert(value), true)
     }
 
-    /// The id of an owned `value` (no copy on first sight).
-    pub fn id_owned(&mut self, value: Vec<u8>) -> u32 {
-        if let Some(&id) = self.ids.get(&value) {
-            return id;
-        }
-        self.insert(value)
+    /// The id of `value` if it has one.
+    pub fn find(&self, value: &[u8]) -> Option<u32> {
+        self.ids.get(value).copied()
     }
 
     fn insert(&mut self, value: Vec<u8>) -> u32 {

@@ -99,7 +99,7 @@ pub fn plan<M: Model>(
     let mut q = Queries::new(model, actions, settings.rollouts);
     let mut root: Vec<(u32, f64)> = belief
         .iter()
-        .map(|(state, p)| (q.states.id(state), p))
+        .map(|(state, p)| (q.state_id(state), p))
         .collect();
     root.sort_by_key(|e| e.0);
     let root = resample_down(root, settings.particles, rng);

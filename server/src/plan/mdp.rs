@@ -161,7 +161,7 @@ mod tests {
         let mut model = Tiger::new(0, true);
         let actions = actions();
         let mut q = Queries::new(&mut model, &actions, 1);
-        let roots = [q.states.id(&[LEFT]), q.states.id(&[RIGHT])];
+        let roots = [q.state_id(&[LEFT]), q.state_id(&[RIGHT])];
         let values = MdpValues::solve(&mut q, &roots, 100, 0.98, 20, 18).unwrap();
         assert_eq!(values.states(), 2);
         // Opening ends the episode with 1: worth 1 from any horizon of at least one step.
@@ -176,7 +176,7 @@ mod tests {
         let mut model = Tiger::new(0, true);
         let actions = actions();
         let mut q = Queries::new(&mut model, &actions, 1);
-        let roots = [q.states.id(&[LEFT]), q.states.id(&[RIGHT])];
+        let roots = [q.state_id(&[LEFT]), q.state_id(&[RIGHT])];
         let values = MdpValues::solve(&mut q, &roots, 1, 0.98, 10, 0).unwrap();
         assert_eq!(values.states(), 1);
         assert!(values.value(roots[0], 3) > 0.0);

@@ -28,6 +28,7 @@ pub use filter::{initial_belief, update, FilterSettings, Method, UpdateOutcome};
 pub(crate) use intern::FxHashMap;
 pub use lookahead::LookaheadSettings;
 pub use pomcp::{PomcpSettings, RolloutPolicy};
+pub use queries::PlanMemory;
 
 /// An exact outcome distribution: each outcome once, with its probability (they sum to one).
 pub type Outcomes<T> = Vec<(T, f64)>;
@@ -75,6 +76,17 @@ pub trait Model {
         action: &[u8],
         next_state: &[u8],
     ) -> Result<(f64, bool), Self::Error>;
+
+    /// What earlier planner calls remembered of this model's answers (a planner call takes it
+    /// at its start and gives it back with [`Model::keep_plan_memory`] at its end). The
+    /// default keeps nothing: every call starts empty. Plans never depend on it, only their
+    /// cost does.
+    fn take_plan_memory(&mut self) -> PlanMemory {
+        PlanMemory::default()
+    }
+
+    /// Keeps `memory` for the next planner call (the default drops it).
+    fn keep_plan_memory(&mut self, _memory: PlanMemory) {}
 
     /// The exact next-state distribution, when the transition model can be enumerated there.
     fn transition_distribution(
@@ -303,6 +315,58 @@ mod tests {
                 .unwrap()
                 .expect("a plan");
             assert_eq!(plan.action, vec![LISTEN], "{}", choice.name());
+        }
+    }
+
+    /// A model that keeps the planner's memory between calls plans exactly as one that starts
+    /// every call empty, whichever state each call meets first (its ids are the call's own).
+    #[test]
+    fn a_plan_does_not_depend_on_what_earlier_calls_remembered() {
+        let beliefs = [
+            Belief::from_particles(vec![vec![RIGHT]]),
+            Belief::from_particles(vec![vec![LEFT], vec![RIGHT], vec![RIGHT]]),
+            Belief::from_particles(vec![vec![LEFT]]),
+            Belief::from_particles(vec![vec![RIGHT], vec![LEFT]]),
+        ];
+        for choice in [
+            PlannerChoice::BeliefSearch(PlannerSettings {
+                expansions: 200,
+                ..PlannerSettings::default()
+            }),
+            PlannerChoice::Pomcp(PomcpSettings {
+                simulations: 300,
+                depth: 8,
+                ..PomcpSettings::default()
+            }),
+            PlannerChoice::Lookahead(LookaheadSettings {
+                horizon: 6,
+                ..LookaheadSettings::default()
+            }),
+        ] {
+            let mut plans = Vec::new();
+            for remembers in [false, true] {
+                let mut model = Tiger::new(3, true);
+                model.remembers = remembers;
+                let mut rng = ChaCha8Rng::seed_from_u64(5);
+                let answers: Vec<_> = beliefs
+                    .iter()
+                    .map(|b| {
+                        let p = choose_action(&choice, b, &actions(), &mut model, &mut rng)
+                            .unwrap()
+                            .expect("a plan");
+                        format!("{p:?}")
+                    })
+                    .collect();
+                plans.push((answers, model.calls));
+            }
+            assert_eq!(plans[0].0, plans[1].0, "{}", choice.name());
+            // And remembering saved model calls.
+            assert!(
+                plans[1].1 < plans[0].1,
+                "{}: {:?}",
+                choice.name(),
+                (plans[0].1, plans[1].1)
+            );
         }
     }
 }

@@ -89,7 +89,7 @@ pub fn plan<M: Model>(
     let mut q = Queries::new(model, actions, 1);
     let root_states: Vec<(u32, f64)> = belief
         .iter()
-        .map(|(state, p)| (q.states.id(state), p))
+        .map(|(state, p)| (q.state_id(state), p))
         .collect();
     let mut tree = Tree {
         q,

@@ -8,6 +8,13 @@
 //! number of states ([`resample_down`]), and the range of the rewards the call looked at (what
 //! a plan answer reports as the rewards within the planner's reach).
 //!
+//! What the model answered is also remembered from one call to the next ([`PlanMemory`], which
+//! the model holds between calls): the exact answers by the ids of a memory-wide interner, so a
+//! later call asks the model only about conditions no earlier call met, and translates the rest
+//! from memory-wide ids to its own. A call's own ids are handed out in the order a call starting
+//! empty would hand them out, so its answer never depends on what earlier calls remembered (a
+//! session restored from the store plans exactly as the one that stayed in memory).
+//!
 //! Pure logic over [`Model`]; draws from exact distributions use the caller's random number
 //! generator.
 
@@ -17,6 +24,7 @@ use super::intern::{FxHashMap, Interner};
 use super::Model;
 
 /// A condition's answer: exact (kept for the call), or not enumerable (sampled at every use).
+#[derive(Clone)]
 enum Known<T> {
     Exact(T),
     Sampled,
@@ -46,18 +54,106 @@ impl RewardSplit {
 /// Per (state, action): the outcome ids with their probabilities.
 type Table = FxHashMap<(u32, u32), Known<Vec<(u32, f64)>>>;
 
+/// The model's exact answers kept from one planner call to the next, by memory-wide ids: what a
+/// session's model holds between calls ([`Model::take_plan_memory`]). Bounded: a call that
+/// starts with more than [`PlanMemory::BUDGET_BYTES`] held starts from an empty memory.
+#[derive(Default)]
+pub struct PlanMemory {
+    states: Interner,
+    observations: Interner,
+    transitions: Table,
+    observe: Table,
+    rewards: FxHashMap<(u32, u32, u32), Known<RewardSplit>>,
+    bytes: usize,
+}
+
+impl PlanMemory {
+    /// The most a memory holds (estimated) at the start of a call.
+    pub const BUDGET_BYTES: usize = 8 << 20;
+
+    /// An estimate of the bytes held.
+    pub fn bytes(&self) -> usize {
+        self.bytes
+    }
+
+    fn intern_state(&mut self, value: Vec<u8>) -> u32 {
+        let (id, new) = self.states.id_owned_new(value);
+        if new {
+            self.bytes += 2 * self.states.get(id).len() + 64;
+        }
+        id
+    }
+
+    fn intern_observation(&mut self, value: Vec<u8>) -> u32 {
+        let (id, new) = self.observations.id_owned_new(value);
+        if new {
+            self.bytes += 2 * self.observations.get(id).len() + 64;
+        }
+        id
+    }
+
+    fn note_outcomes(&mut self, known: &Known<Vec<(u32, f64)>>) {
+        self.bytes += 48
+            + match known {
+                Known::Exact(outcomes) => 16 * outcomes.len(),
+                Known::Sampled => 0,
+            };
+    }
+}
+
+/// One call's own ids for memory-wide ones, handed out in order of first use.
+#[derive(Default)]
+struct LocalIds {
+    global: Vec<u32>,
+    local: FxHashMap<u32, u32>,
+}
+
+impl LocalIds {
+    fn of(&mut self, global: u32) -> u32 {
+        if let Some(&id) = self.local.get(&global) {
+            return id;
+        }
+        let id = u32::try_from(self.global.len()).expect("fewer than 2³² distinct values");
+        self.global.push(global);
+        self.local.insert(global, id);
+        id
+    }
+
+    fn global(&self, local: u32) -> u32 {
+        self.global[local as usize]
+    }
+}
+
+/// `known`'s outcomes in `ids`' local ids (handed out in the outcomes' order).
+fn localized(known: &Known<Vec<(u32, f64)>>, ids: &mut LocalIds) -> Known<Vec<(u32, f64)>> {
+    match known {
+        Known::Exact(outcomes) => {
+            Known::Exact(outcomes.iter().map(|&(g, p)| (ids.of(g), p)).collect())
+        }
+        Known::Sampled => Known::Sampled,
+    }
+}
+
 /// One planner call's view of the model.
 pub struct Queries<'a, M: Model> {
     pub model: &'a mut M,
     pub actions: &'a [Vec<u8>],
     pub rollouts: usize,
-    pub states: Interner,
-    pub observations: Interner,
+    /// Taken from the model for the call, given back when the call ends.
+    memory: PlanMemory,
+    states: LocalIds,
+    observations: LocalIds,
     transitions: Table,
     observe: Table,
-    rewards: FxHashMap<(u32, u32, u32), Known<RewardSplit>>,
     /// The least and greatest reward (mean given the done flag) among the outcomes asked for.
     rewards_seen: Option<(f64, f64)>,
+}
+
+impl<M: Model> Drop for Queries<'_, M> {
+    fn drop(&mut self) {
+        self.model
+            .keep_plan_memory(std::mem::take(&mut self.memory));
+    }
 }
 
 /// A branch being gathered: its (observation id, done), weighted next states and reward mass.
@@ -114,15 +210,18 @@ pub fn resample_down(belief: Vec<(u32, f64)>, n: usize, rng: &mut impl Rng) -> V
     out
 }
 
-/// An exact distribution's positive outcomes as ids of `ids`; `Sampled` when the model could
-/// not enumerate the condition or gave no outcome positive mass.
-fn interned(exact: Option<Vec<(Vec<u8>, f64)>>, ids: &mut Interner) -> Known<Vec<(u32, f64)>> {
+/// An exact distribution's positive outcomes as ids given by `intern`; `Sampled` when the
+/// model could not enumerate the condition or gave no outcome positive mass.
+fn interned(
+    exact: Option<Vec<(Vec<u8>, f64)>>,
+    mut intern: impl FnMut(Vec<u8>) -> u32,
+) -> Known<Vec<(u32, f64)>> {
     match exact {
         Some(outcomes) if outcomes.iter().any(|(_, p)| p.is_finite() && *p > 0.0) => Known::Exact(
             outcomes
                 .into_iter()
                 .filter(|(_, p)| p.is_finite() && *p > 0.0)
-                .map(|(value, p)| (ids.id_owned(value), p))
+                .map(|(value, p)| (intern(value), p))
                 .collect(),
         ),
         _ => Known::Sampled,
@@ -161,17 +260,30 @@ fn draw(outcomes: &[(u32, f64)], rng: &mut impl Rng) -> u32 {
 
 impl<'a, M: Model> Queries<'a, M> {
     pub fn new(model: &'a mut M, actions: &'a [Vec<u8>], rollouts: usize) -> Queries<'a, M> {
+        let mut memory = model.take_plan_memory();
+        if memory.bytes > PlanMemory::BUDGET_BYTES {
+            memory = PlanMemory::default();
+        }
         Queries {
             model,
             actions,
             rollouts: rollouts.max(1),
-            states: Interner::default(),
-            observations: Interner::default(),
+            memory,
+            states: LocalIds::default(),
+            observations: LocalIds::default(),
             transitions: FxHashMap::default(),
             observe: FxHashMap::default(),
-            rewards: FxHashMap::default(),
             rewards_seen: None,
         }
+    }
+
+    /// This call's id of the state `value`.
+    pub fn state_id(&mut self, value: &[u8]) -> u32 {
+        let global = match self.memory.states.find(value) {
+            Some(id) => id,
+            None => self.memory.intern_state(value.to_vec()),
+        };
+        self.states.of(global)
     }
 
     /// The least and greatest reward among the outcomes this call asked for (None before any).
@@ -198,19 +310,28 @@ impl<'a, M: Model> Queries<'a, M> {
         if self.transitions.contains_key(&(s, a)) {
             return Ok(());
         }
-        let exact = self
-            .model
-            .transition_distribution(self.states.get(s), &self.actions[a as usize])?;
-        let known = interned(exact, &mut self.states);
+        let g = self.states.global(s);
+        if !self.memory.transitions.contains_key(&(g, a)) {
+            let exact = self
+                .model
+                .transition_distribution(self.memory.states.get(g), &self.actions[a as usize])?;
+            let memory = &mut self.memory;
+            let known = interned(exact, |value| memory.intern_state(value));
+            memory.note_outcomes(&known);
+            memory.transitions.insert((g, a), known);
+        }
+        let known = localized(&self.memory.transitions[&(g, a)], &mut self.states);
         self.transitions.insert((s, a), known);
         Ok(())
     }
 
     fn sample_transition(&mut self, s: u32, a: u32) -> Result<u32, M::Error> {
-        let next = self
-            .model
-            .sample_transition(self.states.get(s), &self.actions[a as usize])?;
-        Ok(self.states.id_owned(next))
+        let next = self.model.sample_transition(
+            self.memory.states.get(self.states.global(s)),
+            &self.actions[a as usize],
+        )?;
+        let g = self.memory.intern_state(next);
+        Ok(self.states.of(g))
     }
 
     /// The next states of (s, a) with their probabilities: exact, or `rollouts` samples.
@@ -239,19 +360,28 @@ impl<'a, M: Model> Queries<'a, M> {
         if self.observe.contains_key(&(s2, a)) {
             return Ok(());
         }
-        let exact = self
-            .model
-            .observation_distribution(self.states.get(s2), &self.actions[a as usize])?;
-        let known = interned(exact, &mut self.observations);
+        let g = self.states.global(s2);
+        if !self.memory.observe.contains_key(&(g, a)) {
+            let exact = self
+                .model
+                .observation_distribution(self.memory.states.get(g), &self.actions[a as usize])?;
+            let memory = &mut self.memory;
+            let known = interned(exact, |value| memory.intern_observation(value));
+            memory.note_outcomes(&known);
+            memory.observe.insert((g, a), known);
+        }
+        let known = localized(&self.memory.observe[&(g, a)], &mut self.observations);
         self.observe.insert((s2, a), known);
         Ok(())
     }
 
     fn sample_observation(&mut self, s2: u32, a: u32) -> Result<u32, M::Error> {
-        let o = self
-            .model
-            .sample_observation(self.states.get(s2), &self.actions[a as usize])?;
-        Ok(self.observations.id_owned(o))
+        let o = self.model.sample_observation(
+            self.memory.states.get(self.states.global(s2)),
+            &self.actions[a as usize],
+        )?;
+        let g = self.memory.intern_observation(o);
+        Ok(self.observations.of(g))
     }
 
     /// The observations of (s', a) with their probabilities: exact, or `rollouts` samples.
@@ -283,12 +413,13 @@ impl<'a, M: Model> Queries<'a, M> {
 
     /// The (reward, done) of (s, a, s'): exact, or one sample.
     pub fn reward_of(&mut self, s: u32, a: u32, s2: u32) -> Result<RewardSplit, M::Error> {
-        let key = (s, a, s2);
-        if !self.rewards.contains_key(&key) {
+        // Kept by memory-wide ids: a reward split names no state, so it needs no translation.
+        let key = (self.states.global(s), a, self.states.global(s2));
+        if !self.memory.rewards.contains_key(&key) {
             let exact = self.model.reward_distribution(
-                self.states.get(s),
+                self.memory.states.get(key.0),
                 &self.actions[a as usize],
-                self.states.get(s2),
+                self.memory.states.get(key.2),
             )?;
             let known = match exact {
                 Some(outcomes) if !outcomes.is_empty() => {
@@ -296,15 +427,16 @@ impl<'a, M: Model> Queries<'a, M> {
                 }
                 _ => Known::Sampled,
             };
-            self.rewards.insert(key, known);
+            self.memory.rewards.insert(key, known);
+            self.memory.bytes += 80;
         }
-        let split = match self.rewards.get(&key) {
+        let split = match self.memory.rewards.get(&key) {
             Some(Known::Exact(split)) => *split,
             _ => {
                 let (r, done) = self.model.sample_reward(
-                    self.states.get(s),
+                    self.memory.states.get(key.0),
                     &self.actions[a as usize],
-                    self.states.get(s2),
+                    self.memory.states.get(key.2),
                 )?;
                 RewardSplit::from_outcomes(&[((r, done), 1.0)])
             }

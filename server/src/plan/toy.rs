@@ -30,6 +30,10 @@ pub struct Tiger {
     rng: ChaCha8Rng,
     enumerable: bool,
     pub calls: usize,
+    /// Whether it keeps the planner's memory from one call to the next (as a session's model
+    /// does), and what it keeps.
+    pub remembers: bool,
+    memory: Option<super::PlanMemory>,
 }
 
 impl Tiger {
@@ -38,6 +42,8 @@ impl Tiger {
             rng: ChaCha8Rng::seed_from_u64(seed),
             enumerable,
             calls: 0,
+            remembers: false,
+            memory: None,
         }
     }
 
@@ -54,6 +60,16 @@ impl Tiger {
 
 impl Model for Tiger {
     type Error = Infallible;
+
+    fn take_plan_memory(&mut self) -> super::PlanMemory {
+        self.memory.take().unwrap_or_default()
+    }
+
+    fn keep_plan_memory(&mut self, memory: super::PlanMemory) {
+        if self.remembers {
+            self.memory = Some(memory);
+        }
+    }
 
     fn sample_initial(&mut self) -> Result<Vec<u8>, Infallible> {
         self.calls += 1;
