@@ -10,10 +10,14 @@ use guest_sdk::ModelKind;
 use pomdp_coder::coverage::Distribution;
 use pomdp_coder::dataset;
 use pomdp_coder::domain::Domain;
+use pomdp_coder::episode::{
+    self, Choice, Episode, EpisodeMeans, EpisodeResult, EpisodeSettings, Standing,
+};
 use pomdp_coder::evaluate::{self, Effort};
 use pomdp_coder::plan::{self, Belief, FilterSettings, Method, UpdateOutcome};
 use pomdp_coder::sandbox::{GuestInstance, Program};
-use pomdp_coder::session::{self, EpisodeMeans, EpisodeResult, EpisodeSettings, SandboxModel};
+use pomdp_coder::sandbox_model::SandboxModel;
+use pomdp_coder::world::SeededWorld;
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use serde_json::{json, Value};
@@ -57,7 +61,7 @@ async fn episodes(
         .map(|seed| {
             let (domain, program) = (domain.clone(), program.clone());
             tokio::task::spawn_blocking(move || {
-                session::run_episode(&domain, &program, &settings, seed)
+                episode::run_episode(&domain, &program, &settings, seed)
                     .unwrap_or_else(|e| panic!("{} seed {seed}: {e}", domain.name()))
             })
         })
@@ -113,7 +117,7 @@ async fn tiger_with_the_oracle_succeeds_in_at_least_9_of_10_episodes() {
     // Same seed, same episode.
     let program = oracle(&domain).await;
     let again = tokio::task::spawn_blocking(move || {
-        session::run_episode(&domain, &program, &settings, 3).expect("episode")
+        episode::run_episode(&domain, &program, &settings, 3).expect("episode")
     })
     .await
     .unwrap();
@@ -291,6 +295,153 @@ async fn minigrid_corners_with_the_oracle_finds_the_goal() {
     assert!(successes >= 9, "{successes}/10 successes: {means:?}");
 }
 
+/// What one step of an [`Episode`] did: the action's index, whether it was random, the
+/// observation and the filter's report (as JSON).
+type Played = (usize, bool, Value, Value);
+
+/// Plays `episode` in `world` until it ends or has taken `until` steps.
+fn play(
+    episode: &mut Episode,
+    model: &mut SandboxModel,
+    world: &mut SeededWorld,
+    codec: &mut GuestInstance,
+    actions: &[Value],
+    until: usize,
+) -> Vec<Played> {
+    let mut played = Vec::new();
+    while !episode.ended() && episode.steps() < until {
+        let choice = episode.plan(model).expect("plan");
+        let index = choice.index();
+        let step = world.step(episode.steps(), &actions[index]).expect("step");
+        let observation = wire(codec, TYPE_OBSERVATION, step.observation.clone());
+        let action = episode.actions()[index].clone();
+        let report = episode
+            .observe(model, &action, &observation, step.done)
+            .expect("filter");
+        played.push((
+            index,
+            matches!(choice, Choice::Random(_)),
+            step.observation,
+            serde_json::to_value(report).unwrap(),
+        ));
+    }
+    played
+}
+
+/// An episode handed over after k steps (a fresh model instance and world given the belief,
+/// the history and the counters, as a stored session is restored) goes on exactly as the one
+/// that was not interrupted: every draw is seeded by its step, not by the draws before it.
+#[tokio::test]
+async fn an_episode_resumed_from_where_it_stood_goes_on_as_if_uninterrupted() {
+    for name in ["tiger", "minigrid-empty"] {
+        resumed_goes_on_as_if_uninterrupted(builtin(name)).await;
+    }
+}
+
+async fn resumed_goes_on_as_if_uninterrupted(domain: Domain) {
+    let program = oracle(&domain).await;
+    tokio::task::spawn_blocking(move || {
+        let settings = EpisodeSettings::of_domain(&domain).with_particles(200);
+        let mut codec = program.instantiate(0).unwrap();
+        let json_actions = domain.spec.actions.clone();
+        let actions: Vec<Vec<u8>> = json_actions
+            .iter()
+            .map(|a| wire(&mut codec, TYPE_ACTION, a.clone()))
+            .collect();
+        let mut handed_over = 0;
+        for seed in 0..3u64 {
+            let start = |model: &mut SandboxModel| {
+                Episode::start(domain.name(), settings, seed, actions.clone(), model).unwrap()
+            };
+            let mut model = SandboxModel::instantiate(&program, 11).unwrap();
+            let mut episode = start(&mut model);
+            let mut world = SeededWorld::start(&program, 100 + seed).unwrap();
+            let whole = play(
+                &mut episode,
+                &mut model,
+                &mut world,
+                &mut codec,
+                &json_actions,
+                usize::MAX,
+            );
+
+            for k in [1, 2, 3] {
+                let mut model = SandboxModel::instantiate(&program, 99).unwrap();
+                let mut episode = start(&mut model);
+                let mut world = SeededWorld::start(&program, 100 + seed).unwrap();
+                let before = play(
+                    &mut episode,
+                    &mut model,
+                    &mut world,
+                    &mut codec,
+                    &json_actions,
+                    k,
+                );
+                if episode.ended() {
+                    continue;
+                }
+                let standing = Standing {
+                    belief: episode.belief().clone(),
+                    history: episode.history().to_vec(),
+                    lost: episode.lost(),
+                    steps: episode.steps(),
+                    done: episode.done(),
+                    rejuvenations_left: episode.rejuvenations_left(),
+                };
+                let state = world.state_wire().to_vec();
+                let mut model = SandboxModel::instantiate(&program, 7).unwrap();
+                let mut episode =
+                    Episode::resume(domain.name(), settings, seed, actions.clone(), standing)
+                        .unwrap();
+                let mut world = SeededWorld::resume(&program, 100 + seed, state).unwrap();
+                let after = play(
+                    &mut episode,
+                    &mut model,
+                    &mut world,
+                    &mut codec,
+                    &json_actions,
+                    usize::MAX,
+                );
+                assert_eq!(
+                    [before, after].concat(),
+                    whole,
+                    "{}: seed {seed}, handed over at {k}",
+                    domain.name()
+                );
+                handed_over += 1;
+            }
+        }
+        assert!(
+            handed_over >= 3,
+            "{}: only {handed_over} episodes lasted past a hand-over",
+            domain.name()
+        );
+    })
+    .await
+    .unwrap();
+}
+
+/// A domain without actions is refused where an episode starts, for the command line and the
+/// sessions alike (nothing could be planned or drawn at random).
+#[tokio::test]
+async fn an_episode_without_actions_is_refused() {
+    let domain = builtin("tiger");
+    let program = oracle(&domain).await;
+    tokio::task::spawn_blocking(move || {
+        let mut model = SandboxModel::instantiate(&program, 0).unwrap();
+        let settings = EpisodeSettings::of_domain(&domain);
+        let refused = Episode::start("tiger", settings, 0, Vec::new(), &mut model)
+            .err()
+            .expect("refused");
+        assert!(
+            refused.to_string().contains("lists no actions"),
+            "{refused}"
+        );
+    })
+    .await
+    .unwrap();
+}
+
 /// POMCP through the same episode runner: Tiger succeeds, and the same seed gives the same
 /// episode.
 #[tokio::test]
@@ -305,7 +456,7 @@ async fn pomcp_plays_tiger_deterministically() {
     assert!(successes >= 8, "{successes}/10 successes: {means:?}");
     let program = oracle(&domain).await;
     let again = tokio::task::spawn_blocking(move || {
-        session::run_episode(&domain, &program, &settings, 2).expect("episode")
+        episode::run_episode(&domain, &program, &settings, 2).expect("episode")
     })
     .await
     .unwrap();

@@ -8,13 +8,13 @@ use std::path::{Path, PathBuf};
 use std::sync::Arc;
 use std::time::{Duration, Instant};
 
+use pomdp_coder::builder::ProgramBuilder;
 use pomdp_coder::domain::Domain;
 use pomdp_coder::experiments::direct_llm::MAX_REASKS;
 use pomdp_coder::experiments::policy::{run_policy_episode, BehaviorCloning};
 use pomdp_coder::experiments::{ExperimentRequest, Experiments, Method, ProposerChoice};
 use pomdp_coder::learn::{Learner, RunState};
 use pomdp_coder::llm::{ChatClient, LlmConfig};
-use pomdp_coder::programs::Programs;
 use pomdp_coder::registry::Registry;
 use pomdp_coder::store::Store;
 use reqwest::StatusCode;
@@ -267,7 +267,7 @@ fn experiments_with(
     store: Store,
     llm: Option<Arc<ChatClient>>,
 ) -> Experiments {
-    let programs = Arc::new(Programs::new(config).unwrap());
+    let programs = Arc::new(ProgramBuilder::new(config).unwrap());
     let registry = Arc::new(Registry::of(config));
     let learner = Learner::new(
         store.clone(),

@@ -7,12 +7,12 @@ use std::sync::{Arc, OnceLock};
 use std::time::{Duration, Instant};
 
 use guest_sdk::ModelKind;
+use pomdp_coder::builder::ProgramBuilder;
 use pomdp_coder::config::Config;
 use pomdp_coder::dataset;
 use pomdp_coder::learn::views::ExchangePurpose;
 use pomdp_coder::learn::{Learner, ProposerSpec, RunRequest, RunState};
 use pomdp_coder::llm::{ApiKey, ChatClient, LlmConfig, LlmError, Message};
-use pomdp_coder::programs::Programs;
 use pomdp_coder::store::Store;
 
 use crate::fake_llm::{Behaviour, FakeLlm};
@@ -20,11 +20,11 @@ use crate::support;
 
 /// One config and one set of programs for every learning test of this process (the domain
 /// libraries and the artifact cache are built once).
-pub(crate) fn shared() -> &'static (Config, Arc<Programs>) {
-    static SHARED: OnceLock<(Config, Arc<Programs>)> = OnceLock::new();
+pub(crate) fn shared() -> &'static (Config, Arc<ProgramBuilder>) {
+    static SHARED: OnceLock<(Config, Arc<ProgramBuilder>)> = OnceLock::new();
     SHARED.get_or_init(|| {
         let config = support::config();
-        let programs = Arc::new(Programs::new(&config).expect("programs"));
+        let programs = Arc::new(ProgramBuilder::new(&config).expect("programs"));
         (config, programs)
     })
 }

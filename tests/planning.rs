@@ -9,9 +9,9 @@ use std::sync::Arc;
 
 use guest_sdk::ModelKind;
 use pomdp_coder::domain::Domain;
+use pomdp_coder::episode::{self, EpisodeResult, EpisodeSettings};
 use pomdp_coder::plan::{PlannerChoice, PlannerKind};
 use pomdp_coder::sandbox::Program;
-use pomdp_coder::session::{self, EpisodeResult, EpisodeSettings};
 use serde_json::{json, Value};
 
 use crate::http::TestApp;
@@ -49,7 +49,7 @@ async fn episodes(domain: &Domain, settings: EpisodeSettings, count: u64) -> Vec
         .map(|seed| {
             let (domain, program) = (domain.clone(), program.clone());
             tokio::task::spawn_blocking(move || {
-                session::run_episode(&domain, &program, &settings, seed)
+                episode::run_episode(&domain, &program, &settings, seed)
                     .unwrap_or_else(|e| panic!("{} seed {seed}: {e}", domain.name()))
             })
         })

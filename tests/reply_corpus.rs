@@ -94,7 +94,7 @@ async fn check(reply: CorpusReply) -> Result<(), String> {
         Expect::Scores { coverage } => {
             if seen.len() != 1
                 || node.attempts != 1
-                || node.outcome != pomdp_coder::programs::Outcome::Ok
+                || node.outcome != pomdp_coder::builder::Outcome::Ok
             {
                 return Err(format!(
                     "{} requests, {} attempts, outcome {}: {}\nsource:\n{}",
@@ -152,7 +152,7 @@ async fn check(reply: CorpusReply) -> Result<(), String> {
                 }
             }
             // The oracle's answer then scores.
-            if node.outcome != pomdp_coder::programs::Outcome::Ok || node.attempts != 2 {
+            if node.outcome != pomdp_coder::builder::Outcome::Ok || node.attempts != 2 {
                 return Err(format!(
                     "after the oracle's answer: {} in {} attempts",
                     node.outcome, node.attempts

@@ -4,12 +4,12 @@ use std::path::PathBuf;
 use std::sync::{Arc, OnceLock};
 
 use guest_sdk::ModelKind;
+use pomdp_coder::builder::{ProgramBuilder, ProgramFailure};
 use pomdp_coder::config::Config;
 use pomdp_coder::coverage::CoverageReport;
 use pomdp_coder::dataset::{self, Episode, WireStep};
 use pomdp_coder::domain::Domain;
 use pomdp_coder::evaluate::{self, Effort};
-use pomdp_coder::programs::{ProgramFailure, Programs};
 use pomdp_coder::sandbox::RunFailure;
 
 /// Where every test (and every test run) shares the guest SDK's cargo build.
@@ -38,9 +38,9 @@ pub fn cli(data: &std::path::Path) -> std::process::Command {
 }
 
 /// The programs every sandbox test shares (one engine, one compiler, one cache).
-pub fn programs() -> &'static Programs {
-    static PROGRAMS: OnceLock<Programs> = OnceLock::new();
-    PROGRAMS.get_or_init(|| Programs::new(&config()).expect("programs"))
+pub fn programs() -> &'static ProgramBuilder {
+    static PROGRAMS: OnceLock<ProgramBuilder> = OnceLock::new();
+    PROGRAMS.get_or_init(|| ProgramBuilder::new(&config()).expect("programs"))
 }
 
 /// The repository's root (prompts/, domains/).
@@ -114,7 +114,7 @@ impl Scored {
 }
 
 /// Builds `source` as a `kind` program of Tiger and scores it on Tiger's demonstrations.
-pub async fn score(programs: &Programs, source: &str, kind: ModelKind) -> Scored {
+pub async fn score(programs: &ProgramBuilder, source: &str, kind: ModelKind) -> Scored {
     let domain = tiger();
     let (_, wire) = demos(&domain).await;
     let built = programs

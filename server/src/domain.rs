@@ -54,9 +54,11 @@ pub const NAME_RULE: &str =
 /// weights (`lambda`, `alpha`, `action_cost`, `risk`), as every built-in domain's table does
 /// (they were written before there was a choice), and the default planner otherwise. A setting
 /// that does not belong to the planner chosen is ignored.
+// Its schema in the OpenAPI document keeps the name it has always had there, `PlannerSettings`.
 #[derive(Clone, Debug, Default, Serialize, Deserialize, PartialEq, utoipa::ToSchema)]
 #[serde(deny_unknown_fields)]
-pub struct PlannerSettings {
+#[schema(as = PlannerSettings)]
+pub struct PlannerTable {
     /// `belief_search` (the paper's planner), `pomcp` or `lookahead` (the default).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub kind: Option<PlannerKind>,
@@ -105,7 +107,7 @@ pub const DEFAULT_PARTICLES: usize = 1000;
 /// Rejuvenation attempts per episode when a domain's planner table does not say.
 pub const DEFAULT_REJUVENATIONS: usize = 100_000;
 
-impl PlannerSettings {
+impl PlannerTable {
     /// The planner this table names (see the type's notes for a table without `kind`).
     pub fn kind(&self) -> PlannerKind {
         self.kind.unwrap_or(
@@ -133,20 +135,20 @@ impl PlannerSettings {
     /// This table with the settings `over` sets in place of its own. When `over` names a planner
     /// other than this table's, only the belief's settings (particles, rejuvenations) are kept
     /// from this table: the rest belongs to the other planner.
-    pub fn overridden(&self, over: &PlannerSettings) -> PlannerSettings {
+    pub fn overridden(&self, over: &PlannerTable) -> PlannerTable {
         let base = match over.kind {
-            Some(kind) if kind != self.kind() => PlannerSettings {
+            Some(kind) if kind != self.kind() => PlannerTable {
                 kind: Some(kind),
                 particles: self.particles,
                 rejuvenation_attempts: self.rejuvenation_attempts,
-                ..PlannerSettings::default()
+                ..PlannerTable::default()
             },
-            _ => PlannerSettings {
+            _ => PlannerTable {
                 kind: Some(self.kind()),
                 ..self.clone()
             },
         };
-        PlannerSettings {
+        PlannerTable {
             kind: base.kind,
             particles: over.particles.or(base.particles),
             rejuvenation_attempts: over.rejuvenation_attempts.or(base.rejuvenation_attempts),
@@ -176,8 +178,8 @@ impl PlannerSettings {
     ) -> PlannerChoice {
         match self.kind() {
             PlannerKind::BeliefSearch => {
-                let d = plan::PlannerSettings::default();
-                PlannerChoice::BeliefSearch(plan::PlannerSettings {
+                let d = plan::BeliefSearchSettings::default();
+                PlannerChoice::BeliefSearch(plan::BeliefSearchSettings {
                     expansions: self.expansions.unwrap_or(d.expansions),
                     rollouts: self.rollouts.unwrap_or(d.rollouts),
                     lambda: self.lambda.unwrap_or(d.lambda),
@@ -232,10 +234,10 @@ pub struct DomainSpec {
     pub samples_per_condition: BTreeMap<ModelKind, usize>,
     /// The planner a session or an episode uses unless told otherwise (none: the default).
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub planner: Option<PlannerSettings>,
+    pub planner: Option<PlannerTable>,
     /// The paper's appendix settings, selectable per session (`preset: paper`).
     #[serde(default)]
-    pub planner_paper: Option<PlannerSettings>,
+    pub planner_paper: Option<PlannerTable>,
     /// How demonstrations are recorded (`[demos]`, optional).
     #[serde(default)]
     pub demos: DemoSpec,
@@ -327,7 +329,7 @@ impl DomainSpec {
     }
 
     /// The domain's `[planner]` table, empty when it has none.
-    pub fn planner_table(&self) -> PlannerSettings {
+    pub fn planner_table(&self) -> PlannerTable {
         self.planner.clone().unwrap_or_default()
     }
 }
@@ -412,7 +414,7 @@ fn read(path: &Path) -> Result<String, DomainError> {
 mod tests {
     use super::*;
 
-    fn table(text: &str) -> PlannerSettings {
+    fn table(text: &str) -> PlannerTable {
         toml::from_str(text).unwrap_or_else(|e| panic!("{text}: {e}"))
     }
 
@@ -422,7 +424,7 @@ mod tests {
         assert_eq!(builtin.kind(), PlannerKind::BeliefSearch);
         assert_eq!(
             builtin.choice(0.98, 100, 10),
-            PlannerChoice::BeliefSearch(plan::PlannerSettings {
+            PlannerChoice::BeliefSearch(plan::BeliefSearchSettings {
                 expansions: 1000,
                 rollouts: 1,
                 lambda: 1.0,
@@ -433,7 +435,7 @@ mod tests {
             })
         );
         // A table that only sizes the belief, or none at all, is the default planner.
-        for t in [table("particles = 500"), PlannerSettings::default()] {
+        for t in [table("particles = 500"), PlannerTable::default()] {
             assert_eq!(t.kind(), PlannerKind::Lookahead);
             let PlannerChoice::Lookahead(p) = t.choice(0.9, 40, t.particles()) else {
                 panic!("the default planner");
@@ -442,7 +444,7 @@ mod tests {
             assert_eq!(p.expansions, plan::LookaheadSettings::default().expansions);
         }
         assert_eq!(table("particles = 500").particles(), 500);
-        assert_eq!(PlannerSettings::default().particles(), DEFAULT_PARTICLES);
+        assert_eq!(PlannerTable::default().particles(), DEFAULT_PARTICLES);
         assert_eq!(
             table("kind = \"pomcp\"\nsimulations = 50").choice(0.95, 30, 1000),
             PlannerChoice::Pomcp(plan::PomcpSettings {
@@ -456,23 +458,23 @@ mod tests {
 
     #[test]
     fn a_typo_or_an_unknown_planner_is_refused() {
-        assert!(toml::from_str::<PlannerSettings>("expansion = 5").is_err());
-        let e = toml::from_str::<PlannerSettings>("kind = \"dfs\"").unwrap_err();
+        assert!(toml::from_str::<PlannerTable>("expansion = 5").is_err());
+        let e = toml::from_str::<PlannerTable>("kind = \"dfs\"").unwrap_err();
         assert!(e.to_string().contains("lookahead"), "{e}");
     }
 
     #[test]
     fn overrides_keep_the_domains_settings_only_for_the_domains_planner() {
         let domain = table("particles = 3000\nexpansions = 50\nrollouts = 10\nlambda = 0.01\nalpha = 0.0\naction_cost = 0.01");
-        let same = domain.overridden(&PlannerSettings {
+        let same = domain.overridden(&PlannerTable {
             lambda: Some(0.5),
-            ..PlannerSettings::default()
+            ..PlannerTable::default()
         });
         assert_eq!(same.kind(), PlannerKind::BeliefSearch);
         assert_eq!((same.expansions, same.lambda), (Some(50), Some(0.5)));
-        let other = domain.overridden(&PlannerSettings {
+        let other = domain.overridden(&PlannerTable {
             kind: Some(PlannerKind::Lookahead),
-            ..PlannerSettings::default()
+            ..PlannerTable::default()
         });
         assert_eq!(other.kind(), PlannerKind::Lookahead);
         // The belief's particles stay; the belief search's 50 expansions are not the lookahead's.

@@ -9,9 +9,9 @@ use serde::{Deserialize, Serialize};
 use serde_json::Value;
 use utoipa::ToSchema;
 
+use crate::builder::{Outcome, ProgramFailure};
 use crate::coverage::{self, CoverageReport, Distribution, Split};
 use crate::dataset::{self, Episode, WireStep};
-use crate::programs::{Outcome, ProgramFailure};
 use crate::sandbox::{ConditionRunner, GuestInstance, Program, RunFailure};
 use crate::schema::ModelKindSchema;
 

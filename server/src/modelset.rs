@@ -13,8 +13,8 @@ use guest_sdk::ModelKind;
 use quote::ToTokens;
 use serde_json::Value;
 
+use crate::builder::ProgramBuilder;
 use crate::domain::Domain;
-use crate::programs::Programs;
 use crate::sandbox::Program;
 use crate::store::learning::ModelSetRow;
 
@@ -33,7 +33,10 @@ pub enum ModelSetError {
 }
 
 /// The domain's oracle built with all four kinds.
-pub async fn oracle(programs: &Programs, domain: &Domain) -> Result<Arc<Program>, ModelSetError> {
+pub async fn oracle(
+    programs: &ProgramBuilder,
+    domain: &Domain,
+) -> Result<Arc<Program>, ModelSetError> {
     let source = tokio::fs::read_to_string(domain.oracle_path())
         .await
         .map_err(|e| {
@@ -48,7 +51,7 @@ pub async fn oracle(programs: &Programs, domain: &Domain) -> Result<Arc<Program>
 /// The program of a stored model set: its per-kind sources, a kind it lacks taken from the
 /// domain's oracle, combined into one program exporting all four kinds.
 pub async fn program(
-    programs: &Programs,
+    programs: &ProgramBuilder,
     domain: &Domain,
     set: &ModelSetRow,
 ) -> Result<Arc<Program>, ModelSetError> {
@@ -81,7 +84,7 @@ pub async fn program(
 }
 
 async fn build_all(
-    programs: &Programs,
+    programs: &ProgramBuilder,
     domain: &Domain,
     source: &str,
     what: &str,

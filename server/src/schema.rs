@@ -8,7 +8,7 @@ use serde_json::json;
 use utoipa::openapi::{RefOr, Schema};
 use utoipa::{PartialSchema, ToSchema};
 
-use crate::plan::{LookaheadSettings, PlannerChoice, PlannerSettings, PomcpSettings};
+use crate::plan::{BeliefSearchSettings, LookaheadSettings, PlannerChoice, PomcpSettings};
 
 /// A schema written as JSON (utoipa's schema types read it).
 fn from_json(value: serde_json::Value) -> RefOr<Schema> {
@@ -66,8 +66,11 @@ impl ToSchema for PlannerChoice {
                 })),
             ));
         }
-        schemas.push((PlannerSettings::name().into(), PlannerSettings::schema()));
-        <PlannerSettings as ToSchema>::schemas(schemas);
+        schemas.push((
+            BeliefSearchSettings::name().into(),
+            BeliefSearchSettings::schema(),
+        ));
+        <BeliefSearchSettings as ToSchema>::schemas(schemas);
         schemas.push((PomcpSettings::name().into(), PomcpSettings::schema()));
         <PomcpSettings as ToSchema>::schemas(schemas);
         schemas.push((
@@ -102,7 +105,7 @@ mod tests {
     fn every_planner_kind_is_in_the_schema() {
         let schema = serde_json::to_value(PlannerChoice::schema()).unwrap();
         for choice in [
-            PlannerChoice::BeliefSearch(PlannerSettings::default()),
+            PlannerChoice::BeliefSearch(BeliefSearchSettings::default()),
             PlannerChoice::Pomcp(PomcpSettings::default()),
             PlannerChoice::Lookahead(LookaheadSettings::default()),
         ] {

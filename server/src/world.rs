@@ -2,13 +2,16 @@
 //!
 //! The world samples the initial state, then for each action the next state, the observation
 //! and the reward, exactly as the oracle's four model functions say. It is what demonstrations
-//! are recorded from, and (later) what planning sessions with a simulated world step.
+//! are recorded from; [`SeededWorld`] is the world an episode steps (the command line's, a
+//! session's with a simulated world, a policy's in an experiment), each step's draws seeded by
+//! the step's number so that a stored state is all it needs to go on.
 
 use guest_sdk::{abi, ModelKind};
 use serde_json::Value;
 
 use crate::dataset::{self, Step};
 use crate::sandbox::{GuestInstance, Program, RunFailure};
+use crate::seeds::{self, Draw};
 
 /// The oracle, instantiated, with the current state.
 pub struct World {
@@ -80,5 +83,52 @@ impl World {
         };
         self.state = next;
         Ok(step)
+    }
+}
+
+/// A world seeded `seed` whose initial state is drawn from (seed, 0, `Init`) and whose step k
+/// draws from (seed, k, `World`), whatever came before: the same seed and the same actions give
+/// the same steps, and a world resumed from a stored state steps as the original would have.
+pub struct SeededWorld {
+    world: World,
+    seed: u64,
+}
+
+impl SeededWorld {
+    /// A world from `oracle` seeded `seed`, in its initial state.
+    pub fn start(oracle: &Program, seed: u64) -> Result<SeededWorld, RunFailure> {
+        Ok(SeededWorld {
+            world: World::new(oracle, seeds::derive(seed, 0, Draw::Init))?,
+            seed,
+        })
+    }
+
+    /// A world from `oracle` seeded `seed` already in `state` (canonical bytes, checked).
+    pub fn resume(oracle: &Program, seed: u64, state: Vec<u8>) -> Result<SeededWorld, RunFailure> {
+        Ok(SeededWorld {
+            world: World::resume(oracle, 0, state)?,
+            seed,
+        })
+    }
+
+    /// Takes `action` (JSON) as step `k` of the episode.
+    pub fn step(&mut self, k: usize, action: &Value) -> Result<Step, RunFailure> {
+        self.world.reseed(seeds::derive(self.seed, k, Draw::World));
+        self.world.step(action)
+    }
+
+    /// The current state's canonical bytes.
+    pub fn state_wire(&self) -> &[u8] {
+        self.world.state_wire()
+    }
+
+    /// The current state as JSON.
+    pub fn state_json(&mut self) -> Result<Value, RunFailure> {
+        self.world.state_json()
+    }
+
+    /// The bytes of the oracle instance's linear memory.
+    pub fn memory_bytes(&self) -> usize {
+        self.world.memory_bytes()
     }
 }

@@ -11,17 +11,18 @@ use guest_sdk::{abi, ModelKind, Rng};
 use rand::SeedableRng;
 use serde_json::json;
 
+use crate::builder::ProgramBuilder;
 use crate::config::Config;
 use crate::coverage::{ChoicePoint, Distribution, Replayed, Runner};
 use crate::dataset;
 use crate::domain::Domain;
+use crate::episode::{self, EpisodeMeans, EpisodeSettings, SeededModel};
 use crate::evaluate::{self, Effort};
 use crate::native::{self, NativeDraws};
 use crate::plan::{self, Belief, FilterSettings, Model, Outcomes, PlannerKind};
-use crate::programs::Programs;
 use crate::registry::Registry;
 use crate::sandbox::RunFailure;
-use crate::session::{self, Enumerated, Enumerations, EpisodeMeans, EpisodeSettings, SandboxModel};
+use crate::sandbox_model::{self, Enumerated, Enumerations, SandboxModel};
 use crate::world::World;
 
 /// Resident memory of this process, in MiB.
@@ -188,7 +189,7 @@ pub fn sandbox(
 ) -> anyhow::Result<()> {
     let rt = super::runtime()?;
     let domain = Registry::of(&config).builtin("tiger")?;
-    let programs = Programs::new(&config)?;
+    let programs = ProgramBuilder::new(&config)?;
     let oracle = std::fs::read_to_string(domain.oracle_path())?;
     let say = |line: String| {
         if !json_out {
@@ -484,11 +485,15 @@ impl NativeModel {
     fn new(dispatch: NativeDispatch, seed: u64) -> NativeModel {
         NativeModel {
             dispatch,
-            rng: Rng::native(Box::new(NativeDraws(
-                rand_chacha::ChaCha8Rng::seed_from_u64(seed),
-            ))),
+            rng: NativeModel::rng(seed),
             enumerations: Enumerations::default(),
         }
+    }
+
+    fn rng(seed: u64) -> Rng {
+        Rng::native(Box::new(NativeDraws(
+            rand_chacha::ChaCha8Rng::seed_from_u64(seed),
+        )))
     }
 
     fn call(&mut self, kind: ModelKind, input: &[u8]) -> Result<Vec<u8>, RunFailure> {
@@ -513,7 +518,7 @@ impl NativeModel {
             Ok(
                 match crate::coverage::distribution::enumerate(
                     &mut runner,
-                    session::OBSERVATION_PATHS,
+                    sandbox_model::OBSERVATION_PATHS,
                 )? {
                     Ok(Distribution::Exact { probabilities, .. }) => {
                         Some(probabilities.into_iter().collect())
@@ -523,6 +528,12 @@ impl NativeModel {
             )
         };
         (&mut self.enumerations, enumerate)
+    }
+}
+
+impl SeededModel for NativeModel {
+    fn reseed(&mut self, seed: u64) {
+        self.rng = NativeModel::rng(seed);
     }
 }
 
@@ -625,7 +636,7 @@ fn released_ms(name: &str) -> f64 {
 }
 
 /// Planner-call times over `episodes` seeded episodes with the domain's own settings.
-fn planner_calls<M: Model<Error = RunFailure>>(
+fn planner_calls<M: SeededModel>(
     domain: &Domain,
     kind: Option<PlannerKind>,
     world: &crate::sandbox::Program,
@@ -638,7 +649,7 @@ fn planner_calls<M: Model<Error = RunFailure>>(
     let mut results = Vec::new();
     for seed in 0..episodes as u64 {
         let mut model = model_for(seed)?;
-        let result = session::run_episode_on(
+        let result = episode::run_episode_on(
             domain,
             world,
             &mut model,
@@ -680,7 +691,7 @@ pub fn planning(
 ) -> anyhow::Result<()> {
     let episodes = episodes.max(1);
     let rt = super::runtime()?;
-    let programs = Programs::new(&config)?;
+    let programs = ProgramBuilder::new(&config)?;
     let registry = Registry::of(&config);
     let say = |line: String| {
         if !json_out {
@@ -702,8 +713,7 @@ pub fn planning(
         let mut codec = program.instantiate(0).map_err(|e| anyhow!("{e}"))?;
         let (times, means) =
             planner_calls(&domain, kind, &program, &mut codec, episodes, |seed| {
-                SandboxModel::instantiate(&program, session::model_seed(seed))
-                    .map_err(|e| anyhow!("{e}"))
+                SandboxModel::instantiate(&program, seed).map_err(|e| anyhow!("{e}"))
             })?;
         let (median, p90, mean) = spread(&times);
         let planner = EpisodeSettings::of_domain_with(&domain, kind)
@@ -734,8 +744,7 @@ pub fn planning(
         let mut codec = program.instantiate(0).map_err(|e| anyhow!("{e}"))?;
         let (times, means) =
             planner_calls(&domain, kind, &program, &mut codec, episodes, |seed| {
-                SandboxModel::instantiate(&program, session::model_seed(seed))
-                    .map_err(|e| anyhow!("{e}"))
+                SandboxModel::instantiate(&program, seed).map_err(|e| anyhow!("{e}"))
             })?;
         let (median, p90, mean) = spread(&times);
         let released = released_ms(name);
@@ -761,7 +770,7 @@ pub fn planning(
                 planner_calls(&domain, kind, &program, &mut codec, episodes, |seed| {
                     Ok(NativeModel::new(
                         native::minigrid_lava::oracle::__dispatch,
-                        session::model_seed(seed),
+                        seed,
                     ))
                 })?;
             let (n_median, n_p90, n_mean) = spread(&native);

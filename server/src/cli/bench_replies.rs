@@ -22,12 +22,12 @@ use guest_sdk::{Export, ModelKind};
 use serde::Serialize;
 
 use super::print_json;
+use crate::builder::ProgramBuilder;
 use crate::config::Config;
 use crate::dataset;
 use crate::learn::{Learner, ProposerSpec, RunSettings};
 use crate::llm::corpus::{self, CorpusReply, Expect};
 use crate::llm::reply::{self, Reader};
-use crate::programs::Programs;
 use crate::registry::Registry;
 use crate::store::learning::NewRun;
 use crate::store::users::LOCAL_USER;
@@ -69,7 +69,7 @@ pub fn run(
     let replies = corpus::load(&dir)?;
     let rt = super::runtime()?;
     rt.block_on(async {
-        let programs = Arc::new(Programs::new(&config)?);
+        let programs = Arc::new(ProgramBuilder::new(&config)?);
         let work = tempfile::Builder::new()
             .prefix("bench-replies-")
             .tempdir_in(&config.data_dir)
@@ -470,7 +470,7 @@ fn api_in_candidate_root(api: &str, source: &str, kind: ModelKind) -> String {
 async fn rustc_times(
     config: &Config,
     registry: &Registry,
-    programs: &Programs,
+    programs: &ProgramBuilder,
     compiles: usize,
 ) -> anyhow::Result<Vec<RustcFigures>> {
     let compiler = &programs.compiler;
@@ -572,7 +572,7 @@ fn pairs() -> [(
 /// Cold compiles, in turns, of each pair's rewritten reply and its free-function twin.
 async fn compile_times(
     registry: &Registry,
-    programs: &Programs,
+    programs: &ProgramBuilder,
     compiles: usize,
 ) -> anyhow::Result<Vec<CompileFigures>> {
     let nonce = std::time::SystemTime::now()

@@ -17,6 +17,7 @@ use indicatif::{ProgressBar, ProgressStyle};
 use serde::Serialize;
 
 use super::{print_json, read_file};
+use crate::builder::ProgramBuilder;
 use crate::config::Config;
 use crate::domain::Domain;
 use crate::experiments::results::SummaryRow;
@@ -26,7 +27,6 @@ use crate::experiments::{
 };
 use crate::learn::{Learner, RunState};
 use crate::llm::{ChatClient, LlmConfig};
-use crate::programs::Programs;
 use crate::registry::Registry;
 use crate::store::users::LOCAL_USER;
 use crate::store::Store;
@@ -134,7 +134,7 @@ fn command_line() -> String {
 }
 
 fn experiments(config: &Config, store: Store) -> anyhow::Result<Experiments> {
-    let programs = Arc::new(Programs::new(config)?);
+    let programs = Arc::new(ProgramBuilder::new(config)?);
     let llm = match LlmConfig::from_env() {
         Some(c) => Some(Arc::new(ChatClient::new(c).map_err(|e| anyhow!("{e}"))?)),
         None => None,

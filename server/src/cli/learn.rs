@@ -13,13 +13,13 @@ use clap::Args;
 use guest_sdk::ModelKind;
 
 use super::{print_json, read_file, DomainArg};
+use crate::builder::ProgramBuilder;
 use crate::config::Config;
 use crate::dataset;
 use crate::learn::views::NodeView;
 use crate::learn::RunState;
 use crate::learn::{LearnEvent, Learner, ProposerSpec, RunRequest, RunSettings, RunSummary};
 use crate::llm::{ChatClient, LlmConfig};
-use crate::programs::Programs;
 use crate::registry::Registry;
 use crate::store::users::LOCAL_USER;
 use crate::store::Store;
@@ -121,7 +121,7 @@ fn learner(
     config: &Config,
     store: Store,
     registry: &Arc<Registry>,
-    programs: &Arc<Programs>,
+    programs: &Arc<ProgramBuilder>,
 ) -> anyhow::Result<Learner> {
     let llm = match LlmConfig::from_env() {
         Some(c) => Some(Arc::new(ChatClient::new(c).map_err(|e| anyhow!("{e}"))?)),
@@ -141,7 +141,7 @@ pub fn learn(args: LearnArgs) -> anyhow::Result<()> {
     let config = Config::new(args.data_dir.clone());
     let rt = super::runtime()?;
     let registry = Arc::new(Registry::of(&config));
-    let programs = Arc::new(Programs::new(&config)?);
+    let programs = Arc::new(ProgramBuilder::new(&config)?);
     // A folder is attached first, so that the run finds it by name while it learns.
     let named = match args.domain.given() {
         true => Some(args.domain.resolve(&registry, &config, &rt)?),
@@ -276,7 +276,7 @@ fn succeeded(summary: RunSummary) -> anyhow::Result<RunSummary> {
 pub(crate) async fn relearn(
     config: &Config,
     registry: &Arc<Registry>,
-    programs: &Arc<Programs>,
+    programs: &Arc<ProgramBuilder>,
     run_id: &str,
     episode: &dataset::Episode,
     json: bool,
@@ -441,7 +441,7 @@ pub fn tree(args: TreeArgs) -> anyhow::Result<()> {
         let user = store.ensure_user(LOCAL_USER).await?;
         let config = Config::new(args.data.clone());
         let registry = Arc::new(Registry::of(&config));
-        let programs = Arc::new(Programs::new(&config)?);
+        let programs = Arc::new(ProgramBuilder::new(&config)?);
         let learner = learner(&config, store.clone(), &registry, &programs)?;
         let summary = learner
             .status(&user.id, &run_id)
@@ -492,7 +492,7 @@ fn print_subtree(nodes: &[&NodeView], parent: Option<i64>, depth: usize, best: O
             .unwrap_or("")
             .trim();
         let mut explanation: String = explanation.chars().take(80).collect();
-        if explanation.is_empty() && n.outcome != crate::programs::Outcome::Ok {
+        if explanation.is_empty() && n.outcome != crate::builder::Outcome::Ok {
             explanation = n.diagnostics.lines().next().unwrap_or("").to_string();
         }
         println!(
@@ -540,7 +540,7 @@ pub fn bench_learning(
         true => domain.resolve(&registry, &config, &rt)?,
         false => registry.builtin("tiger")?,
     };
-    let programs = Programs::new(&config)?;
+    let programs = ProgramBuilder::new(&config)?;
     let kind = kind.unwrap_or(if domain.spec.kinds.contains(&ModelKind::Observation) {
         ModelKind::Observation
     } else {

@@ -26,12 +26,12 @@ use anyhow::{anyhow, Context};
 use clap::{Args, Parser, Subcommand};
 use guest_sdk::ModelKind;
 
+use crate::builder::Outcome;
+use crate::builder::ProgramBuilder;
 use crate::config::{Config, ServiceLimits};
 use crate::dataset;
 use crate::domain::Domain;
 use crate::evaluate::{CoverageAnswer, DistributionAnswer, Effort};
-use crate::programs::Outcome;
-use crate::programs::Programs;
 use crate::registry::Registry;
 
 #[derive(Parser)]
@@ -597,7 +597,7 @@ fn run(command: Command) -> anyhow::Result<()> {
         Command::Prepare { dir } => {
             init_tracing();
             let config = Config::new(dir.data);
-            let programs = Programs::new(&config)?;
+            let programs = ProgramBuilder::new(&config)?;
             let registry = Registry::of(&config);
             let rt = runtime()?;
             for name in crate::domain::list(&config.domains_dir()) {
@@ -671,7 +671,7 @@ struct Setup {
     config: Config,
     registry: Arc<Registry>,
     domain: Arc<Domain>,
-    programs: Arc<Programs>,
+    programs: Arc<ProgramBuilder>,
     rt: tokio::runtime::Runtime,
 }
 
@@ -717,7 +717,7 @@ fn setup(data_dir: PathBuf, domain: &DomainArg) -> anyhow::Result<Setup> {
             config.data_dir.display()
         )
     })?;
-    let programs = Arc::new(Programs::new(&config)?);
+    let programs = Arc::new(ProgramBuilder::new(&config)?);
     Ok(Setup {
         config,
         registry,
@@ -924,7 +924,7 @@ struct EpisodeOptions {
 }
 
 fn episode(domain: DomainArg, o: EpisodeOptions, data_dir: PathBuf) -> anyhow::Result<()> {
-    use crate::session::{self, EpisodeMeans, EpisodeSettings};
+    use crate::episode::{self, EpisodeMeans, EpisodeSettings};
     let kind = o.planner.as_deref().map(planner_kind).transpose()?;
     if o.episodes == 0 || o.particles == Some(0) || o.expansions == Some(0) {
         return Err(anyhow!(
@@ -981,7 +981,7 @@ fn episode(domain: DomainArg, o: EpisodeOptions, data_dir: PathBuf) -> anyhow::R
                 );
             }
         };
-        let result = session::run_episode_with(&s.domain, &world, &models, &settings, seed, render)
+        let result = episode::run_episode_with(&s.domain, &world, &models, &settings, seed, render)
             .map_err(|f| anyhow!("episode {e}: a model failed while running: {f}"))?;
         if o.render {
             if let Some(last) = result.trajectory.last() {

@@ -24,13 +24,14 @@ use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
 
+use crate::builder::ProgramBuilder;
 use crate::dataset::{self, Episode};
 use crate::domain::Domain;
+use crate::episode::EpisodeSettings;
 use crate::modelset::{self, ModelSetError};
 use crate::plan::{self, Belief, PlannerChoice};
-use crate::programs::Programs;
 use crate::sandbox::{GuestInstance, Program, RunFailure};
-use crate::session::{EpisodeSettings, SandboxModel};
+use crate::sandbox_model::SandboxModel;
 use crate::world::World;
 
 /// Episodes per domain, as in the paper.
@@ -143,7 +144,7 @@ pub enum DemoError {
 /// Records demonstrations of `domain`: builds its oracle (the world) and, for the `expert`
 /// policy, its `expert.rs`, then plays the episodes on the blocking pool.
 pub async fn record(
-    programs: &Programs,
+    programs: &ProgramBuilder,
     domain: Arc<Domain>,
     recording: Recording,
 ) -> Result<Vec<Episode>, DemoError> {
@@ -168,7 +169,7 @@ pub async fn record(
 }
 
 /// The domain's `expert.rs`, built.
-async fn expert(programs: &Programs, domain: &Domain) -> Result<Arc<Program>, DemoError> {
+async fn expert(programs: &ProgramBuilder, domain: &Domain) -> Result<Arc<Program>, DemoError> {
     let source = tokio::fs::read_to_string(domain.expert_path())
         .await
         .map_err(|_| {

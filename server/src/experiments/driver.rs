@@ -8,7 +8,7 @@
 //! dataset, proposer and the run it continues. Datasets are found the same way, by role and then
 //! by name. Every learning run is the `Learner`'s: created with `create_run` (online learning
 //! with `continue_from`, a replay with the replayed run's id) and driven with `drive`; every
-//! planned episode is `session::run_episode_with`.
+//! planned episode is `episode::run_episode_on`.
 
 use std::collections::{BTreeMap, HashMap};
 use std::sync::{Arc, Mutex};
@@ -31,13 +31,14 @@ use super::{
 };
 use crate::dataset::{self, Episode};
 use crate::domain::Domain;
+use crate::episode::{self, EpisodeResult, EpisodeSettings};
 use crate::learn::{LearnError, ProposerSpec, RunRequest, RunSettings, RunState, RunSummary};
 use crate::modelset::ModelSetError;
 use crate::sandbox::{Program, RunFailure};
-use crate::session::{self, EpisodeResult, EpisodeSettings, SandboxModel};
+use crate::sandbox_model::SandboxModel;
 use crate::store::experiments::{EpisodeRow, ExperimentRow, ExperimentRunRow};
 use crate::store::StoreError;
-use crate::world::World;
+use crate::world::SeededWorld;
 
 /// Why a drive or a cell stopped early.
 enum Stop {
@@ -503,7 +504,7 @@ impl<'a> Drive<'a> {
     /// The world's first state, for an episode that left no trajectory.
     async fn initial_state(&self, dc: &DomainCtx, ws: u64) -> Result<serde_json::Value, Stop> {
         let oracle = dc.oracle.clone();
-        tokio::task::spawn_blocking(move || World::new(&oracle, ws)?.state_json())
+        tokio::task::spawn_blocking(move || SeededWorld::start(&oracle, ws)?.state_json())
             .await
             .map_err(|e| Stop::Service(ExperimentError::Service(e.to_string())))?
             .map_err(|f| Stop::Failed(format!("the world failed while running: {f}")))
@@ -617,7 +618,7 @@ impl<'a> Drive<'a> {
     }
 
     /// One episode planned with `models` in the domain's world, and its time in planner calls
-    /// (`session::run_episode_on`, seeded as `session::run_episode_with` seeds it).
+    /// (`episode::run_episode_on`, seeded as `episode::run_episode_with` seeds it).
     async fn plan(
         &self,
         dc: &DomainCtx,
@@ -627,10 +628,11 @@ impl<'a> Drive<'a> {
         let (domain, world, settings) = (dc.domain.clone(), dc.oracle.clone(), dc.settings);
         tokio::task::spawn_blocking(move || {
             let start = Instant::now();
-            let mut model = SandboxModel::instantiate(&models, session::model_seed(ws))?;
+            // The episode reseeds the model before every draw.
+            let mut model = SandboxModel::instantiate(&models, 0)?;
             let mut codec = models.instantiate(0)?;
             let mut planner = Duration::ZERO;
-            let result = session::run_episode_on(
+            let result = episode::run_episode_on(
                 &domain,
                 &world,
                 &mut model,

@@ -3,7 +3,7 @@
 //!
 //! An experiment is a grid of domains × methods × learning seeds × episodes (`spec.rs`). Each
 //! cell (domain, method, seed) plays its episodes in order (`driver.rs`): planning with the
-//! oracle, a hand-made prior or learned model sets (through `session::run_episode_with`, and the
+//! oracle, a hand-made prior or learned model sets (through `episode::run_episode_on`, and the
 //! `Learner` for every learning run), or acting with a policy (`policy.rs`: random, behavior
 //! cloning; `direct_llm.rs`: the LLM picks the actions). Episode k of seed s plays the same world
 //! for every method (`spec::world_seed`); returns are normalized by the oracle's mean on the same
@@ -35,12 +35,12 @@ use tokio::sync::broadcast;
 use tokio_util::sync::CancellationToken;
 use utoipa::ToSchema;
 
+use crate::builder::ProgramBuilder;
 use crate::config::Config;
 use crate::domain::{Domain, DomainError};
 use crate::learn::views::state_of;
 use crate::learn::{LearnError, Learner, RunState};
 use crate::llm::{ChatClient, Script, SCRIPTED_LABEL};
-use crate::programs::Programs;
 use crate::registry::Registry;
 use crate::store::experiments::{ExperimentRow, NewExperiment};
 use crate::store::{Store, StoreError};
@@ -245,7 +245,7 @@ pub(crate) type LiveCells = BTreeMap<Cell, (CellState, Option<String>)>;
 
 pub(crate) struct Inner {
     pub store: Store,
-    pub programs: Arc<Programs>,
+    pub programs: Arc<ProgramBuilder>,
     pub learner: Learner,
     pub registry: Arc<Registry>,
     pub llm: Option<Arc<ChatClient>>,
@@ -269,7 +269,7 @@ impl Experiments {
     /// experiments (`None`: such experiments are refused).
     pub fn new(
         store: Store,
-        programs: Arc<Programs>,
+        programs: Arc<ProgramBuilder>,
         learner: Learner,
         registry: Arc<Registry>,
         llm: Option<Arc<ChatClient>>,

@@ -9,7 +9,7 @@ use super::figure;
 use super::results::{CoverageStat, NodeStat, ResultsDocument};
 use super::spec::{ExperimentSpec, WORLD_STRIDE};
 use super::{parse_spec, ExperimentError, ExperimentStatus, Experiments};
-use crate::session::EpisodeSettings;
+use crate::episode::EpisodeSettings;
 
 /// The columns of `results.csv`, in order.
 pub const RESULTS_COLUMNS: [&str; 15] = [

@@ -1,6 +1,7 @@
 //! The methods that act without a model: a [`Policy`] picks each action from the episode so far,
-//! and [`run_policy_episode`] plays it in the domain's simulated world (the oracle, seeded by the
-//! world seed, as planned episodes are). Here: [`RandomPolicy`] and [`BehaviorCloning`] (the
+//! and [`run_policy_episode`] plays it in the domain's simulated world (the oracle's
+//! [`SeededWorld`], seeded by the world seed, as planned episodes are: the same actions meet the
+//! same draws). Here: [`RandomPolicy`] and [`BehaviorCloning`] (the
 //! released code's table from observation histories to the majority demonstrated action); the
 //! direct-LLM policy lives in `direct_llm.rs`.
 //!
@@ -14,12 +15,10 @@ use serde_json::Value;
 
 use crate::dataset::Episode;
 use crate::domain::Domain;
+use crate::episode::{self, EpisodeResult};
 use crate::sandbox::{Program, RunFailure};
-use crate::session::EpisodeResult;
-use crate::world::World;
-
-/// Mixed into the world seed for a policy's own random draws.
-const POLICY_SEED: u64 = 0x5851_F42D_4C95_7F2D;
+use crate::seeds::{self, Draw};
+use crate::world::SeededWorld;
 
 /// One step of the episode so far: the index of the action taken and the observation it gave.
 pub type HistoryStep = (usize, Value);
@@ -176,7 +175,7 @@ pub enum PolicyEpisodeError {
 
 /// One episode in the world run by `world` (the domain's oracle) seeded `world_seed`, `policy`
 /// choosing every action, until the world says done or the domain's step limit. The policy's
-/// random draws come from a generator seeded by the world seed.
+/// random draws at step k come from a generator seeded by (world seed, k, `Policy`).
 pub fn run_policy_episode(
     domain: &Domain,
     world: &Program,
@@ -185,44 +184,20 @@ pub fn run_policy_episode(
     policy: &mut dyn Policy,
 ) -> Result<EpisodeResult, PolicyEpisodeError> {
     let actions = &domain.spec.actions;
-    if actions.is_empty() {
-        return Err(RunFailure::BadInput(format!(
-            "the domain `{}` lists no actions",
-            domain.name()
-        ))
-        .into());
-    }
-    let mut world = World::new(world, world_seed)?;
-    let mut rng = ChaCha8Rng::seed_from_u64(world_seed ^ POLICY_SEED);
+    episode::refuse_no_actions(domain.name(), actions.len())?;
+    let mut world = SeededWorld::start(world, world_seed)?;
     let mut history: Vec<HistoryStep> = Vec::new();
-    let mut result = EpisodeResult {
-        steps: 0,
-        total_return: 0.0,
-        discounted_return: 0.0,
-        success: false,
-        done: false,
-        empty_beliefs: 0,
-        random_actions: 0,
-        blind_plans: 0,
-        trajectory: Vec::new(),
-    };
-    let mut discount = 1.0;
+    let mut result = EpisodeResult::new();
     while result.steps < max_steps {
+        let k = result.steps;
+        let mut rng = ChaCha8Rng::seed_from_u64(seeds::derive(world_seed, k, Draw::Policy));
         let act = policy.act(&history, actions, &mut rng)?;
         if act.random {
             result.random_actions += 1;
         }
-        let step = world.step(&actions[act.index])?;
-        result.steps += 1;
-        result.total_return += step.reward;
-        result.discounted_return += discount * step.reward;
-        discount *= domain.spec.discount;
+        let step = world.step(k, &actions[act.index])?;
         history.push((act.index, step.observation.clone()));
-        let (done, reward) = (step.done, step.reward);
-        result.trajectory.push(step);
-        if done {
-            result.done = true;
-            result.success = reward > 0.0;
+        if result.record(step, domain.spec.discount) {
             break;
         }
     }

@@ -15,7 +15,7 @@ use super::auth::Caller;
 use super::error::{ApiError, ApiJson, ErrorBody};
 use super::AppState;
 use crate::compile::CompileError;
-use crate::domain::{DemoSpec, Domain, DomainSpec, PlannerSettings};
+use crate::domain::{DemoSpec, Domain, DomainSpec, PlannerTable};
 use crate::modelset::{self, ModelSetError};
 use crate::plan::PlannerChoice;
 use crate::registry::PublishError;
@@ -41,7 +41,7 @@ pub struct DomainView {
     pub discount: f64,
     pub max_steps: usize,
     /// The domain's `[planner]` table, as written (null when it has none).
-    pub planner: Option<PlannerSettings>,
+    pub planner: Option<PlannerTable>,
     /// The planner sessions and episodes use unless told otherwise, with every setting
     /// resolved (the default planner when the domain names none).
     pub default_planner: PlannerChoice,
@@ -56,7 +56,7 @@ pub struct DomainView {
     pub api: Option<String>,
     /// The paper's appendix settings, selectable per session (not in the list).
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub planner_paper: Option<PlannerSettings>,
+    pub planner_paper: Option<PlannerTable>,
     /// Samples drawn per condition when coverage is sampled, by kind (not in the list).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub samples_per_condition: Option<BTreeMap<String, usize>>,

@@ -36,11 +36,11 @@ use utoipa::OpenApi;
 use utoipa_axum::router::OpenApiRouter;
 use utoipa_axum::routes;
 
+use crate::builder::ProgramBuilder;
 use crate::config::{Config, ServiceLimits};
 use crate::experiments::Experiments;
 use crate::learn::Learner;
 use crate::llm::client::{ChatClient, LlmConfig};
-use crate::programs::Programs;
 use crate::registry::Registry;
 use crate::sessions::Sessions;
 use crate::store::users::User;
@@ -53,7 +53,7 @@ use error::ApiError;
 pub struct AppState {
     pub config: Config,
     pub store: Store,
-    pub programs: Arc<Programs>,
+    pub programs: Arc<ProgramBuilder>,
     pub registry: Arc<Registry>,
     pub sessions: Arc<Sessions>,
     pub learner: Learner,
@@ -258,7 +258,7 @@ impl Application {
     ) -> anyhow::Result<Application> {
         std::fs::create_dir_all(&config.data_dir)?;
         let store = Store::open(&config.data_dir).await?;
-        let programs = Arc::new(Programs::new(&config)?);
+        let programs = Arc::new(ProgramBuilder::new(&config)?);
         let registry = Arc::new(Registry::of(&config));
         let sessions = Arc::new(
             Sessions::new(store.clone(), programs.clone(), registry.clone())

@@ -27,10 +27,10 @@ use tokio::sync::broadcast;
 use tokio_util::sync::CancellationToken;
 use utoipa::ToSchema;
 
+use crate::builder::ProgramBuilder;
 use crate::config::Config;
 use crate::domain::{Domain, DomainError};
 use crate::llm::{ChatClient, Script};
-use crate::programs::Programs;
 use crate::registry::Registry;
 use crate::schema::ModelKindSchema;
 use crate::store::learning::{NewRun, NodeRow, RunRow};
@@ -235,7 +235,7 @@ pub struct Learner {
 
 pub(crate) struct Inner {
     pub store: Store,
-    pub programs: Arc<Programs>,
+    pub programs: Arc<ProgramBuilder>,
     pub registry: Arc<Registry>,
     pub config: Config,
     pub llm: Option<Arc<ChatClient>>,
@@ -260,7 +260,7 @@ impl Learner {
     /// client for `openai` runs (`None`: such runs are refused).
     pub fn new(
         store: Store,
-        programs: Arc<Programs>,
+        programs: Arc<ProgramBuilder>,
         registry: Arc<Registry>,
         config: Config,
         llm: Option<Arc<ChatClient>>,
@@ -684,7 +684,7 @@ mod tests {
         let dir = tempfile::tempdir().unwrap();
         let config = Config::new(dir.path());
         let store = Store::open(dir.path()).await.unwrap();
-        let programs = Arc::new(Programs::new(&config).unwrap());
+        let programs = Arc::new(ProgramBuilder::new(&config).unwrap());
         let registry = Arc::new(Registry::of(&config));
         let learner = Learner::new(store.clone(), programs, registry, config, None);
         let (user, _) = store.create_user("pat", false).await.unwrap();

@@ -28,6 +28,7 @@ use crate::domain::Domain;
 use crate::evaluate::Effort;
 use crate::llm::{self, reply, Ask, Message, Proposer, Purpose, Recorded, Script};
 use crate::sandbox::Program;
+use crate::seeds::{self, Draw};
 use crate::store::learning::{ExchangeRow, NodeRow, ReadingChanges, RunRow};
 
 /// Re-asks allowed per node after replies with no usable code (the released code's 5).
@@ -85,13 +86,17 @@ impl Drop for Registration<'_> {
     }
 }
 
-fn mix(seed: u64, kind: ModelKind, sequence: usize, salt: u64) -> u64 {
-    let mut x = seed
-        ^ (kind as u64 + 1).wrapping_mul(0x9E37_79B9_7F4A_7C15)
-        ^ (sequence as u64 + 1).wrapping_mul(0xBF58_476D_1CE4_E5B9)
-        ^ salt.wrapping_mul(0x94D0_49BB_1331_11EB);
-    x ^= x >> 31;
-    x
+/// The seed of node `sequence` of `kind`'s tree for `draw` (`Propose`, `Shown`, `Score`): the
+/// run's seed for the kind, then the node's. A function of the node alone, so a resumed run
+/// draws for a node what it would have drawn. (Before this used `seeds::derive` the loop had a
+/// weaker mixer of its own: a run started before that and resumed after it draws its remaining
+/// nodes differently from how it would have.)
+fn node_seed(seed: u64, kind: ModelKind, sequence: usize, draw: Draw) -> u64 {
+    seeds::derive(
+        seeds::derive(seed, kind as usize, Draw::LearnKind),
+        sequence,
+        draw,
+    )
 }
 
 fn emit(learner: &Learner, event: LearnEvent) {
@@ -507,7 +512,8 @@ async fn learn_kind_inner(ctx: &KindCtx) -> Result<End, Stop> {
             }
         }
         let sequence = k.tree.next_sequence();
-        let mut rng = ChaCha8Rng::seed_from_u64(mix(ctx.settings.seed, kind, sequence, 1));
+        let mut rng =
+            ChaCha8Rng::seed_from_u64(node_seed(ctx.settings.seed, kind, sequence, Draw::Propose));
         let refines = ctx.settings.refines && ctx.proposer.refines();
         // A proposer that cannot refine (the tabular table) answers the same again: one node.
         let next = if !refines && !k.tree.nodes.is_empty() {
@@ -647,7 +653,7 @@ async fn build_and_score(
         samples: ctx.domain.samples_for(kind) as u32,
         seed: ctx.settings.seed,
     };
-    let seed = mix(ctx.settings.seed, kind, sequence, 3);
+    let seed = node_seed(ctx.settings.seed, kind, sequence, Draw::Score);
     let scored =
         tokio::task::spawn_blocking(move || score::score(&program, &codec, &data, effort, seed))
             .await
@@ -669,10 +675,10 @@ async fn build_node(
     let prompts = Prompts::new(&ctx.domain, kind);
     let (mut messages, mut purpose) = match parent {
         None => (
-            prompts.initial(
-                &ctx.data
-                    .shown_samples(SHOWN_INITIAL, mix(ctx.settings.seed, kind, sequence, 2)),
-            ),
+            prompts.initial(&ctx.data.shown_samples(
+                SHOWN_INITIAL,
+                node_seed(ctx.settings.seed, kind, sequence, Draw::Shown),
+            )),
             Purpose::Initial,
         ),
         Some(p) => (

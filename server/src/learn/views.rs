@@ -8,9 +8,9 @@ use serde::{Deserialize, Serialize};
 use utoipa::ToSchema;
 
 use super::prompts::Counterexample;
+use crate::builder::Outcome;
 use crate::llm::reply::Change;
 use crate::llm::Message;
-use crate::programs::Outcome;
 use crate::store::learning::{ExchangeRow, ModelSetRow, NodeRow};
 use crate::store::{json_column, StoreError};
 

@@ -60,8 +60,7 @@ use super::{Belief, Model, Plan};
 /// missing field takes the default, the released code's MiniGrid settings.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize, utoipa::ToSchema)]
 #[serde(default)]
-#[schema(as = BeliefSearchSettings)]
-pub struct PlannerSettings {
+pub struct BeliefSearchSettings {
     /// H: the budget of node expansions.
     pub expansions: usize,
     /// Samples per stochastic model query (where a distribution cannot be enumerated).
@@ -80,11 +79,11 @@ pub struct PlannerSettings {
     pub risk: f64,
 }
 
-impl Default for PlannerSettings {
+impl Default for BeliefSearchSettings {
     /// The released code's MiniGrid settings: 1000 expansions, 1 rollout, λ = α = 1, action
     /// cost 0.01, 10 particles; no risk premium (MiniGrid Lava's `domain.toml` sets one).
-    fn default() -> PlannerSettings {
-        PlannerSettings {
+    fn default() -> BeliefSearchSettings {
+        BeliefSearchSettings {
             expansions: 1000,
             rollouts: 1,
             lambda: 1.0,
@@ -102,7 +101,7 @@ pub fn plan<M: Model>(
     belief: &Belief,
     actions: &[Vec<u8>],
     model: &mut M,
-    settings: &PlannerSettings,
+    settings: &BeliefSearchSettings,
     rng: &mut impl Rng,
 ) -> Result<Option<Plan>, M::Error> {
     if actions.is_empty() || belief.is_empty() {
@@ -171,7 +170,7 @@ impl Eq for Entry {}
 /// One planner call's working state: the model's answers and the settings.
 struct Search<'a, M: Model> {
     q: Queries<'a, M>,
-    settings: &'a PlannerSettings,
+    settings: &'a BeliefSearchSettings,
 }
 
 impl<M: Model> Search<'_, M> {
@@ -309,7 +308,7 @@ mod tests {
     use rand_chacha::ChaCha8Rng;
 
     /// DOMAINS.md's Tiger settings.
-    const TIGER: PlannerSettings = PlannerSettings {
+    const TIGER: BeliefSearchSettings = BeliefSearchSettings {
         expansions: 50,
         rollouts: 10,
         lambda: 0.01,
@@ -421,7 +420,7 @@ mod tests {
 
     #[test]
     fn a_large_belief_is_resampled_down() {
-        let settings = PlannerSettings {
+        let settings = BeliefSearchSettings {
             particles: 4,
             ..TIGER
         };
@@ -437,12 +436,12 @@ mod tests {
 
     #[test]
     fn settings_take_defaults_for_missing_fields() {
-        let s: PlannerSettings = serde_json::from_str(r#"{"expansions": 7}"#).unwrap();
+        let s: BeliefSearchSettings = serde_json::from_str(r#"{"expansions": 7}"#).unwrap();
         assert_eq!(
             s,
-            PlannerSettings {
+            BeliefSearchSettings {
                 expansions: 7,
-                ..PlannerSettings::default()
+                ..BeliefSearchSettings::default()
             }
         );
     }
@@ -500,7 +499,7 @@ mod tests {
         let belief = Belief::from_weighted(vec![(vec![0, 0], 0.8), (vec![1, 0], 0.2)]);
         let actions = vec![vec![STEP], vec![LOOK]];
         let first = |risk: f64| {
-            let settings = PlannerSettings {
+            let settings = BeliefSearchSettings {
                 expansions: 100,
                 rollouts: 1,
                 lambda: 1.0,

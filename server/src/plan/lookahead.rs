@@ -173,9 +173,9 @@ pub fn plan<M: Model>(
     }
     // Blind: the determinized belief search reaches further along the likeliest observations;
     // its answer is taken when it saw a reward.
-    let fallback = astar::PlannerSettings {
+    let fallback = astar::BeliefSearchSettings {
         expansions: settings.fallback_expansions,
-        ..astar::PlannerSettings::default()
+        ..astar::BeliefSearchSettings::default()
     };
     let searched = astar::plan(belief, actions, search.q.model, &fallback, rng)?;
     Ok(Some(match searched {

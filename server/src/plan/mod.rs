@@ -22,7 +22,7 @@ mod queries;
 #[cfg(test)]
 pub(crate) mod toy;
 
-pub use astar::{plan, PlannerSettings};
+pub use astar::{plan, BeliefSearchSettings};
 pub use belief::{Belief, BeliefId};
 pub use filter::{initial_belief, update, FilterSettings, Method, UpdateOutcome};
 pub(crate) use intern::FxHashMap;
@@ -194,7 +194,7 @@ impl PlannerKind {
 #[serde(tag = "kind", rename_all = "snake_case")]
 pub enum PlannerChoice {
     /// The paper's belief-space best-first planner ([`astar`]).
-    BeliefSearch(PlannerSettings),
+    BeliefSearch(BeliefSearchSettings),
     /// POMCP ([`pomcp`]).
     Pomcp(PomcpSettings),
     /// The default planner ([`lookahead`]).
@@ -270,7 +270,7 @@ mod tests {
                 ..PomcpSettings::default()
             })
         );
-        let search = PlannerChoice::BeliefSearch(PlannerSettings::default());
+        let search = PlannerChoice::BeliefSearch(BeliefSearchSettings::default());
         let json = serde_json::to_value(search).unwrap();
         assert_eq!(json["kind"], "belief_search");
         assert_eq!(json["expansions"], 1000);
@@ -284,11 +284,11 @@ mod tests {
     fn choose_action_dispatches_to_either_planner() {
         let belief = Belief::from_particles(vec![vec![LEFT], vec![RIGHT]]);
         for choice in [
-            PlannerChoice::BeliefSearch(PlannerSettings {
+            PlannerChoice::BeliefSearch(BeliefSearchSettings {
                 expansions: 50,
                 lambda: 0.01,
                 alpha: 0.0,
-                ..PlannerSettings::default()
+                ..BeliefSearchSettings::default()
             }),
             PlannerChoice::Pomcp(PomcpSettings {
                 simulations: 2000,

@@ -1,11 +1,11 @@
-//! One live session: the instantiated model set and world, the belief, and the step and plan
-//! operations. Blocking (guest calls); the caller runs it on the blocking pool.
+//! One live session: the instantiated model set and world around an [`Episode`] (the belief
+//! and the loop of plan, step, filter that the command line runs too), the step and plan
+//! operations, and what they answer and store. Blocking (guest calls); the caller runs it on the
+//! blocking pool.
 
 use std::sync::Arc;
 
 use guest_sdk::abi;
-use rand::{Rng, SeedableRng};
-use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
 use serde_json::Value;
 use utoipa::ToSchema;
@@ -14,28 +14,15 @@ use super::spec::{SessionSpec, WorldRequest};
 use super::SessionError;
 use crate::dataset;
 use crate::domain::Domain;
-use crate::plan::{self, Belief, FilterSettings, PlannerKind, UpdateOutcome};
+use crate::episode::{Choice, Episode, Standing};
+pub use crate::episode::{FilterMethod, FilterReport};
+use crate::plan::{Belief, PlannerKind};
 use crate::render;
 use crate::sandbox::Program;
-use crate::session::{SandboxModel, SharedDistributions};
+use crate::sandbox_model::{SandboxModel, SharedDistributions};
+use crate::seeds::{self, Draw};
 use crate::store::sessions::SessionRow;
-use crate::world::World;
-
-/// What each seeded draw of a step is for (mixed into the seed).
-const INIT: u64 = 1;
-const FILTER: u64 = 2;
-const PLAN: u64 = 3;
-const WORLD: u64 = 4;
-
-/// A seed for purpose `purpose` at step `k` of a session seeded `seed` (splitmix64 finalizer).
-fn mix(seed: u64, k: usize, purpose: u64) -> u64 {
-    let mut z = seed
-        ^ (k as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15)
-        ^ purpose.wrapping_mul(0xD1B5_4A32_D192_ED03);
-    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-    z ^ (z >> 31)
-}
+use crate::world::SeededWorld;
 
 /// `POST /v1/sessions/{id}/step`.
 #[derive(Clone, Debug, Deserialize, ToSchema)]
@@ -76,31 +63,6 @@ pub struct StepAnswer {
 pub enum Fallback {
     /// A uniformly random action (the belief was lost, as the paper's released code does).
     Random,
-}
-
-/// How the filter updated the belief.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, ToSchema)]
-#[serde(rename_all = "snake_case")]
-pub enum FilterMethod {
-    /// Likelihood weighting with the observation model's exact probabilities.
-    Weighted,
-    /// The paper's rejection filter.
-    Rejection,
-    /// No update: the step ended the episode.
-    None,
-}
-
-/// How the filter handled a step.
-#[derive(Clone, Debug, Serialize, Deserialize, ToSchema)]
-pub struct FilterReport {
-    pub method: FilterMethod,
-    pub kept: usize,
-    pub rejuvenated: usize,
-    pub rejuvenation_attempts: usize,
-    /// No particle fitted the history: the belief was rebuilt from the initial model and the
-    /// next plan is a random action (the paper's released code does the same).
-    pub belief_lost: bool,
-    pub rejuvenations_left: usize,
 }
 
 /// What plan answers.
@@ -305,17 +267,10 @@ pub struct Live {
     row: SessionRow,
     domain: Arc<Domain>,
     spec: SessionSpec,
-    seed: u64,
     model: SandboxModel,
-    world: Option<World>,
-    actions: Vec<Vec<u8>>,
-    belief: Belief,
-    /// (action, observation) since the belief was last rebuilt, for rejuvenation.
-    history: Vec<(Vec<u8>, Vec<u8>)>,
-    lost: bool,
-    steps: usize,
-    done: bool,
-    rejuvenations_left: usize,
+    world: Option<SeededWorld>,
+    /// The belief, the history since it was rebuilt, the counters: the loop itself.
+    episode: Episode,
     /// Steps in a row before this one whose plan was blind.
     blind_before: usize,
     /// Whether the last plan at the current step was blind (None: no plan this step yet).
@@ -363,12 +318,21 @@ impl Live {
         distributions: Arc<SharedDistributions>,
         world: Option<&Program>,
     ) -> Result<(Live, SessionRow), SessionError> {
-        let mut model =
-            SandboxModel::instantiate_sharing(models, mix(seed, 0, INIT), distributions)?;
+        let mut model = SandboxModel::instantiate_sharing(
+            models,
+            seeds::derive(seed, 0, Draw::Init),
+            distributions,
+        )?;
         let actions = action_wires(&mut model, &domain)?;
-        let belief = plan::initial_belief(&mut model, spec.particles)?;
+        let episode = Episode::start(
+            domain.name(),
+            spec.episode_settings(),
+            seed,
+            actions,
+            &mut model,
+        )?;
         let world = match (world, world_seed) {
-            (Some(program), Some(s)) => Some(World::new(program, mix(s, 0, INIT))?),
+            (Some(program), Some(s)) => Some(SeededWorld::start(program, s)?),
             _ => None,
         };
         let row = SessionRow {
@@ -380,7 +344,7 @@ impl Live {
             seed: seed as i64,
             world_seed: world_seed.map(|s| s as i64),
             world_state: world.as_ref().map(|w| w.state_wire().to_vec()),
-            belief: encode_belief(&belief),
+            belief: encode_belief(episode.belief()),
             steps: 0,
             done: false,
             rejuvenations_left: spec.rejuvenations as i64,
@@ -392,17 +356,10 @@ impl Live {
             id,
             row: row.clone(),
             domain,
-            rejuvenations_left: spec.rejuvenations,
             spec,
-            seed,
             model,
             world,
-            actions,
-            belief,
-            history: Vec::new(),
-            lost: false,
-            steps: 0,
-            done: false,
+            episode,
             blind_before: 0,
             blind_now: None,
             _counted: crate::telemetry::metrics().live_session(),
@@ -422,12 +379,19 @@ impl Live {
         world: Option<&Program>,
     ) -> Result<Live, SessionError> {
         let seed = row.seed as u64;
-        let mut model =
-            SandboxModel::instantiate_sharing(models, mix(seed, 0, INIT), distributions)?;
+        let mut model = SandboxModel::instantiate_sharing(
+            models,
+            seeds::derive(seed, 0, Draw::Init),
+            distributions,
+        )?;
         let actions = action_wires(&mut model, &domain)?;
         let belief = decode_belief(&row.belief)?;
         let world = match (world, &row.world_state) {
-            (Some(program), Some(state)) => Some(World::resume(program, 0, state.clone())?),
+            (Some(program), Some(state)) => Some(SeededWorld::resume(
+                program,
+                row.world_seed.unwrap_or(0) as u64,
+                state.clone(),
+            )?),
             _ => None,
         };
         let mut history = Vec::new();
@@ -451,19 +415,26 @@ impl Live {
                 history.push((wire(&stored.wire.action)?, wire(&stored.wire.observation)?));
             }
         }
+        let episode = Episode::resume(
+            domain.name(),
+            spec.episode_settings(),
+            seed,
+            actions,
+            Standing {
+                belief,
+                history,
+                lost,
+                steps: row.steps as usize,
+                done: row.done,
+                rejuvenations_left: row.rejuvenations_left as usize,
+            },
+        )?;
         Ok(Live {
             id: row.id.clone(),
             domain,
-            seed,
             model,
             world,
-            actions,
-            belief,
-            history,
-            lost,
-            steps: row.steps as usize,
-            done: row.done,
-            rejuvenations_left: row.rejuvenations_left as usize,
+            episode,
             blind_before,
             blind_now: None,
             spec,
@@ -480,7 +451,8 @@ impl Live {
         let guests =
             self.model.memory_bytes() + self.world.as_ref().map_or(0, |w| w.memory_bytes());
         let history: usize = self
-            .history
+            .episode
+            .history()
             .iter()
             .map(|(a, o)| a.len() + o.len() + 48)
             .sum();
@@ -494,15 +466,19 @@ impl Live {
 
     /// Whether the session takes no more steps (done, or its step limit reached).
     pub fn ended(&self) -> bool {
-        self.done || self.steps >= self.spec.max_steps
+        self.episode.ended()
     }
 
     fn refuse_if_ended(&self) -> Result<(), SessionError> {
         if self.ended() {
             return Err(SessionError::Conflict(format!(
                 "the session has ended after {} steps ({}); create a new one",
-                self.steps,
-                if self.done { "done" } else { "its step limit" }
+                self.episode.steps(),
+                if self.episode.done() {
+                    "done"
+                } else {
+                    "its step limit"
+                }
             )));
         }
         Ok(())
@@ -511,29 +487,14 @@ impl Live {
     /// The next action: the planner's, or a random one when the belief was lost.
     pub fn plan(&mut self) -> Result<PlanAnswer, SessionError> {
         self.refuse_if_ended()?;
-        let seed = mix(self.seed, self.steps, PLAN);
-        self.model.instance().reseed(seed);
-        let mut rng = ChaCha8Rng::seed_from_u64(seed);
-        // The planner looks no further than the steps the session has left.
-        let planner = self.spec.planner.within(self.spec.max_steps - self.steps);
-        let planned = if self.lost {
-            None
-        } else {
-            plan::choose_action(
-                &planner,
-                &self.belief,
-                &self.actions,
-                &mut self.model,
-                &mut rng,
-            )?
-        };
-        let mut answer = match planned {
-            Some(p) => {
+        let step = self.episode.steps();
+        let mut answer = match self.episode.plan(&mut self.model)? {
+            Choice::Planned(p) => {
                 self.blind_now = Some(!p.reward_in_reach());
                 PlanAnswer {
                     action: self.domain.spec.actions[p.index].clone(),
                     index: p.index,
-                    step: self.steps,
+                    step,
                     fallback: None,
                     planner: p.planner,
                     cost: Some(p.cost),
@@ -546,24 +507,21 @@ impl Live {
                     warning: None,
                 }
             }
-            None => {
-                let index = rng.random_range(0..self.actions.len());
-                PlanAnswer {
-                    action: self.domain.spec.actions[index].clone(),
-                    index,
-                    step: self.steps,
-                    fallback: Some(Fallback::Random),
-                    planner: planner.kind(),
-                    cost: None,
-                    value: None,
-                    reward_in_reach: None,
-                    rewards_seen: None,
-                    depth: None,
-                    expansions: None,
-                    blind_steps: 0,
-                    warning: None,
-                }
-            }
+            Choice::Random(index) => PlanAnswer {
+                action: self.domain.spec.actions[index].clone(),
+                index,
+                step,
+                fallback: Some(Fallback::Random),
+                planner: self.episode.planner_now().kind(),
+                cost: None,
+                value: None,
+                reward_in_reach: None,
+                rewards_seen: None,
+                depth: None,
+                expansions: None,
+                blind_steps: 0,
+                warning: None,
+            },
         };
         let report = self.planning();
         answer.blind_steps = report.blind_steps;
@@ -593,7 +551,7 @@ impl Live {
                     ),
                 )
             })?;
-        if !self.actions.contains(&wire) {
+        if !self.episode.actions().contains(&wire) {
             return Err(SessionError::Invalid(
                 "action",
                 format!(
@@ -610,7 +568,7 @@ impl Live {
     pub fn step(&mut self, input: StepInput) -> Result<(StepAnswer, Persist), SessionError> {
         self.refuse_if_ended()?;
         let action = self.action_wire(&input.action)?;
-        let k = self.steps;
+        let k = self.episode.steps();
         let (observation_json, reward, done) = match self.world.as_mut() {
             Some(world) => {
                 if input.observation.is_some() || input.reward.is_some() || input.done.is_some() {
@@ -619,8 +577,7 @@ impl Live {
                         "this session's simulated world answers the observation, reward and done; send only the action".into(),
                     ));
                 }
-                world.reseed(mix(self.row.world_seed.unwrap_or(0) as u64, k, WORLD));
-                let step = world.step(&input.action)?;
+                let step = world.step(k, &input.action)?;
                 (step.observation, Some(step.reward), step.done)
             }
             None => {
@@ -650,14 +607,9 @@ impl Live {
             )
         })?;
 
-        let filter = if done {
-            // The episode is over: there is no next belief to track.
-            None
-        } else {
-            Some(self.filter(&action, &observation, k)?)
-        };
-        self.steps += 1;
-        self.done = done;
+        let filter = self
+            .episode
+            .observe(&mut self.model, &action, &observation, done)?;
 
         let record = StoredStep {
             record: StepRecord {
@@ -675,10 +627,10 @@ impl Live {
             blind: self.blind_now,
         };
         self.blind_before = next_blind_run(self.blind_before, self.blind_now.take());
-        self.row.belief = encode_belief(&self.belief);
-        self.row.steps = self.steps as i64;
-        self.row.done = self.done;
-        self.row.rejuvenations_left = self.rejuvenations_left as i64;
+        self.row.belief = encode_belief(self.episode.belief());
+        self.row.steps = self.episode.steps() as i64;
+        self.row.done = self.episode.done();
+        self.row.rejuvenations_left = self.episode.rejuvenations_left() as i64;
         self.row.world_state = self.world.as_ref().map(|w| w.state_wire().to_vec());
         let answer = StepAnswer {
             step: k,
@@ -693,7 +645,7 @@ impl Live {
                 rejuvenated: 0,
                 rejuvenation_attempts: 0,
                 belief_lost: false,
-                rejuvenations_left: self.rejuvenations_left,
+                rejuvenations_left: self.episode.rejuvenations_left(),
             }),
         };
         let persist = Persist {
@@ -704,77 +656,18 @@ impl Live {
         Ok((answer, persist))
     }
 
-    fn filter(
-        &mut self,
-        action: &[u8],
-        observation: &[u8],
-        k: usize,
-    ) -> Result<FilterReport, SessionError> {
-        let seed = mix(self.seed, k, FILTER);
-        self.model.instance().reseed(seed);
-        let mut rng = ChaCha8Rng::seed_from_u64(seed);
-        let settings = FilterSettings {
-            particles: self.spec.particles,
-            max_rejuvenations: self.rejuvenations_left,
-        };
-        let outcome = plan::update(
-            &self.belief,
-            action,
-            observation,
-            &self.history,
-            &mut self.model,
-            &settings,
-            &mut rng,
-        )?;
-        self.rejuvenations_left = self
-            .rejuvenations_left
-            .saturating_sub(outcome.rejuvenation_attempts());
-        let method = match outcome.method() {
-            plan::Method::Weighted => FilterMethod::Weighted,
-            plan::Method::Rejection => FilterMethod::Rejection,
-        };
-        let mut report = FilterReport {
-            method,
-            kept: outcome.kept(),
-            rejuvenated: 0,
-            rejuvenation_attempts: outcome.rejuvenation_attempts(),
-            belief_lost: false,
-            rejuvenations_left: 0,
-        };
-        match outcome {
-            UpdateOutcome::Updated {
-                belief,
-                rejuvenated,
-                ..
-            } => {
-                report.rejuvenated = rejuvenated;
-                self.belief = belief;
-                self.history.push((action.to_vec(), observation.to_vec()));
-                self.lost = false;
-            }
-            UpdateOutcome::Empty { .. } => {
-                report.belief_lost = true;
-                self.lost = true;
-                self.history.clear();
-                self.belief = plan::initial_belief(&mut self.model, self.spec.particles)?;
-            }
-        }
-        report.rejuvenations_left = self.rejuvenations_left;
-        Ok(report)
-    }
-
     /// The belief's summary: `top` most likely states and a picture of (up to 1000 of) them.
     pub fn belief_summary(&mut self, top: usize) -> Result<BeliefSummary, SessionError> {
         let mut shown = Vec::new();
-        for (state, p) in self.belief.top(1000) {
+        for (state, p) in self.episode.belief().top(1000) {
             let json = dataset::to_json(self.model.instance(), abi::TYPE_STATE, &state)?;
             shown.push((json, p));
         }
         Ok(BeliefSummary {
             particles: self.spec.particles,
-            distinct: self.belief.len(),
-            entropy: self.belief.entropy(),
-            effective_sample_size: self.belief.effective_sample_size(),
+            distinct: self.episode.belief().len(),
+            entropy: self.episode.belief().entropy(),
+            effective_sample_size: self.episode.belief().effective_sample_size(),
             picture: render::belief(&shown),
             top: shown
                 .into_iter()
@@ -788,10 +681,10 @@ impl Live {
     /// store).
     pub fn view_without_history(&mut self) -> Result<SessionView, SessionError> {
         let mut view = SessionView::of_row(&self.row)?;
-        view.steps = self.steps;
-        view.done = self.done;
+        view.steps = self.episode.steps();
+        view.done = self.episode.done();
         view.ended = self.ended();
-        view.rejuvenations_left = self.rejuvenations_left;
+        view.rejuvenations_left = self.episode.rejuvenations_left();
         view.belief = Some(self.belief_summary(5)?);
         view.planning = Some(self.planning());
         Ok(view)

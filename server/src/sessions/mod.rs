@@ -20,12 +20,12 @@ pub mod spec;
 use std::collections::HashMap;
 use std::sync::{Arc, Mutex, Weak};
 
+use crate::builder::ProgramBuilder;
 use crate::domain::Domain;
 use crate::modelset::{self, ModelSetError};
-use crate::programs::Programs;
 use crate::registry::Registry;
 use crate::sandbox::{Program, RunFailure};
-use crate::session::{SharedDistributions, SHARED_DISTRIBUTION_BYTES};
+use crate::sandbox_model::{SharedDistributions, SHARED_DISTRIBUTION_BYTES};
 use crate::store::sessions::SessionRow;
 use crate::store::{Store, StoreError};
 
@@ -123,7 +123,7 @@ pub const DEFAULT_CACHE_BYTES: usize = 256 << 20;
 /// The sessions of every user.
 pub struct Sessions {
     store: Store,
-    programs: Arc<Programs>,
+    programs: Arc<ProgramBuilder>,
     registry: Arc<Registry>,
     live: Mutex<LiveCache>,
     cache_budget: usize,
@@ -134,7 +134,7 @@ pub struct Sessions {
 }
 
 impl Sessions {
-    pub fn new(store: Store, programs: Arc<Programs>, registry: Arc<Registry>) -> Sessions {
+    pub fn new(store: Store, programs: Arc<ProgramBuilder>, registry: Arc<Registry>) -> Sessions {
         Sessions {
             store,
             programs,

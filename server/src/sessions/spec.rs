@@ -7,9 +7,10 @@ use serde::{Deserialize, Serialize};
 use utoipa::ToSchema;
 
 use super::SessionError;
-use crate::domain::{Domain, PlannerSettings as DomainPlanner};
-use crate::plan::PlannerChoice;
+use crate::domain::{Domain, PlannerTable};
+use crate::episode::EpisodeSettings;
 pub use crate::plan::PlannerKind;
+use crate::plan::{FilterSettings, PlannerChoice};
 
 /// Upper bounds on what one session may ask for (a shared server's protection).
 pub const MAX_PARTICLES: usize = 100_000;
@@ -121,6 +122,22 @@ pub struct SessionSpec {
     pub discount: f64,
 }
 
+impl SessionSpec {
+    /// The settings the session's episode loop runs with (`rejuvenations` is its budget for the
+    /// whole session).
+    pub fn episode_settings(&self) -> EpisodeSettings {
+        EpisodeSettings {
+            planner: self.planner,
+            filter: FilterSettings {
+                particles: self.particles,
+                max_rejuvenations: self.rejuvenations,
+            },
+            max_steps: self.max_steps,
+            discount: self.discount,
+        }
+    }
+}
+
 /// Most POMCP simulations and depth one call may ask for.
 pub const MAX_SIMULATIONS: usize = 1_000_000;
 pub const MAX_DEPTH: usize = 1_000;
@@ -192,7 +209,7 @@ pub(crate) fn check_planner(choice: &PlannerChoice) -> Result<(), SessionError> 
 /// A domain's planner table (`[planner]` or `[planner_paper]`) resolved as a session would
 /// resolve it with no overrides, checked against the same bounds.
 pub(crate) fn check_planner_table(
-    table: &DomainPlanner,
+    table: &PlannerTable,
     discount: f64,
     max_steps: usize,
 ) -> Result<(), SessionError> {
@@ -212,8 +229,8 @@ pub(crate) fn check_planner_table(
 impl PlannerRequest {
     /// The request as overrides of a domain's planner table (its `particles` is per expansion,
     /// not the belief's, so it is applied after resolving).
-    fn overrides(&self) -> DomainPlanner {
-        DomainPlanner {
+    fn overrides(&self) -> PlannerTable {
+        PlannerTable {
             kind: self.kind,
             expansions: self.expansions,
             rollouts: self.rollouts,
@@ -227,7 +244,7 @@ impl PlannerRequest {
             max_depth: self.max_depth,
             mdp_states: self.mdp_states,
             fallback_expansions: self.fallback_expansions,
-            ..DomainPlanner::default()
+            ..PlannerTable::default()
         }
     }
 }

@@ -1,4 +1,6 @@
-//! Model programs from source to a loaded sandbox program, through the artifact cache.
+//! The program builder: model source to a loaded sandbox program (`sandbox::Program`), through
+//! the artifact cache. (Not the `/v1/programs` resource, which is `http/programs.rs` over the
+//! stored submissions of `store/programs.rs`; it builds through this.)
 //!
 //! `source + kinds` is validated and compiled by `compile`, loaded by `sandbox`, and its compiled
 //! module serialized into `data/cache/artifacts/<key>.cwasm`, where the key hashes the source,
@@ -146,19 +148,20 @@ pub struct Built {
 /// Most programs kept loaded in memory (the disk cache keeps the rest).
 const MEMORY_CACHE: usize = 64;
 
-/// The compiler, the sandbox and the artifact cache.
-pub struct Programs {
+/// The compiler, the sandbox and the artifact cache: what every command and route builds a
+/// program with.
+pub struct ProgramBuilder {
     pub compiler: Compiler,
     pub sandbox: Sandbox,
     artifacts: PathBuf,
     loaded: Mutex<HashMap<String, Arc<Program>>>,
 }
 
-impl Programs {
-    pub fn new(config: &Config) -> anyhow::Result<Programs> {
+impl ProgramBuilder {
+    pub fn new(config: &Config) -> anyhow::Result<ProgramBuilder> {
         let artifacts = config.cache_dir().join("artifacts");
         std::fs::create_dir_all(&artifacts)?;
-        Ok(Programs {
+        Ok(ProgramBuilder {
             compiler: Compiler::new(config),
             sandbox: Sandbox::new(&config.limits)?,
             artifacts,

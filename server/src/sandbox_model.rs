@@ -1,34 +1,24 @@
-//! The adapter between the pure planning core (`plan`) and the sandbox: [`SandboxModel`] runs a
-//! model program's four kinds in a [`GuestInstance`] behind the [`Model`] trait, and
-//! [`run_episode`] plays one episode in a domain's simulated world, planning with the paper's
-//! belief-space planner (or POMCP) and filtering the belief with its particle filter.
+//! The sandbox-backed model: [`SandboxModel`] runs a model program's four kinds in a
+//! [`GuestInstance`] behind the planning core's [`Model`] trait (the adapter between `plan`
+//! and the sandbox; the episode loop over it is `episode`).
 //!
 //! `SandboxModel` enumerates each condition's outcome distribution once (deterministic
 //! conditions are one guest call) and keeps it in a [`SharedDistributions`] (its own, or one
 //! shared by every model of the same program, as planning sessions of one model set do), so the
 //! planners and the filter ask the guest again only where a model is stochastic and not
-//! enumerable.
+//! enumerable. [`Enumerations`] is the same caching for a model of another kind (the planning
+//! benchmark's native oracle).
 //!
-//! Blocking (it runs guests); async callers wrap it in `spawn_blocking`. Everything is seeded:
-//! the same domain, program, settings and seed give the same episode.
+//! Blocking (it runs guests); async callers wrap it in `spawn_blocking`.
 
 use std::sync::{Arc, Mutex};
 
-use guest_sdk::{abi, ModelKind};
-use rand::{Rng, SeedableRng};
-use rand_chacha::ChaCha8Rng;
-use serde::Serialize;
+use guest_sdk::ModelKind;
 
 use crate::coverage::Distribution;
-use crate::dataset::{self, Step};
-use crate::domain::Domain;
 use crate::evaluate::{self, Effort};
-use crate::plan::{
-    self, FilterSettings, FxHashMap, Model, Outcomes, PlannerChoice, PlannerKind, PomcpSettings,
-    UpdateOutcome,
-};
+use crate::plan::{FxHashMap, Model, Outcomes};
 use crate::sandbox::{GuestInstance, Program, RunFailure};
-use crate::world::World;
 
 /// Choice paths enumerated per observation condition before the model counts as not enumerable
 /// there (observation models are small; a larger one falls back to rejection).
@@ -36,10 +26,6 @@ pub const OBSERVATION_PATHS: usize = 64;
 
 /// Cached distributions kept per model kind before that cache is cleared (a bound on memory).
 const DISTRIBUTION_CACHE: usize = 200_000;
-
-/// Mixed into an episode's seed for the model set's instance and for the planner and filter.
-const MODEL_SEED: u64 = 0xA076_1D64_78BD_642F;
-const PLANNER_SEED: u64 = 0xD1B5_4A32_D192_ED03;
 
 /// A model program (exporting all four kinds) as the planning core's [`Model`].
 ///
@@ -335,6 +321,11 @@ impl SandboxModel {
     pub fn instance(&mut self) -> &mut GuestInstance {
         &mut self.instance
     }
+
+    /// Restarts the instance's random draws from `seed`.
+    pub fn reseed(&mut self, seed: u64) {
+        self.instance.reseed(seed);
+    }
 }
 
 impl Model for SandboxModel {
@@ -428,310 +419,6 @@ impl Model for SandboxModel {
             },
         )?;
         Ok(outcomes.map(|d| d.as_ref().clone()))
-    }
-}
-
-/// How an episode is planned and filtered.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct EpisodeSettings {
-    /// The planner and its settings.
-    pub planner: PlannerChoice,
-    /// `max_rejuvenations` is the budget for the whole episode (each update gets what is left).
-    pub filter: FilterSettings,
-    /// Steps before the episode is cut off.
-    pub max_steps: usize,
-    /// γ, for the discounted return.
-    pub discount: f64,
-}
-
-impl EpisodeSettings {
-    /// The domain's own settings (`[planner]` in `domain.toml`, the default planner without
-    /// one; its max steps and discount).
-    pub fn of_domain(domain: &Domain) -> EpisodeSettings {
-        EpisodeSettings::of_domain_with(domain, None)
-    }
-
-    /// The domain's settings with `kind`'s planner in place of the domain's (at its defaults
-    /// where the domain's table is another planner's).
-    pub fn of_domain_with(domain: &Domain, kind: Option<PlannerKind>) -> EpisodeSettings {
-        let table = domain
-            .spec
-            .planner_table()
-            .overridden(&crate::domain::PlannerSettings {
-                kind,
-                ..Default::default()
-            });
-        let particles = table.particles();
-        EpisodeSettings {
-            planner: table.choice(domain.spec.discount, domain.spec.max_steps, particles),
-            filter: FilterSettings {
-                particles,
-                max_rejuvenations: table.rejuvenation_attempts(),
-            },
-            max_steps: domain.spec.max_steps,
-            discount: domain.spec.discount,
-        }
-    }
-
-    /// The same settings with POMCP as the planner: its defaults, the domain's discount, a depth
-    /// of the domain's max steps.
-    pub fn with_pomcp(mut self) -> EpisodeSettings {
-        self.planner = PlannerChoice::Pomcp(PomcpSettings {
-            depth: self.max_steps,
-            discount: self.discount,
-            ..PomcpSettings::default()
-        });
-        self
-    }
-
-    /// The same settings with `n` particles for the belief and the belief-space planner.
-    pub fn with_particles(mut self, n: usize) -> EpisodeSettings {
-        if let PlannerChoice::BeliefSearch(p) = &mut self.planner {
-            p.particles = n;
-        }
-        self.filter.particles = n;
-        self
-    }
-
-    /// The same settings with a budget of `h` planner expansions (POMCP: simulations).
-    pub fn with_expansions(mut self, h: usize) -> EpisodeSettings {
-        match &mut self.planner {
-            PlannerChoice::BeliefSearch(p) => p.expansions = h,
-            PlannerChoice::Pomcp(p) => p.simulations = h,
-            PlannerChoice::Lookahead(p) => p.expansions = h,
-        }
-        self
-    }
-}
-
-/// What one episode did.
-#[derive(Clone, Debug, PartialEq, Serialize)]
-pub struct EpisodeResult {
-    /// Steps taken.
-    pub steps: usize,
-    /// The sum of the rewards.
-    #[serde(rename = "return")]
-    pub total_return: f64,
-    /// Σ γᵗ rₜ.
-    pub discounted_return: f64,
-    /// Whether the episode ended (done) with a positive final reward.
-    pub success: bool,
-    /// Whether the world said done (rather than the step limit ending it).
-    pub done: bool,
-    /// Times the belief emptied (each followed by a random action and a belief rebuilt from the
-    /// initial model).
-    pub empty_beliefs: usize,
-    /// Actions taken at random because the belief was lost or the planner had no answer.
-    pub random_actions: usize,
-    /// Planner answers that saw no reward within reach (every outcome looked at carried the
-    /// same reward): the planner chose blind.
-    pub blind_plans: usize,
-    /// Every step, in the dataset's JSON.
-    pub trajectory: Vec<Step>,
-}
-
-impl EpisodeResult {
-    /// The summary the command line prints: `return`, `discounted_return`, `success`, `steps`,
-    /// how often the belief was lost (`empty_beliefs`, `random_actions`) and how often the
-    /// planner saw no reward (`blind_plans`).
-    pub fn summary_json(&self) -> serde_json::Value {
-        serde_json::json!({
-            "return": self.total_return,
-            "discounted_return": self.discounted_return,
-            "success": self.success,
-            "steps": self.steps,
-            "empty_beliefs": self.empty_beliefs,
-            "random_actions": self.random_actions,
-            "blind_plans": self.blind_plans,
-        })
-    }
-}
-
-/// Plays one episode in `domain`'s world run by `oracle` (a program exporting all four kinds),
-/// planning and filtering with the oracle itself as the model set.
-pub fn run_episode(
-    domain: &Domain,
-    oracle: &Program,
-    settings: &EpisodeSettings,
-    seed: u64,
-) -> Result<EpisodeResult, RunFailure> {
-    run_episode_with(domain, oracle, oracle, settings, seed, |_| {})
-}
-
-/// One episode in the world run by `world` (the domain's oracle), planning and filtering with
-/// `models` (any program exporting all four kinds), calling `observe` with each step as it is
-/// taken (to render it). The world, the model set and the planner each get their own seed
-/// derived from `seed`.
-pub fn run_episode_with(
-    domain: &Domain,
-    world: &Program,
-    models: &Program,
-    settings: &EpisodeSettings,
-    seed: u64,
-    observe: impl FnMut(&Step),
-) -> Result<EpisodeResult, RunFailure> {
-    let mut model = SandboxModel::instantiate(models, seed ^ MODEL_SEED)?;
-    let mut codec = models.instantiate(0)?;
-    run_episode_on(
-        domain,
-        world,
-        &mut model,
-        &mut codec,
-        settings,
-        seed,
-        observe,
-        |_| {},
-    )
-}
-
-/// The seed [`run_episode_with`] gives the model set's instance for an episode seeded `seed`.
-pub fn model_seed(seed: u64) -> u64 {
-    seed ^ MODEL_SEED
-}
-
-/// One episode in the world run by `world`, planning and filtering with any `model`, `codec`
-/// (an instance of a program of the domain) converting actions and observations to wire bytes;
-/// `observe` sees each step, `timed` the duration of each planner call.
-#[allow(clippy::too_many_arguments)]
-pub fn run_episode_on<M: Model<Error = RunFailure>>(
-    domain: &Domain,
-    world: &Program,
-    model: &mut M,
-    codec: &mut GuestInstance,
-    settings: &EpisodeSettings,
-    seed: u64,
-    mut observe: impl FnMut(&Step),
-    mut timed: impl FnMut(std::time::Duration),
-) -> Result<EpisodeResult, RunFailure> {
-    let mut world = World::new(world, seed)?;
-    let mut rng = ChaCha8Rng::seed_from_u64(seed ^ PLANNER_SEED);
-
-    let actions_json = &domain.spec.actions;
-    let mut actions = Vec::with_capacity(actions_json.len());
-    for action in actions_json {
-        actions.push(dataset::to_wire(codec, abi::TYPE_ACTION, action)?);
-    }
-    if actions.is_empty() {
-        return Err(RunFailure::BadInput(format!(
-            "the domain `{}` lists no actions",
-            domain.name()
-        )));
-    }
-
-    let mut belief = plan::initial_belief(model, settings.filter.particles)?;
-    let mut history: Vec<(Vec<u8>, Vec<u8>)> = Vec::new();
-    let mut rejuvenations_left = settings.filter.max_rejuvenations;
-    let mut lost = false;
-    let mut result = EpisodeResult {
-        steps: 0,
-        total_return: 0.0,
-        discounted_return: 0.0,
-        success: false,
-        done: false,
-        empty_beliefs: 0,
-        random_actions: 0,
-        blind_plans: 0,
-        trajectory: Vec::new(),
-    };
-    let mut discount = 1.0;
-
-    while result.steps < settings.max_steps {
-        let planned = if lost {
-            None
-        } else {
-            let planner = settings.planner.within(settings.max_steps - result.steps);
-            let start = std::time::Instant::now();
-            let planned = plan::choose_action(&planner, &belief, &actions, model, &mut rng)?;
-            timed(start.elapsed());
-            if planned.as_ref().is_some_and(|p| !p.reward_in_reach()) {
-                result.blind_plans += 1;
-            }
-            planned
-        };
-        let index = match planned {
-            Some(p) => p.index,
-            None => {
-                // The released code's fallback when it has no belief to plan from.
-                result.random_actions += 1;
-                rng.random_range(0..actions.len())
-            }
-        };
-        lost = false;
-
-        let step = world.step(&actions_json[index])?;
-        observe(&step);
-        result.steps += 1;
-        result.total_return += step.reward;
-        result.discounted_return += discount * step.reward;
-        discount *= settings.discount;
-        let done = step.done;
-        let last_reward = step.reward;
-        let observation = dataset::to_wire(codec, abi::TYPE_OBSERVATION, &step.observation)?;
-        result.trajectory.push(step);
-        if done {
-            result.done = true;
-            result.success = last_reward > 0.0;
-            break;
-        }
-
-        let filter = FilterSettings {
-            particles: settings.filter.particles,
-            max_rejuvenations: rejuvenations_left,
-        };
-        let outcome = plan::update(
-            &belief,
-            &actions[index],
-            &observation,
-            &history,
-            model,
-            &filter,
-            &mut rng,
-        )?;
-        rejuvenations_left = rejuvenations_left.saturating_sub(outcome.rejuvenation_attempts());
-
-        match outcome {
-            UpdateOutcome::Updated { belief: next, .. } => {
-                belief = next;
-                history.push((actions[index].clone(), observation));
-            }
-            UpdateOutcome::Empty { .. } => {
-                // No state fits the history: act at random next, from a belief rebuilt from the
-                // initial model with a fresh history.
-                result.empty_beliefs += 1;
-                lost = true;
-                belief = plan::initial_belief(model, settings.filter.particles)?;
-                history.clear();
-            }
-        }
-    }
-    Ok(result)
-}
-
-/// Means over episodes, as the command line prints them.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
-pub struct EpisodeMeans {
-    pub mean_return: f64,
-    pub mean_discounted_return: f64,
-    pub success_rate: f64,
-    pub mean_steps: f64,
-}
-
-impl EpisodeMeans {
-    /// The means over `results` (zeros when there are none).
-    pub fn of(results: &[EpisodeResult]) -> EpisodeMeans {
-        let n = results.len().max(1) as f64;
-        let mean = |values: Vec<f64>| values.iter().sum::<f64>() / n;
-        EpisodeMeans {
-            mean_return: mean(results.iter().map(|r| r.total_return).collect()),
-            mean_discounted_return: mean(results.iter().map(|r| r.discounted_return).collect()),
-            success_rate: mean(
-                results
-                    .iter()
-                    .map(|r| f64::from(u8::from(r.success)))
-                    .collect(),
-            ),
-            mean_steps: mean(results.iter().map(|r| r.steps as f64).collect()),
-        }
     }
 }
 

@@ -1,0 +1,72 @@
+//! The one seed mixer: every seeded draw in the service (an episode's steps, a stored session's
+//! steps, a learning run's nodes) gets its own seed from [`derive`]`(seed, index, draw)`, so
+//! that a draw depends only on what it is for and where it happens, never on how many draws came
+//! before it. That is what lets a stored session resume from its row and an episode be replayed
+//! from any step.
+//!
+//! The formula is the one stored planning sessions have always used (they resume on it): it
+//! must not change. A learning run started before the learning loop used it (it had a weaker
+//! mixer of its own) draws differently when it is resumed now.
+
+/// What a draw is for; mixed into its seed, so draws for different purposes at the same index
+/// are independent. The values are part of stored sessions' meaning: never renumber them.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[repr(u64)]
+pub enum Draw {
+    /// The model set's instance as it starts (the initial belief), and the world's start.
+    Init = 1,
+    /// The particle filter's update after step k (and a belief rebuilt after it emptied).
+    Filter = 2,
+    /// The planner's choice at step k (and a random action when the belief was lost).
+    Plan = 3,
+    /// The simulated world's step k.
+    World = 4,
+    /// A command-line episode's planner-and-filter seed, from its seed (which seeds the world).
+    Episode = 5,
+    /// A policy's own random draws at step k (random, behavior cloning, direct LLM).
+    Policy = 6,
+    /// A learning run's draws for one model kind (index: the kind's number).
+    LearnKind = 7,
+    /// A learning node's proposer draws (index: the node's sequence number).
+    Propose = 8,
+    /// The samples a learning node's first prompt shows.
+    Shown = 9,
+    /// The draws that score a learning node's program.
+    Score = 10,
+}
+
+/// A seed for the draws `draw` is for at `index` (a step, a node) of whatever `seed` seeds: the
+/// inputs combined with odd constants, then the splitmix64 finalizer, so that neighbouring
+/// indices and purposes give unrelated seeds.
+pub fn derive(seed: u64, index: usize, draw: Draw) -> u64 {
+    let mut z = seed
+        ^ (index as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15)
+        ^ (draw as u64).wrapping_mul(0xD1B5_4A32_D192_ED03);
+    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+    z ^ (z >> 31)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_formula_is_the_one_stored_sessions_resume_on() {
+        // Values of the stored sessions' mixer before it moved here (computed apart from this code); a change breaks every
+        // stored session's resumption.
+        assert_eq!(derive(0, 0, Draw::Init), 0x8209_B480_FAED_1B10);
+        assert_eq!(derive(7, 3, Draw::Plan), 0xE792_2A7A_BB3F_0322);
+        assert_eq!(derive(u64::MAX, 12, Draw::World), 0xA4B7_F868_D3EA_5B32);
+    }
+
+    #[test]
+    fn indices_and_purposes_give_different_seeds() {
+        let mut seen = std::collections::HashSet::new();
+        for index in 0..100 {
+            for draw in [Draw::Init, Draw::Filter, Draw::Plan, Draw::World] {
+                assert!(seen.insert(derive(42, index, draw)));
+            }
+        }
+    }
+}
