@@ -22,7 +22,7 @@ mod queries;
 #[cfg(test)]
 pub(crate) mod toy;
 
-pub use astar::{plan, PlannerSettings};
+pub use astar::{plan, BeliefSearchSettings};
 pub use belief::{Belief, BeliefId};
 pub use filter::{initial_belief, update, FilterSettings, Method, UpdateOutcome};
 pub(crate) use intern::FxHashMap;
@@ -206,7 +206,7 @@ impl PlannerKind {
 #[serde(tag = "kind", rename_all = "snake_case")]
 pub enum PlannerChoice {
     /// The paper's belief-space best-first planner ([`astar`]).
-    BeliefSearch(PlannerSettings),
+    BeliefSearch(BeliefSearchSettings),
     /// POMCP ([`pomcp`]).
     Pomcp(PomcpSettings),
     /// The default planner ([`lookahead`]).
@@ -282,7 +282,7 @@ mod tests {
                 ..PomcpSettings::default()
             })
         );
-        let search = PlannerChoice::BeliefSearch(PlannerSettings::default());
+        let search = PlannerChoice::BeliefSearch(BeliefSearchSettings::default());
         let json = serde_json::to_value(search).unwrap();
         assert_eq!(json["kind"], "belief_search");
         assert_eq!(json["expansions"], 1000);
@@ -296,11 +296,11 @@ mod tests {
     fn choose_action_dispatches_to_either_planner() {
         let belief = Belief::from_particles(vec![vec![LEFT], vec![RIGHT]]);
         for choice in [
-            PlannerChoice::BeliefSearch(PlannerSettings {
+            PlannerChoice::BeliefSearch(BeliefSearchSettings {
                 expansions: 50,
                 lambda: 0.01,
                 alpha: 0.0,
-                ..PlannerSettings::default()
+                ..BeliefSearchSettings::default()
             }),
             PlannerChoice::Pomcp(PomcpSettings {
                 simulations: 2000,
@@ -329,9 +329,9 @@ mod tests {
             Belief::from_particles(vec![vec![RIGHT], vec![LEFT]]),
         ];
         for choice in [
-            PlannerChoice::BeliefSearch(PlannerSettings {
+            PlannerChoice::BeliefSearch(BeliefSearchSettings {
                 expansions: 200,
-                ..PlannerSettings::default()
+                ..BeliefSearchSettings::default()
             }),
             PlannerChoice::Pomcp(PomcpSettings {
                 simulations: 300,
