@@ -3,7 +3,9 @@
 //! LLM a fake on loopback (`fake_llm`). Each test signs in (or uses local mode), works the pages
 //! as a person would (clicks, keys), checks what the page shows against what the API answers,
 //! and ends by checking that the browser logged no console error (a Content-Security-Policy
-//! violation, a failed script, a failed request all log one).
+//! violation, a failed script, a failed request all log one). Each page is also worked by
+//! keyboard alone: WebDriver key actions (Tab, Shift+Tab, Enter, Space, arrows) reach and operate
+//! its controls, and every control reached shows a visible focus ring.
 //!
 //! The tests need Debian's `chromium` and `chromium-driver` packages; without them they fail,
 //! saying what to install (`.ci/run` installs them).
@@ -12,7 +14,9 @@ use std::path::PathBuf;
 use std::process::{Child, Command, Stdio};
 use std::time::{Duration, Instant};
 
+use fantoccini::actions::{InputSource, KeyAction, KeyActions};
 use fantoccini::elements::Element;
+use fantoccini::key::Key;
 use fantoccini::{Client, ClientBuilder, Locator};
 use pomdp_coder::http::Options;
 use pomdp_coder::llm::client::LlmConfig;
@@ -164,6 +168,104 @@ impl Browser {
             }
         }
         panic!("{css} kept being redrawn");
+    }
+
+    /// Presses `keys` together (e.g. Shift and Tab) as WebDriver key actions: they go to
+    /// whatever has the focus, as a person's keyboard does.
+    async fn press(&self, keys: &[Key]) {
+        let mut actions = KeyActions::new("keyboard".to_string());
+        for key in keys {
+            actions = actions.then(KeyAction::Down {
+                value: char::from(*key),
+            });
+        }
+        for key in keys.iter().rev() {
+            actions = actions.then(KeyAction::Up {
+                value: char::from(*key),
+            });
+        }
+        self.client.perform_actions(actions).await.unwrap();
+    }
+
+    /// Types `text` into whatever has the focus, a key action per character.
+    async fn type_text(&self, text: &str) {
+        let mut actions = KeyActions::new("keyboard".to_string());
+        for c in text.chars() {
+            actions = actions
+                .then(KeyAction::Down { value: c })
+                .then(KeyAction::Up { value: c });
+        }
+        self.client.perform_actions(actions).await.unwrap();
+    }
+
+    /// Whether the focused element matches `css`.
+    async fn focused(&self, css: &str) -> bool {
+        self.eval(&format!(
+            "Boolean(document.activeElement && document.activeElement.matches({css:?}))"
+        ))
+        .await
+            == json!(true)
+    }
+
+    /// Presses Tab (Shift+Tab when `back`) until the focus is on the element `css` names, and
+    /// checks that the focus shows: the focused element draws an outline.
+    async fn tab_to(&self, css: &str) {
+        self.tab_towards(css, false).await
+    }
+
+    async fn shift_tab_to(&self, css: &str) {
+        self.tab_towards(css, true).await
+    }
+
+    async fn tab_towards(&self, css: &str, back: bool) {
+        self.find(css).await;
+        for _ in 0..120 {
+            if self.focused(css).await {
+                let ring = self
+                    .eval(
+                        "(() => { const s = getComputedStyle(document.activeElement);                          return s.outlineStyle !== 'none' && parseFloat(s.outlineWidth) >= 2; })()",
+                    )
+                    .await;
+                assert_eq!(
+                    ring,
+                    json!(true),
+                    "{css} has the focus but shows no focus ring"
+                );
+                return;
+            }
+            if back {
+                self.press(&[Key::Shift, Key::Tab]).await;
+            } else {
+                self.press(&[Key::Tab]).await;
+            }
+        }
+        let at = self
+            .eval("document.activeElement && document.activeElement.outerHTML.slice(0, 200)")
+            .await;
+        panic!("the Tab key never reached {css}; the focus is on {at}");
+    }
+
+    /// With a `<select>` focused, presses Home and then the down arrow until `value` is chosen.
+    async fn choose_by_keys(&self, value: &str) {
+        self.press(&[Key::Home]).await;
+        for _ in 0..40 {
+            if self.eval("document.activeElement.value").await == json!(value) {
+                return;
+            }
+            self.press(&[Key::Down]).await;
+        }
+        panic!("the arrow keys never chose {value}");
+    }
+
+    /// Sets a form control's value from the test (for texts too long to type), as an `input`
+    /// event tells the page.
+    async fn set_value(&self, css: &str, value: &str) {
+        self.find(css).await;
+        self.eval(&format!(
+            "(() => {{ const e = document.querySelector({css:?}); e.value = {};              e.dispatchEvent(new Event('input')); return true; }})()",
+            serde_json::to_string(value).unwrap()
+        ))
+        .await;
     }
 
     async fn text(&self, css: &str) -> String {
@@ -907,5 +1009,608 @@ async fn an_experiments_page_shows_its_cells_figure_and_report() {
         "{report}"
     );
     browser.screenshot("experiment.png").await;
+    browser.assert_no_console_errors().await;
+}
+
+/// The world cells a MiniGrid observation's 3×3 view shows, by the geometry its `api.rs`
+/// documents (`image[i][j]` is `agent_pos + f * (2 - j) + r * (i - 1)`), inside the grid.
+fn seen_cells(observation: &Value, width: i64, height: i64) -> Vec<(i64, i64)> {
+    const DIRECTIONS: [(i64, i64); 4] = [(1, 0), (0, 1), (-1, 0), (0, -1)];
+    let d = observation["agent_dir"].as_u64().unwrap() as usize;
+    let (px, py) = (
+        observation["agent_pos"][0].as_i64().unwrap(),
+        observation["agent_pos"][1].as_i64().unwrap(),
+    );
+    let (f, r) = (DIRECTIONS[d], DIRECTIONS[(d + 1) % 4]);
+    let mut cells = Vec::new();
+    for i in 0..3 {
+        for j in 0..3 {
+            let (x, y) = (
+                px + f.0 * (2 - j) + r.0 * (i - 1),
+                py + f.1 * (2 - j) + r.1 * (i - 1),
+            );
+            if (0..width).contains(&x) && (0..height).contains(&y) {
+                cells.push((x, y));
+            }
+        }
+    }
+    cells.sort();
+    cells
+}
+
+/// What the heat map draws over the belief: the seen cells (sorted) and the agent's triangle
+/// (its cell and direction).
+async fn drawn_view(browser: &Browser) -> (Vec<(i64, i64)>, Value) {
+    let cells = browser
+        .eval("[...document.querySelectorAll('svg.heatmap rect.seen')].map(r => [Number(r.dataset.x), Number(r.dataset.y)])")
+        .await;
+    let mut cells: Vec<(i64, i64)> = cells
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|c| (c[0].as_i64().unwrap(), c[1].as_i64().unwrap()))
+        .collect();
+    cells.sort();
+    let agent = browser
+        .eval("(() => { const a = document.querySelector('svg.heatmap polygon.agent'); return a && [a.dataset.x, a.dataset.y, a.dataset.dx, a.dataset.dy].map(Number); })()")
+        .await;
+    (cells, agent)
+}
+
+/// A MiniGrid Lava session three turns in: the heat map draws the agent (a triangle facing its
+/// direction) and the cells its last observation saw over the current belief. Worked by keyboard
+/// alone, the timeline's slider scrubbed back to step 0 and forward to step 1 shows the belief
+/// each step left (as `GET /v1/sessions/{id}/steps/{k}/belief` answers it) with that step's
+/// view; then Plan (Enter) and Step (Space) take a fourth step.
+#[tokio::test]
+async fn scrubbing_a_sessions_timeline_by_keyboard_shows_each_steps_belief_and_view() {
+    let app = TestApp::start().await;
+    let token = app.user("hedy").await;
+    let (status, session) = app
+        .post(
+            &token,
+            "/v1/sessions",
+            json!({"domain": "minigrid-lava", "models": "oracle", "world": {"seed": 3}, "seed": 3}),
+        )
+        .await;
+    assert_eq!(status, 201, "{session}");
+    let id = session["id"].as_str().unwrap().to_string();
+    // Turning never ends the episode: left (facing -y), left (-x), right (-y).
+    let mut observations = Vec::new();
+    for action in ["LEFT", "LEFT", "RIGHT"] {
+        let (status, step) = app
+            .post(
+                &token,
+                &format!("/v1/sessions/{id}/step"),
+                json!({"action": action}),
+            )
+            .await;
+        assert_eq!(status, 200, "{step}");
+        observations.push(step["observation"].clone());
+    }
+    let (_, now) = app
+        .get(&token, &format!("/v1/sessions/{id}/belief?top=1"))
+        .await;
+    let grid = now["top"][0]["state"]["grid"].as_array().unwrap();
+    let (width, height) = (grid.len() as i64, grid[0].as_array().unwrap().len() as i64);
+    let expect_view = |k: usize| {
+        let o = &observations[k];
+        const DIRECTIONS: [(i64, i64); 4] = [(1, 0), (0, 1), (-1, 0), (0, -1)];
+        let (dx, dy) = DIRECTIONS[o["agent_dir"].as_u64().unwrap() as usize];
+        (
+            seen_cells(o, width, height),
+            json!([o["agent_pos"][0], o["agent_pos"][1], dx, dy]),
+        )
+    };
+
+    let browser = Browser::start().await;
+    sign_in(&browser, &app, &token).await;
+    browser
+        .client
+        .goto(&format!("{}/#/sessions/{id}", app.base))
+        .await
+        .unwrap();
+    browser
+        .until(
+            "document.querySelectorAll('.timeline li').length === 3 && document.querySelector('svg.heatmap polygon.agent')",
+            "drew the current belief with the agent",
+        )
+        .await;
+    assert_eq!(
+        browser
+            .eval("document.querySelector('#belief-when').dataset.step")
+            .await,
+        json!("current")
+    );
+    let (cells, agent) = drawn_view(&browser).await;
+    let (want_cells, want_agent) = expect_view(2);
+    assert!(want_cells.len() >= 3, "{want_cells:?}");
+    assert_eq!(cells, want_cells, "the cells seen at step 2");
+    assert_eq!(agent, want_agent, "the agent at step 2");
+    browser.screenshot("minigrid-lava-view.png").await;
+
+    // Keyboard alone: Tab to the slider, Home to the first step, the right arrow to the next.
+    browser.tab_to("#scrub").await;
+    for (key, k) in [(Key::Home, 0usize), (Key::Right, 1)] {
+        browser.press(&[key]).await;
+        browser
+            .until(
+                &format!("document.querySelector('#belief-when') && document.querySelector('#belief-when').dataset.step === '{k}' && document.querySelector('svg.heatmap')"),
+                &format!("showed the belief after step {k}"),
+            )
+            .await;
+        assert!(browser
+            .text("#history-detail h3")
+            .await
+            .contains(&format!("Step {k}")));
+        let (_, past) = app
+            .get(
+                &token,
+                &format!("/v1/sessions/{id}/steps/{k}/belief?top=50"),
+            )
+            .await;
+        let stats = browser.text("#belief-stats").await;
+        assert!(
+            stats.contains(&format!("{} distinct states", past["distinct"])),
+            "{stats} vs {past}"
+        );
+        assert_eq!(
+            browser
+                .eval("document.querySelectorAll('.bars li').length")
+                .await,
+            json!(past["top"].as_array().unwrap().len().min(12))
+        );
+        let (cells, agent) = drawn_view(&browser).await;
+        let (want_cells, want_agent) = expect_view(k);
+        assert_eq!(cells, want_cells, "the cells seen at step {k}");
+        assert_eq!(agent, want_agent, "the agent at step {k}");
+    }
+    // The slider kept the focus while the belief was redrawn.
+    assert!(browser.focused("#scrub").await);
+
+    browser.tab_to("#plan").await;
+    browser.press(&[Key::Enter]).await;
+    browser.find("#planned-action").await;
+    browser
+        .until("!document.querySelector('#step').disabled", "enabled Step")
+        .await;
+    browser.tab_to("#step").await;
+    browser.press(&[Key::Space]).await;
+    browser
+        .until(
+            "document.querySelectorAll('.timeline li').length === 4",
+            "took the fourth step",
+        )
+        .await;
+    let (_, view) = app.get(&token, &format!("/v1/sessions/{id}")).await;
+    assert_eq!(view["steps"], 4, "{view}");
+    browser.assert_no_console_errors().await;
+}
+
+/// The sessions page by keyboard: the domain and the planner chosen with the arrow keys, the
+/// form submitted with Enter; the session the API shows runs the planner chosen, and its page
+/// names it when Plan is pressed.
+#[tokio::test]
+async fn a_session_is_created_by_keyboard_with_the_planner_chosen() {
+    let app = TestApp::start().await;
+    let token = app.user("lise").await;
+    let browser = Browser::start().await;
+    sign_in(&browser, &app, &token).await;
+    browser.tab_to("#session-domain").await;
+    browser.choose_by_keys("tiger").await;
+    browser.tab_to("#session-planner").await;
+    browser.choose_by_keys("pomcp").await;
+    browser.tab_to("#create-session").await;
+    browser.press(&[Key::Enter]).await;
+    browser.find("#plan").await;
+    let hash = browser.eval("location.hash").await;
+    let id = hash
+        .as_str()
+        .unwrap()
+        .trim_start_matches("#/sessions/")
+        .to_string();
+    let (status, session) = app.get(&token, &format!("/v1/sessions/{id}")).await;
+    assert_eq!(status, 200, "{session}");
+    assert_eq!(session["domain"], "tiger");
+    assert_eq!(session["settings"]["planner"]["kind"], "pomcp", "{session}");
+    browser
+        .until("!document.querySelector('#plan').disabled", "enabled Plan")
+        .await;
+    browser.tab_to("#plan").await;
+    browser.press(&[Key::Space]).await;
+    browser.find("#planned-action").await;
+    assert!(browser.text("#planned").await.contains("pomcp"));
+    // Back to the list by keyboard: the new session is listed.
+    browser.shift_tab_to("main a[href='#/sessions']").await;
+    browser.press(&[Key::Enter]).await;
+    browser
+        .find(&format!("#sessions a[href='#/sessions/{id}']"))
+        .await;
+    browser.assert_no_console_errors().await;
+}
+
+/// An object-search session's belief is a heat map of where the apple may be: a cell per room
+/// cell, the apple's possible cells marked, as many as the belief's distinct apple positions,
+/// and the robot's one cell.
+#[tokio::test]
+async fn an_object_search_sessions_belief_is_a_heat_map_of_where_the_object_may_be() {
+    let app = TestApp::start().await;
+    let token = app.user("rosalind").await;
+    let (status, session) = app
+        .post(
+            &token,
+            "/v1/sessions",
+            json!({"domain": "object-search-small", "models": "oracle", "world": {"seed": 2}, "seed": 2}),
+        )
+        .await;
+    assert_eq!(status, 201, "{session}");
+    let id = session["id"].as_str().unwrap();
+    let browser = Browser::start().await;
+    sign_in(&browser, &app, &token).await;
+    browser
+        .client
+        .goto(&format!("{}/#/sessions/{id}", app.base))
+        .await
+        .unwrap();
+    browser.find("svg.heatmap").await;
+    let (_, belief) = app
+        .get(&token, &format!("/v1/sessions/{id}/belief?top=50"))
+        .await;
+    let top = belief["top"].as_array().unwrap();
+    let state = &top[0]["state"];
+    let (width, height) = (
+        state["width"].as_u64().unwrap(),
+        state["height"].as_u64().unwrap(),
+    );
+    assert_eq!(
+        browser
+            .eval("document.querySelectorAll('svg.heatmap g.cell').length")
+            .await,
+        json!(width * height)
+    );
+    let apples: std::collections::BTreeSet<String> = top
+        .iter()
+        .map(|t| t["state"]["apple"].to_string())
+        .collect();
+    assert!(
+        apples.len() > 1,
+        "the apple's place is known already: {apples:?}"
+    );
+    assert_eq!(
+        browser
+            .eval("document.querySelectorAll('svg.heatmap circle.mark[data-key=apple]').length")
+            .await,
+        json!(apples.len())
+    );
+    assert_eq!(
+        browser
+            .eval("document.querySelectorAll('svg.heatmap circle.mark[data-key=robot]').length")
+            .await,
+        json!(1)
+    );
+    // A marked cell's title gives the probability the belief puts there.
+    let title = browser
+        .eval("document.querySelector('svg.heatmap circle.mark[data-key=apple]').parentNode.querySelector('title').textContent")
+        .await;
+    assert!(title.as_str().unwrap().contains("apple: "), "{title}");
+    browser.screenshot("object-search-belief.png").await;
+    browser.assert_no_console_errors().await;
+}
+
+/// The domains page by keyboard: a domain opened with Enter shows its `api.rs` highlighted
+/// (Prism's tokens as classed spans, the text exactly the API's); back on the list, the
+/// register form, submitted with Enter, shows each error next to the field the API names in
+/// `field`: a broken `domain.toml` next to it, then a broken `api.rs` next to that one.
+#[tokio::test]
+async fn the_domains_page_works_by_keyboard_and_a_bad_registration_shows_its_error_by_its_field() {
+    let app = TestApp::start().await;
+    let token = app.user("barbara").await;
+    let browser = Browser::start().await;
+    sign_in(&browser, &app, &token).await;
+    browser.eval("(location.hash = '#/domains', true)").await;
+    browser.tab_to("#domains a[href='#/domains/tiger']").await;
+    browser.press(&[Key::Enter]).await;
+    browser.find("#domain-api").await;
+    let (_, tiger) = app.get(&token, "/v1/domains/tiger").await;
+    assert_eq!(
+        browser
+            .eval("document.querySelector('#domain-api').textContent")
+            .await,
+        tiger["api"]
+    );
+    let keywords = browser
+        .eval(
+            "[...document.querySelectorAll('#domain-api .token.keyword')].map(n => n.textContent)",
+        )
+        .await;
+    let keywords: Vec<&str> = keywords
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|k| k.as_str().unwrap())
+        .collect();
+    assert!(
+        keywords.contains(&"pub") && keywords.contains(&"enum"),
+        "{keywords:?}"
+    );
+    assert!(
+        browser
+            .eval("document.querySelectorAll('#domain-api .token.comment').length")
+            .await
+            .as_u64()
+            .unwrap()
+            > 0
+    );
+    browser.screenshot("domain-api.png").await;
+    browser.shift_tab_to("main a[href='#/domains']").await;
+    browser.press(&[Key::Enter]).await;
+    browser.find("#register").await;
+
+    let error_of = |name: &str| {
+        format!("document.querySelector('#register-{name}').parentElement.querySelector('.field-error').textContent")
+    };
+    browser.tab_to("#register-domain_toml").await;
+    browser.type_text("name = ").await;
+    browser.tab_to("#register-submit").await;
+    browser.press(&[Key::Enter]).await;
+    browser
+        .until(
+            &format!("{} !== ''", error_of("domain_toml")),
+            "showed the domain.toml error",
+        )
+        .await;
+    let message = browser.eval(&error_of("domain_toml")).await;
+    assert!(
+        message.as_str().unwrap().contains("domain.toml"),
+        "{message}"
+    );
+    assert_eq!(browser.eval(&error_of("api")).await, json!(""));
+
+    // A good domain.toml with an api.rs that does not build: the error moves to api.rs.
+    let rover = support::project_dir().join("tests/domains/rover");
+    let toml = std::fs::read_to_string(rover.join("domain.toml"))
+        .unwrap()
+        .replace("name = \"rover\"", "name = \"rover-broken\"");
+    browser.set_value("#register-domain_toml", &toml).await;
+    browser.tab_to("#register-api").await;
+    browser.type_text("pub struct State {").await;
+    browser.tab_to("#register-submit").await;
+    browser.press(&[Key::Space]).await;
+    browser
+        .until(
+            &format!("{} !== ''", error_of("api")),
+            "showed the api.rs error",
+        )
+        .await;
+    assert!(browser
+        .eval(&error_of("api"))
+        .await
+        .as_str()
+        .unwrap()
+        .contains("api.rs"));
+    assert_eq!(browser.eval(&error_of("domain_toml")).await, json!(""));
+    browser.screenshot("register-errors.png").await;
+    let (_, domains) = app.get(&token, "/v1/domains").await;
+    assert!(!domains.to_string().contains("rover-broken"));
+    browser.assert_no_console_errors().await;
+}
+
+/// The runs page by keyboard: the start-a-run form (the dataset, a kind typed, a budget of one
+/// refinement) submitted with Enter starts a run against the fake LLM; its page follows it to its
+/// end, and its tree is worked with Tab, Shift+Tab, Space and Enter.
+#[tokio::test]
+async fn a_learning_run_started_from_the_form_by_keyboard_and_its_tree_worked_by_keyboard() {
+    let fake = FakeLlm::start(
+        vec![
+            Behaviour::reply(reply("Listening reveals the tiger.", WRONG_OBSERVATION)),
+            Behaviour::reply(reply(
+                "Listening is right 85% of the time.",
+                RIGHT_OBSERVATION,
+            )),
+        ],
+        None,
+    );
+    let app = TestApp::start_with_options(support::config(), llm(&fake)).await;
+    let token = app.user("katherine").await;
+    let (_, dataset) = app
+        .post(
+            &token,
+            "/v1/datasets",
+            json!({"domain": "tiger", "demos": true}),
+        )
+        .await;
+    let browser = Browser::start().await;
+    sign_in(&browser, &app, &token).await;
+    browser.eval("(location.hash = '#/runs', true)").await;
+    browser.tab_to("#run-dataset").await;
+    browser
+        .choose_by_keys(dataset["id"].as_str().unwrap())
+        .await;
+    browser.tab_to("#run-kinds").await;
+    browser.type_text("observation").await;
+    browser.tab_to("#run-budget").await;
+    browser.press(&[Key::End]).await;
+    browser.press(&[Key::Backspace]).await;
+    browser.press(&[Key::Backspace]).await;
+    browser.type_text("1").await;
+    assert_eq!(
+        browser
+            .eval("document.querySelector('#run-budget').value")
+            .await,
+        json!("1")
+    );
+    browser.tab_to("#new-run button[type=submit]").await;
+    browser.press(&[Key::Enter]).await;
+    browser
+        .until(
+            "document.querySelector('#run-state') && document.querySelector('#run-state').textContent === 'succeeded'",
+            "followed the run to its end",
+        )
+        .await;
+    let hash = browser.eval("location.hash").await;
+    let id = hash
+        .as_str()
+        .unwrap()
+        .trim_start_matches("#/runs/")
+        .to_string();
+    let (_, run) = app.get(&token, &format!("/v1/learning-runs/{id}")).await;
+    assert_eq!(run["settings"]["budget"], 1, "{run}");
+    assert_eq!(
+        run["kinds"].as_object().unwrap().keys().collect::<Vec<_>>(),
+        vec!["observation"]
+    );
+    browser
+        .until(
+            "document.querySelectorAll('[data-kind=observation] .node').length === 2",
+            "drew both nodes",
+        )
+        .await;
+    browser
+        .tab_to("[data-kind=observation] .node[data-sequence='1']")
+        .await;
+    browser.press(&[Key::Space]).await;
+    browser.find("#node-detail .diff").await;
+    browser
+        .shift_tab_to("[data-kind=observation] .node[data-sequence='0']")
+        .await;
+    browser.press(&[Key::Enter]).await;
+    browser
+        .until(
+            "document.querySelector('#node-detail h2').textContent === 'observation node 0'",
+            "chose the root by keyboard",
+        )
+        .await;
+    // The node's source is highlighted as Rust, its text the program's.
+    let (_, nodes) = app
+        .get(&token, &format!("/v1/learning-runs/{id}/nodes"))
+        .await;
+    assert_eq!(
+        browser
+            .eval("document.querySelector('#node-detail pre.source').textContent")
+            .await,
+        nodes["nodes"][0]["source"]
+    );
+    assert!(
+        browser
+            .eval("document.querySelectorAll('#node-detail pre.source .token').length")
+            .await
+            .as_u64()
+            .unwrap()
+            > 0
+    );
+    // An exchange opens from the keyboard too (a <summary> takes Enter).
+    browser
+        .tab_to("#node-detail details.exchange summary")
+        .await;
+    browser.press(&[Key::Enter]).await;
+    browser
+        .find("#node-detail details.exchange[open] pre.reply")
+        .await;
+    browser.assert_no_console_errors().await;
+}
+
+/// The datasets page by keyboard: a dataset made from a domain chosen with the arrow keys, its
+/// episode stepped with the slider's arrow keys and another episode chosen the same way.
+#[tokio::test]
+async fn a_dataset_is_made_and_read_by_keyboard() {
+    let app = TestApp::start().await;
+    let token = app.user("chien-shiung").await;
+    let browser = Browser::start().await;
+    sign_in(&browser, &app, &token).await;
+    browser.eval("(location.hash = '#/datasets', true)").await;
+    browser.tab_to("#dataset-domain").await;
+    browser.choose_by_keys("tiger").await;
+    browser.tab_to("#new-dataset button").await;
+    browser.press(&[Key::Enter]).await;
+    browser.find("#episode-step h3").await;
+    assert!(browser
+        .text("#episode-step h3")
+        .await
+        .starts_with("Step 0 of"));
+    browser.tab_to("#episode-scrub").await;
+    browser.press(&[Key::Right]).await;
+    browser
+        .until(
+            "document.querySelector('#episode-step h3').textContent.startsWith('Step 1 of')",
+            "stepped with the arrow key",
+        )
+        .await;
+    browser.shift_tab_to("#episode-pick").await;
+    browser.choose_by_keys("1").await;
+    browser
+        .until("location.hash.endsWith('/1')", "opened episode 1")
+        .await;
+    browser.find("#episode-step h3").await;
+    browser.assert_no_console_errors().await;
+}
+
+/// The experiments page's form, by keyboard: submitted with no domain, the API's error shows
+/// next to the domains; with Tiger ticked (Space) it starts the experiment (the methods ticked by
+/// default: oracle and random), whose page shows it to its end with its figure.
+#[tokio::test]
+async fn an_experiment_started_from_the_form_by_keyboard_runs_to_its_figure() {
+    let app = TestApp::start().await;
+    let token = app.user("dorothy").await;
+    let browser = Browser::start().await;
+    sign_in(&browser, &app, &token).await;
+    browser
+        .eval("(location.hash = '#/experiments', true)")
+        .await;
+    browser.find("#new-experiment").await;
+    let ticked = browser
+        .eval(
+            "[...document.querySelectorAll('#experiment-methods input:checked')].map(i => i.value)",
+        )
+        .await;
+    assert_eq!(ticked, json!(["oracle", "random"]));
+    // The methods offered are the API's own.
+    let (_, document) = app.get(&token, "/v1/openapi.json").await;
+    assert_eq!(
+        browser
+            .eval("[...document.querySelectorAll('#experiment-methods input')].map(i => i.value)")
+            .await,
+        document["components"]["schemas"]["Method"]["enum"]
+    );
+    browser.tab_to("#start-experiment").await;
+    browser.press(&[Key::Enter]).await;
+    let error = "document.querySelector('[data-error-for=domains]').textContent";
+    browser
+        .until(&format!("{error} !== ''"), "showed the domains error")
+        .await;
+    assert_eq!(browser.text("#experiment-error").await, "");
+    browser
+        .shift_tab_to("#experiment-domains input[value=tiger]")
+        .await;
+    browser.press(&[Key::Space]).await;
+    browser.tab_to("#experiment-episodes").await;
+    browser.press(&[Key::End]).await;
+    browser.press(&[Key::Backspace]).await;
+    browser.type_text("1").await;
+    browser.tab_to("#start-experiment").await;
+    browser.press(&[Key::Enter]).await;
+    browser
+        .until(
+            "document.querySelector('#experiment-figure') && document.querySelector('#experiment-figure').complete && document.querySelector('#experiment-figure').naturalWidth > 0",
+            "showed the figure",
+        )
+        .await;
+    let hash = browser.eval("location.hash").await;
+    let id = hash
+        .as_str()
+        .unwrap()
+        .trim_start_matches("#/experiments/")
+        .to_string();
+    let (_, experiment) = app.get(&token, &format!("/v1/experiments/{id}")).await;
+    assert_eq!(experiment["state"], "succeeded", "{experiment}");
+    assert_eq!(experiment["seeds"], 1);
+    assert_eq!(experiment["episodes"], 1);
+    assert_eq!(
+        experiment["grid"],
+        json!([{"domain": "tiger", "methods": ["oracle", "random"]}])
+    );
+    browser.shift_tab_to("main a[href='#/experiments']").await;
+    browser.press(&[Key::Enter]).await;
+    browser.find(&format!("tr[data-experiment='{id}'] a")).await;
+    browser.screenshot("experiment-form.png").await;
     browser.assert_no_console_errors().await;
 }

@@ -805,6 +805,93 @@ async fn a_session_survives_a_restart_and_the_same_seeds_give_the_same_episode()
     }
 }
 
+/// Takes a LISTEN step in session `id`.
+async fn listen(app: &TestApp, id: &str, token: &str) {
+    let (status, body) = app
+        .post(
+            token,
+            &format!("/v1/sessions/{id}/step"),
+            json!({"action": "LISTEN"}),
+        )
+        .await;
+    assert_eq!(status, 200, "{body}");
+}
+
+/// The belief session `id` kept with step `k` (the top 5 states).
+async fn past(app: &TestApp, token: &str, id: &str, k: usize) -> (StatusCode, Value) {
+    app.get(token, &format!("/v1/sessions/{id}/steps/{k}/belief?top=5"))
+        .await
+}
+
+/// Each step keeps the belief it left: `GET /v1/sessions/{id}/steps/{k}/belief` answers, for
+/// every k, what the current belief was right after step k (checked against sessions with the
+/// same seeds stopped after k + 1 steps), also after a restart; a step that does not exist, a
+/// session that is not the caller's, and a step stored without a belief answer 404 with their
+/// own codes.
+#[tokio::test]
+async fn every_step_keeps_the_belief_it_left_and_a_past_belief_reads_back() {
+    let app = TestApp::start().await;
+    let token = app.user("clio").await;
+    let create = json!({"domain": "tiger", "world": {"seed": 5}, "seed": 2, "particles": 300});
+    let (_, session) = app.post(&token, "/v1/sessions", create.clone()).await;
+    let id = session["id"].as_str().unwrap().to_string();
+    let (_, initial) = app
+        .get(&token, &format!("/v1/sessions/{id}/belief?top=5"))
+        .await;
+    // The belief after step k, as the current belief of a twin session stopped there.
+    let mut expected = Vec::new();
+    for k in 0..3 {
+        listen(&app, &id, &token).await;
+        let (_, twin) = app.post(&token, "/v1/sessions", create.clone()).await;
+        let twin = twin["id"].as_str().unwrap().to_string();
+        for _ in 0..=k {
+            listen(&app, &twin, &token).await;
+        }
+        let (status, belief) = app
+            .get(&token, &format!("/v1/sessions/{twin}/belief?top=5"))
+            .await;
+        assert_eq!(status, 200, "{belief}");
+        expected.push(belief);
+        app.call("DELETE", &token, &format!("/v1/sessions/{twin}"), None)
+            .await;
+    }
+    for (k, want) in expected.iter().enumerate() {
+        let (status, got) = past(&app, &token, &id, k).await;
+        assert_eq!(status, 200, "{got}");
+        assert_eq!(&got, want, "the belief after step {k}");
+    }
+    // Listening moves the belief: what step 0 left is not the initial belief.
+    assert_ne!(expected[0], initial);
+    let (_, now) = app
+        .get(&token, &format!("/v1/sessions/{id}/belief?top=5"))
+        .await;
+    assert_eq!(now, expected[2]);
+
+    let app = app.restart().await;
+    let (status, got) = past(&app, &token, &id, 0).await;
+    assert_eq!(status, 200, "{got}");
+    assert_eq!(got, expected[0], "after a restart");
+
+    let (status, missing) = past(&app, &token, &id, 3).await;
+    assert_eq!(status, 404, "{missing}");
+    assert_eq!(missing["code"], "step_not_found");
+    let other = app.user("eve").await;
+    let (status, refused) = app
+        .get(&other, &format!("/v1/sessions/{id}/steps/0/belief"))
+        .await;
+    assert_eq!(status, 404, "{refused}");
+    assert_eq!(refused["code"], "not_found");
+    // A step stored by a server from before beliefs were kept with steps.
+    sqlx::query("UPDATE session_steps SET belief = NULL WHERE session_id = ? AND position = 1")
+        .bind(&id)
+        .execute(&app.store.pool)
+        .await
+        .unwrap();
+    let (status, old) = past(&app, &token, &id, 1).await;
+    assert_eq!(status, 404, "{old}");
+    assert_eq!(old["code"], "belief_not_kept");
+}
+
 /// The real binary, serving on a random port.
 pub(crate) struct ChildServer {
     child: std::process::Child,

@@ -1,33 +1,27 @@
-// Domains: the list, a domain's page (description, goal, actions, `api.rs` highlighted,
+// Domains: the list, a domain's page (description, goal, actions, `api.rs` highlighted by Prism,
 // hyperparameters), and registering a domain of one's own from its files, with each error
 // shown next to the field the API names.
 
 import * as api from "./api.js";
 import { el, field, replace, show, showError } from "./dom.js";
 
-const KEYWORDS = new Set("as break const continue crate else enum false fn for if impl in let loop match mod move mut pub ref return self Self static struct super trait true type use where while derive".split(" "));
-const TOKEN = /(\/\/[^\n]*)|("(?:\\.|[^"\\])*")|(#\[[^\]\n]*\])|\b([A-Za-z_][A-Za-z0-9_]*)\b|\b(\d[\d_]*(?:\.\d+)?)\b/g;
-
-/** Rust source as text nodes and classed spans (never markup). */
-export function highlight(source) {
-  const out = [];
-  let last = 0;
-  for (const m of source.matchAll(TOKEN)) {
-    const [text, comment, string, attribute, word, number] = m;
-    let cls = null;
-    if (comment) cls = "tok-comment";
-    else if (string) cls = "tok-string";
-    else if (attribute) cls = "tok-attr";
-    else if (word && KEYWORDS.has(word)) cls = "tok-keyword";
-    else if (word && /^[A-Z]/.test(word)) cls = "tok-type";
-    else if (number) cls = "tok-number";
-    if (!cls) continue;
-    if (m.index > last) out.push(source.slice(last, m.index));
-    out.push(el("span", { class: cls }, text));
-    last = m.index + text.length;
-  }
-  out.push(source.slice(last));
-  return el("pre", { class: "source rust" }, out);
+/**
+ * Rust source highlighted by Prism (vendored, `vendor/`), drawn from its token tree with text
+ * nodes and classed spans only: Prism's own HTML output is never used, so the source (untrusted)
+ * never becomes markup. Without Prism the source shows plain.
+ */
+export function highlight(source, attrs = {}) {
+  const prism = globalThis.Prism;
+  const grammar = prism?.languages?.rust;
+  const classes = ["source", "rust", attrs.class].filter(Boolean).join(" ");
+  if (!grammar) return el("pre", { ...attrs, class: classes }, source);
+  const draw = (token) => {
+    if (typeof token === "string") return token;
+    if (Array.isArray(token)) return token.map(draw);
+    const alias = Array.isArray(token.alias) ? token.alias : token.alias ? [token.alias] : [];
+    return el("span", { class: ["token", token.type, ...alias].join(" ") }, draw(token.content));
+  };
+  return el("pre", { ...attrs, class: classes }, draw(prism.tokenize(source, grammar)));
 }
 
 export async function render(main, [name], signal) {
@@ -115,7 +109,7 @@ async function domainPage(main, name, signal) {
     el("h2", {}, "Actions"),
     el("ol", { start: 0, id: "domain-actions" }, d.actions.map((a) => el("li", {}, el("code", {}, show(a))))),
     el("h2", {}, "api.rs"),
-    d.api ? highlight(d.api) : el("p", { class: "muted" }, "No api.rs."),
+    d.api ? highlight(d.api, { id: "domain-api" }) : el("p", { class: "muted" }, "No api.rs."),
     el("h2", {}, "Hyperparameters"),
     el("pre", { id: "domain-settings" }, JSON.stringify(settings, null, 2)),
   );

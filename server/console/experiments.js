@@ -1,20 +1,21 @@
-// Experiments: the list, and an experiment's page: progress per cell (kept live from its
+// Experiments: the list, a form that starts one (domains, methods, seeds, episodes, proposer;
+// the methods offered are the OpenAPI document's `Method` names), and an experiment's page: progress per cell (kept live from its
 // server-sent events), the results figure and the report with its tables. The figure is fetched
 // with the token and shown from a blob (an <img> cannot send the Authorization header; an SVG
 // in an <img> runs no script); the report is shown as text.
 
 import * as api from "./api.js";
-import { el, replace } from "./dom.js";
+import { el, field, replace, showError } from "./dom.js";
 
 const TERMINAL = new Set(["succeeded", "failed", "cancelled"]);
 
 export async function render(main, [id], signal) {
   if (id) return experimentPage(main, id, signal);
-  const list = await api.get("/v1/experiments", { signal });
+  const [list, domains, document_] = await Promise.all([api.get("/v1/experiments", { signal }), api.get("/v1/domains", { signal }), api.get("/v1/openapi.json", { signal })]);
   replace(
     main,
     el("h1", {}, "Experiments"),
-    el("p", { class: "muted" }, "Start one with ", el("code", {}, "POST /v1/experiments"), " or ", el("code", {}, "pomdp-coder experiment"), "."),
+    startForm(domains.domains, document_.components?.schemas?.Method?.enum || []),
     el(
       "table",
       { id: "experiments" },
@@ -40,6 +41,53 @@ export async function render(main, [id], signal) {
       ),
     ),
   );
+}
+
+/** A group of checkboxes named `name`, one per value, `checked` ticked. */
+function checkboxes(name, legend, values, checked) {
+  return el(
+    "fieldset",
+    { class: "choices field", id: `experiment-${name}` },
+    el("legend", { class: "label" }, legend),
+    values.map((v) => el("label", { class: "choice" }, el("input", { type: "checkbox", name, value: v, checked: checked.includes(v) }), ` ${v}`)),
+    // Where an error the API names this field for is shown (see `showError`).
+    el("span", { class: "field-error", role: "alert", dataset: { errorFor: name } }),
+  );
+}
+
+function startForm(domains, methods) {
+  const domainBox = checkboxes("domains", "Domains", domains.map((d) => d.name), []);
+  const methodBox = checkboxes("methods", "Methods", methods, ["oracle", "random"]);
+  const seeds = el("input", { type: "number", id: "experiment-seeds", name: "seeds", min: 0, value: 1 });
+  const episodes = el("input", { type: "number", id: "experiment-episodes", name: "episodes", min: 0, value: 2 });
+  const proposer = el("select", { id: "experiment-proposer", name: "proposer" }, el("option", { value: "" }, "none (LLM-free methods only)"), el("option", { value: "openai" }, "openai (the server's LLM)"));
+  const status = el("p", { class: "error", role: "alert", id: "experiment-error" });
+  const form = el(
+    "form",
+    { id: "new-experiment", class: "card" },
+    el("h2", {}, "Start an experiment"),
+    el("p", { class: "muted" }, "Every chosen method on every chosen domain, for each learning seed, each seed's episodes (", el("code", {}, "POST /v1/experiments"), "; ", el("code", {}, "pomdp-coder experiment"), " on the command line)."),
+    domainBox,
+    methodBox,
+    field("Learning seeds", seeds, "seeds"),
+    field("Episodes per seed", episodes, "episodes"),
+    field("Proposer", proposer, "proposer"),
+    el("button", { type: "submit", id: "start-experiment" }, "Start"),
+    status,
+  );
+  const ticked = (box) => [...box.querySelectorAll("input:checked")].map((i) => i.value);
+  form.addEventListener("submit", async (event) => {
+    event.preventDefault();
+    const body = { domains: ticked(domainBox), methods: ticked(methodBox), seeds: Number(seeds.value), episodes: Number(episodes.value) };
+    if (proposer.value) body.proposer = proposer.value;
+    try {
+      const created = await api.post("/v1/experiments", body);
+      location.hash = `#/experiments/${encodeURIComponent(created.id)}`;
+    } catch (error) {
+      showError(form, error, status);
+    }
+  });
+  return form;
 }
 
 async function text(path, signal) {

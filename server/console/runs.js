@@ -7,6 +7,7 @@ import * as api from "./api.js";
 import { el, field, replace, show, showError, percent } from "./dom.js";
 import { drawTree } from "./tree.js";
 import { diffView } from "./diff.js";
+import { highlight } from "./domains.js";
 
 const TERMINAL = new Set(["succeeded", "failed", "cancelled"]);
 
@@ -178,7 +179,7 @@ function nodeDetail(node, parent, exchanges) {
     ),
     node.explanation ? [el("h3", {}, "Explanation"), el("pre", { class: "explanation" }, node.explanation)] : null,
     el("h3", {}, "Source"),
-    node.source == null ? el("p", { class: "muted" }, "The reply had no program.") : el("pre", { class: "source" }, node.source),
+    node.source == null ? el("p", { class: "muted" }, "The reply had no program.") : highlight(node.source),
     parent && parent.source != null && node.source != null ? [el("h3", {}, `Diff against node ${parent.sequence}`), diffView(parent.source, node.source)] : null,
     node.diagnostics ? [el("h3", {}, "Diagnostics"), el("pre", { class: "diagnostics" }, node.diagnostics)] : null,
     node.reading.length ? [el("h3", {}, "Reading the reply"), el("ul", {}, node.reading.map((c) => el("li", {}, `${c.action} ${c.item} (line ${c.line}): ${c.reason}`)))] : null,

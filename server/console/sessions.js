@@ -1,6 +1,8 @@
 // Sessions: the list, a form that creates one (domain, models, world seed), and a session's
 // page: Plan and Step (or an action chosen by hand), the reward, the history as a timeline
 // that can be scrubbed, and the belief as bars and, when the states have a grid, a heat map.
+// Scrubbing the timeline to a past step shows the belief that step left
+// (`GET /v1/sessions/{id}/steps/{step}/belief`), with that step's observation drawn over it.
 
 import * as api from "./api.js";
 import { el, field, replace, show, showError } from "./dom.js";
@@ -116,8 +118,23 @@ async function session(main, id, signal) {
     stepButton.disabled = view.ended;
     action.disabled = view.ended;
     if (view.planning?.warning) status.textContent = view.planning.warning;
-    drawBelief(beliefBox, belief);
-    drawHistory(timeline, history);
+    // The belief shown follows the step chosen on the timeline; the last is the current one.
+    let shown = 0;
+    const showStep = async (i) => {
+      const mine = ++shown;
+      const last = i === history.length - 1 || history.length === 0;
+      const observation = history[i]?.observation;
+      if (last) return drawBelief(beliefBox, belief, observation, null);
+      replace(beliefBox, el("h2", {}, "Belief"), el("p", { class: "muted" }, `Loading the belief after step ${history[i].step}…`));
+      try {
+        const past = await api.get(`${path}/steps/${history[i].step}/belief?top=${TOP}`, { signal });
+        if (mine === shown) drawBelief(beliefBox, past, observation, history[i].step);
+      } catch (error) {
+        if (error.name === "AbortError" || mine !== shown) return;
+        replace(beliefBox, el("h2", {}, "Belief"), el("p", { class: "error", role: "alert", id: "belief-error" }, error.message));
+      }
+    };
+    drawHistory(timeline, history, showStep);
   };
 
   const guard = (work) => async () => {
@@ -162,12 +179,14 @@ async function session(main, id, signal) {
   await refresh();
 }
 
-function drawBelief(box, belief) {
-  const map = heatmap(belief.top);
+/** The belief (after step `step`, or the current one when `step` is null). */
+function drawBelief(box, belief, observation, step) {
+  const map = heatmap(belief.top, observation);
   replace(
     box,
     el("h2", {}, "Belief"),
-    el("p", { class: "muted" }, `${belief.particles} particles, ${belief.distinct} distinct states, entropy ${belief.entropy.toFixed(3)}, effective sample size ${belief.effective_sample_size.toFixed(1)}`),
+    el("p", { id: "belief-when", dataset: { step: step ?? "current" } }, step === null ? "The current belief." : `The belief after step ${step} (scrub to the last step for the current one).`),
+    el("p", { class: "muted", id: "belief-stats" }, `${belief.particles} particles, ${belief.distinct} distinct states, entropy ${belief.entropy.toFixed(3)}, effective sample size ${belief.effective_sample_size.toFixed(1)}`),
     map,
     el("h3", {}, `The ${belief.top.length} most likely states`),
     bars(belief.top.slice(0, 12)),
@@ -175,9 +194,10 @@ function drawBelief(box, belief) {
   );
 }
 
-function drawHistory(box, history) {
+function drawHistory(box, history, onSelect) {
   const detail = el("div", { id: "history-detail", class: "step-detail" });
   const select = (i) => {
+    onSelect(i);
     const s = history[i];
     if (!s) return replace(detail, el("p", { class: "muted" }, "No steps yet."));
     for (const item of box.querySelectorAll(".timeline li")) item.classList.toggle("selected", Number(item.dataset.step) === i);

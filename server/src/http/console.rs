@@ -1,7 +1,8 @@
 //! The web console: plain HTML, CSS and JavaScript modules from `server/console/`, embedded in
-//! the binary and served at `/` (the page) and `/console/…` (its assets). It has no build step
-//! and no library, and it speaks only the public `/v1` API, with the caller's token from the
-//! browser's `sessionStorage`.
+//! the binary and served at `/` (the page) and `/console/…` (its assets). It has no build step;
+//! its one library, Prism (syntax highlighting), is a pinned copy in `server/console/vendor/`
+//! (`fetch.sh` there fetches and checks it again). It speaks only the public `/v1` API, with the
+//! caller's token from the browser's `sessionStorage`.
 //!
 //! Every answer carries a strict Content-Security-Policy (scripts, styles and connections from
 //! this server only, no inline script, no framing) and `X-Content-Type-Options: nosniff`. The
@@ -54,6 +55,16 @@ const ASSETS: &[(&str, &str, &str)] = &[
         "experiments.js",
         JS,
         include_str!("../../console/experiments.js"),
+    ),
+    (
+        "prism-core.js",
+        JS,
+        include_str!("../../console/vendor/prism-core.js"),
+    ),
+    (
+        "prism-rust.js",
+        JS,
+        include_str!("../../console/vendor/prism-rust.js"),
     ),
 ];
 

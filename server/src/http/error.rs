@@ -136,6 +136,12 @@ impl From<SessionError> for ApiError {
     fn from(e: SessionError) -> ApiError {
         match e {
             SessionError::NotFound(id) => ApiError::not_found("session", &id),
+            e @ SessionError::NoStep(..) => {
+                ApiError::new(StatusCode::NOT_FOUND, "step_not_found", e.to_string())
+            }
+            e @ SessionError::BeliefNotKept(..) => {
+                ApiError::new(StatusCode::NOT_FOUND, "belief_not_kept", e.to_string())
+            }
             SessionError::Invalid(field, message) => ApiError::invalid(field, message),
             SessionError::Conflict(m) => ApiError::conflict(m),
             SessionError::Model(m) => {

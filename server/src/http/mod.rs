@@ -121,6 +121,7 @@ fn api() -> (Router<AppState>, utoipa::openapi::OpenApi) {
         .routes(routes!(sessions::plan))
         .routes(routes!(sessions::step))
         .routes(routes!(sessions::belief))
+        .routes(routes!(sessions::step_belief))
         .routes(routes!(admin::users))
         .routes(routes!(admin::revoke))
         .split_for_parts()

@@ -1,4 +1,5 @@
-//! `/v1/sessions`: planning sessions (create, list, show, plan, step, belief, close).
+//! `/v1/sessions`: planning sessions (create, list, show, plan, step, belief, a past step's
+//! belief, close).
 
 use axum::extract::{Path, Query, State};
 use axum::http::StatusCode;
@@ -109,6 +110,27 @@ pub async fn belief(
 ) -> Result<Json<BeliefSummary>, ApiError> {
     let top = query.top.unwrap_or(10).min(1000);
     Ok(Json(state.sessions.belief(&caller.0.id, &id, top).await?))
+}
+
+/// The belief step `step` left (the belief after it, as stored with the step), in the same shape
+/// as the current belief. A step that ended the episode left the belief as it was.
+#[utoipa::path(get, operation_id = "session_step_belief", path = "/v1/sessions/{id}/steps/{step}/belief", tag = "sessions",
+    params(("id" = String, Path), ("step" = u64, Path, description = "The step's number (0 for the first)"), BeliefQuery),
+    responses((status = 200, description = "The belief after the step", body = BeliefSummary),
+              (status = 404, description = "No such session (or not yours): `not_found`; no such step: `step_not_found`; a step stored before beliefs were kept: `belief_not_kept`", body = ErrorBody)))]
+pub async fn step_belief(
+    State(state): State<AppState>,
+    caller: Caller,
+    Path((id, step)): Path<(String, u64)>,
+    Query(query): Query<BeliefQuery>,
+) -> Result<Json<BeliefSummary>, ApiError> {
+    let top = query.top.unwrap_or(10).min(1000);
+    Ok(Json(
+        state
+            .sessions
+            .step_belief(&caller.0.id, &id, step, top)
+            .await?,
+    ))
 }
 
 /// Close a session (it answers 404 afterwards).

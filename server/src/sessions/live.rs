@@ -796,6 +796,20 @@ impl Live {
         view.planning = Some(self.planning());
         Ok(view)
     }
+
+    /// The summary of a belief stored earlier (`encode_belief`'s bytes, as a past step kept
+    /// them), read with this session's model; the current belief is left as it was.
+    pub fn stored_belief_summary(
+        &mut self,
+        bytes: &[u8],
+        top: usize,
+    ) -> Result<BeliefSummary, SessionError> {
+        let past = decode_belief(bytes)?;
+        let current = std::mem::replace(&mut self.belief, past);
+        let summary = self.belief_summary(top);
+        self.belief = current;
+        summary
+    }
 }
 
 /// The blind run after a step whose plan was `blind` (None: the step was not planned, which

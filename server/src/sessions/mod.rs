@@ -43,6 +43,12 @@ const EMPTY_SLOT_BYTES: usize = 256;
 pub enum SessionError {
     #[error("no session `{0}`")]
     NotFound(String),
+    /// The session has no step with this number (the session, then the step).
+    #[error("session `{0}` has no step {1}")]
+    NoStep(String, u64),
+    /// The step was stored before beliefs were kept with steps (the session, then the step).
+    #[error("session `{0}` kept no belief with step {1}: the step was stored by an older server")]
+    BeliefNotKept(String, u64),
     /// A request that cannot apply (the field, then the message).
     #[error("{1}")]
     Invalid(&'static str, String),
@@ -462,6 +468,37 @@ impl Sessions {
     ) -> Result<BeliefSummary, SessionError> {
         self.with_live(user_id, id, "belief", move |live| {
             Ok((live.belief_summary(top)?, None))
+        })
+        .await
+    }
+
+    /// The belief step `step` of session `id` left (as stored with the step), summarized with
+    /// the session's model.
+    pub async fn step_belief(
+        &self,
+        user_id: &str,
+        id: &str,
+        step: u64,
+        top: usize,
+    ) -> Result<BeliefSummary, SessionError> {
+        let row = self
+            .store
+            .session(user_id, id)
+            .await?
+            .ok_or_else(|| SessionError::NotFound(id.to_string()))?;
+        if row.closed_at.is_some() {
+            return Err(SessionError::NotFound(id.to_string()));
+        }
+        let position =
+            i64::try_from(step).map_err(|_| SessionError::NoStep(id.to_string(), step))?;
+        let bytes = self
+            .store
+            .session_step_belief(id, position)
+            .await?
+            .ok_or_else(|| SessionError::NoStep(id.to_string(), step))?
+            .ok_or_else(|| SessionError::BeliefNotKept(id.to_string(), step))?;
+        self.with_live(user_id, id, "step_belief", move |live| {
+            Ok((live.stored_belief_summary(&bytes, top)?, None))
         })
         .await
     }

@@ -1,6 +1,8 @@
 //! Planning sessions and their steps. A step is one transaction: the session row (belief, world
 //! state, counters) and the new step record land together or not at all, and a step position
-//! already stored is refused, so a retried write can never duplicate a step.
+//! already stored is refused, so a retried write can never duplicate a step. The step row keeps
+//! the belief the step left (the session row's at that moment), so a past belief can be read
+//! back.
 
 use serde_json::Value;
 
@@ -104,7 +106,8 @@ impl Store {
         Ok(n)
     }
 
-    /// Stores step `position` of a session with the session's new row, in one transaction.
+    /// Stores step `position` of a session with the session's new row, in one transaction; the
+    /// step keeps the row's belief (the belief after the step).
     pub async fn record_session_step(
         &self,
         row: &SessionRow,
@@ -132,12 +135,15 @@ impl Store {
                 row.id
             )));
         }
-        sqlx::query("INSERT INTO session_steps (session_id, position, record) VALUES (?, ?, ?)")
-            .bind(&row.id)
-            .bind(position)
-            .bind(record.to_string())
-            .execute(&mut *tx)
-            .await?;
+        sqlx::query(
+            "INSERT INTO session_steps (session_id, position, record, belief) VALUES (?, ?, ?, ?)",
+        )
+        .bind(&row.id)
+        .bind(position)
+        .bind(record.to_string())
+        .bind(&row.belief)
+        .execute(&mut *tx)
+        .await?;
         tx.commit().await?;
         Ok(())
     }
@@ -157,6 +163,23 @@ impl Store {
                     .map_err(|e| StoreError::Corrupt(format!("step {p} of session {id}: {e}")))
             })
             .collect()
+    }
+
+    /// The belief stored with step `position` of session `id`: None when there is no such step,
+    /// `Some(None)` when the step was stored before beliefs were kept with steps.
+    pub async fn session_step_belief(
+        &self,
+        id: &str,
+        position: i64,
+    ) -> Result<Option<Option<Vec<u8>>>, StoreError> {
+        let row: Option<(Option<Vec<u8>>,)> = sqlx::query_as(
+            "SELECT belief FROM session_steps WHERE session_id = ? AND position = ?",
+        )
+        .bind(id)
+        .bind(position)
+        .fetch_optional(&self.pool)
+        .await?;
+        Ok(row.map(|(belief,)| belief))
     }
 
     /// Closes session `id` of `user_id`; false when there is no such open session.
