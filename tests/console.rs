@@ -294,7 +294,18 @@ impl Browser {
     }
 
     async fn assert_no_console_errors(&self) {
-        let errors = self.console_errors().await;
+        self.assert_no_console_errors_but(&[]).await
+    }
+
+    /// As `assert_no_console_errors`, but for the errors that contain one of `expected` (the
+    /// browser logs every error answer of a request, also one the test provoked on purpose).
+    async fn assert_no_console_errors_but(&self, expected: &[&str]) {
+        let errors: Vec<String> = self
+            .console_errors()
+            .await
+            .into_iter()
+            .filter(|e| !expected.iter().any(|x| e.contains(x)))
+            .collect();
         assert!(errors.is_empty(), "the console logged errors: {errors:#?}");
     }
 
@@ -1392,7 +1403,11 @@ async fn the_domains_page_works_by_keyboard_and_a_bad_registration_shows_its_err
     browser.screenshot("register-errors.png").await;
     let (_, domains) = app.get(&token, "/v1/domains").await;
     assert!(!domains.to_string().contains("rover-broken"));
-    browser.assert_no_console_errors().await;
+    browser
+        .assert_no_console_errors_but(&[
+            "/v1/domains - Failed to load resource: the server responded with a status of 422",
+        ])
+        .await;
 }
 
 /// The runs page by keyboard: the start-a-run form (the dataset, a kind typed, a budget of one
@@ -1536,7 +1551,8 @@ async fn a_dataset_is_made_and_read_by_keyboard() {
         )
         .await;
     browser.shift_tab_to("#episode-pick").await;
-    browser.choose_by_keys("1").await;
+    // Choosing another episode opens its page (the list is drawn anew).
+    browser.press(&[Key::Down]).await;
     browser
         .until("location.hash.endsWith('/1')", "opened episode 1")
         .await;
@@ -1612,5 +1628,9 @@ async fn an_experiment_started_from_the_form_by_keyboard_runs_to_its_figure() {
     browser.press(&[Key::Enter]).await;
     browser.find(&format!("tr[data-experiment='{id}'] a")).await;
     browser.screenshot("experiment-form.png").await;
-    browser.assert_no_console_errors().await;
+    browser
+        .assert_no_console_errors_but(&[
+            "/v1/experiments - Failed to load resource: the server responded with a status of 422",
+        ])
+        .await;
 }
