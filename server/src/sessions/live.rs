@@ -658,23 +658,12 @@ impl Live {
 
     /// The belief's summary: `top` most likely states and a picture of (up to 1000 of) them.
     pub fn belief_summary(&mut self, top: usize) -> Result<BeliefSummary, SessionError> {
-        let mut shown = Vec::new();
-        for (state, p) in self.episode.belief().top(1000) {
-            let json = dataset::to_json(self.model.instance(), abi::TYPE_STATE, &state)?;
-            shown.push((json, p));
-        }
-        Ok(BeliefSummary {
-            particles: self.spec.particles,
-            distinct: self.episode.belief().len(),
-            entropy: self.episode.belief().entropy(),
-            effective_sample_size: self.episode.belief().effective_sample_size(),
-            picture: render::belief(&shown),
-            top: shown
-                .into_iter()
-                .take(top)
-                .map(|(state, probability)| WeightedState { state, probability })
-                .collect(),
-        })
+        summarize(
+            &mut self.model,
+            self.spec.particles,
+            self.episode.belief(),
+            top,
+        )
     }
 
     /// The session's view with its belief, without its history (the caller adds it from the
@@ -698,11 +687,35 @@ impl Live {
         top: usize,
     ) -> Result<BeliefSummary, SessionError> {
         let past = decode_belief(bytes)?;
-        let current = std::mem::replace(&mut self.belief, past);
-        let summary = self.belief_summary(top);
-        self.belief = current;
-        summary
+        summarize(&mut self.model, self.spec.particles, &past, top)
     }
+}
+
+/// `belief`'s summary, its states read as JSON with `model`: the `top` most likely states and a
+/// picture of (up to 1000 of) them.
+fn summarize(
+    model: &mut SandboxModel,
+    particles: usize,
+    belief: &Belief,
+    top: usize,
+) -> Result<BeliefSummary, SessionError> {
+    let mut shown = Vec::new();
+    for (state, p) in belief.top(1000) {
+        let json = dataset::to_json(model.instance(), abi::TYPE_STATE, &state)?;
+        shown.push((json, p));
+    }
+    Ok(BeliefSummary {
+        particles,
+        distinct: belief.len(),
+        entropy: belief.entropy(),
+        effective_sample_size: belief.effective_sample_size(),
+        picture: render::belief(&shown),
+        top: shown
+            .into_iter()
+            .take(top)
+            .map(|(state, probability)| WeightedState { state, probability })
+            .collect(),
+    })
 }
 
 /// The blind run after a step whose plan was `blind` (None: the step was not planned, which
