@@ -195,7 +195,12 @@ async fn a_wrong_model_refined_with_its_counterexamples_reaches_full_coverage_an
     for entry in std::fs::read_dir(&config.data_dir).unwrap() {
         let path = entry.unwrap().path();
         if path.to_string_lossy().contains("learning-") {
-            let bytes = std::fs::read(&path).unwrap();
+            // Other tests' stores share the folder and may be removed between the listing and
+            // the read (their -wal and -shm files go when they close): a file gone holds nothing.
+            let bytes = match std::fs::read(&path) {
+                Err(e) if e.kind() == std::io::ErrorKind::NotFound => continue,
+                read => read.unwrap(),
+            };
             assert!(!bytes.windows(18).any(|w| w == b"sk-test-secret-key"));
         }
     }
