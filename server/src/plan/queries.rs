@@ -55,8 +55,10 @@ impl RewardSplit {
 type Table = FxHashMap<(u32, u32), Known<Vec<(u32, f64)>>>;
 
 /// The model's exact answers kept from one planner call to the next, by memory-wide ids: what a
-/// session's model holds between calls ([`Model::take_plan_memory`]). Bounded: a call that
-/// starts with more than [`PlanMemory::BUDGET_BYTES`] held starts from an empty memory.
+/// session's model holds between calls ([`Model::take_plan_memory`]). Bounded: a call that ends
+/// holding more than [`PlanMemory::BUDGET_BYTES`] gives back an empty memory (a wide belief's
+/// search, typically the first of an episode, is not worth its bytes to a session kept in
+/// memory; the narrow beliefs after it are what gain).
 #[derive(Default)]
 pub struct PlanMemory {
     states: Interner,
@@ -68,8 +70,8 @@ pub struct PlanMemory {
 }
 
 impl PlanMemory {
-    /// The most a memory holds (estimated) at the start of a call.
-    pub const BUDGET_BYTES: usize = 8 << 20;
+    /// The most a memory keeps (estimated) after a call.
+    pub const BUDGET_BYTES: usize = 3 << 20;
 
     /// An estimate of the bytes held.
     pub fn bytes(&self) -> usize {
@@ -151,8 +153,10 @@ pub struct Queries<'a, M: Model> {
 
 impl<M: Model> Drop for Queries<'_, M> {
     fn drop(&mut self) {
-        self.model
-            .keep_plan_memory(std::mem::take(&mut self.memory));
+        let memory = std::mem::take(&mut self.memory);
+        if memory.bytes <= PlanMemory::BUDGET_BYTES {
+            self.model.keep_plan_memory(memory);
+        }
     }
 }
 
@@ -260,10 +264,7 @@ fn draw(outcomes: &[(u32, f64)], rng: &mut impl Rng) -> u32 {
 
 impl<'a, M: Model> Queries<'a, M> {
     pub fn new(model: &'a mut M, actions: &'a [Vec<u8>], rollouts: usize) -> Queries<'a, M> {
-        let mut memory = model.take_plan_memory();
-        if memory.bytes > PlanMemory::BUDGET_BYTES {
-            memory = PlanMemory::default();
-        }
+        let memory = model.take_plan_memory();
         Queries {
             model,
             actions,
