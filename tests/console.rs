@@ -337,6 +337,16 @@ async fn sign_in(browser: &Browser, app: &TestApp, token: &str) {
         .await;
 }
 
+/// Signs in with `token` and opens session `id`'s page.
+async fn open_session(browser: &Browser, app: &TestApp, token: &str, id: &str) {
+    sign_in(browser, app, token).await;
+    browser
+        .client
+        .goto(&format!("{}/#/sessions/{id}", app.base))
+        .await
+        .unwrap();
+}
+
 #[tokio::test]
 async fn the_console_is_served_with_a_strict_content_security_policy() {
     let app = TestApp::start().await;
@@ -640,12 +650,7 @@ async fn a_minigrid_lava_sessions_belief_is_drawn_as_a_heat_map() {
     assert_eq!(status, 201, "{session}");
     let id = session["id"].as_str().unwrap();
     let browser = Browser::start().await;
-    sign_in(&browser, &app, &token).await;
-    browser
-        .client
-        .goto(&format!("{}/#/sessions/{id}", app.base))
-        .await
-        .unwrap();
+    open_session(&browser, &app, &token, id).await;
     browser.find("svg.heatmap").await;
     let (_, belief) = app
         .get(&token, &format!("/v1/sessions/{id}/belief?top=50"))
@@ -1115,12 +1120,7 @@ async fn scrubbing_a_sessions_timeline_by_keyboard_shows_each_steps_belief_and_v
     };
 
     let browser = Browser::start().await;
-    sign_in(&browser, &app, &token).await;
-    browser
-        .client
-        .goto(&format!("{}/#/sessions/{id}", app.base))
-        .await
-        .unwrap();
+    open_session(&browser, &app, &token, &id).await;
     browser
         .until(
             "document.querySelectorAll('.timeline li').length === 3 && document.querySelector('svg.heatmap polygon.agent')",
@@ -1257,12 +1257,7 @@ async fn an_object_search_sessions_belief_is_a_heat_map_of_where_the_object_may_
     assert_eq!(status, 201, "{session}");
     let id = session["id"].as_str().unwrap();
     let browser = Browser::start().await;
-    sign_in(&browser, &app, &token).await;
-    browser
-        .client
-        .goto(&format!("{}/#/sessions/{id}", app.base))
-        .await
-        .unwrap();
+    open_session(&browser, &app, &token, id).await;
     browser.find("svg.heatmap").await;
     let (_, belief) = app
         .get(&token, &format!("/v1/sessions/{id}/belief?top=50"))

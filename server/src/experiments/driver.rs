@@ -440,20 +440,7 @@ impl<'a> Drive<'a> {
             let keeps_trajectory = matches!(cell.method, Method::Ours | Method::OursOnline);
             let (result, failure) = match played.result {
                 Ok(r) => (r, None),
-                Err(f) => (
-                    EpisodeResult {
-                        steps: 0,
-                        total_return: 0.0,
-                        discounted_return: 0.0,
-                        success: false,
-                        done: false,
-                        empty_beliefs: 0,
-                        random_actions: 0,
-                        blind_plans: 0,
-                        trajectory: Vec::new(),
-                    },
-                    Some(f),
-                ),
+                Err(f) => (EpisodeResult::new(), Some(f)),
             };
             let initial_state = match result.trajectory.first() {
                 Some(step) => step.state.clone(),

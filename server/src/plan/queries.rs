@@ -79,19 +79,11 @@ impl PlanMemory {
     }
 
     fn intern_state(&mut self, value: Vec<u8>) -> u32 {
-        let (id, new) = self.states.id_owned_new(value);
-        if new {
-            self.bytes += 2 * self.states.get(id).len() + 64;
-        }
-        id
+        intern_counted(&mut self.states, &mut self.bytes, value)
     }
 
     fn intern_observation(&mut self, value: Vec<u8>) -> u32 {
-        let (id, new) = self.observations.id_owned_new(value);
-        if new {
-            self.bytes += 2 * self.observations.get(id).len() + 64;
-        }
-        id
+        intern_counted(&mut self.observations, &mut self.bytes, value)
     }
 
     fn note_outcomes(&mut self, known: &Known<Vec<(u32, f64)>>) {
@@ -101,6 +93,16 @@ impl PlanMemory {
                 Known::Sampled => 0,
             };
     }
+}
+
+/// `value`'s id in `ids`, adding what a value seen first now holds (the interner keeps it as a
+/// key and as a value) to `bytes`.
+fn intern_counted(ids: &mut Interner, bytes: &mut usize, value: Vec<u8>) -> u32 {
+    let (id, new) = ids.id_owned_new(value);
+    if new {
+        *bytes += 2 * ids.get(id).len() + 64;
+    }
+    id
 }
 
 /// One call's own ids for memory-wide ones, handed out in order of first use.
