@@ -4,6 +4,7 @@
 
 use std::cell::RefCell;
 use std::rc::Rc;
+use std::sync::Arc;
 use std::time::{Duration, Instant};
 
 use anyhow::anyhow;
@@ -19,10 +20,12 @@ use crate::domain::Domain;
 use crate::episode::{self, EpisodeMeans, EpisodeSettings, SeededModel};
 use crate::evaluate::{self, Effort};
 use crate::native::{self, NativeDraws};
-use crate::plan::{self, Belief, FilterSettings, Model, Outcomes, PlannerKind};
+use crate::plan::{
+    self, Answers, Belief, FilterSettings, Model, Outcomes, PlannerKind, SharedAnswers,
+};
 use crate::registry::Registry;
 use crate::sandbox::RunFailure;
-use crate::sandbox_model::{self, Enumerated, Enumerations, SandboxModel};
+use crate::sandbox_model::{self, Enumerated, SandboxModel};
 use crate::world::World;
 
 /// Resident memory of this process, in MiB.
@@ -395,7 +398,8 @@ pub fn sandbox(
 struct NativeModel {
     dispatch: NativeDispatch,
     rng: Rng,
-    enumerations: Enumerations,
+    /// Kept as a sandbox model keeps them, so the two are compared on equal terms.
+    answers: Arc<SharedAnswers>,
 }
 
 /// Answers choices from a prefix, then the first alternative, recording the new points.
@@ -486,7 +490,7 @@ impl NativeModel {
         NativeModel {
             dispatch,
             rng: NativeModel::rng(seed),
-            enumerations: Enumerations::default(),
+            answers: Arc::default(),
         }
     }
 
@@ -500,34 +504,26 @@ impl NativeModel {
         (self.dispatch)(kind.op(), input, &mut self.rng).map_err(|(_, m)| RunFailure::BadOutput(m))
     }
 
-    /// The caches, and the native enumeration (the sandbox's path budget) for them to ask.
-    fn parts(
-        &mut self,
-    ) -> (
-        &mut Enumerations,
-        impl FnMut(ModelKind, &[u8]) -> Enumerated + '_,
-    ) {
-        let (dispatch, rng) = (self.dispatch, &mut self.rng);
-        let enumerate = move |kind: ModelKind, condition: &[u8]| {
-            let mut runner = NativeRunner {
-                dispatch,
-                op: kind.op(),
-                condition,
-                rng: &mut *rng,
-            };
-            Ok(
-                match crate::coverage::distribution::enumerate(
-                    &mut runner,
-                    sandbox_model::OBSERVATION_PATHS,
-                )? {
-                    Ok(Distribution::Exact { probabilities, .. }) => {
-                        Some(probabilities.into_iter().collect())
-                    }
-                    _ => None,
-                },
-            )
+    /// The exact outcomes of `condition` under `kind` within the sandbox's path budget, None
+    /// where it cannot be enumerated there.
+    fn enumerate(&mut self, kind: ModelKind, condition: &[u8]) -> Enumerated {
+        let mut runner = NativeRunner {
+            dispatch: self.dispatch,
+            op: kind.op(),
+            condition,
+            rng: &mut self.rng,
         };
-        (&mut self.enumerations, enumerate)
+        Ok(
+            match crate::coverage::distribution::enumerate(
+                &mut runner,
+                sandbox_model::OBSERVATION_PATHS,
+            )? {
+                Ok(Distribution::Exact { probabilities, .. }) => {
+                    Some(probabilities.into_iter().collect())
+                }
+                _ => None,
+            },
+        )
     }
 }
 
@@ -539,6 +535,10 @@ impl SeededModel for NativeModel {
 
 impl Model for NativeModel {
     type Error = RunFailure;
+
+    fn answers(&self) -> Option<Arc<Answers>> {
+        Some(self.answers.current())
+    }
 
     fn sample_initial(&mut self) -> Result<Vec<u8>, RunFailure> {
         self.call(ModelKind::Initial, &[])
@@ -562,8 +562,11 @@ impl Model for NativeModel {
         action: &[u8],
         observation: &[u8],
     ) -> Result<Option<f64>, RunFailure> {
-        let (enumerations, mut enumerate) = self.parts();
-        enumerations.observation_probability(next_state, action, observation, &mut enumerate)
+        self.answers
+            .current()
+            .observation_probability(next_state, action, observation, || {
+                self.enumerate(ModelKind::Observation, &[next_state, action].concat())
+            })
     }
 
     fn sample_reward(
@@ -581,10 +584,9 @@ impl Model for NativeModel {
         state: &[u8],
         action: &[u8],
     ) -> Result<Option<Outcomes<Vec<u8>>>, RunFailure> {
-        let (enumerations, mut enumerate) = self.parts();
-        Ok(enumerations
-            .transition(state, action, &mut enumerate)?
-            .clone())
+        self.answers.current().transition_of(state, action, || {
+            self.enumerate(ModelKind::Transition, &[state, action].concat())
+        })
     }
 
     fn observation_distribution(
@@ -592,10 +594,11 @@ impl Model for NativeModel {
         next_state: &[u8],
         action: &[u8],
     ) -> Result<Option<Outcomes<Vec<u8>>>, RunFailure> {
-        let (enumerations, mut enumerate) = self.parts();
-        Ok(enumerations
-            .observation(next_state, action, &mut enumerate)?
-            .clone())
+        self.answers
+            .current()
+            .observation_of(next_state, action, || {
+                self.enumerate(ModelKind::Observation, &[next_state, action].concat())
+            })
     }
 
     fn reward_distribution(
@@ -604,10 +607,8 @@ impl Model for NativeModel {
         action: &[u8],
         next_state: &[u8],
     ) -> Result<Option<Outcomes<(f64, bool)>>, RunFailure> {
-        let (enumerations, mut enumerate) = self.parts();
-        Ok(enumerations
-            .reward(state, action, next_state, &mut enumerate)?
-            .clone())
+        let condition = [state, action, next_state].concat();
+        sandbox_model::decode_rewards(self.enumerate(ModelKind::Reward, &condition)?)
     }
 }
 

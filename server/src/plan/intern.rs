@@ -1,7 +1,6 @@
 //! Small helpers the planners share: a fast non-cryptographic hasher for their in-memory tables
 //! (the Firefox/rustc "Fx" multiply-rotate hash; the keys are the planner's own, not an
-//! adversary's) and an interner that gives each distinct canonical byte string a dense `u32` id
-//! for the duration of one planner call.
+//! adversary's), and a belief's identity and entropy over interned ids.
 
 use std::collections::HashMap;
 use std::hash::{BuildHasherDefault, Hasher};
@@ -63,40 +62,6 @@ impl Hasher for FxHasher {
 
 /// A `HashMap` with the Fx hash.
 pub type FxHashMap<K, V> = HashMap<K, V, BuildHasherDefault<FxHasher>>;
-
-/// Dense ids for distinct byte strings, in order of first sight.
-#[derive(Default)]
-pub struct Interner {
-    ids: FxHashMap<Vec<u8>, u32>,
-    values: Vec<Vec<u8>>,
-}
-
-impl Interner {
-    /// The id of an owned `value`, and whether it was first seen now.
-    pub fn id_owned_new(&mut self, value: Vec<u8>) -> (u32, bool) {
-        if let Some(&id) = self.ids.get(&value) {
-            return (id, false);
-        }
-        (self.insert(value), true)
-    }
-
-    /// The id of `value` if it has one.
-    pub fn find(&self, value: &[u8]) -> Option<u32> {
-        self.ids.get(value).copied()
-    }
-
-    fn insert(&mut self, value: Vec<u8>) -> u32 {
-        let id = u32::try_from(self.values.len()).expect("fewer than 2³² distinct values");
-        self.ids.insert(value.clone(), id);
-        self.values.push(value);
-        id
-    }
-
-    /// The bytes of `id`.
-    pub fn get(&self, id: u32) -> &[u8] {
-        &self.values[id as usize]
-    }
-}
 
 /// A 64-bit identity of a belief over interned ids: its sorted (id, weight) pairs, weights
 /// rounded to 2⁻³² so that beliefs equal up to floating-point noise share it.

@@ -10,6 +10,7 @@
 //! the caller's (`&mut impl rand::Rng`). States, actions and observations are opaque canonical
 //! bytes: equal bytes are equal values.
 
+mod answers;
 pub mod astar;
 pub mod belief;
 pub mod filter;
@@ -22,13 +23,14 @@ mod queries;
 #[cfg(test)]
 pub(crate) mod toy;
 
+use std::sync::Arc;
+
+pub use answers::{Answers, SharedAnswers, SHARED_ANSWER_BYTES};
 pub use astar::{plan, BeliefSearchSettings};
 pub use belief::{Belief, BeliefId};
 pub use filter::{initial_belief, update, FilterSettings, Method, UpdateOutcome};
-pub(crate) use intern::FxHashMap;
 pub use lookahead::LookaheadSettings;
 pub use pomcp::{PomcpSettings, RolloutPolicy};
-pub use queries::PlanMemory;
 
 /// An exact outcome distribution: each outcome once, with its probability (they sum to one).
 pub type Outcomes<T> = Vec<(T, f64)>;
@@ -77,16 +79,12 @@ pub trait Model {
         next_state: &[u8],
     ) -> Result<(f64, bool), Self::Error>;
 
-    /// What earlier planner calls remembered of this model's answers (a planner call takes it
-    /// at its start and gives it back with [`Model::keep_plan_memory`] at its end). The
-    /// default keeps nothing: every call starts empty. Plans never depend on it, only their
-    /// cost does.
-    fn take_plan_memory(&mut self) -> PlanMemory {
-        PlanMemory::default()
+    /// Where the planners keep this model's exact answers from one call to the next (shared by
+    /// every model of one program); None, the default: each call keeps its own. Plans never
+    /// depend on what is kept, only their cost does.
+    fn answers(&self) -> Option<Arc<Answers>> {
+        None
     }
-
-    /// Keeps `memory` for the next planner call (the default drops it).
-    fn keep_plan_memory(&mut self, _memory: PlanMemory) {}
 
     /// The exact next-state distribution, when the transition model can be enumerated there.
     fn transition_distribution(
@@ -318,10 +316,11 @@ mod tests {
         }
     }
 
-    /// A model that keeps the planner's memory between calls plans exactly as one that starts
-    /// every call empty, whichever state each call meets first (its ids are the call's own).
+    /// A model that keeps its answers between calls, or shares them with another model, plans
+    /// exactly as one that starts every call empty, whichever state each call meets first (its
+    /// ids are the call's own).
     #[test]
-    fn a_plan_does_not_depend_on_what_earlier_calls_remembered() {
+    fn a_plan_does_not_depend_on_what_was_asked_before_it() {
         let beliefs = [
             Belief::from_particles(vec![vec![RIGHT]]),
             Belief::from_particles(vec![vec![LEFT], vec![RIGHT], vec![RIGHT]]),
@@ -344,9 +343,19 @@ mod tests {
             }),
         ] {
             let mut plans = Vec::new();
-            for remembers in [false, true] {
+            // Nothing kept; the model's own answers kept from call to call; answers shared
+            // with another model that planned the same beliefs first, in the reverse order.
+            for kept in 0..3 {
                 let mut model = Tiger::new(3, true);
-                model.remembers = remembers;
+                model.answers = (kept > 0).then(|| Arc::new(Answers::new(usize::MAX)));
+                if kept == 2 {
+                    let mut other = Tiger::new(4, true);
+                    other.answers = model.answers.clone();
+                    let mut rng = ChaCha8Rng::seed_from_u64(6);
+                    for b in beliefs.iter().rev() {
+                        choose_action(&choice, b, &actions(), &mut other, &mut rng).unwrap();
+                    }
+                }
                 let mut rng = ChaCha8Rng::seed_from_u64(5);
                 let answers: Vec<_> = beliefs
                     .iter()
@@ -359,6 +368,8 @@ mod tests {
                     .collect();
                 plans.push((answers, model.calls));
             }
+            assert_eq!(plans[0].0, plans[2].0, "{}", choice.name());
+            assert!(plans[2].1 < plans[1].1, "{}", choice.name());
             assert_eq!(plans[0].0, plans[1].0, "{}", choice.name());
             // And remembering saved model calls.
             assert!(

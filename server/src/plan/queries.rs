@@ -1,109 +1,30 @@
 //! The model's answers as the planners ask for them during one call: states and observations
-//! interned to dense ids, and each condition's exact distribution (where the model can enumerate
-//! it) fetched once and kept for the call; a condition that cannot be enumerated is sampled at
-//! every use (`rollouts` samples when a distribution is wanted, one when a draw is).
+//! as dense ids of the call's own, and each condition's exact distribution (where the model can
+//! enumerate it) fetched once and kept for the call; a condition that cannot be enumerated is
+//! sampled at every use (`rollouts` samples when a distribution is wanted, one when a draw is).
 //!
 //! It also gathers what the planners share on top of those answers: an action's determinized
 //! branches from a categorical belief ([`Queries::branches`]), a belief resampled down to a
 //! number of states ([`resample_down`]), and the range of the rewards the call looked at (what
 //! a plan answer reports as the rewards within the planner's reach).
 //!
-//! What the model answered is also remembered from one call to the next ([`PlanMemory`], which
-//! the model holds between calls): the exact answers by the ids of a memory-wide interner, so a
-//! later call asks the model only about conditions no earlier call met, and translates the rest
-//! from memory-wide ids to its own. A call's own ids are handed out in the order a call starting
-//! empty would hand them out, so its answer never depends on what earlier calls remembered (a
-//! session restored from the store plans exactly as the one that stayed in memory).
+//! The answers come from the model's [`Answers`] (shared by every model of one program, kept
+//! between calls; a model without any gets a fresh one for the call), so a call asks the model
+//! only about conditions no call met before. Their ids are the memory's; a call hands out its
+//! own in the order a call starting empty would, so its answer never depends on what others
+//! asked before it (a session restored from the store plans exactly as one that stayed in
+//! memory, and sessions sharing a program plan as if alone).
 //!
 //! Pure logic over [`Model`]; draws from exact distributions use the caller's random number
 //! generator.
 
+use std::sync::Arc;
+
 use rand::Rng;
 
-use super::intern::{FxHashMap, Interner};
+use super::answers::{Answers, Known, RewardSplit};
+use super::intern::FxHashMap;
 use super::Model;
-
-/// A condition's answer: exact (kept for the call), or not enumerable (sampled at every use).
-#[derive(Clone)]
-enum Known<T> {
-    Exact(T),
-    Sampled,
-}
-
-/// The (reward, done) of one (s, a, s'): the probability of each done flag and the reward mass
-/// E[r · 1{done = flag}] with it, indexed by the flag.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct RewardSplit {
-    pub mass: [f64; 2],
-    pub reward: [f64; 2],
-}
-
-impl RewardSplit {
-    fn from_outcomes(outcomes: &[((f64, bool), f64)]) -> RewardSplit {
-        let mut split = RewardSplit::default();
-        for &((r, done), p) in outcomes {
-            if p.is_finite() && p > 0.0 {
-                split.mass[usize::from(done)] += p;
-                split.reward[usize::from(done)] += p * r;
-            }
-        }
-        split
-    }
-}
-
-/// Per (state, action): the outcome ids with their probabilities.
-type Table = FxHashMap<(u32, u32), Known<Vec<(u32, f64)>>>;
-
-/// The model's exact answers kept from one planner call to the next, by memory-wide ids: what a
-/// session's model holds between calls ([`Model::take_plan_memory`]). Bounded: a call that ends
-/// holding more than [`PlanMemory::BUDGET_BYTES`] gives back an empty memory (a wide belief's
-/// search, typically the first of an episode, is not worth its bytes to a session kept in
-/// memory; the narrow beliefs after it are what gain).
-#[derive(Default)]
-pub struct PlanMemory {
-    states: Interner,
-    observations: Interner,
-    transitions: Table,
-    observe: Table,
-    rewards: FxHashMap<(u32, u32, u32), Known<RewardSplit>>,
-    bytes: usize,
-}
-
-impl PlanMemory {
-    /// The most a memory keeps (estimated) after a call.
-    pub const BUDGET_BYTES: usize = 3 << 20;
-
-    /// An estimate of the bytes held.
-    pub fn bytes(&self) -> usize {
-        self.bytes
-    }
-
-    fn intern_state(&mut self, value: Vec<u8>) -> u32 {
-        intern_counted(&mut self.states, &mut self.bytes, value)
-    }
-
-    fn intern_observation(&mut self, value: Vec<u8>) -> u32 {
-        intern_counted(&mut self.observations, &mut self.bytes, value)
-    }
-
-    fn note_outcomes(&mut self, known: &Known<Vec<(u32, f64)>>) {
-        self.bytes += 48
-            + match known {
-                Known::Exact(outcomes) => 16 * outcomes.len(),
-                Known::Sampled => 0,
-            };
-    }
-}
-
-/// `value`'s id in `ids`, adding what a value seen first now holds (the interner keeps it as a
-/// key and as a value) to `bytes`.
-fn intern_counted(ids: &mut Interner, bytes: &mut usize, value: Vec<u8>) -> u32 {
-    let (id, new) = ids.id_owned_new(value);
-    if new {
-        *bytes += 2 * ids.get(id).len() + 64;
-    }
-    id
-}
 
 /// One call's own ids for memory-wide ones, handed out in order of first use.
 #[derive(Default)]
@@ -128,13 +49,43 @@ impl LocalIds {
     }
 }
 
-/// `known`'s outcomes in `ids`' local ids (handed out in the outcomes' order).
-fn localized(known: &Known<Vec<(u32, f64)>>, ids: &mut LocalIds) -> Known<Vec<(u32, f64)>> {
-    match known {
-        Known::Exact(outcomes) => {
-            Known::Exact(outcomes.iter().map(|&(g, p)| (ids.of(g), p)).collect())
+/// Where a condition's outcomes are in a call's pool; `len == 0`: not enumerable.
+#[derive(Clone, Copy)]
+struct Span {
+    start: u32,
+    len: u32,
+}
+
+/// One call's exact distributions by its own ids: (id, action) → outcomes in one pool.
+#[derive(Default)]
+struct Table {
+    spans: FxHashMap<(u32, u32), Span>,
+    pool: Vec<(u32, f64)>,
+}
+
+impl Table {
+    fn span(&self, key: (u32, u32)) -> Option<Span> {
+        self.spans.get(&key).copied()
+    }
+
+    fn outcomes(&self, span: Span) -> &[(u32, f64)] {
+        &self.pool[span.start as usize..(span.start + span.len) as usize]
+    }
+
+    /// Keeps `known` (memory-wide ids) under `key`, its outcomes translated by `ids`, handed
+    /// out in the outcomes' order.
+    fn insert(&mut self, key: (u32, u32), known: Known<&[(u32, f64)]>, ids: &mut LocalIds) -> Span {
+        let start = u32::try_from(self.pool.len()).expect("a pool under 2³² outcomes");
+        if let Known::Exact(outcomes) = known {
+            self.pool
+                .extend(outcomes.iter().map(|&(g, p)| (ids.of(g), p)));
         }
-        Known::Sampled => Known::Sampled,
+        let span = Span {
+            start,
+            len: self.pool.len() as u32 - start,
+        };
+        self.spans.insert(key, span);
+        span
     }
 }
 
@@ -143,23 +94,17 @@ pub struct Queries<'a, M: Model> {
     pub model: &'a mut M,
     pub actions: &'a [Vec<u8>],
     pub rollouts: usize,
-    /// Taken from the model for the call, given back when the call ends.
-    memory: PlanMemory,
+    /// The model's answers (or the call's own), by memory-wide ids.
+    answers: Arc<Answers>,
+    /// The memory-wide id of each action.
+    action_ids: Vec<u32>,
     states: LocalIds,
     observations: LocalIds,
     transitions: Table,
     observe: Table,
+    rewards: FxHashMap<(u32, u32, u32), Known<RewardSplit>>,
     /// The least and greatest reward (mean given the done flag) among the outcomes asked for.
     rewards_seen: Option<(f64, f64)>,
-}
-
-impl<M: Model> Drop for Queries<'_, M> {
-    fn drop(&mut self) {
-        let memory = std::mem::take(&mut self.memory);
-        if memory.bytes <= PlanMemory::BUDGET_BYTES {
-            self.model.keep_plan_memory(memory);
-        }
-    }
 }
 
 /// A branch being gathered: its (observation id, done), weighted next states and reward mass.
@@ -216,21 +161,34 @@ pub fn resample_down(belief: Vec<(u32, f64)>, n: usize, rng: &mut impl Rng) -> V
     out
 }
 
-/// An exact distribution's positive outcomes as ids given by `intern`; `Sampled` when the
-/// model could not enumerate the condition or gave no outcome positive mass.
-fn interned(
-    exact: Option<Vec<(Vec<u8>, f64)>>,
-    mut intern: impl FnMut(Vec<u8>) -> u32,
-) -> Known<Vec<(u32, f64)>> {
-    match exact {
-        Some(outcomes) if outcomes.iter().any(|(_, p)| p.is_finite() && *p > 0.0) => Known::Exact(
-            outcomes
-                .into_iter()
-                .filter(|(_, p)| p.is_finite() && *p > 0.0)
-                .map(|(value, p)| (intern(value), p))
-                .collect(),
-        ),
-        _ => Known::Sampled,
+/// Outcomes as `branches` walks them: exact ones where they are in a call's pool, drawn ones
+/// of their own.
+enum Outs {
+    Pool(Span),
+    Drawn(Vec<(u32, f64)>),
+}
+
+impl Outs {
+    fn len(&self) -> usize {
+        match self {
+            Outs::Pool(span) => span.len as usize,
+            Outs::Drawn(drawn) => drawn.len(),
+        }
+    }
+
+    fn get(&self, pool: &[(u32, f64)], i: usize) -> (u32, f64) {
+        match self {
+            Outs::Pool(span) => pool[span.start as usize + i],
+            Outs::Drawn(drawn) => drawn[i],
+        }
+    }
+}
+
+/// A kept answer's outcomes as a slice.
+fn as_slice(known: &Known<Vec<(u32, f64)>>) -> Known<&[(u32, f64)]> {
+    match known {
+        Known::Exact(outcomes) => Known::Exact(outcomes),
+        Known::Sampled => Known::Sampled,
     }
 }
 
@@ -266,26 +224,28 @@ fn draw(outcomes: &[(u32, f64)], rng: &mut impl Rng) -> u32 {
 
 impl<'a, M: Model> Queries<'a, M> {
     pub fn new(model: &'a mut M, actions: &'a [Vec<u8>], rollouts: usize) -> Queries<'a, M> {
-        let memory = model.take_plan_memory();
+        let answers = model
+            .answers()
+            .unwrap_or_else(|| Arc::new(Answers::new(usize::MAX)));
+        let action_ids = actions.iter().map(|a| answers.action_id(a)).collect();
         Queries {
             model,
             actions,
             rollouts: rollouts.max(1),
-            memory,
+            answers,
+            action_ids,
             states: LocalIds::default(),
             observations: LocalIds::default(),
-            transitions: FxHashMap::default(),
-            observe: FxHashMap::default(),
+            transitions: Table::default(),
+            observe: Table::default(),
+            rewards: FxHashMap::default(),
             rewards_seen: None,
         }
     }
 
     /// This call's id of the state `value`.
     pub fn state_id(&mut self, value: &[u8]) -> u32 {
-        let global = match self.memory.states.find(value) {
-            Some(id) => id,
-            None => self.memory.intern_state(value.to_vec()),
-        };
+        let global = self.answers.state_id(value);
         self.states.of(global)
     }
 
@@ -308,40 +268,44 @@ impl<'a, M: Model> Queries<'a, M> {
         }
     }
 
-    /// Asks for (s, a)'s exact transition distribution once.
-    fn learn_transition(&mut self, s: u32, a: u32) -> Result<(), M::Error> {
-        if self.transitions.contains_key(&(s, a)) {
-            return Ok(());
+    /// (s, a)'s exact transition distribution in this call's pool, asked of the answers (and,
+    /// where they lack it, of the model) once per call.
+    fn transition_span(&mut self, s: u32, a: u32) -> Result<Span, M::Error> {
+        if let Some(span) = self.transitions.span((s, a)) {
+            return Ok(span);
         }
-        let g = self.states.global(s);
-        if !self.memory.transitions.contains_key(&(g, a)) {
-            let exact = self
-                .model
-                .transition_distribution(self.memory.states.get(g), &self.actions[a as usize])?;
-            let memory = &mut self.memory;
-            let known = interned(exact, |value| memory.intern_state(value));
-            memory.note_outcomes(&known);
-            memory.transitions.insert((g, a), known);
+        let (g, ga) = (self.states.global(s), self.action_ids[a as usize]);
+        let (table, ids) = (&mut self.transitions, &mut self.states);
+        let kept = self
+            .answers
+            .with_transition(g, ga, |known| known.map(|k| table.insert((s, a), k, ids)));
+        if let Some(span) = kept {
+            return Ok(span);
         }
-        let known = localized(&self.memory.transitions[&(g, a)], &mut self.states);
-        self.transitions.insert((s, a), known);
-        Ok(())
+        let state = self.answers.state(g);
+        let exact = self
+            .model
+            .transition_distribution(&state, &self.actions[a as usize])?;
+        let known = self.answers.keep_transition(g, ga, exact);
+        Ok(self
+            .transitions
+            .insert((s, a), as_slice(&known), &mut self.states))
     }
 
     fn sample_transition(&mut self, s: u32, a: u32) -> Result<u32, M::Error> {
-        let next = self.model.sample_transition(
-            self.memory.states.get(self.states.global(s)),
-            &self.actions[a as usize],
-        )?;
-        let g = self.memory.intern_state(next);
+        let state = self.answers.state(self.states.global(s));
+        let next = self
+            .model
+            .sample_transition(&state, &self.actions[a as usize])?;
+        let g = self.answers.state_id(&next);
         Ok(self.states.of(g))
     }
 
     /// The next states of (s, a) with their probabilities: exact, or `rollouts` samples.
     pub fn next_states(&mut self, s: u32, a: u32) -> Result<Vec<(u32, f64)>, M::Error> {
-        self.learn_transition(s, a)?;
-        if let Some(Known::Exact(outcomes)) = self.transitions.get(&(s, a)) {
-            return Ok(outcomes.clone());
+        let span = self.transition_span(s, a)?;
+        if span.len > 0 {
+            return Ok(self.transitions.outcomes(span).to_vec());
         }
         let mut draws = Vec::with_capacity(self.rollouts);
         for _ in 0..self.rollouts {
@@ -352,46 +316,50 @@ impl<'a, M: Model> Queries<'a, M> {
 
     /// One next state of (s, a).
     pub fn draw_next_state(&mut self, s: u32, a: u32, rng: &mut impl Rng) -> Result<u32, M::Error> {
-        self.learn_transition(s, a)?;
-        if let Some(Known::Exact(outcomes)) = self.transitions.get(&(s, a)) {
-            return Ok(draw(outcomes, rng));
+        let span = self.transition_span(s, a)?;
+        if span.len > 0 {
+            return Ok(draw(self.transitions.outcomes(span), rng));
         }
         self.sample_transition(s, a)
     }
 
-    fn learn_observation(&mut self, s2: u32, a: u32) -> Result<(), M::Error> {
-        if self.observe.contains_key(&(s2, a)) {
-            return Ok(());
+    /// (s', a)'s exact observation distribution in this call's pool (as `transition_span`).
+    fn observation_span(&mut self, s2: u32, a: u32) -> Result<Span, M::Error> {
+        if let Some(span) = self.observe.span((s2, a)) {
+            return Ok(span);
         }
-        let g = self.states.global(s2);
-        if !self.memory.observe.contains_key(&(g, a)) {
-            let exact = self
-                .model
-                .observation_distribution(self.memory.states.get(g), &self.actions[a as usize])?;
-            let memory = &mut self.memory;
-            let known = interned(exact, |value| memory.intern_observation(value));
-            memory.note_outcomes(&known);
-            memory.observe.insert((g, a), known);
+        let (g, ga) = (self.states.global(s2), self.action_ids[a as usize]);
+        let (table, ids) = (&mut self.observe, &mut self.observations);
+        let kept = self
+            .answers
+            .with_observation(g, ga, |known| known.map(|k| table.insert((s2, a), k, ids)));
+        if let Some(span) = kept {
+            return Ok(span);
         }
-        let known = localized(&self.memory.observe[&(g, a)], &mut self.observations);
-        self.observe.insert((s2, a), known);
-        Ok(())
+        let state = self.answers.state(g);
+        let exact = self
+            .model
+            .observation_distribution(&state, &self.actions[a as usize])?;
+        let known = self.answers.keep_observation(g, ga, exact);
+        Ok(self
+            .observe
+            .insert((s2, a), as_slice(&known), &mut self.observations))
     }
 
     fn sample_observation(&mut self, s2: u32, a: u32) -> Result<u32, M::Error> {
-        let o = self.model.sample_observation(
-            self.memory.states.get(self.states.global(s2)),
-            &self.actions[a as usize],
-        )?;
-        let g = self.memory.intern_observation(o);
+        let state = self.answers.state(self.states.global(s2));
+        let o = self
+            .model
+            .sample_observation(&state, &self.actions[a as usize])?;
+        let g = self.answers.observation_id(&o);
         Ok(self.observations.of(g))
     }
 
     /// The observations of (s', a) with their probabilities: exact, or `rollouts` samples.
     pub fn observations_of(&mut self, s2: u32, a: u32) -> Result<Vec<(u32, f64)>, M::Error> {
-        self.learn_observation(s2, a)?;
-        if let Some(Known::Exact(outcomes)) = self.observe.get(&(s2, a)) {
-            return Ok(outcomes.clone());
+        let span = self.observation_span(s2, a)?;
+        if span.len > 0 {
+            return Ok(self.observe.outcomes(span).to_vec());
         }
         let mut draws = Vec::with_capacity(self.rollouts);
         for _ in 0..self.rollouts {
@@ -407,40 +375,51 @@ impl<'a, M: Model> Queries<'a, M> {
         a: u32,
         rng: &mut impl Rng,
     ) -> Result<u32, M::Error> {
-        self.learn_observation(s2, a)?;
-        if let Some(Known::Exact(outcomes)) = self.observe.get(&(s2, a)) {
-            return Ok(draw(outcomes, rng));
+        let span = self.observation_span(s2, a)?;
+        if span.len > 0 {
+            return Ok(draw(self.observe.outcomes(span), rng));
         }
         self.sample_observation(s2, a)
     }
 
     /// The (reward, done) of (s, a, s'): exact, or one sample.
     pub fn reward_of(&mut self, s: u32, a: u32, s2: u32) -> Result<RewardSplit, M::Error> {
-        // Kept by memory-wide ids: a reward split names no state, so it needs no translation.
-        let key = (self.states.global(s), a, self.states.global(s2));
-        if !self.memory.rewards.contains_key(&key) {
-            let exact = self.model.reward_distribution(
-                self.memory.states.get(key.0),
-                &self.actions[a as usize],
-                self.memory.states.get(key.2),
-            )?;
-            let known = match exact {
-                Some(outcomes) if !outcomes.is_empty() => {
-                    Known::Exact(RewardSplit::from_outcomes(&outcomes))
-                }
-                _ => Known::Sampled,
-            };
-            self.memory.rewards.insert(key, known);
-            self.memory.bytes += 80;
-        }
-        let split = match self.memory.rewards.get(&key) {
-            Some(Known::Exact(split)) => *split,
-            _ => {
-                let (r, done) = self.model.sample_reward(
-                    self.memory.states.get(key.0),
-                    &self.actions[a as usize],
-                    self.memory.states.get(key.2),
-                )?;
+        let known = match self.rewards.get(&(s, a, s2)) {
+            Some(&known) => known,
+            None => {
+                let (g, ga, g2) = (
+                    self.states.global(s),
+                    self.action_ids[a as usize],
+                    self.states.global(s2),
+                );
+                let known = match self.answers.reward(g, ga, g2) {
+                    Some(known) => known,
+                    None => {
+                        let (state, next) = (self.answers.state(g), self.answers.state(g2));
+                        let exact = self.model.reward_distribution(
+                            &state,
+                            &self.actions[a as usize],
+                            &next,
+                        )?;
+                        let known = RewardSplit::known(exact);
+                        self.answers.keep_reward(g, ga, g2, known);
+                        known
+                    }
+                };
+                self.rewards.insert((s, a, s2), known);
+                known
+            }
+        };
+        let split = match known {
+            Known::Exact(split) => split,
+            Known::Sampled => {
+                let (state, next) = (
+                    self.answers.state(self.states.global(s)),
+                    self.answers.state(self.states.global(s2)),
+                );
+                let (r, done) =
+                    self.model
+                        .sample_reward(&state, &self.actions[a as usize], &next)?;
                 RewardSplit::from_outcomes(&[((r, done), 1.0)])
             }
         };
@@ -470,6 +449,26 @@ impl<'a, M: Model> Queries<'a, M> {
         Ok((split.reward[flag] / split.mass[flag], done))
     }
 
+    /// (s, a)'s next states without copying exact ones out of the call's pool.
+    fn next_outcomes(&mut self, s: u32, a: u32) -> Result<Outs, M::Error> {
+        let span = self.transition_span(s, a)?;
+        Ok(if span.len > 0 {
+            Outs::Pool(span)
+        } else {
+            Outs::Drawn(self.next_states(s, a)?)
+        })
+    }
+
+    /// (s', a)'s observations without copying exact ones out of the call's pool.
+    fn observation_outcomes(&mut self, s2: u32, a: u32) -> Result<Outs, M::Error> {
+        let span = self.observation_span(s2, a)?;
+        Ok(if span.len > 0 {
+            Outs::Pool(span)
+        } else {
+            Outs::Drawn(self.observations_of(s2, a)?)
+        })
+    }
+
     /// The branches of action `a` from `belief` (categorical, sorted by state id), in
     /// (observation id, done) order: every state s, its next states s' (exact, or `rollouts`
     /// samples), the (reward, done) of (s, a, s') and the observations of (s', a). A branch's
@@ -479,16 +478,19 @@ impl<'a, M: Model> Queries<'a, M> {
         // (observation, done) → (weighted next states, reward mass).
         let mut acc: Vec<Accumulated> = Vec::new();
         for &(s, p) in belief {
-            for (s2, q) in self.next_states(s, a)? {
+            let next = self.next_outcomes(s, a)?;
+            for i in 0..next.len() {
+                let (s2, q) = next.get(&self.transitions.pool, i);
                 let split = self.reward_of(s, a, s2)?;
-                let observations = self.observations_of(s2, a)?;
+                let observations = self.observation_outcomes(s2, a)?;
                 for done in [false, true] {
                     let m = split.mass[usize::from(done)];
                     if m <= 0.0 {
                         continue;
                     }
                     let r = split.reward[usize::from(done)];
-                    for &(o, po) in &observations {
+                    for j in 0..observations.len() {
+                        let (o, po) = observations.get(&self.observe.pool, j);
                         let w = p * q * m * po;
                         if w <= 0.0 {
                             continue;

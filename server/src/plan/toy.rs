@@ -30,10 +30,9 @@ pub struct Tiger {
     rng: ChaCha8Rng,
     enumerable: bool,
     pub calls: usize,
-    /// Whether it keeps the planner's memory from one call to the next (as a session's model
-    /// does), and what it keeps.
-    pub remembers: bool,
-    memory: Option<super::PlanMemory>,
+    /// The answers it keeps from one planner call to the next (as a session's model does), if
+    /// any.
+    pub answers: Option<std::sync::Arc<super::Answers>>,
 }
 
 impl Tiger {
@@ -42,8 +41,7 @@ impl Tiger {
             rng: ChaCha8Rng::seed_from_u64(seed),
             enumerable,
             calls: 0,
-            remembers: false,
-            memory: None,
+            answers: None,
         }
     }
 
@@ -61,14 +59,8 @@ impl Tiger {
 impl Model for Tiger {
     type Error = Infallible;
 
-    fn take_plan_memory(&mut self) -> super::PlanMemory {
-        self.memory.take().unwrap_or_default()
-    }
-
-    fn keep_plan_memory(&mut self, memory: super::PlanMemory) {
-        if self.remembers {
-            self.memory = Some(memory);
-        }
+    fn answers(&self) -> Option<std::sync::Arc<super::Answers>> {
+        self.answers.clone()
     }
 
     fn sample_initial(&mut self) -> Result<Vec<u8>, Infallible> {

@@ -16,10 +16,11 @@ use crate::dataset;
 use crate::domain::Domain;
 use crate::episode::{Choice, Episode, Standing};
 pub use crate::episode::{FilterMethod, FilterReport};
+use crate::plan::SharedAnswers;
 use crate::plan::{Belief, PlannerKind};
 use crate::render;
 use crate::sandbox::Program;
-use crate::sandbox_model::{SandboxModel, SharedDistributions};
+use crate::sandbox_model::SandboxModel;
 use crate::seeds::{self, Draw};
 use crate::store::sessions::SessionRow;
 use crate::world::SeededWorld;
@@ -315,14 +316,11 @@ impl Live {
         world_seed: Option<u64>,
         models_name: String,
         models: &Program,
-        distributions: Arc<SharedDistributions>,
+        answers: Arc<SharedAnswers>,
         world: Option<&Program>,
     ) -> Result<(Live, SessionRow), SessionError> {
-        let mut model = SandboxModel::instantiate_sharing(
-            models,
-            seeds::derive(seed, 0, Draw::Init),
-            distributions,
-        )?;
+        let mut model =
+            SandboxModel::instantiate_sharing(models, seeds::derive(seed, 0, Draw::Init), answers)?;
         let actions = action_wires(&mut model, &domain)?;
         let episode = Episode::start(
             domain.name(),
@@ -375,15 +373,12 @@ impl Live {
         steps: Vec<(i64, Value)>,
         domain: Arc<Domain>,
         models: &Program,
-        distributions: Arc<SharedDistributions>,
+        answers: Arc<SharedAnswers>,
         world: Option<&Program>,
     ) -> Result<Live, SessionError> {
         let seed = row.seed as u64;
-        let mut model = SandboxModel::instantiate_sharing(
-            models,
-            seeds::derive(seed, 0, Draw::Init),
-            distributions,
-        )?;
+        let mut model =
+            SandboxModel::instantiate_sharing(models, seeds::derive(seed, 0, Draw::Init), answers)?;
         let actions = action_wires(&mut model, &domain)?;
         let belief = decode_belief(&row.belief)?;
         let world = match (world, &row.world_state) {
@@ -444,8 +439,8 @@ impl Live {
     }
 
     /// An estimate of the bytes this session holds: its guests' linear memories, its belief (in
-    /// memory and encoded in its row) and its history. The distributions it shares are not its
-    /// own and are not counted.
+    /// memory and encoded in its row) and its history. The answers it shares are not its own and
+    /// are not counted.
     pub fn estimated_bytes(&self) -> usize {
         const FIXED: usize = 16 << 10; // stores, instance handles, the row's strings
         let guests =

@@ -11,8 +11,9 @@
 //! blocking pool. The cache is bounded by an estimate of the bytes its sessions hold (their
 //! guests' memories, beliefs and histories): past the budget the least recently used are dropped,
 //! and restored from the store on their next request as after a restart. What every session of
-//! one model set computes alike, the exact distributions of its conditions, is held once per
-//! program ([`SharedDistributions`]) while some live session uses it.
+//! one model set computes alike, the exact distributions of its conditions (what the planners
+//! and the filter ask most), is held once per program ([`SharedAnswers`], bounded by bytes) while
+//! some live session uses it.
 
 mod live;
 pub mod spec;
@@ -23,9 +24,9 @@ use std::sync::{Arc, Mutex, Weak};
 use crate::builder::ProgramBuilder;
 use crate::domain::Domain;
 use crate::modelset::{self, ModelSetError};
+use crate::plan::SharedAnswers;
 use crate::registry::Registry;
 use crate::sandbox::{Program, RunFailure};
-use crate::sandbox_model::{SharedDistributions, SHARED_DISTRIBUTION_BYTES};
 use crate::store::sessions::SessionRow;
 use crate::store::{Store, StoreError};
 
@@ -133,9 +134,9 @@ pub struct Sessions {
     registry: Arc<Registry>,
     live: Mutex<LiveCache>,
     cache_budget: usize,
-    /// The shared distributions of each model-set program some live session uses. The weak
+    /// The shared answers of each model-set program some live session uses. The weak
     /// program keeps its allocation, so an address is never reused while its entry exists.
-    distributions: Mutex<Vec<(Weak<Program>, Weak<SharedDistributions>)>>,
+    answers: Mutex<Vec<(Weak<Program>, Weak<SharedAnswers>)>>,
     clock: std::sync::atomic::AtomicU64,
 }
 
@@ -147,7 +148,7 @@ impl Sessions {
             registry,
             live: Mutex::new(LiveCache::default()),
             cache_budget: DEFAULT_CACHE_BYTES,
-            distributions: Mutex::new(Vec::new()),
+            answers: Mutex::new(Vec::new()),
             clock: Default::default(),
         }
     }
@@ -158,16 +159,16 @@ impl Sessions {
         self
     }
 
-    /// The distributions shared by every live session of `program` (made on first use).
-    fn distributions_of(&self, program: &Arc<Program>) -> Arc<SharedDistributions> {
-        let mut all = self.distributions.lock().expect("distributions");
+    /// The answers shared by every live session of `program` (made on first use).
+    fn answers_of(&self, program: &Arc<Program>) -> Arc<SharedAnswers> {
+        let mut all = self.answers.lock().expect("answers");
         all.retain(|(p, d)| p.strong_count() > 0 && d.strong_count() > 0);
         let known = all
             .iter()
             .find(|(p, _)| std::ptr::eq(p.as_ptr(), Arc::as_ptr(program)))
             .and_then(|(_, d)| d.upgrade());
         known.unwrap_or_else(|| {
-            let shared = Arc::new(SharedDistributions::new(SHARED_DISTRIBUTION_BYTES));
+            let shared = Arc::new(SharedAnswers::default());
             all.push((Arc::downgrade(program), Arc::downgrade(&shared)));
             shared
         })
@@ -217,7 +218,7 @@ impl Sessions {
             Some(_) => Some(self.models(user_id, &domain, "oracle").await?),
             None => None,
         };
-        let distributions = self.distributions_of(&models);
+        let answers = self.answers_of(&models);
         let id = crate::store::new_id();
         let seed = request.seed.unwrap_or_else(rand::random::<u32>) as u64;
         let world_seed = request.world.as_ref().map(|w| w.seed);
@@ -234,7 +235,7 @@ impl Sessions {
                 world_seed,
                 models_name,
                 &models,
-                distributions,
+                answers,
                 world.as_deref(),
             )
         })
@@ -398,22 +399,14 @@ impl Sessions {
         let spec: SessionSpec = serde_json::from_str(&row.settings)
             .map_err(|e| SessionError::Internal(format!("stored settings of {id}: {e}")))?;
         let models = self.models(user_id, &domain, &row.models).await?;
-        let distributions = self.distributions_of(&models);
+        let answers = self.answers_of(&models);
         let world = match row.world_seed {
             Some(_) => Some(self.models(user_id, &domain, "oracle").await?),
             None => None,
         };
         run_blocking(move || {
             let _timed = Timed::start("restore");
-            Live::restore(
-                row,
-                spec,
-                steps,
-                domain,
-                &models,
-                distributions,
-                world.as_deref(),
-            )
+            Live::restore(row, spec, steps, domain, &models, answers, world.as_deref())
         })
         .await?
     }
