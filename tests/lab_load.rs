@@ -1,5 +1,6 @@
 //! The service under a lab's load: sessions evicted from a small live-session cache come back
-//! from the store exactly as they were, and one user's compiles do not hold another's back.
+//! from the store exactly as they were, sessions of one model set that share its answers plan as
+//! one alone, and one user's compiles do not hold another's back.
 
 use serde_json::{json, Value};
 
@@ -23,32 +24,47 @@ async fn plan_and_step(app: &TestApp, token: &str, id: &str) -> Value {
     json!({"plan": plan["action"], "step": step})
 }
 
+/// A budget no session fits in: every request on one session evicts the others.
+const EVICT_ALL: usize = 1;
+
 #[tokio::test]
 async fn sessions_evicted_by_the_memory_budget_come_back_as_they_were() {
-    evicted_sessions_play_as_one_kept(
+    sessions_in_turns_play_as_one_alone(
         json!({"domain": "tiger", "world": {"seed": 11}, "seed": 4, "particles": 300}),
+        EVICT_ALL,
     )
     .await;
 }
 
-/// The planner remembers the model's answers from one call to the next while a session stays in
-/// memory; a session restored for every request starts each plan with nothing remembered, and
-/// must still plan exactly as the one kept.
+/// A session's planner reads the answers its program's sessions keep (the shared answers live
+/// while some session of the program does): a Lava session restored for every request, whose
+/// answers come and go, must plan exactly as the one kept.
 #[tokio::test]
 async fn a_minigrid_session_plans_the_same_whether_its_planner_remembered_or_not() {
-    evicted_sessions_play_as_one_kept(
+    sessions_in_turns_play_as_one_alone(
         json!({"domain": "minigrid-lava", "world": {"seed": 3}, "seed": 8}),
+        EVICT_ALL,
+    )
+    .await;
+}
+
+/// Lava sessions that all stay live share their program's answers, which the first filled
+/// playing alone: the other two, played in turns on those answers, plan exactly as it did.
+#[tokio::test]
+async fn minigrid_sessions_sharing_their_programs_answers_plan_as_one_alone() {
+    sessions_in_turns_play_as_one_alone(
+        json!({"domain": "minigrid-lava", "world": {"seed": 5}, "seed": 2}),
+        pomdp_coder::sessions::DEFAULT_CACHE_BYTES,
     )
     .await;
 }
 
 /// Three sessions made by `create`: the first played alone to its end, the other two in turns
-/// under a cache budget that none fits in (each of their requests restores it from the store);
-/// every answer of the two matches the first's.
-async fn evicted_sessions_play_as_one_kept(create: Value) {
-    // A budget no session fits in: every request on one session evicts the others.
+/// under a live-session cache of `cache_bytes` (with [`EVICT_ALL`], each of their requests
+/// restores it from the store); every answer of the two matches the first's.
+async fn sessions_in_turns_play_as_one_alone(create: Value, cache_bytes: usize) {
     let mut config = support::config();
-    config.service.session_cache_bytes = 1;
+    config.service.session_cache_bytes = cache_bytes;
     let app = TestApp::start_with(config).await;
     let token = app.user("lab").await;
     let mut ids = Vec::new();
@@ -77,7 +93,7 @@ async fn evicted_sessions_play_as_one_kept(create: Value) {
     for played in &turns {
         assert_eq!(
             played, &alone,
-            "an evicted session did not come back as it was"
+            "a session played in turns did not play as the one alone"
         );
     }
     let (status, view) = app.get(&token, &format!("/v1/sessions/{}", ids[2])).await;
