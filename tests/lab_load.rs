@@ -1,6 +1,6 @@
 //! The service under a lab's load: sessions evicted from a small live-session cache come back
-//! from the store exactly as they were, sessions of one model set that share its answers plan as
-//! one alone, and one user's compiles do not hold another's back.
+//! from the store exactly as they were, sessions that read their model set's answers other
+//! sessions filled play as if alone, and one user's compiles do not hold another's back.
 
 use serde_json::{json, Value};
 
@@ -48,15 +48,46 @@ async fn a_minigrid_session_plans_the_same_whether_its_planner_remembered_or_not
     .await;
 }
 
-/// Lava sessions that all stay live share their program's answers, which the first filled
-/// playing alone: the other two, played in turns on those answers, plan exactly as it did.
+/// The answers of each step of a session made by `create`, played to its end.
+async fn play_to_end(app: &TestApp, token: &str, create: &Value) -> Vec<Value> {
+    let (status, session) = app.post(token, "/v1/sessions", create.clone()).await;
+    assert_eq!(status, 201, "{session}");
+    let id = session["id"].as_str().unwrap();
+    let mut played = Vec::new();
+    loop {
+        let pair = plan_and_step(app, token, id).await;
+        let ended = pair["step"]["ended"] == true;
+        played.push(pair);
+        if ended {
+            return played;
+        }
+    }
+}
+
+/// Lava sessions read the answers of their program that other sessions filled, in those
+/// sessions' order (other worlds, other beliefs): each plays exactly as it does on a server of
+/// its own.
 #[tokio::test]
-async fn minigrid_sessions_sharing_their_programs_answers_plan_as_one_alone() {
-    sessions_in_turns_play_as_one_alone(
-        json!({"domain": "minigrid-lava", "world": {"seed": 5}, "seed": 2}),
-        pomdp_coder::sessions::DEFAULT_CACHE_BYTES,
-    )
-    .await;
+async fn minigrid_sessions_on_answers_other_episodes_filled_play_as_alone() {
+    let lava = |world: u64, seed: u64| json!({"domain": "minigrid-lava", "world": {"seed": world}, "seed": seed});
+    let shared = TestApp::start_with(support::config()).await;
+    let token = shared.user("lab").await;
+    // A session that stays live keeps the program's answers alive between the episodes.
+    let (status, keeper) = shared.post(&token, "/v1/sessions", lava(1, 1)).await;
+    assert_eq!(status, 201, "{keeper}");
+    for (world, seed) in [(9, 7), (10, 8)] {
+        play_to_end(&shared, &token, &lava(world, seed)).await;
+    }
+    for (world, seed) in [(5, 2), (6, 3), (7, 4)] {
+        let on_shared = play_to_end(&shared, &token, &lava(world, seed)).await;
+        let alone_app = TestApp::start_with(support::config()).await;
+        let alone_token = alone_app.user("alone").await;
+        let alone = play_to_end(&alone_app, &alone_token, &lava(world, seed)).await;
+        assert_eq!(
+            on_shared, alone,
+            "world {world}: a session on shared answers played otherwise than alone"
+        );
+    }
 }
 
 /// Three sessions made by `create`: the first played alone to its end, the other two in turns

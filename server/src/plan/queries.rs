@@ -535,3 +535,42 @@ impl<'a, M: Model> Queries<'a, M> {
         Ok(out)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::plan::toy::{actions, Tiger, LEFT, LISTEN, RIGHT};
+
+    /// Ids order a call's beliefs and break its ties, so a call hands out its own in the order
+    /// it meets values, whatever order the shared answers met them in.
+    #[test]
+    fn a_calls_ids_follow_its_own_first_sight_not_the_shared_answers() {
+        let actions = actions();
+        let mut model = Tiger::new(0, true);
+        model.answers = Some(Arc::new(Answers::new(usize::MAX)));
+        {
+            let mut other = Queries::new(&mut model, &actions, 1);
+            assert_eq!(other.state_id(&[RIGHT]), 0);
+            assert_eq!(other.state_id(&[LEFT]), 1);
+            let listen = u32::from(LISTEN);
+            // Observations met in the order RIGHT's exact distribution lists them.
+            other.observations_of(0, listen).unwrap();
+        }
+        let calls = model.calls;
+        let mut q = Queries::new(&mut model, &actions, 1);
+        assert_eq!(q.state_id(&[LEFT]), 0);
+        assert_eq!(q.state_id(&[RIGHT]), 1);
+        assert_eq!(q.state_id(&[LEFT]), 0);
+        let listen = u32::from(LISTEN);
+        // LEFT's observations were not asked before: its own ids, in its outcomes' order.
+        let heard = q.observations_of(0, listen).unwrap();
+        assert_eq!(heard.iter().map(|o| o.0).collect::<Vec<_>>(), vec![0, 1]);
+        assert_eq!(heard[0].1, 0.85, "HEAR_LEFT first, as the model lists it");
+        // RIGHT's were asked by the other call: read from the answers, not the model.
+        let asked = q.model.calls;
+        let right = q.observations_of(1, listen).unwrap();
+        assert_eq!(q.model.calls, asked);
+        assert_eq!(right, vec![(0, 0.15), (1, 0.85)]);
+        assert!(calls < q.model.calls);
+    }
+}
