@@ -1392,6 +1392,9 @@ async fn metrics_count_live_sessions_their_operations_learning_runs_and_llm_toke
         Some(1.0),
         "{text}"
     );
+    // The plan and the filter asked the model: its program's answers hold something.
+    let shared = metric(&text, "pomdp_coder_shared_answer_bytes").unwrap_or_default();
+    assert!(shared > 0.0, "{text}");
     let count = |text: &str, operation: &str| {
         metric(
             text,
@@ -1417,6 +1420,12 @@ async fn metrics_count_live_sessions_their_operations_learning_runs_and_llm_toke
     let text = metrics_of(&client, base).await;
     assert_eq!(
         metric(&text, "pomdp_coder_live_sessions"),
+        Some(0.0),
+        "{text}"
+    );
+    // No live session uses the program any more: its answers are gone.
+    assert_eq!(
+        metric(&text, "pomdp_coder_shared_answer_bytes"),
         Some(0.0),
         "{text}"
     );

@@ -69,6 +69,8 @@ pub struct Metrics {
     pub compile_seconds: Histogram,
     pub session_operations: Family<OperationLabels, Histogram, fn() -> Histogram>,
     pub live_sessions: Gauge,
+    /// Set when `/metrics` is read (from `Sessions::shared_answer_bytes`).
+    pub shared_answer_bytes: Gauge,
     pub running_learning_runs: Gauge,
     pub llm_tokens: Family<TokenLabels, Counter>,
 }
@@ -132,6 +134,12 @@ impl Metrics {
             "Sessions instantiated in memory",
             live_sessions.clone(),
         );
+        let shared_answer_bytes = Gauge::default();
+        registry.register(
+            "shared_answer_bytes",
+            "Estimated bytes of the exact model answers that live sessions' model sets share",
+            shared_answer_bytes.clone(),
+        );
         let running_learning_runs = Gauge::default();
         registry.register(
             "running_learning_runs",
@@ -152,6 +160,7 @@ impl Metrics {
             compile_seconds,
             session_operations,
             live_sessions,
+            shared_answer_bytes,
             running_learning_runs,
             llm_tokens,
         }

@@ -180,7 +180,11 @@ async fn healthz(State(state): State<AppState>) -> Response {
     }
 }
 
-async fn metrics_text() -> impl IntoResponse {
+async fn metrics_text(State(state): State<AppState>) -> impl IntoResponse {
+    let shared = state.sessions.shared_answer_bytes();
+    metrics()
+        .shared_answer_bytes
+        .set(i64::try_from(shared).unwrap_or(i64::MAX));
     (
         [(
             axum::http::header::CONTENT_TYPE,

@@ -174,6 +174,15 @@ impl Sessions {
         })
     }
 
+    /// The estimated bytes of the answers the live sessions' programs share now.
+    pub fn shared_answer_bytes(&self) -> usize {
+        let all = self.answers.lock().expect("answers");
+        all.iter()
+            .filter_map(|(_, answers)| answers.upgrade())
+            .map(|answers| answers.current().bytes())
+            .sum()
+    }
+
     /// The model set program named by `models`: `"oracle"`, or one of `user_id`'s model sets
     /// (learned, or assembled from programs), a kind it lacks taken from the domain's oracle.
     async fn models(
