@@ -235,33 +235,10 @@ impl Answers {
         self.read().actions.get(id).to_vec()
     }
 
-    /// `f` of (state `s`, action `a`)'s kept next states (None when not kept), under the lock.
-    pub fn with_transition<R>(
-        &self,
-        s: u32,
-        a: u32,
-        f: impl FnOnce(Option<Known<&[(u32, f64)]>>) -> R,
-    ) -> R {
-        let tables = self.read();
-        f(tables
-            .transitions
-            .get(&(s, a))
-            .map(|&span| tables.outcomes(span)))
-    }
-
-    /// `f` of (next state `s2`, action `a`)'s kept observations (None when not kept), under the
-    /// lock.
-    pub fn with_observation<R>(
-        &self,
-        s2: u32,
-        a: u32,
-        f: impl FnOnce(Option<Known<&[(u32, f64)]>>) -> R,
-    ) -> R {
-        let tables = self.read();
-        f(tables
-            .observe
-            .get(&(s2, a))
-            .map(|&span| tables.outcomes(span)))
+    /// The answers under one read lock, for several look-ups at once (the lock is held until
+    /// the view is dropped: keep nothing else waiting on it).
+    pub fn view(&self) -> View<'_> {
+        View(self.read())
     }
 
     /// Keeps what the model answered for (state `s`, action `a`): its exact next states, or
@@ -346,11 +323,6 @@ impl Answers {
         } else {
             Known::Exact(outcomes)
         }
-    }
-
-    /// The kept (reward, done) split of (`s`, `a`, `s2`), None when not kept.
-    pub fn reward(&self, s: u32, a: u32, s2: u32) -> Option<Known<RewardSplit>> {
-        self.read().rewards.get(&(s, a, s2)).copied()
     }
 
     /// Keeps the model's (reward, done) answer for (`s`, `a`, `s2`).
@@ -439,12 +411,13 @@ impl Answers {
         compute: impl FnOnce() -> Result<Option<Outcomes<Vec<u8>>>, E>,
     ) -> Result<Option<f64>, E> {
         let key = (self.state_id(next_state), self.action_id(action));
-        let kept = self.with_observation(key.0, key.1, |known| {
-            known.map(|known| match known {
+        let kept = self
+            .view()
+            .observation(key.0, key.1)
+            .map(|known| match known {
                 Known::Exact(outcomes) => Known::Exact(outcomes.to_vec()),
                 Known::Sampled => Known::Sampled,
-            })
-        });
+            });
         let known = match kept {
             Some(known) => known,
             None => self.keep(Kind::Observation, key, compute()?),
@@ -474,12 +447,35 @@ impl Answers {
             self.action_id(action),
             self.state_id(next_state),
         );
-        if let Some(known) = self.reward(s, a, s2) {
+        let kept = self.view().reward(s, a, s2);
+        if let Some(known) = kept {
             return Ok(known);
         }
         let known = RewardSplit::known(compute()?);
         self.keep_reward(s, a, s2, known);
         Ok(known)
+    }
+}
+
+/// The answers read under one lock ([`Answers::view`]).
+pub struct View<'a>(RwLockReadGuard<'a, Tables>);
+
+impl View<'_> {
+    /// (state `s`, action `a`)'s kept next states, None when not kept.
+    pub fn transition(&self, s: u32, a: u32) -> Option<Known<&[(u32, f64)]>> {
+        let span = *self.0.transitions.get(&(s, a))?;
+        Some(self.0.outcomes(span))
+    }
+
+    /// (next state `s2`, action `a`)'s kept observations, None when not kept.
+    pub fn observation(&self, s2: u32, a: u32) -> Option<Known<&[(u32, f64)]>> {
+        let span = *self.0.observe.get(&(s2, a))?;
+        Some(self.0.outcomes(span))
+    }
+
+    /// (`s`, `a`, `s2`)'s kept (reward, done) split, None when not kept.
+    pub fn reward(&self, s: u32, a: u32, s2: u32) -> Option<Known<RewardSplit>> {
+        self.0.rewards.get(&(s, a, s2)).copied()
     }
 }
 

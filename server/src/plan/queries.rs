@@ -275,10 +275,8 @@ impl<'a, M: Model> Queries<'a, M> {
             return Ok(span);
         }
         let (g, ga) = (self.states.global(s), self.action_ids[a as usize]);
-        let (table, ids) = (&mut self.transitions, &mut self.states);
-        let kept = self
-            .answers
-            .with_transition(g, ga, |known| known.map(|k| table.insert((s, a), k, ids)));
+        let kept = (self.answers.view().transition(g, ga))
+            .map(|known| self.transitions.insert((s, a), known, &mut self.states));
         if let Some(span) = kept {
             return Ok(span);
         }
@@ -329,10 +327,8 @@ impl<'a, M: Model> Queries<'a, M> {
             return Ok(span);
         }
         let (g, ga) = (self.states.global(s2), self.action_ids[a as usize]);
-        let (table, ids) = (&mut self.observe, &mut self.observations);
-        let kept = self
-            .answers
-            .with_observation(g, ga, |known| known.map(|k| table.insert((s2, a), k, ids)));
+        let kept = (self.answers.view().observation(g, ga))
+            .map(|known| self.observe.insert((s2, a), known, &mut self.observations));
         if let Some(span) = kept {
             return Ok(span);
         }
@@ -392,7 +388,8 @@ impl<'a, M: Model> Queries<'a, M> {
                     self.action_ids[a as usize],
                     self.states.global(s2),
                 );
-                let known = match self.answers.reward(g, ga, g2) {
+                let kept = self.answers.view().reward(g, ga, g2);
+                let known = match kept {
                     Some(known) => known,
                     None => {
                         let (state, next) = (self.answers.state(g), self.answers.state(g2));
@@ -540,6 +537,184 @@ impl<'a, M: Model> Queries<'a, M> {
 mod tests {
     use super::*;
     use crate::plan::toy::{actions, Tiger, LEFT, LISTEN, RIGHT};
+    use crate::plan::Outcomes;
+
+    /// Six states in a ring: action 0 moves one or two ahead (even odds), action 1 stays; each
+    /// state shows one of three signs, its own more often; reaching state 5 pays 1 and ends.
+    struct Ring;
+
+    impl Model for Ring {
+        type Error = std::convert::Infallible;
+        fn sample_initial(&mut self) -> Result<Vec<u8>, Self::Error> {
+            Ok(vec![0])
+        }
+        fn sample_transition(&mut self, s: &[u8], _: &[u8]) -> Result<Vec<u8>, Self::Error> {
+            Ok(s.to_vec())
+        }
+        fn sample_observation(&mut self, s2: &[u8], _: &[u8]) -> Result<Vec<u8>, Self::Error> {
+            Ok(vec![s2[0] % 3])
+        }
+        fn observation_probability(
+            &mut self,
+            _: &[u8],
+            _: &[u8],
+            _: &[u8],
+        ) -> Result<Option<f64>, Self::Error> {
+            Ok(None)
+        }
+        fn sample_reward(
+            &mut self,
+            _: &[u8],
+            _: &[u8],
+            _: &[u8],
+        ) -> Result<(f64, bool), Self::Error> {
+            Ok((0.0, false))
+        }
+        fn transition_distribution(
+            &mut self,
+            s: &[u8],
+            a: &[u8],
+        ) -> Result<Option<Outcomes<Vec<u8>>>, Self::Error> {
+            let mut next = match a[0] {
+                0 => vec![(vec![(s[0] + 1) % 6], 0.5), (vec![(s[0] + 2) % 6], 0.5)],
+                _ => vec![(s.to_vec(), 1.0)],
+            };
+            next.sort_by(|x, y| x.0.cmp(&y.0));
+            Ok(Some(next))
+        }
+        fn observation_distribution(
+            &mut self,
+            s2: &[u8],
+            _: &[u8],
+        ) -> Result<Option<Outcomes<Vec<u8>>>, Self::Error> {
+            let mut signs = vec![(vec![s2[0] % 3], 0.7), (vec![(s2[0] + 1) % 3], 0.3)];
+            signs.sort_by(|x, y| x.0.cmp(&y.0));
+            Ok(Some(signs))
+        }
+        fn reward_distribution(
+            &mut self,
+            _: &[u8],
+            _: &[u8],
+            s2: &[u8],
+        ) -> Result<Option<Outcomes<(f64, bool)>>, Self::Error> {
+            Ok(Some(vec![(
+                if s2[0] == 5 {
+                    (1.0, true)
+                } else {
+                    (0.0, false)
+                },
+                1.0,
+            )]))
+        }
+    }
+
+    /// Every branch three actions deep from `roots`, with the bytes of each state id named.
+    fn explore(answers: &Arc<Answers>, roots: &[u8]) -> String {
+        struct Shared(Arc<Answers>);
+        impl Model for Shared {
+            type Error = std::convert::Infallible;
+            fn answers(&self) -> Option<Arc<Answers>> {
+                Some(self.0.clone())
+            }
+            fn sample_initial(&mut self) -> Result<Vec<u8>, Self::Error> {
+                Ring.sample_initial()
+            }
+            fn sample_transition(&mut self, s: &[u8], a: &[u8]) -> Result<Vec<u8>, Self::Error> {
+                Ring.sample_transition(s, a)
+            }
+            fn sample_observation(&mut self, s: &[u8], a: &[u8]) -> Result<Vec<u8>, Self::Error> {
+                Ring.sample_observation(s, a)
+            }
+            fn observation_probability(
+                &mut self,
+                s: &[u8],
+                a: &[u8],
+                o: &[u8],
+            ) -> Result<Option<f64>, Self::Error> {
+                Ring.observation_probability(s, a, o)
+            }
+            fn sample_reward(
+                &mut self,
+                s: &[u8],
+                a: &[u8],
+                s2: &[u8],
+            ) -> Result<(f64, bool), Self::Error> {
+                Ring.sample_reward(s, a, s2)
+            }
+            fn transition_distribution(
+                &mut self,
+                s: &[u8],
+                a: &[u8],
+            ) -> Result<Option<Outcomes<Vec<u8>>>, Self::Error> {
+                Ring.transition_distribution(s, a)
+            }
+            fn observation_distribution(
+                &mut self,
+                s: &[u8],
+                a: &[u8],
+            ) -> Result<Option<Outcomes<Vec<u8>>>, Self::Error> {
+                Ring.observation_distribution(s, a)
+            }
+            fn reward_distribution(
+                &mut self,
+                s: &[u8],
+                a: &[u8],
+                s2: &[u8],
+            ) -> Result<Option<Outcomes<(f64, bool)>>, Self::Error> {
+                Ring.reward_distribution(s, a, s2)
+            }
+        }
+        let actions = vec![vec![0], vec![1]];
+        let mut model = Shared(answers.clone());
+        let mut q = Queries::new(&mut model, &actions, 1);
+        let mut frontier: Vec<Vec<(u32, f64)>> = vec![{
+            let mut root: Vec<(u32, f64)> = roots
+                .iter()
+                .map(|&r| (q.state_id(&[r]), 1.0 / roots.len() as f64))
+                .collect();
+            root.sort_by_key(|e| e.0);
+            root
+        }];
+        let mut seen = Vec::new();
+        for _ in 0..3 {
+            let mut next = Vec::new();
+            for belief in &frontier {
+                for a in 0..actions.len() {
+                    for branch in q.branches(belief, a).unwrap() {
+                        seen.push(format!("{branch:?}"));
+                        if !branch.done {
+                            next.push(branch.belief);
+                        }
+                    }
+                }
+            }
+            frontier = next;
+        }
+        let names: Vec<Vec<u8>> = (0..q.states.global.len() as u32)
+            .map(|id| q.answers.state(q.states.global(id)))
+            .collect();
+        format!("{seen:?} {names:?}")
+    }
+
+    /// Read from answers that other calls filled in another order (all of it kept, or part of
+    /// it), a call's branches and ids are those of a call on empty answers.
+    #[test]
+    fn branches_on_answers_others_filled_are_those_of_a_call_alone() {
+        let alone = explore(&Arc::new(Answers::new(usize::MAX)), &[0, 3]);
+        let filled = Arc::new(Answers::new(usize::MAX));
+        explore(&filled, &[4]);
+        explore(&filled, &[2, 5]);
+        assert_eq!(explore(&filled, &[0, 3]), alone);
+        // Part of it: other calls' answers, within budgets they outgrow at different points.
+        for budget in (200..2_000).step_by(100) {
+            for filler in [&[3, 1][..], &[5], &[2, 4, 0]] {
+                let partial = Arc::new(Answers::new(budget));
+                explore(&partial, filler);
+                assert!(partial.is_full(), "{budget}");
+                assert_eq!(explore(&partial, &[0, 3]), alone, "{budget} {filler:?}");
+            }
+        }
+    }
 
     /// Ids order a call's beliefs and break its ties, so a call hands out its own in the order
     /// it meets values, whatever order the shared answers met them in.
