@@ -69,24 +69,6 @@ impl SandboxModel {
         }
     }
 
-    /// The exact outcomes of `condition` under `kind` within the path budget, None where the
-    /// model cannot be enumerated there.
-    fn enumerate(&mut self, kind: ModelKind, condition: &[u8]) -> Enumerated {
-        let effort = Effort {
-            paths: self.paths,
-            samples: 0,
-            seed: 0,
-        };
-        Ok(
-            match evaluate::distribution(&mut self.instance, kind, condition, effort)? {
-                Distribution::Exact { probabilities, .. } => {
-                    Some(probabilities.into_iter().collect())
-                }
-                Distribution::Sampled { .. } => None,
-            },
-        )
-    }
-
     /// An instance of `program` seeded with `seed`, wrapped.
     pub fn instantiate(program: &Program, seed: u64) -> Result<SandboxModel, RunFailure> {
         Ok(SandboxModel::new(program.instantiate(seed)?))
@@ -118,20 +100,33 @@ impl SandboxModel {
     }
 }
 
-impl Model for SandboxModel {
+/// A model program's four kinds called by operation, with its enumeration and the answers it
+/// keeps: what [`Model`] is built from, for the sandboxed [`SandboxModel`] and for the planning
+/// benchmark's native oracle alike (so the two keep and read answers the same way).
+pub trait ProgramCalls {
+    /// Runs `kind` on `input` (its canonical bytes) with sampled draws.
+    fn call(&mut self, kind: ModelKind, input: &[u8]) -> Result<Vec<u8>, RunFailure>;
+
+    /// The exact outcomes of `condition` under `kind`, None where it cannot be enumerated.
+    fn enumerate(&mut self, kind: ModelKind, condition: &[u8]) -> Enumerated;
+
+    /// Where the exact answers are kept (shared with the other models of the program).
+    fn shared_answers(&self) -> &SharedAnswers;
+}
+
+impl<P: ProgramCalls> Model for P {
     type Error = RunFailure;
 
     fn answers(&self) -> Option<Arc<Answers>> {
-        Some(self.answers.current())
+        Some(self.shared_answers().current())
     }
 
     fn sample_initial(&mut self) -> Result<Vec<u8>, RunFailure> {
-        self.instance.call(ModelKind::Initial.op(), &[])
+        self.call(ModelKind::Initial, &[])
     }
 
     fn sample_transition(&mut self, state: &[u8], action: &[u8]) -> Result<Vec<u8>, RunFailure> {
-        self.instance
-            .call(ModelKind::Transition.op(), &[state, action].concat())
+        self.call(ModelKind::Transition, &[state, action].concat())
     }
 
     fn sample_observation(
@@ -139,8 +134,7 @@ impl Model for SandboxModel {
         next_state: &[u8],
         action: &[u8],
     ) -> Result<Vec<u8>, RunFailure> {
-        self.instance
-            .call(ModelKind::Observation.op(), &[next_state, action].concat())
+        self.call(ModelKind::Observation, &[next_state, action].concat())
     }
 
     fn observation_probability(
@@ -149,11 +143,10 @@ impl Model for SandboxModel {
         action: &[u8],
         observation: &[u8],
     ) -> Result<Option<f64>, RunFailure> {
-        self.answers
-            .current()
-            .observation_probability(next_state, action, observation, || {
-                self.enumerate(ModelKind::Observation, &[next_state, action].concat())
-            })
+        let answers = self.shared_answers().current();
+        answers.observation_probability(next_state, action, observation, || {
+            self.enumerate(ModelKind::Observation, &[next_state, action].concat())
+        })
     }
 
     fn sample_reward(
@@ -162,10 +155,7 @@ impl Model for SandboxModel {
         action: &[u8],
         next_state: &[u8],
     ) -> Result<(f64, bool), RunFailure> {
-        let wire = self.instance.call(
-            ModelKind::Reward.op(),
-            &[state, action, next_state].concat(),
-        )?;
+        let wire = self.call(ModelKind::Reward, &[state, action, next_state].concat())?;
         guest_sdk::wire::decode(&wire).map_err(|e| RunFailure::BadOutput(format!("reward: {e}")))
     }
 
@@ -174,7 +164,8 @@ impl Model for SandboxModel {
         state: &[u8],
         action: &[u8],
     ) -> Result<Option<Outcomes<Vec<u8>>>, RunFailure> {
-        self.answers.current().transition_of(state, action, || {
+        let answers = self.shared_answers().current();
+        answers.transition_of(state, action, || {
             self.enumerate(ModelKind::Transition, &[state, action].concat())
         })
     }
@@ -184,11 +175,10 @@ impl Model for SandboxModel {
         next_state: &[u8],
         action: &[u8],
     ) -> Result<Option<Outcomes<Vec<u8>>>, RunFailure> {
-        self.answers
-            .current()
-            .observation_of(next_state, action, || {
-                self.enumerate(ModelKind::Observation, &[next_state, action].concat())
-            })
+        let answers = self.shared_answers().current();
+        answers.observation_of(next_state, action, || {
+            self.enumerate(ModelKind::Observation, &[next_state, action].concat())
+        })
     }
 
     fn reward_distribution(
@@ -201,5 +191,32 @@ impl Model for SandboxModel {
         // so a model asked directly enumerates.
         let condition = [state, action, next_state].concat();
         decode_rewards(self.enumerate(ModelKind::Reward, &condition)?)
+    }
+}
+
+impl ProgramCalls for SandboxModel {
+    fn call(&mut self, kind: ModelKind, input: &[u8]) -> Result<Vec<u8>, RunFailure> {
+        self.instance.call(kind.op(), input)
+    }
+
+    /// Within the path budget.
+    fn enumerate(&mut self, kind: ModelKind, condition: &[u8]) -> Enumerated {
+        let effort = Effort {
+            paths: self.paths,
+            samples: 0,
+            seed: 0,
+        };
+        Ok(
+            match evaluate::distribution(&mut self.instance, kind, condition, effort)? {
+                Distribution::Exact { probabilities, .. } => {
+                    Some(probabilities.into_iter().collect())
+                }
+                Distribution::Sampled { .. } => None,
+            },
+        )
+    }
+
+    fn shared_answers(&self) -> &SharedAnswers {
+        &self.answers
     }
 }

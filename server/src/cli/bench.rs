@@ -20,12 +20,10 @@ use crate::domain::Domain;
 use crate::episode::{self, EpisodeMeans, EpisodeSettings, SeededModel};
 use crate::evaluate::{self, Effort};
 use crate::native::{self, NativeDraws};
-use crate::plan::{
-    self, Answers, Belief, FilterSettings, Model, Outcomes, PlannerKind, SharedAnswers,
-};
+use crate::plan::{self, Belief, FilterSettings, Model, PlannerKind, SharedAnswers};
 use crate::registry::Registry;
 use crate::sandbox::RunFailure;
-use crate::sandbox_model::{self, Enumerated, SandboxModel};
+use crate::sandbox_model::{self, Enumerated, ProgramCalls, SandboxModel};
 use crate::world::World;
 
 /// Resident memory of this process, in MiB.
@@ -499,13 +497,14 @@ impl NativeModel {
             rand_chacha::ChaCha8Rng::seed_from_u64(seed),
         )))
     }
+}
 
+impl ProgramCalls for NativeModel {
     fn call(&mut self, kind: ModelKind, input: &[u8]) -> Result<Vec<u8>, RunFailure> {
         (self.dispatch)(kind.op(), input, &mut self.rng).map_err(|(_, m)| RunFailure::BadOutput(m))
     }
 
-    /// The exact outcomes of `condition` under `kind` within the sandbox's path budget, None
-    /// where it cannot be enumerated there.
+    /// Within the sandbox's path budget.
     fn enumerate(&mut self, kind: ModelKind, condition: &[u8]) -> Enumerated {
         let mut runner = NativeRunner {
             dispatch: self.dispatch,
@@ -525,90 +524,15 @@ impl NativeModel {
             },
         )
     }
+
+    fn shared_answers(&self) -> &SharedAnswers {
+        &self.answers
+    }
 }
 
 impl SeededModel for NativeModel {
     fn reseed(&mut self, seed: u64) {
         self.rng = NativeModel::rng(seed);
-    }
-}
-
-impl Model for NativeModel {
-    type Error = RunFailure;
-
-    fn answers(&self) -> Option<Arc<Answers>> {
-        Some(self.answers.current())
-    }
-
-    fn sample_initial(&mut self) -> Result<Vec<u8>, RunFailure> {
-        self.call(ModelKind::Initial, &[])
-    }
-
-    fn sample_transition(&mut self, state: &[u8], action: &[u8]) -> Result<Vec<u8>, RunFailure> {
-        self.call(ModelKind::Transition, &[state, action].concat())
-    }
-
-    fn sample_observation(
-        &mut self,
-        next_state: &[u8],
-        action: &[u8],
-    ) -> Result<Vec<u8>, RunFailure> {
-        self.call(ModelKind::Observation, &[next_state, action].concat())
-    }
-
-    fn observation_probability(
-        &mut self,
-        next_state: &[u8],
-        action: &[u8],
-        observation: &[u8],
-    ) -> Result<Option<f64>, RunFailure> {
-        self.answers
-            .current()
-            .observation_probability(next_state, action, observation, || {
-                self.enumerate(ModelKind::Observation, &[next_state, action].concat())
-            })
-    }
-
-    fn sample_reward(
-        &mut self,
-        state: &[u8],
-        action: &[u8],
-        next_state: &[u8],
-    ) -> Result<(f64, bool), RunFailure> {
-        let wire = self.call(ModelKind::Reward, &[state, action, next_state].concat())?;
-        guest_sdk::wire::decode(&wire).map_err(|e| RunFailure::BadOutput(format!("reward: {e}")))
-    }
-
-    fn transition_distribution(
-        &mut self,
-        state: &[u8],
-        action: &[u8],
-    ) -> Result<Option<Outcomes<Vec<u8>>>, RunFailure> {
-        self.answers.current().transition_of(state, action, || {
-            self.enumerate(ModelKind::Transition, &[state, action].concat())
-        })
-    }
-
-    fn observation_distribution(
-        &mut self,
-        next_state: &[u8],
-        action: &[u8],
-    ) -> Result<Option<Outcomes<Vec<u8>>>, RunFailure> {
-        self.answers
-            .current()
-            .observation_of(next_state, action, || {
-                self.enumerate(ModelKind::Observation, &[next_state, action].concat())
-            })
-    }
-
-    fn reward_distribution(
-        &mut self,
-        state: &[u8],
-        action: &[u8],
-        next_state: &[u8],
-    ) -> Result<Option<Outcomes<(f64, bool)>>, RunFailure> {
-        let condition = [state, action, next_state].concat();
-        sandbox_model::decode_rewards(self.enumerate(ModelKind::Reward, &condition)?)
     }
 }
 

@@ -540,11 +540,15 @@ mod tests {
     use crate::plan::Outcomes;
 
     /// Six states in a ring: action 0 moves one or two ahead (even odds), action 1 stays; each
-    /// state shows one of three signs, its own more often; reaching state 5 pays 1 and ends.
-    struct Ring;
+    /// state shows one of three signs, its own more often; reaching state 5 pays 1 and ends. It
+    /// keeps its exact answers in the one it holds.
+    struct Ring(Arc<Answers>);
 
     impl Model for Ring {
         type Error = std::convert::Infallible;
+        fn answers(&self) -> Option<Arc<Answers>> {
+            Some(self.0.clone())
+        }
         fn sample_initial(&mut self) -> Result<Vec<u8>, Self::Error> {
             Ok(vec![0])
         }
@@ -610,62 +614,8 @@ mod tests {
 
     /// Every branch three actions deep from `roots`, with the bytes of each state id named.
     fn explore(answers: &Arc<Answers>, roots: &[u8]) -> String {
-        struct Shared(Arc<Answers>);
-        impl Model for Shared {
-            type Error = std::convert::Infallible;
-            fn answers(&self) -> Option<Arc<Answers>> {
-                Some(self.0.clone())
-            }
-            fn sample_initial(&mut self) -> Result<Vec<u8>, Self::Error> {
-                Ring.sample_initial()
-            }
-            fn sample_transition(&mut self, s: &[u8], a: &[u8]) -> Result<Vec<u8>, Self::Error> {
-                Ring.sample_transition(s, a)
-            }
-            fn sample_observation(&mut self, s: &[u8], a: &[u8]) -> Result<Vec<u8>, Self::Error> {
-                Ring.sample_observation(s, a)
-            }
-            fn observation_probability(
-                &mut self,
-                s: &[u8],
-                a: &[u8],
-                o: &[u8],
-            ) -> Result<Option<f64>, Self::Error> {
-                Ring.observation_probability(s, a, o)
-            }
-            fn sample_reward(
-                &mut self,
-                s: &[u8],
-                a: &[u8],
-                s2: &[u8],
-            ) -> Result<(f64, bool), Self::Error> {
-                Ring.sample_reward(s, a, s2)
-            }
-            fn transition_distribution(
-                &mut self,
-                s: &[u8],
-                a: &[u8],
-            ) -> Result<Option<Outcomes<Vec<u8>>>, Self::Error> {
-                Ring.transition_distribution(s, a)
-            }
-            fn observation_distribution(
-                &mut self,
-                s: &[u8],
-                a: &[u8],
-            ) -> Result<Option<Outcomes<Vec<u8>>>, Self::Error> {
-                Ring.observation_distribution(s, a)
-            }
-            fn reward_distribution(
-                &mut self,
-                s: &[u8],
-                a: &[u8],
-                s2: &[u8],
-            ) -> Result<Option<Outcomes<(f64, bool)>>, Self::Error> {
-                Ring.reward_distribution(s, a, s2)
-            }
-        }
         let actions = vec![vec![0], vec![1]];
-        let mut model = Shared(answers.clone());
+        let mut model = Ring(answers.clone());
         let mut q = Queries::new(&mut model, &actions, 1);
         let mut frontier: Vec<Vec<(u32, f64)>> = vec![{
             let mut root: Vec<(u32, f64)> = roots
