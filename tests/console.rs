@@ -19,7 +19,7 @@ use fantoccini::actions::{InputSource, KeyAction, KeyActions};
 use fantoccini::elements::Element;
 use fantoccini::key::Key;
 use fantoccini::{Client, ClientBuilder, Locator};
-use pomdp_coder::http::Options;
+use pomdp_coder::edge::http::Options;
 use pomdp_coder::llm::client::LlmConfig;
 use serde_json::{json, Value};
 

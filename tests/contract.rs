@@ -16,7 +16,9 @@ use serde_json::{json, Value};
 /// The server's OpenAPI document, as JSON.
 pub fn document() -> &'static Value {
     static DOC: OnceLock<Value> = OnceLock::new();
-    DOC.get_or_init(|| serde_json::to_value(pomdp_coder::http::openapi()).expect("the document"))
+    DOC.get_or_init(|| {
+        serde_json::to_value(pomdp_coder::edge::http::openapi()).expect("the document")
+    })
 }
 
 /// The document's path template that `path` (query dropped) matches: `{param}` segments match

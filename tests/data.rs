@@ -1,12 +1,12 @@
 //! Bad data is named precisely: the line, the step and the field.
 
-use pomdp_coder::dataset::{self, DataError};
+use pomdp_coder::domain::dataset::{self, DataError};
 
 use crate::support::{programs, tiger};
 
 async fn encode(text: &str) -> Result<(), DataError> {
     let episodes = dataset::parse_jsonl(text)?;
-    let codec = programs().codec(&tiger()).await.unwrap();
+    let codec = programs().codec(&tiger().api).await.unwrap();
     let mut codec = codec.instantiate(0).unwrap();
     let lines: Vec<usize> = text
         .lines()

@@ -7,12 +7,13 @@ use std::sync::Arc;
 
 use guest_sdk::abi::{TYPE_ACTION, TYPE_OBSERVATION, TYPE_REWARD, TYPE_STATE};
 use guest_sdk::ModelKind;
-use pomdp_coder::config::Config;
-use pomdp_coder::coverage::CoverageReport;
-use pomdp_coder::dataset;
+use pomdp_coder::app::evaluate;
+use pomdp_coder::domain::dataset;
 use pomdp_coder::domain::{self, Domain};
-use pomdp_coder::evaluate::{self, Effort};
-use pomdp_coder::sandbox::Program;
+use pomdp_coder::edge::config::Config;
+use pomdp_coder::guest::outcomes::Effort;
+use pomdp_coder::guest::sandbox::Program;
+use pomdp_coder::logic::coverage::CoverageReport;
 use serde_json::{json, Value};
 
 use crate::support::{self, programs};
@@ -61,7 +62,7 @@ fn builtin(name: &str) -> Domain {
 async fn oracle(domain: &Domain) -> Arc<Program> {
     let source = support::oracle_source(domain);
     let built = programs()
-        .build(domain, &source, &ModelKind::ALL)
+        .build(&domain.api, &source, &ModelKind::ALL)
         .await
         .expect("the compiler itself works");
     match built.program {
@@ -80,14 +81,14 @@ async fn oracle(domain: &Domain) -> Arc<Program> {
 async fn outcomes(name: &str, kind: ModelKind, condition: Value) -> Vec<(Value, f64)> {
     let domain = builtin(name);
     let program = oracle(&domain).await;
-    let codec = programs().codec(&domain).await.expect("codec");
+    let codec = programs().codec(&domain.api).await.expect("codec");
     let name = name.to_string();
     tokio::task::spawn_blocking(move || {
         let mut codec = codec.instantiate(0).expect("codec instance");
         let wire = dataset::condition_wire(&mut codec, kind, &condition)
             .unwrap_or_else(|e| panic!("{name} {kind} condition {condition}: {e}"));
         let mut instance = program.instantiate(EFFORT.seed).expect("instance");
-        let d = evaluate::distribution(&mut instance, kind, &wire, EFFORT)
+        let d = pomdp_coder::guest::outcomes::distribution(&mut instance, kind, &wire, EFFORT)
             .unwrap_or_else(|e| panic!("{name} {kind} {condition}: {e}"));
         assert!(d.is_exact(), "{name} {kind} {condition}: {d:?}");
         let shown =
@@ -138,7 +139,7 @@ async fn demo_coverage(
     let text = std::fs::read_to_string(domain.demos_path()).expect("demos.jsonl");
     let episodes = dataset::parse_jsonl(&text)
         .unwrap_or_else(|e| panic!("{}: demos.jsonl: {e}", domain.name()));
-    let codec = programs().codec(domain).await.expect("codec");
+    let codec = programs().codec(&domain.api).await.expect("codec");
     let effort = Effort {
         samples: domain.samples_for(kind) as u32,
         ..EFFORT
@@ -198,7 +199,7 @@ async fn every_oracle_covers_its_own_ten_demos_exactly_for_every_kind() {
 /// planner on the true state), so the files are reproducible by the documented command.
 #[tokio::test]
 async fn every_checked_in_demos_file_is_what_the_demos_command_records() {
-    use pomdp_coder::demos::{self, Policy, Recording};
+    use pomdp_coder::domain::demos::{self, Policy, Recording};
     let mut jobs = tokio::task::JoinSet::new();
     for name in DOMAINS {
         jobs.spawn(async move {
@@ -672,7 +673,7 @@ async fn a_user_domain_folder_builds_and_scores_like_a_built_in_one() {
     let dir = user_tiger();
     let domain = Domain::load(dir.path()).expect("the user's domain loads");
     assert_eq!(domain.name(), "user-tiger");
-    assert!(domain.api_source.contains("the user's wording"));
+    assert!(domain.api.source.contains("the user's wording"));
     let program = oracle(&domain).await;
     for kind in ModelKind::ALL {
         let (report, episodes) = demo_coverage(&domain, program.clone(), kind).await;
@@ -681,7 +682,7 @@ async fn a_user_domain_folder_builds_and_scores_like_a_built_in_one() {
     }
 
     // Its codec knows the new field, and the oracle's listening is still right 85% of the time.
-    let codec = programs().codec(&domain).await.expect("codec");
+    let codec = programs().codec(&domain.api).await.expect("codec");
     tokio::task::spawn_blocking(move || {
         let mut codec = codec.instantiate(0).unwrap();
         let state = json!({"tiger_location": 1, "loudness": 0});
@@ -698,8 +699,13 @@ async fn a_user_domain_folder_builds_and_scores_like_a_built_in_one() {
         )
         .unwrap();
         let mut instance = program.instantiate(1).unwrap();
-        let d = evaluate::distribution(&mut instance, ModelKind::Observation, &condition, EFFORT)
-            .unwrap();
+        let d = pomdp_coder::guest::outcomes::distribution(
+            &mut instance,
+            ModelKind::Observation,
+            &condition,
+            EFFORT,
+        )
+        .unwrap();
         let right = dataset::to_wire(&mut codec, TYPE_OBSERVATION, &json!("HEAR_RIGHT")).unwrap();
         assert!(d.is_exact());
         assert!((d.probability(&right) - 0.85).abs() < 1e-12, "{d:?}");
@@ -720,7 +726,7 @@ async fn refused(line: &str, construct: &str) {
     lines.insert(6, line);
     std::fs::write(&path, lines.join("\n") + "\n").unwrap();
     let domain = Domain::load(dir.path()).expect("the folder itself reads");
-    let message = match programs().codec(&domain).await {
+    let message = match programs().codec(&domain.api).await {
         Ok(_) => panic!("an api.rs with `{line}` must be refused"),
         Err(e) => e.to_string(),
     };
@@ -729,7 +735,7 @@ async fn refused(line: &str, construct: &str) {
     // Building a candidate against it is refused the same way, not compiled.
     let source = support::oracle_source(&domain);
     match programs()
-        .build(&domain, &source, &[ModelKind::Observation])
+        .build(&domain.api, &source, &[ModelKind::Observation])
         .await
     {
         Err(e) => assert!(e.to_string().contains("line 7"), "{e}"),

@@ -7,17 +7,17 @@ use std::time::Instant;
 
 use guest_sdk::abi::{TYPE_ACTION, TYPE_OBSERVATION, TYPE_STATE};
 use guest_sdk::ModelKind;
-use pomdp_coder::coverage::Distribution;
-use pomdp_coder::dataset;
+use pomdp_coder::app::episode::{self, Choice, Episode, EpisodeMeans, EpisodeResult, Standing};
+use pomdp_coder::domain::dataset;
+use pomdp_coder::domain::world::SeededWorld;
 use pomdp_coder::domain::Domain;
-use pomdp_coder::episode::{
-    self, Choice, Episode, EpisodeMeans, EpisodeResult, EpisodeSettings, Standing,
-};
-use pomdp_coder::evaluate::{self, Effort};
-use pomdp_coder::plan::{self, Belief, FilterSettings, Method, UpdateOutcome};
-use pomdp_coder::sandbox::{GuestInstance, Program};
-use pomdp_coder::sandbox_model::SandboxModel;
-use pomdp_coder::world::SeededWorld;
+use pomdp_coder::guest::model::SandboxModel;
+use pomdp_coder::guest::outcomes::Effort;
+use pomdp_coder::guest::sandbox::{GuestInstance, Program};
+use pomdp_coder::logic::coverage::Distribution;
+use pomdp_coder::logic::plan::PlannerKind;
+use pomdp_coder::logic::plan::{self, Belief, FilterSettings, Method, UpdateOutcome};
+use pomdp_coder::logic::settings::{EpisodeSettings, Overrides, PlannerSettings};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use serde_json::{json, Value};
@@ -32,7 +32,7 @@ fn builtin(name: &str) -> Domain {
 async fn oracle(domain: &Domain) -> Arc<Program> {
     let source = support::oracle_source(domain);
     let built = programs()
-        .build(domain, &source, &ModelKind::ALL)
+        .build(&domain.api, &source, &ModelKind::ALL)
         .await
         .expect("the compiler itself works");
     built.program.unwrap_or_else(|f| {
@@ -91,7 +91,7 @@ async fn tiger_with_the_oracle_succeeds_in_at_least_9_of_10_episodes() {
     let domain = builtin("tiger");
     // The domain's own settings (3000 particles): the planner expands the belief's two distinct
     // states and the filter propagates each distinct state once, so this takes seconds.
-    let settings = EpisodeSettings::of_domain(&domain);
+    let settings = domain.episode_settings(&Overrides::default()).unwrap();
     let (results, seconds) = episodes(&domain, settings, 10).await;
     let means = report("tiger", &results, seconds);
     for r in &results {
@@ -136,8 +136,13 @@ async fn tiger_model(seed: u64) -> (SandboxModel, GuestInstance, Belief) {
             samples: 0,
             seed,
         };
-        let initial = evaluate::distribution(&mut instance, ModelKind::Initial, &[], effort)
-            .expect("initial distribution");
+        let initial = pomdp_coder::guest::outcomes::distribution(
+            &mut instance,
+            ModelKind::Initial,
+            &[],
+            effort,
+        )
+        .expect("initial distribution");
         let Distribution::Exact { probabilities, .. } = initial else {
             panic!("Tiger's initial model enumerates: {initial:?}");
         };
@@ -252,7 +257,7 @@ async fn an_impossible_observation_empties_the_belief_and_a_rebuilt_one_works() 
 async fn minigrid_empty_with_the_oracle_succeeds_in_every_episode() {
     let domain = builtin("minigrid-empty");
     // The domain's planner settings (10 particles, 1000 expansions, 1 rollout, λ = α = 1).
-    let settings = EpisodeSettings::of_domain(&domain);
+    let settings = domain.episode_settings(&Overrides::default()).unwrap();
     let (results, seconds) = episodes(&domain, settings, 10).await;
     let means = report("minigrid-empty", &results, seconds);
     for r in &results {
@@ -273,7 +278,7 @@ async fn minigrid_empty_with_the_oracle_succeeds_in_every_episode() {
 #[tokio::test]
 async fn minigrid_lava_with_the_oracle_succeeds_and_never_walks_into_lava() {
     let domain = builtin("minigrid-lava");
-    let settings = EpisodeSettings::of_domain(&domain);
+    let settings = domain.episode_settings(&Overrides::default()).unwrap();
     let (results, seconds) = episodes(&domain, settings, 10).await;
     let means = report("minigrid-lava", &results, seconds);
     for r in &results {
@@ -288,7 +293,7 @@ async fn minigrid_lava_with_the_oracle_succeeds_and_never_walks_into_lava() {
 #[tokio::test]
 async fn minigrid_corners_with_the_oracle_finds_the_goal() {
     let domain = builtin("minigrid-corners");
-    let settings = EpisodeSettings::of_domain(&domain);
+    let settings = domain.episode_settings(&Overrides::default()).unwrap();
     let (results, seconds) = episodes(&domain, settings, 10).await;
     let means = report("minigrid-corners", &results, seconds);
     let successes = results.iter().filter(|r| r.success).count();
@@ -341,7 +346,12 @@ async fn an_episode_resumed_from_where_it_stood_goes_on_as_if_uninterrupted() {
 async fn resumed_goes_on_as_if_uninterrupted(domain: Domain) {
     let program = oracle(&domain).await;
     tokio::task::spawn_blocking(move || {
-        let settings = EpisodeSettings::of_domain(&domain).with_particles(200);
+        let settings = domain
+            .episode_settings(&Overrides {
+                particles: Some(200),
+                ..Overrides::default()
+            })
+            .unwrap();
         let mut codec = program.instantiate(0).unwrap();
         let json_actions = domain.spec.actions.clone();
         let actions: Vec<Vec<u8>> = json_actions
@@ -429,7 +439,7 @@ async fn an_episode_without_actions_is_refused() {
     let program = oracle(&domain).await;
     tokio::task::spawn_blocking(move || {
         let mut model = SandboxModel::instantiate(&program, 0).unwrap();
-        let settings = EpisodeSettings::of_domain(&domain);
+        let settings = domain.episode_settings(&Overrides::default()).unwrap();
         let refused = Episode::start("tiger", settings, 0, Vec::new(), &mut model)
             .err()
             .expect("refused");
@@ -447,9 +457,16 @@ async fn an_episode_without_actions_is_refused() {
 #[tokio::test]
 async fn pomcp_plays_tiger_deterministically() {
     let domain = builtin("tiger");
-    let settings = EpisodeSettings::of_domain(&domain)
-        .with_pomcp()
-        .with_expansions(500);
+    let settings = domain
+        .episode_settings(&Overrides {
+            planner: PlannerSettings {
+                kind: Some(PlannerKind::Pomcp),
+                ..PlannerSettings::default()
+            },
+            budget: Some(500),
+            ..Overrides::default()
+        })
+        .unwrap();
     let (results, seconds) = episodes(&domain, settings, 10).await;
     let means = report("tiger (pomcp)", &results, seconds);
     let successes = results.iter().filter(|r| r.success).count();

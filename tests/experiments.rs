@@ -8,14 +8,14 @@ use std::path::{Path, PathBuf};
 use std::sync::Arc;
 use std::time::{Duration, Instant};
 
-use pomdp_coder::builder::ProgramBuilder;
+use pomdp_coder::app::experiments::direct_llm::MAX_REASKS;
+use pomdp_coder::app::experiments::policy::{run_policy_episode, BehaviorCloning};
+use pomdp_coder::app::experiments::{ExperimentRequest, Experiments, Method, ProposerChoice};
+use pomdp_coder::app::learn::{Learner, RunState};
 use pomdp_coder::domain::Domain;
-use pomdp_coder::experiments::direct_llm::MAX_REASKS;
-use pomdp_coder::experiments::policy::{run_policy_episode, BehaviorCloning};
-use pomdp_coder::experiments::{ExperimentRequest, Experiments, Method, ProposerChoice};
-use pomdp_coder::learn::{Learner, RunState};
+use pomdp_coder::guest::builder::ProgramBuilder;
 use pomdp_coder::llm::{ChatClient, LlmConfig};
-use pomdp_coder::registry::Registry;
+
 use pomdp_coder::store::Store;
 use reqwest::StatusCode;
 use serde_json::{json, Value};
@@ -31,10 +31,8 @@ const NODES_COLUMNS: &str = "domain,kind,phase,mean,std,runs";
 const COVERAGE_COLUMNS: &str = "domain,method,kind,split,mean,std,runs";
 
 fn domain(name: &str) -> Arc<Domain> {
-    let config = pomdp_coder::config::Config::new(std::env::temp_dir());
-    Registry::of(&config)
-        .builtin(name)
-        .expect("a built-in domain")
+    let config = pomdp_coder::edge::config::Config::new(std::env::temp_dir());
+    config.registry().builtin(name).expect("a built-in domain")
 }
 
 /// A fake LLM for experiments: learning prompts of `domains` get the domain's whole oracle (full
@@ -263,20 +261,26 @@ fn every_method_runs_a_small_grid_on_common_worlds_with_the_documented_outputs()
 
 /// The library's use case, for tests that drive an experiment in this process.
 fn experiments_with(
-    config: &pomdp_coder::config::Config,
+    config: &pomdp_coder::edge::config::Config,
     store: Store,
     llm: Option<Arc<ChatClient>>,
 ) -> Experiments {
-    let programs = Arc::new(ProgramBuilder::new(config).unwrap());
-    let registry = Arc::new(Registry::of(config));
+    let programs = Arc::new(ProgramBuilder::new(&config.guest()).unwrap());
+    let registry = Arc::new(config.registry());
     let learner = Learner::new(
         store.clone(),
         programs.clone(),
         registry.clone(),
-        config.clone(),
         llm.clone(),
     );
-    Experiments::new(store, programs, learner, registry, llm, config.clone())
+    Experiments::new(
+        store,
+        programs,
+        learner,
+        registry,
+        llm,
+        config.project_dir.clone(),
+    )
 }
 
 fn client(fake: &FakeLlm) -> Arc<ChatClient> {
@@ -417,13 +421,13 @@ async fn behavior_cloning_replays_a_seen_history_and_acts_randomly_on_an_unseen_
     let mut unseen_steps = 0;
     for (name, worlds, max_steps) in [("tiger", 10, 20), ("minigrid-corners", 5, 12)] {
         let d = domain(name);
-        let demos = pomdp_coder::dataset::parse_jsonl(&read(&d.demos_path())).unwrap();
+        let demos = pomdp_coder::domain::dataset::parse_jsonl(&read(&d.demos_path())).unwrap();
         let table = BehaviorCloning::train(&demos, &d.spec.actions).unwrap();
         assert!(
             table.lookup(&[]).is_some(),
             "{name}: the empty history is always seen"
         );
-        let oracle = pomdp_coder::modelset::oracle(support::programs(), &d)
+        let oracle = pomdp_coder::domain::oracle::program(support::programs(), &d)
             .await
             .unwrap();
         for world in 0..worlds {

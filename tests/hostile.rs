@@ -4,8 +4,8 @@
 use std::time::Duration;
 
 use guest_sdk::ModelKind;
-use pomdp_coder::builder::ProgramBuilder;
-use pomdp_coder::sandbox::RunFailure;
+use pomdp_coder::guest::builder::ProgramBuilder;
+use pomdp_coder::guest::sandbox::RunFailure;
 
 use crate::support::{self, programs, score, tiger};
 
@@ -233,7 +233,7 @@ async fn panics_carry_their_message() {
 async fn a_compile_that_never_ends_is_stopped_and_the_next_one_runs() {
     let mut config = support::config();
     config.limits.compile_timeout = Duration::from_secs(3);
-    let programs = ProgramBuilder::new(&config).unwrap();
+    let programs = ProgramBuilder::new(&config.guest()).unwrap();
     // Const evaluation that never finishes (rustc's lint against it is capped for candidates).
     let source = format!(
         "const SPIN: u64 = {{ let mut i = 0u64; while i < u64::MAX {{ i = i.wrapping_add(1) % 7; }} i }};\n{}",

@@ -4,8 +4,8 @@
 use std::path::PathBuf;
 use std::time::Duration;
 
-use pomdp_coder::config::Config;
-use pomdp_coder::http::{Application, Options};
+use pomdp_coder::edge::config::Config;
+use pomdp_coder::edge::http::{Application, Options};
 use pomdp_coder::store::Store;
 use reqwest::StatusCode;
 use serde_json::{json, Value};
@@ -1501,9 +1501,14 @@ async fn twenty_clients_stepping_tiger_sessions_for_30_seconds_see_no_errors() {
         )
         .await;
     assert_eq!(status, 201);
-    let report =
-        pomdp_coder::cli::bench_service::load(&app.base, &token, 20, Duration::from_secs(30), 3000)
-            .await;
+    let report = pomdp_coder::edge::cli::bench_service::load(
+        &app.base,
+        &token,
+        20,
+        Duration::from_secs(30),
+        3000,
+    )
+    .await;
     println!(
         "load (debug build, loopback): {} steps in {:.1} s = {:.0} steps/s, p50 {:.2} ms, p99 {:.2} ms, max {:.2} ms, {} sessions",
         report.steps, report.seconds, report.steps_per_second, report.p50_ms, report.p99_ms, report.max_ms, report.sessions

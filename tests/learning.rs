@@ -7,11 +7,11 @@ use std::sync::{Arc, OnceLock};
 use std::time::{Duration, Instant};
 
 use guest_sdk::ModelKind;
-use pomdp_coder::builder::ProgramBuilder;
-use pomdp_coder::config::Config;
-use pomdp_coder::dataset;
-use pomdp_coder::learn::views::ExchangePurpose;
-use pomdp_coder::learn::{Learner, ProposerSpec, RunRequest, RunState};
+use pomdp_coder::app::learn::views::ExchangePurpose;
+use pomdp_coder::app::learn::{Learner, ProposerSpec, RunRequest, RunState};
+use pomdp_coder::domain::dataset;
+use pomdp_coder::edge::config::Config;
+use pomdp_coder::guest::builder::ProgramBuilder;
 use pomdp_coder::llm::{ApiKey, ChatClient, LlmConfig, LlmError, Message};
 use pomdp_coder::store::Store;
 
@@ -24,7 +24,7 @@ pub(crate) fn shared() -> &'static (Config, Arc<ProgramBuilder>) {
     static SHARED: OnceLock<(Config, Arc<ProgramBuilder>)> = OnceLock::new();
     SHARED.get_or_init(|| {
         let config = support::config();
-        let programs = Arc::new(ProgramBuilder::new(&config).expect("programs"));
+        let programs = Arc::new(ProgramBuilder::new(&config.guest()).expect("programs"));
         (config, programs)
     })
 }
@@ -91,8 +91,8 @@ pub(crate) async fn learner(
         .create_dataset(&user.id, domain.name(), "demos", &episodes, "demos")
         .await
         .unwrap();
-    let registry = Arc::new(pomdp_coder::registry::Registry::of(config));
-    let learner = Learner::new(store, programs.clone(), registry, config.clone(), llm);
+    let registry = Arc::new(config.registry());
+    let learner = Learner::new(store, programs.clone(), registry, llm);
     (learner, user.id, ds.id)
 }
 
@@ -209,7 +209,10 @@ async fn a_wrong_model_refined_with_its_counterexamples_reaches_full_coverage_an
     // Progress events were sent.
     let mut saw_node = false;
     while let Ok(e) = events.try_recv() {
-        saw_node |= matches!(e, pomdp_coder::learn::LearnEvent::Node { sequence: 1, .. });
+        saw_node |= matches!(
+            e,
+            pomdp_coder::app::learn::LearnEvent::Node { sequence: 1, .. }
+        );
     }
     assert!(saw_node);
 
@@ -243,7 +246,7 @@ async fn a_wrong_model_refined_with_its_counterexamples_reaches_full_coverage_an
     assert_eq!(replayed.state, RunState::Succeeded, "{replayed:?}");
     assert_eq!(fake.seen().len(), 2);
     let replay_nodes = learner.nodes(&user, &replay.id).await.unwrap().unwrap();
-    let shape = |n: &pomdp_coder::learn::views::NodeView| {
+    let shape = |n: &pomdp_coder::app::learn::views::NodeView| {
         (
             n.sequence,
             n.parent,
@@ -597,7 +600,7 @@ async fn cancelling_a_run_stops_it_while_it_waits_for_the_llm() {
     }
     assert!(matches!(
         learner.drive(&run.id).await,
-        Err(pomdp_coder::learn::LearnError::Busy(_))
+        Err(pomdp_coder::app::learn::LearnError::Busy(_))
     ));
     assert_eq!(learner.cancel(&user, &run.id).await.unwrap(), Some(true));
     let summary = tokio::time::timeout(Duration::from_secs(10), driver)

@@ -8,7 +8,7 @@
 use std::path::{Path, PathBuf};
 use std::time::Duration;
 
-use pomdp_coder::http::Options;
+use pomdp_coder::edge::http::Options;
 use pomdp_coder::llm::client::LlmConfig;
 use reqwest::StatusCode;
 use serde_json::{json, Value};

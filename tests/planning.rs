@@ -8,10 +8,11 @@ use std::path::PathBuf;
 use std::sync::Arc;
 
 use guest_sdk::ModelKind;
+use pomdp_coder::app::episode::{self, EpisodeResult};
 use pomdp_coder::domain::Domain;
-use pomdp_coder::episode::{self, EpisodeResult, EpisodeSettings};
-use pomdp_coder::plan::{PlannerChoice, PlannerKind};
-use pomdp_coder::sandbox::Program;
+use pomdp_coder::guest::sandbox::Program;
+use pomdp_coder::logic::plan::{PlannerChoice, PlannerKind};
+use pomdp_coder::logic::settings::{EpisodeSettings, Overrides, PlannerSettings};
 use serde_json::{json, Value};
 
 use crate::http::TestApp;
@@ -30,7 +31,7 @@ fn test_domain(name: &str) -> Domain {
 async fn oracle(domain: &Domain) -> Arc<Program> {
     let source = support::oracle_source(domain);
     let built = programs()
-        .build(domain, &source, &ModelKind::ALL)
+        .build(&domain.api, &source, &ModelKind::ALL)
         .await
         .expect("the compiler itself works");
     built.program.unwrap_or_else(|f| {
@@ -65,7 +66,7 @@ async fn episodes(domain: &Domain, settings: EpisodeSettings, count: u64) -> Vec
 async fn the_corridor_docks_with_the_default_planner_where_the_papers_planner_is_blind() {
     let domain = test_domain("corridor");
     assert!(domain.spec.planner.is_none(), "no [planner] table");
-    let settings = EpisodeSettings::of_domain(&domain);
+    let settings = domain.episode_settings(&Overrides::default()).unwrap();
     assert_eq!(settings.planner.kind(), PlannerKind::Lookahead);
     let results = episodes(&domain, settings, 6).await;
     for r in &results {
@@ -85,7 +86,15 @@ async fn the_corridor_docks_with_the_default_planner_where_the_papers_planner_is
 
     // The paper's planner, at its defaults: the dock is beyond every expansion, every plan is
     // blind, and the robot never docks.
-    let paper = EpisodeSettings::of_domain_with(&domain, Some(PlannerKind::BeliefSearch));
+    let paper = domain
+        .episode_settings(&Overrides {
+            planner: PlannerSettings {
+                kind: Some(PlannerKind::BeliefSearch),
+                ..PlannerSettings::default()
+            },
+            ..Overrides::default()
+        })
+        .unwrap();
     assert!(matches!(paper.planner, PlannerChoice::BeliefSearch(_)));
     let results = episodes(&domain, paper, 1).await;
     assert!(!results[0].success);
@@ -101,7 +110,12 @@ async fn the_corridor_docks_with_the_default_planner_where_the_papers_planner_is
 async fn classic_tiger_listens_until_it_is_sure_and_opens_the_treasure_door() {
     let domain = test_domain("classic-tiger");
     assert!(domain.spec.planner.is_none(), "no [planner] table");
-    let results = episodes(&domain, EpisodeSettings::of_domain(&domain), 8).await;
+    let results = episodes(
+        &domain,
+        domain.episode_settings(&Overrides::default()).unwrap(),
+        8,
+    )
+    .await;
     let mut openings = 0;
     for r in &results {
         assert_eq!(r.steps, 60);

@@ -7,10 +7,10 @@
 
 use std::time::Duration;
 
-use pomdp_coder::http::{Application, Options};
-use pomdp_coder::learn::ProposerSpec;
-use pomdp_coder::llm::corpus::{self, CorpusReply, Expect};
-use pomdp_coder::llm::reply::ChangeAction;
+use pomdp_coder::app::learn::ProposerSpec;
+use pomdp_coder::edge::http::{Application, Options};
+use pomdp_coder::guest::source::corpus::{self, CorpusReply, Expect};
+use pomdp_coder::guest::source::reply::ChangeAction;
 
 use crate::fake_llm::{Behaviour, FakeLlm};
 use crate::{learning, support};
@@ -74,7 +74,7 @@ async fn check(reply: CorpusReply) -> Result<(), String> {
         .await
         .map_err(|e| e.to_string())?;
     let summary = learner.drive(&run.id).await.map_err(|e| e.to_string())?;
-    if summary.state != pomdp_coder::learn::RunState::Succeeded {
+    if summary.state != pomdp_coder::app::learn::RunState::Succeeded {
         return Err(format!("the run {:?}: {:?}", summary.state, summary.error));
     }
     let nodes = learner.nodes(&user, &run.id).await.unwrap().unwrap();
@@ -94,7 +94,7 @@ async fn check(reply: CorpusReply) -> Result<(), String> {
         Expect::Scores { coverage } => {
             if seen.len() != 1
                 || node.attempts != 1
-                || node.outcome != pomdp_coder::builder::Outcome::Ok
+                || node.outcome != pomdp_coder::guest::builder::Outcome::Ok
             {
                 return Err(format!(
                     "{} requests, {} attempts, outcome {}: {}\nsource:\n{}",
@@ -125,7 +125,7 @@ async fn check(reply: CorpusReply) -> Result<(), String> {
                 let id = summary.model_set_id.as_deref().ok_or("no model set")?;
                 let set = learner.model_set(&user, id).await.unwrap().unwrap();
                 let domain = support::builtin(&reply.domain);
-                pomdp_coder::modelset::program(&learning::shared().1, &domain, &set)
+                pomdp_coder::app::modelsets::program(&learning::shared().1, &domain, &set)
                     .await
                     .map_err(|e| format!("the model set does not build: {e}"))?;
             }
@@ -152,7 +152,7 @@ async fn check(reply: CorpusReply) -> Result<(), String> {
                 }
             }
             // The oracle's answer then scores.
-            if node.outcome != pomdp_coder::builder::Outcome::Ok || node.attempts != 2 {
+            if node.outcome != pomdp_coder::guest::builder::Outcome::Ok || node.attempts != 2 {
                 return Err(format!(
                     "after the oracle's answer: {} in {} attempts",
                     node.outcome, node.attempts

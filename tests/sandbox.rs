@@ -1,9 +1,10 @@
 //! Good programs through the real compile and run path: coverage, exact distributions, caching.
 
 use guest_sdk::ModelKind;
-use pomdp_coder::coverage::Distribution;
-use pomdp_coder::dataset;
-use pomdp_coder::evaluate::{self, Effort};
+use pomdp_coder::app::evaluate;
+use pomdp_coder::domain::dataset;
+use pomdp_coder::guest::outcomes::Effort;
+use pomdp_coder::logic::coverage::Distribution;
 use serde_json::json;
 
 use crate::support::{self, programs, score, tiger};
@@ -28,10 +29,10 @@ async fn the_oracle_covers_its_own_demonstrations_exactly_for_every_kind() {
 async fn listening_is_right_with_probability_085_exactly() {
     let domain = tiger();
     let programs = programs();
-    let codec = programs.codec(&domain).await.unwrap();
+    let codec = programs.codec(&domain.api).await.unwrap();
     let built = programs
         .build(
-            &domain,
+            &domain.api,
             &support::oracle_source(&domain),
             &[ModelKind::Observation],
         )
@@ -52,8 +53,13 @@ async fn listening_is_right_with_probability_085_exactly() {
             samples: 10,
             seed: 3,
         };
-        let d = evaluate::distribution(&mut instance, ModelKind::Observation, &condition, effort)
-            .unwrap();
+        let d = pomdp_coder::guest::outcomes::distribution(
+            &mut instance,
+            ModelKind::Observation,
+            &condition,
+            effort,
+        )
+        .unwrap();
         let hear_left = dataset::to_wire(
             &mut codec,
             guest_sdk::abi::TYPE_OBSERVATION,
@@ -134,19 +140,19 @@ async fn a_second_build_of_the_same_source_comes_from_the_cache() {
     let source = format!("{}\n// cache test\n", support::oracle_source(&domain));
     let programs = programs();
     let first = programs
-        .build(&domain, &source, &[ModelKind::Reward])
+        .build(&domain.api, &source, &[ModelKind::Reward])
         .await
         .unwrap();
     assert!(first.program.is_ok());
     assert_eq!(first.source, "compiled");
     let second = programs
-        .build(&domain, &source, &[ModelKind::Reward])
+        .build(&domain.api, &source, &[ModelKind::Reward])
         .await
         .unwrap();
     assert_eq!(second.source, "memory");
     // A different kind set is a different artifact.
     let other = programs
-        .build(&domain, &source, &[ModelKind::Initial])
+        .build(&domain.api, &source, &[ModelKind::Initial])
         .await
         .unwrap();
     assert_eq!(other.source, "compiled");
@@ -208,7 +214,7 @@ fn reward_func(_state: &State, _action: Action, _next_state: &State, rng: &mut R
 
     let domain = tiger();
     let built = programs()
-        .build(&domain, SOURCE, &[ModelKind::Reward])
+        .build(&domain.api, SOURCE, &[ModelKind::Reward])
         .await
         .unwrap();
     let program = built.program.expect("the program builds");

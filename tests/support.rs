@@ -4,13 +4,14 @@ use std::path::PathBuf;
 use std::sync::{Arc, OnceLock};
 
 use guest_sdk::ModelKind;
-use pomdp_coder::builder::{ProgramBuilder, ProgramFailure};
-use pomdp_coder::config::Config;
-use pomdp_coder::coverage::CoverageReport;
-use pomdp_coder::dataset::{self, Episode, WireStep};
+use pomdp_coder::app::evaluate;
+use pomdp_coder::domain::dataset::{self, Episode, WireStep};
 use pomdp_coder::domain::Domain;
-use pomdp_coder::evaluate::{self, Effort};
-use pomdp_coder::sandbox::RunFailure;
+use pomdp_coder::edge::config::Config;
+use pomdp_coder::guest::builder::{ProgramBuilder, ProgramFailure};
+use pomdp_coder::guest::outcomes::Effort;
+use pomdp_coder::guest::sandbox::RunFailure;
+use pomdp_coder::logic::coverage::CoverageReport;
 
 /// Where every test (and every test run) shares the guest SDK's cargo build.
 pub fn guest_target_dir() -> PathBuf {
@@ -40,7 +41,7 @@ pub fn cli(data: &std::path::Path) -> std::process::Command {
 /// The programs every sandbox test shares (one engine, one compiler, one cache).
 pub fn programs() -> &'static ProgramBuilder {
     static PROGRAMS: OnceLock<ProgramBuilder> = OnceLock::new();
-    PROGRAMS.get_or_init(|| ProgramBuilder::new(&config()).expect("programs"))
+    PROGRAMS.get_or_init(|| ProgramBuilder::new(&config().guest()).expect("programs"))
 }
 
 /// The repository's root (prompts/, domains/).
@@ -55,7 +56,7 @@ pub fn tiger() -> Domain {
 /// A built-in domain, found through the registry as every command and route finds it.
 pub fn builtin(name: &str) -> Domain {
     let config = config_dirs();
-    let registry = pomdp_coder::registry::Registry::new(
+    let registry = pomdp_coder::domain::registry::Registry::new(
         config.domains_dir(),
         config.data_dir.join("no-user-domains"),
     );
@@ -77,7 +78,7 @@ pub fn oracle_source(domain: &Domain) -> String {
 pub async fn demos(domain: &Domain) -> (Vec<Episode>, Vec<Vec<WireStep>>) {
     let text = std::fs::read_to_string(domain.demos_path()).expect("demos.jsonl");
     let episodes = dataset::parse_jsonl(&text).expect("demos parse");
-    let codec = programs().codec(domain).await.expect("codec");
+    let codec = programs().codec(&domain.api).await.expect("codec");
     let mut codec = codec.instantiate(0).expect("codec instance");
     let wire = dataset::encode(&mut codec, &episodes, &[]).expect("demos encode");
     (episodes, wire)
@@ -118,7 +119,7 @@ pub async fn score(programs: &ProgramBuilder, source: &str, kind: ModelKind) -> 
     let domain = tiger();
     let (_, wire) = demos(&domain).await;
     let built = programs
-        .build(&domain, source, &[kind])
+        .build(&domain.api, source, &[kind])
         .await
         .expect("the compiler itself works");
     match built.program {

@@ -2,7 +2,7 @@
 
 fn main() -> std::process::ExitCode {
     few_allocator_arenas();
-    pomdp_coder::cli::main()
+    pomdp_coder::edge::cli::main()
 }
 
 /// Bounds glibc's malloc arenas by the number of cores (its default is eight per core), before

@@ -5,9 +5,12 @@
 //! token usage and latency of every answer. The API key is sent as a bearer header only: it is
 //! kept in an [`ApiKey`] whose `Debug` hides it, and no error message carries it.
 
-use std::sync::Arc;
+use std::sync::{Arc, OnceLock};
 use std::time::{Duration, Instant};
 
+use prometheus_client::encoding::EncodeLabelSet;
+use prometheus_client::metrics::counter::Counter;
+use prometheus_client::metrics::family::Family;
 use serde::{Deserialize, Serialize};
 use tokio::sync::Semaphore;
 
@@ -287,7 +290,7 @@ impl ChatClient {
             .ok_or_else(|| LlmError::BadResponse("no choice with content".into()))?;
         let prompt_tokens = response.usage.as_ref().and_then(|u| u.prompt_tokens);
         let completion_tokens = response.usage.as_ref().and_then(|u| u.completion_tokens);
-        crate::telemetry::metrics().llm_tokens(prompt_tokens, completion_tokens);
+        count_tokens(prompt_tokens, completion_tokens);
         Ok(Completion {
             content,
             model: response.model.unwrap_or_else(|| self.config.model.clone()),
@@ -322,4 +325,29 @@ fn excerpt(text: &str) -> String {
         end -= 1;
     }
     text[..end].to_string()
+}
+
+#[derive(Clone, Debug, Hash, PartialEq, Eq, EncodeLabelSet)]
+pub struct TokenLabels {
+    pub direction: String,
+}
+
+/// LLM tokens this process used, by direction (`prompt`, `completion`), as the endpoint reported
+/// them (the telemetry edge serves them at `/metrics`).
+pub fn token_counter() -> &'static Family<TokenLabels, Counter> {
+    static TOKENS: OnceLock<Family<TokenLabels, Counter>> = OnceLock::new();
+    TOKENS.get_or_init(Family::default)
+}
+
+/// Counts the tokens an answer reports having used.
+fn count_tokens(prompt: Option<i64>, completion: Option<i64>) {
+    for (direction, tokens) in [("prompt", prompt), ("completion", completion)] {
+        if let Some(tokens) = tokens.filter(|t| *t > 0) {
+            token_counter()
+                .get_or_create(&TokenLabels {
+                    direction: direction.to_string(),
+                })
+                .inc_by(tokens as u64);
+        }
+    }
 }

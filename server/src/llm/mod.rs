@@ -13,8 +13,6 @@
 //! knows nothing of the tree or the store.
 
 pub mod client;
-pub mod corpus;
-pub mod reply;
 pub mod tabular;
 
 use std::collections::BTreeMap;
@@ -26,7 +24,7 @@ use serde::{Deserialize, Serialize};
 
 pub use client::{ApiKey, ChatClient, Completion, LlmConfig, LlmError, Message};
 
-use crate::coverage::Sample;
+use crate::logic::coverage::Sample;
 
 /// Why a prompt is asked.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]

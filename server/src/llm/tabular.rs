@@ -14,7 +14,7 @@ use std::time::Instant;
 use guest_sdk::ModelKind;
 
 use super::{Answer, Ask, ProposeError, Proposer};
-use crate::coverage::Sample;
+use crate::logic::coverage::Sample;
 
 /// The tabular proposer.
 #[derive(Clone, Copy, Debug, Default)]
@@ -155,7 +155,7 @@ pub fn program(kind: ModelKind, train: &[Sample]) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::coverage::Split;
+    use crate::logic::coverage::Split;
 
     #[test]
     fn the_table_counts_each_condition() {

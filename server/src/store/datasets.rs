@@ -4,7 +4,7 @@
 use serde::Serialize;
 
 use super::{new_id, Store, StoreError};
-use crate::dataset::{Episode, Step};
+use crate::domain::dataset::{Episode, Step};
 
 /// A dataset's row, with its episode count.
 #[derive(Clone, Debug, PartialEq, Serialize, sqlx::FromRow)]

@@ -11,7 +11,7 @@ use sqlx::error::BoxDynError;
 use sqlx::sqlite::{Sqlite, SqliteTypeInfo, SqliteValueRef};
 
 use super::{new_id, Store, StoreError};
-use crate::llm::reply::Change;
+use crate::guest::source::reply::Change;
 
 /// What reading a reply changed, stored as a JSON array of [`Change`]s and served as one. A
 /// stored value that does not read back is an error naming the column, never a default.

@@ -62,7 +62,6 @@ from .outcome_share import OutcomeShare
 from .plan_answer import PlanAnswer
 from .planner_kind import PlannerKind
 from .planner_preset import PlannerPreset
-from .planner_request import PlannerRequest
 from .planner_settings import PlannerSettings
 from .planning_report import PlanningReport
 from .policy import Policy
@@ -177,7 +176,6 @@ __all__ = (
     "PlanAnswer",
     "PlannerKind",
     "PlannerPreset",
-    "PlannerRequest",
     "PlannerSettings",
     "PlanningReport",
     "Policy",

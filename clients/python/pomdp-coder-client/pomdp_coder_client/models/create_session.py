@@ -12,7 +12,7 @@ from ..types import UNSET, Unset
 from typing import cast
 
 if TYPE_CHECKING:
-  from ..models.planner_request import PlannerRequest
+  from ..models.planner_settings import PlannerSettings
   from ..models.world_request import WorldRequest
 
 
@@ -32,7 +32,7 @@ class CreateSession:
             max_steps (int | None | Unset): Steps before the session ends (default: the domain's max steps).
             models (str | Unset): The model set: `"oracle"` (the domain's ground truth) or the id of a model set.
             particles (int | None | Unset): Belief particles (default: the domain's).
-            planner (None | PlannerRequest | Unset):
+            planner (None | PlannerSettings | Unset):
             rejuvenations (int | None | Unset): Rejuvenation attempts for the whole session (default: the domain's).
             seed (int | None | Unset): The seed of the filter and the planner (random when absent).
             world (None | Unset | WorldRequest):
@@ -42,7 +42,7 @@ class CreateSession:
     max_steps: int | None | Unset = UNSET
     models: str | Unset = UNSET
     particles: int | None | Unset = UNSET
-    planner: None | PlannerRequest | Unset = UNSET
+    planner: None | PlannerSettings | Unset = UNSET
     rejuvenations: int | None | Unset = UNSET
     seed: int | None | Unset = UNSET
     world: None | Unset | WorldRequest = UNSET
@@ -52,7 +52,7 @@ class CreateSession:
 
 
     def to_dict(self) -> dict[str, Any]:
-        from ..models.planner_request import PlannerRequest # noqa: PLC0415
+        from ..models.planner_settings import PlannerSettings # noqa: PLC0415
         from ..models.world_request import WorldRequest # noqa: PLC0415
         domain = self.domain
 
@@ -73,7 +73,7 @@ class CreateSession:
         planner: dict[str, Any] | None | Unset
         if isinstance(self.planner, Unset):
             planner = UNSET
-        elif isinstance(self.planner, PlannerRequest):
+        elif isinstance(self.planner, PlannerSettings):
             planner = self.planner.to_dict()
         else:
             planner = self.planner
@@ -125,7 +125,7 @@ class CreateSession:
 
     @classmethod
     def from_dict(cls: type[T], src_dict: Mapping[str, Any]) -> T:
-        from ..models.planner_request import PlannerRequest # noqa: PLC0415
+        from ..models.planner_settings import PlannerSettings # noqa: PLC0415
         from ..models.world_request import WorldRequest # noqa: PLC0415
         d = dict(src_dict)
         domain = d.pop("domain")
@@ -152,7 +152,7 @@ class CreateSession:
         particles = _parse_particles(d.pop("particles", UNSET))
 
 
-        def _parse_planner(data: object) -> None | PlannerRequest | Unset:
+        def _parse_planner(data: object) -> None | PlannerSettings | Unset:
             if data is None:
                 return data
             if isinstance(data, Unset):
@@ -160,14 +160,14 @@ class CreateSession:
             try:
                 if not isinstance(data, dict):
                     raise TypeError()
-                planner_type_0 = PlannerRequest.from_dict(data)
+                planner_type_0 = PlannerSettings.from_dict(data)
 
 
 
                 return planner_type_0
             except (TypeError, ValueError, AttributeError, KeyError):
                 pass
-            return cast(None | PlannerRequest | Unset, data)
+            return cast(None | PlannerSettings | Unset, data)
 
         planner = _parse_planner(d.pop("planner", UNSET))
 

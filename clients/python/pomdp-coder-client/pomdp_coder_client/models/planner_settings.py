@@ -9,6 +9,7 @@ from attrs import field as _attrs_field
 from ..types import UNSET, Unset
 
 from ..models.planner_kind import PlannerKind
+from ..models.planner_preset import PlannerPreset
 from ..types import UNSET, Unset
 from typing import cast
 
@@ -23,19 +24,24 @@ T = TypeVar("T", bound="PlannerSettings")
 
 @_attrs_define
 class PlannerSettings:
-    """ `[planner]` (and `[planner_paper]`) in `domain.toml`: the planner a domain plans with by
-    default, its settings, and the belief's. Every field may be left out, and so may the table:
-    a domain without one plans with the default planner (`lookahead`) and default settings.
+    """ Planner settings as written, every one optional: a domain's `[planner]` table (the table too
+    may be left out: the default planner, `lookahead`, at its defaults), a session's `planner`,
+    the command line's `--planner-settings`. An edge's settings override the domain's.
 
-    `kind` left out means the belief search when the table sets one of the belief search's own
-    weights (`lambda`, `alpha`, `action_cost`, `risk`), as every built-in domain's table does
-    (they were written before there was a choice), and the default planner otherwise. A setting
-    that does not belong to the planner chosen is ignored.
+    `kind` left out means the belief search when the settings set one of the belief search's
+    own weights (`lambda`, `alpha`, `action_cost`, `risk`), as every built-in domain's table does
+    (they were written before there was a choice), and the default planner otherwise. When an
+    edge names another planner than the domain's, only the belief's settings (`particles`,
+    `rejuvenation_attempts`) are kept from the domain's table. A setting that does not belong to
+    the planner chosen is ignored.
 
         Attributes:
             action_cost (float | None | Unset):
             alpha (float | None | Unset):
             depth (int | None | Unset):
+            expansion_particles (int | None | Unset): The belief search and the lookahead: the most states one expansion
+                takes (default: the
+                belief search the belief's particles, the lookahead 64).
             expansions (int | None | Unset): The belief search and the lookahead: belief nodes expanded per call.
             exploration (float | None | Unset):
             fallback_expansions (int | None | Unset):
@@ -43,22 +49,26 @@ class PlannerSettings:
             lambda_ (float | None | Unset): The belief search: λ, α, the action cost, and μ, the weight of its risk premium
                 (ours,
                 not the paper's; 0 is the paper's planner).
-            max_depth (int | None | Unset): The lookahead: its deepest search, the most states of the fully observable MDP
-                it
-                values for its leaves, and the belief search's expansions when it sees no reward (0:
-                never asks it).
+            max_depth (int | None | Unset): The lookahead: its deepest search (default 12), the most states of the fully
+                observable
+                MDP it values for its leaves (default 2000), and the belief search's expansions when it
+                sees no reward (default 1000; 0 never asks it).
             mdp_states (int | None | Unset):
             particles (int | None | Unset): Belief particles (default 1000); the belief search also expands up to this many
                 states.
+            preset (None | PlannerPreset | Unset):
             rejuvenation_attempts (int | None | Unset): Rejuvenation attempts for a whole episode (default 100 000).
             risk (float | None | Unset):
             rollouts (int | None | Unset): The belief search and the lookahead: samples per stochastic model query.
-            simulations (int | None | Unset): POMCP: simulations per call, UCB1's exploration constant, steps simulated.
+            simulations (int | None | Unset): POMCP: simulations per call (default 1000), UCB1's exploration constant
+                (default 1),
+                steps simulated (default: the episode's max steps).
      """
 
     action_cost: float | None | Unset = UNSET
     alpha: float | None | Unset = UNSET
     depth: int | None | Unset = UNSET
+    expansion_particles: int | None | Unset = UNSET
     expansions: int | None | Unset = UNSET
     exploration: float | None | Unset = UNSET
     fallback_expansions: int | None | Unset = UNSET
@@ -67,6 +77,7 @@ class PlannerSettings:
     max_depth: int | None | Unset = UNSET
     mdp_states: int | None | Unset = UNSET
     particles: int | None | Unset = UNSET
+    preset: None | PlannerPreset | Unset = UNSET
     rejuvenation_attempts: int | None | Unset = UNSET
     risk: float | None | Unset = UNSET
     rollouts: int | None | Unset = UNSET
@@ -94,6 +105,12 @@ class PlannerSettings:
             depth = UNSET
         else:
             depth = self.depth
+
+        expansion_particles: int | None | Unset
+        if isinstance(self.expansion_particles, Unset):
+            expansion_particles = UNSET
+        else:
+            expansion_particles = self.expansion_particles
 
         expansions: int | None | Unset
         if isinstance(self.expansions, Unset):
@@ -145,6 +162,14 @@ class PlannerSettings:
         else:
             particles = self.particles
 
+        preset: None | str | Unset
+        if isinstance(self.preset, Unset):
+            preset = UNSET
+        elif isinstance(self.preset, PlannerPreset):
+            preset = self.preset.value
+        else:
+            preset = self.preset
+
         rejuvenation_attempts: int | None | Unset
         if isinstance(self.rejuvenation_attempts, Unset):
             rejuvenation_attempts = UNSET
@@ -180,6 +205,8 @@ class PlannerSettings:
             field_dict["alpha"] = alpha
         if depth is not UNSET:
             field_dict["depth"] = depth
+        if expansion_particles is not UNSET:
+            field_dict["expansion_particles"] = expansion_particles
         if expansions is not UNSET:
             field_dict["expansions"] = expansions
         if exploration is not UNSET:
@@ -196,6 +223,8 @@ class PlannerSettings:
             field_dict["mdp_states"] = mdp_states
         if particles is not UNSET:
             field_dict["particles"] = particles
+        if preset is not UNSET:
+            field_dict["preset"] = preset
         if rejuvenation_attempts is not UNSET:
             field_dict["rejuvenation_attempts"] = rejuvenation_attempts
         if risk is not UNSET:
@@ -240,6 +269,16 @@ class PlannerSettings:
             return cast(int | None | Unset, data)
 
         depth = _parse_depth(d.pop("depth", UNSET))
+
+
+        def _parse_expansion_particles(data: object) -> int | None | Unset:
+            if data is None:
+                return data
+            if isinstance(data, Unset):
+                return data
+            return cast(int | None | Unset, data)
+
+        expansion_particles = _parse_expansion_particles(d.pop("expansion_particles", UNSET))
 
 
         def _parse_expansions(data: object) -> int | None | Unset:
@@ -332,6 +371,26 @@ class PlannerSettings:
         particles = _parse_particles(d.pop("particles", UNSET))
 
 
+        def _parse_preset(data: object) -> None | PlannerPreset | Unset:
+            if data is None:
+                return data
+            if isinstance(data, Unset):
+                return data
+            try:
+                if not isinstance(data, str):
+                    raise TypeError()
+                preset_type_0 = PlannerPreset(data)
+
+
+
+                return preset_type_0
+            except (TypeError, ValueError, AttributeError, KeyError):
+                pass
+            return cast(None | PlannerPreset | Unset, data)
+
+        preset = _parse_preset(d.pop("preset", UNSET))
+
+
         def _parse_rejuvenation_attempts(data: object) -> int | None | Unset:
             if data is None:
                 return data
@@ -376,6 +435,7 @@ class PlannerSettings:
             action_cost=action_cost,
             alpha=alpha,
             depth=depth,
+            expansion_particles=expansion_particles,
             expansions=expansions,
             exploration=exploration,
             fallback_expansions=fallback_expansions,
@@ -384,6 +444,7 @@ class PlannerSettings:
             max_depth=max_depth,
             mdp_states=mdp_states,
             particles=particles,
+            preset=preset,
             rejuvenation_attempts=rejuvenation_attempts,
             risk=risk,
             rollouts=rollouts,

@@ -25,16 +25,18 @@ T = TypeVar("T", bound="SessionSpec")
 
 @_attrs_define
 class SessionSpec:
-    """ A session's resolved settings, stored with it.
+    """ What one episode plans and filters with, resolved from a domain's table and what an edge
+    asked, within bounds: a session stores it as its settings; the command line's episodes, the
+    experiments' and the benchmarks' run with it.
 
         Attributes:
-            discount (float):
-            max_steps (int):
-            particles (int):
+            discount (float): γ, for the discounted return.
+            max_steps (int): Steps before the episode is cut off.
+            particles (int): Belief particles.
             planner (BeliefSearchPlanner | LookaheadPlanner | PomcpPlanner): Which planner proposes the next action, with
                 its settings: `{"kind": "belief_search", ...}` (the paper's planner), `{"kind": "pomcp", ...}` or `{"kind":
                 "lookahead", ...}` (the default planner); a missing setting takes its default.
-            rejuvenations (int):
+            rejuvenations (int): Rejuvenation attempts for the whole episode (each update gets what is left).
      """
 
     discount: float

@@ -39,7 +39,9 @@ class SessionView:
             models (str): `oracle` or the id of a model set.
             rejuvenations_left (int):
             seed (int): The seed of the filter and the planner.
-            settings (SessionSpec): A session's resolved settings, stored with it.
+            settings (SessionSpec): What one episode plans and filters with, resolved from a domain's table and what an edge
+                asked, within bounds: a session stores it as its settings; the command line's episodes, the
+                experiments' and the benchmarks' run with it.
             steps (int): Steps taken.
             updated_at (str):
             belief (BeliefSummary | None | Unset):

@@ -1,0 +1,1185 @@
+//! Driving an experiment: every cell (domain, method, seed) plays its episodes in order, cells
+//! run at once up to `jobs`, and each episode is stored when it has finished.
+//!
+//! A cell starts from the first episode the store lacks, so a resumed experiment repeats no
+//! finished episode. The learning runs a cell needs are found by their role (`offline` for ours
+//! and ours-offline, `tabular`, and `ours` / `ours-online` after each episode) before they are
+//! made; a run made by a process that stopped before recording it is found again by its
+//! dataset, proposer and the run it continues. Datasets are found the same way, by role and then
+//! by name. Every learning run is the `Learner`'s: created with `create_run` (online learning
+//! with `continue_from`, a replay with the replayed run's id) and driven with `drive`; every
+//! planned episode is `episode::run_episode_on`.
+
+use std::collections::{BTreeMap, HashMap};
+use std::sync::{Arc, Mutex};
+use std::time::{Duration, Instant};
+
+use futures_util::stream::{self, StreamExt};
+use guest_sdk::ModelKind;
+use sha2::{Digest, Sha256};
+use tokio::sync::OnceCell;
+use tokio_util::sync::CancellationToken;
+
+use super::direct_llm::{ActionSource, DirectLlm, DirectPrompt, ExchangeKey};
+use super::policy::{
+    run_policy_episode, BehaviorCloning, Policy, PolicyEpisodeError, PolicyError, RandomPolicy,
+};
+use super::spec::{split_script, world_seed, Cell, ExperimentSpec, Method, ProposerChoice};
+use super::UNIFORM_PRIOR_FILE;
+use super::{
+    parse_spec, CellState, ExperimentError, ExperimentEvent, ExperimentStatus, Experiments,
+};
+use crate::app::episode::{self, EpisodeResult};
+use crate::app::learn::{LearnError, ProposerSpec, RunRequest, RunSettings, RunState, RunSummary};
+use crate::domain::dataset::{self, Episode};
+use crate::domain::world::SeededWorld;
+use crate::domain::Domain;
+use crate::guest::model::SandboxModel;
+use crate::guest::modelset::ModelSetError;
+use crate::guest::sandbox::{Program, RunFailure};
+use crate::logic::settings::EpisodeSettings;
+use crate::store::experiments::{EpisodeRow, ExperimentRow, ExperimentRunRow};
+use crate::store::StoreError;
+
+/// Why a drive or a cell stopped early.
+enum Stop {
+    Cancelled,
+    /// A failure worth reporting (the LLM, a learning run, a domain that does not build); the
+    /// experiment is `failed` and a resume tries again.
+    Failed(String),
+    /// The service itself failed (the store).
+    Service(ExperimentError),
+}
+
+impl From<StoreError> for Stop {
+    fn from(e: StoreError) -> Stop {
+        Stop::Service(e.into())
+    }
+}
+
+/// The learning runs an experiment makes, by the role they play for a (domain, seed).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+enum Role {
+    /// From the demonstrations, with the experiment's proposer (ours' first model set, and
+    /// ours-offline's only one).
+    Offline,
+    /// The tabular baseline, from the demonstrations.
+    Tabular,
+    /// Ours after an episode: the demonstrations and ours' episodes so far.
+    Ours,
+    /// Ours-online after an episode: its episodes so far.
+    OursOnline,
+}
+
+impl Role {
+    fn name(self) -> &'static str {
+        match self {
+            Role::Offline => "offline",
+            Role::Tabular => "tabular",
+            Role::Ours => "ours",
+            Role::OursOnline => "ours-online",
+        }
+    }
+}
+
+/// A learning run's model set, built.
+struct Learned {
+    run_id: String,
+    model_set_id: String,
+    /// `Err`: the model set does not build (e.g. a tabular table past the source limit): each
+    /// episode that would plan with it counts as failed, with the reason.
+    program: Result<Arc<Program>, String>,
+    /// Names the model set by its programs, the same in a replay.
+    digest: String,
+    llm_calls: i64,
+    tokens: i64,
+}
+
+/// What one domain needs while its cells run.
+struct DomainCtx {
+    domain: Arc<Domain>,
+    oracle: Arc<Program>,
+    settings: EpisodeSettings,
+    /// The domain's demonstrations (empty when no method reads them).
+    demos: Vec<Episode>,
+    cloning: Option<Arc<BehaviorCloning>>,
+}
+
+/// How a missing learning run is made.
+enum RunPlan {
+    New {
+        dataset_id: String,
+        proposer: ProposerSpec,
+        continue_from: Option<String>,
+    },
+    Replay {
+        run_id: String,
+    },
+}
+
+/// What playing one episode gave.
+struct Played {
+    /// `Err`: a learned model failed while running (the episode counts with return 0).
+    result: Result<EpisodeResult, String>,
+    models: String,
+    model_set_id: Option<String>,
+    llm_calls: i64,
+    tokens: i64,
+    /// The episode's own wall time (models ready), and its share in planner calls.
+    wall: Duration,
+    planner: Duration,
+}
+
+/// An episode that ran, with its wall time and its time in planner calls.
+struct Timed {
+    result: EpisodeResult,
+    wall: Duration,
+    planner: Duration,
+}
+
+type Once<T> = Arc<OnceCell<T>>;
+/// Computed at most once per drive, by key.
+type OnceMap<K, T> = Mutex<HashMap<K, Once<T>>>;
+/// A learning run's key: (domain, seed, role, the episode after which it is made).
+type RunKey = (String, usize, Role, i64);
+
+/// One drive of one experiment.
+struct Drive<'a> {
+    x: &'a Experiments,
+    row: ExperimentRow,
+    spec: ExperimentSpec,
+    domains: BTreeMap<String, DomainCtx>,
+    token: CancellationToken,
+    /// The replayed experiment, for `replay:` experiments.
+    original: Option<ExperimentRow>,
+    learned: OnceMap<RunKey, Arc<Learned>>,
+    /// (domain, seed, role) → dataset id.
+    datasets: OnceMap<(String, usize, &'static str), String>,
+    uniform: OnceMap<String, Arc<Program>>,
+}
+
+/// Unregisters an experiment when its drive ends, however it ends.
+struct Registration<'a> {
+    x: &'a Experiments,
+    id: String,
+}
+
+impl Drop for Registration<'_> {
+    fn drop(&mut self) {
+        if let Ok(mut running) = self.x.inner.running.lock() {
+            running.remove(&self.id);
+        }
+        if let Ok(mut cells) = self.x.inner.cells.lock() {
+            cells.remove(&self.id);
+        }
+    }
+}
+
+fn once<K: std::hash::Hash + Eq + Clone, T>(map: &OnceMap<K, T>, key: &K) -> Once<T> {
+    map.lock()
+        .expect("once map")
+        .entry(key.clone())
+        .or_default()
+        .clone()
+}
+
+pub(super) async fn drive(
+    x: &Experiments,
+    id: &str,
+    jobs: Option<usize>,
+) -> Result<ExperimentStatus, ExperimentError> {
+    let store = &x.inner.store;
+    let row = store
+        .experiment_any(id)
+        .await?
+        .ok_or_else(|| ExperimentError::NotFound(format!("no experiment {id}")))?;
+    if row.state == "succeeded" || row.state == "cancelled" {
+        return x.status_of(&row, true).await;
+    }
+    let token = CancellationToken::new();
+    {
+        let mut running = x.inner.running.lock().expect("lock");
+        if running.contains_key(id) {
+            return Err(ExperimentError::Busy(id.to_string()));
+        }
+        running.insert(id.to_string(), token.clone());
+    }
+    let _registration = Registration {
+        x,
+        id: id.to_string(),
+    };
+    let start = Instant::now();
+    store.set_experiment_state(id, "running", None).await?;
+    x.emit(ExperimentEvent::State {
+        experiment_id: id.to_string(),
+        state: RunState::Running,
+        error: None,
+    });
+    let outcome = match Drive::prepare(x, row, token.clone()).await {
+        Ok(d) => d.run_cells(jobs).await,
+        Err(stop) => Err(stop),
+    };
+    store
+        .add_experiment_wall(id, start.elapsed().as_millis() as i64)
+        .await?;
+    let (state, error) = match outcome {
+        Ok(()) if token.is_cancelled() => (None, None),
+        Ok(()) => (Some(RunState::Succeeded), None),
+        Err(Stop::Cancelled) => (None, None),
+        Err(Stop::Failed(message)) => (Some(RunState::Failed), Some(message)),
+        Err(Stop::Service(e)) => {
+            let _ = store
+                .set_experiment_state(id, "failed", Some(&format!("service error: {e}")))
+                .await;
+            return Err(e);
+        }
+    };
+    if let Some(state) = state {
+        store
+            .set_experiment_state(id, state.as_str(), error.as_deref())
+            .await?;
+        x.emit(ExperimentEvent::State {
+            experiment_id: id.to_string(),
+            state,
+            error,
+        });
+    }
+    let row = store
+        .experiment_any(id)
+        .await?
+        .ok_or_else(|| ExperimentError::NotFound(format!("no experiment {id}")))?;
+    x.status_of(&row, true).await
+}
+
+impl<'a> Drive<'a> {
+    /// Resolves the domains, builds their oracles and reads what the methods need.
+    async fn prepare(
+        x: &'a Experiments,
+        row: ExperimentRow,
+        token: CancellationToken,
+    ) -> Result<Drive<'a>, Stop> {
+        let spec = parse_spec(&row)?;
+        let store = &x.inner.store;
+        let original = match &spec.proposer {
+            Some(ProposerChoice::Replay(original)) => Some(
+                store
+                    .experiment(&row.user_id, original)
+                    .await?
+                    .ok_or_else(|| {
+                        Stop::Failed(format!("the replayed experiment {original} is gone"))
+                    })?,
+            ),
+            _ => None,
+        };
+        let mut domains = BTreeMap::new();
+        for dm in &spec.grid {
+            let domain = x
+                .resolve_domain(&row.user_id, &dm.domain, &spec.domain_dirs)
+                .map_err(|e| Stop::Failed(e.to_string()))?;
+            let oracle = crate::domain::oracle::program(&x.inner.programs, &domain)
+                .await
+                .map_err(|e| Stop::Failed(format!("{}: {e}", dm.domain)))?;
+            let settings = spec
+                .episode_settings(&domain)
+                .map_err(|e| Stop::Failed(format!("{}: {e}", dm.domain)))?;
+            let reads_demos = dm.methods.iter().any(|m| {
+                matches!(
+                    m,
+                    Method::BehaviorCloning
+                        | Method::DirectLlm
+                        | Method::Tabular
+                        | Method::Ours
+                        | Method::OursOffline
+                )
+            });
+            let demos = if reads_demos {
+                let path = domain.demos_path();
+                let text = std::fs::read_to_string(&path).map_err(|e| {
+                    Stop::Failed(format!(
+                        "the domain `{}` has no demonstrations to learn from ({}: {e})",
+                        dm.domain,
+                        path.display()
+                    ))
+                })?;
+                dataset::parse_jsonl(&text)
+                    .map_err(|e| Stop::Failed(format!("{}: {e}", path.display())))?
+            } else {
+                Vec::new()
+            };
+            let cloning = if dm.methods.contains(&Method::BehaviorCloning) {
+                Some(Arc::new(
+                    BehaviorCloning::train(&demos, &domain.spec.actions)
+                        .map_err(|e| Stop::Failed(format!("{}: {e}", dm.domain)))?,
+                ))
+            } else {
+                None
+            };
+            domains.insert(
+                dm.domain.clone(),
+                DomainCtx {
+                    domain,
+                    oracle,
+                    settings,
+                    demos,
+                    cloning,
+                },
+            );
+        }
+        Ok(Drive {
+            x,
+            row,
+            spec,
+            domains,
+            token,
+            original,
+            learned: Mutex::default(),
+            datasets: Mutex::default(),
+            uniform: Mutex::default(),
+        })
+    }
+
+    fn id(&self) -> &str {
+        &self.row.id
+    }
+
+    fn user(&self) -> &str {
+        &self.row.user_id
+    }
+
+    async fn run_cells(&self, jobs: Option<usize>) -> Result<(), Stop> {
+        let jobs = jobs.unwrap_or(self.spec.jobs).max(1);
+        let cells = self.spec.cells();
+        let total = cells.len();
+        let results: Vec<(Cell, Result<(), Stop>)> = stream::iter(cells)
+            .map(|cell| async move {
+                let result = self.run_cell(&cell).await;
+                (cell, result)
+            })
+            .buffer_unordered(jobs)
+            .collect()
+            .await;
+        let mut failures = Vec::new();
+        let mut cancelled = false;
+        for (cell, result) in results {
+            match result {
+                Ok(()) => {}
+                Err(Stop::Cancelled) => cancelled = true,
+                Err(Stop::Failed(message)) => failures.push(format!("{cell}: {message}")),
+                Err(Stop::Service(e)) => return Err(Stop::Service(e)),
+            }
+        }
+        if let Some(first) = failures.first() {
+            return Err(Stop::Failed(format!(
+                "{} of {total} cells failed (resume to try again); {first}",
+                failures.len()
+            )));
+        }
+        if cancelled {
+            return Err(Stop::Cancelled);
+        }
+        Ok(())
+    }
+
+    fn mark(&self, cell: &Cell, state: CellState, error: Option<String>) {
+        {
+            let mut cells = self.x.inner.cells.lock().expect("cells lock");
+            let live = cells.entry(self.id().to_string()).or_default();
+            if state == CellState::Done {
+                live.remove(cell);
+            } else {
+                live.insert(cell.clone(), (state, error.clone()));
+            }
+        }
+        self.x.emit(ExperimentEvent::Cell {
+            experiment_id: self.id().to_string(),
+            domain: cell.domain.clone(),
+            method: cell.method,
+            seed: cell.seed,
+            state,
+            error,
+        });
+    }
+
+    async fn run_cell(&self, cell: &Cell) -> Result<(), Stop> {
+        let store = &self.x.inner.store;
+        let done = store
+            .cell_episodes(
+                self.id(),
+                &cell.domain,
+                cell.method.name(),
+                cell.seed as i64,
+            )
+            .await?
+            .len();
+        if done >= self.spec.episodes {
+            return Ok(());
+        }
+        self.mark(cell, CellState::Running, None);
+        let result = self.episodes(cell, done).await;
+        match &result {
+            Ok(()) => self.mark(cell, CellState::Done, None),
+            Err(Stop::Failed(message)) => self.mark(cell, CellState::Failed, Some(message.clone())),
+            Err(Stop::Cancelled) => self.mark(cell, CellState::Cancelled, None),
+            Err(Stop::Service(e)) => self.mark(cell, CellState::Failed, Some(e.to_string())),
+        }
+        result
+    }
+
+    async fn episodes(&self, cell: &Cell, first: usize) -> Result<(), Stop> {
+        let store = &self.x.inner.store;
+        let dc = &self.domains[&cell.domain];
+        for k in first..self.spec.episodes {
+            if self.token.is_cancelled() {
+                return Err(Stop::Cancelled);
+            }
+            let ws = world_seed(cell.seed, k);
+            let played = self.play(cell, dc, k, ws).await?;
+            let keeps_trajectory = matches!(cell.method, Method::Ours | Method::OursOnline);
+            let (result, failure) = match played.result {
+                Ok(r) => (r, None),
+                Err(f) => (EpisodeResult::new(), Some(f)),
+            };
+            let initial_state = match result.trajectory.first() {
+                Some(step) => step.state.clone(),
+                None => self.initial_state(dc, ws).await?,
+            };
+            let row = EpisodeRow {
+                experiment_id: self.id().to_string(),
+                domain: cell.domain.clone(),
+                method: cell.method.name().to_string(),
+                seed: cell.seed as i64,
+                episode: k as i64,
+                world_seed: ws as i64,
+                total_return: result.total_return,
+                discounted_return: result.discounted_return,
+                steps: result.steps as i64,
+                success: result.success,
+                random_actions: result.random_actions as i64,
+                models: played.models,
+                model_set_id: played.model_set_id,
+                llm_calls: played.llm_calls,
+                tokens: played.tokens,
+                failure,
+                initial_state: initial_state.to_string(),
+                trajectory: (keeps_trajectory && !result.trajectory.is_empty())
+                    .then(|| serde_json::to_string(&result.trajectory).expect("steps serialize")),
+                wall_ms: played.wall.as_millis() as i64,
+                planner_ms: played.planner.as_millis() as i64,
+                created_at: String::new(),
+            };
+            store.insert_experiment_episode(&row).await?;
+            self.x.emit(ExperimentEvent::Episode {
+                experiment_id: self.id().to_string(),
+                domain: cell.domain.clone(),
+                method: cell.method,
+                seed: cell.seed,
+                episode: k,
+                world_seed: ws,
+                discounted_return: result.discounted_return,
+                success: result.success,
+                steps: result.steps,
+                llm_calls: row.llm_calls,
+                tokens: row.tokens,
+            });
+        }
+        Ok(())
+    }
+
+    /// The world's first state, for an episode that left no trajectory.
+    async fn initial_state(&self, dc: &DomainCtx, ws: u64) -> Result<serde_json::Value, Stop> {
+        let oracle = dc.oracle.clone();
+        tokio::task::spawn_blocking(move || SeededWorld::start(&oracle, ws)?.state_json())
+            .await
+            .map_err(|e| Stop::Service(ExperimentError::Service(e.to_string())))?
+            .map_err(|f| Stop::Failed(format!("the world failed while running: {f}")))
+    }
+
+    async fn play(&self, cell: &Cell, dc: &DomainCtx, k: usize, ws: u64) -> Result<Played, Stop> {
+        let named = |ran: Timed, models: &str| Played {
+            result: Ok(ran.result),
+            models: models.to_string(),
+            model_set_id: None,
+            llm_calls: 0,
+            tokens: 0,
+            wall: ran.wall,
+            planner: ran.planner,
+        };
+        Ok(match cell.method {
+            Method::Oracle => {
+                let result = self
+                    .plan(dc, dc.oracle.clone(), ws)
+                    .await?
+                    .map_err(|f| Stop::Failed(format!("the oracle failed while running: {f}")))?;
+                named(result, "oracle")
+            }
+            Method::UniformPrior => {
+                let program = self.uniform_prior(dc).await?;
+                let result = self.plan(dc, program, ws).await?.map_err(|f| {
+                    Stop::Failed(format!("the uniform prior failed while running: {f}"))
+                })?;
+                named(result, "uniform-prior")
+            }
+            Method::Random => named(self.act(dc, ws, RandomPolicy).await?.0, "random"),
+            Method::BehaviorCloning => {
+                let table = dc
+                    .cloning
+                    .as_ref()
+                    .expect("prepared for behavior cloning")
+                    .as_ref()
+                    .clone();
+                named(self.act(dc, ws, table).await?.0, "behavior-cloning")
+            }
+            Method::DirectLlm => {
+                let (ran, calls, tokens) = self.direct(cell, dc, k, ws).await?;
+                Played {
+                    llm_calls: calls,
+                    tokens,
+                    ..named(ran, "direct-llm")
+                }
+            }
+            Method::Tabular => {
+                let learned = self.tabular(&cell.domain, cell.seed).await?;
+                self.planned(dc, &learned, ws, k == 0, false).await?
+            }
+            Method::OursOffline => {
+                let learned = self.offline(&cell.domain, cell.seed).await?;
+                self.planned(dc, &learned, ws, k == 0, true).await?
+            }
+            Method::Ours => {
+                let learned = match k {
+                    0 => self.offline(&cell.domain, cell.seed).await?,
+                    _ => self.online(cell, dc, Role::Ours, k - 1).await?,
+                };
+                self.planned(dc, &learned, ws, true, true).await?
+            }
+            Method::OursOnline => match k {
+                // No model exists yet: the first episode acts at random.
+                0 => named(self.act(dc, ws, RandomPolicy).await?.0, "random"),
+                _ => {
+                    let learned = self.online(cell, dc, Role::OursOnline, k - 1).await?;
+                    self.planned(dc, &learned, ws, true, true).await?
+                }
+            },
+        })
+    }
+
+    /// An episode planned with a learned model set; its learning run's LLM calls are counted on
+    /// the first episode that used it (`counted`), and only for an LLM's run (`asks`).
+    async fn planned(
+        &self,
+        dc: &DomainCtx,
+        learned: &Learned,
+        ws: u64,
+        counted: bool,
+        asks: bool,
+    ) -> Result<Played, Stop> {
+        let start = Instant::now();
+        let (result, wall, planner) = match &learned.program {
+            Ok(program) => match self.plan(dc, program.clone(), ws).await? {
+                Ok(ran) => (Ok(ran.result), ran.wall, ran.planner),
+                Err(f) => (
+                    Err(format!("the learned models failed while running: {f}")),
+                    start.elapsed(),
+                    Duration::ZERO,
+                ),
+            },
+            Err(e) => (Err(e.clone()), Duration::ZERO, Duration::ZERO),
+        };
+        let (llm_calls, tokens) = if counted && asks {
+            (learned.llm_calls, learned.tokens)
+        } else {
+            (0, 0)
+        };
+        Ok(Played {
+            result,
+            models: learned.digest.clone(),
+            model_set_id: Some(learned.model_set_id.clone()),
+            llm_calls,
+            tokens,
+            wall,
+            planner,
+        })
+    }
+
+    /// One episode planned with `models` in the domain's world, and its time in planner calls
+    /// (`episode::run_episode_on`, seeded as `episode::run_episode_with` seeds it).
+    async fn plan(
+        &self,
+        dc: &DomainCtx,
+        models: Arc<Program>,
+        ws: u64,
+    ) -> Result<Result<Timed, RunFailure>, Stop> {
+        let (domain, world, settings) = (dc.domain.clone(), dc.oracle.clone(), dc.settings);
+        tokio::task::spawn_blocking(move || {
+            let start = Instant::now();
+            // The episode reseeds the model before every draw.
+            let mut model = SandboxModel::instantiate(&models, 0)?;
+            let mut codec = models.instantiate(0)?;
+            let mut planner = Duration::ZERO;
+            let result = episode::run_episode_on(
+                &domain,
+                &world,
+                &mut model,
+                &mut codec,
+                &settings,
+                ws,
+                |_| {},
+                |d| planner += d,
+            )?;
+            Ok(Timed {
+                result,
+                wall: start.elapsed(),
+                planner,
+            })
+        })
+        .await
+        .map_err(|e| Stop::Service(ExperimentError::Service(e.to_string())))
+    }
+
+    /// One episode with `policy` choosing the actions; the policy comes back (with its counts).
+    async fn act<P: Policy + Send + 'static>(
+        &self,
+        dc: &DomainCtx,
+        ws: u64,
+        mut policy: P,
+    ) -> Result<(Timed, P), Stop> {
+        let (domain, world) = (dc.domain.clone(), dc.oracle.clone());
+        let max_steps = dc.settings.max_steps;
+        let (result, wall, policy) = tokio::task::spawn_blocking(move || {
+            let start = Instant::now();
+            let result = run_policy_episode(&domain, &world, ws, max_steps, &mut policy);
+            (result, start.elapsed(), policy)
+        })
+        .await
+        .map_err(|e| Stop::Service(ExperimentError::Service(e.to_string())))?;
+        match result {
+            Ok(result) => Ok((
+                Timed {
+                    result,
+                    wall,
+                    planner: Duration::ZERO,
+                },
+                policy,
+            )),
+            Err(PolicyEpisodeError::Policy(PolicyError::Cancelled)) => Err(Stop::Cancelled),
+            Err(e) => Err(Stop::Failed(e.to_string())),
+        }
+    }
+
+    async fn direct(
+        &self,
+        cell: &Cell,
+        dc: &DomainCtx,
+        k: usize,
+        ws: u64,
+    ) -> Result<(Timed, i64, i64), Stop> {
+        let store = &self.x.inner.store;
+        let method = cell.method.name();
+        let seed = cell.seed as i64;
+        let source = match &self.spec.proposer {
+            Some(ProposerChoice::Openai) => {
+                ActionSource::Llm(self.x.inner.llm.clone().ok_or_else(|| {
+                    Stop::Failed("no LLM is configured: set LLM_BASE_URL and LLM_MODEL".into())
+                })?)
+            }
+            Some(ProposerChoice::Scripted(text)) => ActionSource::Scripted(split_script(text).1),
+            Some(ProposerChoice::Replay(original)) => ActionSource::Replay {
+                experiment_id: original.clone(),
+                recorded: store
+                    .action_exchanges(original, &cell.domain, method, seed, k as i64)
+                    .await?
+                    .into_iter()
+                    .map(|r| ((r.step, r.attempt), r))
+                    .collect(),
+            },
+            None => return Err(Stop::Failed("direct-llm needs a proposer".into())),
+        };
+        let stored = store
+            .action_exchanges(self.id(), &cell.domain, method, seed, k as i64)
+            .await?;
+        let policy = DirectLlm::new(
+            DirectPrompt::new(&dc.domain, &dc.demos),
+            source,
+            store.clone(),
+            ExchangeKey {
+                experiment_id: self.id().to_string(),
+                domain: cell.domain.clone(),
+                method: method.to_string(),
+                seed,
+                episode: k as i64,
+            },
+            stored,
+            tokio::runtime::Handle::current(),
+            self.token.clone(),
+        );
+        let (result, policy) = self.act(dc, ws, policy).await?;
+        Ok((result, policy.calls as i64, policy.tokens))
+    }
+
+    /// The oracle with the domain's hand-made initial model, built once per drive.
+    async fn uniform_prior(&self, dc: &DomainCtx) -> Result<Arc<Program>, Stop> {
+        let cell = once(&self.uniform, &dc.domain.name().to_string());
+        cell.get_or_try_init(|| async {
+            let read = |name: &str| {
+                std::fs::read_to_string(dc.domain.dir.join(name))
+                    .map_err(|e| Stop::Failed(format!("{}: {name}: {e}", dc.domain.name())))
+            };
+            let prior = read(UNIFORM_PRIOR_FILE)?;
+            let oracle = read("oracle.rs")?;
+            let combined = crate::guest::modelset::combine(&[
+                (ModelKind::Initial, &prior),
+                (ModelKind::Transition, &oracle),
+                (ModelKind::Observation, &oracle),
+                (ModelKind::Reward, &oracle),
+            ])
+            .map_err(|e| {
+                Stop::Failed(format!("{}: {UNIFORM_PRIOR_FILE}: {e}", dc.domain.name()))
+            })?;
+            let built = self
+                .x
+                .inner
+                .programs
+                .build(&dc.domain.api, &combined, &ModelKind::ALL)
+                .await
+                .map_err(|e| Stop::Service(ExperimentError::Service(e.to_string())))?;
+            built.program.map_err(|f| {
+                Stop::Failed(format!(
+                    "{}: {UNIFORM_PRIOR_FILE} does not build ({}): {}",
+                    dc.domain.name(),
+                    f.outcome(),
+                    f.diagnostics()
+                ))
+            })
+        })
+        .await
+        .cloned()
+    }
+
+    /// The proposer of the experiment's own learning runs (a replay has none: it replays runs).
+    fn learning_proposer(&self) -> Result<ProposerSpec, Stop> {
+        match &self.spec.proposer {
+            Some(ProposerChoice::Openai) => Ok(ProposerSpec::Openai),
+            Some(ProposerChoice::Scripted(text)) => {
+                Ok(ProposerSpec::Scripted(split_script(text).0))
+            }
+            _ => Err(Stop::Failed("learning needs a proposer".into())),
+        }
+    }
+
+    /// The replayed experiment's run under the same role, for a replay.
+    async fn original_run(
+        &self,
+        domain: &str,
+        seed: usize,
+        role: Role,
+        after: i64,
+    ) -> Result<Option<RunPlan>, Stop> {
+        let Some(original) = &self.original else {
+            return Ok(None);
+        };
+        let run_id = self
+            .x
+            .inner
+            .store
+            .experiment_run(&original.id, domain, seed as i64, role.name(), after)
+            .await?
+            .ok_or_else(|| {
+                Stop::Failed(format!(
+                    "the replayed experiment {} made no {} run for {domain} seed {seed} after episode {after}",
+                    original.id,
+                    role.name()
+                ))
+            })?;
+        Ok(Some(RunPlan::Replay { run_id }))
+    }
+
+    async fn offline(&self, domain: &str, seed: usize) -> Result<Arc<Learned>, Stop> {
+        let plan = match self.original_run(domain, seed, Role::Offline, -1).await? {
+            Some(plan) => plan,
+            None => RunPlan::New {
+                dataset_id: self.dataset(domain, seed, "demos").await?,
+                proposer: self.learning_proposer()?,
+                continue_from: None,
+            },
+        };
+        self.learned(domain, seed, Role::Offline, -1, plan).await
+    }
+
+    async fn tabular(&self, domain: &str, seed: usize) -> Result<Arc<Learned>, Stop> {
+        let plan = RunPlan::New {
+            dataset_id: self.dataset(domain, seed, "demos").await?,
+            proposer: ProposerSpec::Tabular,
+            continue_from: None,
+        };
+        self.learned(domain, seed, Role::Tabular, -1, plan).await
+    }
+
+    /// The run made after episode `after` of an online cell: its dataset brought up to the
+    /// cell's episodes so far, learning continued from the run before it.
+    async fn online(
+        &self,
+        cell: &Cell,
+        dc: &DomainCtx,
+        role: Role,
+        after: usize,
+    ) -> Result<Arc<Learned>, Stop> {
+        let (domain, seed) = (cell.domain.as_str(), cell.seed);
+        let after_key = after as i64;
+        let existing = once(&self.learned, &(domain.to_string(), seed, role, after_key));
+        if let Some(learned) = existing.get() {
+            return Ok(learned.clone());
+        }
+        let plan = match self.original_run(domain, seed, role, after_key).await? {
+            Some(plan) => plan,
+            None => {
+                let store = &self.x.inner.store;
+                let previous = match (role, after) {
+                    (Role::Ours, 0) => Some(self.offline(domain, seed).await?.run_id.clone()),
+                    (_, 0) => None,
+                    _ => Some(
+                        store
+                            .experiment_run(self.id(), domain, seed as i64, role.name(), after_key - 1)
+                            .await?
+                            .ok_or_else(|| {
+                                Stop::Service(ExperimentError::Store(StoreError::Corrupt(format!(
+                                    "experiment {}: episode {after} of {cell} was played without the {} run it planned with",
+                                    self.id(),
+                                    role.name()
+                                ))))
+                            })?,
+                    ),
+                };
+                let (dataset_role, base) = match role {
+                    Role::Ours => ("ours", dc.demos.len()),
+                    _ => ("ours-online", 0),
+                };
+                let dataset_id = self.dataset(domain, seed, dataset_role).await?;
+                self.sync_dataset(cell, &dataset_id, after, base).await?;
+                RunPlan::New {
+                    dataset_id,
+                    proposer: self.learning_proposer()?,
+                    continue_from: previous,
+                }
+            }
+        };
+        self.learned(domain, seed, role, after_key, plan).await
+    }
+
+    /// Appends to an online dataset the cell's finished episodes 0..=`after` it lacks (those
+    /// that left a trajectory), after its first `base` episodes (the demonstrations).
+    async fn sync_dataset(
+        &self,
+        cell: &Cell,
+        dataset_id: &str,
+        after: usize,
+        base: usize,
+    ) -> Result<(), Stop> {
+        let store = &self.x.inner.store;
+        let mut episodes = Vec::new();
+        for row in store
+            .cell_episodes(
+                self.id(),
+                &cell.domain,
+                cell.method.name(),
+                cell.seed as i64,
+            )
+            .await?
+        {
+            if row.episode as usize > after {
+                break;
+            }
+            if let Some(text) = &row.trajectory {
+                let steps: Episode = serde_json::from_str(text).map_err(|e| {
+                    StoreError::Corrupt(format!(
+                        "trajectory of {cell} episode {}: {e}",
+                        row.episode
+                    ))
+                })?;
+                episodes.push(steps);
+            }
+        }
+        let have = store
+            .dataset(self.user(), dataset_id)
+            .await?
+            .ok_or_else(|| StoreError::Corrupt(format!("dataset {dataset_id} is gone")))?
+            .episodes as usize;
+        let want = base + episodes.len();
+        if have < base || have > want {
+            return Err(StoreError::Corrupt(format!(
+                "dataset {dataset_id} of {cell} has {have} episodes; {want} were expected"
+            ))
+            .into());
+        }
+        if have < want {
+            store
+                .add_episodes(dataset_id, &episodes[have - base..], "online")
+                .await?;
+        }
+        Ok(())
+    }
+
+    /// The dataset of (domain, seed, role): recorded, else found by its name, else made (the
+    /// demonstrations, or nothing for `ours-online`) and recorded.
+    async fn dataset(&self, domain: &str, seed: usize, role: &'static str) -> Result<String, Stop> {
+        let cell = once(&self.datasets, &(domain.to_string(), seed, role));
+        cell.get_or_try_init(|| async {
+            let store = &self.x.inner.store;
+            if let Some(id) = store
+                .experiment_dataset(self.id(), domain, seed as i64, role)
+                .await?
+            {
+                return Ok(id);
+            }
+            let name = format!("experiment {}: {domain}, seed {seed}, {role}", self.id());
+            let found = store
+                .datasets(self.user())
+                .await?
+                .into_iter()
+                .find(|d| d.name == name && d.domain == domain);
+            let id = match found {
+                Some(d) => d.id,
+                None => {
+                    let episodes: &[Episode] = match role {
+                        "ours-online" => &[],
+                        _ => &self.domains[domain].demos,
+                    };
+                    store
+                        .create_dataset(self.user(), domain, &name, episodes, "demos")
+                        .await?
+                        .id
+                }
+            };
+            store
+                .record_experiment_dataset(self.id(), domain, seed as i64, role, &id)
+                .await?;
+            Ok::<_, Stop>(id)
+        })
+        .await
+        .cloned()
+    }
+
+    /// The learning run of (domain, seed, role, after), learned to its end and built: recorded,
+    /// else found again (made by a process that stopped before recording it), else made with
+    /// `plan`; once per drive.
+    async fn learned(
+        &self,
+        domain: &str,
+        seed: usize,
+        role: Role,
+        after: i64,
+        plan: RunPlan,
+    ) -> Result<Arc<Learned>, Stop> {
+        let cell = once(&self.learned, &(domain.to_string(), seed, role, after));
+        cell.get_or_try_init(|| async {
+            let start = Instant::now();
+            let store = &self.x.inner.store;
+            let run_id = match store
+                .experiment_run(self.id(), domain, seed as i64, role.name(), after)
+                .await?
+            {
+                Some(id) => id,
+                None => {
+                    let id = match self.unrecorded_run(&plan).await? {
+                        Some(id) => id,
+                        None => self.create_run(seed, &plan).await?,
+                    };
+                    store
+                        .record_experiment_run(&ExperimentRunRow {
+                            experiment_id: self.id().to_string(),
+                            domain: domain.to_string(),
+                            seed: seed as i64,
+                            role: role.name().to_string(),
+                            after,
+                            run_id: id.clone(),
+                            wall_ms: 0,
+                        })
+                        .await?;
+                    id
+                }
+            };
+            let summary = self.learn_to_end(&run_id).await?;
+            self.x.emit(ExperimentEvent::Learning {
+                experiment_id: self.id().to_string(),
+                domain: domain.to_string(),
+                seed,
+                role: role.name().to_string(),
+                after,
+                run_id: run_id.clone(),
+                state: summary.state,
+            });
+            if summary.state != RunState::Succeeded {
+                return Err(Stop::Failed(format!(
+                    "learning run {run_id} ({} of {domain} seed {seed}) {}: {}",
+                    role.name(),
+                    summary.state.as_str(),
+                    summary.error.clone().unwrap_or_default()
+                )));
+            }
+            let built = self.build(domain, &summary).await.map(Arc::new);
+            store
+                .add_experiment_run_wall(
+                    self.id(),
+                    domain,
+                    seed as i64,
+                    role.name(),
+                    after,
+                    start.elapsed().as_millis() as i64,
+                )
+                .await?;
+            built
+        })
+        .await
+        .cloned()
+    }
+
+    /// A run this experiment made for `plan` but did not record (its process stopped between
+    /// the two): the same dataset, proposer and continued run, made since the experiment began,
+    /// recorded by no experiment.
+    async fn unrecorded_run(&self, plan: &RunPlan) -> Result<Option<String>, Stop> {
+        let store = &self.x.inner.store;
+        for run in store.runs(self.user()).await? {
+            if run.created_at < self.row.created_at {
+                continue;
+            }
+            let Ok(settings) = serde_json::from_str::<RunSettings>(&run.settings) else {
+                continue;
+            };
+            let matches = match plan {
+                RunPlan::New {
+                    dataset_id,
+                    proposer,
+                    continue_from,
+                } => {
+                    &run.dataset_id == dataset_id
+                        && &settings.proposer == proposer
+                        && &settings.continue_from == continue_from
+                }
+                RunPlan::Replay { run_id } => {
+                    settings.proposer == ProposerSpec::Replay(run_id.clone())
+                }
+            };
+            if matches && !store.run_recorded(&run.id).await? {
+                return Ok(Some(run.id));
+            }
+        }
+        Ok(None)
+    }
+
+    async fn create_run(&self, seed: usize, plan: &RunPlan) -> Result<String, Stop> {
+        let request = match plan {
+            RunPlan::New {
+                dataset_id,
+                proposer,
+                continue_from,
+            } => RunRequest {
+                dataset_id: Some(dataset_id.clone()),
+                kinds: None,
+                proposer: proposer.clone(),
+                budget: self.spec.budget,
+                smoothing: self.spec.smoothing,
+                seed: Some(seed as u64),
+                continue_from: continue_from.clone(),
+            },
+            RunPlan::Replay { run_id } => RunRequest {
+                dataset_id: None,
+                kinds: None,
+                proposer: ProposerSpec::Replay(run_id.clone()),
+                budget: None,
+                smoothing: None,
+                seed: None,
+                continue_from: None,
+            },
+        };
+        match self.x.inner.learner.create_run(self.user(), request).await {
+            Ok(run) => Ok(run.id),
+            Err(LearnError::Store(e)) => Err(e.into()),
+            Err(e) => Err(Stop::Failed(format!("a learning run could not start: {e}"))),
+        }
+    }
+
+    /// Drives run `run_id` to its end (waiting, if another task of this process drives it).
+    async fn learn_to_end(&self, run_id: &str) -> Result<RunSummary, Stop> {
+        let learner = &self.x.inner.learner;
+        loop {
+            if self.token.is_cancelled() {
+                return Err(Stop::Cancelled);
+            }
+            match learner.drive(run_id).await {
+                Ok(summary) => return Ok(summary),
+                Err(LearnError::Busy(_)) => {
+                    tokio::select! {
+                        _ = tokio::time::sleep(Duration::from_millis(250)) => {}
+                        _ = self.token.cancelled() => return Err(Stop::Cancelled),
+                    }
+                    if let Some(run) = self.x.inner.store.run_any(run_id).await? {
+                        if matches!(run.state.as_str(), "succeeded" | "cancelled") {
+                            return learner
+                                .summary(&run)
+                                .await
+                                .map_err(|e| Stop::Service(e.into()));
+                        }
+                    }
+                }
+                Err(LearnError::Store(e)) => return Err(e.into()),
+                Err(e) => return Err(Stop::Failed(format!("learning run {run_id}: {e}"))),
+            }
+        }
+    }
+
+    /// A finished run's model set, built, with its digest and its LLM accounting.
+    async fn build(&self, domain: &str, summary: &RunSummary) -> Result<Learned, Stop> {
+        let store = &self.x.inner.store;
+        let set_id = summary.model_set_id.clone().ok_or_else(|| {
+            StoreError::Corrupt(format!("run {} succeeded without a model set", summary.id))
+        })?;
+        let set = store
+            .model_set(self.user(), &set_id)
+            .await?
+            .ok_or_else(|| StoreError::Corrupt(format!("model set {set_id} is gone")))?;
+        let dc = &self.domains[domain];
+        let programs: serde_json::Value = serde_json::from_str(&set.programs)
+            .map_err(|e| StoreError::Corrupt(format!("model set {set_id}: {e}")))?;
+        // A learned kind without a program would be filled in from the oracle: not this method.
+        let missing: Vec<&str> = summary
+            .kinds
+            .keys()
+            .map(|k| k.name())
+            .filter(|k| programs[*k]["source"].as_str().is_none())
+            .collect();
+        let program = if !missing.is_empty() {
+            Err(format!(
+                "model set {set_id} has no learned program for {}",
+                missing.join(", ")
+            ))
+        } else {
+            match crate::app::modelsets::program(&self.x.inner.programs, &dc.domain, &set).await {
+                Ok(program) => Ok(program),
+                Err(ModelSetError::Build(e)) => Err(format!("model set {set_id}: {e}")),
+                Err(e) => return Err(Stop::Failed(format!("model set {set_id}: {e}"))),
+            }
+        };
+        Ok(Learned {
+            run_id: summary.id.clone(),
+            model_set_id: set_id,
+            program,
+            digest: digest(&programs),
+            llm_calls: summary.kinds.values().map(|k| k.llm_calls as i64).sum(),
+            tokens: summary.kinds.values().map(|k| k.tokens).sum(),
+        })
+    }
+}
+
+/// `sha256:` and the first 16 hex digits of the hash of a model set's sources, kind by kind: the
+/// same programs give the same name in any experiment.
+fn digest(programs: &serde_json::Value) -> String {
+    let mut hasher = Sha256::new();
+    for kind in ModelKind::ALL {
+        hasher.update(kind.name().as_bytes());
+        hasher.update([0]);
+        if let Some(source) = programs[kind.name()]["source"].as_str() {
+            hasher.update(source.as_bytes());
+        }
+        hasher.update([0]);
+    }
+    format!("sha256:{}", &hex::encode(hasher.finalize())[..16])
+}

@@ -1,0 +1,352 @@
+//! The paper's results figure as SVG text: one group of bars per domain, one bar per method
+//! (its mean normalized discounted return), standard-error whiskers, a legend and labelled axes.
+//! The title names the grid and the proposer; a method whose answers were hand-written or
+//! replayed says so in the legend. Pure: a [`ResultsDocument`] in, a string out.
+
+use std::fmt::Write;
+
+use super::results::{ResultsDocument, SummaryRow};
+use super::spec::Method;
+
+/// The lowest normalized return the axis shows.
+const FLOOR: f64 = -1.0;
+
+/// A colour per method (the Okabe–Ito palette, with greys for the oracle and random).
+fn colour(method: Method) -> &'static str {
+    match method {
+        Method::Oracle => "#4d4d4d",
+        Method::Ours => "#0072b2",
+        Method::OursOffline => "#56b4e9",
+        Method::OursOnline => "#009e73",
+        Method::UniformPrior => "#f0e442",
+        Method::Tabular => "#e69f00",
+        Method::BehaviorCloning => "#cc79a7",
+        Method::DirectLlm => "#d55e00",
+        Method::Random => "#b3b3b3",
+    }
+}
+
+/// `text` safe inside SVG text and attributes.
+fn escape(text: &str) -> String {
+    text.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
+        .replace('"', "&quot;")
+}
+
+/// A tick step that gives about five to ten ticks over `span`.
+fn tick_step(span: f64) -> f64 {
+    [
+        0.1, 0.2, 0.25, 0.5, 1.0, 2.0, 2.5, 5.0, 10.0, 20.0, 50.0, 100.0,
+    ]
+    .into_iter()
+    .find(|s| span / s <= 10.0)
+    .unwrap_or(span / 10.0)
+}
+
+/// The figure of `doc`'s summary. Bars exist for every (domain, method) with a normalized mean;
+/// a domain whose oracle has no positive mean is left out (and the caption says so).
+pub fn render(doc: &ResultsDocument) -> String {
+    let bars: Vec<&SummaryRow> = doc
+        .summary
+        .iter()
+        .filter(|s| s.mean_normalized_return.is_some())
+        .collect();
+    let mut domains: Vec<&str> = Vec::new();
+    for dm in &doc.grid {
+        if bars.iter().any(|b| b.domain == dm.domain) {
+            domains.push(&dm.domain);
+        }
+    }
+    let methods: Vec<Method> = Method::ALL
+        .into_iter()
+        .filter(|m| bars.iter().any(|b| b.method == *m))
+        .collect();
+    let skipped: Vec<&str> = doc
+        .grid
+        .iter()
+        .map(|d| d.domain.as_str())
+        .filter(|d| !domains.contains(d))
+        .collect();
+
+    let gap = 22.0;
+    let groups = domains.len().max(1) as f64;
+    let per_group = methods.len().max(1) as f64;
+    // Wide enough for the title even with one or two domains; bars widen to fill it.
+    let plot_w = ((per_group * 14.0 + gap) * groups).max(480.0);
+    let group_w = plot_w / groups;
+    let bar_w = ((group_w - gap) / per_group).min(26.0);
+    let (left, top, plot_h, bottom) = (78.0, 64.0, 300.0, 110.0);
+    let legend_w = 230.0;
+    let width = left + plot_w + 24.0 + legend_w;
+    let height = top + plot_h + bottom;
+
+    // Below the floor (a return far worse than nothing, as RockSample's penalties give) a bar is
+    // cut at the axis and its value written beside it, so one domain does not flatten the rest.
+    let lo = bars
+        .iter()
+        .map(|b| b.mean_normalized_return.unwrap_or(0.0) - b.standard_error.unwrap_or(0.0))
+        .fold(0.0_f64, f64::min)
+        .max(FLOOR);
+    let hi = bars
+        .iter()
+        .map(|b| b.mean_normalized_return.unwrap_or(0.0) + b.standard_error.unwrap_or(0.0))
+        .fold(1.0_f64, f64::max);
+    let step = tick_step(hi - lo);
+    let lo = (lo / step).floor() * step;
+    let hi = ((hi * 1.02) / step).ceil() * step;
+    let y = |v: f64| top + plot_h * (hi - v.max(lo)) / (hi - lo);
+
+    let mut svg = String::new();
+    let _ = writeln!(
+        svg,
+        r#"<svg xmlns="http://www.w3.org/2000/svg" width="{width:.0}" height="{height:.0}" viewBox="0 0 {width:.0} {height:.0}" font-family="Helvetica, Arial, sans-serif" font-size="12">"#
+    );
+    let title = format!(
+        "Discounted return normalized by the oracle's, {} learning seed{} × {} episode{}",
+        doc.seeds,
+        if doc.seeds == 1 { "" } else { "s" },
+        doc.episodes_per_seed,
+        if doc.episodes_per_seed == 1 { "" } else { "s" },
+    );
+    let _ = writeln!(
+        svg,
+        "<title>{} (proposer: {})</title>",
+        escape(&title),
+        escape(&doc.proposer_label)
+    );
+    let _ = writeln!(
+        svg,
+        r#"<rect x="0" y="0" width="{width:.0}" height="{height:.0}" fill="white"/>"#
+    );
+    let _ = writeln!(
+        svg,
+        r#"<text x="{:.1}" y="24" font-size="15" font-weight="bold">{}</text>"#,
+        left,
+        escape(&title)
+    );
+    let _ = writeln!(
+        svg,
+        r#"<text class="proposer" x="{:.1}" y="44" font-size="12">proposer: {}</text>"#,
+        left,
+        escape(&doc.proposer_label)
+    );
+
+    // Grid lines and the y axis.
+    let mut v = lo;
+    while v <= hi + step / 2.0 {
+        let yy = y(v);
+        let stroke = if v.abs() < step / 1e6 { "#333" } else { "#ddd" };
+        let _ = writeln!(
+            svg,
+            r#"<line x1="{left:.1}" y1="{yy:.1}" x2="{:.1}" y2="{yy:.1}" stroke="{stroke}" stroke-width="1"/>"#,
+            left + plot_w
+        );
+        let _ = writeln!(
+            svg,
+            r#"<text x="{:.1}" y="{:.1}" text-anchor="end">{}</text>"#,
+            left - 6.0,
+            yy + 4.0,
+            format_tick(v, step)
+        );
+        v += step;
+    }
+    let _ = writeln!(
+        svg,
+        r##"<line x1="{left:.1}" y1="{top:.1}" x2="{left:.1}" y2="{:.1}" stroke="#333"/>"##,
+        top + plot_h
+    );
+    let _ = writeln!(
+        svg,
+        r#"<text class="y-label" transform="translate(22 {:.1}) rotate(-90)" text-anchor="middle">normalized discounted return (mean ± s.e.)</text>"#,
+        top + plot_h / 2.0
+    );
+
+    // The bars, group by group.
+    for (g, domain) in domains.iter().enumerate() {
+        let group_x = left + g as f64 * group_w + gap / 2.0;
+        let present: Vec<Method> = methods
+            .iter()
+            .copied()
+            .filter(|m| bars.iter().any(|b| b.domain == *domain && b.method == *m))
+            .collect();
+        let offset = (group_w - gap - present.len() as f64 * bar_w) / 2.0;
+        for (i, method) in present.iter().enumerate() {
+            let bar = bars
+                .iter()
+                .find(|b| b.domain == *domain && b.method == *method)
+                .expect("present");
+            let mean = bar.mean_normalized_return.unwrap_or(0.0);
+            let x = group_x + offset + i as f64 * bar_w;
+            let (y0, y1) = (y(0.0), y(mean));
+            let _ = writeln!(
+                svg,
+                r#"<rect class="bar" data-domain="{}" data-method="{}" x="{x:.1}" y="{:.1}" width="{:.1}" height="{:.1}" fill="{}"><title>{} / {}: {:.3}{} ({} episodes, success {:.0}%)</title></rect>"#,
+                escape(domain),
+                method.name(),
+                y0.min(y1),
+                bar_w - 2.0,
+                (y0 - y1).abs().max(1.5),
+                colour(*method),
+                escape(domain),
+                method.name(),
+                mean,
+                bar.standard_error
+                    .map(|s| format!(" ± {s:.3}"))
+                    .unwrap_or_default(),
+                bar.episodes,
+                100.0 * bar.success_rate
+            );
+            if mean < lo {
+                let _ = writeln!(
+                    svg,
+                    r#"<text class="cut" transform="translate({:.1} {:.1}) rotate(-90)" font-size="9" text-anchor="start">{mean:.2}</text>"#,
+                    x + bar_w / 2.0 + 2.0,
+                    y(lo) - 3.0,
+                );
+            }
+            if let Some(se) = bar.standard_error.filter(|s| *s > 0.0) {
+                let cx = x + (bar_w - 2.0) / 2.0;
+                let (ya, yb) = (y(mean - se), y(mean + se));
+                let _ = writeln!(
+                    svg,
+                    r##"<g class="whisker" stroke="#222" stroke-width="1"><line x1="{cx:.1}" y1="{ya:.1}" x2="{cx:.1}" y2="{yb:.1}"/><line x1="{:.1}" y1="{ya:.1}" x2="{:.1}" y2="{ya:.1}"/><line x1="{:.1}" y1="{yb:.1}" x2="{:.1}" y2="{yb:.1}"/></g>"##,
+                    cx - 3.0,
+                    cx + 3.0,
+                    cx - 3.0,
+                    cx + 3.0
+                );
+            }
+        }
+        let label_x = left + (g as f64 + 0.5) * group_w;
+        let label_y = top + plot_h + 16.0;
+        let _ = writeln!(
+            svg,
+            r#"<text class="x-label" transform="translate({label_x:.1} {label_y:.1}) rotate(-30)" text-anchor="end">{}</text>"#,
+            escape(domain)
+        );
+    }
+    let _ = writeln!(
+        svg,
+        r#"<text x="{:.1}" y="{:.1}" text-anchor="middle">domain</text>"#,
+        left + plot_w / 2.0,
+        height - 12.0
+    );
+
+    // The legend.
+    let legend_x = left + plot_w + 24.0;
+    let mark = match doc.proposer.as_str() {
+        "scripted" => " (scripted replies)",
+        "replay" if doc.proposer_label.contains("scripted") => " (replayed scripted replies)",
+        "replay" => " (replayed)",
+        _ => "",
+    };
+    let _ = writeln!(
+        svg,
+        r#"<text x="{legend_x:.1}" y="{:.1}" font-weight="bold">method</text>"#,
+        top + 4.0
+    );
+    for (i, method) in methods.iter().enumerate() {
+        let yy = top + 14.0 + i as f64 * 20.0;
+        let label = if method.needs_proposer() {
+            format!("{}{mark}", method.name())
+        } else {
+            method.name().to_string()
+        };
+        let _ = writeln!(
+            svg,
+            r#"<g class="legend-entry"><rect x="{legend_x:.1}" y="{yy:.1}" width="12" height="12" fill="{}"/><text x="{:.1}" y="{:.1}">{}</text></g>"#,
+            colour(*method),
+            legend_x + 18.0,
+            yy + 10.5,
+            escape(&label)
+        );
+    }
+    if !skipped.is_empty() {
+        let _ = writeln!(
+            svg,
+            r#"<text x="{legend_x:.1}" y="{:.1}" font-size="10">not shown (no positive oracle mean): {}</text>"#,
+            top + 24.0 + methods.len() as f64 * 20.0,
+            escape(&skipped.join(", "))
+        );
+    }
+    svg.push_str("</svg>\n");
+    svg
+}
+
+fn format_tick(v: f64, step: f64) -> String {
+    let decimals = if step >= 1.0 {
+        0
+    } else if step >= 0.1 && (step * 10.0).fract().abs() < 1e-9 {
+        1
+    } else {
+        2
+    };
+    let v = if v.abs() < step / 1e6 { 0.0 } else { v };
+    format!("{v:.decimals$}")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::app::experiments::results::SummaryRow;
+    use crate::app::experiments::spec::DomainMethods;
+
+    fn row(domain: &str, method: Method, mean: f64) -> SummaryRow {
+        SummaryRow {
+            domain: domain.into(),
+            method,
+            mean_normalized_return: Some(mean),
+            standard_error: Some(0.1),
+            success_rate: 1.0,
+            episodes: 4,
+            mean_discounted_return: mean,
+            random_actions: 0,
+            failures: 0,
+        }
+    }
+
+    #[test]
+    fn one_bar_per_domain_and_method_with_a_legend_naming_scripted_replies() {
+        let doc = ResultsDocument {
+            experiment_id: "e".into(),
+            state: crate::app::learn::RunState::Succeeded,
+            proposer: "scripted".into(),
+            proposer_label: "hand-written (scripted)".into(),
+            grid: vec![
+                DomainMethods {
+                    domain: "tiger".into(),
+                    methods: vec![Method::Oracle, Method::Ours, Method::Random],
+                },
+                DomainMethods {
+                    domain: "a<b".into(),
+                    methods: vec![Method::Oracle, Method::Ours],
+                },
+            ],
+            seeds: 2,
+            episodes_per_seed: 2,
+            normalizers: vec![],
+            model_sets: Default::default(),
+            episodes: vec![],
+            summary: vec![
+                row("tiger", Method::Oracle, 1.0),
+                row("tiger", Method::Ours, 0.8),
+                row("tiger", Method::Random, -0.3),
+                row("a<b", Method::Oracle, 1.0),
+                row("a<b", Method::Ours, 1.4),
+            ],
+            nodes: vec![],
+            coverage: vec![],
+            episode_time: vec![],
+            learning_time: vec![],
+        };
+        let svg = render(&doc);
+        assert_eq!(svg.matches(r#"class="bar""#).count(), 5);
+        assert_eq!(svg.matches(r#"class="whisker""#).count(), 5);
+        assert!(svg.contains("ours (scripted replies)"));
+        assert!(svg.contains("proposer: hand-written (scripted)"));
+        assert!(svg.contains("a&lt;b"));
+        assert!(!svg.contains("a<b"));
+        assert!(svg.contains("normalized discounted return"));
+    }
+}

@@ -1,0 +1,815 @@
+//! Experiments: the paper's protocol end to end, as one use case the command line
+//! (`pomdp-coder experiment`) and the HTTP layer (`/v1/experiments`) both call.
+//!
+//! An experiment is a grid of domains × methods × learning seeds × episodes (`spec.rs`). Each
+//! cell (domain, method, seed) plays its episodes in order (`driver.rs`): planning with the
+//! oracle, a hand-made prior or learned model sets (through `episode::run_episode_on`, and the
+//! `Learner` for every learning run), or acting with a policy (`policy.rs`: random, behavior
+//! cloning; `direct_llm.rs`: the LLM picks the actions). Episode k of seed s plays the same world
+//! for every method (`spec::world_seed`); returns are normalized by the oracle's mean on the same
+//! worlds (`results.rs`), and the outputs are data first (JSON, CSV), then the paper's figure
+//! (`figure.rs`, SVG) and tables and a report (`outputs.rs`).
+//!
+//! Everything is stored before it counts (`store::experiments`): a finished episode, a dataset
+//! or learning run under its role, a direct-LLM exchange before its answer is used. So driving an
+//! experiment again after any stop repeats no finished episode and asks nothing already
+//! answered, and `replay:EXPERIMENT` serves an earlier experiment's exchanges again.
+//!
+//! Depends on `store`, `learn`, `programs`, `modelset`, `session`, `world`, `registry`, `llm`;
+//! nothing here writes SQL or knows a domain by its name.
+
+pub mod direct_llm;
+mod driver;
+pub mod figure;
+pub mod outputs;
+pub mod policy;
+pub mod results;
+pub mod spec;
+
+use std::collections::{BTreeMap, HashMap};
+use std::path::PathBuf;
+use std::sync::{Arc, Mutex};
+
+use serde::{Deserialize, Serialize};
+use tokio::sync::broadcast;
+use tokio_util::sync::CancellationToken;
+use utoipa::ToSchema;
+
+use crate::app::learn::views::state_of;
+use crate::app::learn::{LearnError, Learner, RunState};
+use crate::domain::registry::Registry;
+use crate::domain::{Domain, DomainError};
+use crate::guest::builder::ProgramBuilder;
+use crate::llm::{ChatClient, Script, SCRIPTED_LABEL};
+use crate::store::experiments::{ExperimentRow, NewExperiment};
+use crate::store::{Store, StoreError};
+pub use spec::{Cell, DomainMethods, ExperimentRequest, ExperimentSpec, Method, ProposerChoice};
+
+/// The file in a domain's folder that holds the hand-made initial model `uniform-prior` plans
+/// with (an `initial_func`); a domain without it cannot run that method.
+pub const UNIFORM_PRIOR_FILE: &str = "uniform_prior.rs";
+
+/// Why an experiment request or drive failed (a learned model failing is data, never this).
+#[derive(Debug, thiserror::Error)]
+pub enum ExperimentError {
+    #[error("{0}")]
+    NotFound(String),
+    /// Bad input, named by the request field at fault.
+    #[error("{message}")]
+    BadRequest {
+        field: &'static str,
+        message: String,
+    },
+    #[error("experiment {0} is already being driven by this process")]
+    Busy(String),
+    #[error(transparent)]
+    Store(#[from] StoreError),
+    #[error("{0}")]
+    Service(String),
+}
+
+impl ExperimentError {
+    fn bad(field: &'static str, message: impl Into<String>) -> ExperimentError {
+        ExperimentError::BadRequest {
+            field,
+            message: message.into(),
+        }
+    }
+}
+
+impl From<LearnError> for ExperimentError {
+    fn from(e: LearnError) -> ExperimentError {
+        match e {
+            LearnError::Store(s) => ExperimentError::Store(s),
+            other => ExperimentError::Service(other.to_string()),
+        }
+    }
+}
+
+/// Something that happened in an experiment, for the progress bar and server-sent events.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "event", rename_all = "snake_case")]
+pub enum ExperimentEvent {
+    /// The experiment's state changed (`running`, `succeeded`, `failed`, `cancelled`).
+    State {
+        experiment_id: String,
+        state: RunState,
+        error: Option<String>,
+    },
+    /// A cell started, finished or failed.
+    Cell {
+        experiment_id: String,
+        domain: String,
+        method: Method,
+        seed: usize,
+        state: CellState,
+        error: Option<String>,
+    },
+    /// A learning run of the experiment ended (`role`: offline, tabular, ours, ours-online).
+    Learning {
+        experiment_id: String,
+        domain: String,
+        seed: usize,
+        role: String,
+        after: i64,
+        run_id: String,
+        state: RunState,
+    },
+    /// An episode finished and was stored.
+    Episode {
+        experiment_id: String,
+        domain: String,
+        method: Method,
+        seed: usize,
+        episode: usize,
+        world_seed: u64,
+        discounted_return: f64,
+        success: bool,
+        steps: usize,
+        llm_calls: i64,
+        tokens: i64,
+    },
+}
+
+impl ExperimentEvent {
+    pub fn experiment_id(&self) -> &str {
+        match self {
+            ExperimentEvent::State { experiment_id, .. }
+            | ExperimentEvent::Cell { experiment_id, .. }
+            | ExperimentEvent::Learning { experiment_id, .. }
+            | ExperimentEvent::Episode { experiment_id, .. } => experiment_id,
+        }
+    }
+
+    /// The event's name in a server-sent stream.
+    pub fn name(&self) -> &'static str {
+        match self {
+            ExperimentEvent::State { .. } => "state",
+            ExperimentEvent::Cell { .. } => "cell",
+            ExperimentEvent::Learning { .. } => "learning",
+            ExperimentEvent::Episode { .. } => "episode",
+        }
+    }
+}
+
+/// Where one cell (domain, method, seed) of an experiment is.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, ToSchema)]
+#[serde(rename_all = "snake_case")]
+pub enum CellState {
+    /// Not started in this drive (or not since the last stop).
+    Pending,
+    Running,
+    /// Every episode stored.
+    Done,
+    /// Stopped by a failure (the `error` says which); a resume tries again.
+    Failed,
+    Cancelled,
+}
+
+impl CellState {
+    /// The state as the API spells it.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            CellState::Pending => "pending",
+            CellState::Running => "running",
+            CellState::Done => "done",
+            CellState::Failed => "failed",
+            CellState::Cancelled => "cancelled",
+        }
+    }
+}
+
+/// One cell's progress.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, ToSchema)]
+pub struct CellStatus {
+    pub domain: String,
+    pub method: Method,
+    pub seed: usize,
+    pub state: CellState,
+    pub episodes_done: usize,
+    pub episodes: usize,
+    pub error: Option<String>,
+}
+
+/// A learning run the experiment made, under its role.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, ToSchema)]
+pub struct RunLink {
+    pub domain: String,
+    pub seed: usize,
+    /// `offline` (ours and ours-offline), `tabular`, `ours` or `ours-online`.
+    pub role: String,
+    /// The episode after which it was made; -1 before the first.
+    pub after: i64,
+    pub run_id: String,
+}
+
+/// An experiment's state and progress.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, ToSchema)]
+pub struct ExperimentStatus {
+    pub id: String,
+    pub state: RunState,
+    pub error: Option<String>,
+    /// `openai`, `scripted`, `replay` or `none`.
+    pub proposer: String,
+    /// Who answered, as every output names it (e.g. `hand-written (scripted)`).
+    pub proposer_label: String,
+    pub command: String,
+    pub grid: Vec<DomainMethods>,
+    pub seeds: usize,
+    pub episodes: usize,
+    pub jobs: usize,
+    pub cells_done: usize,
+    pub cells_total: usize,
+    pub episodes_done: usize,
+    pub episodes_total: usize,
+    pub llm_calls: i64,
+    pub tokens: i64,
+    pub wall_seconds: f64,
+    /// Every cell (left empty in listings).
+    pub cells: Vec<CellStatus>,
+    /// Every learning run made so far (left empty in listings).
+    pub runs: Vec<RunLink>,
+    pub created_at: String,
+    pub updated_at: String,
+}
+
+/// The experiments use case: create, drive, inspect, cancel, and the outputs.
+#[derive(Clone)]
+pub struct Experiments {
+    pub(crate) inner: Arc<Inner>,
+}
+
+/// The cells of one experiment running or failed here: state and error.
+pub(crate) type LiveCells = BTreeMap<Cell, (CellState, Option<String>)>;
+
+pub(crate) struct Inner {
+    pub store: Store,
+    pub programs: Arc<ProgramBuilder>,
+    pub learner: Learner,
+    pub registry: Arc<Registry>,
+    pub llm: Option<Arc<ChatClient>>,
+    /// The project's checkout, whose git commit an experiment records.
+    pub project_dir: PathBuf,
+    pub events: broadcast::Sender<ExperimentEvent>,
+    /// Experiments being driven in this process, with their cancellation tokens.
+    pub running: Mutex<HashMap<String, CancellationToken>>,
+    /// Per experiment driven here, the cells running or failed (the rest is in the store).
+    pub cells: Mutex<HashMap<String, LiveCells>>,
+}
+
+impl std::fmt::Debug for Experiments {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Experiments").finish_non_exhaustive()
+    }
+}
+
+impl Experiments {
+    /// The use case over the store, the programs, the learner (which runs every learning run)
+    /// and the registry (which finds domains); `llm` answers direct-LLM prompts of `openai`
+    /// experiments (`None`: such experiments are refused).
+    pub fn new(
+        store: Store,
+        programs: Arc<ProgramBuilder>,
+        learner: Learner,
+        registry: Arc<Registry>,
+        llm: Option<Arc<ChatClient>>,
+        project_dir: PathBuf,
+    ) -> Experiments {
+        let (events, _) = broadcast::channel(4096);
+        Experiments {
+            inner: Arc::new(Inner {
+                store,
+                programs,
+                learner,
+                registry,
+                llm,
+                project_dir,
+                events,
+                running: Mutex::new(HashMap::new()),
+                cells: Mutex::new(HashMap::new()),
+            }),
+        }
+    }
+
+    pub fn store(&self) -> &Store {
+        &self.inner.store
+    }
+
+    pub fn learner(&self) -> &Learner {
+        &self.inner.learner
+    }
+
+    /// Progress events of every experiment driven by this process (filter by id).
+    pub fn subscribe(&self) -> broadcast::Receiver<ExperimentEvent> {
+        self.inner.events.subscribe()
+    }
+
+    pub(crate) fn emit(&self, event: ExperimentEvent) {
+        let _ = self.inner.events.send(event);
+    }
+
+    /// The domain `name` as `user_id` sees it: from a folder named on the command line
+    /// (`dirs`), else built in or the user's own (the registry).
+    pub fn resolve_domain(
+        &self,
+        user_id: &str,
+        name: &str,
+        dirs: &BTreeMap<String, PathBuf>,
+    ) -> Result<Arc<Domain>, DomainError> {
+        match dirs.get(name) {
+            // Attached to the registry the learner shares, so that learning runs find it too.
+            Some(dir) => self.inner.registry.attach(dir),
+            None => self.inner.registry.find(user_id, name),
+        }
+    }
+
+    /// Checks and stores a new experiment of `user_id`, state `queued`; nothing runs yet.
+    /// `domain_dirs` are domains read from folders (the command line's `--domain-dir`), by
+    /// name; `command` is what started it, for the report.
+    pub async fn create(
+        &self,
+        user_id: &str,
+        request: ExperimentRequest,
+        domain_dirs: BTreeMap<String, PathBuf>,
+        command: &str,
+    ) -> Result<ExperimentRow, ExperimentError> {
+        let store = &self.inner.store;
+        let mut request = request;
+        let mut domain_dirs = domain_dirs;
+        // A replay takes the replayed experiment's settings; asking for others is an error.
+        let original = match &request.proposer {
+            Some(ProposerChoice::Replay(id)) => {
+                let original = store.experiment(user_id, id).await?.ok_or_else(|| {
+                    ExperimentError::NotFound(format!("no experiment {id} to replay"))
+                })?;
+                if original.state != "succeeded" {
+                    return Err(ExperimentError::bad(
+                        "proposer",
+                        format!(
+                            "experiment {id} is {}; only a finished experiment can be replayed",
+                            original.state
+                        ),
+                    ));
+                }
+                let spec = parse_spec(&original)?;
+                inherit(&mut request.particles, spec.particles, "particles")?;
+                inherit(&mut request.expansions, spec.expansions, "expansions")?;
+                inherit(&mut request.budget, spec.budget, "budget")?;
+                inherit(&mut request.smoothing, spec.smoothing, "smoothing")?;
+                for (name, dir) in &spec.domain_dirs {
+                    domain_dirs
+                        .entry(name.clone())
+                        .or_insert_with(|| dir.clone());
+                }
+                Some((original, spec))
+            }
+            _ => None,
+        };
+
+        if let Some((_, spec)) = &original {
+            if request.domains.is_empty() {
+                request.domains = spec.domains();
+            }
+        }
+        let seeds = request
+            .seeds
+            .or(original.as_ref().map(|(_, s)| s.seeds))
+            .unwrap_or(spec::DEFAULT_SEEDS);
+        let episodes = request
+            .episodes
+            .or(original.as_ref().map(|(_, s)| s.episodes))
+            .unwrap_or(spec::DEFAULT_EPISODES);
+        if request.domains.is_empty() {
+            return Err(ExperimentError::bad("domains", "name at least one domain"));
+        }
+        if request.domains.len() > spec::MAX_DOMAINS {
+            return Err(ExperimentError::bad(
+                "domains",
+                format!("at most {} domains", spec::MAX_DOMAINS),
+            ));
+        }
+        if !(1..=spec::MAX_SEEDS).contains(&seeds) {
+            return Err(ExperimentError::bad(
+                "seeds",
+                format!("seeds must be 1 to {}, not {seeds}", spec::MAX_SEEDS),
+            ));
+        }
+        if !(1..=spec::MAX_EPISODES).contains(&episodes) {
+            return Err(ExperimentError::bad(
+                "episodes",
+                format!(
+                    "episodes must be 1 to {}, not {episodes}",
+                    spec::MAX_EPISODES
+                ),
+            ));
+        }
+        for (field, value) in [
+            ("particles", request.particles),
+            ("expansions", request.expansions),
+            ("jobs", request.jobs),
+        ] {
+            if value == Some(0) {
+                return Err(ExperimentError::bad(
+                    field,
+                    format!("{field} must be at least 1"),
+                ));
+            }
+        }
+        if request.jobs.is_some_and(|j| j > spec::MAX_JOBS) {
+            return Err(ExperimentError::bad(
+                "jobs",
+                format!("at most {} cells at once", spec::MAX_JOBS),
+            ));
+        }
+        if request.budget.is_some_and(|b| b > 1000) {
+            return Err(ExperimentError::bad(
+                "budget",
+                "at most 1000 refinements per kind",
+            ));
+        }
+        if request
+            .smoothing
+            .is_some_and(|c| !(c.is_finite() && c > 0.0 && c <= 1e6))
+        {
+            return Err(ExperimentError::bad(
+                "smoothing",
+                "a positive number up to 1e6",
+            ));
+        }
+
+        let mut grid = Vec::new();
+        for name in &request.domains {
+            if grid.iter().any(|d: &DomainMethods| &d.domain == name) {
+                return Err(ExperimentError::bad(
+                    "domains",
+                    format!("the domain `{name}` is named twice"),
+                ));
+            }
+            let domain = self
+                .resolve_domain(user_id, name, &domain_dirs)
+                .map_err(|e| ExperimentError::bad("domains", e.to_string()))?;
+            if !domain.oracle_path().is_file() {
+                return Err(ExperimentError::bad(
+                    "domains",
+                    format!(
+                        "the domain `{name}` has no oracle.rs: an experiment needs its simulated world and its oracle to normalize by"
+                    ),
+                ));
+            }
+            let uniform = domain.dir.join(UNIFORM_PRIOR_FILE).is_file();
+            let before = original
+                .as_ref()
+                .and_then(|(_, spec)| spec.grid.iter().find(|d| &d.domain == name));
+            let methods = match (&request.methods, before) {
+                (Some(names), _) => spec::expand_methods(names, uniform)
+                    .map_err(|m| ExperimentError::bad("methods", m))?,
+                (None, Some(before)) => before.methods.clone(),
+                (None, None) => spec::expand_methods(&["all".to_string()], uniform)
+                    .map_err(|m| ExperimentError::bad("methods", m))?,
+            };
+            if methods.contains(&Method::UniformPrior) && !uniform {
+                return Err(ExperimentError::bad(
+                    "methods",
+                    format!(
+                        "the domain `{name}` has no {UNIFORM_PRIOR_FILE} (the hand-made initial model `uniform-prior` plans with), so it cannot run uniform-prior"
+                    ),
+                ));
+            }
+            if original.is_some() {
+                let missing: Vec<&str> = methods
+                    .iter()
+                    .filter(|m| !before.is_some_and(|d| d.methods.contains(m)))
+                    .map(|m| m.name())
+                    .collect();
+                if !missing.is_empty() {
+                    return Err(ExperimentError::bad(
+                        "methods",
+                        format!(
+                            "the replayed experiment did not run {} on `{name}`",
+                            missing.join(", ")
+                        ),
+                    ));
+                }
+            }
+            grid.push(DomainMethods {
+                domain: name.clone(),
+                methods,
+            });
+        }
+        if let Some((original, spec)) = &original {
+            if seeds > spec.seeds || episodes > spec.episodes {
+                return Err(ExperimentError::bad(
+                    "seeds",
+                    format!(
+                        "experiment {} ran {} seeds × {} episodes; a replay can run at most as many",
+                        original.id, spec.seeds, spec.episodes
+                    ),
+                ));
+            }
+        }
+
+        let asks: Vec<&str> = Method::ALL
+            .into_iter()
+            .filter(|m| m.needs_proposer() && grid.iter().any(|d| d.methods.contains(m)))
+            .map(Method::name)
+            .collect();
+        let proposer = if asks.is_empty() {
+            None
+        } else {
+            request.proposer.clone()
+        };
+        let label = match &proposer {
+            None if !asks.is_empty() => {
+                return Err(ExperimentError::bad(
+                    "proposer",
+                    format!(
+                        "{} need a proposer: openai, replay:EXPERIMENT or scripted:FILE",
+                        asks.join(", ")
+                    ),
+                ))
+            }
+            None => "none (no method asks a proposer)".to_string(),
+            Some(ProposerChoice::Openai) => match &self.inner.llm {
+                Some(client) => format!("LLM ({})", client.model()),
+                None => {
+                    return Err(ExperimentError::bad(
+                        "proposer",
+                        "no LLM is configured: set LLM_BASE_URL and LLM_MODEL (and LLM_API_KEY if the endpoint needs one)",
+                    ))
+                }
+            },
+            Some(ProposerChoice::Scripted(text)) => {
+                let (learning, actions) = spec::split_script(text);
+                let learns = asks.iter().any(|m| *m != Method::DirectLlm.name());
+                if learns {
+                    Script::parse(&learning).map_err(|e| {
+                        ExperimentError::bad("proposer", format!("the script does not parse: {e}"))
+                    })?;
+                }
+                if asks.contains(&Method::DirectLlm.name()) && actions.is_empty() {
+                    return Err(ExperimentError::bad(
+                        "proposer",
+                        "the script has no `=== action` replies for direct-llm",
+                    ));
+                }
+                SCRIPTED_LABEL.to_string()
+            }
+            Some(ProposerChoice::Replay(id)) => {
+                let (original, _) = original.as_ref().expect("a replay has its original");
+                format!("replay of experiment {id}: {}", original.proposer_label)
+            }
+        };
+
+        let spec = ExperimentSpec {
+            grid,
+            domain_dirs,
+            seeds,
+            episodes,
+            proposer: proposer.clone(),
+            particles: request.particles,
+            expansions: request.expansions,
+            budget: request.budget,
+            smoothing: request.smoothing,
+            jobs: request.jobs.unwrap_or_else(default_jobs),
+            version: env!("CARGO_PKG_VERSION").to_string(),
+            git_commit: git_commit(&self.inner.project_dir),
+        };
+        let spec_json = serde_json::to_string(&spec).expect("a spec serializes");
+        Ok(store
+            .create_experiment(NewExperiment {
+                user_id,
+                spec: &spec_json,
+                proposer: proposer.as_ref().map_or("none", ProposerChoice::name),
+                proposer_label: &label,
+                command,
+            })
+            .await?)
+    }
+
+    /// Runs (or resumes) experiment `id` to its end with up to `jobs` cells at once (its own
+    /// setting when `None`). Idempotent: a finished experiment returns its status; a failed one
+    /// goes on from where it stopped.
+    pub async fn drive(
+        &self,
+        id: &str,
+        jobs: Option<usize>,
+    ) -> Result<ExperimentStatus, ExperimentError> {
+        driver::drive(self, id, jobs).await
+    }
+
+    /// The status of experiment `id` of `user_id`, with every cell.
+    pub async fn status(
+        &self,
+        user_id: &str,
+        id: &str,
+    ) -> Result<Option<ExperimentStatus>, ExperimentError> {
+        match self.inner.store.experiment(user_id, id).await? {
+            Some(row) => Ok(Some(self.status_of(&row, true).await?)),
+            None => Ok(None),
+        }
+    }
+
+    /// The experiments of `user_id`, newest first (without their cells and runs).
+    pub async fn list(&self, user_id: &str) -> Result<Vec<ExperimentStatus>, ExperimentError> {
+        let mut out = Vec::new();
+        for row in self.inner.store.experiments(user_id).await? {
+            out.push(self.status_of(&row, false).await?);
+        }
+        Ok(out)
+    }
+
+    pub(crate) async fn status_of(
+        &self,
+        row: &ExperimentRow,
+        detailed: bool,
+    ) -> Result<ExperimentStatus, ExperimentError> {
+        let spec = parse_spec(row)?;
+        let store = &self.inner.store;
+        let episodes = store.experiment_episodes(&row.id, false).await?;
+        let mut done: HashMap<(String, Method, usize), usize> = HashMap::new();
+        let (mut llm_calls, mut tokens) = (0, 0);
+        for e in &episodes {
+            let method = Method::parse(&e.method).ok_or_else(|| {
+                StoreError::Corrupt(format!("method `{}` of experiment {}", e.method, row.id))
+            })?;
+            *done
+                .entry((e.domain.clone(), method, e.seed as usize))
+                .or_default() += 1;
+            llm_calls += e.llm_calls;
+            tokens += e.tokens;
+        }
+        let live = self
+            .inner
+            .cells
+            .lock()
+            .expect("cells lock")
+            .get(&row.id)
+            .cloned()
+            .unwrap_or_default();
+        let mut cells = Vec::new();
+        let mut cells_done = 0;
+        for cell in spec.cells() {
+            let n = done
+                .get(&(cell.domain.clone(), cell.method, cell.seed))
+                .copied()
+                .unwrap_or(0);
+            let (state, error) = if n >= spec.episodes {
+                cells_done += 1;
+                (CellState::Done, None)
+            } else {
+                match live.get(&cell) {
+                    Some((state, error)) => (*state, error.clone()),
+                    None => (CellState::Pending, None),
+                }
+            };
+            if detailed {
+                cells.push(CellStatus {
+                    domain: cell.domain.clone(),
+                    method: cell.method,
+                    seed: cell.seed,
+                    state,
+                    episodes_done: n,
+                    episodes: spec.episodes,
+                    error,
+                });
+            }
+        }
+        let runs = if detailed {
+            store
+                .experiment_runs(&row.id)
+                .await?
+                .into_iter()
+                .map(|r| RunLink {
+                    domain: r.domain,
+                    seed: r.seed as usize,
+                    role: r.role,
+                    after: r.after,
+                    run_id: r.run_id,
+                })
+                .collect()
+        } else {
+            Vec::new()
+        };
+        Ok(ExperimentStatus {
+            id: row.id.clone(),
+            state: state_of("experiment", &row.id, &row.state)?,
+            error: row.error.clone(),
+            proposer: row.proposer.clone(),
+            proposer_label: row.proposer_label.clone(),
+            command: row.command.clone(),
+            grid: spec.grid.clone(),
+            seeds: spec.seeds,
+            episodes: spec.episodes,
+            jobs: spec.jobs,
+            cells_done,
+            cells_total: spec.cells().len(),
+            episodes_done: episodes.len(),
+            episodes_total: spec.total_episodes(),
+            llm_calls,
+            tokens,
+            wall_seconds: row.wall_ms as f64 / 1000.0,
+            cells,
+            runs,
+            created_at: row.created_at.clone(),
+            updated_at: row.updated_at.clone(),
+        })
+    }
+
+    /// Cancels experiment `id` of `user_id`: marks it cancelled, stops its cells here at their
+    /// next episode and cancels its unfinished learning runs. `None`: no such experiment;
+    /// `Some(false)`: it had already finished.
+    pub async fn cancel(&self, user_id: &str, id: &str) -> Result<Option<bool>, ExperimentError> {
+        let store = &self.inner.store;
+        if store.experiment(user_id, id).await?.is_none() {
+            return Ok(None);
+        }
+        let cancelled = store.cancel_experiment(user_id, id).await?;
+        if cancelled {
+            if let Some(token) = self.inner.running.lock().expect("lock").get(id) {
+                token.cancel();
+            }
+            for run in store.experiment_runs(id).await? {
+                self.inner.learner.cancel(user_id, &run.run_id).await?;
+            }
+            self.emit(ExperimentEvent::State {
+                experiment_id: id.to_string(),
+                state: RunState::Cancelled,
+                error: Some("cancelled by its owner".into()),
+            });
+        }
+        Ok(Some(cancelled))
+    }
+
+    /// Experiments left queued or running by a process that stopped: drive each after a
+    /// restart.
+    pub async fn resumable(&self) -> Result<Vec<ExperimentRow>, ExperimentError> {
+        let running = self.inner.running.lock().expect("lock").clone();
+        Ok(self
+            .inner
+            .store
+            .unfinished_experiments()
+            .await?
+            .into_iter()
+            .filter(|e| !running.contains_key(&e.id))
+            .collect())
+    }
+}
+
+/// A value the replay takes from the replayed experiment: the request's must be absent or equal.
+fn inherit<T: PartialEq + std::fmt::Debug + Copy>(
+    asked: &mut Option<T>,
+    original: Option<T>,
+    field: &'static str,
+) -> Result<(), ExperimentError> {
+    match (*asked, original) {
+        (None, o) => {
+            *asked = o;
+            Ok(())
+        }
+        (Some(a), o) if Some(a) == o => Ok(()),
+        (Some(a), o) => Err(ExperimentError::bad(
+            field,
+            format!(
+                "a replay keeps the replayed experiment's {field} ({}), not {a:?}",
+                o.map_or_else(|| "the domain's".to_string(), |v| format!("{v:?}"))
+            ),
+        )),
+    }
+}
+
+/// The stored spec of an experiment.
+pub(crate) fn parse_spec(row: &ExperimentRow) -> Result<ExperimentSpec, StoreError> {
+    serde_json::from_str(&row.spec)
+        .map_err(|e| StoreError::Corrupt(format!("spec of experiment {}: {e}", row.id)))
+}
+
+/// Cells at once by default: the machine's cores.
+pub fn default_jobs() -> usize {
+    std::thread::available_parallelism().map_or(1, |n| n.get())
+}
+
+/// The git commit of the checkout at `dir` (`-dirty` when it has changes), or `unknown`.
+fn git_commit(dir: &std::path::Path) -> String {
+    let run = |args: &[&str]| {
+        std::process::Command::new("git")
+            .arg("-C")
+            .arg(dir)
+            .args(args)
+            .output()
+            .ok()
+            .filter(|o| o.status.success())
+            .map(|o| String::from_utf8_lossy(&o.stdout).trim().to_string())
+    };
+    match run(&["rev-parse", "HEAD"]) {
+        Some(commit) if !commit.is_empty() => {
+            let dirty = run(&["status", "--porcelain", "--untracked-files=no"])
+                .is_some_and(|s| !s.is_empty());
+            if dirty {
+                format!("{commit}-dirty")
+            } else {
+                commit
+            }
+        }
+        _ => "unknown".into(),
+    }
+}

@@ -1,0 +1,733 @@
+//! Learning runs: the paper's LearnModel per model kind, stored and resumable.
+//!
+//! - `tree/`: the pure candidate tree and Thompson sampling (no IO, no async);
+//! - `prompts.rs`: the templates of `prompts/` rendered for a domain and kind;
+//! - `score.rs`: coverage, held-out log-likelihood and counterexamples of a candidate;
+//! - `run.rs`: the async loop of one kind (ask, build, fix, score, insert), every exchange
+//!   stored before it is used and every node stored with its parent's Beta update;
+//! - `views.rs`: runs, nodes, exchanges and model sets as the API and the command line show
+//!   them, each stored JSON column read back into its type;
+//! - this file: [`Learner`], the use case the command line and the HTTP layer call.
+//!
+//! Depends on `store`, `programs`, `llm`, `dataset`, `domain`; nothing here writes SQL.
+
+pub mod prompts;
+mod run;
+pub use run::{MAX_FIXES, MAX_REASKS};
+pub mod score;
+pub mod views;
+
+use std::collections::{BTreeMap, HashMap};
+use std::sync::{Arc, Mutex};
+
+use guest_sdk::ModelKind;
+use serde::{Deserialize, Serialize};
+use tokio::sync::broadcast;
+use tokio_util::sync::CancellationToken;
+use utoipa::ToSchema;
+
+use crate::domain::registry::Registry;
+use crate::domain::{Domain, DomainError};
+use crate::guest::builder::ProgramBuilder;
+use crate::llm::{ChatClient, Script};
+use crate::logic::schema::ModelKindSchema;
+use crate::store::learning::{NewRun, NodeRow, RunRow};
+use crate::store::{Store, StoreError};
+pub use views::RunState;
+
+/// Who proposes the programs of a run, as a request names it.
+/// JSON: `"openai"`, `"tabular"`, `{"scripted": "<script text>"}`, `{"replay": "<run id>"}`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, ToSchema)]
+#[serde(rename_all = "lowercase")]
+pub enum ProposerSpec {
+    Openai,
+    Tabular,
+    /// The script's text (see `llm::Script::parse`), stored with the run.
+    Scripted(String),
+    /// The id of a finished run of the same user to reproduce.
+    Replay(String),
+}
+
+impl ProposerSpec {
+    pub fn name(&self) -> &'static str {
+        match self {
+            ProposerSpec::Openai => "openai",
+            ProposerSpec::Tabular => "tabular",
+            ProposerSpec::Scripted(_) => "scripted",
+            ProposerSpec::Replay(_) => "replay",
+        }
+    }
+}
+
+/// What starts a run. JSON:
+/// `{"dataset_id": "…", "kinds": ["observation"], "proposer": "openai", "budget": 25,
+///   "smoothing": 25.0, "seed": 0, "continue_from": null}`; everything but `dataset_id` is
+/// optional (a replay needs no dataset: it takes the replayed run's data, kinds, budget,
+/// smoothing and seed; a continuation defaults to the continued run's dataset and kinds).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, ToSchema)]
+#[serde(deny_unknown_fields)]
+pub struct RunRequest {
+    #[serde(default)]
+    pub dataset_id: Option<String>,
+    /// The kinds to learn; the domain's own list when absent.
+    #[serde(default)]
+    #[schema(value_type = Option<Vec<ModelKindSchema>>)]
+    pub kinds: Option<Vec<ModelKind>>,
+    #[serde(default = "default_proposer")]
+    pub proposer: ProposerSpec,
+    /// M, the most refinements per kind (default 25).
+    #[serde(default)]
+    pub budget: Option<usize>,
+    /// C, the Thompson smoothing constant (default 25).
+    #[serde(default)]
+    pub smoothing: Option<f64>,
+    #[serde(default)]
+    pub seed: Option<u64>,
+    /// Online learning: an earlier run of the same user and domain whose trees this run starts
+    /// from, every node re-scored on this run's data (typically the same dataset with more
+    /// episodes). A kind whose best carried node still covers everything is not refined.
+    #[serde(default)]
+    pub continue_from: Option<String>,
+}
+
+fn default_proposer() -> ProposerSpec {
+    ProposerSpec::Openai
+}
+
+/// A run's settings as stored (`learning_runs.settings`).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, ToSchema)]
+pub struct RunSettings {
+    pub budget: usize,
+    pub smoothing: f64,
+    pub seed: u64,
+    pub proposer: ProposerSpec,
+    /// Whether nodes are refined after the first working one (not for the tabular baseline,
+    /// nor for a replay of it).
+    #[serde(default = "refines_by_default")]
+    pub refines: bool,
+    /// The run whose trees this one starts from.
+    #[serde(default)]
+    pub continue_from: Option<String>,
+    /// How replies are read; only `bench replies` sets the baseline (and it is left out of
+    /// what is stored when it is the current reading).
+    #[serde(
+        default,
+        skip_serializing_if = "crate::guest::source::reply::Reader::is_current"
+    )]
+    pub reading: crate::guest::source::reply::Reader,
+}
+
+fn refines_by_default() -> bool {
+    true
+}
+
+/// Something that happened in a run, for progress lines and server-sent events.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "event", rename_all = "snake_case")]
+pub enum LearnEvent {
+    /// The run's state changed (`running`, `succeeded`, `failed`, `cancelled`).
+    Run {
+        run_id: String,
+        state: String,
+        error: Option<String>,
+    },
+    /// A proposer answered (or failed); `reused` when the answer came from the store.
+    Exchange {
+        run_id: String,
+        kind: ModelKind,
+        sequence: usize,
+        attempt: usize,
+        purpose: String,
+        tokens: Option<i64>,
+        latency_ms: i64,
+        reused: bool,
+        error: Option<String>,
+    },
+    /// A node was inserted into a kind's tree.
+    Node {
+        run_id: String,
+        kind: ModelKind,
+        sequence: usize,
+        parent: Option<usize>,
+        outcome: String,
+        coverage: Option<f64>,
+        train_coverage: Option<f64>,
+        test_coverage: Option<f64>,
+        /// The best node's so far.
+        best_train_coverage: Option<f64>,
+        best_test_coverage: Option<f64>,
+        iteration: usize,
+        budget: usize,
+        /// Tokens spent by this kind so far.
+        tokens: i64,
+    },
+    /// A kind's loop ended.
+    Kind {
+        run_id: String,
+        kind: ModelKind,
+        state: String,
+        best_node: Option<usize>,
+        error: Option<String>,
+    },
+}
+
+/// One kind of a run, summarized.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, ToSchema)]
+pub struct KindSummary {
+    pub state: RunState,
+    pub best_node: Option<usize>,
+    pub coverage: Option<f64>,
+    pub train_coverage: Option<f64>,
+    pub test_coverage: Option<f64>,
+    pub nodes: usize,
+    pub llm_calls: usize,
+    pub tokens: i64,
+    pub error: Option<String>,
+}
+
+/// A learning run as the API and the command line show it (the list and the show alike): what
+/// `drive` returns and `status` answers.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, ToSchema)]
+pub struct RunSummary {
+    pub id: String,
+    pub domain: String,
+    pub dataset_id: String,
+    /// The dataset's first `episodes` episodes, fixed when the run was created.
+    pub episodes: i64,
+    /// `openai`, `tabular`, `scripted` or `replay`.
+    pub proposer: String,
+    /// Who proposed, in words (a scripted proposer says "hand-written (scripted)").
+    pub proposer_label: String,
+    pub state: RunState,
+    pub error: Option<String>,
+    /// Each kind's best program, once the run succeeded.
+    pub model_set_id: Option<String>,
+    pub settings: RunSettings,
+    /// Kind → its loop's progress.
+    #[schema(value_type = BTreeMap<String, KindSummary>)]
+    pub kinds: BTreeMap<ModelKind, KindSummary>,
+    pub created_at: String,
+    pub updated_at: String,
+}
+
+/// Why a learning request failed (candidates failing is data, never this).
+#[derive(Debug, thiserror::Error)]
+pub enum LearnError {
+    #[error("{0}")]
+    NotFound(String),
+    #[error("{0}")]
+    BadRequest(String),
+    /// The run's domain is not one the user can reach (404 `unknown_domain` over HTTP).
+    #[error(transparent)]
+    Domain(#[from] DomainError),
+    #[error("run {0} is already being driven by this process")]
+    Busy(String),
+    #[error(transparent)]
+    Store(#[from] StoreError),
+    #[error("{0}")]
+    Service(String),
+}
+
+/// The learning use case: create, drive, inspect and cancel runs.
+#[derive(Clone)]
+pub struct Learner {
+    pub(crate) inner: Arc<Inner>,
+}
+
+pub(crate) struct Inner {
+    pub store: Store,
+    pub programs: Arc<ProgramBuilder>,
+    pub registry: Arc<Registry>,
+    pub llm: Option<Arc<ChatClient>>,
+    pub events: broadcast::Sender<LearnEvent>,
+    /// Runs being driven in this process, with their cancellation tokens.
+    pub running: Mutex<HashMap<String, CancellationToken>>,
+}
+
+impl std::fmt::Debug for Learner {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Learner")
+            .field(
+                "llm",
+                &self.inner.llm.as_ref().map(|c| c.model().to_string()),
+            )
+            .finish_non_exhaustive()
+    }
+}
+
+impl Learner {
+    /// A learner over the store and programs, finding domains in `registry`; `llm` is the chat
+    /// client for `openai` runs (`None`: such runs are refused).
+    pub fn new(
+        store: Store,
+        programs: Arc<ProgramBuilder>,
+        registry: Arc<Registry>,
+        llm: Option<Arc<ChatClient>>,
+    ) -> Learner {
+        let (events, _) = broadcast::channel(1024);
+        Learner {
+            inner: Arc::new(Inner {
+                store,
+                programs,
+                registry,
+                llm,
+                events,
+                running: Mutex::new(HashMap::new()),
+            }),
+        }
+    }
+
+    pub fn store(&self) -> &Store {
+        &self.inner.store
+    }
+
+    /// Progress events of every run driven by this process (filter by `run_id`).
+    pub fn subscribe(&self) -> broadcast::Receiver<LearnEvent> {
+        self.inner.events.subscribe()
+    }
+
+    /// Checks and stores a new run of `user_id`, state `queued`; nothing is asked yet.
+    pub async fn create_run(
+        &self,
+        user_id: &str,
+        request: RunRequest,
+    ) -> Result<RunRow, LearnError> {
+        self.create_run_within(user_id, request, None).await
+    }
+
+    /// [`Learner::create_run`], refused with [`StoreError::LimitReached`] when `user_id` already
+    /// has `max_active` runs queued or running (counted in the insert's own transaction, so
+    /// concurrent requests cannot pass the limit together).
+    pub async fn create_run_within(
+        &self,
+        user_id: &str,
+        request: RunRequest,
+        max_active: Option<usize>,
+    ) -> Result<RunRow, LearnError> {
+        let store = &self.inner.store;
+        let (dataset_id, episodes, domain_name, kinds, settings) = match &request.proposer {
+            ProposerSpec::Replay(source_id) => {
+                let source = store.run(user_id, source_id).await?.ok_or_else(|| {
+                    LearnError::NotFound(format!("no learning run {source_id} to replay"))
+                })?;
+                if source.state != "succeeded" {
+                    return Err(LearnError::BadRequest(format!(
+                        "run {source_id} is {}; only a finished run can be replayed",
+                        source.state
+                    )));
+                }
+                let s = parse_settings(&source)?;
+                let kinds: Vec<ModelKind> = parse_kinds(&source)?;
+                let settings = RunSettings {
+                    proposer: request.proposer.clone(),
+                    ..s
+                };
+                (
+                    source.dataset_id,
+                    source.episodes,
+                    source.domain,
+                    kinds,
+                    settings,
+                )
+            }
+            spec => {
+                let continued = match &request.continue_from {
+                    Some(id) => Some(store.run(user_id, id).await?.ok_or_else(|| {
+                        LearnError::NotFound(format!("no learning run {id} to continue"))
+                    })?),
+                    None => None,
+                };
+                let dataset_id = request
+                    .dataset_id
+                    .clone()
+                    .or_else(|| continued.as_ref().map(|r| r.dataset_id.clone()))
+                    .ok_or_else(|| LearnError::BadRequest("a run needs a `dataset_id`".into()))?;
+                let dataset = store
+                    .dataset(user_id, &dataset_id)
+                    .await?
+                    .ok_or_else(|| LearnError::NotFound(format!("no dataset {dataset_id}")))?;
+                if dataset.episodes == 0 {
+                    return Err(LearnError::BadRequest(format!(
+                        "dataset {dataset_id} has no episodes"
+                    )));
+                }
+                let domain = self.domain(user_id, &dataset.domain)?;
+                if let Some(c) = &continued {
+                    if c.domain != dataset.domain {
+                        return Err(LearnError::BadRequest(format!(
+                            "run {} learned {}, not {}",
+                            c.id, c.domain, dataset.domain
+                        )));
+                    }
+                }
+                let kinds = match &request.kinds {
+                    Some(k) if k.is_empty() => {
+                        return Err(LearnError::BadRequest("`kinds` is empty".into()))
+                    }
+                    Some(k) => {
+                        let mut k = k.clone();
+                        k.sort();
+                        k.dedup();
+                        k
+                    }
+                    None => match &continued {
+                        Some(c) => parse_kinds(c)?,
+                        None => domain.spec.kinds.clone(),
+                    },
+                };
+                match spec {
+                    ProposerSpec::Openai if self.inner.llm.is_none() => {
+                        return Err(LearnError::BadRequest(
+                            "no LLM is configured: set LLM_BASE_URL and LLM_MODEL (and LLM_API_KEY if the endpoint needs one)".into(),
+                        ))
+                    }
+                    ProposerSpec::Scripted(text) => {
+                        Script::parse(text).map_err(|e| {
+                            LearnError::BadRequest(format!("the script does not parse: {e}"))
+                        })?;
+                    }
+                    _ => {}
+                }
+                let smoothing = request
+                    .smoothing
+                    .unwrap_or(crate::logic::tree::DEFAULT_SMOOTHING);
+                if !(smoothing.is_finite() && smoothing > 0.0) {
+                    return Err(LearnError::BadRequest(
+                        "`smoothing` must be a positive number".into(),
+                    ));
+                }
+                let settings = RunSettings {
+                    budget: request.budget.unwrap_or(crate::logic::tree::DEFAULT_BUDGET),
+                    smoothing,
+                    seed: request.seed.unwrap_or(0),
+                    proposer: spec.clone(),
+                    refines: *spec != ProposerSpec::Tabular,
+                    continue_from: continued.map(|c| c.id),
+                    reading: Default::default(),
+                };
+                (
+                    dataset_id,
+                    dataset.episodes,
+                    dataset.domain,
+                    kinds,
+                    settings,
+                )
+            }
+        };
+        let label = match &settings.proposer {
+            ProposerSpec::Openai => format!(
+                "LLM ({})",
+                self.inner.llm.as_ref().map(|c| c.model()).unwrap_or("?")
+            ),
+            ProposerSpec::Tabular => "tabular (training counts)".into(),
+            ProposerSpec::Scripted(_) => crate::llm::SCRIPTED_LABEL.into(),
+            ProposerSpec::Replay(id) => format!("replay of run {id}"),
+        };
+        let kind_names: Vec<String> = kinds.iter().map(|k| k.name().to_string()).collect();
+        let settings_json = serde_json::to_string(&settings).expect("settings serialize");
+        Ok(store
+            .create_run(NewRun {
+                user_id,
+                dataset_id: &dataset_id,
+                episodes,
+                domain: &domain_name,
+                kinds: &kind_names,
+                proposer: settings.proposer.name(),
+                proposer_label: &label,
+                settings: &settings_json,
+                max_active,
+            })
+            .await?)
+    }
+
+    /// The domain `name` as `user_id` sees it (built in, attached, or the user's own).
+    pub(crate) fn domain(&self, user_id: &str, name: &str) -> Result<Arc<Domain>, LearnError> {
+        Ok(self.inner.registry.find(user_id, name)?)
+    }
+
+    /// Runs (or resumes) run `run_id` to its end: every kind's loop, then the model set.
+    /// Idempotent: driving a finished run returns its summary; a failed one is retried from
+    /// where it stopped. Returns when the run ends, is cancelled, or fails.
+    pub async fn drive(&self, run_id: &str) -> Result<RunSummary, LearnError> {
+        let _running = crate::app::metrics::metrics().running_learning_run();
+        self.failing_on_panic(run_id, run::drive(self, run_id))
+            .await
+    }
+
+    /// Awaits `drive` (of run `run_id`); a panic inside it marks the run `failed` with the
+    /// panic's message, where it would otherwise stay `running` until a restart resumed it.
+    async fn failing_on_panic(
+        &self,
+        run_id: &str,
+        drive: impl std::future::Future<Output = Result<RunSummary, LearnError>>,
+    ) -> Result<RunSummary, LearnError> {
+        use futures_util::FutureExt;
+        let panic = match std::panic::AssertUnwindSafe(drive).catch_unwind().await {
+            Ok(result) => return result,
+            Err(panic) => panic,
+        };
+        let message = panic
+            .downcast_ref::<&str>()
+            .map(|m| m.to_string())
+            .or_else(|| panic.downcast_ref::<String>().cloned())
+            .unwrap_or_else(|| "a panic without a message".into());
+        let error = format!("the learning task panicked: {message}");
+        tracing::error!(run_id, %error, "learning run failed");
+        self.inner
+            .store
+            .set_run_state(run_id, "failed", Some(&error))
+            .await?;
+        let _ = self.inner.events.send(LearnEvent::Run {
+            run_id: run_id.to_string(),
+            state: "failed".into(),
+            error: Some(error.clone()),
+        });
+        Err(LearnError::Service(error))
+    }
+
+    /// The summary of run `run_id` of `user_id`.
+    pub async fn status(
+        &self,
+        user_id: &str,
+        run_id: &str,
+    ) -> Result<Option<RunSummary>, LearnError> {
+        match self.inner.store.run(user_id, run_id).await? {
+            Some(run) => Ok(Some(self.summary(&run).await?)),
+            None => Ok(None),
+        }
+    }
+
+    /// The runs of `user_id`, newest first.
+    pub async fn runs(&self, user_id: &str) -> Result<Vec<RunSummary>, LearnError> {
+        let mut summaries = Vec::new();
+        for run in self.inner.store.runs(user_id).await? {
+            summaries.push(self.summary(&run).await?);
+        }
+        Ok(summaries)
+    }
+
+    /// The model set `id` of `user_id`: `programs` is a JSON object, kind ->
+    /// `{sequence, source, outcome, coverage, train_coverage, test_coverage}`.
+    pub async fn model_set(
+        &self,
+        user_id: &str,
+        id: &str,
+    ) -> Result<Option<crate::store::learning::ModelSetRow>, LearnError> {
+        Ok(self.inner.store.model_set(user_id, id).await?)
+    }
+
+    /// The nodes of run `run_id` of `user_id`, by kind and sequence.
+    pub async fn nodes(
+        &self,
+        user_id: &str,
+        run_id: &str,
+    ) -> Result<Option<Vec<views::NodeView>>, LearnError> {
+        if self.inner.store.run(user_id, run_id).await?.is_none() {
+            return Ok(None);
+        }
+        let rows = self.inner.store.nodes(run_id, None).await?;
+        Ok(Some(
+            rows.iter()
+                .map(views::NodeView::of)
+                .collect::<Result<_, _>>()?,
+        ))
+    }
+
+    /// The exchanges of run `run_id` of `user_id`, by kind, node and attempt.
+    pub async fn exchanges(
+        &self,
+        user_id: &str,
+        run_id: &str,
+    ) -> Result<Option<Vec<views::ExchangeView>>, LearnError> {
+        if self.inner.store.run(user_id, run_id).await?.is_none() {
+            return Ok(None);
+        }
+        let rows = self.inner.store.exchanges(run_id, None).await?;
+        Ok(Some(
+            rows.iter()
+                .map(views::ExchangeView::of)
+                .collect::<Result<_, _>>()?,
+        ))
+    }
+
+    /// Cancels run `run_id` of `user_id`: marks it cancelled and stops its loops here (a
+    /// process driving it elsewhere stops at its next node). `None`: no such run; `Some(false)`:
+    /// it had already finished.
+    pub async fn cancel(&self, user_id: &str, run_id: &str) -> Result<Option<bool>, LearnError> {
+        if self.inner.store.run(user_id, run_id).await?.is_none() {
+            return Ok(None);
+        }
+        let cancelled = self.inner.store.cancel_run(user_id, run_id).await?;
+        if let Some(token) = self.inner.running.lock().expect("lock").get(run_id) {
+            token.cancel();
+        }
+        Ok(Some(cancelled))
+    }
+
+    /// Runs left queued or running by a process that stopped: drive each after a restart.
+    pub async fn resumable_runs(&self) -> Result<Vec<RunRow>, LearnError> {
+        let running = self.inner.running.lock().expect("lock").clone();
+        Ok(self
+            .inner
+            .store
+            .unfinished_runs()
+            .await?
+            .into_iter()
+            .filter(|r| !running.contains_key(&r.id))
+            .collect())
+    }
+
+    pub(crate) async fn summary(&self, run: &RunRow) -> Result<RunSummary, LearnError> {
+        let store = &self.inner.store;
+        let settings = parse_settings(run)?;
+        let nodes = store.nodes(&run.id, None).await?;
+        let exchanges = store.exchanges(&run.id, None).await?;
+        let mut kinds = BTreeMap::new();
+        for k in store.run_kinds(&run.id).await? {
+            let kind = ModelKind::parse(&k.kind)
+                .ok_or_else(|| StoreError::Corrupt(format!("kind `{}`", k.kind)))?;
+            let kind_nodes: Vec<&NodeRow> = nodes.iter().filter(|n| n.kind == k.kind).collect();
+            let best = match k.best_sequence {
+                Some(s) => kind_nodes.iter().find(|n| n.sequence == s).copied(),
+                None => run::best_row(&kind_nodes),
+            };
+            let kind_exchanges = exchanges.iter().filter(|e| e.kind == k.kind);
+            let (mut calls, mut tokens) = (0, 0);
+            for e in kind_exchanges {
+                calls += 1;
+                tokens += e.prompt_tokens.unwrap_or(0) + e.completion_tokens.unwrap_or(0);
+            }
+            kinds.insert(
+                kind,
+                KindSummary {
+                    state: views::state_of(
+                        "learning_kinds",
+                        &format!("{} {}", run.id, k.kind),
+                        &k.state,
+                    )?,
+                    best_node: best.map(|n| n.sequence as usize),
+                    coverage: best.and_then(|n| n.coverage),
+                    train_coverage: best.and_then(|n| n.train_coverage),
+                    test_coverage: best.and_then(|n| n.test_coverage),
+                    nodes: kind_nodes.len(),
+                    llm_calls: calls,
+                    tokens,
+                    error: k.error,
+                },
+            );
+        }
+        Ok(RunSummary {
+            id: run.id.clone(),
+            domain: run.domain.clone(),
+            dataset_id: run.dataset_id.clone(),
+            episodes: run.episodes,
+            proposer: run.proposer.clone(),
+            proposer_label: run.proposer_label.clone(),
+            state: views::state_of("learning_runs", &run.id, &run.state)?,
+            error: run.error.clone(),
+            model_set_id: run.model_set_id.clone(),
+            settings,
+            kinds,
+            created_at: run.created_at.clone(),
+            updated_at: run.updated_at.clone(),
+        })
+    }
+}
+
+pub(crate) fn parse_settings(run: &RunRow) -> Result<RunSettings, StoreError> {
+    serde_json::from_str(&run.settings)
+        .map_err(|e| StoreError::Corrupt(format!("settings of run {}: {e}", run.id)))
+}
+
+pub(crate) fn parse_kinds(run: &RunRow) -> Result<Vec<ModelKind>, StoreError> {
+    serde_json::from_str(&run.kinds)
+        .map_err(|e| StoreError::Corrupt(format!("kinds of run {}: {e}", run.id)))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn run_requests_read_from_json() {
+        let r: RunRequest = serde_json::from_str(
+            r#"{"dataset_id": "d1", "kinds": ["observation", "reward"], "proposer": {"scripted": "=== reward\nx"}, "budget": 3, "seed": 7}"#,
+        )
+        .unwrap();
+        assert_eq!(
+            r.kinds,
+            Some(vec![ModelKind::Observation, ModelKind::Reward])
+        );
+        assert_eq!(r.proposer, ProposerSpec::Scripted("=== reward\nx".into()));
+        assert_eq!((r.budget, r.seed, r.smoothing), (Some(3), Some(7), None));
+        let r: RunRequest = serde_json::from_str(r#"{"dataset_id": "d1"}"#).unwrap();
+        assert_eq!(r.proposer, ProposerSpec::Openai);
+        let r: RunRequest = serde_json::from_str(r#"{"proposer": {"replay": "r1"}}"#).unwrap();
+        assert_eq!(r.proposer, ProposerSpec::Replay("r1".into()));
+        let r: RunRequest =
+            serde_json::from_str(r#"{"dataset_id": "d", "proposer": "tabular"}"#).unwrap();
+        assert_eq!(r.proposer, ProposerSpec::Tabular);
+        assert!(serde_json::from_str::<RunRequest>(r#"{"dataset": "d"}"#).is_err());
+        let event = LearnEvent::Run {
+            run_id: "r".into(),
+            state: "running".into(),
+            error: None,
+        };
+        assert_eq!(
+            serde_json::to_value(&event).unwrap(),
+            serde_json::json!({"event": "run", "run_id": "r", "state": "running", "error": null})
+        );
+    }
+
+    #[tokio::test]
+    async fn a_panic_while_driving_marks_the_run_failed_with_its_message() {
+        let dir = tempfile::tempdir().unwrap();
+        let store = Store::open(dir.path()).await.unwrap();
+        let programs = Arc::new(
+            ProgramBuilder::new(&crate::guest::setup::GuestSetup::for_tests(dir.path())).unwrap(),
+        );
+        let registry = Arc::new(Registry::of_checkout());
+        let learner = Learner::new(store.clone(), programs, registry, None);
+        let (user, _) = store.create_user("pat", false).await.unwrap();
+        let dataset = store
+            .create_dataset(&user.id, "tiger", "d", &[], "test")
+            .await
+            .unwrap();
+        let run = store
+            .create_run(NewRun {
+                user_id: &user.id,
+                dataset_id: &dataset.id,
+                episodes: 0,
+                domain: "tiger",
+                kinds: &["observation".to_string()],
+                proposer: "tabular",
+                proposer_label: "tabular",
+                settings: "{}",
+                max_active: None,
+            })
+            .await
+            .unwrap();
+        store.set_run_state(&run.id, "running", None).await.unwrap();
+        async fn a_drive_that_panics() -> Result<RunSummary, LearnError> {
+            panic!("the tree lost node {}", 7)
+        }
+        let mut events = learner.subscribe();
+        let result = learner
+            .failing_on_panic(&run.id, a_drive_that_panics())
+            .await;
+        let error = result.expect_err("a panic is an error").to_string();
+        assert!(error.contains("the tree lost node 7"), "{error}");
+        let stored = store.run_any(&run.id).await.unwrap().unwrap();
+        assert_eq!(stored.state, "failed");
+        assert_eq!(
+            stored.error.as_deref(),
+            Some("the learning task panicked: the tree lost node 7")
+        );
+        match events.try_recv().unwrap() {
+            LearnEvent::Run { state, error, .. } => {
+                assert_eq!((state.as_str(), error.is_some()), ("failed", true))
+            }
+            other => panic!("{other:?}"),
+        }
+    }
+}

@@ -1,0 +1,279 @@
+//! The prompts of `prompts/` (minijinja templates, compiled into the binary) rendered for one
+//! domain and model kind: the initial proposal (a few training samples), the refinement (a
+//! node's counterexamples), the bug fix (rustc's diagnostics or the failure while running) and
+//! the re-ask after a reply with no usable code. Every prompt is a system and a user message.
+
+use guest_sdk::ModelKind;
+use minijinja::{context, Environment};
+use serde::{Deserialize, Serialize};
+
+use crate::domain::Domain;
+use crate::llm::Message;
+
+/// The templates, by name.
+const TEMPLATES: &[(&str, &str)] = &[
+    ("system.j2", include_str!("../../../../prompts/system.j2")),
+    ("initial.j2", include_str!("../../../../prompts/initial.j2")),
+    ("refine.j2", include_str!("../../../../prompts/refine.j2")),
+    ("fix.j2", include_str!("../../../../prompts/fix.j2")),
+    ("reask.j2", include_str!("../../../../prompts/reask.j2")),
+    ("rules.j2", include_str!("../../../../prompts/rules.j2")),
+];
+
+/// The function template shown for `kind`.
+pub fn function_template(kind: ModelKind) -> &'static str {
+    match kind {
+        ModelKind::Initial => include_str!("../../../../prompts/function_initial.rs"),
+        ModelKind::Transition => include_str!("../../../../prompts/function_transition.rs"),
+        ModelKind::Observation => include_str!("../../../../prompts/function_observation.rs"),
+        ModelKind::Reward => include_str!("../../../../prompts/function_reward.rs"),
+    }
+}
+
+/// A condition the model fails on, as the refinement prompt shows it (and a node stores it).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, utoipa::ToSchema)]
+pub struct Counterexample {
+    /// The condition in the dataset's JSON (`{}` for the initial model).
+    #[schema(value_type = Object)]
+    pub condition: serde_json::Value,
+    /// Outcomes the world produced that the model gives no support, distinct, at most 5.
+    #[schema(value_type = Vec<Value>)]
+    pub real: Vec<serde_json::Value>,
+    /// The model's own most likely outcomes for the condition, at most 5.
+    pub model: Vec<ModelOutcome>,
+}
+
+/// One of the model's outcomes with its probability (exact) or frequency (sampled).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, utoipa::ToSchema)]
+pub struct ModelOutcome {
+    #[schema(value_type = Value)]
+    pub outcome: serde_json::Value,
+    pub probability: f64,
+}
+
+/// The prompt renderer of one domain and kind.
+pub struct Prompts<'a> {
+    env: Environment<'static>,
+    domain: &'a Domain,
+    kind: ModelKind,
+}
+
+/// What the kind models, its input and its output, in the prompts' words.
+fn words(kind: ModelKind) -> (&'static str, &'static str, &'static str) {
+    match kind {
+        ModelKind::Initial => (
+            "the initial state distribution",
+            "on the empty state (and the `rng`)",
+            "a State drawn from the initial state distribution",
+        ),
+        ModelKind::Transition => (
+            "the transition distribution P(next_state | state, action)",
+            "on a State and an Action (and the `rng`)",
+            "the next State",
+        ),
+        ModelKind::Observation => (
+            "the observation distribution P(observation | next_state, action)",
+            "on the next State and the Action just taken (and the `rng`)",
+            "an Observation",
+        ),
+        ModelKind::Reward => (
+            "the reward function R(state, action, next_state) and when the episode ends",
+            "on a State, an Action and the next State (and the `rng`)",
+            "a tuple (reward: f64, done: bool)",
+        ),
+    }
+}
+
+fn json(v: &serde_json::Value) -> String {
+    serde_json::to_string(v).unwrap_or_default()
+}
+
+impl<'a> Prompts<'a> {
+    pub fn new(domain: &'a Domain, kind: ModelKind) -> Prompts<'a> {
+        let mut env = Environment::new();
+        for (name, text) in TEMPLATES {
+            env.add_template(name, text)
+                .expect("the prompt templates parse (a unit test renders each)");
+        }
+        env.set_trim_blocks(false);
+        Prompts { env, domain, kind }
+    }
+
+    fn base(&self) -> minijinja::Value {
+        let (what, input, output) = words(self.kind);
+        context! {
+            env_description => self.domain.spec.description.trim(),
+            goal_description => self.domain.spec.goal.trim(),
+            what_to_model => what,
+            model_input => input,
+            model_output => output,
+            model_name => self.kind.function_name(),
+            signature => self.kind.signature(),
+            code_api => self.domain.api.source.trim(),
+            code_template => function_template(self.kind).trim(),
+        }
+    }
+
+    fn render(&self, name: &str, extra: minijinja::Value) -> String {
+        let ctx = context! { ..self.base(), ..extra };
+        self.env
+            .get_template(name)
+            .and_then(|t| t.render(ctx))
+            .expect("the prompt templates render (a unit test renders each)")
+    }
+
+    fn messages(&self, user: String) -> Vec<Message> {
+        vec![
+            Message::system(self.render("system.j2", context! {}).trim()),
+            Message::user(user.trim()),
+        ]
+    }
+
+    /// The initial proposal prompt with `samples` (condition, outcome) in the dataset's JSON.
+    pub fn initial(&self, samples: &[(serde_json::Value, serde_json::Value)]) -> Vec<Message> {
+        let samples: Vec<String> = samples
+            .iter()
+            .map(|(c, o)| format!("{} -> {}", json(c), json(o)))
+            .collect();
+        self.messages(self.render("initial.j2", context! { samples }))
+    }
+
+    /// The refinement prompt for a node's `code` and its `counterexamples`.
+    pub fn refine(&self, code: &str, counterexamples: &[Counterexample]) -> Vec<Message> {
+        let experiences: Vec<minijinja::Value> = counterexamples
+            .iter()
+            .map(|c| {
+                let model: Vec<minijinja::Value> = c
+                    .model
+                    .iter()
+                    .map(|m| {
+                        context! {
+                            outcome => json(&m.outcome),
+                            probability => format!("{:.4}", m.probability),
+                        }
+                    })
+                    .collect();
+                context! {
+                    condition => json(&c.condition),
+                    real => c.real.iter().map(json).collect::<Vec<_>>(),
+                    model => model,
+                }
+            })
+            .collect();
+        self.messages(self.render(
+            "refine.j2",
+            context! { code => code.trim_end(), experiences },
+        ))
+    }
+
+    /// The bug-fix prompt: `stage` is `compile` (rustc's diagnostics) or `run` (the failure);
+    /// `reading` says what reading the reply changed to make `code`, one line each.
+    pub fn fix(
+        &self,
+        code: &str,
+        stage: &str,
+        diagnostics: &str,
+        reading: &[String],
+    ) -> Vec<Message> {
+        self.messages(self.render(
+            "fix.j2",
+            context! { code => code.trim_end(), stage, diagnostics => diagnostics.trim(), reading },
+        ))
+    }
+
+    /// The conversation so far, the unusable reply, and the re-ask naming its `problem`.
+    pub fn reask(&self, asked: &[Message], reply: &str, problem: &str) -> Vec<Message> {
+        let mut messages = asked.to_vec();
+        messages.push(Message::assistant(reply));
+        messages.push(Message::user(
+            self.render("reask.j2", context! { problem }).trim(),
+        ));
+        messages
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use serde_json::json;
+
+    fn tiger() -> Domain {
+        (*crate::domain::registry::Registry::of_checkout()
+            .builtin("tiger")
+            .unwrap())
+        .clone()
+    }
+
+    #[test]
+    fn every_prompt_renders_with_its_data() {
+        let domain = tiger();
+        let p = Prompts::new(&domain, ModelKind::Observation);
+        let initial = p.initial(&[(
+            json!({"next_state": {"tiger_location": 0}, "action": "LISTEN"}),
+            json!("HEAR_LEFT"),
+        )]);
+        assert_eq!(initial.len(), 2);
+        let text = &initial[1].content;
+        assert!(
+            text.contains(
+                r#"{"action":"LISTEN","next_state":{"tiger_location":0}} -> "HEAR_LEFT""#
+            ),
+            "{text}"
+        );
+        assert!(text.contains("pub struct State"));
+        assert!(text.contains("fn observation_func(next_state: &State"));
+        assert!(text.contains("two closed doors"));
+
+        let refine = p.refine(
+            "fn observation_func() {}",
+            &[Counterexample {
+                condition: json!({"action": "LISTEN"}),
+                real: vec![json!("HEAR_RIGHT")],
+                model: vec![ModelOutcome {
+                    outcome: json!("HEAR_LEFT"),
+                    probability: 1.0,
+                }],
+            }],
+        );
+        let text = &refine[1].content;
+        assert!(
+            text.contains(r#"{"action":"LISTEN"} -> "HEAR_RIGHT""#),
+            "{text}"
+        );
+        assert!(text.contains(r#"{"action":"LISTEN"} -> "HEAR_LEFT"   (probability 1.0000)"#));
+        assert!(text.contains("impossible under your model"));
+        let none = p.refine("fn observation_func() {}", &[]);
+        assert!(none[1].content.contains("fails on held-out samples"));
+        assert!(!none[1].content.contains("impossible under your model"));
+
+        let fix = p.fix(
+            "fn observation_func() {}",
+            "compile",
+            "error[E0308]: mismatched types\n --> candidate.rs:3:5",
+            &["dropped `struct State` (line 2): the API defines it".to_string()],
+        );
+        assert!(fix[1].content.contains("does not compile"));
+        assert!(fix[1].content.contains("candidate.rs:3:5"));
+        assert!(fix[1].content.contains(
+            "as follows (line numbers of your reply):\n- dropped `struct State` (line 2)"
+        ));
+        let fix = p.fix(
+            "fn observation_func() {}",
+            "run",
+            "the program panicked: boom",
+            &[],
+        );
+        assert!(fix[1].content.contains("failed while running"));
+        assert!(fix[1].content.contains("boom"));
+        assert!(!fix[1].content.contains("was read into"));
+
+        let reask = p.reask(
+            &initial,
+            "no code here",
+            "the reply has no fenced code block",
+        );
+        assert_eq!(reask.len(), 4);
+        assert_eq!(reask[2].role, "assistant");
+        assert!(reask[3].content.contains("no fenced code block"));
+    }
+}

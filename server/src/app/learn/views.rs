@@ -1,0 +1,282 @@
+//! Learning runs as the API and the command line show them: typed views of the stored rows
+//! (runs, nodes, exchanges, model sets), each JSON column read back into its type, an error
+//! naming the row when it does not read (never a silent default).
+
+use std::collections::BTreeMap;
+
+use serde::{Deserialize, Serialize};
+use utoipa::ToSchema;
+
+use super::prompts::Counterexample;
+use crate::guest::builder::Outcome;
+use crate::guest::source::reply::Change;
+use crate::llm::Message;
+use crate::store::learning::{ExchangeRow, ModelSetRow, NodeRow};
+use crate::store::{json_column, StoreError};
+
+/// The state of a learning run, or of one kind's loop in it.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, ToSchema)]
+#[serde(rename_all = "snake_case")]
+pub enum RunState {
+    /// Stored, not started yet.
+    Queued,
+    Running,
+    Succeeded,
+    /// Stopped by a failure (the `error` says which); `--resume` (or a restart) tries again.
+    Failed,
+    /// Cancelled by its owner.
+    Cancelled,
+}
+
+impl RunState {
+    /// The state as stored and as the API spells it.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            RunState::Queued => "queued",
+            RunState::Running => "running",
+            RunState::Succeeded => "succeeded",
+            RunState::Failed => "failed",
+            RunState::Cancelled => "cancelled",
+        }
+    }
+
+    /// Parses a stored state.
+    pub fn parse(text: &str) -> Option<RunState> {
+        serde_json::from_value(serde_json::Value::from(text)).ok()
+    }
+
+    /// Whether the run (or kind) will not change any more by itself.
+    pub fn is_terminal(self) -> bool {
+        matches!(
+            self,
+            RunState::Succeeded | RunState::Failed | RunState::Cancelled
+        )
+    }
+}
+
+impl std::fmt::Display for RunState {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.as_str())
+    }
+}
+
+/// A stored state as a [`RunState`], or an error naming the row.
+pub(crate) fn state_of(table: &str, id: &str, text: &str) -> Result<RunState, StoreError> {
+    RunState::parse(text)
+        .ok_or_else(|| StoreError::Corrupt(format!("{table} row {id}: state `{text}`")))
+}
+
+/// Why an exchange was asked.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, ToSchema)]
+#[serde(rename_all = "snake_case")]
+pub enum ExchangePurpose {
+    /// A fresh proposal (a root).
+    Initial,
+    /// Refining a node with its counterexamples.
+    Refine,
+    /// Fixing a program that did not compile or failed while running.
+    Fix,
+    /// Asking again after a reply with no usable code.
+    Reask,
+}
+
+/// A node of a run's candidate tree.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, ToSchema)]
+pub struct NodeView {
+    /// The model kind whose tree it is in.
+    pub kind: String,
+    /// Its number in the kind's tree (0 is the first root).
+    pub sequence: i64,
+    /// The node it refines (null for a fresh proposal).
+    pub parent: Option<i64>,
+    /// The program (null when the reply had none).
+    pub source: Option<String>,
+    /// The LLM's explanation around its code.
+    pub explanation: String,
+    pub outcome: Outcome,
+    /// The failure's diagnostics (empty when `ok`).
+    pub diagnostics: String,
+    pub coverage: Option<f64>,
+    pub train_coverage: Option<f64>,
+    pub test_coverage: Option<f64>,
+    /// The log-likelihood of the covered test samples, when exact.
+    pub test_log_likelihood: Option<f64>,
+    /// Every condition was enumerated exactly.
+    pub exact: bool,
+    /// Its Beta(α, β) for Thompson sampling.
+    pub alpha: f64,
+    pub beta: f64,
+    /// The training conditions it fails on, as its refinement prompt shows them.
+    pub counterexamples: Vec<Counterexample>,
+    /// Exchanges it took (asks, re-asks, fixes).
+    pub attempts: i64,
+    /// Copied from the run this one continues, re-scored on this run's data.
+    pub carried: bool,
+    pub created_at: String,
+    /// What reading the reply that gave its source changed (dropped restatements, rewritten
+    /// impls, ...).
+    pub reading: Vec<Change>,
+}
+
+impl NodeView {
+    pub fn of(row: &NodeRow) -> Result<NodeView, StoreError> {
+        let id = format!("{} {} {}", row.run_id, row.kind, row.sequence);
+        Ok(NodeView {
+            kind: row.kind.clone(),
+            sequence: row.sequence,
+            parent: row.parent,
+            source: row.source.clone(),
+            explanation: row.explanation.clone(),
+            outcome: Outcome::parse(&row.outcome).ok_or_else(|| {
+                StoreError::Corrupt(format!(
+                    "learning_nodes row {id}: outcome `{}`",
+                    row.outcome
+                ))
+            })?,
+            diagnostics: row.diagnostics.clone(),
+            coverage: row.coverage,
+            train_coverage: row.train_coverage,
+            test_coverage: row.test_coverage,
+            test_log_likelihood: row.test_log_likelihood,
+            exact: row.exact,
+            alpha: row.alpha,
+            beta: row.beta,
+            counterexamples: json_column(
+                "learning_nodes",
+                &id,
+                "counterexamples",
+                &row.counterexamples,
+            )?,
+            attempts: row.attempts,
+            carried: row.carried,
+            created_at: row.created_at.clone(),
+            reading: row.reading.0.clone(),
+        })
+    }
+}
+
+/// One exchange with the proposer: the prompt sent and the reply (or failure).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, ToSchema)]
+pub struct ExchangeView {
+    pub kind: String,
+    /// The node it is for.
+    pub sequence: i64,
+    /// Its number among the node's exchanges.
+    pub attempt: i64,
+    pub purpose: ExchangePurpose,
+    /// The chat messages sent.
+    pub prompt: Vec<Message>,
+    /// The reply (null when the proposer failed).
+    pub response: Option<String>,
+    /// Why the proposer failed.
+    pub error: Option<String>,
+    pub proposer: String,
+    pub model: String,
+    pub prompt_tokens: Option<i64>,
+    pub completion_tokens: Option<i64>,
+    pub latency_ms: i64,
+    pub created_at: String,
+    /// What reading the reply changed (empty until it is read, and for failures).
+    pub reading: Vec<Change>,
+}
+
+impl ExchangeView {
+    pub fn of(row: &ExchangeRow) -> Result<ExchangeView, StoreError> {
+        let id = format!(
+            "{} {} {} {}",
+            row.run_id, row.kind, row.sequence, row.attempt
+        );
+        Ok(ExchangeView {
+            kind: row.kind.clone(),
+            sequence: row.sequence,
+            attempt: row.attempt,
+            purpose: serde_json::from_value(serde_json::Value::from(row.purpose.as_str()))
+                .map_err(|_| {
+                    StoreError::Corrupt(format!(
+                        "learning_exchanges row {id}: purpose `{}`",
+                        row.purpose
+                    ))
+                })?,
+            prompt: json_column("learning_exchanges", &id, "prompt", &row.prompt)?,
+            response: row.response.clone(),
+            error: row.error.clone(),
+            proposer: row.proposer.clone(),
+            model: row.model.clone(),
+            prompt_tokens: row.prompt_tokens,
+            completion_tokens: row.completion_tokens,
+            latency_ms: row.latency_ms,
+            created_at: row.created_at.clone(),
+            reading: row.reading.0.clone(),
+        })
+    }
+}
+
+/// One kind's program in a model set.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, ToSchema)]
+pub struct ModelSetProgram {
+    /// The learned node it came from (a run's set).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub sequence: Option<i64>,
+    /// The submitted program it came from (an assembled set).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub program_id: Option<String>,
+    /// The source (not in the list).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub source: Option<String>,
+    pub coverage: Option<f64>,
+    pub train_coverage: Option<f64>,
+    pub test_coverage: Option<f64>,
+}
+
+/// A model set: a program per kind (a kind it lacks is the domain's oracle's when a session
+/// plans with it). The list leaves out the programs' `source`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, ToSchema)]
+pub struct ModelSetView {
+    pub id: String,
+    pub domain: String,
+    /// The run that learned it (null when assembled from programs).
+    pub run_id: Option<String>,
+    /// Kind → its program.
+    pub programs: BTreeMap<String, ModelSetProgram>,
+    pub created_at: String,
+}
+
+impl ModelSetView {
+    pub fn of(row: &ModelSetRow, with_sources: bool) -> Result<ModelSetView, StoreError> {
+        let mut programs: BTreeMap<String, ModelSetProgram> =
+            json_column("model_sets", &row.id, "programs", &row.programs)?;
+        if !with_sources {
+            for program in programs.values_mut() {
+                program.source = None;
+            }
+        }
+        Ok(ModelSetView {
+            id: row.id.clone(),
+            domain: row.domain.clone(),
+            run_id: row.run_id.clone(),
+            programs,
+            created_at: row.created_at.clone(),
+        })
+    }
+}
+
+/// `GET /v1/learning-runs/{id}/nodes`.
+#[derive(Clone, Debug, Serialize, Deserialize, ToSchema)]
+pub struct NodeList {
+    /// By kind, then sequence.
+    pub nodes: Vec<NodeView>,
+}
+
+/// `GET /v1/learning-runs/{id}/exchanges`.
+#[derive(Clone, Debug, Serialize, Deserialize, ToSchema)]
+pub struct ExchangeList {
+    /// By kind, node and attempt.
+    pub exchanges: Vec<ExchangeView>,
+}
+
+/// `GET /v1/model-sets`.
+#[derive(Clone, Debug, Serialize, Deserialize, ToSchema)]
+pub struct ModelSetList {
+    /// Newest first, without the programs' sources.
+    pub model_sets: Vec<ModelSetView>,
+}

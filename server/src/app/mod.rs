@@ -1,0 +1,12 @@
+//! The use cases (layer 5): running an episode, evaluating a program, planning sessions,
+//! learning runs and experiments. Each lives once here, takes typed input and returns typed
+//! output; the edges (HTTP and the command line) are thin doors onto it.
+//! It imports the store, the LLM, domains, the guest side and the pure core, never an edge.
+
+pub mod episode;
+pub mod evaluate;
+pub mod experiments;
+pub mod learn;
+pub mod metrics;
+pub mod modelsets;
+pub mod sessions;

@@ -1,0 +1,356 @@
+//! `/v1/datasets`: datasets of episodes for a domain (the demos format), checked against the
+//! domain's own types before anything is stored.
+
+use axum::extract::{Path, State};
+use axum::http::StatusCode;
+use axum::Json;
+use serde::{Deserialize, Serialize};
+use utoipa::ToSchema;
+
+use super::auth::Caller;
+use super::error::{ApiError, ApiJson, ErrorBody};
+use super::AppState;
+use crate::app::sessions::run_blocking;
+use crate::domain::dataset::{self, DataError, Episode, Step};
+use crate::domain::demos::{self, DemoError, Policy, Recording};
+use crate::domain::Domain;
+use crate::logic::coverage::Split;
+use crate::store::datasets::DatasetRow;
+
+/// `POST /v1/datasets`.
+#[derive(Deserialize, ToSchema)]
+#[serde(deny_unknown_fields)]
+pub struct CreateDataset {
+    pub domain: String,
+    #[serde(default)]
+    pub name: Option<String>,
+    /// Episodes, each a list of steps `{state, action, observation, reward, done, next_state}`.
+    #[serde(default)]
+    #[schema(value_type = Vec<Vec<Step>>)]
+    pub episodes: Vec<Episode>,
+    /// Start from the domain's ten demonstrations.
+    #[serde(default)]
+    pub demos: bool,
+    /// Record demonstrations in the domain's simulated world (after the demos, before the
+    /// uploaded episodes).
+    #[serde(default)]
+    pub record: Option<RecordRequest>,
+}
+
+/// Demonstrations recorded in the domain's simulated world (its oracle run as the world).
+#[derive(Deserialize, ToSchema)]
+#[serde(deny_unknown_fields)]
+pub struct RecordRequest {
+    /// Who demonstrates: `expert` (the domain's `expert.rs`, the default where it ships one),
+    /// `planner` (the domain's planner acting on the true state, the default otherwise) or
+    /// `random`.
+    #[serde(default)]
+    pub policy: Option<Policy>,
+    /// Episodes to record (default 10, at most 1000).
+    #[serde(default)]
+    pub episodes: Option<usize>,
+    /// The seed of the worlds and of the demonstrator (default 0).
+    #[serde(default)]
+    pub seed: Option<u64>,
+    /// The share of steps on which a random action replaces the demonstrator's (default: the
+    /// domain's `[demos] epsilon`, else 0.1).
+    #[serde(default)]
+    pub epsilon: Option<f64>,
+}
+
+impl From<DemoError> for ApiError {
+    fn from(e: DemoError) -> ApiError {
+        match e {
+            DemoError::Invalid(field, message) => {
+                ApiError::invalid(&format!("record.{field}"), message)
+            }
+            DemoError::Unusable(message) => ApiError::invalid("record.policy", message),
+            DemoError::Failed(..) => ApiError::new(
+                StatusCode::UNPROCESSABLE_ENTITY,
+                "model_failed",
+                e.to_string(),
+            ),
+            DemoError::Service(message) => ApiError::internal(message),
+        }
+    }
+}
+
+/// `POST /v1/datasets/{id}/episodes`.
+#[derive(Deserialize, ToSchema)]
+#[serde(deny_unknown_fields)]
+pub struct AddEpisodes {
+    #[schema(value_type = Vec<Vec<Step>>)]
+    pub episodes: Vec<Episode>,
+}
+
+/// Most episodes one request may carry.
+const MAX_EPISODES_PER_REQUEST: usize = 10_000;
+
+/// Checks every value of `episodes` against `domain`'s types (in the domain's codec program).
+async fn check(
+    state: &AppState,
+    domain: &Domain,
+    episodes: Vec<Episode>,
+) -> Result<Vec<Episode>, ApiError> {
+    if episodes.len() > MAX_EPISODES_PER_REQUEST {
+        return Err(ApiError::invalid(
+            "episodes",
+            format!("at most {MAX_EPISODES_PER_REQUEST} episodes per request"),
+        ));
+    }
+    if let Some(i) = episodes.iter().position(|e| e.is_empty()) {
+        return Err(ApiError::invalid(
+            &format!("episodes[{i}]"),
+            "an episode needs at least one step",
+        ));
+    }
+    let codec = state
+        .programs
+        .codec(&domain.api)
+        .await
+        .map_err(ApiError::internal)?;
+    let result = run_blocking(move || {
+        let mut instance = codec.instantiate(0)?;
+        let lines: Vec<usize> = (0..episodes.len()).collect();
+        let checked = dataset::encode(&mut instance, &episodes, &lines).map(|_| ());
+        Ok::<_, crate::guest::sandbox::RunFailure>((episodes, checked))
+    })
+    .await?
+    .map_err(ApiError::internal)?;
+    let (episodes, checked) = result;
+    match checked {
+        Ok(()) => Ok(episodes),
+        Err(DataError::Field {
+            line,
+            step,
+            field,
+            message,
+        }) => {
+            let path = format!("episodes[{line}][{step}].{field}");
+            Err(ApiError::invalid(&path, format!("{path}: {message}")))
+        }
+        Err(DataError::Sandbox(f)) => Err(ApiError::internal(f)),
+        Err(other) => Err(ApiError::invalid("episodes", other.to_string())),
+    }
+}
+
+/// A dataset: its counts and the paper's train/test split.
+#[derive(Serialize, Deserialize, ToSchema)]
+pub struct DatasetView {
+    pub id: String,
+    pub domain: String,
+    pub name: String,
+    pub created_at: String,
+    pub episodes: usize,
+    pub steps: usize,
+    pub split: SplitView,
+}
+
+/// How a dataset's episodes are split (the paper's rule).
+#[derive(Serialize, Deserialize, ToSchema)]
+pub struct SplitView {
+    pub test_episodes: usize,
+    pub train_episodes: usize,
+    /// The rule, in words.
+    pub rule: String,
+}
+
+/// `GET /v1/datasets`.
+#[derive(Serialize, Deserialize, ToSchema)]
+pub struct DatasetList {
+    pub datasets: Vec<DatasetView>,
+}
+
+impl DatasetView {
+    fn of(row: &DatasetRow) -> DatasetView {
+        let n = row.episodes.max(0) as usize;
+        let test = (0..n)
+            .filter(|&i| Split::of_episode(i, n) == Split::Test)
+            .count();
+        DatasetView {
+            id: row.id.clone(),
+            domain: row.domain.clone(),
+            name: row.name.clone(),
+            created_at: row.created_at.clone(),
+            episodes: n,
+            steps: row.steps.max(0) as usize,
+            split: SplitView {
+                test_episodes: test,
+                train_episodes: n - test,
+                rule: "the first half of the episodes is the test split".into(),
+            },
+        }
+    }
+}
+
+/// Create a dataset for a domain (optionally from its demonstrations, and with episodes).
+#[utoipa::path(post, operation_id = "create_dataset", path = "/v1/datasets", tag = "datasets", request_body = CreateDataset,
+    responses((status = 201, description = "The dataset", body = DatasetView), (status = 404, description = "Not found (or not yours)", body = ErrorBody), (status = 422, description = "A well-formed request that cannot apply", body = ErrorBody)))]
+pub async fn create(
+    State(state): State<AppState>,
+    caller: Caller,
+    ApiJson(request): ApiJson<CreateDataset>,
+) -> Result<(StatusCode, Json<DatasetView>), ApiError> {
+    let domain = state.registry.find(&caller.0.id, &request.domain)?;
+    let name = request
+        .name
+        .clone()
+        .unwrap_or_else(|| format!("{} dataset", domain.name()));
+    if name.len() > 200 {
+        return Err(ApiError::invalid("name", "at most 200 bytes"));
+    }
+    let mut episodes = Vec::new();
+    if request.demos {
+        let text = tokio::fs::read_to_string(domain.demos_path())
+            .await
+            .map_err(|_| {
+                ApiError::invalid(
+                    "demos",
+                    format!("the domain `{}` has no demonstrations", domain.name()),
+                )
+            })?;
+        episodes = dataset::parse_jsonl(&text).map_err(ApiError::internal)?;
+    }
+    if let Some(record) = &request.record {
+        let recording = Recording::resolve(
+            &domain,
+            record.policy,
+            record.epsilon,
+            record.episodes.unwrap_or(demos::EPISODES),
+            record.seed.unwrap_or(0),
+        )?;
+        episodes.extend(demos::record(&state.programs, domain.clone(), recording).await?);
+    }
+    episodes.extend(check(&state, &domain, request.episodes).await?);
+    let source = match (request.demos, &request.record) {
+        (_, Some(_)) => "record",
+        (true, None) => "demos",
+        (false, None) => "upload",
+    };
+    let row = state
+        .store
+        .create_dataset(&caller.0.id, domain.name(), &name, &episodes, source)
+        .await?;
+    Ok((StatusCode::CREATED, Json(DatasetView::of(&row))))
+}
+
+/// The caller's datasets.
+#[utoipa::path(get, operation_id = "list_datasets", path = "/v1/datasets", tag = "datasets", responses((status = 200, description = "The caller's datasets", body = DatasetList)))]
+pub async fn list(
+    State(state): State<AppState>,
+    caller: Caller,
+) -> Result<Json<DatasetList>, ApiError> {
+    let rows = state.store.datasets(&caller.0.id).await?;
+    Ok(Json(DatasetList {
+        datasets: rows.iter().map(DatasetView::of).collect(),
+    }))
+}
+
+/// A dataset: counts and split.
+#[utoipa::path(get, operation_id = "show_dataset", path = "/v1/datasets/{id}", tag = "datasets", params(("id" = String, Path)),
+    responses((status = 200, description = "The dataset", body = DatasetView), (status = 404, description = "Not found (or not yours)", body = ErrorBody)))]
+pub async fn show(
+    State(state): State<AppState>,
+    caller: Caller,
+    Path(id): Path<String>,
+) -> Result<Json<DatasetView>, ApiError> {
+    let row = state
+        .store
+        .dataset(&caller.0.id, &id)
+        .await?
+        .ok_or_else(|| ApiError::not_found("dataset", &id))?;
+    Ok(Json(DatasetView::of(&row)))
+}
+
+/// Append episodes (all or none).
+#[utoipa::path(post, operation_id = "add_episodes", path = "/v1/datasets/{id}/episodes", tag = "datasets", params(("id" = String, Path)), request_body = AddEpisodes,
+    responses((status = 200, description = "The dataset", body = DatasetView), (status = 404, description = "Not found (or not yours)", body = ErrorBody), (status = 422, description = "A well-formed request that cannot apply", body = ErrorBody)))]
+pub async fn add_episodes(
+    State(state): State<AppState>,
+    caller: Caller,
+    Path(id): Path<String>,
+    ApiJson(request): ApiJson<AddEpisodes>,
+) -> Result<Json<DatasetView>, ApiError> {
+    let row = state
+        .store
+        .dataset(&caller.0.id, &id)
+        .await?
+        .ok_or_else(|| ApiError::not_found("dataset", &id))?;
+    let domain = state.registry.find(&caller.0.id, &row.domain)?;
+    let episodes = check(&state, &domain, request.episodes).await?;
+    state.store.add_episodes(&id, &episodes, "upload").await?;
+    let row = state
+        .store
+        .dataset(&caller.0.id, &id)
+        .await?
+        .ok_or_else(|| ApiError::not_found("dataset", &id))?;
+    Ok(Json(DatasetView::of(&row)))
+}
+
+/// Delete a dataset and its episodes.
+#[utoipa::path(delete, operation_id = "delete_dataset", path = "/v1/datasets/{id}", tag = "datasets", params(("id" = String, Path)),
+    responses((status = 204, description = "Deleted"), (status = 404, description = "Not found (or not yours)", body = ErrorBody)))]
+pub async fn delete(
+    State(state): State<AppState>,
+    caller: Caller,
+    Path(id): Path<String>,
+) -> Result<StatusCode, ApiError> {
+    if !state.store.delete_dataset(&caller.0.id, &id).await? {
+        return Err(ApiError::not_found("dataset", &id));
+    }
+    Ok(StatusCode::NO_CONTENT)
+}
+
+/// One episode of a dataset, step by step, each step with the text pictures of its values.
+#[derive(Serialize, ToSchema)]
+pub struct EpisodeView {
+    /// Its position in the dataset (0 for the first).
+    pub index: usize,
+    /// Episodes in the dataset.
+    pub episodes: usize,
+    pub steps: Vec<StepView>,
+}
+
+/// A step of an episode with its pictures (drawn by the shape of the values' JSON).
+#[derive(Serialize, ToSchema)]
+pub struct StepView {
+    pub step: Step,
+    /// The state before the action, as a text picture.
+    pub state_picture: String,
+    /// The observation, as a text picture.
+    pub observation_picture: String,
+}
+
+/// Episode `index` of a dataset, for reading it step by step (the console's dataset page).
+#[utoipa::path(get, operation_id = "show_episode", path = "/v1/datasets/{id}/episodes/{index}", tag = "datasets", params(("id" = String, Path), ("index" = usize, Path)),
+    responses((status = 200, description = "The episode", body = EpisodeView), (status = 404, description = "Not found (or not yours)", body = ErrorBody)))]
+pub async fn episode(
+    State(state): State<AppState>,
+    caller: Caller,
+    Path((id, index)): Path<(String, usize)>,
+) -> Result<Json<EpisodeView>, ApiError> {
+    state
+        .store
+        .dataset(&caller.0.id, &id)
+        .await?
+        .ok_or_else(|| ApiError::not_found("dataset", &id))?;
+    let mut episodes = state.store.episodes(&id).await?;
+    let count = episodes.len();
+    if index >= count {
+        return Err(ApiError::not_found("episode", &format!("{id}/{index}")));
+    }
+    let steps = episodes
+        .swap_remove(index)
+        .into_iter()
+        .map(|step| StepView {
+            state_picture: crate::domain::render::state(&step.state),
+            observation_picture: crate::domain::render::observation(&step.observation),
+            step,
+        })
+        .collect();
+    Ok(Json(EpisodeView {
+        index,
+        episodes: count,
+        steps,
+    }))
+}

@@ -1,0 +1,129 @@
+//! Logs and metrics. Logs go to stderr through `tracing` (text, or JSON lines when
+//! `POMDP_CODER_LOG_FORMAT=json`); metrics are Prometheus counters and histograms in one process
+//! registry, served as text at `/metrics`: the HTTP edge's own (requests by route, method and
+//! status, and their latency) beside those each layer counts where it works (builds in
+//! `guest::builder`, LLM tokens in `llm::client`, sessions and learning runs in `app::metrics`),
+//! registered here. Nothing here ever records an LLM key or a token.
+
+use std::sync::OnceLock;
+
+use prometheus_client::encoding::EncodeLabelSet;
+use prometheus_client::metrics::counter::Counter;
+use prometheus_client::metrics::family::Family;
+use prometheus_client::metrics::histogram::{exponential_buckets, Histogram};
+use prometheus_client::registry::Registry;
+
+/// Starts logging to stderr; `RUST_LOG` filters (default `info`).
+pub fn init_tracing() {
+    let filter = tracing_subscriber::EnvFilter::try_from_default_env()
+        .unwrap_or_else(|_| tracing_subscriber::EnvFilter::new("info"));
+    let json =
+        std::env::var("POMDP_CODER_LOG_FORMAT").is_ok_and(|f| f.eq_ignore_ascii_case("json"));
+    let builder = tracing_subscriber::fmt()
+        .with_env_filter(filter)
+        .with_writer(std::io::stderr);
+    let _ = if json {
+        builder.json().flatten_event(true).try_init()
+    } else {
+        builder.try_init()
+    };
+}
+
+#[derive(Clone, Debug, Hash, PartialEq, Eq, EncodeLabelSet)]
+pub struct RequestLabels {
+    pub route: String,
+    pub method: String,
+    pub status: u16,
+}
+
+#[derive(Clone, Debug, Hash, PartialEq, Eq, EncodeLabelSet)]
+pub struct RouteLabels {
+    pub route: String,
+}
+
+fn seconds() -> Histogram {
+    // 100 µs to about 3 minutes.
+    Histogram::new(exponential_buckets(1e-4, 2.0, 21))
+}
+
+/// The process's metrics registry, with the HTTP edge's own metrics.
+pub struct Metrics {
+    registry: Registry,
+    pub requests: Family<RequestLabels, Counter>,
+    pub request_seconds: Family<RouteLabels, Histogram, fn() -> Histogram>,
+}
+
+impl Metrics {
+    fn new() -> Metrics {
+        let mut registry = Registry::with_prefix("pomdp_coder");
+        let requests = Family::<RequestLabels, Counter>::default();
+        registry.register(
+            "http_requests",
+            "HTTP requests by route, method and status",
+            requests.clone(),
+        );
+        let request_seconds =
+            Family::<RouteLabels, Histogram, fn() -> Histogram>::new_with_constructor(seconds);
+        registry.register(
+            "http_request_seconds",
+            "HTTP request latency by route",
+            request_seconds.clone(),
+        );
+        let builds = crate::guest::builder::build_metrics();
+        registry.register(
+            "compiles",
+            "Program builds by outcome (cached builds included)",
+            builds.builds.clone(),
+        );
+        registry.register(
+            "compile_seconds",
+            "Program build latency (cache hits included)",
+            builds.seconds.clone(),
+        );
+        let app = crate::app::metrics::metrics();
+        registry.register(
+            "session_operation_seconds",
+            "Sandboxed session work (create, restore, plan, step, show, belief) by operation",
+            app.session_operations.clone(),
+        );
+        registry.register(
+            "live_sessions",
+            "Sessions instantiated in memory",
+            app.live_sessions.clone(),
+        );
+        registry.register(
+            "shared_answer_bytes",
+            "Estimated bytes of the exact model answers that live sessions' model sets share",
+            app.shared_answer_bytes.clone(),
+        );
+        registry.register(
+            "running_learning_runs",
+            "Learning runs being driven by this process",
+            app.running_learning_runs.clone(),
+        );
+        registry.register(
+            "llm_tokens",
+            "LLM tokens used, by direction (prompt, completion)",
+            crate::llm::client::token_counter().clone(),
+        );
+        Metrics {
+            registry,
+            requests,
+            request_seconds,
+        }
+    }
+
+    /// The Prometheus text exposition.
+    pub fn encode(&self) -> String {
+        let mut out = String::new();
+        prometheus_client::encoding::text::encode(&mut out, &self.registry)
+            .expect("metrics encode");
+        out
+    }
+}
+
+/// The process's metrics registry.
+pub fn metrics() -> &'static Metrics {
+    static METRICS: OnceLock<Metrics> = OnceLock::new();
+    METRICS.get_or_init(Metrics::new)
+}

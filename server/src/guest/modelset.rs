@@ -1,0 +1,108 @@
+//! A model set as one program: the four model functions, each from its own source (a learned
+//! node, a submitted program, or the domain's oracle), combined so that one sandboxed instance
+//! exports all four kinds, as planning sessions need.
+//!
+//! Each source goes into its own inline module (`use super::*;` gives it the domain's types and
+//! the `Rng`), so helpers of different sources cannot clash; its model function is made visible
+//! to the root, where a wrapper with the kind's exact signature calls it. The combined source is
+//! validated and compiled like any other candidate. (The oracle's program is `domain::oracle`'s;
+//! a stored model set's, `app::modelsets`'.)
+
+use std::sync::Arc;
+
+use guest_sdk::ModelKind;
+use quote::ToTokens;
+
+use crate::guest::builder::ProgramBuilder;
+use crate::guest::sandbox::Program;
+use crate::guest::setup::DomainApi;
+
+/// Why a model set has no program.
+#[derive(Debug, thiserror::Error)]
+pub enum ModelSetError {
+    /// The set cannot serve this domain (another domain's, or a kind missing with no oracle).
+    #[error("{0}")]
+    Unusable(String),
+    /// Its sources do not combine, validate, build or compile.
+    #[error("{0}")]
+    Build(String),
+    /// The service could not try (the toolchain or the artifact cache failed).
+    #[error(transparent)]
+    Service(#[from] crate::guest::compile::CompileError),
+}
+
+/// `source` built as a whole model set (all four kinds exported); `what` names it in errors.
+pub async fn build(
+    programs: &ProgramBuilder,
+    domain: &DomainApi,
+    source: &str,
+    what: &str,
+) -> Result<Arc<Program>, ModelSetError> {
+    let built = programs.build(domain, source, &ModelKind::ALL).await?;
+    built.program.map_err(|f| {
+        ModelSetError::Build(format!(
+            "{what} does not build ({}): {}",
+            f.outcome(),
+            f.diagnostics()
+        ))
+    })
+}
+
+/// The argument names of each kind's function, in order.
+fn arguments(kind: ModelKind) -> &'static str {
+    match kind {
+        ModelKind::Initial => "empty_state, rng",
+        ModelKind::Transition => "state, action, rng",
+        ModelKind::Observation => "next_state, action, rng",
+        ModelKind::Reward => "state, action, next_state, rng",
+    }
+}
+
+/// One program exporting every kind in `parts` (kind, the source that defines its function).
+pub fn combine(parts: &[(ModelKind, &str)]) -> Result<String, String> {
+    let mut out = String::new();
+    for (kind, source) in parts {
+        let mut file = syn::parse_file(source)
+            .map_err(|e| format!("the {kind} source does not parse: {e}"))?;
+        let name = kind.function_name();
+        let function = file
+            .items
+            .iter_mut()
+            .find_map(|item| match item {
+                syn::Item::Fn(f) if f.sig.ident == name => Some(f),
+                _ => None,
+            })
+            .ok_or_else(|| format!("the {kind} source does not define `{name}`"))?;
+        function.vis = syn::parse_quote!(pub(super));
+        let module = format!("{}_model", kind.name());
+        out.push_str(&format!(
+            "mod {module} {{\nuse super::*;\n{}\n}}\n{} {{ {module}::{name}({}) }}\n",
+            file.to_token_stream(),
+            kind.signature(),
+            arguments(*kind)
+        ));
+    }
+    Ok(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn each_source_gets_its_module_and_the_root_a_wrapper() {
+        let combined = combine(&[
+            (ModelKind::Observation, "fn helper() -> u8 { 1 }\nfn observation_func(next_state: &State, action: Action, rng: &mut Rng) -> Observation { todo!() }"),
+            (ModelKind::Reward, "fn helper() -> u8 { 2 }\nfn reward_func(state: &State, action: Action, next_state: &State, rng: &mut Rng) -> (f64, bool) { (0.0, false) }"),
+        ])
+        .unwrap();
+        assert!(combined.contains("mod observation_model"));
+        assert!(combined.contains("mod reward_model"));
+        assert!(combined.contains("observation_model::observation_func(next_state, action, rng)"));
+        assert!(
+            combined.contains("pub (super) fn reward_func")
+                || combined.contains("pub(super) fn reward_func")
+        );
+        assert!(combine(&[(ModelKind::Initial, "fn nothing() {}")]).is_err());
+    }
+}
