@@ -717,6 +717,6 @@ fn episode_relearn_adds_each_trajectory_and_plans_the_next_episode_with_the_rele
             .unwrap()
             .expect("the relearning run");
         assert_eq!(run.episodes, 11, "ten demonstrations and the first episode");
-        assert_eq!(run.state, "succeeded");
+        assert_eq!(run.state, pomdp_coder::store::jobs::RunState::Succeeded);
     });
 }

@@ -328,7 +328,7 @@ async fn direct_llm_sends_the_papers_prompt_reasks_and_falls_back_to_a_counted_r
     let mut req = request(&["tiger"], &["direct-llm"], 1, 1);
     req.proposer = Some(ProposerChoice::Openai);
     let row = x
-        .create(&user.id, req, Default::default(), "test")
+        .create(&user.id, req, Default::default(), "test", None)
         .await
         .unwrap();
     let status = x.drive(&row.id, None).await.unwrap();
@@ -401,7 +401,7 @@ async fn direct_llm_sends_the_papers_prompt_reasks_and_falls_back_to_a_counted_r
     replay.methods = None;
     replay.proposer = Some(ProposerChoice::Replay(row.id.clone()));
     let again = x
-        .create(&user.id, replay, Default::default(), "test")
+        .create(&user.id, replay, Default::default(), "test", None)
         .await
         .unwrap();
     assert_eq!(
@@ -562,7 +562,7 @@ fn an_experiment_killed_with_sigkill_resumes_without_repeating_anything_and_repl
         .unwrap()
         .unwrap()
         .state;
-    assert_eq!(state, "running");
+    assert_eq!(state, RunState::Running);
 
     let summary = run_ok(experiment_cli(
         &data,

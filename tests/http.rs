@@ -637,7 +637,7 @@ async fn bad_requests_get_the_right_4xx_and_change_nothing() {
 #[tokio::test]
 async fn limits_answer_429_with_the_error_body() {
     let mut config = support::config();
-    config.service.max_sessions_per_user = 2;
+    config.service.caps.sessions = 2;
     config.service.rate_per_second = 1;
     config.service.rate_burst = 8;
     let app = TestApp::start_with(config).await;
@@ -683,7 +683,7 @@ async fn limits_answer_429_with_the_error_body() {
 #[tokio::test]
 async fn an_ended_session_frees_its_slot_and_stays_readable() {
     let mut config = support::config();
-    config.service.max_sessions_per_user = 2;
+    config.service.caps.sessions = 2;
     let app = TestApp::start_with(config).await;
     let token = app.user("lab").await;
     let create = |max_steps: usize| json!({"domain": "tiger", "particles": 100, "world": {"seed": 3}, "max_steps": max_steps});
@@ -1261,6 +1261,70 @@ async fn concurrent_learning_run_requests_never_pass_the_per_user_limit() {
     server.kill();
 }
 
+/// Twenty-four sessions and twenty-four experiments asked for at once by one user, against caps
+/// of three open sessions and one experiment going: exactly three and one are accepted, the rest
+/// answer 429 with the cap's code, and only the accepted ones are stored. (The caps are counted
+/// where the rows are inserted, in one `BEGIN IMMEDIATE` transaction each.)
+#[tokio::test]
+async fn concurrent_creates_never_pass_the_session_and_experiment_caps() {
+    let mut config = support::config();
+    config.service.caps.sessions = 3;
+    config.service.caps.experiments = 1;
+    config.service.rate_burst = 1000;
+    let app = TestApp::start_with(config).await;
+    let token = app.user("max").await;
+    let tally = |answers: &[(reqwest::StatusCode, Value)], code: &str| {
+        let mut accepted = 0;
+        for (status, body) in answers {
+            match status.as_u16() {
+                201 => accepted += 1,
+                429 => assert_eq!(body["code"], code, "{body}"),
+                other => panic!("{other}: {body}"),
+            }
+        }
+        accepted
+    };
+    let sessions = futures_util::future::join_all((0..24).map(|_| {
+        app.post(
+            &token,
+            "/v1/sessions",
+            json!({"domain": "tiger", "particles": 100}),
+        )
+    }))
+    .await;
+    assert_eq!(tally(&sessions, "too_many_sessions"), 3, "{sessions:?}");
+    let (_, listed) = app.get(&token, "/v1/sessions").await;
+    assert_eq!(
+        listed["sessions"].as_array().map(Vec::len),
+        Some(3),
+        "{listed}"
+    );
+
+    // Long enough (250 Lava episodes) to be going still when the last request is answered.
+    let experiment =
+        json!({"domains": ["minigrid-lava"], "methods": ["oracle"], "seeds": 5, "episodes": 50});
+    let experiments = futures_util::future::join_all(
+        (0..24).map(|_| app.post(&token, "/v1/experiments", experiment.clone())),
+    )
+    .await;
+    assert_eq!(
+        tally(&experiments, "too_many_experiments"),
+        1,
+        "{experiments:?}"
+    );
+    let (_, listed) = app.get(&token, "/v1/experiments").await;
+    let listed = listed["experiments"]
+        .as_array()
+        .cloned()
+        .unwrap_or_default();
+    assert_eq!(listed.len(), 1, "{listed:?}");
+    let id = listed[0]["id"].as_str().unwrap().to_string();
+    let (status, _) = app
+        .post(&token, &format!("/v1/experiments/{id}/cancel"), json!({}))
+        .await;
+    assert_eq!(status, 200);
+}
+
 /// The store alone: sixteen concurrent creates through two pools on one file (as two processes
 /// would) leave exactly `max_active` runs.
 #[tokio::test]
@@ -1309,7 +1373,10 @@ async fn the_store_counts_active_runs_and_inserts_in_one_transaction() {
         match result.unwrap() {
             Ok(_) => created += 1,
             Err(StoreError::LimitReached(message)) => {
-                assert!(message.contains("3 learning runs are going"), "{message}")
+                assert!(
+                    message.contains("3 of your learning runs are queued or running"),
+                    "{message}"
+                )
             }
             Err(other) => panic!("{other}"),
         }
@@ -1489,7 +1556,7 @@ async fn metrics_count_live_sessions_their_operations_learning_runs_and_llm_toke
 #[tokio::test]
 async fn twenty_clients_stepping_tiger_sessions_for_30_seconds_see_no_errors() {
     let mut config = support::config();
-    config.service.max_sessions_per_user = 1000;
+    config.service.caps.sessions = 1000;
     let app = TestApp::start_with(config).await;
     let token = app.user("load").await;
     // Compile the oracle once before the clock starts.

@@ -134,7 +134,7 @@ async fn a_wrong_model_refined_with_its_counterexamples_reaches_full_coverage_an
         )
         .await
         .unwrap();
-    assert_eq!(run.state, "queued");
+    assert_eq!(run.state, pomdp_coder::store::jobs::RunState::Queued);
     let mut events = learner.subscribe();
     let summary = learner.drive(&run.id).await.unwrap();
     assert_eq!(summary.state, RunState::Succeeded, "{summary:?}");
@@ -524,7 +524,11 @@ fn a_run_killed_with_sigkill_resumes_without_losing_or_duplicating_nodes() {
         let run = store.run_any(&run_id).await.unwrap().unwrap();
         (run.state, store.nodes(&run_id, None).await.unwrap().len())
     });
-    assert_eq!(state, "running", "the child was killed mid-run");
+    assert_eq!(
+        state,
+        pomdp_coder::store::jobs::RunState::Running,
+        "the child was killed mid-run"
+    );
     // Killed right after node 2's answer was stored: likely before node 2 itself was.
     assert!(
         (2..6).contains(&stored),

@@ -6,6 +6,7 @@
 pub mod episode;
 pub mod evaluate;
 pub mod experiments;
+pub mod jobs;
 pub mod learn;
 pub mod metrics;
 pub mod modelsets;

@@ -7,7 +7,9 @@
 
 use std::collections::{BTreeMap, HashMap};
 use std::path::{Path, PathBuf};
-use std::sync::{Arc, Mutex};
+use std::sync::Arc;
+
+use parking_lot::Mutex;
 
 use crate::domain::{self, Domain, DomainError};
 
@@ -69,7 +71,6 @@ impl Registry {
         }
         self.attached
             .lock()
-            .expect("attached domains")
             .insert(loaded.name().to_string(), loaded.clone());
         Ok(loaded)
     }
@@ -101,7 +102,7 @@ impl Registry {
     /// Moves a staged, checked domain folder to `name` among the user's domains, unless the name
     /// was taken meanwhile (the staged folder is then left for the caller to remove).
     pub fn publish(&self, user_id: &str, name: &str, staged: &Path) -> Result<(), PublishError> {
-        let _turn = self.publishing.lock().expect("publish lock");
+        let _turn = self.publishing.lock();
         if self.taken(user_id, name) {
             return Err(PublishError::Exists(name.to_string()));
         }
@@ -115,7 +116,7 @@ impl Registry {
     /// path it returns for the caller to remove) and forgets its cached copy. None when the user
     /// has no such domain.
     pub fn withdraw(&self, user_id: &str, name: &str) -> std::io::Result<Option<PathBuf>> {
-        let _turn = self.publishing.lock().expect("publish lock");
+        let _turn = self.publishing.lock();
         let dir = self.user_dir(user_id).join(name);
         if !valid_name(name) || !dir.join("domain.toml").is_file() {
             return Ok(None);
@@ -123,7 +124,7 @@ impl Registry {
         let staged = self.staging_dir();
         std::fs::create_dir_all(staged.parent().expect("a staging folder has a parent"))?;
         std::fs::rename(&dir, &staged)?;
-        self.cache.lock().expect("domain cache").remove(&dir);
+        self.cache.lock().remove(&dir);
         Ok(Some(staged))
     }
 
@@ -136,13 +137,7 @@ impl Registry {
     /// attached in this process).
     pub fn names(&self, user_id: &str) -> (Vec<String>, Vec<String>) {
         let mut own = domain::list(&self.user_dir(user_id));
-        own.extend(
-            self.attached
-                .lock()
-                .expect("attached domains")
-                .keys()
-                .cloned(),
-        );
+        own.extend(self.attached.lock().keys().cloned());
         own.sort();
         own.dedup();
         (domain::list(&self.builtin_dir), own)
@@ -171,7 +166,7 @@ impl Registry {
             return Err(unknown());
         }
         if !self.is_builtin(name) {
-            if let Some(found) = self.attached.lock().expect("attached domains").get(name) {
+            if let Some(found) = self.attached.lock().get(name) {
                 return Ok(found.clone());
             }
         }
@@ -186,14 +181,11 @@ impl Registry {
     }
 
     fn load_cached(&self, dir: PathBuf) -> Result<Arc<Domain>, DomainError> {
-        if let Some(found) = self.cache.lock().expect("domain cache").get(&dir) {
+        if let Some(found) = self.cache.lock().get(&dir) {
             return Ok(found.clone());
         }
         let loaded = Arc::new(Domain::load(&dir)?);
-        self.cache
-            .lock()
-            .expect("domain cache")
-            .insert(dir, loaded.clone());
+        self.cache.lock().insert(dir, loaded.clone());
         Ok(loaded)
     }
 }

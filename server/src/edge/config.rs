@@ -3,9 +3,13 @@
 //! Every field has a default that works with no configuration on a fresh checkout; the command
 //! line and environment variables override them (see `cli`). Nothing here is secret.
 
+use crate::app::jobs::Caps;
 use crate::domain::registry::Registry;
 use crate::guest::setup::{GuestSetup, SandboxLimits};
 use std::path::{Path, PathBuf};
+
+/// What the live sessions kept in memory may hold, by default: 256 MiB.
+pub const DEFAULT_SESSION_CACHE_BYTES: usize = 256 << 20;
 
 /// Where the service keeps and finds its files, and its limits.
 #[derive(Clone, Debug)]
@@ -26,12 +30,8 @@ pub struct Config {
 pub struct ServiceLimits {
     /// Largest request body (bytes); larger answers 413.
     pub max_body_bytes: usize,
-    /// Open sessions per user; more answers 429.
-    pub max_sessions_per_user: usize,
-    /// Learning runs queued or running per user; more answers 429.
-    pub max_runs_per_user: usize,
-    /// Experiments queued or running per user; more answers 429.
-    pub max_experiments_per_user: usize,
+    /// Open sessions, learning runs and experiments going per user; more answers 429.
+    pub caps: Caps,
     /// Requests per second per user, sustained; more answers 429.
     pub rate_per_second: u32,
     /// Requests per user allowed in a burst above the sustained rate.
@@ -45,12 +45,10 @@ impl Default for ServiceLimits {
     fn default() -> ServiceLimits {
         ServiceLimits {
             max_body_bytes: 16 << 20,
-            max_sessions_per_user: 200,
-            max_runs_per_user: 2,
-            max_experiments_per_user: 2,
+            caps: Caps::default(),
             rate_per_second: 2000,
             rate_burst: 4000,
-            session_cache_bytes: crate::app::sessions::DEFAULT_CACHE_BYTES,
+            session_cache_bytes: DEFAULT_SESSION_CACHE_BYTES,
         }
     }
 }

@@ -10,7 +10,9 @@
 
 use std::collections::HashMap;
 use std::path::PathBuf;
-use std::sync::{Arc, Mutex, OnceLock};
+use std::sync::{Arc, OnceLock};
+
+use parking_lot::Mutex;
 use std::time::{Duration, Instant};
 
 use guest_sdk::{Export, ModelKind};
@@ -271,7 +273,7 @@ impl ProgramBuilder {
     ) -> Result<Built, CompileError> {
         let start = Instant::now();
         let key = self.key(domain, source, exports).await?;
-        if let Some(program) = self.loaded.lock().expect("cache lock").get(&key) {
+        if let Some(program) = self.loaded.lock().get(&key) {
             return Ok(Built {
                 program: Ok(program.clone()),
                 source: "memory",
@@ -329,7 +331,7 @@ impl ProgramBuilder {
 
     fn keep(&self, key: String, program: Program, source: &'static str, start: Instant) -> Built {
         let program = Arc::new(program);
-        let mut loaded = self.loaded.lock().expect("cache lock");
+        let mut loaded = self.loaded.lock();
         if loaded.len() >= MEMORY_CACHE {
             loaded.clear();
         }
@@ -352,7 +354,7 @@ impl ProgramBuilder {
 
     /// Drops every program kept in memory (the disk cache stays).
     pub fn forget_loaded(&self) {
-        self.loaded.lock().expect("cache lock").clear();
+        self.loaded.lock().clear();
     }
 }
 

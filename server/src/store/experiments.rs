@@ -8,9 +8,8 @@
 
 use serde::Serialize;
 
-use super::{new_id, Store, StoreError};
-
-const NOW: &str = "strftime('%Y-%m-%dT%H:%M:%fZ', 'now')";
+use super::jobs::{check_cap, Jobs, RunState};
+use super::{new_id, Store, StoreError, NOW};
 
 /// An experiment's row.
 #[derive(Clone, Debug, PartialEq, Serialize, sqlx::FromRow)]
@@ -22,7 +21,7 @@ pub struct ExperimentRow {
     pub proposer: String,
     pub proposer_label: String,
     pub command: String,
-    pub state: String,
+    pub state: RunState,
     pub error: Option<String>,
     pub wall_ms: i64,
     pub created_at: String,
@@ -101,15 +100,22 @@ pub struct NewExperiment<'a> {
     pub proposer: &'a str,
     pub proposer_label: &'a str,
     pub command: &'a str,
+    /// Refuse the experiment ([`StoreError::LimitReached`]) when the user already has this
+    /// many queued or running; `None`: no limit.
+    pub max_active: Option<usize>,
 }
 
 impl Store {
-    /// Stores a queued experiment; returns it.
+    /// Stores a queued experiment; returns it. The count of the user's active experiments and
+    /// the insert share one `BEGIN IMMEDIATE` transaction, so concurrent creates never pass
+    /// the cap together.
     pub async fn create_experiment(
         &self,
         e: NewExperiment<'_>,
     ) -> Result<ExperimentRow, StoreError> {
         let id = new_id();
+        let mut tx = self.pool.begin_with("BEGIN IMMEDIATE").await?;
+        check_cap(&mut tx, Jobs::Experiments, e.user_id, e.max_active).await?;
         sqlx::query(
             "INSERT INTO experiments (id, user_id, spec, proposer, proposer_label, command) \
              VALUES (?, ?, ?, ?, ?, ?)",
@@ -120,8 +126,9 @@ impl Store {
         .bind(e.proposer)
         .bind(e.proposer_label)
         .bind(e.command)
-        .execute(&self.pool)
+        .execute(&mut *tx)
         .await?;
+        tx.commit().await?;
         self.experiment_any(&id)
             .await?
             .ok_or_else(|| StoreError::Corrupt("experiment vanished".into()))
@@ -162,34 +169,6 @@ impl Store {
         .await?)
     }
 
-    /// Experiments left queued or running (by a process that stopped), oldest first.
-    pub async fn unfinished_experiments(&self) -> Result<Vec<ExperimentRow>, StoreError> {
-        Ok(sqlx::query_as::<_, ExperimentRow>(
-            "SELECT * FROM experiments WHERE state IN ('queued', 'running') ORDER BY created_at, id",
-        )
-        .fetch_all(&self.pool)
-        .await?)
-    }
-
-    /// Sets an experiment's state and error, unless it was cancelled meanwhile (a cancel wins).
-    pub async fn set_experiment_state(
-        &self,
-        id: &str,
-        state: &str,
-        error: Option<&str>,
-    ) -> Result<(), StoreError> {
-        sqlx::query(&format!(
-            "UPDATE experiments SET state = ?, error = ?, updated_at = {NOW} \
-             WHERE id = ? AND state != 'cancelled'"
-        ))
-        .bind(state)
-        .bind(error)
-        .bind(id)
-        .execute(&self.pool)
-        .await?;
-        Ok(())
-    }
-
     /// Adds a drive's wall time to the experiment's.
     pub async fn add_experiment_wall(&self, id: &str, ms: i64) -> Result<(), StoreError> {
         sqlx::query("UPDATE experiments SET wall_ms = wall_ms + ? WHERE id = ?")
@@ -201,20 +180,6 @@ impl Store {
     }
 
     /// Marks an experiment of `user_id` cancelled unless it had finished; false when there is no
-    /// such experiment or it had finished.
-    pub async fn cancel_experiment(&self, user_id: &str, id: &str) -> Result<bool, StoreError> {
-        let done = sqlx::query(&format!(
-            "UPDATE experiments SET state = 'cancelled', error = 'cancelled by its owner', \
-             updated_at = {NOW} WHERE id = ? AND user_id = ? AND state IN ('queued', 'running')"
-        ))
-        .bind(id)
-        .bind(user_id)
-        .execute(&self.pool)
-        .await?;
-        Ok(done.rows_affected() > 0)
-    }
-
-    /// Stores a finished episode. Its key must be new: a finished episode is never run twice,
     /// and storing one twice is a conflict.
     pub async fn insert_experiment_episode(&self, e: &EpisodeRow) -> Result<(), StoreError> {
         let done = sqlx::query(

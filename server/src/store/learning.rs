@@ -10,7 +10,8 @@ use serde::Serialize;
 use sqlx::error::BoxDynError;
 use sqlx::sqlite::{Sqlite, SqliteTypeInfo, SqliteValueRef};
 
-use super::{new_id, Store, StoreError};
+use super::jobs::{check_cap, Jobs, RunState};
+use super::{new_id, Store, StoreError, NOW};
 use crate::guest::source::reply::Change;
 
 /// What reading a reply changed, stored as a JSON array of [`Change`]s and served as one. A
@@ -52,7 +53,7 @@ pub struct RunRow {
     pub proposer_label: String,
     /// JSON settings (see `learn::RunSettings`).
     pub settings: String,
-    pub state: String,
+    pub state: RunState,
     pub error: Option<String>,
     pub model_set_id: Option<String>,
     pub created_at: String,
@@ -64,7 +65,7 @@ pub struct RunRow {
 pub struct KindRow {
     pub run_id: String,
     pub kind: String,
-    pub state: String,
+    pub state: RunState,
     pub best_sequence: Option<i64>,
     pub error: Option<String>,
 }
@@ -148,8 +149,6 @@ pub struct NewRun<'a> {
     pub max_active: Option<usize>,
 }
 
-const NOW: &str = "strftime('%Y-%m-%dT%H:%M:%fZ', 'now')";
-
 impl Store {
     /// Stores a queued run with one queued row per kind; returns it.
     ///
@@ -161,20 +160,7 @@ impl Store {
         let id = new_id();
         let kinds = serde_json::to_string(run.kinds).expect("strings serialize");
         let mut tx = self.pool.begin_with("BEGIN IMMEDIATE").await?;
-        if let Some(limit) = run.max_active {
-            let (active,): (i64,) = sqlx::query_as(
-                "SELECT COUNT(*) FROM learning_runs \
-                 WHERE user_id = ? AND state IN ('queued', 'running')",
-            )
-            .bind(run.user_id)
-            .fetch_one(&mut *tx)
-            .await?;
-            if active as usize >= limit {
-                return Err(StoreError::LimitReached(format!(
-                    "{active} learning runs are going, the limit per user; wait for one or cancel it"
-                )));
-            }
-        }
+        check_cap(&mut tx, Jobs::LearningRuns, run.user_id, run.max_active).await?;
         sqlx::query(
             "INSERT INTO learning_runs (id, user_id, dataset_id, episodes, domain, kinds, proposer, \
              proposer_label, settings) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?)",
@@ -234,47 +220,6 @@ impl Store {
         .await?)
     }
 
-    /// Runs left queued or running (by a process that stopped), oldest first.
-    pub async fn unfinished_runs(&self) -> Result<Vec<RunRow>, StoreError> {
-        Ok(sqlx::query_as::<_, RunRow>(
-            "SELECT * FROM learning_runs WHERE state IN ('queued', 'running') ORDER BY created_at, id",
-        )
-        .fetch_all(&self.pool)
-        .await?)
-    }
-
-    /// Sets a run's state and error.
-    pub async fn set_run_state(
-        &self,
-        id: &str,
-        state: &str,
-        error: Option<&str>,
-    ) -> Result<(), StoreError> {
-        sqlx::query(&format!(
-            "UPDATE learning_runs SET state = ?, error = ?, updated_at = {NOW} WHERE id = ?"
-        ))
-        .bind(state)
-        .bind(error)
-        .bind(id)
-        .execute(&self.pool)
-        .await?;
-        Ok(())
-    }
-
-    /// Marks a run of `user_id` cancelled unless it already finished; false when there is no
-    /// such run or it had finished.
-    pub async fn cancel_run(&self, user_id: &str, id: &str) -> Result<bool, StoreError> {
-        let done = sqlx::query(&format!(
-            "UPDATE learning_runs SET state = 'cancelled', error = 'cancelled by its owner', \
-             updated_at = {NOW} WHERE id = ? AND user_id = ? AND state IN ('queued', 'running')"
-        ))
-        .bind(id)
-        .bind(user_id)
-        .execute(&self.pool)
-        .await?;
-        Ok(done.rows_affected() > 0)
-    }
-
     /// The kinds of run `id`.
     pub async fn run_kinds(&self, id: &str) -> Result<Vec<KindRow>, StoreError> {
         Ok(sqlx::query_as::<_, KindRow>(
@@ -289,7 +234,7 @@ impl Store {
         &self,
         run_id: &str,
         kind: &str,
-        state: &str,
+        state: RunState,
         best_sequence: Option<i64>,
         error: Option<&str>,
     ) -> Result<(), StoreError> {

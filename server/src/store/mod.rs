@@ -8,6 +8,7 @@
 
 pub mod datasets;
 pub mod experiments;
+pub mod jobs;
 pub mod learning;
 pub mod programs;
 pub mod sessions;
@@ -45,6 +46,9 @@ pub struct Store {
     /// (up to 100 ms a try), so queueing writers here, in order, keeps tail latency down.
     writer: std::sync::Arc<tokio::sync::Mutex<()>>,
 }
+
+/// SQLite's clock as the stored timestamps spell it.
+pub(crate) const NOW: &str = "strftime('%Y-%m-%dT%H:%M:%fZ', 'now')";
 
 /// The database file inside a data folder.
 pub const DATABASE_FILE: &str = "pomdp-coder.sqlite";

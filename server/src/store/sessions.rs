@@ -35,8 +35,26 @@ const COLUMNS: &str =
 
 impl Store {
     /// Stores a new session; returns it as stored (with its timestamps).
-    pub async fn insert_session(&self, row: &SessionRow) -> Result<SessionRow, StoreError> {
+    ///
+    /// With `cap`, refused ([`StoreError::LimitReached`]) when `row`'s user already has that
+    /// many sessions not ended (open, not done, short of their step limit), counted in the
+    /// insert's own `BEGIN IMMEDIATE` transaction so that concurrent creates never pass it.
+    pub async fn insert_session(
+        &self,
+        row: &SessionRow,
+        cap: Option<usize>,
+    ) -> Result<SessionRow, StoreError> {
         let turn = self.write_turn().await;
+        let mut tx = self.pool.begin_with("BEGIN IMMEDIATE").await?;
+        if let Some(cap) = cap {
+            let open = unended(&mut tx, &row.user_id).await?;
+            if open as usize >= cap {
+                return Err(StoreError::LimitReached(format!(
+                    "{open} of your sessions are open (not ended), the limit per user is {cap}; \
+                     delete one (DELETE /v1/sessions/ID) or play it to its end to free a slot"
+                )));
+            }
+        }
         sqlx::query(
             "INSERT INTO sessions (id, user_id, domain, models, settings, seed, world_seed, world_state, \
              belief, steps, done, rejuvenations_left) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)",
@@ -53,8 +71,9 @@ impl Store {
         .bind(row.steps)
         .bind(row.done)
         .bind(row.rejuvenations_left)
-        .execute(&self.pool)
+        .execute(&mut *tx)
         .await?;
+        tx.commit().await?;
         drop(turn);
         self.session(&row.user_id, &row.id)
             .await?
@@ -87,14 +106,8 @@ impl Store {
     /// step limit (the resolved `max_steps` of their settings). Ended ones stay readable until
     /// closed but do not count toward the open-session cap.
     pub async fn unended_sessions(&self, user_id: &str) -> Result<i64, StoreError> {
-        let (n,): (i64,) = sqlx::query_as(
-            "SELECT COUNT(*) FROM sessions WHERE user_id = ? AND closed_at IS NULL AND NOT done \
-             AND steps < json_extract(settings, '$.max_steps')",
-        )
-        .bind(user_id)
-        .fetch_one(&self.pool)
-        .await?;
-        Ok(n)
+        let mut connection = self.pool.acquire().await?;
+        unended(&mut connection, user_id).await
     }
 
     pub async fn open_sessions(&self, user_id: &str) -> Result<i64, StoreError> {
@@ -195,4 +208,20 @@ impl Store {
         .await?;
         Ok(done.rows_affected() > 0)
     }
+}
+
+/// The sessions of `user_id` that can still take a step (open, not done, short of their step
+/// limit): what the per-user cap counts.
+async fn unended(
+    connection: &mut sqlx::SqliteConnection,
+    user_id: &str,
+) -> Result<i64, StoreError> {
+    let (n,): (i64,) = sqlx::query_as(
+        "SELECT COUNT(*) FROM sessions WHERE user_id = ? AND closed_at IS NULL AND NOT done \
+         AND steps < json_extract(settings, '$.max_steps')",
+    )
+    .bind(user_id)
+    .fetch_one(&mut *connection)
+    .await?;
+    Ok(n)
 }

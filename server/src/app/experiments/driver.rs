@@ -11,7 +11,9 @@
 //! planned episode is `episode::run_episode_on`.
 
 use std::collections::{BTreeMap, HashMap};
-use std::sync::{Arc, Mutex};
+use std::sync::Arc;
+
+use parking_lot::Mutex;
 use std::time::{Duration, Instant};
 
 use futures_util::stream::{self, StreamExt};
@@ -30,6 +32,7 @@ use super::{
     parse_spec, CellState, ExperimentError, ExperimentEvent, ExperimentStatus, Experiments,
 };
 use crate::app::episode::{self, EpisodeResult};
+use crate::app::learn::continuation::{KeepLearning, NewEpisodes};
 use crate::app::learn::{LearnError, ProposerSpec, RunRequest, RunSettings, RunState, RunSummary};
 use crate::domain::dataset::{self, Episode};
 use crate::domain::world::SeededWorld;
@@ -39,6 +42,7 @@ use crate::guest::modelset::ModelSetError;
 use crate::guest::sandbox::{Program, RunFailure};
 use crate::logic::settings::EpisodeSettings;
 use crate::store::experiments::{EpisodeRow, ExperimentRow, ExperimentRunRow};
+use crate::store::jobs::Jobs;
 use crate::store::StoreError;
 
 /// Why a drive or a cell stopped early.
@@ -112,6 +116,16 @@ enum RunPlan {
         proposer: ProposerSpec,
         continue_from: Option<String>,
     },
+    /// Learning again from an online cell's episodes (`Learner::keep_learning`): the dataset
+    /// brought up to its first `base` episodes and then these, the run continuing
+    /// `continue_from`.
+    Again {
+        dataset_id: String,
+        proposer: ProposerSpec,
+        continue_from: Option<String>,
+        base: usize,
+        episodes: Vec<Episode>,
+    },
     Replay {
         run_id: String,
     },
@@ -158,29 +172,20 @@ struct Drive<'a> {
     uniform: OnceMap<String, Arc<Program>>,
 }
 
-/// Unregisters an experiment when its drive ends, however it ends.
-struct Registration<'a> {
+/// Forgets an experiment's live cells when its drive ends, however it ends.
+struct LiveCellsOf<'a> {
     x: &'a Experiments,
     id: String,
 }
 
-impl Drop for Registration<'_> {
+impl Drop for LiveCellsOf<'_> {
     fn drop(&mut self) {
-        if let Ok(mut running) = self.x.inner.running.lock() {
-            running.remove(&self.id);
-        }
-        if let Ok(mut cells) = self.x.inner.cells.lock() {
-            cells.remove(&self.id);
-        }
+        self.x.inner.cells.lock().remove(&self.id);
     }
 }
 
 fn once<K: std::hash::Hash + Eq + Clone, T>(map: &OnceMap<K, T>, key: &K) -> Once<T> {
-    map.lock()
-        .expect("once map")
-        .entry(key.clone())
-        .or_default()
-        .clone()
+    map.lock().entry(key.clone()).or_default().clone()
 }
 
 pub(super) async fn drive(
@@ -193,23 +198,23 @@ pub(super) async fn drive(
         .experiment_any(id)
         .await?
         .ok_or_else(|| ExperimentError::NotFound(format!("no experiment {id}")))?;
-    if row.state == "succeeded" || row.state == "cancelled" {
+    if row.state.is_settled() {
         return x.status_of(&row, true).await;
     }
-    let token = CancellationToken::new();
-    {
-        let mut running = x.inner.running.lock().expect("lock");
-        if running.contains_key(id) {
-            return Err(ExperimentError::Busy(id.to_string()));
-        }
-        running.insert(id.to_string(), token.clone());
-    }
-    let _registration = Registration {
+    let claim = x
+        .inner
+        .running
+        .claim(id)
+        .ok_or_else(|| ExperimentError::Busy(id.to_string()))?;
+    let token = claim.token.clone();
+    let _cells = LiveCellsOf {
         x,
         id: id.to_string(),
     };
     let start = Instant::now();
-    store.set_experiment_state(id, "running", None).await?;
+    store
+        .set_job_state(Jobs::Experiments, id, RunState::Running, None)
+        .await?;
     x.emit(ExperimentEvent::State {
         experiment_id: id.to_string(),
         state: RunState::Running,
@@ -229,14 +234,19 @@ pub(super) async fn drive(
         Err(Stop::Failed(message)) => (Some(RunState::Failed), Some(message)),
         Err(Stop::Service(e)) => {
             let _ = store
-                .set_experiment_state(id, "failed", Some(&format!("service error: {e}")))
+                .set_job_state(
+                    Jobs::Experiments,
+                    id,
+                    RunState::Failed,
+                    Some(&format!("service error: {e}")),
+                )
                 .await;
             return Err(e);
         }
     };
     if let Some(state) = state {
         store
-            .set_experiment_state(id, state.as_str(), error.as_deref())
+            .set_job_state(Jobs::Experiments, id, state, error.as_deref())
             .await?;
         x.emit(ExperimentEvent::State {
             experiment_id: id.to_string(),
@@ -382,7 +392,7 @@ impl<'a> Drive<'a> {
 
     fn mark(&self, cell: &Cell, state: CellState, error: Option<String>) {
         {
-            let mut cells = self.x.inner.cells.lock().expect("cells lock");
+            let mut cells = self.x.inner.cells.lock();
             let live = cells.entry(self.id().to_string()).or_default();
             if state == CellState::Done {
                 live.remove(cell);
@@ -853,27 +863,20 @@ impl<'a> Drive<'a> {
                     Role::Ours => ("ours", dc.demos.len()),
                     _ => ("ours-online", 0),
                 };
-                let dataset_id = self.dataset(domain, seed, dataset_role).await?;
-                self.sync_dataset(cell, &dataset_id, after, base).await?;
-                RunPlan::New {
-                    dataset_id,
+                RunPlan::Again {
+                    dataset_id: self.dataset(domain, seed, dataset_role).await?,
                     proposer: self.learning_proposer()?,
                     continue_from: previous,
+                    base,
+                    episodes: self.trajectories(cell, after).await?,
                 }
             }
         };
         self.learned(domain, seed, role, after_key, plan).await
     }
 
-    /// Appends to an online dataset the cell's finished episodes 0..=`after` it lacks (those
-    /// that left a trajectory), after its first `base` episodes (the demonstrations).
-    async fn sync_dataset(
-        &self,
-        cell: &Cell,
-        dataset_id: &str,
-        after: usize,
-        base: usize,
-    ) -> Result<(), Stop> {
+    /// The trajectories of the cell's finished episodes 0..=`after` (those that left one).
+    async fn trajectories(&self, cell: &Cell, after: usize) -> Result<Vec<Episode>, Stop> {
         let store = &self.x.inner.store;
         let mut episodes = Vec::new();
         for row in store
@@ -898,24 +901,7 @@ impl<'a> Drive<'a> {
                 episodes.push(steps);
             }
         }
-        let have = store
-            .dataset(self.user(), dataset_id)
-            .await?
-            .ok_or_else(|| StoreError::Corrupt(format!("dataset {dataset_id} is gone")))?
-            .episodes as usize;
-        let want = base + episodes.len();
-        if have < base || have > want {
-            return Err(StoreError::Corrupt(format!(
-                "dataset {dataset_id} of {cell} has {have} episodes; {want} were expected"
-            ))
-            .into());
-        }
-        if have < want {
-            store
-                .add_episodes(dataset_id, &episodes[have - base..], "online")
-                .await?;
-        }
-        Ok(())
+        Ok(episodes)
     }
 
     /// The dataset of (domain, seed, role): recorded, else found by its name, else made (the
@@ -1049,6 +1035,12 @@ impl<'a> Drive<'a> {
                     dataset_id,
                     proposer,
                     continue_from,
+                }
+                | RunPlan::Again {
+                    dataset_id,
+                    proposer,
+                    continue_from,
+                    ..
                 } => {
                     &run.dataset_id == dataset_id
                         && &settings.proposer == proposer
@@ -1089,6 +1081,33 @@ impl<'a> Drive<'a> {
                 seed: None,
                 continue_from: None,
             },
+            RunPlan::Again {
+                dataset_id,
+                proposer,
+                continue_from,
+                base,
+                episodes,
+            } => {
+                let turn = KeepLearning {
+                    from: continue_from.clone(),
+                    dataset_id: Some(dataset_id.clone()),
+                    episodes: NewEpisodes::Sync {
+                        base: *base,
+                        episodes,
+                    },
+                    source: "online",
+                    proposer: Some(proposer.clone()),
+                    kinds: None,
+                    budget: self.spec.budget,
+                    smoothing: self.spec.smoothing,
+                    seed: Some(seed as u64),
+                };
+                return match self.x.inner.learner.keep_learning(self.user(), turn).await {
+                    Ok(run) => Ok(run.id),
+                    Err(LearnError::Store(e)) => Err(e.into()),
+                    Err(e) => Err(Stop::Failed(format!("a learning run could not start: {e}"))),
+                };
+            }
         };
         match self.x.inner.learner.create_run(self.user(), request).await {
             Ok(run) => Ok(run.id),
@@ -1112,7 +1131,7 @@ impl<'a> Drive<'a> {
                         _ = self.token.cancelled() => return Err(Stop::Cancelled),
                     }
                     if let Some(run) = self.x.inner.store.run_any(run_id).await? {
-                        if matches!(run.state.as_str(), "succeeded" | "cancelled") {
+                        if run.state.is_settled() {
                             return learner
                                 .summary(&run)
                                 .await

@@ -28,20 +28,22 @@ pub mod spec;
 
 use std::collections::{BTreeMap, HashMap};
 use std::path::PathBuf;
-use std::sync::{Arc, Mutex};
+use std::sync::Arc;
+
+use parking_lot::Mutex;
 
 use serde::{Deserialize, Serialize};
 use tokio::sync::broadcast;
-use tokio_util::sync::CancellationToken;
 use utoipa::ToSchema;
 
-use crate::app::learn::views::state_of;
+use crate::app::jobs::Running;
 use crate::app::learn::{LearnError, Learner, RunState};
 use crate::domain::registry::Registry;
 use crate::domain::{Domain, DomainError};
 use crate::guest::builder::ProgramBuilder;
 use crate::llm::{ChatClient, Script, SCRIPTED_LABEL};
 use crate::store::experiments::{ExperimentRow, NewExperiment};
+use crate::store::jobs::Jobs;
 use crate::store::{Store, StoreError};
 pub use spec::{Cell, DomainMethods, ExperimentRequest, ExperimentSpec, Method, ProposerChoice};
 
@@ -251,8 +253,8 @@ pub(crate) struct Inner {
     /// The project's checkout, whose git commit an experiment records.
     pub project_dir: PathBuf,
     pub events: broadcast::Sender<ExperimentEvent>,
-    /// Experiments being driven in this process, with their cancellation tokens.
-    pub running: Mutex<HashMap<String, CancellationToken>>,
+    /// Experiments being driven in this process.
+    pub running: Arc<Running>,
     /// Per experiment driven here, the cells running or failed (the rest is in the store).
     pub cells: Mutex<HashMap<String, LiveCells>>,
 }
@@ -285,7 +287,7 @@ impl Experiments {
                 llm,
                 project_dir,
                 events,
-                running: Mutex::new(HashMap::new()),
+                running: Arc::default(),
                 cells: Mutex::new(HashMap::new()),
             }),
         }
@@ -323,7 +325,9 @@ impl Experiments {
         }
     }
 
-    /// Checks and stores a new experiment of `user_id`, state `queued`; nothing runs yet.
+    /// Checks and stores a new experiment of `user_id`, state `queued`; nothing runs yet. With
+    /// `cap`, refused ([`StoreError::LimitReached`]) when the user has that many queued or
+    /// running, counted where the row is inserted.
     /// `domain_dirs` are domains read from folders (the command line's `--domain-dir`), by
     /// name; `command` is what started it, for the report.
     pub async fn create(
@@ -332,6 +336,7 @@ impl Experiments {
         request: ExperimentRequest,
         domain_dirs: BTreeMap<String, PathBuf>,
         command: &str,
+        cap: Option<usize>,
     ) -> Result<ExperimentRow, ExperimentError> {
         let store = &self.inner.store;
         let mut request = request;
@@ -342,7 +347,7 @@ impl Experiments {
                 let original = store.experiment(user_id, id).await?.ok_or_else(|| {
                     ExperimentError::NotFound(format!("no experiment {id} to replay"))
                 })?;
-                if original.state != "succeeded" {
+                if original.state != RunState::Succeeded {
                     return Err(ExperimentError::bad(
                         "proposer",
                         format!(
@@ -582,6 +587,7 @@ impl Experiments {
                 proposer: proposer.as_ref().map_or("none", ProposerChoice::name),
                 proposer_label: &label,
                 command,
+                max_active: cap,
             })
             .await?)
     }
@@ -642,7 +648,6 @@ impl Experiments {
             .inner
             .cells
             .lock()
-            .expect("cells lock")
             .get(&row.id)
             .cloned()
             .unwrap_or_default();
@@ -692,7 +697,7 @@ impl Experiments {
         };
         Ok(ExperimentStatus {
             id: row.id.clone(),
-            state: state_of("experiment", &row.id, &row.state)?,
+            state: row.state,
             error: row.error.clone(),
             proposer: row.proposer.clone(),
             proposer_label: row.proposer_label.clone(),
@@ -723,11 +728,9 @@ impl Experiments {
         if store.experiment(user_id, id).await?.is_none() {
             return Ok(None);
         }
-        let cancelled = store.cancel_experiment(user_id, id).await?;
+        let cancelled = store.cancel_job(Jobs::Experiments, user_id, id).await?;
         if cancelled {
-            if let Some(token) = self.inner.running.lock().expect("lock").get(id) {
-                token.cancel();
-            }
+            self.inner.running.cancel(id);
             for run in store.experiment_runs(id).await? {
                 self.inner.learner.cancel(user_id, &run.run_id).await?;
             }
@@ -742,15 +745,14 @@ impl Experiments {
 
     /// Experiments left queued or running by a process that stopped: drive each after a
     /// restart.
-    pub async fn resumable(&self) -> Result<Vec<ExperimentRow>, ExperimentError> {
-        let running = self.inner.running.lock().expect("lock").clone();
+    pub async fn resumable(&self) -> Result<Vec<String>, ExperimentError> {
         Ok(self
             .inner
             .store
-            .unfinished_experiments()
+            .unfinished_jobs(Jobs::Experiments)
             .await?
             .into_iter()
-            .filter(|e| !running.contains_key(&e.id))
+            .filter(|id| !self.inner.running.contains(id))
             .collect())
     }
 }

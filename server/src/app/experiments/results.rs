@@ -15,7 +15,6 @@ use utoipa::ToSchema;
 
 use super::spec::{DomainMethods, Method};
 use super::{parse_spec, ExperimentError, Experiments};
-use crate::app::learn::views::state_of;
 use crate::app::learn::RunState;
 use crate::store::experiments::EpisodeRow;
 use crate::store::StoreError;
@@ -417,7 +416,7 @@ impl Experiments {
             .collect();
         Ok(Some(ResultsDocument {
             experiment_id: row.id.clone(),
-            state: state_of("experiment", &row.id, &row.state)?,
+            state: row.state,
             proposer: row.proposer.clone(),
             proposer_label: row.proposer_label.clone(),
             grid: spec.grid.clone(),

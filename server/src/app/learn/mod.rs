@@ -11,26 +11,29 @@
 //!
 //! Depends on `store`, `programs`, `llm`, `dataset`, `domain`; nothing here writes SQL.
 
+pub mod continuation;
 pub mod prompts;
 mod run;
 pub use run::{MAX_FIXES, MAX_REASKS};
 pub mod score;
 pub mod views;
 
-use std::collections::{BTreeMap, HashMap};
-use std::sync::{Arc, Mutex};
+use std::collections::BTreeMap;
+use std::sync::Arc;
 
 use guest_sdk::ModelKind;
 use serde::{Deserialize, Serialize};
 use tokio::sync::broadcast;
-use tokio_util::sync::CancellationToken;
 use utoipa::ToSchema;
 
+use crate::app::jobs::Running;
 use crate::domain::registry::Registry;
 use crate::domain::{Domain, DomainError};
 use crate::guest::builder::ProgramBuilder;
 use crate::llm::{ChatClient, Script};
 use crate::logic::schema::ModelKindSchema;
+use crate::logic::tree;
+use crate::store::jobs::Jobs;
 use crate::store::learning::{NewRun, NodeRow, RunRow};
 use crate::store::{Store, StoreError};
 pub use views::RunState;
@@ -128,7 +131,7 @@ pub enum LearnEvent {
     /// The run's state changed (`running`, `succeeded`, `failed`, `cancelled`).
     Run {
         run_id: String,
-        state: String,
+        state: RunState,
         error: Option<String>,
     },
     /// A proposer answered (or failed); `reused` when the answer came from the store.
@@ -165,7 +168,7 @@ pub enum LearnEvent {
     Kind {
         run_id: String,
         kind: ModelKind,
-        state: String,
+        state: RunState,
         best_node: Option<usize>,
         error: Option<String>,
     },
@@ -217,6 +220,9 @@ pub enum LearnError {
     NotFound(String),
     #[error("{0}")]
     BadRequest(String),
+    /// A setting out of its bounds (the field, then the message).
+    #[error("{1}")]
+    Invalid(&'static str, String),
     /// The run's domain is not one the user can reach (404 `unknown_domain` over HTTP).
     #[error(transparent)]
     Domain(#[from] DomainError),
@@ -240,8 +246,8 @@ pub(crate) struct Inner {
     pub registry: Arc<Registry>,
     pub llm: Option<Arc<ChatClient>>,
     pub events: broadcast::Sender<LearnEvent>,
-    /// Runs being driven in this process, with their cancellation tokens.
-    pub running: Mutex<HashMap<String, CancellationToken>>,
+    /// Runs being driven in this process.
+    pub running: Arc<Running>,
 }
 
 impl std::fmt::Debug for Learner {
@@ -272,7 +278,7 @@ impl Learner {
                 registry,
                 llm,
                 events,
-                running: Mutex::new(HashMap::new()),
+                running: Arc::default(),
             }),
         }
     }
@@ -310,7 +316,7 @@ impl Learner {
                 let source = store.run(user_id, source_id).await?.ok_or_else(|| {
                     LearnError::NotFound(format!("no learning run {source_id} to replay"))
                 })?;
-                if source.state != "succeeded" {
+                if source.state != RunState::Succeeded {
                     return Err(LearnError::BadRequest(format!(
                         "run {source_id} is {}; only a finished run can be replayed",
                         source.state
@@ -388,16 +394,28 @@ impl Learner {
                     }
                     _ => {}
                 }
-                let smoothing = request
-                    .smoothing
-                    .unwrap_or(crate::logic::tree::DEFAULT_SMOOTHING);
-                if !(smoothing.is_finite() && smoothing > 0.0) {
-                    return Err(LearnError::BadRequest(
-                        "`smoothing` must be a positive number".into(),
+                let smoothing = request.smoothing.unwrap_or(tree::DEFAULT_SMOOTHING);
+                if !(smoothing.is_finite() && smoothing > 0.0 && smoothing <= tree::MAX_SMOOTHING) {
+                    return Err(LearnError::Invalid(
+                        "smoothing",
+                        format!(
+                            "`smoothing` must be a positive number up to {}, not {smoothing}",
+                            tree::MAX_SMOOTHING
+                        ),
+                    ));
+                }
+                let budget = request.budget.unwrap_or(tree::DEFAULT_BUDGET);
+                if budget > tree::MAX_BUDGET {
+                    return Err(LearnError::Invalid(
+                        "budget",
+                        format!(
+                            "`budget` must be at most {} refinements per kind, not {budget}",
+                            tree::MAX_BUDGET
+                        ),
                     ));
                 }
                 let settings = RunSettings {
-                    budget: request.budget.unwrap_or(crate::logic::tree::DEFAULT_BUDGET),
+                    budget,
                     smoothing,
                     seed: request.seed.unwrap_or(0),
                     proposer: spec.clone(),
@@ -475,11 +493,11 @@ impl Learner {
         tracing::error!(run_id, %error, "learning run failed");
         self.inner
             .store
-            .set_run_state(run_id, "failed", Some(&error))
+            .set_job_state(Jobs::LearningRuns, run_id, RunState::Failed, Some(&error))
             .await?;
         let _ = self.inner.events.send(LearnEvent::Run {
             run_id: run_id.to_string(),
-            state: "failed".into(),
+            state: RunState::Failed,
             error: Some(error.clone()),
         });
         Err(LearnError::Service(error))
@@ -557,23 +575,24 @@ impl Learner {
         if self.inner.store.run(user_id, run_id).await?.is_none() {
             return Ok(None);
         }
-        let cancelled = self.inner.store.cancel_run(user_id, run_id).await?;
-        if let Some(token) = self.inner.running.lock().expect("lock").get(run_id) {
-            token.cancel();
-        }
+        let cancelled = self
+            .inner
+            .store
+            .cancel_job(Jobs::LearningRuns, user_id, run_id)
+            .await?;
+        self.inner.running.cancel(run_id);
         Ok(Some(cancelled))
     }
 
     /// Runs left queued or running by a process that stopped: drive each after a restart.
-    pub async fn resumable_runs(&self) -> Result<Vec<RunRow>, LearnError> {
-        let running = self.inner.running.lock().expect("lock").clone();
+    pub async fn resumable_runs(&self) -> Result<Vec<String>, LearnError> {
         Ok(self
             .inner
             .store
-            .unfinished_runs()
+            .unfinished_jobs(Jobs::LearningRuns)
             .await?
             .into_iter()
-            .filter(|r| !running.contains_key(&r.id))
+            .filter(|id| !self.inner.running.contains(id))
             .collect())
     }
 
@@ -600,11 +619,7 @@ impl Learner {
             kinds.insert(
                 kind,
                 KindSummary {
-                    state: views::state_of(
-                        "learning_kinds",
-                        &format!("{} {}", run.id, k.kind),
-                        &k.state,
-                    )?,
+                    state: k.state,
                     best_node: best.map(|n| n.sequence as usize),
                     coverage: best.and_then(|n| n.coverage),
                     train_coverage: best.and_then(|n| n.train_coverage),
@@ -623,7 +638,7 @@ impl Learner {
             episodes: run.episodes,
             proposer: run.proposer.clone(),
             proposer_label: run.proposer_label.clone(),
-            state: views::state_of("learning_runs", &run.id, &run.state)?,
+            state: run.state,
             error: run.error.clone(),
             model_set_id: run.model_set_id.clone(),
             settings,
@@ -670,7 +685,7 @@ mod tests {
         assert!(serde_json::from_str::<RunRequest>(r#"{"dataset": "d"}"#).is_err());
         let event = LearnEvent::Run {
             run_id: "r".into(),
-            state: "running".into(),
+            state: RunState::Running,
             error: None,
         };
         assert_eq!(
@@ -707,7 +722,10 @@ mod tests {
             })
             .await
             .unwrap();
-        store.set_run_state(&run.id, "running", None).await.unwrap();
+        store
+            .set_job_state(Jobs::LearningRuns, &run.id, RunState::Running, None)
+            .await
+            .unwrap();
         async fn a_drive_that_panics() -> Result<RunSummary, LearnError> {
             panic!("the tree lost node {}", 7)
         }
@@ -718,14 +736,14 @@ mod tests {
         let error = result.expect_err("a panic is an error").to_string();
         assert!(error.contains("the tree lost node 7"), "{error}");
         let stored = store.run_any(&run.id).await.unwrap().unwrap();
-        assert_eq!(stored.state, "failed");
+        assert_eq!(stored.state, RunState::Failed);
         assert_eq!(
             stored.error.as_deref(),
             Some("the learning task panicked: the tree lost node 7")
         );
         match events.try_recv().unwrap() {
             LearnEvent::Run { state, error, .. } => {
-                assert_eq!((state.as_str(), error.is_some()), ("failed", true))
+                assert_eq!((state, error.is_some()), (RunState::Failed, true))
             }
             other => panic!("{other:?}"),
         }

@@ -30,7 +30,9 @@ use crate::guest::source::reply;
 use crate::llm::{self, Ask, Message, Proposer, Purpose, Recorded, Script};
 use crate::logic::seeds::{self, Draw};
 use crate::logic::tree::{Next, Node, Score, Tree};
+use crate::store::jobs::{Jobs, RunState};
 use crate::store::learning::{ExchangeRow, NodeRow, ReadingChanges, RunRow};
+use crate::store::{json_column, StoreError};
 
 /// Re-asks allowed per node after replies with no usable code (the released code's 5).
 pub const MAX_REASKS: usize = 5;
@@ -73,20 +75,6 @@ struct KindCtx {
     api: reply::Api,
 }
 
-/// Unregisters a run from the running map when its driver ends, however it ends.
-struct Registration<'a> {
-    learner: &'a Learner,
-    run_id: String,
-}
-
-impl Drop for Registration<'_> {
-    fn drop(&mut self) {
-        if let Ok(mut running) = self.learner.inner.running.lock() {
-            running.remove(&self.run_id);
-        }
-    }
-}
-
 /// The seed of node `sequence` of `kind`'s tree for `draw` (`Propose`, `Shown`, `Score`): the
 /// run's seed for the kind, then the node's. A function of the node alone, so a resumed run
 /// draws for a node what it would have drawn. (Before this used `seeds::derive` the loop had a
@@ -110,36 +98,29 @@ pub(super) async fn drive(learner: &Learner, run_id: &str) -> Result<RunSummary,
         .run_any(run_id)
         .await?
         .ok_or_else(|| LearnError::NotFound(format!("no learning run {run_id}")))?;
-    if run.state == "succeeded" || run.state == "cancelled" {
+    if run.state.is_settled() {
         return learner.summary(&run).await;
     }
-    let token = CancellationToken::new();
-    {
-        let mut running = learner.inner.running.lock().expect("lock");
-        if running.contains_key(run_id) {
-            return Err(LearnError::Busy(run_id.to_string()));
-        }
-        running.insert(run_id.to_string(), token.clone());
-    }
-    let _registration = Registration {
-        learner,
-        run_id: run_id.to_string(),
-    };
+    let claim = learner
+        .inner
+        .running
+        .claim(run_id)
+        .ok_or_else(|| LearnError::Busy(run_id.to_string()))?;
     let span = tracing::info_span!("learning_run", run_id = %run_id);
-    match drive_registered(learner, &run, token)
+    match drive_registered(learner, &run, claim.token.clone())
         .instrument(span)
         .await
     {
         Ok(()) => {}
         Err(Stop::Failed(message)) => {
             store
-                .set_run_state(run_id, "failed", Some(&message))
+                .set_job_state(Jobs::LearningRuns, run_id, RunState::Failed, Some(&message))
                 .await?;
             emit(
                 learner,
                 LearnEvent::Run {
                     run_id: run_id.to_string(),
-                    state: "failed".into(),
+                    state: RunState::Failed,
                     error: Some(message),
                 },
             );
@@ -147,7 +128,12 @@ pub(super) async fn drive(learner: &Learner, run_id: &str) -> Result<RunSummary,
         Err(Stop::Cancelled) => {}
         Err(Stop::Service(e)) => {
             let _ = store
-                .set_run_state(run_id, "failed", Some(&format!("service error: {e}")))
+                .set_job_state(
+                    Jobs::LearningRuns,
+                    run_id,
+                    RunState::Failed,
+                    Some(&format!("service error: {e}")),
+                )
                 .await;
             return Err(e);
         }
@@ -166,12 +152,14 @@ async fn drive_registered(
 ) -> Result<(), Stop> {
     let inner = &learner.inner;
     let store = &inner.store;
-    store.set_run_state(&run.id, "running", None).await?;
+    store
+        .set_job_state(Jobs::LearningRuns, &run.id, RunState::Running, None)
+        .await?;
     emit(
         learner,
         LearnEvent::Run {
             run_id: run.id.clone(),
-            state: "running".into(),
+            state: RunState::Running,
             error: None,
         },
     );
@@ -216,7 +204,7 @@ async fn drive_registered(
             .map_err(|e| Stop::Service(LearnError::Service(format!("reading the API: {e}"))))?
     };
 
-    let done: HashMap<String, String> = store
+    let done: HashMap<String, RunState> = store
         .run_kinds(&run.id)
         .await?
         .into_iter()
@@ -224,7 +212,7 @@ async fn drive_registered(
         .collect();
     let mut tasks = tokio::task::JoinSet::new();
     for kind in kinds {
-        if done.get(kind.name()).map(String::as_str) == Some("succeeded") {
+        if done.get(kind.name()) == Some(&RunState::Succeeded) {
             continue;
         }
         let ctx = Arc::new(KindCtx {
@@ -251,14 +239,14 @@ async fn drive_registered(
         let (kind, end) =
             joined.map_err(|e| Stop::Service(LearnError::Service(format!("kind task: {e}"))))?;
         let (state, best, error) = match end {
-            Ok(End::Succeeded(best)) => ("succeeded", Some(best as i64), None),
+            Ok(End::Succeeded(best)) => (RunState::Succeeded, Some(best as i64), None),
             Ok(End::Failed(message)) => {
                 failures.push(format!("{kind}: {message}"));
-                ("failed", None, Some(message))
+                (RunState::Failed, None, Some(message))
             }
             Ok(End::Cancelled) => {
                 cancelled = true;
-                ("cancelled", None, None)
+                (RunState::Cancelled, None, None)
             }
             Err(e) => return Err(Stop::Service(e)),
         };
@@ -270,7 +258,7 @@ async fn drive_registered(
             LearnEvent::Kind {
                 run_id: run.id.clone(),
                 kind,
-                state: state.into(),
+                state,
                 best_node: best.map(|b| b as usize),
                 error,
             },
@@ -281,13 +269,18 @@ async fn drive_registered(
     }
     if cancelled {
         store
-            .set_run_state(&run.id, "cancelled", Some("cancelled by its owner"))
+            .set_job_state(
+                Jobs::LearningRuns,
+                &run.id,
+                RunState::Cancelled,
+                Some("cancelled by its owner"),
+            )
             .await?;
         emit(
             learner,
             LearnEvent::Run {
                 run_id: run.id.clone(),
-                state: "cancelled".into(),
+                state: RunState::Cancelled,
                 error: None,
             },
         );
@@ -321,7 +314,7 @@ async fn drive_registered(
         learner,
         LearnEvent::Run {
             run_id: run.id.clone(),
-            state: "succeeded".into(),
+            state: RunState::Succeeded,
             error: None,
         },
     );
@@ -430,20 +423,25 @@ async fn learn_kind_inner(ctx: &KindCtx) -> Result<End, Stop> {
     let kind = ctx.data.kind;
     let run_id = &ctx.run.id;
     store
-        .set_kind_state(run_id, kind.name(), "running", None, None)
+        .set_kind_state(run_id, kind.name(), RunState::Running, None, None)
         .await?;
     let rows = store.nodes(run_id, Some(kind.name())).await?;
     let mut k = KindState {
         parents: rows
             .iter()
             .map(|r| {
-                let counterexamples = serde_json::from_str(&r.counterexamples).unwrap_or_default();
-                r.source.clone().map(|source| Parent {
+                let counterexamples = json_column(
+                    "learning_nodes",
+                    &format!("{} {} {}", r.run_id, r.kind, r.sequence),
+                    "counterexamples",
+                    &r.counterexamples,
+                )?;
+                Ok(r.source.clone().map(|source| Parent {
                     source,
                     counterexamples,
-                })
+                }))
             })
-            .collect(),
+            .collect::<Result<_, StoreError>>()?,
         tree: Tree::from_nodes(
             rows.iter().map(node_of_row).collect(),
             ctx.settings.smoothing,
@@ -508,7 +506,7 @@ async fn learn_kind_inner(ctx: &KindCtx) -> Result<End, Stop> {
             return Ok(End::Cancelled);
         }
         if let Some(run) = store.run_any(run_id).await? {
-            if run.state == "cancelled" {
+            if run.state == RunState::Cancelled {
                 return Ok(End::Cancelled);
             }
         }

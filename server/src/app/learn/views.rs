@@ -14,57 +14,7 @@ use crate::llm::Message;
 use crate::store::learning::{ExchangeRow, ModelSetRow, NodeRow};
 use crate::store::{json_column, StoreError};
 
-/// The state of a learning run, or of one kind's loop in it.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, ToSchema)]
-#[serde(rename_all = "snake_case")]
-pub enum RunState {
-    /// Stored, not started yet.
-    Queued,
-    Running,
-    Succeeded,
-    /// Stopped by a failure (the `error` says which); `--resume` (or a restart) tries again.
-    Failed,
-    /// Cancelled by its owner.
-    Cancelled,
-}
-
-impl RunState {
-    /// The state as stored and as the API spells it.
-    pub fn as_str(self) -> &'static str {
-        match self {
-            RunState::Queued => "queued",
-            RunState::Running => "running",
-            RunState::Succeeded => "succeeded",
-            RunState::Failed => "failed",
-            RunState::Cancelled => "cancelled",
-        }
-    }
-
-    /// Parses a stored state.
-    pub fn parse(text: &str) -> Option<RunState> {
-        serde_json::from_value(serde_json::Value::from(text)).ok()
-    }
-
-    /// Whether the run (or kind) will not change any more by itself.
-    pub fn is_terminal(self) -> bool {
-        matches!(
-            self,
-            RunState::Succeeded | RunState::Failed | RunState::Cancelled
-        )
-    }
-}
-
-impl std::fmt::Display for RunState {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.write_str(self.as_str())
-    }
-}
-
-/// A stored state as a [`RunState`], or an error naming the row.
-pub(crate) fn state_of(table: &str, id: &str, text: &str) -> Result<RunState, StoreError> {
-    RunState::parse(text)
-        .ok_or_else(|| StoreError::Corrupt(format!("{table} row {id}: state `{text}`")))
-}
+pub use crate::store::jobs::RunState;
 
 /// Why an exchange was asked.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, ToSchema)]

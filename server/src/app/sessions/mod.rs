@@ -19,7 +19,9 @@ mod live;
 pub mod spec;
 
 use std::collections::HashMap;
-use std::sync::{Arc, Mutex, Weak};
+use std::sync::{Arc, Weak};
+
+use parking_lot::Mutex;
 
 use crate::domain::registry::Registry;
 use crate::domain::Domain;
@@ -128,9 +130,6 @@ impl LiveCache {
     }
 }
 
-/// Default budget of the live-session cache, in bytes.
-pub const DEFAULT_CACHE_BYTES: usize = 256 << 20;
-
 /// The sessions of every user.
 pub struct Sessions {
     store: Store,
@@ -145,27 +144,29 @@ pub struct Sessions {
 }
 
 impl Sessions {
-    pub fn new(store: Store, programs: Arc<ProgramBuilder>, registry: Arc<Registry>) -> Sessions {
+    /// The sessions over the store and programs, finding domains in `registry`, the live ones
+    /// kept in memory within `cache_bytes` (an estimate; past it the least recently used are
+    /// dropped and restored from the store when next asked).
+    pub fn new(
+        store: Store,
+        programs: Arc<ProgramBuilder>,
+        registry: Arc<Registry>,
+        cache_bytes: usize,
+    ) -> Sessions {
         Sessions {
             store,
             programs,
             registry,
             live: Mutex::new(LiveCache::default()),
-            cache_budget: DEFAULT_CACHE_BYTES,
+            cache_budget: cache_bytes,
             answers: Mutex::new(Vec::new()),
             clock: Default::default(),
         }
     }
 
-    /// The same, with the live-session cache bounded by `bytes` (an estimate) instead.
-    pub fn with_cache_bytes(mut self, bytes: usize) -> Sessions {
-        self.cache_budget = bytes;
-        self
-    }
-
     /// The answers shared by every live session of `program` (made on first use).
     fn answers_of(&self, program: &Arc<Program>) -> Arc<SharedAnswers> {
-        let mut all = self.answers.lock().expect("answers");
+        let mut all = self.answers.lock();
         all.retain(|(p, d)| p.strong_count() > 0 && d.strong_count() > 0);
         let known = all
             .iter()
@@ -180,7 +181,7 @@ impl Sessions {
 
     /// The estimated bytes of the answers the live sessions' programs share now.
     pub fn shared_answer_bytes(&self) -> usize {
-        let all = self.answers.lock().expect("answers");
+        let all = self.answers.lock();
         all.iter()
             .filter_map(|(_, answers)| answers.upgrade())
             .map(|answers| answers.current().bytes())
@@ -218,14 +219,28 @@ impl Sessions {
         })
     }
 
-    /// Creates a session of `user_id`; it is stored before this returns.
+    /// Creates a session of `user_id`; it is stored before this returns. With `cap`, refused
+    /// ([`StoreError::LimitReached`]) when the user has that many sessions not ended: checked
+    /// first, so that a refused request builds nothing, and again where the row is inserted,
+    /// so that no number of concurrent creates passes it.
     pub async fn create(
         &self,
         user_id: &str,
         domain: Arc<Domain>,
         request: CreateSession,
+        cap: Option<usize>,
     ) -> Result<SessionView, SessionError> {
         let spec = request.settings(&domain)?;
+        if let Some(cap) = cap {
+            let open = self.store.unended_sessions(user_id).await?;
+            if open as usize >= cap {
+                return Err(StoreError::LimitReached(format!(
+                    "{open} of your sessions are open (not ended), the limit per user is {cap}; \
+                     delete one (DELETE /v1/sessions/ID) or play it to its end to free a slot"
+                ))
+                .into());
+            }
+        }
         let models = self.models(user_id, &domain, &request.models).await?;
         let world = match &request.world {
             Some(_) => Some(self.models(user_id, &domain, "oracle").await?),
@@ -253,7 +268,7 @@ impl Sessions {
             )
         })
         .await??;
-        let stored = self.store.insert_session(&row).await?;
+        let stored = self.store.insert_session(&row, cap).await?;
         let mut live = live;
         live.set_row(stored);
         let view = run_blocking(move || {
@@ -275,7 +290,7 @@ impl Sessions {
             bytes,
         };
         let evicted = {
-            let mut cache = self.live.lock().expect("session cache");
+            let mut cache = self.live.lock();
             cache.bytes += bytes;
             if let Some(old) = cache.sessions.insert(id.clone(), cached) {
                 cache.bytes -= old.bytes;
@@ -290,7 +305,7 @@ impl Sessions {
     /// Records what session `id` holds after an operation, and evicts past the budget.
     fn account(&self, id: &str, bytes: usize) {
         let evicted = {
-            let mut cache = self.live.lock().expect("session cache");
+            let mut cache = self.live.lock();
             cache.set_bytes(id, bytes);
             cache.evict_to(self.cache_budget, id)
         };
@@ -316,7 +331,7 @@ impl Sessions {
         }
         let tick = self.tick();
         let slot = {
-            let mut cache = self.live.lock().expect("session cache");
+            let mut cache = self.live.lock();
             let cache = &mut *cache;
             let entry = cache.sessions.entry(id.to_string()).or_insert_with(|| {
                 cache.bytes += EMPTY_SLOT_BYTES;
@@ -387,7 +402,7 @@ impl Sessions {
             // for, and what it held is given back now, not when it is evicted.
             drop(live);
             drop(guard);
-            if let Some(cached) = self.live.lock().expect("session cache").remove(id) {
+            if let Some(cached) = self.live.lock().remove(id) {
                 drop(cached);
             }
             give_back_memory();
@@ -514,7 +529,7 @@ impl Sessions {
         if !self.store.close_session(user_id, id).await? {
             return Err(SessionError::NotFound(id.to_string()));
         }
-        let removed = self.live.lock().expect("session cache").remove(id);
+        let removed = self.live.lock().remove(id);
         if let Some(cached) = removed {
             // Dropped here unless a request still holds it (then when that request ends).
             drop(cached);

@@ -168,7 +168,7 @@ pub fn experiment(args: ExperimentArgs) -> anyhow::Result<()> {
                 let row = store.experiment(&user.id, id).await?.ok_or_else(|| {
                     anyhow!("no experiment {id} in {}", config.data_dir.display())
                 })?;
-                if row.state == "cancelled" {
+                if row.state == RunState::Cancelled {
                     return Err(anyhow!(
                         "experiment {id} was cancelled; it cannot be resumed"
                     ));
@@ -200,7 +200,7 @@ pub fn experiment(args: ExperimentArgs) -> anyhow::Result<()> {
                     jobs: args.jobs,
                 };
                 match experiments
-                    .create(&user.id, request, dirs, &command_line())
+                    .create(&user.id, request, dirs, &command_line(), None)
                     .await
                 {
                     Ok(row) => row.id,

@@ -13,9 +13,10 @@ use clap::Args;
 use guest_sdk::ModelKind;
 
 use super::{print_json, read_file, DomainArg};
+use crate::app::learn::continuation::KeepLearning;
 use crate::app::learn::views::NodeView;
 use crate::app::learn::RunState;
-use crate::app::learn::{LearnEvent, Learner, ProposerSpec, RunRequest, RunSettings, RunSummary};
+use crate::app::learn::{LearnEvent, Learner, ProposerSpec, RunRequest, RunSummary};
 use crate::domain::dataset;
 use crate::domain::registry::Registry;
 use crate::edge::config::Config;
@@ -153,63 +154,70 @@ pub fn learn(args: LearnArgs) -> anyhow::Result<()> {
             }
             None => {
                 let proposer = parse_proposer(&args.proposer)?;
-                let continued = match &args.continue_from {
-                    Some(id) => Some(store.run(&user.id, id).await?.ok_or_else(|| {
-                        anyhow!("no learning run {id} in {}", config.data_dir.display())
-                    })?),
-                    None => None,
-                };
-                let dataset_id = match (&proposer, &continued) {
-                    (ProposerSpec::Replay(_), _) => None,
-                    (_, Some(c)) => {
-                        if let Some(path) = &args.dataset {
-                            let text = read_file(path, "dataset")?;
+                if let (Some(from), false) = (
+                    &args.continue_from,
+                    matches!(proposer, ProposerSpec::Replay(_)),
+                ) {
+                    // Learning again from new episodes (the file's, if one is named).
+                    let episodes = match &args.dataset {
+                        Some(path) => dataset::parse_jsonl(&read_file(path, "dataset")?)
+                            .map_err(|e| anyhow!("{}: {e}", path.display()))?,
+                        None => Vec::new(),
+                    };
+                    let turn = KeepLearning {
+                        proposer: Some(proposer),
+                        kinds: parse_kinds(&args.kinds)?,
+                        budget: args.budget,
+                        smoothing: args.smoothing,
+                        seed: args.seed,
+                        ..KeepLearning::after(from, &episodes, "upload")
+                    };
+                    let run = learner.keep_learning(&user.id, turn).await?;
+                    if !episodes.is_empty() {
+                        progress(
+                            args.json,
+                            &format!(
+                                "added {} episodes to dataset {}",
+                                episodes.len(),
+                                run.dataset_id
+                            ),
+                        );
+                    }
+                    run.id
+                } else {
+                    let dataset_id = match &proposer {
+                        ProposerSpec::Replay(_) => None,
+                        _ => {
+                            let domain = named.clone().ok_or_else(|| {
+                                anyhow!("name a domain with --domain NAME or --domain-dir PATH")
+                            })?;
+                            let path = args.dataset.clone().unwrap_or_else(|| domain.demos_path());
+                            let text = read_file(&path, "dataset")?;
                             let episodes = dataset::parse_jsonl(&text)
                                 .map_err(|e| anyhow!("{}: {e}", path.display()))?;
-                            let total = store
-                                .add_episodes(&c.dataset_id, &episodes, "upload")
+                            let row = store
+                                .create_dataset(
+                                    &user.id,
+                                    domain.name(),
+                                    &path.display().to_string(),
+                                    &episodes,
+                                    "upload",
+                                )
                                 .await?;
-                            progress(
-                                args.json,
-                                &format!(
-                                    "added {} episodes to dataset {} ({total} now)",
-                                    episodes.len(),
-                                    c.dataset_id
-                                ),
-                            );
+                            Some(row.id)
                         }
-                        Some(c.dataset_id.clone())
-                    }
-                    _ => {
-                        let domain = named.clone().ok_or_else(|| {
-                            anyhow!("name a domain with --domain NAME or --domain-dir PATH")
-                        })?;
-                        let path = args.dataset.clone().unwrap_or_else(|| domain.demos_path());
-                        let text = read_file(&path, "dataset")?;
-                        let episodes = dataset::parse_jsonl(&text)
-                            .map_err(|e| anyhow!("{}: {e}", path.display()))?;
-                        let row = store
-                            .create_dataset(
-                                &user.id,
-                                domain.name(),
-                                &path.display().to_string(),
-                                &episodes,
-                                "upload",
-                            )
-                            .await?;
-                        Some(row.id)
-                    }
-                };
-                let request = RunRequest {
-                    dataset_id,
-                    kinds: parse_kinds(&args.kinds)?,
-                    proposer,
-                    budget: args.budget,
-                    smoothing: args.smoothing,
-                    seed: args.seed,
-                    continue_from: args.continue_from.clone(),
-                };
-                learner.create_run(&user.id, request).await?.id
+                    };
+                    let request = RunRequest {
+                        dataset_id,
+                        kinds: parse_kinds(&args.kinds)?,
+                        proposer,
+                        budget: args.budget,
+                        smoothing: args.smoothing,
+                        seed: args.seed,
+                        continue_from: args.continue_from.clone(),
+                    };
+                    learner.create_run(&user.id, request).await?.id
+                }
             }
         };
         let run = store
@@ -276,42 +284,19 @@ pub(crate) async fn relearn(
 ) -> anyhow::Result<RunSummary> {
     let store = Store::open(&config.data_dir).await?;
     let user = store.ensure_user(LOCAL_USER).await?;
-    let run = store
-        .run(&user.id, run_id)
-        .await?
-        .ok_or_else(|| anyhow!("no learning run {run_id} in {}", config.data_dir.display()))?;
-    let settings: RunSettings = serde_json::from_str(&run.settings)
-        .map_err(|e| anyhow!("run {run_id}'s stored settings: {e}"))?;
-    if let ProposerSpec::Replay(_) = settings.proposer {
-        return Err(anyhow!(
-            "run {run_id} replays another run: it cannot learn from new episodes"
-        ));
-    }
-    let kinds: Vec<ModelKind> = serde_json::from_str(&run.kinds)
-        .map_err(|e| anyhow!("run {run_id}'s stored kinds: {e}"))?;
-    let total = store
-        .add_episodes(&run.dataset_id, std::slice::from_ref(episode), "online")
+    let learner = learner(store, registry, programs)?;
+    let episodes = std::slice::from_ref(episode);
+    let run = learner
+        .keep_learning(&user.id, KeepLearning::after(run_id, episodes, "online"))
         .await?;
     progress(
         json,
         &format!(
-            "added the episode to dataset {} ({total} now)",
-            run.dataset_id
+            "added the episode to dataset {}; run {}: learning again from run {run_id}",
+            run.dataset_id, run.id
         ),
     );
-    let learner = learner(store, registry, programs)?;
-    let request = RunRequest {
-        dataset_id: Some(run.dataset_id.clone()),
-        kinds: Some(kinds),
-        proposer: settings.proposer.clone(),
-        budget: Some(settings.budget),
-        smoothing: Some(settings.smoothing),
-        seed: Some(settings.seed),
-        continue_from: Some(run.id.clone()),
-    };
-    let id = learner.create_run(&user.id, request).await?.id;
-    progress(json, &format!("run {id}: learning again from run {run_id}"));
-    succeeded(learner.drive(&id).await?)
+    succeeded(learner.drive(&run.id).await?)
 }
 
 /// A progress line: on stdout, or on stderr when stdout carries the JSON (a closed pipe is

@@ -28,6 +28,7 @@ use clap::{Args, Parser, Subcommand};
 use guest_sdk::ModelKind;
 
 use crate::app::evaluate::{CoverageAnswer, DistributionAnswer};
+use crate::app::jobs::Caps;
 use crate::domain::dataset;
 use crate::domain::registry::Registry;
 use crate::domain::Domain;
@@ -151,13 +152,13 @@ enum Command {
         #[arg(long, env = "POMDP_CODER_MAX_BODY_BYTES", default_value_t = ServiceLimits::default().max_body_bytes)]
         max_body_bytes: usize,
         /// Open sessions allowed per user.
-        #[arg(long, env = "POMDP_CODER_MAX_SESSIONS", default_value_t = ServiceLimits::default().max_sessions_per_user)]
+        #[arg(long, env = "POMDP_CODER_MAX_SESSIONS", default_value_t = ServiceLimits::default().caps.sessions)]
         max_sessions: usize,
         /// Learning runs queued or running per user.
-        #[arg(long, env = "POMDP_CODER_MAX_RUNS", default_value_t = ServiceLimits::default().max_runs_per_user)]
+        #[arg(long, env = "POMDP_CODER_MAX_RUNS", default_value_t = ServiceLimits::default().caps.runs)]
         max_runs: usize,
         /// Experiments queued or running per user.
-        #[arg(long, env = "POMDP_CODER_MAX_EXPERIMENTS", default_value_t = ServiceLimits::default().max_experiments_per_user)]
+        #[arg(long, env = "POMDP_CODER_MAX_EXPERIMENTS", default_value_t = ServiceLimits::default().caps.experiments)]
         max_experiments: usize,
         /// Requests per second per user (sustained).
         #[arg(long, env = "POMDP_CODER_RATE", default_value_t = ServiceLimits::default().rate_per_second)]
@@ -512,9 +513,11 @@ fn run(command: Command) -> anyhow::Result<()> {
             let mut config = Config::new(dir.data);
             config.service = ServiceLimits {
                 max_body_bytes,
-                max_sessions_per_user: max_sessions,
-                max_runs_per_user: max_runs,
-                max_experiments_per_user: max_experiments,
+                caps: Caps {
+                    sessions: max_sessions,
+                    runs: max_runs,
+                    experiments: max_experiments,
+                },
                 rate_per_second: rate,
                 rate_burst,
                 session_cache_bytes: session_cache_mib << 20,

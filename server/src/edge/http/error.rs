@@ -148,6 +148,9 @@ impl From<SessionError> for ApiError {
             SessionError::Model(m) => {
                 ApiError::new(StatusCode::UNPROCESSABLE_ENTITY, "model_failed", m)
             }
+            SessionError::Store(StoreError::LimitReached(m)) => {
+                ApiError::too_many("too_many_sessions", m)
+            }
             SessionError::Store(s) => s.into(),
             SessionError::Internal(m) => ApiError::internal(m),
         }

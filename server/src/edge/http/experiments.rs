@@ -27,6 +27,7 @@ use crate::app::experiments::results::ResultsDocument;
 use crate::app::experiments::{
     ExperimentError, ExperimentEvent, ExperimentRequest, ExperimentStatus, Experiments,
 };
+use crate::store::StoreError;
 
 impl From<ExperimentError> for ApiError {
     fn from(e: ExperimentError) -> ApiError {
@@ -34,6 +35,9 @@ impl From<ExperimentError> for ApiError {
             ExperimentError::NotFound(m) => ApiError::new(StatusCode::NOT_FOUND, "not_found", m),
             ExperimentError::BadRequest { field, message } => ApiError::invalid(field, message),
             ExperimentError::Busy(m) => ApiError::conflict(m),
+            ExperimentError::Store(StoreError::LimitReached(m)) => {
+                ApiError::too_many("too_many_experiments", m)
+            }
             ExperimentError::Store(s) => s.into(),
             ExperimentError::Service(m) => ApiError::internal(m),
         }
@@ -67,19 +71,6 @@ pub async fn create(
     ApiJson(request): ApiJson<ExperimentRequest>,
 ) -> Result<(StatusCode, Json<ExperimentStatus>), ApiError> {
     let user = &caller.0;
-    let going = state
-        .store
-        .experiments(&user.id)
-        .await?
-        .iter()
-        .filter(|e| e.state == "queued" || e.state == "running")
-        .count();
-    if going >= state.limits.max_experiments_per_user {
-        return Err(ApiError::too_many(
-            "too_many_experiments",
-            format!("{going} experiments are going, the limit per user; wait for one or cancel it"),
-        ));
-    }
     let row = state
         .experiments
         .create(
@@ -87,6 +78,7 @@ pub async fn create(
             request,
             Default::default(),
             "POST /v1/experiments",
+            Some(state.limits.caps.experiments),
         )
         .await?;
     spawn_drive(state.experiments.clone(), row.id.clone());

@@ -35,6 +35,7 @@ impl From<LearnError> for ApiError {
             LearnError::BadRequest(m) => {
                 ApiError::new(StatusCode::UNPROCESSABLE_ENTITY, "invalid_request", m)
             }
+            LearnError::Invalid(field, message) => ApiError::invalid(field, message),
             LearnError::Domain(d) => d.into(),
             LearnError::Busy(m) => ApiError::conflict(m),
             LearnError::Store(StoreError::LimitReached(m)) => {
@@ -65,26 +66,10 @@ pub async fn create(
     ApiJson(request): ApiJson<RunRequest>,
 ) -> Result<(StatusCode, Json<RunSummary>), ApiError> {
     let user = &caller.0;
-    if let Some(budget) = request.budget {
-        if budget > 1000 {
-            return Err(ApiError::invalid(
-                "budget",
-                format!("at most 1000 refinements per kind, not {budget}"),
-            ));
-        }
-    }
-    if let Some(c) = request.smoothing {
-        if !c.is_finite() || c <= 0.0 || c > 1e6 {
-            return Err(ApiError::invalid(
-                "smoothing",
-                "a positive number up to 1e6",
-            ));
-        }
-    }
-    let limit = Some(state.limits.max_runs_per_user);
+    let cap = Some(state.limits.caps.runs);
     let run = state
         .learner
-        .create_run_within(&user.id, request, limit)
+        .create_run_within(&user.id, request, cap)
         .await?;
     spawn_drive(state.learner.clone(), run.id.clone());
     let summary = state
@@ -183,8 +168,8 @@ pub async fn cancel(
     }
 }
 
-fn terminal(state: &str) -> bool {
-    RunState::parse(state).is_some_and(RunState::is_terminal)
+fn terminal(state: &RunState) -> bool {
+    state.is_terminal()
 }
 
 /// Progress as server-sent events: first the run's summary (`status`), then each exchange, node,

@@ -265,10 +265,12 @@ impl Application {
         let store = Store::open(&config.data_dir).await?;
         let programs = Arc::new(ProgramBuilder::new(&config.guest())?);
         let registry = Arc::new(config.registry());
-        let sessions = Arc::new(
-            Sessions::new(store.clone(), programs.clone(), registry.clone())
-                .with_cache_bytes(config.service.session_cache_bytes),
-        );
+        let sessions = Arc::new(Sessions::new(
+            store.clone(),
+            programs.clone(),
+            registry.clone(),
+            config.service.session_cache_bytes,
+        ));
         let llm = match options.llm.clone().or_else(LlmConfig::from_env) {
             Some(c) => Some(Arc::new(ChatClient::new(c)?)),
             None => None,
@@ -332,13 +334,13 @@ impl Application {
     /// experiments left unfinished by an earlier process are resumed first; on shutdown, running ones simply stop
     /// (every node is stored as it is made) and resume at the next start.
     pub async fn run(self) -> anyhow::Result<()> {
-        for run in self.state.learner.resumable_runs().await? {
-            tracing::info!(run_id = %run.id, state = %run.state, "resuming learning run");
-            learning::spawn_drive(self.state.learner.clone(), run.id);
+        for id in self.state.learner.resumable_runs().await? {
+            tracing::info!(run_id = %id, "resuming learning run");
+            learning::spawn_drive(self.state.learner.clone(), id);
         }
-        for experiment in self.state.experiments.resumable().await? {
-            tracing::info!(experiment_id = %experiment.id, state = %experiment.state, "resuming experiment");
-            experiments::spawn_drive(self.state.experiments.clone(), experiment.id);
+        for id in self.state.experiments.resumable().await? {
+            tracing::info!(experiment_id = %id, "resuming experiment");
+            experiments::spawn_drive(self.state.experiments.clone(), id);
         }
         let app = router(self.state);
         axum::serve(self.listener, app)

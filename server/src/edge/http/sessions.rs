@@ -27,18 +27,11 @@ pub async fn create(
     let domain = state.registry.find(&user.id, &request.domain)?;
     // Only sessions that can still take a step count: an ended one (done, or at its step
     // limit) stays readable until deleted but frees its slot.
-    let open = state.store.unended_sessions(&user.id).await?;
-    let limit = state.limits.max_sessions_per_user;
-    if open >= limit as i64 {
-        return Err(ApiError::too_many(
-            "too_many_sessions",
-            format!(
-                "{open} of your sessions are open (not ended), the limit per user is {limit}; \
-                 delete one (DELETE /v1/sessions/ID) or play it to its end to free a slot"
-            ),
-        ));
-    }
-    let view = state.sessions.create(&user.id, domain, request).await?;
+    let cap = Some(state.limits.caps.sessions);
+    let view = state
+        .sessions
+        .create(&user.id, domain, request, cap)
+        .await?;
     Ok((StatusCode::CREATED, Json(view)))
 }
 

@@ -9,7 +9,9 @@
 
 use std::collections::{HashMap, VecDeque};
 use std::future::Future;
-use std::sync::{Arc, Mutex};
+use std::sync::Arc;
+
+use parking_lot::Mutex;
 
 use tokio::sync::oneshot;
 
@@ -103,10 +105,7 @@ impl State {
 
 impl Drop for Slot {
     fn drop(&mut self) {
-        self.state
-            .lock()
-            .expect("compile slots")
-            .release(&self.user);
+        self.state.lock().release(&self.user);
     }
 }
 
@@ -121,7 +120,7 @@ struct Waiter {
 impl Drop for Waiter {
     fn drop(&mut self) {
         if let Some(mut receiver) = self.receiver.take() {
-            let mut state = self.state.lock().expect("compile slots");
+            let mut state = self.state.lock();
             receiver.close();
             if receiver.try_recv().is_ok() {
                 state.release(&self.user);
@@ -144,7 +143,7 @@ impl FairSlots {
     pub async fn acquire(&self) -> Slot {
         let user = current_user();
         let receiver = {
-            let mut state = self.state.lock().expect("compile slots");
+            let mut state = self.state.lock();
             let (sender, receiver) = oneshot::channel();
             state
                 .waiting
@@ -189,7 +188,7 @@ mod tests {
             let (slots, order) = (slots.clone(), order.clone());
             tasks.push(tokio::spawn(as_user(user, async move {
                 let _slot = slots.acquire().await;
-                order.lock().unwrap().push(format!("{user}{n}"));
+                order.lock().push(format!("{user}{n}"));
             })));
             // Let each waiter queue before the next one asks.
             tokio::task::yield_now().await;
@@ -199,7 +198,7 @@ mod tests {
         for task in tasks {
             task.await.unwrap();
         }
-        assert_eq!(*order.lock().unwrap(), ["b1", "a1", "a2", "a3", "a4"]);
+        assert_eq!(*order.lock(), ["b1", "a1", "a2", "a3", "a4"]);
     }
 
     #[tokio::test]

@@ -18,7 +18,9 @@ pub mod rustc;
 use std::collections::HashMap;
 use std::path::PathBuf;
 use std::process::Command;
-use std::sync::{Arc, Mutex};
+use std::sync::Arc;
+
+use parking_lot::Mutex;
 
 use guest_sdk::Export;
 use serde::Serialize;
@@ -127,7 +129,7 @@ impl Compiler {
         let toolchain = self.toolchain().await?.clone();
         let sdk = self.sdk().await?.clone();
         let cell = {
-            let mut domains = self.domains.lock().expect("domain cache lock");
+            let mut domains = self.domains.lock();
             domains
                 .entry(libs::hash_strings(&[&domain.source]))
                 .or_default()

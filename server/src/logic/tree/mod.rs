@@ -14,6 +14,9 @@ use serde::{Deserialize, Serialize};
 /// The paper's defaults (appendix, hyperparameters): C = 25, M = 25.
 pub const DEFAULT_SMOOTHING: f64 = 25.0;
 pub const DEFAULT_BUDGET: usize = 25;
+/// The most refinements per kind a run may ask for, and the largest smoothing constant.
+pub const MAX_BUDGET: usize = 1000;
+pub const MAX_SMOOTHING: f64 = 1e6;
 
 /// What the tree needs to know of a scored (or failed) candidate.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]

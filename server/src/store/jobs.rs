@@ -1,0 +1,233 @@
+//! The job tables, learning runs and experiments: one state type ([`RunState`], a typed column
+//! in both) and the queries their one lifecycle needs, written once for both tables: the
+//! capped insert's count, the state change (a cancel wins over a late state), the owner's
+//! cancel, and the jobs a stopped process left unfinished.
+
+use serde::{Deserialize, Serialize};
+use sqlx::error::BoxDynError;
+use sqlx::sqlite::{Sqlite, SqliteArgumentValue, SqliteTypeInfo, SqliteValueRef};
+use sqlx::SqliteConnection;
+use utoipa::ToSchema;
+
+use super::{Store, StoreError, NOW};
+
+/// The state of a job (a learning run, one kind's loop in it, an experiment).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize, ToSchema)]
+#[serde(rename_all = "snake_case")]
+pub enum RunState {
+    /// Stored, not started yet.
+    Queued,
+    Running,
+    Succeeded,
+    /// Stopped by a failure (the `error` says which); `--resume` (or a restart) tries again.
+    Failed,
+    /// Cancelled by its owner.
+    Cancelled,
+}
+
+impl RunState {
+    pub const ALL: [RunState; 5] = [
+        RunState::Queued,
+        RunState::Running,
+        RunState::Succeeded,
+        RunState::Failed,
+        RunState::Cancelled,
+    ];
+
+    /// The state as stored and as the API spells it.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            RunState::Queued => "queued",
+            RunState::Running => "running",
+            RunState::Succeeded => "succeeded",
+            RunState::Failed => "failed",
+            RunState::Cancelled => "cancelled",
+        }
+    }
+
+    /// Parses a stored state.
+    pub fn parse(text: &str) -> Option<RunState> {
+        RunState::ALL.into_iter().find(|s| s.as_str() == text)
+    }
+
+    /// Whether the job will not change any more by itself.
+    pub fn is_terminal(self) -> bool {
+        matches!(
+            self,
+            RunState::Succeeded | RunState::Failed | RunState::Cancelled
+        )
+    }
+
+    /// Whether a driver has nothing left to do (a failed job is tried again).
+    pub fn is_settled(self) -> bool {
+        matches!(self, RunState::Succeeded | RunState::Cancelled)
+    }
+}
+
+impl std::fmt::Display for RunState {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.as_str())
+    }
+}
+
+impl sqlx::Type<Sqlite> for RunState {
+    fn type_info() -> SqliteTypeInfo {
+        <&str as sqlx::Type<Sqlite>>::type_info()
+    }
+}
+
+impl<'r> sqlx::Decode<'r, Sqlite> for RunState {
+    fn decode(value: SqliteValueRef<'r>) -> Result<Self, BoxDynError> {
+        let text = <&str as sqlx::Decode<Sqlite>>::decode(value)?;
+        RunState::parse(text).ok_or_else(|| {
+            format!("`{text}` is not a state (queued, running, succeeded, failed, cancelled)")
+                .into()
+        })
+    }
+}
+
+impl<'q> sqlx::Encode<'q, Sqlite> for RunState {
+    fn encode_by_ref(
+        &self,
+        buf: &mut Vec<SqliteArgumentValue<'q>>,
+    ) -> Result<sqlx::encode::IsNull, BoxDynError> {
+        <&str as sqlx::Encode<Sqlite>>::encode_by_ref(&self.as_str(), buf)
+    }
+}
+
+/// A table of jobs.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Jobs {
+    LearningRuns,
+    Experiments,
+}
+
+impl Jobs {
+    fn table(self) -> &'static str {
+        match self {
+            Jobs::LearningRuns => "learning_runs",
+            Jobs::Experiments => "experiments",
+        }
+    }
+
+    /// What one job of the table is called, plural, in messages.
+    fn plural(self) -> &'static str {
+        match self {
+            Jobs::LearningRuns => "learning runs",
+            Jobs::Experiments => "experiments",
+        }
+    }
+}
+
+/// Refuses ([`StoreError::LimitReached`]) when `user_id` already has `cap` jobs of `jobs`
+/// queued or running. Called inside the insert's own `BEGIN IMMEDIATE` transaction, so that
+/// concurrent creates are counted one after another and never pass the cap together.
+pub(crate) async fn check_cap(
+    tx: &mut SqliteConnection,
+    jobs: Jobs,
+    user_id: &str,
+    cap: Option<usize>,
+) -> Result<(), StoreError> {
+    let Some(cap) = cap else { return Ok(()) };
+    let (active,): (i64,) = sqlx::query_as(&format!(
+        "SELECT COUNT(*) FROM {} WHERE user_id = ? AND state IN ('queued', 'running')",
+        jobs.table()
+    ))
+    .bind(user_id)
+    .fetch_one(&mut *tx)
+    .await?;
+    if active as usize >= cap {
+        return Err(StoreError::LimitReached(format!(
+            "{active} of your {} are queued or running, the limit per user is {cap}; wait for one to end or cancel it",
+            jobs.plural()
+        )));
+    }
+    Ok(())
+}
+
+impl Store {
+    /// Sets job `id`'s state and error, unless it was cancelled meanwhile (a cancel wins).
+    pub async fn set_job_state(
+        &self,
+        jobs: Jobs,
+        id: &str,
+        state: RunState,
+        error: Option<&str>,
+    ) -> Result<(), StoreError> {
+        sqlx::query(&format!(
+            "UPDATE {} SET state = ?, error = ?, updated_at = {NOW} \
+             WHERE id = ? AND state != 'cancelled'",
+            jobs.table()
+        ))
+        .bind(state)
+        .bind(error)
+        .bind(id)
+        .execute(&self.pool)
+        .await?;
+        Ok(())
+    }
+
+    /// Marks job `id` of `user_id` cancelled unless it already finished; false when there is
+    /// no such job or it had finished.
+    pub async fn cancel_job(
+        &self,
+        jobs: Jobs,
+        user_id: &str,
+        id: &str,
+    ) -> Result<bool, StoreError> {
+        let done = sqlx::query(&format!(
+            "UPDATE {} SET state = 'cancelled', error = 'cancelled by its owner', \
+             updated_at = {NOW} WHERE id = ? AND user_id = ? AND state IN ('queued', 'running')",
+            jobs.table()
+        ))
+        .bind(id)
+        .bind(user_id)
+        .execute(&self.pool)
+        .await?;
+        Ok(done.rows_affected() > 0)
+    }
+
+    /// The ids of the jobs left queued or running (by a process that stopped), oldest first.
+    pub async fn unfinished_jobs(&self, jobs: Jobs) -> Result<Vec<String>, StoreError> {
+        let rows: Vec<(String,)> = sqlx::query_as(&format!(
+            "SELECT id FROM {} WHERE state IN ('queued', 'running') ORDER BY created_at, id",
+            jobs.table()
+        ))
+        .fetch_all(&self.pool)
+        .await?;
+        Ok(rows.into_iter().map(|(id,)| id).collect())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_state_reads_back_as_it_is_written() {
+        for state in RunState::ALL {
+            assert_eq!(RunState::parse(state.as_str()), Some(state));
+            assert_eq!(
+                serde_json::to_value(state).unwrap(),
+                serde_json::Value::from(state.as_str())
+            );
+        }
+        assert_eq!(RunState::parse("done"), None);
+    }
+
+    #[tokio::test]
+    async fn a_corrupt_state_is_an_error_not_a_default() {
+        let dir = tempfile::tempdir().unwrap();
+        let store = Store::open(dir.path()).await.unwrap();
+        let (state,): (RunState,) = sqlx::query_as("SELECT 'running'")
+            .fetch_one(&store.pool)
+            .await
+            .unwrap();
+        assert_eq!(state, RunState::Running);
+        let e = sqlx::query_as::<_, (RunState,)>("SELECT 'runnning'")
+            .fetch_one(&store.pool)
+            .await
+            .unwrap_err();
+        assert!(e.to_string().contains("`runnning` is not a state"), "{e}");
+    }
+}
