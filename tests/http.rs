@@ -1568,7 +1568,7 @@ async fn twenty_clients_stepping_tiger_sessions_for_30_seconds_see_no_errors() {
         )
         .await;
     assert_eq!(status, 201);
-    let report = pomdp_coder::edge::cli::bench_service::load(
+    let report = pomdp_coder::edge::cli::bench::service::load(
         &app.base,
         &token,
         20,

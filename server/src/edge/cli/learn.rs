@@ -1,20 +1,19 @@
-//! `learn` (a learning run over a dataset file, with progress lines), `tree` (a run's
-//! candidate trees) and `bench learning` (one refinement step without the LLM's latency).
+//! `pomdp-coder learn`: a learning run over a dataset file, with progress lines (and, for
+//! `episode --relearn`, one turn of learning again from a new episode).
 //!
 //! Runs are stored in the data folder's SQLite store under the local user, so `tree`, a later
 //! `learn --resume RUN` and the service all see them.
 
 use std::path::PathBuf;
 use std::sync::Arc;
-use std::time::{Duration, Instant};
+use std::time::Duration;
 
-use anyhow::{anyhow, Context};
+use anyhow::anyhow;
 use clap::Args;
 use guest_sdk::ModelKind;
 
 use super::{print_json, read_file, DomainArg};
 use crate::app::learn::continuation::KeepLearning;
-use crate::app::learn::views::NodeView;
 use crate::app::learn::RunState;
 use crate::app::learn::{LearnEvent, Learner, ProposerSpec, RunRequest, RunSummary};
 use crate::domain::dataset;
@@ -65,28 +64,6 @@ pub struct LearnArgs {
     data_dir: PathBuf,
 }
 
-/// `pomdp-coder tree`.
-#[derive(Args)]
-pub struct TreeArgs {
-    /// The run's id.
-    #[arg(value_name = "RUN_ID", required_unless_present = "run")]
-    run_id: Option<String>,
-    /// The run's id (same as the positional argument).
-    #[arg(long)]
-    run: Option<String>,
-    /// Print the nodes as JSON.
-    #[arg(long)]
-    json: bool,
-    /// The data folder.
-    #[arg(
-        long = "data",
-        alias = "data-dir",
-        env = "POMDP_CODER_DATA",
-        default_value = "./data"
-    )]
-    data: PathBuf,
-}
-
 fn parse_proposer(text: &str) -> anyhow::Result<ProposerSpec> {
     Ok(match text.split_once(':') {
         None if text == "openai" => ProposerSpec::Openai,
@@ -118,7 +95,7 @@ fn parse_kinds(names: &[String]) -> anyhow::Result<Option<Vec<ModelKind>>> {
 
 /// A learner over the local store, finding domains in `registry` (where the command's
 /// `--domain-dir` folder is attached).
-fn learner(
+pub(super) fn learner(
     store: Store,
     registry: &Arc<Registry>,
     programs: &Arc<ProgramBuilder>,
@@ -310,7 +287,7 @@ fn progress(json: bool, line: &str) {
     };
 }
 
-fn pct(v: Option<f64>) -> String {
+pub(super) fn pct(v: Option<f64>) -> String {
     v.map(|c| format!("{:.3}", c)).unwrap_or_else(|| "-".into())
 }
 
@@ -385,7 +362,7 @@ fn print_summary(s: &RunSummary) {
     println!(
         "run {} {} ({}){}",
         s.id,
-        state_name(s.state),
+        RunState::as_str(s.state),
         s.proposer_label,
         s.model_set_id
             .as_ref()
@@ -395,7 +372,7 @@ fn print_summary(s: &RunSummary) {
     for (kind, k) in &s.kinds {
         println!(
             "  {kind}: {}, best node {}, coverage {} (train {}, test {}), {} nodes, {} exchanges, {} tokens",
-            state_name(k.state),
+            RunState::as_str(k.state),
             k.best_node.map(|b| b.to_string()).unwrap_or_else(|| "-".into()),
             pct(k.coverage),
             pct(k.train_coverage),
@@ -405,280 +382,4 @@ fn print_summary(s: &RunSummary) {
             k.tokens
         );
     }
-}
-
-/// Runs `tree`.
-pub fn tree(args: TreeArgs) -> anyhow::Result<()> {
-    let run_id = args
-        .run
-        .or(args.run_id)
-        .ok_or_else(|| anyhow!("name the run: pomdp-coder tree RUN_ID"))?;
-    let rt = super::runtime()?;
-    rt.block_on(async {
-        let store = Store::open(&args.data).await?;
-        let user = store.ensure_user(LOCAL_USER).await?;
-        let config = Config::new(args.data.clone());
-        let registry = Arc::new(config.registry());
-        let programs = Arc::new(ProgramBuilder::new(&config.guest())?);
-        let learner = learner(store.clone(), &registry, &programs)?;
-        let summary = learner
-            .status(&user.id, &run_id)
-            .await?
-            .ok_or_else(|| anyhow!("no learning run {run_id} in {}", args.data.display()))?;
-        let nodes = learner.nodes(&user.id, &run_id).await?.unwrap_or_default();
-        if args.json {
-            print_json(&serde_json::json!({ "run": summary, "nodes": nodes }));
-            return Ok(());
-        }
-        println!(
-            "run {} {} ({}), domain {}",
-            summary.id,
-            state_name(summary.state),
-            summary.proposer_label,
-            summary.domain
-        );
-        for (kind, k) in &summary.kinds {
-            println!(
-                "{kind}: {}{}",
-                state_name(k.state),
-                k.best_node
-                    .map(|b| format!(", best node {b}"))
-                    .unwrap_or_default()
-            );
-            let kind_nodes: Vec<&NodeView> =
-                nodes.iter().filter(|n| n.kind == kind.name()).collect();
-            print_subtree(&kind_nodes, None, 1, k.best_node);
-        }
-        Ok(())
-    })
-}
-
-/// A state's name, as the API spells it.
-fn state_name(state: RunState) -> String {
-    serde_json::to_value(state)
-        .ok()
-        .and_then(|v| v.as_str().map(str::to_string))
-        .unwrap_or_default()
-}
-
-fn print_subtree(nodes: &[&NodeView], parent: Option<i64>, depth: usize, best: Option<usize>) {
-    for n in nodes.iter().filter(|n| n.parent == parent) {
-        let explanation = n
-            .explanation
-            .lines()
-            .find(|l| !l.trim().is_empty())
-            .unwrap_or("")
-            .trim();
-        let mut explanation: String = explanation.chars().take(80).collect();
-        if explanation.is_empty() && n.outcome != crate::guest::builder::Outcome::Ok {
-            explanation = n.diagnostics.lines().next().unwrap_or("").to_string();
-        }
-        println!(
-            "{}#{} {}parent {}: {}, coverage {} (train {}, test {}), Beta({:.1}, {:.1}), {} exchanges  {}",
-            "  ".repeat(depth),
-            n.sequence,
-            if best == Some(n.sequence as usize) { "[best] " } else { "" },
-            n.parent.map(|p| format!("#{p}")).unwrap_or_else(|| "-".into()),
-            n.outcome,
-            pct(n.coverage),
-            pct(n.train_coverage),
-            pct(n.test_coverage),
-            n.alpha,
-            n.beta,
-            n.attempts,
-            explanation
-        );
-        for change in &n.reading {
-            println!("{}    read: {change}", "  ".repeat(depth));
-        }
-        print_subtree(nodes, Some(n.sequence), depth + 1, best);
-    }
-}
-
-/// `pomdp-coder bench learning`: the steps of one refinement of a domain's model (Tiger's
-/// observation model by default), the LLM's answer given (render the prompt, parse the reply,
-/// validate and compile cold, score on the demos, store the exchange and the node), `steps`
-/// times with distinct candidates. The parent and the candidates are the domain's oracle (the
-/// candidates each with a distinct comment, so that each compiles cold).
-pub fn bench_learning(
-    data_dir: PathBuf,
-    domain: &DomainArg,
-    kind: Option<ModelKind>,
-    steps: usize,
-    json: bool,
-) -> anyhow::Result<()> {
-    use crate::app::learn::prompts::Prompts;
-    use crate::app::learn::score::{self, KindData};
-    use crate::store::learning::{ExchangeRow, NewRun, NodeRow};
-
-    let config = Config::new(data_dir);
-    let rt = super::runtime()?;
-    let registry = config.registry();
-    let domain = match domain.given() {
-        true => domain.resolve(&registry, &config, &rt)?,
-        false => registry.builtin("tiger")?,
-    };
-    let programs = ProgramBuilder::new(&config.guest())?;
-    let kind = kind.unwrap_or(if domain.spec.kinds.contains(&ModelKind::Observation) {
-        ModelKind::Observation
-    } else {
-        domain.spec.kinds[0]
-    });
-    let oracle = read_file(&domain.oracle_path(), "oracle")?;
-    let episodes = dataset::parse_jsonl(&read_file(&domain.demos_path(), "demos")?)?;
-    rt.block_on(async {
-        let store = Store::open(&config.data_dir.join("bench-learning")).await?;
-        let user = store.ensure_user(LOCAL_USER).await?;
-        let ds = store
-            .create_dataset(&user.id, domain.name(), "bench", &episodes, "demos")
-            .await?;
-        let settings = serde_json::json!({"budget": steps, "smoothing": 25.0, "seed": 0, "proposer": "tabular", "refines": true}).to_string();
-        let run = store
-            .create_run(NewRun {
-                user_id: &user.id,
-                dataset_id: &ds.id,
-                episodes: episodes.len() as i64,
-                domain: domain.name(),
-                kinds: &[kind.name().to_string()],
-                proposer: "bench",
-                proposer_label: "bench",
-                settings: &settings,
-                max_active: None,
-            })
-            .await?;
-        let codec = programs.codec(&domain.api).await?;
-        let wire = {
-            let mut c = codec.instantiate(0).map_err(|e| anyhow!("{e}"))?;
-            dataset::encode(&mut c, &episodes, &[])?
-        };
-        let data = KindData::new(kind, dataset::samples(kind, &wire), episodes.clone());
-        let effort = crate::guest::outcomes::Effort {
-            paths: config.limits.enumeration_paths,
-            samples: domain.samples_for(kind) as u32,
-            seed: 0,
-        };
-        let parent = oracle.clone();
-        let built = programs.build(&domain.api, &parent, &[kind]).await?;
-        let parent_program = built.program.map_err(|f| anyhow!("{}", f.diagnostics()))?;
-        let parent_scored = score::score(&parent_program, &codec, &data, effort, 0)?;
-        let nonce = std::time::SystemTime::now()
-            .duration_since(std::time::UNIX_EPOCH)
-            .map(|d| d.as_nanos())
-            .unwrap_or(0);
-        let api = crate::guest::source::reply::Api::of(&domain.api.source);
-        let mut totals = Vec::new();
-        let mut stages: [Vec<Duration>; 5] = Default::default();
-        for i in 0..steps {
-            let start = Instant::now();
-            let prompts = Prompts::new(&domain, kind);
-            let messages = prompts.refine(&parent, &parent_scored.counterexamples);
-            let t_render = start.elapsed();
-            let reply = format!(
-                "The model, as the data shows it.\n\n```rust\n// candidate {nonce}-{i}\n{oracle}```\n"
-            );
-            let t0 = Instant::now();
-            let proposal = crate::guest::source::reply::read(&reply, kind, &api)
-                .proposal
-                .map_err(|e| anyhow!("{e}"))?;
-            let t_parse = t0.elapsed();
-            let t0 = Instant::now();
-            let built = programs.build(&domain.api, &proposal.source, &[kind]).await?;
-            if built.source != "compiled" {
-                return Err(anyhow!("the candidate was not compiled cold ({})", built.source));
-            }
-            let program = built.program.map_err(|f| anyhow!("{}", f.diagnostics()))?;
-            let t_compile = t0.elapsed();
-            let t0 = Instant::now();
-            let scored = score::score(&program, &codec, &data, effort, i as u64)?;
-            let t_score = t0.elapsed();
-            let t0 = Instant::now();
-            store
-                .put_exchange(&ExchangeRow {
-                    run_id: run.id.clone(),
-                    kind: kind.name().into(),
-                    sequence: i as i64,
-                    attempt: 0,
-                    purpose: "refine".into(),
-                    prompt: serde_json::to_string(&messages)?,
-                    response: Some(reply.clone()),
-                    error: None,
-                    proposer: "bench".into(),
-                    model: "bench".into(),
-                    prompt_tokens: None,
-                    completion_tokens: None,
-                    latency_ms: 0,
-                    created_at: String::new(),
-                    reading: Default::default(),
-                })
-                .await?;
-            store
-                .insert_node(
-                    &NodeRow {
-                        run_id: run.id.clone(),
-                        kind: kind.name().into(),
-                        sequence: i as i64,
-                        parent: None,
-                        source: Some(proposal.source.clone()),
-                        explanation: proposal.explanation.clone(),
-                        outcome: "ok".into(),
-                        diagnostics: String::new(),
-                        coverage: scored.score.coverage,
-                        train_coverage: scored.score.train_coverage,
-                        test_coverage: scored.score.test_coverage,
-                        test_log_likelihood: scored.score.test_log_likelihood,
-                        exact: scored.exact,
-                        alpha: 26.0,
-                        beta: 1.0,
-                        counterexamples: serde_json::to_string(&scored.counterexamples)?,
-                        attempts: 1,
-                        carried: false,
-                        created_at: String::new(),
-                        reading: Default::default(),
-                    },
-                    None,
-                )
-                .await?;
-            let t_store = t0.elapsed();
-            totals.push(start.elapsed());
-            for (s, t) in stages
-                .iter_mut()
-                .zip([t_render, t_parse, t_compile, t_score, t_store])
-            {
-                s.push(t);
-            }
-        }
-        let ms = |d: Duration| d.as_secs_f64() * 1000.0;
-        let median = |v: &[Duration]| {
-            let mut v = v.to_vec();
-            v.sort();
-            v.get(v.len() / 2).copied().unwrap_or_default()
-        };
-        let names = ["render_prompt", "parse_reply", "validate_compile_cold", "score", "store"];
-        let mut stage_json = serde_json::Map::new();
-        for (name, s) in names.iter().zip(&stages) {
-            stage_json.insert(format!("{name}_ms"), serde_json::json!(ms(median(s))));
-        }
-        let value = serde_json::json!({
-            "steps": steps,
-            "median_ms": ms(median(&totals)),
-            "max_ms": ms(totals.iter().copied().max().unwrap_or_default()),
-            "stages_median": stage_json,
-            "target_ms": 2000.0,
-        });
-        if json {
-            print_json(&value);
-        } else {
-            println!(
-                "one refinement step ({} {kind}, cold compile, LLM latency excluded): median {:.0} ms, max {:.0} ms over {steps} steps (target < 2000 ms)",
-                domain.name(),
-                ms(median(&totals)),
-                ms(totals.iter().copied().max().unwrap_or_default())
-            );
-            for (name, s) in names.iter().zip(&stages) {
-                println!("  {name}: {:.2} ms (median)", ms(median(s)));
-            }
-        }
-        Ok::<_, anyhow::Error>(())
-    })
-    .context("bench learning")
 }

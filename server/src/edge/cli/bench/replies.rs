@@ -21,10 +21,10 @@ use anyhow::{anyhow, Context};
 use guest_sdk::{Export, ModelKind};
 use serde::Serialize;
 
-use super::print_json;
 use crate::app::learn::{Learner, ProposerSpec, RunSettings};
 use crate::domain::dataset;
 use crate::domain::registry::Registry;
+use crate::edge::cli::print_json;
 use crate::edge::config::Config;
 use crate::guest::builder::ProgramBuilder;
 use crate::guest::source::corpus::{self, CorpusReply, Expect};
@@ -67,7 +67,7 @@ pub fn run(
 ) -> anyhow::Result<()> {
     let dir = corpus_dir.unwrap_or_else(|| config.project_dir.join("tests/replies"));
     let replies = corpus::load(&dir)?;
-    let rt = super::runtime()?;
+    let rt = crate::edge::cli::runtime()?;
     rt.block_on(async {
         let programs = Arc::new(ProgramBuilder::new(&config.guest())?);
         let work = tempfile::Builder::new()

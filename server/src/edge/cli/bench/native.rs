@@ -1,7 +1,7 @@
 //! Native builds of built-in domain programs, so the sandbox benchmark can run the very same
 //! source outside wasm and report the ratio.
 
-#[path = "../../../../domains/tiger/api.rs"]
+#[path = "../../../../../domains/tiger/api.rs"]
 mod tiger_api;
 
 /// Tiger's API and oracle, compiled into the server.
@@ -16,14 +16,14 @@ pub mod tiger {
         #![allow(dead_code)]
         use super::*;
         use guest_sdk::Rng;
-        include!("../../../../domains/tiger/oracle.rs");
+        include!("../../../../../domains/tiger/oracle.rs");
         guest_sdk::export_program!(super::__Domain;
             initial => initial_func, transition => transition_func,
             observation => observation_func, reward => reward_func);
     }
 }
 
-#[path = "../../../../domains/minigrid-lava/api.rs"]
+#[path = "../../../../../domains/minigrid-lava/api.rs"]
 #[allow(dead_code)]
 mod minigrid_lava_api;
 
@@ -39,7 +39,7 @@ pub mod minigrid_lava {
     pub mod oracle {
         use super::*;
         use guest_sdk::Rng;
-        include!("../../../../domains/minigrid-lava/oracle.rs");
+        include!("../../../../../domains/minigrid-lava/oracle.rs");
         guest_sdk::export_program!(super::__Domain;
             initial => initial_func, transition => transition_func,
             observation => observation_func, reward => reward_func);

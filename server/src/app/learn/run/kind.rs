@@ -1,0 +1,508 @@
+//! One kind's loop: its tree rebuilt from the stored nodes, the next node chosen by Thompson
+//! sampling, proposed or refined through keyed exchanges (an answer stored under its key is
+//! reused, never asked again), the reply read, built, scored and inserted with its parent's
+//! update, until the stop rule says the kind is done.
+
+use super::*;
+
+/// What a node needs from its parent: its program and counterexamples.
+struct Parent {
+    source: String,
+    counterexamples: Vec<Counterexample>,
+}
+
+/// A node built: its final program (if any), outcome and score.
+struct Built {
+    source: Option<String>,
+    explanation: String,
+    outcome: String,
+    diagnostics: String,
+    scored: Option<score::Scored>,
+    attempts: usize,
+    /// What reading the reply that gave `source` changed.
+    reading: Vec<reply::Change>,
+}
+
+pub(super) async fn learn_kind(ctx: &KindCtx) -> Result<End, LearnError> {
+    match learn_kind_inner(ctx).await {
+        Ok(end) => Ok(end),
+        Err(Stop::Failed(m)) => Ok(End::Failed(m)),
+        Err(Stop::Cancelled) => Ok(End::Cancelled),
+        Err(Stop::Service(e)) => Err(e),
+    }
+}
+
+async fn learn_kind_inner(ctx: &KindCtx) -> Result<End, Stop> {
+    let store = &ctx.learner.inner.store;
+    let kind = ctx.data.kind;
+    let run_id = &ctx.run.id;
+    store
+        .set_kind_state(run_id, kind.name(), RunState::Running, None, None)
+        .await?;
+    let rows = store.nodes(run_id, Some(kind.name())).await?;
+    let mut k = KindState {
+        parents: rows
+            .iter()
+            .map(|r| {
+                let counterexamples = json_column(
+                    "learning_nodes",
+                    &format!("{} {} {}", r.run_id, r.kind, r.sequence),
+                    "counterexamples",
+                    &r.counterexamples,
+                )?;
+                Ok(r.source.clone().map(|source| Parent {
+                    source,
+                    counterexamples,
+                }))
+            })
+            .collect::<Result<_, StoreError>>()?,
+        tree: Tree::from_nodes(
+            rows.iter().map(node_of_row).collect(),
+            ctx.settings.smoothing,
+            ctx.settings.budget,
+        ),
+        tokens: 0,
+    };
+    k.tree.carried = rows.iter().filter(|r| r.carried).count();
+
+    // Online learning: the continued run's tree, re-scored on this run's data, node by node
+    // (a kill while carrying goes on with the next one).
+    if let Some(previous) = &ctx.settings.continue_from {
+        if rows.iter().all(|r| r.carried) {
+            let earlier = store.nodes(previous, Some(kind.name())).await?;
+            for p in earlier.iter().skip(rows.len()) {
+                let mut built = Built {
+                    source: p.source.clone(),
+                    explanation: p.explanation.clone(),
+                    outcome: p.outcome.clone(),
+                    diagnostics: p.diagnostics.clone(),
+                    scored: None,
+                    attempts: 0,
+                    reading: p.reading.0.clone(),
+                };
+                if let Some(source) = &p.source {
+                    let sequence = k.tree.next_sequence();
+                    match build_and_score(ctx, source, sequence).await? {
+                        Ok(scored) => {
+                            built.outcome = "ok".into();
+                            built.diagnostics = String::new();
+                            built.scored = Some(scored);
+                        }
+                        Err((_, outcome, diagnostics)) => {
+                            built.outcome = outcome.into();
+                            built.diagnostics = diagnostics;
+                        }
+                    }
+                }
+                insert_built(ctx, &mut k, p.parent.map(|x| x as usize), built, true).await?;
+                k.tree.carried += 1;
+            }
+        }
+    }
+
+    let exchanges = store.exchanges(run_id, Some(kind.name())).await?;
+    let next = k.tree.next_sequence() as i64;
+    let mut ordinal = exchanges
+        .iter()
+        .filter(|e| e.response.is_some() && e.sequence < next)
+        .count();
+    k.tokens = exchanges
+        .iter()
+        .map(|e| e.prompt_tokens.unwrap_or(0) + e.completion_tokens.unwrap_or(0))
+        .sum();
+    let answered: HashMap<(usize, usize), ExchangeRow> = exchanges
+        .into_iter()
+        .filter(|e| e.response.is_some())
+        .map(|e| ((e.sequence as usize, e.attempt as usize), e))
+        .collect();
+    loop {
+        if ctx.token.is_cancelled() {
+            return Ok(End::Cancelled);
+        }
+        if let Some(run) = store.run_any(run_id).await? {
+            if run.state == RunState::Cancelled {
+                return Ok(End::Cancelled);
+            }
+        }
+        let sequence = k.tree.next_sequence();
+        let mut rng =
+            ChaCha8Rng::seed_from_u64(node_seed(ctx.settings.seed, kind, sequence, Draw::Propose));
+        let refines = ctx.settings.refines && ctx.proposer.refines();
+        // A proposer that cannot refine (the tabular table) answers the same again: one node.
+        let next = if !refines && !k.tree.nodes.is_empty() {
+            Next::Stop
+        } else {
+            k.tree.next(&mut rng)
+        };
+        let parent = match next {
+            Next::Stop => break,
+            Next::Propose => None,
+            Next::Refine(p) => Some(p),
+        };
+        let built = build_node(
+            ctx,
+            sequence,
+            parent.and_then(|p| k.parents[p].as_ref()),
+            &answered,
+            &mut ordinal,
+            &mut k.tokens,
+        )
+        .await?;
+        insert_built(ctx, &mut k, parent, built, false).await?;
+    }
+    match k.tree.best() {
+        Some(best) => Ok(End::Succeeded(best.sequence)),
+        None => Ok(End::Failed("no node was built".into())),
+    }
+}
+
+/// A kind's tree with what its nodes' refinements need, and the tokens spent.
+struct KindState {
+    tree: Tree,
+    parents: Vec<Option<Parent>>,
+    tokens: i64,
+}
+
+/// Inserts `built` under `parent` into the tree and the store (with the parent's new Beta),
+/// and tells the subscribers.
+async fn insert_built(
+    ctx: &KindCtx,
+    k: &mut KindState,
+    parent: Option<usize>,
+    built: Built,
+    carried: bool,
+) -> Result<(), Stop> {
+    let kind = ctx.data.kind;
+    let run_id = &ctx.run.id;
+    let sequence = k.tree.next_sequence();
+    let score = built
+        .scored
+        .as_ref()
+        .map(|s| s.score.clone())
+        .unwrap_or_else(Score::failed);
+    let node = k.tree.insert(parent, score).clone();
+    let parent_beta = parent.map(|p| (k.tree.nodes[p].alpha, k.tree.nodes[p].beta));
+    let counterexamples = built
+        .scored
+        .as_ref()
+        .map(|s| s.counterexamples.clone())
+        .unwrap_or_default();
+    let row = NodeRow {
+        run_id: run_id.clone(),
+        kind: kind.name().into(),
+        sequence: sequence as i64,
+        parent: parent.map(|p| p as i64),
+        source: built.source.clone(),
+        explanation: built.explanation.clone(),
+        outcome: built.outcome.clone(),
+        diagnostics: built.diagnostics.clone(),
+        coverage: node.score.coverage,
+        train_coverage: node.score.train_coverage,
+        test_coverage: node.score.test_coverage,
+        test_log_likelihood: node.score.test_log_likelihood,
+        exact: built.scored.as_ref().is_some_and(|s| s.exact),
+        alpha: node.alpha,
+        beta: node.beta,
+        counterexamples: serde_json::to_string(&counterexamples).expect("serializes"),
+        attempts: built.attempts as i64,
+        carried,
+        created_at: String::new(),
+        reading: ReadingChanges(built.reading.clone()),
+    };
+    ctx.learner
+        .inner
+        .store
+        .insert_node(&row, parent_beta)
+        .await?;
+    k.parents.push(built.source.map(|source| Parent {
+        source,
+        counterexamples,
+    }));
+    let best = k.tree.best().map(|b| b.score.clone());
+    tracing::info!(run_id = %run_id, %kind, sequence, outcome = %built.outcome, coverage = ?node.score.coverage, carried, "node inserted");
+    emit(
+        &ctx.learner,
+        LearnEvent::Node {
+            run_id: run_id.clone(),
+            kind,
+            sequence,
+            parent,
+            outcome: built.outcome,
+            coverage: node.score.coverage,
+            train_coverage: node.score.train_coverage,
+            test_coverage: node.score.test_coverage,
+            best_train_coverage: best.as_ref().and_then(|b| b.train_coverage),
+            best_test_coverage: best.as_ref().and_then(|b| b.test_coverage),
+            iteration: k.tree.iterations(),
+            budget: k.tree.budget,
+            tokens: k.tokens,
+        },
+    );
+    Ok(())
+}
+
+/// Builds `source` and scores it on the kind's data: the score, or the failure's stage
+/// (`compile` or `run`), outcome and diagnostics.
+async fn build_and_score(
+    ctx: &KindCtx,
+    source: &str,
+    sequence: usize,
+) -> Result<Result<score::Scored, (&'static str, &'static str, String)>, Stop> {
+    let kind = ctx.data.kind;
+    let program = ctx
+        .learner
+        .inner
+        .programs
+        .build(&ctx.domain.api, source, &[kind])
+        .await
+        .map_err(|e| Stop::Service(LearnError::Service(e.to_string())))?;
+    let program = match program.program {
+        Err(failure) => return Ok(Err(("compile", failure.outcome(), failure.diagnostics()))),
+        Ok(program) => program,
+    };
+    let (codec, data) = (ctx.codec.clone(), ctx.data.clone());
+    let effort = Effort {
+        paths: ctx
+            .learner
+            .inner
+            .programs
+            .sandbox
+            .limits()
+            .enumeration_paths,
+        samples: ctx.domain.samples_for(kind) as u32,
+        seed: ctx.settings.seed,
+    };
+    let seed = node_seed(ctx.settings.seed, kind, sequence, Draw::Score);
+    let scored =
+        tokio::task::spawn_blocking(move || score::score(&program, &codec, &data, effort, seed))
+            .await
+            .map_err(|e| Stop::Service(LearnError::Service(format!("scoring task: {e}"))))?;
+    Ok(scored.map_err(|failure| ("run", failure.outcome(), failure.to_string())))
+}
+
+/// Builds node `sequence`: the first prompt (initial or refinement), then re-asks and bug
+/// fixes until a program scores or the allowances run out.
+async fn build_node(
+    ctx: &KindCtx,
+    sequence: usize,
+    parent: Option<&Parent>,
+    answered: &HashMap<(usize, usize), ExchangeRow>,
+    ordinal: &mut usize,
+    tokens: &mut i64,
+) -> Result<Built, Stop> {
+    let kind = ctx.data.kind;
+    let prompts = Prompts::new(&ctx.domain, kind);
+    let (mut messages, mut purpose) = match parent {
+        None => (
+            prompts.initial(&ctx.data.shown_samples(
+                SHOWN_INITIAL,
+                node_seed(ctx.settings.seed, kind, sequence, Draw::Shown),
+            )),
+            Purpose::Initial,
+        ),
+        Some(p) => (
+            prompts.refine(&p.source, &p.counterexamples),
+            Purpose::Refine,
+        ),
+    };
+    let mut built = Built {
+        source: None,
+        explanation: String::new(),
+        outcome: "no_code".into(),
+        diagnostics: String::new(),
+        scored: None,
+        attempts: 0,
+        reading: Vec::new(),
+    };
+    let (mut reasks, mut fixes) = (0, 0);
+    loop {
+        let attempt = built.attempts;
+        let text = exchange(
+            ctx, sequence, attempt, purpose, &messages, answered, *ordinal, tokens,
+        )
+        .await?;
+        built.attempts += 1;
+        *ordinal += 1;
+        let reading = read_reply(ctx, text.clone(), sequence, attempt).await?;
+        let proposal = match reading.proposal {
+            Ok(p) => p,
+            Err(problem) => {
+                built.outcome = problem.outcome().into();
+                built.diagnostics = problem.to_string();
+                if reasks == MAX_REASKS {
+                    return Ok(built);
+                }
+                reasks += 1;
+                let mut said = problem.to_string();
+                if !reading.changes.is_empty() {
+                    let notes: Vec<String> =
+                        reading.changes.iter().map(|c| c.to_string()).collect();
+                    said = format!("{said} (reading it: {})", notes.join("; "));
+                }
+                messages = prompts.reask(&messages, &text, &said);
+                purpose = Purpose::Reask;
+                continue;
+            }
+        };
+        built.source = Some(proposal.source.clone());
+        built.explanation = proposal.explanation;
+        built.reading = reading.changes;
+        let (stage, outcome, diagnostics) =
+            match build_and_score(ctx, &proposal.source, sequence).await? {
+                Ok(scored) => {
+                    built.outcome = "ok".into();
+                    built.diagnostics = String::new();
+                    built.scored = Some(scored);
+                    return Ok(built);
+                }
+                Err(failure) => failure,
+            };
+        built.outcome = outcome.into();
+        built.diagnostics = diagnostics.clone();
+        if fixes == MAX_FIXES {
+            return Ok(built);
+        }
+        fixes += 1;
+        let notes: Vec<String> = built.reading.iter().map(|c| c.to_string()).collect();
+        messages = prompts.fix(&proposal.source, stage, &diagnostics, &notes);
+        purpose = Purpose::Fix;
+    }
+}
+
+/// Reads exchange (sequence, attempt)'s reply with the run's reading and records what the
+/// reading changed on the exchange (off the async executor: it parses untrusted text).
+async fn read_reply(
+    ctx: &KindCtx,
+    text: String,
+    sequence: usize,
+    attempt: usize,
+) -> Result<reply::Reading, Stop> {
+    let kind = ctx.data.kind;
+    let (reader, api) = (ctx.settings.reading, ctx.api.clone());
+    let reading = tokio::task::spawn_blocking(move || reader.read(&text, kind, &api))
+        .await
+        .map_err(|e| Stop::Service(LearnError::Service(format!("reading a reply: {e}"))))?;
+    ctx.learner
+        .inner
+        .store
+        .set_exchange_reading(
+            (&ctx.run.id, kind.name(), sequence as i64, attempt as i64),
+            &ReadingChanges(reading.changes.clone()),
+        )
+        .await?;
+    Ok(reading)
+}
+
+/// One exchange: the stored answer under (sequence, attempt) if there is one, else the
+/// proposer's, stored before it is returned. A proposer failure is stored and ends the kind.
+#[allow(clippy::too_many_arguments)]
+async fn exchange(
+    ctx: &KindCtx,
+    sequence: usize,
+    attempt: usize,
+    purpose: Purpose,
+    messages: &[Message],
+    answered: &HashMap<(usize, usize), ExchangeRow>,
+    ordinal: usize,
+    tokens: &mut i64,
+) -> Result<String, Stop> {
+    let kind = ctx.data.kind;
+    let run_id = &ctx.run.id;
+    if let Some(row) = answered.get(&(sequence, attempt)) {
+        emit(
+            &ctx.learner,
+            LearnEvent::Exchange {
+                run_id: run_id.clone(),
+                kind,
+                sequence,
+                attempt,
+                purpose: row.purpose.clone(),
+                tokens: None,
+                latency_ms: row.latency_ms,
+                reused: true,
+                error: None,
+            },
+        );
+        return Ok(row.response.clone().unwrap_or_default());
+    }
+    let ask = Ask {
+        kind,
+        sequence,
+        attempt,
+        ordinal,
+        purpose,
+        messages,
+        train: &ctx.data.train,
+    };
+    let result = tokio::select! {
+        r = ctx.proposer.answer(ask) => r,
+        _ = ctx.token.cancelled() => return Err(Stop::Cancelled),
+    };
+    let prompt = serde_json::to_string(messages).expect("messages serialize");
+    let mut row = ExchangeRow {
+        run_id: run_id.clone(),
+        kind: kind.name().into(),
+        sequence: sequence as i64,
+        attempt: attempt as i64,
+        purpose: purpose.name().into(),
+        prompt,
+        response: None,
+        error: None,
+        proposer: ctx.proposer.label(),
+        model: String::new(),
+        prompt_tokens: None,
+        completion_tokens: None,
+        latency_ms: 0,
+        created_at: String::new(),
+        reading: ReadingChanges::default(),
+    };
+    match result {
+        Ok(answer) => {
+            row.response = Some(answer.text.clone());
+            row.model = answer.model;
+            row.prompt_tokens = answer.prompt_tokens;
+            row.completion_tokens = answer.completion_tokens;
+            row.latency_ms = answer.latency.as_millis() as i64;
+            ctx.learner.inner.store.put_exchange(&row).await?;
+            let spent = answer.prompt_tokens.unwrap_or(0) + answer.completion_tokens.unwrap_or(0);
+            *tokens += spent;
+            emit(
+                &ctx.learner,
+                LearnEvent::Exchange {
+                    run_id: run_id.clone(),
+                    kind,
+                    sequence,
+                    attempt,
+                    purpose: purpose.name().into(),
+                    tokens: Some(spent),
+                    latency_ms: row.latency_ms,
+                    reused: false,
+                    error: None,
+                },
+            );
+            Ok(answer.text)
+        }
+        Err(e) => {
+            let message = e.to_string();
+            row.error = Some(message.clone());
+            ctx.learner.inner.store.put_exchange(&row).await?;
+            emit(
+                &ctx.learner,
+                LearnEvent::Exchange {
+                    run_id: run_id.clone(),
+                    kind,
+                    sequence,
+                    attempt,
+                    purpose: purpose.name().into(),
+                    tokens: None,
+                    latency_ms: 0,
+                    reused: false,
+                    error: Some(message.clone()),
+                },
+            );
+            Err(Stop::Failed(format!(
+                "node {sequence}, exchange {attempt}: {message}"
+            )))
+        }
+    }
+}

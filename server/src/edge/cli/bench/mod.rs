@@ -1,0 +1,186 @@
+//! `pomdp-coder bench ...`: benchmarks that print measured figures, each as a ratio against a
+//! reference measured in the same run where there is one: `sandbox` (guest calls against the same
+//! source compiled natively, compiles, loads, memory), `planning` (planner calls and belief
+//! updates, beside the native oracle), `learning` (one refinement step without the LLM's
+//! latency), `replies` (LLM round trips per usable candidate), `service` (a server process under
+//! concurrent clients). `native` holds the built-in oracles compiled into the server for those
+//! references; it names the domains it compiles (Tiger, MiniGrid Lava), as a benchmark's
+//! reference must.
+
+mod learning;
+mod native;
+mod planning;
+mod replies;
+mod sandbox;
+pub mod service;
+
+use std::path::PathBuf;
+use std::time::Duration;
+
+use clap::{Args, Subcommand};
+use guest_sdk::ModelKind;
+
+use super::{parse_kind, planner_kind, DataDir, DomainArg};
+use crate::edge::config::Config;
+
+#[derive(Subcommand)]
+pub enum BenchCommand {
+    /// The REST service under load (Tiger steps per second, latency percentiles, memory).
+    Service(ServiceArgs),
+    /// One refinement step without the LLM's latency (prompt, reply, cold compile, score, store).
+    Learning(LearningArgs),
+    /// LLM round trips per usable candidate over the corpus of replies, with the baseline and
+    /// the current reading; compile time of a candidate whose impl on an API type was rewritten.
+    Replies(RepliesArgs),
+    /// Planner calls on Lava, Corners and Empty, belief updates on Tiger and MiniGrid, each with
+    /// a reference measured in the same run.
+    Planning(PlanningArgs),
+    /// Sandbox overhead against native, compile and cache times, coverage time, memory.
+    Sandbox(SandboxArgs),
+}
+
+/// The REST service under load (Tiger steps per second, latency percentiles, memory).
+#[derive(Args)]
+pub struct ServiceArgs {
+    /// Concurrent clients.
+    #[arg(long, default_value_t = 20)]
+    pub clients: usize,
+    /// How long the clients step.
+    #[arg(long, default_value_t = 30)]
+    pub seconds: u64,
+    /// Sessions left open for the memory figure.
+    #[arg(long, default_value_t = 100)]
+    pub open: usize,
+    #[arg(long)]
+    pub json: bool,
+    #[command(flatten)]
+    pub dir: DataDir,
+}
+
+/// One refinement step without the LLM's latency (prompt, reply, cold compile, score, store).
+#[derive(Args)]
+pub struct LearningArgs {
+    /// Refinement steps measured (distinct candidates, each compiled cold).
+    #[arg(long, default_value_t = 5)]
+    pub steps: usize,
+    /// The domain (Tiger by default); its oracle's source is the candidate.
+    #[command(flatten)]
+    pub domain: DomainArg,
+    /// The kind refined (the domain's observation model where it learns one, else its
+    /// first kind).
+    #[arg(long, value_parser = parse_kind)]
+    pub kind: Option<ModelKind>,
+    #[arg(long)]
+    pub json: bool,
+    #[command(flatten)]
+    pub dir: DataDir,
+}
+
+/// LLM round trips per usable candidate over the corpus of replies, with the baseline and
+/// the current reading; compile time of a candidate whose impl on an API type was rewritten.
+#[derive(Args)]
+pub struct RepliesArgs {
+    /// The corpus folder (`tests/replies/` of the project by default).
+    #[arg(long)]
+    pub corpus: Option<PathBuf>,
+    /// Cold compiles timed per candidate for the impl rewrite's cost.
+    #[arg(long, default_value_t = 5)]
+    pub compiles: usize,
+    #[arg(long)]
+    pub json: bool,
+    #[command(flatten)]
+    pub dir: DataDir,
+}
+
+/// Planner calls on Lava, Corners and Empty, belief updates on Tiger and MiniGrid, each with
+/// a reference measured in the same run.
+#[derive(Args)]
+pub struct PlanningArgs {
+    /// Episodes whose planner calls are timed, per domain.
+    #[arg(long, default_value_t = 2)]
+    pub episodes: usize,
+    /// Time this domain's planner calls instead (no native reference; the Tiger and
+    /// MiniGrid figures are left out).
+    #[command(flatten)]
+    pub domain: DomainArg,
+    /// The planner timed: `belief-search`, `pomcp` or `lookahead` (default: each
+    /// domain's own).
+    #[arg(long)]
+    pub planner: Option<String>,
+    #[arg(long)]
+    pub json: bool,
+    #[command(flatten)]
+    pub dir: DataDir,
+}
+
+/// Sandbox overhead against native, compile and cache times, coverage time, memory.
+#[derive(Args)]
+pub struct SandboxArgs {
+    /// Distinct candidates compiled for the memory check.
+    #[arg(long, default_value_t = 20)]
+    pub candidates: usize,
+    /// Modules loaded, instantiated and run for the memory check.
+    #[arg(long, default_value_t = 1000)]
+    pub loads: usize,
+    #[arg(long)]
+    pub json: bool,
+    #[command(flatten)]
+    pub dir: DataDir,
+}
+
+/// Runs the benchmark named.
+pub fn run(which: BenchCommand) -> anyhow::Result<()> {
+    match which {
+        BenchCommand::Learning(a) => {
+            learning::bench_learning(a.dir.data, &a.domain, a.kind, a.steps.max(1), a.json)
+        }
+        BenchCommand::Service(a) => service::run(
+            &a.dir.data,
+            a.clients.max(1),
+            a.seconds.max(1),
+            a.open,
+            a.json,
+        ),
+        BenchCommand::Sandbox(a) => {
+            sandbox::sandbox(Config::new(a.dir.data), a.candidates, a.loads, a.json)
+        }
+        BenchCommand::Replies(a) => {
+            replies::run(Config::new(a.dir.data), a.corpus, a.compiles, a.json)
+        }
+        BenchCommand::Planning(a) => {
+            let kind = a.planner.as_deref().map(planner_kind).transpose()?;
+            planning::planning(Config::new(a.dir.data), &a.domain, kind, a.episodes, a.json)
+        }
+    }
+}
+
+/// Resident memory of this process, in MiB.
+pub(super) fn rss_mib() -> f64 {
+    let statm = std::fs::read_to_string("/proc/self/statm").unwrap_or_default();
+    let pages: f64 = statm
+        .split_whitespace()
+        .nth(1)
+        .and_then(|p| p.parse().ok())
+        .unwrap_or(0.0);
+    pages * 4096.0 / (1024.0 * 1024.0)
+}
+
+pub(super) fn ms(d: Duration) -> f64 {
+    d.as_secs_f64() * 1000.0
+}
+
+pub(super) fn median(mut xs: Vec<f64>) -> f64 {
+    xs.sort_by(f64::total_cmp);
+    xs[xs.len() / 2]
+}
+
+/// Median, 90th percentile and mean of `xs` (ms).
+pub(super) fn spread(xs: &[f64]) -> (f64, f64, f64) {
+    let mut sorted = xs.to_vec();
+    sorted.sort_by(f64::total_cmp);
+    let at = |q: f64| sorted[((sorted.len() - 1) as f64 * q).round() as usize];
+    let mean = xs.iter().sum::<f64>() / xs.len().max(1) as f64;
+    (at(0.5), at(0.9), mean)
+}
+
+pub(super) type NativeDispatch = fn(u32, &[u8], &mut guest_sdk::Rng) -> guest_sdk::glue::RunResult;

@@ -1,0 +1,187 @@
+//! `pomdp-coder episode`: planning episodes in the domain's simulated world, with the
+//! oracle's models or a learned model set, and the paper's outer loop (`--relearn`).
+
+use anyhow::anyhow;
+use clap::Args;
+
+use super::*;
+
+/// Run planning episodes in the domain's simulated world (the oracle run as the world).
+#[derive(Args)]
+pub struct EpisodeArgs {
+    #[command(flatten)]
+    pub domain: DomainArg,
+    /// The model set to plan with: `oracle` (the domain's own oracle) or the id of a model
+    /// set that `learn` made (a kind it lacks is taken from the oracle).
+    #[arg(long, default_value = "oracle")]
+    pub models: String,
+    /// The planner: `belief-search` (or `astar`: the paper's belief-space best-first
+    /// planner), `pomcp` or `lookahead` (the default planner); default: the domain's
+    /// (`[planner]` in its `domain.toml`; `lookahead` when it has none).
+    #[arg(long)]
+    pub planner: Option<String>,
+    /// Planner settings overriding the domain's, as a JSON object (e.g. `{"lambda": 0.1}`;
+    /// POMCP: `simulations`, `exploration`, `depth`, `discount`, `rollout`; lookahead:
+    /// `expansions`, `max_depth`, `mdp_states`, `rollouts`, `particles`,
+    /// `fallback_expansions`).
+    #[arg(long)]
+    pub planner_settings: Option<String>,
+    #[arg(long, default_value_t = 10)]
+    pub episodes: usize,
+    /// Episode i is seeded with seed + i.
+    #[arg(long, default_value_t = 0)]
+    pub seed: u64,
+    /// Particles for the belief and each planner expansion (the domain's by default).
+    #[arg(long)]
+    pub particles: Option<usize>,
+    /// The planner's budget of expansions (POMCP: simulations; the domain's by default).
+    #[arg(long)]
+    pub expansions: Option<usize>,
+    /// Print each state on stderr as the episode goes.
+    #[arg(long)]
+    pub render: bool,
+    /// The paper's outer loop (Algorithm 1): after each episode but the last, add its
+    /// trajectory to the dataset of the run that learned `--models` and learn again from
+    /// that run's trees (as `learn --continue` does); the next episode plans with the new
+    /// model set.
+    #[arg(long, requires = "models")]
+    pub relearn: bool,
+    #[arg(long)]
+    pub json: bool,
+    #[command(flatten)]
+    pub dir: DataDir,
+}
+
+/// Runs `episode`.
+pub fn run(args: EpisodeArgs) -> anyhow::Result<()> {
+    let domain = args.domain.clone();
+    let data_dir = args.dir.data.clone();
+    use crate::app::episode::{self, EpisodeMeans};
+    use crate::logic::settings::{Overrides, PlannerSettings};
+    let kind = args.planner.as_deref().map(planner_kind).transpose()?;
+    if args.episodes == 0 || args.particles == Some(0) || args.expansions == Some(0) {
+        return Err(anyhow!(
+            "--episodes, --particles and --expansions must be at least 1"
+        ));
+    }
+    let s = setup(data_dir, &domain)?;
+    let world = s.oracle()?;
+    let mut models_id = args.models.clone();
+    let (mut models, set) = match models_id.as_str() {
+        "oracle" => (world.clone(), None),
+        id => {
+            let (program, row) = s.model_set(id)?;
+            (program, Some(row))
+        }
+    };
+    // The run that learned the model set, which --relearn continues after each episode.
+    let mut run_id = match (args.relearn, set) {
+        (false, _) => None,
+        (true, None) => {
+            return Err(anyhow!(
+                "--relearn needs --models: a model set `learn` made"
+            ))
+        }
+        (true, Some(set)) => Some(set.run_id.ok_or_else(|| {
+            anyhow!(
+                "the model set `{models_id}` was assembled from programs, not learned: nothing to relearn"
+            )
+        })?),
+    };
+    let mut planner: PlannerSettings = match &args.planner_settings {
+        Some(text) => serde_json::from_str(text).map_err(|e| {
+            anyhow!("--planner-settings must be a JSON object of planner settings: {e}")
+        })?,
+        None => PlannerSettings::default(),
+    };
+    match (kind, planner.kind) {
+        (Some(a), Some(b)) if a != b => {
+            return Err(anyhow!(
+                "--planner {} and --planner-settings' `kind` {} disagree",
+                a.as_str(),
+                b.as_str()
+            ))
+        }
+        (Some(a), _) => planner.kind = Some(a),
+        _ => {}
+    }
+    let settings = s
+        .domain
+        .episode_settings(&Overrides {
+            planner,
+            particles: args.particles,
+            budget: args.expansions,
+            ..Overrides::default()
+        })
+        .map_err(|e| anyhow!("{e} (--planner-settings, --particles, --expansions)"))?;
+    let mut results = Vec::with_capacity(args.episodes);
+    let mut summaries = Vec::with_capacity(args.episodes);
+    for e in 0..args.episodes {
+        let seed = args.seed.wrapping_add(e as u64);
+        let render = |step: &dataset::Step| {
+            if args.render {
+                eprintln!("episode {e}, action {}:", step.action);
+                eprint!("{}", crate::domain::render::state(&step.state));
+                eprintln!(
+                    "observation {}, reward {}{}",
+                    step.observation,
+                    step.reward,
+                    if step.done { ", done" } else { "" }
+                );
+            }
+        };
+        let result = episode::run_episode_with(&s.domain, &world, &models, &settings, seed, render)
+            .map_err(|f| anyhow!("episode {e}: a model failed while running: {f}"))?;
+        if args.render {
+            if let Some(last) = result.trajectory.last() {
+                eprint!("{}", crate::domain::render::state(&last.next_state));
+            }
+        }
+        if !args.json {
+            println!(
+                "episode {e} (seed {seed}): {} in {} steps, return {}, discounted return {:.4}",
+                if result.success { "success" } else { "failure" },
+                result.steps,
+                result.total_return,
+                result.discounted_return
+            );
+        }
+        let mut summary = result.summary_json();
+        summary["models"] = serde_json::json!(models_id);
+        if let (Some(run), true) = (&run_id, e + 1 < args.episodes) {
+            let learned = s.rt.block_on(learn::relearn(
+                &s.config,
+                &s.registry,
+                &s.programs,
+                run,
+                &result.trajectory,
+                args.json,
+            ))?;
+            let set = learned
+                .model_set_id
+                .clone()
+                .ok_or_else(|| anyhow!("run {} succeeded without a model set", learned.id))?;
+            if !args.json {
+                println!("relearned: run {}, model set {set}", learned.id);
+            }
+            summary["relearned"] = serde_json::json!({"run_id": learned.id, "model_set_id": set});
+            models = s.model_set(&set)?.0;
+            models_id = set;
+            run_id = Some(learned.id);
+        }
+        summaries.push(summary);
+        results.push(result);
+    }
+    let means = EpisodeMeans::of(&results);
+    if args.json {
+        let mut value = serde_json::to_value(means)?;
+        value["episodes"] = serde_json::Value::Array(summaries);
+        print_json(&value);
+    } else {
+        println!(
+            "mean return {:.4}, mean discounted return {:.4}, success rate {:.2}, mean steps {:.1}",
+            means.mean_return, means.mean_discounted_return, means.success_rate, means.mean_steps
+        );
+    }
+    Ok(())
+}
