@@ -271,8 +271,9 @@ async fn a_wrong_model_refined_with_its_counterexamples_reaches_full_coverage_an
                 .await
                 .unwrap()
                 .unwrap();
-            let mut programs: serde_json::Value = serde_json::from_str(&set.programs).unwrap();
-            programs["observation"]["source"].take()
+            set.programs
+                .source(guest_sdk::ModelKind::Observation)
+                .map(str::to_string)
         }
     };
     assert_eq!(

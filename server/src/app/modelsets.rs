@@ -5,7 +5,6 @@
 use std::sync::Arc;
 
 use guest_sdk::ModelKind;
-use serde_json::Value;
 
 use crate::domain::Domain;
 use crate::guest::builder::ProgramBuilder;
@@ -28,12 +27,12 @@ pub async fn program(
             domain.name()
         )));
     }
-    let stored: Value = serde_json::from_str(&set.programs)
-        .map_err(|e| ModelSetError::Build(format!("stored model set {}: {e}", set.id)))?;
-    let oracle = tokio::fs::read_to_string(domain.oracle_path()).await.ok();
+    let oracle = domain
+        .oracle_source()
+        .map_err(|e| ModelSetError::Unreadable(e.to_string()))?;
     let mut sources = Vec::new();
     for kind in ModelKind::ALL {
-        match (stored[kind.name()]["source"].as_str(), &oracle) {
+        match (set.programs.source(kind), &oracle) {
             (Some(source), _) => sources.push((kind, source.to_string())),
             (None, Some(o)) => sources.push((kind, o.clone())),
             (None, None) => {

@@ -32,6 +32,7 @@ use crate::guest::model::SandboxModel;
 use crate::guest::modelset::ModelSetError;
 use crate::guest::sandbox::{GuestInstance, Program, RunFailure};
 use crate::logic::plan::{self, Belief, PlannerChoice};
+use crate::logic::seeds;
 use crate::logic::settings::Overrides;
 
 /// Episodes per domain, as in the paper.
@@ -39,9 +40,6 @@ pub const EPISODES: usize = 10;
 
 /// The most episodes one recording may ask for.
 pub const MAX_EPISODES: usize = 1000;
-
-/// Mixed into the seed for the demonstrator's own instance and the planner's draws.
-const DEMONSTRATOR_SEED: u64 = 0x5851_F42D_4C95_7F2D;
 
 /// Who chooses the demonstrated actions.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, utoipa::ToSchema)]
@@ -257,7 +255,7 @@ pub fn record_blocking(
         (Policy::Random, _) => Demonstrator::Random,
         (Policy::Planner, _) => Demonstrator::Planner {
             model: Box::new(
-                SandboxModel::instantiate(oracle, seed ^ DEMONSTRATOR_SEED)
+                SandboxModel::instantiate(oracle, seeds::demonstrator(seed))
                     .map_err(oracle_failed)?,
             ),
             planner: domain
@@ -267,7 +265,7 @@ pub fn record_blocking(
         },
         (Policy::Expert, Some(program)) => Demonstrator::Expert(
             program
-                .instantiate(seed ^ DEMONSTRATOR_SEED)
+                .instantiate(seeds::demonstrator(seed))
                 .map_err(|f| DemoError::Failed("expert.rs", f))?,
         ),
         (Policy::Expert, None) => {
@@ -279,10 +277,10 @@ pub fn record_blocking(
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     let mut out = Vec::with_capacity(recording.episodes);
     for e in 0..recording.episodes {
-        let episode_seed = seed.wrapping_add(e as u64 + 1);
+        let episode_seed = seeds::nth(seed, e + 1);
         let mut world = World::new(oracle, episode_seed).map_err(oracle_failed)?;
         if let Demonstrator::Expert(instance) = &mut demonstrator {
-            instance.reseed(episode_seed ^ DEMONSTRATOR_SEED);
+            instance.reseed(seeds::demonstrator(episode_seed));
         }
         let mut steps = Vec::new();
         while steps.len() < domain.spec.max_steps {

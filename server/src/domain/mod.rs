@@ -197,6 +197,17 @@ impl Domain {
         self.dir.join("oracle.rs")
     }
 
+    /// The source of `oracle.rs`; `None` when the folder has none (an error when it is there
+    /// but cannot be read: that is not "no oracle").
+    pub fn oracle_source(&self) -> Result<Option<String>, DomainError> {
+        let path = self.oracle_path();
+        match std::fs::read_to_string(&path) {
+            Ok(text) => Ok(Some(text)),
+            Err(e) if e.kind() == std::io::ErrorKind::NotFound => Ok(None),
+            Err(source) => Err(DomainError::Io { path, source }),
+        }
+    }
+
     pub fn demos_path(&self) -> PathBuf {
         self.dir.join("demos.jsonl")
     }

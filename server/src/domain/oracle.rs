@@ -13,11 +13,12 @@ pub async fn program(
     programs: &ProgramBuilder,
     domain: &Domain,
 ) -> Result<Arc<Program>, ModelSetError> {
-    let source = tokio::fs::read_to_string(domain.oracle_path())
-        .await
-        .map_err(|e| {
+    let source = domain
+        .oracle_source()
+        .map_err(|e| ModelSetError::Unreadable(e.to_string()))?
+        .ok_or_else(|| {
             ModelSetError::Unusable(format!(
-                "the domain `{}` has no oracle ({e})",
+                "the domain `{}` has no oracle (its folder holds no oracle.rs)",
                 domain.name()
             ))
         })?;

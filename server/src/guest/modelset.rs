@@ -26,6 +26,9 @@ pub enum ModelSetError {
     /// Its sources do not combine, validate, build or compile.
     #[error("{0}")]
     Build(String),
+    /// A source the set needs could not be read (the service's files, not the set's fault).
+    #[error("{0}")]
+    Unreadable(String),
     /// The service could not try (the toolchain or the artifact cache failed).
     #[error(transparent)]
     Service(#[from] crate::guest::compile::CompileError),

@@ -4,6 +4,11 @@
 //! before it. That is what lets a stored session resume from its row and an episode be replayed
 //! from any step.
 //!
+//! The few seeds that are not drawn by `derive` are made here too, each by a named function
+//! whose value never changes: a series of episodes from one seed ([`nth`]), an experiment's
+//! common worlds ([`experiment_world`]), a demonstrator's own draws ([`demonstrator`]) and a
+//! guest instance's generations of sampled words ([`generation`]).
+//!
 //! The formula is the one stored planning sessions have always used (they resume on it): it
 //! must not change. A learning run started before the learning loop used it (it had a weaker
 //! mixer of its own) draws differently when it is resumed now.
@@ -47,6 +52,38 @@ pub fn derive(seed: u64, index: usize, draw: Draw) -> u64 {
     z ^ (z >> 31)
 }
 
+/// Episode `k` of a series seeded `seed` (the command line's episodes, `play`, demonstrations):
+/// `seed + k`, so that `--seed 3` plays the worlds `--seed 0` plays from its fourth episode.
+pub fn nth(seed: u64, k: usize) -> u64 {
+    seed.wrapping_add(k as u64)
+}
+
+/// Episode `k` of learning seed `s` of an experiment plays the world seeded
+/// `s · WORLD_STRIDE + k`, whatever the method: so every method meets the same worlds, seed 0's
+/// worlds are those of `pomdp-coder episode --seed 0`, and a replay of fewer episodes meets the
+/// same ones.
+pub const WORLD_STRIDE: u64 = 10_000;
+
+/// The world seed of episode `episode` of an experiment's learning seed `seed`.
+pub fn experiment_world(seed: usize, episode: usize) -> u64 {
+    seed as u64 * WORLD_STRIDE + episode as u64
+}
+
+/// Mixed into the seed of a demonstrator's own instance and its planner's draws, so that they
+/// are apart from the world's.
+const DEMONSTRATOR: u64 = 0x5851_F42D_4C95_7F2D;
+
+/// The seed of a demonstrator's own draws, for a world seeded `seed`.
+pub fn demonstrator(seed: u64) -> u64 {
+    seed ^ DEMONSTRATOR
+}
+
+/// The seed of the `generation`-th instance a guest program's handle makes from `seed` (a
+/// failed instance is replaced by the next generation, which draws other words).
+pub fn generation(seed: u64, generation: u64) -> u64 {
+    seed ^ generation.wrapping_mul(0x9E37_79B9_7F4A_7C15)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -58,6 +95,17 @@ mod tests {
         assert_eq!(derive(0, 0, Draw::Init), 0x8209_B480_FAED_1B10);
         assert_eq!(derive(7, 3, Draw::Plan), 0xE792_2A7A_BB3F_0322);
         assert_eq!(derive(u64::MAX, 12, Draw::World), 0xA4B7_F868_D3EA_5B32);
+    }
+
+    #[test]
+    fn the_named_seeds_keep_their_values() {
+        // What experiments, demonstrations and guest instances were seeded with before these
+        // moved here: a change would make other worlds and other draws.
+        assert_eq!(nth(5, 3), 8);
+        assert_eq!(experiment_world(2, 7), 20_007);
+        assert_eq!(demonstrator(1), 0x5851_F42D_4C95_7F2C);
+        assert_eq!(generation(9, 0), 9);
+        assert_eq!(generation(0, 1), 0x9E37_79B9_7F4A_7C15);
     }
 
     #[test]

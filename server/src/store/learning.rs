@@ -6,9 +6,12 @@
 //! parent's Beta update land in one transaction. What reading a reply changed (migration 0004)
 //! is stored on its exchange and on the node its source became, as [`ReadingChanges`].
 
-use serde::Serialize;
+use std::collections::BTreeMap;
+
+use serde::{Deserialize, Serialize};
 use sqlx::error::BoxDynError;
 use sqlx::sqlite::{Sqlite, SqliteTypeInfo, SqliteValueRef};
+use utoipa::ToSchema;
 
 use super::jobs::{check_cap, Jobs, RunState};
 use super::{new_id, Store, StoreError, NOW};
@@ -36,6 +39,56 @@ impl<'r> sqlx::Decode<'r, Sqlite> for ReadingChanges {
     fn decode(value: SqliteValueRef<'r>) -> Result<Self, BoxDynError> {
         let text = <&str as sqlx::Decode<Sqlite>>::decode(value)?;
         Ok(ReadingChanges(serde_json::from_str(text)?))
+    }
+}
+
+/// One kind's program in a model set, as stored.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize, ToSchema)]
+pub struct ModelSetProgram {
+    /// The learned node it came from (a run's set).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub sequence: Option<i64>,
+    /// The submitted program it came from (an assembled set).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub program_id: Option<String>,
+    /// The source (not in the list).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub source: Option<String>,
+    /// What became of the learned node (`ok` for every node a run puts in its set).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub outcome: Option<String>,
+    pub coverage: Option<f64>,
+    pub train_coverage: Option<f64>,
+    pub test_coverage: Option<f64>,
+}
+
+/// A model set's programs by kind name, stored as one JSON object and read back into this type
+/// (a value that does not read is an error naming the column, never a default).
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(transparent)]
+pub struct ModelSetPrograms(pub BTreeMap<String, ModelSetProgram>);
+
+impl ModelSetPrograms {
+    /// The source of `kind`'s program, if the set has one.
+    pub fn source(&self, kind: guest_sdk::ModelKind) -> Option<&str> {
+        self.0.get(kind.name()).and_then(|p| p.source.as_deref())
+    }
+
+    fn to_json(&self) -> String {
+        serde_json::to_string(&self.0).expect("programs serialize")
+    }
+}
+
+impl sqlx::Type<Sqlite> for ModelSetPrograms {
+    fn type_info() -> SqliteTypeInfo {
+        <String as sqlx::Type<Sqlite>>::type_info()
+    }
+}
+
+impl<'r> sqlx::Decode<'r, Sqlite> for ModelSetPrograms {
+    fn decode(value: SqliteValueRef<'r>) -> Result<Self, BoxDynError> {
+        let text = <&str as sqlx::Decode<Sqlite>>::decode(value)?;
+        Ok(ModelSetPrograms(serde_json::from_str(text)?))
     }
 }
 
@@ -128,8 +181,8 @@ pub struct ModelSetRow {
     /// The run that learned it; None when assembled from submitted programs.
     pub run_id: Option<String>,
     pub domain: String,
-    /// JSON object: kind -> {sequence, source, coverage, train_coverage, test_coverage}.
-    pub programs: String,
+    /// Kind → its program (a JSON object in the column).
+    pub programs: ModelSetPrograms,
     pub created_at: String,
 }
 
@@ -405,7 +458,7 @@ impl Store {
     pub async fn finish_run(
         &self,
         run: &RunRow,
-        programs: &serde_json::Value,
+        programs: &ModelSetPrograms,
     ) -> Result<ModelSetRow, StoreError> {
         let mut tx = self.pool.begin().await?;
         sqlx::query(
@@ -416,7 +469,7 @@ impl Store {
         .bind(&run.user_id)
         .bind(&run.id)
         .bind(&run.domain)
-        .bind(programs.to_string())
+        .bind(programs.to_json())
         .execute(&mut *tx)
         .await?;
         let set: ModelSetRow = sqlx::query_as("SELECT * FROM model_sets WHERE run_id = ?")
@@ -465,14 +518,14 @@ impl Store {
         &self,
         user_id: &str,
         domain: &str,
-        programs: &serde_json::Value,
+        programs: &ModelSetPrograms,
     ) -> Result<ModelSetRow, StoreError> {
         let id = new_id();
         sqlx::query("INSERT INTO model_sets (id, user_id, domain, programs) VALUES (?, ?, ?, ?)")
             .bind(&id)
             .bind(user_id)
             .bind(domain)
-            .bind(programs.to_string())
+            .bind(programs.to_json())
             .execute(&self.pool)
             .await?;
         self.model_set(user_id, &id)

@@ -26,7 +26,7 @@ use super::direct_llm::{ActionSource, DirectLlm, DirectPrompt, ExchangeKey};
 use super::policy::{
     run_policy_episode, BehaviorCloning, Policy, PolicyEpisodeError, PolicyError, RandomPolicy,
 };
-use super::spec::{split_script, world_seed, Cell, ExperimentSpec, Method, ProposerChoice};
+use super::spec::{split_script, Cell, ExperimentSpec, Method, ProposerChoice};
 use super::UNIFORM_PRIOR_FILE;
 
 mod models;
@@ -35,7 +35,7 @@ use super::{
 };
 use crate::app::episode::{self, EpisodeResult};
 use crate::app::learn::continuation::{KeepLearning, NewEpisodes};
-use crate::app::learn::{LearnError, ProposerSpec, RunRequest, RunSettings, RunState, RunSummary};
+use crate::app::learn::{LearnError, ProposerSpec, RunRequest, RunState, RunSummary};
 use crate::domain::dataset::{self, Episode};
 use crate::domain::world::SeededWorld;
 use crate::domain::Domain;
@@ -444,7 +444,7 @@ impl<'a> Drive<'a> {
             if self.token.is_cancelled() {
                 return Err(Stop::Cancelled);
             }
-            let ws = world_seed(cell.seed, k);
+            let ws = crate::logic::seeds::experiment_world(cell.seed, k);
             let played = self.play(cell, dc, k, ws).await?;
             let keeps_trajectory = matches!(cell.method, Method::Ours | Method::OursOnline);
             let (result, failure) = match played.result {

@@ -7,8 +7,9 @@ use std::path::{Path, PathBuf};
 
 use super::figure;
 use super::results::{CoverageStat, NodeStat, ResultsDocument};
-use super::spec::{ExperimentSpec, WORLD_STRIDE};
+use super::spec::ExperimentSpec;
 use super::{parse_spec, ExperimentError, ExperimentStatus, Experiments};
+use crate::logic::seeds::WORLD_STRIDE;
 use crate::logic::settings::EpisodeSettings;
 
 /// The columns of `results.csv`, in order.

@@ -445,7 +445,7 @@ mod tests {
             method: method.into(),
             seed,
             episode: k,
-            world_seed: (seed * 10_000 + k),
+            world_seed: crate::logic::seeds::experiment_world(seed as usize, k as usize) as i64,
             total_return: ret,
             discounted_return: ret,
             steps: 3,

@@ -134,16 +134,6 @@ pub const MAX_EPISODES: usize = 1000;
 pub const MAX_DOMAINS: usize = 32;
 pub const MAX_JOBS: usize = 64;
 
-/// Episode `k` of learning seed `s` plays the world seeded `s · WORLD_STRIDE + k`, whatever the
-/// method: so every method meets the same worlds, seed 0's worlds are those of
-/// `pomdp-coder episode --seed 0`, and a replay of fewer episodes meets the same ones.
-pub const WORLD_STRIDE: u64 = 10_000;
-
-/// The world seed of episode `episode` of learning seed `seed`.
-pub fn world_seed(seed: usize, episode: usize) -> u64 {
-    seed as u64 * WORLD_STRIDE + episode as u64
-}
-
 /// What starts an experiment. JSON: `{"domains": ["tiger"], "methods": ["all"], "seeds": 5,
 /// "episodes": 10, "proposer": "openai"}`; everything but `domains` is optional (a replay,
 /// `{"proposer": {"replay": ID}}`, needs nothing else: it takes the replayed experiment's grid).
@@ -378,7 +368,7 @@ mod tests {
 
     #[test]
     fn worlds_are_numbered_by_seed_and_episode() {
-        assert_eq!(world_seed(0, 3), 3);
-        assert_eq!(world_seed(2, 1), 20_001);
+        assert_eq!(crate::logic::seeds::experiment_world(0, 3), 3);
+        assert_eq!(crate::logic::seeds::experiment_world(2, 1), 20_001);
     }
 }

@@ -31,7 +31,9 @@ use crate::llm::{self, Ask, Message, Proposer, Purpose, Recorded, Script};
 use crate::logic::seeds::{self, Draw};
 use crate::logic::tree::{Next, Node, Score, Tree};
 use crate::store::jobs::{Jobs, RunState};
-use crate::store::learning::{ExchangeRow, NodeRow, ReadingChanges, RunRow};
+use crate::store::learning::{
+    ExchangeRow, ModelSetProgram, ModelSetPrograms, NodeRow, ReadingChanges, RunRow,
+};
 use crate::store::{json_column, StoreError};
 
 mod kind;
@@ -291,28 +293,27 @@ async fn drive_registered(
     }
     // Every kind succeeded: the model set is each kind's best node.
     let nodes = store.nodes(&run.id, None).await?;
-    let mut programs = serde_json::Map::new();
+    let mut programs = ModelSetPrograms::default();
     for k in store.run_kinds(&run.id).await? {
         let best = nodes
             .iter()
             .find(|n| n.kind == k.kind && Some(n.sequence) == k.best_sequence);
         if let Some(n) = best {
-            programs.insert(
+            programs.0.insert(
                 k.kind.clone(),
-                serde_json::json!({
-                    "sequence": n.sequence,
-                    "source": n.source,
-                    "outcome": n.outcome,
-                    "coverage": n.coverage,
-                    "train_coverage": n.train_coverage,
-                    "test_coverage": n.test_coverage,
-                }),
+                ModelSetProgram {
+                    sequence: Some(n.sequence),
+                    program_id: None,
+                    source: n.source.clone(),
+                    outcome: Some(n.outcome.clone()),
+                    coverage: n.coverage,
+                    train_coverage: n.train_coverage,
+                    test_coverage: n.test_coverage,
+                },
             );
         }
     }
-    store
-        .finish_run(run, &serde_json::Value::Object(programs))
-        .await?;
+    store.finish_run(run, &programs).await?;
     emit(
         learner,
         LearnEvent::Run {

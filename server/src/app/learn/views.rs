@@ -161,22 +161,7 @@ impl ExchangeView {
     }
 }
 
-/// One kind's program in a model set.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, ToSchema)]
-pub struct ModelSetProgram {
-    /// The learned node it came from (a run's set).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub sequence: Option<i64>,
-    /// The submitted program it came from (an assembled set).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub program_id: Option<String>,
-    /// The source (not in the list).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub source: Option<String>,
-    pub coverage: Option<f64>,
-    pub train_coverage: Option<f64>,
-    pub test_coverage: Option<f64>,
-}
+pub use crate::store::learning::ModelSetProgram;
 
 /// A model set: a program per kind (a kind it lacks is the domain's oracle's when a session
 /// plans with it). The list leaves out the programs' `source`.
@@ -193,8 +178,7 @@ pub struct ModelSetView {
 
 impl ModelSetView {
     pub fn of(row: &ModelSetRow, with_sources: bool) -> Result<ModelSetView, StoreError> {
-        let mut programs: BTreeMap<String, ModelSetProgram> =
-            json_column("model_sets", &row.id, "programs", &row.programs)?;
+        let mut programs = row.programs.0.clone();
         if !with_sources {
             for program in programs.values_mut() {
                 program.source = None;

@@ -216,6 +216,7 @@ impl Sessions {
             ModelSetError::Unusable(m) => SessionError::Invalid("models", m),
             ModelSetError::Build(m) => SessionError::Model(m),
             ModelSetError::Service(e) => SessionError::Model(e.to_string()),
+            ModelSetError::Unreadable(m) => SessionError::Internal(m),
         })
     }
 

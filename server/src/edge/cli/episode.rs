@@ -117,7 +117,7 @@ pub fn run(args: EpisodeArgs) -> anyhow::Result<()> {
     let mut results = Vec::with_capacity(args.episodes);
     let mut summaries = Vec::with_capacity(args.episodes);
     for e in 0..args.episodes {
-        let seed = args.seed.wrapping_add(e as u64);
+        let seed = crate::logic::seeds::nth(args.seed, e);
         let render = |step: &dataset::Step| {
             if args.render {
                 eprintln!("episode {e}, action {}:", step.action);

@@ -146,7 +146,7 @@ pub fn play(args: PlayArgs) -> anyhow::Result<()> {
     let mut stdin = std::io::stdin().lock();
     let mut written = 0;
     'episodes: for e in 0..args.episodes {
-        let mut world = World::new(&oracle, args.seed.wrapping_add(e as u64 + 1))
+        let mut world = World::new(&oracle, crate::logic::seeds::nth(args.seed, e + 1))
             .map_err(|f| anyhow!("the oracle failed: {f}"))?;
         let mut steps: Vec<Step> = Vec::new();
         let mut total = 0.0;

@@ -257,13 +257,14 @@ pub async fn assemble(
                 sequence: None,
                 program_id: Some(id.clone()),
                 source: Some(row.source),
+                outcome: Some(row.outcome),
                 coverage: report.coverage,
                 train_coverage: report.train_coverage,
                 test_coverage: report.test_coverage,
             },
         );
     }
-    let programs = serde_json::to_value(&programs).map_err(ApiError::internal)?;
+    let programs = crate::store::learning::ModelSetPrograms(programs);
     let row = state
         .store
         .insert_model_set(&user.id, domain.name(), &programs)

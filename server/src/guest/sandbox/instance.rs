@@ -117,7 +117,7 @@ impl GuestInstance {
     fn live(&mut self) -> Result<&mut Live, RunFailure> {
         if self.live.is_none() {
             let shared = &self.program.shared;
-            let seed = self.seed ^ self.generation.wrapping_mul(0x9E37_79B9_7F4A_7C15);
+            let seed = crate::logic::seeds::generation(self.seed, self.generation);
             self.generation += 1;
             let mut store = Store::new(
                 &shared.engine,

@@ -6,6 +6,7 @@
 //! proposer and the run it continues), each driven to its end and built into a model set.
 
 use super::*;
+use crate::store::learning::ModelSetPrograms;
 
 impl Drive<'_> {
     /// The oracle with the domain's hand-made initial model, built once per drive.
@@ -309,9 +310,7 @@ impl Drive<'_> {
             if run.created_at < self.row.created_at {
                 continue;
             }
-            let Ok(settings) = serde_json::from_str::<RunSettings>(&run.settings) else {
-                continue;
-            };
+            let settings = crate::app::learn::parse_settings(&run)?;
             let matches = match plan {
                 RunPlan::New {
                     dataset_id,
@@ -438,14 +437,12 @@ impl Drive<'_> {
             .await?
             .ok_or_else(|| StoreError::Corrupt(format!("model set {set_id} is gone")))?;
         let dc = &self.domains[domain];
-        let programs: serde_json::Value = serde_json::from_str(&set.programs)
-            .map_err(|e| StoreError::Corrupt(format!("model set {set_id}: {e}")))?;
         // A learned kind without a program would be filled in from the oracle: not this method.
         let missing: Vec<&str> = summary
             .kinds
             .keys()
+            .filter(|k| set.programs.source(**k).is_none())
             .map(|k| k.name())
-            .filter(|k| programs[*k]["source"].as_str().is_none())
             .collect();
         let program = if !missing.is_empty() {
             Err(format!(
@@ -463,7 +460,7 @@ impl Drive<'_> {
             run_id: summary.id.clone(),
             model_set_id: set_id,
             program,
-            digest: digest(&programs),
+            digest: digest(&set.programs),
             llm_calls: summary.kinds.values().map(|k| k.llm_calls as i64).sum(),
             tokens: summary.kinds.values().map(|k| k.tokens).sum(),
         })
@@ -472,12 +469,12 @@ impl Drive<'_> {
 
 /// `sha256:` and the first 16 hex digits of the hash of a model set's sources, kind by kind: the
 /// same programs give the same name in any experiment.
-fn digest(programs: &serde_json::Value) -> String {
+fn digest(programs: &ModelSetPrograms) -> String {
     let mut hasher = Sha256::new();
     for kind in ModelKind::ALL {
         hasher.update(kind.name().as_bytes());
         hasher.update([0]);
-        if let Some(source) = programs[kind.name()]["source"].as_str() {
+        if let Some(source) = programs.source(kind) {
             hasher.update(source.as_bytes());
         }
         hasher.update([0]);
