@@ -22,10 +22,11 @@ T = TypeVar("T", bound="ModelSetProgram")
 
 @_attrs_define
 class ModelSetProgram:
-    """ One kind's program in a model set.
+    """ One kind's program in a model set, as stored.
 
         Attributes:
             coverage (float | None | Unset):
+            outcome (None | str | Unset): What became of the learned node (`ok` for every node a run puts in its set).
             program_id (None | str | Unset): The submitted program it came from (an assembled set).
             sequence (int | None | Unset): The learned node it came from (a run's set).
             source (None | str | Unset): The source (not in the list).
@@ -34,6 +35,7 @@ class ModelSetProgram:
      """
 
     coverage: float | None | Unset = UNSET
+    outcome: None | str | Unset = UNSET
     program_id: None | str | Unset = UNSET
     sequence: int | None | Unset = UNSET
     source: None | str | Unset = UNSET
@@ -51,6 +53,12 @@ class ModelSetProgram:
             coverage = UNSET
         else:
             coverage = self.coverage
+
+        outcome: None | str | Unset
+        if isinstance(self.outcome, Unset):
+            outcome = UNSET
+        else:
+            outcome = self.outcome
 
         program_id: None | str | Unset
         if isinstance(self.program_id, Unset):
@@ -89,6 +97,8 @@ class ModelSetProgram:
         })
         if coverage is not UNSET:
             field_dict["coverage"] = coverage
+        if outcome is not UNSET:
+            field_dict["outcome"] = outcome
         if program_id is not UNSET:
             field_dict["program_id"] = program_id
         if sequence is not UNSET:
@@ -115,6 +125,16 @@ class ModelSetProgram:
             return cast(float | None | Unset, data)
 
         coverage = _parse_coverage(d.pop("coverage", UNSET))
+
+
+        def _parse_outcome(data: object) -> None | str | Unset:
+            if data is None:
+                return data
+            if isinstance(data, Unset):
+                return data
+            return cast(None | str | Unset, data)
+
+        outcome = _parse_outcome(d.pop("outcome", UNSET))
 
 
         def _parse_program_id(data: object) -> None | str | Unset:
@@ -169,6 +189,7 @@ class ModelSetProgram:
 
         model_set_program = cls(
             coverage=coverage,
+            outcome=outcome,
             program_id=program_id,
             sequence=sequence,
             source=source,
