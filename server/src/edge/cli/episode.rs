@@ -20,10 +20,11 @@ pub struct EpisodeArgs {
     /// (`[planner]` in its `domain.toml`; `lookahead` when it has none).
     #[arg(long)]
     pub planner: Option<String>,
-    /// Planner settings overriding the domain's, as a JSON object (e.g. `{"lambda": 0.1}`;
-    /// POMCP: `simulations`, `exploration`, `depth`, `discount`, `rollout`; lookahead:
-    /// `expansions`, `max_depth`, `mdp_states`, `rollouts`, `particles`,
-    /// `fallback_expansions`).
+    /// Planner settings overriding the domain's, as a JSON object in the form of a
+    /// `domain.toml`'s `[planner]` table (e.g. `{"lambda": 0.1}`; POMCP: `simulations`,
+    /// `exploration`, `depth`; lookahead: `expansions`, `max_depth`, `mdp_states`, `rollouts`,
+    /// `expansion_particles`, `fallback_expansions`; `preset: "paper"` starts from the paper's
+    /// settings), bounded as a session's are.
     #[arg(long)]
     pub planner_settings: Option<String>,
     #[arg(long, default_value_t = 10)]
