@@ -10,6 +10,7 @@
 pub mod dataset;
 pub mod demos;
 pub mod oracle;
+pub mod picture;
 pub mod registry;
 pub mod render;
 pub mod world;
@@ -19,6 +20,8 @@ use std::path::{Path, PathBuf};
 
 use guest_sdk::ModelKind;
 use serde::{Deserialize, Serialize};
+
+use self::picture::Picture;
 
 use crate::guest::setup::DomainApi;
 use crate::logic::settings::{
@@ -81,6 +84,10 @@ pub struct DomainSpec {
     /// How demonstrations are recorded (`[demos]`, optional).
     #[serde(default)]
     pub demos: DemoSpec,
+    /// How states and observations are drawn (`[picture]`, optional: without it they are
+    /// drawn by their JSON's shape).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub picture: Option<Picture>,
 }
 
 /// `[demos]` in `domain.toml`: how `pomdp-coder demos` records this domain by default.
@@ -145,6 +152,9 @@ impl DomainSpec {
             }
         }
         settings::weight("demos.epsilon", self.demos.epsilon, 1.0).map_err(message)?;
+        if let Some(picture) = &self.picture {
+            picture.check()?;
+        }
         Ok(())
     }
 

@@ -15,6 +15,7 @@ use super::SessionError;
 use crate::app::episode::{Choice, Episode, Standing};
 pub use crate::app::episode::{FilterMethod, FilterReport};
 use crate::domain::dataset;
+use crate::domain::picture::Picture;
 use crate::domain::render;
 use crate::domain::world::SeededWorld;
 use crate::domain::Domain;
@@ -653,6 +654,7 @@ impl Live {
             self.spec.particles,
             self.episode.belief(),
             top,
+            self.domain.spec.picture.as_ref(),
         )
     }
 
@@ -677,17 +679,24 @@ impl Live {
         top: usize,
     ) -> Result<BeliefSummary, SessionError> {
         let past = decode_belief(bytes)?;
-        summarize(&mut self.model, self.spec.particles, &past, top)
+        summarize(
+            &mut self.model,
+            self.spec.particles,
+            &past,
+            top,
+            self.domain.spec.picture.as_ref(),
+        )
     }
 }
 
 /// `belief`'s summary, its states read as JSON with `model`: the `top` most likely states and a
-/// picture of (up to 1000 of) them.
+/// picture of (up to 1000 of) them, drawn as `picture` (the domain's description) says.
 fn summarize(
     model: &mut SandboxModel,
     particles: usize,
     belief: &Belief,
     top: usize,
+    picture: Option<&Picture>,
 ) -> Result<BeliefSummary, SessionError> {
     let mut shown = Vec::new();
     for (state, p) in belief.top(1000) {
@@ -699,7 +708,7 @@ fn summarize(
         distinct: belief.len(),
         entropy: belief.entropy(),
         effective_sample_size: belief.effective_sample_size(),
-        picture: render::belief(&shown),
+        picture: render::belief(&shown, picture),
         top: shown
             .into_iter()
             .take(top)

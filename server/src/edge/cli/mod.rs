@@ -995,7 +995,10 @@ fn episode(domain: DomainArg, o: EpisodeOptions, data_dir: PathBuf) -> anyhow::R
         let render = |step: &dataset::Step| {
             if o.render {
                 eprintln!("episode {e}, action {}:", step.action);
-                eprint!("{}", crate::domain::render::state(&step.state));
+                eprint!(
+                    "{}",
+                    crate::domain::render::state(&step.state, s.domain.spec.picture.as_ref())
+                );
                 eprintln!(
                     "observation {}, reward {}{}",
                     step.observation,
@@ -1008,7 +1011,10 @@ fn episode(domain: DomainArg, o: EpisodeOptions, data_dir: PathBuf) -> anyhow::R
             .map_err(|f| anyhow!("episode {e}: a model failed while running: {f}"))?;
         if o.render {
             if let Some(last) = result.trajectory.last() {
-                eprint!("{}", crate::domain::render::state(&last.next_state));
+                eprint!(
+                    "{}",
+                    crate::domain::render::state(&last.next_state, s.domain.spec.picture.as_ref())
+                );
             }
         }
         if !o.json {
@@ -1117,6 +1123,9 @@ fn render(domain: DomainArg, state: String, data_dir: PathBuf) -> anyhow::Result
     let mut codec = codec.instantiate(0).map_err(|e| anyhow!("{e}"))?;
     dataset::to_wire(&mut codec, guest_sdk::abi::TYPE_STATE, &state)
         .map_err(|e| anyhow!("the state does not fit {}'s State: {e}", s.domain.name()))?;
-    print!("{}", crate::domain::render::state(&state));
+    print!(
+        "{}",
+        crate::domain::render::state(&state, s.domain.spec.picture.as_ref())
+    );
     Ok(())
 }

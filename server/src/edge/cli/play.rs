@@ -163,9 +163,11 @@ pub fn play(args: PlayArgs) -> anyhow::Result<()> {
                 domain.spec.max_steps
             );
             let picture = match (args.observation_only, steps.last()) {
-                (false, _) => render::state(&state),
+                (false, _) => render::state(&state, domain.spec.picture.as_ref()),
                 (true, None) => "(nothing perceived yet)\n".to_string(),
-                (true, Some(last)) => render::observation(&last.observation),
+                (true, Some(last)) => {
+                    render::observation(&last.observation, domain.spec.picture.as_ref())
+                }
             };
             text.push_str(&picture.replace('\n', "\r\n"));
             if let Some(last) = steps.last() {

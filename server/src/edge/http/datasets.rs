@@ -311,7 +311,8 @@ pub struct EpisodeView {
     pub steps: Vec<StepView>,
 }
 
-/// A step of an episode with its pictures (drawn by the shape of the values' JSON).
+/// A step of an episode with its pictures (drawn as the domain's `[picture]` says, else by the
+/// shape of the values' JSON).
 #[derive(Serialize, ToSchema)]
 pub struct StepView {
     pub step: Step,
@@ -329,11 +330,14 @@ pub async fn episode(
     caller: Caller,
     Path((id, index)): Path<(String, usize)>,
 ) -> Result<Json<EpisodeView>, ApiError> {
-    state
+    let dataset = state
         .store
         .dataset(&caller.0.id, &id)
         .await?
         .ok_or_else(|| ApiError::not_found("dataset", &id))?;
+    // Drawn as the domain describes it; by the values' shape once the domain is gone.
+    let domain = state.registry.find(&caller.0.id, &dataset.domain).ok();
+    let picture = domain.as_ref().and_then(|d| d.spec.picture.as_ref());
     let mut episodes = state.store.episodes(&id).await?;
     let count = episodes.len();
     if index >= count {
@@ -343,8 +347,8 @@ pub async fn episode(
         .swap_remove(index)
         .into_iter()
         .map(|step| StepView {
-            state_picture: crate::domain::render::state(&step.state),
-            observation_picture: crate::domain::render::observation(&step.observation),
+            state_picture: crate::domain::render::state(&step.state, picture),
+            observation_picture: crate::domain::render::observation(&step.observation, picture),
             step,
         })
         .collect();

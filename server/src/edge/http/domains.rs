@@ -14,6 +14,7 @@ use utoipa::ToSchema;
 use super::auth::Caller;
 use super::error::{ApiError, ApiJson, ErrorBody};
 use super::AppState;
+use crate::domain::picture::Picture;
 use crate::domain::registry::PublishError;
 use crate::domain::{DemoSpec, Domain, DomainSpec};
 use crate::guest::compile::CompileError;
@@ -52,6 +53,9 @@ pub struct DomainView {
     pub has_expert: bool,
     /// How demonstrations are recorded.
     pub demos: DemoSpec,
+    /// How its states and observations are drawn, the domain's `[picture]` table (null when it
+    /// has none: they are drawn by their JSON's shape).
+    pub picture: Option<Picture>,
     /// `api.rs`, as the LLM sees it (not in the list).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub api: Option<String>,
@@ -91,6 +95,7 @@ impl DomainView {
             has_oracle: domain.oracle_path().is_file(),
             has_expert: domain.expert_path().is_file(),
             demos: s.demos.clone(),
+            picture: s.picture.clone(),
             api: details.then(|| domain.api.source.clone()),
             planner_paper: if details {
                 s.planner_paper.clone()
