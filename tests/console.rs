@@ -1314,6 +1314,217 @@ async fn an_object_search_sessions_belief_is_a_heat_map_of_where_the_object_may_
     browser.assert_no_console_errors().await;
 }
 
+/// The legend and the heat map read what the cells are from the domain's own folder (its
+/// `[picture]` table, as `GET /v1/domains/{name}` answers it), never from codes wired into the
+/// console: a MiniGrid Lava belief's legend names its cells ("wall", "lava", "goal", ...) and
+/// colours them as the description says; the test domain `rover` (registered from
+/// `tests/domains/rover/`, a five-cell track) is drawn from its description alone: a board of one
+/// row, its charger a fixed place named and coloured by it, the rover a mark with its own letter,
+/// the bars labelled by its category's names. A name in a description is shown as text.
+#[tokio::test]
+async fn the_legend_and_the_heat_map_are_drawn_from_the_domains_picture_description() {
+    let app = TestApp::start().await;
+    let token = app.user("emmy").await;
+    let (status, session) = app
+        .post(
+            &token,
+            "/v1/sessions",
+            json!({"domain": "minigrid-lava", "models": "oracle", "world": {"seed": 2}, "seed": 2}),
+        )
+        .await;
+    assert_eq!(status, 201, "{session}");
+    let lava = session["id"].as_str().unwrap().to_string();
+    let (_, domain) = app.get(&token, "/v1/domains/minigrid-lava").await;
+    let codes = domain["picture"]["codes"].as_array().unwrap().clone();
+    let look = |code: u64| {
+        let entry = codes
+            .iter()
+            .find(|c| c["code"] == code)
+            .unwrap_or_else(|| panic!("code {code} is described"));
+        (
+            entry["name"].as_str().unwrap().to_string(),
+            entry["colour"].as_str().unwrap().to_string(),
+        )
+    };
+    let (_, belief) = app
+        .get(&token, &format!("/v1/sessions/{lava}/belief?top=50"))
+        .await;
+    let mut present: Vec<u64> = belief["top"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .flat_map(|t| t["state"]["grid"].as_array().unwrap().clone())
+        .flat_map(|column| column.as_array().unwrap().clone())
+        .map(|code| code.as_u64().unwrap())
+        .collect();
+    present.sort();
+    present.dedup();
+    let names: Vec<String> = present.iter().map(|&c| look(c).0).collect();
+    for name in ["wall", "lava", "goal", "empty"] {
+        assert!(names.iter().any(|n| n == name), "{name} in {names:?}");
+    }
+
+    let browser = Browser::start().await;
+    open_session(&browser, &app, &token, &lava).await;
+    browser.find("svg.heatmap").await;
+    let legend = browser
+        .eval("[...document.querySelectorAll('.legend .swatch-item[data-content]')].map(n => n.textContent)")
+        .await;
+    assert_eq!(
+        legend,
+        json!(names),
+        "the legend names the cells in code order"
+    );
+    let all = browser
+        .eval("document.querySelector('.legend').textContent")
+        .await;
+    assert!(!all.as_str().unwrap().contains("grid "), "{all}");
+    // A wall cell and a goal cell are coloured and titled as the description says.
+    let grid = belief["top"][0]["state"]["grid"].as_array().unwrap();
+    for code in [2, 10] {
+        let (x, y) = grid
+            .iter()
+            .enumerate()
+            .find_map(|(x, column)| {
+                let column = column.as_array().unwrap();
+                let y = column.iter().position(|c| c == code)?;
+                Some((x, y))
+            })
+            .unwrap();
+        let (name, colour) = look(code);
+        let cell = format!("svg.heatmap g.cell[data-x='{x}'][data-y='{y}']");
+        assert_eq!(
+            browser
+                .eval(&format!(
+                    "document.querySelector(\"{cell} rect.content\").getAttribute('fill')"
+                ))
+                .await,
+            json!(colour),
+            "{name} at ({x}, {y})"
+        );
+        let title = browser
+            .eval(&format!(
+                "document.querySelector(\"{cell} title\").textContent"
+            ))
+            .await;
+        assert!(
+            title.as_str().unwrap().contains(&format!("{name}: 100.0%")),
+            "{title}"
+        );
+    }
+    browser.screenshot("minigrid-lava-legend.png").await;
+    browser.assert_no_console_errors().await;
+
+    // The test domain, registered with its own description (its charger's name carrying HTML).
+    let rover = support::project_dir().join("tests/domains/rover");
+    let read = |file: &str| std::fs::read_to_string(rover.join(file)).unwrap();
+    let charger = format!("charger {PAYLOADS}");
+    let toml = read("domain.toml").replace(
+        "name = \"charger\"",
+        &format!("name = {}", toml_literal(&charger)),
+    );
+    assert!(toml.contains(&charger));
+    let (status, registered) = app
+        .post(
+            &token,
+            "/v1/domains",
+            json!({"domain_toml": toml, "api": read("api.rs"), "oracle": read("oracle.rs")}),
+        )
+        .await;
+    assert_eq!(status, 201, "{registered}");
+    let picture = &registered["picture"];
+    assert_eq!(picture["codes"][0]["name"], json!(charger), "{picture}");
+    let (status, session) = app
+        .post(
+            &token,
+            "/v1/sessions",
+            json!({"domain": "rover", "models": "oracle", "world": {"seed": 1}, "seed": 1}),
+        )
+        .await;
+    assert_eq!(status, 201, "{session}");
+    let id = session["id"].as_str().unwrap().to_string();
+    let (_, belief) = app
+        .get(&token, &format!("/v1/sessions/{id}/belief?top=50"))
+        .await;
+    let cells: std::collections::BTreeSet<u64> = belief["top"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|t| t["state"]["cell"].as_u64().unwrap())
+        .collect();
+    assert!(
+        cells.len() > 1,
+        "the rover's cell is known already: {cells:?}"
+    );
+    // The text picture is drawn from the description too.
+    let text = belief["picture"].as_str().unwrap();
+    assert!(
+        text.ends_with(
+            "C\nP(charge empty) = 1.000, P(charge half) = 0.000, P(charge full) = 0.000\n"
+        ),
+        "{text}"
+    );
+
+    open_session(&browser, &app, &token, &id).await;
+    browser.find("svg.heatmap").await;
+    assert_eq!(
+        browser
+            .eval("[document.querySelector('svg.heatmap').dataset.width, document.querySelector('svg.heatmap').dataset.height, document.querySelectorAll('svg.heatmap g.cell').length]")
+            .await,
+        json!(["5", "1", 5])
+    );
+    let charger_cell = "svg.heatmap g.cell[data-x='4'][data-y='0'] rect.content";
+    assert_eq!(
+        browser
+            .eval(&format!("[document.querySelector(\"{charger_cell}\").dataset.content, document.querySelector(\"{charger_cell}\").getAttribute('fill')]"))
+            .await,
+        json!([charger, picture["codes"][0]["colour"]])
+    );
+    assert_eq!(
+        browser
+            .eval("[...document.querySelectorAll('.legend .swatch-item')].map(n => n.textContent)")
+            .await,
+        json!([charger, "rover (opacity: probability)"])
+    );
+    assert_eq!(
+        browser
+            .eval("[...document.querySelectorAll('svg.heatmap circle.mark[data-key=rover]')].map(c => c.parentNode.dataset.x)")
+            .await,
+        json!(cells.iter().map(|c| c.to_string()).collect::<Vec<_>>())
+    );
+    assert_eq!(
+        browser
+            .eval("[...new Set([...document.querySelectorAll('svg.heatmap text.mark-label')].map(t => t.textContent))]")
+            .await,
+        json!(["R"])
+    );
+    // The payload in the charger's name is text: nothing ran, no element was made of it.
+    assert_eq!(
+        browser.eval("window.__pwned === undefined").await,
+        json!(true)
+    );
+    assert_eq!(
+        browser
+            .eval("document.querySelectorAll('#belief img, #belief script').length")
+            .await,
+        json!(0)
+    );
+    // The text picture the console shows is the API's.
+    assert_eq!(
+        browser
+            .eval("document.querySelector('#belief pre.picture').textContent")
+            .await,
+        belief["picture"]
+    );
+    browser.screenshot("rover-belief.png").await;
+    browser.assert_no_console_errors().await;
+}
+
+/// `text` as a TOML basic string.
+fn toml_literal(text: &str) -> String {
+    format!("\"{}\"", text.replace('\\', "\\\\").replace('"', "\\\""))
+}
+
 /// The domains page by keyboard: a domain opened with Enter shows its `api.rs` highlighted
 /// (Prism's tokens as classed spans, the text exactly the API's); back on the list, the
 /// register form, submitted with Enter, shows each error next to the field the API names in

@@ -1,6 +1,7 @@
 // Sessions: the list, a form that creates one (domain, models, world seed), and a session's
 // page: Plan and Step (or an action chosen by hand), the reward, the history as a timeline
-// that can be scrubbed, and the belief as bars and, when the states have a grid, a heat map.
+// that can be scrubbed, and the belief as bars and, when the domain's picture description (or
+// the states' shape) gives a board, a heat map.
 // Scrubbing the timeline to a past step shows the belief that step left
 // (`GET /v1/sessions/{id}/steps/{step}/belief`), with that step's observation drawn over it.
 
@@ -124,11 +125,11 @@ async function session(main, id, signal) {
       const mine = ++shown;
       const last = i === history.length - 1 || history.length === 0;
       const observation = history[i]?.observation;
-      if (last) return drawBelief(beliefBox, belief, observation, null);
+      if (last) return drawBelief(beliefBox, belief, observation, null, domain.picture);
       replace(beliefBox, el("h2", {}, "Belief"), el("p", { class: "muted" }, `Loading the belief after step ${history[i].step}…`));
       try {
         const past = await api.get(`${path}/steps/${history[i].step}/belief?top=${TOP}`, { signal });
-        if (mine === shown) drawBelief(beliefBox, past, observation, history[i].step);
+        if (mine === shown) drawBelief(beliefBox, past, observation, history[i].step, domain.picture);
       } catch (error) {
         if (error.name === "AbortError" || mine !== shown) return;
         replace(beliefBox, el("h2", {}, "Belief"), el("p", { class: "error", role: "alert", id: "belief-error" }, error.message));
@@ -179,9 +180,12 @@ async function session(main, id, signal) {
   await refresh();
 }
 
-/** The belief (after step `step`, or the current one when `step` is null). */
-function drawBelief(box, belief, observation, step) {
-  const map = heatmap(belief.top, observation);
+/**
+ * The belief (after step `step`, or the current one when `step` is null), drawn as the domain's
+ * picture description says (`picture`, null: by the states' shape).
+ */
+function drawBelief(box, belief, observation, step, picture) {
+  const map = heatmap(belief.top, observation, picture);
   replace(
     box,
     el("h2", {}, "Belief"),
@@ -189,7 +193,7 @@ function drawBelief(box, belief, observation, step) {
     el("p", { class: "muted", id: "belief-stats" }, `${belief.particles} particles, ${belief.distinct} distinct states, entropy ${belief.entropy.toFixed(3)}, effective sample size ${belief.effective_sample_size.toFixed(1)}`),
     map,
     el("h3", {}, `The ${belief.top.length} most likely states`),
-    bars(belief.top.slice(0, 12)),
+    bars(belief.top.slice(0, 12), picture),
     el("details", {}, el("summary", {}, "Text picture"), el("pre", { class: "picture" }, belief.picture)),
   );
 }

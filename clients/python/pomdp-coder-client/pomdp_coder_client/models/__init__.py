@@ -1,16 +1,19 @@
 """ Contains all the data models used in inputs/outputs """
 
 from .add_episodes import AddEpisodes
+from .area import Area
 from .assemble_model_set import AssembleModelSet
 from .assemble_model_set_programs import AssembleModelSetPrograms
 from .belief_search_planner import BeliefSearchPlanner
 from .belief_search_planner_kind import BeliefSearchPlannerKind
 from .belief_search_settings import BeliefSearchSettings
 from .belief_summary import BeliefSummary
+from .category import Category
 from .cell_state import CellState
 from .cell_status import CellStatus
 from .change import Change
 from .change_action import ChangeAction
+from .code import Code
 from .counterexample import Counterexample
 from .counterexample_condition import CounterexampleCondition
 from .coverage_answer import CoverageAnswer
@@ -45,6 +48,7 @@ from .learning_time import LearningTime
 from .lookahead_planner import LookaheadPlanner
 from .lookahead_planner_kind import LookaheadPlannerKind
 from .lookahead_settings import LookaheadSettings
+from .mark import Mark
 from .message import Message
 from .method import Method
 from .model_kind import ModelKind
@@ -59,6 +63,8 @@ from .node_view import NodeView
 from .normalizer import Normalizer
 from .outcome import Outcome
 from .outcome_share import OutcomeShare
+from .picture import Picture
+from .place import Place
 from .plan_answer import PlanAnswer
 from .planner_kind import PlannerKind
 from .planner_preset import PlannerPreset
@@ -112,19 +118,23 @@ from .user_view import UserView
 from .weighted_outcome import WeightedOutcome
 from .weighted_state import WeightedState
 from .world_request import WorldRequest
+from .y_axis import YAxis
 
 __all__ = (
     "AddEpisodes",
+    "Area",
     "AssembleModelSet",
     "AssembleModelSetPrograms",
     "BeliefSearchPlanner",
     "BeliefSearchPlannerKind",
     "BeliefSearchSettings",
     "BeliefSummary",
+    "Category",
     "CellState",
     "CellStatus",
     "Change",
     "ChangeAction",
+    "Code",
     "Counterexample",
     "CounterexampleCondition",
     "CoverageAnswer",
@@ -159,6 +169,7 @@ __all__ = (
     "LookaheadPlanner",
     "LookaheadPlannerKind",
     "LookaheadSettings",
+    "Mark",
     "Message",
     "Method",
     "ModelKind",
@@ -173,6 +184,8 @@ __all__ = (
     "Normalizer",
     "Outcome",
     "OutcomeShare",
+    "Picture",
+    "Place",
     "PlanAnswer",
     "PlannerKind",
     "PlannerPreset",
@@ -226,4 +239,5 @@ __all__ = (
     "WeightedOutcome",
     "WeightedState",
     "WorldRequest",
+    "YAxis",
 )

@@ -17,6 +17,7 @@ if TYPE_CHECKING:
   from ..models.demo_spec import DemoSpec
   from ..models.domain_view_samples_per_condition_type_0 import DomainViewSamplesPerConditionType0
   from ..models.lookahead_planner import LookaheadPlanner
+  from ..models.picture import Picture
   from ..models.planner_settings import PlannerSettings
   from ..models.pomcp_planner import PomcpPlanner
 
@@ -49,6 +50,7 @@ class DomainView:
             max_steps (int):
             name (str):
             api (None | str | Unset): `api.rs`, as the LLM sees it (not in the list).
+            picture (None | Picture | Unset):
             planner (None | PlannerSettings | Unset):
             planner_paper (None | PlannerSettings | Unset):
             samples_per_condition (DomainViewSamplesPerConditionType0 | None | Unset): Samples drawn per condition when
@@ -68,6 +70,7 @@ class DomainView:
     max_steps: int
     name: str
     api: None | str | Unset = UNSET
+    picture: None | Picture | Unset = UNSET
     planner: None | PlannerSettings | Unset = UNSET
     planner_paper: None | PlannerSettings | Unset = UNSET
     samples_per_condition: DomainViewSamplesPerConditionType0 | None | Unset = UNSET
@@ -82,6 +85,7 @@ class DomainView:
         from ..models.demo_spec import DemoSpec # noqa: PLC0415
         from ..models.domain_view_samples_per_condition_type_0 import DomainViewSamplesPerConditionType0 # noqa: PLC0415
         from ..models.lookahead_planner import LookaheadPlanner # noqa: PLC0415
+        from ..models.picture import Picture # noqa: PLC0415
         from ..models.planner_settings import PlannerSettings # noqa: PLC0415
         from ..models.pomcp_planner import PomcpPlanner # noqa: PLC0415
         actions = self.actions
@@ -128,6 +132,14 @@ class DomainView:
         else:
             api = self.api
 
+        picture: dict[str, Any] | None | Unset
+        if isinstance(self.picture, Unset):
+            picture = UNSET
+        elif isinstance(self.picture, Picture):
+            picture = self.picture.to_dict()
+        else:
+            picture = self.picture
+
         planner: dict[str, Any] | None | Unset
         if isinstance(self.planner, Unset):
             planner = UNSET
@@ -171,6 +183,8 @@ class DomainView:
         })
         if api is not UNSET:
             field_dict["api"] = api
+        if picture is not UNSET:
+            field_dict["picture"] = picture
         if planner is not UNSET:
             field_dict["planner"] = planner
         if planner_paper is not UNSET:
@@ -188,6 +202,7 @@ class DomainView:
         from ..models.demo_spec import DemoSpec # noqa: PLC0415
         from ..models.domain_view_samples_per_condition_type_0 import DomainViewSamplesPerConditionType0 # noqa: PLC0415
         from ..models.lookahead_planner import LookaheadPlanner # noqa: PLC0415
+        from ..models.picture import Picture # noqa: PLC0415
         from ..models.planner_settings import PlannerSettings # noqa: PLC0415
         from ..models.pomcp_planner import PomcpPlanner # noqa: PLC0415
         d = dict(src_dict)
@@ -267,6 +282,26 @@ class DomainView:
         api = _parse_api(d.pop("api", UNSET))
 
 
+        def _parse_picture(data: object) -> None | Picture | Unset:
+            if data is None:
+                return data
+            if isinstance(data, Unset):
+                return data
+            try:
+                if not isinstance(data, dict):
+                    raise TypeError()
+                picture_type_0 = Picture.from_dict(data)
+
+
+
+                return picture_type_0
+            except (TypeError, ValueError, AttributeError, KeyError):
+                pass
+            return cast(None | Picture | Unset, data)
+
+        picture = _parse_picture(d.pop("picture", UNSET))
+
+
         def _parse_planner(data: object) -> None | PlannerSettings | Unset:
             if data is None:
                 return data
@@ -341,6 +376,7 @@ class DomainView:
             max_steps=max_steps,
             name=name,
             api=api,
+            picture=picture,
             planner=planner,
             planner_paper=planner_paper,
             samples_per_condition=samples_per_condition,

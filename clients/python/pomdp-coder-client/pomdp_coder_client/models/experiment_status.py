@@ -46,7 +46,7 @@ class ExperimentStatus:
             proposer_label (str): Who answered, as every output names it (e.g. `hand-written (scripted)`).
             runs (list[RunLink]): Every learning run made so far (left empty in listings).
             seeds (int):
-            state (RunState): The state of a learning run, or of one kind's loop in it.
+            state (RunState): The state of a job (a learning run, one kind's loop in it, an experiment).
             tokens (int):
             updated_at (str):
             wall_seconds (float):

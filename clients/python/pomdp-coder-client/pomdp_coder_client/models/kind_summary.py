@@ -28,7 +28,7 @@ class KindSummary:
         Attributes:
             llm_calls (int):
             nodes (int):
-            state (RunState): The state of a learning run, or of one kind's loop in it.
+            state (RunState): The state of a job (a learning run, one kind's loop in it, an experiment).
             tokens (int):
             best_node (int | None | Unset):
             coverage (float | None | Unset):

@@ -48,7 +48,7 @@ class ResultsDocument:
             proposer (str): `openai`, `scripted`, `replay` or `none`.
             proposer_label (str): Who answered the prompts, e.g. `hand-written (scripted)`.
             seeds (int):
-            state (RunState): The state of a learning run, or of one kind's loop in it.
+            state (RunState): The state of a job (a learning run, one kind's loop in it, an experiment).
             summary (list[SummaryRow]):
      """
 

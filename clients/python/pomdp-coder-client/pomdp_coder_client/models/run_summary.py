@@ -39,7 +39,7 @@ class RunSummary:
             proposer (str): `openai`, `tabular`, `scripted` or `replay`.
             proposer_label (str): Who proposed, in words (a scripted proposer says "hand-written (scripted)").
             settings (RunSettings): A run's settings as stored (`learning_runs.settings`).
-            state (RunState): The state of a learning run, or of one kind's loop in it.
+            state (RunState): The state of a job (a learning run, one kind's loop in it, an experiment).
             updated_at (str):
             error (None | str | Unset):
             model_set_id (None | str | Unset): Each kind's best program, once the run succeeded.

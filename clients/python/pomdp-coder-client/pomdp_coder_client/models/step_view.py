@@ -23,7 +23,8 @@ T = TypeVar("T", bound="StepView")
 
 @_attrs_define
 class StepView:
-    """ A step of an episode with its pictures (drawn by the shape of the values' JSON).
+    """ A step of an episode with its pictures (drawn as the domain's `[picture]` says, else by the
+    shape of the values' JSON).
 
         Attributes:
             observation_picture (str): The observation, as a text picture.
