@@ -122,7 +122,10 @@ pub fn run(args: EpisodeArgs) -> anyhow::Result<()> {
         let render = |step: &dataset::Step| {
             if args.render {
                 eprintln!("episode {e}, action {}:", step.action);
-                eprint!("{}", crate::domain::render::state(&step.state, s.domain.spec.picture.as_ref()));
+                eprint!(
+                    "{}",
+                    crate::domain::render::state(&step.state, s.domain.spec.picture.as_ref())
+                );
                 eprintln!(
                     "observation {}, reward {}{}",
                     step.observation,
@@ -135,7 +138,10 @@ pub fn run(args: EpisodeArgs) -> anyhow::Result<()> {
             .map_err(|f| anyhow!("episode {e}: a model failed while running: {f}"))?;
         if args.render {
             if let Some(last) = result.trajectory.last() {
-                eprint!("{}", crate::domain::render::state(&last.next_state, s.domain.spec.picture.as_ref()));
+                eprint!(
+                    "{}",
+                    crate::domain::render::state(&last.next_state, s.domain.spec.picture.as_ref())
+                );
             }
         }
         if !args.json {

@@ -28,6 +28,9 @@ pub fn run(args: RenderArgs) -> anyhow::Result<()> {
     let mut codec = codec.instantiate(0).map_err(|e| anyhow!("{e}"))?;
     dataset::to_wire(&mut codec, guest_sdk::abi::TYPE_STATE, &state)
         .map_err(|e| anyhow!("the state does not fit {}'s State: {e}", s.domain.name()))?;
-    print!("{}", crate::domain::render::state(&state, s.domain.spec.picture.as_ref()));
+    print!(
+        "{}",
+        crate::domain::render::state(&state, s.domain.spec.picture.as_ref())
+    );
     Ok(())
 }
