@@ -93,6 +93,55 @@ async fn a_submitted_program_is_scored_stored_and_answers_its_distribution() {
     assert_eq!(shown["source"], oracle());
 }
 
+/// `POST /v1/programs` reads the source as an LLM's reply is read: the same LLM-style source
+/// that `coverage --program` takes (an `impl` on an API type, a restated type) builds and
+/// scores, the report says what reading changed, and the stored source is the one that built.
+#[tokio::test]
+async fn a_submitted_program_is_read_as_a_reply_is_and_reports_the_rewrite() {
+    let app = TestApp::start().await;
+    let token = app.user("ivy").await;
+    let (status, program) = app
+        .post(
+            &token,
+            "/v1/programs",
+            json!({"domain": "tiger", "kind": "observation", "source": support::LLM_STYLE_TIGER_OBSERVATION}),
+        )
+        .await;
+    assert_eq!(status, 201, "{program}");
+    assert_eq!(program["outcome"], "ok", "{program}");
+    assert_eq!(program["report"]["coverage"], 1.0, "{program}");
+    let reading = &program["report"]["reading"];
+    assert!(
+        support::reading_has(reading, "rewrote", "impl State"),
+        "{program}"
+    );
+    assert!(
+        support::reading_has(reading, "dropped", "struct State"),
+        "{program}"
+    );
+    let id = program["id"].as_str().unwrap();
+    let (_, shown) = app.get(&token, &format!("/v1/programs/{id}")).await;
+    let source = shown["source"].as_str().unwrap();
+    assert!(!source.contains("pub struct State"), "{source}");
+    assert!(!source.contains("```"), "{source}");
+
+    // Prose with no code is refused, and stores nothing.
+    let before = app.checksum().await;
+    let (status, refused) = app
+        .post(
+            &token,
+            "/v1/programs",
+            json!({"domain": "tiger", "kind": "observation", "source": "I would listen first."}),
+        )
+        .await;
+    assert_eq!(
+        (status.as_u16(), refused["field"].as_str()),
+        (422, Some("source")),
+        "{refused}"
+    );
+    assert_eq!(app.checksum().await, before);
+}
+
 #[tokio::test]
 async fn a_model_set_assembled_from_a_program_plans_a_session() {
     let app = TestApp::start().await;

@@ -49,6 +49,27 @@ fn coverage_json_for_the_oracle() {
         .contains("include_str!"));
 }
 
+/// `coverage --program` reads the file as an LLM's reply is read (the one reading of untrusted
+/// source): an inherent `impl` on an API type is rewritten and a restated type dropped, each
+/// change reported, and the program scores as the oracle does.
+#[test]
+fn coverage_reads_a_program_as_a_reply_and_reports_the_changes() {
+    let config = support::config();
+    let file = config.data_dir.join("llm-style.rs");
+    std::fs::write(&file, support::LLM_STYLE_TIGER_OBSERVATION).unwrap();
+    let value = coverage_json(&config.data_dir, &file);
+    assert_eq!(value["outcome"], "ok", "{value}");
+    assert_eq!(value["coverage"], 1.0, "{value}");
+    assert!(
+        support::reading_has(&value["reading"], "rewrote", "impl State"),
+        "{value}"
+    );
+    assert!(
+        support::reading_has(&value["reading"], "dropped", "struct State"),
+        "{value}"
+    );
+}
+
 #[test]
 fn sample_json_gives_exact_probabilities() {
     let config = support::config();

@@ -1593,6 +1593,37 @@ fn tiger_registration(name: &str) -> Value {
     json!({"domain_toml": toml, "api": read("api.rs"), "oracle": read("oracle.rs")})
 }
 
+/// A registered `oracle.rs` is read as an LLM's reply is (one reading of untrusted source): in
+/// a fence, with an `impl` on an API type, it registers, runs the world, and the answer says
+/// what reading changed.
+#[tokio::test]
+async fn a_registered_oracle_is_read_as_a_reply_is_and_reports_the_rewrite() {
+    let app = TestApp::start().await;
+    let alice = app.user("alice").await;
+    let mut request = tiger_registration("llm-tiger");
+    let oracle = request["oracle"].as_str().unwrap().to_string();
+    request["oracle"] = json!(format!(
+        "The oracle:\n```rust\n{oracle}\nimpl State {{\n    fn left(&self) -> bool {{ self.tiger_location == 0 }}\n}}\n```\n"
+    ));
+    let (status, body) = app.post(&alice, "/v1/domains", request).await;
+    assert_eq!(status, 201, "{body}");
+    assert!(
+        support::reading_has(&body["oracle_reading"], "rewrote", "impl State"),
+        "{body}"
+    );
+    let (status, session) = app
+        .post(
+            &alice,
+            "/v1/sessions",
+            json!({"domain": "llm-tiger", "models": "oracle", "world": {"seed": 1}}),
+        )
+        .await;
+    assert_eq!(status, 201, "{session}");
+    // Shown again, the domain has no reading to tell.
+    let (_, shown) = app.get(&alice, "/v1/domains/llm-tiger").await;
+    assert!(shown.get("oracle_reading").is_none(), "{shown}");
+}
+
 #[tokio::test]
 async fn a_registered_domain_is_its_owners_only_plans_sessions_and_bad_ones_leave_nothing() {
     let app = TestApp::start().await;

@@ -175,3 +175,41 @@ pub fn python() -> PathBuf {
     })
     .clone()
 }
+
+/// A Tiger observation program as an LLM writes one: prose, the API's `State` restated and a
+/// method on it (an inherent `impl` on an API type, which cannot compile as written), in
+/// fences. Every entry of untrusted source reads it as a reply is read.
+pub const LLM_STYLE_TIGER_OBSERVATION: &str = r#"Listening is right 85% of the time.
+
+```rust
+pub struct State {
+    pub tiger_location: u8,
+}
+
+impl State {
+    fn is_left(&self) -> bool {
+        self.tiger_location == 0
+    }
+}
+
+fn observation_func(next_state: &State, action: Action, rng: &mut Rng) -> Observation {
+    match action {
+        Action::Listen => {
+            if next_state.is_left() == rng.bernoulli(0.85) {
+                Observation::HearLeft
+            } else {
+                Observation::HearRight
+            }
+        }
+        _ => Observation::None,
+    }
+}
+```
+"#;
+
+/// Whether `reading` (a JSON array of changes) holds `action` on `item`.
+pub fn reading_has(reading: &serde_json::Value, action: &str, item: &str) -> bool {
+    reading
+        .as_array()
+        .is_some_and(|r| r.iter().any(|c| c["action"] == action && c["item"] == item))
+}

@@ -10,11 +10,35 @@ use serde_json::Value;
 use utoipa::ToSchema;
 
 use crate::domain::dataset::{self, Episode, WireStep};
+use crate::domain::Domain;
 use crate::guest::builder::{Outcome, ProgramFailure};
 use crate::guest::outcomes::{distribution, Effort};
 use crate::guest::sandbox::{GuestInstance, Program, RunFailure};
+use crate::guest::source::reply::{self, Change, ReplyProblem};
 use crate::logic::coverage::{self, CoverageReport, Distribution, Split};
 use crate::logic::schema::ModelKindSchema;
+
+/// Submitted source read as an LLM's reply is (the one reading of untrusted source, whatever
+/// its entry): the source to validate and what reading changed, or why it is not a program of
+/// `kinds`. Blocking (it parses on the validator's large-stack thread).
+pub fn read_submitted(
+    domain: &Domain,
+    source: &str,
+    kinds: &[ModelKind],
+) -> Result<(String, Vec<Change>), ReplyProblem> {
+    read_against(&domain.api.source, source, kinds)
+}
+
+/// [`read_submitted`] against the text of a domain's `api.rs`.
+pub fn read_against(
+    api_source: &str,
+    source: &str,
+    kinds: &[ModelKind],
+) -> Result<(String, Vec<Change>), ReplyProblem> {
+    let api = reply::Api::of(api_source);
+    let reading = reply::read_program(source, kinds, &api);
+    reading.proposal.map(|p| (p.source, reading.changes))
+}
 
 /// The coverage of `program` (kind `kind`) over encoded episodes.
 pub fn coverage(
@@ -92,6 +116,11 @@ pub struct CoverageAnswer {
     pub uncovered: Vec<UncoveredSample>,
     /// The failure's diagnostics (empty when `ok`).
     pub diagnostics: String,
+    /// What reading the submitted source changed before it was validated (as for an LLM's
+    /// reply: restated API items dropped, an `impl` on an API type rewritten, ...); absent when
+    /// nothing changed.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub reading: Vec<Change>,
 }
 
 impl CoverageAnswer {
@@ -140,6 +169,7 @@ impl CoverageAnswer {
             log_likelihood: report.log_likelihood,
             uncovered,
             diagnostics: String::new(),
+            reading: Vec::new(),
         }
     }
 
@@ -159,6 +189,7 @@ impl CoverageAnswer {
             log_likelihood: None,
             uncovered: Vec::new(),
             diagnostics: diagnostics.to_string(),
+            reading: Vec::new(),
         }
     }
 

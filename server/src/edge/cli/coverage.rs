@@ -37,8 +37,8 @@ pub fn run(args: CoverageArgs) -> anyhow::Result<()> {
         seed,
         json,
     } = args;
-    let source = read_file(&program, "program")?;
     let s = setup(data_dir, &domain)?;
+    let (source, reading) = read_program(&s.domain, &program, kind)?;
     let dataset_path = dataset_path.unwrap_or_else(|| s.domain.demos_path());
     let text = read_file(&dataset_path, "dataset")?;
     let episodes =
@@ -55,8 +55,10 @@ pub fn run(args: CoverageArgs) -> anyhow::Result<()> {
         samples: s.domain.samples_for(kind) as u32,
         seed,
     };
-    let answer =
-        CoverageAnswer::of_build(&built.program, kind, &wire, &episodes, &mut codec, effort);
+    let answer = CoverageAnswer {
+        reading,
+        ..CoverageAnswer::of_build(&built.program, kind, &wire, &episodes, &mut codec, effort)
+    };
     if json {
         print_json(&serde_json::to_value(&answer)?);
     } else {

@@ -300,6 +300,22 @@ fn read_file(path: &PathBuf, what: &str) -> anyhow::Result<String> {
         .map_err(|e| anyhow!("cannot read the {what} {}: {e}", path.display()))
 }
 
+/// A program file read as `POST /v1/programs` and an LLM's reply are (one reading of untrusted
+/// source): the source to build and what reading changed, each change also told on stderr.
+fn read_program(
+    domain: &Domain,
+    path: &PathBuf,
+    kind: guest_sdk::ModelKind,
+) -> anyhow::Result<(String, Vec<crate::guest::source::reply::Change>)> {
+    let text = read_file(path, "program")?;
+    let (source, changes) = crate::app::evaluate::read_submitted(domain, &text, &[kind])
+        .map_err(|problem| anyhow!("{}: {problem}", path.display()))?;
+    for change in &changes {
+        eprintln!("{}: read as a reply is: {change}", path.display());
+    }
+    Ok((source, changes))
+}
+
 fn print_json(value: &serde_json::Value) {
     println!(
         "{}",

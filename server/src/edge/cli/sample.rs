@@ -40,10 +40,10 @@ pub fn run(args: SampleArgs) -> anyhow::Result<()> {
         dir,
     } = args;
     let data_dir = dir.data;
-    let source = read_file(&program, "program")?;
     let condition: serde_json::Value =
         serde_json::from_str(&condition).map_err(|e| anyhow!("the condition is not JSON: {e}"))?;
     let s = setup(data_dir, &domain)?;
+    let (source, _) = read_program(&s.domain, &program, kind)?;
     let codec = s.rt.block_on(s.programs.codec(&s.domain.api))?;
     let mut codec = codec.instantiate(seed).map_err(|e| anyhow!("{e}"))?;
     let wire = dataset::condition_wire(&mut codec, kind, &condition).map_err(|e| anyhow!("{e}"))?;

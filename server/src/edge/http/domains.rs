@@ -14,11 +14,14 @@ use utoipa::ToSchema;
 use super::auth::Caller;
 use super::error::{ApiError, ApiJson, ErrorBody};
 use super::AppState;
+use crate::app::evaluate::read_against;
+use crate::app::sessions::run_blocking;
 use crate::domain::picture::Picture;
 use crate::domain::registry::PublishError;
 use crate::domain::{DemoSpec, Domain, DomainSpec};
 use crate::guest::compile::CompileError;
 use crate::guest::modelset::ModelSetError;
+use crate::guest::source::reply::Change;
 use crate::logic::plan::PlannerChoice;
 use crate::logic::schema::ModelKindSchema;
 use crate::logic::settings::{Overrides, PlannerSettings};
@@ -65,6 +68,11 @@ pub struct DomainView {
     /// Samples drawn per condition when coverage is sampled, by kind (not in the list).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub samples_per_condition: Option<BTreeMap<String, usize>>,
+    /// What reading the registered `oracle.rs` changed (as for an LLM's reply: restated API
+    /// items dropped, an `impl` on an API type rewritten); only in the registration's answer,
+    /// absent when nothing changed.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub oracle_reading: Vec<Change>,
 }
 
 /// `GET /v1/domains`.
@@ -108,6 +116,7 @@ impl DomainView {
                     .map(|(k, n)| (k.name().to_string(), *n))
                     .collect()
             }),
+            oracle_reading: Vec::new(),
         }
     }
 }
@@ -253,12 +262,27 @@ pub async fn register(
         ));
     }
 
+    // The oracle is untrusted source like any program: read as a reply is, before it is kept.
+    let (oracle, oracle_reading) = match &request.oracle {
+        None => (None, Vec::new()),
+        Some(text) => {
+            let (api, text) = (request.api.clone(), text.clone());
+            let (source, changes) =
+                run_blocking(move || read_against(&api, &text, &ModelKind::ALL))
+                    .await?
+                    .map_err(|problem| {
+                        ApiError::invalid("oracle", format!("oracle.rs: {problem}"))
+                    })?;
+            (Some(source), changes)
+        }
+    };
+
     // Stage the folder, check that it builds, then move it into place in one rename.
     let staged = state.registry.staging_dir();
     let files = [
         ("domain.toml", Some(&request.domain_toml)),
         ("api.rs", Some(&request.api)),
-        ("oracle.rs", request.oracle.as_ref()),
+        ("oracle.rs", oracle.as_ref()),
         ("expert.rs", request.expert.as_ref()),
     ];
     let outcome = async {
@@ -299,7 +323,10 @@ pub async fn register(
     let domain = state.registry.find(&user.id, &name)?;
     Ok((
         StatusCode::CREATED,
-        Json(DomainView::of(&domain, false, true)),
+        Json(DomainView {
+            oracle_reading,
+            ..DomainView::of(&domain, false, true)
+        }),
     ))
 }
 

@@ -18,13 +18,14 @@ use utoipa::ToSchema;
 use super::auth::Caller;
 use super::error::{ApiError, ApiJson, ErrorBody};
 use super::AppState;
-use crate::app::evaluate::{CoverageAnswer, DistributionAnswer};
+use crate::app::evaluate::{read_against, CoverageAnswer, DistributionAnswer};
 use crate::app::sessions::run_blocking;
 use crate::domain::dataset::{self, Episode};
 use crate::domain::Domain;
 use crate::guest::builder::Outcome;
 use crate::guest::compile::fair::as_user;
 use crate::guest::outcomes::Effort;
+use crate::guest::source::reply::{Change, ReplyProblem};
 use crate::logic::schema::ModelKindSchema;
 use crate::store::programs::{NewProgram, ProgramRow};
 use crate::store::{json_column, StoreError};
@@ -60,17 +61,6 @@ pub struct DistributionRequest {
     pub seed: Option<u64>,
 }
 
-/// Whether `source` defines `fn name` at its top level (None when it does not parse: the
-/// validator then rejects it with the line, as a result).
-fn defines(source: &str, name: &str) -> Option<bool> {
-    let file = syn::parse_file(source).ok()?;
-    Some(
-        file.items
-            .iter()
-            .any(|item| matches!(item, syn::Item::Fn(f) if f.sig.ident == name)),
-    )
-}
-
 fn check_kind(domain: &Domain, kind: ModelKind, source: &str) -> Result<(), ApiError> {
     if !domain.spec.kinds.contains(&kind) {
         return Err(ApiError::invalid(
@@ -85,17 +75,33 @@ fn check_kind(domain: &Domain, kind: ModelKind, source: &str) -> Result<(), ApiE
     if source.trim().is_empty() {
         return Err(ApiError::invalid("source", "the source is empty"));
     }
-    if defines(source, kind.function_name()) == Some(false) {
-        return Err(ApiError::invalid(
-            "source",
-            format!(
-                "the source does not define `{}`, the function of a {kind} program: `{}`",
-                kind.function_name(),
-                kind.signature()
-            ),
-        ));
-    }
     Ok(())
+}
+
+/// The submitted source read as a reply is (fenced or not; restated API items dropped, an
+/// `impl` on an API type rewritten): the source to build and what reading changed. Source that
+/// is no program of the kind (no code, another function only) is refused.
+async fn read_source(
+    domain: &Domain,
+    kind: ModelKind,
+    source: &str,
+) -> Result<(String, Vec<Change>), ApiError> {
+    let (api, text) = (domain.api.source.clone(), source.to_string());
+    run_blocking(move || read_against(&api, &text, &[kind]))
+        .await?
+        .map_err(|problem| {
+            let message = match problem {
+                ReplyProblem::NoCode | ReplyProblem::Refusal(_) => {
+                    "the source holds no Rust items".to_string()
+                }
+                ReplyProblem::WrongFunction(_) => format!(
+                    "the source does not define `{}`, the function of a {kind} program: `{}`",
+                    kind.function_name(),
+                    kind.signature()
+                ),
+            };
+            ApiError::invalid("source", message)
+        })
 }
 
 async fn dataset_episodes(
@@ -204,14 +210,12 @@ pub async fn submit(
     let domain = state.registry.find(&user.id, &request.domain)?;
     let kind = request.kind;
     check_kind(&domain, kind, &request.source)?;
+    let (source, reading) = read_source(&domain, kind, &request.source).await?;
     let episodes = dataset_episodes(&state, &user.id, &domain, request.dataset.as_deref()).await?;
     // Compiled in the caller's fair share of the compile slots.
     let (codec, built) = as_user(&user.id, async {
         let codec = state.programs.codec(&domain.api).await?;
-        let built = state
-            .programs
-            .build(&domain.api, &request.source, &[kind])
-            .await?;
+        let built = state.programs.build(&domain.api, &source, &[kind]).await?;
         Ok::<_, crate::guest::compile::CompileError>((codec, built))
     })
     .await
@@ -236,6 +240,7 @@ pub async fn submit(
     })
     .await?
     .map_err(ApiError::internal)?;
+    let report = CoverageAnswer { reading, ..report };
     let outcome = report.outcome.name();
     let row = state
         .store
@@ -243,7 +248,7 @@ pub async fn submit(
             user_id: &user.id,
             domain: domain.name(),
             kind: kind.name(),
-            source: &request.source,
+            source: &source,
             dataset_id: request.dataset.as_deref(),
             outcome,
             report: &serde_json::to_value(&report).map_err(ApiError::internal)?,

@@ -216,6 +216,29 @@ pub fn read(reply: &str, kind: ModelKind, api: &Api) -> Reading {
     })
 }
 
+/// Reads submitted source (`POST /v1/programs`, `coverage --program`, `sample --program`, a
+/// registered domain's `oracle.rs`) the way a reply is read, so that every entry of untrusted
+/// source accepts the same code and reports the same changes: fenced or not, it is read for
+/// `kinds[0]`'s function and must define every function of `kinds`.
+pub fn read_program(source: &str, kinds: &[ModelKind], api: &Api) -> Reading {
+    let Some(&first) = kinds.first() else {
+        return Reading {
+            proposal: Err(ReplyProblem::NoCode),
+            changes: Vec::new(),
+        };
+    };
+    let mut reading = read(source, first, api);
+    if let Ok(proposal) = &reading.proposal {
+        if let Some(missing) = kinds
+            .iter()
+            .find(|k| !defines_fn(&proposal.source, k.function_name()))
+        {
+            reading.proposal = Err(ReplyProblem::WrongFunction(missing.function_name()));
+        }
+    }
+    reading
+}
+
 /// What a block holds.
 enum Content {
     /// Items, parsed.
