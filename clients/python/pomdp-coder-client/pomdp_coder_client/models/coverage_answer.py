@@ -14,6 +14,7 @@ from ..types import UNSET, Unset
 from typing import cast
 
 if TYPE_CHECKING:
+  from ..models.change import Change
   from ..models.uncovered_sample import UncoveredSample
 
 
@@ -44,6 +45,10 @@ class CoverageAnswer:
             coverage (float | None | Unset): Fraction of the samples covered (null when the program failed or there are
                 none).
             log_likelihood (float | None | Unset): The log-likelihood of the covered samples, when exact.
+            reading (list[Change] | Unset): What reading the submitted source changed before it was validated (as for an
+                LLM's
+                reply: restated API items dropped, an `impl` on an API type rewritten, ...); absent when
+                nothing changed.
             test_coverage (float | None | Unset):
             train_coverage (float | None | Unset):
      """
@@ -59,6 +64,7 @@ class CoverageAnswer:
     uncovered: list[UncoveredSample]
     coverage: float | None | Unset = UNSET
     log_likelihood: float | None | Unset = UNSET
+    reading: list[Change] | Unset = UNSET
     test_coverage: float | None | Unset = UNSET
     train_coverage: float | None | Unset = UNSET
     additional_properties: dict[str, Any] = _attrs_field(init=False, factory=dict)
@@ -68,6 +74,7 @@ class CoverageAnswer:
 
 
     def to_dict(self) -> dict[str, Any]:
+        from ..models.change import Change # noqa: PLC0415
         from ..models.uncovered_sample import UncoveredSample # noqa: PLC0415
         conditions = self.conditions
 
@@ -104,6 +111,15 @@ class CoverageAnswer:
         else:
             log_likelihood = self.log_likelihood
 
+        reading: list[dict[str, Any]] | Unset = UNSET
+        if not isinstance(self.reading, Unset):
+            reading = []
+            for reading_item_data in self.reading:
+                reading_item = reading_item_data.to_dict()
+                reading.append(reading_item)
+
+
+
         test_coverage: float | None | Unset
         if isinstance(self.test_coverage, Unset):
             test_coverage = UNSET
@@ -134,6 +150,8 @@ class CoverageAnswer:
             field_dict["coverage"] = coverage
         if log_likelihood is not UNSET:
             field_dict["log_likelihood"] = log_likelihood
+        if reading is not UNSET:
+            field_dict["reading"] = reading
         if test_coverage is not UNSET:
             field_dict["test_coverage"] = test_coverage
         if train_coverage is not UNSET:
@@ -145,6 +163,7 @@ class CoverageAnswer:
 
     @classmethod
     def from_dict(cls: type[T], src_dict: Mapping[str, Any]) -> T:
+        from ..models.change import Change # noqa: PLC0415
         from ..models.uncovered_sample import UncoveredSample # noqa: PLC0415
         d = dict(src_dict)
         conditions = d.pop("conditions")
@@ -199,6 +218,18 @@ class CoverageAnswer:
         log_likelihood = _parse_log_likelihood(d.pop("log_likelihood", UNSET))
 
 
+        _reading = d.pop("reading", UNSET)
+        reading: list[Change] | Unset = UNSET
+        if _reading is not UNSET:
+            reading = []
+            for reading_item_data in _reading:
+                reading_item = Change.from_dict(reading_item_data)
+
+
+
+                reading.append(reading_item)
+
+
         def _parse_test_coverage(data: object) -> float | None | Unset:
             if data is None:
                 return data
@@ -231,6 +262,7 @@ class CoverageAnswer:
             uncovered=uncovered,
             coverage=coverage,
             log_likelihood=log_likelihood,
+            reading=reading,
             test_coverage=test_coverage,
             train_coverage=train_coverage,
         )

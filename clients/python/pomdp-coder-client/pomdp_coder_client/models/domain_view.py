@@ -14,6 +14,7 @@ from typing import cast
 
 if TYPE_CHECKING:
   from ..models.belief_search_planner import BeliefSearchPlanner
+  from ..models.change import Change
   from ..models.demo_spec import DemoSpec
   from ..models.domain_view_samples_per_condition_type_0 import DomainViewSamplesPerConditionType0
   from ..models.lookahead_planner import LookaheadPlanner
@@ -50,6 +51,10 @@ class DomainView:
             max_steps (int):
             name (str):
             api (None | str | Unset): `api.rs`, as the LLM sees it (not in the list).
+            oracle_reading (list[Change] | Unset): What reading the registered `oracle.rs` changed (as for an LLM's reply:
+                restated API
+                items dropped, an `impl` on an API type rewritten); only in the registration's answer,
+                absent when nothing changed.
             picture (None | Picture | Unset):
             planner (None | PlannerSettings | Unset):
             planner_paper (None | PlannerSettings | Unset):
@@ -70,6 +75,7 @@ class DomainView:
     max_steps: int
     name: str
     api: None | str | Unset = UNSET
+    oracle_reading: list[Change] | Unset = UNSET
     picture: None | Picture | Unset = UNSET
     planner: None | PlannerSettings | Unset = UNSET
     planner_paper: None | PlannerSettings | Unset = UNSET
@@ -82,6 +88,7 @@ class DomainView:
 
     def to_dict(self) -> dict[str, Any]:
         from ..models.belief_search_planner import BeliefSearchPlanner # noqa: PLC0415
+        from ..models.change import Change # noqa: PLC0415
         from ..models.demo_spec import DemoSpec # noqa: PLC0415
         from ..models.domain_view_samples_per_condition_type_0 import DomainViewSamplesPerConditionType0 # noqa: PLC0415
         from ..models.lookahead_planner import LookaheadPlanner # noqa: PLC0415
@@ -131,6 +138,15 @@ class DomainView:
             api = UNSET
         else:
             api = self.api
+
+        oracle_reading: list[dict[str, Any]] | Unset = UNSET
+        if not isinstance(self.oracle_reading, Unset):
+            oracle_reading = []
+            for oracle_reading_item_data in self.oracle_reading:
+                oracle_reading_item = oracle_reading_item_data.to_dict()
+                oracle_reading.append(oracle_reading_item)
+
+
 
         picture: dict[str, Any] | None | Unset
         if isinstance(self.picture, Unset):
@@ -183,6 +199,8 @@ class DomainView:
         })
         if api is not UNSET:
             field_dict["api"] = api
+        if oracle_reading is not UNSET:
+            field_dict["oracle_reading"] = oracle_reading
         if picture is not UNSET:
             field_dict["picture"] = picture
         if planner is not UNSET:
@@ -199,6 +217,7 @@ class DomainView:
     @classmethod
     def from_dict(cls: type[T], src_dict: Mapping[str, Any]) -> T:
         from ..models.belief_search_planner import BeliefSearchPlanner # noqa: PLC0415
+        from ..models.change import Change # noqa: PLC0415
         from ..models.demo_spec import DemoSpec # noqa: PLC0415
         from ..models.domain_view_samples_per_condition_type_0 import DomainViewSamplesPerConditionType0 # noqa: PLC0415
         from ..models.lookahead_planner import LookaheadPlanner # noqa: PLC0415
@@ -280,6 +299,18 @@ class DomainView:
             return cast(None | str | Unset, data)
 
         api = _parse_api(d.pop("api", UNSET))
+
+
+        _oracle_reading = d.pop("oracle_reading", UNSET)
+        oracle_reading: list[Change] | Unset = UNSET
+        if _oracle_reading is not UNSET:
+            oracle_reading = []
+            for oracle_reading_item_data in _oracle_reading:
+                oracle_reading_item = Change.from_dict(oracle_reading_item_data)
+
+
+
+                oracle_reading.append(oracle_reading_item)
 
 
         def _parse_picture(data: object) -> None | Picture | Unset:
@@ -376,6 +407,7 @@ class DomainView:
             max_steps=max_steps,
             name=name,
             api=api,
+            oracle_reading=oracle_reading,
             picture=picture,
             planner=planner,
             planner_paper=planner_paper,
