@@ -725,7 +725,7 @@ async fn payloads_in_a_description_and_a_program_show_literally_and_never_run() 
     let toml = std::fs::read_to_string(rover.join("domain.toml")).unwrap();
     let escaped = PAYLOADS.replace('"', "\\\"");
     let toml = toml
-        .replace("name = \"rover\"", "name = \"rover-payload\"")
+        .replacen("name = \"rover\"", "name = \"rover-payload\"", 1)
         .replacen(
             "description = \"\"\"\n",
             &format!("description = \"\"\"\n{escaped} "),
@@ -1423,7 +1423,7 @@ async fn the_legend_and_the_heat_map_are_drawn_from_the_domains_picture_descript
         "name = \"charger\"",
         &format!("name = {}", toml_literal(&charger)),
     );
-    assert!(toml.contains(&charger));
+    assert!(toml.contains(&toml_literal(&charger)));
     let (status, registered) = app
         .post(
             &token,
@@ -1465,8 +1465,14 @@ async fn the_legend_and_the_heat_map_are_drawn_from_the_domains_picture_descript
         "{text}"
     );
 
-    open_session(&browser, &app, &token, &id).await;
-    browser.find("svg.heatmap").await;
+    // Signed in already: straight to the session's page.
+    browser
+        .client
+        .goto(&format!("{}/#/sessions/{id}", app.base))
+        .await
+        .unwrap();
+    // (The Lava page's heat map may still be up: wait for the rover's board of one row.)
+    browser.find("svg.heatmap[data-height='1']").await;
     assert_eq!(
         browser
             .eval("[document.querySelector('svg.heatmap').dataset.width, document.querySelector('svg.heatmap').dataset.height, document.querySelectorAll('svg.heatmap g.cell').length]")
@@ -1598,7 +1604,7 @@ async fn the_domains_page_works_by_keyboard_and_a_bad_registration_shows_its_err
     let rover = support::project_dir().join("tests/domains/rover");
     let toml = std::fs::read_to_string(rover.join("domain.toml"))
         .unwrap()
-        .replace("name = \"rover\"", "name = \"rover-broken\"");
+        .replacen("name = \"rover\"", "name = \"rover-broken\"", 1);
     browser.set_value("#register-domain_toml", &toml).await;
     browser.tab_to("#register-api").await;
     browser.type_text("pub struct State {").await;

@@ -142,7 +142,7 @@ async fn a_registered_domain_records_learns_plans_and_is_deleted_over_http() {
             assert_eq!(answer["code"], "unknown_domain", "{answer}");
         }
     }
-    let upper = read("domain.toml").replace("name = \"rover\"", "name = \"Rover\"");
+    let upper = read("domain.toml").replacen("name = \"rover\"", "name = \"Rover\"", 1);
     let (status, answer) = app
         .post(
             &alice,
@@ -511,7 +511,7 @@ fn a_domain_folder_works_through_the_command_line_like_a_built_in_domain() {
     for file in ["domain.toml", "api.rs", "oracle.rs"] {
         std::fs::copy(rover_dir().join(file), shadow.path().join(file)).unwrap();
     }
-    let toml = read("domain.toml").replace("name = \"rover\"", "name = \"tiger\"");
+    let toml = read("domain.toml").replacen("name = \"rover\"", "name = \"tiger\"", 1);
     std::fs::write(shadow.path().join("domain.toml"), toml).unwrap();
     let out = support::cli(&data)
         .args(["demos", "--domain-dir"])
