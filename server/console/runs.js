@@ -134,6 +134,9 @@ async function runPage(main, id, signal) {
   const refresh = async () => {
     [run, { nodes }] = await Promise.all([api.get(path, { signal }), api.get(`${path}/nodes`, { signal })]);
     if (first) performance.mark("console:run-fetched");
+    // A live update redraws the trees: the node that has the keyboard's focus keeps it.
+    const active = document.activeElement;
+    const focused = active && trees.contains(active) && active.dataset && active.dataset.sequence !== undefined ? { kind: active.closest("[data-kind]").dataset.kind, sequence: active.dataset.sequence } : null;
     replace(
       header,
       el("p", {}, `${run.domain} · ${run.proposer_label} · dataset ${run.dataset_id.slice(0, 8)} (${run.episodes} episodes) · `, el("strong", { id: "run-state" }, run.state), run.error ? ` · ${run.error}` : ""),
@@ -153,6 +156,7 @@ async function runPage(main, id, signal) {
       }),
       el("p", { class: "legend" }, "Colour: coverage (red 0% to green 100%). Ring: the best node. Cross: a failed candidate, its outcome below."),
     );
+    if (focused) trees.querySelector(`[data-kind="${CSS.escape(focused.kind)}"] .node[data-sequence="${CSS.escape(focused.sequence)}"]`)?.focus();
     if (first) {
       // The browser's own timing of the first draw (read by the tests, reported in the README).
       first = false;
