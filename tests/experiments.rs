@@ -301,6 +301,7 @@ fn request(domains: &[&str], methods: &[&str], seeds: usize, episodes: usize) ->
         budget: None,
         smoothing: None,
         jobs: None,
+        demos: None,
     }
 }
 
@@ -1074,5 +1075,94 @@ fn a_domain_folder_runs_the_learning_methods_like_a_built_in_domain() {
     assert!(
         learned,
         "the tabular episodes plan with a learned set: {results}"
+    );
+}
+
+/// A domain folder without demonstrations (the rover test domain as it ships, no
+/// `demos.jsonl`): the experiment records them itself with the domain's demonstrator (rover has
+/// no `expert.rs`: its planner on the true state), `--demos` of them, stores them with the
+/// experiment, runs every LLM-free method on them, and its report says by what and with which
+/// seed. A resumed experiment learns from the same stored episodes.
+#[test]
+fn a_folder_without_demonstrations_has_them_recorded_by_the_experiment() {
+    let config = support::config();
+    let data = config.data_dir.clone();
+    let dir = data.join("rover");
+    std::fs::create_dir_all(&dir).unwrap();
+    let rover = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../tests/domains/rover");
+    for file in ["domain.toml", "api.rs", "oracle.rs"] {
+        std::fs::copy(rover.join(file), dir.join(file)).unwrap();
+    }
+    assert!(!dir.join("demos.jsonl").exists());
+    let results = data.join("out");
+    let summary = run_ok(experiment_cli(
+        &data,
+        None,
+        &[
+            "--domain-dir",
+            dir.to_str().unwrap(),
+            "--methods",
+            "llm-free",
+            "--seeds",
+            "1",
+            "--episodes",
+            "2",
+            "--demos",
+            "3",
+            "--out",
+            results.to_str().unwrap(),
+            "--json",
+        ],
+    ));
+    assert_eq!(summary["experiment"]["state"], "succeeded", "{summary}");
+    let rows = summary["summary"].as_array().unwrap();
+    for method in ["oracle", "tabular", "random", "behavior-cloning"] {
+        let row = rows
+            .iter()
+            .find(|r| r["method"] == method && r["domain"] == "rover")
+            .unwrap_or_else(|| panic!("no {method} row: {summary}"));
+        assert_eq!(
+            (row["episodes"].as_u64(), row["failures"].as_u64()),
+            (Some(2), Some(0)),
+            "{row}"
+        );
+    }
+    let report = read(&results.join("report.md"));
+    assert!(
+        report.contains("3 demonstrations recorded by the planner policy (seed 0"),
+        "{report}"
+    );
+    assert!(
+        !dir.join("demos.jsonl").exists(),
+        "the folder is left as it was"
+    );
+
+    // The recording is stored once, with the experiment: resumed, it learns from the same
+    // dataset (the report names it by its id) and records nothing new.
+    let dataset_of = |report: &str| {
+        let at = report
+            .find("(dataset ")
+            .expect("the report names the dataset");
+        report[at..].split(')').next().unwrap().to_string()
+    };
+    let id = summary["experiment"]["id"].as_str().unwrap().to_string();
+    let again = run_ok(experiment_cli(
+        &data,
+        None,
+        &[
+            "--resume",
+            &id,
+            "--out",
+            results.to_str().unwrap(),
+            "--json",
+        ],
+    ));
+    assert_eq!(again["experiment"]["state"], "succeeded", "{again}");
+    let report_again = read(&results.join("report.md"));
+    assert_eq!(dataset_of(&report_again), dataset_of(&report));
+    assert_eq!(
+        report_again.matches("demonstrations recorded by").count(),
+        1,
+        "{report_again}"
     );
 }

@@ -50,6 +50,7 @@ impl Experiments {
             budget: request.budget,
             smoothing: request.smoothing,
             jobs: request.jobs.unwrap_or_else(default_jobs),
+            demos: request.demos,
             version: env!("CARGO_PKG_VERSION").to_string(),
             git_commit: git_commit(&self.inner.project_dir),
         };
@@ -96,6 +97,7 @@ impl Experiments {
                 inherit(&mut request.expansions, spec.expansions, "expansions")?;
                 inherit(&mut request.budget, spec.budget, "budget")?;
                 inherit(&mut request.smoothing, spec.smoothing, "smoothing")?;
+                inherit(&mut request.demos, spec.demos, "demos")?;
                 for (name, dir) in &spec.domain_dirs {
                     domain_dirs
                         .entry(name.clone())
@@ -299,6 +301,18 @@ fn sizes(
         return Err(ExperimentError::bad(
             "jobs",
             format!("at most {} cells at once", spec::MAX_JOBS),
+        ));
+    }
+    if request
+        .demos
+        .is_some_and(|n| n == 0 || n > crate::domain::demos::MAX_EPISODES)
+    {
+        return Err(ExperimentError::bad(
+            "demos",
+            format!(
+                "record 1 to {} demonstrations",
+                crate::domain::demos::MAX_EPISODES
+            ),
         ));
     }
     if request.budget.is_some_and(|b| b > tree::MAX_BUDGET) {

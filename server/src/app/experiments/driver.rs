@@ -36,7 +36,7 @@ use super::{
 use crate::app::episode::{self, EpisodeResult};
 use crate::app::learn::continuation::{KeepLearning, NewEpisodes};
 use crate::app::learn::{LearnError, ProposerSpec, RunRequest, RunState, RunSummary};
-use crate::domain::dataset::{self, Episode};
+use crate::domain::dataset::Episode;
 use crate::domain::world::SeededWorld;
 use crate::domain::Domain;
 use crate::guest::model::SandboxModel;
@@ -305,16 +305,9 @@ impl<'a> Drive<'a> {
                 )
             });
             let demos = if reads_demos {
-                let path = domain.demos_path();
-                let text = std::fs::read_to_string(&path).map_err(|e| {
-                    Stop::Failed(format!(
-                        "the domain `{}` has no demonstrations to learn from ({}: {e})",
-                        dm.domain,
-                        path.display()
-                    ))
-                })?;
-                dataset::parse_jsonl(&text)
-                    .map_err(|e| Stop::Failed(format!("{}: {e}", path.display())))?
+                x.demonstrations(&row, &spec, &domain)
+                    .await
+                    .map_err(Stop::Failed)?
             } else {
                 Vec::new()
             };

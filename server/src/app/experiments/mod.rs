@@ -19,6 +19,7 @@
 //! nothing here writes SQL or knows a domain by its name.
 
 mod create;
+pub mod demos;
 pub mod direct_llm;
 mod driver;
 pub mod figure;

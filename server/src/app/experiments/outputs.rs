@@ -319,6 +319,8 @@ pub struct ReportContext<'a> {
     pub spec: &'a ExperimentSpec,
     pub planners: Vec<(String, EpisodeSettings)>,
     pub models: Vec<String>,
+    /// Per domain whose folder has no demonstrations, the dataset the experiment recorded.
+    pub recorded: Vec<(String, String)>,
 }
 
 /// `report.md`: the figure and tables with the exact command, every setting, the proposer and
@@ -387,6 +389,15 @@ pub fn report_md(doc: &ResultsDocument, ctx: &ReportContext<'_>) -> String {
             s.max_steps,
             s.discount
         ));
+    }
+
+    if !ctx.recorded.is_empty() {
+        t.push_str(
+            "\nDemonstrations recorded by the experiment (the domain's folder has none):\n\n",
+        );
+        for (domain, dataset) in &ctx.recorded {
+            t.push_str(&format!("- {domain}: {dataset}\n"));
+        }
     }
 
     t.push_str("\n## Results\n\n![the results figure](figure.svg)\n\n");
@@ -515,6 +526,7 @@ impl Experiments {
             }
         }
         models.retain(|m| !m.starts_with("tabular"));
+        let recorded = self.recorded_demonstrations(user_id, id, &spec).await?;
         let report = report_md(
             &document,
             &ReportContext {
@@ -522,6 +534,7 @@ impl Experiments {
                 spec: &spec,
                 planners,
                 models,
+                recorded,
             },
         );
         Ok(Some(Outputs {

@@ -172,6 +172,9 @@ pub struct ExperimentRequest {
     /// Cells run at once (default: the number of cores).
     #[serde(default)]
     pub jobs: Option<usize>,
+    /// Demonstrations recorded of a domain whose folder has none (default 10, the paper's).
+    #[serde(default)]
+    pub demos: Option<usize>,
 }
 
 /// The methods one domain runs.
@@ -197,6 +200,9 @@ pub struct ExperimentSpec {
     pub budget: Option<usize>,
     pub smoothing: Option<f64>,
     pub jobs: usize,
+    /// Demonstrations recorded of a domain whose folder has none (none: the default, 10).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub demos: Option<usize>,
     /// The program's version and the git commit of its checkout when the experiment started.
     pub version: String,
     pub git_commit: String,

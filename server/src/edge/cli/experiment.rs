@@ -68,6 +68,10 @@ pub struct ExperimentArgs {
     /// Cells run at once (default: the number of cores).
     #[arg(long)]
     jobs: Option<usize>,
+    /// Demonstrations to record of a domain whose folder has no demos.jsonl (default 10, with
+    /// its expert.rs, else its planner on the true state).
+    #[arg(long)]
+    demos: Option<usize>,
     /// Where the output files go (default `results/EXPERIMENT_ID`).
     #[arg(long)]
     out: Option<PathBuf>,
@@ -77,7 +81,7 @@ pub struct ExperimentArgs {
     /// Go on with a stored experiment (after a stop or a kill) instead of starting one.
     #[arg(long, value_name = "ID", conflicts_with_all = [
         "domains", "domain_dirs", "methods", "seeds", "episodes", "proposer", "particles",
-        "expansions", "budget", "smoothing"
+        "expansions", "budget", "smoothing", "demos"
     ])]
     resume: Option<String>,
     /// The data folder (SQLite store and caches).
@@ -198,6 +202,7 @@ pub fn experiment(args: ExperimentArgs) -> anyhow::Result<()> {
                     budget: args.budget,
                     smoothing: args.smoothing,
                     jobs: args.jobs,
+                    demos: args.demos,
                 };
                 match experiments
                     .create(&user.id, request, dirs, &command_line(), None)

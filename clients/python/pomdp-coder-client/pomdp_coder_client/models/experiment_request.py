@@ -32,6 +32,7 @@ class ExperimentRequest:
 
         Attributes:
             budget (int | None | Unset): M, the most refinements per kind in each learning run (default 25).
+            demos (int | None | Unset): Demonstrations recorded of a domain whose folder has none (default 10, the paper's).
             domains (list[str] | Unset): Domain names (built in, or the caller's own); a replay: the replayed experiment's
                 when
                 empty.
@@ -48,6 +49,7 @@ class ExperimentRequest:
      """
 
     budget: int | None | Unset = UNSET
+    demos: int | None | Unset = UNSET
     domains: list[str] | Unset = UNSET
     episodes: int | None | Unset = UNSET
     expansions: int | None | Unset = UNSET
@@ -70,6 +72,12 @@ class ExperimentRequest:
             budget = UNSET
         else:
             budget = self.budget
+
+        demos: int | None | Unset
+        if isinstance(self.demos, Unset):
+            demos = UNSET
+        else:
+            demos = self.demos
 
         domains: list[str] | Unset = UNSET
         if not isinstance(self.domains, Unset):
@@ -142,6 +150,8 @@ class ExperimentRequest:
         })
         if budget is not UNSET:
             field_dict["budget"] = budget
+        if demos is not UNSET:
+            field_dict["demos"] = demos
         if domains is not UNSET:
             field_dict["domains"] = domains
         if episodes is not UNSET:
@@ -178,6 +188,16 @@ class ExperimentRequest:
             return cast(int | None | Unset, data)
 
         budget = _parse_budget(d.pop("budget", UNSET))
+
+
+        def _parse_demos(data: object) -> int | None | Unset:
+            if data is None:
+                return data
+            if isinstance(data, Unset):
+                return data
+            return cast(int | None | Unset, data)
+
+        demos = _parse_demos(d.pop("demos", UNSET))
 
 
         domains = cast(list[str], d.pop("domains", UNSET))
@@ -303,6 +323,7 @@ class ExperimentRequest:
 
         experiment_request = cls(
             budget=budget,
+            demos=demos,
             domains=domains,
             episodes=episodes,
             expansions=expansions,
