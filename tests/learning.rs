@@ -110,6 +110,7 @@ pub(crate) fn request(
         smoothing: None,
         seed: Some(3),
         continue_from: None,
+        record: None,
     }
 }
 
@@ -238,6 +239,7 @@ async fn a_wrong_model_refined_with_its_counterexamples_reaches_full_coverage_an
                 smoothing: None,
                 seed: None,
                 continue_from: None,
+                record: None,
             },
         )
         .await
@@ -671,6 +673,7 @@ async fn relearning_with_more_episodes_reuses_the_tree_and_refines_only_when_cov
         smoothing: None,
         seed: Some(3),
         continue_from: Some(first.id.clone()),
+        record: None,
     };
     // The same data: the carried tree still covers everything, so nothing is asked.
     let same = learner

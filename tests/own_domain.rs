@@ -654,3 +654,68 @@ fn play_records_what_is_typed_on_a_terminal_and_q_mid_episode_writes_nothing() {
     let report: Value = serde_json::from_slice(&report.stdout).unwrap();
     assert_eq!(report["coverage"], 1.0, "{report}");
 }
+
+/// A learning run over HTTP on a registered domain without demonstrations names `record`
+/// instead of a dataset: the demonstrations are recorded by the domain's demonstrator (rover has
+/// no `expert.rs`: its planner on the true state), stored as a dataset of the caller's, and the
+/// run learns from them. A refused request (a bad count, both a dataset and a recording) leaves
+/// no dataset behind.
+#[tokio::test]
+async fn a_learning_run_records_its_demonstrations_when_it_names_record() {
+    let app = TestApp::start().await;
+    let token = app.user("rita-rover").await;
+    let (status, registered) = app
+        .post(
+            &token,
+            "/v1/domains",
+            json!({"domain_toml": read("domain.toml"), "api": read("api.rs"), "oracle": read("oracle.rs")}),
+        )
+        .await;
+    assert_eq!(status, 201, "{registered}");
+
+    let before = app.checksum().await;
+    for (request, field) in [
+        (
+            json!({"record": {"domain": "rover", "episodes": 0}, "proposer": "tabular"}),
+            Some("record.episodes"),
+        ),
+        (
+            json!({"record": {"domain": "rover"}, "dataset_id": "d", "proposer": "tabular"}),
+            None,
+        ),
+    ] {
+        let (status, body) = app.post(&token, "/v1/learning-runs", request).await;
+        assert!(status.is_client_error(), "{status}: {body}");
+        if let Some(field) = field {
+            assert_eq!(body["field"], field, "{body}");
+        }
+    }
+    assert_eq!(
+        app.checksum().await,
+        before,
+        "a refused request stores nothing"
+    );
+
+    let (status, run) = app
+        .post(
+            &token,
+            "/v1/learning-runs",
+            json!({"record": {"domain": "rover", "episodes": 3, "seed": 4}, "proposer": "tabular"}),
+        )
+        .await;
+    assert_eq!(status, 201, "{run}");
+    let run = finished(&app, &token, run["id"].as_str().unwrap()).await;
+    assert_eq!(run["state"], "succeeded", "{run}");
+    let (_, datasets) = app.get(&token, "/v1/datasets").await;
+    let datasets = datasets["datasets"].as_array().unwrap();
+    assert_eq!(datasets.len(), 1, "{datasets:?}");
+    assert_eq!(datasets[0]["id"], run["dataset_id"], "{run}");
+    assert_eq!(datasets[0]["episodes"], 3, "{datasets:?}");
+    assert!(
+        datasets[0]["name"]
+            .as_str()
+            .unwrap()
+            .contains("recorded by the planner policy (seed 4)"),
+        "{datasets:?}"
+    );
+}

@@ -111,6 +111,7 @@ impl Learner {
             smoothing: turn.smoothing.or(settings.as_ref().map(|s| s.smoothing)),
             seed: turn.seed.or(settings.as_ref().map(|s| s.seed)),
             continue_from: from.map(|r| r.id),
+            record: None,
         };
         self.create_run(user_id, request).await
     }

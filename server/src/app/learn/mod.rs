@@ -13,6 +13,7 @@
 
 pub mod continuation;
 pub mod prompts;
+pub mod record;
 mod run;
 pub use run::{MAX_FIXES, MAX_REASKS};
 pub mod score;
@@ -91,6 +92,10 @@ pub struct RunRequest {
     /// episodes). A kind whose best carried node still covers everything is not refined.
     #[serde(default)]
     pub continue_from: Option<String>,
+    /// Instead of `dataset_id`: demonstrations recorded for this run in a domain's world,
+    /// stored as a new dataset of the caller's.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub record: Option<record::RunRecording>,
 }
 
 fn default_proposer() -> ProposerSpec {
@@ -305,6 +310,17 @@ impl Learner {
     /// has `max_active` runs queued or running (counted in the insert's own transaction, so
     /// concurrent requests cannot pass the limit together).
     pub async fn create_run_within(
+        &self,
+        user_id: &str,
+        request: RunRequest,
+        max_active: Option<usize>,
+    ) -> Result<RunRow, LearnError> {
+        self.create_run_on_recording(user_id, request, max_active)
+            .await
+    }
+
+    /// [`Learner::create_run_within`] once any recording is a dataset.
+    async fn create_run_checked(
         &self,
         user_id: &str,
         request: RunRequest,

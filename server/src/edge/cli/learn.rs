@@ -192,6 +192,7 @@ pub fn learn(args: LearnArgs) -> anyhow::Result<()> {
                         smoothing: args.smoothing,
                         seed: args.seed,
                         continue_from: args.continue_from.clone(),
+                        record: None,
                     };
                     learner.create_run(&user.id, request).await?.id
                 }

@@ -94,6 +94,7 @@ from .revoked import Revoked
 from .rollout_policy import RolloutPolicy
 from .run_link import RunLink
 from .run_list import RunList
+from .run_recording import RunRecording
 from .run_request import RunRequest
 from .run_settings import RunSettings
 from .run_state import RunState
@@ -215,6 +216,7 @@ __all__ = (
     "RolloutPolicy",
     "RunLink",
     "RunList",
+    "RunRecording",
     "RunRequest",
     "RunSettings",
     "RunState",

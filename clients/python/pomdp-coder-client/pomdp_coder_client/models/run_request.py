@@ -17,6 +17,7 @@ from typing import cast
 if TYPE_CHECKING:
   from ..models.proposer_spec_type_2 import ProposerSpecType2
   from ..models.proposer_spec_type_3 import ProposerSpecType3
+  from ..models.run_recording import RunRecording
 
 
 
@@ -45,6 +46,7 @@ class RunRequest:
             proposer (ProposerSpecType0 | ProposerSpecType1 | ProposerSpecType2 | ProposerSpecType3 | Unset): Who proposes
                 the programs of a run, as a request names it.
                 JSON: `"openai"`, `"tabular"`, `{"scripted": "<script text>"}`, `{"replay": "<run id>"}`.
+            record (None | RunRecording | Unset):
             seed (int | None | Unset):
             smoothing (float | None | Unset): C, the Thompson smoothing constant (default 25).
      """
@@ -54,6 +56,7 @@ class RunRequest:
     dataset_id: None | str | Unset = UNSET
     kinds: list[ModelKind] | None | Unset = UNSET
     proposer: ProposerSpecType0 | ProposerSpecType1 | ProposerSpecType2 | ProposerSpecType3 | Unset = UNSET
+    record: None | RunRecording | Unset = UNSET
     seed: int | None | Unset = UNSET
     smoothing: float | None | Unset = UNSET
 
@@ -64,6 +67,7 @@ class RunRequest:
     def to_dict(self) -> dict[str, Any]:
         from ..models.proposer_spec_type_2 import ProposerSpecType2 # noqa: PLC0415
         from ..models.proposer_spec_type_3 import ProposerSpecType3 # noqa: PLC0415
+        from ..models.run_recording import RunRecording # noqa: PLC0415
         budget: int | None | Unset
         if isinstance(self.budget, Unset):
             budget = UNSET
@@ -108,6 +112,14 @@ class RunRequest:
             proposer = self.proposer.to_dict()
 
 
+        record: dict[str, Any] | None | Unset
+        if isinstance(self.record, Unset):
+            record = UNSET
+        elif isinstance(self.record, RunRecording):
+            record = self.record.to_dict()
+        else:
+            record = self.record
+
         seed: int | None | Unset
         if isinstance(self.seed, Unset):
             seed = UNSET
@@ -135,6 +147,8 @@ class RunRequest:
             field_dict["kinds"] = kinds
         if proposer is not UNSET:
             field_dict["proposer"] = proposer
+        if record is not UNSET:
+            field_dict["record"] = record
         if seed is not UNSET:
             field_dict["seed"] = seed
         if smoothing is not UNSET:
@@ -148,6 +162,7 @@ class RunRequest:
     def from_dict(cls: type[T], src_dict: Mapping[str, Any]) -> T:
         from ..models.proposer_spec_type_2 import ProposerSpecType2 # noqa: PLC0415
         from ..models.proposer_spec_type_3 import ProposerSpecType3 # noqa: PLC0415
+        from ..models.run_recording import RunRecording # noqa: PLC0415
         d = dict(src_dict)
         def _parse_budget(data: object) -> int | None | Unset:
             if data is None:
@@ -248,6 +263,26 @@ class RunRequest:
         proposer = _parse_proposer(d.pop("proposer", UNSET))
 
 
+        def _parse_record(data: object) -> None | RunRecording | Unset:
+            if data is None:
+                return data
+            if isinstance(data, Unset):
+                return data
+            try:
+                if not isinstance(data, dict):
+                    raise TypeError()
+                record_type_0 = RunRecording.from_dict(data)
+
+
+
+                return record_type_0
+            except (TypeError, ValueError, AttributeError, KeyError):
+                pass
+            return cast(None | RunRecording | Unset, data)
+
+        record = _parse_record(d.pop("record", UNSET))
+
+
         def _parse_seed(data: object) -> int | None | Unset:
             if data is None:
                 return data
@@ -274,6 +309,7 @@ class RunRequest:
             dataset_id=dataset_id,
             kinds=kinds,
             proposer=proposer,
+            record=record,
             seed=seed,
             smoothing=smoothing,
         )

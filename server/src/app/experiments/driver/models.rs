@@ -352,6 +352,7 @@ impl Drive<'_> {
                 smoothing: self.spec.smoothing,
                 seed: Some(seed as u64),
                 continue_from: continue_from.clone(),
+                record: None,
             },
             RunPlan::Replay { run_id } => RunRequest {
                 dataset_id: None,
@@ -361,6 +362,7 @@ impl Drive<'_> {
                 smoothing: None,
                 seed: None,
                 continue_from: None,
+                record: None,
             },
             RunPlan::Again {
                 dataset_id,
