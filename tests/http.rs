@@ -1528,7 +1528,15 @@ async fn metrics_count_live_sessions_their_operations_learning_runs_and_llm_toke
     }
     assert_eq!(summary["state"], "succeeded", "{summary}");
     assert!(seen_running, "the running run never showed in /metrics");
-    let text = metrics_of(&client, base).await;
+    // The gauge falls when the drive's task has ended, just after its final state is stored.
+    let mut text = metrics_of(&client, base).await;
+    for _ in 0..100 {
+        if metric(&text, "pomdp_coder_running_learning_runs") == Some(0.0) {
+            break;
+        }
+        tokio::time::sleep(Duration::from_millis(50)).await;
+        text = metrics_of(&client, base).await;
+    }
     assert_eq!(
         metric(&text, "pomdp_coder_running_learning_runs"),
         Some(0.0),
