@@ -10,7 +10,6 @@ use serde_json::Value;
 use utoipa::ToSchema;
 
 use crate::domain::dataset::{self, Episode, WireStep};
-use crate::domain::Domain;
 use crate::guest::builder::{Outcome, ProgramFailure};
 use crate::guest::outcomes::{distribution, Effort};
 use crate::guest::sandbox::{GuestInstance, Program, RunFailure};
@@ -20,17 +19,9 @@ use crate::logic::schema::ModelKindSchema;
 
 /// Submitted source read as an LLM's reply is (the one reading of untrusted source, whatever
 /// its entry): the source to validate and what reading changed, or why it is not a program of
-/// `kinds`. Blocking (it parses on the validator's large-stack thread).
+/// `kinds`, against the text of the domain's `api.rs` (a registration's is not a domain yet).
+/// Blocking (it parses on the validator's large-stack thread).
 pub fn read_submitted(
-    domain: &Domain,
-    source: &str,
-    kinds: &[ModelKind],
-) -> Result<(String, Vec<Change>), ReplyProblem> {
-    read_against(&domain.api.source, source, kinds)
-}
-
-/// [`read_submitted`] against the text of a domain's `api.rs`.
-pub fn read_against(
     api_source: &str,
     source: &str,
     kinds: &[ModelKind],

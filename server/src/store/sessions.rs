@@ -47,13 +47,7 @@ impl Store {
         let turn = self.write_turn().await;
         let mut tx = self.pool.begin_with("BEGIN IMMEDIATE").await?;
         if let Some(cap) = cap {
-            let open = unended(&mut tx, &row.user_id).await?;
-            if open as usize >= cap {
-                return Err(StoreError::LimitReached(format!(
-                    "{open} of your sessions are open (not ended), the limit per user is {cap}; \
-                     delete one (DELETE /v1/sessions/ID) or play it to its end to free a slot"
-                )));
-            }
+            check_session_cap(&mut tx, &row.user_id, cap).await?;
         }
         sqlx::query(
             "INSERT INTO sessions (id, user_id, domain, models, settings, seed, world_seed, world_state, \
@@ -105,9 +99,12 @@ impl Store {
     /// How many of `user_id`'s open sessions can still take a step: neither done nor at their
     /// step limit (the resolved `max_steps` of their settings). Ended ones stay readable until
     /// closed but do not count toward the open-session cap.
-    pub async fn unended_sessions(&self, user_id: &str) -> Result<i64, StoreError> {
+    /// Refused ([`StoreError::LimitReached`]) when `user_id` has `cap` sessions not ended: the
+    /// check a create makes before it builds anything ([`Store::insert_session`] makes it again
+    /// where the row is inserted).
+    pub async fn check_session_cap(&self, user_id: &str, cap: usize) -> Result<(), StoreError> {
         let mut connection = self.pool.acquire().await?;
-        unended(&mut connection, user_id).await
+        check_session_cap(&mut connection, user_id, cap).await
     }
 
     pub async fn open_sessions(&self, user_id: &str) -> Result<i64, StoreError> {
@@ -212,16 +209,25 @@ impl Store {
 
 /// The sessions of `user_id` that can still take a step (open, not done, short of their step
 /// limit): what the per-user cap counts.
-async fn unended(
+/// Refused when `user_id` has `cap` sessions not ended (open, not done, short of their step
+/// limit).
+async fn check_session_cap(
     connection: &mut sqlx::SqliteConnection,
     user_id: &str,
-) -> Result<i64, StoreError> {
-    let (n,): (i64,) = sqlx::query_as(
+    cap: usize,
+) -> Result<(), StoreError> {
+    let (open,): (i64,) = sqlx::query_as(
         "SELECT COUNT(*) FROM sessions WHERE user_id = ? AND closed_at IS NULL AND NOT done \
          AND steps < json_extract(settings, '$.max_steps')",
     )
     .bind(user_id)
     .fetch_one(&mut *connection)
     .await?;
-    Ok(n)
+    if open as usize >= cap {
+        return Err(StoreError::LimitReached(format!(
+            "{open} of your sessions are open (not ended), the limit per user is {cap}; \
+             delete one (DELETE /v1/sessions/ID) or play it to its end to free a slot"
+        )));
+    }
+    Ok(())
 }

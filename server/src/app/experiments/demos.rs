@@ -85,6 +85,7 @@ impl Experiments {
             .record_experiment_dataset(&row.id, name, 0, RECORDED, &id)
             .await
             .map_err(failed)?;
+        // Read back as stored, so that this drive learns from exactly what a resumed one reads.
         store.episodes(&id).await.map_err(failed)
     }
 

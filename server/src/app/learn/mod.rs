@@ -233,6 +233,9 @@ pub enum LearnError {
     Domain(#[from] DomainError),
     #[error("run {0} is already being driven by this process")]
     Busy(String),
+    /// The demonstrations a request's `record` asks for cannot be recorded.
+    #[error(transparent)]
+    Demo(#[from] crate::domain::demos::DemoError),
     #[error(transparent)]
     Store(#[from] StoreError),
     #[error("{0}")]

@@ -8,7 +8,7 @@ use serde::{Deserialize, Serialize};
 use utoipa::ToSchema;
 
 use super::{LearnError, Learner, RunRequest};
-use crate::domain::demos::{self, DemoError, Policy, Recording};
+use crate::domain::demos::{self, Policy, Recording};
 use crate::store::learning::RunRow;
 
 /// `record` in a run request: what to record, and where.
@@ -62,11 +62,8 @@ impl Learner {
             record.epsilon,
             record.episodes.unwrap_or(demos::EPISODES),
             record.seed.unwrap_or(0),
-        )
-        .map_err(refused)?;
-        let episodes = demos::record(&self.inner.programs, domain.clone(), recording)
-            .await
-            .map_err(refused)?;
+        )?;
+        let episodes = demos::record(&self.inner.programs, domain.clone(), recording).await?;
         let name = format!(
             "{} demonstrations recorded by the {} policy (seed {}) for a learning run",
             recording.episodes,
@@ -83,22 +80,5 @@ impl Learner {
             store.delete_dataset(user_id, &dataset.id).await?;
         }
         created
-    }
-}
-
-/// A recording that cannot be made, as the request's error naming its field.
-fn refused(e: DemoError) -> LearnError {
-    match e {
-        DemoError::Invalid(field, message) => LearnError::Invalid(
-            match field {
-                "epsilon" => "record.epsilon",
-                "episodes" => "record.episodes",
-                _ => "record",
-            },
-            message,
-        ),
-        DemoError::Unusable(message) => LearnError::Invalid("record.policy", message),
-        DemoError::Failed(..) => LearnError::BadRequest(format!("recording failed: {e}")),
-        DemoError::Service(message) => LearnError::Service(message),
     }
 }

@@ -233,14 +233,7 @@ impl Sessions {
     ) -> Result<SessionView, SessionError> {
         let spec = request.settings(&domain)?;
         if let Some(cap) = cap {
-            let open = self.store.unended_sessions(user_id).await?;
-            if open as usize >= cap {
-                return Err(StoreError::LimitReached(format!(
-                    "{open} of your sessions are open (not ended), the limit per user is {cap}; \
-                     delete one (DELETE /v1/sessions/ID) or play it to its end to free a slot"
-                ))
-                .into());
-            }
+            self.store.check_session_cap(user_id, cap).await?;
         }
         let models = self.models(user_id, &domain, &request.models).await?;
         let world = match &request.world {

@@ -308,8 +308,9 @@ fn read_program(
     kind: guest_sdk::ModelKind,
 ) -> anyhow::Result<(String, Vec<crate::guest::source::reply::Change>)> {
     let text = read_file(path, "program")?;
-    let (source, changes) = crate::app::evaluate::read_submitted(domain, &text, &[kind])
-        .map_err(|problem| anyhow!("{}: {problem}", path.display()))?;
+    let (source, changes) =
+        crate::app::evaluate::read_submitted(&domain.api.source, &text, &[kind])
+            .map_err(|problem| anyhow!("{}: {problem}", path.display()))?;
     for change in &changes {
         eprintln!("{}: read as a reply is: {change}", path.display());
     }

@@ -14,7 +14,7 @@ use utoipa::ToSchema;
 use super::auth::Caller;
 use super::error::{ApiError, ApiJson, ErrorBody};
 use super::AppState;
-use crate::app::evaluate::read_against;
+use crate::app::evaluate::read_submitted;
 use crate::app::sessions::run_blocking;
 use crate::domain::picture::Picture;
 use crate::domain::registry::PublishError;
@@ -268,7 +268,7 @@ pub async fn register(
         Some(text) => {
             let (api, text) = (request.api.clone(), text.clone());
             let (source, changes) =
-                run_blocking(move || read_against(&api, &text, &ModelKind::ALL))
+                run_blocking(move || read_submitted(&api, &text, &ModelKind::ALL))
                     .await?
                     .map_err(|problem| {
                         ApiError::invalid("oracle", format!("oracle.rs: {problem}"))

@@ -37,6 +37,8 @@ impl From<LearnError> for ApiError {
             }
             LearnError::Invalid(field, message) => ApiError::invalid(field, message),
             LearnError::Domain(d) => d.into(),
+            // As the same `record` of `POST /v1/datasets` answers.
+            LearnError::Demo(d) => d.into(),
             LearnError::Busy(m) => ApiError::conflict(m),
             LearnError::Store(StoreError::LimitReached(m)) => {
                 ApiError::too_many("too_many_runs", m)

@@ -18,7 +18,7 @@ use utoipa::ToSchema;
 use super::auth::Caller;
 use super::error::{ApiError, ApiJson, ErrorBody};
 use super::AppState;
-use crate::app::evaluate::{read_against, CoverageAnswer, DistributionAnswer};
+use crate::app::evaluate::{read_submitted, CoverageAnswer, DistributionAnswer};
 use crate::app::sessions::run_blocking;
 use crate::domain::dataset::{self, Episode};
 use crate::domain::Domain;
@@ -87,7 +87,7 @@ async fn read_source(
     source: &str,
 ) -> Result<(String, Vec<Change>), ApiError> {
     let (api, text) = (domain.api.source.clone(), source.to_string());
-    run_blocking(move || read_against(&api, &text, &[kind]))
+    run_blocking(move || read_submitted(&api, &text, &[kind]))
         .await?
         .map_err(|problem| {
             let message = match problem {
