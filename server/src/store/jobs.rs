@@ -146,6 +146,18 @@ pub(crate) async fn check_cap(
 }
 
 impl Store {
+    /// [`check_cap`] outside any insert: a create's early refusal before it does costly work
+    /// (the insert checks again, and that check is the one that holds under concurrency).
+    pub async fn check_job_cap(
+        &self,
+        jobs: Jobs,
+        user_id: &str,
+        cap: Option<usize>,
+    ) -> Result<(), StoreError> {
+        let mut connection = self.pool.acquire().await?;
+        check_cap(&mut connection, jobs, user_id, cap).await
+    }
+
     /// Sets job `id`'s state and error, unless it was cancelled meanwhile (a cancel wins).
     pub async fn set_job_state(
         &self,

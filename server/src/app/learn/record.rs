@@ -9,6 +9,7 @@ use utoipa::ToSchema;
 
 use super::{LearnError, Learner, RunRequest};
 use crate::domain::demos::{self, Policy, Recording};
+use crate::store::jobs::Jobs;
 use crate::store::learning::RunRow;
 
 /// `record` in a run request: what to record, and where.
@@ -55,6 +56,11 @@ impl Learner {
                 "name either `dataset_id` or `record`, not both".into(),
             ));
         }
+        // Refused before the recording's work when the cap is reached already.
+        self.inner
+            .store
+            .check_job_cap(Jobs::LearningRuns, user_id, max_active)
+            .await?;
         let domain = self.domain(user_id, &record.domain)?;
         let recording = Recording::resolve(
             &domain,
