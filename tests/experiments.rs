@@ -168,9 +168,18 @@ fn every_method_runs_a_small_grid_on_common_worlds_with_the_documented_outputs()
                 assert_eq!(r["tokens"].as_i64(), Some(150 * steps));
                 assert_eq!(r["random_actions"], 0);
             }
-            "ours" | "tabular" | "ours-offline" => {
+            "ours" | "ours-offline" => {
                 assert!(
                     r["model_set"].as_str().unwrap().starts_with("sha256:"),
+                    "{r}"
+                );
+            }
+            "tabular" => {
+                assert!(
+                    r["model_set"]
+                        .as_str()
+                        .unwrap()
+                        .starts_with("table:sha256:"),
                     "{r}"
                 );
             }
@@ -1008,8 +1017,9 @@ async fn an_experiment_is_a_job_over_http_with_its_outputs_and_a_killed_server_r
 }
 
 /// A domain folder of the user's own (`--domain-dir`, the rover test domain with demonstrations
-/// recorded by `demos`) runs the learning methods like a built-in domain: the tabular proposer
-/// learns from its demonstrations, and every method plays the same worlds.
+/// recorded by `demos`) runs the learning methods like a built-in domain: the tabular baseline
+/// counts its demonstrations (its tables' sizes reported), and every method plays the same
+/// worlds.
 #[test]
 fn a_domain_folder_runs_the_learning_methods_like_a_built_in_domain() {
     let config = support::config();
@@ -1070,12 +1080,19 @@ fn a_domain_folder_runs_the_learning_methods_like_a_built_in_domain() {
         .all(|e| {
             e["model_set"]
                 .as_str()
-                .is_some_and(|m| m.starts_with("sha256:"))
+                .is_some_and(|m| m.starts_with("table:sha256:"))
+                && e["failure"].is_null()
         });
     assert!(
         learned,
-        "the tabular episodes plan with a learned set: {results}"
+        "the tabular episodes plan with the counted tables: {results}"
     );
+    // The tables' sizes are reported, a row a kind.
+    let tables = results["tables"].as_array().unwrap();
+    assert_eq!(tables.len(), 4, "{results}");
+    assert!(tables
+        .iter()
+        .all(|t| t["domain"] == "rover" && t["samples"].as_u64().unwrap() > 0));
 }
 
 /// A domain folder without demonstrations (the rover test domain as it ships, no

@@ -474,6 +474,83 @@ async fn the_tabular_baseline_covers_its_training_data_only() {
     assert!(err.to_string().contains("LLM_BASE_URL"));
 }
 
+/// The tabular baseline's tables evaluated natively (`guest::table`, what the experiments plan
+/// with) answer as the tabular program written from the same counts answers in the sandbox: the
+/// same draws from the same seed, again after a reseed, and the same exact distributions, for
+/// every kind, on every condition of both halves of the demonstrations (the test half's include
+/// conditions the training half never saw, answered by the fallback). Tiger's listening and its
+/// initial state are stochastic rows; MiniGrid Empty's test half has unseen conditions.
+#[tokio::test]
+async fn the_native_tables_draw_and_enumerate_as_the_tabular_program_does() {
+    use pomdp_coder::guest::model::{ProgramCalls, SandboxModel};
+    use pomdp_coder::guest::table::TableModels;
+    use pomdp_coder::logic::coverage::Split;
+
+    let (_, programs) = shared();
+    for name in ["tiger", "minigrid-empty"] {
+        let domain = support::builtin(name);
+        let (_, wire) = support::demos(&domain).await;
+        let samples = ModelKind::ALL.map(|kind| dataset::samples(kind, &wire));
+        let train = |kind: ModelKind| -> Vec<_> {
+            samples[ModelKind::ALL.iter().position(|k| *k == kind).unwrap()]
+                .iter()
+                .filter(|s| s.split == Split::Train)
+                .cloned()
+                .collect()
+        };
+        let sources: Vec<(ModelKind, String)> = ModelKind::ALL
+            .iter()
+            .map(|&kind| (kind, pomdp_coder::llm::tabular::program(kind, &train(kind))))
+            .collect();
+        let parts: Vec<(ModelKind, &str)> = sources.iter().map(|(k, s)| (*k, s.as_str())).collect();
+        let combined = pomdp_coder::guest::modelset::combine(&parts).unwrap();
+        let program = programs
+            .build(&domain.api, &combined, &ModelKind::ALL)
+            .await
+            .unwrap()
+            .program
+            .unwrap_or_else(|f| panic!("{name}: {}", f.diagnostics()));
+        let tables = Arc::new(TableModels::count(train));
+        let mut guest = SandboxModel::instantiate(&program, 11).unwrap();
+        let mut native = tables.model(11);
+        let (mut unseen, mut stochastic) = (0, 0);
+        for (kind, samples) in ModelKind::ALL.iter().zip(&samples) {
+            let table = tables.table(*kind);
+            for s in samples {
+                unseen += table.rows().all(|(c, _)| c != s.condition.as_slice()) as usize;
+                stochastic += (table.counts(&s.condition).unwrap().len() > 1) as usize;
+                assert_eq!(
+                    native.enumerate(*kind, &s.condition).unwrap(),
+                    guest.enumerate(*kind, &s.condition).unwrap(),
+                    "{name} {kind}"
+                );
+                for _ in 0..3 {
+                    assert_eq!(
+                        native.call(*kind, &s.condition).unwrap(),
+                        guest.call(*kind, &s.condition).unwrap(),
+                        "{name} {kind}"
+                    );
+                }
+            }
+        }
+        guest.reseed(5);
+        native.reseed(5);
+        for (kind, samples) in ModelKind::ALL.iter().zip(&samples) {
+            for s in samples.iter().take(20) {
+                assert_eq!(
+                    native.call(*kind, &s.condition).unwrap(),
+                    guest.call(*kind, &s.condition).unwrap(),
+                    "{name} {kind} after a reseed"
+                );
+            }
+        }
+        match name {
+            "tiger" => assert!(stochastic > 0, "tiger has stochastic rows"),
+            _ => assert!(unseen > 0, "{name}'s test half has unseen conditions"),
+        }
+    }
+}
+
 /// A real `pomdp-coder learn` child killed with SIGKILL mid-run, then resumed to the end: no
 /// node lost or duplicated, and no answered exchange asked again.
 #[test]

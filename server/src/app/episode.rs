@@ -29,6 +29,7 @@ use crate::domain::world::SeededWorld;
 use crate::domain::Domain;
 use crate::guest::model::SandboxModel;
 use crate::guest::sandbox::{GuestInstance, Program, RunFailure};
+use crate::guest::table::TableModel;
 use crate::logic::plan::{self, Belief, FilterSettings, Model, Plan, PlannerChoice, UpdateOutcome};
 use crate::logic::seeds::{self, Draw};
 use crate::logic::settings::EpisodeSettings;
@@ -42,6 +43,12 @@ pub trait SeededModel: Model<Error = RunFailure> {
 impl SeededModel for SandboxModel {
     fn reseed(&mut self, seed: u64) {
         SandboxModel::reseed(self, seed);
+    }
+}
+
+impl SeededModel for TableModel {
+    fn reseed(&mut self, seed: u64) {
+        TableModel::reseed(self, seed);
     }
 }
 

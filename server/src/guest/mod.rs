@@ -15,3 +15,4 @@ pub mod outcomes;
 pub mod sandbox;
 pub mod setup;
 pub mod source;
+pub mod table;

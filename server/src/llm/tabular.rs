@@ -1,19 +1,21 @@
 //! The paper's tabular baseline as a proposer: a program whose model function looks its
-//! condition up in a table of the training counts and draws an outcome in proportion to them.
-//! It covers what it saw and nothing else: a condition it never saw gets the most frequent
-//! training outcome.
+//! condition up in a table of the training counts (`logic::coverage::table::CountTable`, written
+//! out as constants) and draws an outcome in proportion to them. It covers what it saw and
+//! nothing else: a condition it never saw gets the most frequent training outcome. The
+//! experiments evaluate the same counts natively instead (`guest::table`): large tables pass the
+//! limit on untrusted source, and a table the server counted is not untrusted code.
 //!
 //! The table holds canonical wire bytes, so the program is the same for every domain: it encodes
 //! its arguments with `guest_sdk::wire::encode` (the condition's bytes are the concatenation of
 //! its parts') and decodes the chosen outcome with `guest_sdk::wire::decode`.
 
-use std::collections::BTreeMap;
 use std::fmt::Write;
 use std::time::Instant;
 
 use guest_sdk::ModelKind;
 
 use super::{Answer, Ask, ProposeError, Proposer};
+use crate::logic::coverage::table::CountTable;
 use crate::logic::coverage::Sample;
 
 /// The tabular proposer.
@@ -62,30 +64,16 @@ fn bytes(b: &[u8]) -> String {
     format!("&[{}]", items.join(", "))
 }
 
-/// The lookup-table program of `kind` over `train`.
+/// The lookup-table program of `kind` over `train` (the counts of `CountTable`, written out).
 pub fn program(kind: ModelKind, train: &[Sample]) -> String {
-    let mut table: BTreeMap<&[u8], BTreeMap<&[u8], u64>> = BTreeMap::new();
-    let mut totals: BTreeMap<&[u8], u64> = BTreeMap::new();
-    for s in train {
-        *table
-            .entry(&s.condition)
-            .or_default()
-            .entry(&s.outcome)
-            .or_default() += 1;
-        *totals.entry(&s.outcome).or_default() += 1;
-    }
-    // The most frequent outcome (the smallest bytes on a tie), for conditions never seen.
-    let fallback = totals
-        .iter()
-        .max_by(|a, b| a.1.cmp(b.1).then_with(|| b.0.cmp(a.0)))
-        .map(|(o, _)| *o);
+    let table = CountTable::count(train);
     let mut out = String::new();
     out.push_str(
         "// The tabular baseline: the training counts, condition -> [(outcome, count)],\n",
     );
     out.push_str("// in canonical wire bytes.\n");
     out.push_str("const TABLE: &[(&[u8], &[(&[u8], f64)])] = &[\n");
-    for (condition, outcomes) in &table {
+    for (condition, outcomes) in table.rows() {
         let entries: Vec<String> = outcomes
             .iter()
             .map(|(o, c)| format!("({}, {}.0)", bytes(o), c))
@@ -98,7 +86,7 @@ pub fn program(kind: ModelKind, train: &[Sample]) -> String {
         );
     }
     out.push_str("];\n\n");
-    match fallback {
+    match table.fallback() {
         Some(f) => {
             let _ = writeln!(out, "const FALLBACK: Option<&[u8]> = Some({});\n", bytes(f));
         }

@@ -70,6 +70,23 @@ pub struct ExperimentRunRow {
     pub wall_ms: i64,
 }
 
+/// One kind's table of the tabular baseline an experiment counted for a domain.
+#[derive(Clone, Debug, PartialEq, Serialize, sqlx::FromRow)]
+pub struct ExperimentTableRow {
+    pub experiment_id: String,
+    pub domain: String,
+    pub kind: String,
+    pub digest: String,
+    pub conditions: i64,
+    pub entries: i64,
+    pub samples: i64,
+    pub bytes: i64,
+    pub train_coverage: Option<f64>,
+    pub test_coverage: Option<f64>,
+    /// Counting the domain's four tables (the same in each of its rows).
+    pub wall_ms: i64,
+}
+
 /// A direct-LLM exchange.
 #[derive(Clone, Debug, PartialEq, Serialize, sqlx::FromRow)]
 pub struct ActionExchangeRow {
@@ -363,6 +380,47 @@ impl Store {
         .execute(&self.pool)
         .await?;
         Ok(())
+    }
+
+    /// Records the tabular tables counted for a domain (kept as first recorded: the counts of
+    /// the same demonstrations are the same).
+    pub async fn record_experiment_tables(
+        &self,
+        rows: &[ExperimentTableRow],
+    ) -> Result<(), StoreError> {
+        let mut tx = self.pool.begin_with("BEGIN IMMEDIATE").await?;
+        for r in rows {
+            sqlx::query(
+                "INSERT INTO experiment_tables (experiment_id, domain, kind, digest, conditions, \
+                 entries, samples, bytes, train_coverage, test_coverage, wall_ms) \
+                 VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?) ON CONFLICT DO NOTHING",
+            )
+            .bind(&r.experiment_id)
+            .bind(&r.domain)
+            .bind(&r.kind)
+            .bind(&r.digest)
+            .bind(r.conditions)
+            .bind(r.entries)
+            .bind(r.samples)
+            .bind(r.bytes)
+            .bind(r.train_coverage)
+            .bind(r.test_coverage)
+            .bind(r.wall_ms)
+            .execute(&mut *tx)
+            .await?;
+        }
+        tx.commit().await?;
+        Ok(())
+    }
+
+    /// The tabular tables an experiment counted, by domain and kind.
+    pub async fn experiment_tables(&self, id: &str) -> Result<Vec<ExperimentTableRow>, StoreError> {
+        Ok(sqlx::query_as::<_, ExperimentTableRow>(
+            "SELECT * FROM experiment_tables WHERE experiment_id = ? ORDER BY domain, kind",
+        )
+        .bind(id)
+        .fetch_all(&self.pool)
+        .await?)
     }
 
     /// Adds `ms` to the learning time of the run recorded under (domain, seed, role, after).

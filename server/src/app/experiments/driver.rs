@@ -42,6 +42,7 @@ use crate::domain::Domain;
 use crate::guest::model::SandboxModel;
 use crate::guest::modelset::ModelSetError;
 use crate::guest::sandbox::{Program, RunFailure};
+use crate::guest::table::TableModels;
 use crate::logic::settings::EpisodeSettings;
 use crate::store::experiments::{EpisodeRow, ExperimentRow, ExperimentRunRow};
 use crate::store::jobs::Jobs;
@@ -69,8 +70,6 @@ enum Role {
     /// From the demonstrations, with the experiment's proposer (ours' first model set, and
     /// ours-offline's only one).
     Offline,
-    /// The tabular baseline, from the demonstrations.
-    Tabular,
     /// Ours after an episode: the demonstrations and ours' episodes so far.
     Ours,
     /// Ours-online after an episode: its episodes so far.
@@ -81,7 +80,6 @@ impl Role {
     fn name(self) -> &'static str {
         match self {
             Role::Offline => "offline",
-            Role::Tabular => "tabular",
             Role::Ours => "ours",
             Role::OursOnline => "ours-online",
         }
@@ -92,8 +90,8 @@ impl Role {
 struct Learned {
     run_id: String,
     model_set_id: String,
-    /// `Err`: the model set does not build (e.g. a tabular table past the source limit): each
-    /// episode that would plan with it counts as failed, with the reason.
+    /// `Err`: the model set does not build: each episode that would plan with it counts as
+    /// failed, with the reason.
     program: Result<Arc<Program>, String>,
     /// Names the model set by its programs, the same in a replay.
     digest: String,
@@ -146,6 +144,14 @@ struct Played {
     planner: Duration,
 }
 
+/// What an episode plans and filters with: a built program, or the tabular baseline's tables
+/// (evaluated natively, with the domain's oracle as the codec).
+#[derive(Clone)]
+enum Models {
+    Program(Arc<Program>),
+    Tables(Arc<TableModels>),
+}
+
 /// An episode that ran, with its wall time and its time in planner calls.
 struct Timed {
     result: EpisodeResult,
@@ -172,6 +178,8 @@ struct Drive<'a> {
     /// (domain, seed, role) → dataset id.
     datasets: OnceMap<(String, usize, &'static str), String>,
     uniform: OnceMap<String, Arc<Program>>,
+    /// Domain → the tabular baseline's tables of its demonstrations.
+    tables: OnceMap<String, Arc<TableModels>>,
 }
 
 /// Forgets an experiment's live cells when its drive ends, however it ends.
@@ -340,6 +348,7 @@ impl<'a> Drive<'a> {
             learned: Mutex::default(),
             datasets: Mutex::default(),
             uniform: Mutex::default(),
+            tables: Mutex::default(),
         })
     }
 
@@ -512,16 +521,19 @@ impl<'a> Drive<'a> {
         Ok(match cell.method {
             Method::Oracle => {
                 let result = self
-                    .plan(dc, dc.oracle.clone(), ws)
+                    .plan(dc, Models::Program(dc.oracle.clone()), ws)
                     .await?
                     .map_err(|f| Stop::Failed(format!("the oracle failed while running: {f}")))?;
                 named(result, "oracle")
             }
             Method::UniformPrior => {
                 let program = self.uniform_prior(dc).await?;
-                let result = self.plan(dc, program, ws).await?.map_err(|f| {
-                    Stop::Failed(format!("the uniform prior failed while running: {f}"))
-                })?;
+                let result = self
+                    .plan(dc, Models::Program(program), ws)
+                    .await?
+                    .map_err(|f| {
+                        Stop::Failed(format!("the uniform prior failed while running: {f}"))
+                    })?;
                 named(result, "uniform-prior")
             }
             Method::Random => named(self.act(dc, ws, RandomPolicy).await?.0, "random"),
@@ -543,8 +555,19 @@ impl<'a> Drive<'a> {
                 }
             }
             Method::Tabular => {
-                let learned = self.tabular(&cell.domain, cell.seed).await?;
-                self.planned(dc, &learned, ws, k == 0, false).await?
+                let tables = self.tables(dc).await?;
+                let start = Instant::now();
+                let ran = self.plan(dc, Models::Tables(tables.clone()), ws).await?;
+                let (result, wall, planner) = outcome(ran, start);
+                Played {
+                    result,
+                    models: tables.digest().to_string(),
+                    model_set_id: None,
+                    llm_calls: 0,
+                    tokens: 0,
+                    wall,
+                    planner,
+                }
             }
             Method::OursOffline => {
                 let learned = self.offline(&cell.domain, cell.seed).await?;
@@ -580,14 +603,10 @@ impl<'a> Drive<'a> {
     ) -> Result<Played, Stop> {
         let start = Instant::now();
         let (result, wall, planner) = match &learned.program {
-            Ok(program) => match self.plan(dc, program.clone(), ws).await? {
-                Ok(ran) => (Ok(ran.result), ran.wall, ran.planner),
-                Err(f) => (
-                    Err(format!("the learned models failed while running: {f}")),
-                    start.elapsed(),
-                    Duration::ZERO,
-                ),
-            },
+            Ok(program) => outcome(
+                self.plan(dc, Models::Program(program.clone()), ws).await?,
+                start,
+            ),
             Err(e) => (Err(e.clone()), Duration::ZERO, Duration::ZERO),
         };
         let (llm_calls, tokens) = if counted && asks {
@@ -611,26 +630,36 @@ impl<'a> Drive<'a> {
     async fn plan(
         &self,
         dc: &DomainCtx,
-        models: Arc<Program>,
+        models: Models,
         ws: u64,
     ) -> Result<Result<Timed, RunFailure>, Stop> {
         let (domain, world, settings) = (dc.domain.clone(), dc.oracle.clone(), dc.settings);
         tokio::task::spawn_blocking(move || {
             let start = Instant::now();
-            // The episode reseeds the model before every draw.
-            let mut model = SandboxModel::instantiate(&models, 0)?;
-            let mut codec = models.instantiate(0)?;
             let mut planner = Duration::ZERO;
-            let result = episode::run_episode_on(
-                &domain,
-                &world,
-                &mut model,
-                &mut codec,
-                &settings,
-                ws,
-                |_| {},
-                |d| planner += d,
-            )?;
+            // The episode reseeds the model before every draw.
+            let result = match &models {
+                Models::Program(program) => episode::run_episode_on(
+                    &domain,
+                    &world,
+                    &mut SandboxModel::instantiate(program, 0)?,
+                    &mut program.instantiate(0)?,
+                    &settings,
+                    ws,
+                    |_| {},
+                    |d| planner += d,
+                )?,
+                Models::Tables(tables) => episode::run_episode_on(
+                    &domain,
+                    &world,
+                    &mut tables.model(0),
+                    &mut world.instantiate(0)?,
+                    &settings,
+                    ws,
+                    |_| {},
+                    |d| planner += d,
+                )?,
+            };
             Ok(Timed {
                 result,
                 wall: start.elapsed(),
@@ -719,5 +748,21 @@ impl<'a> Drive<'a> {
         );
         let (result, policy) = self.act(dc, ws, policy).await?;
         Ok((result, policy.calls as i64, policy.tokens))
+    }
+}
+
+/// An episode's result, wall time and planner time from how its models ran (a failure counts as
+/// an episode with return 0, with the reason).
+fn outcome(
+    ran: Result<Timed, RunFailure>,
+    start: Instant,
+) -> (Result<EpisodeResult, String>, Duration, Duration) {
+    match ran {
+        Ok(ran) => (Ok(ran.result), ran.wall, ran.planner),
+        Err(f) => (
+            Err(format!("the learned models failed while running: {f}")),
+            start.elapsed(),
+            Duration::ZERO,
+        ),
     }
 }

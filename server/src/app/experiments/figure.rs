@@ -338,6 +338,7 @@ mod tests {
             nodes: vec![],
             coverage: vec![],
             episode_time: vec![],
+            tables: vec![],
             learning_time: vec![],
         };
         let svg = render(&doc);

@@ -3,6 +3,7 @@
 //! [`ResultsDocument`] and status ([`Outputs`]), served over HTTP and written by the command
 //! line. CSV goes through the `csv` crate; every column is documented in the README.
 
+use guest_sdk::ModelKind;
 use std::path::{Path, PathBuf};
 
 use super::figure;
@@ -441,6 +442,18 @@ pub fn report_md(doc: &ResultsDocument, ctx: &ReportContext<'_>) -> String {
             .replace("\n## tabular", "\n### tabular"),
     );
 
+    if !doc.tables.is_empty() {
+        t.push_str("\n## The tabular baseline's tables\n\nThe training counts of each kind, evaluated natively by the server (counted tables are data, not untrusted code): distinct conditions, distinct (condition, outcome) entries, training samples counted, and the bytes of their canonical encodings.\n\n| domain | kind | conditions | entries | samples | bytes |\n|---|---|---|---|---|---|\n");
+        for kind in ModelKind::ALL {
+            for s in doc.tables.iter().filter(|s| s.kind == kind.name()) {
+                t.push_str(&format!(
+                    "| {} | {} | {} | {} | {} | {} |\n",
+                    s.domain, s.kind, s.conditions, s.entries, s.samples, s.bytes
+                ));
+            }
+        }
+    }
+
     t.push_str("\n## Where the time goes\n\nEpisodes (wall time of each, from its first step to being stored; the planner's share is its calls; the rest is the belief filter, the simulated world, the model's guest calls outside the planner and the store):\n\n| domain | method | episodes | steps | seconds | per episode | planner per step | rest per step |\n|---|---|---|---|---|---|---|---|\n");
     for e in &doc.episode_time {
         let per_step = |s: f64| {
@@ -483,7 +496,7 @@ pub fn report_md(doc: &ResultsDocument, ctx: &ReportContext<'_>) -> String {
     for method in spec.methods() {
         t.push_str(&format!("- `{method}`: {}.\n", method.description()));
     }
-    t.push_str("\nEvery row of `results.csv` names the model set it planned with by the digest of its programs (`results.json` maps each digest to the stored model sets).\n");
+    t.push_str("\nEvery row of `results.csv` names the model set it planned with by the digest of its programs (`results.json` maps each digest to the stored model sets); the tabular baseline's rows name its tables by the digest of their counts (`table:sha256:…`).\n");
     t
 }
 

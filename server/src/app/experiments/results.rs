@@ -117,6 +117,21 @@ pub struct EpisodeTime {
     pub planner_seconds: f64,
 }
 
+/// The size of one (domain, kind)'s table of the tabular baseline.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, ToSchema)]
+pub struct TableStat {
+    pub domain: String,
+    pub kind: String,
+    /// Distinct conditions.
+    pub conditions: usize,
+    /// Distinct (condition, outcome) pairs.
+    pub entries: usize,
+    /// Training samples counted.
+    pub samples: usize,
+    /// Bytes of the conditions and outcomes kept (canonical wire bytes).
+    pub bytes: usize,
+}
+
 /// Where one (domain, role)'s learning time went.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize, ToSchema)]
 pub struct LearningTime {
@@ -148,6 +163,8 @@ pub struct ResultsDocument {
     pub summary: Vec<SummaryRow>,
     pub nodes: Vec<NodeStat>,
     pub coverage: Vec<CoverageStat>,
+    /// The tabular baseline's tables, evaluated natively.
+    pub tables: Vec<TableStat>,
     pub episode_time: Vec<EpisodeTime>,
     pub learning_time: Vec<LearningTime>,
 }
@@ -385,6 +402,43 @@ impl Experiments {
                 }
             }
         }
+        // The tabular baseline's tables (an experiment made before they were counted natively
+        // has a tabular learning run instead, read above).
+        let mut tables = Vec::new();
+        for t in store.experiment_tables(id).await? {
+            for (split, value) in [("train", t.train_coverage), ("test", t.test_coverage)] {
+                if let Some(v) = value {
+                    coverage
+                        .entry((
+                            t.domain.clone(),
+                            Method::Tabular.name().to_string(),
+                            t.kind.clone(),
+                            split.to_string(),
+                        ))
+                        .or_default()
+                        .push(v);
+                }
+            }
+            if !learning_time
+                .iter()
+                .any(|l| l.domain == t.domain && l.role == "tabular")
+            {
+                learning_time.push(LearningTime {
+                    domain: t.domain.clone(),
+                    role: "tabular".into(),
+                    runs: 1,
+                    seconds: t.wall_ms as f64 / 1000.0,
+                });
+            }
+            tables.push(TableStat {
+                domain: t.domain,
+                kind: t.kind,
+                conditions: t.conditions as usize,
+                entries: t.entries as usize,
+                samples: t.samples as usize,
+                bytes: t.bytes as usize,
+            });
+        }
         let mut nodes = Vec::new();
         for (phase, table) in [("offline", &offline_nodes), ("online", &online_nodes)] {
             for ((domain, kind), values) in table {
@@ -428,6 +482,7 @@ impl Experiments {
             summary,
             nodes,
             coverage,
+            tables,
             episode_time,
             learning_time,
         }))

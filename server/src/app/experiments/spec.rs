@@ -29,7 +29,8 @@ pub enum Method {
     /// The oracle with a hand-made initial model that puts the object uniformly where it can be
     /// (`uniform_prior.rs` in the domain's folder).
     UniformPrior,
-    /// The tabular proposer's lookup tables for every kind, planned with the domain's planner.
+    /// The training counts of every kind (the tabular baseline's tables, evaluated natively),
+    /// planned with the domain's planner.
     Tabular,
     /// Observation history → the majority demonstrated action; random on an unseen history.
     BehaviorCloning,
@@ -87,7 +88,7 @@ impl Method {
             Method::OursOffline => "learned once from the demonstrations, never updated",
             Method::OursOnline => "no demonstrations: the first episode acts at random, then learning on the episodes collected so far",
             Method::UniformPrior => "the oracle's transition, observation and reward with a hand-made initial model that puts the object uniformly on the cells where it can be",
-            Method::Tabular => "the tabular proposer's lookup tables of the training counts for every kind, planned with the domain's planner",
+            Method::Tabular => "the training counts of every kind (the tabular baseline's lookup tables, evaluated natively), planned with the domain's planner",
             Method::BehaviorCloning => "a table from the observation history to the majority demonstrated action; a random action on an unseen history",
             Method::DirectLlm => "the LLM picks every action, asked with the paper's direct-LLM prompt",
             Method::Random => "a uniformly random action at every step",

@@ -93,8 +93,9 @@ pub struct HostState {
     pub fresh_words: bool,
 }
 
-/// The host RNG's words, in the order the guest's pool takes them.
-struct HostWords<'a>(&'a mut ChaCha8Rng);
+/// The host RNG's words, in the order the guest's pool takes them (also how a native model
+/// draws as a guest seeded alike would: `guest::table`).
+pub struct HostWords<'a>(pub &'a mut ChaCha8Rng);
 
 impl Words for HostWords<'_> {
     fn next_u32(&mut self) -> u32 {

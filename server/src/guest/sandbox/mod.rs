@@ -20,7 +20,7 @@ use serde::Serialize;
 use wasmtime::{Engine, ExternType, InstancePre, Linker, Module, ValType};
 
 use crate::guest::setup::SandboxLimits;
-pub use draws::HostState;
+pub use draws::{HostState, HostWords};
 pub use instance::{ConditionRunner, GuestInstance};
 
 /// How often the epoch advances (the granularity of call deadlines).

@@ -5,6 +5,7 @@
 //! IO crates.
 
 pub mod distribution;
+pub mod table;
 
 use std::collections::HashMap;
 

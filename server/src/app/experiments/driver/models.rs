@@ -1,11 +1,15 @@
 //! The models an experiment's cells plan with, provided by role: the oracle with the domain's
-//! hand-made initial model (`uniform-prior`), the learning runs of each role (`offline` for ours
-//! and ours-offline, `tabular`, `ours` and `ours-online` after each episode, learning again from
+//! hand-made initial model (`uniform-prior`), the tabular baseline's tables of the
+//! demonstrations (counted natively, once per domain), the learning runs of each role (`offline`
+//! for ours and ours-offline, `ours` and `ours-online` after each episode, learning again from
 //! the cell's episodes through `Learner::keep_learning`), found by role before they are made
 //! (a run made by a process that stopped before recording it is found again by its dataset,
 //! proposer and the run it continues), each driven to its end and built into a model set.
 
 use super::*;
+use crate::domain::dataset;
+use crate::logic::coverage::{self, Distribution, Split};
+use crate::store::experiments::ExperimentTableRow;
 use crate::store::learning::ModelSetPrograms;
 
 impl Drive<'_> {
@@ -98,13 +102,44 @@ impl Drive<'_> {
         self.learned(domain, seed, Role::Offline, -1, plan).await
     }
 
-    pub(super) async fn tabular(&self, domain: &str, seed: usize) -> Result<Arc<Learned>, Stop> {
-        let plan = RunPlan::New {
-            dataset_id: self.dataset(domain, seed, "demos").await?,
-            proposer: ProposerSpec::Tabular,
-            continue_from: None,
-        };
-        self.learned(domain, seed, Role::Tabular, -1, plan).await
+    /// The tabular baseline's tables of the domain's demonstrations (the training half of each
+    /// kind's samples, as the tabular proposer counts them), counted once per drive and recorded
+    /// with their sizes and coverage.
+    pub(super) async fn tables(&self, dc: &DomainCtx) -> Result<Arc<TableModels>, Stop> {
+        let domain = dc.domain.name().to_string();
+        let cell = once(&self.tables, &domain);
+        cell.get_or_try_init(|| async {
+            let start = Instant::now();
+            let (oracle, demos) = (dc.oracle.clone(), dc.demos.clone());
+            let counted = tokio::task::spawn_blocking(move || count_tables(&oracle, &demos))
+                .await
+                .map_err(|e| Stop::Service(ExperimentError::Service(e.to_string())))?
+                .map_err(|e| Stop::Failed(format!("{domain}: the demonstrations: {e}")))?;
+            let (tables, coverage) = counted;
+            let wall_ms = start.elapsed().as_millis() as i64;
+            let rows: Vec<ExperimentTableRow> = tables
+                .sizes()
+                .into_iter()
+                .zip(coverage)
+                .map(|((kind, size), (train, test))| ExperimentTableRow {
+                    experiment_id: self.id().to_string(),
+                    domain: domain.clone(),
+                    kind: kind.name().to_string(),
+                    digest: tables.digest().to_string(),
+                    conditions: size.conditions as i64,
+                    entries: size.entries as i64,
+                    samples: size.samples as i64,
+                    bytes: size.bytes as i64,
+                    train_coverage: train,
+                    test_coverage: test,
+                    wall_ms,
+                })
+                .collect();
+            self.x.inner.store.record_experiment_tables(&rows).await?;
+            Ok::<_, Stop>(Arc::new(tables))
+        })
+        .await
+        .cloned()
     }
 
     /// The run made after episode `after` of an online cell: its dataset brought up to the
@@ -482,4 +517,50 @@ fn digest(programs: &ModelSetPrograms) -> String {
         hasher.update([0]);
     }
     format!("sha256:{}", &hex::encode(hasher.finalize())[..16])
+}
+
+/// The tables of `demos` (encoded with the domain's codec, `oracle`), and each kind's coverage of
+/// the training and test halves, in `ModelKind::ALL` order.
+#[allow(clippy::type_complexity)]
+fn count_tables(
+    oracle: &Program,
+    demos: &[Episode],
+) -> Result<(TableModels, Vec<(Option<f64>, Option<f64>)>), String> {
+    let mut codec = oracle.instantiate(0).map_err(|e| e.to_string())?;
+    let wire = dataset::encode(&mut codec, demos, &[]).map_err(|e| e.to_string())?;
+    let samples = ModelKind::ALL.map(|kind| dataset::samples(kind, &wire));
+    let position = |kind: ModelKind| ModelKind::ALL.iter().position(|k| *k == kind);
+    let tables = TableModels::count(|kind| {
+        samples[position(kind).expect("every kind is in ALL")]
+            .iter()
+            .filter(|s| s.split == Split::Train)
+            .cloned()
+            .collect()
+    });
+    let coverage = ModelKind::ALL
+        .iter()
+        .zip(&samples)
+        .map(|(&kind, samples)| {
+            let table = tables.table(kind);
+            let report = coverage::score(
+                samples,
+                |condition| {
+                    Ok::<_, ()>(match table.distribution(condition) {
+                        Some(outcomes) => Distribution::Exact {
+                            paths: outcomes.len(),
+                            probabilities: outcomes.into_iter().collect(),
+                        },
+                        None => Distribution::Exact {
+                            paths: 0,
+                            probabilities: Default::default(),
+                        },
+                    })
+                },
+                0,
+            )
+            .expect("a table always answers");
+            (report.train_coverage, report.test_coverage)
+        })
+        .collect();
+    Ok((tables, coverage))
 }
