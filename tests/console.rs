@@ -1857,3 +1857,162 @@ async fn an_experiment_started_from_the_form_by_keyboard_runs_to_its_figure() {
         ])
         .await;
 }
+
+/// The results figure, rendered by the headless browser as a reader sees it: on three grids
+/// (the nine built-in domains with bars far below the axis's floor, far above the oracle and
+/// with wide whiskers; one domain; a long domain name first) every domain label lies below the
+/// plot area and overlaps no bar, no cut-off value and no other label, every text lies inside
+/// the picture, the picture's height is fitted to its content (no more than 30 px empty below
+/// it), and the caption names the proposer and the seeds.
+#[tokio::test]
+async fn the_results_figure_keeps_its_labels_outside_the_plot_and_fits_its_height() {
+    use pomdp_coder::app::experiments::figure;
+    use pomdp_coder::app::experiments::results::ResultsDocument;
+
+    let nine = [
+        "tiger",
+        "rocksample",
+        "minigrid-empty",
+        "minigrid-corners",
+        "minigrid-lava",
+        "minigrid-unlock",
+        "minigrid-rooms",
+        "object-search-small",
+        "object-search-large",
+    ];
+    let methods = ["oracle", "uniform-prior", "tabular", "behavior-cloning", "random"];
+    // (domain, method) → (mean, standard error): extremes on every domain.
+    let value = |d: usize, m: usize| match (d + m) % 5 {
+        0 => (1.0, 0.02),
+        1 => (-3.5, 0.4),
+        2 => (1.6, 0.3),
+        3 => (-0.9, 0.35),
+        _ => (0.0, 0.0),
+    };
+    let grids: Vec<(Vec<&str>, Vec<&str>)> = vec![
+        (nine.to_vec(), methods.to_vec()),
+        (vec!["tiger"], vec!["oracle", "random"]),
+        (
+            vec!["a-domain-of-a-lab-with-a-long-name", "tiger", "rocksample"],
+            vec!["oracle", "tabular", "random"],
+        ),
+    ];
+    let browser = Browser::start().await;
+    for (n, (domains, methods)) in grids.iter().enumerate() {
+        let mut summary = Vec::new();
+        for (d, domain) in domains.iter().enumerate() {
+            for (m, method) in methods.iter().enumerate() {
+                let (mean, se) = if *method == "oracle" {
+                    (1.0, 0.05)
+                } else {
+                    value(d, m)
+                };
+                summary.push(json!({
+                    "domain": domain, "method": method, "mean_normalized_return": mean,
+                    "standard_error": se, "success_rate": 0.5, "episodes": 50,
+                    "mean_discounted_return": mean, "random_actions": 0, "failures": 0,
+                }));
+            }
+        }
+        let doc: ResultsDocument = serde_json::from_value(json!({
+            "experiment_id": "e", "state": "succeeded", "proposer": "none",
+            "proposer_label": "none (no method asks a proposer)",
+            "grid": domains.iter().map(|d| json!({"domain": d, "methods": methods})).collect::<Vec<_>>(),
+            "seeds": 5, "episodes_per_seed": 10, "normalizers": [], "model_sets": {},
+            "episodes": [], "summary": summary, "nodes": [], "coverage": [], "tables": [],
+            "episode_time": [], "learning_time": [],
+        }))
+        .unwrap();
+        let dir = support::project_dir().join("target/console");
+        std::fs::create_dir_all(&dir).unwrap();
+        let path = dir.join(format!("figure-{n}.svg"));
+        std::fs::write(&path, figure::render(&doc)).unwrap();
+        browser
+            .client
+            .goto(&format!("file://{}", path.display()))
+            .await
+            .unwrap();
+        browser
+            .until("document.querySelector('.plot-area')", "drew the figure")
+            .await;
+        let drawn = browser
+            .eval(
+                "(() => {
+                    const box = e => { const r = e.getBoundingClientRect(); return [r.left, r.top, r.right, r.bottom]; };
+                    const all = css => [...document.querySelectorAll(css)].map(box);
+                    const svg = document.documentElement;
+                    return {
+                        width: svg.width.baseVal.value, height: svg.height.baseVal.value,
+                        plot: box(document.querySelector('.plot-area')),
+                        bars: all('.bar'), cuts: all('.cut'), labels: all('.x-label'),
+                        texts: all('text'), legend: all('.legend-entry'),
+                        caption: [...document.querySelectorAll('.caption')].map(e => e.textContent),
+                    };
+                })()",
+            )
+            .await;
+        let boxes = |key: &str| -> Vec<[f64; 4]> {
+            drawn[key]
+                .as_array()
+                .unwrap()
+                .iter()
+                .map(|b| serde_json::from_value(b.clone()).unwrap())
+                .collect()
+        };
+        let overlap =
+            |a: &[f64; 4], b: &[f64; 4]| a[0] < b[2] && b[0] < a[2] && a[1] < b[3] && b[1] < a[3];
+        let plot: [f64; 4] = serde_json::from_value(drawn["plot"].clone()).unwrap();
+        let (width, height) = (
+            drawn["width"].as_f64().unwrap(),
+            drawn["height"].as_f64().unwrap(),
+        );
+        let labels = boxes("labels");
+        assert_eq!(labels.len(), domains.len(), "figure {n}: {drawn}");
+        let obstacles: Vec<[f64; 4]> = boxes("bars").into_iter().chain(boxes("cuts")).collect();
+        assert_eq!(
+            boxes("bars").len(),
+            domains.len() * methods.len(),
+            "figure {n}"
+        );
+        for (i, label) in labels.iter().enumerate() {
+            assert!(
+                label[1] >= plot[3],
+                "figure {n}: label {i} {label:?} reaches into the plot area {plot:?}"
+            );
+            for o in &obstacles {
+                assert!(!overlap(label, o), "figure {n}: label {i} {label:?} overlaps {o:?}");
+            }
+            for (j, other) in labels.iter().enumerate().filter(|(j, _)| *j != i) {
+                assert!(
+                    !overlap(label, other),
+                    "figure {n}: labels {i} and {j} overlap"
+                );
+            }
+        }
+        let texts = boxes("texts");
+        for t in &texts {
+            assert!(
+                t[0] >= 0.0 && t[1] >= 0.0 && t[2] <= width && t[3] <= height,
+                "figure {n}: a text {t:?} leaves the {width}×{height} picture"
+            );
+        }
+        let content_bottom = texts
+            .iter()
+            .chain(&boxes("legend"))
+            .map(|t| t[3])
+            .fold(0.0, f64::max);
+        assert!(
+            height - content_bottom <= 30.0,
+            "figure {n}: {:.0} px empty below the content ({content_bottom:.0} of {height})",
+            height - content_bottom
+        );
+        let caption = drawn["caption"].to_string();
+        assert!(
+            caption.contains("proposer: none (no method asks a proposer)")
+                && caption.contains("learning seeds 0–4, 10 episodes each"),
+            "figure {n}: {caption}"
+        );
+        browser.screenshot(&format!("figure-{n}.png")).await;
+    }
+    browser.assert_no_console_errors().await;
+}

@@ -1,7 +1,10 @@
 //! The paper's results figure as SVG text: one group of bars per domain, one bar per method
 //! (its mean normalized discounted return), standard-error whiskers, a legend and labelled axes.
-//! The title names the grid and the proposer; a method whose answers were hand-written or
-//! replayed says so in the legend. Pure: a [`ResultsDocument`] in, a string out.
+//! The title names the grid; the caption the proposer, the seeds and episodes, and what a bar
+//! and a whisker are; a method whose answers were hand-written or replayed says so in the
+//! legend. The domain labels hang below the plot area, and the picture's height is fitted to
+//! the longest label, the caption and the legend (a browser test measures both). Pure: a
+//! [`ResultsDocument`] in, a string out.
 
 use std::fmt::Write;
 
@@ -10,6 +13,32 @@ use super::spec::Method;
 
 /// The lowest normalized return the axis shows.
 const FLOOR: f64 = -1.0;
+
+/// How far the domain labels are turned, in degrees.
+const LABEL_ANGLE: f64 = 30.0;
+
+/// A wide mean advance of a 12 px sans-serif character, for fitting the labels.
+const LABEL_ADVANCE: f64 = 7.2;
+
+/// The caption's lines: who proposed, which seeds and episodes, what a bar and a whisker are.
+fn caption(doc: &ResultsDocument) -> Vec<String> {
+    let seeds = match doc.seeds {
+        0 => "no learning seeds".to_string(),
+        1 => "learning seed 0".to_string(),
+        n => format!("learning seeds 0–{}", n - 1),
+    };
+    vec![
+        format!("proposer: {}", doc.proposer_label),
+        format!(
+            "{seeds}, {} episode{} each; a bar is a method's mean over its episodes, its whisker ± one standard error.",
+            doc.episodes_per_seed,
+            if doc.episodes_per_seed == 1 { "" } else { "s" },
+        ),
+        format!(
+            "The oracle's mean is 1 on every domain; a mean below {FLOOR} is cut at the axis and written on its bar."
+        ),
+    ]
+}
 
 /// A colour per method (the Okabe–Ito palette, with greys for the oracle and random).
 fn colour(method: Method) -> &'static str {
@@ -76,10 +105,30 @@ pub fn render(doc: &ResultsDocument) -> String {
     let plot_w = ((per_group * 14.0 + gap) * groups).max(480.0);
     let group_w = plot_w / groups;
     let bar_w = ((group_w - gap) / per_group).min(26.0);
-    let (left, top, plot_h, bottom) = (78.0, 64.0, 300.0, 110.0);
+    // The domain labels hang below the plot, rotated 30°, their ends under their groups: the
+    // longest one sets how far down (and, for the first group, how far left) they reach, with
+    // a generous mean advance so the estimate errs wide.
+    let longest = domains
+        .iter()
+        .map(|d| d.chars().count())
+        .max()
+        .unwrap_or(0) as f64
+        * LABEL_ADVANCE;
+    let (sin, cos) = (LABEL_ANGLE.to_radians().sin(), LABEL_ANGLE.to_radians().cos());
+    let left = (longest * cos - group_w / 2.0 + 12.0).max(78.0);
+    let (top, plot_h) = (40.0, 300.0);
+    let plot_bottom = top + plot_h;
+    let label_y = plot_bottom + 16.0;
+    let axis_title_y = label_y + longest * sin + 12.0 * cos + 18.0;
+    let caption_y = axis_title_y + 24.0;
+    let caption = caption(doc);
     let legend_w = 230.0;
     let width = left + plot_w + 24.0 + legend_w;
-    let height = top + plot_h + bottom;
+    let note = if skipped.is_empty() { 0.0 } else { 20.0 };
+    let legend_bottom = top + 24.0 + methods.len() as f64 * 20.0 + note;
+    let caption_bottom = caption_y + 16.0 * (caption.len() - 1) as f64;
+    // Fitted to what it holds: the caption's last line, or the legend if it is longer.
+    let height = caption_bottom.max(legend_bottom) + 12.0;
 
     // Below the floor (a return far worse than nothing, as RockSample's penalties give) a bar is
     // cut at the axis and its value written beside it, so one domain does not flatten the rest.
@@ -125,12 +174,6 @@ pub fn render(doc: &ResultsDocument) -> String {
         left,
         escape(&title)
     );
-    let _ = writeln!(
-        svg,
-        r#"<text class="proposer" x="{:.1}" y="44" font-size="12">proposer: {}</text>"#,
-        left,
-        escape(&doc.proposer_label)
-    );
 
     // Grid lines and the y axis.
     let mut v = lo;
@@ -153,8 +196,12 @@ pub fn render(doc: &ResultsDocument) -> String {
     }
     let _ = writeln!(
         svg,
-        r##"<line x1="{left:.1}" y1="{top:.1}" x2="{left:.1}" y2="{:.1}" stroke="#333"/>"##,
-        top + plot_h
+        r##"<line x1="{left:.1}" y1="{top:.1}" x2="{left:.1}" y2="{plot_bottom:.1}" stroke="#333"/>"##,
+    );
+    // The plot area, invisible: what the labels must stay outside of (a browser test checks).
+    let _ = writeln!(
+        svg,
+        r#"<rect class="plot-area" x="{left:.1}" y="{top:.1}" width="{plot_w:.1}" height="{plot_h:.1}" fill="none"/>"#,
     );
     let _ = writeln!(
         svg,
@@ -219,19 +266,26 @@ pub fn render(doc: &ResultsDocument) -> String {
             }
         }
         let label_x = left + (g as f64 + 0.5) * group_w;
-        let label_y = top + plot_h + 16.0;
         let _ = writeln!(
             svg,
-            r#"<text class="x-label" transform="translate({label_x:.1} {label_y:.1}) rotate(-30)" text-anchor="end">{}</text>"#,
+            r#"<text class="x-label" transform="translate({label_x:.1} {label_y:.1}) rotate(-{LABEL_ANGLE})" text-anchor="end">{}</text>"#,
             escape(domain)
         );
     }
     let _ = writeln!(
         svg,
-        r#"<text x="{:.1}" y="{:.1}" text-anchor="middle">domain</text>"#,
+        r#"<text class="x-title" x="{:.1}" y="{axis_title_y:.1}" text-anchor="middle">domain</text>"#,
         left + plot_w / 2.0,
-        height - 12.0
     );
+    for (i, line) in caption.iter().enumerate() {
+        let class = if i == 0 { "caption proposer" } else { "caption" };
+        let _ = writeln!(
+            svg,
+            r#"<text class="{class}" x="{left:.1}" y="{:.1}" font-size="11">{}</text>"#,
+            caption_y + 16.0 * i as f64,
+            escape(line)
+        );
+    }
 
     // The legend.
     let legend_x = left + plot_w + 24.0;
