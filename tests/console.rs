@@ -1880,7 +1880,13 @@ async fn the_results_figure_keeps_its_labels_outside_the_plot_and_fits_its_heigh
         "object-search-small",
         "object-search-large",
     ];
-    let methods = ["oracle", "uniform-prior", "tabular", "behavior-cloning", "random"];
+    let methods = [
+        "oracle",
+        "uniform-prior",
+        "tabular",
+        "behavior-cloning",
+        "random",
+    ];
     // (domain, method) → (mean, standard error): extremes on every domain.
     let value = |d: usize, m: usize| match (d + m) % 5 {
         0 => (1.0, 0.02),
@@ -1940,11 +1946,19 @@ async fn the_results_figure_keeps_its_labels_outside_the_plot_and_fits_its_heigh
                 "(() => {
                     const box = e => { const r = e.getBoundingClientRect(); return [r.left, r.top, r.right, r.bottom]; };
                     const all = css => [...document.querySelectorAll(css)].map(box);
+                    // A shape's four corners as drawn (its own box through its transform): a
+                    // rotated label's bounding box would overlap its neighbours' when it does not.
+                    const corners = e => {
+                        const b = e.getBBox(), m = e.getCTM();
+                        return [[b.x, b.y], [b.x + b.width, b.y], [b.x + b.width, b.y + b.height], [b.x, b.y + b.height]]
+                            .map(([x, y]) => [m.a * x + m.c * y + m.e, m.b * x + m.d * y + m.f]);
+                    };
+                    const shapes = css => [...document.querySelectorAll(css)].map(corners);
                     const svg = document.documentElement;
                     return {
                         width: svg.width.baseVal.value, height: svg.height.baseVal.value,
                         plot: box(document.querySelector('.plot-area')),
-                        bars: all('.bar'), cuts: all('.cut'), labels: all('.x-label'),
+                        bars: shapes('.bar'), cuts: shapes('.cut'), labels: shapes('.x-label'),
                         texts: all('text'), legend: all('.legend-entry'),
                         caption: [...document.querySelectorAll('.caption')].map(e => e.textContent),
                     };
@@ -1959,28 +1973,37 @@ async fn the_results_figure_keeps_its_labels_outside_the_plot_and_fits_its_heigh
                 .map(|b| serde_json::from_value(b.clone()).unwrap())
                 .collect()
         };
-        let overlap =
-            |a: &[f64; 4], b: &[f64; 4]| a[0] < b[2] && b[0] < a[2] && a[1] < b[3] && b[1] < a[3];
+        let shapes = |key: &str| -> Vec<Quad> {
+            drawn[key]
+                .as_array()
+                .unwrap()
+                .iter()
+                .map(|b| serde_json::from_value(b.clone()).unwrap())
+                .collect()
+        };
         let plot: [f64; 4] = serde_json::from_value(drawn["plot"].clone()).unwrap();
         let (width, height) = (
             drawn["width"].as_f64().unwrap(),
             drawn["height"].as_f64().unwrap(),
         );
-        let labels = boxes("labels");
+        let labels = shapes("labels");
         assert_eq!(labels.len(), domains.len(), "figure {n}: {drawn}");
-        let obstacles: Vec<[f64; 4]> = boxes("bars").into_iter().chain(boxes("cuts")).collect();
+        let obstacles: Vec<Quad> = shapes("bars").into_iter().chain(shapes("cuts")).collect();
         assert_eq!(
-            boxes("bars").len(),
+            shapes("bars").len(),
             domains.len() * methods.len(),
             "figure {n}"
         );
         for (i, label) in labels.iter().enumerate() {
             assert!(
-                label[1] >= plot[3],
+                label.iter().all(|corner| corner[1] >= plot[3]),
                 "figure {n}: label {i} {label:?} reaches into the plot area {plot:?}"
             );
             for o in &obstacles {
-                assert!(!overlap(label, o), "figure {n}: label {i} {label:?} overlaps {o:?}");
+                assert!(
+                    !overlap(label, o),
+                    "figure {n}: label {i} {label:?} overlaps {o:?}"
+                );
             }
             for (j, other) in labels.iter().enumerate().filter(|(j, _)| *j != i) {
                 assert!(
@@ -2015,4 +2038,28 @@ async fn the_results_figure_keeps_its_labels_outside_the_plot_and_fits_its_heigh
         browser.screenshot(&format!("figure-{n}.png")).await;
     }
     browser.assert_no_console_errors().await;
+}
+
+/// A convex quadrilateral's corners, in order.
+type Quad = [[f64; 2]; 4];
+
+/// Whether two convex quadrilaterals share interior points (no axis of either's edges separates
+/// them: the separating-axis test).
+fn overlap(a: &Quad, b: &Quad) -> bool {
+    let separates = |shape: &Quad| {
+        (0..4).any(|i| {
+            let (p, q) = (shape[i], shape[(i + 1) % 4]);
+            let axis = [q[1] - p[1], p[0] - q[0]];
+            let project = |s: &Quad| {
+                s.iter()
+                    .map(|c| c[0] * axis[0] + c[1] * axis[1])
+                    .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| {
+                        (lo.min(v), hi.max(v))
+                    })
+            };
+            let ((alo, ahi), (blo, bhi)) = (project(a), project(b));
+            ahi <= blo || bhi <= alo
+        })
+    };
+    !separates(a) && !separates(b)
 }

@@ -108,13 +108,12 @@ pub fn render(doc: &ResultsDocument) -> String {
     // The domain labels hang below the plot, rotated 30°, their ends under their groups: the
     // longest one sets how far down (and, for the first group, how far left) they reach, with
     // a generous mean advance so the estimate errs wide.
-    let longest = domains
-        .iter()
-        .map(|d| d.chars().count())
-        .max()
-        .unwrap_or(0) as f64
-        * LABEL_ADVANCE;
-    let (sin, cos) = (LABEL_ANGLE.to_radians().sin(), LABEL_ANGLE.to_radians().cos());
+    let longest =
+        domains.iter().map(|d| d.chars().count()).max().unwrap_or(0) as f64 * LABEL_ADVANCE;
+    let (sin, cos) = (
+        LABEL_ANGLE.to_radians().sin(),
+        LABEL_ANGLE.to_radians().cos(),
+    );
     let left = (longest * cos - group_w / 2.0 + 12.0).max(78.0);
     let (top, plot_h) = (40.0, 300.0);
     let plot_bottom = top + plot_h;
@@ -278,7 +277,11 @@ pub fn render(doc: &ResultsDocument) -> String {
         left + plot_w / 2.0,
     );
     for (i, line) in caption.iter().enumerate() {
-        let class = if i == 0 { "caption proposer" } else { "caption" };
+        let class = if i == 0 {
+            "caption proposer"
+        } else {
+            "caption"
+        };
         let _ = writeln!(
             svg,
             r#"<text class="{class}" x="{left:.1}" y="{:.1}" font-size="11">{}</text>"#,
