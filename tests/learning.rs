@@ -517,7 +517,10 @@ async fn the_native_tables_draw_and_enumerate_as_the_tabular_program_does() {
         for (kind, samples) in ModelKind::ALL.iter().zip(&samples) {
             let table = tables.table(*kind);
             for s in samples {
-                unseen += table.rows().all(|(c, _)| c != s.condition.as_slice()) as usize;
+                unseen += table
+                    .rows()
+                    .iter()
+                    .all(|(c, _)| *c != s.condition.as_slice()) as usize;
                 stochastic += (table.counts(&s.condition).unwrap().len() > 1) as usize;
                 assert_eq!(
                     native.enumerate(*kind, &s.condition).unwrap(),

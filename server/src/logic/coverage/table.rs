@@ -13,16 +13,36 @@ use std::collections::BTreeMap;
 use guest_sdk::sampling::{self, Words};
 
 use super::Sample;
+use crate::logic::plan::intern::FxHashMap;
 
 /// One kind's training counts.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct CountTable {
-    /// Condition -> (outcome, count), the outcomes in byte order.
-    rows: BTreeMap<Vec<u8>, Vec<(Vec<u8>, f64)>>,
+    /// Condition -> its row, hashed: the filter and the planners look conditions up thousands
+    /// of times a step (an ordered map's comparisons of long keys cost more than one hash).
+    rows: FxHashMap<Vec<u8>, Row>,
     /// The most frequent training outcome, as a one-outcome row; None for an empty table.
-    fallback: Option<Vec<(Vec<u8>, f64)>>,
+    fallback: Option<Row>,
     samples: usize,
 }
+
+/// One condition's outcomes in byte order with their counts, and the counts' sum (added in
+/// that order, as the program's draw adds them).
+#[derive(Clone, Debug, Default, PartialEq)]
+struct Row {
+    outcomes: Vec<(Vec<u8>, f64)>,
+    total: f64,
+}
+
+impl Row {
+    fn new(outcomes: Vec<(Vec<u8>, f64)>) -> Row {
+        let total = outcomes.iter().fold(0.0, |sum, (_, c)| sum + c);
+        Row { outcomes, total }
+    }
+}
+
+/// A condition's outcomes with their counts, in the outcomes' byte order.
+pub type Counts = [(Vec<u8>, f64)];
 
 /// How large a table is.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -53,7 +73,7 @@ impl CountTable {
         let fallback = totals
             .iter()
             .max_by(|a, b| a.1.cmp(b.1).then_with(|| b.0.cmp(a.0)))
-            .map(|(o, _)| vec![(o.to_vec(), 1.0)]);
+            .map(|(o, _)| Row::new(vec![(o.to_vec(), 1.0)]));
         let rows = counted
             .into_iter()
             .map(|(condition, outcomes)| {
@@ -61,7 +81,7 @@ impl CountTable {
                     .into_iter()
                     .map(|(o, c)| (o.to_vec(), c as f64))
                     .collect();
-                (condition.to_vec(), outcomes)
+                (condition.to_vec(), Row::new(outcomes))
             })
             .collect();
         CountTable {
@@ -72,54 +92,67 @@ impl CountTable {
     }
 
     /// The rows in condition byte order: (condition, [(outcome, count)]).
-    pub fn rows(&self) -> impl Iterator<Item = (&[u8], &[(Vec<u8>, f64)])> {
-        self.rows.iter().map(|(c, o)| (c.as_slice(), o.as_slice()))
+    pub fn rows(&self) -> Vec<(&[u8], &Counts)> {
+        let mut rows: Vec<(&[u8], &Counts)> = self
+            .rows
+            .iter()
+            .map(|(c, row)| (c.as_slice(), row.outcomes.as_slice()))
+            .collect();
+        rows.sort_unstable_by(|a, b| a.0.cmp(b.0));
+        rows
     }
 
     /// The outcome of a condition never seen; None for an empty table.
     pub fn fallback(&self) -> Option<&[u8]> {
-        self.fallback.as_ref().map(|row| row[0].0.as_slice())
+        self.fallback
+            .as_ref()
+            .map(|row| row.outcomes[0].0.as_slice())
+    }
+
+    fn row(&self, condition: &[u8]) -> Option<&Row> {
+        self.rows.get(condition).or(self.fallback.as_ref())
     }
 
     /// The counts that answer `condition`: its row, else the fallback's; None for an empty
     /// table.
-    pub fn counts(&self, condition: &[u8]) -> Option<&[(Vec<u8>, f64)]> {
-        self.rows
-            .get(condition)
-            .or(self.fallback.as_ref())
-            .map(Vec::as_slice)
+    pub fn counts(&self, condition: &[u8]) -> Option<&Counts> {
+        self.row(condition).map(|row| row.outcomes.as_slice())
     }
 
     /// An outcome for `condition` drawn in proportion to its counts from `words` (a one-outcome
     /// row draws nothing, as the program returns it without a draw); None for an empty table.
     pub fn draw(&self, condition: &[u8], words: &mut impl Words) -> Option<&[u8]> {
-        let counts = self.counts(condition)?;
-        if counts.len() == 1 {
-            return Some(&counts[0].0);
+        let row = self.row(condition)?;
+        let outcomes = &row.outcomes;
+        if outcomes.len() == 1 {
+            return Some(&outcomes[0].0);
         }
-        let total = counts.iter().fold(0.0, |sum, (_, c)| sum + c);
-        let i = sampling::weighted(counts.len(), total, |i| counts[i].1, words);
-        Some(&counts[i].0)
+        let i = sampling::weighted(outcomes.len(), row.total, |i| outcomes[i].1, words);
+        Some(&outcomes[i].0)
     }
 
     /// The exact outcome distribution of `condition`, outcomes in byte order, each count over
     /// the row's total (as enumerating the program's one draw gives it); None for an empty table.
     pub fn distribution(&self, condition: &[u8]) -> Option<Vec<(Vec<u8>, f64)>> {
-        let counts = self.counts(condition)?;
-        if counts.len() == 1 {
-            return Some(vec![(counts[0].0.clone(), 1.0)]);
+        let row = self.row(condition)?;
+        if row.outcomes.len() == 1 {
+            return Some(vec![(row.outcomes[0].0.clone(), 1.0)]);
         }
-        let total = counts.iter().fold(0.0, |sum, (_, c)| sum + c);
-        Some(counts.iter().map(|(o, c)| (o.clone(), c / total)).collect())
+        Some(
+            row.outcomes
+                .iter()
+                .map(|(o, c)| (o.clone(), c / row.total))
+                .collect(),
+        )
     }
 
     /// How large the table is.
     pub fn size(&self) -> TableSize {
-        let entries = self.rows.values().map(Vec::len).sum();
+        let entries = self.rows.values().map(|row| row.outcomes.len()).sum();
         let bytes = self
             .rows
             .iter()
-            .map(|(c, o)| c.len() + o.iter().map(|(o, _)| o.len()).sum::<usize>())
+            .map(|(c, row)| c.len() + row.outcomes.iter().map(|(o, _)| o.len()).sum::<usize>())
             .sum();
         TableSize {
             conditions: self.rows.len(),

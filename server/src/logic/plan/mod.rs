@@ -14,7 +14,7 @@ mod answers;
 pub mod astar;
 pub mod belief;
 pub mod filter;
-mod intern;
+pub mod intern;
 pub mod lookahead;
 mod mdp;
 pub mod pomcp;
