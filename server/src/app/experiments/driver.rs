@@ -43,6 +43,7 @@ use crate::guest::model::SandboxModel;
 use crate::guest::modelset::ModelSetError;
 use crate::guest::sandbox::{Program, RunFailure};
 use crate::guest::table::TableModels;
+use crate::logic::plan::SharedAnswers;
 use crate::logic::settings::EpisodeSettings;
 use crate::store::experiments::{EpisodeRow, ExperimentRow, ExperimentRunRow};
 use crate::store::jobs::Jobs;
@@ -92,7 +93,7 @@ struct Learned {
     model_set_id: String,
     /// `Err`: the model set does not build: each episode that would plan with it counts as
     /// failed, with the reason.
-    program: Result<Arc<Program>, String>,
+    program: Result<Shared, String>,
     /// Names the model set by its programs, the same in a replay.
     digest: String,
     llm_calls: i64,
@@ -103,6 +104,8 @@ struct Learned {
 struct DomainCtx {
     domain: Arc<Domain>,
     oracle: Arc<Program>,
+    /// The oracle's answers, shared by every episode that plans with it.
+    oracle_answers: Arc<SharedAnswers>,
     settings: EpisodeSettings,
     /// The domain's demonstrations (empty when no method reads them).
     demos: Vec<Episode>,
@@ -148,8 +151,26 @@ struct Played {
 /// (evaluated natively, with the domain's oracle as the codec).
 #[derive(Clone)]
 enum Models {
-    Program(Arc<Program>),
+    Program(Shared),
     Tables(Arc<TableModels>),
+}
+
+/// A built program with the exact answers every episode planning with it shares (plans never
+/// depend on what is kept, only their cost does: an oracle enumerates each condition once a
+/// drive, not once an episode).
+#[derive(Clone)]
+struct Shared {
+    program: Arc<Program>,
+    answers: Arc<SharedAnswers>,
+}
+
+impl Shared {
+    fn new(program: Arc<Program>) -> Shared {
+        Shared {
+            program,
+            answers: Arc::new(SharedAnswers::default()),
+        }
+    }
 }
 
 /// An episode that ran, with its wall time and its time in planner calls.
@@ -177,7 +198,7 @@ struct Drive<'a> {
     learned: OnceMap<RunKey, Arc<Learned>>,
     /// (domain, seed, role) → dataset id.
     datasets: OnceMap<(String, usize, &'static str), String>,
-    uniform: OnceMap<String, Arc<Program>>,
+    uniform: OnceMap<String, Shared>,
     /// Domain → the tabular baseline's tables of its demonstrations.
     tables: OnceMap<String, Arc<TableModels>>,
 }
@@ -332,6 +353,7 @@ impl<'a> Drive<'a> {
                 DomainCtx {
                     domain,
                     oracle,
+                    oracle_answers: Arc::new(SharedAnswers::default()),
                     settings,
                     demos,
                     cloning,
@@ -521,7 +543,14 @@ impl<'a> Drive<'a> {
         Ok(match cell.method {
             Method::Oracle => {
                 let result = self
-                    .plan(dc, Models::Program(dc.oracle.clone()), ws)
+                    .plan(
+                        dc,
+                        Models::Program(Shared {
+                            program: dc.oracle.clone(),
+                            answers: dc.oracle_answers.clone(),
+                        }),
+                        ws,
+                    )
                     .await?
                     .map_err(|f| Stop::Failed(format!("the oracle failed while running: {f}")))?;
                 named(result, "oracle")
@@ -603,8 +632,8 @@ impl<'a> Drive<'a> {
     ) -> Result<Played, Stop> {
         let start = Instant::now();
         let (result, wall, planner) = match &learned.program {
-            Ok(program) => outcome(
-                self.plan(dc, Models::Program(program.clone()), ws).await?,
+            Ok(shared) => outcome(
+                self.plan(dc, Models::Program(shared.clone()), ws).await?,
                 start,
             ),
             Err(e) => (Err(e.clone()), Duration::ZERO, Duration::ZERO),
@@ -639,11 +668,15 @@ impl<'a> Drive<'a> {
             let mut planner = Duration::ZERO;
             // The episode reseeds the model before every draw.
             let result = match &models {
-                Models::Program(program) => episode::run_episode_on(
+                Models::Program(shared) => episode::run_episode_on(
                     &domain,
                     &world,
-                    &mut SandboxModel::instantiate(program, 0)?,
-                    &mut program.instantiate(0)?,
+                    &mut SandboxModel::instantiate_sharing(
+                        &shared.program,
+                        0,
+                        shared.answers.clone(),
+                    )?,
+                    &mut shared.program.instantiate(0)?,
                     &settings,
                     ws,
                     |_| {},

@@ -14,7 +14,7 @@ use crate::store::learning::ModelSetPrograms;
 
 impl Drive<'_> {
     /// The oracle with the domain's hand-made initial model, built once per drive.
-    pub(super) async fn uniform_prior(&self, dc: &DomainCtx) -> Result<Arc<Program>, Stop> {
+    pub(super) async fn uniform_prior(&self, dc: &DomainCtx) -> Result<Shared, Stop> {
         let cell = once(&self.uniform, &dc.domain.name().to_string());
         cell.get_or_try_init(|| async {
             let read = |name: &str| {
@@ -39,7 +39,7 @@ impl Drive<'_> {
                 .build(&dc.domain.api, &combined, &ModelKind::ALL)
                 .await
                 .map_err(|e| Stop::Service(ExperimentError::Service(e.to_string())))?;
-            built.program.map_err(|f| {
+            built.program.map(Shared::new).map_err(|f| {
                 Stop::Failed(format!(
                     "{}: {UNIFORM_PRIOR_FILE} does not build ({}): {}",
                     dc.domain.name(),
@@ -488,7 +488,7 @@ impl Drive<'_> {
             ))
         } else {
             match crate::app::modelsets::program(&self.x.inner.programs, &dc.domain, &set).await {
-                Ok(program) => Ok(program),
+                Ok(program) => Ok(Shared::new(program)),
                 Err(ModelSetError::Build(e)) => Err(format!("model set {set_id}: {e}")),
                 Err(e) => return Err(Stop::Failed(format!("model set {set_id}: {e}"))),
             }
