@@ -112,6 +112,7 @@ from .step_record import StepRecord
 from .step_view import StepView
 from .submit_program import SubmitProgram
 from .summary_row import SummaryRow
+from .table_stat import TableStat
 from .uncovered_sample import UncoveredSample
 from .uncovered_sample_condition import UncoveredSampleCondition
 from .user_list import UserList
@@ -234,6 +235,7 @@ __all__ = (
     "StepView",
     "SubmitProgram",
     "SummaryRow",
+    "TableStat",
     "UncoveredSample",
     "UncoveredSampleCondition",
     "UserList",

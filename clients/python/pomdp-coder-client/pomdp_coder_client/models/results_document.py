@@ -21,6 +21,7 @@ if TYPE_CHECKING:
   from ..models.result_row import ResultRow
   from ..models.results_document_model_sets import ResultsDocumentModelSets
   from ..models.summary_row import SummaryRow
+  from ..models.table_stat import TableStat
 
 
 
@@ -50,6 +51,7 @@ class ResultsDocument:
             seeds (int):
             state (RunState): The state of a job (a learning run, one kind's loop in it, an experiment).
             summary (list[SummaryRow]):
+            tables (list[TableStat]): The tabular baseline's tables, evaluated natively.
      """
 
     coverage: list[CoverageStat]
@@ -67,6 +69,7 @@ class ResultsDocument:
     seeds: int
     state: RunState
     summary: list[SummaryRow]
+    tables: list[TableStat]
     additional_properties: dict[str, Any] = _attrs_field(init=False, factory=dict)
 
 
@@ -83,6 +86,7 @@ class ResultsDocument:
         from ..models.result_row import ResultRow # noqa: PLC0415
         from ..models.results_document_model_sets import ResultsDocumentModelSets # noqa: PLC0415
         from ..models.summary_row import SummaryRow # noqa: PLC0415
+        from ..models.table_stat import TableStat # noqa: PLC0415
         coverage = []
         for coverage_item_data in self.coverage:
             coverage_item = coverage_item_data.to_dict()
@@ -153,6 +157,13 @@ class ResultsDocument:
 
 
 
+        tables = []
+        for tables_item_data in self.tables:
+            tables_item = tables_item_data.to_dict()
+            tables.append(tables_item)
+
+
+
 
         field_dict: dict[str, Any] = {}
         field_dict.update(self.additional_properties)
@@ -172,6 +183,7 @@ class ResultsDocument:
             "seeds": seeds,
             "state": state,
             "summary": summary,
+            "tables": tables,
         })
 
         return field_dict
@@ -189,6 +201,7 @@ class ResultsDocument:
         from ..models.result_row import ResultRow # noqa: PLC0415
         from ..models.results_document_model_sets import ResultsDocumentModelSets # noqa: PLC0415
         from ..models.summary_row import SummaryRow # noqa: PLC0415
+        from ..models.table_stat import TableStat # noqa: PLC0415
         d = dict(src_dict)
         coverage = []
         _coverage = d.pop("coverage")
@@ -290,6 +303,16 @@ class ResultsDocument:
             summary.append(summary_item)
 
 
+        tables = []
+        _tables = d.pop("tables")
+        for tables_item_data in (_tables):
+            tables_item = TableStat.from_dict(tables_item_data)
+
+
+
+            tables.append(tables_item)
+
+
         results_document = cls(
             coverage=coverage,
             episode_time=episode_time,
@@ -306,6 +329,7 @@ class ResultsDocument:
             seeds=seeds,
             state=state,
             summary=summary,
+            tables=tables,
         )
 
 
