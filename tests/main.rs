@@ -11,6 +11,7 @@ mod contract;
 mod data;
 mod domains;
 mod episodes;
+mod evidence;
 mod experiments;
 mod fake_llm;
 mod hostile;

@@ -5,6 +5,7 @@
 
 pub mod episode;
 pub mod evaluate;
+pub mod evidence;
 pub mod experiments;
 pub mod jobs;
 pub mod learn;

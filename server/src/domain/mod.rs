@@ -9,6 +9,7 @@
 
 pub mod dataset;
 pub mod demos;
+pub mod observed;
 pub mod oracle;
 pub mod picture;
 pub mod registry;

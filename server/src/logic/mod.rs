@@ -6,6 +6,7 @@
 //! deterministic under a seed. It imports nothing from the layers above.
 
 pub mod coverage;
+pub mod evidence;
 pub mod plan;
 pub mod schema;
 pub mod seeds;

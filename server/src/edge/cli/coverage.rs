@@ -38,7 +38,7 @@ pub fn run(args: CoverageArgs) -> anyhow::Result<()> {
         json,
     } = args;
     let s = setup(data_dir, &domain)?;
-    let (source, reading) = read_program(&s.domain, &program, kind)?;
+    let (source, reading) = read_program(&s.domain, &program, &[kind])?;
     let dataset_path = dataset_path.unwrap_or_else(|| s.domain.demos_path());
     let text = read_file(&dataset_path, "dataset")?;
     let episodes =

@@ -1,4 +1,4 @@
-//! The command line: `serve`, `admin`, `coverage`, `sample`, `demos`, `play`, `episode`,
+//! The command line: `serve`, `admin`, `coverage`, `sample`, `evidence`, `demos`, `play`, `episode`,
 //! `domains`, `openapi`, `render`, `learn`, `tree`, `experiment`, `prepare`, and the benchmarks
 //! under `bench`. This file holds the parser (each command's arguments are a clap `Args` struct in
 //! the command's own file, used as parsed) and what the commands share; each command's body is in
@@ -19,6 +19,7 @@ mod coverage;
 mod demos;
 mod domains;
 mod episode;
+mod evidence;
 mod experiment;
 mod learn;
 mod play;
@@ -154,6 +155,8 @@ enum Command {
     Coverage(coverage::CoverageArgs),
     /// Print a program's outcome distribution for one condition.
     Sample(sample::SampleArgs),
+    /// The exact evidence of a model set over episodes seen without their states.
+    Evidence(evidence::EvidenceArgs),
     /// Record demonstrations in the domain's simulated world (prints JSON lines).
     Demos(demos::DemosArgs),
     /// Play the domain's simulated world in the terminal and record the episodes (the demos
@@ -215,6 +218,7 @@ fn run(command: Command) -> anyhow::Result<()> {
         Command::Admin(args) => admin::run(args),
         Command::Coverage(args) => coverage::run(args),
         Command::Sample(args) => sample::run(args),
+        Command::Evidence(args) => evidence::run(args),
         Command::Demos(args) => demos::run(args),
         Command::Play(args) => play::play(args),
         Command::Episode(args) => episode::run(args),
@@ -305,12 +309,11 @@ fn read_file(path: &PathBuf, what: &str) -> anyhow::Result<String> {
 fn read_program(
     domain: &Domain,
     path: &PathBuf,
-    kind: guest_sdk::ModelKind,
+    kinds: &[guest_sdk::ModelKind],
 ) -> anyhow::Result<(String, Vec<crate::guest::source::reply::Change>)> {
     let text = read_file(path, "program")?;
-    let (source, changes) =
-        crate::app::evaluate::read_submitted(&domain.api.source, &text, &[kind])
-            .map_err(|problem| anyhow!("{}: {problem}", path.display()))?;
+    let (source, changes) = crate::app::evaluate::read_submitted(&domain.api.source, &text, kinds)
+        .map_err(|problem| anyhow!("{}: {problem}", path.display()))?;
     for change in &changes {
         eprintln!("{}: read as a reply is: {change}", path.display());
     }

@@ -43,7 +43,7 @@ pub fn run(args: SampleArgs) -> anyhow::Result<()> {
     let condition: serde_json::Value =
         serde_json::from_str(&condition).map_err(|e| anyhow!("the condition is not JSON: {e}"))?;
     let s = setup(data_dir, &domain)?;
-    let (source, _) = read_program(&s.domain, &program, kind)?;
+    let (source, _) = read_program(&s.domain, &program, &[kind])?;
     let codec = s.rt.block_on(s.programs.codec(&s.domain.api))?;
     let mut codec = codec.instantiate(seed).map_err(|e| anyhow!("{e}"))?;
     let wire = dataset::condition_wire(&mut codec, kind, &condition).map_err(|e| anyhow!("{e}"))?;

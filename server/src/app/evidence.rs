@@ -1,0 +1,172 @@
+//! The evidence of a model set over episodes the agent saw without their states (the paper's
+//! first limitation: coverage needs every step's true state): `logic::evidence`'s forward
+//! algorithm over the set's four kinds, run in the sandbox as all model code is, each
+//! condition's distribution enumerated once (conditions repeat across steps and episodes).
+//! Blocking (it runs guests): async callers wrap it in `spawn_blocking`.
+
+use std::collections::HashMap;
+use std::time::Instant;
+
+use guest_sdk::{abi, ModelKind};
+use serde::Serialize;
+
+use crate::domain::dataset;
+use crate::guest::outcomes::{self, Effort};
+use crate::guest::sandbox::{GuestInstance, Program, RunFailure};
+use crate::logic::coverage::{Distribution, Split};
+use crate::logic::evidence::{self, EvidenceError, EvidenceSettings, ExactModels, SeenStep};
+use crate::logic::plan::Outcomes;
+
+/// A condition's exact outcomes, None where it does not enumerate.
+type Known = Option<Outcomes<Vec<u8>>>;
+
+/// A model set's exact distributions from a guest instance, each condition enumerated once.
+struct Enumerated {
+    instance: GuestInstance,
+    paths: usize,
+    known: HashMap<(ModelKind, Vec<u8>), Known>,
+}
+
+impl ExactModels for Enumerated {
+    type Error = RunFailure;
+
+    fn outcomes(
+        &mut self,
+        kind: ModelKind,
+        condition: &[u8],
+    ) -> Result<Option<Outcomes<Vec<u8>>>, RunFailure> {
+        if let Some(known) = self.known.get(&(kind, condition.to_vec())) {
+            return Ok(known.clone());
+        }
+        let effort = Effort {
+            paths: self.paths,
+            samples: 0,
+            seed: 0,
+        };
+        let answer = match outcomes::distribution(&mut self.instance, kind, condition, effort)? {
+            Distribution::Exact { probabilities, .. } => Some(probabilities.into_iter().collect()),
+            Distribution::Sampled { .. } => None,
+        };
+        self.known
+            .insert((kind, condition.to_vec()), answer.clone());
+        Ok(answer)
+    }
+}
+
+/// The step a model set first cannot explain, in the domain's JSON.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Unexplained {
+    pub step: usize,
+    pub action: serde_json::Value,
+    pub observation: serde_json::Value,
+    pub reward: f64,
+    pub done: bool,
+}
+
+/// One episode's evidence.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct EpisodeEvidenceAnswer {
+    pub episode: usize,
+    pub split: Split,
+    /// log p(o, r, done | a, models); null when a step is unexplained and there is no floor
+    /// (the evidence is −∞).
+    pub log_evidence: Option<f64>,
+    /// Each step's predictive probability of what was seen, given the past.
+    pub predictive: Vec<f64>,
+    pub first_unexplained: Option<Unexplained>,
+    /// The belief mass the beam dropped (0 when the figure is exact).
+    pub dropped_mass: f64,
+}
+
+/// The evidence of a model set over a dataset, with the paper's train/test halves.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct EvidenceAnswer {
+    /// Null when some step is unexplained and there is no floor.
+    pub log_evidence: Option<f64>,
+    /// exp(log-evidence / steps): the geometric mean of the steps' predictive probabilities,
+    /// in [0, 1].
+    pub mean_predictive: f64,
+    pub train_log_evidence: Option<f64>,
+    pub test_log_evidence: Option<f64>,
+    /// No belief passed the beam: the figures are exact, else lower bounds.
+    pub exact: bool,
+    pub dropped_mass: f64,
+    pub steps: usize,
+    pub beam: usize,
+    pub floor: Option<f64>,
+    pub episodes: Vec<EpisodeEvidenceAnswer>,
+    pub seconds: f64,
+}
+
+/// The evidence of `program` (all four kinds) over `episodes`; `codec` shows values as JSON.
+pub fn evidence(
+    program: &Program,
+    codec: &mut GuestInstance,
+    episodes: &[Vec<SeenStep>],
+    settings: EvidenceSettings,
+    paths: usize,
+) -> Result<EvidenceAnswer, EvidenceError<RunFailure>> {
+    let start = Instant::now();
+    let mut models = Enumerated {
+        instance: program.instantiate(0).map_err(EvidenceError::Model)?,
+        paths,
+        known: HashMap::new(),
+    };
+    let n = episodes.len();
+    let mut answers = Vec::with_capacity(n);
+    let (mut total, mut halves, mut steps, mut dropped) = (0.0, [0.0, 0.0], 0, 0.0);
+    for (e, episode) in episodes.iter().enumerate() {
+        let found = evidence::episode_evidence(&mut models, episode, settings)?;
+        let split = Split::of_episode(e, n);
+        total += found.log_evidence;
+        halves[(split == Split::Test) as usize] += found.log_evidence;
+        steps += episode.len();
+        dropped += found.dropped;
+        let first_unexplained = match found.first_unexplained {
+            Some(t) => {
+                let step = &episode[t];
+                let (reward, done): (f64, bool) = guest_sdk::wire::decode(&step.reward)
+                    .map_err(|e| EvidenceError::Model(RunFailure::BadInput(e.to_string())))?;
+                Some(Unexplained {
+                    step: t,
+                    action: dataset::to_json(codec, abi::TYPE_ACTION, &step.action)
+                        .map_err(EvidenceError::Model)?,
+                    observation: dataset::to_json(codec, abi::TYPE_OBSERVATION, &step.observation)
+                        .map_err(EvidenceError::Model)?,
+                    reward,
+                    done,
+                })
+            }
+            None => None,
+        };
+        answers.push(EpisodeEvidenceAnswer {
+            episode: e,
+            split,
+            log_evidence: finite(found.log_evidence),
+            predictive: found.steps.iter().map(|s| s.predictive).collect(),
+            first_unexplained,
+            dropped_mass: found.dropped,
+        });
+    }
+    Ok(EvidenceAnswer {
+        log_evidence: finite(total),
+        mean_predictive: if steps == 0 {
+            1.0
+        } else {
+            (total / steps as f64).exp()
+        },
+        train_log_evidence: finite(halves[0]),
+        test_log_evidence: finite(halves[1]),
+        exact: dropped == 0.0,
+        dropped_mass: dropped,
+        steps,
+        beam: settings.beam,
+        floor: settings.floor,
+        episodes: answers,
+        seconds: start.elapsed().as_secs_f64(),
+    })
+}
+
+fn finite(v: f64) -> Option<f64> {
+    v.is_finite().then_some(v)
+}

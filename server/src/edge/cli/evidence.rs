@@ -1,0 +1,153 @@
+//! `pomdp-coder evidence`: the exact evidence of a model set over episodes the agent saw without
+//! their states (`app::evidence`), per episode and per step, with the first step it cannot
+//! explain.
+
+use std::path::PathBuf;
+
+use anyhow::anyhow;
+use clap::Args;
+
+use super::*;
+use crate::domain::observed;
+use crate::logic::evidence::EvidenceSettings;
+
+/// The evidence of a model set over observation-only episodes.
+#[derive(Args)]
+pub struct EvidenceArgs {
+    #[command(flatten)]
+    pub domain: DomainArg,
+    /// A program defining the four model functions (the domain's `oracle.rs` by default).
+    #[arg(long)]
+    pub program: Option<PathBuf>,
+    /// A program for the initial model, in place of `--program`'s.
+    #[arg(long)]
+    pub initial: Option<PathBuf>,
+    /// A program for the transition model, in place of `--program`'s.
+    #[arg(long)]
+    pub transition: Option<PathBuf>,
+    /// A program for the observation model, in place of `--program`'s.
+    #[arg(long)]
+    pub observation: Option<PathBuf>,
+    /// A program for the reward model, in place of `--program`'s.
+    #[arg(long)]
+    pub reward: Option<PathBuf>,
+    /// The episodes (JSON lines of steps `{action, observation, reward, done}`; a step's `state`
+    /// and `next_state`, if there, are not read); the domain's demos.jsonl by default.
+    #[arg(long = "data")]
+    pub dataset: Option<PathBuf>,
+    /// The data folder (caches).
+    #[arg(long = "data-dir", env = "POMDP_CODER_DATA", default_value = "./data")]
+    pub data_dir: PathBuf,
+    /// The most states a belief keeps; past it the figures are lower bounds.
+    #[arg(long, default_value_t = EvidenceSettings::default().beam)]
+    pub beam: usize,
+    /// The probability a step the models cannot explain counts (off: it counts 0, and the
+    /// evidence is −∞ from there).
+    #[arg(long)]
+    pub floor: Option<f64>,
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// Runs `evidence`.
+pub fn run(args: EvidenceArgs) -> anyhow::Result<()> {
+    if let Some(floor) = args.floor {
+        if !(floor > 0.0 && floor < 1.0) {
+            return Err(anyhow!("--floor must be in (0, 1), not {floor}"));
+        }
+    }
+    if args.beam == 0 {
+        return Err(anyhow!("--beam must be at least 1"));
+    }
+    let s = setup(args.data_dir.clone(), &args.domain)?;
+    // Each kind's source: its own file, else --program's, else the oracle's.
+    let whole = match &args.program {
+        Some(path) => read_program(&s.domain, path, &ModelKind::ALL)?.0,
+        None => read_file(&s.domain.oracle_path(), "oracle")?,
+    };
+    let mut sources = Vec::new();
+    for (kind, path) in [
+        (ModelKind::Initial, &args.initial),
+        (ModelKind::Transition, &args.transition),
+        (ModelKind::Observation, &args.observation),
+        (ModelKind::Reward, &args.reward),
+    ] {
+        sources.push(match path {
+            Some(path) => (kind, read_program(&s.domain, path, &[kind])?.0),
+            None => (kind, whole.clone()),
+        });
+    }
+    let parts: Vec<(ModelKind, &str)> = sources.iter().map(|(k, t)| (*k, t.as_str())).collect();
+    let combined = crate::guest::modelset::combine(&parts).map_err(|e| anyhow!("{e}"))?;
+
+    let dataset_path = args
+        .dataset
+        .clone()
+        .unwrap_or_else(|| s.domain.demos_path());
+    let text = read_file(&dataset_path, "dataset")?;
+    let (episodes, lines) =
+        observed::parse_jsonl(&text).map_err(|e| anyhow!("{}: {e}", dataset_path.display()))?;
+    let codec = s.rt.block_on(s.programs.codec(&s.domain.api))?;
+    let mut codec = codec.instantiate(0).map_err(|e| anyhow!("{e}"))?;
+    let seen = observed::encode(&mut codec, &episodes, &lines)
+        .map_err(|e| anyhow!("{}: {e}", dataset_path.display()))?;
+    let built =
+        s.rt.block_on(s.programs.build(&s.domain.api, &combined, &ModelKind::ALL))?;
+    let program = built.program.map_err(|f| {
+        anyhow!(
+            "the model set does not build ({}): {}",
+            f.outcome(),
+            f.diagnostics()
+        )
+    })?;
+    let settings = EvidenceSettings {
+        beam: args.beam,
+        floor: args.floor,
+    };
+    let answer = crate::app::evidence::evidence(
+        &program,
+        &mut codec,
+        &seen,
+        settings,
+        s.config.limits.enumeration_paths,
+    )
+    .map_err(|e| anyhow!("{e}"))?;
+    if args.json {
+        print_json(&serde_json::to_value(&answer)?);
+        return Ok(());
+    }
+    let figure = |v: Option<f64>| v.map_or_else(|| "-inf".to_string(), |v| format!("{v:.4}"));
+    println!(
+        "log-evidence {} over {} steps of {} episodes (train {}, test {}); mean predictive {:.4}; {}",
+        figure(answer.log_evidence),
+        answer.steps,
+        answer.episodes.len(),
+        figure(answer.train_log_evidence),
+        figure(answer.test_log_evidence),
+        answer.mean_predictive,
+        if answer.exact {
+            "exact".to_string()
+        } else {
+            format!(
+                "a lower bound (the beam of {} dropped {:.3e} of the belief's mass)",
+                answer.beam, answer.dropped_mass
+            )
+        }
+    );
+    for e in &answer.episodes {
+        let unexplained = e.first_unexplained.as_ref().map_or(String::new(), |u| {
+            format!(
+                "; first unexplained: step {} ({} -> {}, reward {}, done {})",
+                u.step, u.action, u.observation, u.reward, u.done
+            )
+        });
+        println!(
+            "episode {} ({:?}): {}{unexplained}",
+            e.episode,
+            e.split,
+            figure(e.log_evidence)
+        );
+    }
+    println!("{:.3} s", answer.seconds);
+    Ok(())
+}

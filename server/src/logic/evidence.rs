@@ -1,0 +1,284 @@
+//! The evidence of a model set: log p(o₁…T, r₁…T, done₁…T | a₁…T, model), the exact probability
+//! the models give an episode the agent saw without its states, by the forward algorithm over
+//! the belief.
+//!
+//! From the initial model's distribution, each step moves every state of the belief through the
+//! transition distribution of the step's action and weighs each next state by the probability
+//! the observation model gives the observation and the reward model gives the (reward, done)
+//! seen; equal states merge (the belief is a map from canonical bytes). The step's total is its
+//! predictive probability given the past, and the episode's log-evidence is the sum of their
+//! logarithms. Where every distribution enumerates this is exact. Where a belief's support
+//! passes the beam bound, the most likely states are kept and the rest dropped *without
+//! renormalizing*, so each later step's total sums fewer paths: the figure is then a lower bound,
+//! and the dropped mass is reported. A step the models give probability zero is the first
+//! unexplained step; without a floor the evidence is −∞ from there; with a floor ε the step
+//! counts ln ε and the belief goes on from its prediction (the next states before the
+//! observation weighed them). Pure: the models are reached through [`ExactModels`].
+
+use guest_sdk::ModelKind;
+
+use crate::logic::plan::intern::FxHashMap;
+use crate::logic::plan::Outcomes;
+
+/// A model set's exact distributions: outcomes (canonical bytes) with probabilities, None where
+/// a kind cannot be enumerated at a condition.
+pub trait ExactModels {
+    type Error;
+    fn outcomes(
+        &mut self,
+        kind: ModelKind,
+        condition: &[u8],
+    ) -> Result<Option<Outcomes<Vec<u8>>>, Self::Error>;
+}
+
+/// One step the agent saw: its action, its observation, and the (reward, done) outcome, in
+/// canonical bytes.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SeenStep {
+    pub action: Vec<u8>,
+    pub observation: Vec<u8>,
+    /// `wire::encode(&(reward, done))`, as the reward model's outcomes are encoded.
+    pub reward: Vec<u8>,
+}
+
+/// How the forward algorithm is bounded.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct EvidenceSettings {
+    /// The most states a belief keeps (the beam); past it the most likely are kept.
+    pub beam: usize,
+    /// The probability a step the models cannot explain counts (None: it counts 0, −∞ in logs).
+    pub floor: Option<f64>,
+}
+
+impl Default for EvidenceSettings {
+    fn default() -> EvidenceSettings {
+        EvidenceSettings {
+            beam: 100_000,
+            floor: None,
+        }
+    }
+}
+
+/// One step's figures.
+#[derive(Clone, Debug, PartialEq)]
+pub struct StepEvidence {
+    /// p(o, r, done | the past, the actions): the step's share of the evidence.
+    pub predictive: f64,
+    /// States in the belief after the step (before the beam).
+    pub support: usize,
+    /// Mass the beam dropped after the step.
+    pub dropped: f64,
+}
+
+/// One episode's evidence.
+#[derive(Clone, Debug, PartialEq)]
+pub struct EpisodeEvidence {
+    /// The sum of the steps' log predictive probabilities (−∞ once a step is unexplained and
+    /// there is no floor).
+    pub log_evidence: f64,
+    pub steps: Vec<StepEvidence>,
+    /// The first step the models give probability zero.
+    pub first_unexplained: Option<usize>,
+    /// The total mass the beam dropped: 0 when the figure is exact.
+    pub dropped: f64,
+}
+
+/// Why the evidence cannot be computed.
+#[derive(Debug, PartialEq, thiserror::Error)]
+pub enum EvidenceError<E> {
+    #[error("{0}")]
+    Model(E),
+    /// A kind does not enumerate at a condition the episode reaches (a continuous draw, or
+    /// more choice paths than the enumeration's budget).
+    #[error("the {kind} model cannot be enumerated at step {step}: its evidence needs exact distributions")]
+    NotEnumerable { kind: ModelKind, step: usize },
+}
+
+type Belief = Vec<(Vec<u8>, f64)>;
+
+/// The evidence of one episode under `models`.
+pub fn episode_evidence<M: ExactModels>(
+    models: &mut M,
+    steps: &[SeenStep],
+    settings: EvidenceSettings,
+) -> Result<EpisodeEvidence, EvidenceError<M::Error>> {
+    let exact = |models: &mut M, kind: ModelKind, condition: &[u8], step: usize| {
+        models
+            .outcomes(kind, condition)
+            .map_err(EvidenceError::Model)?
+            .ok_or(EvidenceError::NotEnumerable { kind, step })
+    };
+    let beam = settings.beam.max(1);
+    let mut belief: Belief = exact(models, ModelKind::Initial, &[], 0)?;
+    let mut out = EpisodeEvidence {
+        log_evidence: 0.0,
+        steps: Vec::with_capacity(steps.len()),
+        first_unexplained: None,
+        dropped: 0.0,
+    };
+    for (t, step) in steps.iter().enumerate() {
+        // Fx-hashed: the same inserts iterate in the same order on every run, so every sum
+        // below is the same to the bit.
+        let mut posterior: FxHashMap<Vec<u8>, f64> = FxHashMap::default();
+        let mut predicted: FxHashMap<Vec<u8>, f64> = FxHashMap::default();
+        for (state, p) in &belief {
+            let condition = [state.as_slice(), &step.action].concat();
+            for (next, q) in exact(models, ModelKind::Transition, &condition, t)? {
+                *predicted.entry(next.clone()).or_insert(0.0) += p * q;
+                let seen = [next.as_slice(), &step.action].concat();
+                let po = probability(
+                    &exact(models, ModelKind::Observation, &seen, t)?,
+                    &step.observation,
+                );
+                if po == 0.0 {
+                    continue;
+                }
+                let rewarded = [state.as_slice(), &step.action, &next].concat();
+                let pr = probability(
+                    &exact(models, ModelKind::Reward, &rewarded, t)?,
+                    &step.reward,
+                );
+                if pr > 0.0 {
+                    *posterior.entry(next).or_insert(0.0) += p * q * po * pr;
+                }
+            }
+        }
+        let total: f64 = posterior.values().sum();
+        let (predictive, next) = if total > 0.0 {
+            (total, posterior)
+        } else {
+            out.first_unexplained.get_or_insert(t);
+            (0.0, predicted)
+        };
+        out.log_evidence += match (predictive > 0.0, settings.floor) {
+            (true, _) => predictive.ln(),
+            (false, Some(floor)) => floor.ln(),
+            (false, None) => f64::NEG_INFINITY,
+        };
+        // The belief after the step, normalized, in a fixed order (most likely first, ties in
+        // byte order) so the beam and every figure are the same on every run.
+        let mass: f64 = next.values().sum();
+        let mut states: Belief = next.into_iter().map(|(s, w)| (s, w / mass)).collect();
+        states.sort_by(|a, b| b.1.total_cmp(&a.1).then_with(|| a.0.cmp(&b.0)));
+        let support = states.len();
+        let dropped: f64 = states.iter().skip(beam).map(|(_, w)| w).sum();
+        states.truncate(beam);
+        out.steps.push(StepEvidence {
+            predictive,
+            support,
+            dropped,
+        });
+        out.dropped += dropped;
+        belief = states;
+        if out.first_unexplained.is_some() && settings.floor.is_none() {
+            break;
+        }
+    }
+    Ok(out)
+}
+
+fn probability(outcomes: &[(Vec<u8>, f64)], outcome: &[u8]) -> f64 {
+    outcomes
+        .iter()
+        .filter(|(o, _)| o.as_slice() == outcome)
+        .map(|(_, p)| p)
+        .sum()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A coin state (0 or 1) kept by every action, observed through a channel right with
+    /// probability `accuracy`; reward 0 and not done.
+    struct Coin {
+        accuracy: f64,
+        states: u8,
+    }
+
+    impl ExactModels for Coin {
+        type Error = ();
+        fn outcomes(
+            &mut self,
+            kind: ModelKind,
+            condition: &[u8],
+        ) -> Result<Option<Outcomes<Vec<u8>>>, ()> {
+            let n = self.states as f64;
+            Ok(Some(match kind {
+                ModelKind::Initial => (0..self.states).map(|s| (vec![s], 1.0 / n)).collect(),
+                ModelKind::Transition => vec![(vec![condition[0]], 1.0)],
+                ModelKind::Observation => vec![
+                    (vec![condition[0]], self.accuracy),
+                    (vec![1 - condition[0].min(1)], 1.0 - self.accuracy),
+                ],
+                ModelKind::Reward => vec![(vec![0], 1.0)],
+            }))
+        }
+    }
+
+    fn seen(observation: u8) -> SeenStep {
+        SeenStep {
+            action: vec![],
+            observation: vec![observation],
+            reward: vec![0],
+        }
+    }
+
+    #[test]
+    fn the_evidence_is_the_product_of_the_predictive_probabilities() {
+        let mut coin = Coin {
+            accuracy: 0.8,
+            states: 2,
+        };
+        let e =
+            episode_evidence(&mut coin, &[seen(0), seen(0)], EvidenceSettings::default()).unwrap();
+        // p(o1 = 0) = 1/2; then p(o2 = 0 | o1 = 0) = 0.8·0.8 + 0.2·0.2 = 0.68.
+        assert!((e.steps[0].predictive - 0.5).abs() < 1e-12);
+        assert!((e.steps[1].predictive - 0.68).abs() < 1e-12);
+        assert!((e.log_evidence - (0.5f64 * 0.68).ln()).abs() < 1e-12);
+        assert_eq!((e.first_unexplained, e.dropped), (None, 0.0));
+    }
+
+    #[test]
+    fn an_impossible_step_is_named_and_a_floor_keeps_the_evidence_finite() {
+        let mut always = Coin {
+            accuracy: 1.0,
+            states: 2,
+        };
+        let steps = [seen(0), seen(1), seen(1)];
+        let e = episode_evidence(&mut always, &steps, EvidenceSettings::default()).unwrap();
+        assert_eq!(e.first_unexplained, Some(1));
+        assert_eq!(e.log_evidence, f64::NEG_INFINITY);
+        assert_eq!(
+            e.steps.len(),
+            2,
+            "no step is scored after the first unexplained one"
+        );
+        let floored = EvidenceSettings {
+            floor: Some(1e-6),
+            ..EvidenceSettings::default()
+        };
+        let e = episode_evidence(&mut always, &steps, floored).unwrap();
+        assert_eq!(e.first_unexplained, Some(1));
+        assert_eq!(e.steps.len(), 3);
+        assert!(e.log_evidence.is_finite());
+    }
+
+    #[test]
+    fn a_beam_narrower_than_the_belief_gives_a_lower_bound_and_its_dropped_mass() {
+        let mut coin = Coin {
+            accuracy: 0.8,
+            states: 2,
+        };
+        let steps = [seen(0), seen(0)];
+        let exact = episode_evidence(&mut coin, &steps, EvidenceSettings::default()).unwrap();
+        let narrow = EvidenceSettings {
+            beam: 1,
+            floor: None,
+        };
+        let bounded = episode_evidence(&mut coin, &steps, narrow).unwrap();
+        assert!((bounded.steps[0].dropped - 0.2).abs() < 1e-12);
+        assert!(bounded.dropped > 0.0);
+        assert!(bounded.log_evidence < exact.log_evidence);
+    }
+}

@@ -1,0 +1,159 @@
+//! `pomdp-coder evidence` as a real process: the exact evidence of a model set over episodes
+//! seen without their states, run in the sandbox (real rustc, real wasmtime).
+
+use serde_json::{json, Value};
+
+use crate::learning::WRONG_OBSERVATION;
+use crate::support;
+
+/// Writes `episodes` (lists of steps) as JSON lines into the test's data folder.
+fn write_episodes(data: &std::path::Path, name: &str, episodes: &[Value]) -> std::path::PathBuf {
+    let path = data.join(name);
+    let text: Vec<String> = episodes.iter().map(|e| e.to_string()).collect();
+    std::fs::write(&path, text.join("\n") + "\n").unwrap();
+    path
+}
+
+fn step(action: &str, observation: &str, reward: f64, done: bool) -> Value {
+    json!({"action": action, "observation": observation, "reward": reward, "done": done})
+}
+
+/// Runs `evidence` on Tiger with `extra` arguments; the JSON answer, or the failure's stderr.
+fn evidence(data: &std::path::Path, extra: &[&str]) -> Result<Value, String> {
+    let out = support::cli(data)
+        .args(["evidence", "--domain", "tiger", "--json", "--data-dir"])
+        .arg(data)
+        .args(extra)
+        .output()
+        .unwrap();
+    if !out.status.success() {
+        return Err(String::from_utf8_lossy(&out.stderr).into_owned());
+    }
+    Ok(serde_json::from_slice(&out.stdout).expect("one JSON object"))
+}
+
+/// The oracle's evidence of one short Tiger episode, by hand: the tiger is behind either door
+/// with 1/2 and listening is right with 0.85. Listen, hear left: 1/2 · 0.85 + 1/2 · 0.15 = 0.5,
+/// the belief then left 0.85. Listen, hear left: 0.85 · 0.85 + 0.15 · 0.15 = 0.745, the belief
+/// left 0.7225 / 0.745. Open right for reward 1, done: only a tiger on the left pays 1, so
+/// 0.7225 / 0.745. The product is 0.5 · 0.7225 = 0.36125. A model whose listening is always
+/// right cannot explain the second episode's second hearing (left, then right), and says so.
+#[test]
+fn the_oracles_evidence_of_a_tiger_episode_is_the_one_computed_by_hand() {
+    let config = support::config();
+    let data = config.data_dir.clone();
+    let episodes = write_episodes(
+        &data,
+        "tiger-seen.jsonl",
+        &[
+            json!([
+                step("LISTEN", "HEAR_LEFT", 0.0, false),
+                step("LISTEN", "HEAR_LEFT", 0.0, false),
+                step("OPEN_RIGHT", "NONE", 1.0, true),
+            ]),
+            json!([
+                step("LISTEN", "HEAR_LEFT", 0.0, false),
+                step("LISTEN", "HEAR_RIGHT", 0.0, false),
+                step("OPEN_LEFT", "NONE", 0.0, true),
+            ]),
+        ],
+    );
+    let answer = evidence(&data, &["--data", episodes.to_str().unwrap()]).unwrap();
+    let first = &answer["episodes"][0];
+    let predictive: Vec<f64> = serde_json::from_value(first["predictive"].clone()).unwrap();
+    let expected = [0.5, 0.745, 0.7225 / 0.745];
+    for (p, e) in predictive.iter().zip(expected) {
+        assert!((p - e).abs() < 1e-12, "{predictive:?} against {expected:?}");
+    }
+    let log = first["log_evidence"].as_f64().unwrap();
+    assert!((log - 0.36125f64.ln()).abs() < 1e-12, "{log}");
+    assert_eq!(first["first_unexplained"], Value::Null);
+    assert_eq!(answer["exact"], true);
+    // The second episode: 0.5, then 0.85·0.15 + 0.15·0.85 = 0.255, then the belief is even and
+    // opening the left door pays 0 only if the tiger is there: 1/2.
+    let second: Vec<f64> =
+        serde_json::from_value(answer["episodes"][1]["predictive"].clone()).unwrap();
+    for (p, e) in second.iter().zip([0.5, 0.255, 0.5]) {
+        assert!((p - e).abs() < 1e-12, "{second:?}");
+    }
+    // With two episodes, the first is the test half and the second the training half.
+    assert!(
+        (answer["test_log_evidence"].as_f64().unwrap() - 0.36125f64.ln()).abs() < 1e-12,
+        "{answer}"
+    );
+
+    // Always-right listening: the second episode's second hearing is impossible.
+    let wrong = data.join("always-right.rs");
+    std::fs::write(&wrong, WRONG_OBSERVATION).unwrap();
+    let answer = evidence(
+        &data,
+        &[
+            "--data",
+            episodes.to_str().unwrap(),
+            "--observation",
+            wrong.to_str().unwrap(),
+        ],
+    )
+    .unwrap();
+    assert_eq!(answer["log_evidence"], Value::Null, "{answer}");
+    assert_eq!(answer["mean_predictive"], 0.0);
+    let unexplained = &answer["episodes"][1]["first_unexplained"];
+    assert_eq!(unexplained["step"], 1, "{answer}");
+    assert_eq!(unexplained["observation"], "HEAR_RIGHT");
+    assert_eq!(unexplained["action"], "LISTEN");
+    // The first episode it explains: listening right, hearing left twice, leaves the tiger left.
+    assert!(answer["episodes"][0]["log_evidence"].as_f64().unwrap() > 0.36125f64.ln());
+    // A floor keeps the figure finite, and still names the step.
+    let floored = evidence(
+        &data,
+        &[
+            "--data",
+            episodes.to_str().unwrap(),
+            "--observation",
+            wrong.to_str().unwrap(),
+            "--floor",
+            "1e-6",
+        ],
+    )
+    .unwrap();
+    assert!(floored["log_evidence"].as_f64().is_some(), "{floored}");
+    assert_eq!(floored["episodes"][1]["first_unexplained"]["step"], 1);
+
+    // A beam of one state: the figure is a lower bound, with the mass it dropped.
+    let narrow = evidence(
+        &data,
+        &["--data", episodes.to_str().unwrap(), "--beam", "1"],
+    )
+    .unwrap();
+    assert_eq!(narrow["exact"], false, "{narrow}");
+    assert!(narrow["dropped_mass"].as_f64().unwrap() > 0.0);
+    assert!(
+        narrow["episodes"][0]["log_evidence"].as_f64().unwrap() < 0.36125f64.ln(),
+        "{narrow}"
+    );
+
+    // The domain's own demonstrations read with their states left unread, and the same twice.
+    let demos = evidence(&data, &[]).unwrap();
+    assert!(demos["log_evidence"].as_f64().is_some(), "{demos}");
+    let again = evidence(&data, &[]).unwrap();
+    assert_eq!(demos["episodes"], again["episodes"], "bit-identical reruns");
+}
+
+/// An observation the domain's type does not have is refused, its line, step and field named.
+#[test]
+fn a_bad_observation_is_refused_with_its_step_named() {
+    let config = support::config();
+    let data = config.data_dir.clone();
+    let episodes = write_episodes(
+        &data,
+        "tiger-bad.jsonl",
+        &[json!([
+            step("LISTEN", "HEAR_LEFT", 0.0, false),
+            step("LISTEN", "A_SONG", 0.0, false),
+        ])],
+    );
+    let err = evidence(&data, &["--data", episodes.to_str().unwrap()]).unwrap_err();
+    assert!(err.contains("line 1, step 1, field `observation`"), "{err}");
+    let err = evidence(&data, &["--floor", "2"]).unwrap_err();
+    assert!(err.contains("--floor must be in (0, 1)"), "{err}");
+}
