@@ -48,6 +48,7 @@ use crate::logic::settings::EpisodeSettings;
 use crate::store::experiments::{EpisodeRow, ExperimentRow, ExperimentRunRow};
 use crate::store::jobs::Jobs;
 use crate::store::StoreError;
+use models::{Models, Shared};
 
 /// Why a drive or a cell stopped early.
 enum Stop {
@@ -145,32 +146,6 @@ struct Played {
     /// The episode's own wall time (models ready), and its share in planner calls.
     wall: Duration,
     planner: Duration,
-}
-
-/// What an episode plans and filters with: a built program, or the tabular baseline's tables
-/// (evaluated natively, with the domain's oracle as the codec).
-#[derive(Clone)]
-enum Models {
-    Program(Shared),
-    Tables(Arc<TableModels>),
-}
-
-/// A built program with the exact answers every episode planning with it shares (plans never
-/// depend on what is kept, only their cost does: an oracle enumerates each condition once a
-/// drive, not once an episode).
-#[derive(Clone)]
-struct Shared {
-    program: Arc<Program>,
-    answers: Arc<SharedAnswers>,
-}
-
-impl Shared {
-    fn new(program: Arc<Program>) -> Shared {
-        Shared {
-            program,
-            answers: Arc::new(SharedAnswers::default()),
-        }
-    }
 }
 
 /// An episode that ran, with its wall time and its time in planner calls.

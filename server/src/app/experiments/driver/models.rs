@@ -12,6 +12,32 @@ use crate::logic::coverage::{self, Distribution, Split};
 use crate::store::experiments::ExperimentTableRow;
 use crate::store::learning::ModelSetPrograms;
 
+/// What an episode plans and filters with: a built program, or the tabular baseline's tables
+/// (evaluated natively, with the domain's oracle as the codec).
+#[derive(Clone)]
+pub(super) enum Models {
+    Program(Shared),
+    Tables(Arc<TableModels>),
+}
+
+/// A built program with the exact answers every episode planning with it shares (plans never
+/// depend on what is kept, only their cost does: an oracle enumerates each condition once a
+/// drive, not once an episode).
+#[derive(Clone)]
+pub(super) struct Shared {
+    pub(super) program: Arc<Program>,
+    pub(super) answers: Arc<SharedAnswers>,
+}
+
+impl Shared {
+    pub(super) fn new(program: Arc<Program>) -> Shared {
+        Shared {
+            program,
+            answers: Arc::new(SharedAnswers::default()),
+        }
+    }
+}
+
 impl Drive<'_> {
     /// The oracle with the domain's hand-made initial model, built once per drive.
     pub(super) async fn uniform_prior(&self, dc: &DomainCtx) -> Result<Shared, Stop> {
