@@ -157,3 +157,90 @@ fn a_bad_observation_is_refused_with_its_step_named() {
     let err = evidence(&data, &["--floor", "2"]).unwrap_err();
     assert!(err.contains("--floor must be in (0, 1)"), "{err}");
 }
+
+/// The same evidence over HTTP (`POST /v1/programs/evidence`): the oracle's figure computed by
+/// hand above, one kind's source in place of the oracle's naming its first unexplained step,
+/// and bad requests refused with a stable code and the field, a bad observation with its
+/// episode and step named.
+#[tokio::test]
+async fn the_evidence_over_http_answers_as_the_command_line_does() {
+    let app = crate::http::TestApp::start().await;
+    let token = app.user("ada").await;
+    let episodes = json!([
+        [
+            step("LISTEN", "HEAR_LEFT", 0.0, false),
+            step("LISTEN", "HEAR_LEFT", 0.0, false),
+            step("OPEN_RIGHT", "NONE", 1.0, true),
+        ],
+        [
+            step("LISTEN", "HEAR_LEFT", 0.0, false),
+            step("LISTEN", "HEAR_RIGHT", 0.0, false),
+        ],
+    ]);
+    let (status, answer) = app
+        .post(
+            &token,
+            "/v1/programs/evidence",
+            json!({"domain": "tiger", "episodes": episodes}),
+        )
+        .await;
+    assert_eq!(status, 200, "{answer}");
+    let log = answer["episodes"][0]["log_evidence"].as_f64().unwrap();
+    assert!((log - 0.36125f64.ln()).abs() < 1e-12, "{answer}");
+    assert_eq!(answer["exact"], true);
+
+    let (status, answer) = app
+        .post(
+            &token,
+            "/v1/programs/evidence",
+            json!({"domain": "tiger", "episodes": episodes, "kinds": {"observation": WRONG_OBSERVATION}}),
+        )
+        .await;
+    assert_eq!(status, 200, "{answer}");
+    assert_eq!(answer["log_evidence"], Value::Null);
+    assert_eq!(
+        answer["episodes"][1]["first_unexplained"]["step"], 1,
+        "{answer}"
+    );
+
+    let bad = json!([[step("LISTEN", "A_SONG", 0.0, false)]]);
+    for (body, field, needle) in [
+        (
+            json!({"domain": "tiger", "episodes": bad}),
+            "episodes",
+            "episode 0, step 0, field `observation`",
+        ),
+        (
+            json!({"domain": "tiger", "episodes": episodes, "floor": 0}),
+            "floor",
+            "(0, 1)",
+        ),
+        (
+            json!({"domain": "tiger", "episodes": episodes, "kinds": {"observation": "fn helper() {}"}}),
+            "kinds",
+            "observation_func",
+        ),
+        (
+            json!({"domain": "tiger", "episodes": []}),
+            "episodes",
+            "episode",
+        ),
+    ] {
+        let (status, error) = app.post(&token, "/v1/programs/evidence", body).await;
+        assert_eq!(status, 422, "{error}");
+        assert_eq!(error["code"], "invalid_field", "{error}");
+        assert_eq!(error["field"], field, "{error}");
+        assert!(
+            error["message"].as_str().unwrap().contains(needle),
+            "{error}"
+        );
+    }
+    let (status, error) = app
+        .post(
+            &token,
+            "/v1/programs/evidence",
+            json!({"domain": "no-such-domain", "episodes": episodes}),
+        )
+        .await;
+    assert_eq!(status, 404, "{error}");
+}

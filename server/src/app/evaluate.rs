@@ -70,7 +70,7 @@ pub struct UncoveredSample {
 #[schema(as = Split)]
 #[serde(rename_all = "lowercase")]
 #[allow(dead_code)]
-enum SplitSchema {
+pub(crate) enum SplitSchema {
     Train,
     Test,
 }

@@ -8,7 +8,9 @@ use std::collections::HashMap;
 use std::time::Instant;
 
 use guest_sdk::{abi, ModelKind};
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
+use serde_json::Value;
+use utoipa::ToSchema;
 
 use crate::domain::dataset;
 use crate::guest::outcomes::{self, Effort};
@@ -54,19 +56,20 @@ impl ExactModels for Enumerated {
 }
 
 /// The step a model set first cannot explain, in the domain's JSON.
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, ToSchema)]
 pub struct Unexplained {
     pub step: usize,
-    pub action: serde_json::Value,
-    pub observation: serde_json::Value,
+    pub action: Value,
+    pub observation: Value,
     pub reward: f64,
     pub done: bool,
 }
 
 /// One episode's evidence.
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, ToSchema)]
 pub struct EpisodeEvidenceAnswer {
     pub episode: usize,
+    #[schema(value_type = crate::app::evaluate::SplitSchema)]
     pub split: Split,
     /// log p(o, r, done | a, models); null when a step is unexplained and there is no floor
     /// (the evidence is −∞).
@@ -79,7 +82,7 @@ pub struct EpisodeEvidenceAnswer {
 }
 
 /// The evidence of a model set over a dataset, with the paper's train/test halves.
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, ToSchema)]
 pub struct EvidenceAnswer {
     /// Null when some step is unexplained and there is no floor.
     pub log_evidence: Option<f64>,

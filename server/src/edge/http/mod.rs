@@ -100,6 +100,7 @@ fn api() -> (Router<AppState>, utoipa::openapi::OpenApi) {
         .routes(routes!(programs::submit, programs::list))
         .routes(routes!(programs::show))
         .routes(routes!(programs::distribution))
+        .routes(routes!(programs::evidence))
         .routes(routes!(learning::create, learning::list))
         .routes(routes!(learning::show))
         .routes(routes!(learning::nodes))

@@ -1,6 +1,7 @@
 //! `/v1/programs`: submit model source for one kind of a domain and get its validation and
 //! compile outcome and its coverage of a dataset (the caller's, or the domain's demonstrations);
-//! show it; ask for its outcome distribution under one condition.
+//! show it; ask for its outcome distribution under one condition; the exact evidence of a model
+//! set over episodes seen without their states (`POST /v1/programs/evidence`, nothing stored).
 //!
 //! A program that is rejected, does not compile or fails while running is a *result* (stored,
 //! answered 201 with its `outcome` and `diagnostics`); a request that cannot be a program of that
@@ -19,13 +20,17 @@ use super::auth::Caller;
 use super::error::{ApiError, ApiJson, ErrorBody};
 use super::AppState;
 use crate::app::evaluate::{read_submitted, CoverageAnswer, DistributionAnswer};
+use crate::app::evidence::EvidenceAnswer;
 use crate::app::sessions::run_blocking;
+use crate::domain::dataset::DataError;
 use crate::domain::dataset::{self, Episode};
+use crate::domain::observed::{self, ObservedStep};
 use crate::domain::Domain;
 use crate::guest::builder::Outcome;
 use crate::guest::compile::fair::as_user;
 use crate::guest::outcomes::Effort;
 use crate::guest::source::reply::{Change, ReplyProblem};
+use crate::logic::evidence::EvidenceSettings;
 use crate::logic::schema::ModelKindSchema;
 use crate::store::programs::{NewProgram, ProgramRow};
 use crate::store::{json_column, StoreError};
@@ -45,6 +50,30 @@ pub struct SubmitProgram {
     /// The seed of sampled coverage (default 0).
     #[serde(default)]
     pub seed: Option<u64>,
+}
+
+/// `POST /v1/programs/evidence`.
+#[derive(Deserialize, ToSchema)]
+#[serde(deny_unknown_fields)]
+pub struct EvidenceRequest {
+    pub domain: String,
+    /// Source defining the four model functions (default: the domain's oracle).
+    #[serde(default)]
+    pub source: Option<String>,
+    /// Sources of single kinds, in place of `source`'s: `{"observation": "fn observation_func…"}`.
+    #[serde(default)]
+    #[schema(value_type = Object)]
+    pub kinds: std::collections::BTreeMap<ModelKind, String>,
+    /// The episodes seen: lists of steps `{action, observation, reward, done}` in the domain's
+    /// JSON (a step's `state` and `next_state`, if there, are not read).
+    #[schema(value_type = Vec<Vec<Object>>)]
+    pub episodes: Vec<Vec<ObservedStep>>,
+    /// The most states a belief keeps (default 100000); past it the figures are lower bounds.
+    #[serde(default)]
+    pub beam: Option<usize>,
+    /// The probability an unexplained step counts, in (0, 1) (default: none, −∞).
+    #[serde(default)]
+    pub floor: Option<f64>,
 }
 
 /// `POST /v1/programs/{id}/distribution`.
@@ -353,4 +382,157 @@ pub async fn distribution(
     .map_err(ApiError::internal)?
     .map_err(|m| ApiError::invalid("condition", m))?;
     Ok(Json(answer))
+}
+
+/// The exact evidence of a model set over episodes seen without their states: each episode's
+/// log p(observations, rewards, done | actions), each step's predictive probability, the first
+/// step the models cannot explain. The sources are read, validated, compiled and run in the
+/// sandbox as every program is; nothing is stored.
+#[utoipa::path(post, operation_id = "program_evidence", path = "/v1/programs/evidence", tag = "programs", request_body = EvidenceRequest,
+    responses((status = 200, description = "The evidence, per episode and per step", body = EvidenceAnswer),
+              (status = 400, description = "A malformed request", body = ErrorBody),
+              (status = 404, description = "No such domain (or not yours)", body = ErrorBody),
+              (status = 422, description = "A well-formed request that cannot apply (a value the domain does not have, a model set that does not build or cannot be enumerated)", body = ErrorBody)))]
+pub async fn evidence(
+    State(state): State<AppState>,
+    caller: Caller,
+    ApiJson(request): ApiJson<EvidenceRequest>,
+) -> Result<Json<EvidenceAnswer>, ApiError> {
+    let user = &caller.0;
+    let domain = state.registry.find(&user.id, &request.domain)?;
+    if let Some(floor) = request.floor {
+        if !(floor > 0.0 && floor < 1.0) {
+            return Err(ApiError::invalid(
+                "floor",
+                format!("the floor must be in (0, 1), not {floor}"),
+            ));
+        }
+    }
+    let settings = EvidenceSettings {
+        beam: request.beam.unwrap_or(EvidenceSettings::default().beam),
+        floor: request.floor,
+    };
+    if settings.beam == 0 {
+        return Err(ApiError::invalid(
+            "beam",
+            "the beam keeps at least one state",
+        ));
+    }
+    if request.episodes.is_empty() || request.episodes.iter().any(Vec::is_empty) {
+        return Err(ApiError::invalid(
+            "episodes",
+            "every episode needs a step, and there must be one",
+        ));
+    }
+    // Each kind's source: its own, else `source`'s, else the oracle's.
+    let whole = match &request.source {
+        Some(text) => read_kinds(&domain, &ModelKind::ALL, text, "source").await?,
+        None => tokio::fs::read_to_string(domain.oracle_path())
+            .await
+            .map_err(|_| {
+                ApiError::invalid(
+                    "source",
+                    format!(
+                        "the domain `{}` has no oracle; send a source",
+                        domain.name()
+                    ),
+                )
+            })?,
+    };
+    let mut sources = Vec::new();
+    for kind in ModelKind::ALL {
+        sources.push(match request.kinds.get(&kind) {
+            Some(text) => (kind, read_kinds(&domain, &[kind], text, "kinds").await?),
+            None => (kind, whole.clone()),
+        });
+    }
+    let combined = run_blocking(move || {
+        let parts: Vec<(ModelKind, &str)> = sources.iter().map(|(k, t)| (*k, t.as_str())).collect();
+        crate::guest::modelset::combine(&parts)
+    })
+    .await?
+    .map_err(|e| ApiError::invalid("source", e))?;
+    let (codec, built) = as_user(&user.id, async {
+        let codec = state.programs.codec(&domain.api).await?;
+        let built = state
+            .programs
+            .build(&domain.api, &combined, &ModelKind::ALL)
+            .await?;
+        Ok::<_, crate::guest::compile::CompileError>((codec, built))
+    })
+    .await
+    .map_err(ApiError::internal)?;
+    let program = built.program.map_err(|f| {
+        ApiError::new(
+            StatusCode::UNPROCESSABLE_ENTITY,
+            "model_set_does_not_build",
+            format!(
+                "the model set does not build ({}): {}",
+                f.outcome(),
+                f.diagnostics()
+            ),
+        )
+    })?;
+    let paths = state.config.limits.enumeration_paths;
+    let episodes = request.episodes;
+    run_blocking(move || -> Result<EvidenceAnswer, ApiError> {
+        let mut codec = codec.instantiate(0).map_err(ApiError::internal)?;
+        let lines: Vec<usize> = (0..episodes.len()).collect();
+        let seen = observed::encode(&mut codec, &episodes, &lines).map_err(|e| match e {
+            DataError::Field {
+                line,
+                step,
+                field,
+                message,
+            } => ApiError::invalid(
+                "episodes",
+                format!("episode {line}, step {step}, field `{field}`: {message}"),
+            ),
+            other => ApiError::internal(other),
+        })?;
+        crate::app::evidence::evidence(&program, &mut codec, &seen, settings, paths).map_err(|e| {
+            match e {
+                crate::logic::evidence::EvidenceError::Model(f) => ApiError::new(
+                    StatusCode::UNPROCESSABLE_ENTITY,
+                    "model_failed",
+                    format!("the model set failed while running: {f}"),
+                ),
+                other => ApiError::new(
+                    StatusCode::UNPROCESSABLE_ENTITY,
+                    "not_enumerable",
+                    other.to_string(),
+                ),
+            }
+        })
+    })
+    .await?
+    .map(Json)
+}
+
+/// `text` read as a program of `kinds` (as every submitted source is), for request field `field`.
+async fn read_kinds(
+    domain: &Domain,
+    kinds: &[ModelKind],
+    text: &str,
+    field: &'static str,
+) -> Result<String, ApiError> {
+    let (api, text, owned) = (domain.api.source.clone(), text.to_string(), kinds.to_vec());
+    run_blocking(move || read_submitted(&api, &text, &owned))
+        .await?
+        .map(|(source, _)| source)
+        .map_err(|problem| {
+            let names: Vec<&str> = kinds.iter().map(|k| k.function_name()).collect();
+            let message = match problem {
+                ReplyProblem::NoCode | ReplyProblem::Refusal(_) => {
+                    format!(
+                        "the source holds no Rust items (it must define {})",
+                        names.join(", ")
+                    )
+                }
+                ReplyProblem::WrongFunction(_) => {
+                    format!("the source does not define {}", names.join(", "))
+                }
+            };
+            ApiError::invalid(field, message)
+        })
 }

@@ -31,9 +31,14 @@ from .domain_list import DomainList
 from .domain_methods import DomainMethods
 from .domain_view import DomainView
 from .domain_view_samples_per_condition_type_0 import DomainViewSamplesPerConditionType0
+from .episode_evidence_answer import EpisodeEvidenceAnswer
 from .episode_time import EpisodeTime
 from .episode_view import EpisodeView
 from .error_body import ErrorBody
+from .evidence_answer import EvidenceAnswer
+from .evidence_request import EvidenceRequest
+from .evidence_request_episodes_item_item import EvidenceRequestEpisodesItemItem
+from .evidence_request_kinds import EvidenceRequestKinds
 from .exchange_list import ExchangeList
 from .exchange_purpose import ExchangePurpose
 from .exchange_view import ExchangeView
@@ -115,6 +120,7 @@ from .summary_row import SummaryRow
 from .table_stat import TableStat
 from .uncovered_sample import UncoveredSample
 from .uncovered_sample_condition import UncoveredSampleCondition
+from .unexplained import Unexplained
 from .user_list import UserList
 from .user_view import UserView
 from .weighted_outcome import WeightedOutcome
@@ -154,9 +160,14 @@ __all__ = (
     "DomainMethods",
     "DomainView",
     "DomainViewSamplesPerConditionType0",
+    "EpisodeEvidenceAnswer",
     "EpisodeTime",
     "EpisodeView",
     "ErrorBody",
+    "EvidenceAnswer",
+    "EvidenceRequest",
+    "EvidenceRequestEpisodesItemItem",
+    "EvidenceRequestKinds",
     "ExchangeList",
     "ExchangePurpose",
     "ExchangeView",
@@ -238,6 +249,7 @@ __all__ = (
     "TableStat",
     "UncoveredSample",
     "UncoveredSampleCondition",
+    "Unexplained",
     "UserList",
     "UserView",
     "WeightedOutcome",
