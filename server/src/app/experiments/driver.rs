@@ -3,12 +3,14 @@
 //!
 //! A cell starts from the first episode the store lacks, so a resumed experiment repeats no
 //! finished episode. The learning runs a cell needs are found by their role (`offline` for ours
-//! and ours-offline, `tabular`, and `ours` / `ours-online` after each episode) before they are
-//! made; a run made by a process that stopped before recording it is found again by its
-//! dataset, proposer and the run it continues. Datasets are found the same way, by role and then
-//! by name. Every learning run is the `Learner`'s: created with `create_run` (online learning
-//! with `continue_from`, a replay with the replayed run's id) and driven with `drive`; every
-//! planned episode is `episode::run_episode_on`.
+//! and ours-offline, `ours` / `ours-online` after each episode) before they are made; a run
+//! made by a process that stopped before recording it is found again by its dataset, proposer
+//! and the run it continues. Datasets are found the same way, by role and then by name. Every
+//! learning run is the `Learner`'s: created with `create_run` (online learning with
+//! `continue_from`, a replay with the replayed run's id) and driven with `drive`. The tabular
+//! baseline is no run: its tables are counted from the demonstrations once per domain. Every
+//! planned episode is `episode::run_episode_on`, and the episodes that plan with one program
+//! share its exact answers.
 
 use std::collections::{BTreeMap, HashMap};
 use std::sync::Arc;
