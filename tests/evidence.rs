@@ -244,3 +244,78 @@ async fn the_evidence_over_http_answers_as_the_command_line_does() {
         .await;
     assert_eq!(status, 404, "{error}");
 }
+
+/// On MiniGrid Lava's demonstrations with their states removed, the oracle's evidence is higher
+/// than that of a model set whose lava column is always the fourth (the demonstrations' worlds
+/// put it anywhere from 2 to 7), and higher than that of one whose initial model also draws
+/// column 8, a layout the world never makes.
+#[test]
+fn on_lava_the_oracle_explains_the_observations_better_than_its_mutants() {
+    let config = support::config();
+    let data = config.data_dir.clone();
+    let lava = support::builtin("minigrid-lava");
+    let demos = std::fs::read_to_string(lava.demos_path()).unwrap();
+    let seen: Vec<Value> = demos
+        .lines()
+        .filter(|l| !l.trim().is_empty())
+        .map(|line| {
+            let mut episode: Value = serde_json::from_str(line).unwrap();
+            for step in episode.as_array_mut().unwrap() {
+                let step = step.as_object_mut().unwrap();
+                step.remove("state");
+                step.remove("next_state");
+            }
+            episode
+        })
+        .collect();
+    let episodes = write_episodes(&data, "lava-seen.jsonl", &seen);
+    let oracle = support::oracle_source(&lava);
+    let original = "let lava_x = rng.uniform_int(2, 7) as usize;";
+    assert!(
+        oracle.contains(original),
+        "the oracle draws the lava column"
+    );
+    let mutant = |name: &str, replacement: &str| {
+        let path = data.join(name);
+        std::fs::write(&path, oracle.replace(original, replacement)).unwrap();
+        path
+    };
+    let fixed = mutant("lava-fixed.rs", "let lava_x = 4usize;");
+    let wider = mutant(
+        "lava-wider.rs",
+        "let lava_x = rng.uniform_int(2, 8) as usize;",
+    );
+    let total = |program: Option<&std::path::Path>| -> f64 {
+        let mut command = support::cli(&data);
+        command
+            .args(["evidence", "--domain", "minigrid-lava", "--json", "--data"])
+            .arg(&episodes)
+            .arg("--data-dir")
+            .arg(&data);
+        if let Some(program) = program {
+            command.arg("--program").arg(program);
+        }
+        let out = command.output().unwrap();
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let answer: Value = serde_json::from_slice(&out.stdout).unwrap();
+        assert_eq!(answer["exact"], true, "{answer}");
+        answer["log_evidence"].as_f64().unwrap_or(f64::NEG_INFINITY)
+    };
+    let (oracle, fixed, wider) = (total(None), total(Some(&fixed)), total(Some(&wider)));
+    assert!(
+        oracle.is_finite(),
+        "the oracle explains its own world's demonstrations"
+    );
+    assert!(
+        oracle > fixed,
+        "oracle {oracle} against a fixed lava column {fixed}"
+    );
+    assert!(
+        oracle > wider,
+        "oracle {oracle} against an extra column {wider}"
+    );
+}
