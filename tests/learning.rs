@@ -492,7 +492,7 @@ async fn the_native_tables_draw_and_enumerate_as_the_tabular_program_does() {
         let (_, wire) = support::demos(&domain).await;
         let samples = ModelKind::ALL.map(|kind| dataset::samples(kind, &wire));
         let train = |kind: ModelKind| -> Vec<_> {
-            samples[ModelKind::ALL.iter().position(|k| *k == kind).unwrap()]
+            samples[kind.index()]
                 .iter()
                 .filter(|s| s.split == Split::Train)
                 .cloned()

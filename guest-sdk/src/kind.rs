@@ -81,6 +81,11 @@ impl ModelKind {
         self as u32
     }
 
+    /// Its place in [`ModelKind::ALL`] (for tables kept one a kind).
+    pub fn index(self) -> usize {
+        self as usize
+    }
+
     /// Parses the lowercase name.
     pub fn parse(name: &str) -> Option<ModelKind> {
         ModelKind::ALL.into_iter().find(|k| k.name() == name)

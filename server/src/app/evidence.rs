@@ -170,6 +170,20 @@ pub fn evidence(
     })
 }
 
+/// The model set whose evidence is asked for, as one source: each kind from its own source in
+/// `kinds`, else from `whole` (which defines the four functions: a submitted program, or the
+/// domain's oracle).
+pub fn model_set_source(whole: &str, kinds: &[(ModelKind, String)]) -> Result<String, String> {
+    let parts: Vec<(ModelKind, &str)> = ModelKind::ALL
+        .iter()
+        .map(|&kind| {
+            let own = kinds.iter().find(|(k, _)| *k == kind);
+            (kind, own.map_or(whole, |(_, source)| source.as_str()))
+        })
+        .collect();
+    crate::guest::modelset::combine(&parts)
+}
+
 fn finite(v: f64) -> Option<f64> {
     v.is_finite().then_some(v)
 }

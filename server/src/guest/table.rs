@@ -62,7 +62,7 @@ impl TableModels {
 
     /// The table of `kind`.
     pub fn table(&self, kind: ModelKind) -> &CountTable {
-        &self.tables[index(kind)]
+        &self.tables[kind.index()]
     }
 
     /// Each kind's table size.
@@ -80,13 +80,6 @@ impl TableModels {
             rng: ChaCha8Rng::seed_from_u64(seed),
         }
     }
-}
-
-fn index(kind: ModelKind) -> usize {
-    ModelKind::ALL
-        .iter()
-        .position(|k| *k == kind)
-        .expect("every kind is in ALL")
 }
 
 /// The tables as a model with its own seeded draws.

@@ -50,6 +50,26 @@ pub struct EvidenceSettings {
     pub floor: Option<f64>,
 }
 
+impl EvidenceSettings {
+    /// The settings an edge asks for, checked: a beam of at least one state (default
+    /// 100000), a floor in (0, 1). A refusal names the setting and says what it must be.
+    pub fn checked(
+        beam: Option<usize>,
+        floor: Option<f64>,
+    ) -> Result<EvidenceSettings, (&'static str, String)> {
+        let beam = beam.unwrap_or(EvidenceSettings::default().beam);
+        if beam == 0 {
+            return Err(("beam", "must be at least 1".into()));
+        }
+        if let Some(floor) = floor {
+            if !(floor > 0.0 && floor < 1.0) {
+                return Err(("floor", format!("must be in (0, 1), not {floor}")));
+            }
+        }
+        Ok(EvidenceSettings { beam, floor })
+    }
+}
+
 impl Default for EvidenceSettings {
     fn default() -> EvidenceSettings {
         EvidenceSettings {

@@ -51,34 +51,27 @@ pub struct EvidenceArgs {
 
 /// Runs `evidence`.
 pub fn run(args: EvidenceArgs) -> anyhow::Result<()> {
-    if let Some(floor) = args.floor {
-        if !(floor > 0.0 && floor < 1.0) {
-            return Err(anyhow!("--floor must be in (0, 1), not {floor}"));
-        }
-    }
-    if args.beam == 0 {
-        return Err(anyhow!("--beam must be at least 1"));
-    }
+    let settings = EvidenceSettings::checked(Some(args.beam), args.floor)
+        .map_err(|(setting, message)| anyhow!("--{setting} {message}"))?;
     let s = setup(args.data_dir.clone(), &args.domain)?;
     // Each kind's source: its own file, else --program's, else the oracle's.
     let whole = match &args.program {
         Some(path) => read_program(&s.domain, path, &ModelKind::ALL)?.0,
         None => read_file(&s.domain.oracle_path(), "oracle")?,
     };
-    let mut sources = Vec::new();
+    let mut kinds = Vec::new();
     for (kind, path) in [
         (ModelKind::Initial, &args.initial),
         (ModelKind::Transition, &args.transition),
         (ModelKind::Observation, &args.observation),
         (ModelKind::Reward, &args.reward),
     ] {
-        sources.push(match path {
-            Some(path) => (kind, read_program(&s.domain, path, &[kind])?.0),
-            None => (kind, whole.clone()),
-        });
+        if let Some(path) = path {
+            kinds.push((kind, read_program(&s.domain, path, &[kind])?.0));
+        }
     }
-    let parts: Vec<(ModelKind, &str)> = sources.iter().map(|(k, t)| (*k, t.as_str())).collect();
-    let combined = crate::guest::modelset::combine(&parts).map_err(|e| anyhow!("{e}"))?;
+    let combined =
+        crate::app::evidence::model_set_source(&whole, &kinds).map_err(|e| anyhow!("{e}"))?;
 
     let dataset_path = args
         .dataset
@@ -100,10 +93,6 @@ pub fn run(args: EvidenceArgs) -> anyhow::Result<()> {
             f.diagnostics()
         )
     })?;
-    let settings = EvidenceSettings {
-        beam: args.beam,
-        floor: args.floor,
-    };
     let answer = crate::app::evidence::evidence(
         &program,
         &mut codec,

@@ -109,27 +109,41 @@ fn check_kind(domain: &Domain, kind: ModelKind, source: &str) -> Result<(), ApiE
 
 /// The submitted source read as a reply is (fenced or not; restated API items dropped, an
 /// `impl` on an API type rewritten): the source to build and what reading changed. Source that
-/// is no program of the kind (no code, another function only) is refused.
+/// is no program of `kinds` (no code, another function only) is refused, naming request field
+/// `field`.
 async fn read_source(
     domain: &Domain,
-    kind: ModelKind,
+    kinds: &[ModelKind],
     source: &str,
+    field: &'static str,
 ) -> Result<(String, Vec<Change>), ApiError> {
-    let (api, text) = (domain.api.source.clone(), source.to_string());
-    run_blocking(move || read_submitted(&api, &text, &[kind]))
+    let (api, text, owned) = (
+        domain.api.source.clone(),
+        source.to_string(),
+        kinds.to_vec(),
+    );
+    run_blocking(move || read_submitted(&api, &text, &owned))
         .await?
         .map_err(|problem| {
+            let names: Vec<String> = kinds
+                .iter()
+                .map(|k| format!("`{}`", k.function_name()))
+                .collect();
             let message = match problem {
-                ReplyProblem::NoCode | ReplyProblem::Refusal(_) => {
-                    "the source holds no Rust items".to_string()
-                }
-                ReplyProblem::WrongFunction(_) => format!(
-                    "the source does not define `{}`, the function of a {kind} program: `{}`",
-                    kind.function_name(),
-                    kind.signature()
+                ReplyProblem::NoCode | ReplyProblem::Refusal(_) => format!(
+                    "the source holds no Rust items (it must define {})",
+                    names.join(", ")
                 ),
+                ReplyProblem::WrongFunction(_) => match kinds {
+                    [kind] => format!(
+                        "the source does not define `{}`, the function of a {kind} program: `{}`",
+                        kind.function_name(),
+                        kind.signature()
+                    ),
+                    _ => format!("the source does not define {}", names.join(", ")),
+                },
             };
-            ApiError::invalid("source", message)
+            ApiError::invalid(field, message)
         })
 }
 
@@ -239,7 +253,7 @@ pub async fn submit(
     let domain = state.registry.find(&user.id, &request.domain)?;
     let kind = request.kind;
     check_kind(&domain, kind, &request.source)?;
-    let (source, reading) = read_source(&domain, kind, &request.source).await?;
+    let (source, reading) = read_source(&domain, &[kind], &request.source, "source").await?;
     let episodes = dataset_episodes(&state, &user.id, &domain, request.dataset.as_deref()).await?;
     // Compiled in the caller's fair share of the compile slots.
     let (codec, built) = as_user(&user.id, async {
@@ -400,24 +414,10 @@ pub async fn evidence(
 ) -> Result<Json<EvidenceAnswer>, ApiError> {
     let user = &caller.0;
     let domain = state.registry.find(&user.id, &request.domain)?;
-    if let Some(floor) = request.floor {
-        if !(floor > 0.0 && floor < 1.0) {
-            return Err(ApiError::invalid(
-                "floor",
-                format!("the floor must be in (0, 1), not {floor}"),
-            ));
-        }
-    }
-    let settings = EvidenceSettings {
-        beam: request.beam.unwrap_or(EvidenceSettings::default().beam),
-        floor: request.floor,
-    };
-    if settings.beam == 0 {
-        return Err(ApiError::invalid(
-            "beam",
-            "the beam keeps at least one state",
-        ));
-    }
+    let settings =
+        EvidenceSettings::checked(request.beam, request.floor).map_err(|(setting, message)| {
+            ApiError::invalid(setting, format!("the {setting} {message}"))
+        })?;
     if request.episodes.is_empty() || request.episodes.iter().any(Vec::is_empty) {
         return Err(ApiError::invalid(
             "episodes",
@@ -426,7 +426,11 @@ pub async fn evidence(
     }
     // Each kind's source: its own, else `source`'s, else the oracle's.
     let whole = match &request.source {
-        Some(text) => read_kinds(&domain, &ModelKind::ALL, text, "source").await?,
+        Some(text) => {
+            read_source(&domain, &ModelKind::ALL, text, "source")
+                .await?
+                .0
+        }
         None => tokio::fs::read_to_string(domain.oracle_path())
             .await
             .map_err(|_| {
@@ -439,19 +443,13 @@ pub async fn evidence(
                 )
             })?,
     };
-    let mut sources = Vec::new();
-    for kind in ModelKind::ALL {
-        sources.push(match request.kinds.get(&kind) {
-            Some(text) => (kind, read_kinds(&domain, &[kind], text, "kinds").await?),
-            None => (kind, whole.clone()),
-        });
+    let mut kinds = Vec::new();
+    for (&kind, text) in &request.kinds {
+        kinds.push((kind, read_source(&domain, &[kind], text, "kinds").await?.0));
     }
-    let combined = run_blocking(move || {
-        let parts: Vec<(ModelKind, &str)> = sources.iter().map(|(k, t)| (*k, t.as_str())).collect();
-        crate::guest::modelset::combine(&parts)
-    })
-    .await?
-    .map_err(|e| ApiError::invalid("source", e))?;
+    let combined = run_blocking(move || crate::app::evidence::model_set_source(&whole, &kinds))
+        .await?
+        .map_err(|e| ApiError::invalid("source", e))?;
     let (codec, built) = as_user(&user.id, async {
         let codec = state.programs.codec(&domain.api).await?;
         let built = state
@@ -507,32 +505,4 @@ pub async fn evidence(
     })
     .await?
     .map(Json)
-}
-
-/// `text` read as a program of `kinds` (as every submitted source is), for request field `field`.
-async fn read_kinds(
-    domain: &Domain,
-    kinds: &[ModelKind],
-    text: &str,
-    field: &'static str,
-) -> Result<String, ApiError> {
-    let (api, text, owned) = (domain.api.source.clone(), text.to_string(), kinds.to_vec());
-    run_blocking(move || read_submitted(&api, &text, &owned))
-        .await?
-        .map(|(source, _)| source)
-        .map_err(|problem| {
-            let names: Vec<&str> = kinds.iter().map(|k| k.function_name()).collect();
-            let message = match problem {
-                ReplyProblem::NoCode | ReplyProblem::Refusal(_) => {
-                    format!(
-                        "the source holds no Rust items (it must define {})",
-                        names.join(", ")
-                    )
-                }
-                ReplyProblem::WrongFunction(_) => {
-                    format!("the source does not define {}", names.join(", "))
-                }
-            };
-            ApiError::invalid(field, message)
-        })
 }

@@ -555,9 +555,8 @@ fn count_tables(
     let mut codec = oracle.instantiate(0).map_err(|e| e.to_string())?;
     let wire = dataset::encode(&mut codec, demos, &[]).map_err(|e| e.to_string())?;
     let samples = ModelKind::ALL.map(|kind| dataset::samples(kind, &wire));
-    let position = |kind: ModelKind| ModelKind::ALL.iter().position(|k| *k == kind);
     let tables = TableModels::count(|kind| {
-        samples[position(kind).expect("every kind is in ALL")]
+        samples[kind.index()]
             .iter()
             .filter(|s| s.split == Split::Train)
             .cloned()
