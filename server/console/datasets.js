@@ -36,7 +36,7 @@ export async function render(main, [id, episode], signal) {
                 "tr",
                 {},
                 el("td", {}, el("a", { href: `#/datasets/${encodeURIComponent(d.id)}` }, d.name)),
-                el("td", {}, d.domain),
+                el("td", {}, d.domain + (d.observation_only ? " (observation-only)" : "")),
                 el("td", {}, String(d.episodes)),
                 el("td", {}, String(d.steps)),
                 el("td", {}, `${d.split.train_episodes} train / ${d.split.test_episodes} test`),
@@ -62,7 +62,7 @@ async function episodePage(main, id, index, signal) {
     replace(
       view,
       el("h3", {}, `Step ${i} of ${steps.length}`),
-      el("div", { class: "columns" }, el("div", {}, el("h4", {}, "state"), el("pre", { class: "picture" }, s.state_picture)), el("div", {}, el("h4", {}, "observation"), el("pre", { class: "picture" }, s.observation_picture))),
+      el("div", { class: "columns" }, el("div", {}, el("h4", {}, "state"), el("pre", { class: "picture" }, s.state_picture ?? "(not seen: an observation-only dataset)")), el("div", {}, el("h4", {}, "observation"), el("pre", { class: "picture" }, s.observation_picture))),
       el("dl", {}, el("dt", {}, "action"), el("dd", {}, show(s.step.action)), el("dt", {}, "reward"), el("dd", {}, String(s.step.reward)), el("dt", {}, "done"), el("dd", {}, String(s.step.done))),
       el("details", {}, el("summary", {}, "JSON"), el("pre", {}, JSON.stringify(s.step, null, 1))),
     );
@@ -70,6 +70,6 @@ async function episodePage(main, id, index, signal) {
   slider.addEventListener("input", () => show_(Number(slider.value)));
   const pick = el("select", { id: "episode-pick", "aria-label": "episode" }, Array.from({ length: dataset.episodes }, (_, i) => el("option", { value: String(i), selected: i === index }, `episode ${i}`)));
   pick.addEventListener("change", () => (location.hash = `#/datasets/${encodeURIComponent(id)}/${pick.value}`));
-  replace(main, el("p", {}, el("a", { href: "#/datasets" }, "← Datasets")), el("h1", {}, dataset.name), el("p", { class: "muted" }, `${dataset.domain} · ${dataset.episodes} episodes · ${dataset.steps} steps · ${dataset.split.rule}`), el("div", { class: "controls card" }, pick, slider), view);
+  replace(main, el("p", {}, el("a", { href: "#/datasets" }, "← Datasets")), el("h1", {}, dataset.name), el("p", { class: "muted" }, `${dataset.domain}${dataset.observation_only ? " · observation-only" : ""} · ${dataset.episodes} episodes · ${dataset.steps} steps · ${dataset.split.rule}`), el("div", { class: "controls card" }, pick, slider), view);
   show_(0);
 }

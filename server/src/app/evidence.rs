@@ -23,10 +23,21 @@ use crate::logic::plan::Outcomes;
 type Known = Option<Outcomes<Vec<u8>>>;
 
 /// A model set's exact distributions from a guest instance, each condition enumerated once.
-struct Enumerated {
+pub struct Enumerated {
     instance: GuestInstance,
     paths: usize,
     known: HashMap<(ModelKind, Vec<u8>), Known>,
+}
+
+impl Enumerated {
+    /// `program`'s four kinds, enumerated within `paths` choice paths a condition.
+    pub fn new(program: &Program, paths: usize) -> Result<Enumerated, RunFailure> {
+        Ok(Enumerated {
+            instance: program.instantiate(0)?,
+            paths,
+            known: HashMap::new(),
+        })
+    }
 }
 
 impl ExactModels for Enumerated {
@@ -109,17 +120,23 @@ pub fn evidence(
     settings: EvidenceSettings,
     paths: usize,
 ) -> Result<EvidenceAnswer, EvidenceError<RunFailure>> {
+    let mut models = Enumerated::new(program, paths).map_err(EvidenceError::Model)?;
+    evidence_of(&mut models, codec, episodes, settings)
+}
+
+/// [`evidence`] with `models` (whose enumerations a caller goes on using).
+pub fn evidence_of(
+    models: &mut Enumerated,
+    codec: &mut GuestInstance,
+    episodes: &[Vec<SeenStep>],
+    settings: EvidenceSettings,
+) -> Result<EvidenceAnswer, EvidenceError<RunFailure>> {
     let start = Instant::now();
-    let mut models = Enumerated {
-        instance: program.instantiate(0).map_err(EvidenceError::Model)?,
-        paths,
-        known: HashMap::new(),
-    };
     let n = episodes.len();
     let mut answers = Vec::with_capacity(n);
     let (mut total, mut halves, mut steps, mut dropped) = (0.0, [0.0, 0.0], 0, 0.0);
     for (e, episode) in episodes.iter().enumerate() {
-        let found = evidence::episode_evidence(&mut models, episode, settings)?;
+        let found = evidence::episode_evidence(models, episode, settings)?;
         let split = Split::of_episode(e, n);
         total += found.log_evidence;
         halves[(split == Split::Test) as usize] += found.log_evidence;

@@ -5,25 +5,52 @@
 //! program, a bad one named by its line, step and field.
 
 use guest_sdk::abi;
-use serde::Deserialize;
+use serde::{Deserialize, Serialize};
 
-use super::dataset::{reward_wire, to_wire, DataError};
+use super::dataset::{reward_wire, to_wire, DataError, Step};
 use crate::guest::sandbox::{GuestInstance, RunFailure};
 use crate::logic::evidence::SeenStep;
 
-/// One step the agent saw, as JSON.
-#[derive(Clone, Debug, PartialEq, Deserialize)]
+/// One step the agent saw, as JSON: a step of an observation-only dataset.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, utoipa::ToSchema)]
 #[serde(deny_unknown_fields)]
 pub struct ObservedStep {
+    #[schema(value_type = Value)]
     pub action: serde_json::Value,
+    /// What the agent perceived after the action.
+    #[schema(value_type = Value)]
     pub observation: serde_json::Value,
     pub reward: f64,
     pub done: bool,
-    /// A full demonstration's states, not read.
-    #[serde(default)]
+    /// A full demonstration's states, not read (and not stored in an observation-only dataset).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[schema(value_type = Option<Value>)]
     pub state: Option<serde_json::Value>,
-    #[serde(default)]
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[schema(value_type = Option<Value>)]
     pub next_state: Option<serde_json::Value>,
+}
+
+impl ObservedStep {
+    /// What the agent of a full step saw: its states left out.
+    pub fn seen(step: &Step) -> ObservedStep {
+        ObservedStep {
+            action: step.action.clone(),
+            observation: step.observation.clone(),
+            reward: step.reward,
+            done: step.done,
+            state: None,
+            next_state: None,
+        }
+    }
+
+    /// Episodes as their agents saw them.
+    pub fn episodes(episodes: &[Vec<Step>]) -> Vec<Vec<ObservedStep>> {
+        episodes
+            .iter()
+            .map(|e| e.iter().map(ObservedStep::seen).collect())
+            .collect()
+    }
 }
 
 /// Parses JSON lines (blank lines are skipped) into episodes, with each episode's line number.

@@ -19,12 +19,12 @@ use std::collections::BTreeMap;
 use std::sync::Arc;
 use std::time::{Duration, Instant};
 
-use guest_sdk::ModelKind;
 use serde::{Deserialize, Serialize};
 
 pub use client::{ApiKey, ChatClient, Completion, LlmConfig, LlmError, Message};
 
 use crate::logic::coverage::Sample;
+use crate::logic::tree::Target;
 
 /// Why a prompt is asked.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
@@ -54,7 +54,8 @@ impl Purpose {
 /// One question to a proposer.
 #[derive(Clone, Copy, Debug)]
 pub struct Ask<'a> {
-    pub kind: ModelKind,
+    /// The tree asking: a kind's, or the joint one's (`all`).
+    pub target: Target,
     /// The node being built, and the exchange's number within it (0 first).
     pub sequence: usize,
     pub attempt: usize,
@@ -62,7 +63,7 @@ pub struct Ask<'a> {
     pub ordinal: usize,
     pub purpose: Purpose,
     pub messages: &'a [Message],
-    /// The kind's training samples (what the tabular proposer counts).
+    /// The kind's training samples (what the tabular proposer counts; none for `all`).
     pub train: &'a [Sample],
 }
 
@@ -132,28 +133,29 @@ impl Proposer for OpenAi {
 /// The label of hand-written replies.
 pub const SCRIPTED_LABEL: &str = "hand-written (scripted)";
 
-/// Hand-written replies per kind, served in order.
+/// Hand-written replies per tree (a kind's, or `all` for joint learning), served in order.
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct Script {
-    pub replies: BTreeMap<ModelKind, Vec<String>>,
+    pub replies: BTreeMap<Target, Vec<String>>,
 }
 
 impl Script {
     /// Parses the script format: a line `=== KIND` starts a reply for that kind (initial,
-    /// transition, observation, reward); the lines up to the next `===` line are the reply.
-    /// Lines before the first `===` are comments.
+    /// transition, observation, reward, or `all`: one reply holding the four functions, for a
+    /// run learning them jointly from episodes without states); the lines up to the next `===`
+    /// line are the reply. Lines before the first `===` are comments.
     pub fn parse(text: &str) -> Result<Script, String> {
         let mut script = Script::default();
-        let mut current: Option<(ModelKind, String)> = None;
+        let mut current: Option<(Target, String)> = None;
         for (i, line) in text.lines().enumerate() {
             if let Some(rest) = line.strip_prefix("===") {
                 if let Some((kind, reply)) = current.take() {
                     script.replies.entry(kind).or_default().push(reply);
                 }
                 let name = rest.trim();
-                let kind = ModelKind::parse(name).ok_or_else(|| {
+                let kind = Target::parse(name).ok_or_else(|| {
                     format!(
-                        "line {}: `=== {name}` does not name a model kind (initial, transition, observation, reward)",
+                        "line {}: `=== {name}` does not name a model kind (initial, transition, observation, reward) nor `all`",
                         i + 1
                     )
                 })?;
@@ -189,12 +191,12 @@ impl Proposer for Scripted {
     }
     async fn answer(&self, ask: Ask<'_>) -> Result<Answer, ProposeError> {
         let start = Instant::now();
-        let replies = self.script.replies.get(&ask.kind);
+        let replies = self.script.replies.get(&ask.target);
         let text = replies.and_then(|r| r.get(ask.ordinal)).ok_or_else(|| {
             ProposeError::Exhausted(format!(
                 "the script has {} replies for {}; reply {} was asked for",
                 replies.map_or(0, Vec::len),
-                ask.kind,
+                ask.target,
                 ask.ordinal + 1
             ))
         })?;
@@ -222,7 +224,7 @@ pub struct Recorded {
 #[derive(Clone, Debug)]
 pub struct Replay {
     pub run_id: String,
-    pub recorded: BTreeMap<(ModelKind, usize, usize), Recorded>,
+    pub recorded: BTreeMap<(Target, usize, usize), Recorded>,
 }
 
 #[async_trait::async_trait]
@@ -235,17 +237,17 @@ impl Proposer for Replay {
     }
     async fn answer(&self, ask: Ask<'_>) -> Result<Answer, ProposeError> {
         let start = Instant::now();
-        let key = (ask.kind, ask.sequence, ask.attempt);
+        let key = (ask.target, ask.sequence, ask.attempt);
         let recorded = self.recorded.get(&key).ok_or_else(|| {
             ProposeError::Exhausted(format!(
                 "run {} has no answered exchange for {} node {} attempt {}",
-                self.run_id, ask.kind, ask.sequence, ask.attempt
+                self.run_id, ask.target, ask.sequence, ask.attempt
             ))
         })?;
         if recorded.messages != ask.messages {
             return Err(ProposeError::Mismatch(format!(
                 "the prompt for {} node {} attempt {} differs from the one run {} recorded",
-                ask.kind, ask.sequence, ask.attempt, self.run_id
+                ask.target, ask.sequence, ask.attempt, self.run_id
             )));
         }
         Ok(Answer {
@@ -261,6 +263,7 @@ impl Proposer for Replay {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use guest_sdk::ModelKind;
 
     #[test]
     fn scripts_split_on_kind_lines() {
@@ -268,9 +271,12 @@ mod tests {
             "# comment\n=== observation\nfirst\n```rust\nfn observation_func() {}\n```\n=== observation\nsecond\n=== reward\nr\n",
         )
         .unwrap();
-        assert_eq!(script.replies[&ModelKind::Observation].len(), 2);
-        assert!(script.replies[&ModelKind::Observation][0].contains("fn observation_func"));
-        assert_eq!(script.replies[&ModelKind::Reward], vec!["r\n".to_string()]);
+        let kind = Target::Kind;
+        assert_eq!(script.replies[&kind(ModelKind::Observation)].len(), 2);
+        assert!(script.replies[&kind(ModelKind::Observation)][0].contains("fn observation_func"));
+        assert_eq!(script.replies[&kind(ModelKind::Reward)], vec!["r\n".to_string()]);
+        let joint = Script::parse("=== all\nthe four functions\n").unwrap();
+        assert_eq!(joint.replies[&Target::All].len(), 1);
         assert!(Script::parse("=== nothing\n").is_err());
         assert!(Script::parse("no replies").is_err());
     }

@@ -35,12 +35,18 @@ impl Proposer for Tabular {
     }
     async fn answer(&self, ask: Ask<'_>) -> Result<Answer, ProposeError> {
         let start = Instant::now();
+        let crate::logic::tree::Target::Kind(kind) = ask.target else {
+            return Err(ProposeError::Exhausted(
+                "the tabular baseline counts states: it cannot learn from episodes without them"
+                    .into(),
+            ));
+        };
         let conditions = distinct_conditions(ask.train);
         let text = format!(
             "A lookup table of the {} training samples over {} conditions (no generalization).\n\n```rust\n{}```\n",
             ask.train.len(),
             conditions,
-            program(ask.kind, ask.train)
+            program(kind, ask.train)
         );
         Ok(Answer {
             text,

@@ -114,7 +114,31 @@ pub enum EvidenceError<E> {
     NotEnumerable { kind: ModelKind, step: usize },
 }
 
-type Belief = Vec<(Vec<u8>, f64)>;
+/// A belief: states (canonical bytes) with their probabilities, most likely first.
+pub type Belief = Vec<(Vec<u8>, f64)>;
+
+/// A step as the models saw it coming, for a refinement prompt: the belief before it and what
+/// they predicted.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Surprise {
+    /// The most likely states before the step, with their probabilities.
+    pub belief: Belief,
+    /// The most likely (observation, `(reward, done)`) outcomes the models predicted for the
+    /// step's action, with their probabilities.
+    pub predicted: Vec<(Vec<u8>, Vec<u8>, f64)>,
+}
+
+fn exact<M: ExactModels>(
+    models: &mut M,
+    kind: ModelKind,
+    condition: &[u8],
+    step: usize,
+) -> Result<Outcomes<Vec<u8>>, EvidenceError<M::Error>> {
+    models
+        .outcomes(kind, condition)
+        .map_err(EvidenceError::Model)?
+        .ok_or(EvidenceError::NotEnumerable { kind, step })
+}
 
 /// The evidence of one episode under `models`.
 pub fn episode_evidence<M: ExactModels>(
@@ -122,12 +146,60 @@ pub fn episode_evidence<M: ExactModels>(
     steps: &[SeenStep],
     settings: EvidenceSettings,
 ) -> Result<EpisodeEvidence, EvidenceError<M::Error>> {
-    let exact = |models: &mut M, kind: ModelKind, condition: &[u8], step: usize| {
-        models
-            .outcomes(kind, condition)
-            .map_err(EvidenceError::Model)?
-            .ok_or(EvidenceError::NotEnumerable { kind, step })
+    Ok(forward(models, steps, settings)?.0)
+}
+
+/// Step `t` of an episode as the models saw it coming: the `top` most likely states of the
+/// belief the steps before it left, and the `top` most likely outcomes they predicted.
+pub fn surprise<M: ExactModels>(
+    models: &mut M,
+    steps: &[SeenStep],
+    settings: EvidenceSettings,
+    t: usize,
+    top: usize,
+) -> Result<Surprise, EvidenceError<M::Error>> {
+    let (_, mut belief) = forward(models, &steps[..t.min(steps.len())], settings)?;
+    // (Before the first step the belief is the initial model's, in its own order.)
+    belief.sort_by(|a, b| b.1.total_cmp(&a.1).then_with(|| a.0.cmp(&b.0)));
+    let Some(step) = steps.get(t) else {
+        belief.truncate(top);
+        return Ok(Surprise {
+            belief,
+            predicted: Vec::new(),
+        });
     };
+    let mut predicted: FxHashMap<(Vec<u8>, Vec<u8>), f64> = FxHashMap::default();
+    for (state, p) in &belief {
+        let condition = [state.as_slice(), &step.action].concat();
+        for (next, q) in exact(models, ModelKind::Transition, &condition, t)? {
+            let seen = [next.as_slice(), &step.action].concat();
+            let observations = exact(models, ModelKind::Observation, &seen, t)?;
+            let rewarded = [state.as_slice(), &step.action, &next].concat();
+            let rewards = exact(models, ModelKind::Reward, &rewarded, t)?;
+            for (o, po) in &observations {
+                for (r, pr) in &rewards {
+                    *predicted.entry((o.clone(), r.clone())).or_insert(0.0) += p * q * po * pr;
+                }
+            }
+        }
+    }
+    let mut predicted: Vec<(Vec<u8>, Vec<u8>, f64)> =
+        predicted.into_iter().map(|((o, r), p)| (o, r, p)).collect();
+    predicted.sort_by(|a, b| {
+        b.2.total_cmp(&a.2)
+            .then_with(|| (&a.0, &a.1).cmp(&(&b.0, &b.1)))
+    });
+    predicted.truncate(top);
+    belief.truncate(top);
+    Ok(Surprise { belief, predicted })
+}
+
+/// The forward algorithm over `steps`: the evidence, and the belief the last step left.
+fn forward<M: ExactModels>(
+    models: &mut M,
+    steps: &[SeenStep],
+    settings: EvidenceSettings,
+) -> Result<(EpisodeEvidence, Belief), EvidenceError<M::Error>> {
     let beam = settings.beam.max(1);
     let mut belief: Belief = exact(models, ModelKind::Initial, &[], 0)?;
     let mut out = EpisodeEvidence {
@@ -194,7 +266,7 @@ pub fn episode_evidence<M: ExactModels>(
             break;
         }
     }
-    Ok(out)
+    Ok((out, belief))
 }
 
 fn probability(outcomes: &[(Vec<u8>, f64)], outcome: &[u8]) -> f64 {
@@ -282,6 +354,23 @@ mod tests {
         assert_eq!(e.first_unexplained, Some(1));
         assert_eq!(e.steps.len(), 3);
         assert!(e.log_evidence.is_finite());
+    }
+
+    #[test]
+    fn a_surprise_shows_the_belief_before_the_step_and_what_was_predicted() {
+        let mut always = Coin {
+            accuracy: 1.0,
+            states: 2,
+        };
+        let steps = [seen(0), seen(1)];
+        let s = surprise(&mut always, &steps, EvidenceSettings::default(), 1, 5).unwrap();
+        // After hearing 0 through a perfect channel the coin is 0 for sure, and the models
+        // predict hearing 0 again, never the 1 that was heard.
+        assert_eq!(s.belief, vec![(vec![0], 1.0)]);
+        assert_eq!(s.predicted, vec![(vec![0], vec![0], 1.0)]);
+        let first = surprise(&mut always, &steps, EvidenceSettings::default(), 0, 1).unwrap();
+        assert_eq!(first.belief.len(), 1, "the belief is cut to the top states");
+        assert_eq!(first.predicted.len(), 1);
     }
 
     #[test]

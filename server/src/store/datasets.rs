@@ -1,10 +1,13 @@
 //! Datasets and their episodes. Episodes are stored as the demos format's JSON steps, in order;
-//! appending is one transaction, so a dataset never holds half a batch.
+//! appending is one transaction, so a dataset never holds half a batch. An observation-only
+//! dataset's steps carry no states (`domain::observed`); its episodes are read with
+//! [`Store::observed_episodes`], which reads a full dataset's as what its agent saw too.
 
 use serde::Serialize;
 
 use super::{new_id, Store, StoreError};
 use crate::domain::dataset::{Episode, Step};
+use crate::domain::observed::ObservedStep;
 
 /// A dataset's row, with its episode count.
 #[derive(Clone, Debug, PartialEq, Serialize, sqlx::FromRow)]
@@ -16,9 +19,11 @@ pub struct DatasetRow {
     pub created_at: String,
     pub episodes: i64,
     pub steps: i64,
+    /// Its steps carry no states.
+    pub observation_only: bool,
 }
 
-const DATASET_COLUMNS: &str = "d.id, d.user_id, d.domain, d.name, d.created_at, \
+const DATASET_COLUMNS: &str = "d.id, d.user_id, d.domain, d.name, d.created_at, d.observation_only, \
      (SELECT COUNT(*) FROM episodes e WHERE e.dataset_id = d.id) AS episodes, \
      (SELECT COALESCE(SUM(json_array_length(e.steps)), 0) FROM episodes e WHERE e.dataset_id = d.id) AS steps";
 
@@ -32,15 +37,44 @@ impl Store {
         episodes: &[Episode],
         source: &str,
     ) -> Result<DatasetRow, StoreError> {
+        self.create_dataset_of(user_id, domain, name, episodes, false, source)
+            .await
+    }
+
+    /// A new observation-only dataset (steps without states), in one transaction.
+    pub async fn create_observed_dataset(
+        &self,
+        user_id: &str,
+        domain: &str,
+        name: &str,
+        episodes: &[Vec<ObservedStep>],
+        source: &str,
+    ) -> Result<DatasetRow, StoreError> {
+        self.create_dataset_of(user_id, domain, name, episodes, true, source)
+            .await
+    }
+
+    async fn create_dataset_of<T: Serialize>(
+        &self,
+        user_id: &str,
+        domain: &str,
+        name: &str,
+        episodes: &[Vec<T>],
+        observation_only: bool,
+        source: &str,
+    ) -> Result<DatasetRow, StoreError> {
         let id = new_id();
         let mut tx = self.pool.begin().await?;
-        sqlx::query("INSERT INTO datasets (id, user_id, domain, name) VALUES (?, ?, ?, ?)")
-            .bind(&id)
-            .bind(user_id)
-            .bind(domain)
-            .bind(name)
-            .execute(&mut *tx)
-            .await?;
+        sqlx::query(
+            "INSERT INTO datasets (id, user_id, domain, name, observation_only) VALUES (?, ?, ?, ?, ?)",
+        )
+        .bind(&id)
+        .bind(user_id)
+        .bind(domain)
+        .bind(name)
+        .bind(observation_only)
+        .execute(&mut *tx)
+        .await?;
         insert_episodes(&mut tx, &id, 0, episodes, source).await?;
         tx.commit().await?;
         self.dataset(user_id, &id)
@@ -70,10 +104,11 @@ impl Store {
     }
 
     /// Appends `episodes` (in order) to dataset `id`, all or nothing; returns the new count.
-    pub async fn add_episodes(
+    /// The caller has checked them against the dataset's kind (full steps, or observed ones).
+    pub async fn add_episodes<T: Serialize>(
         &self,
         id: &str,
-        episodes: &[Episode],
+        episodes: &[Vec<T>],
         source: &str,
     ) -> Result<i64, StoreError> {
         let mut tx = self.pool.begin().await?;
@@ -95,8 +130,21 @@ impl Store {
         Ok(next + episodes.len() as i64)
     }
 
-    /// The episodes of dataset `id`, in order.
+    /// The episodes of dataset `id`, in order (a full dataset's: an observation-only one's
+    /// steps do not read as full steps).
     pub async fn episodes(&self, id: &str) -> Result<Vec<Episode>, StoreError> {
+        self.episodes_as::<Step>(id).await
+    }
+
+    /// The episodes of dataset `id` as their agent saw them (a full dataset's states not read).
+    pub async fn observed_episodes(&self, id: &str) -> Result<Vec<Vec<ObservedStep>>, StoreError> {
+        self.episodes_as::<ObservedStep>(id).await
+    }
+
+    async fn episodes_as<T: serde::de::DeserializeOwned>(
+        &self,
+        id: &str,
+    ) -> Result<Vec<Vec<T>>, StoreError> {
         let rows: Vec<(String,)> =
             sqlx::query_as("SELECT steps FROM episodes WHERE dataset_id = ? ORDER BY position")
                 .bind(id)
@@ -104,7 +152,7 @@ impl Store {
                 .await?;
         rows.into_iter()
             .map(|(steps,)| {
-                serde_json::from_str::<Vec<Step>>(&steps)
+                serde_json::from_str::<Vec<T>>(&steps)
                     .map_err(|e| StoreError::Corrupt(format!("episode of {id}: {e}")))
             })
             .collect()
@@ -121,11 +169,11 @@ impl Store {
     }
 }
 
-async fn insert_episodes(
+async fn insert_episodes<T: Serialize>(
     tx: &mut sqlx::Transaction<'_, sqlx::Sqlite>,
     id: &str,
     first: i64,
-    episodes: &[Episode],
+    episodes: &[Vec<T>],
     source: &str,
 ) -> Result<(), StoreError> {
     for (i, episode) in episodes.iter().enumerate() {

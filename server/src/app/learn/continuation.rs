@@ -112,6 +112,7 @@ impl Learner {
             seed: turn.seed.or(settings.as_ref().map(|s| s.seed)),
             continue_from: from.map(|r| r.id),
             record: None,
+            floor: settings.as_ref().and_then(|s| s.floor),
         };
         self.create_run(user_id, request).await
     }

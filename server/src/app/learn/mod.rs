@@ -33,7 +33,7 @@ use crate::domain::{Domain, DomainError};
 use crate::guest::builder::ProgramBuilder;
 use crate::llm::{ChatClient, Script};
 use crate::logic::schema::ModelKindSchema;
-use crate::logic::tree;
+use crate::logic::tree::{self, Target};
 use crate::store::jobs::Jobs;
 use crate::store::learning::{NewRun, NodeRow, RunRow};
 use crate::store::{Store, StoreError};
@@ -96,6 +96,11 @@ pub struct RunRequest {
     /// stored as a new dataset of the caller's.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub record: Option<record::RunRecording>,
+    /// On an observation-only dataset: the probability a step the candidate cannot explain
+    /// counts, in (0, 1) (default: none, so such a step makes the candidate's reward 0). A
+    /// floor gives a candidate that is deterministic and wrong at one step partial credit.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub floor: Option<f64>,
 }
 
 fn default_proposer() -> ProposerSpec {
@@ -123,6 +128,13 @@ pub struct RunSettings {
         skip_serializing_if = "crate::guest::source::reply::Reader::is_current"
     )]
     pub reading: crate::guest::source::reply::Reader,
+    /// The run learns from an observation-only dataset: one joint tree (`all`) whose
+    /// candidates hold the four functions, scored by their evidence.
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub joint: bool,
+    /// A joint run's evidence floor (see [`RunRequest::floor`]).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub floor: Option<f64>,
 }
 
 fn refines_by_default() -> bool {
@@ -142,7 +154,8 @@ pub enum LearnEvent {
     /// A proposer answered (or failed); `reused` when the answer came from the store.
     Exchange {
         run_id: String,
-        kind: ModelKind,
+        /// A kind, or `all` for a joint tree.
+        kind: Target,
         sequence: usize,
         attempt: usize,
         purpose: String,
@@ -154,7 +167,8 @@ pub enum LearnEvent {
     /// A node was inserted into a kind's tree.
     Node {
         run_id: String,
-        kind: ModelKind,
+        /// A kind, or `all` for a joint tree.
+        kind: Target,
         sequence: usize,
         parent: Option<usize>,
         outcome: String,
@@ -172,7 +186,8 @@ pub enum LearnEvent {
     /// A kind's loop ended.
     Kind {
         run_id: String,
-        kind: ModelKind,
+        /// A kind, or `all` for a joint tree.
+        kind: Target,
         state: RunState,
         best_node: Option<usize>,
         error: Option<String>,
@@ -211,9 +226,9 @@ pub struct RunSummary {
     /// Each kind's best program, once the run succeeded.
     pub model_set_id: Option<String>,
     pub settings: RunSettings,
-    /// Kind → its loop's progress.
+    /// Kind (or `all`, a joint run's one tree) → its loop's progress.
     #[schema(value_type = BTreeMap<String, KindSummary>)]
-    pub kinds: BTreeMap<ModelKind, KindSummary>,
+    pub kinds: BTreeMap<Target, KindSummary>,
     pub created_at: String,
     pub updated_at: String,
 }
@@ -385,7 +400,46 @@ impl Learner {
                         )));
                     }
                 }
+                let joint = dataset.observation_only;
+                if let Some(c) = &continued {
+                    if parse_settings(c)?.joint != joint {
+                        return Err(LearnError::BadRequest(format!(
+                            "run {} learned from a dataset {} states; dataset {dataset_id} is {}",
+                            c.id,
+                            if joint { "with" } else { "without" },
+                            if joint { "observation-only" } else { "a full one" }
+                        )));
+                    }
+                }
+                if joint {
+                    if request
+                        .kinds
+                        .as_ref()
+                        .is_some_and(|k| ModelKind::ALL.iter().any(|a| !k.contains(a)))
+                    {
+                        return Err(LearnError::Invalid(
+                            "kinds",
+                            format!("dataset {dataset_id} is observation-only: without states no kind can be scored alone, so the four kinds are learned jointly (leave `kinds` out)"),
+                        ));
+                    }
+                    if *spec == ProposerSpec::Tabular {
+                        return Err(LearnError::BadRequest(format!(
+                            "dataset {dataset_id} is observation-only: the tabular baseline counts states, which it does not have"
+                        )));
+                    }
+                } else if request.floor.is_some() {
+                    return Err(LearnError::Invalid(
+                        "floor",
+                        "`floor` is an evidence setting: it applies to observation-only datasets only".into(),
+                    ));
+                }
+                let floor = crate::logic::evidence::EvidenceSettings::checked(None, request.floor)
+                    .map_err(|(field, message)| {
+                        LearnError::Invalid(field, format!("`{field}` {message}"))
+                    })?
+                    .floor;
                 let kinds = match &request.kinds {
+                    _ if joint => ModelKind::ALL.to_vec(),
                     Some(k) if k.is_empty() => {
                         return Err(LearnError::BadRequest("`kinds` is empty".into()))
                     }
@@ -441,6 +495,8 @@ impl Learner {
                     refines: *spec != ProposerSpec::Tabular,
                     continue_from: continued.map(|c| c.id),
                     reading: Default::default(),
+                    joint,
+                    floor,
                 };
                 (
                     dataset_id,
@@ -622,7 +678,7 @@ impl Learner {
         let exchanges = store.exchanges(&run.id, None).await?;
         let mut kinds = BTreeMap::new();
         for k in store.run_kinds(&run.id).await? {
-            let kind = ModelKind::parse(&k.kind)
+            let kind = Target::parse(&k.kind)
                 .ok_or_else(|| StoreError::Corrupt(format!("kind `{}`", k.kind)))?;
             let kind_nodes: Vec<&NodeRow> = nodes.iter().filter(|n| n.kind == k.kind).collect();
             let best = match k.best_sequence {

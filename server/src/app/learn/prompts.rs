@@ -2,6 +2,9 @@
 //! domain and model kind: the initial proposal (a few training samples), the refinement (a
 //! node's counterexamples), the bug fix (rustc's diagnostics or the failure while running) and
 //! the re-ask after a reply with no usable code. Every prompt is a system and a user message.
+//! A joint tree (`all`, learning from episodes without states) asks for the four functions at
+//! once: its initial prompt shows episodes as the agent saw them, its refinement the steps the
+//! model explains worst, each with the belief before it and what the model predicted.
 
 use guest_sdk::ModelKind;
 use minijinja::{context, Environment};
@@ -9,12 +12,18 @@ use serde::{Deserialize, Serialize};
 
 use crate::domain::Domain;
 use crate::llm::Message;
+use crate::logic::tree::Target;
 
 /// The templates, by name.
 const TEMPLATES: &[(&str, &str)] = &[
     ("system.j2", include_str!("../../../../prompts/system.j2")),
     ("initial.j2", include_str!("../../../../prompts/initial.j2")),
     ("refine.j2", include_str!("../../../../prompts/refine.j2")),
+    (
+        "initial_all.j2",
+        include_str!("../../../../prompts/initial_all.j2"),
+    ),
+    ("refine_all.j2", include_str!("../../../../prompts/refine_all.j2")),
     ("fix.j2", include_str!("../../../../prompts/fix.j2")),
     ("reask.j2", include_str!("../../../../prompts/reask.j2")),
     ("rules.j2", include_str!("../../../../prompts/rules.j2")),
@@ -51,11 +60,19 @@ pub struct ModelOutcome {
     pub probability: f64,
 }
 
-/// The prompt renderer of one domain and kind.
+/// An episode as a joint tree's initial prompt shows it: its first steps, one a line, and how
+/// many more it has.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct ShownEpisode {
+    pub steps: Vec<String>,
+    pub more: usize,
+}
+
+/// The prompt renderer of one domain and tree (a kind's, or the joint one's).
 pub struct Prompts<'a> {
     env: Environment<'static>,
     domain: &'a Domain,
-    kind: ModelKind,
+    target: Target,
 }
 
 /// What the kind models, its input and its output, in the prompts' words.
@@ -89,28 +106,57 @@ fn json(v: &serde_json::Value) -> String {
 }
 
 impl<'a> Prompts<'a> {
-    pub fn new(domain: &'a Domain, kind: ModelKind) -> Prompts<'a> {
+    pub fn new(domain: &'a Domain, target: Target) -> Prompts<'a> {
         let mut env = Environment::new();
         for (name, text) in TEMPLATES {
             env.add_template(name, text)
                 .expect("the prompt templates parse (a unit test renders each)");
         }
         env.set_trim_blocks(false);
-        Prompts { env, domain, kind }
+        Prompts {
+            env,
+            domain,
+            target,
+        }
     }
 
     fn base(&self) -> minijinja::Value {
-        let (what, input, output) = words(self.kind);
-        context! {
+        let common = context! {
             env_description => self.domain.spec.description.trim(),
             goal_description => self.domain.spec.goal.trim(),
-            what_to_model => what,
-            model_input => input,
-            model_output => output,
-            model_name => self.kind.function_name(),
-            signature => self.kind.signature(),
             code_api => self.domain.api.source.trim(),
-            code_template => function_template(self.kind).trim(),
+        };
+        let kind = match self.target {
+            Target::Kind(kind) => kind,
+            Target::All => {
+                let templates: Vec<&str> = ModelKind::ALL
+                    .iter()
+                    .map(|&k| function_template(k).trim())
+                    .collect();
+                return context! {
+                    ..common,
+                    ..context! {
+                        joint => true,
+                        what_to_model => "its initial state distribution, its transition distribution P(next_state | state, action), its observation distribution P(observation | next_state, action), and its reward function R(state, action, next_state) with when the episode ends",
+                        model_name => "initial_func`, `transition_func`, `observation_func` and `reward_func",
+                        signatures => ModelKind::ALL.iter().map(|k| k.signature()).collect::<Vec<_>>(),
+                        code_template => templates.join("\n\n"),
+                    }
+                };
+            }
+        };
+        let (what, input, output) = words(kind);
+        context! {
+            ..common,
+            ..context! {
+                joint => false,
+                what_to_model => what,
+                model_input => input,
+                model_output => output,
+                model_name => kind.function_name(),
+                signature => kind.signature(),
+                code_template => function_template(kind).trim(),
+            }
         }
     }
 
@@ -138,8 +184,16 @@ impl<'a> Prompts<'a> {
         self.messages(self.render("initial.j2", context! { samples }))
     }
 
+    /// A joint tree's initial prompt, with `episodes` as the agent saw them.
+    pub fn initial_all(&self, episodes: &[ShownEpisode]) -> Vec<Message> {
+        self.messages(self.render("initial_all.j2", context! { episodes }))
+    }
+
     /// The refinement prompt for a node's `code` and its `counterexamples`.
     pub fn refine(&self, code: &str, counterexamples: &[Counterexample]) -> Vec<Message> {
+        if self.target == Target::All {
+            return self.refine_all(code, counterexamples);
+        }
         let experiences: Vec<minijinja::Value> = counterexamples
             .iter()
             .map(|c| {
@@ -162,6 +216,54 @@ impl<'a> Prompts<'a> {
             .collect();
         self.messages(self.render(
             "refine.j2",
+            context! { code => code.trim_end(), experiences },
+        ))
+    }
+
+    /// A joint tree's refinement: each counterexample is a step (see `score::surprising_steps`)
+    /// whose condition holds its episode, step, action, predictive probability and the belief
+    /// before it, with what was seen and what the model predicted.
+    fn refine_all(&self, code: &str, counterexamples: &[Counterexample]) -> Vec<Message> {
+        let experiences: Vec<minijinja::Value> = counterexamples
+            .iter()
+            .map(|c| {
+                let at = |key: &str| c.condition.get(key).cloned().unwrap_or_default();
+                let belief: Vec<minijinja::Value> = at("belief")
+                    .as_array()
+                    .into_iter()
+                    .flatten()
+                    .map(|b| {
+                        context! {
+                            state => json(&b["state"]),
+                            probability => format!("{:.4}", b["probability"].as_f64().unwrap_or(0.0)),
+                        }
+                    })
+                    .collect();
+                let model: Vec<minijinja::Value> = c
+                    .model
+                    .iter()
+                    .map(|m| {
+                        context! {
+                            outcome => json(&m.outcome),
+                            probability => format!("{:.4}", m.probability),
+                        }
+                    })
+                    .collect();
+                let predictive = at("predictive").as_f64().unwrap_or(0.0);
+                context! {
+                    episode => at("episode").as_u64().unwrap_or(0),
+                    step => at("step").as_u64().unwrap_or(0),
+                    unexplained => predictive == 0.0,
+                    predictive => format!("{predictive:.4}"),
+                    action => json(&at("action")),
+                    seen => c.real.first().map(json).unwrap_or_default(),
+                    belief,
+                    model,
+                }
+            })
+            .collect();
+        self.messages(self.render(
+            "refine_all.j2",
             context! { code => code.trim_end(), experiences },
         ))
     }
@@ -207,7 +309,7 @@ mod tests {
     #[test]
     fn every_prompt_renders_with_its_data() {
         let domain = tiger();
-        let p = Prompts::new(&domain, ModelKind::Observation);
+        let p = Prompts::new(&domain, Target::Kind(ModelKind::Observation));
         let initial = p.initial(&[(
             json!({"next_state": {"tiger_location": 0}, "action": "LISTEN"}),
             json!("HEAR_LEFT"),
@@ -275,5 +377,45 @@ mod tests {
         assert_eq!(reask.len(), 4);
         assert_eq!(reask[2].role, "assistant");
         assert!(reask[3].content.contains("no fenced code block"));
+    }
+
+    #[test]
+    fn the_joint_prompts_ask_for_the_four_functions_and_show_what_was_seen() {
+        let domain = tiger();
+        let p = Prompts::new(&domain, Target::All);
+        let initial = p.initial_all(&[ShownEpisode {
+            steps: vec![r#""LISTEN" -> {"observation":"HEAR_LEFT","reward":-1.0,"done":false}"#.into()],
+            more: 3,
+        }]);
+        let text = &initial[1].content;
+        assert!(text.contains("Episode 1:\n\"LISTEN\" -> {\"observation\":\"HEAR_LEFT\""), "{text}");
+        assert!(text.contains("(and 3 more steps)"));
+        for kind in ModelKind::ALL {
+            assert!(text.contains(&format!("`{}`", kind.signature())), "{text}");
+        }
+        assert!(text.contains("fn reward_func("));
+        assert!(text.contains("Put the four functions in a single"));
+        let refine = p.refine(
+            "fn initial_func() {}",
+            &[Counterexample {
+                condition: json!({"episode": 2, "step": 4, "action": "LISTEN", "predictive": 0.0,
+                    "belief": [{"state": {"tiger_location": 0}, "probability": 1.0}]}),
+                real: vec![json!({"observation": "HEAR_RIGHT", "reward": -1.0, "done": false})],
+                model: vec![ModelOutcome {
+                    outcome: json!({"observation": "HEAR_LEFT", "reward": -1.0, "done": false}),
+                    probability: 1.0,
+                }],
+            }],
+        );
+        let text = &refine[1].content;
+        assert!(text.contains("Episode 2, step 4: the first step your model calls impossible."), "{text}");
+        assert!(text.contains(r#"  {"tiger_location":0}   (probability 1.0000)"#), "{text}");
+        assert!(text.contains(r#"The agent took the action "LISTEN" and saw {"done":false,"observation":"HEAR_RIGHT","reward":-1.0}."#), "{text}");
+        assert!(text.contains(r#"  {"done":false,"observation":"HEAR_LEFT","reward":-1.0}   (probability 1.0000)"#), "{text}");
+        // A kind's prompts read as they did before joint learning.
+        let kind = Prompts::new(&domain, Target::Kind(ModelKind::Reward));
+        let text = &kind.initial(&[])[1].content;
+        assert!(text.contains("- You must implement the `reward_func` function with exactly this signature: `"));
+        assert!(text.contains("- Put the `reward_func` function in a single ```rust code block."));
     }
 }

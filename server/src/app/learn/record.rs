@@ -32,6 +32,10 @@ pub struct RunRecording {
     /// domain's `[demos] epsilon`).
     #[serde(default)]
     pub epsilon: Option<f64>,
+    /// Record only what the agent saw (no states): the run learns the four kinds jointly from
+    /// their evidence.
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub observation_only: bool,
 }
 
 impl Learner {
@@ -77,9 +81,17 @@ impl Learner {
             recording.seed
         );
         let store = &self.inner.store;
-        let dataset = store
-            .create_dataset(user_id, domain.name(), &name, &episodes, "record")
-            .await?;
+        let dataset = if record.observation_only {
+            let seen = crate::domain::observed::ObservedStep::episodes(&episodes);
+            let name = format!("{name} (what the agent saw)");
+            store
+                .create_observed_dataset(user_id, domain.name(), &name, &seen, "record")
+                .await?
+        } else {
+            store
+                .create_dataset(user_id, domain.name(), &name, &episodes, "record")
+                .await?
+        };
         request.dataset_id = Some(dataset.id.clone());
         let created = self.create_run_checked(user_id, request, max_active).await;
         if created.is_err() {

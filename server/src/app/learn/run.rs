@@ -1,4 +1,6 @@
-//! Driving a run: the data, the proposer, one task per kind, the model set at the end.
+//! Driving a run: the data, the proposer, one task per kind, the model set at the end. A run
+//! on an observation-only dataset has one task, the joint tree (`all`), scored by evidence; its
+//! best candidate is every kind of the model set.
 //!
 //! A kind's loop rebuilds its tree from the stored nodes and goes on from the next sequence.
 //! Building a node is a conversation of exchanges keyed (sequence, attempt): each answer is
@@ -17,19 +19,21 @@ use tokio_util::sync::CancellationToken;
 use tracing::Instrument;
 
 use super::prompts::{Counterexample, Prompts};
-use super::score::{self, KindData};
+use super::score::{self, KindData, SeenData};
 use super::ProposerSpec;
 use super::{
     parse_kinds, parse_settings, LearnError, LearnEvent, Learner, RunSettings, RunSummary,
 };
 use crate::domain::dataset;
+use crate::domain::observed;
 use crate::domain::Domain;
 use crate::guest::outcomes::Effort;
 use crate::guest::sandbox::Program;
 use crate::guest::source::reply;
 use crate::llm::{self, Ask, Message, Proposer, Purpose, Recorded, Script};
+use crate::logic::evidence::EvidenceSettings;
 use crate::logic::seeds::{self, Draw};
-use crate::logic::tree::{Next, Node, Score, Tree};
+use crate::logic::tree::{Next, Node, Score, Target, Tree};
 use crate::store::jobs::{Jobs, RunState};
 use crate::store::learning::{
     ExchangeRow, ModelSetProgram, ModelSetPrograms, NodeRow, ReadingChanges, RunRow,
@@ -66,13 +70,26 @@ impl From<crate::store::StoreError> for Stop {
     }
 }
 
+/// What a tree learns from: a kind's samples, or episodes seen without states.
+enum Data {
+    Kind(KindData),
+    Seen(SeenData),
+}
+
+/// A run's data as loaded: full episodes in wire bytes and JSON, or a joint run's.
+enum Loaded {
+    Full(Vec<Vec<dataset::WireStep>>, Vec<dataset::Episode>),
+    Seen(Arc<Data>),
+}
+
 /// What one kind's task needs.
 struct KindCtx {
     learner: Learner,
     run: RunRow,
     settings: RunSettings,
     domain: Arc<Domain>,
-    data: KindData,
+    target: Target,
+    data: Arc<Data>,
     codec: Arc<Program>,
     proposer: Arc<dyn Proposer>,
     token: CancellationToken,
@@ -85,9 +102,9 @@ struct KindCtx {
 /// draws for a node what it would have drawn. (Before this used `seeds::derive` the loop had a
 /// weaker mixer of its own: a run started before that and resumed after it draws its remaining
 /// nodes differently from how it would have.)
-fn node_seed(seed: u64, kind: ModelKind, sequence: usize, draw: Draw) -> u64 {
+fn node_seed(seed: u64, target: Target, sequence: usize, draw: Draw) -> u64 {
     seeds::derive(
-        seeds::derive(seed, kind as usize, Draw::LearnKind),
+        seeds::derive(seed, target.index(), Draw::LearnKind),
         sequence,
         draw,
     )
@@ -175,31 +192,58 @@ async fn drive_registered(
         .map_err(|e| Stop::Failed(e.to_string()))?;
 
     // The run's data: the dataset's first `episodes` episodes, as they were at creation.
-    let mut episodes = store.episodes(&run.dataset_id).await?;
-    if (episodes.len() as i64) < run.episodes {
-        return Err(Stop::Failed(format!(
-            "dataset {} has {} episodes, fewer than the {} this run learns from",
-            run.dataset_id,
-            episodes.len(),
-            run.episodes
-        )));
-    }
-    episodes.truncate(run.episodes as usize);
     let codec = inner
         .programs
         .codec(&domain.api)
         .await
         .map_err(|e| Stop::Service(LearnError::Service(e.to_string())))?;
-    let wire = {
+    let fewer = |have: usize| {
+        Stop::Failed(format!(
+            "dataset {} has {have} episodes, fewer than the {} this run learns from",
+            run.dataset_id, run.episodes
+        ))
+    };
+    let wire = if settings.joint {
+        let mut episodes = store.observed_episodes(&run.dataset_id).await?;
+        if (episodes.len() as i64) < run.episodes {
+            return Err(fewer(episodes.len()));
+        }
+        episodes.truncate(run.episodes as usize);
         let codec = codec.clone();
-        let episodes = episodes.clone();
-        tokio::task::spawn_blocking(move || {
+        let seen = tokio::task::spawn_blocking(move || {
             let mut instance = codec.instantiate(0).map_err(|e| e.to_string())?;
-            dataset::encode(&mut instance, &episodes, &[]).map_err(|e| e.to_string())
+            observed::encode(&mut instance, &episodes, &[])
+                .map(|steps| (steps, episodes))
+                .map_err(|e| e.to_string())
         })
         .await
         .map_err(|e| Stop::Service(LearnError::Service(e.to_string())))?
-        .map_err(|e| Stop::Failed(format!("the dataset does not fit the domain: {e}")))?
+        .map_err(|e| Stop::Failed(format!("the dataset does not fit the domain: {e}")))?;
+        Loaded::Seen(Arc::new(Data::Seen(SeenData {
+            steps: seen.0,
+            episodes: seen.1,
+            settings: EvidenceSettings {
+                floor: settings.floor,
+                ..EvidenceSettings::default()
+            },
+        })))
+    } else {
+        let mut episodes = store.episodes(&run.dataset_id).await?;
+        if (episodes.len() as i64) < run.episodes {
+            return Err(fewer(episodes.len()));
+        }
+        episodes.truncate(run.episodes as usize);
+        let codec = codec.clone();
+        let encoded = tokio::task::spawn_blocking(move || {
+            let mut instance = codec.instantiate(0).map_err(|e| e.to_string())?;
+            dataset::encode(&mut instance, &episodes, &[])
+                .map(|wire| (wire, episodes))
+                .map_err(|e| e.to_string())
+        })
+        .await
+        .map_err(|e| Stop::Service(LearnError::Service(e.to_string())))?
+        .map_err(|e| Stop::Failed(format!("the dataset does not fit the domain: {e}")))?;
+        Loaded::Full(encoded.0, encoded.1)
     };
     let proposer = proposer(learner, run, &settings).await?;
     let api = {
@@ -215,17 +259,32 @@ async fn drive_registered(
         .into_iter()
         .map(|k| (k.kind, k.state))
         .collect();
+    let targets: Vec<Target> = if settings.joint {
+        vec![Target::All]
+    } else {
+        kinds.into_iter().map(Target::Kind).collect()
+    };
     let mut tasks = tokio::task::JoinSet::new();
-    for kind in kinds {
-        if done.get(kind.name()) == Some(&RunState::Succeeded) {
+    for target in targets {
+        if done.get(target.name()) == Some(&RunState::Succeeded) {
             continue;
         }
+        let data = match (&wire, target) {
+            (Loaded::Full(wire, episodes), Target::Kind(kind)) => Arc::new(Data::Kind(
+                KindData::new(kind, dataset::samples(kind, wire), episodes.clone()),
+            )),
+            (Loaded::Seen(seen), _) => seen.clone(),
+            (Loaded::Full(..), Target::All) => {
+                unreachable!("a joint tree learns from a joint run's data")
+            }
+        };
         let ctx = Arc::new(KindCtx {
             learner: learner.clone(),
             run: run.clone(),
             settings: settings.clone(),
             domain: domain.clone(),
-            data: KindData::new(kind, dataset::samples(kind, &wire), episodes.clone()),
+            target,
+            data,
             codec: codec.clone(),
             proposer: proposer.clone(),
             token: token.clone(),
@@ -235,7 +294,7 @@ async fn drive_registered(
         let owner = run.user_id.clone();
         tasks.spawn(crate::guest::compile::fair::as_user(owner, async move {
             let end = learn_kind(&ctx).await;
-            (kind, end)
+            (target, end)
         }));
     }
     let mut failures = Vec::new();
@@ -291,16 +350,19 @@ async fn drive_registered(
         );
         return Err(Stop::Cancelled);
     }
-    // Every kind succeeded: the model set is each kind's best node.
+    // Every kind succeeded: the model set is each kind's best node (the joint tree's best for
+    // every kind, its figures predictive probabilities rather than coverage).
     let nodes = store.nodes(&run.id, None).await?;
     let mut programs = ModelSetPrograms::default();
     for k in store.run_kinds(&run.id).await? {
         let best = nodes
             .iter()
             .find(|n| n.kind == k.kind && Some(n.sequence) == k.best_sequence);
-        if let Some(n) = best {
+        let Some(n) = best else { continue };
+        let kinds = Target::parse(&k.kind).map_or(&[][..], Target::kinds);
+        for kind in kinds {
             programs.0.insert(
-                k.kind.clone(),
+                kind.name().to_string(),
                 ModelSetProgram {
                     sequence: Some(n.sequence),
                     program_id: None,
@@ -347,7 +409,7 @@ async fn proposer(
         ProposerSpec::Replay(source) => {
             let mut recorded = std::collections::BTreeMap::new();
             for e in learner.inner.store.exchanges(source, None).await? {
-                let (Some(kind), Some(response)) = (ModelKind::parse(&e.kind), e.response) else {
+                let (Some(kind), Some(response)) = (Target::parse(&e.kind), e.response) else {
                     continue;
                 };
                 let messages: Vec<Message> = serde_json::from_str(&e.prompt).map_err(|err| {

@@ -1,6 +1,10 @@
 //! Scoring a built candidate for the tree: coverage on both halves, the held-out
-//! log-likelihood, and the training counterexamples its refinement prompt will show. Blocking
-//! (it runs guests): the runner calls it in `spawn_blocking`.
+//! log-likelihood, and the training counterexamples its refinement prompt will show. A joint
+//! candidate (the four functions, learned from episodes without states) is scored by its
+//! evidence instead: its reward is the geometric mean of the steps' predictive probabilities
+//! (in [0, 1], like coverage), the held-out log-evidence breaks ties, and its counterexamples
+//! are the training steps it explains worst. Blocking (it runs guests): the runner calls it in
+//! `spawn_blocking`.
 
 use std::collections::HashMap;
 
@@ -9,11 +13,17 @@ use rand::seq::SliceRandom;
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 
-use super::prompts::{Counterexample, ModelOutcome};
+use guest_sdk::abi;
+use serde_json::json;
+
+use super::prompts::{Counterexample, ModelOutcome, ShownEpisode};
+use crate::app::evidence::{self, Enumerated};
 use crate::domain::dataset::{self, Episode};
+use crate::domain::observed::ObservedStep;
 use crate::guest::outcomes::Effort;
-use crate::guest::sandbox::{Program, RunFailure};
+use crate::guest::sandbox::{GuestInstance, Program, RunFailure};
 use crate::logic::coverage::{self, Distribution, Sample, Split};
+use crate::logic::evidence::{EvidenceError, EvidenceSettings, SeenStep};
 use crate::logic::tree::Score;
 
 /// The paper's NC and NS: conditions shown per refinement, samples shown per condition.
@@ -155,4 +165,172 @@ pub fn score(
         exact: all.exact,
         counterexamples,
     })
+}
+
+/// Episodes a joint tree's initial prompt shows, and steps of each.
+pub const SHOWN_EPISODES: usize = 3;
+pub const SHOWN_STEPS: usize = 12;
+/// States of a belief, and outcomes predicted, a joint refinement shows per step.
+pub const SHOWN_STATES: usize = 5;
+
+/// A joint tree's data: episodes as their agents saw them, in wire bytes and in JSON.
+#[derive(Clone, Debug)]
+pub struct SeenData {
+    pub steps: Vec<Vec<SeenStep>>,
+    pub episodes: Vec<Vec<ObservedStep>>,
+    pub settings: EvidenceSettings,
+}
+
+impl SeenData {
+    /// Up to [`SHOWN_EPISODES`] training episodes (picked with `seed`), their first
+    /// [`SHOWN_STEPS`] steps as `action -> {observation, reward, done}`.
+    pub fn shown_episodes(&self, seed: u64) -> Vec<ShownEpisode> {
+        let n = self.episodes.len();
+        let mut picked: Vec<usize> = (0..n)
+            .filter(|&e| Split::of_episode(e, n) == Split::Train)
+            .collect();
+        if picked.is_empty() {
+            picked = (0..n).collect();
+        }
+        picked.shuffle(&mut ChaCha8Rng::seed_from_u64(seed));
+        picked.truncate(SHOWN_EPISODES);
+        picked.sort_unstable();
+        picked
+            .into_iter()
+            .map(|e| {
+                let episode = &self.episodes[e];
+                ShownEpisode {
+                    steps: episode
+                        .iter()
+                        .take(SHOWN_STEPS)
+                        .map(|s| format!("{} -> {}", s.action, seen_json(s)))
+                        .collect(),
+                    more: episode.len().saturating_sub(SHOWN_STEPS),
+                }
+            })
+            .collect()
+    }
+}
+
+fn seen_json(step: &ObservedStep) -> serde_json::Value {
+    json!({"observation": step.observation, "reward": step.reward, "done": step.done})
+}
+
+/// Scores a joint candidate by its evidence on both halves of `data`: the geometric mean
+/// predictive probability of all steps (the node's reward), of each half's, and the held-out
+/// log-evidence; and the training steps it explains worst. A kind that cannot be enumerated
+/// where an episode goes is a failure of the candidate (`unsupported`).
+pub fn score_seen(
+    program: &Program,
+    codec: &Program,
+    data: &SeenData,
+    paths: usize,
+) -> Result<Scored, RunFailure> {
+    let refuse = |e: EvidenceError<RunFailure>| match e {
+        EvidenceError::Model(f) => f,
+        other => RunFailure::Unsupported(other.to_string()),
+    };
+    let mut models = Enumerated::new(program, paths)?;
+    let mut codec = codec.instantiate(0)?;
+    let answer =
+        evidence::evidence_of(&mut models, &mut codec, &data.steps, data.settings).map_err(refuse)?;
+    let n = data.steps.len();
+    let mean = |half: Option<Split>| {
+        let (mut log, mut steps) = (0.0, 0);
+        for (e, episode) in answer.episodes.iter().enumerate() {
+            if half.is_none_or(|h| Split::of_episode(e, n) == h) {
+                log += episode.log_evidence.unwrap_or(f64::NEG_INFINITY);
+                steps += data.steps[e].len();
+            }
+        }
+        (steps > 0).then(|| (log / steps as f64).exp())
+    };
+    let counterexamples =
+        surprising_steps(&mut models, &mut codec, data, &answer).map_err(refuse)?;
+    Ok(Scored {
+        score: Score {
+            coverage: mean(None),
+            train_coverage: mean(Some(Split::Train)),
+            test_coverage: mean(Some(Split::Test)),
+            test_log_likelihood: answer.test_log_evidence,
+        },
+        exact: answer.exact,
+        counterexamples,
+    })
+}
+
+/// The training steps a joint candidate explains worst, as its refinement shows them: first
+/// the first step it calls impossible (in the first training episode that has one), then the
+/// steps of lowest predictive probability below 1 (ties in episode and step order), at most
+/// [`SHOWN_CONDITIONS`] in all. Each condition holds its episode, step, action, predictive
+/// probability and the most likely states before it; `real` is what was seen, `model` what the
+/// candidate predicted.
+fn surprising_steps(
+    models: &mut Enumerated,
+    codec: &mut GuestInstance,
+    data: &SeenData,
+    answer: &evidence::EvidenceAnswer,
+) -> Result<Vec<Counterexample>, EvidenceError<RunFailure>> {
+    let n = data.steps.len();
+    let train = |e: usize| Split::of_episode(e, n) == Split::Train;
+    let mut picked: Vec<(usize, usize, f64)> = Vec::new();
+    if let Some(first) = answer
+        .episodes
+        .iter()
+        .find(|e| train(e.episode) && e.first_unexplained.is_some())
+    {
+        let step = first.first_unexplained.as_ref().map_or(0, |u| u.step);
+        picked.push((first.episode, step, 0.0));
+    }
+    let mut low: Vec<(usize, usize, f64)> = answer
+        .episodes
+        .iter()
+        .filter(|e| train(e.episode))
+        .flat_map(|e| {
+            e.predictive
+                .iter()
+                .enumerate()
+                .map(move |(t, &p)| (e.episode, t, p))
+        })
+        .filter(|&(e, t, p)| p < 1.0 && !picked.iter().any(|q| (q.0, q.1) == (e, t)))
+        .collect();
+    low.sort_by(|a, b| a.2.total_cmp(&b.2).then((a.0, a.1).cmp(&(b.0, b.1))));
+    picked.extend(low.into_iter().take(SHOWN_CONDITIONS - picked.len()));
+    let json_of = |codec: &mut GuestInstance, ty: u32, bytes: &[u8]| {
+        dataset::to_json(codec, ty, bytes).unwrap_or(serde_json::Value::Null)
+    };
+    let mut out = Vec::with_capacity(picked.len());
+    for (e, t, predictive) in picked {
+        let surprise = crate::logic::evidence::surprise(
+            models,
+            &data.steps[e],
+            data.settings,
+            t,
+            SHOWN_STATES,
+        )?;
+        let belief: Vec<serde_json::Value> = surprise
+            .belief
+            .iter()
+            .map(|(s, p)| json!({"state": json_of(codec, abi::TYPE_STATE, s), "probability": p}))
+            .collect();
+        let model = surprise
+            .predicted
+            .iter()
+            .map(|(o, r, p)| {
+                let (reward, done): (f64, bool) =
+                    guest_sdk::wire::decode(r).unwrap_or((f64::NAN, false));
+                ModelOutcome {
+                    outcome: json!({"observation": json_of(codec, abi::TYPE_OBSERVATION, o), "reward": reward, "done": done}),
+                    probability: *p,
+                }
+            })
+            .collect();
+        let step = &data.episodes[e][t];
+        out.push(Counterexample {
+            condition: json!({"episode": e, "step": t, "action": step.action, "predictive": predictive, "belief": belief}),
+            real: vec![seen_json(step)],
+            model,
+        });
+    }
+    Ok(out)
 }

@@ -28,6 +28,10 @@ pub struct DemosArgs {
     /// Write to this file instead of stdout.
     #[arg(long)]
     pub out: Option<PathBuf>,
+    /// Print only what the agent saw: each step's `{action, observation, reward, done}`,
+    /// without its states (an observation-only dataset, scored by `evidence`).
+    #[arg(long)]
+    pub observation_only: bool,
     #[command(flatten)]
     pub dir: DataDir,
 }
@@ -41,6 +45,7 @@ pub fn run(args: DemosArgs) -> anyhow::Result<()> {
         policy,
         epsilon,
         out,
+        observation_only,
         dir,
     } = args;
     let data_dir = dir.data;
@@ -61,7 +66,16 @@ pub fn run(args: DemosArgs) -> anyhow::Result<()> {
     ))?;
     let mut text = String::new();
     for episode in &recorded {
-        text.push_str(&serde_json::to_string(episode)?);
+        let line = if observation_only {
+            let seen: Vec<_> = episode
+                .iter()
+                .map(crate::domain::observed::ObservedStep::seen)
+                .collect();
+            serde_json::to_string(&seen)?
+        } else {
+            serde_json::to_string(episode)?
+        };
+        text.push_str(&line);
         text.push('\n');
     }
     match out {

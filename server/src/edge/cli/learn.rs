@@ -56,6 +56,15 @@ pub struct LearnArgs {
     /// Resume (or re-drive) a stored run instead of starting one.
     #[arg(long, conflicts_with_all = ["dataset", "kinds", "budget", "smoothing", "seed"])]
     resume: Option<String>,
+    /// The dataset holds what the agent saw (`{action, observation, reward, done}` steps; a
+    /// full file's states are dropped): the four kinds are learned jointly, scored by their
+    /// evidence.
+    #[arg(long, conflicts_with_all = ["resume", "continue_from"])]
+    observation_only: bool,
+    /// With `--observation-only`: the probability a step a candidate cannot explain counts, in
+    /// (0, 1) (default: none, the candidate's reward is then 0).
+    #[arg(long)]
+    floor: Option<f64>,
     /// Print the run's summary as one JSON object on stdout (progress goes to stderr).
     #[arg(long)]
     json: bool,
@@ -170,17 +179,44 @@ pub fn learn(args: LearnArgs) -> anyhow::Result<()> {
                             })?;
                             let path = args.dataset.clone().unwrap_or_else(|| domain.demos_path());
                             let text = read_file(&path, "dataset")?;
-                            let episodes = dataset::parse_jsonl(&text)
-                                .map_err(|e| anyhow!("{}: {e}", path.display()))?;
-                            let row = store
-                                .create_dataset(
-                                    &user.id,
-                                    domain.name(),
-                                    &path.display().to_string(),
-                                    &episodes,
-                                    "upload",
-                                )
-                                .await?;
+                            let name = path.display().to_string();
+                            let row = if args.observation_only {
+                                let (episodes, _) = crate::domain::observed::parse_jsonl(&text)
+                                    .map_err(|e| anyhow!("{}: {e}", path.display()))?;
+                                let seen: Vec<Vec<_>> = episodes
+                                    .into_iter()
+                                    .map(|e| {
+                                        e.into_iter()
+                                            .map(|s| crate::domain::observed::ObservedStep {
+                                                state: None,
+                                                next_state: None,
+                                                ..s
+                                            })
+                                            .collect()
+                                    })
+                                    .collect();
+                                store
+                                    .create_observed_dataset(
+                                        &user.id,
+                                        domain.name(),
+                                        &name,
+                                        &seen,
+                                        "upload",
+                                    )
+                                    .await?
+                            } else {
+                                let episodes = dataset::parse_jsonl(&text)
+                                    .map_err(|e| anyhow!("{}: {e}", path.display()))?;
+                                store
+                                    .create_dataset(
+                                        &user.id,
+                                        domain.name(),
+                                        &name,
+                                        &episodes,
+                                        "upload",
+                                    )
+                                    .await?
+                            };
                             Some(row.id)
                         }
                     };
@@ -193,6 +229,7 @@ pub fn learn(args: LearnArgs) -> anyhow::Result<()> {
                         seed: args.seed,
                         continue_from: args.continue_from.clone(),
                         record: None,
+                        floor: args.floor,
                     };
                     learner.create_run(&user.id, request).await?.id
                 }

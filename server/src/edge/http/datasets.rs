@@ -1,5 +1,7 @@
 //! `/v1/datasets`: datasets of episodes for a domain (the demos format), checked against the
-//! domain's own types before anything is stored.
+//! domain's own types before anything is stored. A dataset is full (every step with its states)
+//! or observation-only (what the agent saw: `{action, observation, reward, done}`), and every
+//! episode added to it is read as its kind says.
 
 use axum::extract::{Path, State};
 use axum::http::StatusCode;
@@ -11,8 +13,9 @@ use super::auth::Caller;
 use super::error::{ApiError, ApiJson, ErrorBody};
 use super::AppState;
 use crate::app::sessions::run_blocking;
-use crate::domain::dataset::{self, DataError, Episode, Step};
+use crate::domain::dataset::{self, DataError, Step};
 use crate::domain::demos::{self, DemoError, Policy, Recording};
+use crate::domain::observed::{self, ObservedStep};
 use crate::domain::Domain;
 use crate::logic::coverage::Split;
 use crate::store::datasets::DatasetRow;
@@ -24,11 +27,17 @@ pub struct CreateDataset {
     pub domain: String,
     #[serde(default)]
     pub name: Option<String>,
-    /// Episodes, each a list of steps `{state, action, observation, reward, done, next_state}`.
+    /// Episodes, each a list of steps `{state, action, observation, reward, done, next_state}`;
+    /// in an observation-only dataset `{action, observation, reward, done}`.
     #[serde(default)]
-    #[schema(value_type = Vec<Vec<Step>>)]
-    pub episodes: Vec<Episode>,
-    /// Start from the domain's ten demonstrations.
+    #[schema(value_type = Vec<Vec<DatasetStep>>)]
+    pub episodes: Vec<Vec<serde_json::Value>>,
+    /// The dataset holds what an agent saw, without states (default: false, or what `record`
+    /// says). Its episodes are scored by their evidence and learned from jointly.
+    #[serde(default)]
+    pub observation_only: Option<bool>,
+    /// Start from the domain's ten demonstrations (their states left out in an
+    /// observation-only dataset).
     #[serde(default)]
     pub demos: bool,
     /// Record demonstrations in the domain's simulated world (after the demos, before the
@@ -56,6 +65,23 @@ pub struct RecordRequest {
     /// domain's `[demos] epsilon`, else 0.1).
     #[serde(default)]
     pub epsilon: Option<f64>,
+    /// Record only what the agent saw: the dataset is observation-only.
+    #[serde(default)]
+    pub observation_only: Option<bool>,
+}
+
+/// A step of a dataset: a full one, or what the agent saw (an observation-only dataset's).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, ToSchema)]
+#[serde(untagged)]
+pub enum DatasetStep {
+    Full(Step),
+    Observed(ObservedStep),
+}
+
+/// Episodes of one dataset's kind, checked.
+enum Checked {
+    Full(Vec<Vec<Step>>),
+    Observed(Vec<Vec<ObservedStep>>),
 }
 
 impl From<DemoError> for ApiError {
@@ -79,19 +105,52 @@ impl From<DemoError> for ApiError {
 #[derive(Deserialize, ToSchema)]
 #[serde(deny_unknown_fields)]
 pub struct AddEpisodes {
-    #[schema(value_type = Vec<Vec<Step>>)]
-    pub episodes: Vec<Episode>,
+    /// Steps of the dataset's kind: full, or without states in an observation-only dataset.
+    #[schema(value_type = Vec<Vec<DatasetStep>>)]
+    pub episodes: Vec<Vec<serde_json::Value>>,
 }
 
 /// Most episodes one request may carry.
 const MAX_EPISODES_PER_REQUEST: usize = 10_000;
 
-/// Checks every value of `episodes` against `domain`'s types (in the domain's codec program).
+/// Reads `episodes` as steps of type `T`, a step that does not fit named by its path.
+fn steps_of<T: serde::de::DeserializeOwned>(
+    episodes: Vec<Vec<serde_json::Value>>,
+    shape: &str,
+) -> Result<Vec<Vec<T>>, ApiError> {
+    episodes
+        .into_iter()
+        .enumerate()
+        .map(|(i, episode)| {
+            episode
+                .into_iter()
+                .enumerate()
+                .map(|(j, step)| {
+                    serde_json::from_value(step).map_err(|e| {
+                        let path = format!("episodes[{i}][{j}]");
+                        ApiError {
+                            field: Some(path.clone()),
+                            ..ApiError::new(
+                                StatusCode::UNPROCESSABLE_ENTITY,
+                                "invalid_body",
+                                format!("{path}: not a step {shape}: {e}"),
+                            )
+                        }
+                    })
+                })
+                .collect()
+        })
+        .collect()
+}
+
+/// Checks every value of `episodes` against `domain`'s types (in the domain's codec program),
+/// read as full steps or, when `observation_only`, as what the agent saw.
 async fn check(
     state: &AppState,
     domain: &Domain,
-    episodes: Vec<Episode>,
-) -> Result<Vec<Episode>, ApiError> {
+    episodes: Vec<Vec<serde_json::Value>>,
+    observation_only: bool,
+) -> Result<Checked, ApiError> {
     if episodes.len() > MAX_EPISODES_PER_REQUEST {
         return Err(ApiError::invalid(
             "episodes",
@@ -104,6 +163,17 @@ async fn check(
             "an episode needs at least one step",
         ));
     }
+    let episodes = if observation_only {
+        Checked::Observed(steps_of(
+            episodes,
+            "of an observation-only dataset {action, observation, reward, done}",
+        )?)
+    } else {
+        Checked::Full(steps_of(
+            episodes,
+            "{state, action, observation, reward, done, next_state} (a dataset without states is made with `observation_only`)",
+        )?)
+    };
     let codec = state
         .programs
         .codec(&domain.api)
@@ -111,8 +181,16 @@ async fn check(
         .map_err(ApiError::internal)?;
     let result = run_blocking(move || {
         let mut instance = codec.instantiate(0)?;
-        let lines: Vec<usize> = (0..episodes.len()).collect();
-        let checked = dataset::encode(&mut instance, &episodes, &lines).map(|_| ());
+        let checked = match &episodes {
+            Checked::Full(e) => {
+                let lines: Vec<usize> = (0..e.len()).collect();
+                dataset::encode(&mut instance, e, &lines).map(|_| ())
+            }
+            Checked::Observed(e) => {
+                let lines: Vec<usize> = (0..e.len()).collect();
+                observed::encode(&mut instance, e, &lines).map(|_| ())
+            }
+        };
         Ok::<_, crate::guest::sandbox::RunFailure>((episodes, checked))
     })
     .await?
@@ -143,6 +221,8 @@ pub struct DatasetView {
     pub created_at: String,
     pub episodes: usize,
     pub steps: usize,
+    /// Its steps carry no states: it is scored by evidence and learned from jointly.
+    pub observation_only: bool,
     pub split: SplitView,
 }
 
@@ -174,6 +254,7 @@ impl DatasetView {
             created_at: row.created_at.clone(),
             episodes: n,
             steps: row.steps.max(0) as usize,
+            observation_only: row.observation_only,
             split: SplitView {
                 test_episodes: test,
                 train_episodes: n - test,
@@ -199,6 +280,16 @@ pub async fn create(
     if name.len() > 200 {
         return Err(ApiError::invalid("name", "at most 200 bytes"));
     }
+    let recorded_only = request.record.as_ref().and_then(|r| r.observation_only);
+    let observation_only = match (request.observation_only, recorded_only) {
+        (Some(a), Some(b)) if a != b => {
+            return Err(ApiError::invalid(
+                "record.observation_only",
+                "differs from the dataset's `observation_only`",
+            ))
+        }
+        (a, b) => a.or(b).unwrap_or(false),
+    };
     let mut episodes = Vec::new();
     if request.demos {
         let text = tokio::fs::read_to_string(domain.demos_path())
@@ -221,16 +312,28 @@ pub async fn create(
         )?;
         episodes.extend(demos::record(&state.programs, domain.clone(), recording).await?);
     }
-    episodes.extend(check(&state, &domain, request.episodes).await?);
+    let uploaded = check(&state, &domain, request.episodes, observation_only).await?;
     let source = match (request.demos, &request.record) {
         (_, Some(_)) => "record",
         (true, None) => "demos",
         (false, None) => "upload",
     };
-    let row = state
-        .store
-        .create_dataset(&caller.0.id, domain.name(), &name, &episodes, source)
-        .await?;
+    let (user, store) = (&caller.0.id, &state.store);
+    let row = match uploaded {
+        Checked::Full(more) => {
+            episodes.extend(more);
+            store
+                .create_dataset(user, domain.name(), &name, &episodes, source)
+                .await?
+        }
+        Checked::Observed(more) => {
+            let mut seen = ObservedStep::episodes(&episodes);
+            seen.extend(more);
+            store
+                .create_observed_dataset(user, domain.name(), &name, &seen, source)
+                .await?
+        }
+    };
     Ok((StatusCode::CREATED, Json(DatasetView::of(&row))))
 }
 
@@ -277,8 +380,10 @@ pub async fn add_episodes(
         .await?
         .ok_or_else(|| ApiError::not_found("dataset", &id))?;
     let domain = state.registry.find(&caller.0.id, &row.domain)?;
-    let episodes = check(&state, &domain, request.episodes).await?;
-    state.store.add_episodes(&id, &episodes, "upload").await?;
+    match check(&state, &domain, request.episodes, row.observation_only).await? {
+        Checked::Full(e) => state.store.add_episodes(&id, &e, "upload").await?,
+        Checked::Observed(e) => state.store.add_episodes(&id, &e, "upload").await?,
+    };
     let row = state
         .store
         .dataset(&caller.0.id, &id)
@@ -315,9 +420,9 @@ pub struct EpisodeView {
 /// shape of the values' JSON).
 #[derive(Serialize, ToSchema)]
 pub struct StepView {
-    pub step: Step,
-    /// The state before the action, as a text picture.
-    pub state_picture: String,
+    pub step: DatasetStep,
+    /// The state before the action, as a text picture (none in an observation-only dataset).
+    pub state_picture: Option<String>,
     /// The observation, as a text picture.
     pub observation_picture: String,
 }
@@ -338,7 +443,17 @@ pub async fn episode(
     // Drawn as the domain describes it; by the values' shape once the domain is gone.
     let domain = state.registry.find(&caller.0.id, &dataset.domain).ok();
     let picture = domain.as_ref().and_then(|d| d.spec.picture.as_ref());
-    let mut episodes = state.store.episodes(&id).await?;
+    let mut episodes: Vec<Vec<DatasetStep>> = if dataset.observation_only {
+        let seen = state.store.observed_episodes(&id).await?;
+        seen.into_iter()
+            .map(|e| e.into_iter().map(DatasetStep::Observed).collect())
+            .collect()
+    } else {
+        let full = state.store.episodes(&id).await?;
+        full.into_iter()
+            .map(|e| e.into_iter().map(DatasetStep::Full).collect())
+            .collect()
+    };
     let count = episodes.len();
     if index >= count {
         return Err(ApiError::not_found("episode", &format!("{id}/{index}")));
@@ -346,10 +461,16 @@ pub async fn episode(
     let steps = episodes
         .swap_remove(index)
         .into_iter()
-        .map(|step| StepView {
-            state_picture: crate::domain::render::state(&step.state, picture),
-            observation_picture: crate::domain::render::observation(&step.observation, picture),
-            step,
+        .map(|step| {
+            let (state, observation) = match &step {
+                DatasetStep::Full(s) => (Some(&s.state), &s.observation),
+                DatasetStep::Observed(s) => (None, &s.observation),
+            };
+            StepView {
+                state_picture: state.map(|s| crate::domain::render::state(s, picture)),
+                observation_picture: crate::domain::render::observation(observation, picture),
+                step,
+            }
         })
         .collect();
     Ok(Json(EpisodeView {

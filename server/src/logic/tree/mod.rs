@@ -7,7 +7,9 @@
 //! async; randomness is the caller's (a test in `tests/architecture.rs` keeps this folder free of
 //! IO crates).
 
+mod target;
 pub mod thompson;
+pub use target::Target;
 
 use serde::{Deserialize, Serialize};
 

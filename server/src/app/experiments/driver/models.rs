@@ -414,6 +414,7 @@ impl Drive<'_> {
                 seed: Some(seed as u64),
                 continue_from: continue_from.clone(),
                 record: None,
+                floor: None,
             },
             RunPlan::Replay { run_id } => RunRequest {
                 dataset_id: None,
@@ -424,6 +425,7 @@ impl Drive<'_> {
                 seed: None,
                 continue_from: None,
                 record: None,
+                floor: None,
             },
             RunPlan::Again {
                 dataset_id,
@@ -504,7 +506,7 @@ impl Drive<'_> {
         let missing: Vec<&str> = summary
             .kinds
             .keys()
-            .filter(|k| set.programs.source(**k).is_none())
+            .filter(|k| k.kinds().iter().any(|&kind| set.programs.source(kind).is_none()))
             .map(|k| k.name())
             .collect();
         let program = if !missing.is_empty() {

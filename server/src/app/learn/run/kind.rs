@@ -1,7 +1,8 @@
 //! One kind's loop: its tree rebuilt from the stored nodes, the next node chosen by Thompson
 //! sampling, proposed or refined through keyed exchanges (an answer stored under its key is
 //! reused, never asked again), the reply read, built, scored and inserted with its parent's
-//! update, until the stop rule says the kind is done.
+//! update, until the stop rule says the kind is done. The joint tree (`all`) runs the same
+//! loop: its candidates define the four functions and are scored by their evidence.
 
 use super::*;
 
@@ -34,7 +35,7 @@ pub(super) async fn learn_kind(ctx: &KindCtx) -> Result<End, LearnError> {
 
 async fn learn_kind_inner(ctx: &KindCtx) -> Result<End, Stop> {
     let store = &ctx.learner.inner.store;
-    let kind = ctx.data.kind;
+    let kind = ctx.target;
     let run_id = &ctx.run.id;
     store
         .set_kind_state(run_id, kind.name(), RunState::Running, None, None)
@@ -172,7 +173,7 @@ async fn insert_built(
     built: Built,
     carried: bool,
 ) -> Result<(), Stop> {
-    let kind = ctx.data.kind;
+    let kind = ctx.target;
     let run_id = &ctx.run.id;
     let sequence = k.tree.next_sequence();
     let score = built
@@ -248,12 +249,11 @@ async fn build_and_score(
     source: &str,
     sequence: usize,
 ) -> Result<Result<score::Scored, (&'static str, &'static str, String)>, Stop> {
-    let kind = ctx.data.kind;
     let program = ctx
         .learner
         .inner
         .programs
-        .build(&ctx.domain.api, source, &[kind])
+        .build(&ctx.domain.api, source, ctx.target.kinds())
         .await
         .map_err(|e| Stop::Service(LearnError::Service(e.to_string())))?;
     let program = match program.program {
@@ -261,22 +261,29 @@ async fn build_and_score(
         Ok(program) => program,
     };
     let (codec, data) = (ctx.codec.clone(), ctx.data.clone());
-    let effort = Effort {
-        paths: ctx
-            .learner
-            .inner
-            .programs
-            .sandbox
-            .limits()
-            .enumeration_paths,
-        samples: ctx.domain.samples_for(kind) as u32,
-        seed: ctx.settings.seed,
+    let paths = ctx
+        .learner
+        .inner
+        .programs
+        .sandbox
+        .limits()
+        .enumeration_paths;
+    let (samples, seed) = match ctx.target {
+        Target::Kind(kind) => (ctx.domain.samples_for(kind) as u32, ctx.settings.seed),
+        Target::All => (0, 0),
     };
-    let seed = node_seed(ctx.settings.seed, kind, sequence, Draw::Score);
-    let scored =
-        tokio::task::spawn_blocking(move || score::score(&program, &codec, &data, effort, seed))
-            .await
-            .map_err(|e| Stop::Service(LearnError::Service(format!("scoring task: {e}"))))?;
+    let effort = Effort {
+        paths,
+        samples,
+        seed,
+    };
+    let seed = node_seed(ctx.settings.seed, ctx.target, sequence, Draw::Score);
+    let scored = tokio::task::spawn_blocking(move || match &*data {
+        Data::Kind(data) => score::score(&program, &codec, data, effort, seed),
+        Data::Seen(data) => score::score_seen(&program, &codec, data, paths),
+    })
+    .await
+    .map_err(|e| Stop::Service(LearnError::Service(format!("scoring task: {e}"))))?;
     Ok(scored.map_err(|failure| ("run", failure.outcome(), failure.to_string())))
 }
 
@@ -290,14 +297,14 @@ async fn build_node(
     ordinal: &mut usize,
     tokens: &mut i64,
 ) -> Result<Built, Stop> {
-    let kind = ctx.data.kind;
-    let prompts = Prompts::new(&ctx.domain, kind);
+    let prompts = Prompts::new(&ctx.domain, ctx.target);
+    let shown = node_seed(ctx.settings.seed, ctx.target, sequence, Draw::Shown);
     let (mut messages, mut purpose) = match parent {
         None => (
-            prompts.initial(&ctx.data.shown_samples(
-                SHOWN_INITIAL,
-                node_seed(ctx.settings.seed, kind, sequence, Draw::Shown),
-            )),
+            match &*ctx.data {
+                Data::Kind(data) => prompts.initial(&data.shown_samples(SHOWN_INITIAL, shown)),
+                Data::Seen(data) => prompts.initial_all(&data.shown_episodes(shown)),
+            },
             Purpose::Initial,
         ),
         Some(p) => (
@@ -377,9 +384,13 @@ async fn read_reply(
     sequence: usize,
     attempt: usize,
 ) -> Result<reply::Reading, Stop> {
-    let kind = ctx.data.kind;
+    let kind = ctx.target;
     let (reader, api) = (ctx.settings.reading, ctx.api.clone());
-    let reading = tokio::task::spawn_blocking(move || reader.read(&text, kind, &api))
+    let reading = tokio::task::spawn_blocking(move || match kind {
+        Target::Kind(kind) => reader.read(&text, kind, &api),
+        // A joint reply is read as submitted source is: it must define the four functions.
+        Target::All => reply::read_program(&text, &ModelKind::ALL, &api),
+    })
         .await
         .map_err(|e| Stop::Service(LearnError::Service(format!("reading a reply: {e}"))))?;
     ctx.learner
@@ -406,7 +417,7 @@ async fn exchange(
     ordinal: usize,
     tokens: &mut i64,
 ) -> Result<String, Stop> {
-    let kind = ctx.data.kind;
+    let kind = ctx.target;
     let run_id = &ctx.run.id;
     if let Some(row) = answered.get(&(sequence, attempt)) {
         emit(
@@ -426,13 +437,16 @@ async fn exchange(
         return Ok(row.response.clone().unwrap_or_default());
     }
     let ask = Ask {
-        kind,
+        target: kind,
         sequence,
         attempt,
         ordinal,
         purpose,
         messages,
-        train: &ctx.data.train,
+        train: match &*ctx.data {
+            Data::Kind(data) => &data.train,
+            Data::Seen(_) => &[],
+        },
     };
     let result = tokio::select! {
         r = ctx.proposer.answer(ask) => r,

@@ -89,7 +89,7 @@ pub fn bench_learning(
         let mut stages: [Vec<Duration>; 5] = Default::default();
         for i in 0..steps {
             let start = Instant::now();
-            let prompts = Prompts::new(&domain, kind);
+            let prompts = Prompts::new(&domain, crate::logic::tree::Target::Kind(kind));
             let messages = prompts.refine(&parent, &parent_scored.counterexamples);
             let t_render = start.elapsed();
             let reply = format!(

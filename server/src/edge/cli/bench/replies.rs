@@ -215,6 +215,8 @@ async fn trips(
         refines: true,
         continue_from: None,
         reading: reader,
+        joint: false,
+        floor: None,
     };
     let run = store
         .create_run(NewRun {
@@ -239,7 +241,7 @@ async fn trips(
     }
     let nodes = store.nodes(&run.id, Some(kind)).await?;
     let node = nodes.first().ok_or_else(|| anyhow!("no node"))?;
-    let k = &summary.kinds[&reply.kind];
+    let k = &summary.kinds[&crate::logic::tree::Target::Kind(reply.kind)];
     Ok(Trips {
         round_trips: k.llm_calls,
         usable: node.outcome == "ok",
