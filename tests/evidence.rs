@@ -319,3 +319,323 @@ fn on_lava_the_oracle_explains_the_observations_better_than_its_mutants() {
         "oracle {oracle} against an extra column {wider}"
     );
 }
+
+/// Tiger's ground truth with listening that always hears the tiger's true side.
+fn tiger_oracle_and_always_right() -> (String, String) {
+    let oracle = std::fs::read_to_string(support::builtin("tiger").dir.join("oracle.rs")).unwrap();
+    let wrong = oracle.replace(
+        "let correct = rng.bernoulli(0.85);",
+        "let correct = true;\n            let _ = rng;",
+    );
+    assert_ne!(wrong, oracle);
+    (oracle, wrong)
+}
+
+/// A scripted joint run (`=== all`, labelled hand-written) on Tiger's demonstrations with their
+/// states removed: the first candidate's listening is always right, which episode 7 (a training
+/// episode: hear right, then left) makes impossible, so its reward is 0 and its refinement shows
+/// that step with the belief before it; the second is the ground truth, whose reward is the
+/// geometric mean predictive probability that `evidence` computes, and it ends best. A request
+/// that learns one kind alone from such a dataset, or asks the tabular baseline, is refused.
+#[tokio::test]
+async fn a_scripted_joint_run_on_what_the_tiger_agent_saw_ends_with_the_right_model_best() {
+    use pomdp_coder::app::learn::{LearnError, ProposerSpec, RunRequest, RunState};
+    use pomdp_coder::domain::observed::ObservedStep;
+    use pomdp_coder::logic::tree::Target;
+
+    let (learner, user, _) = crate::learning::learner("tiger", None).await;
+    let demos = support::builtin("tiger").demos_path();
+    let episodes =
+        pomdp_coder::domain::dataset::parse_jsonl(&std::fs::read_to_string(&demos).unwrap())
+            .unwrap();
+    let dataset = learner
+        .store()
+        .create_observed_dataset(
+            &user,
+            "tiger",
+            "seen",
+            &ObservedStep::episodes(&episodes),
+            "demos",
+        )
+        .await
+        .unwrap();
+    assert!(dataset.observation_only);
+    let (oracle, wrong) = tiger_oracle_and_always_right();
+    let script = format!(
+        "=== all\nListening always hears the truth.\n\n```rust\n{wrong}```\n=== all\nListening is right 85% of the time.\n\n```rust\n{oracle}```\n"
+    );
+    let request = |proposer: ProposerSpec| RunRequest {
+        dataset_id: Some(dataset.id.clone()),
+        kinds: None,
+        proposer,
+        budget: Some(1),
+        smoothing: None,
+        seed: Some(3),
+        continue_from: None,
+        record: None,
+        floor: None,
+    };
+    for refused in [
+        RunRequest {
+            kinds: Some(vec![guest_sdk::ModelKind::Observation]),
+            ..request(ProposerSpec::Scripted(script.clone()))
+        },
+        request(ProposerSpec::Tabular),
+    ] {
+        let e = learner.create_run(&user, refused).await.unwrap_err();
+        assert!(
+            matches!(
+                e,
+                LearnError::Invalid("kinds", _) | LearnError::BadRequest(_)
+            ),
+            "{e}"
+        );
+        assert!(e.to_string().contains("observation-only"), "{e}");
+    }
+    let run = learner
+        .create_run(&user, request(ProposerSpec::Scripted(script)))
+        .await
+        .unwrap();
+    let summary = learner.drive(&run.id).await.unwrap();
+    assert_eq!(summary.state, RunState::Succeeded, "{summary:?}");
+    assert_eq!(summary.proposer_label, "hand-written (scripted)");
+    assert!(summary.settings.joint);
+    assert_eq!(summary.kinds.len(), 1, "one joint tree: {summary:?}");
+    let all = &summary.kinds[&Target::All];
+    assert_eq!((all.best_node, all.nodes, all.llm_calls), (Some(1), 2, 2));
+
+    let nodes = learner.nodes(&user, &run.id).await.unwrap().unwrap();
+    assert!(nodes.iter().all(|n| n.kind == "all"));
+    assert_eq!(nodes[0].coverage, Some(0.0), "always-right listening");
+    assert_eq!(nodes[0].train_coverage, Some(0.0));
+    assert_eq!(nodes[1].parent, Some(0));
+    // The reward is what `evidence` says of the ground truth on the same episodes.
+    let config = support::config();
+    let answer = evidence(&config.data_dir, &["--data", demos.to_str().unwrap()]).unwrap();
+    let mean = answer["mean_predictive"].as_f64().unwrap();
+    assert!(mean > 0.0 && mean < 1.0, "{answer}");
+    assert_eq!(nodes[1].coverage, Some(mean), "{answer}");
+    assert_eq!(
+        nodes[1].test_log_likelihood,
+        answer["test_log_evidence"].as_f64(),
+        "held-out evidence, the tie-breaker"
+    );
+    assert!(nodes[1].exact);
+
+    // The wrong candidate's refinement shows the first step it cannot explain.
+    let first = &nodes[0].counterexamples[0];
+    assert_eq!(
+        (&first.condition["episode"], &first.condition["step"]),
+        (&json!(7), &json!(1)),
+        "{first:?}"
+    );
+    assert_eq!(first.condition["predictive"], 0.0);
+    assert_eq!(
+        first.condition["belief"],
+        json!([{"state": {"tiger_location": 1}, "probability": 1.0}])
+    );
+    assert_eq!(first.real[0]["observation"], "HEAR_LEFT");
+    assert_eq!(first.model[0].outcome["observation"], "HEAR_RIGHT");
+    assert_eq!(first.model[0].probability, 1.0);
+    let exchanges = learner.exchanges(&user, &run.id).await.unwrap().unwrap();
+    let initial = &exchanges[0].prompt[1].content;
+    assert!(
+        initial.contains("Nobody recorded the world's true states"),
+        "{initial}"
+    );
+    assert!(
+        initial.contains("\"LISTEN\" -> {\"done\":false,\"observation\":"),
+        "{initial}"
+    );
+    let refine = &exchanges[1].prompt[1].content;
+    assert!(
+        refine.contains("Episode 7, step 1: the first step your model calls impossible."),
+        "{refine}"
+    );
+    assert!(
+        refine.contains("Listening always hears the truth.")
+            || refine.contains("let correct = true;")
+    );
+
+    // The model set is the best candidate for every kind.
+    let set = learner
+        .model_set(&user, summary.model_set_id.as_deref().unwrap())
+        .await
+        .unwrap()
+        .unwrap();
+    for kind in guest_sdk::ModelKind::ALL {
+        let source = set.programs.source(kind).unwrap();
+        assert!(source.contains("rng.bernoulli(0.85)"), "{kind}: {source}");
+    }
+}
+
+/// Observation-only datasets over HTTP: uploaded, recorded and appended as what the agent saw
+/// (states never stored), shown without a state picture, a bad observation refused with its
+/// step named and nothing stored; a full dataset still needs its states.
+#[tokio::test]
+async fn observation_only_datasets_hold_what_the_agent_saw() {
+    let app = crate::http::TestApp::start().await;
+    let token = app.user("ada").await;
+    let seen = json!([[
+        step("LISTEN", "HEAR_LEFT", 0.0, false),
+        step("OPEN_RIGHT", "NONE", 1.0, true),
+    ]]);
+    let (status, made) = app
+        .post(
+            &token,
+            "/v1/datasets",
+            json!({"domain": "tiger", "observation_only": true, "episodes": seen}),
+        )
+        .await;
+    assert_eq!(status, 201, "{made}");
+    assert_eq!(
+        (&made["observation_only"], &made["steps"]),
+        (&json!(true), &json!(2))
+    );
+    let id = made["id"].as_str().unwrap();
+    let full = json!([[{"state": {"tiger_location": 0}, "action": "LISTEN", "observation": "HEAR_LEFT", "reward": 0.0, "done": false, "next_state": {"tiger_location": 0}}]]);
+    let (status, added) = app
+        .post(
+            &token,
+            &format!("/v1/datasets/{id}/episodes"),
+            json!({"episodes": full}),
+        )
+        .await;
+    assert_eq!(status, 200, "{added}");
+    assert_eq!(added["episodes"], 2);
+    let (status, episode) = app
+        .get(&token, &format!("/v1/datasets/{id}/episodes/1"))
+        .await;
+    assert_eq!(status, 200, "{episode}");
+    let shown = &episode["steps"][0];
+    assert_eq!(shown["state_picture"], Value::Null, "{episode}");
+    assert!(
+        shown["step"].get("state").is_none(),
+        "the states were not stored: {episode}"
+    );
+    assert!(shown["observation_picture"].is_string());
+
+    let (_, before) = app.get(&token, "/v1/datasets").await;
+    let count = before["datasets"].as_array().unwrap().len();
+    let bad = json!([[
+        step("LISTEN", "HEAR_LEFT", 0.0, false),
+        step("LISTEN", "A_SONG", 0.0, false)
+    ]]);
+    for (path, body, code, field) in [
+        (
+            "/v1/datasets".to_string(),
+            json!({"domain": "tiger", "observation_only": true, "episodes": bad}),
+            "invalid_field",
+            "episodes[0][1].observation",
+        ),
+        (
+            format!("/v1/datasets/{id}/episodes"),
+            json!({"episodes": bad}),
+            "invalid_field",
+            "episodes[0][1].observation",
+        ),
+        (
+            "/v1/datasets".to_string(),
+            json!({"domain": "tiger", "episodes": seen}),
+            "invalid_body",
+            "episodes[0][0]",
+        ),
+        (
+            "/v1/datasets".to_string(),
+            json!({"domain": "tiger", "observation_only": false, "record": {"episodes": 1, "observation_only": true}}),
+            "invalid_field",
+            "record.observation_only",
+        ),
+    ] {
+        let (status, error) = app.post(&token, &path, body).await;
+        assert_eq!(status, 422, "{path}: {error}");
+        assert_eq!(error["code"], code, "{error}");
+        assert_eq!(error["field"], field, "{error}");
+    }
+    let (_, after) = app.get(&token, "/v1/datasets").await;
+    assert_eq!(
+        after["datasets"].as_array().unwrap().len(),
+        count,
+        "nothing stored"
+    );
+    let (_, kept) = app.get(&token, &format!("/v1/datasets/{id}")).await;
+    assert_eq!(kept["episodes"], 2, "nothing appended: {kept}");
+
+    // Recorded in the world as what the agent saw.
+    let (status, recorded) = app
+        .post(
+            &token,
+            "/v1/datasets",
+            json!({"domain": "tiger", "record": {"episodes": 2, "seed": 1, "observation_only": true}}),
+        )
+        .await;
+    assert_eq!(status, 201, "{recorded}");
+    assert_eq!(recorded["observation_only"], true);
+    let rid = recorded["id"].as_str().unwrap();
+    let (_, episode) = app
+        .get(&token, &format!("/v1/datasets/{rid}/episodes/0"))
+        .await;
+    assert!(
+        episode["steps"][0]["step"].get("state").is_none(),
+        "{episode}"
+    );
+
+    // One kind alone cannot be learned from it.
+    let (status, refused) = app
+        .post(
+            &token,
+            "/v1/learning-runs",
+            json!({"dataset_id": id, "kinds": ["observation"], "proposer": {"scripted": "=== observation\nx\n"}}),
+        )
+        .await;
+    assert_eq!(status, 422, "{refused}");
+    assert_eq!(refused["field"], "kinds", "{refused}");
+}
+
+/// The beam on a built-in domain: Tiger's belief holds two states from the start, so a beam of
+/// one state drops mass at the first step; the figure is then reported as a lower bound (not
+/// exact) below the exact one, with the dropped mass, and the default beam is exact.
+#[test]
+fn a_belief_past_the_beam_gives_a_lower_bound_and_the_mass_it_dropped() {
+    let config = support::config();
+    let demos = support::builtin("tiger").demos_path();
+    let exact = evidence(&config.data_dir, &["--data", demos.to_str().unwrap()]).unwrap();
+    assert_eq!(exact["exact"], true, "{exact}");
+    assert_eq!(exact["dropped_mass"], 0.0);
+    let narrow = evidence(
+        &config.data_dir,
+        &["--data", demos.to_str().unwrap(), "--beam", "1"],
+    )
+    .unwrap();
+    assert_eq!(narrow["exact"], false, "{narrow}");
+    assert_eq!(narrow["beam"], 1);
+    let dropped = narrow["dropped_mass"].as_f64().unwrap();
+    assert!(dropped > 0.0, "{narrow}");
+    // A lower bound: −∞ (null) where the dropped state was the one a later step needed (an
+    // episode that hears right, then left, then opens the right door for the reward). On the
+    // first episode (right, right, open left) the second hearing's predictive probability is
+    // 0.85 · 0.85 = 0.7225 against the exact 0.745, and the bound 0.5 · 0.7225 is tight: the
+    // opening rules out the dropped state anyway.
+    let (bound, truth) = (
+        narrow["log_evidence"].as_f64().unwrap_or(f64::NEG_INFINITY),
+        exact["log_evidence"].as_f64().unwrap(),
+    );
+    assert!(bound < truth, "a lower bound: {bound} < {truth}");
+    let first = |answer: &Value| answer["episodes"][0]["log_evidence"].as_f64().unwrap();
+    assert!(
+        (first(&narrow) - (0.5f64 * 0.85 * 0.85 * 1.0).ln()).abs() < 1e-12,
+        "{narrow}"
+    );
+    assert!((first(&exact) - 0.36125f64.ln()).abs() < 1e-12, "{exact}");
+    let second = |answer: &Value| answer["episodes"][0]["predictive"][1].as_f64().unwrap();
+    assert!((second(&narrow) - 0.7225).abs() < 1e-12, "{narrow}");
+    assert!((second(&exact) - 0.745).abs() < 1e-12, "{exact}");
+    // Each episode's dropped mass adds up to the total.
+    let per_episode: f64 = narrow["episodes"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|e| e["dropped_mass"].as_f64().unwrap())
+        .sum();
+    assert!((per_episode - dropped).abs() < 1e-12);
+}

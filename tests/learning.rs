@@ -13,6 +13,7 @@ use pomdp_coder::domain::dataset;
 use pomdp_coder::edge::config::Config;
 use pomdp_coder::guest::builder::ProgramBuilder;
 use pomdp_coder::llm::{ApiKey, ChatClient, LlmConfig, LlmError, Message};
+use pomdp_coder::logic::tree::Target;
 use pomdp_coder::store::Store;
 
 use crate::fake_llm::{Behaviour, FakeLlm};
@@ -111,6 +112,7 @@ pub(crate) fn request(
         seed: Some(3),
         continue_from: None,
         record: None,
+        floor: None,
     }
 }
 
@@ -139,7 +141,7 @@ async fn a_wrong_model_refined_with_its_counterexamples_reaches_full_coverage_an
     let mut events = learner.subscribe();
     let summary = learner.drive(&run.id).await.unwrap();
     assert_eq!(summary.state, RunState::Succeeded, "{summary:?}");
-    let kind = &summary.kinds[&ModelKind::Observation];
+    let kind = &summary.kinds[&Target::Kind(ModelKind::Observation)];
     assert_eq!(kind.best_node, Some(1));
     assert_eq!(kind.coverage, Some(1.0));
     assert_eq!(
@@ -240,6 +242,7 @@ async fn a_wrong_model_refined_with_its_counterexamples_reaches_full_coverage_an
                 seed: None,
                 continue_from: None,
                 record: None,
+                floor: None,
             },
         )
         .await
@@ -421,7 +424,10 @@ async fn an_llm_that_never_answers_times_out_and_the_run_records_it() {
     assert_eq!(summary.state, RunState::Failed);
     let error = summary.error.unwrap();
     assert!(error.contains("did not answer"), "{error}");
-    assert_eq!(summary.kinds[&ModelKind::Reward].state, RunState::Failed);
+    assert_eq!(
+        summary.kinds[&Target::Kind(ModelKind::Reward)].state,
+        RunState::Failed
+    );
     let exchanges = learner.exchanges(&user, &run.id).await.unwrap().unwrap();
     assert_eq!(exchanges.len(), 1);
     assert!(exchanges[0].response.is_none());
@@ -458,7 +464,7 @@ async fn the_tabular_baseline_covers_its_training_data_only() {
     let summary = learner.drive(&run.id).await.unwrap();
     assert_eq!(summary.state, RunState::Succeeded, "{summary:?}");
     assert_eq!(summary.proposer_label, "tabular (training counts)");
-    let kind = &summary.kinds[&ModelKind::Transition];
+    let kind = &summary.kinds[&Target::Kind(ModelKind::Transition)];
     assert_eq!(kind.nodes, 1, "the table is not refined");
     assert_eq!(kind.train_coverage, Some(1.0));
     let test = kind.test_coverage.unwrap();
@@ -697,7 +703,7 @@ async fn cancelling_a_run_stops_it_while_it_waits_for_the_llm() {
         .unwrap();
     assert_eq!(summary.state, RunState::Cancelled);
     assert_eq!(
-        summary.kinds[&ModelKind::Initial].state,
+        summary.kinds[&Target::Kind(ModelKind::Initial)].state,
         RunState::Cancelled
     );
     assert!(learner.resumable_runs().await.unwrap().is_empty());
@@ -742,7 +748,10 @@ async fn relearning_with_more_episodes_reuses_the_tree_and_refines_only_when_cov
         .await
         .unwrap();
     let summary = learner.drive(&first.id).await.unwrap();
-    assert_eq!(summary.kinds[&ModelKind::Observation].coverage, Some(1.0));
+    assert_eq!(
+        summary.kinds[&Target::Kind(ModelKind::Observation)].coverage,
+        Some(1.0)
+    );
     assert_eq!(summary.proposer_label, "hand-written (scripted)");
 
     let continuing = |proposer: ProposerSpec| RunRequest {
@@ -754,6 +763,7 @@ async fn relearning_with_more_episodes_reuses_the_tree_and_refines_only_when_cov
         seed: Some(3),
         continue_from: Some(first.id.clone()),
         record: None,
+        floor: None,
     };
     // The same data: the carried tree still covers everything, so nothing is asked.
     let same = learner

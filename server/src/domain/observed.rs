@@ -44,6 +44,15 @@ impl ObservedStep {
         }
     }
 
+    /// This step as stored in an observation-only dataset: any states it came with dropped.
+    pub fn without_states(self) -> ObservedStep {
+        ObservedStep {
+            state: None,
+            next_state: None,
+            ..self
+        }
+    }
+
     /// Episodes as their agents saw them.
     pub fn episodes(episodes: &[Vec<Step>]) -> Vec<Vec<ObservedStep>> {
         episodes

@@ -274,7 +274,10 @@ mod tests {
         let kind = Target::Kind;
         assert_eq!(script.replies[&kind(ModelKind::Observation)].len(), 2);
         assert!(script.replies[&kind(ModelKind::Observation)][0].contains("fn observation_func"));
-        assert_eq!(script.replies[&kind(ModelKind::Reward)], vec!["r\n".to_string()]);
+        assert_eq!(
+            script.replies[&kind(ModelKind::Reward)],
+            vec!["r\n".to_string()]
+        );
         let joint = Script::parse("=== all\nthe four functions\n").unwrap();
         assert_eq!(joint.replies[&Target::All].len(), 1);
         assert!(Script::parse("=== nothing\n").is_err());

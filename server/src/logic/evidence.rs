@@ -183,8 +183,11 @@ pub fn surprise<M: ExactModels>(
             }
         }
     }
-    let mut predicted: Vec<(Vec<u8>, Vec<u8>, f64)> =
-        predicted.into_iter().map(|((o, r), p)| (o, r, p)).collect();
+    let mut predicted: Vec<(Vec<u8>, Vec<u8>, f64)> = predicted
+        .into_iter()
+        .filter(|(_, p)| *p > 0.0)
+        .map(|((o, r), p)| (o, r, p))
+        .collect();
     predicted.sort_by(|a, b| {
         b.2.total_cmp(&a.2)
             .then_with(|| (&a.0, &a.1).cmp(&(&b.0, &b.1)))

@@ -407,7 +407,11 @@ impl Learner {
                             "run {} learned from a dataset {} states; dataset {dataset_id} is {}",
                             c.id,
                             if joint { "with" } else { "without" },
-                            if joint { "observation-only" } else { "a full one" }
+                            if joint {
+                                "observation-only"
+                            } else {
+                                "a full one"
+                            }
                         )));
                     }
                 }
@@ -516,7 +520,12 @@ impl Learner {
             ProposerSpec::Scripted(_) => crate::llm::SCRIPTED_LABEL.into(),
             ProposerSpec::Replay(id) => format!("replay of run {id}"),
         };
-        let kind_names: Vec<String> = kinds.iter().map(|k| k.name().to_string()).collect();
+        // One tree a kind, or the joint one.
+        let kind_names: Vec<String> = if settings.joint {
+            vec![Target::All.name().to_string()]
+        } else {
+            kinds.iter().map(|k| k.name().to_string()).collect()
+        };
         let settings_json = serde_json::to_string(&settings).expect("settings serialize");
         Ok(store
             .create_run(NewRun {
@@ -729,9 +738,11 @@ pub(crate) fn parse_settings(run: &RunRow) -> Result<RunSettings, StoreError> {
         .map_err(|e| StoreError::Corrupt(format!("settings of run {}: {e}", run.id)))
 }
 
+/// The kinds run `run` learns: its trees' (`kinds` names the trees, `["all"]` for a joint run).
 pub(crate) fn parse_kinds(run: &RunRow) -> Result<Vec<ModelKind>, StoreError> {
-    serde_json::from_str(&run.kinds)
-        .map_err(|e| StoreError::Corrupt(format!("kinds of run {}: {e}", run.id)))
+    let trees: Vec<Target> = serde_json::from_str(&run.kinds)
+        .map_err(|e| StoreError::Corrupt(format!("kinds of run {}: {e}", run.id)))?;
+    Ok(trees.iter().flat_map(|t| t.kinds()).copied().collect())
 }
 
 #[cfg(test)]

@@ -23,7 +23,10 @@ const TEMPLATES: &[(&str, &str)] = &[
         "initial_all.j2",
         include_str!("../../../../prompts/initial_all.j2"),
     ),
-    ("refine_all.j2", include_str!("../../../../prompts/refine_all.j2")),
+    (
+        "refine_all.j2",
+        include_str!("../../../../prompts/refine_all.j2"),
+    ),
     ("fix.j2", include_str!("../../../../prompts/fix.j2")),
     ("reask.j2", include_str!("../../../../prompts/reask.j2")),
     ("rules.j2", include_str!("../../../../prompts/rules.j2")),
@@ -384,11 +387,16 @@ mod tests {
         let domain = tiger();
         let p = Prompts::new(&domain, Target::All);
         let initial = p.initial_all(&[ShownEpisode {
-            steps: vec![r#""LISTEN" -> {"observation":"HEAR_LEFT","reward":-1.0,"done":false}"#.into()],
+            steps: vec![
+                r#""LISTEN" -> {"observation":"HEAR_LEFT","reward":-1.0,"done":false}"#.into(),
+            ],
             more: 3,
         }]);
         let text = &initial[1].content;
-        assert!(text.contains("Episode 1:\n\"LISTEN\" -> {\"observation\":\"HEAR_LEFT\""), "{text}");
+        assert!(
+            text.contains("Episode 1:\n\"LISTEN\" -> {\"observation\":\"HEAR_LEFT\""),
+            "{text}"
+        );
         assert!(text.contains("(and 3 more steps)"));
         for kind in ModelKind::ALL {
             assert!(text.contains(&format!("`{}`", kind.signature())), "{text}");
@@ -408,14 +416,27 @@ mod tests {
             }],
         );
         let text = &refine[1].content;
-        assert!(text.contains("Episode 2, step 4: the first step your model calls impossible."), "{text}");
-        assert!(text.contains(r#"  {"tiger_location":0}   (probability 1.0000)"#), "{text}");
+        assert!(
+            text.contains("Episode 2, step 4: the first step your model calls impossible."),
+            "{text}"
+        );
+        assert!(
+            text.contains(r#"  {"tiger_location":0}   (probability 1.0000)"#),
+            "{text}"
+        );
         assert!(text.contains(r#"The agent took the action "LISTEN" and saw {"done":false,"observation":"HEAR_RIGHT","reward":-1.0}."#), "{text}");
-        assert!(text.contains(r#"  {"done":false,"observation":"HEAR_LEFT","reward":-1.0}   (probability 1.0000)"#), "{text}");
+        assert!(
+            text.contains(
+                r#"  {"done":false,"observation":"HEAR_LEFT","reward":-1.0}   (probability 1.0000)"#
+            ),
+            "{text}"
+        );
         // A kind's prompts read as they did before joint learning.
         let kind = Prompts::new(&domain, Target::Kind(ModelKind::Reward));
         let text = &kind.initial(&[])[1].content;
-        assert!(text.contains("- You must implement the `reward_func` function with exactly this signature: `"));
+        assert!(text.contains(
+            "- You must implement the `reward_func` function with exactly this signature: `"
+        ));
         assert!(text.contains("- Put the `reward_func` function in a single ```rust code block."));
     }
 }

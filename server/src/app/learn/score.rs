@@ -232,8 +232,8 @@ pub fn score_seen(
     };
     let mut models = Enumerated::new(program, paths)?;
     let mut codec = codec.instantiate(0)?;
-    let answer =
-        evidence::evidence_of(&mut models, &mut codec, &data.steps, data.settings).map_err(refuse)?;
+    let answer = evidence::evidence_of(&mut models, &mut codec, &data.steps, data.settings)
+        .map_err(refuse)?;
     let n = data.steps.len();
     let mean = |half: Option<Split>| {
         let (mut log, mut steps) = (0.0, 0);

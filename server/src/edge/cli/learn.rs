@@ -187,11 +187,7 @@ pub fn learn(args: LearnArgs) -> anyhow::Result<()> {
                                     .into_iter()
                                     .map(|e| {
                                         e.into_iter()
-                                            .map(|s| crate::domain::observed::ObservedStep {
-                                                state: None,
-                                                next_state: None,
-                                                ..s
-                                            })
+                                            .map(crate::domain::observed::ObservedStep::without_states)
                                             .collect()
                                     })
                                     .collect();

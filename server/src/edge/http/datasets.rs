@@ -164,10 +164,16 @@ async fn check(
         ));
     }
     let episodes = if observation_only {
-        Checked::Observed(steps_of(
+        let seen: Vec<Vec<ObservedStep>> = steps_of(
             episodes,
             "of an observation-only dataset {action, observation, reward, done}",
-        )?)
+        )?;
+        // A full step sent to an observation-only dataset is kept as what its agent saw.
+        let seen = seen
+            .into_iter()
+            .map(|e| e.into_iter().map(ObservedStep::without_states).collect())
+            .collect();
+        Checked::Observed(seen)
     } else {
         Checked::Full(steps_of(
             episodes,

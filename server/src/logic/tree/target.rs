@@ -65,7 +65,9 @@ impl TryFrom<String> for Target {
     type Error = String;
     fn try_from(name: String) -> Result<Target, String> {
         Target::parse(&name).ok_or_else(|| {
-            format!("`{name}` is not a model kind (initial, transition, observation, reward) nor `all`")
+            format!(
+                "`{name}` is not a model kind (initial, transition, observation, reward) nor `all`"
+            )
         })
     }
 }
@@ -85,7 +87,10 @@ mod tests {
             let json = serde_json::to_string(&t).unwrap();
             assert_eq!(serde_json::from_str::<Target>(&json).unwrap(), t);
         }
-        assert_eq!(Target::Kind(ModelKind::Reward).kinds(), &[ModelKind::Reward]);
+        assert_eq!(
+            Target::Kind(ModelKind::Reward).kinds(),
+            &[ModelKind::Reward]
+        );
         assert_eq!(Target::All.kinds().len(), 4);
         assert_eq!(Target::All.index(), 4);
         assert!(Target::parse("everything").is_none());

@@ -506,7 +506,11 @@ impl Drive<'_> {
         let missing: Vec<&str> = summary
             .kinds
             .keys()
-            .filter(|k| k.kinds().iter().any(|&kind| set.programs.source(kind).is_none()))
+            .filter(|k| {
+                k.kinds()
+                    .iter()
+                    .any(|&kind| set.programs.source(kind).is_none())
+            })
             .map(|k| k.name())
             .collect();
         let program = if !missing.is_empty() {

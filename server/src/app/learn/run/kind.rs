@@ -391,8 +391,8 @@ async fn read_reply(
         // A joint reply is read as submitted source is: it must define the four functions.
         Target::All => reply::read_program(&text, &ModelKind::ALL, &api),
     })
-        .await
-        .map_err(|e| Stop::Service(LearnError::Service(format!("reading a reply: {e}"))))?;
+    .await
+    .map_err(|e| Stop::Service(LearnError::Service(format!("reading a reply: {e}"))))?;
     ctx.learner
         .inner
         .store
