@@ -66,6 +66,7 @@ from .node_list import NodeList
 from .node_stat import NodeStat
 from .node_view import NodeView
 from .normalizer import Normalizer
+from .observed_step import ObservedStep
 from .outcome import Outcome
 from .outcome_share import OutcomeShare
 from .picture import Picture
@@ -195,6 +196,7 @@ __all__ = (
     "NodeStat",
     "NodeView",
     "Normalizer",
+    "ObservedStep",
     "Outcome",
     "OutcomeShare",
     "Picture",

@@ -11,6 +11,7 @@ from ..types import UNSET, Unset
 from typing import cast
 
 if TYPE_CHECKING:
+  from ..models.observed_step import ObservedStep
   from ..models.step import Step
 
 
@@ -26,22 +27,29 @@ class AddEpisodes:
     """ `POST /v1/datasets/{id}/episodes`.
 
         Attributes:
-            episodes (list[list[Step]]):
+            episodes (list[list[ObservedStep | Step]]): Steps of the dataset's kind: full, or without states in an
+                observation-only dataset.
      """
 
-    episodes: list[list[Step]]
+    episodes: list[list[ObservedStep | Step]]
 
 
 
 
 
     def to_dict(self) -> dict[str, Any]:
+        from ..models.observed_step import ObservedStep # noqa: PLC0415
         from ..models.step import Step # noqa: PLC0415
         episodes = []
         for episodes_item_data in self.episodes:
             episodes_item = []
             for episodes_item_item_data in episodes_item_data:
-                episodes_item_item = episodes_item_item_data.to_dict()
+                episodes_item_item: dict[str, Any]
+                if isinstance(episodes_item_item_data, Step):
+                    episodes_item_item = episodes_item_item_data.to_dict()
+                else:
+                    episodes_item_item = episodes_item_item_data.to_dict()
+
                 episodes_item.append(episodes_item_item)
 
 
@@ -62,6 +70,7 @@ class AddEpisodes:
 
     @classmethod
     def from_dict(cls: type[T], src_dict: Mapping[str, Any]) -> T:
+        from ..models.observed_step import ObservedStep # noqa: PLC0415
         from ..models.step import Step # noqa: PLC0415
         d = dict(src_dict)
         episodes = []
@@ -70,9 +79,26 @@ class AddEpisodes:
             episodes_item = []
             _episodes_item = episodes_item_data
             for episodes_item_item_data in (_episodes_item):
-                episodes_item_item = Step.from_dict(episodes_item_item_data)
+                def _parse_episodes_item_item(data: object) -> ObservedStep | Step:
+                    try:
+                        if not isinstance(data, dict):
+                            raise TypeError()
+                        componentsschemas_dataset_step_type_0 = Step.from_dict(data)
 
 
+
+                        return componentsschemas_dataset_step_type_0
+                    except (TypeError, ValueError, AttributeError, KeyError):
+                        pass
+                    if not isinstance(data, dict):
+                        raise TypeError()
+                    componentsschemas_dataset_step_type_1 = ObservedStep.from_dict(data)
+
+
+
+                    return componentsschemas_dataset_step_type_1
+
+                episodes_item_item = _parse_episodes_item_item(episodes_item_item_data)
 
                 episodes_item.append(episodes_item_item)
 

@@ -12,6 +12,7 @@ from ..types import UNSET, Unset
 from typing import cast
 
 if TYPE_CHECKING:
+  from ..models.observed_step import ObservedStep
   from ..models.record_request import RecordRequest
   from ..models.step import Step
 
@@ -29,17 +30,23 @@ class CreateDataset:
 
         Attributes:
             domain (str):
-            demos (bool | Unset): Start from the domain's ten demonstrations.
-            episodes (list[list[Step]] | Unset): Episodes, each a list of steps `{state, action, observation, reward, done,
-                next_state}`.
+            demos (bool | Unset): Start from the domain's ten demonstrations (their states left out in an
+                observation-only dataset).
+            episodes (list[list[ObservedStep | Step]] | Unset): Episodes, each a list of steps `{state, action, observation,
+                reward, done, next_state}`;
+                in an observation-only dataset `{action, observation, reward, done}`.
             name (None | str | Unset):
+            observation_only (bool | None | Unset): The dataset holds what an agent saw, without states (default: false, or
+                what `record`
+                says). Its episodes are scored by their evidence and learned from jointly.
             record (None | RecordRequest | Unset):
      """
 
     domain: str
     demos: bool | Unset = UNSET
-    episodes: list[list[Step]] | Unset = UNSET
+    episodes: list[list[ObservedStep | Step]] | Unset = UNSET
     name: None | str | Unset = UNSET
+    observation_only: bool | None | Unset = UNSET
     record: None | RecordRequest | Unset = UNSET
 
 
@@ -47,6 +54,7 @@ class CreateDataset:
 
 
     def to_dict(self) -> dict[str, Any]:
+        from ..models.observed_step import ObservedStep # noqa: PLC0415
         from ..models.record_request import RecordRequest # noqa: PLC0415
         from ..models.step import Step # noqa: PLC0415
         domain = self.domain
@@ -59,7 +67,12 @@ class CreateDataset:
             for episodes_item_data in self.episodes:
                 episodes_item = []
                 for episodes_item_item_data in episodes_item_data:
-                    episodes_item_item = episodes_item_item_data.to_dict()
+                    episodes_item_item: dict[str, Any]
+                    if isinstance(episodes_item_item_data, Step):
+                        episodes_item_item = episodes_item_item_data.to_dict()
+                    else:
+                        episodes_item_item = episodes_item_item_data.to_dict()
+
                     episodes_item.append(episodes_item_item)
 
 
@@ -72,6 +85,12 @@ class CreateDataset:
             name = UNSET
         else:
             name = self.name
+
+        observation_only: bool | None | Unset
+        if isinstance(self.observation_only, Unset):
+            observation_only = UNSET
+        else:
+            observation_only = self.observation_only
 
         record: dict[str, Any] | None | Unset
         if isinstance(self.record, Unset):
@@ -93,6 +112,8 @@ class CreateDataset:
             field_dict["episodes"] = episodes
         if name is not UNSET:
             field_dict["name"] = name
+        if observation_only is not UNSET:
+            field_dict["observation_only"] = observation_only
         if record is not UNSET:
             field_dict["record"] = record
 
@@ -102,6 +123,7 @@ class CreateDataset:
 
     @classmethod
     def from_dict(cls: type[T], src_dict: Mapping[str, Any]) -> T:
+        from ..models.observed_step import ObservedStep # noqa: PLC0415
         from ..models.record_request import RecordRequest # noqa: PLC0415
         from ..models.step import Step # noqa: PLC0415
         d = dict(src_dict)
@@ -110,16 +132,33 @@ class CreateDataset:
         demos = d.pop("demos", UNSET)
 
         _episodes = d.pop("episodes", UNSET)
-        episodes: list[list[Step]] | Unset = UNSET
+        episodes: list[list[ObservedStep | Step]] | Unset = UNSET
         if _episodes is not UNSET:
             episodes = []
             for episodes_item_data in _episodes:
                 episodes_item = []
                 _episodes_item = episodes_item_data
                 for episodes_item_item_data in (_episodes_item):
-                    episodes_item_item = Step.from_dict(episodes_item_item_data)
+                    def _parse_episodes_item_item(data: object) -> ObservedStep | Step:
+                        try:
+                            if not isinstance(data, dict):
+                                raise TypeError()
+                            componentsschemas_dataset_step_type_0 = Step.from_dict(data)
 
 
+
+                            return componentsschemas_dataset_step_type_0
+                        except (TypeError, ValueError, AttributeError, KeyError):
+                            pass
+                        if not isinstance(data, dict):
+                            raise TypeError()
+                        componentsschemas_dataset_step_type_1 = ObservedStep.from_dict(data)
+
+
+
+                        return componentsschemas_dataset_step_type_1
+
+                    episodes_item_item = _parse_episodes_item_item(episodes_item_item_data)
 
                     episodes_item.append(episodes_item_item)
 
@@ -134,6 +173,16 @@ class CreateDataset:
             return cast(None | str | Unset, data)
 
         name = _parse_name(d.pop("name", UNSET))
+
+
+        def _parse_observation_only(data: object) -> bool | None | Unset:
+            if data is None:
+                return data
+            if isinstance(data, Unset):
+                return data
+            return cast(bool | None | Unset, data)
+
+        observation_only = _parse_observation_only(d.pop("observation_only", UNSET))
 
 
         def _parse_record(data: object) -> None | RecordRequest | Unset:
@@ -161,6 +210,7 @@ class CreateDataset:
             demos=demos,
             episodes=episodes,
             name=name,
+            observation_only=observation_only,
             record=record,
         )
 

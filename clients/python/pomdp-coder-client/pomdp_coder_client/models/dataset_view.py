@@ -31,6 +31,7 @@ class DatasetView:
             episodes (int):
             id (str):
             name (str):
+            observation_only (bool): Its steps carry no states: it is scored by evidence and learned from jointly.
             split (SplitView): How a dataset's episodes are split (the paper's rule).
             steps (int):
      """
@@ -40,6 +41,7 @@ class DatasetView:
     episodes: int
     id: str
     name: str
+    observation_only: bool
     split: SplitView
     steps: int
     additional_properties: dict[str, Any] = _attrs_field(init=False, factory=dict)
@@ -60,6 +62,8 @@ class DatasetView:
 
         name = self.name
 
+        observation_only = self.observation_only
+
         split = self.split.to_dict()
 
         steps = self.steps
@@ -73,6 +77,7 @@ class DatasetView:
             "episodes": episodes,
             "id": id,
             "name": name,
+            "observation_only": observation_only,
             "split": split,
             "steps": steps,
         })
@@ -95,6 +100,8 @@ class DatasetView:
 
         name = d.pop("name")
 
+        observation_only = d.pop("observation_only")
+
         split = SplitView.from_dict(d.pop("split"))
 
 
@@ -108,6 +115,7 @@ class DatasetView:
             episodes=episodes,
             id=id,
             name=name,
+            observation_only=observation_only,
             split=split,
             steps=steps,
         )

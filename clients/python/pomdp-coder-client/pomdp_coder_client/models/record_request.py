@@ -30,12 +30,14 @@ class RecordRequest:
             epsilon (float | None | Unset): The share of steps on which a random action replaces the demonstrator's
                 (default: the
                 domain's `[demos] epsilon`, else 0.1).
+            observation_only (bool | None | Unset): Record only what the agent saw: the dataset is observation-only.
             policy (None | Policy | Unset):
             seed (int | None | Unset): The seed of the worlds and of the demonstrator (default 0).
      """
 
     episodes: int | None | Unset = UNSET
     epsilon: float | None | Unset = UNSET
+    observation_only: bool | None | Unset = UNSET
     policy: None | Policy | Unset = UNSET
     seed: int | None | Unset = UNSET
 
@@ -55,6 +57,12 @@ class RecordRequest:
             epsilon = UNSET
         else:
             epsilon = self.epsilon
+
+        observation_only: bool | None | Unset
+        if isinstance(self.observation_only, Unset):
+            observation_only = UNSET
+        else:
+            observation_only = self.observation_only
 
         policy: None | str | Unset
         if isinstance(self.policy, Unset):
@@ -79,6 +87,8 @@ class RecordRequest:
             field_dict["episodes"] = episodes
         if epsilon is not UNSET:
             field_dict["epsilon"] = epsilon
+        if observation_only is not UNSET:
+            field_dict["observation_only"] = observation_only
         if policy is not UNSET:
             field_dict["policy"] = policy
         if seed is not UNSET:
@@ -109,6 +119,16 @@ class RecordRequest:
             return cast(float | None | Unset, data)
 
         epsilon = _parse_epsilon(d.pop("epsilon", UNSET))
+
+
+        def _parse_observation_only(data: object) -> bool | None | Unset:
+            if data is None:
+                return data
+            if isinstance(data, Unset):
+                return data
+            return cast(bool | None | Unset, data)
+
+        observation_only = _parse_observation_only(d.pop("observation_only", UNSET))
 
 
         def _parse_policy(data: object) -> None | Policy | Unset:
@@ -144,6 +164,7 @@ class RecordRequest:
         record_request = cls(
             episodes=episodes,
             epsilon=epsilon,
+            observation_only=observation_only,
             policy=policy,
             seed=seed,
         )

@@ -31,6 +31,9 @@ class RunRecording:
             epsilon (float | None | Unset): The share of steps on which a random action replaces the demonstrator's
                 (default: the
                 domain's `[demos] epsilon`).
+            observation_only (bool | Unset): Record only what the agent saw (no states): the run learns the four kinds
+                jointly from
+                their evidence.
             policy (None | Policy | Unset):
             seed (int | None | Unset): The seed of the worlds and of the demonstrator (default 0).
      """
@@ -38,6 +41,7 @@ class RunRecording:
     domain: str
     episodes: int | None | Unset = UNSET
     epsilon: float | None | Unset = UNSET
+    observation_only: bool | Unset = UNSET
     policy: None | Policy | Unset = UNSET
     seed: int | None | Unset = UNSET
 
@@ -59,6 +63,8 @@ class RunRecording:
             epsilon = UNSET
         else:
             epsilon = self.epsilon
+
+        observation_only = self.observation_only
 
         policy: None | str | Unset
         if isinstance(self.policy, Unset):
@@ -84,6 +90,8 @@ class RunRecording:
             field_dict["episodes"] = episodes
         if epsilon is not UNSET:
             field_dict["epsilon"] = epsilon
+        if observation_only is not UNSET:
+            field_dict["observation_only"] = observation_only
         if policy is not UNSET:
             field_dict["policy"] = policy
         if seed is not UNSET:
@@ -117,6 +125,8 @@ class RunRecording:
 
         epsilon = _parse_epsilon(d.pop("epsilon", UNSET))
 
+
+        observation_only = d.pop("observation_only", UNSET)
 
         def _parse_policy(data: object) -> None | Policy | Unset:
             if data is None:
@@ -152,6 +162,7 @@ class RunRecording:
             domain=domain,
             episodes=episodes,
             epsilon=epsilon,
+            observation_only=observation_only,
             policy=policy,
             seed=seed,
         )

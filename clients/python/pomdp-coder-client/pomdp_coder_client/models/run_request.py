@@ -42,6 +42,10 @@ class RunRequest:
                 from, every node re-scored on this run's data (typically the same dataset with more
                 episodes). A kind whose best carried node still covers everything is not refined.
             dataset_id (None | str | Unset):
+            floor (float | None | Unset): On an observation-only dataset: the probability a step the candidate cannot
+                explain
+                counts, in (0, 1) (default: none, so such a step makes the candidate's reward 0). A
+                floor gives a candidate that is deterministic and wrong at one step partial credit.
             kinds (list[ModelKind] | None | Unset): The kinds to learn; the domain's own list when absent.
             proposer (ProposerSpecType0 | ProposerSpecType1 | ProposerSpecType2 | ProposerSpecType3 | Unset): Who proposes
                 the programs of a run, as a request names it.
@@ -54,6 +58,7 @@ class RunRequest:
     budget: int | None | Unset = UNSET
     continue_from: None | str | Unset = UNSET
     dataset_id: None | str | Unset = UNSET
+    floor: float | None | Unset = UNSET
     kinds: list[ModelKind] | None | Unset = UNSET
     proposer: ProposerSpecType0 | ProposerSpecType1 | ProposerSpecType2 | ProposerSpecType3 | Unset = UNSET
     record: None | RunRecording | Unset = UNSET
@@ -85,6 +90,12 @@ class RunRequest:
             dataset_id = UNSET
         else:
             dataset_id = self.dataset_id
+
+        floor: float | None | Unset
+        if isinstance(self.floor, Unset):
+            floor = UNSET
+        else:
+            floor = self.floor
 
         kinds: list[str] | None | Unset
         if isinstance(self.kinds, Unset):
@@ -143,6 +154,8 @@ class RunRequest:
             field_dict["continue_from"] = continue_from
         if dataset_id is not UNSET:
             field_dict["dataset_id"] = dataset_id
+        if floor is not UNSET:
+            field_dict["floor"] = floor
         if kinds is not UNSET:
             field_dict["kinds"] = kinds
         if proposer is not UNSET:
@@ -192,6 +205,16 @@ class RunRequest:
             return cast(None | str | Unset, data)
 
         dataset_id = _parse_dataset_id(d.pop("dataset_id", UNSET))
+
+
+        def _parse_floor(data: object) -> float | None | Unset:
+            if data is None:
+                return data
+            if isinstance(data, Unset):
+                return data
+            return cast(float | None | Unset, data)
+
+        floor = _parse_floor(d.pop("floor", UNSET))
 
 
         def _parse_kinds(data: object) -> list[ModelKind] | None | Unset:
@@ -307,6 +330,7 @@ class RunRequest:
             budget=budget,
             continue_from=continue_from,
             dataset_id=dataset_id,
+            floor=floor,
             kinds=kinds,
             proposer=proposer,
             record=record,

@@ -38,6 +38,9 @@ class RunSettings:
             seed (int):
             smoothing (float):
             continue_from (None | str | Unset): The run whose trees this one starts from.
+            floor (float | None | Unset): A joint run's evidence floor (see [`RunRequest::floor`]).
+            joint (bool | Unset): The run learns from an observation-only dataset: one joint tree (`all`) whose
+                candidates hold the four functions, scored by their evidence.
             reading (Reader | Unset): Which reading a learning run uses.
             refines (bool | Unset): Whether nodes are refined after the first working one (not for the tabular baseline,
                 nor for a replay of it).
@@ -48,6 +51,8 @@ class RunSettings:
     seed: int
     smoothing: float
     continue_from: None | str | Unset = UNSET
+    floor: float | None | Unset = UNSET
+    joint: bool | Unset = UNSET
     reading: Reader | Unset = UNSET
     refines: bool | Unset = UNSET
     additional_properties: dict[str, Any] = _attrs_field(init=False, factory=dict)
@@ -82,6 +87,14 @@ class RunSettings:
         else:
             continue_from = self.continue_from
 
+        floor: float | None | Unset
+        if isinstance(self.floor, Unset):
+            floor = UNSET
+        else:
+            floor = self.floor
+
+        joint = self.joint
+
         reading: str | Unset = UNSET
         if not isinstance(self.reading, Unset):
             reading = self.reading.value
@@ -100,6 +113,10 @@ class RunSettings:
         })
         if continue_from is not UNSET:
             field_dict["continue_from"] = continue_from
+        if floor is not UNSET:
+            field_dict["floor"] = floor
+        if joint is not UNSET:
+            field_dict["joint"] = joint
         if reading is not UNSET:
             field_dict["reading"] = reading
         if refines is not UNSET:
@@ -172,6 +189,18 @@ class RunSettings:
         continue_from = _parse_continue_from(d.pop("continue_from", UNSET))
 
 
+        def _parse_floor(data: object) -> float | None | Unset:
+            if data is None:
+                return data
+            if isinstance(data, Unset):
+                return data
+            return cast(float | None | Unset, data)
+
+        floor = _parse_floor(d.pop("floor", UNSET))
+
+
+        joint = d.pop("joint", UNSET)
+
         _reading = d.pop("reading", UNSET)
         reading: Reader | Unset
         if isinstance(_reading,  Unset):
@@ -190,6 +219,8 @@ class RunSettings:
             seed=seed,
             smoothing=smoothing,
             continue_from=continue_from,
+            floor=floor,
+            joint=joint,
             reading=reading,
             refines=refines,
         )

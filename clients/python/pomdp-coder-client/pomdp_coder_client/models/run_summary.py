@@ -35,7 +35,7 @@ class RunSummary:
             domain (str):
             episodes (int): The dataset's first `episodes` episodes, fixed when the run was created.
             id (str):
-            kinds (RunSummaryKinds): Kind → its loop's progress.
+            kinds (RunSummaryKinds): Kind (or `all`, a joint run's one tree) → its loop's progress.
             proposer (str): `openai`, `tabular`, `scripted` or `replay`.
             proposer_label (str): Who proposed, in words (a scripted proposer says "hand-written (scripted)").
             settings (RunSettings): A run's settings as stored (`learning_runs.settings`).

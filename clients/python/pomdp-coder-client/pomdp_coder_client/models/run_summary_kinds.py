@@ -23,7 +23,7 @@ T = TypeVar("T", bound="RunSummaryKinds")
 
 @_attrs_define
 class RunSummaryKinds:
-    """ Kind → its loop's progress.
+    """ Kind (or `all`, a joint run's one tree) → its loop's progress.
 
      """
 
