@@ -78,6 +78,8 @@ enum Role {
     Ours,
     /// Ours-online after an episode: its episodes so far.
     OursOnline,
+    /// From the demonstrations with their states removed, jointly (ours-observations).
+    Observations,
 }
 
 impl Role {
@@ -86,6 +88,7 @@ impl Role {
             Role::Offline => "offline",
             Role::Ours => "ours",
             Role::OursOnline => "ours-online",
+            Role::Observations => "ours-observations",
         }
     }
 }
@@ -308,6 +311,7 @@ impl<'a> Drive<'a> {
                         | Method::Tabular
                         | Method::Ours
                         | Method::OursOffline
+                        | Method::OursObservations
                 )
             });
             let demos = if reads_demos {
@@ -577,6 +581,10 @@ impl<'a> Drive<'a> {
             }
             Method::OursOffline => {
                 let learned = self.offline(&cell.domain, cell.seed).await?;
+                self.planned(dc, &learned, ws, k == 0, true).await?
+            }
+            Method::OursObservations => {
+                let learned = self.observations(&cell.domain, cell.seed).await?;
                 self.planned(dc, &learned, ws, k == 0, true).await?
             }
             Method::Ours => {

@@ -47,6 +47,7 @@ fn colour(method: Method) -> &'static str {
         Method::Ours => "#0072b2",
         Method::OursOffline => "#56b4e9",
         Method::OursOnline => "#009e73",
+        Method::OursObservations => "#332288",
         Method::UniformPrior => "#f0e442",
         Method::Tabular => "#e69f00",
         Method::BehaviorCloning => "#cc79a7",

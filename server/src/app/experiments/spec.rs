@@ -26,6 +26,9 @@ pub enum Method {
     OursOffline,
     /// No demonstrations: the first episode acts at random, then learning on its own episodes.
     OursOnline,
+    /// Learned once from the demonstrations with their states removed: the four kinds jointly,
+    /// scored by their evidence.
+    OursObservations,
     /// The oracle with a hand-made initial model that puts the object uniformly where it can be
     /// (`uniform_prior.rs` in the domain's folder).
     UniformPrior,
@@ -42,11 +45,12 @@ pub enum Method {
 
 impl Method {
     /// Every method, in the order the figure and the tables show them.
-    pub const ALL: [Method; 9] = [
+    pub const ALL: [Method; 10] = [
         Method::Oracle,
         Method::Ours,
         Method::OursOffline,
         Method::OursOnline,
+        Method::OursObservations,
         Method::UniformPrior,
         Method::Tabular,
         Method::BehaviorCloning,
@@ -60,6 +64,7 @@ impl Method {
             Method::Ours => "ours",
             Method::OursOffline => "ours-offline",
             Method::OursOnline => "ours-online",
+            Method::OursObservations => "ours-observations",
             Method::UniformPrior => "uniform-prior",
             Method::Tabular => "tabular",
             Method::BehaviorCloning => "behavior-cloning",
@@ -76,7 +81,11 @@ impl Method {
     pub fn needs_proposer(self) -> bool {
         matches!(
             self,
-            Method::Ours | Method::OursOffline | Method::OursOnline | Method::DirectLlm
+            Method::Ours
+                | Method::OursOffline
+                | Method::OursOnline
+                | Method::OursObservations
+                | Method::DirectLlm
         )
     }
 
@@ -87,6 +96,7 @@ impl Method {
             Method::Ours => "Algorithm 1: every kind learned from the demonstrations, then learned again after each episode with its trajectory added",
             Method::OursOffline => "learned once from the demonstrations, never updated",
             Method::OursOnline => "no demonstrations: the first episode acts at random, then learning on the episodes collected so far",
+            Method::OursObservations => "learned once from the demonstrations with their states removed (what the agent saw): the four kinds jointly, each candidate scored by the geometric mean predictive probability of the steps",
             Method::UniformPrior => "the oracle's transition, observation and reward with a hand-made initial model that puts the object uniformly on the cells where it can be",
             Method::Tabular => "the training counts of every kind (the tabular baseline's lookup tables, evaluated natively), planned with the domain's planner",
             Method::BehaviorCloning => "a table from the observation history to the majority demonstrated action; a random action on an unseen history",

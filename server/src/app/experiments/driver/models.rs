@@ -8,6 +8,7 @@
 
 use super::*;
 use crate::domain::dataset;
+use crate::domain::observed::ObservedStep;
 use crate::logic::coverage::{self, Distribution, Split};
 use crate::store::experiments::ExperimentTableRow;
 use crate::store::learning::ModelSetPrograms;
@@ -126,6 +127,30 @@ impl Drive<'_> {
             },
         };
         self.learned(domain, seed, Role::Offline, -1, plan).await
+    }
+
+    /// ours-observations' model set: learned jointly from the demonstrations with their states
+    /// removed (an observation-only dataset of the same episodes).
+    pub(super) async fn observations(
+        &self,
+        domain: &str,
+        seed: usize,
+    ) -> Result<Arc<Learned>, Stop> {
+        let plan = match self
+            .original_run(domain, seed, Role::Observations, -1)
+            .await?
+        {
+            Some(plan) => plan,
+            None => RunPlan::New {
+                dataset_id: self
+                    .dataset(domain, seed, Role::Observations.name())
+                    .await?,
+                proposer: self.learning_proposer()?,
+                continue_from: None,
+            },
+        };
+        self.learned(domain, seed, Role::Observations, -1, plan)
+            .await
     }
 
     /// The tabular baseline's tables of the domain's demonstrations (the training half of each
@@ -268,6 +293,13 @@ impl Drive<'_> {
                 .find(|d| d.name == name && d.domain == domain);
             let id = match found {
                 Some(d) => d.id,
+                None if role == Role::Observations.name() => {
+                    let seen = ObservedStep::episodes(&self.domains[domain].demos);
+                    store
+                        .create_observed_dataset(self.user(), domain, &name, &seen, "demos")
+                        .await?
+                        .id
+                }
                 None => {
                     let episodes: &[Episode] = match role {
                         "ours-online" => &[],
