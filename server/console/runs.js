@@ -150,7 +150,7 @@ async function runPage(main, id, signal) {
         return el(
           "figure",
           { class: "tree-figure", dataset: { kind } },
-          el("figcaption", {}, `${kind}: ${own.length} nodes, best ${summary.best_node ?? "–"} (coverage ${percent(summary.coverage)})`),
+          el("figcaption", {}, `${kind}: ${own.length} nodes, best ${summary.best_node ?? "–"} (${scoreName(kind)} ${percent(summary.coverage)})`),
           own.length ? drawTree(own, summary.best_node, choose) : el("p", { class: "muted" }, "No nodes yet."),
         );
       }),
@@ -185,7 +185,7 @@ function nodeDetail(node, parent, exchanges) {
       {},
       `outcome `,
       el("strong", { class: "outcome" }, node.outcome),
-      ` · coverage ${percent(node.coverage)} (train ${percent(node.train_coverage)}, test ${percent(node.test_coverage)}) · Beta(${node.alpha.toFixed(2)}, ${node.beta.toFixed(2)}), mean ${mean.toFixed(3)}`,
+      ` · ${scoreName(node.kind)} ${percent(node.coverage)} (train ${percent(node.train_coverage)}, test ${percent(node.test_coverage)}) · Beta(${node.alpha.toFixed(2)}, ${node.beta.toFixed(2)}), mean ${mean.toFixed(3)}`,
       node.parent != null ? ` · refines node ${node.parent}` : " · a fresh proposal",
       node.carried ? " · carried from the continued run" : "",
     ),
@@ -241,4 +241,10 @@ function counterexamples(list) {
           ),
         )
       : el("p", { class: "muted" }, "None.");
+}
+
+// A kind's tree is scored by coverage; the joint tree (`all`, learned from episodes without
+// states) by the geometric mean predictive probability of the steps.
+function scoreName(kind) {
+  return kind === "all" ? "mean predictive" : "coverage";
 }

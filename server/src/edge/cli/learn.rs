@@ -370,8 +370,9 @@ fn event_line(event: &LearnEvent) -> Option<String> {
             tokens,
             ..
         } => format!(
-            "[{kind}] node {sequence}{}: {outcome}, coverage {} (train {}, test {}); best train {} test {}; iteration {iteration}/{budget}; {tokens} tokens",
+            "[{kind}] node {sequence}{}: {outcome}, {} {} (train {}, test {}); best train {} test {}; iteration {iteration}/{budget}; {tokens} tokens",
             parent.map(|p| format!(" (refines {p})")).unwrap_or_else(|| " (fresh)".into()),
+            score_name(*kind),
             pct(*coverage),
             pct(*train_coverage),
             pct(*test_coverage),
@@ -392,6 +393,15 @@ fn event_line(event: &LearnEvent) -> Option<String> {
     })
 }
 
+/// What a tree's score is called: a kind's coverage, or the joint tree's mean predictive
+/// probability (the geometric mean over the steps of what the candidate gave them).
+fn score_name(target: crate::logic::tree::Target) -> &'static str {
+    match target {
+        crate::logic::tree::Target::All => "mean predictive",
+        crate::logic::tree::Target::Kind(_) => "coverage",
+    }
+}
+
 fn print_summary(s: &RunSummary) {
     println!(
         "run {} {} ({}){}",
@@ -405,9 +415,10 @@ fn print_summary(s: &RunSummary) {
     );
     for (kind, k) in &s.kinds {
         println!(
-            "  {kind}: {}, best node {}, coverage {} (train {}, test {}), {} nodes, {} exchanges, {} tokens",
+            "  {kind}: {}, best node {}, {} {} (train {}, test {}), {} nodes, {} exchanges, {} tokens",
             RunState::as_str(k.state),
             k.best_node.map(|b| b.to_string()).unwrap_or_else(|| "-".into()),
+            score_name(*kind),
             pct(k.coverage),
             pct(k.train_coverage),
             pct(k.test_coverage),

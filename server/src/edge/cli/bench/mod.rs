@@ -2,11 +2,12 @@
 //! reference measured in the same run where there is one: `sandbox` (guest calls against the same
 //! source compiled natively, compiles, loads, memory), `planning` (planner calls and belief
 //! updates, beside the native oracle), `learning` (one refinement step without the LLM's
-//! latency), `replies` (LLM round trips per usable candidate), `service` (a server process under
+//! latency), `evidence` (the evidence against the coverage pipeline: speed, agreement), `replies` (LLM round trips per usable candidate), `service` (a server process under
 //! concurrent clients). `native` holds the built-in oracles compiled into the server for those
 //! references; it names the domains it compiles (Tiger, MiniGrid Lava), as a benchmark's
 //! reference must.
 
+mod evidence;
 mod learning;
 mod native;
 mod planning;
@@ -37,6 +38,27 @@ pub enum BenchCommand {
     Planning(PlanningArgs),
     /// Sandbox overhead against native, compile and cache times, coverage time, memory.
     Sandbox(SandboxArgs),
+    /// The evidence against the coverage pipeline per domain: the time to score the oracle both
+    /// ways on the same episodes, and whether the two rank the oracle and its mutants alike.
+    Evidence(EvidenceArgs),
+}
+
+/// The evidence against the coverage pipeline per domain.
+#[derive(Args)]
+pub struct EvidenceArgs {
+    /// The domains (default: every built-in one).
+    #[arg(long, value_delimiter = ',')]
+    pub domains: Vec<String>,
+    /// Mutants of each oracle ranked beside it (one numeric literal changed each).
+    #[arg(long, default_value_t = 8)]
+    pub mutants: usize,
+    /// Timed runs per figure (the median is shown).
+    #[arg(long, default_value_t = 3)]
+    pub runs: usize,
+    #[arg(long)]
+    pub json: bool,
+    #[command(flatten)]
+    pub dir: DataDir,
 }
 
 /// The REST service under load (Tiger steps per second, latency percentiles, memory).
@@ -147,6 +169,13 @@ pub fn run(which: BenchCommand) -> anyhow::Result<()> {
         BenchCommand::Replies(a) => {
             replies::run(Config::new(a.dir.data), a.corpus, a.compiles, a.json)
         }
+        BenchCommand::Evidence(a) => evidence::bench_evidence(
+            Config::new(a.dir.data),
+            a.domains,
+            a.mutants,
+            a.runs,
+            a.json,
+        ),
         BenchCommand::Planning(a) => {
             let kind = a.planner.as_deref().map(planner_kind).transpose()?;
             planning::planning(Config::new(a.dir.data), &a.domain, kind, a.episodes, a.json)
