@@ -351,10 +351,11 @@ mod tests {
             serde_json::json!("ours-offline")
         );
         let all = expand_methods(&["all".into()], false).unwrap();
-        assert_eq!(all.len(), 8);
-        assert!(!all.contains(&Method::UniformPrior));
-        let all = expand_methods(&["all".into()], true).unwrap();
         assert_eq!(all.len(), 9);
+        assert!(!all.contains(&Method::UniformPrior));
+        assert!(all.contains(&Method::OursObservations));
+        let all = expand_methods(&["all".into()], true).unwrap();
+        assert_eq!(all.len(), 10);
         let free = expand_methods(&["llm-free".into()], true).unwrap();
         assert_eq!(
             free,

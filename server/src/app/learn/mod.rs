@@ -546,6 +546,7 @@ pub(crate) fn parse_kinds(run: &RunRow) -> Result<Vec<ModelKind>, StoreError> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::store::learning::NewRun;
 
     #[test]
     fn run_requests_read_from_json() {
