@@ -639,3 +639,75 @@ fn a_belief_past_the_beam_gives_a_lower_bound_and_the_mass_it_dropped() {
         .sum();
     assert!((per_episode - dropped).abs() < 1e-12);
 }
+
+/// Tiger's listening drawn from a continuous uniform (`rng.uniform(0.0, 1.0) < 0.85`, the same
+/// model as the oracle's Bernoulli, but with no choices to enumerate): the episodes are estimated
+/// by particles, said so with a standard error, and the estimate lies within four standard
+/// errors of the exact figure computed by hand (0.36125 for the first episode); reruns give the
+/// same figures to the bit.
+#[test]
+fn a_continuous_draw_is_estimated_by_particles_with_its_standard_error() {
+    let config = support::config();
+    let data = config.data_dir.clone();
+    let episodes = write_episodes(
+        &data,
+        "tiger-continuous.jsonl",
+        &[json!([
+            step("LISTEN", "HEAR_LEFT", 0.0, false),
+            step("LISTEN", "HEAR_LEFT", 0.0, false),
+            step("OPEN_RIGHT", "NONE", 1.0, true),
+        ])],
+    );
+    let continuous = data.join("continuous-listening.rs");
+    std::fs::write(
+        &continuous,
+        "fn observation_func(next_state: &State, action: Action, rng: &mut Rng) -> Observation {
+    match action {
+        Action::Listen => {
+            let correct = rng.uniform(0.0, 1.0) < 0.85;
+            if (next_state.tiger_location == 0) == correct {
+                Observation::HearLeft
+            } else {
+                Observation::HearRight
+            }
+        }
+        _ => Observation::None,
+    }
+}
+",
+    )
+    .unwrap();
+    let args = [
+        "--data",
+        episodes.to_str().unwrap(),
+        "--observation",
+        continuous.to_str().unwrap(),
+        "--particles",
+        "4000",
+    ];
+    let answer = evidence(&data, &args).unwrap();
+    assert_eq!(answer["exact"], false, "{answer}");
+    assert_eq!(
+        (&answer["estimated_episodes"], &answer["particles"]),
+        (&json!(1), &json!(4000))
+    );
+    let se = answer["standard_error"].as_f64().unwrap();
+    assert!(se > 0.0 && se < 0.1, "{answer}");
+    let estimate = answer["log_evidence"].as_f64().unwrap();
+    let truth = 0.36125f64.ln();
+    assert!(
+        (estimate - truth).abs() < 4.0 * se,
+        "{estimate} against {truth} (standard error {se})"
+    );
+    assert_eq!(answer["episodes"][0]["standard_error"].as_f64(), Some(se));
+    let again = evidence(&data, &args).unwrap();
+    assert_eq!(again["log_evidence"], answer["log_evidence"]);
+    assert_eq!(
+        again["episodes"][0]["predictive"],
+        answer["episodes"][0]["predictive"]
+    );
+    // The oracle itself enumerates: no estimate.
+    let exact = evidence(&data, &["--data", episodes.to_str().unwrap()]).unwrap();
+    assert_eq!(exact["standard_error"], Value::Null);
+    assert_eq!(exact["estimated_episodes"], 0);
+}

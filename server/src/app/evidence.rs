@@ -1,11 +1,15 @@
 //! The evidence of a model set over episodes the agent saw without their states (the paper's
 //! first limitation: coverage needs every step's true state): `logic::evidence`'s forward
 //! algorithm over the set's four kinds, run in the sandbox as all model code is, each
-//! condition's distribution enumerated once (conditions repeat across steps and episodes).
+//! condition's distribution enumerated once (conditions repeat across steps and episodes). An
+//! episode that reaches a condition where some kind does not enumerate (a continuous draw) is
+//! estimated by particles instead, with its standard error, and the answer says so.
 //! Blocking (it runs guests): async callers wrap it in `spawn_blocking`.
 
 use std::collections::HashMap;
 use std::time::Instant;
+
+use rand::SeedableRng;
 
 use guest_sdk::{abi, ModelKind};
 use serde::{Deserialize, Serialize};
@@ -16,8 +20,11 @@ use crate::domain::dataset;
 use crate::guest::outcomes::{self, Effort};
 use crate::guest::sandbox::{GuestInstance, Program, RunFailure};
 use crate::logic::coverage::{Distribution, Split};
-use crate::logic::evidence::{self, EvidenceError, EvidenceSettings, ExactModels, SeenStep};
+use crate::logic::evidence::{
+    self, EvidenceError, EvidenceSettings, ExactModels, SampledModels, SeenStep,
+};
 use crate::logic::plan::Outcomes;
+use crate::logic::seeds::{self, Draw};
 
 /// A condition's exact outcomes, None where it does not enumerate.
 type Known = Option<Outcomes<Vec<u8>>>;
@@ -66,6 +73,12 @@ impl ExactModels for Enumerated {
     }
 }
 
+impl SampledModels for Enumerated {
+    fn draw(&mut self, kind: ModelKind, condition: &[u8]) -> Result<Vec<u8>, RunFailure> {
+        self.instance.call(kind.op(), condition)
+    }
+}
+
 /// The step a model set first cannot explain, in the domain's JSON.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize, ToSchema)]
 pub struct Unexplained {
@@ -90,6 +103,9 @@ pub struct EpisodeEvidenceAnswer {
     pub first_unexplained: Option<Unexplained>,
     /// The belief mass the beam dropped (0 when the figure is exact).
     pub dropped_mass: f64,
+    /// Set when the episode was estimated by particles (some kind does not enumerate where it
+    /// goes): the standard error of `log_evidence`. None: computed exactly (or bounded).
+    pub standard_error: Option<f64>,
 }
 
 /// The evidence of a model set over a dataset, with the paper's train/test halves.
@@ -102,9 +118,15 @@ pub struct EvidenceAnswer {
     pub mean_predictive: f64,
     pub train_log_evidence: Option<f64>,
     pub test_log_evidence: Option<f64>,
-    /// No belief passed the beam: the figures are exact, else lower bounds.
+    /// No belief passed the beam and no episode was estimated: the figures are exact.
     pub exact: bool,
     pub dropped_mass: f64,
+    /// Set when some episode was estimated by particles: the standard error of
+    /// `log_evidence` (the episodes' combined).
+    pub standard_error: Option<f64>,
+    /// Episodes estimated by particles, and the particles each.
+    pub estimated_episodes: usize,
+    pub particles: usize,
     pub steps: usize,
     pub beam: usize,
     pub floor: Option<f64>,
@@ -135,8 +157,28 @@ pub fn evidence_of(
     let n = episodes.len();
     let mut answers = Vec::with_capacity(n);
     let (mut total, mut halves, mut steps, mut dropped) = (0.0, [0.0, 0.0], 0, 0.0);
+    let (mut variance, mut estimated) = (0.0, 0);
     for (e, episode) in episodes.iter().enumerate() {
-        let found = evidence::episode_evidence(models, episode, settings)?;
+        let (found, standard_error) = match evidence::episode_evidence(models, episode, settings) {
+            Ok(found) => (found, None),
+            Err(EvidenceError::NotEnumerable { .. }) => {
+                // Seeded by the episode alone: a rerun draws the same.
+                models.instance.reseed(seeds::derive(1, e, Draw::Evidence));
+                let mut rng =
+                    rand_chacha::ChaCha8Rng::seed_from_u64(seeds::derive(0, e, Draw::Evidence));
+                let estimate = evidence::particle_evidence(
+                    models,
+                    episode,
+                    settings,
+                    settings.particles,
+                    &mut rng,
+                )?;
+                estimated += 1;
+                variance += estimate.standard_error.powi(2);
+                (estimate.evidence, Some(estimate.standard_error))
+            }
+            Err(other) => return Err(other),
+        };
         let split = Split::of_episode(e, n);
         total += found.log_evidence;
         halves[(split == Split::Test) as usize] += found.log_evidence;
@@ -166,6 +208,7 @@ pub fn evidence_of(
             predictive: found.steps.iter().map(|s| s.predictive).collect(),
             first_unexplained,
             dropped_mass: found.dropped,
+            standard_error,
         });
     }
     Ok(EvidenceAnswer {
@@ -177,8 +220,11 @@ pub fn evidence_of(
         },
         train_log_evidence: finite(halves[0]),
         test_log_evidence: finite(halves[1]),
-        exact: dropped == 0.0,
+        exact: dropped == 0.0 && estimated == 0,
         dropped_mass: dropped,
+        standard_error: (estimated > 0).then(|| variance.sqrt()),
+        estimated_episodes: estimated,
+        particles: settings.particles,
         steps,
         beam: settings.beam,
         floor: settings.floor,

@@ -14,8 +14,17 @@
 //! unexplained step; without a floor the evidence is −∞ from there; with a floor ε the step
 //! counts ln ε and the belief goes on from its prediction (the next states before the
 //! observation weighed them). Pure: the models are reached through [`ExactModels`].
+//!
+//! Where a kind does not enumerate (a program that draws from a continuous distribution, or has
+//! more choice paths than the enumeration's bound), [`particle_evidence`] estimates the same
+//! figure with a particle filter: each particle moves by a draw of the transition, and is
+//! weighed by the exact probability of what was seen where that kind enumerates, else by
+//! whether a draw of the model matches it; a step's predictive probability is the particles'
+//! mean weight, and the standard error of the log-evidence is summed over the steps by the
+//! delta method (var ln p̂ ≈ var(w) / (N p̂²)).
 
 use guest_sdk::ModelKind;
+use rand::Rng;
 
 use crate::logic::plan::intern::FxHashMap;
 use crate::logic::plan::Outcomes;
@@ -29,6 +38,12 @@ pub trait ExactModels {
         kind: ModelKind,
         condition: &[u8],
     ) -> Result<Option<Outcomes<Vec<u8>>>, Self::Error>;
+}
+
+/// A model set that can also draw one outcome of a kind at a condition (the model's own
+/// randomness, as a sampled call runs it), for the particle estimate.
+pub trait SampledModels: ExactModels {
+    fn draw(&mut self, kind: ModelKind, condition: &[u8]) -> Result<Vec<u8>, Self::Error>;
 }
 
 /// One step the agent saw: its action, its observation, and the (reward, done) outcome, in
@@ -48,25 +63,43 @@ pub struct EvidenceSettings {
     pub beam: usize,
     /// The probability a step the models cannot explain counts (None: it counts 0, −∞ in logs).
     pub floor: Option<f64>,
+    /// Particles of the estimate made where a kind does not enumerate.
+    pub particles: usize,
 }
+
+/// The most particles an estimate may ask for.
+pub const MAX_PARTICLES: usize = 100_000;
 
 impl EvidenceSettings {
     /// The settings an edge asks for, checked: a beam of at least one state (default
-    /// 100000), a floor in (0, 1). A refusal names the setting and says what it must be.
+    /// 100000), a floor in (0, 1), 1 to [`MAX_PARTICLES`] particles (default 1000). A refusal
+    /// names the setting and says what it must be.
     pub fn checked(
         beam: Option<usize>,
         floor: Option<f64>,
+        particles: Option<usize>,
     ) -> Result<EvidenceSettings, (&'static str, String)> {
         let beam = beam.unwrap_or(EvidenceSettings::default().beam);
         if beam == 0 {
             return Err(("beam", "must be at least 1".into()));
+        }
+        let particles = particles.unwrap_or(EvidenceSettings::default().particles);
+        if particles == 0 || particles > MAX_PARTICLES {
+            return Err((
+                "particles",
+                format!("must be 1 to {MAX_PARTICLES}, not {particles}"),
+            ));
         }
         if let Some(floor) = floor {
             if !(floor > 0.0 && floor < 1.0) {
                 return Err(("floor", format!("must be in (0, 1), not {floor}")));
             }
         }
-        Ok(EvidenceSettings { beam, floor })
+        Ok(EvidenceSettings {
+            beam,
+            floor,
+            particles,
+        })
     }
 }
 
@@ -75,6 +108,7 @@ impl Default for EvidenceSettings {
         EvidenceSettings {
             beam: 100_000,
             floor: None,
+            particles: 1000,
         }
     }
 }
@@ -101,6 +135,16 @@ pub struct EpisodeEvidence {
     pub first_unexplained: Option<usize>,
     /// The total mass the beam dropped: 0 when the figure is exact.
     pub dropped: f64,
+}
+
+/// An episode's evidence estimated by particles, with the standard error of its logarithm.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ParticleEvidence {
+    /// `predictive` of each step is the particles' mean weight; `dropped` is 0.
+    pub evidence: EpisodeEvidence,
+    /// The standard error of `evidence.log_evidence` (0 once it is −∞).
+    pub standard_error: f64,
+    pub particles: usize,
 }
 
 /// Why the evidence cannot be computed.
@@ -272,6 +316,138 @@ fn forward<M: ExactModels>(
     Ok((out, belief))
 }
 
+/// An outcome drawn from exact `outcomes` with `rng`.
+fn pick<R: Rng + ?Sized>(outcomes: &[(Vec<u8>, f64)], rng: &mut R) -> Vec<u8> {
+    let total: f64 = outcomes.iter().map(|(_, p)| p).sum();
+    let mut u = rng.random::<f64>() * total;
+    for (o, p) in outcomes {
+        if u < *p {
+            return o.clone();
+        }
+        u -= p;
+    }
+    outcomes.last().map(|(o, _)| o.clone()).unwrap_or_default()
+}
+
+/// The probability `models` give `seen` as `kind`'s outcome at `condition`: exact where the kind
+/// enumerates there, else 1 or 0 as one draw of it matches.
+fn weigh<M: SampledModels>(
+    models: &mut M,
+    kind: ModelKind,
+    condition: &[u8],
+    seen: &[u8],
+) -> Result<f64, M::Error> {
+    Ok(match models.outcomes(kind, condition)? {
+        Some(outcomes) => probability(&outcomes, seen),
+        None => f64::from(models.draw(kind, condition)? == seen),
+    })
+}
+
+/// The evidence of one episode estimated with `particles` particles (see the module's
+/// paragraph); `rng` draws what the exact kinds' distributions and the resampling need, the
+/// models' own draws come from their instance. A step no particle explains is the first
+/// unexplained one, handled as [`episode_evidence`] handles it (`settings.floor`).
+pub fn particle_evidence<M: SampledModels, R: Rng + ?Sized>(
+    models: &mut M,
+    steps: &[SeenStep],
+    settings: EvidenceSettings,
+    particles: usize,
+    rng: &mut R,
+) -> Result<ParticleEvidence, EvidenceError<M::Error>> {
+    let n = particles.max(1);
+    let draw = |models: &mut M, kind: ModelKind, condition: &[u8], rng: &mut R| {
+        Ok(
+            match models
+                .outcomes(kind, condition)
+                .map_err(EvidenceError::Model)?
+            {
+                Some(outcomes) => pick(&outcomes, rng),
+                None => models.draw(kind, condition).map_err(EvidenceError::Model)?,
+            },
+        )
+    };
+    let mut cloud: Vec<Vec<u8>> = Vec::with_capacity(n);
+    for _ in 0..n {
+        cloud.push(draw(models, ModelKind::Initial, &[], rng)?);
+    }
+    let mut out = EpisodeEvidence {
+        log_evidence: 0.0,
+        steps: Vec::with_capacity(steps.len()),
+        first_unexplained: None,
+        dropped: 0.0,
+    };
+    let mut variance = 0.0;
+    for (t, step) in steps.iter().enumerate() {
+        let mut next = Vec::with_capacity(n);
+        let mut weights = Vec::with_capacity(n);
+        for state in &cloud {
+            let condition = [state.as_slice(), &step.action].concat();
+            let moved = draw(models, ModelKind::Transition, &condition, rng)?;
+            let seen = [moved.as_slice(), &step.action].concat();
+            let mut w = weigh(models, ModelKind::Observation, &seen, &step.observation)
+                .map_err(EvidenceError::Model)?;
+            if w > 0.0 {
+                let rewarded = [state.as_slice(), &step.action, &moved].concat();
+                w *= weigh(models, ModelKind::Reward, &rewarded, &step.reward)
+                    .map_err(EvidenceError::Model)?;
+            }
+            next.push(moved);
+            weights.push(w);
+        }
+        let mean = weights.iter().sum::<f64>() / n as f64;
+        let support = {
+            let mut distinct: Vec<&Vec<u8>> = next.iter().collect();
+            distinct.sort();
+            distinct.dedup();
+            distinct.len()
+        };
+        out.steps.push(StepEvidence {
+            predictive: mean,
+            support,
+            dropped: 0.0,
+        });
+        if mean > 0.0 {
+            out.log_evidence += mean.ln();
+            let square = weights.iter().map(|w| w * w).sum::<f64>() / n as f64;
+            variance += (square - mean * mean).max(0.0) / (n as f64 * mean * mean);
+            // Multinomial resampling in proportion to the weights.
+            let total: f64 = weights.iter().sum();
+            cloud = (0..n)
+                .map(|_| {
+                    let mut u = rng.random::<f64>() * total;
+                    for (state, w) in next.iter().zip(&weights) {
+                        if u < *w {
+                            return state.clone();
+                        }
+                        u -= w;
+                    }
+                    next[n - 1].clone()
+                })
+                .collect();
+        } else {
+            out.first_unexplained.get_or_insert(t);
+            match settings.floor {
+                Some(floor) => out.log_evidence += floor.ln(),
+                None => {
+                    out.log_evidence = f64::NEG_INFINITY;
+                    break;
+                }
+            }
+            cloud = next;
+        }
+    }
+    let standard_error = if out.log_evidence.is_finite() {
+        variance.sqrt()
+    } else {
+        0.0
+    };
+    Ok(ParticleEvidence {
+        evidence: out,
+        standard_error,
+        particles: n,
+    })
+}
+
 fn probability(outcomes: &[(Vec<u8>, f64)], outcome: &[u8]) -> f64 {
     outcomes
         .iter()
@@ -376,6 +552,108 @@ mod tests {
         assert_eq!(first.predicted.len(), 1);
     }
 
+    impl SampledModels for Coin {
+        fn draw(&mut self, _: ModelKind, _: &[u8]) -> Result<Vec<u8>, ()> {
+            unreachable!("the coin enumerates")
+        }
+    }
+
+    /// The coin with its observation model sampled: a draw from a counter-based sequence that is
+    /// right `accuracy` of the time, as a continuous draw would be.
+    struct SampledCoin {
+        exact: Coin,
+        rng: rand_chacha::ChaCha8Rng,
+    }
+
+    impl ExactModels for SampledCoin {
+        type Error = ();
+        fn outcomes(
+            &mut self,
+            kind: ModelKind,
+            condition: &[u8],
+        ) -> Result<Option<Outcomes<Vec<u8>>>, ()> {
+            match kind {
+                ModelKind::Observation => Ok(None),
+                _ => self.exact.outcomes(kind, condition),
+            }
+        }
+    }
+
+    impl SampledModels for SampledCoin {
+        fn draw(&mut self, kind: ModelKind, condition: &[u8]) -> Result<Vec<u8>, ()> {
+            assert_eq!(kind, ModelKind::Observation);
+            let right = self.rng.random::<f64>() < self.exact.accuracy;
+            Ok(vec![if right {
+                condition[0]
+            } else {
+                1 - condition[0]
+            }])
+        }
+    }
+
+    #[test]
+    fn particles_estimate_the_evidence_within_their_standard_error() {
+        use rand::SeedableRng;
+        let steps = [seen(0), seen(0), seen(1), seen(0)];
+        let mut coin = Coin {
+            accuracy: 0.8,
+            states: 2,
+        };
+        let exact = episode_evidence(&mut coin, &steps, EvidenceSettings::default()).unwrap();
+        let mut sampled = SampledCoin {
+            exact: Coin {
+                accuracy: 0.8,
+                states: 2,
+            },
+            rng: rand_chacha::ChaCha8Rng::seed_from_u64(7),
+        };
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(1);
+        let estimate = particle_evidence(
+            &mut sampled,
+            &steps,
+            EvidenceSettings::default(),
+            4000,
+            &mut rng,
+        )
+        .unwrap();
+        let (e, se) = (estimate.evidence.log_evidence, estimate.standard_error);
+        assert!(se > 0.0 && se < 0.1, "{se}");
+        assert!(
+            (e - exact.log_evidence).abs() < 4.0 * se,
+            "{e} against the exact {} (standard error {se})",
+            exact.log_evidence
+        );
+        // Where every kind enumerates, the particles weigh by exact probabilities.
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(1);
+        let weighed = particle_evidence(
+            &mut coin,
+            &steps,
+            EvidenceSettings::default(),
+            4000,
+            &mut rng,
+        )
+        .unwrap();
+        assert!((weighed.evidence.steps[0].predictive - 0.5).abs() < 1e-12);
+        // A step no particle explains is named, as the exact figure names it.
+        let mut always = SampledCoin {
+            exact: Coin {
+                accuracy: 1.0,
+                states: 2,
+            },
+            rng: rand_chacha::ChaCha8Rng::seed_from_u64(7),
+        };
+        let e = particle_evidence(
+            &mut always,
+            &[seen(0), seen(1)],
+            EvidenceSettings::default(),
+            100,
+            &mut rng,
+        )
+        .unwrap();
+        assert_eq!(e.evidence.first_unexplained, Some(1));
+        assert_eq!(e.evidence.log_evidence, f64::NEG_INFINITY);
+    }
+
     #[test]
     fn a_beam_narrower_than_the_belief_gives_a_lower_bound_and_its_dropped_mass() {
         let mut coin = Coin {
@@ -386,7 +664,7 @@ mod tests {
         let exact = episode_evidence(&mut coin, &steps, EvidenceSettings::default()).unwrap();
         let narrow = EvidenceSettings {
             beam: 1,
-            floor: None,
+            ..EvidenceSettings::default()
         };
         let bounded = episode_evidence(&mut coin, &steps, narrow).unwrap();
         assert!((bounded.steps[0].dropped - 0.2).abs() < 1e-12);

@@ -38,6 +38,8 @@ pub enum Draw {
     Shown = 9,
     /// The draws that score a learning node's program.
     Score = 10,
+    /// The particle estimate of an episode's evidence (index: the episode's number).
+    Evidence = 11,
 }
 
 /// A seed for the draws `draw` is for at `index` (a step, a node) of whatever `seed` seeds: the

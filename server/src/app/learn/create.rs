@@ -114,11 +114,12 @@ impl Learner {
                         "`floor` is an evidence setting: it applies to observation-only datasets only".into(),
                     ));
                 }
-                let floor = crate::logic::evidence::EvidenceSettings::checked(None, request.floor)
-                    .map_err(|(field, message)| {
-                        LearnError::Invalid(field, format!("`{field}` {message}"))
-                    })?
-                    .floor;
+                let floor =
+                    crate::logic::evidence::EvidenceSettings::checked(None, request.floor, None)
+                        .map_err(|(field, message)| {
+                            LearnError::Invalid(field, format!("`{field}` {message}"))
+                        })?
+                        .floor;
                 let kinds = match &request.kinds {
                     _ if joint => ModelKind::ALL.to_vec(),
                     Some(k) if k.is_empty() => {

@@ -218,8 +218,8 @@ fn seen_json(step: &ObservedStep) -> serde_json::Value {
 
 /// Scores a joint candidate by its evidence on both halves of `data`: the geometric mean
 /// predictive probability of all steps (the node's reward), of each half's, and the held-out
-/// log-evidence; and the training steps it explains worst. A kind that cannot be enumerated
-/// where an episode goes is a failure of the candidate (`unsupported`).
+/// log-evidence; and the training steps it explains worst. An episode where some kind does not
+/// enumerate is estimated by particles (`app::evidence`), and the node is then not `exact`.
 pub fn score_seen(
     program: &Program,
     codec: &Program,

@@ -45,13 +45,17 @@ pub struct EvidenceArgs {
     /// evidence is −∞ from there).
     #[arg(long)]
     pub floor: Option<f64>,
+    /// Particles of the estimate made where a kind does not enumerate (a continuous draw, or
+    /// more choice paths than the enumeration's bound).
+    #[arg(long, default_value_t = EvidenceSettings::default().particles)]
+    pub particles: usize,
     #[arg(long)]
     pub json: bool,
 }
 
 /// Runs `evidence`.
 pub fn run(args: EvidenceArgs) -> anyhow::Result<()> {
-    let settings = EvidenceSettings::checked(Some(args.beam), args.floor)
+    let settings = EvidenceSettings::checked(Some(args.beam), args.floor, Some(args.particles))
         .map_err(|(setting, message)| anyhow!("--{setting} {message}"))?;
     let s = setup(args.data_dir.clone(), &args.domain)?;
     // Each kind's source: its own file, else --program's, else the oracle's.
@@ -114,13 +118,16 @@ pub fn run(args: EvidenceArgs) -> anyhow::Result<()> {
         figure(answer.train_log_evidence),
         figure(answer.test_log_evidence),
         answer.mean_predictive,
-        if answer.exact {
-            "exact".to_string()
-        } else {
-            format!(
+        match (answer.exact, answer.standard_error) {
+            (true, _) => "exact".to_string(),
+            (false, Some(se)) => format!(
+                "{} of the episodes estimated by {} particles (a kind does not enumerate there): standard error {se:.4}",
+                answer.estimated_episodes, answer.particles
+            ),
+            (false, None) => format!(
                 "a lower bound (the beam of {} dropped {:.3e} of the belief's mass)",
                 answer.beam, answer.dropped_mass
-            )
+            ),
         }
     );
     for e in &answer.episodes {

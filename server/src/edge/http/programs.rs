@@ -66,7 +66,6 @@ pub struct EvidenceRequest {
     pub kinds: std::collections::BTreeMap<ModelKind, String>,
     /// The episodes seen: lists of steps `{action, observation, reward, done}` in the domain's
     /// JSON (a step's `state` and `next_state`, if there, are not read).
-    #[schema(value_type = Vec<Vec<Object>>)]
     pub episodes: Vec<Vec<ObservedStep>>,
     /// The most states a belief keeps (default 100000); past it the figures are lower bounds.
     #[serde(default)]
@@ -74,6 +73,10 @@ pub struct EvidenceRequest {
     /// The probability an unexplained step counts, in (0, 1) (default: none, −∞).
     #[serde(default)]
     pub floor: Option<f64>,
+    /// Particles of the estimate made where a kind does not enumerate (default 1000, at most
+    /// 100000).
+    #[serde(default)]
+    pub particles: Option<usize>,
 }
 
 /// `POST /v1/programs/{id}/distribution`.
@@ -414,8 +417,8 @@ pub async fn evidence(
 ) -> Result<Json<EvidenceAnswer>, ApiError> {
     let user = &caller.0;
     let domain = state.registry.find(&user.id, &request.domain)?;
-    let settings =
-        EvidenceSettings::checked(request.beam, request.floor).map_err(|(setting, message)| {
+    let settings = EvidenceSettings::checked(request.beam, request.floor, request.particles)
+        .map_err(|(setting, message)| {
             ApiError::invalid(setting, format!("the {setting} {message}"))
         })?;
     if request.episodes.is_empty() || request.episodes.iter().any(Vec::is_empty) {

@@ -36,6 +36,9 @@ class EpisodeEvidenceAnswer:
             log_evidence (float | None | Unset): log p(o, r, done | a, models); null when a step is unexplained and there is
                 no floor
                 (the evidence is −∞).
+            standard_error (float | None | Unset): Set when the episode was estimated by particles (some kind does not
+                enumerate where it
+                goes): the standard error of `log_evidence`. None: computed exactly (or bounded).
      """
 
     dropped_mass: float
@@ -44,6 +47,7 @@ class EpisodeEvidenceAnswer:
     split: Split
     first_unexplained: None | Unexplained | Unset = UNSET
     log_evidence: float | None | Unset = UNSET
+    standard_error: float | None | Unset = UNSET
     additional_properties: dict[str, Any] = _attrs_field(init=False, factory=dict)
 
 
@@ -76,6 +80,12 @@ class EpisodeEvidenceAnswer:
         else:
             log_evidence = self.log_evidence
 
+        standard_error: float | None | Unset
+        if isinstance(self.standard_error, Unset):
+            standard_error = UNSET
+        else:
+            standard_error = self.standard_error
+
 
         field_dict: dict[str, Any] = {}
         field_dict.update(self.additional_properties)
@@ -89,6 +99,8 @@ class EpisodeEvidenceAnswer:
             field_dict["first_unexplained"] = first_unexplained
         if log_evidence is not UNSET:
             field_dict["log_evidence"] = log_evidence
+        if standard_error is not UNSET:
+            field_dict["standard_error"] = standard_error
 
         return field_dict
 
@@ -140,6 +152,16 @@ class EpisodeEvidenceAnswer:
         log_evidence = _parse_log_evidence(d.pop("log_evidence", UNSET))
 
 
+        def _parse_standard_error(data: object) -> float | None | Unset:
+            if data is None:
+                return data
+            if isinstance(data, Unset):
+                return data
+            return cast(float | None | Unset, data)
+
+        standard_error = _parse_standard_error(d.pop("standard_error", UNSET))
+
+
         episode_evidence_answer = cls(
             dropped_mass=dropped_mass,
             episode=episode,
@@ -147,6 +169,7 @@ class EpisodeEvidenceAnswer:
             split=split,
             first_unexplained=first_unexplained,
             log_evidence=log_evidence,
+            standard_error=standard_error,
         )
 
 

@@ -30,13 +30,17 @@ class EvidenceAnswer:
             beam (int):
             dropped_mass (float):
             episodes (list[EpisodeEvidenceAnswer]):
-            exact (bool): No belief passed the beam: the figures are exact, else lower bounds.
+            estimated_episodes (int): Episodes estimated by particles, and the particles each.
+            exact (bool): No belief passed the beam and no episode was estimated: the figures are exact.
             mean_predictive (float): exp(log-evidence / steps): the geometric mean of the steps' predictive probabilities,
                 in [0, 1].
+            particles (int):
             seconds (float):
             steps (int):
             floor (float | None | Unset):
             log_evidence (float | None | Unset): Null when some step is unexplained and there is no floor.
+            standard_error (float | None | Unset): Set when some episode was estimated by particles: the standard error of
+                `log_evidence` (the episodes' combined).
             test_log_evidence (float | None | Unset):
             train_log_evidence (float | None | Unset):
      """
@@ -44,12 +48,15 @@ class EvidenceAnswer:
     beam: int
     dropped_mass: float
     episodes: list[EpisodeEvidenceAnswer]
+    estimated_episodes: int
     exact: bool
     mean_predictive: float
+    particles: int
     seconds: float
     steps: int
     floor: float | None | Unset = UNSET
     log_evidence: float | None | Unset = UNSET
+    standard_error: float | None | Unset = UNSET
     test_log_evidence: float | None | Unset = UNSET
     train_log_evidence: float | None | Unset = UNSET
     additional_properties: dict[str, Any] = _attrs_field(init=False, factory=dict)
@@ -71,9 +78,13 @@ class EvidenceAnswer:
 
 
 
+        estimated_episodes = self.estimated_episodes
+
         exact = self.exact
 
         mean_predictive = self.mean_predictive
+
+        particles = self.particles
 
         seconds = self.seconds
 
@@ -90,6 +101,12 @@ class EvidenceAnswer:
             log_evidence = UNSET
         else:
             log_evidence = self.log_evidence
+
+        standard_error: float | None | Unset
+        if isinstance(self.standard_error, Unset):
+            standard_error = UNSET
+        else:
+            standard_error = self.standard_error
 
         test_log_evidence: float | None | Unset
         if isinstance(self.test_log_evidence, Unset):
@@ -110,8 +127,10 @@ class EvidenceAnswer:
             "beam": beam,
             "dropped_mass": dropped_mass,
             "episodes": episodes,
+            "estimated_episodes": estimated_episodes,
             "exact": exact,
             "mean_predictive": mean_predictive,
+            "particles": particles,
             "seconds": seconds,
             "steps": steps,
         })
@@ -119,6 +138,8 @@ class EvidenceAnswer:
             field_dict["floor"] = floor
         if log_evidence is not UNSET:
             field_dict["log_evidence"] = log_evidence
+        if standard_error is not UNSET:
+            field_dict["standard_error"] = standard_error
         if test_log_evidence is not UNSET:
             field_dict["test_log_evidence"] = test_log_evidence
         if train_log_evidence is not UNSET:
@@ -146,9 +167,13 @@ class EvidenceAnswer:
             episodes.append(episodes_item)
 
 
+        estimated_episodes = d.pop("estimated_episodes")
+
         exact = d.pop("exact")
 
         mean_predictive = d.pop("mean_predictive")
+
+        particles = d.pop("particles")
 
         seconds = d.pop("seconds")
 
@@ -172,6 +197,16 @@ class EvidenceAnswer:
             return cast(float | None | Unset, data)
 
         log_evidence = _parse_log_evidence(d.pop("log_evidence", UNSET))
+
+
+        def _parse_standard_error(data: object) -> float | None | Unset:
+            if data is None:
+                return data
+            if isinstance(data, Unset):
+                return data
+            return cast(float | None | Unset, data)
+
+        standard_error = _parse_standard_error(d.pop("standard_error", UNSET))
 
 
         def _parse_test_log_evidence(data: object) -> float | None | Unset:
@@ -198,12 +233,15 @@ class EvidenceAnswer:
             beam=beam,
             dropped_mass=dropped_mass,
             episodes=episodes,
+            estimated_episodes=estimated_episodes,
             exact=exact,
             mean_predictive=mean_predictive,
+            particles=particles,
             seconds=seconds,
             steps=steps,
             floor=floor,
             log_evidence=log_evidence,
+            standard_error=standard_error,
             test_log_evidence=test_log_evidence,
             train_log_evidence=train_log_evidence,
         )

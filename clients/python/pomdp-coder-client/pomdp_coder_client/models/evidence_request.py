@@ -12,8 +12,8 @@ from ..types import UNSET, Unset
 from typing import cast
 
 if TYPE_CHECKING:
-  from ..models.evidence_request_episodes_item_item import EvidenceRequestEpisodesItemItem
   from ..models.evidence_request_kinds import EvidenceRequestKinds
+  from ..models.observed_step import ObservedStep
 
 
 
@@ -29,22 +29,26 @@ class EvidenceRequest:
 
         Attributes:
             domain (str):
-            episodes (list[list[EvidenceRequestEpisodesItemItem]]): The episodes seen: lists of steps `{action, observation,
-                reward, done}` in the domain's
+            episodes (list[list[ObservedStep]]): The episodes seen: lists of steps `{action, observation, reward, done}` in
+                the domain's
                 JSON (a step's `state` and `next_state`, if there, are not read).
             beam (int | None | Unset): The most states a belief keeps (default 100000); past it the figures are lower
                 bounds.
             floor (float | None | Unset): The probability an unexplained step counts, in (0, 1) (default: none, −∞).
             kinds (EvidenceRequestKinds | Unset): Sources of single kinds, in place of `source`'s: `{"observation": "fn
                 observation_func…"}`.
+            particles (int | None | Unset): Particles of the estimate made where a kind does not enumerate (default 1000, at
+                most
+                100000).
             source (None | str | Unset): Source defining the four model functions (default: the domain's oracle).
      """
 
     domain: str
-    episodes: list[list[EvidenceRequestEpisodesItemItem]]
+    episodes: list[list[ObservedStep]]
     beam: int | None | Unset = UNSET
     floor: float | None | Unset = UNSET
     kinds: EvidenceRequestKinds | Unset = UNSET
+    particles: int | None | Unset = UNSET
     source: None | str | Unset = UNSET
 
 
@@ -52,8 +56,8 @@ class EvidenceRequest:
 
 
     def to_dict(self) -> dict[str, Any]:
-        from ..models.evidence_request_episodes_item_item import EvidenceRequestEpisodesItemItem # noqa: PLC0415
         from ..models.evidence_request_kinds import EvidenceRequestKinds # noqa: PLC0415
+        from ..models.observed_step import ObservedStep # noqa: PLC0415
         domain = self.domain
 
         episodes = []
@@ -84,6 +88,12 @@ class EvidenceRequest:
         if not isinstance(self.kinds, Unset):
             kinds = self.kinds.to_dict()
 
+        particles: int | None | Unset
+        if isinstance(self.particles, Unset):
+            particles = UNSET
+        else:
+            particles = self.particles
+
         source: None | str | Unset
         if isinstance(self.source, Unset):
             source = UNSET
@@ -103,6 +113,8 @@ class EvidenceRequest:
             field_dict["floor"] = floor
         if kinds is not UNSET:
             field_dict["kinds"] = kinds
+        if particles is not UNSET:
+            field_dict["particles"] = particles
         if source is not UNSET:
             field_dict["source"] = source
 
@@ -112,8 +124,8 @@ class EvidenceRequest:
 
     @classmethod
     def from_dict(cls: type[T], src_dict: Mapping[str, Any]) -> T:
-        from ..models.evidence_request_episodes_item_item import EvidenceRequestEpisodesItemItem # noqa: PLC0415
         from ..models.evidence_request_kinds import EvidenceRequestKinds # noqa: PLC0415
+        from ..models.observed_step import ObservedStep # noqa: PLC0415
         d = dict(src_dict)
         domain = d.pop("domain")
 
@@ -123,7 +135,7 @@ class EvidenceRequest:
             episodes_item = []
             _episodes_item = episodes_item_data
             for episodes_item_item_data in (_episodes_item):
-                episodes_item_item = EvidenceRequestEpisodesItemItem.from_dict(episodes_item_item_data)
+                episodes_item_item = ObservedStep.from_dict(episodes_item_item_data)
 
 
 
@@ -162,6 +174,16 @@ class EvidenceRequest:
 
 
 
+        def _parse_particles(data: object) -> int | None | Unset:
+            if data is None:
+                return data
+            if isinstance(data, Unset):
+                return data
+            return cast(int | None | Unset, data)
+
+        particles = _parse_particles(d.pop("particles", UNSET))
+
+
         def _parse_source(data: object) -> None | str | Unset:
             if data is None:
                 return data
@@ -178,6 +200,7 @@ class EvidenceRequest:
             beam=beam,
             floor=floor,
             kinds=kinds,
+            particles=particles,
             source=source,
         )
 
