@@ -374,6 +374,7 @@ async fn a_scripted_joint_run_on_what_the_tiger_agent_saw_ends_with_the_right_mo
         continue_from: None,
         record: None,
         floor: None,
+        given: None,
     };
     for refused in [
         RunRequest {
@@ -710,4 +711,111 @@ fn a_continuous_draw_is_estimated_by_particles_with_its_standard_error() {
     let exact = evidence(&data, &["--data", episodes.to_str().unwrap()]).unwrap();
     assert_eq!(exact["standard_error"], Value::Null);
     assert_eq!(exact["estimated_episodes"], 0);
+}
+
+/// One kind learned from what the agent saw, the others given (`given: "oracle"`): on Tiger's
+/// demonstrations without states, a scripted observation tree (always-right listening, then the
+/// ground truth) scores each candidate by the evidence of the model set it makes with the
+/// oracle's other kinds, so the right one's reward is the oracle's mean predictive probability;
+/// its prompts ask for the observation function only; the model set holds it and takes the
+/// others from the oracle. `given` on a dataset with states, or naming no model set, is refused.
+#[tokio::test]
+async fn one_kind_is_learned_from_what_the_agent_saw_with_the_others_given() {
+    use pomdp_coder::app::learn::{LearnError, ProposerSpec, RunRequest, RunState};
+    use pomdp_coder::domain::observed::ObservedStep;
+    use pomdp_coder::logic::tree::Target;
+
+    let (learner, user, full) = crate::learning::learner("tiger", None).await;
+    let demos = support::builtin("tiger").demos_path();
+    let episodes =
+        pomdp_coder::domain::dataset::parse_jsonl(&std::fs::read_to_string(&demos).unwrap())
+            .unwrap();
+    let seen = learner
+        .store()
+        .create_observed_dataset(
+            &user,
+            "tiger",
+            "seen",
+            &ObservedStep::episodes(&episodes),
+            "demos",
+        )
+        .await
+        .unwrap();
+    let script = format!(
+        "=== observation\nListening always hears the truth.\n\n```rust\n{}```\n=== observation\nListening is right 85% of the time.\n\n```rust\n{}```\n",
+        crate::learning::WRONG_OBSERVATION,
+        crate::learning::RIGHT_OBSERVATION
+    );
+    let request = |dataset: &str, given: Option<&str>| RunRequest {
+        dataset_id: Some(dataset.to_string()),
+        kinds: Some(vec![guest_sdk::ModelKind::Observation]),
+        proposer: ProposerSpec::Scripted(script.clone()),
+        budget: Some(1),
+        smoothing: None,
+        seed: Some(3),
+        continue_from: None,
+        record: None,
+        floor: None,
+        given: given.map(str::to_string),
+    };
+    for (refused, field) in [
+        (request(&full, Some("oracle")), "given"),
+        (request(&seen.id, Some("no-such-set")), "given"),
+    ] {
+        match learner.create_run(&user, refused).await {
+            Err(LearnError::Invalid(f, _)) => assert_eq!(f, field),
+            other => panic!("{other:?}"),
+        }
+    }
+    let run = learner
+        .create_run(&user, request(&seen.id, Some("oracle")))
+        .await
+        .unwrap();
+    let summary = learner.drive(&run.id).await.unwrap();
+    assert_eq!(summary.state, RunState::Succeeded, "{summary:?}");
+    assert_eq!(
+        summary.kinds.keys().copied().collect::<Vec<_>>(),
+        [Target::Kind(guest_sdk::ModelKind::Observation)]
+    );
+    let nodes = learner.nodes(&user, &run.id).await.unwrap().unwrap();
+    assert_eq!(nodes.len(), 2);
+    assert_eq!(nodes[0].coverage, Some(0.0));
+    let config = support::config();
+    let answer = evidence(&config.data_dir, &["--data", demos.to_str().unwrap()]).unwrap();
+    assert_eq!(
+        nodes[1].coverage,
+        answer["mean_predictive"].as_f64(),
+        "{answer}"
+    );
+    assert!(nodes[1]
+        .source
+        .as_deref()
+        .unwrap()
+        .contains("rng.bernoulli(0.85)"));
+    let exchanges = learner.exchanges(&user, &run.id).await.unwrap().unwrap();
+    let initial = &exchanges[0].prompt[1].content;
+    assert!(
+        initial.contains("write only `observation_func`"),
+        "{initial}"
+    );
+    assert!(initial.contains("\"LISTEN\" -> {\"done\":false,\"observation\":"));
+    let refine = &exchanges[1].prompt[1].content;
+    assert!(
+        refine.contains("the first step your model calls impossible"),
+        "{refine}"
+    );
+    let set = learner
+        .model_set(&user, summary.model_set_id.as_deref().unwrap())
+        .await
+        .unwrap()
+        .unwrap();
+    assert_eq!(
+        set.programs.source(guest_sdk::ModelKind::Observation),
+        nodes[1].source.as_deref()
+    );
+    assert_eq!(
+        set.programs.source(guest_sdk::ModelKind::Reward),
+        None,
+        "the oracle's"
+    );
 }

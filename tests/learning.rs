@@ -113,6 +113,7 @@ pub(crate) fn request(
         continue_from: None,
         record: None,
         floor: None,
+        given: None,
     }
 }
 
@@ -243,6 +244,7 @@ async fn a_wrong_model_refined_with_its_counterexamples_reaches_full_coverage_an
                 continue_from: None,
                 record: None,
                 floor: None,
+                given: None,
             },
         )
         .await
@@ -764,6 +766,7 @@ async fn relearning_with_more_episodes_reuses_the_tree_and_refines_only_when_cov
         continue_from: Some(first.id.clone()),
         record: None,
         floor: None,
+        given: None,
     };
     // The same data: the carried tree still covers everything, so nothing is asked.
     let same = learner

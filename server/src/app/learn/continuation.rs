@@ -113,6 +113,7 @@ impl Learner {
             continue_from: from.map(|r| r.id),
             record: None,
             floor: settings.as_ref().and_then(|s| s.floor),
+            given: settings.as_ref().and_then(|s| s.given.clone()),
         };
         self.create_run(user_id, request).await
     }

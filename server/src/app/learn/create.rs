@@ -77,38 +77,67 @@ impl Learner {
                         )));
                     }
                 }
-                let joint = dataset.observation_only;
+                let seen = dataset.observation_only;
+                let given = request.given.clone();
+                match &given {
+                    Some(_) if !seen => {
+                        return Err(LearnError::Invalid(
+                            "given",
+                            format!("`given` applies to observation-only datasets; dataset {dataset_id} has its states, so every kind is scored alone"),
+                        ))
+                    }
+                    Some(g) if g == "oracle" && domain.oracle_source()?.is_none() => {
+                        return Err(LearnError::Invalid(
+                            "given",
+                            format!(
+                                "the domain `{}` has no oracle to take the other kinds from",
+                                domain.name()
+                            ),
+                        ))
+                    }
+                    Some(g) if g == "oracle" => {}
+                    Some(id) => {
+                        let set = store.model_set(user_id, id).await?.ok_or_else(|| {
+                            LearnError::Invalid("given", format!("no model set {id} of yours (or `oracle`)"))
+                        })?;
+                        if set.domain != dataset.domain {
+                            return Err(LearnError::Invalid(
+                                "given",
+                                format!("model set {id} is for {}, not {}", set.domain, dataset.domain),
+                            ));
+                        }
+                    }
+                    None => {}
+                }
+                let joint = seen && given.is_none();
                 if let Some(c) = &continued {
-                    if parse_settings(c)?.joint != joint {
+                    let earlier = parse_settings(c)?;
+                    if (earlier.joint, &earlier.given) != (joint, &given) {
                         return Err(LearnError::BadRequest(format!(
-                            "run {} learned from a dataset {} states; dataset {dataset_id} is {}",
+                            "run {} learned {}; this one would learn {}",
                             c.id,
-                            if joint { "with" } else { "without" },
-                            if joint {
-                                "observation-only"
-                            } else {
-                                "a full one"
-                            }
+                            describe(earlier.joint, &earlier.given),
+                            describe(joint, &given)
                         )));
                     }
                 }
-                if joint {
-                    if request
+                if joint
+                    && request
                         .kinds
                         .as_ref()
                         .is_some_and(|k| ModelKind::ALL.iter().any(|a| !k.contains(a)))
-                    {
-                        return Err(LearnError::Invalid(
-                            "kinds",
-                            format!("dataset {dataset_id} is observation-only: without states no kind can be scored alone, so the four kinds are learned jointly (leave `kinds` out)"),
-                        ));
-                    }
-                    if *spec == ProposerSpec::Tabular {
-                        return Err(LearnError::BadRequest(format!(
-                            "dataset {dataset_id} is observation-only: the tabular baseline counts states, which it does not have"
-                        )));
-                    }
-                } else if request.floor.is_some() {
+                {
+                    return Err(LearnError::Invalid(
+                        "kinds",
+                        format!("dataset {dataset_id} is observation-only: without states no kind can be scored alone, so the four kinds are learned jointly (leave `kinds` out, or name `given`, the model set the other kinds are taken from)"),
+                    ));
+                }
+                if seen && *spec == ProposerSpec::Tabular {
+                    return Err(LearnError::BadRequest(format!(
+                        "dataset {dataset_id} is observation-only: the tabular baseline counts states, which it does not have"
+                    )));
+                }
+                if !seen && request.floor.is_some() {
                     return Err(LearnError::Invalid(
                         "floor",
                         "`floor` is an evidence setting: it applies to observation-only datasets only".into(),
@@ -179,6 +208,7 @@ impl Learner {
                     reading: Default::default(),
                     joint,
                     floor,
+                    given,
                 };
                 (
                     dataset_id,
@@ -218,5 +248,14 @@ impl Learner {
                 max_active,
             })
             .await?)
+    }
+}
+
+/// What a run learns from, in words, for a refused continuation.
+fn describe(joint: bool, given: &Option<String>) -> String {
+    match (joint, given) {
+        (true, _) => "the four kinds jointly, from episodes without states".into(),
+        (false, Some(g)) => format!("kinds from episodes without states, the others from {g}"),
+        (false, None) => "each kind from episodes with their states".into(),
     }
 }

@@ -104,6 +104,13 @@ pub struct RunRequest {
     /// floor gives a candidate that is deterministic and wrong at one step partial credit.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub floor: Option<f64>,
+    /// On an observation-only dataset: where the kinds the run does not learn come from, a
+    /// model set of yours (its id) or `oracle` (the domain's). Each kind named in `kinds` (the
+    /// domain's by default) then has its own tree, a candidate scored by the evidence of the
+    /// model set it makes with the given kinds. Without it such a dataset's four kinds are
+    /// learned jointly.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub given: Option<String>,
 }
 
 fn default_proposer() -> ProposerSpec {
@@ -135,9 +142,20 @@ pub struct RunSettings {
     /// candidates hold the four functions, scored by their evidence.
     #[serde(default, skip_serializing_if = "std::ops::Not::not")]
     pub joint: bool,
-    /// A joint run's evidence floor (see [`RunRequest::floor`]).
+    /// The evidence floor of a run on an observation-only dataset (see [`RunRequest::floor`]).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub floor: Option<f64>,
+    /// Where the kinds a run on an observation-only dataset does not learn come from (see
+    /// [`RunRequest::given`]).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub given: Option<String>,
+}
+
+impl RunSettings {
+    /// The run scores candidates by evidence, its dataset being observation-only.
+    pub fn from_episodes_seen(&self) -> bool {
+        self.joint || self.given.is_some()
+    }
 }
 
 fn refines_by_default() -> bool {

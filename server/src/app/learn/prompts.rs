@@ -76,6 +76,9 @@ pub struct Prompts<'a> {
     env: Environment<'static>,
     domain: &'a Domain,
     target: Target,
+    /// The tree learns from episodes without states (the joint tree, or a kind's with the
+    /// others given): its prompts show steps as the agent saw them.
+    seen: bool,
 }
 
 /// What the kind models, its input and its output, in the prompts' words.
@@ -120,7 +123,15 @@ impl<'a> Prompts<'a> {
             env,
             domain,
             target,
+            seen: target == Target::All,
         }
+    }
+
+    /// The prompts of a kind's tree that learns from episodes without states (the others
+    /// given): `initial_all` and the refinement show steps as the agent saw them.
+    pub fn seen(mut self) -> Prompts<'a> {
+        self.seen = true;
+        self
     }
 
     fn base(&self) -> minijinja::Value {
@@ -187,14 +198,15 @@ impl<'a> Prompts<'a> {
         self.messages(self.render("initial.j2", context! { samples }))
     }
 
-    /// A joint tree's initial prompt, with `episodes` as the agent saw them.
+    /// The initial prompt of a tree learning from episodes without states, with `episodes` as
+    /// the agent saw them.
     pub fn initial_all(&self, episodes: &[ShownEpisode]) -> Vec<Message> {
         self.messages(self.render("initial_all.j2", context! { episodes }))
     }
 
     /// The refinement prompt for a node's `code` and its `counterexamples`.
     pub fn refine(&self, code: &str, counterexamples: &[Counterexample]) -> Vec<Message> {
-        if self.target == Target::All {
+        if self.seen {
             return self.refine_all(code, counterexamples);
         }
         let experiences: Vec<minijinja::Value> = counterexamples
@@ -438,5 +450,18 @@ mod tests {
             "- You must implement the `reward_func` function with exactly this signature: `"
         ));
         assert!(text.contains("- Put the `reward_func` function in a single ```rust code block."));
+        // A kind learned from what the agent saw, the others given, asks for its function only.
+        let seen = Prompts::new(&domain, Target::Kind(ModelKind::Observation)).seen();
+        let text = &seen.initial_all(&[])[1].content;
+        assert!(
+            text.contains("The world's other functions are given; write only `observation_func`."),
+            "{text}"
+        );
+        assert!(text.contains("the template for the `observation_func` function"));
+        assert!(!text.contains("fn reward_func("));
+        let refine = seen.refine("fn observation_func() {}", &[]);
+        assert!(refine[1]
+            .content
+            .contains("explains every training episode"));
     }
 }

@@ -95,6 +95,9 @@ struct KindCtx {
     token: CancellationToken,
     /// The names the domain's API defines, which replies must not restate.
     api: reply::Api,
+    /// A run on episodes without states that learns some kinds: every kind's source from the
+    /// given model set (or the oracle), a tree's candidate taking its own kind's place.
+    given: Option<Arc<Vec<(ModelKind, String)>>>,
 }
 
 /// The seed of node `sequence` of `kind`'s tree for `draw` (`Propose`, `Shown`, `Score`): the
@@ -203,7 +206,7 @@ async fn drive_registered(
             run.dataset_id, run.episodes
         ))
     };
-    let wire = if settings.joint {
+    let wire = if settings.from_episodes_seen() {
         let mut episodes = store.observed_episodes(&run.dataset_id).await?;
         if (episodes.len() as i64) < run.episodes {
             return Err(fewer(episodes.len()));
@@ -259,6 +262,10 @@ async fn drive_registered(
         .into_iter()
         .map(|k| (k.kind, k.state))
         .collect();
+    let given = match &settings.given {
+        Some(g) => Some(Arc::new(given_sources(learner, run, &domain, g).await?)),
+        None => None,
+    };
     let targets: Vec<Target> = if settings.joint {
         vec![Target::All]
     } else {
@@ -289,6 +296,7 @@ async fn drive_registered(
             proposer: proposer.clone(),
             token: token.clone(),
             api: api.clone(),
+            given: given.clone(),
         });
         // The kind's compiles take the run owner's share of the compile slots.
         let owner = run.user_id.clone();
@@ -375,6 +383,15 @@ async fn drive_registered(
             );
         }
     }
+    // The given model set's other kinds go into this run's (the oracle's need not: a kind a set
+    // lacks is the oracle's).
+    if let Some(id) = settings.given.as_ref().filter(|g| *g != "oracle") {
+        if let Some(set) = store.model_set(&run.user_id, id).await? {
+            for (kind, program) in set.programs.0 {
+                programs.0.entry(kind).or_insert(program);
+            }
+        }
+    }
     store.finish_run(run, &programs).await?;
     emit(
         learner,
@@ -385,6 +402,43 @@ async fn drive_registered(
         },
     );
     Ok(())
+}
+
+/// Every kind's source of the model set `given` names (`oracle`, or a model set id of the run's
+/// owner; a kind the set lacks is the oracle's).
+async fn given_sources(
+    learner: &Learner,
+    run: &RunRow,
+    domain: &Domain,
+    given: &str,
+) -> Result<Vec<(ModelKind, String)>, Stop> {
+    let oracle = domain
+        .oracle_source()
+        .map_err(|e| Stop::Failed(e.to_string()))?;
+    let set = match given {
+        "oracle" => None,
+        id => Some(
+            learner
+                .inner
+                .store
+                .model_set(&run.user_id, id)
+                .await?
+                .ok_or_else(|| Stop::Failed(format!("the given model set {id} is gone")))?,
+        ),
+    };
+    ModelKind::ALL
+        .iter()
+        .map(|&kind| {
+            let own = set.as_ref().and_then(|s| s.programs.source(kind));
+            match (own, &oracle) {
+                (Some(source), _) => Ok((kind, source.to_string())),
+                (None, Some(o)) => Ok((kind, o.clone())),
+                (None, None) => Err(Stop::Failed(format!(
+                    "the given model set has no {kind} model and the domain no oracle"
+                ))),
+            }
+        })
+        .collect()
 }
 
 async fn proposer(

@@ -65,6 +65,10 @@ pub struct LearnArgs {
     /// (0, 1) (default: none, the candidate's reward is then 0).
     #[arg(long)]
     floor: Option<f64>,
+    /// With `--observation-only`: learn only the kinds named by `--kind`, each in its own
+    /// tree, the others taken from this model set (an id) or `oracle`.
+    #[arg(long, value_name = "MODEL_SET_ID|oracle")]
+    given: Option<String>,
     /// Print the run's summary as one JSON object on stdout (progress goes to stderr).
     #[arg(long)]
     json: bool,
@@ -226,6 +230,7 @@ pub fn learn(args: LearnArgs) -> anyhow::Result<()> {
                         continue_from: args.continue_from.clone(),
                         record: None,
                         floor: args.floor,
+                        given: args.given.clone(),
                     };
                     learner.create_run(&user.id, request).await?.id
                 }

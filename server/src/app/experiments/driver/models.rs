@@ -447,6 +447,7 @@ impl Drive<'_> {
                 continue_from: continue_from.clone(),
                 record: None,
                 floor: None,
+                given: None,
             },
             RunPlan::Replay { run_id } => RunRequest {
                 dataset_id: None,
@@ -458,6 +459,7 @@ impl Drive<'_> {
                 continue_from: None,
                 record: None,
                 floor: None,
+                given: None,
             },
             RunPlan::Again {
                 dataset_id,

@@ -249,11 +249,25 @@ async fn build_and_score(
     source: &str,
     sequence: usize,
 ) -> Result<Result<score::Scored, (&'static str, &'static str, String)>, Stop> {
+    // A kind learned with the others given is built into the model set it makes with them.
+    let (built, kinds) = match (&ctx.given, ctx.target) {
+        (Some(given), Target::Kind(kind)) => {
+            let parts: Vec<(ModelKind, &str)> = given
+                .iter()
+                .map(|(k, s)| (*k, if *k == kind { source } else { s.as_str() }))
+                .collect();
+            match crate::guest::modelset::combine(&parts) {
+                Ok(combined) => (combined, &ModelKind::ALL[..]),
+                Err(e) => return Ok(Err(("compile", "rejected", e))),
+            }
+        }
+        _ => (source.to_string(), ctx.target.kinds()),
+    };
     let program = ctx
         .learner
         .inner
         .programs
-        .build(&ctx.domain.api, source, ctx.target.kinds())
+        .build(&ctx.domain.api, &built, kinds)
         .await
         .map_err(|e| Stop::Service(LearnError::Service(e.to_string())))?;
     let program = match program.program {
@@ -297,7 +311,10 @@ async fn build_node(
     ordinal: &mut usize,
     tokens: &mut i64,
 ) -> Result<Built, Stop> {
-    let prompts = Prompts::new(&ctx.domain, ctx.target);
+    let prompts = match &*ctx.data {
+        Data::Seen(_) => Prompts::new(&ctx.domain, ctx.target).seen(),
+        Data::Kind(_) => Prompts::new(&ctx.domain, ctx.target),
+    };
     let shown = node_seed(ctx.settings.seed, ctx.target, sequence, Draw::Shown);
     let (mut messages, mut purpose) = match parent {
         None => (

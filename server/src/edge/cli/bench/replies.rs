@@ -217,6 +217,7 @@ async fn trips(
         reading: reader,
         joint: false,
         floor: None,
+        given: None,
     };
     let run = store
         .create_run(NewRun {
