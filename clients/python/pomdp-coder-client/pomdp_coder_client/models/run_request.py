@@ -46,6 +46,11 @@ class RunRequest:
                 explain
                 counts, in (0, 1) (default: none, so such a step makes the candidate's reward 0). A
                 floor gives a candidate that is deterministic and wrong at one step partial credit.
+            given (None | str | Unset): On an observation-only dataset: where the kinds the run does not learn come from, a
+                model set of yours (its id) or `oracle` (the domain's). Each kind named in `kinds` (the
+                domain's by default) then has its own tree, a candidate scored by the evidence of the
+                model set it makes with the given kinds. Without it such a dataset's four kinds are
+                learned jointly.
             kinds (list[ModelKind] | None | Unset): The kinds to learn; the domain's own list when absent.
             proposer (ProposerSpecType0 | ProposerSpecType1 | ProposerSpecType2 | ProposerSpecType3 | Unset): Who proposes
                 the programs of a run, as a request names it.
@@ -59,6 +64,7 @@ class RunRequest:
     continue_from: None | str | Unset = UNSET
     dataset_id: None | str | Unset = UNSET
     floor: float | None | Unset = UNSET
+    given: None | str | Unset = UNSET
     kinds: list[ModelKind] | None | Unset = UNSET
     proposer: ProposerSpecType0 | ProposerSpecType1 | ProposerSpecType2 | ProposerSpecType3 | Unset = UNSET
     record: None | RunRecording | Unset = UNSET
@@ -96,6 +102,12 @@ class RunRequest:
             floor = UNSET
         else:
             floor = self.floor
+
+        given: None | str | Unset
+        if isinstance(self.given, Unset):
+            given = UNSET
+        else:
+            given = self.given
 
         kinds: list[str] | None | Unset
         if isinstance(self.kinds, Unset):
@@ -156,6 +168,8 @@ class RunRequest:
             field_dict["dataset_id"] = dataset_id
         if floor is not UNSET:
             field_dict["floor"] = floor
+        if given is not UNSET:
+            field_dict["given"] = given
         if kinds is not UNSET:
             field_dict["kinds"] = kinds
         if proposer is not UNSET:
@@ -215,6 +229,16 @@ class RunRequest:
             return cast(float | None | Unset, data)
 
         floor = _parse_floor(d.pop("floor", UNSET))
+
+
+        def _parse_given(data: object) -> None | str | Unset:
+            if data is None:
+                return data
+            if isinstance(data, Unset):
+                return data
+            return cast(None | str | Unset, data)
+
+        given = _parse_given(d.pop("given", UNSET))
 
 
         def _parse_kinds(data: object) -> list[ModelKind] | None | Unset:
@@ -331,6 +355,7 @@ class RunRequest:
             continue_from=continue_from,
             dataset_id=dataset_id,
             floor=floor,
+            given=given,
             kinds=kinds,
             proposer=proposer,
             record=record,

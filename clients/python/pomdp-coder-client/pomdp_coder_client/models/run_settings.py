@@ -38,7 +38,10 @@ class RunSettings:
             seed (int):
             smoothing (float):
             continue_from (None | str | Unset): The run whose trees this one starts from.
-            floor (float | None | Unset): A joint run's evidence floor (see [`RunRequest::floor`]).
+            floor (float | None | Unset): The evidence floor of a run on an observation-only dataset (see
+                [`RunRequest::floor`]).
+            given (None | str | Unset): Where the kinds a run on an observation-only dataset does not learn come from (see
+                [`RunRequest::given`]).
             joint (bool | Unset): The run learns from an observation-only dataset: one joint tree (`all`) whose
                 candidates hold the four functions, scored by their evidence.
             reading (Reader | Unset): Which reading a learning run uses.
@@ -52,6 +55,7 @@ class RunSettings:
     smoothing: float
     continue_from: None | str | Unset = UNSET
     floor: float | None | Unset = UNSET
+    given: None | str | Unset = UNSET
     joint: bool | Unset = UNSET
     reading: Reader | Unset = UNSET
     refines: bool | Unset = UNSET
@@ -93,6 +97,12 @@ class RunSettings:
         else:
             floor = self.floor
 
+        given: None | str | Unset
+        if isinstance(self.given, Unset):
+            given = UNSET
+        else:
+            given = self.given
+
         joint = self.joint
 
         reading: str | Unset = UNSET
@@ -115,6 +125,8 @@ class RunSettings:
             field_dict["continue_from"] = continue_from
         if floor is not UNSET:
             field_dict["floor"] = floor
+        if given is not UNSET:
+            field_dict["given"] = given
         if joint is not UNSET:
             field_dict["joint"] = joint
         if reading is not UNSET:
@@ -199,6 +211,16 @@ class RunSettings:
         floor = _parse_floor(d.pop("floor", UNSET))
 
 
+        def _parse_given(data: object) -> None | str | Unset:
+            if data is None:
+                return data
+            if isinstance(data, Unset):
+                return data
+            return cast(None | str | Unset, data)
+
+        given = _parse_given(d.pop("given", UNSET))
+
+
         joint = d.pop("joint", UNSET)
 
         _reading = d.pop("reading", UNSET)
@@ -220,6 +242,7 @@ class RunSettings:
             smoothing=smoothing,
             continue_from=continue_from,
             floor=floor,
+            given=given,
             joint=joint,
             reading=reading,
             refines=refines,
