@@ -22,12 +22,14 @@ pub struct ObservedStep {
     pub observation: serde_json::Value,
     pub reward: f64,
     pub done: bool,
-    /// A full demonstration's states, not read (and not stored in an observation-only dataset).
+    /// A full demonstration's states: accepted where a full step is (the evidence route), not
+    /// read, never stored in an observation-only dataset nor shown; left out of the schema, so
+    /// that a step with states is a `Step` and one without an `ObservedStep`, never both.
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    #[schema(value_type = Option<Value>)]
+    #[schema(ignore)]
     pub state: Option<serde_json::Value>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    #[schema(value_type = Option<Value>)]
+    #[schema(ignore)]
     pub next_state: Option<serde_json::Value>,
 }
 

@@ -66,6 +66,7 @@ pub struct EvidenceRequest {
     pub kinds: std::collections::BTreeMap<ModelKind, String>,
     /// The episodes seen: lists of steps `{action, observation, reward, done}` in the domain's
     /// JSON (a step's `state` and `next_state`, if there, are not read).
+    #[schema(value_type = Vec<Vec<Object>>)]
     pub episodes: Vec<Vec<ObservedStep>>,
     /// The most states a belief keeps (default 100000); past it the figures are lower bounds.
     #[serde(default)]

@@ -37,6 +37,7 @@ from .episode_view import EpisodeView
 from .error_body import ErrorBody
 from .evidence_answer import EvidenceAnswer
 from .evidence_request import EvidenceRequest
+from .evidence_request_episodes_item_item import EvidenceRequestEpisodesItemItem
 from .evidence_request_kinds import EvidenceRequestKinds
 from .exchange_list import ExchangeList
 from .exchange_purpose import ExchangePurpose
@@ -166,6 +167,7 @@ __all__ = (
     "ErrorBody",
     "EvidenceAnswer",
     "EvidenceRequest",
+    "EvidenceRequestEpisodesItemItem",
     "EvidenceRequestKinds",
     "ExchangeList",
     "ExchangePurpose",

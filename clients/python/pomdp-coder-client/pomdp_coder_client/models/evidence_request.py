@@ -12,8 +12,8 @@ from ..types import UNSET, Unset
 from typing import cast
 
 if TYPE_CHECKING:
+  from ..models.evidence_request_episodes_item_item import EvidenceRequestEpisodesItemItem
   from ..models.evidence_request_kinds import EvidenceRequestKinds
-  from ..models.observed_step import ObservedStep
 
 
 
@@ -29,8 +29,8 @@ class EvidenceRequest:
 
         Attributes:
             domain (str):
-            episodes (list[list[ObservedStep]]): The episodes seen: lists of steps `{action, observation, reward, done}` in
-                the domain's
+            episodes (list[list[EvidenceRequestEpisodesItemItem]]): The episodes seen: lists of steps `{action, observation,
+                reward, done}` in the domain's
                 JSON (a step's `state` and `next_state`, if there, are not read).
             beam (int | None | Unset): The most states a belief keeps (default 100000); past it the figures are lower
                 bounds.
@@ -44,7 +44,7 @@ class EvidenceRequest:
      """
 
     domain: str
-    episodes: list[list[ObservedStep]]
+    episodes: list[list[EvidenceRequestEpisodesItemItem]]
     beam: int | None | Unset = UNSET
     floor: float | None | Unset = UNSET
     kinds: EvidenceRequestKinds | Unset = UNSET
@@ -56,8 +56,8 @@ class EvidenceRequest:
 
 
     def to_dict(self) -> dict[str, Any]:
+        from ..models.evidence_request_episodes_item_item import EvidenceRequestEpisodesItemItem # noqa: PLC0415
         from ..models.evidence_request_kinds import EvidenceRequestKinds # noqa: PLC0415
-        from ..models.observed_step import ObservedStep # noqa: PLC0415
         domain = self.domain
 
         episodes = []
@@ -124,8 +124,8 @@ class EvidenceRequest:
 
     @classmethod
     def from_dict(cls: type[T], src_dict: Mapping[str, Any]) -> T:
+        from ..models.evidence_request_episodes_item_item import EvidenceRequestEpisodesItemItem # noqa: PLC0415
         from ..models.evidence_request_kinds import EvidenceRequestKinds # noqa: PLC0415
-        from ..models.observed_step import ObservedStep # noqa: PLC0415
         d = dict(src_dict)
         domain = d.pop("domain")
 
@@ -135,7 +135,7 @@ class EvidenceRequest:
             episodes_item = []
             _episodes_item = episodes_item_data
             for episodes_item_item_data in (_episodes_item):
-                episodes_item_item = ObservedStep.from_dict(episodes_item_item_data)
+                episodes_item_item = EvidenceRequestEpisodesItemItem.from_dict(episodes_item_item_data)
 
 
 

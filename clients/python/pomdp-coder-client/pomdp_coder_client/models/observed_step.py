@@ -8,7 +8,6 @@ from attrs import field as _attrs_field
 
 from ..types import UNSET, Unset
 
-from ..types import UNSET, Unset
 
 
 
@@ -28,16 +27,12 @@ class ObservedStep:
             done (bool):
             observation (Any): What the agent perceived after the action.
             reward (float):
-            next_state (Any | Unset):
-            state (Any | Unset): A full demonstration's states, not read (and not stored in an observation-only dataset).
      """
 
     action: Any
     done: bool
     observation: Any
     reward: float
-    next_state: Any | Unset = UNSET
-    state: Any | Unset = UNSET
 
 
 
@@ -52,10 +47,6 @@ class ObservedStep:
 
         reward = self.reward
 
-        next_state = self.next_state
-
-        state = self.state
-
 
         field_dict: dict[str, Any] = {}
 
@@ -65,10 +56,6 @@ class ObservedStep:
             "observation": observation,
             "reward": reward,
         })
-        if next_state is not UNSET:
-            field_dict["next_state"] = next_state
-        if state is not UNSET:
-            field_dict["state"] = state
 
         return field_dict
 
@@ -85,17 +72,11 @@ class ObservedStep:
 
         reward = d.pop("reward")
 
-        next_state = d.pop("next_state", UNSET)
-
-        state = d.pop("state", UNSET)
-
         observed_step = cls(
             action=action,
             done=done,
             observation=observation,
             reward=reward,
-            next_state=next_state,
-            state=state,
         )
 
         return observed_step
