@@ -1,10 +1,13 @@
-//! Learning runs: the paper's LearnModel per model kind, stored and resumable.
+//! Learning runs: the paper's LearnModel per model kind, stored and resumable. On a dataset of
+//! what the agent saw (no states), the four kinds are learned jointly in one tree (`all`), or
+//! the kinds named each in its own tree with the others given, candidates scored by evidence.
 //!
 //! - `tree/`: the pure candidate tree and Thompson sampling (no IO, no async);
 //! - `create.rs`: a run request checked and stored (a joint run on an observation-only
 //!   dataset);
 //! - `prompts.rs`: the templates of `prompts/` rendered for a domain and kind;
-//! - `score.rs`: coverage, held-out log-likelihood and counterexamples of a candidate;
+//! - `score.rs`: coverage, held-out log-likelihood and counterexamples of a candidate (its
+//!   evidence, and the steps it explains worst, on episodes without states);
 //! - `run.rs`: the async loop of one kind (ask, build, fix, score, insert), every exchange
 //!   stored before it is used and every node stored with its parent's Beta update;
 //! - `views.rs`: runs, nodes, exchanges and model sets as the API and the command line show
