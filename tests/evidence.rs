@@ -591,6 +591,25 @@ async fn observation_only_datasets_hold_what_the_agent_saw() {
         .await;
     assert_eq!(status, 422, "{refused}");
     assert_eq!(refused["field"], "kinds", "{refused}");
+    // A run on demonstrations recorded for it as what the agent saw learns jointly.
+    let (status, run) = app
+        .post(
+            &token,
+            "/v1/learning-runs",
+            json!({"record": {"domain": "tiger", "episodes": 2, "observation_only": true},
+                   "proposer": {"scripted": "=== all\nno code, for a run that is only created\n"}, "budget": 0}),
+        )
+        .await;
+    assert_eq!(status, 201, "{run}");
+    assert_eq!(run["settings"]["joint"], true, "{run}");
+    assert!(run["kinds"].get("all").is_some(), "{run}");
+    let (_, dataset) = app
+        .get(
+            &token,
+            &format!("/v1/datasets/{}", run["dataset_id"].as_str().unwrap()),
+        )
+        .await;
+    assert_eq!(dataset["observation_only"], true, "{dataset}");
 }
 
 /// The beam on a built-in domain: Tiger's belief holds two states from the start, so a beam of

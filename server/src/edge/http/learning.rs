@@ -58,7 +58,7 @@ pub fn spawn_drive(learner: Learner, id: String) {
     });
 }
 
-/// Start a learning run: `{"dataset_id", "kinds", "proposer": "openai" | "tabular" | {"scripted": TEXT} | {"replay": RUN}, "budget", "smoothing", "seed", "continue_from"}`.
+/// Start a learning run: `{"dataset_id", "kinds", "proposer": "openai" | "tabular" | {"scripted": TEXT} | {"replay": RUN}, "budget", "smoothing", "seed", "continue_from"}`; on an observation-only dataset also `"floor"` and `"given"` (without `given`, the four kinds are learned jointly, in one tree named `all`).
 #[utoipa::path(post, operation_id = "create_learning_run", path = "/v1/learning-runs", tag = "learning", request_body = RunRequest,
     responses((status = 201, description = "The run (state `queued`)", body = RunSummary), (status = 404, description = "Not found (or not yours)", body = ErrorBody),
               (status = 422, description = "A well-formed request that cannot apply", body = ErrorBody), (status = 429, description = "A rate or a cap exceeded", body = ErrorBody)))]

@@ -92,7 +92,9 @@ def sync_detailed(
 
 ) -> Response[ErrorBody | RunSummary]:
     """ Start a learning run: `{"dataset_id", "kinds", "proposer": "openai" | "tabular" | {"scripted": TEXT}
-    | {"replay": RUN}, "budget", "smoothing", "seed", "continue_from"}`.
+    | {"replay": RUN}, "budget", "smoothing", "seed", "continue_from"}`; on an observation-only dataset
+    also `"floor"` and `"given"` (without `given`, the four kinds are learned jointly, in one tree named
+    `all`).
 
     Args:
         body (RunRequest): What starts a run. JSON:
@@ -128,7 +130,9 @@ def sync(
 
 ) -> ErrorBody | RunSummary | None:
     """ Start a learning run: `{"dataset_id", "kinds", "proposer": "openai" | "tabular" | {"scripted": TEXT}
-    | {"replay": RUN}, "budget", "smoothing", "seed", "continue_from"}`.
+    | {"replay": RUN}, "budget", "smoothing", "seed", "continue_from"}`; on an observation-only dataset
+    also `"floor"` and `"given"` (without `given`, the four kinds are learned jointly, in one tree named
+    `all`).
 
     Args:
         body (RunRequest): What starts a run. JSON:
@@ -159,7 +163,9 @@ async def asyncio_detailed(
 
 ) -> Response[ErrorBody | RunSummary]:
     """ Start a learning run: `{"dataset_id", "kinds", "proposer": "openai" | "tabular" | {"scripted": TEXT}
-    | {"replay": RUN}, "budget", "smoothing", "seed", "continue_from"}`.
+    | {"replay": RUN}, "budget", "smoothing", "seed", "continue_from"}`; on an observation-only dataset
+    also `"floor"` and `"given"` (without `given`, the four kinds are learned jointly, in one tree named
+    `all`).
 
     Args:
         body (RunRequest): What starts a run. JSON:
@@ -195,7 +201,9 @@ async def asyncio(
 
 ) -> ErrorBody | RunSummary | None:
     """ Start a learning run: `{"dataset_id", "kinds", "proposer": "openai" | "tabular" | {"scripted": TEXT}
-    | {"replay": RUN}, "budget", "smoothing", "seed", "continue_from"}`.
+    | {"replay": RUN}, "budget", "smoothing", "seed", "continue_from"}`; on an observation-only dataset
+    also `"floor"` and `"given"` (without `given`, the four kinds are learned jointly, in one tree named
+    `all`).
 
     Args:
         body (RunRequest): What starts a run. JSON:
