@@ -320,6 +320,30 @@ fn on_lava_the_oracle_explains_the_observations_better_than_its_mutants() {
     );
 }
 
+/// Tiger's demonstrations stored for `user` as an observation-only dataset, and their file.
+async fn tiger_seen(
+    learner: &pomdp_coder::app::learn::Learner,
+    user: &str,
+) -> (pomdp_coder::store::datasets::DatasetRow, std::path::PathBuf) {
+    use pomdp_coder::domain::observed::ObservedStep;
+    let demos = support::builtin("tiger").demos_path();
+    let episodes =
+        pomdp_coder::domain::dataset::parse_jsonl(&std::fs::read_to_string(&demos).unwrap())
+            .unwrap();
+    let dataset = learner
+        .store()
+        .create_observed_dataset(
+            user,
+            "tiger",
+            "seen",
+            &ObservedStep::episodes(&episodes),
+            "demos",
+        )
+        .await
+        .unwrap();
+    (dataset, demos)
+}
+
 /// Tiger's ground truth with listening that always hears the tiger's true side.
 fn tiger_oracle_and_always_right() -> (String, String) {
     let oracle = std::fs::read_to_string(support::builtin("tiger").dir.join("oracle.rs")).unwrap();
@@ -340,25 +364,10 @@ fn tiger_oracle_and_always_right() -> (String, String) {
 #[tokio::test]
 async fn a_scripted_joint_run_on_what_the_tiger_agent_saw_ends_with_the_right_model_best() {
     use pomdp_coder::app::learn::{LearnError, ProposerSpec, RunRequest, RunState};
-    use pomdp_coder::domain::observed::ObservedStep;
     use pomdp_coder::logic::tree::Target;
 
     let (learner, user, _) = crate::learning::learner("tiger", None).await;
-    let demos = support::builtin("tiger").demos_path();
-    let episodes =
-        pomdp_coder::domain::dataset::parse_jsonl(&std::fs::read_to_string(&demos).unwrap())
-            .unwrap();
-    let dataset = learner
-        .store()
-        .create_observed_dataset(
-            &user,
-            "tiger",
-            "seen",
-            &ObservedStep::episodes(&episodes),
-            "demos",
-        )
-        .await
-        .unwrap();
+    let (dataset, demos) = tiger_seen(&learner, &user).await;
     assert!(dataset.observation_only);
     let (oracle, wrong) = tiger_oracle_and_always_right();
     let script = format!(
@@ -741,25 +750,10 @@ fn a_continuous_draw_is_estimated_by_particles_with_its_standard_error() {
 #[tokio::test]
 async fn one_kind_is_learned_from_what_the_agent_saw_with_the_others_given() {
     use pomdp_coder::app::learn::{LearnError, ProposerSpec, RunRequest, RunState};
-    use pomdp_coder::domain::observed::ObservedStep;
     use pomdp_coder::logic::tree::Target;
 
     let (learner, user, full) = crate::learning::learner("tiger", None).await;
-    let demos = support::builtin("tiger").demos_path();
-    let episodes =
-        pomdp_coder::domain::dataset::parse_jsonl(&std::fs::read_to_string(&demos).unwrap())
-            .unwrap();
-    let seen = learner
-        .store()
-        .create_observed_dataset(
-            &user,
-            "tiger",
-            "seen",
-            &ObservedStep::episodes(&episodes),
-            "demos",
-        )
-        .await
-        .unwrap();
+    let (seen, demos) = tiger_seen(&learner, &user).await;
     let script = format!(
         "=== observation\nListening always hears the truth.\n\n```rust\n{}```\n=== observation\nListening is right 85% of the time.\n\n```rust\n{}```\n",
         crate::learning::WRONG_OBSERVATION,

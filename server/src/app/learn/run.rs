@@ -28,7 +28,7 @@ use crate::domain::dataset;
 use crate::domain::observed;
 use crate::domain::Domain;
 use crate::guest::outcomes::Effort;
-use crate::guest::sandbox::Program;
+use crate::guest::sandbox::{GuestInstance, Program};
 use crate::guest::source::reply;
 use crate::llm::{self, Ask, Message, Proposer, Purpose, Recorded, Script};
 use crate::logic::evidence::EvidenceSettings;
@@ -200,53 +200,21 @@ async fn drive_registered(
         .codec(&domain.api)
         .await
         .map_err(|e| Stop::Service(LearnError::Service(e.to_string())))?;
-    let fewer = |have: usize| {
-        Stop::Failed(format!(
-            "dataset {} has {have} episodes, fewer than the {} this run learns from",
-            run.dataset_id, run.episodes
-        ))
-    };
     let wire = if settings.from_episodes_seen() {
-        let mut episodes = store.observed_episodes(&run.dataset_id).await?;
-        if (episodes.len() as i64) < run.episodes {
-            return Err(fewer(episodes.len()));
-        }
-        episodes.truncate(run.episodes as usize);
-        let codec = codec.clone();
-        let seen = tokio::task::spawn_blocking(move || {
-            let mut instance = codec.instantiate(0).map_err(|e| e.to_string())?;
-            observed::encode(&mut instance, &episodes, &[])
-                .map(|steps| (steps, episodes))
-                .map_err(|e| e.to_string())
-        })
-        .await
-        .map_err(|e| Stop::Service(LearnError::Service(e.to_string())))?
-        .map_err(|e| Stop::Failed(format!("the dataset does not fit the domain: {e}")))?;
+        let stored = store.observed_episodes(&run.dataset_id).await?;
+        let (steps, episodes) = encoded(run, &codec, stored, observed::encode).await?;
         Loaded::Seen(Arc::new(Data::Seen(SeenData {
-            steps: seen.0,
-            episodes: seen.1,
+            steps,
+            episodes,
             settings: EvidenceSettings {
                 floor: settings.floor,
                 ..EvidenceSettings::default()
             },
         })))
     } else {
-        let mut episodes = store.episodes(&run.dataset_id).await?;
-        if (episodes.len() as i64) < run.episodes {
-            return Err(fewer(episodes.len()));
-        }
-        episodes.truncate(run.episodes as usize);
-        let codec = codec.clone();
-        let encoded = tokio::task::spawn_blocking(move || {
-            let mut instance = codec.instantiate(0).map_err(|e| e.to_string())?;
-            dataset::encode(&mut instance, &episodes, &[])
-                .map(|wire| (wire, episodes))
-                .map_err(|e| e.to_string())
-        })
-        .await
-        .map_err(|e| Stop::Service(LearnError::Service(e.to_string())))?
-        .map_err(|e| Stop::Failed(format!("the dataset does not fit the domain: {e}")))?;
-        Loaded::Full(encoded.0, encoded.1)
+        let stored = store.episodes(&run.dataset_id).await?;
+        let (wire, episodes) = encoded(run, &codec, stored, dataset::encode).await?;
+        Loaded::Full(wire, episodes)
     };
     let proposer = proposer(learner, run, &settings).await?;
     let api = {
@@ -402,6 +370,39 @@ async fn drive_registered(
         },
     );
     Ok(())
+}
+
+/// Encodes function of a dataset's kind: full steps, or steps seen without states.
+type Encode<T, W> =
+    fn(&mut GuestInstance, &[Vec<T>], &[usize]) -> Result<Vec<Vec<W>>, dataset::DataError>;
+
+/// The run's data: the first `run.episodes` of the dataset's `stored` episodes (as they were at
+/// the run's creation), encoded in the domain's codec off the executor, with the episodes.
+async fn encoded<T: Send + 'static, W: Send + 'static>(
+    run: &RunRow,
+    codec: &Arc<Program>,
+    mut stored: Vec<Vec<T>>,
+    encode: Encode<T, W>,
+) -> Result<(Vec<Vec<W>>, Vec<Vec<T>>), Stop> {
+    if (stored.len() as i64) < run.episodes {
+        return Err(Stop::Failed(format!(
+            "dataset {} has {} episodes, fewer than the {} this run learns from",
+            run.dataset_id,
+            stored.len(),
+            run.episodes
+        )));
+    }
+    stored.truncate(run.episodes as usize);
+    let codec = codec.clone();
+    tokio::task::spawn_blocking(move || {
+        let mut instance = codec.instantiate(0).map_err(|e| e.to_string())?;
+        encode(&mut instance, &stored, &[])
+            .map(|wire| (wire, stored))
+            .map_err(|e| e.to_string())
+    })
+    .await
+    .map_err(|e| Stop::Service(LearnError::Service(e.to_string())))?
+    .map_err(|e| Stop::Failed(format!("the dataset does not fit the domain: {e}")))
 }
 
 /// Every kind's source of the model set `given` names (`oracle`, or a model set id of the run's
