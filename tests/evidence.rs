@@ -384,6 +384,8 @@ async fn a_scripted_joint_run_on_what_the_tiger_agent_saw_ends_with_the_right_mo
         record: None,
         floor: None,
         given: None,
+        parallel: None,
+        max_tokens: None,
     };
     for refused in [
         RunRequest {
@@ -770,6 +772,8 @@ async fn one_kind_is_learned_from_what_the_agent_saw_with_the_others_given() {
         record: None,
         floor: None,
         given: given.map(str::to_string),
+        parallel: None,
+        max_tokens: None,
     };
     for (refused, field) in [
         (request(&full, Some("oracle")), "given"),

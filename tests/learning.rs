@@ -114,6 +114,8 @@ pub(crate) fn request(
         record: None,
         floor: None,
         given: None,
+        parallel: None,
+        max_tokens: None,
     }
 }
 
@@ -245,6 +247,8 @@ async fn a_wrong_model_refined_with_its_counterexamples_reaches_full_coverage_an
                 record: None,
                 floor: None,
                 given: None,
+                parallel: None,
+                max_tokens: None,
             },
         )
         .await
@@ -767,6 +771,8 @@ async fn relearning_with_more_episodes_reuses_the_tree_and_refines_only_when_cov
         record: None,
         floor: None,
         given: None,
+        parallel: None,
+        max_tokens: None,
     };
     // The same data: the carried tree still covers everything, so nothing is asked.
     let same = learner

@@ -23,15 +23,19 @@ pub enum RunState {
     Failed,
     /// Cancelled by its owner.
     Cancelled,
+    /// Stopped before a request its token budget could not hold, everything done kept; a
+    /// resume with a larger budget goes on.
+    BudgetExhausted,
 }
 
 impl RunState {
-    pub const ALL: [RunState; 5] = [
+    pub const ALL: [RunState; 6] = [
         RunState::Queued,
         RunState::Running,
         RunState::Succeeded,
         RunState::Failed,
         RunState::Cancelled,
+        RunState::BudgetExhausted,
     ];
 
     /// The state as stored and as the API spells it.
@@ -42,6 +46,7 @@ impl RunState {
             RunState::Succeeded => "succeeded",
             RunState::Failed => "failed",
             RunState::Cancelled => "cancelled",
+            RunState::BudgetExhausted => "budget_exhausted",
         }
     }
 
@@ -54,7 +59,10 @@ impl RunState {
     pub fn is_terminal(self) -> bool {
         matches!(
             self,
-            RunState::Succeeded | RunState::Failed | RunState::Cancelled
+            RunState::Succeeded
+                | RunState::Failed
+                | RunState::Cancelled
+                | RunState::BudgetExhausted
         )
     }
 

@@ -50,6 +50,8 @@ impl Experiments {
             budget: request.budget,
             smoothing: request.smoothing,
             jobs: request.jobs.unwrap_or_else(default_jobs),
+            parallel: request.parallel,
+            max_tokens: request.max_tokens,
             demos: request.demos,
             version: env!("CARGO_PKG_VERSION").to_string(),
             git_commit: git_commit(&self.inner.project_dir),
@@ -97,6 +99,7 @@ impl Experiments {
                 inherit(&mut request.expansions, spec.expansions, "expansions")?;
                 inherit(&mut request.budget, spec.budget, "budget")?;
                 inherit(&mut request.smoothing, spec.smoothing, "smoothing")?;
+                inherit(&mut request.parallel, spec.parallel, "parallel")?;
                 inherit(&mut request.demos, spec.demos, "demos")?;
                 for (name, dir) in &spec.domain_dirs {
                     domain_dirs
@@ -313,6 +316,21 @@ fn sizes(
                 "record 1 to {} demonstrations",
                 crate::domain::demos::MAX_EPISODES
             ),
+        ));
+    }
+    if request
+        .parallel
+        .is_some_and(|k| !(1..=tree::MAX_PARALLEL).contains(&k))
+    {
+        return Err(ExperimentError::bad(
+            "parallel",
+            format!("1 to {} candidates in flight per kind", tree::MAX_PARALLEL),
+        ));
+    }
+    if request.max_tokens.is_some_and(|m| m <= 0) {
+        return Err(ExperimentError::bad(
+            "max_tokens",
+            "a positive number of tokens".to_string(),
         ));
     }
     if request.budget.is_some_and(|b| b > tree::MAX_BUDGET) {

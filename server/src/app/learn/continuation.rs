@@ -41,6 +41,8 @@ pub struct KeepLearning<'a> {
     pub budget: Option<usize>,
     pub smoothing: Option<f64>,
     pub seed: Option<u64>,
+    /// Candidates in flight per kind (default: `from`'s).
+    pub parallel: Option<usize>,
 }
 
 impl<'a> KeepLearning<'a> {
@@ -56,6 +58,7 @@ impl<'a> KeepLearning<'a> {
             budget: None,
             smoothing: None,
             seed: None,
+            parallel: None,
         }
     }
 }
@@ -114,6 +117,8 @@ impl Learner {
             record: None,
             floor: settings.as_ref().and_then(|s| s.floor),
             given: settings.as_ref().and_then(|s| s.given.clone()),
+            parallel: turn.parallel.or(settings.as_ref().map(|s| s.parallel)),
+            max_tokens: settings.as_ref().and_then(|s| s.max_tokens),
         };
         self.create_run(user_id, request).await
     }

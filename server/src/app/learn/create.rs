@@ -37,6 +37,8 @@ impl Learner {
                 let kinds: Vec<ModelKind> = parse_kinds(&source)?;
                 let settings = RunSettings {
                     proposer: request.proposer.clone(),
+                    parallel: request.parallel.unwrap_or(s.parallel),
+                    max_tokens: request.max_tokens.or(s.max_tokens),
                     ..s
                 };
                 (
@@ -209,6 +211,8 @@ impl Learner {
                     joint,
                     floor,
                     given,
+                    parallel: request.parallel.unwrap_or(1),
+                    max_tokens: request.max_tokens,
                 };
                 (
                     dataset_id,
@@ -219,6 +223,7 @@ impl Learner {
                 )
             }
         };
+        check_speed(settings.parallel, settings.max_tokens)?;
         let label = match &settings.proposer {
             ProposerSpec::Openai => format!(
                 "LLM ({})",
@@ -258,4 +263,24 @@ fn describe(joint: bool, given: &Option<String>) -> String {
         (false, Some(g)) => format!("kinds from episodes without states, the others from {g}"),
         (false, None) => "each kind from episodes with their states".into(),
     }
+}
+
+/// The bounds of `parallel` and `max_tokens`, the field named.
+pub(super) fn check_speed(parallel: usize, max_tokens: Option<i64>) -> Result<(), LearnError> {
+    if !(1..=tree::MAX_PARALLEL).contains(&parallel) {
+        return Err(LearnError::Invalid(
+            "parallel",
+            format!(
+                "`parallel` must be from 1 to {} candidates in flight, not {parallel}",
+                tree::MAX_PARALLEL
+            ),
+        ));
+    }
+    if let Some(max) = max_tokens.filter(|m| *m <= 0) {
+        return Err(LearnError::Invalid(
+            "max_tokens",
+            format!("`max_tokens` must be a positive number of tokens, not {max}"),
+        ));
+    }
+    Ok(())
 }

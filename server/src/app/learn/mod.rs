@@ -16,6 +16,7 @@
 //!
 //! Depends on `store`, `programs`, `llm`, `dataset`, `domain`; nothing here writes SQL.
 
+pub mod budget;
 pub mod continuation;
 mod create;
 pub mod prompts;
@@ -114,6 +115,17 @@ pub struct RunRequest {
     /// learned jointly.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub given: Option<String>,
+    /// Candidates of a kind in flight at once (default 1, the paper's sequential loop; at most
+    /// 64): each chosen by Thompson sampling with the ones in flight accounted for, parents
+    /// drawn without replacement within a batch. On a replay it is the replayed run's unless
+    /// given.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub parallel: Option<usize>,
+    /// The most tokens (prompt and completion, every kind together) the run may spend. When the
+    /// next request's estimate would pass it, the run stops in state `budget_exhausted`, with
+    /// everything done kept; `POST /v1/learning-runs/{id}/resume` with a larger budget goes on.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub max_tokens: Option<i64>,
 }
 
 fn default_proposer() -> ProposerSpec {
@@ -152,6 +164,20 @@ pub struct RunSettings {
     /// [`RunRequest::given`]).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub given: Option<String>,
+    /// Candidates of a kind in flight at once (see [`RunRequest::parallel`]).
+    #[serde(default = "one", skip_serializing_if = "is_one")]
+    pub parallel: usize,
+    /// The run's token budget (see [`RunRequest::max_tokens`]).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub max_tokens: Option<i64>,
+}
+
+fn one() -> usize {
+    1
+}
+
+fn is_one(n: &usize) -> bool {
+    *n == 1
 }
 
 impl RunSettings {
@@ -370,8 +396,18 @@ impl Learner {
     /// Idempotent: driving a finished run returns its summary; a failed one is retried from
     /// where it stopped. Returns when the run ends, is cancelled, or fails.
     pub async fn drive(&self, run_id: &str) -> Result<RunSummary, LearnError> {
+        self.drive_within(run_id, &[]).await
+    }
+
+    /// [`Learner::drive`] with every request also reserved against `budgets` (an
+    /// experiment's, shared by its runs and cells), besides the run's own `max_tokens`.
+    pub async fn drive_within(
+        &self,
+        run_id: &str,
+        budgets: &[Arc<budget::TokenBudget>],
+    ) -> Result<RunSummary, LearnError> {
         let _running = crate::app::metrics::metrics().running_learning_run();
-        self.failing_on_panic(run_id, run::drive(self, run_id))
+        self.failing_on_panic(run_id, run::drive(self, run_id, budgets))
             .await
     }
 

@@ -18,6 +18,7 @@ use rand_chacha::ChaCha8Rng;
 use tokio_util::sync::CancellationToken;
 use tracing::Instrument;
 
+use super::budget::{self, TokenBudget};
 use super::prompts::{Counterexample, Prompts};
 use super::score::{self, KindData, SeenData};
 use super::ProposerSpec;
@@ -55,12 +56,16 @@ enum End {
     Succeeded(usize),
     Failed(String),
     Cancelled,
+    /// The token budget could not hold the next request.
+    BudgetExhausted,
 }
 
 /// Why building a node stopped early.
 enum Stop {
     Failed(String),
     Cancelled,
+    /// The token budget could not hold the next request (nothing was sent).
+    Budget,
     Service(LearnError),
 }
 
@@ -98,6 +103,9 @@ struct KindCtx {
     /// A run on episodes without states that learns some kinds: every kind's source from the
     /// given model set (or the oracle), a tree's candidate taking its own kind's place.
     given: Option<Arc<Vec<(ModelKind, String)>>>,
+    /// The budgets every request of the run is reserved against: the run's own, and the
+    /// experiment's it is driven for.
+    budgets: Vec<Arc<TokenBudget>>,
 }
 
 /// The seed of node `sequence` of `kind`'s tree for `draw` (`Propose`, `Shown`, `Score`): the
@@ -117,7 +125,11 @@ fn emit(learner: &Learner, event: LearnEvent) {
     let _ = learner.inner.events.send(event);
 }
 
-pub(super) async fn drive(learner: &Learner, run_id: &str) -> Result<RunSummary, LearnError> {
+pub(super) async fn drive(
+    learner: &Learner,
+    run_id: &str,
+    shared: &[Arc<TokenBudget>],
+) -> Result<RunSummary, LearnError> {
     let store = &learner.inner.store;
     let run = store
         .run_any(run_id)
@@ -132,7 +144,7 @@ pub(super) async fn drive(learner: &Learner, run_id: &str) -> Result<RunSummary,
         .claim(run_id)
         .ok_or_else(|| LearnError::Busy(run_id.to_string()))?;
     let span = tracing::info_span!("learning_run", run_id = %run_id);
-    match drive_registered(learner, &run, claim.token.clone())
+    match drive_registered(learner, &run, claim.token.clone(), shared)
         .instrument(span)
         .await
     {
@@ -151,6 +163,26 @@ pub(super) async fn drive(learner: &Learner, run_id: &str) -> Result<RunSummary,
             );
         }
         Err(Stop::Cancelled) => {}
+        Err(Stop::Budget) => {
+            let message = "the token budget cannot hold the next request; resume with a larger \
+                           `max_tokens` to go on";
+            store
+                .set_job_state(
+                    Jobs::LearningRuns,
+                    run_id,
+                    RunState::BudgetExhausted,
+                    Some(message),
+                )
+                .await?;
+            emit(
+                learner,
+                LearnEvent::Run {
+                    run_id: run_id.to_string(),
+                    state: RunState::BudgetExhausted,
+                    error: Some(message.into()),
+                },
+            );
+        }
         Err(Stop::Service(e)) => {
             let _ = store
                 .set_job_state(
@@ -174,6 +206,7 @@ async fn drive_registered(
     learner: &Learner,
     run: &RunRow,
     token: CancellationToken,
+    shared: &[Arc<TokenBudget>],
 ) -> Result<(), Stop> {
     let inner = &learner.inner;
     let store = &inner.store;
@@ -239,6 +272,19 @@ async fn drive_registered(
     } else {
         kinds.into_iter().map(Target::Kind).collect()
     };
+    let mut budgets = shared.to_vec();
+    if let Some(limit) = settings.max_tokens {
+        let exchanges = store.exchanges(&run.id, None).await?;
+        let spent = exchanges.into_iter().filter(|e| e.response.is_some()).map(|e| {
+            budget::exchange_tokens(
+                e.prompt_tokens,
+                e.completion_tokens,
+                e.prompt.len(),
+                e.response.map_or(0, |r| r.len()),
+            )
+        });
+        budgets.push(TokenBudget::new(limit, spent));
+    }
     let mut tasks = tokio::task::JoinSet::new();
     for target in targets {
         if done.get(target.name()) == Some(&RunState::Succeeded) {
@@ -265,6 +311,7 @@ async fn drive_registered(
             token: token.clone(),
             api: api.clone(),
             given: given.clone(),
+            budgets: budgets.clone(),
         });
         // The kind's compiles take the run owner's share of the compile slots.
         let owner = run.user_id.clone();
@@ -274,7 +321,7 @@ async fn drive_registered(
         }));
     }
     let mut failures = Vec::new();
-    let mut cancelled = false;
+    let (mut cancelled, mut exhausted) = (false, false);
     while let Some(joined) = tasks.join_next().await {
         let (kind, end) =
             joined.map_err(|e| Stop::Service(LearnError::Service(format!("kind task: {e}"))))?;
@@ -287,6 +334,10 @@ async fn drive_registered(
             Ok(End::Cancelled) => {
                 cancelled = true;
                 (RunState::Cancelled, None, None)
+            }
+            Ok(End::BudgetExhausted) => {
+                exhausted = true;
+                (RunState::BudgetExhausted, None, None)
             }
             Err(e) => return Err(Stop::Service(e)),
         };
@@ -325,6 +376,9 @@ async fn drive_registered(
             },
         );
         return Err(Stop::Cancelled);
+    }
+    if exhausted {
+        return Err(Stop::Budget);
     }
     // Every kind succeeded: the model set is each kind's best node (the joint tree's best for
     // every kind, its figures predictive probabilities rather than coverage).

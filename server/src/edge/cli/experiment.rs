@@ -65,9 +65,17 @@ pub struct ExperimentArgs {
     /// C, the Thompson smoothing constant.
     #[arg(long)]
     smoothing: Option<f64>,
-    /// Cells run at once (default: the number of cores).
+    /// Cells working on the CPU at once (default: the number of cores); a cell waiting on the
+    /// LLM holds none.
     #[arg(long)]
     jobs: Option<usize>,
+    /// Candidates of a kind in flight at once in each learning run (default 1).
+    #[arg(long)]
+    parallel: Option<usize>,
+    /// The most tokens the experiment's LLM requests may spend together; with `--resume`, the
+    /// new budget of an experiment that exhausted its own.
+    #[arg(long)]
+    max_tokens: Option<i64>,
     /// Demonstrations to record of a domain whose folder has no demos.jsonl (default 10, with
     /// its expert.rs, else its planner on the true state).
     #[arg(long)]
@@ -202,6 +210,8 @@ pub fn experiment(args: ExperimentArgs) -> anyhow::Result<()> {
                     budget: args.budget,
                     smoothing: args.smoothing,
                     jobs: args.jobs,
+                    parallel: args.parallel,
+                    max_tokens: args.max_tokens,
                     demos: args.demos,
                 };
                 match experiments

@@ -69,6 +69,13 @@ pub struct LearnArgs {
     /// tree, the others taken from this model set (an id) or `oracle`.
     #[arg(long, value_name = "MODEL_SET_ID|oracle")]
     given: Option<String>,
+    /// Candidates of a kind in flight at once (default 1, the paper's sequential loop).
+    #[arg(long)]
+    parallel: Option<usize>,
+    /// The most tokens (prompt and completion) the run may spend; with `--resume`, the new
+    /// budget of a run that exhausted its own.
+    #[arg(long)]
+    max_tokens: Option<i64>,
     /// Print the run's summary as one JSON object on stdout (progress goes to stderr).
     #[arg(long)]
     json: bool,
@@ -231,6 +238,8 @@ pub fn learn(args: LearnArgs) -> anyhow::Result<()> {
                         record: None,
                         floor: args.floor,
                         given: args.given.clone(),
+                        parallel: args.parallel,
+                        max_tokens: args.max_tokens,
                     };
                     learner.create_run(&user.id, request).await?.id
                 }

@@ -19,6 +19,8 @@ pub const DEFAULT_BUDGET: usize = 25;
 /// The most refinements per kind a run may ask for, and the largest smoothing constant.
 pub const MAX_BUDGET: usize = 1000;
 pub const MAX_SMOOTHING: f64 = 1e6;
+/// The most candidates of one tree in flight at once.
+pub const MAX_PARALLEL: usize = 64;
 
 /// What the tree needs to know of a scored (or failed) candidate.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -165,16 +167,60 @@ impl Tree {
 
     /// The next step, with Thompson sampling over the refinable nodes drawing from `rng`.
     pub fn next<R: rand::Rng + ?Sized>(&self, rng: &mut R) -> Next {
-        if self.finished() {
+        self.next_with_pending(rng, &[])
+    }
+
+    /// The next step while other nodes are in flight (`pending`: each one's parent, `None` for a
+    /// fresh proposal), so that K proposals out at once do not all refine one node.
+    ///
+    /// The rule draws parents without replacement within the batch: Thompson sampling picks
+    /// among the refinable nodes with no child in flight; only when every refinable node has one
+    /// does it pick among all of them, each pending child counted as a failure against its
+    /// parent (β + C, the pessimistic "constant liar"), so the least-loaded promising node is
+    /// refined next. Pending nodes spend the budget as inserted ones do. With nothing pending
+    /// this is [`Tree::next`] exactly, the same draws from `rng` included.
+    pub fn next_with_pending<R: rand::Rng + ?Sized>(
+        &self,
+        rng: &mut R,
+        pending: &[Option<usize>],
+    ) -> Next {
+        if self.finished() || self.budget_spent(pending.len()) {
             return Next::Stop;
         }
         let refinable: Vec<&Node> = self.nodes.iter().filter(|n| n.refinable()).collect();
         if refinable.is_empty() {
             return Next::Propose;
         }
-        let params: Vec<(f64, f64)> = refinable.iter().map(|n| (n.alpha, n.beta)).collect();
+        let out = |n: &Node| pending.iter().filter(|p| **p == Some(n.sequence)).count();
+        let free: Vec<&Node> = refinable.iter().copied().filter(|n| out(n) == 0).collect();
+        let (arms, params): (Vec<&Node>, Vec<(f64, f64)>) = if free.is_empty() {
+            let lied = |n: &Node| (n.alpha, n.beta + self.smoothing * out(n) as f64);
+            (refinable.clone(), refinable.iter().map(|n| lied(n)).collect())
+        } else {
+            let params = free.iter().map(|n| (n.alpha, n.beta)).collect();
+            (free, params)
+        };
         let chosen = thompson::select(&params, rng);
-        Next::Refine(refinable[chosen].sequence)
+        Next::Refine(arms[chosen].sequence)
+    }
+
+    /// Whether `pending` nodes in flight, counted as refinements, spend what is left.
+    fn budget_spent(&self, pending: usize) -> bool {
+        // The first node (when nothing was carried) is not a refinement.
+        let first = usize::from(self.carried == 0);
+        pending > 0
+            && (self.nodes.len() + pending).saturating_sub(self.carried + first) >= self.budget
+    }
+
+    /// The tree as it was with its first `len` nodes: the Betas replayed from their scores, as
+    /// the nodes were inserted (what a resumed run chooses its in-flight nodes from).
+    pub fn prefix(&self, len: usize) -> Tree {
+        let mut tree = Tree::new(self.smoothing, self.budget);
+        tree.carried = self.carried.min(len);
+        for node in self.nodes.iter().take(len) {
+            tree.insert(node.parent, node.score.clone());
+        }
+        tree
     }
 
     /// The best node: highest coverage; among equal coverages the higher held-out
@@ -208,7 +254,7 @@ impl Tree {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use rand::SeedableRng;
+    use rand::{Rng, SeedableRng};
     use rand_chacha::ChaCha8Rng;
 
     fn score(cov: f64) -> Score {
@@ -294,6 +340,93 @@ mod tests {
         tree.insert(Some(0), score(0.9));
         tree.insert(Some(0), score(0.5));
         assert_eq!(tree.best().unwrap().sequence, 1);
+    }
+
+    #[test]
+    fn with_nothing_pending_the_batched_choice_is_the_sequential_one() {
+        let mut tree = Tree::new(25.0, 50);
+        tree.insert(None, score(0.3));
+        tree.insert(Some(0), score(0.6));
+        tree.insert(Some(0), Score::failed());
+        tree.insert(Some(1), score(0.5));
+        for seed in 0..20 {
+            let mut a = ChaCha8Rng::seed_from_u64(seed);
+            let mut b = ChaCha8Rng::seed_from_u64(seed);
+            assert_eq!(tree.next(&mut a), tree.next_with_pending(&mut b, &[]));
+            assert_eq!(a.random::<u64>(), b.random::<u64>(), "the same draws were taken");
+        }
+    }
+
+    #[test]
+    fn parents_in_flight_are_drawn_without_replacement_then_by_a_pessimistic_lie() {
+        let mut tree = Tree::new(25.0, 50);
+        // Nothing refinable yet: every slot proposes a fresh root.
+        let mut rng = ChaCha8Rng::seed_from_u64(3);
+        assert_eq!(
+            tree.next_with_pending(&mut rng, &[None, None, None]),
+            Next::Propose
+        );
+        tree.insert(None, score(0.9));
+        tree.insert(None, score(0.2));
+        tree.insert(None, score(0.5));
+        for seed in 0..50 {
+            let mut rng = ChaCha8Rng::seed_from_u64(seed);
+            // Node 0 out: one of the others, never 0.
+            let Next::Refine(p) = tree.next_with_pending(&mut rng, &[Some(0)]) else {
+                panic!("refines")
+            };
+            assert_ne!(p, 0);
+            let Next::Refine(p) = tree.next_with_pending(&mut rng, &[Some(0), Some(2)]) else {
+                panic!("refines")
+            };
+            assert_eq!(p, 1, "the one node with no child in flight");
+        }
+        // Every node has a child out: node 0 (0.9) with two lies against it loses to node 2
+        // (0.5) with one, mostly.
+        let mut picks = [0usize; 3];
+        for seed in 0..200 {
+            let mut rng = ChaCha8Rng::seed_from_u64(seed);
+            let pending = [Some(0), Some(0), Some(1), Some(2)];
+            if let Next::Refine(p) = tree.next_with_pending(&mut rng, &pending) {
+                picks[p] += 1;
+            }
+        }
+        assert!(picks[2] > picks[0] && picks[2] > 150, "{picks:?}");
+    }
+
+    #[test]
+    fn pending_nodes_spend_the_budget() {
+        let mut rng = ChaCha8Rng::seed_from_u64(1);
+        let mut tree = Tree::new(25.0, 3);
+        // The first node and three refinements: four in flight at most.
+        assert_eq!(
+            tree.next_with_pending(&mut rng, &[None, None, None]),
+            Next::Propose
+        );
+        assert_eq!(
+            tree.next_with_pending(&mut rng, &[None, None, None, None]),
+            Next::Stop
+        );
+        tree.insert(None, score(0.5));
+        assert!(matches!(
+            tree.next_with_pending(&mut rng, &[Some(0), Some(0)]),
+            Next::Refine(0)
+        ));
+        assert_eq!(
+            tree.next_with_pending(&mut rng, &[Some(0), Some(0), Some(0)]),
+            Next::Stop
+        );
+    }
+
+    #[test]
+    fn a_prefix_replays_the_betas_of_its_nodes() {
+        let mut tree = Tree::new(25.0, 10);
+        tree.insert(None, score(0.5));
+        let after_one = tree.clone();
+        tree.insert(Some(0), score(0.8));
+        tree.insert(Some(1), score(0.7));
+        assert_eq!(tree.prefix(1), after_one);
+        assert_eq!(tree.prefix(3), tree);
     }
 
     #[test]

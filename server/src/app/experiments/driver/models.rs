@@ -448,6 +448,8 @@ impl Drive<'_> {
                 record: None,
                 floor: None,
                 given: None,
+                parallel: self.spec.parallel,
+                max_tokens: None,
             },
             RunPlan::Replay { run_id } => RunRequest {
                 dataset_id: None,
@@ -460,6 +462,8 @@ impl Drive<'_> {
                 record: None,
                 floor: None,
                 given: None,
+                parallel: self.spec.parallel,
+                max_tokens: None,
             },
             RunPlan::Again {
                 dataset_id,
@@ -481,6 +485,7 @@ impl Drive<'_> {
                     budget: self.spec.budget,
                     smoothing: self.spec.smoothing,
                     seed: Some(seed as u64),
+                    parallel: self.spec.parallel,
                 };
                 return match self.x.inner.learner.keep_learning(self.user(), turn).await {
                     Ok(run) => Ok(run.id),

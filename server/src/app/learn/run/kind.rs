@@ -4,9 +4,15 @@
 //! update, until the stop rule says the kind is done. The joint tree (`all`) runs the same
 //! loop: its candidates define the four functions and are scored by their evidence.
 
+use std::collections::BTreeMap;
+use std::sync::atomic::{AtomicI64, AtomicUsize, Ordering};
+
+use futures_util::stream::{FuturesUnordered, StreamExt};
+
 use super::*;
 
 /// What a node needs from its parent: its program and counterexamples.
+#[derive(Clone)]
 struct Parent {
     source: String,
     counterexamples: Vec<Counterexample>,
@@ -29,6 +35,7 @@ pub(super) async fn learn_kind(ctx: &KindCtx) -> Result<End, LearnError> {
         Ok(end) => Ok(end),
         Err(Stop::Failed(m)) => Ok(End::Failed(m)),
         Err(Stop::Cancelled) => Ok(End::Cancelled),
+        Err(Stop::Budget) => Ok(End::BudgetExhausted),
         Err(Stop::Service(e)) => Err(e),
     }
 }
@@ -62,7 +69,6 @@ async fn learn_kind_inner(ctx: &KindCtx) -> Result<End, Stop> {
             ctx.settings.smoothing,
             ctx.settings.budget,
         ),
-        tokens: 0,
     };
     k.tree.carried = rows.iter().filter(|r| r.carried).count();
 
@@ -95,7 +101,8 @@ async fn learn_kind_inner(ctx: &KindCtx) -> Result<End, Stop> {
                         }
                     }
                 }
-                insert_built(ctx, &mut k, p.parent.map(|x| x as usize), built, true).await?;
+                let parent = p.parent.map(|x| x as usize);
+                insert_built(ctx, &mut k, parent, built, true, 0).await?;
                 k.tree.carried += 1;
             }
         }
@@ -103,53 +110,110 @@ async fn learn_kind_inner(ctx: &KindCtx) -> Result<End, Stop> {
 
     let exchanges = store.exchanges(run_id, Some(kind.name())).await?;
     let next = k.tree.next_sequence() as i64;
-    let mut ordinal = exchanges
-        .iter()
-        .filter(|e| e.response.is_some() && e.sequence < next)
-        .count();
-    k.tokens = exchanges
-        .iter()
-        .map(|e| e.prompt_tokens.unwrap_or(0) + e.completion_tokens.unwrap_or(0))
-        .sum();
+    let counters = Counters {
+        ordinal: AtomicUsize::new(
+            exchanges
+                .iter()
+                .filter(|e| e.response.is_some() && e.sequence < next)
+                .count(),
+        ),
+        tokens: AtomicI64::new(
+            exchanges
+                .iter()
+                .map(|e| e.prompt_tokens.unwrap_or(0) + e.completion_tokens.unwrap_or(0))
+                .sum(),
+        ),
+    };
     let answered: HashMap<(usize, usize), ExchangeRow> = exchanges
         .into_iter()
         .filter(|e| e.response.is_some())
         .map(|e| ((e.sequence as usize, e.attempt as usize), e))
         .collect();
+
+    // Up to `parallel` nodes in flight. Node n is chosen from the tree of the nodes before
+    // n + 1 − parallel (the ones in between are in flight, their parents known) and nodes are
+    // inserted in sequence order, so every choice is a function of the replies alone, however
+    // they arrive: a resumed run chooses its in-flight nodes as it did, and parallel 1 is the
+    // sequential loop.
+    let parallel = ctx.settings.parallel.max(1);
+    let start = k.tree.carried;
+    let refines = ctx.settings.refines && ctx.proposer.refines();
+    let mut flight = FuturesUnordered::new();
+    let mut parents_out: BTreeMap<usize, Option<usize>> = BTreeMap::new();
+    let mut finished: BTreeMap<usize, Built> = BTreeMap::new();
+    let mut launched = k.tree.next_sequence();
+    let (mut done, mut exhausted) = (false, false);
     loop {
-        if ctx.token.is_cancelled() {
-            return Ok(End::Cancelled);
-        }
-        if let Some(run) = store.run_any(run_id).await? {
-            if run.state == RunState::Cancelled {
+        while !done && !exhausted && launched < k.tree.nodes.len() + parallel {
+            if ctx.token.is_cancelled() {
                 return Ok(End::Cancelled);
             }
+            if let Some(run) = store.run_any(run_id).await? {
+                if run.state == RunState::Cancelled {
+                    return Ok(End::Cancelled);
+                }
+            }
+            let n = launched;
+            let seen = start.max((n + 1).saturating_sub(parallel));
+            let replayed;
+            let tree = if seen < k.tree.nodes.len() {
+                replayed = k.tree.prefix(seen);
+                &replayed
+            } else {
+                &k.tree
+            };
+            let pending: Vec<Option<usize>> = (seen..n)
+                .map(|s| match k.tree.nodes.get(s) {
+                    Some(node) => node.parent,
+                    None => parents_out[&s],
+                })
+                .collect();
+            let mut rng =
+                ChaCha8Rng::seed_from_u64(node_seed(ctx.settings.seed, kind, n, Draw::Propose));
+            // A proposer that cannot refine (the tabular table) answers the same again: one node.
+            let next = if !refines && (!tree.nodes.is_empty() || !pending.is_empty()) {
+                Next::Stop
+            } else {
+                tree.next_with_pending(&mut rng, &pending)
+            };
+            let parent = match next {
+                Next::Stop => {
+                    done = true;
+                    break;
+                }
+                Next::Propose => None,
+                Next::Refine(p) => Some(p),
+            };
+            parents_out.insert(n, parent);
+            let from = parent.and_then(|p| k.parents[p].clone());
+            let (answered, counters) = (&answered, &counters);
+            flight.push(async move {
+                let built = build_node(ctx, n, from.as_ref(), answered, counters).await;
+                (n, built)
+            });
+            launched += 1;
         }
-        let sequence = k.tree.next_sequence();
-        let mut rng =
-            ChaCha8Rng::seed_from_u64(node_seed(ctx.settings.seed, kind, sequence, Draw::Propose));
-        let refines = ctx.settings.refines && ctx.proposer.refines();
-        // A proposer that cannot refine (the tabular table) answers the same again: one node.
-        let next = if !refines && !k.tree.nodes.is_empty() {
-            Next::Stop
-        } else {
-            k.tree.next(&mut rng)
+        // Finished nodes go in in order; one waits for those before it.
+        if let Some(built) = finished.remove(&k.tree.next_sequence()) {
+            let sequence = k.tree.next_sequence();
+            let parent = parents_out.remove(&sequence).flatten();
+            insert_built(ctx, &mut k, parent, built, false, counters.tokens()).await?;
+            continue;
+        }
+        let Some((n, built)) = flight.next().await else {
+            break;
         };
-        let parent = match next {
-            Next::Stop => break,
-            Next::Propose => None,
-            Next::Refine(p) => Some(p),
-        };
-        let built = build_node(
-            ctx,
-            sequence,
-            parent.and_then(|p| k.parents[p].as_ref()),
-            &answered,
-            &mut ordinal,
-            &mut k.tokens,
-        )
-        .await?;
-        insert_built(ctx, &mut k, parent, built, false).await?;
+        match built {
+            Ok(built) => {
+                finished.insert(n, built);
+            }
+            // The budget stops new requests; those already out are answered and kept.
+            Err(Stop::Budget) => exhausted = true,
+            Err(stop) => return Err(stop),
+        }
+    }
+    if exhausted {
+        return Ok(End::BudgetExhausted);
     }
     match k.tree.best() {
         Some(best) => Ok(End::Succeeded(best.sequence)),
@@ -157,11 +221,23 @@ async fn learn_kind_inner(ctx: &KindCtx) -> Result<End, Stop> {
     }
 }
 
-/// A kind's tree with what its nodes' refinements need, and the tokens spent.
+/// What a kind's nodes in flight count together: exchanges answered (the scripted proposer's
+/// position) and tokens spent.
+struct Counters {
+    ordinal: AtomicUsize,
+    tokens: AtomicI64,
+}
+
+impl Counters {
+    fn tokens(&self) -> i64 {
+        self.tokens.load(Ordering::Relaxed)
+    }
+}
+
+/// A kind's tree with what its nodes' refinements need.
 struct KindState {
     tree: Tree,
     parents: Vec<Option<Parent>>,
-    tokens: i64,
 }
 
 /// Inserts `built` under `parent` into the tree and the store (with the parent's new Beta),
@@ -172,6 +248,7 @@ async fn insert_built(
     parent: Option<usize>,
     built: Built,
     carried: bool,
+    tokens: i64,
 ) -> Result<(), Stop> {
     let kind = ctx.target;
     let run_id = &ctx.run.id;
@@ -236,7 +313,7 @@ async fn insert_built(
             best_test_coverage: best.as_ref().and_then(|b| b.test_coverage),
             iteration: k.tree.iterations(),
             budget: k.tree.budget,
-            tokens: k.tokens,
+            tokens,
         },
     );
     Ok(())
@@ -308,8 +385,7 @@ async fn build_node(
     sequence: usize,
     parent: Option<&Parent>,
     answered: &HashMap<(usize, usize), ExchangeRow>,
-    ordinal: &mut usize,
-    tokens: &mut i64,
+    counters: &Counters,
 ) -> Result<Built, Stop> {
     let prompts = match &*ctx.data {
         Data::Seen(_) => Prompts::new(&ctx.domain, ctx.target).seen(),
@@ -341,12 +417,8 @@ async fn build_node(
     let (mut reasks, mut fixes) = (0, 0);
     loop {
         let attempt = built.attempts;
-        let text = exchange(
-            ctx, sequence, attempt, purpose, &messages, answered, *ordinal, tokens,
-        )
-        .await?;
+        let text = exchange(ctx, sequence, attempt, purpose, &messages, answered, counters).await?;
         built.attempts += 1;
-        *ordinal += 1;
         let reading = read_reply(ctx, text.clone(), sequence, attempt).await?;
         let proposal = match reading.proposal {
             Ok(p) => p,
@@ -422,8 +494,8 @@ async fn read_reply(
 }
 
 /// One exchange: the stored answer under (sequence, attempt) if there is one, else the
-/// proposer's, stored before it is returned. A proposer failure is stored and ends the kind.
-#[allow(clippy::too_many_arguments)]
+/// proposer's, stored before it is returned. A proposer failure is stored and ends the kind; a
+/// request the token budget cannot hold is not sent.
 async fn exchange(
     ctx: &KindCtx,
     sequence: usize,
@@ -431,8 +503,7 @@ async fn exchange(
     purpose: Purpose,
     messages: &[Message],
     answered: &HashMap<(usize, usize), ExchangeRow>,
-    ordinal: usize,
-    tokens: &mut i64,
+    counters: &Counters,
 ) -> Result<String, Stop> {
     let kind = ctx.target;
     let run_id = &ctx.run.id;
@@ -451,8 +522,13 @@ async fn exchange(
                 error: None,
             },
         );
+        counters.ordinal.fetch_add(1, Ordering::Relaxed);
         return Ok(row.response.clone().unwrap_or_default());
     }
+    let prompt = serde_json::to_string(messages).expect("messages serialize");
+    let reservations =
+        budget::reserve_all(&ctx.budgets, prompt.len()).ok_or(Stop::Budget)?;
+    let ordinal = counters.ordinal.fetch_add(1, Ordering::Relaxed);
     let ask = Ask {
         target: kind,
         sequence,
@@ -469,7 +545,6 @@ async fn exchange(
         r = ctx.proposer.answer(ask) => r,
         _ = ctx.token.cancelled() => return Err(Stop::Cancelled),
     };
-    let prompt = serde_json::to_string(messages).expect("messages serialize");
     let mut row = ExchangeRow {
         run_id: run_id.clone(),
         kind: kind.name().into(),
@@ -496,7 +571,16 @@ async fn exchange(
             row.latency_ms = answer.latency.as_millis() as i64;
             ctx.learner.inner.store.put_exchange(&row).await?;
             let spent = answer.prompt_tokens.unwrap_or(0) + answer.completion_tokens.unwrap_or(0);
-            *tokens += spent;
+            counters.tokens.fetch_add(spent, Ordering::Relaxed);
+            let counted = budget::exchange_tokens(
+                answer.prompt_tokens,
+                answer.completion_tokens,
+                row.prompt.len(),
+                answer.text.len(),
+            );
+            for reservation in reservations {
+                reservation.settle(counted);
+            }
             emit(
                 &ctx.learner,
                 LearnEvent::Exchange {

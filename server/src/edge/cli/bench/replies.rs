@@ -218,6 +218,8 @@ async fn trips(
         joint: false,
         floor: None,
         given: None,
+        parallel: 1,
+        max_tokens: None,
     };
     let run = store
         .create_run(NewRun {
