@@ -1,8 +1,10 @@
 //! The OpenAI-compatible chat-completions client (hosted APIs, OpenRouter, vLLM, Ollama,
 //! llama.cpp): `POST {LLM_BASE_URL}/chat/completions` with the model, the messages and a
 //! temperature; a timeout per request, retries with exponential backoff on 429 and 5xx (waiting
-//! what `Retry-After` says when it says it), a semaphore bounding requests in flight, and the
-//! token usage and latency of every answer. The API key is sent as a bearer header only: it is
+//! what `Retry-After` says when it says it), a bound on requests in flight shared fairly
+//! between users (`LLM_MAX_CONCURRENT` slots, granted as compile slots are: the waiting user
+//! with the fewest requests out first, so one user's experiment cannot take every slot), and
+//! the token usage and latency of every answer. The API key is sent as a bearer header only: it is
 //! kept in an [`ApiKey`] whose `Debug` hides it, and no error message carries it.
 
 use std::sync::{Arc, OnceLock};
@@ -12,7 +14,8 @@ use prometheus_client::encoding::EncodeLabelSet;
 use prometheus_client::metrics::counter::Counter;
 use prometheus_client::metrics::family::Family;
 use serde::{Deserialize, Serialize};
-use tokio::sync::Semaphore;
+
+use crate::guest::compile::fair::FairSlots;
 
 /// One chat message.
 #[derive(Clone, Debug, PartialEq, Eq, Serialize, Deserialize, utoipa::ToSchema)]
@@ -171,11 +174,21 @@ struct Usage {
 }
 
 /// The chat client: one HTTP connection pool, one bound on requests in flight.
-#[derive(Clone, Debug)]
+#[derive(Clone)]
 pub struct ChatClient {
     config: LlmConfig,
     http: reqwest::Client,
-    permits: Arc<Semaphore>,
+    /// Requests in flight, granted fairly between the users asking (the task's user, as
+    /// `fair::as_user` set it).
+    slots: Arc<FairSlots>,
+}
+
+impl std::fmt::Debug for ChatClient {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("ChatClient")
+            .field("config", &self.config)
+            .finish_non_exhaustive()
+    }
 }
 
 /// The longest body excerpt kept in an error.
@@ -191,11 +204,11 @@ impl ChatClient {
                 attempts: 0,
                 message: e.to_string(),
             })?;
-        let permits = Arc::new(Semaphore::new(config.max_concurrent.max(1)));
+        let slots = Arc::new(FairSlots::new(config.max_concurrent.max(1)));
         Ok(ChatClient {
             config,
             http,
-            permits,
+            slots,
         })
     }
 
@@ -212,7 +225,7 @@ impl ChatClient {
 
     /// Sends `messages` and returns the first choice's content, retrying what may pass.
     pub async fn complete(&self, messages: &[Message]) -> Result<Completion, LlmError> {
-        let _permit = self.permits.acquire().await.expect("never closed");
+        let _slot = self.slots.acquire().await;
         let start = Instant::now();
         let body = ChatRequest {
             model: &self.config.model,

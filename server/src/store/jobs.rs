@@ -125,6 +125,14 @@ impl Jobs {
             Jobs::Experiments => "experiments",
         }
     }
+
+    /// The column holding a job's settings (a run's `settings`, an experiment's `spec`).
+    fn settings_column(self) -> &'static str {
+        match self {
+            Jobs::LearningRuns => "settings",
+            Jobs::Experiments => "spec",
+        }
+    }
 }
 
 /// Refuses ([`StoreError::LimitReached`]) when `user_id` already has `cap` jobs of `jobs`
@@ -185,6 +193,34 @@ impl Store {
         .execute(&self.pool)
         .await?;
         Ok(())
+    }
+
+    /// Queues job `id` of `user_id` again with new `settings`, if it stopped at its token
+    /// budget or failed; counted against `cap` in the same `BEGIN IMMEDIATE` transaction. False
+    /// when the job is in no such state.
+    pub async fn requeue_job(
+        &self,
+        jobs: Jobs,
+        user_id: &str,
+        id: &str,
+        settings: &str,
+        cap: Option<usize>,
+    ) -> Result<bool, StoreError> {
+        let mut tx = self.pool.begin_with("BEGIN IMMEDIATE").await?;
+        check_cap(&mut tx, jobs, user_id, cap).await?;
+        let done = sqlx::query(&format!(
+            "UPDATE {} SET state = 'queued', error = NULL, {} = ?, updated_at = {NOW} \
+             WHERE id = ? AND user_id = ? AND state IN ('budget_exhausted', 'failed')",
+            jobs.table(),
+            jobs.settings_column()
+        ))
+        .bind(settings)
+        .bind(id)
+        .bind(user_id)
+        .execute(&mut *tx)
+        .await?;
+        tx.commit().await?;
+        Ok(done.rows_affected() > 0)
     }
 
     /// Marks job `id` of `user_id` cancelled unless it already finished; false when there is

@@ -10,6 +10,7 @@
 //! episode asks nothing twice; a replay serves another experiment's stored answers by key.
 
 use std::collections::BTreeMap;
+use std::sync::Arc;
 use std::time::Instant;
 
 use minijinja::{context, Environment};
@@ -208,6 +209,8 @@ pub struct DirectLlm {
     pub tokens: i64,
     /// Asks so far in this episode (the scripted answers' order).
     ordinal: usize,
+    /// The cell's turn on the CPU, given back while a request waits on the LLM.
+    turn: Option<Arc<super::turns::Turn>>,
 }
 
 impl DirectLlm {
@@ -234,6 +237,7 @@ impl DirectLlm {
             calls: 0,
             tokens: 0,
             ordinal: 0,
+            turn: super::turns::current(),
         }
     }
 
@@ -267,12 +271,16 @@ impl DirectLlm {
             match &self.source {
                 ActionSource::Llm(client) => {
                     let token = self.token.clone();
-                    let asked = self.handle.block_on(async {
+                    let ask = async {
                         tokio::select! {
                             c = client.complete(messages) => Some(c),
                             _ = token.cancelled() => None,
                         }
-                    });
+                    };
+                    let asked = match &self.turn {
+                        Some(turn) => turn.off_cpu_blocking(&self.handle, ask),
+                        None => self.handle.block_on(ask),
+                    };
                     match asked {
                         None => return Err(PolicyError::Cancelled),
                         Some(Ok(c)) => Ok((

@@ -52,6 +52,8 @@ use crate::store::jobs::Jobs;
 use crate::store::StoreError;
 use models::{Models, Shared};
 
+use super::turns;
+
 /// Why a drive or a cell stopped early.
 enum Stop {
     Cancelled,
@@ -364,15 +366,24 @@ impl<'a> Drive<'a> {
     }
 
     async fn run_cells(&self, jobs: Option<usize>) -> Result<(), Stop> {
+        // Every cell at once, `jobs` of them on the CPU: a cell waiting on the LLM gives its
+        // turn back (`turns`).
         let jobs = jobs.unwrap_or(self.spec.jobs).max(1);
         let cells = self.spec.cells();
         let total = cells.len();
+        let slots = Arc::new(tokio::sync::Semaphore::new(jobs));
+        let slots = &slots;
         let results: Vec<(Cell, Result<(), Stop>)> = stream::iter(cells)
             .map(|cell| async move {
-                let result = self.run_cell(&cell).await;
+                let owner = self.user().to_string();
+                let result = crate::guest::compile::fair::as_user(
+                    owner,
+                    turns::on_cpu(slots, self.run_cell(&cell)),
+                )
+                .await;
                 (cell, result)
             })
-            .buffer_unordered(jobs)
+            .buffer_unordered(total.max(1))
             .collect()
             .await;
         let mut failures = Vec::new();

@@ -27,6 +27,7 @@ pub mod outputs;
 pub mod policy;
 pub mod results;
 pub mod spec;
+mod turns;
 
 use std::collections::{BTreeMap, HashMap};
 use std::path::PathBuf;

@@ -11,6 +11,7 @@ use super::{
 };
 use crate::llm::Script;
 use crate::logic::tree::{self, Target};
+use crate::store::jobs::Jobs;
 use crate::store::learning::{NewRun, RunRow};
 
 impl Learner {
@@ -262,6 +263,64 @@ fn describe(joint: bool, given: &Option<String>) -> String {
         (true, _) => "the four kinds jointly, from episodes without states".into(),
         (false, Some(g)) => format!("kinds from episodes without states, the others from {g}"),
         (false, None) => "each kind from episodes with their states".into(),
+    }
+}
+
+impl Learner {
+    /// Queues run `run_id` of `user_id` again after it stopped at its token budget (or
+    /// failed), with `max_tokens` as its new budget when given (it must then exceed what the
+    /// run has spent). `None`: no such run. The caller drives it.
+    pub async fn resume_with(
+        &self,
+        user_id: &str,
+        run_id: &str,
+        max_tokens: Option<i64>,
+        max_active: Option<usize>,
+    ) -> Result<Option<RunRow>, LearnError> {
+        let store = &self.inner.store;
+        let Some(run) = store.run(user_id, run_id).await? else {
+            return Ok(None);
+        };
+        if !matches!(run.state, RunState::BudgetExhausted | RunState::Failed) {
+            return Err(LearnError::Busy(format!(
+                "run {run_id} is {}; only a run stopped at its budget or by a failure resumes",
+                run.state
+            )));
+        }
+        let mut settings = parse_settings(&run)?;
+        if let Some(max) = max_tokens {
+            check_speed(settings.parallel, Some(max))?;
+            let spent: i64 = store
+                .exchanges(&run.id, None)
+                .await?
+                .into_iter()
+                .filter(|e| e.response.is_some())
+                .map(|e| {
+                    let (p, c) = super::budget::exchange_tokens(
+                        e.prompt_tokens,
+                        e.completion_tokens,
+                        e.prompt.len(),
+                        e.response.map_or(0, |r| r.len()),
+                    );
+                    p + c
+                })
+                .sum();
+            if max <= spent {
+                return Err(LearnError::Invalid(
+                    "max_tokens",
+                    format!("the run has spent {spent} tokens; a budget to go on must exceed it, not {max}"),
+                ));
+            }
+            settings.max_tokens = Some(max);
+        }
+        let json = serde_json::to_string(&settings).expect("settings serialize");
+        if !store
+            .requeue_job(Jobs::LearningRuns, user_id, run_id, &json, max_active)
+            .await?
+        {
+            return Err(LearnError::Busy(format!("run {run_id} changed state meanwhile")));
+        }
+        Ok(store.run(user_id, run_id).await?)
     }
 }
 

@@ -144,9 +144,15 @@ pub fn learn(args: LearnArgs) -> anyhow::Result<()> {
         let learner = learner(store.clone(), &registry, &programs)?;
         let run_id = match &args.resume {
             Some(id) => {
-                store.run(&user.id, id).await?.ok_or_else(|| {
+                let run = store.run(&user.id, id).await?.ok_or_else(|| {
                     anyhow!("no learning run {id} in {}", config.data_dir.display())
                 })?;
+                // A run stopped at its budget goes on with the larger one given.
+                if run.state == RunState::BudgetExhausted || args.max_tokens.is_some() {
+                    learner
+                        .resume_with(&user.id, id, args.max_tokens, None)
+                        .await?;
+                }
                 id.clone()
             }
             None => {

@@ -150,6 +150,44 @@ pub async fn exchanges(
     Ok(Json(ExchangeList { exchanges }))
 }
 
+/// `POST /v1/learning-runs/{id}/resume`.
+#[derive(Serialize, Deserialize, ToSchema)]
+#[serde(deny_unknown_fields)]
+pub struct ResumeRequest {
+    /// The run's new token budget (it must exceed what the run has spent); the run's own when
+    /// absent.
+    #[serde(default)]
+    pub max_tokens: Option<i64>,
+}
+
+/// Resume a run that stopped at its token budget (state `budget_exhausted`) or by a failure,
+/// optionally with a larger budget: it goes on from where it stopped, every answered exchange
+/// reused, never asked again.
+#[utoipa::path(post, operation_id = "resume_learning_run", path = "/v1/learning-runs/{id}/resume", tag = "learning", params(("id" = String, Path)), request_body = ResumeRequest,
+    responses((status = 202, description = "The run (state `queued`)", body = RunSummary), (status = 404, description = "Not found (or not yours)", body = ErrorBody), (status = 409, description = "Conflicts with the resource's state", body = ErrorBody),
+              (status = 422, description = "A well-formed request that cannot apply", body = ErrorBody), (status = 429, description = "A rate or a cap exceeded", body = ErrorBody)))]
+pub async fn resume(
+    State(state): State<AppState>,
+    caller: Caller,
+    Path(id): Path<String>,
+    ApiJson(request): ApiJson<ResumeRequest>,
+) -> Result<(StatusCode, Json<RunSummary>), ApiError> {
+    let user = &caller.0;
+    let cap = Some(state.limits.caps.runs);
+    state
+        .learner
+        .resume_with(&user.id, &id, request.max_tokens, cap)
+        .await?
+        .ok_or_else(|| ApiError::not_found("learning run", &id))?;
+    spawn_drive(state.learner.clone(), id.clone());
+    let summary = state
+        .learner
+        .status(&user.id, &id)
+        .await?
+        .ok_or_else(|| ApiError::not_found("learning run", &id))?;
+    Ok((StatusCode::ACCEPTED, Json(summary)))
+}
+
 /// Cancel a run (a finished run stays as it is: 409).
 #[utoipa::path(post, operation_id = "cancel_learning_run", path = "/v1/learning-runs/{id}/cancel", tag = "learning", params(("id" = String, Path)),
     responses((status = 200, description = "The run", body = RunSummary), (status = 404, description = "Not found (or not yours)", body = ErrorBody), (status = 409, description = "Conflicts with the resource's state", body = ErrorBody)))]

@@ -106,6 +106,7 @@ fn api() -> (Router<AppState>, utoipa::openapi::OpenApi) {
         .routes(routes!(learning::nodes))
         .routes(routes!(learning::exchanges))
         .routes(routes!(learning::cancel))
+        .routes(routes!(learning::resume))
         .routes(routes!(learning::events))
         .routes(routes!(learning::assemble, learning::model_sets))
         .routes(routes!(learning::model_set))

@@ -1,7 +1,8 @@
 //! Compile slots shared fairly between users: a free slot goes to the waiting user with the
 //! fewest compiles running, among equals the one served least recently (round robin), so one
 //! user's queue of compiles cannot hold another user's first compile behind it; each user's own
-//! compiles start in the order they asked.
+//! compiles start in the order they asked. The LLM client grants its requests in flight with
+//! the same [`FairSlots`] (`llm::client`), for the same user.
 //!
 //! Who is compiling is a task-local ([`as_user`]) set by the request or the run that compiles,
 //! so the programs' build path needs no user parameter; compiles outside one share the empty
@@ -162,7 +163,7 @@ impl FairSlots {
         // A sender is dropped only after sending, or with the state, which `self` keeps alive.
         assert!(
             granted.is_ok(),
-            "a compile slot's waiter was dropped unanswered"
+            "a slot's waiter was dropped unanswered"
         );
         waiter.receiver = None;
         Slot {

@@ -359,7 +359,9 @@ impl Drive<'_> {
                     id
                 }
             };
-            let summary = self.learn_to_end(&run_id).await?;
+            // Learning waits on the LLM: off the cell's CPU turn (its compiles take compile
+            // slots of their own).
+            let summary = super::turns::off_cpu(self.learn_to_end(&run_id)).await?;
             self.x.emit(ExperimentEvent::Learning {
                 experiment_id: self.id().to_string(),
                 domain: domain.to_string(),
