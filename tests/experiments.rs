@@ -320,6 +320,8 @@ fn request(domains: &[&str], methods: &[&str], seeds: usize, episodes: usize) ->
         budget: None,
         smoothing: None,
         jobs: None,
+        parallel: None,
+        max_tokens: None,
         demos: None,
     }
 }

@@ -1,7 +1,8 @@
 //! A fake LLM: a real HTTP server on loopback speaking the chat-completions protocol
 //! (`POST /v1/chat/completions`), serving scripted behaviours in order (or computing each answer
-//! from the request, `Behaviour::Respond`), recording every request. It runs on its own thread
-//! and runtime, so it keeps answering while a test blocks on a child process.
+//! from the request, `Behaviour::Respond`), recording every request and the most it held at
+//! once ([`FakeLlm::peak`]). It runs on its own thread and runtime, so it keeps answering while a
+//! test blocks on a child process.
 
 use std::sync::{Arc, Mutex};
 use std::time::Duration;
@@ -15,8 +16,12 @@ use axum::{Json, Router};
 /// What the fake does for one request.
 #[derive(Clone, Debug)]
 pub enum Behaviour {
-    /// Answer with this content (after an optional delay).
+    /// Answer with this content (after an optional delay), reporting 100 prompt and 50
+    /// completion tokens.
     Reply { text: String, delay: Duration },
+    /// As `Reply`, reporting tokens as an endpoint whose tokenizer makes a token of every 4
+    /// characters would: of the messages' contents, and of the reply.
+    Measured { text: String, delay: Duration },
     /// Answer with an HTTP error status and optional `Retry-After` seconds.
     Status {
         status: u16,
@@ -85,6 +90,27 @@ struct Shared {
     script: Vec<Behaviour>,
     then: Option<Behaviour>,
     seen: Vec<Seen>,
+    /// Requests being answered now, and the most at once.
+    in_flight: usize,
+    peak: usize,
+}
+
+/// Counts a request in flight until it is answered (or its client goes away).
+struct InFlight(Arc<Mutex<Shared>>);
+
+impl InFlight {
+    fn new(shared: &Arc<Mutex<Shared>>) -> InFlight {
+        let mut s = shared.lock().unwrap();
+        s.in_flight += 1;
+        s.peak = s.peak.max(s.in_flight);
+        InFlight(shared.clone())
+    }
+}
+
+impl Drop for InFlight {
+    fn drop(&mut self) {
+        self.0.lock().unwrap().in_flight -= 1;
+    }
 }
 
 /// The running fake.
@@ -100,7 +126,7 @@ impl FakeLlm {
         let shared = Arc::new(Mutex::new(Shared {
             script: script.into_iter().rev().collect(),
             then,
-            seen: Vec::new(),
+            ..Shared::default()
         }));
         let app = Router::new()
             .route("/v1/chat/completions", post(answer))
@@ -128,6 +154,11 @@ impl FakeLlm {
     pub fn seen(&self) -> Vec<Seen> {
         self.shared.lock().unwrap().seen.clone()
     }
+
+    /// The most requests the fake was answering at once.
+    pub fn peak(&self) -> usize {
+        self.shared.lock().unwrap().peak
+    }
 }
 
 async fn answer(
@@ -135,6 +166,7 @@ async fn answer(
     headers: HeaderMap,
     Json(body): Json<serde_json::Value>,
 ) -> Response {
+    let _in_flight = InFlight::new(&shared);
     let behaviour = {
         let mut s = shared.lock().unwrap();
         let seen = Seen {
@@ -164,17 +196,33 @@ async fn answer(
         }
         other => other,
     };
+    let completion = |text: String, prompt: usize, completion: usize| {
+        Json(serde_json::json!({
+            "id": "chatcmpl-fake",
+            "object": "chat.completion",
+            "model": "fake-model",
+            "choices": [{"index": 0, "message": {"role": "assistant", "content": text}, "finish_reason": "stop"}],
+            "usage": {"prompt_tokens": prompt, "completion_tokens": completion, "total_tokens": prompt + completion},
+        }))
+        .into_response()
+    };
     match behaviour {
         Some(Behaviour::Reply { text, delay }) => {
             tokio::time::sleep(delay).await;
-            Json(serde_json::json!({
-                "id": "chatcmpl-fake",
-                "object": "chat.completion",
-                "model": "fake-model",
-                "choices": [{"index": 0, "message": {"role": "assistant", "content": text}, "finish_reason": "stop"}],
-                "usage": {"prompt_tokens": 100, "completion_tokens": 50, "total_tokens": 150},
-            }))
-            .into_response()
+            completion(text, 100, 50)
+        }
+        Some(Behaviour::Measured { text, delay }) => {
+            tokio::time::sleep(delay).await;
+            let chars: usize = body["messages"]
+                .as_array()
+                .map(|m| {
+                    m.iter()
+                        .map(|m| m["content"].as_str().map_or(0, str::len))
+                        .sum()
+                })
+                .unwrap_or(0);
+            let reply = text.len().div_ceil(4);
+            completion(text, chars.div_ceil(4), reply)
         }
         Some(Behaviour::Status {
             status,

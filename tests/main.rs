@@ -22,4 +22,5 @@ mod own_domain;
 mod planning;
 mod reply_corpus;
 mod sandbox;
+mod speed;
 mod support;

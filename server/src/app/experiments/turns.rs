@@ -90,8 +90,10 @@ mod tests {
     #[tokio::test]
     async fn cells_waiting_off_the_cpu_let_others_work() {
         let slots = Arc::new(Semaphore::new(1));
-        let (working, most_working) = (Arc::new(AtomicUsize::new(0)), Arc::new(AtomicUsize::new(0)));
-        let (waiting, most_waiting) = (Arc::new(AtomicUsize::new(0)), Arc::new(AtomicUsize::new(0)));
+        let (working, most_working) =
+            (Arc::new(AtomicUsize::new(0)), Arc::new(AtomicUsize::new(0)));
+        let (waiting, most_waiting) =
+            (Arc::new(AtomicUsize::new(0)), Arc::new(AtomicUsize::new(0)));
         let cells = (0..4).map(|_| {
             let slots = slots.clone();
             let (working, most_working) = (working.clone(), most_working.clone());
@@ -114,7 +116,15 @@ mod tests {
             }
         });
         futures_util::future::join_all(cells).await;
-        assert_eq!(most_working.load(Ordering::SeqCst), 1, "one cell on the CPU at a time");
-        assert_eq!(most_waiting.load(Ordering::SeqCst), 4, "every cell waits at once");
+        assert_eq!(
+            most_working.load(Ordering::SeqCst),
+            1,
+            "one cell on the CPU at a time"
+        );
+        assert_eq!(
+            most_waiting.load(Ordering::SeqCst),
+            4,
+            "every cell waits at once"
+        );
     }
 }

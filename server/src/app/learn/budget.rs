@@ -4,15 +4,18 @@
 //! together; one whose estimate would pass it is not sent, and the work stops in the state
 //! `budget_exhausted`, resumable with a larger budget.
 //!
-//! The estimate of a request is its prompt's characters ÷ 4 (a common rule of thumb for
-//! English and code) plus the mean completion of the answers counted so far. An answer is
-//! counted by the tokens the endpoint reports, or, when it reports none, by the same
-//! characters ÷ 4 rule on its prompt and reply ([`exchange_tokens`]), so a resumed budget
-//! counts the stored exchanges exactly as the live one did.
+//! The estimate of a request is its prompt's characters at the endpoint's own rate (the prompt
+//! tokens it reported per character so far; 4 characters a token, a common rule of thumb for
+//! English and code, before the first answer) plus the mean completion so far. An answer is
+//! counted by the tokens the endpoint reports, or, when it reports none, by the same 4
+//! characters a token on its prompt and reply ([`exchange_tokens`]), so a resumed budget counts
+//! the stored exchanges exactly as the live one did.
 
 use std::sync::Arc;
 
 use parking_lot::Mutex;
+
+use crate::store::learning::ExchangeRow;
 
 /// Characters per token of the estimate.
 const CHARS_PER_TOKEN: usize = 4;
@@ -26,12 +29,24 @@ pub fn exchange_tokens(
     reply_chars: usize,
 ) -> (i64, i64) {
     match (prompt_tokens, completion_tokens) {
-        (None, None) => (
-            estimate(prompt_chars),
-            estimate(reply_chars),
-        ),
+        (None, None) => (estimate(prompt_chars), estimate(reply_chars)),
         (p, c) => (p.unwrap_or(0), c.unwrap_or(0)),
     }
+}
+
+/// What the answered exchanges among `rows` spent, as a budget counts them: each one's
+/// `(prompt, completion)` tokens and its prompt's characters.
+pub fn answered(rows: &[ExchangeRow]) -> impl Iterator<Item = ((i64, i64), usize)> + '_ {
+    rows.iter().filter_map(|e| {
+        let reply = e.response.as_ref()?;
+        let tokens = exchange_tokens(
+            e.prompt_tokens,
+            e.completion_tokens,
+            e.prompt.len(),
+            reply.len(),
+        );
+        Some((tokens, e.prompt.len()))
+    })
 }
 
 fn estimate(chars: usize) -> i64 {
@@ -51,16 +66,43 @@ struct Spent {
     reserved: i64,
     completions: i64,
     answers: i64,
+    /// Prompt tokens counted and their prompts' characters: the endpoint's rate.
+    prompt_tokens: i64,
+    prompt_chars: i64,
+}
+
+impl Spent {
+    fn count(&mut self, (prompt, completion): (i64, i64), prompt_chars: usize) {
+        self.tokens += prompt + completion;
+        self.completions += completion;
+        self.answers += 1;
+        self.prompt_tokens += prompt;
+        self.prompt_chars += prompt_chars as i64;
+    }
+
+    fn estimate(&self, prompt_chars: usize) -> i64 {
+        let prompt = match (self.prompt_tokens, self.prompt_chars) {
+            (t, c) if t > 0 && c > 0 => (prompt_chars as f64 * t as f64 / c as f64).ceil() as i64,
+            _ => estimate(prompt_chars),
+        };
+        let completion = match self.answers {
+            0 => 0,
+            n => self.completions / n,
+        };
+        prompt + completion
+    }
 }
 
 impl TokenBudget {
-    /// A budget of `limit` tokens of which the `(prompt, completion)` pairs in `spent` are gone.
-    pub fn new(limit: i64, spent: impl IntoIterator<Item = (i64, i64)>) -> Arc<TokenBudget> {
+    /// A budget of `limit` tokens of which the answers in `spent` (`(prompt, completion)`
+    /// tokens and the prompt's characters) are gone.
+    pub fn new(
+        limit: i64,
+        spent: impl IntoIterator<Item = ((i64, i64), usize)>,
+    ) -> Arc<TokenBudget> {
         let mut state = Spent::default();
-        for (prompt, completion) in spent {
-            state.tokens += prompt + completion;
-            state.completions += completion;
-            state.answers += 1;
+        for (tokens, chars) in spent {
+            state.count(tokens, chars);
         }
         Arc::new(TokenBudget {
             limit,
@@ -81,11 +123,7 @@ impl TokenBudget {
     /// when spending it would pass the limit.
     pub fn reserve(self: &Arc<Self>, prompt_chars: usize) -> Option<Reservation> {
         let mut state = self.state.lock();
-        let completion = match state.answers {
-            0 => 0,
-            n => state.completions / n,
-        };
-        let tokens = estimate(prompt_chars) + completion;
+        let tokens = state.estimate(prompt_chars);
         if state.tokens + state.reserved + tokens > self.limit {
             return None;
         }
@@ -93,6 +131,7 @@ impl TokenBudget {
         Some(Reservation {
             budget: self.clone(),
             tokens,
+            prompt_chars,
         })
     }
 }
@@ -102,15 +141,13 @@ impl TokenBudget {
 pub struct Reservation {
     budget: Arc<TokenBudget>,
     tokens: i64,
+    prompt_chars: usize,
 }
 
 impl Reservation {
     /// The answer spent `(prompt, completion)` tokens.
-    pub fn settle(self, (prompt, completion): (i64, i64)) {
-        let mut state = self.budget.state.lock();
-        state.tokens += prompt + completion;
-        state.completions += completion;
-        state.answers += 1;
+    pub fn settle(self, spent: (i64, i64)) {
+        self.budget.state.lock().count(spent, self.prompt_chars);
     }
 }
 
@@ -147,8 +184,19 @@ mod tests {
     fn an_answer_without_usage_is_counted_by_its_characters() {
         assert_eq!(exchange_tokens(None, None, 401, 8), (101, 2));
         assert_eq!(exchange_tokens(Some(7), None, 401, 8), (7, 0));
-        let budget = TokenBudget::new(10, [(3, 4), (1, 2)]);
+        let budget = TokenBudget::new(10, [((3, 4), 12), ((1, 2), 4)]);
         assert_eq!(budget.spent(), 10);
-        assert!(budget.reserve(0).is_none(), "the mean completion alone passes it");
+        assert!(
+            budget.reserve(0).is_none(),
+            "the mean completion alone passes it"
+        );
+    }
+
+    #[test]
+    fn prompts_are_estimated_at_the_endpoints_own_rate() {
+        // 100 prompt tokens for 4000 characters: 1 a 40, not 1 a 4.
+        let budget = TokenBudget::new(1000, [((100, 50), 4000)]);
+        let r = budget.reserve(4000).expect("150 of the 850 left");
+        assert_eq!(r.tokens, 150);
     }
 }

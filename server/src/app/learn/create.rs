@@ -290,20 +290,9 @@ impl Learner {
         let mut settings = parse_settings(&run)?;
         if let Some(max) = max_tokens {
             check_speed(settings.parallel, Some(max))?;
-            let spent: i64 = store
-                .exchanges(&run.id, None)
-                .await?
-                .into_iter()
-                .filter(|e| e.response.is_some())
-                .map(|e| {
-                    let (p, c) = super::budget::exchange_tokens(
-                        e.prompt_tokens,
-                        e.completion_tokens,
-                        e.prompt.len(),
-                        e.response.map_or(0, |r| r.len()),
-                    );
-                    p + c
-                })
+            let exchanges = store.exchanges(&run.id, None).await?;
+            let spent: i64 = super::budget::answered(&exchanges)
+                .map(|((p, c), _)| p + c)
                 .sum();
             if max <= spent {
                 return Err(LearnError::Invalid(
@@ -318,7 +307,9 @@ impl Learner {
             .requeue_job(Jobs::LearningRuns, user_id, run_id, &json, max_active)
             .await?
         {
-            return Err(LearnError::Busy(format!("run {run_id} changed state meanwhile")));
+            return Err(LearnError::Busy(format!(
+                "run {run_id} changed state meanwhile"
+            )));
         }
         Ok(store.run(user_id, run_id).await?)
     }

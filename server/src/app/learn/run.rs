@@ -275,15 +275,7 @@ async fn drive_registered(
     let mut budgets = shared.to_vec();
     if let Some(limit) = settings.max_tokens {
         let exchanges = store.exchanges(&run.id, None).await?;
-        let spent = exchanges.into_iter().filter(|e| e.response.is_some()).map(|e| {
-            budget::exchange_tokens(
-                e.prompt_tokens,
-                e.completion_tokens,
-                e.prompt.len(),
-                e.response.map_or(0, |r| r.len()),
-            )
-        });
-        budgets.push(TokenBudget::new(limit, spent));
+        budgets.push(TokenBudget::new(limit, budget::answered(&exchanges)));
     }
     let mut tasks = tokio::task::JoinSet::new();
     for target in targets {

@@ -161,10 +161,7 @@ impl FairSlots {
         };
         let granted = waiter.receiver.as_mut().expect("set above").await;
         // A sender is dropped only after sending, or with the state, which `self` keeps alive.
-        assert!(
-            granted.is_ok(),
-            "a slot's waiter was dropped unanswered"
-        );
+        assert!(granted.is_ok(), "a slot's waiter was dropped unanswered");
         waiter.receiver = None;
         Slot {
             state: self.state.clone(),

@@ -195,7 +195,10 @@ impl Tree {
         let free: Vec<&Node> = refinable.iter().copied().filter(|n| out(n) == 0).collect();
         let (arms, params): (Vec<&Node>, Vec<(f64, f64)>) = if free.is_empty() {
             let lied = |n: &Node| (n.alpha, n.beta + self.smoothing * out(n) as f64);
-            (refinable.clone(), refinable.iter().map(|n| lied(n)).collect())
+            (
+                refinable.clone(),
+                refinable.iter().map(|n| lied(n)).collect(),
+            )
         } else {
             let params = free.iter().map(|n| (n.alpha, n.beta)).collect();
             (free, params)
@@ -353,7 +356,11 @@ mod tests {
             let mut a = ChaCha8Rng::seed_from_u64(seed);
             let mut b = ChaCha8Rng::seed_from_u64(seed);
             assert_eq!(tree.next(&mut a), tree.next_with_pending(&mut b, &[]));
-            assert_eq!(a.random::<u64>(), b.random::<u64>(), "the same draws were taken");
+            assert_eq!(
+                a.random::<u64>(),
+                b.random::<u64>(),
+                "the same draws were taken"
+            );
         }
     }
 

@@ -417,7 +417,10 @@ async fn build_node(
     let (mut reasks, mut fixes) = (0, 0);
     loop {
         let attempt = built.attempts;
-        let text = exchange(ctx, sequence, attempt, purpose, &messages, answered, counters).await?;
+        let text = exchange(
+            ctx, sequence, attempt, purpose, &messages, answered, counters,
+        )
+        .await?;
         built.attempts += 1;
         let reading = read_reply(ctx, text.clone(), sequence, attempt).await?;
         let proposal = match reading.proposal {
@@ -526,8 +529,7 @@ async fn exchange(
         return Ok(row.response.clone().unwrap_or_default());
     }
     let prompt = serde_json::to_string(messages).expect("messages serialize");
-    let reservations =
-        budget::reserve_all(&ctx.budgets, prompt.len()).ok_or(Stop::Budget)?;
+    let reservations = budget::reserve_all(&ctx.budgets, prompt.len()).ok_or(Stop::Budget)?;
     let ordinal = counters.ordinal.fetch_add(1, Ordering::Relaxed);
     let ask = Ask {
         target: kind,

@@ -1,0 +1,408 @@
+//! Learning at the LLM's speed, against the fake chat-completions server with a delay:
+//! candidates of a kind in flight at once (`parallel`), the trees they make (the same for the
+//! same replies, however the replies arrive), token budgets that stop a run in its own state
+//! and resume it, and the LLM's request slots shared fairly between users.
+
+use std::collections::hash_map::DefaultHasher;
+use std::hash::{Hash, Hasher};
+use std::time::{Duration, Instant};
+
+use guest_sdk::ModelKind;
+use pomdp_coder::app::learn::{Learner, ProposerSpec, RunSummary};
+use pomdp_coder::llm::Message;
+use pomdp_coder::store::jobs::RunState;
+use pomdp_coder::store::learning::NodeRow;
+
+use crate::fake_llm::{Behaviour, FakeLlm, Responder};
+use crate::learning::{client, learner, reply, request, WRONG_OBSERVATION};
+
+/// Three wrong observation models of different coverage (each deterministic): the true side,
+/// the other side, always left.
+const CANDIDATES: [&str; 3] = [
+    WRONG_OBSERVATION,
+    "fn observation_func(next_state: &State, action: Action, _rng: &mut Rng) -> Observation {
+    match action {
+        Action::Listen if next_state.tiger_location == 0 => Observation::HearRight,
+        Action::Listen => Observation::HearLeft,
+        _ => Observation::None,
+    }
+}
+",
+    "fn observation_func(_next_state: &State, action: Action, _rng: &mut Rng) -> Observation {
+    match action {
+        Action::Listen => Observation::HearLeft,
+        _ => Observation::None,
+    }
+}
+",
+];
+
+fn digest(text: &str) -> u64 {
+    let mut h = DefaultHasher::new();
+    text.hash(&mut h);
+    h.finish()
+}
+
+/// A fake whose reply is one of [`CANDIDATES`], chosen by the prompt alone, after `delay` plus
+/// up to `jitter` chosen by the prompt too (so replies arrive out of the order they were asked).
+fn candidates_fake(delay: Duration, jitter: u64) -> FakeLlm {
+    FakeLlm::start(
+        vec![],
+        Some(Behaviour::Respond(Responder::new(move |seen| {
+            let d = digest(&seen.last_message());
+            Behaviour::Reply {
+                text: reply("A guess.", CANDIDATES[(d % 3) as usize]),
+                delay: delay + Duration::from_millis(if jitter == 0 { 0 } else { d % jitter }),
+            }
+        }))),
+    )
+}
+
+/// A node as a replay must reproduce it: sequence, parent, coverage, Beta, source.
+type Shape = (i64, Option<i64>, Option<f64>, f64, f64, Option<String>);
+
+/// A tree as the store holds it.
+fn tree_of(nodes: &[NodeRow]) -> Vec<Shape> {
+    nodes
+        .iter()
+        .map(|n| {
+            (
+                n.sequence,
+                n.parent,
+                n.coverage,
+                n.alpha,
+                n.beta,
+                n.source.clone(),
+            )
+        })
+        .collect()
+}
+
+async fn run_to_end(
+    learner: &Learner,
+    user: &str,
+    request: pomdp_coder::app::learn::RunRequest,
+) -> RunSummary {
+    let run = learner.create_run(user, request).await.unwrap();
+    learner.drive(&run.id).await.unwrap()
+}
+
+#[tokio::test]
+async fn parallel_proposals_hold_k_requests_in_flight_and_refine_distinct_parents() {
+    let delay = Duration::from_millis(300);
+    let mut walls = Vec::new();
+    let mut trees = Vec::new();
+    for parallel in [1, 4] {
+        let fake = candidates_fake(delay, 0);
+        let mut c = pomdp_coder::llm::LlmConfig::new(&fake.base_url, "fake-model");
+        c.max_concurrent = 8;
+        let llm = std::sync::Arc::new(pomdp_coder::llm::ChatClient::new(c).unwrap());
+        let (learner, user, ds) = learner("tiger", Some(llm)).await;
+        let mut r = request(&ds, ModelKind::Observation, ProposerSpec::Openai, 11);
+        r.parallel = Some(parallel);
+        let start = Instant::now();
+        let summary = run_to_end(&learner, &user, r).await;
+        walls.push(start.elapsed());
+        assert_eq!(summary.state, RunState::Succeeded, "{:?}", summary.error);
+        assert_eq!(
+            fake.peak(),
+            parallel,
+            "the most requests the endpoint held at once"
+        );
+        let nodes = learner.store().nodes(&summary.id, None).await.unwrap();
+        // The first node and 11 refinements, in a stable order, one exchange each.
+        let sequences: Vec<i64> = nodes.iter().map(|n| n.sequence).collect();
+        assert_eq!(sequences, (0..12).collect::<Vec<i64>>());
+        assert_eq!(fake.seen().len(), 12);
+        trees.push(nodes);
+    }
+    // The rule: node n is chosen from the nodes before n − 3 with the 3 after them in flight,
+    // and never refines a parent that has a child in flight while another node has none.
+    let nodes = &trees[1];
+    let initial: Vec<Option<i64>> = nodes[..4].iter().map(|n| n.parent).collect();
+    assert_eq!(
+        initial, [None; 4],
+        "the first 4 go out at once, all fresh proposals"
+    );
+    for n in 4..nodes.len() {
+        let known = n - 3;
+        let out: Vec<i64> = nodes[known..n].iter().filter_map(|x| x.parent).collect();
+        let free = (0..known as i64).any(|p| !out.contains(&p));
+        let parent = nodes[n].parent.expect("a refinement");
+        assert!(parent < known as i64, "node {n} refines a node it knew");
+        if free {
+            assert!(
+                !out.contains(&parent),
+                "node {n} refines {parent}, which has a child in flight, while a node had none"
+            );
+        }
+    }
+    eprintln!(
+        "12 nodes at 300 ms a reply: sequential {:?}, parallel 4 {:?} ({:.2} of it)",
+        walls[0],
+        walls[1],
+        walls[1].as_secs_f64() / walls[0].as_secs_f64()
+    );
+    assert!(
+        walls[1] < walls[0] / 2,
+        "four in flight take {:?}, one at a time {:?}",
+        walls[1],
+        walls[0]
+    );
+}
+
+#[tokio::test]
+async fn trees_depend_on_the_replies_alone_and_parallel_one_replays_the_sequential_loop() {
+    // Replies arrive out of order: each waits up to 40 ms, by its prompt.
+    let fake = candidates_fake(Duration::ZERO, 40);
+    let (learner, user, ds) = learner("tiger", Some(client(&fake, Duration::from_secs(30)))).await;
+    let store = learner.store().clone();
+    let nodes = |id: String| {
+        let store = store.clone();
+        async move { store.nodes(&id, None).await.unwrap() }
+    };
+    let replay = |id: &str, parallel: Option<usize>| {
+        let mut r = request(
+            &ds,
+            ModelKind::Observation,
+            ProposerSpec::Replay(id.into()),
+            0,
+        );
+        (r.dataset_id, r.budget, r.seed, r.kinds) = (None, None, None, None);
+        r.parallel = parallel;
+        r
+    };
+
+    // The paper's sequential loop, and its replay with `parallel: 1` said out loud.
+    let sequential = run_to_end(
+        &learner,
+        &user,
+        request(&ds, ModelKind::Observation, ProposerSpec::Openai, 8),
+    )
+    .await;
+    assert_eq!(sequential.settings.parallel, 1);
+    let again = run_to_end(&learner, &user, replay(&sequential.id, Some(1))).await;
+    assert_eq!(again.state, RunState::Succeeded, "{:?}", again.error);
+    let seq_tree = tree_of(&nodes(sequential.id.clone()).await);
+    assert_eq!(tree_of(&nodes(again.id).await), seq_tree);
+    let sources: std::collections::BTreeSet<_> = seq_tree.iter().map(|n| n.5.clone()).collect();
+    assert!(
+        sources.len() > 1,
+        "the replies differ, so the tree has choices to make"
+    );
+
+    // Three in flight, twice live (replies arriving in other orders) and once replayed: one tree.
+    let mut parallel = request(&ds, ModelKind::Observation, ProposerSpec::Openai, 8);
+    parallel.parallel = Some(3);
+    let first = run_to_end(&learner, &user, parallel.clone()).await;
+    let second = run_to_end(&learner, &user, parallel).await;
+    let replayed = run_to_end(&learner, &user, replay(&first.id, None)).await;
+    assert_eq!(replayed.state, RunState::Succeeded, "{:?}", replayed.error);
+    assert_eq!(
+        replayed.settings.parallel, 3,
+        "a replay keeps the replayed run's"
+    );
+    let tree = tree_of(&nodes(first.id.clone()).await);
+    assert_eq!(tree.len(), 9);
+    assert_eq!(tree_of(&nodes(second.id).await), tree);
+    assert_eq!(tree_of(&nodes(replayed.id).await), tree);
+    // Replaying it one at a time asks other prompts than the ones it recorded: refused.
+    let one = run_to_end(&learner, &user, replay(&first.id, Some(1))).await;
+    assert_eq!(one.state, RunState::Failed);
+}
+
+#[tokio::test]
+async fn a_token_budget_stops_a_run_in_its_own_state_and_a_larger_one_finishes_it() {
+    let fake = FakeLlm::start(
+        vec![],
+        Some(Behaviour::Measured {
+            text: reply("Listening reveals the tiger.", WRONG_OBSERVATION),
+            delay: Duration::from_millis(20),
+        }),
+    );
+    let (learner, user, ds) = learner("tiger", Some(client(&fake, Duration::from_secs(30)))).await;
+    let mut r = request(&ds, ModelKind::Observation, ProposerSpec::Openai, 7);
+    r.parallel = Some(2);
+    r.max_tokens = Some(0);
+    let refused = learner.create_run(&user, r.clone()).await.unwrap_err();
+    assert!(refused.to_string().contains("max_tokens"), "{refused}");
+
+    // What one exchange costs here, from a run without a budget.
+    let free = run_to_end(
+        &learner,
+        &user,
+        request(&ds, ModelKind::Observation, ProposerSpec::Openai, 0),
+    )
+    .await;
+    let one = free.kinds[&pomdp_coder::logic::tree::Target::Kind(ModelKind::Observation)].tokens;
+    assert!(
+        one > 500,
+        "a prompt of Tiger's samples is long: {one} tokens"
+    );
+    let asked_before = fake.seen().len();
+
+    // Room for about three and a half exchanges of eight.
+    r.max_tokens = Some(one * 7 / 2);
+    let stopped = run_to_end(&learner, &user, r).await;
+    assert_eq!(
+        stopped.state,
+        RunState::BudgetExhausted,
+        "{:?}",
+        stopped.error
+    );
+    assert!(stopped
+        .error
+        .as_deref()
+        .unwrap_or("")
+        .contains("max_tokens"));
+    let kind = &stopped.kinds[&pomdp_coder::logic::tree::Target::Kind(ModelKind::Observation)];
+    assert_eq!(kind.state, RunState::BudgetExhausted);
+    assert!(
+        kind.tokens <= one * 7 / 2,
+        "{} spent of {}",
+        kind.tokens,
+        one * 7 / 2
+    );
+    let exchanges = learner.store().exchanges(&stopped.id, None).await.unwrap();
+    assert!(
+        (2..8).contains(&exchanges.len()),
+        "{} exchanges",
+        exchanges.len()
+    );
+    assert_eq!(
+        fake.seen().len() - asked_before,
+        exchanges.len(),
+        "nothing asked unstored"
+    );
+    let nodes = learner.store().nodes(&stopped.id, None).await.unwrap();
+    assert!(nodes.len() <= exchanges.len());
+
+    // A budget it has already spent is refused; a larger one finishes without asking again.
+    let too_small = learner
+        .resume_with(&user, &stopped.id, Some(kind.tokens), None)
+        .await
+        .unwrap_err();
+    assert!(too_small.to_string().contains("must exceed"), "{too_small}");
+    learner
+        .resume_with(&user, &stopped.id, Some(one * 100), None)
+        .await
+        .unwrap()
+        .unwrap();
+    let finished = learner.drive(&stopped.id).await.unwrap();
+    assert_eq!(finished.state, RunState::Succeeded, "{:?}", finished.error);
+    assert_eq!(finished.settings.max_tokens, Some(one * 100));
+    let all = learner.store().exchanges(&stopped.id, None).await.unwrap();
+    assert_eq!(all.len(), 8, "the first node and 7 refinements");
+    assert_eq!(
+        fake.seen().len() - asked_before,
+        8,
+        "no exchange asked twice"
+    );
+    // A finished run does not resume.
+    let done = learner
+        .resume_with(&user, &stopped.id, None, None)
+        .await
+        .unwrap_err();
+    assert!(done.to_string().contains("succeeded"), "{done}");
+}
+
+#[tokio::test]
+async fn two_users_share_the_llm_slots_while_one_asks_for_many() {
+    use pomdp_coder::guest::compile::fair::as_user;
+    let delay = Duration::from_millis(300);
+    let fake = FakeLlm::start(
+        vec![],
+        Some(Behaviour::Respond(Responder::new(move |seen| {
+            Behaviour::Reply {
+                text: seen.last_message(),
+                delay,
+            }
+        }))),
+    );
+    let mut c = pomdp_coder::llm::LlmConfig::new(&fake.base_url, "fake-model");
+    c.max_concurrent = 2;
+    let client = std::sync::Arc::new(pomdp_coder::llm::ChatClient::new(c).unwrap());
+
+    // Alice keeps 8 requests asking (24 in all) on 2 slots; Bob, once she is under way, asks
+    // 3 one after another.
+    let alice = {
+        let client = client.clone();
+        tokio::spawn(as_user("alice", async move {
+            let asks = (0..8).map(|lane| {
+                let client = client.clone();
+                async move {
+                    for i in 0..3 {
+                        let text = format!("alice {lane}.{i}");
+                        client.complete(&[Message::user(text)]).await.unwrap();
+                    }
+                }
+            });
+            futures_util::future::join_all(asks).await;
+        }))
+    };
+    tokio::time::sleep(delay * 2).await;
+    let bob = as_user("bob", async {
+        let mut waits = Vec::new();
+        for i in 0..3 {
+            let start = Instant::now();
+            client
+                .complete(&[Message::user(format!("bob {i}"))])
+                .await
+                .unwrap();
+            waits.push(start.elapsed());
+        }
+        waits
+    })
+    .await;
+    assert!(
+        !alice.is_finished(),
+        "Bob was through while Alice still asked"
+    );
+    alice.await.unwrap();
+    assert_eq!(fake.peak(), 2, "LLM_MAX_CONCURRENT held");
+    eprintln!("Bob's requests, queue and answer, at {delay:?} a reply: {bob:?}");
+
+    // A freed slot goes to the user with fewer requests out: between two of Bob's requests at
+    // most one or two of Alice's 6 waiting went first, never all of them (first come, first
+    // served would put all 6 ahead of him).
+    let order: Vec<String> = fake.seen().iter().map(|s| s.last_message()).collect();
+    let bobs: Vec<usize> = (0..order.len())
+        .filter(|&i| order[i].starts_with("bob"))
+        .collect();
+    assert_eq!(bobs.len(), 3);
+    for pair in bobs.windows(2) {
+        let between = pair[1] - pair[0] - 1;
+        assert!(
+            between <= 3,
+            "{between} of Alice's requests between two of Bob's: {order:?}"
+        );
+    }
+}
+
+#[tokio::test]
+async fn retry_after_is_honoured_with_several_requests_in_flight() {
+    let script: Vec<Behaviour> = (0..4)
+        .map(|i| Behaviour::Status {
+            status: if i % 2 == 0 { 429 } else { 503 },
+            retry_after: Some(1),
+        })
+        .collect();
+    let fake = FakeLlm::start(script, Some(Behaviour::reply("hello")));
+    let mut c = pomdp_coder::llm::LlmConfig::new(&fake.base_url, "fake-model");
+    c.max_concurrent = 4;
+    c.backoff = Duration::from_millis(10);
+    let client = pomdp_coder::llm::ChatClient::new(c).unwrap();
+    let start = Instant::now();
+    let hi = [Message::user("hi")];
+    let asks = (0..4).map(|_| client.complete(&hi));
+    let answers = futures_util::future::join_all(asks).await;
+    for answer in answers {
+        let answer = answer.unwrap();
+        assert_eq!((answer.content.as_str(), answer.attempts), ("hello", 2));
+    }
+    assert!(
+        start.elapsed() >= Duration::from_secs(1),
+        "every retry waited its Retry-After"
+    );
+    assert_eq!(fake.seen().len(), 8);
+}
