@@ -406,3 +406,89 @@ async fn retry_after_is_honoured_with_several_requests_in_flight() {
     );
     assert_eq!(fake.seen().len(), 8);
 }
+
+/// A real `pomdp-coder learn --parallel 4` child killed with SIGKILL while four requests are out,
+/// then resumed: the tree is the one an unbroken run makes, no node lost or duplicated, and only
+/// the requests in flight at the kill asked again.
+#[test]
+fn a_parallel_run_killed_with_sigkill_resumes_to_the_tree_of_an_unbroken_one() {
+    use std::io::BufRead;
+    let fake = candidates_fake(Duration::from_millis(300), 0);
+    let learn = |data: &std::path::Path| {
+        let mut command = crate::support::cli(data);
+        command
+            .args(["learn", "--domain", "tiger", "--kind", "observation"])
+            .args(["--budget", "9", "--parallel", "4", "--data-dir"])
+            .arg(data)
+            .env("LLM_BASE_URL", &fake.base_url)
+            .env("LLM_MODEL", "fake-model")
+            .env("LLM_MAX_CONCURRENT", "8");
+        command
+    };
+    let rt = tokio::runtime::Runtime::new().unwrap();
+    let stored = |data: &std::path::Path, id: &str| {
+        rt.block_on(async {
+            let store = pomdp_coder::store::Store::open(data).await.unwrap();
+            (
+                store.nodes(id, None).await.unwrap(),
+                store.exchanges(id, None).await.unwrap(),
+            )
+        })
+    };
+    let run_id_of = |line: &str| {
+        line.strip_prefix("run ")
+            .and_then(|rest| rest.split(':').next())
+            .map(str::to_string)
+    };
+
+    // Unbroken, in a data folder of its own.
+    let whole = crate::support::config().data_dir;
+    let out = learn(&whole).output().unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let text = String::from_utf8_lossy(&out.stdout);
+    let whole_id = text.lines().find_map(run_id_of).expect("a run id");
+    let (whole_nodes, _) = stored(&whole, &whole_id);
+    assert_eq!(whole_nodes.len(), 10);
+
+    // Killed once the fifth node's request is out (four in flight), then resumed.
+    let data = crate::support::config().data_dir;
+    let mut child = learn(&data)
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::null())
+        .spawn()
+        .unwrap();
+    let mut run_id = None;
+    for line in std::io::BufReader::new(child.stdout.take().unwrap()).lines() {
+        let line = line.unwrap();
+        run_id = run_id.or_else(|| run_id_of(&line));
+        if line.starts_with("[observation] node 4 exchange 0") {
+            break;
+        }
+    }
+    child.kill().unwrap(); // SIGKILL
+    child.wait().unwrap();
+    let run_id = run_id.expect("the run's id was printed");
+    let asked_at_kill = fake.seen().len() - 10;
+    let (nodes_at_kill, exchanges_at_kill) = stored(&data, &run_id);
+    assert!(nodes_at_kill.len() < 10, "killed mid-run");
+    let out = crate::support::cli(&data)
+        .args(["learn", "--resume", &run_id, "--data-dir"])
+        .arg(&data)
+        .env("LLM_BASE_URL", &fake.base_url)
+        .env("LLM_MODEL", "fake-model")
+        .env("LLM_MAX_CONCURRENT", "8")
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let (nodes, exchanges) = stored(&data, &run_id);
+    assert_eq!(tree_of(&nodes), tree_of(&whole_nodes), "the unbroken run's tree");
+    assert_eq!(exchanges.len(), 10);
+    // Only what was out at the kill and not stored is asked again (at most the 4 in flight).
+    let asked = fake.seen().len() - 10;
+    let again = asked - 10;
+    assert!(
+        again <= 4 && again == asked_at_kill - exchanges_at_kill.len(),
+        "{asked} requests for 10 exchanges, {} stored of {asked_at_kill} asked at the kill",
+        exchanges_at_kill.len()
+    );
+}
