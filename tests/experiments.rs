@@ -321,7 +321,6 @@ fn request(domains: &[&str], methods: &[&str], seeds: usize, episodes: usize) ->
         smoothing: None,
         jobs: None,
         parallel: None,
-        max_tokens: None,
         demos: None,
     }
 }

@@ -444,7 +444,11 @@ fn a_parallel_run_killed_with_sigkill_resumes_to_the_tree_of_an_unbroken_one() {
     // Unbroken, in a data folder of its own.
     let whole = crate::support::config().data_dir;
     let out = learn(&whole).output().unwrap();
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let text = String::from_utf8_lossy(&out.stdout);
     let whole_id = text.lines().find_map(run_id_of).expect("a run id");
     let (whole_nodes, _) = stored(&whole, &whole_id);
@@ -479,9 +483,17 @@ fn a_parallel_run_killed_with_sigkill_resumes_to_the_tree_of_an_unbroken_one() {
         .env("LLM_MAX_CONCURRENT", "8")
         .output()
         .unwrap();
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let (nodes, exchanges) = stored(&data, &run_id);
-    assert_eq!(tree_of(&nodes), tree_of(&whole_nodes), "the unbroken run's tree");
+    assert_eq!(
+        tree_of(&nodes),
+        tree_of(&whole_nodes),
+        "the unbroken run's tree"
+    );
     assert_eq!(exchanges.len(), 10);
     // Only what was out at the kill and not stored is asked again (at most the 4 in flight).
     let asked = fake.seen().len() - 10;

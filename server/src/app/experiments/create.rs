@@ -51,7 +51,6 @@ impl Experiments {
             smoothing: request.smoothing,
             jobs: request.jobs.unwrap_or_else(default_jobs),
             parallel: request.parallel,
-            max_tokens: request.max_tokens,
             demos: request.demos,
             version: env!("CARGO_PKG_VERSION").to_string(),
             git_commit: git_commit(&self.inner.project_dir),
@@ -325,12 +324,6 @@ fn sizes(
         return Err(ExperimentError::bad(
             "parallel",
             format!("1 to {} candidates in flight per kind", tree::MAX_PARALLEL),
-        ));
-    }
-    if request.max_tokens.is_some_and(|m| m <= 0) {
-        return Err(ExperimentError::bad(
-            "max_tokens",
-            "a positive number of tokens".to_string(),
         ));
     }
     if request.budget.is_some_and(|b| b > tree::MAX_BUDGET) {

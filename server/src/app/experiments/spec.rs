@@ -187,11 +187,7 @@ pub struct ExperimentRequest {
     /// Candidates of a kind in flight at once in each learning run (default 1).
     #[serde(default)]
     pub parallel: Option<usize>,
-    /// The most tokens (prompt and completion) the experiment's learning runs and direct-LLM
-    /// cells may spend together; past it the experiment stops in state `budget_exhausted`,
-    /// resumable with a larger budget.
-    #[serde(default)]
-    pub max_tokens: Option<i64>,
+
     /// Demonstrations recorded of a domain whose folder has none (default 10, the paper's).
     #[serde(default)]
     pub demos: Option<usize>,
@@ -223,9 +219,7 @@ pub struct ExperimentSpec {
     /// Candidates in flight per kind in each learning run (none: 1).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub parallel: Option<usize>,
-    /// The experiment's token budget.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub max_tokens: Option<i64>,
+
     /// Demonstrations recorded of a domain whose folder has none (none: the default, 10).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub demos: Option<usize>,

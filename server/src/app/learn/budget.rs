@@ -1,5 +1,4 @@
-//! Token budgets: the most prompt and completion tokens a run (or an experiment, shared by its
-//! runs and direct-LLM cells) may spend. A request reserves its estimate before it is sent and
+//! Token budgets: the most prompt and completion tokens a run may spend. A request reserves its estimate before it is sent and
 //! settles what it spent once answered, so requests in flight at once cannot pass the limit
 //! together; one whose estimate would pass it is not sent, and the work stops in the state
 //! `budget_exhausted`, resumable with a larger budget.

@@ -72,10 +72,7 @@ pub struct ExperimentArgs {
     /// Candidates of a kind in flight at once in each learning run (default 1).
     #[arg(long)]
     parallel: Option<usize>,
-    /// The most tokens the experiment's LLM requests may spend together; with `--resume`, the
-    /// new budget of an experiment that exhausted its own.
-    #[arg(long)]
-    max_tokens: Option<i64>,
+
     /// Demonstrations to record of a domain whose folder has no demos.jsonl (default 10, with
     /// its expert.rs, else its planner on the true state).
     #[arg(long)]
@@ -211,7 +208,6 @@ pub fn experiment(args: ExperimentArgs) -> anyhow::Result<()> {
                     smoothing: args.smoothing,
                     jobs: args.jobs,
                     parallel: args.parallel,
-                    max_tokens: args.max_tokens,
                     demos: args.demos,
                 };
                 match experiments

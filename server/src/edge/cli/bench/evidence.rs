@@ -319,7 +319,7 @@ impl Data {
 
 /// Mutants of `source`, one numeric literal outside comments changed each (an integer plus
 /// one, a float halved, 0.0 made 0.5), labelled by the line and the change.
-fn literal_mutants(source: &str) -> Vec<(String, String)> {
+pub(super) fn literal_mutants(source: &str) -> Vec<(String, String)> {
     let bytes = source.as_bytes();
     let mut out = Vec::new();
     let mut i = 0;

@@ -9,6 +9,7 @@
 
 mod evidence;
 mod learning;
+mod llm_speed;
 mod native;
 mod planning;
 mod replies;
@@ -92,6 +93,20 @@ pub struct LearningArgs {
     /// first kind).
     #[arg(long, value_parser = parse_kind)]
     pub kind: Option<ModelKind>,
+    /// Instead: learning against a fake endpoint that answers after each of these delays
+    /// (seconds, comma-separated), every kind at once with K candidates in flight for each K
+    /// of `--parallel`: wall time against the ideal.
+    #[arg(long, value_delimiter = ',')]
+    pub delays: Vec<f64>,
+    /// With `--delays`: the candidates in flight per kind (comma-separated).
+    #[arg(long, value_delimiter = ',', default_value = "1,4,8,16")]
+    pub parallel: Vec<usize>,
+    /// With `--delays`: refinements per kind (15: 16 requests a kind).
+    #[arg(long, default_value_t = 15)]
+    pub budget: usize,
+    /// With `--delays`: the client's LLM_MAX_CONCURRENT.
+    #[arg(long, default_value_t = 64)]
+    pub concurrency: usize,
     #[arg(long)]
     pub json: bool,
     #[command(flatten)]
@@ -153,6 +168,15 @@ pub struct SandboxArgs {
 /// Runs the benchmark named.
 pub fn run(which: BenchCommand) -> anyhow::Result<()> {
     match which {
+        BenchCommand::Learning(a) if !a.delays.is_empty() => {
+            let plan = llm_speed::Plan {
+                delays: a.delays,
+                parallel: a.parallel,
+                budget: a.budget,
+                concurrency: a.concurrency.max(1),
+            };
+            llm_speed::bench_llm_speed(a.dir.data, &a.domain, plan, a.json)
+        }
         BenchCommand::Learning(a) => {
             learning::bench_learning(a.dir.data, &a.domain, a.kind, a.steps.max(1), a.json)
         }

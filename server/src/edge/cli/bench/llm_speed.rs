@@ -1,0 +1,253 @@
+//! `pomdp-coder bench learning --delays 1,5`: learning wall time against a slow LLM, with K
+//! candidates of each kind in flight, against the ideal (requests × delay ÷ requests in flight).
+//!
+//! The LLM is a fake chat-completions endpoint on loopback, started here: it waits the delay
+//! and answers with hand-written replies, mechanical mutants of the domain's oracle (one
+//! numeric literal changed each; those that build and cover less than everything, so every tree
+//! spends its budget), chosen by the prompt. No figure here is a real LLM's: the delay stands
+//! for its latency. Every run is a real learning run (prompts, reading, compiles, scoring,
+//! store) on the domain's demonstrations, every kind at once.
+
+use std::collections::hash_map::DefaultHasher;
+use std::collections::HashMap;
+use std::hash::{Hash, Hasher};
+use std::path::PathBuf;
+use std::sync::Arc;
+use std::time::{Duration, Instant};
+
+use anyhow::{anyhow, Context};
+use axum::extract::State;
+use axum::Json;
+use guest_sdk::ModelKind;
+use parking_lot::Mutex;
+
+use crate::app::learn::score::{self, KindData};
+use crate::app::learn::{Learner, ProposerSpec, RunRequest};
+use crate::domain::dataset;
+use crate::edge::cli::{print_json, read_file, DomainArg};
+use crate::edge::config::Config;
+use crate::guest::builder::ProgramBuilder;
+use crate::llm::{ChatClient, LlmConfig};
+use crate::store::jobs::RunState;
+use crate::store::users::LOCAL_USER;
+use crate::store::Store;
+
+/// Mutants kept per kind (the replies a fake chooses among).
+const MUTANTS_PER_KIND: usize = 4;
+
+/// What the bench measures, as asked on the command line.
+pub struct Plan {
+    pub delays: Vec<f64>,
+    pub parallel: Vec<usize>,
+    /// Refinements per kind (nodes: one more).
+    pub budget: usize,
+    /// `LLM_MAX_CONCURRENT` of the client.
+    pub concurrency: usize,
+}
+
+/// The fake endpoint's state: the replies per kind, the delay, requests in flight.
+struct Fake {
+    replies: HashMap<ModelKind, Vec<String>>,
+    delay: Mutex<Duration>,
+    in_flight: Mutex<(usize, usize)>,
+}
+
+pub fn bench_llm_speed(
+    data_dir: PathBuf,
+    domain: &DomainArg,
+    plan: Plan,
+    json: bool,
+) -> anyhow::Result<()> {
+    let config = Config::new(data_dir);
+    let rt = crate::edge::cli::runtime()?;
+    let registry = Arc::new(config.registry());
+    let domain = match domain.given() {
+        true => domain.resolve(&registry, &config, &rt)?,
+        false => registry.builtin("tiger")?,
+    };
+    let programs = Arc::new(ProgramBuilder::new(&config.guest())?);
+    let oracle = read_file(&domain.oracle_path(), "oracle")?;
+    let episodes = dataset::parse_jsonl(&read_file(&domain.demos_path(), "demos")?)?;
+    rt.block_on(async {
+        // The replies: mutants that build and leave something uncovered, per kind.
+        let codec = programs.codec(&domain.api).await?;
+        let wire = {
+            let mut c = codec.instantiate(0).map_err(|e| anyhow!("{e}"))?;
+            dataset::encode(&mut c, &episodes, &[])?
+        };
+        let mut replies = HashMap::new();
+        for &kind in &domain.spec.kinds {
+            let data = KindData::new(kind, dataset::samples(kind, &wire), episodes.clone());
+            let effort = crate::guest::outcomes::Effort {
+                paths: config.limits.enumeration_paths,
+                samples: domain.samples_for(kind) as u32,
+                seed: 0,
+            };
+            let mut kept = Vec::new();
+            for (_, mutant) in super::evidence::literal_mutants(&oracle) {
+                let built = programs.build(&domain.api, &mutant, &[kind]).await?;
+                let Ok(program) = built.program else { continue };
+                let Ok(scored) = score::score(&program, &codec, &data, effort, 0) else {
+                    continue;
+                };
+                if !scored.score.is_complete() {
+                    kept.push(format!("A guess.\n\n```rust\n{mutant}```\n"));
+                }
+                if kept.len() == MUTANTS_PER_KIND {
+                    break;
+                }
+            }
+            if kept.is_empty() {
+                return Err(anyhow!(
+                    "no mutant of {}'s oracle leaves its {kind} data uncovered",
+                    domain.name()
+                ));
+            }
+            replies.insert(kind, kept);
+        }
+        let fake = Arc::new(Fake {
+            replies,
+            delay: Mutex::new(Duration::ZERO),
+            in_flight: Mutex::new((0, 0)),
+        });
+        let base_url = serve(fake.clone()).await?;
+        let kinds = domain.spec.kinds.len();
+        let mut rows = Vec::new();
+        for &delay in &plan.delays {
+            *fake.delay.lock() = Duration::from_secs_f64(delay);
+            for &k in &plan.parallel {
+                *fake.in_flight.lock() = (0, 0);
+                let store = Store::open(&config.data_dir.join(format!(
+                    "bench-llm-speed-{}",
+                    uuid::Uuid::new_v4()
+                )))
+                .await?;
+                let user = store.ensure_user(LOCAL_USER).await?;
+                let ds = store
+                    .create_dataset(&user.id, domain.name(), "demos", &episodes, "demos")
+                    .await?;
+                let mut llm = LlmConfig::new(&base_url, "fake-model");
+                llm.max_concurrent = plan.concurrency;
+                let client = Arc::new(ChatClient::new(llm)?);
+                let learner =
+                    Learner::new(store.clone(), programs.clone(), registry.clone(), Some(client));
+                let request = RunRequest {
+                    dataset_id: Some(ds.id.clone()),
+                    kinds: None,
+                    proposer: ProposerSpec::Openai,
+                    budget: Some(plan.budget),
+                    smoothing: None,
+                    seed: Some(0),
+                    continue_from: None,
+                    record: None,
+                    floor: None,
+                    given: None,
+                    parallel: Some(k),
+                    max_tokens: None,
+                };
+                let run = learner.create_run(&user.id, request).await?;
+                let start = Instant::now();
+                let summary = learner.drive(&run.id).await?;
+                let wall = start.elapsed().as_secs_f64();
+                if summary.state != RunState::Succeeded {
+                    return Err(anyhow!(
+                        "the run at K = {k} ended {}: {}",
+                        summary.state,
+                        summary.error.unwrap_or_default()
+                    ));
+                }
+                let requests = store.exchanges(&run.id, None).await?.len();
+                let out = (kinds * k).min(plan.concurrency);
+                let ideal = requests as f64 * delay / out as f64;
+                let peak = fake.in_flight.lock().1;
+                rows.push(serde_json::json!({
+                    "delay_s": delay, "parallel": k, "kinds": kinds, "requests": requests,
+                    "in_flight_bound": out, "peak_in_flight": peak, "wall_s": wall,
+                    "ideal_s": ideal, "efficiency": ideal / wall,
+                }));
+                if !json {
+                    println!(
+                        "delay {delay} s, K = {k:>2}: {requests} requests, {peak:>2} in flight at most, {wall:>6.1} s against the ideal {ideal:>6.1} s: efficiency {:.2}",
+                        ideal / wall
+                    );
+                }
+            }
+        }
+        let value = serde_json::json!({
+            "domain": domain.name(),
+            "endpoint": "a fake chat-completions endpoint on loopback (hand-written replies: mutants of the oracle)",
+            "budget": plan.budget,
+            "nodes_per_kind": plan.budget + 1,
+            "concurrency": plan.concurrency,
+            "runs": rows,
+        });
+        if json {
+            print_json(&value);
+        } else {
+            println!(
+                "({}: every kind at once, budget {} ({} nodes a kind), LLM_MAX_CONCURRENT {}; the LLM is a fake endpoint on loopback answering hand-written replies after the delay; ideal = requests × delay ÷ min(kinds × K, concurrency))",
+                domain.name(),
+                plan.budget,
+                plan.budget + 1,
+                plan.concurrency
+            );
+        }
+        Ok::<_, anyhow::Error>(())
+    })
+    .context("bench learning --delays")
+}
+
+/// Serves the fake on a loopback port of its own; its base URL.
+async fn serve(fake: Arc<Fake>) -> anyhow::Result<String> {
+    let app = axum::Router::new()
+        .route("/v1/chat/completions", axum::routing::post(answer))
+        .with_state(fake);
+    let listener = tokio::net::TcpListener::bind("127.0.0.1:0").await?;
+    let port = listener.local_addr()?.port();
+    tokio::spawn(async move {
+        let _ = axum::serve(listener, app).await;
+    });
+    Ok(format!("http://127.0.0.1:{port}/v1"))
+}
+
+/// One reply: the asked kind's mutant chosen by the prompt, after the delay.
+async fn answer(
+    State(fake): State<Arc<Fake>>,
+    Json(body): Json<serde_json::Value>,
+) -> Json<serde_json::Value> {
+    {
+        let mut f = fake.in_flight.lock();
+        f.0 += 1;
+        f.1 = f.1.max(f.0);
+    }
+    let prompt: String = body["messages"]
+        .as_array()
+        .map(|m| {
+            m.iter()
+                .filter_map(|m| m["content"].as_str())
+                .collect::<Vec<_>>()
+                .join("\n")
+        })
+        .unwrap_or_default();
+    let delay = *fake.delay.lock();
+    tokio::time::sleep(delay).await;
+    // The rules name the one function the prompt asks for.
+    let kind = ModelKind::ALL
+        .into_iter()
+        .find(|k| prompt.contains(&format!("implement the `{}` function", k.function_name())));
+    let text = match kind.and_then(|k| fake.replies.get(&k)) {
+        Some(replies) => {
+            let mut h = DefaultHasher::new();
+            prompt.hash(&mut h);
+            replies[(h.finish() % replies.len() as u64) as usize].clone()
+        }
+        None => "I cannot tell which function is asked for.".to_string(),
+    };
+    fake.in_flight.lock().0 -= 1;
+    let (p, c) = (prompt.len().div_ceil(4), text.len().div_ceil(4));
+    Json(serde_json::json!({
+        "model": "fake-model",
+        "choices": [{"index": 0, "message": {"role": "assistant", "content": text}}],
+        "usage": {"prompt_tokens": p, "completion_tokens": c},
+    }))
+}
