@@ -476,17 +476,30 @@ fn a_parallel_run_killed_with_sigkill_resumes_to_the_tree_of_an_unbroken_one() {
     let (nodes_at_kill, exchanges_at_kill) = stored(&data, &run_id);
     assert!(nodes_at_kill.len() < 10, "killed mid-run");
     let out = crate::support::cli(&data)
-        .args(["learn", "--resume", &run_id, "--data-dir"])
+        .args(["learn", "--resume", &run_id, "--json", "--data-dir"])
         .arg(&data)
         .env("LLM_BASE_URL", &fake.base_url)
         .env("LLM_MODEL", "fake-model")
         .env("LLM_MAX_CONCURRENT", "8")
+        .env("LLM_PRICE_PROMPT", "2.5")
+        .env("LLM_PRICE_COMPLETION", "10")
         .output()
         .unwrap();
     assert!(
         out.status.success(),
         "{}",
         String::from_utf8_lossy(&out.stderr)
+    );
+    // Every exchange's tokens (the fake reports 100 and 50), and their cost at the prices.
+    let summary: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(summary["settings"]["parallel"], 4);
+    let usage = &summary["usage"];
+    assert_eq!(usage["prompt_tokens"].as_i64(), Some(1000));
+    assert_eq!(usage["completion_tokens"].as_i64(), Some(500));
+    let cost = usage["cost"].as_f64().expect("a cost at the prices given");
+    assert!(
+        (cost - (1000.0 * 2.5 + 500.0 * 10.0) / 1e6).abs() < 1e-12,
+        "{cost}"
     );
     let (nodes, exchanges) = stored(&data, &run_id);
     assert_eq!(

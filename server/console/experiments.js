@@ -7,7 +7,7 @@
 import * as api from "./api.js";
 import { el, field, replace, showError } from "./dom.js";
 
-const TERMINAL = new Set(["succeeded", "failed", "cancelled"]);
+const TERMINAL = new Set(["succeeded", "failed", "cancelled", "budget_exhausted"]);
 
 export async function render(main, [id], signal) {
   if (id) return experimentPage(main, id, signal);

@@ -9,7 +9,17 @@ import { drawTree } from "./tree.js";
 import { diffView } from "./diff.js";
 import { highlight } from "./domains.js";
 
-const TERMINAL = new Set(["succeeded", "failed", "cancelled"]);
+const TERMINAL = new Set(["succeeded", "failed", "cancelled", "budget_exhausted"]);
+
+// A run's tokens (prompt + completion), its cost at the server's prices, its budget.
+function usageText(run) {
+  const u = run.usage;
+  if (!u) return "";
+  const cost = u.cost === null || u.cost === undefined ? "" : ` ≈ ${u.cost.toFixed(4)}`;
+  const budget = run.settings.max_tokens ? ` of ${run.settings.max_tokens}` : "";
+  const parallel = run.settings.parallel > 1 ? ` · ${run.settings.parallel} in flight per kind` : "";
+  return `${u.tokens}${budget} tokens (${u.prompt_tokens} prompt, ${u.completion_tokens} completion)${cost}${parallel}`;
+}
 
 /** Follows a run's events, calling `changed()` (at most every 250 ms) while it runs. */
 function follow(id, signal, changed) {
@@ -140,6 +150,7 @@ async function runPage(main, id, signal) {
     replace(
       header,
       el("p", {}, `${run.domain} · ${run.proposer_label} · dataset ${run.dataset_id.slice(0, 8)} (${run.episodes} episodes) · `, el("strong", { id: "run-state" }, run.state), run.error ? ` · ${run.error}` : ""),
+      el("p", { id: "run-usage" }, usageText(run)),
       run.model_set_id ? el("p", {}, `Model set ${run.model_set_id.slice(0, 8)}: `, el("a", { href: "#/sessions" }, "plan with it from Sessions")) : null,
       kindsCell(run),
     );

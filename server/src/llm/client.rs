@@ -113,6 +113,42 @@ impl LlmConfig {
     }
 }
 
+/// What the endpoint charges, in some currency per million tokens (`LLM_PRICE_PROMPT`,
+/// `LLM_PRICE_COMPLETION`); a price not set is not counted.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Prices {
+    pub prompt: Option<f64>,
+    pub completion: Option<f64>,
+}
+
+impl Prices {
+    /// This process's prices, read from the environment once.
+    pub fn from_env() -> Prices {
+        static PRICES: OnceLock<Prices> = OnceLock::new();
+        *PRICES.get_or_init(|| {
+            let price = |name: &str| {
+                std::env::var(name)
+                    .ok()
+                    .and_then(|v| v.trim().parse::<f64>().ok())
+                    .filter(|p| p.is_finite() && *p >= 0.0)
+            };
+            Prices {
+                prompt: price("LLM_PRICE_PROMPT"),
+                completion: price("LLM_PRICE_COMPLETION"),
+            }
+        })
+    }
+
+    /// The cost of `prompt` and `completion` tokens; `None` when neither price is set.
+    pub fn cost(&self, prompt: i64, completion: i64) -> Option<f64> {
+        if self.prompt.is_none() && self.completion.is_none() {
+            return None;
+        }
+        let per = |tokens: i64, price: Option<f64>| tokens as f64 * price.unwrap_or(0.0) / 1e6;
+        Some(per(prompt, self.prompt) + per(completion, self.completion))
+    }
+}
+
 /// Why a chat request failed for good (after its retries).
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 pub enum LlmError {

@@ -21,7 +21,7 @@ use std::time::{Duration, Instant};
 
 use serde::{Deserialize, Serialize};
 
-pub use client::{ApiKey, ChatClient, Completion, LlmConfig, LlmError, Message};
+pub use client::{ApiKey, ChatClient, Completion, LlmConfig, LlmError, Message, Prices};
 
 use crate::logic::coverage::Sample;
 use crate::logic::tree::Target;

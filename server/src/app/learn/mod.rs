@@ -279,8 +279,21 @@ pub struct RunSummary {
     /// Kind (or `all`, a joint run's one tree) → its loop's progress.
     #[schema(value_type = BTreeMap<String, KindSummary>)]
     pub kinds: BTreeMap<Target, KindSummary>,
+    /// The tokens every exchange of the run spent, as the endpoint reported them.
+    pub usage: TokenUsage,
     pub created_at: String,
     pub updated_at: String,
+}
+
+/// Tokens spent, and what they cost.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize, ToSchema)]
+pub struct TokenUsage {
+    pub prompt_tokens: i64,
+    pub completion_tokens: i64,
+    pub tokens: i64,
+    /// At `LLM_PRICE_PROMPT` and `LLM_PRICE_COMPLETION` (per million tokens); absent when
+    /// neither is set.
+    pub cost: Option<f64>,
 }
 
 /// Why a learning request failed (candidates failing is data, never this).
@@ -531,6 +544,7 @@ impl Learner {
         let nodes = store.nodes(&run.id, None).await?;
         let exchanges = store.exchanges(&run.id, None).await?;
         let mut kinds = BTreeMap::new();
+        let mut usage = TokenUsage::default();
         for k in store.run_kinds(&run.id).await? {
             let kind = Target::parse(&k.kind)
                 .ok_or_else(|| StoreError::Corrupt(format!("kind `{}`", k.kind)))?;
@@ -544,6 +558,8 @@ impl Learner {
             for e in kind_exchanges {
                 calls += 1;
                 tokens += e.prompt_tokens.unwrap_or(0) + e.completion_tokens.unwrap_or(0);
+                usage.prompt_tokens += e.prompt_tokens.unwrap_or(0);
+                usage.completion_tokens += e.completion_tokens.unwrap_or(0);
             }
             kinds.insert(
                 kind,
@@ -560,7 +576,11 @@ impl Learner {
                 },
             );
         }
+        usage.tokens = usage.prompt_tokens + usage.completion_tokens;
+        usage.cost =
+            crate::llm::Prices::from_env().cost(usage.prompt_tokens, usage.completion_tokens);
         Ok(RunSummary {
+            usage,
             id: run.id.clone(),
             domain: run.domain.clone(),
             dataset_id: run.dataset_id.clone(),

@@ -447,4 +447,18 @@ fn print_summary(s: &RunSummary) {
             k.tokens
         );
     }
+    let u = &s.usage;
+    println!(
+        "  tokens: {} ({} prompt, {} completion){}{}",
+        u.tokens,
+        u.prompt_tokens,
+        u.completion_tokens,
+        s.settings
+            .max_tokens
+            .map(|m| format!(" of a budget of {m}"))
+            .unwrap_or_default(),
+        u.cost
+            .map(|c| format!(", cost {c:.4} at LLM_PRICE_PROMPT/LLM_PRICE_COMPLETION"))
+            .unwrap_or_default()
+    );
 }
