@@ -2,11 +2,13 @@
 //! candidates of each kind in flight, against the ideal (requests × delay ÷ requests in flight).
 //!
 //! The LLM is a fake chat-completions endpoint on loopback, started here: it waits the delay
-//! and answers with hand-written replies, mechanical mutants of the domain's oracle (one
-//! numeric literal changed each; those that build and cover less than everything, so every tree
-//! spends its budget), chosen by the prompt. No figure here is a real LLM's: the delay stands
-//! for its latency. Every run is a real learning run (prompts, reading, compiles, scoring,
-//! store) on the domain's demonstrations, every kind at once.
+//! and answers with hand-written replies, the domain's oracle and mechanical mutants of it (one
+//! numeric literal changed each), chosen by the prompt. So that every tree spends its budget,
+//! the data is the domain's demonstrations with the first step of each episode given outcomes
+//! of other steps ([`unexplained`]), and only replies that leave some of it uncovered are
+//! served. No figure
+//! here is a real LLM's: the delay stands for its latency. Every run is a real learning run
+//! (prompts, reading, compiles, scoring, store), every kind at once.
 
 use std::collections::hash_map::DefaultHasher;
 use std::collections::HashMap;
@@ -67,7 +69,8 @@ pub fn bench_llm_speed(
     };
     let programs = Arc::new(ProgramBuilder::new(&config.guest())?);
     let oracle = read_file(&domain.oracle_path(), "oracle")?;
-    let episodes = dataset::parse_jsonl(&read_file(&domain.demos_path(), "demos")?)?;
+    let mut episodes = dataset::parse_jsonl(&read_file(&domain.demos_path(), "demos")?)?;
+    unexplained(&mut episodes);
     rt.block_on(async {
         // The replies: mutants that build and leave something uncovered, per kind.
         let codec = programs.codec(&domain.api).await?;
@@ -84,7 +87,8 @@ pub fn bench_llm_speed(
                 seed: 0,
             };
             let mut kept = Vec::new();
-            for (_, mutant) in super::evidence::literal_mutants(&oracle) {
+            let mutants = super::evidence::literal_mutants(&oracle).into_iter().map(|m| m.1);
+            for mutant in std::iter::once(oracle.clone()).chain(mutants) {
                 let built = programs.build(&domain.api, &mutant, &[kind]).await?;
                 let Ok(program) = built.program else { continue };
                 let Ok(scored) = score::score(&program, &codec, &data, effort, 0) else {
@@ -195,6 +199,22 @@ pub fn bench_llm_speed(
         Ok::<_, anyhow::Error>(())
     })
     .context("bench learning --delays")
+}
+
+/// Gives the first step of each episode an outcome no model of the data explains whole: the
+/// first other next state of the data, and the observation and reward of the first step taken
+/// with another action (the oracle included, no model then covers every sample).
+fn unexplained(episodes: &mut [dataset::Episode]) {
+    let steps: Vec<dataset::Step> = episodes.iter().flatten().cloned().collect();
+    for step in episodes.iter_mut().filter_map(|e| e.first_mut()) {
+        if let Some(other) = steps.iter().find(|s| s.next_state != step.next_state) {
+            step.next_state = other.next_state.clone();
+        }
+        if let Some(other) = steps.iter().find(|s| s.action != step.action) {
+            step.observation = other.observation.clone();
+            step.reward = other.reward;
+        }
+    }
 }
 
 /// Serves the fake on a loopback port of its own; its base URL.
