@@ -38,6 +38,18 @@ fn domain(name: &str) -> Arc<Domain> {
 /// A fake LLM for experiments: learning prompts of `domains` get the domain's whole oracle (full
 /// coverage at the first answer), direct-LLM prompts get `next_action:int = action`.
 fn experiment_llm(domains: &[&str], action: usize, delay: Duration) -> FakeLlm {
+    experiment_llm_with(domains, action, move |text| Behaviour::Reply {
+        text,
+        delay,
+    })
+}
+
+/// [`experiment_llm`] with each reply made into a behaviour by `answer` (its usage, its delay).
+pub(crate) fn experiment_llm_with(
+    domains: &[&str],
+    action: usize,
+    answer: impl Fn(String) -> Behaviour + Send + Sync + 'static,
+) -> FakeLlm {
     let oracles: Vec<(String, String)> = domains
         .iter()
         .map(|d| {
@@ -61,7 +73,7 @@ fn experiment_llm(domains: &[&str], action: usize, delay: Duration) -> FakeLlm {
                 retry_after: None,
             };
         };
-        Behaviour::Reply { text, delay }
+        answer(text)
     });
     FakeLlm::start(vec![], Some(Behaviour::Respond(responder)))
 }
@@ -279,7 +291,7 @@ fn every_method_runs_a_small_grid_on_common_worlds_with_the_documented_outputs()
 }
 
 /// The library's use case, for tests that drive an experiment in this process.
-fn experiments_with(
+pub(crate) fn experiments_with(
     config: &pomdp_coder::edge::config::Config,
     store: Store,
     llm: Option<Arc<ChatClient>>,
@@ -302,13 +314,18 @@ fn experiments_with(
     )
 }
 
-fn client(fake: &FakeLlm) -> Arc<ChatClient> {
+pub(crate) fn client(fake: &FakeLlm) -> Arc<ChatClient> {
     let mut c = LlmConfig::new(&fake.base_url, "fake-model");
     c.timeout = Duration::from_secs(30);
     Arc::new(ChatClient::new(c).unwrap())
 }
 
-fn request(domains: &[&str], methods: &[&str], seeds: usize, episodes: usize) -> ExperimentRequest {
+pub(crate) fn request(
+    domains: &[&str],
+    methods: &[&str],
+    seeds: usize,
+    episodes: usize,
+) -> ExperimentRequest {
     ExperimentRequest {
         domains: domains.iter().map(|d| d.to_string()).collect(),
         methods: Some(methods.iter().map(|m| m.to_string()).collect()),
@@ -321,6 +338,7 @@ fn request(domains: &[&str], methods: &[&str], seeds: usize, episodes: usize) ->
         smoothing: None,
         jobs: None,
         parallel: None,
+        max_tokens: None,
         demos: None,
     }
 }

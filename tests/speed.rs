@@ -517,3 +517,128 @@ fn a_parallel_run_killed_with_sigkill_resumes_to_the_tree_of_an_unbroken_one() {
         exchanges_at_kill.len()
     );
 }
+
+/// An experiment's budget is shared by its learning runs: one that cannot hold the next request
+/// stops the experiment in its own state, and a resume with a larger budget ends with the same
+/// episodes as an experiment that never stopped, asking no exchange twice.
+#[tokio::test]
+async fn an_experiment_stops_at_its_token_budget_and_resumes_to_the_unbroken_results() {
+    use crate::experiments::{client, experiment_llm_with, experiments_with, request};
+    use pomdp_coder::app::experiments::spec::ProposerChoice;
+    let fake = experiment_llm_with(&["tiger"], 0, |text| Behaviour::Measured {
+        text,
+        delay: Duration::from_millis(10),
+    });
+    let config = crate::support::config();
+    let store = pomdp_coder::store::Store::open(&config.data_dir)
+        .await
+        .unwrap();
+    let user = store.ensure_user("local").await.unwrap().id;
+    let x = experiments_with(&config, store.clone(), Some(client(&fake)));
+    let req = |max_tokens: Option<i64>| {
+        let mut r = request(&["tiger"], &["ours-offline"], 2, 1);
+        r.proposer = Some(ProposerChoice::Openai);
+        r.max_tokens = max_tokens;
+        r
+    };
+    let spent = |id: String| {
+        let store = store.clone();
+        async move {
+            let mut exchanges = Vec::new();
+            for run in store.experiment_runs(&id).await.unwrap() {
+                exchanges.extend(store.exchanges(&run.run_id, None).await.unwrap());
+            }
+            let tokens: i64 = exchanges
+                .iter()
+                .map(|e| e.prompt_tokens.unwrap_or(0) + e.completion_tokens.unwrap_or(0))
+                .sum();
+            (exchanges.len(), tokens)
+        }
+    };
+    let episodes = |id: String| {
+        let store = store.clone();
+        async move {
+            let rows = store.experiment_episodes(&id, false).await.unwrap();
+            rows.iter()
+                .map(|e| (e.method.clone(), e.seed, e.episode, e.discounted_return))
+                .collect::<Vec<_>>()
+        }
+    };
+
+    // Unbroken: two learning runs (a seed each), every kind answered at once.
+    let whole = x
+        .create(&user, req(None), Default::default(), "test", None)
+        .await
+        .unwrap();
+    let status = x.drive(&whole.id, None).await.unwrap();
+    assert_eq!(status.state, RunState::Succeeded, "{:?}", status.error);
+    let (whole_exchanges, whole_tokens) = spent(whole.id.clone()).await;
+    assert!(whole_exchanges >= 2, "{whole_exchanges} exchanges");
+
+    // Room for about half of it: stopped in its own state, the cell too.
+    let asked = fake.seen().len();
+    let half = x
+        .create(
+            &user,
+            req(Some(whole_tokens / 2)),
+            Default::default(),
+            "test",
+            None,
+        )
+        .await
+        .unwrap();
+    let stopped = x.drive(&half.id, None).await.unwrap();
+    assert_eq!(
+        stopped.state,
+        RunState::BudgetExhausted,
+        "{:?}",
+        stopped.error
+    );
+    assert!(stopped
+        .error
+        .as_deref()
+        .unwrap_or("")
+        .contains("max_tokens"));
+    assert!(stopped
+        .cells
+        .iter()
+        .any(|c| c.state.as_str() == "budget_exhausted"));
+    let (some, tokens) = spent(half.id.clone()).await;
+    assert!(
+        tokens <= whole_tokens / 2,
+        "{tokens} spent of {}",
+        whole_tokens / 2
+    );
+    assert!(some < whole_exchanges);
+    assert_eq!(
+        fake.seen().len() - asked,
+        some,
+        "nothing asked that was not stored"
+    );
+
+    // A resume with a larger budget: the same episodes as the unbroken one, nothing asked twice.
+    let refused = x
+        .resume_with(&user, &half.id, Some(tokens), None)
+        .await
+        .unwrap_err();
+    assert!(refused.to_string().contains("must exceed"), "{refused}");
+    x.resume_with(&user, &half.id, Some(whole_tokens * 10), None)
+        .await
+        .unwrap()
+        .unwrap();
+    let finished = x.drive(&half.id, None).await.unwrap();
+    assert_eq!(finished.state, RunState::Succeeded, "{:?}", finished.error);
+    assert_eq!(
+        spent(half.id.clone()).await,
+        (whole_exchanges, whole_tokens)
+    );
+    assert_eq!(
+        fake.seen().len() - asked,
+        whole_exchanges,
+        "no exchange asked twice"
+    );
+    assert_eq!(
+        episodes(half.id.clone()).await,
+        episodes(whole.id.clone()).await
+    );
+}

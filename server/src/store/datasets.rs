@@ -64,7 +64,7 @@ impl Store {
         source: &str,
     ) -> Result<DatasetRow, StoreError> {
         let id = new_id();
-        let mut tx = self.pool.begin().await?;
+        let mut tx = self.pool.begin_with("BEGIN IMMEDIATE").await?;
         sqlx::query(
             "INSERT INTO datasets (id, user_id, domain, name, observation_only) VALUES (?, ?, ?, ?, ?)",
         )
@@ -111,7 +111,7 @@ impl Store {
         episodes: &[Vec<T>],
         source: &str,
     ) -> Result<i64, StoreError> {
-        let mut tx = self.pool.begin().await?;
+        let mut tx = self.pool.begin_with("BEGIN IMMEDIATE").await?;
         // Write first: a transaction that reads first cannot become a writer once another
         // connection has written meanwhile (SQLite answers "database is locked" at once, without
         // waiting), so the dataset's row is touched before its episodes are counted.

@@ -313,7 +313,7 @@ impl Store {
         node: &NodeRow,
         parent_beta: Option<(f64, f64)>,
     ) -> Result<bool, StoreError> {
-        let mut tx = self.pool.begin().await?;
+        let mut tx = self.pool.begin_with("BEGIN IMMEDIATE").await?;
         let done = sqlx::query(
             "INSERT INTO learning_nodes (run_id, kind, sequence, parent, source, explanation, \
              outcome, diagnostics, coverage, train_coverage, test_coverage, test_log_likelihood, \
@@ -460,7 +460,7 @@ impl Store {
         run: &RunRow,
         programs: &ModelSetPrograms,
     ) -> Result<ModelSetRow, StoreError> {
-        let mut tx = self.pool.begin().await?;
+        let mut tx = self.pool.begin_with("BEGIN IMMEDIATE").await?;
         sqlx::query(
             "INSERT INTO model_sets (id, user_id, run_id, domain, programs) VALUES (?, ?, ?, ?, ?) \
              ON CONFLICT (run_id) DO NOTHING",

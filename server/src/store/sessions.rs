@@ -125,7 +125,7 @@ impl Store {
         record: &Value,
     ) -> Result<(), StoreError> {
         let _turn = self.write_turn().await;
-        let mut tx = self.pool.begin().await?;
+        let mut tx = self.pool.begin_with("BEGIN IMMEDIATE").await?;
         let updated = sqlx::query(
             "UPDATE sessions SET belief = ?, world_state = ?, steps = ?, done = ?, rejuvenations_left = ?, \
              updated_at = strftime('%Y-%m-%dT%H:%M:%fZ', 'now') WHERE id = ? AND steps = ? AND closed_at IS NULL",

@@ -39,7 +39,7 @@ impl Store {
     ) -> Result<(User, String), StoreError> {
         let id = new_id();
         let token = new_token();
-        let mut tx = self.pool.begin().await?;
+        let mut tx = self.pool.begin_with("BEGIN IMMEDIATE").await?;
         let inserted = sqlx::query("INSERT INTO users (id, name, is_admin) VALUES (?, ?, ?)")
             .bind(&id)
             .bind(name)

@@ -51,6 +51,7 @@ impl Experiments {
             smoothing: request.smoothing,
             jobs: request.jobs.unwrap_or_else(default_jobs),
             parallel: request.parallel,
+            max_tokens: request.max_tokens,
             demos: request.demos,
             version: env!("CARGO_PKG_VERSION").to_string(),
             git_commit: git_commit(&self.inner.project_dir),
@@ -324,6 +325,12 @@ fn sizes(
         return Err(ExperimentError::bad(
             "parallel",
             format!("1 to {} candidates in flight per kind", tree::MAX_PARALLEL),
+        ));
+    }
+    if let Some(max) = request.max_tokens.filter(|m| *m <= 0) {
+        return Err(ExperimentError::bad(
+            "max_tokens",
+            format!("a positive number of tokens, not {max}"),
         ));
     }
     if request.budget.is_some_and(|b| b > tree::MAX_BUDGET) {

@@ -11,6 +11,8 @@
 
 use std::collections::BTreeMap;
 use std::sync::Arc;
+
+use crate::app::learn::budget::{self, TokenBudget};
 use std::time::Instant;
 
 use minijinja::{context, Environment};
@@ -211,6 +213,8 @@ pub struct DirectLlm {
     ordinal: usize,
     /// The cell's turn on the CPU, given back while a request waits on the LLM.
     turn: Option<Arc<super::turns::Turn>>,
+    /// The experiment's token budget, each request reserved against it.
+    pub budget: Option<Arc<TokenBudget>>,
 }
 
 impl DirectLlm {
@@ -238,6 +242,7 @@ impl DirectLlm {
             tokens: 0,
             ordinal: 0,
             turn: super::turns::current(),
+            budget: None,
         }
     }
 
@@ -270,6 +275,14 @@ impl DirectLlm {
         let answered: Result<(String, String, Option<i64>, Option<i64>), String> =
             match &self.source {
                 ActionSource::Llm(client) => {
+                    let reservation = match &self.budget {
+                        Some(b) => Some(
+                            self.handle
+                                .block_on(b.reserve(prompt.len()))
+                                .ok_or(PolicyError::Budget)?,
+                        ),
+                        None => None,
+                    };
                     let token = self.token.clone();
                     let ask = async {
                         tokio::select! {
@@ -283,12 +296,17 @@ impl DirectLlm {
                     };
                     match asked {
                         None => return Err(PolicyError::Cancelled),
-                        Some(Ok(c)) => Ok((
-                            c.content,
-                            c.model,
-                            c.prompt_tokens,
-                            c.completion_tokens,
-                        )),
+                        Some(Ok(c)) => {
+                            if let Some(r) = reservation {
+                                r.settle(budget::exchange_tokens(
+                                    c.prompt_tokens,
+                                    c.completion_tokens,
+                                    prompt.len(),
+                                    c.content.len(),
+                                ));
+                            }
+                            Ok((c.content, c.model, c.prompt_tokens, c.completion_tokens))
+                        }
                         Some(Err(e)) => Err(e.to_string()),
                     }
                 }

@@ -53,6 +53,7 @@ use crate::store::StoreError;
 use models::{Models, Shared};
 
 use super::turns;
+use crate::app::learn::budget::{self, TokenBudget};
 
 /// Why a drive or a cell stopped early.
 enum Stop {
@@ -60,8 +61,57 @@ enum Stop {
     /// A failure worth reporting (the LLM, a learning run, a domain that does not build); the
     /// experiment is `failed` and a resume tries again.
     Failed(String),
+    /// The experiment's token budget cannot hold the next request (nothing was sent).
+    Budget(String),
     /// The service itself failed (the store).
     Service(ExperimentError),
+}
+
+/// Why a drive stopped at its budget.
+const BUDGET: &str =
+    "the experiment's token budget cannot hold the next request; resume with a larger `max_tokens` to go on";
+
+/// The experiment `id`'s budget of `limit` tokens, with what its learning runs and direct-LLM
+/// exchanges have spent.
+async fn spent_budget(
+    store: &crate::store::Store,
+    id: &str,
+    limit: i64,
+) -> Result<Arc<TokenBudget>, Stop> {
+    Ok(TokenBudget::new(limit, answered(store, id).await?))
+}
+
+/// The tokens experiment `id`'s learning runs and direct-LLM exchanges have spent.
+pub(super) async fn spent(store: &crate::store::Store, id: &str) -> Result<i64, StoreError> {
+    Ok(answered(store, id)
+        .await?
+        .iter()
+        .map(|((p, c), _)| p + c)
+        .sum())
+}
+
+/// What each answered exchange of experiment `id` spent, as a budget counts it.
+async fn answered(
+    store: &crate::store::Store,
+    id: &str,
+) -> Result<Vec<((i64, i64), usize)>, StoreError> {
+    let mut spent = Vec::new();
+    for run in store.experiment_runs(id).await? {
+        let exchanges = store.exchanges(&run.run_id, None).await?;
+        spent.extend(budget::answered(&exchanges));
+    }
+    for e in store.all_action_exchanges(id).await? {
+        if let Some(reply) = &e.response {
+            let tokens = budget::exchange_tokens(
+                e.prompt_tokens,
+                e.completion_tokens,
+                e.prompt.len(),
+                reply.len(),
+            );
+            spent.push((tokens, e.prompt.len()));
+        }
+    }
+    Ok(spent)
 }
 
 impl From<StoreError> for Stop {
@@ -183,6 +233,8 @@ struct Drive<'a> {
     uniform: OnceMap<String, Shared>,
     /// Domain → the tabular baseline's tables of its demonstrations.
     tables: OnceMap<String, Arc<TableModels>>,
+    /// The experiment's token budget, shared by its learning runs and direct-LLM cells.
+    budget: Option<Arc<TokenBudget>>,
 }
 
 /// Forgets an experiment's live cells when its drive ends, however it ends.
@@ -245,6 +297,7 @@ pub(super) async fn drive(
         Ok(()) => (Some(RunState::Succeeded), None),
         Err(Stop::Cancelled) => (None, None),
         Err(Stop::Failed(message)) => (Some(RunState::Failed), Some(message)),
+        Err(Stop::Budget(message)) => (Some(RunState::BudgetExhausted), Some(message)),
         Err(Stop::Service(e)) => {
             let _ = store
                 .set_job_state(
@@ -343,6 +396,10 @@ impl<'a> Drive<'a> {
                 },
             );
         }
+        let budget = match spec.max_tokens {
+            Some(limit) => Some(spent_budget(store, &row.id, limit).await?),
+            None => None,
+        };
         Ok(Drive {
             x,
             row,
@@ -354,6 +411,7 @@ impl<'a> Drive<'a> {
             datasets: Mutex::default(),
             uniform: Mutex::default(),
             tables: Mutex::default(),
+            budget,
         })
     }
 
@@ -387,11 +445,12 @@ impl<'a> Drive<'a> {
             .collect()
             .await;
         let mut failures = Vec::new();
-        let mut cancelled = false;
+        let (mut cancelled, mut exhausted) = (false, None);
         for (cell, result) in results {
             match result {
                 Ok(()) => {}
                 Err(Stop::Cancelled) => cancelled = true,
+                Err(Stop::Budget(message)) => exhausted = Some(message),
                 Err(Stop::Failed(message)) => failures.push(format!("{cell}: {message}")),
                 Err(Stop::Service(e)) => return Err(Stop::Service(e)),
             }
@@ -404,6 +463,9 @@ impl<'a> Drive<'a> {
         }
         if cancelled {
             return Err(Stop::Cancelled);
+        }
+        if let Some(message) = exhausted {
+            return Err(Stop::Budget(message));
         }
         Ok(())
     }
@@ -448,6 +510,9 @@ impl<'a> Drive<'a> {
             Ok(()) => self.mark(cell, CellState::Done, None),
             Err(Stop::Failed(message)) => self.mark(cell, CellState::Failed, Some(message.clone())),
             Err(Stop::Cancelled) => self.mark(cell, CellState::Cancelled, None),
+            Err(Stop::Budget(message)) => {
+                self.mark(cell, CellState::BudgetExhausted, Some(message.clone()))
+            }
             Err(Stop::Service(e)) => self.mark(cell, CellState::Failed, Some(e.to_string())),
         }
         result
@@ -725,6 +790,9 @@ impl<'a> Drive<'a> {
                 policy,
             )),
             Err(PolicyEpisodeError::Policy(PolicyError::Cancelled)) => Err(Stop::Cancelled),
+            Err(PolicyEpisodeError::Policy(PolicyError::Budget)) => {
+                Err(Stop::Budget(BUDGET.into()))
+            }
             Err(e) => Err(Stop::Failed(e.to_string())),
         }
     }
@@ -760,7 +828,7 @@ impl<'a> Drive<'a> {
         let stored = store
             .action_exchanges(self.id(), &cell.domain, method, seed, k as i64)
             .await?;
-        let policy = DirectLlm::new(
+        let mut policy = DirectLlm::new(
             DirectPrompt::new(&dc.domain, &dc.demos),
             source,
             store.clone(),
@@ -775,6 +843,7 @@ impl<'a> Drive<'a> {
             tokio::runtime::Handle::current(),
             self.token.clone(),
         );
+        policy.budget = self.budget.clone();
         let (result, policy) = self.act(dc, ws, policy).await?;
         Ok((result, policy.calls as i64, policy.tokens))
     }

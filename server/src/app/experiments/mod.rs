@@ -67,6 +67,9 @@ pub enum ExperimentError {
     },
     #[error("experiment {0} is already being driven by this process")]
     Busy(String),
+    /// The experiment's state does not allow what was asked.
+    #[error("{0}")]
+    Conflict(String),
     #[error(transparent)]
     Store(#[from] StoreError),
     #[error("{0}")]
@@ -169,6 +172,8 @@ pub enum CellState {
     /// Stopped by a failure (the `error` says which); a resume tries again.
     Failed,
     Cancelled,
+    /// Stopped before a request the experiment's token budget could not hold.
+    BudgetExhausted,
 }
 
 impl CellState {
@@ -180,6 +185,7 @@ impl CellState {
             CellState::Done => "done",
             CellState::Failed => "failed",
             CellState::Cancelled => "cancelled",
+            CellState::BudgetExhausted => "budget_exhausted",
         }
     }
 }
@@ -477,6 +483,49 @@ impl Experiments {
             });
         }
         Ok(Some(cancelled))
+    }
+
+    /// Queues experiment `id` of `user_id` again after it stopped at its token budget (or
+    /// failed), with `max_tokens` as its new budget when given (it must then exceed what the
+    /// experiment has spent). `None`: no such experiment. The caller drives it.
+    pub async fn resume_with(
+        &self,
+        user_id: &str,
+        id: &str,
+        max_tokens: Option<i64>,
+        cap: Option<usize>,
+    ) -> Result<Option<ExperimentRow>, ExperimentError> {
+        let store = &self.inner.store;
+        let Some(row) = store.experiment(user_id, id).await? else {
+            return Ok(None);
+        };
+        if !matches!(row.state, RunState::BudgetExhausted | RunState::Failed) {
+            return Err(ExperimentError::Conflict(format!(
+                "experiment {id} is {}; only one stopped at its budget or by a failure resumes",
+                row.state
+            )));
+        }
+        let mut spec = parse_spec(&row)?;
+        if let Some(max) = max_tokens {
+            let spent = driver::spent(store, id).await?;
+            if max <= spent {
+                return Err(ExperimentError::bad(
+                    "max_tokens",
+                    format!("the experiment has spent {spent} tokens; a budget to go on must exceed it, not {max}"),
+                ));
+            }
+            spec.max_tokens = Some(max);
+        }
+        let json = serde_json::to_string(&spec).expect("a spec serializes");
+        if !store
+            .requeue_job(Jobs::Experiments, user_id, id, &json, cap)
+            .await?
+        {
+            return Err(ExperimentError::Conflict(format!(
+                "experiment {id} changed state meanwhile"
+            )));
+        }
+        Ok(store.experiment(user_id, id).await?)
     }
 
     /// Experiments left queued or running by a process that stopped: drive each after a

@@ -38,6 +38,9 @@ pub enum PolicyError {
     Failed(String),
     #[error("cancelled")]
     Cancelled,
+    /// The experiment's token budget cannot hold the next request.
+    #[error("the token budget is spent")]
+    Budget,
 }
 
 /// Picks actions from the history of the episode so far.

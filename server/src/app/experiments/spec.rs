@@ -187,6 +187,12 @@ pub struct ExperimentRequest {
     /// Candidates of a kind in flight at once in each learning run (default 1).
     #[serde(default)]
     pub parallel: Option<usize>,
+    /// The most tokens (prompt and completion) the experiment's learning runs and direct-LLM
+    /// cells may spend together; when the next request's estimate would pass it, the
+    /// experiment stops in state `budget_exhausted` with everything done kept, and
+    /// `POST /v1/experiments/{id}/resume` with a larger budget goes on.
+    #[serde(default)]
+    pub max_tokens: Option<i64>,
 
     /// Demonstrations recorded of a domain whose folder has none (default 10, the paper's).
     #[serde(default)]
@@ -219,6 +225,9 @@ pub struct ExperimentSpec {
     /// Candidates in flight per kind in each learning run (none: 1).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub parallel: Option<usize>,
+    /// The experiment's token budget (see [`ExperimentRequest::max_tokens`]).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub max_tokens: Option<i64>,
 
     /// Demonstrations recorded of a domain whose folder has none (none: the default, 10).
     #[serde(default, skip_serializing_if = "Option::is_none")]

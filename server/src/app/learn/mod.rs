@@ -409,8 +409,18 @@ impl Learner {
     /// Idempotent: driving a finished run returns its summary; a failed one is retried from
     /// where it stopped. Returns when the run ends, is cancelled, or fails.
     pub async fn drive(&self, run_id: &str) -> Result<RunSummary, LearnError> {
+        self.drive_within(run_id, &[]).await
+    }
+
+    /// [`Learner::drive`] with every request also reserved against `budgets` (an
+    /// experiment's, shared by its runs and cells), besides the run's own `max_tokens`.
+    pub async fn drive_within(
+        &self,
+        run_id: &str,
+        budgets: &[Arc<budget::TokenBudget>],
+    ) -> Result<RunSummary, LearnError> {
         let _running = crate::app::metrics::metrics().running_learning_run();
-        self.failing_on_panic(run_id, run::drive(self, run_id))
+        self.failing_on_panic(run_id, run::drive(self, run_id, budgets))
             .await
     }
 

@@ -103,8 +103,8 @@ struct KindCtx {
     /// A run on episodes without states that learns some kinds: every kind's source from the
     /// given model set (or the oracle), a tree's candidate taking its own kind's place.
     given: Option<Arc<Vec<(ModelKind, String)>>>,
-    /// The budgets every request of the run is reserved against (the run's own, if it has
-    /// one).
+    /// The budgets every request of the run is reserved against: the run's own, and the
+    /// experiment's it is driven for.
     budgets: Vec<Arc<TokenBudget>>,
 }
 
@@ -125,7 +125,11 @@ fn emit(learner: &Learner, event: LearnEvent) {
     let _ = learner.inner.events.send(event);
 }
 
-pub(super) async fn drive(learner: &Learner, run_id: &str) -> Result<RunSummary, LearnError> {
+pub(super) async fn drive(
+    learner: &Learner,
+    run_id: &str,
+    shared: &[Arc<TokenBudget>],
+) -> Result<RunSummary, LearnError> {
     let store = &learner.inner.store;
     let run = store
         .run_any(run_id)
@@ -140,7 +144,7 @@ pub(super) async fn drive(learner: &Learner, run_id: &str) -> Result<RunSummary,
         .claim(run_id)
         .ok_or_else(|| LearnError::Busy(run_id.to_string()))?;
     let span = tracing::info_span!("learning_run", run_id = %run_id);
-    match drive_registered(learner, &run, claim.token.clone())
+    match drive_registered(learner, &run, claim.token.clone(), shared)
         .instrument(span)
         .await
     {
@@ -202,6 +206,7 @@ async fn drive_registered(
     learner: &Learner,
     run: &RunRow,
     token: CancellationToken,
+    shared: &[Arc<TokenBudget>],
 ) -> Result<(), Stop> {
     let inner = &learner.inner;
     let store = &inner.store;
@@ -267,7 +272,7 @@ async fn drive_registered(
     } else {
         kinds.into_iter().map(Target::Kind).collect()
     };
-    let mut budgets = Vec::new();
+    let mut budgets = shared.to_vec();
     if let Some(limit) = settings.max_tokens {
         let exchanges = store.exchanges(&run.id, None).await?;
         budgets.push(TokenBudget::new(limit, budget::answered(&exchanges)));

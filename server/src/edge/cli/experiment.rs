@@ -72,6 +72,10 @@ pub struct ExperimentArgs {
     /// Candidates of a kind in flight at once in each learning run (default 1).
     #[arg(long)]
     parallel: Option<usize>,
+    /// The most tokens the experiment's LLM requests may spend together; with `--resume`, the
+    /// new budget of an experiment that stopped at its own.
+    #[arg(long)]
+    max_tokens: Option<i64>,
 
     /// Demonstrations to record of a domain whose folder has no demos.jsonl (default 10, with
     /// its expert.rs, else its planner on the true state).
@@ -182,6 +186,19 @@ pub fn experiment(args: ExperimentArgs) -> anyhow::Result<()> {
                         "experiment {id} was cancelled; it cannot be resumed"
                     ));
                 }
+                // One stopped at its budget goes on with the larger one given.
+                if row.state == RunState::BudgetExhausted || args.max_tokens.is_some() {
+                    match experiments
+                        .resume_with(&user.id, id, args.max_tokens, None)
+                        .await
+                    {
+                        Ok(_) => {}
+                        Err(ExperimentError::BadRequest { message, .. }) => {
+                            return Err(anyhow!(message))
+                        }
+                        Err(e) => return Err(e.into()),
+                    }
+                }
                 id.clone()
             }
             None => {
@@ -208,6 +225,7 @@ pub fn experiment(args: ExperimentArgs) -> anyhow::Result<()> {
                     smoothing: args.smoothing,
                     jobs: args.jobs,
                     parallel: args.parallel,
+                    max_tokens: args.max_tokens,
                     demos: args.demos,
                 };
                 match experiments

@@ -34,7 +34,7 @@ impl From<ExperimentError> for ApiError {
         match e {
             ExperimentError::NotFound(m) => ApiError::new(StatusCode::NOT_FOUND, "not_found", m),
             ExperimentError::BadRequest { field, message } => ApiError::invalid(field, message),
-            ExperimentError::Busy(m) => ApiError::conflict(m),
+            ExperimentError::Busy(m) | ExperimentError::Conflict(m) => ApiError::conflict(m),
             ExperimentError::Store(StoreError::LimitReached(m)) => {
                 ApiError::too_many("too_many_experiments", m)
             }
@@ -183,6 +183,44 @@ pub async fn report_md(
 ) -> Result<Response, ApiError> {
     let o = outputs(&state, &caller, &id).await?;
     Ok(text("text/markdown; charset=utf-8", o.report_md))
+}
+
+/// `POST /v1/experiments/{id}/resume`.
+#[derive(Serialize, Deserialize, ToSchema)]
+#[serde(deny_unknown_fields)]
+pub struct ResumeExperiment {
+    /// The experiment's new token budget (it must exceed what the experiment has spent); its
+    /// own when absent.
+    #[serde(default)]
+    pub max_tokens: Option<i64>,
+}
+
+/// Resume an experiment that stopped at its token budget (state `budget_exhausted`) or by a
+/// failure, optionally with a larger budget: every stored episode and answered exchange is
+/// kept, and its learning runs go on where they stopped.
+#[utoipa::path(post, operation_id = "resume_experiment", path = "/v1/experiments/{id}/resume", tag = "experiments", params(("id" = String, Path)), request_body = ResumeExperiment,
+    responses((status = 202, description = "The experiment (state `queued`)", body = ExperimentStatus), (status = 404, description = "Not found (or not yours)", body = ErrorBody), (status = 409, description = "Conflicts with the resource's state", body = ErrorBody),
+              (status = 422, description = "A well-formed request that cannot apply", body = ErrorBody), (status = 429, description = "A rate or a cap exceeded", body = ErrorBody)))]
+pub async fn resume(
+    State(state): State<AppState>,
+    caller: Caller,
+    Path(id): Path<String>,
+    ApiJson(request): ApiJson<ResumeExperiment>,
+) -> Result<(StatusCode, Json<ExperimentStatus>), ApiError> {
+    let user = &caller.0;
+    let cap = Some(state.limits.caps.experiments);
+    state
+        .experiments
+        .resume_with(&user.id, &id, request.max_tokens, cap)
+        .await?
+        .ok_or_else(|| ApiError::not_found("experiment", &id))?;
+    spawn_drive(state.experiments.clone(), id.clone());
+    let status = state
+        .experiments
+        .status(&user.id, &id)
+        .await?
+        .ok_or_else(|| ApiError::not_found("experiment", &id))?;
+    Ok((StatusCode::ACCEPTED, Json(status)))
 }
 
 /// Cancel an experiment and its unfinished learning runs (a finished one stays as it is: 409).

@@ -118,6 +118,7 @@ fn api() -> (Router<AppState>, utoipa::openapi::OpenApi) {
         .routes(routes!(experiments::figure_svg))
         .routes(routes!(experiments::report_md))
         .routes(routes!(experiments::cancel))
+        .routes(routes!(experiments::resume))
         .routes(routes!(sessions::create, sessions::list))
         .routes(routes!(sessions::show, sessions::close))
         .routes(routes!(sessions::plan))

@@ -371,6 +371,12 @@ impl Drive<'_> {
                 run_id: run_id.clone(),
                 state: summary.state,
             });
+            if summary.state == RunState::BudgetExhausted {
+                return Err(Stop::Budget(format!(
+                    "learning run {run_id} ({} of {domain} seed {seed}) stopped at the token budget; resume with a larger `max_tokens` to go on",
+                    role.name()
+                )));
+            }
             if summary.state != RunState::Succeeded {
                 return Err(Stop::Failed(format!(
                     "learning run {run_id} ({} of {domain} seed {seed}) {}: {}",
@@ -510,7 +516,8 @@ impl Drive<'_> {
             if self.token.is_cancelled() {
                 return Err(Stop::Cancelled);
             }
-            match learner.drive(run_id).await {
+            let budgets: Vec<_> = self.budget.iter().cloned().collect();
+            match learner.drive_within(run_id, &budgets).await {
                 Ok(summary) => return Ok(summary),
                 Err(LearnError::Busy(_)) => {
                     tokio::select! {

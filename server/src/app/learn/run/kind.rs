@@ -7,8 +7,6 @@
 use std::collections::BTreeMap;
 use std::sync::atomic::{AtomicI64, AtomicUsize, Ordering};
 
-use futures_util::stream::{FuturesUnordered, StreamExt};
-
 use super::*;
 
 /// What a node needs from its parent: its program and counterexamples.
@@ -30,7 +28,7 @@ struct Built {
     reading: Vec<reply::Change>,
 }
 
-pub(super) async fn learn_kind(ctx: &KindCtx) -> Result<End, LearnError> {
+pub(super) async fn learn_kind(ctx: &Arc<KindCtx>) -> Result<End, LearnError> {
     match learn_kind_inner(ctx).await {
         Ok(end) => Ok(end),
         Err(Stop::Failed(m)) => Ok(End::Failed(m)),
@@ -40,7 +38,7 @@ pub(super) async fn learn_kind(ctx: &KindCtx) -> Result<End, LearnError> {
     }
 }
 
-async fn learn_kind_inner(ctx: &KindCtx) -> Result<End, Stop> {
+async fn learn_kind_inner(ctx: &Arc<KindCtx>) -> Result<End, Stop> {
     let store = &ctx.learner.inner.store;
     let kind = ctx.target;
     let run_id = &ctx.run.id;
@@ -110,7 +108,7 @@ async fn learn_kind_inner(ctx: &KindCtx) -> Result<End, Stop> {
 
     let exchanges = store.exchanges(run_id, Some(kind.name())).await?;
     let next = k.tree.next_sequence() as i64;
-    let counters = Counters {
+    let counters = Arc::new(Counters {
         ordinal: AtomicUsize::new(
             exchanges
                 .iter()
@@ -123,12 +121,14 @@ async fn learn_kind_inner(ctx: &KindCtx) -> Result<End, Stop> {
                 .map(|e| e.prompt_tokens.unwrap_or(0) + e.completion_tokens.unwrap_or(0))
                 .sum(),
         ),
-    };
-    let answered: HashMap<(usize, usize), ExchangeRow> = exchanges
-        .into_iter()
-        .filter(|e| e.response.is_some())
-        .map(|e| ((e.sequence as usize, e.attempt as usize), e))
-        .collect();
+    });
+    let answered: Arc<HashMap<(usize, usize), ExchangeRow>> = Arc::new(
+        exchanges
+            .into_iter()
+            .filter(|e| e.response.is_some())
+            .map(|e| ((e.sequence as usize, e.attempt as usize), e))
+            .collect(),
+    );
 
     // Up to `parallel` nodes in flight. Node n is chosen from the tree of the nodes before
     // n + 1 − parallel (the ones in between are in flight, their parents known) and nodes are
@@ -138,7 +138,10 @@ async fn learn_kind_inner(ctx: &KindCtx) -> Result<End, Stop> {
     let parallel = ctx.settings.parallel.max(1);
     let start = k.tree.carried;
     let refines = ctx.settings.refines && ctx.proposer.refines();
-    let mut flight = FuturesUnordered::new();
+    // Each node in flight is a task of its own, so it goes on while this loop waits on the
+    // store (and holds no connection a suspended future would keep); dropping the set, on a
+    // failure or a cancel, stops them.
+    let mut flight = tokio::task::JoinSet::new();
     let mut parents_out: BTreeMap<usize, Option<usize>> = BTreeMap::new();
     let mut finished: BTreeMap<usize, Built> = BTreeMap::new();
     let mut launched = k.tree.next_sequence();
@@ -186,11 +189,12 @@ async fn learn_kind_inner(ctx: &KindCtx) -> Result<End, Stop> {
             };
             parents_out.insert(n, parent);
             let from = parent.and_then(|p| k.parents[p].clone());
-            let (answered, counters) = (&answered, &counters);
-            flight.push(async move {
-                let built = build_node(ctx, n, from.as_ref(), answered, counters).await;
+            let (ctx, answered, counters) = (ctx.clone(), answered.clone(), counters.clone());
+            let owner = ctx.run.user_id.clone();
+            flight.spawn(crate::guest::compile::fair::as_user(owner, async move {
+                let built = build_node(&ctx, n, from.as_ref(), &answered, &counters).await;
                 (n, built)
-            });
+            }));
             launched += 1;
         }
         // Finished nodes go in in order; one waits for those before it.
@@ -200,9 +204,11 @@ async fn learn_kind_inner(ctx: &KindCtx) -> Result<End, Stop> {
             insert_built(ctx, &mut k, parent, built, false, counters.tokens()).await?;
             continue;
         }
-        let Some((n, built)) = flight.next().await else {
+        let Some(joined) = flight.join_next().await else {
             break;
         };
+        let (n, built) = joined
+            .map_err(|e| Stop::Service(LearnError::Service(format!("a node's task: {e}"))))?;
         match built {
             Ok(built) => {
                 finished.insert(n, built);
@@ -529,7 +535,10 @@ async fn exchange(
         return Ok(row.response.clone().unwrap_or_default());
     }
     let prompt = serde_json::to_string(messages).expect("messages serialize");
-    let reservations = budget::reserve_all(&ctx.budgets, prompt.len()).ok_or(Stop::Budget)?;
+    let reservations = tokio::select! {
+        r = budget::reserve_all(&ctx.budgets, prompt.len()) => r.ok_or(Stop::Budget)?,
+        _ = ctx.token.cancelled() => return Err(Stop::Cancelled),
+    };
     let ordinal = counters.ordinal.fetch_add(1, Ordering::Relaxed);
     let ask = Ask {
         target: kind,
