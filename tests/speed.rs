@@ -642,3 +642,138 @@ async fn an_experiment_stops_at_its_token_budget_and_resumes_to_the_unbroken_res
         episodes(whole.id.clone()).await
     );
 }
+
+/// The budget's routes over HTTP: a hand-written (scripted) run stopped at its budget (its
+/// answers report no tokens, so they are counted by their characters) and resumed with a larger
+/// one; every refusal with its status, code and field.
+#[tokio::test]
+async fn budgets_and_resumes_over_http_answer_with_their_status_code_and_field() {
+    use crate::http::TestApp;
+    use serde_json::json;
+    let app = TestApp::start().await;
+    let token = app.user("carol").await;
+    let (status, dataset) = app
+        .post(
+            &token,
+            "/v1/datasets",
+            json!({"domain": "tiger", "demos": true}),
+        )
+        .await;
+    assert_eq!(status, 201, "{dataset}");
+    let script = (0..6)
+        .map(|_| {
+            format!(
+                "=== observation\n{}",
+                reply("Listening reveals the tiger.", WRONG_OBSERVATION)
+            )
+        })
+        .collect::<String>();
+    let run = |extra: serde_json::Value| {
+        let mut body = json!({"dataset_id": dataset["id"], "kinds": ["observation"],
+            "proposer": {"scripted": script}, "budget": 5});
+        for (k, v) in extra.as_object().unwrap() {
+            body[k] = v.clone();
+        }
+        body
+    };
+    for (extra, field) in [
+        (json!({"parallel": 0}), "parallel"),
+        (json!({"parallel": 65}), "parallel"),
+        (json!({"max_tokens": 0}), "max_tokens"),
+    ] {
+        let (status, body) = app.post(&token, "/v1/learning-runs", run(extra)).await;
+        assert_eq!(
+            (status.as_u16(), body["field"].as_str()),
+            (422, Some(field)),
+            "{body}"
+        );
+    }
+    let wait = |id: String| {
+        let app = &app;
+        let token = token.clone();
+        async move {
+            for _ in 0..600 {
+                let (_, summary) = app.get(&token, &format!("/v1/learning-runs/{id}")).await;
+                if !["queued", "running"].contains(&summary["state"].as_str().unwrap()) {
+                    return summary;
+                }
+                tokio::time::sleep(Duration::from_millis(100)).await;
+            }
+            panic!("run {id} did not stop");
+        }
+    };
+
+    // Room for about two of the six exchanges, two in flight at a time.
+    let (status, created) = app
+        .post(
+            &token,
+            "/v1/learning-runs",
+            run(json!({"max_tokens": 3000, "parallel": 2})),
+        )
+        .await;
+    assert_eq!(status, 201, "{created}");
+    assert_eq!(created["settings"]["parallel"], 2);
+    let id = created["id"].as_str().unwrap().to_string();
+    let stopped = wait(id.clone()).await;
+    assert_eq!(stopped["state"], "budget_exhausted", "{stopped}");
+    let spent = stopped["usage"]["tokens"].as_i64().unwrap();
+    assert_eq!(spent, 0, "a scripted answer reports no tokens: {stopped}");
+    let (_, exchanges) = app
+        .get(&token, &format!("/v1/learning-runs/{id}/exchanges"))
+        .await;
+    let asked = exchanges["exchanges"].as_array().unwrap().len();
+    assert!((1..6).contains(&asked), "{asked} exchanges");
+
+    let resume = |id: &str, body: serde_json::Value| {
+        let (app, token, path) = (
+            &app,
+            token.clone(),
+            format!("/v1/learning-runs/{id}/resume"),
+        );
+        async move { app.post(&token, &path, body).await }
+    };
+    let (status, body) = resume(&id, json!({"max_tokens": 10})).await;
+    assert_eq!(
+        (status.as_u16(), body["field"].as_str()),
+        (422, Some("max_tokens")),
+        "{body}"
+    );
+    let (status, body) = resume(&id, json!({"max_tokens": "many"})).await;
+    assert_eq!(status.as_u16(), 422, "{body}");
+    let (status, body) = resume("no-such-run", json!({})).await;
+    assert_eq!(
+        (status.as_u16(), body["code"].as_str()),
+        (404, Some("not_found")),
+        "{body}"
+    );
+    let (status, body) = resume(&id, json!({"max_tokens": 1_000_000})).await;
+    assert_eq!(status.as_u16(), 202, "{body}");
+    let finished = wait(id.clone()).await;
+    assert_eq!(finished["state"], "succeeded", "{finished}");
+    assert_eq!(finished["settings"]["max_tokens"], 1_000_000);
+    assert_eq!(finished["kinds"]["observation"]["nodes"], 6);
+    let (status, body) = resume(&id, json!({})).await;
+    assert_eq!(
+        (status.as_u16(), body["code"].as_str()),
+        (409, Some("conflict")),
+        "{body}"
+    );
+
+    // An experiment's budget is checked as a run's.
+    let (status, body) = app
+        .post(&token, "/v1/experiments", json!({"domains": ["tiger"], "methods": ["random"], "seeds": 1, "episodes": 1, "max_tokens": -5}))
+        .await;
+    assert_eq!(
+        (status.as_u16(), body["field"].as_str()),
+        (422, Some("max_tokens")),
+        "{body}"
+    );
+    let (status, body) = app
+        .post(
+            &token,
+            "/v1/experiments/no-such-experiment/resume",
+            json!({}),
+        )
+        .await;
+    assert_eq!(status.as_u16(), 404, "{body}");
+}

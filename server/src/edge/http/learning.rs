@@ -153,7 +153,7 @@ pub async fn exchanges(
 /// `POST /v1/learning-runs/{id}/resume`.
 #[derive(Serialize, Deserialize, ToSchema)]
 #[serde(deny_unknown_fields)]
-pub struct ResumeRequest {
+pub struct ResumeRun {
     /// The run's new token budget (it must exceed what the run has spent); the run's own when
     /// absent.
     #[serde(default)]
@@ -163,14 +163,14 @@ pub struct ResumeRequest {
 /// Resume a run that stopped at its token budget (state `budget_exhausted`) or by a failure,
 /// optionally with a larger budget: it goes on from where it stopped, every answered exchange
 /// reused, never asked again.
-#[utoipa::path(post, operation_id = "resume_learning_run", path = "/v1/learning-runs/{id}/resume", tag = "learning", params(("id" = String, Path)), request_body = ResumeRequest,
+#[utoipa::path(post, operation_id = "resume_learning_run", path = "/v1/learning-runs/{id}/resume", tag = "learning", params(("id" = String, Path)), request_body = ResumeRun,
     responses((status = 202, description = "The run (state `queued`)", body = RunSummary), (status = 404, description = "Not found (or not yours)", body = ErrorBody), (status = 409, description = "Conflicts with the resource's state", body = ErrorBody),
               (status = 422, description = "A well-formed request that cannot apply", body = ErrorBody), (status = 429, description = "A rate or a cap exceeded", body = ErrorBody)))]
 pub async fn resume(
     State(state): State<AppState>,
     caller: Caller,
     Path(id): Path<String>,
-    ApiJson(request): ApiJson<ResumeRequest>,
+    ApiJson(request): ApiJson<ResumeRun>,
 ) -> Result<(StatusCode, Json<RunSummary>), ApiError> {
     let user = &caller.0;
     let cap = Some(state.limits.caps.runs);

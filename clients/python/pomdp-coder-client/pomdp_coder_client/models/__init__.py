@@ -96,6 +96,8 @@ from .result_row import ResultRow
 from .result_row_initial_state import ResultRowInitialState
 from .results_document import ResultsDocument
 from .results_document_model_sets import ResultsDocumentModelSets
+from .resume_experiment import ResumeExperiment
+from .resume_run import ResumeRun
 from .revoked import Revoked
 from .rollout_policy import RolloutPolicy
 from .run_link import RunLink
@@ -119,6 +121,7 @@ from .step_view import StepView
 from .submit_program import SubmitProgram
 from .summary_row import SummaryRow
 from .table_stat import TableStat
+from .token_usage import TokenUsage
 from .uncovered_sample import UncoveredSample
 from .uncovered_sample_condition import UncoveredSampleCondition
 from .unexplained import Unexplained
@@ -226,6 +229,8 @@ __all__ = (
     "ResultRowInitialState",
     "ResultsDocument",
     "ResultsDocumentModelSets",
+    "ResumeExperiment",
+    "ResumeRun",
     "Revoked",
     "RolloutPolicy",
     "RunLink",
@@ -249,6 +254,7 @@ __all__ = (
     "SubmitProgram",
     "SummaryRow",
     "TableStat",
+    "TokenUsage",
     "UncoveredSample",
     "UncoveredSampleCondition",
     "Unexplained",

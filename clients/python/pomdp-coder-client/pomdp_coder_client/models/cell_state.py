@@ -1,6 +1,7 @@
 from enum import StrEnum
 
 class CellState(StrEnum):
+    BUDGET_EXHAUSTED = "budget_exhausted"
     CANCELLED = "cancelled"
     DONE = "done"
     FAILED = "failed"

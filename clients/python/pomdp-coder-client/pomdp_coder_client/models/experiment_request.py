@@ -38,10 +38,18 @@ class ExperimentRequest:
                 empty.
             episodes (int | None | Unset): Episodes per seed (default 10; a replay: the replayed experiment's).
             expansions (int | None | Unset): The planner's budget of expansions (each domain's by default).
-            jobs (int | None | Unset): Cells run at once (default: the number of cores).
+            jobs (int | None | Unset): Cells working on the CPU at once (default: the number of cores); a cell waiting on
+                the
+                LLM holds none.
+            max_tokens (int | None | Unset): The most tokens (prompt and completion) the experiment's learning runs and
+                direct-LLM
+                cells may spend together; when the next request's estimate would pass it, the
+                experiment stops in state `budget_exhausted` with everything done kept, and
+                `POST /v1/experiments/{id}/resume` with a larger budget goes on.
             methods (list[str] | None | Unset): Method names, or `all` (every method each domain supports) or `llm-free`
                 (those that ask
                 no proposer). Default: `all` (a replay: the replayed experiment's).
+            parallel (int | None | Unset): Candidates of a kind in flight at once in each learning run (default 1).
             particles (int | None | Unset): Particles for the belief and each planner expansion (each domain's by default).
             proposer (None | ProposerChoiceType0 | ProposerChoiceType1 | ProposerChoiceType2 | Unset):
             seeds (int | None | Unset): Learning seeds 0 to `seeds` − 1 (default 5; a replay: the replayed experiment's).
@@ -54,7 +62,9 @@ class ExperimentRequest:
     episodes: int | None | Unset = UNSET
     expansions: int | None | Unset = UNSET
     jobs: int | None | Unset = UNSET
+    max_tokens: int | None | Unset = UNSET
     methods: list[str] | None | Unset = UNSET
+    parallel: int | None | Unset = UNSET
     particles: int | None | Unset = UNSET
     proposer: None | ProposerChoiceType0 | ProposerChoiceType1 | ProposerChoiceType2 | Unset = UNSET
     seeds: int | None | Unset = UNSET
@@ -103,6 +113,12 @@ class ExperimentRequest:
         else:
             jobs = self.jobs
 
+        max_tokens: int | None | Unset
+        if isinstance(self.max_tokens, Unset):
+            max_tokens = UNSET
+        else:
+            max_tokens = self.max_tokens
+
         methods: list[str] | None | Unset
         if isinstance(self.methods, Unset):
             methods = UNSET
@@ -112,6 +128,12 @@ class ExperimentRequest:
 
         else:
             methods = self.methods
+
+        parallel: int | None | Unset
+        if isinstance(self.parallel, Unset):
+            parallel = UNSET
+        else:
+            parallel = self.parallel
 
         particles: int | None | Unset
         if isinstance(self.particles, Unset):
@@ -160,8 +182,12 @@ class ExperimentRequest:
             field_dict["expansions"] = expansions
         if jobs is not UNSET:
             field_dict["jobs"] = jobs
+        if max_tokens is not UNSET:
+            field_dict["max_tokens"] = max_tokens
         if methods is not UNSET:
             field_dict["methods"] = methods
+        if parallel is not UNSET:
+            field_dict["parallel"] = parallel
         if particles is not UNSET:
             field_dict["particles"] = particles
         if proposer is not UNSET:
@@ -233,6 +259,16 @@ class ExperimentRequest:
         jobs = _parse_jobs(d.pop("jobs", UNSET))
 
 
+        def _parse_max_tokens(data: object) -> int | None | Unset:
+            if data is None:
+                return data
+            if isinstance(data, Unset):
+                return data
+            return cast(int | None | Unset, data)
+
+        max_tokens = _parse_max_tokens(d.pop("max_tokens", UNSET))
+
+
         def _parse_methods(data: object) -> list[str] | None | Unset:
             if data is None:
                 return data
@@ -249,6 +285,16 @@ class ExperimentRequest:
             return cast(list[str] | None | Unset, data)
 
         methods = _parse_methods(d.pop("methods", UNSET))
+
+
+        def _parse_parallel(data: object) -> int | None | Unset:
+            if data is None:
+                return data
+            if isinstance(data, Unset):
+                return data
+            return cast(int | None | Unset, data)
+
+        parallel = _parse_parallel(d.pop("parallel", UNSET))
 
 
         def _parse_particles(data: object) -> int | None | Unset:
@@ -328,7 +374,9 @@ class ExperimentRequest:
             episodes=episodes,
             expansions=expansions,
             jobs=jobs,
+            max_tokens=max_tokens,
             methods=methods,
+            parallel=parallel,
             particles=particles,
             proposer=proposer,
             seeds=seeds,

@@ -52,6 +52,15 @@ class RunRequest:
                 model set it makes with the given kinds. Without it such a dataset's four kinds are
                 learned jointly.
             kinds (list[ModelKind] | None | Unset): The kinds to learn; the domain's own list when absent.
+            max_tokens (int | None | Unset): The most tokens (prompt and completion, every kind together) the run may spend.
+                When the
+                next request's estimate would pass it, the run stops in state `budget_exhausted`, with
+                everything done kept; `POST /v1/learning-runs/{id}/resume` with a larger budget goes on.
+            parallel (int | None | Unset): Candidates of a kind in flight at once (default 1, the paper's sequential loop;
+                at most
+                64): each chosen by Thompson sampling with the ones in flight accounted for, parents
+                drawn without replacement within a batch. On a replay it is the replayed run's unless
+                given.
             proposer (ProposerSpecType0 | ProposerSpecType1 | ProposerSpecType2 | ProposerSpecType3 | Unset): Who proposes
                 the programs of a run, as a request names it.
                 JSON: `"openai"`, `"tabular"`, `{"scripted": "<script text>"}`, `{"replay": "<run id>"}`.
@@ -66,6 +75,8 @@ class RunRequest:
     floor: float | None | Unset = UNSET
     given: None | str | Unset = UNSET
     kinds: list[ModelKind] | None | Unset = UNSET
+    max_tokens: int | None | Unset = UNSET
+    parallel: int | None | Unset = UNSET
     proposer: ProposerSpecType0 | ProposerSpecType1 | ProposerSpecType2 | ProposerSpecType3 | Unset = UNSET
     record: None | RunRecording | Unset = UNSET
     seed: int | None | Unset = UNSET
@@ -122,6 +133,18 @@ class RunRequest:
         else:
             kinds = self.kinds
 
+        max_tokens: int | None | Unset
+        if isinstance(self.max_tokens, Unset):
+            max_tokens = UNSET
+        else:
+            max_tokens = self.max_tokens
+
+        parallel: int | None | Unset
+        if isinstance(self.parallel, Unset):
+            parallel = UNSET
+        else:
+            parallel = self.parallel
+
         proposer: dict[str, Any] | str | Unset
         if isinstance(self.proposer, Unset):
             proposer = UNSET
@@ -172,6 +195,10 @@ class RunRequest:
             field_dict["given"] = given
         if kinds is not UNSET:
             field_dict["kinds"] = kinds
+        if max_tokens is not UNSET:
+            field_dict["max_tokens"] = max_tokens
+        if parallel is not UNSET:
+            field_dict["parallel"] = parallel
         if proposer is not UNSET:
             field_dict["proposer"] = proposer
         if record is not UNSET:
@@ -266,6 +293,26 @@ class RunRequest:
         kinds = _parse_kinds(d.pop("kinds", UNSET))
 
 
+        def _parse_max_tokens(data: object) -> int | None | Unset:
+            if data is None:
+                return data
+            if isinstance(data, Unset):
+                return data
+            return cast(int | None | Unset, data)
+
+        max_tokens = _parse_max_tokens(d.pop("max_tokens", UNSET))
+
+
+        def _parse_parallel(data: object) -> int | None | Unset:
+            if data is None:
+                return data
+            if isinstance(data, Unset):
+                return data
+            return cast(int | None | Unset, data)
+
+        parallel = _parse_parallel(d.pop("parallel", UNSET))
+
+
         def _parse_proposer(data: object) -> ProposerSpecType0 | ProposerSpecType1 | ProposerSpecType2 | ProposerSpecType3 | Unset:
             if isinstance(data, Unset):
                 return data
@@ -357,6 +404,8 @@ class RunRequest:
             floor=floor,
             given=given,
             kinds=kinds,
+            max_tokens=max_tokens,
+            parallel=parallel,
             proposer=proposer,
             record=record,
             seed=seed,

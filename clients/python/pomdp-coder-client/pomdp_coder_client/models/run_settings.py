@@ -44,6 +44,8 @@ class RunSettings:
                 [`RunRequest::given`]).
             joint (bool | Unset): The run learns from an observation-only dataset: one joint tree (`all`) whose
                 candidates hold the four functions, scored by their evidence.
+            max_tokens (int | None | Unset): The run's token budget (see [`RunRequest::max_tokens`]).
+            parallel (int | Unset): Candidates of a kind in flight at once (see [`RunRequest::parallel`]).
             reading (Reader | Unset): Which reading a learning run uses.
             refines (bool | Unset): Whether nodes are refined after the first working one (not for the tabular baseline,
                 nor for a replay of it).
@@ -57,6 +59,8 @@ class RunSettings:
     floor: float | None | Unset = UNSET
     given: None | str | Unset = UNSET
     joint: bool | Unset = UNSET
+    max_tokens: int | None | Unset = UNSET
+    parallel: int | Unset = UNSET
     reading: Reader | Unset = UNSET
     refines: bool | Unset = UNSET
     additional_properties: dict[str, Any] = _attrs_field(init=False, factory=dict)
@@ -105,6 +109,14 @@ class RunSettings:
 
         joint = self.joint
 
+        max_tokens: int | None | Unset
+        if isinstance(self.max_tokens, Unset):
+            max_tokens = UNSET
+        else:
+            max_tokens = self.max_tokens
+
+        parallel = self.parallel
+
         reading: str | Unset = UNSET
         if not isinstance(self.reading, Unset):
             reading = self.reading.value
@@ -129,6 +141,10 @@ class RunSettings:
             field_dict["given"] = given
         if joint is not UNSET:
             field_dict["joint"] = joint
+        if max_tokens is not UNSET:
+            field_dict["max_tokens"] = max_tokens
+        if parallel is not UNSET:
+            field_dict["parallel"] = parallel
         if reading is not UNSET:
             field_dict["reading"] = reading
         if refines is not UNSET:
@@ -223,6 +239,18 @@ class RunSettings:
 
         joint = d.pop("joint", UNSET)
 
+        def _parse_max_tokens(data: object) -> int | None | Unset:
+            if data is None:
+                return data
+            if isinstance(data, Unset):
+                return data
+            return cast(int | None | Unset, data)
+
+        max_tokens = _parse_max_tokens(d.pop("max_tokens", UNSET))
+
+
+        parallel = d.pop("parallel", UNSET)
+
         _reading = d.pop("reading", UNSET)
         reading: Reader | Unset
         if isinstance(_reading,  Unset):
@@ -244,6 +272,8 @@ class RunSettings:
             floor=floor,
             given=given,
             joint=joint,
+            max_tokens=max_tokens,
+            parallel=parallel,
             reading=reading,
             refines=refines,
         )

@@ -1,6 +1,7 @@
 from enum import StrEnum
 
 class RunState(StrEnum):
+    BUDGET_EXHAUSTED = "budget_exhausted"
     CANCELLED = "cancelled"
     FAILED = "failed"
     QUEUED = "queued"

@@ -15,6 +15,7 @@ from typing import cast
 if TYPE_CHECKING:
   from ..models.run_settings import RunSettings
   from ..models.run_summary_kinds import RunSummaryKinds
+  from ..models.token_usage import TokenUsage
 
 
 
@@ -41,6 +42,7 @@ class RunSummary:
             settings (RunSettings): A run's settings as stored (`learning_runs.settings`).
             state (RunState): The state of a job (a learning run, one kind's loop in it, an experiment).
             updated_at (str):
+            usage (TokenUsage): Tokens spent, and what they cost.
             error (None | str | Unset):
             model_set_id (None | str | Unset): Each kind's best program, once the run succeeded.
      """
@@ -56,6 +58,7 @@ class RunSummary:
     settings: RunSettings
     state: RunState
     updated_at: str
+    usage: TokenUsage
     error: None | str | Unset = UNSET
     model_set_id: None | str | Unset = UNSET
     additional_properties: dict[str, Any] = _attrs_field(init=False, factory=dict)
@@ -67,6 +70,7 @@ class RunSummary:
     def to_dict(self) -> dict[str, Any]:
         from ..models.run_settings import RunSettings # noqa: PLC0415
         from ..models.run_summary_kinds import RunSummaryKinds # noqa: PLC0415
+        from ..models.token_usage import TokenUsage # noqa: PLC0415
         created_at = self.created_at
 
         dataset_id = self.dataset_id
@@ -88,6 +92,8 @@ class RunSummary:
         state = self.state.value
 
         updated_at = self.updated_at
+
+        usage = self.usage.to_dict()
 
         error: None | str | Unset
         if isinstance(self.error, Unset):
@@ -116,6 +122,7 @@ class RunSummary:
             "settings": settings,
             "state": state,
             "updated_at": updated_at,
+            "usage": usage,
         })
         if error is not UNSET:
             field_dict["error"] = error
@@ -130,6 +137,7 @@ class RunSummary:
     def from_dict(cls: type[T], src_dict: Mapping[str, Any]) -> T:
         from ..models.run_settings import RunSettings # noqa: PLC0415
         from ..models.run_summary_kinds import RunSummaryKinds # noqa: PLC0415
+        from ..models.token_usage import TokenUsage # noqa: PLC0415
         d = dict(src_dict)
         created_at = d.pop("created_at")
 
@@ -161,6 +169,11 @@ class RunSummary:
 
 
         updated_at = d.pop("updated_at")
+
+        usage = TokenUsage.from_dict(d.pop("usage"))
+
+
+
 
         def _parse_error(data: object) -> None | str | Unset:
             if data is None:
@@ -194,6 +207,7 @@ class RunSummary:
             settings=settings,
             state=state,
             updated_at=updated_at,
+            usage=usage,
             error=error,
             model_set_id=model_set_id,
         )
