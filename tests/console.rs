@@ -1693,6 +1693,10 @@ async fn a_learning_run_started_from_the_form_by_keyboard_and_its_tree_worked_by
         .to_string();
     let (_, run) = app.get(&token, &format!("/v1/learning-runs/{id}")).await;
     assert_eq!(run["settings"]["budget"], 1, "{run}");
+    // The run page shows what its exchanges spent, as the API counts it.
+    let usage = browser.text("#run-usage").await;
+    let tokens = run["usage"]["tokens"].as_i64().unwrap();
+    assert!(usage.starts_with(&format!("{tokens} tokens")), "{usage}");
     assert_eq!(
         run["kinds"].as_object().unwrap().keys().collect::<Vec<_>>(),
         vec!["observation"]
