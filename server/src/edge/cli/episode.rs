@@ -47,6 +47,10 @@ pub struct EpisodeArgs {
     /// model set.
     #[arg(long, requires = "models")]
     pub relearn: bool,
+    /// With `--relearn`: candidates of a kind in flight at once in each new run (default: the
+    /// continued run's).
+    #[arg(long, requires = "relearn")]
+    pub parallel: Option<usize>,
     #[arg(long)]
     pub json: bool,
     #[command(flatten)]
@@ -162,6 +166,7 @@ pub fn run(args: EpisodeArgs) -> anyhow::Result<()> {
                 &s.programs,
                 run,
                 &result.trajectory,
+                args.parallel,
                 args.json,
             ))?;
             let set = learned

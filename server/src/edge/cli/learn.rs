@@ -311,15 +311,18 @@ pub(crate) async fn relearn(
     programs: &Arc<ProgramBuilder>,
     run_id: &str,
     episode: &dataset::Episode,
+    parallel: Option<usize>,
     json: bool,
 ) -> anyhow::Result<RunSummary> {
     let store = Store::open(&config.data_dir).await?;
     let user = store.ensure_user(LOCAL_USER).await?;
     let learner = learner(store, registry, programs)?;
     let episodes = std::slice::from_ref(episode);
-    let run = learner
-        .keep_learning(&user.id, KeepLearning::after(run_id, episodes, "online"))
-        .await?;
+    let turn = KeepLearning {
+        parallel,
+        ..KeepLearning::after(run_id, episodes, "online")
+    };
+    let run = learner.keep_learning(&user.id, turn).await?;
     progress(
         json,
         &format!(
