@@ -160,19 +160,30 @@ pub fn bench_llm_speed(
                         summary.error.unwrap_or_default()
                     ));
                 }
-                let requests = store.exchanges(&run.id, None).await?.len();
+                let exchanges = store.exchanges(&run.id, None).await?;
+                let requests = exchanges.len();
                 let out = (kinds * k).min(plan.concurrency);
                 let ideal = requests as f64 * delay / out as f64;
+                // What any schedule of K at a time needs: a kind's requests in rounds of K.
+                let mut per_kind: HashMap<&str, usize> = HashMap::new();
+                for e in &exchanges {
+                    *per_kind.entry(e.kind.as_str()).or_default() += 1;
+                }
+                let rounds = per_kind.values().map(|n| n.div_ceil(k)).max().unwrap_or(0);
+                let rounds_ideal = rounds as f64 * delay;
                 let peak = fake.in_flight.lock().1;
                 rows.push(serde_json::json!({
                     "delay_s": delay, "parallel": k, "kinds": kinds, "requests": requests,
                     "in_flight_bound": out, "peak_in_flight": peak, "wall_s": wall,
                     "ideal_s": ideal, "efficiency": ideal / wall,
+                    "rounds": rounds, "rounds_ideal_s": rounds_ideal,
+                    "rounds_efficiency": rounds_ideal / wall,
                 }));
                 if !json {
                     println!(
-                        "delay {delay} s, K = {k:>2}: {requests} requests, {peak:>2} in flight at most, {wall:>6.1} s against the ideal {ideal:>6.1} s: efficiency {:.2}",
-                        ideal / wall
+                        "delay {delay} s, K = {k:>2}: {requests} requests, {peak:>2} in flight at most, {wall:>6.1} s against the ideal {ideal:>6.1} s: efficiency {:.2} (against {rounds} rounds of K: {:.2})",
+                        ideal / wall,
+                        rounds_ideal / wall
                     );
                 }
             }
@@ -189,7 +200,7 @@ pub fn bench_llm_speed(
             print_json(&value);
         } else {
             println!(
-                "({}: every kind at once, budget {} ({} nodes a kind), LLM_MAX_CONCURRENT {}; the LLM is a fake endpoint on loopback answering hand-written replies after the delay; ideal = requests × delay ÷ min(kinds × K, concurrency))",
+                "({}: every kind at once, budget {} ({} nodes a kind), LLM_MAX_CONCURRENT {}; the LLM is a fake endpoint on loopback answering hand-written replies after the delay; ideal = requests × delay ÷ min(kinds × K, concurrency); rounds = a kind's requests ÷ K, rounded up, the least any schedule of K at a time needs)",
                 domain.name(),
                 plan.budget,
                 plan.budget + 1,
