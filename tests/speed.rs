@@ -777,3 +777,40 @@ async fn budgets_and_resumes_over_http_answer_with_their_status_code_and_field()
         .await;
     assert_eq!(status.as_u16(), 404, "{body}");
 }
+
+/// Cells that wait on the LLM hold no CPU turn: one turn (`jobs: 1`) and four seeds of
+/// ours-offline, and the four seeds' learning runs ask the endpoint at once.
+#[tokio::test]
+async fn an_experiments_cells_waiting_on_the_llm_leave_the_cpu_to_the_others() {
+    use crate::experiments::{experiment_llm_with, experiments_with, request};
+    use pomdp_coder::app::experiments::spec::ProposerChoice;
+    let fake = experiment_llm_with(&["tiger"], 0, |text| Behaviour::Reply {
+        text,
+        delay: Duration::from_millis(500),
+    });
+    let config = crate::support::config();
+    let store = pomdp_coder::store::Store::open(&config.data_dir)
+        .await
+        .unwrap();
+    let user = store.ensure_user("local").await.unwrap().id;
+    let mut c = pomdp_coder::llm::LlmConfig::new(&fake.base_url, "fake-model");
+    c.max_concurrent = 32;
+    let llm = std::sync::Arc::new(pomdp_coder::llm::ChatClient::new(c).unwrap());
+    let x = experiments_with(&config, store.clone(), Some(llm));
+    let mut r = request(&["tiger"], &["ours-offline"], 4, 1);
+    r.proposer = Some(ProposerChoice::Openai);
+    r.jobs = Some(1);
+    let row = x
+        .create(&user, r, Default::default(), "test", None)
+        .await
+        .unwrap();
+    let status = x.drive(&row.id, None).await.unwrap();
+    assert_eq!(status.state, RunState::Succeeded, "{:?}", status.error);
+    let kinds = crate::support::builtin("tiger").spec.kinds.len();
+    assert_eq!(fake.seen().len(), 4 * kinds, "one answer a kind a seed");
+    assert!(
+        fake.peak() > kinds,
+        "{} requests out at most: the seeds' runs waited for each other's turn",
+        fake.peak()
+    );
+}

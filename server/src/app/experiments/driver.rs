@@ -33,7 +33,6 @@ use super::UNIFORM_PRIOR_FILE;
 
 mod models;
 mod policies;
-pub(super) use policies::spent;
 use super::{
     parse_spec, CellState, ExperimentError, ExperimentEvent, ExperimentStatus, Experiments,
 };
@@ -53,6 +52,7 @@ use crate::store::experiments::{EpisodeRow, ExperimentRow, ExperimentRunRow};
 use crate::store::jobs::Jobs;
 use crate::store::StoreError;
 use models::{Models, Shared};
+pub(super) use policies::spent;
 
 use super::turns;
 use crate::app::learn::budget::{self, TokenBudget};

@@ -37,10 +37,10 @@ impl Turn {
     }
 
     async fn off<F: Future>(&self, future: F) -> F::Output {
-        let given_back = self.permit.lock().take();
+        // The permit goes back to the semaphore here, before the wait.
+        let held = self.permit.lock().take().is_some();
         let out = future.await;
-        if given_back.is_some() {
-            drop(given_back);
+        if held {
             self.take().await;
         }
         out

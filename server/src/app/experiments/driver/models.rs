@@ -332,7 +332,11 @@ impl Drive<'_> {
         plan: RunPlan,
     ) -> Result<Arc<Learned>, Stop> {
         let cell = once(&self.learned, &(domain.to_string(), seed, role, after));
-        cell.get_or_try_init(|| async {
+        // Off the cell's CPU turn, both while learning (which waits on the LLM; its compiles take
+        // compile slots of their own) and while waiting for another cell learning the same run:
+        // a cell holding its turn while it waits for one that needs a turn back to finish would
+        // never be answered.
+        let learned = cell.get_or_try_init(|| async {
             let start = Instant::now();
             let store = &self.x.inner.store;
             let run_id = match store
@@ -359,9 +363,7 @@ impl Drive<'_> {
                     id
                 }
             };
-            // Learning waits on the LLM: off the cell's CPU turn (its compiles take compile
-            // slots of their own).
-            let summary = super::turns::off_cpu(self.learn_to_end(&run_id)).await?;
+            let summary = self.learn_to_end(&run_id).await?;
             self.x.emit(ExperimentEvent::Learning {
                 experiment_id: self.id().to_string(),
                 domain: domain.to_string(),
@@ -397,9 +399,8 @@ impl Drive<'_> {
                 )
                 .await?;
             built
-        })
-        .await
-        .cloned()
+        });
+        super::turns::off_cpu(learned).await.cloned()
     }
 
     /// A run this experiment made for `plan` but did not record (its process stopped between

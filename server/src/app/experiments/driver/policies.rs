@@ -19,10 +19,7 @@ pub(super) async fn spent_budget(
 }
 
 /// The tokens experiment `id`'s learning runs and direct-LLM exchanges have spent.
-pub(crate) async fn spent(
-    store: &crate::store::Store,
-    id: &str,
-) -> Result<i64, StoreError> {
+pub(crate) async fn spent(store: &crate::store::Store, id: &str) -> Result<i64, StoreError> {
     Ok(answered(store, id)
         .await?
         .iter()
