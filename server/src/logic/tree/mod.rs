@@ -388,17 +388,23 @@ mod tests {
             };
             assert_eq!(p, 1, "the one node with no child in flight");
         }
-        // Every node has a child out: node 0 (0.9) with two lies against it loses to node 2
-        // (0.5) with one, mostly.
-        let mut picks = [0usize; 3];
-        for seed in 0..200 {
-            let mut rng = ChaCha8Rng::seed_from_u64(seed);
-            let pending = [Some(0), Some(0), Some(1), Some(2)];
-            if let Next::Refine(p) = tree.next_with_pending(&mut rng, &pending) {
-                picks[p] += 1;
+        // Every node has a child out: node 0 (0.9, Beta(23.5, 3.5)) with four failures lied
+        // against it (β + 100: mean 0.19) loses to node 2 (0.5) with one (Beta(13.5, 38.5):
+        // mean 0.26), mostly; node 0 with two lies (mean 0.31) still wins.
+        let picks = |pending: &[Option<usize>]| {
+            let mut picks = [0usize; 3];
+            for seed in 0..200 {
+                let mut rng = ChaCha8Rng::seed_from_u64(seed);
+                if let Next::Refine(p) = tree.next_with_pending(&mut rng, pending) {
+                    picks[p] += 1;
+                }
             }
-        }
-        assert!(picks[2] > picks[0] && picks[2] > 150, "{picks:?}");
+            picks
+        };
+        let four = picks(&[Some(0), Some(0), Some(0), Some(0), Some(1), Some(2)]);
+        assert!(four[2] > four[0] && four[2] > 120, "{four:?}");
+        let two = picks(&[Some(0), Some(0), Some(1), Some(2)]);
+        assert!(two[0] > two[2], "{two:?}");
     }
 
     #[test]
