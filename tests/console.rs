@@ -2067,3 +2067,76 @@ fn overlap(a: &Quad, b: &Quad) -> bool {
     };
     !separates(a) && !separates(b)
 }
+
+/// A run stopped at its token budget shows what it spent of it, and its page resumes it with a
+/// larger one; the new-run form offers the candidates in flight and the budget.
+#[tokio::test]
+async fn a_run_stopped_at_its_token_budget_is_resumed_from_its_page() {
+    let app = TestApp::start().await;
+    let token = app.user("lena").await;
+    let (_, dataset) = app
+        .post(
+            &token,
+            "/v1/datasets",
+            json!({"domain": "tiger", "demos": true}),
+        )
+        .await;
+    // Hand-written (scripted) replies: they report no tokens, so the budget counts characters.
+    let script: String = (0..6)
+        .map(|_| {
+            format!(
+                "=== observation\n{}",
+                reply("Listening reveals the tiger.", WRONG_OBSERVATION)
+            )
+        })
+        .collect();
+    let (status, run) = app
+        .post(
+            &token,
+            "/v1/learning-runs",
+            json!({"dataset_id": dataset["id"], "kinds": ["observation"], "proposer": {"scripted": script},
+                   "budget": 5, "parallel": 2, "max_tokens": 3000}),
+        )
+        .await;
+    assert_eq!(status, 201, "{run}");
+    let id = run["id"].as_str().unwrap().to_string();
+    let browser = Browser::start().await;
+    sign_in(&browser, &app, &token).await;
+    browser.eval("(location.hash = '#/runs', true)").await;
+    assert_eq!(
+        browser
+            .eval("document.querySelector('#run-parallel').value")
+            .await,
+        json!("1")
+    );
+    browser.find("#run-max-tokens").await;
+    browser
+        .client
+        .goto(&format!("{}/#/runs/{id}", app.base))
+        .await
+        .unwrap();
+    browser
+        .until(
+            "document.querySelector('#run-state') && document.querySelector('#run-state').textContent === 'budget_exhausted'",
+            "showed the run stopped at its budget",
+        )
+        .await;
+    let usage = browser.text("#run-usage").await;
+    assert!(
+        usage.contains("of 3000 tokens") && usage.contains("2 in flight per kind"),
+        "{usage}"
+    );
+    browser.click("#resume-max-tokens").await;
+    browser.type_text("1000000").await;
+    browser.click("#resume-run button[type=submit]").await;
+    browser
+        .until(
+            "document.querySelector('#run-state') && document.querySelector('#run-state').textContent === 'succeeded'",
+            "followed the resumed run to its end",
+        )
+        .await;
+    let (_, run) = app.get(&token, &format!("/v1/learning-runs/{id}")).await;
+    assert_eq!(run["settings"]["max_tokens"], 1_000_000, "{run}");
+    assert_eq!(run["kinds"]["observation"]["nodes"], 6, "{run}");
+    browser.assert_no_console_errors().await;
+}

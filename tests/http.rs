@@ -1515,11 +1515,13 @@ async fn metrics_count_live_sessions_their_operations_learning_runs_and_llm_toke
     .await;
     assert_eq!(status, 201, "{run}");
     let run_path = format!("/v1/learning-runs/{}", run_id(&run));
-    let mut seen_running = false;
+    let (mut seen_running, mut seen_asking) = (false, false);
     let mut summary = Value::Null;
     for _ in 0..1200 {
         let text = metrics_of(&client, base).await;
         seen_running |= metric(&text, "pomdp_coder_running_learning_runs") == Some(1.0);
+        // The first answer waits 1.5 s: its request is seen out.
+        seen_asking |= metric(&text, "pomdp_coder_llm_requests_in_flight") == Some(1.0);
         summary = child_get(&client, base, &token, &run_path).await;
         if summary["state"] != "queued" && summary["state"] != "running" {
             break;
@@ -1528,6 +1530,14 @@ async fn metrics_count_live_sessions_their_operations_learning_runs_and_llm_toke
     }
     assert_eq!(summary["state"], "succeeded", "{summary}");
     assert!(seen_running, "the running run never showed in /metrics");
+    assert!(seen_asking, "the request out never showed in /metrics");
+    assert_eq!(
+        metric(
+            &metrics_of(&client, base).await,
+            "pomdp_coder_llm_requests_in_flight"
+        ),
+        Some(0.0)
+    );
     // The gauge falls when the drive's task has ended, just after its final state is stored.
     let mut text = metrics_of(&client, base).await;
     for _ in 0..100 {

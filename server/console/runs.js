@@ -11,6 +11,27 @@ import { highlight } from "./domains.js";
 
 const TERMINAL = new Set(["succeeded", "failed", "cancelled", "budget_exhausted"]);
 
+// States a run resumes from: its token budget spent, or a failure.
+const RESUMABLE = new Set(["budget_exhausted", "failed"]);
+
+// Resume a stopped run, with a new token budget if one is given.
+function resumeForm(run, resumed) {
+  const maxTokens = el("input", { id: "resume-max-tokens", name: "max_tokens", type: "number", min: 1, placeholder: run.settings.max_tokens ? `more than ${run.usage.tokens}` : "unchanged" });
+  const status = el("p", { class: "error", role: "alert" });
+  const form = el("form", { id: "resume-run", class: "card" }, field("New token budget", maxTokens, "max_tokens"), el("button", { type: "submit" }, "Resume"), status);
+  form.addEventListener("submit", async (event) => {
+    event.preventDefault();
+    const body = maxTokens.value === "" ? {} : { max_tokens: Number(maxTokens.value) };
+    try {
+      await api.post(`/v1/learning-runs/${encodeURIComponent(run.id)}/resume`, body);
+      await resumed();
+    } catch (error) {
+      showError(form, error, status);
+    }
+  });
+  return form;
+}
+
 // A run's tokens (prompt + completion), its cost at the server's prices, its budget.
 function usageText(run) {
   const u = run.usage;
@@ -83,6 +104,8 @@ export async function render(main, [id], signal) {
   const kinds = el("input", { id: "run-kinds", name: "kinds", placeholder: "the domain's kinds, e.g. observation, reward" });
   const proposer = el("select", { id: "run-proposer", name: "proposer" }, el("option", { value: "openai" }, "openai (the server's LLM)"), el("option", { value: "tabular" }, "tabular (the lookup-table baseline)"));
   const budget = el("input", { id: "run-budget", name: "budget", type: "number", min: 0, value: 25 });
+  const parallel = el("input", { id: "run-parallel", name: "parallel", type: "number", min: 1, max: 64, value: 1 });
+  const maxTokens = el("input", { id: "run-max-tokens", name: "max_tokens", type: "number", min: 1, placeholder: "no limit" });
   const status = el("p", { class: "error", role: "alert" });
   const form = el(
     "form",
@@ -92,12 +115,15 @@ export async function render(main, [id], signal) {
     field("Kinds", kinds, "kinds"),
     field("Proposer", proposer, "proposer"),
     field("Budget (refinements per kind)", budget, "budget"),
+    field("Candidates in flight per kind", parallel, "parallel"),
+    field("Token budget (prompt + completion)", maxTokens, "max_tokens"),
     el("button", { type: "submit" }, "Start"),
     status,
   );
   form.addEventListener("submit", async (event) => {
     event.preventDefault();
-    const request = { dataset_id: dataset.value, proposer: proposer.value, budget: Number(budget.value) };
+    const request = { dataset_id: dataset.value, proposer: proposer.value, budget: Number(budget.value), parallel: Number(parallel.value) };
+    if (maxTokens.value !== "") request.max_tokens = Number(maxTokens.value);
     const names = kinds.value.split(/[\s,]+/).filter(Boolean);
     if (names.length) request.kinds = names;
     try {
@@ -151,6 +177,7 @@ async function runPage(main, id, signal) {
       header,
       el("p", {}, `${run.domain} · ${run.proposer_label} · dataset ${run.dataset_id.slice(0, 8)} (${run.episodes} episodes) · `, el("strong", { id: "run-state" }, run.state), run.error ? ` · ${run.error}` : ""),
       el("p", { id: "run-usage" }, usageText(run)),
+      RESUMABLE.has(run.state) ? resumeForm(run, () => refresh().then(() => follow(id, signal, () => refresh().catch(() => {})))) : null,
       run.model_set_id ? el("p", {}, `Model set ${run.model_set_id.slice(0, 8)}: `, el("a", { href: "#/sessions" }, "plan with it from Sessions")) : null,
       kindsCell(run),
     );

@@ -106,6 +106,11 @@ impl Metrics {
             "LLM tokens used, by direction (prompt, completion)",
             crate::llm::client::token_counter().clone(),
         );
+        registry.register(
+            "llm_requests_in_flight",
+            "LLM requests out now, each holding one of the LLM_MAX_CONCURRENT slots",
+            crate::llm::client::in_flight_gauge().clone(),
+        );
         Metrics {
             registry,
             requests,

@@ -13,6 +13,7 @@ use std::time::{Duration, Instant};
 use prometheus_client::encoding::EncodeLabelSet;
 use prometheus_client::metrics::counter::Counter;
 use prometheus_client::metrics::family::Family;
+use prometheus_client::metrics::gauge::Gauge;
 use serde::{Deserialize, Serialize};
 
 use crate::guest::compile::fair::FairSlots;
@@ -262,6 +263,7 @@ impl ChatClient {
     /// Sends `messages` and returns the first choice's content, retrying what may pass.
     pub async fn complete(&self, messages: &[Message]) -> Result<Completion, LlmError> {
         let _slot = self.slots.acquire().await;
+        let _out = Out::new();
         let start = Instant::now();
         let body = ChatRequest {
             model: &self.config.model,
@@ -386,6 +388,29 @@ pub struct TokenLabels {
 pub fn token_counter() -> &'static Family<TokenLabels, Counter> {
     static TOKENS: OnceLock<Family<TokenLabels, Counter>> = OnceLock::new();
     TOKENS.get_or_init(Family::default)
+}
+
+/// LLM requests this process has out now (holding a slot: sent, retrying or waiting out a
+/// `Retry-After`), served at `/metrics`.
+pub fn in_flight_gauge() -> &'static Gauge {
+    static IN_FLIGHT: OnceLock<Gauge> = OnceLock::new();
+    IN_FLIGHT.get_or_init(Gauge::default)
+}
+
+/// One request counted in [`in_flight_gauge`] while it holds its slot.
+struct Out;
+
+impl Out {
+    fn new() -> Out {
+        in_flight_gauge().inc();
+        Out
+    }
+}
+
+impl Drop for Out {
+    fn drop(&mut self) {
+        in_flight_gauge().dec();
+    }
 }
 
 /// Counts the tokens an answer reports having used.
