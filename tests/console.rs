@@ -2103,13 +2103,14 @@ async fn a_run_stopped_at_its_token_budget_is_resumed_from_its_page() {
     let browser = Browser::start().await;
     sign_in(&browser, &app, &token).await;
     browser.eval("(location.hash = '#/runs', true)").await;
+    // The form is drawn once the page has its datasets.
+    browser.find("#run-max-tokens").await;
     assert_eq!(
         browser
             .eval("document.querySelector('#run-parallel').value")
             .await,
         json!("1")
     );
-    browser.find("#run-max-tokens").await;
     browser
         .client
         .goto(&format!("{}/#/runs/{id}", app.base))
