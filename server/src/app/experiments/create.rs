@@ -318,21 +318,8 @@ fn sizes(
             ),
         ));
     }
-    if request
-        .parallel
-        .is_some_and(|k| !(1..=tree::MAX_PARALLEL).contains(&k))
-    {
-        return Err(ExperimentError::bad(
-            "parallel",
-            format!("1 to {} candidates in flight per kind", tree::MAX_PARALLEL),
-        ));
-    }
-    if let Some(max) = request.max_tokens.filter(|m| *m <= 0) {
-        return Err(ExperimentError::bad(
-            "max_tokens",
-            format!("a positive number of tokens, not {max}"),
-        ));
-    }
+    crate::app::learn::budget::check_bounds(request.parallel, request.max_tokens)
+        .map_err(|(field, message)| ExperimentError::bad(field, message))?;
     if request.budget.is_some_and(|b| b > tree::MAX_BUDGET) {
         return Err(ExperimentError::bad(
             "budget",

@@ -36,6 +36,29 @@ pub fn exchange_tokens(
     }
 }
 
+/// The bounds of a run's or an experiment's `parallel` (1 to `MAX_PARALLEL` candidates in
+/// flight per kind) and `max_tokens` (positive): the field at fault and why, for each use case
+/// to answer in its own error.
+pub fn check_bounds(
+    parallel: Option<usize>,
+    max_tokens: Option<i64>,
+) -> Result<(), (&'static str, String)> {
+    use crate::logic::tree::MAX_PARALLEL;
+    if let Some(k) = parallel.filter(|k| !(1..=MAX_PARALLEL).contains(k)) {
+        return Err((
+            "parallel",
+            format!("`parallel` must be from 1 to {MAX_PARALLEL} candidates in flight, not {k}"),
+        ));
+    }
+    if let Some(max) = max_tokens.filter(|m| *m <= 0) {
+        return Err((
+            "max_tokens",
+            format!("`max_tokens` must be a positive number of tokens, not {max}"),
+        ));
+    }
+    Ok(())
+}
+
 /// What the answered exchanges among `rows` spent, as a budget counts them: each one's
 /// `(prompt, completion)` tokens and its prompt's characters.
 pub fn answered(rows: &[ExchangeRow]) -> impl Iterator<Item = ((i64, i64), usize)> + '_ {

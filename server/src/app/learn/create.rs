@@ -317,20 +317,6 @@ impl Learner {
 
 /// The bounds of `parallel` and `max_tokens`, the field named.
 pub(super) fn check_speed(parallel: usize, max_tokens: Option<i64>) -> Result<(), LearnError> {
-    if !(1..=tree::MAX_PARALLEL).contains(&parallel) {
-        return Err(LearnError::Invalid(
-            "parallel",
-            format!(
-                "`parallel` must be from 1 to {} candidates in flight, not {parallel}",
-                tree::MAX_PARALLEL
-            ),
-        ));
-    }
-    if let Some(max) = max_tokens.filter(|m| *m <= 0) {
-        return Err(LearnError::Invalid(
-            "max_tokens",
-            format!("`max_tokens` must be a positive number of tokens, not {max}"),
-        ));
-    }
-    Ok(())
+    super::budget::check_bounds(Some(parallel), max_tokens)
+        .map_err(|(field, message)| LearnError::Invalid(field, message))
 }
