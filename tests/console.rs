@@ -279,8 +279,20 @@ impl Browser {
         .await;
     }
 
+    /// The text `css`'s element shows, read in the page in one step: a handle found first could
+    /// go stale if a live update redrew the element before its text was asked for.
     async fn text(&self, css: &str) -> String {
-        self.find(css).await.text().await.unwrap()
+        loop {
+            self.find(css).await;
+            let text = self
+                .eval(&format!(
+                    "(() => {{ const e = document.querySelector({css:?}); return e ? e.innerText : null; }})()"
+                ))
+                .await;
+            if let Value::String(text) = text {
+                return text.trim().to_string();
+            }
+        }
     }
 
     /// The browser's console messages at level SEVERE (errors) since the last call.

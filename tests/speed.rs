@@ -364,9 +364,11 @@ async fn two_users_share_the_llm_slots_while_one_asks_for_many() {
     assert_eq!(fake.peak(), 2, "LLM_MAX_CONCURRENT held");
     eprintln!("Bob's requests, queue and answer, at {delay:?} a reply: {bob:?}");
 
-    // A freed slot goes to the user with fewer requests out: between two of Bob's requests at
-    // most one or two of Alice's 6 waiting went first, never all of them (first come, first
-    // served would put all 6 ahead of him).
+    // A freed slot goes to the user with fewer requests out, but only to a user who is waiting:
+    // Bob asks again just after his answer, so the slot his answer freed (and the other one, if
+    // it freed at the same moment) may go to Alice. Between two of Bob's requests the server
+    // then sees at most 4 of Alice's: one sent with his, two in the round he missed, one sent
+    // with his next. First come, first served would put her 6 waiting ahead of him every time.
     let order: Vec<String> = fake.seen().iter().map(|s| s.last_message()).collect();
     let bobs: Vec<usize> = (0..order.len())
         .filter(|&i| order[i].starts_with("bob"))
@@ -375,7 +377,7 @@ async fn two_users_share_the_llm_slots_while_one_asks_for_many() {
     for pair in bobs.windows(2) {
         let between = pair[1] - pair[0] - 1;
         assert!(
-            between <= 3,
+            between <= 4,
             "{between} of Alice's requests between two of Bob's: {order:?}"
         );
     }
