@@ -6,7 +6,7 @@ use std::time::Duration;
 
 use pomdp_coder::edge::config::Config;
 use pomdp_coder::edge::http::{Application, Options};
-use pomdp_coder::store::Store;
+use pomdp_coder::store::{Db, Store};
 use reqwest::StatusCode;
 use serde_json::{json, Value};
 use sha2::{Digest, Sha256};
@@ -37,7 +37,7 @@ impl TestApp {
             .expect("the application builds");
         let base = format!("http://{}", app.local_addr().unwrap());
         let server = tokio::spawn(app.run());
-        let store = Store::open(&config.data_dir).await.unwrap();
+        let store = config.open_store().await.unwrap();
         TestApp {
             base,
             config,
@@ -103,31 +103,60 @@ impl TestApp {
 
     /// A hash of every row of every table: equal before and after means nothing was written.
     pub async fn checksum(&self) -> String {
-        let tables: Vec<(String,)> =
-            sqlx::query_as("SELECT name FROM sqlite_master WHERE type = 'table' AND name NOT LIKE '\\_sqlx%' ESCAPE '\\' ORDER BY name")
-                .fetch_all(&self.store.pool)
+        let mut hasher = Sha256::new();
+        match self.store.db() {
+            Db::Sqlite(pool) => {
+                let tables: Vec<(String,)> = sqlx::query_as(
+                    "SELECT name FROM sqlite_master WHERE type = 'table' \
+                     AND name NOT LIKE '\\_sqlx%' ESCAPE '\\' ORDER BY name",
+                )
+                .fetch_all(pool)
                 .await
                 .unwrap();
-        let mut hasher = Sha256::new();
-        for (table,) in tables {
-            let columns: Vec<(String,)> =
-                sqlx::query_as(&format!("SELECT name FROM pragma_table_info('{table}')"))
-                    .fetch_all(&self.store.pool)
+                for (table,) in tables {
+                    let columns: Vec<(String,)> =
+                        sqlx::query_as(&format!("SELECT name FROM pragma_table_info('{table}')"))
+                            .fetch_all(pool)
+                            .await
+                            .unwrap();
+                    let row = columns
+                        .iter()
+                        .map(|(c,)| format!("quote(\"{c}\")"))
+                        .collect::<Vec<_>>()
+                        .join(" || ',' || ");
+                    let rows: Vec<(String,)> =
+                        sqlx::query_as(&format!("SELECT {row} FROM \"{table}\" ORDER BY rowid"))
+                            .fetch_all(pool)
+                            .await
+                            .unwrap();
+                    hasher.update(table.as_bytes());
+                    for (r,) in rows {
+                        hasher.update(r.as_bytes());
+                    }
+                }
+            }
+            Db::Postgres(pool) => {
+                let tables: Vec<(String,)> = sqlx::query_as(
+                    "SELECT table_name::text FROM information_schema.tables \
+                     WHERE table_schema = 'public' AND table_name NOT LIKE '\\_sqlx%' \
+                     ORDER BY table_name",
+                )
+                .fetch_all(pool)
+                .await
+                .unwrap();
+                for (table,) in tables {
+                    // A row as its text, in the order of that text (PostgreSQL has no rowid).
+                    let rows: Vec<(String,)> = sqlx::query_as(&format!(
+                        "SELECT t::text FROM \"{table}\" t ORDER BY t::text"
+                    ))
+                    .fetch_all(pool)
                     .await
                     .unwrap();
-            let row = columns
-                .iter()
-                .map(|(c,)| format!("quote(\"{c}\")"))
-                .collect::<Vec<_>>()
-                .join(" || ',' || ");
-            let rows: Vec<(String,)> =
-                sqlx::query_as(&format!("SELECT {row} FROM \"{table}\" ORDER BY rowid"))
-                    .fetch_all(&self.store.pool)
-                    .await
-                    .unwrap();
-            hasher.update(table.as_bytes());
-            for (r,) in rows {
-                hasher.update(r.as_bytes());
+                    hasher.update(table.as_bytes());
+                    for (r,) in rows {
+                        hasher.update(r.as_bytes());
+                    }
+                }
             }
         }
         hex::encode(hasher.finalize())
@@ -190,7 +219,7 @@ async fn the_server_answers_its_health_check_and_names_routes_in_its_openapi_doc
 async fn the_readme_walkthrough_plays_a_tiger_episode_to_done_with_a_reward() {
     let app = TestApp::start().await;
     // As the README does it: the token comes from the command line.
-    let out = support::cli(&app.config.data_dir)
+    let out = support::cli_on(&app.config)
         .args(["admin", "create-user", "alice"])
         .output()
         .unwrap();
@@ -882,11 +911,12 @@ async fn every_step_keeps_the_belief_it_left_and_a_past_belief_reads_back() {
     assert_eq!(status, 404, "{refused}");
     assert_eq!(refused["code"], "not_found");
     // A step stored by a server from before beliefs were kept with steps.
-    sqlx::query("UPDATE session_steps SET belief = NULL WHERE session_id = ? AND position = 1")
-        .bind(&id)
-        .execute(&app.store.pool)
-        .await
-        .unwrap();
+    let forget = "UPDATE session_steps SET belief = NULL WHERE session_id = $1 AND position = 1";
+    match app.store.db() {
+        Db::Sqlite(pool) => sqlx::query(forget).bind(&id).execute(pool).await.map(drop),
+        Db::Postgres(pool) => sqlx::query(forget).bind(&id).execute(pool).await.map(drop),
+    }
+    .unwrap();
     let (status, old) = past(&app, &token, &id, 1).await;
     assert_eq!(status, 404, "{old}");
     assert_eq!(old["code"], "belief_not_kept");

@@ -27,7 +27,35 @@ pub fn config() -> Config {
         .keep();
     let mut config = Config::new(data);
     config.guest_target_dir = guest_target_dir();
+    config.database_url = test_database();
     config
+}
+
+/// The variable naming a PostgreSQL server for the tests (a URL to any database on it, e.g.
+/// `postgres://postgres:secret@localhost:5432/postgres`): when set, every test [`config`] runs
+/// on PostgreSQL, in a database of its own made fresh on that server; when unset, on SQLite.
+pub const TEST_POSTGRES: &str = "POMDP_CODER_TEST_POSTGRES";
+
+/// A fresh, empty PostgreSQL database's URL on the [`TEST_POSTGRES`] server, when one is set.
+pub fn test_database() -> Option<String> {
+    let server = std::env::var(TEST_POSTGRES)
+        .ok()
+        .filter(|s| !s.is_empty())?;
+    let name = format!("test_{}", uuid::Uuid::new_v4().simple());
+    // On a thread of its own: callers may be inside a runtime already, or outside any.
+    let url = std::thread::spawn(move || {
+        tokio::runtime::Builder::new_current_thread()
+            .enable_all()
+            .build()
+            .unwrap()
+            .block_on(pomdp_coder::store::Store::create_postgres_database(
+                &server, &name,
+            ))
+            .unwrap_or_else(|e| panic!("{TEST_POSTGRES}={server}: {e}"))
+    })
+    .join()
+    .expect("the test database is made");
+    Some(url)
 }
 
 /// The `pomdp-coder` binary as a command, with `data` as its data folder.
@@ -35,6 +63,16 @@ pub fn cli(data: &std::path::Path) -> std::process::Command {
     let mut command = std::process::Command::new(env!("CARGO_BIN_EXE_pomdp-coder"));
     command.env("POMDP_CODER_DATA", data);
     command.env("POMDP_CODER_GUEST_TARGET", guest_target_dir());
+    command
+}
+
+/// The `pomdp-coder` binary as a command on `config`'s data folder and database (its
+/// PostgreSQL database, when the tests run on one).
+pub fn cli_on(config: &Config) -> std::process::Command {
+    let mut command = cli(&config.data_dir);
+    if let Some(url) = &config.database_url {
+        command.env("POMDP_CODER_DATABASE_URL", url);
+    }
     command
 }
 

@@ -6,6 +6,7 @@
 use crate::app::jobs::Caps;
 use crate::domain::registry::Registry;
 use crate::guest::setup::{GuestSetup, SandboxLimits};
+use crate::store::{Store, StoreError};
 use std::path::{Path, PathBuf};
 
 /// What the live sessions kept in memory may hold, by default: 256 MiB.
@@ -16,6 +17,10 @@ pub const DEFAULT_SESSION_CACHE_BYTES: usize = 256 << 20;
 pub struct Config {
     /// The data folder: SQLite database and caches (default `./data`).
     pub data_dir: PathBuf,
+    /// A PostgreSQL database (`postgres://user:password@host:port/name`) to keep everything in
+    /// instead of the data folder's SQLite file, for several processes on several machines
+    /// (`--database`, `POMDP_CODER_DATABASE_URL`); the caches stay in the data folder.
+    pub database_url: Option<String>,
     /// The project folder holding `guest-sdk/`, `domains/` and `prompts/`.
     pub project_dir: PathBuf,
     /// Where cargo builds the guest SDK for wasm (default: in the data folder's cache;
@@ -63,13 +68,32 @@ impl Config {
         let guest_target_dir = std::env::var_os("POMDP_CODER_GUEST_TARGET")
             .map(PathBuf::from)
             .unwrap_or_else(|| data_dir.join("cache").join("guest-target"));
+        let database_url = std::env::var("POMDP_CODER_DATABASE_URL")
+            .ok()
+            .filter(|url| !url.is_empty());
         Config {
             guest_target_dir,
             data_dir,
+            database_url,
             project_dir: default_project_dir(),
             limits: SandboxLimits::default(),
             service: ServiceLimits::default(),
         }
+    }
+
+    /// Opens the store this configuration names: the PostgreSQL database when one is set,
+    /// else the data folder's SQLite file (created with the folder when missing).
+    pub async fn open_store(&self) -> Result<Store, StoreError> {
+        match &self.database_url {
+            Some(url) => Store::open_postgres(url).await,
+            None => Store::open(&self.data_dir).await,
+        }
+    }
+
+    /// Whether the store exists already (a PostgreSQL database is assumed to; a data folder's
+    /// SQLite file is made by the first command that writes).
+    pub fn store_exists(&self) -> bool {
+        self.database_url.is_some() || self.data_dir.join(crate::store::DATABASE_FILE).is_file()
     }
 
     pub fn domains_dir(&self) -> PathBuf {

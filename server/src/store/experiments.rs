@@ -8,8 +8,8 @@
 
 use serde::Serialize;
 
-use super::jobs::{check_cap, Jobs, RunState};
-use super::{new_id, Store, StoreError, NOW};
+use super::jobs::{active_jobs, check_cap, Jobs, RunState};
+use super::{new_id, on_db, Store, StoreError, WritePool};
 
 /// An experiment's row.
 #[derive(Clone, Debug, PartialEq, Serialize, sqlx::FromRow)]
@@ -130,25 +130,31 @@ impl Store {
         &self,
         e: NewExperiment<'_>,
     ) -> Result<ExperimentRow, StoreError> {
-        let id = new_id();
-        let mut tx = self.pool.begin_with("BEGIN IMMEDIATE").await?;
-        check_cap(&mut tx, Jobs::Experiments, e.user_id, e.max_active).await?;
-        sqlx::query(
-            "INSERT INTO experiments (id, user_id, spec, proposer, proposer_label, command) \
-             VALUES (?, ?, ?, ?, ?, ?)",
-        )
-        .bind(&id)
-        .bind(e.user_id)
-        .bind(e.spec)
-        .bind(e.proposer)
-        .bind(e.proposer_label)
-        .bind(e.command)
-        .execute(&mut *tx)
-        .await?;
-        tx.commit().await?;
-        self.experiment_any(&id)
-            .await?
-            .ok_or_else(|| StoreError::Corrupt("experiment vanished".into()))
+        on_db!(self, |pool, sql| {
+            let id = new_id();
+            let mut tx = pool.begin_write().await?;
+            let (active,): (i64,) = sqlx::query_as(&active_jobs(Jobs::Experiments))
+                .bind(e.user_id)
+                .fetch_one(&mut *tx)
+                .await?;
+            check_cap(Jobs::Experiments, active, e.max_active)?;
+            sqlx::query(
+                "INSERT INTO experiments (id, user_id, spec, proposer, proposer_label, command) \
+                 VALUES ($1, $2, $3, $4, $5, $6)",
+            )
+            .bind(&id)
+            .bind(e.user_id)
+            .bind(e.spec)
+            .bind(e.proposer)
+            .bind(e.proposer_label)
+            .bind(e.command)
+            .execute(&mut *tx)
+            .await?;
+            tx.commit().await?;
+            self.experiment_any(&id)
+                .await?
+                .ok_or_else(|| StoreError::Corrupt("experiment vanished".into()))
+        })
     }
 
     /// The experiment `id` of `user_id`.
@@ -157,90 +163,101 @@ impl Store {
         user_id: &str,
         id: &str,
     ) -> Result<Option<ExperimentRow>, StoreError> {
-        Ok(sqlx::query_as::<_, ExperimentRow>(
-            "SELECT * FROM experiments WHERE id = ? AND user_id = ?",
-        )
-        .bind(id)
-        .bind(user_id)
-        .fetch_optional(&self.pool)
-        .await?)
+        on_db!(self, |pool, sql| {
+            Ok(sqlx::query_as::<_, ExperimentRow>(
+                "SELECT * FROM experiments WHERE id = $1 AND user_id = $2",
+            )
+            .bind(id)
+            .bind(user_id)
+            .fetch_optional(pool)
+            .await?)
+        })
     }
 
     /// The experiment `id` whoever owns it (for the driver, given ids it created).
     pub async fn experiment_any(&self, id: &str) -> Result<Option<ExperimentRow>, StoreError> {
-        Ok(
-            sqlx::query_as::<_, ExperimentRow>("SELECT * FROM experiments WHERE id = ?")
-                .bind(id)
-                .fetch_optional(&self.pool)
-                .await?,
-        )
+        on_db!(self, |pool, sql| {
+            Ok(
+                sqlx::query_as::<_, ExperimentRow>("SELECT * FROM experiments WHERE id = $1")
+                    .bind(id)
+                    .fetch_optional(pool)
+                    .await?,
+            )
+        })
     }
 
     /// The experiments of `user_id`, newest first.
     pub async fn experiments(&self, user_id: &str) -> Result<Vec<ExperimentRow>, StoreError> {
-        Ok(sqlx::query_as::<_, ExperimentRow>(
-            "SELECT * FROM experiments WHERE user_id = ? ORDER BY created_at DESC, id",
-        )
-        .bind(user_id)
-        .fetch_all(&self.pool)
-        .await?)
+        on_db!(self, |pool, sql| {
+            Ok(sqlx::query_as::<_, ExperimentRow>(
+                "SELECT * FROM experiments WHERE user_id = $1 ORDER BY created_at DESC, id",
+            )
+            .bind(user_id)
+            .fetch_all(pool)
+            .await?)
+        })
     }
 
     /// Adds a drive's wall time to the experiment's.
     pub async fn add_experiment_wall(&self, id: &str, ms: i64) -> Result<(), StoreError> {
-        sqlx::query("UPDATE experiments SET wall_ms = wall_ms + ? WHERE id = ?")
-            .bind(ms)
-            .bind(id)
-            .execute(&self.pool)
-            .await?;
-        Ok(())
+        on_db!(self, |pool, sql| {
+            sqlx::query("UPDATE experiments SET wall_ms = wall_ms + $1 WHERE id = $2")
+                .bind(ms)
+                .bind(id)
+                .execute(pool)
+                .await?;
+            Ok(())
+        })
     }
 
     /// Marks an experiment of `user_id` cancelled unless it had finished; false when there is no
     /// and storing one twice is a conflict.
     pub async fn insert_experiment_episode(&self, e: &EpisodeRow) -> Result<(), StoreError> {
-        let done = sqlx::query(
-            "INSERT INTO experiment_episodes (experiment_id, domain, method, seed, episode, \
-             world_seed, total_return, discounted_return, steps, success, random_actions, models, \
-             model_set_id, llm_calls, tokens, failure, initial_state, trajectory, wall_ms, \
-             planner_ms) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?) \
-             ON CONFLICT DO NOTHING",
-        )
-        .bind(&e.experiment_id)
-        .bind(&e.domain)
-        .bind(&e.method)
-        .bind(e.seed)
-        .bind(e.episode)
-        .bind(e.world_seed)
-        .bind(e.total_return)
-        .bind(e.discounted_return)
-        .bind(e.steps)
-        .bind(e.success)
-        .bind(e.random_actions)
-        .bind(&e.models)
-        .bind(&e.model_set_id)
-        .bind(e.llm_calls)
-        .bind(e.tokens)
-        .bind(&e.failure)
-        .bind(&e.initial_state)
-        .bind(&e.trajectory)
-        .bind(e.wall_ms)
-        .bind(e.planner_ms)
-        .execute(&self.pool)
-        .await?;
-        if done.rows_affected() == 0 {
-            return Err(StoreError::Conflict(format!(
-                "episode {} of {} / {} / seed {} is already stored",
-                e.episode, e.domain, e.method, e.seed
-            )));
-        }
-        sqlx::query(&format!(
-            "UPDATE experiments SET updated_at = {NOW} WHERE id = ?"
-        ))
-        .bind(&e.experiment_id)
-        .execute(&self.pool)
-        .await?;
-        Ok(())
+        on_db!(self, |pool, sql| {
+            let now = sql.now;
+            let done = sqlx::query(
+                "INSERT INTO experiment_episodes (experiment_id, domain, method, seed, episode, \
+                 world_seed, total_return, discounted_return, steps, success, random_actions, models, \
+                 model_set_id, llm_calls, tokens, failure, initial_state, trajectory, wall_ms, \
+                 planner_ms) VALUES ($1, $2, $3, $4, $5, $6, $7, $8, $9, $10, $11, $12, $13, $14, $15, $16, $17, $18, $19, $20) \
+                 ON CONFLICT DO NOTHING",
+            )
+            .bind(&e.experiment_id)
+            .bind(&e.domain)
+            .bind(&e.method)
+            .bind(e.seed)
+            .bind(e.episode)
+            .bind(e.world_seed)
+            .bind(e.total_return)
+            .bind(e.discounted_return)
+            .bind(e.steps)
+            .bind(e.success)
+            .bind(e.random_actions)
+            .bind(&e.models)
+            .bind(&e.model_set_id)
+            .bind(e.llm_calls)
+            .bind(e.tokens)
+            .bind(&e.failure)
+            .bind(&e.initial_state)
+            .bind(&e.trajectory)
+            .bind(e.wall_ms)
+            .bind(e.planner_ms)
+            .execute(pool)
+            .await?;
+            if done.rows_affected() == 0 {
+                return Err(StoreError::Conflict(format!(
+                    "episode {} of {} / {} / seed {} is already stored",
+                    e.episode, e.domain, e.method, e.seed
+                )));
+            }
+            sqlx::query(&format!(
+                "UPDATE experiments SET updated_at = {now} WHERE id = $1"
+            ))
+            .bind(&e.experiment_id)
+            .execute(pool)
+            .await?;
+            Ok(())
+        })
     }
 
     /// The finished episodes of experiment `id`, in (domain, method, seed, episode) order;
@@ -250,21 +267,23 @@ impl Store {
         id: &str,
         with_trajectories: bool,
     ) -> Result<Vec<EpisodeRow>, StoreError> {
-        let trajectory = if with_trajectories {
-            "trajectory"
-        } else {
-            "NULL AS trajectory"
-        };
-        Ok(sqlx::query_as::<_, EpisodeRow>(&format!(
-            "SELECT experiment_id, domain, method, seed, episode, world_seed, total_return, \
-             discounted_return, steps, success, random_actions, models, model_set_id, llm_calls, \
-             tokens, failure, initial_state, {trajectory}, wall_ms, planner_ms, created_at \
-             FROM experiment_episodes WHERE experiment_id = ? \
-             ORDER BY domain, method, seed, episode"
-        ))
-        .bind(id)
-        .fetch_all(&self.pool)
-        .await?)
+        on_db!(self, |pool, sql| {
+            let trajectory = if with_trajectories {
+                "trajectory"
+            } else {
+                "NULL AS trajectory"
+            };
+            Ok(sqlx::query_as::<_, EpisodeRow>(&format!(
+                "SELECT experiment_id, domain, method, seed, episode, world_seed, total_return, \
+                 discounted_return, steps, success, random_actions, models, model_set_id, llm_calls, \
+                 tokens, failure, initial_state, {trajectory}, wall_ms, planner_ms, created_at \
+                 FROM experiment_episodes WHERE experiment_id = $1 \
+                 ORDER BY domain, method, seed, episode"
+            ))
+            .bind(id)
+            .fetch_all(pool)
+            .await?)
+        })
     }
 
     /// The finished episodes of one cell, in order, with their trajectories.
@@ -275,16 +294,18 @@ impl Store {
         method: &str,
         seed: i64,
     ) -> Result<Vec<EpisodeRow>, StoreError> {
-        Ok(sqlx::query_as::<_, EpisodeRow>(
-            "SELECT * FROM experiment_episodes WHERE experiment_id = ? AND domain = ? \
-             AND method = ? AND seed = ? ORDER BY episode",
-        )
-        .bind(id)
-        .bind(domain)
-        .bind(method)
-        .bind(seed)
-        .fetch_all(&self.pool)
-        .await?)
+        on_db!(self, |pool, sql| {
+            Ok(sqlx::query_as::<_, EpisodeRow>(
+                "SELECT * FROM experiment_episodes WHERE experiment_id = $1 AND domain = $2 \
+                 AND method = $3 AND seed = $4 ORDER BY episode",
+            )
+            .bind(id)
+            .bind(domain)
+            .bind(method)
+            .bind(seed)
+            .fetch_all(pool)
+            .await?)
+        })
     }
 
     /// The dataset recorded for (domain, seed, role) of experiment `id`.
@@ -295,17 +316,19 @@ impl Store {
         seed: i64,
         role: &str,
     ) -> Result<Option<String>, StoreError> {
-        Ok(sqlx::query_as::<_, (String,)>(
-            "SELECT dataset_id FROM experiment_datasets WHERE experiment_id = ? AND domain = ? \
-             AND seed = ? AND role = ?",
-        )
-        .bind(id)
-        .bind(domain)
-        .bind(seed)
-        .bind(role)
-        .fetch_optional(&self.pool)
-        .await?
-        .map(|(d,)| d))
+        on_db!(self, |pool, sql| {
+            Ok(sqlx::query_as::<_, (String,)>(
+                "SELECT dataset_id FROM experiment_datasets WHERE experiment_id = $1 AND domain = $2 \
+                 AND seed = $3 AND role = $4",
+            )
+            .bind(id)
+            .bind(domain)
+            .bind(seed)
+            .bind(role)
+            .fetch_optional(pool)
+            .await?
+            .map(|(d,)| d))
+        })
     }
 
     /// Records the dataset of (domain, seed, role); a second record of the key keeps the first.
@@ -317,29 +340,33 @@ impl Store {
         role: &str,
         dataset_id: &str,
     ) -> Result<(), StoreError> {
-        sqlx::query(
-            "INSERT INTO experiment_datasets (experiment_id, domain, seed, role, dataset_id) \
-             VALUES (?, ?, ?, ?, ?) ON CONFLICT DO NOTHING",
-        )
-        .bind(id)
-        .bind(domain)
-        .bind(seed)
-        .bind(role)
-        .bind(dataset_id)
-        .execute(&self.pool)
-        .await?;
-        Ok(())
+        on_db!(self, |pool, sql| {
+            sqlx::query(
+                "INSERT INTO experiment_datasets (experiment_id, domain, seed, role, dataset_id) \
+                 VALUES ($1, $2, $3, $4, $5) ON CONFLICT DO NOTHING",
+            )
+            .bind(id)
+            .bind(domain)
+            .bind(seed)
+            .bind(role)
+            .bind(dataset_id)
+            .execute(pool)
+            .await?;
+            Ok(())
+        })
     }
 
     /// The learning runs experiment `id` made, by (domain, seed, role, after).
     pub async fn experiment_runs(&self, id: &str) -> Result<Vec<ExperimentRunRow>, StoreError> {
-        Ok(sqlx::query_as::<_, ExperimentRunRow>(
-            "SELECT * FROM experiment_runs WHERE experiment_id = ? \
-             ORDER BY domain, seed, role, after",
-        )
-        .bind(id)
-        .fetch_all(&self.pool)
-        .await?)
+        on_db!(self, |pool, sql| {
+            Ok(sqlx::query_as::<_, ExperimentRunRow>(
+                "SELECT * FROM experiment_runs WHERE experiment_id = $1 \
+                 ORDER BY domain, seed, role, after",
+            )
+            .bind(id)
+            .fetch_all(pool)
+            .await?)
+        })
     }
 
     /// The run recorded under (domain, seed, role, after).
@@ -351,35 +378,39 @@ impl Store {
         role: &str,
         after: i64,
     ) -> Result<Option<String>, StoreError> {
-        Ok(sqlx::query_as::<_, (String,)>(
-            "SELECT run_id FROM experiment_runs WHERE experiment_id = ? AND domain = ? \
-             AND seed = ? AND role = ? AND after = ?",
-        )
-        .bind(id)
-        .bind(domain)
-        .bind(seed)
-        .bind(role)
-        .bind(after)
-        .fetch_optional(&self.pool)
-        .await?
-        .map(|(r,)| r))
+        on_db!(self, |pool, sql| {
+            Ok(sqlx::query_as::<_, (String,)>(
+                "SELECT run_id FROM experiment_runs WHERE experiment_id = $1 AND domain = $2 \
+                 AND seed = $3 AND role = $4 AND after = $5",
+            )
+            .bind(id)
+            .bind(domain)
+            .bind(seed)
+            .bind(role)
+            .bind(after)
+            .fetch_optional(pool)
+            .await?
+            .map(|(r,)| r))
+        })
     }
 
     /// Records a run under (domain, seed, role, after); a second record keeps the first.
     pub async fn record_experiment_run(&self, r: &ExperimentRunRow) -> Result<(), StoreError> {
-        sqlx::query(
-            "INSERT INTO experiment_runs (experiment_id, domain, seed, role, after, run_id) \
-             VALUES (?, ?, ?, ?, ?, ?) ON CONFLICT DO NOTHING",
-        )
-        .bind(&r.experiment_id)
-        .bind(&r.domain)
-        .bind(r.seed)
-        .bind(&r.role)
-        .bind(r.after)
-        .bind(&r.run_id)
-        .execute(&self.pool)
-        .await?;
-        Ok(())
+        on_db!(self, |pool, sql| {
+            sqlx::query(
+                "INSERT INTO experiment_runs (experiment_id, domain, seed, role, after, run_id) \
+                 VALUES ($1, $2, $3, $4, $5, $6) ON CONFLICT DO NOTHING",
+            )
+            .bind(&r.experiment_id)
+            .bind(&r.domain)
+            .bind(r.seed)
+            .bind(&r.role)
+            .bind(r.after)
+            .bind(&r.run_id)
+            .execute(pool)
+            .await?;
+            Ok(())
+        })
     }
 
     /// Records the tabular tables counted for a domain (kept as first recorded: the counts of
@@ -388,39 +419,43 @@ impl Store {
         &self,
         rows: &[ExperimentTableRow],
     ) -> Result<(), StoreError> {
-        let mut tx = self.pool.begin_with("BEGIN IMMEDIATE").await?;
-        for r in rows {
-            sqlx::query(
-                "INSERT INTO experiment_tables (experiment_id, domain, kind, digest, conditions, \
-                 entries, samples, bytes, train_coverage, test_coverage, wall_ms) \
-                 VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?) ON CONFLICT DO NOTHING",
-            )
-            .bind(&r.experiment_id)
-            .bind(&r.domain)
-            .bind(&r.kind)
-            .bind(&r.digest)
-            .bind(r.conditions)
-            .bind(r.entries)
-            .bind(r.samples)
-            .bind(r.bytes)
-            .bind(r.train_coverage)
-            .bind(r.test_coverage)
-            .bind(r.wall_ms)
-            .execute(&mut *tx)
-            .await?;
-        }
-        tx.commit().await?;
-        Ok(())
+        on_db!(self, |pool, sql| {
+            let mut tx = pool.begin_write().await?;
+            for r in rows {
+                sqlx::query(
+                    "INSERT INTO experiment_tables (experiment_id, domain, kind, digest, conditions, \
+                     entries, samples, bytes, train_coverage, test_coverage, wall_ms) \
+                     VALUES ($1, $2, $3, $4, $5, $6, $7, $8, $9, $10, $11) ON CONFLICT DO NOTHING",
+                )
+                .bind(&r.experiment_id)
+                .bind(&r.domain)
+                .bind(&r.kind)
+                .bind(&r.digest)
+                .bind(r.conditions)
+                .bind(r.entries)
+                .bind(r.samples)
+                .bind(r.bytes)
+                .bind(r.train_coverage)
+                .bind(r.test_coverage)
+                .bind(r.wall_ms)
+                .execute(&mut *tx)
+                .await?;
+            }
+            tx.commit().await?;
+            Ok(())
+        })
     }
 
     /// The tabular tables an experiment counted, by domain and kind.
     pub async fn experiment_tables(&self, id: &str) -> Result<Vec<ExperimentTableRow>, StoreError> {
-        Ok(sqlx::query_as::<_, ExperimentTableRow>(
-            "SELECT * FROM experiment_tables WHERE experiment_id = ? ORDER BY domain, kind",
-        )
-        .bind(id)
-        .fetch_all(&self.pool)
-        .await?)
+        on_db!(self, |pool, sql| {
+            Ok(sqlx::query_as::<_, ExperimentTableRow>(
+                "SELECT * FROM experiment_tables WHERE experiment_id = $1 ORDER BY domain, kind",
+            )
+            .bind(id)
+            .fetch_all(pool)
+            .await?)
+        })
     }
 
     /// Adds `ms` to the learning time of the run recorded under (domain, seed, role, after).
@@ -433,64 +468,71 @@ impl Store {
         after: i64,
         ms: i64,
     ) -> Result<(), StoreError> {
-        sqlx::query(
-            "UPDATE experiment_runs SET wall_ms = wall_ms + ? WHERE experiment_id = ? \
-             AND domain = ? AND seed = ? AND role = ? AND after = ?",
-        )
-        .bind(ms)
-        .bind(id)
-        .bind(domain)
-        .bind(seed)
-        .bind(role)
-        .bind(after)
-        .execute(&self.pool)
-        .await?;
-        Ok(())
+        on_db!(self, |pool, sql| {
+            sqlx::query(
+                "UPDATE experiment_runs SET wall_ms = wall_ms + $1 WHERE experiment_id = $2 \
+                 AND domain = $3 AND seed = $4 AND role = $5 AND after = $6",
+            )
+            .bind(ms)
+            .bind(id)
+            .bind(domain)
+            .bind(seed)
+            .bind(role)
+            .bind(after)
+            .execute(pool)
+            .await?;
+            Ok(())
+        })
     }
 
     /// Whether any experiment recorded learning run `run_id` (a run made by an experiment that
     /// stopped before recording it is found again by its contents; this keeps it from being
     /// taken for another's).
     pub async fn run_recorded(&self, run_id: &str) -> Result<bool, StoreError> {
-        let (n,): (i64,) = sqlx::query_as("SELECT COUNT(*) FROM experiment_runs WHERE run_id = ?")
-            .bind(run_id)
-            .fetch_one(&self.pool)
-            .await?;
-        Ok(n > 0)
+        on_db!(self, |pool, sql| {
+            let (n,): (i64,) =
+                sqlx::query_as("SELECT COUNT(*) FROM experiment_runs WHERE run_id = $1")
+                    .bind(run_id)
+                    .fetch_one(pool)
+                    .await?;
+            Ok(n > 0)
+        })
     }
 
     /// Stores a direct-LLM exchange. An answered exchange is never replaced; a failed one is
     /// replaced by the next try of the same key.
     pub async fn put_action_exchange(&self, e: &ActionExchangeRow) -> Result<(), StoreError> {
-        sqlx::query(
-            "INSERT INTO experiment_exchanges (experiment_id, domain, method, seed, episode, step, \
-             attempt, prompt, response, error, proposer, model, prompt_tokens, completion_tokens, \
-             latency_ms) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?) \
-             ON CONFLICT (experiment_id, domain, method, seed, episode, step, attempt) DO UPDATE SET \
-             prompt = excluded.prompt, response = excluded.response, error = excluded.error, \
-             proposer = excluded.proposer, model = excluded.model, \
-             prompt_tokens = excluded.prompt_tokens, completion_tokens = excluded.completion_tokens, \
-             latency_ms = excluded.latency_ms, created_at = excluded.created_at \
-             WHERE experiment_exchanges.response IS NULL",
-        )
-        .bind(&e.experiment_id)
-        .bind(&e.domain)
-        .bind(&e.method)
-        .bind(e.seed)
-        .bind(e.episode)
-        .bind(e.step)
-        .bind(e.attempt)
-        .bind(&e.prompt)
-        .bind(&e.response)
-        .bind(&e.error)
-        .bind(&e.proposer)
-        .bind(&e.model)
-        .bind(e.prompt_tokens)
-        .bind(e.completion_tokens)
-        .bind(e.latency_ms)
-        .execute(&self.pool)
-        .await?;
-        Ok(())
+        on_db!(self, |pool, sql| {
+            sqlx::query(
+                "INSERT INTO experiment_exchanges (experiment_id, domain, method, seed, episode, step, \
+                 attempt, prompt, response, error, proposer, model, prompt_tokens, completion_tokens, \
+                 latency_ms) VALUES ($1, $2, $3, $4, $5, $6, $7, $8, $9, $10, $11, $12, $13, $14, $15) \
+                 ON CONFLICT (experiment_id, domain, method, seed, episode, step, attempt) DO UPDATE SET \
+                 prompt = excluded.prompt, response = excluded.response, error = excluded.error, \
+                 proposer = excluded.proposer, model = excluded.model, \
+                 prompt_tokens = excluded.prompt_tokens, completion_tokens = excluded.completion_tokens, \
+                 latency_ms = excluded.latency_ms, created_at = excluded.created_at \
+                 WHERE experiment_exchanges.response IS NULL",
+            )
+            .bind(&e.experiment_id)
+            .bind(&e.domain)
+            .bind(&e.method)
+            .bind(e.seed)
+            .bind(e.episode)
+            .bind(e.step)
+            .bind(e.attempt)
+            .bind(&e.prompt)
+            .bind(&e.response)
+            .bind(&e.error)
+            .bind(&e.proposer)
+            .bind(&e.model)
+            .bind(e.prompt_tokens)
+            .bind(e.completion_tokens)
+            .bind(e.latency_ms)
+            .execute(pool)
+            .await?;
+            Ok(())
+        })
     }
 
     /// The direct-LLM exchanges of one episode, by (step, attempt).
@@ -502,17 +544,19 @@ impl Store {
         seed: i64,
         episode: i64,
     ) -> Result<Vec<ActionExchangeRow>, StoreError> {
-        Ok(sqlx::query_as::<_, ActionExchangeRow>(
-            "SELECT * FROM experiment_exchanges WHERE experiment_id = ? AND domain = ? \
-             AND method = ? AND seed = ? AND episode = ? ORDER BY step, attempt",
-        )
-        .bind(id)
-        .bind(domain)
-        .bind(method)
-        .bind(seed)
-        .bind(episode)
-        .fetch_all(&self.pool)
-        .await?)
+        on_db!(self, |pool, sql| {
+            Ok(sqlx::query_as::<_, ActionExchangeRow>(
+                "SELECT * FROM experiment_exchanges WHERE experiment_id = $1 AND domain = $2 \
+                 AND method = $3 AND seed = $4 AND episode = $5 ORDER BY step, attempt",
+            )
+            .bind(id)
+            .bind(domain)
+            .bind(method)
+            .bind(seed)
+            .bind(episode)
+            .fetch_all(pool)
+            .await?)
+        })
     }
 
     /// Every direct-LLM exchange of experiment `id`, in key order.
@@ -520,12 +564,14 @@ impl Store {
         &self,
         id: &str,
     ) -> Result<Vec<ActionExchangeRow>, StoreError> {
-        Ok(sqlx::query_as::<_, ActionExchangeRow>(
-            "SELECT * FROM experiment_exchanges WHERE experiment_id = ? \
-             ORDER BY domain, method, seed, episode, step, attempt",
-        )
-        .bind(id)
-        .fetch_all(&self.pool)
-        .await?)
+        on_db!(self, |pool, sql| {
+            Ok(sqlx::query_as::<_, ActionExchangeRow>(
+                "SELECT * FROM experiment_exchanges WHERE experiment_id = $1 \
+                 ORDER BY domain, method, seed, episode, step, attempt",
+            )
+            .bind(id)
+            .fetch_all(pool)
+            .await?)
+        })
     }
 }

@@ -4,12 +4,9 @@
 //! cancel, and the jobs a stopped process left unfinished.
 
 use serde::{Deserialize, Serialize};
-use sqlx::error::BoxDynError;
-use sqlx::sqlite::{Sqlite, SqliteArgumentValue, SqliteTypeInfo, SqliteValueRef};
-use sqlx::SqliteConnection;
 use utoipa::ToSchema;
 
-use super::{Store, StoreError, NOW};
+use super::{on_db, text_column, Store, StoreError, WritePool};
 
 /// The state of a job (a learning run, one kind's loop in it, an experiment).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize, ToSchema)]
@@ -78,28 +75,21 @@ impl std::fmt::Display for RunState {
     }
 }
 
-impl sqlx::Type<Sqlite> for RunState {
-    fn type_info() -> SqliteTypeInfo {
-        <&str as sqlx::Type<Sqlite>>::type_info()
-    }
-}
+text_column!(RunState, |text| RunState::parse(text).ok_or_else(|| {
+    format!(
+        "`{text}` is not a state (queued, running, succeeded, failed, cancelled, budget_exhausted)"
+    )
+}));
 
-impl<'r> sqlx::Decode<'r, Sqlite> for RunState {
-    fn decode(value: SqliteValueRef<'r>) -> Result<Self, BoxDynError> {
-        let text = <&str as sqlx::Decode<Sqlite>>::decode(value)?;
-        RunState::parse(text).ok_or_else(|| {
-            format!("`{text}` is not a state (queued, running, succeeded, failed, cancelled)")
-                .into()
-        })
-    }
-}
-
-impl<'q> sqlx::Encode<'q, Sqlite> for RunState {
+impl<'q, DB: sqlx::Database> sqlx::Encode<'q, DB> for RunState
+where
+    &'q str: sqlx::Encode<'q, DB>,
+{
     fn encode_by_ref(
         &self,
-        buf: &mut Vec<SqliteArgumentValue<'q>>,
-    ) -> Result<sqlx::encode::IsNull, BoxDynError> {
-        <&str as sqlx::Encode<Sqlite>>::encode_by_ref(&self.as_str(), buf)
+        buf: &mut DB::ArgumentBuffer<'q>,
+    ) -> Result<sqlx::encode::IsNull, sqlx::error::BoxDynError> {
+        <&'q str as sqlx::Encode<'q, DB>>::encode(self.as_str(), buf)
     }
 }
 
@@ -135,23 +125,21 @@ impl Jobs {
     }
 }
 
-/// Refuses ([`StoreError::LimitReached`]) when `user_id` already has `cap` jobs of `jobs`
-/// queued or running. Called inside the insert's own `BEGIN IMMEDIATE` transaction, so that
-/// concurrent creates are counted one after another and never pass the cap together.
-pub(crate) async fn check_cap(
-    tx: &mut SqliteConnection,
-    jobs: Jobs,
-    user_id: &str,
-    cap: Option<usize>,
-) -> Result<(), StoreError> {
-    let Some(cap) = cap else { return Ok(()) };
-    let (active,): (i64,) = sqlx::query_as(&format!(
-        "SELECT COUNT(*) FROM {} WHERE user_id = ? AND state IN ('queued', 'running')",
+/// The count a per-user cap on `jobs` is checked against: the jobs of the user bound as `$1`
+/// that are queued or running. Counted inside the insert's own write transaction
+/// ([`super::WritePool::begin_write`]), so that concurrent creates are counted one after another
+/// and never pass the cap together.
+pub(crate) fn active_jobs(jobs: Jobs) -> String {
+    format!(
+        "SELECT COUNT(*) FROM {} WHERE user_id = $1 AND state IN ('queued', 'running')",
         jobs.table()
-    ))
-    .bind(user_id)
-    .fetch_one(&mut *tx)
-    .await?;
+    )
+}
+
+/// Refuses ([`StoreError::LimitReached`]) when `active` jobs of `jobs` ([`active_jobs`]) have
+/// reached `cap`.
+pub(crate) fn check_cap(jobs: Jobs, active: i64, cap: Option<usize>) -> Result<(), StoreError> {
+    let Some(cap) = cap else { return Ok(()) };
     if active as usize >= cap {
         return Err(StoreError::LimitReached(format!(
             "{active} of your {} are queued or running, the limit per user is {cap}; wait for one to end or cancel it",
@@ -170,8 +158,13 @@ impl Store {
         user_id: &str,
         cap: Option<usize>,
     ) -> Result<(), StoreError> {
-        let mut connection = self.pool.acquire().await?;
-        check_cap(&mut connection, jobs, user_id, cap).await
+        on_db!(self, |pool, sql| {
+            let (active,): (i64,) = sqlx::query_as(&active_jobs(jobs))
+                .bind(user_id)
+                .fetch_one(pool)
+                .await?;
+            check_cap(jobs, active, cap)
+        })
     }
 
     /// Sets job `id`'s state and error, unless it was cancelled meanwhile (a cancel wins).
@@ -182,17 +175,20 @@ impl Store {
         state: RunState,
         error: Option<&str>,
     ) -> Result<(), StoreError> {
-        sqlx::query(&format!(
-            "UPDATE {} SET state = ?, error = ?, updated_at = {NOW} \
-             WHERE id = ? AND state != 'cancelled'",
-            jobs.table()
-        ))
-        .bind(state)
-        .bind(error)
-        .bind(id)
-        .execute(&self.pool)
-        .await?;
-        Ok(())
+        on_db!(self, |pool, sql| {
+            let now = sql.now;
+            sqlx::query(&format!(
+                "UPDATE {} SET state = $1, error = $2, updated_at = {now} \
+                 WHERE id = $3 AND state != 'cancelled'",
+                jobs.table()
+            ))
+            .bind(state)
+            .bind(error)
+            .bind(id)
+            .execute(pool)
+            .await?;
+            Ok(())
+        })
     }
 
     /// Queues job `id` of `user_id` again with new `settings`, if it stopped at its token
@@ -206,21 +202,28 @@ impl Store {
         settings: &str,
         cap: Option<usize>,
     ) -> Result<bool, StoreError> {
-        let mut tx = self.pool.begin_with("BEGIN IMMEDIATE").await?;
-        check_cap(&mut tx, jobs, user_id, cap).await?;
-        let done = sqlx::query(&format!(
-            "UPDATE {} SET state = 'queued', error = NULL, {} = ?, updated_at = {NOW} \
-             WHERE id = ? AND user_id = ? AND state IN ('budget_exhausted', 'failed')",
-            jobs.table(),
-            jobs.settings_column()
-        ))
-        .bind(settings)
-        .bind(id)
-        .bind(user_id)
-        .execute(&mut *tx)
-        .await?;
-        tx.commit().await?;
-        Ok(done.rows_affected() > 0)
+        on_db!(self, |pool, sql| {
+            let now = sql.now;
+            let mut tx = pool.begin_write().await?;
+            let (active,): (i64,) = sqlx::query_as(&active_jobs(jobs))
+                .bind(user_id)
+                .fetch_one(&mut *tx)
+                .await?;
+            check_cap(jobs, active, cap)?;
+            let done = sqlx::query(&format!(
+                "UPDATE {} SET state = 'queued', error = NULL, {} = $1, updated_at = {now} \
+                 WHERE id = $2 AND user_id = $3 AND state IN ('budget_exhausted', 'failed')",
+                jobs.table(),
+                jobs.settings_column()
+            ))
+            .bind(settings)
+            .bind(id)
+            .bind(user_id)
+            .execute(&mut *tx)
+            .await?;
+            tx.commit().await?;
+            Ok(done.rows_affected() > 0)
+        })
     }
 
     /// Marks job `id` of `user_id` cancelled unless it already finished; false when there is
@@ -231,27 +234,32 @@ impl Store {
         user_id: &str,
         id: &str,
     ) -> Result<bool, StoreError> {
-        let done = sqlx::query(&format!(
-            "UPDATE {} SET state = 'cancelled', error = 'cancelled by its owner', \
-             updated_at = {NOW} WHERE id = ? AND user_id = ? AND state IN ('queued', 'running')",
-            jobs.table()
-        ))
-        .bind(id)
-        .bind(user_id)
-        .execute(&self.pool)
-        .await?;
-        Ok(done.rows_affected() > 0)
+        on_db!(self, |pool, sql| {
+            let now = sql.now;
+            let done = sqlx::query(&format!(
+                "UPDATE {} SET state = 'cancelled', error = 'cancelled by its owner', \
+                 updated_at = {now} WHERE id = $1 AND user_id = $2 AND state IN ('queued', 'running')",
+                jobs.table()
+            ))
+            .bind(id)
+            .bind(user_id)
+            .execute(pool)
+            .await?;
+            Ok(done.rows_affected() > 0)
+        })
     }
 
     /// The ids of the jobs left queued or running (by a process that stopped), oldest first.
     pub async fn unfinished_jobs(&self, jobs: Jobs) -> Result<Vec<String>, StoreError> {
-        let rows: Vec<(String,)> = sqlx::query_as(&format!(
-            "SELECT id FROM {} WHERE state IN ('queued', 'running') ORDER BY created_at, id",
-            jobs.table()
-        ))
-        .fetch_all(&self.pool)
-        .await?;
-        Ok(rows.into_iter().map(|(id,)| id).collect())
+        on_db!(self, |pool, sql| {
+            let rows: Vec<(String,)> = sqlx::query_as(&format!(
+                "SELECT id FROM {} WHERE state IN ('queued', 'running') ORDER BY created_at, id",
+                jobs.table()
+            ))
+            .fetch_all(pool)
+            .await?;
+            Ok(rows.into_iter().map(|(id,)| id).collect())
+        })
     }
 }
 
@@ -273,17 +281,20 @@ mod tests {
 
     #[tokio::test]
     async fn a_corrupt_state_is_an_error_not_a_default() {
-        let dir = tempfile::tempdir().unwrap();
-        let store = Store::open(dir.path()).await.unwrap();
-        let (state,): (RunState,) = sqlx::query_as("SELECT 'running'")
-            .fetch_one(&store.pool)
-            .await
-            .unwrap();
-        assert_eq!(state, RunState::Running);
-        let e = sqlx::query_as::<_, (RunState,)>("SELECT 'runnning'")
-            .fetch_one(&store.pool)
-            .await
-            .unwrap_err();
-        assert!(e.to_string().contains("`runnning` is not a state"), "{e}");
+        let (stores, _dir) = crate::store::test_stores().await;
+        for store in stores {
+            on_db!(store, |pool, sql| {
+                let (state,): (RunState,) = sqlx::query_as("SELECT 'running'")
+                    .fetch_one(pool)
+                    .await
+                    .unwrap();
+                assert_eq!(state, RunState::Running);
+                let e = sqlx::query_as::<_, (RunState,)>("SELECT 'runnning'")
+                    .fetch_one(pool)
+                    .await
+                    .unwrap_err();
+                assert!(e.to_string().contains("`runnning` is not a state"), "{e}");
+            })
+        }
     }
 }

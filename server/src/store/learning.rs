@@ -9,12 +9,10 @@
 use std::collections::BTreeMap;
 
 use serde::{Deserialize, Serialize};
-use sqlx::error::BoxDynError;
-use sqlx::sqlite::{Sqlite, SqliteTypeInfo, SqliteValueRef};
 use utoipa::ToSchema;
 
-use super::jobs::{check_cap, Jobs, RunState};
-use super::{new_id, Store, StoreError, NOW};
+use super::jobs::{active_jobs, check_cap, Jobs, RunState};
+use super::{new_id, on_db, text_column, Store, StoreError, WritePool};
 use crate::guest::source::reply::Change;
 
 /// What reading a reply changed, stored as a JSON array of [`Change`]s and served as one. A
@@ -29,18 +27,8 @@ impl ReadingChanges {
     }
 }
 
-impl sqlx::Type<Sqlite> for ReadingChanges {
-    fn type_info() -> SqliteTypeInfo {
-        <String as sqlx::Type<Sqlite>>::type_info()
-    }
-}
-
-impl<'r> sqlx::Decode<'r, Sqlite> for ReadingChanges {
-    fn decode(value: SqliteValueRef<'r>) -> Result<Self, BoxDynError> {
-        let text = <&str as sqlx::Decode<Sqlite>>::decode(value)?;
-        Ok(ReadingChanges(serde_json::from_str(text)?))
-    }
-}
+text_column!(ReadingChanges, |text| serde_json::from_str(text)
+    .map(ReadingChanges));
 
 /// One kind's program in a model set, as stored.
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize, ToSchema)]
@@ -79,18 +67,8 @@ impl ModelSetPrograms {
     }
 }
 
-impl sqlx::Type<Sqlite> for ModelSetPrograms {
-    fn type_info() -> SqliteTypeInfo {
-        <String as sqlx::Type<Sqlite>>::type_info()
-    }
-}
-
-impl<'r> sqlx::Decode<'r, Sqlite> for ModelSetPrograms {
-    fn decode(value: SqliteValueRef<'r>) -> Result<Self, BoxDynError> {
-        let text = <&str as sqlx::Decode<Sqlite>>::decode(value)?;
-        Ok(ModelSetPrograms(serde_json::from_str(text)?))
-    }
-}
+text_column!(ModelSetPrograms, |text| serde_json::from_str(text)
+    .map(ModelSetPrograms));
 
 /// A run's row.
 #[derive(Clone, Debug, PartialEq, Serialize, sqlx::FromRow)]
@@ -210,77 +188,91 @@ impl Store {
     /// process or another on the same file, are counted one after another and never pass the
     /// limit together.
     pub async fn create_run(&self, run: NewRun<'_>) -> Result<RunRow, StoreError> {
-        let id = new_id();
-        let kinds = serde_json::to_string(run.kinds).expect("strings serialize");
-        let mut tx = self.pool.begin_with("BEGIN IMMEDIATE").await?;
-        check_cap(&mut tx, Jobs::LearningRuns, run.user_id, run.max_active).await?;
-        sqlx::query(
-            "INSERT INTO learning_runs (id, user_id, dataset_id, episodes, domain, kinds, proposer, \
-             proposer_label, settings) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?)",
-        )
-        .bind(&id)
-        .bind(run.user_id)
-        .bind(run.dataset_id)
-        .bind(run.episodes)
-        .bind(run.domain)
-        .bind(&kinds)
-        .bind(run.proposer)
-        .bind(run.proposer_label)
-        .bind(run.settings)
-        .execute(&mut *tx)
-        .await?;
-        for kind in run.kinds {
-            sqlx::query("INSERT INTO learning_kinds (run_id, kind) VALUES (?, ?)")
-                .bind(&id)
-                .bind(kind)
-                .execute(&mut *tx)
+        on_db!(self, |pool, sql| {
+            let id = new_id();
+            let kinds = serde_json::to_string(run.kinds).expect("strings serialize");
+            let mut tx = pool.begin_write().await?;
+            let (active,): (i64,) = sqlx::query_as(&active_jobs(Jobs::LearningRuns))
+                .bind(run.user_id)
+                .fetch_one(&mut *tx)
                 .await?;
-        }
-        tx.commit().await?;
-        self.run_any(&id)
-            .await?
-            .ok_or_else(|| StoreError::Corrupt("run vanished".into()))
+            check_cap(Jobs::LearningRuns, active, run.max_active)?;
+            sqlx::query(
+                "INSERT INTO learning_runs (id, user_id, dataset_id, episodes, domain, kinds, proposer, \
+                 proposer_label, settings) VALUES ($1, $2, $3, $4, $5, $6, $7, $8, $9)",
+            )
+            .bind(&id)
+            .bind(run.user_id)
+            .bind(run.dataset_id)
+            .bind(run.episodes)
+            .bind(run.domain)
+            .bind(&kinds)
+            .bind(run.proposer)
+            .bind(run.proposer_label)
+            .bind(run.settings)
+            .execute(&mut *tx)
+            .await?;
+            for kind in run.kinds {
+                sqlx::query("INSERT INTO learning_kinds (run_id, kind) VALUES ($1, $2)")
+                    .bind(&id)
+                    .bind(kind)
+                    .execute(&mut *tx)
+                    .await?;
+            }
+            tx.commit().await?;
+            self.run_any(&id)
+                .await?
+                .ok_or_else(|| StoreError::Corrupt("run vanished".into()))
+        })
     }
 
     /// The run `id` of `user_id`.
     pub async fn run(&self, user_id: &str, id: &str) -> Result<Option<RunRow>, StoreError> {
-        Ok(
-            sqlx::query_as::<_, RunRow>("SELECT * FROM learning_runs WHERE id = ? AND user_id = ?")
-                .bind(id)
-                .bind(user_id)
-                .fetch_optional(&self.pool)
-                .await?,
-        )
+        on_db!(self, |pool, sql| {
+            Ok(sqlx::query_as::<_, RunRow>(
+                "SELECT * FROM learning_runs WHERE id = $1 AND user_id = $2",
+            )
+            .bind(id)
+            .bind(user_id)
+            .fetch_optional(pool)
+            .await?)
+        })
     }
 
     /// The run `id` whoever owns it (for the runner, which is given run ids it created).
     pub async fn run_any(&self, id: &str) -> Result<Option<RunRow>, StoreError> {
-        Ok(
-            sqlx::query_as::<_, RunRow>("SELECT * FROM learning_runs WHERE id = ?")
-                .bind(id)
-                .fetch_optional(&self.pool)
-                .await?,
-        )
+        on_db!(self, |pool, sql| {
+            Ok(
+                sqlx::query_as::<_, RunRow>("SELECT * FROM learning_runs WHERE id = $1")
+                    .bind(id)
+                    .fetch_optional(pool)
+                    .await?,
+            )
+        })
     }
 
     /// The runs of `user_id`, newest first.
     pub async fn runs(&self, user_id: &str) -> Result<Vec<RunRow>, StoreError> {
-        Ok(sqlx::query_as::<_, RunRow>(
-            "SELECT * FROM learning_runs WHERE user_id = ? ORDER BY created_at DESC, id",
-        )
-        .bind(user_id)
-        .fetch_all(&self.pool)
-        .await?)
+        on_db!(self, |pool, sql| {
+            Ok(sqlx::query_as::<_, RunRow>(
+                "SELECT * FROM learning_runs WHERE user_id = $1 ORDER BY created_at DESC, id",
+            )
+            .bind(user_id)
+            .fetch_all(pool)
+            .await?)
+        })
     }
 
     /// The kinds of run `id`.
     pub async fn run_kinds(&self, id: &str) -> Result<Vec<KindRow>, StoreError> {
-        Ok(sqlx::query_as::<_, KindRow>(
-            "SELECT * FROM learning_kinds WHERE run_id = ? ORDER BY kind",
-        )
-        .bind(id)
-        .fetch_all(&self.pool)
-        .await?)
+        on_db!(self, |pool, sql| {
+            Ok(sqlx::query_as::<_, KindRow>(
+                "SELECT * FROM learning_kinds WHERE run_id = $1 ORDER BY kind",
+            )
+            .bind(id)
+            .fetch_all(pool)
+            .await?)
+        })
     }
 
     pub async fn set_kind_state(
@@ -291,18 +283,20 @@ impl Store {
         best_sequence: Option<i64>,
         error: Option<&str>,
     ) -> Result<(), StoreError> {
-        sqlx::query(
-            "UPDATE learning_kinds SET state = ?, best_sequence = ?, error = ? \
-             WHERE run_id = ? AND kind = ?",
-        )
-        .bind(state)
-        .bind(best_sequence)
-        .bind(error)
-        .bind(run_id)
-        .bind(kind)
-        .execute(&self.pool)
-        .await?;
-        Ok(())
+        on_db!(self, |pool, sql| {
+            sqlx::query(
+                "UPDATE learning_kinds SET state = $1, best_sequence = $2, error = $3 \
+                 WHERE run_id = $4 AND kind = $5",
+            )
+            .bind(state)
+            .bind(best_sequence)
+            .bind(error)
+            .bind(run_id)
+            .bind(kind)
+            .execute(pool)
+            .await?;
+            Ok(())
+        })
     }
 
     /// Inserts `node` and, in the same transaction, sets its parent's Beta to `parent_beta`.
@@ -313,57 +307,61 @@ impl Store {
         node: &NodeRow,
         parent_beta: Option<(f64, f64)>,
     ) -> Result<bool, StoreError> {
-        let mut tx = self.pool.begin_with("BEGIN IMMEDIATE").await?;
-        let done = sqlx::query(
-            "INSERT INTO learning_nodes (run_id, kind, sequence, parent, source, explanation, \
-             outcome, diagnostics, coverage, train_coverage, test_coverage, test_log_likelihood, \
-             exact, alpha, beta, counterexamples, attempts, carried, reading) \
-             VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?) \
-             ON CONFLICT (run_id, kind, sequence) DO NOTHING",
-        )
-        .bind(&node.run_id)
-        .bind(&node.kind)
-        .bind(node.sequence)
-        .bind(node.parent)
-        .bind(&node.source)
-        .bind(&node.explanation)
-        .bind(&node.outcome)
-        .bind(&node.diagnostics)
-        .bind(node.coverage)
-        .bind(node.train_coverage)
-        .bind(node.test_coverage)
-        .bind(node.test_log_likelihood)
-        .bind(node.exact)
-        .bind(node.alpha)
-        .bind(node.beta)
-        .bind(&node.counterexamples)
-        .bind(node.attempts)
-        .bind(node.carried)
-        .bind(node.reading.to_json())
-        .execute(&mut *tx)
-        .await?;
-        let inserted = done.rows_affected() > 0;
-        if let (true, Some(parent), Some((alpha, beta))) = (inserted, node.parent, parent_beta) {
-            sqlx::query(
-                "UPDATE learning_nodes SET alpha = ?, beta = ? \
-                 WHERE run_id = ? AND kind = ? AND sequence = ?",
+        on_db!(self, |pool, sql| {
+            let now = sql.now;
+            let mut tx = pool.begin_write().await?;
+            let done = sqlx::query(
+                "INSERT INTO learning_nodes (run_id, kind, sequence, parent, source, explanation, \
+                 outcome, diagnostics, coverage, train_coverage, test_coverage, test_log_likelihood, \
+                 exact, alpha, beta, counterexamples, attempts, carried, reading) \
+                 VALUES ($1, $2, $3, $4, $5, $6, $7, $8, $9, $10, $11, $12, $13, $14, $15, $16, $17, $18, $19) \
+                 ON CONFLICT (run_id, kind, sequence) DO NOTHING",
             )
-            .bind(alpha)
-            .bind(beta)
             .bind(&node.run_id)
             .bind(&node.kind)
-            .bind(parent)
+            .bind(node.sequence)
+            .bind(node.parent)
+            .bind(&node.source)
+            .bind(&node.explanation)
+            .bind(&node.outcome)
+            .bind(&node.diagnostics)
+            .bind(node.coverage)
+            .bind(node.train_coverage)
+            .bind(node.test_coverage)
+            .bind(node.test_log_likelihood)
+            .bind(node.exact)
+            .bind(node.alpha)
+            .bind(node.beta)
+            .bind(&node.counterexamples)
+            .bind(node.attempts)
+            .bind(node.carried)
+            .bind(node.reading.to_json())
             .execute(&mut *tx)
             .await?;
-        }
-        sqlx::query(&format!(
-            "UPDATE learning_runs SET updated_at = {NOW} WHERE id = ?"
-        ))
-        .bind(&node.run_id)
-        .execute(&mut *tx)
-        .await?;
-        tx.commit().await?;
-        Ok(inserted)
+            let inserted = done.rows_affected() > 0;
+            if let (true, Some(parent), Some((alpha, beta))) = (inserted, node.parent, parent_beta)
+            {
+                sqlx::query(
+                    "UPDATE learning_nodes SET alpha = $1, beta = $2 \
+                     WHERE run_id = $3 AND kind = $4 AND sequence = $5",
+                )
+                .bind(alpha)
+                .bind(beta)
+                .bind(&node.run_id)
+                .bind(&node.kind)
+                .bind(parent)
+                .execute(&mut *tx)
+                .await?;
+            }
+            sqlx::query(&format!(
+                "UPDATE learning_runs SET updated_at = {now} WHERE id = $1"
+            ))
+            .bind(&node.run_id)
+            .execute(&mut *tx)
+            .await?;
+            tx.commit().await?;
+            Ok(inserted)
+        })
     }
 
     /// The nodes of run `run_id` (all kinds, or one), in (kind, sequence) order.
@@ -372,47 +370,51 @@ impl Store {
         run_id: &str,
         kind: Option<&str>,
     ) -> Result<Vec<NodeRow>, StoreError> {
-        Ok(sqlx::query_as::<_, NodeRow>(
-            "SELECT * FROM learning_nodes WHERE run_id = ? AND (? IS NULL OR kind = ?) \
-             ORDER BY kind, sequence",
-        )
-        .bind(run_id)
-        .bind(kind)
-        .bind(kind)
-        .fetch_all(&self.pool)
-        .await?)
+        on_db!(self, |pool, sql| {
+            Ok(sqlx::query_as::<_, NodeRow>(
+                "SELECT * FROM learning_nodes WHERE run_id = $1 AND ($2 IS NULL OR kind = $3) \
+                 ORDER BY kind, sequence",
+            )
+            .bind(run_id)
+            .bind(kind)
+            .bind(kind)
+            .fetch_all(pool)
+            .await?)
+        })
     }
 
     /// Stores an exchange. An answered exchange is never replaced; a failed one is replaced by
     /// the next try of the same key.
     pub async fn put_exchange(&self, e: &ExchangeRow) -> Result<(), StoreError> {
-        sqlx::query(
-            "INSERT INTO learning_exchanges (run_id, kind, sequence, attempt, purpose, prompt, \
-             response, error, proposer, model, prompt_tokens, completion_tokens, latency_ms) \
-             VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?) \
-             ON CONFLICT (run_id, kind, sequence, attempt) DO UPDATE SET \
-             purpose = excluded.purpose, prompt = excluded.prompt, response = excluded.response, \
-             error = excluded.error, proposer = excluded.proposer, model = excluded.model, \
-             prompt_tokens = excluded.prompt_tokens, completion_tokens = excluded.completion_tokens, \
-             latency_ms = excluded.latency_ms, created_at = excluded.created_at \
-             WHERE learning_exchanges.response IS NULL",
-        )
-        .bind(&e.run_id)
-        .bind(&e.kind)
-        .bind(e.sequence)
-        .bind(e.attempt)
-        .bind(&e.purpose)
-        .bind(&e.prompt)
-        .bind(&e.response)
-        .bind(&e.error)
-        .bind(&e.proposer)
-        .bind(&e.model)
-        .bind(e.prompt_tokens)
-        .bind(e.completion_tokens)
-        .bind(e.latency_ms)
-        .execute(&self.pool)
-        .await?;
-        Ok(())
+        on_db!(self, |pool, sql| {
+            sqlx::query(
+                "INSERT INTO learning_exchanges (run_id, kind, sequence, attempt, purpose, prompt, \
+                 response, error, proposer, model, prompt_tokens, completion_tokens, latency_ms) \
+                 VALUES ($1, $2, $3, $4, $5, $6, $7, $8, $9, $10, $11, $12, $13) \
+                 ON CONFLICT (run_id, kind, sequence, attempt) DO UPDATE SET \
+                 purpose = excluded.purpose, prompt = excluded.prompt, response = excluded.response, \
+                 error = excluded.error, proposer = excluded.proposer, model = excluded.model, \
+                 prompt_tokens = excluded.prompt_tokens, completion_tokens = excluded.completion_tokens, \
+                 latency_ms = excluded.latency_ms, created_at = excluded.created_at \
+                 WHERE learning_exchanges.response IS NULL",
+            )
+            .bind(&e.run_id)
+            .bind(&e.kind)
+            .bind(e.sequence)
+            .bind(e.attempt)
+            .bind(&e.purpose)
+            .bind(&e.prompt)
+            .bind(&e.response)
+            .bind(&e.error)
+            .bind(&e.proposer)
+            .bind(&e.model)
+            .bind(e.prompt_tokens)
+            .bind(e.completion_tokens)
+            .bind(e.latency_ms)
+            .execute(pool)
+            .await?;
+            Ok(())
+        })
     }
 
     /// Records what reading exchange (run, kind, sequence, attempt)'s reply changed (the same
@@ -422,18 +424,20 @@ impl Store {
         (run_id, kind, sequence, attempt): (&str, &str, i64, i64),
         reading: &ReadingChanges,
     ) -> Result<(), StoreError> {
-        sqlx::query(
-            "UPDATE learning_exchanges SET reading = ? \
-             WHERE run_id = ? AND kind = ? AND sequence = ? AND attempt = ?",
-        )
-        .bind(reading.to_json())
-        .bind(run_id)
-        .bind(kind)
-        .bind(sequence)
-        .bind(attempt)
-        .execute(&self.pool)
-        .await?;
-        Ok(())
+        on_db!(self, |pool, sql| {
+            sqlx::query(
+                "UPDATE learning_exchanges SET reading = $1 \
+                 WHERE run_id = $2 AND kind = $3 AND sequence = $4 AND attempt = $5",
+            )
+            .bind(reading.to_json())
+            .bind(run_id)
+            .bind(kind)
+            .bind(sequence)
+            .bind(attempt)
+            .execute(pool)
+            .await?;
+            Ok(())
+        })
     }
 
     /// The exchanges of run `run_id` (all kinds, or one), in key order.
@@ -442,15 +446,17 @@ impl Store {
         run_id: &str,
         kind: Option<&str>,
     ) -> Result<Vec<ExchangeRow>, StoreError> {
-        Ok(sqlx::query_as::<_, ExchangeRow>(
-            "SELECT * FROM learning_exchanges WHERE run_id = ? AND (? IS NULL OR kind = ?) \
-             ORDER BY kind, sequence, attempt",
-        )
-        .bind(run_id)
-        .bind(kind)
-        .bind(kind)
-        .fetch_all(&self.pool)
-        .await?)
+        on_db!(self, |pool, sql| {
+            Ok(sqlx::query_as::<_, ExchangeRow>(
+                "SELECT * FROM learning_exchanges WHERE run_id = $1 AND ($2 IS NULL OR kind = $3) \
+                 ORDER BY kind, sequence, attempt",
+            )
+            .bind(run_id)
+            .bind(kind)
+            .bind(kind)
+            .fetch_all(pool)
+            .await?)
+        })
     }
 
     /// Stores the model set of a finished run (once: a second call returns the first one) and
@@ -460,32 +466,35 @@ impl Store {
         run: &RunRow,
         programs: &ModelSetPrograms,
     ) -> Result<ModelSetRow, StoreError> {
-        let mut tx = self.pool.begin_with("BEGIN IMMEDIATE").await?;
-        sqlx::query(
-            "INSERT INTO model_sets (id, user_id, run_id, domain, programs) VALUES (?, ?, ?, ?, ?) \
-             ON CONFLICT (run_id) DO NOTHING",
-        )
-        .bind(new_id())
-        .bind(&run.user_id)
-        .bind(&run.id)
-        .bind(&run.domain)
-        .bind(programs.to_json())
-        .execute(&mut *tx)
-        .await?;
-        let set: ModelSetRow = sqlx::query_as("SELECT * FROM model_sets WHERE run_id = ?")
+        on_db!(self, |pool, sql| {
+            let now = sql.now;
+            let mut tx = pool.begin_write().await?;
+            sqlx::query(
+                "INSERT INTO model_sets (id, user_id, run_id, domain, programs) VALUES ($1, $2, $3, $4, $5) \
+                 ON CONFLICT (run_id) DO NOTHING",
+            )
+            .bind(new_id())
+            .bind(&run.user_id)
             .bind(&run.id)
-            .fetch_one(&mut *tx)
+            .bind(&run.domain)
+            .bind(programs.to_json())
+            .execute(&mut *tx)
             .await?;
-        sqlx::query(&format!(
-            "UPDATE learning_runs SET state = 'succeeded', error = NULL, model_set_id = ?, \
-             updated_at = {NOW} WHERE id = ?"
-        ))
-        .bind(&set.id)
-        .bind(&run.id)
-        .execute(&mut *tx)
-        .await?;
-        tx.commit().await?;
-        Ok(set)
+            let set: ModelSetRow = sqlx::query_as("SELECT * FROM model_sets WHERE run_id = $1")
+                .bind(&run.id)
+                .fetch_one(&mut *tx)
+                .await?;
+            sqlx::query(&format!(
+                "UPDATE learning_runs SET state = 'succeeded', error = NULL, model_set_id = $1, \
+                 updated_at = {now} WHERE id = $2"
+            ))
+            .bind(&set.id)
+            .bind(&run.id)
+            .execute(&mut *tx)
+            .await?;
+            tx.commit().await?;
+            Ok(set)
+        })
     }
 
     /// The model set `id` of `user_id`.
@@ -494,23 +503,27 @@ impl Store {
         user_id: &str,
         id: &str,
     ) -> Result<Option<ModelSetRow>, StoreError> {
-        Ok(sqlx::query_as::<_, ModelSetRow>(
-            "SELECT * FROM model_sets WHERE id = ? AND user_id = ?",
-        )
-        .bind(id)
-        .bind(user_id)
-        .fetch_optional(&self.pool)
-        .await?)
+        on_db!(self, |pool, sql| {
+            Ok(sqlx::query_as::<_, ModelSetRow>(
+                "SELECT * FROM model_sets WHERE id = $1 AND user_id = $2",
+            )
+            .bind(id)
+            .bind(user_id)
+            .fetch_optional(pool)
+            .await?)
+        })
     }
 
     /// The model sets of `user_id`, newest first.
     pub async fn model_sets(&self, user_id: &str) -> Result<Vec<ModelSetRow>, StoreError> {
-        Ok(sqlx::query_as::<_, ModelSetRow>(
-            "SELECT * FROM model_sets WHERE user_id = ? ORDER BY created_at DESC, id",
-        )
-        .bind(user_id)
-        .fetch_all(&self.pool)
-        .await?)
+        on_db!(self, |pool, sql| {
+            Ok(sqlx::query_as::<_, ModelSetRow>(
+                "SELECT * FROM model_sets WHERE user_id = $1 ORDER BY created_at DESC, id",
+            )
+            .bind(user_id)
+            .fetch_all(pool)
+            .await?)
+        })
     }
 
     /// A model set assembled from submitted programs (no run).
@@ -520,16 +533,20 @@ impl Store {
         domain: &str,
         programs: &ModelSetPrograms,
     ) -> Result<ModelSetRow, StoreError> {
-        let id = new_id();
-        sqlx::query("INSERT INTO model_sets (id, user_id, domain, programs) VALUES (?, ?, ?, ?)")
+        on_db!(self, |pool, sql| {
+            let id = new_id();
+            sqlx::query(
+                "INSERT INTO model_sets (id, user_id, domain, programs) VALUES ($1, $2, $3, $4)",
+            )
             .bind(&id)
             .bind(user_id)
             .bind(domain)
             .bind(programs.to_json())
-            .execute(&self.pool)
+            .execute(pool)
             .await?;
-        self.model_set(user_id, &id)
-            .await?
-            .ok_or_else(|| StoreError::Corrupt("model set vanished".into()))
+            self.model_set(user_id, &id)
+                .await?
+                .ok_or_else(|| StoreError::Corrupt("model set vanished".into()))
+        })
     }
 }

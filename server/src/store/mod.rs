@@ -1,10 +1,15 @@
-//! The SQLite store (sqlx): one database file in the data folder, opened in WAL mode with foreign
-//! keys on, migrated at open from `migrations/`.
+//! The store (sqlx): SQLite in the data folder by default (WAL mode, foreign keys on), or a
+//! PostgreSQL database named by URL for a lab that runs several processes; migrated at open from
+//! `migrations/` (SQLite) or `migrations/postgres/`.
 //!
 //! Each submodule owns the queries of one group of tables and returns typed [`StoreError`]s;
-//! nothing above this layer writes SQL. Writes that must land together (a session's belief and
-//! its new step, a node and its exchange) go in one transaction, so a crash leaves either both
-//! or neither.
+//! nothing above this layer writes SQL. A query is written once, in the SQL both backends read
+//! (`$1` placeholders, `ON CONFLICT`, `CAST`), and run on whichever pool the store holds through
+//! [`on_db!`]; what differs (the clock, a JSON cast) comes from the backend's [`Dialect`].
+//! Writes that must land together (a session's belief and its new step, a node and its
+//! exchange) go in one transaction, so a crash leaves either both or neither; a transaction
+//! that counts before it writes (a per-user cap) takes the database's write lock first
+//! ([`WritePool::begin_write`]).
 
 pub mod datasets;
 pub mod experiments;
@@ -18,8 +23,9 @@ use std::path::Path;
 use std::str::FromStr;
 use std::time::Duration;
 
+use sqlx::postgres::{PgConnectOptions, PgPoolOptions};
 use sqlx::sqlite::{SqliteConnectOptions, SqliteJournalMode, SqlitePoolOptions, SqliteSynchronous};
-use sqlx::SqlitePool;
+use sqlx::{PgPool, SqlitePool};
 
 /// Why the store failed.
 #[derive(Debug, thiserror::Error)]
@@ -37,18 +43,144 @@ pub enum StoreError {
     LimitReached(String),
 }
 
-/// The database: a pool of connections to one SQLite file.
+/// The database: a pool of connections to one SQLite file or one PostgreSQL database.
 #[derive(Clone, Debug)]
 pub struct Store {
-    pub pool: SqlitePool,
+    db: Db,
     /// Held by the hot write paths (session steps) for their transaction: SQLite takes one
     /// writer at a time, and a writer that finds the database busy sleeps in SQLite's backoff
     /// (up to 100 ms a try), so queueing writers here, in order, keeps tail latency down.
     writer: std::sync::Arc<tokio::sync::Mutex<()>>,
 }
 
-/// SQLite's clock as the stored timestamps spell it.
-pub(crate) const NOW: &str = "strftime('%Y-%m-%dT%H:%M:%fZ', 'now')";
+/// The pool a store holds, by backend.
+#[derive(Clone, Debug)]
+pub enum Db {
+    Sqlite(SqlitePool),
+    Postgres(PgPool),
+}
+
+/// The backends' names, as `/metrics` and messages give them.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Backend {
+    Sqlite,
+    Postgres,
+}
+
+impl Backend {
+    pub fn name(self) -> &'static str {
+        match self {
+            Backend::Sqlite => "sqlite",
+            Backend::Postgres => "postgres",
+        }
+    }
+}
+
+/// What a backend spells differently in the SQL both otherwise share.
+pub struct Dialect {
+    /// The database's clock as the stored timestamps spell it (`2026-12-20T07:30:00.123Z`).
+    pub now: &'static str,
+    /// Appended to a JSON text column before a JSON function or operator reads it (PostgreSQL
+    /// stores JSON here as text, so it casts; SQLite reads text as JSON).
+    pub json: &'static str,
+}
+
+pub const SQLITE: Dialect = Dialect {
+    now: "strftime('%Y-%m-%dT%H:%M:%fZ', 'now')",
+    json: "",
+};
+
+pub const POSTGRES: Dialect = Dialect {
+    now: "to_char(clock_timestamp() AT TIME ZONE 'UTC', 'YYYY-MM-DD\"T\"HH24:MI:SS.MS\"Z\"')",
+    json: "::json",
+};
+
+/// Runs `body` on the store's pool, `pool` bound to the backend's pool and `sql` to its
+/// [`Dialect`]: the body is written once and compiled for each backend, so every query is
+/// checked against both pools' types.
+macro_rules! on_db {
+    ($store:expr, |$pool:ident, $sql:ident| $body:expr) => {
+        match $store.db() {
+            $crate::store::Db::Sqlite($pool) => {
+                #[allow(unused_variables)]
+                let $sql = &$crate::store::SQLITE;
+                $body
+            }
+            $crate::store::Db::Postgres($pool) => {
+                #[allow(unused_variables)]
+                let $sql = &$crate::store::POSTGRES;
+                $body
+            }
+        }
+    };
+}
+pub(crate) use on_db;
+
+/// Makes `$type` a text column on every backend: stored as the text its `Display` or
+/// `as_str` gives (for encoding types), read back through `$parse` (text to `Result<$type, E>`),
+/// whose error names what did not read.
+macro_rules! text_column {
+    ($type:ty, |$text:ident| $parse:expr) => {
+        impl<DB: sqlx::Database> sqlx::Type<DB> for $type
+        where
+            str: sqlx::Type<DB>,
+        {
+            fn type_info() -> DB::TypeInfo {
+                <str as sqlx::Type<DB>>::type_info()
+            }
+            fn compatible(ty: &DB::TypeInfo) -> bool {
+                <str as sqlx::Type<DB>>::compatible(ty)
+            }
+        }
+
+        impl<'r, DB: sqlx::Database> sqlx::Decode<'r, DB> for $type
+        where
+            &'r str: sqlx::Decode<'r, DB>,
+        {
+            fn decode(value: DB::ValueRef<'r>) -> Result<Self, sqlx::error::BoxDynError> {
+                let $text = <&'r str as sqlx::Decode<'r, DB>>::decode(value)?;
+                Ok($parse?)
+            }
+        }
+    };
+}
+pub(crate) use text_column;
+
+/// A pool whose write transactions hold the database's write lock from their first statement,
+/// so a transaction that counts rows before it inserts (a per-user cap, the next position)
+/// counts what no concurrent writer can change: SQLite's `BEGIN IMMEDIATE`; on PostgreSQL a
+/// transaction-scoped advisory lock, held until commit or rollback, which every such
+/// transaction of every process takes.
+pub trait WritePool {
+    type Database: sqlx::Database;
+    fn begin_write(
+        &self,
+    ) -> impl std::future::Future<
+        Output = Result<sqlx::Transaction<'static, Self::Database>, sqlx::Error>,
+    > + Send;
+}
+
+impl WritePool for SqlitePool {
+    type Database = sqlx::Sqlite;
+    async fn begin_write(&self) -> Result<sqlx::Transaction<'static, sqlx::Sqlite>, sqlx::Error> {
+        self.begin_with("BEGIN IMMEDIATE").await
+    }
+}
+
+/// The advisory lock's key on PostgreSQL: any constant every process agrees on.
+const POSTGRES_WRITE_LOCK: i64 = 0x706f_6d64_7063;
+
+impl WritePool for PgPool {
+    type Database = sqlx::Postgres;
+    async fn begin_write(&self) -> Result<sqlx::Transaction<'static, sqlx::Postgres>, sqlx::Error> {
+        let mut tx = self.begin().await?;
+        sqlx::query("SELECT pg_advisory_xact_lock($1)")
+            .bind(POSTGRES_WRITE_LOCK)
+            .execute(&mut *tx)
+            .await?;
+        Ok(tx)
+    }
+}
 
 /// The database file inside a data folder.
 pub const DATABASE_FILE: &str = "pomdp-coder.sqlite";
@@ -92,9 +224,69 @@ impl Store {
             .connect_with(options)
             .await?;
         sqlx::migrate!("../migrations").run(&pool).await?;
-        Ok(Store {
-            pool,
+        Ok(Store::with(Db::Sqlite(pool)))
+    }
+
+    /// Connects to the PostgreSQL database at `url` (`postgres://user:password@host/db`) and
+    /// applies its migrations (sqlx takes an advisory lock for them, so processes starting
+    /// together migrate one after another).
+    pub async fn open_postgres(url: &str) -> Result<Store, StoreError> {
+        let options = PgConnectOptions::from_str(url)?;
+        let pool = PgPoolOptions::new()
+            .max_connections(8)
+            .acquire_timeout(Duration::from_secs(10))
+            .connect_with(options)
+            .await?;
+        sqlx::migrate!("../migrations/postgres").run(&pool).await?;
+        Ok(Store::with(Db::Postgres(pool)))
+    }
+
+    /// Makes an empty database `name` (letters, digits and `_`) on the PostgreSQL server that
+    /// `server` (a URL to any database on it) reaches, and returns the URL of the new one: what
+    /// the tests and benchmarks start from.
+    pub async fn create_postgres_database(server: &str, name: &str) -> Result<String, StoreError> {
+        use sqlx::Connection;
+        if name.is_empty() || !name.chars().all(|c| c.is_ascii_alphanumeric() || c == '_') {
+            return Err(StoreError::Conflict(format!(
+                "`{name}` is not a database name (letters, digits and _)"
+            )));
+        }
+        let options = PgConnectOptions::from_str(server)?;
+        let mut connection = sqlx::PgConnection::connect_with(&options).await?;
+        sqlx::query(&format!("CREATE DATABASE {name}"))
+            .execute(&mut connection)
+            .await?;
+        connection.close().await?;
+        let mut url = reqwest::Url::parse(server)
+            .map_err(|e| StoreError::Conflict(format!("{server}: {e}")))?;
+        url.set_path(name);
+        Ok(url.to_string())
+    }
+
+    fn with(db: Db) -> Store {
+        Store {
+            db,
             writer: Default::default(),
+        }
+    }
+
+    /// The pool, by backend (what [`on_db!`] matches on).
+    pub fn db(&self) -> &Db {
+        &self.db
+    }
+
+    pub fn backend(&self) -> Backend {
+        match self.db {
+            Db::Sqlite(_) => Backend::Sqlite,
+            Db::Postgres(_) => Backend::Postgres,
+        }
+    }
+
+    /// One round trip to the database (the health check).
+    pub async fn ping(&self) -> Result<(), StoreError> {
+        on_db!(self, |pool, sql| {
+            sqlx::query("SELECT 1").execute(pool).await?;
+            Ok(())
         })
     }
 }
@@ -112,29 +304,50 @@ impl Store {
         user_id: &str,
         domain: &str,
     ) -> Result<Vec<String>, StoreError> {
-        let mut uses = Vec::new();
-        for (what, query) in [
-            (
-                "open sessions",
-                "SELECT COUNT(*) FROM sessions WHERE user_id = ? AND domain = ? AND closed_at IS NULL",
-            ),
-            (
-                "unfinished learning runs",
-                "SELECT COUNT(*) FROM learning_runs WHERE user_id = ? AND domain = ? \
-                 AND state IN ('queued', 'running')",
-            ),
-        ] {
-            let (n,): (i64,) = sqlx::query_as(query)
-                .bind(user_id)
-                .bind(domain)
-                .fetch_one(&self.pool)
-                .await?;
-            if n > 0 {
-                uses.push(format!("{n} {what}"));
+        on_db!(self, |pool, sql| {
+            let mut uses = Vec::new();
+            for (what, query) in [
+                (
+                    "open sessions",
+                    "SELECT COUNT(*) FROM sessions WHERE user_id = $1 AND domain = $2 AND closed_at IS NULL",
+                ),
+                (
+                    "unfinished learning runs",
+                    "SELECT COUNT(*) FROM learning_runs WHERE user_id = $1 AND domain = $2 \
+                     AND state IN ('queued', 'running')",
+                ),
+            ] {
+                let (n,): (i64,) = sqlx::query_as(query)
+                    .bind(user_id)
+                    .bind(domain)
+                    .fetch_one(pool)
+                    .await?;
+                if n > 0 {
+                    uses.push(format!("{n} {what}"));
+                }
             }
-        }
-        Ok(uses)
+            Ok(uses)
+        })
     }
+}
+
+/// Fresh stores for a test: a SQLite file in a temporary folder (returned, to keep it), and a
+/// PostgreSQL database of its own when `POMDP_CODER_TEST_POSTGRES` names a server.
+#[cfg(test)]
+pub(crate) async fn test_stores() -> (Vec<Store>, tempfile::TempDir) {
+    let dir = tempfile::tempdir().unwrap();
+    let mut stores = vec![Store::open(dir.path()).await.unwrap()];
+    if let Some(server) = std::env::var("POMDP_CODER_TEST_POSTGRES")
+        .ok()
+        .filter(|s| !s.is_empty())
+    {
+        let name = format!("unit_{}", uuid::Uuid::new_v4().simple());
+        let url = Store::create_postgres_database(&server, &name)
+            .await
+            .unwrap();
+        stores.push(Store::open_postgres(&url).await.unwrap());
+    }
+    (stores, dir)
 }
 
 /// A fresh resource id.

@@ -6,7 +6,7 @@
 
 use serde_json::Value;
 
-use super::{Store, StoreError};
+use super::{on_db, Dialect, Store, StoreError, WritePool};
 
 /// A session's row.
 #[derive(Clone, Debug, PartialEq, sqlx::FromRow)]
@@ -44,55 +44,65 @@ impl Store {
         row: &SessionRow,
         cap: Option<usize>,
     ) -> Result<SessionRow, StoreError> {
-        let turn = self.write_turn().await;
-        let mut tx = self.pool.begin_with("BEGIN IMMEDIATE").await?;
-        if let Some(cap) = cap {
-            check_session_cap(&mut tx, &row.user_id, cap).await?;
-        }
-        sqlx::query(
-            "INSERT INTO sessions (id, user_id, domain, models, settings, seed, world_seed, world_state, \
-             belief, steps, done, rejuvenations_left) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)",
-        )
-        .bind(&row.id)
-        .bind(&row.user_id)
-        .bind(&row.domain)
-        .bind(&row.models)
-        .bind(&row.settings)
-        .bind(row.seed)
-        .bind(row.world_seed)
-        .bind(&row.world_state)
-        .bind(&row.belief)
-        .bind(row.steps)
-        .bind(row.done)
-        .bind(row.rejuvenations_left)
-        .execute(&mut *tx)
-        .await?;
-        tx.commit().await?;
-        drop(turn);
-        self.session(&row.user_id, &row.id)
-            .await?
-            .ok_or_else(|| StoreError::Corrupt("session vanished".into()))
+        on_db!(self, |pool, sql| {
+            let turn = self.write_turn().await;
+            let mut tx = pool.begin_write().await?;
+            if let Some(cap) = cap {
+                let (open,): (i64,) = sqlx::query_as(&open_sessions_query(sql))
+                    .bind(&row.user_id)
+                    .fetch_one(&mut *tx)
+                    .await?;
+                check_session_cap(open, cap)?;
+            }
+            sqlx::query(
+                "INSERT INTO sessions (id, user_id, domain, models, settings, seed, world_seed, world_state, \
+                 belief, steps, done, rejuvenations_left) VALUES ($1, $2, $3, $4, $5, $6, $7, $8, $9, $10, $11, $12)",
+            )
+            .bind(&row.id)
+            .bind(&row.user_id)
+            .bind(&row.domain)
+            .bind(&row.models)
+            .bind(&row.settings)
+            .bind(row.seed)
+            .bind(row.world_seed)
+            .bind(&row.world_state)
+            .bind(&row.belief)
+            .bind(row.steps)
+            .bind(row.done)
+            .bind(row.rejuvenations_left)
+            .execute(&mut *tx)
+            .await?;
+            tx.commit().await?;
+            drop(turn);
+            self.session(&row.user_id, &row.id)
+                .await?
+                .ok_or_else(|| StoreError::Corrupt("session vanished".into()))
+        })
     }
 
     /// Session `id` if it belongs to `user_id` (closed ones included).
     pub async fn session(&self, user_id: &str, id: &str) -> Result<Option<SessionRow>, StoreError> {
-        Ok(sqlx::query_as::<_, SessionRow>(&format!(
-            "SELECT {COLUMNS} FROM sessions WHERE id = ? AND user_id = ?"
-        ))
-        .bind(id)
-        .bind(user_id)
-        .fetch_optional(&self.pool)
-        .await?)
+        on_db!(self, |pool, sql| {
+            Ok(sqlx::query_as::<_, SessionRow>(&format!(
+                "SELECT {COLUMNS} FROM sessions WHERE id = $1 AND user_id = $2"
+            ))
+            .bind(id)
+            .bind(user_id)
+            .fetch_optional(pool)
+            .await?)
+        })
     }
 
     /// The open sessions of `user_id`, newest first.
     pub async fn sessions(&self, user_id: &str) -> Result<Vec<SessionRow>, StoreError> {
-        Ok(sqlx::query_as::<_, SessionRow>(&format!(
-            "SELECT {COLUMNS} FROM sessions WHERE user_id = ? AND closed_at IS NULL ORDER BY created_at DESC, id"
-        ))
-        .bind(user_id)
-        .fetch_all(&self.pool)
-        .await?)
+        on_db!(self, |pool, sql| {
+            Ok(sqlx::query_as::<_, SessionRow>(&format!(
+                "SELECT {COLUMNS} FROM sessions WHERE user_id = $1 AND closed_at IS NULL ORDER BY created_at DESC, id"
+            ))
+            .bind(user_id)
+            .fetch_all(pool)
+            .await?)
+        })
     }
 
     /// How many open sessions `user_id` has.
@@ -103,17 +113,25 @@ impl Store {
     /// check a create makes before it builds anything ([`Store::insert_session`] makes it again
     /// where the row is inserted).
     pub async fn check_session_cap(&self, user_id: &str, cap: usize) -> Result<(), StoreError> {
-        let mut connection = self.pool.acquire().await?;
-        check_session_cap(&mut connection, user_id, cap).await
+        on_db!(self, |pool, sql| {
+            let (open,): (i64,) = sqlx::query_as(&open_sessions_query(sql))
+                .bind(user_id)
+                .fetch_one(pool)
+                .await?;
+            check_session_cap(open, cap)
+        })
     }
 
     pub async fn open_sessions(&self, user_id: &str) -> Result<i64, StoreError> {
-        let (n,): (i64,) =
-            sqlx::query_as("SELECT COUNT(*) FROM sessions WHERE user_id = ? AND closed_at IS NULL")
-                .bind(user_id)
-                .fetch_one(&self.pool)
-                .await?;
-        Ok(n)
+        on_db!(self, |pool, sql| {
+            let (n,): (i64,) = sqlx::query_as(
+                "SELECT COUNT(*) FROM sessions WHERE user_id = $1 AND closed_at IS NULL",
+            )
+            .bind(user_id)
+            .fetch_one(pool)
+            .await?;
+            Ok(n)
+        })
     }
 
     /// Stores step `position` of a session with the session's new row, in one transaction; the
@@ -124,55 +142,60 @@ impl Store {
         position: i64,
         record: &Value,
     ) -> Result<(), StoreError> {
-        let _turn = self.write_turn().await;
-        let mut tx = self.pool.begin_with("BEGIN IMMEDIATE").await?;
-        let updated = sqlx::query(
-            "UPDATE sessions SET belief = ?, world_state = ?, steps = ?, done = ?, rejuvenations_left = ?, \
-             updated_at = strftime('%Y-%m-%dT%H:%M:%fZ', 'now') WHERE id = ? AND steps = ? AND closed_at IS NULL",
-        )
-        .bind(&row.belief)
-        .bind(&row.world_state)
-        .bind(row.steps)
-        .bind(row.done)
-        .bind(row.rejuvenations_left)
-        .bind(&row.id)
-        .bind(position)
-        .execute(&mut *tx)
-        .await?;
-        if updated.rows_affected() != 1 {
-            return Err(StoreError::Conflict(format!(
-                "session {} is not at step {position} (closed, or changed elsewhere)",
-                row.id
-            )));
-        }
-        sqlx::query(
-            "INSERT INTO session_steps (session_id, position, record, belief) VALUES (?, ?, ?, ?)",
-        )
-        .bind(&row.id)
-        .bind(position)
-        .bind(record.to_string())
-        .bind(&row.belief)
-        .execute(&mut *tx)
-        .await?;
-        tx.commit().await?;
-        Ok(())
+        on_db!(self, |pool, sql| {
+            let _turn = self.write_turn().await;
+            let mut tx = pool.begin_write().await?;
+            let updated = sqlx::query(&format!(
+                "UPDATE sessions SET belief = $1, world_state = $2, steps = $3, done = $4, rejuvenations_left = $5, \
+                 updated_at = {} WHERE id = $6 AND steps = $7 AND closed_at IS NULL",
+                sql.now
+            ))
+            .bind(&row.belief)
+            .bind(&row.world_state)
+            .bind(row.steps)
+            .bind(row.done)
+            .bind(row.rejuvenations_left)
+            .bind(&row.id)
+            .bind(position)
+            .execute(&mut *tx)
+            .await?;
+            if updated.rows_affected() != 1 {
+                return Err(StoreError::Conflict(format!(
+                    "session {} is not at step {position} (closed, or changed elsewhere)",
+                    row.id
+                )));
+            }
+            sqlx::query(
+                "INSERT INTO session_steps (session_id, position, record, belief) VALUES ($1, $2, $3, $4)",
+            )
+            .bind(&row.id)
+            .bind(position)
+            .bind(record.to_string())
+            .bind(&row.belief)
+            .execute(&mut *tx)
+            .await?;
+            tx.commit().await?;
+            Ok(())
+        })
     }
 
     /// The steps of session `id`, in order.
     pub async fn session_steps(&self, id: &str) -> Result<Vec<(i64, Value)>, StoreError> {
-        let rows: Vec<(i64, String)> = sqlx::query_as(
-            "SELECT position, record FROM session_steps WHERE session_id = ? ORDER BY position",
-        )
-        .bind(id)
-        .fetch_all(&self.pool)
-        .await?;
-        rows.into_iter()
-            .map(|(p, r)| {
-                serde_json::from_str(&r)
-                    .map(|v| (p, v))
-                    .map_err(|e| StoreError::Corrupt(format!("step {p} of session {id}: {e}")))
-            })
-            .collect()
+        on_db!(self, |pool, sql| {
+            let rows: Vec<(i64, String)> = sqlx::query_as(
+                "SELECT position, record FROM session_steps WHERE session_id = $1 ORDER BY position",
+            )
+            .bind(id)
+            .fetch_all(pool)
+            .await?;
+            rows.into_iter()
+                .map(|(p, r)| {
+                    serde_json::from_str(&r)
+                        .map(|v| (p, v))
+                        .map_err(|e| StoreError::Corrupt(format!("step {p} of session {id}: {e}")))
+                })
+                .collect()
+        })
     }
 
     /// The belief stored with step `position` of session `id`: None when there is no such step,
@@ -182,47 +205,48 @@ impl Store {
         id: &str,
         position: i64,
     ) -> Result<Option<Option<Vec<u8>>>, StoreError> {
-        let row: Option<(Option<Vec<u8>>,)> = sqlx::query_as(
-            "SELECT belief FROM session_steps WHERE session_id = ? AND position = ?",
-        )
-        .bind(id)
-        .bind(position)
-        .fetch_optional(&self.pool)
-        .await?;
-        Ok(row.map(|(belief,)| belief))
+        on_db!(self, |pool, sql| {
+            let row: Option<(Option<Vec<u8>>,)> = sqlx::query_as(
+                "SELECT belief FROM session_steps WHERE session_id = $1 AND position = $2",
+            )
+            .bind(id)
+            .bind(position)
+            .fetch_optional(pool)
+            .await?;
+            Ok(row.map(|(belief,)| belief))
+        })
     }
 
     /// Closes session `id` of `user_id`; false when there is no such open session.
     pub async fn close_session(&self, user_id: &str, id: &str) -> Result<bool, StoreError> {
-        let _turn = self.write_turn().await;
-        let done = sqlx::query(
-            "UPDATE sessions SET closed_at = strftime('%Y-%m-%dT%H:%M:%fZ', 'now') \
-             WHERE id = ? AND user_id = ? AND closed_at IS NULL",
-        )
-        .bind(id)
-        .bind(user_id)
-        .execute(&self.pool)
-        .await?;
-        Ok(done.rows_affected() > 0)
+        on_db!(self, |pool, sql| {
+            let _turn = self.write_turn().await;
+            let done = sqlx::query(&format!(
+                "UPDATE sessions SET closed_at = {} \
+                 WHERE id = $1 AND user_id = $2 AND closed_at IS NULL",
+                sql.now
+            ))
+            .bind(id)
+            .bind(user_id)
+            .execute(pool)
+            .await?;
+            Ok(done.rows_affected() > 0)
+        })
     }
 }
 
-/// The sessions of `user_id` that can still take a step (open, not done, short of their step
-/// limit): what the per-user cap counts.
-/// Refused when `user_id` has `cap` sessions not ended (open, not done, short of their step
-/// limit).
-async fn check_session_cap(
-    connection: &mut sqlx::SqliteConnection,
-    user_id: &str,
-    cap: usize,
-) -> Result<(), StoreError> {
-    let (open,): (i64,) = sqlx::query_as(
-        "SELECT COUNT(*) FROM sessions WHERE user_id = ? AND closed_at IS NULL AND NOT done \
-         AND steps < json_extract(settings, '$.max_steps')",
+/// The count the per-user session cap is checked against: the sessions of the user bound as
+/// `$1` that can still take a step (open, not done, short of their step limit).
+fn open_sessions_query(sql: &Dialect) -> String {
+    format!(
+        "SELECT COUNT(*) FROM sessions WHERE user_id = $1 AND closed_at IS NULL AND NOT done \
+         AND steps < CAST(settings{} ->> 'max_steps' AS BIGINT)",
+        sql.json
     )
-    .bind(user_id)
-    .fetch_one(&mut *connection)
-    .await?;
+}
+
+/// Refused when `open` sessions ([`open_sessions_query`]) have reached `cap`.
+fn check_session_cap(open: i64, cap: usize) -> Result<(), StoreError> {
     if open as usize >= cap {
         return Err(StoreError::LimitReached(format!(
             "{open} of your sessions are open (not ended), the limit per user is {cap}; \

@@ -35,9 +35,9 @@ pub enum AdminCommand {
 /// Runs `admin`.
 pub fn run(args: AdminArgs) -> anyhow::Result<()> {
     let AdminArgs { command, dir } = args;
-    let data_dir = dir.data;
+    let config = dir.config();
     runtime()?.block_on(async {
-        let store = crate::store::Store::open(&data_dir).await?;
+        let store = config.open_store().await?;
         match command {
             AdminCommand::CreateUser { name, admin } => {
                 anyhow::ensure!(

@@ -173,7 +173,7 @@ pub fn experiment(args: ExperimentArgs) -> anyhow::Result<()> {
     let config = Config::new(args.data.clone());
     let rt = super::runtime()?;
     rt.block_on(async {
-        let store = Store::open(&config.data_dir).await?;
+        let store = config.open_store().await?;
         let user = store.ensure_user(LOCAL_USER).await?;
         let experiments = experiments(&config, store.clone())?;
         let id = match &args.resume {

@@ -139,7 +139,7 @@ pub fn learn(args: LearnArgs) -> anyhow::Result<()> {
         false => None,
     };
     rt.block_on(async {
-        let store = Store::open(&config.data_dir).await?;
+        let store = config.open_store().await?;
         let user = store.ensure_user(LOCAL_USER).await?;
         let learner = learner(store.clone(), &registry, &programs)?;
         let run_id = match &args.resume {
@@ -314,7 +314,7 @@ pub(crate) async fn relearn(
     parallel: Option<usize>,
     json: bool,
 ) -> anyhow::Result<RunSummary> {
-    let store = Store::open(&config.data_dir).await?;
+    let store = config.open_store().await?;
     let user = store.ensure_user(LOCAL_USER).await?;
     let learner = learner(store, registry, programs)?;
     let episodes = std::slice::from_ref(episode);

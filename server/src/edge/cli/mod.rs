@@ -70,6 +70,21 @@ pub struct DataDir {
         global = true
     )]
     data: PathBuf,
+    /// A PostgreSQL database to keep everything in instead of the data folder's SQLite file
+    /// (`postgres://user:password@host:port/name`); the caches stay in the data folder.
+    #[arg(long = "database", env = "POMDP_CODER_DATABASE_URL", global = true)]
+    database: Option<String>,
+}
+
+impl DataDir {
+    /// The configuration of this data folder and database.
+    fn config(&self) -> Config {
+        let mut config = Config::new(self.data.clone());
+        if let Some(url) = &self.database {
+            config.database_url = Some(url.clone());
+        }
+        config
+    }
 }
 
 /// Which domain: a built-in one or one the local user registered, by name, or a domain folder.
@@ -120,11 +135,11 @@ impl DomainArg {
 /// The local user's id in the data folder's store, where there is a store (the command line
 /// acts as that user; `serve --local` serves it).
 fn local_user_id(config: &Config, rt: &tokio::runtime::Runtime) -> anyhow::Result<Option<String>> {
-    if !config.data_dir.join(crate::store::DATABASE_FILE).is_file() {
+    if !config.store_exists() {
         return Ok(None);
     }
     rt.block_on(async {
-        let store = crate::store::Store::open(&config.data_dir).await?;
+        let store = config.open_store().await?;
         Ok(store
             .user_by_name(crate::store::users::LOCAL_USER)
             .await?
@@ -263,7 +278,7 @@ impl Setup {
         crate::store::learning::ModelSetRow,
     )> {
         self.rt.block_on(async {
-            let store = crate::store::Store::open(&self.config.data_dir).await?;
+            let store = self.config.open_store().await?;
             let user = store.ensure_user(crate::store::users::LOCAL_USER).await?;
             let set = store.model_set(&user.id, id).await?.ok_or_else(|| {
                 anyhow!(

@@ -55,7 +55,7 @@ pub fn run(args: ServeArgs) -> anyhow::Result<()> {
         session_cache_mib,
     } = args;
     init_tracing();
-    let mut config = Config::new(dir.data);
+    let mut config = dir.config();
     config.service = ServiceLimits {
         max_body_bytes,
         caps: Caps {

@@ -172,7 +172,7 @@ pub fn router(state: AppState) -> Router {
 }
 
 async fn healthz(State(state): State<AppState>) -> Response {
-    match sqlx::query("SELECT 1").execute(&state.store.pool).await {
+    match state.store.ping().await {
         Ok(_) => Json(json!({"status": "ok"})).into_response(),
         Err(e) => ApiError::new(
             StatusCode::SERVICE_UNAVAILABLE,
@@ -265,7 +265,7 @@ impl Application {
         options: Options,
     ) -> anyhow::Result<Application> {
         std::fs::create_dir_all(&config.data_dir)?;
-        let store = Store::open(&config.data_dir).await?;
+        let store = config.open_store().await?;
         let programs = Arc::new(ProgramBuilder::new(&config.guest())?);
         let registry = Arc::new(config.registry());
         let sessions = Arc::new(Sessions::new(
