@@ -1361,10 +1361,11 @@ async fn concurrent_creates_never_pass_the_session_and_experiment_caps() {
 async fn the_store_counts_active_runs_and_inserts_in_one_transaction() {
     use pomdp_coder::store::learning::NewRun;
     use pomdp_coder::store::StoreError;
-    let data: PathBuf = support::config().data_dir;
+    // Two pools on one database, as two processes would hold.
+    let config = support::config();
     let (first, second) = (
-        Store::open(&data).await.unwrap(),
-        Store::open(&data).await.unwrap(),
+        config.open_store().await.unwrap(),
+        config.open_store().await.unwrap(),
     );
     let (user, _) = first.create_user("jo", false).await.unwrap();
     let dataset = first

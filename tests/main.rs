@@ -23,4 +23,5 @@ mod planning;
 mod reply_corpus;
 mod sandbox;
 mod speed;
+mod store;
 mod support;

@@ -41,6 +41,34 @@ pub enum StoreError {
     /// A per-user limit checked inside the write's own transaction (the message says which).
     #[error("{0}")]
     LimitReached(String),
+    /// The database named cannot be used as it is (unreachable, not PostgreSQL, migrated by a
+    /// newer pomdp-coder); the message says what to do.
+    #[error("{0}")]
+    Unusable(String),
+}
+
+/// `url` without its password, for messages and logs.
+pub fn redacted(url: &str) -> String {
+    match reqwest::Url::parse(url) {
+        Ok(mut parsed) => {
+            if parsed.password().is_some() {
+                let _ = parsed.set_password(None);
+            }
+            parsed.to_string()
+        }
+        Err(_) => "(a URL that does not parse)".to_string(),
+    }
+}
+
+/// The migrations' error, made clear where it means the database is newer than this binary.
+fn migrated(e: sqlx::migrate::MigrateError, known: usize) -> StoreError {
+    match e {
+        sqlx::migrate::MigrateError::VersionMissing(version) => StoreError::Unusable(format!(
+            "the database has migration {version}, which this pomdp-coder does not know (it knows \
+             1 to {known}): a newer pomdp-coder migrated it; run that version, or a newer one"
+        )),
+        e => StoreError::Migrate(e),
+    }
 }
 
 /// The database: a pool of connections to one SQLite file or one PostgreSQL database.
@@ -223,7 +251,11 @@ impl Store {
             .max_connections(8)
             .connect_with(options)
             .await?;
-        sqlx::migrate!("../migrations").run(&pool).await?;
+        let migrator = sqlx::migrate!("../migrations");
+        migrator
+            .run(&pool)
+            .await
+            .map_err(|e| migrated(e, migrator.migrations.len()))?;
         Ok(Store::with(Db::Sqlite(pool)))
     }
 
@@ -231,13 +263,40 @@ impl Store {
     /// applies its migrations (sqlx takes an advisory lock for them, so processes starting
     /// together migrate one after another).
     pub async fn open_postgres(url: &str) -> Result<Store, StoreError> {
-        let options = PgConnectOptions::from_str(url)?;
+        let shown = redacted(url);
+        if !(url.starts_with("postgres://") || url.starts_with("postgresql://")) {
+            return Err(StoreError::Unusable(format!(
+                "{shown} is not a PostgreSQL URL: the database is postgres://user:password@host:port/name \
+                 (or leave it out to keep everything in the data folder's SQLite file)"
+            )));
+        }
+        let options = PgConnectOptions::from_str(url)
+            .map_err(|e| StoreError::Unusable(format!("{shown}: {e}")))?;
+        let unreachable = |e: sqlx::Error| {
+            StoreError::Unusable(format!(
+                "cannot reach the PostgreSQL database at {shown}: {e}"
+            ))
+        };
+        // One connection first: a pool retries a refused connection until its timeout, where
+        // a wrong address should be said at once.
+        use sqlx::Connection;
+        sqlx::PgConnection::connect_with(&options)
+            .await
+            .map_err(unreachable)?
+            .close()
+            .await
+            .map_err(unreachable)?;
         let pool = PgPoolOptions::new()
             .max_connections(8)
             .acquire_timeout(Duration::from_secs(10))
             .connect_with(options)
-            .await?;
-        sqlx::migrate!("../migrations/postgres").run(&pool).await?;
+            .await
+            .map_err(unreachable)?;
+        let migrator = sqlx::migrate!("../migrations/postgres");
+        migrator
+            .run(&pool)
+            .await
+            .map_err(|e| migrated(e, migrator.migrations.len()))?;
         Ok(Store::with(Db::Postgres(pool)))
     }
 
