@@ -1799,3 +1799,79 @@ async fn a_registered_domain_is_its_owners_only_plans_sessions_and_bad_ones_leav
         .await;
     assert_eq!(status, 201, "{body}");
 }
+
+/// Two servers over one database answer as one (issue 22): a session created on one and planned
+/// and stepped alternately through both plays the episode a session of the same seeds plays on
+/// one server (each server rebuilds a session the other stepped since it last held it), and the
+/// per-user session cap holds across the two.
+#[tokio::test]
+async fn two_servers_over_one_database_play_one_episode_and_share_the_caps() {
+    let mut config = support::config();
+    config.service.caps.sessions = 3;
+    let a = TestApp::start_with(config.clone()).await;
+    let b = TestApp::start_with(config).await;
+    let token = a.user("grace").await;
+    let create = json!({"domain": "tiger", "models": "oracle", "seed": 3, "world": {"seed": 11}});
+    let (status, alone) = a.post(&token, "/v1/sessions", create.clone()).await;
+    assert_eq!(status, 201, "{alone}");
+    let (status, shared) = a.post(&token, "/v1/sessions", create).await;
+    assert_eq!(status, 201, "{shared}");
+    let alone = play(&a, &token, alone["id"].as_str().unwrap()).await;
+
+    let id = shared["id"].as_str().unwrap();
+    let servers = [&b, &a];
+    let mut steps = Vec::new();
+    for i in 0..40 {
+        let (status, plan) = servers[i % 2]
+            .post(&token, &format!("/v1/sessions/{id}/plan"), json!({}))
+            .await;
+        assert_eq!(status, 200, "{plan}");
+        let (status, step) = servers[(i + 1) % 2]
+            .post(
+                &token,
+                &format!("/v1/sessions/{id}/step"),
+                json!({"action": plan["action"]}),
+            )
+            .await;
+        assert_eq!(status, 200, "step {i}: {step}");
+        let ended = step["ended"] == true;
+        steps.push(step);
+        if ended {
+            break;
+        }
+    }
+    let played = |steps: &[Value]| -> Vec<Value> {
+        steps
+            .iter()
+            .map(|s| {
+                json!([
+                    s["action"],
+                    s["observation"],
+                    s["reward"],
+                    s["done"],
+                    s["belief"]
+                ])
+            })
+            .collect()
+    };
+    assert!(steps.len() > 1, "{steps:?}");
+    assert_eq!(played(&steps), played(&alone));
+    let (_, shown) = b.get(&token, &format!("/v1/sessions/{id}")).await;
+    assert_eq!(shown["history"].as_array().unwrap().len(), steps.len());
+
+    // Both sessions ended, so none counts; three creates at once through each server: the cap
+    // of 3 holds across the two.
+    let create = json!({"domain": "tiger", "models": "oracle"});
+    let creates = (0..6).map(|i| {
+        let server = if i % 2 == 0 { &a } else { &b };
+        server.post(&token, "/v1/sessions", create.clone())
+    });
+    let statuses: Vec<u16> = futures_util::future::join_all(creates)
+        .await
+        .into_iter()
+        .map(|(status, _)| status.as_u16())
+        .collect();
+    let mut sorted = statuses.clone();
+    sorted.sort();
+    assert_eq!(sorted, [201, 201, 201, 429, 429, 429], "{statuses:?}");
+}

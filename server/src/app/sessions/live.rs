@@ -455,6 +455,11 @@ impl Live {
         self.row = row;
     }
 
+    /// The steps this live session has taken (and stored).
+    pub fn steps(&self) -> i64 {
+        self.row.steps
+    }
+
     /// Whether the session takes no more steps (done, or its step limit reached).
     pub fn ended(&self) -> bool {
         self.episode.ended()

@@ -313,8 +313,9 @@ impl Sessions {
             .fetch_add(1, std::sync::atomic::Ordering::Relaxed)
     }
 
-    /// The slot of session `id` if it belongs to `user_id` (loading it from the store if needed).
-    async fn slot(&self, user_id: &str, id: &str) -> Result<Slot, SessionError> {
+    /// The cache slot of session `id` if it belongs to `user_id`, with the steps its stored row
+    /// has taken (read on every request, so a server sees what another one stored).
+    async fn slot(&self, user_id: &str, id: &str) -> Result<(Slot, i64), SessionError> {
         let row = self
             .store
             .session(user_id, id)
@@ -338,7 +339,7 @@ impl Sessions {
             entry.used = tick;
             entry.slot.clone()
         };
-        Ok(slot)
+        Ok((slot, row.steps))
     }
 
     async fn domain_of(&self, row: &SessionRow) -> Result<Arc<Domain>, SessionError> {
@@ -356,11 +357,14 @@ impl Sessions {
         operation: &'static str,
         f: impl FnOnce(&mut Live) -> Result<(T, Option<live::Persist>), SessionError> + Send + 'static,
     ) -> Result<T, SessionError> {
-        let slot = self.slot(user_id, id).await?;
+        let (slot, stored_steps) = self.slot(user_id, id).await?;
         let mut guard = slot.lock().await;
+        // A live session behind its stored row was stepped by another server on the same
+        // database since this one held it: it is rebuilt from the store, as after a restart.
+        // (One ahead of the row read above was stepped here meanwhile, and is current.)
         let live = match guard.take() {
-            Some(live) => live,
-            None => self.restore(user_id, id).await?,
+            Some(live) if live.steps() >= stored_steps => live,
+            _ => self.restore(user_id, id).await?,
         };
         let (live, result, bytes) = run_blocking(move || {
             let _timed = Timed::start(operation);
