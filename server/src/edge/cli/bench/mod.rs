@@ -42,6 +42,28 @@ pub enum BenchCommand {
     /// The evidence against the coverage pipeline per domain: the time to score the oracle both
     /// ways on the same episodes, and whether the two rank the oracle and its mutants alike.
     Evidence(EvidenceArgs),
+    /// The store's backends against each other: Tiger steps per second and latency through a
+    /// server on SQLite, then through one on the PostgreSQL database named, in one run.
+    Store(StoreArgs),
+}
+
+/// The store's backends against each other.
+#[derive(Args)]
+pub struct StoreArgs {
+    /// The PostgreSQL database to measure (`postgres://…`; an empty one is best: the bench makes
+    /// a user and sessions in it).
+    #[arg(long = "postgres", env = "POMDP_CODER_BENCH_POSTGRES")]
+    pub postgres: String,
+    /// Concurrent clients.
+    #[arg(long, default_value_t = 20)]
+    pub clients: usize,
+    /// How long the clients step on each backend.
+    #[arg(long, default_value_t = 20)]
+    pub seconds: u64,
+    #[arg(long)]
+    pub json: bool,
+    #[command(flatten)]
+    pub dir: DataDir,
 }
 
 /// The evidence against the coverage pipeline per domain.
@@ -185,6 +207,13 @@ pub fn run(which: BenchCommand) -> anyhow::Result<()> {
             a.clients.max(1),
             a.seconds.max(1),
             a.open,
+            a.json,
+        ),
+        BenchCommand::Store(a) => service::compare_stores(
+            &a.dir.data,
+            &a.postgres,
+            a.clients.max(1),
+            a.seconds.max(1),
             a.json,
         ),
         BenchCommand::Sandbox(a) => {

@@ -537,6 +537,79 @@ fn start_server(data: &Path) -> anyhow::Result<Server> {
     start_server_with(data, &["--max-sessions", "1000"])
 }
 
+/// Tiger steps per second and latency under `clients` clients, through a server on SQLite in
+/// `data`, then through one on the PostgreSQL database `postgres`; the ratio of the two.
+pub fn compare_stores(
+    data: &Path,
+    postgres: &str,
+    clients: usize,
+    seconds: u64,
+    json_out: bool,
+) -> anyhow::Result<()> {
+    std::fs::create_dir_all(data)?;
+    let data = std::path::absolute(data)?;
+    let url = format!("--database={postgres}");
+    let mut reports = Vec::new();
+    for (backend, extra) in [("sqlite", None), ("postgres", Some(url.as_str()))] {
+        let extra: Vec<&str> = extra.into_iter().collect();
+        let token = create_user_with(&data, "bench", &extra)?;
+        let server = start_server_with(&data, &[&["--max-sessions", "1000"], &extra[..]].concat())?;
+        let rt = tokio::runtime::Runtime::new()?;
+        let report = rt.block_on(async {
+            // Warm up: the oracle is compiled once per data folder.
+            let warm = reqwest::Client::new()
+                .post(format!("{}/v1/sessions", server.base))
+                .bearer_auth(&token)
+                .json(&json!({"domain": "tiger", "world": {"seed": 0}}))
+                .send()
+                .await?;
+            anyhow::ensure!(
+                warm.status() == 201,
+                "warm-up session: {}",
+                warm.text().await?
+            );
+            Ok(load(
+                &server.base,
+                &token,
+                clients,
+                Duration::from_secs(seconds),
+                3000,
+            )
+            .await)
+        })?;
+        anyhow::ensure!(
+            report.errors == 0,
+            "{backend}: {} errors, e.g. {:?}",
+            report.errors,
+            report.error_samples
+        );
+        reports.push((backend, report));
+    }
+    let ratio = reports[1].1.steps_per_second / reports[0].1.steps_per_second;
+    if json_out {
+        let rows: Vec<Value> = reports
+            .iter()
+            .map(|(backend, r)| json!({"backend": backend, "load": r}))
+            .collect();
+        println!(
+            "{}",
+            json!({"backends": rows, "postgres_over_sqlite": ratio})
+        );
+    } else {
+        println!(
+            "Tiger sessions, {clients} clients, {seconds} s on each backend (one server process):"
+        );
+        for (backend, r) in &reports {
+            println!(
+                "  {backend:<8} {:>7.0} steps/s   p50 {:>6.1} ms   p99 {:>6.1} ms   {} sessions",
+                r.steps_per_second, r.p50_ms, r.p99_ms, r.sessions
+            );
+        }
+        println!("  PostgreSQL against SQLite: {ratio:.2}× the steps per second");
+    }
+    Ok(())
+}
+
 /// The server with `args` beyond its address and data folder (the defaults otherwise).
 fn start_server_with(data: &Path, args: &[&str]) -> anyhow::Result<Server> {
     let exe = std::env::current_exe()?;
@@ -681,11 +754,17 @@ const HEAVY_COMPILES: usize = 40;
 
 /// A new user `prefix-PID` in the data folder, by the `admin create-user` command; its token.
 fn create_user(data: &Path, prefix: &str) -> anyhow::Result<String> {
+    create_user_with(data, prefix, &[])
+}
+
+/// [`create_user`] with more arguments (a `--database`).
+fn create_user_with(data: &Path, prefix: &str, args: &[&str]) -> anyhow::Result<String> {
     let out = Command::new(std::env::current_exe()?)
         .args(["admin", "create-user"])
         .arg(format!("{prefix}-{}", std::process::id()))
         .arg("--data")
         .arg(data)
+        .args(args)
         .output()?;
     anyhow::ensure!(
         out.status.success(),
