@@ -72,7 +72,7 @@ impl Store {
     ) -> Result<DatasetRow, StoreError> {
         on_db!(self, |pool, sql| {
             let id = new_id();
-            let mut tx = pool.begin_write().await?;
+            let mut tx = pool.begin_atomic().await?;
             sqlx::query(
                 "INSERT INTO datasets (id, user_id, domain, name, observation_only) VALUES ($1, $2, $3, $4, $5)",
             )

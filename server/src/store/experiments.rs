@@ -420,7 +420,7 @@ impl Store {
         rows: &[ExperimentTableRow],
     ) -> Result<(), StoreError> {
         on_db!(self, |pool, sql| {
-            let mut tx = pool.begin_write().await?;
+            let mut tx = pool.begin_atomic().await?;
             for r in rows {
                 sqlx::query(
                     "INSERT INTO experiment_tables (experiment_id, domain, kind, digest, conditions, \

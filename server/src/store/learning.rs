@@ -309,7 +309,7 @@ impl Store {
     ) -> Result<bool, StoreError> {
         on_db!(self, |pool, sql| {
             let now = sql.now;
-            let mut tx = pool.begin_write().await?;
+            let mut tx = pool.begin_atomic().await?;
             let done = sqlx::query(
                 "INSERT INTO learning_nodes (run_id, kind, sequence, parent, source, explanation, \
                  outcome, diagnostics, coverage, train_coverage, test_coverage, test_log_likelihood, \
@@ -468,7 +468,7 @@ impl Store {
     ) -> Result<ModelSetRow, StoreError> {
         on_db!(self, |pool, sql| {
             let now = sql.now;
-            let mut tx = pool.begin_write().await?;
+            let mut tx = pool.begin_atomic().await?;
             sqlx::query(
                 "INSERT INTO model_sets (id, user_id, run_id, domain, programs) VALUES ($1, $2, $3, $4, $5) \
                  ON CONFLICT (run_id) DO NOTHING",

@@ -186,11 +186,25 @@ pub trait WritePool {
     ) -> impl std::future::Future<
         Output = Result<sqlx::Transaction<'static, Self::Database>, sqlx::Error>,
     > + Send;
+
+    /// A transaction whose writes land together but count nothing first (each is guarded by
+    /// its keys or its `WHERE`): on SQLite still `BEGIN IMMEDIATE` (a deferred transaction that
+    /// reads first cannot become a writer once another has written), on PostgreSQL a plain
+    /// `BEGIN`, which row locks make safe, so that such writes of different rows (session
+    /// steps, nodes) go on at once.
+    fn begin_atomic(
+        &self,
+    ) -> impl std::future::Future<
+        Output = Result<sqlx::Transaction<'static, Self::Database>, sqlx::Error>,
+    > + Send;
 }
 
 impl WritePool for SqlitePool {
     type Database = sqlx::Sqlite;
     async fn begin_write(&self) -> Result<sqlx::Transaction<'static, sqlx::Sqlite>, sqlx::Error> {
+        self.begin_with("BEGIN IMMEDIATE").await
+    }
+    async fn begin_atomic(&self) -> Result<sqlx::Transaction<'static, sqlx::Sqlite>, sqlx::Error> {
         self.begin_with("BEGIN IMMEDIATE").await
     }
 }
@@ -207,6 +221,11 @@ impl WritePool for PgPool {
             .execute(&mut *tx)
             .await?;
         Ok(tx)
+    }
+    async fn begin_atomic(
+        &self,
+    ) -> Result<sqlx::Transaction<'static, sqlx::Postgres>, sqlx::Error> {
+        self.begin().await
     }
 }
 

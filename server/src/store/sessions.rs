@@ -144,7 +144,7 @@ impl Store {
     ) -> Result<(), StoreError> {
         on_db!(self, |pool, sql| {
             let _turn = self.write_turn().await;
-            let mut tx = pool.begin_write().await?;
+            let mut tx = pool.begin_atomic().await?;
             let updated = sqlx::query(&format!(
                 "UPDATE sessions SET belief = $1, world_state = $2, steps = $3, done = $4, rejuvenations_left = $5, \
                  updated_at = {} WHERE id = $6 AND steps = $7 AND closed_at IS NULL",

@@ -40,7 +40,7 @@ impl Store {
         on_db!(self, |pool, sql| {
             let id = new_id();
             let token = new_token();
-            let mut tx = pool.begin_write().await?;
+            let mut tx = pool.begin_atomic().await?;
             let inserted =
                 sqlx::query("INSERT INTO users (id, name, is_admin) VALUES ($1, $2, $3)")
                     .bind(&id)
