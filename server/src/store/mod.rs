@@ -88,22 +88,6 @@ pub enum Db {
     Postgres(PgPool),
 }
 
-/// The backends' names, as `/metrics` and messages give them.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Backend {
-    Sqlite,
-    Postgres,
-}
-
-impl Backend {
-    pub fn name(self) -> &'static str {
-        match self {
-            Backend::Sqlite => "sqlite",
-            Backend::Postgres => "postgres",
-        }
-    }
-}
-
 /// What a backend spells differently in the SQL both otherwise share.
 pub struct Dialect {
     /// The database's clock as the stored timestamps spell it (`2026-12-20T07:30:00.123Z`).
@@ -351,13 +335,6 @@ impl Store {
     /// The pool, by backend (what [`on_db!`] matches on).
     pub fn db(&self) -> &Db {
         &self.db
-    }
-
-    pub fn backend(&self) -> Backend {
-        match self.db {
-            Db::Sqlite(_) => Backend::Sqlite,
-            Db::Postgres(_) => Backend::Postgres,
-        }
     }
 
     /// One round trip to the database (the health check).
