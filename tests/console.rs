@@ -347,6 +347,7 @@ fn llm(fake: &FakeLlm) -> Options {
     Options {
         local: false,
         llm: Some(config),
+        ..Default::default()
     }
 }
 
@@ -897,7 +898,7 @@ async fn in_local_mode_the_console_opens_without_a_token() {
         support::config(),
         Options {
             local: true,
-            llm: None,
+            ..Default::default()
         },
     )
     .await;

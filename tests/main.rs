@@ -25,3 +25,4 @@ mod sandbox;
 mod speed;
 mod store;
 mod support;
+mod workers;

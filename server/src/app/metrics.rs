@@ -1,5 +1,6 @@
 //! What the use cases count for `/metrics`: session operations and the sessions live in memory,
-//! learning runs being driven, the bytes of exact answers the sessions share. The telemetry edge
+//! learning runs being driven, the bytes of exact answers the sessions share, and on a shared
+//! database the work items of every process (read from the store when `/metrics` is read). The telemetry edge
 //! registers these with the process's registry.
 
 use std::sync::OnceLock;
@@ -15,6 +16,16 @@ pub struct OperationLabels {
     pub operation: String,
 }
 
+#[derive(Clone, Debug, Hash, PartialEq, Eq, EncodeLabelSet)]
+pub struct StateLabels {
+    pub state: String,
+}
+
+#[derive(Clone, Debug, Hash, PartialEq, Eq, EncodeLabelSet)]
+pub struct WorkerLabels {
+    pub worker: String,
+}
+
 /// The use cases' metrics.
 pub struct AppMetrics {
     /// Sandboxed session work (create, restore, plan, step, show, belief) by operation.
@@ -26,6 +37,18 @@ pub struct AppMetrics {
     pub shared_answer_bytes: Gauge,
     /// Learning runs being driven by this process.
     pub running_learning_runs: Gauge,
+    /// Work items of every experiment by state (a shared database's; every process's).
+    pub work_items: Family<StateLabels, Gauge>,
+    /// Work items running, by the worker holding their lease.
+    pub work_held: Family<WorkerLabels, Gauge>,
+    /// Leases renewed by heartbeats, over every item.
+    pub work_renewals: Gauge,
+    /// Claims after an item's first (its lease ran out, or it was queued again).
+    pub work_reclaimed: Gauge,
+    /// Leases that ran out (a worker died or stalled).
+    pub work_lapsed: Gauge,
+    /// Writes of superseded attempts refused.
+    pub work_refused: Gauge,
 }
 
 fn seconds() -> Histogram {
@@ -41,6 +64,12 @@ pub fn metrics() -> &'static AppMetrics {
         live_sessions: Gauge::default(),
         shared_answer_bytes: Gauge::default(),
         running_learning_runs: Gauge::default(),
+        work_items: Family::default(),
+        work_held: Family::default(),
+        work_renewals: Gauge::default(),
+        work_reclaimed: Gauge::default(),
+        work_lapsed: Gauge::default(),
+        work_refused: Gauge::default(),
     })
 }
 
@@ -71,6 +100,30 @@ impl AppMetrics {
     /// Counts a learning run being driven for as long as the returned value lives.
     pub fn running_learning_run(&self) -> Counted {
         Counted::new(&self.running_learning_runs)
+    }
+
+    /// Shows the work of every process as `totals` counts it.
+    pub fn show_work(&self, totals: &crate::store::work::WorkTotals) {
+        self.work_items.clear();
+        for (state, n) in &totals.by_state {
+            self.work_items
+                .get_or_create(&StateLabels {
+                    state: state.clone(),
+                })
+                .set(*n);
+        }
+        self.work_held.clear();
+        for (worker, n) in &totals.held {
+            self.work_held
+                .get_or_create(&WorkerLabels {
+                    worker: worker.clone(),
+                })
+                .set(*n);
+        }
+        self.work_renewals.set(totals.renewals);
+        self.work_reclaimed.set(totals.reclaimed);
+        self.work_lapsed.set(totals.deaths);
+        self.work_refused.set(totals.refused);
     }
 
     /// Records a session operation's duration.

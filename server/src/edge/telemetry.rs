@@ -101,6 +101,40 @@ impl Metrics {
             "Learning runs being driven by this process",
             app.running_learning_runs.clone(),
         );
+        for (name, help, gauge) in [
+            (
+                "work_lease_renewals",
+                "Work-item leases renewed by heartbeats (every process's, on a shared database)",
+                &app.work_renewals,
+            ),
+            (
+                "work_reclaimed",
+                "Work-item claims after an item's first (a lease ran out, or it was queued again)",
+                &app.work_reclaimed,
+            ),
+            (
+                "work_lapsed_leases",
+                "Work-item leases that ran out (a worker died or stalled)",
+                &app.work_lapsed,
+            ),
+            (
+                "work_refused_writes",
+                "Writes of superseded work-item attempts refused",
+                &app.work_refused,
+            ),
+        ] {
+            registry.register(name, help, gauge.clone());
+        }
+        registry.register(
+            "work_items",
+            "Work items of every experiment by state (on a shared database)",
+            app.work_items.clone(),
+        );
+        registry.register(
+            "work_items_held",
+            "Work items running, by the worker that holds their lease",
+            app.work_held.clone(),
+        );
         registry.register(
             "llm_tokens",
             "LLM tokens used, by direction (prompt, completion)",

@@ -10,6 +10,7 @@ use serde::Serialize;
 
 use super::jobs::{active_jobs, check_cap, Jobs, RunState};
 use super::{new_id, on_db, Store, StoreError, WritePool};
+use super::work::{self, Fence};
 
 /// An experiment's row.
 #[derive(Clone, Debug, PartialEq, Serialize, sqlx::FromRow)]
@@ -210,11 +211,38 @@ impl Store {
         })
     }
 
-    /// Marks an experiment of `user_id` cancelled unless it had finished; false when there is no
-    /// and storing one twice is a conflict.
-    pub async fn insert_experiment_episode(&self, e: &EpisodeRow) -> Result<(), StoreError> {
+    /// Stores one finished episode: one insert per key, and storing one twice is a conflict.
+    /// With a `fence` (a claimed attempt's), refused as superseded unless that attempt still
+    /// holds its work item.
+    pub async fn insert_experiment_episode(
+        &self,
+        e: &EpisodeRow,
+        fence: Option<&Fence>,
+    ) -> Result<(), StoreError> {
         on_db!(self, |pool, sql| {
             let now = sql.now;
+            // A fenced write checks its attempt in the claims' write transaction, so no claim
+            // comes between the check and the insert.
+            let mut tx = match fence {
+                Some(_) => pool.begin_write().await?,
+                None => pool.begin_atomic().await?,
+            };
+            if let Some(fence) = fence {
+                let (holds,): (i64,) = sqlx::query_as(work::HOLDS)
+                    .bind(&fence.item)
+                    .bind(fence.attempt)
+                    .bind(&fence.worker)
+                    .fetch_one(&mut *tx)
+                    .await?;
+                if holds == 0 {
+                    sqlx::query(work::REFUSED)
+                        .bind(&fence.item)
+                        .execute(&mut *tx)
+                        .await?;
+                    tx.commit().await?;
+                    return Err(work::superseded(fence));
+                }
+            }
             let done = sqlx::query(
                 "INSERT INTO experiment_episodes (experiment_id, domain, method, seed, episode, \
                  world_seed, total_return, discounted_return, steps, success, random_actions, models, \
@@ -242,7 +270,7 @@ impl Store {
             .bind(&e.trajectory)
             .bind(e.wall_ms)
             .bind(e.planner_ms)
-            .execute(pool)
+            .execute(&mut *tx)
             .await?;
             if done.rows_affected() == 0 {
                 return Err(StoreError::Conflict(format!(
@@ -254,8 +282,9 @@ impl Store {
                 "UPDATE experiments SET updated_at = {now} WHERE id = $1"
             ))
             .bind(&e.experiment_id)
-            .execute(pool)
+            .execute(&mut *tx)
             .await?;
+            tx.commit().await?;
             Ok(())
         })
     }

@@ -18,6 +18,7 @@ pub mod learning;
 pub mod programs;
 pub mod sessions;
 pub mod users;
+pub mod work;
 
 use std::path::Path;
 use std::str::FromStr;
@@ -45,6 +46,10 @@ pub enum StoreError {
     /// newer pomdp-coder); the message says what to do.
     #[error("{0}")]
     Unusable(String),
+    /// A write of a claimed attempt of work (`work`) that a later attempt has superseded: its
+    /// lease ran out and the work was claimed again.
+    #[error("{0}")]
+    Superseded(String),
 }
 
 /// `url` without its password, for messages and logs.
@@ -79,6 +84,8 @@ pub struct Store {
     /// writer at a time, and a writer that finds the database busy sleeps in SQLite's backoff
     /// (up to 100 ms a try), so queueing writers here, in order, keeps tail latency down.
     writer: std::sync::Arc<tokio::sync::Mutex<()>>,
+    /// The PostgreSQL URL it was opened from (a worker's heartbeat opens its own connection).
+    url: Option<String>,
 }
 
 /// The pool a store holds, by backend.
@@ -95,16 +102,25 @@ pub struct Dialect {
     /// Appended to a JSON text column before a JSON function or operator reads it (PostgreSQL
     /// stores JSON here as text, so it casts; SQLite reads text as JSON).
     pub json: &'static str,
+    /// The database's clock `seconds` from now, spelled as `now` is (a lease's end).
+    pub later: fn(seconds: u64) -> String,
 }
 
 pub const SQLITE: Dialect = Dialect {
     now: "strftime('%Y-%m-%dT%H:%M:%fZ', 'now')",
     json: "",
+    later: |seconds| format!("strftime('%Y-%m-%dT%H:%M:%fZ', 'now', '+{seconds} seconds')"),
 };
 
 pub const POSTGRES: Dialect = Dialect {
     now: "to_char(clock_timestamp() AT TIME ZONE 'UTC', 'YYYY-MM-DD\"T\"HH24:MI:SS.MS\"Z\"')",
     json: "::json",
+    later: |seconds| {
+        format!(
+            "to_char((clock_timestamp() + interval '{seconds} seconds') AT TIME ZONE 'UTC', \
+             'YYYY-MM-DD\"T\"HH24:MI:SS.MS\"Z\"')"
+        )
+    },
 };
 
 /// Runs `body` on the store's pool, `pool` bound to the backend's pool and `sql` to its
@@ -259,48 +275,58 @@ impl Store {
             .run(&pool)
             .await
             .map_err(|e| migrated(e, migrator.migrations.len()))?;
-        Ok(Store::with(Db::Sqlite(pool)))
+        Ok(Store::with(Db::Sqlite(pool), None))
     }
 
     /// Connects to the PostgreSQL database at `url` (`postgres://user:password@host/db`) and
     /// applies its migrations (sqlx takes an advisory lock for them, so processes starting
     /// together migrate one after another).
     pub async fn open_postgres(url: &str) -> Result<Store, StoreError> {
-        let shown = redacted(url);
-        if !(url.starts_with("postgres://") || url.starts_with("postgresql://")) {
-            return Err(StoreError::Unusable(format!(
-                "{shown} is not a PostgreSQL URL: the database is postgres://user:password@host:port/name \
-                 (or leave it out to keep everything in the data folder's SQLite file)"
-            )));
-        }
-        let options = PgConnectOptions::from_str(url)
-            .map_err(|e| StoreError::Unusable(format!("{shown}: {e}")))?;
-        let unreachable = |e: sqlx::Error| {
-            StoreError::Unusable(format!(
-                "cannot reach the PostgreSQL database at {shown}: {e}"
-            ))
-        };
-        // One connection first: a pool retries a refused connection until its timeout, where
-        // a wrong address should be said at once.
-        use sqlx::Connection;
-        sqlx::PgConnection::connect_with(&options)
-            .await
-            .map_err(unreachable)?
-            .close()
-            .await
-            .map_err(unreachable)?;
-        let pool = PgPoolOptions::new()
-            .max_connections(8)
-            .acquire_timeout(Duration::from_secs(10))
-            .connect_with(options)
-            .await
-            .map_err(unreachable)?;
+        let pool = connect_postgres(url, 8).await?;
         let migrator = sqlx::migrate!("../migrations/postgres");
         migrator
             .run(&pool)
             .await
             .map_err(|e| migrated(e, migrator.migrations.len()))?;
-        Ok(Store::with(Db::Postgres(pool)))
+        Ok(Store::with(Db::Postgres(pool), Some(url)))
+    }
+
+    /// Connects to the PostgreSQL database at `url` with up to `connections`, migrating
+    /// nothing: a worker leaves the schema to the servers, and refuses a database that is not
+    /// at exactly this binary's migration, saying which way it differs.
+    pub async fn open_postgres_migrated(url: &str, connections: u32) -> Result<Store, StoreError> {
+        let pool = connect_postgres(url, connections).await?;
+        let known = sqlx::migrate!("../migrations/postgres").migrations.len() as i64;
+        let applied: Result<(Option<i64>,), sqlx::Error> =
+            sqlx::query_as("SELECT MAX(version) FROM _sqlx_migrations WHERE success")
+                .fetch_one(&pool)
+                .await;
+        let applied = match applied {
+            Ok((version,)) => version.unwrap_or(0),
+            // No migrations table: nothing was ever migrated there.
+            Err(sqlx::Error::Database(e)) if e.code().as_deref() == Some("42P01") => 0,
+            Err(e) => return Err(e.into()),
+        };
+        if applied < known {
+            return Err(StoreError::Unusable(format!(
+                "the database at {} is at migration {applied} and this pomdp-coder needs {known}: \
+                 a worker migrates nothing; start this version's `pomdp-coder serve --database …` \
+                 once (it migrates), then the workers",
+                redacted(url)
+            )));
+        }
+        if applied > known {
+            return Err(migrated(
+                sqlx::migrate::MigrateError::VersionMissing(applied),
+                known as usize,
+            ));
+        }
+        Ok(Store::with(Db::Postgres(pool), Some(url)))
+    }
+
+    /// The PostgreSQL URL this store was opened from; `None` on SQLite.
+    pub fn postgres_url(&self) -> Option<&str> {
+        self.url.as_deref()
     }
 
     /// Makes an empty database `name` (letters, digits and `_`) on the PostgreSQL server that
@@ -325,10 +351,11 @@ impl Store {
         Ok(url.to_string())
     }
 
-    fn with(db: Db) -> Store {
+    fn with(db: Db, url: Option<&str>) -> Store {
         Store {
             db,
             writer: Default::default(),
+            url: url.map(str::to_string),
         }
     }
 
@@ -384,6 +411,39 @@ impl Store {
             Ok(uses)
         })
     }
+}
+
+/// A pool of up to `connections` to the PostgreSQL database at `url`, after one connection has
+/// answered (a pool retries a refused connection until its timeout, where a wrong address
+/// should be said at once); the errors name the address without its password.
+async fn connect_postgres(url: &str, connections: u32) -> Result<PgPool, StoreError> {
+    let shown = redacted(url);
+    if !(url.starts_with("postgres://") || url.starts_with("postgresql://")) {
+        return Err(StoreError::Unusable(format!(
+            "{shown} is not a PostgreSQL URL: the database is postgres://user:password@host:port/name \
+             (or leave it out to keep everything in the data folder's SQLite file)"
+        )));
+    }
+    let options = PgConnectOptions::from_str(url)
+        .map_err(|e| StoreError::Unusable(format!("{shown}: {e}")))?;
+    let unreachable = |e: sqlx::Error| {
+        StoreError::Unusable(format!(
+            "cannot reach the PostgreSQL database at {shown}: {e}"
+        ))
+    };
+    use sqlx::Connection;
+    sqlx::PgConnection::connect_with(&options)
+        .await
+        .map_err(unreachable)?
+        .close()
+        .await
+        .map_err(unreachable)?;
+    PgPoolOptions::new()
+        .max_connections(connections)
+        .acquire_timeout(Duration::from_secs(10))
+        .connect_with(options)
+        .await
+        .map_err(unreachable)
 }
 
 /// Fresh stores for a test: a SQLite file in a temporary folder (returned, to keep it), and a

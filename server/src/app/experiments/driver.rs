@@ -50,6 +50,7 @@ use crate::logic::plan::SharedAnswers;
 use crate::logic::settings::EpisodeSettings;
 use crate::store::experiments::{EpisodeRow, ExperimentRow, ExperimentRunRow};
 use crate::store::jobs::Jobs;
+use crate::store::work::Fence;
 use crate::store::StoreError;
 use models::{Models, Shared};
 pub(super) use policies::spent;
@@ -67,11 +68,16 @@ enum Stop {
     Budget(String),
     /// The service itself failed (the store).
     Service(ExperimentError),
+    /// A later attempt holds this drive's work item: its writes are refused (`work`).
+    Superseded(String),
 }
 
 impl From<StoreError> for Stop {
     fn from(e: StoreError) -> Stop {
-        Stop::Service(e.into())
+        match e {
+            StoreError::Superseded(message) => Stop::Superseded(message),
+            e => Stop::Service(e.into()),
+        }
     }
 }
 
@@ -190,6 +196,10 @@ struct Drive<'a> {
     tables: OnceMap<String, Arc<TableModels>>,
     /// The experiment's token budget, shared by its learning runs and direct-LLM cells.
     budget: Option<Arc<TokenBudget>>,
+    /// The cells of the work item this drive plays (every cell of the spec when `None`).
+    only: Option<Vec<Cell>>,
+    /// The claimed attempt every episode's insert carries, when driving a work item.
+    fence: Option<Fence>,
 }
 
 /// Forgets an experiment's live cells when its drive ends, however it ends.
@@ -227,6 +237,10 @@ pub(super) async fn drive(
         .claim(id)
         .ok_or_else(|| ExperimentError::Busy(id.to_string()))?;
     let token = claim.token.clone();
+    if store.postgres_url().is_some() {
+        // On a shared database the cells are work items that any process may claim.
+        return super::work::drive_queued(x, row, jobs, token).await;
+    }
     let _cells = LiveCellsOf {
         x,
         id: id.to_string(),
@@ -240,7 +254,7 @@ pub(super) async fn drive(
         state: RunState::Running,
         error: None,
     });
-    let outcome = match Drive::prepare(x, row, token.clone()).await {
+    let outcome = match Drive::prepare(x, row, token.clone(), None, None).await {
         Ok(d) => d.run_cells(jobs).await,
         Err(stop) => Err(stop),
     };
@@ -253,6 +267,7 @@ pub(super) async fn drive(
         Err(Stop::Cancelled) => (None, None),
         Err(Stop::Failed(message)) => (Some(RunState::Failed), Some(message)),
         Err(Stop::Budget(message)) => (Some(RunState::BudgetExhausted), Some(message)),
+        Err(Stop::Superseded(message)) => (Some(RunState::Failed), Some(message)),
         Err(Stop::Service(e)) => {
             let _ = store
                 .set_job_state(
@@ -282,12 +297,40 @@ pub(super) async fn drive(
     x.status_of(&row, true).await
 }
 
+/// Plays the cells of one claimed work item of experiment `row` on one CPU turn, every episode
+/// stored under `fence`; how the attempt ended, as its item's state and error (`queued`: it
+/// was stopped before its end, to be claimed again).
+pub(super) async fn drive_item(
+    x: &Experiments,
+    row: ExperimentRow,
+    cells: Vec<Cell>,
+    fence: Fence,
+    token: CancellationToken,
+) -> (RunState, Option<String>) {
+    let owner = row.user_id.clone();
+    let outcome = match Drive::prepare(x, row, token, Some(cells), Some(fence)).await {
+        Ok(d) => crate::guest::compile::fair::as_user(owner, d.run_cells(Some(1))).await,
+        Err(stop) => Err(stop),
+    };
+    match outcome {
+        Ok(()) => (RunState::Succeeded, None),
+        Err(Stop::Cancelled) => (RunState::Queued, None),
+        Err(Stop::Failed(message)) => (RunState::Failed, Some(message)),
+        Err(Stop::Budget(message)) => (RunState::BudgetExhausted, Some(message)),
+        Err(Stop::Superseded(message)) => (RunState::Queued, Some(message)),
+        Err(Stop::Service(e)) => (RunState::Failed, Some(format!("service error: {e}"))),
+    }
+}
+
 impl<'a> Drive<'a> {
-    /// Resolves the domains, builds their oracles and reads what the methods need.
+    /// Resolves the domains (of the cells `only`, when given), builds their oracles and reads
+    /// what the methods need.
     async fn prepare(
         x: &'a Experiments,
         row: ExperimentRow,
         token: CancellationToken,
+        only: Option<Vec<Cell>>,
+        fence: Option<Fence>,
     ) -> Result<Drive<'a>, Stop> {
         let spec = parse_spec(&row)?;
         let store = &x.inner.store;
@@ -303,7 +346,8 @@ impl<'a> Drive<'a> {
             _ => None,
         };
         let mut domains = BTreeMap::new();
-        for dm in &spec.grid {
+        let wanted = |domain: &str| only.as_ref().is_none_or(|c| c.iter().any(|c| c.domain == domain));
+        for dm in spec.grid.iter().filter(|dm| wanted(&dm.domain)) {
             let domain = x
                 .resolve_domain(&row.user_id, &dm.domain, &spec.domain_dirs)
                 .map_err(|e| Stop::Failed(e.to_string()))?;
@@ -367,6 +411,8 @@ impl<'a> Drive<'a> {
             uniform: Mutex::default(),
             tables: Mutex::default(),
             budget,
+            only,
+            fence,
         })
     }
 
@@ -382,7 +428,7 @@ impl<'a> Drive<'a> {
         // Every cell at once, `jobs` of them on the CPU: a cell waiting on the LLM gives its
         // turn back (`turns`).
         let jobs = jobs.unwrap_or(self.spec.jobs).max(1);
-        let cells = self.spec.cells();
+        let cells = self.only.clone().unwrap_or_else(|| self.spec.cells());
         let total = cells.len();
         let slots = Arc::new(tokio::sync::Semaphore::new(jobs));
         let slots = &slots;
@@ -408,6 +454,7 @@ impl<'a> Drive<'a> {
                 Err(Stop::Budget(message)) => exhausted = Some(message),
                 Err(Stop::Failed(message)) => failures.push(format!("{cell}: {message}")),
                 Err(Stop::Service(e)) => return Err(Stop::Service(e)),
+                Err(Stop::Superseded(message)) => return Err(Stop::Superseded(message)),
             }
         }
         if let Some(first) = failures.first() {
@@ -469,6 +516,9 @@ impl<'a> Drive<'a> {
                 self.mark(cell, CellState::BudgetExhausted, Some(message.clone()))
             }
             Err(Stop::Service(e)) => self.mark(cell, CellState::Failed, Some(e.to_string())),
+            Err(Stop::Superseded(message)) => {
+                self.mark(cell, CellState::Pending, Some(message.clone()))
+            }
         }
         result
     }
@@ -515,7 +565,9 @@ impl<'a> Drive<'a> {
                 planner_ms: played.planner.as_millis() as i64,
                 created_at: String::new(),
             };
-            store.insert_experiment_episode(&row).await?;
+            store
+                .insert_experiment_episode(&row, self.fence.as_ref())
+                .await?;
             self.x.emit(ExperimentEvent::Episode {
                 experiment_id: self.id().to_string(),
                 domain: cell.domain.clone(),

@@ -28,6 +28,7 @@ pub mod policy;
 pub mod results;
 pub mod spec;
 mod turns;
+pub mod work;
 
 use std::collections::{BTreeMap, HashMap};
 use std::path::PathBuf;
@@ -47,6 +48,7 @@ use crate::guest::builder::ProgramBuilder;
 use crate::llm::ChatClient;
 use crate::store::experiments::ExperimentRow;
 use crate::store::jobs::Jobs;
+use crate::store::work::WorkRow;
 use crate::store::{Store, StoreError};
 pub use spec::{Cell, DomainMethods, ExperimentRequest, ExperimentSpec, Method, ProposerChoice};
 
@@ -240,6 +242,10 @@ pub struct ExperimentStatus {
     pub cells: Vec<CellStatus>,
     /// Every learning run made so far (left empty in listings).
     pub runs: Vec<RunLink>,
+    /// On a shared database, the work items its cells are claimed as: who holds each, its
+    /// attempts, lease renewals, lapsed leases and refused writes (left empty in listings, and
+    /// on SQLite, where one process drives the experiment).
+    pub work: Vec<WorkRow>,
     pub created_at: String,
     pub updated_at: String,
 }
@@ -266,6 +272,10 @@ pub(crate) struct Inner {
     pub running: Arc<Running>,
     /// Per experiment driven here, the cells running or failed (the rest is in the store).
     pub cells: Mutex<HashMap<String, LiveCells>>,
+    /// How this process works on queued items (on a shared database).
+    pub work: Mutex<work::WorkSettings>,
+    /// The heartbeat renewing this process's leases, once it holds one.
+    pub heartbeat: Mutex<Option<Arc<work::Heartbeat>>>,
 }
 
 impl std::fmt::Debug for Experiments {
@@ -298,6 +308,8 @@ impl Experiments {
                 events,
                 running: Arc::default(),
                 cells: Mutex::new(HashMap::new()),
+                work: Mutex::new(work::WorkSettings::default()),
+                heartbeat: Mutex::new(None),
             }),
         }
     }
@@ -386,13 +398,37 @@ impl Experiments {
             llm_calls += e.llm_calls;
             tokens += e.tokens;
         }
-        let live = self
+        let mut live = self
             .inner
             .cells
             .lock()
             .get(&row.id)
             .cloned()
             .unwrap_or_default();
+        let work = if detailed {
+            store.experiment_work(&row.id).await?
+        } else {
+            Vec::new()
+        };
+        // Queued cells are where their items are, whichever process holds them.
+        for item in &work {
+            let state = match item.state {
+                RunState::Queued => CellState::Pending,
+                RunState::Running => CellState::Running,
+                RunState::Succeeded => CellState::Done,
+                RunState::Failed => CellState::Failed,
+                RunState::Cancelled => CellState::Cancelled,
+                RunState::BudgetExhausted => CellState::BudgetExhausted,
+            };
+            for method in item.methods.split(',').filter_map(Method::parse) {
+                let cell = Cell {
+                    domain: item.domain.clone(),
+                    method,
+                    seed: item.seed as usize,
+                };
+                live.insert(cell, (state, item.error.clone()));
+            }
+        }
         let mut cells = Vec::new();
         let mut cells_done = 0;
         for cell in spec.cells() {
@@ -457,6 +493,7 @@ impl Experiments {
             wall_seconds: row.wall_ms as f64 / 1000.0,
             cells,
             runs,
+            work,
             created_at: row.created_at.clone(),
             updated_at: row.updated_at.clone(),
         })

@@ -101,6 +101,11 @@ pub struct ExperimentArgs {
         default_value = "./data"
     )]
     data: PathBuf,
+    /// On a PostgreSQL database (`POMDP_CODER_DATABASE_URL`), queue the cells for workers
+    /// (`pomdp-coder worker`) and exit, printing the experiment's id; `--resume ID` later
+    /// writes its outputs.
+    #[arg(long)]
+    queue_only: bool,
 }
 
 /// What `--json` prints.
@@ -145,7 +150,7 @@ fn command_line() -> String {
         .join(" ")
 }
 
-fn experiments(config: &Config, store: Store) -> anyhow::Result<Experiments> {
+pub(super) fn experiments(config: &Config, store: Store) -> anyhow::Result<Experiments> {
     let programs = Arc::new(ProgramBuilder::new(&config.guest())?);
     let llm = match LlmConfig::from_env() {
         Some(c) => Some(Arc::new(ChatClient::new(c).map_err(|e| anyhow!("{e}"))?)),
@@ -240,6 +245,11 @@ pub fn experiment(args: ExperimentArgs) -> anyhow::Result<()> {
                 }
             }
         };
+        if args.queue_only {
+            experiments.queue_only(&id).await?;
+            println!("{id}");
+            return Ok(());
+        }
         eprintln!("experiment {id}");
         let status = experiments
             .status(&user.id, &id)

@@ -1,4 +1,4 @@
-//! The command line: `serve`, `admin`, `coverage`, `sample`, `evidence`, `demos`, `play`, `episode`,
+//! The command line: `serve`, `worker`, `admin`, `coverage`, `sample`, `evidence`, `demos`, `play`, `episode`,
 //! `domains`, `openapi`, `render`, `learn`, `tree`, `experiment`, `prepare`, and the benchmarks
 //! under `bench`. This file holds the parser (each command's arguments are a clap `Args` struct in
 //! the command's own file, used as parsed) and what the commands share; each command's body is in
@@ -28,6 +28,7 @@ mod render;
 mod sample;
 mod serve;
 mod tree;
+mod worker;
 
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -164,6 +165,8 @@ pub struct ProgramArgs {
 enum Command {
     /// Start the HTTP service.
     Serve(serve::ServeArgs),
+    /// Play queued experiment cells from a shared PostgreSQL database (a lab's extra machines).
+    Worker(worker::WorkerArgs),
     /// Users and tokens (run on the server's machine, against its data folder).
     Admin(admin::AdminArgs),
     /// Score a program's coverage of a dataset.
@@ -230,6 +233,7 @@ fn runtime() -> anyhow::Result<tokio::runtime::Runtime> {
 fn run(command: Command) -> anyhow::Result<()> {
     match command {
         Command::Serve(args) => serve::run(args),
+        Command::Worker(args) => worker::run(args),
         Command::Admin(args) => admin::run(args),
         Command::Coverage(args) => coverage::run(args),
         Command::Sample(args) => sample::run(args),

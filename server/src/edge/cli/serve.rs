@@ -38,6 +38,10 @@ pub struct ServeArgs {
     /// MiB the live sessions kept in memory may hold (least recently used dropped past it).
     #[arg(long, env = "POMDP_CODER_SESSION_CACHE_MIB", default_value_t = ServiceLimits::default().session_cache_bytes >> 20)]
     pub session_cache_mib: usize,
+    /// On a PostgreSQL database, only answer requests: play no experiment's cells here (start
+    /// `pomdp-coder worker` processes for them).
+    #[arg(long, env = "POMDP_CODER_NO_WORK")]
+    pub no_work: bool,
 }
 
 /// Runs `serve`.
@@ -53,6 +57,7 @@ pub fn run(args: ServeArgs) -> anyhow::Result<()> {
         rate,
         rate_burst,
         session_cache_mib,
+        no_work,
     } = args;
     init_tracing();
     let mut config = dir.config();
@@ -70,6 +75,7 @@ pub fn run(args: ServeArgs) -> anyhow::Result<()> {
     runtime()?.block_on(async {
         let options = crate::edge::http::Options {
             local,
+            no_work,
             ..Default::default()
         };
         let app = crate::edge::http::Application::build(config, &addr, options).await?;

@@ -36,6 +36,7 @@ use utoipa::OpenApi;
 use utoipa_axum::router::OpenApiRouter;
 use utoipa_axum::routes;
 
+use crate::app::experiments::work::{work, WorkSettings};
 use crate::app::experiments::Experiments;
 use crate::app::learn::Learner;
 use crate::app::sessions::Sessions;
@@ -185,9 +186,15 @@ async fn healthz(State(state): State<AppState>) -> Response {
 
 async fn metrics_text(State(state): State<AppState>) -> impl IntoResponse {
     let shared = state.sessions.shared_answer_bytes();
-    crate::app::metrics::metrics()
-        .shared_answer_bytes
+    let app = crate::app::metrics::metrics();
+    app.shared_answer_bytes
         .set(i64::try_from(shared).unwrap_or(i64::MAX));
+    if state.store.postgres_url().is_some() {
+        match state.store.work_totals().await {
+            Ok(totals) => app.show_work(&totals),
+            Err(e) => tracing::warn!(error = %e, "the work items were not counted"),
+        }
+    }
     (
         [(
             axum::http::header::CONTENT_TYPE,
@@ -245,6 +252,8 @@ async fn record_metrics(request: Request, next: Next) -> Response {
 pub struct Application {
     listener: tokio::net::TcpListener,
     state: AppState,
+    /// Whether this process plays queued work items (on a shared database).
+    works: bool,
 }
 
 /// How the service is started.
@@ -255,6 +264,9 @@ pub struct Options {
     /// The LLM endpoint of `openai` runs; from the environment (`LLM_BASE_URL`, ...) when
     /// absent.
     pub llm: Option<LlmConfig>,
+    /// On a shared database, only answer requests: claim no experiment's work items (other
+    /// processes, `pomdp-coder worker`, do).
+    pub no_work: bool,
 }
 
 impl Application {
@@ -292,6 +304,11 @@ impl Application {
             llm,
             config.project_dir.clone(),
         );
+        // A drive here waits for the items; this process's own worker (below) plays them.
+        experiments.set_work_settings(WorkSettings {
+            in_drive: false,
+            ..WorkSettings::default()
+        });
         let listener = tokio::net::TcpListener::bind(addr).await?;
         let local_user = if options.local {
             let bound = listener.local_addr()?;
@@ -321,6 +338,7 @@ impl Application {
                 experiments,
                 local_user,
             },
+            works: !options.no_work,
         })
     }
 
@@ -345,10 +363,31 @@ impl Application {
             tracing::info!(experiment_id = %id, "resuming experiment");
             experiments::spawn_drive(self.state.experiments.clone(), id);
         }
+        let stop = tokio_util::sync::CancellationToken::new();
+        let mut worker = None;
+        if self.works && self.state.store.postgres_url().is_some() {
+            let (experiments, stop) = (self.state.experiments.clone(), stop.clone());
+            worker = Some(tokio::spawn(async move {
+                let settings = experiments.work_settings();
+                tracing::info!(worker = %settings.worker, "playing queued work items");
+                while !stop.is_cancelled() {
+                    if let Err(e) = work(&experiments, &settings, None, stop.clone()).await {
+                        tracing::error!(error = %e, "working on queued items failed; trying again");
+                        tokio::time::sleep(settings.poll).await;
+                    }
+                }
+            }));
+        }
         let app = router(self.state);
         axum::serve(self.listener, app)
             .with_graceful_shutdown(shutdown_signal())
             .await?;
+        // The items playing here stop at their next episode and go back to the queue, for
+        // another process or the next start; a cell slower than that loses its lease instead.
+        stop.cancel();
+        if let Some(worker) = worker {
+            let _ = tokio::time::timeout(std::time::Duration::from_secs(10), worker).await;
+        }
         Ok(())
     }
 }

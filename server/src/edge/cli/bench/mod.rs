@@ -3,7 +3,8 @@
 //! source compiled natively, compiles, loads, memory), `planning` (planner calls and belief
 //! updates, beside the native oracle), `learning` (one refinement step without the LLM's
 //! latency), `evidence` (the evidence against the coverage pipeline: speed, agreement), `replies` (LLM round trips per usable candidate), `service` (a server process under
-//! concurrent clients). `native` holds the built-in oracles compiled into the server for those
+//! concurrent clients), `store` (the two backends), `workers` (an experiment grid by worker
+//! processes). `native` holds the built-in oracles compiled into the server for those
 //! references; it names the domains it compiles (Tiger, MiniGrid Lava), as a benchmark's
 //! reference must.
 
@@ -15,6 +16,7 @@ mod planning;
 mod replies;
 mod sandbox;
 pub mod service;
+mod workers;
 
 use std::path::PathBuf;
 use std::time::Duration;
@@ -45,6 +47,35 @@ pub enum BenchCommand {
     /// The store's backends against each other: Tiger steps per second and latency through a
     /// server on SQLite, then through one on the PostgreSQL database named, in one run.
     Store(StoreArgs),
+    /// An LLM-free experiment grid by one process on SQLite, one on PostgreSQL, and 1, 2, 3…
+    /// worker processes on PostgreSQL: wall times, speed-ups, and the results compared.
+    Workers(WorkersArgs),
+}
+
+/// The grid played by workers.
+#[derive(Args)]
+pub struct WorkersArgs {
+    /// The PostgreSQL server (`postgres://…` to any database on it): each run makes a fresh
+    /// database of its own there.
+    #[arg(long = "postgres", env = "POMDP_CODER_BENCH_POSTGRES")]
+    pub postgres: String,
+    /// Worker processes, comma-separated counts (one run each).
+    #[arg(long, value_delimiter = ',', default_value = "1,2,3")]
+    pub workers: Vec<usize>,
+    /// The grid's domains, comma-separated.
+    #[arg(
+        long,
+        default_value = "tiger,rocksample,minigrid-empty,minigrid-corners,minigrid-lava,minigrid-unlock,minigrid-rooms,object-search-small,object-search-large"
+    )]
+    pub domains: String,
+    #[arg(long, default_value_t = 2)]
+    pub seeds: usize,
+    #[arg(long, default_value_t = 3)]
+    pub episodes: usize,
+    #[command(flatten)]
+    pub dir: DataDir,
+    #[arg(long)]
+    pub json: bool,
 }
 
 /// The store's backends against each other.
@@ -214,6 +245,17 @@ pub fn run(which: BenchCommand) -> anyhow::Result<()> {
             &a.postgres,
             a.clients.max(1),
             a.seconds.max(1),
+            a.json,
+        ),
+        BenchCommand::Workers(a) => workers::bench_workers(
+            &a.dir.data,
+            &a.postgres,
+            workers::Grid {
+                domains: a.domains,
+                seeds: a.seeds.max(1),
+                episodes: a.episodes.max(1),
+                workers: a.workers.into_iter().filter(|&n| n > 0).collect(),
+            },
             a.json,
         ),
         BenchCommand::Sandbox(a) => {

@@ -1,0 +1,25 @@
+-- 0010: an experiment's cells as work that processes claim: on a shared database (PostgreSQL)
+-- worker processes and servers take one item at a time under a lease on the database's clock,
+-- renewed by a heartbeat. An item whose lease ran out is claimed again with the next attempt
+-- number; every write of an attempt carries that number and a superseded attempt's writes are
+-- refused. The table is the same on SQLite, where one process drives its experiments itself
+-- and nothing is queued in it.
+CREATE TABLE work_items (
+    id          TEXT PRIMARY KEY,               -- experiment / domain / seed / methods
+    experiment_id TEXT NOT NULL REFERENCES experiments(id) ON DELETE CASCADE,
+    position    INTEGER NOT NULL,               -- the order an experiment's items are claimed in
+    domain      TEXT NOT NULL,
+    seed        INTEGER NOT NULL,
+    methods     TEXT NOT NULL,                  -- comma-separated: the cells (domain, method, seed) it plays
+    state       TEXT NOT NULL DEFAULT 'queued', -- queued, running, succeeded, failed, cancelled, budget_exhausted
+    attempt     INTEGER NOT NULL DEFAULT 0,     -- claims so far; the current attempt's writes carry it
+    worker      TEXT,                           -- who holds (or last held) the lease
+    lease_until TEXT,                           -- the lease's end, on the database's clock
+    renewals    INTEGER NOT NULL DEFAULT 0,     -- heartbeats that renewed a lease
+    deaths      INTEGER NOT NULL DEFAULT 0,     -- attempts whose lease ran out (the worker died or stalled)
+    refused     INTEGER NOT NULL DEFAULT 0,     -- writes of superseded attempts refused
+    error       TEXT,
+    updated_at  TEXT NOT NULL DEFAULT (strftime('%Y-%m-%dT%H:%M:%fZ', 'now'))
+);
+CREATE INDEX work_items_experiment ON work_items(experiment_id, position);
+CREATE INDEX work_items_state ON work_items(state, lease_until);
