@@ -237,10 +237,6 @@ pub(super) async fn drive(
         .claim(id)
         .ok_or_else(|| ExperimentError::Busy(id.to_string()))?;
     let token = claim.token.clone();
-    if store.postgres_url().is_some() {
-        // On a shared database the cells are work items that any process may claim.
-        return super::work::drive_queued(x, row, jobs, token).await;
-    }
     let _cells = LiveCellsOf {
         x,
         id: id.to_string(),

@@ -354,7 +354,12 @@ impl Experiments {
         id: &str,
         jobs: Option<usize>,
     ) -> Result<ExperimentStatus, ExperimentError> {
-        driver::drive(self, id, jobs).await
+        if self.inner.store.postgres_url().is_some() {
+            // On a shared database the cells are work items that any process may claim.
+            work::drive_queued(self, id, jobs).await
+        } else {
+            driver::drive(self, id, jobs).await
+        }
     }
 
     /// The status of experiment `id` of `user_id`, with every cell.

@@ -125,16 +125,31 @@ fn cells_of(item: &WorkRow) -> Result<Vec<Cell>, StoreError> {
         .collect()
 }
 
-/// Drives experiment `row` on a shared database: queues its items (again, those that ended
+/// Drives experiment `id` on a shared database: queues its items (again, those that ended
 /// unfinished, unless it is still running), claims them here, `jobs` at once (the
 /// experiment's own setting when `None`), when this process's settings say so, and waits until
-/// its last item has ended (here or in another process) or `token` is cancelled.
+/// its last item has ended (here or in another process) or its owner cancels it. A finished
+/// experiment returns its status; one driven by this process already is busy.
 pub(super) async fn drive_queued(
     x: &Experiments,
-    row: ExperimentRow,
+    id: &str,
     jobs: Option<usize>,
-    token: CancellationToken,
 ) -> Result<ExperimentStatus, ExperimentError> {
+    let row = x
+        .inner
+        .store
+        .experiment_any(id)
+        .await?
+        .ok_or_else(|| ExperimentError::NotFound(format!("no experiment {id}")))?;
+    if row.state.is_settled() {
+        return x.status_of(&row, true).await;
+    }
+    let claim = x
+        .inner
+        .running
+        .claim(id)
+        .ok_or_else(|| ExperimentError::Busy(id.to_string()))?;
+    let token = claim.token.clone();
     let store = &x.inner.store;
     let id = row.id.clone();
     let spec = parse_spec(&row)?;

@@ -129,6 +129,7 @@ from .user_list import UserList
 from .user_view import UserView
 from .weighted_outcome import WeightedOutcome
 from .weighted_state import WeightedState
+from .work_row import WorkRow
 from .world_request import WorldRequest
 from .y_axis import YAxis
 
@@ -262,6 +263,7 @@ __all__ = (
     "UserView",
     "WeightedOutcome",
     "WeightedState",
+    "WorkRow",
     "WorldRequest",
     "YAxis",
 )

@@ -16,6 +16,7 @@ if TYPE_CHECKING:
   from ..models.cell_status import CellStatus
   from ..models.domain_methods import DomainMethods
   from ..models.run_link import RunLink
+  from ..models.work_row import WorkRow
 
 
 
@@ -50,6 +51,9 @@ class ExperimentStatus:
             tokens (int):
             updated_at (str):
             wall_seconds (float):
+            work (list[WorkRow]): On a shared database, the work items its cells are claimed as: who holds each, its
+                attempts, lease renewals, lapsed leases and refused writes (left empty in listings, and
+                on SQLite, where one process drives the experiment).
             error (None | str | Unset):
      """
 
@@ -73,6 +77,7 @@ class ExperimentStatus:
     tokens: int
     updated_at: str
     wall_seconds: float
+    work: list[WorkRow]
     error: None | str | Unset = UNSET
     additional_properties: dict[str, Any] = _attrs_field(init=False, factory=dict)
 
@@ -84,6 +89,7 @@ class ExperimentStatus:
         from ..models.cell_status import CellStatus # noqa: PLC0415
         from ..models.domain_methods import DomainMethods # noqa: PLC0415
         from ..models.run_link import RunLink # noqa: PLC0415
+        from ..models.work_row import WorkRow # noqa: PLC0415
         cells = []
         for cells_item_data in self.cells:
             cells_item = cells_item_data.to_dict()
@@ -139,6 +145,13 @@ class ExperimentStatus:
 
         wall_seconds = self.wall_seconds
 
+        work = []
+        for work_item_data in self.work:
+            work_item = work_item_data.to_dict()
+            work.append(work_item)
+
+
+
         error: None | str | Unset
         if isinstance(self.error, Unset):
             error = UNSET
@@ -169,6 +182,7 @@ class ExperimentStatus:
             "tokens": tokens,
             "updated_at": updated_at,
             "wall_seconds": wall_seconds,
+            "work": work,
         })
         if error is not UNSET:
             field_dict["error"] = error
@@ -182,6 +196,7 @@ class ExperimentStatus:
         from ..models.cell_status import CellStatus # noqa: PLC0415
         from ..models.domain_methods import DomainMethods # noqa: PLC0415
         from ..models.run_link import RunLink # noqa: PLC0415
+        from ..models.work_row import WorkRow # noqa: PLC0415
         d = dict(src_dict)
         cells = []
         _cells = d.pop("cells")
@@ -250,6 +265,16 @@ class ExperimentStatus:
 
         wall_seconds = d.pop("wall_seconds")
 
+        work = []
+        _work = d.pop("work")
+        for work_item_data in (_work):
+            work_item = WorkRow.from_dict(work_item_data)
+
+
+
+            work.append(work_item)
+
+
         def _parse_error(data: object) -> None | str | Unset:
             if data is None:
                 return data
@@ -281,6 +306,7 @@ class ExperimentStatus:
             tokens=tokens,
             updated_at=updated_at,
             wall_seconds=wall_seconds,
+            work=work,
             error=error,
         )
 
