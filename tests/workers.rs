@@ -412,3 +412,65 @@ async fn a_worker_refuses_a_database_at_an_older_migration() {
         String::from_utf8_lossy(&out.stderr)
     );
 }
+
+/// A learning run created on a server that plays nothing (`--no-work`) is queued, driven by
+/// another server's worker under a lease, and its events stream from the first server, relayed
+/// through the database: its nodes as they are made, then its end.
+#[tokio::test(flavor = "multi_thread")]
+#[ignore = "needs PostgreSQL: tests/on-postgres runs it"]
+async fn a_run_created_on_one_server_is_driven_by_another_and_streams_from_the_first() {
+    let config = support::config();
+    let _url = postgres(&config);
+    let asked = TestApp::start_with_options(
+        config.clone(),
+        Options {
+            no_work: true,
+            ..Default::default()
+        },
+    )
+    .await;
+    let token = asked.user("ada").await;
+    let (status, dataset) = asked
+        .post(&token, "/v1/datasets", json!({"domain": "tiger", "demos": true}))
+        .await;
+    assert_eq!(status, 201, "{dataset}");
+    let (status, run) = asked
+        .post(
+            &token,
+            "/v1/learning-runs",
+            json!({"dataset_id": dataset["id"], "kinds": ["observation", "reward"], "proposer": "tabular"}),
+        )
+        .await;
+    assert_eq!(status, 201, "{run}");
+    let id = run["id"].as_str().unwrap().to_string();
+    // Nothing plays it until a server that works starts.
+    let events = asked
+        .client
+        .get(format!("{}/v1/learning-runs/{id}/events", asked.base))
+        .bearer_auth(&token)
+        .send()
+        .await
+        .unwrap();
+    assert_eq!(events.status(), 200);
+    tokio::time::sleep(Duration::from_millis(500)).await;
+    let item = asked.store.run_work(&id).await.unwrap().expect("queued");
+    assert_eq!((item.state.as_str(), item.attempt), ("queued", 0));
+    let works = TestApp::start_with(config.clone()).await;
+    let text = tokio::time::timeout(Duration::from_secs(300), events.text())
+        .await
+        .expect("the stream ends with the run")
+        .unwrap();
+    assert!(text.starts_with("event: status"), "{text}");
+    assert!(text.contains("event: node"), "{text}");
+    let last = text.trim_end().lines().rev().find(|l| l.starts_with("data: ")).unwrap();
+    let last: Value = serde_json::from_str(last.trim_start_matches("data: ")).unwrap();
+    assert_eq!(last["event"], "run", "{text}");
+    assert_eq!(last["state"], "succeeded", "{text}");
+    let item = asked.store.run_work(&id).await.unwrap().unwrap();
+    assert_eq!(item.state.as_str(), "succeeded", "{item:?}");
+    assert_eq!(item.attempt, 1, "{item:?}");
+    assert!(item.worker.is_some(), "{item:?}");
+    let (_, shown) = asked.get(&token, &format!("/v1/learning-runs/{id}")).await;
+    assert_eq!(shown["state"], "succeeded", "{shown}");
+    drop(works);
+}

@@ -1,5 +1,5 @@
 //! The use cases (layer 5): running an episode, evaluating a program, planning sessions,
-//! learning runs and experiments. Each lives once here, takes typed input and returns typed
+//! learning runs and experiments, and their events relayed between processes. Each lives once here, takes typed input and returns typed
 //! output; the edges (HTTP and the command line) are thin doors onto it.
 //! It imports the store, the LLM, domains, the guest side and the pure core, never an edge.
 
@@ -11,4 +11,5 @@ pub mod jobs;
 pub mod learn;
 pub mod metrics;
 pub mod modelsets;
+pub mod relay;
 pub mod sessions;

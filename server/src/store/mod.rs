@@ -364,6 +364,45 @@ impl Store {
         &self.db
     }
 
+    /// Publishes `payload` on `channel` to every process listening (PostgreSQL's `NOTIFY`);
+    /// nothing on SQLite, where one process does everything.
+    pub async fn notify(&self, channel: &str, payload: &str) -> Result<(), StoreError> {
+        if let Db::Postgres(pool) = &self.db {
+            sqlx::query("SELECT pg_notify($1, $2)")
+                .bind(channel)
+                .bind(payload)
+                .execute(pool)
+                .await?;
+        }
+        Ok(())
+    }
+
+    /// What is published on `channel` from now on (PostgreSQL's `LISTEN`, on a connection of
+    /// its own that reconnects when lost; what is published meanwhile is missed). Refused on
+    /// SQLite.
+    pub async fn listen(
+        &self,
+        channel: &str,
+    ) -> Result<impl futures_util::Stream<Item = String> + Send + 'static, StoreError> {
+        use futures_util::StreamExt;
+        let Db::Postgres(pool) = &self.db else {
+            return Err(StoreError::Unusable(
+                "only a shared PostgreSQL database relays events".into(),
+            ));
+        };
+        let mut listener = sqlx::postgres::PgListener::connect_with(pool).await?;
+        listener.listen(channel).await?;
+        Ok(listener.into_stream().filter_map(|n| async move {
+            match n {
+                Ok(notification) => Some(notification.payload().to_string()),
+                Err(e) => {
+                    tracing::warn!(error = %e, "listening for events");
+                    None
+                }
+            }
+        }))
+    }
+
     /// One round trip to the database (the health check).
     pub async fn ping(&self) -> Result<(), StoreError> {
         on_db!(self, |pool, sql| {

@@ -1,5 +1,5 @@
-//! Work items: an experiment's cells as work that processes claim from the database, for a lab
-//! that runs workers beside its servers over one PostgreSQL database.
+//! Work items: an experiment's cells, and learning runs, as work that processes claim from the
+//! database, for a lab that runs workers beside its servers over one PostgreSQL database.
 //!
 //! A claim is a lease on the database's clock (`lease_until`), taken in the write transaction
 //! every claim takes ([`super::WritePool::begin_write`]), so two processes never claim one item
@@ -40,11 +40,14 @@ impl NewItem {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize, ToSchema, sqlx::FromRow)]
 pub struct WorkRow {
     pub id: String,
-    pub experiment_id: String,
+    /// The experiment whose cells it plays, or `None` for a learning run's item.
+    pub experiment_id: Option<String>,
+    /// The learning run it drives, or `None` for an experiment's cells.
+    pub run_id: Option<String>,
     pub position: i64,
     pub domain: String,
     pub seed: i64,
-    /// Comma-separated method names: the cells it plays.
+    /// Comma-separated method names: the cells it plays (empty for a learning run).
     pub methods: String,
     pub state: RunState,
     /// Claims so far (0: never claimed).
@@ -91,6 +94,11 @@ pub struct WorkTotals {
 pub struct Lease {
     pub seconds: u64,
     pub max_deaths: i64,
+}
+
+/// The id of learning run `run_id`'s item.
+pub fn run_item(run_id: &str) -> String {
+    format!("run/{run_id}")
 }
 
 /// Counts the rows (0 or 1) of the item `$1` whose current attempt is `$2`, held by `$3`.
@@ -149,7 +157,38 @@ impl Store {
         })
     }
 
-    /// Claims the next item for `worker` (of experiment `only` when given): a queued one, or
+    /// Queues learning run `run_id` (on `domain`) as one item, `run/RUN`; with `again`, one that
+    /// ended failed, cancelled or at its budget is queued again (a resume).
+    pub async fn enqueue_run(
+        &self,
+        run_id: &str,
+        domain: &str,
+        again: bool,
+    ) -> Result<(), StoreError> {
+        on_db!(self, |pool, sql| {
+            let now = sql.now;
+            let conflict = if again {
+                format!(
+                    "DO UPDATE SET state = 'queued', error = NULL, deaths = 0, lease_until = NULL, \
+                     updated_at = {now} WHERE work_items.state IN ('failed', 'cancelled', 'budget_exhausted')"
+                )
+            } else {
+                "DO NOTHING".to_string()
+            };
+            sqlx::query(&format!(
+                "INSERT INTO work_items (id, run_id, position, domain, seed, methods) \
+                 VALUES ($1, $2, 0, $3, 0, '') ON CONFLICT (id) {conflict}"
+            ))
+            .bind(run_item(run_id))
+            .bind(run_id)
+            .bind(domain)
+            .execute(pool)
+            .await?;
+            Ok(())
+        })
+    }
+
+    /// Claims the next item for `worker` (of experiment `only`, or the item `only`, when given): a queued one, or
     /// one whose lease ran out, oldest experiment first; its attempt number goes up by one and
     /// its lease runs `lease.seconds` on the database's clock. Items whose lease ran out for
     /// the `max_deaths`-th time are failed first; their experiments are returned beside the
@@ -163,7 +202,7 @@ impl Store {
         on_db!(self, |pool, sql| {
             let (now, later) = (sql.now, (sql.later)(lease.seconds));
             let mut tx = pool.begin_write().await?;
-            let failed: Vec<(String,)> = sqlx::query_as(&format!(
+            let failed: Vec<(Option<String>,)> = sqlx::query_as(&format!(
                 "UPDATE work_items SET state = 'failed', deaths = deaths + 1, error = $1, \
                  updated_at = {now} \
                  WHERE state = 'running' AND lease_until < {now} AND deaths + 1 >= $2 \
@@ -180,10 +219,12 @@ impl Store {
                 "(w.state = 'queued' OR (w.state = 'running' AND w.lease_until < {now}))"
             );
             let candidate: Option<(String,)> = sqlx::query_as(&format!(
-                "SELECT w.id FROM work_items w JOIN experiments e ON e.id = w.experiment_id \
-                 WHERE e.state IN ('queued', 'running') AND {claimable} \
-                 AND ($1 = '' OR w.experiment_id = $1) \
-                 ORDER BY e.created_at, e.id, w.position LIMIT 1"
+                "SELECT w.id FROM work_items w \
+                 LEFT JOIN experiments e ON e.id = w.experiment_id \
+                 LEFT JOIN learning_runs r ON r.id = w.run_id \
+                 WHERE COALESCE(e.state, r.state) IN ('queued', 'running') AND {claimable} \
+                 AND ($1 = '' OR w.experiment_id = $1 OR w.id = $1) \
+                 ORDER BY COALESCE(e.created_at, r.created_at), w.position, w.id LIMIT 1"
             ))
             .bind(only.unwrap_or(""))
             .fetch_optional(&mut *tx)
@@ -205,23 +246,24 @@ impl Store {
                 None => None,
             };
             tx.commit().await?;
-            let mut ended: Vec<String> = failed.into_iter().map(|(e,)| e).collect();
+            let mut ended: Vec<String> = failed.into_iter().filter_map(|(e,)| e).collect();
             ended.dedup();
             Ok((claimed, ended))
         })
     }
 
     /// Renews the lease of `fence`'s attempt for `seconds` more; false when that attempt no
-    /// longer holds the item (superseded, ended) or its experiment was cancelled: its worker
-    /// stops it.
+    /// longer holds the item (superseded, ended) or its job was cancelled: its worker stops it.
     pub async fn renew_lease(&self, fence: &Fence, seconds: u64) -> Result<bool, StoreError> {
         on_db!(self, |pool, sql| {
             let later = (sql.later)(seconds);
             let done = sqlx::query(&format!(
                 "UPDATE work_items SET lease_until = {later}, renewals = renewals + 1 \
                  WHERE id = $1 AND attempt = $2 AND worker = $3 AND state = 'running' \
-                 AND EXISTS (SELECT 1 FROM experiments e WHERE e.id = work_items.experiment_id \
-                 AND e.state IN ('queued', 'running'))"
+                 AND (EXISTS (SELECT 1 FROM experiments e WHERE e.id = work_items.experiment_id \
+                 AND e.state IN ('queued', 'running')) \
+                 OR EXISTS (SELECT 1 FROM learning_runs r WHERE r.id = work_items.run_id \
+                 AND r.state IN ('queued', 'running')))"
             ))
             .bind(&fence.item)
             .bind(fence.attempt)
@@ -263,6 +305,18 @@ impl Store {
             }
             tx.commit().await?;
             Ok(accepted)
+        })
+    }
+
+    /// The item of learning run `run_id`, if it was queued.
+    pub async fn run_work(&self, run_id: &str) -> Result<Option<WorkRow>, StoreError> {
+        on_db!(self, |pool, sql| {
+            Ok(
+                sqlx::query_as::<_, WorkRow>("SELECT * FROM work_items WHERE id = $1")
+                    .bind(run_item(run_id))
+                    .fetch_optional(pool)
+                    .await?,
+            )
         })
     }
 

@@ -41,6 +41,7 @@ use tokio::sync::broadcast;
 use utoipa::ToSchema;
 
 use crate::app::jobs::Running;
+use crate::app::relay::Relay;
 use crate::app::learn::{LearnError, Learner, RunState};
 use crate::domain::registry::Registry;
 use crate::domain::{Domain, DomainError};
@@ -268,6 +269,8 @@ pub(crate) struct Inner {
     /// The project's checkout, whose git commit an experiment records.
     pub project_dir: PathBuf,
     pub events: broadcast::Sender<ExperimentEvent>,
+    /// The events published for other processes, and theirs received (a shared database).
+    pub relay: Relay,
     /// Experiments being driven in this process.
     pub running: Arc<Running>,
     /// Per experiment driven here, the cells running or failed (the rest is in the store).
@@ -299,6 +302,7 @@ impl Experiments {
         let (events, _) = broadcast::channel(4096);
         Experiments {
             inner: Arc::new(Inner {
+                relay: Relay::new(store.clone(), "pomdp_coder_experiments"),
                 store,
                 programs,
                 learner,
@@ -322,13 +326,21 @@ impl Experiments {
         &self.inner.learner
     }
 
-    /// Progress events of every experiment driven by this process (filter by id).
+    /// Progress events of every experiment driven by this process (filter by id), and on a
+    /// shared database of those played elsewhere once [`Experiments::relay_events`] is called.
     pub fn subscribe(&self) -> broadcast::Receiver<ExperimentEvent> {
         self.inner.events.subscribe()
     }
 
     pub(crate) fn emit(&self, event: ExperimentEvent) {
+        self.inner.relay.publish(&event);
         let _ = self.inner.events.send(event);
+    }
+
+    /// Passes the events of experiments played by other processes to this one's subscribers
+    /// (on a shared database; a server calls it once).
+    pub fn relay_events(&self) {
+        self.inner.relay.listen(self.inner.events.clone());
     }
 
     /// The domain `name` as `user_id` sees it: from a folder named on the command line

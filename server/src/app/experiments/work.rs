@@ -1,6 +1,6 @@
-//! Experiments on a shared database: their cells as work items that any process claims (a
-//! `pomdp-coder worker`, a `serve` that works, the `experiment` command), so a lab adds machines
-//! by starting workers.
+//! Work on a shared database: an experiment's cells, and the learning runs created over HTTP, as
+//! work items that any process claims (a `pomdp-coder worker`, a `serve` that works, the
+//! `experiment` command for its own cells), so a lab adds machines by starting workers.
 //!
 //! An experiment driven on PostgreSQL queues its items (`store::work`) and waits for them to
 //! end ([`drive_queued`]); [`work`] claims items one at a time up to `jobs`, each under a lease
@@ -21,7 +21,7 @@ use tokio_util::sync::CancellationToken;
 
 use super::spec::{Cell, ExperimentSpec, Method};
 use super::{parse_spec, driver, ExperimentError, ExperimentEvent, ExperimentStatus, Experiments};
-use crate::app::learn::RunState;
+use crate::app::learn::{LearnError, RunState};
 use crate::store::experiments::ExperimentRow;
 use crate::store::jobs::Jobs;
 use crate::store::work::{Fence, Lease, NewItem, WorkRow};
@@ -268,7 +268,8 @@ pub async fn work(
     }
 }
 
-/// Plays one claimed item and reports how its attempt ended (refused when superseded).
+/// Plays one claimed item (an experiment's cells, or a learning run) and reports how its
+/// attempt ended (refused when superseded).
 async fn play(
     x: Experiments,
     item: WorkRow,
@@ -278,18 +279,30 @@ async fn play(
 ) {
     let store = x.inner.store.clone();
     let ended = async {
-        let row = store
-            .experiment_any(&item.experiment_id)
-            .await?
-            .ok_or_else(|| StoreError::Corrupt(format!("work item {} lost its experiment", item.id)))?;
-        let cells = cells_of(&item)?;
-        let (mut state, error) = driver::drive_item(&x, row, cells, fence.clone(), token).await;
-        if state == RunState::Queued {
-            let now = store.experiment_any(&item.experiment_id).await?;
-            if now.is_some_and(|r| r.state == RunState::Cancelled) {
-                state = RunState::Cancelled;
+        let (state, error) = match (&item.experiment_id, &item.run_id) {
+            (Some(experiment_id), _) => {
+                let row = store.experiment_any(experiment_id).await?.ok_or_else(|| {
+                    StoreError::Corrupt(format!("work item {} lost its experiment", item.id))
+                })?;
+                let cells = cells_of(&item)?;
+                let (mut state, error) =
+                    driver::drive_item(&x, row, cells, fence.clone(), token).await;
+                if state == RunState::Queued {
+                    let now = store.experiment_any(experiment_id).await?;
+                    if now.is_some_and(|r| r.state == RunState::Cancelled) {
+                        state = RunState::Cancelled;
+                    }
+                }
+                (state, error)
             }
-        }
+            (None, Some(run_id)) => drive_run(&x, run_id, token).await,
+            (None, None) => {
+                return Err(StoreError::Corrupt(format!(
+                    "work item {} names no job",
+                    item.id
+                )))
+            }
+        };
         let accepted = store.finish_work(&fence, state, error.as_deref()).await?;
         if accepted {
             tracing::info!(item = %item.id, attempt = fence.attempt, state = %state, "item ended");
@@ -300,13 +313,44 @@ async fn play(
                 "this attempt was superseded (its lease ran out and another claimed the item); its result was refused"
             );
         }
-        end_if_done(&x, &item.experiment_id).await?;
+        if let Some(experiment_id) = &item.experiment_id {
+            end_if_done(&x, experiment_id).await?;
+        }
         Ok::<(), StoreError>(())
     }
     .await;
     heartbeat.release(&fence);
     if let Err(e) = ended {
         tracing::error!(item = %item.id, error = %e, "a work item failed to end");
+    }
+}
+
+/// Drives learning run `run_id` (the `Learner`'s drive, stopped here when `token` is) and says
+/// how its item ends: in the run's own state once it has ended, `queued` when it was stopped
+/// before.
+async fn drive_run(
+    x: &Experiments,
+    run_id: &str,
+    token: CancellationToken,
+) -> (RunState, Option<String>) {
+    let learner = x.learner().clone();
+    let stopper = {
+        let (learner, run_id, token) = (learner.clone(), run_id.to_string(), token.clone());
+        tokio::spawn(async move {
+            token.cancelled().await;
+            learner.stop_here(&run_id);
+        })
+    };
+    let driven = learner.drive(run_id).await;
+    stopper.abort();
+    match driven {
+        Ok(summary) if summary.state.is_terminal() => (summary.state, summary.error),
+        Ok(_) => (RunState::Queued, None),
+        Err(LearnError::Busy(_)) => (
+            RunState::Queued,
+            Some("another task of this process was driving it".into()),
+        ),
+        Err(e) => (RunState::Failed, Some(e.to_string())),
     }
 }
 
@@ -394,6 +438,18 @@ impl Heartbeat {
 }
 
 impl Experiments {
+    /// Queues learning run `run_id` for a worker (or this process's) to drive: `again` for a
+    /// resume, which queues an item that had ended again.
+    pub async fn queue_run(&self, run_id: &str, again: bool) -> Result<(), ExperimentError> {
+        let store = &self.inner.store;
+        let run = store
+            .run_any(run_id)
+            .await?
+            .ok_or_else(|| ExperimentError::NotFound(format!("no learning run {run_id}")))?;
+        store.enqueue_run(run_id, &run.domain, again).await?;
+        Ok(())
+    }
+
     /// Queues experiment `id`'s cells on the shared database for workers to play, without
     /// playing or waiting for them here (`experiment --queue-only`).
     pub async fn queue_only(&self, id: &str) -> Result<(), ExperimentError> {

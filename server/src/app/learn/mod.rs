@@ -34,6 +34,7 @@ use serde::{Deserialize, Serialize};
 use tokio::sync::broadcast;
 use utoipa::ToSchema;
 
+use crate::app::relay::Relay;
 use crate::app::jobs::Running;
 use crate::domain::registry::Registry;
 use crate::domain::{Domain, DomainError};
@@ -332,6 +333,8 @@ pub(crate) struct Inner {
     pub registry: Arc<Registry>,
     pub llm: Option<Arc<ChatClient>>,
     pub events: broadcast::Sender<LearnEvent>,
+    /// The events published for other processes, and theirs received (a shared database).
+    pub relay: Relay,
     /// Runs being driven in this process.
     pub running: Arc<Running>,
 }
@@ -359,6 +362,7 @@ impl Learner {
         let (events, _) = broadcast::channel(1024);
         Learner {
             inner: Arc::new(Inner {
+                relay: Relay::new(store.clone(), "pomdp_coder_learning"),
                 store,
                 programs,
                 registry,
@@ -373,7 +377,21 @@ impl Learner {
         &self.inner.store
     }
 
-    /// Progress events of every run driven by this process (filter by `run_id`).
+    /// Sends `event` to this process's subscribers and, on a shared database, to the other
+    /// processes'.
+    pub(crate) fn emit(&self, event: LearnEvent) {
+        self.inner.relay.publish(&event);
+        let _ = self.inner.events.send(event);
+    }
+
+    /// Passes the events of runs driven by other processes to this one's subscribers (on a
+    /// shared database; a server calls it once).
+    pub fn relay_events(&self) {
+        self.inner.relay.listen(self.inner.events.clone());
+    }
+
+    /// Progress events of every run driven by this process (filter by `run_id`), and on a
+    /// shared database of those driven elsewhere once [`Learner::relay_events`] is called.
     pub fn subscribe(&self) -> broadcast::Receiver<LearnEvent> {
         self.inner.events.subscribe()
     }
@@ -447,7 +465,7 @@ impl Learner {
             .store
             .set_job_state(Jobs::LearningRuns, run_id, RunState::Failed, Some(&error))
             .await?;
-        let _ = self.inner.events.send(LearnEvent::Run {
+        self.emit(LearnEvent::Run {
             run_id: run_id.to_string(),
             state: RunState::Failed,
             error: Some(error.clone()),
@@ -534,6 +552,12 @@ impl Learner {
             .await?;
         self.inner.running.cancel(run_id);
         Ok(Some(cancelled))
+    }
+
+    /// Stops run `run_id`'s loops in this process, at their next node, leaving its state as it
+    /// is (its lease was lost: another process drives it now).
+    pub fn stop_here(&self, run_id: &str) {
+        self.inner.running.cancel(run_id);
     }
 
     /// Runs left queued or running by a process that stopped: drive each after a restart.

@@ -122,7 +122,7 @@ fn node_seed(seed: u64, target: Target, sequence: usize, draw: Draw) -> u64 {
 }
 
 fn emit(learner: &Learner, event: LearnEvent) {
-    let _ = learner.inner.events.send(event);
+    learner.emit(event);
 }
 
 pub(super) async fn drive(

@@ -49,6 +49,20 @@ impl From<LearnError> for ApiError {
     }
 }
 
+/// Starts run `id`: on a shared database it is queued for whichever process works (this one
+/// unless `--no-work`, or a worker; `again` for a resume), else driven here by [`spawn_drive`].
+pub fn start(state: &AppState, id: String, again: bool) {
+    if state.store.postgres_url().is_none() {
+        return spawn_drive(state.learner.clone(), id);
+    }
+    let experiments = state.experiments.clone();
+    tokio::spawn(async move {
+        if let Err(e) = experiments.queue_run(&id, again).await {
+            tracing::error!(run_id = %id, error = %e, "the learning run was not queued");
+        }
+    });
+}
+
 /// Drives run `id` to its end in a task of its own (progress goes to the event channel).
 pub fn spawn_drive(learner: Learner, id: String) {
     tokio::spawn(async move {
@@ -73,7 +87,7 @@ pub async fn create(
         .learner
         .create_run_within(&user.id, request, cap)
         .await?;
-    spawn_drive(state.learner.clone(), run.id.clone());
+    start(&state, run.id.clone(), false);
     let summary = state
         .learner
         .status(&user.id, &run.id)
@@ -179,7 +193,7 @@ pub async fn resume(
         .resume_with(&user.id, &id, request.max_tokens, cap)
         .await?
         .ok_or_else(|| ApiError::not_found("learning run", &id))?;
-    spawn_drive(state.learner.clone(), id.clone());
+    start(&state, id.clone(), true);
     let summary = state
         .learner
         .status(&user.id, &id)

@@ -38,7 +38,7 @@ use utoipa_axum::routes;
 
 use crate::app::experiments::work::{work, WorkSettings};
 use crate::app::experiments::Experiments;
-use crate::app::learn::Learner;
+use crate::app::learn::{Learner, RunState};
 use crate::app::sessions::Sessions;
 use crate::domain::registry::Registry;
 use crate::edge::config::{Config, ServiceLimits};
@@ -352,12 +352,31 @@ impl Application {
     }
 
     /// Serves until ctrl-c or SIGTERM, letting in-flight requests finish. Learning runs and
-    /// experiments left unfinished by an earlier process are resumed first; on shutdown, running ones simply stop
-    /// (every node is stored as it is made) and resume at the next start.
+    /// experiments left unfinished by an earlier process are resumed first (on a shared
+    /// database, queued: their items' leases hand them on); on shutdown, running ones simply
+    /// stop (every node is stored as it is made) and resume at the next start.
     pub async fn run(self) -> anyhow::Result<()> {
+        let shared = self.state.store.postgres_url().is_some();
+        if shared {
+            // Events of jobs other processes drive stream from here too.
+            self.state.learner.relay_events();
+            self.state.experiments.relay_events();
+        }
         for id in self.state.learner.resumable_runs().await? {
-            tracing::info!(run_id = %id, "resuming learning run");
-            learning::spawn_drive(self.state.learner.clone(), id);
+            if !shared {
+                tracing::info!(run_id = %id, "resuming learning run");
+                learning::spawn_drive(self.state.learner.clone(), id);
+                continue;
+            }
+            // On a shared database a lapsed lease hands a run on; only a run a server created
+            // and stopped before queuing is queued here (a `learn` command drives its own).
+            let run = self.state.store.run_any(&id).await?;
+            if run.is_some_and(|r| r.state == RunState::Queued)
+                && self.state.store.run_work(&id).await?.is_none()
+            {
+                tracing::info!(run_id = %id, "queuing learning run");
+                learning::start(&self.state, id, false);
+            }
         }
         for id in self.state.experiments.resumable().await? {
             tracing::info!(experiment_id = %id, "resuming experiment");
