@@ -319,8 +319,14 @@ async fn writes_are_keyed_so_a_retry_never_duplicates() {
         planner_ms: 1,
         created_at: String::new(),
     };
-    store.insert_experiment_episode(&episode, None).await.unwrap();
-    assert!(other.insert_experiment_episode(&episode, None).await.is_err());
+    store
+        .insert_experiment_episode(&episode, None)
+        .await
+        .unwrap();
+    assert!(other
+        .insert_experiment_episode(&episode, None)
+        .await
+        .is_err());
 
     // A cancel wins over a late state.
     assert!(store

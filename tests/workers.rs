@@ -259,7 +259,10 @@ async fn three_workers_one_killed_one_stopped_give_the_results_of_one_process_on
         stopped.attempt >= 2 && stopped.deaths >= 1 && stopped.refused >= 1,
         "the stopped worker's cell was claimed again and its late writes refused: {stopped:?}"
     );
-    assert!(work.iter().all(|w| w.state.as_str() == "succeeded"), "{work:?}");
+    assert!(
+        work.iter().all(|w| w.state.as_str() == "succeeded"),
+        "{work:?}"
+    );
     assert!(work.iter().any(|w| w.renewals > 0), "{work:?}");
     let shown = status["work"].as_array().unwrap();
     assert_eq!(shown.len(), CELLS);
@@ -282,10 +285,18 @@ async fn three_workers_one_killed_one_stopped_give_the_results_of_one_process_on
     };
     assert!(figure("pomdp_coder_work_reclaimed") >= 2.0, "{metrics}");
     assert!(figure("pomdp_coder_work_lapsed_leases") >= 2.0, "{metrics}");
-    assert!(figure("pomdp_coder_work_refused_writes") >= 1.0, "{metrics}");
-    assert!(figure("pomdp_coder_work_lease_renewals") >= 1.0, "{metrics}");
     assert!(
-        metrics.contains(&format!("pomdp_coder_work_items{{state=\"succeeded\"}} {CELLS}")),
+        figure("pomdp_coder_work_refused_writes") >= 1.0,
+        "{metrics}"
+    );
+    assert!(
+        figure("pomdp_coder_work_lease_renewals") >= 1.0,
+        "{metrics}"
+    );
+    assert!(
+        metrics.contains(&format!(
+            "pomdp_coder_work_items{{state=\"succeeded\"}} {CELLS}"
+        )),
         "{metrics}"
     );
 
@@ -296,7 +307,11 @@ async fn three_workers_one_killed_one_stopped_give_the_results_of_one_process_on
         .arg(&workers_out)
         .output()
         .unwrap();
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let alone = support::config().data_dir;
     let alone_out = alone.join("out");
     let out = support::cli(&alone)
@@ -316,7 +331,11 @@ async fn three_workers_one_killed_one_stopped_give_the_results_of_one_process_on
         .arg(&alone_out)
         .output()
         .unwrap();
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     assert!(
         alone.join(pomdp_coder::store::DATABASE_FILE).is_file(),
         "the single process ran on its SQLite file"
@@ -355,7 +374,10 @@ fn a_worker_pointed_at_sqlite_or_nowhere_is_refused_saying_why() {
         "--database",
         "postgres://lab:secret@127.0.0.1:1/lab",
     ]);
-    assert!(err.contains("cannot reach the PostgreSQL database"), "{err}");
+    assert!(
+        err.contains("cannot reach the PostgreSQL database"),
+        "{err}"
+    );
     assert!(!err.contains("secret"), "{err}");
 }
 
@@ -431,7 +453,11 @@ async fn a_run_created_on_one_server_is_driven_by_another_and_streams_from_the_f
     .await;
     let token = asked.user("ada").await;
     let (status, dataset) = asked
-        .post(&token, "/v1/datasets", json!({"domain": "tiger", "demos": true}))
+        .post(
+            &token,
+            "/v1/datasets",
+            json!({"domain": "tiger", "demos": true}),
+        )
         .await;
     assert_eq!(status, 201, "{dataset}");
     let (status, run) = asked
@@ -462,7 +488,12 @@ async fn a_run_created_on_one_server_is_driven_by_another_and_streams_from_the_f
         .unwrap();
     assert!(text.starts_with("event: status"), "{text}");
     assert!(text.contains("event: node"), "{text}");
-    let last = text.trim_end().lines().rev().find(|l| l.starts_with("data: ")).unwrap();
+    let last = text
+        .trim_end()
+        .lines()
+        .rev()
+        .find(|l| l.starts_with("data: "))
+        .unwrap();
     let last: Value = serde_json::from_str(last.trim_start_matches("data: ")).unwrap();
     assert_eq!(last["event"], "run", "{text}");
     assert_eq!(last["state"], "succeeded", "{text}");

@@ -54,7 +54,10 @@ impl Relay {
         }
         let payload = serde_json::json!({"origin": self.origin, "event": event}).to_string();
         if payload.len() > MAX_PAYLOAD {
-            tracing::debug!(channel = self.channel, "an event too long to relay stays here");
+            tracing::debug!(
+                channel = self.channel,
+                "an event too long to relay stays here"
+            );
             return;
         }
         let out = self.out.get_or_init(|| {

@@ -9,8 +9,8 @@
 use serde::Serialize;
 
 use super::jobs::{active_jobs, check_cap, Jobs, RunState};
-use super::{new_id, on_db, Store, StoreError, WritePool};
 use super::work::{self, Fence};
+use super::{new_id, on_db, Store, StoreError, WritePool};
 
 /// An experiment's row.
 #[derive(Clone, Debug, PartialEq, Serialize, sqlx::FromRow)]

@@ -215,9 +215,8 @@ impl Store {
             .bind(lease.max_deaths)
             .fetch_all(&mut *tx)
             .await?;
-            let claimable = format!(
-                "(w.state = 'queued' OR (w.state = 'running' AND w.lease_until < {now}))"
-            );
+            let claimable =
+                format!("(w.state = 'queued' OR (w.state = 'running' AND w.lease_until < {now}))");
             let candidate: Option<(String,)> = sqlx::query_as(&format!(
                 "SELECT w.id FROM work_items w \
                  LEFT JOIN experiments e ON e.id = w.experiment_id \

@@ -342,7 +342,10 @@ impl<'a> Drive<'a> {
             _ => None,
         };
         let mut domains = BTreeMap::new();
-        let wanted = |domain: &str| only.as_ref().is_none_or(|c| c.iter().any(|c| c.domain == domain));
+        let wanted = |domain: &str| {
+            only.as_ref()
+                .is_none_or(|c| c.iter().any(|c| c.domain == domain))
+        };
         for dm in spec.grid.iter().filter(|dm| wanted(&dm.domain)) {
             let domain = x
                 .resolve_domain(&row.user_id, &dm.domain, &spec.domain_dirs)

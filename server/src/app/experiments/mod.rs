@@ -41,8 +41,8 @@ use tokio::sync::broadcast;
 use utoipa::ToSchema;
 
 use crate::app::jobs::Running;
-use crate::app::relay::Relay;
 use crate::app::learn::{LearnError, Learner, RunState};
+use crate::app::relay::Relay;
 use crate::domain::registry::Registry;
 use crate::domain::{Domain, DomainError};
 use crate::guest::builder::ProgramBuilder;

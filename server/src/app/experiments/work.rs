@@ -20,7 +20,7 @@ use tokio::task::JoinSet;
 use tokio_util::sync::CancellationToken;
 
 use super::spec::{Cell, ExperimentSpec, Method};
-use super::{parse_spec, driver, ExperimentError, ExperimentEvent, ExperimentStatus, Experiments};
+use super::{driver, parse_spec, ExperimentError, ExperimentEvent, ExperimentStatus, Experiments};
 use crate::app::learn::{LearnError, RunState};
 use crate::store::experiments::ExperimentRow;
 use crate::store::jobs::Jobs;
@@ -94,7 +94,9 @@ pub fn items_of(spec: &ExperimentSpec) -> Vec<NewItem> {
             if let Some(item) = items.iter_mut().find(|i| {
                 i.domain == cell.domain
                     && i.seed == seed
-                    && i.methods.split(',').all(|m| Method::parse(m).is_some_and(shares))
+                    && i.methods
+                        .split(',')
+                        .all(|m| Method::parse(m).is_some_and(shares))
             }) {
                 item.methods = format!("{},{}", item.methods, cell.method.name());
                 continue;
@@ -400,7 +402,8 @@ impl Heartbeat {
         };
         loop {
             tokio::time::sleep(every).await;
-            let held: Vec<(Fence, CancellationToken)> = self.held.lock().values().cloned().collect();
+            let held: Vec<(Fence, CancellationToken)> =
+                self.held.lock().values().cloned().collect();
             for (fence, token) in held {
                 match store.renew_lease(&fence, seconds).await {
                     Ok(true) => {}
@@ -413,7 +416,9 @@ impl Heartbeat {
                         token.cancel();
                         self.release(&fence);
                     }
-                    Err(e) => tracing::warn!(item = %fence.item, error = %e, "a lease was not renewed"),
+                    Err(e) => {
+                        tracing::warn!(item = %fence.item, error = %e, "a lease was not renewed")
+                    }
                 }
             }
         }

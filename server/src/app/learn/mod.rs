@@ -34,8 +34,8 @@ use serde::{Deserialize, Serialize};
 use tokio::sync::broadcast;
 use utoipa::ToSchema;
 
-use crate::app::relay::Relay;
 use crate::app::jobs::Running;
+use crate::app::relay::Relay;
 use crate::domain::registry::Registry;
 use crate::domain::{Domain, DomainError};
 use crate::guest::builder::ProgramBuilder;

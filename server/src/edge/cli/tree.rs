@@ -12,7 +12,6 @@ use crate::app::learn::RunState;
 use crate::edge::config::Config;
 use crate::guest::builder::ProgramBuilder;
 use crate::store::users::LOCAL_USER;
-use crate::store::Store;
 
 use super::learn::{learner, pct};
 
@@ -47,9 +46,10 @@ pub fn run(args: TreeArgs) -> anyhow::Result<()> {
         .ok_or_else(|| anyhow!("name the run: pomdp-coder tree RUN_ID"))?;
     let rt = super::runtime()?;
     rt.block_on(async {
-        let store = Store::open(&args.data).await?;
-        let user = store.ensure_user(LOCAL_USER).await?;
+        // The data folder's SQLite file, or the PostgreSQL database POMDP_CODER_DATABASE_URL names.
         let config = Config::new(args.data.clone());
+        let store = config.open_store().await?;
+        let user = store.ensure_user(LOCAL_USER).await?;
         let registry = Arc::new(config.registry());
         let programs = Arc::new(ProgramBuilder::new(&config.guest())?);
         let learner = learner(store.clone(), &registry, &programs)?;

@@ -123,7 +123,14 @@ async fn work_until_idle(
                     _ = tokio::time::sleep(std::time::Duration::from_millis(200)) => {}
                 }
                 match store.work_totals().await {
-                    Ok(t) if !t.by_state.iter().any(|(s, n)| (s == "queued" || s == "running") && *n > 0) => break,
+                    Ok(t)
+                        if !t
+                            .by_state
+                            .iter()
+                            .any(|(s, n)| (s == "queued" || s == "running") && *n > 0) =>
+                    {
+                        break
+                    }
                     _ => {}
                 }
             }
