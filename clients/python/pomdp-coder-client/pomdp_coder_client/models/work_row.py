@@ -29,9 +29,8 @@ class WorkRow:
             attempt (int): Claims so far (0: never claimed).
             deaths (int): Attempts whose lease ran out: the worker died or stalled.
             domain (str):
-            experiment_id (str):
             id (str):
-            methods (str): Comma-separated method names: the cells it plays.
+            methods (str): Comma-separated method names: the cells it plays (empty for a learning run).
             position (int):
             refused (int): Writes of superseded attempts refused.
             renewals (int): Heartbeats that renewed a lease.
@@ -39,14 +38,15 @@ class WorkRow:
             state (RunState): The state of a job (a learning run, one kind's loop in it, an experiment).
             updated_at (str):
             error (None | str | Unset):
+            experiment_id (None | str | Unset): The experiment whose cells it plays, or `None` for a learning run's item.
             lease_until (None | str | Unset): When the lease runs out, on the database's clock.
+            run_id (None | str | Unset): The learning run it drives, or `None` for an experiment's cells.
             worker (None | str | Unset): Who holds the lease (or held it last).
      """
 
     attempt: int
     deaths: int
     domain: str
-    experiment_id: str
     id: str
     methods: str
     position: int
@@ -56,7 +56,9 @@ class WorkRow:
     state: RunState
     updated_at: str
     error: None | str | Unset = UNSET
+    experiment_id: None | str | Unset = UNSET
     lease_until: None | str | Unset = UNSET
+    run_id: None | str | Unset = UNSET
     worker: None | str | Unset = UNSET
     additional_properties: dict[str, Any] = _attrs_field(init=False, factory=dict)
 
@@ -70,8 +72,6 @@ class WorkRow:
         deaths = self.deaths
 
         domain = self.domain
-
-        experiment_id = self.experiment_id
 
         id = self.id
 
@@ -95,11 +95,23 @@ class WorkRow:
         else:
             error = self.error
 
+        experiment_id: None | str | Unset
+        if isinstance(self.experiment_id, Unset):
+            experiment_id = UNSET
+        else:
+            experiment_id = self.experiment_id
+
         lease_until: None | str | Unset
         if isinstance(self.lease_until, Unset):
             lease_until = UNSET
         else:
             lease_until = self.lease_until
+
+        run_id: None | str | Unset
+        if isinstance(self.run_id, Unset):
+            run_id = UNSET
+        else:
+            run_id = self.run_id
 
         worker: None | str | Unset
         if isinstance(self.worker, Unset):
@@ -114,7 +126,6 @@ class WorkRow:
             "attempt": attempt,
             "deaths": deaths,
             "domain": domain,
-            "experiment_id": experiment_id,
             "id": id,
             "methods": methods,
             "position": position,
@@ -126,8 +137,12 @@ class WorkRow:
         })
         if error is not UNSET:
             field_dict["error"] = error
+        if experiment_id is not UNSET:
+            field_dict["experiment_id"] = experiment_id
         if lease_until is not UNSET:
             field_dict["lease_until"] = lease_until
+        if run_id is not UNSET:
+            field_dict["run_id"] = run_id
         if worker is not UNSET:
             field_dict["worker"] = worker
 
@@ -143,8 +158,6 @@ class WorkRow:
         deaths = d.pop("deaths")
 
         domain = d.pop("domain")
-
-        experiment_id = d.pop("experiment_id")
 
         id = d.pop("id")
 
@@ -175,6 +188,16 @@ class WorkRow:
         error = _parse_error(d.pop("error", UNSET))
 
 
+        def _parse_experiment_id(data: object) -> None | str | Unset:
+            if data is None:
+                return data
+            if isinstance(data, Unset):
+                return data
+            return cast(None | str | Unset, data)
+
+        experiment_id = _parse_experiment_id(d.pop("experiment_id", UNSET))
+
+
         def _parse_lease_until(data: object) -> None | str | Unset:
             if data is None:
                 return data
@@ -183,6 +206,16 @@ class WorkRow:
             return cast(None | str | Unset, data)
 
         lease_until = _parse_lease_until(d.pop("lease_until", UNSET))
+
+
+        def _parse_run_id(data: object) -> None | str | Unset:
+            if data is None:
+                return data
+            if isinstance(data, Unset):
+                return data
+            return cast(None | str | Unset, data)
+
+        run_id = _parse_run_id(d.pop("run_id", UNSET))
 
 
         def _parse_worker(data: object) -> None | str | Unset:
@@ -199,7 +232,6 @@ class WorkRow:
             attempt=attempt,
             deaths=deaths,
             domain=domain,
-            experiment_id=experiment_id,
             id=id,
             methods=methods,
             position=position,
@@ -209,7 +241,9 @@ class WorkRow:
             state=state,
             updated_at=updated_at,
             error=error,
+            experiment_id=experiment_id,
             lease_until=lease_until,
+            run_id=run_id,
             worker=worker,
         )
 
