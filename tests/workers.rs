@@ -505,3 +505,94 @@ async fn a_run_created_on_one_server_is_driven_by_another_and_streams_from_the_f
     assert_eq!(shown["state"], "succeeded", "{shown}");
     drop(works);
 }
+
+/// A domain registered through one server is found by another over the same database, and by
+/// one started later, each writing its own folder from the stored files (no shared folder):
+/// the other server plans a session in it; deleted through the first, it is gone from both.
+#[tokio::test(flavor = "multi_thread")]
+#[ignore = "needs PostgreSQL: tests/on-postgres runs it"]
+async fn a_domain_registered_through_one_server_is_found_by_the_others_and_deleted_from_all() {
+    let first_config = support::config();
+    let url = postgres(&first_config);
+    let on_same_database = || {
+        let mut config = support::config();
+        config.database_url = Some(url.clone());
+        config
+    };
+    let first = TestApp::start_with(first_config).await;
+    let second = TestApp::start_with(on_same_database()).await;
+    let token = first.user("rhea").await;
+    let read = |file: &str| {
+        std::fs::read_to_string(
+            Path::new(env!("CARGO_MANIFEST_DIR"))
+                .join("../tests/domains/rover")
+                .join(file),
+        )
+        .unwrap()
+    };
+    let (status, registered) = first
+        .post(
+            &token,
+            "/v1/domains",
+            json!({"domain_toml": read("domain.toml"), "api": read("api.rs"), "oracle": read("oracle.rs")}),
+        )
+        .await;
+    assert_eq!(status, 201, "{registered}");
+    let found = until(30, "the second server to find the domain", || async {
+        let (status, shown) = second.get(&token, "/v1/domains/rover").await;
+        (status == 200).then_some(shown)
+    })
+    .await;
+    assert_eq!(found["name"], "rover");
+    // A server started after the registration writes it at its start.
+    let third = TestApp::start_with(on_same_database()).await;
+    let (status, _) = third.get(&token, "/v1/domains/rover").await;
+    assert_eq!(status, 200);
+    // The second server builds and plans in it from the stored sources.
+    let (status, session) = second
+        .post(
+            &token,
+            "/v1/sessions",
+            json!({"domain": "rover", "models": "oracle", "world": {"seed": 1}}),
+        )
+        .await;
+    assert_eq!(status, 201, "{session}");
+    let (status, plan) = second
+        .post(
+            &token,
+            &format!("/v1/sessions/{}/plan", session["id"].as_str().unwrap()),
+            json!({}),
+        )
+        .await;
+    assert_eq!(status, 200, "{plan}");
+    let (status, _) = second
+        .call(
+            "DELETE",
+            &token,
+            &format!("/v1/sessions/{}", session["id"].as_str().unwrap()),
+            None,
+        )
+        .await;
+    assert!(status.is_success(), "{status}");
+    // A second registration of the name through another server is refused.
+    let (status, again) = third
+        .post(
+            &token,
+            "/v1/domains",
+            json!({"domain_toml": read("domain.toml"), "api": read("api.rs")}),
+        )
+        .await;
+    assert_eq!(status, 409, "{again}");
+
+    let (status, _) = first
+        .call("DELETE", &token, "/v1/domains/rover", None)
+        .await;
+    assert_eq!(status, 204);
+    for server in [&second, &third] {
+        until(30, "the deletion to reach the others", || async {
+            let (status, _) = server.get(&token, "/v1/domains/rover").await;
+            (status == 404).then_some(())
+        })
+        .await;
+    }
+}

@@ -35,6 +35,10 @@ pub enum PublishError {
 
 use domain::valid_name;
 
+/// The files a registered domain is kept with (`POST /v1/domains`): what a process that lacks
+/// its folder writes back.
+pub const REGISTERED_FILES: [&str; 4] = ["domain.toml", "api.rs", "oracle.rs", "expert.rs"];
+
 impl Registry {
     pub fn new(builtin_dir: PathBuf, user_root: PathBuf) -> Registry {
         Registry {
@@ -110,6 +114,62 @@ impl Registry {
         std::fs::create_dir_all(&dir)?;
         std::fs::rename(staged, dir.join(name))?;
         Ok(())
+    }
+
+    /// Writes `user_id`'s domain `name` from its stored `files` (registered through another
+    /// server on a shared database) and publishes it, unless the user has it already (false).
+    /// Only the files a registration keeps are written, each by its own name; the folder is
+    /// read as any domain's before it is published.
+    pub fn restore(
+        &self,
+        user_id: &str,
+        name: &str,
+        files: &BTreeMap<String, String>,
+    ) -> Result<bool, PublishError> {
+        let refused = |why: String| {
+            PublishError::Io(std::io::Error::new(std::io::ErrorKind::InvalidData, why))
+        };
+        if !valid_name(name) {
+            return Err(refused(format!("`{name}` is not a domain name")));
+        }
+        if let Some(file) = files
+            .keys()
+            .find(|f| !REGISTERED_FILES.contains(&f.as_str()))
+        {
+            return Err(refused(format!(
+                "`{file}` is not a file a domain is registered with"
+            )));
+        }
+        if self.taken(user_id, name) {
+            return Ok(false);
+        }
+        let staged = self.staging_dir();
+        let written = (|| {
+            std::fs::create_dir_all(&staged)?;
+            for (file, text) in files {
+                std::fs::write(staged.join(file), text)?;
+            }
+            match Domain::load(&staged) {
+                Ok(domain) if domain.name() == name => Ok(()),
+                Ok(domain) => Err(refused(format!(
+                    "the stored `{name}` is named `{}`",
+                    domain.name()
+                ))),
+                Err(e) => Err(refused(e.to_string())),
+            }
+        })()
+        .and_then(|()| self.publish(user_id, name, &staged));
+        match written {
+            Ok(()) => Ok(true),
+            Err(PublishError::Exists(_)) => {
+                let _ = std::fs::remove_dir_all(&staged);
+                Ok(false)
+            }
+            Err(e) => {
+                let _ = std::fs::remove_dir_all(&staged);
+                Err(e)
+            }
+        }
     }
 
     /// Takes `user_id`'s domain `name` out of view in one rename (into a staging folder, whose

@@ -12,6 +12,7 @@
 //! ([`WritePool::begin_write`]).
 
 pub mod datasets;
+pub mod domains;
 pub mod experiments;
 pub mod jobs;
 pub mod learning;

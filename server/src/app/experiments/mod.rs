@@ -326,6 +326,11 @@ impl Experiments {
         &self.inner.learner
     }
 
+    /// Where this use case finds domains.
+    pub fn registry(&self) -> &Arc<Registry> {
+        &self.inner.registry
+    }
+
     /// Progress events of every experiment driven by this process (filter by id), and on a
     /// shared database of those played elsewhere once [`Experiments::relay_events`] is called.
     pub fn subscribe(&self) -> broadcast::Receiver<ExperimentEvent> {

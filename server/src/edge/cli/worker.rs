@@ -10,6 +10,7 @@ use clap::Args;
 use tokio_util::sync::CancellationToken;
 
 use super::DataDir;
+use crate::app::domains::SharedDomains;
 use crate::app::experiments::default_jobs;
 use crate::app::experiments::work::{default_worker_name, work, WorkSettings};
 use crate::edge::telemetry::init_tracing;
@@ -70,6 +71,12 @@ pub fn run(args: WorkerArgs) -> anyhow::Result<()> {
             in_drive: false,
         };
         experiments.set_work_settings(settings.clone());
+        // The domains users registered through any server, written here as they come.
+        let domains = std::sync::Arc::new(SharedDomains::new(
+            experiments.store().clone(),
+            experiments.registry().clone(),
+        ));
+        domains.follow().await?;
         tracing::info!(
             worker = %settings.worker,
             jobs = settings.jobs,

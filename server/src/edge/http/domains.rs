@@ -25,6 +25,7 @@ use crate::guest::source::reply::Change;
 use crate::logic::plan::PlannerChoice;
 use crate::logic::schema::ModelKindSchema;
 use crate::logic::settings::{Overrides, PlannerSettings};
+use crate::store::domains::DomainFiles;
 
 /// A domain as the API shows it. The list leaves out `api`, `planner_paper` and
 /// `samples_per_condition` (show the domain for them).
@@ -228,6 +229,36 @@ async fn check_builds(
     Ok(())
 }
 
+/// Keeps a checked, staged registration: its row first (the row's key holds the name against
+/// another server registering it too), then its folder here; a folder that cannot be moved
+/// into place takes its row back.
+async fn publish(
+    state: &AppState,
+    user_id: &str,
+    name: &str,
+    staged: &std::path::Path,
+    files: &[(&str, Option<&String>)],
+) -> Result<(), ApiError> {
+    let kept: DomainFiles = files
+        .iter()
+        .filter_map(|(file, text)| text.map(|t| (file.to_string(), t.clone())))
+        .collect();
+    if !state.domains.registered(user_id, name, &kept).await? {
+        return Err(ApiError::conflict(format!(
+            "a domain named `{name}` already exists"
+        )));
+    }
+    let published = state.registry.publish(user_id, name, staged);
+    if let Err(e) = published {
+        let _ = state.store.forget_domain(user_id, name).await;
+        return Err(match e {
+            PublishError::Exists(_) => ApiError::conflict(e.to_string()),
+            PublishError::Io(e) => ApiError::internal(e),
+        });
+    }
+    Ok(())
+}
+
 /// Register a domain of your own: `domain.toml`, `api.rs` and optionally `oracle.rs`, as the
 /// built-in domains have them. Both sources are untrusted code: they are validated and compiled
 /// like any model program before the domain is kept. Visible to you only.
@@ -307,15 +338,13 @@ pub async fn register(
             ),
         )
         .await?;
-        state
-            .registry
-            .publish(&user.id, &name, &staged)
-            .map_err(|e| match e {
-                PublishError::Exists(_) => ApiError::conflict(e.to_string()),
-                PublishError::Io(e) => ApiError::internal(e),
-            })
+        Ok(())
     }
     .await;
+    let outcome = match outcome {
+        Ok(()) => publish(&state, &user.id, &name, &staged, &files).await,
+        Err(e) => Err(e),
+    };
     if outcome.is_err() {
         let _ = tokio::fs::remove_dir_all(&staged).await;
     }
@@ -368,5 +397,6 @@ pub async fn delete(
             })
         })?;
     let _ = tokio::fs::remove_dir_all(withdrawn).await;
+    state.domains.deleted(&user.id, &name).await?;
     Ok(StatusCode::NO_CONTENT)
 }

@@ -36,6 +36,7 @@ use utoipa::OpenApi;
 use utoipa_axum::router::OpenApiRouter;
 use utoipa_axum::routes;
 
+use crate::app::domains::SharedDomains;
 use crate::app::experiments::work::{work, WorkSettings};
 use crate::app::experiments::Experiments;
 use crate::app::learn::{Learner, RunState};
@@ -59,6 +60,8 @@ pub struct AppState {
     pub sessions: Arc<Sessions>,
     pub learner: Learner,
     pub experiments: Experiments,
+    /// The users' domains, kept in step with the database.
+    pub domains: Arc<SharedDomains>,
     pub limits: ServiceLimits,
     pub rate_limits: Arc<auth::RateLimits>,
     /// In local mode, the user of requests that carry no token.
@@ -321,6 +324,7 @@ impl Application {
             None
         };
         let limits = config.service.clone();
+        let domains = Arc::new(SharedDomains::new(store.clone(), registry.clone()));
         Ok(Application {
             listener,
             state: AppState {
@@ -336,6 +340,7 @@ impl Application {
                 sessions,
                 learner,
                 experiments,
+                domains,
                 local_user,
             },
             works: !options.no_work,
@@ -358,6 +363,11 @@ impl Application {
     pub async fn run(self) -> anyhow::Result<()> {
         let shared = self.state.store.postgres_url().is_some();
         if shared {
+            let restored = self.state.domains.follow().await?;
+            tracing::info!(
+                restored,
+                "following the users' domains on the shared database"
+            );
             // Events of jobs other processes drive stream from here too.
             self.state.learner.relay_events();
             self.state.experiments.relay_events();
