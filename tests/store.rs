@@ -409,3 +409,144 @@ async fn a_database_migrated_by_a_newer_binary_is_refused_saying_so() {
         "{message}"
     );
 }
+
+/// Work items on both backends: a claim holds an item until its lease runs out; a lapsed lease
+/// hands the item to another worker with the next attempt, and the superseded attempt's writes
+/// (an episode, a renewal, its end) are refused and counted; an item whose lease lapsed
+/// `max_deaths` times is failed with that reason, and its experiment ends failed.
+#[tokio::test]
+async fn a_lapsed_lease_is_claimed_again_and_an_item_that_keeps_losing_it_fails() {
+    use pomdp_coder::store::work::{Fence, Lease, NewItem};
+    let (store, other) = two_pools().await;
+    let (user, _) = store.create_user("wes", false).await.unwrap();
+    let experiment = store
+        .create_experiment(NewExperiment {
+            user_id: &user.id,
+            spec: "{}",
+            proposer: "none",
+            proposer_label: "none",
+            command: "test",
+            max_active: None,
+        })
+        .await
+        .unwrap();
+    let id = experiment.id.clone();
+    let item = NewItem {
+        domain: "tiger".into(),
+        seed: 0,
+        methods: "oracle".into(),
+    };
+    store
+        .enqueue_work(&id, std::slice::from_ref(&item), false)
+        .await
+        .unwrap();
+    store
+        .set_job_state(Jobs::Experiments, &id, RunState::Running, None)
+        .await
+        .unwrap();
+    let lease = Lease {
+        seconds: 1,
+        max_deaths: 2,
+    };
+    let fence = |worker: &str, attempt: i64| Fence {
+        item: item.id(&id),
+        attempt,
+        worker: worker.to_string(),
+    };
+    let (a, _) = store.claim_work("a", lease, None).await.unwrap();
+    let a = a.expect("a claims the queued item");
+    assert_eq!((a.attempt, a.worker.as_deref()), (1, Some("a")));
+    assert!(
+        other
+            .claim_work("b", lease, None)
+            .await
+            .unwrap()
+            .0
+            .is_none(),
+        "a live lease is not claimed"
+    );
+    assert!(store.renew_lease(&fence("a", 1), 1).await.unwrap());
+
+    tokio::time::sleep(std::time::Duration::from_millis(2100)).await;
+    let (b, ended) = other.claim_work("b", lease, None).await.unwrap();
+    let b = b.expect("b claims the lapsed item");
+    assert_eq!((b.attempt, b.deaths, ended.len()), (2, 1, 0));
+    let episode = EpisodeRow {
+        experiment_id: id.clone(),
+        domain: "tiger".into(),
+        method: "oracle".into(),
+        seed: 0,
+        episode: 0,
+        world_seed: 1,
+        total_return: 1.0,
+        discounted_return: 1.0,
+        steps: 1,
+        success: true,
+        random_actions: 0,
+        models: "oracle".into(),
+        model_set_id: None,
+        llm_calls: 0,
+        tokens: 0,
+        failure: None,
+        initial_state: "0".into(),
+        trajectory: None,
+        wall_ms: 1,
+        planner_ms: 1,
+        created_at: String::new(),
+    };
+    let late = store
+        .insert_experiment_episode(&episode, Some(&fence("a", 1)))
+        .await
+        .unwrap_err();
+    assert!(matches!(late, StoreError::Superseded(_)), "{late}");
+    assert!(!store.renew_lease(&fence("a", 1), 1).await.unwrap());
+    assert!(!store
+        .finish_work(&fence("a", 1), RunState::Succeeded, None)
+        .await
+        .unwrap());
+    assert!(store
+        .experiment_episodes(&id, false)
+        .await
+        .unwrap()
+        .is_empty());
+    other
+        .insert_experiment_episode(&episode, Some(&fence("b", 2)))
+        .await
+        .unwrap();
+    let row = &store.experiment_work(&id).await.unwrap()[0];
+    assert_eq!((row.refused, row.worker.as_deref()), (2, Some("b")));
+
+    // b stalls too: the second lapse fails the item instead of handing it out again.
+    tokio::time::sleep(std::time::Duration::from_millis(2100)).await;
+    let (c, ended) = store.claim_work("c", lease, None).await.unwrap();
+    assert!(c.is_none());
+    assert_eq!(ended, vec![id.clone()]);
+    let row = &store.experiment_work(&id).await.unwrap()[0];
+    assert_eq!((row.state, row.deaths), (RunState::Failed, 2));
+    assert!(
+        row.error
+            .as_deref()
+            .unwrap()
+            .contains("lease ran out 2 times"),
+        "{row:?}"
+    );
+    let (state, error) = store
+        .finish_experiment_if_done(&id)
+        .await
+        .unwrap()
+        .expect("its last item ended");
+    assert_eq!(state, RunState::Failed);
+    assert!(error.unwrap().contains("lease ran out 2 times"));
+    // Resuming queues it again, its lapses forgotten.
+    store
+        .enqueue_work(&id, std::slice::from_ref(&item), true)
+        .await
+        .unwrap();
+    store
+        .set_job_state(Jobs::Experiments, &id, RunState::Running, None)
+        .await
+        .unwrap();
+    let (again, _) = store.claim_work("c", lease, None).await.unwrap();
+    let again = again.expect("queued again");
+    assert_eq!((again.attempt, again.deaths), (3, 0));
+}
