@@ -444,8 +444,9 @@ async fn a_lapsed_lease_is_claimed_again_and_an_item_that_keeps_losing_it_fails(
         .set_job_state(Jobs::Experiments, &id, RunState::Running, None)
         .await
         .unwrap();
+    // Long enough that a loaded machine does not let it lapse between two statements.
     let lease = Lease {
-        seconds: 1,
+        seconds: 3,
         max_deaths: 2,
     };
     let fence = |worker: &str, attempt: i64| Fence {
@@ -465,9 +466,9 @@ async fn a_lapsed_lease_is_claimed_again_and_an_item_that_keeps_losing_it_fails(
             .is_none(),
         "a live lease is not claimed"
     );
-    assert!(store.renew_lease(&fence("a", 1), 1).await.unwrap());
+    assert!(store.renew_lease(&fence("a", 1), 3).await.unwrap());
 
-    tokio::time::sleep(std::time::Duration::from_millis(2100)).await;
+    tokio::time::sleep(std::time::Duration::from_millis(3300)).await;
     let (b, ended) = other.claim_work("b", lease, None).await.unwrap();
     let b = b.expect("b claims the lapsed item");
     assert_eq!((b.attempt, b.deaths, ended.len()), (2, 1, 0));
@@ -499,7 +500,7 @@ async fn a_lapsed_lease_is_claimed_again_and_an_item_that_keeps_losing_it_fails(
         .await
         .unwrap_err();
     assert!(matches!(late, StoreError::Superseded(_)), "{late}");
-    assert!(!store.renew_lease(&fence("a", 1), 1).await.unwrap());
+    assert!(!store.renew_lease(&fence("a", 1), 3).await.unwrap());
     assert!(!store
         .finish_work(&fence("a", 1), RunState::Succeeded, None)
         .await
@@ -517,7 +518,7 @@ async fn a_lapsed_lease_is_claimed_again_and_an_item_that_keeps_losing_it_fails(
     assert_eq!((row.refused, row.worker.as_deref()), (2, Some("b")));
 
     // b stalls too: the second lapse fails the item instead of handing it out again.
-    tokio::time::sleep(std::time::Duration::from_millis(2100)).await;
+    tokio::time::sleep(std::time::Duration::from_millis(3300)).await;
     let (c, ended) = store.claim_work("c", lease, None).await.unwrap();
     assert!(c.is_none());
     assert_eq!(ended, vec![id.clone()]);
