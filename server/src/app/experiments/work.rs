@@ -233,11 +233,22 @@ pub async fn work(
     let mut playing = JoinSet::new();
     loop {
         while playing.len() < settings.jobs.max(1) && !stop.is_cancelled() {
-            let (claimed, ended) = store
+            let claim = store
                 .claim_work(&settings.worker, settings.lease(), only)
-                .await?;
+                .await;
+            let (claimed, ended) = match claim {
+                Ok(claim) => claim,
+                // Nothing playing is lost to a failed claim: only return when idle.
+                Err(e) if playing.is_empty() => return Err(e.into()),
+                Err(e) => {
+                    tracing::warn!(error = %e, "claiming work failed; trying again later");
+                    break;
+                }
+            };
             for id in ended {
-                end_if_done(x, &id).await?;
+                if let Err(e) = end_if_done(x, &id).await {
+                    tracing::warn!(experiment = %id, error = %e, "an experiment was not ended");
+                }
             }
             let Some(item) = claimed else { break };
             let fence = Fence {
@@ -251,8 +262,8 @@ pub async fn work(
                 worker = %settings.worker,
                 "claimed"
             );
-            let token = heartbeat.hold(&fence, &stop);
-            playing.spawn(play(x.clone(), item, fence, token, heartbeat.clone()));
+            let (token, held) = heartbeat.hold(&fence, &stop);
+            playing.spawn(play(x.clone(), item, fence, token, held));
         }
         if playing.is_empty() && (only.is_some() || stop.is_cancelled()) {
             return Ok(());
@@ -272,13 +283,7 @@ pub async fn work(
 
 /// Plays one claimed item (an experiment's cells, or a learning run) and reports how its
 /// attempt ended (refused when superseded).
-async fn play(
-    x: Experiments,
-    item: WorkRow,
-    fence: Fence,
-    token: CancellationToken,
-    heartbeat: Arc<Heartbeat>,
-) {
+async fn play(x: Experiments, item: WorkRow, fence: Fence, token: CancellationToken, held: Held) {
     let store = x.inner.store.clone();
     let ended = async {
         let (state, error) = match (&item.experiment_id, &item.run_id) {
@@ -321,7 +326,7 @@ async fn play(
         Ok::<(), StoreError>(())
     }
     .await;
-    heartbeat.release(&fence);
+    drop(held);
     if let Err(e) = ended {
         tracing::error!(item = %item.id, error = %e, "a work item failed to end");
     }
@@ -424,14 +429,22 @@ impl Heartbeat {
         }
     }
 
-    /// Holds `fence`'s lease until [`Heartbeat::release`]; the token stops its item (a child of
-    /// `stop`).
-    fn hold(&self, fence: &Fence, stop: &CancellationToken) -> CancellationToken {
+    /// Holds `fence`'s lease until the returned [`Held`] drops (however its task ends: done,
+    /// failed, aborted, unwound by a panic); the token stops its item (a child of `stop`).
+    fn hold(
+        self: &Arc<Self>,
+        fence: &Fence,
+        stop: &CancellationToken,
+    ) -> (CancellationToken, Held) {
         let token = stop.child_token();
         self.held
             .lock()
             .insert(fence.item.clone(), (fence.clone(), token.clone()));
-        token
+        let held = Held {
+            heartbeat: self.clone(),
+            fence: fence.clone(),
+        };
+        (token, held)
     }
 
     fn release(&self, fence: &Fence) {
@@ -439,6 +452,18 @@ impl Heartbeat {
         if held.get(&fence.item).is_some_and(|(f, _)| f == fence) {
             held.remove(&fence.item);
         }
+    }
+}
+
+/// A lease the heartbeat renews for as long as this lives.
+struct Held {
+    heartbeat: Arc<Heartbeat>,
+    fence: Fence,
+}
+
+impl Drop for Held {
+    fn drop(&mut self) {
+        self.heartbeat.release(&self.fence);
     }
 }
 
