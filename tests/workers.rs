@@ -497,7 +497,12 @@ async fn a_run_created_on_one_server_is_driven_by_another_and_streams_from_the_f
     let last: Value = serde_json::from_str(last.trim_start_matches("data: ")).unwrap();
     assert_eq!(last["event"], "run", "{text}");
     assert_eq!(last["state"], "succeeded", "{text}");
-    let item = asked.store.run_work(&id).await.unwrap().unwrap();
+    // The item ends just after the run does.
+    let item = until(30, "the run's item to end", || async {
+        let item = asked.store.run_work(&id).await.unwrap().unwrap();
+        (item.state.as_str() != "running").then_some(item)
+    })
+    .await;
     assert_eq!(item.state.as_str(), "succeeded", "{item:?}");
     assert_eq!(item.attempt, 1, "{item:?}");
     assert!(item.worker.is_some(), "{item:?}");
