@@ -142,12 +142,19 @@ impl Browser {
     }
 
     async fn find(&self, css: &str) -> Element {
-        self.until(
-            &format!("document.querySelector({css:?})"),
-            &format!("found {css}"),
-        )
-        .await;
-        self.client.find(Locator::Css(css)).await.unwrap()
+        // A live update may redraw the page between the check and the find: look again.
+        for _ in 0..50 {
+            self.until(
+                &format!("document.querySelector({css:?})"),
+                &format!("found {css}"),
+            )
+            .await;
+            match self.client.find(Locator::Css(css)).await {
+                Ok(element) => return element,
+                Err(_) => tokio::time::sleep(Duration::from_millis(100)).await,
+            }
+        }
+        panic!("{css} was found in the page but never by WebDriver");
     }
 
     /// Clicks the element `css` names, again if the page redrew it in between (live updates

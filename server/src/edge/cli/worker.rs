@@ -36,7 +36,8 @@ pub struct WorkerArgs {
     /// Milliseconds between looks for work when there was none.
     #[arg(long, default_value_t = 1000)]
     poll_ms: u64,
-    /// Exit once no cell can be claimed and none is playing here (a batch worker).
+    /// Exit once no item of any experiment or run is queued or running, here or elsewhere (a
+    /// batch worker).
     #[arg(long)]
     until_idle: bool,
 }
@@ -113,7 +114,7 @@ pub fn run(args: WorkerArgs) -> anyhow::Result<()> {
     })
 }
 
-/// Works until a look finds nothing to claim and nothing playing here.
+/// Works until a look finds no item queued or running anywhere.
 async fn work_until_idle(
     experiments: &crate::app::experiments::Experiments,
     settings: &WorkSettings,
