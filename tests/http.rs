@@ -1179,7 +1179,7 @@ async fn metrics_count_requests_by_route_and_status() {
 }
 
 /// The value of the sample `series` (a metric name with its labels, as `/metrics` writes it).
-fn metric(text: &str, series: &str) -> Option<f64> {
+pub(crate) fn metric(text: &str, series: &str) -> Option<f64> {
     text.lines()
         .find_map(|line| line.strip_prefix(series)?.strip_prefix(' '))
         .and_then(|value| value.trim().parse().ok())
@@ -1219,7 +1219,7 @@ async fn child_post(
     (status, response.json().await.unwrap_or(Value::Null))
 }
 
-async fn metrics_of(client: &reqwest::Client, base: &str) -> String {
+pub(crate) async fn metrics_of(client: &reqwest::Client, base: &str) -> String {
     let response = client.get(format!("{base}/metrics")).send().await.unwrap();
     response.text().await.unwrap()
 }

@@ -23,6 +23,33 @@ async fn two_pools() -> (Store, Store) {
     )
 }
 
+/// Episode 0 of Tiger's oracle cell, seed 0, of experiment `experiment_id`.
+fn tiger_episode(experiment_id: &str) -> EpisodeRow {
+    EpisodeRow {
+        experiment_id: experiment_id.to_string(),
+        domain: "tiger".into(),
+        method: "oracle".into(),
+        seed: 0,
+        episode: 0,
+        world_seed: -1,
+        total_return: 9.0,
+        discounted_return: 8.5,
+        steps: 2,
+        success: true,
+        random_actions: 0,
+        models: "oracle".into(),
+        model_set_id: None,
+        llm_calls: 0,
+        tokens: 0,
+        failure: None,
+        initial_state: "0".into(),
+        trajectory: None,
+        wall_ms: 1,
+        planner_ms: 1,
+        created_at: String::new(),
+    }
+}
+
 /// `2026-12-20T07:30:00.123Z`, as both backends' clocks are stored.
 fn is_timestamp(text: &str) -> bool {
     let b = text.as_bytes();
@@ -296,29 +323,7 @@ async fn writes_are_keyed_so_a_retry_never_duplicates() {
         })
         .await
         .unwrap();
-    let episode = EpisodeRow {
-        experiment_id: experiment.id.clone(),
-        domain: "tiger".into(),
-        method: "oracle".into(),
-        seed: 0,
-        episode: 0,
-        world_seed: -1,
-        total_return: 9.0,
-        discounted_return: 8.5,
-        steps: 2,
-        success: true,
-        random_actions: 0,
-        models: "oracle".into(),
-        model_set_id: None,
-        llm_calls: 0,
-        tokens: 0,
-        failure: None,
-        initial_state: "0".into(),
-        trajectory: None,
-        wall_ms: 1,
-        planner_ms: 1,
-        created_at: String::new(),
-    };
+    let episode = tiger_episode(&experiment.id);
     store
         .insert_experiment_episode(&episode, None)
         .await
@@ -472,29 +477,7 @@ async fn a_lapsed_lease_is_claimed_again_and_an_item_that_keeps_losing_it_fails(
     let (b, ended) = other.claim_work("b", lease, None).await.unwrap();
     let b = b.expect("b claims the lapsed item");
     assert_eq!((b.attempt, b.deaths, ended.len()), (2, 1, 0));
-    let episode = EpisodeRow {
-        experiment_id: id.clone(),
-        domain: "tiger".into(),
-        method: "oracle".into(),
-        seed: 0,
-        episode: 0,
-        world_seed: 1,
-        total_return: 1.0,
-        discounted_return: 1.0,
-        steps: 1,
-        success: true,
-        random_actions: 0,
-        models: "oracle".into(),
-        model_set_id: None,
-        llm_calls: 0,
-        tokens: 0,
-        failure: None,
-        initial_state: "0".into(),
-        trajectory: None,
-        wall_ms: 1,
-        planner_ms: 1,
-        created_at: String::new(),
-    };
+    let episode = tiger_episode(&id);
     let late = store
         .insert_experiment_episode(&episode, Some(&fence("a", 1)))
         .await

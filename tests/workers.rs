@@ -15,7 +15,7 @@ use pomdp_coder::store::work::WorkRow;
 use pomdp_coder::store::{Db, Store};
 use serde_json::{json, Value};
 
-use crate::http::TestApp;
+use crate::http::{metric, metrics_of, TestApp};
 use crate::support;
 
 /// The PostgreSQL database of `config`, or a failure saying how to run the test.
@@ -267,22 +267,9 @@ async fn three_workers_one_killed_one_stopped_give_the_results_of_one_process_on
     let shown = status["work"].as_array().unwrap();
     assert_eq!(shown.len(), CELLS);
     assert!(shown.iter().all(|w| w["worker"].is_string()), "{shown:?}");
-    let metrics = client
-        .get(format!("{}/metrics", app.base))
-        .send()
-        .await
-        .unwrap()
-        .text()
-        .await
-        .unwrap();
-    let figure = |name: &str| -> f64 {
-        metrics
-            .lines()
-            .find_map(|l| l.strip_prefix(&format!("{name} ")))
-            .unwrap_or_else(|| panic!("{name} in {metrics}"))
-            .parse()
-            .unwrap()
-    };
+    let metrics = metrics_of(&client, &app.base).await;
+    let figure =
+        |series: &str| metric(&metrics, series).unwrap_or_else(|| panic!("{series} in {metrics}"));
     assert!(figure("pomdp_coder_work_reclaimed") >= 2.0, "{metrics}");
     assert!(figure("pomdp_coder_work_lapsed_leases") >= 2.0, "{metrics}");
     assert!(

@@ -1,7 +1,7 @@
 //! What the use cases count for `/metrics`: session operations and the sessions live in memory,
 //! learning runs being driven, the bytes of exact answers the sessions share, and on a shared
-//! database the work items of every process (read from the store when `/metrics` is read). The telemetry edge
-//! registers these with the process's registry.
+//! database the work items of every process (read from the store when `/metrics` is read). The
+//! telemetry edge registers these with the process's registry.
 
 use std::sync::OnceLock;
 use std::time::Duration;

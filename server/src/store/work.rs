@@ -108,6 +108,19 @@ pub(crate) const HOLDS: &str = "SELECT COUNT(*) FROM work_items \
 /// Counts one refused write on item `$1`.
 pub(crate) const REFUSED: &str = "UPDATE work_items SET refused = refused + 1 WHERE id = $1";
 
+/// What queuing an item that exists already does: nothing, or with `again` (a resume) queue it
+/// again if it ended failed, cancelled or at its budget, its lapsed leases forgotten.
+fn on_conflict(now: &str, again: bool) -> String {
+    if again {
+        format!(
+            "DO UPDATE SET state = 'queued', error = NULL, deaths = 0, lease_until = NULL, \
+             updated_at = {now} WHERE work_items.state IN ('failed', 'cancelled', 'budget_exhausted')"
+        )
+    } else {
+        "DO NOTHING".to_string()
+    }
+}
+
 /// The refusal of a superseded attempt's write.
 pub(crate) fn superseded(fence: &Fence) -> StoreError {
     StoreError::Superseded(format!(
@@ -127,15 +140,7 @@ impl Store {
         again: bool,
     ) -> Result<(), StoreError> {
         on_db!(self, |pool, sql| {
-            let now = sql.now;
-            let conflict = if again {
-                format!(
-                    "DO UPDATE SET state = 'queued', error = NULL, deaths = 0, lease_until = NULL, \
-                     updated_at = {now} WHERE work_items.state IN ('failed', 'cancelled', 'budget_exhausted')"
-                )
-            } else {
-                "DO NOTHING".to_string()
-            };
+            let conflict = on_conflict(sql.now, again);
             let insert = format!(
                 "INSERT INTO work_items (id, experiment_id, position, domain, seed, methods) \
                  VALUES ($1, $2, $3, $4, $5, $6) ON CONFLICT (id) {conflict}"
@@ -166,15 +171,7 @@ impl Store {
         again: bool,
     ) -> Result<(), StoreError> {
         on_db!(self, |pool, sql| {
-            let now = sql.now;
-            let conflict = if again {
-                format!(
-                    "DO UPDATE SET state = 'queued', error = NULL, deaths = 0, lease_until = NULL, \
-                     updated_at = {now} WHERE work_items.state IN ('failed', 'cancelled', 'budget_exhausted')"
-                )
-            } else {
-                "DO NOTHING".to_string()
-            };
+            let conflict = on_conflict(sql.now, again);
             sqlx::query(&format!(
                 "INSERT INTO work_items (id, run_id, position, domain, seed, methods) \
                  VALUES ($1, $2, 0, $3, 0, '') ON CONFLICT (id) {conflict}"
@@ -342,6 +339,18 @@ impl Store {
     ) -> Result<Option<(RunState, Option<String>)>, StoreError> {
         on_db!(self, |pool, sql| {
             let now = sql.now;
+            // Most calls come while work remains (an item's end, a waiting drive's poll): say so
+            // without the write lock, which the answer below then confirms under it.
+            let (unfinished,): (i64,) = sqlx::query_as(
+                "SELECT COUNT(*) FROM work_items WHERE experiment_id = $1 \
+                 AND state IN ('queued', 'running')",
+            )
+            .bind(experiment_id)
+            .fetch_one(pool)
+            .await?;
+            if unfinished > 0 {
+                return Ok(None);
+            }
             let mut tx = pool.begin_write().await?;
             let items: Vec<WorkRow> = sqlx::query_as(
                 "SELECT * FROM work_items WHERE experiment_id = $1 ORDER BY position",

@@ -218,25 +218,16 @@ fn once<K: std::hash::Hash + Eq + Clone, T>(map: &OnceMap<K, T>, key: &K) -> Onc
     map.lock().entry(key.clone()).or_default().clone()
 }
 
+/// Drives experiment `row` (claimed by this process, stopped by `token`) here, every cell in
+/// this process.
 pub(super) async fn drive(
     x: &Experiments,
-    id: &str,
+    row: ExperimentRow,
     jobs: Option<usize>,
+    token: CancellationToken,
 ) -> Result<ExperimentStatus, ExperimentError> {
     let store = &x.inner.store;
-    let row = store
-        .experiment_any(id)
-        .await?
-        .ok_or_else(|| ExperimentError::NotFound(format!("no experiment {id}")))?;
-    if row.state.is_settled() {
-        return x.status_of(&row, true).await;
-    }
-    let claim = x
-        .inner
-        .running
-        .claim(id)
-        .ok_or_else(|| ExperimentError::Busy(id.to_string()))?;
-    let token = claim.token.clone();
+    let id = &row.id.clone();
     let _cells = LiveCellsOf {
         x,
         id: id.to_string(),
@@ -286,11 +277,7 @@ pub(super) async fn drive(
             error,
         });
     }
-    let row = store
-        .experiment_any(id)
-        .await?
-        .ok_or_else(|| ExperimentError::NotFound(format!("no experiment {id}")))?;
-    x.status_of(&row, true).await
+    x.status_of(&x.row(id).await?, true).await
 }
 
 /// Plays the cells of one claimed work item of experiment `row` on one CPU turn, every episode

@@ -365,18 +365,37 @@ impl Experiments {
 
     /// Runs (or resumes) experiment `id` to its end with up to `jobs` cells at once (its own
     /// setting when `None`). Idempotent: a finished experiment returns its status; a failed one
-    /// goes on from where it stopped.
+    /// goes on from where it stopped; one this process drives already is busy.
     pub async fn drive(
         &self,
         id: &str,
         jobs: Option<usize>,
     ) -> Result<ExperimentStatus, ExperimentError> {
+        let row = self.row(id).await?;
+        if row.state.is_settled() {
+            return self.status_of(&row, true).await;
+        }
+        let claim = self
+            .inner
+            .running
+            .claim(id)
+            .ok_or_else(|| ExperimentError::Busy(id.to_string()))?;
+        let token = claim.token.clone();
         if self.inner.store.postgres_url().is_some() {
             // On a shared database the cells are work items that any process may claim.
-            work::drive_queued(self, id, jobs).await
+            work::drive_queued(self, row, jobs, token).await
         } else {
-            driver::drive(self, id, jobs).await
+            driver::drive(self, row, jobs, token).await
         }
+    }
+
+    /// Experiment `id`, whoever owns it (what drives and workers read).
+    pub(crate) async fn row(&self, id: &str) -> Result<ExperimentRow, ExperimentError> {
+        self.inner
+            .store
+            .experiment_any(id)
+            .await?
+            .ok_or_else(|| ExperimentError::NotFound(format!("no experiment {id}")))
     }
 
     /// The status of experiment `id` of `user_id`, with every cell.

@@ -127,33 +127,19 @@ fn cells_of(item: &WorkRow) -> Result<Vec<Cell>, StoreError> {
         .collect()
 }
 
-/// Drives experiment `id` on a shared database: queues its items (again, those that ended
-/// unfinished, unless it is still running), claims them here, `jobs` at once (the
-/// experiment's own setting when `None`), when this process's settings say so, and waits until
-/// its last item has ended (here or in another process) or its owner cancels it. A finished
-/// experiment returns its status; one driven by this process already is busy.
+/// Drives experiment `row` (claimed by this process, stopped by `token`) on a shared database:
+/// queues its items (again, those that ended unfinished, unless it is still running), claims
+/// them here, `jobs` at once (the experiment's own setting when `None`), when this process's
+/// settings say so, and waits until its last item has ended (here or in another process) or
+/// its owner cancels it.
 pub(super) async fn drive_queued(
     x: &Experiments,
-    id: &str,
+    row: ExperimentRow,
     jobs: Option<usize>,
+    token: CancellationToken,
 ) -> Result<ExperimentStatus, ExperimentError> {
-    let row = x
-        .inner
-        .store
-        .experiment_any(id)
-        .await?
-        .ok_or_else(|| ExperimentError::NotFound(format!("no experiment {id}")))?;
-    if row.state.is_settled() {
-        return x.status_of(&row, true).await;
-    }
-    let claim = x
-        .inner
-        .running
-        .claim(id)
-        .ok_or_else(|| ExperimentError::Busy(id.to_string()))?;
-    let token = claim.token.clone();
     let store = &x.inner.store;
-    let id = row.id.clone();
+    let id = row.id.as_str();
     let spec = parse_spec(&row)?;
     queue(x, &row).await?;
     let settings = WorkSettings {
@@ -163,13 +149,10 @@ pub(super) async fn drive_queued(
     let start = Instant::now();
     loop {
         if settings.in_drive {
-            work(x, &settings, Some(&id), token.clone()).await?;
+            work(x, &settings, Some(id), token.clone()).await?;
         }
-        end_if_done(x, &id).await?;
-        let now = store
-            .experiment_any(&id)
-            .await?
-            .ok_or_else(|| ExperimentError::NotFound(format!("no experiment {id}")))?;
+        end_if_done(x, id).await?;
+        let now = x.row(id).await?;
         if now.state.is_terminal() || token.is_cancelled() {
             break;
         }
@@ -179,13 +162,9 @@ pub(super) async fn drive_queued(
         }
     }
     store
-        .add_experiment_wall(&id, start.elapsed().as_millis() as i64)
+        .add_experiment_wall(id, start.elapsed().as_millis() as i64)
         .await?;
-    let row = store
-        .experiment_any(&id)
-        .await?
-        .ok_or_else(|| ExperimentError::NotFound(format!("no experiment {id}")))?;
-    x.status_of(&row, true).await
+    x.status_of(&x.row(id).await?, true).await
 }
 
 /// Queues experiment `row`'s items (again, those that ended unfinished, unless it is still
@@ -277,6 +256,19 @@ pub async fn work(
             }
             _ = tokio::time::sleep(settings.poll), if !full && !stop.is_cancelled() => {}
             _ = stop.cancelled(), if !stop.is_cancelled() => {}
+        }
+    }
+}
+
+/// [`work`] on every experiment's and run's items until `stop` is cancelled, starting again
+/// after a failure (the database unreachable, say): what a worker process and a server that
+/// works run for as long as they live.
+pub async fn work_until_stopped(x: &Experiments, settings: &WorkSettings, stop: CancellationToken) {
+    tracing::info!(worker = %settings.worker, "playing queued work items");
+    while !stop.is_cancelled() {
+        if let Err(e) = work(x, settings, None, stop.clone()).await {
+            tracing::error!(error = %e, "working on queued items failed; trying again");
+            tokio::time::sleep(settings.poll).await;
         }
     }
 }
@@ -490,12 +482,7 @@ impl Experiments {
                     .into(),
             ));
         }
-        let row = self
-            .inner
-            .store
-            .experiment_any(id)
-            .await?
-            .ok_or_else(|| ExperimentError::NotFound(format!("no experiment {id}")))?;
+        let row = self.row(id).await?;
         if row.state.is_settled() {
             return Ok(());
         }

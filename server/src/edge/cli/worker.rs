@@ -12,7 +12,7 @@ use tokio_util::sync::CancellationToken;
 use super::DataDir;
 use crate::app::domains::SharedDomains;
 use crate::app::experiments::default_jobs;
-use crate::app::experiments::work::{default_worker_name, work, WorkSettings};
+use crate::app::experiments::work::{default_worker_name, work, work_until_stopped, WorkSettings};
 use crate::edge::telemetry::init_tracing;
 use crate::store::Store;
 
@@ -89,13 +89,7 @@ pub fn run(args: WorkerArgs) -> anyhow::Result<()> {
         {
             let stop = stop.clone();
             tokio::spawn(async move {
-                let mut term =
-                    tokio::signal::unix::signal(tokio::signal::unix::SignalKind::terminate())
-                        .expect("SIGTERM handler");
-                tokio::select! {
-                    _ = tokio::signal::ctrl_c() => {}
-                    _ = term.recv() => {}
-                }
+                crate::edge::http::shutdown_signal().await;
                 stop.cancel();
             });
         }
@@ -103,12 +97,7 @@ pub fn run(args: WorkerArgs) -> anyhow::Result<()> {
             // Every experiment's items, until none is left to claim.
             work_until_idle(&experiments, &settings, stop).await
         } else {
-            while !stop.is_cancelled() {
-                if let Err(e) = work(&experiments, &settings, None, stop.clone()).await {
-                    tracing::error!(error = %e, "working on queued items failed; trying again");
-                    tokio::time::sleep(settings.poll).await;
-                }
-            }
+            work_until_stopped(&experiments, &settings, stop).await;
             Ok(())
         }
     })

@@ -37,7 +37,7 @@ use utoipa_axum::router::OpenApiRouter;
 use utoipa_axum::routes;
 
 use crate::app::domains::SharedDomains;
-use crate::app::experiments::work::{work, WorkSettings};
+use crate::app::experiments::work::{work_until_stopped, WorkSettings};
 use crate::app::experiments::Experiments;
 use crate::app::learn::{Learner, RunState};
 use crate::app::sessions::Sessions;
@@ -394,17 +394,11 @@ impl Application {
         }
         let stop = tokio_util::sync::CancellationToken::new();
         let mut worker = None;
-        if self.works && self.state.store.postgres_url().is_some() {
+        if self.works && shared {
             let (experiments, stop) = (self.state.experiments.clone(), stop.clone());
             worker = Some(tokio::spawn(async move {
                 let settings = experiments.work_settings();
-                tracing::info!(worker = %settings.worker, "playing queued work items");
-                while !stop.is_cancelled() {
-                    if let Err(e) = work(&experiments, &settings, None, stop.clone()).await {
-                        tracing::error!(error = %e, "working on queued items failed; trying again");
-                        tokio::time::sleep(settings.poll).await;
-                    }
-                }
+                work_until_stopped(&experiments, &settings, stop).await;
             }));
         }
         let app = router(self.state);
@@ -421,7 +415,8 @@ impl Application {
     }
 }
 
-async fn shutdown_signal() {
+/// Ctrl-c or SIGTERM: what stops a server, and a worker.
+pub(crate) async fn shutdown_signal() {
     let ctrl_c = tokio::signal::ctrl_c();
     let mut term = tokio::signal::unix::signal(tokio::signal::unix::SignalKind::terminate())
         .expect("SIGTERM handler");
