@@ -16,7 +16,7 @@
 //! what lets a stored session resume; a command-line episode seeded `s` runs its world from `s`
 //! and its planner and filter from (s, 0, `Episode`).
 //!
-//! Blocking (it runs guests); async callers wrap it in `spawn_blocking`.
+//! Blocking (it runs guests); async callers run it on the sandbox pool (`guest::pool`).
 
 use guest_sdk::abi;
 use rand::{Rng, SeedableRng};

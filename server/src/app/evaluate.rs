@@ -2,7 +2,7 @@
 //! distribution for one condition ([`DistributionAnswer`]), typed, for the command line and the
 //! HTTP API alike.
 //!
-//! These functions are blocking (they run guests); async callers wrap them in `spawn_blocking`.
+//! These functions are blocking (they run guests); async callers run them on the sandbox pool (`guest::pool`).
 
 use guest_sdk::ModelKind;
 use serde::{Deserialize, Serialize};

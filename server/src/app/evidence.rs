@@ -4,7 +4,7 @@
 //! condition's distribution enumerated once (conditions repeat across steps and episodes). An
 //! episode that reaches a condition where some kind does not enumerate (a continuous draw) is
 //! estimated by particles instead, with its standard error, and the answer says so.
-//! Blocking (it runs guests): async callers wrap it in `spawn_blocking`.
+//! Blocking (it runs guests): async callers run it on the sandbox pool (`guest::pool`).
 
 use std::collections::HashMap;
 use std::time::Instant;

@@ -30,6 +30,7 @@ use crate::domain::Domain;
 use crate::guest::builder::ProgramBuilder;
 use crate::guest::model::SandboxModel;
 use crate::guest::modelset::ModelSetError;
+use crate::guest::pool::Interrupted;
 use crate::guest::sandbox::{GuestInstance, Program, RunFailure};
 use crate::logic::plan::{self, Belief, PlannerChoice};
 use crate::logic::seeds;
@@ -137,14 +138,19 @@ pub enum DemoError {
     /// The service could not build the programs.
     #[error("{0}")]
     Service(String),
+    /// The recording stopped before its end (its budget ran out, its caller went away).
+    #[error(transparent)]
+    Interrupted(#[from] Interrupted),
 }
 
 /// Records demonstrations of `domain`: builds its oracle (the world) and, for the `expert`
-/// policy, its `expert.rs`, then plays the episodes on the blocking pool.
+/// policy, its `expert.rs`, then plays the episodes on the sandbox pool, for the current task's
+/// user, within `budget` of wall-clock time (a request's; none for a job or a command).
 pub async fn record(
     programs: &ProgramBuilder,
     domain: Arc<Domain>,
     recording: Recording,
+    budget: Option<std::time::Duration>,
 ) -> Result<Vec<Episode>, DemoError> {
     let oracle = crate::domain::oracle::program(programs, &domain)
         .await
@@ -158,12 +164,12 @@ pub async fn record(
         Policy::Expert => Some(expert(programs, &domain).await?),
         _ => None,
     };
-    let span = tracing::Span::current();
-    tokio::task::spawn_blocking(move || {
-        span.in_scope(|| record_blocking(&domain, &oracle, expert.as_deref(), &recording))
-    })
-    .await
-    .map_err(|e| DemoError::Service(format!("the recording task failed: {e}")))?
+    programs
+        .pool
+        .run(budget, move || {
+            record_blocking(&domain, &oracle, expert.as_deref(), &recording)
+        })
+        .await?
 }
 
 /// The domain's `expert.rs`, built.

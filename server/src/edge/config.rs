@@ -1,13 +1,15 @@
 //! The service's one typed configuration: where things live and the limits on untrusted work.
 //!
 //! Every field has a default that works with no configuration on a fresh checkout; the command
-//! line and environment variables override them (see `cli`). Nothing here is secret.
+//! line and environment variables override them (see `cli`). The one secret, the metrics token,
+//! is a [`Secret`], which never prints.
 
 use crate::app::jobs::Caps;
 use crate::domain::registry::Registry;
 use crate::guest::setup::{GuestSetup, SandboxLimits};
 use crate::store::{Store, StoreError};
 use std::path::{Path, PathBuf};
+use std::time::Duration;
 
 /// What the live sessions kept in memory may hold, by default: 256 MiB.
 pub const DEFAULT_SESSION_CACHE_BYTES: usize = 256 << 20;
@@ -37,13 +39,27 @@ pub struct ServiceLimits {
     pub max_body_bytes: usize,
     /// Open sessions, learning runs and experiments going per user; more answers 429.
     pub caps: Caps,
-    /// Requests per second per user, sustained; more answers 429.
-    pub rate_per_second: u32,
-    /// Requests per user allowed in a burst above the sustained rate.
-    pub rate_burst: u32,
+    /// Requests per user and route class; more answers 429 with `Retry-After`.
+    pub rates: Rates,
     /// Bytes the live sessions kept in memory may hold (an estimate); past it the least
     /// recently used are dropped and restored from the store on their next request.
     pub session_cache_bytes: usize,
+    /// Wall-clock time one request's sandbox work may take (waiting for a worker included);
+    /// past it the request answers 422 `budget_exceeded` and stores nothing.
+    pub request_budget: Duration,
+    /// Wall-clock time any request that is not an event stream may take, its body read
+    /// included (a backstop behind the budget; a slow client is cut off at it).
+    pub request_timeout: Duration,
+    /// The same for registering a domain, which builds its library with rustc once.
+    pub registration_timeout: Duration,
+    /// Time a client has to send a request's headers.
+    pub header_read_timeout: Duration,
+    /// Connections served at once; more wait in the listener's backlog.
+    pub max_connections: usize,
+    /// Event streams one user may hold open at once; more answer 429.
+    pub max_streams_per_user: usize,
+    /// When set, `/metrics` answers only `Authorization: Bearer <this token>`.
+    pub metrics_token: Option<Secret>,
 }
 
 impl Default for ServiceLimits {
@@ -51,10 +67,93 @@ impl Default for ServiceLimits {
         ServiceLimits {
             max_body_bytes: 16 << 20,
             caps: Caps::default(),
-            rate_per_second: 2000,
-            rate_burst: 4000,
+            rates: Rates::default(),
             session_cache_bytes: DEFAULT_SESSION_CACHE_BYTES,
+            request_budget: Duration::from_secs(60),
+            request_timeout: Duration::from_secs(120),
+            registration_timeout: Duration::from_secs(300),
+            header_read_timeout: Duration::from_secs(10),
+            max_connections: 1024,
+            max_streams_per_user: 16,
+            metrics_token: None,
         }
+    }
+}
+
+/// A sustained rate of requests per second and the burst allowed above it.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Rate {
+    pub per_second: u32,
+    pub burst: u32,
+}
+
+impl Rate {
+    pub const fn new(per_second: u32, burst: u32) -> Rate {
+        Rate { per_second, burst }
+    }
+}
+
+impl std::fmt::Display for Rate {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{}/{}", self.per_second, self.burst)
+    }
+}
+
+impl std::str::FromStr for Rate {
+    type Err = String;
+
+    /// `N` (bursts of 2N) or `N/BURST`, both positive.
+    fn from_str(text: &str) -> Result<Rate, String> {
+        let number = |t: &str| {
+            t.trim()
+                .parse::<u32>()
+                .ok()
+                .filter(|n| *n > 0)
+                .ok_or_else(|| format!("`{text}` is not a rate: write N or N/BURST, both positive"))
+        };
+        match text.split_once('/') {
+            Some((rate, burst)) => Ok(Rate::new(number(rate)?, number(burst)?)),
+            None => {
+                let rate = number(text)?;
+                Ok(Rate::new(rate, rate.saturating_mul(2)))
+            }
+        }
+    }
+}
+
+/// The request rates of each route class, per user: one user's requests of a class never use
+/// up another user's, nor the same user's of another class.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Rates {
+    /// `GET`s (reading what is stored; event streams have their own cap).
+    pub read: Rate,
+    /// Creating, stepping and planning sessions.
+    pub sessions: Rate,
+    /// Requests that run untrusted code at once: submitting a program, its distribution, the
+    /// evidence, registering a domain, recording a dataset.
+    pub sandbox: Rate,
+    /// Every other write (creating runs and experiments, cancelling, deleting).
+    pub write: Rate,
+}
+
+impl Default for Rates {
+    fn default() -> Rates {
+        Rates {
+            read: Rate::new(500, 1000),
+            sessions: Rate::new(1000, 2000),
+            sandbox: Rate::new(20, 40),
+            write: Rate::new(100, 200),
+        }
+    }
+}
+
+/// A secret from the configuration: never printed, not even by `Debug`.
+#[derive(Clone, PartialEq, Eq)]
+pub struct Secret(pub String);
+
+impl std::fmt::Debug for Secret {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str("Secret(<hidden>)")
     }
 }
 

@@ -10,6 +10,7 @@ use std::sync::OnceLock;
 use prometheus_client::encoding::EncodeLabelSet;
 use prometheus_client::metrics::counter::Counter;
 use prometheus_client::metrics::family::Family;
+use prometheus_client::metrics::gauge::Gauge;
 use prometheus_client::metrics::histogram::{exponential_buckets, Histogram};
 use prometheus_client::registry::Registry;
 
@@ -51,6 +52,10 @@ pub struct Metrics {
     registry: Registry,
     pub requests: Family<RequestLabels, Counter>,
     pub request_seconds: Family<RouteLabels, Histogram, fn() -> Histogram>,
+    /// Connections open now.
+    pub connections: Gauge,
+    /// Event streams open now.
+    pub event_streams: Gauge,
 }
 
 impl Metrics {
@@ -145,10 +150,40 @@ impl Metrics {
             "LLM requests out now, each holding one of the LLM_MAX_CONCURRENT slots",
             crate::llm::client::in_flight_gauge().clone(),
         );
+        let connections = Gauge::default();
+        registry.register(
+            "http_connections",
+            "HTTP connections open now",
+            connections.clone(),
+        );
+        let event_streams = Gauge::default();
+        registry.register(
+            "event_streams",
+            "Server-sent event streams open now",
+            event_streams.clone(),
+        );
+        let pool = crate::guest::pool::pool_metrics();
+        registry.register(
+            "sandbox_work_running",
+            "Units of sandbox work started on the pool and not ended (some may be waiting for their next turn)",
+            pool.running.clone(),
+        );
+        registry.register(
+            "sandbox_work_waiting",
+            "Units of sandbox work waiting for a worker",
+            pool.waiting.clone(),
+        );
+        registry.register(
+            "sandbox_work_stopped",
+            "Units of sandbox work stopped before their end, by reason (budget, cancelled)",
+            pool.stopped.clone(),
+        );
         Metrics {
             registry,
             requests,
             request_seconds,
+            connections,
+            event_streams,
         }
     }
 

@@ -23,6 +23,7 @@ use prometheus_client::metrics::histogram::{exponential_buckets, Histogram};
 use serde::Serialize;
 
 use crate::guest::compile::{BuildFailure, CompileError, Compiler};
+use crate::guest::pool::SandboxPool;
 use crate::guest::sandbox::{Program, RunFailure, Sandbox};
 use crate::guest::setup::{DomainApi, GuestSetup};
 
@@ -56,11 +57,13 @@ pub enum Outcome {
     BadInput,
     BadModule,
     Unsupported,
+    /// Never stored: work stopped by its budget or its caller (see `guest::pool`).
+    Interrupted,
 }
 
 impl Outcome {
     /// Every outcome, in the order above.
-    pub const ALL: [Outcome; 16] = [
+    pub const ALL: [Outcome; 17] = [
         Outcome::Ok,
         Outcome::NoCode,
         Outcome::WrongFunction,
@@ -77,6 +80,7 @@ impl Outcome {
         Outcome::BadInput,
         Outcome::BadModule,
         Outcome::Unsupported,
+        Outcome::Interrupted,
     ];
 
     /// The stable name (`ok`, `compile_error`, ...).
@@ -98,6 +102,7 @@ impl Outcome {
             Outcome::BadInput => "bad_input",
             Outcome::BadModule => "bad_module",
             Outcome::Unsupported => "unsupported",
+            Outcome::Interrupted => "interrupted",
         }
     }
 
@@ -182,6 +187,8 @@ pub fn build_metrics() -> &'static BuildMetrics {
 pub struct ProgramBuilder {
     pub compiler: Compiler,
     pub sandbox: Sandbox,
+    /// The pool every guest call for a request or a job runs on.
+    pub pool: SandboxPool,
     artifacts: PathBuf,
     loaded: Mutex<HashMap<String, Arc<Program>>>,
 }
@@ -193,6 +200,7 @@ impl ProgramBuilder {
         Ok(ProgramBuilder {
             compiler: Compiler::new(setup),
             sandbox: Sandbox::new(&setup.limits)?,
+            pool: SandboxPool::new(setup.limits.sandbox_workers, setup.limits.sandbox_slice),
             artifacts,
             loaded: Mutex::new(HashMap::new()),
         })
@@ -411,6 +419,7 @@ mod tests {
             RunFailure::BadInput(String::new()).outcome(),
             RunFailure::BadModule(String::new()).outcome(),
             RunFailure::Unsupported(String::new()).outcome(),
+            RunFailure::Interrupted(String::new()).outcome(),
             BuildFailure::Rejected { rejections: vec![] }.outcome(),
             BuildFailure::CompileError {
                 diagnostics: String::new(),

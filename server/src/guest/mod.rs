@@ -4,7 +4,8 @@
 //! and validates it against the allow-lists; `compile` turns it into wasm with rustc against the
 //! prebuilt SDK and domain libraries; `sandbox` runs it under wasmtime; `builder` is the one way
 //! to go from source to a loaded program through the artifact cache; `modelset` combines
-//! per-kind sources into one program; `model` is a loaded program seen as the planner's model.
+//! per-kind sources into one program; `model` is a loaded program seen as the planner's model; `pool` is the one bounded, fair
+//! pool every guest call for a request or a job runs on.
 //! It imports only the pure core (`logic`).
 
 pub mod builder;
@@ -12,6 +13,7 @@ pub mod compile;
 pub mod model;
 pub mod modelset;
 pub mod outcomes;
+pub mod pool;
 pub mod sandbox;
 pub mod setup;
 pub mod source;

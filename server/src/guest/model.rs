@@ -7,7 +7,7 @@
 //! every model of the same program, as planning sessions of one model set do), so the planners
 //! and the filter ask the guest again only where a model is stochastic and not enumerable.
 //!
-//! Blocking (it runs guests); async callers wrap it in `spawn_blocking`.
+//! Blocking (it runs guests); async callers run it on the sandbox pool (`guest::pool`).
 
 use std::sync::Arc;
 
@@ -114,6 +114,13 @@ pub trait ProgramCalls {
     fn shared_answers(&self) -> &SharedAnswers;
 }
 
+/// Every question a planner or a filter asks a model is a checkpoint of the work it runs in
+/// (`guest::pool`), answered from the shared answers or not: a long plan yields and stops as a
+/// long guest call does.
+fn pass() -> Result<(), RunFailure> {
+    crate::guest::pool::checkpoint().map_err(|why| RunFailure::Interrupted(why.to_string()))
+}
+
 impl<P: ProgramCalls> Model for P {
     type Error = RunFailure;
 
@@ -122,10 +129,12 @@ impl<P: ProgramCalls> Model for P {
     }
 
     fn sample_initial(&mut self) -> Result<Vec<u8>, RunFailure> {
+        pass()?;
         self.call(ModelKind::Initial, &[])
     }
 
     fn sample_transition(&mut self, state: &[u8], action: &[u8]) -> Result<Vec<u8>, RunFailure> {
+        pass()?;
         self.call(ModelKind::Transition, &[state, action].concat())
     }
 
@@ -134,6 +143,7 @@ impl<P: ProgramCalls> Model for P {
         next_state: &[u8],
         action: &[u8],
     ) -> Result<Vec<u8>, RunFailure> {
+        pass()?;
         self.call(ModelKind::Observation, &[next_state, action].concat())
     }
 
@@ -143,6 +153,7 @@ impl<P: ProgramCalls> Model for P {
         action: &[u8],
         observation: &[u8],
     ) -> Result<Option<f64>, RunFailure> {
+        pass()?;
         let answers = self.shared_answers().current();
         answers.observation_probability(next_state, action, observation, || {
             self.enumerate(ModelKind::Observation, &[next_state, action].concat())
@@ -155,6 +166,7 @@ impl<P: ProgramCalls> Model for P {
         action: &[u8],
         next_state: &[u8],
     ) -> Result<(f64, bool), RunFailure> {
+        pass()?;
         let wire = self.call(ModelKind::Reward, &[state, action, next_state].concat())?;
         guest_sdk::wire::decode(&wire).map_err(|e| RunFailure::BadOutput(format!("reward: {e}")))
     }
@@ -164,6 +176,7 @@ impl<P: ProgramCalls> Model for P {
         state: &[u8],
         action: &[u8],
     ) -> Result<Option<Outcomes<Vec<u8>>>, RunFailure> {
+        pass()?;
         let answers = self.shared_answers().current();
         answers.transition_of(state, action, || {
             self.enumerate(ModelKind::Transition, &[state, action].concat())
@@ -175,6 +188,7 @@ impl<P: ProgramCalls> Model for P {
         next_state: &[u8],
         action: &[u8],
     ) -> Result<Option<Outcomes<Vec<u8>>>, RunFailure> {
+        pass()?;
         let answers = self.shared_answers().current();
         answers.observation_of(next_state, action, || {
             self.enumerate(ModelKind::Observation, &[next_state, action].concat())
@@ -187,6 +201,7 @@ impl<P: ProgramCalls> Model for P {
         action: &[u8],
         next_state: &[u8],
     ) -> Result<Option<Outcomes<(f64, bool)>>, RunFailure> {
+        pass()?;
         // The planners keep reward answers (as splits by done flag) in the answers themselves,
         // so a model asked directly enumerates.
         let condition = [state, action, next_state].concat();

@@ -31,6 +31,13 @@ pub struct SandboxLimits {
     pub call_timeout: Duration,
     /// Most choice sequences explored when enumerating one condition exactly.
     pub enumeration_paths: usize,
+    /// Workers of the one pool all sandbox work runs on (`guest::pool`): the cores by default.
+    pub sandbox_workers: usize,
+    /// How long a unit of sandbox work keeps its worker while others wait for one.
+    pub sandbox_slice: Duration,
+    /// Bytes of distinct outcomes one distribution, coverage check or belief may keep from a
+    /// guest; past it the answer is an error that names this budget.
+    pub outcome_bytes: usize,
 }
 
 impl Default for SandboxLimits {
@@ -47,6 +54,9 @@ impl Default for SandboxLimits {
             fuel_per_call: 50_000_000,
             call_timeout: Duration::from_secs(2),
             enumeration_paths: 4096,
+            sandbox_workers: crate::guest::pool::SandboxPool::default_workers(),
+            sandbox_slice: crate::guest::pool::DEFAULT_SLICE,
+            outcome_bytes: 64 << 20,
         }
     }
 }

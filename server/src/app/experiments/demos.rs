@@ -71,7 +71,7 @@ impl Experiments {
         let id = match found {
             Some(d) => d.id,
             None => {
-                let episodes = demos::record(&self.inner.programs, domain.clone(), recording)
+                let episodes = demos::record(&self.inner.programs, domain.clone(), recording, None)
                     .await
                     .map_err(|e| format!("recording demonstrations of `{name}`: {e}"))?;
                 store

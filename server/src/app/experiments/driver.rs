@@ -574,7 +574,8 @@ impl<'a> Drive<'a> {
     /// The world's first state, for an episode that left no trajectory.
     async fn initial_state(&self, dc: &DomainCtx, ws: u64) -> Result<serde_json::Value, Stop> {
         let oracle = dc.oracle.clone();
-        tokio::task::spawn_blocking(move || SeededWorld::start(&oracle, ws)?.state_json())
+        let pool = &self.x.inner.programs.pool;
+        pool.run(None, move || SeededWorld::start(&oracle, ws)?.state_json())
             .await
             .map_err(|e| Stop::Service(ExperimentError::Service(e.to_string())))?
             .map_err(|f| Stop::Failed(format!("the world failed while running: {f}")))
@@ -717,7 +718,8 @@ impl<'a> Drive<'a> {
         ws: u64,
     ) -> Result<Result<Timed, RunFailure>, Stop> {
         let (domain, world, settings) = (dc.domain.clone(), dc.oracle.clone(), dc.settings);
-        tokio::task::spawn_blocking(move || {
+        let pool = &self.x.inner.programs.pool;
+        pool.run(None, move || {
             let start = Instant::now();
             let mut planner = Duration::ZERO;
             // The episode reseeds the model before every draw.

@@ -52,7 +52,8 @@ impl Turn {
         handle: &tokio::runtime::Handle,
         future: F,
     ) -> F::Output {
-        handle.block_on(self.off(future))
+        // The sandbox pool's worker goes back too: waiting holds no core.
+        crate::guest::pool::without_worker(|| handle.block_on(self.off(future)))
     }
 }
 

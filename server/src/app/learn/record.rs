@@ -73,7 +73,7 @@ impl Learner {
             record.episodes.unwrap_or(demos::EPISODES),
             record.seed.unwrap_or(0),
         )?;
-        let episodes = demos::record(&self.inner.programs, domain.clone(), recording).await?;
+        let episodes = demos::record(&self.inner.programs, domain.clone(), recording, None).await?;
         let name = format!(
             "{} demonstrations recorded by the {} policy (seed {}) for a learning run",
             recording.episodes,

@@ -235,7 +235,7 @@ async fn drive_registered(
         .map_err(|e| Stop::Service(LearnError::Service(e.to_string())))?;
     let wire = if settings.from_episodes_seen() {
         let stored = store.observed_episodes(&run.dataset_id).await?;
-        let (steps, episodes) = encoded(run, &codec, stored, observed::encode).await?;
+        let (steps, episodes) = encoded(&inner.programs.pool, run, &codec, stored, observed::encode).await?;
         Loaded::Seen(Arc::new(Data::Seen(SeenData {
             steps,
             episodes,
@@ -246,7 +246,7 @@ async fn drive_registered(
         })))
     } else {
         let stored = store.episodes(&run.dataset_id).await?;
-        let (wire, episodes) = encoded(run, &codec, stored, dataset::encode).await?;
+        let (wire, episodes) = encoded(&inner.programs.pool, run, &codec, stored, dataset::encode).await?;
         Loaded::Full(wire, episodes)
     };
     let proposer = proposer(learner, run, &settings).await?;
@@ -425,6 +425,7 @@ type Encode<T, W> =
 /// The run's data: the first `run.episodes` of the dataset's `stored` episodes (as they were at
 /// the run's creation), encoded in the domain's codec off the executor, with the episodes.
 async fn encoded<T: Send + 'static, W: Send + 'static>(
+    pool: &crate::guest::pool::SandboxPool,
     run: &RunRow,
     codec: &Arc<Program>,
     mut stored: Vec<Vec<T>>,
@@ -440,7 +441,7 @@ async fn encoded<T: Send + 'static, W: Send + 'static>(
     }
     stored.truncate(run.episodes as usize);
     let codec = codec.clone();
-    tokio::task::spawn_blocking(move || {
+    pool.run(None, move || {
         let mut instance = codec.instantiate(0).map_err(|e| e.to_string())?;
         encode(&mut instance, &stored, &[])
             .map(|wire| (wire, stored))

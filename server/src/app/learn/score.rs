@@ -3,8 +3,8 @@
 //! candidate (the four functions, learned from episodes without states) is scored by its
 //! evidence instead: its reward is the geometric mean of the steps' predictive probabilities
 //! (in [0, 1], like coverage), the held-out log-evidence breaks ties, and its counterexamples
-//! are the training steps it explains worst. Blocking (it runs guests): the runner calls it in
-//! `spawn_blocking`.
+//! are the training steps it explains worst. Blocking (it runs guests): the runner calls it on the
+//! sandbox pool (`guest::pool`).
 
 use std::collections::HashMap;
 

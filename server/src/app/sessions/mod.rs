@@ -27,6 +27,7 @@ use crate::domain::registry::Registry;
 use crate::domain::Domain;
 use crate::guest::builder::ProgramBuilder;
 use crate::guest::modelset::ModelSetError;
+use crate::guest::pool::Interrupted;
 use crate::guest::sandbox::{Program, RunFailure};
 use crate::logic::plan::SharedAnswers;
 use crate::logic::settings::{EpisodeSettings, SettingError};
@@ -68,6 +69,10 @@ pub enum SessionError {
     Store(#[from] StoreError),
     #[error("the session's worker failed: {0}")]
     Internal(String),
+    /// The operation's sandbox work stopped before its end (its budget ran out, its caller
+    /// went away); nothing of it was stored.
+    #[error(transparent)]
+    Interrupted(#[from] Interrupted),
 }
 
 impl From<RunFailure> for SessionError {
@@ -137,6 +142,8 @@ pub struct Sessions {
     registry: Arc<Registry>,
     live: Mutex<LiveCache>,
     cache_budget: usize,
+    /// The wall-clock budget of one request's sandbox work.
+    budget: Option<std::time::Duration>,
     /// The shared answers of each model-set program some live session uses. The weak
     /// program keeps its allocation, so an address is never reused while its entry exists.
     answers: Mutex<Vec<(Weak<Program>, Weak<SharedAnswers>)>>,
@@ -146,12 +153,14 @@ pub struct Sessions {
 impl Sessions {
     /// The sessions over the store and programs, finding domains in `registry`, the live ones
     /// kept in memory within `cache_bytes` (an estimate; past it the least recently used are
-    /// dropped and restored from the store when next asked).
+    /// dropped and restored from the store when next asked), each request's sandbox work
+    /// within `budget` of wall-clock time.
     pub fn new(
         store: Store,
         programs: Arc<ProgramBuilder>,
         registry: Arc<Registry>,
         cache_bytes: usize,
+        budget: Option<std::time::Duration>,
     ) -> Sessions {
         Sessions {
             store,
@@ -159,9 +168,20 @@ impl Sessions {
             registry,
             live: Mutex::new(LiveCache::default()),
             cache_budget: cache_bytes,
+            budget,
             answers: Mutex::new(Vec::new()),
             clock: Default::default(),
         }
+    }
+
+    /// Runs `user_id`'s blocking work (guest calls) on the sandbox pool, within the request's
+    /// budget.
+    async fn run<T: Send + 'static>(
+        &self,
+        user_id: &str,
+        f: impl FnOnce() -> T + Send + 'static,
+    ) -> Result<T, SessionError> {
+        Ok(self.programs.pool.run_for(user_id, self.budget, f).await?)
     }
 
     /// The answers shared by every live session of `program` (made on first use).
@@ -246,30 +266,32 @@ impl Sessions {
         let world_seed = request.world.as_ref().map(|w| w.seed);
         let owner = user_id.to_string();
         let models_name = request.models.clone();
-        let (live, row) = run_blocking(move || {
-            let _timed = Timed::start("create");
-            Live::create(
-                id,
-                owner,
-                domain,
-                spec,
-                seed,
-                world_seed,
-                models_name,
-                &models,
-                answers,
-                world.as_deref(),
-            )
-        })
-        .await??;
+        let (live, row) = self
+            .run(user_id, move || {
+                let _timed = Timed::start("create");
+                Live::create(
+                    id,
+                    owner,
+                    domain,
+                    spec,
+                    seed,
+                    world_seed,
+                    models_name,
+                    &models,
+                    answers,
+                    world.as_deref(),
+                )
+            })
+            .await??;
         let stored = self.store.insert_session(&row, cap).await?;
         let mut live = live;
         live.set_row(stored);
-        let view = run_blocking(move || {
-            let view = live.view_without_history();
-            (live, view)
-        })
-        .await?;
+        let view = self
+            .run(user_id, move || {
+                let view = live.view_without_history();
+                (live, view)
+            })
+            .await?;
         let (live, view) = view;
         self.insert_live(live);
         view
@@ -366,14 +388,15 @@ impl Sessions {
             Some(live) if live.steps() >= stored_steps => live,
             _ => self.restore(user_id, id).await?,
         };
-        let (live, result, bytes) = run_blocking(move || {
-            let _timed = Timed::start(operation);
-            let mut live = live;
-            let result = f(&mut live);
-            let bytes = live.estimated_bytes();
-            (live, result, bytes)
-        })
-        .await?;
+        let (live, result, bytes) = self
+            .run(user_id, move || {
+                let _timed = Timed::start(operation);
+                let mut live = live;
+                let result = f(&mut live);
+                let bytes = live.estimated_bytes();
+                (live, result, bytes)
+            })
+            .await?;
         // On failure the live session is dropped: the next request restores it from the store.
         let (value, persist) = match result {
             Ok(ok) => ok,
@@ -430,7 +453,7 @@ impl Sessions {
             Some(_) => Some(self.models(user_id, &domain, "oracle").await?),
             None => None,
         };
-        run_blocking(move || {
+        self.run(user_id, move || {
             let _timed = Timed::start("restore");
             Live::restore(row, spec, steps, domain, &models, answers, world.as_deref())
         })
@@ -593,16 +616,6 @@ impl Drop for Timed {
     fn drop(&mut self) {
         crate::app::metrics::metrics().session_operation(self.operation, self.start.elapsed());
     }
-}
-
-/// Runs blocking work (guest calls) on tokio's blocking pool, carrying the current span.
-pub async fn run_blocking<T: Send + 'static>(
-    f: impl FnOnce() -> T + Send + 'static,
-) -> Result<T, SessionError> {
-    let span = tracing::Span::current();
-    tokio::task::spawn_blocking(move || span.in_scope(f))
-        .await
-        .map_err(|e| SessionError::Internal(e.to_string()))
 }
 
 #[cfg(test)]

@@ -63,6 +63,7 @@ pub fn run(args: DemosArgs) -> anyhow::Result<()> {
         &s.programs,
         s.domain.clone(),
         recording,
+        None,
     ))?;
     let mut text = String::new();
     for episode in &recorded {

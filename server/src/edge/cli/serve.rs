@@ -3,7 +3,9 @@
 use clap::Args;
 
 use super::*;
+use crate::edge::config::{Rate, Rates, Secret};
 use crate::edge::telemetry::init_tracing;
+use std::time::Duration;
 
 /// Start the HTTP service.
 #[derive(Args)]
@@ -29,12 +31,48 @@ pub struct ServeArgs {
     /// Experiments queued or running per user.
     #[arg(long, env = "POMDP_CODER_MAX_EXPERIMENTS", default_value_t = ServiceLimits::default().caps.experiments)]
     pub max_experiments: usize,
-    /// Requests per second per user (sustained).
-    #[arg(long, env = "POMDP_CODER_RATE", default_value_t = ServiceLimits::default().rate_per_second)]
-    pub rate: u32,
-    /// Requests per user allowed in a burst.
-    #[arg(long, env = "POMDP_CODER_RATE_BURST", default_value_t = ServiceLimits::default().rate_burst)]
-    pub rate_burst: u32,
+    /// Reads (`GET`s) per second per user: `N` (bursts of 2N) or `N/BURST`.
+    #[arg(long, env = "POMDP_CODER_RATE_READ", default_value_t = Rates::default().read)]
+    pub rate_read: Rate,
+    /// Session creates, plans and steps per second per user.
+    #[arg(long, env = "POMDP_CODER_RATE_SESSIONS", default_value_t = Rates::default().sessions)]
+    pub rate_sessions: Rate,
+    /// Requests that run untrusted code at once (programs, distributions, evidence, domain
+    /// registrations, datasets) per second per user.
+    #[arg(long, env = "POMDP_CODER_RATE_SANDBOX", default_value_t = Rates::default().sandbox)]
+    pub rate_sandbox: Rate,
+    /// Every other write per second per user.
+    #[arg(long, env = "POMDP_CODER_RATE_WRITE", default_value_t = Rates::default().write)]
+    pub rate_write: Rate,
+    /// Refused: the rate is per route class now (`--rate-read`, `--rate-sessions`,
+    /// `--rate-sandbox`, `--rate-write`).
+    #[arg(long, hide = true)]
+    pub rate: Option<String>,
+    /// Refused, as `--rate`.
+    #[arg(long, hide = true)]
+    pub rate_burst: Option<String>,
+    /// Seconds of wall-clock time one request's sandbox work may take (waiting for a worker
+    /// included); past it the request answers 422 `budget_exceeded` and stores nothing.
+    #[arg(long, env = "POMDP_CODER_REQUEST_BUDGET", default_value_t = ServiceLimits::default().request_budget.as_secs())]
+    pub request_budget: u64,
+    /// Seconds any request but an event stream may take, its body included.
+    #[arg(long, env = "POMDP_CODER_REQUEST_TIMEOUT", default_value_t = ServiceLimits::default().request_timeout.as_secs())]
+    pub request_timeout: u64,
+    /// Seconds a client has to send a request's headers.
+    #[arg(long, env = "POMDP_CODER_HEADER_TIMEOUT", default_value_t = ServiceLimits::default().header_read_timeout.as_secs())]
+    pub header_timeout: u64,
+    /// Connections served at once.
+    #[arg(long, env = "POMDP_CODER_MAX_CONNECTIONS", default_value_t = ServiceLimits::default().max_connections)]
+    pub max_connections: usize,
+    /// Event streams one user may hold open at once.
+    #[arg(long, env = "POMDP_CODER_MAX_STREAMS", default_value_t = ServiceLimits::default().max_streams_per_user)]
+    pub max_streams: usize,
+    /// Workers of the sandbox pool every guest call runs on (default: the cores).
+    #[arg(long, env = "POMDP_CODER_SANDBOX_WORKERS")]
+    pub sandbox_workers: Option<usize>,
+    /// A token `/metrics` requires (`Authorization: Bearer <token>`); without one it is open.
+    #[arg(long, env = "POMDP_CODER_METRICS_TOKEN", hide_env_values = true)]
+    pub metrics_token: Option<String>,
     /// MiB the live sessions kept in memory may hold (least recently used dropped past it).
     #[arg(long, env = "POMDP_CODER_SESSION_CACHE_MIB", default_value_t = ServiceLimits::default().session_cache_bytes >> 20)]
     pub session_cache_mib: usize,
@@ -54,13 +92,38 @@ pub fn run(args: ServeArgs) -> anyhow::Result<()> {
         max_sessions,
         max_runs,
         max_experiments,
+        rate_read,
+        rate_sessions,
+        rate_sandbox,
+        rate_write,
         rate,
         rate_burst,
+        request_budget,
+        request_timeout,
+        header_timeout,
+        max_connections,
+        max_streams,
+        sandbox_workers,
+        metrics_token,
         session_cache_mib,
         no_work,
     } = args;
+    if rate.is_some() || rate_burst.is_some() {
+        anyhow::bail!(
+            "--rate and --rate-burst are gone: rates are per user and route class now, \
+             --rate-read, --rate-sessions, --rate-sandbox and --rate-write, each N or N/BURST"
+        );
+    }
     init_tracing();
     let mut config = dir.config();
+    if let Some(workers) = sandbox_workers {
+        anyhow::ensure!(workers > 0, "--sandbox-workers must be at least 1");
+        config.limits.sandbox_workers = workers;
+    }
+    let seconds = |name: &str, s: u64| -> anyhow::Result<Duration> {
+        anyhow::ensure!(s > 0, "--{name} must be at least 1 second");
+        Ok(Duration::from_secs(s))
+    };
     config.service = ServiceLimits {
         max_body_bytes,
         caps: Caps {
@@ -68,9 +131,20 @@ pub fn run(args: ServeArgs) -> anyhow::Result<()> {
             runs: max_runs,
             experiments: max_experiments,
         },
-        rate_per_second: rate,
-        rate_burst,
+        rates: Rates {
+            read: rate_read,
+            sessions: rate_sessions,
+            sandbox: rate_sandbox,
+            write: rate_write,
+        },
         session_cache_bytes: session_cache_mib << 20,
+        request_budget: seconds("request-budget", request_budget)?,
+        request_timeout: seconds("request-timeout", request_timeout)?,
+        header_read_timeout: seconds("header-timeout", header_timeout)?,
+        max_connections: max_connections.max(1),
+        max_streams_per_user: max_streams.max(1),
+        metrics_token: metrics_token.filter(|t| !t.is_empty()).map(Secret),
+        ..ServiceLimits::default()
     };
     runtime()?.block_on(async {
         let options = crate::edge::http::Options {

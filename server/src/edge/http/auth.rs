@@ -1,42 +1,120 @@
 //! Who is calling: the [`Caller`] extractor reads `Authorization: Bearer <token>`, finds the
-//! token's user (only hashes are stored) and applies that user's rate limit. In local mode
-//! (`serve --local`, loopback only) a request without a token is the local user's.
+//! token's user (only hashes are stored) and applies that user's rate limit for the route's
+//! class ([`RouteClass`]). In local mode (`serve --local`, loopback only) a request without a
+//! token is the local user's.
 
 use std::num::NonZeroU32;
+use std::time::Duration;
 
-use axum::extract::FromRequestParts;
+use axum::extract::{FromRequestParts, MatchedPath};
 use axum::http::request::Parts;
+use axum::http::Method;
+use governor::clock::{Clock, DefaultClock};
 use governor::{DefaultKeyedRateLimiter, Quota, RateLimiter};
 
 use super::error::ApiError;
 use super::AppState;
+use crate::edge::config::{Rate, Rates};
 use crate::store::users::User;
 
 /// The authenticated user of a request.
 pub struct Caller(pub User);
 
-/// Per-user request rates.
-pub struct RateLimits {
-    limiter: DefaultKeyedRateLimiter<String>,
+/// What a route costs, for its rate limit: each class has its own bucket per user.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum RouteClass {
+    Read,
+    Sessions,
+    Sandbox,
+    Write,
 }
 
-impl RateLimits {
-    /// `per_second` sustained, bursts of `burst`.
-    pub fn new(per_second: u32, burst: u32) -> RateLimits {
-        let quota = Quota::per_second(NonZeroU32::new(per_second.max(1)).expect("positive"))
-            .allow_burst(NonZeroU32::new(burst.max(1)).expect("positive"));
-        RateLimits {
-            limiter: RateLimiter::keyed(quota),
+impl RouteClass {
+    /// The class of `method` on the matched `route`.
+    pub fn of(method: &Method, route: &str) -> RouteClass {
+        const SANDBOX: [&str; 5] = [
+            "/v1/programs",
+            "/v1/programs/{id}/distribution",
+            "/v1/programs/evidence",
+            "/v1/domains",
+            "/v1/datasets",
+        ];
+        if method == Method::GET || method == Method::HEAD {
+            RouteClass::Read
+        } else if route.starts_with("/v1/sessions") {
+            RouteClass::Sessions
+        } else if method == Method::POST && SANDBOX.contains(&route) {
+            RouteClass::Sandbox
+        } else {
+            RouteClass::Write
         }
     }
 
-    fn check(&self, user_id: &str) -> Result<(), ApiError> {
-        self.limiter.check_key(&user_id.to_string()).map_err(|_| {
-            ApiError::too_many(
-                "rate_limited",
-                "too many requests from this user; slow down and retry",
-            )
-        })
+    fn name(self) -> &'static str {
+        match self {
+            RouteClass::Read => "read",
+            RouteClass::Sessions => "sessions",
+            RouteClass::Sandbox => "sandbox",
+            RouteClass::Write => "write",
+        }
+    }
+}
+
+/// Per-user request rates, one token bucket per user and route class.
+pub struct RateLimits {
+    read: DefaultKeyedRateLimiter<String>,
+    sessions: DefaultKeyedRateLimiter<String>,
+    sandbox: DefaultKeyedRateLimiter<String>,
+    write: DefaultKeyedRateLimiter<String>,
+}
+
+fn limiter(rate: Rate) -> DefaultKeyedRateLimiter<String> {
+    let quota = Quota::per_second(NonZeroU32::new(rate.per_second.max(1)).expect("positive"))
+        .allow_burst(NonZeroU32::new(rate.burst.max(1)).expect("positive"));
+    RateLimiter::keyed(quota)
+}
+
+impl RateLimits {
+    pub fn new(rates: &Rates) -> RateLimits {
+        RateLimits {
+            read: limiter(rates.read),
+            sessions: limiter(rates.sessions),
+            sandbox: limiter(rates.sandbox),
+            write: limiter(rates.write),
+        }
+    }
+
+    /// Takes one request of `class` from `user_id`'s bucket, or answers 429 with the time to
+    /// wait in `Retry-After`.
+    pub fn check(&self, user_id: &str, class: RouteClass) -> Result<(), ApiError> {
+        let limiter = match class {
+            RouteClass::Read => &self.read,
+            RouteClass::Sessions => &self.sessions,
+            RouteClass::Sandbox => &self.sandbox,
+            RouteClass::Write => &self.write,
+        };
+        limiter
+            .check_key(&user_id.to_string())
+            .map_err(|not_until| {
+                let wait = not_until.wait_time_from(DefaultClock::default().now());
+                ApiError::too_many(
+                    "rate_limited",
+                    format!(
+                        "too many {} requests from this user; retry in {} ms",
+                        class.name(),
+                        wait.as_millis().max(1)
+                    ),
+                )
+                .retry_after(wait.max(Duration::from_millis(1)))
+            })
+    }
+
+    /// Forgets the buckets of users idle long enough to be full again (called now and then).
+    pub fn shrink(&self) {
+        for limiter in [&self.read, &self.sessions, &self.sandbox, &self.write] {
+            limiter.retain_recent();
+            limiter.shrink_to_fit();
+        }
     }
 }
 
@@ -68,7 +146,12 @@ impl FromRequestParts<AppState> for Caller {
                     .ok_or_else(|| ApiError::unauthorized("unknown or revoked token"))?
             }
         };
-        state.rate_limits.check(&user.id)?;
+        let route = parts
+            .extensions
+            .get::<MatchedPath>()
+            .map_or("", |p| p.as_str());
+        let class = RouteClass::of(&parts.method, route);
+        state.rate_limits.check(&user.id, class)?;
         Ok(Caller(user))
     }
 }

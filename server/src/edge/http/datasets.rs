@@ -12,11 +12,11 @@ use utoipa::ToSchema;
 use super::auth::Caller;
 use super::error::{ApiError, ApiJson, ErrorBody};
 use super::AppState;
-use crate::app::sessions::run_blocking;
 use crate::domain::dataset::{self, DataError, Step};
 use crate::domain::demos::{self, DemoError, Policy, Recording};
 use crate::domain::observed::{self, ObservedStep};
 use crate::domain::Domain;
+use crate::guest::compile::fair::as_user;
 use crate::logic::coverage::Split;
 use crate::store::datasets::DatasetRow;
 
@@ -97,6 +97,7 @@ impl From<DemoError> for ApiError {
                 e.to_string(),
             ),
             DemoError::Service(message) => ApiError::internal(message),
+            DemoError::Interrupted(i) => i.into(),
         }
     }
 }
@@ -147,6 +148,7 @@ fn steps_of<T: serde::de::DeserializeOwned>(
 /// read as full steps or, when `observation_only`, as what the agent saw.
 async fn check(
     state: &AppState,
+    user_id: &str,
     domain: &Domain,
     episodes: Vec<Vec<serde_json::Value>>,
     observation_only: bool,
@@ -185,22 +187,23 @@ async fn check(
         .codec(&domain.api)
         .await
         .map_err(ApiError::internal)?;
-    let result = run_blocking(move || {
-        let mut instance = codec.instantiate(0)?;
-        let checked = match &episodes {
-            Checked::Full(e) => {
-                let lines: Vec<usize> = (0..e.len()).collect();
-                dataset::encode(&mut instance, e, &lines).map(|_| ())
-            }
-            Checked::Observed(e) => {
-                let lines: Vec<usize> = (0..e.len()).collect();
-                observed::encode(&mut instance, e, &lines).map(|_| ())
-            }
-        };
-        Ok::<_, crate::guest::sandbox::RunFailure>((episodes, checked))
-    })
-    .await?
-    .map_err(ApiError::internal)?;
+    let result = state
+        .sandboxed(user_id, move || {
+            let mut instance = codec.instantiate(0)?;
+            let checked = match &episodes {
+                Checked::Full(e) => {
+                    let lines: Vec<usize> = (0..e.len()).collect();
+                    dataset::encode(&mut instance, e, &lines).map(|_| ())
+                }
+                Checked::Observed(e) => {
+                    let lines: Vec<usize> = (0..e.len()).collect();
+                    observed::encode(&mut instance, e, &lines).map(|_| ())
+                }
+            };
+            Ok::<_, crate::guest::sandbox::RunFailure>((episodes, checked))
+        })
+        .await?
+        .map_err(ApiError::internal)?;
     let (episodes, checked) = result;
     match checked {
         Ok(()) => Ok(episodes),
@@ -316,9 +319,18 @@ pub async fn create(
             record.episodes.unwrap_or(demos::EPISODES),
             record.seed.unwrap_or(0),
         )?;
-        episodes.extend(demos::record(&state.programs, domain.clone(), recording).await?);
+        let budget = Some(state.limits.request_budget);
+        let recorded = demos::record(&state.programs, domain.clone(), recording, budget);
+        episodes.extend(as_user(&caller.0.id, recorded).await?);
     }
-    let uploaded = check(&state, &domain, request.episodes, observation_only).await?;
+    let uploaded = check(
+        &state,
+        &caller.0.id,
+        &domain,
+        request.episodes,
+        observation_only,
+    )
+    .await?;
     let source = match (request.demos, &request.record) {
         (_, Some(_)) => "record",
         (true, None) => "demos",
@@ -386,7 +398,15 @@ pub async fn add_episodes(
         .await?
         .ok_or_else(|| ApiError::not_found("dataset", &id))?;
     let domain = state.registry.find(&caller.0.id, &row.domain)?;
-    match check(&state, &domain, request.episodes, row.observation_only).await? {
+    match check(
+        &state,
+        &caller.0.id,
+        &domain,
+        request.episodes,
+        row.observation_only,
+    )
+    .await?
+    {
         Checked::Full(e) => state.store.add_episodes(&id, &e, "upload").await?,
         Checked::Observed(e) => state.store.add_episodes(&id, &e, "upload").await?,
     };

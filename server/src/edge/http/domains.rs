@@ -15,7 +15,6 @@ use super::auth::Caller;
 use super::error::{ApiError, ApiJson, ErrorBody};
 use super::AppState;
 use crate::app::evaluate::read_submitted;
-use crate::app::sessions::run_blocking;
 use crate::domain::picture::Picture;
 use crate::domain::registry::PublishError;
 use crate::domain::{DemoSpec, Domain, DomainSpec};
@@ -298,12 +297,12 @@ pub async fn register(
         None => (None, Vec::new()),
         Some(text) => {
             let (api, text) = (request.api.clone(), text.clone());
-            let (source, changes) =
-                run_blocking(move || read_submitted(&api, &text, &ModelKind::ALL))
-                    .await?
-                    .map_err(|problem| {
-                        ApiError::invalid("oracle", format!("oracle.rs: {problem}"))
-                    })?;
+            let (source, changes) = state
+                .sandboxed(&user.id, move || {
+                    read_submitted(&api, &text, &ModelKind::ALL)
+                })
+                .await?
+                .map_err(|problem| ApiError::invalid("oracle", format!("oracle.rs: {problem}")))?;
             (Some(source), changes)
         }
     };

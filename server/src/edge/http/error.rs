@@ -17,6 +17,7 @@ use utoipa::ToSchema;
 
 use crate::app::sessions::SessionError;
 use crate::domain::DomainError;
+use crate::guest::pool::Interrupted;
 use crate::store::StoreError;
 
 /// An error answer.
@@ -26,6 +27,8 @@ pub struct ApiError {
     pub code: &'static str,
     pub message: String,
     pub field: Option<String>,
+    /// How long to wait before trying again (a rate limit), sent as `Retry-After`.
+    pub retry_after: Option<std::time::Duration>,
 }
 
 /// The body of every error answer.
@@ -47,6 +50,15 @@ impl ApiError {
             code,
             message: message.into(),
             field: None,
+            retry_after: None,
+        }
+    }
+
+    /// The same error, telling the client to wait `wait` before trying again.
+    pub fn retry_after(self, wait: std::time::Duration) -> ApiError {
+        ApiError {
+            retry_after: Some(wait),
+            ..self
         }
     }
 
@@ -101,6 +113,14 @@ impl IntoResponse for ApiError {
             field: self.field,
         };
         let mut response = (self.status, Json(body)).into_response();
+        if let Some(wait) = self.retry_after {
+            // Whole seconds, rounded up, as the header's grammar has it.
+            let seconds = wait.as_secs() + u64::from(wait.subsec_nanos() > 0);
+            response.headers_mut().insert(
+                axum::http::header::RETRY_AFTER,
+                axum::http::HeaderValue::from(seconds.max(1)),
+            );
+        }
         if self.status == StatusCode::UNAUTHORIZED {
             response.headers_mut().insert(
                 "www-authenticate",
@@ -153,6 +173,27 @@ impl From<SessionError> for ApiError {
             }
             SessionError::Store(s) => s.into(),
             SessionError::Internal(m) => ApiError::internal(m),
+            SessionError::Interrupted(i) => i.into(),
+        }
+    }
+}
+
+impl From<Interrupted> for ApiError {
+    fn from(i: Interrupted) -> ApiError {
+        match i {
+            Interrupted::OverBudget(_) => ApiError::new(
+                StatusCode::UNPROCESSABLE_ENTITY,
+                "budget_exceeded",
+                format!(
+                    "{i}; nothing was stored. Ask for less (fewer samples, particles, episodes) or \
+                     ask the server's administrator for a larger --request-budget"
+                ),
+            ),
+            // Its client went away: nobody reads this answer.
+            Interrupted::Cancelled => {
+                ApiError::new(StatusCode::SERVICE_UNAVAILABLE, "cancelled", i.to_string())
+            }
+            Interrupted::Failed(m) => ApiError::internal(m),
         }
     }
 }

@@ -253,6 +253,7 @@ pub async fn events(
     caller: Caller,
     Path(id): Path<String>,
 ) -> Result<Sse<impl Stream<Item = Result<Event, Infallible>>>, ApiError> {
+    let slot = state.streams.open(&caller.0.id)?;
     // Subscribe before reading the status, so no event falls between the two.
     let receiver = state.experiments.subscribe();
     let status = state
@@ -262,6 +263,7 @@ pub async fn events(
         .ok_or_else(|| ApiError::not_found("experiment", &id))?;
     let done = status.state.is_terminal();
     Ok(job_events(
+        slot,
         &status,
         done,
         receiver,

@@ -235,6 +235,7 @@ pub async fn events(
     caller: Caller,
     Path(id): Path<String>,
 ) -> Result<Sse<impl Stream<Item = Result<Event, Infallible>>>, ApiError> {
+    let slot = state.streams.open(&caller.0.id)?;
     // Subscribe before reading the status, so no event falls between the two.
     let receiver = state.learner.subscribe();
     let summary = state
@@ -243,15 +244,22 @@ pub async fn events(
         .await?
         .ok_or_else(|| ApiError::not_found("learning run", &id))?;
     let done = summary.state.is_terminal();
-    Ok(job_events(&summary, done, receiver, "run", move |event| {
-        let (run_id, name, ends) = match event {
-            LearnEvent::Run { run_id, state, .. } => (run_id, "run", terminal(state)),
-            LearnEvent::Exchange { run_id, .. } => (run_id, "exchange", false),
-            LearnEvent::Node { run_id, .. } => (run_id, "node", false),
-            LearnEvent::Kind { run_id, .. } => (run_id, "kind", false),
-        };
-        (*run_id == id).then_some((name, ends))
-    }))
+    Ok(job_events(
+        slot,
+        &summary,
+        done,
+        receiver,
+        "run",
+        move |event| {
+            let (run_id, name, ends) = match event {
+                LearnEvent::Run { run_id, state, .. } => (run_id, "run", terminal(state)),
+                LearnEvent::Exchange { run_id, .. } => (run_id, "exchange", false),
+                LearnEvent::Node { run_id, .. } => (run_id, "node", false),
+                LearnEvent::Kind { run_id, .. } => (run_id, "kind", false),
+            };
+            (*run_id == id).then_some((name, ends))
+        },
+    ))
 }
 
 /// `POST /v1/model-sets`: a model set from submitted programs, one per kind (a kind left out is

@@ -9,12 +9,14 @@
 
 pub mod admin;
 pub mod auth;
+pub mod connections;
 pub mod console;
 pub mod datasets;
 pub mod domains;
 pub mod error;
 pub mod events;
 pub mod experiments;
+pub mod guards;
 pub mod learning;
 pub mod programs;
 pub mod sessions;
@@ -64,8 +66,26 @@ pub struct AppState {
     pub domains: Arc<SharedDomains>,
     pub limits: ServiceLimits,
     pub rate_limits: Arc<auth::RateLimits>,
+    /// The event streams open, per user; they end at shutdown.
+    pub streams: Arc<events::Streams>,
+    /// Cancelled when the server shuts down.
+    pub shutdown: tokio_util::sync::CancellationToken,
     /// In local mode, the user of requests that carry no token.
     pub local_user: Option<User>,
+}
+
+impl AppState {
+    /// Runs `user_id`'s blocking work (guest calls, parsing untrusted source) on the sandbox
+    /// pool, in the user's fair share of it and within the request's budget; dropped with the
+    /// request (its client went away), the work stops at its next guest call.
+    pub async fn sandboxed<T: Send + 'static>(
+        &self,
+        user_id: &str,
+        f: impl FnOnce() -> T + Send + 'static,
+    ) -> Result<T, ApiError> {
+        let budget = Some(self.limits.request_budget);
+        Ok(self.programs.pool.run_for(user_id, budget, f).await?)
+    }
 }
 
 #[derive(OpenApi)]
@@ -154,6 +174,14 @@ pub fn router(state: AppState) -> Router {
     .fallback(not_found)
     .method_not_allowed_fallback(method_not_allowed)
     .layer(DefaultBodyLimit::max(state.limits.max_body_bytes))
+    .layer(middleware::from_fn_with_state(
+        state.limits.clone(),
+        guards::time_limit,
+    ))
+    .layer(middleware::from_fn_with_state(
+        state.local_user.is_some(),
+        guards::local_only,
+    ))
     .layer(middleware::from_fn(record_metrics))
     .layer(
         TraceLayer::new_for_http().make_span_with(|request: &Request| {
@@ -187,7 +215,13 @@ async fn healthz(State(state): State<AppState>) -> Response {
     }
 }
 
-async fn metrics_text(State(state): State<AppState>) -> impl IntoResponse {
+async fn metrics_text(
+    State(state): State<AppState>,
+    headers: axum::http::HeaderMap,
+) -> Result<impl IntoResponse, ApiError> {
+    if let Some(token) = &state.limits.metrics_token {
+        guards::require_metrics_token(&headers, token)?;
+    }
     let shared = state.sessions.shared_answer_bytes();
     let app = crate::app::metrics::metrics();
     app.shared_answer_bytes
@@ -198,13 +232,13 @@ async fn metrics_text(State(state): State<AppState>) -> impl IntoResponse {
             Err(e) => tracing::warn!(error = %e, "the work items were not counted"),
         }
     }
-    (
+    Ok((
         [(
             axum::http::header::CONTENT_TYPE,
             "text/plain; version=0.0.4; charset=utf-8",
         )],
         metrics().encode(),
-    )
+    ))
 }
 
 async fn not_found(request: Request) -> ApiError {
@@ -288,6 +322,7 @@ impl Application {
             programs.clone(),
             registry.clone(),
             config.service.session_cache_bytes,
+            Some(config.service.request_budget),
         ));
         let llm = match options.llm.clone().or_else(LlmConfig::from_env) {
             Some(c) => Some(Arc::new(ChatClient::new(c)?)),
@@ -325,13 +360,16 @@ impl Application {
         };
         let limits = config.service.clone();
         let domains = Arc::new(SharedDomains::new(store.clone(), registry.clone()));
+        let shutdown = tokio_util::sync::CancellationToken::new();
         Ok(Application {
             listener,
             state: AppState {
-                rate_limits: Arc::new(auth::RateLimits::new(
-                    limits.rate_per_second,
-                    limits.rate_burst,
+                rate_limits: Arc::new(auth::RateLimits::new(&limits.rates)),
+                streams: Arc::new(events::Streams::new(
+                    limits.max_streams_per_user,
+                    shutdown.clone(),
                 )),
+                shutdown,
                 limits,
                 config,
                 store,
@@ -401,10 +439,27 @@ impl Application {
                 work_until_stopped(&experiments, &settings, stop).await;
             }));
         }
+        let settings = connections::ConnectionSettings {
+            header_read_timeout: self.state.limits.header_read_timeout,
+            max_connections: self.state.limits.max_connections,
+            grace: std::time::Duration::from_secs(10),
+        };
+        let (closing, rates) = (self.state.shutdown.clone(), self.state.rate_limits.clone());
+        // Idle users' rate buckets are forgotten now and then.
+        let forgetting = tokio::spawn(async move {
+            loop {
+                tokio::time::sleep(std::time::Duration::from_secs(60)).await;
+                rates.shrink();
+            }
+        });
         let app = router(self.state);
-        axum::serve(self.listener, app)
-            .with_graceful_shutdown(shutdown_signal())
-            .await?;
+        let signalled = async move {
+            shutdown_signal().await;
+            // Event streams end now, so they do not hold the graceful shutdown open.
+            closing.cancel();
+        };
+        connections::serve(self.listener, app, settings, signalled).await?;
+        forgetting.abort();
         // The items playing here stop at their next episode and go back to the queue, for
         // another process or the next start; a cell slower than that loses its lease instead.
         stop.cancel();

@@ -21,7 +21,6 @@ use super::error::{ApiError, ApiJson, ErrorBody};
 use super::AppState;
 use crate::app::evaluate::{read_submitted, CoverageAnswer, DistributionAnswer};
 use crate::app::evidence::EvidenceAnswer;
-use crate::app::sessions::run_blocking;
 use crate::domain::dataset::DataError;
 use crate::domain::dataset::{self, Episode};
 use crate::domain::observed::{self, ObservedStep};
@@ -116,6 +115,8 @@ fn check_kind(domain: &Domain, kind: ModelKind, source: &str) -> Result<(), ApiE
 /// is no program of `kinds` (no code, another function only) is refused, naming request field
 /// `field`.
 async fn read_source(
+    state: &AppState,
+    user_id: &str,
     domain: &Domain,
     kinds: &[ModelKind],
     source: &str,
@@ -126,7 +127,8 @@ async fn read_source(
         source.to_string(),
         kinds.to_vec(),
     );
-    run_blocking(move || read_submitted(&api, &text, &owned))
+    state
+        .sandboxed(user_id, move || read_submitted(&api, &text, &owned))
         .await?
         .map_err(|problem| {
             let names: Vec<String> = kinds
@@ -257,7 +259,15 @@ pub async fn submit(
     let domain = state.registry.find(&user.id, &request.domain)?;
     let kind = request.kind;
     check_kind(&domain, kind, &request.source)?;
-    let (source, reading) = read_source(&domain, &[kind], &request.source, "source").await?;
+    let (source, reading) = read_source(
+        &state,
+        &user.id,
+        &domain,
+        &[kind],
+        &request.source,
+        "source",
+    )
+    .await?;
     let episodes = dataset_episodes(&state, &user.id, &domain, request.dataset.as_deref()).await?;
     // Compiled in the caller's fair share of the compile slots.
     let (codec, built) = as_user(&user.id, async {
@@ -272,21 +282,22 @@ pub async fn submit(
         samples: domain.samples_for(kind) as u32,
         seed: request.seed.unwrap_or(0),
     };
-    let report = run_blocking(move || -> Result<CoverageAnswer, String> {
-        let mut codec = codec.instantiate(effort.seed).map_err(|e| e.to_string())?;
-        let lines: Vec<usize> = (1..=episodes.len()).collect();
-        let wire = dataset::encode(&mut codec, &episodes, &lines).map_err(|e| e.to_string())?;
-        Ok(CoverageAnswer::of_build(
-            &built.program,
-            kind,
-            &wire,
-            &episodes,
-            &mut codec,
-            effort,
-        ))
-    })
-    .await?
-    .map_err(ApiError::internal)?;
+    let report = state
+        .sandboxed(&user.id, move || -> Result<CoverageAnswer, String> {
+            let mut codec = codec.instantiate(effort.seed).map_err(|e| e.to_string())?;
+            let lines: Vec<usize> = (1..=episodes.len()).collect();
+            let wire = dataset::encode(&mut codec, &episodes, &lines).map_err(|e| e.to_string())?;
+            Ok(CoverageAnswer::of_build(
+                &built.program,
+                kind,
+                &wire,
+                &episodes,
+                &mut codec,
+                effort,
+            ))
+        })
+        .await?
+        .map_err(ApiError::internal)?;
     let report = CoverageAnswer { reading, ..report };
     let outcome = report.outcome.name();
     let row = state
@@ -384,21 +395,23 @@ pub async fn distribution(
         seed: request.seed.unwrap_or(0),
     };
     let condition = request.condition;
-    let answer = run_blocking(
-        move || -> Result<Result<DistributionAnswer, String>, String> {
-            let mut codec = codec.instantiate(effort.seed).map_err(|e| e.to_string())?;
-            let wire = match dataset::condition_wire(&mut codec, kind, &condition) {
-                Ok(wire) => wire,
-                Err(message) => return Ok(Err(message)),
-            };
-            Ok(Ok(DistributionAnswer::of_program(
-                &program, kind, &wire, &mut codec, effort,
-            )))
-        },
-    )
-    .await?
-    .map_err(ApiError::internal)?
-    .map_err(|m| ApiError::invalid("condition", m))?;
+    let answer = state
+        .sandboxed(
+            &caller.0.id,
+            move || -> Result<Result<DistributionAnswer, String>, String> {
+                let mut codec = codec.instantiate(effort.seed).map_err(|e| e.to_string())?;
+                let wire = match dataset::condition_wire(&mut codec, kind, &condition) {
+                    Ok(wire) => wire,
+                    Err(message) => return Ok(Err(message)),
+                };
+                Ok(Ok(DistributionAnswer::of_program(
+                    &program, kind, &wire, &mut codec, effort,
+                )))
+            },
+        )
+        .await?
+        .map_err(ApiError::internal)?
+        .map_err(|m| ApiError::invalid("condition", m))?;
     Ok(Json(answer))
 }
 
@@ -431,7 +444,7 @@ pub async fn evidence(
     // Each kind's source: its own, else `source`'s, else the oracle's.
     let whole = match &request.source {
         Some(text) => {
-            read_source(&domain, &ModelKind::ALL, text, "source")
+            read_source(&state, &user.id, &domain, &ModelKind::ALL, text, "source")
                 .await?
                 .0
         }
@@ -449,9 +462,17 @@ pub async fn evidence(
     };
     let mut kinds = Vec::new();
     for (&kind, text) in &request.kinds {
-        kinds.push((kind, read_source(&domain, &[kind], text, "kinds").await?.0));
+        kinds.push((
+            kind,
+            read_source(&state, &user.id, &domain, &[kind], text, "kinds")
+                .await?
+                .0,
+        ));
     }
-    let combined = run_blocking(move || crate::app::evidence::model_set_source(&whole, &kinds))
+    let combined = state
+        .sandboxed(&user.id, move || {
+            crate::app::evidence::model_set_source(&whole, &kinds)
+        })
         .await?
         .map_err(|e| ApiError::invalid("source", e))?;
     let (codec, built) = as_user(&user.id, async {
@@ -477,36 +498,37 @@ pub async fn evidence(
     })?;
     let paths = state.config.limits.enumeration_paths;
     let episodes = request.episodes;
-    run_blocking(move || -> Result<EvidenceAnswer, ApiError> {
-        let mut codec = codec.instantiate(0).map_err(ApiError::internal)?;
-        let lines: Vec<usize> = (0..episodes.len()).collect();
-        let seen = observed::encode(&mut codec, &episodes, &lines).map_err(|e| match e {
-            DataError::Field {
-                line,
-                step,
-                field,
-                message,
-            } => ApiError::invalid(
-                "episodes",
-                format!("episode {line}, step {step}, field `{field}`: {message}"),
-            ),
-            other => ApiError::internal(other),
-        })?;
-        crate::app::evidence::evidence(&program, &mut codec, &seen, settings, paths).map_err(|e| {
-            match e {
-                crate::logic::evidence::EvidenceError::Model(f) => ApiError::new(
-                    StatusCode::UNPROCESSABLE_ENTITY,
-                    "model_failed",
-                    format!("the model set failed while running: {f}"),
+    state
+        .sandboxed(&user.id, move || -> Result<EvidenceAnswer, ApiError> {
+            let mut codec = codec.instantiate(0).map_err(ApiError::internal)?;
+            let lines: Vec<usize> = (0..episodes.len()).collect();
+            let seen = observed::encode(&mut codec, &episodes, &lines).map_err(|e| match e {
+                DataError::Field {
+                    line,
+                    step,
+                    field,
+                    message,
+                } => ApiError::invalid(
+                    "episodes",
+                    format!("episode {line}, step {step}, field `{field}`: {message}"),
                 ),
-                other => ApiError::new(
-                    StatusCode::UNPROCESSABLE_ENTITY,
-                    "not_enumerable",
-                    other.to_string(),
-                ),
-            }
+                other => ApiError::internal(other),
+            })?;
+            crate::app::evidence::evidence(&program, &mut codec, &seen, settings, paths).map_err(
+                |e| match e {
+                    crate::logic::evidence::EvidenceError::Model(f) => ApiError::new(
+                        StatusCode::UNPROCESSABLE_ENTITY,
+                        "model_failed",
+                        format!("the model set failed while running: {f}"),
+                    ),
+                    other => ApiError::new(
+                        StatusCode::UNPROCESSABLE_ENTITY,
+                        "not_enumerable",
+                        other.to_string(),
+                    ),
+                },
+            )
         })
-    })
-    .await?
-    .map(Json)
+        .await?
+        .map(Json)
 }

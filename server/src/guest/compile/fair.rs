@@ -27,7 +27,7 @@ pub async fn as_user<F: Future>(user_id: impl Into<String>, future: F) -> F::Out
 }
 
 /// The user the current task compiles for (empty outside [`as_user`]).
-fn current_user() -> String {
+pub fn current_user() -> String {
     COMPILING_FOR.try_with(|u| u.clone()).unwrap_or_default()
 }
 
@@ -142,7 +142,16 @@ impl FairSlots {
 
     /// A slot for the current task's user, once the fair order reaches it.
     pub async fn acquire(&self) -> Slot {
-        let user = current_user();
+        self.acquire_for(current_user()).await
+    }
+
+    /// Whether anyone waits for a slot (a holder that has had its turn gives its slot back).
+    pub fn has_waiters(&self) -> bool {
+        !self.state.lock().waiting.is_empty()
+    }
+
+    /// A slot for `user`, once the fair order reaches it.
+    pub async fn acquire_for(&self, user: String) -> Slot {
         let receiver = {
             let mut state = self.state.lock();
             let (sender, receiver) = oneshot::channel();

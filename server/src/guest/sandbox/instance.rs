@@ -194,6 +194,9 @@ impl GuestInstance {
     /// One call of `pc_run` with fresh fuel and deadline: the input written to the guest's
     /// buffer, the output's pointer and length checked and its bytes copied out.
     fn run(&mut self, op: u32, input: &[u8]) -> Result<Vec<u8>, CallError> {
+        // The work this call belongs to may have to stop, or to give its worker to another.
+        crate::guest::pool::checkpoint()
+            .map_err(|why| CallError::Failure(RunFailure::Interrupted(why.to_string())))?;
         if input.len() > abi::MAX_IO_BYTES as usize {
             return Err(CallError::Failure(RunFailure::BadInput(format!(
                 "the input has {} bytes, over the limit of {}",

@@ -51,6 +51,11 @@ pub enum RunFailure {
     /// The program does not define the operation asked for.
     #[error("{0}")]
     Unsupported(String),
+    /// The call was not made: the work it belongs to was stopped (its budget ran out, its
+    /// caller went away; see `guest::pool`). Never a program's outcome: the pool discards what
+    /// interrupted work returns.
+    #[error("interrupted: {0}")]
+    Interrupted(String),
 }
 
 impl RunFailure {
@@ -66,6 +71,7 @@ impl RunFailure {
             RunFailure::BadInput(_) => "bad_input",
             RunFailure::BadModule(_) => "bad_module",
             RunFailure::Unsupported(_) => "unsupported",
+            RunFailure::Interrupted(_) => "interrupted",
         }
     }
 }

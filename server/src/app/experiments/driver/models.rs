@@ -162,7 +162,8 @@ impl Drive<'_> {
         cell.get_or_try_init(|| async {
             let start = Instant::now();
             let (oracle, demos) = (dc.oracle.clone(), dc.demos.clone());
-            let counted = tokio::task::spawn_blocking(move || count_tables(&oracle, &demos))
+            let pool = &self.x.inner.programs.pool;
+            let counted = pool.run(None, move || count_tables(&oracle, &demos))
                 .await
                 .map_err(|e| Stop::Service(ExperimentError::Service(e.to_string())))?
                 .map_err(|e| Stop::Failed(format!("{domain}: the demonstrations: {e}")))?;

@@ -61,7 +61,8 @@ impl Drive<'_> {
     ) -> Result<(Timed, P), Stop> {
         let (domain, world) = (dc.domain.clone(), dc.oracle.clone());
         let max_steps = dc.settings.max_steps;
-        let (result, wall, policy) = tokio::task::spawn_blocking(move || {
+        let pool = &self.x.inner.programs.pool;
+        let (result, wall, policy) = pool.run(None, move || {
             let start = Instant::now();
             let result = run_policy_episode(&domain, &world, ws, max_steps, &mut policy);
             (result, start.elapsed(), policy)

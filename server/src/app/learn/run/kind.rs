@@ -375,7 +375,8 @@ async fn build_and_score(
         seed,
     };
     let seed = node_seed(ctx.settings.seed, ctx.target, sequence, Draw::Score);
-    let scored = tokio::task::spawn_blocking(move || match &*data {
+    let pool = &ctx.learner.inner.programs.pool;
+    let scored = pool.run(None, move || match &*data {
         Data::Kind(data) => score::score(&program, &codec, data, effort, seed),
         Data::Seen(data) => score::score_seen(&program, &codec, data, paths),
     })
@@ -484,7 +485,8 @@ async fn read_reply(
 ) -> Result<reply::Reading, Stop> {
     let kind = ctx.target;
     let (reader, api) = (ctx.settings.reading, ctx.api.clone());
-    let reading = tokio::task::spawn_blocking(move || match kind {
+    let pool = &ctx.learner.inner.programs.pool;
+    let reading = pool.run(None, move || match kind {
         Target::Kind(kind) => reader.read(&text, kind, &api),
         // A joint reply is read as submitted source is: it must define the four functions.
         Target::All => reply::read_program(&text, &ModelKind::ALL, &api),

@@ -96,7 +96,7 @@ pub fn bench_evidence(
         let demos = dataset::parse_jsonl(&std::fs::read_to_string(domain.demos_path())?)?;
         let recording =
             Recording::resolve(&domain, Some(Policy::Random), None, RANDOM_EPISODES, 0)?;
-        let mut random = rt.block_on(demos::record(&programs, domain.clone(), recording))?;
+        let mut random = rt.block_on(demos::record(&programs, domain.clone(), recording, None))?;
         for episode in &mut random {
             episode.truncate(RANDOM_STEPS);
         }
