@@ -211,7 +211,7 @@ async fn every_checked_in_demos_file_is_what_the_demos_command_records() {
                 Policy::Planner
             };
             assert_eq!(recording.policy, expected, "{name}");
-            let recorded = demos::record(programs(), domain.clone(), recording)
+            let recorded = demos::record(programs(), domain.clone(), recording, None)
                 .await
                 .unwrap_or_else(|e| panic!("{name}: {e}"));
             let text = std::fs::read_to_string(domain.demos_path()).unwrap();

@@ -4,7 +4,7 @@
 use std::path::PathBuf;
 use std::time::Duration;
 
-use pomdp_coder::edge::config::Config;
+use pomdp_coder::edge::config::{Config, Rate};
 use pomdp_coder::edge::http::{Application, Options};
 use pomdp_coder::store::{Db, Store};
 use reqwest::StatusCode;
@@ -667,8 +667,7 @@ async fn bad_requests_get_the_right_4xx_and_change_nothing() {
 async fn limits_answer_429_with_the_error_body() {
     let mut config = support::config();
     config.service.caps.sessions = 2;
-    config.service.rate_per_second = 1;
-    config.service.rate_burst = 8;
+    config.service.rates.read = Rate::new(1, 8);
     let app = TestApp::start_with(config).await;
     let token = app.user("dave").await;
     for _ in 0..2 {
@@ -1300,7 +1299,8 @@ async fn concurrent_creates_never_pass_the_session_and_experiment_caps() {
     let mut config = support::config();
     config.service.caps.sessions = 3;
     config.service.caps.experiments = 1;
-    config.service.rate_burst = 1000;
+    config.service.rates.sessions = Rate::new(1000, 1000);
+    config.service.rates.write = Rate::new(1000, 1000);
     let app = TestApp::start_with(config).await;
     let token = app.user("max").await;
     let tally = |answers: &[(reqwest::StatusCode, Value)], code: &str| {

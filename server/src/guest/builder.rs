@@ -186,7 +186,7 @@ pub fn build_metrics() -> &'static BuildMetrics {
 /// program with.
 pub struct ProgramBuilder {
     pub compiler: Compiler,
-    pub sandbox: Sandbox,
+    pub sandbox: Arc<Sandbox>,
     /// The pool every guest call for a request or a job runs on.
     pub pool: SandboxPool,
     artifacts: PathBuf,
@@ -199,7 +199,7 @@ impl ProgramBuilder {
         std::fs::create_dir_all(&artifacts)?;
         Ok(ProgramBuilder {
             compiler: Compiler::new(setup),
-            sandbox: Sandbox::new(&setup.limits)?,
+            sandbox: Arc::new(Sandbox::new(&setup.limits)?),
             pool: SandboxPool::new(setup.limits.sandbox_workers, setup.limits.sandbox_slice),
             artifacts,
             loaded: Mutex::new(HashMap::new()),
@@ -292,11 +292,17 @@ impl ProgramBuilder {
             self.artifacts.join(format!("{key}.cwasm")),
             self.artifacts.join(format!("{key}.failure.json")),
         );
-        if let Ok(bytes) = std::fs::read(&module_path) {
+        let (sandbox, path) = (self.sandbox.clone(), module_path.clone());
+        let cached = tokio::task::spawn_blocking(move || {
+            let bytes = std::fs::read(&path).ok()?;
             // SAFETY: only this module writes `.cwasm` files, from `Program::serialize`.
-            if let Ok(program) = unsafe { self.sandbox.deserialize(&bytes) } {
-                return Ok(self.keep(key, program, "disk", start));
-            }
+            unsafe { sandbox.deserialize(&bytes) }.ok()
+        })
+        .await
+        .ok()
+        .flatten();
+        if let Some(program) = cached {
+            return Ok(self.keep(key, program, "disk", start));
         }
         if let Ok(text) = std::fs::read_to_string(&failure_path) {
             if let Ok(failure) = serde_json::from_str::<CachedFailure>(&text) {
@@ -321,8 +327,23 @@ impl ProgramBuilder {
                 });
             }
         };
-        let program = match self.sandbox.load(&wasm) {
-            Ok(program) => program,
+        // Cranelift's compile of the module is as heavy as rustc's: it takes a compile slot.
+        let sandbox = self.sandbox.clone();
+        let loaded = self
+            .compiler
+            .in_slot(move || {
+                let program = sandbox.load(&wasm)?;
+                let bytes = program.serialize().ok();
+                Ok::<_, RunFailure>((program, bytes))
+            })
+            .await?;
+        let program = match loaded {
+            Ok((program, bytes)) => {
+                if let Some(bytes) = bytes {
+                    write_atomic(&module_path, &bytes);
+                }
+                program
+            }
             Err(failure) => {
                 return Ok(Built {
                     program: Err(ProgramFailure::Load(failure)),
@@ -331,9 +352,6 @@ impl ProgramBuilder {
                 })
             }
         };
-        if let Ok(bytes) = program.serialize() {
-            write_atomic(&module_path, &bytes);
-        }
         Ok(self.keep(key, program, "compiled", start))
     }
 
@@ -395,7 +413,7 @@ impl From<CachedFailure> for ProgramFailure {
 }
 
 fn write_atomic(path: &std::path::Path, bytes: &[u8]) {
-    let tmp = path.with_extension(format!("tmp{}", std::process::id()));
+    let tmp = crate::guest::setup::unique_temp_name(path);
     if std::fs::write(&tmp, bytes).is_ok() && std::fs::rename(&tmp, path).is_err() {
         let _ = std::fs::remove_file(&tmp);
     }

@@ -97,3 +97,17 @@ impl GuestSetup {
 pub struct DomainApi {
     pub source: String,
 }
+
+/// A name beside `path` for a temporary file that no other writer uses, in this process or
+/// another (the process, the thread and a counter), so concurrent writers of one file never
+/// write into each other's temporary file before renaming it into place.
+pub fn unique_temp_name(path: &std::path::Path) -> PathBuf {
+    use std::sync::atomic::{AtomicU64, Ordering};
+    static COUNTER: AtomicU64 = AtomicU64::new(0);
+    let n = COUNTER.fetch_add(1, Ordering::Relaxed);
+    let thread = format!("{:?}", std::thread::current().id());
+    let thread: String = thread.chars().filter(char::is_ascii_digit).collect();
+    let mut name = path.file_name().unwrap_or_default().to_os_string();
+    name.push(format!(".tmp-{}-{thread}-{n}", std::process::id()));
+    path.with_file_name(name)
+}

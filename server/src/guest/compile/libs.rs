@@ -266,7 +266,7 @@ impl DomainLib {
             return Err(CompileError::DomainApi(reason));
         }
         std::fs::create_dir_all(&dir).map_err(|e| io_setup(&dir, e))?;
-        let tmp = dir.join(format!("libdomain.rlib.{}", std::process::id()));
+        let tmp = crate::guest::setup::unique_temp_name(&rlib);
         std::fs::copy(work.path().join("libdomain.rlib"), &tmp).map_err(|e| io_setup(&tmp, e))?;
         std::fs::rename(&tmp, &rlib).map_err(|e| io_setup(&rlib, e))?;
         Ok(DomainLib { rlib, fingerprint })

@@ -119,7 +119,8 @@ impl Compiler {
         self.sdk
             .get_or_try_init(|| async move {
                 tracing::info!("building the guest SDK for {TARGET} (once per data folder)");
-                blocking(move || SdkLibs::build(&toolchain, &project, &target_dir)).await
+                self.in_slot(move || SdkLibs::build(&toolchain, &project, &target_dir))
+                    .await?
             })
             .await
     }
@@ -145,7 +146,7 @@ impl Compiler {
             max_bytes: self.limits().max_source_bytes,
         };
         cell.get_or_try_init(|| async move {
-            blocking(move || {
+            self.in_slot(move || {
                 // A domain's API is untrusted source too (users register their own).
                 if let Err(rejections) = validate::validate_domain_api(&api, &source_limits) {
                     let messages: Vec<String> = rejections.into_iter().map(|r| r.message).collect();
@@ -153,7 +154,7 @@ impl Compiler {
                 }
                 DomainLib::build(&toolchain, &sdk, &api, &cache, limits)
             })
-            .await
+            .await?
         })
         .await
         .cloned()
@@ -204,7 +205,6 @@ impl Compiler {
         let toolchain = self.toolchain().await?.clone();
         let sdk = self.sdk().await?.clone();
         let lib = self.domain_lib(domain).await?;
-        let _permit = self.permits.acquire().await;
         let job = CompileJob {
             source: source.to_string(),
             exports: exports.to_vec(),
@@ -215,7 +215,24 @@ impl Compiler {
             max_diagnostics: self.limits().max_diagnostics_bytes,
             work_root: self.setup.cache_dir.clone().join("compiles"),
         };
-        blocking(move || job.run()).await
+        self.in_slot(move || job.run()).await?
+    }
+
+    /// Runs `f` (a rustc or cargo run, a module's compile by Cranelift) on a blocking thread
+    /// in one of the compile slots, taken in the current task's user's fair turn. The slot
+    /// moves into the blocking work and is given back when `f` returns, after the process it
+    /// ran has exited: a caller that goes away does not free it early.
+    pub async fn in_slot<T: Send + 'static>(
+        &self,
+        f: impl FnOnce() -> T + Send + 'static,
+    ) -> Result<T, CompileError> {
+        let slot = self.permits.acquire().await;
+        blocking(move || {
+            let out = f();
+            drop(slot);
+            Ok(out)
+        })
+        .await
     }
 }
 

@@ -11,6 +11,10 @@ use std::time::{Duration, Instant};
 
 use wait_timeout::ChildExt;
 
+/// The scheduling priority compiles run at (nice 10: the server's sandbox work, at 0, takes a
+/// core from them whenever it needs one).
+const COMPILE_NICENESS: libc::c_int = 10;
+
 /// Resource limits of one child process.
 #[derive(Clone, Copy, Debug)]
 pub struct ProcessLimits {
@@ -58,13 +62,15 @@ pub fn run_bounded(
     let cpu_seconds = limits.timeout.as_secs() + 2;
     let (memory, file) = (limits.memory_bytes, limits.file_bytes);
     // SAFETY: the closure runs in the forked child before exec and only makes async-signal-safe
-    // system calls (setsid, setrlimit) on values computed before the fork.
+    // system calls (setsid, setpriority, setrlimit) on values computed before the fork.
     unsafe {
         use std::os::unix::process::CommandExt;
         command.pre_exec(move || {
             if libc::setsid() < 0 {
                 return Err(std::io::Error::last_os_error());
             }
+            // Below the server's own threads, so a compile never slows a session's step.
+            libc::setpriority(libc::PRIO_PROCESS, 0, COMPILE_NICENESS);
             set_limit(libc::RLIMIT_CPU, cpu_seconds)?;
             set_limit(libc::RLIMIT_AS, memory)?;
             set_limit(libc::RLIMIT_FSIZE, file)?;
