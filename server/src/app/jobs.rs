@@ -20,6 +20,8 @@ pub struct Caps {
     pub runs: usize,
     /// Experiments queued or running per user.
     pub experiments: usize,
+    /// Domains one user may register.
+    pub domains: usize,
 }
 
 impl Default for Caps {
@@ -28,6 +30,7 @@ impl Default for Caps {
             sessions: 200,
             runs: 2,
             experiments: 2,
+            domains: 100,
         }
     }
 }

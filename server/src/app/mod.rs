@@ -3,6 +3,7 @@
 //! output; the edges (HTTP and the command line) are thin doors onto it.
 //! It imports the store, the LLM, domains, the guest side and the pure core, never an edge.
 
+pub mod deletes;
 pub mod domains;
 pub mod episode;
 pub mod evaluate;

@@ -7,6 +7,7 @@
 //! no compiling (`compile` builds the domain library) and no lookup by name (`registry` finds
 //! domains).
 
+pub mod crash;
 pub mod dataset;
 pub mod demos;
 pub mod observed;

@@ -188,6 +188,71 @@ impl Registry {
         Ok(Some(staged))
     }
 
+    /// Puts a withdrawn domain folder back as `user_id`'s `name` (a delete that was refused
+    /// after the folder was taken out of view).
+    pub fn put_back(&self, user_id: &str, name: &str, withdrawn: &Path) -> Result<(), PublishError> {
+        self.publish(user_id, name, withdrawn)
+    }
+
+    /// Every user's registered domain folder here: (user id, name).
+    pub fn user_folders(&self) -> Vec<(String, String)> {
+        let mut found = Vec::new();
+        let Ok(users) = std::fs::read_dir(&self.user_root) else {
+            return found;
+        };
+        for user in users.flatten() {
+            let user_id = user.file_name().to_string_lossy().into_owned();
+            if user_id.starts_with('.') || !user.path().is_dir() {
+                continue;
+            }
+            for name in domain::list(&user.path()) {
+                found.push((user_id.clone(), name));
+            }
+        }
+        found.sort();
+        found
+    }
+
+    /// The files of `user_id`'s registered domain `name` as a registration keeps them.
+    pub fn files(&self, user_id: &str, name: &str) -> std::io::Result<BTreeMap<String, String>> {
+        let dir = self.user_dir(user_id).join(name);
+        let mut files = BTreeMap::new();
+        for file in REGISTERED_FILES {
+            match std::fs::read_to_string(dir.join(file)) {
+                Ok(text) => {
+                    files.insert(file.to_string(), text);
+                }
+                Err(e) if e.kind() == std::io::ErrorKind::NotFound => {}
+                Err(e) => return Err(e),
+            }
+        }
+        Ok(files)
+    }
+
+    /// Removes what registrations and deletions a stopped process left half done in the
+    /// staging folder (folders being checked, folders withdrawn and not yet removed).
+    pub fn clear_staging(&self) -> std::io::Result<usize> {
+        let staging = self.user_root.join(".staging");
+        let Ok(entries) = std::fs::read_dir(&staging) else {
+            return Ok(0);
+        };
+        let mut removed = 0;
+        for entry in entries.flatten() {
+            std::fs::remove_dir_all(entry.path())?;
+            removed += 1;
+        }
+        Ok(removed)
+    }
+
+    /// Forgets `user_id`'s folder `name` here when the store has no registration for it (a
+    /// copy of a domain another server deleted): taken out of view, then removed.
+    pub fn discard(&self, user_id: &str, name: &str) -> std::io::Result<()> {
+        if let Some(withdrawn) = self.withdraw(user_id, name)? {
+            std::fs::remove_dir_all(withdrawn)?;
+        }
+        Ok(())
+    }
+
     /// The folder of `user_id`'s own domains.
     pub fn user_dir(&self, user_id: &str) -> PathBuf {
         self.user_root.join(user_id)

@@ -112,6 +112,12 @@ pub trait ProgramCalls {
 
     /// Where the exact answers are kept (shared with the other models of the program).
     fn shared_answers(&self) -> &SharedAnswers;
+
+    /// Refuses a belief of this program's states past its memory budget (none by default).
+    fn check_kept(&self, bytes: usize) -> Result<(), RunFailure> {
+        let _ = bytes;
+        Ok(())
+    }
 }
 
 /// Every question a planner or a filter asks a model is a checkpoint of the work it runs in
@@ -123,6 +129,10 @@ fn pass() -> Result<(), RunFailure> {
 
 impl<P: ProgramCalls> Model for P {
     type Error = RunFailure;
+
+    fn check_kept(&self, bytes: usize) -> Result<(), RunFailure> {
+        ProgramCalls::check_kept(self, bytes)
+    }
 
     fn answers(&self) -> Option<Arc<Answers>> {
         Some(self.shared_answers().current())
@@ -234,5 +244,9 @@ impl ProgramCalls for SandboxModel {
 
     fn shared_answers(&self) -> &SharedAnswers {
         &self.answers
+    }
+
+    fn check_kept(&self, bytes: usize) -> Result<(), RunFailure> {
+        self.instance.check_kept(bytes, "the belief's states")
     }
 }

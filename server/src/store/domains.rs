@@ -5,22 +5,38 @@
 
 use std::collections::BTreeMap;
 
-use super::{json_column, on_db, Store, StoreError};
+use super::{json_column, on_db, Store, StoreError, WritePool};
 
 /// A registered domain's files, by file name.
 pub type DomainFiles = BTreeMap<String, String>;
 
 impl Store {
     /// Keeps `user_id`'s domain `name` with its `files`; false when the user has one of that
-    /// name already (registered through another server meanwhile).
+    /// name already (registered through another server meanwhile). With `cap`, refused
+    /// ([`StoreError::LimitReached`]) when the user has that many domains, counted in the
+    /// insert's own transaction.
     pub async fn save_domain(
         &self,
         user_id: &str,
         name: &str,
         files: &DomainFiles,
+        cap: Option<usize>,
     ) -> Result<bool, StoreError> {
         let text = serde_json::to_string(files).expect("files serialize");
         on_db!(self, |pool, sql| {
+            let mut tx = pool.begin_write().await?;
+            if let Some(cap) = cap {
+                let (n,): (i64,) =
+                    sqlx::query_as("SELECT COUNT(*) FROM user_domains WHERE user_id = $1")
+                        .bind(user_id)
+                        .fetch_one(&mut *tx)
+                        .await?;
+                if n as usize >= cap {
+                    return Err(StoreError::LimitReached(format!(
+                        "you have {n} domains, the most one user may register"
+                    )));
+                }
+            }
             let done = sqlx::query(
                 "INSERT INTO user_domains (user_id, name, files) VALUES ($1, $2, $3) \
                  ON CONFLICT (user_id, name) DO NOTHING",
@@ -28,8 +44,9 @@ impl Store {
             .bind(user_id)
             .bind(name)
             .bind(&text)
-            .execute(pool)
+            .execute(&mut *tx)
             .await?;
+            tx.commit().await?;
             Ok(done.rows_affected() > 0)
         })
     }

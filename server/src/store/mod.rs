@@ -12,6 +12,7 @@
 //! ([`WritePool::begin_write`]).
 
 pub mod datasets;
+pub mod deletes;
 pub mod domains;
 pub mod experiments;
 pub mod jobs;
@@ -419,38 +420,6 @@ impl Store {
         self.writer.lock().await
     }
 
-    /// What of `user_id`'s is live on `domain` (open sessions, queued or running learning runs),
-    /// for refusing to delete a domain in use.
-    pub async fn domain_live_uses(
-        &self,
-        user_id: &str,
-        domain: &str,
-    ) -> Result<Vec<String>, StoreError> {
-        on_db!(self, |pool, sql| {
-            let mut uses = Vec::new();
-            for (what, query) in [
-                (
-                    "open sessions",
-                    "SELECT COUNT(*) FROM sessions WHERE user_id = $1 AND domain = $2 AND closed_at IS NULL",
-                ),
-                (
-                    "unfinished learning runs",
-                    "SELECT COUNT(*) FROM learning_runs WHERE user_id = $1 AND domain = $2 \
-                     AND state IN ('queued', 'running')",
-                ),
-            ] {
-                let (n,): (i64,) = sqlx::query_as(query)
-                    .bind(user_id)
-                    .bind(domain)
-                    .fetch_one(pool)
-                    .await?;
-                if n > 0 {
-                    uses.push(format!("{n} {what}"));
-                }
-            }
-            Ok(uses)
-        })
-    }
 }
 
 /// A pool of up to `connections` to the PostgreSQL database at `url`, after one connection has

@@ -326,6 +326,11 @@ impl Experiments {
         &self.inner.learner
     }
 
+    /// What this use case builds programs with.
+    pub fn programs(&self) -> &Arc<ProgramBuilder> {
+        &self.inner.programs
+    }
+
     /// Where this use case finds domains.
     pub fn registry(&self) -> &Arc<Registry> {
         &self.inner.registry

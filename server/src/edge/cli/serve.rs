@@ -31,6 +31,9 @@ pub struct ServeArgs {
     /// Experiments queued or running per user.
     #[arg(long, env = "POMDP_CODER_MAX_EXPERIMENTS", default_value_t = ServiceLimits::default().caps.experiments)]
     pub max_experiments: usize,
+    /// Domains one user may register.
+    #[arg(long, env = "POMDP_CODER_MAX_DOMAINS", default_value_t = ServiceLimits::default().caps.domains)]
+    pub max_domains: usize,
     /// Reads (`GET`s) per second per user: `N` (bursts of 2N) or `N/BURST`.
     #[arg(long, env = "POMDP_CODER_RATE_READ", default_value_t = Rates::default().read)]
     pub rate_read: Rate,
@@ -92,6 +95,7 @@ pub fn run(args: ServeArgs) -> anyhow::Result<()> {
         max_sessions,
         max_runs,
         max_experiments,
+        max_domains,
         rate_read,
         rate_sessions,
         rate_sandbox,
@@ -130,6 +134,7 @@ pub fn run(args: ServeArgs) -> anyhow::Result<()> {
             sessions: max_sessions,
             runs: max_runs,
             experiments: max_experiments,
+            domains: max_domains,
         },
         rates: Rates {
             read: rate_read,

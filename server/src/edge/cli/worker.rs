@@ -76,6 +76,7 @@ pub fn run(args: WorkerArgs) -> anyhow::Result<()> {
         let domains = std::sync::Arc::new(SharedDomains::new(
             experiments.store().clone(),
             experiments.registry().clone(),
+            experiments.programs().clone(),
         ));
         domains.follow().await?;
         tracing::info!(

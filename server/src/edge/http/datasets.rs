@@ -10,7 +10,9 @@ use serde::{Deserialize, Serialize};
 use utoipa::ToSchema;
 
 use super::auth::Caller;
-use super::error::{ApiError, ApiJson, ErrorBody};
+use super::error::{ApiError, ApiJson, ApiQuery, DeleteQuery, ErrorBody};
+use crate::app::deletes::{self, Deleted};
+use crate::store::deletes::ResourceKind;
 use super::AppState;
 use crate::domain::dataset::{self, DataError, Step};
 use crate::domain::demos::{self, DemoError, Policy, Recording};
@@ -418,18 +420,20 @@ pub async fn add_episodes(
     Ok(Json(DatasetView::of(&row)))
 }
 
-/// Delete a dataset and its episodes.
-#[utoipa::path(delete, operation_id = "delete_dataset", path = "/v1/datasets/{id}", tag = "datasets", params(("id" = String, Path)),
-    responses((status = 204, description = "Deleted"), (status = 404, description = "Not found (or not yours)", body = ErrorBody)))]
+/// Delete a dataset and its episodes: refused (409 `referenced`, naming them) while learning
+/// runs, experiments or programs refer to it, unless `?cascade=true`, which deletes exactly
+/// those too (and what refers to them); refused (409 `in_use`) while any of it is live.
+#[utoipa::path(delete, operation_id = "delete_dataset", path = "/v1/datasets/{id}", tag = "datasets", params(("id" = String, Path), DeleteQuery),
+    responses((status = 200, description = "Deleted, with the dependents deleted with it", body = Deleted), (status = 404, description = "Not found (or not yours)", body = ErrorBody),
+              (status = 409, description = "Other stored work refers to it, or some of it is live: nothing was deleted", body = ErrorBody)))]
 pub async fn delete(
     State(state): State<AppState>,
     caller: Caller,
     Path(id): Path<String>,
-) -> Result<StatusCode, ApiError> {
-    if !state.store.delete_dataset(&caller.0.id, &id).await? {
-        return Err(ApiError::not_found("dataset", &id));
-    }
-    Ok(StatusCode::NO_CONTENT)
+    ApiQuery(query): ApiQuery<DeleteQuery>,
+) -> Result<Json<Deleted>, ApiError> {
+    let kind = ResourceKind::Dataset;
+    Ok(Json(deletes::delete(&state.store, &caller.0.id, kind, &id, query.cascade).await?))
 }
 
 /// One episode of a dataset, step by step, each step with the text pictures of its values.

@@ -12,19 +12,16 @@ use serde_json::Value;
 use utoipa::ToSchema;
 
 use super::auth::Caller;
-use super::error::{ApiError, ApiJson, ErrorBody};
+use super::error::{ApiError, ApiJson, ApiQuery, DeleteQuery, ErrorBody};
 use super::AppState;
-use crate::app::evaluate::read_submitted;
+use crate::app::deletes::Deleted;
+use crate::app::domains::{Registration, RegistrationError};
 use crate::domain::picture::Picture;
-use crate::domain::registry::PublishError;
-use crate::domain::{DemoSpec, Domain, DomainSpec};
-use crate::guest::compile::CompileError;
-use crate::guest::modelset::ModelSetError;
+use crate::domain::{DemoSpec, Domain};
 use crate::guest::source::reply::Change;
 use crate::logic::plan::PlannerChoice;
 use crate::logic::schema::ModelKindSchema;
 use crate::logic::settings::{Overrides, PlannerSettings};
-use crate::store::domains::DomainFiles;
 
 /// A domain as the API shows it. The list leaves out `api`, `planner_paper` and
 /// `samples_per_condition` (show the domain for them).
@@ -173,89 +170,22 @@ pub struct RegisterDomain {
     pub expert: Option<String>,
 }
 
-/// The most bytes of `domain.toml` a registration takes (`api.rs` and `oracle.rs` have the
-/// sandbox's source limit).
-const MAX_TOML_BYTES: usize = 64 << 10;
-/// The most domains one user may register.
-const MAX_DOMAINS_PER_USER: usize = 100;
-/// A settings error of `domain.toml` names the field `domain_toml`.
-fn toml_error(message: String) -> ApiError {
-    ApiError::invalid("domain_toml", message)
-}
-
-/// Builds the staged domain's codec program (proving `api.rs` compiles against the SDK), its
-/// oracle and its demonstrator, where it has them.
-async fn check_builds(
-    state: &AppState,
-    domain: &Domain,
-    oracle: bool,
-    expert: Option<&str>,
-) -> Result<(), ApiError> {
-    match state.programs.codec(&domain.api).await {
-        Ok(_) => {}
-        Err(CompileError::DomainApi(message)) => {
-            return Err(ApiError::invalid(
-                "api",
-                format!("api.rs does not build: {message}"),
-            ))
-        }
-        Err(e) => return Err(ApiError::internal(e)),
-    }
-    if oracle {
-        match crate::domain::oracle::program(&state.programs, domain).await {
-            Ok(_) => {}
-            Err(ModelSetError::Build(message)) => return Err(ApiError::invalid("oracle", message)),
-            Err(e) => return Err(ApiError::internal(e)),
+impl From<RegistrationError> for ApiError {
+    fn from(e: RegistrationError) -> ApiError {
+        match e {
+            RegistrationError::Invalid(field, message) => ApiError::invalid(field, message),
+            e @ RegistrationError::Exists(_) => ApiError::conflict(e.to_string()),
+            RegistrationError::NotFound(name) => ApiError::from(crate::domain::DomainError::Unknown {
+                name,
+                known: String::new(),
+            }),
+            e @ RegistrationError::BuiltIn(_) => ApiError::forbidden(e.to_string()),
+            RegistrationError::Limit(message) => ApiError::too_many("domain_limit", message),
+            RegistrationError::Delete(e) => e.into(),
+            RegistrationError::Interrupted(i) => i.into(),
+            RegistrationError::Service(cause) => ApiError::internal(cause),
         }
     }
-    if let Some(source) = expert {
-        let built = state
-            .programs
-            .build_expert(&domain.api, source)
-            .await
-            .map_err(ApiError::internal)?;
-        if let Err(f) = built.program {
-            return Err(ApiError::invalid(
-                "expert",
-                format!(
-                    "expert.rs does not build ({}): {}",
-                    f.outcome(),
-                    f.diagnostics()
-                ),
-            ));
-        }
-    }
-    Ok(())
-}
-
-/// Keeps a checked, staged registration: its row first (the row's key holds the name against
-/// another server registering it too), then its folder here; a folder that cannot be moved
-/// into place takes its row back.
-async fn publish(
-    state: &AppState,
-    user_id: &str,
-    name: &str,
-    staged: &std::path::Path,
-    files: &[(&str, Option<&String>)],
-) -> Result<(), ApiError> {
-    let kept: DomainFiles = files
-        .iter()
-        .filter_map(|(file, text)| text.map(|t| (file.to_string(), t.clone())))
-        .collect();
-    if !state.domains.registered(user_id, name, &kept).await? {
-        return Err(ApiError::conflict(format!(
-            "a domain named `{name}` already exists"
-        )));
-    }
-    let published = state.registry.publish(user_id, name, staged);
-    if let Err(e) = published {
-        let _ = state.store.forget_domain(user_id, name).await;
-        return Err(match e {
-            PublishError::Exists(_) => ApiError::conflict(e.to_string()),
-            PublishError::Io(e) => ApiError::internal(e),
-        });
-    }
-    Ok(())
 }
 
 /// Register a domain of your own: `domain.toml`, `api.rs` and optionally `oracle.rs`, as the
@@ -269,133 +199,46 @@ pub async fn register(
     caller: Caller,
     ApiJson(request): ApiJson<RegisterDomain>,
 ) -> Result<(StatusCode, Json<DomainView>), ApiError> {
-    let user = &caller.0;
-    if request.domain_toml.len() > MAX_TOML_BYTES {
-        return Err(ApiError::invalid(
-            "domain_toml",
-            format!("domain.toml is longer than {MAX_TOML_BYTES} bytes"),
-        ));
-    }
-    let spec: DomainSpec = toml::from_str(&request.domain_toml)
-        .map_err(|e| ApiError::invalid("domain_toml", format!("not a valid domain.toml: {e}")))?;
-    spec.check().map_err(toml_error)?;
-    let name = spec.name.clone();
-    if state.registry.taken(&user.id, &name) {
-        return Err(ApiError::conflict(format!(
-            "a domain named `{name}` already exists"
-        )));
-    }
-    if state.registry.names(&user.id).1.len() >= MAX_DOMAINS_PER_USER {
-        return Err(ApiError::too_many(
-            "domain_limit",
-            format!("you have {MAX_DOMAINS_PER_USER} domains, the most one user may register"),
-        ));
-    }
-
-    // The oracle is untrusted source like any program: read as a reply is, before it is kept.
-    let (oracle, oracle_reading) = match &request.oracle {
-        None => (None, Vec::new()),
-        Some(text) => {
-            let (api, text) = (request.api.clone(), text.clone());
-            let (source, changes) = state
-                .sandboxed(&user.id, move || {
-                    read_submitted(&api, &text, &ModelKind::ALL)
-                })
-                .await?
-                .map_err(|problem| ApiError::invalid("oracle", format!("oracle.rs: {problem}")))?;
-            (Some(source), changes)
-        }
+    let registration = Registration {
+        domain_toml: request.domain_toml,
+        api: request.api,
+        oracle: request.oracle,
+        expert: request.expert,
     };
-
-    // Stage the folder, check that it builds, then move it into place in one rename.
-    let staged = state.registry.staging_dir();
-    let files = [
-        ("domain.toml", Some(&request.domain_toml)),
-        ("api.rs", Some(&request.api)),
-        ("oracle.rs", oracle.as_ref()),
-        ("expert.rs", request.expert.as_ref()),
-    ];
-    let outcome = async {
-        tokio::fs::create_dir_all(&staged)
-            .await
-            .map_err(ApiError::internal)?;
-        for (file, text) in files {
-            if let Some(text) = text {
-                tokio::fs::write(staged.join(file), text)
-                    .await
-                    .map_err(ApiError::internal)?;
-            }
-        }
-        let domain = Domain::load(&staged).map_err(ApiError::internal)?;
-        crate::guest::compile::fair::as_user(
-            &user.id,
-            check_builds(
-                &state,
-                &domain,
-                request.oracle.is_some(),
-                request.expert.as_deref(),
-            ),
-        )
+    let cap = Some(state.limits.caps.domains);
+    let budget = Some(state.limits.request_budget);
+    let registered = state
+        .domains
+        .register(&caller.0.id, registration, cap, budget)
         .await?;
-        Ok(())
-    }
-    .await;
-    let outcome = match outcome {
-        Ok(()) => publish(&state, &user.id, &name, &staged, &files).await,
-        Err(e) => Err(e),
-    };
-    if outcome.is_err() {
-        let _ = tokio::fs::remove_dir_all(&staged).await;
-    }
-    outcome?;
-    let domain = state.registry.find(&user.id, &name)?;
     Ok((
         StatusCode::CREATED,
         Json(DomainView {
-            oracle_reading,
-            ..DomainView::of(&domain, false, true)
+            oracle_reading: registered.oracle_reading,
+            ..DomainView::of(&registered.domain, false, true)
         }),
     ))
 }
 
-/// Delete a domain of your own, unless an open session or an unfinished learning run uses it
-/// (409). Datasets, programs and model sets of it stay; they answer `unknown_domain` where they
-/// need the domain until a domain of that name is registered again. Built-in domains cannot be
-/// deleted (403).
-#[utoipa::path(delete, operation_id = "delete_domain", path = "/v1/domains/{name}", tag = "domains", params(("name" = String, Path)),
-    responses((status = 204, description = "Deleted"), (status = 403, description = "Not allowed", body = ErrorBody),
-              (status = 404, description = "Not found (or not yours)", body = ErrorBody), (status = 409, description = "Conflicts with the resource's state", body = ErrorBody)))]
+/// Delete a domain of your own: refused (409 `referenced`, naming them) while datasets,
+/// learning runs, model sets, programs, sessions or experiments of it are stored, unless
+/// `?cascade=true`, which deletes exactly those too; refused (409 `in_use`) while any of it is
+/// live (an open session, a queued or running job). Built-in domains cannot be deleted (403).
+#[utoipa::path(delete, operation_id = "delete_domain", path = "/v1/domains/{name}", tag = "domains", params(("name" = String, Path), DeleteQuery),
+    responses((status = 200, description = "Deleted, with the dependents deleted with it", body = Deleted), (status = 403, description = "Not allowed", body = ErrorBody),
+              (status = 404, description = "Not found (or not yours)", body = ErrorBody), (status = 409, description = "Stored work of it stands in the way, or some of it is live: nothing was deleted", body = ErrorBody)))]
 pub async fn delete(
     State(state): State<AppState>,
     caller: Caller,
     Path(name): Path<String>,
-) -> Result<StatusCode, ApiError> {
-    let user = &caller.0;
-    if state.registry.is_builtin(&name) {
-        return Err(ApiError::forbidden(format!(
-            "`{name}` is a built-in domain; only your own can be deleted"
-        )));
-    }
-    // Answers 404 for a domain the caller does not have.
-    state.registry.find(&user.id, &name)?;
-    let uses = state.store.domain_live_uses(&user.id, &name).await?;
-    if !uses.is_empty() {
-        return Err(ApiError::conflict(format!(
-            "the domain `{name}` is still used by {}",
-            uses.join(", ")
-        )));
-    }
-    let withdrawn = state
-        .registry
-        .withdraw(&user.id, &name)
-        .map_err(ApiError::internal)?
-        .ok_or_else(|| {
-            ApiError::from(crate::domain::DomainError::Unknown {
-                name: name.clone(),
-                known: String::new(),
-            })
-        })?;
-    let _ = tokio::fs::remove_dir_all(withdrawn).await;
-    state.domains.deleted(&user.id, &name).await?;
-    Ok(StatusCode::NO_CONTENT)
+    ApiQuery(query): ApiQuery<DeleteQuery>,
+) -> Result<Json<Deleted>, ApiError> {
+    let dependents = state
+        .domains
+        .delete(&caller.0.id, &name, query.cascade)
+        .await?;
+    Ok(Json(Deleted {
+        id: name,
+        dependents,
+    }))
 }

@@ -16,7 +16,9 @@ use serde::Serialize;
 use utoipa::ToSchema;
 
 use crate::app::sessions::SessionError;
+use crate::app::deletes::DeleteError;
 use crate::domain::DomainError;
+use crate::store::deletes::Dependents;
 use crate::guest::pool::Interrupted;
 use crate::store::StoreError;
 
@@ -29,6 +31,8 @@ pub struct ApiError {
     pub field: Option<String>,
     /// How long to wait before trying again (a rate limit), sent as `Retry-After`.
     pub retry_after: Option<std::time::Duration>,
+    /// What refers to a resource a delete was refused for.
+    pub dependents: Option<Dependents>,
 }
 
 /// The body of every error answer.
@@ -41,6 +45,10 @@ pub struct ErrorBody {
     /// The request field at fault, when there is one.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub field: Option<String>,
+    /// A refused delete's dependents: the stored work that refers to the resource (what
+    /// `?cascade=true` would delete too), by kind.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub dependents: Option<Dependents>,
 }
 
 impl ApiError {
@@ -51,6 +59,7 @@ impl ApiError {
             message: message.into(),
             field: None,
             retry_after: None,
+            dependents: None,
         }
     }
 
@@ -111,6 +120,7 @@ impl IntoResponse for ApiError {
             code: self.code.to_string(),
             message: self.message,
             field: self.field,
+            dependents: self.dependents,
         };
         let mut response = (self.status, Json(body)).into_response();
         if let Some(wait) = self.retry_after {
@@ -178,6 +188,23 @@ impl From<SessionError> for ApiError {
     }
 }
 
+impl From<DeleteError> for ApiError {
+    fn from(e: DeleteError) -> ApiError {
+        match e {
+            DeleteError::NotFound(what, id) => ApiError::not_found(what, &id),
+            DeleteError::Referenced(message, dependents) => ApiError {
+                dependents: Some(dependents),
+                ..ApiError::new(StatusCode::CONFLICT, "referenced", message)
+            },
+            DeleteError::Live(message, dependents) => ApiError {
+                dependents: Some(dependents),
+                ..ApiError::new(StatusCode::CONFLICT, "in_use", message)
+            },
+            DeleteError::Store(e) => e.into(),
+        }
+    }
+}
+
 impl From<Interrupted> for ApiError {
     fn from(i: Interrupted) -> ApiError {
         match i {
@@ -196,6 +223,36 @@ impl From<Interrupted> for ApiError {
             Interrupted::Failed(m) => ApiError::internal(m),
         }
     }
+}
+
+/// A query string whose rejections answer in the `{code, message}` shape (400 `bad_query`).
+pub struct ApiQuery<T>(pub T);
+
+impl<T: DeserializeOwned, S: Send + Sync> axum::extract::FromRequestParts<S> for ApiQuery<T> {
+    type Rejection = ApiError;
+
+    async fn from_request_parts(
+        parts: &mut axum::http::request::Parts,
+        state: &S,
+    ) -> Result<Self, ApiError> {
+        match axum::extract::Query::<T>::from_request_parts(parts, state).await {
+            Ok(axum::extract::Query(value)) => Ok(ApiQuery(value)),
+            Err(rejection) => Err(ApiError::new(
+                StatusCode::BAD_REQUEST,
+                "bad_query",
+                rejection.body_text(),
+            )),
+        }
+    }
+}
+
+/// `?cascade=true` on a delete.
+#[derive(Debug, Default, serde::Deserialize, utoipa::IntoParams)]
+pub struct DeleteQuery {
+    /// Delete the stored work that refers to the resource too (what a refused delete's 409
+    /// names in `dependents`); without it a resource anything refers to is not deleted.
+    #[serde(default)]
+    pub cascade: bool,
 }
 
 /// A JSON body whose rejections answer in the `{code, message}` shape.

@@ -19,7 +19,9 @@ use serde::{Deserialize, Serialize};
 use utoipa::ToSchema;
 
 use super::auth::Caller;
-use super::error::{ApiError, ApiJson, ErrorBody};
+use super::error::{ApiError, ApiJson, ApiQuery, DeleteQuery, ErrorBody};
+use crate::app::deletes::{self, Deleted};
+use crate::store::deletes::ResourceKind;
 use super::events::job_events;
 use super::AppState;
 use crate::app::experiments::outputs::Outputs;
@@ -276,4 +278,20 @@ pub async fn events(
             })
         },
     ))
+}
+
+/// Delete an experiment: its episodes, direct-LLM exchanges and outputs (the datasets and
+/// learning runs it made stay yours; delete them on their own). Nothing refers to an
+/// experiment; refused (409 `in_use`) while it is queued or running (cancel it first).
+#[utoipa::path(delete, operation_id = "delete_experiment", path = "/v1/experiments/{id}", tag = "experiments", params(("id" = String, Path), DeleteQuery),
+    responses((status = 200, description = "Deleted, with the dependents deleted with it", body = Deleted), (status = 404, description = "Not found (or not yours)", body = ErrorBody),
+              (status = 409, description = "Other stored work refers to it, or some of it is live: nothing was deleted", body = ErrorBody)))]
+pub async fn delete(
+    State(state): State<AppState>,
+    caller: Caller,
+    Path(id): Path<String>,
+    ApiQuery(query): ApiQuery<DeleteQuery>,
+) -> Result<Json<Deleted>, ApiError> {
+    let kind = ResourceKind::Experiment;
+    Ok(Json(deletes::delete(&state.store, &caller.0.id, kind, &id, query.cascade).await?))
 }

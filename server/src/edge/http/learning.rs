@@ -18,7 +18,9 @@ use std::collections::BTreeMap;
 use utoipa::ToSchema;
 
 use super::auth::Caller;
-use super::error::{ApiError, ApiJson, ErrorBody};
+use super::error::{ApiError, ApiJson, ApiQuery, DeleteQuery, ErrorBody};
+use crate::app::deletes::{self, Deleted};
+use crate::store::deletes::ResourceKind;
 use super::events::job_events;
 use super::AppState;
 use crate::app::evaluate::CoverageAnswer;
@@ -363,4 +365,36 @@ pub async fn model_set(
         .await?
         .ok_or_else(|| ApiError::not_found("model set", &id))?;
     Ok(Json(ModelSetView::of(&row, true)?))
+}
+
+/// Delete a learning run (its tree and every LLM exchange with it): refused (409 `referenced`, naming them) while its model set, the experiments that made it or runs that continue or replay it refer to it,
+/// unless `?cascade=true`, which deletes exactly those too (and what refers to them); refused
+/// (409 `in_use`) while any of it is live.
+#[utoipa::path(delete, operation_id = "delete_learning_run", path = "/v1/learning-runs/{id}", tag = "learning", params(("id" = String, Path), DeleteQuery),
+    responses((status = 200, description = "Deleted, with the dependents deleted with it", body = Deleted), (status = 404, description = "Not found (or not yours)", body = ErrorBody),
+              (status = 409, description = "Other stored work refers to it, or some of it is live: nothing was deleted", body = ErrorBody)))]
+pub async fn delete_run(
+    State(state): State<AppState>,
+    caller: Caller,
+    Path(id): Path<String>,
+    ApiQuery(query): ApiQuery<DeleteQuery>,
+) -> Result<Json<Deleted>, ApiError> {
+    let kind = ResourceKind::LearningRun;
+    Ok(Json(deletes::delete(&state.store, &caller.0.id, kind, &id, query.cascade).await?))
+}
+
+/// Delete a model set: refused (409 `referenced`, naming them) while sessions that plan with it, experiments whose episodes planned with it or runs that take kinds from it refer to it,
+/// unless `?cascade=true`, which deletes exactly those too (and what refers to them); refused
+/// (409 `in_use`) while any of it is live.
+#[utoipa::path(delete, operation_id = "delete_model_set", path = "/v1/model-sets/{id}", tag = "learning", params(("id" = String, Path), DeleteQuery),
+    responses((status = 200, description = "Deleted, with the dependents deleted with it", body = Deleted), (status = 404, description = "Not found (or not yours)", body = ErrorBody),
+              (status = 409, description = "Other stored work refers to it, or some of it is live: nothing was deleted", body = ErrorBody)))]
+pub async fn delete_model_set(
+    State(state): State<AppState>,
+    caller: Caller,
+    Path(id): Path<String>,
+    ApiQuery(query): ApiQuery<DeleteQuery>,
+) -> Result<Json<Deleted>, ApiError> {
+    let kind = ResourceKind::ModelSet;
+    Ok(Json(deletes::delete(&state.store, &caller.0.id, kind, &id, query.cascade).await?))
 }

@@ -122,20 +122,20 @@ fn api() -> (Router<AppState>, utoipa::openapi::OpenApi) {
         .routes(routes!(datasets::add_episodes))
         .routes(routes!(datasets::episode))
         .routes(routes!(programs::submit, programs::list))
-        .routes(routes!(programs::show))
+        .routes(routes!(programs::show, programs::delete))
         .routes(routes!(programs::distribution))
         .routes(routes!(programs::evidence))
         .routes(routes!(learning::create, learning::list))
-        .routes(routes!(learning::show))
+        .routes(routes!(learning::show, learning::delete_run))
         .routes(routes!(learning::nodes))
         .routes(routes!(learning::exchanges))
         .routes(routes!(learning::cancel))
         .routes(routes!(learning::resume))
         .routes(routes!(learning::events))
         .routes(routes!(learning::assemble, learning::model_sets))
-        .routes(routes!(learning::model_set))
+        .routes(routes!(learning::model_set, learning::delete_model_set))
         .routes(routes!(experiments::create, experiments::list))
-        .routes(routes!(experiments::show))
+        .routes(routes!(experiments::show, experiments::delete))
         .routes(routes!(experiments::events))
         .routes(routes!(experiments::results))
         .routes(routes!(experiments::summary_csv))
@@ -359,7 +359,11 @@ impl Application {
             None
         };
         let limits = config.service.clone();
-        let domains = Arc::new(SharedDomains::new(store.clone(), registry.clone()));
+        let domains = Arc::new(SharedDomains::new(
+            store.clone(),
+            registry.clone(),
+            programs.clone(),
+        ));
         let shutdown = tokio_util::sync::CancellationToken::new();
         Ok(Application {
             listener,
@@ -400,6 +404,8 @@ impl Application {
     /// stop (every node is stored as it is made) and resume at the next start.
     pub async fn run(self) -> anyhow::Result<()> {
         let shared = self.state.store.postgres_url().is_some();
+        // A registration or deletion a stopped process left half done is finished or undone.
+        self.state.domains.repair().await?;
         if shared {
             let restored = self.state.domains.follow().await?;
             tracing::info!(

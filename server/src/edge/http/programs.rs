@@ -17,7 +17,9 @@ use serde_json::Value;
 use utoipa::ToSchema;
 
 use super::auth::Caller;
-use super::error::{ApiError, ApiJson, ErrorBody};
+use super::error::{ApiError, ApiJson, ApiQuery, DeleteQuery, ErrorBody};
+use crate::app::deletes::{self, Deleted};
+use crate::store::deletes::ResourceKind;
 use super::AppState;
 use crate::app::evaluate::{read_submitted, CoverageAnswer, DistributionAnswer};
 use crate::app::evidence::EvidenceAnswer;
@@ -531,4 +533,20 @@ pub async fn evidence(
         })
         .await?
         .map(Json)
+}
+
+/// Delete a program: refused (409 `referenced`, naming them) while model sets assembled from it refer to it,
+/// unless `?cascade=true`, which deletes exactly those too (and what refers to them); refused
+/// (409 `in_use`) while any of it is live.
+#[utoipa::path(delete, operation_id = "delete_program", path = "/v1/programs/{id}", tag = "programs", params(("id" = String, Path), DeleteQuery),
+    responses((status = 200, description = "Deleted, with the dependents deleted with it", body = Deleted), (status = 404, description = "Not found (or not yours)", body = ErrorBody),
+              (status = 409, description = "Other stored work refers to it, or some of it is live: nothing was deleted", body = ErrorBody)))]
+pub async fn delete(
+    State(state): State<AppState>,
+    caller: Caller,
+    Path(id): Path<String>,
+    ApiQuery(query): ApiQuery<DeleteQuery>,
+) -> Result<Json<Deleted>, ApiError> {
+    let kind = ResourceKind::Program;
+    Ok(Json(deletes::delete(&state.store, &caller.0.id, kind, &id, query.cascade).await?))
 }

@@ -114,6 +114,22 @@ impl GuestInstance {
         Ok(instance)
     }
 
+    /// Refuses what a caller keeps of this program's outputs (a distribution's distinct
+    /// outcomes, a belief's distinct states) once it holds more than `SandboxLimits::
+    /// outcome_bytes`: `bytes` is what it holds now, `what` names it for the message.
+    pub fn check_kept(&self, bytes: usize, what: &str) -> Result<(), RunFailure> {
+        let budget = self.program.shared.limits.outcome_bytes;
+        if bytes <= budget {
+            return Ok(());
+        }
+        Err(RunFailure::OutOfMemory(format!(
+            "{what} held more than the budget of {} MiB of distinct values the server keeps \
+             from one program (outputs that differ on every draw, or are large, fill it: \
+             fewer samples or particles, or smaller values)",
+            budget >> 20
+        )))
+    }
+
     fn live(&mut self) -> Result<&mut Live, RunFailure> {
         if self.live.is_none() {
             let shared = &self.program.shared;
@@ -325,5 +341,10 @@ impl Runner for ConditionRunner<'_> {
 
     fn sample(&mut self) -> Result<Vec<u8>, RunFailure> {
         self.instance.call(self.op, self.condition)
+    }
+
+    fn check_kept(&self, bytes: usize) -> Result<(), RunFailure> {
+        self.instance
+            .check_kept(bytes, "the outcomes of one condition")
     }
 }

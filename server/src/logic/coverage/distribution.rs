@@ -36,6 +36,12 @@ pub trait Runner {
     fn replay(&mut self, prefix: &[u32]) -> Result<Replayed, Self::Error>;
     /// Runs once with sampled choices and returns the outcome.
     fn sample(&mut self) -> Result<Vec<u8>, Self::Error>;
+    /// Refuses a distribution whose distinct outcomes hold more than the runner's memory
+    /// budget: `bytes` is what it holds now.
+    fn check_kept(&self, bytes: usize) -> Result<(), Self::Error> {
+        let _ = bytes;
+        Ok(())
+    }
 }
 
 /// The outcome distribution of a program for one condition.
@@ -114,6 +120,7 @@ pub fn enumerate<R: Runner>(
     let mut stack: Vec<(ChoicePoint, usize)> = Vec::new();
     let mut prefix: Vec<u32> = Vec::new();
     let mut probabilities: BTreeMap<Vec<u8>, f64> = BTreeMap::new();
+    let mut kept = 0usize;
     let mut paths = 0usize;
     loop {
         if paths >= path_budget {
@@ -127,7 +134,8 @@ pub fn enumerate<R: Runner>(
             } => {
                 stack.extend(new_points.into_iter().map(|p| (p, 0)));
                 let p: f64 = stack.iter().map(|(pt, i)| pt.alternatives[*i].1).product();
-                *probabilities.entry(outcome).or_insert(0.0) += p;
+                *kept_entry(&mut probabilities, outcome, &mut kept) += p;
+                runner.check_kept(kept)?;
                 paths += 1;
             }
         }
@@ -150,14 +158,32 @@ pub fn enumerate<R: Runner>(
     }
 }
 
+/// `outcome`'s entry of `map`, made when new, its bytes then added to `kept`.
+fn kept_entry<'m, V: Default>(
+    map: &'m mut BTreeMap<Vec<u8>, V>,
+    outcome: Vec<u8>,
+    kept: &mut usize,
+) -> &'m mut V {
+    use std::collections::btree_map::Entry;
+    match map.entry(outcome) {
+        Entry::Occupied(e) => e.into_mut(),
+        Entry::Vacant(e) => {
+            *kept += e.key().len();
+            e.insert(V::default())
+        }
+    }
+}
+
 fn sample<R: Runner>(
     runner: &mut R,
     samples: u32,
     reason: String,
 ) -> Result<Distribution, R::Error> {
     let mut counts: BTreeMap<Vec<u8>, u32> = BTreeMap::new();
+    let mut kept = 0usize;
     for _ in 0..samples {
-        *counts.entry(runner.sample()?).or_insert(0) += 1;
+        *kept_entry(&mut counts, runner.sample()?, &mut kept) += 1;
+        runner.check_kept(kept)?;
     }
     Ok(Distribution::Sampled {
         counts,

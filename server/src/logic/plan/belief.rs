@@ -17,6 +17,8 @@ use sha2::{Digest, Sha256};
 pub struct Belief {
     weights: BTreeMap<Vec<u8>, f64>,
     particles: usize,
+    /// The bytes of the distinct states held (what a memory budget is checked against).
+    bytes: usize,
 }
 
 /// A belief's identity: a hash of its merged, normalized particle map, for the planner's closed
@@ -55,8 +57,25 @@ impl Belief {
         if !(weight.is_finite() && weight > 0.0) {
             return;
         }
-        *self.weights.entry(state).or_insert(0.0) += weight;
+        *self.entry(state) += weight;
         self.particles += 1;
+    }
+
+    /// The weight of `state`'s entry, made (and its bytes counted) when new.
+    fn entry(&mut self, state: Vec<u8>) -> &mut f64 {
+        use std::collections::btree_map::Entry;
+        match self.weights.entry(state) {
+            Entry::Occupied(e) => e.into_mut(),
+            Entry::Vacant(e) => {
+                self.bytes += e.key().len();
+                e.insert(0.0)
+            }
+        }
+    }
+
+    /// The bytes of the distinct states held.
+    pub fn bytes(&self) -> usize {
+        self.bytes
     }
 
     /// Adds `count` identical particles of `weight` each (as `count` calls of [`Belief::add`]).
@@ -64,7 +83,7 @@ impl Belief {
         if count == 0 || !(weight.is_finite() && weight > 0.0) {
             return;
         }
-        *self.weights.entry(state).or_insert(0.0) += weight * count as f64;
+        *self.entry(state) += weight * count as f64;
         self.particles += count;
     }
 
@@ -79,6 +98,7 @@ impl Belief {
         } else {
             self.weights.clear();
             self.particles = 0;
+            self.bytes = 0;
         }
         total
     }

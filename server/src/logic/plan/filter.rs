@@ -104,6 +104,7 @@ pub fn initial_belief<M: Model>(model: &mut M, n: usize) -> Result<Belief, M::Er
     let mut belief = Belief::new();
     for _ in 0..n {
         belief.add(model.sample_initial()?, 1.0);
+        model.check_kept(belief.bytes())?;
     }
     belief.normalize();
     Ok(belief)
@@ -154,10 +155,12 @@ pub fn update<M: Model>(
                 let weight = tester.likelihood(model, &next_state, action, observation)?;
                 if tester.method == Some(Method::Weighted) {
                     next.add_many(next_state, weight, count);
+                    model.check_kept(next.bytes())?;
                     continue;
                 }
                 // Rejection: every copy draws its own observation.
                 next.add(next_state.clone(), weight);
+                model.check_kept(next.bytes())?;
                 for _ in 1..count {
                     let weight = tester.likelihood(model, &next_state, action, observation)?;
                     next.add(next_state.clone(), weight);
@@ -170,6 +173,7 @@ pub fn update<M: Model>(
             let next_state = model.sample_transition(state, action)?;
             let weight = tester.likelihood(model, &next_state, action, observation)?;
             next.add(next_state, weight);
+            model.check_kept(next.bytes())?;
         }
     }
     let kept = next.particles();
@@ -201,6 +205,7 @@ pub fn update<M: Model>(
             }
             if weight > 0.0 {
                 next.add(state, weight);
+                model.check_kept(next.bytes())?;
                 rejuvenated += 1;
             }
         }

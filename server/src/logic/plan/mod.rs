@@ -49,6 +49,13 @@ pub trait Model {
     /// Why a model call failed.
     type Error;
 
+    /// Refuses a belief built from this model once its distinct states hold more than the
+    /// model's memory budget: `bytes` is what the belief holds now.
+    fn check_kept(&self, bytes: usize) -> Result<(), Self::Error> {
+        let _ = bytes;
+        Ok(())
+    }
+
     /// A state drawn from the initial model.
     fn sample_initial(&mut self) -> Result<Vec<u8>, Self::Error>;
 

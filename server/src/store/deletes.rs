@@ -1,0 +1,465 @@
+//! Deleting what a user stored, and nothing else by accident: a resource that other stored work
+//! refers to is deleted only together with that work, when the caller asks for the cascade, and
+//! never while some of it is live (a session still planning, a job queued or running).
+//!
+//! What refers to what (every reference within one user's resources):
+//! - a dataset: the learning runs on it, the experiments that made it, the programs scored on it;
+//! - a learning run: its model set, the experiments that made it, the runs that continue or
+//!   replay it;
+//! - a model set: the sessions that plan with it, the experiments whose episodes planned with
+//!   it, the runs that take their given kinds from it;
+//! - a program: the model sets assembled from it;
+//! - a registered domain: every dataset, run, model set, program, session and experiment of it;
+//! - an experiment and a session: nothing.
+//!
+//! [`Store::delete_resource`] finds everything a delete would reach (the referrers, theirs, and
+//! so on), in the database's write transaction, and deletes exactly that in the same
+//! transaction, or nothing. The foreign keys between resources are `RESTRICT` (migration 0012),
+//! so a delete that missed a referrer fails in the database instead of cascading.
+
+use std::collections::BTreeSet;
+
+use serde::Serialize;
+use utoipa::ToSchema;
+
+use super::{on_db, Store, StoreError, WritePool};
+
+/// A kind of resource a user can delete.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum ResourceKind {
+    Dataset,
+    LearningRun,
+    ModelSet,
+    Program,
+    Experiment,
+    Session,
+}
+
+impl ResourceKind {
+    /// The kind as people read it ("learning run").
+    pub fn label(self) -> &'static str {
+        match self {
+            ResourceKind::Dataset => "dataset",
+            ResourceKind::LearningRun => "learning run",
+            ResourceKind::ModelSet => "model set",
+            ResourceKind::Program => "program",
+            ResourceKind::Experiment => "experiment",
+            ResourceKind::Session => "session",
+        }
+    }
+
+    fn table(self) -> &'static str {
+        match self {
+            ResourceKind::Dataset => "datasets",
+            ResourceKind::LearningRun => "learning_runs",
+            ResourceKind::ModelSet => "model_sets",
+            ResourceKind::Program => "programs",
+            ResourceKind::Experiment => "experiments",
+            ResourceKind::Session => "sessions",
+        }
+    }
+
+    /// The order deletes go in: what refers before what it refers to.
+    const DELETE_ORDER: [ResourceKind; 6] = [
+        ResourceKind::Session,
+        ResourceKind::Experiment,
+        ResourceKind::ModelSet,
+        ResourceKind::LearningRun,
+        ResourceKind::Program,
+        ResourceKind::Dataset,
+    ];
+}
+
+/// What is deleted: one resource, or a registered domain (its stored work and its registration's
+/// row; its folder is the domain registry's).
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum Target {
+    Resource(ResourceKind, String),
+    Domain(String),
+}
+
+/// The resources a delete reaches besides its target, by kind, each list sorted.
+#[derive(Clone, Debug, Default, PartialEq, Eq, Serialize, ToSchema)]
+pub struct Dependents {
+    pub datasets: Vec<String>,
+    pub learning_runs: Vec<String>,
+    pub model_sets: Vec<String>,
+    pub programs: Vec<String>,
+    pub experiments: Vec<String>,
+    pub sessions: Vec<String>,
+}
+
+impl Dependents {
+    fn of(found: &BTreeSet<(ResourceKind, String)>) -> Dependents {
+        let mut out = Dependents::default();
+        for (kind, id) in found {
+            out.list_mut(*kind).push(id.clone());
+        }
+        out
+    }
+
+    fn list_mut(&mut self, kind: ResourceKind) -> &mut Vec<String> {
+        match kind {
+            ResourceKind::Dataset => &mut self.datasets,
+            ResourceKind::LearningRun => &mut self.learning_runs,
+            ResourceKind::ModelSet => &mut self.model_sets,
+            ResourceKind::Program => &mut self.programs,
+            ResourceKind::Experiment => &mut self.experiments,
+            ResourceKind::Session => &mut self.sessions,
+        }
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.count() == 0
+    }
+
+    pub fn count(&self) -> usize {
+        self.datasets.len()
+            + self.learning_runs.len()
+            + self.model_sets.len()
+            + self.programs.len()
+            + self.experiments.len()
+            + self.sessions.len()
+    }
+
+    /// "2 learning runs (a, b), 1 model set (c)", for messages.
+    pub fn describe(&self) -> String {
+        let lists = [
+            ("dataset", &self.datasets),
+            ("learning run", &self.learning_runs),
+            ("model set", &self.model_sets),
+            ("program", &self.programs),
+            ("experiment", &self.experiments),
+            ("session", &self.sessions),
+        ];
+        lists
+            .iter()
+            .filter(|(_, ids)| !ids.is_empty())
+            .map(|(what, ids)| {
+                let plural = if ids.len() == 1 { "" } else { "s" };
+                format!("{} {what}{plural} ({})", ids.len(), ids.join(", "))
+            })
+            .collect::<Vec<_>>()
+            .join(", ")
+    }
+}
+
+/// How a delete ended.
+#[derive(Debug, PartialEq, Eq)]
+pub enum Deletion {
+    /// The target is not the user's (or not there).
+    NotFound,
+    /// Other stored work refers to the target and the cascade was not asked for: nothing was
+    /// deleted; these are what the cascade would delete.
+    Referenced(Dependents),
+    /// Something the delete would reach is live (the message says what): nothing was deleted,
+    /// cascade or not.
+    Live(String, Dependents),
+    /// The target and these dependents were deleted.
+    Deleted(Dependents),
+}
+
+/// The queries that find who refers to a resource of a kind: `(referrer kind, SQL)`, each SQL
+/// taking the user as `$1` and the resource's id as `$2` and returning referrers' ids.
+fn referrer_queries(kind: ResourceKind) -> &'static [(ResourceKind, &'static str)] {
+    use ResourceKind::*;
+    match kind {
+        Dataset => &[
+            (
+                LearningRun,
+                "SELECT id FROM learning_runs WHERE user_id = $1 AND dataset_id = $2",
+            ),
+            (
+                Experiment,
+                "SELECT DISTINCT e.id FROM experiment_datasets d JOIN experiments e \
+                 ON e.id = d.experiment_id WHERE e.user_id = $1 AND d.dataset_id = $2",
+            ),
+            (
+                Program,
+                "SELECT id FROM programs WHERE user_id = $1 AND dataset_id = $2",
+            ),
+        ],
+        LearningRun => &[
+            (
+                ModelSet,
+                "SELECT id FROM model_sets WHERE user_id = $1 AND run_id = $2",
+            ),
+            (
+                Experiment,
+                "SELECT DISTINCT e.id FROM experiment_runs r JOIN experiments e \
+                 ON e.id = r.experiment_id WHERE e.user_id = $1 AND r.run_id = $2",
+            ),
+        ],
+        ModelSet => &[
+            (
+                Session,
+                "SELECT id FROM sessions WHERE user_id = $1 AND models = $2",
+            ),
+            (
+                Experiment,
+                "SELECT DISTINCT e.id FROM experiment_episodes x JOIN experiments e \
+                 ON e.id = x.experiment_id WHERE e.user_id = $1 AND x.model_set_id = $2",
+            ),
+        ],
+        Program | Experiment | Session => &[],
+    }
+}
+
+/// The user's resources of a domain: `(kind, SQL)`, user `$1`, domain `$2`.
+const OF_DOMAIN: [(ResourceKind, &str); 5] = [
+    (
+        ResourceKind::Dataset,
+        "SELECT id FROM datasets WHERE user_id = $1 AND domain = $2",
+    ),
+    (
+        ResourceKind::LearningRun,
+        "SELECT id FROM learning_runs WHERE user_id = $1 AND domain = $2",
+    ),
+    (
+        ResourceKind::ModelSet,
+        "SELECT id FROM model_sets WHERE user_id = $1 AND domain = $2",
+    ),
+    (
+        ResourceKind::Program,
+        "SELECT id FROM programs WHERE user_id = $1 AND domain = $2",
+    ),
+    (
+        ResourceKind::Session,
+        "SELECT id FROM sessions WHERE user_id = $1 AND domain = $2",
+    ),
+];
+
+/// Who refers to `(kind, id)` through a JSON column, read from the user's rows: runs that
+/// continue, replay or take their given kinds from it, model sets assembled from a program,
+/// experiments of a domain.
+fn json_referrers(
+    kind: ResourceKind,
+    id: &str,
+    runs: &[(String, String)],
+    model_sets: &[(String, String)],
+) -> Result<Vec<(ResourceKind, String)>, StoreError> {
+    let mut found = Vec::new();
+    let parse = |table: &str, row: &str, text: &str| {
+        serde_json::from_str::<serde_json::Value>(text).map_err(|e| {
+            StoreError::Corrupt(format!("{table} row {row}: its JSON does not read back: {e}"))
+        })
+    };
+    match kind {
+        ResourceKind::LearningRun => {
+            for (run, settings) in runs {
+                let settings = parse("learning_runs", run, settings)?;
+                let continues = settings["continue_from"].as_str() == Some(id);
+                let replays = settings["proposer"]["replay"].as_str() == Some(id);
+                if continues || replays {
+                    found.push((ResourceKind::LearningRun, run.clone()));
+                }
+            }
+        }
+        ResourceKind::ModelSet => {
+            for (run, settings) in runs {
+                if parse("learning_runs", run, settings)?["given"].as_str() == Some(id) {
+                    found.push((ResourceKind::LearningRun, run.clone()));
+                }
+            }
+        }
+        ResourceKind::Program => {
+            for (set, programs) in model_sets {
+                let programs = parse("model_sets", set, programs)?;
+                let uses = programs.as_object().is_some_and(|kinds| {
+                    kinds
+                        .values()
+                        .any(|p| p["program_id"].as_str() == Some(id))
+                });
+                if uses {
+                    found.push((ResourceKind::ModelSet, set.clone()));
+                }
+            }
+        }
+        _ => {}
+    }
+    Ok(found)
+}
+
+/// Whether a resource is live (what deletes never reach): an open session that can still take
+/// a step, a job queued or running. `(kind, SQL)`: user `$1`, id `$2`, a row when live.
+fn live_query(kind: ResourceKind) -> Option<&'static str> {
+    match kind {
+        ResourceKind::Session => Some(
+            "SELECT id FROM sessions WHERE user_id = $1 AND id = $2 \
+             AND closed_at IS NULL AND NOT done",
+        ),
+        ResourceKind::LearningRun => Some(
+            "SELECT id FROM learning_runs WHERE user_id = $1 AND id = $2 \
+             AND state IN ('queued', 'running')",
+        ),
+        ResourceKind::Experiment => Some(
+            "SELECT id FROM experiments WHERE user_id = $1 AND id = $2 \
+             AND state IN ('queued', 'running')",
+        ),
+        _ => None,
+    }
+}
+
+fn live_label(kind: ResourceKind) -> &'static str {
+    match kind {
+        ResourceKind::Session => "open session that is still planning (close it first)",
+        ResourceKind::LearningRun => "learning run queued or running (cancel it first)",
+        ResourceKind::Experiment => "experiment queued or running (cancel it first)",
+        _ => "resource in use",
+    }
+}
+
+impl Store {
+    /// Deletes `target` of `user_id`: with `cascade`, together with everything that refers to
+    /// it (and so on); without, only when nothing does. Never while anything it would reach is
+    /// live. All in one write transaction: exactly what is reported is deleted, or nothing.
+    pub async fn delete_resource(
+        &self,
+        user_id: &str,
+        target: &Target,
+        cascade: bool,
+    ) -> Result<Deletion, StoreError> {
+        on_db!(self, |pool, sql| {
+            let _turn = self.write_turn().await;
+            let mut tx = pool.begin_write().await?;
+            let ids = |rows: Vec<(String,)>| rows.into_iter().map(|(id,)| id);
+            // The starting points: the target itself, or a domain's resources.
+            let mut found: BTreeSet<(ResourceKind, String)> = BTreeSet::new();
+            let mut queue: Vec<(ResourceKind, String)> = Vec::new();
+            let mut root = None;
+            match target {
+                Target::Resource(kind, id) => {
+                    let exists: Option<(String,)> = sqlx::query_as(&format!(
+                        "SELECT id FROM {} WHERE user_id = $1 AND id = $2",
+                        kind.table()
+                    ))
+                    .bind(user_id)
+                    .bind(id)
+                    .fetch_optional(&mut *tx)
+                    .await?;
+                    if exists.is_none() {
+                        return Ok(Deletion::NotFound);
+                    }
+                    root = Some((*kind, id.clone()));
+                    queue.push((*kind, id.clone()));
+                }
+                Target::Domain(name) => {
+                    for (kind, query) in OF_DOMAIN {
+                        let rows: Vec<(String,)> = sqlx::query_as(query)
+                            .bind(user_id)
+                            .bind(name)
+                            .fetch_all(&mut *tx)
+                            .await?;
+                        for id in ids(rows) {
+                            if found.insert((kind, id.clone())) {
+                                queue.push((kind, id));
+                            }
+                        }
+                    }
+                    let experiments: Vec<(String, String)> =
+                        sqlx::query_as("SELECT id, spec FROM experiments WHERE user_id = $1")
+                            .bind(user_id)
+                            .fetch_all(&mut *tx)
+                            .await?;
+                    for (id, spec) in experiments {
+                        let spec: serde_json::Value = serde_json::from_str(&spec).map_err(|e| {
+                            StoreError::Corrupt(format!("experiments row {id}: `spec`: {e}"))
+                        })?;
+                        let of_it = spec["grid"].as_array().is_some_and(|grid| {
+                            grid.iter().any(|d| d["domain"].as_str() == Some(name))
+                        });
+                        if of_it && found.insert((ResourceKind::Experiment, id.clone())) {
+                            queue.push((ResourceKind::Experiment, id));
+                        }
+                    }
+                }
+            }
+            // Everything that refers to what was found, and so on.
+            let runs: Vec<(String, String)> =
+                sqlx::query_as("SELECT id, settings FROM learning_runs WHERE user_id = $1")
+                    .bind(user_id)
+                    .fetch_all(&mut *tx)
+                    .await?;
+            let model_sets: Vec<(String, String)> =
+                sqlx::query_as("SELECT id, programs FROM model_sets WHERE user_id = $1")
+                    .bind(user_id)
+                    .fetch_all(&mut *tx)
+                    .await?;
+            while let Some((kind, id)) = queue.pop() {
+                let mut referrers = json_referrers(kind, &id, &runs, &model_sets)?;
+                for (by, query) in referrer_queries(kind) {
+                    let rows: Vec<(String,)> = sqlx::query_as(query)
+                        .bind(user_id)
+                        .bind(&id)
+                        .fetch_all(&mut *tx)
+                        .await?;
+                    referrers.extend(ids(rows).map(|r| (*by, r)));
+                }
+                for referrer in referrers {
+                    if Some(&referrer) != root.as_ref() && found.insert(referrer.clone()) {
+                        queue.push(referrer);
+                    }
+                }
+            }
+            let dependents = Dependents::of(&found);
+            // Nothing live is reached, cascade or not.
+            let mut live = Vec::new();
+            for (kind, id) in root.iter().chain(found.iter()) {
+                if let Some(query) = live_query(*kind) {
+                    let row: Option<(String,)> = sqlx::query_as(query)
+                        .bind(user_id)
+                        .bind(id)
+                        .fetch_optional(&mut *tx)
+                        .await?;
+                    if row.is_some() {
+                        live.push(format!("{} `{id}`", live_label(*kind)));
+                    }
+                }
+            }
+            if !live.is_empty() {
+                return Ok(Deletion::Live(
+                    format!("it would reach {}", live.join(", ")),
+                    dependents,
+                ));
+            }
+            if !cascade && !dependents.is_empty() {
+                return Ok(Deletion::Referenced(dependents));
+            }
+            // Referrers before what they refer to, so that no RESTRICT key is ever hit.
+            let everything: Vec<&(ResourceKind, String)> = found.iter().chain(root.iter()).collect();
+            for kind in ResourceKind::DELETE_ORDER {
+                for (_, id) in everything.iter().filter(|(k, _)| *k == kind) {
+                    if kind == ResourceKind::ModelSet {
+                        // The run that made it no longer names it as its result.
+                        sqlx::query(
+                            "UPDATE learning_runs SET model_set_id = NULL \
+                             WHERE user_id = $1 AND model_set_id = $2",
+                        )
+                        .bind(user_id)
+                        .bind(id)
+                        .execute(&mut *tx)
+                        .await?;
+                    }
+                    sqlx::query(&format!(
+                        "DELETE FROM {} WHERE user_id = $1 AND id = $2",
+                        kind.table()
+                    ))
+                    .bind(user_id)
+                    .bind(id)
+                    .execute(&mut *tx)
+                    .await?;
+                }
+            }
+            if let Target::Domain(name) = target {
+                // The registration itself, in the same transaction as its work.
+                sqlx::query("DELETE FROM user_domains WHERE user_id = $1 AND name = $2")
+                    .bind(user_id)
+                    .bind(name)
+                    .execute(&mut *tx)
+                    .await?;
+            }
+            tx.commit().await?;
+            Ok(Deletion::Deleted(dependents))
+        })
+    }
+}
