@@ -1,4 +1,3 @@
--- no-transaction
 -- (issue 32) Nothing stored is lost to a delete the owner did not ask for. The references from
 -- one resource a user can delete on its own to another become ON DELETE RESTRICT: a learning
 -- run's dataset, a model set's learning run, and the datasets and learning runs an experiment
@@ -8,83 +7,35 @@
 -- dataset's episodes, a run's kinds, nodes, exchanges and work item, a session's steps, an
 -- experiment's own rows).
 --
--- SQLite changes a foreign key only by rebuilding the table (its "generalized ALTER TABLE
--- procedure"): foreign keys off (outside a transaction, hence `no-transaction` above), each table
--- made again with the same columns in the same order, its rows copied, the old one dropped and
--- the new one renamed into place, its indexes made again, the keys checked, then on again.
--- With the keys on, dropping the old table would first delete its rows and cascade to the
--- tables that refer to it.
-PRAGMA foreign_keys = OFF;
-BEGIN IMMEDIATE;
-
-CREATE TABLE learning_runs_new (
-    id          TEXT PRIMARY KEY,               -- uuid
-    user_id     TEXT NOT NULL REFERENCES users(id) ON DELETE CASCADE,
-    dataset_id  TEXT NOT NULL REFERENCES datasets(id) ON DELETE RESTRICT,
-    episodes    INTEGER NOT NULL,               -- the dataset's first N episodes are this run's data
-    domain      TEXT NOT NULL,
-    kinds       TEXT NOT NULL,                  -- JSON array of kind names
-    proposer    TEXT NOT NULL,                  -- 'openai', 'scripted', 'replay', 'tabular'
-    proposer_label TEXT NOT NULL,               -- as shown, e.g. 'hand-written (scripted)'
-    settings    TEXT NOT NULL,                  -- JSON: budget, smoothing, seed, script or replayed run
-    state       TEXT NOT NULL DEFAULT 'queued', -- queued, running, succeeded, failed, cancelled
-    error       TEXT,                           -- why it failed or stopped, for people
-    model_set_id TEXT,                          -- set when it succeeded
-    created_at  TEXT NOT NULL DEFAULT (strftime('%Y-%m-%dT%H:%M:%fZ', 'now')),
-    updated_at  TEXT NOT NULL DEFAULT (strftime('%Y-%m-%dT%H:%M:%fZ', 'now'))
-);
-INSERT INTO learning_runs_new SELECT * FROM learning_runs;
-DROP TABLE learning_runs;
-ALTER TABLE learning_runs_new RENAME TO learning_runs;
-CREATE INDEX learning_runs_user ON learning_runs(user_id);
-CREATE INDEX learning_runs_state ON learning_runs(state);
-CREATE INDEX learning_runs_dataset ON learning_runs(dataset_id);
-
-CREATE TABLE model_sets_new (
-    id          TEXT PRIMARY KEY,               -- uuid
-    user_id     TEXT NOT NULL REFERENCES users(id) ON DELETE CASCADE,
-    run_id      TEXT UNIQUE REFERENCES learning_runs(id) ON DELETE RESTRICT,
-    domain      TEXT NOT NULL,
-    programs    TEXT NOT NULL,                  -- JSON object: kind -> {sequence, source, coverage, train_coverage, test_coverage}
-    created_at  TEXT NOT NULL DEFAULT (strftime('%Y-%m-%dT%H:%M:%fZ', 'now'))
-);
-INSERT INTO model_sets_new SELECT * FROM model_sets;
-DROP TABLE model_sets;
-ALTER TABLE model_sets_new RENAME TO model_sets;
-CREATE INDEX model_sets_user ON model_sets(user_id);
-
-CREATE TABLE experiment_datasets_new (
-    experiment_id TEXT NOT NULL REFERENCES experiments(id) ON DELETE CASCADE,
-    domain      TEXT NOT NULL,
-    seed        INTEGER NOT NULL,
-    role        TEXT NOT NULL,                  -- 'demos', 'ours' (demos + its episodes), 'ours-online' (its episodes)
-    dataset_id  TEXT NOT NULL REFERENCES datasets(id) ON DELETE RESTRICT,
-    PRIMARY KEY (experiment_id, domain, seed, role)
-);
-INSERT INTO experiment_datasets_new SELECT * FROM experiment_datasets;
-DROP TABLE experiment_datasets;
-ALTER TABLE experiment_datasets_new RENAME TO experiment_datasets;
-CREATE INDEX experiment_datasets_dataset ON experiment_datasets(dataset_id);
-
-CREATE TABLE experiment_runs_new (
-    experiment_id TEXT NOT NULL REFERENCES experiments(id) ON DELETE CASCADE,
-    domain      TEXT NOT NULL,
-    seed        INTEGER NOT NULL,
-    role        TEXT NOT NULL,                  -- 'offline', 'tabular', 'ours', 'ours-online'
-    after       INTEGER NOT NULL,               -- -1 for a run made before the first episode
-    run_id      TEXT NOT NULL REFERENCES learning_runs(id) ON DELETE RESTRICT,
-    wall_ms     INTEGER NOT NULL DEFAULT 0,     -- wall time spent learning it, building included
-    PRIMARY KEY (experiment_id, domain, seed, role, after)
-);
-INSERT INTO experiment_runs_new SELECT * FROM experiment_runs;
-DROP TABLE experiment_runs;
-ALTER TABLE experiment_runs_new RENAME TO experiment_runs;
-CREATE INDEX experiment_runs_run ON experiment_runs(run_id);
+-- SQLite keeps a table's foreign keys only in the text of its CREATE TABLE, and a key's ON
+-- DELETE action changes nothing stored on disk, so the text is edited in place: SQLite's own
+-- procedure for such changes (writable_schema, then the schema re-read). Rebuilding the tables
+-- is not possible here: migrations run in a transaction, where foreign keys cannot be turned
+-- off, and with them on, dropping the old copy of a table would cascade to the tables that
+-- refer to it. The edit is checked: the migration fails unless all four keys changed.
+PRAGMA writable_schema = ON;
+UPDATE sqlite_schema SET sql = replace(sql,
+    'dataset_id  TEXT NOT NULL REFERENCES datasets(id) ON DELETE CASCADE',
+    'dataset_id  TEXT NOT NULL REFERENCES datasets(id) ON DELETE RESTRICT')
+    WHERE type = 'table' AND name IN ('learning_runs', 'experiment_datasets');
+UPDATE sqlite_schema SET sql = replace(sql,
+    'REFERENCES learning_runs(id) ON DELETE CASCADE',
+    'REFERENCES learning_runs(id) ON DELETE RESTRICT')
+    WHERE type = 'table' AND name IN ('model_sets', 'experiment_runs');
+PRAGMA writable_schema = RESET;
+CREATE TEMP TABLE restricted_keys (changed INTEGER CHECK (changed = 4));
+INSERT INTO restricted_keys SELECT COUNT(*) FROM sqlite_schema
+    WHERE type = 'table'
+    AND ((name IN ('learning_runs', 'experiment_datasets')
+          AND sql LIKE '%REFERENCES datasets(id) ON DELETE RESTRICT%')
+      OR (name IN ('model_sets', 'experiment_runs')
+          AND sql LIKE '%REFERENCES learning_runs(id) ON DELETE RESTRICT%'));
+DROP TABLE restricted_keys;
 
 -- What a delete asks for "who refers to this?" without reading every row.
+CREATE INDEX learning_runs_dataset ON learning_runs(dataset_id);
+CREATE INDEX experiment_datasets_dataset ON experiment_datasets(dataset_id);
+CREATE INDEX experiment_runs_run ON experiment_runs(run_id);
 CREATE INDEX programs_dataset ON programs(dataset_id);
 CREATE INDEX sessions_models ON sessions(models);
 CREATE INDEX experiment_episodes_model_set ON experiment_episodes(model_set_id);
-
-COMMIT;
-PRAGMA foreign_keys = ON;

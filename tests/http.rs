@@ -932,7 +932,7 @@ impl ChildServer {
         ChildServer::start_with_env(data, &[])
     }
 
-    fn start_with_env(data: &std::path::Path, env: &[(&str, &str)]) -> ChildServer {
+    pub(crate) fn start_with_env(data: &std::path::Path, env: &[(&str, &str)]) -> ChildServer {
         use std::io::BufRead;
         let mut child = support::cli(data)
             .args(["serve", "--addr", "127.0.0.1:0"])

@@ -25,4 +25,5 @@ mod sandbox;
 mod speed;
 mod store;
 mod support;
+mod tenants;
 mod workers;

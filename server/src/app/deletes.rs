@@ -45,11 +45,15 @@ pub async fn delete(
 ) -> Result<Deleted, DeleteError> {
     let what = format!("the {} `{id}`", kind.label());
     let target = Target::Resource(kind, id.to_string());
-    answer(store.delete_resource(user_id, &target, cascade).await?, &what, id)
-        .map_err(|e| match e {
-            DeleteError::NotFound(..) => DeleteError::NotFound(kind.label(), id.to_string()),
-            other => other,
-        })
+    answer(
+        store.delete_resource(user_id, &target, cascade).await?,
+        &what,
+        id,
+    )
+    .map_err(|e| match e {
+        DeleteError::NotFound(..) => DeleteError::NotFound(kind.label(), id.to_string()),
+        other => other,
+    })
 }
 
 /// Deletes what `user_id` stored of the registered domain `name` when nothing does or when
@@ -62,7 +66,12 @@ pub async fn delete_domain_work(
 ) -> Result<Dependents, DeleteError> {
     let what = format!("the domain `{name}`");
     let target = Target::Domain(name.to_string());
-    Ok(answer(store.delete_resource(user_id, &target, cascade).await?, &what, name)?.dependents)
+    Ok(answer(
+        store.delete_resource(user_id, &target, cascade).await?,
+        &what,
+        name,
+    )?
+    .dependents)
 }
 
 fn answer(deletion: Deletion, what: &str, id: &str) -> Result<Deleted, DeleteError> {

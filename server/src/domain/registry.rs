@@ -190,7 +190,12 @@ impl Registry {
 
     /// Puts a withdrawn domain folder back as `user_id`'s `name` (a delete that was refused
     /// after the folder was taken out of view).
-    pub fn put_back(&self, user_id: &str, name: &str, withdrawn: &Path) -> Result<(), PublishError> {
+    pub fn put_back(
+        &self,
+        user_id: &str,
+        name: &str,
+        withdrawn: &Path,
+    ) -> Result<(), PublishError> {
         self.publish(user_id, name, withdrawn)
     }
 

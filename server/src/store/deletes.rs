@@ -241,7 +241,9 @@ fn json_referrers(
     let mut found = Vec::new();
     let parse = |table: &str, row: &str, text: &str| {
         serde_json::from_str::<serde_json::Value>(text).map_err(|e| {
-            StoreError::Corrupt(format!("{table} row {row}: its JSON does not read back: {e}"))
+            StoreError::Corrupt(format!(
+                "{table} row {row}: its JSON does not read back: {e}"
+            ))
         })
     };
     match kind {
@@ -266,9 +268,7 @@ fn json_referrers(
             for (set, programs) in model_sets {
                 let programs = parse("model_sets", set, programs)?;
                 let uses = programs.as_object().is_some_and(|kinds| {
-                    kinds
-                        .values()
-                        .any(|p| p["program_id"].as_str() == Some(id))
+                    kinds.values().any(|p| p["program_id"].as_str() == Some(id))
                 });
                 if uses {
                     found.push((ResourceKind::ModelSet, set.clone()));
@@ -426,7 +426,8 @@ impl Store {
                 return Ok(Deletion::Referenced(dependents));
             }
             // Referrers before what they refer to, so that no RESTRICT key is ever hit.
-            let everything: Vec<&(ResourceKind, String)> = found.iter().chain(root.iter()).collect();
+            let everything: Vec<&(ResourceKind, String)> =
+                found.iter().chain(root.iter()).collect();
             for kind in ResourceKind::DELETE_ORDER {
                 for (_, id) in everything.iter().filter(|(k, _)| *k == kind) {
                     if kind == ResourceKind::ModelSet {

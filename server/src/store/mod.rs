@@ -419,7 +419,6 @@ impl Store {
     pub async fn write_turn(&self) -> tokio::sync::MutexGuard<'_, ()> {
         self.writer.lock().await
     }
-
 }
 
 /// A pool of up to `connections` to the PostgreSQL database at `url`, after one connection has

@@ -93,9 +93,11 @@ impl SharedDomains {
                 self.registry.discard(&user_id, &name).map(|_| true)
             } else {
                 match self.registry.files(&user_id, &name) {
-                    Ok(files) => self.store.save_domain(&user_id, &name, &files, None).await.map_err(
-                        |e| std::io::Error::other(e.to_string()),
-                    ),
+                    Ok(files) => self
+                        .store
+                        .save_domain(&user_id, &name, &files, None)
+                        .await
+                        .map_err(|e| std::io::Error::other(e.to_string())),
                     Err(e) => Err(e),
                 }
             };

@@ -174,8 +174,8 @@ impl SharedDomains {
                 read_submitted(&api, &text, &ModelKind::ALL)
             })
             .await?;
-        let (source, changes) = read
-            .map_err(|p| RegistrationError::Invalid("oracle", format!("oracle.rs: {p}")))?;
+        let (source, changes) =
+            read.map_err(|p| RegistrationError::Invalid("oracle", format!("oracle.rs: {p}")))?;
         Ok((Some(source), changes))
     }
 

@@ -235,7 +235,8 @@ async fn drive_registered(
         .map_err(|e| Stop::Service(LearnError::Service(e.to_string())))?;
     let wire = if settings.from_episodes_seen() {
         let stored = store.observed_episodes(&run.dataset_id).await?;
-        let (steps, episodes) = encoded(&inner.programs.pool, run, &codec, stored, observed::encode).await?;
+        let (steps, episodes) =
+            encoded(&inner.programs.pool, run, &codec, stored, observed::encode).await?;
         Loaded::Seen(Arc::new(Data::Seen(SeenData {
             steps,
             episodes,
@@ -246,7 +247,8 @@ async fn drive_registered(
         })))
     } else {
         let stored = store.episodes(&run.dataset_id).await?;
-        let (wire, episodes) = encoded(&inner.programs.pool, run, &codec, stored, dataset::encode).await?;
+        let (wire, episodes) =
+            encoded(&inner.programs.pool, run, &codec, stored, dataset::encode).await?;
         Loaded::Full(wire, episodes)
     };
     let proposer = proposer(learner, run, &settings).await?;

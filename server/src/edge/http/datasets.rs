@@ -11,9 +11,8 @@ use utoipa::ToSchema;
 
 use super::auth::Caller;
 use super::error::{ApiError, ApiJson, ApiQuery, DeleteQuery, ErrorBody};
-use crate::app::deletes::{self, Deleted};
-use crate::store::deletes::ResourceKind;
 use super::AppState;
+use crate::app::deletes::{self, Deleted};
 use crate::domain::dataset::{self, DataError, Step};
 use crate::domain::demos::{self, DemoError, Policy, Recording};
 use crate::domain::observed::{self, ObservedStep};
@@ -21,6 +20,7 @@ use crate::domain::Domain;
 use crate::guest::compile::fair::as_user;
 use crate::logic::coverage::Split;
 use crate::store::datasets::DatasetRow;
+use crate::store::deletes::ResourceKind;
 
 /// `POST /v1/datasets`.
 #[derive(Deserialize, ToSchema)]
@@ -433,7 +433,9 @@ pub async fn delete(
     ApiQuery(query): ApiQuery<DeleteQuery>,
 ) -> Result<Json<Deleted>, ApiError> {
     let kind = ResourceKind::Dataset;
-    Ok(Json(deletes::delete(&state.store, &caller.0.id, kind, &id, query.cascade).await?))
+    Ok(Json(
+        deletes::delete(&state.store, &caller.0.id, kind, &id, query.cascade).await?,
+    ))
 }
 
 /// One episode of a dataset, step by step, each step with the text pictures of its values.

@@ -175,10 +175,12 @@ impl From<RegistrationError> for ApiError {
         match e {
             RegistrationError::Invalid(field, message) => ApiError::invalid(field, message),
             e @ RegistrationError::Exists(_) => ApiError::conflict(e.to_string()),
-            RegistrationError::NotFound(name) => ApiError::from(crate::domain::DomainError::Unknown {
-                name,
-                known: String::new(),
-            }),
+            RegistrationError::NotFound(name) => {
+                ApiError::from(crate::domain::DomainError::Unknown {
+                    name,
+                    known: String::new(),
+                })
+            }
             e @ RegistrationError::BuiltIn(_) => ApiError::forbidden(e.to_string()),
             RegistrationError::Limit(message) => ApiError::too_many("domain_limit", message),
             RegistrationError::Delete(e) => e.into(),

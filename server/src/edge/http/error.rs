@@ -15,11 +15,11 @@ use serde::de::DeserializeOwned;
 use serde::Serialize;
 use utoipa::ToSchema;
 
-use crate::app::sessions::SessionError;
 use crate::app::deletes::DeleteError;
+use crate::app::sessions::SessionError;
 use crate::domain::DomainError;
-use crate::store::deletes::Dependents;
 use crate::guest::pool::Interrupted;
+use crate::store::deletes::Dependents;
 use crate::store::StoreError;
 
 /// An error answer.

@@ -20,15 +20,15 @@ use utoipa::ToSchema;
 
 use super::auth::Caller;
 use super::error::{ApiError, ApiJson, ApiQuery, DeleteQuery, ErrorBody};
-use crate::app::deletes::{self, Deleted};
-use crate::store::deletes::ResourceKind;
 use super::events::job_events;
 use super::AppState;
+use crate::app::deletes::{self, Deleted};
 use crate::app::experiments::outputs::Outputs;
 use crate::app::experiments::results::ResultsDocument;
 use crate::app::experiments::{
     ExperimentError, ExperimentEvent, ExperimentRequest, ExperimentStatus, Experiments,
 };
+use crate::store::deletes::ResourceKind;
 use crate::store::StoreError;
 
 impl From<ExperimentError> for ApiError {
@@ -293,5 +293,7 @@ pub async fn delete(
     ApiQuery(query): ApiQuery<DeleteQuery>,
 ) -> Result<Json<Deleted>, ApiError> {
     let kind = ResourceKind::Experiment;
-    Ok(Json(deletes::delete(&state.store, &caller.0.id, kind, &id, query.cascade).await?))
+    Ok(Json(
+        deletes::delete(&state.store, &caller.0.id, kind, &id, query.cascade).await?,
+    ))
 }

@@ -19,15 +19,15 @@ use utoipa::ToSchema;
 
 use super::auth::Caller;
 use super::error::{ApiError, ApiJson, ApiQuery, DeleteQuery, ErrorBody};
-use crate::app::deletes::{self, Deleted};
-use crate::store::deletes::ResourceKind;
 use super::events::job_events;
 use super::AppState;
+use crate::app::deletes::{self, Deleted};
 use crate::app::evaluate::CoverageAnswer;
 use crate::app::learn::views::{
     ExchangeList, ModelSetList, ModelSetProgram, ModelSetView, NodeList,
 };
 use crate::app::learn::{LearnError, LearnEvent, Learner, RunRequest, RunState, RunSummary};
+use crate::store::deletes::ResourceKind;
 use crate::store::StoreError;
 
 impl From<LearnError> for ApiError {
@@ -380,7 +380,9 @@ pub async fn delete_run(
     ApiQuery(query): ApiQuery<DeleteQuery>,
 ) -> Result<Json<Deleted>, ApiError> {
     let kind = ResourceKind::LearningRun;
-    Ok(Json(deletes::delete(&state.store, &caller.0.id, kind, &id, query.cascade).await?))
+    Ok(Json(
+        deletes::delete(&state.store, &caller.0.id, kind, &id, query.cascade).await?,
+    ))
 }
 
 /// Delete a model set: refused (409 `referenced`, naming them) while sessions that plan with it, experiments whose episodes planned with it or runs that take kinds from it refer to it,
@@ -396,5 +398,7 @@ pub async fn delete_model_set(
     ApiQuery(query): ApiQuery<DeleteQuery>,
 ) -> Result<Json<Deleted>, ApiError> {
     let kind = ResourceKind::ModelSet;
-    Ok(Json(deletes::delete(&state.store, &caller.0.id, kind, &id, query.cascade).await?))
+    Ok(Json(
+        deletes::delete(&state.store, &caller.0.id, kind, &id, query.cascade).await?,
+    ))
 }

@@ -18,9 +18,8 @@ use utoipa::ToSchema;
 
 use super::auth::Caller;
 use super::error::{ApiError, ApiJson, ApiQuery, DeleteQuery, ErrorBody};
-use crate::app::deletes::{self, Deleted};
-use crate::store::deletes::ResourceKind;
 use super::AppState;
+use crate::app::deletes::{self, Deleted};
 use crate::app::evaluate::{read_submitted, CoverageAnswer, DistributionAnswer};
 use crate::app::evidence::EvidenceAnswer;
 use crate::domain::dataset::DataError;
@@ -33,6 +32,7 @@ use crate::guest::outcomes::Effort;
 use crate::guest::source::reply::{Change, ReplyProblem};
 use crate::logic::evidence::EvidenceSettings;
 use crate::logic::schema::ModelKindSchema;
+use crate::store::deletes::ResourceKind;
 use crate::store::programs::{NewProgram, ProgramRow};
 use crate::store::{json_column, StoreError};
 
@@ -548,5 +548,7 @@ pub async fn delete(
     ApiQuery(query): ApiQuery<DeleteQuery>,
 ) -> Result<Json<Deleted>, ApiError> {
     let kind = ResourceKind::Program;
-    Ok(Json(deletes::delete(&state.store, &caller.0.id, kind, &id, query.cascade).await?))
+    Ok(Json(
+        deletes::delete(&state.store, &caller.0.id, kind, &id, query.cascade).await?,
+    ))
 }

@@ -163,7 +163,8 @@ impl Drive<'_> {
             let start = Instant::now();
             let (oracle, demos) = (dc.oracle.clone(), dc.demos.clone());
             let pool = &self.x.inner.programs.pool;
-            let counted = pool.run(None, move || count_tables(&oracle, &demos))
+            let counted = pool
+                .run(None, move || count_tables(&oracle, &demos))
                 .await
                 .map_err(|e| Stop::Service(ExperimentError::Service(e.to_string())))?
                 .map_err(|e| Stop::Failed(format!("{domain}: the demonstrations: {e}")))?;

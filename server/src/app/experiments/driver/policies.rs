@@ -62,13 +62,14 @@ impl Drive<'_> {
         let (domain, world) = (dc.domain.clone(), dc.oracle.clone());
         let max_steps = dc.settings.max_steps;
         let pool = &self.x.inner.programs.pool;
-        let (result, wall, policy) = pool.run(None, move || {
-            let start = Instant::now();
-            let result = run_policy_episode(&domain, &world, ws, max_steps, &mut policy);
-            (result, start.elapsed(), policy)
-        })
-        .await
-        .map_err(|e| Stop::Service(ExperimentError::Service(e.to_string())))?;
+        let (result, wall, policy) = pool
+            .run(None, move || {
+                let start = Instant::now();
+                let result = run_policy_episode(&domain, &world, ws, max_steps, &mut policy);
+                (result, start.elapsed(), policy)
+            })
+            .await
+            .map_err(|e| Stop::Service(ExperimentError::Service(e.to_string())))?;
         match result {
             Ok(result) => Ok((
                 Timed {

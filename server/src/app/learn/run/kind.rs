@@ -376,12 +376,13 @@ async fn build_and_score(
     };
     let seed = node_seed(ctx.settings.seed, ctx.target, sequence, Draw::Score);
     let pool = &ctx.learner.inner.programs.pool;
-    let scored = pool.run(None, move || match &*data {
-        Data::Kind(data) => score::score(&program, &codec, data, effort, seed),
-        Data::Seen(data) => score::score_seen(&program, &codec, data, paths),
-    })
-    .await
-    .map_err(|e| Stop::Service(LearnError::Service(format!("scoring task: {e}"))))?;
+    let scored = pool
+        .run(None, move || match &*data {
+            Data::Kind(data) => score::score(&program, &codec, data, effort, seed),
+            Data::Seen(data) => score::score_seen(&program, &codec, data, paths),
+        })
+        .await
+        .map_err(|e| Stop::Service(LearnError::Service(format!("scoring task: {e}"))))?;
     Ok(scored.map_err(|failure| ("run", failure.outcome(), failure.to_string())))
 }
 
@@ -486,13 +487,14 @@ async fn read_reply(
     let kind = ctx.target;
     let (reader, api) = (ctx.settings.reading, ctx.api.clone());
     let pool = &ctx.learner.inner.programs.pool;
-    let reading = pool.run(None, move || match kind {
-        Target::Kind(kind) => reader.read(&text, kind, &api),
-        // A joint reply is read as submitted source is: it must define the four functions.
-        Target::All => reply::read_program(&text, &ModelKind::ALL, &api),
-    })
-    .await
-    .map_err(|e| Stop::Service(LearnError::Service(format!("reading a reply: {e}"))))?;
+    let reading = pool
+        .run(None, move || match kind {
+            Target::Kind(kind) => reader.read(&text, kind, &api),
+            // A joint reply is read as submitted source is: it must define the four functions.
+            Target::All => reply::read_program(&text, &ModelKind::ALL, &api),
+        })
+        .await
+        .map_err(|e| Stop::Service(LearnError::Service(format!("reading a reply: {e}"))))?;
     ctx.learner
         .inner
         .store

@@ -16,6 +16,7 @@ mod planning;
 mod replies;
 mod sandbox;
 pub mod service;
+mod tenants;
 mod workers;
 
 use std::path::PathBuf;
@@ -47,6 +48,10 @@ pub enum BenchCommand {
     /// The store's backends against each other: Tiger steps per second and latency through a
     /// server on SQLite, then through one on the PostgreSQL database named, in one run.
     Store(StoreArgs),
+    /// One user cannot take the server down: a victim's Tiger sessions alone and while another
+    /// user sends fuel-burning distributions, distinct domain registrations, slow headers and
+    /// an output-size bomb; peak memory, CPU after the attacker left, every abusive answer.
+    Tenants(TenantsArgs),
     /// An LLM-free experiment grid by one process on SQLite, one on PostgreSQL, and 1, 2, 3…
     /// worker processes on PostgreSQL: wall times, speed-ups, and the results compared.
     Workers(WorkersArgs),
@@ -109,6 +114,24 @@ pub struct EvidenceArgs {
     /// Timed runs per figure (the median is shown).
     #[arg(long, default_value_t = 3)]
     pub runs: usize,
+    #[arg(long)]
+    pub json: bool,
+    #[command(flatten)]
+    pub dir: DataDir,
+}
+
+/// A victim user's Tiger sessions alone and under another user's attack.
+#[derive(Args)]
+pub struct TenantsArgs {
+    /// The victim's concurrent clients.
+    #[arg(long, default_value_t = 2)]
+    pub clients: usize,
+    /// How long the victim plays alone, and again under attack.
+    #[arg(long, default_value_t = 20)]
+    pub seconds: u64,
+    /// The server's request budget, in seconds (short, so the budget's errors show in the run).
+    #[arg(long, default_value_t = 10)]
+    pub budget: u64,
     #[arg(long)]
     pub json: bool,
     #[command(flatten)]
@@ -238,6 +261,14 @@ pub fn run(which: BenchCommand) -> anyhow::Result<()> {
             a.clients.max(1),
             a.seconds.max(1),
             a.open,
+            a.json,
+        ),
+        BenchCommand::Tenants(a) => tenants::run(
+            &a.dir.data,
+            &a.dir.config().project_dir,
+            a.clients.max(1),
+            a.seconds.max(1),
+            a.budget.max(1),
             a.json,
         ),
         BenchCommand::Store(a) => service::compare_stores(

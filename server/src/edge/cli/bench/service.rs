@@ -32,7 +32,7 @@ pub struct LoadReport {
     pub sessions: usize,
 }
 
-fn percentile(sorted: &[f64], q: f64) -> f64 {
+pub(super) fn percentile(sorted: &[f64], q: f64) -> f64 {
     if sorted.is_empty() {
         return f64::NAN;
     }
@@ -521,9 +521,9 @@ fn rss_of(pid: u32) -> f64 {
         .unwrap_or(f64::NAN)
 }
 
-struct Server {
-    child: Child,
-    base: String,
+pub(super) struct Server {
+    pub(super) child: Child,
+    pub(super) base: String,
 }
 
 impl Drop for Server {
@@ -611,7 +611,7 @@ pub fn compare_stores(
 }
 
 /// The server with `args` beyond its address and data folder (the defaults otherwise).
-fn start_server_with(data: &Path, args: &[&str]) -> anyhow::Result<Server> {
+pub(super) fn start_server_with(data: &Path, args: &[&str]) -> anyhow::Result<Server> {
     let exe = std::env::current_exe()?;
     let mut child = Command::new(exe)
         .args(["serve", "--addr", "127.0.0.1:0"])
@@ -753,7 +753,7 @@ pub fn run(
 const HEAVY_COMPILES: usize = 40;
 
 /// A new user `prefix-PID` in the data folder, by the `admin create-user` command; its token.
-fn create_user(data: &Path, prefix: &str) -> anyhow::Result<String> {
+pub(super) fn create_user(data: &Path, prefix: &str) -> anyhow::Result<String> {
     create_user_with(data, prefix, &[])
 }
 
