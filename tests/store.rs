@@ -72,6 +72,7 @@ fn session(id: &str, user_id: &str) -> SessionRow {
         seed: -7,
         world_seed: Some(i64::MAX),
         world_state: Some(vec![0, 1, 255]),
+        world_models: Some("a-model-set".into()),
         belief: vec![1, 2, 3],
         steps: 0,
         done: false,
@@ -134,6 +135,7 @@ async fn rows_read_back_as_written_with_the_clock_spelled_alike() {
     assert_eq!(row.world_seed, Some(i64::MAX));
     assert_eq!(row.seed, -7);
     assert_eq!(row.world_state, Some(vec![0, 1, 255]));
+    assert_eq!(row.world_models.as_deref(), Some("a-model-set"));
     assert!(!row.done && is_timestamp(&row.updated_at));
 }
 

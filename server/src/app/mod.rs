@@ -14,3 +14,4 @@ pub mod metrics;
 pub mod modelsets;
 pub mod relay;
 pub mod sessions;
+pub mod simulate;

@@ -36,9 +36,29 @@ impl World {
         Ok(world)
     }
 
+    /// A world from `oracle` in `state` given as the domain's JSON (a state a caller holds, as
+    /// the stateless simulation sends it); a value that is no state of the domain is
+    /// [`RunFailure::BadInput`].
+    pub fn resume_json(oracle: &Program, seed: u64, state: &Value) -> Result<World, RunFailure> {
+        let mut instance = oracle.instantiate(seed)?;
+        let state = dataset::to_wire(&mut instance, abi::TYPE_STATE, state)?;
+        Ok(World { instance, state })
+    }
+
     /// The bytes of the oracle instance's linear memory.
     pub fn memory_bytes(&self) -> usize {
         self.instance.memory_bytes()
+    }
+
+    /// An observation of the current state as if `action` (JSON) had led to it, drawn from the
+    /// instance's stream; the state does not change.
+    pub fn observe(&mut self, action: &Value) -> Result<Value, RunFailure> {
+        let action_wire = dataset::to_wire(&mut self.instance, abi::TYPE_ACTION, action)?;
+        let observation = self.instance.call(
+            ModelKind::Observation.op(),
+            &[&self.state[..], &action_wire].concat(),
+        )?;
+        dataset::to_json(&mut self.instance, abi::TYPE_OBSERVATION, &observation)
     }
 
     /// The current state's canonical bytes.
@@ -109,6 +129,26 @@ impl SeededWorld {
             world: World::resume(oracle, 0, state)?,
             seed,
         })
+    }
+
+    /// A world from `oracle` seeded `seed` in `state`, the domain's JSON (checked): what the
+    /// world seeded `seed` would do from there at any step.
+    pub fn resume_json(
+        oracle: &Program,
+        seed: u64,
+        state: &Value,
+    ) -> Result<SeededWorld, RunFailure> {
+        Ok(SeededWorld {
+            world: World::resume_json(oracle, 0, state)?,
+            seed,
+        })
+    }
+
+    /// An observation of the initial state as if `action` had led to it (what a caller that
+    /// must show one at the start, such as a Gymnasium `reset`, shows), drawn right after the
+    /// initial state from the same seed; to be asked before the first step.
+    pub fn observe_start(&mut self, action: &Value) -> Result<Value, RunFailure> {
+        self.world.observe(action)
     }
 
     /// Takes `action` (JSON) as step `k` of the episode.

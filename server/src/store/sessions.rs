@@ -20,6 +20,8 @@ pub struct SessionRow {
     pub seed: i64,
     pub world_seed: Option<i64>,
     pub world_state: Option<Vec<u8>>,
+    /// The model set the world runs: None for the domain's oracle, else a model set's id.
+    pub world_models: Option<String>,
     pub belief: Vec<u8>,
     pub steps: i64,
     pub done: bool,
@@ -30,8 +32,8 @@ pub struct SessionRow {
 }
 
 const COLUMNS: &str =
-    "id, user_id, domain, models, settings, seed, world_seed, world_state, belief, \
-     steps, done, rejuvenations_left, closed_at, created_at, updated_at";
+    "id, user_id, domain, models, settings, seed, world_seed, world_state, world_models, \
+     belief, steps, done, rejuvenations_left, closed_at, created_at, updated_at";
 
 impl Store {
     /// Stores a new session; returns it as stored (with its timestamps).
@@ -56,7 +58,8 @@ impl Store {
             }
             sqlx::query(
                 "INSERT INTO sessions (id, user_id, domain, models, settings, seed, world_seed, world_state, \
-                 belief, steps, done, rejuvenations_left) VALUES ($1, $2, $3, $4, $5, $6, $7, $8, $9, $10, $11, $12)",
+                 world_models, belief, steps, done, rejuvenations_left) \
+                 VALUES ($1, $2, $3, $4, $5, $6, $7, $8, $9, $10, $11, $12, $13)",
             )
             .bind(&row.id)
             .bind(&row.user_id)
@@ -66,6 +69,7 @@ impl Store {
             .bind(row.seed)
             .bind(row.world_seed)
             .bind(&row.world_state)
+            .bind(&row.world_models)
             .bind(&row.belief)
             .bind(row.steps)
             .bind(row.done)

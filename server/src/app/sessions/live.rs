@@ -242,7 +242,10 @@ impl SessionView {
             domain: row.domain.clone(),
             models: row.models.clone(),
             seed: row.seed as u64,
-            world: row.world_seed.map(|s| WorldRequest { seed: s as u64 }),
+            world: row.world_seed.map(|s| WorldRequest {
+                seed: s as u64,
+                models: row.world_models.clone().unwrap_or_else(super::spec::oracle),
+            }),
             ended: row.done || steps >= settings.max_steps,
             settings,
             steps,
@@ -315,7 +318,7 @@ impl Live {
         domain: Arc<Domain>,
         spec: EpisodeSettings,
         seed: u64,
-        world_seed: Option<u64>,
+        world_request: Option<&WorldRequest>,
         models_name: String,
         models: &Program,
         answers: Arc<SharedAnswers>,
@@ -325,8 +328,8 @@ impl Live {
             SandboxModel::instantiate_sharing(models, seeds::derive(seed, 0, Draw::Init), answers)?;
         let actions = action_wires(&mut model, &domain)?;
         let episode = Episode::start(domain.name(), spec, seed, actions, &mut model)?;
-        let world = match (world, world_seed) {
-            (Some(program), Some(s)) => Some(SeededWorld::start(program, s)?),
+        let world = match (world, world_request) {
+            (Some(program), Some(w)) => Some(SeededWorld::start(program, w.seed)?),
             _ => None,
         };
         let row = SessionRow {
@@ -336,8 +339,9 @@ impl Live {
             models: models_name,
             settings: serde_json::to_string(&spec).expect("settings serialize"),
             seed: seed as i64,
-            world_seed: world_seed.map(|s| s as i64),
+            world_seed: world_request.map(|w| w.seed as i64),
             world_state: world.as_ref().map(|w| w.state_wire().to_vec()),
+            world_models: world_request.and_then(WorldRequest::stored_models),
             belief: encode_belief(episode.belief()),
             steps: 0,
             done: false,

@@ -190,7 +190,7 @@ impl Sessions {
 
     /// The model set program named by `models`: `"oracle"`, or one of `user_id`'s model sets
     /// (learned, or assembled from programs), a kind it lacks taken from the domain's oracle.
-    async fn models(
+    pub async fn models(
         &self,
         user_id: &str,
         domain: &Domain,
@@ -220,6 +220,21 @@ impl Sessions {
         })
     }
 
+    /// The program a session's world runs: [`Sessions::models`], a refusal naming `world.models`.
+    async fn world_models(
+        &self,
+        user_id: &str,
+        domain: &Domain,
+        models: &str,
+    ) -> Result<Arc<Program>, SessionError> {
+        self.models(user_id, domain, models)
+            .await
+            .map_err(|e| match e {
+                SessionError::Invalid("models", m) => SessionError::Invalid("world.models", m),
+                other => other,
+            })
+    }
+
     /// Creates a session of `user_id`; it is stored before this returns. With `cap`, refused
     /// ([`StoreError::LimitReached`]) when the user has that many sessions not ended: checked
     /// first, so that a refused request builds nothing, and again where the row is inserted,
@@ -237,13 +252,12 @@ impl Sessions {
         }
         let models = self.models(user_id, &domain, &request.models).await?;
         let world = match &request.world {
-            Some(_) => Some(self.models(user_id, &domain, "oracle").await?),
+            Some(w) => Some(self.world_models(user_id, &domain, &w.models).await?),
             None => None,
         };
         let answers = self.answers_of(&models);
         let id = crate::store::new_id();
         let seed = request.seed.unwrap_or_else(rand::random::<u32>) as u64;
-        let world_seed = request.world.as_ref().map(|w| w.seed);
         let owner = user_id.to_string();
         let models_name = request.models.clone();
         let (live, row) = run_blocking(move || {
@@ -254,7 +268,7 @@ impl Sessions {
                 domain,
                 spec,
                 seed,
-                world_seed,
+                request.world.as_ref(),
                 models_name,
                 &models,
                 answers,
@@ -427,7 +441,10 @@ impl Sessions {
         let models = self.models(user_id, &domain, &row.models).await?;
         let answers = self.answers_of(&models);
         let world = match row.world_seed {
-            Some(_) => Some(self.models(user_id, &domain, "oracle").await?),
+            Some(_) => {
+                let models = row.world_models.as_deref().unwrap_or("oracle");
+                Some(self.world_models(user_id, &domain, models).await?)
+            }
             None => None,
         };
         run_blocking(move || {

@@ -18,7 +18,8 @@ pub struct CreateSession {
     /// The model set: `"oracle"` (the domain's ground truth) or the id of a model set.
     #[serde(default = "oracle")]
     pub models: String,
-    /// A simulated world (the oracle run from `seed`) that answers each step.
+    /// A simulated world that answers each step: a model set (the oracle by default) run from
+    /// `seed`.
     #[serde(default)]
     pub world: Option<WorldRequest>,
     /// The seed of the filter and the planner (random when absent).
@@ -39,15 +40,27 @@ pub struct CreateSession {
     pub planner: Option<PlannerSettings>,
 }
 
-fn oracle() -> String {
+pub(crate) fn oracle() -> String {
     "oracle".to_string()
 }
 
-/// The simulated world of a session.
+/// The simulated world of a session: a model set run forward from a seed, step k drawn from
+/// (seed, k), so the same seed and actions give the same episode.
 #[derive(Clone, Debug, Serialize, Deserialize, ToSchema)]
 #[serde(deny_unknown_fields)]
 pub struct WorldRequest {
     pub seed: u64,
+    /// The model set the world runs: `"oracle"` (the domain's ground truth, the default) or the
+    /// id of one of your model sets (a learned simulator).
+    #[serde(default = "oracle")]
+    pub models: String,
+}
+
+impl WorldRequest {
+    /// The model set as stored with the session: None for the oracle.
+    pub fn stored_models(&self) -> Option<String> {
+        (self.models != "oracle").then(|| self.models.clone())
+    }
 }
 
 impl CreateSession {

@@ -18,6 +18,7 @@ pub mod experiments;
 pub mod learning;
 pub mod programs;
 pub mod sessions;
+pub mod simulate;
 
 use std::net::SocketAddr;
 use std::sync::Arc;
@@ -72,7 +73,7 @@ pub struct AppState {
 #[openapi(
     info(title = "POMDP Coder", description = "Learns POMDP models as LLM-written probabilistic programs, runs them sandboxed, and plans with them. Every /v1 route takes `Authorization: Bearer <token>`; errors are `{code, message, field?}`."),
     tags(
-        (name = "domains"), (name = "datasets"), (name = "programs"), (name = "learning"), (name = "experiments"), (name = "sessions"), (name = "admin")
+        (name = "domains"), (name = "datasets"), (name = "programs"), (name = "learning"), (name = "experiments"), (name = "sessions"), (name = "simulate"), (name = "admin")
     ),
     modifiers(&BearerAuth),
     security(("bearer" = []))
@@ -129,6 +130,8 @@ fn api() -> (Router<AppState>, utoipa::openapi::OpenApi) {
         .routes(routes!(sessions::step))
         .routes(routes!(sessions::belief))
         .routes(routes!(sessions::step_belief))
+        .routes(routes!(simulate::reset))
+        .routes(routes!(simulate::step))
         .routes(routes!(admin::users))
         .routes(routes!(admin::revoke))
         .split_for_parts()
