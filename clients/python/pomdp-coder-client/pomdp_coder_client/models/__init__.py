@@ -111,6 +111,10 @@ from .run_summary_kinds import RunSummaryKinds
 from .session_list import SessionList
 from .session_spec import SessionSpec
 from .session_view import SessionView
+from .simulate_reset import SimulateReset
+from .simulate_step import SimulateStep
+from .simulated_reset import SimulatedReset
+from .simulated_step import SimulatedStep
 from .split import Split
 from .split_view import SplitView
 from .step import Step
@@ -245,6 +249,10 @@ __all__ = (
     "SessionList",
     "SessionSpec",
     "SessionView",
+    "SimulatedReset",
+    "SimulatedStep",
+    "SimulateReset",
+    "SimulateStep",
     "Split",
     "SplitView",
     "Step",
