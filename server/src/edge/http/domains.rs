@@ -63,6 +63,11 @@ pub struct DomainView {
     /// `api.rs`, as the LLM sees it (not in the list).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub api: Option<String>,
+    /// `oracle.rs`, the ground truth's four functions (not in the list; absent without one):
+    /// what a client scores its own episodes against by kind (`POST /v1/programs`), as
+    /// `pomdp-coder-gym`'s checker does.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub oracle: Option<String>,
     /// The paper's appendix settings, selectable per session (not in the list).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub planner_paper: Option<PlannerSettings>,
@@ -106,6 +111,11 @@ impl DomainView {
             demos: s.demos.clone(),
             picture: s.picture.clone(),
             api: details.then(|| domain.api.source.clone()),
+            oracle: if details {
+                domain.oracle_source().ok().flatten()
+            } else {
+                None
+            },
             planner_paper: if details {
                 s.planner_paper.clone()
             } else {
