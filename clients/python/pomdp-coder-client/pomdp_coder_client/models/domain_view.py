@@ -51,6 +51,10 @@ class DomainView:
             max_steps (int):
             name (str):
             api (None | str | Unset): `api.rs`, as the LLM sees it (not in the list).
+            oracle (None | str | Unset): `oracle.rs`, the ground truth's four functions (not in the list; absent without
+                one):
+                what a client scores its own episodes against by kind (`POST /v1/programs`), as
+                `pomdp-coder-gym`'s checker does.
             oracle_reading (list[Change] | Unset): What reading the registered `oracle.rs` changed (as for an LLM's reply:
                 restated API
                 items dropped, an `impl` on an API type rewritten); only in the registration's answer,
@@ -75,6 +79,7 @@ class DomainView:
     max_steps: int
     name: str
     api: None | str | Unset = UNSET
+    oracle: None | str | Unset = UNSET
     oracle_reading: list[Change] | Unset = UNSET
     picture: None | Picture | Unset = UNSET
     planner: None | PlannerSettings | Unset = UNSET
@@ -139,6 +144,12 @@ class DomainView:
         else:
             api = self.api
 
+        oracle: None | str | Unset
+        if isinstance(self.oracle, Unset):
+            oracle = UNSET
+        else:
+            oracle = self.oracle
+
         oracle_reading: list[dict[str, Any]] | Unset = UNSET
         if not isinstance(self.oracle_reading, Unset):
             oracle_reading = []
@@ -199,6 +210,8 @@ class DomainView:
         })
         if api is not UNSET:
             field_dict["api"] = api
+        if oracle is not UNSET:
+            field_dict["oracle"] = oracle
         if oracle_reading is not UNSET:
             field_dict["oracle_reading"] = oracle_reading
         if picture is not UNSET:
@@ -299,6 +312,16 @@ class DomainView:
             return cast(None | str | Unset, data)
 
         api = _parse_api(d.pop("api", UNSET))
+
+
+        def _parse_oracle(data: object) -> None | str | Unset:
+            if data is None:
+                return data
+            if isinstance(data, Unset):
+                return data
+            return cast(None | str | Unset, data)
+
+        oracle = _parse_oracle(d.pop("oracle", UNSET))
 
 
         _oracle_reading = d.pop("oracle_reading", UNSET)
@@ -407,6 +430,7 @@ class DomainView:
             max_steps=max_steps,
             name=name,
             api=api,
+            oracle=oracle,
             oracle_reading=oracle_reading,
             picture=picture,
             planner=planner,
