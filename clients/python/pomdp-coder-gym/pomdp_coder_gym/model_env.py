@@ -27,7 +27,7 @@ class ModelEnv(gym.Env):
     an adapter's codec describes them; the JSON text otherwise). Episodes are truncated at the
     domain's `max_steps` (or `max_steps`). `render_mode="ansi"` renders the state's JSON."""
 
-    metadata = {"render_modes": ["ansi"]}
+    metadata = {"render_modes": ["ansi"], "render_fps": 4}
 
     def __init__(
         self,

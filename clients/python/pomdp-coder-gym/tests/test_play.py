@@ -2,7 +2,7 @@
 goal as often as in the server's own world; every step the engine took, the session's belief
 explains.
 
-Two episodes a domain in each (the planner succeeds in every one in both, so two already tell a
+Four episodes a domain in each (the planner succeeds in every one in both, so four already tell a
 planner that fails in the engine from one that does not; the measured table over more episodes
 is `examples/minigrid_real_vs_world.py`'s).
 """
@@ -12,7 +12,7 @@ import pytest
 from pomdp_coder_gym import play, play_world
 from pomdp_coder_gym import minigrid as mg
 
-EPISODES = 2
+EPISODES = 4
 
 
 @pytest.mark.parametrize("domain", mg.DOMAINS)

@@ -2,9 +2,11 @@
 baseline: counts of what was seen) plans in the real engine, and, as a session's world and as a
 `ModelEnv`, plays the same episodes.
 
-MiniGrid Empty, where random walks reach the goal: ten episodes of random turns and forward
-moves (reset seeds 0..9) recorded with states, all four kinds counted, then two episodes played
-in the engine with the learned set.
+MiniGrid Empty, where random actions reach the goal: twenty episodes of uniformly random
+actions (reset seeds 0..19) recorded with states, all four kinds counted from the training half
+(the paper's split), then two episodes played in the engine with the learned set. (A table knows
+only the actions it saw: recorded with turns and forward moves only, it sends the planner's
+first PICKUP to its most common next state and the belief is lost at once.)
 """
 
 import random
@@ -12,11 +14,6 @@ import time
 
 from pomdp_coder_gym import ModelEnv, play, record
 from pomdp_coder_gym import minigrid as mg
-
-
-def walk(observation, rng):
-    # Turns and forward moves only: a random walk that reaches the goal of a 5 x 5 room.
-    return rng.choice([0, 1, 2, 2])
 
 
 def learned(server, dataset_id):
@@ -32,8 +29,8 @@ def learned(server, dataset_id):
 
 def test_a_tabular_model_from_the_real_engine_plans_in_it(server):
     env, adapter = mg.make("minigrid-empty")
-    dataset = record(server, env, adapter, policy=walk, episodes=10, seed=0)
-    assert not dataset["observation_only"] and dataset["episodes"] == 10
+    dataset = record(server, env, adapter, episodes=20, seed=0)
+    assert not dataset["observation_only"] and dataset["episodes"] == 20
     models = learned(server, dataset["id"])
     real = play(server, env, adapter, {"models": models, "seed": 0}, seed=100, episodes=2)
     assert all(e.success for e in real), [(len(e.steps), e.total_return, e.unexplained) for e in real]
@@ -46,7 +43,7 @@ def test_a_tabular_model_from_the_real_engine_plans_in_it(server):
     )
     rng = random.Random(0)
     for k in range(20):
-        action = walk(None, rng)
+        action = rng.randrange(len(sim.actions))
         obs, reward, terminated, truncated, info = sim.step(action)
         answer = server.step(session["id"], {"action": sim.actions[action]})
         assert answer["observation"] == sim.codec.decode(obs) and answer["reward"] == reward, k

@@ -15,7 +15,7 @@ from .adapter import Adapter, Rollout, Step, rollouts
 from .check import CheckReport, Mismatch, check
 from .codecs import Choice, Codec, Grid, Integer, Ints, Json, Optional, Record
 from .model_env import ModelEnv
-from .play import Played, play, record
+from .play import Played, play, play_world, record
 from .server import Server, ServerError
 
 __all__ = [
@@ -38,6 +38,7 @@ __all__ = [
     "Step",
     "check",
     "play",
+    "play_world",
     "record",
     "rollouts",
 ]

@@ -119,3 +119,46 @@ def play(
                 server.close_session(created["id"])
         played.append(result)
     return played
+
+
+def play_world(
+    server: Server,
+    domain: str,
+    session: dict | None = None,
+    seed: int = 0,
+    episodes: int = 1,
+    close: bool = True,
+) -> list[Played]:
+    """The same sessions as `play`, in the server's own world instead of an environment: each
+    with `"world": {"seed": seed + i, "models": ...}` (the oracle unless `session["world"]`
+    names a model set), planned and stepped until it ends. What `play`'s episodes compare with."""
+    discount = float(server.domain(domain)["discount"])
+    played = []
+    for i in range(episodes):
+        request = {"models": "oracle", **(session or {}), "domain": domain}
+        request["world"] = {**request.get("world", {}), "seed": seed + i}
+        created = server.create_session(request)
+        result = Played(session_id=created["id"], seed=seed + i)
+        try:
+            while True:
+                plan = server.plan(created["id"])
+                if plan.get("fallback"):
+                    result.random_actions += 1
+                answer = server.step(created["id"], {"action": plan["action"]})
+                reward = float(answer["reward"] or 0.0)
+                result.discounted_return += discount ** len(result.steps) * reward
+                result.total_return += reward
+                result.steps.append(Step(action=plan["action"], observation=answer["observation"], reward=reward,
+                                         done=answer["done"], env_reward=reward, terminated=answer["done"]))
+                result.filters.append(answer["filter"])
+                if answer["filter"].get("belief_lost"):
+                    result.unexplained.append(answer["step"])
+                result.final_belief = answer["belief"]
+                if answer["ended"]:
+                    result.success = bool(answer["done"]) and reward > 0
+                    break
+        finally:
+            if close:
+                server.close_session(created["id"])
+        played.append(result)
+    return played
