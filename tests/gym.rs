@@ -14,7 +14,14 @@ async fn python_with_the_packages() -> std::path::PathBuf {
     let python = crate::support::python();
     let project = crate::support::project_dir();
     let install = tokio::process::Command::new(&python)
-        .args(["-m", "pip", "install", "-q", "--no-deps", "--no-build-isolation"])
+        .args([
+            "-m",
+            "pip",
+            "install",
+            "-q",
+            "--no-deps",
+            "--no-build-isolation",
+        ])
         .arg("--force-reinstall")
         .arg(project.join("clients/python/pomdp-coder-client"))
         .arg(project.join("clients/python/pomdp-coder-gym"))
@@ -41,7 +48,15 @@ async fn the_gym_package_meets_the_real_minigrid_engine() {
     let token = app.user("gym").await;
     let tests = crate::support::project_dir().join("clients/python/pomdp-coder-gym/tests");
     let out = tokio::process::Command::new(&python)
-        .args(["-m", "pytest", "-q", "-x", "-p", "no:cacheprovider", "--durations=5"])
+        .args([
+            "-m",
+            "pytest",
+            "-q",
+            "-x",
+            "-p",
+            "no:cacheprovider",
+            "--durations=5",
+        ])
         .arg(&tests)
         .env("POMDP_CODER_URL", &app.base)
         .env("POMDP_CODER_TOKEN", &token)

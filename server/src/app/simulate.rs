@@ -117,15 +117,16 @@ pub async fn reset(
     domain: Arc<Domain>,
     request: SimulateReset,
 ) -> Result<SimulatedReset, SessionError> {
-    let action = match request.observe_with {
-        Some(action) => {
-            check_action(&domain, &action, "observe_with")?;
-            action
-        }
-        None => domain.spec.actions.first().cloned().ok_or_else(|| {
-            SessionError::Invalid("domain", "the domain lists no actions".into())
-        })?,
-    };
+    let action =
+        match request.observe_with {
+            Some(action) => {
+                check_action(&domain, &action, "observe_with")?;
+                action
+            }
+            None => domain.spec.actions.first().cloned().ok_or_else(|| {
+                SessionError::Invalid("domain", "the domain lists no actions".into())
+            })?,
+        };
     let program = sessions.models(user_id, &domain, &request.models).await?;
     let seed = request.seed;
     run_blocking(move || -> Result<SimulatedReset, SessionError> {
