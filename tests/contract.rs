@@ -223,27 +223,8 @@ fn the_python_client_is_generated_from_the_current_document() {
 /// door, and the episode ends with the treasure.
 #[tokio::test]
 async fn the_python_client_plays_the_readme_walkthrough() {
-    let python = crate::support::python();
+    let python = crate::support::python_with_clients();
     let project = crate::support::project_dir();
-    let install = tokio::process::Command::new(&python)
-        .args([
-            "-m",
-            "pip",
-            "install",
-            "-q",
-            "--no-deps",
-            "--no-build-isolation",
-        ])
-        .args(["--force-reinstall"])
-        .arg(project.join("clients/python/pomdp-coder-client"))
-        .output()
-        .await
-        .expect("pip runs");
-    assert!(
-        install.status.success(),
-        "{}",
-        String::from_utf8_lossy(&install.stderr)
-    );
     let app = crate::http::TestApp::start().await;
     let token = app.user("python-walker").await;
     let out = tokio::process::Command::new(&python)

@@ -8,34 +8,6 @@ use serde_json::json;
 
 use crate::http::TestApp;
 
-/// Installs the generated client and the gym package (no dependencies: the environment has
-/// them) into the tests' Python environment; returns its Python.
-async fn python_with_the_packages() -> std::path::PathBuf {
-    let python = crate::support::python();
-    let project = crate::support::project_dir();
-    let install = tokio::process::Command::new(&python)
-        .args([
-            "-m",
-            "pip",
-            "install",
-            "-q",
-            "--no-deps",
-            "--no-build-isolation",
-        ])
-        .arg("--force-reinstall")
-        .arg(project.join("clients/python/pomdp-coder-client"))
-        .arg(project.join("clients/python/pomdp-coder-gym"))
-        .output()
-        .await
-        .expect("pip runs");
-    assert!(
-        install.status.success(),
-        "{}",
-        String::from_utf8_lossy(&install.stderr)
-    );
-    python
-}
-
 /// The package's tests: the five MiniGrid domains checked against the engine (coverage 1.0 of
 /// the oracle's four kinds, finite evidence, and the mismatches of a wrong adapter found), the
 /// oracle's planner in the engine beside the server's world, a tabular model learned from the
@@ -43,7 +15,7 @@ async fn python_with_the_packages() -> std::path::PathBuf {
 /// world for the same seeds).
 #[tokio::test]
 async fn the_gym_package_meets_the_real_minigrid_engine() {
-    let python = python_with_the_packages().await;
+    let python = crate::support::python_with_clients();
     let app = TestApp::start().await;
     let token = app.user("gym").await;
     let tests = crate::support::project_dir().join("clients/python/pomdp-coder-gym/tests");

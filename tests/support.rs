@@ -214,6 +214,39 @@ pub fn python() -> PathBuf {
     .clone()
 }
 
+/// The tests' Python with this checkout's generated client and `pomdp-coder-gym` installed
+/// (without dependencies: the environment has them), once per test process, so that tests
+/// running at once do not reinstall them under each other.
+pub fn python_with_clients() -> PathBuf {
+    static INSTALLED: OnceLock<PathBuf> = OnceLock::new();
+    INSTALLED
+        .get_or_init(|| {
+            let python = python();
+            let clients = project_dir().join("clients/python");
+            let out = std::process::Command::new(&python)
+                .args([
+                    "-m",
+                    "pip",
+                    "install",
+                    "-q",
+                    "--no-deps",
+                    "--no-build-isolation",
+                ])
+                .arg("--force-reinstall")
+                .arg(clients.join("pomdp-coder-client"))
+                .arg(clients.join("pomdp-coder-gym"))
+                .output()
+                .expect("pip runs");
+            assert!(
+                out.status.success(),
+                "{}",
+                String::from_utf8_lossy(&out.stderr)
+            );
+            python
+        })
+        .clone()
+}
+
 /// A Tiger observation program as an LLM writes one: prose, the API's `State` restated and a
 /// method on it (an inherent `impl` on an API type, which cannot compile as written), in
 /// fences. Every entry of untrusted source reads it as a reply is read.
