@@ -127,7 +127,7 @@ impl std::str::FromStr for Rate {
 pub struct Rates {
     /// `GET`s (reading what is stored; event streams have their own cap).
     pub read: Rate,
-    /// Creating, stepping and planning sessions.
+    /// Creating, stepping and planning sessions, and the stateless simulation's steps.
     pub sessions: Rate,
     /// Requests that run untrusted code at once: submitting a program, its distribution, the
     /// evidence, registering a domain, recording a dataset.

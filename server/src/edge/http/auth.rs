@@ -41,7 +41,7 @@ impl RouteClass {
         ];
         if method == Method::GET || method == Method::HEAD {
             RouteClass::Read
-        } else if route.starts_with("/v1/sessions") {
+        } else if route.starts_with("/v1/sessions") || route.starts_with("/v1/simulate") {
             RouteClass::Sessions
         } else if method == Method::POST && SANDBOX.contains(&route) {
             RouteClass::Sandbox

@@ -20,6 +20,7 @@ pub mod guards;
 pub mod learning;
 pub mod programs;
 pub mod sessions;
+pub mod simulate;
 
 use std::net::SocketAddr;
 use std::sync::Arc;
@@ -92,7 +93,7 @@ impl AppState {
 #[openapi(
     info(title = "POMDP Coder", description = "Learns POMDP models as LLM-written probabilistic programs, runs them sandboxed, and plans with them. Every /v1 route takes `Authorization: Bearer <token>`; errors are `{code, message, field?}`."),
     tags(
-        (name = "domains"), (name = "datasets"), (name = "programs"), (name = "learning"), (name = "experiments"), (name = "sessions"), (name = "admin")
+        (name = "domains"), (name = "datasets"), (name = "programs"), (name = "learning"), (name = "experiments"), (name = "sessions"), (name = "simulate"), (name = "admin")
     ),
     modifiers(&BearerAuth),
     security(("bearer" = []))
@@ -149,6 +150,8 @@ fn api() -> (Router<AppState>, utoipa::openapi::OpenApi) {
         .routes(routes!(sessions::step))
         .routes(routes!(sessions::belief))
         .routes(routes!(sessions::step_belief))
+        .routes(routes!(simulate::reset))
+        .routes(routes!(simulate::step))
         .routes(routes!(admin::users))
         .routes(routes!(admin::revoke))
         .split_for_parts()
@@ -364,6 +367,9 @@ impl Application {
             registry.clone(),
             programs.clone(),
         ));
+        // A registration or deletion a stopped process left half done is finished or undone
+        // before the first request.
+        domains.repair().await?;
         let shutdown = tokio_util::sync::CancellationToken::new();
         Ok(Application {
             listener,
@@ -404,8 +410,6 @@ impl Application {
     /// stop (every node is stored as it is made) and resume at the next start.
     pub async fn run(self) -> anyhow::Result<()> {
         let shared = self.state.store.postgres_url().is_some();
-        // A registration or deletion a stopped process left half done is finished or undone.
-        self.state.domains.repair().await?;
         if shared {
             let restored = self.state.domains.follow().await?;
             tracing::info!(
