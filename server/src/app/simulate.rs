@@ -129,17 +129,18 @@ pub async fn reset(
         };
     let program = sessions.models(user_id, &domain, &request.models).await?;
     let seed = request.seed;
-    sessions.run(user_id, move || -> Result<SimulatedReset, SessionError> {
-        let mut world = SeededWorld::start(&program, seed)?;
-        let state = world.state_json()?;
-        let observation = world.observe_start(&action)?;
-        Ok(SimulatedReset {
-            state,
-            observation,
-            observed_with: action,
+    sessions
+        .run(user_id, move || -> Result<SimulatedReset, SessionError> {
+            let mut world = SeededWorld::start(&program, seed)?;
+            let state = world.state_json()?;
+            let observation = world.observe_start(&action)?;
+            Ok(SimulatedReset {
+                state,
+                observation,
+                observed_with: action,
+            })
         })
-    })
-    .await?
+        .await?
 }
 
 /// Step `request.step` of the world seeded `request.seed`, from the caller's state.
@@ -151,19 +152,20 @@ pub async fn step(
 ) -> Result<SimulatedStep, SessionError> {
     check_action(&domain, &request.action, "action")?;
     let program = sessions.models(user_id, &domain, &request.models).await?;
-    sessions.run(user_id, move || -> Result<SimulatedStep, SessionError> {
-        let mut world = SeededWorld::resume_json(&program, request.seed, &request.state)
-            .map_err(failure("state"))?;
-        let step = world
-            .step(request.step, &request.action)
-            .map_err(failure("action"))?;
-        Ok(SimulatedStep {
-            step: request.step,
-            next_state: step.next_state,
-            observation: step.observation,
-            reward: step.reward,
-            done: step.done,
+    sessions
+        .run(user_id, move || -> Result<SimulatedStep, SessionError> {
+            let mut world = SeededWorld::resume_json(&program, request.seed, &request.state)
+                .map_err(failure("state"))?;
+            let step = world
+                .step(request.step, &request.action)
+                .map_err(failure("action"))?;
+            Ok(SimulatedStep {
+                step: request.step,
+                next_state: step.next_state,
+                observation: step.observation,
+                reward: step.reward,
+                done: step.done,
+            })
         })
-    })
-    .await?
+        .await?
 }

@@ -248,10 +248,12 @@ impl<T: DeserializeOwned, S: Send + Sync> axum::extract::FromRequestParts<S> for
 
 /// `?cascade=true` on a delete.
 #[derive(Debug, Default, serde::Deserialize, utoipa::IntoParams)]
+#[into_params(parameter_in = Query)]
 pub struct DeleteQuery {
     /// Delete the stored work that refers to the resource too (what a refused delete's 409
     /// names in `dependents`); without it a resource anything refers to is not deleted.
     #[serde(default)]
+    #[param(required = false)]
     pub cascade: bool,
 }
 

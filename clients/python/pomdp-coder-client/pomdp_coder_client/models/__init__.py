@@ -22,7 +22,9 @@ from .create_dataset import CreateDataset
 from .create_session import CreateSession
 from .dataset_list import DatasetList
 from .dataset_view import DatasetView
+from .deleted import Deleted
 from .demo_spec import DemoSpec
+from .dependents import Dependents
 from .distribution_answer import DistributionAnswer
 from .distribution_method import DistributionMethod
 from .distribution_request import DistributionRequest
@@ -160,7 +162,9 @@ __all__ = (
     "CreateSession",
     "DatasetList",
     "DatasetView",
+    "Deleted",
     "DemoSpec",
+    "Dependents",
     "DistributionAnswer",
     "DistributionMethod",
     "DistributionRequest",

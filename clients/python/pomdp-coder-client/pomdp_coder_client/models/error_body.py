@@ -11,6 +11,8 @@ from ..types import UNSET, Unset
 from ..types import UNSET, Unset
 from typing import cast
 
+if TYPE_CHECKING:
+  from ..models.dependents import Dependents
 
 
 
@@ -27,11 +29,13 @@ class ErrorBody:
         Attributes:
             code (str): Stable, snake_case: branch on this.
             message (str): For people.
+            dependents (Dependents | None | Unset):
             field (None | str | Unset): The request field at fault, when there is one.
      """
 
     code: str
     message: str
+    dependents: Dependents | None | Unset = UNSET
     field: None | str | Unset = UNSET
     additional_properties: dict[str, Any] = _attrs_field(init=False, factory=dict)
 
@@ -40,9 +44,18 @@ class ErrorBody:
 
 
     def to_dict(self) -> dict[str, Any]:
+        from ..models.dependents import Dependents # noqa: PLC0415
         code = self.code
 
         message = self.message
+
+        dependents: dict[str, Any] | None | Unset
+        if isinstance(self.dependents, Unset):
+            dependents = UNSET
+        elif isinstance(self.dependents, Dependents):
+            dependents = self.dependents.to_dict()
+        else:
+            dependents = self.dependents
 
         field: None | str | Unset
         if isinstance(self.field, Unset):
@@ -57,6 +70,8 @@ class ErrorBody:
             "code": code,
             "message": message,
         })
+        if dependents is not UNSET:
+            field_dict["dependents"] = dependents
         if field is not UNSET:
             field_dict["field"] = field
 
@@ -66,10 +81,31 @@ class ErrorBody:
 
     @classmethod
     def from_dict(cls: type[T], src_dict: Mapping[str, Any]) -> T:
+        from ..models.dependents import Dependents # noqa: PLC0415
         d = dict(src_dict)
         code = d.pop("code")
 
         message = d.pop("message")
+
+        def _parse_dependents(data: object) -> Dependents | None | Unset:
+            if data is None:
+                return data
+            if isinstance(data, Unset):
+                return data
+            try:
+                if not isinstance(data, dict):
+                    raise TypeError()
+                dependents_type_0 = Dependents.from_dict(data)
+
+
+
+                return dependents_type_0
+            except (TypeError, ValueError, AttributeError, KeyError):
+                pass
+            return cast(Dependents | None | Unset, data)
+
+        dependents = _parse_dependents(d.pop("dependents", UNSET))
+
 
         def _parse_field(data: object) -> None | str | Unset:
             if data is None:
@@ -84,6 +120,7 @@ class ErrorBody:
         error_body = cls(
             code=code,
             message=message,
+            dependents=dependents,
             field=field,
         )
 

@@ -6,6 +6,7 @@ class Outcome(StrEnum):
     BAD_OUTPUT = "bad_output"
     COMPILE_ERROR = "compile_error"
     COMPILE_LIMIT = "compile_limit"
+    INTERRUPTED = "interrupted"
     NO_CODE = "no_code"
     OK = "ok"
     OUT_OF_FUEL = "out_of_fuel"

@@ -8,24 +8,35 @@ from ...client import AuthenticatedClient, Client
 from ...types import Response, UNSET
 from ... import errors
 
+from ...models.deleted import Deleted
 from ...models.error_body import ErrorBody
+from ...types import UNSET, Unset
 from typing import cast
 
 
 
 def _get_kwargs(
     id: str,
+    *,
+    cascade: bool | Unset = UNSET,
 
 ) -> dict[str, Any]:
     
 
     
 
-    
+    params: dict[str, Any] = {}
+
+    params["cascade"] = cascade
+
+
+    params = {k: v for k, v in params.items() if v is not UNSET and v is not None}
+
 
     _kwargs: dict[str, Any] = {
         "method": "delete",
         "url": "/v1/datasets/{id}".format(id=quote(str(id), safe=""),),
+        "params": params,
     }
 
 
@@ -33,10 +44,13 @@ def _get_kwargs(
 
 
 
-def _parse_response(*, client: AuthenticatedClient | Client, response: httpx.Response) -> Any | ErrorBody | None:
-    if response.status_code == 204:
-        response_204 = cast(Any, None)
-        return response_204
+def _parse_response(*, client: AuthenticatedClient | Client, response: httpx.Response) -> Deleted | ErrorBody | None:
+    if response.status_code == 200:
+        response_200 = Deleted.from_dict(response.json())
+
+
+
+        return response_200
 
     if response.status_code == 404:
         response_404 = ErrorBody.from_dict(response.json())
@@ -45,13 +59,20 @@ def _parse_response(*, client: AuthenticatedClient | Client, response: httpx.Res
 
         return response_404
 
+    if response.status_code == 409:
+        response_409 = ErrorBody.from_dict(response.json())
+
+
+
+        return response_409
+
     if client.raise_on_unexpected_status:
         raise errors.UnexpectedStatus(response.status_code, response.content)
     else:
         return None
 
 
-def _build_response(*, client: AuthenticatedClient | Client, response: httpx.Response) -> Response[Any | ErrorBody]:
+def _build_response(*, client: AuthenticatedClient | Client, response: httpx.Response) -> Response[Deleted | ErrorBody]:
     return Response(
         status_code=HTTPStatus(response.status_code),
         content=response.content,
@@ -64,24 +85,29 @@ def sync_detailed(
     id: str,
     *,
     client: AuthenticatedClient | Client,
+    cascade: bool | Unset = UNSET,
 
-) -> Response[Any | ErrorBody]:
-    """ Delete a dataset and its episodes.
+) -> Response[Deleted | ErrorBody]:
+    """ Delete a dataset and its episodes: refused (409 `referenced`, naming them) while learning
+    runs, experiments or programs refer to it, unless `?cascade=true`, which deletes exactly
+    those too (and what refers to them); refused (409 `in_use`) while any of it is live.
 
     Args:
         id (str):
+        cascade (bool | Unset):
 
     Raises:
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
         httpx.TimeoutException: If the request takes longer than Client.timeout.
 
     Returns:
-        Response[Any | ErrorBody]
+        Response[Deleted | ErrorBody]
      """
 
 
     kwargs = _get_kwargs(
         id=id,
+cascade=cascade,
 
     )
 
@@ -95,25 +121,30 @@ def sync(
     id: str,
     *,
     client: AuthenticatedClient | Client,
+    cascade: bool | Unset = UNSET,
 
-) -> Any | ErrorBody | None:
-    """ Delete a dataset and its episodes.
+) -> Deleted | ErrorBody | None:
+    """ Delete a dataset and its episodes: refused (409 `referenced`, naming them) while learning
+    runs, experiments or programs refer to it, unless `?cascade=true`, which deletes exactly
+    those too (and what refers to them); refused (409 `in_use`) while any of it is live.
 
     Args:
         id (str):
+        cascade (bool | Unset):
 
     Raises:
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
         httpx.TimeoutException: If the request takes longer than Client.timeout.
 
     Returns:
-        Any | ErrorBody
+        Deleted | ErrorBody
      """
 
 
     return sync_detailed(
         id=id,
 client=client,
+cascade=cascade,
 
     ).parsed
 
@@ -121,24 +152,29 @@ async def asyncio_detailed(
     id: str,
     *,
     client: AuthenticatedClient | Client,
+    cascade: bool | Unset = UNSET,
 
-) -> Response[Any | ErrorBody]:
-    """ Delete a dataset and its episodes.
+) -> Response[Deleted | ErrorBody]:
+    """ Delete a dataset and its episodes: refused (409 `referenced`, naming them) while learning
+    runs, experiments or programs refer to it, unless `?cascade=true`, which deletes exactly
+    those too (and what refers to them); refused (409 `in_use`) while any of it is live.
 
     Args:
         id (str):
+        cascade (bool | Unset):
 
     Raises:
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
         httpx.TimeoutException: If the request takes longer than Client.timeout.
 
     Returns:
-        Response[Any | ErrorBody]
+        Response[Deleted | ErrorBody]
      """
 
 
     kwargs = _get_kwargs(
         id=id,
+cascade=cascade,
 
     )
 
@@ -152,24 +188,29 @@ async def asyncio(
     id: str,
     *,
     client: AuthenticatedClient | Client,
+    cascade: bool | Unset = UNSET,
 
-) -> Any | ErrorBody | None:
-    """ Delete a dataset and its episodes.
+) -> Deleted | ErrorBody | None:
+    """ Delete a dataset and its episodes: refused (409 `referenced`, naming them) while learning
+    runs, experiments or programs refer to it, unless `?cascade=true`, which deletes exactly
+    those too (and what refers to them); refused (409 `in_use`) while any of it is live.
 
     Args:
         id (str):
+        cascade (bool | Unset):
 
     Raises:
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
         httpx.TimeoutException: If the request takes longer than Client.timeout.
 
     Returns:
-        Any | ErrorBody
+        Deleted | ErrorBody
      """
 
 
     return (await asyncio_detailed(
         id=id,
 client=client,
+cascade=cascade,
 
     )).parsed

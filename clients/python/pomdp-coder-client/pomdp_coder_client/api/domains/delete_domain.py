@@ -8,24 +8,35 @@ from ...client import AuthenticatedClient, Client
 from ...types import Response, UNSET
 from ... import errors
 
+from ...models.deleted import Deleted
 from ...models.error_body import ErrorBody
+from ...types import UNSET, Unset
 from typing import cast
 
 
 
 def _get_kwargs(
     name: str,
+    *,
+    cascade: bool | Unset = UNSET,
 
 ) -> dict[str, Any]:
     
 
     
 
-    
+    params: dict[str, Any] = {}
+
+    params["cascade"] = cascade
+
+
+    params = {k: v for k, v in params.items() if v is not UNSET and v is not None}
+
 
     _kwargs: dict[str, Any] = {
         "method": "delete",
         "url": "/v1/domains/{name}".format(name=quote(str(name), safe=""),),
+        "params": params,
     }
 
 
@@ -33,10 +44,13 @@ def _get_kwargs(
 
 
 
-def _parse_response(*, client: AuthenticatedClient | Client, response: httpx.Response) -> Any | ErrorBody | None:
-    if response.status_code == 204:
-        response_204 = cast(Any, None)
-        return response_204
+def _parse_response(*, client: AuthenticatedClient | Client, response: httpx.Response) -> Deleted | ErrorBody | None:
+    if response.status_code == 200:
+        response_200 = Deleted.from_dict(response.json())
+
+
+
+        return response_200
 
     if response.status_code == 403:
         response_403 = ErrorBody.from_dict(response.json())
@@ -65,7 +79,7 @@ def _parse_response(*, client: AuthenticatedClient | Client, response: httpx.Res
         return None
 
 
-def _build_response(*, client: AuthenticatedClient | Client, response: httpx.Response) -> Response[Any | ErrorBody]:
+def _build_response(*, client: AuthenticatedClient | Client, response: httpx.Response) -> Response[Deleted | ErrorBody]:
     return Response(
         status_code=HTTPStatus(response.status_code),
         content=response.content,
@@ -78,27 +92,30 @@ def sync_detailed(
     name: str,
     *,
     client: AuthenticatedClient | Client,
+    cascade: bool | Unset = UNSET,
 
-) -> Response[Any | ErrorBody]:
-    """ Delete a domain of your own, unless an open session or an unfinished learning run uses it
-    (409). Datasets, programs and model sets of it stay; they answer `unknown_domain` where they
-    need the domain until a domain of that name is registered again. Built-in domains cannot be
-    deleted (403).
+) -> Response[Deleted | ErrorBody]:
+    """ Delete a domain of your own: refused (409 `referenced`, naming them) while datasets,
+    learning runs, model sets, programs, sessions or experiments of it are stored, unless
+    `?cascade=true`, which deletes exactly those too; refused (409 `in_use`) while any of it is
+    live (an open session, a queued or running job). Built-in domains cannot be deleted (403).
 
     Args:
         name (str):
+        cascade (bool | Unset):
 
     Raises:
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
         httpx.TimeoutException: If the request takes longer than Client.timeout.
 
     Returns:
-        Response[Any | ErrorBody]
+        Response[Deleted | ErrorBody]
      """
 
 
     kwargs = _get_kwargs(
         name=name,
+cascade=cascade,
 
     )
 
@@ -112,28 +129,31 @@ def sync(
     name: str,
     *,
     client: AuthenticatedClient | Client,
+    cascade: bool | Unset = UNSET,
 
-) -> Any | ErrorBody | None:
-    """ Delete a domain of your own, unless an open session or an unfinished learning run uses it
-    (409). Datasets, programs and model sets of it stay; they answer `unknown_domain` where they
-    need the domain until a domain of that name is registered again. Built-in domains cannot be
-    deleted (403).
+) -> Deleted | ErrorBody | None:
+    """ Delete a domain of your own: refused (409 `referenced`, naming them) while datasets,
+    learning runs, model sets, programs, sessions or experiments of it are stored, unless
+    `?cascade=true`, which deletes exactly those too; refused (409 `in_use`) while any of it is
+    live (an open session, a queued or running job). Built-in domains cannot be deleted (403).
 
     Args:
         name (str):
+        cascade (bool | Unset):
 
     Raises:
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
         httpx.TimeoutException: If the request takes longer than Client.timeout.
 
     Returns:
-        Any | ErrorBody
+        Deleted | ErrorBody
      """
 
 
     return sync_detailed(
         name=name,
 client=client,
+cascade=cascade,
 
     ).parsed
 
@@ -141,27 +161,30 @@ async def asyncio_detailed(
     name: str,
     *,
     client: AuthenticatedClient | Client,
+    cascade: bool | Unset = UNSET,
 
-) -> Response[Any | ErrorBody]:
-    """ Delete a domain of your own, unless an open session or an unfinished learning run uses it
-    (409). Datasets, programs and model sets of it stay; they answer `unknown_domain` where they
-    need the domain until a domain of that name is registered again. Built-in domains cannot be
-    deleted (403).
+) -> Response[Deleted | ErrorBody]:
+    """ Delete a domain of your own: refused (409 `referenced`, naming them) while datasets,
+    learning runs, model sets, programs, sessions or experiments of it are stored, unless
+    `?cascade=true`, which deletes exactly those too; refused (409 `in_use`) while any of it is
+    live (an open session, a queued or running job). Built-in domains cannot be deleted (403).
 
     Args:
         name (str):
+        cascade (bool | Unset):
 
     Raises:
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
         httpx.TimeoutException: If the request takes longer than Client.timeout.
 
     Returns:
-        Response[Any | ErrorBody]
+        Response[Deleted | ErrorBody]
      """
 
 
     kwargs = _get_kwargs(
         name=name,
+cascade=cascade,
 
     )
 
@@ -175,27 +198,30 @@ async def asyncio(
     name: str,
     *,
     client: AuthenticatedClient | Client,
+    cascade: bool | Unset = UNSET,
 
-) -> Any | ErrorBody | None:
-    """ Delete a domain of your own, unless an open session or an unfinished learning run uses it
-    (409). Datasets, programs and model sets of it stay; they answer `unknown_domain` where they
-    need the domain until a domain of that name is registered again. Built-in domains cannot be
-    deleted (403).
+) -> Deleted | ErrorBody | None:
+    """ Delete a domain of your own: refused (409 `referenced`, naming them) while datasets,
+    learning runs, model sets, programs, sessions or experiments of it are stored, unless
+    `?cascade=true`, which deletes exactly those too; refused (409 `in_use`) while any of it is
+    live (an open session, a queued or running job). Built-in domains cannot be deleted (403).
 
     Args:
         name (str):
+        cascade (bool | Unset):
 
     Raises:
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
         httpx.TimeoutException: If the request takes longer than Client.timeout.
 
     Returns:
-        Any | ErrorBody
+        Deleted | ErrorBody
      """
 
 
     return (await asyncio_detailed(
         name=name,
 client=client,
+cascade=cascade,
 
     )).parsed
