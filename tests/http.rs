@@ -1776,21 +1776,38 @@ async fn a_registered_domain_is_its_owners_only_plans_sessions_and_bad_ones_leav
     let (status, body) = app
         .call("DELETE", &alice, "/v1/domains/my-tiger", None)
         .await;
+    // (`in_use` while the session can still plan, `referenced` once it has ended.)
     assert_eq!(status, 409, "{body}");
-    assert!(
-        body["message"].as_str().unwrap().contains("open session"),
-        "{body}"
-    );
+    assert_eq!(body["dependents"]["sessions"], json!([session["id"]]), "{body}");
     let (status, _) = app.call("DELETE", &alice, &session_path, None).await;
     assert!(status.is_success());
     let (status, _) = app.call("DELETE", &bob, "/v1/domains/my-tiger", None).await;
     assert_eq!(status, 404);
     let (status, _) = app.call("DELETE", &alice, "/v1/domains/tiger", None).await;
     assert_eq!(status, 403);
+    // The closed session is still stored work of the domain: deleted only with it.
     let (status, body) = app
         .call("DELETE", &alice, "/v1/domains/my-tiger", None)
         .await;
-    assert_eq!(status, 204, "{body}");
+    assert_eq!(
+        (status.as_u16(), body["code"].as_str()),
+        (409, Some("referenced")),
+        "{body}"
+    );
+    assert_eq!(
+        body["dependents"]["sessions"],
+        json!([session["id"]]),
+        "{body}"
+    );
+    let (status, body) = app
+        .call("DELETE", &alice, "/v1/domains/my-tiger?cascade=true", None)
+        .await;
+    assert_eq!(status, 200, "{body}");
+    assert_eq!(
+        body["dependents"]["sessions"],
+        json!([session["id"]]),
+        "{body}"
+    );
     let (status, _) = app.get(&alice, "/v1/domains/my-tiger").await;
     assert_eq!(status, 404);
     // The name is free again: registering it anew replaces the domain.

@@ -279,28 +279,45 @@ async fn a_registered_domain_records_learns_plans_and_is_deleted_over_http() {
     assert_eq!(status, StatusCode::NOT_FOUND);
     assert_eq!(answer["code"], "unknown_domain");
 
-    // The domain is deleted once no open session uses it.
-    let (status, _) = app.call("DELETE", &alice, "/v1/domains/rover", None).await;
-    assert_eq!(status, StatusCode::CONFLICT);
+    // The domain is not deleted while a session plans on it, nor, once the session is
+    // closed, without its stored work; the cascade deletes exactly that work.
+    let (status, answer) = app.call("DELETE", &alice, "/v1/domains/rover", None).await;
+    assert_eq!(
+        (status, answer["code"].as_str()),
+        (StatusCode::CONFLICT, Some("in_use")),
+        "{answer}"
+    );
     let (status, _) = app
         .call("DELETE", &alice, &format!("/v1/sessions/{sid}"), None)
         .await;
     assert_eq!(status, StatusCode::NO_CONTENT);
-    let (status, _) = app.call("DELETE", &alice, "/v1/domains/rover", None).await;
-    assert_eq!(status, StatusCode::NO_CONTENT);
+    let (status, refused) = app.call("DELETE", &alice, "/v1/domains/rover", None).await;
+    assert_eq!(
+        (status, refused["code"].as_str()),
+        (StatusCode::CONFLICT, Some("referenced")),
+        "{refused}"
+    );
+    assert!(
+        refused["dependents"]["datasets"]
+            .as_array()
+            .unwrap()
+            .contains(&json!(dataset_id)),
+        "{refused}"
+    );
+    let (status, deleted) = app
+        .call("DELETE", &alice, "/v1/domains/rover?cascade=true", None)
+        .await;
+    assert_eq!(status, StatusCode::OK, "{deleted}");
+    assert_eq!(
+        deleted["dependents"], refused["dependents"],
+        "the cascade deleted what the 409 named"
+    );
     let (status, answer) = app.get(&alice, "/v1/domains/rover").await;
     assert_eq!(status, StatusCode::NOT_FOUND);
     assert_eq!(answer["code"], "unknown_domain");
-    // Learning on its dataset now answers the same.
-    let (status, answer) = app
-        .post(
-            &alice,
-            "/v1/learning-runs",
-            json!({"dataset_id": dataset_id, "proposer": "tabular"}),
-        )
-        .await;
+    // Its dataset went with it.
+    let (status, answer) = app.get(&alice, &format!("/v1/datasets/{dataset_id}")).await;
     assert_eq!(status, StatusCode::NOT_FOUND, "{answer}");
-    assert_eq!(answer["code"], "unknown_domain");
 }
 
 /// Runs the binary with `args` against `data`, the LLM on loopback; its stdout, after checking
