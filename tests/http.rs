@@ -1778,7 +1778,11 @@ async fn a_registered_domain_is_its_owners_only_plans_sessions_and_bad_ones_leav
         .await;
     // (`in_use` while the session can still plan, `referenced` once it has ended.)
     assert_eq!(status, 409, "{body}");
-    assert_eq!(body["dependents"]["sessions"], json!([session["id"]]), "{body}");
+    assert_eq!(
+        body["dependents"]["sessions"],
+        json!([session["id"]]),
+        "{body}"
+    );
     let (status, _) = app.call("DELETE", &alice, &session_path, None).await;
     assert!(status.is_success());
     let (status, _) = app.call("DELETE", &bob, "/v1/domains/my-tiger", None).await;

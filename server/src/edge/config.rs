@@ -140,7 +140,7 @@ impl Default for Rates {
     fn default() -> Rates {
         Rates {
             read: Rate::new(500, 1000),
-            sessions: Rate::new(1000, 2000),
+            sessions: Rate::new(5000, 10000),
             sandbox: Rate::new(20, 40),
             write: Rate::new(100, 200),
         }

@@ -69,5 +69,6 @@ pub async fn revoke(
         .revoke_tokens(&name)
         .await?
         .ok_or_else(|| ApiError::not_found("user", &name))?;
+    state.known_tokens.forget();
     Ok(Json(Revoked { revoked }))
 }

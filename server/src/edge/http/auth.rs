@@ -20,6 +20,41 @@ use crate::store::users::User;
 /// The authenticated user of a request.
 pub struct Caller(pub User);
 
+/// The tokens presented lately, by hash, with their user (or none): for a couple of seconds a
+/// token costs no database round trip, so a flood of requests (most of them answered 429) does
+/// not reach the database. Revoking tokens on this server forgets them at once; another server
+/// on a shared database sees a revocation within [`KnownTokens::TTL`].
+#[derive(Default)]
+pub struct KnownTokens {
+    seen: parking_lot::Mutex<std::collections::HashMap<String, (Option<User>, std::time::Instant)>>,
+}
+
+impl KnownTokens {
+    pub const TTL: Duration = Duration::from_secs(2);
+    /// More than this many at once and the cache starts afresh.
+    const MOST: usize = 10_000;
+
+    fn get(&self, hash: &str) -> Option<Option<User>> {
+        let seen = self.seen.lock();
+        seen.get(hash)
+            .filter(|(_, at)| at.elapsed() < Self::TTL)
+            .map(|(user, _)| user.clone())
+    }
+
+    fn put(&self, hash: String, user: Option<User>) {
+        let mut seen = self.seen.lock();
+        if seen.len() >= Self::MOST {
+            seen.clear();
+        }
+        seen.insert(hash, (user, std::time::Instant::now()));
+    }
+
+    /// Forgets every token (after a revocation).
+    pub fn forget(&self) {
+        self.seen.lock().clear();
+    }
+}
+
 /// What a route costs, for its rate limit: each class has its own bucket per user.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum RouteClass {
@@ -139,11 +174,16 @@ impl FromRequestParts<AppState> for Caller {
                     .and_then(|v| v.strip_prefix("Bearer "))
                     .map(str::trim)
                     .ok_or_else(|| ApiError::unauthorized("the Authorization header must be `Bearer <token>`"))?;
-                state
-                    .store
-                    .authenticate(token)
-                    .await?
-                    .ok_or_else(|| ApiError::unauthorized("unknown or revoked token"))?
+                let hash = crate::store::users::token_hash(token);
+                let user = match state.known_tokens.get(&hash) {
+                    Some(known) => known,
+                    None => {
+                        let found = state.store.authenticate(token).await?;
+                        state.known_tokens.put(hash, found.clone());
+                        found
+                    }
+                };
+                user.ok_or_else(|| ApiError::unauthorized("unknown or revoked token"))?
             }
         };
         let route = parts

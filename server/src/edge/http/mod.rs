@@ -67,6 +67,8 @@ pub struct AppState {
     pub domains: Arc<SharedDomains>,
     pub limits: ServiceLimits,
     pub rate_limits: Arc<auth::RateLimits>,
+    /// Tokens presented lately, with their users.
+    pub known_tokens: Arc<auth::KnownTokens>,
     /// The event streams open, per user; they end at shutdown.
     pub streams: Arc<events::Streams>,
     /// Cancelled when the server shuts down.
@@ -375,6 +377,7 @@ impl Application {
             listener,
             state: AppState {
                 rate_limits: Arc::new(auth::RateLimits::new(&limits.rates)),
+                known_tokens: Arc::default(),
                 streams: Arc::new(events::Streams::new(
                     limits.max_streams_per_user,
                     shutdown.clone(),

@@ -132,6 +132,9 @@ pub struct TenantsArgs {
     /// The server's request budget, in seconds (short, so the budget's errors show in the run).
     #[arg(long, default_value_t = 10)]
     pub budget: u64,
+    /// Which attacks, comma-separated: `spin`, `register`, `trickle`, `bomb`, or `all`.
+    #[arg(long, value_delimiter = ',', default_value = "all")]
+    pub attacks: Vec<String>,
     #[arg(long)]
     pub json: bool,
     #[command(flatten)]
@@ -264,6 +267,7 @@ pub fn run(which: BenchCommand) -> anyhow::Result<()> {
             a.json,
         ),
         BenchCommand::Tenants(a) => tenants::run(
+            &a.attacks,
             &a.dir.data,
             &a.dir.config().project_dir,
             a.clients.max(1),

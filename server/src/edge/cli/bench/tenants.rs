@@ -26,7 +26,7 @@ use super::service::{create_user, percentile, start_server_with, Server};
 const SPINNER: &str = r#"
 fn observation_func(next_state: &State, action: Action, rng: &mut Rng) -> Observation {
     let mut x = (rng.uniform(0.0, 1.0) * 1.0e9) as u64 | 1;
-    for _ in 0..4_000_000u32 {
+    for _ in 0..2_000_000u32 {
         x ^= x << 13;
         x ^= x >> 7;
         x ^= x << 17;
@@ -146,36 +146,33 @@ async fn play(
     )
     .await?;
     let id = session["id"].as_str().ok_or("no session id")?.to_string();
-    while Instant::now() < deadline {
-        let t = Instant::now();
-        let plan = send(
-            client,
-            reqwest::Method::POST,
-            &format!("{base}/v1/sessions/{id}/plan"),
-            token,
-            Some(json!({})),
-        )
-        .await?;
-        let step = json!({"action": plan["action"]});
-        let answer = send(
-            client,
-            reqwest::Method::POST,
-            &format!("{base}/v1/sessions/{id}/step"),
-            token,
-            Some(step),
-        )
-        .await?;
-        turns
-            .lock()
-            .latencies
-            .push(t.elapsed().as_secs_f64() * 1000.0);
-        if answer["ended"] == true {
-            break;
+    let played = async {
+        while Instant::now() < deadline {
+            let t = Instant::now();
+            let plan = format!("{base}/v1/sessions/{id}/plan");
+            let plan = send(client, reqwest::Method::POST, &plan, token, Some(json!({}))).await?;
+            let step = json!({"action": plan["action"]});
+            let url = format!("{base}/v1/sessions/{id}/step");
+            let answer = send(client, reqwest::Method::POST, &url, token, Some(step)).await?;
+            turns
+                .lock()
+                .latencies
+                .push(t.elapsed().as_secs_f64() * 1000.0);
+            if answer["ended"] == true {
+                break;
+            }
         }
+        Ok::<_, String>(())
     }
+    .await;
+    // Closed however the episode went, so the victim's open sessions stay few.
     let url = format!("{base}/v1/sessions/{id}");
     let _ = client.delete(url).bearer_auth(token).send().await;
-    Ok(())
+    if played.is_err() {
+        // A client that failed waits a moment before its next session, as a script would.
+        tokio::time::sleep(Duration::from_millis(100)).await;
+    }
+    played
 }
 
 /// A request that must succeed: its JSON, or what went wrong.
@@ -289,6 +286,7 @@ async fn arm(base: &str, token: &str, project: &Path) -> anyhow::Result<Arms> {
 /// The attack, until `stop`: six spinning distributions in flight, domain registrations with
 /// distinct APIs, connections that trickle their headers, and the output-size bomb.
 fn attack(
+    kinds: &[String],
     base: &str,
     token: &str,
     arms: &Arms,
@@ -298,7 +296,8 @@ fn attack(
     let client = reqwest::Client::new();
     let mut tasks = Vec::new();
     let spin = json!({"condition": {"next_state": {"tiger_location": 0}, "action": "LISTEN"}, "samples": 100000});
-    for _ in 0..6 {
+    let on = |kind: &str| kinds.iter().any(|k| k == kind || k == "all");
+    for _ in 0..if on("spin") { 6 } else { 0 } {
         let (client, url, token, body, abusive) = (
             client.clone(),
             format!("{base}/v1/programs/{}/distribution", arms.spinner),
@@ -325,7 +324,7 @@ fn attack(
         std::fs::read_to_string(project.join("tests/domains/blob/api.rs")).unwrap_or_default();
     let toml =
         std::fs::read_to_string(project.join("tests/domains/blob/domain.toml")).unwrap_or_default();
-    for n in 0..4 {
+    for n in 0..if on("register") { 4 } else { 0 } {
         let (client, url, token, abusive) = (
             client.clone(),
             format!("{base}/v1/domains"),
@@ -347,7 +346,7 @@ fn attack(
         }));
     }
     let address = base.trim_start_matches("http://").to_string();
-    for _ in 0..50 {
+    for _ in 0..if on("trickle") { 50 } else { 0 } {
         let (address, abusive) = (address.clone(), abusive.clone());
         tasks.push(tokio::spawn(async move {
             loop {
@@ -355,6 +354,9 @@ fn attack(
                 tally(&abusive, "connection trickling its headers", answer);
             }
         }));
+    }
+    if !on("bomb") {
+        return tasks;
     }
     let (url, token, abusive) = (
         format!("{base}/v1/programs/{}/distribution", arms.bomb),
@@ -433,6 +435,7 @@ fn peak_of(pid: u32) -> f64 {
 
 /// Runs the benchmark: `seconds` alone and `seconds` under attack, `clients` victim clients.
 pub fn run(
+    attacks: &[String],
     data: &Path,
     project: &Path,
     clients: usize,
@@ -466,7 +469,7 @@ pub fn run(
         let _ = victim(&base, &victim_token, 1, Duration::from_secs(2)).await;
         let alone = victim(&base, &victim_token, clients, Duration::from_secs(seconds)).await;
         let abusive: Abusive = Arc::default();
-        let attackers = attack(&base, &attacker_token, &arms, project, &abusive);
+        let attackers = attack(attacks, &base, &attacker_token, &arms, project, &abusive);
         // Let the attack build up before the victim measures.
         tokio::time::sleep(Duration::from_secs(2)).await;
         let attacked = victim(&base, &victim_token, clients, Duration::from_secs(seconds)).await;
