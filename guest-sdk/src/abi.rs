@@ -16,19 +16,22 @@
 //! - `random_words(ptr: u32, n: u32)`: writes `n` little-endian 32-bit words of the host's
 //!   generator at `ptr` (a sampled call's draws come from a pool of these, see
 //!   [`crate::sampling`]);
-//! - `panic(msg_ptr: u32, msg_len: u32)` (the panic hook's message, just before the trap).
+//! - `panic(msg_ptr: u32, msg_len: u32)` (the panic hook's message, just before the trap);
+//! - `site(k: u32)`: the next choice point is draw site `k` of the program's source (only a
+//!   fitting build calls it, and only when its draws are replayed).
 //!
 //! Inputs and outputs are bounded by [`MAX_IO_BYTES`]; the host checks every pointer and length.
 
 /// The import module name.
 pub const IMPORT_MODULE: &str = "pomdp";
 /// The imports a guest may have, with their parameter and result types (`i32`, `i64`, `f64`).
-pub const IMPORTS: [(&str, &[&str], &[&str]); 5] = [
+pub const IMPORTS: [(&str, &[&str], &[&str]); 6] = [
     ("choose", &["i32", "i32"], &["i32"]),
     ("choose_uniform", &["i32"], &["i32"]),
     ("uniform01", &[], &["f64"]),
     ("random_words", &["i32", "i32"], &[]),
     ("panic", &["i32", "i32"], &[]),
+    ("site", &["i32"], &[]),
 ];
 
 /// `pc_run`'s `draws`: every draw is a choice point answered by the host (`choose`,
@@ -114,6 +117,8 @@ pub mod guest {
         fn host_random_words(ptr: *mut u32, n: u32);
         #[link_name = "panic"]
         fn host_panic(ptr: *const u8, len: u32);
+        #[link_name = "site"]
+        fn host_site(site: u32);
     }
 
     /// Words in a pool: one `random_words` call per this many words drawn.
@@ -177,6 +182,12 @@ pub mod guest {
     pub fn uniform01() -> f64 {
         // SAFETY: no memory is shared.
         unsafe { host_uniform01() }
+    }
+
+    #[inline]
+    pub fn site(site: u32) {
+        // SAFETY: no memory is shared.
+        unsafe { host_site(site) }
     }
 
     fn install_panic_hook() {

@@ -19,6 +19,9 @@ pub trait ChoiceSource {
     fn choose_uniform(&mut self, n: u32) -> u32;
     /// A uniform float in [0, 1).
     fn uniform01(&mut self) -> f64;
+    /// The next choice point is draw site `site` of the program's source (a fitting build's
+    /// tag, see [`Rng::__fit_bernoulli`]); a source that does not fit ignores it.
+    fn site(&mut self, _site: u32) {}
 }
 
 /// The source of all randomness in a model program.
@@ -107,6 +110,39 @@ impl Rng {
     pub fn categorical(&mut self, weights: &[f64]) -> usize {
         check_weights(weights);
         self.choose_weighted(weights)
+    }
+
+    /// Tags the next choice point as draw site `site` (asked of the host only when it records
+    /// the choices).
+    #[inline]
+    fn tag(&mut self, site: u32) {
+        #[cfg(target_arch = "wasm32")]
+        {
+            if !crate::abi::guest::sampled() {
+                crate::abi::guest::site(site);
+            }
+        }
+        #[cfg(not(target_arch = "wasm32"))]
+        {
+            self.source.site(site);
+        }
+    }
+
+    /// [`Rng::bernoulli`] at draw site `site`: what the server's fitting build of a program
+    /// calls in place of `bernoulli` (the LLM never sees it), so that the host knows which
+    /// place in the source each choice point's probability came from.
+    #[doc(hidden)]
+    #[inline]
+    pub fn __fit_bernoulli(&mut self, site: u32, p: f64) -> bool {
+        self.tag(site);
+        self.bernoulli(p)
+    }
+
+    /// [`Rng::categorical`] at draw site `site` (see [`Rng::__fit_bernoulli`]).
+    #[doc(hidden)]
+    pub fn __fit_categorical(&mut self, site: u32, weights: &[f64]) -> usize {
+        self.tag(site);
+        self.categorical(weights)
     }
 
     /// An integer drawn uniformly from `low..=high` (both ends included).

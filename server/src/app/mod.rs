@@ -8,6 +8,7 @@ pub mod episode;
 pub mod evaluate;
 pub mod evidence;
 pub mod experiments;
+pub mod fit;
 pub mod jobs;
 pub mod learn;
 pub mod metrics;

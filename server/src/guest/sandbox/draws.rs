@@ -6,8 +6,9 @@
 //! every choice point here: the first choices from a forced prefix, then the first alternative of
 //! each new choice point, which it records: that is one path of the enumeration in
 //! `coverage::distribution`. A continuous draw, or a point with more alternatives than the path
-//! budget, makes a replayed run not enumerable. Weights, lengths and pointers from the guest are
-//! checked.
+//! budget, makes a replayed run not enumerable. A fitting build names the draw site of its next
+//! choice point (`site`), which the recorded point keeps. Weights, lengths and pointers from the
+//! guest are checked.
 
 use guest_sdk::abi::{self, MAX_CHOICES, MAX_RANDOM_WORDS};
 use guest_sdk::sampling::{self, Words};
@@ -91,6 +92,9 @@ pub struct HostState {
     pub panic_message: Option<String>,
     /// The RNG was reseeded: the guest drops the words it holds at its next sampled call.
     pub fresh_words: bool,
+    /// The draw site a replayed call named for its next choice point (a fitting build's
+    /// `site`), taken by that point.
+    pub site: Option<u32>,
 }
 
 /// The host RNG's words, in the order the guest's pool takes them (also how a native model
@@ -115,6 +119,7 @@ impl HostState {
             replay: None,
             panic_message: None,
             fresh_words: false,
+            site: None,
         }
     }
 
@@ -128,6 +133,7 @@ impl HostState {
         match &mut self.replay {
             None => Ok(sampling::weighted(n, total, weight, &mut HostWords(&mut self.rng)) as u32),
             Some(replay) => {
+                let site = self.site.take();
                 if replay.position < replay.prefix.len() {
                     let i = replay.prefix[replay.position];
                     replay.position += 1;
@@ -147,7 +153,7 @@ impl HostState {
                 }
                 let first = alternatives[0].0;
                 replay.position += 1;
-                replay.new_points.push(ChoicePoint { alternatives });
+                replay.new_points.push(ChoicePoint { alternatives, site });
                 Ok(first)
             }
         }
@@ -253,6 +259,17 @@ pub fn linker(engine: &Engine) -> wasmtime::Result<Linker<HostState>> {
                 *word = state.rng.next_u32().to_le_bytes();
             }
             Ok(())
+        },
+    )?;
+    linker.func_wrap(
+        abi::IMPORT_MODULE,
+        "site",
+        |mut caller: Caller<'_, HostState>, site: u32| {
+            // Only a replayed call records its choice points; a sampled one has no use for it.
+            let state = caller.data_mut();
+            if state.replay.is_some() {
+                state.site = Some(site);
+            }
         },
     )?;
     linker.func_wrap(

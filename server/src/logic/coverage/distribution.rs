@@ -10,10 +10,12 @@
 use std::collections::BTreeMap;
 
 /// One choice point met during a run: its alternatives (index, probability), in order, with
-/// probability > 0. The run took the first.
+/// probability > 0. The run took the first. `site` is the draw site of the program's source it
+/// came from, when the program was built to say so (a fitting build, `logic::fit`).
 #[derive(Clone, Debug, PartialEq)]
 pub struct ChoicePoint {
     pub alternatives: Vec<(u32, f64)>,
+    pub site: Option<u32>,
 }
 
 /// What one replayed run gave.
@@ -200,7 +202,10 @@ mod tests {
                     .map(|(i, &p)| (i as u32, p))
                     .collect();
                 let first = alternatives[0].0;
-                new_points.push(ChoicePoint { alternatives });
+                new_points.push(ChoicePoint {
+                    alternatives,
+                    site: None,
+                });
                 first
             });
             Ok(Replayed::Done {

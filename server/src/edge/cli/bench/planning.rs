@@ -78,7 +78,10 @@ impl ReplaySource {
         }
         r.position += 1;
         let first = alternatives[0].0;
-        r.points.push(ChoicePoint { alternatives });
+        r.points.push(ChoicePoint {
+            alternatives,
+            site: None,
+        });
         first
     }
 }
