@@ -9,6 +9,7 @@ use serde::{Deserialize, Serialize};
 use serde_json::Value;
 use utoipa::ToSchema;
 
+use crate::app::fit::report::FitReport;
 use crate::domain::dataset::{self, Episode, WireStep};
 use crate::guest::builder::{Outcome, ProgramFailure};
 use crate::guest::outcomes::{distribution, Effort};
@@ -112,6 +113,10 @@ pub struct CoverageAnswer {
     /// nothing changed.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub reading: Vec<Change>,
+    /// The fit that made this program's numbers from another's (`POST /v1/programs/{id}/fit`,
+    /// `pomdp-coder fit`); absent for a program as it was submitted.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub fit: Option<FitReport>,
 }
 
 impl CoverageAnswer {
@@ -161,6 +166,7 @@ impl CoverageAnswer {
             uncovered,
             diagnostics: String::new(),
             reading: Vec::new(),
+            fit: None,
         }
     }
 
@@ -181,6 +187,7 @@ impl CoverageAnswer {
             uncovered: Vec::new(),
             diagnostics: diagnostics.to_string(),
             reading: Vec::new(),
+            fit: None,
         }
     }
 

@@ -11,6 +11,7 @@
 //! such, its source unchanged. Only states-recorded data are fitted here: observation-only
 //! episodes would need EM against the forward algorithm's evidence (see README).
 
+pub mod program;
 pub mod report;
 
 use std::collections::{BTreeMap, BTreeSet, HashMap};
@@ -38,6 +39,8 @@ pub enum FitError {
     Failed(RunFailure),
     #[error("the program does not enumerate on the data ({0}), so its probabilities cannot be fitted exactly")]
     NotEnumerable(String),
+    #[error("the data do not fit the domain: {0}")]
+    BadData(String),
     #[error("{0}")]
     Service(String),
 }

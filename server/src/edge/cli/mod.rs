@@ -1,11 +1,11 @@
-//! The command line: `serve`, `worker`, `admin`, `coverage`, `sample`, `evidence`, `demos`, `play`, `episode`,
+//! The command line: `serve`, `worker`, `admin`, `coverage`, `fit`, `sample`, `evidence`, `demos`, `play`, `episode`,
 //! `domains`, `openapi`, `render`, `learn`, `tree`, `experiment`, `prepare`, and the benchmarks
 //! under `bench`. This file holds the parser (each command's arguments are a clap `Args` struct in
 //! the command's own file, used as parsed) and what the commands share; each command's body is in
 //! its own file.
 //!
 //! Every command shares the data folder (`--data DIR`, `POMDP_CODER_DATA`, default `./data`;
-//! on `coverage`, where `--data` names the dataset file, the folder is `--data-dir`). `--json`
+//! on `coverage` and `fit`, where `--data` names the dataset file, the folder is `--data-dir`). `--json`
 //! prints one JSON object on stdout. Usage errors (an unknown domain or kind, a missing file, an
 //! empty or malformed dataset) print one sentence on stderr and exit with status 1; a candidate
 //! that fails to build or run is a result, printed with its outcome, and exits 0.
@@ -21,6 +21,7 @@ mod domains;
 mod episode;
 mod evidence;
 mod experiment;
+mod fit;
 mod learn;
 mod play;
 mod prepare;
@@ -171,6 +172,9 @@ enum Command {
     Admin(admin::AdminArgs),
     /// Score a program's coverage of a dataset.
     Coverage(coverage::CoverageArgs),
+    /// Fit a program's probabilities to a dataset by exact maximum likelihood (EM over its
+    /// enumerated choice paths) and write the fitted source.
+    Fit(fit::FitArgs),
     /// Print a program's outcome distribution for one condition.
     Sample(sample::SampleArgs),
     /// The exact evidence of a model set over episodes seen without their states.
@@ -236,6 +240,7 @@ fn run(command: Command) -> anyhow::Result<()> {
         Command::Worker(args) => worker::run(args),
         Command::Admin(args) => admin::run(args),
         Command::Coverage(args) => coverage::run(args),
+        Command::Fit(args) => fit::run(args),
         Command::Sample(args) => sample::run(args),
         Command::Evidence(args) => evidence::run(args),
         Command::Demos(args) => demos::run(args),

@@ -15,6 +15,7 @@ pub mod domains;
 pub mod error;
 pub mod events;
 pub mod experiments;
+pub mod fit;
 pub mod learning;
 pub mod programs;
 pub mod sessions;
@@ -105,6 +106,7 @@ fn api() -> (Router<AppState>, utoipa::openapi::OpenApi) {
         .routes(routes!(programs::show))
         .routes(routes!(programs::distribution))
         .routes(routes!(programs::evidence))
+        .routes(routes!(fit::fit_program))
         .routes(routes!(learning::create, learning::list))
         .routes(routes!(learning::show))
         .routes(routes!(learning::nodes))

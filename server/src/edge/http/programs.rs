@@ -151,7 +151,8 @@ async fn read_source(
         })
 }
 
-async fn dataset_episodes(
+/// A dataset's episodes (the caller's, of `domain`), or the domain's demonstrations.
+pub(super) async fn dataset_episodes(
     state: &AppState,
     user_id: &str,
     domain: &Domain,
@@ -226,7 +227,7 @@ pub struct ProgramList {
 }
 
 impl ProgramView {
-    fn of(row: &ProgramRow, with_source: bool) -> Result<ProgramView, StoreError> {
+    pub(super) fn of(row: &ProgramRow, with_source: bool) -> Result<ProgramView, StoreError> {
         let corrupt = |column: &str, what: &str| {
             StoreError::Corrupt(format!("programs row {}: `{column}` {what}", row.id))
         };
