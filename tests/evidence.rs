@@ -386,6 +386,7 @@ async fn a_scripted_joint_run_on_what_the_tiger_agent_saw_ends_with_the_right_mo
         given: None,
         parallel: None,
         max_tokens: None,
+        fit: None,
     };
     for refused in [
         RunRequest {
@@ -774,6 +775,7 @@ async fn one_kind_is_learned_from_what_the_agent_saw_with_the_others_given() {
         given: given.map(str::to_string),
         parallel: None,
         max_tokens: None,
+        fit: None,
     };
     for (refused, field) in [
         (request(&full, Some("oracle")), "given"),

@@ -116,6 +116,7 @@ pub(crate) fn request(
         given: None,
         parallel: None,
         max_tokens: None,
+        fit: None,
     }
 }
 
@@ -249,6 +250,7 @@ async fn a_wrong_model_refined_with_its_counterexamples_reaches_full_coverage_an
                 given: None,
                 parallel: None,
                 max_tokens: None,
+                fit: None,
             },
         )
         .await
@@ -773,6 +775,7 @@ async fn relearning_with_more_episodes_reuses_the_tree_and_refines_only_when_cov
         given: None,
         parallel: None,
         max_tokens: None,
+        fit: None,
     };
     // The same data: the carried tree still covers everything, so nothing is asked.
     let same = learner

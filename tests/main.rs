@@ -14,6 +14,7 @@ mod episodes;
 mod evidence;
 mod experiments;
 mod fake_llm;
+mod fit;
 mod hostile;
 mod http;
 mod lab_load;

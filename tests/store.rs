@@ -263,6 +263,7 @@ async fn writes_are_keyed_so_a_retry_never_duplicates() {
         carried: false,
         created_at: String::new(),
         reading: ReadingChanges::default(),
+        fit: None,
     };
     assert!(store.insert_node(&node(0, None), None).await.unwrap());
     assert!(store

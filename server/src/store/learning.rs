@@ -4,7 +4,8 @@
 //! run. Writes are idempotent by their keys: a node is `(run, kind, sequence)` and an exchange
 //! `(run, kind, sequence, attempt)`, so a resumed run never duplicates either; a node and its
 //! parent's Beta update land in one transaction. What reading a reply changed (migration 0004)
-//! is stored on its exchange and on the node its source became, as [`ReadingChanges`].
+//! is stored on its exchange and on the node its source became, as [`ReadingChanges`]; the fit
+//! that made a node's numbers (migration 0013), in a run with `fit`, on the node.
 
 use std::collections::BTreeMap;
 
@@ -127,6 +128,9 @@ pub struct NodeRow {
     pub created_at: String,
     /// What reading the reply that gave its source changed.
     pub reading: ReadingChanges,
+    /// The fit that made its source's numbers, as JSON (`app::fit::FitReport`; migration
+    /// 0013), in a run with `fit`.
+    pub fit: Option<String>,
 }
 
 /// A stored exchange.
@@ -313,8 +317,8 @@ impl Store {
             let done = sqlx::query(
                 "INSERT INTO learning_nodes (run_id, kind, sequence, parent, source, explanation, \
                  outcome, diagnostics, coverage, train_coverage, test_coverage, test_log_likelihood, \
-                 exact, alpha, beta, counterexamples, attempts, carried, reading) \
-                 VALUES ($1, $2, $3, $4, $5, $6, $7, $8, $9, $10, $11, $12, $13, $14, $15, $16, $17, $18, $19) \
+                 exact, alpha, beta, counterexamples, attempts, carried, reading, fit) \
+                 VALUES ($1, $2, $3, $4, $5, $6, $7, $8, $9, $10, $11, $12, $13, $14, $15, $16, $17, $18, $19, $20) \
                  ON CONFLICT (run_id, kind, sequence) DO NOTHING",
             )
             .bind(&node.run_id)
@@ -336,6 +340,7 @@ impl Store {
             .bind(node.attempts)
             .bind(node.carried)
             .bind(node.reading.to_json())
+            .bind(&node.fit)
             .execute(&mut *tx)
             .await?;
             let inserted = done.rows_affected() > 0;

@@ -187,8 +187,8 @@ fn fitted(
         .collect();
     let outcome = em::fit(&params, &data, &input.settings);
     let shown = |site: &crate::guest::source::fit::DrawSite, values: &[f64]| match site.method {
-        crate::guest::source::fit::Method::Bernoulli => vec![values[1]],
-        crate::guest::source::fit::Method::Categorical => values.to_vec(),
+        crate::guest::source::fit::DrawMethod::Bernoulli => vec![values[1]],
+        crate::guest::source::fit::DrawMethod::Categorical => values.to_vec(),
     };
     let mut written = Vec::new();
     let reports = sites
@@ -196,7 +196,12 @@ fn fitted(
         .iter()
         .map(|site| {
             let total: f64 = site.weights.iter().sum();
-            let old: Vec<f64> = site.weights.iter().map(|w| w / total).collect();
+            // As probabilities, without the float noise of their sum (0.4 + 0.3 + 0.2 + 0.1).
+            let old: Vec<f64> = site
+                .weights
+                .iter()
+                .map(|w| (w / total * 1e12).round() / 1e12)
+                .collect();
             let (values, identified, note) = match active.get(&site.number) {
                 None => (
                     old.clone(),
@@ -210,7 +215,12 @@ fn fitted(
                         (false, _) => Some("no recorded outcome's path goes through it".into()),
                         (true, false) => Some("no recorded outcome depends on it".into()),
                     };
-                    (f.values.clone(), f.identified, note)
+                    let values = if f.identified {
+                        f.values.clone()
+                    } else {
+                        old.clone()
+                    };
+                    (values, f.identified, note)
                 }
             };
             if identified && values != old {

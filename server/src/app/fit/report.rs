@@ -6,7 +6,7 @@ use guest_sdk::ModelKind;
 use serde::{Deserialize, Serialize};
 use utoipa::ToSchema;
 
-use crate::guest::source::fit::{Method, Unfittable};
+use crate::guest::source::fit::{DrawMethod, Unfittable};
 use crate::logic::fit::FitSettings;
 use crate::logic::schema::ModelKindSchema;
 
@@ -15,7 +15,7 @@ use crate::logic::schema::ModelKindSchema;
 pub struct SiteReport {
     /// Its number: its place among the program's sites, in source order.
     pub number: u32,
-    pub method: Method,
+    pub method: DrawMethod,
     /// Where its numbers are in the source (1-based).
     pub line: usize,
     pub column: usize,
@@ -116,8 +116,8 @@ impl FitReport {
             .iter()
             .map(|s| {
                 let name = match s.method {
-                    Method::Bernoulli => "bernoulli",
-                    Method::Categorical => "categorical",
+                    DrawMethod::Bernoulli => "bernoulli",
+                    DrawMethod::Categorical => "categorical",
                 };
                 let place = match &s.constant {
                     Some(c) => format!("line {} (`{c}`)", s.line),

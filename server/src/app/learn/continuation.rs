@@ -119,6 +119,7 @@ impl Learner {
             given: settings.as_ref().and_then(|s| s.given.clone()),
             parallel: turn.parallel.or(settings.as_ref().map(|s| s.parallel)),
             max_tokens: settings.as_ref().and_then(|s| s.max_tokens),
+            fit: settings.as_ref().map(|s| s.fit),
         };
         self.create_run(user_id, request).await
     }

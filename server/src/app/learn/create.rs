@@ -140,6 +140,12 @@ impl Learner {
                         "dataset {dataset_id} is observation-only: the tabular baseline counts states, which it does not have"
                     )));
                 }
+                if seen && request.fit == Some(true) {
+                    return Err(LearnError::Invalid(
+                        "fit",
+                        format!("dataset {dataset_id} is observation-only: fitting needs the states recorded (fitting against the evidence of episodes without states is not built yet)"),
+                    ));
+                }
                 if !seen && request.floor.is_some() {
                     return Err(LearnError::Invalid(
                         "floor",
@@ -214,6 +220,7 @@ impl Learner {
                     given,
                     parallel: request.parallel.unwrap_or(1),
                     max_tokens: request.max_tokens,
+                    fit: request.fit.unwrap_or(false),
                 };
                 (
                     dataset_id,

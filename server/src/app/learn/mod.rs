@@ -127,6 +127,13 @@ pub struct RunRequest {
     /// everything done kept; `POST /v1/learning-runs/{id}/resume` with a larger budget goes on.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub max_tokens: Option<i64>,
+    /// Fit every candidate that compiles before it is scored: its probabilities set to the
+    /// training data's maximum-likelihood values by EM over its enumerated choice paths (the
+    /// node keeps the fitted source and the fit's record; the refinement prompt shows the fitted
+    /// values beside the LLM's). Off by default, so the paper's method stays the paper's; a
+    /// dataset with states only. A continuation keeps the continued run's.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub fit: Option<bool>,
 }
 
 fn default_proposer() -> ProposerSpec {
@@ -171,6 +178,9 @@ pub struct RunSettings {
     /// The run's token budget (see [`RunRequest::max_tokens`]).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub max_tokens: Option<i64>,
+    /// Candidates are fitted before they are scored (see [`RunRequest::fit`]).
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub fit: bool,
 }
 
 fn one() -> usize {

@@ -206,6 +206,18 @@ impl<'a> Prompts<'a> {
 
     /// The refinement prompt for a node's `code` and its `counterexamples`.
     pub fn refine(&self, code: &str, counterexamples: &[Counterexample]) -> Vec<Message> {
+        self.refine_fitted(code, counterexamples, &[])
+    }
+
+    /// [`Prompts::refine`] of a node whose numbers were fitted to the data (a run with `fit`):
+    /// `fitted` says, a line a site, what the LLM wrote and what the data set (`code` holds the
+    /// fitted values). Without lines the prompt is `refine`'s, byte for byte.
+    pub fn refine_fitted(
+        &self,
+        code: &str,
+        counterexamples: &[Counterexample],
+        fitted: &[String],
+    ) -> Vec<Message> {
         if self.seen {
             return self.refine_all(code, counterexamples);
         }
@@ -231,7 +243,7 @@ impl<'a> Prompts<'a> {
             .collect();
         self.messages(self.render(
             "refine.j2",
-            context! { code => code.trim_end(), experiences },
+            context! { code => code.trim_end(), experiences, fitted },
         ))
     }
 

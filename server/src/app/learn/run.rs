@@ -41,6 +41,7 @@ use crate::store::learning::{
 };
 use crate::store::{json_column, StoreError};
 
+mod fitting;
 mod kind;
 use kind::learn_kind;
 

@@ -66,6 +66,10 @@ pub struct NodeView {
     /// What reading the reply that gave its source changed (dropped restatements, rewritten
     /// impls, ...).
     pub reading: Vec<Change>,
+    /// In a run with `fit`: the fit that set its source's numbers (each draw site's old and new
+    /// value, the log-likelihoods before and after); absent otherwise.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub fit: Option<crate::app::fit::FitReport>,
 }
 
 impl NodeView {
@@ -101,6 +105,11 @@ impl NodeView {
             carried: row.carried,
             created_at: row.created_at.clone(),
             reading: row.reading.0.clone(),
+            fit: row
+                .fit
+                .as_ref()
+                .map(|text| json_column("learning_nodes", &id, "fit", text))
+                .transpose()?,
         })
     }
 }

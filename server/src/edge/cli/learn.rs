@@ -76,6 +76,10 @@ pub struct LearnArgs {
     /// budget of a run that exhausted its own.
     #[arg(long)]
     max_tokens: Option<i64>,
+    /// Fit every candidate that compiles before it is scored: its probabilities set to the
+    /// training data's maximum-likelihood values (off by default: the paper's method).
+    #[arg(long, conflicts_with_all = ["resume", "observation_only"])]
+    fit: bool,
     /// Print the run's summary as one JSON object on stdout (progress goes to stderr).
     #[arg(long)]
     json: bool,
@@ -246,6 +250,7 @@ pub fn learn(args: LearnArgs) -> anyhow::Result<()> {
                         given: args.given.clone(),
                         parallel: args.parallel,
                         max_tokens: args.max_tokens,
+                        fit: args.fit.then_some(true),
                     };
                     learner.create_run(&user.id, request).await?.id
                 }

@@ -459,6 +459,7 @@ impl Drive<'_> {
                 given: None,
                 parallel: self.spec.parallel,
                 max_tokens: None,
+                fit: None,
             },
             RunPlan::Replay { run_id } => RunRequest {
                 dataset_id: None,
@@ -473,6 +474,7 @@ impl Drive<'_> {
                 given: None,
                 parallel: self.spec.parallel,
                 max_tokens: None,
+                fit: None,
             },
             RunPlan::Again {
                 dataset_id,

@@ -7,13 +7,17 @@
 use std::collections::BTreeMap;
 use std::sync::atomic::{AtomicI64, AtomicUsize, Ordering};
 
+use super::fitting;
 use super::*;
+use crate::app::fit::FitReport;
 
-/// What a node needs from its parent: its program and counterexamples.
+/// What a node needs from its parent: its program, counterexamples and, in a run with `fit`,
+/// its fitted values beside the LLM's (one line a site).
 #[derive(Clone)]
 struct Parent {
     source: String,
     counterexamples: Vec<Counterexample>,
+    fitted: Vec<String>,
 }
 
 /// A node built: its final program (if any), outcome and score.
@@ -26,6 +30,8 @@ struct Built {
     attempts: usize,
     /// What reading the reply that gave `source` changed.
     reading: Vec<reply::Change>,
+    /// The fit that made `source`'s numbers (a run with `fit`).
+    fit: Option<FitReport>,
 }
 
 pub(super) async fn learn_kind(ctx: &Arc<KindCtx>) -> Result<End, LearnError> {
@@ -56,9 +62,11 @@ async fn learn_kind_inner(ctx: &Arc<KindCtx>) -> Result<End, Stop> {
                     "counterexamples",
                     &r.counterexamples,
                 )?;
+                let fitted = fitted_lines(r)?;
                 Ok(r.source.clone().map(|source| Parent {
                     source,
                     counterexamples,
+                    fitted,
                 }))
             })
             .collect::<Result<_, StoreError>>()?,
@@ -84,10 +92,14 @@ async fn learn_kind_inner(ctx: &Arc<KindCtx>) -> Result<End, Stop> {
                     scored: None,
                     attempts: 0,
                     reading: p.reading.0.clone(),
+                    fit: None,
                 };
                 if let Some(source) = &p.source {
                     let sequence = k.tree.next_sequence();
-                    match build_and_score(ctx, source, sequence).await? {
+                    let (source, fit) = fitting::fit_candidate(ctx, source).await?;
+                    built.source = Some(source.clone());
+                    built.fit = fit;
+                    match build_and_score(ctx, &source, sequence).await? {
                         Ok(scored) => {
                             built.outcome = "ok".into();
                             built.diagnostics = String::new();
@@ -292,15 +304,25 @@ async fn insert_built(
         carried,
         created_at: String::new(),
         reading: ReadingChanges(built.reading.clone()),
+        fit: built
+            .fit
+            .as_ref()
+            .map(|f| serde_json::to_string(f).expect("a fit serializes")),
     };
     ctx.learner
         .inner
         .store
         .insert_node(&row, parent_beta)
         .await?;
+    let fitted = built
+        .fit
+        .as_ref()
+        .map(FitReport::site_lines)
+        .unwrap_or_default();
     k.parents.push(built.source.map(|source| Parent {
         source,
         counterexamples,
+        fitted,
     }));
     let best = k.tree.best().map(|b| b.score.clone());
     tracing::info!(run_id = %run_id, %kind, sequence, outcome = %built.outcome, coverage = ?node.score.coverage, carried, "node inserted");
@@ -407,7 +429,7 @@ async fn build_node(
             Purpose::Initial,
         ),
         Some(p) => (
-            prompts.refine(&p.source, &p.counterexamples),
+            prompts.refine_fitted(&p.source, &p.counterexamples, &p.fitted),
             Purpose::Refine,
         ),
     };
@@ -419,6 +441,7 @@ async fn build_node(
         scored: None,
         attempts: 0,
         reading: Vec::new(),
+        fit: None,
     };
     let (mut reasks, mut fixes) = (0, 0);
     loop {
@@ -449,19 +472,21 @@ async fn build_node(
                 continue;
             }
         };
-        built.source = Some(proposal.source.clone());
+        // In a run with `fit`, the candidate's numbers are fitted before it is scored.
+        let (source, fit) = fitting::fit_candidate(ctx, &proposal.source).await?;
+        built.source = Some(source.clone());
+        built.fit = fit;
         built.explanation = proposal.explanation;
         built.reading = reading.changes;
-        let (stage, outcome, diagnostics) =
-            match build_and_score(ctx, &proposal.source, sequence).await? {
-                Ok(scored) => {
-                    built.outcome = "ok".into();
-                    built.diagnostics = String::new();
-                    built.scored = Some(scored);
-                    return Ok(built);
-                }
-                Err(failure) => failure,
-            };
+        let (stage, outcome, diagnostics) = match build_and_score(ctx, &source, sequence).await? {
+            Ok(scored) => {
+                built.outcome = "ok".into();
+                built.diagnostics = String::new();
+                built.scored = Some(scored);
+                return Ok(built);
+            }
+            Err(failure) => failure,
+        };
         built.outcome = outcome.into();
         built.diagnostics = diagnostics.clone();
         if fixes == MAX_FIXES {
@@ -469,7 +494,7 @@ async fn build_node(
         }
         fixes += 1;
         let notes: Vec<String> = built.reading.iter().map(|c| c.to_string()).collect();
-        messages = prompts.fix(&proposal.source, stage, &diagnostics, &notes);
+        messages = prompts.fix(&source, stage, &diagnostics, &notes);
         purpose = Purpose::Fix;
     }
 }
@@ -631,4 +656,14 @@ async fn exchange(
             )))
         }
     }
+}
+
+/// A stored node's fitted values beside the LLM's, one line a site (none without a fit).
+fn fitted_lines(row: &NodeRow) -> Result<Vec<String>, StoreError> {
+    let Some(text) = &row.fit else {
+        return Ok(Vec::new());
+    };
+    let key = format!("{} {} {}", row.run_id, row.kind, row.sequence);
+    let report: FitReport = json_column("learning_nodes", &key, "fit", text)?;
+    Ok(report.site_lines())
 }

@@ -153,6 +153,7 @@ pub fn bench_learning(
                         carried: false,
                         created_at: String::new(),
                         reading: Default::default(),
+                        fit: None,
                     },
                     None,
                 )

@@ -148,6 +148,7 @@ pub fn bench_llm_speed(
                     given: None,
                     parallel: Some(k),
                     max_tokens: None,
+                    fit: None,
                 };
                 let run = learner.create_run(&user.id, request).await?;
                 let start = Instant::now();

@@ -220,6 +220,7 @@ async fn trips(
         given: None,
         parallel: 1,
         max_tokens: None,
+        fit: false,
     };
     let run = store
         .create_run(NewRun {

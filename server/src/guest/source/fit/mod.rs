@@ -23,16 +23,16 @@ use crate::guest::source::validate::{check_nesting, on_large_stack};
 /// The draw a site feeds.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, ToSchema)]
 #[serde(rename_all = "snake_case")]
-pub enum Method {
+pub enum DrawMethod {
     Bernoulli,
     Categorical,
 }
 
-impl Method {
+impl DrawMethod {
     fn tagged_name(self) -> &'static str {
         match self {
-            Method::Bernoulli => "__fit_bernoulli",
-            Method::Categorical => "__fit_categorical",
+            DrawMethod::Bernoulli => "__fit_bernoulli",
+            DrawMethod::Categorical => "__fit_categorical",
         }
     }
 }
@@ -42,7 +42,7 @@ impl Method {
 pub struct DrawSite {
     /// Its number: its place among the sites, in source order.
     pub number: u32,
-    pub method: Method,
+    pub method: DrawMethod,
     /// Where its numbers start (1-based line and column).
     pub line: usize,
     pub column: usize,
@@ -61,7 +61,7 @@ pub struct DrawSite {
 /// A draw whose probabilities are not the source's numbers.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize, ToSchema)]
 pub struct Unfittable {
-    pub method: Method,
+    pub method: DrawMethod,
     pub line: usize,
     pub reason: String,
 }
@@ -134,14 +134,14 @@ impl Sites {
             };
             let text = |p: f64| literal(p, decimals);
             match (site.method, site.repeat) {
-                (Method::Bernoulli, _) => {
+                (DrawMethod::Bernoulli, _) => {
                     edits.push((site.ranges[0].clone(), text(probabilities[1])));
                 }
-                (Method::Categorical, true) => {
+                (DrawMethod::Categorical, true) => {
                     let all: Vec<String> = probabilities.iter().map(|p| text(*p)).collect();
                     edits.push((site.ranges[0].clone(), format!("[{}]", all.join(", "))));
                 }
-                (Method::Categorical, false) => {
+                (DrawMethod::Categorical, false) => {
                     for (range, p) in site.ranges.iter().zip(probabilities) {
                         edits.push((range.clone(), text(*p)));
                     }

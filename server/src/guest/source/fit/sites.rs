@@ -12,7 +12,7 @@ use syn::punctuated::Punctuated;
 use syn::spanned::Spanned;
 use syn::visit::Visit;
 
-use super::{DrawSite, Method, Unfittable};
+use super::{DrawMethod, DrawSite, Unfittable};
 
 /// Byte offsets of line starts, for proc-macro2's (line, column in characters).
 pub(super) struct Lines<'a> {
@@ -46,7 +46,7 @@ impl<'a> Lines<'a> {
 
 /// A draw call as written.
 struct Call<'ast> {
-    method: Method,
+    method: DrawMethod,
     /// The method's name (replaced in the fitting build).
     name: Range<usize>,
     /// Just after the call's `(` (where the fitting build inserts the site).
@@ -68,8 +68,8 @@ struct Walk<'ast> {
 impl<'ast> Visit<'ast> for Walk<'ast> {
     fn visit_expr_method_call(&mut self, call: &'ast syn::ExprMethodCall) {
         let method = match call.method.to_string().as_str() {
-            "bernoulli" => Some(Method::Bernoulli),
-            "categorical" => Some(Method::Categorical),
+            "bernoulli" => Some(DrawMethod::Bernoulli),
+            "categorical" => Some(DrawMethod::Categorical),
             _ => None,
         };
         if let (Some(method), Some(lines), 1, None) =
@@ -213,14 +213,14 @@ fn repeat(
 /// The numbers a call draws with, or why they are not the source's.
 fn numbers(call: &Call, walk: &Walk, lines: &Lines) -> Result<Numbers, String> {
     let direct = |expr: &syn::Expr| match call.method {
-        Method::Bernoulli => constant(expr).map(|p| Numbers {
+        DrawMethod::Bernoulli => constant(expr).map(|p| Numbers {
             weights: vec![1.0 - p, p],
             ranges: vec![lines.range(expr.span())],
             repeat: false,
             start: expr.span().start(),
             constant: None,
         }),
-        Method::Categorical => table(expr, lines),
+        DrawMethod::Categorical => table(expr, lines),
     };
     if let Some(numbers) = direct(call.arg) {
         return Ok(numbers);
@@ -234,8 +234,10 @@ fn numbers(call: &Call, walk: &Walk, lines: &Lines) -> Result<Numbers, String> {
         _ => None,
     }) else {
         return Err(match call.method {
-            Method::Bernoulli => "its probability is computed by the program (not a literal)",
-            Method::Categorical => "its weights are computed by the program (not a literal table)",
+            DrawMethod::Bernoulli => "its probability is computed by the program (not a literal)",
+            DrawMethod::Categorical => {
+                "its weights are computed by the program (not a literal table)"
+            }
         }
         .into());
     };
@@ -320,7 +322,7 @@ pub(super) fn find(file: &syn::File, lines: &Lines) -> (Vec<DrawSite>, Vec<Unfit
 /// constant used elsewhere too, or a table shared by two kinds of draw.
 fn site_problem(
     numbers: &Numbers,
-    method: Method,
+    method: DrawMethod,
     walk: &Walk,
     const_draws: &HashMap<String, usize>,
 ) -> Option<String> {
@@ -328,7 +330,7 @@ fn site_problem(
     if w.iter().any(|x| !(x.is_finite() && *x >= 0.0)) || w.iter().sum::<f64>() <= 0.0 {
         return Some(format!("its weights {w:?} are not a distribution"));
     }
-    if method == Method::Bernoulli && w[1] > 1.0 {
+    if method == DrawMethod::Bernoulli && w[1] > 1.0 {
         return Some(format!("its probability {} is above 1", w[1]));
     }
     if w.iter().filter(|x| **x > 0.0).count() < 2 {

@@ -27,7 +27,7 @@ fn observation_func(next_state: &State, action: Action, rng: &mut Rng) -> Observ
 #[test]
 fn sites_are_found_in_source_order_with_their_numbers() {
     let found = find_sites(PROGRAM).unwrap();
-    let summary: Vec<(u32, Method, usize, Vec<f64>, Option<&str>)> = found
+    let summary: Vec<(u32, DrawMethod, usize, Vec<f64>, Option<&str>)> = found
         .sites
         .iter()
         .map(|s| {
@@ -45,7 +45,7 @@ fn sites_are_found_in_source_order_with_their_numbers() {
     assert_eq!((summary[0].2, summary[0].4), (1, Some("ACCURACY")));
     assert!(close(&summary[0].3, &[0.3, 0.7]));
     assert_eq!((summary[1].2, summary[1].4), (3, Some("TABLE")));
-    assert_eq!(summary[2].1, Method::Bernoulli);
+    assert_eq!(summary[2].1, DrawMethod::Bernoulli);
     assert!(close(&summary[2].3, &[0.15, 0.85]));
     assert_eq!(summary[3].3, vec![0.2, 0.8]);
     assert_eq!(summary[4].3, vec![0.25; 4]);
