@@ -31,6 +31,7 @@ from .domain_list import DomainList
 from .domain_methods import DomainMethods
 from .domain_view import DomainView
 from .domain_view_samples_per_condition_type_0 import DomainViewSamplesPerConditionType0
+from .draw_method import DrawMethod
 from .episode_evidence_answer import EpisodeEvidenceAnswer
 from .episode_time import EpisodeTime
 from .episode_view import EpisodeView
@@ -48,8 +49,12 @@ from .experiment_status import ExperimentStatus
 from .fallback import Fallback
 from .filter_method import FilterMethod
 from .filter_report import FilterReport
+from .fit_report import FitReport
+from .fit_request import FitRequest
+from .fit_settings import FitSettings
 from .kind_summary import KindSummary
 from .learning_time import LearningTime
+from .likelihood_change import LikelihoodChange
 from .lookahead_planner import LookaheadPlanner
 from .lookahead_planner_kind import LookaheadPlannerKind
 from .lookahead_settings import LookaheadSettings
@@ -111,6 +116,7 @@ from .run_summary_kinds import RunSummaryKinds
 from .session_list import SessionList
 from .session_spec import SessionSpec
 from .session_view import SessionView
+from .site_report import SiteReport
 from .split import Split
 from .split_view import SplitView
 from .step import Step
@@ -125,6 +131,7 @@ from .token_usage import TokenUsage
 from .uncovered_sample import UncoveredSample
 from .uncovered_sample_condition import UncoveredSampleCondition
 from .unexplained import Unexplained
+from .unfittable import Unfittable
 from .user_list import UserList
 from .user_view import UserView
 from .weighted_outcome import WeightedOutcome
@@ -165,6 +172,7 @@ __all__ = (
     "DomainMethods",
     "DomainView",
     "DomainViewSamplesPerConditionType0",
+    "DrawMethod",
     "EpisodeEvidenceAnswer",
     "EpisodeTime",
     "EpisodeView",
@@ -182,8 +190,12 @@ __all__ = (
     "Fallback",
     "FilterMethod",
     "FilterReport",
+    "FitReport",
+    "FitRequest",
+    "FitSettings",
     "KindSummary",
     "LearningTime",
+    "LikelihoodChange",
     "LookaheadPlanner",
     "LookaheadPlannerKind",
     "LookaheadSettings",
@@ -245,6 +257,7 @@ __all__ = (
     "SessionList",
     "SessionSpec",
     "SessionView",
+    "SiteReport",
     "Split",
     "SplitView",
     "Step",
@@ -259,6 +272,7 @@ __all__ = (
     "UncoveredSample",
     "UncoveredSampleCondition",
     "Unexplained",
+    "Unfittable",
     "UserList",
     "UserView",
     "WeightedOutcome",

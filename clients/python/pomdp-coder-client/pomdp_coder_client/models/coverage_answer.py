@@ -15,6 +15,7 @@ from typing import cast
 
 if TYPE_CHECKING:
   from ..models.change import Change
+  from ..models.fit_report import FitReport
   from ..models.uncovered_sample import UncoveredSample
 
 
@@ -44,6 +45,7 @@ class CoverageAnswer:
             uncovered (list[UncoveredSample]):
             coverage (float | None | Unset): Fraction of the samples covered (null when the program failed or there are
                 none).
+            fit (FitReport | None | Unset):
             log_likelihood (float | None | Unset): The log-likelihood of the covered samples, when exact.
             reading (list[Change] | Unset): What reading the submitted source changed before it was validated (as for an
                 LLM's
@@ -63,6 +65,7 @@ class CoverageAnswer:
     train_samples: int
     uncovered: list[UncoveredSample]
     coverage: float | None | Unset = UNSET
+    fit: FitReport | None | Unset = UNSET
     log_likelihood: float | None | Unset = UNSET
     reading: list[Change] | Unset = UNSET
     test_coverage: float | None | Unset = UNSET
@@ -75,6 +78,7 @@ class CoverageAnswer:
 
     def to_dict(self) -> dict[str, Any]:
         from ..models.change import Change # noqa: PLC0415
+        from ..models.fit_report import FitReport # noqa: PLC0415
         from ..models.uncovered_sample import UncoveredSample # noqa: PLC0415
         conditions = self.conditions
 
@@ -104,6 +108,14 @@ class CoverageAnswer:
             coverage = UNSET
         else:
             coverage = self.coverage
+
+        fit: dict[str, Any] | None | Unset
+        if isinstance(self.fit, Unset):
+            fit = UNSET
+        elif isinstance(self.fit, FitReport):
+            fit = self.fit.to_dict()
+        else:
+            fit = self.fit
 
         log_likelihood: float | None | Unset
         if isinstance(self.log_likelihood, Unset):
@@ -148,6 +160,8 @@ class CoverageAnswer:
         })
         if coverage is not UNSET:
             field_dict["coverage"] = coverage
+        if fit is not UNSET:
+            field_dict["fit"] = fit
         if log_likelihood is not UNSET:
             field_dict["log_likelihood"] = log_likelihood
         if reading is not UNSET:
@@ -164,6 +178,7 @@ class CoverageAnswer:
     @classmethod
     def from_dict(cls: type[T], src_dict: Mapping[str, Any]) -> T:
         from ..models.change import Change # noqa: PLC0415
+        from ..models.fit_report import FitReport # noqa: PLC0415
         from ..models.uncovered_sample import UncoveredSample # noqa: PLC0415
         d = dict(src_dict)
         conditions = d.pop("conditions")
@@ -206,6 +221,26 @@ class CoverageAnswer:
             return cast(float | None | Unset, data)
 
         coverage = _parse_coverage(d.pop("coverage", UNSET))
+
+
+        def _parse_fit(data: object) -> FitReport | None | Unset:
+            if data is None:
+                return data
+            if isinstance(data, Unset):
+                return data
+            try:
+                if not isinstance(data, dict):
+                    raise TypeError()
+                fit_type_0 = FitReport.from_dict(data)
+
+
+
+                return fit_type_0
+            except (TypeError, ValueError, AttributeError, KeyError):
+                pass
+            return cast(FitReport | None | Unset, data)
+
+        fit = _parse_fit(d.pop("fit", UNSET))
 
 
         def _parse_log_likelihood(data: object) -> float | None | Unset:
@@ -261,6 +296,7 @@ class CoverageAnswer:
             train_samples=train_samples,
             uncovered=uncovered,
             coverage=coverage,
+            fit=fit,
             log_likelihood=log_likelihood,
             reading=reading,
             test_coverage=test_coverage,

@@ -15,6 +15,7 @@ from typing import cast
 if TYPE_CHECKING:
   from ..models.change import Change
   from ..models.counterexample import Counterexample
+  from ..models.fit_report import FitReport
 
 
 
@@ -47,6 +48,7 @@ class NodeView:
                 impls, ...).
             sequence (int): Its number in the kind's tree (0 is the first root).
             coverage (float | None | Unset):
+            fit (FitReport | None | Unset):
             parent (int | None | Unset): The node it refines (null for a fresh proposal).
             source (None | str | Unset): The program (null when the reply had none).
             test_coverage (float | None | Unset):
@@ -68,6 +70,7 @@ class NodeView:
     reading: list[Change]
     sequence: int
     coverage: float | None | Unset = UNSET
+    fit: FitReport | None | Unset = UNSET
     parent: int | None | Unset = UNSET
     source: None | str | Unset = UNSET
     test_coverage: float | None | Unset = UNSET
@@ -82,6 +85,7 @@ class NodeView:
     def to_dict(self) -> dict[str, Any]:
         from ..models.change import Change # noqa: PLC0415
         from ..models.counterexample import Counterexample # noqa: PLC0415
+        from ..models.fit_report import FitReport # noqa: PLC0415
         alpha = self.alpha
 
         attempts = self.attempts
@@ -123,6 +127,14 @@ class NodeView:
             coverage = UNSET
         else:
             coverage = self.coverage
+
+        fit: dict[str, Any] | None | Unset
+        if isinstance(self.fit, Unset):
+            fit = UNSET
+        elif isinstance(self.fit, FitReport):
+            fit = self.fit.to_dict()
+        else:
+            fit = self.fit
 
         parent: int | None | Unset
         if isinstance(self.parent, Unset):
@@ -174,6 +186,8 @@ class NodeView:
         })
         if coverage is not UNSET:
             field_dict["coverage"] = coverage
+        if fit is not UNSET:
+            field_dict["fit"] = fit
         if parent is not UNSET:
             field_dict["parent"] = parent
         if source is not UNSET:
@@ -193,6 +207,7 @@ class NodeView:
     def from_dict(cls: type[T], src_dict: Mapping[str, Any]) -> T:
         from ..models.change import Change # noqa: PLC0415
         from ..models.counterexample import Counterexample # noqa: PLC0415
+        from ..models.fit_report import FitReport # noqa: PLC0415
         d = dict(src_dict)
         alpha = d.pop("alpha")
 
@@ -247,6 +262,26 @@ class NodeView:
             return cast(float | None | Unset, data)
 
         coverage = _parse_coverage(d.pop("coverage", UNSET))
+
+
+        def _parse_fit(data: object) -> FitReport | None | Unset:
+            if data is None:
+                return data
+            if isinstance(data, Unset):
+                return data
+            try:
+                if not isinstance(data, dict):
+                    raise TypeError()
+                fit_type_0 = FitReport.from_dict(data)
+
+
+
+                return fit_type_0
+            except (TypeError, ValueError, AttributeError, KeyError):
+                pass
+            return cast(FitReport | None | Unset, data)
+
+        fit = _parse_fit(d.pop("fit", UNSET))
 
 
         def _parse_parent(data: object) -> int | None | Unset:
@@ -314,6 +349,7 @@ class NodeView:
             reading=reading,
             sequence=sequence,
             coverage=coverage,
+            fit=fit,
             parent=parent,
             source=source,
             test_coverage=test_coverage,

@@ -42,6 +42,11 @@ class RunRequest:
                 from, every node re-scored on this run's data (typically the same dataset with more
                 episodes). A kind whose best carried node still covers everything is not refined.
             dataset_id (None | str | Unset):
+            fit (bool | None | Unset): Fit every candidate that compiles before it is scored: its probabilities set to the
+                training data's maximum-likelihood values by EM over its enumerated choice paths (the
+                node keeps the fitted source and the fit's record; the refinement prompt shows the fitted
+                values beside the LLM's). Off by default, so the paper's method stays the paper's; a
+                dataset with states only. A continuation keeps the continued run's.
             floor (float | None | Unset): On an observation-only dataset: the probability a step the candidate cannot
                 explain
                 counts, in (0, 1) (default: none, so such a step makes the candidate's reward 0). A
@@ -72,6 +77,7 @@ class RunRequest:
     budget: int | None | Unset = UNSET
     continue_from: None | str | Unset = UNSET
     dataset_id: None | str | Unset = UNSET
+    fit: bool | None | Unset = UNSET
     floor: float | None | Unset = UNSET
     given: None | str | Unset = UNSET
     kinds: list[ModelKind] | None | Unset = UNSET
@@ -107,6 +113,12 @@ class RunRequest:
             dataset_id = UNSET
         else:
             dataset_id = self.dataset_id
+
+        fit: bool | None | Unset
+        if isinstance(self.fit, Unset):
+            fit = UNSET
+        else:
+            fit = self.fit
 
         floor: float | None | Unset
         if isinstance(self.floor, Unset):
@@ -189,6 +201,8 @@ class RunRequest:
             field_dict["continue_from"] = continue_from
         if dataset_id is not UNSET:
             field_dict["dataset_id"] = dataset_id
+        if fit is not UNSET:
+            field_dict["fit"] = fit
         if floor is not UNSET:
             field_dict["floor"] = floor
         if given is not UNSET:
@@ -246,6 +260,16 @@ class RunRequest:
             return cast(None | str | Unset, data)
 
         dataset_id = _parse_dataset_id(d.pop("dataset_id", UNSET))
+
+
+        def _parse_fit(data: object) -> bool | None | Unset:
+            if data is None:
+                return data
+            if isinstance(data, Unset):
+                return data
+            return cast(bool | None | Unset, data)
+
+        fit = _parse_fit(d.pop("fit", UNSET))
 
 
         def _parse_floor(data: object) -> float | None | Unset:
@@ -401,6 +425,7 @@ class RunRequest:
             budget=budget,
             continue_from=continue_from,
             dataset_id=dataset_id,
+            fit=fit,
             floor=floor,
             given=given,
             kinds=kinds,

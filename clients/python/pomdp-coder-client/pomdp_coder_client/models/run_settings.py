@@ -38,6 +38,7 @@ class RunSettings:
             seed (int):
             smoothing (float):
             continue_from (None | str | Unset): The run whose trees this one starts from.
+            fit (bool | Unset): Candidates are fitted before they are scored (see [`RunRequest::fit`]).
             floor (float | None | Unset): The evidence floor of a run on an observation-only dataset (see
                 [`RunRequest::floor`]).
             given (None | str | Unset): Where the kinds a run on an observation-only dataset does not learn come from (see
@@ -56,6 +57,7 @@ class RunSettings:
     seed: int
     smoothing: float
     continue_from: None | str | Unset = UNSET
+    fit: bool | Unset = UNSET
     floor: float | None | Unset = UNSET
     given: None | str | Unset = UNSET
     joint: bool | Unset = UNSET
@@ -94,6 +96,8 @@ class RunSettings:
             continue_from = UNSET
         else:
             continue_from = self.continue_from
+
+        fit = self.fit
 
         floor: float | None | Unset
         if isinstance(self.floor, Unset):
@@ -135,6 +139,8 @@ class RunSettings:
         })
         if continue_from is not UNSET:
             field_dict["continue_from"] = continue_from
+        if fit is not UNSET:
+            field_dict["fit"] = fit
         if floor is not UNSET:
             field_dict["floor"] = floor
         if given is not UNSET:
@@ -217,6 +223,8 @@ class RunSettings:
         continue_from = _parse_continue_from(d.pop("continue_from", UNSET))
 
 
+        fit = d.pop("fit", UNSET)
+
         def _parse_floor(data: object) -> float | None | Unset:
             if data is None:
                 return data
@@ -269,6 +277,7 @@ class RunSettings:
             seed=seed,
             smoothing=smoothing,
             continue_from=continue_from,
+            fit=fit,
             floor=floor,
             given=given,
             joint=joint,
