@@ -135,11 +135,11 @@ fn every_method_runs_a_small_grid_on_common_worlds_with_the_documented_outputs()
         ],
     ));
     assert_eq!(summary["experiment"]["state"], "succeeded");
-    assert_eq!(summary["experiment"]["episodes_done"], 2 * 9 * 2 * 2);
+    assert_eq!(summary["experiment"]["episodes_done"], 2 * 10 * 2 * 2);
     let results: Value = serde_json::from_str(&read(&out.join("results.json"))).unwrap();
     assert_eq!(results["proposer_label"], "LLM (fake-model)");
     let rows = results["episodes"].as_array().unwrap();
-    assert_eq!(rows.len(), 72);
+    assert_eq!(rows.len(), 80);
 
     // The oracle's normalized return is exactly 1, on both domains.
     for s in results["summary"].as_array().unwrap() {
@@ -160,7 +160,7 @@ fn every_method_runs_a_small_grid_on_common_worlds_with_the_documented_outputs()
     assert_eq!(worlds.len(), 2 * 2 * 2);
     for ((domain, seed, episode), rows) in &worlds {
         let methods: BTreeSet<&str> = rows.iter().map(|r| r["method"].as_str().unwrap()).collect();
-        assert_eq!(methods.len(), 9, "{domain} {seed} {episode}: {methods:?}");
+        assert_eq!(methods.len(), 10, "{domain} {seed} {episode}: {methods:?}");
         assert!(!methods.contains("uniform-prior"));
         for r in rows {
             assert_eq!(r["world_seed"].as_u64(), Some(seed * 10_000 + episode));
@@ -180,7 +180,7 @@ fn every_method_runs_a_small_grid_on_common_worlds_with_the_documented_outputs()
                 assert_eq!(r["tokens"].as_i64(), Some(150 * steps));
                 assert_eq!(r["random_actions"], 0);
             }
-            "ours" | "ours-offline" | "ours-observations" => {
+            "ours" | "ours-fitted" | "ours-offline" | "ours-observations" => {
                 assert!(
                     r["model_set"].as_str().unwrap().starts_with("sha256:"),
                     "{r}"
@@ -215,8 +215,8 @@ fn every_method_runs_a_small_grid_on_common_worlds_with_the_documented_outputs()
             .unwrap();
         assert_eq!(r["success"], oracle["success"], "{r}");
     }
-    // Each learning prompt was asked once per kind and run (4 offline runs, 4 ours-online runs,
-    // the ours continuations asked nothing), every direct-LLM step once, and each joint run of
+    // Each learning prompt was asked once per kind and run (4 offline runs, 4 offline-fitted
+    // runs, 4 ours-online runs, the ours and ours-fitted continuations asked nothing), every direct-LLM step once, and each joint run of
     // ours-observations its root, then on Tiger 25 refinements (no model explains a noisy
     // hearing with certainty, so the tree spends the default budget) and on MiniGrid Empty
     // none (the oracle predicts every step with probability 1: a perfect reward ends the tree).
@@ -227,20 +227,26 @@ fn every_method_runs_a_small_grid_on_common_worlds_with_the_documented_outputs()
         .sum();
     assert_eq!(
         fake.seen().len() as i64,
-        4 * 4 + 4 * 4 + 2 * 26 + 2 + direct_steps
+        4 * 4 + 4 * 4 + 4 * 4 + 2 * 26 + 2 + direct_steps
     );
 
     // The files and their documented columns.
     assert_eq!(first_line(&out.join("results.csv")), RESULTS_COLUMNS);
-    assert_eq!(read(&out.join("results.csv")).lines().count(), 73);
+    assert_eq!(read(&out.join("results.csv")).lines().count(), 81);
     assert_eq!(first_line(&out.join("summary.csv")), SUMMARY_COLUMNS);
-    assert_eq!(read(&out.join("summary.csv")).lines().count(), 19);
+    assert_eq!(read(&out.join("summary.csv")).lines().count(), 21);
     assert!(read(&out.join("summary.csv")).contains("tiger,oracle,1,"));
     assert_eq!(first_line(&out.join("nodes.csv")), NODES_COLUMNS);
     assert_eq!(first_line(&out.join("coverage.csv")), COVERAGE_COLUMNS);
     let nodes = read(&out.join("nodes.csv"));
     assert!(nodes.contains("tiger,observation,offline,1,0,2"), "{nodes}");
     assert!(nodes.contains("tiger,observation,online,0,0,2"), "{nodes}");
+    // ours-fitted's runs: one node each offline (its candidate fitted, still covering all).
+    assert!(
+        nodes.contains("tiger,observation,offline-fitted,1,0,2"),
+        "{nodes}"
+    );
+    assert!(read(&out.join("nodes.md")).contains("| Offline-fitted Observation |"));
     let coverage = read(&out.join("coverage.csv"));
     assert!(
         coverage.contains("minigrid-empty,ours,transition,test,1,0,2"),
@@ -278,13 +284,13 @@ fn every_method_runs_a_small_grid_on_common_worlds_with_the_documented_outputs()
             )
         })
         .collect();
-    assert_eq!(bars.len(), 18);
-    assert_eq!(bars.iter().collect::<BTreeSet<_>>().len(), 18);
+    assert_eq!(bars.len(), 20);
+    assert_eq!(bars.iter().collect::<BTreeSet<_>>().len(), 20);
     let legend = doc
         .descendants()
         .filter(|n| n.attribute("class") == Some("legend-entry"))
         .count();
-    assert_eq!(legend, 9);
+    assert_eq!(legend, 10);
     let texts: String = doc.descendants().filter_map(|n| n.text()).collect();
     assert!(texts.contains("normalized discounted return"));
     assert!(texts.contains("proposer: LLM (fake-model)"));

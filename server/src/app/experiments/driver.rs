@@ -93,6 +93,10 @@ enum Role {
     OursOnline,
     /// From the demonstrations with their states removed, jointly (ours-observations).
     Observations,
+    /// From the demonstrations, candidates fitted (ours-fitted's first model set).
+    OfflineFitted,
+    /// Ours-fitted after an episode: the demonstrations and its episodes so far, fitted.
+    OursFitted,
 }
 
 impl Role {
@@ -102,6 +106,8 @@ impl Role {
             Role::Ours => "ours",
             Role::OursOnline => "ours-online",
             Role::Observations => "ours-observations",
+            Role::OfflineFitted => "offline-fitted",
+            Role::OursFitted => "ours-fitted",
         }
     }
 }
@@ -137,6 +143,8 @@ enum RunPlan {
         dataset_id: String,
         proposer: ProposerSpec,
         continue_from: Option<String>,
+        /// The run fits its candidates (ours-fitted's); a continuation keeps its run's.
+        fit: bool,
     },
     /// Learning again from an online cell's episodes (`Learner::keep_learning`): the dataset
     /// brought up to its first `base` episodes and then these, the run continuing
@@ -350,6 +358,7 @@ impl<'a> Drive<'a> {
                         | Method::DirectLlm
                         | Method::Tabular
                         | Method::Ours
+                        | Method::OursFitted
                         | Method::OursOffline
                         | Method::OursObservations
                 )
@@ -518,7 +527,10 @@ impl<'a> Drive<'a> {
             }
             let ws = crate::logic::seeds::experiment_world(cell.seed, k);
             let played = self.play(cell, dc, k, ws).await?;
-            let keeps_trajectory = matches!(cell.method, Method::Ours | Method::OursOnline);
+            let keeps_trajectory = matches!(
+                cell.method,
+                Method::Ours | Method::OursFitted | Method::OursOnline
+            );
             let (result, failure) = match played.result {
                 Ok(r) => (r, None),
                 Err(f) => (EpisodeResult::new(), Some(f)),
@@ -660,6 +672,13 @@ impl<'a> Drive<'a> {
                 let learned = match k {
                     0 => self.offline(&cell.domain, cell.seed).await?,
                     _ => self.online(cell, dc, Role::Ours, k - 1).await?,
+                };
+                self.planned(dc, &learned, ws, true, true).await?
+            }
+            Method::OursFitted => {
+                let learned = match k {
+                    0 => self.offline_fitted(&cell.domain, cell.seed).await?,
+                    _ => self.online(cell, dc, Role::OursFitted, k - 1).await?,
                 };
                 self.planned(dc, &learned, ws, true, true).await?
             }

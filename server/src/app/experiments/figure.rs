@@ -45,6 +45,7 @@ fn colour(method: Method) -> &'static str {
     match method {
         Method::Oracle => "#4d4d4d",
         Method::Ours => "#0072b2",
+        Method::OursFitted => "#88ccee",
         Method::OursOffline => "#56b4e9",
         Method::OursOnline => "#009e73",
         Method::OursObservations => "#332288",

@@ -238,15 +238,20 @@ pub fn nodes_md(doc: &ResultsDocument) -> String {
         .map(|d| d.domain.clone())
         .collect();
     let mut text = String::from(
-        "# Candidate programs per kind\n\nThe mean ± standard deviation of the candidate programs (tree nodes) made per model kind: offline, per learning seed (the run from the demonstrations that `ours` and `ours-offline` share); online, per run after an episode of `ours` (nodes carried over from the run before are not counted).\n\n",
+        "# Candidate programs per kind\n\nThe mean ± standard deviation of the candidate programs (tree nodes) made per model kind: offline, per learning seed (the run from the demonstrations that `ours` and `ours-offline` share); online, per run after an episode of `ours` (nodes carried over from the run before are not counted); offline-fitted and online-fitted, the same of `ours-fitted` where the experiment has it.\n\n",
     );
     if domains.is_empty() {
         text.push_str("No learning run of `ours` or `ours-offline` in this experiment.\n");
         return text;
     }
+    // ours-fitted's runs, where the experiment has them, in columns of their own.
+    let phases: Vec<&str> = ["offline", "online", "offline-fitted", "online-fitted"]
+        .into_iter()
+        .filter(|p| !p.ends_with("fitted") || doc.nodes.iter().any(|n| n.phase == *p))
+        .collect();
     text.push_str(&kind_table(
         &domains,
-        &["offline", "online"],
+        &phases,
         |domain, kind, phase| {
             doc.nodes
                 .iter()
@@ -265,7 +270,7 @@ pub fn coverage_md(doc: &ResultsDocument) -> String {
         "# Coverage after the offline phase\n\nThe mean ± standard deviation over learning seeds of the coverage of each kind's best program on the training and test halves of the demonstrations, after the offline run.\n",
     );
     let mut any = false;
-    for method in ["ours", "tabular"] {
+    for method in ["ours", "ours-fitted", "tabular"] {
         let domains: Vec<String> = doc
             .grid
             .iter()

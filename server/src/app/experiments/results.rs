@@ -343,6 +343,8 @@ impl Experiments {
         // The appendix tables, from the runs the experiment made.
         let mut offline_nodes: BTreeMap<(String, String), Vec<f64>> = BTreeMap::new();
         let mut online_nodes: BTreeMap<(String, String), Vec<f64>> = BTreeMap::new();
+        let mut offline_fitted_nodes: BTreeMap<(String, String), Vec<f64>> = BTreeMap::new();
+        let mut online_fitted_nodes: BTreeMap<(String, String), Vec<f64>> = BTreeMap::new();
         let mut coverage: BTreeMap<(String, String, String, String), Vec<f64>> = BTreeMap::new();
         for run in store.experiment_runs(id).await? {
             match learning_time
@@ -363,6 +365,8 @@ impl Experiments {
             let table = match run.role.as_str() {
                 "offline" => Some(&mut offline_nodes),
                 "ours" => Some(&mut online_nodes),
+                "offline-fitted" => Some(&mut offline_fitted_nodes),
+                "ours-fitted" => Some(&mut online_fitted_nodes),
                 _ => None,
             };
             if let Some(table) = table {
@@ -380,6 +384,7 @@ impl Experiments {
             }
             let method = match run.role.as_str() {
                 "offline" => "ours",
+                "offline-fitted" => "ours-fitted",
                 "tabular" => "tabular",
                 _ => continue,
             };
@@ -440,7 +445,12 @@ impl Experiments {
             });
         }
         let mut nodes = Vec::new();
-        for (phase, table) in [("offline", &offline_nodes), ("online", &online_nodes)] {
+        for (phase, table) in [
+            ("offline", &offline_nodes),
+            ("online", &online_nodes),
+            ("offline-fitted", &offline_fitted_nodes),
+            ("online-fitted", &online_fitted_nodes),
+        ] {
             for ((domain, kind), values) in table {
                 let (mean, std) = mean_std(values);
                 nodes.push(NodeStat {

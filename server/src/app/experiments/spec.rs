@@ -22,6 +22,9 @@ pub enum Method {
     Oracle,
     /// Algorithm 1: learned from the demonstrations, then learning again after every episode.
     Ours,
+    /// Ours with `fit` on: every candidate's probabilities fitted to the data (exact maximum
+    /// likelihood) before it is scored, offline and online.
+    OursFitted,
     /// Learned once from the demonstrations, never updated.
     OursOffline,
     /// No demonstrations: the first episode acts at random, then learning on its own episodes.
@@ -45,9 +48,10 @@ pub enum Method {
 
 impl Method {
     /// Every method, in the order the figure and the tables show them.
-    pub const ALL: [Method; 10] = [
+    pub const ALL: [Method; 11] = [
         Method::Oracle,
         Method::Ours,
+        Method::OursFitted,
         Method::OursOffline,
         Method::OursOnline,
         Method::OursObservations,
@@ -62,6 +66,7 @@ impl Method {
         match self {
             Method::Oracle => "oracle",
             Method::Ours => "ours",
+            Method::OursFitted => "ours-fitted",
             Method::OursOffline => "ours-offline",
             Method::OursOnline => "ours-online",
             Method::OursObservations => "ours-observations",
@@ -82,6 +87,7 @@ impl Method {
         matches!(
             self,
             Method::Ours
+                | Method::OursFitted
                 | Method::OursOffline
                 | Method::OursOnline
                 | Method::OursObservations
@@ -94,6 +100,7 @@ impl Method {
         match self {
             Method::Oracle => "the domain's oracle models planned with the domain's planner (the normalizer)",
             Method::Ours => "Algorithm 1: every kind learned from the demonstrations, then learned again after each episode with its trajectory added",
+            Method::OursFitted => "Algorithm 1 with fitting: as ours, every candidate that compiles having its probabilities fitted to the data by exact maximum likelihood before it is scored",
             Method::OursOffline => "learned once from the demonstrations, never updated",
             Method::OursOnline => "no demonstrations: the first episode acts at random, then learning on the episodes collected so far",
             Method::OursObservations => "learned once from the demonstrations with their states removed (what the agent saw): the four kinds jointly, each candidate scored by the geometric mean predictive probability of the steps",
@@ -369,11 +376,12 @@ mod tests {
             serde_json::json!("ours-offline")
         );
         let all = expand_methods(&["all".into()], false).unwrap();
-        assert_eq!(all.len(), 9);
+        assert_eq!(all.len(), 10);
+        assert!(all.contains(&Method::OursFitted));
         assert!(!all.contains(&Method::UniformPrior));
         assert!(all.contains(&Method::OursObservations));
         let all = expand_methods(&["all".into()], true).unwrap();
-        assert_eq!(all.len(), 10);
+        assert_eq!(all.len(), 11);
         let free = expand_methods(&["llm-free".into()], true).unwrap();
         assert_eq!(
             free,

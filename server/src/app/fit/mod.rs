@@ -15,7 +15,7 @@ pub mod program;
 pub mod report;
 
 use std::collections::{BTreeMap, BTreeSet, HashMap};
-use std::sync::Arc;
+use std::time::{Duration, Instant};
 
 use guest_sdk::ModelKind;
 
@@ -55,11 +55,24 @@ pub struct FitInput {
     pub paths: usize,
 }
 
-/// A fit's result: the report and the fitted source (the program's own when nothing changed).
+/// A fit's result: the report and the fitted source (the program's own when nothing changed),
+/// and how long its stages took (not part of the report, which the data alone decide).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Fitted {
     pub report: FitReport,
     pub source: String,
+    pub timings: FitTimings,
+}
+
+/// The wall time of a fit's stages.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct FitTimings {
+    /// Building the fitting build (a cache hit after the first time).
+    pub build: Duration,
+    /// Enumerating the paths of every distinct condition in the sandbox.
+    pub enumeration: Duration,
+    /// EM, the identification checks and the write-back.
+    pub em: Duration,
 }
 
 async fn blocking<T: Send + 'static>(
@@ -99,11 +112,13 @@ pub async fn fit(
     let unfitted = |reason: String, sites: &Sites| Fitted {
         report: FitReport::unfitted(kind, reason, sites.unfittable.clone(), input.settings),
         source: input.source.clone(),
+        timings: FitTimings::default(),
     };
     if sites.sites.is_empty() {
         let reason = "no draw of the program has its probabilities written in the source".into();
         return Ok(unfitted(reason, &sites));
     }
+    let started = Instant::now();
     let tagged = match build(sites.tagged(&input.source)).await? {
         Ok(program) => program,
         Err(failure) => {
@@ -115,13 +130,24 @@ pub async fn fit(
             return Ok(unfitted(reason, &sites));
         }
     };
-    let input = Arc::new(input);
-    let shared = (input.clone(), sites.clone());
-    let (paths, mismatched) = blocking(move || enumerate(&tagged, &shared.0, &shared.1))
-        .await?
-        .map_err(FitError::Failed)?
-        .map_err(FitError::NotEnumerable)?;
-    Ok(fitted(&input, &sites, &paths, &mismatched))
+    let built = started.elapsed();
+    let mut out = blocking(move || {
+        let started = Instant::now();
+        let (paths, mismatched) = match enumerate(&tagged, &input, &sites) {
+            Err(failure) => return Err(FitError::Failed(failure)),
+            Ok(Err(reason)) => return Err(FitError::NotEnumerable(reason)),
+            Ok(Ok(found)) => found,
+        };
+        let enumerated = started.elapsed();
+        let started = Instant::now();
+        let mut out = fitted(&input, &sites, &paths, &mismatched);
+        out.timings.enumeration = enumerated;
+        out.timings.em = started.elapsed();
+        Ok(out)
+    })
+    .await??;
+    out.timings.build = built;
+    Ok(out)
 }
 
 /// Every path of every distinct condition of the samples, and the sites whose weights at run
@@ -268,5 +294,6 @@ fn fitted(
     Fitted {
         source: sites.written(&input.source, &written, input.settings.decimals()),
         report,
+        timings: FitTimings::default(),
     }
 }

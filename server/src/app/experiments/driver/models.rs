@@ -1,8 +1,9 @@
 //! The models an experiment's cells plan with, provided by role: the oracle with the domain's
 //! hand-made initial model (`uniform-prior`), the tabular baseline's tables of the
 //! demonstrations (counted natively, once per domain), the learning runs of each role (`offline`
-//! for ours and ours-offline, `ours` and `ours-online` after each episode, learning again from
-//! the cell's episodes through `Learner::keep_learning`), found by role before they are made
+//! for ours and ours-offline, `offline-fitted` for ours-fitted, whose candidates are fitted;
+//! `ours`, `ours-fitted` and `ours-online` after each episode, learning again from the cell's
+//! episodes through `Learner::keep_learning`), found by role before they are made
 //! (a run made by a process that stopped before recording it is found again by its dataset,
 //! proposer and the run it continues), each driven to its end and built into a model set.
 
@@ -124,9 +125,33 @@ impl Drive<'_> {
                 dataset_id: self.dataset(domain, seed, "demos").await?,
                 proposer: self.learning_proposer()?,
                 continue_from: None,
+                fit: false,
             },
         };
         self.learned(domain, seed, Role::Offline, -1, plan).await
+    }
+
+    /// ours-fitted's first model set: learned from the demonstrations with every candidate
+    /// fitted before it is scored.
+    pub(super) async fn offline_fitted(
+        &self,
+        domain: &str,
+        seed: usize,
+    ) -> Result<Arc<Learned>, Stop> {
+        let plan = match self
+            .original_run(domain, seed, Role::OfflineFitted, -1)
+            .await?
+        {
+            Some(plan) => plan,
+            None => RunPlan::New {
+                dataset_id: self.dataset(domain, seed, "demos").await?,
+                proposer: self.learning_proposer()?,
+                continue_from: None,
+                fit: true,
+            },
+        };
+        self.learned(domain, seed, Role::OfflineFitted, -1, plan)
+            .await
     }
 
     /// ours-observations' model set: learned jointly from the demonstrations with their states
@@ -147,6 +172,7 @@ impl Drive<'_> {
                     .await?,
                 proposer: self.learning_proposer()?,
                 continue_from: None,
+                fit: false,
             },
         };
         self.learned(domain, seed, Role::Observations, -1, plan)
@@ -214,6 +240,9 @@ impl Drive<'_> {
                 let store = &self.x.inner.store;
                 let previous = match (role, after) {
                     (Role::Ours, 0) => Some(self.offline(domain, seed).await?.run_id.clone()),
+                    (Role::OursFitted, 0) => {
+                        Some(self.offline_fitted(domain, seed).await?.run_id.clone())
+                    }
                     (_, 0) => None,
                     _ => Some(
                         store
@@ -230,6 +259,7 @@ impl Drive<'_> {
                 };
                 let (dataset_role, base) = match role {
                     Role::Ours => ("ours", dc.demos.len()),
+                    Role::OursFitted => ("ours-fitted", dc.demos.len()),
                     _ => ("ours-online", 0),
                 };
                 RunPlan::Again {
@@ -418,8 +448,14 @@ impl Drive<'_> {
                     dataset_id,
                     proposer,
                     continue_from,
+                    fit,
+                } => {
+                    &run.dataset_id == dataset_id
+                        && &settings.proposer == proposer
+                        && &settings.continue_from == continue_from
+                        && settings.fit == *fit
                 }
-                | RunPlan::Again {
+                RunPlan::Again {
                     dataset_id,
                     proposer,
                     continue_from,
@@ -446,6 +482,7 @@ impl Drive<'_> {
                 dataset_id,
                 proposer,
                 continue_from,
+                fit,
             } => RunRequest {
                 dataset_id: Some(dataset_id.clone()),
                 kinds: None,
@@ -459,7 +496,7 @@ impl Drive<'_> {
                 given: None,
                 parallel: self.spec.parallel,
                 max_tokens: None,
-                fit: None,
+                fit: fit.then_some(true),
             },
             RunPlan::Replay { run_id } => RunRequest {
                 dataset_id: None,

@@ -2,13 +2,15 @@
 //! reference measured in the same run where there is one: `sandbox` (guest calls against the same
 //! source compiled natively, compiles, loads, memory), `planning` (planner calls and belief
 //! updates, beside the native oracle), `learning` (one refinement step without the LLM's
-//! latency), `evidence` (the evidence against the coverage pipeline: speed, agreement), `replies` (LLM round trips per usable candidate), `service` (a server process under
+//! latency), `evidence` (the evidence against the coverage pipeline: speed, agreement), `fitting`
+//! (planning before and after fitting a mis-specified model, fitting time), `replies` (LLM round trips per usable candidate), `service` (a server process under
 //! concurrent clients), `store` (the two backends), `workers` (an experiment grid by worker
 //! processes). `native` holds the built-in oracles compiled into the server for those
 //! references; it names the domains it compiles (Tiger, MiniGrid Lava), as a benchmark's
 //! reference must.
 
 mod evidence;
+mod fitting;
 mod learning;
 mod llm_speed;
 mod native;
@@ -41,6 +43,10 @@ pub enum BenchCommand {
     Planning(PlanningArgs),
     /// Sandbox overhead against native, compile and cache times, coverage time, memory.
     Sandbox(SandboxArgs),
+    /// Fitting a model's probabilities: Tiger and RockSample planning with a mis-specified
+    /// observation model, before and after fitting, against the oracle, side by side; and the
+    /// time to fit a program of up to ten draw sites.
+    Fitting(FittingArgs),
     /// The evidence against the coverage pipeline per domain: the time to score the oracle both
     /// ways on the same episodes, and whether the two rank the oracle and its mutants alike.
     Evidence(EvidenceArgs),
@@ -108,6 +114,24 @@ pub struct EvidenceArgs {
     pub mutants: usize,
     /// Timed runs per figure (the median is shown).
     #[arg(long, default_value_t = 3)]
+    pub runs: usize,
+    #[arg(long)]
+    pub json: bool,
+    #[command(flatten)]
+    pub dir: DataDir,
+}
+
+/// What fitting a model's probabilities buys a planner, and what it costs.
+#[derive(Args)]
+pub struct FittingArgs {
+    /// Planning episodes per model set (the same worlds for each).
+    #[arg(long, default_value_t = 100)]
+    pub episodes: usize,
+    /// Episodes recorded in the world to fit from (the second half trains).
+    #[arg(long, default_value_t = 1000)]
+    pub recorded: usize,
+    /// Timed fits per program (the median is shown).
+    #[arg(long, default_value_t = 5)]
     pub runs: usize,
     #[arg(long)]
     pub json: bool,
@@ -264,6 +288,13 @@ pub fn run(which: BenchCommand) -> anyhow::Result<()> {
         BenchCommand::Replies(a) => {
             replies::run(Config::new(a.dir.data), a.corpus, a.compiles, a.json)
         }
+        BenchCommand::Fitting(a) => fitting::bench_fitting(
+            Config::new(a.dir.data),
+            a.episodes,
+            a.recorded,
+            a.runs,
+            a.json,
+        ),
         BenchCommand::Evidence(a) => evidence::bench_evidence(
             Config::new(a.dir.data),
             a.domains,
