@@ -5,6 +5,7 @@ class Method(StrEnum):
     DIRECT_LLM = "direct-llm"
     ORACLE = "oracle"
     OURS = "ours"
+    OURS_FITTED = "ours-fitted"
     OURS_OBSERVATIONS = "ours-observations"
     OURS_OFFLINE = "ours-offline"
     OURS_ONLINE = "ours-online"
