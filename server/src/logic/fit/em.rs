@@ -8,6 +8,46 @@
 
 use super::{FitSettings, Likelihoods, Observed, Site, SiteFit};
 
+/// What EM fits: units of data (a recorded sample, an episode seen without states) whose
+/// probability is a function of the sites' probabilities `theta`.
+pub(super) trait Evidence {
+    /// Each unit's log-probability under `theta` (−∞ for one the program cannot produce).
+    fn log_probabilities(&self, theta: &[Vec<f64>]) -> Vec<f64>;
+    /// Each unit's weight in the training and the held-out half, in the same order.
+    fn halves(&self) -> Vec<(f64, f64)>;
+    /// The expected count of every (site, alternative) over the training units.
+    fn expected_counts(&self, theta: &[Vec<f64>]) -> Vec<Vec<f64>>;
+}
+
+/// Recorded samples: each observation's paths are those of its condition producing its outcome.
+pub(super) struct Samples<'a>(pub &'a [Observed]);
+
+impl Evidence for Samples<'_> {
+    fn log_probabilities(&self, theta: &[Vec<f64>]) -> Vec<f64> {
+        let log_theta = logs(theta);
+        self.0
+            .iter()
+            .map(|o| log_sum(&o.paths, &log_theta))
+            .collect()
+    }
+
+    fn halves(&self) -> Vec<(f64, f64)> {
+        self.0
+            .iter()
+            .map(|o| (o.train as f64, o.test as f64))
+            .collect()
+    }
+
+    fn expected_counts(&self, theta: &[Vec<f64>]) -> Vec<Vec<f64>> {
+        let mut counts: Vec<Vec<f64>> = theta.iter().map(|t| vec![0.0; t.len()]).collect();
+        let log_theta = logs(theta);
+        for o in self.0.iter().filter(|o| o.train > 0) {
+            spread(&o.paths, &log_theta, o.train as f64, &mut counts);
+        }
+        counts
+    }
+}
+
 /// The probabilities of `site`'s literal weights (zeros kept).
 pub(super) fn normalized(site: &Site) -> Vec<f64> {
     let total: f64 = site.weights.iter().sum();
@@ -49,13 +89,13 @@ pub(super) fn water_fill(counts: &[f64], template: &[f64], epsilon: f64) -> Vec<
 }
 
 /// A path's log-probability under `log_theta`.
-fn log_weight(term: &super::Term, log_theta: &[Vec<f64>]) -> f64 {
+pub(super) fn log_weight(term: &super::Term, log_theta: &[Vec<f64>]) -> f64 {
     term.draws.iter().fold(term.fixed.ln(), |sum, &(s, i, n)| {
         sum + f64::from(n) * log_theta[s][i]
     })
 }
 
-fn logs(theta: &[Vec<f64>]) -> Vec<Vec<f64>> {
+pub(super) fn logs(theta: &[Vec<f64>]) -> Vec<Vec<f64>> {
     theta
         .iter()
         .map(|t| t.iter().map(|p| p.ln()).collect())
@@ -63,12 +103,8 @@ fn logs(theta: &[Vec<f64>]) -> Vec<Vec<f64>> {
 }
 
 /// ln Σ exp(x) of the paths' log-weights.
-fn log_sum(observed: &Observed, log_theta: &[Vec<f64>]) -> f64 {
-    let weights: Vec<f64> = observed
-        .paths
-        .iter()
-        .map(|t| log_weight(t, log_theta))
-        .collect();
+pub(super) fn log_sum(paths: &[super::Term], log_theta: &[Vec<f64>]) -> f64 {
+    let weights: Vec<f64> = paths.iter().map(|t| log_weight(t, log_theta)).collect();
     let top = weights.iter().copied().fold(f64::NEG_INFINITY, f64::max);
     if top == f64::NEG_INFINITY {
         return top;
@@ -76,45 +112,38 @@ fn log_sum(observed: &Observed, log_theta: &[Vec<f64>]) -> f64 {
     top + weights.iter().map(|w| (w - top).exp()).sum::<f64>().ln()
 }
 
-/// Each observation's log-probability under `theta` (−∞ for one no path produces).
-pub(super) fn log_probabilities(data: &[Observed], theta: &[Vec<f64>]) -> Vec<f64> {
-    let log_theta = logs(theta);
-    data.iter().map(|o| log_sum(o, &log_theta)).collect()
-}
-
-/// The log-likelihood of each half's covered observations under `theta`.
-pub(super) fn likelihoods(data: &[Observed], theta: &[Vec<f64>]) -> Likelihoods {
+/// The log-likelihood of each half's units that the program can produce, under `theta`.
+pub(super) fn likelihoods(data: &dyn Evidence, theta: &[Vec<f64>]) -> Likelihoods {
     let mut out = Likelihoods::default();
-    for (o, lp) in data.iter().zip(log_probabilities(data, theta)) {
+    for ((train, test), lp) in data.halves().into_iter().zip(data.log_probabilities(theta)) {
         if lp > f64::NEG_INFINITY {
-            out.train += o.train as f64 * lp;
-            out.test += o.test as f64 * lp;
+            out.train += train * lp;
+            out.test += test * lp;
         }
     }
     out
 }
 
-/// The expected count of every (site, alternative) over the training observations.
-fn expected_counts(data: &[Observed], theta: &[Vec<f64>]) -> Vec<Vec<f64>> {
-    let log_theta = logs(theta);
-    let mut counts: Vec<Vec<f64>> = theta.iter().map(|t| vec![0.0; t.len()]).collect();
-    let mut weights = Vec::new();
-    for o in data.iter().filter(|o| o.train > 0 && !o.paths.is_empty()) {
-        weights.clear();
-        weights.extend(o.paths.iter().map(|t| log_weight(t, &log_theta)));
-        let top = weights.iter().copied().fold(f64::NEG_INFINITY, f64::max);
-        if top == f64::NEG_INFINITY {
-            continue;
-        }
-        let total: f64 = weights.iter().map(|w| (w - top).exp()).sum();
-        for (term, w) in o.paths.iter().zip(&weights) {
-            let r = o.train as f64 * (w - top).exp() / total;
-            for &(s, i, n) in &term.draws {
-                counts[s][i] += r * f64::from(n);
-            }
+/// Adds `weight` times each path's posterior (given that one of `paths` happened) times its
+/// draws to `counts`.
+pub(super) fn spread(
+    paths: &[super::Term],
+    log_theta: &[Vec<f64>],
+    weight: f64,
+    counts: &mut [Vec<f64>],
+) {
+    let weights: Vec<f64> = paths.iter().map(|t| log_weight(t, log_theta)).collect();
+    let top = weights.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    if top == f64::NEG_INFINITY || weight == 0.0 {
+        return;
+    }
+    let total: f64 = weights.iter().map(|w| (w - top).exp()).sum();
+    for (term, w) in paths.iter().zip(&weights) {
+        let r = weight * (w - top).exp() / total;
+        for &(s, i, n) in &term.draws {
+            counts[s][i] += r * f64::from(n);
         }
     }
-    counts
 }
 
 /// What EM ends with: the probabilities, whether each site was met on a path of a training
@@ -128,14 +157,14 @@ pub(super) struct EmEnd {
 
 /// EM from the sites' own values until no probability moves by more than the tolerance, or
 /// the iterations run out.
-pub(super) fn em(sites: &[Site], data: &[Observed], settings: &FitSettings) -> EmEnd {
+pub(super) fn em(sites: &[Site], data: &dyn Evidence, settings: &FitSettings) -> EmEnd {
     let start: Vec<Vec<f64>> = sites.iter().map(normalized).collect();
     let mut theta = start.clone();
     let mut met = vec![false; sites.len()];
     let (mut iterations, mut converged) = (0, false);
     while iterations < settings.max_iterations {
         iterations += 1;
-        let counts = expected_counts(data, &theta);
+        let counts = data.expected_counts(&theta);
         let mut moved: f64 = 0.0;
         for (s, c) in counts.iter().enumerate() {
             let total: f64 = c.iter().sum();
@@ -166,9 +195,9 @@ pub(super) fn em(sites: &[Site], data: &[Observed], settings: &FitSettings) -> E
 /// Whether the training observations' probabilities depend on site `s` near `theta`: moved
 /// halfway towards uniform, and halfway towards its least likely alternative, does any
 /// observation's probability change?
-pub(super) fn identified(data: &[Observed], theta: &[Vec<f64>], s: usize) -> bool {
-    let train: Vec<Observed> = data.iter().filter(|o| o.train > 0).cloned().collect();
-    let base = log_probabilities(&train, theta);
+pub(super) fn identified(data: &dyn Evidence, theta: &[Vec<f64>], s: usize) -> bool {
+    let train: Vec<bool> = data.halves().iter().map(|h| h.0 > 0.0).collect();
+    let base = data.log_probabilities(theta);
     let support: Vec<usize> = (0..theta[s].len()).filter(|&i| theta[s][i] > 0.0).collect();
     let least = *support
         .iter()
@@ -184,10 +213,11 @@ pub(super) fn identified(data: &[Observed], theta: &[Vec<f64>], s: usize) -> boo
     let uniform = towards(&|_| 1.0 / support.len() as f64);
     let corner = towards(&|i| if i == least { 1.0 } else { 0.0 });
     [uniform, corner].iter().any(|moved| {
-        log_probabilities(&train, moved)
+        data.log_probabilities(moved)
             .iter()
             .zip(&base)
-            .any(|(a, b)| a.is_finite() && b.is_finite() && (a - b).abs() > 1e-9)
+            .zip(&train)
+            .any(|((a, b), t)| *t && a.is_finite() && b.is_finite() && (a - b).abs() > 1e-9)
     })
 }
 
@@ -195,7 +225,7 @@ pub(super) fn identified(data: &[Observed], theta: &[Vec<f64>], s: usize) -> boo
 /// (`decimals` places, kept inside [ε, 1 − ε]), the sites' own values elsewhere.
 pub(super) fn fitted_sites(
     sites: &[Site],
-    data: &[Observed],
+    data: &dyn Evidence,
     end: &EmEnd,
     settings: &FitSettings,
 ) -> Vec<SiteFit> {

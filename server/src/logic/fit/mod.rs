@@ -9,7 +9,8 @@
 //! likelihood of the data is an exact polynomial in the sites' parameters, and EM ([`em`])
 //! climbs it in closed form: the posterior over each outcome's paths, then each site's
 //! expected counts normalized. Fitting uses the training half; the log-likelihood is reported
-//! on both halves before and after. A site no training outcome depends on (never on a path of
+//! on both halves before and after. Where the states are not recorded, EM runs over each
+//! episode's exact lattice of beliefs instead (Baum–Welch, [`hidden`]). A site no training outcome depends on (never on a path of
 //! one, or on paths whose outcome it does not change) is *unidentified* and keeps its value; a
 //! fitted probability stays inside [ε, 1 − ε], so no outcome that was possible becomes
 //! impossible, and an alternative the program gives weight zero stays impossible.
@@ -17,6 +18,7 @@
 //! Pure: no IO; the program is behind `coverage::Runner`.
 
 mod em;
+pub mod hidden;
 pub mod paths;
 
 use std::collections::{BTreeMap, HashMap};
@@ -24,6 +26,7 @@ use std::collections::{BTreeMap, HashMap};
 use serde::{Deserialize, Serialize};
 
 use crate::logic::coverage::{Sample, Split};
+pub use hidden::{PathModels, Unfit};
 pub use paths::{enumerate_paths, Path, Paths};
 
 /// How a fit runs. Bounds: ε in [1e-9, 0.1], tolerance in (0, 0.01], 1 to 100000 iterations.
@@ -141,14 +144,33 @@ pub struct FitOutcome {
     pub converged: bool,
     pub before: Likelihoods,
     pub after: Likelihoods,
-    /// Samples of each half no path produces (left out of the likelihoods; fitting never
-    /// changes which).
+    /// Samples (episodes, without states) of each half no path produces (left out of the
+    /// likelihoods; fitting never changes which).
     pub uncovered_train: usize,
     pub uncovered_test: usize,
 }
 
 /// Fits `sites` to `data` (the training half; the test half only measured).
 pub fn fit(sites: &[Site], data: &[Observed], settings: &FitSettings) -> FitOutcome {
+    fit_evidence(sites, &em::Samples(data), settings)
+}
+
+/// Fits `sites` to episodes seen without their states: Baum–Welch over the exact beliefs of
+/// `models` (the fitting build's paths), the first half of the episodes held out. An episode
+/// the program cannot produce is left out and counted as uncovered.
+pub fn fit_hidden<M: PathModels>(
+    models: &mut M,
+    sites: &[Site],
+    episodes: &[Vec<crate::logic::evidence::SeenStep>],
+    settings: &FitSettings,
+    max_states: usize,
+) -> Result<FitOutcome, Unfit<M::Error>> {
+    let data = hidden::Hidden::of(models, episodes, max_states)?;
+    Ok(fit_evidence(sites, &data, settings))
+}
+
+/// Fits `sites` to any data EM can weigh (the samples' or the episodes' without states).
+fn fit_evidence(sites: &[Site], data: &dyn em::Evidence, settings: &FitSettings) -> FitOutcome {
     let start: Vec<Vec<f64>> = sites.iter().map(em::normalized).collect();
     let before = em::likelihoods(data, &start);
     let end = em::em(sites, data, settings);
@@ -162,11 +184,16 @@ pub fn fit(sites: &[Site], data: &[Observed], settings: &FitSettings) -> FitOutc
         })
         .collect();
     let after = em::likelihoods(data, &written);
-    let uncovered = |half: fn(&Observed) -> usize| {
-        data.iter()
-            .filter(|o| o.paths.is_empty())
-            .map(half)
-            .sum::<usize>()
+    let unexplained = |lp: &f64| *lp == f64::NEG_INFINITY;
+    let halves = data.halves();
+    let lps = data.log_probabilities(&start);
+    let count = |half: fn(&(f64, f64)) -> f64| {
+        halves
+            .iter()
+            .zip(&lps)
+            .filter(|(_, lp)| unexplained(lp))
+            .map(|(h, _)| half(h) as usize)
+            .sum()
     };
     FitOutcome {
         sites: fitted,
@@ -174,8 +201,8 @@ pub fn fit(sites: &[Site], data: &[Observed], settings: &FitSettings) -> FitOutc
         converged: end.converged,
         before,
         after,
-        uncovered_train: uncovered(|o| o.train),
-        uncovered_test: uncovered(|o| o.test),
+        uncovered_train: count(|h| h.0),
+        uncovered_test: count(|h| h.1),
     }
 }
 

@@ -1,6 +1,7 @@
 //! EM against closed forms and a grid search, unidentified sites, the clamp.
 
 use super::*;
+use crate::logic::evidence::SeenStep;
 
 fn bernoulli(p: f64) -> Site {
     Site {
@@ -181,4 +182,99 @@ fn observations_group_samples_and_fold_inactive_sites_into_the_fixed_factor() {
     assert!((out[0].paths[0].fixed - 0.1).abs() < 1e-15);
     assert_eq!(out[0].paths[0].draws, vec![(0, 0, 1)]);
     assert!(out[1].paths.is_empty());
+}
+
+/// A Tiger seen without its states: the tiger behind door 0 or 1 (a fair coin, untagged), never
+/// moving; each listen hears the right side with site 0's probability; rewards 0. The episodes'
+/// likelihood is a mixture over the hidden side, maximised here by a grid.
+struct HiddenTiger;
+
+impl PathModels for HiddenTiger {
+    type Error = ();
+    fn paths(
+        &mut self,
+        kind: guest_sdk::ModelKind,
+        condition: &[u8],
+    ) -> Result<Option<Vec<(Vec<u8>, Term)>>, ()> {
+        use guest_sdk::ModelKind::*;
+        let fixed = |p: f64| Term {
+            fixed: p,
+            draws: vec![],
+        };
+        Ok(Some(match kind {
+            Initial => vec![(vec![0], fixed(0.5)), (vec![1], fixed(0.5))],
+            Transition => vec![(vec![condition[0]], fixed(1.0))],
+            Observation => {
+                let side = condition[0];
+                let heard = |right: bool| if right { side } else { 1 - side };
+                vec![
+                    (vec![heard(true)], term(1.0, &[(0, 1)])),
+                    (vec![heard(false)], term(1.0, &[(0, 0)])),
+                ]
+            }
+            Reward => vec![(vec![0], fixed(1.0))],
+        }))
+    }
+}
+
+#[test]
+fn baum_welch_on_episodes_without_states_reaches_the_evidence_maximum() {
+    // Eight episodes of listens: (heard 0, heard 1) in each; the first half is held out.
+    let counts = [
+        (3, 1),
+        (0, 4),
+        (4, 0),
+        (1, 3),
+        (5, 0),
+        (1, 4),
+        (0, 3),
+        (3, 1),
+    ];
+    let episodes: Vec<Vec<SeenStep>> = counts
+        .iter()
+        .map(|&(zeros, ones)| {
+            let heard = |o: u8| SeenStep {
+                action: vec![2],
+                observation: vec![o],
+                reward: vec![0],
+            };
+            let mut steps: Vec<SeenStep> = (0..zeros).map(|_| heard(0)).collect();
+            steps.extend((0..ones).map(|_| heard(1)));
+            steps
+        })
+        .collect();
+    let settings = FitSettings {
+        tolerance: 1e-10,
+        max_iterations: 100_000,
+        ..FitSettings::default()
+    };
+    let out = fit_hidden(
+        &mut HiddenTiger,
+        &[bernoulli(0.6)],
+        &episodes,
+        &settings,
+        100,
+    )
+    .unwrap_or_else(|_| panic!("the lattice is made"));
+    assert!(out.converged && out.iterations > 2, "{out:?}");
+    let evidence = |p: f64, half: std::ops::Range<usize>| -> f64 {
+        counts[half]
+            .iter()
+            .map(|&(z, o)| {
+                let (z, o) = (z as i32, o as i32);
+                (0.5 * p.powi(z) * (1.0 - p).powi(o) + 0.5 * p.powi(o) * (1.0 - p).powi(z)).ln()
+            })
+            .sum()
+    };
+    // The likelihood is symmetric in p and 1 − p (the side is hidden): EM from 0.6 climbs the
+    // maximum above 1/2.
+    let best = (5000..10_000)
+        .map(|i| i as f64 / 10_000.0)
+        .max_by(|a, b| evidence(*a, 4..8).total_cmp(&evidence(*b, 4..8)))
+        .unwrap();
+    let p = out.sites[0].values[1];
+    assert!((p - best).abs() < 2e-4, "EM {p}, grid {best}");
+    assert!((out.before.train - evidence(0.6, 4..8)).abs() < 1e-9);
+    assert!((out.after.test - evidence(p, 0..4)).abs() < 1e-9);
+    assert!(out.after.train > out.before.train);
 }

@@ -24,10 +24,13 @@ fn observation_func(next_state: &State, action: Action, rng: &mut Rng) -> Observ
 }
 "#;
 
+/// A site as the tests compare it: number, draw, line, weights, constant.
+type Summary<'a> = (u32, DrawMethod, usize, Vec<f64>, Option<&'a str>);
+
 #[test]
 fn sites_are_found_in_source_order_with_their_numbers() {
     let found = find_sites(PROGRAM).unwrap();
-    let summary: Vec<(u32, DrawMethod, usize, Vec<f64>, Option<&str>)> = found
+    let summary: Vec<Summary> = found
         .sites
         .iter()
         .map(|s| {
