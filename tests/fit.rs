@@ -384,3 +384,97 @@ async fn a_learning_run_with_fit_fits_each_candidate_and_shows_the_fitted_values
     let first = seen[0].last_message();
     assert!(!first.contains("fitted"), "{first}");
 }
+
+/// A joint run on episodes seen without their states, with `fit`: the candidate (the four
+/// functions, listening guessed right 60 % of the time) is fitted to the episodes' evidence by
+/// Baum–Welch, and its reward (the geometric mean predictive probability) rises above the same
+/// candidate's unfitted.
+#[tokio::test]
+async fn a_joint_run_on_observation_only_episodes_fits_its_candidate_to_the_evidence() {
+    use guest_sdk::ModelKind;
+    use pomdp_coder::app::learn::{ProposerSpec, RunRequest, RunState};
+    use pomdp_coder::domain::demos::{self, Recording};
+    use pomdp_coder::domain::observed::ObservedStep;
+    use pomdp_coder::logic::tree::Target;
+
+    let (learner, user, _) = crate::learning::learner("tiger", None).await;
+    let (_, programs) = crate::learning::shared();
+    let tiger = std::sync::Arc::new(support::tiger());
+    let recording = Recording::resolve(&tiger, None, None, 1000, 0).unwrap();
+    let episodes = demos::record(programs, tiger.clone(), recording)
+        .await
+        .unwrap();
+    let dataset = learner
+        .store()
+        .create_observed_dataset(
+            &user,
+            "tiger",
+            "seen",
+            &ObservedStep::episodes(&episodes),
+            "demos",
+        )
+        .await
+        .unwrap();
+    let guessed =
+        support::oracle_source(&tiger).replace("rng.bernoulli(0.85)", "rng.bernoulli(0.6)");
+    let script = format!("=== all\nListening is right 60% of the time.\n\n```rust\n{guessed}```\n");
+    let mut rewards = Vec::new();
+    for fit in [false, true] {
+        let run = learner
+            .create_run(
+                &user,
+                RunRequest {
+                    dataset_id: Some(dataset.id.clone()),
+                    kinds: None,
+                    proposer: ProposerSpec::Scripted(script.clone()),
+                    budget: Some(0),
+                    smoothing: None,
+                    seed: Some(1),
+                    continue_from: None,
+                    record: None,
+                    floor: None,
+                    given: None,
+                    parallel: None,
+                    max_tokens: None,
+                    fit: Some(fit),
+                },
+            )
+            .await
+            .unwrap();
+        let summary = learner.drive(&run.id).await.unwrap();
+        assert_eq!(summary.state, RunState::Succeeded, "{summary:?}");
+        let nodes = learner.nodes(&user, &run.id).await.unwrap().unwrap();
+        assert_eq!(nodes.len(), 1);
+        assert!(summary.kinds.contains_key(&Target::All));
+        rewards.push(nodes[0].coverage.unwrap());
+        if !fit {
+            assert!(nodes[0].fit.is_none());
+            continue;
+        }
+        let report = nodes[0]
+            .fit
+            .as_ref()
+            .expect("the joint candidate was fitted");
+        assert_eq!(report.kind, None::<ModelKind>);
+        assert_eq!((report.train_samples, report.test_samples), (500, 500));
+        let listen = &report.sites[0];
+        assert_eq!(listen.old, vec![0.6]);
+        assert!(listen.identified, "{report:?}");
+        let p = listen.new[0];
+        assert!((p - 0.85).abs() < 0.03, "fitted {p} from the evidence");
+        let held_out = report.test_log_likelihood.unwrap();
+        assert!(held_out.after > held_out.before, "{held_out:?}");
+        assert!(nodes[0]
+            .source
+            .as_deref()
+            .unwrap()
+            .contains(&format!("rng.bernoulli({p})")));
+        // (Every Tiger episode ends by opening a door, whose reward tells the tiger's side: the
+        // posterior over the hidden states is nearly a point, and EM needs few iterations.)
+        assert!(report.converged, "{report:?}");
+    }
+    assert!(
+        rewards[1] > rewards[0],
+        "the reward rises by fitting: {rewards:?}"
+    );
+}

@@ -8,11 +8,12 @@
 //! site's numbers from the training half; the numbers are written back into the source. A
 //! program that does not build is refused; one that does not enumerate on the data is refused
 //! with the reason (nothing exact can be fitted); a program with nothing to fit is reported as
-//! such, its source unchanged. Only states-recorded data are fitted here: observation-only
-//! episodes would need EM against the forward algorithm's evidence (see README).
+//! such, its source unchanged. This file fits data with states (each sample's condition known);
+//! `seen` fits episodes seen without them, by Baum–Welch over their exact beliefs.
 
 pub mod program;
 pub mod report;
+pub mod seen;
 
 use std::collections::{BTreeMap, BTreeSet, HashMap};
 use std::time::{Duration, Instant};
@@ -110,7 +111,7 @@ pub async fn fit(
         .await?
         .map_err(FitError::Service)?;
     let unfitted = |reason: String, sites: &Sites| Fitted {
-        report: FitReport::unfitted(kind, reason, sites.unfittable.clone(), input.settings),
+        report: FitReport::unfitted(Some(kind), reason, sites.unfittable.clone(), input.settings),
         source: input.source.clone(),
         timings: FitTimings::default(),
     };
@@ -194,106 +195,17 @@ fn fitted(
     paths: &HashMap<Vec<u8>, Paths>,
     mismatched: &BTreeSet<u32>,
 ) -> Fitted {
-    let active_sites: Vec<_> = sites
-        .sites
-        .iter()
-        .filter(|s| !mismatched.contains(&s.number))
-        .collect();
-    let active: BTreeMap<u32, usize> = active_sites
-        .iter()
-        .enumerate()
-        .map(|(i, s)| (s.number, i))
-        .collect();
+    let (active, params) = report::active(sites, mismatched);
     let data = em::observations(&input.samples, paths, &active);
-    let params: Vec<em::Site> = active_sites
-        .iter()
-        .map(|s| em::Site {
-            weights: s.weights.clone(),
-        })
-        .collect();
     let outcome = em::fit(&params, &data, &input.settings);
-    let shown = |site: &crate::guest::source::fit::DrawSite, values: &[f64]| match site.method {
-        crate::guest::source::fit::DrawMethod::Bernoulli => vec![values[1]],
-        crate::guest::source::fit::DrawMethod::Categorical => values.to_vec(),
-    };
-    let mut written = Vec::new();
-    let reports = sites
-        .sites
-        .iter()
-        .map(|site| {
-            let total: f64 = site.weights.iter().sum();
-            // As probabilities, without the float noise of their sum (0.4 + 0.3 + 0.2 + 0.1).
-            let old: Vec<f64> = site
-                .weights
-                .iter()
-                .map(|w| (w / total * 1e12).round() / 1e12)
-                .collect();
-            let (values, identified, note) = match active.get(&site.number) {
-                None => (
-                    old.clone(),
-                    false,
-                    Some("its weights at run time were not its literals".to_string()),
-                ),
-                Some(&i) => {
-                    let f = &outcome.sites[i];
-                    let note = match (f.met, f.identified) {
-                        (_, true) => None,
-                        (false, _) => Some("no recorded outcome's path goes through it".into()),
-                        (true, false) => Some("no recorded outcome depends on it".into()),
-                    };
-                    let values = if f.identified {
-                        f.values.clone()
-                    } else {
-                        old.clone()
-                    };
-                    (values, f.identified, note)
-                }
-            };
-            if identified && values != old {
-                written.push((site.number, values.clone()));
-            }
-            SiteReport {
-                number: site.number,
-                method: site.method,
-                line: site.line,
-                column: site.column,
-                constant: site.constant.clone(),
-                old: shown(site, &old),
-                new: shown(site, &values),
-                identified,
-                note,
-            }
-        })
-        .collect();
     let count = |split: Split| input.samples.iter().filter(|s| s.split == split).count();
-    let report = FitReport {
-        kind: input.kind,
-        fitted: !written.is_empty(),
-        reason: written
-            .is_empty()
-            .then(|| "the data leave every site's numbers as they were".to_string()),
-        sites: reports,
-        unfittable: sites.unfittable.clone(),
-        iterations: outcome.iterations,
-        converged: outcome.converged,
-        train_samples: count(Split::Train),
-        test_samples: count(Split::Test),
-        uncovered_train: outcome.uncovered_train,
-        uncovered_test: outcome.uncovered_test,
-        train_log_likelihood: Some(LikelihoodChange {
-            before: outcome.before.train,
-            after: outcome.after.train,
-        }),
-        test_log_likelihood: Some(LikelihoodChange {
-            before: outcome.before.test,
-            after: outcome.after.test,
-        }),
+    report::assemble(report::Fit {
+        kind: Some(input.kind),
+        source: &input.source,
         settings: input.settings,
-        from_program: None,
-    };
-    Fitted {
-        source: sites.written(&input.source, &written, input.settings.decimals()),
-        report,
-        timings: FitTimings::default(),
-    }
+        sites,
+        active: &active,
+        outcome: &outcome,
+        halves: (count(Split::Train), count(Split::Test)),
+    })
 }

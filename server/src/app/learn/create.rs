@@ -140,12 +140,6 @@ impl Learner {
                         "dataset {dataset_id} is observation-only: the tabular baseline counts states, which it does not have"
                     )));
                 }
-                if seen && request.fit == Some(true) {
-                    return Err(LearnError::Invalid(
-                        "fit",
-                        format!("dataset {dataset_id} is observation-only: fitting needs the states recorded (fitting against the evidence of episodes without states is not built yet)"),
-                    ));
-                }
                 if !seen && request.floor.is_some() {
                     return Err(LearnError::Invalid(
                         "floor",

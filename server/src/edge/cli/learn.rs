@@ -78,7 +78,7 @@ pub struct LearnArgs {
     max_tokens: Option<i64>,
     /// Fit every candidate that compiles before it is scored: its probabilities set to the
     /// training data's maximum-likelihood values (off by default: the paper's method).
-    #[arg(long, conflicts_with_all = ["resume", "observation_only"])]
+    #[arg(long, conflicts_with = "resume")]
     fit: bool,
     /// Print the run's summary as one JSON object on stdout (progress goes to stderr).
     #[arg(long)]

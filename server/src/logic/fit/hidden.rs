@@ -179,11 +179,13 @@ fn lattice<M: PathModels>(
     Ok(out)
 }
 
-/// The lattices of `episodes` (the paper's split by their order).
-pub(super) struct Hidden(Vec<Lattice>);
+/// The lattices of episodes seen without their states (the paper's split by their order).
+pub struct Hidden(Vec<Lattice>);
 
 impl Hidden {
-    pub(super) fn of<M: PathModels>(
+    /// The lattice of each of `episodes` under `models`; refused when a kind does not
+    /// enumerate or a belief passes `max_states`.
+    pub fn of<M: PathModels>(
         models: &mut M,
         episodes: &[Vec<SeenStep>],
         max_states: usize,

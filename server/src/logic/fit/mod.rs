@@ -26,7 +26,7 @@ use std::collections::{BTreeMap, HashMap};
 use serde::{Deserialize, Serialize};
 
 use crate::logic::coverage::{Sample, Split};
-pub use hidden::{PathModels, Unfit};
+pub use hidden::{Hidden, PathModels, Unfit};
 pub use paths::{enumerate_paths, Path, Paths};
 
 /// How a fit runs. Bounds: ε in [1e-9, 0.1], tolerance in (0, 0.01], 1 to 100000 iterations.
@@ -155,18 +155,11 @@ pub fn fit(sites: &[Site], data: &[Observed], settings: &FitSettings) -> FitOutc
     fit_evidence(sites, &em::Samples(data), settings)
 }
 
-/// Fits `sites` to episodes seen without their states: Baum–Welch over the exact beliefs of
-/// `models` (the fitting build's paths), the first half of the episodes held out. An episode
+/// Fits `sites` to episodes seen without their states: Baum–Welch over their lattices
+/// ([`Hidden::of`], from the fitting build's paths), the first half of the episodes held out. An episode
 /// the program cannot produce is left out and counted as uncovered.
-pub fn fit_hidden<M: PathModels>(
-    models: &mut M,
-    sites: &[Site],
-    episodes: &[Vec<crate::logic::evidence::SeenStep>],
-    settings: &FitSettings,
-    max_states: usize,
-) -> Result<FitOutcome, Unfit<M::Error>> {
-    let data = hidden::Hidden::of(models, episodes, max_states)?;
-    Ok(fit_evidence(sites, &data, settings))
+pub fn fit_hidden(sites: &[Site], data: &Hidden, settings: &FitSettings) -> FitOutcome {
+    fit_evidence(sites, data, settings)
 }
 
 /// Fits `sites` to any data EM can weigh (the samples' or the episodes' without states).
@@ -243,22 +236,26 @@ fn terms_of(paths: &[Path], outcome: &[u8], active: &BTreeMap<u32, usize>) -> Ve
     paths
         .iter()
         .filter(|p| p.outcome == outcome)
-        .map(|p| {
-            let mut fixed = p.fixed;
-            let mut counts: BTreeMap<(usize, usize), u32> = BTreeMap::new();
-            for &(site, index, probability) in &p.draws {
-                match active.get(&site) {
-                    Some(&s) => *counts.entry((s, index as usize)).or_insert(0) += 1,
-                    None => fixed *= probability,
-                }
-            }
-            Term {
-                fixed,
-                draws: counts.into_iter().map(|((s, i), n)| (s, i, n)).collect(),
-            }
-        })
+        .map(|p| term(p, active))
         .filter(|t| t.fixed > 0.0)
         .collect()
+}
+
+/// A path as EM weighs it: the draws of the `active` sites (a source site's number to its place
+/// in the fit) counted, every other draw folded into the fixed factor.
+pub fn term(path: &Path, active: &BTreeMap<u32, usize>) -> Term {
+    let mut fixed = path.fixed;
+    let mut counts: BTreeMap<(usize, usize), u32> = BTreeMap::new();
+    for &(site, index, probability) in &path.draws {
+        match active.get(&site) {
+            Some(&s) => *counts.entry((s, index as usize)).or_insert(0) += 1,
+            None => fixed *= probability,
+        }
+    }
+    Term {
+        fixed,
+        draws: counts.into_iter().map(|((s, i), n)| (s, i, n)).collect(),
+    }
 }
 
 #[cfg(test)]

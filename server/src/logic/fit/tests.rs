@@ -248,14 +248,9 @@ fn baum_welch_on_episodes_without_states_reaches_the_evidence_maximum() {
         max_iterations: 100_000,
         ..FitSettings::default()
     };
-    let out = fit_hidden(
-        &mut HiddenTiger,
-        &[bernoulli(0.6)],
-        &episodes,
-        &settings,
-        100,
-    )
-    .unwrap_or_else(|_| panic!("the lattice is made"));
+    let data = Hidden::of(&mut HiddenTiger, &episodes, 100)
+        .unwrap_or_else(|_| panic!("the lattice is made"));
+    let out = fit_hidden(&[bernoulli(0.6)], &data, &settings);
     assert!(out.converged && out.iterations > 2, "{out:?}");
     let evidence = |p: f64, half: std::ops::Range<usize>| -> f64 {
         counts[half]

@@ -2,10 +2,12 @@
 //! data (`app::fit`, the training half) before it is scored, so the node keeps the fitted
 //! source and the fit's record, and its refinement prompt shows the fitted values beside the
 //! LLM's. Coverage does not change by fitting; the held-out likelihood, the tie-break, does.
-//! A candidate that does not enumerate keeps its numbers, the reason recorded. Only a kind's
-//! tree on a dataset with states is fitted (a run from episodes without states refuses `fit`).
+//! A candidate that does not enumerate keeps its numbers, the reason recorded. On episodes seen
+//! without their states the candidate (a joint tree's four functions, or a kind's among the
+//! kinds given) is fitted to their evidence (`app::fit::seen`), so the reward changes too.
 
 use super::*;
+use crate::app::fit::seen::{fit_seen, SeenInput};
 use crate::app::fit::{self, FitError, FitInput, FitReport};
 use crate::logic::fit::FitSettings;
 
@@ -15,26 +17,51 @@ pub(super) async fn fit_candidate(
     ctx: &KindCtx,
     source: &str,
 ) -> Result<(String, Option<FitReport>), Stop> {
-    let (true, Target::Kind(kind), Data::Kind(data), None) =
-        (ctx.settings.fit, ctx.target, &*ctx.data, &ctx.given)
-    else {
+    if !ctx.settings.fit {
         return Ok((source.to_string(), None));
-    };
+    }
     let settings = FitSettings::default();
-    let input = FitInput {
-        kind,
-        source: source.to_string(),
-        samples: data.samples.clone(),
-        settings,
-        paths: ctx
-            .learner
-            .inner
-            .programs
-            .sandbox
-            .limits()
-            .enumeration_paths,
+    let programs = &ctx.learner.inner.programs;
+    let paths = programs.sandbox.limits().enumeration_paths;
+    let kind = match ctx.target {
+        Target::Kind(kind) => Some(kind),
+        Target::All => None,
     };
-    match fit::fit(&ctx.learner.inner.programs, &ctx.domain.api, input).await {
+    let fitted = match (&*ctx.data, kind) {
+        (Data::Kind(data), Some(kind)) if ctx.given.is_none() => {
+            let input = FitInput {
+                kind,
+                source: source.to_string(),
+                samples: data.samples.clone(),
+                settings,
+                paths,
+            };
+            fit::fit(programs, &ctx.domain.api, input).await
+        }
+        (Data::Seen(data), _) => {
+            let input = SeenInput {
+                source: source.to_string(),
+                kind,
+                given: ctx
+                    .given
+                    .as_ref()
+                    .map(|g| {
+                        g.iter()
+                            .filter(|(k, _)| Some(*k) != kind)
+                            .cloned()
+                            .collect()
+                    })
+                    .unwrap_or_default(),
+                episodes: Arc::new(data.steps.clone()),
+                settings,
+                paths,
+                max_states: data.settings.beam,
+            };
+            fit_seen(programs, &ctx.domain.api, input).await
+        }
+        _ => return Ok((source.to_string(), None)),
+    };
+    match fitted {
         Ok(fitted) => Ok((fitted.source, Some(fitted.report))),
         Err(FitError::DoesNotBuild { .. } | FitError::Failed(_)) => Ok((source.to_string(), None)),
         Err(e @ FitError::NotEnumerable(_)) => Ok((
