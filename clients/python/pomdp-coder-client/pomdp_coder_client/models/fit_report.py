@@ -34,17 +34,18 @@ class FitReport:
             converged (bool):
             fitted (bool): Some number of the program changed.
             iterations (int): EM's iterations, and whether it converged within the settings' bound.
-            kind (ModelKind): A model kind, in JSON (the guest SDK's `ModelKind`).
             settings (FitSettings): How a fit runs. Bounds: ε in [1e-9, 0.1], tolerance in (0, 0.01], 1 to 100000
                 iterations.
             sites (list[SiteReport]):
             test_samples (int):
-            train_samples (int):
+            train_samples (int): Samples of each half (episodes, for data without states: each one's probability is its
+                evidence).
             uncovered_test (int):
-            uncovered_train (int): Samples no path of the program produces (left out of the likelihoods; fitting never
-                changes which).
+            uncovered_train (int): Samples (episodes) no path of the program produces (left out of the likelihoods;
+                fitting never changes which).
             unfittable (list[Unfittable]): The draws whose probabilities are not numbers of the source (left as they are).
             from_program (None | str | Unset): The program it was fitted from (`POST /v1/programs/{id}/fit`).
+            kind (ModelKind | None | Unset):
             reason (None | str | Unset): Why nothing was fitted, when nothing was.
             test_log_likelihood (LikelihoodChange | None | Unset):
             train_log_likelihood (LikelihoodChange | None | Unset):
@@ -53,7 +54,6 @@ class FitReport:
     converged: bool
     fitted: bool
     iterations: int
-    kind: ModelKind
     settings: FitSettings
     sites: list[SiteReport]
     test_samples: int
@@ -62,6 +62,7 @@ class FitReport:
     uncovered_train: int
     unfittable: list[Unfittable]
     from_program: None | str | Unset = UNSET
+    kind: ModelKind | None | Unset = UNSET
     reason: None | str | Unset = UNSET
     test_log_likelihood: LikelihoodChange | None | Unset = UNSET
     train_log_likelihood: LikelihoodChange | None | Unset = UNSET
@@ -81,8 +82,6 @@ class FitReport:
         fitted = self.fitted
 
         iterations = self.iterations
-
-        kind = self.kind.value
 
         settings = self.settings.to_dict()
 
@@ -114,6 +113,14 @@ class FitReport:
         else:
             from_program = self.from_program
 
+        kind: None | str | Unset
+        if isinstance(self.kind, Unset):
+            kind = UNSET
+        elif isinstance(self.kind, ModelKind):
+            kind = self.kind.value
+        else:
+            kind = self.kind
+
         reason: None | str | Unset
         if isinstance(self.reason, Unset):
             reason = UNSET
@@ -143,7 +150,6 @@ class FitReport:
             "converged": converged,
             "fitted": fitted,
             "iterations": iterations,
-            "kind": kind,
             "settings": settings,
             "sites": sites,
             "test_samples": test_samples,
@@ -154,6 +160,8 @@ class FitReport:
         })
         if from_program is not UNSET:
             field_dict["from_program"] = from_program
+        if kind is not UNSET:
+            field_dict["kind"] = kind
         if reason is not UNSET:
             field_dict["reason"] = reason
         if test_log_likelihood is not UNSET:
@@ -177,11 +185,6 @@ class FitReport:
         fitted = d.pop("fitted")
 
         iterations = d.pop("iterations")
-
-        kind = ModelKind(d.pop("kind"))
-
-
-
 
         settings = FitSettings.from_dict(d.pop("settings"))
 
@@ -224,6 +227,26 @@ class FitReport:
             return cast(None | str | Unset, data)
 
         from_program = _parse_from_program(d.pop("from_program", UNSET))
+
+
+        def _parse_kind(data: object) -> ModelKind | None | Unset:
+            if data is None:
+                return data
+            if isinstance(data, Unset):
+                return data
+            try:
+                if not isinstance(data, str):
+                    raise TypeError()
+                kind_type_0 = ModelKind(data)
+
+
+
+                return kind_type_0
+            except (TypeError, ValueError, AttributeError, KeyError):
+                pass
+            return cast(ModelKind | None | Unset, data)
+
+        kind = _parse_kind(d.pop("kind", UNSET))
 
 
         def _parse_reason(data: object) -> None | str | Unset:
@@ -280,7 +303,6 @@ class FitReport:
             converged=converged,
             fitted=fitted,
             iterations=iterations,
-            kind=kind,
             settings=settings,
             sites=sites,
             test_samples=test_samples,
@@ -289,6 +311,7 @@ class FitReport:
             uncovered_train=uncovered_train,
             unfittable=unfittable,
             from_program=from_program,
+            kind=kind,
             reason=reason,
             test_log_likelihood=test_log_likelihood,
             train_log_likelihood=train_log_likelihood,

@@ -45,8 +45,9 @@ class RunRequest:
             fit (bool | None | Unset): Fit every candidate that compiles before it is scored: its probabilities set to the
                 training data's maximum-likelihood values by EM over its enumerated choice paths (the
                 node keeps the fitted source and the fit's record; the refinement prompt shows the fitted
-                values beside the LLM's). Off by default, so the paper's method stays the paper's; a
-                dataset with states only. A continuation keeps the continued run's.
+                values beside the LLM's). Off by default, so the paper's method stays the paper's. On an
+                observation-only dataset a candidate is fitted to the episodes' evidence (Baum–Welch over
+                their exact beliefs). A continuation keeps the continued run's.
             floor (float | None | Unset): On an observation-only dataset: the probability a step the candidate cannot
                 explain
                 counts, in (0, 1) (default: none, so such a step makes the candidate's reward 0). A
