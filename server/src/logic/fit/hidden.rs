@@ -21,13 +21,17 @@ use crate::logic::plan::intern::FxHashMap;
 pub trait PathModels {
     type Error;
     /// Every path of `kind` at `condition` with its outcome; `None` when it does not enumerate.
-    #[allow(clippy::type_complexity)]
     fn paths(
         &mut self,
         kind: ModelKind,
         condition: &[u8],
-    ) -> Result<Option<Vec<(Vec<u8>, Term)>>, Self::Error>;
+    ) -> Result<Option<KindPaths>, Self::Error>;
 }
+
+/// A kind's paths at a condition, each with its outcome.
+pub type KindPaths = Vec<(Vec<u8>, Term)>;
+/// The paths enumerated so far, by kind and condition.
+type PathCache = FxHashMap<(ModelKind, Vec<u8>), KindPaths>;
 
 /// A (state, next state) pair of one step, with the paths of each factor that agree with it and
 /// with what was seen.
@@ -59,11 +63,11 @@ pub enum Unfit<E> {
 
 fn paths<M: PathModels>(
     models: &mut M,
-    cache: &mut FxHashMap<(ModelKind, Vec<u8>), Vec<(Vec<u8>, Term)>>,
+    cache: &mut PathCache,
     kind: ModelKind,
     condition: Vec<u8>,
     step: usize,
-) -> Result<Vec<(Vec<u8>, Term)>, Unfit<M::Error>> {
+) -> Result<KindPaths, Unfit<M::Error>> {
     if let Some(found) = cache.get(&(kind, condition.clone())) {
         return Ok(found.clone());
     }
@@ -79,7 +83,7 @@ fn paths<M: PathModels>(
     Ok(found)
 }
 
-fn agreeing(paths: &[(Vec<u8>, Term)], outcome: &[u8]) -> Vec<Term> {
+fn agreeing(paths: &KindPaths, outcome: &[u8]) -> Vec<Term> {
     paths
         .iter()
         .filter(|(o, _)| o == outcome)
@@ -90,7 +94,7 @@ fn agreeing(paths: &[(Vec<u8>, Term)], outcome: &[u8]) -> Vec<Term> {
 /// The lattice of one episode.
 fn lattice<M: PathModels>(
     models: &mut M,
-    cache: &mut FxHashMap<(ModelKind, Vec<u8>), Vec<(Vec<u8>, Term)>>,
+    cache: &mut PathCache,
     steps: &[SeenStep],
     split: Split,
     max_states: usize,

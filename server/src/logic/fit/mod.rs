@@ -26,7 +26,7 @@ use std::collections::{BTreeMap, HashMap};
 use serde::{Deserialize, Serialize};
 
 use crate::logic::coverage::{Sample, Split};
-pub use hidden::{Hidden, PathModels, Unfit};
+pub use hidden::{Hidden, KindPaths, PathModels, Unfit};
 pub use paths::{enumerate_paths, Path, Paths};
 
 /// How a fit runs. Bounds: ε in [1e-9, 0.1], tolerance in (0, 0.01], 1 to 100000 iterations.

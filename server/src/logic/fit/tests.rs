@@ -256,7 +256,6 @@ fn baum_welch_on_episodes_without_states_reaches_the_evidence_maximum() {
         counts[half]
             .iter()
             .map(|&(z, o)| {
-                let (z, o) = (z as i32, o as i32);
                 (0.5 * p.powi(z) * (1.0 - p).powi(o) + 0.5 * p.powi(o) * (1.0 - p).powi(z)).ln()
             })
             .sum()
