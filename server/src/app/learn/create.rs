@@ -214,6 +214,7 @@ impl Learner {
                     given,
                     parallel: request.parallel.unwrap_or(1),
                     max_tokens: request.max_tokens,
+                    fit: request.fit.unwrap_or(false),
                 };
                 (
                     dataset_id,

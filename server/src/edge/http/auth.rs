@@ -67,9 +67,10 @@ pub enum RouteClass {
 impl RouteClass {
     /// The class of `method` on the matched `route`.
     pub fn of(method: &Method, route: &str) -> RouteClass {
-        const SANDBOX: [&str; 5] = [
+        const SANDBOX: [&str; 6] = [
             "/v1/programs",
             "/v1/programs/{id}/distribution",
+            "/v1/programs/{id}/fit",
             "/v1/programs/evidence",
             "/v1/domains",
             "/v1/datasets",

@@ -16,6 +16,7 @@ pub mod domains;
 pub mod error;
 pub mod events;
 pub mod experiments;
+pub mod fit;
 pub mod guards;
 pub mod learning;
 pub mod programs;
@@ -128,6 +129,7 @@ fn api() -> (Router<AppState>, utoipa::openapi::OpenApi) {
         .routes(routes!(programs::show, programs::delete))
         .routes(routes!(programs::distribution))
         .routes(routes!(programs::evidence))
+        .routes(routes!(fit::fit_program))
         .routes(routes!(learning::create, learning::list))
         .routes(routes!(learning::show, learning::delete_run))
         .routes(routes!(learning::nodes))
