@@ -401,7 +401,7 @@ async fn a_joint_run_on_observation_only_episodes_fits_its_candidate_to_the_evid
     let (_, programs) = crate::learning::shared();
     let tiger = std::sync::Arc::new(support::tiger());
     let recording = Recording::resolve(&tiger, None, None, 1000, 0).unwrap();
-    let episodes = demos::record(programs, tiger.clone(), recording)
+    let episodes = demos::record(programs, tiger.clone(), recording, None)
         .await
         .unwrap();
     let dataset = learner

@@ -102,7 +102,7 @@ async fn a_dataset_in_use_is_not_deleted_and_its_cascade_deletes_exactly_what_it
             (409, Some("in_use")),
             "{path}: {body}"
         );
-        assert_eq!(ids(&body, "sessions"), [sid.clone()], "{body}");
+        assert_eq!(ids(&body, "sessions"), [sid.as_str()], "{body}");
     }
     let (status, _) = app
         .post(&token, &format!("/v1/sessions/{sid}/plan"), json!({}))
@@ -119,9 +119,9 @@ async fn a_dataset_in_use_is_not_deleted_and_its_cascade_deletes_exactly_what_it
         (409, Some("referenced")),
         "{refused}"
     );
-    assert_eq!(ids(&refused, "learning_runs"), [run_id.clone()]);
-    assert_eq!(ids(&refused, "model_sets"), [set.clone()]);
-    assert_eq!(ids(&refused, "sessions"), [sid.clone()]);
+    assert_eq!(ids(&refused, "learning_runs"), [run_id.as_str()]);
+    assert_eq!(ids(&refused, "model_sets"), [set.as_str()]);
+    assert_eq!(ids(&refused, "sessions"), [sid.as_str()]);
     assert!(
         refused["message"].as_str().unwrap().contains(&run_id),
         "{refused}"
@@ -194,10 +194,10 @@ async fn programs_runs_and_model_sets_follow_the_same_rule() {
         (409, Some("referenced")),
         "{refused}"
     );
-    assert_eq!(ids(&refused, "model_sets"), [msid.clone()]);
+    assert_eq!(ids(&refused, "model_sets"), [msid.as_str()]);
     let (status, deleted) = delete(&app, &token, &format!("/v1/programs/{pid}?cascade=true")).await;
     assert_eq!(status, 200, "{deleted}");
-    assert_eq!(ids(&deleted, "model_sets"), [msid.clone()]);
+    assert_eq!(ids(&deleted, "model_sets"), [msid.as_str()]);
     for path in [
         format!("/v1/programs/{pid}"),
         format!("/v1/model-sets/{msid}"),
@@ -225,7 +225,7 @@ async fn programs_runs_and_model_sets_follow_the_same_rule() {
     let set = run["model_set_id"].as_str().unwrap().to_string();
     let (status, refused) = delete(&app, &token, &format!("/v1/learning-runs/{run_id}")).await;
     assert_eq!(status, 409, "{refused}");
-    assert_eq!(ids(&refused, "model_sets"), [set.clone()]);
+    assert_eq!(ids(&refused, "model_sets"), [set.as_str()]);
     // The set on its own has nothing referring to it: it goes at once, and the run stays.
     let (status, deleted) = delete(&app, &token, &format!("/v1/model-sets/{set}")).await;
     assert_eq!(status, 200, "{deleted}");
@@ -275,7 +275,7 @@ async fn an_experiment_keeps_what_it_made_until_it_is_deleted() {
     let made = datasets["datasets"][0]["id"].as_str().unwrap().to_string();
     let (status, refused) = delete(&app, &token, &format!("/v1/datasets/{made}")).await;
     assert_eq!(status, 409, "{refused}");
-    assert_eq!(ids(&refused, "experiments"), [id.clone()], "{refused}");
+    assert_eq!(ids(&refused, "experiments"), [id.as_str()], "{refused}");
     let runs = ids(&refused, "learning_runs");
     assert_eq!(runs.len(), 1, "{refused}");
     let (status, deleted) = delete(&app, &token, &format!("/v1/experiments/{id}")).await;
@@ -329,7 +329,7 @@ async fn a_domain_with_stored_work_is_deleted_only_with_it() {
         (409, Some("referenced")),
         "{refused}"
     );
-    assert_eq!(ids(&refused, "datasets"), [ds.clone()]);
+    assert_eq!(ids(&refused, "datasets"), [ds.as_str()]);
     assert_eq!(
         app.get(&token, "/v1/domains/blob").await.0,
         200,
@@ -337,7 +337,7 @@ async fn a_domain_with_stored_work_is_deleted_only_with_it() {
     );
     let (status, deleted) = delete(&app, &token, "/v1/domains/blob?cascade=true").await;
     assert_eq!(status, 200, "{deleted}");
-    assert_eq!(ids(&deleted, "datasets"), [ds.clone()]);
+    assert_eq!(ids(&deleted, "datasets"), [ds.as_str()]);
     assert_eq!(app.get(&token, "/v1/domains/blob").await.0, 404);
     assert_eq!(app.get(&token, &format!("/v1/datasets/{ds}")).await.0, 404);
     let (status, body) = app.post(&token, "/v1/domains", blob_files()).await;

@@ -27,10 +27,10 @@ pub enum DeleteError {
     NotFound(&'static str, String),
     /// Other stored work refers to it; nothing was deleted.
     #[error("{0}")]
-    Referenced(String, Dependents),
+    Referenced(String, Box<Dependents>),
     /// Something the delete would reach is live; nothing was deleted.
     #[error("{0}")]
-    Live(String, Dependents),
+    Live(String, Box<Dependents>),
     #[error(transparent)]
     Store(#[from] StoreError),
 }
@@ -83,11 +83,11 @@ fn answer(deletion: Deletion, what: &str, id: &str) -> Result<Deleted, DeleteErr
                  to delete these too",
                 dependents.describe()
             ),
-            dependents,
+            Box::new(dependents),
         )),
         Deletion::Live(why, dependents) => Err(DeleteError::Live(
             format!("{what} cannot be deleted now: {why}; nothing was deleted"),
-            dependents,
+            Box::new(dependents),
         )),
         Deletion::Deleted(dependents) => Ok(Deleted {
             id: id.to_string(),

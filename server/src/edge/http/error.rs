@@ -31,8 +31,8 @@ pub struct ApiError {
     pub field: Option<String>,
     /// How long to wait before trying again (a rate limit), sent as `Retry-After`.
     pub retry_after: Option<std::time::Duration>,
-    /// What refers to a resource a delete was refused for.
-    pub dependents: Option<Dependents>,
+    /// What refers to a resource a delete was refused for (boxed: most errors have none).
+    pub dependents: Option<Box<Dependents>>,
 }
 
 /// The body of every error answer.
@@ -120,7 +120,7 @@ impl IntoResponse for ApiError {
             code: self.code.to_string(),
             message: self.message,
             field: self.field,
-            dependents: self.dependents,
+            dependents: self.dependents.map(|d| *d),
         };
         let mut response = (self.status, Json(body)).into_response();
         if let Some(wait) = self.retry_after {
