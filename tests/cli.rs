@@ -169,7 +169,7 @@ fn bad_usage_gets_one_clear_sentence_and_a_failing_status() {
             "reward",
             "--program",
             oracle,
-            "--data",
+            "--dataset",
             empty.to_str().unwrap(),
         ],
         "no episodes",

@@ -583,7 +583,7 @@ fn the_episode_command_plans_with_a_model_set_that_learn_made() {
             "1",
         ])
         .arg(format!("--proposer=scripted:{}", script.display()))
-        .args(["--json", "--data-dir"])
+        .args(["--json", "--data"])
         .arg(data)
         .output()
         .unwrap();
@@ -657,7 +657,7 @@ fn episode_relearn_adds_each_trajectory_and_plans_the_next_episode_with_the_rele
             "--budget",
             "1",
         ])
-        .args(["--json", "--data-dir"])
+        .args(["--json", "--data"])
         .arg(data)
         .output()
         .unwrap();

@@ -21,7 +21,7 @@ fn step(action: &str, observation: &str, reward: f64, done: bool) -> Value {
 /// Runs `evidence` on Tiger with `extra` arguments; the JSON answer, or the failure's stderr.
 fn evidence(data: &std::path::Path, extra: &[&str]) -> Result<Value, String> {
     let out = support::cli(data)
-        .args(["evidence", "--domain", "tiger", "--json", "--data-dir"])
+        .args(["evidence", "--domain", "tiger", "--json", "--data"])
         .arg(data)
         .args(extra)
         .output()
@@ -58,7 +58,7 @@ fn the_oracles_evidence_of_a_tiger_episode_is_the_one_computed_by_hand() {
             ]),
         ],
     );
-    let answer = evidence(&data, &["--data", episodes.to_str().unwrap()]).unwrap();
+    let answer = evidence(&data, &["--dataset", episodes.to_str().unwrap()]).unwrap();
     let first = &answer["episodes"][0];
     let predictive: Vec<f64> = serde_json::from_value(first["predictive"].clone()).unwrap();
     let expected = [0.5, 0.745, 0.7225 / 0.745];
@@ -88,7 +88,7 @@ fn the_oracles_evidence_of_a_tiger_episode_is_the_one_computed_by_hand() {
     let answer = evidence(
         &data,
         &[
-            "--data",
+            "--dataset",
             episodes.to_str().unwrap(),
             "--observation",
             wrong.to_str().unwrap(),
@@ -107,7 +107,7 @@ fn the_oracles_evidence_of_a_tiger_episode_is_the_one_computed_by_hand() {
     let floored = evidence(
         &data,
         &[
-            "--data",
+            "--dataset",
             episodes.to_str().unwrap(),
             "--observation",
             wrong.to_str().unwrap(),
@@ -122,7 +122,7 @@ fn the_oracles_evidence_of_a_tiger_episode_is_the_one_computed_by_hand() {
     // A beam of one state: the figure is a lower bound, with the mass it dropped.
     let narrow = evidence(
         &data,
-        &["--data", episodes.to_str().unwrap(), "--beam", "1"],
+        &["--dataset", episodes.to_str().unwrap(), "--beam", "1"],
     )
     .unwrap();
     assert_eq!(narrow["exact"], false, "{narrow}");
@@ -152,7 +152,7 @@ fn a_bad_observation_is_refused_with_its_step_named() {
             step("LISTEN", "A_SONG", 0.0, false),
         ])],
     );
-    let err = evidence(&data, &["--data", episodes.to_str().unwrap()]).unwrap_err();
+    let err = evidence(&data, &["--dataset", episodes.to_str().unwrap()]).unwrap_err();
     assert!(err.contains("line 1, step 1, field `observation`"), "{err}");
     let err = evidence(&data, &["--floor", "2"]).unwrap_err();
     assert!(err.contains("--floor must be in (0, 1)"), "{err}");
@@ -288,9 +288,15 @@ fn on_lava_the_oracle_explains_the_observations_better_than_its_mutants() {
     let total = |program: Option<&std::path::Path>| -> f64 {
         let mut command = support::cli(&data);
         command
-            .args(["evidence", "--domain", "minigrid-lava", "--json", "--data"])
+            .args([
+                "evidence",
+                "--domain",
+                "minigrid-lava",
+                "--json",
+                "--dataset",
+            ])
             .arg(&episodes)
-            .arg("--data-dir")
+            .arg("--data")
             .arg(&data);
         if let Some(program) = program {
             command.arg("--program").arg(program);
@@ -424,7 +430,7 @@ async fn a_scripted_joint_run_on_what_the_tiger_agent_saw_ends_with_the_right_mo
     assert_eq!(nodes[1].parent, Some(0));
     // The reward is what `evidence` says of the ground truth on the same episodes.
     let config = support::config();
-    let answer = evidence(&config.data_dir, &["--data", demos.to_str().unwrap()]).unwrap();
+    let answer = evidence(&config.data_dir, &["--dataset", demos.to_str().unwrap()]).unwrap();
     let mean = answer["mean_predictive"].as_f64().unwrap();
     assert!(mean > 0.0 && mean < 1.0, "{answer}");
     assert_eq!(nodes[1].coverage, Some(mean), "{answer}");
@@ -631,12 +637,12 @@ async fn observation_only_datasets_hold_what_the_agent_saw() {
 fn a_belief_past_the_beam_gives_a_lower_bound_and_the_mass_it_dropped() {
     let config = support::config();
     let demos = support::builtin("tiger").demos_path();
-    let exact = evidence(&config.data_dir, &["--data", demos.to_str().unwrap()]).unwrap();
+    let exact = evidence(&config.data_dir, &["--dataset", demos.to_str().unwrap()]).unwrap();
     assert_eq!(exact["exact"], true, "{exact}");
     assert_eq!(exact["dropped_mass"], 0.0);
     let narrow = evidence(
         &config.data_dir,
-        &["--data", demos.to_str().unwrap(), "--beam", "1"],
+        &["--dataset", demos.to_str().unwrap(), "--beam", "1"],
     )
     .unwrap();
     assert_eq!(narrow["exact"], false, "{narrow}");
@@ -710,7 +716,7 @@ fn a_continuous_draw_is_estimated_by_particles_with_its_standard_error() {
     )
     .unwrap();
     let args = [
-        "--data",
+        "--dataset",
         episodes.to_str().unwrap(),
         "--observation",
         continuous.to_str().unwrap(),
@@ -739,7 +745,7 @@ fn a_continuous_draw_is_estimated_by_particles_with_its_standard_error() {
         answer["episodes"][0]["predictive"]
     );
     // The oracle itself enumerates: no estimate.
-    let exact = evidence(&data, &["--data", episodes.to_str().unwrap()]).unwrap();
+    let exact = evidence(&data, &["--dataset", episodes.to_str().unwrap()]).unwrap();
     assert_eq!(exact["standard_error"], Value::Null);
     assert_eq!(exact["estimated_episodes"], 0);
 }
@@ -800,7 +806,7 @@ async fn one_kind_is_learned_from_what_the_agent_saw_with_the_others_given() {
     assert_eq!(nodes.len(), 2);
     assert_eq!(nodes[0].coverage, Some(0.0));
     let config = support::config();
-    let answer = evidence(&config.data_dir, &["--data", demos.to_str().unwrap()]).unwrap();
+    let answer = evidence(&config.data_dir, &["--dataset", demos.to_str().unwrap()]).unwrap();
     assert_eq!(
         nodes[1].coverage,
         answer["mean_predictive"].as_f64(),

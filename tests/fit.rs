@@ -232,7 +232,7 @@ fn several_draw_sites_of_a_minigrid_layout_are_each_fitted_near_the_oracles_valu
         ])
         .arg("--program")
         .arg(&program)
-        .arg("--data")
+        .arg("--dataset")
         .arg(&demos)
         .arg("--out")
         .arg(&fitted_path)

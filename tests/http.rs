@@ -86,6 +86,10 @@ impl TestApp {
         self.call("GET", token, path, None).await
     }
 
+    pub async fn delete(&self, token: &str, path: &str) -> (StatusCode, Value) {
+        self.call("DELETE", token, path, None).await
+    }
+
     /// A raw request with `body` bytes and a JSON content type.
     pub async fn raw(&self, token: &str, path: &str, body: Vec<u8>) -> (StatusCode, Value) {
         let response = self
@@ -1602,8 +1606,11 @@ async fn metrics_count_live_sessions_their_operations_learning_runs_and_llm_toke
     server.kill();
 }
 
+/// Twenty clients create Tiger sessions with a simulated world and step LISTEN until each
+/// ends, then the next, for 15 s: no answer is an error. (The figures under load are
+/// `pomdp-coder-bench service`'s.)
 #[tokio::test]
-async fn twenty_clients_stepping_tiger_sessions_for_30_seconds_see_no_errors() {
+async fn twenty_clients_stepping_tiger_sessions_see_no_errors() {
     let mut config = support::config();
     config.service.caps.sessions = 1000;
     let app = TestApp::start_with(config).await;
@@ -1617,20 +1624,45 @@ async fn twenty_clients_stepping_tiger_sessions_for_30_seconds_see_no_errors() {
         )
         .await;
     assert_eq!(status, 201);
-    let report = pomdp_coder::edge::cli::bench::service::load(
-        &app.base,
-        &token,
-        20,
-        Duration::from_secs(30),
-        3000,
-    )
-    .await;
-    println!(
-        "load (debug build, loopback): {} steps in {:.1} s = {:.0} steps/s, p50 {:.2} ms, p99 {:.2} ms, max {:.2} ms, {} sessions",
-        report.steps, report.seconds, report.steps_per_second, report.p50_ms, report.p99_ms, report.max_ms, report.sessions
-    );
-    assert_eq!(report.errors, 0, "{:?}", report.error_samples);
-    assert!(report.steps > 100, "{report:?}");
+    let deadline = std::time::Instant::now() + Duration::from_secs(15);
+    let clients = (0..20u64).map(|c| {
+        let (app, token) = (&app, &token);
+        async move {
+            let (mut steps, mut errors) = (0usize, Vec::new());
+            let mut seed = c * 1_000_003;
+            while std::time::Instant::now() < deadline {
+                seed += 1;
+                let create = json!({"domain": "tiger", "world": {"seed": seed}, "seed": seed, "particles": 3000});
+                let (status, created) = app.post(token, "/v1/sessions", create).await;
+                if status != 201 {
+                    errors.push(format!("create: {status} {created}"));
+                    continue;
+                }
+                let id = created["id"].as_str().unwrap().to_string();
+                while std::time::Instant::now() < deadline {
+                    let (status, body) = app
+                        .post(token, &format!("/v1/sessions/{id}/step"), json!({"action": "LISTEN"}))
+                        .await;
+                    if status != 200 {
+                        errors.push(format!("step: {status} {body}"));
+                        break;
+                    }
+                    steps += 1;
+                    if body["ended"] == true {
+                        break;
+                    }
+                }
+                app.delete(token, &format!("/v1/sessions/{id}")).await;
+            }
+            (steps, errors)
+        }
+    });
+    let results = futures_util::future::join_all(clients).await;
+    let steps: usize = results.iter().map(|r| r.0).sum();
+    let errors: Vec<&String> = results.iter().flat_map(|r| &r.1).collect();
+    println!("load (debug build, loopback): {steps} steps by 20 clients in 15 s");
+    assert!(errors.is_empty(), "{errors:?}");
+    assert!(steps > 100, "{steps} steps");
 }
 
 /// A copy of Tiger under another name, as a user would register it.

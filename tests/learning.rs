@@ -591,7 +591,7 @@ fn a_run_killed_with_sigkill_resumes_without_losing_or_duplicating_nodes() {
             "--budget",
             "5",
         ])
-        .arg("--data-dir")
+        .arg("--data")
         .arg(&data)
         .env("LLM_BASE_URL", &fake.base_url)
         .env("LLM_MODEL", "fake-model")
@@ -634,7 +634,7 @@ fn a_run_killed_with_sigkill_resumes_without_losing_or_duplicating_nodes() {
 
     let out = support::cli(&data)
         .args(["learn", "--resume", &run_id, "--json"])
-        .arg("--data-dir")
+        .arg("--data")
         .arg(&data)
         .env("LLM_BASE_URL", &fake.base_url)
         .env("LLM_MODEL", "fake-model")

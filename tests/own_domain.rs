@@ -402,7 +402,7 @@ fn a_domain_folder_works_through_the_command_line_like_a_built_in_domain() {
                 kind,
                 "--program",
                 &format!("{dir}/oracle.rs"),
-                "--data",
+                "--dataset",
                 demos_arg,
                 "--json",
             ],
@@ -450,7 +450,7 @@ fn a_domain_folder_works_through_the_command_line_like_a_built_in_domain() {
             "learn",
             "--domain-dir",
             dir,
-            "--data",
+            "--dataset",
             demos_arg,
             "--proposer",
             "openai",
@@ -663,7 +663,7 @@ fn play_records_what_is_typed_on_a_terminal_and_q_mid_episode_writes_nothing() {
         .arg(rover_dir())
         .args(["--kind", "transition", "--program"])
         .arg(rover_dir().join("oracle.rs"))
-        .arg("--data")
+        .arg("--dataset")
         .arg(&out)
         .arg("--json")
         .output()
@@ -735,4 +735,89 @@ async fn a_learning_run_records_its_demonstrations_when_it_names_record() {
             .contains("recorded by the planner policy (seed 4)"),
         "{datasets:?}"
     );
+}
+
+/// `domains register FOLDER` and `domains delete NAME` are the registration and deletion the
+/// HTTP routes make, for the local user: the domain is listed and usable by name, a second
+/// registration of the name is refused, stored work on it stands in the way of a plain delete,
+/// and `--cascade` deletes that work too.
+#[test]
+fn a_domain_is_registered_and_deleted_from_the_command_line() {
+    let config = support::config();
+    let data = config.data_dir.clone();
+    let run = |args: &[&str]| {
+        let out = support::cli(&data).args(args).output().unwrap();
+        (
+            out.status.success(),
+            String::from_utf8_lossy(&out.stdout).to_string(),
+            String::from_utf8_lossy(&out.stderr).to_string(),
+        )
+    };
+    let folder = rover_dir();
+    let folder = folder.to_str().unwrap();
+    let (ok, out, err) = run(&["domains", "register", folder, "--json"]);
+    assert!(ok, "{err}");
+    let answer: Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(answer["registered"], "rover", "{answer}");
+    let (ok, out, _) = run(&["domains", "--json"]);
+    assert!(ok);
+    let listed: Value = serde_json::from_str(&out).unwrap();
+    assert!(
+        listed["domains"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .any(|d| d["name"] == "rover"),
+        "{listed}"
+    );
+    let (ok, _, err) = run(&["domains", "register", folder]);
+    assert!(!ok && err.contains("already exists"), "{err}");
+
+    // Stored work on it: a learning run (its dataset, its model set) by name.
+    let demos = data.join("rover-demos.jsonl");
+    let demos = demos.to_str().unwrap();
+    let (ok, _, err) = run(&[
+        "demos",
+        "--domain",
+        "rover",
+        "--policy",
+        "planner",
+        "--episodes",
+        "2",
+        "--out",
+        demos,
+    ]);
+    assert!(ok, "{err}");
+    let (ok, _, err) = run(&[
+        "learn",
+        "--domain",
+        "rover",
+        "--dataset",
+        demos,
+        "--proposer",
+        "tabular",
+        "--json",
+    ]);
+    assert!(ok, "{err}");
+    let (ok, _, err) = run(&["domains", "delete", "rover"]);
+    assert!(!ok && err.contains("nothing was deleted"), "{err}");
+    let (ok, _, _) = run(&["domains", "--json"]);
+    assert!(ok);
+    let (ok, out, err) = run(&["domains", "delete", "rover", "--cascade", "--json"]);
+    assert!(ok, "{err}");
+    let deleted: Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(deleted["deleted"], "rover");
+    assert_eq!(
+        deleted["dependents"]["learning_runs"]
+            .as_array()
+            .map(Vec::len),
+        Some(1),
+        "{deleted}"
+    );
+    let (ok, _, err) = run(&["domains", "delete", "rover"]);
+    assert!(!ok && err.contains("no domain `rover`"), "{err}");
+
+    // A dataset file given to `--data` (the folder's flag) is refused, naming the right one.
+    let (ok, _, err) = run(&["domains", "--data", demos]);
+    assert!(!ok && err.contains("--dataset FILE"), "{err}");
 }

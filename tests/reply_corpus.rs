@@ -187,7 +187,7 @@ async fn what_reading_changed_is_shown_with_the_node_by_tree_and_the_api() {
         ])
         .arg(format!("--proposer=scripted:{}", script.display()))
         .arg("--json")
-        .arg("--data-dir")
+        .arg("--data")
         .arg(&data)
         .output()
         .unwrap();

@@ -422,7 +422,7 @@ fn a_parallel_run_killed_with_sigkill_resumes_to_the_tree_of_an_unbroken_one() {
         let mut command = crate::support::cli(data);
         command
             .args(["learn", "--domain", "tiger", "--kind", "observation"])
-            .args(["--budget", "9", "--parallel", "4", "--data-dir"])
+            .args(["--budget", "9", "--parallel", "4", "--data"])
             .arg(data)
             .env("LLM_BASE_URL", &fake.base_url)
             .env("LLM_MODEL", "fake-model")
@@ -480,7 +480,7 @@ fn a_parallel_run_killed_with_sigkill_resumes_to_the_tree_of_an_unbroken_one() {
     let (nodes_at_kill, exchanges_at_kill) = stored(&data, &run_id);
     assert!(nodes_at_kill.len() < 10, "killed mid-run");
     let out = crate::support::cli(&data)
-        .args(["learn", "--resume", &run_id, "--json", "--data-dir"])
+        .args(["learn", "--resume", &run_id, "--json", "--data"])
         .arg(&data)
         .env("LLM_BASE_URL", &fake.base_url)
         .env("LLM_MODEL", "fake-model")

@@ -10,15 +10,10 @@ use std::time::Duration;
 
 use pomdp_coder::edge::config::{Rate, Secret};
 use pomdp_coder::edge::http::Options;
-use reqwest::StatusCode;
 use serde_json::{json, Value};
 
 use crate::http::{metric, metrics_of, ChildServer, TestApp};
 use crate::support;
-
-async fn delete(app: &TestApp, token: &str, path: &str) -> (StatusCode, Value) {
-    app.call("DELETE", token, path, None).await
-}
 
 /// Polls `path` until its `state` is no longer queued or running, and returns it.
 async fn settled(app: &TestApp, token: &str, path: &str) -> Value {
@@ -96,7 +91,7 @@ async fn a_dataset_in_use_is_not_deleted_and_its_cascade_deletes_exactly_what_it
         format!("/v1/model-sets/{set}"),
         format!("/v1/model-sets/{set}?cascade=true"),
     ] {
-        let (status, body) = delete(&app, &token, &path).await;
+        let (status, body) = app.delete(&token, &path).await;
         assert_eq!(
             (status.as_u16(), body["code"].as_str()),
             (409, Some("in_use")),
@@ -110,10 +105,10 @@ async fn a_dataset_in_use_is_not_deleted_and_its_cascade_deletes_exactly_what_it
     assert_eq!(status, 200, "the session plans on with its model set");
 
     // Closed, the session is a dependent like the others.
-    let (status, _) = delete(&app, &token, &format!("/v1/sessions/{sid}")).await;
+    let (status, _) = app.delete(&token, &format!("/v1/sessions/{sid}")).await;
     assert_eq!(status, 204);
     let before = app.checksum().await;
-    let (status, refused) = delete(&app, &token, &format!("/v1/datasets/{ds}")).await;
+    let (status, refused) = app.delete(&token, &format!("/v1/datasets/{ds}")).await;
     assert_eq!(
         (status.as_u16(), refused["code"].as_str()),
         (409, Some("referenced")),
@@ -132,7 +127,9 @@ async fn a_dataset_in_use_is_not_deleted_and_its_cascade_deletes_exactly_what_it
         "a refused delete wrote something"
     );
 
-    let (status, deleted) = delete(&app, &token, &format!("/v1/datasets/{ds}?cascade=true")).await;
+    let (status, deleted) = app
+        .delete(&token, &format!("/v1/datasets/{ds}?cascade=true"))
+        .await;
     assert_eq!(status, 200, "{deleted}");
     assert_eq!(deleted["id"], ds);
     assert_eq!(
@@ -185,17 +182,21 @@ async fn programs_runs_and_model_sets_follow_the_same_rule() {
     assert_eq!(status, 201, "{set}");
     let msid = set["id"].as_str().unwrap().to_string();
     let stranger = app.user("cy").await;
-    let (status, _) = delete(&app, &stranger, &format!("/v1/programs/{pid}?cascade=true")).await;
+    let (status, _) = app
+        .delete(&stranger, &format!("/v1/programs/{pid}?cascade=true"))
+        .await;
     assert_eq!(status, 404, "another user's program");
 
-    let (status, refused) = delete(&app, &token, &format!("/v1/programs/{pid}")).await;
+    let (status, refused) = app.delete(&token, &format!("/v1/programs/{pid}")).await;
     assert_eq!(
         (status.as_u16(), refused["code"].as_str()),
         (409, Some("referenced")),
         "{refused}"
     );
     assert_eq!(ids(&refused, "model_sets"), [msid.as_str()]);
-    let (status, deleted) = delete(&app, &token, &format!("/v1/programs/{pid}?cascade=true")).await;
+    let (status, deleted) = app
+        .delete(&token, &format!("/v1/programs/{pid}?cascade=true"))
+        .await;
     assert_eq!(status, 200, "{deleted}");
     assert_eq!(ids(&deleted, "model_sets"), [msid.as_str()]);
     for path in [
@@ -223,11 +224,13 @@ async fn programs_runs_and_model_sets_follow_the_same_rule() {
     let run_id = run["id"].as_str().unwrap().to_string();
     let run = settled(&app, &token, &format!("/v1/learning-runs/{run_id}")).await;
     let set = run["model_set_id"].as_str().unwrap().to_string();
-    let (status, refused) = delete(&app, &token, &format!("/v1/learning-runs/{run_id}")).await;
+    let (status, refused) = app
+        .delete(&token, &format!("/v1/learning-runs/{run_id}"))
+        .await;
     assert_eq!(status, 409, "{refused}");
     assert_eq!(ids(&refused, "model_sets"), [set.as_str()]);
     // The set on its own has nothing referring to it: it goes at once, and the run stays.
-    let (status, deleted) = delete(&app, &token, &format!("/v1/model-sets/{set}")).await;
+    let (status, deleted) = app.delete(&token, &format!("/v1/model-sets/{set}")).await;
     assert_eq!(status, 200, "{deleted}");
     assert_eq!(deleted["dependents"]["learning_runs"], json!([]));
     let (status, run) = app
@@ -238,11 +241,13 @@ async fn programs_runs_and_model_sets_follow_the_same_rule() {
         run["model_set_id"].is_null(),
         "the run still names its deleted set: {run}"
     );
-    let (status, _) = delete(&app, &token, &format!("/v1/learning-runs/{run_id}")).await;
+    let (status, _) = app
+        .delete(&token, &format!("/v1/learning-runs/{run_id}"))
+        .await;
     assert_eq!(status, 200);
     // The dataset has nothing referring to it any more.
     let path = format!("/v1/datasets/{}", dataset["id"].as_str().unwrap());
-    assert_eq!(delete(&app, &token, &path).await.0, 200);
+    assert_eq!(app.delete(&token, &path).await.0, 200);
 }
 
 /// An experiment refers to the datasets and runs it made: the demonstrations it stored for its
@@ -273,12 +278,12 @@ async fn an_experiment_keeps_what_it_made_until_it_is_deleted() {
     assert_eq!(done["state"], "succeeded", "{done}");
     let (_, datasets) = app.get(&token, "/v1/datasets").await;
     let made = datasets["datasets"][0]["id"].as_str().unwrap().to_string();
-    let (status, refused) = delete(&app, &token, &format!("/v1/datasets/{made}")).await;
+    let (status, refused) = app.delete(&token, &format!("/v1/datasets/{made}")).await;
     assert_eq!(status, 409, "{refused}");
     assert_eq!(ids(&refused, "experiments"), [id.as_str()], "{refused}");
     let runs = ids(&refused, "learning_runs");
     assert_eq!(runs.len(), 1, "{refused}");
-    let (status, deleted) = delete(&app, &token, &format!("/v1/experiments/{id}")).await;
+    let (status, deleted) = app.delete(&token, &format!("/v1/experiments/{id}")).await;
     assert_eq!(status, 200, "{deleted}");
     assert_eq!(
         app.get(&token, &format!("/v1/experiments/{id}")).await.0,
@@ -288,8 +293,9 @@ async fn an_experiment_keeps_what_it_made_until_it_is_deleted() {
         .get(&token, &format!("/v1/learning-runs/{}", runs[0]))
         .await;
     assert_eq!(status, 200, "the run the experiment made stays");
-    let (status, deleted) =
-        delete(&app, &token, &format!("/v1/datasets/{made}?cascade=true")).await;
+    let (status, deleted) = app
+        .delete(&token, &format!("/v1/datasets/{made}?cascade=true"))
+        .await;
     assert_eq!(status, 200, "{deleted}");
     assert_eq!(ids(&deleted, "learning_runs"), runs);
     assert_eq!(ids(&deleted, "experiments"), Vec::<String>::new());
@@ -323,7 +329,7 @@ async fn a_domain_with_stored_work_is_deleted_only_with_it() {
         .await;
     assert_eq!(status, 201, "{dataset}");
     let ds = dataset["id"].as_str().unwrap().to_string();
-    let (status, refused) = delete(&app, &token, "/v1/domains/blob").await;
+    let (status, refused) = app.delete(&token, "/v1/domains/blob").await;
     assert_eq!(
         (status.as_u16(), refused["code"].as_str()),
         (409, Some("referenced")),
@@ -335,7 +341,7 @@ async fn a_domain_with_stored_work_is_deleted_only_with_it() {
         200,
         "a refused delete kept the domain"
     );
-    let (status, deleted) = delete(&app, &token, "/v1/domains/blob?cascade=true").await;
+    let (status, deleted) = app.delete(&token, "/v1/domains/blob?cascade=true").await;
     assert_eq!(status, 200, "{deleted}");
     assert_eq!(ids(&deleted, "datasets"), [ds.as_str()]);
     assert_eq!(app.get(&token, "/v1/domains/blob").await.0, 404);

@@ -13,10 +13,16 @@ pub struct CoverageArgs {
     #[command(flatten)]
     pub target: ProgramArgs,
     /// The dataset (JSON lines of episodes); the domain's demos.jsonl by default.
-    #[arg(long = "data")]
+    #[arg(long = "dataset", value_name = "FILE")]
     pub dataset: Option<PathBuf>,
     /// The data folder (caches).
-    #[arg(long = "data-dir", env = "POMDP_CODER_DATA", default_value = "./data")]
+    #[arg(
+        long = "data",
+        alias = "data-dir",
+        env = "POMDP_CODER_DATA",
+        default_value = "./data",
+        value_parser = super::data_folder
+    )]
     pub data_dir: PathBuf,
     #[arg(long, default_value_t = 0)]
     pub seed: u64,

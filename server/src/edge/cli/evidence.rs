@@ -33,10 +33,16 @@ pub struct EvidenceArgs {
     pub reward: Option<PathBuf>,
     /// The episodes (JSON lines of steps `{action, observation, reward, done}`; a step's `state`
     /// and `next_state`, if there, are not read); the domain's demos.jsonl by default.
-    #[arg(long = "data")]
+    #[arg(long = "dataset", value_name = "FILE")]
     pub dataset: Option<PathBuf>,
     /// The data folder (caches).
-    #[arg(long = "data-dir", env = "POMDP_CODER_DATA", default_value = "./data")]
+    #[arg(
+        long = "data",
+        alias = "data-dir",
+        env = "POMDP_CODER_DATA",
+        default_value = "./data",
+        value_parser = super::data_folder
+    )]
     pub data_dir: PathBuf,
     /// The most states a belief keeps; past it the figures are lower bounds.
     #[arg(long, default_value_t = EvidenceSettings::default().beam)]

@@ -18,10 +18,16 @@ pub struct FitArgs {
     pub target: ProgramArgs,
     /// The dataset (JSON lines of episodes with their states); the domain's demos.jsonl by
     /// default.
-    #[arg(long = "data")]
+    #[arg(long = "dataset", value_name = "FILE")]
     pub dataset: Option<PathBuf>,
     /// The data folder (caches).
-    #[arg(long = "data-dir", env = "POMDP_CODER_DATA", default_value = "./data")]
+    #[arg(
+        long = "data",
+        alias = "data-dir",
+        env = "POMDP_CODER_DATA",
+        default_value = "./data",
+        value_parser = super::data_folder
+    )]
     pub data_dir: PathBuf,
     /// Where to write the fitted source (default: printed after the report).
     #[arg(long)]

@@ -32,7 +32,7 @@ pub struct LearnArgs {
     #[command(flatten)]
     domain: DomainArg,
     /// The dataset (JSON lines of episodes); the domain's demos.jsonl by default.
-    #[arg(long = "data")]
+    #[arg(long = "dataset", value_name = "FILE")]
     dataset: Option<PathBuf>,
     /// A kind to learn (repeatable), or `all`; the domain's kinds by default.
     #[arg(long = "kind", alias = "kinds", value_delimiter = ',')]
@@ -84,7 +84,13 @@ pub struct LearnArgs {
     #[arg(long)]
     json: bool,
     /// The data folder (SQLite store and caches).
-    #[arg(long = "data-dir", env = "POMDP_CODER_DATA", default_value = "./data")]
+    #[arg(
+        long = "data",
+        alias = "data-dir",
+        env = "POMDP_CODER_DATA",
+        default_value = "./data",
+        value_parser = super::data_folder
+    )]
     data_dir: PathBuf,
 }
 

@@ -1,12 +1,12 @@
-//! The command line: `serve`, `worker`, `admin`, `coverage`, `fit`, `sample`, `evidence`, `demos`, `play`, `episode`,
-//! `domains`, `openapi`, `render`, `learn`, `tree`, `experiment`, `prepare`, and the benchmarks
-//! under `bench`. This file holds the parser (each command's arguments are a clap `Args` struct in
-//! the command's own file, used as parsed) and what the commands share; each command's body is in
-//! its own file.
+//! The command line: `serve`, `worker`, `admin`, `coverage`, `fit`, `sample`, `evidence`,
+//! `demos`, `play`, `episode`, `domains`, `openapi`, `render`, `learn`, `tree`, `experiment`,
+//! `prepare` (the benchmarks are the `pomdp-coder-bench` binary of the `bench/` crate). This
+//! file holds the parser (each command's arguments are a clap `Args` struct in the command's
+//! own file, used as parsed) and what the commands share; each command's body is in its own
+//! file.
 //!
-//! Every command shares the data folder (`--data DIR`, `POMDP_CODER_DATA`, default `./data`;
-//! on `coverage` and `fit`, where `--data` names the dataset file, the folder is `--data-dir`). `--json`
-//! prints one JSON object on stdout. Usage errors (an unknown domain or kind, a missing file, an
+//! Every command shares the data folder (`--data DIR`, `POMDP_CODER_DATA`, default `./data`);
+//! a dataset file is always `--dataset FILE`. `--json` prints one JSON object on stdout. Usage errors (an unknown domain or kind, a missing file, an
 //! empty or malformed dataset) print one sentence on stderr and exit with status 1; a candidate
 //! that fails to build or run is a result, printed with its outcome, and exits 0.
 //!
@@ -14,7 +14,6 @@
 //! built-in domain or one the local user registered, `--domain-dir PATH` attaches a folder.
 
 mod admin;
-pub mod bench;
 mod coverage;
 mod demos;
 mod domains;
@@ -69,9 +68,10 @@ pub struct DataDir {
         alias = "data-dir",
         env = "POMDP_CODER_DATA",
         default_value = "./data",
+        value_parser = data_folder,
         global = true
     )]
-    data: PathBuf,
+    pub data: PathBuf,
     /// A PostgreSQL database to keep everything in instead of the data folder's SQLite file
     /// (`postgres://user:password@host:port/name`); the caches stay in the data folder.
     #[arg(long = "database", env = "POMDP_CODER_DATABASE_URL", global = true)]
@@ -80,7 +80,7 @@ pub struct DataDir {
 
 impl DataDir {
     /// The configuration of this data folder and database.
-    fn config(&self) -> Config {
+    pub fn config(&self) -> Config {
         let mut config = Config::new(self.data.clone());
         if let Some(url) = &self.database {
             config.database_url = Some(url.clone());
@@ -105,13 +105,13 @@ pub struct DomainArg {
 
 impl DomainArg {
     /// Whether a domain was named at all.
-    fn given(&self) -> bool {
+    pub fn given(&self) -> bool {
         self.domain.is_some() || self.domain_dir.is_some()
     }
 
     /// The domain, through `registry` (a folder is attached to it, so that later lookups by
     /// name, e.g. a learning run's, find it too).
-    fn resolve(
+    pub fn resolve(
         &self,
         registry: &Registry,
         config: &Config,
@@ -203,14 +203,20 @@ enum Command {
     Experiment(experiment::ExperimentArgs),
     /// Build the guest SDK and the built-in domain libraries now (the first compile does it too).
     Prepare(prepare::PrepareArgs),
-    /// Benchmarks that print measured figures.
-    Bench {
-        #[command(subcommand)]
-        which: bench::BenchCommand,
-    },
 }
 
-fn parse_kind(text: &str) -> Result<ModelKind, String> {
+/// The data folder a `--data` names: a file there is a dataset given to the wrong flag.
+pub fn data_folder(text: &str) -> Result<PathBuf, String> {
+    let path = PathBuf::from(text);
+    if path.is_file() {
+        return Err(format!(
+            "`{text}` is a file: `--data` names the data folder; a dataset file is `--dataset FILE`"
+        ));
+    }
+    Ok(path)
+}
+
+pub fn parse_kind(text: &str) -> Result<ModelKind, String> {
     ModelKind::parse(text).ok_or_else(|| {
         format!("unknown model kind `{text}` (one of initial, transition, observation, reward)")
     })
@@ -228,7 +234,7 @@ pub fn main() -> ExitCode {
     }
 }
 
-fn runtime() -> anyhow::Result<tokio::runtime::Runtime> {
+pub fn runtime() -> anyhow::Result<tokio::runtime::Runtime> {
     Ok(tokio::runtime::Builder::new_multi_thread()
         .enable_all()
         .build()?)
@@ -256,7 +262,6 @@ fn run(command: Command) -> anyhow::Result<()> {
         Command::Tree(args) => tree::run(args),
         Command::Experiment(args) => experiment::experiment(args),
         Command::Prepare(args) => prepare::run(args),
-        Command::Bench { which } => bench::run(which),
     }
 }
 
@@ -323,7 +328,7 @@ fn setup(data_dir: PathBuf, domain: &DomainArg) -> anyhow::Result<Setup> {
     })
 }
 
-fn read_file(path: &PathBuf, what: &str) -> anyhow::Result<String> {
+pub fn read_file(path: &PathBuf, what: &str) -> anyhow::Result<String> {
     std::fs::read_to_string(path)
         .map_err(|e| anyhow!("cannot read the {what} {}: {e}", path.display()))
 }
@@ -344,7 +349,7 @@ fn read_program(
     Ok((source, changes))
 }
 
-fn print_json(value: &serde_json::Value) {
+pub fn print_json(value: &serde_json::Value) {
     println!(
         "{}",
         serde_json::to_string_pretty(value).expect("JSON prints")
@@ -352,7 +357,7 @@ fn print_json(value: &serde_json::Value) {
 }
 
 /// The planner `--planner` names.
-fn planner_kind(name: &str) -> anyhow::Result<crate::logic::plan::PlannerKind> {
+pub fn planner_kind(name: &str) -> anyhow::Result<crate::logic::plan::PlannerKind> {
     crate::logic::plan::PlannerKind::parse(name).ok_or_else(|| {
         anyhow!("unknown planner `{name}`: `belief-search` (or `astar`), `pomcp` or `lookahead`")
     })

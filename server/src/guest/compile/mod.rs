@@ -218,21 +218,28 @@ impl Compiler {
         self.in_slot(move || job.run()).await?
     }
 
-    /// Runs `f` (a rustc or cargo run, a module's compile by Cranelift) on a blocking thread
-    /// in one of the compile slots, taken in the current task's user's fair turn. The slot
-    /// moves into the blocking work and is given back when `f` returns, after the process it
-    /// ran has exited: a caller that goes away does not free it early.
+    /// Runs `f` (a rustc or cargo run, a module's compile by Cranelift) on a thread of its own
+    /// at the compiles' low priority (nice 10, as rustc's processes), in one of the compile
+    /// slots, taken in the current task's user's fair turn. The slot moves into that thread and
+    /// is given back when `f` returns, after the process it ran has exited: a caller that goes
+    /// away does not free it early.
     pub async fn in_slot<T: Send + 'static>(
         &self,
         f: impl FnOnce() -> T + Send + 'static,
     ) -> Result<T, CompileError> {
         let slot = self.permits.acquire().await;
-        blocking(move || {
-            let out = f();
-            drop(slot);
-            Ok(out)
-        })
-        .await
+        let (done, out) = tokio::sync::oneshot::channel();
+        let span = tracing::Span::current();
+        std::thread::Builder::new()
+            .name("compile".into())
+            .spawn(move || {
+                rustc::lower_this_thread();
+                let _ = done.send(span.in_scope(f));
+                drop(slot);
+            })
+            .map_err(|e| CompileError::Setup(format!("could not start a compile thread: {e}")))?;
+        out.await
+            .map_err(|_| CompileError::Setup("the compile thread failed".into()))
     }
 }
 

@@ -15,6 +15,16 @@ use wait_timeout::ChildExt;
 /// core from them whenever it needs one).
 const COMPILE_NICENESS: libc::c_int = 10;
 
+/// Moves the calling thread to the compiles' priority, for the host's own share of a compile
+/// (Cranelift turning a guest into machine code). On Linux `setpriority` with `PRIO_PROCESS`
+/// and 0 names the calling thread only; the thread is the compile's own and is not reused.
+pub fn lower_this_thread() {
+    // SAFETY: setpriority has no memory effects; a failure leaves the priority as it was.
+    unsafe {
+        libc::setpriority(libc::PRIO_PROCESS, 0, COMPILE_NICENESS);
+    }
+}
+
 /// Resource limits of one child process.
 #[derive(Clone, Copy, Debug)]
 pub struct ProcessLimits {

@@ -95,6 +95,9 @@ pub struct HostState {
     /// The draw site a replayed call named for its next choice point (a fitting build's
     /// `site`), taken by that point.
     pub site: Option<u32>,
+    /// When the call in progress passes its wall-clock limit (moved on by the time the call
+    /// spent waiting for a worker, which is not the program's).
+    pub call_deadline: std::time::Instant,
 }
 
 /// The host RNG's words, in the order the guest's pool takes them (also how a native model
@@ -120,6 +123,7 @@ impl HostState {
             panic_message: None,
             fresh_words: false,
             site: None,
+            call_deadline: std::time::Instant::now(),
         }
     }
 

@@ -1,16 +1,23 @@
 //! One instance of a program in its own store: calls through the ABI, with every limit applied.
 //!
-//! Each call gets fresh fuel and a fresh epoch deadline; output pointers and lengths are checked
-//! against the guest's memory and [`abi::MAX_IO_BYTES`]. After any failure the instance is
-//! dropped and the next call starts from a fresh one, so a trap mid-call cannot leave state that
-//! a later call sees.
+//! Each call gets fresh fuel and a fresh wall-clock deadline; output pointers and lengths are
+//! checked against the guest's memory and [`abi::MAX_IO_BYTES`]. After any failure the instance
+//! is dropped and the next call starts from a fresh one, so a trap mid-call cannot leave state
+//! that a later call sees.
+//!
+//! Inside a call, every epoch tick runs [`on_epoch`]: past the call's deadline the call is
+//! interrupted; otherwise it passes the sandbox pool's [`checkpoint`](crate::guest::pool::
+//! checkpoint), so one long call gives its worker to a waiting user after its slice and stops
+//! when its request's budget runs out or its client goes away, instead of only between calls.
 
 use guest_sdk::abi;
 use rand::SeedableRng;
-use wasmtime::{Memory, Store, Trap, TypedFunc};
+use std::time::Instant;
+
+use wasmtime::{Memory, Store, Trap, TypedFunc, UpdateDeadline};
 
 use super::draws::{HostAbort, HostState, Replay};
-use super::{Program, RunFailure, EPOCH_TICK};
+use super::{Program, RunFailure};
 use crate::logic::coverage::{Replayed, Runner};
 
 struct Live {
@@ -25,11 +32,18 @@ struct Live {
 }
 
 impl Live {
-    fn run(&mut self, op: u32, input: &[u8], fuel: u64, ticks: u64) -> Result<Vec<u8>, CallError> {
+    fn run(
+        &mut self,
+        op: u32,
+        input: &[u8],
+        fuel: u64,
+        timeout: std::time::Duration,
+    ) -> Result<Vec<u8>, CallError> {
         let store = &mut self.store;
         store.set_fuel(fuel).ok();
-        store.set_epoch_deadline(ticks);
+        store.set_epoch_deadline(1);
         let state = store.data_mut();
+        state.call_deadline = Instant::now() + timeout;
         if state.panic_message.is_some() {
             state.panic_message = None;
         }
@@ -86,7 +100,7 @@ pub struct GuestInstance {
     program: Program,
     seed: u64,
     fuel: u64,
-    deadline_ticks: u64,
+    call_timeout: std::time::Duration,
     live: Option<Live>,
     /// Instances made so far (the seed of each is derived from the job's seed and this count).
     generation: u64,
@@ -101,12 +115,12 @@ enum CallError {
 impl GuestInstance {
     pub(super) fn new(program: Program, seed: u64) -> Result<GuestInstance, RunFailure> {
         let limits = &program.shared.limits;
-        let (fuel, deadline_ticks) = (limits.fuel_per_call, deadline_ticks(&limits.call_timeout));
+        let (fuel, call_timeout) = (limits.fuel_per_call, limits.call_timeout);
         let mut instance = GuestInstance {
             program,
             seed,
             fuel,
-            deadline_ticks,
+            call_timeout,
             live: None,
             generation: 0,
         };
@@ -141,7 +155,9 @@ impl GuestInstance {
             );
             store.limiter(|s| &mut s.cap);
             store.set_fuel(shared.limits.fuel_per_call).ok();
-            store.set_epoch_deadline(deadline_ticks(&shared.limits.call_timeout));
+            store.data_mut().call_deadline = Instant::now() + shared.limits.call_timeout;
+            store.set_epoch_deadline(1);
+            store.epoch_deadline_callback(on_epoch);
             let instance = match self.program.pre.instantiate(&mut store) {
                 Ok(instance) => instance,
                 Err(e) => {
@@ -220,12 +236,12 @@ impl GuestInstance {
                 abi::MAX_IO_BYTES
             ))));
         }
-        let (fuel, ticks) = (self.fuel, self.deadline_ticks);
+        let (fuel, timeout) = (self.fuel, self.call_timeout);
         let live = match self.live {
             Some(ref mut live) => live,
             None => self.live().map_err(CallError::Failure)?,
         };
-        let result = live.run(op, input, fuel, ticks);
+        let result = live.run(op, input, fuel, timeout);
         if result.is_err() {
             // The instance may be in any state after a failure: start the next call afresh.
             self.live = None;
@@ -279,12 +295,31 @@ fn bad_output(message: &str) -> RunFailure {
     RunFailure::BadOutput(message.to_string())
 }
 
-fn deadline_ticks(timeout: &std::time::Duration) -> u64 {
-    (timeout.as_millis() / EPOCH_TICK.as_millis()).max(1) as u64 + 1
+/// A call's sandbox work was interrupted at an epoch tick inside it (see [`on_epoch`]).
+#[derive(Debug, thiserror::Error)]
+#[error("{0}")]
+struct Preempted(crate::guest::pool::Interrupted);
+
+/// Runs at every epoch tick inside a guest call: interrupts the call past its deadline, and
+/// otherwise passes the pool's checkpoint (which may give the worker to another user for a
+/// while: that wait moves the deadline on, since it is not the program's time).
+fn on_epoch(
+    mut store: wasmtime::StoreContextMut<'_, HostState>,
+) -> wasmtime::Result<UpdateDeadline> {
+    if Instant::now() >= store.data().call_deadline {
+        return Ok(UpdateDeadline::Interrupt);
+    }
+    let before = Instant::now();
+    crate::guest::pool::checkpoint().map_err(|why| wasmtime::Error::new(Preempted(why)))?;
+    store.data_mut().call_deadline += before.elapsed();
+    Ok(UpdateDeadline::Continue(1))
 }
 
 /// Turns a wasmtime error from a guest call into what happened.
 fn classify(store: &mut Store<HostState>, error: wasmtime::Error) -> CallError {
+    if let Some(Preempted(why)) = error.downcast_ref::<Preempted>() {
+        return CallError::Failure(RunFailure::Interrupted(why.to_string()));
+    }
     if let Some(abort) = error.downcast_ref::<HostAbort>() {
         return CallError::Abort(match abort {
             HostAbort::ContinuousDraw => HostAbort::ContinuousDraw,

@@ -23,8 +23,9 @@ use crate::guest::setup::SandboxLimits;
 pub use draws::{HostState, HostWords};
 pub use instance::{ConditionRunner, GuestInstance};
 
-/// How often the epoch advances (the granularity of call deadlines).
-const EPOCH_TICK: Duration = Duration::from_millis(10);
+/// How often the epoch advances: the granularity of call deadlines and of the pool's
+/// checkpoints inside a long call (a tick costs a call to `instance::on_epoch`, tens of ns).
+const EPOCH_TICK: Duration = Duration::from_millis(1);
 
 /// Why a guest call did not produce an output: recorded on the candidate as its outcome.
 #[derive(Clone, Debug, PartialEq, Eq, Serialize, thiserror::Error)]
@@ -115,6 +116,9 @@ impl Sandbox {
             .consume_fuel(true)
             .epoch_interruption(true)
             .max_wasm_stack(limits.guest_stack_bytes)
+            // A module compiles on its compile slot's one thread, at the compiles' priority,
+            // not on a pool of threads at the sandbox work's.
+            .parallel_compilation(false)
             .cranelift_opt_level(wasmtime::OptLevel::Speed);
         let engine = Engine::new(&config).map_err(|e| anyhow::anyhow!("{e}"))?;
         let linker = draws::linker(&engine).map_err(|e| anyhow::anyhow!("{e}"))?;

@@ -1,4 +1,4 @@
-//! `pomdp-coder bench workers`: one LLM-free experiment grid played by one process on SQLite,
+//! `pomdp-coder-bench workers`: one LLM-free experiment grid played by one process on SQLite,
 //! by one process on PostgreSQL, and by 1, 2, 3… worker processes on PostgreSQL (one job each),
 //! each PostgreSQL run in a fresh database of its own on the server named, every run on the same
 //! data folder (so after the untimed warm-up every run finds the compiled guests cached). It prints each run's wall
@@ -12,7 +12,7 @@ use std::time::Instant;
 use anyhow::{anyhow, ensure};
 use serde_json::json;
 
-use crate::store::Store;
+use pomdp_coder::store::Store;
 
 /// What the bench runs.
 pub struct Grid {
@@ -38,7 +38,7 @@ pub fn bench_workers(
 ) -> anyhow::Result<()> {
     std::fs::create_dir_all(data)?;
     let data = std::path::absolute(data)?;
-    let exe = std::env::current_exe()?;
+    let exe = crate::product_binary()?;
     let rt = tokio::runtime::Runtime::new()?;
     let database = |label: &str| -> anyhow::Result<String> {
         let name = format!("bench_{label}_{}", uuid::Uuid::new_v4().simple());

@@ -1,4 +1,4 @@
-//! `pomdp-coder bench learning`: one refinement step without the LLM's latency (render the
+//! `pomdp-coder-bench learning`: one refinement step without the LLM's latency (render the
 //! prompt, read the reply, validate, compile cold, score, store), timed step by step.
 
 use std::path::PathBuf;
@@ -7,14 +7,14 @@ use std::time::{Duration, Instant};
 use anyhow::{anyhow, Context};
 use guest_sdk::ModelKind;
 
-use crate::domain::dataset;
-use crate::edge::cli::{print_json, read_file, DomainArg};
-use crate::edge::config::Config;
-use crate::guest::builder::ProgramBuilder;
-use crate::store::users::LOCAL_USER;
-use crate::store::Store;
+use pomdp_coder::domain::dataset;
+use pomdp_coder::edge::cli::{print_json, read_file, DomainArg};
+use pomdp_coder::edge::config::Config;
+use pomdp_coder::guest::builder::ProgramBuilder;
+use pomdp_coder::store::users::LOCAL_USER;
+use pomdp_coder::store::Store;
 
-/// `pomdp-coder bench learning`: the steps of one refinement of a domain's model (Tiger's
+/// `pomdp-coder-bench learning`: the steps of one refinement of a domain's model (Tiger's
 /// observation model by default), the LLM's answer given (render the prompt, parse the reply,
 /// validate and compile cold, score on the demos, store the exchange and the node), `steps`
 /// times with distinct candidates. The parent and the candidates are the domain's oracle (the
@@ -26,12 +26,12 @@ pub fn bench_learning(
     steps: usize,
     json: bool,
 ) -> anyhow::Result<()> {
-    use crate::app::learn::prompts::Prompts;
-    use crate::app::learn::score::{self, KindData};
-    use crate::store::learning::{ExchangeRow, NewRun, NodeRow};
+    use pomdp_coder::app::learn::prompts::Prompts;
+    use pomdp_coder::app::learn::score::{self, KindData};
+    use pomdp_coder::store::learning::{ExchangeRow, NewRun, NodeRow};
 
     let config = Config::new(data_dir);
-    let rt = crate::edge::cli::runtime()?;
+    let rt = pomdp_coder::edge::cli::runtime()?;
     let registry = config.registry();
     let domain = match domain.given() {
         true => domain.resolve(&registry, &config, &rt)?,
@@ -71,7 +71,7 @@ pub fn bench_learning(
             dataset::encode(&mut c, &episodes, &[])?
         };
         let data = KindData::new(kind, dataset::samples(kind, &wire), episodes.clone());
-        let effort = crate::guest::outcomes::Effort {
+        let effort = pomdp_coder::guest::outcomes::Effort {
             paths: config.limits.enumeration_paths,
             samples: domain.samples_for(kind) as u32,
             seed: 0,
@@ -84,19 +84,19 @@ pub fn bench_learning(
             .duration_since(std::time::UNIX_EPOCH)
             .map(|d| d.as_nanos())
             .unwrap_or(0);
-        let api = crate::guest::source::reply::Api::of(&domain.api.source);
+        let api = pomdp_coder::guest::source::reply::Api::of(&domain.api.source);
         let mut totals = Vec::new();
         let mut stages: [Vec<Duration>; 5] = Default::default();
         for i in 0..steps {
             let start = Instant::now();
-            let prompts = Prompts::new(&domain, crate::logic::tree::Target::Kind(kind));
+            let prompts = Prompts::new(&domain, pomdp_coder::logic::tree::Target::Kind(kind));
             let messages = prompts.refine(&parent, &parent_scored.counterexamples);
             let t_render = start.elapsed();
             let reply = format!(
                 "The model, as the data shows it.\n\n```rust\n// candidate {nonce}-{i}\n{oracle}```\n"
             );
             let t0 = Instant::now();
-            let proposal = crate::guest::source::reply::read(&reply, kind, &api)
+            let proposal = pomdp_coder::guest::source::reply::read(&reply, kind, &api)
                 .proposal
                 .map_err(|e| anyhow!("{e}"))?;
             let t_parse = t0.elapsed();

@@ -1,4 +1,4 @@
-//! `pomdp-coder bench learning --delays 1,5`: learning wall time against a slow LLM, with K
+//! `pomdp-coder-bench learning --delays 1,5`: learning wall time against a slow LLM, with K
 //! candidates of each kind in flight, against the ideal (requests × delay ÷ requests in flight).
 //!
 //! The LLM is a fake chat-completions endpoint on loopback, started here: it waits the delay
@@ -23,16 +23,16 @@ use axum::Json;
 use guest_sdk::ModelKind;
 use parking_lot::Mutex;
 
-use crate::app::learn::score::{self, KindData};
-use crate::app::learn::{Learner, ProposerSpec, RunRequest};
-use crate::domain::dataset;
-use crate::edge::cli::{print_json, read_file, DomainArg};
-use crate::edge::config::Config;
-use crate::guest::builder::ProgramBuilder;
-use crate::llm::{ChatClient, LlmConfig};
-use crate::store::jobs::RunState;
-use crate::store::users::LOCAL_USER;
-use crate::store::Store;
+use pomdp_coder::app::learn::score::{self, KindData};
+use pomdp_coder::app::learn::{Learner, ProposerSpec, RunRequest};
+use pomdp_coder::domain::dataset;
+use pomdp_coder::edge::cli::{print_json, read_file, DomainArg};
+use pomdp_coder::edge::config::Config;
+use pomdp_coder::guest::builder::ProgramBuilder;
+use pomdp_coder::llm::{ChatClient, LlmConfig};
+use pomdp_coder::store::jobs::RunState;
+use pomdp_coder::store::users::LOCAL_USER;
+use pomdp_coder::store::Store;
 
 /// Mutants kept per kind (the replies a fake chooses among).
 const MUTANTS_PER_KIND: usize = 4;
@@ -61,7 +61,7 @@ pub fn bench_llm_speed(
     json: bool,
 ) -> anyhow::Result<()> {
     let config = Config::new(data_dir);
-    let rt = crate::edge::cli::runtime()?;
+    let rt = pomdp_coder::edge::cli::runtime()?;
     let registry = Arc::new(config.registry());
     let domain = match domain.given() {
         true => domain.resolve(&registry, &config, &rt)?,
@@ -81,13 +81,13 @@ pub fn bench_llm_speed(
         let mut replies = HashMap::new();
         for &kind in &domain.spec.kinds {
             let data = KindData::new(kind, dataset::samples(kind, &wire), episodes.clone());
-            let effort = crate::guest::outcomes::Effort {
+            let effort = pomdp_coder::guest::outcomes::Effort {
                 paths: config.limits.enumeration_paths,
                 samples: domain.samples_for(kind) as u32,
                 seed: 0,
             };
             let mut kept = Vec::new();
-            let mutants = super::evidence::literal_mutants(&oracle).into_iter().map(|m| m.1);
+            let mutants = crate::evidence::literal_mutants(&oracle).into_iter().map(|m| m.1);
             for mutant in std::iter::once(oracle.clone()).chain(mutants) {
                 let built = programs.build(&domain.api, &mutant, &[kind]).await?;
                 let Ok(program) = built.program else { continue };

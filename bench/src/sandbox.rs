@@ -1,4 +1,4 @@
-//! `pomdp-coder bench sandbox`: model calls through the sandbox against the same source compiled
+//! `pomdp-coder-bench sandbox`: model calls through the sandbox against the same source compiled
 //! natively (measured in the same run), compile and cached-load times, coverage time, and resident
 //! memory across many compiled candidates and module loads.
 
@@ -9,15 +9,15 @@ use guest_sdk::{abi, ModelKind, Rng};
 use rand::SeedableRng;
 use serde_json::json;
 
-use super::native::{self, NativeDraws};
-use crate::app::evaluate;
-use crate::domain::dataset;
-use crate::domain::Domain;
-use crate::edge::config::Config;
-use crate::guest::builder::ProgramBuilder;
-use crate::guest::outcomes::Effort;
+use crate::native::{self, NativeDraws};
+use pomdp_coder::app::evaluate;
+use pomdp_coder::domain::dataset;
+use pomdp_coder::domain::Domain;
+use pomdp_coder::edge::config::Config;
+use pomdp_coder::guest::builder::ProgramBuilder;
+use pomdp_coder::guest::outcomes::Effort;
 
-use super::{median, ms, rss_mib, NativeDispatch};
+use crate::{median, ms, rss_mib, NativeDispatch};
 
 /// Time per model call through the sandbox and natively, on one condition: the fastest round of
 /// each (load from other processes only ever adds time), and the median round beside it.
@@ -78,7 +78,7 @@ const ROUND_NANOS: f64 = 300_000.0;
 /// calls (measured in a first round of each, which warms both up). Every output is an owned
 /// buffer on both sides.
 fn call_times(
-    program: &crate::guest::sandbox::Program,
+    program: &pomdp_coder::guest::sandbox::Program,
     native: NativeDispatch,
     op: u32,
     condition: &[u8],
@@ -124,7 +124,7 @@ fn call_times(
 
 /// Times the coverage of `program` (exporting all kinds) on encoded demonstrations, per kind.
 fn time_coverage(
-    program: &crate::guest::sandbox::Program,
+    program: &pomdp_coder::guest::sandbox::Program,
     domain: &Domain,
     wire: &[Vec<dataset::WireStep>],
     paths: usize,
@@ -159,7 +159,7 @@ pub fn sandbox(
     loads: usize,
     json_out: bool,
 ) -> anyhow::Result<()> {
-    let rt = crate::edge::cli::runtime()?;
+    let rt = pomdp_coder::edge::cli::runtime()?;
     let domain = config.registry().builtin("tiger")?;
     let programs = ProgramBuilder::new(&config.guest())?;
     let oracle = std::fs::read_to_string(domain.oracle_path())?;

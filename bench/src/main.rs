@@ -1,13 +1,18 @@
-//! `pomdp-coder bench ...`: benchmarks that print measured figures, each as a ratio against a
-//! reference measured in the same run where there is one: `sandbox` (guest calls against the same
-//! source compiled natively, compiles, loads, memory), `planning` (planner calls and belief
-//! updates, beside the native oracle), `learning` (one refinement step without the LLM's
-//! latency), `evidence` (the evidence against the coverage pipeline: speed, agreement), `fitting`
-//! (planning before and after fitting a mis-specified model, fitting time), `replies` (LLM round trips per usable candidate), `service` (a server process under
-//! concurrent clients), `store` (the two backends), `workers` (an experiment grid by worker
-//! processes). `native` holds the built-in oracles compiled into the server for those
-//! references; it names the domains it compiles (Tiger, MiniGrid Lava), as a benchmark's
-//! reference must.
+//! `pomdp-coder-bench ...`: the benchmarks, a binary of their own on the server's library (the
+//! product binary, `pomdp-coder`, carries none of them). Each prints measured figures, as a
+//! ratio against a reference measured in the same run where there is one: `sandbox` (guest
+//! calls against the same source compiled natively, compiles, loads, memory), `planning`
+//! (planner calls and belief updates, beside the native oracle), `learning` (one refinement
+//! step without the LLM's latency), `evidence` (the evidence against the coverage pipeline:
+//! speed, agreement), `fitting` (planning before and after fitting a mis-specified model,
+//! fitting time), `replies` (LLM round trips per usable candidate), `service` (a server process
+//! under concurrent clients), `store` (the two backends), `tenants` (one user against another on
+//! a shared server), `workers` (an experiment grid by worker processes). `native` holds the
+//! built-in oracles compiled natively for those references; it names the domains it compiles
+//! (Tiger, MiniGrid Lava), as a benchmark's reference must.
+//!
+//! The benchmarks that run a server or workers start the product binary: `pomdp-coder` beside
+//! this one (`cargo build --release --workspace` builds both), or `POMDP_CODER_BIN`.
 
 mod evidence;
 mod fitting;
@@ -24,11 +29,48 @@ mod workers;
 use std::path::PathBuf;
 use std::time::Duration;
 
-use clap::{Args, Subcommand};
+use std::process::ExitCode;
+
+use clap::{Args, Parser, Subcommand};
 use guest_sdk::ModelKind;
 
-use super::{parse_kind, planner_kind, DataDir, DomainArg};
-use crate::edge::config::Config;
+use pomdp_coder::edge::cli::{parse_kind, planner_kind, DataDir, DomainArg};
+use pomdp_coder::edge::config::Config;
+
+/// POMDP Coder's benchmarks: each prints measured figures (`--json` for a machine).
+#[derive(Parser)]
+#[command(name = "pomdp-coder-bench", version)]
+struct Cli {
+    #[command(subcommand)]
+    which: BenchCommand,
+}
+
+fn main() -> ExitCode {
+    match run(Cli::parse().which) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {e:#}");
+            ExitCode::FAILURE
+        }
+    }
+}
+
+/// The product binary the server and worker benchmarks start: `POMDP_CODER_BIN`, or
+/// `pomdp-coder` beside this binary.
+pub(crate) fn product_binary() -> anyhow::Result<PathBuf> {
+    if let Some(path) = std::env::var_os("POMDP_CODER_BIN") {
+        return Ok(PathBuf::from(path));
+    }
+    let here = std::env::current_exe()?;
+    let beside = here.with_file_name("pomdp-coder");
+    anyhow::ensure!(
+        beside.is_file(),
+        "this benchmark starts the server, `pomdp-coder`, which is not beside {} (build it with \
+         `cargo build --release --workspace`, or name it in POMDP_CODER_BIN)",
+        here.display()
+    );
+    Ok(beside)
+}
 
 #[derive(Subcommand)]
 pub enum BenchCommand {
@@ -269,7 +311,7 @@ pub struct SandboxArgs {
 }
 
 /// Runs the benchmark named.
-pub fn run(which: BenchCommand) -> anyhow::Result<()> {
+fn run(which: BenchCommand) -> anyhow::Result<()> {
     match which {
         BenchCommand::Learning(a) if !a.delays.is_empty() => {
             let plan = llm_speed::Plan {
@@ -345,7 +387,7 @@ pub fn run(which: BenchCommand) -> anyhow::Result<()> {
 }
 
 /// Resident memory of this process, in MiB.
-pub(super) fn rss_mib() -> f64 {
+pub(crate) fn rss_mib() -> f64 {
     let statm = std::fs::read_to_string("/proc/self/statm").unwrap_or_default();
     let pages: f64 = statm
         .split_whitespace()
@@ -355,17 +397,17 @@ pub(super) fn rss_mib() -> f64 {
     pages * 4096.0 / (1024.0 * 1024.0)
 }
 
-pub(super) fn ms(d: Duration) -> f64 {
+pub(crate) fn ms(d: Duration) -> f64 {
     d.as_secs_f64() * 1000.0
 }
 
-pub(super) fn median(mut xs: Vec<f64>) -> f64 {
+pub(crate) fn median(mut xs: Vec<f64>) -> f64 {
     xs.sort_by(f64::total_cmp);
     xs[xs.len() / 2]
 }
 
 /// Median, 90th percentile and mean of `xs` (ms).
-pub(super) fn spread(xs: &[f64]) -> (f64, f64, f64) {
+pub(crate) fn spread(xs: &[f64]) -> (f64, f64, f64) {
     let mut sorted = xs.to_vec();
     sorted.sort_by(f64::total_cmp);
     let at = |q: f64| sorted[((sorted.len() - 1) as f64 * q).round() as usize];
@@ -373,4 +415,4 @@ pub(super) fn spread(xs: &[f64]) -> (f64, f64, f64) {
     (at(0.5), at(0.9), mean)
 }
 
-pub(super) type NativeDispatch = fn(u32, &[u8], &mut guest_sdk::Rng) -> guest_sdk::glue::RunResult;
+pub(crate) type NativeDispatch = fn(u32, &[u8], &mut guest_sdk::Rng) -> guest_sdk::glue::RunResult;

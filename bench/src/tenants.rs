@@ -1,4 +1,4 @@
-//! `pomdp-coder bench tenants`: one user cannot take the server down for the others. A victim
+//! `pomdp-coder-bench tenants`: one user cannot take the server down for the others. A victim
 //! user plays Tiger sessions (a plan and a step per turn) against a server process of this
 //! binary, first alone, then while an attacker, at once: keeps distribution requests of a
 //! program that spins through its fuel at the sample limit in flight, registers domains with
@@ -19,7 +19,7 @@ use serde::Serialize;
 use serde_json::{json, Value};
 use tokio::io::AsyncWriteExt;
 
-use super::service::{create_user, percentile, start_server_with, Server};
+use crate::service::{create_user, percentile, start_server_with, Server};
 
 /// A Tiger observation program that spins on every call (about as long as its fuel allows) and
 /// makes a continuous draw, so its distributions are sampled call after call.

@@ -1,4 +1,4 @@
-//! `pomdp-coder bench evidence`: the evidence against the coverage pipeline, per domain, on the
+//! `pomdp-coder-bench evidence`: the evidence against the coverage pipeline, per domain, on the
 //! same episodes. Three figures a domain:
 //! - speed: scoring the oracle's four kinds by coverage (the tree's per-kind scoring, states
 //!   known) and by evidence (the joint tree's scoring, the same episodes without their states),
@@ -18,19 +18,19 @@ use anyhow::anyhow;
 use guest_sdk::ModelKind;
 use serde::Serialize;
 
-use super::{median, ms};
-use crate::app::learn::score::{self, KindData, SeenData};
-use crate::domain::dataset::{self, Episode};
-use crate::domain::demos::{self, Policy, Recording};
-use crate::domain::observed::{self, ObservedStep};
-use crate::domain::Domain;
-use crate::edge::cli::print_json;
-use crate::edge::config::Config;
-use crate::guest::builder::ProgramBuilder;
-use crate::guest::outcomes::Effort;
-use crate::guest::sandbox::Program;
-use crate::logic::evidence::EvidenceSettings;
-use crate::logic::tree::Score;
+use crate::{median, ms};
+use pomdp_coder::app::learn::score::{self, KindData, SeenData};
+use pomdp_coder::domain::dataset::{self, Episode};
+use pomdp_coder::domain::demos::{self, Policy, Recording};
+use pomdp_coder::domain::observed::{self, ObservedStep};
+use pomdp_coder::domain::Domain;
+use pomdp_coder::edge::cli::print_json;
+use pomdp_coder::edge::config::Config;
+use pomdp_coder::guest::builder::ProgramBuilder;
+use pomdp_coder::guest::outcomes::Effort;
+use pomdp_coder::guest::sandbox::Program;
+use pomdp_coder::logic::evidence::EvidenceSettings;
+use pomdp_coder::logic::tree::Score;
 
 /// Steps each random episode is cut to, and how many are recorded.
 const RANDOM_STEPS: usize = 40;
@@ -78,7 +78,7 @@ pub fn bench_evidence(
     runs: usize,
     json: bool,
 ) -> anyhow::Result<()> {
-    let rt = crate::edge::cli::runtime()?;
+    let rt = pomdp_coder::edge::cli::runtime()?;
     let registry = config.registry();
     let programs = Arc::new(ProgramBuilder::new(&config.guest())?);
     let names = if domains.is_empty() {
@@ -319,7 +319,7 @@ impl Data {
 
 /// Mutants of `source`, one numeric literal outside comments changed each (an integer plus
 /// one, a float halved, 0.0 made 0.5), labelled by the line and the change.
-pub(super) fn literal_mutants(source: &str) -> Vec<(String, String)> {
+pub(crate) fn literal_mutants(source: &str) -> Vec<(String, String)> {
     let bytes = source.as_bytes();
     let mut out = Vec::new();
     let mut i = 0;

@@ -1,4 +1,4 @@
-//! `pomdp-coder bench planning`: planner calls and belief updates, each beside the same work on
+//! `pomdp-coder-bench planning`: planner calls and belief updates, each beside the same work on
 //! the oracle compiled natively into the server, measured in the same run.
 
 use std::cell::RefCell;
@@ -11,20 +11,20 @@ use guest_sdk::{abi, ModelKind, Rng};
 use rand::SeedableRng;
 use serde_json::json;
 
-use super::native::{self, NativeDraws};
-use crate::app::episode::{self, EpisodeMeans, SeededModel};
-use crate::domain::dataset;
-use crate::domain::world::World;
-use crate::domain::Domain;
-use crate::edge::config::Config;
-use crate::guest::builder::ProgramBuilder;
-use crate::guest::model::{self, Enumerated, ProgramCalls, SandboxModel};
-use crate::guest::sandbox::RunFailure;
-use crate::logic::coverage::{ChoicePoint, Distribution, Replayed, Runner};
-use crate::logic::plan::{self, Belief, FilterSettings, Model, PlannerKind, SharedAnswers};
-use crate::logic::settings::{EpisodeSettings, Overrides, PlannerSettings};
+use crate::native::{self, NativeDraws};
+use pomdp_coder::app::episode::{self, EpisodeMeans, SeededModel};
+use pomdp_coder::domain::dataset;
+use pomdp_coder::domain::world::World;
+use pomdp_coder::domain::Domain;
+use pomdp_coder::edge::config::Config;
+use pomdp_coder::guest::builder::ProgramBuilder;
+use pomdp_coder::guest::model::{self, Enumerated, ProgramCalls, SandboxModel};
+use pomdp_coder::guest::sandbox::RunFailure;
+use pomdp_coder::logic::coverage::{ChoicePoint, Distribution, Replayed, Runner};
+use pomdp_coder::logic::plan::{self, Belief, FilterSettings, Model, PlannerKind, SharedAnswers};
+use pomdp_coder::logic::settings::{EpisodeSettings, Overrides, PlannerSettings};
 
-use super::{ms, spread, NativeDispatch};
+use crate::{ms, spread, NativeDispatch};
 
 /// A natively compiled oracle behind [`Model`], with the same exact-distribution caching as
 /// [`SandboxModel`] (enumeration by replaying choices natively), as the planning benchmark's
@@ -152,7 +152,7 @@ impl ProgramCalls for NativeModel {
             rng: &mut self.rng,
         };
         Ok(
-            match crate::logic::coverage::distribution::enumerate(
+            match pomdp_coder::logic::coverage::distribution::enumerate(
                 &mut runner,
                 model::OBSERVATION_PATHS,
             )? {
@@ -205,8 +205,8 @@ fn planner_settings(domain: &Domain, kind: Option<PlannerKind>) -> anyhow::Resul
 fn planner_calls<M: SeededModel>(
     domain: &Domain,
     kind: Option<PlannerKind>,
-    world: &crate::guest::sandbox::Program,
-    codec: &mut crate::guest::sandbox::GuestInstance,
+    world: &pomdp_coder::guest::sandbox::Program,
+    codec: &mut pomdp_coder::guest::sandbox::GuestInstance,
     episodes: usize,
     mut model_for: impl FnMut(u64) -> anyhow::Result<M>,
 ) -> anyhow::Result<(Vec<f64>, EpisodeMeans)> {
@@ -250,13 +250,13 @@ fn time_updates(
 
 pub fn planning(
     config: Config,
-    domain: &crate::edge::cli::DomainArg,
+    domain: &pomdp_coder::edge::cli::DomainArg,
     kind: Option<PlannerKind>,
     episodes: usize,
     json_out: bool,
 ) -> anyhow::Result<()> {
     let episodes = episodes.max(1);
-    let rt = crate::edge::cli::runtime()?;
+    let rt = pomdp_coder::edge::cli::runtime()?;
     let programs = ProgramBuilder::new(&config.guest())?;
     let registry = config.registry();
     let say = |line: String| {
@@ -265,7 +265,7 @@ pub fn planning(
         }
     };
     let oracle =
-        |domain: &Domain| -> anyhow::Result<std::sync::Arc<crate::guest::sandbox::Program>> {
+        |domain: &Domain| -> anyhow::Result<std::sync::Arc<pomdp_coder::guest::sandbox::Program>> {
             let source = std::fs::read_to_string(domain.oracle_path())?;
             rt.block_on(programs.build(&domain.api, &source, &ModelKind::ALL))?
                 .program

@@ -1,4 +1,4 @@
-//! `pomdp-coder bench service`: the REST service under load, measured from outside. The server
+//! `pomdp-coder-bench service`: the REST service under load, measured from outside. The server
 //! runs as its own process (this binary's `serve`, on a free loopback port), so its resident
 //! memory is its own; clients step Tiger sessions with the oracle model set over HTTP, then, on a
 //! fresh server with the default limits, play MiniGrid Lava episodes as a lab's script would;
@@ -32,7 +32,7 @@ pub struct LoadReport {
     pub sessions: usize,
 }
 
-pub(super) fn percentile(sorted: &[f64], q: f64) -> f64 {
+pub(crate) fn percentile(sorted: &[f64], q: f64) -> f64 {
     if sorted.is_empty() {
         return f64::NAN;
     }
@@ -433,7 +433,7 @@ fn compiles(
     heavy: usize,
 ) -> anyhow::Result<CompileReport> {
     let oracle = std::fs::read_to_string(
-        crate::edge::config::Config::new(data)
+        pomdp_coder::edge::config::Config::new(data)
             .project_dir
             .join("domains/tiger/oracle.rs"),
     )?;
@@ -611,8 +611,8 @@ pub fn compare_stores(
 }
 
 /// The server with `args` beyond its address and data folder (the defaults otherwise).
-pub(super) fn start_server_with(data: &Path, args: &[&str]) -> anyhow::Result<Server> {
-    let exe = std::env::current_exe()?;
+pub(crate) fn start_server_with(data: &Path, args: &[&str]) -> anyhow::Result<Server> {
+    let exe = crate::product_binary()?;
     let mut child = Command::new(exe)
         .args(["serve", "--addr", "127.0.0.1:0"])
         .args(args)
@@ -753,13 +753,13 @@ pub fn run(
 const HEAVY_COMPILES: usize = 40;
 
 /// A new user `prefix-PID` in the data folder, by the `admin create-user` command; its token.
-pub(super) fn create_user(data: &Path, prefix: &str) -> anyhow::Result<String> {
+pub(crate) fn create_user(data: &Path, prefix: &str) -> anyhow::Result<String> {
     create_user_with(data, prefix, &[])
 }
 
 /// [`create_user`] with more arguments (a `--database`).
 fn create_user_with(data: &Path, prefix: &str, args: &[&str]) -> anyhow::Result<String> {
-    let out = Command::new(std::env::current_exe()?)
+    let out = Command::new(crate::product_binary()?)
         .args(["admin", "create-user"])
         .arg(format!("{prefix}-{}", std::process::id()))
         .arg("--data")

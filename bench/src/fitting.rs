@@ -1,4 +1,4 @@
-//! `pomdp-coder bench fitting`: what fitting a model's probabilities buys a planner, and what it
+//! `pomdp-coder-bench fitting`: what fitting a model's probabilities buys a planner, and what it
 //! costs. Two figures, measured in one run:
 //! - planning: Tiger and RockSample, each with an observation model whose numbers are wrong
 //!   (Tiger's listening right 60 % of the time for the truth's 85 %; RockSample's sensor right
@@ -19,18 +19,18 @@ use anyhow::anyhow;
 use guest_sdk::ModelKind;
 use serde::Serialize;
 
-use super::{median, ms};
-use crate::app::episode;
-use crate::app::fit::{self, FitInput, Fitted};
-use crate::domain::dataset::{self, Episode};
-use crate::domain::demos::{self, Recording};
-use crate::domain::Domain;
-use crate::edge::cli::print_json;
-use crate::edge::config::Config;
-use crate::guest::builder::ProgramBuilder;
-use crate::logic::fit::FitSettings;
-use crate::logic::seeds;
-use crate::logic::settings::Overrides;
+use crate::{median, ms};
+use pomdp_coder::app::episode;
+use pomdp_coder::app::fit::{self, FitInput, Fitted};
+use pomdp_coder::domain::dataset::{self, Episode};
+use pomdp_coder::domain::demos::{self, Recording};
+use pomdp_coder::domain::Domain;
+use pomdp_coder::edge::cli::print_json;
+use pomdp_coder::edge::config::Config;
+use pomdp_coder::guest::builder::ProgramBuilder;
+use pomdp_coder::logic::fit::FitSettings;
+use pomdp_coder::logic::seeds;
+use pomdp_coder::logic::settings::Overrides;
 
 /// Tiger's observation model with listening right 60 % of the time.
 const TIGER_OBSERVATION: &str = r#"fn observation_func(next_state: &State, action: Action, rng: &mut Rng) -> Observation {
@@ -169,7 +169,7 @@ pub fn bench_fitting(
     runs: usize,
     json: bool,
 ) -> anyhow::Result<()> {
-    let rt = crate::edge::cli::runtime()?;
+    let rt = pomdp_coder::edge::cli::runtime()?;
     let registry = config.registry();
     let programs = Arc::new(ProgramBuilder::new(&config.guest())?);
     let paths = config.limits.enumeration_paths;
@@ -274,7 +274,8 @@ fn plan(
     let kinds: Vec<(ModelKind, String)> = observation
         .map(|s| vec![(ModelKind::Observation, s.to_string())])
         .unwrap_or_default();
-    let source = crate::app::evidence::model_set_source(oracle, &kinds).map_err(|e| anyhow!(e))?;
+    let source =
+        pomdp_coder::app::evidence::model_set_source(oracle, &kinds).map_err(|e| anyhow!(e))?;
     let built = rt.block_on(programs.build(&domain.api, &source, &ModelKind::ALL))?;
     let models = built.program.map_err(|f| {
         anyhow!(
@@ -283,7 +284,7 @@ fn plan(
             f.diagnostics()
         )
     })?;
-    let world = rt.block_on(crate::domain::oracle::program(programs, domain))?;
+    let world = rt.block_on(pomdp_coder::domain::oracle::program(programs, domain))?;
     let settings = domain
         .episode_settings(&Overrides::default())
         .map_err(|e| anyhow!("{}", e.message))?;
@@ -303,7 +304,7 @@ fn plan(
 fn fit_times(
     rt: &tokio::runtime::Runtime,
     programs: &ProgramBuilder,
-    registry: &crate::domain::registry::Registry,
+    registry: &pomdp_coder::domain::registry::Registry,
     paths: usize,
     runs: usize,
     json: bool,

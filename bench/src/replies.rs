@@ -1,4 +1,4 @@
-//! `pomdp-coder bench replies`: what reading replies the way a person would saves.
+//! `pomdp-coder-bench replies`: what reading replies the way a person would saves.
 //!
 //! - Round trips: every reply of the corpus (`tests/replies/`, see `llm::corpus`) is the first
 //!   answer of a learning run (budget 0, the domain's demos, the real loop: reading,
@@ -21,17 +21,17 @@ use anyhow::{anyhow, Context};
 use guest_sdk::{Export, ModelKind};
 use serde::Serialize;
 
-use crate::app::learn::{Learner, ProposerSpec, RunSettings};
-use crate::domain::dataset;
-use crate::domain::registry::Registry;
-use crate::edge::cli::print_json;
-use crate::edge::config::Config;
-use crate::guest::builder::ProgramBuilder;
-use crate::guest::source::corpus::{self, CorpusReply, Expect};
-use crate::guest::source::reply::{self, Reader};
-use crate::store::learning::NewRun;
-use crate::store::users::LOCAL_USER;
-use crate::store::Store;
+use pomdp_coder::app::learn::{Learner, ProposerSpec, RunSettings};
+use pomdp_coder::domain::dataset;
+use pomdp_coder::domain::registry::Registry;
+use pomdp_coder::edge::cli::print_json;
+use pomdp_coder::edge::config::Config;
+use pomdp_coder::guest::builder::ProgramBuilder;
+use pomdp_coder::guest::source::corpus::{self, CorpusReply, Expect};
+use pomdp_coder::guest::source::reply::{self, Reader};
+use pomdp_coder::store::learning::NewRun;
+use pomdp_coder::store::users::LOCAL_USER;
+use pomdp_coder::store::Store;
 
 /// One reply's round trips under one reading.
 #[derive(Clone, Debug, Serialize)]
@@ -67,7 +67,7 @@ pub fn run(
 ) -> anyhow::Result<()> {
     let dir = corpus_dir.unwrap_or_else(|| config.project_dir.join("tests/replies"));
     let replies = corpus::load(&dir)?;
-    let rt = crate::edge::cli::runtime()?;
+    let rt = pomdp_coder::edge::cli::runtime()?;
     rt.block_on(async {
         let programs = Arc::new(ProgramBuilder::new(&config.guest())?);
         let work = tempfile::Builder::new()
@@ -198,7 +198,7 @@ async fn trips(
     let oracle = std::fs::read_to_string(domain.oracle_path())?;
     let kind = reply.kind.name();
     let mut script = format!("=== {kind}\n{}", reply.text);
-    for _ in 0..crate::app::learn::MAX_REASKS + crate::app::learn::MAX_FIXES {
+    for _ in 0..pomdp_coder::app::learn::MAX_REASKS + pomdp_coder::app::learn::MAX_FIXES {
         script.push_str(&format!(
             "=== {kind}\nThe ground truth.\n\n```rust\n{oracle}```\n"
         ));
@@ -209,7 +209,7 @@ async fn trips(
         .await?;
     let settings = RunSettings {
         budget: 0,
-        smoothing: crate::logic::tree::DEFAULT_SMOOTHING,
+        smoothing: pomdp_coder::logic::tree::DEFAULT_SMOOTHING,
         seed: 0,
         proposer: ProposerSpec::Scripted(script),
         refines: true,
@@ -230,13 +230,13 @@ async fn trips(
             domain: domain.name(),
             kinds: &[kind.to_string()],
             proposer: "scripted",
-            proposer_label: crate::llm::SCRIPTED_LABEL,
+            proposer_label: pomdp_coder::llm::SCRIPTED_LABEL,
             settings: &serde_json::to_string(&settings)?,
             max_active: None,
         })
         .await?;
     let summary = learner.drive(&run.id).await?;
-    if summary.state != crate::app::learn::RunState::Succeeded {
+    if summary.state != pomdp_coder::app::learn::RunState::Succeeded {
         return Err(anyhow!(
             "the run {:?}: {}",
             summary.state,
@@ -245,7 +245,7 @@ async fn trips(
     }
     let nodes = store.nodes(&run.id, Some(kind)).await?;
     let node = nodes.first().ok_or_else(|| anyhow!("no node"))?;
-    let k = &summary.kinds[&crate::logic::tree::Target::Kind(reply.kind)];
+    let k = &summary.kinds[&pomdp_coder::logic::tree::Target::Kind(reply.kind)];
     Ok(Trips {
         round_trips: k.llm_calls,
         usable: node.outcome == "ok",
@@ -492,11 +492,11 @@ async fn rustc_times(
             .source;
         let variants = [
             (
-                crate::guest::compile::crate_root(free, &[Export::Model(kind)]),
+                pomdp_coder::guest::compile::crate_root(free, &[Export::Model(kind)]),
                 Some(lib.rlib.clone()),
             ),
             (
-                crate::guest::compile::crate_root(&rewritten, &[Export::Model(kind)]),
+                pomdp_coder::guest::compile::crate_root(&rewritten, &[Export::Model(kind)]),
                 Some(lib.rlib.clone()),
             ),
             (
@@ -509,7 +509,8 @@ async fn rustc_times(
             for (which, (root, domain_rlib)) in variants.iter().enumerate() {
                 let work = tempfile::tempdir_in(config.cache_dir())?;
                 std::fs::write(
-                    work.path().join(crate::guest::compile::CANDIDATE_FILE),
+                    work.path()
+                        .join(pomdp_coder::guest::compile::CANDIDATE_FILE),
                     root,
                 )?;
                 let externs: Vec<(&str, &std::path::Path)> = match domain_rlib {
@@ -518,8 +519,12 @@ async fn rustc_times(
                 };
                 let mut command = std::process::Command::new(&rustc);
                 command
-                    .args(crate::guest::compile::rustc_args(&sdk, &externs))
-                    .args(["-o", "program.wasm", crate::guest::compile::CANDIDATE_FILE])
+                    .args(pomdp_coder::guest::compile::rustc_args(&sdk, &externs))
+                    .args([
+                        "-o",
+                        "program.wasm",
+                        pomdp_coder::guest::compile::CANDIDATE_FILE,
+                    ])
                     .current_dir(work.path());
                 let start = Instant::now();
                 let out = tokio::task::spawn_blocking(move || command.output()).await??;

@@ -1,7 +1,18 @@
 //! Native builds of built-in domain programs, so the sandbox benchmark can run the very same
-//! source outside wasm and report the ratio.
+//! source outside wasm and report the ratio. A benchmark's reference must be the very source
+//! the sandbox runs, so this module includes the domain folders' files (Tiger, MiniGrid Lava):
+//! the one place outside a domain's folder that names it, in the benchmarks' crate, never in
+//! the product.
 
-#[path = "../../../../../domains/tiger/api.rs"]
+/// A domain folder's program file (no `//!` of its own), by its path under `domains/`.
+macro_rules! domain_file {
+    ($path:literal) => {
+        include!(concat!(env!("CARGO_MANIFEST_DIR"), "/../domains/", $path));
+    };
+}
+
+/// Tiger's API as the domain folder writes it (a module file of its own: it opens with `//!`).
+#[path = "../../domains/tiger/api.rs"]
 mod tiger_api;
 
 /// Tiger's API and oracle, compiled into the server.
@@ -16,14 +27,15 @@ pub mod tiger {
         #![allow(dead_code)]
         use super::*;
         use guest_sdk::Rng;
-        include!("../../../../../domains/tiger/oracle.rs");
+        domain_file!("tiger/oracle.rs");
         guest_sdk::export_program!(super::__Domain;
             initial => initial_func, transition => transition_func,
             observation => observation_func, reward => reward_func);
     }
 }
 
-#[path = "../../../../../domains/minigrid-lava/api.rs"]
+/// MiniGrid Lava's API as the domain folder writes it.
+#[path = "../../domains/minigrid-lava/api.rs"]
 #[allow(dead_code)]
 mod minigrid_lava_api;
 
@@ -39,7 +51,7 @@ pub mod minigrid_lava {
     pub mod oracle {
         use super::*;
         use guest_sdk::Rng;
-        include!("../../../../../domains/minigrid-lava/oracle.rs");
+        domain_file!("minigrid-lava/oracle.rs");
         guest_sdk::export_program!(super::__Domain;
             initial => initial_func, transition => transition_func,
             observation => observation_func, reward => reward_func);
