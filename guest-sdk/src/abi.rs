@@ -247,3 +247,110 @@ pub mod guest {
         })
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn pack_and_unpack_round_trip_at_the_limits_of_each_field() {
+        let lens = [0, 1, MAX_IO_BYTES, 0xFF_FFFF];
+        let ptrs = [0, 1, 0x8000_0000, u32::MAX];
+        for status in [
+            STATUS_OK,
+            STATUS_BAD_INPUT,
+            STATUS_UNSUPPORTED,
+            STATUS_TOO_LARGE,
+            0xFF,
+        ] {
+            for ptr in ptrs {
+                for len in lens {
+                    assert_eq!(unpack(pack(ptr, status, len)), (ptr, status, len));
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn an_oversized_status_or_length_is_masked_without_spilling_into_its_neighbours() {
+        // A length of 2^24 has no room: it wraps to 0 and leaves the status alone.
+        assert_eq!(unpack(pack(7, STATUS_OK, 1 << 24)), (7, STATUS_OK, 0));
+        assert_eq!(
+            unpack(pack(7, STATUS_BAD_INPUT, (1 << 24) | 5)),
+            (7, STATUS_BAD_INPUT, 5)
+        );
+        // A status above 255 keeps its low byte and leaves the pointer alone.
+        assert_eq!(
+            unpack(pack(7, 0x100 | STATUS_TOO_LARGE, 9)),
+            (7, STATUS_TOO_LARGE, 9)
+        );
+        assert_eq!(pack(u32::MAX, u32::MAX, u32::MAX), u64::MAX);
+    }
+
+    #[test]
+    fn every_input_or_output_length_fits_the_packed_length_field() {
+        // `pc_run` caps its output at MAX_IO_BYTES and packs that length in 24 bits.
+        const { assert!(MAX_IO_BYTES <= 0xFF_FFFF) };
+        let (_, _, len) = unpack(pack(0, STATUS_TOO_LARGE, MAX_IO_BYTES));
+        assert_eq!(len, MAX_IO_BYTES);
+    }
+
+    #[test]
+    fn operation_codes_do_not_collide() {
+        let mut ops: Vec<u32> = crate::ModelKind::ALL.iter().map(|k| k.op()).collect();
+        ops.push(OP_EXPERT);
+        ops.push(OP_EMPTY_STATE);
+        for ty in [TYPE_STATE, TYPE_ACTION, TYPE_OBSERVATION, TYPE_REWARD] {
+            ops.push(OP_JSON_TO_WIRE + ty);
+            ops.push(OP_WIRE_TO_JSON + ty);
+        }
+        let mut unique = ops.clone();
+        unique.sort_unstable();
+        unique.dedup();
+        assert_eq!(unique.len(), ops.len(), "{ops:?}");
+        // The kinds are operations 0..=3, below every other operation.
+        assert!(crate::ModelKind::ALL.iter().all(|k| k.op() < OP_EXPERT));
+    }
+
+    #[test]
+    fn statuses_are_distinct_and_fit_one_byte() {
+        let statuses = [
+            STATUS_OK,
+            STATUS_BAD_INPUT,
+            STATUS_UNSUPPORTED,
+            STATUS_TOO_LARGE,
+        ];
+        for (i, a) in statuses.iter().enumerate() {
+            assert!(*a <= 0xFF);
+            assert!(statuses[i + 1..].iter().all(|b| a != b));
+        }
+        let modes = [DRAWS_REPLAYED, DRAWS_SAMPLED, DRAWS_SAMPLED_FRESH];
+        assert!(modes[0] != modes[1] && modes[1] != modes[2] && modes[0] != modes[2]);
+    }
+
+    /// The guest's import declarations are only compiled for wasm; their names are checked here
+    /// against [`IMPORTS`], the list the host validates a module's imports by.
+    #[test]
+    fn the_guest_declares_exactly_the_imports_the_host_allows() {
+        let source = include_str!("abi.rs");
+        let module = format!("#[link(wasm_import_module = \"{IMPORT_MODULE}\")]");
+        assert!(
+            source.contains(&module),
+            "the guest imports from another module"
+        );
+        let declared: Vec<&str> = source
+            .lines()
+            .filter_map(|line| line.trim().strip_prefix("#[link_name = \""))
+            .filter_map(|rest| rest.strip_suffix("\"]"))
+            .collect();
+        let allowed: Vec<&str> = IMPORTS.iter().map(|(name, _, _)| *name).collect();
+        assert_eq!(declared, allowed);
+        for (name, params, results) in IMPORTS {
+            let types = params.iter().chain(results);
+            assert!(
+                types.into_iter().all(|t| ["i32", "i64", "f64"].contains(t)),
+                "{name}"
+            );
+        }
+    }
+}

@@ -323,3 +323,245 @@ macro_rules! __run_kind {
         $crate::glue::run_expert::<$d>($f, $input, $rng, $out)
     };
 }
+
+#[cfg(test)]
+mod tests {
+    use crate::abi::*;
+    use crate::wire::{decode, encode};
+    use crate::{ChoiceSource, Rng};
+
+    /// A domain as a domain library's generated root defines one.
+    mod domain {
+        use serde::{Deserialize, Serialize};
+
+        #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+        pub struct State {
+            pub position: i32,
+            pub visited: Vec<i32>,
+        }
+
+        #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+        pub enum Action {
+            Left,
+            Right,
+        }
+
+        #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+        pub struct Observation {
+            pub at_wall: bool,
+        }
+
+        pub fn empty_state() -> State {
+            State {
+                position: 0,
+                visited: vec![],
+            }
+        }
+
+        crate::domain_codecs!();
+    }
+
+    /// A program that defines every export but the observation model.
+    mod program {
+        use super::domain::{Action, State};
+        use crate::Rng;
+
+        fn initial(empty: &State, rng: &mut Rng) -> State {
+            State {
+                position: empty.position + rng.uniform_int(1, 3) as i32,
+                visited: vec![empty.position],
+            }
+        }
+
+        fn transition(state: &State, action: Action, rng: &mut Rng) -> State {
+            let step = if rng.bernoulli(0.9) { 1 } else { 0 };
+            let mut visited = state.visited.clone();
+            visited.push(state.position);
+            State {
+                position: match action {
+                    Action::Left => state.position - step,
+                    Action::Right => state.position + step,
+                },
+                visited,
+            }
+        }
+
+        fn reward(state: &State, _action: Action, next: &State, _rng: &mut Rng) -> (f64, bool) {
+            ((next.position - state.position) as f64, next.position >= 5)
+        }
+
+        fn expert(state: &State, step: usize, _rng: &mut Rng) -> Action {
+            if state.position < 5 && step < 10 {
+                Action::Right
+            } else {
+                Action::Left
+            }
+        }
+
+        crate::export_program!(
+            super::domain::__Domain;
+            initial => initial,
+            transition => transition,
+            reward => reward,
+            expert => expert,
+        );
+    }
+
+    use domain::{Action, Observation, State};
+
+    /// Answers the last alternative of every choice point.
+    struct Highest;
+
+    impl ChoiceSource for Highest {
+        fn choose(&mut self, weights: &[f64]) -> usize {
+            weights.len() - 1
+        }
+        fn choose_uniform(&mut self, n: u32) -> u32 {
+            n - 1
+        }
+        fn uniform01(&mut self) -> f64 {
+            0.5
+        }
+    }
+
+    fn run(op: u32, input: &[u8]) -> super::RunResult {
+        program::__dispatch(op, input, &mut Rng::native(Box::new(Highest)))
+    }
+
+    fn state(position: i32) -> State {
+        State {
+            position,
+            visited: vec![0, 1],
+        }
+    }
+
+    fn concat(parts: &[Vec<u8>]) -> Vec<u8> {
+        parts.concat()
+    }
+
+    #[test]
+    fn each_model_kind_decodes_its_condition_and_encodes_its_outcome() {
+        let initial = run(crate::ModelKind::Initial.op(), &[]).unwrap();
+        let expected = State {
+            position: 3,
+            visited: vec![0],
+        };
+        assert_eq!(decode::<State>(&initial), Ok(expected));
+
+        let condition = concat(&[encode(&state(2)), encode(&Action::Left)]);
+        let next = run(crate::ModelKind::Transition.op(), &condition).unwrap();
+        let expected = State {
+            position: 1,
+            visited: vec![0, 1, 2],
+        };
+        assert_eq!(decode::<State>(&next), Ok(expected));
+
+        let condition = concat(&[encode(&state(4)), encode(&Action::Right), encode(&state(5))]);
+        let reward = run(crate::ModelKind::Reward.op(), &condition).unwrap();
+        assert_eq!(decode::<(f64, bool)>(&reward), Ok((1.0, true)));
+
+        for (step, expected) in [(0usize, Action::Right), (10, Action::Left)] {
+            let condition = concat(&[encode(&state(0)), encode(&step)]);
+            let action = run(OP_EXPERT, &condition).unwrap();
+            assert_eq!(decode::<Action>(&action), Ok(expected));
+        }
+    }
+
+    #[test]
+    fn a_condition_with_trailing_bytes_or_cut_short_is_bad_input() {
+        let trailing = Err((
+            STATUS_BAD_INPUT,
+            "2 trailing bytes after the condition".to_string(),
+        ));
+        assert_eq!(run(crate::ModelKind::Initial.op(), &[0, 0]), trailing);
+        let condition = concat(&[encode(&state(2)), encode(&Action::Left), vec![0, 0]]);
+        assert_eq!(run(crate::ModelKind::Transition.op(), &condition), trailing);
+
+        let mut condition = concat(&[encode(&state(4)), encode(&Action::Right), encode(&state(5))]);
+        condition.pop();
+        let (status, message) = run(crate::ModelKind::Reward.op(), &condition).unwrap_err();
+        assert_eq!(status, STATUS_BAD_INPUT);
+        assert!(!message.is_empty());
+        // An action that is not one of the domain's.
+        let condition = concat(&[encode(&state(2)), vec![7]]);
+        let (status, _) = run(crate::ModelKind::Transition.op(), &condition).unwrap_err();
+        assert_eq!(status, STATUS_BAD_INPUT);
+    }
+
+    #[test]
+    fn an_operation_the_program_does_not_define_is_unsupported() {
+        let condition = concat(&[encode(&state(2)), encode(&Action::Left)]);
+        for op in [
+            crate::ModelKind::Observation.op(),
+            9,
+            OP_JSON_TO_WIRE + 4,
+            1000,
+        ] {
+            let expected = format!("operation {op} is not defined by this program");
+            assert_eq!(run(op, &condition), Err((STATUS_UNSUPPORTED, expected)));
+        }
+    }
+
+    #[test]
+    fn every_program_answers_the_empty_state_and_the_conversions() {
+        assert_eq!(run(OP_EMPTY_STATE, &[]), Ok(encode(&domain::empty_state())));
+        let observation = Observation { at_wall: true };
+        let values = [
+            (
+                TYPE_STATE,
+                serde_json::to_vec(&state(3)).unwrap(),
+                encode(&state(3)),
+            ),
+            (TYPE_ACTION, br#""Right""#.to_vec(), encode(&Action::Right)),
+            (
+                TYPE_OBSERVATION,
+                br#"{"at_wall":true}"#.to_vec(),
+                encode(&observation),
+            ),
+            (
+                TYPE_REWARD,
+                b"[-1.5,false]".to_vec(),
+                encode(&(-1.5f64, false)),
+            ),
+        ];
+        for (ty, json, wire) in values {
+            assert_eq!(
+                run(OP_JSON_TO_WIRE + ty, &json),
+                Ok(wire.clone()),
+                "type {ty}"
+            );
+            assert_eq!(run(OP_WIRE_TO_JSON + ty, &wire), Ok(json), "type {ty}");
+        }
+        let (status, message) = run(OP_JSON_TO_WIRE + TYPE_ACTION, br#""Up""#).unwrap_err();
+        assert_eq!(status, STATUS_BAD_INPUT);
+        assert!(message.contains("Up"), "{message}");
+        let (status, _) = run(OP_WIRE_TO_JSON + TYPE_STATE, &[]).unwrap_err();
+        assert_eq!(status, STATUS_BAD_INPUT);
+    }
+
+    #[test]
+    fn dispatch_into_appends_an_output_and_replaces_everything_with_a_failure() {
+        let mut rng = Rng::native(Box::new(Highest));
+        let mut out = vec![0xEE];
+        program::__dispatch_into(OP_EMPTY_STATE, &[], &mut rng, &mut out).unwrap();
+        program::__dispatch_into(
+            OP_JSON_TO_WIRE + TYPE_ACTION,
+            b"\"Left\"",
+            &mut rng,
+            &mut out,
+        )
+        .unwrap();
+        assert_eq!(
+            out,
+            concat(&[
+                vec![0xEE],
+                encode(&domain::empty_state()),
+                encode(&Action::Left)
+            ])
+        );
+        let status =
+            program::__dispatch_into(crate::ModelKind::Observation.op(), &[], &mut rng, &mut out);
+        assert_eq!(status, Err(STATUS_UNSUPPORTED));
+        assert_eq!(out, b"operation 2 is not defined by this program");
+    }
+}

@@ -157,3 +157,71 @@ impl std::fmt::Display for ModelKind {
         f.write_str(self.name())
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn all_lists_the_kinds_in_the_order_of_their_operation_codes() {
+        for (i, kind) in ModelKind::ALL.into_iter().enumerate() {
+            assert_eq!(kind.op(), i as u32);
+            assert_eq!(kind.index(), i);
+            assert_eq!(Export::from(kind).op(), kind.op());
+        }
+        assert_eq!(Export::Expert.op(), crate::abi::OP_EXPERT);
+    }
+
+    #[test]
+    fn names_parse_back_and_match_the_serde_and_display_forms() {
+        for kind in ModelKind::ALL {
+            assert_eq!(ModelKind::parse(kind.name()), Some(kind));
+            assert_eq!(kind.to_string(), kind.name());
+            let json = serde_json::to_string(&kind).unwrap();
+            assert_eq!(json, format!("\"{}\"", kind.name()));
+            assert_eq!(serde_json::from_str::<ModelKind>(&json).unwrap(), kind);
+            assert_eq!(Export::Model(kind).name(), kind.name());
+        }
+        assert_eq!(ModelKind::parse("Initial"), None);
+        assert_eq!(ModelKind::parse("expert"), None);
+        assert_eq!(ModelKind::parse(""), None);
+    }
+
+    /// The parameters of a signature such as `fn f(a: &State, rng: &mut Rng) -> State`.
+    fn parameters(signature: &str) -> Vec<&str> {
+        let open = signature.find('(').unwrap();
+        let close = signature.find(')').unwrap();
+        signature[open + 1..close].split(", ").collect()
+    }
+
+    #[test]
+    fn each_signature_names_its_function_and_takes_arity_arguments_the_rng_last() {
+        let exports = ModelKind::ALL.map(Export::Model);
+        for export in exports.into_iter().chain([Export::Expert]) {
+            let signature = export.signature();
+            let prefix = format!("fn {}(", export.function_name());
+            assert!(signature.starts_with(&prefix), "{signature}");
+            let parameters = parameters(signature);
+            assert_eq!(parameters.len(), export.arity(), "{signature}");
+            assert_eq!(parameters.last(), Some(&"rng: &mut Rng"), "{signature}");
+        }
+        assert!(ModelKind::Reward.signature().ends_with("-> (f64, bool)"));
+        assert!(Export::Expert.signature().ends_with("-> Action"));
+    }
+
+    #[test]
+    fn every_export_has_its_own_name_function_and_operation() {
+        let exports: Vec<Export> = ModelKind::ALL
+            .into_iter()
+            .map(Export::Model)
+            .chain([Export::Expert])
+            .collect();
+        for (i, a) in exports.iter().enumerate() {
+            for b in &exports[i + 1..] {
+                assert_ne!(a.name(), b.name());
+                assert_ne!(a.function_name(), b.function_name());
+                assert_ne!(a.op(), b.op());
+            }
+        }
+    }
+}
