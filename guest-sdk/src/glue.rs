@@ -7,11 +7,16 @@
 //! (the same, appending to a buffer the caller keeps) and, on wasm, the `pc_input`/`pc_run`
 //! exports of [`crate::abi`]. Model sources never write any of this: the server validates them to
 //! keep them out of the ABI.
+//!
+//! [`domain_codecs!`]: crate::domain_codecs!
+//! [`export_program!`]: crate::export_program!
 
 use crate::abi::{STATUS_BAD_INPUT, STATUS_UNSUPPORTED};
 use crate::Rng;
 
 /// A domain's API types and their wire and JSON codecs, implemented by [`domain_codecs!`].
+///
+/// [`domain_codecs!`]: crate::domain_codecs!
 pub trait Domain {
     type State;
     type Action;

@@ -146,7 +146,7 @@ pub fn evidence(
     evidence_of(&mut models, codec, episodes, settings)
 }
 
-/// [`evidence`] with `models` (whose enumerations a caller goes on using).
+/// [`evidence()`] with `models` (whose enumerations a caller goes on using).
 pub fn evidence_of(
     models: &mut Enumerated,
     codec: &mut GuestInstance,

@@ -8,9 +8,9 @@
 //! - `tabular` ([`tabular::Tabular`]): writes a lookup-table program from the training counts
 //!   (the paper's tabular baseline), no LLM at all.
 //!
-//! [`reply`] reads a reply's code blocks; [`corpus`] reads the corpus of replies under
-//! `tests/replies/` that the tests and `bench replies` run. This is an adapter layer: it may do IO (HTTP), and it
-//! knows nothing of the tree or the store.
+//! A reply's code blocks are read by [`crate::guest::source::reply`], below this layer, and the
+//! corpus of replies under `tests/replies/` by [`crate::guest::source::corpus`]. This is an
+//! adapter layer: it may do IO (HTTP), and it knows nothing of the tree or the store.
 
 pub mod client;
 pub mod tabular;

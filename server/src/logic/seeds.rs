@@ -1,5 +1,5 @@
 //! The one seed mixer: every seeded draw in the service (an episode's steps, a stored session's
-//! steps, a learning run's nodes) gets its own seed from [`derive`]`(seed, index, draw)`, so
+//! steps, a learning run's nodes) gets its own seed from [`derive()`]`(seed, index, draw)`, so
 //! that a draw depends only on what it is for and where it happens, never on how many draws came
 //! before it. That is what lets a stored session resume from its row and an episode be replayed
 //! from any step.

@@ -16,7 +16,7 @@
 //!   outcome), otherwise `rollouts` samples ("rollouts per stochastic model query"; the reward is
 //!   drawn once, as the released code does).
 //! - A branch is one (o, done) outcome: b' = Branch(b, a, o) weighs each s' by
-//!   Pr[s] · Pr[s' | s, a] · Pr[done | s, a, s'] · Pr[o | s', a]; p̂ = Pr[o, done | b, a] is its
+//!   Pr\[s\] · Pr[s' | s, a] · Pr[done | s, a, s'] · Pr[o | s', a]; p̂ = Pr[o, done | b, a] is its
 //!   total mass and r̂ the reward expected on it. A done branch is terminal: a leaf. (The released
 //!   code branches on o alone and calls a branch terminal when all its particles are; splitting by
 //!   done keeps particles that ended the episode out of beliefs that go on.)

@@ -469,7 +469,7 @@ impl<'a, M: Model> Queries<'a, M> {
     /// The branches of action `a` from `belief` (categorical, sorted by state id), in
     /// (observation id, done) order: every state s, its next states s' (exact, or `rollouts`
     /// samples), the (reward, done) of (s, a, s') and the observations of (s', a). A branch's
-    /// belief weighs each s' by Pr[s] · Pr[s' | s, a] · Pr[done | s, a, s'] · Pr[o | s', a].
+    /// belief weighs each s' by Pr\[s\] · Pr[s' | s, a] · Pr[done | s, a, s'] · Pr[o | s', a].
     pub fn branches(&mut self, belief: &[(u32, f64)], a: usize) -> Result<Vec<Branch>, M::Error> {
         let a = a as u32;
         // (observation, done) → (weighted next states, reward mass).
