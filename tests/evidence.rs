@@ -778,7 +778,7 @@ async fn one_kind_is_learned_from_what_the_agent_saw_with_the_others_given() {
         continue_from: None,
         record: None,
         floor: None,
-        given: given.map(str::to_string),
+        given: given.map(|g| pomdp_coder::guest::modelset::Models::from(g.to_string())),
         parallel: None,
         max_tokens: None,
         fit: None,

@@ -21,7 +21,7 @@ fn obs(body: &str) -> String {
 
 async fn rejected(source: &str, mention: &str) {
     let failure = score(programs(), source, OBS).await.build_failure();
-    assert_eq!(failure.outcome(), "rejected", "{failure:?}");
+    assert_eq!(failure.outcome().name(), "rejected", "{failure:?}");
     let text = failure.diagnostics();
     assert!(text.contains(mention), "expected `{mention}` in: {text}");
     // Every construct with a place names its line (a missing function has no place).
@@ -144,7 +144,7 @@ async fn malformed_candidates_are_rejected_with_their_line() {
 async fn a_wrong_signature_is_a_compile_error_that_gives_the_expected_one() {
     let source = "fn observation_func(next_state: State, action: Action, rng: &mut Rng) -> Observation {\n    Observation::None\n}\n";
     let failure = score(programs(), source, OBS).await.build_failure();
-    assert_eq!(failure.outcome(), "compile_error");
+    assert_eq!(failure.outcome().name(), "compile_error");
     let text = failure.diagnostics();
     assert!(text.contains(ModelKind::Observation.signature()), "{text}");
     assert!(text.contains("candidate.rs"), "{text}");
@@ -154,7 +154,7 @@ async fn a_wrong_signature_is_a_compile_error_that_gives_the_expected_one() {
 async fn a_type_error_points_at_the_candidates_own_line() {
     let source = "fn observation_func(next_state: &State, action: Action, rng: &mut Rng) -> Observation {\n    let x: u8 = \"three\";\n    Observation::None\n}\n";
     let failure = score(programs(), source, OBS).await.build_failure();
-    assert_eq!(failure.outcome(), "compile_error");
+    assert_eq!(failure.outcome().name(), "compile_error");
     let text = failure.diagnostics();
     assert!(text.contains("candidate.rs:2:"), "{text}");
     assert!(text.contains("mismatched types"), "{text}");
@@ -196,7 +196,7 @@ async fn runaway_programs_stop_with_their_own_outcome() {
     );
     // wasm-ld writes the zeroed table into the module, so the output-size limit stops rustc.
     let f = score(programs(), &source, OBS).await.build_failure();
-    assert_eq!(f.outcome(), "compile_limit", "{f:?}");
+    assert_eq!(f.outcome().name(), "compile_limit", "{f:?}");
     assert!(f.diagnostics().contains("output size limit"), "{f:?}");
 }
 
@@ -241,7 +241,7 @@ async fn a_compile_that_never_ends_is_stopped_and_the_next_one_runs() {
     );
     let started = std::time::Instant::now();
     let failure = score(&programs, &source, OBS).await.build_failure();
-    assert_eq!(failure.outcome(), "compile_limit", "{failure:?}");
+    assert_eq!(failure.outcome().name(), "compile_limit", "{failure:?}");
     assert!(failure.diagnostics().contains("time limit"));
     assert!(started.elapsed() < Duration::from_secs(20));
     // The compiler is free again, and a good candidate goes through.

@@ -7,12 +7,12 @@ use std::sync::{Arc, OnceLock};
 use std::time::{Duration, Instant};
 
 use guest_sdk::ModelKind;
-use pomdp_coder::app::learn::views::ExchangePurpose;
 use pomdp_coder::app::learn::{Learner, ProposerSpec, RunRequest, RunState};
 use pomdp_coder::domain::dataset;
 use pomdp_coder::edge::config::Config;
 use pomdp_coder::guest::builder::ProgramBuilder;
 use pomdp_coder::llm::{ApiKey, ChatClient, LlmConfig, LlmError, Message};
+use pomdp_coder::logic::tree::Purpose;
 use pomdp_coder::logic::tree::Target;
 use pomdp_coder::store::Store;
 
@@ -170,7 +170,7 @@ async fn a_wrong_model_refined_with_its_counterexamples_reaches_full_coverage_an
     assert_eq!(exchanges.len(), 2);
     assert_eq!(
         (exchanges[0].purpose, exchanges[1].purpose),
-        (ExchangePurpose::Initial, ExchangePurpose::Refine)
+        (Purpose::Initial, Purpose::Refine)
     );
     assert_eq!(exchanges[1].model, "fake-model");
     assert_eq!(exchanges[1].prompt_tokens, Some(100));
@@ -340,15 +340,10 @@ async fn unusable_replies_are_reasked_and_failures_get_the_bug_fix_prompt() {
     assert_eq!(nodes.len(), 1);
     assert_eq!((nodes[0].attempts, nodes[0].coverage), (4, Some(1.0)));
     let exchanges = learner.exchanges(&user, &run.id).await.unwrap().unwrap();
-    let purposes: Vec<ExchangePurpose> = exchanges.iter().map(|e| e.purpose).collect();
+    let purposes: Vec<Purpose> = exchanges.iter().map(|e| e.purpose).collect();
     assert_eq!(
         purposes,
-        [
-            ExchangePurpose::Initial,
-            ExchangePurpose::Reask,
-            ExchangePurpose::Fix,
-            ExchangePurpose::Fix
-        ]
+        [Purpose::Initial, Purpose::Reask, Purpose::Fix, Purpose::Fix]
     );
 }
 
@@ -812,5 +807,5 @@ async fn relearning_with_more_episodes_reuses_the_tree_and_refines_only_when_cov
     assert!(!nodes[1].carried);
     let exchanges = learner.exchanges(&user, &more.id).await.unwrap().unwrap();
     assert_eq!(exchanges.len(), 1);
-    assert_eq!(exchanges[0].purpose, ExchangePurpose::Refine);
+    assert_eq!(exchanges[0].purpose, Purpose::Refine);
 }

@@ -248,8 +248,8 @@ async fn trips(
     let k = &summary.kinds[&pomdp_coder::logic::tree::Target::Kind(reply.kind)];
     Ok(Trips {
         round_trips: k.llm_calls,
-        usable: node.outcome == "ok",
-        first_try: node.outcome == "ok" && node.attempts == 1,
+        usable: node.outcome == pomdp_coder::guest::builder::Outcome::Ok,
+        first_try: node.outcome == pomdp_coder::guest::builder::Outcome::Ok && node.attempts == 1,
     })
 }
 

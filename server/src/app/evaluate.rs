@@ -203,20 +203,15 @@ impl CoverageAnswer {
         effort: Effort,
     ) -> CoverageAnswer {
         match built {
-            Err(failure) => CoverageAnswer::failed(kind, failure.kind(), &failure.diagnostics()),
+            Err(failure) => CoverageAnswer::failed(kind, failure.outcome(), &failure.diagnostics()),
             Ok(program) => match coverage(program, kind, wire, effort) {
                 Ok(report) => CoverageAnswer::of_report(kind, &report, episodes, codec),
                 Err(failure) => {
-                    CoverageAnswer::failed(kind, run_outcome(&failure), &failure.to_string())
+                    CoverageAnswer::failed(kind, failure.outcome(), &failure.to_string())
                 }
             },
         }
     }
-}
-
-/// The outcome of a failure while running.
-pub fn run_outcome(failure: &RunFailure) -> Outcome {
-    Outcome::parse(failure.outcome()).expect("every run failure has an outcome name")
 }
 
 /// How a distribution was found.
@@ -342,7 +337,7 @@ impl DistributionAnswer {
             .and_then(|mut instance| distribution(&mut instance, kind, condition, effort));
         match result {
             Ok(d) => DistributionAnswer::of(kind, &d, codec),
-            Err(f) => DistributionAnswer::failed(run_outcome(&f), f.to_string()),
+            Err(f) => DistributionAnswer::failed(f.outcome(), f.to_string()),
         }
     }
 }

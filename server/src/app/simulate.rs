@@ -15,10 +15,10 @@ use serde::{Deserialize, Serialize};
 use serde_json::Value;
 use utoipa::ToSchema;
 
-use crate::app::sessions::spec::oracle;
 use crate::app::sessions::{SessionError, Sessions};
 use crate::domain::world::SeededWorld;
 use crate::domain::Domain;
+use crate::guest::modelset::Models;
 use crate::guest::sandbox::RunFailure;
 
 /// `POST /v1/simulate/reset`.
@@ -28,8 +28,9 @@ pub struct SimulateReset {
     /// A built-in domain or one of the caller's own.
     pub domain: String,
     /// `"oracle"` (the default) or the id of one of your model sets.
-    #[serde(default = "oracle")]
-    pub models: String,
+    #[serde(default)]
+    #[schema(value_type = String, default = "oracle")]
+    pub models: Models,
     /// The world's seed: the same as a session's `world.seed` draws the same initial state.
     pub seed: u64,
     /// The action the initial observation is drawn as if it had led to the initial state (the
@@ -58,8 +59,9 @@ pub struct SimulatedReset {
 pub struct SimulateStep {
     pub domain: String,
     /// `"oracle"` (the default) or the id of one of your model sets.
-    #[serde(default = "oracle")]
-    pub models: String,
+    #[serde(default)]
+    #[schema(value_type = String, default = "oracle")]
+    pub models: Models,
     /// The world's seed, as at the reset.
     pub seed: u64,
     /// The step's number in the episode (0 for the first): step k draws from (seed, k).

@@ -27,96 +27,7 @@ use crate::guest::pool::SandboxPool;
 use crate::guest::sandbox::{Program, RunFailure, Sandbox};
 use crate::guest::setup::{DomainApi, GuestSetup};
 
-/// What became of a program (or of a learning node): `ok`, or the failure that stopped it, at
-/// reading the LLM's reply, validating, compiling or running. The names are the stable ones the
-/// API, the command line and the store use.
-#[derive(
-    Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, serde::Deserialize, utoipa::ToSchema,
-)]
-#[serde(rename_all = "snake_case")]
-pub enum Outcome {
-    Ok,
-    /// The reply had no fenced code block.
-    NoCode,
-    /// The reply's code did not define the asked-for function.
-    WrongFunction,
-    /// The reply declined the task.
-    Refusal,
-    /// The source broke an allow-list rule before compiling.
-    Rejected,
-    /// rustc reported errors.
-    CompileError,
-    /// rustc was stopped by a limit.
-    CompileLimit,
-    OutOfFuel,
-    TimedOut,
-    Panicked,
-    Trapped,
-    OutOfMemory,
-    BadOutput,
-    BadInput,
-    BadModule,
-    Unsupported,
-    /// Never stored: work stopped by its budget or its caller (see `guest::pool`).
-    Interrupted,
-}
-
-impl Outcome {
-    /// Every outcome, in the order above.
-    pub const ALL: [Outcome; 17] = [
-        Outcome::Ok,
-        Outcome::NoCode,
-        Outcome::WrongFunction,
-        Outcome::Refusal,
-        Outcome::Rejected,
-        Outcome::CompileError,
-        Outcome::CompileLimit,
-        Outcome::OutOfFuel,
-        Outcome::TimedOut,
-        Outcome::Panicked,
-        Outcome::Trapped,
-        Outcome::OutOfMemory,
-        Outcome::BadOutput,
-        Outcome::BadInput,
-        Outcome::BadModule,
-        Outcome::Unsupported,
-        Outcome::Interrupted,
-    ];
-
-    /// The stable name (`ok`, `compile_error`, ...).
-    pub fn name(self) -> &'static str {
-        match self {
-            Outcome::Ok => "ok",
-            Outcome::NoCode => "no_code",
-            Outcome::WrongFunction => "wrong_function",
-            Outcome::Refusal => "refusal",
-            Outcome::Rejected => "rejected",
-            Outcome::CompileError => "compile_error",
-            Outcome::CompileLimit => "compile_limit",
-            Outcome::OutOfFuel => "out_of_fuel",
-            Outcome::TimedOut => "timed_out",
-            Outcome::Panicked => "panicked",
-            Outcome::Trapped => "trapped",
-            Outcome::OutOfMemory => "out_of_memory",
-            Outcome::BadOutput => "bad_output",
-            Outcome::BadInput => "bad_input",
-            Outcome::BadModule => "bad_module",
-            Outcome::Unsupported => "unsupported",
-            Outcome::Interrupted => "interrupted",
-        }
-    }
-
-    /// The outcome of a stable name.
-    pub fn parse(name: &str) -> Option<Outcome> {
-        Outcome::ALL.into_iter().find(|o| o.name() == name)
-    }
-}
-
-impl std::fmt::Display for Outcome {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.write_str(self.name())
-    }
-}
+pub use crate::guest::outcome::Outcome;
 
 /// Why a program could not be built: a build failure, or a module the sandbox refused.
 #[derive(Clone, Debug, PartialEq, Serialize)]
@@ -127,16 +38,11 @@ pub enum ProgramFailure {
 }
 
 impl ProgramFailure {
-    pub fn outcome(&self) -> &'static str {
+    pub fn outcome(&self) -> Outcome {
         match self {
             ProgramFailure::Build(b) => b.outcome(),
             ProgramFailure::Load(r) => r.outcome(),
         }
-    }
-
-    /// The outcome, typed.
-    pub fn kind(&self) -> Outcome {
-        Outcome::parse(self.outcome()).expect("every failure has an outcome name")
     }
 
     pub fn diagnostics(&self) -> String {
@@ -416,45 +322,5 @@ fn write_atomic(path: &std::path::Path, bytes: &[u8]) {
     let tmp = crate::guest::setup::unique_temp_name(path);
     if std::fs::write(&tmp, bytes).is_ok() && std::fs::rename(&tmp, path).is_err() {
         let _ = std::fs::remove_file(&tmp);
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use crate::guest::source::reply::ReplyProblem;
-
-    /// Every failure's outcome name is an [`Outcome`], spelled as serde spells it.
-    #[test]
-    fn every_failure_name_is_an_outcome() {
-        let names = [
-            RunFailure::OutOfFuel(String::new()).outcome(),
-            RunFailure::TimedOut(String::new()).outcome(),
-            RunFailure::Panicked(String::new()).outcome(),
-            RunFailure::Trapped(String::new()).outcome(),
-            RunFailure::OutOfMemory(String::new()).outcome(),
-            RunFailure::BadOutput(String::new()).outcome(),
-            RunFailure::BadInput(String::new()).outcome(),
-            RunFailure::BadModule(String::new()).outcome(),
-            RunFailure::Unsupported(String::new()).outcome(),
-            RunFailure::Interrupted(String::new()).outcome(),
-            BuildFailure::Rejected { rejections: vec![] }.outcome(),
-            BuildFailure::CompileError {
-                diagnostics: String::new(),
-            }
-            .outcome(),
-            BuildFailure::CompileLimit {
-                message: String::new(),
-            }
-            .outcome(),
-            ReplyProblem::NoCode.outcome(),
-            ReplyProblem::WrongFunction("f").outcome(),
-            ReplyProblem::Refusal("f").outcome(),
-            "ok",
-        ];
-        for name in names {
-            let outcome = Outcome::parse(name).unwrap_or_else(|| panic!("`{name}` is no Outcome"));
-            assert_eq!(serde_json::to_value(outcome).unwrap(), name);
-        }
     }
 }

@@ -12,6 +12,7 @@ pub mod builder;
 pub mod compile;
 pub mod model;
 pub mod modelset;
+pub mod outcome;
 pub mod outcomes;
 pub mod pool;
 pub mod sandbox;

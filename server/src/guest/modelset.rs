@@ -17,6 +17,61 @@ use crate::guest::builder::ProgramBuilder;
 use crate::guest::sandbox::Program;
 use crate::guest::setup::DomainApi;
 
+/// Which models a session, a world, a simulation or a learning run's `given` uses: the domain's
+/// oracle, or one of the user's model sets by id. In JSON and on the command line it is the
+/// text `oracle` or the set's id.
+#[derive(Clone, Debug, Default, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
+#[serde(from = "String", into = "String")]
+pub enum Models {
+    #[default]
+    Oracle,
+    Set(String),
+}
+
+impl Models {
+    /// The model set's id (None for the oracle).
+    pub fn set_id(&self) -> Option<&str> {
+        match self {
+            Models::Oracle => None,
+            Models::Set(id) => Some(id),
+        }
+    }
+
+    /// `oracle`, or the set's id.
+    pub fn name(&self) -> &str {
+        self.set_id().unwrap_or("oracle")
+    }
+}
+
+impl From<String> for Models {
+    fn from(text: String) -> Models {
+        match text.as_str() {
+            "oracle" => Models::Oracle,
+            _ => Models::Set(text),
+        }
+    }
+}
+
+impl From<Models> for String {
+    fn from(models: Models) -> String {
+        models.name().to_string()
+    }
+}
+
+impl std::str::FromStr for Models {
+    type Err = std::convert::Infallible;
+
+    fn from_str(text: &str) -> Result<Models, Self::Err> {
+        Ok(Models::from(text.to_string()))
+    }
+}
+
+impl std::fmt::Display for Models {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
 /// Why a model set has no program.
 #[derive(Debug, thiserror::Error)]
 pub enum ModelSetError {

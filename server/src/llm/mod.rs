@@ -26,30 +26,7 @@ pub use client::{ApiKey, ChatClient, Completion, LlmConfig, LlmError, Message, P
 use crate::logic::coverage::Sample;
 use crate::logic::tree::Target;
 
-/// Why a prompt is asked.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "lowercase")]
-pub enum Purpose {
-    /// A fresh proposal (a root).
-    Initial,
-    /// Refining a node with its counterexamples.
-    Refine,
-    /// Fixing a program that did not compile or failed while running.
-    Fix,
-    /// Asking again after a reply with no usable code.
-    Reask,
-}
-
-impl Purpose {
-    pub fn name(self) -> &'static str {
-        match self {
-            Purpose::Initial => "initial",
-            Purpose::Refine => "refine",
-            Purpose::Fix => "fix",
-            Purpose::Reask => "reask",
-        }
-    }
-}
+pub use crate::logic::tree::Purpose;
 
 /// One question to a proposer.
 #[derive(Clone, Copy, Debug)]

@@ -14,7 +14,9 @@ use utoipa::ToSchema;
 
 use super::jobs::{active_jobs, check_cap, Jobs, RunState};
 use super::{new_id, on_db, text_column, Store, StoreError, WritePool};
+use crate::guest::builder::Outcome;
 use crate::guest::source::reply::Change;
+use crate::logic::tree::Purpose;
 
 /// What reading a reply changed, stored as a JSON array of [`Change`]s and served as one. A
 /// stored value that does not read back is an error naming the column, never a default.
@@ -31,6 +33,10 @@ impl ReadingChanges {
 text_column!(ReadingChanges, |text| serde_json::from_str(text)
     .map(ReadingChanges));
 
+text_column!(Purpose, |text| Purpose::try_from(text.to_string()));
+text_column!(Outcome, |text| Outcome::parse(text)
+    .ok_or_else(|| format!("`{text}` is not an outcome")));
+
 /// One kind's program in a model set, as stored.
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize, ToSchema)]
 pub struct ModelSetProgram {
@@ -45,7 +51,7 @@ pub struct ModelSetProgram {
     pub source: Option<String>,
     /// What became of the learned node (`ok` for every node a run puts in its set).
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub outcome: Option<String>,
+    pub outcome: Option<Outcome>,
     pub coverage: Option<f64>,
     pub train_coverage: Option<f64>,
     pub test_coverage: Option<f64>,
@@ -111,7 +117,7 @@ pub struct NodeRow {
     pub parent: Option<i64>,
     pub source: Option<String>,
     pub explanation: String,
-    pub outcome: String,
+    pub outcome: Outcome,
     pub diagnostics: String,
     pub coverage: Option<f64>,
     pub train_coverage: Option<f64>,
@@ -140,7 +146,7 @@ pub struct ExchangeRow {
     pub kind: String,
     pub sequence: i64,
     pub attempt: i64,
-    pub purpose: String,
+    pub purpose: Purpose,
     /// JSON array of messages.
     pub prompt: String,
     pub response: Option<String>,
@@ -327,7 +333,7 @@ impl Store {
             .bind(node.parent)
             .bind(&node.source)
             .bind(&node.explanation)
-            .bind(&node.outcome)
+            .bind(node.outcome.name())
             .bind(&node.diagnostics)
             .bind(node.coverage)
             .bind(node.train_coverage)
@@ -407,7 +413,7 @@ impl Store {
             .bind(&e.kind)
             .bind(e.sequence)
             .bind(e.attempt)
-            .bind(&e.purpose)
+            .bind(e.purpose.name())
             .bind(&e.prompt)
             .bind(&e.response)
             .bind(&e.error)

@@ -3,6 +3,7 @@
 use serde_json::Value;
 
 use super::{new_id, on_db, Store, StoreError};
+use crate::guest::builder::Outcome;
 
 /// A stored program.
 #[derive(Clone, Debug, PartialEq, sqlx::FromRow)]
@@ -13,7 +14,7 @@ pub struct ProgramRow {
     pub kind: String,
     pub source: String,
     pub dataset_id: Option<String>,
-    pub outcome: String,
+    pub outcome: Outcome,
     /// JSON.
     pub report: String,
     pub created_at: String,
@@ -26,7 +27,7 @@ pub struct NewProgram<'a> {
     pub kind: &'a str,
     pub source: &'a str,
     pub dataset_id: Option<&'a str>,
-    pub outcome: &'a str,
+    pub outcome: Outcome,
     pub report: &'a Value,
 }
 
@@ -46,7 +47,7 @@ impl Store {
             .bind(p.kind)
             .bind(p.source)
             .bind(p.dataset_id)
-            .bind(p.outcome)
+            .bind(p.outcome.name())
             .bind(p.report.to_string())
             .execute(pool)
             .await?;

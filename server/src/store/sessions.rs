@@ -7,6 +7,11 @@
 use serde_json::Value;
 
 use super::{on_db, Dialect, Store, StoreError, WritePool};
+use crate::guest::modelset::Models;
+
+super::text_column!(Models, |text| Ok::<_, String>(Models::from(
+    text.to_string()
+)));
 
 /// A session's row.
 #[derive(Clone, Debug, PartialEq, sqlx::FromRow)]
@@ -14,7 +19,7 @@ pub struct SessionRow {
     pub id: String,
     pub user_id: String,
     pub domain: String,
-    pub models: String,
+    pub models: Models,
     /// JSON of the resolved settings.
     pub settings: String,
     pub seed: i64,
@@ -64,7 +69,7 @@ impl Store {
             .bind(&row.id)
             .bind(&row.user_id)
             .bind(&row.domain)
-            .bind(&row.models)
+            .bind(row.models.name())
             .bind(&row.settings)
             .bind(row.seed)
             .bind(row.world_seed)

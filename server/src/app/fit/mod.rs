@@ -107,7 +107,7 @@ pub async fn fit(
     build(input.source.clone())
         .await?
         .map_err(|f| FitError::DoesNotBuild {
-            outcome: f.kind(),
+            outcome: f.outcome(),
             diagnostics: f.diagnostics(),
         })?;
     let text = input.source.clone();

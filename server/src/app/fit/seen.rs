@@ -120,7 +120,7 @@ pub async fn fit_seen(
     build(input.model_set(&input.source))
         .await?
         .map_err(|f| FitError::DoesNotBuild {
-            outcome: f.kind(),
+            outcome: f.outcome(),
             diagnostics: f.diagnostics(),
         })?;
     let text = input.source.clone();

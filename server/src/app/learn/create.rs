@@ -9,6 +9,7 @@ use super::{
     parse_kinds, parse_settings, LearnError, Learner, ProposerSpec, RunRequest, RunSettings,
     RunState,
 };
+use crate::guest::modelset::Models;
 use crate::llm::Script;
 use crate::logic::tree::{self, Target};
 use crate::store::jobs::Jobs;
@@ -89,7 +90,7 @@ impl Learner {
                             format!("`given` applies to observation-only datasets; dataset {dataset_id} has its states, so every kind is scored alone"),
                         ))
                     }
-                    Some(g) if g == "oracle" && domain.oracle_source()?.is_none() => {
+                    Some(Models::Oracle) if domain.oracle_source()?.is_none() => {
                         return Err(LearnError::Invalid(
                             "given",
                             format!(
@@ -98,8 +99,8 @@ impl Learner {
                             ),
                         ))
                     }
-                    Some(g) if g == "oracle" => {}
-                    Some(id) => {
+                    Some(Models::Oracle) => {}
+                    Some(Models::Set(id)) => {
                         let set = store.model_set(user_id, id).await?.ok_or_else(|| {
                             LearnError::Invalid("given", format!("no model set {id} of yours (or `oracle`)"))
                         })?;
@@ -259,7 +260,7 @@ impl Learner {
 }
 
 /// What a run learns from, in words, for a refused continuation.
-fn describe(joint: bool, given: &Option<String>) -> String {
+fn describe(joint: bool, given: &Option<Models>) -> String {
     match (joint, given) {
         (true, _) => "the four kinds jointly, from episodes without states".into(),
         (false, Some(g)) => format!("kinds from episodes without states, the others from {g}"),

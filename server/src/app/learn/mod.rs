@@ -38,9 +38,12 @@ use crate::app::jobs::Running;
 use crate::app::relay::Relay;
 use crate::domain::registry::Registry;
 use crate::domain::{Domain, DomainError};
+use crate::guest::builder::Outcome;
 use crate::guest::builder::ProgramBuilder;
+use crate::guest::modelset::Models;
 use crate::llm::ChatClient;
 use crate::logic::schema::ModelKindSchema;
+use crate::logic::tree::Purpose;
 use crate::logic::tree::Target;
 use crate::store::jobs::Jobs;
 use crate::store::learning::{NodeRow, RunRow};
@@ -115,7 +118,8 @@ pub struct RunRequest {
     /// model set it makes with the given kinds. Without it such a dataset's four kinds are
     /// learned jointly.
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub given: Option<String>,
+    #[schema(value_type = Option<String>)]
+    pub given: Option<Models>,
     /// Candidates of a kind in flight at once (default 1, the paper's sequential loop; at most
     /// 64): each chosen by Thompson sampling with the ones in flight accounted for, parents
     /// drawn without replacement within a batch. On a replay it is the replayed run's unless
@@ -172,7 +176,8 @@ pub struct RunSettings {
     /// Where the kinds a run on an observation-only dataset does not learn come from (see
     /// [`RunRequest::given`]).
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub given: Option<String>,
+    #[schema(value_type = Option<String>)]
+    pub given: Option<Models>,
     /// Candidates of a kind in flight at once (see [`RunRequest::parallel`]).
     #[serde(default = "one", skip_serializing_if = "is_one")]
     pub parallel: usize,
@@ -220,7 +225,7 @@ pub enum LearnEvent {
         kind: Target,
         sequence: usize,
         attempt: usize,
-        purpose: String,
+        purpose: Purpose,
         tokens: Option<i64>,
         latency_ms: i64,
         reused: bool,
@@ -233,7 +238,7 @@ pub enum LearnEvent {
         kind: Target,
         sequence: usize,
         parent: Option<usize>,
-        outcome: String,
+        outcome: Outcome,
         coverage: Option<f64>,
         train_coverage: Option<f64>,
         test_coverage: Option<f64>,

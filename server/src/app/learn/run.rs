@@ -28,6 +28,7 @@ use super::{
 use crate::domain::dataset;
 use crate::domain::observed;
 use crate::domain::Domain;
+use crate::guest::modelset::Models;
 use crate::guest::outcomes::Effort;
 use crate::guest::sandbox::{GuestInstance, Program};
 use crate::guest::source::reply;
@@ -392,7 +393,7 @@ async fn drive_registered(
                     sequence: Some(n.sequence),
                     program_id: None,
                     source: n.source.clone(),
-                    outcome: Some(n.outcome.clone()),
+                    outcome: Some(n.outcome),
                     coverage: n.coverage,
                     train_coverage: n.train_coverage,
                     test_coverage: n.test_coverage,
@@ -402,7 +403,7 @@ async fn drive_registered(
     }
     // The given model set's other kinds go into this run's (the oracle's need not: a kind a set
     // lacks is the oracle's).
-    if let Some(id) = settings.given.as_ref().filter(|g| *g != "oracle") {
+    if let Some(id) = settings.given.as_ref().and_then(Models::set_id) {
         if let Some(set) = store.model_set(&run.user_id, id).await? {
             for (kind, program) in set.programs.0 {
                 programs.0.entry(kind).or_insert(program);
@@ -461,14 +462,14 @@ async fn given_sources(
     learner: &Learner,
     run: &RunRow,
     domain: &Domain,
-    given: &str,
+    given: &Models,
 ) -> Result<Vec<(ModelKind, String)>, Stop> {
     let oracle = domain
         .oracle_source()
         .map_err(|e| Stop::Failed(e.to_string()))?;
     let set = match given {
-        "oracle" => None,
-        id => Some(
+        Models::Oracle => None,
+        Models::Set(id) => Some(
             learner
                 .inner
                 .store

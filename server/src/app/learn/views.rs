@@ -11,24 +11,11 @@ use super::prompts::Counterexample;
 use crate::guest::builder::Outcome;
 use crate::guest::source::reply::Change;
 use crate::llm::Message;
+use crate::logic::tree::Purpose;
 use crate::store::learning::{ExchangeRow, ModelSetRow, NodeRow};
 use crate::store::{json_column, StoreError};
 
 pub use crate::store::jobs::RunState;
-
-/// Why an exchange was asked.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, ToSchema)]
-#[serde(rename_all = "snake_case")]
-pub enum ExchangePurpose {
-    /// A fresh proposal (a root).
-    Initial,
-    /// Refining a node with its counterexamples.
-    Refine,
-    /// Fixing a program that did not compile or failed while running.
-    Fix,
-    /// Asking again after a reply with no usable code.
-    Reask,
-}
 
 /// A node of a run's candidate tree.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize, ToSchema)]
@@ -81,12 +68,7 @@ impl NodeView {
             parent: row.parent,
             source: row.source.clone(),
             explanation: row.explanation.clone(),
-            outcome: Outcome::parse(&row.outcome).ok_or_else(|| {
-                StoreError::Corrupt(format!(
-                    "learning_nodes row {id}: outcome `{}`",
-                    row.outcome
-                ))
-            })?,
+            outcome: row.outcome,
             diagnostics: row.diagnostics.clone(),
             coverage: row.coverage,
             train_coverage: row.train_coverage,
@@ -122,7 +104,7 @@ pub struct ExchangeView {
     pub sequence: i64,
     /// Its number among the node's exchanges.
     pub attempt: i64,
-    pub purpose: ExchangePurpose,
+    pub purpose: Purpose,
     /// The chat messages sent.
     pub prompt: Vec<Message>,
     /// The reply (null when the proposer failed).
@@ -149,13 +131,7 @@ impl ExchangeView {
             kind: row.kind.clone(),
             sequence: row.sequence,
             attempt: row.attempt,
-            purpose: serde_json::from_value(serde_json::Value::from(row.purpose.as_str()))
-                .map_err(|_| {
-                    StoreError::Corrupt(format!(
-                        "learning_exchanges row {id}: purpose `{}`",
-                        row.purpose
-                    ))
-                })?,
+            purpose: row.purpose,
             prompt: json_column("learning_exchanges", &id, "prompt", &row.prompt)?,
             response: row.response.clone(),
             error: row.error.clone(),

@@ -20,6 +20,7 @@ use crate::domain::render;
 use crate::domain::world::SeededWorld;
 use crate::domain::Domain;
 use crate::guest::model::SandboxModel;
+use crate::guest::modelset::Models;
 use crate::guest::sandbox::Program;
 use crate::logic::plan::SharedAnswers;
 use crate::logic::plan::{Belief, PlannerKind};
@@ -204,7 +205,8 @@ pub struct SessionView {
     pub id: String,
     pub domain: String,
     /// `oracle` or the id of a model set.
-    pub models: String,
+    #[schema(value_type = String)]
+    pub models: Models,
     /// The seed of the filter and the planner.
     pub seed: u64,
     /// The simulated world, when the session has one.
@@ -244,7 +246,7 @@ impl SessionView {
             seed: row.seed as u64,
             world: row.world_seed.map(|s| WorldRequest {
                 seed: s as u64,
-                models: row.world_models.clone().unwrap_or_else(super::spec::oracle),
+                models: row.world_models.clone().map_or(Models::Oracle, Models::Set),
             }),
             ended: row.done || steps >= settings.max_steps,
             settings,
@@ -319,7 +321,7 @@ impl Live {
         spec: EpisodeSettings,
         seed: u64,
         world_request: Option<&WorldRequest>,
-        models_name: String,
+        models_name: Models,
         models: &Program,
         answers: Arc<SharedAnswers>,
         world: Option<&Program>,

@@ -26,7 +26,7 @@ use parking_lot::Mutex;
 use crate::domain::registry::Registry;
 use crate::domain::Domain;
 use crate::guest::builder::ProgramBuilder;
-use crate::guest::modelset::ModelSetError;
+use crate::guest::modelset::{ModelSetError, Models};
 use crate::guest::pool::Interrupted;
 use crate::guest::sandbox::{Program, RunFailure};
 use crate::logic::plan::SharedAnswers;
@@ -214,14 +214,18 @@ impl Sessions {
         &self,
         user_id: &str,
         domain: &Domain,
-        models: &str,
+        models: &Models,
     ) -> Result<Arc<Program>, SessionError> {
-        let set = if models == "oracle" {
-            None
-        } else {
-            Some(self.store.model_set(user_id, models).await?.ok_or_else(|| {
-                SessionError::Invalid("models", format!("no model set `{models}` (use \"oracle\" or the id of one of your model sets)"))
-            })?)
+        let set = match models.set_id() {
+            None => None,
+            Some(id) => Some(self.store.model_set(user_id, id).await?.ok_or_else(|| {
+                SessionError::Invalid(
+                    "models",
+                    format!(
+                        "no model set `{id}` (use \"oracle\" or the id of one of your model sets)"
+                    ),
+                )
+            })?),
         };
         // Built (when not cached) in the user's fair share of the compile slots.
         let built = crate::guest::compile::fair::as_user(user_id, async {
@@ -245,7 +249,7 @@ impl Sessions {
         &self,
         user_id: &str,
         domain: &Domain,
-        models: &str,
+        models: &Models,
     ) -> Result<Arc<Program>, SessionError> {
         self.models(user_id, domain, models)
             .await
@@ -465,8 +469,8 @@ impl Sessions {
         let answers = self.answers_of(&models);
         let world = match row.world_seed {
             Some(_) => {
-                let models = row.world_models.as_deref().unwrap_or("oracle");
-                Some(self.world_models(user_id, &domain, models).await?)
+                let models = row.world_models.clone().map_or(Models::Oracle, Models::Set);
+                Some(self.world_models(user_id, &domain, &models).await?)
             }
             None => None,
         };

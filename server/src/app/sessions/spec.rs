@@ -7,6 +7,7 @@ use utoipa::ToSchema;
 
 use super::SessionError;
 use crate::domain::Domain;
+use crate::guest::modelset::Models;
 use crate::logic::settings::{EpisodeSettings, Overrides, PlannerSettings};
 
 /// `POST /v1/sessions`.
@@ -16,8 +17,9 @@ pub struct CreateSession {
     /// A built-in domain or one of the caller's own.
     pub domain: String,
     /// The model set: `"oracle"` (the domain's ground truth) or the id of a model set.
-    #[serde(default = "oracle")]
-    pub models: String,
+    #[serde(default)]
+    #[schema(value_type = String, default = "oracle")]
+    pub models: Models,
     /// A simulated world that answers each step: a model set (the oracle by default) run from
     /// `seed`.
     #[serde(default)]
@@ -40,10 +42,6 @@ pub struct CreateSession {
     pub planner: Option<PlannerSettings>,
 }
 
-pub(crate) fn oracle() -> String {
-    "oracle".to_string()
-}
-
 /// The simulated world of a session: a model set run forward from a seed, step k drawn from
 /// (seed, k), so the same seed and actions give the same episode.
 #[derive(Clone, Debug, Serialize, Deserialize, ToSchema)]
@@ -52,14 +50,15 @@ pub struct WorldRequest {
     pub seed: u64,
     /// The model set the world runs: `"oracle"` (the domain's ground truth, the default) or the
     /// id of one of your model sets (a learned simulator).
-    #[serde(default = "oracle")]
-    pub models: String,
+    #[serde(default)]
+    #[schema(value_type = String, default = "oracle")]
+    pub models: Models,
 }
 
 impl WorldRequest {
     /// The model set as stored with the session: None for the oracle.
     pub fn stored_models(&self) -> Option<String> {
-        (self.models != "oracle").then(|| self.models.clone())
+        self.models.set_id().map(str::to_string)
     }
 }
 

@@ -5,6 +5,7 @@ use anyhow::anyhow;
 use clap::Args;
 
 use super::*;
+use crate::guest::modelset::Models;
 
 /// Run planning episodes in the domain's simulated world (the oracle run as the world).
 #[derive(Args)]
@@ -14,7 +15,7 @@ pub struct EpisodeArgs {
     /// The model set to plan with: `oracle` (the domain's own oracle) or the id of a model
     /// set that `learn` made (a kind it lacks is taken from the oracle).
     #[arg(long, default_value = "oracle")]
-    pub models: String,
+    pub models: Models,
     /// The planner: `belief-search` (or `astar`: the paper's belief-space best-first
     /// planner), `pomcp` or `lookahead` (the default planner); default: the domain's
     /// (`[planner]` in its `domain.toml`; `lookahead` when it has none).
@@ -72,9 +73,9 @@ pub fn run(args: EpisodeArgs) -> anyhow::Result<()> {
     let s = setup(data_dir, &domain)?;
     let world = s.oracle()?;
     let mut models_id = args.models.clone();
-    let (mut models, set) = match models_id.as_str() {
-        "oracle" => (world.clone(), None),
-        id => {
+    let (mut models, set) = match &models_id {
+        Models::Oracle => (world.clone(), None),
+        Models::Set(id) => {
             let (program, row) = s.model_set(id)?;
             (program, Some(row))
         }
@@ -158,7 +159,7 @@ pub fn run(args: EpisodeArgs) -> anyhow::Result<()> {
             );
         }
         let mut summary = result.summary_json();
-        summary["models"] = serde_json::json!(models_id);
+        summary["models"] = serde_json::json!(models_id.name());
         if let (Some(run), true) = (&run_id, e + 1 < args.episodes) {
             let learned = s.rt.block_on(learn::relearn(
                 &s.config,
@@ -178,7 +179,7 @@ pub fn run(args: EpisodeArgs) -> anyhow::Result<()> {
             }
             summary["relearned"] = serde_json::json!({"run_id": learned.id, "model_set_id": set});
             models = s.model_set(&set)?.0;
-            models_id = set;
+            models_id = Models::Set(set);
             run_id = Some(learned.id);
         }
         summaries.push(summary);

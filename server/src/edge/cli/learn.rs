@@ -68,7 +68,7 @@ pub struct LearnArgs {
     /// With `--observation-only`: learn only the kinds named by `--kind`, each in its own
     /// tree, the others taken from this model set (an id) or `oracle`.
     #[arg(long, value_name = "MODEL_SET_ID|oracle")]
-    given: Option<String>,
+    given: Option<crate::guest::modelset::Models>,
     /// Candidates of a kind in flight at once (default 1, the paper's sequential loop).
     #[arg(long)]
     parallel: Option<usize>,

@@ -55,7 +55,7 @@ pub fn run(args: SampleArgs) -> anyhow::Result<()> {
         seed,
     };
     let answer = match &built.program {
-        Err(failure) => DistributionAnswer::failed(failure.kind(), failure.diagnostics()),
+        Err(failure) => DistributionAnswer::failed(failure.outcome(), failure.diagnostics()),
         Ok(program) => DistributionAnswer::of_program(program, kind, &wire, &mut codec, effort),
     };
     if json {

@@ -16,6 +16,7 @@ use super::programs::{dataset_episodes, ProgramView};
 use super::AppState;
 use crate::app::fit::program::fit_on_episodes;
 use crate::app::fit::FitError;
+use crate::guest::builder::Outcome;
 use crate::guest::compile::fair::as_user;
 use crate::guest::outcomes::Effort;
 use crate::logic::fit::FitSettings;
@@ -67,7 +68,7 @@ pub async fn fit_program(
         .program(&user.id, &id)
         .await?
         .ok_or_else(|| ApiError::not_found("program", &id))?;
-    if row.outcome != "ok" {
+    if row.outcome != Outcome::Ok {
         return Err(ApiError::conflict(format!(
             "the program did not build or run ({}); there is nothing to fit",
             row.outcome
@@ -133,7 +134,7 @@ pub async fn fit_program(
             kind: kind.name(),
             source: &answer.fitted.source,
             dataset_id: dataset.as_deref(),
-            outcome: report.outcome.name(),
+            outcome: report.outcome,
             report: &serde_json::to_value(&report).map_err(ApiError::internal)?,
         })
         .await?;

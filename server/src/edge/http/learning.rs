@@ -27,6 +27,7 @@ use crate::app::learn::views::{
     ExchangeList, ModelSetList, ModelSetProgram, ModelSetView, NodeList,
 };
 use crate::app::learn::{LearnError, LearnEvent, Learner, RunRequest, RunState, RunSummary};
+use crate::guest::builder::Outcome;
 use crate::store::deletes::ResourceKind;
 use crate::store::StoreError;
 
@@ -307,7 +308,7 @@ pub async fn assemble(
                 ),
             ));
         }
-        if row.outcome != "ok" {
+        if row.outcome != Outcome::Ok {
             return Err(ApiError::invalid(
                 &field,
                 format!("program `{id}` did not run ({})", row.outcome),

@@ -240,8 +240,7 @@ impl ProgramView {
             domain: row.domain.clone(),
             kind: ModelKind::parse(&row.kind).ok_or_else(|| corrupt("kind", "is no model kind"))?,
             dataset_id: row.dataset_id.clone(),
-            outcome: Outcome::parse(&row.outcome)
-                .ok_or_else(|| corrupt("outcome", "is no outcome"))?,
+            outcome: row.outcome,
             report: json_column("programs", &row.id, "report", &row.report)?,
             created_at: row.created_at.clone(),
             source: with_source.then(|| row.source.clone()),
@@ -302,7 +301,7 @@ pub async fn submit(
         .await?
         .map_err(ApiError::internal)?;
     let report = CoverageAnswer { reading, ..report };
-    let outcome = report.outcome.name();
+    let outcome = report.outcome;
     let row = state
         .store
         .insert_program(NewProgram {
@@ -363,7 +362,7 @@ pub async fn distribution(
         .program(&caller.0.id, &id)
         .await?
         .ok_or_else(|| ApiError::not_found("program", &id))?;
-    if row.outcome != "ok" {
+    if row.outcome != Outcome::Ok {
         return Err(ApiError::conflict(format!(
             "the program did not run ({}); it has no distribution",
             row.outcome

@@ -26,6 +26,7 @@ use guest_sdk::Export;
 use serde::Serialize;
 use tokio::sync::OnceCell;
 
+use crate::guest::outcome::Outcome;
 use crate::guest::setup::{DomainApi, GuestSetup, SandboxLimits};
 use libs::{DomainLib, SdkLibs, Toolchain, TARGET};
 
@@ -57,11 +58,11 @@ pub enum BuildFailure {
 
 impl BuildFailure {
     /// The stable outcome name.
-    pub fn outcome(&self) -> &'static str {
+    pub fn outcome(&self) -> Outcome {
         match self {
-            BuildFailure::Rejected { .. } => "rejected",
-            BuildFailure::CompileError { .. } => "compile_error",
-            BuildFailure::CompileLimit { .. } => "compile_limit",
+            BuildFailure::Rejected { .. } => Outcome::Rejected,
+            BuildFailure::CompileError { .. } => Outcome::CompileError,
+            BuildFailure::CompileLimit { .. } => Outcome::CompileLimit,
         }
     }
 

@@ -19,6 +19,7 @@ use guest_sdk::abi;
 use serde::Serialize;
 use wasmtime::{Engine, ExternType, InstancePre, Linker, Module, ValType};
 
+use crate::guest::outcome::Outcome;
 use crate::guest::setup::SandboxLimits;
 pub use draws::{HostState, HostWords};
 pub use instance::{ConditionRunner, GuestInstance};
@@ -61,18 +62,18 @@ pub enum RunFailure {
 
 impl RunFailure {
     /// The stable outcome name.
-    pub fn outcome(&self) -> &'static str {
+    pub fn outcome(&self) -> Outcome {
         match self {
-            RunFailure::OutOfFuel(_) => "out_of_fuel",
-            RunFailure::TimedOut(_) => "timed_out",
-            RunFailure::Panicked(_) => "panicked",
-            RunFailure::Trapped(_) => "trapped",
-            RunFailure::OutOfMemory(_) => "out_of_memory",
-            RunFailure::BadOutput(_) => "bad_output",
-            RunFailure::BadInput(_) => "bad_input",
-            RunFailure::BadModule(_) => "bad_module",
-            RunFailure::Unsupported(_) => "unsupported",
-            RunFailure::Interrupted(_) => "interrupted",
+            RunFailure::OutOfFuel(_) => Outcome::OutOfFuel,
+            RunFailure::TimedOut(_) => Outcome::TimedOut,
+            RunFailure::Panicked(_) => Outcome::Panicked,
+            RunFailure::Trapped(_) => Outcome::Trapped,
+            RunFailure::OutOfMemory(_) => Outcome::OutOfMemory,
+            RunFailure::BadOutput(_) => Outcome::BadOutput,
+            RunFailure::BadInput(_) => Outcome::BadInput,
+            RunFailure::BadModule(_) => Outcome::BadModule,
+            RunFailure::Unsupported(_) => Outcome::Unsupported,
+            RunFailure::Interrupted(_) => Outcome::Interrupted,
         }
     }
 }

@@ -7,8 +7,10 @@
 //! async; randomness is the caller's (a test in `tests/architecture.rs` keeps this folder free of
 //! IO crates).
 
+mod purpose;
 mod target;
 pub mod thompson;
+pub use purpose::Purpose;
 pub use target::Target;
 
 use serde::{Deserialize, Serialize};

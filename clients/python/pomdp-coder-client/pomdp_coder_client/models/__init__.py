@@ -43,7 +43,6 @@ from .evidence_request import EvidenceRequest
 from .evidence_request_episodes_item_item import EvidenceRequestEpisodesItemItem
 from .evidence_request_kinds import EvidenceRequestKinds
 from .exchange_list import ExchangeList
-from .exchange_purpose import ExchangePurpose
 from .exchange_view import ExchangeView
 from .experiment_list import ExperimentList
 from .experiment_request import ExperimentRequest
@@ -96,6 +95,7 @@ from .proposer_spec_type_0 import ProposerSpecType0
 from .proposer_spec_type_1 import ProposerSpecType1
 from .proposer_spec_type_2 import ProposerSpecType2
 from .proposer_spec_type_3 import ProposerSpecType3
+from .purpose import Purpose
 from .reader import Reader
 from .record_request import RecordRequest
 from .register_domain import RegisterDomain
@@ -190,7 +190,6 @@ __all__ = (
     "EvidenceRequestEpisodesItemItem",
     "EvidenceRequestKinds",
     "ExchangeList",
-    "ExchangePurpose",
     "ExchangeView",
     "ExperimentList",
     "ExperimentRequest",
@@ -243,6 +242,7 @@ __all__ = (
     "ProposerSpecType1",
     "ProposerSpecType2",
     "ProposerSpecType3",
+    "Purpose",
     "Reader",
     "RecordRequest",
     "RegisterDomain",

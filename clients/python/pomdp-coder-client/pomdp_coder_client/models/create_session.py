@@ -30,7 +30,8 @@ class CreateSession:
         Attributes:
             domain (str): A built-in domain or one of the caller's own.
             max_steps (int | None | Unset): Steps before the session ends (default: the domain's max steps).
-            models (str | Unset): The model set: `"oracle"` (the domain's ground truth) or the id of a model set.
+            models (str | Unset): The model set: `"oracle"` (the domain's ground truth) or the id of a model set. Default:
+                'oracle'.
             particles (int | None | Unset): Belief particles (default: the domain's).
             planner (None | PlannerSettings | Unset):
             rejuvenations (int | None | Unset): Rejuvenation attempts for the whole session (default: the domain's).
@@ -40,7 +41,7 @@ class CreateSession:
 
     domain: str
     max_steps: int | None | Unset = UNSET
-    models: str | Unset = UNSET
+    models: str | Unset = 'oracle'
     particles: int | None | Unset = UNSET
     planner: None | PlannerSettings | Unset = UNSET
     rejuvenations: int | None | Unset = UNSET

@@ -8,7 +8,7 @@ from attrs import field as _attrs_field
 
 from ..types import UNSET, Unset
 
-from ..models.exchange_purpose import ExchangePurpose
+from ..models.purpose import Purpose
 from ..types import UNSET, Unset
 from typing import cast
 
@@ -36,7 +36,7 @@ class ExchangeView:
             model (str):
             prompt (list[Message]): The chat messages sent.
             proposer (str):
-            purpose (ExchangePurpose): Why an exchange was asked.
+            purpose (Purpose): Why a prompt is asked.
             reading (list[Change]): What reading the reply changed (empty until it is read, and for failures).
             sequence (int): The node it is for.
             completion_tokens (int | None | Unset):
@@ -52,7 +52,7 @@ class ExchangeView:
     model: str
     prompt: list[Message]
     proposer: str
-    purpose: ExchangePurpose
+    purpose: Purpose
     reading: list[Change]
     sequence: int
     completion_tokens: int | None | Unset = UNSET
@@ -177,7 +177,7 @@ class ExchangeView:
 
         proposer = d.pop("proposer")
 
-        purpose = ExchangePurpose(d.pop("purpose"))
+        purpose = Purpose(d.pop("purpose"))
 
 
 

@@ -8,6 +8,7 @@ from attrs import field as _attrs_field
 
 from ..types import UNSET, Unset
 
+from ..models.outcome import Outcome
 from ..types import UNSET, Unset
 from typing import cast
 
@@ -26,7 +27,7 @@ class ModelSetProgram:
 
         Attributes:
             coverage (float | None | Unset):
-            outcome (None | str | Unset): What became of the learned node (`ok` for every node a run puts in its set).
+            outcome (None | Outcome | Unset):
             program_id (None | str | Unset): The submitted program it came from (an assembled set).
             sequence (int | None | Unset): The learned node it came from (a run's set).
             source (None | str | Unset): The source (not in the list).
@@ -35,7 +36,7 @@ class ModelSetProgram:
      """
 
     coverage: float | None | Unset = UNSET
-    outcome: None | str | Unset = UNSET
+    outcome: None | Outcome | Unset = UNSET
     program_id: None | str | Unset = UNSET
     sequence: int | None | Unset = UNSET
     source: None | str | Unset = UNSET
@@ -57,6 +58,8 @@ class ModelSetProgram:
         outcome: None | str | Unset
         if isinstance(self.outcome, Unset):
             outcome = UNSET
+        elif isinstance(self.outcome, Outcome):
+            outcome = self.outcome.value
         else:
             outcome = self.outcome
 
@@ -127,12 +130,22 @@ class ModelSetProgram:
         coverage = _parse_coverage(d.pop("coverage", UNSET))
 
 
-        def _parse_outcome(data: object) -> None | str | Unset:
+        def _parse_outcome(data: object) -> None | Outcome | Unset:
             if data is None:
                 return data
             if isinstance(data, Unset):
                 return data
-            return cast(None | str | Unset, data)
+            try:
+                if not isinstance(data, str):
+                    raise TypeError()
+                outcome_type_0 = Outcome(data)
+
+
+
+                return outcome_type_0
+            except (TypeError, ValueError, AttributeError, KeyError):
+                pass
+            return cast(None | Outcome | Unset, data)
 
         outcome = _parse_outcome(d.pop("outcome", UNSET))
 

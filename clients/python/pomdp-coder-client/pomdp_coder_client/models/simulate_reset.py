@@ -26,7 +26,7 @@ class SimulateReset:
         Attributes:
             domain (str): A built-in domain or one of the caller's own.
             seed (int): The world's seed: the same as a session's `world.seed` draws the same initial state.
-            models (str | Unset): `"oracle"` (the default) or the id of one of your model sets.
+            models (str | Unset): `"oracle"` (the default) or the id of one of your model sets. Default: 'oracle'.
             observe_with (Any | Unset): The action the initial observation is drawn as if it had led to the initial state
                 (the
                 models observe a state reached by an action); default: the domain's first action.
@@ -34,7 +34,7 @@ class SimulateReset:
 
     domain: str
     seed: int
-    models: str | Unset = UNSET
+    models: str | Unset = 'oracle'
     observe_with: Any | Unset = UNSET
 
 

@@ -30,7 +30,7 @@ class SimulateStep:
             state (Any): The state the step starts from, in the domain's JSON (what the reset or the last step
                 answered).
             step (int): The step's number in the episode (0 for the first): step k draws from (seed, k).
-            models (str | Unset): `"oracle"` (the default) or the id of one of your model sets.
+            models (str | Unset): `"oracle"` (the default) or the id of one of your model sets. Default: 'oracle'.
      """
 
     action: Any
@@ -38,7 +38,7 @@ class SimulateStep:
     seed: int
     state: Any
     step: int
-    models: str | Unset = UNSET
+    models: str | Unset = 'oracle'
 
 
 

@@ -27,11 +27,11 @@ class WorldRequest:
         Attributes:
             seed (int):
             models (str | Unset): The model set the world runs: `"oracle"` (the domain's ground truth, the default) or the
-                id of one of your model sets (a learned simulator).
+                id of one of your model sets (a learned simulator). Default: 'oracle'.
      """
 
     seed: int
-    models: str | Unset = UNSET
+    models: str | Unset = 'oracle'
 
 
 

@@ -10,6 +10,7 @@ use std::sync::atomic::{AtomicI64, AtomicUsize, Ordering};
 use super::fitting;
 use super::*;
 use crate::app::fit::FitReport;
+use crate::guest::builder::Outcome;
 
 /// What a node needs from its parent: its program, counterexamples and, in a run with `fit`,
 /// its fitted values beside the LLM's (one line a site).
@@ -24,7 +25,7 @@ struct Parent {
 struct Built {
     source: Option<String>,
     explanation: String,
-    outcome: String,
+    outcome: Outcome,
     diagnostics: String,
     scored: Option<score::Scored>,
     attempts: usize,
@@ -87,7 +88,7 @@ async fn learn_kind_inner(ctx: &Arc<KindCtx>) -> Result<End, Stop> {
                 let mut built = Built {
                     source: p.source.clone(),
                     explanation: p.explanation.clone(),
-                    outcome: p.outcome.clone(),
+                    outcome: p.outcome,
                     diagnostics: p.diagnostics.clone(),
                     scored: None,
                     attempts: 0,
@@ -101,12 +102,12 @@ async fn learn_kind_inner(ctx: &Arc<KindCtx>) -> Result<End, Stop> {
                     built.fit = fit;
                     match build_and_score(ctx, &source, sequence).await? {
                         Ok(scored) => {
-                            built.outcome = "ok".into();
+                            built.outcome = Outcome::Ok;
                             built.diagnostics = String::new();
                             built.scored = Some(scored);
                         }
                         Err((_, outcome, diagnostics)) => {
-                            built.outcome = outcome.into();
+                            built.outcome = outcome;
                             built.diagnostics = diagnostics;
                         }
                     }
@@ -290,7 +291,7 @@ async fn insert_built(
         parent: parent.map(|p| p as i64),
         source: built.source.clone(),
         explanation: built.explanation.clone(),
-        outcome: built.outcome.clone(),
+        outcome: built.outcome,
         diagnostics: built.diagnostics.clone(),
         coverage: node.score.coverage,
         train_coverage: node.score.train_coverage,
@@ -347,13 +348,16 @@ async fn insert_built(
     Ok(())
 }
 
-/// Builds `source` and scores it on the kind's data: the score, or the failure's stage
-/// (`compile` or `run`), outcome and diagnostics.
+/// Why a candidate has no score: the stage that failed (`compile` or `run`), its outcome and
+/// diagnostics.
+type BuildOrRunFailure = (&'static str, Outcome, String);
+
+/// Builds `source` and scores it on the kind's data: the score, or the failure.
 async fn build_and_score(
     ctx: &KindCtx,
     source: &str,
     sequence: usize,
-) -> Result<Result<score::Scored, (&'static str, &'static str, String)>, Stop> {
+) -> Result<Result<score::Scored, BuildOrRunFailure>, Stop> {
     // A kind learned with the others given is built into the model set it makes with them.
     let (built, kinds) = match (&ctx.given, ctx.target) {
         (Some(given), Target::Kind(kind)) => {
@@ -363,7 +367,7 @@ async fn build_and_score(
                 .collect();
             match crate::guest::modelset::combine(&parts) {
                 Ok(combined) => (combined, &ModelKind::ALL[..]),
-                Err(e) => return Ok(Err(("compile", "rejected", e))),
+                Err(e) => return Ok(Err(("compile", Outcome::Rejected, e))),
             }
         }
         _ => (source.to_string(), ctx.target.kinds()),
@@ -438,7 +442,7 @@ async fn build_node(
     let mut built = Built {
         source: None,
         explanation: String::new(),
-        outcome: "no_code".into(),
+        outcome: Outcome::NoCode,
         diagnostics: String::new(),
         scored: None,
         attempts: 0,
@@ -457,7 +461,7 @@ async fn build_node(
         let proposal = match reading.proposal {
             Ok(p) => p,
             Err(problem) => {
-                built.outcome = problem.outcome().into();
+                built.outcome = problem.outcome();
                 built.diagnostics = problem.to_string();
                 if reasks == MAX_REASKS {
                     return Ok(built);
@@ -482,14 +486,14 @@ async fn build_node(
         built.reading = reading.changes;
         let (stage, outcome, diagnostics) = match build_and_score(ctx, &source, sequence).await? {
             Ok(scored) => {
-                built.outcome = "ok".into();
+                built.outcome = Outcome::Ok;
                 built.diagnostics = String::new();
                 built.scored = Some(scored);
                 return Ok(built);
             }
             Err(failure) => failure,
         };
-        built.outcome = outcome.into();
+        built.outcome = outcome;
         built.diagnostics = diagnostics.clone();
         if fixes == MAX_FIXES {
             return Ok(built);
@@ -553,7 +557,7 @@ async fn exchange(
                 kind,
                 sequence,
                 attempt,
-                purpose: row.purpose.clone(),
+                purpose: row.purpose,
                 tokens: None,
                 latency_ms: row.latency_ms,
                 reused: true,
@@ -590,7 +594,7 @@ async fn exchange(
         kind: kind.name().into(),
         sequence: sequence as i64,
         attempt: attempt as i64,
-        purpose: purpose.name().into(),
+        purpose,
         prompt,
         response: None,
         error: None,
@@ -628,7 +632,7 @@ async fn exchange(
                     kind,
                     sequence,
                     attempt,
-                    purpose: purpose.name().into(),
+                    purpose,
                     tokens: Some(spent),
                     latency_ms: row.latency_ms,
                     reused: false,
@@ -648,7 +652,7 @@ async fn exchange(
                     kind,
                     sequence,
                     attempt,
-                    purpose: purpose.name().into(),
+                    purpose,
                     tokens: None,
                     latency_ms: 0,
                     reused: false,

@@ -39,6 +39,7 @@ use serde::{Deserialize, Serialize};
 
 use self::combine::combine;
 use self::fences::{split_fences, Block};
+use crate::guest::outcome::Outcome;
 use crate::guest::source::validate::{check_nesting, on_large_stack};
 
 /// A usable reply: the program source and the prose explanation outside the code.
@@ -61,11 +62,11 @@ pub enum ReplyProblem {
 
 impl ReplyProblem {
     /// The stable outcome name of a node that ends on this problem.
-    pub fn outcome(&self) -> &'static str {
+    pub fn outcome(&self) -> Outcome {
         match self {
-            ReplyProblem::NoCode => "no_code",
-            ReplyProblem::WrongFunction(_) => "wrong_function",
-            ReplyProblem::Refusal(_) => "refusal",
+            ReplyProblem::NoCode => Outcome::NoCode,
+            ReplyProblem::WrongFunction(_) => Outcome::WrongFunction,
+            ReplyProblem::Refusal(_) => Outcome::Refusal,
         }
     }
 }

@@ -1,6 +1,6 @@
 from enum import StrEnum
 
-class ExchangePurpose(StrEnum):
+class Purpose(StrEnum):
     FIX = "fix"
     INITIAL = "initial"
     REASK = "reask"
