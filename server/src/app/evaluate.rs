@@ -32,6 +32,28 @@ pub fn read_submitted(
     reading.proposal.map(|p| (p.source, reading.changes))
 }
 
+/// Why a submitted source that does not read as a program of `kinds` was refused, in words.
+pub fn unreadable(kinds: &[ModelKind], problem: &ReplyProblem) -> String {
+    let names: Vec<String> = kinds
+        .iter()
+        .map(|k| format!("`{}`", k.function_name()))
+        .collect();
+    match problem {
+        ReplyProblem::NoCode | ReplyProblem::Refusal(_) => format!(
+            "the source holds no Rust items (it must define {})",
+            names.join(", ")
+        ),
+        ReplyProblem::WrongFunction(_) => match kinds {
+            [kind] => format!(
+                "the source does not define `{}`, the function of a {kind} program: `{}`",
+                kind.function_name(),
+                kind.signature()
+            ),
+            _ => format!("the source does not define {}", names.join(", ")),
+        },
+    }
+}
+
 /// The coverage of `program` (kind `kind`) over encoded episodes.
 pub fn coverage(
     program: &Program,

@@ -8,6 +8,7 @@ use anyhow::anyhow;
 use clap::Args;
 
 use super::*;
+use crate::app::evidence::{ask, AskError, EvidenceQuestion, Sent};
 use crate::domain::observed;
 use crate::logic::evidence::EvidenceSettings;
 
@@ -64,10 +65,11 @@ pub fn run(args: EvidenceArgs) -> anyhow::Result<()> {
     let settings = EvidenceSettings::checked(Some(args.beam), args.floor, Some(args.particles))
         .map_err(|(setting, message)| anyhow!("--{setting} {message}"))?;
     let s = setup(args.data_dir.clone(), &args.domain)?;
-    // Each kind's source: its own file, else --program's, else the oracle's.
-    let whole = match &args.program {
-        Some(path) => read_program(&s.domain, path, &ModelKind::ALL)?.0,
-        None => read_file(&s.domain.oracle_path(), "oracle")?,
+    let sent = |path: &PathBuf| -> anyhow::Result<Sent> {
+        Ok(Sent {
+            text: read_file(path, "program")?,
+            label: path.display().to_string(),
+        })
     };
     let mut kinds = Vec::new();
     for (kind, path) in [
@@ -77,12 +79,9 @@ pub fn run(args: EvidenceArgs) -> anyhow::Result<()> {
         (ModelKind::Reward, &args.reward),
     ] {
         if let Some(path) = path {
-            kinds.push((kind, read_program(&s.domain, path, &[kind])?.0));
+            kinds.push((kind, sent(path)?));
         }
     }
-    let combined =
-        crate::app::evidence::model_set_source(&whole, &kinds).map_err(|e| anyhow!("{e}"))?;
-
     let dataset_path = args
         .dataset
         .clone()
@@ -90,27 +89,23 @@ pub fn run(args: EvidenceArgs) -> anyhow::Result<()> {
     let text = read_file(&dataset_path, "dataset")?;
     let (episodes, lines) =
         observed::parse_jsonl(&text).map_err(|e| anyhow!("{}: {e}", dataset_path.display()))?;
-    let codec = s.rt.block_on(s.programs.codec(&s.domain.api))?;
-    let mut codec = codec.instantiate(0).map_err(|e| anyhow!("{e}"))?;
-    let seen = observed::encode(&mut codec, &episodes, &lines)
-        .map_err(|e| anyhow!("{}: {e}", dataset_path.display()))?;
-    let built =
-        s.rt.block_on(s.programs.build(&s.domain.api, &combined, &ModelKind::ALL))?;
-    let program = built.program.map_err(|f| {
-        anyhow!(
-            "the model set does not build ({}): {}",
-            f.outcome(),
-            f.diagnostics()
-        )
-    })?;
-    let answer = crate::app::evidence::evidence(
-        &program,
-        &mut codec,
-        &seen,
+    let question = EvidenceQuestion {
+        source: args.program.as_ref().map(sent).transpose()?,
+        kinds,
+        episodes,
+        lines,
         settings,
-        s.config.limits.enumeration_paths,
-    )
-    .map_err(|e| anyhow!("{e}"))?;
+    };
+    let asked =
+        s.rt.block_on(ask(&s.programs, &s.domain, "", question, None))
+            .map_err(|e| match e {
+                AskError::Episodes(e) => anyhow!("{}: {e}", dataset_path.display()),
+                other => anyhow!("{other}"),
+            })?;
+    for (label, change) in &asked.reading {
+        eprintln!("{label}: read as a reply is: {change}");
+    }
+    let answer = asked.answer;
     if args.json {
         print_json(&serde_json::to_value(&answer)?);
         return Ok(());

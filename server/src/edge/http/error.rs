@@ -16,7 +16,9 @@ use serde::Serialize;
 use utoipa::ToSchema;
 
 use crate::app::deletes::DeleteError;
+use crate::app::evidence::AskError;
 use crate::app::sessions::SessionError;
+use crate::domain::dataset::DataError;
 use crate::domain::DomainError;
 use crate::guest::pool::Interrupted;
 use crate::store::deletes::Dependents;
@@ -201,6 +203,32 @@ impl From<DeleteError> for ApiError {
                 ..ApiError::new(StatusCode::CONFLICT, "in_use", message)
             },
             DeleteError::Store(e) => e.into(),
+        }
+    }
+}
+
+impl From<AskError> for ApiError {
+    fn from(e: AskError) -> ApiError {
+        let unprocessable = |code, e: &AskError| {
+            ApiError::new(StatusCode::UNPROCESSABLE_ENTITY, code, e.to_string())
+        };
+        match e {
+            AskError::Invalid(field, message) => ApiError::invalid(&field, message),
+            AskError::Episodes(DataError::Field {
+                line,
+                step,
+                field,
+                message,
+            }) => ApiError::invalid(
+                "episodes",
+                format!("episode {line}, step {step}, field `{field}`: {message}"),
+            ),
+            AskError::Episodes(other) => ApiError::internal(other),
+            AskError::DoesNotBuild(..) => unprocessable("model_set_does_not_build", &e),
+            AskError::ModelFailed(_) => unprocessable("model_failed", &e),
+            AskError::NotEnumerable(_) => unprocessable("not_enumerable", &e),
+            AskError::Interrupted(i) => i.into(),
+            AskError::Service(m) => ApiError::internal(m),
         }
     }
 }

@@ -20,16 +20,15 @@ use super::auth::Caller;
 use super::error::{ApiError, ApiJson, ApiQuery, DeleteQuery, ErrorBody};
 use super::AppState;
 use crate::app::deletes::{self, Deleted};
-use crate::app::evaluate::{read_submitted, CoverageAnswer, DistributionAnswer};
-use crate::app::evidence::EvidenceAnswer;
-use crate::domain::dataset::DataError;
+use crate::app::evaluate::{read_submitted, unreadable, CoverageAnswer, DistributionAnswer};
+use crate::app::evidence::{EvidenceAnswer, EvidenceQuestion, Sent};
 use crate::domain::dataset::{self, Episode};
-use crate::domain::observed::{self, ObservedStep};
+use crate::domain::observed::ObservedStep;
 use crate::domain::Domain;
 use crate::guest::builder::Outcome;
 use crate::guest::compile::fair::as_user;
 use crate::guest::outcomes::Effort;
-use crate::guest::source::reply::{Change, ReplyProblem};
+use crate::guest::source::reply::Change;
 use crate::logic::evidence::EvidenceSettings;
 use crate::logic::schema::ModelKindSchema;
 use crate::store::deletes::ResourceKind;
@@ -132,27 +131,7 @@ async fn read_source(
     state
         .sandboxed(user_id, move || read_submitted(&api, &text, &owned))
         .await?
-        .map_err(|problem| {
-            let names: Vec<String> = kinds
-                .iter()
-                .map(|k| format!("`{}`", k.function_name()))
-                .collect();
-            let message = match problem {
-                ReplyProblem::NoCode | ReplyProblem::Refusal(_) => format!(
-                    "the source holds no Rust items (it must define {})",
-                    names.join(", ")
-                ),
-                ReplyProblem::WrongFunction(_) => match kinds {
-                    [kind] => format!(
-                        "the source does not define `{}`, the function of a {kind} program: `{}`",
-                        kind.function_name(),
-                        kind.signature()
-                    ),
-                    _ => format!("the source does not define {}", names.join(", ")),
-                },
-            };
-            ApiError::invalid(field, message)
-        })
+        .map_err(|problem| ApiError::invalid(field, unreadable(kinds, &problem)))
 }
 
 /// A dataset's episodes (the caller's, of `domain`), or the domain's demonstrations.
@@ -437,102 +416,23 @@ pub async fn evidence(
         .map_err(|(setting, message)| {
             ApiError::invalid(setting, format!("the {setting} {message}"))
         })?;
-    if request.episodes.is_empty() || request.episodes.iter().any(Vec::is_empty) {
-        return Err(ApiError::invalid(
-            "episodes",
-            "every episode needs a step, and there must be one",
-        ));
-    }
-    // Each kind's source: its own, else `source`'s, else the oracle's.
-    let whole = match &request.source {
-        Some(text) => {
-            read_source(&state, &user.id, &domain, &ModelKind::ALL, text, "source")
-                .await?
-                .0
-        }
-        None => tokio::fs::read_to_string(domain.oracle_path())
-            .await
-            .map_err(|_| {
-                ApiError::invalid(
-                    "source",
-                    format!(
-                        "the domain `{}` has no oracle; send a source",
-                        domain.name()
-                    ),
-                )
-            })?,
+    let sent = |text: String, label: &str| Sent {
+        text,
+        label: label.to_string(),
     };
-    let mut kinds = Vec::new();
-    for (&kind, text) in &request.kinds {
-        kinds.push((
-            kind,
-            read_source(&state, &user.id, &domain, &[kind], text, "kinds")
-                .await?
-                .0,
-        ));
-    }
-    let combined = state
-        .sandboxed(&user.id, move || {
-            crate::app::evidence::model_set_source(&whole, &kinds)
-        })
-        .await?
-        .map_err(|e| ApiError::invalid("source", e))?;
-    let (codec, built) = as_user(&user.id, async {
-        let codec = state.programs.codec(&domain.api).await?;
-        let built = state
-            .programs
-            .build(&domain.api, &combined, &ModelKind::ALL)
-            .await?;
-        Ok::<_, crate::guest::compile::CompileError>((codec, built))
-    })
-    .await
-    .map_err(ApiError::internal)?;
-    let program = built.program.map_err(|f| {
-        ApiError::new(
-            StatusCode::UNPROCESSABLE_ENTITY,
-            "model_set_does_not_build",
-            format!(
-                "the model set does not build ({}): {}",
-                f.outcome(),
-                f.diagnostics()
-            ),
-        )
-    })?;
-    let paths = state.config.limits.enumeration_paths;
-    let episodes = request.episodes;
-    state
-        .sandboxed(&user.id, move || -> Result<EvidenceAnswer, ApiError> {
-            let mut codec = codec.instantiate(0).map_err(ApiError::internal)?;
-            let lines: Vec<usize> = (0..episodes.len()).collect();
-            let seen = observed::encode(&mut codec, &episodes, &lines).map_err(|e| match e {
-                DataError::Field {
-                    line,
-                    step,
-                    field,
-                    message,
-                } => ApiError::invalid(
-                    "episodes",
-                    format!("episode {line}, step {step}, field `{field}`: {message}"),
-                ),
-                other => ApiError::internal(other),
-            })?;
-            crate::app::evidence::evidence(&program, &mut codec, &seen, settings, paths).map_err(
-                |e| match e {
-                    crate::logic::evidence::EvidenceError::Model(f) => ApiError::new(
-                        StatusCode::UNPROCESSABLE_ENTITY,
-                        "model_failed",
-                        format!("the model set failed while running: {f}"),
-                    ),
-                    other => ApiError::new(
-                        StatusCode::UNPROCESSABLE_ENTITY,
-                        "not_enumerable",
-                        other.to_string(),
-                    ),
-                },
-            )
-        })
-        .await?
-        .map(Json)
+    let question = EvidenceQuestion {
+        source: request.source.map(|text| sent(text, "source")),
+        kinds: (request.kinds.into_iter())
+            .map(|(kind, text)| (kind, sent(text, "kinds")))
+            .collect(),
+        lines: (0..request.episodes.len()).collect(),
+        episodes: request.episodes,
+        settings,
+    };
+    let budget = Some(state.limits.request_budget);
+    let asked =
+        crate::app::evidence::ask(&state.programs, &domain, &user.id, question, budget).await?;
+    Ok(Json(asked.answer))
 }
 
 /// Delete a program: refused (409 `referenced`, naming them) while model sets assembled from it refer to it,

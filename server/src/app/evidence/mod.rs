@@ -6,6 +6,8 @@
 //! estimated by particles instead, with its standard error, and the answer says so.
 //! Blocking (it runs guests): async callers run it on the sandbox pool (`guest::pool`).
 
+mod ask;
+
 use std::collections::HashMap;
 use std::time::Instant;
 
@@ -25,6 +27,8 @@ use crate::logic::evidence::{
 };
 use crate::logic::plan::Outcomes;
 use crate::logic::seeds::{self, Draw};
+
+pub use ask::{ask, AskError, Asked, EvidenceQuestion, Sent};
 
 /// A condition's exact outcomes, None where it does not enumerate.
 type Known = Option<Outcomes<Vec<u8>>>;
