@@ -388,6 +388,12 @@ mod tests {
             .await
             .expect("the worker came back");
         assert_eq!(next, Ok(7));
+        // The abandoned work stops at its next checkpoint (the next work may have had its turn
+        // first: the abort reaches the work only once the runtime drops its future).
+        let waited = std::time::Instant::now();
+        while ended.load(Ordering::SeqCst) == 0 && waited.elapsed() < Duration::from_secs(5) {
+            tokio::time::sleep(Duration::from_millis(5)).await;
+        }
         assert_eq!(ended.load(Ordering::SeqCst), 1, "the abandoned work ended");
     }
 
