@@ -791,7 +791,7 @@ async fn an_experiments_cells_waiting_on_the_llm_leave_the_cpu_to_the_others() {
     use pomdp_coder::app::experiments::spec::ProposerChoice;
     let fake = experiment_llm_with(&["tiger"], 0, |text| Behaviour::Reply {
         text,
-        delay: Duration::from_millis(500),
+        delay: Duration::from_millis(2000),
     });
     let config = crate::support::config();
     let store = pomdp_coder::store::Store::open(&config.data_dir)

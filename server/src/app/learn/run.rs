@@ -224,35 +224,15 @@ async fn drive_registered(
         },
     );
     let settings = parse_settings(run)?;
-    let kinds = parse_kinds(run)?;
     let domain = learner
         .domain(&run.user_id, &run.domain)
         .map_err(|e| Stop::Failed(e.to_string()))?;
-
-    // The run's data: the dataset's first `episodes` episodes, as they were at creation.
     let codec = inner
         .programs
         .codec(&domain.api)
         .await
         .map_err(|e| Stop::Service(LearnError::Service(e.to_string())))?;
-    let wire = if settings.from_episodes_seen() {
-        let stored = store.observed_episodes(&run.dataset_id).await?;
-        let (steps, episodes) =
-            encoded(&inner.programs.pool, run, &codec, stored, observed::encode).await?;
-        Loaded::Seen(Arc::new(Data::Seen(SeenData {
-            steps,
-            episodes,
-            settings: EvidenceSettings {
-                floor: settings.floor,
-                ..EvidenceSettings::default()
-            },
-        })))
-    } else {
-        let stored = store.episodes(&run.dataset_id).await?;
-        let (wire, episodes) =
-            encoded(&inner.programs.pool, run, &codec, stored, dataset::encode).await?;
-        Loaded::Full(wire, episodes)
-    };
+    let loaded = load_data(learner, run, &settings, &codec).await?;
     let proposer = proposer(learner, run, &settings).await?;
     let api = {
         let source = domain.api.source.clone();
@@ -260,33 +240,121 @@ async fn drive_registered(
             .await
             .map_err(|e| Stop::Service(LearnError::Service(format!("reading the API: {e}"))))?
     };
-
-    let done: HashMap<String, RunState> = store
-        .run_kinds(&run.id)
-        .await?
-        .into_iter()
-        .map(|k| (k.kind, k.state))
-        .collect();
     let given = match &settings.given {
         Some(g) => Some(Arc::new(given_sources(learner, run, &domain, g).await?)),
         None => None,
-    };
-    let targets: Vec<Target> = if settings.joint {
-        vec![Target::All]
-    } else {
-        kinds.into_iter().map(Target::Kind).collect()
     };
     let mut budgets = shared.to_vec();
     if let Some(limit) = settings.max_tokens {
         let exchanges = store.exchanges(&run.id, None).await?;
         budgets.push(TokenBudget::new(limit, budget::answered(&exchanges)));
     }
+    let base = RunCtx {
+        learner: learner.clone(),
+        run: run.clone(),
+        settings: settings.clone(),
+        domain,
+        codec,
+        proposer,
+        token,
+        api,
+        given,
+        budgets,
+    };
+    let tasks = spawn_kinds(&base, &loaded).await?;
+    match join_kinds(learner, run, tasks).await? {
+        KindsEnded::Failed(failures) => Err(Stop::Failed(failures.join("; "))),
+        KindsEnded::Cancelled => {
+            store
+                .set_job_state(
+                    Jobs::LearningRuns,
+                    &run.id,
+                    RunState::Cancelled,
+                    Some("cancelled by its owner"),
+                )
+                .await?;
+            emit(
+                learner,
+                LearnEvent::Run {
+                    run_id: run.id.clone(),
+                    state: RunState::Cancelled,
+                    error: None,
+                },
+            );
+            Err(Stop::Cancelled)
+        }
+        KindsEnded::BudgetExhausted => Err(Stop::Budget),
+        KindsEnded::Succeeded => finish(learner, run, &settings).await,
+    }
+}
+
+/// The run's data: the dataset's first `episodes` episodes, as they were at creation, encoded
+/// (full steps, or steps seen without states).
+async fn load_data(
+    learner: &Learner,
+    run: &RunRow,
+    settings: &RunSettings,
+    codec: &Arc<Program>,
+) -> Result<Loaded, Stop> {
+    let (store, pool) = (&learner.inner.store, &learner.inner.programs.pool);
+    if settings.from_episodes_seen() {
+        let stored = store.observed_episodes(&run.dataset_id).await?;
+        let (steps, episodes) = encoded(pool, run, codec, stored, observed::encode).await?;
+        return Ok(Loaded::Seen(Arc::new(Data::Seen(SeenData {
+            steps,
+            episodes,
+            settings: EvidenceSettings {
+                floor: settings.floor,
+                ..EvidenceSettings::default()
+            },
+        }))));
+    }
+    let stored = store.episodes(&run.dataset_id).await?;
+    let (wire, episodes) = encoded(pool, run, codec, stored, dataset::encode).await?;
+    Ok(Loaded::Full(wire, episodes))
+}
+
+/// What a kind's task ended as.
+type KindTasks = tokio::task::JoinSet<(Target, Result<End, LearnError>)>;
+
+/// What every tree's task of a run shares (a [`KindCtx`] without its target and data).
+struct RunCtx {
+    learner: Learner,
+    run: RunRow,
+    settings: RunSettings,
+    domain: Arc<Domain>,
+    codec: Arc<Program>,
+    proposer: Arc<dyn Proposer>,
+    token: CancellationToken,
+    api: reply::Api,
+    given: Option<Arc<Vec<(ModelKind, String)>>>,
+    budgets: Vec<Arc<TokenBudget>>,
+}
+
+/// Starts a task for each tree of the run not yet succeeded (a kind's, or the joint one), each
+/// with `base`'s context, its own target and data.
+async fn spawn_kinds(base: &RunCtx, loaded: &Loaded) -> Result<KindTasks, Stop> {
+    let run = &base.run;
+    let done: HashMap<String, RunState> = base
+        .learner
+        .inner
+        .store
+        .run_kinds(&run.id)
+        .await?
+        .into_iter()
+        .map(|k| (k.kind, k.state))
+        .collect();
+    let targets: Vec<Target> = if base.settings.joint {
+        vec![Target::All]
+    } else {
+        parse_kinds(run)?.into_iter().map(Target::Kind).collect()
+    };
     let mut tasks = tokio::task::JoinSet::new();
     for target in targets {
         if done.get(target.name()) == Some(&RunState::Succeeded) {
             continue;
         }
-        let data = match (&wire, target) {
+        let data = match (loaded, target) {
             (Loaded::Full(wire, episodes), Target::Kind(kind)) => Arc::new(Data::Kind(
                 KindData::new(kind, dataset::samples(kind, wire), episodes.clone()),
             )),
@@ -296,18 +364,18 @@ async fn drive_registered(
             }
         };
         let ctx = Arc::new(KindCtx {
-            learner: learner.clone(),
+            learner: base.learner.clone(),
             run: run.clone(),
-            settings: settings.clone(),
-            domain: domain.clone(),
+            settings: base.settings.clone(),
+            domain: base.domain.clone(),
             target,
             data,
-            codec: codec.clone(),
-            proposer: proposer.clone(),
-            token: token.clone(),
-            api: api.clone(),
-            given: given.clone(),
-            budgets: budgets.clone(),
+            codec: base.codec.clone(),
+            proposer: base.proposer.clone(),
+            token: base.token.clone(),
+            api: base.api.clone(),
+            given: base.given.clone(),
+            budgets: base.budgets.clone(),
         });
         // The kind's compiles take the run owner's share of the compile slots.
         let owner = run.user_id.clone();
@@ -316,6 +384,24 @@ async fn drive_registered(
             (target, end)
         }));
     }
+    Ok(tasks)
+}
+
+/// How the run's trees ended, together.
+enum KindsEnded {
+    Succeeded,
+    /// Each failed kind's `kind: message`.
+    Failed(Vec<String>),
+    Cancelled,
+    BudgetExhausted,
+}
+
+/// Waits for every kind's task, storing and announcing each kind's end as it comes.
+async fn join_kinds(
+    learner: &Learner,
+    run: &RunRow,
+    mut tasks: KindTasks,
+) -> Result<KindsEnded, Stop> {
     let mut failures = Vec::new();
     let (mut cancelled, mut exhausted) = (false, false);
     while let Some(joined) = tasks.join_next().await {
@@ -337,7 +423,9 @@ async fn drive_registered(
             }
             Err(e) => return Err(Stop::Service(e)),
         };
-        store
+        learner
+            .inner
+            .store
             .set_kind_state(&run.id, kind.name(), state, best, error.as_deref())
             .await?;
         emit(
@@ -351,33 +439,19 @@ async fn drive_registered(
             },
         );
     }
-    if !failures.is_empty() {
-        return Err(Stop::Failed(failures.join("; ")));
-    }
-    if cancelled {
-        store
-            .set_job_state(
-                Jobs::LearningRuns,
-                &run.id,
-                RunState::Cancelled,
-                Some("cancelled by its owner"),
-            )
-            .await?;
-        emit(
-            learner,
-            LearnEvent::Run {
-                run_id: run.id.clone(),
-                state: RunState::Cancelled,
-                error: None,
-            },
-        );
-        return Err(Stop::Cancelled);
-    }
-    if exhausted {
-        return Err(Stop::Budget);
-    }
-    // Every kind succeeded: the model set is each kind's best node (the joint tree's best for
-    // every kind, its figures predictive probabilities rather than coverage).
+    Ok(match (failures.is_empty(), cancelled, exhausted) {
+        (false, _, _) => KindsEnded::Failed(failures),
+        (true, true, _) => KindsEnded::Cancelled,
+        (true, false, true) => KindsEnded::BudgetExhausted,
+        (true, false, false) => KindsEnded::Succeeded,
+    })
+}
+
+/// Ends a run whose every kind succeeded: its model set is each kind's best node (the joint
+/// tree's best for every kind, its figures predictive probabilities rather than coverage), with
+/// a given model set's other kinds.
+async fn finish(learner: &Learner, run: &RunRow, settings: &RunSettings) -> Result<(), Stop> {
+    let store = &learner.inner.store;
     let nodes = store.nodes(&run.id, None).await?;
     let mut programs = ModelSetPrograms::default();
     for k in store.run_kinds(&run.id).await? {

@@ -53,6 +53,29 @@ async fn learn_kind_inner(ctx: &Arc<KindCtx>) -> Result<End, Stop> {
         .set_kind_state(run_id, kind.name(), RunState::Running, None, None)
         .await?;
     let rows = store.nodes(run_id, Some(kind.name())).await?;
+    let mut k = kind_state(ctx, &rows)?;
+    // Online learning: the continued run's tree, re-scored on this run's data, node by node
+    // (a kill while carrying goes on with the next one).
+    if let Some(previous) = &ctx.settings.continue_from {
+        if rows.iter().all(|r| r.carried) {
+            carry(ctx, &mut k, previous, rows.len()).await?;
+        }
+    }
+    let exchanges = store.exchanges(run_id, Some(kind.name())).await?;
+    let (counters, answered) = answered_so_far(exchanges, k.tree.next_sequence() as i64);
+    match grow(ctx, &mut k, counters, answered).await? {
+        Grown::Cancelled => return Ok(End::Cancelled),
+        Grown::BudgetExhausted => return Ok(End::BudgetExhausted),
+        Grown::Stopped => {}
+    }
+    match k.tree.best() {
+        Some(best) => Ok(End::Succeeded(best.sequence)),
+        None => Ok(End::Failed("no node was built".into())),
+    }
+}
+
+/// The kind's tree as stored, with each node's source and counterexamples for refining it.
+fn kind_state(ctx: &KindCtx, rows: &[NodeRow]) -> Result<KindState, Stop> {
     let mut k = KindState {
         parents: rows
             .iter()
@@ -78,49 +101,52 @@ async fn learn_kind_inner(ctx: &Arc<KindCtx>) -> Result<End, Stop> {
         ),
     };
     k.tree.carried = rows.iter().filter(|r| r.carried).count();
+    Ok(k)
+}
 
-    // Online learning: the continued run's tree, re-scored on this run's data, node by node
-    // (a kill while carrying goes on with the next one).
-    if let Some(previous) = &ctx.settings.continue_from {
-        if rows.iter().all(|r| r.carried) {
-            let earlier = store.nodes(previous, Some(kind.name())).await?;
-            for p in earlier.iter().skip(rows.len()) {
-                let mut built = Built {
-                    source: p.source.clone(),
-                    explanation: p.explanation.clone(),
-                    outcome: p.outcome,
-                    diagnostics: p.diagnostics.clone(),
-                    scored: None,
-                    attempts: 0,
-                    reading: p.reading.0.clone(),
-                    fit: None,
-                };
-                if let Some(source) = &p.source {
-                    let sequence = k.tree.next_sequence();
-                    let (source, fit) = fitting::fit_candidate(ctx, source).await?;
-                    built.source = Some(source.clone());
-                    built.fit = fit;
-                    match build_and_score(ctx, &source, sequence).await? {
-                        Ok(scored) => {
-                            built.outcome = Outcome::Ok;
-                            built.diagnostics = String::new();
-                            built.scored = Some(scored);
-                        }
-                        Err((_, outcome, diagnostics)) => {
-                            built.outcome = outcome;
-                            built.diagnostics = diagnostics;
-                        }
-                    }
+/// Carries run `previous`'s nodes of this kind past the first `have` into this run's tree,
+/// each re-fitted (with `fit`) and re-scored on this run's data.
+async fn carry(ctx: &KindCtx, k: &mut KindState, previous: &str, have: usize) -> Result<(), Stop> {
+    let store = &ctx.learner.inner.store;
+    let earlier = store.nodes(previous, Some(ctx.target.name())).await?;
+    for p in earlier.iter().skip(have) {
+        let mut built = Built {
+            source: p.source.clone(),
+            explanation: p.explanation.clone(),
+            outcome: p.outcome,
+            diagnostics: p.diagnostics.clone(),
+            scored: None,
+            attempts: 0,
+            reading: p.reading.0.clone(),
+            fit: None,
+        };
+        if let Some(source) = &p.source {
+            let sequence = k.tree.next_sequence();
+            let (source, fit) = fitting::fit_candidate(ctx, source).await?;
+            built.source = Some(source.clone());
+            built.fit = fit;
+            match build_and_score(ctx, &source, sequence).await? {
+                Ok(scored) => {
+                    built.outcome = Outcome::Ok;
+                    built.diagnostics = String::new();
+                    built.scored = Some(scored);
                 }
-                let parent = p.parent.map(|x| x as usize);
-                insert_built(ctx, &mut k, parent, built, true, 0).await?;
-                k.tree.carried += 1;
+                Err((_, outcome, diagnostics)) => {
+                    built.outcome = outcome;
+                    built.diagnostics = diagnostics;
+                }
             }
         }
+        let parent = p.parent.map(|x| x as usize);
+        insert_built(ctx, k, parent, built, true, 0).await?;
+        k.tree.carried += 1;
     }
+    Ok(())
+}
 
-    let exchanges = store.exchanges(run_id, Some(kind.name())).await?;
-    let next = k.tree.next_sequence() as i64;
+/// What the kind's stored exchanges already answered: the counters as they stood before node
+/// `next`, and each answered (node, attempt)'s exchange, which a resumed run reuses.
+fn answered_so_far(exchanges: Vec<ExchangeRow>, next: i64) -> (Arc<Counters>, Arc<Answered>) {
     let counters = Arc::new(Counters {
         ordinal: AtomicUsize::new(
             exchanges
@@ -135,22 +161,41 @@ async fn learn_kind_inner(ctx: &Arc<KindCtx>) -> Result<End, Stop> {
                 .sum(),
         ),
     });
-    let answered: Arc<HashMap<(usize, usize), ExchangeRow>> = Arc::new(
-        exchanges
-            .into_iter()
-            .filter(|e| e.response.is_some())
-            .map(|e| ((e.sequence as usize, e.attempt as usize), e))
-            .collect(),
-    );
+    let answered = exchanges
+        .into_iter()
+        .filter(|e| e.response.is_some())
+        .map(|e| ((e.sequence as usize, e.attempt as usize), e))
+        .collect();
+    (counters, Arc::new(answered))
+}
 
-    // Up to `parallel` nodes in flight. Node n is chosen from the tree of the nodes before
-    // n + 1 − parallel (the ones in between are in flight, their parents known) and nodes are
-    // inserted in sequence order, so every choice is a function of the replies alone, however
-    // they arrive: a resumed run chooses its in-flight nodes as it did, and parallel 1 is the
-    // sequential loop.
+/// A kind's answered exchanges by (node, attempt).
+type Answered = HashMap<(usize, usize), ExchangeRow>;
+
+/// How growing a tree ended.
+enum Grown {
+    /// The tree said stop (or had nothing left to wait for).
+    Stopped,
+    Cancelled,
+    /// The token budget stopped new requests; those already out were answered and kept.
+    BudgetExhausted,
+}
+
+/// Grows the tree until it stops, is cancelled or its budget runs out, with up to
+/// `parallel` nodes in flight. Node n is chosen from the tree of the nodes before
+/// n + 1 − parallel (the ones in between are in flight, their parents known) and nodes are
+/// inserted in sequence order, so every choice is a function of the replies alone, however
+/// they arrive: a resumed run chooses its in-flight nodes as it did, and parallel 1 is the
+/// sequential loop.
+async fn grow(
+    ctx: &Arc<KindCtx>,
+    k: &mut KindState,
+    counters: Arc<Counters>,
+    answered: Arc<Answered>,
+) -> Result<Grown, Stop> {
+    let store = &ctx.learner.inner.store;
     let parallel = ctx.settings.parallel.max(1);
     let start = k.tree.carried;
-    let refines = ctx.settings.refines && ctx.proposer.refines();
     // Each node in flight is a task of its own, so it goes on while this loop waits on the
     // store (and holds no connection a suspended future would keep); dropping the set, on a
     // failure or a cancel, stops them.
@@ -162,43 +207,17 @@ async fn learn_kind_inner(ctx: &Arc<KindCtx>) -> Result<End, Stop> {
     loop {
         while !done && !exhausted && launched < k.tree.nodes.len() + parallel {
             if ctx.token.is_cancelled() {
-                return Ok(End::Cancelled);
+                return Ok(Grown::Cancelled);
             }
-            if let Some(run) = store.run_any(run_id).await? {
+            if let Some(run) = store.run_any(&ctx.run.id).await? {
                 if run.state == RunState::Cancelled {
-                    return Ok(End::Cancelled);
+                    return Ok(Grown::Cancelled);
                 }
             }
             let n = launched;
-            let seen = start.max((n + 1).saturating_sub(parallel));
-            let replayed;
-            let tree = if seen < k.tree.nodes.len() {
-                replayed = k.tree.prefix(seen);
-                &replayed
-            } else {
-                &k.tree
-            };
-            let pending: Vec<Option<usize>> = (seen..n)
-                .map(|s| match k.tree.nodes.get(s) {
-                    Some(node) => node.parent,
-                    None => parents_out[&s],
-                })
-                .collect();
-            let mut rng =
-                ChaCha8Rng::seed_from_u64(node_seed(ctx.settings.seed, kind, n, Draw::Propose));
-            // A proposer that cannot refine (the tabular table) answers the same again: one node.
-            let next = if !refines && (!tree.nodes.is_empty() || !pending.is_empty()) {
-                Next::Stop
-            } else {
-                tree.next_with_pending(&mut rng, &pending)
-            };
-            let parent = match next {
-                Next::Stop => {
-                    done = true;
-                    break;
-                }
-                Next::Propose => None,
-                Next::Refine(p) => Some(p),
+            let Some(parent) = choose(ctx, k, n, start, &parents_out) else {
+                done = true;
+                break;
             };
             parents_out.insert(n, parent);
             let from = parent.and_then(|p| k.parents[p].clone());
@@ -214,7 +233,7 @@ async fn learn_kind_inner(ctx: &Arc<KindCtx>) -> Result<End, Stop> {
         if let Some(built) = finished.remove(&k.tree.next_sequence()) {
             let sequence = k.tree.next_sequence();
             let parent = parents_out.remove(&sequence).flatten();
-            insert_built(ctx, &mut k, parent, built, false, counters.tokens()).await?;
+            insert_built(ctx, k, parent, built, false, counters.tokens()).await?;
             continue;
         }
         let Some(joined) = flight.join_next().await else {
@@ -231,12 +250,50 @@ async fn learn_kind_inner(ctx: &Arc<KindCtx>) -> Result<End, Stop> {
             Err(stop) => return Err(stop),
         }
     }
-    if exhausted {
-        return Ok(End::BudgetExhausted);
-    }
-    match k.tree.best() {
-        Some(best) => Ok(End::Succeeded(best.sequence)),
-        None => Ok(End::Failed("no node was built".into())),
+    Ok(match exhausted {
+        true => Grown::BudgetExhausted,
+        false => Grown::Stopped,
+    })
+}
+
+/// Node `n`'s parent by Thompson sampling over the tree it is chosen from (see [`grow`]):
+/// `Some(None)` a fresh proposal, `Some(Some(p))` a refinement of node p, `None` the tree
+/// stops.
+fn choose(
+    ctx: &KindCtx,
+    k: &KindState,
+    n: usize,
+    start: usize,
+    parents_out: &BTreeMap<usize, Option<usize>>,
+) -> Option<Option<usize>> {
+    let parallel = ctx.settings.parallel.max(1);
+    let seen = start.max((n + 1).saturating_sub(parallel));
+    let replayed;
+    let tree = if seen < k.tree.nodes.len() {
+        replayed = k.tree.prefix(seen);
+        &replayed
+    } else {
+        &k.tree
+    };
+    let pending: Vec<Option<usize>> = (seen..n)
+        .map(|s| match k.tree.nodes.get(s) {
+            Some(node) => node.parent,
+            None => parents_out[&s],
+        })
+        .collect();
+    let mut rng =
+        ChaCha8Rng::seed_from_u64(node_seed(ctx.settings.seed, ctx.target, n, Draw::Propose));
+    // A proposer that cannot refine (the tabular table) answers the same again: one node.
+    let refines = ctx.settings.refines && ctx.proposer.refines();
+    let next = if !refines && (!tree.nodes.is_empty() || !pending.is_empty()) {
+        Next::Stop
+    } else {
+        tree.next_with_pending(&mut rng, &pending)
+    };
+    match next {
+        Next::Stop => None,
+        Next::Propose => Some(None),
+        Next::Refine(p) => Some(Some(p)),
     }
 }
 
@@ -418,7 +475,7 @@ async fn build_node(
     ctx: &KindCtx,
     sequence: usize,
     parent: Option<&Parent>,
-    answered: &HashMap<(usize, usize), ExchangeRow>,
+    answered: &Answered,
     counters: &Counters,
 ) -> Result<Built, Stop> {
     let prompts = match &*ctx.data {
@@ -544,12 +601,12 @@ async fn exchange(
     attempt: usize,
     purpose: Purpose,
     messages: &[Message],
-    answered: &HashMap<(usize, usize), ExchangeRow>,
+    answered: &Answered,
     counters: &Counters,
 ) -> Result<String, Stop> {
     let kind = ctx.target;
     let run_id = &ctx.run.id;
-    if let Some(row) = answered.get(&(sequence, attempt)) {
+    let told = |purpose, tokens, latency_ms, reused, error| {
         emit(
             &ctx.learner,
             LearnEvent::Exchange {
@@ -557,13 +614,16 @@ async fn exchange(
                 kind,
                 sequence,
                 attempt,
-                purpose: row.purpose,
-                tokens: None,
-                latency_ms: row.latency_ms,
-                reused: true,
-                error: None,
+                purpose,
+                tokens,
+                latency_ms,
+                reused,
+                error,
             },
-        );
+        )
+    };
+    if let Some(row) = answered.get(&(sequence, attempt)) {
+        told(row.purpose, None, row.latency_ms, true, None);
         counters.ordinal.fetch_add(1, Ordering::Relaxed);
         return Ok(row.response.clone().unwrap_or_default());
     }
@@ -625,40 +685,14 @@ async fn exchange(
             for reservation in reservations {
                 reservation.settle(counted);
             }
-            emit(
-                &ctx.learner,
-                LearnEvent::Exchange {
-                    run_id: run_id.clone(),
-                    kind,
-                    sequence,
-                    attempt,
-                    purpose,
-                    tokens: Some(spent),
-                    latency_ms: row.latency_ms,
-                    reused: false,
-                    error: None,
-                },
-            );
+            told(purpose, Some(spent), row.latency_ms, false, None);
             Ok(answer.text)
         }
         Err(e) => {
             let message = e.to_string();
             row.error = Some(message.clone());
             ctx.learner.inner.store.put_exchange(&row).await?;
-            emit(
-                &ctx.learner,
-                LearnEvent::Exchange {
-                    run_id: run_id.clone(),
-                    kind,
-                    sequence,
-                    attempt,
-                    purpose,
-                    tokens: None,
-                    latency_ms: 0,
-                    reused: false,
-                    error: Some(message.clone()),
-                },
-            );
+            told(purpose, None, 0, false, Some(message.clone()));
             Err(Stop::Failed(format!(
                 "node {sequence}, exchange {attempt}: {message}"
             )))
