@@ -256,96 +256,131 @@ impl DirectLlm {
         let ordinal = self.ordinal;
         self.ordinal += 1;
         let prompt = serde_json::to_string(messages).expect("messages serialize");
-        if let Some(row) = self.stored.get(&(step, attempt)) {
-            if let (Some(response), true) = (&row.response, row.prompt == prompt) {
-                self.calls += 1;
-                self.tokens += row.prompt_tokens.unwrap_or(0) + row.completion_tokens.unwrap_or(0);
-                return Ok(response.clone());
-            }
-            if row.response.is_some() {
-                return Err(PolicyError::Failed(format!(
-                    "the stored prompt of step {step} attempt {attempt} differs from this one: the episode cannot be resumed exactly"
-                )));
-            }
+        if let Some(response) = self.stored_answer(&prompt, step, attempt)? {
+            return Ok(response);
         }
         if self.token.is_cancelled() {
             return Err(PolicyError::Cancelled);
         }
         let start = Instant::now();
-        let answered: Result<(String, String, Option<i64>, Option<i64>), String> =
-            match &self.source {
-                ActionSource::Llm(client) => {
-                    let reservation = match &self.budget {
-                        Some(b) => Some(
-                            self.handle
-                                .block_on(b.reserve(prompt.len()))
-                                .ok_or(PolicyError::Budget)?,
-                        ),
-                        None => None,
-                    };
-                    let token = self.token.clone();
-                    let ask = async {
-                        tokio::select! {
-                            c = client.complete(messages) => Some(c),
-                            _ = token.cancelled() => None,
-                        }
-                    };
-                    let asked = match &self.turn {
-                        Some(turn) => turn.off_cpu_blocking(&self.handle, ask),
-                        None => self.handle.block_on(ask),
-                    };
-                    match asked {
-                        None => return Err(PolicyError::Cancelled),
-                        Some(Ok(c)) => {
-                            if let Some(r) = reservation {
-                                r.settle(budget::exchange_tokens(
-                                    c.prompt_tokens,
-                                    c.completion_tokens,
-                                    prompt.len(),
-                                    c.content.len(),
-                                ));
-                            }
-                            Ok((c.content, c.model, c.prompt_tokens, c.completion_tokens))
-                        }
-                        Some(Err(e)) => Err(e.to_string()),
-                    }
+        let answered = match &self.source {
+            ActionSource::Llm(client) => self.ask_llm(client, messages, &prompt)?,
+            ActionSource::Scripted(replies) => scripted_answer(replies, ordinal),
+            ActionSource::Replay {
+                experiment_id,
+                recorded,
+            } => replayed_answer(experiment_id, recorded, &prompt, step, attempt),
+        };
+        self.store_exchange(step, attempt, prompt, &answered, start)?;
+        let answer = answered.map_err(PolicyError::Failed)?;
+        self.calls += 1;
+        self.tokens += answer.prompt_tokens.unwrap_or(0) + answer.completion_tokens.unwrap_or(0);
+        Ok(answer.text)
+    }
+
+    /// The answer an earlier process stored at (step, attempt) for the same prompt (counted as
+    /// used); none if nothing was answered there; an error if it answered a different prompt,
+    /// since the episode then cannot be resumed exactly.
+    fn stored_answer(
+        &mut self,
+        prompt: &str,
+        step: i64,
+        attempt: i64,
+    ) -> Result<Option<String>, PolicyError> {
+        let Some(row) = self.stored.get(&(step, attempt)) else {
+            return Ok(None);
+        };
+        if let (Some(response), true) = (&row.response, row.prompt == prompt) {
+            self.calls += 1;
+            self.tokens += row.prompt_tokens.unwrap_or(0) + row.completion_tokens.unwrap_or(0);
+            return Ok(Some(response.clone()));
+        }
+        if row.response.is_some() {
+            return Err(PolicyError::Failed(format!(
+                "the stored prompt of step {step} attempt {attempt} differs from this one: the episode cannot be resumed exactly"
+            )));
+        }
+        Ok(None)
+    }
+
+    /// Asks the LLM (its tokens reserved against the budget, the CPU turn given back while it
+    /// waits): its answer, or why it failed as the text to store.
+    fn ask_llm(
+        &self,
+        client: &ChatClient,
+        messages: &[Message],
+        prompt: &str,
+    ) -> Result<Result<Answer, String>, PolicyError> {
+        let reservation = match &self.budget {
+            Some(b) => Some(
+                self.handle
+                    .block_on(b.reserve(prompt.len()))
+                    .ok_or(PolicyError::Budget)?,
+            ),
+            None => None,
+        };
+        let token = self.token.clone();
+        let ask = async {
+            tokio::select! {
+                c = client.complete(messages) => Some(c),
+                _ = token.cancelled() => None,
+            }
+        };
+        let asked = match &self.turn {
+            Some(turn) => turn.off_cpu_blocking(&self.handle, ask),
+            None => self.handle.block_on(ask),
+        };
+        match asked {
+            None => Err(PolicyError::Cancelled),
+            Some(Ok(c)) => {
+                if let Some(r) = reservation {
+                    r.settle(budget::exchange_tokens(
+                        c.prompt_tokens,
+                        c.completion_tokens,
+                        prompt.len(),
+                        c.content.len(),
+                    ));
                 }
-                ActionSource::Scripted(replies) => match replies.get(ordinal % replies.len().max(1)) {
-                    Some(r) => Ok((r.clone(), SCRIPTED_LABEL.to_string(), None, None)),
-                    None => Err("the script has no `=== action` replies".into()),
-                },
-                ActionSource::Replay {
-                    experiment_id,
-                    recorded,
-                } => match recorded.get(&(step, attempt)) {
-                    Some(r) if r.prompt != prompt => Err(format!(
-                        "the prompt of step {step} attempt {attempt} differs from the one experiment {experiment_id} recorded"
-                    )),
-                    Some(r) => match &r.response {
-                        Some(text) => Ok((
-                            text.clone(),
-                            r.model.clone(),
-                            r.prompt_tokens,
-                            r.completion_tokens,
-                        )),
-                        None => Err(format!(
-                            "experiment {experiment_id} has no answer for step {step} attempt {attempt}"
-                        )),
-                    },
-                    None => Err(format!(
-                        "experiment {experiment_id} has no exchange for step {step} attempt {attempt}"
-                    )),
-                },
-            };
-        let label = match &self.source {
+                Ok(Ok(Answer {
+                    text: c.content,
+                    model: c.model,
+                    prompt_tokens: c.prompt_tokens,
+                    completion_tokens: c.completion_tokens,
+                }))
+            }
+            Some(Err(e)) => Ok(Err(e.to_string())),
+        }
+    }
+
+    /// Who answers, as the stored exchange names it.
+    fn source_label(&self) -> String {
+        match &self.source {
             ActionSource::Llm(c) => format!("LLM ({})", c.model()),
             ActionSource::Scripted(_) => SCRIPTED_LABEL.to_string(),
             ActionSource::Replay { experiment_id, .. } => {
                 format!("replay of experiment {experiment_id}")
             }
-        };
-        let (response, error, model, prompt_tokens, completion_tokens) = match &answered {
-            Ok((text, model, p, c)) => (Some(text.clone()), None, model.clone(), *p, *c),
+        }
+    }
+
+    /// Stores the exchange at (step, attempt), answered or failed, asked at `start`.
+    fn store_exchange(
+        &self,
+        step: i64,
+        attempt: i64,
+        prompt: String,
+        answered: &Result<Answer, String>,
+        start: Instant,
+    ) -> Result<(), PolicyError> {
+        let label = self.source_label();
+        let (response, error, model, prompt_tokens, completion_tokens) = match answered {
+            Ok(a) => (
+                Some(a.text.clone()),
+                None,
+                a.model.clone(),
+                a.prompt_tokens,
+                a.completion_tokens,
+            ),
             Err(e) => (None, Some(e.clone()), String::new(), None, None),
         };
         let row = ActionExchangeRow {
@@ -369,11 +404,59 @@ impl DirectLlm {
         let store = self.store.clone();
         self.handle
             .block_on(async move { store.put_action_exchange(&row).await })
-            .map_err(|e| PolicyError::Failed(format!("storing an exchange: {e}")))?;
-        let (text, _, p, c) = answered.map_err(PolicyError::Failed)?;
-        self.calls += 1;
-        self.tokens += p.unwrap_or(0) + c.unwrap_or(0);
-        Ok(text)
+            .map_err(|e| PolicyError::Failed(format!("storing an exchange: {e}")))
+    }
+}
+
+/// One answer and what it cost.
+struct Answer {
+    text: String,
+    /// The model that answered.
+    model: String,
+    prompt_tokens: Option<i64>,
+    completion_tokens: Option<i64>,
+}
+
+/// The `ordinal`-th hand-written answer of an episode (cycling through the script).
+fn scripted_answer(replies: &[String], ordinal: usize) -> Result<Answer, String> {
+    match replies.get(ordinal % replies.len().max(1)) {
+        Some(r) => Ok(Answer {
+            text: r.clone(),
+            model: SCRIPTED_LABEL.to_string(),
+            prompt_tokens: None,
+            completion_tokens: None,
+        }),
+        None => Err("the script has no `=== action` replies".into()),
+    }
+}
+
+/// The answer experiment `experiment_id` recorded at (step, attempt), which must have been
+/// asked the same prompt.
+fn replayed_answer(
+    experiment_id: &str,
+    recorded: &BTreeMap<(i64, i64), ActionExchangeRow>,
+    prompt: &str,
+    step: i64,
+    attempt: i64,
+) -> Result<Answer, String> {
+    match recorded.get(&(step, attempt)) {
+        Some(r) if r.prompt != prompt => Err(format!(
+            "the prompt of step {step} attempt {attempt} differs from the one experiment {experiment_id} recorded"
+        )),
+        Some(r) => match &r.response {
+            Some(text) => Ok(Answer {
+                text: text.clone(),
+                model: r.model.clone(),
+                prompt_tokens: r.prompt_tokens,
+                completion_tokens: r.completion_tokens,
+            }),
+            None => Err(format!(
+                "experiment {experiment_id} has no answer for step {step} attempt {attempt}"
+            )),
+        },
+        None => Err(format!(
+            "experiment {experiment_id} has no exchange for step {step} attempt {attempt}"
+        )),
     }
 }
 

@@ -47,7 +47,7 @@ use crate::domain::registry::Registry;
 use crate::domain::{Domain, DomainError};
 use crate::guest::builder::ProgramBuilder;
 use crate::llm::ChatClient;
-use crate::store::experiments::ExperimentRow;
+use crate::store::experiments::{EpisodeRow, ExperimentRow};
 use crate::store::jobs::Jobs;
 use crate::store::work::WorkRow;
 use crate::store::{Store, StoreError};
@@ -424,6 +424,7 @@ impl Experiments {
         Ok(out)
     }
 
+    /// The status of `row`; `detailed` adds every cell, the learning runs and the work items.
     pub(crate) async fn status_of(
         &self,
         row: &ExperimentRow,
@@ -432,18 +433,7 @@ impl Experiments {
         let spec = parse_spec(row)?;
         let store = &self.inner.store;
         let episodes = store.experiment_episodes(&row.id, false).await?;
-        let mut done: HashMap<(String, Method, usize), usize> = HashMap::new();
-        let (mut llm_calls, mut tokens) = (0, 0);
-        for e in &episodes {
-            let method = Method::parse(&e.method).ok_or_else(|| {
-                StoreError::Corrupt(format!("method `{}` of experiment {}", e.method, row.id))
-            })?;
-            *done
-                .entry((e.domain.clone(), method, e.seed as usize))
-                .or_default() += 1;
-            llm_calls += e.llm_calls;
-            tokens += e.tokens;
-        }
+        let tally = EpisodeTally::of(row, &episodes)?;
         let mut live = self
             .inner
             .cells
@@ -457,65 +447,10 @@ impl Experiments {
             Vec::new()
         };
         // Queued cells are where their items are, whichever process holds them.
-        for item in &work {
-            let state = match item.state {
-                RunState::Queued => CellState::Pending,
-                RunState::Running => CellState::Running,
-                RunState::Succeeded => CellState::Done,
-                RunState::Failed => CellState::Failed,
-                RunState::Cancelled => CellState::Cancelled,
-                RunState::BudgetExhausted => CellState::BudgetExhausted,
-            };
-            for method in item.methods.split(',').filter_map(Method::parse) {
-                let cell = Cell {
-                    domain: item.domain.clone(),
-                    method,
-                    seed: item.seed as usize,
-                };
-                live.insert(cell, (state, item.error.clone()));
-            }
-        }
-        let mut cells = Vec::new();
-        let mut cells_done = 0;
-        for cell in spec.cells() {
-            let n = done
-                .get(&(cell.domain.clone(), cell.method, cell.seed))
-                .copied()
-                .unwrap_or(0);
-            let (state, error) = if n >= spec.episodes {
-                cells_done += 1;
-                (CellState::Done, None)
-            } else {
-                match live.get(&cell) {
-                    Some((state, error)) => (*state, error.clone()),
-                    None => (CellState::Pending, None),
-                }
-            };
-            if detailed {
-                cells.push(CellStatus {
-                    domain: cell.domain.clone(),
-                    method: cell.method,
-                    seed: cell.seed,
-                    state,
-                    episodes_done: n,
-                    episodes: spec.episodes,
-                    error,
-                });
-            }
-        }
+        add_work_items(&mut live, &work);
+        let (cells, cells_done) = cell_statuses(&spec, &tally.done, &live, detailed);
         let runs = if detailed {
-            store
-                .experiment_runs(&row.id)
-                .await?
-                .into_iter()
-                .map(|r| RunLink {
-                    domain: r.domain,
-                    seed: r.seed as usize,
-                    role: r.role,
-                    after: r.after,
-                    run_id: r.run_id,
-                })
-                .collect()
+            self.run_links(&row.id).await?
         } else {
             Vec::new()
         };
@@ -534,8 +469,8 @@ impl Experiments {
             cells_total: spec.cells().len(),
             episodes_done: episodes.len(),
             episodes_total: spec.total_episodes(),
-            llm_calls,
-            tokens,
+            llm_calls: tally.llm_calls,
+            tokens: tally.tokens,
             wall_seconds: row.wall_ms as f64 / 1000.0,
             cells,
             runs,
@@ -543,6 +478,24 @@ impl Experiments {
             created_at: row.created_at.clone(),
             updated_at: row.updated_at.clone(),
         })
+    }
+
+    /// The learning runs experiment `id` made, as links.
+    async fn run_links(&self, id: &str) -> Result<Vec<RunLink>, ExperimentError> {
+        Ok(self
+            .inner
+            .store
+            .experiment_runs(id)
+            .await?
+            .into_iter()
+            .map(|r| RunLink {
+                domain: r.domain,
+                seed: r.seed as usize,
+                role: r.role,
+                after: r.after,
+                run_id: r.run_id,
+            })
+            .collect())
     }
 
     /// Cancels experiment `id` of `user_id`: marks it cancelled, stops its cells here at their
@@ -629,6 +582,98 @@ impl Experiments {
 pub(crate) fn parse_spec(row: &ExperimentRow) -> Result<ExperimentSpec, StoreError> {
     serde_json::from_str(&row.spec)
         .map_err(|e| StoreError::Corrupt(format!("spec of experiment {}: {e}", row.id)))
+}
+
+/// What an experiment's stored episodes add up to: the episodes done per (domain, method,
+/// seed) and the LLM exchanges and tokens they cost.
+struct EpisodeTally {
+    done: HashMap<(String, Method, usize), usize>,
+    llm_calls: i64,
+    tokens: i64,
+}
+
+impl EpisodeTally {
+    /// The tally of `episodes`, the stored episodes of experiment `row`.
+    fn of(row: &ExperimentRow, episodes: &[EpisodeRow]) -> Result<EpisodeTally, StoreError> {
+        let mut done: HashMap<(String, Method, usize), usize> = HashMap::new();
+        let (mut llm_calls, mut tokens) = (0, 0);
+        for e in episodes {
+            let method = Method::parse(&e.method).ok_or_else(|| {
+                StoreError::Corrupt(format!("method `{}` of experiment {}", e.method, row.id))
+            })?;
+            *done
+                .entry((e.domain.clone(), method, e.seed as usize))
+                .or_default() += 1;
+            llm_calls += e.llm_calls;
+            tokens += e.tokens;
+        }
+        Ok(EpisodeTally {
+            done,
+            llm_calls,
+            tokens,
+        })
+    }
+}
+
+/// Sets each cell of a work item to the item's state (and error).
+fn add_work_items(live: &mut LiveCells, work: &[WorkRow]) {
+    for item in work {
+        let state = match item.state {
+            RunState::Queued => CellState::Pending,
+            RunState::Running => CellState::Running,
+            RunState::Succeeded => CellState::Done,
+            RunState::Failed => CellState::Failed,
+            RunState::Cancelled => CellState::Cancelled,
+            RunState::BudgetExhausted => CellState::BudgetExhausted,
+        };
+        for method in item.methods.split(',').filter_map(Method::parse) {
+            let cell = Cell {
+                domain: item.domain.clone(),
+                method,
+                seed: item.seed as usize,
+            };
+            live.insert(cell, (state, item.error.clone()));
+        }
+    }
+}
+
+/// Each cell of `spec`'s status (when `detailed`; none otherwise) and how many are done: a cell
+/// with all its episodes is done, any other is in its live state, else pending.
+fn cell_statuses(
+    spec: &ExperimentSpec,
+    done: &HashMap<(String, Method, usize), usize>,
+    live: &LiveCells,
+    detailed: bool,
+) -> (Vec<CellStatus>, usize) {
+    let mut cells = Vec::new();
+    let mut cells_done = 0;
+    for cell in spec.cells() {
+        let n = done
+            .get(&(cell.domain.clone(), cell.method, cell.seed))
+            .copied()
+            .unwrap_or(0);
+        let (state, error) = if n >= spec.episodes {
+            cells_done += 1;
+            (CellState::Done, None)
+        } else {
+            match live.get(&cell) {
+                Some((state, error)) => (*state, error.clone()),
+                None => (CellState::Pending, None),
+            }
+        };
+        if detailed {
+            cells.push(CellStatus {
+                domain: cell.domain.clone(),
+                method: cell.method,
+                seed: cell.seed,
+                state,
+                episodes_done: n,
+                episodes: spec.episodes,
+                error,
+            });
+        }
+    }
+    (cells, cells_done)
 }
 
 /// Cells at once by default: the machine's cores.

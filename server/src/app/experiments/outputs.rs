@@ -332,9 +332,30 @@ pub struct ReportContext<'a> {
 /// `report.md`: the figure and tables with the exact command, every setting, the proposer and
 /// its model, the program's version and commit, and the wall time.
 pub fn report_md(doc: &ResultsDocument, ctx: &ReportContext<'_>) -> String {
+    let mut t = String::new();
+    report_header(&mut t, doc, ctx);
+    report_settings(&mut t, ctx);
+    report_results(&mut t, doc);
+    t.push('\n');
+    t.push_str(&nodes_md(doc).replacen("# ", "## ", 1));
+    t.push('\n');
+    t.push_str(
+        &coverage_md(doc)
+            .replacen("# ", "## ", 1)
+            .replace("\n## ours", "\n### ours")
+            .replace("\n## tabular", "\n### tabular"),
+    );
+    report_tables(&mut t, doc);
+    report_time(&mut t, doc, ctx.status);
+    report_methods(&mut t, ctx.spec);
+    t
+}
+
+/// The report's title and opening: the state and progress, the proposer and the models that
+/// answered, the program's version and commit, and the exact command.
+fn report_header(t: &mut String, doc: &ResultsDocument, ctx: &ReportContext<'_>) {
     let status = ctx.status;
     let spec = ctx.spec;
-    let mut t = String::new();
     t.push_str(&format!("# Experiment {}\n\n", status.id));
     t.push_str(&format!(
         "State **{}**{}; {} of {} episodes in {} of {} cells; wall time {} (over every drive).\n\n",
@@ -363,7 +384,13 @@ pub fn report_md(doc: &ResultsDocument, ctx: &ReportContext<'_>) -> String {
         "Program: pomdp-coder {} at git commit `{}`.\n\nCommand:\n\n```sh\n{}\n```\n\n",
         spec.version, spec.git_commit, status.command
     ));
+}
 
+/// The settings section: the grid, seeds, worlds and learning settings, the planner and filter
+/// per domain, and the demonstrations the experiment recorded.
+fn report_settings(t: &mut String, ctx: &ReportContext<'_>) {
+    let status = ctx.status;
+    let spec = ctx.spec;
     t.push_str("## Settings\n\n| setting | value |\n|---|---|\n");
     for dm in &spec.grid {
         let names: Vec<&str> = dm.methods.iter().map(|m| m.name()).collect();
@@ -405,7 +432,10 @@ pub fn report_md(doc: &ResultsDocument, ctx: &ReportContext<'_>) -> String {
             t.push_str(&format!("- {domain}: {dataset}\n"));
         }
     }
+}
 
+/// The results section: the figure, the summary per (domain, method) and the divisors.
+fn report_results(t: &mut String, doc: &ResultsDocument) {
     t.push_str("\n## Results\n\n![the results figure](figure.svg)\n\n");
     t.push_str("Discounted return divided by the oracle's mean discounted return on the same worlds; ± the standard error across all the method's episodes; successes of episodes.\n\n");
     t.push_str("| domain | method | normalized return | success | mean discounted return | random actions | model failures |\n|---|---|---|---|---|---|---|\n");
@@ -436,17 +466,10 @@ pub fn report_md(doc: &ResultsDocument, ctx: &ReportContext<'_>) -> String {
             n.oracle_episodes
         ));
     }
+}
 
-    t.push('\n');
-    t.push_str(&nodes_md(doc).replacen("# ", "## ", 1));
-    t.push('\n');
-    t.push_str(
-        &coverage_md(doc)
-            .replacen("# ", "## ", 1)
-            .replace("\n## ours", "\n### ours")
-            .replace("\n## tabular", "\n### tabular"),
-    );
-
+/// The tabular baseline's table sizes, if it ran.
+fn report_tables(t: &mut String, doc: &ResultsDocument) {
     if !doc.tables.is_empty() {
         t.push_str("\n## The tabular baseline's tables\n\nThe training counts of each kind, evaluated natively by the server (counted tables are data, not untrusted code): distinct conditions, distinct (condition, outcome) entries, training samples counted, and the bytes of their canonical encodings.\n\n| domain | kind | conditions | entries | samples | bytes |\n|---|---|---|---|---|---|\n");
         for kind in ModelKind::ALL {
@@ -458,7 +481,11 @@ pub fn report_md(doc: &ResultsDocument, ctx: &ReportContext<'_>) -> String {
             }
         }
     }
+}
 
+/// Where the time goes: per (domain, method) episode time, per (domain, role) learning time,
+/// and the totals.
+fn report_time(t: &mut String, doc: &ResultsDocument, status: &ExperimentStatus) {
     t.push_str("\n## Where the time goes\n\nEpisodes (wall time of each, from its first step to being stored; the planner's share is its calls; the rest is the belief filter, the simulated world, the model's guest calls outside the planner and the store):\n\n| domain | method | episodes | steps | seconds | per episode | planner per step | rest per step |\n|---|---|---|---|---|---|---|---|\n");
     for e in &doc.episode_time {
         let per_step = |s: f64| {
@@ -496,13 +523,15 @@ pub fn report_md(doc: &ResultsDocument, ctx: &ReportContext<'_>) -> String {
         "\nIn all: {:.1} s in episodes ({:.1} s of it planning), {:.1} s learning; cells run {} at once, so these add up to more than the wall time.\n",
         episodes, planner, learning, status.jobs
     ));
+}
 
+/// What each method of the experiment is, and how rows name their model sets.
+fn report_methods(t: &mut String, spec: &ExperimentSpec) {
     t.push_str("\n## Methods\n\n");
     for method in spec.methods() {
         t.push_str(&format!("- `{method}`: {}.\n", method.description()));
     }
     t.push_str("\nEvery row of `results.csv` names the model set it planned with by the digest of its programs (`results.json` maps each digest to the stored model sets); the tabular baseline's rows name its tables by the digest of their counts (`table:sha256:…`).\n");
-    t
 }
 
 impl Experiments {

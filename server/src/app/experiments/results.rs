@@ -16,7 +16,7 @@ use utoipa::ToSchema;
 use super::spec::{DomainMethods, Method};
 use super::{parse_spec, ExperimentError, Experiments};
 use crate::app::learn::RunState;
-use crate::store::experiments::EpisodeRow;
+use crate::store::experiments::{EpisodeRow, ExperimentRunRow, ExperimentTableRow};
 use crate::store::StoreError;
 
 /// One finished episode.
@@ -286,6 +286,192 @@ pub fn summarize(
     out
 }
 
+/// Model set digest → the stored model sets with those programs, in the episodes' order.
+fn model_sets_of(episodes: &[EpisodeRow]) -> BTreeMap<String, Vec<String>> {
+    let mut model_sets: BTreeMap<String, Vec<String>> = BTreeMap::new();
+    for e in episodes {
+        if let Some(set) = &e.model_set_id {
+            let ids = model_sets.entry(e.models.clone()).or_default();
+            if !ids.contains(set) {
+                ids.push(set.clone());
+            }
+        }
+    }
+    model_sets
+}
+
+/// Where each (domain, method)'s episode time went, in the order the pairs first appear.
+fn episode_time(episodes: &[EpisodeRow]) -> Result<Vec<EpisodeTime>, StoreError> {
+    let mut episode_time: Vec<EpisodeTime> = Vec::new();
+    for e in episodes {
+        let method = Method::parse(&e.method)
+            .ok_or_else(|| StoreError::Corrupt(format!("method `{}`", e.method)))?;
+        let i = match episode_time
+            .iter()
+            .position(|t| t.domain == e.domain && t.method == method)
+        {
+            Some(i) => i,
+            None => {
+                episode_time.push(EpisodeTime {
+                    domain: e.domain.clone(),
+                    method,
+                    episodes: 0,
+                    steps: 0,
+                    seconds: 0.0,
+                    planner_seconds: 0.0,
+                });
+                episode_time.len() - 1
+            }
+        };
+        let t = &mut episode_time[i];
+        t.episodes += 1;
+        t.steps += e.steps as usize;
+        t.seconds += e.wall_ms as f64 / 1000.0;
+        t.planner_seconds += e.planner_ms as f64 / 1000.0;
+    }
+    Ok(episode_time)
+}
+
+/// Node counts per (domain, kind), one value per run.
+type NodeCounts = BTreeMap<(String, String), Vec<f64>>;
+
+/// The appendix tables as they are gathered from an experiment's runs and tables: the values
+/// behind each statistic, in the order they were read.
+#[derive(Default)]
+struct Appendix {
+    offline_nodes: NodeCounts,
+    online_nodes: NodeCounts,
+    offline_fitted_nodes: NodeCounts,
+    online_fitted_nodes: NodeCounts,
+    /// (domain, method, kind, split) → coverage, one value per run.
+    coverage: BTreeMap<(String, String, String, String), Vec<f64>>,
+    learning_time: Vec<LearningTime>,
+    tables: Vec<TableStat>,
+}
+
+impl Appendix {
+    /// Counts one learning run's wall time to its (domain, role).
+    fn add_run_time(&mut self, run: &ExperimentRunRow) {
+        match self
+            .learning_time
+            .iter_mut()
+            .find(|t| t.domain == run.domain && t.role == run.role)
+        {
+            Some(t) => {
+                t.runs += 1;
+                t.seconds += run.wall_ms as f64 / 1000.0;
+            }
+            None => self.learning_time.push(LearningTime {
+                domain: run.domain.clone(),
+                role: run.role.clone(),
+                runs: 1,
+                seconds: run.wall_ms as f64 / 1000.0,
+            }),
+        }
+    }
+
+    /// The node counts of the phase a run of `role` belongs to, if it is one the tables show.
+    fn nodes_of(&mut self, role: &str) -> Option<&mut NodeCounts> {
+        match role {
+            "offline" => Some(&mut self.offline_nodes),
+            "ours" => Some(&mut self.online_nodes),
+            "offline-fitted" => Some(&mut self.offline_fitted_nodes),
+            "ours-fitted" => Some(&mut self.online_fitted_nodes),
+            _ => None,
+        }
+    }
+
+    /// One run's coverage of `kind` on `split`.
+    fn add_coverage(&mut self, domain: &str, method: &str, kind: &str, split: &str, value: f64) {
+        self.coverage
+            .entry((
+                domain.to_string(),
+                method.to_string(),
+                kind.to_string(),
+                split.to_string(),
+            ))
+            .or_default()
+            .push(value);
+    }
+
+    /// One table of the tabular baseline: its coverage, its size and (unless a tabular
+    /// learning run already counted it) its learning time.
+    fn add_table(&mut self, t: ExperimentTableRow) {
+        for (split, value) in [("train", t.train_coverage), ("test", t.test_coverage)] {
+            if let Some(v) = value {
+                self.add_coverage(&t.domain, Method::Tabular.name(), &t.kind, split, v);
+            }
+        }
+        if !self
+            .learning_time
+            .iter()
+            .any(|l| l.domain == t.domain && l.role == "tabular")
+        {
+            self.learning_time.push(LearningTime {
+                domain: t.domain.clone(),
+                role: "tabular".into(),
+                runs: 1,
+                seconds: t.wall_ms as f64 / 1000.0,
+            });
+        }
+        self.tables.push(TableStat {
+            domain: t.domain,
+            kind: t.kind,
+            conditions: t.conditions as usize,
+            entries: t.entries as usize,
+            samples: t.samples as usize,
+            bytes: t.bytes as usize,
+        });
+    }
+
+    /// The statistics: node counts per phase, coverage, tables and learning time.
+    fn finish(
+        self,
+    ) -> (
+        Vec<NodeStat>,
+        Vec<CoverageStat>,
+        Vec<TableStat>,
+        Vec<LearningTime>,
+    ) {
+        let mut nodes = Vec::new();
+        for (phase, table) in [
+            ("offline", &self.offline_nodes),
+            ("online", &self.online_nodes),
+            ("offline-fitted", &self.offline_fitted_nodes),
+            ("online-fitted", &self.online_fitted_nodes),
+        ] {
+            for ((domain, kind), values) in table {
+                let (mean, std) = mean_std(values);
+                nodes.push(NodeStat {
+                    domain: domain.clone(),
+                    kind: kind.clone(),
+                    phase: phase.into(),
+                    mean,
+                    std,
+                    runs: values.len(),
+                });
+            }
+        }
+        let coverage = self
+            .coverage
+            .into_iter()
+            .map(|((domain, method, kind, split), values)| {
+                let (mean, std) = mean_std(&values);
+                CoverageStat {
+                    domain,
+                    method,
+                    kind,
+                    split,
+                    mean,
+                    std,
+                    runs: values.len(),
+                }
+            })
+            .collect();
+        (nodes, coverage, self.tables, self.learning_time)
+    }
+}
+
 impl Experiments {
     /// The results of experiment `id` of `user_id` so far (every finished episode).
     pub async fn results(
@@ -301,75 +487,50 @@ impl Experiments {
         let episodes = store.experiment_episodes(id, false).await?;
         let (rows, normalizers) = rows(&episodes)?;
         let summary = summarize(&rows, &normalizers, &spec.grid);
-        let mut model_sets: BTreeMap<String, Vec<String>> = BTreeMap::new();
-        for e in &episodes {
-            if let Some(set) = &e.model_set_id {
-                let ids = model_sets.entry(e.models.clone()).or_default();
-                if !ids.contains(set) {
-                    ids.push(set.clone());
-                }
-            }
+        let model_sets = model_sets_of(&episodes);
+        let episode_time = episode_time(&episodes)?;
+        // The appendix tables, from the runs the experiment made, then the tabular baseline's
+        // tables (an experiment made before they were counted natively has a tabular learning
+        // run instead, read with the runs).
+        let mut appendix = Appendix::default();
+        self.gather_runs(user_id, id, &mut appendix).await?;
+        for t in store.experiment_tables(id).await? {
+            appendix.add_table(t);
         }
+        let (nodes, coverage, tables, learning_time) = appendix.finish();
+        Ok(Some(ResultsDocument {
+            experiment_id: row.id.clone(),
+            state: row.state,
+            proposer: row.proposer.clone(),
+            proposer_label: row.proposer_label.clone(),
+            grid: spec.grid.clone(),
+            seeds: spec.seeds,
+            episodes_per_seed: spec.episodes,
+            normalizers,
+            model_sets,
+            episodes: rows,
+            summary,
+            nodes,
+            coverage,
+            tables,
+            episode_time,
+            learning_time,
+        }))
+    }
 
-        let mut episode_time: Vec<EpisodeTime> = Vec::new();
-        for e in &episodes {
-            let method = Method::parse(&e.method)
-                .ok_or_else(|| StoreError::Corrupt(format!("method `{}`", e.method)))?;
-            let i = match episode_time
-                .iter()
-                .position(|t| t.domain == e.domain && t.method == method)
-            {
-                Some(i) => i,
-                None => {
-                    episode_time.push(EpisodeTime {
-                        domain: e.domain.clone(),
-                        method,
-                        episodes: 0,
-                        steps: 0,
-                        seconds: 0.0,
-                        planner_seconds: 0.0,
-                    });
-                    episode_time.len() - 1
-                }
-            };
-            let t = &mut episode_time[i];
-            t.episodes += 1;
-            t.steps += e.steps as usize;
-            t.seconds += e.wall_ms as f64 / 1000.0;
-            t.planner_seconds += e.planner_ms as f64 / 1000.0;
-        }
-        let mut learning_time: Vec<LearningTime> = Vec::new();
-
-        // The appendix tables, from the runs the experiment made.
-        let mut offline_nodes: BTreeMap<(String, String), Vec<f64>> = BTreeMap::new();
-        let mut online_nodes: BTreeMap<(String, String), Vec<f64>> = BTreeMap::new();
-        let mut offline_fitted_nodes: BTreeMap<(String, String), Vec<f64>> = BTreeMap::new();
-        let mut online_fitted_nodes: BTreeMap<(String, String), Vec<f64>> = BTreeMap::new();
-        let mut coverage: BTreeMap<(String, String, String, String), Vec<f64>> = BTreeMap::new();
+    /// Adds to `appendix` what each learning run of experiment `id` made: its time, the
+    /// candidates it made per kind, and (for the runs a coverage row stands for) its best
+    /// programs' coverage.
+    async fn gather_runs(
+        &self,
+        user_id: &str,
+        id: &str,
+        appendix: &mut Appendix,
+    ) -> Result<(), ExperimentError> {
+        let store = &self.inner.store;
         for run in store.experiment_runs(id).await? {
-            match learning_time
-                .iter_mut()
-                .find(|t| t.domain == run.domain && t.role == run.role)
-            {
-                Some(t) => {
-                    t.runs += 1;
-                    t.seconds += run.wall_ms as f64 / 1000.0;
-                }
-                None => learning_time.push(LearningTime {
-                    domain: run.domain.clone(),
-                    role: run.role.clone(),
-                    runs: 1,
-                    seconds: run.wall_ms as f64 / 1000.0,
-                }),
-            }
-            let table = match run.role.as_str() {
-                "offline" => Some(&mut offline_nodes),
-                "ours" => Some(&mut online_nodes),
-                "offline-fitted" => Some(&mut offline_fitted_nodes),
-                "ours-fitted" => Some(&mut online_fitted_nodes),
-                _ => None,
-            };
-            if let Some(table) = table {
+            appendix.add_run_time(&run);
+            if let Some(table) = appendix.nodes_of(&run.role) {
                 let nodes = store.nodes(&run.run_id, None).await?;
                 for k in store.run_kinds(&run.run_id).await? {
                     let made = nodes
@@ -394,108 +555,12 @@ impl Experiments {
             for (kind, k) in &summary.kinds {
                 for (split, value) in [("train", k.train_coverage), ("test", k.test_coverage)] {
                     if let Some(v) = value {
-                        coverage
-                            .entry((
-                                run.domain.clone(),
-                                method.to_string(),
-                                kind.name().to_string(),
-                                split.to_string(),
-                            ))
-                            .or_default()
-                            .push(v);
+                        appendix.add_coverage(&run.domain, method, kind.name(), split, v);
                     }
                 }
             }
         }
-        // The tabular baseline's tables (an experiment made before they were counted natively
-        // has a tabular learning run instead, read above).
-        let mut tables = Vec::new();
-        for t in store.experiment_tables(id).await? {
-            for (split, value) in [("train", t.train_coverage), ("test", t.test_coverage)] {
-                if let Some(v) = value {
-                    coverage
-                        .entry((
-                            t.domain.clone(),
-                            Method::Tabular.name().to_string(),
-                            t.kind.clone(),
-                            split.to_string(),
-                        ))
-                        .or_default()
-                        .push(v);
-                }
-            }
-            if !learning_time
-                .iter()
-                .any(|l| l.domain == t.domain && l.role == "tabular")
-            {
-                learning_time.push(LearningTime {
-                    domain: t.domain.clone(),
-                    role: "tabular".into(),
-                    runs: 1,
-                    seconds: t.wall_ms as f64 / 1000.0,
-                });
-            }
-            tables.push(TableStat {
-                domain: t.domain,
-                kind: t.kind,
-                conditions: t.conditions as usize,
-                entries: t.entries as usize,
-                samples: t.samples as usize,
-                bytes: t.bytes as usize,
-            });
-        }
-        let mut nodes = Vec::new();
-        for (phase, table) in [
-            ("offline", &offline_nodes),
-            ("online", &online_nodes),
-            ("offline-fitted", &offline_fitted_nodes),
-            ("online-fitted", &online_fitted_nodes),
-        ] {
-            for ((domain, kind), values) in table {
-                let (mean, std) = mean_std(values);
-                nodes.push(NodeStat {
-                    domain: domain.clone(),
-                    kind: kind.clone(),
-                    phase: phase.into(),
-                    mean,
-                    std,
-                    runs: values.len(),
-                });
-            }
-        }
-        let coverage = coverage
-            .into_iter()
-            .map(|((domain, method, kind, split), values)| {
-                let (mean, std) = mean_std(&values);
-                CoverageStat {
-                    domain,
-                    method,
-                    kind,
-                    split,
-                    mean,
-                    std,
-                    runs: values.len(),
-                }
-            })
-            .collect();
-        Ok(Some(ResultsDocument {
-            experiment_id: row.id.clone(),
-            state: row.state,
-            proposer: row.proposer.clone(),
-            proposer_label: row.proposer_label.clone(),
-            grid: spec.grid.clone(),
-            seeds: spec.seeds,
-            episodes_per_seed: spec.episodes,
-            normalizers,
-            model_sets,
-            episodes: rows,
-            summary,
-            nodes,
-            coverage,
-            tables,
-            episode_time,
-            learning_time,
-        }))
+        Ok(())
     }
 }
 
