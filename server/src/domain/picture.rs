@@ -249,6 +249,30 @@ impl Picture {
     /// Checks the description against the rules every domain's follows; the message names the
     /// offending field (`picture.codes[2].colour`).
     pub fn check(&self) -> Result<(), String> {
+        self.check_fields()?;
+        self.check_lists()?;
+        self.check_places()?;
+        self.check_areas()?;
+        self.check_marks()?;
+        self.check_categories()?;
+        let p = "picture";
+        if let Some(belief) = &self.belief {
+            let named = self.codes.iter().any(|c| &c.name == belief)
+                || self.marks.iter().any(|m| &m.name == belief);
+            if !named {
+                return Err(format!(
+                    "`{p}.belief` must name one of `{p}.codes` or `{p}.marks`, not `{belief}`"
+                ));
+            }
+        }
+        if self.view.is_some() && self.codes.is_empty() {
+            return Err(format!("`{p}.view` needs `{p}.codes` to draw its cells"));
+        }
+        Ok(())
+    }
+
+    /// The text fields, and the board's extent: the grid's own, else given.
+    fn check_fields(&self) -> Result<(), String> {
         let p = "picture";
         for (name, value) in [
             ("grid", &self.grid),
@@ -279,6 +303,13 @@ impl Picture {
                 _ => {}
             }
         }
+        Ok(())
+    }
+
+    /// The lists' lengths, the directions (unit steps) and the codes (each named, drawn and
+    /// listed once).
+    fn check_lists(&self) -> Result<(), String> {
+        let p = "picture";
         bounded(&format!("{p}.directions"), &self.directions)?;
         bounded(&format!("{p}.codes"), &self.codes)?;
         bounded(&format!("{p}.places"), &self.places)?;
@@ -301,6 +332,12 @@ impl Picture {
                 return Err(format!("`{at}.code`: code {} is listed twice", c.code));
             }
         }
+        Ok(())
+    }
+
+    /// Each place: its cells, and either the state's field of contents or a listed code.
+    fn check_places(&self) -> Result<(), String> {
+        let p = "picture";
         let known = |at: &str, code: u64| match self.code(code) {
             Some(_) => Ok(()),
             None => Err(format!("`{at}`: code {code} is not listed in `{p}.codes`")),
@@ -331,6 +368,12 @@ impl Picture {
                 }
             }
         }
+        Ok(())
+    }
+
+    /// Each area: its names and colour, and either a label field or a glyph.
+    fn check_areas(&self) -> Result<(), String> {
+        let p = "picture";
         for (i, area) in self.areas.iter().enumerate() {
             let at = format!("{p}.areas[{i}]");
             text(&format!("{at}.name"), &area.name)?;
@@ -347,6 +390,13 @@ impl Picture {
                 }
             }
         }
+        Ok(())
+    }
+
+    /// Each mark: its name (listed once), glyph and colour, where it is (a pair field, or x
+    /// and y fields) and which way it faces.
+    fn check_marks(&self) -> Result<(), String> {
+        let p = "picture";
         for (i, mark) in self.marks.iter().enumerate() {
             let at = format!("{p}.marks[{i}]");
             text(&format!("{at}.name"), &mark.name)?;
@@ -378,6 +428,12 @@ impl Picture {
                 }
             }
         }
+        Ok(())
+    }
+
+    /// Each category: its fields and names, and its slot, here and elsewhere together.
+    fn check_categories(&self) -> Result<(), String> {
+        let p = "picture";
         for (i, category) in self.categories.iter().enumerate() {
             let at = format!("{p}.categories[{i}]");
             text(&format!("{at}.field"), &category.field)?;
@@ -404,18 +460,6 @@ impl Picture {
                     )?;
                 }
             }
-        }
-        if let Some(belief) = &self.belief {
-            let named = self.codes.iter().any(|c| &c.name == belief)
-                || self.marks.iter().any(|m| &m.name == belief);
-            if !named {
-                return Err(format!(
-                    "`{p}.belief` must name one of `{p}.codes` or `{p}.marks`, not `{belief}`"
-                ));
-            }
-        }
-        if self.view.is_some() && self.codes.is_empty() {
-            return Err(format!("`{p}.view` needs `{p}.codes` to draw its cells"));
         }
         Ok(())
     }

@@ -182,68 +182,8 @@ pub fn experiment(args: ExperimentArgs) -> anyhow::Result<()> {
         let user = store.ensure_user(LOCAL_USER).await?;
         let experiments = experiments(&config, store.clone())?;
         let id = match &args.resume {
-            Some(id) => {
-                let row = store.experiment(&user.id, id).await?.ok_or_else(|| {
-                    anyhow!("no experiment {id} in {}", config.data_dir.display())
-                })?;
-                if row.state == RunState::Cancelled {
-                    return Err(anyhow!(
-                        "experiment {id} was cancelled; it cannot be resumed"
-                    ));
-                }
-                // One stopped at its budget goes on with the larger one given.
-                if row.state == RunState::BudgetExhausted || args.max_tokens.is_some() {
-                    match experiments
-                        .resume_with(&user.id, id, args.max_tokens, None)
-                        .await
-                    {
-                        Ok(_) => {}
-                        Err(ExperimentError::BadRequest { message, .. }) => {
-                            return Err(anyhow!(message))
-                        }
-                        Err(e) => return Err(e.into()),
-                    }
-                }
-                id.clone()
-            }
-            None => {
-                let mut domains = args.domains.clone();
-                let mut dirs = BTreeMap::new();
-                for dir in &args.domain_dirs {
-                    let domain = Domain::load(dir)?;
-                    let name = domain.name().to_string();
-                    if !domains.contains(&name) {
-                        domains.push(name.clone());
-                    }
-                    dirs.insert(name, dir.clone());
-                }
-                let proposer = args.proposer.as_deref().map(parse_proposer).transpose()?;
-                let request = ExperimentRequest {
-                    domains,
-                    methods: (!args.methods.is_empty()).then(|| args.methods.clone()),
-                    seeds: args.seeds,
-                    episodes: args.episodes,
-                    proposer,
-                    particles: args.particles,
-                    expansions: args.expansions,
-                    budget: args.budget,
-                    smoothing: args.smoothing,
-                    jobs: args.jobs,
-                    parallel: args.parallel,
-                    max_tokens: args.max_tokens,
-                    demos: args.demos,
-                };
-                match experiments
-                    .create(&user.id, request, dirs, &command_line(), None)
-                    .await
-                {
-                    Ok(row) => row.id,
-                    Err(ExperimentError::BadRequest { message, .. }) => {
-                        return Err(anyhow!(message))
-                    }
-                    Err(e) => return Err(e.into()),
-                }
-            }
+            Some(id) => resume(&args, &config, &experiments, &store, &user.id, id).await?,
+            None => create(&args, &experiments, &user.id).await?,
         };
         if args.queue_only {
             experiments.queue_only(&id).await?;
@@ -251,53 +191,8 @@ pub fn experiment(args: ExperimentArgs) -> anyhow::Result<()> {
             return Ok(());
         }
         eprintln!("experiment {id}");
-        let status = experiments
-            .status(&user.id, &id)
-            .await?
-            .ok_or_else(|| anyhow!("the experiment vanished"))?;
-        let bar = progress_bar(&status);
-        let printer = {
-            let mut events = experiments.subscribe();
-            let bar = bar.clone();
-            let id = id.clone();
-            let mut status = status.clone();
-            tokio::spawn(async move {
-                loop {
-                    match events.recv().await {
-                        Ok(event) if event.experiment_id() == id => show(&bar, &mut status, &event),
-                        Ok(_) => {}
-                        Err(tokio::sync::broadcast::error::RecvError::Lagged(_)) => continue,
-                        Err(_) => break,
-                    }
-                }
-            })
-        };
-        let driven = experiments.drive(&id, args.jobs).await;
-        tokio::time::sleep(Duration::from_millis(50)).await;
-        printer.abort();
-        bar.finish_and_clear();
-        let status = driven?;
-        let outputs = experiments
-            .outputs(&user.id, &id)
-            .await?
-            .ok_or_else(|| anyhow!("the experiment vanished"))?;
-        let out = args
-            .out
-            .clone()
-            .unwrap_or_else(|| PathBuf::from("results").join(&id));
-        let files = outputs
-            .write(&out)
-            .map_err(|e| anyhow!("cannot write the outputs into {}: {e}", out.display()))?;
-        if args.json {
-            print_json(&serde_json::to_value(JsonSummary {
-                experiment: &status,
-                summary: &outputs.document.summary,
-                out: out.display().to_string(),
-                files: files.iter().map(|f| f.display().to_string()).collect(),
-            })?);
-        } else {
-            print_summary(&status, &outputs.document.summary, &out);
-        }
+        let status = drive_with_bar(&experiments, &user.id, &id, args.jobs).await?;
+        report(&args, &experiments, &user.id, &id, &status).await?;
         match status.state {
             RunState::Succeeded => Ok(()),
             state => Err(anyhow!(
@@ -312,6 +207,151 @@ pub fn experiment(args: ExperimentArgs) -> anyhow::Result<()> {
             )),
         }
     })
+}
+
+/// An experiment's refusal of a request as its message alone; any other error as it is.
+fn refusal(e: ExperimentError) -> anyhow::Error {
+    match e {
+        ExperimentError::BadRequest { message, .. } => anyhow!(message),
+        e => e.into(),
+    }
+}
+
+/// `--resume ID`: the stored experiment `id` (not a cancelled one), its token budget raised
+/// first if it stopped at it (or a new one given).
+async fn resume(
+    args: &ExperimentArgs,
+    config: &Config,
+    experiments: &Experiments,
+    store: &Store,
+    user_id: &str,
+    id: &str,
+) -> anyhow::Result<String> {
+    let row = store
+        .experiment(user_id, id)
+        .await?
+        .ok_or_else(|| anyhow!("no experiment {id} in {}", config.data_dir.display()))?;
+    if row.state == RunState::Cancelled {
+        return Err(anyhow!(
+            "experiment {id} was cancelled; it cannot be resumed"
+        ));
+    }
+    // One stopped at its budget goes on with the larger one given.
+    if row.state == RunState::BudgetExhausted || args.max_tokens.is_some() {
+        experiments
+            .resume_with(user_id, id, args.max_tokens, None)
+            .await
+            .map_err(refusal)?;
+    }
+    Ok(id.to_string())
+}
+
+/// A new experiment from the flags (each `--domain-dir` folder's domain joining the grid): its
+/// id.
+async fn create(
+    args: &ExperimentArgs,
+    experiments: &Experiments,
+    user_id: &str,
+) -> anyhow::Result<String> {
+    let mut domains = args.domains.clone();
+    let mut dirs = BTreeMap::new();
+    for dir in &args.domain_dirs {
+        let domain = Domain::load(dir)?;
+        let name = domain.name().to_string();
+        if !domains.contains(&name) {
+            domains.push(name.clone());
+        }
+        dirs.insert(name, dir.clone());
+    }
+    let proposer = args.proposer.as_deref().map(parse_proposer).transpose()?;
+    let request = ExperimentRequest {
+        domains,
+        methods: (!args.methods.is_empty()).then(|| args.methods.clone()),
+        seeds: args.seeds,
+        episodes: args.episodes,
+        proposer,
+        particles: args.particles,
+        expansions: args.expansions,
+        budget: args.budget,
+        smoothing: args.smoothing,
+        jobs: args.jobs,
+        parallel: args.parallel,
+        max_tokens: args.max_tokens,
+        demos: args.demos,
+    };
+    let row = experiments
+        .create(user_id, request, dirs, &command_line(), None)
+        .await
+        .map_err(refusal)?;
+    Ok(row.id)
+}
+
+/// Drives experiment `id` to its end with a progress bar fed by its events: its status.
+async fn drive_with_bar(
+    experiments: &Experiments,
+    user_id: &str,
+    id: &str,
+    jobs: Option<usize>,
+) -> anyhow::Result<ExperimentStatus> {
+    let status = experiments
+        .status(user_id, id)
+        .await?
+        .ok_or_else(|| anyhow!("the experiment vanished"))?;
+    let bar = progress_bar(&status);
+    let printer = {
+        let mut events = experiments.subscribe();
+        let bar = bar.clone();
+        let id = id.to_string();
+        let mut status = status.clone();
+        tokio::spawn(async move {
+            loop {
+                match events.recv().await {
+                    Ok(event) if event.experiment_id() == id => show(&bar, &mut status, &event),
+                    Ok(_) => {}
+                    Err(tokio::sync::broadcast::error::RecvError::Lagged(_)) => continue,
+                    Err(_) => break,
+                }
+            }
+        })
+    };
+    let driven = experiments.drive(id, jobs).await;
+    tokio::time::sleep(Duration::from_millis(50)).await;
+    printer.abort();
+    bar.finish_and_clear();
+    Ok(driven?)
+}
+
+/// Writes experiment `id`'s output files into `--out` and prints its summary (as JSON with
+/// `--json`).
+async fn report(
+    args: &ExperimentArgs,
+    experiments: &Experiments,
+    user_id: &str,
+    id: &str,
+    status: &ExperimentStatus,
+) -> anyhow::Result<()> {
+    let outputs = experiments
+        .outputs(user_id, id)
+        .await?
+        .ok_or_else(|| anyhow!("the experiment vanished"))?;
+    let out = args
+        .out
+        .clone()
+        .unwrap_or_else(|| PathBuf::from("results").join(id));
+    let files = outputs
+        .write(&out)
+        .map_err(|e| anyhow!("cannot write the outputs into {}: {e}", out.display()))?;
+    if args.json {
+        print_json(&serde_json::to_value(JsonSummary {
+            experiment: status,
+            summary: &outputs.document.summary,
+            out: out.display().to_string(),
+            files: files.iter().map(|f| f.display().to_string()).collect(),
+        })?);
+    } else {
+        print_summary(status, &outputs.document.summary, &out);
+    }
+    Ok(())
 }
 
 fn progress_bar(status: &ExperimentStatus) -> ProgressBar {

@@ -18,6 +18,7 @@ use crate::app::learn::RunState;
 use crate::app::learn::{LearnEvent, Learner, ProposerSpec, RunRequest, RunSummary};
 use crate::domain::dataset;
 use crate::domain::registry::Registry;
+use crate::domain::Domain;
 use crate::edge::config::Config;
 use crate::guest::builder::ProgramBuilder;
 use crate::llm::{ChatClient, LlmConfig};
@@ -153,144 +154,10 @@ pub fn learn(args: LearnArgs) -> anyhow::Result<()> {
         let user = store.ensure_user(LOCAL_USER).await?;
         let learner = learner(store.clone(), &registry, &programs)?;
         let run_id = match &args.resume {
-            Some(id) => {
-                let run = store.run(&user.id, id).await?.ok_or_else(|| {
-                    anyhow!("no learning run {id} in {}", config.data_dir.display())
-                })?;
-                // A run stopped at its budget goes on with the larger one given.
-                if run.state == RunState::BudgetExhausted || args.max_tokens.is_some() {
-                    learner
-                        .resume_with(&user.id, id, args.max_tokens, None)
-                        .await?;
-                }
-                id.clone()
-            }
-            None => {
-                let proposer = parse_proposer(&args.proposer)?;
-                if let (Some(from), false) = (
-                    &args.continue_from,
-                    matches!(proposer, ProposerSpec::Replay(_)),
-                ) {
-                    // Learning again from new episodes (the file's, if one is named).
-                    let episodes = match &args.dataset {
-                        Some(path) => dataset::parse_jsonl(&read_file(path, "dataset")?)
-                            .map_err(|e| anyhow!("{}: {e}", path.display()))?,
-                        None => Vec::new(),
-                    };
-                    let turn = KeepLearning {
-                        proposer: Some(proposer),
-                        kinds: parse_kinds(&args.kinds)?,
-                        budget: args.budget,
-                        smoothing: args.smoothing,
-                        seed: args.seed,
-                        ..KeepLearning::after(from, &episodes, "upload")
-                    };
-                    let run = learner.keep_learning(&user.id, turn).await?;
-                    if !episodes.is_empty() {
-                        progress(
-                            args.json,
-                            &format!(
-                                "added {} episodes to dataset {}",
-                                episodes.len(),
-                                run.dataset_id
-                            ),
-                        );
-                    }
-                    run.id
-                } else {
-                    let dataset_id = match &proposer {
-                        ProposerSpec::Replay(_) => None,
-                        _ => {
-                            let domain = named.clone().ok_or_else(|| {
-                                anyhow!("name a domain with --domain NAME or --domain-dir PATH")
-                            })?;
-                            let path = args.dataset.clone().unwrap_or_else(|| domain.demos_path());
-                            let text = read_file(&path, "dataset")?;
-                            let name = path.display().to_string();
-                            let row = if args.observation_only {
-                                let (episodes, _) = crate::domain::observed::parse_jsonl(&text)
-                                    .map_err(|e| anyhow!("{}: {e}", path.display()))?;
-                                let seen: Vec<Vec<_>> = episodes
-                                    .into_iter()
-                                    .map(|e| {
-                                        e.into_iter()
-                                            .map(crate::domain::observed::ObservedStep::without_states)
-                                            .collect()
-                                    })
-                                    .collect();
-                                store
-                                    .create_observed_dataset(
-                                        &user.id,
-                                        domain.name(),
-                                        &name,
-                                        &seen,
-                                        "upload",
-                                    )
-                                    .await?
-                            } else {
-                                let episodes = dataset::parse_jsonl(&text)
-                                    .map_err(|e| anyhow!("{}: {e}", path.display()))?;
-                                store
-                                    .create_dataset(
-                                        &user.id,
-                                        domain.name(),
-                                        &name,
-                                        &episodes,
-                                        "upload",
-                                    )
-                                    .await?
-                            };
-                            Some(row.id)
-                        }
-                    };
-                    let request = RunRequest {
-                        dataset_id,
-                        kinds: parse_kinds(&args.kinds)?,
-                        proposer,
-                        budget: args.budget,
-                        smoothing: args.smoothing,
-                        seed: args.seed,
-                        continue_from: args.continue_from.clone(),
-                        record: None,
-                        floor: args.floor,
-                        given: args.given.clone(),
-                        parallel: args.parallel,
-                        max_tokens: args.max_tokens,
-                        fit: args.fit.then_some(true),
-                    };
-                    learner.create_run(&user.id, request).await?.id
-                }
-            }
+            Some(id) => resume_run(&args, &config, &learner, &store, &user.id, id).await?,
+            None => start_run(&args, named, &learner, &store, &user.id).await?,
         };
-        let run = store
-            .run(&user.id, &run_id)
-            .await?
-            .ok_or_else(|| anyhow!("the run vanished"))?;
-        let line = format!(
-            "run {run_id}: domain {}, kinds {}, proposer {}",
-            run.domain, run.kinds, run.proposer_label
-        );
-        progress(args.json, &line);
-        let mut events = learner.subscribe();
-        let json = args.json;
-        let printer = tokio::spawn(async move {
-            loop {
-                match events.recv().await {
-                    Ok(event) => {
-                        if let Some(line) = event_line(&event) {
-                            progress(json, &line);
-                        }
-                    }
-                    Err(tokio::sync::broadcast::error::RecvError::Lagged(_)) => continue,
-                    Err(_) => break,
-                }
-            }
-        });
-        let summary = learner.drive(&run_id).await;
-        // Let the printer catch up, then stop it.
-        tokio::time::sleep(Duration::from_millis(50)).await;
-        printer.abort();
-        let summary = summary?;
+        let summary = drive_with_progress(&learner, &store, &user.id, &run_id, args.json).await?;
         if args.json {
             print_json(&serde_json::to_value(&summary)?);
         } else {
@@ -298,6 +165,182 @@ pub fn learn(args: LearnArgs) -> anyhow::Result<()> {
         }
         succeeded(summary).map(|_| ())
     })
+}
+
+/// `--resume RUN`: the stored run `id`, its token budget raised first if it stopped at it (or
+/// a new one given).
+async fn resume_run(
+    args: &LearnArgs,
+    config: &Config,
+    learner: &Learner,
+    store: &Store,
+    user_id: &str,
+    id: &str,
+) -> anyhow::Result<String> {
+    let run = store
+        .run(user_id, id)
+        .await?
+        .ok_or_else(|| anyhow!("no learning run {id} in {}", config.data_dir.display()))?;
+    // A run stopped at its budget goes on with the larger one given.
+    if run.state == RunState::BudgetExhausted || args.max_tokens.is_some() {
+        learner
+            .resume_with(user_id, id, args.max_tokens, None)
+            .await?;
+    }
+    Ok(id.to_string())
+}
+
+/// A new run, as the arguments say: learning again from an earlier run's trees (`--continue`),
+/// or from a dataset uploaded from the file (none for a replay, which takes its run's).
+async fn start_run(
+    args: &LearnArgs,
+    named: Option<Arc<Domain>>,
+    learner: &Learner,
+    store: &Store,
+    user_id: &str,
+) -> anyhow::Result<String> {
+    let proposer = parse_proposer(&args.proposer)?;
+    if let (Some(from), false) = (
+        &args.continue_from,
+        matches!(proposer, ProposerSpec::Replay(_)),
+    ) {
+        return continue_run(args, proposer, from, learner, user_id).await;
+    }
+    let dataset_id = match &proposer {
+        ProposerSpec::Replay(_) => None,
+        _ => {
+            let domain = named
+                .ok_or_else(|| anyhow!("name a domain with --domain NAME or --domain-dir PATH"))?;
+            Some(upload_dataset(args, &domain, store, user_id).await?)
+        }
+    };
+    let request = RunRequest {
+        dataset_id,
+        kinds: parse_kinds(&args.kinds)?,
+        proposer,
+        budget: args.budget,
+        smoothing: args.smoothing,
+        seed: args.seed,
+        continue_from: args.continue_from.clone(),
+        record: None,
+        floor: args.floor,
+        given: args.given.clone(),
+        parallel: args.parallel,
+        max_tokens: args.max_tokens,
+        fit: args.fit.then_some(true),
+    };
+    Ok(learner.create_run(user_id, request).await?.id)
+}
+
+/// `--continue RUN`: learning again from run `from`'s trees, with the new episodes of the
+/// dataset file (if one is named) added to its dataset.
+async fn continue_run(
+    args: &LearnArgs,
+    proposer: ProposerSpec,
+    from: &str,
+    learner: &Learner,
+    user_id: &str,
+) -> anyhow::Result<String> {
+    // Learning again from new episodes (the file's, if one is named).
+    let episodes = match &args.dataset {
+        Some(path) => dataset::parse_jsonl(&read_file(path, "dataset")?)
+            .map_err(|e| anyhow!("{}: {e}", path.display()))?,
+        None => Vec::new(),
+    };
+    let turn = KeepLearning {
+        proposer: Some(proposer),
+        kinds: parse_kinds(&args.kinds)?,
+        budget: args.budget,
+        smoothing: args.smoothing,
+        seed: args.seed,
+        ..KeepLearning::after(from, &episodes, "upload")
+    };
+    let run = learner.keep_learning(user_id, turn).await?;
+    if !episodes.is_empty() {
+        progress(
+            args.json,
+            &format!(
+                "added {} episodes to dataset {}",
+                episodes.len(),
+                run.dataset_id
+            ),
+        );
+    }
+    Ok(run.id)
+}
+
+/// Stores the dataset file (the domain's demonstrations by default) as a dataset of `domain`:
+/// full episodes, or with `--observation-only` what the agent saw. Its id.
+async fn upload_dataset(
+    args: &LearnArgs,
+    domain: &Domain,
+    store: &Store,
+    user_id: &str,
+) -> anyhow::Result<String> {
+    let path = args.dataset.clone().unwrap_or_else(|| domain.demos_path());
+    let text = read_file(&path, "dataset")?;
+    let name = path.display().to_string();
+    let row = if args.observation_only {
+        let (episodes, _) = crate::domain::observed::parse_jsonl(&text)
+            .map_err(|e| anyhow!("{}: {e}", path.display()))?;
+        let seen: Vec<Vec<_>> = episodes
+            .into_iter()
+            .map(|e| {
+                e.into_iter()
+                    .map(crate::domain::observed::ObservedStep::without_states)
+                    .collect()
+            })
+            .collect();
+        store
+            .create_observed_dataset(user_id, domain.name(), &name, &seen, "upload")
+            .await?
+    } else {
+        let episodes =
+            dataset::parse_jsonl(&text).map_err(|e| anyhow!("{}: {e}", path.display()))?;
+        store
+            .create_dataset(user_id, domain.name(), &name, &episodes, "upload")
+            .await?
+    };
+    Ok(row.id)
+}
+
+/// Drives run `run_id` to its end, printing a line naming it and one per event as it goes:
+/// its summary.
+async fn drive_with_progress(
+    learner: &Learner,
+    store: &Store,
+    user_id: &str,
+    run_id: &str,
+    json: bool,
+) -> anyhow::Result<RunSummary> {
+    let run = store
+        .run(user_id, run_id)
+        .await?
+        .ok_or_else(|| anyhow!("the run vanished"))?;
+    let line = format!(
+        "run {run_id}: domain {}, kinds {}, proposer {}",
+        run.domain, run.kinds, run.proposer_label
+    );
+    progress(json, &line);
+    let mut events = learner.subscribe();
+    let printer = tokio::spawn(async move {
+        loop {
+            match events.recv().await {
+                Ok(event) => {
+                    if let Some(line) = event_line(&event) {
+                        progress(json, &line);
+                    }
+                }
+                Err(tokio::sync::broadcast::error::RecvError::Lagged(_)) => continue,
+                Err(_) => break,
+            }
+        }
+    });
+    let summary = learner.drive(run_id).await;
+    // Let the printer catch up, then stop it.
+    tokio::time::sleep(Duration::from_millis(50)).await;
+    printer.abort();
+    Ok(summary?)
 }
 
 /// `summary`, if its run succeeded; else why it did not, as an error.
