@@ -59,6 +59,7 @@ pub struct Metrics {
 }
 
 impl Metrics {
+    /// The registry with every layer's metrics, in the order `/metrics` lists them.
     fn new() -> Metrics {
         let mut registry = Registry::with_prefix("pomdp_coder");
         let requests = Family::<RequestLabels, Counter>::default();
@@ -74,82 +75,9 @@ impl Metrics {
             "HTTP request latency by route",
             request_seconds.clone(),
         );
-        let builds = crate::guest::builder::build_metrics();
-        registry.register(
-            "compiles",
-            "Program builds by outcome (cached builds included)",
-            builds.builds.clone(),
-        );
-        registry.register(
-            "compile_seconds",
-            "Program build latency (cache hits included)",
-            builds.seconds.clone(),
-        );
-        let app = crate::app::metrics::metrics();
-        registry.register(
-            "session_operation_seconds",
-            "Sandboxed session work (create, restore, plan, step, show, belief) by operation",
-            app.session_operations.clone(),
-        );
-        registry.register(
-            "live_sessions",
-            "Sessions instantiated in memory",
-            app.live_sessions.clone(),
-        );
-        registry.register(
-            "shared_answer_bytes",
-            "Estimated bytes of the exact model answers that live sessions' model sets share",
-            app.shared_answer_bytes.clone(),
-        );
-        registry.register(
-            "running_learning_runs",
-            "Learning runs being driven by this process",
-            app.running_learning_runs.clone(),
-        );
-        for (name, help, gauge) in [
-            (
-                "work_lease_renewals",
-                "Work-item leases renewed by heartbeats (every process's, on a shared database)",
-                &app.work_renewals,
-            ),
-            (
-                "work_reclaimed",
-                "Work-item claims after an item's first (a lease ran out, or it was queued again)",
-                &app.work_reclaimed,
-            ),
-            (
-                "work_lapsed_leases",
-                "Work-item leases that ran out (a worker died or stalled)",
-                &app.work_lapsed,
-            ),
-            (
-                "work_refused_writes",
-                "Writes of superseded work-item attempts refused",
-                &app.work_refused,
-            ),
-        ] {
-            registry.register(name, help, gauge.clone());
-        }
-        registry.register(
-            "work_items",
-            "Work items of every experiment by state (on a shared database)",
-            app.work_items.clone(),
-        );
-        registry.register(
-            "work_items_held",
-            "Work items running, by the worker that holds their lease",
-            app.work_held.clone(),
-        );
-        registry.register(
-            "llm_tokens",
-            "LLM tokens used, by direction (prompt, completion)",
-            crate::llm::client::token_counter().clone(),
-        );
-        registry.register(
-            "llm_requests_in_flight",
-            "LLM requests out now, each holding one of the LLM_MAX_CONCURRENT slots",
-            crate::llm::client::in_flight_gauge().clone(),
-        );
+        register_builds(&mut registry);
+        register_app(&mut registry);
+        register_llm(&mut registry);
         let connections = Gauge::default();
         registry.register(
             "http_connections",
@@ -162,22 +90,7 @@ impl Metrics {
             "Server-sent event streams open now",
             event_streams.clone(),
         );
-        let pool = crate::guest::pool::pool_metrics();
-        registry.register(
-            "sandbox_work_running",
-            "Units of sandbox work started on the pool and not ended (some may be waiting for their next turn)",
-            pool.running.clone(),
-        );
-        registry.register(
-            "sandbox_work_waiting",
-            "Units of sandbox work waiting for a worker",
-            pool.waiting.clone(),
-        );
-        registry.register(
-            "sandbox_work_stopped",
-            "Units of sandbox work stopped before their end, by reason (budget, cancelled)",
-            pool.stopped.clone(),
-        );
+        register_pool(&mut registry);
         Metrics {
             registry,
             requests,
@@ -194,6 +107,115 @@ impl Metrics {
             .expect("metrics encode");
         out
     }
+}
+
+/// The guest builder's metrics: builds by outcome and their latency.
+fn register_builds(registry: &mut Registry) {
+    let builds = crate::guest::builder::build_metrics();
+    registry.register(
+        "compiles",
+        "Program builds by outcome (cached builds included)",
+        builds.builds.clone(),
+    );
+    registry.register(
+        "compile_seconds",
+        "Program build latency (cache hits included)",
+        builds.seconds.clone(),
+    );
+}
+
+/// The use cases' metrics: sandboxed session work, live sessions and their shared answers,
+/// learning runs, and the work items' leases and states.
+fn register_app(registry: &mut Registry) {
+    let app = crate::app::metrics::metrics();
+    registry.register(
+        "session_operation_seconds",
+        "Sandboxed session work (create, restore, plan, step, show, belief) by operation",
+        app.session_operations.clone(),
+    );
+    registry.register(
+        "live_sessions",
+        "Sessions instantiated in memory",
+        app.live_sessions.clone(),
+    );
+    registry.register(
+        "shared_answer_bytes",
+        "Estimated bytes of the exact model answers that live sessions' model sets share",
+        app.shared_answer_bytes.clone(),
+    );
+    registry.register(
+        "running_learning_runs",
+        "Learning runs being driven by this process",
+        app.running_learning_runs.clone(),
+    );
+    for (name, help, gauge) in [
+        (
+            "work_lease_renewals",
+            "Work-item leases renewed by heartbeats (every process's, on a shared database)",
+            &app.work_renewals,
+        ),
+        (
+            "work_reclaimed",
+            "Work-item claims after an item's first (a lease ran out, or it was queued again)",
+            &app.work_reclaimed,
+        ),
+        (
+            "work_lapsed_leases",
+            "Work-item leases that ran out (a worker died or stalled)",
+            &app.work_lapsed,
+        ),
+        (
+            "work_refused_writes",
+            "Writes of superseded work-item attempts refused",
+            &app.work_refused,
+        ),
+    ] {
+        registry.register(name, help, gauge.clone());
+    }
+    registry.register(
+        "work_items",
+        "Work items of every experiment by state (on a shared database)",
+        app.work_items.clone(),
+    );
+    registry.register(
+        "work_items_held",
+        "Work items running, by the worker that holds their lease",
+        app.work_held.clone(),
+    );
+}
+
+/// The LLM client's metrics: tokens by direction and requests in flight.
+fn register_llm(registry: &mut Registry) {
+    registry.register(
+        "llm_tokens",
+        "LLM tokens used, by direction (prompt, completion)",
+        crate::llm::client::token_counter().clone(),
+    );
+    registry.register(
+        "llm_requests_in_flight",
+        "LLM requests out now, each holding one of the LLM_MAX_CONCURRENT slots",
+        crate::llm::client::in_flight_gauge().clone(),
+    );
+}
+
+/// The sandbox pool's metrics: units of work running, waiting and stopped.
+fn register_pool(registry: &mut Registry) {
+    let pool = crate::guest::pool::pool_metrics();
+    registry.register(
+        "sandbox_work_running",
+        "Units of sandbox work started on the pool and not ended (some may be waiting for their next turn)",
+        pool.running.clone(),
+    );
+    registry.register(
+        "sandbox_work_waiting",
+        "Units of sandbox work waiting for a worker",
+        pool.waiting.clone(),
+    );
+    registry.register(
+        "sandbox_work_stopped",
+        "Units of sandbox work stopped before their end, by reason (budget, cancelled)",
+        pool.stopped.clone(),
+    );
 }
 
 /// The process's metrics registry.

@@ -20,6 +20,7 @@ use super::{setup, DataDir, DomainArg};
 use crate::domain::dataset::Step;
 use crate::domain::render;
 use crate::domain::world::World;
+use crate::domain::Domain;
 
 /// `pomdp-coder play`.
 #[derive(Args)]
@@ -123,14 +124,7 @@ pub fn play(args: PlayArgs) -> anyhow::Result<()> {
             actions.len()
         ));
     }
-    let menu: Vec<String> = actions
-        .iter()
-        .enumerate()
-        .map(|(i, a)| {
-            let name = a.as_str().map_or_else(|| a.to_string(), str::to_string);
-            format!("[{}] {name}", key_of(i).unwrap_or('?'))
-        })
-        .collect();
+    let menu = action_menu(actions);
     let mut out: Box<dyn Write> = match &args.out {
         Some(path) => Box::new(
             std::fs::OpenOptions::new()
@@ -144,43 +138,68 @@ pub fn play(args: PlayArgs) -> anyhow::Result<()> {
     let mut screen = std::io::stderr();
     let _raw = RawMode::enable();
     let mut stdin = std::io::stdin().lock();
-    let mut written = 0;
-    'episodes: for e in 0..args.episodes {
-        let mut world = World::new(&oracle, crate::logic::seeds::nth(args.seed, e + 1))
+    for e in 0..args.episodes {
+        let world = World::new(&oracle, crate::logic::seeds::nth(args.seed, e + 1))
             .map_err(|f| anyhow!("the oracle failed: {f}"))?;
+        let game = Game {
+            domain,
+            menu: &menu,
+            observation_only: args.observation_only,
+            episode: e,
+            episodes: args.episodes,
+        };
+        let Some(steps) = game.play(world, &mut stdin, &mut screen)? else {
+            break;
+        };
+        writeln!(out, "{}", serde_json::to_string(&steps)?)?;
+        out.flush()?;
+    }
+    Ok(())
+}
+
+/// Each action with its key, as the screen lists them (`[1] listen`).
+fn action_menu(actions: &[serde_json::Value]) -> Vec<String> {
+    actions
+        .iter()
+        .enumerate()
+        .map(|(i, a)| {
+            let name = a.as_str().map_or_else(|| a.to_string(), str::to_string);
+            format!("[{}] {name}", key_of(i).unwrap_or('?'))
+        })
+        .collect()
+}
+
+/// One episode's game: the domain, its action menu, and which episode of how many it is.
+struct Game<'a> {
+    domain: &'a Domain,
+    menu: &'a [String],
+    observation_only: bool,
+    episode: usize,
+    episodes: usize,
+}
+
+impl Game<'_> {
+    /// Plays the episode in `world` with keys from `keys`, drawing each step on `screen`: its
+    /// steps once it ends (done or at the step limit), none if the player quits (the episodes
+    /// before it were all finished and written).
+    fn play(
+        &self,
+        mut world: World,
+        keys: &mut impl Read,
+        screen: &mut impl Write,
+    ) -> anyhow::Result<Option<Vec<Step>>> {
+        let domain = self.domain;
+        let actions = &domain.spec.actions;
         let mut steps: Vec<Step> = Vec::new();
         let mut total = 0.0;
         loop {
             let state = world
                 .state_json()
                 .map_err(|f| anyhow!("the oracle failed: {f}"))?;
-            let mut text = format!(
-                "\r\n== {}: episode {} of {}, step {} of at most {}, return so far {total}\r\n",
-                domain.name(),
-                e + 1,
-                args.episodes,
-                steps.len(),
-                domain.spec.max_steps
-            );
-            let picture = match (args.observation_only, steps.last()) {
-                (false, _) => render::state(&state, domain.spec.picture.as_ref()),
-                (true, None) => "(nothing perceived yet)\n".to_string(),
-                (true, Some(last)) => {
-                    render::observation(&last.observation, domain.spec.picture.as_ref())
-                }
-            };
-            text.push_str(&picture.replace('\n', "\r\n"));
-            if let Some(last) = steps.last() {
-                text.push_str(&format!(
-                    "last: {} -> observation {}, reward {}\r\n",
-                    last.action, last.observation, last.reward
-                ));
-            }
-            text.push_str(&format!("{}   [q] quit\r\n> ", menu.join("  ")));
-            screen.write_all(text.as_bytes())?;
+            screen.write_all(self.screen(&state, &steps, total).as_bytes())?;
             screen.flush()?;
             let index = loop {
-                match read_key(&mut stdin, actions.len()) {
+                match read_key(keys, actions.len()) {
                     Key::Action(i) => break i,
                     Key::Nothing => continue,
                     Key::Quit => {
@@ -191,9 +210,10 @@ pub fn play(args: PlayArgs) -> anyhow::Result<()> {
                         };
                         write!(
                             screen,
-                            "\r\nquit after {written} finished episode(s){note}\r\n"
+                            "\r\nquit after {} finished episode(s){note}\r\n",
+                            self.episode
                         )?;
-                        break 'episodes;
+                        return Ok(None);
                     }
                 }
             };
@@ -213,12 +233,38 @@ pub fn play(args: PlayArgs) -> anyhow::Result<()> {
                     last.observation,
                     last.reward
                 )?;
-                writeln!(out, "{}", serde_json::to_string(&steps)?)?;
-                out.flush()?;
-                written += 1;
-                break;
+                return Ok(Some(steps));
             }
         }
     }
-    Ok(())
+
+    /// The screen before a step: where the episode stands, the state's (or the last
+    /// observation's) picture, the last step, and the action menu.
+    fn screen(&self, state: &serde_json::Value, steps: &[Step], total: f64) -> String {
+        let domain = self.domain;
+        let mut text = format!(
+            "\r\n== {}: episode {} of {}, step {} of at most {}, return so far {total}\r\n",
+            domain.name(),
+            self.episode + 1,
+            self.episodes,
+            steps.len(),
+            domain.spec.max_steps
+        );
+        let picture = match (self.observation_only, steps.last()) {
+            (false, _) => render::state(state, domain.spec.picture.as_ref()),
+            (true, None) => "(nothing perceived yet)\n".to_string(),
+            (true, Some(last)) => {
+                render::observation(&last.observation, domain.spec.picture.as_ref())
+            }
+        };
+        text.push_str(&picture.replace('\n', "\r\n"));
+        if let Some(last) = steps.last() {
+            text.push_str(&format!(
+                "last: {} -> observation {}, reward {}\r\n",
+                last.action, last.observation, last.reward
+            ));
+        }
+        text.push_str(&format!("{}   [q] quit\r\n> ", self.menu.join("  ")));
+        text
+    }
 }
