@@ -178,118 +178,115 @@ fn abort(e: HostAbort) -> wasmtime::Error {
 /// The linker with the SDK's imports (and nothing else).
 pub fn linker(engine: &Engine) -> wasmtime::Result<Linker<HostState>> {
     let mut linker = Linker::new(engine);
-    linker.func_wrap(
-        abi::IMPORT_MODULE,
-        "choose",
-        |mut caller: Caller<'_, HostState>, ptr: u32, n: u32| -> wasmtime::Result<u32> {
-            let mem = memory(&caller).map_err(abort)?;
-            if n == 0 || n > MAX_CHOICES {
-                return Err(abort(HostAbort::BadDraw(format!("{n} weights"))));
-            }
-            let (start, len) = (ptr as usize, n as usize * 8);
-            // The weights are read in place: no copy, and the memory and the state borrowed
-            // together.
-            let (data, state) = mem.data_and_store_mut(&mut caller);
-            let bytes = data
-                .get(start..start.saturating_add(len))
-                .ok_or_else(|| abort(HostAbort::BadDraw("weights out of bounds".into())))?;
-            let weight = |i: usize| {
-                let mut word = [0; 8];
-                word.copy_from_slice(&bytes[i * 8..i * 8 + 8]);
-                f64::from_le_bytes(word)
-            };
-            let mut total = 0.0;
-            let mut valid = true;
-            for i in 0..n as usize {
-                let w = weight(i);
-                valid &= w.is_finite() && w >= 0.0;
-                total += w;
-            }
-            if !valid || total <= 0.0 || !total.is_finite() {
-                let weights: Vec<f64> = (0..n as usize).map(weight).collect();
-                return Err(abort(HostAbort::BadDraw(format!("weights {weights:?}"))));
-            }
-            state.choose(n as usize, total, weight).map_err(abort)
-        },
-    )?;
-    linker.func_wrap(
-        abi::IMPORT_MODULE,
-        "choose_uniform",
-        |mut caller: Caller<'_, HostState>, n: u32| -> wasmtime::Result<u32> {
-            if n == 0 || n > MAX_CHOICES {
-                return Err(abort(HostAbort::BadDraw(format!("uniform over {n}"))));
-            }
-            let state = caller.data_mut();
-            if state.replay.is_none() {
-                return Ok(sampling::below(n, &mut HostWords(&mut state.rng)));
-            }
-            state.choose(n as usize, n as f64, |_| 1.0).map_err(abort)
-        },
-    )?;
-    linker.func_wrap(
-        abi::IMPORT_MODULE,
-        "uniform01",
-        |mut caller: Caller<'_, HostState>| -> wasmtime::Result<f64> {
-            let state = caller.data_mut();
-            if state.replay.is_some() {
-                return Err(abort(HostAbort::ContinuousDraw));
-            }
-            Ok(sampling::unit(&mut HostWords(&mut state.rng)))
-        },
-    )?;
-    linker.func_wrap(
-        abi::IMPORT_MODULE,
-        "random_words",
-        |mut caller: Caller<'_, HostState>, ptr: u32, n: u32| -> wasmtime::Result<()> {
-            let mem = memory(&caller).map_err(abort)?;
-            // The host's work counts against the call's fuel: a word a unit.
-            let fuel = caller.get_fuel()?;
-            caller.set_fuel(fuel.saturating_sub(n as u64))?;
-            let (data, state) = mem.data_and_store_mut(&mut caller);
-            if state.replay.is_some() {
-                // A replayed call's draws must each be answered (and recorded) here.
-                return Err(abort(HostAbort::BadDraw(
-                    "random words asked for while the draws are replayed".into(),
-                )));
-            }
-            if n > MAX_RANDOM_WORDS {
-                return Err(abort(HostAbort::BadDraw(format!("{n} random words"))));
-            }
-            let start = ptr as usize;
-            let bytes = data
-                .get_mut(start..start.saturating_add(n as usize * 4))
-                .ok_or_else(|| abort(HostAbort::BadDraw("random words out of bounds".into())))?;
-            for word in bytes.as_chunks_mut::<4>().0 {
-                *word = state.rng.next_u32().to_le_bytes();
-            }
-            Ok(())
-        },
-    )?;
-    linker.func_wrap(
-        abi::IMPORT_MODULE,
-        "site",
-        |mut caller: Caller<'_, HostState>, site: u32| {
-            // Only a replayed call records its choice points; a sampled one has no use for it.
-            let state = caller.data_mut();
-            if state.replay.is_some() {
-                state.site = Some(site);
-            }
-        },
-    )?;
-    linker.func_wrap(
-        abi::IMPORT_MODULE,
-        "panic",
-        |mut caller: Caller<'_, HostState>, ptr: u32, len: u32| {
-            let Ok(mem) = memory(&caller) else { return };
-            let len = (len as usize).min(4096);
-            let text = mem
-                .data(&caller)
-                .get(ptr as usize..(ptr as usize).saturating_add(len))
-                .map(|b| String::from_utf8_lossy(b).into_owned());
-            caller.data_mut().panic_message = text;
-        },
-    )?;
+    linker.func_wrap(abi::IMPORT_MODULE, "choose", choose)?;
+    linker.func_wrap(abi::IMPORT_MODULE, "choose_uniform", choose_uniform)?;
+    linker.func_wrap(abi::IMPORT_MODULE, "uniform01", uniform01)?;
+    linker.func_wrap(abi::IMPORT_MODULE, "random_words", random_words)?;
+    linker.func_wrap(abi::IMPORT_MODULE, "site", site)?;
+    linker.func_wrap(abi::IMPORT_MODULE, "panic", panic_message)?;
     Ok(linker)
+}
+
+/// `choose(ptr, n)`: a draw from the `n` weights at `ptr` in the guest's memory (read in
+/// place), each finite and non-negative, their total positive.
+fn choose(mut caller: Caller<'_, HostState>, ptr: u32, n: u32) -> wasmtime::Result<u32> {
+    let mem = memory(&caller).map_err(abort)?;
+    if n == 0 || n > MAX_CHOICES {
+        return Err(abort(HostAbort::BadDraw(format!("{n} weights"))));
+    }
+    let (start, len) = (ptr as usize, n as usize * 8);
+    // The weights are read in place: no copy, and the memory and the state borrowed
+    // together.
+    let (data, state) = mem.data_and_store_mut(&mut caller);
+    let bytes = data
+        .get(start..start.saturating_add(len))
+        .ok_or_else(|| abort(HostAbort::BadDraw("weights out of bounds".into())))?;
+    let weight = |i: usize| {
+        let mut word = [0; 8];
+        word.copy_from_slice(&bytes[i * 8..i * 8 + 8]);
+        f64::from_le_bytes(word)
+    };
+    let mut total = 0.0;
+    let mut valid = true;
+    for i in 0..n as usize {
+        let w = weight(i);
+        valid &= w.is_finite() && w >= 0.0;
+        total += w;
+    }
+    if !valid || total <= 0.0 || !total.is_finite() {
+        let weights: Vec<f64> = (0..n as usize).map(weight).collect();
+        return Err(abort(HostAbort::BadDraw(format!("weights {weights:?}"))));
+    }
+    state.choose(n as usize, total, weight).map_err(abort)
+}
+
+/// `choose_uniform(n)`: a uniform draw of one of `n`.
+fn choose_uniform(mut caller: Caller<'_, HostState>, n: u32) -> wasmtime::Result<u32> {
+    if n == 0 || n > MAX_CHOICES {
+        return Err(abort(HostAbort::BadDraw(format!("uniform over {n}"))));
+    }
+    let state = caller.data_mut();
+    if state.replay.is_none() {
+        return Ok(sampling::below(n, &mut HostWords(&mut state.rng)));
+    }
+    state.choose(n as usize, n as f64, |_| 1.0).map_err(abort)
+}
+
+/// `uniform01()`: a uniform draw from [0, 1), refused while the draws are replayed (a
+/// continuous draw cannot be enumerated).
+fn uniform01(mut caller: Caller<'_, HostState>) -> wasmtime::Result<f64> {
+    let state = caller.data_mut();
+    if state.replay.is_some() {
+        return Err(abort(HostAbort::ContinuousDraw));
+    }
+    Ok(sampling::unit(&mut HostWords(&mut state.rng)))
+}
+
+/// `random_words(ptr, n)`: `n` random words written at `ptr`, refused while the draws are
+/// replayed; a word costs a unit of fuel.
+fn random_words(mut caller: Caller<'_, HostState>, ptr: u32, n: u32) -> wasmtime::Result<()> {
+    let mem = memory(&caller).map_err(abort)?;
+    // The host's work counts against the call's fuel: a word a unit.
+    let fuel = caller.get_fuel()?;
+    caller.set_fuel(fuel.saturating_sub(n as u64))?;
+    let (data, state) = mem.data_and_store_mut(&mut caller);
+    if state.replay.is_some() {
+        // A replayed call's draws must each be answered (and recorded) here.
+        return Err(abort(HostAbort::BadDraw(
+            "random words asked for while the draws are replayed".into(),
+        )));
+    }
+    if n > MAX_RANDOM_WORDS {
+        return Err(abort(HostAbort::BadDraw(format!("{n} random words"))));
+    }
+    let start = ptr as usize;
+    let bytes = data
+        .get_mut(start..start.saturating_add(n as usize * 4))
+        .ok_or_else(|| abort(HostAbort::BadDraw("random words out of bounds".into())))?;
+    for word in bytes.as_chunks_mut::<4>().0 {
+        *word = state.rng.next_u32().to_le_bytes();
+    }
+    Ok(())
+}
+
+/// `site(site)`: the site of the next choice point, kept while the draws are replayed.
+fn site(mut caller: Caller<'_, HostState>, site: u32) {
+    // Only a replayed call records its choice points; a sampled one has no use for it.
+    let state = caller.data_mut();
+    if state.replay.is_some() {
+        state.site = Some(site);
+    }
+}
+
+/// `panic(ptr, len)`: the guest's panic message (its first 4096 bytes) before it traps.
+fn panic_message(mut caller: Caller<'_, HostState>, ptr: u32, len: u32) {
+    let Ok(mem) = memory(&caller) else { return };
+    let len = (len as usize).min(4096);
+    let text = mem
+        .data(&caller)
+        .get(ptr as usize..(ptr as usize).saturating_add(len))
+        .map(|b| String::from_utf8_lossy(b).into_owned());
+    caller.data_mut().panic_message = text;
 }
 
 #[cfg(test)]

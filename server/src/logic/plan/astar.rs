@@ -173,10 +173,25 @@ struct Search<'a, M: Model> {
     settings: &'a BeliefSearchSettings,
 }
 
-impl<M: Model> Search<'_, M> {
-    fn run(&mut self, root: Vec<(u32, f64)>, rng: &mut impl Rng) -> Result<Option<Plan>, M::Error> {
+/// The search graph: every node discovered, the cost table and closed set by key, and the open
+/// queue.
+struct Graph {
+    nodes: Vec<Node>,
+    /// Key → its best node so far.
+    table: FxHashMap<Key, usize>,
+    /// The keys in the order they were discovered (ties of the answer go to the first).
+    order: Vec<Key>,
+    closed: HashSet<Key, BuildHasherDefault<FxHasher>>,
+    open: BinaryHeap<Entry>,
+    /// The next queue entry's sequence number.
+    seq: usize,
+}
+
+impl Graph {
+    /// The graph of the root belief alone, open.
+    fn rooted(root: Vec<(u32, f64)>) -> Graph {
         let root_key = (belief_key(&root), false);
-        let mut nodes = vec![Node {
+        let nodes = vec![Node {
             belief: root,
             g: 0.0,
             f: 0.0,
@@ -188,100 +203,81 @@ impl<M: Model> Search<'_, M> {
         }];
         let mut table: FxHashMap<Key, usize> = FxHashMap::default();
         table.insert(root_key, 0);
-        let mut order: Vec<Key> = vec![root_key];
-        let mut closed: HashSet<Key, BuildHasherDefault<FxHasher>> = HashSet::default();
-        let mut open = BinaryHeap::from([Entry {
-            f: 0.0,
-            seq: 0,
-            node: 0,
-        }]);
-        let mut seq = 1;
-        let mut expansions = 0;
+        Graph {
+            nodes,
+            table,
+            order: vec![root_key],
+            closed: HashSet::default(),
+            open: BinaryHeap::from([Entry {
+                f: 0.0,
+                seq: 0,
+                node: 0,
+            }]),
+            seq: 1,
+        }
+    }
 
+    /// Adds `child`, which improves on its key's node (or is the first of its key, `new_key`):
+    /// it goes into the cost table and the open queue.
+    fn add(&mut self, child: Node, new_key: bool) {
+        let (key, f) = (child.key, child.f);
+        let index = self.nodes.len();
+        self.nodes.push(child);
+        if new_key {
+            self.order.push(key);
+        }
+        self.table.insert(key, index);
+        self.open.push(Entry {
+            f,
+            seq: self.seq,
+            node: index,
+        });
+        self.seq += 1;
+    }
+
+    /// The least-f node discovered, the root excepted; a failure leaf only when nothing else
+    /// was discovered; ties to the key discovered first.
+    fn best(&self) -> Option<usize> {
+        let mut best: Option<usize> = None;
+        for key in &self.order {
+            let index = self.table[key];
+            if self.nodes[index].first_action.is_none() {
+                continue;
+            }
+            let rank = |n: &Node| (n.failure, n.f);
+            if best.is_none_or(|b| {
+                let (a, b) = (rank(&self.nodes[index]), rank(&self.nodes[b]));
+                (!a.0 && b.0) || (a.0 == b.0 && a.1 < b.1)
+            }) {
+                best = Some(index);
+            }
+        }
+        best
+    }
+}
+
+impl<M: Model> Search<'_, M> {
+    /// The search from `root` within the budget of expansions: the first action of the best
+    /// node discovered.
+    fn run(&mut self, root: Vec<(u32, f64)>, rng: &mut impl Rng) -> Result<Option<Plan>, M::Error> {
+        let mut graph = Graph::rooted(root);
+        let mut expansions = 0;
         while expansions < self.settings.expansions {
-            let Some(Entry { node: index, .. }) = open.pop() else {
+            let Some(Entry { node: index, .. }) = graph.open.pop() else {
                 break;
             };
-            let key = nodes[index].key;
-            if !closed.insert(key) {
+            let key = graph.nodes[index].key;
+            if !graph.closed.insert(key) {
                 continue;
             }
             expansions += 1;
             if key.1 {
                 continue;
             }
-            // A closed node is never expanded again: its belief can go.
-            let parent = std::mem::take(&mut nodes[index].belief);
-            let parent = resample_down(parent, self.settings.particles, rng);
-            let (g, reward, depth, first_action) = {
-                let node = &nodes[index];
-                (node.g, node.reward, node.depth, node.first_action)
-            };
-            for action_index in 0..self.q.actions.len() {
-                let branches = self.q.branches(&parent, action_index)?;
-                let p_fail: f64 = branches
-                    .iter()
-                    .filter(|b| b.done && b.reward <= 0.0)
-                    .map(|b| b.probability)
-                    .sum();
-                let premium = if p_fail > 0.0 && p_fail < 1.0 {
-                    -self.settings.risk * (1.0 - p_fail).ln()
-                } else {
-                    0.0
-                };
-                for branch in branches {
-                    let failure = branch.done && branch.reward <= 0.0;
-                    let child_g =
-                        g - branch.reward - self.settings.lambda * branch.probability.ln()
-                            + self.settings.action_cost
-                            + if branch.done { 0.0 } else { premium };
-                    let child_key = (belief_key(&branch.belief), branch.done);
-                    let known = table.get(&child_key).copied();
-                    if known.is_some_and(|k| child_g >= nodes[k].g) {
-                        continue;
-                    }
-                    let child_f = child_g + self.settings.alpha * entropy(&branch.belief);
-                    let child = nodes.len();
-                    nodes.push(Node {
-                        belief: branch.belief,
-                        g: child_g,
-                        f: child_f,
-                        reward: reward + branch.reward,
-                        first_action: Some(first_action.unwrap_or(action_index)),
-                        depth: depth + 1,
-                        key: child_key,
-                        failure,
-                    });
-                    if known.is_none() {
-                        order.push(child_key);
-                    }
-                    table.insert(child_key, child);
-                    open.push(Entry {
-                        f: child_f,
-                        seq,
-                        node: child,
-                    });
-                    seq += 1;
-                }
-            }
+            self.expand(&mut graph, index, rng)?;
         }
-
-        let mut best: Option<usize> = None;
-        for key in &order {
-            let index = table[key];
-            if nodes[index].first_action.is_none() {
-                continue;
-            }
-            let rank = |n: &Node| (n.failure, n.f);
-            if best.is_none_or(|b| {
-                let (a, b) = (rank(&nodes[index]), rank(&nodes[b]));
-                (!a.0 && b.0) || (a.0 == b.0 && a.1 < b.1)
-            }) {
-                best = Some(index);
-            }
-        }
-        Ok(best.map(|index| {
-            let node = &nodes[index];
+        Ok(graph.best().map(|index| {
+            let node = &graph.nodes[index];
             let first = node
                 .first_action
                 .expect("only the root has no first action");
@@ -294,9 +290,66 @@ impl<M: Model> Search<'_, M> {
                 rewards_seen: self.q.rewards_seen(),
                 depth: node.depth,
                 expansions,
-                discovered: table.len(),
+                discovered: graph.table.len(),
             }
         }))
+    }
+
+    /// Expands node `index` under every action: each determinized branch becomes a child,
+    /// added to the graph if it improves on its key's node, its g charged the risk premium of the action's failure branches.
+    fn expand(
+        &mut self,
+        graph: &mut Graph,
+        index: usize,
+        rng: &mut impl Rng,
+    ) -> Result<(), M::Error> {
+        // A closed node is never expanded again: its belief can go.
+        let parent = std::mem::take(&mut graph.nodes[index].belief);
+        let parent = resample_down(parent, self.settings.particles, rng);
+        let (g, reward, depth, first_action) = {
+            let node = &graph.nodes[index];
+            (node.g, node.reward, node.depth, node.first_action)
+        };
+        for action_index in 0..self.q.actions.len() {
+            let branches = self.q.branches(&parent, action_index)?;
+            let p_fail: f64 = branches
+                .iter()
+                .filter(|b| b.done && b.reward <= 0.0)
+                .map(|b| b.probability)
+                .sum();
+            let premium = if p_fail > 0.0 && p_fail < 1.0 {
+                -self.settings.risk * (1.0 - p_fail).ln()
+            } else {
+                0.0
+            };
+            for branch in branches {
+                let failure = branch.done && branch.reward <= 0.0;
+                let child_g = g - branch.reward - self.settings.lambda * branch.probability.ln()
+                    + self.settings.action_cost
+                    + if branch.done { 0.0 } else { premium };
+                let child_key = (belief_key(&branch.belief), branch.done);
+                let known = graph.table.get(&child_key).copied();
+                if known.is_some_and(|k| child_g >= graph.nodes[k].g) {
+                    continue;
+                }
+                let child_f = child_g + self.settings.alpha * entropy(&branch.belief);
+                let new_key = known.is_none();
+                graph.add(
+                    Node {
+                        belief: branch.belief,
+                        g: child_g,
+                        f: child_f,
+                        reward: reward + branch.reward,
+                        first_action: Some(first_action.unwrap_or(action_index)),
+                        depth: depth + 1,
+                        key: child_key,
+                        failure,
+                    },
+                    new_key,
+                );
+            }
+        }
+        Ok(())
     }
 }
 

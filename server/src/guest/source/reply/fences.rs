@@ -17,61 +17,108 @@ pub(super) struct Block {
 /// The Rust blocks of `text` and the text outside them (other languages' blocks stay in the
 /// text, fences and all); `<think>` reasoning is skipped, with a change.
 pub(super) fn split_fences(text: &str, changes: &mut Vec<Change>) -> (Vec<Block>, String) {
-    struct Open {
-        fence: char,
-        length: usize,
-        indent: usize,
-        rust: bool,
-        tagged: bool,
-        code: String,
-        first_line: usize,
-        opening: String,
-    }
-    let mut blocks = Vec::new();
-    let mut prose = String::new();
-    let mut open: Option<Open> = None;
-    let mut thinking: Option<usize> = None;
+    let mut split = Split {
+        blocks: Vec::new(),
+        prose: String::new(),
+        open: None,
+        thinking: None,
+        changes,
+    };
     for (index, line) in text.lines().enumerate() {
-        let number = index + 1;
-        if let Some(start) = thinking {
-            if let Some(at) = line.find("</think>") {
-                thinking = None;
-                changes.push(Change {
-                    action: ChangeAction::Ignored,
-                    item: "the reasoning between `<think>` and `</think>`".into(),
-                    line: start,
-                    reason: format!("lines {start} to {number} are the model thinking aloud"),
-                });
-                let rest = &line[at + "</think>".len()..];
-                if !rest.trim().is_empty() {
-                    prose.push_str(rest);
-                    prose.push('\n');
-                }
-            }
-            continue;
+        split.line(index + 1, line);
+    }
+    split.finish()
+}
+
+/// A fenced block not closed yet.
+struct OpenBlock {
+    fence: char,
+    length: usize,
+    indent: usize,
+    /// Tagged Rust or bare (else another language's, which stays in the prose).
+    rust: bool,
+    tagged: bool,
+    code: String,
+    first_line: usize,
+    /// The opening fence's line as written.
+    opening: String,
+}
+
+/// A reply being split, line by line.
+struct Split<'a> {
+    blocks: Vec<Block>,
+    prose: String,
+    open: Option<OpenBlock>,
+    /// The line where an unclosed `<think>` opened.
+    thinking: Option<usize>,
+    changes: &'a mut Vec<Change>,
+}
+
+impl Split<'_> {
+    /// Line `number` of the reply: reasoning, a fence, a block's content or prose.
+    fn line(&mut self, number: usize, line: &str) {
+        if let Some(start) = self.thinking {
+            self.in_reasoning(start, number, line);
+            return;
         }
         let trimmed = line.trim_start();
         let indent = line.len() - trimmed.len();
-        if open.is_none() && trimmed.starts_with("<think>") {
-            if let Some(at) = trimmed.find("</think>") {
-                changes.push(Change {
-                    action: ChangeAction::Ignored,
-                    item: "the reasoning between `<think>` and `</think>`".into(),
-                    line: number,
-                    reason: "it is the model thinking aloud".into(),
-                });
-                let rest = &trimmed[at + "</think>".len()..];
-                if !rest.trim().is_empty() {
-                    prose.push_str(rest);
-                    prose.push('\n');
-                }
-            } else {
-                thinking = Some(number);
-            }
-            continue;
+        if self.open.is_none() && trimmed.starts_with("<think>") {
+            self.reasoning_opens(number, trimmed);
+            return;
         }
-        let fence = fence_of(trimmed);
-        match (&mut open, fence) {
+        self.fenced(number, line, indent, fence_of(trimmed));
+    }
+
+    /// A line of the reasoning opened at line `start`: skipped, unless it closes it (what
+    /// follows `</think>` is prose).
+    fn in_reasoning(&mut self, start: usize, number: usize, line: &str) {
+        if let Some(at) = line.find("</think>") {
+            self.thinking = None;
+            self.changes.push(Change {
+                action: ChangeAction::Ignored,
+                item: "the reasoning between `<think>` and `</think>`".into(),
+                line: start,
+                reason: format!("lines {start} to {number} are the model thinking aloud"),
+            });
+            self.prose_after(&line[at + "</think>".len()..]);
+        }
+    }
+
+    /// A line opening reasoning with `<think>`: skipped to its `</think>` (on this line or a
+    /// later one).
+    fn reasoning_opens(&mut self, number: usize, trimmed: &str) {
+        if let Some(at) = trimmed.find("</think>") {
+            self.changes.push(Change {
+                action: ChangeAction::Ignored,
+                item: "the reasoning between `<think>` and `</think>`".into(),
+                line: number,
+                reason: "it is the model thinking aloud".into(),
+            });
+            self.prose_after(&trimmed[at + "</think>".len()..]);
+        } else {
+            self.thinking = Some(number);
+        }
+    }
+
+    /// The rest of a line after `</think>`, as prose if it says anything.
+    fn prose_after(&mut self, rest: &str) {
+        if !rest.trim().is_empty() {
+            self.prose.push_str(rest);
+            self.prose.push('\n');
+        }
+    }
+
+    /// A line outside reasoning, with its fence if it is one: it opens a block, closes the
+    /// open one, is the open one's content, or is prose.
+    fn fenced(
+        &mut self,
+        number: usize,
+        line: &str,
+        indent: usize,
+        fence: Option<(char, usize, &str)>,
+    ) {
+        match (&mut self.open, fence) {
             (None, Some((fence, length, info))) => {
                 let language = info
                     .split(|c: char| c == ',' || c == '{' || c.is_whitespace())
@@ -79,7 +126,7 @@ pub(super) fn split_fences(text: &str, changes: &mut Vec<Change>) -> (Vec<Block>
                     .unwrap_or("")
                     .to_lowercase();
                 let tagged = language == "rust" || language == "rs";
-                open = Some(Open {
+                self.open = Some(OpenBlock {
                     fence,
                     length,
                     indent,
@@ -93,20 +140,8 @@ pub(super) fn split_fences(text: &str, changes: &mut Vec<Change>) -> (Vec<Block>
             (Some(o), Some((fence, length, info)))
                 if fence == o.fence && length >= o.length && info.is_empty() =>
             {
-                let o = open.take().expect("open block");
-                if o.rust {
-                    blocks.push(Block {
-                        code: o.code,
-                        first_line: o.first_line,
-                        tagged: o.tagged,
-                    });
-                } else {
-                    prose.push_str(&o.opening);
-                    prose.push('\n');
-                    prose.push_str(&o.code);
-                    prose.push_str(line);
-                    prose.push('\n');
-                }
+                let o = self.open.take().expect("open block");
+                self.close(o, Some(line));
             }
             (Some(o), _) => {
                 // Content lines lose the fence's indentation (a block inside a list item).
@@ -118,26 +153,39 @@ pub(super) fn split_fences(text: &str, changes: &mut Vec<Change>) -> (Vec<Block>
                 o.code.push('\n');
             }
             (None, None) => {
-                prose.push_str(line);
-                prose.push('\n');
+                self.prose.push_str(line);
+                self.prose.push('\n');
             }
         }
     }
-    if let Some(o) = open {
-        // An unclosed fence (a truncated reply): keep what there is.
+
+    /// Ends block `o` at its `closing` fence line (none: the reply ended first): a Rust block is
+    /// kept, any other goes back into the prose, fences and all.
+    fn close(&mut self, o: OpenBlock, closing: Option<&str>) {
         if o.rust {
-            blocks.push(Block {
+            self.blocks.push(Block {
                 code: o.code,
                 first_line: o.first_line,
                 tagged: o.tagged,
             });
         } else {
-            prose.push_str(&o.opening);
-            prose.push('\n');
-            prose.push_str(&o.code);
+            self.prose.push_str(&o.opening);
+            self.prose.push('\n');
+            self.prose.push_str(&o.code);
+            if let Some(line) = closing {
+                self.prose.push_str(line);
+                self.prose.push('\n');
+            }
         }
     }
-    (blocks, prose)
+
+    /// The blocks and the prose, an unclosed fence (a truncated reply) keeping what there is.
+    fn finish(mut self) -> (Vec<Block>, String) {
+        if let Some(o) = self.open.take() {
+            self.close(o, None);
+        }
+        (self.blocks, self.prose)
+    }
 }
 
 /// A fence line: its character, its length and its info string.
