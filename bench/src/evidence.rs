@@ -71,6 +71,8 @@ struct DomainFigures {
     scores: Vec<(String, f64, f64)>,
 }
 
+/// Runs the benchmark on each of `domains` (every built-in one when empty): the figures as a
+/// table, or one JSON object with `json`.
 pub fn bench_evidence(
     config: Config,
     domains: Vec<String>,
@@ -90,43 +92,92 @@ pub fn bench_evidence(
     let mut figures = Vec::new();
     for name in names {
         let domain = registry.builtin(&name)?;
-        let oracle = domain
-            .oracle_source()?
-            .ok_or_else(|| anyhow!("{name} has no oracle"))?;
-        let demos = dataset::parse_jsonl(&std::fs::read_to_string(domain.demos_path())?)?;
-        let recording =
-            Recording::resolve(&domain, Some(Policy::Random), None, RANDOM_EPISODES, 0)?;
-        let mut random = rt.block_on(demos::record(&programs, domain.clone(), recording, None))?;
-        for episode in &mut random {
-            episode.truncate(RANDOM_STEPS);
-        }
-        let codec = rt.block_on(programs.codec(&domain.api))?;
-        let build = |source: &str| -> anyhow::Result<Option<Arc<Program>>> {
-            let built = rt.block_on(programs.build(&domain.api, source, &ModelKind::ALL))?;
-            Ok(built.program.ok())
-        };
-        let program =
-            build(&oracle)?.ok_or_else(|| anyhow!("{name}: the oracle does not build"))?;
-        let on_demos = Data::of(&codec, &demos)?;
-        let on_random = Data::of(&codec, &random)?;
-        let demos_timing = on_demos.time(&program, &codec, &domain, paths, runs)?;
-        let random_timing = on_random.time(&program, &codec, &domain, paths, runs)?;
+        figures.push(domain_figures(
+            &rt, &programs, name, domain, paths, mutants, runs,
+        )?);
+    }
+    if json {
+        print_json(&serde_json::json!({ "domains": figures, "runs": runs }));
+        return Ok(());
+    }
+    print_table(&figures, runs);
+    Ok(())
+}
 
-        let mut scores = Vec::new();
-        let mut failed = 0;
-        let candidates = std::iter::once(("oracle".to_string(), oracle.clone()))
-            .chain(literal_mutants(&oracle).into_iter().take(mutants));
-        for (label, source) in candidates {
-            let scored = match build(&source)? {
-                Some(p) => on_demos.scores(&p, &codec, &domain, paths),
-                None => None,
-            };
-            match scored {
-                Some((coverage, evidence)) => scores.push((label, coverage, evidence.value())),
-                None if label == "oracle" => return Err(anyhow!("{name}: the oracle fails")),
-                None => failed += 1,
-            }
+/// The figures of domain `name`: the two scorings timed on its demonstrations and on random episodes,
+/// and how they rank the oracle and up to `mutants` mutants of it.
+fn domain_figures(
+    rt: &tokio::runtime::Runtime,
+    programs: &ProgramBuilder,
+    name: String,
+    domain: Arc<Domain>,
+    paths: usize,
+    mutants: usize,
+    runs: usize,
+) -> anyhow::Result<DomainFigures> {
+    let oracle = domain
+        .oracle_source()?
+        .ok_or_else(|| anyhow!("{name} has no oracle"))?;
+    let demos = dataset::parse_jsonl(&std::fs::read_to_string(domain.demos_path())?)?;
+    let recording = Recording::resolve(&domain, Some(Policy::Random), None, RANDOM_EPISODES, 0)?;
+    let mut random = rt.block_on(demos::record(programs, domain.clone(), recording, None))?;
+    for episode in &mut random {
+        episode.truncate(RANDOM_STEPS);
+    }
+    let codec = rt.block_on(programs.codec(&domain.api))?;
+    let build = |source: &str| -> anyhow::Result<Option<Arc<Program>>> {
+        let built = rt.block_on(programs.build(&domain.api, source, &ModelKind::ALL))?;
+        Ok(built.program.ok())
+    };
+    let program = build(&oracle)?.ok_or_else(|| anyhow!("{name}: the oracle does not build"))?;
+    let on_demos = Data::of(&codec, &demos)?;
+    let on_random = Data::of(&codec, &random)?;
+    let demos_timing = on_demos.time(&program, &codec, &domain, paths, runs)?;
+    let random_timing = on_random.time(&program, &codec, &domain, paths, runs)?;
+
+    let mut scores = Vec::new();
+    let mut failed = 0;
+    let candidates = std::iter::once(("oracle".to_string(), oracle.clone()))
+        .chain(literal_mutants(&oracle).into_iter().take(mutants));
+    for (label, source) in candidates {
+        let scored = match build(&source)? {
+            Some(p) => on_demos.scores(&p, &codec, &domain, paths),
+            None => None,
+        };
+        match scored {
+            Some((coverage, evidence)) => scores.push((label, coverage, evidence.value())),
+            None if label == "oracle" => return Err(anyhow!("{name}: the oracle fails")),
+            None => failed += 1,
         }
+    }
+    let ranking = Ranking::of(&scores);
+    Ok(DomainFigures {
+        domain: name,
+        demos: demos_timing,
+        random: random_timing,
+        candidates: scores.len(),
+        failed_mutants: failed,
+        agree: ranking.agree,
+        concordant_pairs: ranking.concordant,
+        discordant_pairs: ranking.discordant,
+        pairs: ranking.pairs,
+        scores,
+    })
+}
+
+/// How alike the two scores rank the candidates.
+struct Ranking {
+    /// The candidates with the highest evidence all have the highest coverage.
+    agree: bool,
+    /// Pairs with distinct coverage, and those evidence orders alike and the other way.
+    pairs: usize,
+    concordant: usize,
+    discordant: usize,
+}
+
+impl Ranking {
+    /// The ranking of `scores`, (label, coverage, evidence) each.
+    fn of(scores: &[(String, f64, f64)]) -> Ranking {
         let best_coverage = scores.iter().map(|s| s.1).fold(f64::MIN, f64::max);
         let best_evidence = scores.iter().map(|s| s.2).fold(f64::MIN, f64::max);
         // Ties for the highest evidence: agreement needs every one of them at the top coverage.
@@ -149,23 +200,17 @@ pub fn bench_evidence(
                 }
             }
         }
-        figures.push(DomainFigures {
-            domain: name.clone(),
-            demos: demos_timing,
-            random: random_timing,
-            candidates: scores.len(),
-            failed_mutants: failed,
+        Ranking {
             agree,
-            concordant_pairs: concordant,
-            discordant_pairs: discordant,
             pairs,
-            scores,
-        });
+            concordant,
+            discordant,
+        }
     }
-    if json {
-        print_json(&serde_json::json!({ "domains": figures, "runs": runs }));
-        return Ok(());
-    }
+}
+
+/// Prints the figures as a table, a row a domain, with a legend.
+fn print_table(figures: &[DomainFigures], runs: usize) {
     println!(
         "evidence against coverage, the oracle's four kinds, median of {runs} runs, one thread"
     );
@@ -184,7 +229,7 @@ pub fn bench_evidence(
         "agree",
         "pairs"
     );
-    for f in &figures {
+    for f in figures {
         println!(
             "{:<20} {:>6} {:>8.1} ms {:>8.1} ms {:>6.1} | {:>6} {:>8.1} ms {:>8.1} ms {:>6.1} | {:>5} {:>5} {:>5}/{}/{}",
             f.domain,
@@ -210,7 +255,6 @@ pub fn bench_evidence(
         }
     }
     println!("(left: the domain's demos.jsonl; middle: {RANDOM_EPISODES} random-action episodes cut to {RANDOM_STEPS} steps; right: the oracle and mutants of it on the demos, whether the highest evidence is the highest coverage, and of the n pairs of distinct coverage, c that evidence orders alike and d it orders the other way; the rest it ties)");
-    Ok(())
 }
 
 /// One set of episodes, as both scorings read it.

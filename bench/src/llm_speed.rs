@@ -26,6 +26,8 @@ use parking_lot::Mutex;
 use pomdp_coder::app::learn::score::{self, KindData};
 use pomdp_coder::app::learn::{Learner, ProposerSpec, RunRequest};
 use pomdp_coder::domain::dataset;
+use pomdp_coder::domain::registry::Registry;
+use pomdp_coder::domain::Domain;
 use pomdp_coder::edge::cli::{print_json, read_file, DomainArg};
 use pomdp_coder::edge::config::Config;
 use pomdp_coder::guest::builder::ProgramBuilder;
@@ -54,6 +56,8 @@ struct Fake {
     in_flight: Mutex<(usize, usize)>,
 }
 
+/// Runs the benchmark: for each delay and each K, a learning run of every kind against the
+/// fake, its wall time against the ideal; the figures as lines, or one JSON object with `json`.
 pub fn bench_llm_speed(
     data_dir: PathBuf,
     domain: &DomainArg,
@@ -72,121 +76,28 @@ pub fn bench_llm_speed(
     let mut episodes = dataset::parse_jsonl(&read_file(&domain.demos_path(), "demos")?)?;
     unexplained(&mut episodes);
     rt.block_on(async {
-        // The replies: mutants that build and leave something uncovered, per kind.
-        let codec = programs.codec(&domain.api).await?;
-        let wire = {
-            let mut c = codec.instantiate(0).map_err(|e| anyhow!("{e}"))?;
-            dataset::encode(&mut c, &episodes, &[])?
-        };
-        let mut replies = HashMap::new();
-        for &kind in &domain.spec.kinds {
-            let data = KindData::new(kind, dataset::samples(kind, &wire), episodes.clone());
-            let effort = pomdp_coder::guest::outcomes::Effort {
-                paths: config.limits.enumeration_paths,
-                samples: domain.samples_for(kind) as u32,
-                seed: 0,
-            };
-            let mut kept = Vec::new();
-            let mutants = crate::evidence::literal_mutants(&oracle).into_iter().map(|m| m.1);
-            for mutant in std::iter::once(oracle.clone()).chain(mutants) {
-                let built = programs.build(&domain.api, &mutant, &[kind]).await?;
-                let Ok(program) = built.program else { continue };
-                let Ok(scored) = score::score(&program, &codec, &data, effort, 0) else {
-                    continue;
-                };
-                if !scored.score.is_complete() {
-                    kept.push(format!("A guess.\n\n```rust\n{mutant}```\n"));
-                }
-                if kept.len() == MUTANTS_PER_KIND {
-                    break;
-                }
-            }
-            if kept.is_empty() {
-                return Err(anyhow!(
-                    "no mutant of {}'s oracle leaves its {kind} data uncovered",
-                    domain.name()
-                ));
-            }
-            replies.insert(kind, kept);
-        }
+        let replies = uncovering_replies(&config, &programs, &domain, &oracle, &episodes).await?;
         let fake = Arc::new(Fake {
             replies,
             delay: Mutex::new(Duration::ZERO),
             in_flight: Mutex::new((0, 0)),
         });
-        let base_url = serve(fake.clone()).await?;
-        let kinds = domain.spec.kinds.len();
+        let runs = Runs {
+            config: &config,
+            registry: &registry,
+            programs: &programs,
+            domain: &domain,
+            episodes: &episodes,
+            plan: &plan,
+            base_url: serve(fake.clone()).await?,
+            fake: &fake,
+            json,
+        };
         let mut rows = Vec::new();
         for &delay in &plan.delays {
             *fake.delay.lock() = Duration::from_secs_f64(delay);
             for &k in &plan.parallel {
-                *fake.in_flight.lock() = (0, 0);
-                let store = Store::open(&config.data_dir.join(format!(
-                    "bench-llm-speed-{}",
-                    uuid::Uuid::new_v4()
-                )))
-                .await?;
-                let user = store.ensure_user(LOCAL_USER).await?;
-                let ds = store
-                    .create_dataset(&user.id, domain.name(), "demos", &episodes, "demos")
-                    .await?;
-                let mut llm = LlmConfig::new(&base_url, "fake-model");
-                llm.max_concurrent = plan.concurrency;
-                let client = Arc::new(ChatClient::new(llm)?);
-                let learner =
-                    Learner::new(store.clone(), programs.clone(), registry.clone(), Some(client));
-                let request = RunRequest {
-                    dataset_id: Some(ds.id.clone()),
-                    kinds: None,
-                    proposer: ProposerSpec::Openai,
-                    budget: Some(plan.budget),
-                    smoothing: None,
-                    seed: Some(0),
-                    continue_from: None,
-                    record: None,
-                    floor: None,
-                    given: None,
-                    parallel: Some(k),
-                    max_tokens: None,
-                    fit: None,
-                };
-                let run = learner.create_run(&user.id, request).await?;
-                let start = Instant::now();
-                let summary = learner.drive(&run.id).await?;
-                let wall = start.elapsed().as_secs_f64();
-                if summary.state != RunState::Succeeded {
-                    return Err(anyhow!(
-                        "the run at K = {k} ended {}: {}",
-                        summary.state,
-                        summary.error.unwrap_or_default()
-                    ));
-                }
-                let exchanges = store.exchanges(&run.id, None).await?;
-                let requests = exchanges.len();
-                let out = (kinds * k).min(plan.concurrency);
-                let ideal = requests as f64 * delay / out as f64;
-                // What any schedule of K at a time needs: a kind's requests in rounds of K.
-                let mut per_kind: HashMap<&str, usize> = HashMap::new();
-                for e in &exchanges {
-                    *per_kind.entry(e.kind.as_str()).or_default() += 1;
-                }
-                let rounds = per_kind.values().map(|n| n.div_ceil(k)).max().unwrap_or(0);
-                let rounds_ideal = rounds as f64 * delay;
-                let peak = fake.in_flight.lock().1;
-                rows.push(serde_json::json!({
-                    "delay_s": delay, "parallel": k, "kinds": kinds, "requests": requests,
-                    "in_flight_bound": out, "peak_in_flight": peak, "wall_s": wall,
-                    "ideal_s": ideal, "efficiency": ideal / wall,
-                    "rounds": rounds, "rounds_ideal_s": rounds_ideal,
-                    "rounds_efficiency": rounds_ideal / wall,
-                }));
-                if !json {
-                    println!(
-                        "delay {delay} s, K = {k:>2}: {requests} requests, {peak:>2} in flight at most, {wall:>6.1} s against the ideal {ideal:>6.1} s: efficiency {:.2} (against {rounds} rounds of K: {:.2})",
-                        ideal / wall,
-                        rounds_ideal / wall
-                    );
-                }
+                rows.push(runs.run(delay, k).await?);
             }
         }
         let value = serde_json::json!({
@@ -211,6 +122,153 @@ pub fn bench_llm_speed(
         Ok::<_, anyhow::Error>(())
     })
     .context("bench learning --delays")
+}
+
+/// The replies the fake serves, per kind: the oracle and its mutants that build and leave
+/// something of the kind's data uncovered (at most [`MUTANTS_PER_KIND`]).
+async fn uncovering_replies(
+    config: &Config,
+    programs: &ProgramBuilder,
+    domain: &Domain,
+    oracle: &str,
+    episodes: &[dataset::Episode],
+) -> anyhow::Result<HashMap<ModelKind, Vec<String>>> {
+    let codec = programs.codec(&domain.api).await?;
+    let wire = {
+        let mut c = codec.instantiate(0).map_err(|e| anyhow!("{e}"))?;
+        dataset::encode(&mut c, episodes, &[])?
+    };
+    let mut replies = HashMap::new();
+    for &kind in &domain.spec.kinds {
+        let data = KindData::new(kind, dataset::samples(kind, &wire), episodes.to_vec());
+        let effort = pomdp_coder::guest::outcomes::Effort {
+            paths: config.limits.enumeration_paths,
+            samples: domain.samples_for(kind) as u32,
+            seed: 0,
+        };
+        let mut kept = Vec::new();
+        let mutants = crate::evidence::literal_mutants(oracle)
+            .into_iter()
+            .map(|m| m.1);
+        for mutant in std::iter::once(oracle.to_string()).chain(mutants) {
+            let built = programs.build(&domain.api, &mutant, &[kind]).await?;
+            let Ok(program) = built.program else { continue };
+            let Ok(scored) = score::score(&program, &codec, &data, effort, 0) else {
+                continue;
+            };
+            if !scored.score.is_complete() {
+                kept.push(format!("A guess.\n\n```rust\n{mutant}```\n"));
+            }
+            if kept.len() == MUTANTS_PER_KIND {
+                break;
+            }
+        }
+        if kept.is_empty() {
+            return Err(anyhow!(
+                "no mutant of {}'s oracle leaves its {kind} data uncovered",
+                domain.name()
+            ));
+        }
+        replies.insert(kind, kept);
+    }
+    Ok(replies)
+}
+
+/// What every timed run works with: the domain and its data, the plan, and the fake serving
+/// at `base_url`.
+struct Runs<'a> {
+    config: &'a Config,
+    registry: &'a Arc<Registry>,
+    programs: &'a Arc<ProgramBuilder>,
+    domain: &'a Domain,
+    episodes: &'a [dataset::Episode],
+    plan: &'a Plan,
+    fake: &'a Fake,
+    base_url: String,
+    json: bool,
+}
+
+impl Runs<'_> {
+    /// One learning run of every kind with `k` candidates in flight, in a fresh store, against
+    /// the fake answering after `delay` seconds: its row of figures (printed too, without
+    /// `json`).
+    async fn run(&self, delay: f64, k: usize) -> anyhow::Result<serde_json::Value> {
+        let (domain, plan, fake) = (self.domain, self.plan, self.fake);
+        let kinds = domain.spec.kinds.len();
+        *fake.in_flight.lock() = (0, 0);
+        let store = Store::open(
+            &self
+                .config
+                .data_dir
+                .join(format!("bench-llm-speed-{}", uuid::Uuid::new_v4())),
+        )
+        .await?;
+        let user = store.ensure_user(LOCAL_USER).await?;
+        let ds = store
+            .create_dataset(&user.id, domain.name(), "demos", self.episodes, "demos")
+            .await?;
+        let mut llm = LlmConfig::new(&self.base_url, "fake-model");
+        llm.max_concurrent = plan.concurrency;
+        let client = Arc::new(ChatClient::new(llm)?);
+        let learner = Learner::new(
+            store.clone(),
+            self.programs.clone(),
+            self.registry.clone(),
+            Some(client),
+        );
+        let request = RunRequest {
+            dataset_id: Some(ds.id.clone()),
+            kinds: None,
+            proposer: ProposerSpec::Openai,
+            budget: Some(plan.budget),
+            smoothing: None,
+            seed: Some(0),
+            continue_from: None,
+            record: None,
+            floor: None,
+            given: None,
+            parallel: Some(k),
+            max_tokens: None,
+            fit: None,
+        };
+        let run = learner.create_run(&user.id, request).await?;
+        let start = Instant::now();
+        let summary = learner.drive(&run.id).await?;
+        let wall = start.elapsed().as_secs_f64();
+        if summary.state != RunState::Succeeded {
+            return Err(anyhow!(
+                "the run at K = {k} ended {}: {}",
+                summary.state,
+                summary.error.unwrap_or_default()
+            ));
+        }
+        let exchanges = store.exchanges(&run.id, None).await?;
+        let requests = exchanges.len();
+        let out = (kinds * k).min(plan.concurrency);
+        let ideal = requests as f64 * delay / out as f64;
+        // What any schedule of K at a time needs: a kind's requests in rounds of K.
+        let mut per_kind: HashMap<&str, usize> = HashMap::new();
+        for e in &exchanges {
+            *per_kind.entry(e.kind.as_str()).or_default() += 1;
+        }
+        let rounds = per_kind.values().map(|n| n.div_ceil(k)).max().unwrap_or(0);
+        let rounds_ideal = rounds as f64 * delay;
+        let peak = fake.in_flight.lock().1;
+        if !self.json {
+            println!(
+                "delay {delay} s, K = {k:>2}: {requests} requests, {peak:>2} in flight at most, {wall:>6.1} s against the ideal {ideal:>6.1} s: efficiency {:.2} (against {rounds} rounds of K: {:.2})",
+                ideal / wall,
+                rounds_ideal / wall
+            );
+        }
+        Ok(serde_json::json!({
+            "delay_s": delay, "parallel": k, "kinds": kinds, "requests": requests,
+            "in_flight_bound": out, "peak_in_flight": peak, "wall_s": wall,
+            "ideal_s": ideal, "efficiency": ideal / wall,
+            "rounds": rounds, "rounds_ideal_s": rounds_ideal,
+            "rounds_efficiency": rounds_ideal / wall,
+        }))
+    }
 }
 
 /// Gives the first step of each episode an outcome no model of the data explains whole: the

@@ -19,7 +19,7 @@ use pomdp_coder::domain::Domain;
 use pomdp_coder::edge::config::Config;
 use pomdp_coder::guest::builder::ProgramBuilder;
 use pomdp_coder::guest::model::{self, Enumerated, ProgramCalls, SandboxModel};
-use pomdp_coder::guest::sandbox::RunFailure;
+use pomdp_coder::guest::sandbox::{Program, RunFailure};
 use pomdp_coder::logic::coverage::{ChoicePoint, Distribution, Replayed, Runner};
 use pomdp_coder::logic::plan::{self, Belief, FilterSettings, Model, PlannerKind, SharedAnswers};
 use pomdp_coder::logic::settings::{EpisodeSettings, Overrides, PlannerSettings};
@@ -190,7 +190,6 @@ fn released_ms(name: &str) -> f64 {
         .map_or(f64::NAN, |(_, ms)| *ms)
 }
 
-/// Planner-call times over `episodes` seeded episodes with the domain's own settings.
 /// The domain's episode settings, with `kind`'s planner in place of the domain's.
 fn planner_settings(domain: &Domain, kind: Option<PlannerKind>) -> anyhow::Result<EpisodeSettings> {
     Ok(domain.episode_settings(&Overrides {
@@ -202,6 +201,7 @@ fn planner_settings(domain: &Domain, kind: Option<PlannerKind>) -> anyhow::Resul
     })?)
 }
 
+/// Planner-call times over `episodes` seeded episodes with the domain's own settings.
 fn planner_calls<M: SeededModel>(
     domain: &Domain,
     kind: Option<PlannerKind>,
@@ -248,69 +248,59 @@ fn time_updates(
     Ok((cold, times))
 }
 
-pub fn planning(
-    config: Config,
-    domain: &pomdp_coder::edge::cli::DomainArg,
+/// What every part of the planning benchmark works with.
+struct Bench<'a> {
+    rt: &'a tokio::runtime::Runtime,
+    programs: &'a ProgramBuilder,
     kind: Option<PlannerKind>,
     episodes: usize,
-    json_out: bool,
-) -> anyhow::Result<()> {
-    let episodes = episodes.max(1);
-    let rt = pomdp_coder::edge::cli::runtime()?;
-    let programs = ProgramBuilder::new(&config.guest())?;
-    let registry = config.registry();
-    let say = |line: String| {
-        if !json_out {
-            eprintln!("{line}");
-        }
-    };
-    let oracle =
-        |domain: &Domain| -> anyhow::Result<std::sync::Arc<pomdp_coder::guest::sandbox::Program>> {
-            let source = std::fs::read_to_string(domain.oracle_path())?;
-            rt.block_on(programs.build(&domain.api, &source, &ModelKind::ALL))?
-                .program
-                .map_err(|f| anyhow!("the {} oracle failed: {}", domain.name(), f.diagnostics()))
-        };
-    let mut report = serde_json::Map::new();
+    say: &'a dyn Fn(String),
+}
 
-    // A domain named on the command line: its planner calls, with its own settings.
-    if domain.given() {
-        let domain = domain.resolve(&registry, &config, &rt)?;
-        let program = oracle(&domain)?;
+impl Bench<'_> {
+    /// `domain`'s oracle, compiled.
+    fn oracle(&self, domain: &Domain) -> anyhow::Result<Arc<Program>> {
+        let source = std::fs::read_to_string(domain.oracle_path())?;
+        self.rt
+            .block_on(self.programs.build(&domain.api, &source, &ModelKind::ALL))?
+            .program
+            .map_err(|f| anyhow!("the {} oracle failed: {}", domain.name(), f.diagnostics()))
+    }
+
+    /// A domain named on the command line: its planner calls, with its own settings.
+    fn named_domain(&self, domain: &Domain) -> anyhow::Result<serde_json::Value> {
+        let episodes = self.episodes;
+        let program = self.oracle(domain)?;
         let mut codec = program.instantiate(0).map_err(|e| anyhow!("{e}"))?;
         let (times, means) =
-            planner_calls(&domain, kind, &program, &mut codec, episodes, |seed| {
+            planner_calls(domain, self.kind, &program, &mut codec, episodes, |seed| {
                 SandboxModel::instantiate(&program, seed).map_err(|e| anyhow!("{e}"))
             })?;
         let (median, p90, mean) = spread(&times);
-        let planner = planner_settings(&domain, kind)?.planner.name();
-        say(format!(
+        let planner = planner_settings(domain, self.kind)?.planner.name();
+        (self.say)(format!(
             "{} {planner} planner call ({} calls over {episodes} episodes): median {median:.2} ms, p90 {p90:.2} ms, mean {mean:.2} ms; success rate {:.2}, mean discounted return {:.4}",
             domain.name(),
             times.len(),
             means.success_rate,
             means.mean_discounted_return
         ));
-        report.insert(
-            domain.name().into(),
+        Ok(
             json!({"planner": planner, "calls": times.len(), "median_ms": median, "p90_ms": p90, "mean_ms": mean,
                    "success_rate": means.success_rate, "mean_discounted_return": means.mean_discounted_return}),
-        );
-        if json_out {
-            println!("{}", serde_json::to_string_pretty(&report)?);
-        }
-        return Ok(());
+        )
     }
 
-    // Planner calls, with the domain's settings (the released code's MiniGrid settings).
-    for name in ["minigrid-lava", "minigrid-corners", "minigrid-empty"] {
-        let domain = registry.builtin(name)?;
-        let program = oracle(&domain)?;
+    /// Planner calls on the MiniGrid domain `name`, with its settings (the released code's
+    /// MiniGrid settings), against the released code's time; on Lava also against the native
+    /// oracle.
+    fn minigrid(&self, domain: &Domain, name: &str) -> anyhow::Result<serde_json::Value> {
+        let (kind, episodes) = (self.kind, self.episodes);
+        let program = self.oracle(domain)?;
         let mut codec = program.instantiate(0).map_err(|e| anyhow!("{e}"))?;
-        let (times, means) =
-            planner_calls(&domain, kind, &program, &mut codec, episodes, |seed| {
-                SandboxModel::instantiate(&program, seed).map_err(|e| anyhow!("{e}"))
-            })?;
+        let (times, means) = planner_calls(domain, kind, &program, &mut codec, episodes, |seed| {
+            SandboxModel::instantiate(&program, seed).map_err(|e| anyhow!("{e}"))
+        })?;
         let (median, p90, mean) = spread(&times);
         let released = released_ms(name);
         let mut entry = json!({
@@ -332,7 +322,7 @@ pub fn planning(
         );
         if name == "minigrid-lava" {
             let (native, _) =
-                planner_calls(&domain, kind, &program, &mut codec, episodes, |seed| {
+                planner_calls(domain, kind, &program, &mut codec, episodes, |seed| {
                     Ok(NativeModel::new(
                         native::minigrid_lava::oracle::__dispatch,
                         seed,
@@ -347,101 +337,151 @@ pub fn planning(
                 median / n_median
             ));
         }
-        say(line);
-        report.insert(name.into(), entry);
+        (self.say)(line);
+        Ok(entry)
     }
 
-    // A Tiger belief update with 3000 particles: LISTEN, HEAR_LEFT from the uniform belief.
-    let tiger = registry.builtin("tiger")?;
-    let tiger_program = oracle(&tiger)?;
-    let mut codec = tiger_program.instantiate(0).map_err(|e| anyhow!("{e}"))?;
-    let listen = dataset::to_wire(&mut codec, abi::TYPE_ACTION, &json!("LISTEN"))?;
-    let hear_left = dataset::to_wire(&mut codec, abi::TYPE_OBSERVATION, &json!("HEAR_LEFT"))?;
-    let filter = FilterSettings {
-        particles: 3000,
-        max_rejuvenations: 250_000,
-    };
-    let figures =
-        |model: &mut dyn FnMut(&Belief, u64) -> anyhow::Result<()>,
-         belief: &Belief|
-         -> anyhow::Result<(f64, Vec<f64>)> { time_updates(200, |rep| model(belief, rep)) };
-    let mut sandbox_tiger =
-        SandboxModel::instantiate(&tiger_program, 1).map_err(|e| anyhow!("{e}"))?;
-    let uniform = plan::initial_belief(&mut sandbox_tiger, 3000).map_err(|e| anyhow!("{e}"))?;
-    let step = |model: &mut dyn ModelRef, belief: &Belief, rep: u64| -> anyhow::Result<()> {
-        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(rep);
-        model.update(belief, &listen, &hear_left, &filter, &mut rng)
-    };
-    let (cold, sandbox_times) = figures(&mut |b, rep| step(&mut sandbox_tiger, b, rep), &uniform)?;
-    let mut native_tiger = NativeModel::new(native::tiger::oracle::__dispatch, 1);
-    let (native_cold, native_times) =
-        figures(&mut |b, rep| step(&mut native_tiger, b, rep), &uniform)?;
-    let (median, p90, _) = spread(&sandbox_times);
-    let (n_median, _, _) = spread(&native_times);
-    let released = released_ms("tiger-update");
-    say(format!(
-        "tiger belief update, 3000 particles: median {median:.3} ms, p90 {p90:.3} ms (first call {cold:.3} ms); \
-         native oracle median {n_median:.3} ms (first {native_cold:.3} ms), ratio {:.2}; released code {released:.0} ms: {:.0}x",
-        median / n_median,
-        released / median
-    ));
-    report.insert(
-        "tiger_update_3000".into(),
-        json!({
+    /// A Tiger belief update with 3000 particles: LISTEN, HEAR_LEFT from the uniform belief,
+    /// sandboxed and native.
+    fn tiger_update(&self, tiger: &Domain) -> anyhow::Result<serde_json::Value> {
+        let tiger_program = self.oracle(tiger)?;
+        let mut codec = tiger_program.instantiate(0).map_err(|e| anyhow!("{e}"))?;
+        let listen = dataset::to_wire(&mut codec, abi::TYPE_ACTION, &json!("LISTEN"))?;
+        let hear_left = dataset::to_wire(&mut codec, abi::TYPE_OBSERVATION, &json!("HEAR_LEFT"))?;
+        let filter = FilterSettings {
+            particles: 3000,
+            max_rejuvenations: 250_000,
+        };
+        let mut sandbox_tiger =
+            SandboxModel::instantiate(&tiger_program, 1).map_err(|e| anyhow!("{e}"))?;
+        let uniform = plan::initial_belief(&mut sandbox_tiger, 3000).map_err(|e| anyhow!("{e}"))?;
+        let step = Step {
+            action: &listen,
+            observation: &hear_left,
+            filter: &filter,
+        };
+        let (cold, sandbox_times) = step.times(&mut sandbox_tiger, &uniform)?;
+        let mut native_tiger = NativeModel::new(native::tiger::oracle::__dispatch, 1);
+        let (native_cold, native_times) = step.times(&mut native_tiger, &uniform)?;
+        let (median, p90, _) = spread(&sandbox_times);
+        let (n_median, _, _) = spread(&native_times);
+        let released = released_ms("tiger-update");
+        (self.say)(format!(
+            "tiger belief update, 3000 particles: median {median:.3} ms, p90 {p90:.3} ms (first call {cold:.3} ms); \
+             native oracle median {n_median:.3} ms (first {native_cold:.3} ms), ratio {:.2}; released code {released:.0} ms: {:.0}x",
+            median / n_median,
+            released / median
+        ));
+        Ok(json!({
             "median_ms": median, "p90_ms": p90, "first_ms": cold,
             "native_median_ms": n_median, "native_first_ms": native_cold,
             "sandbox_native_ratio": median / n_median,
             "released_code_ms": released,
-        }),
-    );
+        }))
+    }
 
-    // A MiniGrid filter step with 1000 particles: Lava's first real step (turn right) from
-    // 1000 particles of the initial model.
-    let lava = registry.builtin("minigrid-lava")?;
-    let lava_program = oracle(&lava)?;
-    let mut world = World::new(&lava_program, 3).map_err(|e| anyhow!("{e}"))?;
-    let action_json = lava.spec.actions[1].clone();
-    let taken = world.step(&action_json).map_err(|e| anyhow!("{e}"))?;
-    let mut codec = lava_program.instantiate(0).map_err(|e| anyhow!("{e}"))?;
-    let action = dataset::to_wire(&mut codec, abi::TYPE_ACTION, &action_json)?;
-    let observation = dataset::to_wire(&mut codec, abi::TYPE_OBSERVATION, &taken.observation)?;
-    let filter = FilterSettings {
-        particles: 1000,
-        max_rejuvenations: 250_000,
-    };
-    let mut sandbox_lava =
-        SandboxModel::instantiate(&lava_program, 1).map_err(|e| anyhow!("{e}"))?;
-    let initial = plan::initial_belief(&mut sandbox_lava, 1000).map_err(|e| anyhow!("{e}"))?;
-    let step = |model: &mut dyn ModelRef, belief: &Belief, rep: u64| -> anyhow::Result<()> {
-        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(rep);
-        model.update(belief, &action, &observation, &filter, &mut rng)
-    };
-    let figures =
-        |model: &mut dyn FnMut(&Belief, u64) -> anyhow::Result<()>,
-         belief: &Belief|
-         -> anyhow::Result<(f64, Vec<f64>)> { time_updates(200, |rep| model(belief, rep)) };
-    let (cold, sandbox_times) = figures(&mut |b, rep| step(&mut sandbox_lava, b, rep), &initial)?;
-    let mut native_lava = NativeModel::new(native::minigrid_lava::oracle::__dispatch, 1);
-    let (native_cold, native_times) =
-        figures(&mut |b, rep| step(&mut native_lava, b, rep), &initial)?;
-    let (median, p90, _) = spread(&sandbox_times);
-    let (n_median, _, _) = spread(&native_times);
-    say(format!(
-        "minigrid-lava filter step, 1000 particles ({} distinct states): median {median:.3} ms, p90 {p90:.3} ms \
-         (first call {cold:.3} ms); native oracle median {n_median:.3} ms (first {native_cold:.3} ms), ratio {:.2}",
-        initial.len(),
-        median / n_median
-    ));
-    report.insert(
-        "minigrid_filter_1000".into(),
-        json!({
+    /// A MiniGrid filter step with 1000 particles: Lava's first real step (turn right) from
+    /// 1000 particles of the initial model, sandboxed and native.
+    fn lava_filter_step(&self, lava: &Domain) -> anyhow::Result<serde_json::Value> {
+        let lava_program = self.oracle(lava)?;
+        let mut world = World::new(&lava_program, 3).map_err(|e| anyhow!("{e}"))?;
+        let action_json = lava.spec.actions[1].clone();
+        let taken = world.step(&action_json).map_err(|e| anyhow!("{e}"))?;
+        let mut codec = lava_program.instantiate(0).map_err(|e| anyhow!("{e}"))?;
+        let action = dataset::to_wire(&mut codec, abi::TYPE_ACTION, &action_json)?;
+        let observation = dataset::to_wire(&mut codec, abi::TYPE_OBSERVATION, &taken.observation)?;
+        let filter = FilterSettings {
+            particles: 1000,
+            max_rejuvenations: 250_000,
+        };
+        let mut sandbox_lava =
+            SandboxModel::instantiate(&lava_program, 1).map_err(|e| anyhow!("{e}"))?;
+        let initial = plan::initial_belief(&mut sandbox_lava, 1000).map_err(|e| anyhow!("{e}"))?;
+        let step = Step {
+            action: &action,
+            observation: &observation,
+            filter: &filter,
+        };
+        let (cold, sandbox_times) = step.times(&mut sandbox_lava, &initial)?;
+        let mut native_lava = NativeModel::new(native::minigrid_lava::oracle::__dispatch, 1);
+        let (native_cold, native_times) = step.times(&mut native_lava, &initial)?;
+        let (median, p90, _) = spread(&sandbox_times);
+        let (n_median, _, _) = spread(&native_times);
+        (self.say)(format!(
+            "minigrid-lava filter step, 1000 particles ({} distinct states): median {median:.3} ms, p90 {p90:.3} ms \
+             (first call {cold:.3} ms); native oracle median {n_median:.3} ms (first {native_cold:.3} ms), ratio {:.2}",
+            initial.len(),
+            median / n_median
+        ));
+        Ok(json!({
             "distinct_states": initial.len(),
             "median_ms": median, "p90_ms": p90, "first_ms": cold,
             "native_median_ms": n_median, "native_first_ms": native_cold,
             "sandbox_native_ratio": median / n_median,
-        }),
-    );
+        }))
+    }
+}
 
+/// One belief update's step: the action taken, the observation seen, the filter's settings.
+struct Step<'a> {
+    action: &'a [u8],
+    observation: &'a [u8],
+    filter: &'a FilterSettings,
+}
+
+impl Step<'_> {
+    /// Times 200 updates of `belief` by `model` after a warm-up one, each seeded by its
+    /// repetition: the first call's ms and each repetition's.
+    fn times(&self, model: &mut dyn ModelRef, belief: &Belief) -> anyhow::Result<(f64, Vec<f64>)> {
+        time_updates(200, |rep| {
+            let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(rep);
+            model.update(belief, self.action, self.observation, self.filter, &mut rng)
+        })
+    }
+}
+
+/// Runs the planning benchmark: a named domain's planner calls alone, or the MiniGrid planner
+/// calls, the Tiger update and the Lava filter step; the figures as lines on stderr, or one
+/// JSON object on stdout with `json_out`.
+pub fn planning(
+    config: Config,
+    domain: &pomdp_coder::edge::cli::DomainArg,
+    kind: Option<PlannerKind>,
+    episodes: usize,
+    json_out: bool,
+) -> anyhow::Result<()> {
+    let rt = pomdp_coder::edge::cli::runtime()?;
+    let programs = ProgramBuilder::new(&config.guest())?;
+    let registry = config.registry();
+    let say = |line: String| {
+        if !json_out {
+            eprintln!("{line}");
+        }
+    };
+    let bench = Bench {
+        rt: &rt,
+        programs: &programs,
+        kind,
+        episodes: episodes.max(1),
+        say: &say,
+    };
+    let mut report = serde_json::Map::new();
+    if domain.given() {
+        let domain = domain.resolve(&registry, &config, &rt)?;
+        report.insert(domain.name().into(), bench.named_domain(&domain)?);
+    } else {
+        for name in ["minigrid-lava", "minigrid-corners", "minigrid-empty"] {
+            let domain = registry.builtin(name)?;
+            report.insert(name.into(), bench.minigrid(&domain, name)?);
+        }
+        let tiger = registry.builtin("tiger")?;
+        report.insert("tiger_update_3000".into(), bench.tiger_update(&tiger)?);
+        let lava = registry.builtin("minigrid-lava")?;
+        report.insert(
+            "minigrid_filter_1000".into(),
+            bench.lava_filter_step(&lava)?,
+        );
+    }
     if json_out {
         println!("{}", serde_json::to_string_pretty(&report)?);
     }

@@ -13,7 +13,7 @@
 //!   on both and on the alternative to the rewrite, the domain's API compiled into every
 //!   candidate (where such an impl is local and compiles as written).
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::sync::Arc;
 use std::time::{Duration, Instant};
 
@@ -77,100 +77,153 @@ pub fn run(
         let store = Store::open(work.path()).await?;
         let user = store.ensure_user(LOCAL_USER).await?;
         let registry = Arc::new(config.registry());
-        let learner = Learner::new(
-            store.clone(),
-            programs.clone(),
-            registry.clone(),
-            None,
-        );
-        let mut tasks = tokio::task::JoinSet::new();
-        for (index, reply) in replies.iter().enumerate() {
-            for reader in [Reader::BaselineLastBlock, Reader::Current] {
-                let (learner, store, user, reply) =
-                    (learner.clone(), store.clone(), user.id.clone(), reply.clone());
-                let registry = registry.clone();
-                tasks.spawn(async move {
-                    let trips = trips(&registry, &learner, &store, &user, &reply, reader).await;
-                    (index, reader, trips)
-                });
-            }
-        }
-        let mut figures: Vec<Option<Trips>> = vec![None; replies.len() * 2];
-        while let Some(done) = tasks.join_next().await {
-            let (index, reader, trips) = done.context("a benchmark task")?;
-            let trips = trips.with_context(|| replies[index].name.clone())?;
-            figures[index * 2 + usize::from(reader.is_current())] = Some(trips);
-        }
-        let per_reply: Vec<ReplyFigures> = replies
-            .iter()
-            .enumerate()
-            .map(|(i, r)| ReplyFigures {
-                name: r.name.clone(),
-                correct: matches!(r.expect, Expect::Scores { .. }),
-                baseline: figures[i * 2].clone().expect("every task reported"),
-                current: figures[i * 2 + 1].clone().expect("every task reported"),
-            })
-            .collect();
-        let totals = |pick: fn(&ReplyFigures) -> &Trips| {
-            let round_trips: usize = per_reply.iter().map(|r| pick(r).round_trips).sum();
-            let usable = per_reply.iter().filter(|r| pick(r).usable).count();
-            ReadingFigures {
-                round_trips,
-                usable,
-                round_trips_per_usable: round_trips as f64 / usable.max(1) as f64,
-                correct_first_try: per_reply
-                    .iter()
-                    .filter(|r| r.correct && pick(r).first_try)
-                    .count(),
-            }
+        let learner = Learner::new(store.clone(), programs.clone(), registry.clone(), None);
+        let per_reply = every_reply(&registry, &learner, &store, &user.id, &replies).await?;
+        let report = Report {
+            dir: &dir,
+            replies: replies.len(),
+            correct: per_reply.iter().filter(|r| r.correct).count(),
+            baseline: ReadingFigures::of(&per_reply, |r| &r.baseline),
+            current: ReadingFigures::of(&per_reply, |r| &r.current),
+            compile: compile_times(&registry, &programs, compiles.max(1)).await?,
+            rustc: rustc_times(&config, &registry, &programs, compiles.max(1)).await?,
+            per_reply,
         };
-        let baseline = totals(|r| &r.baseline);
-        let current = totals(|r| &r.current);
-        let correct = per_reply.iter().filter(|r| r.correct).count();
-        let compile = compile_times(&registry, &programs, compiles.max(1)).await?;
-        let rustc = rustc_times(&config, &registry, &programs, compiles.max(1)).await?;
         if json {
-            print_json(&serde_json::json!({
-                "corpus": dir.display().to_string(),
-                "replies": replies.len(),
-                "correct_replies": correct,
-                "baseline_reading": baseline,
-                "current_reading": current,
-                "per_reply": per_reply,
-                "impl_rewrite_compile": compile,
-                "impl_rustc_only": rustc,
-            }));
-            return Ok(());
+            print_json(&report.json());
+        } else {
+            report.print();
         }
+        Ok(())
+    })
+}
+
+/// Every reply's round trips under both readings, learned concurrently.
+async fn every_reply(
+    registry: &Arc<Registry>,
+    learner: &Learner,
+    store: &Store,
+    user_id: &str,
+    replies: &[CorpusReply],
+) -> anyhow::Result<Vec<ReplyFigures>> {
+    let mut tasks = tokio::task::JoinSet::new();
+    for (index, reply) in replies.iter().enumerate() {
+        for reader in [Reader::BaselineLastBlock, Reader::Current] {
+            let (learner, store, user, reply) = (
+                learner.clone(),
+                store.clone(),
+                user_id.to_string(),
+                reply.clone(),
+            );
+            let registry = registry.clone();
+            tasks.spawn(async move {
+                let trips = trips(&registry, &learner, &store, &user, &reply, reader).await;
+                (index, reader, trips)
+            });
+        }
+    }
+    let mut figures: Vec<Option<Trips>> = vec![None; replies.len() * 2];
+    while let Some(done) = tasks.join_next().await {
+        let (index, reader, trips) = done.context("a benchmark task")?;
+        let trips = trips.with_context(|| replies[index].name.clone())?;
+        figures[index * 2 + usize::from(reader.is_current())] = Some(trips);
+    }
+    Ok(replies
+        .iter()
+        .enumerate()
+        .map(|(i, r)| ReplyFigures {
+            name: r.name.clone(),
+            correct: matches!(r.expect, Expect::Scores { .. }),
+            baseline: figures[i * 2].clone().expect("every task reported"),
+            current: figures[i * 2 + 1].clone().expect("every task reported"),
+        })
+        .collect())
+}
+
+impl ReadingFigures {
+    /// The totals over `per_reply` of the reading `pick` picks.
+    fn of(per_reply: &[ReplyFigures], pick: fn(&ReplyFigures) -> &Trips) -> ReadingFigures {
+        let round_trips: usize = per_reply.iter().map(|r| pick(r).round_trips).sum();
+        let usable = per_reply.iter().filter(|r| pick(r).usable).count();
+        ReadingFigures {
+            round_trips,
+            usable,
+            round_trips_per_usable: round_trips as f64 / usable.max(1) as f64,
+            correct_first_try: per_reply
+                .iter()
+                .filter(|r| r.correct && pick(r).first_try)
+                .count(),
+        }
+    }
+}
+
+/// Everything the benchmark measured.
+struct Report<'a> {
+    /// The corpus folder.
+    dir: &'a Path,
+    replies: usize,
+    correct: usize,
+    baseline: ReadingFigures,
+    current: ReadingFigures,
+    per_reply: Vec<ReplyFigures>,
+    compile: Vec<CompileFigures>,
+    rustc: Vec<RustcFigures>,
+}
+
+impl Report<'_> {
+    /// The figures as one JSON object.
+    fn json(&self) -> serde_json::Value {
+        serde_json::json!({
+            "corpus": self.dir.display().to_string(),
+            "replies": self.replies,
+            "correct_replies": self.correct,
+            "baseline_reading": self.baseline,
+            "current_reading": self.current,
+            "per_reply": self.per_reply,
+            "impl_rewrite_compile": self.compile,
+            "impl_rustc_only": self.rustc,
+        })
+    }
+
+    /// The figures as lines.
+    fn print(&self) {
+        let correct = self.correct;
         println!(
             "{} replies of {} ({correct} correct, {} broken); every later question answered with the domain's oracle",
-            replies.len(),
-            dir.display(),
-            replies.len() - correct
+            self.replies,
+            self.dir.display(),
+            self.replies - correct
         );
-        for (name, f) in [("baseline reading (last block)", &baseline), ("current reading", &current)] {
+        for (name, f) in [
+            ("baseline reading (last block)", &self.baseline),
+            ("current reading", &self.current),
+        ] {
             println!(
                 "  {name:30} {:3} round trips, {:2} usable candidates: {:.2} round trips per usable candidate; {}/{correct} correct replies scored on the first try",
                 f.round_trips, f.usable, f.round_trips_per_usable, f.correct_first_try
             );
         }
         println!("  per reply (round trips, baseline -> current):");
-        for r in &per_reply {
+        for r in &self.per_reply {
             println!(
                 "    {:60} {} -> {}{}",
                 r.name,
                 r.baseline.round_trips,
                 r.current.round_trips,
-                if r.current.usable { "" } else { " (never usable)" }
+                if r.current.usable {
+                    ""
+                } else {
+                    " (never usable)"
+                }
             );
         }
-        for c in &compile {
+        for c in &self.compile {
             println!(
                 "cold compile (rustc + wasmtime), {}: free functions {:.0} ms, impl rewritten into a trait {:.0} ms (median of {}; {:+.1} %); reading the reply {:.0} µs (median of 21)",
                 c.model, c.free_functions_ms, c.rewritten_ms, c.compiles, c.change_percent, c.reading_us
             );
         }
-        for r in &rustc {
+        for r in &self.rustc {
             println!(
                 "rustc alone, {}: prebuilt API, free functions {:.0} ms; prebuilt API, impl rewritten {:.0} ms; API compiled into the candidate, impl as written {:.0} ms (median of {})",
                 r.model,
@@ -180,8 +233,7 @@ pub fn run(
                 r.compiles
             );
         }
-        Ok(())
-    })
+    }
 }
 
 /// Round trips until a usable candidate for `reply` under `reader`: a run of budget 0 whose

@@ -2,6 +2,7 @@
 //! natively (measured in the same run), compile and cached-load times, coverage time, and resident
 //! memory across many compiled candidates and module loads.
 
+use std::sync::Arc;
 use std::time::Instant;
 
 use anyhow::anyhow;
@@ -16,6 +17,7 @@ use pomdp_coder::domain::Domain;
 use pomdp_coder::edge::config::Config;
 use pomdp_coder::guest::builder::ProgramBuilder;
 use pomdp_coder::guest::outcomes::Effort;
+use pomdp_coder::guest::sandbox::{GuestInstance, Program};
 
 use crate::{median, ms, rss_mib, NativeDispatch};
 
@@ -78,7 +80,7 @@ const ROUND_NANOS: f64 = 300_000.0;
 /// calls (measured in a first round of each, which warms both up). Every output is an owned
 /// buffer on both sides.
 fn call_times(
-    program: &pomdp_coder::guest::sandbox::Program,
+    program: &Program,
     native: NativeDispatch,
     op: u32,
     condition: &[u8],
@@ -124,7 +126,7 @@ fn call_times(
 
 /// Times the coverage of `program` (exporting all kinds) on encoded demonstrations, per kind.
 fn time_coverage(
-    program: &pomdp_coder::guest::sandbox::Program,
+    program: &Program,
     domain: &Domain,
     wire: &[Vec<dataset::WireStep>],
     paths: usize,
@@ -153,6 +155,215 @@ fn time_coverage(
     Ok(times)
 }
 
+/// What every phase of the sandbox benchmark works with.
+struct Bench<'a> {
+    rt: &'a tokio::runtime::Runtime,
+    programs: &'a ProgramBuilder,
+    /// Tiger, whose oracle the compile, call and memory phases use.
+    domain: &'a Domain,
+    oracle: &'a str,
+    /// Makes this run's sources distinct, so that nothing is cached from an earlier one.
+    nonce: u128,
+    say: &'a dyn Fn(String),
+}
+
+/// Compile and cached-load times, and the oracle's program.
+struct Compiles {
+    cold_ms: f64,
+    disk_ms: f64,
+    memory_ms: f64,
+    program: Arc<Program>,
+}
+
+/// Resident memory through the memory phase, in MiB.
+struct Resident {
+    start: f64,
+    after_compiles: f64,
+    warm: f64,
+    end: f64,
+}
+
+/// MiniGrid Lava, the grid-sized reference: its oracle's program, its codec and its
+/// demonstrations.
+struct Lava {
+    domain: Arc<Domain>,
+    program: Arc<Program>,
+    codec: GuestInstance,
+    demos: Vec<dataset::Episode>,
+}
+
+impl Bench<'_> {
+    /// Cold compiles of a typical candidate (the oracle, made distinct so nothing is cached),
+    /// then the same source loaded from the disk cache and from memory.
+    fn compiles(&self) -> anyhow::Result<Compiles> {
+        let (rt, programs, domain, oracle, nonce) =
+            (self.rt, self.programs, self.domain, self.oracle, self.nonce);
+        let mut cold = Vec::new();
+        for i in 0..3 {
+            let source = format!("{oracle}\n// bench {nonce} {i}\n");
+            let built = rt.block_on(programs.build(&domain.api, &source, &ModelKind::ALL))?;
+            built
+                .program
+                .map_err(|f| anyhow!("the oracle failed: {}", f.diagnostics()))?;
+            cold.push(ms(built.elapsed));
+        }
+        let cold_ms = median(cold);
+        (self.say)(format!(
+            "cold compile (rustc + wasmtime, median of 3): {cold_ms:.0} ms"
+        ));
+
+        let source = format!("{oracle}\n// bench {nonce} 0\n");
+        programs.forget_loaded();
+        let disk = rt.block_on(programs.build(&domain.api, &source, &ModelKind::ALL))?;
+        let memory = rt.block_on(programs.build(&domain.api, &source, &ModelKind::ALL))?;
+        let program = memory
+            .program
+            .map_err(|f| anyhow!("the oracle failed: {}", f.diagnostics()))?;
+        (self.say)(format!(
+            "cached load: {:.2} ms from disk, {:.3} ms from memory",
+            ms(disk.elapsed),
+            ms(memory.elapsed)
+        ));
+        Ok(Compiles {
+            cold_ms,
+            disk_ms: ms(disk.elapsed),
+            memory_ms: ms(memory.elapsed),
+            program,
+        })
+    }
+
+    /// MiniGrid Lava's oracle compiled, with its codec and demonstrations, and its calls of
+    /// operation `op` on a demonstration's state, sandboxed and native.
+    fn lava_calls(&self, config: &Config, op: u32) -> anyhow::Result<(Lava, CallTimes)> {
+        let (rt, programs) = (self.rt, self.programs);
+        let domain = config.registry().builtin("minigrid-lava")?;
+        let source = std::fs::read_to_string(domain.oracle_path())?;
+        let program = rt
+            .block_on(programs.build(&domain.api, &source, &ModelKind::ALL))?
+            .program
+            .map_err(|f| anyhow!("the lava oracle failed: {}", f.diagnostics()))?;
+        let codec = rt.block_on(programs.codec(&domain.api))?;
+        let mut codec = codec.instantiate(0).map_err(|e| anyhow!("{e}"))?;
+        let demos = dataset::parse_jsonl(&std::fs::read_to_string(domain.demos_path())?)?;
+        let step = &demos[0][demos[0].len() / 2];
+        let condition = dataset::condition_wire(
+            &mut codec,
+            ModelKind::Observation,
+            &json!({"next_state": step.next_state, "action": step.action}),
+        )
+        .map_err(|e| anyhow!("{e}"))?;
+        let grid = call_times(
+            &program,
+            native::minigrid_lava::oracle::__dispatch,
+            op,
+            &condition,
+        )?;
+        (self.say)(format!(
+            "minigrid-lava observation calls (10x10 grid state): {grid}"
+        ));
+        let lava = Lava {
+            domain,
+            program,
+            codec,
+            demos,
+        };
+        Ok((lava, grid))
+    }
+
+    /// Memory across many candidates: `candidates` distinct compiles, then `loads` loads of
+    /// one module, each instantiated and run 100 times on `condition`.
+    fn memory(
+        &self,
+        op: u32,
+        condition: &[u8],
+        candidates: usize,
+        loads: usize,
+    ) -> anyhow::Result<Resident> {
+        let (rt, programs, domain, oracle, nonce) =
+            (self.rt, self.programs, self.domain, self.oracle, self.nonce);
+        let rss_start = rss_mib();
+        let mut wasm = None;
+        for i in 0..candidates {
+            let source = format!("{oracle}\n// memory {nonce} {i}\n");
+            if wasm.is_none() {
+                wasm = rt
+                    .block_on(programs.compiler.compile(
+                        &domain.api,
+                        &source,
+                        &ModelKind::ALL.map(guest_sdk::Export::Model),
+                    ))?
+                    .ok();
+            }
+            let built = rt.block_on(programs.build(&domain.api, &source, &ModelKind::ALL))?;
+            if let Ok(p) = built.program {
+                let mut inst = p.instantiate(i as u64).map_err(|e| anyhow!("{e}"))?;
+                for _ in 0..100 {
+                    inst.call(op, condition).map_err(|e| anyhow!("{e}"))?;
+                }
+            }
+        }
+        let rss_after_compiles = rss_mib();
+        let wasm = wasm.ok_or_else(|| anyhow!("no module to load"))?;
+        let mut rss_warm = rss_after_compiles;
+        for i in 0..loads {
+            let p = programs.sandbox.load(&wasm).map_err(|e| anyhow!("{e}"))?;
+            let mut inst = p.instantiate(i as u64).map_err(|e| anyhow!("{e}"))?;
+            for _ in 0..100 {
+                inst.call(op, condition).map_err(|e| anyhow!("{e}"))?;
+            }
+            if i == loads / 10 {
+                rss_warm = rss_mib();
+            }
+        }
+        let rss_end = rss_mib();
+        (self.say)(format!(
+            "resident memory: {rss_start:.0} MiB before, {rss_after_compiles:.0} MiB after {candidates} compiled candidates, \
+             {rss_warm:.0} MiB after {} loads, {rss_end:.0} MiB after {loads} loads (each instantiated and run 100 times)",
+            loads / 10
+        ));
+        Ok(Resident {
+            start: rss_start,
+            after_compiles: rss_after_compiles,
+            warm: rss_warm,
+            end: rss_end,
+        })
+    }
+}
+
+/// Tiger's observation calls, sandboxed and native: LISTEN (one draw), OPEN_LEFT (no draw),
+/// and the cheapest call there is (the domain's empty state: no decoding, no model function),
+/// which show where the fixed cost goes.
+fn tiger_calls(
+    program: &Program,
+    codec: &mut GuestInstance,
+    condition: &[u8],
+    say: &dyn Fn(String),
+) -> anyhow::Result<[CallTimes; 3]> {
+    let op = ModelKind::Observation.op();
+    let tiger_native = native::tiger::oracle::__dispatch;
+    let tiger = call_times(program, tiger_native, op, condition)?;
+    say(format!(
+        "tiger observation calls (LISTEN: one draw): {tiger}"
+    ));
+    let no_draw = dataset::condition_wire(
+        codec,
+        ModelKind::Observation,
+        &json!({"next_state": {"tiger_location": 0}, "action": "OPEN_LEFT"}),
+    )
+    .map_err(|e| anyhow!("{e}"))?;
+    let tiger_no_draw = call_times(program, tiger_native, op, &no_draw)?;
+    say(format!(
+        "tiger observation calls (OPEN_LEFT: no draw): {tiger_no_draw}"
+    ));
+    let empty_state = call_times(program, tiger_native, abi::OP_EMPTY_STATE, &[])?;
+    say(format!(
+        "empty-state calls (no model function): {empty_state}"
+    ));
+    Ok([tiger, tiger_no_draw, empty_state])
+}
+
+/// Runs the sandbox benchmark: compiles and loads, model calls against native, coverage time,
+/// memory; the figures as lines on stderr, or one JSON object on stdout with `json_out`.
 pub fn sandbox(
     config: Config,
     candidates: usize,
@@ -175,38 +386,18 @@ pub fn sandbox(
         "setup (SDK and domain libraries, once per data folder): {:.0} ms",
         ms(start.elapsed())
     ));
-
-    // Cold compiles of a typical candidate (the oracle, made distinct so nothing is cached).
-    let nonce = std::time::SystemTime::now()
-        .duration_since(std::time::UNIX_EPOCH)
-        .map(|d| d.as_nanos())
-        .unwrap_or(0);
-    let mut cold = Vec::new();
-    for i in 0..3 {
-        let source = format!("{oracle}\n// bench {nonce} {i}\n");
-        let built = rt.block_on(programs.build(&domain.api, &source, &ModelKind::ALL))?;
-        built
-            .program
-            .map_err(|f| anyhow!("the oracle failed: {}", f.diagnostics()))?;
-        cold.push(ms(built.elapsed));
-    }
-    let cold_ms = median(cold);
-    say(format!(
-        "cold compile (rustc + wasmtime, median of 3): {cold_ms:.0} ms"
-    ));
-
-    let source = format!("{oracle}\n// bench {nonce} 0\n");
-    programs.forget_loaded();
-    let disk = rt.block_on(programs.build(&domain.api, &source, &ModelKind::ALL))?;
-    let memory = rt.block_on(programs.build(&domain.api, &source, &ModelKind::ALL))?;
-    let program = memory
-        .program
-        .map_err(|f| anyhow!("the oracle failed: {}", f.diagnostics()))?;
-    say(format!(
-        "cached load: {:.2} ms from disk, {:.3} ms from memory",
-        ms(disk.elapsed),
-        ms(memory.elapsed)
-    ));
+    let bench = Bench {
+        rt: &rt,
+        programs: &programs,
+        domain: &domain,
+        oracle: &oracle,
+        nonce: std::time::SystemTime::now()
+            .duration_since(std::time::UNIX_EPOCH)
+            .map(|d| d.as_nanos())
+            .unwrap_or(0),
+        say: &say,
+    };
+    let compiles = bench.compiles()?;
 
     // Model calls per second, sandboxed and native, on the same condition.
     let mut codec_instance = codec.instantiate(0).map_err(|e| anyhow!("{e}"))?;
@@ -217,118 +408,23 @@ pub fn sandbox(
     )
     .map_err(|e| anyhow!("{e}"))?;
     let op = ModelKind::Observation.op();
-    let tiger_native = native::tiger::oracle::__dispatch;
-    let tiger = call_times(&program, tiger_native, op, &condition)?;
-    say(format!(
-        "tiger observation calls (LISTEN: one draw): {tiger}"
-    ));
-    // Where the fixed cost goes: the same model on a condition that draws nothing, and the
-    // cheapest call there is (the domain's empty state: no decoding, no model function).
-    let no_draw = dataset::condition_wire(
-        &mut codec_instance,
-        ModelKind::Observation,
-        &json!({"next_state": {"tiger_location": 0}, "action": "OPEN_LEFT"}),
-    )
-    .map_err(|e| anyhow!("{e}"))?;
-    let tiger_no_draw = call_times(&program, tiger_native, op, &no_draw)?;
-    say(format!(
-        "tiger observation calls (OPEN_LEFT: no draw): {tiger_no_draw}"
-    ));
-    let empty_state = call_times(&program, tiger_native, abi::OP_EMPTY_STATE, &[])?;
-    say(format!(
-        "empty-state calls (no model function): {empty_state}"
-    ));
+    let [tiger, tiger_no_draw, empty_state] =
+        tiger_calls(&compiles.program, &mut codec_instance, &condition, &say)?;
 
     // The same on a grid-sized state: MiniGrid Lava's observation of a demonstration's state.
-    let lava = config.registry().builtin("minigrid-lava")?;
-    let lava_source = std::fs::read_to_string(lava.oracle_path())?;
-    let lava_program = rt
-        .block_on(programs.build(&lava.api, &lava_source, &ModelKind::ALL))?
-        .program
-        .map_err(|f| anyhow!("the lava oracle failed: {}", f.diagnostics()))?;
-    let lava_codec = rt.block_on(programs.codec(&lava.api))?;
-    let mut lava_codec = lava_codec.instantiate(0).map_err(|e| anyhow!("{e}"))?;
-    let lava_demos = dataset::parse_jsonl(&std::fs::read_to_string(lava.demos_path())?)?;
-    let step = &lava_demos[0][lava_demos[0].len() / 2];
-    let lava_condition = dataset::condition_wire(
-        &mut lava_codec,
-        ModelKind::Observation,
-        &json!({"next_state": step.next_state, "action": step.action}),
-    )
-    .map_err(|e| anyhow!("{e}"))?;
-    let grid = call_times(
-        &lava_program,
-        native::minigrid_lava::oracle::__dispatch,
-        op,
-        &lava_condition,
-    )?;
-    say(format!(
-        "minigrid-lava observation calls (10x10 grid state): {grid}"
-    ));
+    let (mut lava, grid) = bench.lava_calls(&config, op)?;
 
-    // Coverage of the oracle on the domain's demonstrations, once compiled.
+    // Coverage of the oracle on the domain's demonstrations, once compiled; then the same on a
+    // grid domain's demonstrations (larger states, more distinct conditions).
     let text = std::fs::read_to_string(domain.demos_path())?;
     let episodes = dataset::parse_jsonl(&text)?;
     let wire = dataset::encode(&mut codec_instance, &episodes, &[])?;
-    let coverage_ms = time_coverage(
-        &program,
-        &domain,
-        &wire,
-        config.limits.enumeration_paths,
-        &say,
-    )?;
+    let paths = config.limits.enumeration_paths;
+    let coverage_ms = time_coverage(&compiles.program, &domain, &wire, paths, &say)?;
+    let lava_wire = dataset::encode(&mut lava.codec, &lava.demos, &[])?;
+    let lava_coverage_ms = time_coverage(&lava.program, &lava.domain, &lava_wire, paths, &say)?;
 
-    // The same on a grid domain's demonstrations (larger states, more distinct conditions).
-    let lava_wire = dataset::encode(&mut lava_codec, &lava_demos, &[])?;
-    let lava_coverage_ms = time_coverage(
-        &lava_program,
-        &lava,
-        &lava_wire,
-        config.limits.enumeration_paths,
-        &say,
-    )?;
-
-    // Memory across many candidates: distinct compiles, then many loads, instantiations and runs.
-    let rss_start = rss_mib();
-    let mut wasm = None;
-    for i in 0..candidates {
-        let source = format!("{oracle}\n// memory {nonce} {i}\n");
-        if wasm.is_none() {
-            wasm = rt
-                .block_on(programs.compiler.compile(
-                    &domain.api,
-                    &source,
-                    &ModelKind::ALL.map(guest_sdk::Export::Model),
-                ))?
-                .ok();
-        }
-        let built = rt.block_on(programs.build(&domain.api, &source, &ModelKind::ALL))?;
-        if let Ok(p) = built.program {
-            let mut inst = p.instantiate(i as u64).map_err(|e| anyhow!("{e}"))?;
-            for _ in 0..100 {
-                inst.call(op, &condition).map_err(|e| anyhow!("{e}"))?;
-            }
-        }
-    }
-    let rss_after_compiles = rss_mib();
-    let wasm = wasm.ok_or_else(|| anyhow!("no module to load"))?;
-    let mut rss_warm = rss_after_compiles;
-    for i in 0..loads {
-        let p = programs.sandbox.load(&wasm).map_err(|e| anyhow!("{e}"))?;
-        let mut inst = p.instantiate(i as u64).map_err(|e| anyhow!("{e}"))?;
-        for _ in 0..100 {
-            inst.call(op, &condition).map_err(|e| anyhow!("{e}"))?;
-        }
-        if i == loads / 10 {
-            rss_warm = rss_mib();
-        }
-    }
-    let rss_end = rss_mib();
-    say(format!(
-        "resident memory: {rss_start:.0} MiB before, {rss_after_compiles:.0} MiB after {candidates} compiled candidates, \
-         {rss_warm:.0} MiB after {} loads, {rss_end:.0} MiB after {loads} loads (each instantiated and run 100 times)",
-        loads / 10
-    ));
+    let rss = bench.memory(op, &condition, candidates, loads)?;
 
     let report = json!({
         "wasm_native_ratio": tiger.ratio(),
@@ -341,16 +437,16 @@ pub fn sandbox(
         "no_draw": tiger_no_draw.json(),
         "empty_state": empty_state.json(),
         "grid": grid.json(),
-        "cold_compile_ms": cold_ms,
-        "cached_load_disk_ms": ms(disk.elapsed),
-        "cached_load_memory_ms": ms(memory.elapsed),
+        "cold_compile_ms": compiles.cold_ms,
+        "cached_load_disk_ms": compiles.disk_ms,
+        "cached_load_memory_ms": compiles.memory_ms,
         "coverage_ms": coverage_ms,
         "minigrid_lava_coverage_ms": lava_coverage_ms,
         "rss_mib": {
-            "start": rss_start,
-            "after_compiles": rss_after_compiles,
-            "after_warmup_loads": rss_warm,
-            "end": rss_end,
+            "start": rss.start,
+            "after_compiles": rss.after_compiles,
+            "after_warmup_loads": rss.warm,
+            "end": rss.end,
             "candidates": candidates,
             "loads": loads,
         },

@@ -645,66 +645,10 @@ pub fn run(
     let data = std::path::absolute(data)?;
     let token = create_user(&data, "bench")?;
     let server = start_server(&data)?;
-    let pid = server.child.id();
     let rt = tokio::runtime::Runtime::new()?;
-    let tiger = rt.block_on(async {
-        let client = reqwest::Client::new();
-        let auth = format!("Bearer {token}");
-        // Warm up: the oracle is compiled once per data folder.
-        let warm = client
-            .post(format!("{}/v1/sessions", server.base))
-            .header("authorization", &auth)
-            .json(&json!({"domain": "tiger", "world": {"seed": 0}}))
-            .send()
-            .await?;
-        anyhow::ensure!(warm.status() == 201, "warm-up session: {}", warm.text().await?);
-        tokio::time::sleep(Duration::from_millis(500)).await;
-        let idle = rss_of(pid);
-        let report = load(&server.base, &token, clients, Duration::from_secs(seconds), 3000).await;
-        // Memory with `open` sessions open and a (tabular) learning run going.
-        let dataset: Value = client
-            .post(format!("{}/v1/datasets", server.base))
-            .header("authorization", &auth)
-            .json(&json!({"domain": "minigrid-empty", "demos": true}))
-            .send()
-            .await?
-            .json()
-            .await?;
-        let run = client
-            .post(format!("{}/v1/learning-runs", server.base))
-            .header("authorization", &auth)
-            .json(&json!({"dataset_id": dataset["id"], "proposer": "tabular"}))
-            .send()
-            .await?;
-        let learning = run.status().as_u16();
-        for i in 0..open {
-            client
-                .post(format!("{}/v1/sessions", server.base))
-                .header("authorization", &auth)
-                .json(&json!({"domain": "tiger", "world": {"seed": i}}))
-                .send()
-                .await?;
-        }
-        let loaded = rss_of(pid);
-        let value = json!({
-            "load": report,
-            "idle_rss_mib": idle,
-            "rss_mib_with_open_sessions_and_a_learning_run": loaded,
-            "open_sessions": open,
-            "learning_run_started": learning == 201,
-        });
-        if !json_out {
-            println!("service benchmark: {clients} clients stepping Tiger sessions (3000 particles, oracle models, simulated world) for {seconds} s");
-            println!("  steps: {} in {:.1} s = {:.0} steps/s; errors: {}", report.steps, report.seconds, report.steps_per_second, report.errors);
-            println!("  step latency: p50 {:.2} ms, p99 {:.2} ms, max {:.2} ms", report.p50_ms, report.p99_ms, report.max_ms);
-            println!("  sessions played: {}", report.sessions);
-            println!("  server resident memory: idle {idle:.1} MiB; with {open} open sessions and a learning run going {loaded:.1} MiB");
-            for e in &report.error_samples {
-                println!("  error: {e}");
-            }
-        }
-        Ok::<_, anyhow::Error>(value)
-    })?;
+    let tiger = rt.block_on(tiger_sessions(
+        &server, &token, clients, seconds, open, json_out,
+    ))?;
     drop(server);
     let lava = lava(&data, &token, clients, seconds)?;
     let other_token = create_user(&data, "bench-other")?;
@@ -717,36 +661,132 @@ pub fn run(
             )?
         );
     } else {
-        let l = &lava.load;
-        println!("MiniGrid Lava: {clients} clients playing episodes (plan, then step the planned action, to the end; a new session per episode, ended ones not deleted; oracle models, simulated world, the domain's planner settings; default server limits) for {seconds} s");
-        println!(
-            "  plan-and-step pairs: {} in {:.1} s = {:.0} pairs/s; errors: {}; sessions played: {}",
-            l.steps, l.seconds, l.steps_per_second, l.errors, l.sessions
-        );
-        println!(
-            "  pair latency: p50 {:.1} ms, p99 {:.1} ms, max {:.1} ms",
-            l.p50_ms, l.p99_ms, l.max_ms
-        );
-        println!(
-            "  server resident memory: idle {:.1} MiB; with {} live sessions (each planned and stepped once) {:.1} MiB; at the end of the run {:.1} MiB; after deleting all {} sessions {:.1} MiB",
-            lava.idle_rss_mib, lava.live_sessions, lava.rss_mib_with_live_sessions, lava.rss_mib_at_the_end, lava.sessions_deleted, lava.rss_mib_after_deleting_all
-        );
-        for e in &l.error_samples {
-            println!("  error: {e}");
-        }
-        let c = &compiles;
-        println!("Compiles: one user's {} program submissions in flight at once, another user's first submission sent 0.5 s later (default limits: 2 compile slots)", c.heavy_submissions);
-        println!(
-            "  the other user's submission: {:.0} ms behind them, {:.0} ms alone ({:.2}x); the {} took {:.1} s, {} failed",
-            c.behind_heavy_ms,
-            c.alone_ms,
-            c.behind_heavy_ms / c.alone_ms,
-            c.heavy_submissions,
-            c.heavy_total_ms / 1000.0,
-            c.heavy_errors
-        );
+        print_lava(&lava, clients, seconds);
+        print_compiles(&compiles);
     }
     Ok(())
+}
+
+/// Tiger on `server`: idle memory, steps per second and latency under `clients` clients for
+/// `seconds`, then memory with `open` sessions open and a (tabular) learning run going. The
+/// figures (printed too, without `json_out`).
+async fn tiger_sessions(
+    server: &Server,
+    token: &str,
+    clients: usize,
+    seconds: u64,
+    open: usize,
+    json_out: bool,
+) -> anyhow::Result<Value> {
+    let pid = server.child.id();
+    let client = reqwest::Client::new();
+    let auth = format!("Bearer {token}");
+    // Warm up: the oracle is compiled once per data folder.
+    let warm = client
+        .post(format!("{}/v1/sessions", server.base))
+        .header("authorization", &auth)
+        .json(&json!({"domain": "tiger", "world": {"seed": 0}}))
+        .send()
+        .await?;
+    anyhow::ensure!(
+        warm.status() == 201,
+        "warm-up session: {}",
+        warm.text().await?
+    );
+    tokio::time::sleep(Duration::from_millis(500)).await;
+    let idle = rss_of(pid);
+    let report = load(
+        &server.base,
+        token,
+        clients,
+        Duration::from_secs(seconds),
+        3000,
+    )
+    .await;
+    // Memory with `open` sessions open and a (tabular) learning run going.
+    let dataset: Value = client
+        .post(format!("{}/v1/datasets", server.base))
+        .header("authorization", &auth)
+        .json(&json!({"domain": "minigrid-empty", "demos": true}))
+        .send()
+        .await?
+        .json()
+        .await?;
+    let run = client
+        .post(format!("{}/v1/learning-runs", server.base))
+        .header("authorization", &auth)
+        .json(&json!({"dataset_id": dataset["id"], "proposer": "tabular"}))
+        .send()
+        .await?;
+    let learning = run.status().as_u16();
+    for i in 0..open {
+        client
+            .post(format!("{}/v1/sessions", server.base))
+            .header("authorization", &auth)
+            .json(&json!({"domain": "tiger", "world": {"seed": i}}))
+            .send()
+            .await?;
+    }
+    let loaded = rss_of(pid);
+    let value = json!({
+        "load": report,
+        "idle_rss_mib": idle,
+        "rss_mib_with_open_sessions_and_a_learning_run": loaded,
+        "open_sessions": open,
+        "learning_run_started": learning == 201,
+    });
+    if !json_out {
+        println!("service benchmark: {clients} clients stepping Tiger sessions (3000 particles, oracle models, simulated world) for {seconds} s");
+        println!(
+            "  steps: {} in {:.1} s = {:.0} steps/s; errors: {}",
+            report.steps, report.seconds, report.steps_per_second, report.errors
+        );
+        println!(
+            "  step latency: p50 {:.2} ms, p99 {:.2} ms, max {:.2} ms",
+            report.p50_ms, report.p99_ms, report.max_ms
+        );
+        println!("  sessions played: {}", report.sessions);
+        println!("  server resident memory: idle {idle:.1} MiB; with {open} open sessions and a learning run going {loaded:.1} MiB");
+        for e in &report.error_samples {
+            println!("  error: {e}");
+        }
+    }
+    Ok(value)
+}
+
+/// Prints the MiniGrid Lava figures.
+fn print_lava(lava: &LavaReport, clients: usize, seconds: u64) {
+    let l = &lava.load;
+    println!("MiniGrid Lava: {clients} clients playing episodes (plan, then step the planned action, to the end; a new session per episode, ended ones not deleted; oracle models, simulated world, the domain's planner settings; default server limits) for {seconds} s");
+    println!(
+        "  plan-and-step pairs: {} in {:.1} s = {:.0} pairs/s; errors: {}; sessions played: {}",
+        l.steps, l.seconds, l.steps_per_second, l.errors, l.sessions
+    );
+    println!(
+        "  pair latency: p50 {:.1} ms, p99 {:.1} ms, max {:.1} ms",
+        l.p50_ms, l.p99_ms, l.max_ms
+    );
+    println!(
+        "  server resident memory: idle {:.1} MiB; with {} live sessions (each planned and stepped once) {:.1} MiB; at the end of the run {:.1} MiB; after deleting all {} sessions {:.1} MiB",
+        lava.idle_rss_mib, lava.live_sessions, lava.rss_mib_with_live_sessions, lava.rss_mib_at_the_end, lava.sessions_deleted, lava.rss_mib_after_deleting_all
+    );
+    for e in &l.error_samples {
+        println!("  error: {e}");
+    }
+}
+
+/// Prints the compile scenario's figures.
+fn print_compiles(c: &CompileReport) {
+    println!("Compiles: one user's {} program submissions in flight at once, another user's first submission sent 0.5 s later (default limits: 2 compile slots)", c.heavy_submissions);
+    println!(
+        "  the other user's submission: {:.0} ms behind them, {:.0} ms alone ({:.2}x); the {} took {:.1} s, {} failed",
+        c.behind_heavy_ms,
+        c.alone_ms,
+        c.behind_heavy_ms / c.alone_ms,
+        c.heavy_submissions,
+        c.heavy_total_ms / 1000.0,
+        c.heavy_errors
+    );
 }
 
 /// Submissions the heavy user of the compile scenario has in flight at once.

@@ -5,7 +5,7 @@
 //! time, the speed-up of N workers against one, PostgreSQL's against SQLite's for one process,
 //! and whether every run's `results.csv` equals the SQLite run's.
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
 use std::time::Instant;
 
@@ -30,25 +30,33 @@ struct Run {
     same_results: bool,
 }
 
-pub fn bench_workers(
-    data: &Path,
-    postgres: &str,
-    grid: Grid,
-    json_out: bool,
-) -> anyhow::Result<()> {
-    std::fs::create_dir_all(data)?;
-    let data = std::path::absolute(data)?;
-    let exe = crate::product_binary()?;
-    let rt = tokio::runtime::Runtime::new()?;
-    let database = |label: &str| -> anyhow::Result<String> {
+/// What every run of the workers benchmark works with.
+struct Bench<'a> {
+    /// The data folder every run shares (absolute).
+    data: PathBuf,
+    /// The product binary.
+    exe: PathBuf,
+    rt: tokio::runtime::Runtime,
+    postgres: &'a str,
+    grid: &'a Grid,
+}
+
+impl Bench<'_> {
+    /// A fresh PostgreSQL database for the run `label`: its URL.
+    fn database(&self, label: &str) -> anyhow::Result<String> {
         let name = format!("bench_{label}_{}", uuid::Uuid::new_v4().simple());
-        Ok(rt.block_on(Store::create_postgres_database(postgres, &name))?)
-    };
-    let grid_args = |episodes: usize, seeds: usize| -> Vec<String> {
+        Ok(self
+            .rt
+            .block_on(Store::create_postgres_database(self.postgres, &name))?)
+    }
+
+    /// `experiment` with the grid's domains and LLM-free methods, `seeds` × `episodes`, one
+    /// job.
+    fn grid_args(&self, episodes: usize, seeds: usize) -> Vec<String> {
         vec![
             "experiment".into(),
             "--domains".into(),
-            grid.domains.clone(),
+            self.grid.domains.clone(),
             "--methods".into(),
             "llm-free".into(),
             "--seeds".into(),
@@ -58,13 +66,16 @@ pub fn bench_workers(
             "--jobs".into(),
             "1".into(),
         ]
-    };
-    let experiment = |url: Option<&str>, args: &[String]| -> anyhow::Result<String> {
-        let mut command = Command::new(&exe);
+    }
+
+    /// Runs the product binary with `args` on the data folder, on the database at `url` (none:
+    /// SQLite): its stdout.
+    fn experiment(&self, url: Option<&str>, args: &[String]) -> anyhow::Result<String> {
+        let mut command = Command::new(&self.exe);
         command
             .args(args)
             .arg("--data")
-            .arg(&data)
+            .arg(&self.data)
             .stderr(Stdio::piped());
         match url {
             Some(url) => command.env("POMDP_CODER_DATABASE_URL", url),
@@ -77,56 +88,41 @@ pub fn bench_workers(
             String::from_utf8_lossy(&out.stderr)
         );
         Ok(String::from_utf8(out.stdout)?)
-    };
-    let results = |out: &Path| std::fs::read_to_string(out.join("results.csv"));
+    }
 
-    // Untimed: compiles every domain's oracle and libraries into the shared caches.
-    let out_of = |label: &str| data.join(format!("bench-workers-{label}-{}", std::process::id()));
-    let mut args = grid_args(1, 1);
-    args.extend(["--out".into(), out_of("warm-up").display().to_string()]);
-    experiment(None, &args)?;
+    /// The output folder of the run `label`.
+    fn out_of(&self, label: &str) -> PathBuf {
+        self.data
+            .join(format!("bench-workers-{label}-{}", std::process::id()))
+    }
 
-    let mut runs = Vec::new();
-    let alone = out_of("sqlite");
-    let mut args = grid_args(grid.episodes, grid.seeds);
-    args.extend(["--out".into(), alone.display().to_string()]);
-    let start = Instant::now();
-    experiment(None, &args)?;
-    let reference = results(&alone)?;
-    runs.push(Run {
-        label: "one process, SQLite".into(),
-        processes: 1,
-        seconds: start.elapsed().as_secs_f64(),
-        same_results: true,
-    });
+    /// The grid by one process (`--out` into the run `label`'s folder) on the database at
+    /// `url` (none: SQLite), timed.
+    fn one_process(&self, url: Option<&str>, label: &str) -> anyhow::Result<(PathBuf, f64)> {
+        let out = self.out_of(label);
+        let mut args = self.grid_args(self.grid.episodes, self.grid.seeds);
+        args.extend(["--out".into(), out.display().to_string()]);
+        let start = Instant::now();
+        self.experiment(url, &args)?;
+        Ok((out, start.elapsed().as_secs_f64()))
+    }
 
-    let out = out_of("postgres");
-    let url = database("one")?;
-    let mut args = grid_args(grid.episodes, grid.seeds);
-    args.extend(["--out".into(), out.display().to_string()]);
-    let start = Instant::now();
-    experiment(Some(&url), &args)?;
-    runs.push(Run {
-        label: "one process, PostgreSQL".into(),
-        processes: 1,
-        seconds: start.elapsed().as_secs_f64(),
-        same_results: results(&out)? == reference,
-    });
-
-    for &n in &grid.workers {
-        let url = database(&format!("w{n}"))?;
-        let mut args = grid_args(grid.episodes, grid.seeds);
+    /// The grid queued on a fresh database and played by `n` worker processes, timed until the
+    /// last exits; then its outputs written. The output folder and the seconds.
+    fn workers(&self, n: usize) -> anyhow::Result<(PathBuf, f64)> {
+        let url = self.database(&format!("w{n}"))?;
+        let mut args = self.grid_args(self.grid.episodes, self.grid.seeds);
         args.push("--queue-only".into());
-        let id = experiment(Some(&url), &args)?.trim().to_string();
+        let id = self.experiment(Some(&url), &args)?.trim().to_string();
         let start = Instant::now();
         let mut children = Vec::new();
         for i in 0..n {
             children.push(
-                Command::new(&exe)
+                Command::new(&self.exe)
                     .args(["worker", "--jobs", "1", "--until-idle", "--poll-ms", "100"])
                     .args(["--name", &format!("bench-{i}")])
                     .arg("--data")
-                    .arg(&data)
+                    .arg(&self.data)
                     .env("POMDP_CODER_DATABASE_URL", &url)
                     .stdout(Stdio::null())
                     .stderr(Stdio::null())
@@ -138,8 +134,8 @@ pub fn bench_workers(
             ensure!(status.success(), "a worker exited with {status}");
         }
         let seconds = start.elapsed().as_secs_f64();
-        let out = out_of(&format!("workers-{n}"));
-        experiment(
+        let out = self.out_of(&format!("workers-{n}"));
+        self.experiment(
             Some(&url),
             &[
                 "experiment".into(),
@@ -150,6 +146,59 @@ pub fn bench_workers(
             ],
         )
         .map_err(|e| anyhow!("experiment {id} after the workers: {e}"))?;
+        Ok((out, seconds))
+    }
+}
+
+/// A run's `results.csv`.
+fn results(out: &Path) -> std::io::Result<String> {
+    std::fs::read_to_string(out.join("results.csv"))
+}
+
+/// Runs the workers benchmark: an untimed warm-up, the grid by one process on SQLite and on
+/// PostgreSQL, then by each number of workers; fails if any run's results differ from SQLite's.
+pub fn bench_workers(
+    data: &Path,
+    postgres: &str,
+    grid: Grid,
+    json_out: bool,
+) -> anyhow::Result<()> {
+    std::fs::create_dir_all(data)?;
+    let bench = Bench {
+        data: std::path::absolute(data)?,
+        exe: crate::product_binary()?,
+        rt: tokio::runtime::Runtime::new()?,
+        postgres,
+        grid: &grid,
+    };
+
+    // Untimed: compiles every domain's oracle and libraries into the shared caches.
+    let mut args = bench.grid_args(1, 1);
+    args.extend([
+        "--out".into(),
+        bench.out_of("warm-up").display().to_string(),
+    ]);
+    bench.experiment(None, &args)?;
+
+    let mut runs = Vec::new();
+    let (alone, seconds) = bench.one_process(None, "sqlite")?;
+    let reference = results(&alone)?;
+    runs.push(Run {
+        label: "one process, SQLite".into(),
+        processes: 1,
+        seconds,
+        same_results: true,
+    });
+    let url = bench.database("one")?;
+    let (out, seconds) = bench.one_process(Some(&url), "postgres")?;
+    runs.push(Run {
+        label: "one process, PostgreSQL".into(),
+        processes: 1,
+        seconds,
+        same_results: results(&out)? == reference,
+    });
+    for &n in &grid.workers {
+        let (out, seconds) = bench.workers(n)?;
         runs.push(Run {
             label: format!("{n} worker{}, PostgreSQL", if n == 1 { "" } else { "s" }),
             processes: n,
@@ -157,7 +206,18 @@ pub fn bench_workers(
             same_results: results(&out)? == reference,
         });
     }
+    print_runs(&grid, &runs, json_out);
+    ensure!(
+        runs.iter().all(|r| r.same_results),
+        "a run's results.csv differs from the single SQLite process's"
+    );
+    Ok(())
+}
 
+/// Prints the runs: each one's wall time, speed-up against one worker and whether its results
+/// equal SQLite's, and PostgreSQL's wall time against SQLite's (one JSON object with
+/// `json_out`).
+fn print_runs(grid: &Grid, runs: &[Run], json_out: bool) {
     let one_worker = runs.iter().find(|r| r.label.starts_with("1 worker"));
     if json_out {
         let rows: Vec<_> = runs
@@ -187,7 +247,7 @@ pub fn bench_workers(
             "LLM-free grid: {} × {} seeds × {} episodes, one job a process:",
             grid.domains, grid.seeds, grid.episodes
         );
-        for r in &runs {
+        for r in runs {
             let speedup = one_worker
                 .filter(|_| r.label.contains("worker"))
                 .map(|o| format!("   {:.2}× one worker", o.seconds / r.seconds))
@@ -208,9 +268,4 @@ pub fn bench_workers(
             runs[1].seconds / runs[0].seconds
         );
     }
-    ensure!(
-        runs.iter().all(|r| r.same_results),
-        "a run's results.csv differs from the single SQLite process's"
-    );
-    Ok(())
 }
