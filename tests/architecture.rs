@@ -1,6 +1,7 @@
 //! Architecture invariants, checked on the source tree: the layers of `server/src` (imports point
-//! down only, no import circle between files), the pure core's freedom from IO crates, and a
-//! `//!` paragraph atop every module.
+//! down only, no import circle between files), the pure core's freedom from IO crates, a `//!`
+//! paragraph atop every module, and no function of the server or the benchmarks over 100 lines
+//! outside tests.
 
 use std::collections::{BTreeMap, BTreeSet};
 use std::path::{Path, PathBuf};
@@ -554,6 +555,268 @@ fn every_module_has_a_doc_paragraph() {
                     path.display()
                 );
             }
+        }
+    }
+}
+
+/// The longest a function outside test code may be: lines from its `fn` to its closing brace.
+const MAX_FUNCTION_LINES: usize = 100;
+
+/// Functions still over [`MAX_FUNCTION_LINES`], as (file, name): being split (issue 33); remove
+/// as they are.
+const KNOWN_LONG: &[(&str, &str)] = &[
+    ("server/src/app/learn/create.rs", "create_run_checked"),
+    ("server/src/app/learn/run.rs", "drive_registered"),
+    ("server/src/app/learn/run/kind.rs", "learn_kind_inner"),
+    ("server/src/app/learn/run/kind.rs", "exchange"),
+    ("server/src/edge/cli/episode.rs", "run"),
+    ("server/src/edge/http/programs.rs", "evidence"),
+    ("server/src/store/deletes.rs", "delete_resource"),
+];
+
+/// No function of the server or the benchmarks, outside `#[cfg(test)]` code, is longer than
+/// [`MAX_FUNCTION_LINES`]: a longer one is split at its seams (layout and drawing, checks and
+/// assembly, one phase each). The allow-list only shrinks: an entry no longer long fails too.
+#[test]
+fn no_function_outside_tests_is_over_a_hundred_lines() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
+    let mut long = Vec::new();
+    for folder in ["server/src", "bench/src"] {
+        for mut function in long_functions(&root.join(folder), MAX_FUNCTION_LINES) {
+            function.file = format!("{folder}/{}", function.file);
+            long.push(function);
+        }
+    }
+    let known = |f: &LongFunction| KNOWN_LONG.contains(&(f.file.as_str(), f.name.as_str()));
+    let offenders: Vec<String> = long
+        .iter()
+        .filter(|f| !known(f))
+        .map(LongFunction::to_string)
+        .collect();
+    assert!(
+        offenders.is_empty(),
+        "functions over {MAX_FUNCTION_LINES} lines (split each at its seams):\n{}",
+        offenders.join("\n")
+    );
+    let split: Vec<String> = KNOWN_LONG
+        .iter()
+        .filter(|(file, name)| !long.iter().any(|f| f.file == *file && f.name == *name))
+        .map(|(file, name)| format!("{file}: `{name}`"))
+        .collect();
+    assert!(
+        split.is_empty(),
+        "no longer over {MAX_FUNCTION_LINES} lines (or gone): remove them from KNOWN_LONG:\n{}",
+        split.join("\n")
+    );
+}
+
+/// The length check catches what it is for: a function, a method and a trait's default body
+/// one line over the limit, and nothing at the limit, in `#[cfg(test)]` code (an inline module,
+/// a file module and its folder) or in a `#[test]`.
+#[test]
+fn the_length_check_finds_planted_long_functions_outside_tests() {
+    let dir = tempfile::tempdir().unwrap();
+    let write = |path: &str, text: &str| {
+        let path = dir.path().join(path);
+        std::fs::create_dir_all(path.parent().unwrap()).unwrap();
+        std::fs::write(path, text).unwrap();
+    };
+    // A function of `lines` lines, `fn` line and closing brace included.
+    let function = |name: &str, lines: usize| {
+        let body: String = (0..lines - 2)
+            .map(|i| format!("    let _x{i} = {i};\n"))
+            .collect();
+        format!("fn {name}() {{\n{body}}}\n")
+    };
+    let mut lib = String::from("//! root\npub mod a;\n#[cfg(test)]\nmod tests;\n");
+    lib.push_str(&function("at_the_limit", 100));
+    lib.push_str(&format!(
+        "/// Documented.\n#[inline]\npub {}",
+        function("over", 101)
+    ));
+    write("lib.rs", &lib);
+    write(
+        "a.rs",
+        &format!(
+            "//! a\n#[cfg(test)]\nmod helpers;\npub struct S;\nimpl S {{\n    pub {}}}\n\
+             pub trait T {{\n    {}}}\n#[test]\n{}#[cfg(test)]\nmod tests {{\n{}}}\n",
+            function("method", 101),
+            function("provided", 101),
+            function("a_test", 150),
+            function("in_tests", 150),
+        ),
+    );
+    write(
+        "a/helpers.rs",
+        &format!("//! helpers\n{}", function("helper", 150)),
+    );
+    write(
+        "tests.rs",
+        &format!("//! tests\npub mod more;\n{}", function("t", 150)),
+    );
+    write(
+        "tests/more.rs",
+        &format!("//! more\n{}", function("deeper", 150)),
+    );
+    let found: Vec<String> = long_functions(dir.path(), MAX_FUNCTION_LINES)
+        .iter()
+        .map(LongFunction::to_string)
+        .collect();
+    assert_eq!(
+        found,
+        [
+            "a.rs:6: `method` is 101 lines",
+            "a.rs:109: `provided` is 101 lines",
+            "lib.rs:107: `over` is 101 lines",
+        ],
+        "{found:?}"
+    );
+}
+
+/// A function longer than the limit.
+struct LongFunction {
+    /// Its file, relative to the folder searched.
+    file: String,
+    name: String,
+    /// The line of its `fn`.
+    line: usize,
+    lines: usize,
+}
+
+impl std::fmt::Display for LongFunction {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let LongFunction {
+            file,
+            name,
+            line,
+            lines,
+        } = self;
+        write!(f, "{file}:{line}: `{name}` is {lines} lines")
+    }
+}
+
+/// The functions (free, methods, trait defaults) of the `.rs` files under `root` longer than
+/// `limit` lines, by file and line; those in `#[cfg(test)]` code (inline modules, file modules
+/// and their folders) and `#[test]` functions left out.
+fn long_functions(root: &Path, limit: usize) -> Vec<LongFunction> {
+    let mut files = Vec::new();
+    let mut stack = vec![root.to_path_buf()];
+    while let Some(dir) = stack.pop() {
+        for entry in std::fs::read_dir(&dir).expect("dir") {
+            let path = entry.expect("entry").path();
+            if path.is_dir() {
+                stack.push(path);
+            } else if path.extension().is_some_and(|e| e == "rs") {
+                files.push(path);
+            }
+        }
+    }
+    files.sort();
+    // Each file's functions, and the modules its `#[cfg(test)] mod name;` lines leave out
+    // (`name.rs` and the folder `name/` beside it, or under the file's own folder).
+    let mut test_only: Vec<PathBuf> = Vec::new();
+    let mut found = Vec::new();
+    for path in &files {
+        let text = std::fs::read_to_string(path).expect("readable");
+        let parsed = syn::parse_file(&text)
+            .unwrap_or_else(|e| panic!("{} does not parse: {e}", path.display()));
+        let mut lengths = Lengths::default();
+        syn::visit::Visit::visit_file(&mut lengths, &parsed);
+        let own_folder = match path.file_stem().and_then(|s| s.to_str()) {
+            Some("mod" | "lib" | "main") => path.parent().unwrap().to_path_buf(),
+            _ => path.with_extension(""),
+        };
+        test_only.extend(lengths.test_modules.iter().map(|m| own_folder.join(m)));
+        found.push((path, lengths.functions));
+    }
+    let mut long = Vec::new();
+    for (path, functions) in found {
+        if test_only
+            .iter()
+            .any(|m| path.with_extension("") == *m || path.starts_with(m))
+        {
+            continue;
+        }
+        let file = path
+            .strip_prefix(root)
+            .unwrap()
+            .to_string_lossy()
+            .replace('\\', "/");
+        for (name, line, lines) in functions {
+            if lines > limit {
+                long.push(LongFunction {
+                    file: file.clone(),
+                    name,
+                    line,
+                    lines,
+                });
+            }
+        }
+    }
+    long
+}
+
+/// One file's functions outside test code, as (name, line of `fn`, lines), and the names of
+/// the file modules it declares under `#[cfg(test)]`.
+#[derive(Default)]
+struct Lengths {
+    functions: Vec<(String, usize, usize)>,
+    test_modules: Vec<String>,
+}
+
+impl Lengths {
+    fn record(&mut self, sig: &syn::Signature, block: &syn::Block) {
+        let first = sig.fn_token.span.start().line;
+        let last = block.brace_token.span.close().end().line;
+        self.functions
+            .push((sig.ident.to_string(), first, last + 1 - first));
+    }
+}
+
+/// `#[cfg(test)]`, `#[test]` or another test attribute (`#[tokio::test]`).
+fn test_only(attrs: &[syn::Attribute]) -> bool {
+    attrs.iter().any(|a| {
+        a.path().segments.last().is_some_and(|s| s.ident == "test")
+            || matches!(&a.meta, syn::Meta::List(l)
+                if l.path.is_ident("cfg") && l.tokens.to_string() == "test")
+    })
+}
+
+impl<'a> syn::visit::Visit<'a> for Lengths {
+    fn visit_item_mod(&mut self, m: &'a syn::ItemMod) {
+        if !test_only(&m.attrs) {
+            syn::visit::visit_item_mod(self, m);
+        } else if m.content.is_none() {
+            self.test_modules.push(m.ident.to_string());
+        }
+    }
+
+    fn visit_item_impl(&mut self, i: &'a syn::ItemImpl) {
+        if !test_only(&i.attrs) {
+            syn::visit::visit_item_impl(self, i);
+        }
+    }
+
+    fn visit_item_fn(&mut self, f: &'a syn::ItemFn) {
+        if !test_only(&f.attrs) {
+            self.record(&f.sig, &f.block);
+            syn::visit::visit_item_fn(self, f);
+        }
+    }
+
+    fn visit_impl_item_fn(&mut self, f: &'a syn::ImplItemFn) {
+        if !test_only(&f.attrs) {
+            self.record(&f.sig, &f.block);
+            syn::visit::visit_impl_item_fn(self, f);
+        }
+    }
+
+    fn visit_trait_item_fn(&mut self, f: &'a syn::TraitItemFn) {
+        if let (false, Some(block)) = (test_only(&f.attrs), &f.default) {
+            self.record(&f.sig, block);
+        }
+        if !test_only(&f.attrs) {
+            syn::visit::visit_trait_item_fn(self, f);
         }
     }
 }
