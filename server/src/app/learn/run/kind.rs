@@ -649,23 +649,7 @@ async fn exchange(
         r = ctx.proposer.answer(ask) => r,
         _ = ctx.token.cancelled() => return Err(Stop::Cancelled),
     };
-    let mut row = ExchangeRow {
-        run_id: run_id.clone(),
-        kind: kind.name().into(),
-        sequence: sequence as i64,
-        attempt: attempt as i64,
-        purpose,
-        prompt,
-        response: None,
-        error: None,
-        proposer: ctx.proposer.label(),
-        model: String::new(),
-        prompt_tokens: None,
-        completion_tokens: None,
-        latency_ms: 0,
-        created_at: String::new(),
-        reading: ReadingChanges::default(),
-    };
+    let mut row = unanswered(ctx, sequence, attempt, purpose, prompt);
     match result {
         Ok(answer) => {
             row.response = Some(answer.text.clone());
@@ -697,6 +681,33 @@ async fn exchange(
                 "node {sequence}, exchange {attempt}: {message}"
             )))
         }
+    }
+}
+
+/// Exchange (`sequence`, `attempt`) of the kind's tree as stored before its answer is known.
+fn unanswered(
+    ctx: &KindCtx,
+    sequence: usize,
+    attempt: usize,
+    purpose: Purpose,
+    prompt: String,
+) -> ExchangeRow {
+    ExchangeRow {
+        run_id: ctx.run.id.clone(),
+        kind: ctx.target.name().into(),
+        sequence: sequence as i64,
+        attempt: attempt as i64,
+        purpose,
+        prompt,
+        response: None,
+        error: None,
+        proposer: ctx.proposer.label(),
+        model: String::new(),
+        prompt_tokens: None,
+        completion_tokens: None,
+        latency_ms: 0,
+        created_at: String::new(),
+        reading: ReadingChanges::default(),
     }
 }
 
