@@ -6,8 +6,8 @@
 //! that a later call sees.
 //!
 //! Inside a call, every epoch tick runs [`on_epoch`]: past the call's deadline the call is
-//! interrupted; otherwise it passes the sandbox pool's [`checkpoint`](crate::guest::pool::
-//! checkpoint), so one long call gives its worker to a waiting user after its slice and stops
+//! interrupted; otherwise it passes the sandbox pool's [`crate::guest::pool::checkpoint`], so
+//! one long call gives its worker to a waiting user after its slice and stops
 //! when its request's budget runs out or its client goes away, instead of only between calls.
 
 use guest_sdk::abi;
