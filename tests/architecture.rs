@@ -565,7 +565,6 @@ const MAX_FUNCTION_LINES: usize = 100;
 /// Functions still over [`MAX_FUNCTION_LINES`], as (file, name): being split (issue 33); remove
 /// as they are.
 const KNOWN_LONG: &[(&str, &str)] = &[
-    ("server/src/edge/cli/episode.rs", "run"),
     // One transaction's walk over both backends' pools (`on_db!`): split, its parts would be
     // generic over sqlx's executors of two databases.
     ("server/src/store/deletes.rs", "delete_resource"),

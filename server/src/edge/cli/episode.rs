@@ -62,8 +62,8 @@ pub struct EpisodeArgs {
 pub fn run(args: EpisodeArgs) -> anyhow::Result<()> {
     let domain = args.domain.clone();
     let data_dir = args.dir.data.clone();
-    use crate::app::episode::{self, EpisodeMeans};
-    use crate::logic::settings::{Overrides, PlannerSettings};
+    use crate::app::episode;
+    use crate::logic::settings::Overrides;
     let kind = args.planner.as_deref().map(planner_kind).transpose()?;
     if args.episodes == 0 || args.particles == Some(0) || args.expansions == Some(0) {
         return Err(anyhow!(
@@ -80,37 +80,8 @@ pub fn run(args: EpisodeArgs) -> anyhow::Result<()> {
             (program, Some(row))
         }
     };
-    // The run that learned the model set, which --relearn continues after each episode.
-    let mut run_id = match (args.relearn, set) {
-        (false, _) => None,
-        (true, None) => {
-            return Err(anyhow!(
-                "--relearn needs --models: a model set `learn` made"
-            ))
-        }
-        (true, Some(set)) => Some(set.run_id.ok_or_else(|| {
-            anyhow!(
-                "the model set `{models_id}` was assembled from programs, not learned: nothing to relearn"
-            )
-        })?),
-    };
-    let mut planner: PlannerSettings = match &args.planner_settings {
-        Some(text) => serde_json::from_str(text).map_err(|e| {
-            anyhow!("--planner-settings must be a JSON object of planner settings: {e}")
-        })?,
-        None => PlannerSettings::default(),
-    };
-    match (kind, planner.kind) {
-        (Some(a), Some(b)) if a != b => {
-            return Err(anyhow!(
-                "--planner {} and --planner-settings' `kind` {} disagree",
-                a.as_str(),
-                b.as_str()
-            ))
-        }
-        (Some(a), _) => planner.kind = Some(a),
-        _ => {}
-    }
+    let mut run_id = relearned_run(args.relearn, set, &models_id)?;
+    let planner = planner_of(&args, kind)?;
     let settings = s
         .domain
         .episode_settings(&Overrides {
@@ -126,17 +97,7 @@ pub fn run(args: EpisodeArgs) -> anyhow::Result<()> {
         let seed = crate::logic::seeds::nth(args.seed, e);
         let render = |step: &dataset::Step| {
             if args.render {
-                eprintln!("episode {e}, action {}:", step.action);
-                eprint!(
-                    "{}",
-                    crate::domain::render::state(&step.state, s.domain.spec.picture.as_ref())
-                );
-                eprintln!(
-                    "observation {}, reward {}{}",
-                    step.observation,
-                    step.reward,
-                    if step.done { ", done" } else { "" }
-                );
+                render_step(&s.domain, e, step);
             }
         };
         let result = episode::run_episode_with(&s.domain, &world, &models, &settings, seed, render)
@@ -185,8 +146,74 @@ pub fn run(args: EpisodeArgs) -> anyhow::Result<()> {
         summaries.push(summary);
         results.push(result);
     }
-    let means = EpisodeMeans::of(&results);
-    if args.json {
+    print_means(&results, summaries, args.json)
+}
+
+/// The run that learned the model set, which `--relearn` continues after each episode.
+fn relearned_run(
+    relearn: bool,
+    set: Option<crate::store::learning::ModelSetRow>,
+    models: &Models,
+) -> anyhow::Result<Option<String>> {
+    match (relearn, set) {
+        (false, _) => Ok(None),
+        (true, None) => Err(anyhow!("--relearn needs --models: a model set `learn` made")),
+        (true, Some(set)) => Ok(Some(set.run_id.ok_or_else(|| {
+            anyhow!(
+                "the model set `{models}` was assembled from programs, not learned: nothing to relearn"
+            )
+        })?)),
+    }
+}
+
+/// The planner settings `--planner-settings` and `--planner` name together (they must agree).
+fn planner_of(
+    args: &EpisodeArgs,
+    kind: Option<crate::logic::plan::PlannerKind>,
+) -> anyhow::Result<crate::logic::settings::PlannerSettings> {
+    let mut planner: crate::logic::settings::PlannerSettings = match &args.planner_settings {
+        Some(text) => serde_json::from_str(text).map_err(|e| {
+            anyhow!("--planner-settings must be a JSON object of planner settings: {e}")
+        })?,
+        None => Default::default(),
+    };
+    match (kind, planner.kind) {
+        (Some(a), Some(b)) if a != b => {
+            return Err(anyhow!(
+                "--planner {} and --planner-settings' `kind` {} disagree",
+                a.as_str(),
+                b.as_str()
+            ))
+        }
+        (Some(a), _) => planner.kind = Some(a),
+        _ => {}
+    }
+    Ok(planner)
+}
+
+/// Episode `e`'s step as `--render` shows it on stderr: the state, the observation, the reward.
+fn render_step(domain: &Domain, e: usize, step: &dataset::Step) {
+    eprintln!("episode {e}, action {}:", step.action);
+    eprint!(
+        "{}",
+        crate::domain::render::state(&step.state, domain.spec.picture.as_ref())
+    );
+    eprintln!(
+        "observation {}, reward {}{}",
+        step.observation,
+        step.reward,
+        if step.done { ", done" } else { "" }
+    );
+}
+
+/// The episodes' means, printed (with each episode's summary under `--json`).
+fn print_means(
+    results: &[crate::app::episode::EpisodeResult],
+    summaries: Vec<serde_json::Value>,
+    json: bool,
+) -> anyhow::Result<()> {
+    let means = crate::app::episode::EpisodeMeans::of(results);
+    if json {
         let mut value = serde_json::to_value(means)?;
         value["episodes"] = serde_json::Value::Array(summaries);
         print_json(&value);
