@@ -576,10 +576,17 @@ async fn a_domain_registered_through_one_server_is_found_by_the_others_and_delet
         .await;
     assert_eq!(status, 409, "{again}");
 
-    let (status, _) = first
-        .call("DELETE", &token, "/v1/domains/rover", None)
-        .await;
-    assert_eq!(status, 204);
+    // Its closed session is stored work of it: deleted with it, as the answer says.
+    let (status, refused) = first.delete(&token, "/v1/domains/rover").await;
+    assert_eq!(status, 409, "{refused}");
+    assert_eq!(refused["code"], "referenced", "{refused}");
+    let (status, deleted) = first.delete(&token, "/v1/domains/rover?cascade=true").await;
+    assert_eq!(status, 200, "{deleted}");
+    assert_eq!(
+        deleted["dependents"]["sessions"].as_array().map(Vec::len),
+        Some(1),
+        "{deleted}"
+    );
     for server in [&second, &third] {
         until(30, "the deletion to reach the others", || async {
             let (status, _) = server.get(&token, "/v1/domains/rover").await;
