@@ -5,10 +5,10 @@ FROM rust:1.95-bookworm
 WORKDIR /app
 COPY . .
 
-# The wasm target for guests, the release binary, then the guest SDK and the built-in domain
+# The wasm target for guests, the release binary (the product only, not the benchmarks), then the guest SDK and the built-in domain
 # libraries prebuilt into the image (offline, from Cargo.lock, so the container needs no network).
 RUN rustup target add wasm32-unknown-unknown \
-    && cargo build --release --locked \
+    && cargo build --release --locked -p pomdp-coder \
     && cp target/release/pomdp-coder /usr/local/bin/pomdp-coder \
     && POMDP_CODER_HOME=/app POMDP_CODER_GUEST_TARGET=/opt/guest-target \
        pomdp-coder prepare --data /tmp/prepare \
