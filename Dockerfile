@@ -5,8 +5,9 @@ FROM rust:1.95-bookworm
 WORKDIR /app
 COPY . .
 
-# The wasm target for guests, the release binary (the product only, not the benchmarks), then the guest SDK and the built-in domain
-# libraries prebuilt into the image (offline, from Cargo.lock, so the container needs no network).
+# The wasm target for guests, the release binary (the product only, not the benchmarks), then
+# the guest SDK and the built-in domain libraries prebuilt into the image (offline, from
+# Cargo.lock, so the container needs no network).
 RUN rustup target add wasm32-unknown-unknown \
     && cargo build --release --locked -p pomdp-coder \
     && cp target/release/pomdp-coder /usr/local/bin/pomdp-coder \
