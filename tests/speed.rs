@@ -310,7 +310,7 @@ async fn a_token_budget_stops_a_run_in_its_own_state_and_a_larger_one_finishes_i
 
 #[tokio::test]
 async fn two_users_share_the_llm_slots_while_one_asks_for_many() {
-    use pomdp_coder::guest::compile::fair::as_user;
+    use pomdp_coder::guest::fair::as_user;
     let delay = Duration::from_millis(300);
     let fake = FakeLlm::start(
         vec![],

@@ -10,6 +10,7 @@
 
 pub mod builder;
 pub mod compile;
+pub mod fair;
 pub mod model;
 pub mod modelset;
 pub mod outcome;

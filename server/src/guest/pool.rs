@@ -27,7 +27,7 @@ use prometheus_client::metrics::family::Family;
 use prometheus_client::metrics::gauge::Gauge;
 use tokio_util::sync::CancellationToken;
 
-use crate::guest::compile::fair::{self, FairSlots, Slot};
+use crate::guest::fair::{self, FairSlots, Slot};
 
 /// How long a unit of work keeps its worker while others wait, by default.
 pub const DEFAULT_SLICE: Duration = Duration::from_millis(2);

@@ -14,7 +14,7 @@ use crate::domain::dataset::DataError;
 use crate::domain::observed::{self, ObservedStep};
 use crate::domain::Domain;
 use crate::guest::builder::{Outcome, ProgramBuilder};
-use crate::guest::compile::fair::as_user;
+use crate::guest::fair::as_user;
 use crate::guest::pool::Interrupted;
 use crate::guest::sandbox::RunFailure;
 use crate::guest::source::reply::Change;

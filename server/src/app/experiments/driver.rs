@@ -300,7 +300,7 @@ pub(super) async fn drive_item(
 ) -> (RunState, Option<String>) {
     let owner = row.user_id.clone();
     let outcome = match Drive::prepare(x, row, token, Some(cells), Some(fence)).await {
-        Ok(d) => crate::guest::compile::fair::as_user(owner, d.run_cells(Some(1))).await,
+        Ok(d) => crate::guest::fair::as_user(owner, d.run_cells(Some(1))).await,
         Err(stop) => Err(stop),
     };
     match outcome {
@@ -430,11 +430,9 @@ impl<'a> Drive<'a> {
         let results: Vec<(Cell, Result<(), Stop>)> = stream::iter(cells)
             .map(|cell| async move {
                 let owner = self.user().to_string();
-                let result = crate::guest::compile::fair::as_user(
-                    owner,
-                    turns::on_cpu(slots, self.run_cell(&cell)),
-                )
-                .await;
+                let result =
+                    crate::guest::fair::as_user(owner, turns::on_cpu(slots, self.run_cell(&cell)))
+                        .await;
                 (cell, result)
             })
             .buffer_unordered(total.max(1))

@@ -379,7 +379,7 @@ async fn spawn_kinds(base: &RunCtx, loaded: &Loaded) -> Result<KindTasks, Stop> 
         });
         // The kind's compiles take the run owner's share of the compile slots.
         let owner = run.user_id.clone();
-        tasks.spawn(crate::guest::compile::fair::as_user(owner, async move {
+        tasks.spawn(crate::guest::fair::as_user(owner, async move {
             let end = learn_kind(&ctx).await;
             (target, end)
         }));

@@ -228,7 +228,7 @@ impl Sessions {
             })?),
         };
         // Built (when not cached) in the user's fair share of the compile slots.
-        let built = crate::guest::compile::fair::as_user(user_id, async {
+        let built = crate::guest::fair::as_user(user_id, async {
             match &set {
                 None => crate::domain::oracle::program(&self.programs, domain).await,
                 Some(set) => crate::app::modelsets::program(&self.programs, domain, set).await,

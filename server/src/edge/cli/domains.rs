@@ -70,7 +70,7 @@ fn change(config: Config, action: DomainsAction, json: bool) -> anyhow::Result<(
                     expert: optional("expert.rs")?,
                 };
                 let cap = Some(Caps::default().domains);
-                let registered = crate::guest::compile::fair::as_user(
+                let registered = crate::guest::fair::as_user(
                     user.id.clone(),
                     domains.register(&user.id, registration, cap, None),
                 )

@@ -17,7 +17,7 @@ use crate::domain::dataset::{self, DataError, Step};
 use crate::domain::demos::{self, DemoError, Policy, Recording};
 use crate::domain::observed::{self, ObservedStep};
 use crate::domain::Domain;
-use crate::guest::compile::fair::as_user;
+use crate::guest::fair::as_user;
 use crate::logic::coverage::Split;
 use crate::store::datasets::DatasetRow;
 use crate::store::deletes::ResourceKind;

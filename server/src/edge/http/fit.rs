@@ -17,7 +17,7 @@ use super::AppState;
 use crate::app::fit::program::fit_on_episodes;
 use crate::app::fit::FitError;
 use crate::guest::builder::Outcome;
-use crate::guest::compile::fair::as_user;
+use crate::guest::fair::as_user;
 use crate::guest::outcomes::Effort;
 use crate::logic::fit::FitSettings;
 use crate::store::programs::NewProgram;

@@ -26,7 +26,7 @@ use crate::domain::dataset::{self, Episode};
 use crate::domain::observed::ObservedStep;
 use crate::domain::Domain;
 use crate::guest::builder::Outcome;
-use crate::guest::compile::fair::as_user;
+use crate::guest::fair::as_user;
 use crate::guest::outcomes::Effort;
 use crate::guest::source::reply::Change;
 use crate::logic::evidence::EvidenceSettings;

@@ -4,14 +4,12 @@
 //! - [`libs`]: the prebuilt SDK and domain libraries, built once and cached.
 //! - [`rustc`]: the bounded child process (cleared environment, limits, process-group kill).
 //! - [`diagnostics`]: rustc's diagnostics, kept to the candidate's own lines for the LLM.
-//! - [`fair`]: the compile slots, shared fairly between users.
 //!
 //! A candidate that is rejected or fails to compile is data ([`BuildFailure`]), returned as an
 //! outcome; [`CompileError`] means the service itself could not compile (a missing toolchain,
 //! a broken cache). This module depends only on the SDK, the domain folder and the filesystem.
 
 pub mod diagnostics;
-pub mod fair;
 pub mod libs;
 pub mod rustc;
 
@@ -86,7 +84,7 @@ pub struct Compiler {
     toolchain: OnceCell<Toolchain>,
     sdk: OnceCell<SdkLibs>,
     domains: Mutex<HashMap<String, Arc<OnceCell<DomainLib>>>>,
-    permits: fair::FairSlots,
+    permits: crate::guest::fair::FairSlots,
 }
 
 impl Compiler {
@@ -96,7 +94,7 @@ impl Compiler {
             toolchain: OnceCell::new(),
             sdk: OnceCell::new(),
             domains: Mutex::new(HashMap::new()),
-            permits: fair::FairSlots::new(setup.limits.max_concurrent_compiles),
+            permits: crate::guest::fair::FairSlots::new(setup.limits.max_concurrent_compiles),
         }
     }
 

@@ -223,7 +223,7 @@ async fn grow(
             let from = parent.and_then(|p| k.parents[p].clone());
             let (ctx, answered, counters) = (ctx.clone(), answered.clone(), counters.clone());
             let owner = ctx.run.user_id.clone();
-            flight.spawn(crate::guest::compile::fair::as_user(owner, async move {
+            flight.spawn(crate::guest::fair::as_user(owner, async move {
                 let built = build_node(&ctx, n, from.as_ref(), &answered, &counters).await;
                 (n, built)
             }));

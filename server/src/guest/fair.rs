@@ -1,8 +1,9 @@
-//! Compile slots shared fairly between users: a free slot goes to the waiting user with the
-//! fewest compiles running, among equals the one served least recently (round robin), so one
-//! user's queue of compiles cannot hold another user's first compile behind it; each user's own
-//! compiles start in the order they asked. The LLM client grants its requests in flight with
-//! the same [`FairSlots`] (`llm::client`), for the same user.
+//! Slots shared fairly between users: a free slot goes to the waiting user with the fewest
+//! running, among equals the one served least recently (round robin), so one user's queue of
+//! work cannot hold another user's first request behind it; each user's own work starts in the
+//! order it asked. The compile slots (`guest::compile`), the sandbox pool's workers
+//! (`guest::pool`) and the LLM client's requests in flight (`llm::client`) are each a
+//! [`FairSlots`], for the same user.
 //!
 //! Who is compiling is a task-local ([`as_user`]) set by the request or the run that compiles,
 //! so the programs' build path needs no user parameter; compiles outside one share the empty
