@@ -20,7 +20,7 @@ use std::time::{Duration, Instant};
 
 use futures_util::stream::{self, StreamExt};
 use guest_sdk::ModelKind;
-use sha2::{Digest, Sha256};
+use sha2::Sha256;
 use tokio::sync::OnceCell;
 use tokio_util::sync::CancellationToken;
 

@@ -3,7 +3,7 @@
 use anyhow::anyhow;
 use clap::Args;
 
-use super::*;
+use super::{runtime, DataDir, Subcommand};
 
 /// Users and tokens (run on the server's machine, against its data folder).
 #[derive(Args)]

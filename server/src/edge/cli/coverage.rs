@@ -5,7 +5,10 @@ use std::path::PathBuf;
 use anyhow::anyhow;
 use clap::Args;
 
-use super::*;
+use super::{
+    dataset, print_json, read_file, read_program, setup, CoverageAnswer, Effort, Outcome,
+    ProgramArgs,
+};
 
 /// Score a program's coverage of a dataset.
 #[derive(Args)]

@@ -5,7 +5,7 @@ use std::path::PathBuf;
 use anyhow::{anyhow, Context};
 use clap::Args;
 
-use super::*;
+use super::{setup, DataDir, DomainArg};
 
 /// Record demonstrations in the domain's simulated world (prints JSON lines).
 #[derive(Args)]

@@ -4,7 +4,9 @@
 
 use clap::{Args, Subcommand};
 
-use super::*;
+use super::{
+    local_user_id, print_json, read_file, runtime, Arc, Config, DataDir, PathBuf, ProgramBuilder,
+};
 use crate::app::domains::{Registration, SharedDomains};
 use crate::app::jobs::Caps;
 

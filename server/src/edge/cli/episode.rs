@@ -4,7 +4,7 @@
 use anyhow::anyhow;
 use clap::Args;
 
-use super::*;
+use super::{dataset, learn, planner_kind, print_json, setup, DataDir, Domain, DomainArg};
 use crate::guest::modelset::Models;
 
 /// Run planning episodes in the domain's simulated world (the oracle run as the world).

@@ -7,7 +7,7 @@ use std::path::PathBuf;
 use anyhow::anyhow;
 use clap::Args;
 
-use super::*;
+use super::{print_json, read_file, setup, DomainArg, ModelKind};
 use crate::app::evidence::{ask, AskError, EvidenceQuestion, Sent};
 use crate::domain::observed;
 use crate::logic::evidence::EvidenceSettings;

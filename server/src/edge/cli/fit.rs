@@ -6,7 +6,7 @@ use std::path::PathBuf;
 use anyhow::anyhow;
 use clap::Args;
 
-use super::*;
+use super::{dataset, print_json, read_file, read_program, setup, Effort, ProgramArgs};
 use crate::app::fit::program::fit_on_episodes;
 use crate::app::fit::FitReport;
 use crate::logic::fit::FitSettings;

@@ -3,7 +3,7 @@
 use anyhow::Context;
 use clap::Args;
 
-use super::*;
+use super::{runtime, Config, DataDir, ProgramBuilder};
 use crate::edge::telemetry::init_tracing;
 
 /// Build the guest SDK and the built-in domain libraries now (the first compile does it too).

@@ -3,7 +3,7 @@
 use anyhow::anyhow;
 use clap::Args;
 
-use super::*;
+use super::{dataset, setup, DataDir, DomainArg};
 
 /// Print a text picture of a state (JSON).
 #[derive(Args)]

@@ -3,7 +3,10 @@
 use anyhow::anyhow;
 use clap::Args;
 
-use super::*;
+use super::{
+    dataset, print_json, read_program, setup, DataDir, DistributionAnswer, Effort, Outcome,
+    ProgramArgs,
+};
 
 /// Print a program's outcome distribution for one condition.
 #[derive(Args)]

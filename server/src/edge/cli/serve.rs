@@ -2,7 +2,7 @@
 
 use clap::Args;
 
-use super::*;
+use super::{runtime, Caps, DataDir, ServiceLimits};
 use crate::edge::config::{Rate, Rates, Secret};
 use crate::edge::telemetry::init_tracing;
 use std::time::Duration;

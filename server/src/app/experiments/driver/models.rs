@@ -7,7 +7,14 @@
 //! (a run made by a process that stopped before recording it is found again by its dataset,
 //! proposer and the run it continues), each driven to its end and built into a model set.
 
-use super::*;
+use sha2::Digest;
+
+use super::{
+    once, split_script, Arc, Cell, DomainCtx, Drive, Duration, Episode, ExperimentError,
+    ExperimentEvent, ExperimentRunRow, Instant, KeepLearning, LearnError, Learned, ModelKind,
+    ModelSetError, NewEpisodes, Program, ProposerChoice, ProposerSpec, Role, RunPlan, RunRequest,
+    RunState, RunSummary, Sha256, SharedAnswers, Stop, StoreError, TableModels, UNIFORM_PRIOR_FILE,
+};
 use crate::domain::dataset;
 use crate::domain::observed::ObservedStep;
 use crate::logic::coverage::{self, Distribution, Split};

@@ -2,7 +2,11 @@
 //! what an experiment's token budget has spent: the direct-LLM cells reserve each request
 //! against it, as its learning runs do.
 
-use super::*;
+use super::{
+    budget, run_policy_episode, split_script, ActionSource, Arc, Cell, DirectLlm, DirectPrompt,
+    DomainCtx, Drive, Duration, ExchangeKey, ExperimentError, Instant, Policy, PolicyEpisodeError,
+    PolicyError, ProposerChoice, Stop, StoreError, Timed, TokenBudget,
+};
 
 /// Why a drive stopped at its budget.
 pub(super) const BUDGET: &str =

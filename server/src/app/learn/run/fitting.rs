@@ -6,7 +6,7 @@
 //! without their states the candidate (a joint tree's four functions, or a kind's among the
 //! kinds given) is fitted to their evidence (`app::fit::seen`), so the reward changes too.
 
-use super::*;
+use super::{Arc, Data, KindCtx, LearnError, Stop, Target};
 use crate::app::fit::seen::{fit_seen, SeenInput};
 use crate::app::fit::{self, FitError, FitInput, FitReport};
 use crate::logic::fit::FitSettings;

@@ -7,8 +7,14 @@
 use std::collections::BTreeMap;
 use std::sync::atomic::{AtomicI64, AtomicUsize, Ordering};
 
-use super::fitting;
-use super::*;
+use rand::SeedableRng;
+
+use super::{
+    budget, emit, fitting, json_column, node_of_row, node_seed, reply, score, Arc, Ask, ChaCha8Rng,
+    Counterexample, Data, Draw, Effort, End, ExchangeRow, HashMap, KindCtx, LearnError, LearnEvent,
+    Message, ModelKind, Next, NodeRow, Prompts, Purpose, ReadingChanges, RunState, Score, Stop,
+    StoreError, Target, Tree, MAX_FIXES, MAX_REASKS, SHOWN_INITIAL,
+};
 use crate::app::fit::FitReport;
 use crate::guest::builder::Outcome;
 
