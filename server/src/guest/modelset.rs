@@ -37,6 +37,11 @@ impl Models {
         }
     }
 
+    /// The models a stored set id names (None for the oracle), as a session's world keeps it.
+    pub fn of_set(id: Option<String>) -> Models {
+        id.map_or(Models::Oracle, Models::Set)
+    }
+
     /// `oracle`, or the set's id.
     pub fn name(&self) -> &str {
         self.set_id().unwrap_or("oracle")

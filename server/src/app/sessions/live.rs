@@ -246,7 +246,7 @@ impl SessionView {
             seed: row.seed as u64,
             world: row.world_seed.map(|s| WorldRequest {
                 seed: s as u64,
-                models: row.world_models.clone().map_or(Models::Oracle, Models::Set),
+                models: Models::of_set(row.world_models.clone()),
             }),
             ended: row.done || steps >= settings.max_steps,
             settings,

@@ -469,7 +469,7 @@ impl Sessions {
         let answers = self.answers_of(&models);
         let world = match row.world_seed {
             Some(_) => {
-                let models = row.world_models.clone().map_or(Models::Oracle, Models::Set);
+                let models = Models::of_set(row.world_models.clone());
                 Some(self.world_models(user_id, &domain, &models).await?)
             }
             None => None,
