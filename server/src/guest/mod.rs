@@ -4,8 +4,9 @@
 //! and validates it against the allow-lists; `compile` turns it into wasm with rustc against the
 //! prebuilt SDK and domain libraries; `sandbox` runs it under wasmtime; `builder` is the one way
 //! to go from source to a loaded program through the artifact cache; `modelset` combines
-//! per-kind sources into one program; `model` is a loaded program seen as the planner's model; `pool` is the one bounded, fair
-//! pool every guest call for a request or a job runs on.
+//! per-kind sources into one program; `model` is a loaded program seen as the planner's model;
+//! `pool` is the one bounded, fair pool every guest call for a request or a job runs on;
+//! `priority` ranks the server's threads (requests, then guest calls, then compiles).
 //! It imports only the pure core (`logic`).
 
 pub mod builder;
@@ -16,6 +17,7 @@ pub mod modelset;
 pub mod outcome;
 pub mod outcomes;
 pub mod pool;
+pub mod priority;
 pub mod sandbox;
 pub mod setup;
 pub mod source;

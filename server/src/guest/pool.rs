@@ -14,8 +14,11 @@
 //! unobserved. Whatever the work returns after it was interrupted is thrown away, so nothing
 //! half done is stored or counted as a program's outcome.
 //!
-//! The current work is a thread-local of the blocking thread that runs it; code outside
-//! [`SandboxPool::run`] (the command line) passes every checkpoint.
+//! The work runs on the pool's own threads ([`sandbox_threads`]), at a lower priority than the
+//! threads that handle requests ([`priority::SANDBOX`]): with every worker busy, the cores
+//! still read, route and answer other users' requests first. The current work is a
+//! thread-local of the thread that runs it; code outside [`SandboxPool::run`] (the command
+//! line) passes every checkpoint.
 
 use std::cell::RefCell;
 use std::sync::{Arc, OnceLock};
@@ -28,6 +31,7 @@ use prometheus_client::metrics::gauge::Gauge;
 use tokio_util::sync::CancellationToken;
 
 use crate::guest::fair::{self, FairSlots, Slot};
+use crate::guest::priority;
 
 /// How long a unit of work keeps its worker while others wait, by default.
 pub const DEFAULT_SLICE: Duration = Duration::from_millis(2);
@@ -44,6 +48,24 @@ pub enum Interrupted {
     /// The work panicked (a bug of the host, not of a guest).
     #[error("the work failed: {0}")]
     Failed(String),
+}
+
+/// The threads sandbox work runs on: the blocking threads of a runtime of their own (which runs
+/// no tasks), each lowered to [`priority::SANDBOX`] as it starts. A unit of work keeps its thread
+/// while it waits for a worker again, so there are as many threads as units in flight (bounded
+/// by the callers' own caps); idle ones end after a minute.
+fn sandbox_threads() -> &'static tokio::runtime::Runtime {
+    static THREADS: OnceLock<tokio::runtime::Runtime> = OnceLock::new();
+    THREADS.get_or_init(|| {
+        tokio::runtime::Builder::new_multi_thread()
+            .worker_threads(1)
+            .max_blocking_threads(4096)
+            .thread_keep_alive(Duration::from_secs(60))
+            .thread_name("sandbox")
+            .on_thread_start(|| priority::lower_this_thread(priority::SANDBOX))
+            .build()
+            .expect("the sandbox threads' runtime starts")
+    })
 }
 
 /// What the pool counts for `/metrics` (the telemetry edge registers it).
@@ -289,7 +311,7 @@ impl SandboxPool {
             runtime: tokio::runtime::Handle::current(),
         };
         let span = tracing::Span::current();
-        let ran = tokio::task::spawn_blocking(move || {
+        let ran = sandbox_threads().spawn_blocking(move || {
             CURRENT.with(|current| *current.borrow_mut() = Some(held));
             let _clear = ClearOnExit;
             let _running = Counted::new(&pool_metrics().running);
@@ -395,6 +417,24 @@ mod tests {
             tokio::time::sleep(Duration::from_millis(5)).await;
         }
         assert_eq!(ended.load(Ordering::SeqCst), 1, "the abandoned work ended");
+    }
+
+    /// The calling thread's niceness.
+    fn niceness() -> libc::c_int {
+        // SAFETY: getpriority reads the calling thread's priority and has no memory effects.
+        unsafe { libc::getpriority(libc::PRIO_PROCESS, 0) }
+    }
+
+    #[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+    async fn sandbox_work_runs_below_the_threads_that_handle_requests() {
+        let pool = SandboxPool::new(1, DEFAULT_SLICE);
+        let outside = niceness();
+        let inside = pool.run_for("a", None, niceness).await.unwrap();
+        assert!(
+            inside > outside,
+            "sandbox work at nice {inside}, the caller at nice {outside}"
+        );
+        assert_eq!(niceness(), outside, "the caller's thread keeps its priority");
     }
 
     #[tokio::test(flavor = "multi_thread", worker_threads = 2)]

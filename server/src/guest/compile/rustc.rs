@@ -11,20 +11,6 @@ use std::time::{Duration, Instant};
 
 use wait_timeout::ChildExt;
 
-/// The scheduling priority compiles run at (nice 10: the server's sandbox work, at 0, takes a
-/// core from them whenever it needs one).
-const COMPILE_NICENESS: libc::c_int = 10;
-
-/// Moves the calling thread to the compiles' priority, for the host's own share of a compile
-/// (Cranelift turning a guest into machine code). On Linux `setpriority` with `PRIO_PROCESS`
-/// and 0 names the calling thread only; the thread is the compile's own and is not reused.
-pub fn lower_this_thread() {
-    // SAFETY: setpriority has no memory effects; a failure leaves the priority as it was.
-    unsafe {
-        libc::setpriority(libc::PRIO_PROCESS, 0, COMPILE_NICENESS);
-    }
-}
-
 /// Resource limits of one child process.
 #[derive(Clone, Copy, Debug)]
 pub struct ProcessLimits {
@@ -80,7 +66,7 @@ pub fn run_bounded(
                 return Err(std::io::Error::last_os_error());
             }
             // Below the server's own threads, so a compile never slows a session's step.
-            libc::setpriority(libc::PRIO_PROCESS, 0, COMPILE_NICENESS);
+            libc::setpriority(libc::PRIO_PROCESS, 0, crate::guest::priority::COMPILE);
             set_limit(libc::RLIMIT_CPU, cpu_seconds)?;
             set_limit(libc::RLIMIT_AS, memory)?;
             set_limit(libc::RLIMIT_FSIZE, file)?;
