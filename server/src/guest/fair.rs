@@ -146,9 +146,21 @@ impl FairSlots {
         self.acquire_for(current_user()).await
     }
 
-    /// Whether anyone waits for a slot (a holder that has had its turn gives its slot back).
-    pub fn has_waiters(&self) -> bool {
-        !self.state.lock().waiting.is_empty()
+    /// Whether a holder for `holder` should give its slot back now: once it has had its turn
+    /// (`had_turn`) while anyone waits, and at once, turn or not, while a user waits who holds
+    /// at least two slots fewer (one user's long work does not keep a newcomer waiting for its
+    /// turn to end; the swap leaves the two no further apart, so it never ping-pongs).
+    pub fn should_give_way(&self, holder: &str, had_turn: bool) -> bool {
+        let state = self.state.lock();
+        if state.waiting.is_empty() {
+            return false;
+        }
+        if had_turn {
+            return true;
+        }
+        let running = |user: &str| state.running.get(user).copied().unwrap_or(0);
+        let held = running(holder);
+        state.waiting.keys().any(|user| running(user) + 1 < held)
     }
 
     /// A slot for `user`, once the fair order reaches it.
@@ -207,6 +219,24 @@ mod tests {
             task.await.unwrap();
         }
         assert_eq!(*order.lock(), ["b1", "a1", "a2", "a3", "a4"]);
+    }
+
+    #[tokio::test]
+    async fn a_holder_gives_way_after_its_turn_or_to_a_user_two_slots_behind() {
+        let slots = Arc::new(FairSlots::new(3));
+        let _a1 = as_user("a", slots.acquire()).await;
+        let _a2 = as_user("a", slots.acquire()).await;
+        assert!(!slots.should_give_way("a", true), "nobody waits");
+        let _b1 = as_user("b", slots.acquire()).await;
+        let waiting = tokio::spawn({
+            let slots = slots.clone();
+            as_user("c", async move { slots.acquire().await })
+        });
+        tokio::time::sleep(std::time::Duration::from_millis(20)).await;
+        assert!(slots.should_give_way("a", false), "a holds two, c none");
+        assert!(!slots.should_give_way("b", false), "b holds one, c none: b keeps its turn");
+        assert!(slots.should_give_way("b", true), "b's turn is over and c waits");
+        waiting.abort();
     }
 
     #[tokio::test]

@@ -5,10 +5,11 @@
 //! ([`FairSlots`]: the user with the fewest in flight first).
 //!
 //! A unit of work holds its worker only for its turn: at every [`checkpoint`] (the start of each
-//! guest call, each question a planner asks a model) a holder that has had its slice while
-//! someone else waits gives its worker back and waits in the fair order again, so a user's long
-//! request never holds another user's short one behind it for longer than a slice and one
-//! guest call. The same checkpoint ends the work early, with an [`Interrupted`] error, once its
+//! guest call, each question a planner asks a model, each epoch tick inside a long call) a
+//! holder that has had its slice while someone else waits gives its worker back and waits in
+//! the fair order again, and a holder whose user holds at least two workers more than a waiting
+//! user gives one back at once ([`FairSlots::should_give_way`]), so a user's long requests never hold
+//! another user's short one behind them for longer than a tick. The same checkpoint ends the work early, with an [`Interrupted`] error, once its
 //! wall-clock budget is spent or once the future that asked for it is dropped (its client went
 //! away, its job stopped): the work stops at its next guest call instead of running on
 //! unobserved. Whatever the work returns after it was interrupted is thrown away, so nothing
@@ -84,6 +85,11 @@ pub struct StopLabels {
 pub fn pool_metrics() -> &'static PoolMetrics {
     static METRICS: OnceLock<PoolMetrics> = OnceLock::new();
     METRICS.get_or_init(PoolMetrics::default)
+}
+
+/// Whether any unit of work runs on a worker now (the epoch ticks fast only then).
+pub fn busy() -> bool {
+    pool_metrics().running.get() > 0
 }
 
 /// Counts one more unit of work in a state for as long as it lives.
@@ -189,7 +195,11 @@ impl Held {
         if self.work.deadline.is_some_and(|at| Instant::now() >= at) {
             return Err(self.work.stop(Interrupted::OverBudget(self.work.budget)));
         }
-        if self.slot.is_some() && self.since.elapsed() >= self.slice && self.slots.has_waiters() {
+        if self.slot.is_some()
+            && self
+                .slots
+                .should_give_way(&self.user, self.since.elapsed() >= self.slice)
+        {
             self.slot = None;
             self.reacquire()?;
         }
@@ -417,6 +427,35 @@ mod tests {
             tokio::time::sleep(Duration::from_millis(5)).await;
         }
         assert_eq!(ended.load(Ordering::SeqCst), 1, "the abandoned work ended");
+    }
+
+    #[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+    async fn a_user_holding_every_worker_gives_one_to_a_newcomer_before_its_turn_ends() {
+        // Turns of a minute: only the rule for a user two workers ahead can let b in.
+        let pool = Arc::new(SandboxPool::new(2, Duration::from_secs(60)));
+        let long: Vec<_> = (0..2)
+            .map(|_| {
+                let pool = pool.clone();
+                tokio::spawn(async move {
+                    pool.run_for("a", None, || spin(Duration::from_millis(1500)))
+                        .await
+                })
+            })
+            .collect();
+        tokio::time::sleep(Duration::from_millis(50)).await;
+        let start = Instant::now();
+        pool.run_for("b", None, || spin(Duration::from_millis(5)))
+            .await
+            .unwrap()
+            .unwrap();
+        let waited = start.elapsed();
+        assert!(
+            waited < Duration::from_millis(500),
+            "b waited {waited:?} for one of a's two workers"
+        );
+        for task in long {
+            task.await.unwrap().unwrap().unwrap();
+        }
     }
 
     /// The calling thread's niceness.

@@ -12,9 +12,9 @@
 pub type Niceness = libc::c_int;
 
 /// Guest calls on the sandbox pool's threads.
-pub const SANDBOX: Niceness = 5;
+pub const SANDBOX: Niceness = 10;
 /// Compiles: rustc's processes and the host thread that loads a module into wasmtime.
-pub const COMPILE: Niceness = 10;
+pub const COMPILE: Niceness = 19;
 
 /// Moves the calling thread to `niceness`.
 pub fn lower_this_thread(niceness: Niceness) {

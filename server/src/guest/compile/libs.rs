@@ -244,6 +244,8 @@ impl DomainLib {
                 "domain",
             ])
             .args(["--target", TARGET, "-C", "opt-level=3", "--color", "never"])
+            // LLVM on rustc's own thread: a registration's build takes one core at most.
+            .args(["-C", "codegen-units=1"])
             .arg("-C")
             .arg(format!("metadata={}", &fingerprint[..16]))
             .args(sdk.search_flags())

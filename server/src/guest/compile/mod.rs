@@ -298,6 +298,10 @@ pub fn rustc_args(sdk: &SdkLibs, externs: &[(&str, &std::path::Path)]) -> Vec<St
         TARGET,
         "-C",
         "opt-level=2",
+        // One codegen unit: LLVM on rustc's own thread, so a compile takes at most one core
+        // (sixteen units ran on a thread each, and a small crate gains nothing from them).
+        "-C",
+        "codegen-units=1",
         "-C",
         "debuginfo=0",
         "-C",

@@ -24,9 +24,13 @@ use crate::guest::setup::SandboxLimits;
 pub use draws::{HostState, HostWords};
 pub use instance::{ConditionRunner, GuestInstance};
 
-/// How often the epoch advances: the granularity of call deadlines and of the pool's
-/// checkpoints inside a long call (a tick costs a call to `instance::on_epoch`, tens of ns).
-const EPOCH_TICK: Duration = Duration::from_millis(1);
+/// How often the epoch advances while the sandbox pool runs work: the granularity of the
+/// pool's checkpoints inside a long call (how long a newcomer waits for a worker) and of call
+/// deadlines (a tick costs a call to `instance::on_epoch`, tens of ns).
+const EPOCH_TICK: Duration = Duration::from_micros(250);
+/// How often it advances otherwise (the command line's calls, an idle server): each wakeup of
+/// the ticker costs the CPU a little, and only deadlines need the ticks then.
+const IDLE_TICK: Duration = Duration::from_millis(10);
 
 /// Why a guest call did not produce an output: recorded on the candidate as its outcome.
 #[derive(Clone, Debug, PartialEq, Eq, Serialize, thiserror::Error)]
@@ -129,7 +133,8 @@ impl Sandbox {
             .name("epoch-ticker".into())
             .spawn(move || {
                 while !stop.load(Ordering::Relaxed) {
-                    std::thread::sleep(EPOCH_TICK);
+                    let busy = crate::guest::pool::busy();
+                    std::thread::sleep(if busy { EPOCH_TICK } else { IDLE_TICK });
                     ticker_engine.increment_epoch();
                 }
             })?;
