@@ -234,8 +234,14 @@ mod tests {
         });
         tokio::time::sleep(std::time::Duration::from_millis(20)).await;
         assert!(slots.should_give_way("a", false), "a holds two, c none");
-        assert!(!slots.should_give_way("b", false), "b holds one, c none: b keeps its turn");
-        assert!(slots.should_give_way("b", true), "b's turn is over and c waits");
+        assert!(
+            !slots.should_give_way("b", false),
+            "b holds one, c none: b keeps its turn"
+        );
+        assert!(
+            slots.should_give_way("b", true),
+            "b's turn is over and c waits"
+        );
         waiting.abort();
     }
 

@@ -6,7 +6,7 @@
 //! to go from source to a loaded program through the artifact cache; `modelset` combines
 //! per-kind sources into one program; `model` is a loaded program seen as the planner's model;
 //! `pool` is the one bounded, fair pool every guest call for a request or a job runs on;
-//! `priority` ranks the server's threads (requests, then guest calls, then compiles).
+//! `priority` puts long guest work and compiles below requests and short guest work.
 //! It imports only the pure core (`logic`).
 
 pub mod builder;

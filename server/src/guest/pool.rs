@@ -4,22 +4,29 @@
 //! workers (the cores by default), granted between users as the compile slots are
 //! ([`FairSlots`]: the user with the fewest in flight first).
 //!
-//! A unit of work holds its worker only for its turn: at every [`checkpoint`] (the start of each
-//! guest call, each question a planner asks a model, each epoch tick inside a long call) a
-//! holder that has had its slice while someone else waits gives its worker back and waits in
-//! the fair order again, and a holder whose user holds at least two workers more than a waiting
-//! user gives one back at once ([`FairSlots::should_give_way`]), so a user's long requests never hold
-//! another user's short one behind them for longer than a tick. The same checkpoint ends the work early, with an [`Interrupted`] error, once its
-//! wall-clock budget is spent or once the future that asked for it is dropped (its client went
-//! away, its job stopped): the work stops at its next guest call instead of running on
-//! unobserved. Whatever the work returns after it was interrupted is thrown away, so nothing
-//! half done is stored or counted as a program's outcome.
+//! The pool has two levels, as a multilevel feedback queue does. Work starts at the short
+//! level, on a thread of its own at the priority of the threads that handle requests; once it
+//! has held a worker for [`LONG_WORK`] in all, its thread moves to the idle class with the
+//! compiles ([`priority::demote_this_thread`]) and it waits for a worker of the long level,
+//! giving its short one back. Each level has the pool's number of workers. A request that needs
+//! a few milliseconds of guest time (a session's plan or step) therefore neither waits for a
+//! worker held by anyone's long work (a distribution at the sample limit, a learning run's
+//! scoring) nor shares a core with it or with a compile: the kernel preempts the idle class at
+//! once. The long work of two users shares what is left, in the fair order.
 //!
-//! The work runs on the pool's own threads ([`sandbox_threads`]), at a lower priority than the
-//! threads that handle requests ([`priority::SANDBOX`]): with every worker busy, the cores
-//! still read, route and answer other users' requests first. The current work is a
-//! thread-local of the thread that runs it; code outside [`SandboxPool::run`] (the command
-//! line) passes every checkpoint.
+//! Within a level a unit holds its worker only for its turn: at every [`checkpoint`] (the start
+//! of each guest call, each question a planner asks a model, each epoch tick inside a long
+//! call) a holder that has had its slice while someone else waits gives its worker back and
+//! waits in the fair order again, and a holder whose user holds at least two workers more than
+//! a waiting user gives one back at once ([`FairSlots::should_give_way`]). The same checkpoint
+//! ends the work early, with an [`Interrupted`] error, once its wall-clock budget is spent or
+//! once the future that asked for it is dropped (its client went away, its job stopped): the
+//! work stops at its next guest call instead of running on unobserved. Whatever the work
+//! returns after it was interrupted is thrown away, so nothing half done is stored or counted
+//! as a program's outcome.
+//!
+//! The current work is a thread-local of its thread; code outside [`SandboxPool::run`] (the
+//! command line) passes every checkpoint.
 
 use std::cell::RefCell;
 use std::sync::{Arc, OnceLock};
@@ -37,6 +44,10 @@ use crate::guest::priority;
 /// How long a unit of work keeps its worker while others wait, by default.
 pub const DEFAULT_SLICE: Duration = Duration::from_millis(2);
 
+/// How long a unit of work holds a worker, in all, before it counts as long work and gives way
+/// to short requests (its thread is demoted to the idle class).
+pub const LONG_WORK: Duration = Duration::from_millis(20);
+
 /// Why sandbox work stopped before its end.
 #[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
 pub enum Interrupted {
@@ -49,24 +60,6 @@ pub enum Interrupted {
     /// The work panicked (a bug of the host, not of a guest).
     #[error("the work failed: {0}")]
     Failed(String),
-}
-
-/// The threads sandbox work runs on: the blocking threads of a runtime of their own (which runs
-/// no tasks), each lowered to [`priority::SANDBOX`] as it starts. A unit of work keeps its thread
-/// while it waits for a worker again, so there are as many threads as units in flight (bounded
-/// by the callers' own caps); idle ones end after a minute.
-fn sandbox_threads() -> &'static tokio::runtime::Runtime {
-    static THREADS: OnceLock<tokio::runtime::Runtime> = OnceLock::new();
-    THREADS.get_or_init(|| {
-        tokio::runtime::Builder::new_multi_thread()
-            .worker_threads(1)
-            .max_blocking_threads(4096)
-            .thread_keep_alive(Duration::from_secs(60))
-            .thread_name("sandbox")
-            .on_thread_start(|| priority::lower_this_thread(priority::SANDBOX))
-            .build()
-            .expect("the sandbox threads' runtime starts")
-    })
 }
 
 /// What the pool counts for `/metrics` (the telemetry edge registers it).
@@ -108,9 +101,10 @@ impl Drop for Counted {
     }
 }
 
-/// The pool: its workers, the slice a holder keeps its worker while others wait.
+/// The pool: its workers (at each level), the slice a holder keeps its worker while others wait.
 pub struct SandboxPool {
-    slots: Arc<FairSlots>,
+    short: Arc<FairSlots>,
+    long: Arc<FairSlots>,
     workers: usize,
     slice: Duration,
 }
@@ -172,12 +166,18 @@ impl Work {
 /// What the thread running a unit of work holds.
 struct Held {
     work: Arc<Work>,
+    /// The level's workers it holds or waits for: the short level's, then the long level's.
     slots: Arc<FairSlots>,
+    long: Arc<FairSlots>,
     user: String,
     slot: Option<Slot>,
     since: Instant,
     slice: Duration,
     runtime: tokio::runtime::Handle,
+    /// How long the work held a worker in the turns before this one.
+    held_before: Duration,
+    /// Whether its thread is in the idle class yet.
+    demoted: bool,
 }
 
 thread_local! {
@@ -195,11 +195,21 @@ impl Held {
         if self.work.deadline.is_some_and(|at| Instant::now() >= at) {
             return Err(self.work.stop(Interrupted::OverBudget(self.work.budget)));
         }
+        if !self.demoted && self.held_before + self.since.elapsed() >= LONG_WORK {
+            priority::demote_this_thread();
+            self.demoted = true;
+            self.slots = self.long.clone();
+            if self.slot.take().is_some() {
+                self.reacquire()?;
+            }
+            return Ok(());
+        }
         if self.slot.is_some()
             && self
                 .slots
                 .should_give_way(&self.user, self.since.elapsed() >= self.slice)
         {
+            self.held_before += self.since.elapsed();
             self.slot = None;
             self.reacquire()?;
         }
@@ -245,7 +255,10 @@ pub fn without_worker<T>(f: impl FnOnce() -> T) -> T {
         current
             .borrow_mut()
             .as_mut()
-            .map(|held| held.slot.take().is_some())
+            .map(|held| {
+                held.held_before += held.since.elapsed();
+                held.slot.take().is_some()
+            })
             .unwrap_or(false)
     });
     let out = f();
@@ -266,7 +279,8 @@ impl SandboxPool {
     pub fn new(workers: usize, slice: Duration) -> SandboxPool {
         let workers = workers.max(1);
         SandboxPool {
-            slots: Arc::new(FairSlots::new(workers)),
+            short: Arc::new(FairSlots::new(workers)),
+            long: Arc::new(FairSlots::new(workers)),
             workers,
             slice,
         }
@@ -310,26 +324,34 @@ impl SandboxPool {
         // Dropped with this future (its request went away): the work stops at its next
         // checkpoint. Dropped at the end as well, when nothing checks any more.
         let _stop_when_dropped = work.token.clone().drop_guard();
-        let slot = work.wait_for(self.slots.acquire_for(user.clone())).await?;
+        let slot = work.wait_for(self.short.acquire_for(user.clone())).await?;
         let held = Held {
             work: work.clone(),
-            slots: self.slots.clone(),
+            slots: self.short.clone(),
+            long: self.long.clone(),
             user,
             slot: Some(slot),
             since: Instant::now(),
             slice: self.slice,
             runtime: tokio::runtime::Handle::current(),
+            held_before: Duration::ZERO,
+            demoted: false,
         };
         let span = tracing::Span::current();
-        let ran = sandbox_threads().spawn_blocking(move || {
-            CURRENT.with(|current| *current.borrow_mut() = Some(held));
-            let _clear = ClearOnExit;
-            let _running = Counted::new(&pool_metrics().running);
-            span.in_scope(f)
-        })
-        .await;
-        match ran {
-            Err(e) => Err(Interrupted::Failed(e.to_string())),
+        let (done, ran) = tokio::sync::oneshot::channel();
+        // A thread of its own: one demoted with long work is never reused for a short one.
+        std::thread::Builder::new()
+            .name("sandbox".into())
+            .spawn(move || {
+                CURRENT.with(|current| *current.borrow_mut() = Some(held));
+                let _clear = ClearOnExit;
+                let _running = Counted::new(&pool_metrics().running);
+                let _ = done.send(span.in_scope(f));
+            })
+            .map_err(|e| Interrupted::Failed(format!("could not start a sandbox thread: {e}")))?;
+        match ran.await {
+            // The sender went away unanswered: the work panicked.
+            Err(_) => Err(Interrupted::Failed("the work panicked".into())),
             Ok(out) => match work.stopped.get() {
                 Some(why) => Err(why.clone()),
                 None => Ok(out),
@@ -458,22 +480,30 @@ mod tests {
         }
     }
 
-    /// The calling thread's niceness.
-    fn niceness() -> libc::c_int {
-        // SAFETY: getpriority reads the calling thread's priority and has no memory effects.
-        unsafe { libc::getpriority(libc::PRIO_PROCESS, 0) }
+    /// Whether the calling thread is in the idle class.
+    fn idle_class() -> bool {
+        // SAFETY: sched_getscheduler reads the calling thread's policy, no memory effects.
+        unsafe { libc::sched_getscheduler(0) == libc::SCHED_IDLE }
     }
 
     #[tokio::test(flavor = "multi_thread", worker_threads = 2)]
-    async fn sandbox_work_runs_below_the_threads_that_handle_requests() {
+    async fn short_work_keeps_the_request_threads_priority_and_long_work_gives_way() {
         let pool = SandboxPool::new(1, DEFAULT_SLICE);
-        let outside = niceness();
-        let inside = pool.run_for("a", None, niceness).await.unwrap();
-        assert!(
-            inside > outside,
-            "sandbox work at nice {inside}, the caller at nice {outside}"
+        let short = pool.run_for("a", None, || {
+            spin(Duration::from_millis(2)).unwrap();
+            idle_class()
+        });
+        assert_eq!(
+            short.await,
+            Ok(false),
+            "a short request runs at the requests' priority"
         );
-        assert_eq!(niceness(), outside, "the caller's thread keeps its priority");
+        let long = pool.run_for("a", None, || {
+            spin(LONG_WORK * 2).unwrap();
+            idle_class()
+        });
+        assert_eq!(long.await, Ok(true), "long work moves to the idle class");
+        assert!(!idle_class(), "the caller's thread keeps its priority");
     }
 
     #[tokio::test(flavor = "multi_thread", worker_threads = 2)]

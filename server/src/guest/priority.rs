@@ -1,25 +1,25 @@
-//! The scheduling priorities of the server's own threads, lowest work last: handling requests
-//! (the async runtime, the store) at the default nice 0, the sandbox pool's guest calls at nice
-//! 5, compiles (rustc and Cranelift) at nice 10. A user's sandbox work that keeps both cores
-//! busy therefore never takes the CPU from another user's request being read, routed or
-//! answered, and a compile gives way to both.
+//! The scheduling classes of the server's own threads: handling requests (the async runtime,
+//! the store) and short sandbox work in the normal class, long sandbox work and compiles (rustc
+//! and Cranelift) in the idle class (`SCHED_IDLE`), which runs only on a core that nothing else
+//! wants and is preempted at once when a normal thread wakes. A user's long work that keeps
+//! both cores busy therefore never delays another user's request being read, routed, stepped
+//! or answered, and compiles give way the same.
 //!
-//! On Linux `setpriority(PRIO_PROCESS, 0, …)` names the calling thread only. A thread is only
-//! ever lowered, never raised again (that needs a privilege the server does not have), so only
-//! threads that are the work's own are lowered: the sandbox pool's and each compile's.
+//! On Linux both calls name the calling thread only (and what it starts, which inherits them).
+//! A thread is only ever demoted, never raised again (that needs a privilege the server does
+//! not have), so only threads that are the work's own are demoted: a sandbox unit's and each
+//! compile's.
 
-/// A thread's niceness (higher runs later).
-pub type Niceness = libc::c_int;
+/// rustc's processes' niceness as well as their class (for a kernel without `SCHED_IDLE`).
+pub const COMPILE_NICENESS: libc::c_int = 19;
 
-/// Guest calls on the sandbox pool's threads.
-pub const SANDBOX: Niceness = 10;
-/// Compiles: rustc's processes and the host thread that loads a module into wasmtime.
-pub const COMPILE: Niceness = 19;
-
-/// Moves the calling thread to `niceness`.
-pub fn lower_this_thread(niceness: Niceness) {
-    // SAFETY: setpriority has no memory effects; a failure leaves the priority as it was.
+/// Moves the calling thread to the idle class, at niceness 19.
+pub fn demote_this_thread() {
+    let param = libc::sched_param { sched_priority: 0 };
+    // SAFETY: setpriority and sched_setscheduler read their arguments and have no other
+    // memory effects; a failure leaves the thread as it was.
     unsafe {
-        libc::setpriority(libc::PRIO_PROCESS, 0, niceness);
+        libc::setpriority(libc::PRIO_PROCESS, 0, COMPILE_NICENESS);
+        libc::sched_setscheduler(0, libc::SCHED_IDLE, &param);
     }
 }

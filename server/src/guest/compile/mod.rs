@@ -24,8 +24,8 @@ use guest_sdk::Export;
 use serde::Serialize;
 use tokio::sync::OnceCell;
 
-use crate::guest::priority;
 use crate::guest::outcome::Outcome;
+use crate::guest::priority;
 use crate::guest::setup::{DomainApi, GuestSetup, SandboxLimits};
 use libs::{DomainLib, SdkLibs, Toolchain, TARGET};
 
@@ -233,7 +233,7 @@ impl Compiler {
         std::thread::Builder::new()
             .name("compile".into())
             .spawn(move || {
-                priority::lower_this_thread(priority::COMPILE);
+                priority::demote_this_thread();
                 let _ = done.send(span.in_scope(f));
                 drop(slot);
             })

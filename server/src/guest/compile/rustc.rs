@@ -58,7 +58,7 @@ pub fn run_bounded(
     let cpu_seconds = limits.timeout.as_secs() + 2;
     let (memory, file) = (limits.memory_bytes, limits.file_bytes);
     // SAFETY: the closure runs in the forked child before exec and only makes async-signal-safe
-    // system calls (setsid, setpriority, setrlimit) on values computed before the fork.
+    // system calls (setsid, setpriority, sched_setscheduler, setrlimit) on values computed before the fork.
     unsafe {
         use std::os::unix::process::CommandExt;
         command.pre_exec(move || {
@@ -66,7 +66,7 @@ pub fn run_bounded(
                 return Err(std::io::Error::last_os_error());
             }
             // Below the server's own threads, so a compile never slows a session's step.
-            libc::setpriority(libc::PRIO_PROCESS, 0, crate::guest::priority::COMPILE);
+            crate::guest::priority::demote_this_thread();
             set_limit(libc::RLIMIT_CPU, cpu_seconds)?;
             set_limit(libc::RLIMIT_AS, memory)?;
             set_limit(libc::RLIMIT_FSIZE, file)?;
