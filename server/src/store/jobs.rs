@@ -101,10 +101,19 @@ pub enum Jobs {
 }
 
 impl Jobs {
-    fn table(self) -> &'static str {
+    /// The table the jobs are rows of.
+    pub fn table(self) -> &'static str {
         match self {
             Jobs::LearningRuns => "learning_runs",
             Jobs::Experiments => "experiments",
+        }
+    }
+
+    /// What one job of the table is called in messages.
+    pub fn noun(self) -> &'static str {
+        match self {
+            Jobs::LearningRuns => "run",
+            Jobs::Experiments => "experiment",
         }
     }
 

@@ -37,6 +37,7 @@ use super::{
     parse_spec, CellState, ExperimentError, ExperimentEvent, ExperimentStatus, Experiments,
 };
 use crate::app::episode::{self, EpisodeResult};
+use crate::app::jobs;
 use crate::app::learn::continuation::{KeepLearning, NewEpisodes};
 use crate::app::learn::{LearnError, ProposerSpec, RunRequest, RunState, RunSummary};
 use crate::domain::dataset::Episode;
@@ -58,28 +59,8 @@ pub(super) use policies::spent;
 use super::turns;
 use crate::app::learn::budget::{self, TokenBudget};
 
-/// Why a drive or a cell stopped early.
-enum Stop {
-    Cancelled,
-    /// A failure worth reporting (the LLM, a learning run, a domain that does not build); the
-    /// experiment is `failed` and a resume tries again.
-    Failed(String),
-    /// The experiment's token budget cannot hold the next request (nothing was sent).
-    Budget(String),
-    /// The service itself failed (the store).
-    Service(ExperimentError),
-    /// A later attempt holds this drive's work item: its writes are refused (`work`).
-    Superseded(String),
-}
-
-impl From<StoreError> for Stop {
-    fn from(e: StoreError) -> Stop {
-        match e {
-            StoreError::Superseded(message) => Stop::Superseded(message),
-            e => Stop::Service(e.into()),
-        }
-    }
-}
+/// Why a drive, a cell or a work item's attempt stopped early (the one job lifecycle's).
+type Stop = jobs::Stop<ExperimentError>;
 
 /// The learning runs an experiment makes, by the role they play for a (domain, seed).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -256,33 +237,16 @@ pub(super) async fn drive(
     store
         .add_experiment_wall(id, start.elapsed().as_millis() as i64)
         .await?;
-    let (state, error) = match outcome {
-        Ok(()) if token.is_cancelled() => (None, None),
-        Ok(()) => (Some(RunState::Succeeded), None),
-        Err(Stop::Cancelled) => (None, None),
-        Err(Stop::Failed(message)) => (Some(RunState::Failed), Some(message)),
-        Err(Stop::Budget(message)) => (Some(RunState::BudgetExhausted), Some(message)),
-        Err(Stop::Superseded(message)) => (Some(RunState::Failed), Some(message)),
-        Err(Stop::Service(e)) => {
-            let _ = store
-                .set_job_state(
-                    Jobs::Experiments,
-                    id,
-                    RunState::Failed,
-                    Some(&format!("service error: {e}")),
-                )
-                .await;
-            return Err(e);
-        }
-    };
-    if let Some(state) = state {
-        store
-            .set_job_state(Jobs::Experiments, id, state, error.as_deref())
-            .await?;
+    // Cells stopped by the token end quietly: the drive stopped, whatever they say.
+    let stopped = outcome.and_then(|()| match token.is_cancelled() {
+        true => Err(Stop::Cancelled),
+        false => Ok(()),
+    });
+    if let Some(end) = jobs::settle(store, Jobs::Experiments, id, stopped).await? {
         x.emit(ExperimentEvent::State {
             experiment_id: id.to_string(),
-            state,
-            error,
+            state: end.state,
+            error: end.error,
         });
     }
     x.status_of(&x.row(id).await?, true).await
@@ -303,14 +267,8 @@ pub(super) async fn drive_item(
         Ok(d) => crate::guest::fair::as_user(owner, d.run_cells(Some(1))).await,
         Err(stop) => Err(stop),
     };
-    match outcome {
-        Ok(()) => (RunState::Succeeded, None),
-        Err(Stop::Cancelled) => (RunState::Queued, None),
-        Err(Stop::Failed(message)) => (RunState::Failed, Some(message)),
-        Err(Stop::Budget(message)) => (RunState::BudgetExhausted, Some(message)),
-        Err(Stop::Superseded(message)) => (RunState::Queued, Some(message)),
-        Err(Stop::Service(e)) => (RunState::Failed, Some(format!("service error: {e}"))),
-    }
+    let end = Stop::item_end(outcome);
+    (end.state, end.error)
 }
 
 impl<'a> Drive<'a> {

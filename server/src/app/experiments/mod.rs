@@ -40,7 +40,7 @@ use serde::{Deserialize, Serialize};
 use tokio::sync::broadcast;
 use utoipa::ToSchema;
 
-use crate::app::jobs::Running;
+use crate::app::jobs::{self, Running};
 use crate::app::learn::{LearnError, Learner, RunState};
 use crate::app::relay::Relay;
 use crate::domain::registry::Registry;
@@ -85,6 +85,24 @@ impl ExperimentError {
             field,
             message: message.into(),
         }
+    }
+}
+
+impl From<jobs::Refused> for ExperimentError {
+    fn from(e: jobs::Refused) -> ExperimentError {
+        match e {
+            jobs::Refused::Store(s) => ExperimentError::Store(s),
+            jobs::Refused::Invalid(field, message) => ExperimentError::bad(field, message),
+            e @ jobs::Refused::Spent { .. } => ExperimentError::bad("max_tokens", e.to_string()),
+            e => ExperimentError::Conflict(e.to_string()),
+        }
+    }
+}
+
+impl jobs::Budgeted for ExperimentSpec {
+    fn set_max_tokens(&mut self, max: i64) -> Result<(), (&'static str, String)> {
+        self.max_tokens = Some(max);
+        Ok(())
     }
 }
 
@@ -535,32 +553,14 @@ impl Experiments {
         let Some(row) = store.experiment(user_id, id).await? else {
             return Ok(None);
         };
-        if !matches!(row.state, RunState::BudgetExhausted | RunState::Failed) {
-            return Err(ExperimentError::Conflict(format!(
-                "experiment {id} is {}; only one stopped at its budget or by a failure resumes",
-                row.state
-            )));
-        }
-        let mut spec = parse_spec(&row)?;
-        if let Some(max) = max_tokens {
-            let spent = driver::spent(store, id).await?;
-            if max <= spent {
-                return Err(ExperimentError::bad(
-                    "max_tokens",
-                    format!("the experiment has spent {spent} tokens; a budget to go on must exceed it, not {max}"),
-                ));
-            }
-            spec.max_tokens = Some(max);
-        }
-        let json = serde_json::to_string(&spec).expect("a spec serializes");
-        if !store
-            .requeue_job(Jobs::Experiments, user_id, id, &json, cap)
-            .await?
-        {
-            return Err(ExperimentError::Conflict(format!(
-                "experiment {id} changed state meanwhile"
-            )));
-        }
+        let stopped = jobs::Stopped {
+            jobs: Jobs::Experiments,
+            user_id,
+            id,
+            state: row.state,
+            settings: parse_spec(&row)?,
+        };
+        jobs::resume_with(store, stopped, max_tokens, driver::spent(store, id), cap).await?;
         Ok(store.experiment(user_id, id).await?)
     }
 

@@ -9,6 +9,7 @@ use super::{
     parse_kinds, parse_settings, LearnError, Learner, ProposerSpec, RunRequest, RunSettings,
     RunState,
 };
+use crate::app::jobs;
 use crate::domain::Domain;
 use crate::guest::modelset::Models;
 use crate::llm::Script;
@@ -350,37 +351,29 @@ impl Learner {
         let Some(run) = store.run(user_id, run_id).await? else {
             return Ok(None);
         };
-        if !matches!(run.state, RunState::BudgetExhausted | RunState::Failed) {
-            return Err(LearnError::Busy(format!(
-                "run {run_id} is {}; only a run stopped at its budget or by a failure resumes",
-                run.state
-            )));
-        }
-        let mut settings = parse_settings(&run)?;
-        if let Some(max) = max_tokens {
-            check_speed(settings.parallel, Some(max))?;
+        let stopped = jobs::Stopped {
+            jobs: Jobs::LearningRuns,
+            user_id,
+            id: run_id,
+            state: run.state,
+            settings: parse_settings(&run)?,
+        };
+        let spent = async {
             let exchanges = store.exchanges(&run.id, None).await?;
-            let spent: i64 = super::budget::answered(&exchanges)
+            Ok(super::budget::answered(&exchanges)
                 .map(|((p, c), _)| p + c)
-                .sum();
-            if max <= spent {
-                return Err(LearnError::Invalid(
-                    "max_tokens",
-                    format!("the run has spent {spent} tokens; a budget to go on must exceed it, not {max}"),
-                ));
-            }
-            settings.max_tokens = Some(max);
-        }
-        let json = serde_json::to_string(&settings).expect("settings serialize");
-        if !store
-            .requeue_job(Jobs::LearningRuns, user_id, run_id, &json, max_active)
-            .await?
-        {
-            return Err(LearnError::Busy(format!(
-                "run {run_id} changed state meanwhile"
-            )));
-        }
+                .sum())
+        };
+        jobs::resume_with(store, stopped, max_tokens, spent, max_active).await?;
         Ok(store.run(user_id, run_id).await?)
+    }
+}
+
+impl jobs::Budgeted for RunSettings {
+    fn set_max_tokens(&mut self, max: i64) -> Result<(), (&'static str, String)> {
+        super::budget::check_bounds(Some(self.parallel), Some(max))?;
+        self.max_tokens = Some(max);
+        Ok(())
     }
 }
 

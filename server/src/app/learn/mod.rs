@@ -337,6 +337,18 @@ pub enum LearnError {
     Service(String),
 }
 
+impl From<crate::app::jobs::Refused> for LearnError {
+    fn from(e: crate::app::jobs::Refused) -> LearnError {
+        use crate::app::jobs::Refused;
+        match e {
+            Refused::Store(s) => LearnError::Store(s),
+            Refused::Invalid(field, message) => LearnError::Invalid(field, message),
+            e @ Refused::Spent { .. } => LearnError::Invalid("max_tokens", e.to_string()),
+            e => LearnError::Busy(e.to_string()),
+        }
+    }
+}
+
 /// The learning use case: create, drive, inspect and cancel runs.
 #[derive(Clone)]
 pub struct Learner {
@@ -477,15 +489,17 @@ impl Learner {
             .unwrap_or_else(|| "a panic without a message".into());
         let error = format!("the learning task panicked: {message}");
         tracing::error!(run_id, %error, "learning run failed");
-        self.inner
-            .store
-            .set_job_state(Jobs::LearningRuns, run_id, RunState::Failed, Some(&error))
-            .await?;
-        self.emit(LearnEvent::Run {
-            run_id: run_id.to_string(),
-            state: RunState::Failed,
-            error: Some(error.clone()),
-        });
+        let failed = Err(crate::app::jobs::Stop::<LearnError>::Failed(error.clone()));
+        let store = &self.inner.store;
+        if let Some(end) =
+            crate::app::jobs::settle(store, Jobs::LearningRuns, run_id, failed).await?
+        {
+            self.emit(LearnEvent::Run {
+                run_id: run_id.to_string(),
+                state: end.state,
+                error: end.error,
+            });
+        }
         Err(LearnError::Service(error))
     }
 
@@ -567,6 +581,14 @@ impl Learner {
             .cancel_job(Jobs::LearningRuns, user_id, run_id)
             .await?;
         self.inner.running.cancel(run_id);
+        if cancelled {
+            // The store holds the run's end; a driver stopped by the token stores nothing.
+            self.emit(LearnEvent::Run {
+                run_id: run_id.to_string(),
+                state: RunState::Cancelled,
+                error: Some("cancelled by its owner".into()),
+            });
+        }
         Ok(Some(cancelled))
     }
 

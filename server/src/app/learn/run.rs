@@ -24,6 +24,7 @@ use super::ProposerSpec;
 use super::{
     parse_kinds, parse_settings, LearnError, LearnEvent, Learner, RunSettings, RunSummary,
 };
+use crate::app::jobs;
 use crate::domain::dataset;
 use crate::domain::observed;
 use crate::domain::Domain;
@@ -52,29 +53,12 @@ pub const MAX_FIXES: usize = 5;
 /// Training samples shown by the initial prompt (the paper's ND).
 pub const SHOWN_INITIAL: usize = 5;
 
-/// How a kind's loop ended.
-enum End {
-    Succeeded(usize),
-    Failed(String),
-    Cancelled,
-    /// The token budget could not hold the next request.
-    BudgetExhausted,
-}
+/// Why building a node, a kind's loop or the run stopped early (the one job lifecycle's).
+type Stop = jobs::Stop<LearnError>;
 
-/// Why building a node stopped early.
-enum Stop {
-    Failed(String),
-    Cancelled,
-    /// The token budget could not hold the next request (nothing was sent).
-    Budget,
-    Service(LearnError),
-}
-
-impl From<crate::store::StoreError> for Stop {
-    fn from(e: crate::store::StoreError) -> Stop {
-        Stop::Service(e.into())
-    }
-}
+/// Why a run or a kind stopped at its token budget.
+const BUDGET: &str = "the token budget cannot hold the next request; resume with a larger \
+                      `max_tokens` to go on";
 
 /// What a tree learns from: a kind's samples, or episodes seen without states.
 enum Data {
@@ -145,56 +129,18 @@ pub(super) async fn drive(
         .claim(run_id)
         .ok_or_else(|| LearnError::Busy(run_id.to_string()))?;
     let span = tracing::info_span!("learning_run", run_id = %run_id);
-    match drive_registered(learner, &run, claim.token.clone(), shared)
+    let stopped = drive_registered(learner, &run, claim.token.clone(), shared)
         .instrument(span)
-        .await
-    {
-        Ok(()) => {}
-        Err(Stop::Failed(message)) => {
-            store
-                .set_job_state(Jobs::LearningRuns, run_id, RunState::Failed, Some(&message))
-                .await?;
-            emit(
-                learner,
-                LearnEvent::Run {
-                    run_id: run_id.to_string(),
-                    state: RunState::Failed,
-                    error: Some(message),
-                },
-            );
-        }
-        Err(Stop::Cancelled) => {}
-        Err(Stop::Budget) => {
-            let message = "the token budget cannot hold the next request; resume with a larger \
-                           `max_tokens` to go on";
-            store
-                .set_job_state(
-                    Jobs::LearningRuns,
-                    run_id,
-                    RunState::BudgetExhausted,
-                    Some(message),
-                )
-                .await?;
-            emit(
-                learner,
-                LearnEvent::Run {
-                    run_id: run_id.to_string(),
-                    state: RunState::BudgetExhausted,
-                    error: Some(message.into()),
-                },
-            );
-        }
-        Err(Stop::Service(e)) => {
-            let _ = store
-                .set_job_state(
-                    Jobs::LearningRuns,
-                    run_id,
-                    RunState::Failed,
-                    Some(&format!("service error: {e}")),
-                )
-                .await;
-            return Err(e);
-        }
+        .await;
+    if let Some(end) = jobs::settle(store, Jobs::LearningRuns, run_id, stopped).await? {
+        emit(
+            learner,
+            LearnEvent::Run {
+                run_id: run_id.to_string(),
+                state: end.state,
+                error: end.error,
+            },
+        );
     }
     let run = store
         .run_any(run_id)
@@ -232,7 +178,7 @@ async fn drive_registered(
         .await
         .map_err(|e| Stop::Service(LearnError::Service(e.to_string())))?;
     let loaded = load_data(learner, run, &settings, &codec).await?;
-    let proposer = proposer(learner, run, &settings).await?;
+    let proposer = proposer(learner, &settings).await?;
     let api = {
         let source = domain.api.source.clone();
         tokio::task::spawn_blocking(move || reply::Api::of(&source))
@@ -261,30 +207,8 @@ async fn drive_registered(
         budgets,
     };
     let tasks = spawn_kinds(&base, &loaded).await?;
-    match join_kinds(learner, run, tasks).await? {
-        KindsEnded::Failed(failures) => Err(Stop::Failed(failures.join("; "))),
-        KindsEnded::Cancelled => {
-            store
-                .set_job_state(
-                    Jobs::LearningRuns,
-                    &run.id,
-                    RunState::Cancelled,
-                    Some("cancelled by its owner"),
-                )
-                .await?;
-            emit(
-                learner,
-                LearnEvent::Run {
-                    run_id: run.id.clone(),
-                    state: RunState::Cancelled,
-                    error: None,
-                },
-            );
-            Err(Stop::Cancelled)
-        }
-        KindsEnded::BudgetExhausted => Err(Stop::Budget),
-        KindsEnded::Succeeded => finish(learner, run, &settings).await,
-    }
+    join_kinds(learner, run, tasks).await?;
+    finish(learner, run, &settings).await
 }
 
 /// The run's data: the dataset's first `episodes` episodes, as they were at creation, encoded
@@ -314,7 +238,7 @@ async fn load_data(
 }
 
 /// What a kind's task ended as.
-type KindTasks = tokio::task::JoinSet<(Target, Result<End, LearnError>)>;
+type KindTasks = tokio::task::JoinSet<(Target, Result<usize, Stop>)>;
 
 /// What every tree's task of a run shares (a [`KindCtx`] without its target and data).
 struct RunCtx {
@@ -386,64 +310,50 @@ async fn spawn_kinds(base: &RunCtx, loaded: &Loaded) -> Result<KindTasks, Stop> 
     Ok(tasks)
 }
 
-/// How the run's trees ended, together.
-enum KindsEnded {
-    Succeeded,
-    /// Each failed kind's `kind: message`.
-    Failed(Vec<String>),
-    Cancelled,
-    BudgetExhausted,
-}
-
-/// Waits for every kind's task, storing and announcing each kind's end as it comes.
-async fn join_kinds(
-    learner: &Learner,
-    run: &RunRow,
-    mut tasks: KindTasks,
-) -> Result<KindsEnded, Stop> {
+/// Waits for every kind's task, storing and announcing each kind's end as it comes; the run
+/// stops as its kinds did together (a failure first, then a cancel, then the budget).
+async fn join_kinds(learner: &Learner, run: &RunRow, mut tasks: KindTasks) -> Result<(), Stop> {
     let mut failures = Vec::new();
     let (mut cancelled, mut exhausted) = (false, false);
     while let Some(joined) = tasks.join_next().await {
-        let (kind, end) =
+        let (kind, ended) =
             joined.map_err(|e| Stop::Service(LearnError::Service(format!("kind task: {e}"))))?;
-        let (state, best, error) = match end {
-            Ok(End::Succeeded(best)) => (RunState::Succeeded, Some(best as i64), None),
-            Ok(End::Failed(message)) => {
-                failures.push(format!("{kind}: {message}"));
-                (RunState::Failed, None, Some(message))
-            }
-            Ok(End::Cancelled) => {
-                cancelled = true;
-                (RunState::Cancelled, None, None)
-            }
-            Ok(End::BudgetExhausted) => {
-                exhausted = true;
-                (RunState::BudgetExhausted, None, None)
-            }
-            Err(e) => return Err(Stop::Service(e)),
+        let (best, end) = match ended {
+            Ok(best) => (Some(best as i64), jobs::End::SUCCEEDED),
+            Err(stop @ (Stop::Service(_) | Stop::Superseded(_))) => return Err(stop),
+            Err(stop) => (None, stop.end()),
         };
+        match end.state {
+            RunState::Failed => failures.push(format!(
+                "{kind}: {}",
+                end.error.as_deref().unwrap_or_default()
+            )),
+            RunState::Cancelled => cancelled = true,
+            RunState::BudgetExhausted => exhausted = true,
+            _ => {}
+        }
         learner
             .inner
             .store
-            .set_kind_state(&run.id, kind.name(), state, best, error.as_deref())
+            .set_kind_state(&run.id, kind.name(), end.state, best, end.error.as_deref())
             .await?;
         emit(
             learner,
             LearnEvent::Kind {
                 run_id: run.id.clone(),
                 kind,
-                state,
+                state: end.state,
                 best_node: best.map(|b| b as usize),
-                error,
+                error: end.error,
             },
         );
     }
-    Ok(match (failures.is_empty(), cancelled, exhausted) {
-        (false, _, _) => KindsEnded::Failed(failures),
-        (true, true, _) => KindsEnded::Cancelled,
-        (true, false, true) => KindsEnded::BudgetExhausted,
-        (true, false, false) => KindsEnded::Succeeded,
-    })
+    match (failures.is_empty(), cancelled, exhausted) {
+        (false, _, _) => Err(Stop::Failed(failures.join("; "))),
+        (true, true, _) => Err(Stop::Cancelled),
+        (true, false, true) => Err(Stop::Budget(BUDGET.into())),
+        (true, false, false) => Ok(()),
+    }
 }
 
 /// Ends a run whose every kind succeeded: its model set is each kind's best node (the joint
@@ -484,14 +394,6 @@ async fn finish(learner: &Learner, run: &RunRow, settings: &RunSettings) -> Resu
         }
     }
     store.finish_run(run, &programs).await?;
-    emit(
-        learner,
-        LearnEvent::Run {
-            run_id: run.id.clone(),
-            state: RunState::Succeeded,
-            error: None,
-        },
-    );
     Ok(())
 }
 
@@ -566,11 +468,7 @@ async fn given_sources(
         .collect()
 }
 
-async fn proposer(
-    learner: &Learner,
-    run: &RunRow,
-    settings: &RunSettings,
-) -> Result<Arc<dyn Proposer>, Stop> {
+async fn proposer(learner: &Learner, settings: &RunSettings) -> Result<Arc<dyn Proposer>, Stop> {
     Ok(match &settings.proposer {
         ProposerSpec::Openai => {
             let client = learner.inner.llm.clone().ok_or_else(|| {
@@ -605,7 +503,6 @@ async fn proposer(
                     },
                 );
             }
-            let _ = run;
             Arc::new(llm::Replay {
                 run_id: source.clone(),
                 recorded,

@@ -11,9 +11,9 @@ use rand::SeedableRng;
 
 use super::{
     budget, emit, fitting, json_column, node_of_row, node_seed, reply, score, Arc, Ask, ChaCha8Rng,
-    Counterexample, Data, Draw, Effort, End, ExchangeRow, HashMap, KindCtx, LearnError, LearnEvent,
+    Counterexample, Data, Draw, Effort, ExchangeRow, HashMap, KindCtx, LearnError, LearnEvent,
     Message, ModelKind, Next, NodeRow, Prompts, Purpose, ReadingChanges, RunState, Score, Stop,
-    StoreError, Target, Tree, MAX_FIXES, MAX_REASKS, SHOWN_INITIAL,
+    StoreError, Target, Tree, BUDGET, MAX_FIXES, MAX_REASKS, SHOWN_INITIAL,
 };
 use crate::app::fit::FitReport;
 use crate::guest::builder::Outcome;
@@ -41,17 +41,9 @@ struct Built {
     fit: Option<FitReport>,
 }
 
-pub(super) async fn learn_kind(ctx: &Arc<KindCtx>) -> Result<End, LearnError> {
-    match learn_kind_inner(ctx).await {
-        Ok(end) => Ok(end),
-        Err(Stop::Failed(m)) => Ok(End::Failed(m)),
-        Err(Stop::Cancelled) => Ok(End::Cancelled),
-        Err(Stop::Budget) => Ok(End::BudgetExhausted),
-        Err(Stop::Service(e)) => Err(e),
-    }
-}
-
-async fn learn_kind_inner(ctx: &Arc<KindCtx>) -> Result<End, Stop> {
+/// Grows kind `ctx.target`'s tree until the stop rule says it is done: its best node's
+/// sequence, or why it stopped early.
+pub(super) async fn learn_kind(ctx: &Arc<KindCtx>) -> Result<usize, Stop> {
     let store = &ctx.learner.inner.store;
     let kind = ctx.target;
     let run_id = &ctx.run.id;
@@ -70,13 +62,13 @@ async fn learn_kind_inner(ctx: &Arc<KindCtx>) -> Result<End, Stop> {
     let exchanges = store.exchanges(run_id, Some(kind.name())).await?;
     let (counters, answered) = answered_so_far(exchanges, k.tree.next_sequence() as i64);
     match grow(ctx, &mut k, counters, answered).await? {
-        Grown::Cancelled => return Ok(End::Cancelled),
-        Grown::BudgetExhausted => return Ok(End::BudgetExhausted),
+        Grown::Cancelled => return Err(Stop::Cancelled),
+        Grown::BudgetExhausted => return Err(Stop::Budget(BUDGET.into())),
         Grown::Stopped => {}
     }
     match k.tree.best() {
-        Some(best) => Ok(End::Succeeded(best.sequence)),
-        None => Ok(End::Failed("no node was built".into())),
+        Some(best) => Ok(best.sequence),
+        None => Err(Stop::Failed("no node was built".into())),
     }
 }
 
@@ -252,7 +244,7 @@ async fn grow(
                 finished.insert(n, built);
             }
             // The budget stops new requests; those already out are answered and kept.
-            Err(Stop::Budget) => exhausted = true,
+            Err(Stop::Budget(_)) => exhausted = true,
             Err(stop) => return Err(stop),
         }
     }
@@ -635,7 +627,7 @@ async fn exchange(
     }
     let prompt = serde_json::to_string(messages).expect("messages serialize");
     let reservations = tokio::select! {
-        r = budget::reserve_all(&ctx.budgets, prompt.len()) => r.ok_or(Stop::Budget)?,
+        r = budget::reserve_all(&ctx.budgets, prompt.len()) => r.ok_or_else(|| Stop::Budget(BUDGET.into()))?,
         _ = ctx.token.cancelled() => return Err(Stop::Cancelled),
     };
     let ordinal = counters.ordinal.fetch_add(1, Ordering::Relaxed);
