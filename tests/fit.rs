@@ -343,7 +343,7 @@ async fn a_learning_run_with_fit_fits_each_candidate_and_shows_the_fitted_values
         )
         .await
         .unwrap();
-    assert!(run.settings.contains("\"fit\":true"), "{}", run.settings);
+    assert!(run.settings.fit, "{:?}", run.settings);
     let summary = learner.drive(&run.id).await.unwrap();
     assert_eq!(summary.state, RunState::Succeeded, "{summary:?}");
     let nodes = learner.nodes(&user, &run.id).await.unwrap().unwrap();

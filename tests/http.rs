@@ -1376,9 +1376,11 @@ async fn the_store_counts_active_runs_and_inserts_in_one_transaction() {
         .create_dataset(&user.id, "tiger", "empty", &[], "test")
         .await
         .unwrap();
-    let kinds = ["observation".to_string()];
+    let kinds = [pomdp_coder::logic::tree::Target::Kind(
+        guest_sdk::ModelKind::Observation,
+    )];
     let create = |store: Store| {
-        let (user_id, dataset_id, kinds) = (user.id.clone(), dataset.id.clone(), kinds.clone());
+        let (user_id, dataset_id, kinds) = (user.id.clone(), dataset.id.clone(), kinds);
         async move {
             store
                 .create_run(NewRun {
@@ -1389,7 +1391,7 @@ async fn the_store_counts_active_runs_and_inserts_in_one_transaction() {
                     kinds: &kinds,
                     proposer: "tabular",
                     proposer_label: "tabular",
-                    settings: "{}",
+                    settings: &support::run_settings(),
                     max_active: Some(3),
                 })
                 .await

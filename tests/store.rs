@@ -4,7 +4,9 @@
 //! processes) create at once, the clock's spelling, and clear errors for a database it cannot
 //! use.
 
+use guest_sdk::ModelKind;
 use pomdp_coder::domain::observed::ObservedStep;
+use pomdp_coder::logic::tree::Target;
 use pomdp_coder::store::experiments::{EpisodeRow, NewExperiment};
 use pomdp_coder::store::jobs::{Jobs, RunState};
 use pomdp_coder::store::learning::{ExchangeRow, NewRun, NodeRow, ReadingChanges};
@@ -68,7 +70,12 @@ fn session(id: &str, user_id: &str) -> SessionRow {
         user_id: user_id.to_string(),
         domain: "tiger".into(),
         models: pomdp_coder::guest::modelset::Models::Oracle,
-        settings: json!({"max_steps": 10}).to_string(),
+        settings: support::tiger()
+            .episode_settings(&pomdp_coder::logic::settings::Overrides {
+                max_steps: Some(10),
+                ..Default::default()
+            })
+            .unwrap(),
         seed: -7,
         world_seed: Some(i64::MAX),
         world_state: Some(vec![0, 1, 255]),
@@ -235,10 +242,10 @@ async fn writes_are_keyed_so_a_retry_never_duplicates() {
             dataset_id: &dataset.id,
             episodes: 0,
             domain: "tiger",
-            kinds: &["observation".to_string()],
+            kinds: &[Target::Kind(ModelKind::Observation)],
             proposer: "scripted",
             proposer_label: "hand-written (scripted)",
-            settings: "{}",
+            settings: &support::run_settings(),
             max_active: None,
         })
         .await

@@ -284,3 +284,11 @@ pub fn reading_has(reading: &serde_json::Value, action: &str, item: &str) -> boo
         .as_array()
         .is_some_and(|r| r.iter().any(|c| c["action"] == action && c["item"] == item))
 }
+
+/// A learning run's settings for a row stored directly (the smallest that read back).
+pub fn run_settings() -> pomdp_coder::store::run_settings::RunSettings {
+    serde_json::from_value(serde_json::json!({
+        "budget": 1, "smoothing": 1.0, "seed": 0, "proposer": "tabular"
+    }))
+    .unwrap()
+}

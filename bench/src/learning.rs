@@ -105,14 +105,16 @@ impl<'a> Refinement<'a> {
         let ds = store
             .create_dataset(&user.id, domain.name(), "bench", episodes, "demos")
             .await?;
-        let settings = serde_json::json!({"budget": steps, "smoothing": 25.0, "seed": 0, "proposer": "tabular", "refines": true}).to_string();
+        let settings = serde_json::from_value(
+            serde_json::json!({"budget": steps, "smoothing": 25.0, "seed": 0, "proposer": "tabular", "refines": true}),
+        )?;
         let run = store
             .create_run(NewRun {
                 user_id: &user.id,
                 dataset_id: &ds.id,
                 episodes: episodes.len() as i64,
                 domain: domain.name(),
-                kinds: &[kind.name().to_string()],
+                kinds: &[pomdp_coder::logic::tree::Target::Kind(kind)],
                 proposer: "bench",
                 proposer_label: "bench",
                 settings: &settings,

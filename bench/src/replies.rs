@@ -280,10 +280,10 @@ async fn trips(
             dataset_id: &ds.id,
             episodes: episodes.len() as i64,
             domain: domain.name(),
-            kinds: &[kind.to_string()],
+            kinds: &[pomdp_coder::logic::tree::Target::Kind(reply.kind)],
             proposer: "scripted",
             proposer_label: pomdp_coder::llm::SCRIPTED_LABEL,
-            settings: &serde_json::to_string(&settings)?,
+            settings: &settings,
             max_active: None,
         })
         .await?;

@@ -22,7 +22,10 @@ use std::collections::BTreeSet;
 use serde::Serialize;
 use utoipa::ToSchema;
 
-use super::{on_db, Store, StoreError, WritePool};
+use super::learning::ModelSetPrograms;
+use super::run_settings::{ProposerSpec, RunSettings};
+use super::{json_column, on_db, Store, StoreError, WritePool};
+use crate::guest::modelset::Models;
 
 /// A kind of resource a user can delete.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
@@ -239,37 +242,34 @@ fn json_referrers(
     model_sets: &[(String, String)],
 ) -> Result<Vec<(ResourceKind, String)>, StoreError> {
     let mut found = Vec::new();
-    let parse = |table: &str, row: &str, text: &str| {
-        serde_json::from_str::<serde_json::Value>(text).map_err(|e| {
-            StoreError::Corrupt(format!(
-                "{table} row {row}: its JSON does not read back: {e}"
-            ))
-        })
-    };
+    let settings =
+        |run: &str, text: &str| json_column::<RunSettings>("learning_runs", run, "settings", text);
     match kind {
         ResourceKind::LearningRun => {
-            for (run, settings) in runs {
-                let settings = parse("learning_runs", run, settings)?;
-                let continues = settings["continue_from"].as_str() == Some(id);
-                let replays = settings["proposer"]["replay"].as_str() == Some(id);
+            for (run, text) in runs {
+                let settings = settings(run, text)?;
+                let continues = settings.continue_from.as_deref() == Some(id);
+                let replays = matches!(&settings.proposer, ProposerSpec::Replay(r) if r == id);
                 if continues || replays {
                     found.push((ResourceKind::LearningRun, run.clone()));
                 }
             }
         }
         ResourceKind::ModelSet => {
-            for (run, settings) in runs {
-                if parse("learning_runs", run, settings)?["given"].as_str() == Some(id) {
+            for (run, text) in runs {
+                let given = settings(run, text)?.given;
+                if given.as_ref().and_then(Models::set_id) == Some(id) {
                     found.push((ResourceKind::LearningRun, run.clone()));
                 }
             }
         }
         ResourceKind::Program => {
-            for (set, programs) in model_sets {
-                let programs = parse("model_sets", set, programs)?;
-                let uses = programs.as_object().is_some_and(|kinds| {
-                    kinds.values().any(|p| p["program_id"].as_str() == Some(id))
-                });
+            for (set, text) in model_sets {
+                let programs: ModelSetPrograms = json_column("model_sets", set, "programs", text)?;
+                let uses = programs
+                    .0
+                    .values()
+                    .any(|p| p.program_id.as_deref() == Some(id));
                 if uses {
                     found.push((ResourceKind::ModelSet, set.clone()));
                 }

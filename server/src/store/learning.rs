@@ -13,10 +13,11 @@ use serde::{Deserialize, Serialize};
 use utoipa::ToSchema;
 
 use super::jobs::{active_jobs, check_cap, Jobs, RunState};
-use super::{new_id, on_db, text_column, Store, StoreError, WritePool};
+use super::run_settings::RunSettings;
+use super::{json_column, new_id, on_db, text_column, Store, StoreError, WritePool};
 use crate::guest::builder::Outcome;
 use crate::guest::source::reply::Change;
-use crate::logic::tree::Purpose;
+use crate::logic::tree::{Purpose, Target};
 
 /// What reading a reply changed, stored as a JSON array of [`Change`]s and served as one. A
 /// stored value that does not read back is an error naming the column, never a default.
@@ -77,25 +78,75 @@ impl ModelSetPrograms {
 text_column!(ModelSetPrograms, |text| serde_json::from_str(text)
     .map(ModelSetPrograms));
 
-/// A run's row.
-#[derive(Clone, Debug, PartialEq, Serialize, sqlx::FromRow)]
+/// A run's row, its JSON columns read back into their types.
+#[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct RunRow {
     pub id: String,
     pub user_id: String,
     pub dataset_id: String,
     pub episodes: i64,
     pub domain: String,
-    /// JSON array of kind names.
-    pub kinds: String,
+    /// Its trees: one a kind, or the joint tree `all` (a JSON array of names in the column).
+    pub kinds: Vec<Target>,
     pub proposer: String,
     pub proposer_label: String,
-    /// JSON settings (see `learn::RunSettings`).
-    pub settings: String,
+    pub settings: RunSettings,
     pub state: RunState,
     pub error: Option<String>,
     pub model_set_id: Option<String>,
     pub created_at: String,
     pub updated_at: String,
+}
+
+impl RunRow {
+    /// The kinds the run learns (the joint tree's four for `all`).
+    pub fn model_kinds(&self) -> Vec<guest_sdk::ModelKind> {
+        self.kinds.iter().flat_map(|t| t.kinds()).copied().collect()
+    }
+}
+
+/// A run's row as the table holds it, its JSON columns still text.
+#[derive(sqlx::FromRow)]
+struct StoredRun {
+    id: String,
+    user_id: String,
+    dataset_id: String,
+    episodes: i64,
+    domain: String,
+    kinds: String,
+    proposer: String,
+    proposer_label: String,
+    settings: String,
+    state: RunState,
+    error: Option<String>,
+    model_set_id: Option<String>,
+    created_at: String,
+    updated_at: String,
+}
+
+impl TryFrom<StoredRun> for RunRow {
+    type Error = StoreError;
+
+    /// The row with its JSON columns read back: an error naming the row and the column when
+    /// one does not.
+    fn try_from(r: StoredRun) -> Result<RunRow, StoreError> {
+        Ok(RunRow {
+            kinds: json_column("learning_runs", &r.id, "kinds", &r.kinds)?,
+            settings: json_column("learning_runs", &r.id, "settings", &r.settings)?,
+            id: r.id,
+            user_id: r.user_id,
+            dataset_id: r.dataset_id,
+            episodes: r.episodes,
+            domain: r.domain,
+            proposer: r.proposer,
+            proposer_label: r.proposer_label,
+            state: r.state,
+            error: r.error,
+            model_set_id: r.model_set_id,
+            created_at: r.created_at,
+            updated_at: r.updated_at,
+        })
+    }
 }
 
 /// One kind's loop state.
@@ -181,10 +232,10 @@ pub struct NewRun<'a> {
     pub dataset_id: &'a str,
     pub episodes: i64,
     pub domain: &'a str,
-    pub kinds: &'a [String],
+    pub kinds: &'a [Target],
     pub proposer: &'a str,
     pub proposer_label: &'a str,
-    pub settings: &'a str,
+    pub settings: &'a RunSettings,
     /// Refuse the run ([`StoreError::LimitReached`]) when the user already has this many runs
     /// queued or running; `None`: no limit.
     pub max_active: Option<usize>,
@@ -200,7 +251,8 @@ impl Store {
     pub async fn create_run(&self, run: NewRun<'_>) -> Result<RunRow, StoreError> {
         on_db!(self, |pool, sql| {
             let id = new_id();
-            let kinds = serde_json::to_string(run.kinds).expect("strings serialize");
+            let kinds = serde_json::to_string(run.kinds).expect("targets serialize");
+            let settings = serde_json::to_string(run.settings).expect("settings serialize");
             let mut tx = pool.begin_write().await?;
             let (active,): (i64,) = sqlx::query_as(&active_jobs(Jobs::LearningRuns))
                 .bind(run.user_id)
@@ -219,13 +271,13 @@ impl Store {
             .bind(&kinds)
             .bind(run.proposer)
             .bind(run.proposer_label)
-            .bind(run.settings)
+            .bind(&settings)
             .execute(&mut *tx)
             .await?;
             for kind in run.kinds {
                 sqlx::query("INSERT INTO learning_kinds (run_id, kind) VALUES ($1, $2)")
                     .bind(&id)
-                    .bind(kind)
+                    .bind(kind.name())
                     .execute(&mut *tx)
                     .await?;
             }
@@ -239,37 +291,42 @@ impl Store {
     /// The run `id` of `user_id`.
     pub async fn run(&self, user_id: &str, id: &str) -> Result<Option<RunRow>, StoreError> {
         on_db!(self, |pool, sql| {
-            Ok(sqlx::query_as::<_, RunRow>(
+            sqlx::query_as::<_, StoredRun>(
                 "SELECT * FROM learning_runs WHERE id = $1 AND user_id = $2",
             )
             .bind(id)
             .bind(user_id)
             .fetch_optional(pool)
-            .await?)
+            .await?
+            .map(RunRow::try_from)
+            .transpose()
         })
     }
 
     /// The run `id` whoever owns it (for the runner, which is given run ids it created).
     pub async fn run_any(&self, id: &str) -> Result<Option<RunRow>, StoreError> {
         on_db!(self, |pool, sql| {
-            Ok(
-                sqlx::query_as::<_, RunRow>("SELECT * FROM learning_runs WHERE id = $1")
-                    .bind(id)
-                    .fetch_optional(pool)
-                    .await?,
-            )
+            sqlx::query_as::<_, StoredRun>("SELECT * FROM learning_runs WHERE id = $1")
+                .bind(id)
+                .fetch_optional(pool)
+                .await?
+                .map(RunRow::try_from)
+                .transpose()
         })
     }
 
     /// The runs of `user_id`, newest first.
     pub async fn runs(&self, user_id: &str) -> Result<Vec<RunRow>, StoreError> {
         on_db!(self, |pool, sql| {
-            Ok(sqlx::query_as::<_, RunRow>(
+            sqlx::query_as::<_, StoredRun>(
                 "SELECT * FROM learning_runs WHERE user_id = $1 ORDER BY created_at DESC, id",
             )
             .bind(user_id)
             .fetch_all(pool)
-            .await?)
+            .await?
+            .into_iter()
+            .map(RunRow::try_from)
+            .collect()
         })
     }
 

@@ -18,6 +18,7 @@ pub mod experiments;
 pub mod jobs;
 pub mod learning;
 pub mod programs;
+pub mod run_settings;
 pub mod sessions;
 pub mod users;
 pub mod work;

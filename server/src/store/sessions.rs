@@ -6,22 +6,23 @@
 
 use serde_json::Value;
 
-use super::{on_db, Dialect, Store, StoreError, WritePool};
+use super::{json_column, on_db, Dialect, Store, StoreError, WritePool};
 use crate::guest::modelset::Models;
+use crate::logic::settings::EpisodeSettings;
 
 super::text_column!(Models, |text| Ok::<_, String>(Models::from(
     text.to_string()
 )));
 
-/// A session's row.
-#[derive(Clone, Debug, PartialEq, sqlx::FromRow)]
+/// A session's row, its settings read back into their type.
+#[derive(Clone, Debug, PartialEq)]
 pub struct SessionRow {
     pub id: String,
     pub user_id: String,
     pub domain: String,
     pub models: Models,
-    /// JSON of the resolved settings.
-    pub settings: String,
+    /// The resolved settings (JSON in the column).
+    pub settings: EpisodeSettings,
     pub seed: i64,
     pub world_seed: Option<i64>,
     pub world_state: Option<Vec<u8>>,
@@ -34,6 +35,53 @@ pub struct SessionRow {
     pub closed_at: Option<String>,
     pub created_at: String,
     pub updated_at: String,
+}
+
+/// A session's row as the table holds it, its settings still JSON text.
+#[derive(sqlx::FromRow)]
+struct StoredSession {
+    id: String,
+    user_id: String,
+    domain: String,
+    models: Models,
+    settings: String,
+    seed: i64,
+    world_seed: Option<i64>,
+    world_state: Option<Vec<u8>>,
+    world_models: Option<String>,
+    belief: Vec<u8>,
+    steps: i64,
+    done: bool,
+    rejuvenations_left: i64,
+    closed_at: Option<String>,
+    created_at: String,
+    updated_at: String,
+}
+
+impl TryFrom<StoredSession> for SessionRow {
+    type Error = StoreError;
+
+    /// The row with its settings read back: an error naming the row when they do not.
+    fn try_from(r: StoredSession) -> Result<SessionRow, StoreError> {
+        Ok(SessionRow {
+            settings: json_column("sessions", &r.id, "settings", &r.settings)?,
+            id: r.id,
+            user_id: r.user_id,
+            domain: r.domain,
+            models: r.models,
+            seed: r.seed,
+            world_seed: r.world_seed,
+            world_state: r.world_state,
+            world_models: r.world_models,
+            belief: r.belief,
+            steps: r.steps,
+            done: r.done,
+            rejuvenations_left: r.rejuvenations_left,
+            closed_at: r.closed_at,
+            created_at: r.created_at,
+            updated_at: r.updated_at,
+        })
+    }
 }
 
 const COLUMNS: &str =
@@ -70,7 +118,7 @@ impl Store {
             .bind(&row.user_id)
             .bind(&row.domain)
             .bind(row.models.name())
-            .bind(&row.settings)
+            .bind(serde_json::to_string(&row.settings).expect("settings serialize"))
             .bind(row.seed)
             .bind(row.world_seed)
             .bind(&row.world_state)
@@ -92,25 +140,30 @@ impl Store {
     /// Session `id` if it belongs to `user_id` (closed ones included).
     pub async fn session(&self, user_id: &str, id: &str) -> Result<Option<SessionRow>, StoreError> {
         on_db!(self, |pool, sql| {
-            Ok(sqlx::query_as::<_, SessionRow>(&format!(
+            sqlx::query_as::<_, StoredSession>(&format!(
                 "SELECT {COLUMNS} FROM sessions WHERE id = $1 AND user_id = $2"
             ))
             .bind(id)
             .bind(user_id)
             .fetch_optional(pool)
-            .await?)
+            .await?
+            .map(SessionRow::try_from)
+            .transpose()
         })
     }
 
     /// The open sessions of `user_id`, newest first.
     pub async fn sessions(&self, user_id: &str) -> Result<Vec<SessionRow>, StoreError> {
         on_db!(self, |pool, sql| {
-            Ok(sqlx::query_as::<_, SessionRow>(&format!(
+            sqlx::query_as::<_, StoredSession>(&format!(
                 "SELECT {COLUMNS} FROM sessions WHERE user_id = $1 AND closed_at IS NULL ORDER BY created_at DESC, id"
             ))
             .bind(user_id)
             .fetch_all(pool)
-            .await?)
+            .await?
+            .into_iter()
+            .map(SessionRow::try_from)
+            .collect()
         })
     }
 

@@ -5,7 +5,7 @@
 
 use guest_sdk::ModelKind;
 
-use super::{parse_kinds, parse_settings, LearnError, Learner, ProposerSpec, RunRequest};
+use super::{LearnError, Learner, ProposerSpec, RunRequest};
 use crate::domain::dataset::Episode;
 use crate::store::learning::RunRow;
 use crate::store::StoreError;
@@ -78,7 +78,7 @@ impl Learner {
             })?),
             None => None,
         };
-        let settings = from.as_ref().map(parse_settings).transpose()?;
+        let settings = from.as_ref().map(|r| r.settings.clone());
         if let Some(ProposerSpec::Replay(_)) = settings.as_ref().map(|s| &s.proposer) {
             return Err(LearnError::BadRequest(format!(
                 "run {} replays another run: it cannot learn from new episodes",
@@ -94,7 +94,7 @@ impl Learner {
             .await?;
         let kinds = match (&turn.kinds, &from) {
             (Some(kinds), _) => Some(kinds.clone()),
-            (None, Some(run)) => Some(parse_kinds(run)?),
+            (None, Some(run)) => Some(run.model_kinds()),
             (None, None) => None,
         };
         let proposer = match (turn.proposer, &settings) {

@@ -5,10 +5,7 @@
 
 use guest_sdk::ModelKind;
 
-use super::{
-    parse_kinds, parse_settings, LearnError, Learner, ProposerSpec, RunRequest, RunSettings,
-    RunState,
-};
+use super::{LearnError, Learner, ProposerSpec, RunRequest, RunSettings, RunState};
 use crate::app::jobs;
 use crate::domain::Domain;
 use crate::guest::modelset::Models;
@@ -36,12 +33,11 @@ impl Learner {
         check_speed(settings.parallel, settings.max_tokens)?;
         let label = self.proposer_label(&settings.proposer);
         // One tree a kind, or the joint one.
-        let kind_names: Vec<String> = if settings.joint {
-            vec![Target::All.name().to_string()]
+        let trees: Vec<Target> = if settings.joint {
+            vec![Target::All]
         } else {
-            plan.kinds.iter().map(|k| k.name().to_string()).collect()
+            plan.kinds.iter().copied().map(Target::Kind).collect()
         };
-        let settings_json = serde_json::to_string(settings).expect("settings serialize");
         Ok(self
             .inner
             .store
@@ -50,10 +46,10 @@ impl Learner {
                 dataset_id: &plan.dataset_id,
                 episodes: plan.episodes,
                 domain: &plan.domain,
-                kinds: &kind_names,
+                kinds: &trees,
                 proposer: settings.proposer.name(),
                 proposer_label: &label,
-                settings: &settings_json,
+                settings,
                 max_active,
             })
             .await?)
@@ -81,9 +77,9 @@ impl Learner {
                 source.state
             )));
         }
-        let s = parse_settings(&source)?;
+        let s = source.settings.clone();
         Ok(Plan {
-            kinds: parse_kinds(&source)?,
+            kinds: source.model_kinds(),
             settings: RunSettings {
                 proposer: request.proposer.clone(),
                 parallel: request.parallel.unwrap_or(s.parallel),
@@ -137,7 +133,7 @@ impl Learner {
         self.check_given(user_id, &dataset, &domain, &given).await?;
         let joint = seen && given.is_none();
         if let Some(c) = &continued {
-            let earlier = parse_settings(c)?;
+            let earlier = &c.settings;
             if (earlier.joint, &earlier.given) != (joint, &given) {
                 return Err(LearnError::BadRequest(format!(
                     "run {} learned {}; this one would learn {}",
@@ -163,7 +159,7 @@ impl Learner {
                 k
             }
             None => match &continued {
-                Some(c) => parse_kinds(c)?,
+                Some(c) => c.model_kinds(),
                 None => domain.spec.kinds.clone(),
             },
         };
@@ -356,7 +352,7 @@ impl Learner {
             user_id,
             id: run_id,
             state: run.state,
-            settings: parse_settings(&run)?,
+            settings: run.settings.clone(),
         };
         let spent = async {
             let exchanges = store.exchanges(&run.id, None).await?;

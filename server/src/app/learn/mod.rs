@@ -47,32 +47,9 @@ use crate::logic::tree::Purpose;
 use crate::logic::tree::Target;
 use crate::store::jobs::Jobs;
 use crate::store::learning::{NodeRow, RunRow};
+pub use crate::store::run_settings::{ProposerSpec, RunSettings};
 use crate::store::{Store, StoreError};
 pub use views::RunState;
-
-/// Who proposes the programs of a run, as a request names it.
-/// JSON: `"openai"`, `"tabular"`, `{"scripted": "<script text>"}`, `{"replay": "<run id>"}`.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, ToSchema)]
-#[serde(rename_all = "lowercase")]
-pub enum ProposerSpec {
-    Openai,
-    Tabular,
-    /// The script's text (see `llm::Script::parse`), stored with the run.
-    Scripted(String),
-    /// The id of a finished run of the same user to reproduce.
-    Replay(String),
-}
-
-impl ProposerSpec {
-    pub fn name(&self) -> &'static str {
-        match self {
-            ProposerSpec::Openai => "openai",
-            ProposerSpec::Tabular => "tabular",
-            ProposerSpec::Scripted(_) => "scripted",
-            ProposerSpec::Replay(_) => "replay",
-        }
-    }
-}
 
 /// What starts a run. JSON:
 /// `{"dataset_id": "…", "kinds": ["observation"], "proposer": "openai", "budget": 25,
@@ -143,69 +120,6 @@ pub struct RunRequest {
 
 fn default_proposer() -> ProposerSpec {
     ProposerSpec::Openai
-}
-
-/// A run's settings as stored (`learning_runs.settings`).
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, ToSchema)]
-pub struct RunSettings {
-    pub budget: usize,
-    pub smoothing: f64,
-    pub seed: u64,
-    pub proposer: ProposerSpec,
-    /// Whether nodes are refined after the first working one (not for the tabular baseline,
-    /// nor for a replay of it).
-    #[serde(default = "refines_by_default")]
-    pub refines: bool,
-    /// The run whose trees this one starts from.
-    #[serde(default)]
-    pub continue_from: Option<String>,
-    /// How replies are read; only `bench replies` sets the baseline (and it is left out of
-    /// what is stored when it is the current reading).
-    #[serde(
-        default,
-        skip_serializing_if = "crate::guest::source::reply::Reader::is_current"
-    )]
-    pub reading: crate::guest::source::reply::Reader,
-    /// The run learns from an observation-only dataset: one joint tree (`all`) whose
-    /// candidates hold the four functions, scored by their evidence.
-    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
-    pub joint: bool,
-    /// The evidence floor of a run on an observation-only dataset (see [`RunRequest::floor`]).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub floor: Option<f64>,
-    /// Where the kinds a run on an observation-only dataset does not learn come from (see
-    /// [`RunRequest::given`]).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    #[schema(value_type = Option<String>)]
-    pub given: Option<Models>,
-    /// Candidates of a kind in flight at once (see [`RunRequest::parallel`]).
-    #[serde(default = "one", skip_serializing_if = "is_one")]
-    pub parallel: usize,
-    /// The run's token budget (see [`RunRequest::max_tokens`]).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub max_tokens: Option<i64>,
-    /// Candidates are fitted before they are scored (see [`RunRequest::fit`]).
-    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
-    pub fit: bool,
-}
-
-fn one() -> usize {
-    1
-}
-
-fn is_one(n: &usize) -> bool {
-    *n == 1
-}
-
-impl RunSettings {
-    /// The run scores candidates by evidence, its dataset being observation-only.
-    pub fn from_episodes_seen(&self) -> bool {
-        self.joint || self.given.is_some()
-    }
-}
-
-fn refines_by_default() -> bool {
-    true
 }
 
 /// Something that happened in a run, for progress lines and server-sent events.
@@ -612,7 +526,7 @@ impl Learner {
 
     pub(crate) async fn summary(&self, run: &RunRow) -> Result<RunSummary, LearnError> {
         let store = &self.inner.store;
-        let settings = parse_settings(run)?;
+        let settings = run.settings.clone();
         let nodes = store.nodes(&run.id, None).await?;
         let exchanges = store.exchanges(&run.id, None).await?;
         let mut kinds = BTreeMap::new();
@@ -668,18 +582,6 @@ impl Learner {
             updated_at: run.updated_at.clone(),
         })
     }
-}
-
-pub(crate) fn parse_settings(run: &RunRow) -> Result<RunSettings, StoreError> {
-    serde_json::from_str(&run.settings)
-        .map_err(|e| StoreError::Corrupt(format!("settings of run {}: {e}", run.id)))
-}
-
-/// The kinds run `run` learns: its trees' (`kinds` names the trees, `["all"]` for a joint run).
-pub(crate) fn parse_kinds(run: &RunRow) -> Result<Vec<ModelKind>, StoreError> {
-    let trees: Vec<Target> = serde_json::from_str(&run.kinds)
-        .map_err(|e| StoreError::Corrupt(format!("kinds of run {}: {e}", run.id)))?;
-    Ok(trees.iter().flat_map(|t| t.kinds()).copied().collect())
 }
 
 #[cfg(test)]
@@ -738,10 +640,13 @@ mod tests {
                 dataset_id: &dataset.id,
                 episodes: 0,
                 domain: "tiger",
-                kinds: &["observation".to_string()],
+                kinds: &[Target::Kind(ModelKind::Observation)],
                 proposer: "tabular",
                 proposer_label: "tabular",
-                settings: "{}",
+                settings: &serde_json::from_value(serde_json::json!({
+                    "budget": 1, "smoothing": 1.0, "seed": 0, "proposer": "tabular"
+                }))
+                .unwrap(),
                 max_active: None,
             })
             .await

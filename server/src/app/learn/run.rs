@@ -21,9 +21,7 @@ use super::budget::{self, TokenBudget};
 use super::prompts::{Counterexample, Prompts};
 use super::score::{self, KindData, SeenData};
 use super::ProposerSpec;
-use super::{
-    parse_kinds, parse_settings, LearnError, LearnEvent, Learner, RunSettings, RunSummary,
-};
+use super::{LearnError, LearnEvent, Learner, RunSettings, RunSummary};
 use crate::app::jobs;
 use crate::domain::dataset;
 use crate::domain::observed;
@@ -168,7 +166,7 @@ async fn drive_registered(
             error: None,
         },
     );
-    let settings = parse_settings(run)?;
+    let settings = run.settings.clone();
     let domain = learner
         .domain(&run.user_id, &run.domain)
         .map_err(|e| Stop::Failed(e.to_string()))?;
@@ -270,7 +268,7 @@ async fn spawn_kinds(base: &RunCtx, loaded: &Loaded) -> Result<KindTasks, Stop> 
     let targets: Vec<Target> = if base.settings.joint {
         vec![Target::All]
     } else {
-        parse_kinds(run)?.into_iter().map(Target::Kind).collect()
+        run.model_kinds().into_iter().map(Target::Kind).collect()
     };
     let mut tasks = tokio::task::JoinSet::new();
     for target in targets {

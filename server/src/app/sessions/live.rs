@@ -236,8 +236,7 @@ pub struct SessionView {
 impl SessionView {
     /// A stored session's view, without belief and history.
     pub fn of_row(row: &SessionRow) -> Result<SessionView, SessionError> {
-        let settings: EpisodeSettings =
-            crate::store::json_column("sessions", &row.id, "settings", &row.settings)?;
+        let settings = row.settings;
         let steps = row.steps.max(0) as usize;
         Ok(SessionView {
             id: row.id.clone(),
@@ -339,7 +338,7 @@ impl Live {
             user_id,
             domain: domain.name().to_string(),
             models: models_name,
-            settings: serde_json::to_string(&spec).expect("settings serialize"),
+            settings: spec,
             seed: seed as i64,
             world_seed: world_request.map(|w| w.seed as i64),
             world_state: world.as_ref().map(|w| w.state_wire().to_vec()),

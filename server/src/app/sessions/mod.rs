@@ -30,7 +30,7 @@ use crate::guest::modelset::{ModelSetError, Models};
 use crate::guest::pool::Interrupted;
 use crate::guest::sandbox::{Program, RunFailure};
 use crate::logic::plan::SharedAnswers;
-use crate::logic::settings::{EpisodeSettings, SettingError};
+use crate::logic::settings::SettingError;
 use crate::store::sessions::SessionRow;
 use crate::store::{Store, StoreError};
 
@@ -463,8 +463,7 @@ impl Sessions {
             .ok_or_else(|| SessionError::NotFound(id.to_string()))?;
         let domain = self.domain_of(&row).await?;
         let steps = self.store.session_steps(id).await?;
-        let spec: EpisodeSettings = serde_json::from_str(&row.settings)
-            .map_err(|e| SessionError::Internal(format!("stored settings of {id}: {e}")))?;
+        let spec = row.settings;
         let models = self.models(user_id, &domain, &row.models).await?;
         let answers = self.answers_of(&models);
         let world = match row.world_seed {

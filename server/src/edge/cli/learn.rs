@@ -319,7 +319,9 @@ async fn drive_with_progress(
         .ok_or_else(|| anyhow!("the run vanished"))?;
     let line = format!(
         "run {run_id}: domain {}, kinds {}, proposer {}",
-        run.domain, run.kinds, run.proposer_label
+        run.domain,
+        serde_json::to_string(&run.kinds).expect("targets serialize"),
+        run.proposer_label
     );
     progress(json, &line);
     let mut events = learner.subscribe();

@@ -38,15 +38,15 @@ class RunSettings:
             seed (int):
             smoothing (float):
             continue_from (None | str | Unset): The run whose trees this one starts from.
-            fit (bool | Unset): Candidates are fitted before they are scored (see [`RunRequest::fit`]).
+            fit (bool | Unset): Candidates are fitted before they are scored (see `RunRequest::fit`).
             floor (float | None | Unset): The evidence floor of a run on an observation-only dataset (see
-                [`RunRequest::floor`]).
+                `RunRequest::floor`).
             given (None | str | Unset): Where the kinds a run on an observation-only dataset does not learn come from (see
-                [`RunRequest::given`]).
+                `RunRequest::given`).
             joint (bool | Unset): The run learns from an observation-only dataset: one joint tree (`all`) whose
                 candidates hold the four functions, scored by their evidence.
-            max_tokens (int | None | Unset): The run's token budget (see [`RunRequest::max_tokens`]).
-            parallel (int | Unset): Candidates of a kind in flight at once (see [`RunRequest::parallel`]).
+            max_tokens (int | None | Unset): The run's token budget (see `RunRequest::max_tokens`).
+            parallel (int | Unset): Candidates of a kind in flight at once (see `RunRequest::parallel`).
             reading (Reader | Unset): Which reading a learning run uses.
             refines (bool | Unset): Whether nodes are refined after the first working one (not for the tabular baseline,
                 nor for a replay of it).

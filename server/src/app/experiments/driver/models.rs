@@ -451,7 +451,7 @@ impl Drive<'_> {
             if run.created_at < self.row.created_at {
                 continue;
             }
-            let settings = crate::app::learn::parse_settings(&run)?;
+            let settings = &run.settings;
             let matches = match plan {
                 RunPlan::New {
                     dataset_id,
