@@ -564,11 +564,7 @@ const MAX_FUNCTION_LINES: usize = 100;
 
 /// Functions still over [`MAX_FUNCTION_LINES`], as (file, name): being split (issue 33); remove
 /// as they are.
-const KNOWN_LONG: &[(&str, &str)] = &[
-    // One transaction's walk over both backends' pools (`on_db!`): split, its parts would be
-    // generic over sqlx's executors of two databases.
-    ("server/src/store/deletes.rs", "delete_resource"),
-];
+const KNOWN_LONG: &[(&str, &str)] = &[];
 
 /// No function of the server or the benchmarks, outside `#[cfg(test)]` code, is longer than
 /// [`MAX_FUNCTION_LINES`]: a longer one is split at its seams (layout and drawing, checks and

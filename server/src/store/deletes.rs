@@ -309,6 +309,225 @@ fn live_label(kind: ResourceKind) -> &'static str {
     }
 }
 
+/// The few statements a delete runs, on either backend's transaction: every id a query of
+/// `(user, key)` returns, every `(id, column)` pair of the user's rows, and one write of
+/// `(user, key)`.
+trait DeleteTx {
+    async fn ids(
+        &mut self,
+        query: &str,
+        user_id: &str,
+        key: &str,
+    ) -> Result<Vec<String>, StoreError>;
+    async fn pairs(
+        &mut self,
+        query: &str,
+        user_id: &str,
+    ) -> Result<Vec<(String, String)>, StoreError>;
+    async fn write(&mut self, statement: &str, user_id: &str, key: &str) -> Result<(), StoreError>;
+}
+
+macro_rules! delete_tx {
+    ($db:ty) => {
+        impl DeleteTx for sqlx::Transaction<'_, $db> {
+            async fn ids(
+                &mut self,
+                query: &str,
+                user_id: &str,
+                key: &str,
+            ) -> Result<Vec<String>, StoreError> {
+                let rows: Vec<(String,)> = sqlx::query_as(query)
+                    .bind(user_id)
+                    .bind(key)
+                    .fetch_all(&mut **self)
+                    .await?;
+                Ok(rows.into_iter().map(|(id,)| id).collect())
+            }
+
+            async fn pairs(
+                &mut self,
+                query: &str,
+                user_id: &str,
+            ) -> Result<Vec<(String, String)>, StoreError> {
+                Ok(sqlx::query_as(query)
+                    .bind(user_id)
+                    .fetch_all(&mut **self)
+                    .await?)
+            }
+
+            async fn write(
+                &mut self,
+                statement: &str,
+                user_id: &str,
+                key: &str,
+            ) -> Result<(), StoreError> {
+                sqlx::query(statement)
+                    .bind(user_id)
+                    .bind(key)
+                    .execute(&mut **self)
+                    .await?;
+                Ok(())
+            }
+        }
+    };
+}
+
+delete_tx!(sqlx::Sqlite);
+delete_tx!(sqlx::Postgres);
+
+/// What a delete has found so far: its target when it is one resource, what it reaches, and
+/// what is still to be followed.
+#[derive(Default)]
+struct Reach {
+    root: Option<(ResourceKind, String)>,
+    found: BTreeSet<(ResourceKind, String)>,
+    queue: Vec<(ResourceKind, String)>,
+}
+
+impl Reach {
+    /// Adds a resource reached (once; never the target itself).
+    fn reach(&mut self, resource: (ResourceKind, String)) {
+        if Some(&resource) != self.root.as_ref() && self.found.insert(resource.clone()) {
+            self.queue.push(resource);
+        }
+    }
+}
+
+/// Where a delete of `target` starts: the resource itself (`None` when it is not the user's),
+/// or a domain's resources and the experiments whose grid names it.
+async fn starting_points(
+    tx: &mut impl DeleteTx,
+    user_id: &str,
+    target: &Target,
+) -> Result<Option<Reach>, StoreError> {
+    let mut reach = Reach::default();
+    match target {
+        Target::Resource(kind, id) => {
+            let query = format!(
+                "SELECT id FROM {} WHERE user_id = $1 AND id = $2",
+                kind.table()
+            );
+            if tx.ids(&query, user_id, id).await?.is_empty() {
+                return Ok(None);
+            }
+            reach.root = Some((*kind, id.clone()));
+            reach.queue.push((*kind, id.clone()));
+        }
+        Target::Domain(name) => {
+            for (kind, query) in OF_DOMAIN {
+                for id in tx.ids(query, user_id, name).await? {
+                    reach.reach((kind, id));
+                }
+            }
+            let experiments = tx
+                .pairs(
+                    "SELECT id, spec FROM experiments WHERE user_id = $1",
+                    user_id,
+                )
+                .await?;
+            for (id, spec) in experiments {
+                if grid_names(&id, &spec, name)? {
+                    reach.reach((ResourceKind::Experiment, id));
+                }
+            }
+        }
+    }
+    Ok(Some(reach))
+}
+
+/// Whether experiment `id`'s stored `spec` has domain `name` in its grid.
+fn grid_names(id: &str, spec: &str, name: &str) -> Result<bool, StoreError> {
+    let spec: serde_json::Value = json_column("experiments", id, "spec", spec)?;
+    Ok(spec["grid"]
+        .as_array()
+        .is_some_and(|grid| grid.iter().any(|d| d["domain"].as_str() == Some(name))))
+}
+
+/// Follows every reference to what `reach` has found, and so on, until nothing new is reached.
+async fn follow(
+    tx: &mut impl DeleteTx,
+    user_id: &str,
+    reach: &mut Reach,
+) -> Result<(), StoreError> {
+    let runs = tx
+        .pairs(
+            "SELECT id, settings FROM learning_runs WHERE user_id = $1",
+            user_id,
+        )
+        .await?;
+    let model_sets = tx
+        .pairs(
+            "SELECT id, programs FROM model_sets WHERE user_id = $1",
+            user_id,
+        )
+        .await?;
+    while let Some((kind, id)) = reach.queue.pop() {
+        let mut referrers = json_referrers(kind, &id, &runs, &model_sets)?;
+        for (by, query) in referrer_queries(kind) {
+            referrers.extend(
+                tx.ids(query, user_id, &id)
+                    .await?
+                    .into_iter()
+                    .map(|r| (*by, r)),
+            );
+        }
+        for referrer in referrers {
+            reach.reach(referrer);
+        }
+    }
+    Ok(())
+}
+
+/// What among the target and what it reaches is live, in words (empty when nothing is).
+async fn live_among(
+    tx: &mut impl DeleteTx,
+    user_id: &str,
+    reach: &Reach,
+) -> Result<Vec<String>, StoreError> {
+    let mut live = Vec::new();
+    for (kind, id) in reach.root.iter().chain(reach.found.iter()) {
+        if let Some(query) = live_query(*kind) {
+            if !tx.ids(query, user_id, id).await?.is_empty() {
+                live.push(format!("{} `{id}`", live_label(*kind)));
+            }
+        }
+    }
+    Ok(live)
+}
+
+/// Deletes the target and everything it reaches, referrers before what they refer to so that
+/// no RESTRICT key is ever hit, and a domain's registration with its work.
+async fn delete_reached(
+    tx: &mut impl DeleteTx,
+    user_id: &str,
+    target: &Target,
+    reach: &Reach,
+) -> Result<(), StoreError> {
+    let everything: Vec<&(ResourceKind, String)> =
+        reach.found.iter().chain(reach.root.iter()).collect();
+    for kind in ResourceKind::DELETE_ORDER {
+        for (_, id) in everything.iter().filter(|(k, _)| *k == kind) {
+            if kind == ResourceKind::ModelSet {
+                // The run that made it no longer names it as its result.
+                let unset = "UPDATE learning_runs SET model_set_id = NULL \
+                             WHERE user_id = $1 AND model_set_id = $2";
+                tx.write(unset, user_id, id).await?;
+            }
+            let delete = format!(
+                "DELETE FROM {} WHERE user_id = $1 AND id = $2",
+                kind.table()
+            );
+            tx.write(&delete, user_id, id).await?;
+        }
+    }
+    if let Target::Domain(name) = target {
+        // The registration itself, in the same transaction as its work.
+        let unregister = "DELETE FROM user_domains WHERE user_id = $1 AND name = $2";
+        tx.write(unregister, user_id, name).await?;
+    }
+    Ok(())
+}
+
 impl Store {
     /// Deletes `target` of `user_id`: with `cascade`, together with everything that refers to
     /// it (and so on); without, only when nothing does. Never while anything it would reach is
@@ -322,100 +541,13 @@ impl Store {
         on_db!(self, |pool, sql| {
             let _turn = self.write_turn().await;
             let mut tx = pool.begin_write().await?;
-            let ids = |rows: Vec<(String,)>| rows.into_iter().map(|(id,)| id);
-            // The starting points: the target itself, or a domain's resources.
-            let mut found: BTreeSet<(ResourceKind, String)> = BTreeSet::new();
-            let mut queue: Vec<(ResourceKind, String)> = Vec::new();
-            let mut root = None;
-            match target {
-                Target::Resource(kind, id) => {
-                    let exists: Option<(String,)> = sqlx::query_as(&format!(
-                        "SELECT id FROM {} WHERE user_id = $1 AND id = $2",
-                        kind.table()
-                    ))
-                    .bind(user_id)
-                    .bind(id)
-                    .fetch_optional(&mut *tx)
-                    .await?;
-                    if exists.is_none() {
-                        return Ok(Deletion::NotFound);
-                    }
-                    root = Some((*kind, id.clone()));
-                    queue.push((*kind, id.clone()));
-                }
-                Target::Domain(name) => {
-                    for (kind, query) in OF_DOMAIN {
-                        let rows: Vec<(String,)> = sqlx::query_as(query)
-                            .bind(user_id)
-                            .bind(name)
-                            .fetch_all(&mut *tx)
-                            .await?;
-                        for id in ids(rows) {
-                            if found.insert((kind, id.clone())) {
-                                queue.push((kind, id));
-                            }
-                        }
-                    }
-                    let experiments: Vec<(String, String)> =
-                        sqlx::query_as("SELECT id, spec FROM experiments WHERE user_id = $1")
-                            .bind(user_id)
-                            .fetch_all(&mut *tx)
-                            .await?;
-                    for (id, spec) in experiments {
-                        let spec: serde_json::Value = serde_json::from_str(&spec).map_err(|e| {
-                            StoreError::Corrupt(format!("experiments row {id}: `spec`: {e}"))
-                        })?;
-                        let of_it = spec["grid"].as_array().is_some_and(|grid| {
-                            grid.iter().any(|d| d["domain"].as_str() == Some(name))
-                        });
-                        if of_it && found.insert((ResourceKind::Experiment, id.clone())) {
-                            queue.push((ResourceKind::Experiment, id));
-                        }
-                    }
-                }
-            }
-            // Everything that refers to what was found, and so on.
-            let runs: Vec<(String, String)> =
-                sqlx::query_as("SELECT id, settings FROM learning_runs WHERE user_id = $1")
-                    .bind(user_id)
-                    .fetch_all(&mut *tx)
-                    .await?;
-            let model_sets: Vec<(String, String)> =
-                sqlx::query_as("SELECT id, programs FROM model_sets WHERE user_id = $1")
-                    .bind(user_id)
-                    .fetch_all(&mut *tx)
-                    .await?;
-            while let Some((kind, id)) = queue.pop() {
-                let mut referrers = json_referrers(kind, &id, &runs, &model_sets)?;
-                for (by, query) in referrer_queries(kind) {
-                    let rows: Vec<(String,)> = sqlx::query_as(query)
-                        .bind(user_id)
-                        .bind(&id)
-                        .fetch_all(&mut *tx)
-                        .await?;
-                    referrers.extend(ids(rows).map(|r| (*by, r)));
-                }
-                for referrer in referrers {
-                    if Some(&referrer) != root.as_ref() && found.insert(referrer.clone()) {
-                        queue.push(referrer);
-                    }
-                }
-            }
-            let dependents = Dependents::of(&found);
+            let Some(mut reach) = starting_points(&mut tx, user_id, target).await? else {
+                return Ok(Deletion::NotFound);
+            };
+            follow(&mut tx, user_id, &mut reach).await?;
+            let dependents = Dependents::of(&reach.found);
             // Nothing live is reached, cascade or not.
-            let mut live = Vec::new();
-            for (kind, id) in root.iter().chain(found.iter()) {
-                if let Some(query) = live_query(*kind) {
-                    let row: Option<(String,)> = sqlx::query_as(query)
-                        .bind(user_id)
-                        .bind(id)
-                        .fetch_optional(&mut *tx)
-                        .await?;
-                    if row.is_some() {
-                        live.push(format!("{} `{id}`", live_label(*kind)));
-                    }
-                }
-            }
+            let live = live_among(&mut tx, user_id, &reach).await?;
             if !live.is_empty() {
                 return Ok(Deletion::Live(
                     format!("it would reach {}", live.join(", ")),
@@ -425,40 +557,7 @@ impl Store {
             if !cascade && !dependents.is_empty() {
                 return Ok(Deletion::Referenced(dependents));
             }
-            // Referrers before what they refer to, so that no RESTRICT key is ever hit.
-            let everything: Vec<&(ResourceKind, String)> =
-                found.iter().chain(root.iter()).collect();
-            for kind in ResourceKind::DELETE_ORDER {
-                for (_, id) in everything.iter().filter(|(k, _)| *k == kind) {
-                    if kind == ResourceKind::ModelSet {
-                        // The run that made it no longer names it as its result.
-                        sqlx::query(
-                            "UPDATE learning_runs SET model_set_id = NULL \
-                             WHERE user_id = $1 AND model_set_id = $2",
-                        )
-                        .bind(user_id)
-                        .bind(id)
-                        .execute(&mut *tx)
-                        .await?;
-                    }
-                    sqlx::query(&format!(
-                        "DELETE FROM {} WHERE user_id = $1 AND id = $2",
-                        kind.table()
-                    ))
-                    .bind(user_id)
-                    .bind(id)
-                    .execute(&mut *tx)
-                    .await?;
-                }
-            }
-            if let Target::Domain(name) = target {
-                // The registration itself, in the same transaction as its work.
-                sqlx::query("DELETE FROM user_domains WHERE user_id = $1 AND name = $2")
-                    .bind(user_id)
-                    .bind(name)
-                    .execute(&mut *tx)
-                    .await?;
-            }
+            delete_reached(&mut tx, user_id, target, &reach).await?;
             tx.commit().await?;
             Ok(Deletion::Deleted(dependents))
         })

@@ -70,25 +70,11 @@ enum Loaded {
     Seen(Arc<Data>),
 }
 
-/// What one kind's task needs.
+/// What one kind's task needs: what every tree of the run shares, its target and its data.
 struct KindCtx {
-    learner: Learner,
-    run: RunRow,
-    settings: RunSettings,
-    domain: Arc<Domain>,
+    shared: Arc<RunCtx>,
     target: Target,
     data: Arc<Data>,
-    codec: Arc<Program>,
-    proposer: Arc<dyn Proposer>,
-    token: CancellationToken,
-    /// The names the domain's API defines, which replies must not restate.
-    api: reply::Api,
-    /// A run on episodes without states that learns some kinds: every kind's source from the
-    /// given model set (or the oracle), a tree's candidate taking its own kind's place.
-    given: Option<Arc<Vec<(ModelKind, String)>>>,
-    /// The budgets every request of the run is reserved against: the run's own, and the
-    /// experiment's it is driven for.
-    budgets: Vec<Arc<TokenBudget>>,
 }
 
 /// The seed of node `sequence` of `kind`'s tree for `draw` (`Propose`, `Shown`, `Score`): the
@@ -192,7 +178,7 @@ async fn drive_registered(
         let exchanges = store.exchanges(&run.id, None).await?;
         budgets.push(TokenBudget::new(limit, budget::answered(&exchanges)));
     }
-    let base = RunCtx {
+    let base = Arc::new(RunCtx {
         learner: learner.clone(),
         run: run.clone(),
         settings: settings.clone(),
@@ -203,7 +189,7 @@ async fn drive_registered(
         api,
         given,
         budgets,
-    };
+    });
     let tasks = spawn_kinds(&base, &loaded).await?;
     join_kinds(learner, run, tasks).await?;
     finish(learner, run, &settings).await
@@ -238,7 +224,7 @@ async fn load_data(
 /// What a kind's task ended as.
 type KindTasks = tokio::task::JoinSet<(Target, Result<usize, Stop>)>;
 
-/// What every tree's task of a run shares (a [`KindCtx`] without its target and data).
+/// What every tree's task of a run shares (each [`KindCtx`] holds it).
 struct RunCtx {
     learner: Learner,
     run: RunRow,
@@ -254,7 +240,7 @@ struct RunCtx {
 
 /// Starts a task for each tree of the run not yet succeeded (a kind's, or the joint one), each
 /// with `base`'s context, its own target and data.
-async fn spawn_kinds(base: &RunCtx, loaded: &Loaded) -> Result<KindTasks, Stop> {
+async fn spawn_kinds(base: &Arc<RunCtx>, loaded: &Loaded) -> Result<KindTasks, Stop> {
     let run = &base.run;
     let done: HashMap<String, RunState> = base
         .learner
@@ -285,18 +271,9 @@ async fn spawn_kinds(base: &RunCtx, loaded: &Loaded) -> Result<KindTasks, Stop> 
             }
         };
         let ctx = Arc::new(KindCtx {
-            learner: base.learner.clone(),
-            run: run.clone(),
-            settings: base.settings.clone(),
-            domain: base.domain.clone(),
+            shared: base.clone(),
             target,
             data,
-            codec: base.codec.clone(),
-            proposer: base.proposer.clone(),
-            token: base.token.clone(),
-            api: base.api.clone(),
-            given: base.given.clone(),
-            budgets: base.budgets.clone(),
         });
         // The kind's compiles take the run owner's share of the compile slots.
         let owner = run.user_id.clone();

@@ -17,18 +17,18 @@ pub(super) async fn fit_candidate(
     ctx: &KindCtx,
     source: &str,
 ) -> Result<(String, Option<FitReport>), Stop> {
-    if !ctx.settings.fit {
+    if !ctx.shared.settings.fit {
         return Ok((source.to_string(), None));
     }
     let settings = FitSettings::default();
-    let programs = &ctx.learner.inner.programs;
+    let programs = &ctx.shared.learner.inner.programs;
     let paths = programs.sandbox.limits().enumeration_paths;
     let kind = match ctx.target {
         Target::Kind(kind) => Some(kind),
         Target::All => None,
     };
     let fitted = match (&*ctx.data, kind) {
-        (Data::Kind(data), Some(kind)) if ctx.given.is_none() => {
+        (Data::Kind(data), Some(kind)) if ctx.shared.given.is_none() => {
             let input = FitInput {
                 kind,
                 source: source.to_string(),
@@ -36,13 +36,14 @@ pub(super) async fn fit_candidate(
                 settings,
                 paths,
             };
-            fit::fit(programs, &ctx.domain.api, input).await
+            fit::fit(programs, &ctx.shared.domain.api, input).await
         }
         (Data::Seen(data), _) => {
             let input = SeenInput {
                 source: source.to_string(),
                 kind,
                 given: ctx
+                    .shared
                     .given
                     .as_ref()
                     .map(|g| {
@@ -57,7 +58,7 @@ pub(super) async fn fit_candidate(
                 paths,
                 max_states: data.settings.beam,
             };
-            fit_seen(programs, &ctx.domain.api, input).await
+            fit_seen(programs, &ctx.shared.domain.api, input).await
         }
         _ => return Ok((source.to_string(), None)),
     };

@@ -44,9 +44,9 @@ struct Built {
 /// Grows kind `ctx.target`'s tree until the stop rule says it is done: its best node's
 /// sequence, or why it stopped early.
 pub(super) async fn learn_kind(ctx: &Arc<KindCtx>) -> Result<usize, Stop> {
-    let store = &ctx.learner.inner.store;
+    let store = &ctx.shared.learner.inner.store;
     let kind = ctx.target;
-    let run_id = &ctx.run.id;
+    let run_id = &ctx.shared.run.id;
     store
         .set_kind_state(run_id, kind.name(), RunState::Running, None, None)
         .await?;
@@ -54,7 +54,7 @@ pub(super) async fn learn_kind(ctx: &Arc<KindCtx>) -> Result<usize, Stop> {
     let mut k = kind_state(ctx, &rows)?;
     // Online learning: the continued run's tree, re-scored on this run's data, node by node
     // (a kill while carrying goes on with the next one).
-    if let Some(previous) = &ctx.settings.continue_from {
+    if let Some(previous) = &ctx.shared.settings.continue_from {
         if rows.iter().all(|r| r.carried) {
             carry(ctx, &mut k, previous, rows.len()).await?;
         }
@@ -94,8 +94,8 @@ fn kind_state(ctx: &KindCtx, rows: &[NodeRow]) -> Result<KindState, Stop> {
             .collect::<Result<_, StoreError>>()?,
         tree: Tree::from_nodes(
             rows.iter().map(node_of_row).collect(),
-            ctx.settings.smoothing,
-            ctx.settings.budget,
+            ctx.shared.settings.smoothing,
+            ctx.shared.settings.budget,
         ),
     };
     k.tree.carried = rows.iter().filter(|r| r.carried).count();
@@ -105,7 +105,7 @@ fn kind_state(ctx: &KindCtx, rows: &[NodeRow]) -> Result<KindState, Stop> {
 /// Carries run `previous`'s nodes of this kind past the first `have` into this run's tree,
 /// each re-fitted (with `fit`) and re-scored on this run's data.
 async fn carry(ctx: &KindCtx, k: &mut KindState, previous: &str, have: usize) -> Result<(), Stop> {
-    let store = &ctx.learner.inner.store;
+    let store = &ctx.shared.learner.inner.store;
     let earlier = store.nodes(previous, Some(ctx.target.name())).await?;
     for p in earlier.iter().skip(have) {
         let mut built = Built {
@@ -191,8 +191,8 @@ async fn grow(
     counters: Arc<Counters>,
     answered: Arc<Answered>,
 ) -> Result<Grown, Stop> {
-    let store = &ctx.learner.inner.store;
-    let parallel = ctx.settings.parallel.max(1);
+    let store = &ctx.shared.learner.inner.store;
+    let parallel = ctx.shared.settings.parallel.max(1);
     let start = k.tree.carried;
     // Each node in flight is a task of its own, so it goes on while this loop waits on the
     // store (and holds no connection a suspended future would keep); dropping the set, on a
@@ -204,10 +204,10 @@ async fn grow(
     let (mut done, mut exhausted) = (false, false);
     loop {
         while !done && !exhausted && launched < k.tree.nodes.len() + parallel {
-            if ctx.token.is_cancelled() {
+            if ctx.shared.token.is_cancelled() {
                 return Ok(Grown::Cancelled);
             }
-            if let Some(run) = store.run_any(&ctx.run.id).await? {
+            if let Some(run) = store.run_any(&ctx.shared.run.id).await? {
                 if run.state == RunState::Cancelled {
                     return Ok(Grown::Cancelled);
                 }
@@ -220,7 +220,7 @@ async fn grow(
             parents_out.insert(n, parent);
             let from = parent.and_then(|p| k.parents[p].clone());
             let (ctx, answered, counters) = (ctx.clone(), answered.clone(), counters.clone());
-            let owner = ctx.run.user_id.clone();
+            let owner = ctx.shared.run.user_id.clone();
             flight.spawn(crate::guest::fair::as_user(owner, async move {
                 let built = build_node(&ctx, n, from.as_ref(), &answered, &counters).await;
                 (n, built)
@@ -264,7 +264,7 @@ fn choose(
     start: usize,
     parents_out: &BTreeMap<usize, Option<usize>>,
 ) -> Option<Option<usize>> {
-    let parallel = ctx.settings.parallel.max(1);
+    let parallel = ctx.shared.settings.parallel.max(1);
     let seen = start.max((n + 1).saturating_sub(parallel));
     let replayed;
     let tree = if seen < k.tree.nodes.len() {
@@ -279,10 +279,14 @@ fn choose(
             None => parents_out[&s],
         })
         .collect();
-    let mut rng =
-        ChaCha8Rng::seed_from_u64(node_seed(ctx.settings.seed, ctx.target, n, Draw::Propose));
+    let mut rng = ChaCha8Rng::seed_from_u64(node_seed(
+        ctx.shared.settings.seed,
+        ctx.target,
+        n,
+        Draw::Propose,
+    ));
     // A proposer that cannot refine (the tabular table) answers the same again: one node.
-    let refines = ctx.settings.refines && ctx.proposer.refines();
+    let refines = ctx.shared.settings.refines && ctx.shared.proposer.refines();
     let next = if !refines && (!tree.nodes.is_empty() || !pending.is_empty()) {
         Next::Stop
     } else {
@@ -325,7 +329,7 @@ async fn insert_built(
     tokens: i64,
 ) -> Result<(), Stop> {
     let kind = ctx.target;
-    let run_id = &ctx.run.id;
+    let run_id = &ctx.shared.run.id;
     let sequence = k.tree.next_sequence();
     let score = built
         .scored
@@ -365,7 +369,8 @@ async fn insert_built(
             .as_ref()
             .map(|f| serde_json::to_string(f).expect("a fit serializes")),
     };
-    ctx.learner
+    ctx.shared
+        .learner
         .inner
         .store
         .insert_node(&row, parent_beta)
@@ -383,7 +388,7 @@ async fn insert_built(
     let best = k.tree.best().map(|b| b.score.clone());
     tracing::info!(run_id = %run_id, %kind, sequence, outcome = %built.outcome, coverage = ?node.score.coverage, carried, "node inserted");
     emit(
-        &ctx.learner,
+        &ctx.shared.learner,
         LearnEvent::Node {
             run_id: run_id.clone(),
             kind,
@@ -414,7 +419,7 @@ async fn build_and_score(
     sequence: usize,
 ) -> Result<Result<score::Scored, BuildOrRunFailure>, Stop> {
     // A kind learned with the others given is built into the model set it makes with them.
-    let (built, kinds) = match (&ctx.given, ctx.target) {
+    let (built, kinds) = match (&ctx.shared.given, ctx.target) {
         (Some(given), Target::Kind(kind)) => {
             let parts: Vec<(ModelKind, &str)> = given
                 .iter()
@@ -428,18 +433,20 @@ async fn build_and_score(
         _ => (source.to_string(), ctx.target.kinds()),
     };
     let program = ctx
+        .shared
         .learner
         .inner
         .programs
-        .build(&ctx.domain.api, &built, kinds)
+        .build(&ctx.shared.domain.api, &built, kinds)
         .await
         .map_err(|e| Stop::Service(LearnError::Service(e.to_string())))?;
     let program = match program.program {
         Err(failure) => return Ok(Err(("compile", failure.outcome(), failure.diagnostics()))),
         Ok(program) => program,
     };
-    let (codec, data) = (ctx.codec.clone(), ctx.data.clone());
+    let (codec, data) = (ctx.shared.codec.clone(), ctx.data.clone());
     let paths = ctx
+        .shared
         .learner
         .inner
         .programs
@@ -447,7 +454,10 @@ async fn build_and_score(
         .limits()
         .enumeration_paths;
     let (samples, seed) = match ctx.target {
-        Target::Kind(kind) => (ctx.domain.samples_for(kind) as u32, ctx.settings.seed),
+        Target::Kind(kind) => (
+            ctx.shared.domain.samples_for(kind) as u32,
+            ctx.shared.settings.seed,
+        ),
         Target::All => (0, 0),
     };
     let effort = Effort {
@@ -455,8 +465,8 @@ async fn build_and_score(
         samples,
         seed,
     };
-    let seed = node_seed(ctx.settings.seed, ctx.target, sequence, Draw::Score);
-    let pool = &ctx.learner.inner.programs.pool;
+    let seed = node_seed(ctx.shared.settings.seed, ctx.target, sequence, Draw::Score);
+    let pool = &ctx.shared.learner.inner.programs.pool;
     let scored = pool
         .run(None, move || match &*data {
             Data::Kind(data) => score::score(&program, &codec, data, effort, seed),
@@ -477,10 +487,10 @@ async fn build_node(
     counters: &Counters,
 ) -> Result<Built, Stop> {
     let prompts = match &*ctx.data {
-        Data::Seen(_) => Prompts::new(&ctx.domain, ctx.target).seen(),
-        Data::Kind(_) => Prompts::new(&ctx.domain, ctx.target),
+        Data::Seen(_) => Prompts::new(&ctx.shared.domain, ctx.target).seen(),
+        Data::Kind(_) => Prompts::new(&ctx.shared.domain, ctx.target),
     };
-    let shown = node_seed(ctx.settings.seed, ctx.target, sequence, Draw::Shown);
+    let shown = node_seed(ctx.shared.settings.seed, ctx.target, sequence, Draw::Shown);
     let (mut messages, mut purpose) = match parent {
         None => (
             match &*ctx.data {
@@ -569,8 +579,8 @@ async fn read_reply(
     attempt: usize,
 ) -> Result<reply::Reading, Stop> {
     let kind = ctx.target;
-    let (reader, api) = (ctx.settings.reading, ctx.api.clone());
-    let pool = &ctx.learner.inner.programs.pool;
+    let (reader, api) = (ctx.shared.settings.reading, ctx.shared.api.clone());
+    let pool = &ctx.shared.learner.inner.programs.pool;
     let reading = pool
         .run(None, move || match kind {
             Target::Kind(kind) => reader.read(&text, kind, &api),
@@ -579,11 +589,17 @@ async fn read_reply(
         })
         .await
         .map_err(|e| Stop::Service(LearnError::Service(format!("reading a reply: {e}"))))?;
-    ctx.learner
+    ctx.shared
+        .learner
         .inner
         .store
         .set_exchange_reading(
-            (&ctx.run.id, kind.name(), sequence as i64, attempt as i64),
+            (
+                &ctx.shared.run.id,
+                kind.name(),
+                sequence as i64,
+                attempt as i64,
+            ),
             &ReadingChanges(reading.changes.clone()),
         )
         .await?;
@@ -603,10 +619,10 @@ async fn exchange(
     counters: &Counters,
 ) -> Result<String, Stop> {
     let kind = ctx.target;
-    let run_id = &ctx.run.id;
+    let run_id = &ctx.shared.run.id;
     let told = |purpose, tokens, latency_ms, reused, error| {
         emit(
-            &ctx.learner,
+            &ctx.shared.learner,
             LearnEvent::Exchange {
                 run_id: run_id.clone(),
                 kind,
@@ -627,8 +643,8 @@ async fn exchange(
     }
     let prompt = serde_json::to_string(messages).expect("messages serialize");
     let reservations = tokio::select! {
-        r = budget::reserve_all(&ctx.budgets, prompt.len()) => r.ok_or_else(|| Stop::Budget(BUDGET.into()))?,
-        _ = ctx.token.cancelled() => return Err(Stop::Cancelled),
+        r = budget::reserve_all(&ctx.shared.budgets, prompt.len()) => r.ok_or_else(|| Stop::Budget(BUDGET.into()))?,
+        _ = ctx.shared.token.cancelled() => return Err(Stop::Cancelled),
     };
     let ordinal = counters.ordinal.fetch_add(1, Ordering::Relaxed);
     let ask = Ask {
@@ -644,8 +660,8 @@ async fn exchange(
         },
     };
     let result = tokio::select! {
-        r = ctx.proposer.answer(ask) => r,
-        _ = ctx.token.cancelled() => return Err(Stop::Cancelled),
+        r = ctx.shared.proposer.answer(ask) => r,
+        _ = ctx.shared.token.cancelled() => return Err(Stop::Cancelled),
     };
     let mut row = unanswered(ctx, sequence, attempt, purpose, prompt);
     match result {
@@ -655,7 +671,7 @@ async fn exchange(
             row.prompt_tokens = answer.prompt_tokens;
             row.completion_tokens = answer.completion_tokens;
             row.latency_ms = answer.latency.as_millis() as i64;
-            ctx.learner.inner.store.put_exchange(&row).await?;
+            ctx.shared.learner.inner.store.put_exchange(&row).await?;
             let spent = answer.prompt_tokens.unwrap_or(0) + answer.completion_tokens.unwrap_or(0);
             counters.tokens.fetch_add(spent, Ordering::Relaxed);
             let counted = budget::exchange_tokens(
@@ -673,7 +689,7 @@ async fn exchange(
         Err(e) => {
             let message = e.to_string();
             row.error = Some(message.clone());
-            ctx.learner.inner.store.put_exchange(&row).await?;
+            ctx.shared.learner.inner.store.put_exchange(&row).await?;
             told(purpose, None, 0, false, Some(message.clone()));
             Err(Stop::Failed(format!(
                 "node {sequence}, exchange {attempt}: {message}"
@@ -691,7 +707,7 @@ fn unanswered(
     prompt: String,
 ) -> ExchangeRow {
     ExchangeRow {
-        run_id: ctx.run.id.clone(),
+        run_id: ctx.shared.run.id.clone(),
         kind: ctx.target.name().into(),
         sequence: sequence as i64,
         attempt: attempt as i64,
@@ -699,7 +715,7 @@ fn unanswered(
         prompt,
         response: None,
         error: None,
-        proposer: ctx.proposer.label(),
+        proposer: ctx.shared.proposer.label(),
         model: String::new(),
         prompt_tokens: None,
         completion_tokens: None,
