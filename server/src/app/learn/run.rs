@@ -21,9 +21,8 @@ use super::budget::{self, TokenBudget};
 use super::prompts::{Counterexample, Prompts};
 use super::score::{self, KindData, SeenData};
 use super::ProposerSpec;
-use super::{
-    parse_kinds, parse_settings, LearnError, LearnEvent, Learner, RunSettings, RunSummary,
-};
+use super::{LearnError, LearnEvent, Learner, RunSettings, RunSummary};
+use crate::app::jobs;
 use crate::domain::dataset;
 use crate::domain::observed;
 use crate::domain::Domain;
@@ -52,29 +51,12 @@ pub const MAX_FIXES: usize = 5;
 /// Training samples shown by the initial prompt (the paper's ND).
 pub const SHOWN_INITIAL: usize = 5;
 
-/// How a kind's loop ended.
-enum End {
-    Succeeded(usize),
-    Failed(String),
-    Cancelled,
-    /// The token budget could not hold the next request.
-    BudgetExhausted,
-}
+/// Why building a node, a kind's loop or the run stopped early (the one job lifecycle's).
+type Stop = jobs::Stop<LearnError>;
 
-/// Why building a node stopped early.
-enum Stop {
-    Failed(String),
-    Cancelled,
-    /// The token budget could not hold the next request (nothing was sent).
-    Budget,
-    Service(LearnError),
-}
-
-impl From<crate::store::StoreError> for Stop {
-    fn from(e: crate::store::StoreError) -> Stop {
-        Stop::Service(e.into())
-    }
-}
+/// Why a run or a kind stopped at its token budget.
+const BUDGET: &str = "the token budget cannot hold the next request; resume with a larger \
+                      `max_tokens` to go on";
 
 /// What a tree learns from: a kind's samples, or episodes seen without states.
 enum Data {
@@ -88,25 +70,11 @@ enum Loaded {
     Seen(Arc<Data>),
 }
 
-/// What one kind's task needs.
+/// What one kind's task needs: what every tree of the run shares, its target and its data.
 struct KindCtx {
-    learner: Learner,
-    run: RunRow,
-    settings: RunSettings,
-    domain: Arc<Domain>,
+    shared: Arc<RunCtx>,
     target: Target,
     data: Arc<Data>,
-    codec: Arc<Program>,
-    proposer: Arc<dyn Proposer>,
-    token: CancellationToken,
-    /// The names the domain's API defines, which replies must not restate.
-    api: reply::Api,
-    /// A run on episodes without states that learns some kinds: every kind's source from the
-    /// given model set (or the oracle), a tree's candidate taking its own kind's place.
-    given: Option<Arc<Vec<(ModelKind, String)>>>,
-    /// The budgets every request of the run is reserved against: the run's own, and the
-    /// experiment's it is driven for.
-    budgets: Vec<Arc<TokenBudget>>,
 }
 
 /// The seed of node `sequence` of `kind`'s tree for `draw` (`Propose`, `Shown`, `Score`): the
@@ -145,56 +113,18 @@ pub(super) async fn drive(
         .claim(run_id)
         .ok_or_else(|| LearnError::Busy(run_id.to_string()))?;
     let span = tracing::info_span!("learning_run", run_id = %run_id);
-    match drive_registered(learner, &run, claim.token.clone(), shared)
+    let stopped = drive_registered(learner, &run, claim.token.clone(), shared)
         .instrument(span)
-        .await
-    {
-        Ok(()) => {}
-        Err(Stop::Failed(message)) => {
-            store
-                .set_job_state(Jobs::LearningRuns, run_id, RunState::Failed, Some(&message))
-                .await?;
-            emit(
-                learner,
-                LearnEvent::Run {
-                    run_id: run_id.to_string(),
-                    state: RunState::Failed,
-                    error: Some(message),
-                },
-            );
-        }
-        Err(Stop::Cancelled) => {}
-        Err(Stop::Budget) => {
-            let message = "the token budget cannot hold the next request; resume with a larger \
-                           `max_tokens` to go on";
-            store
-                .set_job_state(
-                    Jobs::LearningRuns,
-                    run_id,
-                    RunState::BudgetExhausted,
-                    Some(message),
-                )
-                .await?;
-            emit(
-                learner,
-                LearnEvent::Run {
-                    run_id: run_id.to_string(),
-                    state: RunState::BudgetExhausted,
-                    error: Some(message.into()),
-                },
-            );
-        }
-        Err(Stop::Service(e)) => {
-            let _ = store
-                .set_job_state(
-                    Jobs::LearningRuns,
-                    run_id,
-                    RunState::Failed,
-                    Some(&format!("service error: {e}")),
-                )
-                .await;
-            return Err(e);
-        }
+        .await;
+    if let Some(end) = jobs::settle(store, Jobs::LearningRuns, run_id, stopped).await? {
+        emit(
+            learner,
+            LearnEvent::Run {
+                run_id: run_id.to_string(),
+                state: end.state,
+                error: end.error,
+            },
+        );
     }
     let run = store
         .run_any(run_id)
@@ -222,7 +152,7 @@ async fn drive_registered(
             error: None,
         },
     );
-    let settings = parse_settings(run)?;
+    let settings = run.settings.clone();
     let domain = learner
         .domain(&run.user_id, &run.domain)
         .map_err(|e| Stop::Failed(e.to_string()))?;
@@ -232,7 +162,7 @@ async fn drive_registered(
         .await
         .map_err(|e| Stop::Service(LearnError::Service(e.to_string())))?;
     let loaded = load_data(learner, run, &settings, &codec).await?;
-    let proposer = proposer(learner, run, &settings).await?;
+    let proposer = proposer(learner, &settings).await?;
     let api = {
         let source = domain.api.source.clone();
         tokio::task::spawn_blocking(move || reply::Api::of(&source))
@@ -248,7 +178,7 @@ async fn drive_registered(
         let exchanges = store.exchanges(&run.id, None).await?;
         budgets.push(TokenBudget::new(limit, budget::answered(&exchanges)));
     }
-    let base = RunCtx {
+    let base = Arc::new(RunCtx {
         learner: learner.clone(),
         run: run.clone(),
         settings: settings.clone(),
@@ -259,32 +189,10 @@ async fn drive_registered(
         api,
         given,
         budgets,
-    };
+    });
     let tasks = spawn_kinds(&base, &loaded).await?;
-    match join_kinds(learner, run, tasks).await? {
-        KindsEnded::Failed(failures) => Err(Stop::Failed(failures.join("; "))),
-        KindsEnded::Cancelled => {
-            store
-                .set_job_state(
-                    Jobs::LearningRuns,
-                    &run.id,
-                    RunState::Cancelled,
-                    Some("cancelled by its owner"),
-                )
-                .await?;
-            emit(
-                learner,
-                LearnEvent::Run {
-                    run_id: run.id.clone(),
-                    state: RunState::Cancelled,
-                    error: None,
-                },
-            );
-            Err(Stop::Cancelled)
-        }
-        KindsEnded::BudgetExhausted => Err(Stop::Budget),
-        KindsEnded::Succeeded => finish(learner, run, &settings).await,
-    }
+    join_kinds(learner, run, tasks).await?;
+    finish(learner, run, &settings).await
 }
 
 /// The run's data: the dataset's first `episodes` episodes, as they were at creation, encoded
@@ -314,9 +222,9 @@ async fn load_data(
 }
 
 /// What a kind's task ended as.
-type KindTasks = tokio::task::JoinSet<(Target, Result<End, LearnError>)>;
+type KindTasks = tokio::task::JoinSet<(Target, Result<usize, Stop>)>;
 
-/// What every tree's task of a run shares (a [`KindCtx`] without its target and data).
+/// What every tree's task of a run shares (each [`KindCtx`] holds it).
 struct RunCtx {
     learner: Learner,
     run: RunRow,
@@ -332,7 +240,7 @@ struct RunCtx {
 
 /// Starts a task for each tree of the run not yet succeeded (a kind's, or the joint one), each
 /// with `base`'s context, its own target and data.
-async fn spawn_kinds(base: &RunCtx, loaded: &Loaded) -> Result<KindTasks, Stop> {
+async fn spawn_kinds(base: &Arc<RunCtx>, loaded: &Loaded) -> Result<KindTasks, Stop> {
     let run = &base.run;
     let done: HashMap<String, RunState> = base
         .learner
@@ -346,7 +254,7 @@ async fn spawn_kinds(base: &RunCtx, loaded: &Loaded) -> Result<KindTasks, Stop> 
     let targets: Vec<Target> = if base.settings.joint {
         vec![Target::All]
     } else {
-        parse_kinds(run)?.into_iter().map(Target::Kind).collect()
+        run.model_kinds().into_iter().map(Target::Kind).collect()
     };
     let mut tasks = tokio::task::JoinSet::new();
     for target in targets {
@@ -363,18 +271,9 @@ async fn spawn_kinds(base: &RunCtx, loaded: &Loaded) -> Result<KindTasks, Stop> 
             }
         };
         let ctx = Arc::new(KindCtx {
-            learner: base.learner.clone(),
-            run: run.clone(),
-            settings: base.settings.clone(),
-            domain: base.domain.clone(),
+            shared: base.clone(),
             target,
             data,
-            codec: base.codec.clone(),
-            proposer: base.proposer.clone(),
-            token: base.token.clone(),
-            api: base.api.clone(),
-            given: base.given.clone(),
-            budgets: base.budgets.clone(),
         });
         // The kind's compiles take the run owner's share of the compile slots.
         let owner = run.user_id.clone();
@@ -386,64 +285,50 @@ async fn spawn_kinds(base: &RunCtx, loaded: &Loaded) -> Result<KindTasks, Stop> 
     Ok(tasks)
 }
 
-/// How the run's trees ended, together.
-enum KindsEnded {
-    Succeeded,
-    /// Each failed kind's `kind: message`.
-    Failed(Vec<String>),
-    Cancelled,
-    BudgetExhausted,
-}
-
-/// Waits for every kind's task, storing and announcing each kind's end as it comes.
-async fn join_kinds(
-    learner: &Learner,
-    run: &RunRow,
-    mut tasks: KindTasks,
-) -> Result<KindsEnded, Stop> {
+/// Waits for every kind's task, storing and announcing each kind's end as it comes; the run
+/// stops as its kinds did together (a failure first, then a cancel, then the budget).
+async fn join_kinds(learner: &Learner, run: &RunRow, mut tasks: KindTasks) -> Result<(), Stop> {
     let mut failures = Vec::new();
     let (mut cancelled, mut exhausted) = (false, false);
     while let Some(joined) = tasks.join_next().await {
-        let (kind, end) =
+        let (kind, ended) =
             joined.map_err(|e| Stop::Service(LearnError::Service(format!("kind task: {e}"))))?;
-        let (state, best, error) = match end {
-            Ok(End::Succeeded(best)) => (RunState::Succeeded, Some(best as i64), None),
-            Ok(End::Failed(message)) => {
-                failures.push(format!("{kind}: {message}"));
-                (RunState::Failed, None, Some(message))
-            }
-            Ok(End::Cancelled) => {
-                cancelled = true;
-                (RunState::Cancelled, None, None)
-            }
-            Ok(End::BudgetExhausted) => {
-                exhausted = true;
-                (RunState::BudgetExhausted, None, None)
-            }
-            Err(e) => return Err(Stop::Service(e)),
+        let (best, end) = match ended {
+            Ok(best) => (Some(best as i64), jobs::End::SUCCEEDED),
+            Err(stop @ (Stop::Service(_) | Stop::Superseded(_))) => return Err(stop),
+            Err(stop) => (None, stop.end()),
         };
+        match end.state {
+            RunState::Failed => failures.push(format!(
+                "{kind}: {}",
+                end.error.as_deref().unwrap_or_default()
+            )),
+            RunState::Cancelled => cancelled = true,
+            RunState::BudgetExhausted => exhausted = true,
+            _ => {}
+        }
         learner
             .inner
             .store
-            .set_kind_state(&run.id, kind.name(), state, best, error.as_deref())
+            .set_kind_state(&run.id, kind.name(), end.state, best, end.error.as_deref())
             .await?;
         emit(
             learner,
             LearnEvent::Kind {
                 run_id: run.id.clone(),
                 kind,
-                state,
+                state: end.state,
                 best_node: best.map(|b| b as usize),
-                error,
+                error: end.error,
             },
         );
     }
-    Ok(match (failures.is_empty(), cancelled, exhausted) {
-        (false, _, _) => KindsEnded::Failed(failures),
-        (true, true, _) => KindsEnded::Cancelled,
-        (true, false, true) => KindsEnded::BudgetExhausted,
-        (true, false, false) => KindsEnded::Succeeded,
-    })
+    match (failures.is_empty(), cancelled, exhausted) {
+        (false, _, _) => Err(Stop::Failed(failures.join("; "))),
+        (true, true, _) => Err(Stop::Cancelled),
+        (true, false, true) => Err(Stop::Budget(BUDGET.into())),
+        (true, false, false) => Ok(()),
+    }
 }
 
 /// Ends a run whose every kind succeeded: its model set is each kind's best node (the joint
@@ -484,14 +369,6 @@ async fn finish(learner: &Learner, run: &RunRow, settings: &RunSettings) -> Resu
         }
     }
     store.finish_run(run, &programs).await?;
-    emit(
-        learner,
-        LearnEvent::Run {
-            run_id: run.id.clone(),
-            state: RunState::Succeeded,
-            error: None,
-        },
-    );
     Ok(())
 }
 
@@ -566,11 +443,7 @@ async fn given_sources(
         .collect()
 }
 
-async fn proposer(
-    learner: &Learner,
-    run: &RunRow,
-    settings: &RunSettings,
-) -> Result<Arc<dyn Proposer>, Stop> {
+async fn proposer(learner: &Learner, settings: &RunSettings) -> Result<Arc<dyn Proposer>, Stop> {
     Ok(match &settings.proposer {
         ProposerSpec::Openai => {
             let client = learner.inner.llm.clone().ok_or_else(|| {
@@ -605,7 +478,6 @@ async fn proposer(
                     },
                 );
             }
-            let _ = run;
             Arc::new(llm::Replay {
                 run_id: source.clone(),
                 recorded,
