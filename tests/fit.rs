@@ -33,24 +33,24 @@ const TIGER_06: &str = r#"fn observation_func(next_state: &State, action: Action
 }
 "#;
 
-async fn record(app: &TestApp, token: &str, episodes: usize, seed: u64) -> String {
+async fn record(app: &TestApp, token: &str, domain: &str, episodes: usize, seed: u64) -> String {
     let (status, dataset) = app
         .post(
             token,
             "/v1/datasets",
-            json!({"domain": "tiger", "record": {"episodes": episodes, "seed": seed}}),
+            json!({"domain": domain, "record": {"episodes": episodes, "seed": seed}}),
         )
         .await;
     assert_eq!(status, 201, "{dataset}");
     dataset["id"].as_str().unwrap().to_string()
 }
 
-async fn submit(app: &TestApp, token: &str, source: &str, dataset: &str) -> Value {
+async fn submit(app: &TestApp, token: &str, domain: &str, source: &str, dataset: &str) -> Value {
     let (status, program) = app
         .post(
             token,
             "/v1/programs",
-            json!({"domain": "tiger", "kind": "observation", "source": source, "dataset": dataset}),
+            json!({"domain": domain, "kind": "observation", "source": source, "dataset": dataset}),
         )
         .await;
     assert_eq!(status, 201, "{program}");
@@ -83,20 +83,43 @@ fn site(fitted: &Value, number: usize) -> &Value {
     &fitted["report"]["fit"]["sites"][number]
 }
 
+/// Registers `tests/domains/patient-tiger` (Tiger's files with a demonstrator that listens ten
+/// times before it opens) as the user's own.
+async fn register_patient_tiger(app: &TestApp, token: &str) {
+    let dir = support::project_dir().join("tests/domains/patient-tiger");
+    let read = |file: &str| std::fs::read_to_string(dir.join(file)).unwrap();
+    let files = json!({
+        "domain_toml": read("domain.toml"),
+        "api": read("api.rs"),
+        "oracle": read("oracle.rs"),
+        "expert": read("expert.rs"),
+    });
+    let (status, body) = app.post(token, "/v1/domains", files).await;
+    assert_eq!(status, 201, "{body}");
+}
+
 /// Tiger's listen accuracy, guessed 0.6, fitted from recorded episodes: the fit is the exact
-/// maximum-likelihood estimate (the training half's frequency); from 1000 episodes it is within
-/// 0.03 of the truth, 0.85, and the held-out log-likelihood within 1 % of the oracle's. (From
-/// 100 the training half holds about 75 listens, a standard error near 0.04: the estimate is
-/// checked against three of them.) The door-noise site is on every path of its outcome, so no
-/// outcome depends on it: it keeps its value and says so.
+/// maximum-likelihood estimate (the training half's frequency), within three standard errors
+/// of the truth, 0.85; where the recording holds enough listens it is within 0.03 of it and the
+/// held-out log-likelihood within 1 % of the oracle's. Tiger's own demonstrator listens about
+/// 1.75 times an episode: 100 episodes give a training half of about 85 listens (a standard
+/// error near 0.04), so the tight check is made from 1000 of them; a demonstrator that listens
+/// ten times (`patient-tiger`) gives about 500 listens from 100 episodes (a standard error of
+/// 0.016), and the tight check is made from its 100. The door-noise site is on every path of
+/// its outcome, so no outcome depends on it: it keeps its value and says so.
 #[tokio::test]
 async fn a_tiger_listen_accuracy_of_06_is_fitted_to_the_truth_and_the_oracles_likelihood() {
     let app = TestApp::start().await;
     let token = app.user("fitter").await;
+    register_patient_tiger(&app, &token).await;
     let oracle = support::oracle_source(&support::tiger());
-    for (episodes, tight) in [(100, false), (1000, true)] {
-        let dataset = record(&app, &token, episodes, 0).await;
-        let guessed = submit(&app, &token, TIGER_06, &dataset).await;
+    for (domain, episodes, tight) in [
+        ("tiger", 100, false),
+        ("tiger", 1000, true),
+        ("patient-tiger", 100, true),
+    ] {
+        let dataset = record(&app, &token, domain, episodes, 0).await;
+        let guessed = submit(&app, &token, domain, TIGER_06, &dataset).await;
         assert_eq!(guessed["outcome"], "ok");
         let fitted = fit(&app, &token, &guessed).await;
         let report = &fitted["report"]["fit"];
@@ -127,7 +150,12 @@ async fn a_tiger_listen_accuracy_of_06_is_fitted_to_the_truth_and_the_oracles_li
         assert_eq!(fitted["report"]["coverage"], guessed["report"]["coverage"]);
 
         // The oracle's own held-out log-likelihood, as a fit of the oracle reports it before.
-        let truth = fit(&app, &token, &submit(&app, &token, &oracle, &dataset).await).await;
+        let truth = fit(
+            &app,
+            &token,
+            &submit(&app, &token, domain, &oracle, &dataset).await,
+        )
+        .await;
         let best = truth["report"]["fit"]["test_log_likelihood"]["before"]
             .as_f64()
             .unwrap();
@@ -139,7 +167,10 @@ async fn a_tiger_listen_accuracy_of_06_is_fitted_to_the_truth_and_the_oracles_li
         assert!(after > before, "{held_out}");
         assert!((best - before) / best.abs() > 0.05, "the guess was far off");
         if tight {
-            assert!((p - 0.85).abs() < 0.03, "{p}");
+            assert!(
+                (p - 0.85).abs() < 0.03,
+                "{p} from {all} listens of {domain}"
+            );
             assert!(
                 (after - best).abs() / best.abs() < 0.01,
                 "{after} vs {best}"
@@ -154,9 +185,9 @@ async fn a_tiger_listen_accuracy_of_06_is_fitted_to_the_truth_and_the_oracles_li
 async fn a_program_that_does_not_enumerate_or_build_is_left_unfitted() {
     let app = TestApp::start().await;
     let token = app.user("fitter").await;
-    let dataset = record(&app, &token, 10, 0).await;
+    let dataset = record(&app, &token, "tiger", 10, 0).await;
     let continuous = TIGER_06.replace("rng.bernoulli(0.6)", "rng.uniform(0.0, 1.0) < 0.6");
-    let program = submit(&app, &token, &continuous, &dataset).await;
+    let program = submit(&app, &token, "tiger", &continuous, &dataset).await;
     assert_eq!(program["report"]["exact"], false);
     let path = format!("/v1/programs/{}/fit", program["id"].as_str().unwrap());
     let (_, before) = app.get(&token, "/v1/programs").await;
@@ -176,6 +207,7 @@ async fn a_program_that_does_not_enumerate_or_build_is_left_unfitted() {
     let broken = submit(
         &app,
         &token,
+        "tiger",
         &TIGER_06.replace("tiger_left ==", "tiger_left +"),
         &dataset,
     )
@@ -184,7 +216,7 @@ async fn a_program_that_does_not_enumerate_or_build_is_left_unfitted() {
     let path = format!("/v1/programs/{}/fit", broken["id"].as_str().unwrap());
     let (status, error) = app.post(&token, &path, json!({})).await;
     assert_eq!(status, 409, "{error}");
-    let good = submit(&app, &token, TIGER_06, &dataset).await;
+    let good = submit(&app, &token, "tiger", TIGER_06, &dataset).await;
     let path = format!("/v1/programs/{}/fit", good["id"].as_str().unwrap());
     let (status, error) = app.post(&token, &path, json!({"epsilon": 0.5})).await;
     assert_eq!(
