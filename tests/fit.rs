@@ -88,6 +88,12 @@ fn site(fitted: &Value, number: usize) -> &Value {
 async fn register_patient_tiger(app: &TestApp, token: &str) {
     let dir = support::project_dir().join("tests/domains/patient-tiger");
     let read = |file: &str| std::fs::read_to_string(dir.join(file)).unwrap();
+    // Its API and its world are the built-in Tiger's, copied so the folder stands alone.
+    let tiger = support::project_dir().join("domains/tiger");
+    for file in ["api.rs", "oracle.rs"] {
+        let original = std::fs::read_to_string(tiger.join(file)).unwrap();
+        assert_eq!(read(file), original, "patient-tiger's {file} is Tiger's");
+    }
     let files = json!({
         "domain_toml": read("domain.toml"),
         "api": read("api.rs"),

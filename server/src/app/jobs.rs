@@ -177,17 +177,14 @@ pub async fn settle<E: From<StoreError> + std::fmt::Display>(
     id: &str,
     stopped: Result<(), Stop<E>>,
 ) -> Result<Option<End>, E> {
-    let (end, service) = match stopped {
-        Ok(()) => (End::SUCCEEDED, None),
+    let end = match &stopped {
+        Ok(()) => End::SUCCEEDED,
         Err(Stop::Cancelled) => return Ok(None),
-        Err(stop @ Stop::Service(_)) => {
-            let end = stop.end();
-            let Stop::Service(e) = stop else {
-                unreachable!("matched above")
-            };
-            (end, Some(e))
-        }
-        Err(stop) => (stop.end(), None),
+        Err(stop) => stop.end(),
+    };
+    let service = match stopped {
+        Err(Stop::Service(e)) => Some(e),
+        _ => None,
     };
     let stored = store
         .set_job_state(jobs, id, end.state, end.error.as_deref())

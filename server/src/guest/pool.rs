@@ -80,7 +80,8 @@ pub fn pool_metrics() -> &'static PoolMetrics {
     METRICS.get_or_init(PoolMetrics::default)
 }
 
-/// Whether any unit of work runs on a worker now (the epoch ticks fast only then).
+/// Whether any unit of work is in flight on its thread (holding a worker or waiting for one
+/// again): the epoch ticks fast only then.
 pub fn busy() -> bool {
     pool_metrics().running.get() > 0
 }

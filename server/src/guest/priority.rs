@@ -10,8 +10,8 @@
 //! not have), so only threads that are the work's own are demoted: a sandbox unit's and each
 //! compile's.
 
-/// rustc's processes' niceness as well as their class (for a kernel without `SCHED_IDLE`).
-pub const COMPILE_NICENESS: libc::c_int = 19;
+/// A demoted thread's niceness as well as its class, for a kernel without `SCHED_IDLE`.
+const DEMOTED_NICENESS: libc::c_int = 19;
 
 /// Moves the calling thread to the idle class, at niceness 19.
 pub fn demote_this_thread() {
@@ -19,7 +19,7 @@ pub fn demote_this_thread() {
     // SAFETY: setpriority and sched_setscheduler read their arguments and have no other
     // memory effects; a failure leaves the thread as it was.
     unsafe {
-        libc::setpriority(libc::PRIO_PROCESS, 0, COMPILE_NICENESS);
+        libc::setpriority(libc::PRIO_PROCESS, 0, DEMOTED_NICENESS);
         libc::sched_setscheduler(0, libc::SCHED_IDLE, &param);
     }
 }

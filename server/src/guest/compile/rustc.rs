@@ -58,7 +58,8 @@ pub fn run_bounded(
     let cpu_seconds = limits.timeout.as_secs() + 2;
     let (memory, file) = (limits.memory_bytes, limits.file_bytes);
     // SAFETY: the closure runs in the forked child before exec and only makes async-signal-safe
-    // system calls (setsid, setpriority, sched_setscheduler, setrlimit) on values computed before the fork.
+    // system calls (setsid, setpriority, sched_setscheduler, setrlimit) on values computed
+    // before the fork.
     unsafe {
         use std::os::unix::process::CommandExt;
         command.pre_exec(move || {
